@@ -1,0 +1,83 @@
+# Vigil: predictive collision watchdog for an industrial robot cell.
+cmake_minimum_required(VERSION 3.25)
+project(vigil VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(VIGIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(VIGIL_BUILD_TESTS "Build the test suite" ON)
+option(VIGIL_BUILD_BENCH "Build the benchmarks" ON)
+
+if(VIGIL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(VIGIL_SANITIZE=1)
+endif()
+
+# Runtime dependencies (docs/dependencies.md says why each is here).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(ccd REQUIRED)
+find_package(Qhull REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CycloneDDS REQUIRED)
+find_package(PNG REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Threads REQUIRED)
+# Test and benchmark peers only: never linked into a product target.
+if(VIGIL_BUILD_TESTS OR VIGIL_BUILD_BENCH)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+  find_package(fcl REQUIRED)
+endif()
+
+# Source folder, for default data (the reference cell, the DDS loopback config).
+set(VIGIL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Warnings as errors on Vigil's own code only.
+function(vigil_target_defaults target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
+  target_compile_definitions(${target} PRIVATE VIGIL_SOURCE_DIR="${VIGIL_SOURCE_DIR}")
+endfunction()
+
+# add_subdirectory for folders that exist (lets the tree grow one folder at a time).
+macro(vigil_add_subdirectories)
+  foreach(dir ${ARGN})
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+      add_subdirectory(${dir})
+    endif()
+  endforeach()
+endmacro()
+
+vigil_add_subdirectories(common firmware sim_controller hostlink)
+
+if(VIGIL_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+  # vigil_add_test(NAME name LABEL unit|integration|scenario SOURCES ... LIBS ...)
+  function(vigil_add_test)
+    cmake_parse_arguments(T "" "NAME;LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+    if(NOT T_TIMEOUT)
+      set(T_TIMEOUT 300)
+    endif()
+    add_executable(${T_NAME} ${T_SOURCES})
+    vigil_target_defaults(${T_NAME})
+    target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
+    set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    gtest_discover_tests(${T_NAME}
+      PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+                 ENVIRONMENT "VIGIL_BIN_DIR=${CMAKE_BINARY_DIR}/bin;VIGIL_SOURCE_DIR=${VIGIL_SOURCE_DIR}"
+      DISCOVERY_TIMEOUT 60)
+  endfunction()
+  vigil_add_subdirectories(tests)
+endif()

@@ -1,0 +1,36 @@
+// All fixed capacities of Vigil in one place (iceoryx habit: limits live together).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace vigil {
+
+/// Joints of the whole cell mechanism (6 arm joints + rotary table + spare).
+inline constexpr std::size_t kMaxJoints = 8;
+/// Joints of the arm itself (Viper s650 class).
+inline constexpr std::size_t kArmJoints = 6;
+/// Links of a cell's kinematic tree (URDF links, fixed bodies included).
+inline constexpr std::size_t kMaxLinks = 32;
+/// Collision bodies of a scene (one convex shape each; a link may own several).
+inline constexpr std::size_t kMaxBodies = 64;
+/// Collision pairs that a scene tests.
+inline constexpr std::size_t kMaxPairs = 512;
+/// Inverse-kinematics solutions of a 6R spherical-wrist arm.
+inline constexpr std::size_t kMaxIkSolutions = 8;
+/// Motion instructions queued in the controller (AUTO mode).
+inline constexpr std::size_t kMotionQueueCapacity = 64;
+/// Messages from the PC that one controller cycle accepts; the rest wait.
+inline constexpr std::size_t kMaxHostMessagesPerCycle = 16;
+/// Acknowledgements the controller emits in one cycle.
+inline constexpr std::size_t kMaxAcksPerCycle = 16;
+/// The controller's own obstacles (tool point check), as on the real controller.
+inline constexpr std::size_t kMaxNativeObstacles = 4;
+/// Vertices of one convex hull after reduction.
+inline constexpr std::size_t kMaxHullVertices = 4096;
+/// Samples the jog-motion identifier keeps.
+inline constexpr std::size_t kMaxFitWindow = 64;
+/// Packets a link-impairment delay queue can hold per direction.
+inline constexpr std::size_t kLinkQueueCapacity = 1024;
+
+}  // namespace vigil

@@ -1,0 +1,157 @@
+// Controller core I/O: everything that enters and leaves one 16 ms step.
+// Plain, trivially copyable structs: the same input sequence gives the same outputs.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <type_traits>
+
+#include "vigil/core/fixed_vector.hpp"
+#include "vigil/core/limits.hpp"
+#include "vigil/core/types.hpp"
+
+namespace vigil::firmware {
+
+enum class Mode : std::uint8_t { Manual = 0, Auto = 1 };
+
+enum class JogMode : std::uint8_t { None = 0, Joint = 1, World = 2, Tool = 3 };
+
+/// Motion type of the current AUTO move.
+enum class MoveType : std::uint8_t { None = 0, Joint = 1, Linear = 2, Delay = 3 };
+
+/// Heartbeat supervision state (see docs/controller.md for the curve).
+enum class Supervision : std::uint8_t {
+  Off = 0,       ///< disabled by config (virtual time without a heartbeat script)
+  Waiting = 1,   ///< no heartbeat seen yet: motion held at zero speed
+  Ok = 2,        ///< heartbeat age below the late threshold
+  Late = 3,      ///< between late and lost: speed scaled down along the curve
+  Lost = 4,      ///< past lost: controlled stop
+};
+
+/// Why the robot stopped or refuses to move (latched until cleared).
+enum class StopReason : std::uint8_t {
+  None = 0,
+  EStopPendant = 1,       ///< e-stop pressed on the pendant
+  EStopHost = 2,          ///< e-stop requested by the PC watchdog
+  HeartbeatLost = 3,      ///< heartbeat older than the lost threshold
+  NativeObstacle = 4,     ///< the controller's own tool-point check tripped
+  JointLimit = 5,         ///< a joint would leave its software limits
+  Unreachable = 6,        ///< a Cartesian target or straight line left the workspace
+  ProgramError = 7,       ///< invalid instruction (e.g. outside limits) reached the queue head
+};
+const char* to_string(StopReason r) noexcept;
+
+/// Reason codes for acknowledgements of PC requests.
+enum class AckCode : std::uint8_t {
+  Accepted = 0,
+  RejectedManualMode = 1,  ///< speed change refused in MANUAL, as on the real controller
+  RejectedOutOfRange = 2,
+  RejectedQueueFull = 3,
+  RejectedEStopLatched = 4,
+  RejectedInvalid = 5,
+  RejectedStale = 6,       ///< sequence number not newer than the last one applied
+};
+const char* to_string(AckCode c) noexcept;
+
+/// Pendant state sampled this cycle (held keys, not edges: the core detects edges).
+struct PendantInput {
+  Mode mode_switch = Mode::Auto;
+  JogMode jog_mode = JogMode::None;
+  std::uint8_t jog_axis = 0;       ///< joint index, or 0..2 = X,Y,Z translation, 3..5 = rotation about X,Y,Z
+  std::int8_t jog_direction = 0;   ///< -1, 0, +1 (0: no key held)
+  Scalar jog_speed_pct = 0.0;      ///< pendant speed, 0..100 %
+  bool estop_pressed = false;
+  bool reset_pressed = false;      ///< operator reset: clears a latched stop
+};
+
+/// Measured plant state, from the emulated servo (sim_controller).
+struct PlantFeedback {
+  JointArray q_rad{};
+  JointArray qd_rad_s{};
+};
+
+/// A move as the program or the PC gives it. Cartesian targets are world tool poses.
+struct MoveSpec {
+  MoveType type = MoveType::None;
+  bool cartesian_target = false;   ///< destination given as a tool pose (IK at start of move)
+  JointArray q_target_rad{};       ///< joint target (all joints, table included)
+  std::array<Scalar, 3> p_target_m{};      ///< tool position target, world
+  std::array<Scalar, 4> quat_target_wxyz{1, 0, 0, 0};  ///< tool orientation target, world
+  Scalar table_target_rad = 0.0;   ///< table joint target for Cartesian targets
+  Scalar speed_pct = 100.0;        ///< program SPEED, 0..100 % of the limits
+  Scalar accel_pct = 100.0;        ///< program ACCEL, 0..100 %
+  Scalar decel_pct = 100.0;        ///< program DECEL, 0..100 %
+  Scalar delay_s = 0.0;            ///< for MoveType::Delay
+  std::uint32_t id = 0;            ///< instruction id (program line or PC sequence)
+};
+
+enum class HostMessageKind : std::uint8_t { Heartbeat = 0, MonitorSpeed = 1, EStop = 2, PendantFeedback = 3, Motion = 4 };
+
+/// One message from the PC, already decoded from the wire.
+struct HostMessage {
+  HostMessageKind kind = HostMessageKind::Heartbeat;
+  std::uint32_t seq = 0;               ///< per-kind sequence number (stale ones are rejected)
+  std::int64_t send_time_ns = 0;       ///< PC send time
+  std::uint32_t last_state_seq = 0;    ///< heartbeat: last state sequence the PC saw
+  Scalar monitor_speed_pct = 100.0;    ///< MonitorSpeed
+  std::uint8_t beep_level = 0;         ///< PendantFeedback: 0 = silent .. 10 = continuous
+  std::uint16_t message_code = 0;      ///< PendantFeedback: code shown on the pendant
+  MoveSpec move{};                     ///< Motion
+};
+
+struct StepInput {
+  std::int64_t time_ns = 0;            ///< controller monotonic time at cycle start
+  PlantFeedback plant{};
+  PendantInput pendant{};
+  FixedVector<HostMessage, kMaxHostMessagesPerCycle> host{};
+};
+
+struct Ack {
+  HostMessageKind kind = HostMessageKind::Heartbeat;
+  std::uint32_t seq = 0;
+  AckCode code = AckCode::Accepted;
+};
+
+/// The current AUTO motion, as the watchdog reads it to predict the path.
+struct CurrentMotion {
+  MoveSpec spec{};                 ///< as queued (joint targets resolved for Cartesian moves)
+  JointArray q_start_rad{};        ///< joints when the move started
+  JointArray q_dest_rad{};         ///< resolved joint destination
+  Scalar path_s = 0.0;             ///< path parameter 0..1
+  Scalar path_sd = 0.0;            ///< d s / d t, 1/s
+  Scalar progress = 0.0;           ///< = path_s, kept for readers
+  std::uint32_t queue_length = 0;  ///< instructions waiting behind this one
+};
+
+struct StepOutput {
+  std::uint64_t cycle = 0;
+  std::int64_t time_ns = 0;
+  JointArray q_cmd_rad{};          ///< position command to the servo (plant)
+  JointArray q_meas_rad{};         ///< measured joints (with optional vibration noise)
+  JointArray qd_meas_rad_s{};
+  std::array<Scalar, 3> tool_p_m{};           ///< tool centre point, world
+  std::array<Scalar, 4> tool_quat_wxyz{1, 0, 0, 0};
+  Mode mode = Mode::Auto;
+  bool estop_latched = false;
+  bool moving = false;             ///< any joint speed above the standstill threshold
+  Scalar monitor_speed_cmd_pct = 100.0;   ///< last accepted PC/operator request
+  Scalar monitor_speed_eff_pct = 100.0;   ///< after heartbeat degradation and ramp
+  Scalar heartbeat_scale = 1.0;           ///< 0..1 factor from the heartbeat curve
+  std::int64_t heartbeat_age_ns = 0;
+  Supervision supervision = Supervision::Off;
+  std::uint32_t degradations = 0;         ///< times supervision entered Late or Lost
+  CurrentMotion motion{};
+  JogMode jog_mode = JogMode::None;       ///< for the trace only: the watchdog does not read it
+  StopReason stop_reason = StopReason::None;
+  std::uint16_t fault_code = 0;           ///< detail: native obstacle index, joint index, ...
+  std::uint32_t instructions_done = 0;
+  bool program_idle = true;               ///< queue empty and no move in progress
+  std::uint8_t beep_level = 0;            ///< pendant feedback being shown
+  std::uint16_t message_code = 0;
+  FixedVector<Ack, kMaxAcksPerCycle> acks{};
+};
+
+static_assert(std::is_trivially_copyable_v<StepInput>);
+static_assert(std::is_trivially_copyable_v<StepOutput>);
+
+}  // namespace vigil::firmware

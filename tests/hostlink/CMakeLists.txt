@@ -1,0 +1,1 @@
+vigil_add_subdirectories(link watchdog planner check)
