@@ -1,0 +1,20 @@
+# The watchdog: library (prediction, decision, link glue) and the vigil-watchdog executable.
+file(GLOB VIGIL_WATCHDOG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(vigil_watchdog STATIC ${VIGIL_WATCHDOG_SOURCES})
+add_library(vigil::watchdog ALIAS vigil_watchdog)
+target_include_directories(vigil_watchdog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+foreach(dep vigil::core vigil::kinematics vigil::cell vigil::motion vigil::geometry vigil::config vigil::link vigil::wire)
+  if(TARGET ${dep})
+    target_link_libraries(vigil_watchdog PUBLIC ${dep})
+  endif()
+endforeach()
+target_link_libraries(vigil_watchdog PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+vigil_target_defaults(vigil_watchdog)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
+  file(GLOB VIGIL_WATCHDOG_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
+  add_executable(vigil-watchdog ${VIGIL_WATCHDOG_APP_SOURCES})
+  target_link_libraries(vigil-watchdog PRIVATE vigil::watchdog nlohmann_json::nlohmann_json)
+  vigil_target_defaults(vigil-watchdog)
+endif()
