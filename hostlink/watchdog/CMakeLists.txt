@@ -1,5 +1,8 @@
 # The watchdog: library (prediction, decision, link glue) and the vigil-watchdog executable.
 file(GLOB VIGIL_WATCHDOG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(NOT VIGIL_WATCHDOG_SOURCES)
+  return()
+endif()
 add_library(vigil_watchdog STATIC ${VIGIL_WATCHDOG_SOURCES})
 add_library(vigil::watchdog ALIAS vigil_watchdog)
 target_include_directories(vigil_watchdog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
