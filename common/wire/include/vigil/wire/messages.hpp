@@ -1,0 +1,142 @@
+// The messages between vigil-controller and vigil-watchdog, as C++ values (decoded from the IDL
+// types in common/wire/idl/vigil.idl). Trivially copyable, fixed size: no sample allocates.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <type_traits>
+
+#include "vigil/core/limits.hpp"
+#include "vigil/core/types.hpp"
+
+namespace vigil::wire {
+
+// Enum values equal the firmware's (firmware/include/vigil/firmware/types.hpp); the controller's
+// conversion code static_asserts it. The PC side does not depend on the firmware.
+enum class Mode : std::uint8_t { Manual = 0, Auto = 1 };
+enum class MoveType : std::uint8_t { None = 0, Joint = 1, Linear = 2, Delay = 3 };
+enum class Supervision : std::uint8_t { Off = 0, Waiting = 1, Ok = 2, Late = 3, Lost = 4 };
+/// Same numbering as firmware::StopReason.
+enum class StopReason : std::uint8_t {
+  None = 0, EStopPendant = 1, EStopHost = 2, HeartbeatLost = 3, NativeObstacle = 4,
+  JointLimit = 5, Unreachable = 6, ProgramError = 7,
+};
+/// Same numbering as firmware::HostMessageKind: what a Request or an Ack is about.
+enum class RequestKind : std::uint8_t { Heartbeat = 0, MonitorSpeed = 1, EStop = 2, PendantFeedback = 3, Motion = 4 };
+/// Same numbering as firmware::AckCode.
+enum class AckCode : std::uint8_t {
+  Accepted = 0, RejectedManualMode = 1, RejectedOutOfRange = 2, RejectedQueueFull = 3,
+  RejectedEStopLatched = 4, RejectedInvalid = 5, RejectedStale = 6,
+};
+const char* to_string(Mode m) noexcept;
+const char* to_string(MoveType t) noexcept;
+const char* to_string(Supervision s) noexcept;
+const char* to_string(StopReason r) noexcept;
+const char* to_string(RequestKind k) noexcept;
+const char* to_string(AckCode c) noexcept;
+
+/// A move as the program or the PC gives it (mirrors firmware::MoveSpec).
+struct Move {
+  MoveType type = MoveType::None;
+  bool cartesian_target = false;
+  JointArray q_target_rad{};
+  std::array<Scalar, 3> p_target_m{};
+  std::array<Scalar, 4> quat_target_wxyz{1, 0, 0, 0};
+  Scalar table_target_rad = 0.0;
+  Scalar speed_pct = 100.0;
+  Scalar accel_pct = 100.0;
+  Scalar decel_pct = 100.0;
+  Scalar delay_s = 0.0;
+  std::uint32_t id = 0;
+};
+
+/// The current AUTO motion (mirrors firmware::CurrentMotion).
+struct MotionState {
+  Move spec{};
+  JointArray q_start_rad{};
+  JointArray q_dest_rad{};
+  Scalar path_s = 0.0;        ///< path parameter 0..1
+  Scalar path_sd_per_s = 0.0; ///< d s / d t
+  std::uint32_t queue_length = 0;
+};
+
+/// Controller -> PC, every publish_every_cycles cycles. Topic "vigil_state".
+struct RobotState {
+  std::uint32_t seq = 0;                 ///< +1 per published sample, from 1
+  std::int64_t controller_time_ns = 0;   ///< controller CLOCK_MONOTONIC at the cycle start
+  std::int64_t publish_time_ns = 0;      ///< controller CLOCK_MONOTONIC when written
+  std::uint64_t cycle = 0;
+  std::uint8_t dof = 7;
+  JointArray q_cmd_rad{};
+  JointArray q_meas_rad{};
+  JointArray qd_meas_rad_s{};
+  std::array<Scalar, 3> tool_p_m{};
+  std::array<Scalar, 4> tool_quat_wxyz{1, 0, 0, 0};
+  Mode mode = Mode::Auto;
+  bool estop_latched = false;
+  bool moving = false;
+  Scalar monitor_speed_cmd_pct = 100.0;
+  Scalar monitor_speed_eff_pct = 100.0;
+  Scalar heartbeat_scale = 1.0;
+  std::int64_t heartbeat_age_ns = 0;
+  Supervision supervision = Supervision::Off;
+  std::uint32_t degradations = 0;
+  MotionState motion{};
+  StopReason stop_reason = StopReason::None;
+  std::uint16_t fault_code = 0;
+  std::uint32_t instructions_done = 0;
+  bool program_idle = true;
+  std::uint8_t beep_level = 0;
+  std::uint16_t message_code = 0;
+  /// Echo of the newest heartbeat the controller has taken (0 = none yet), for the PC's RTT.
+  std::uint32_t echo_heartbeat_seq = 0;
+  std::int64_t echo_heartbeat_send_time_ns = 0;  ///< the PC's own send time, echoed untouched
+  /// Controller time between that heartbeat's delivery by the link and this sample's write:
+  /// the PC subtracts it, so the RTT holds the network (and injected) delays only.
+  std::int64_t echo_hold_ns = 0;
+};
+
+/// PC -> controller, at the state rate. Topic "vigil_heartbeat".
+struct Heartbeat {
+  std::uint32_t seq = 0;                    ///< +1 per heartbeat, from 1
+  std::int64_t send_time_ns = 0;            ///< PC CLOCK_MONOTONIC
+  std::uint32_t last_state_seq = 0;         ///< newest state the PC has taken (0 = none)
+  /// Controller time stamp (RobotState::controller_time_ns) of that state, echoed, and how
+  /// long the PC held it before this heartbeat: the controller measures the age of the PC's
+  /// picture in its own clock, so no clock synchronisation is needed between two machines.
+  std::int64_t echo_state_time_ns = 0;
+  std::int64_t pc_hold_ns = 0;
+};
+
+/// PC -> controller requests. Topic "vigil_request" (reliable).
+struct Request {
+  RequestKind kind = RequestKind::MonitorSpeed;  ///< MonitorSpeed, EStop or PendantFeedback
+  std::uint32_t seq = 0;                    ///< per-kind sequence, +1 per request
+  std::int64_t send_time_ns = 0;
+  Scalar monitor_speed_pct = 100.0;
+  std::uint8_t beep_level = 0;              ///< 0 silent .. 10 continuous
+  std::uint16_t message_code = 0;
+};
+
+/// PC -> controller motion instruction (AUTO). Topic "vigil_motion" (reliable).
+struct MotionInstruction {
+  std::uint32_t seq = 0;
+  std::int64_t send_time_ns = 0;
+  Move move{};
+};
+
+/// Controller -> PC. Topic "vigil_ack" (reliable).
+struct Ack {
+  RequestKind kind = RequestKind::MonitorSpeed;
+  std::uint32_t seq = 0;
+  AckCode code = AckCode::Accepted;
+  std::int64_t controller_time_ns = 0;
+};
+
+static_assert(std::is_trivially_copyable_v<RobotState>);
+static_assert(std::is_trivially_copyable_v<Heartbeat>);
+static_assert(std::is_trivially_copyable_v<Request>);
+static_assert(std::is_trivially_copyable_v<MotionInstruction>);
+static_assert(std::is_trivially_copyable_v<Ack>);
+
+}  // namespace vigil::wire

@@ -1,0 +1,64 @@
+// The seam between the watchdog loop (link, heartbeats, report) and the collision logic.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "vigil/core/result.hpp"
+#include "vigil/core/types.hpp"
+#include "vigil/link/link_stats.hpp"
+#include "vigil/wire/messages.hpp"
+
+namespace vigil::watchdog {
+
+/// What the Monitor wants done after one state sample. The runtime turns it into requests:
+/// feedback and monitor speed are sent when they change (and re-sent if the controller rejected
+/// them), the e-stop is sent while `estop` is true and the state does not show it latched.
+struct Actions {
+  std::uint8_t beep_level = 0;           ///< pendant feedback, 0 = silent .. 10 = continuous
+  std::uint16_t message_code = 0;        ///< pendant message code (0 = none)
+  bool set_monitor_speed = false;        ///< AUTO only: false = no opinion this sample
+  Scalar monitor_speed_pct = 100.0;      ///< target when set_monitor_speed, 0..100 %
+  bool estop = false;                    ///< request the emergency stop
+};
+
+/// A motion instruction the PC is about to send (semi-automatic mode), and the verdict on it.
+struct MotionVerdict {
+  bool allowed = true;
+  char reason[160] = {};                 ///< why not (e.g. the pair and the clearance)
+};
+
+/// The collision logic. Called from the watchdog loop on every accepted state sample
+/// (newest first; stale, duplicate and reordered samples never reach it).
+class Monitor {
+ public:
+  virtual ~Monitor() = default;
+  [[nodiscard]] virtual const char* name() const noexcept = 0;
+  /// Per-sample path: noexcept, no heap, bounded. now_ns: PC CLOCK_MONOTONIC.
+  [[nodiscard]] virtual Actions on_state(const wire::RobotState& state, const link::LinkStats& stats,
+                                         std::int64_t now_ns) noexcept = 0;
+  /// Called before a motion instruction leaves the PC; the default allows everything.
+  [[nodiscard]] virtual MotionVerdict check_motion(const wire::MotionInstruction&,
+                                                   const wire::RobotState& /*latest*/) noexcept {
+    return {};
+  }
+  /// At exit (not real-time): add the Monitor's own fields to the watchdog's JSON report.
+  virtual void write_report(nlohmann::json& /*report*/) const {}
+};
+
+enum class MonitorError : std::uint8_t { BadArgument = 0, LoadFailed = 1 };
+const char* to_string(MonitorError e) noexcept;
+
+/// Builds the Monitor that vigil-watchdog runs, from the command-line arguments vigil-watchdog
+/// did not consume itself (e.g. a cell or parameter file). Unknown arguments are an error that
+/// names them. Defined in hostlink/watchdog/src/monitor_factory.cpp (the collision logic takes
+/// that file over); without any argument it may return a Monitor that never acts.
+[[nodiscard]] Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<const std::string> args);
+/// Usage lines for the arguments make_monitor understands (for --help).
+const char* monitor_usage() noexcept;
+
+}  // namespace vigil::watchdog
