@@ -21,7 +21,8 @@ struct TreeJoint {
   std::int16_t q_index = -1;  ///< index into JointArray, -1 for fixed joints
   Iso3 T_parent_joint = Iso3::Identity();  ///< joint frame in the parent link frame at q = 0
   Vec3 axis = Vec3::UnitZ();               ///< unit axis in the joint frame
-  Scalar lower = 0.0, upper = 0.0;         ///< position limits, rad or m
+  Scalar lower = 0.0, upper = 0.0;         ///< position limits, rad or m (+-inf if continuous)
+  bool continuous = false;                 ///< URDF "continuous": revolute without limits
   Scalar velocity_limit = 0.0;             ///< rad/s or m/s
 };
 

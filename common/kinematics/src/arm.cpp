@@ -1,0 +1,368 @@
+// Viper-class arm: DH forward kinematics, geometric Jacobian, closed-form IK with refinement.
+#include "vigil/kinematics/arm.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+namespace vigil::kinematics {
+
+const char* to_string(IkStatus s) noexcept {
+  switch (s) {
+    case IkStatus::Ok: return "Ok";
+    case IkStatus::Unreachable: return "Unreachable";
+    case IkStatus::Singular: return "Singular";
+    case IkStatus::OutOfLimits: return "OutOfLimits";
+  }
+  return "Unknown";
+}
+
+namespace {
+
+using Mat6 = Eigen::Matrix<Scalar, 6, 6>;
+using Vec6 = Eigen::Matrix<Scalar, 6, 1>;
+
+// Exact cos/sin of the fixed twists (-90, 0, -90, -90, +90, 0) deg.
+constexpr std::array<Scalar, kArmJoints> kCosAlpha{0.0, 1.0, 0.0, 0.0, 0.0, 1.0};
+constexpr std::array<Scalar, kArmJoints> kSinAlpha{-1.0, 0.0, -1.0, -1.0, 1.0, 0.0};
+constexpr Scalar kTwoPi = 2.0 * kPi;
+
+struct Lengths {
+  std::array<Scalar, kArmJoints> a, d;
+};
+
+Lengths lengths(const DhParams& p) noexcept {
+  return Lengths{{p.a1, p.a2, p.a3, 0.0, 0.0, 0.0}, {p.d1, 0.0, 0.0, p.d4, 0.0, p.d6}};
+}
+
+// Classic DH link transform Rz(theta) Tz(d) Tx(a) Rx(alpha_i).
+Iso3 dh_link(int i, Scalar theta, const Lengths& L) noexcept {
+  const auto k = static_cast<std::size_t>(i);
+  const Scalar ct = std::cos(theta), st = std::sin(theta);
+  const Scalar ca = kCosAlpha[k], sa = kSinAlpha[k];
+  Iso3 T;
+  T.matrix() << ct, -st * ca, st * sa, L.a[k] * ct,  //
+      st, ct * ca, -ct * sa, L.a[k] * st,            //
+      0.0, sa, ca, L.d[k],                           //
+      0.0, 0.0, 0.0, 1.0;
+  return T;
+}
+
+// All DH frames 0..6 in the base frame.
+void base_frames(const DhParams& p, const ArmJoints& q, std::array<Iso3, kArmJoints + 1>& F) noexcept {
+  const Lengths L = lengths(p);
+  F[0] = Iso3::Identity();
+  for (int i = 0; i < static_cast<int>(kArmJoints); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    F[k + 1] = F[k] * dh_link(i, q[k] + p.theta_offset[k], L);
+  }
+}
+
+// Rotation vector (axis * angle) of R, robust near 0 and pi.
+Vec3 rotation_vector(const Mat3& R) noexcept {
+  Quat qr(R);
+  if (qr.w() < 0.0) qr.coeffs() = -qr.coeffs();
+  const Scalar n = qr.vec().norm();
+  if (n < 1e-15) return 2.0 * qr.vec();
+  return (2.0 * std::atan2(n, qr.w()) / n) * qr.vec();
+}
+
+// Geometric Jacobian of the point p (base frame) for the given frames.
+Mat6 jacobian_at(const std::array<Iso3, kArmJoints + 1>& F, const Vec3& p) noexcept {
+  Mat6 J;
+  for (std::size_t i = 0; i < kArmJoints; ++i) {
+    const Vec3 z = F[i].linear().col(2);
+    const Vec3 o = F[i].translation();
+    J.block<3, 1>(0, static_cast<Eigen::Index>(i)) = z.cross(p - o);
+    J.block<3, 1>(3, static_cast<Eigen::Index>(i)) = z;
+  }
+  return J;
+}
+
+Scalar wrap_pi(Scalar x) noexcept { return std::remainder(x, kTwoPi); }
+
+bool finite(const ArmJoints& q) noexcept {
+  return std::all_of(q.begin(), q.end(), [](Scalar v) { return std::isfinite(v); });
+}
+
+// Pose error of the flange against T06 (base frame), as a 6-vector (position; rotation).
+Vec6 flange_error(const DhParams& p, const ArmJoints& q, const Iso3& T06,
+                  std::array<Iso3, kArmJoints + 1>& F) noexcept {
+  base_frames(p, q, F);
+  Vec6 e;
+  e.head<3>() = T06.translation() - F[6].translation();
+  e.tail<3>() = rotation_vector(T06.linear() * F[6].linear().transpose());
+  return e;
+}
+
+// Bounded damped Newton refinement; true when the residual is accepted.
+bool refine(const DhParams& p, const Iso3& T06, ArmJoints& q) noexcept {
+  std::array<Iso3, kArmJoints + 1> F;
+  constexpr Scalar kDone = 1e-14;
+  {
+    // Cheap first check (the closed form is usually exact to rounding): ||dR||_F ~ sqrt(2) angle.
+    base_frames(p, q, F);
+    const Scalar ep = (T06.translation() - F[6].translation()).norm();
+    const Scalar er = (T06.linear() - F[6].linear()).norm();
+    if (!std::isfinite(ep) || !std::isfinite(er)) return false;
+    if (ep < 1e-12 && er < 1e-12) return true;
+  }
+  constexpr Scalar kLambda2 = 1e-10;
+  for (int step = 0; step <= kIkMaxNewtonSteps; ++step) {
+    const Vec6 e = flange_error(p, q, T06, F);
+    if (!e.allFinite()) return false;
+    const Scalar ep = e.head<3>().norm(), er = e.tail<3>().norm();
+    if ((ep < kDone && er < kDone) || step == kIkMaxNewtonSteps) {
+      return ep < kIkAcceptPositionM && er < kIkAcceptRotationRad;
+    }
+    const Mat6 J = jacobian_at(F, F[6].translation());
+    const Mat6 A = J * J.transpose() + kLambda2 * Mat6::Identity();
+    const Vec6 dq = J.transpose() * A.ldlt().solve(e);
+    if (!dq.allFinite()) return false;
+    for (std::size_t i = 0; i < kArmJoints; ++i) q[i] += dq[static_cast<Eigen::Index>(i)];
+  }
+  return false;
+}
+
+struct Candidate {
+  ArmJoints q{};
+  bool singular = false;
+};
+
+// Closed-form branches (before limits and before refinement). The free angle at a singularity
+// comes from the seed (or 0). Returns the number of candidates.
+std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* seed,
+                        std::array<Candidate, kMaxIkSolutions>& out) noexcept {
+  std::size_t n = 0;
+  const Lengths L = lengths(p);
+  const auto& off = p.theta_offset;
+  const Mat3 R = T06.linear();
+  const Vec3 pw = T06.translation() - p.d6 * R.col(2);
+  if (!pw.allFinite() || !R.allFinite()) return 0;
+
+  const Scalar rho = std::hypot(pw.x(), pw.y());
+  const bool shoulder_singular = rho < kIkShoulderSingularM;
+  const Scalar th1_base =
+      shoulder_singular ? (seed != nullptr ? (*seed)[0] : 0.0) + off[0] : std::atan2(pw.y(), pw.x());
+
+  const Scalar L34sq = p.a3 * p.a3 + p.d4 * p.d4;
+  const Scalar L34 = std::sqrt(L34sq);
+  const Scalar phi = std::atan2(p.d4, p.a3);
+  if (p.a2 <= 0.0 || L34 <= 0.0) return 0;
+
+  for (int s = 0; s < 2; ++s) {
+    const Scalar th1 = th1_base + (s == 0 ? 0.0 : kPi);
+    const Scalar c1 = std::cos(th1), s1 = std::sin(th1);
+    const Scalar X = c1 * pw.x() + s1 * pw.y() - p.a1;
+    const Scalar Y = -(pw.z() - p.d1);
+    Scalar c = (X * X + Y * Y - p.a2 * p.a2 - L34sq) / (2.0 * p.a2 * L34);
+    if (!(c <= 1.0 + 1e-9 && c >= -1.0 - 1e-9)) continue;  // also rejects NaN
+    c = std::clamp(c, -1.0, 1.0);
+    const Scalar ac = std::acos(c);
+    for (int e = 0; e < 2; ++e) {
+      if (e == 1 && ac == 0.0) break;  // elbow stretched or folded: one solution
+      const Scalar th3 = -phi + (e == 0 ? ac : -ac);
+      const Scalar c3 = std::cos(th3), s3 = std::sin(th3);
+      const Scalar A = p.a2 + p.a3 * c3 - p.d4 * s3;
+      const Scalar B = p.a3 * s3 + p.d4 * c3;
+      const Scalar th2 = std::atan2(Y, X) - std::atan2(B, A);
+      const Iso3 T03 = dh_link(0, th1, L) * dh_link(1, th2, L) * dh_link(2, th3, L);
+      const Mat3 M = T03.linear().transpose() * R;
+      const Scalar s5 = std::hypot(M(0, 2), M(1, 2));
+      std::array<std::array<Scalar, 3>, 2> wrist{};
+      int wrist_count = 0;
+      bool singular = shoulder_singular;
+      if (s5 > kIkWristSingularSin) {
+        const Scalar th5 = std::atan2(s5, M(2, 2));
+        const Scalar th4 = std::atan2(M(1, 2), M(0, 2));
+        const Scalar th6 = std::atan2(M(2, 1), -M(2, 0));
+        wrist[0] = {th4, th5, th6};
+        wrist[1] = {th4 + kPi, -th5, th6 + kPi};
+        wrist_count = 2;
+      } else {
+        singular = true;
+        const Scalar th4 = (seed != nullptr ? (*seed)[3] : 0.0) + off[3];
+        if (M(2, 2) > 0.0) {
+          wrist[0] = {th4, 0.0, std::atan2(M(1, 0), M(0, 0)) - th4};
+        } else {
+          wrist[0] = {th4, kPi, th4 - std::atan2(-M(1, 0), -M(0, 0))};
+        }
+        wrist_count = 1;
+      }
+      for (int w = 0; w < wrist_count; ++w) {
+        const auto& wv = wrist[static_cast<std::size_t>(w)];
+        const std::array<Scalar, kArmJoints> th{th1, th2, th3, wv[0], wv[1], wv[2]};
+        Candidate cand;
+        cand.singular = singular;
+        for (std::size_t i = 0; i < kArmJoints; ++i) cand.q[i] = wrap_pi(th[i] - off[i]);
+        if (!finite(cand.q)) continue;
+        if (n < out.size()) out[n++] = cand;
+      }
+    }
+  }
+  return n;
+}
+
+// Moves each joint value by multiples of 2*pi into [lo, hi], choosing the copy nearest
+// `target`. False when no copy is within limits.
+bool place_in_limits(ArmJoints& q, const ArmJoints& lo, const ArmJoints& hi, const ArmJoints& target) noexcept {
+  for (std::size_t i = 0; i < kArmJoints; ++i) {
+    bool found = false;
+    Scalar best = 0.0, best_d = 0.0;
+    for (int k = -3; k <= 3; ++k) {
+      const Scalar v = q[i] + kTwoPi * static_cast<Scalar>(k);
+      if (v < lo[i] || v > hi[i]) continue;
+      const Scalar d = std::abs(v - target[i]);
+      if (!found || d < best_d) {
+        found = true;
+        best = v;
+        best_d = d;
+      }
+    }
+    if (!found) return false;
+    q[i] = best;
+  }
+  return true;
+}
+
+bool same(const ArmJoints& a, const ArmJoints& b) noexcept {
+  for (std::size_t i = 0; i < kArmJoints; ++i) {
+    if (std::abs(a[i] - b[i]) > 1e-9) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+Iso3 ArmKinematics::base_flange(const ArmJoints& q) const noexcept {
+  const Lengths L = lengths(dh);
+  Iso3 T = Iso3::Identity();
+  for (int i = 0; i < static_cast<int>(kArmJoints); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    T = T * dh_link(i, q[k] + dh.theta_offset[k], L);
+  }
+  return T;
+}
+
+Iso3 ArmKinematics::flange_pose(const ArmJoints& q) const noexcept { return T_world_base * base_flange(q); }
+
+Iso3 ArmKinematics::tool_pose(const ArmJoints& q) const noexcept { return flange_pose(q) * T_flange_tool; }
+
+Iso3 ArmKinematics::frame(const ArmJoints& q, int i) const noexcept {
+  const Lengths L = lengths(dh);
+  const int n = std::clamp(i, 0, static_cast<int>(kArmJoints));
+  Iso3 T = T_world_base;
+  for (int k = 0; k < n; ++k) {
+    const auto u = static_cast<std::size_t>(k);
+    T = T * dh_link(k, q[u] + dh.theta_offset[u], L);
+  }
+  return T;
+}
+
+Eigen::Matrix<Scalar, 6, 6> ArmKinematics::jacobian(const ArmJoints& q) const noexcept {
+  std::array<Iso3, kArmJoints + 1> F;
+  base_frames(dh, q, F);
+  for (auto& f : F) f = T_world_base * f;
+  const Vec3 p = (F[6] * T_flange_tool).translation();
+  return jacobian_at(F, p);
+}
+
+Scalar ArmKinematics::manipulability(const ArmJoints& q) const noexcept {
+  const Mat6 J = jacobian(q);
+  const Scalar det = (J * J.transpose()).determinant();
+  return det > 0.0 ? std::sqrt(det) : 0.0;
+}
+
+bool ArmKinematics::within_limits(const ArmJoints& q) const noexcept {
+  for (std::size_t i = 0; i < kArmJoints; ++i) {
+    if (!std::isfinite(q[i]) || q[i] < q_min[i] || q[i] > q_max[i]) return false;
+  }
+  return true;
+}
+
+void ArmKinematics::pose_error(const Iso3& a, const Iso3& b, Scalar& pos_m, Scalar& rot_rad) noexcept {
+  pos_m = (a.translation() - b.translation()).norm();
+  rot_rad = rotation_vector(a.linear().transpose() * b.linear()).norm();
+}
+
+IkSolutions ArmKinematics::solve(const Iso3& T_world_tool) const noexcept {
+  IkSolutions result;
+  const Iso3 T06 = T_world_base.inverse() * T_world_tool * T_flange_tool.inverse();
+  std::array<Candidate, kMaxIkSolutions> cand;
+  const std::size_t n = closed_form(dh, T06, nullptr, cand);
+  if (n == 0) {
+    result.status = IkStatus::Unreachable;
+    return result;
+  }
+  const ArmJoints zero{};
+  bool singular = false;
+  std::size_t verified = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    ArmJoints q = cand[i].q;
+    if (!refine(dh, T06, q)) continue;
+    for (auto& v : q) v = wrap_pi(v);
+    ++verified;
+    if (!place_in_limits(q, q_min, q_max, zero)) continue;
+    bool dup = false;
+    for (const ArmJoints& o : result.q) dup = dup || same(o, q);
+    if (dup) continue;
+    if (!result.q.push_back(q)) break;
+    singular = singular || cand[i].singular;
+  }
+  if (verified == 0) {
+    result.status = IkStatus::Unreachable;
+  } else if (result.q.empty()) {
+    result.status = IkStatus::OutOfLimits;
+  } else {
+    result.status = singular ? IkStatus::Singular : IkStatus::Ok;
+  }
+  return result;
+}
+
+bool ArmKinematics::solve_nearest(const Iso3& T_world_tool, const ArmJoints& seed, ArmJoints& out,
+                                  IkStatus* status) const noexcept {
+  const Iso3 T06 = T_world_base.inverse() * T_world_tool * T_flange_tool.inverse();
+  std::array<Candidate, kMaxIkSolutions> cand;
+  const ArmJoints* seed_ptr = finite(seed) ? &seed : nullptr;
+  const ArmJoints zero{};
+  const ArmJoints& target = seed_ptr != nullptr ? seed : zero;
+  const std::size_t n = closed_form(dh, T06, seed_ptr, cand);
+  if (n == 0) {
+    if (status != nullptr) *status = IkStatus::Unreachable;
+    return false;
+  }
+  // Rank the in-limit candidates by distance to the seed; refine only until one verifies.
+  std::array<Scalar, kMaxIkSolutions> dist{};
+  std::array<bool, kMaxIkSolutions> usable{};
+  std::size_t in_limits = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    usable[i] = place_in_limits(cand[i].q, q_min, q_max, target);
+    if (!usable[i]) continue;
+    ++in_limits;
+    Scalar d = 0.0;
+    for (std::size_t k = 0; k < kArmJoints; ++k) d += (cand[i].q[k] - target[k]) * (cand[i].q[k] - target[k]);
+    dist[i] = d;
+  }
+  bool found = false, singular = false;
+  for (std::size_t round = 0; round < n && !found; ++round) {
+    std::size_t best = n;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (usable[i] && (best == n || dist[i] < dist[best])) best = i;
+    }
+    if (best == n) break;
+    usable[best] = false;
+    ArmJoints q = cand[best].q;
+    if (!refine(dh, T06, q) || !place_in_limits(q, q_min, q_max, target)) continue;
+    found = true;
+    out = q;
+    singular = cand[best].singular;
+  }
+  if (status != nullptr) {
+    *status = found ? (singular ? IkStatus::Singular : IkStatus::Ok)
+                    : (in_limits == 0 ? IkStatus::OutOfLimits : IkStatus::Unreachable);
+  }
+  return found;
+}
+
+}  // namespace vigil::kinematics

@@ -1,0 +1,42 @@
+// Quick IK timing (not a test, not run by ctest): ns per solve() and solve_nearest() call
+// over seeded random reachable poses. Usage: ik_timing [samples]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <vector>
+
+#include "vigil/kinematics/arm.hpp"
+
+int main(int argc, char** argv) {
+  using namespace vigil;
+  using namespace vigil::kinematics;
+  const int n = argc > 1 ? std::atoi(argv[1]) : 20000;
+  ArmKinematics k;
+  k.T_flange_tool.translate(Vec3(0.0, 0.0, 0.14));
+  std::mt19937_64 rng(1);
+  std::vector<Iso3, Eigen::aligned_allocator<Iso3>> poses;
+  std::vector<ArmJoints> seeds;
+  for (int i = 0; i < n; ++i) {
+    ArmJoints q;
+    for (std::size_t j = 0; j < kArmJoints; ++j) q[j] = std::uniform_real_distribution<Scalar>(k.q_min[j], k.q_max[j])(rng);
+    poses.push_back(k.tool_pose(q));
+    for (auto& v : q) v += 0.01;  // a seed near the answer, as in a straight-line move
+    seeds.push_back(q);
+  }
+  std::size_t total = 0;
+  auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < n; ++i) total += k.solve(poses[static_cast<std::size_t>(i)]).q.size();
+  auto t1 = std::chrono::steady_clock::now();
+  int ok = 0;
+  for (int i = 0; i < n; ++i) {
+    ArmJoints out;
+    ok += k.solve_nearest(poses[static_cast<std::size_t>(i)], seeds[static_cast<std::size_t>(i)], out) ? 1 : 0;
+  }
+  auto t2 = std::chrono::steady_clock::now();
+  const double us_solve = std::chrono::duration<double, std::micro>(t1 - t0).count() / n;
+  const double us_near = std::chrono::duration<double, std::micro>(t2 - t1).count() / n;
+  std::printf("samples %d: solve() %.2f us/call (%.2f solutions avg), solve_nearest() %.2f us/call (%d found)\n", n,
+              us_solve, static_cast<double>(total) / n, us_near, ok);
+  return 0;
+}
