@@ -1,0 +1,27 @@
+// Command-line options shared by vigil-controller and vigil-watchdog: --domain, --dds-config
+// and the --link-* impairment flags (docs/link.md).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+
+#include "vigil/wire/impairment.hpp"
+
+namespace vigil::wire {
+
+struct LinkOptions {
+  std::uint32_t domain_id = 0;
+  bool domain_set = false;
+  std::string dds_config;       ///< empty: CYCLONEDDS_URI if set, else the shipped loopback config
+  ImpairmentPlan plan{};
+};
+
+/// Tries args[i] ("--flag VALUE" or "--flag=VALUE"). Returns how many arguments it consumed
+/// (0: not a link option), or -1 with `error` naming the option.
+int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOptions& options, std::string& error);
+/// Help lines for these options.
+std::string link_options_help();
+
+}  // namespace vigil::wire

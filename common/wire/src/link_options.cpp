@@ -1,0 +1,75 @@
+// --domain, --dds-config and --link-* parsing.
+#include "vigil/wire/link_options.hpp"
+
+#include <cstdlib>
+
+namespace vigil::wire {
+
+int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOptions& o, std::string& error) {
+  const std::string& a = args[i];
+  if (a.rfind("--", 0) != 0) return 0;
+  std::string name = a.substr(2);
+  std::string value;
+  bool inline_value = false;
+  if (const auto eq = name.find('='); eq != std::string::npos) {
+    value = name.substr(eq + 1);
+    name.resize(eq);
+    inline_value = true;
+  }
+  const bool is_link = name.rfind("link-", 0) == 0;
+  if (name != "domain" && name != "dds-config" && !is_link) return 0;
+  if (!inline_value) {
+    if (i + 1 >= args.size()) {
+      error = "--" + name + ": missing value";
+      return -1;
+    }
+    value = args[i + 1];
+  }
+  const int used = inline_value ? 1 : 2;
+  if (name == "domain") {
+    char* end = nullptr;
+    const long d = std::strtol(value.c_str(), &end, 10);
+    if (value.empty() || end != value.c_str() + value.size() || d < 0 || d > 230) {
+      error = "--domain " + value + ": expected a DDS domain id in 0..230";
+      return -1;
+    }
+    o.domain_id = static_cast<std::uint32_t>(d);
+    o.domain_set = true;
+    return used;
+  }
+  if (name == "dds-config") {
+    if (value.empty()) {
+      error = "--dds-config: empty file name";
+      return -1;
+    }
+    o.dds_config = value;
+    return used;
+  }
+  auto st = apply_link_flag(o.plan, name.substr(5), value);
+  if (!st.ok()) {
+    error = st.error().message;
+    return -1;
+  }
+  return used;
+}
+
+std::string link_options_help() {
+  return R"(DDS link (docs/link.md):
+  --domain N                 DDS domain id, 0..230 (default 0)
+  --dds-config FILE          Cyclone DDS XML configuration (default: CYCLONEDDS_URI if set,
+                             else the built-in loopback-only configuration)
+Link impairment, per process (VALUE may start with tx: or rx: for one direction only):
+  --link-delay-ms MS         fixed one-way delay
+  --link-jitter-ms MS        plus a seeded uniform delay in [0, MS] (order kept)
+  --link-loss P              fraction of packets lost, 0..1
+  --link-burst N             mean loss-burst length in packets (Gilbert model; 1 = independent)
+  --link-outage START_S:DURATION_S   nothing crosses the link in that window (repeatable)
+  --link-duplicate P         probability that a packet is delivered twice
+  --link-reorder P           probability that a packet is held back and overtaken
+  --link-reorder-extra-ms MS how long a reordered packet is held back (default 40)
+  --link-seed N              seed of the impairment's random numbers (default 1)
+  --link-timeline FILE       settings that change over time ("TIME_S key=value ...")
+)";
+}
+
+}  // namespace vigil::wire

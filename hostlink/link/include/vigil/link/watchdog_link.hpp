@@ -1,0 +1,93 @@
+// The PC side of the link: takes the controller's state, sends heartbeats at the state rate,
+// requests and motion instructions, measures the round trip, drops duplicate, stale and
+// reordered states by sequence number. Impairment applies to both directions (docs/link.md).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "vigil/core/histogram.hpp"
+#include "vigil/core/result.hpp"
+#include "vigil/link/link_stats.hpp"
+#include "vigil/wire/dds.hpp"
+#include "vigil/wire/impairment.hpp"
+#include "vigil/wire/link_options.hpp"
+#include "vigil/wire/messages.hpp"
+#include "vigil/wire/sequence.hpp"
+
+namespace vigil::link {
+
+struct WatchdogLinkConfig {
+  wire::LinkOptions link{};
+  std::int64_t heartbeat_period_ns = 32'000'000;  ///< the controller's nominal period
+};
+
+enum class LinkError : std::uint8_t { Dds = 0, BadConfig = 1 };
+const char* to_string(LinkError e) noexcept;
+
+/// Counters of the wire itself (for reports).
+struct WireCounters {
+  wire::ImpairmentStats tx{}, rx{};
+  std::uint64_t write_errors = 0;
+  std::uint64_t take_errors = 0;
+  std::uint64_t malformed = 0;         ///< samples that failed decode()
+  std::uint64_t heartbeat_echo_unknown = 0;  ///< echoes of heartbeats this process did not send
+};
+
+class WatchdogLink {
+ public:
+  /// Set-up (allocates): participant, topics, readers, writers, waitset. now_ns: link start.
+  [[nodiscard]] static Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> create(const WatchdogLinkConfig& cfg,
+                                                                                      std::int64_t now_ns);
+  ~WatchdogLink();
+  WatchdogLink(const WatchdogLink&) = delete;
+  WatchdogLink& operator=(const WatchdogLink&) = delete;
+
+  /// Blocks (the PC loop may) until data arrives or until deadline_ns, whichever is first.
+  void wait(std::int64_t deadline_ns) noexcept;
+  /// The earliest time something is due: the next heartbeat or a delayed packet.
+  [[nodiscard]] std::int64_t next_due_ns() const noexcept;
+  /// Takes what DDS has (non-blocking) into the rx delay queue, then hands out the next
+  /// accepted state due by now_ns. Call until it returns false.
+  [[nodiscard]] bool next_state(std::int64_t now_ns, wire::RobotState& out) noexcept;
+  /// Next acknowledgement due by now_ns.
+  [[nodiscard]] bool next_ack(std::int64_t now_ns, wire::Ack& out) noexcept;
+  /// Sends the heartbeat when its period is due, and every delayed packet that is due.
+  void service(std::int64_t now_ns) noexcept;
+  /// Requests (sequence numbers are assigned here, per kind). Return the sequence used.
+  std::uint32_t send_monitor_speed(std::int64_t now_ns, double pct) noexcept;
+  std::uint32_t send_estop(std::int64_t now_ns) noexcept;
+  std::uint32_t send_feedback(std::int64_t now_ns, std::uint8_t beep_level, std::uint16_t message_code) noexcept;
+  std::uint32_t send_motion(std::int64_t now_ns, const wire::Move& move) noexcept;
+
+  /// Stats with the RTT percentiles filled in (cheap: the histogram is fixed size).
+  [[nodiscard]] LinkStats stats(std::int64_t now_ns) const noexcept;
+  [[nodiscard]] const LatencyHistogram& rtt() const noexcept { return rtt_; }
+  [[nodiscard]] WireCounters counters() const noexcept;
+  [[nodiscard]] bool have_state() const noexcept { return state_seq_.have(); }
+  [[nodiscard]] const wire::DdsConfig& dds_config() const noexcept { return dds_config_; }
+  /// Controller's state readers/writers matched (discovery complete both ways).
+  [[nodiscard]] bool connected() const noexcept;
+
+ private:
+  WatchdogLink() = default;
+  struct Impl;
+  void pump_rx(std::int64_t now_ns) noexcept;
+  void send_heartbeat(std::int64_t now_ns) noexcept;
+  void enqueue_tx(int topic, const void* sample, std::int64_t now_ns) noexcept;
+
+  std::unique_ptr<Impl> impl_;
+  wire::DdsConfig dds_config_;
+  WatchdogLinkConfig cfg_;
+  LinkStats stats_{};
+  LatencyHistogram rtt_{};
+  wire::SequenceFilter state_seq_{};
+  std::int64_t next_heartbeat_ns_ = 0;
+  std::int64_t last_state_delivery_ns_ = -1;
+  std::int64_t last_state_controller_time_ns_ = 0;
+  std::uint32_t last_echo_seq_ = 0;
+  std::uint32_t heartbeat_seq_ = 0;
+  std::uint32_t request_seq_[5] = {};
+};
+
+}  // namespace vigil::link

@@ -1,0 +1,391 @@
+// PC side of the link (see watchdog_link.hpp).
+#include "vigil/link/watchdog_link.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <ctime>
+
+#include "vigil/wire/codec.hpp"
+#include "vigil/wire/sequence.hpp"
+
+namespace vigil::link {
+
+const char* to_string(LinkError e) noexcept {
+  switch (e) {
+    case LinkError::Dds: return "dds";
+    case LinkError::BadConfig: return "bad_config";
+  }
+  return "invalid";
+}
+
+namespace {
+
+enum RxTopic : std::uint8_t { kRxState = 0, kRxAck = 1 };
+enum TxTopic : std::uint8_t { kTxHeartbeat = 0, kTxRequest = 1, kTxMotion = 2 };
+
+struct RxPacket {
+  std::uint8_t topic = kRxState;
+  std::uint64_t writer = 0;
+  union {
+    vigil_wire_RobotState state;
+    vigil_wire_Ack ack;
+  } u{};
+};
+struct TxPacket {
+  std::uint8_t topic = kTxHeartbeat;
+  union {
+    vigil_wire_Heartbeat heartbeat;
+    vigil_wire_Request request;
+    vigil_wire_MotionInstruction motion;
+  } u{};
+};
+
+/// Small fixed FIFO for the dispatched, due packets.
+template <typename T, std::size_t N>
+class Fifo {
+ public:
+  bool push(const T& v) noexcept {
+    if (n_ == N) return false;
+    a_[(h_ + n_++) % N] = v;
+    return true;
+  }
+  bool pop(T& v) noexcept {
+    if (n_ == 0) return false;
+    v = a_[h_];
+    h_ = (h_ + 1) % N;
+    --n_;
+    return true;
+  }
+
+ private:
+  std::array<T, N> a_{};
+  std::size_t h_ = 0, n_ = 0;
+};
+
+Error<LinkError> dds_fail(const Error<wire::DdsError>& e) { return {LinkError::Dds, e.message}; }
+
+}  // namespace
+
+struct WatchdogLink::Impl {
+  // Declared first, destroyed last: deleting the participant deletes every child entity.
+  wire::Participant participant;
+  wire::Topic state_topic, heartbeat_topic, request_topic, motion_topic, ack_topic;
+  wire::Reader<vigil_wire_RobotState> state_reader;
+  wire::Reader<vigil_wire_Ack> ack_reader;
+  wire::Writer<vigil_wire_Heartbeat> heartbeat_writer;
+  wire::Writer<vigil_wire_Request> request_writer;
+  wire::Writer<vigil_wire_MotionInstruction> motion_writer;
+  wire::Entity waitset;
+  wire::ImpairedChannel<RxPacket> rx;
+  wire::ImpairedChannel<TxPacket> tx;
+  wire::ImpairmentPlan plan;
+  Fifo<wire::RobotState, 64> states;
+  Fifo<std::int64_t, 64> state_delivery_ns;
+  Fifo<wire::Ack, 64> acks;
+  /// Heartbeats sent (seq -> send time), to recognise this process's echoes.
+  std::array<std::pair<std::uint32_t, std::int64_t>, 128> sent{};
+  WireCounters counters{};
+  std::array<vigil_wire_RobotState, 8> take_states{};
+  std::array<vigil_wire_Ack, 8> take_acks{};
+  std::array<dds_sample_info_t, 8> infos{};
+};
+
+Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(const WatchdogLinkConfig& cfg,
+                                                                             std::int64_t now_ns) {
+  if (cfg.heartbeat_period_ns < 1'000'000 || cfg.heartbeat_period_ns > 1'000'000'000) {
+    return Error<LinkError>{LinkError::BadConfig, "heartbeat period must be within 1..1000 ms"};
+  }
+  auto conf = wire::resolve_config(cfg.link.dds_config);
+  if (!conf) return dds_fail(conf.error());
+  auto pp = wire::Participant::create(cfg.link.domain_id, *conf);
+  if (!pp) return dds_fail(pp.error());
+
+  std::unique_ptr<WatchdogLink> self(new WatchdogLink());
+  self->cfg_ = cfg;
+  self->dds_config_ = *conf;
+  self->impl_ = std::make_unique<Impl>();
+  Impl& m = *self->impl_;
+  m.participant = std::move(*pp);
+
+#define VIGIL_TRY(dst, expr)          \
+  do {                                \
+    auto r_ = (expr);                 \
+    if (!r_) return dds_fail(r_.error()); \
+    dst = std::move(*r_);             \
+  } while (0)
+  VIGIL_TRY(m.state_topic, wire::Topic::create(m.participant, &vigil_wire_RobotState_desc, wire::kStateTopic));
+  VIGIL_TRY(m.heartbeat_topic, wire::Topic::create(m.participant, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic));
+  VIGIL_TRY(m.request_topic, wire::Topic::create(m.participant, &vigil_wire_Request_desc, wire::kRequestTopic));
+  VIGIL_TRY(m.motion_topic, wire::Topic::create(m.participant, &vigil_wire_MotionInstruction_desc, wire::kMotionTopic));
+  VIGIL_TRY(m.ack_topic, wire::Topic::create(m.participant, &vigil_wire_Ack_desc, wire::kAckTopic));
+
+  // QoS per topic: docs/link.md, "Topics and QoS".
+  const wire::TopicQos state_qos{false, 1, 0};
+  const wire::TopicQos heartbeat_qos{false, 1, cfg.heartbeat_period_ns};
+  const wire::TopicQos request_qos{true, 16, 0};
+  const wire::TopicQos motion_qos{true, 64, 0};
+  const wire::TopicQos ack_qos{true, 64, 0};
+  VIGIL_TRY(m.state_reader, wire::Reader<vigil_wire_RobotState>::create(m.participant, m.state_topic, state_qos));
+  VIGIL_TRY(m.ack_reader, wire::Reader<vigil_wire_Ack>::create(m.participant, m.ack_topic, ack_qos));
+  VIGIL_TRY(m.heartbeat_writer,
+            wire::Writer<vigil_wire_Heartbeat>::create(m.participant, m.heartbeat_topic, heartbeat_qos));
+  VIGIL_TRY(m.request_writer, wire::Writer<vigil_wire_Request>::create(m.participant, m.request_topic, request_qos));
+  VIGIL_TRY(m.motion_writer,
+            wire::Writer<vigil_wire_MotionInstruction>::create(m.participant, m.motion_topic, motion_qos));
+#undef VIGIL_TRY
+
+  const dds_entity_t ws = dds_create_waitset(m.participant.handle());
+  if (ws < 0) return dds_fail(wire::make_dds_error("creating waitset", ws));
+  m.waitset = wire::Entity(ws);
+  for (dds_entity_t r : {m.state_reader.handle(), m.ack_reader.handle()}) {
+    const dds_entity_t rc = dds_create_readcondition(r, DDS_ANY_STATE);
+    if (rc < 0) return dds_fail(wire::make_dds_error("creating read condition", rc));
+    const dds_return_t a = dds_waitset_attach(ws, rc, r);
+    if (a < 0) return dds_fail(wire::make_dds_error("attaching read condition", a));
+  }
+
+  m.plan = cfg.link.plan;
+  m.rx.configure(m.plan, wire::Direction::Rx, now_ns);
+  m.tx.configure(m.plan, wire::Direction::Tx, now_ns);
+  self->next_heartbeat_ns_ = now_ns;
+  return self;
+}
+
+WatchdogLink::~WatchdogLink() = default;
+
+bool WatchdogLink::connected() const noexcept {
+  return impl_->state_reader.matched_writers() > 0 && impl_->heartbeat_writer.matched_readers() > 0;
+}
+
+std::int64_t WatchdogLink::next_due_ns() const noexcept {
+  return std::min({next_heartbeat_ns_, impl_->rx.next_release_ns(), impl_->tx.next_release_ns()});
+}
+
+void WatchdogLink::wait(std::int64_t deadline_ns) noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  const std::int64_t now = static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+  const std::int64_t rel = std::max<std::int64_t>(0, deadline_ns - now);
+  dds_attach_t xs[2];
+  (void)dds_waitset_wait(impl_->waitset.handle(), xs, 2, rel);
+}
+
+void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
+  Impl& m = *impl_;
+  // 1. Whatever DDS holds enters the rx impairment at its arrival (now).
+  for (;;) {
+    const auto st = m.state_reader.take(m.take_states.data(), m.infos.data(), m.take_states.size());
+    if (!st.ok()) {
+      ++m.counters.take_errors;
+      break;
+    }
+    if (st.rc == 0) break;
+    for (int i = 0; i < st.rc; ++i) {
+      if (!m.infos[i].valid_data) continue;
+      RxPacket p;
+      p.topic = kRxState;
+      p.writer = m.infos[i].publication_handle;
+      p.u.state = m.take_states[i];
+      m.rx.offer(p, now_ns);
+    }
+  }
+  for (;;) {
+    const auto st = m.ack_reader.take(m.take_acks.data(), m.infos.data(), m.take_acks.size());
+    if (!st.ok()) {
+      ++m.counters.take_errors;
+      break;
+    }
+    if (st.rc == 0) break;
+    for (int i = 0; i < st.rc; ++i) {
+      if (!m.infos[i].valid_data) continue;
+      RxPacket p;
+      p.topic = kRxAck;
+      p.writer = m.infos[i].publication_handle;
+      p.u.ack = m.take_acks[i];
+      m.rx.offer(p, now_ns);
+    }
+  }
+  // 2. What the impaired link releases by now is filtered by sequence and dispatched.
+  RxPacket p;
+  while (m.rx.pop_due(now_ns, p)) {
+    if (p.topic == kRxAck) {
+      wire::Ack a;
+      if (!wire::decode(p.u.ack, a)) {
+        ++m.counters.malformed;
+        continue;
+      }
+      if (a.code == wire::AckCode::Accepted) ++stats_.acks_accepted;
+      else ++stats_.acks_rejected;
+      (void)m.acks.push(a);
+      continue;
+    }
+    wire::RobotState s;
+    if (!wire::decode(p.u.state, s)) {
+      ++m.counters.malformed;
+      continue;
+    }
+    std::uint32_t gap = 0;
+    bool new_writer = false;
+    switch (state_seq_.check(p.writer, s.seq, gap, new_writer)) {
+      case wire::SeqVerdict::Duplicate: ++stats_.states_duplicate; continue;
+      case wire::SeqVerdict::Stale: ++stats_.states_stale; continue;
+      case wire::SeqVerdict::Accept: break;
+    }
+    if (new_writer) ++stats_.controller_restarts;
+    stats_.states_lost += gap;
+    ++stats_.states_received;
+    stats_.state_interval_ns = last_state_delivery_ns_ >= 0 ? now_ns - last_state_delivery_ns_ : 0;
+    last_state_delivery_ns_ = now_ns;
+    last_state_controller_time_ns_ = s.controller_time_ns;
+    // Round trip: only for echoes of heartbeats this process sent, once per heartbeat.
+    if (s.echo_heartbeat_seq != 0 && s.echo_heartbeat_seq != last_echo_seq_) {
+      const auto& slot = m.sent[s.echo_heartbeat_seq % m.sent.size()];
+      if (slot.first == s.echo_heartbeat_seq && slot.second == s.echo_heartbeat_send_time_ns) {
+        last_echo_seq_ = s.echo_heartbeat_seq;
+        const std::int64_t rtt = now_ns - s.echo_heartbeat_send_time_ns - std::max<std::int64_t>(0, s.echo_hold_ns);
+        if (rtt >= 0) {
+          rtt_.record_ns(rtt);
+          stats_.rtt_last_ns = rtt;
+        }
+      } else {
+        ++m.counters.heartbeat_echo_unknown;
+      }
+    }
+    if (!m.states.push(s)) continue;
+    (void)m.state_delivery_ns.push(now_ns);
+  }
+}
+
+bool WatchdogLink::next_state(std::int64_t now_ns, wire::RobotState& out) noexcept {
+  pump_rx(now_ns);
+  std::int64_t t = 0;
+  if (!impl_->states.pop(out)) return false;
+  (void)impl_->state_delivery_ns.pop(t);
+  return true;
+}
+
+bool WatchdogLink::next_ack(std::int64_t now_ns, wire::Ack& out) noexcept {
+  pump_rx(now_ns);
+  return impl_->acks.pop(out);
+}
+
+void WatchdogLink::enqueue_tx(int topic, const void* sample, std::int64_t now_ns) noexcept {
+  TxPacket p;
+  p.topic = static_cast<std::uint8_t>(topic);
+  switch (topic) {
+    case kTxHeartbeat: std::memcpy(&p.u.heartbeat, sample, sizeof p.u.heartbeat); break;
+    case kTxRequest: std::memcpy(&p.u.request, sample, sizeof p.u.request); break;
+    default: std::memcpy(&p.u.motion, sample, sizeof p.u.motion); break;
+  }
+  impl_->tx.offer(p, now_ns);
+}
+
+void WatchdogLink::send_heartbeat(std::int64_t now_ns) noexcept {
+  wire::Heartbeat hb;
+  hb.seq = ++heartbeat_seq_;
+  hb.send_time_ns = now_ns;
+  hb.last_state_seq = state_seq_.have() ? state_seq_.last() : 0;
+  hb.echo_state_time_ns = last_state_controller_time_ns_;
+  hb.pc_hold_ns = last_state_delivery_ns_ >= 0 ? now_ns - last_state_delivery_ns_ : 0;
+  impl_->sent[hb.seq % impl_->sent.size()] = {hb.seq, hb.send_time_ns};
+  vigil_wire_Heartbeat c{};
+  wire::encode(hb, c);
+  enqueue_tx(kTxHeartbeat, &c, now_ns);
+  ++stats_.heartbeats_sent;
+}
+
+void WatchdogLink::service(std::int64_t now_ns) noexcept {
+  if (now_ns >= next_heartbeat_ns_) {
+    send_heartbeat(now_ns);
+    // Fixed rate without drift; after a long pause (SIGSTOP) restart from now, no burst.
+    next_heartbeat_ns_ += cfg_.heartbeat_period_ns;
+    if (next_heartbeat_ns_ <= now_ns) next_heartbeat_ns_ = now_ns + cfg_.heartbeat_period_ns;
+  }
+  Impl& m = *impl_;
+  TxPacket p;
+  while (m.tx.pop_due(now_ns, p)) {
+    wire::DdsStatus st{};
+    switch (p.topic) {
+      case kTxHeartbeat: st = m.heartbeat_writer.write(p.u.heartbeat); break;
+      case kTxRequest: st = m.request_writer.write(p.u.request); break;
+      default: st = m.motion_writer.write(p.u.motion); break;
+    }
+    if (!st.ok()) ++m.counters.write_errors;
+  }
+}
+
+std::uint32_t WatchdogLink::send_monitor_speed(std::int64_t now_ns, double pct) noexcept {
+  wire::Request r;
+  r.kind = wire::RequestKind::MonitorSpeed;
+  r.seq = ++request_seq_[static_cast<int>(r.kind)];
+  r.send_time_ns = now_ns;
+  r.monitor_speed_pct = pct;
+  vigil_wire_Request c{};
+  wire::encode(r, c);
+  enqueue_tx(kTxRequest, &c, now_ns);
+  ++stats_.requests_sent;
+  service(now_ns);
+  return r.seq;
+}
+
+std::uint32_t WatchdogLink::send_estop(std::int64_t now_ns) noexcept {
+  wire::Request r;
+  r.kind = wire::RequestKind::EStop;
+  r.seq = ++request_seq_[static_cast<int>(r.kind)];
+  r.send_time_ns = now_ns;
+  vigil_wire_Request c{};
+  wire::encode(r, c);
+  enqueue_tx(kTxRequest, &c, now_ns);
+  ++stats_.requests_sent;
+  service(now_ns);
+  return r.seq;
+}
+
+std::uint32_t WatchdogLink::send_feedback(std::int64_t now_ns, std::uint8_t beep_level,
+                                          std::uint16_t message_code) noexcept {
+  wire::Request r;
+  r.kind = wire::RequestKind::PendantFeedback;
+  r.seq = ++request_seq_[static_cast<int>(r.kind)];
+  r.send_time_ns = now_ns;
+  r.beep_level = beep_level;
+  r.message_code = message_code;
+  vigil_wire_Request c{};
+  wire::encode(r, c);
+  enqueue_tx(kTxRequest, &c, now_ns);
+  ++stats_.requests_sent;
+  service(now_ns);
+  return r.seq;
+}
+
+std::uint32_t WatchdogLink::send_motion(std::int64_t now_ns, const wire::Move& move) noexcept {
+  wire::MotionInstruction mi;
+  mi.seq = ++request_seq_[static_cast<int>(wire::RequestKind::Motion)];
+  mi.send_time_ns = now_ns;
+  mi.move = move;
+  vigil_wire_MotionInstruction c{};
+  wire::encode(mi, c);
+  enqueue_tx(kTxMotion, &c, now_ns);
+  ++stats_.requests_sent;
+  service(now_ns);
+  return mi.seq;
+}
+
+LinkStats WatchdogLink::stats(std::int64_t now_ns) const noexcept {
+  LinkStats s = stats_;
+  s.rtt_p50_ns = rtt_.percentile_ns(0.50);
+  s.rtt_p99_ns = rtt_.percentile_ns(0.99);
+  s.rtt_max_ns = rtt_.max_ns();
+  s.state_age_ns = last_state_delivery_ns_ >= 0 ? now_ns - last_state_delivery_ns_ : 0;
+  s.state_deadline_missed = impl_->state_reader.deadline_missed_total();
+  return s;
+}
+
+WireCounters WatchdogLink::counters() const noexcept {
+  WireCounters c = impl_->counters;
+  c.tx = impl_->tx.stats();
+  c.rx = impl_->rx.stats();
+  return c;
+}
+
+}  // namespace vigil::link

@@ -1,0 +1,92 @@
+// vigil-watchdog: the PC-side process (docs/tools/vigil-watchdog.md).
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "vigil/watchdog/monitor.hpp"
+#include "vigil/watchdog/runtime.hpp"
+#include "vigil/wire/link_options.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+
+void usage() {
+  std::printf(
+      "usage: vigil-watchdog [OPTIONS]\n"
+      "  --duration S               run S seconds (default: until SIGINT/SIGTERM)\n"
+      "  --report FILE              write the JSON report at exit\n"
+      "  --quiet                    no live status line\n"
+      "  --status-interval S        status line period (default 0.5)\n"
+      "  --heartbeat-period-ms MS   heartbeat period, = the state period (default 32)\n"
+      "%s%s",
+      vigil::wire::link_options_help().c_str(), vigil::watchdog::monitor_usage());
+}
+
+bool parse_number(const std::string& s, double lo, double hi, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size() && out >= lo && out <= hi;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  vigil::watchdog::RuntimeOptions opt;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    std::string err;
+    const int used = vigil::wire::parse_link_option(args, i, opt.link.link, err);
+    if (used < 0) {
+      std::fprintf(stderr, "vigil-watchdog: %s\n", err.c_str());
+      return 2;
+    }
+    if (used > 0) {
+      i += static_cast<std::size_t>(used) - 1;
+      continue;
+    }
+    const auto value = [&](double lo, double hi, double& out) {
+      if (i + 1 >= args.size() || !parse_number(args[i + 1], lo, hi, out)) {
+        std::fprintf(stderr, "vigil-watchdog: %s: expected a number in [%g, %g]\n", a.c_str(), lo, hi);
+        return false;
+      }
+      ++i;
+      return true;
+    };
+    if (a == "-h" || a == "--help") {
+      usage();
+      return 0;
+    } else if (a == "--duration") {
+      if (!value(0.001, 1e7, opt.duration_s)) return 2;
+    } else if (a == "--status-interval") {
+      if (!value(0.05, 3600, opt.status_interval_s)) return 2;
+    } else if (a == "--heartbeat-period-ms") {
+      double ms = 0;
+      if (!value(1, 1000, ms)) return 2;
+      opt.link.heartbeat_period_ns = static_cast<std::int64_t>(ms * 1e6);
+    } else if (a == "--report") {
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "vigil-watchdog: --report: missing file name\n");
+        return 2;
+      }
+      opt.report_file = args[++i];
+    } else if (a == "--quiet") {
+      opt.quiet = true;
+    } else {
+      opt.monitor_args.push_back(a);
+    }
+  }
+  auto monitor = vigil::watchdog::make_monitor(opt.monitor_args);
+  if (!monitor) {
+    std::fprintf(stderr, "vigil-watchdog: %s (see --help)\n", monitor.error().message.c_str());
+    return 2;
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return vigil::watchdog::run(opt, **monitor, g_stop);
+}
