@@ -1,0 +1,580 @@
+// Cell loader: URDF (tinyxml2 pre-parse for line numbers, then urdfdom), SRDF (tinyxml2),
+// kinematic tree, collision shapes, and the arm's DH model derived from and checked against
+// the URDF chain.
+#include "vigil/cell/cell_model.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <console_bridge/console.h>
+#include <tinyxml2.h>
+#include <urdf_parser/urdf_parser.h>
+
+namespace vigil::cell {
+
+const char* to_string(CellError e) noexcept {
+  switch (e) {
+    case CellError::FileNotFound: return "FileNotFound";
+    case CellError::UrdfParse: return "UrdfParse";
+    case CellError::UrdfStructure: return "UrdfStructure";
+    case CellError::SrdfParse: return "SrdfParse";
+    case CellError::MeshNotFound: return "MeshNotFound";
+  }
+  return "Unknown";
+}
+
+int CellModel::link_index(const std::string& link_name) const noexcept {
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    if (links[i].name == link_name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+bool CellModel::adjacent(int link_a, int link_b) const noexcept {
+  for (const kinematics::TreeJoint& j : tree.joints) {
+    if ((j.parent_link == link_a && j.child_link == link_b) || (j.parent_link == link_b && j.child_link == link_a)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+bool CellModel::collision_disabled(int link_a, int link_b) const noexcept {
+  if (link_a == link_b || adjacent(link_a, link_b)) return true;
+  return std::any_of(disabled_pairs.begin(), disabled_pairs.end(), [&](const std::pair<int, int>& p) {
+    return (p.first == link_a && p.second == link_b) || (p.first == link_b && p.second == link_a);
+  });
+}
+
+std::filesystem::path reference_cell_dir() {
+  if (const char* env = std::getenv("VIGIL_CELL_DIR"); env != nullptr && env[0] != '\0') {
+    return std::filesystem::path(env);
+  }
+  return std::filesystem::path(VIGIL_SOURCE_DIR "/common/cell/reference");
+}
+
+namespace {
+
+using Err = Error<CellError>;
+using CellResult = Result<CellModel, Err>;
+
+Err fail(CellError code, std::string message) { return Err{code, std::move(message)}; }
+
+std::string where(const std::filesystem::path& file, int line) {
+  return line > 0 ? file.string() + ":" + std::to_string(line) : file.string();
+}
+
+// Collects urdfdom's console_bridge messages instead of printing them.
+class CaptureOutput : public console_bridge::OutputHandler {
+ public:
+  CaptureOutput() : previous_(console_bridge::getOutputHandler()) { console_bridge::useOutputHandler(this); }
+  ~CaptureOutput() override { console_bridge::useOutputHandler(previous_); }
+  CaptureOutput(const CaptureOutput&) = delete;
+  CaptureOutput& operator=(const CaptureOutput&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!text_.empty()) text_ += "; ";
+      text_ += text;
+    }
+  }
+  [[nodiscard]] const std::string& text() const { return text_; }
+
+ private:
+  console_bridge::OutputHandler* previous_;
+  std::string text_;
+};
+
+// Line numbers of URDF elements by name, from the tinyxml2 pre-parse.
+struct UrdfLines {
+  std::map<std::string, int> link, joint, mesh_by_link;
+};
+
+Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const std::string& xml) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    return fail(CellError::UrdfParse,
+                where(file, doc.ErrorLineNum()) + ": XML error: " + std::string(doc.ErrorStr() ? doc.ErrorStr() : ""));
+  }
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) return fail(CellError::UrdfParse, file.string() + ": no <robot> root element");
+  UrdfLines lines;
+  for (const auto* l = robot->FirstChildElement("link"); l != nullptr; l = l->NextSiblingElement("link")) {
+    const char* name = l->Attribute("name");
+    if (name == nullptr) continue;
+    lines.link[name] = l->GetLineNum();
+    for (const auto* c = l->FirstChildElement("collision"); c != nullptr; c = c->NextSiblingElement("collision")) {
+      const auto* g = c->FirstChildElement("geometry");
+      const auto* m = g != nullptr ? g->FirstChildElement("mesh") : nullptr;
+      if (m != nullptr && m->Attribute("filename") != nullptr) {
+        lines.mesh_by_link[std::string(name) + "|" + m->Attribute("filename")] = m->GetLineNum();
+      }
+    }
+  }
+  for (const auto* j = robot->FirstChildElement("joint"); j != nullptr; j = j->NextSiblingElement("joint")) {
+    const char* name = j->Attribute("name");
+    const char* type = j->Attribute("type");
+    const std::string jn = name != nullptr ? name : "";
+    lines.joint[jn] = j->GetLineNum();
+    const std::string t = type != nullptr ? type : "";
+    if (t == "planar" || t == "floating") {
+      return fail(CellError::UrdfStructure, where(file, j->GetLineNum()) + ": joint '" + jn + "' has type '" + t +
+                                                "': Vigil supports fixed, revolute, continuous and prismatic joints");
+    }
+    if (t != "fixed" && t != "revolute" && t != "continuous" && t != "prismatic") {
+      return fail(CellError::UrdfParse, where(file, j->GetLineNum()) + ": joint '" + jn + "' has unknown type '" + t + "'");
+    }
+  }
+  return lines;
+}
+
+Iso3 to_iso(const urdf::Pose& p) {
+  Iso3 T = Iso3::Identity();
+  T.translation() = Vec3(p.position.x, p.position.y, p.position.z);
+  Quat q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  if (q.norm() < 1e-12) q = Quat::Identity();
+  T.linear() = q.normalized().toRotationMatrix();
+  return T;
+}
+
+// SRDF content before the names are resolved against the URDF.
+struct SrdfData {
+  std::string chain_base = "base_link", chain_tip;
+  int chain_line = 0;
+  struct Pair {
+    std::string a, b;
+    int line;
+  };
+  std::vector<Pair> disabled;
+  struct HomeValue {
+    std::string joint;
+    Scalar value;
+    int line;
+  };
+  std::vector<HomeValue> home;
+};
+
+Result<SrdfData, Err> parse_srdf(const std::filesystem::path& file) {
+  SrdfData data;
+  if (file.empty()) return data;
+  std::ifstream in(file);
+  if (!in) return fail(CellError::FileNotFound, file.string() + ": cannot open SRDF file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string xml = ss.str();
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    return fail(CellError::SrdfParse,
+                where(file, doc.ErrorLineNum()) + ": XML error: " + std::string(doc.ErrorStr() ? doc.ErrorStr() : ""));
+  }
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) return fail(CellError::SrdfParse, file.string() + ": no <robot> root element");
+  for (const auto* g = robot->FirstChildElement("group"); g != nullptr; g = g->NextSiblingElement("group")) {
+    const char* name = g->Attribute("name");
+    if (name == nullptr || std::string(name) != "arm") continue;
+    const auto* chain = g->FirstChildElement("chain");
+    if (chain == nullptr || chain->Attribute("base_link") == nullptr || chain->Attribute("tip_link") == nullptr) {
+      return fail(CellError::SrdfParse,
+                  where(file, g->GetLineNum()) + ": group 'arm' needs <chain base_link=\"...\" tip_link=\"...\"/>");
+    }
+    data.chain_base = chain->Attribute("base_link");
+    data.chain_tip = chain->Attribute("tip_link");
+    data.chain_line = chain->GetLineNum();
+  }
+  for (const auto* d = robot->FirstChildElement("disable_collisions"); d != nullptr;
+       d = d->NextSiblingElement("disable_collisions")) {
+    const char* a = d->Attribute("link1");
+    const char* b = d->Attribute("link2");
+    if (a == nullptr || b == nullptr) {
+      return fail(CellError::SrdfParse, where(file, d->GetLineNum()) + ": disable_collisions needs link1 and link2");
+    }
+    data.disabled.push_back({a, b, d->GetLineNum()});
+  }
+  for (const auto* s = robot->FirstChildElement("group_state"); s != nullptr; s = s->NextSiblingElement("group_state")) {
+    const char* name = s->Attribute("name");
+    if (name == nullptr || std::string(name) != "home") continue;
+    for (const auto* j = s->FirstChildElement("joint"); j != nullptr; j = j->NextSiblingElement("joint")) {
+      const char* jn = j->Attribute("name");
+      double v = 0.0;
+      if (jn == nullptr || j->QueryDoubleAttribute("value", &v) != tinyxml2::XML_SUCCESS || !std::isfinite(v)) {
+        return fail(CellError::SrdfParse,
+                    where(file, j->GetLineNum()) + ": group_state 'home' joint needs a name and a numeric value");
+      }
+      data.home.push_back({jn, v, j->GetLineNum()});
+    }
+  }
+  return data;
+}
+
+std::string fmt(const char* f, double a, double b = 0, double c = 0) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, f, a, b, c);
+  return buf;
+}
+
+// Identifies the DH lengths from the joint axes at q = 0 (in the arm base frame), under the
+// documented zero-pose convention (J2/J3/J5 axes along base y, J1/J4 along base z, upper arm
+// along +x). The FK check afterwards rejects anything that does not follow the convention.
+kinematics::DhParams identify_dh(const std::array<Iso3, kArmJoints>& T_base_joint, const Iso3& T_base_flange) {
+  kinematics::DhParams p;
+  const Vec3 j2 = T_base_joint[1].translation(), j3 = T_base_joint[2].translation();
+  const Vec3 j4 = T_base_joint[3].translation(), j5 = T_base_joint[4].translation();
+  p.a1 = j2.x();
+  p.d1 = j2.z();
+  p.a2 = j3.x() - j2.x();
+  p.a3 = j3.x() - j4.x();
+  p.d4 = j5.z() - p.d1;
+  p.d6 = T_base_flange.translation().z() - j5.z();
+  return p;
+}
+
+}  // namespace
+
+CellResult load_cell(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(dir, ec)) {
+    std::filesystem::path srdf = dir;
+    srdf.replace_extension(".srdf");
+    return load_cell(dir, std::filesystem::exists(srdf, ec) ? srdf : std::filesystem::path());
+  }
+  if (!std::filesystem::is_directory(dir, ec)) {
+    return fail(CellError::FileNotFound, dir.string() + ": no such cell folder or URDF file");
+  }
+  const std::filesystem::path urdf = dir / "cell.urdf";
+  const std::filesystem::path srdf = dir / "cell.srdf";
+  return load_cell(urdf, std::filesystem::exists(srdf, ec) ? srdf : std::filesystem::path());
+}
+
+CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem::path& srdf_in) {
+  std::error_code ec;
+  const std::filesystem::path urdf_file = std::filesystem::absolute(urdf_in, ec);
+  const std::filesystem::path srdf_file = srdf_in.empty() ? srdf_in : std::filesystem::absolute(srdf_in, ec);
+  std::ifstream in(urdf_file);
+  if (!std::filesystem::is_regular_file(urdf_file, ec) || !in) {
+    return fail(CellError::FileNotFound, urdf_file.string() + ": cannot open URDF file");
+  }
+  if (!srdf_file.empty() && !std::filesystem::is_regular_file(srdf_file, ec)) {
+    return fail(CellError::FileNotFound, srdf_file.string() + ": cannot open SRDF file");
+  }
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string xml = ss.str();
+
+  auto lines_r = preparse_urdf(urdf_file, xml);
+  if (!lines_r) return lines_r.error();
+  const UrdfLines& lines = lines_r.value();
+
+  urdf::ModelInterfaceSharedPtr model;
+  {
+    CaptureOutput capture;
+    model = urdf::parseURDF(xml);
+    if (!model) {
+      return fail(CellError::UrdfParse, urdf_file.string() + ": urdfdom rejected the model: " +
+                                            (capture.text().empty() ? "(no message)" : capture.text()));
+    }
+  }
+
+  auto srdf_r = parse_srdf(srdf_file);
+  if (!srdf_r) return srdf_r.error();
+  const SrdfData& srdf = srdf_r.value();
+
+  CellModel cell;
+  cell.name = model->getName();
+  cell.urdf_file = urdf_file;
+  cell.srdf_file = srdf_file;
+
+  // Links in breadth-first (topological) order from the root.
+  urdf::LinkConstSharedPtr root = model->getRoot();
+  if (!root) return fail(CellError::UrdfStructure, urdf_file.string() + ": no root link");
+  std::vector<urdf::LinkConstSharedPtr> order{root};
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    for (const auto& child : order[i]->child_links) order.push_back(child);
+  }
+  if (order.size() > kMaxLinks) {
+    return fail(CellError::UrdfStructure, urdf_file.string() + ": " + std::to_string(order.size()) +
+                                              " links, Vigil supports at most " + std::to_string(kMaxLinks));
+  }
+  std::map<std::string, int> index;
+  for (std::size_t i = 0; i < order.size(); ++i) index[order[i]->name] = static_cast<int>(i);
+  cell.tree.link_count = order.size();
+
+  auto link_line = [&](const std::string& n) {
+    auto it = lines.link.find(n);
+    return it == lines.link.end() ? 0 : it->second;
+  };
+  auto joint_line = [&](const std::string& n) {
+    auto it = lines.joint.find(n);
+    return it == lines.joint.end() ? 0 : it->second;
+  };
+
+  // Arm chain: SRDF group "arm" or, without one, base_link -> tcp.
+  const std::string chain_base = srdf.chain_base;
+  std::string chain_tip = srdf.chain_tip.empty() ? "tcp" : srdf.chain_tip;
+  const std::string chain_src = srdf.chain_tip.empty() ? urdf_file.string() + " (default arm chain base_link -> tcp)"
+                                                       : where(srdf_file, srdf.chain_line);
+  if (index.count(chain_base) == 0 || index.count(chain_tip) == 0) {
+    return fail(CellError::UrdfStructure, chain_src + ": arm chain " + chain_base + " -> " + chain_tip +
+                                              " names a link the URDF does not have");
+  }
+  std::vector<urdf::JointConstSharedPtr> arm_joints;  // base to tip, movable only
+  {
+    std::vector<urdf::JointConstSharedPtr> up;
+    urdf::LinkConstSharedPtr l = order[static_cast<std::size_t>(index[chain_tip])];
+    while (l && l->name != chain_base) {
+      if (!l->parent_joint) {
+        return fail(CellError::UrdfStructure,
+                    chain_src + ": link '" + chain_tip + "' is not below '" + chain_base + "' in the URDF tree");
+      }
+      if (l->parent_joint->type != urdf::Joint::FIXED) up.push_back(l->parent_joint);
+      l = l->getParent();
+    }
+    arm_joints.assign(up.rbegin(), up.rend());
+  }
+  if (arm_joints.size() != kArmJoints) {
+    return fail(CellError::UrdfStructure, "arm chain is not a Viper-class DH chain: " + chain_base + " -> " +
+                                              chain_tip + " has " + std::to_string(arm_joints.size()) +
+                                              " movable joints, expected 6 revolute");
+  }
+  for (const auto& j : arm_joints) {
+    if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS) {
+      return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) +
+                                                ": arm chain is not a Viper-class DH chain: joint '" + j->name +
+                                                "' is not revolute");
+    }
+  }
+
+  // q indices: arm J1..J6, then the other movable joints in tree order.
+  std::map<std::string, int> q_of;
+  for (std::size_t i = 0; i < kArmJoints; ++i) q_of[arm_joints[i]->name] = static_cast<int>(i);
+  int next_q = static_cast<int>(kArmJoints);
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const auto& j = order[i]->parent_joint;
+    if (!j || j->type == urdf::Joint::FIXED || q_of.count(j->name) != 0) continue;
+    if (next_q >= static_cast<int>(kMaxJoints)) {
+      return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": more than " +
+                                                std::to_string(kMaxJoints) + " movable joints");
+    }
+    q_of[j->name] = next_q++;
+  }
+  cell.tree.dof = static_cast<std::size_t>(next_q);
+  cell.joint_names.assign(cell.tree.dof, "");
+  for (const auto& [n, q] : q_of) cell.joint_names[static_cast<std::size_t>(q)] = n;
+
+  // Tree joints and collision shapes.
+  const std::filesystem::path urdf_dir = urdf_file.parent_path();
+  cell.links.resize(order.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    const auto& l = order[i];
+    cell.links[i].name = l->name;
+    if (i > 0) {
+      const auto& j = l->parent_joint;
+      kinematics::TreeJoint tj;
+      tj.parent_link = static_cast<std::int16_t>(index[l->getParent()->name]);
+      tj.child_link = static_cast<std::int16_t>(i);
+      tj.T_parent_joint = to_iso(j->parent_to_joint_origin_transform);
+      Vec3 axis(j->axis.x, j->axis.y, j->axis.z);
+      switch (j->type) {
+        case urdf::Joint::FIXED: tj.type = kinematics::JointType::Fixed; break;
+        case urdf::Joint::REVOLUTE:
+        case urdf::Joint::CONTINUOUS: tj.type = kinematics::JointType::Revolute; break;
+        case urdf::Joint::PRISMATIC: tj.type = kinematics::JointType::Prismatic; break;
+        default:
+          return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
+                                                    "' has an unsupported type");
+      }
+      if (tj.type != kinematics::JointType::Fixed) {
+        if (!(axis.norm() > 1e-9)) {
+          return fail(CellError::UrdfStructure,
+                      where(urdf_file, joint_line(j->name)) + ": joint '" + j->name + "' has a zero axis");
+        }
+        tj.axis = axis.normalized();
+        tj.q_index = static_cast<std::int16_t>(q_of[j->name]);
+        if (j->type == urdf::Joint::CONTINUOUS) {
+          tj.continuous = true;
+          tj.lower = -std::numeric_limits<Scalar>::infinity();
+          tj.upper = std::numeric_limits<Scalar>::infinity();
+        } else if (j->limits) {
+          tj.lower = j->limits->lower;
+          tj.upper = j->limits->upper;
+          if (!(tj.lower <= tj.upper)) {
+            return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
+                                                      "' has lower limit above upper limit");
+          }
+        }
+        tj.velocity_limit = j->limits ? j->limits->velocity : 0.0;
+        if (!(tj.velocity_limit > 0.0)) {
+          return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
+                                                    "' needs <limit velocity=\"...\"> above 0 (rad/s or m/s)");
+        }
+      }
+      if (!cell.tree.joints.push_back(tj)) {
+        return fail(CellError::UrdfStructure, urdf_file.string() + ": too many joints");
+      }
+    }
+    for (const auto& c : l->collision_array) {
+      if (!c || !c->geometry) continue;
+      ShapeSpec s;
+      s.name = c->name;
+      s.T_link_shape = to_iso(c->origin);
+      switch (c->geometry->type) {
+        case urdf::Geometry::SPHERE: {
+          s.kind = ShapeKind::Sphere;
+          s.radius = std::static_pointer_cast<urdf::Sphere>(c->geometry)->radius;
+          break;
+        }
+        case urdf::Geometry::BOX: {
+          s.kind = ShapeKind::Box;
+          const auto& d = std::static_pointer_cast<urdf::Box>(c->geometry)->dim;
+          s.size = Vec3(d.x, d.y, d.z);
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          s.kind = ShapeKind::Cylinder;
+          const auto cy = std::static_pointer_cast<urdf::Cylinder>(c->geometry);
+          s.radius = cy->radius;
+          s.length = cy->length;
+          break;
+        }
+        case urdf::Geometry::MESH: {
+          s.kind = ShapeKind::Mesh;
+          const auto m = std::static_pointer_cast<urdf::Mesh>(c->geometry);
+          s.mesh_scale = Vec3(m->scale.x, m->scale.y, m->scale.z);
+          std::string fn = m->filename;
+          auto ml = lines.mesh_by_link.find(l->name + "|" + m->filename);
+          const int line = ml == lines.mesh_by_link.end() ? link_line(l->name) : ml->second;
+          if (fn.rfind("package://", 0) == 0) {
+            return fail(CellError::MeshNotFound, where(urdf_file, line) + ": mesh '" + fn + "' of link '" + l->name +
+                                                     "': package:// paths are not resolved; use a path "
+                                                     "relative to the URDF folder");
+          }
+          if (fn.rfind("file://", 0) == 0) fn = fn.substr(7);
+          std::filesystem::path p(fn);
+          if (p.is_relative()) p = urdf_dir / p;
+          p = p.lexically_normal();
+          if (!std::filesystem::is_regular_file(p, ec)) {
+            return fail(CellError::MeshNotFound, where(urdf_file, line) + ": mesh file '" + m->filename +
+                                                     "' of link '" + l->name + "' not found (looked for " +
+                                                     p.string() + ")");
+          }
+          s.mesh_file = p;
+          break;
+        }
+        default:
+          return fail(CellError::UrdfStructure,
+                      where(urdf_file, link_line(l->name)) + ": link '" + l->name + "' has an unsupported geometry");
+      }
+      cell.links[i].collision.push_back(std::move(s));
+    }
+  }
+
+  // Arm model: base = chain base link at q = 0, flange = child of J6, tool = chain tip.
+  kinematics::LinkPoses P;
+  JointArray q0{};
+  cell.tree.forward(q0, P);
+  const int base_i = index[chain_base];
+  const int flange_i = index[arm_joints[5]->child_link_name];
+  const int tip_i = index[chain_tip];
+  kinematics::ArmKinematics& arm = cell.arm;
+  arm.T_world_base = P[static_cast<std::size_t>(base_i)];
+  arm.T_flange_tool = P[static_cast<std::size_t>(flange_i)].inverse() * P[static_cast<std::size_t>(tip_i)];
+  std::array<Iso3, kArmJoints> T_base_joint;
+  for (std::size_t k = 0; k < kArmJoints; ++k) {
+    const int child = index[arm_joints[k]->child_link_name];
+    const auto& tj = cell.tree.joints[static_cast<std::size_t>(child - 1)];
+    T_base_joint[k] = arm.T_world_base.inverse() * P[static_cast<std::size_t>(tj.parent_link)] * tj.T_parent_joint;
+    arm.q_min[k] = tj.lower;
+    arm.q_max[k] = tj.upper;
+    arm.qd_max[k] = tj.velocity_limit;
+  }
+  arm.dh = identify_dh(T_base_joint, arm.T_world_base.inverse() * P[static_cast<std::size_t>(flange_i)]);
+
+  // The URDF chain and the DH model must agree (they are two descriptions of one arm).
+  {
+    std::uint64_t state = 0x9E3779B97F4A7C15ull;
+    auto next = [&state]() {
+      state ^= state << 13;
+      state ^= state >> 7;
+      state ^= state << 17;
+      return static_cast<Scalar>(state >> 11) / static_cast<Scalar>(1ull << 53);
+    };
+    for (int trial = 0; trial < 12; ++trial) {
+      ArmJoints q{};
+      JointArray qa{};
+      for (std::size_t k = 0; k < kArmJoints; ++k) {
+        const Scalar lo = std::isfinite(arm.q_min[k]) ? arm.q_min[k] : -kPi;
+        const Scalar hi = std::isfinite(arm.q_max[k]) ? arm.q_max[k] : kPi;
+        q[k] = trial == 0 ? 0.0 : lo + (hi - lo) * next();
+        qa[k] = q[k];
+      }
+      cell.tree.forward(qa, P);
+      const Iso3 urdf_flange = P[static_cast<std::size_t>(flange_i)];
+      const Iso3 dh_flange = arm.flange_pose(q);
+      Scalar ep = 0, er = 0;
+      kinematics::ArmKinematics::pose_error(urdf_flange, dh_flange, ep, er);
+      if (!(ep < 1e-9 && er < 1e-9)) {
+        std::string qs;
+        for (std::size_t k = 0; k < kArmJoints; ++k) qs += (k ? ", " : "") + fmt("%.1f", rad2deg(q[k]));
+        return fail(CellError::UrdfStructure,
+                    where(urdf_file, joint_line(arm_joints[0]->name)) +
+                        ": arm chain is not a Viper-class DH chain: at q = (" + qs + ") deg the URDF flange '" +
+                        arm_joints[5]->child_link_name + "' differs from the DH model (" +
+                        fmt("a1 %.4f a2 %.4f a3 %.4f", arm.dh.a1, arm.dh.a2, arm.dh.a3) +
+                        fmt(" d1 %.4f d4 %.4f d6 %.4f", arm.dh.d1, arm.dh.d4, arm.dh.d6) + ") by " +
+                        fmt("%.3g m, %.3g rad", ep, er) + "; see docs/cell.md for the link frame convention");
+      }
+    }
+  }
+
+  // Tool link: the nearest link with collision geometry from the chain tip up to the flange.
+  for (int l = tip_i; l >= 0;) {
+    if (!cell.links[static_cast<std::size_t>(l)].collision.empty()) {
+      cell.tool_link = l;
+      break;
+    }
+    if (l == flange_i || l == 0) break;
+    l = cell.tree.joints[static_cast<std::size_t>(l - 1)].parent_link;
+  }
+  if (cell.tool_link < 0) cell.tool_link = flange_i;
+
+  // Rotary table: the joint named table_joint, else the first movable joint after the arm.
+  if (q_of.count("table_joint") != 0) {
+    cell.table_q_index = q_of["table_joint"];
+  } else if (cell.tree.dof > kArmJoints) {
+    cell.table_q_index = static_cast<int>(kArmJoints);
+  }
+
+  // SRDF names against the URDF.
+  for (const auto& d : srdf.disabled) {
+    const auto a = index.find(d.a), b = index.find(d.b);
+    if (a == index.end() || b == index.end()) {
+      return fail(CellError::SrdfParse, where(srdf_file, d.line) + ": disable_collisions names unknown link '" +
+                                            (a == index.end() ? d.a : d.b) + "'");
+    }
+    cell.disabled_pairs.emplace_back(a->second, b->second);
+  }
+  cell.home = JointArray{};
+  for (const auto& h : srdf.home) {
+    const auto it = q_of.find(h.joint);
+    if (it == q_of.end()) {
+      return fail(CellError::SrdfParse,
+                  where(srdf_file, h.line) + ": group_state 'home' names unknown or fixed joint '" + h.joint + "'");
+    }
+    const kinematics::TreeJoint* tj = nullptr;
+    for (const auto& j : cell.tree.joints) {
+      if (j.q_index == it->second) tj = &j;
+    }
+    if (tj == nullptr || h.value < tj->lower || h.value > tj->upper) {
+      return fail(CellError::SrdfParse, where(srdf_file, h.line) + ": group_state 'home' value of joint '" + h.joint +
+                                            "' is outside its limits");
+    }
+    cell.home[static_cast<std::size_t>(it->second)] = h.value;
+  }
+  return cell;
+}
+
+}  // namespace vigil::cell
