@@ -262,6 +262,7 @@ Status<Err> parse_timeline(ImpairmentPlan& plan, const std::string& text, const 
     std::string kv;
     bool any = false;
     std::uint8_t dirs = 3;
+    double outage_s = 0.0;  // applied after the line is read: dir= may come after it
     while (ls >> kv) {
       any = true;
       const auto eq = kv.find('=');
@@ -278,12 +279,9 @@ Status<Err> parse_timeline(ImpairmentPlan& plan, const std::string& text, const 
         continue;
       }
       if (key == "outage_s") {
-        double dur = 0;
-        if (!parse_double(value, dur)) {
+        if (!parse_double(value, outage_s) || outage_s <= 0.0) {
           return Err{ImpairmentError::TimelineFile, where + ": outage_s: expected seconds > 0"};
         }
-        auto st = add_outage(out, dirs, t_s, dur, where);
-        if (!st.ok()) return Err{ImpairmentError::TimelineFile, st.error().message};
         continue;
       }
       const FieldSpec* spec = nullptr;
@@ -303,6 +301,10 @@ Status<Err> parse_timeline(ImpairmentPlan& plan, const std::string& text, const 
       e.values.*(spec->member) = v;
     }
     if (!any) return Err{ImpairmentError::TimelineFile, where + ": a time without settings"};
+    if (outage_s > 0.0) {
+      auto st = add_outage(out, dirs, t_s, outage_s, where);
+      if (!st.ok()) return Err{st.error().code, st.error().message};
+    }
     e.directions = dirs;
     if (e.set != 0 && !out.timeline.push_back(e)) {
       return Err{ImpairmentError::TooMany,

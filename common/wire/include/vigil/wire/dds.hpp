@@ -102,6 +102,12 @@ class Participant {
   [[nodiscard]] static Result<Participant, Error<DdsError>> create(std::uint32_t domain_id, const DdsConfig& config);
   [[nodiscard]] dds_entity_t handle() const noexcept { return participant_.handle(); }
   [[nodiscard]] std::uint32_t domain_id() const noexcept { return domain_id_; }
+  /// Deletes the participant (and every reader, writer and listener under it: Cyclone waits
+  /// for running listener callbacks to return), then the domain. Idempotent.
+  void close() noexcept {
+    participant_.reset();
+    domain_.reset();
+  }
 
  private:
   // Declaration order: the participant is deleted before the domain.

@@ -1,0 +1,165 @@
+// C sample <-> C++ message conversions: round trips and rejection of malformed samples.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "vigil/wire/codec.hpp"
+
+using namespace vigil;
+using namespace vigil::wire;
+
+namespace {
+RobotState sample_state() {
+  RobotState s;
+  s.seq = 42;
+  s.controller_time_ns = 123'456'789;
+  s.publish_time_ns = 123'999'000;
+  s.cycle = 7777;
+  s.dof = 7;
+  for (std::size_t i = 0; i < 8; ++i) {
+    s.q_cmd_rad[i] = 0.1 * static_cast<double>(i);
+    s.q_meas_rad[i] = -0.2 * static_cast<double>(i);
+    s.qd_meas_rad_s[i] = 0.01 * static_cast<double>(i);
+    s.motion.q_start_rad[i] = 1.0 + static_cast<double>(i);
+    s.motion.q_dest_rad[i] = 2.0 + static_cast<double>(i);
+  }
+  s.tool_p_m = {0.4, -0.1, 0.3};
+  s.tool_quat_wxyz = {0.5, 0.5, 0.5, 0.5};
+  s.mode = Mode::Manual;
+  s.estop_latched = true;
+  s.moving = true;
+  s.monitor_speed_cmd_pct = 80;
+  s.monitor_speed_eff_pct = 55.5;
+  s.heartbeat_scale = 0.7;
+  s.heartbeat_age_ns = 150'000'000;
+  s.supervision = Supervision::Late;
+  s.degradations = 3;
+  s.motion.spec.type = MoveType::Linear;
+  s.motion.spec.cartesian_target = true;
+  s.motion.spec.p_target_m = {0.1, 0.2, 0.3};
+  s.motion.spec.speed_pct = 30;
+  s.motion.spec.id = 12;
+  s.motion.path_s = 0.25;
+  s.motion.path_sd_per_s = 0.5;
+  s.motion.queue_length = 4;
+  s.stop_reason = StopReason::HeartbeatLost;
+  s.fault_code = 2;
+  s.instructions_done = 9;
+  s.program_idle = false;
+  s.beep_level = 6;
+  s.message_code = 301;
+  s.echo_heartbeat_seq = 40;
+  s.echo_heartbeat_send_time_ns = 99;
+  s.echo_hold_ns = 1234;
+  return s;
+}
+}  // namespace
+
+TEST(Codec, RobotStateRoundTripsExactly) {
+  const RobotState s = sample_state();
+  vigil_wire_RobotState c{};
+  encode(s, c);
+  RobotState back;
+  ASSERT_TRUE(decode(c, back));
+  EXPECT_EQ(std::memcmp(&s.q_meas_rad, &back.q_meas_rad, sizeof s.q_meas_rad), 0);
+  EXPECT_EQ(back.seq, s.seq);
+  EXPECT_EQ(back.cycle, s.cycle);
+  EXPECT_EQ(back.mode, s.mode);
+  EXPECT_EQ(back.supervision, s.supervision);
+  EXPECT_EQ(back.stop_reason, s.stop_reason);
+  EXPECT_EQ(back.motion.spec.type, s.motion.spec.type);
+  EXPECT_EQ(back.motion.spec.p_target_m, s.motion.spec.p_target_m);
+  EXPECT_EQ(back.motion.q_dest_rad, s.motion.q_dest_rad);
+  EXPECT_EQ(back.motion.queue_length, 4u);
+  EXPECT_DOUBLE_EQ(back.monitor_speed_eff_pct, 55.5);
+  EXPECT_EQ(back.echo_hold_ns, 1234);
+  EXPECT_EQ(back.message_code, 301);
+}
+
+TEST(Codec, MalformedStatesAreRejected) {
+  const RobotState s = sample_state();
+  vigil_wire_RobotState c{};
+  RobotState out;
+  encode(s, c);
+  c.dof = 0;
+  EXPECT_FALSE(decode(c, out));
+  encode(s, c);
+  c.dof = 9;
+  EXPECT_FALSE(decode(c, out));
+  encode(s, c);
+  c.mode = 2;
+  EXPECT_FALSE(decode(c, out));
+  encode(s, c);
+  c.supervision = 5;
+  EXPECT_FALSE(decode(c, out));
+  encode(s, c);
+  c.stop_reason = 8;
+  EXPECT_FALSE(decode(c, out));
+  encode(s, c);
+  c.q_meas_rad[3] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(decode(c, out));
+  encode(s, c);
+  c.motion_spec.type = 4;
+  EXPECT_FALSE(decode(c, out));
+  encode(s, c);
+  c.monitor_speed_eff_pct = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(decode(c, out));
+  EXPECT_EQ(out.seq, 0u) << "a rejected sample leaves the output untouched";
+}
+
+TEST(Codec, RequestsHeartbeatsMotionsAcksRoundTripAndRejectBadKinds) {
+  Request r;
+  r.kind = RequestKind::PendantFeedback;
+  r.seq = 5;
+  r.beep_level = 7;
+  r.message_code = 12;
+  vigil_wire_Request rc{};
+  encode(r, rc);
+  Request rb;
+  ASSERT_TRUE(decode(rc, rb));
+  EXPECT_EQ(rb.kind, RequestKind::PendantFeedback);
+  EXPECT_EQ(rb.beep_level, 7);
+  rc.kind = static_cast<std::uint8_t>(RequestKind::Heartbeat);
+  EXPECT_FALSE(decode(rc, rb)) << "heartbeats have their own topic";
+  rc.kind = static_cast<std::uint8_t>(RequestKind::Motion);
+  EXPECT_FALSE(decode(rc, rb));
+
+  Heartbeat h{9, 100, 8, 77, 5};
+  vigil_wire_Heartbeat hc{};
+  encode(h, hc);
+  Heartbeat hb;
+  ASSERT_TRUE(decode(hc, hb));
+  EXPECT_EQ(hb.seq, 9u);
+  EXPECT_EQ(hb.echo_state_time_ns, 77);
+  hc.pc_hold_ns = -1;
+  EXPECT_FALSE(decode(hc, hb));
+
+  MotionInstruction mi;
+  mi.seq = 3;
+  mi.move.type = MoveType::Joint;
+  mi.move.q_target_rad[2] = 1.25;
+  vigil_wire_MotionInstruction mc{};
+  encode(mi, mc);
+  MotionInstruction mb;
+  ASSERT_TRUE(decode(mc, mb));
+  EXPECT_EQ(mb.move.q_target_rad[2], 1.25);
+  mc.move.delay_s = std::nan("");
+  EXPECT_FALSE(decode(mc, mb));
+
+  Ack a{RequestKind::MonitorSpeed, 4, AckCode::RejectedManualMode, 10};
+  vigil_wire_Ack ac{};
+  encode(a, ac);
+  Ack ab;
+  ASSERT_TRUE(decode(ac, ab));
+  EXPECT_EQ(ab.code, AckCode::RejectedManualMode);
+  EXPECT_STREQ(to_string(ab.code), "rejected_manual_mode");
+  ac.code = 7;
+  EXPECT_FALSE(decode(ac, ab));
+}
+
+TEST(Codec, StopReasonNamesContainHeartbeat) {
+  EXPECT_NE(std::string(to_string(StopReason::HeartbeatLost)).find("heartbeat"), std::string::npos);
+  for (int k = 0; k <= 4; ++k) EXPECT_STRNE(to_string(static_cast<RequestKind>(k)), "invalid");
+}
