@@ -1,12 +1,27 @@
 // Forward kinematics against hand-computed DH poses, IK round trips, singular and unreachable
 // poses, Jacobian against finite differences, Tree FK against the DH chain.
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "vigil/kinematics/arm.hpp"
 #include "vigil/kinematics/tree.hpp"
+
+// Counts heap allocations (the real-time calls must make none). GCC 12 flags the malloc/free
+// pair of a replaced global operator new/delete as mismatched once inlined: a false positive.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+static std::atomic<long> g_allocations{0};
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace vigil::kinematics {
 namespace {
@@ -357,6 +372,35 @@ TEST(Tree, PrismaticAndFixedJoints) {
   q[0] = std::nan("");  // never propagates NaN: treated as 0
   t.forward(q, poses);
   EXPECT_TRUE(poses[3].matrix().allFinite());
+}
+
+TEST(ArmKinematics, NoHeapAllocationInRealTimeCalls) {
+  const ArmKinematics k = mounted_arm();
+  std::mt19937_64 rng(5);
+  std::vector<ArmJoints> qs;
+  for (int i = 0; i < 200; ++i) qs.push_back(random_q(rng, k));
+  Tree t = dh_tree(k);
+  LinkPoses poses;
+  const long before = g_allocations.load();
+  Scalar sink = 0;
+  for (const ArmJoints& q : qs) {
+    const Iso3 T = k.tool_pose(q);
+    const IkSolutions s = k.solve(T);
+    ArmJoints out{};
+    if (k.solve_nearest(T, q, out)) sink += out[0];
+    sink += static_cast<Scalar>(s.q.size()) + k.jacobian(q)(0, 0) + k.manipulability(q);
+    JointArray qa{};
+    std::copy(q.begin(), q.end(), qa.begin());
+    t.forward(qa, poses);
+    sink += poses[8](0, 3);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+  // The hook does count (so the zero above means something).
+  const long probe_before = g_allocations.load();
+  auto* p = new ArmJoints{};
+  delete p;
+  EXPECT_EQ(g_allocations.load() - probe_before, 1);
 }
 
 TEST(IkStatusNames, AllNamed) {
