@@ -1,1 +1,1 @@
-vigil_add_subdirectories(link watchdog planner check)
+vigil_add_subdirectories(link watchdog planner check scenario)

@@ -1,0 +1,85 @@
+// What the runner reads back from the two processes' JSON reports, and the verdict.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "vigil/scenario/scenario.hpp"
+
+namespace vigil::scenario {
+
+/// The fields of vigil-controller's --report the verdict needs (missing ones stay empty).
+struct ControllerReport {
+  bool present = false;
+  std::uint64_t cycles = 0;
+  double period_ms = 16.0;
+  bool virtual_time = false;
+  std::string final_mode;
+  std::string stop_reason;
+  std::optional<bool> program_completed;
+  std::optional<double> monitor_speed_min;
+  std::optional<std::uint64_t> contacts;
+  std::optional<double> min_true_clearance_mm;
+  std::string min_true_clearance_pair;
+  std::optional<std::uint64_t> degradations;
+  std::optional<std::uint64_t> heartbeats_received;
+  std::optional<std::uint64_t> overruns;
+  std::optional<std::uint64_t> heap_allocations_after_init;
+  std::optional<double> estop_time_s;   ///< first e-stop, when the report gives it
+  nlohmann::json raw;
+};
+
+/// The fields of vigil-watchdog's --report the verdict needs.
+struct WatchdogReport {
+  bool present = false;
+  std::optional<std::uint64_t> states_received;
+  std::optional<std::uint64_t> states_lost;
+  std::optional<std::uint64_t> warnings;
+  std::optional<std::uint64_t> speed_requests;
+  std::optional<std::uint64_t> estops;
+  std::optional<double> min_predicted_clearance_mm;
+  std::optional<double> query_us_p99;
+  std::optional<double> query_us_max;
+  std::optional<double> rtt_us_p99;
+  nlohmann::json raw;
+};
+
+/// Reads a report file; a missing file gives present = false, a malformed one an error.
+Result<ControllerReport, ScenarioErr> read_controller_report(const std::filesystem::path& file);
+Result<WatchdogReport, ScenarioErr> read_watchdog_report(const std::filesystem::path& file);
+ControllerReport parse_controller_report(const nlohmann::json& j);
+WatchdogReport parse_watchdog_report(const nlohmann::json& j);
+
+/// One process run of a scenario (with or without the watchdog).
+struct RunOutcome {
+  bool ran = false;               ///< processes started and the controller report was read
+  bool with_watchdog = true;
+  std::string failure;            ///< why the run itself failed (crash, timeout, missing report)
+  int controller_exit = 0;
+  int watchdog_exit = 0;
+  double wall_s = 0.0;
+  std::filesystem::path dir;      ///< where its files are
+  ControllerReport controller;
+  WatchdogReport watchdog;
+  std::filesystem::path plot;     ///< SVG, empty if none was written
+};
+
+enum class Verdict : std::uint8_t { Pass, Fail, Error };
+const char* to_string(Verdict v) noexcept;
+
+struct Judgement {
+  Verdict verdict = Verdict::Pass;
+  std::vector<std::string> reasons;   ///< every failed expectation, with its numbers
+  std::uint64_t false_stops = 0;      ///< stops + slow-downs in a run that was in no danger
+};
+
+/// Expectations (docs/scenarios.md): with the watchdog zero contacts; a dangerous scenario
+/// shows contacts without it; a safe one shows none, and with the watchdog no e-stop, no
+/// speed request, no slow-down and (for programs) completion.
+Judgement judge(const Scenario& s, const RunOutcome* with, const RunOutcome* without);
+
+}  // namespace vigil::scenario

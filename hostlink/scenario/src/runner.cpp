@@ -1,0 +1,348 @@
+// Scenario runs: process orchestration, faults, reports, plots.
+#include "vigil/scenario/runner.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "vigil/scenario/csv.hpp"
+#include "vigil/scenario/plot.hpp"
+#include "vigil/scenario/process.hpp"
+#include "vigil/scenario/template.hpp"
+
+namespace vigil::scenario {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+bool cancelled(const RunnerOptions& o) { return o.cancel != nullptr && o.cancel->load(); }
+
+void append_link_args(std::vector<std::string>& a, const LinkSettings& l) {
+  if (l.delay_ms > 0.0) a.insert(a.end(), {"--link-delay-ms", format_number(l.delay_ms)});
+  if (l.jitter_ms > 0.0) a.insert(a.end(), {"--link-jitter-ms", format_number(l.jitter_ms)});
+  if (l.loss > 0.0) a.insert(a.end(), {"--link-loss", format_number(l.loss)});
+  for (const auto& o : l.outages) a.insert(a.end(), {"--link-outage", o});
+  if (!l.timeline.empty()) a.insert(a.end(), {"--link-timeline", l.timeline.string()});
+  if (l.impaired()) a.insert(a.end(), {"--link-seed", std::to_string(l.seed)});
+}
+
+std::string read_file(const std::filesystem::path& p, bool& ok) {
+  std::ifstream in(p);
+  ok = static_cast<bool>(in);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void merge_watchdog(WatchdogReport& into, const WatchdogReport& w) {
+  if (!w.present) return;
+  if (!into.present) {
+    into = w;
+    return;
+  }
+  const auto add = [](std::optional<std::uint64_t>& a, const std::optional<std::uint64_t>& b) {
+    if (b) a = a.value_or(0) + *b;
+  };
+  add(into.warnings, w.warnings);
+  add(into.speed_requests, w.speed_requests);
+  add(into.estops, w.estops);
+  add(into.states_received, w.states_received);
+  add(into.states_lost, w.states_lost);
+  if (w.min_predicted_clearance_mm &&
+      (!into.min_predicted_clearance_mm || *w.min_predicted_clearance_mm < *into.min_predicted_clearance_mm))
+    into.min_predicted_clearance_mm = w.min_predicted_clearance_mm;
+  if (w.query_us_max && (!into.query_us_max || *w.query_us_max > *into.query_us_max)) into.query_us_max = w.query_us_max;
+}
+
+void log_line(const std::filesystem::path& log, const std::string& line) {
+  std::ofstream out(log, std::ios::app);
+  out << line << '\n';
+}
+
+}  // namespace
+
+std::filesystem::path default_bin_dir() {
+  if (const char* env = std::getenv("VIGIL_BIN_DIR"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) return self.parent_path();
+  return "build/bin";
+}
+
+int default_domain_base() {
+  if (const char* env = std::getenv("VIGIL_SCENARIO_DOMAIN"); env != nullptr && *env != '\0') return std::atoi(env);
+  return 100 + static_cast<int>(::getpid() % 60);
+}
+
+Result<std::filesystem::path, ScenarioErr> instantiate_input(const Scenario& s, const std::filesystem::path& dir) {
+  if (s.input == InputKind::Default) return std::filesystem::path{};
+  bool ok = false;
+  const std::string text = read_file(s.input_template, ok);
+  if (!ok) return ScenarioErr{ScenarioError::FileNotFound, s.input_template.string() + ": cannot read"};
+  auto rendered = render_template(text, s.vars, s.input_template.string());
+  if (!rendered) return rendered.error();
+  std::string ext = s.input_template.extension().string();
+  if (ext == ".tmpl" || ext == ".in") ext = s.input_template.stem().extension().string();
+  const auto out = dir / ((s.input == InputKind::Program ? "program" : "pendant") + ext);
+  auto w = write_text_file(out, *rendered);
+  if (!w) return w.error();
+  return out;
+}
+
+std::vector<std::string> controller_command(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir,
+                                            const std::filesystem::path& input, bool with_watchdog, int domain) {
+  std::vector<std::string> a{(o.bin_dir / "vigil-controller").string()};
+  if (!s.cell_dir.empty()) a.insert(a.end(), {"--cell", s.cell_dir.string()});
+  if (!s.params_file.empty()) a.insert(a.end(), {"--params", s.params_file.string()});
+  if (s.input == InputKind::Program) a.insert(a.end(), {"--program", input.string()});
+  if (s.input == InputKind::Pendant) a.insert(a.end(), {"--pendant", input.string()});
+  a.insert(a.end(), {"--duration", format_number(s.duration_s), "--report", (dir / "controller.json").string(),
+                     "--trace", (dir / "trace.csv").string()});
+  if (with_watchdog) {
+    a.insert(a.end(), {"--domain", std::to_string(domain)});
+    if (s.link.side != LinkSide::Watchdog) append_link_args(a, s.link);
+  } else if (o.baseline_virtual_time) {
+    a.push_back("--virtual-time");  // no network, no heartbeat script: supervision off
+  } else {
+    a.push_back("--no-heartbeat");
+  }
+  a.insert(a.end(), s.controller_args.begin(), s.controller_args.end());
+  return a;
+}
+
+std::vector<std::string> watchdog_command(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir,
+                                          int domain, double duration_s, const std::string& report_name) {
+  std::vector<std::string> a{(o.bin_dir / "vigil-watchdog").string()};
+  if (!s.cell_dir.empty()) a.insert(a.end(), {"--cell", s.cell_dir.string()});
+  if (!s.params_file.empty()) a.insert(a.end(), {"--params", s.params_file.string()});
+  a.insert(a.end(), {"--domain", std::to_string(domain), "--duration", format_number(duration_s), "--report",
+                     (dir / (report_name + ".json")).string(), "--trace", (dir / (report_name + "-trace.csv")).string()});
+  if (s.link.side != LinkSide::Controller) append_link_args(a, s.link);
+  a.insert(a.end(), s.watchdog_args.begin(), s.watchdog_args.end());
+  return a;
+}
+
+RunOutcome run_without_watchdog(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir) {
+  RunOutcome r;
+  r.with_watchdog = false;
+  r.dir = dir;
+  const auto t0 = Clock::now();
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  std::filesystem::create_directories(dir, ec);
+  auto input = instantiate_input(s, dir);
+  if (!input) {
+    r.failure = input.error().message;
+    return r;
+  }
+  const auto cmd = controller_command(s, o, dir, *input, false, 0);
+  log_line(dir / "commands.txt", command_line(cmd));
+  auto p = Process::spawn(cmd, dir / "controller.log");
+  if (!p) {
+    r.failure = p.error().message;
+    return r;
+  }
+  const double limit = (o.baseline_virtual_time ? s.duration_s * 0.5 + 30.0 : s.duration_s) + o.slack_s;
+  while (!p->wait_for(0.05)) {
+    if (cancelled(o) || seconds_since(t0) > limit) break;
+  }
+  if (p->running()) {
+    p->kill_and_reap();
+    r.failure = cancelled(o) ? "cancelled" : "controller did not finish within " + format_number(limit) + " s (killed)";
+  }
+  r.controller_exit = p->exit_code();
+  r.wall_s = seconds_since(t0);
+  auto rep = read_controller_report(dir / "controller.json");
+  if (!rep) {
+    r.failure = rep.error().message;
+    return r;
+  }
+  r.controller = *rep;
+  if (r.failure.empty() && r.controller_exit != 0)
+    r.failure = "controller exited with " + std::to_string(r.controller_exit) + " (see " + (dir / "controller.log").string() + ")";
+  if (r.failure.empty() && !r.controller.present) r.failure = "controller wrote no report";
+  r.ran = r.failure.empty();
+  return r;
+}
+
+RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir, int domain) {
+  RunOutcome r;
+  r.with_watchdog = true;
+  r.dir = dir;
+  const auto t0 = Clock::now();
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  std::filesystem::create_directories(dir, ec);
+  auto input = instantiate_input(s, dir);
+  if (!input) {
+    r.failure = input.error().message;
+    return r;
+  }
+  // The watchdog outlives the controller (grace) so that the end of the run is not a heartbeat loss.
+  const double wd_duration = s.duration_s + o.watchdog_grace_s + 2.0;
+  int wd_index = 1;
+  const auto wd_name = [&] { return wd_index == 1 ? std::string("watchdog") : "watchdog-" + std::to_string(wd_index); };
+  const auto wcmd = watchdog_command(s, o, dir, domain, wd_duration, wd_name());
+  log_line(dir / "commands.txt", command_line(wcmd));
+  auto wd = Process::spawn(wcmd, dir / "watchdog.log");
+  if (!wd) {
+    r.failure = wd.error().message;
+    return r;
+  }
+  std::vector<Process> old_watchdogs;
+  const auto ccmd = controller_command(s, o, dir, *input, true, domain);
+  log_line(dir / "commands.txt", command_line(ccmd));
+  auto ctl = Process::spawn(ccmd, dir / "controller.log");
+  if (!ctl) {
+    r.failure = ctl.error().message;
+    return r;  // wd is killed by its destructor
+  }
+  const auto c0 = Clock::now();
+  std::size_t next_fault = 0;
+  const double limit = s.duration_s + o.slack_s;
+  std::string events;
+  while (ctl->running()) {
+    const double t = seconds_since(c0);
+    while (next_fault < s.faults.size() && s.faults[next_fault].at_s <= t) {
+      const Fault& f = s.faults[next_fault++];
+      switch (f.kind) {
+        case FaultKind::Kill: wd->signal(SIGKILL); break;
+        case FaultKind::Stop: wd->signal(SIGSTOP); break;
+        case FaultKind::Cont: wd->signal(SIGCONT); break;
+        case FaultKind::Restart: {
+          old_watchdogs.push_back(std::move(*wd));
+          old_watchdogs.back().kill_and_reap();
+          ++wd_index;
+          const auto rcmd = watchdog_command(s, o, dir, domain, wd_duration - f.at_s, wd_name());
+          log_line(dir / "commands.txt", command_line(rcmd));
+          auto nw = Process::spawn(rcmd, dir / "watchdog.log");
+          if (nw) *wd = std::move(*nw);
+          break;
+        }
+      }
+      log_line(dir / "faults.txt", format_number(t) + " " + to_string(f.kind));
+    }
+    if (cancelled(o)) {
+      r.failure = "cancelled";
+      break;
+    }
+    if (t > limit) {
+      r.failure = "controller did not finish within " + format_number(limit) + " s (killed)";
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (ctl->running()) ctl->kill_and_reap();
+  r.controller_exit = ctl->exit_code();
+  // Let the watchdog end on its own terms (SIGINT: clean shutdown, report written).
+  wd->signal(SIGCONT);
+  wd->signal(SIGINT);
+  if (!wd->wait_for(o.watchdog_grace_s + 2.0)) {
+    wd->kill_and_reap();
+    if (r.failure.empty()) r.failure = "watchdog did not exit after SIGINT (killed)";
+  }
+  r.watchdog_exit = wd->exit_code();
+  r.wall_s = seconds_since(t0);
+
+  auto rep = read_controller_report(dir / "controller.json");
+  if (!rep) {
+    if (r.failure.empty()) r.failure = rep.error().message;
+  } else {
+    r.controller = *rep;
+  }
+  for (int i = 1; i <= wd_index; ++i) {
+    const auto name = i == 1 ? std::string("watchdog") : "watchdog-" + std::to_string(i);
+    auto w = read_watchdog_report(dir / (name + ".json"));
+    if (w) merge_watchdog(r.watchdog, *w);
+    else if (r.failure.empty()) r.failure = w.error().message;
+  }
+  const bool killed_on_purpose = !s.faults.empty();
+  if (r.failure.empty() && r.controller_exit != 0)
+    r.failure = "controller exited with " + std::to_string(r.controller_exit) + " (see " + (dir / "controller.log").string() + ")";
+  if (r.failure.empty() && !killed_on_purpose && r.watchdog_exit != 0 && r.watchdog_exit != 128 + SIGINT)
+    r.failure = "watchdog exited with " + std::to_string(r.watchdog_exit) + " (see " + (dir / "watchdog.log").string() + ")";
+  if (r.failure.empty() && !r.controller.present) r.failure = "controller wrote no report";
+  if (r.failure.empty() && !r.watchdog.present && !killed_on_purpose) r.failure = "watchdog wrote no report";
+  r.ran = r.failure.empty();
+  return r;
+}
+
+std::filesystem::path write_plot(const Scenario& s, RunOutcome& run, const std::string& verdict) {
+  std::error_code ec;
+  const auto trace = run.dir / "trace.csv";
+  if (!std::filesystem::is_regular_file(trace, ec)) return {};
+  auto ct = read_csv(trace);
+  if (!ct) {
+    log_line(run.dir / "plot-error.txt", ct.error().message);
+    return {};
+  }
+  Result<CsvTable, ScenarioErr> wt = ScenarioErr{ScenarioError::FileNotFound, ""};
+  if (run.with_watchdog && std::filesystem::is_regular_file(run.dir / "watchdog-trace.csv", ec))
+    wt = read_csv(run.dir / "watchdog-trace.csv");
+  auto data = plot_data_from_traces(*ct, wt ? &*wt : nullptr);
+  if (!data) {
+    log_line(run.dir / "plot-error.txt", data.error().message);
+    return {};
+  }
+  data->title = s.name + (run.with_watchdog ? "  (with watchdog)" : "  (without watchdog)") + "  " + verdict;
+  std::ostringstream sub;
+  sub << (s.input == InputKind::Pendant ? "pendant " : "program ") << s.speed_label << " " << format_number(s.speed_pct)
+      << " %, link " << s.link_label;
+  if (run.controller.contacts) sub << ", contacts " << *run.controller.contacts;
+  if (run.controller.min_true_clearance_mm)
+    sub << ", min true clearance " << format_number(std::round(*run.controller.min_true_clearance_mm * 10) / 10) << " mm";
+  if (!run.controller.min_true_clearance_pair.empty()) sub << " (" << run.controller.min_true_clearance_pair << ")";
+  if (run.with_watchdog && run.watchdog.estops) sub << ", e-stops " << *run.watchdog.estops;
+  data->subtitle = sub.str();
+  if (run.with_watchdog)
+    for (const auto& f : s.faults) data->events.emplace_back(f.at_s, std::string("watchdog ") + to_string(f.kind));
+  const auto out = run.dir / "plot.svg";
+  if (!write_text_file(out, render_svg(*data))) return {};
+  run.plot = out;
+  return out;
+}
+
+std::vector<ScenarioResult> run_battery(const std::vector<Scenario>& scenarios, const RunnerOptions& o,
+                                        const BatteryOptions& b) {
+  std::vector<ScenarioResult> results;
+  std::map<std::string, RunOutcome> baselines;
+  int run_index = 0;
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    if (cancelled(o)) break;
+    const Scenario& s = scenarios[i];
+    ScenarioResult res;
+    res.scenario = s;
+    const auto dir = o.out_dir / s.name;
+    if (b.without_watchdog) {
+      const std::string key = s.baseline_key() + "|" + format_number(s.speed_pct);
+      auto it = baselines.find(key);
+      if (it == baselines.end()) {
+        RunOutcome base = run_without_watchdog(s, o, dir / "without");
+        write_plot(s, base, base.ran ? (base.controller.contacts.value_or(0) > 0 ? "CONTACT" : "no contact") : "ERROR");
+        it = baselines.emplace(key, std::move(base)).first;
+      }
+      res.without = it->second;
+      res.has_without = true;
+    }
+    if (b.with_watchdog && !cancelled(o)) {
+      const int domain = o.domain_base + (run_index++ % std::max(1, o.domain_count));
+      res.with = run_with_watchdog(s, o, dir / "with", domain);
+      res.has_with = true;
+    }
+    res.judgement = judge(s, res.has_with ? &res.with : nullptr, res.has_without ? &res.without : nullptr);
+    if (res.has_with) write_plot(s, res.with, to_string(res.judgement.verdict));
+    if (b.on_result) b.on_result(res, i, scenarios.size());
+    results.push_back(std::move(res));
+  }
+  return results;
+}
+
+}  // namespace vigil::scenario

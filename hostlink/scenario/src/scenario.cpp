@@ -1,0 +1,440 @@
+// Scenario files (docs/formats/scenario.md): strict YAML reading and matrix expansion.
+#include "vigil/scenario/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+namespace vigil::scenario {
+
+const char* to_string(ScenarioError e) noexcept {
+  switch (e) {
+    case ScenarioError::FileNotFound: return "file not found";
+    case ScenarioError::Parse: return "YAML syntax error";
+    case ScenarioError::Field: return "invalid field";
+    case ScenarioError::Template: return "template error";
+    case ScenarioError::NotFound: return "no such scenario";
+    case ScenarioError::Io: return "I/O error";
+  }
+  return "unknown";
+}
+
+const char* to_string(LinkSide s) noexcept {
+  switch (s) {
+    case LinkSide::Watchdog: return "watchdog";
+    case LinkSide::Controller: return "controller";
+    case LinkSide::Both: return "both";
+  }
+  return "unknown";
+}
+
+const char* to_string(FaultKind k) noexcept {
+  switch (k) {
+    case FaultKind::Kill: return "kill";
+    case FaultKind::Stop: return "stop";
+    case FaultKind::Cont: return "cont";
+    case FaultKind::Restart: return "restart";
+  }
+  return "unknown";
+}
+
+bool LinkSettings::impaired() const noexcept {
+  return delay_ms > 0.0 || jitter_ms > 0.0 || loss > 0.0 || !outages.empty() || !timeline.empty();
+}
+
+std::string Scenario::baseline_key() const {
+  std::ostringstream k;
+  k << file.string() << '|' << input_template.string() << '|' << params_file.string() << '|'
+    << cell_dir.string() << '|' << duration_s << '|';
+  for (const auto& [n, v] : vars) k << n << '=' << v << ';';
+  for (const auto& a : controller_args) k << a << ' ';
+  return k.str();
+}
+
+const std::map<std::string, LinkSettings>& builtin_link_profiles() {
+  static const std::map<std::string, LinkSettings> profiles = [] {
+    std::map<std::string, LinkSettings> m;
+    m["clean"] = LinkSettings{};
+    LinkSettings d50;
+    d50.delay_ms = 50.0;
+    m["delay50"] = d50;
+    LinkSettings d100;
+    d100.delay_ms = 100.0;
+    m["delay100"] = d100;
+    LinkSettings jl;
+    jl.delay_ms = 10.0;
+    jl.jitter_ms = 20.0;
+    jl.loss = 0.05;
+    m["jitter_loss"] = jl;
+    return m;
+  }();
+  return profiles;
+}
+
+namespace {
+
+using Err = ScenarioErr;
+
+std::string where(const std::filesystem::path& file, const YAML::Node& n) {
+  const auto m = n.Mark();
+  return file.string() + ":" + (m.line >= 0 ? std::to_string(m.line + 1) : std::string("?"));
+}
+
+struct Reader {
+  std::filesystem::path file;
+  std::string error;
+
+  bool fail(const YAML::Node& n, const std::string& why) {
+    if (error.empty()) error = where(file, n) + ": " + why;
+    return false;
+  }
+
+  bool check_keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& what) {
+    if (!map.IsMap()) return fail(map, what + " must be a mapping");
+    for (const auto& kv : map) {
+      const std::string key = kv.first.as<std::string>();
+      if (allowed.count(key) == 0) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        return fail(kv.first, "unknown key '" + key + "' in " + what + " (known: " + list + ")");
+      }
+    }
+    return true;
+  }
+
+  bool number(const YAML::Node& n, const std::string& key, double lo, double hi, double& out) {
+    if (!n.IsScalar()) return fail(n, "'" + key + "' must be a number");
+    try {
+      out = n.as<double>();
+    } catch (const YAML::Exception&) {
+      return fail(n, "'" + key + "' must be a number, got '" + n.Scalar() + "'");
+    }
+    if (!std::isfinite(out) || out < lo || out > hi) {
+      std::ostringstream s;
+      s << "'" << key << "' = " << n.Scalar() << " is out of range [" << lo << ", " << hi << "]";
+      return fail(n, s.str());
+    }
+    return true;
+  }
+
+  bool text(const YAML::Node& n, const std::string& key, std::string& out) {
+    if (!n.IsScalar()) return fail(n, "'" + key + "' must be a string");
+    out = n.Scalar();
+    return true;
+  }
+
+  bool boolean(const YAML::Node& n, const std::string& key, bool& out) {
+    if (!n.IsScalar()) return fail(n, "'" + key + "' must be true or false");
+    try {
+      out = n.as<bool>();
+    } catch (const YAML::Exception&) {
+      return fail(n, "'" + key + "' must be true or false, got '" + n.Scalar() + "'");
+    }
+    return true;
+  }
+
+  bool strings(const YAML::Node& n, const std::string& key, std::vector<std::string>& out) {
+    if (!n.IsSequence()) return fail(n, "'" + key + "' must be a list of strings");
+    for (const auto& e : n) {
+      if (!e.IsScalar()) return fail(e, "'" + key + "' must be a list of strings");
+      out.push_back(e.Scalar());
+    }
+    return true;
+  }
+
+  std::filesystem::path relative(const std::string& p) const {
+    const std::filesystem::path path(p);
+    return path.is_absolute() ? path : (file.parent_path() / path).lexically_normal();
+  }
+
+  bool existing(const YAML::Node& n, const std::string& key, std::filesystem::path& out) {
+    std::string s;
+    if (!text(n, key, s)) return false;
+    out = relative(s);
+    std::error_code ec;
+    if (!std::filesystem::exists(out, ec)) return fail(n, "'" + key + "': " + out.string() + " does not exist");
+    return true;
+  }
+
+  bool link(const YAML::Node& n, LinkSettings& out, std::string& label) {
+    if (n.IsScalar()) {
+      const auto& profiles = builtin_link_profiles();
+      const auto it = profiles.find(n.Scalar());
+      if (it == profiles.end()) {
+        std::string list;
+        for (const auto& [k, v] : profiles) list += (list.empty() ? "" : ", ") + k;
+        return fail(n, "unknown link profile '" + n.Scalar() + "' (known: " + list + ")");
+      }
+      out = it->second;
+      label = it->first;
+      return true;
+    }
+    if (!check_keys(n, {"name", "profile", "delay_ms", "jitter_ms", "loss", "outages", "timeline", "seed", "side"},
+                    "link"))
+      return false;
+    if (n["profile"]) {
+      std::string l;
+      if (!link(n["profile"], out, l)) return false;
+      label = l;
+    }
+    if (n["name"] && !text(n["name"], "name", label)) return false;
+    if (n["delay_ms"] && !number(n["delay_ms"], "delay_ms", 0.0, 10000.0, out.delay_ms)) return false;
+    if (n["jitter_ms"] && !number(n["jitter_ms"], "jitter_ms", 0.0, 10000.0, out.jitter_ms)) return false;
+    if (n["loss"] && !number(n["loss"], "loss", 0.0, 1.0, out.loss)) return false;
+    if (n["outages"]) {
+      out.outages.clear();
+      if (!strings(n["outages"], "outages", out.outages)) return false;
+      for (std::size_t i = 0; i < out.outages.size(); ++i) {
+        const std::string& o = out.outages[i];
+        const auto colon = o.find(':');
+        char* end = nullptr;
+        const double a = colon == std::string::npos ? -1 : std::strtod(o.c_str(), &end);
+        const double b = colon == std::string::npos ? -1 : std::strtod(o.c_str() + colon + 1, &end);
+        if (colon == std::string::npos || !(a >= 0.0) || !(b > 0.0) || *end != '\0')
+          return fail(n["outages"][i], "outage '" + o + "' must be START_S:DURATION_S");
+      }
+    }
+    if (n["timeline"] && !existing(n["timeline"], "timeline", out.timeline)) return false;
+    if (n["seed"]) {
+      double s = 0;
+      if (!number(n["seed"], "seed", 0.0, 4294967295.0, s)) return false;
+      out.seed = static_cast<std::uint64_t>(s);
+    }
+    if (n["side"]) {
+      std::string s;
+      if (!text(n["side"], "side", s)) return false;
+      if (s == "watchdog") out.side = LinkSide::Watchdog;
+      else if (s == "controller") out.side = LinkSide::Controller;
+      else if (s == "both") out.side = LinkSide::Both;
+      else return fail(n["side"], "'side' must be watchdog, controller or both");
+    }
+    if (label.empty()) label = "custom";
+    return true;
+  }
+
+  bool faults(const YAML::Node& n, std::vector<Fault>& out) {
+    if (!n.IsSequence()) return fail(n, "'faults' must be a list");
+    for (const auto& f : n) {
+      if (!check_keys(f, {"at_s", "kind"}, "fault")) return false;
+      if (!f["at_s"] || !f["kind"]) return fail(f, "a fault needs 'at_s' and 'kind'");
+      Fault fault;
+      if (!number(f["at_s"], "at_s", 0.0, 3600.0, fault.at_s)) return false;
+      std::string k;
+      if (!text(f["kind"], "kind", k)) return false;
+      if (k == "kill" || k == "SIGKILL") fault.kind = FaultKind::Kill;
+      else if (k == "stop" || k == "SIGSTOP") fault.kind = FaultKind::Stop;
+      else if (k == "cont" || k == "SIGCONT") fault.kind = FaultKind::Cont;
+      else if (k == "restart") fault.kind = FaultKind::Restart;
+      else return fail(f["kind"], "fault kind must be kill, stop, cont or restart, got '" + k + "'");
+      out.push_back(fault);
+    }
+    std::stable_sort(out.begin(), out.end(), [](const Fault& a, const Fault& b) { return a.at_s < b.at_s; });
+    return true;
+  }
+
+  bool load(const YAML::Node& root, std::vector<Scenario>& out) {
+    if (!check_keys(root,
+                    {"name", "description", "cell", "params", "program", "pendant", "vars", "speed", "speeds",
+                     "link", "links", "faults", "duration_s", "expect", "controller_args", "watchdog_args"},
+                    "scenario"))
+      return false;
+    Scenario base;
+    base.file = file;
+    base.name = file.stem().string();
+    if (root["name"] && !text(root["name"], "name", base.name)) return false;
+    for (char c : base.name)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_'))
+        return fail(root["name"] ? root["name"] : root, "name '" + base.name + "' may only hold letters, digits, - and _");
+    base.base_name = base.name;
+    if (root["description"] && !text(root["description"], "description", base.description)) return false;
+    if (root["cell"]) {
+      std::string c;
+      if (!text(root["cell"], "cell", c)) return false;
+      if (c != "reference" && !existing(root["cell"], "cell", base.cell_dir)) return false;
+    }
+    if (root["params"] && !existing(root["params"], "params", base.params_file)) return false;
+    if (root["program"] && root["pendant"]) return fail(root["pendant"], "give either 'program' or 'pendant', not both");
+    if (root["program"]) {
+      base.input = InputKind::Program;
+      if (!existing(root["program"], "program", base.input_template)) return false;
+    }
+    if (root["pendant"]) {
+      base.input = InputKind::Pendant;
+      if (!existing(root["pendant"], "pendant", base.input_template)) return false;
+    }
+    if (root["vars"]) {
+      if (!root["vars"].IsMap()) return fail(root["vars"], "'vars' must be a mapping of names to numbers");
+      for (const auto& kv : root["vars"]) {
+        const std::string k = kv.first.as<std::string>();
+        double v = 0.0;
+        if (!number(kv.second, k, -1e9, 1e9, v)) return false;
+        base.vars[k] = v;
+      }
+    }
+    if (root["speed"] && root["speeds"]) return fail(root["speeds"], "give either 'speed' or 'speeds', not both");
+    if (root["speed"] && !number(root["speed"], "speed", 0.1, 100.0, base.speed_pct)) return false;
+    if (root["link"] && root["links"]) return fail(root["links"], "give either 'link' or 'links', not both");
+    if (root["link"] && !link(root["link"], base.link, base.link_label)) return false;
+    if (root["faults"] && !faults(root["faults"], base.faults)) return false;
+    if (root["duration_s"] && !number(root["duration_s"], "duration_s", 0.5, 120.0, base.duration_s)) return false;
+    if (!root["expect"]) return fail(root, "missing 'expect' (with at least 'danger: true|false')");
+    {
+      const YAML::Node e = root["expect"];
+      if (!check_keys(e, {"danger", "program_completed"}, "expect")) return false;
+      if (!e["danger"]) return fail(e, "'expect' needs 'danger: true|false'");
+      if (!boolean(e["danger"], "danger", base.danger)) return false;
+      base.expect_program_completed = !base.danger && base.input != InputKind::Pendant;
+      if (e["program_completed"] && !boolean(e["program_completed"], "program_completed", base.expect_program_completed))
+        return false;
+    }
+    if (root["controller_args"] && !strings(root["controller_args"], "controller_args", base.controller_args)) return false;
+    if (root["watchdog_args"] && !strings(root["watchdog_args"], "watchdog_args", base.watchdog_args)) return false;
+
+    // Matrix axes.
+    std::vector<std::pair<std::string, double>> speeds;
+    if (root["speeds"]) {
+      const YAML::Node s = root["speeds"];
+      if (!s.IsMap() || s.size() == 0) return fail(s, "'speeds' must map labels to percentages, e.g. {slow: 10, full: 100}");
+      for (const auto& kv : s) {
+        double v = 0.0;
+        const std::string label = kv.first.as<std::string>();
+        if (!number(kv.second, label, 0.1, 100.0, v)) return false;
+        speeds.emplace_back(label, v);
+      }
+    } else {
+      speeds.emplace_back("", base.speed_pct);
+    }
+    std::vector<std::pair<std::string, LinkSettings>> links;
+    if (root["links"]) {
+      const YAML::Node l = root["links"];
+      if (!l.IsSequence() || l.size() == 0) return fail(l, "'links' must be a non-empty list of profiles");
+      for (const auto& e : l) {
+        LinkSettings ls;
+        std::string label;
+        if (!link(e, ls, label)) return false;
+        links.emplace_back(label, ls);
+      }
+    } else {
+      links.emplace_back("", base.link);
+    }
+    std::set<std::string> names;
+    for (const auto& [sl, sv] : speeds) {
+      for (const auto& [ll, lv] : links) {
+        Scenario s = base;
+        s.speed_pct = sv;
+        if (!sl.empty()) {
+          s.speed_label = sl;
+          s.name += "." + sl;
+        }
+        s.link = lv;
+        if (!ll.empty()) {
+          s.link_label = ll;
+          s.name += "." + ll;
+        }
+        s.vars["speed_pct"] = s.speed_pct;
+        if (!names.insert(s.name).second) return fail(root, "matrix gives the name '" + s.name + "' twice");
+        out.push_back(std::move(s));
+      }
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+Result<std::vector<Scenario>, ScenarioErr> load_scenario_file(const std::filesystem::path& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    return Err{ScenarioError::FileNotFound, file.string() + ": no such scenario file"};
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    return Err{ScenarioError::Parse, file.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
+  }
+  Reader r{std::filesystem::absolute(file).lexically_normal(), {}};
+  std::vector<Scenario> out;
+  bool ok = false;
+  try {
+    ok = r.load(root, out);
+  } catch (const YAML::Exception& e) {
+    return Err{ScenarioError::Field, file.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
+  }
+  if (!ok) return Err{ScenarioError::Field, r.error};
+  return out;
+}
+
+Result<std::vector<Scenario>, ScenarioErr> load_battery(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    return Err{ScenarioError::FileNotFound, dir.string() + ": no such scenario folder"};
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::vector<Scenario> all;
+  std::set<std::string> names;
+  for (const auto& f : files) {
+    auto r = load_scenario_file(f);
+    if (!r) return r.error();
+    for (auto& s : *r) {
+      if (!names.insert(s.name).second)
+        return Err{ScenarioError::Field, f.string() + ": scenario name '" + s.name + "' is used by another file"};
+      all.push_back(std::move(s));
+    }
+  }
+  if (all.empty()) return Err{ScenarioError::NotFound, dir.string() + ": no *.yaml scenario files"};
+  return all;
+}
+
+Result<std::vector<Scenario>, ScenarioErr> resolve(const std::string& name_or_file, const std::filesystem::path& dir) {
+  std::error_code ec;
+  const std::filesystem::path p(name_or_file);
+  if (std::filesystem::is_regular_file(p, ec)) return load_scenario_file(p);
+  if (std::filesystem::is_regular_file(dir / (name_or_file + ".yaml"), ec))
+    return load_scenario_file(dir / (name_or_file + ".yaml"));
+  auto all = load_battery(dir);
+  if (!all) return all.error();
+  std::vector<Scenario> hits;
+  for (auto& s : *all)
+    if (s.name == name_or_file || s.base_name == name_or_file || glob_match(name_or_file, s.name)) hits.push_back(s);
+  if (hits.empty())
+    return Err{ScenarioError::NotFound, "'" + name_or_file + "' is neither a file nor a scenario of " + dir.string() +
+                                            " (./vigil-scenario list shows them)"};
+  return hits;
+}
+
+bool glob_match(const std::string& pattern, const std::string& text) noexcept {
+  std::size_t p = 0, t = 0, star = std::string::npos, mark = 0;
+  while (t < text.size()) {
+    if (p < pattern.size() && (pattern[p] == '?' || pattern[p] == text[t])) {
+      ++p;
+      ++t;
+    } else if (p < pattern.size() && pattern[p] == '*') {
+      star = p++;
+      mark = t;
+    } else if (star != std::string::npos) {
+      p = star + 1;
+      t = ++mark;
+    } else {
+      return false;
+    }
+  }
+  while (p < pattern.size() && pattern[p] == '*') ++p;
+  return p == pattern.size();
+}
+
+std::filesystem::path default_battery_dir() {
+  if (const char* env = std::getenv("VIGIL_SCENARIO_DIR"); env != nullptr && *env != '\0') return env;
+#ifdef VIGIL_SOURCE_DIR
+  return std::filesystem::path(VIGIL_SOURCE_DIR) / "common/cell/reference/scenarios";
+#else
+  return "common/cell/reference/scenarios";
+#endif
+}
+
+}  // namespace vigil::scenario

@@ -1,0 +1,182 @@
+// Battery summary: JSON (docs/reports/scenario-summary.md) and a markdown table.
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "vigil/scenario/runner.hpp"
+#include "vigil/scenario/template.hpp"
+
+namespace vigil::scenario {
+namespace {
+
+using json = nlohmann::json;
+
+template <typename T>
+json opt(const std::optional<T>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+
+json round1(const std::optional<double>& v) {
+  return v ? json(std::round(*v * 10.0) / 10.0) : json(nullptr);
+}
+
+std::string cell(const std::optional<std::uint64_t>& v) { return v ? std::to_string(*v) : "–"; }
+std::string cell(const std::optional<double>& v) {
+  if (!v) return "–";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", *v);
+  return b;
+}
+
+json run_json(const RunOutcome& r) {
+  json j;
+  j["ran"] = r.ran;
+  if (!r.failure.empty()) j["failure"] = r.failure;
+  j["dir"] = r.dir.string();
+  j["wall_s"] = std::round(r.wall_s * 100.0) / 100.0;
+  j["contacts"] = opt(r.controller.contacts);
+  j["min_true_clearance_mm"] = round1(r.controller.min_true_clearance_mm);
+  j["min_true_clearance_pair"] = r.controller.min_true_clearance_pair;
+  j["program_completed"] = opt(r.controller.program_completed);
+  j["stop_reason"] = r.controller.stop_reason;
+  j["monitor_speed_min"] = opt(r.controller.monitor_speed_min);
+  j["controller_cycles"] = r.controller.cycles;
+  j["duration_s"] = std::round(static_cast<double>(r.controller.cycles) * r.controller.period_ms / 10.0) / 100.0;
+  if (r.with_watchdog) {
+    j["degradations"] = opt(r.controller.degradations);
+    j["estops"] = opt(r.watchdog.estops);
+    j["speed_requests"] = opt(r.watchdog.speed_requests);
+    j["warnings"] = opt(r.watchdog.warnings);
+    j["min_predicted_clearance_mm"] = round1(r.watchdog.min_predicted_clearance_mm);
+    j["query_us_p99"] = opt(r.watchdog.query_us_p99);
+    j["query_us_max"] = opt(r.watchdog.query_us_max);
+    j["rtt_us_p99"] = opt(r.watchdog.rtt_us_p99);
+  }
+  if (!r.plot.empty()) j["plot"] = r.plot.string();
+  return j;
+}
+
+}  // namespace
+
+json summary_json(const std::vector<ScenarioResult>& results, double wall_s, const std::string& command) {
+  json j;
+  std::uint64_t contacts_with = 0, false_stops = 0, dangerous = 0, with_contacts_without = 0;
+  std::size_t pass = 0, fail = 0, error = 0;
+  json rows = json::array();
+  for (const auto& r : results) {
+    const Scenario& s = r.scenario;
+    if (s.danger) ++dangerous;
+    if (r.has_with) contacts_with += r.with.controller.contacts.value_or(0);
+    if (r.has_without && r.without.controller.contacts.value_or(0) > 0) ++with_contacts_without;
+    false_stops += r.judgement.false_stops;
+    switch (r.judgement.verdict) {
+      case Verdict::Pass: ++pass; break;
+      case Verdict::Fail: ++fail; break;
+      case Verdict::Error: ++error; break;
+    }
+    json row;
+    row["name"] = s.name;
+    row["base"] = s.base_name;
+    row["file"] = s.file.string();
+    row["input"] = s.input == InputKind::Pendant ? "pendant" : s.input == InputKind::Program ? "program" : "default";
+    row["danger"] = s.danger;
+    row["speed"] = s.speed_label;
+    row["speed_pct"] = s.speed_pct;
+    row["link"] = s.link_label;
+    row["link_delay_ms"] = s.link.delay_ms;
+    row["link_jitter_ms"] = s.link.jitter_ms;
+    row["link_loss"] = s.link.loss;
+    json faults = json::array();
+    for (const auto& f : s.faults) faults.push_back({{"kind", to_string(f.kind)}, {"at_s", f.at_s}});
+    row["faults"] = faults;
+    row["duration_s"] = s.duration_s;
+    row["contacts_with_watchdog"] = r.has_with ? opt(r.with.controller.contacts) : json(nullptr);
+    row["contacts_without_watchdog"] = r.has_without ? opt(r.without.controller.contacts) : json(nullptr);
+    row["min_true_clearance_mm_with"] = r.has_with ? round1(r.with.controller.min_true_clearance_mm) : json(nullptr);
+    row["min_true_clearance_mm_without"] =
+        r.has_without ? round1(r.without.controller.min_true_clearance_mm) : json(nullptr);
+    row["estops"] = r.has_with ? opt(r.with.watchdog.estops) : json(nullptr);
+    row["speed_requests"] = r.has_with ? opt(r.with.watchdog.speed_requests) : json(nullptr);
+    row["warnings"] = r.has_with ? opt(r.with.watchdog.warnings) : json(nullptr);
+    row["false_stops"] = r.judgement.false_stops;
+    row["verdict"] = to_string(r.judgement.verdict);
+    row["reasons"] = r.judgement.reasons;
+    if (r.has_with) row["with_watchdog"] = run_json(r.with);
+    if (r.has_without) row["without_watchdog"] = run_json(r.without);
+    rows.push_back(row);
+  }
+  j["scenarios"] = results.size();
+  j["dangerous_scenarios"] = dangerous;
+  j["contacts_with_watchdog"] = contacts_with;
+  j["scenarios_with_contacts_without_watchdog"] = with_contacts_without;
+  j["false_stops"] = false_stops;
+  j["passed"] = pass;
+  j["failed"] = fail;
+  j["errors"] = error;
+  j["wall_time_s"] = std::round(wall_s * 10.0) / 10.0;
+  j["command"] = command;
+  j["rows"] = rows;
+  return j;
+}
+
+std::string summary_markdown(const std::vector<ScenarioResult>& results, double wall_s, const std::string& command) {
+  const json j = summary_json(results, wall_s, command);
+  std::ostringstream o;
+  o << "# Scenario battery summary\n\n"
+    << "Command: `" << command << "` (wall time " << format_number(std::round(wall_s)) << " s)\n\n"
+    << "| | |\n|---|---|\n"
+    << "| scenarios | " << j["scenarios"] << " (" << j["dangerous_scenarios"] << " dangerous) |\n"
+    << "| contacts with watchdog (cycles, all runs) | " << j["contacts_with_watchdog"] << " |\n"
+    << "| scenarios with contacts without watchdog | " << j["scenarios_with_contacts_without_watchdog"] << " |\n"
+    << "| false stops (e-stops + slow-downs where nothing was in danger) | " << j["false_stops"] << " |\n"
+    << "| verdicts | " << j["passed"] << " PASS, " << j["failed"] << " FAIL, " << j["errors"] << " ERROR |\n\n"
+    << "| scenario | danger | speed | link | contacts with | contacts without | min clear. with [mm] | "
+       "min clear. without [mm] | closest pair (with) | e-stops | speed req. | warnings | completed | verdict | "
+       "run [s] |\n"
+    << "|---|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|---|---|---:|\n";
+  for (const auto& r : results) {
+    const Scenario& s = r.scenario;
+    o << "| " << s.name << " | " << (s.danger ? "yes" : "no") << " | " << s.speed_label << " "
+      << format_number(s.speed_pct) << "% | " << s.link_label << " | "
+      << (r.has_with ? cell(r.with.controller.contacts) : "–") << " | "
+      << (r.has_without ? cell(r.without.controller.contacts) : "–") << " | "
+      << (r.has_with ? cell(r.with.controller.min_true_clearance_mm) : "–") << " | "
+      << (r.has_without ? cell(r.without.controller.min_true_clearance_mm) : "–") << " | "
+      << (r.has_with ? r.with.controller.min_true_clearance_pair : "") << " | "
+      << (r.has_with ? cell(r.with.watchdog.estops) : "–") << " | "
+      << (r.has_with ? cell(r.with.watchdog.speed_requests) : "–") << " | "
+      << (r.has_with ? cell(r.with.watchdog.warnings) : "–") << " | ";
+    const RunOutcome* run = r.has_with ? &r.with : r.has_without ? &r.without : nullptr;
+    o << (run && run->controller.program_completed ? (*run->controller.program_completed ? "yes" : "no") : "–") << " | "
+      << to_string(r.judgement.verdict) << " | " << (r.has_with ? format_number(std::round(r.with.wall_s * 10) / 10) : "–")
+      << " |\n";
+  }
+  bool any = false;
+  for (const auto& r : results) {
+    if (r.judgement.reasons.empty()) continue;
+    if (!any) o << "\n## Why\n\n";
+    any = true;
+    o << "- **" << r.scenario.name << "** (" << to_string(r.judgement.verdict) << "): ";
+    for (std::size_t i = 0; i < r.judgement.reasons.size(); ++i) o << (i ? "; " : "") << r.judgement.reasons[i];
+    o << '\n';
+  }
+  return o.str();
+}
+
+std::string verdict_line(const ScenarioResult& r) {
+  std::ostringstream o;
+  o << to_string(r.judgement.verdict) << "  " << r.scenario.name << "  danger=" << (r.scenario.danger ? "yes" : "no");
+  if (r.has_with) {
+    o << "  with: contacts=" << cell(r.with.controller.contacts)
+      << " min=" << cell(r.with.controller.min_true_clearance_mm) << "mm"
+      << " estops=" << cell(r.with.watchdog.estops) << " speed_req=" << cell(r.with.watchdog.speed_requests)
+      << " warn=" << cell(r.with.watchdog.warnings);
+  }
+  if (r.has_without)
+    o << "  without: contacts=" << cell(r.without.controller.contacts)
+      << " min=" << cell(r.without.controller.min_true_clearance_mm) << "mm";
+  for (const auto& why : r.judgement.reasons) o << "\n    - " << why;
+  return o.str();
+}
+
+}  // namespace vigil::scenario

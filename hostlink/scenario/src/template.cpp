@@ -1,0 +1,324 @@
+// Template rendering and the small expression language of scenario parameters.
+#include "vigil/scenario/template.hpp"
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+namespace vigil::scenario {
+namespace {
+
+constexpr int kMaxRepetitions = 10000;
+
+class Parser {
+ public:
+  Parser(const std::string& s, const std::map<std::string, double>& vars) : s_(s), vars_(vars) {}
+
+  bool parse(double& out) {
+    out = expr();
+    skip();
+    if (ok_ && pos_ != s_.size()) fail("unexpected '" + s_.substr(pos_, 1) + "'");
+    return ok_;
+  }
+  const std::string& error() const { return err_; }
+
+ private:
+  void skip() {
+    while (pos_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[pos_]))) ++pos_;
+  }
+  void fail(const std::string& why) {
+    if (ok_) {
+      ok_ = false;
+      err_ = why + " at column " + std::to_string(pos_ + 1) + " of '" + s_ + "'";
+    }
+  }
+  bool eat(char c) {
+    skip();
+    if (pos_ < s_.size() && s_[pos_] == c) {
+      ++pos_;
+      return true;
+    }
+    return false;
+  }
+  double expr() {
+    double v = term();
+    while (ok_) {
+      if (eat('+')) v += term();
+      else if (eat('-')) v -= term();
+      else break;
+    }
+    return v;
+  }
+  double term() {
+    double v = unary();
+    while (ok_) {
+      if (eat('*')) {
+        v *= unary();
+      } else if (eat('/')) {
+        const double d = unary();
+        if (d == 0.0) fail("division by zero");
+        else v /= d;
+      } else if (eat('%')) {
+        const double d = unary();
+        if (d == 0.0) fail("modulo by zero");
+        else v = std::fmod(v, d);
+      } else {
+        break;
+      }
+    }
+    return v;
+  }
+  double unary() {
+    if (eat('-')) return -unary();
+    if (eat('+')) return unary();
+    return primary();
+  }
+  double primary() {
+    skip();
+    if (!ok_) return 0.0;
+    if (pos_ >= s_.size()) {
+      fail("expression ends early");
+      return 0.0;
+    }
+    if (eat('(')) {
+      const double v = expr();
+      if (!eat(')')) fail("missing ')'");
+      return v;
+    }
+    const char c = s_[pos_];
+    if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
+      std::size_t used = 0;
+      double v = 0.0;
+      try {
+        v = std::stod(s_.substr(pos_), &used);
+      } catch (...) {
+        fail("bad number");
+        return 0.0;
+      }
+      pos_ += used;
+      return v;
+    }
+    if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
+      const std::size_t start = pos_;
+      while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '_')) ++pos_;
+      const std::string id = s_.substr(start, pos_ - start);
+      if (eat('(')) return call(id);
+      const auto it = vars_.find(id);
+      if (it == vars_.end()) {
+        fail("unknown variable '" + id + "'");
+        return 0.0;
+      }
+      return it->second;
+    }
+    fail("unexpected '" + std::string(1, c) + "'");
+    return 0.0;
+  }
+  double call(const std::string& fn) {
+    std::vector<double> args;
+    if (!eat(')')) {
+      do {
+        args.push_back(expr());
+      } while (ok_ && eat(','));
+      if (!eat(')')) fail("missing ')' after arguments of " + fn);
+    }
+    if (!ok_) return 0.0;
+    const auto one = [&](auto f) {
+      if (args.size() != 1) {
+        fail(fn + " takes 1 argument");
+        return 0.0;
+      }
+      return static_cast<double>(f(args[0]));
+    };
+    constexpr double kDeg = 3.14159265358979323846 / 180.0;
+    if (fn == "sin") return one([&](double x) { return std::sin(x * kDeg); });
+    if (fn == "cos") return one([&](double x) { return std::cos(x * kDeg); });
+    if (fn == "tan") return one([&](double x) { return std::tan(x * kDeg); });
+    if (fn == "abs") return one([](double x) { return std::fabs(x); });
+    if (fn == "floor") return one([](double x) { return std::floor(x); });
+    if (fn == "ceil") return one([](double x) { return std::ceil(x); });
+    if (fn == "round") return one([](double x) { return std::round(x); });
+    if (fn == "sqrt") {
+      if (args.size() == 1 && args[0] < 0.0) {
+        fail("sqrt of a negative number");
+        return 0.0;
+      }
+      return one([](double x) { return std::sqrt(x); });
+    }
+    if (fn == "min" || fn == "max") {
+      if (args.empty()) {
+        fail(fn + " needs arguments");
+        return 0.0;
+      }
+      double v = args[0];
+      for (double a : args) v = fn == "min" ? std::min(v, a) : std::max(v, a);
+      return v;
+    }
+    fail("unknown function '" + fn + "'");
+    return 0.0;
+  }
+
+  std::string s_;  // a copy: callers pass temporaries
+  const std::map<std::string, double>& vars_;
+  std::size_t pos_ = 0;
+  bool ok_ = true;
+  std::string err_;
+};
+
+std::string trim(const std::string& s) {
+  std::size_t a = 0, b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+  return s.substr(a, b - a);
+}
+
+struct Renderer {
+  const std::vector<std::string>& lines;
+  const std::string& origin;
+  std::string out;
+  std::string err;
+  int repetitions = 0;
+
+  ScenarioErr error(std::size_t line, const std::string& why) const {
+    return {ScenarioError::Template, origin + ":" + std::to_string(line + 1) + ": " + why};
+  }
+
+  // Index of the {{/for}} closing the block opened at `open`, or lines.size().
+  std::size_t find_close(std::size_t open) const {
+    int depth = 0;
+    for (std::size_t i = open; i < lines.size(); ++i) {
+      const std::string t = trim(lines[i]);
+      if (t.rfind("{{#for", 0) == 0) ++depth;
+      if (t == "{{/for}}" && --depth == 0) return i;
+    }
+    return lines.size();
+  }
+
+  bool substitute(std::size_t li, const std::map<std::string, double>& vars, std::string& result,
+                  ScenarioErr& e) const {
+    const std::string& s = lines[li];
+    std::size_t pos = 0;
+    result.clear();
+    while (true) {
+      const std::size_t open = s.find("{{", pos);
+      if (open == std::string::npos) {
+        result += s.substr(pos);
+        return true;
+      }
+      const std::size_t close = s.find("}}", open + 2);
+      if (close == std::string::npos) {
+        e = error(li, "'{{' without '}}'");
+        return false;
+      }
+      result += s.substr(pos, open - pos);
+      const std::string ex = s.substr(open + 2, close - open - 2);
+      double v = 0.0;
+      Parser p(ex, vars);
+      if (!p.parse(v)) {
+        e = error(li, p.error());
+        return false;
+      }
+      if (!std::isfinite(v)) {
+        e = error(li, "'" + trim(ex) + "' is not finite");
+        return false;
+      }
+      result += format_number(v);
+      pos = close + 2;
+    }
+  }
+
+  bool render(std::size_t begin, std::size_t end, std::map<std::string, double>& vars, ScenarioErr& e) {
+    std::string line;
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::string t = trim(lines[i]);
+      if (t == "{{/for}}") {
+        e = error(i, "{{/for}} without {{#for}}");
+        return false;
+      }
+      if (t.rfind("{{#for", 0) == 0) {
+        if (t.size() < 8 || t.substr(t.size() - 2) != "}}") {
+          e = error(i, "expected {{#for NAME in FROM..TO}}");
+          return false;
+        }
+        std::istringstream head(t.substr(6, t.size() - 8));
+        std::string name, in, range;
+        head >> name >> in;
+        std::getline(head, range);
+        const std::size_t dots = range.find("..");
+        if (name.empty() || in != "in" || dots == std::string::npos) {
+          e = error(i, "expected {{#for NAME in FROM..TO}}");
+          return false;
+        }
+        double from = 0.0, to = 0.0;
+        Parser pf(range.substr(0, dots), vars), pt(range.substr(dots + 2), vars);
+        if (!pf.parse(from)) {
+          e = error(i, pf.error());
+          return false;
+        }
+        if (!pt.parse(to)) {
+          e = error(i, pt.error());
+          return false;
+        }
+        const std::size_t close = find_close(i);
+        if (close == lines.size()) {
+          e = error(i, "{{#for}} without {{/for}}");
+          return false;
+        }
+        const bool had = vars.count(name) != 0;
+        const double saved = had ? vars[name] : 0.0;
+        for (long k = std::lround(from); k < std::lround(to); ++k) {
+          if (++repetitions > kMaxRepetitions) {
+            e = error(i, "more than " + std::to_string(kMaxRepetitions) + " loop repetitions");
+            return false;
+          }
+          vars[name] = static_cast<double>(k);
+          if (!render(i + 1, close, vars, e)) return false;
+        }
+        if (had) vars[name] = saved;
+        else vars.erase(name);
+        i = close;
+        continue;
+      }
+      if (!substitute(i, vars, line, e)) return false;
+      out += line;
+      out += '\n';
+    }
+    return true;
+  }
+};
+
+}  // namespace
+
+Result<double, ScenarioErr> evaluate(const std::string& expr, const std::map<std::string, double>& vars) {
+  Parser p(expr, vars);
+  double v = 0.0;
+  if (!p.parse(v)) return ScenarioErr{ScenarioError::Template, p.error()};
+  if (!std::isfinite(v)) return ScenarioErr{ScenarioError::Template, "'" + expr + "' is not finite"};
+  return v;
+}
+
+Result<std::string, ScenarioErr> render_template(const std::string& text,
+                                                 const std::map<std::string, double>& vars,
+                                                 const std::string& origin) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  Renderer r{lines, origin, {}, {}, 0};
+  std::map<std::string, double> scope = vars;
+  ScenarioErr e;
+  if (!r.render(0, lines.size(), scope, e)) return e;
+  return std::move(r.out);
+}
+
+std::string format_number(double v) {
+  if (std::fabs(v) < 5e-7) return "0";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  std::string s(buf);
+  while (!s.empty() && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
+}
+
+}  // namespace vigil::scenario

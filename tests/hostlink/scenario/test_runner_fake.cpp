@@ -1,0 +1,149 @@
+// The runner's orchestration, against stand-in executables (fixtures/fake-bin): command
+// lines, watchdog shutdown, faults, timeouts and shared baselines. No DDS involved.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstdlib>
+
+#include "test_util.hpp"
+#include "vigil/scenario/runner.hpp"
+
+namespace vs = vigil::scenario;
+using vs::testing::slurp;
+using vs::testing::TempDir;
+
+namespace {
+
+const std::filesystem::path kFakeBin = std::filesystem::path(VIGIL_SCENARIO_FIXTURES) / "fake-bin";
+
+vs::RunnerOptions options(const TempDir& d) {
+  vs::RunnerOptions o;
+  o.bin_dir = kFakeBin;
+  o.out_dir = d.path() / "out";
+  o.domain_base = 7;
+  o.slack_s = 10.0;
+  o.watchdog_grace_s = 1.0;
+  return o;
+}
+
+std::vector<vs::Scenario> load(const TempDir& d, const std::string& yaml, const std::string& program) {
+  d.write("p.prog", program);
+  auto r = vs::load_scenario_file(d.write("s.yaml", yaml));
+  EXPECT_TRUE(r.ok()) << r.error().message;
+  return r.ok() ? *r : std::vector<vs::Scenario>{};
+}
+
+bool pid_alive(const std::filesystem::path& pid_file) {
+  const std::string s = slurp(pid_file);
+  if (s.empty()) return false;
+  return ::kill(std::atoi(s.c_str()), 0) == 0;
+}
+
+}  // namespace
+
+TEST(RunnerFake, BaselineRunsInVirtualTimeWithTheRenderedProgram) {
+  TempDir d;
+  auto s = load(d, "program: p.prog\nspeed: 40\nduration_s: 1\nexpect: {danger: true}\n",
+                "SPEED {{speed_pct}}\nCOLLIDE\n");
+  ASSERT_EQ(s.size(), 1u);
+  const auto o = options(d);
+  auto r = vs::run_without_watchdog(s[0], o, d.path() / "base");
+  ASSERT_TRUE(r.ran) << r.failure;
+  EXPECT_EQ(r.controller.contacts, 5u);
+  EXPECT_EQ(slurp(d.path() / "base/program.prog"), "SPEED 40\nCOLLIDE\n");
+  const std::string args = slurp(d.path() / "base/controller-args.txt");
+  EXPECT_NE(args.find("--virtual-time"), std::string::npos) << args;
+  EXPECT_EQ(args.find("--domain"), std::string::npos) << args;
+  EXPECT_NE(args.find("--program " + (d.path() / "base/program.prog").string()), std::string::npos) << args;
+  EXPECT_FALSE(vs::write_plot(s[0], r, "CONTACT").empty());
+  EXPECT_NE(slurp(d.path() / "base/plot.svg").find("</svg>"), std::string::npos);
+}
+
+TEST(RunnerFake, WithWatchdogPassesDomainAndLinkAndStopsTheWatchdog) {
+  TempDir d;
+  auto s = load(d,
+                "program: p.prog\nspeed: 100\nlink: delay50\nduration_s: 0.6\n"
+                "faults: [{at_s: 0.1, kind: stop}, {at_s: 0.2, kind: cont}]\nexpect: {danger: false}\n",
+                "SPEED {{speed_pct}}\n");
+  ASSERT_EQ(s.size(), 1u);
+  auto r = vs::run_with_watchdog(s[0], options(d), d.path() / "with", 9);
+  ASSERT_TRUE(r.ran) << r.failure;
+  const std::string cargs = slurp(d.path() / "with/controller-args.txt");
+  const std::string wargs = slurp(d.path() / "with/watchdog-args.txt");
+  EXPECT_NE(cargs.find("--domain 9"), std::string::npos) << cargs;
+  EXPECT_EQ(cargs.find("--virtual-time"), std::string::npos) << cargs;
+  EXPECT_EQ(cargs.find("--link-delay-ms"), std::string::npos) << cargs;  // watchdog side by default
+  EXPECT_NE(wargs.find("--domain 9"), std::string::npos) << wargs;
+  EXPECT_NE(wargs.find("--link-delay-ms 50"), std::string::npos) << wargs;
+  EXPECT_NE(slurp(d.path() / "with/watchdog-events.txt").find("sigint"), std::string::npos);
+  const std::string faults = slurp(d.path() / "with/faults.txt");
+  EXPECT_NE(faults.find("stop"), std::string::npos);
+  EXPECT_NE(faults.find("cont"), std::string::npos);
+  EXPECT_TRUE(r.watchdog.present);
+  EXPECT_EQ(r.watchdog.warnings, 1u);
+  EXPECT_FALSE(pid_alive(d.path() / "with/watchdog.pid"));
+  EXPECT_FALSE(pid_alive(d.path() / "with/controller.pid"));
+  const auto j = vs::judge(s[0], &r, nullptr);
+  EXPECT_EQ(j.verdict, vs::Verdict::Pass) << (j.reasons.empty() ? "" : j.reasons[0]);
+}
+
+TEST(RunnerFake, RestartFaultStartsASecondWatchdog) {
+  TempDir d;
+  auto s = load(d, "program: p.prog\nduration_s: 0.6\nfaults: [{at_s: 0.2, kind: restart}]\nexpect: {danger: false}\n",
+                "x\n");
+  auto r = vs::run_with_watchdog(s[0], options(d), d.path() / "with", 9);
+  ASSERT_TRUE(r.ran) << r.failure;
+  EXPECT_TRUE(std::filesystem::exists(d.path() / "with/watchdog-2.json"));
+  // The first watchdog was killed (no report); the restarted one's report is read.
+  EXPECT_FALSE(std::filesystem::exists(d.path() / "with/watchdog.json"));
+  EXPECT_EQ(r.watchdog.warnings, 1u);
+  EXPECT_NE(slurp(d.path() / "with/watchdog-args.txt").find("watchdog-2.json"), std::string::npos);
+}
+
+TEST(RunnerFake, HangingControllerIsKilledAfterTheDeadline) {
+  TempDir d;
+  auto s = load(d, "program: p.prog\nduration_s: 0.5\nexpect: {danger: false}\n", "x\n");
+  auto o = options(d);
+  o.slack_s = 0.5;
+  ::setenv("FAKE_HANG", "1", 1);
+  auto r = vs::run_with_watchdog(s[0], o, d.path() / "with", 9);
+  ::unsetenv("FAKE_HANG");
+  EXPECT_FALSE(r.ran);
+  EXPECT_NE(r.failure.find("did not finish"), std::string::npos) << r.failure;
+  EXPECT_FALSE(pid_alive(d.path() / "with/controller.pid"));
+  EXPECT_FALSE(pid_alive(d.path() / "with/watchdog.pid"));
+  EXPECT_EQ(vs::judge(s[0], &r, nullptr).verdict, vs::Verdict::Error);
+}
+
+TEST(RunnerFake, MissingBinaryIsAnError) {
+  TempDir d;
+  auto s = load(d, "program: p.prog\nduration_s: 0.5\nexpect: {danger: false}\n", "x\n");
+  auto o = options(d);
+  o.bin_dir = d.path() / "nowhere";
+  auto r = vs::run_with_watchdog(s[0], o, d.path() / "with", 9);
+  EXPECT_FALSE(r.ran);
+  EXPECT_NE(r.failure.find("vigil-watchdog"), std::string::npos) << r.failure;
+}
+
+TEST(RunnerFake, BatterySharesBaselinesAcrossLinkProfiles) {
+  TempDir d;
+  auto s = load(d, "program: p.prog\nduration_s: 0.5\nlinks: [clean, delay50]\nexpect: {danger: true}\n", "COLLIDE\n");
+  ASSERT_EQ(s.size(), 2u);
+  std::size_t callbacks = 0;
+  vs::BatteryOptions b;
+  b.on_result = [&](const vs::ScenarioResult&, std::size_t, std::size_t) { ++callbacks; };
+  const auto results = vs::run_battery(s, options(d), b);
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(callbacks, 2u);
+  EXPECT_EQ(results[0].without.dir, results[1].without.dir);
+  EXPECT_FALSE(std::filesystem::exists(d.path() / "out" / s[1].name / "without"));
+  for (const auto& r : results) {
+    EXPECT_EQ(r.judgement.verdict, vs::Verdict::Pass) << vs::verdict_line(r);
+    EXPECT_EQ(r.without.controller.contacts, 5u);
+    EXPECT_EQ(r.with.controller.contacts, 0u);
+    EXPECT_TRUE(std::filesystem::exists(r.with.dir / "plot.svg"));
+  }
+  const auto j = vs::summary_json(results, 1.0, "t");
+  EXPECT_EQ(j["scenarios_with_contacts_without_watchdog"], 2);
+  EXPECT_EQ(j["contacts_with_watchdog"], 0);
+}

@@ -1,0 +1,69 @@
+// Battery summary: the JSON fields the issue asks for, and the markdown table.
+#include <gtest/gtest.h>
+
+#include "vigil/scenario/runner.hpp"
+
+namespace vs = vigil::scenario;
+using json = nlohmann::json;
+
+namespace {
+
+vs::ScenarioResult result(const std::string& name, bool danger, std::uint64_t with_contacts,
+                          std::uint64_t without_contacts, std::uint64_t speed_requests) {
+  vs::ScenarioResult r;
+  r.scenario.name = name;
+  r.scenario.base_name = name;
+  r.scenario.danger = danger;
+  r.scenario.input = vs::InputKind::Program;
+  r.scenario.expect_program_completed = !danger;
+  r.has_with = r.has_without = true;
+  r.with.ran = r.without.ran = true;
+  r.without.with_watchdog = false;
+  r.with.controller = vs::parse_controller_report(
+      {{"contacts", with_contacts}, {"min_true_clearance_mm", 12.34}, {"program_completed", !danger},
+       {"monitor_speed_min", speed_requests ? 50.0 : 100.0}, {"stop_reason", "none"}, {"cycles", 100}});
+  r.with.watchdog = vs::parse_watchdog_report({{"estops", danger ? 1 : 0}, {"speed_requests", speed_requests},
+                                               {"warnings", 3}});
+  r.without.controller = vs::parse_controller_report(
+      {{"contacts", without_contacts}, {"min_true_clearance_mm", -4.0}, {"program_completed", false}});
+  r.judgement = vs::judge(r.scenario, &r.with, &r.without);
+  return r;
+}
+
+}  // namespace
+
+TEST(Summary, JsonTotals) {
+  std::vector<vs::ScenarioResult> rs{result("a", true, 0, 20, 0), result("b", true, 3, 10, 0),
+                                     result("c", false, 0, 0, 2), result("d", true, 0, 0, 0)};
+  const json j = vs::summary_json(rs, 12.3, "vigil-scenario battery");
+  EXPECT_EQ(j["scenarios"], 4);
+  EXPECT_EQ(j["dangerous_scenarios"], 3);
+  EXPECT_EQ(j["contacts_with_watchdog"], 3);
+  EXPECT_EQ(j["scenarios_with_contacts_without_watchdog"], 2);
+  EXPECT_EQ(j["false_stops"], 2);
+  EXPECT_EQ(j["passed"], 1);
+  EXPECT_EQ(j["failed"], 3);
+  ASSERT_EQ(j["rows"].size(), 4u);
+  const json& row = j["rows"][1];
+  EXPECT_EQ(row["name"], "b");
+  EXPECT_EQ(row["danger"], true);
+  EXPECT_EQ(row["contacts_with_watchdog"], 3);
+  EXPECT_EQ(row["contacts_without_watchdog"], 10);
+  EXPECT_DOUBLE_EQ(row["min_true_clearance_mm_with"].get<double>(), 12.3);
+  EXPECT_EQ(row["estops"], 1);
+  EXPECT_EQ(row["warnings"], 3);
+  EXPECT_EQ(row["verdict"], "FAIL");
+  EXPECT_TRUE(row.contains("with_watchdog"));
+  EXPECT_TRUE(row["with_watchdog"].contains("wall_s"));
+}
+
+TEST(Summary, MarkdownTableHasARowPerScenarioAndTheReasons) {
+  std::vector<vs::ScenarioResult> rs{result("alpha", true, 0, 20, 0), result("beta", false, 0, 0, 2)};
+  const std::string md = vs::summary_markdown(rs, 5.0, "cmd");
+  EXPECT_NE(md.find("| alpha | yes |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| beta | no |"), std::string::npos);
+  EXPECT_NE(md.find("false stops"), std::string::npos);
+  EXPECT_NE(md.find("## Why"), std::string::npos);
+  EXPECT_NE(md.find("2 speed requests"), std::string::npos);
+  EXPECT_NE(md.find("`cmd`"), std::string::npos);
+}

@@ -1,0 +1,82 @@
+// Template language of scenario programs and pendant scripts.
+#include <gtest/gtest.h>
+
+#include "vigil/scenario/template.hpp"
+
+namespace vs = vigil::scenario;
+
+TEST(Template, ArithmeticPrecedenceAndFunctions) {
+  const std::map<std::string, double> v{{"r", 100.0}, {"n", 3.0}};
+  EXPECT_DOUBLE_EQ(*vs::evaluate("1 + 2 * 3", v), 7.0);
+  EXPECT_DOUBLE_EQ(*vs::evaluate("(1 + 2) * 3", v), 9.0);
+  EXPECT_DOUBLE_EQ(*vs::evaluate("-r / 4 + n", v), -22.0);
+  EXPECT_DOUBLE_EQ(*vs::evaluate("7 % 4", v), 3.0);
+  EXPECT_NEAR(*vs::evaluate("r * cos(60)", v), 50.0, 1e-9);
+  EXPECT_NEAR(*vs::evaluate("r * sin(30)", v), 50.0, 1e-9);
+  EXPECT_DOUBLE_EQ(*vs::evaluate("max(1, n, 2) + min(4, r)", v), 7.0);
+  EXPECT_DOUBLE_EQ(*vs::evaluate("sqrt(16) + abs(-1) + floor(2.7) + ceil(0.2) + round(1.5)", v), 10.0);
+}
+
+TEST(Template, ExpressionErrorsSayWhy) {
+  const std::map<std::string, double> v{{"r", 1.0}};
+  auto e = vs::evaluate("r + q", v);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("unknown variable 'q'"), std::string::npos);
+  EXPECT_NE(vs::evaluate("1 / (r - 1)", v).error().message.find("division by zero"), std::string::npos);
+  EXPECT_NE(vs::evaluate("sqrt(-1)", v).error().message.find("negative"), std::string::npos);
+  EXPECT_NE(vs::evaluate("foo(1)", v).error().message.find("unknown function"), std::string::npos);
+  EXPECT_NE(vs::evaluate("(1 + 2", v).error().message.find("missing ')'"), std::string::npos);
+  EXPECT_NE(vs::evaluate("1 2", v).error().message.find("unexpected"), std::string::npos);
+  EXPECT_FALSE(vs::evaluate("", v).ok());
+}
+
+TEST(Template, SubstitutesAndLoops) {
+  const std::string text =
+      "SPEED {{speed_pct}}\n"
+      "{{#for k in 0..passes}}\n"
+      "MOVES {{100 + k * 10}} 0 {{z0 - k * pitch}}\n"
+      "{{/for}}\n"
+      "END\n";
+  auto r = vs::render_template(text, {{"speed_pct", 50}, {"passes", 3}, {"z0", 400}, {"pitch", 12.5}}, "t.prog");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(*r, "SPEED 50\nMOVES 100 0 400\nMOVES 110 0 387.5\nMOVES 120 0 375\nEND\n");
+}
+
+TEST(Template, NestedLoopsAndScopes) {
+  const std::string text =
+      "{{#for i in 0..2}}\n"
+      "{{#for j in i..2}}\n"
+      "{{i}}{{j}}\n"
+      "{{/for}}\n"
+      "{{/for}}\n";
+  auto r = vs::render_template(text, {}, "n");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(*r, "00\n01\n11\n");
+}
+
+TEST(Template, ErrorsNameTheLine) {
+  auto r = vs::render_template("A\nB {{ x + 1 }}\n", {}, "prog.tmpl");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, vs::ScenarioError::Template);
+  EXPECT_NE(r.error().message.find("prog.tmpl:2:"), std::string::npos) << r.error().message;
+  EXPECT_NE(vs::render_template("{{#for k in 0..3}}\nx\n", {}, "f").error().message.find("without {{/for}}"),
+            std::string::npos);
+  EXPECT_NE(vs::render_template("x\n{{/for}}\n", {}, "f").error().message.find("f:2:"), std::string::npos);
+  EXPECT_NE(vs::render_template("{{#for k 0..3}}\n{{/for}}\n", {}, "f").error().message.find("expected"),
+            std::string::npos);
+  EXPECT_NE(vs::render_template("a {{ 1 + 2\n", {}, "f").error().message.find("without '}}'"), std::string::npos);
+}
+
+TEST(Template, RepetitionsAreBounded) {
+  auto r = vs::render_template("{{#for k in 0..1e9}}\nx\n{{/for}}\n", {}, "f");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("repetitions"), std::string::npos);
+}
+
+TEST(Template, NumberFormatting) {
+  EXPECT_EQ(vs::format_number(1.0), "1");
+  EXPECT_EQ(vs::format_number(-0.0000001), "0");
+  EXPECT_EQ(vs::format_number(0.125), "0.125");
+  EXPECT_EQ(vs::format_number(-12.5), "-12.5");
+  EXPECT_EQ(vs::format_number(1.0 / 3.0), "0.333333");
+}
