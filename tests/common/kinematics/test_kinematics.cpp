@@ -398,8 +398,8 @@ TEST(ArmKinematics, NoHeapAllocationInRealTimeCalls) {
   EXPECT_TRUE(std::isfinite(sink));
   // The hook does count (so the zero above means something).
   const long probe_before = g_allocations.load();
-  auto* p = new ArmJoints{};
-  delete p;
+  void* raw = ::operator new(sizeof(ArmJoints));  // a direct call is never elided
+  ::operator delete(raw);
   EXPECT_EQ(g_allocations.load() - probe_before, 1);
 }
 
