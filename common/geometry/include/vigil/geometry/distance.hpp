@@ -1,0 +1,75 @@
+// Signed distance between two convex shapes: own GJK (separated), libccd MPR (overlapping).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+
+#include "vigil/core/types.hpp"
+#include "vigil/geometry/shape.hpp"
+
+namespace vigil::geometry {
+
+/// What a distance query found. Every status except Separated, Touching and
+/// BeyondThreshold counts as a collision for the scene (fail safe).
+enum class DistanceStatus : std::uint8_t {
+  NotRun,             ///< not computed (e.g. culled by bounding volumes); distance is a bound
+  Separated,          ///< exact distance > 0 within tolerance, witness points valid
+  Touching,           ///< |distance| below tolerance; distance 0
+  BeyondThreshold,    ///< early exit: proven farther than the threshold; distance = lower bound
+  Overlap,            ///< penetration; distance = -depth (libccd MPR or exact for round cores)
+  PenetrationFailed,  ///< overlap proven, depth not found; distance = -inflation sum (<= 0)
+  IterationLimit,     ///< GJK did not converge in max_iterations; distance = lower bound
+  InvalidInput,       ///< non-finite pose or invalid shape
+};
+const char* to_string(DistanceStatus s) noexcept;
+
+/// True when the scene must treat this result as a collision.
+[[nodiscard]] constexpr bool counts_as_collision(DistanceStatus s) noexcept {
+  return s == DistanceStatus::Overlap || s == DistanceStatus::PenetrationFailed ||
+         s == DistanceStatus::IterationLimit || s == DistanceStatus::InvalidInput;
+}
+
+struct DistanceRequest {
+  /// Stop as soon as the distance is proven larger than this (m); +inf for the exact value.
+  Scalar threshold = std::numeric_limits<Scalar>::infinity();
+  /// Relative tolerance of the GJK gap (upper - lower bound) to the distance.
+  Scalar rel_tolerance = 1e-6;
+  /// Absolute tolerance floor, m (relevant near contact).
+  Scalar abs_tolerance = 1e-9;
+  int max_iterations = 128;
+  /// Compute the penetration depth when overlapping (libccd MPR). When false, an overlap is
+  /// reported as Overlap with distance 0 (collision known, depth not computed).
+  bool penetration = true;
+  int max_penetration_iterations = 128;
+};
+
+struct DistanceResult {
+  DistanceStatus status = DistanceStatus::NotRun;
+  Scalar distance = 0.0;           ///< signed, m (negative = penetration depth)
+  Vec3 point_a = Vec3::Zero();     ///< witness on A, world frame
+  Vec3 point_b = Vec3::Zero();     ///< witness on B, world frame
+  Vec3 normal = Vec3::UnitX();     ///< unit, from A towards B (separation direction of B)
+  int iterations = 0;              ///< GJK iterations used
+};
+
+/// Warm start of one pair, kept across queries (coal habit): last separating direction in A's
+/// frame and the hull vertices last used as supports.
+struct GjkCache {
+  Vec3 v = Vec3::Zero();
+  int hint_a = 0, hint_b = 0;
+  bool valid = false;
+  void reset() noexcept { *this = GjkCache{}; }
+};
+
+/// Signed distance between A at T_world_a and B at T_world_b. noexcept, no heap, bounded.
+/// `cache` may be null (cold start).
+void distance(const ConvexShape& a, const Iso3& T_world_a, const ConvexShape& b,
+              const Iso3& T_world_b, const DistanceRequest& request, DistanceResult& result,
+              GjkCache* cache = nullptr) noexcept;
+
+/// Boolean query: true when closer than `threshold` (m) or when the query fails (fail safe).
+[[nodiscard]] bool closer_than(const ConvexShape& a, const Iso3& T_world_a,
+                               const ConvexShape& b, const Iso3& T_world_b, Scalar threshold,
+                               GjkCache* cache = nullptr) noexcept;
+
+}  // namespace vigil::geometry

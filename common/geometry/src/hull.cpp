@@ -1,0 +1,148 @@
+// Convex hulls through qhull's reentrant API, with vertex adjacency for hill climbing.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <utility>
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+#include "vigil/core/limits.hpp"
+#include "vigil/geometry/shape.hpp"
+
+namespace vigil::geometry {
+
+namespace {
+
+struct MemStream {
+  char* buf = nullptr;
+  std::size_t len = 0;
+  FILE* f = nullptr;
+  MemStream() { f = open_memstream(&buf, &len); }
+  ~MemStream() {
+    if (f) std::fclose(f);
+    std::free(buf);
+  }
+  std::string text() {
+    if (f) std::fflush(f);
+    std::string s = buf ? std::string(buf, len) : std::string();
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    const auto nl = s.find('\n');
+    return nl == std::string::npos ? s : s.substr(0, nl);
+  }
+};
+
+}  // namespace
+
+Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3> points,
+                                                           Scalar margin) {
+  if (points.size() < 4) {
+    return GeometryResultError{GeometryError::HullFailed,
+                               "convex hull needs at least 4 points, got " +
+                                   std::to_string(points.size())};
+  }
+  std::vector<coordT> coords;
+  coords.reserve(points.size() * 3);
+  for (const Vec3& p : points) {
+    if (!p.allFinite()) {
+      return GeometryResultError{GeometryError::InvalidShape, "non-finite hull point"};
+    }
+    coords.push_back(p.x());
+    coords.push_back(p.y());
+    coords.push_back(p.z());
+  }
+  MemStream err;
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  qh_zero(qh, err.f);
+  char options[] = "qhull Qt";
+  const int exitcode = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(),
+                                    False, options, nullptr, err.f);
+  auto data = std::make_shared<HullData>();
+  std::string failure;
+  if (exitcode != 0) {
+    failure = "qhull failed (exit " + std::to_string(exitcode) + "): " + err.text();
+  } else {
+    std::vector<int> index(static_cast<std::size_t>(qh->vertex_id) + 1, -1);
+    vertexT* vertex;
+    FORALLvertices {
+      index[vertex->id] = static_cast<int>(data->vertices.size());
+      data->vertices.emplace_back(vertex->point[0], vertex->point[1], vertex->point[2]);
+    }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    facetT* facet;
+    FORALLfacets {
+      int ids[64];
+      int k = 0;
+      vertexT** vertexp;
+      FOREACHvertex_(facet->vertices) {
+        if (k < 64) ids[k++] = index[vertex->id];
+      }
+      ++data->face_count;
+      if (k == 3) {
+        std::array<std::uint32_t, 3> tri{static_cast<std::uint32_t>(ids[0]),
+                                         static_cast<std::uint32_t>(ids[1]),
+                                         static_cast<std::uint32_t>(ids[2])};
+        const Vec3& p0 = data->vertices[tri[0]];
+        const Vec3 n = (data->vertices[tri[1]] - p0).cross(data->vertices[tri[2]] - p0);
+        const Vec3 fn(facet->normal[0], facet->normal[1], facet->normal[2]);
+        if (n.dot(fn) < 0) std::swap(tri[1], tri[2]);
+        data->triangles.push_back(tri);
+      }
+      for (int i = 0; i < k; ++i) {
+        for (int j = i + 1; j < k; ++j) {
+          auto a = static_cast<std::uint32_t>(ids[i]);
+          auto b = static_cast<std::uint32_t>(ids[j]);
+          edges.emplace_back(a, b);
+          edges.emplace_back(b, a);
+        }
+      }
+    }
+    for (const Vec3& x : data->vertices) data->interior += x;
+    if (!data->vertices.empty()) data->interior /= static_cast<Scalar>(data->vertices.size());
+    qh_getarea(qh, qh->facet_list);
+    data->volume = qh->totvol;
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    const std::size_t n = data->vertices.size();
+    data->neighbour_offset.assign(n + 1, 0);
+    for (const auto& e : edges) ++data->neighbour_offset[e.first + 1];
+    for (std::size_t i = 0; i < n; ++i) data->neighbour_offset[i + 1] += data->neighbour_offset[i];
+    data->neighbours.resize(edges.size());
+    for (std::size_t i = 0; i < edges.size(); ++i) data->neighbours[i] = edges[i].second;
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  if (!failure.empty()) return GeometryResultError{GeometryError::HullFailed, failure};
+  if (data->vertices.size() > kMaxHullVertices) {
+    return GeometryResultError{GeometryError::TooManyVertices,
+                               "hull has " + std::to_string(data->vertices.size()) +
+                                   " vertices, limit kMaxHullVertices = " +
+                                   std::to_string(kMaxHullVertices)};
+  }
+  // Hulls stay in the caller's frame; the tolerance scale follows the coordinates' magnitude.
+  Scalar scale = 0.0;
+  for (const Vec3& v : data->vertices) scale = std::max(scale, v.cwiseAbs().maxCoeff());
+  ConvexShape s = make(ShapeKind::Hull, CoreKind::Hull, Vec3::Zero(), margin, margin);
+  s.scale_ = scale + margin;
+  if (!(s.scale_ > 0.0)) s.scale_ = 1e-3;
+  s.hull_ = std::move(data);
+  return s;
+}
+
+Result<ConvexShape, GeometryResultError> ConvexShape::from_mesh_file(
+    const std::filesystem::path& file, const Vec3& scale, Scalar margin) {
+  auto pts = load_mesh_vertices(file, scale);
+  if (!pts) return pts.error();
+  auto h = hull(*pts, margin);
+  if (!h) {
+    return GeometryResultError{h.error().code, file.string() + ": " + h.error().message};
+  }
+  return h;
+}
+
+}  // namespace vigil::geometry

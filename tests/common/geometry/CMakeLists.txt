@@ -1,0 +1,7 @@
+# Geometry tests: analytic and FCL oracles over seeded random pairs, pinned failure cases.
+if(NOT TARGET vigil::geometry OR NOT TARGET vigil::kinematics)
+  return()
+endif()
+vigil_add_test(NAME test_geometry_distance LABEL unit
+  SOURCES test_distance.cpp
+  LIBS vigil::geometry fcl)
