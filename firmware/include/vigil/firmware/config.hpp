@@ -31,6 +31,8 @@ struct HeartbeatConfig {
   std::int64_t lost_ns = 300'000'000;           ///< age where the target speed reaches 0: stop
   Scalar ramp_down_per_s = 4.0;   ///< max fall rate of the heartbeat scale (1/s)
   Scalar ramp_up_per_s = 1.0;     ///< max rise rate once heartbeats are back (1/s)
+  Scalar curve_exponent = 1.0;    ///< target = ((lost - age) / (lost - late))^exponent in (late, lost)
+  std::uint32_t recover_ok_cycles = 3;  ///< Ok cycles after Lost before motion may resume
 };
 
 struct NoiseConfig {
@@ -51,6 +53,9 @@ struct ControllerConfig {
   Scalar linear_speed_max_m_s = 1.0;        ///< straight-line speed at SPEED 100
   Scalar linear_accel_max_m_s2 = 4.0;
   Scalar angular_speed_max_rad_s = 3.0;     ///< tool rotation speed at SPEED 100
+  Scalar angular_accel_max_rad_s2 = 12.0;   ///< tool rotation acceleration at ACCEL 100
+  Scalar ik_max_joint_step_rad = 0.2;       ///< straight line / Cartesian jog: larger per-cycle IK change = jump
+  Scalar jog_angular_speed_max_rad_s = 0.5; ///< World/Tool rotation jog at pendant 100 %
   Scalar jog_tool_speed_cap_m_s = 0.25;     ///< ISO 10218-1 reduced speed
   Scalar jog_joint_speed_pct_max = 25.0;    ///< joint jog at pendant 100 %, % of qd_max
   Scalar jog_accel_pct = 50.0;              ///< jog acceleration, % of the limits

@@ -9,6 +9,7 @@
 #include "vigil/core/fixed_vector.hpp"
 #include "vigil/core/limits.hpp"
 #include "vigil/core/types.hpp"
+#include "vigil/motion/move.hpp"
 
 namespace vigil::firmware {
 
@@ -62,6 +63,7 @@ struct PendantInput {
   Scalar jog_speed_pct = 0.0;      ///< pendant speed, 0..100 %
   bool estop_pressed = false;
   bool reset_pressed = false;      ///< operator reset: clears a latched stop
+  bool start_pressed = false;      ///< program start (edge): restarts the loaded program in AUTO
 };
 
 /// Measured plant state, from the emulated servo (sim_controller).
@@ -121,7 +123,25 @@ struct CurrentMotion {
   Scalar path_sd = 0.0;            ///< d s / d t, 1/s
   Scalar progress = 0.0;           ///< = path_s, kept for readers
   std::uint32_t queue_length = 0;  ///< instructions waiting behind this one
+  bool active = false;             ///< a move is in progress (possibly held)
+  bool held = false;               ///< stopped on its path (mode switch, heartbeat, fault)
+  /// Exact executor state: copy it and run motion::predict() to get the future path.
+  motion::MoveState state{};
+  /// Monitor speed slew + heartbeat scale, stepped before the move each cycle.
+  motion::SpeedState speed{};
 };
+
+/// Where the loaded program is.
+enum class ProgramState : std::uint8_t {
+  None = 0,       ///< no program loaded
+  Ready = 1,      ///< loaded, not started yet
+  Running = 2,
+  Completed = 3,  ///< ran to its end
+  Aborted = 4,    ///< flushed by a fault stop; a pendant start restarts it
+};
+const char* to_string(ProgramState s) noexcept;
+const char* to_string(Supervision s) noexcept;
+const char* to_string(Mode m) noexcept;
 
 struct StepOutput {
   std::uint64_t cycle = 0;
@@ -129,6 +149,7 @@ struct StepOutput {
   JointArray q_cmd_rad{};          ///< position command to the servo (plant)
   JointArray q_meas_rad{};         ///< measured joints (with optional vibration noise)
   JointArray qd_meas_rad_s{};
+  JointArray qd_cmd_rad_s{};       ///< (q_cmd - previous q_cmd) / cycle
   std::array<Scalar, 3> tool_p_m{};           ///< tool centre point, world
   std::array<Scalar, 4> tool_quat_wxyz{1, 0, 0, 0};
   Mode mode = Mode::Auto;
@@ -144,6 +165,11 @@ struct StepOutput {
   JogMode jog_mode = JogMode::None;       ///< for the trace only: the watchdog does not read it
   StopReason stop_reason = StopReason::None;
   std::uint16_t fault_code = 0;           ///< detail: native obstacle index, joint index, ...
+  StopReason last_stop_reason = StopReason::None;  ///< most recent non-None stop_reason (kept)
+  std::uint32_t stops = 0;                ///< times stop_reason changed from None to a reason
+  ProgramState program_state = ProgramState::None;
+  std::uint32_t program_counter = 0;      ///< next program instruction to queue
+  bool jog_blocked = false;               ///< jog stopped at a joint limit / IK boundary until release
   std::uint32_t instructions_done = 0;
   bool program_idle = true;               ///< queue empty and no move in progress
   std::uint8_t beep_level = 0;            ///< pendant feedback being shown

@@ -20,6 +20,8 @@ inline constexpr std::size_t kMaxPairs = 512;
 inline constexpr std::size_t kMaxIkSolutions = 8;
 /// Motion instructions queued in the controller (AUTO mode).
 inline constexpr std::size_t kMotionQueueCapacity = 64;
+/// Instructions of the program loaded into the controller at init (AUTO mode).
+inline constexpr std::size_t kMaxProgramLength = 1024;
 /// Messages from the PC that one controller cycle accepts; the rest wait.
 inline constexpr std::size_t kMaxHostMessagesPerCycle = 16;
 /// Acknowledgements the controller emits in one cycle.

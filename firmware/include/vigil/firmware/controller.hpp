@@ -1,0 +1,127 @@
+// The controller core: one deterministic 16 ms step, all memory allocated at construction.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "vigil/core/limits.hpp"
+#include "vigil/firmware/config.hpp"
+#include "vigil/firmware/types.hpp"
+#include "vigil/motion/move.hpp"
+
+namespace vigil::firmware {
+
+/// nullptr when cfg is usable, else a static message naming the first bad field.
+[[nodiscard]] const char* config_error(const ControllerConfig& cfg) noexcept;
+
+/// The motion limits the controller derives from its config (what the watchdog must use with
+/// motion::plan; motion::step itself only needs the published MoveState and the arm).
+[[nodiscard]] motion::MotionLimits motion_limits(const ControllerConfig& cfg) noexcept;
+
+/// Adept-style controller core (docs/firmware.md). No heap, no exceptions, no syscalls, no
+/// global state after construction; the same input sequence gives bit-identical outputs.
+class Controller {
+ public:
+  /// Broken precondition (config_error(cfg) != nullptr) aborts with a message.
+  explicit Controller(const ControllerConfig& cfg) noexcept;
+
+  /// Loads the AUTO program (copied). Call at init; false (and nothing loaded) when
+  /// n > kMaxProgramLength or moves is null with n > 0.
+  [[nodiscard]] bool load_program(const MoveSpec* moves, std::size_t n) noexcept;
+
+  /// One cycle. Host messages in `in` are applied in the next cycle.
+  void step(const StepInput& in, StepOutput& out) noexcept;
+
+  [[nodiscard]] const ControllerConfig& config() const noexcept { return cfg_; }
+
+ private:
+  struct Jog {
+    bool active = false;
+    bool blocked = false;        ///< stopped at a limit / IK boundary: wait for key release
+    JogMode mode = JogMode::None;
+    std::uint8_t axis = 0;
+    std::int8_t dir = 0;
+    motion::PathState u{};       ///< distance along the jog direction (rad or m) and speed
+    JointArray q0{};             ///< joints at jog start
+    Vec3 p0 = Vec3::Zero();      ///< Cartesian jog: tool position at start
+    Quat r0 = Quat::Identity();  ///< Cartesian jog: tool orientation at start
+    Vec3 e = Vec3::UnitX();      ///< Cartesian jog: unit direction / rotation axis, world
+    bool rotation = false;
+  };
+
+  void latch(StopReason r, std::uint16_t code) noexcept;
+  void apply_host_messages(const StepInput& in, StepOutput& out) noexcept;
+  void update_supervision(std::int64_t now_ns) noexcept;
+  [[nodiscard]] bool standstill(const StepInput& in) const noexcept;
+  void run_auto() noexcept;
+  void start_next_move() noexcept;
+  void abort_program() noexcept;
+  void run_jog(const PendantInput& p) noexcept;
+  void jog_cycle(const PendantInput& p, bool key_same, bool allow) noexcept;
+  void native_check() noexcept;
+  void fill_output(const StepInput& in, StepOutput& out) noexcept;
+  [[nodiscard]] bool queue_push(const MoveSpec& m) noexcept;
+  [[nodiscard]] bool queue_pop(MoveSpec& m) noexcept;
+  [[nodiscard]] std::uint64_t next_random() noexcept;
+
+  ControllerConfig cfg_;
+  motion::MotionLimits lim_{};
+  Scalar dt_ = 0.016;
+
+  std::array<MoveSpec, kMaxProgramLength> program_{};
+  std::size_t program_len_ = 0;
+  std::size_t pc_ = 0;
+  ProgramState program_state_ = ProgramState::None;
+
+  std::array<MoveSpec, kMotionQueueCapacity> queue_{};
+  std::size_t queue_head_ = 0;
+  std::size_t queue_count_ = 0;
+
+  bool move_active_ = false;
+  MoveSpec move_spec_{};
+  motion::MoveState move_{};
+
+  motion::SpeedState speed_{};
+  Scalar monitor_cmd_pct_ = 100.0;
+
+  FixedVector<HostMessage, kMaxHostMessagesPerCycle> pending_{};
+  std::int64_t pending_time_ns_ = 0;
+  std::array<std::uint32_t, 5> last_seq_{};
+  std::array<bool, 5> seen_seq_{};
+
+  bool started_ = false;
+  std::int64_t start_time_ns_ = 0;
+  bool hb_seen_ = false;
+  std::int64_t hb_arrival_ns_ = 0;
+  std::int64_t hb_age_ns_ = 0;
+  Supervision supervision_ = Supervision::Off;
+  std::uint32_t degradations_ = 0;
+  std::uint32_t ok_cycles_ = 0;
+  bool hb_hold_ = false;
+
+  StopReason latched_ = StopReason::None;
+  std::uint16_t fault_code_ = 0;
+  StopReason last_stop_ = StopReason::None;
+  StopReason prev_reason_ = StopReason::None;
+  std::uint32_t stops_ = 0;
+
+  Mode mode_ = Mode::Auto;
+  bool prev_reset_ = false;
+  bool prev_start_ = false;
+
+  Jog jog_{};
+  JointArray q_cmd_{};
+  JointArray q_cmd_prev_{};
+  std::array<bool, kMaxNativeObstacles> inside_{};
+
+  std::uint64_t rng_ = 0;
+  JointArray noise_phase_{};
+
+  std::uint8_t beep_level_ = 0;
+  std::uint16_t message_code_ = 0;
+  std::uint64_t cycle_ = 0;
+  std::uint32_t instructions_done_ = 0;
+};
+
+}  // namespace vigil::firmware

@@ -1,0 +1,723 @@
+// Controller core (docs/firmware.md): modes, stops, AUTO queue, jog, heartbeat, native check.
+#include "vigil/firmware/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include <Eigen/LU>
+
+namespace vigil::firmware {
+
+namespace {
+
+using Vec6 = Eigen::Matrix<Scalar, 6, 1>;
+using Mat6 = Eigen::Matrix<Scalar, 6, 6>;
+
+constexpr Scalar kLimitTolRad = 1e-9;      // rounding allowed at a joint limit
+constexpr Scalar kJogLimitMarginRad = 1e-6;  // Cartesian jog stops this short of a limit
+
+bool finite(Scalar v) noexcept { return std::isfinite(v); }
+bool pct_ok(Scalar p) noexcept { return std::isfinite(p) && p > 0.0 && p <= 100.0; }
+
+bool spec_valid(const MoveSpec& m, std::size_t dof) noexcept {
+  if (m.type != MoveType::Joint && m.type != MoveType::Linear && m.type != MoveType::Delay) return false;
+  if (m.type == MoveType::Delay) return finite(m.delay_s) && m.delay_s >= 0.0 && m.delay_s <= 3600.0;
+  if (!pct_ok(m.speed_pct) || !pct_ok(m.accel_pct) || !pct_ok(m.decel_pct)) return false;
+  if (m.cartesian_target) {
+    for (Scalar v : m.p_target_m) if (!finite(v)) return false;
+    Scalar n2 = 0.0;
+    for (Scalar v : m.quat_target_wxyz) {
+      if (!finite(v)) return false;
+      n2 += v * v;
+    }
+    if (!(n2 > 1e-12)) return false;
+    if (!finite(m.table_target_rad)) return false;
+  } else {
+    for (std::size_t j = 0; j < dof; ++j) if (!finite(m.q_target_rad[j])) return false;
+  }
+  return true;
+}
+
+Scalar clamp01(Scalar v) noexcept { return std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0; }
+
+}  // namespace
+
+const char* config_error(const ControllerConfig& c) noexcept {
+  if (c.dof < kArmJoints || c.dof > kMaxJoints) return "dof: must be in [6, kMaxJoints]";
+  if (c.cycle_ns <= 0 || c.cycle_ns > 1'000'000'000) return "cycle_ns: must be in (0, 1 s]";
+  if (c.table_q_index != -1 &&
+      (c.table_q_index < static_cast<int>(kArmJoints) || c.table_q_index >= static_cast<int>(c.dof))) {
+    return "table_q_index: must be -1 or an index in [6, dof)";
+  }
+  for (std::size_t j = 0; j < c.dof; ++j) {
+    if (!finite(c.q_min_rad[j]) || !finite(c.q_max_rad[j]) || !(c.q_min_rad[j] < c.q_max_rad[j])) {
+      return "q_min_rad/q_max_rad: need finite q_min < q_max for every joint";
+    }
+    if (!(c.qd_max_rad_s[j] > 0.0) || !finite(c.qd_max_rad_s[j])) return "qd_max_rad_s: must be > 0";
+    if (!(c.qdd_max_rad_s2[j] > 0.0) || !finite(c.qdd_max_rad_s2[j])) return "qdd_max_rad_s2: must be > 0";
+    if (!finite(c.initial_q_rad[j]) || c.initial_q_rad[j] < c.q_min_rad[j] ||
+        c.initial_q_rad[j] > c.q_max_rad[j]) {
+      return "initial_q_rad: outside the joint limits";
+    }
+  }
+  auto pos = [](Scalar v) { return std::isfinite(v) && v > 0.0; };
+  if (!pos(c.linear_speed_max_m_s)) return "linear_speed_max_m_s: must be > 0";
+  if (!pos(c.linear_accel_max_m_s2)) return "linear_accel_max_m_s2: must be > 0";
+  if (!pos(c.angular_speed_max_rad_s)) return "angular_speed_max_rad_s: must be > 0";
+  if (!pos(c.angular_accel_max_rad_s2)) return "angular_accel_max_rad_s2: must be > 0";
+  if (!pos(c.ik_max_joint_step_rad)) return "ik_max_joint_step_rad: must be > 0";
+  if (!pos(c.jog_tool_speed_cap_m_s)) return "jog_tool_speed_cap_m_s: must be > 0";
+  if (!pos(c.jog_angular_speed_max_rad_s)) return "jog_angular_speed_max_rad_s: must be > 0";
+  if (!pct_ok(c.jog_joint_speed_pct_max)) return "jog_joint_speed_pct_max: must be in (0, 100]";
+  if (!pct_ok(c.jog_accel_pct)) return "jog_accel_pct: must be in (0, 100]";
+  if (!pct_ok(c.estop_decel_pct)) return "estop_decel_pct: must be in (0, 100]";
+  if (!pos(c.monitor_speed_slew_pct_per_s)) return "monitor_speed_slew_pct_per_s: must be > 0";
+  if (!(c.standstill_rad_s >= 0.0) || !finite(c.standstill_rad_s)) return "standstill_rad_s: must be >= 0";
+  const HeartbeatConfig& h = c.heartbeat;
+  if (h.late_ns <= 0 || h.lost_ns <= h.late_ns) return "heartbeat: need 0 < late_ns < lost_ns";
+  if (h.nominal_period_ns <= 0) return "heartbeat.nominal_period_ns: must be > 0";
+  if (!pos(h.ramp_down_per_s) || !pos(h.ramp_up_per_s)) return "heartbeat.ramp_*_per_s: must be > 0";
+  if (!pos(h.curve_exponent) || h.curve_exponent > 10.0) return "heartbeat.curve_exponent: must be in (0, 10]";
+  const NoiseConfig& n = c.noise;
+  if (!(n.amplitude_rad >= 0.0) || !finite(n.amplitude_rad)) return "noise.amplitude_rad: must be >= 0";
+  if (!(n.frequency_hz >= 0.0) || !finite(n.frequency_hz)) return "noise.frequency_hz: must be >= 0";
+  for (const NativeObstacle& o : c.native_obstacles) {
+    for (Scalar v : o.center_m) if (!finite(v)) return "native_obstacles: non-finite centre";
+    for (Scalar v : o.half_extents_m) if (!(v >= 0.0) || !finite(v)) return "native_obstacles: bad half_extents";
+    if (!(o.radius_m >= 0.0) || !(o.radius_top_m >= 0.0) || !(o.height_m >= 0.0) || !finite(o.radius_m) ||
+        !finite(o.radius_top_m) || !finite(o.height_m)) {
+      return "native_obstacles: radius/height must be finite and >= 0";
+    }
+    if (static_cast<int>(o.kind) > static_cast<int>(NativeObstacleKind::Frustum)) return "native_obstacles: bad kind";
+  }
+  return nullptr;
+}
+
+motion::MotionLimits motion_limits(const ControllerConfig& c) noexcept {
+  motion::MotionLimits l;
+  l.dof = c.dof;
+  l.table_index = c.table_q_index;
+  l.qd_max_rad_s = c.qd_max_rad_s;
+  l.qdd_max_rad_s2 = c.qdd_max_rad_s2;
+  l.linear_speed_max_m_s = c.linear_speed_max_m_s;
+  l.linear_accel_max_m_s2 = c.linear_accel_max_m_s2;
+  l.angular_speed_max_rad_s = c.angular_speed_max_rad_s;
+  l.angular_accel_max_rad_s2 = c.angular_accel_max_rad_s2;
+  l.stop_decel_pct = c.estop_decel_pct;
+  l.max_joint_step_rad = c.ik_max_joint_step_rad;
+  return l;
+}
+
+Controller::Controller(const ControllerConfig& cfg) noexcept : cfg_(cfg) {
+  if (const char* e = config_error(cfg)) {
+    std::fprintf(stderr, "vigil::firmware::Controller: invalid config: %s\n", e);
+    std::abort();
+  }
+  lim_ = motion_limits(cfg_);
+  dt_ = static_cast<Scalar>(cfg_.cycle_ns) * 1e-9;
+  q_cmd_ = cfg_.initial_q_rad;
+  q_cmd_prev_ = q_cmd_;
+  speed_.monitor_cmd_pct = 100.0;
+  speed_.monitor_pct = 100.0;
+  speed_.slew_pct_per_s = cfg_.monitor_speed_slew_pct_per_s;
+  speed_.hb_ramp_up_per_s = cfg_.heartbeat.ramp_up_per_s;
+  speed_.hb_ramp_down_per_s = cfg_.heartbeat.ramp_down_per_s;
+  speed_.hb_scale = cfg_.heartbeat.enabled ? 0.0 : 1.0;
+  speed_.hb_target = speed_.hb_scale;
+  supervision_ = cfg_.heartbeat.enabled ? Supervision::Waiting : Supervision::Off;
+  rng_ = cfg_.noise.seed ^ 0x9E3779B97F4A7C15ULL;
+  for (std::size_t j = 0; j < kMaxJoints; ++j) {
+    noise_phase_[j] = 2.0 * kPi * static_cast<Scalar>(next_random() >> 11) * 0x1.0p-53;
+  }
+}
+
+bool Controller::load_program(const MoveSpec* moves, std::size_t n) noexcept {
+  if (n > kMaxProgramLength || (moves == nullptr && n > 0)) return false;
+  for (std::size_t i = 0; i < n; ++i) program_[i] = moves[i];
+  program_len_ = n;
+  pc_ = 0;
+  program_state_ = n > 0 ? ProgramState::Ready : ProgramState::None;
+  return true;
+}
+
+std::uint64_t Controller::next_random() noexcept {  // splitmix64
+  std::uint64_t z = (rng_ += 0x9E3779B97F4A7C15ULL);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+bool Controller::queue_push(const MoveSpec& m) noexcept {
+  if (queue_count_ >= kMotionQueueCapacity) return false;
+  queue_[(queue_head_ + queue_count_) % kMotionQueueCapacity] = m;
+  ++queue_count_;
+  return true;
+}
+
+bool Controller::queue_pop(MoveSpec& m) noexcept {
+  if (queue_count_ == 0) return false;
+  m = queue_[queue_head_];
+  queue_head_ = (queue_head_ + 1) % kMotionQueueCapacity;
+  --queue_count_;
+  return true;
+}
+
+void Controller::latch(StopReason r, std::uint16_t code) noexcept {
+  if (latched_ != StopReason::None) return;  // the first cause is kept
+  latched_ = r;
+  fault_code_ = code;
+}
+
+bool Controller::standstill(const StepInput& in) const noexcept {
+  if (move_active_ && move_.sd > 0.0) return false;
+  if (jog_.active && jog_.u.sd > 0.0) return false;
+  for (std::size_t j = 0; j < cfg_.dof; ++j) {
+    if (q_cmd_[j] != q_cmd_prev_[j]) return false;
+    if (std::fabs(in.plant.qd_rad_s[j]) > cfg_.standstill_rad_s) return false;
+  }
+  return true;
+}
+
+void Controller::apply_host_messages(const StepInput& in, StepOutput& out) noexcept {
+  (void)in;
+  for (const HostMessage& m : pending_) {
+    const auto k = static_cast<std::size_t>(m.kind);
+    Ack ack{m.kind, m.seq, AckCode::Accepted};
+    if (k >= seen_seq_.size()) {
+      ack.code = AckCode::RejectedInvalid;
+      (void)out.acks.push_back(ack);
+      continue;
+    }
+    if (seen_seq_[k] && m.seq <= last_seq_[k]) {
+      ack.code = AckCode::RejectedStale;
+      (void)out.acks.push_back(ack);
+      continue;
+    }
+    switch (m.kind) {
+      case HostMessageKind::Heartbeat:
+        hb_seen_ = true;
+        hb_arrival_ns_ = pending_time_ns_;
+        break;
+      case HostMessageKind::MonitorSpeed:
+        if (mode_ != Mode::Auto) {
+          ack.code = AckCode::RejectedManualMode;
+        } else if (!finite(m.monitor_speed_pct) || m.monitor_speed_pct < 0.0 || m.monitor_speed_pct > 100.0) {
+          ack.code = AckCode::RejectedOutOfRange;
+        } else {
+          monitor_cmd_pct_ = m.monitor_speed_pct;
+        }
+        break;
+      case HostMessageKind::EStop:
+        latch(StopReason::EStopHost, 0);
+        break;
+      case HostMessageKind::PendantFeedback:
+        if (m.beep_level > 10) {
+          ack.code = AckCode::RejectedOutOfRange;
+        } else {
+          beep_level_ = m.beep_level;
+          message_code_ = m.message_code;
+        }
+        break;
+      case HostMessageKind::Motion:
+        if (mode_ != Mode::Auto) {
+          ack.code = AckCode::RejectedManualMode;
+        } else if (latched_ != StopReason::None) {
+          ack.code = AckCode::RejectedEStopLatched;
+        } else if (!spec_valid(m.move, cfg_.dof)) {
+          ack.code = AckCode::RejectedInvalid;
+        } else if (!queue_push(m.move)) {
+          ack.code = AckCode::RejectedQueueFull;
+        }
+        break;
+    }
+    // A request counts as seen (for staleness) whether or not it was accepted.
+    seen_seq_[k] = true;
+    last_seq_[k] = m.seq;
+    (void)out.acks.push_back(ack);
+  }
+  pending_.clear();
+}
+
+void Controller::update_supervision(std::int64_t now_ns) noexcept {
+  const HeartbeatConfig& h = cfg_.heartbeat;
+  if (!h.enabled) {
+    supervision_ = Supervision::Off;
+    speed_.hb_target = 1.0;
+    hb_age_ns_ = 0;
+    hb_hold_ = false;
+    return;
+  }
+  const Supervision before = supervision_;
+  Scalar target = 0.0;
+  if (!hb_seen_) {
+    supervision_ = Supervision::Waiting;
+    hb_age_ns_ = now_ns - start_time_ns_;
+  } else {
+    hb_age_ns_ = now_ns - hb_arrival_ns_;
+    if (hb_age_ns_ <= h.late_ns) {
+      supervision_ = Supervision::Ok;
+      target = 1.0;
+    } else if (hb_age_ns_ < h.lost_ns) {
+      supervision_ = Supervision::Late;
+      const Scalar x = static_cast<Scalar>(h.lost_ns - hb_age_ns_) / static_cast<Scalar>(h.lost_ns - h.late_ns);
+      target = std::pow(clamp01(x), h.curve_exponent);
+    } else {
+      supervision_ = Supervision::Lost;
+    }
+  }
+  const auto rank = [](Supervision s) {
+    return s == Supervision::Late ? 1 : s == Supervision::Lost ? 2 : 0;
+  };
+  if (rank(supervision_) > rank(before)) ++degradations_;
+  if (supervision_ == Supervision::Lost) {
+    hb_hold_ = true;
+    ok_cycles_ = 0;
+  } else if (hb_hold_) {
+    ok_cycles_ = supervision_ == Supervision::Ok ? ok_cycles_ + 1 : 0;
+    if (ok_cycles_ >= h.recover_ok_cycles) hb_hold_ = false;
+  }
+  speed_.hb_target = hb_hold_ ? 0.0 : target;
+}
+
+void Controller::abort_program() noexcept {
+  move_active_ = false;
+  move_ = motion::MoveState{};
+  queue_head_ = 0;
+  queue_count_ = 0;
+  if (program_state_ == ProgramState::Running) program_state_ = ProgramState::Aborted;
+}
+
+void Controller::start_next_move() noexcept {
+  if (queue_count_ == 0 && program_state_ == ProgramState::Running) {
+    if (pc_ < program_len_) {
+      (void)queue_push(program_[pc_]);
+      ++pc_;
+    }
+  }
+  MoveSpec spec;
+  if (!queue_pop(spec)) {
+    if (program_state_ == ProgramState::Running && pc_ >= program_len_) program_state_ = ProgramState::Completed;
+    return;
+  }
+  if (!spec_valid(spec, cfg_.dof)) {
+    latch(StopReason::ProgramError, static_cast<std::uint16_t>(spec.id & 0xFFFF));
+    return;
+  }
+  motion::MoveRequest req;
+  req.kind = static_cast<motion::MoveKind>(spec.type);
+  req.speed_pct = spec.speed_pct;
+  req.accel_pct = spec.accel_pct;
+  req.decel_pct = spec.decel_pct;
+  req.delay_s = spec.delay_s;
+  req.q_dest_rad = q_cmd_;
+  const auto& arm = cfg_.arm;
+  const int t = cfg_.table_q_index;
+  if (spec.type == MoveType::Joint || spec.type == MoveType::Linear) {
+    if (spec.cartesian_target) {
+      const Quat r = Quat(spec.quat_target_wxyz[0], spec.quat_target_wxyz[1], spec.quat_target_wxyz[2],
+                          spec.quat_target_wxyz[3]).normalized();
+      Iso3 T = Iso3::Identity();
+      T.linear() = r.toRotationMatrix();
+      T.translation() = Vec3(spec.p_target_m[0], spec.p_target_m[1], spec.p_target_m[2]);
+      if (t >= 0) {
+        const auto ti = static_cast<std::size_t>(t);
+        if (spec.table_target_rad < cfg_.q_min_rad[ti] || spec.table_target_rad > cfg_.q_max_rad[ti]) {
+          latch(StopReason::ProgramError, static_cast<std::uint16_t>(t));
+          return;
+        }
+        req.q_dest_rad[ti] = spec.table_target_rad;
+      }
+      ArmJoints qa{};
+      kinematics::IkStatus ik = kinematics::IkStatus::Unreachable;
+      if (!arm.solve_nearest(T, motion::arm_part(q_cmd_), qa, &ik)) {
+        latch(ik == kinematics::IkStatus::OutOfLimits ? StopReason::ProgramError : StopReason::Unreachable, 0);
+        return;
+      }
+      for (std::size_t j = 0; j < kArmJoints; ++j) req.q_dest_rad[j] = qa[j];
+      req.T_world_tool_dest = T;
+      for (std::size_t j = 0; j < cfg_.dof; ++j) spec.q_target_rad[j] = req.q_dest_rad[j];
+    } else {
+      for (std::size_t j = 0; j < cfg_.dof; ++j) {
+        if (spec.q_target_rad[j] < cfg_.q_min_rad[j] || spec.q_target_rad[j] > cfg_.q_max_rad[j]) {
+          latch(StopReason::ProgramError, static_cast<std::uint16_t>(j));
+          return;
+        }
+        req.q_dest_rad[j] = spec.q_target_rad[j];
+      }
+      req.T_world_tool_dest = arm.tool_pose(motion::arm_part(req.q_dest_rad));
+    }
+  }
+  int fj = -1;
+  motion::MoveState st;
+  const motion::PlanStatus ps = motion::plan(req, q_cmd_, arm, lim_, st, &fj);
+  if (ps != motion::PlanStatus::Ok) {
+    const StopReason r = ps == motion::PlanStatus::Unreachable ? StopReason::Unreachable
+                         : ps == motion::PlanStatus::JointLimit ? StopReason::JointLimit
+                                                                : StopReason::ProgramError;
+    latch(r, static_cast<std::uint16_t>(fj < 0 ? 0 : fj));
+    return;
+  }
+  move_spec_ = spec;
+  move_ = st;
+  move_active_ = true;
+}
+
+void Controller::run_auto() noexcept {
+  const bool allow = mode_ == Mode::Auto && latched_ == StopReason::None && !hb_hold_ &&
+                     supervision_ != Supervision::Waiting && !jog_.active;
+  if (!move_active_) {
+    if (!allow) return;
+    if (program_state_ == ProgramState::Ready) program_state_ = ProgramState::Running;
+    start_next_move();
+    if (!move_active_) return;
+  } else if (allow && move_.stopping && move_.sd == 0.0) {
+    // Resume a held move. If the robot was jogged meanwhile, re-plan from where it is.
+    bool moved = false;
+    for (std::size_t j = 0; j < cfg_.dof; ++j) moved = moved || q_cmd_[j] != move_.q_rad[j];
+    if (moved) {
+      motion::MoveRequest req;
+      req.kind = move_.kind;
+      req.q_dest_rad = move_.q_dest_rad;
+      req.T_world_tool_dest = motion::line_pose(move_, 1.0);
+      req.speed_pct = move_spec_.speed_pct;
+      req.accel_pct = move_spec_.accel_pct;
+      req.decel_pct = move_spec_.decel_pct;
+      req.delay_s = move_.delay_s * (1.0 - move_.s);
+      int fj = -1;
+      motion::MoveState st;
+      const motion::PlanStatus ps = motion::plan(req, q_cmd_, cfg_.arm, lim_, st, &fj);
+      if (ps != motion::PlanStatus::Ok) {
+        latch(ps == motion::PlanStatus::JointLimit ? StopReason::JointLimit : StopReason::Unreachable,
+              static_cast<std::uint16_t>(fj < 0 ? 0 : fj));
+        return;
+      }
+      move_ = st;
+    }
+  }
+  move_.stopping = !allow;
+  int fj = -1;
+  const motion::StepStatus s = motion::step(move_, cfg_.arm, speed_.scale(), dt_, &fj);
+  switch (s) {
+    case motion::StepStatus::Moving:
+      q_cmd_ = move_.q_rad;
+      break;
+    case motion::StepStatus::Done:
+      q_cmd_ = move_.q_rad;
+      move_active_ = false;
+      ++instructions_done_;
+      if (program_state_ == ProgramState::Running && pc_ >= program_len_ && queue_count_ == 0) {
+        program_state_ = ProgramState::Completed;
+      }
+      break;
+    case motion::StepStatus::Unreachable:
+      latch(StopReason::Unreachable, static_cast<std::uint16_t>(fj < 0 ? 0 : fj));
+      break;
+    case motion::StepStatus::JointLimit:
+      latch(StopReason::JointLimit, static_cast<std::uint16_t>(fj < 0 ? 0 : fj));
+      break;
+  }
+}
+
+void Controller::run_jog(const PendantInput& p) noexcept {
+  const bool allow = mode_ == Mode::Manual && latched_ == StopReason::None && !hb_hold_ &&
+                     supervision_ != Supervision::Waiting && !(move_active_ && move_.sd > 0.0);
+  bool key = p.jog_mode != JogMode::None && p.jog_direction != 0 &&
+             static_cast<int>(p.jog_mode) <= static_cast<int>(JogMode::Tool);
+  if (key) {
+    key = p.jog_mode == JogMode::Joint ? p.jog_axis < cfg_.dof : p.jog_axis < 6;
+  }
+  if (!key) jog_.blocked = false;
+  if (!jog_.active) {
+    if (!allow || !key || jog_.blocked) return;
+    jog_.active = true;
+    jog_.mode = p.jog_mode;
+    jog_.axis = p.jog_axis;
+    jog_.dir = p.jog_direction > 0 ? 1 : -1;
+    jog_.u = {};
+    jog_.q0 = q_cmd_;
+    if (jog_.mode != JogMode::Joint) {
+      const Iso3 T = cfg_.arm.tool_pose(motion::arm_part(q_cmd_));
+      jog_.p0 = T.translation();
+      jog_.r0 = Quat(T.rotation());
+      jog_.rotation = jog_.axis >= 3;
+      Vec3 e = Vec3::Unit(jog_.axis % 3);
+      if (jog_.mode == JogMode::Tool) e = T.rotation() * e;  // constant in world during the jog
+      jog_.e = e * static_cast<Scalar>(jog_.dir);
+    }
+  }
+  const bool same = key && p.jog_mode == jog_.mode && p.jog_axis == jog_.axis &&
+                    (p.jog_direction > 0 ? 1 : -1) == jog_.dir;
+  jog_cycle(p, same, allow);
+}
+
+void Controller::jog_cycle(const PendantInput& p, bool key_same, bool allow) noexcept {
+  const Scalar pend = clamp01((finite(p.jog_speed_pct) ? p.jog_speed_pct : 0.0) / 100.0);
+  const bool stop_hard = latched_ != StopReason::None || hb_hold_ || mode_ != Mode::Manual;
+  const ArmJoints qa = motion::arm_part(q_cmd_);
+  const Mat6 J = cfg_.arm.jacobian(qa);
+  Scalar v_nom = 0.0, v_cap = motion::kNoEnd, accel = 0.0, stop_decel = 0.0, remaining = motion::kNoEnd;
+
+  if (jog_.mode == JogMode::Joint) {
+    const std::size_t k = jog_.axis;
+    v_nom = pend * cfg_.jog_joint_speed_pct_max / 100.0 * cfg_.qd_max_rad_s[k];
+    if (k < kArmJoints) {
+      const Scalar tcp_rate = J.block<3, 1>(0, static_cast<Eigen::Index>(k)).norm();  // m per rad
+      if (tcp_rate > 1e-12) v_cap = cfg_.jog_tool_speed_cap_m_s / tcp_rate;
+    }
+    accel = cfg_.jog_accel_pct / 100.0 * cfg_.qdd_max_rad_s2[k];
+    stop_decel = std::max(cfg_.estop_decel_pct / 100.0 * cfg_.qdd_max_rad_s2[k], accel);
+    // Distance from the start of this jog to the limit ahead: the profile stops exactly there.
+    remaining = jog_.dir > 0 ? cfg_.q_max_rad[k] - jog_.q0[k] : jog_.q0[k] - cfg_.q_min_rad[k];
+    remaining = std::max(remaining, 0.0);
+  } else {
+    Vec6 twist = Vec6::Zero();
+    if (jog_.rotation) {
+      twist.tail<3>() = jog_.e;
+      v_nom = pend * cfg_.jog_angular_speed_max_rad_s;
+      accel = cfg_.jog_accel_pct / 100.0 * cfg_.angular_accel_max_rad_s2;
+      stop_decel = std::max(cfg_.estop_decel_pct / 100.0 * cfg_.angular_accel_max_rad_s2, accel);
+    } else {
+      twist.head<3>() = jog_.e;
+      v_nom = pend * cfg_.jog_tool_speed_cap_m_s;
+      v_cap = cfg_.jog_tool_speed_cap_m_s;
+      accel = cfg_.jog_accel_pct / 100.0 * cfg_.linear_accel_max_m_s2;
+      stop_decel = std::max(cfg_.estop_decel_pct / 100.0 * cfg_.linear_accel_max_m_s2, accel);
+    }
+    const Eigen::PartialPivLU<Mat6> lu(J);
+    Vec6 dqdu = Vec6::Zero();
+    if (std::fabs(lu.determinant()) > 1e-12) dqdu = lu.solve(twist);
+    if (!dqdu.allFinite() || std::fabs(lu.determinant()) <= 1e-12) {
+      v_cap = 0.0;  // singular: no Cartesian jog from here
+      remaining = 0.0;
+    } else {
+      Scalar ahead = motion::kNoEnd;
+      for (std::size_t j = 0; j < kArmJoints; ++j) {
+        const Scalar r = dqdu[static_cast<Eigen::Index>(j)];
+        if (std::fabs(r) > 1e-12) {
+          v_cap = std::min(v_cap, cfg_.jog_joint_speed_pct_max / 100.0 * cfg_.qd_max_rad_s[j] / std::fabs(r));
+          const Scalar room = r > 0.0 ? cfg_.q_max_rad[j] - kJogLimitMarginRad - q_cmd_[j]
+                                      : q_cmd_[j] - (cfg_.q_min_rad[j] + kJogLimitMarginRad);
+          ahead = std::min(ahead, std::max(room, 0.0) / std::fabs(r));
+        }
+      }
+      remaining = ahead;
+    }
+    if (std::isfinite(remaining)) remaining += jog_.u.s;  // end point in the jog coordinate
+  }
+
+  Scalar target = (allow && key_same) ? std::min(v_nom, v_cap) * speed_.hb_scale : 0.0;
+  const Scalar decel = stop_hard ? stop_decel : accel;
+  motion::PathState u = jog_.u;
+  const Scalar u_old = u.s;
+  const bool at_end = motion::profile_step(u, target, accel, decel, dt_, remaining);
+  if (!at_end && u.sd > v_cap) {  // the cap fell faster than decel: the cap wins
+    u.sd = v_cap;
+    u.s = u_old + v_cap * dt_;
+  }
+  bool ok = true;
+  JointArray q = q_cmd_;
+  if (u.s != u_old) {
+    if (jog_.mode == JogMode::Joint) {
+      const std::size_t k = jog_.axis;
+      q[k] = jog_.q0[k] + static_cast<Scalar>(jog_.dir) * u.s;
+      if (at_end) q[k] = jog_.dir > 0 ? cfg_.q_max_rad[k] : cfg_.q_min_rad[k];
+      q[k] = std::clamp(q[k], cfg_.q_min_rad[k], cfg_.q_max_rad[k]);
+    } else {
+      Iso3 T = Iso3::Identity();
+      if (jog_.rotation) {
+        T.linear() = (Quat(Eigen::AngleAxis<Scalar>(u.s, jog_.e)) * jog_.r0).toRotationMatrix();
+        T.translation() = jog_.p0;
+      } else {
+        T.linear() = jog_.r0.toRotationMatrix();
+        T.translation() = jog_.p0 + u.s * jog_.e;
+      }
+      ArmJoints sol{};
+      ok = cfg_.arm.solve_nearest(T, qa, sol);
+      for (std::size_t j = 0; ok && j < kArmJoints; ++j) {
+        if (std::fabs(sol[j] - qa[j]) > cfg_.ik_max_joint_step_rad) ok = false;
+      }
+      if (ok) for (std::size_t j = 0; j < kArmJoints; ++j) q[j] = sol[j];
+    }
+  }
+  if (!ok) {  // boundary of the reachable/limited space: stop here until the key is released
+    jog_.blocked = true;
+    jog_.active = false;
+    jog_.u = {};
+    return;
+  }
+  q_cmd_ = q;
+  jog_.u = u;
+  if (at_end && key_same) jog_.blocked = true;  // reached the limit: wait for a release
+  if (u.sd == 0.0 && (target == 0.0 || at_end)) {
+    jog_.active = false;
+    jog_.u = {};
+  }
+}
+
+void Controller::native_check() noexcept {
+  const Vec3 p = cfg_.arm.tool_pose(motion::arm_part(q_cmd_)).translation();
+  for (std::size_t i = 0; i < cfg_.native_obstacles.size(); ++i) {
+    const NativeObstacle& o = cfg_.native_obstacles[i];
+    const Vec3 c(o.center_m[0], o.center_m[1], o.center_m[2]);
+    const Vec3 d = p - c;
+    bool in = false;
+    const Scalar radial = std::hypot(d.x(), d.y());
+    switch (o.kind) {
+      case NativeObstacleKind::Box:
+        in = std::fabs(d.x()) <= o.half_extents_m[0] && std::fabs(d.y()) <= o.half_extents_m[1] &&
+             std::fabs(d.z()) <= o.half_extents_m[2];
+        break;
+      case NativeObstacleKind::Cylinder:
+        in = d.z() >= 0.0 && d.z() <= o.height_m && radial <= o.radius_m;
+        break;
+      case NativeObstacleKind::Sphere:
+        in = d.norm() <= o.radius_m;
+        break;
+      case NativeObstacleKind::Frustum:
+        if (d.z() >= 0.0 && d.z() <= o.height_m && o.height_m > 0.0) {
+          in = radial <= o.radius_m + (o.radius_top_m - o.radius_m) * d.z() / o.height_m;
+        }
+        break;
+    }
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) in = true;  // fail safe
+    if (in && !inside_[i]) latch(StopReason::NativeObstacle, static_cast<std::uint16_t>(i));
+    inside_[i] = in;
+  }
+}
+
+void Controller::step(const StepInput& in, StepOutput& out) noexcept {
+  ++cycle_;
+  if (!started_) {
+    started_ = true;
+    start_time_ns_ = in.time_ns;
+  }
+  out.acks.clear();
+  const PendantInput& p = in.pendant;
+  mode_ = p.mode_switch == Mode::Auto ? Mode::Auto : Mode::Manual;  // unknown values: the safer mode
+  if (p.estop_pressed) latch(StopReason::EStopPendant, 0);
+
+  apply_host_messages(in, out);
+  pending_ = in.host;
+  pending_time_ns_ = in.time_ns;
+
+  update_supervision(in.time_ns);
+
+  const bool reset_edge = p.reset_pressed && !prev_reset_;
+  const bool start_edge = p.start_pressed && !prev_start_;
+  prev_reset_ = p.reset_pressed;
+  prev_start_ = p.start_pressed;
+  if (reset_edge && latched_ != StopReason::None && !p.estop_pressed && standstill(in)) {
+    latched_ = StopReason::None;
+    fault_code_ = 0;
+  }
+
+  speed_.monitor_cmd_pct = monitor_cmd_pct_;
+  speed_.step(dt_);
+
+  q_cmd_prev_ = q_cmd_;
+  if (jog_.active || mode_ == Mode::Manual) run_jog(p);
+  run_auto();
+
+  // A fault stop flushes the queue once the robot stands (the program is aborted).
+  if (latched_ != StopReason::None && (!move_active_ || move_.sd == 0.0) &&
+      (move_active_ || queue_count_ > 0 || program_state_ == ProgramState::Running)) {
+    abort_program();
+  }
+  if (start_edge && mode_ == Mode::Auto && latched_ == StopReason::None && program_len_ > 0 &&
+      program_state_ != ProgramState::Running && !move_active_) {
+    pc_ = 0;
+    program_state_ = ProgramState::Running;
+  }
+
+  // Last line of defence: never command beyond a joint limit.
+  for (std::size_t j = 0; j < cfg_.dof; ++j) {
+    if (q_cmd_[j] > cfg_.q_max_rad[j] + kLimitTolRad || q_cmd_[j] < cfg_.q_min_rad[j] - kLimitTolRad) {
+      latch(StopReason::JointLimit, static_cast<std::uint16_t>(j));
+    }
+    q_cmd_[j] = std::clamp(q_cmd_[j], cfg_.q_min_rad[j], cfg_.q_max_rad[j]);
+  }
+  native_check();
+  fill_output(in, out);
+}
+
+void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
+  out.cycle = cycle_;
+  out.time_ns = in.time_ns;
+  out.q_cmd_rad = q_cmd_;
+  for (std::size_t j = 0; j < kMaxJoints; ++j) {
+    out.qd_cmd_rad_s[j] = j < cfg_.dof ? (q_cmd_[j] - q_cmd_prev_[j]) / dt_ : 0.0;
+  }
+  out.q_meas_rad = in.plant.q_rad;
+  out.qd_meas_rad_s = in.plant.qd_rad_s;
+  if (cfg_.noise.enabled && cfg_.noise.amplitude_rad > 0.0) {
+    const Scalar t = static_cast<Scalar>(in.time_ns) * 1e-9;
+    const Scalar w = 2.0 * kPi * cfg_.noise.frequency_hz;
+    const Scalar a = cfg_.noise.amplitude_rad;
+    for (std::size_t j = 0; j < cfg_.dof; ++j) {
+      const Scalar white = (static_cast<Scalar>(next_random() >> 11) * 0x1.0p-53) * 2.0 - 1.0;
+      out.q_meas_rad[j] += a * std::sin(w * t + noise_phase_[j]) + 0.25 * a * white;
+      out.qd_meas_rad_s[j] += a * w * std::cos(w * t + noise_phase_[j]);
+    }
+  }
+  const Iso3 T = cfg_.arm.tool_pose(motion::arm_part(out.q_meas_rad));
+  const Quat r(T.rotation());
+  out.tool_p_m = {T.translation().x(), T.translation().y(), T.translation().z()};
+  out.tool_quat_wxyz = {r.w(), r.x(), r.y(), r.z()};
+  out.mode = mode_;
+  out.estop_latched = latched_ != StopReason::None;
+  bool moving = false;
+  for (std::size_t j = 0; j < cfg_.dof; ++j) moving = moving || std::fabs(out.qd_cmd_rad_s[j]) > cfg_.standstill_rad_s;
+  out.moving = moving;
+  out.monitor_speed_cmd_pct = monitor_cmd_pct_;
+  out.monitor_speed_eff_pct = speed_.monitor_pct * speed_.hb_scale;
+  out.heartbeat_scale = speed_.hb_scale;
+  out.heartbeat_age_ns = hb_age_ns_;
+  out.supervision = supervision_;
+  out.degradations = degradations_;
+
+  CurrentMotion& m = out.motion;
+  m.active = move_active_;
+  m.speed = speed_;
+  m.queue_length = static_cast<std::uint32_t>(queue_count_);
+  if (move_active_) {
+    m.spec = move_spec_;
+    m.q_start_rad = move_.q_start_rad;
+    m.q_dest_rad = move_.q_dest_rad;
+    m.path_s = move_.s;
+    m.path_sd = move_.sd;
+    m.progress = move_.s;
+    m.held = move_.stopping && move_.sd == 0.0;
+    m.state = move_;
+  } else {
+    m.spec = MoveSpec{};
+    m.q_start_rad = q_cmd_;
+    m.q_dest_rad = q_cmd_;
+    m.path_s = 0.0;
+    m.path_sd = 0.0;
+    m.progress = 0.0;
+    m.held = false;
+    m.state = motion::MoveState{};
+  }
+  out.jog_mode = jog_.active ? jog_.mode : JogMode::None;
+  StopReason reason = latched_;
+  if (reason == StopReason::None && hb_hold_) reason = StopReason::HeartbeatLost;
+  if (reason != StopReason::None) last_stop_ = reason;
+  if (reason != StopReason::None && prev_reason_ == StopReason::None) ++stops_;
+  prev_reason_ = reason;
+  out.stop_reason = reason;
+  out.fault_code = latched_ != StopReason::None ? fault_code_ : 0;
+  out.last_stop_reason = last_stop_;
+  out.stops = stops_;
+  out.instructions_done = instructions_done_;
+  out.program_idle = !move_active_ && queue_count_ == 0 && program_state_ != ProgramState::Running &&
+                     program_state_ != ProgramState::Ready;
+  out.program_state = program_state_;
+  out.program_counter = static_cast<std::uint32_t>(pc_);
+  out.jog_blocked = jog_.blocked;
+  out.beep_level = beep_level_;
+  out.message_code = message_code_;
+}
+
+}  // namespace vigil::firmware

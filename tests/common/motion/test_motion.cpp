@@ -1,0 +1,248 @@
+// Online profile properties over seeded random cases, exact stop at the end, stop estimate,
+// joint/line interpolation and prediction == stepping.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include "vigil/motion/move.hpp"
+#include "vigil/motion/profile.hpp"
+
+namespace vigil::motion {
+namespace {
+
+TEST(Profile, RandomTargetsRespectAccelDecelAndLandExactly) {
+  std::mt19937_64 rng(1234);
+  std::uniform_real_distribution<Scalar> U(0.0, 1.0);
+  for (int c = 0; c < 2000; ++c) {
+    const Scalar dt = 0.004 + 0.02 * U(rng);
+    const Scalar accel = 0.1 + 20.0 * U(rng);
+    const Scalar decel = 0.1 + 20.0 * U(rng);
+    const Scalar vmax = 0.05 + 3.0 * U(rng);
+    const Scalar end = 0.1 + 2.0 * U(rng);
+    PathState st;
+    Scalar target = vmax;
+    bool landed = false;
+    for (int i = 0; i < 200000 && !landed; ++i) {
+      if (i % 7 == 0) target = vmax * U(rng);  // monitor speed changes all the time
+      if (target < 0.05 * vmax) target = 0.05 * vmax;  // keep it moving towards the end
+      const PathState before = st;
+      landed = profile_step(st, target, accel, decel, dt, end);
+      ASSERT_LE(st.sd - before.sd, accel * dt * (1 + 1e-9) + 1e-15) << "case " << c;
+      // The speed of the step just taken vs the previous one; at landing sd = 0 is the next cycle's.
+      const Scalar v_step = landed ? (st.s - before.s) / dt : st.sd;
+      ASSERT_LE(before.sd - v_step, decel * dt * (1 + 1e-6) + 1e-12) << "case " << c << " step " << i;
+      if (landed) {
+        ASSERT_LE(v_step, decel * dt * (1 + 1e-6) + 1e-12);
+      }
+      ASSERT_LE(st.s, end);
+      ASSERT_GE(st.s, before.s);
+    }
+    ASSERT_TRUE(landed) << "case " << c;
+    EXPECT_EQ(st.s, end);
+    EXPECT_EQ(st.sd, 0.0);
+  }
+}
+
+TEST(Profile, TargetZeroStopsWithinTheEstimate) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<Scalar> U(0.0, 1.0);
+  for (int c = 0; c < 500; ++c) {
+    const Scalar dt = 0.016, decel = 0.5 + 10.0 * U(rng);
+    PathState st{0.0, 0.1 + 2.0 * U(rng)};
+    const StopEstimate e = stop_estimate(st.sd, decel, dt);
+    std::uint32_t n = 0;
+    while (st.sd > 0.0 && n < 100000) {
+      (void)profile_step(st, 0.0, 1.0, decel, dt, kNoEnd);
+      ++n;
+    }
+    EXPECT_EQ(n, e.cycles);
+    EXPECT_NEAR(st.s, e.distance, 1e-12);
+    EXPECT_DOUBLE_EQ(e.time_s, e.cycles * dt);
+  }
+}
+
+TEST(Profile, BrakeSpeedInvertsTheStoppingDistance) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<Scalar> U(0.0, 1.0);
+  for (int c = 0; c < 5000; ++c) {
+    const Scalar dt = 0.016, decel = 0.1 + 10.0 * U(rng), r = 3.0 * U(rng) + 1e-9;
+    const Scalar v = brake_speed(r, decel, dt);
+    // Step at v, then stop: total distance = r.
+    const StopEstimate e = stop_estimate(v, decel, dt);
+    EXPECT_NEAR(v * dt + e.distance, r, 1e-10 * (1 + r));
+  }
+  EXPECT_EQ(brake_speed(0.0, 1.0, 0.016), 0.0);
+  EXPECT_EQ(brake_speed(-1.0, 1.0, 0.016), 0.0);
+  EXPECT_TRUE(std::isinf(brake_speed(kNoEnd, 1.0, 0.016)));
+}
+
+TEST(Profile, NonFiniteInputsNeverProduceNaN) {
+  PathState st{0.2, 0.5};
+  (void)profile_step(st, std::nan(""), 1.0, 1.0, 0.016, 1.0);
+  EXPECT_TRUE(std::isfinite(st.s) && std::isfinite(st.sd));
+  (void)profile_step(st, 1.0, std::nan(""), std::nan(""), 0.016, 1.0);
+  EXPECT_TRUE(std::isfinite(st.s) && std::isfinite(st.sd));
+}
+
+kinematics::ArmKinematics arm() {
+  kinematics::ArmKinematics a;
+  a.T_flange_tool.translation() = Vec3(0, 0, 0.12);
+  return a;
+}
+
+MotionLimits limits() {
+  MotionLimits l;
+  const kinematics::ArmKinematics a = arm();
+  for (std::size_t j = 0; j < 6; ++j) {
+    l.qd_max_rad_s[j] = a.qd_max[j];
+    l.qdd_max_rad_s2[j] = 3.0 * a.qd_max[j];
+  }
+  l.qd_max_rad_s[6] = 1.5;
+  l.qdd_max_rad_s2[6] = 3.0;
+  return l;
+}
+
+const JointArray kQ0{0.2, -1.2, 3.1, 0.3, 0.9, 0.1, 0.0, 0.0};
+
+TEST(Move, JointMoveFollowsEquationOneAndEndsExactly) {
+  MoveRequest r;
+  r.kind = MoveKind::Joint;
+  r.q_dest_rad = {0.9, -0.5, 2.0, -0.4, 1.2, 0.8, 0.5, 0.0};
+  MoveState st;
+  ASSERT_EQ(plan(r, kQ0, arm(), limits(), st), PlanStatus::Ok);
+  int n = 0;
+  while (step(st, arm(), 1.0, 0.016) == StepStatus::Moving && n < 10000) {
+    for (std::size_t j = 0; j < 7; ++j) {
+      EXPECT_NEAR(st.q_rad[j], kQ0[j] + st.s * (r.q_dest_rad[j] - kQ0[j]), 1e-15);
+    }
+    ++n;
+  }
+  EXPECT_TRUE(st.done);
+  EXPECT_EQ(st.q_rad, r.q_dest_rad);
+  EXPECT_EQ(st.sd, 0.0);
+}
+
+TEST(Move, PlanRejectsInvalidRequests) {
+  MoveRequest r;
+  MoveState st;
+  EXPECT_EQ(plan(r, kQ0, arm(), limits(), st), PlanStatus::Invalid);
+  r.kind = MoveKind::Joint;
+  r.q_dest_rad = kQ0;
+  r.speed_pct = 0.0;
+  EXPECT_EQ(plan(r, kQ0, arm(), limits(), st), PlanStatus::Invalid);
+  r.speed_pct = 50.0;
+  r.q_dest_rad[2] = std::nan("");
+  EXPECT_EQ(plan(r, kQ0, arm(), limits(), st), PlanStatus::Invalid);
+  EXPECT_STREQ(to_string(PlanStatus::Unreachable), "unreachable");
+}
+
+TEST(Move, ZeroLengthMoveIsDoneAtOnce) {
+  MoveRequest r;
+  r.kind = MoveKind::Linear;
+  r.q_dest_rad = kQ0;
+  ArmJoints a{};
+  for (std::size_t j = 0; j < 6; ++j) a[j] = kQ0[j];
+  r.T_world_tool_dest = arm().tool_pose(a);
+  MoveState st;
+  ASSERT_EQ(plan(r, kQ0, arm(), limits(), st), PlanStatus::Ok);
+  EXPECT_TRUE(st.done);
+  EXPECT_EQ(step(st, arm(), 1.0, 0.016), StepStatus::Done);
+}
+
+TEST(Move, PredictEqualsSteppingAndPredictStopStops) {
+  std::mt19937_64 rng(77);
+  std::uniform_real_distribution<Scalar> U(-1.0, 1.0);
+  ArmJoints a{};
+  for (std::size_t j = 0; j < 6; ++j) a[j] = kQ0[j];
+  const Iso3 T0 = arm().tool_pose(a);
+  for (int c = 0; c < 20; ++c) {
+    MoveRequest r;
+    r.kind = MoveKind::Linear;
+    r.q_dest_rad = kQ0;
+    r.q_dest_rad[6] = U(rng);
+    r.T_world_tool_dest = T0;
+    r.T_world_tool_dest.translation() += 0.12 * Vec3(U(rng), U(rng), U(rng));
+    r.speed_pct = 30 + 70 * std::fabs(U(rng));
+    MoveState st;
+    ASSERT_EQ(plan(r, kQ0, arm(), limits(), st), PlanStatus::Ok) << c;
+    SpeedState sp;
+    sp.monitor_cmd_pct = 40.0;  // slewing down during the prediction
+    for (int i = 0; i < 8; ++i) (void)step(st, arm(), sp.scale(), 0.016);
+    std::vector<PredictedSample> pred(3000);
+    const std::size_t n = predict(st, sp, arm(), 0.016, pred.data(), pred.size());
+    ASSERT_GT(n, 0u);
+    EXPECT_EQ(pred[n - 1].status, StepStatus::Done);
+    for (std::size_t i = 0; i < n; ++i) {
+      sp.step(0.016);
+      const StepStatus s = step(st, arm(), sp.scale(), 0.016);
+      ASSERT_EQ(s, pred[i].status);
+      ASSERT_EQ(st.q_rad, pred[i].q_rad);
+    }
+  }
+  // predict_stop: comes to rest within the stop estimate.
+  MoveRequest r;
+  r.kind = MoveKind::Joint;
+  r.q_dest_rad = {2.9, -0.5, 2.0, -0.4, 1.2, 0.8, 0.5, 0.0};
+  MoveState st;
+  ASSERT_EQ(plan(r, kQ0, arm(), limits(), st), PlanStatus::Ok);
+  for (int i = 0; i < 15; ++i) (void)step(st, arm(), 1.0, 0.016);
+  const StopEstimate e = stopping(st, 0.016);
+  std::vector<PredictedSample> pred(200);
+  const std::size_t n = predict_stop(st, SpeedState{}, arm(), 0.016, pred.data(), pred.size());
+  ASSERT_EQ(n, pred.size());  // held at standstill: still "moving" (not done)
+  std::size_t k = 0;
+  while (k < n && pred[k].sd > 0.0) ++k;
+  EXPECT_EQ(k + 1, e.cycles);
+  EXPECT_NEAR(pred[k].s - st.s, e.distance, 1e-12);
+}
+
+TEST(Move, LineOutOfReachIsRefusedByPlanAndStoppedByStep) {
+  ArmJoints a{};
+  for (std::size_t j = 0; j < 6; ++j) a[j] = kQ0[j];
+  const Iso3 T0 = arm().tool_pose(a);
+  MoveRequest r;
+  r.kind = MoveKind::Linear;
+  r.q_dest_rad = kQ0;
+  r.T_world_tool_dest = T0;
+  r.T_world_tool_dest.translation() += Vec3(0.8, 0.0, 0.0);  // beyond the reach
+  MoveState st;
+  EXPECT_EQ(plan(r, kQ0, arm(), limits(), st), PlanStatus::Unreachable);
+  // A state whose line leaves the workspace mid-way (as if the plan had not checked it):
+  // step() stops on the boundary with sd = 0 and keeps the last good joints.
+  r.T_world_tool_dest.translation() = T0.translation() + Vec3(0.02, 0.0, 0.0);
+  ASSERT_EQ(plan(r, kQ0, arm(), limits(), st), PlanStatus::Ok);
+  st.p_delta_m = {0.8, 0.0, 0.0};
+  st.v_max = 1.0 / 0.8;
+  st.accel = st.decel = st.stop_decel = 4.0 / 0.8;
+  StepStatus s = StepStatus::Moving;
+  JointArray last = st.q_rad;
+  int n = 0;
+  for (; n < 1000 && s == StepStatus::Moving; ++n) {
+    last = st.q_rad;
+    s = step(st, arm(), 1.0, 0.016);
+  }
+  EXPECT_EQ(s, StepStatus::Unreachable);
+  EXPECT_EQ(st.sd, 0.0);
+  EXPECT_EQ(st.q_rad, last);
+  EXPECT_GT(st.s, 0.0);
+  EXPECT_LT(st.s, 1.0);
+}
+
+TEST(Speed, MonitorSlewAndHeartbeatRamp) {
+  SpeedState s;
+  s.monitor_cmd_pct = 50.0;
+  s.slew_pct_per_s = 100.0;
+  s.step(0.016);
+  EXPECT_NEAR(s.monitor_pct, 98.4, 1e-12);
+  s.hb_target = 0.0;
+  s.step(0.016);
+  EXPECT_NEAR(s.hb_scale, 1.0 - 4.0 * 0.016, 1e-12);
+  EXPECT_NEAR(s.scale(), s.monitor_pct / 100.0 * s.hb_scale, 1e-15);
+  for (int i = 0; i < 1000; ++i) s.step(0.016);
+  EXPECT_EQ(s.monitor_pct, 50.0);
+  EXPECT_EQ(s.hb_scale, 0.0);
+}
+
+}  // namespace
+}  // namespace vigil::motion
