@@ -82,12 +82,10 @@ struct Counting {
 
 TEST(Alloc, HookCountsAllocations) {  // the hook itself works (so zero below means zero)
   Counting c;
-  auto* p = new int(3);
-  void* m = std::malloc(16);
+  void* p = ::operator new(24);  // a direct call: new-expressions may be elided
   const long n = c.count();
-  std::free(m);
-  delete p;
-  EXPECT_GE(n, 2);
+  ::operator delete(p);
+  EXPECT_GE(n, 1);
 }
 
 TEST(Alloc, BusyProgramTenThousandCyclesAllocatesNothing) {
