@@ -78,22 +78,15 @@ Result<Scene, GE> Scene::from_cell(const cell::CellModel& cell, const SceneOptio
       if (!b) return b.error();
     }
   }
-  const auto group_adjacent = [&](int ra, int rb) {
-    const auto up = [&](int r) {
-      const int p = parent[static_cast<std::size_t>(r)];
-      return p < 0 ? -1 : root[static_cast<std::size_t>(p)];
-    };
-    return (ra > 0 && up(ra) == rb) || (rb > 0 && up(rb) == ra);
-  };
   for (std::size_t i = 0; i < scene.bodies_.size(); ++i) {
     for (std::size_t j = i + 1; j < scene.bodies_.size(); ++j) {
       const int la = scene.bodies_[i].link, lb = scene.bodies_[j].link;
       const int ra = root[static_cast<std::size_t>(la)], rb = root[static_cast<std::size_t>(lb)];
       if (ra == rb) continue;
-      // Adjacency and the SRDF list from the model's data (no link dependency on vigil::cell).
+      // Parent/child links (MoveIt's "Adjacent") and the SRDF list, from the model's data.
       const bool adjacent = parent[static_cast<std::size_t>(la)] == lb ||
                             parent[static_cast<std::size_t>(lb)] == la;
-      if (adjacent || group_adjacent(ra, rb)) continue;
+      if (adjacent) continue;
       const bool disabled = std::any_of(
           cell.disabled_pairs.begin(), cell.disabled_pairs.end(), [&](const auto& d) {
             return (d.first == la && d.second == lb) || (d.first == lb && d.second == la);

@@ -5,3 +5,8 @@ endif()
 vigil_add_test(NAME test_geometry_distance LABEL unit
   SOURCES test_distance.cpp
   LIBS vigil::geometry fcl)
+if(TARGET vigil::cell)
+  vigil_add_test(NAME test_geometry_scene LABEL unit
+    SOURCES test_scene.cpp
+    LIBS vigil::geometry vigil::cell fcl)
+endif()
