@@ -32,6 +32,10 @@ inline constexpr std::size_t kMaxNativeObstacles = 4;
 inline constexpr std::size_t kMaxHullVertices = 4096;
 /// Samples the jog-motion identifier keeps.
 inline constexpr std::size_t kMaxFitWindow = 64;
+/// Predicted poses along the watchdog's horizon (one path, before swept refinement).
+inline constexpr std::size_t kMaxPathPoints = 64;
+/// Bisection depth of the watchdog's swept check between two predicted poses.
+inline constexpr std::size_t kMaxSweepDepth = 8;
 /// Packets a link-impairment delay queue can hold per direction.
 inline constexpr std::size_t kLinkQueueCapacity = 1024;
 

@@ -1,0 +1,39 @@
+// The prediction horizon: everything it takes to stop, plus a margin (docs/watchdog.md).
+#pragma once
+
+#include <cstdint>
+
+#include "vigil/core/types.hpp"
+
+namespace vigil::watchdog {
+
+struct HorizonConfig {
+  std::int64_t default_rtt_ns = 50'000'000;   ///< used until the link has measured a round trip
+  std::int64_t watchdog_period_ns = 32'000'000;  ///< nominal interval between state samples
+  std::int64_t controller_cycle_ns = 16'000'000;
+  Scalar margin_s = 0.030;                   ///< extra reaction time (scheduling jitter)
+  Scalar warn_lookahead_s = 0.5;             ///< warnings look this much further than the stop
+};
+
+/// Measured link figures for one sample (from link::LinkStats).
+struct LinkTiming {
+  std::int64_t rtt_last_ns = -1;     ///< -1: not measured yet
+  std::int64_t rtt_p99_ns = 0;
+  std::int64_t state_interval_ns = 0;  ///< gap to the previous accepted sample
+  std::int64_t state_age_ns = 0;       ///< PC time the sample waited before reaching us
+};
+
+struct Horizon {
+  Scalar reaction_s = 0.0;  ///< latency (both ways) + watchdog period + one cycle + margin
+  Scalar stop_s = 0.0;      ///< reaction + braking time at the current speed
+  Scalar warn_s = 0.0;      ///< stop + warning look-ahead
+};
+
+/// reaction = max(rtt_last, rtt_p99 | default) + state_age + max(period, interval) + cycle
+///            + margin; stop = reaction + braking_s; warn = stop + lookahead. The state is
+/// already one one-way latency old when it arrives and the e-stop needs another one to reach
+/// the controller: the round trip covers both. Never NaN, never negative.
+[[nodiscard]] Horizon compute_horizon(const HorizonConfig& config, const LinkTiming& link,
+                                      Scalar braking_s) noexcept;
+
+}  // namespace vigil::watchdog

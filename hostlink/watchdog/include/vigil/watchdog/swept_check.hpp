@@ -1,0 +1,89 @@
+// Swept clearance along a predicted joint-space path: certified lower bounds between samples.
+//
+// Between two configurations on a straight joint segment, no point of a pair's bodies moves
+// relative to the other by more than M = sum_j coef_j |dq_j| (ClearanceOracle). With the exact
+// (or lower-bound) clearances d_a, d_b at the ends, every intermediate clearance is at least
+// (d_a + d_b - M) / 2. Where that bound falls below the level that matters, the segment is
+// bisected (bounded depth and query budget); whatever stays unproven counts as a violation.
+// Nothing thin can slip between two samples.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <limits>
+#include <span>
+
+#include "vigil/core/limits.hpp"
+#include "vigil/core/types.hpp"
+#include "vigil/watchdog/clearance_oracle.hpp"
+
+namespace vigil::watchdog {
+
+/// One predicted configuration; sigma is the path coordinate (monotone; unit set by the
+/// predictor: m of TCP travel for jogs, seconds of nominal motion for AUTO).
+struct PathPoint {
+  JointArray q_rad{};
+  Scalar sigma = 0.0;
+};
+
+struct SweptConfig {
+  std::size_t max_depth = 6;         ///< bisection depth per segment (<= kMaxSweepDepth)
+  std::size_t max_queries = 96;      ///< oracle queries per check, path points included
+  Scalar closer_epsilon_m = 1.0e-3;  ///< "closer than now" must beat measurement noise
+};
+
+inline constexpr Scalar kNoViolation = std::numeric_limits<Scalar>::infinity();
+
+struct PairSweep {
+  Scalar now_m = kNoViolation;         ///< clearance at the first path point
+  Scalar min_sample_m = kNoViolation;  ///< smallest exact/queried clearance along the path
+  Scalar min_bound_m = kNoViolation;   ///< certified lower bound over the whole path
+  Scalar sigma_min_sample = 0.0;       ///< where min_sample_m was seen
+  /// First path coordinate where the certified bound drops below min(d_low, now - eps)
+  /// (kNoViolation: none). Conservative: the start of the offending sub-segment.
+  Scalar sigma_violation = kNoViolation;
+};
+
+struct SweptResult {
+  bool ok = true;                 ///< false: a query failed (treat as collision)
+  bool budget_exhausted = false;  ///< some segment stayed unproven (reported as violation)
+  std::size_t queries = 0;
+  std::size_t pair_count = 0;
+  std::array<PairSweep, kMaxPairs> pairs{};
+  int first_violation_pair = -1;           ///< pair of the earliest violation along the path
+  Scalar first_violation_sigma = kNoViolation;
+};
+
+class SweptChecker {
+ public:
+  /// Keeps a reference to the oracle; reads its pairs and sweep coefficients once.
+  SweptChecker(ClearanceOracle& oracle, const SweptConfig& config) noexcept;
+  explicit SweptChecker(ClearanceOracle& oracle) noexcept : SweptChecker(oracle, SweptConfig{}) {}
+
+  /// Checks the polyline through path[0..n) (path[0] = now). noexcept, no heap.
+  void check(std::span<const PathPoint> path, SweptResult& out) noexcept;
+
+  [[nodiscard]] const SweptConfig& config() const noexcept { return config_; }
+  [[nodiscard]] ClearanceOracle& oracle() noexcept { return oracle_; }
+  /// Motion bound of a pair between two configurations, m.
+  [[nodiscard]] Scalar motion_bound(std::size_t pair, const JointArray& a,
+                                    const JointArray& b) const noexcept;
+
+ private:
+  using Distances = std::array<Scalar, kMaxPairs>;
+  using Mask = std::array<bool, kMaxPairs>;
+  bool query(const JointArray& q, Distances& d, SweptResult& out, Scalar sigma) noexcept;
+  void segment(const PathPoint& a, const Distances& da, const PathPoint& b, const Distances& db,
+               std::size_t depth, const Mask& active, SweptResult& out) noexcept;
+
+  ClearanceOracle& oracle_;
+  SweptConfig config_;
+  std::size_t pairs_ = 0;
+  std::array<JointArray, kMaxPairs> coef_{};
+  std::array<Scalar, kMaxPairs> d_low_{}, d_high_{}, tau_{};
+  std::array<Distances, kMaxSweepDepth + 1> pool_{};
+  std::array<Mask, kMaxSweepDepth + 1> masks_{};
+  Distances anchor_{}, next_{};
+};
+
+}  // namespace vigil::watchdog
