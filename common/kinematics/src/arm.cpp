@@ -80,7 +80,8 @@ Mat6 jacobian_at(const std::array<Iso3, kArmJoints + 1>& F, const Vec3& p) noexc
   return J;
 }
 
-Scalar wrap_pi(Scalar x) noexcept { return std::remainder(x, kTwoPi); }
+// Wraps to [-pi, pi) (finite input; cheaper than std::remainder in the IK's inner loops).
+Scalar wrap_pi(Scalar x) noexcept { return x - kTwoPi * std::floor((x + kPi) / kTwoPi); }
 
 bool finite(const ArmJoints& q) noexcept {
   return std::all_of(q.begin(), q.end(), [](Scalar v) { return std::isfinite(v); });
@@ -97,14 +98,20 @@ Vec6 flange_error(const DhParams& p, const ArmJoints& q, const Iso3& T06,
 }
 
 // Bounded damped Newton refinement; true when the residual is accepted.
-bool refine(const DhParams& p, const Iso3& T06, ArmJoints& q) noexcept {
+bool refine(const DhParams& p, const Iso3& T06, ArmJoints& q, bool exact) noexcept {
+  if (exact) return true;
   std::array<Iso3, kArmJoints + 1> F;
   constexpr Scalar kDone = 1e-14;
   {
     // Cheap first check (the closed form is usually exact to rounding): ||dR||_F ~ sqrt(2) angle.
-    base_frames(p, q, F);
-    const Scalar ep = (T06.translation() - F[6].translation()).norm();
-    const Scalar er = (T06.linear() - F[6].linear()).norm();
+    const Lengths L = lengths(p);
+    Iso3 T = dh_link(0, q[0] + p.theta_offset[0], L);
+    for (int i = 1; i < static_cast<int>(kArmJoints); ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      T = T * dh_link(i, q[k] + p.theta_offset[k], L);
+    }
+    const Scalar ep = (T06.translation() - T.translation()).norm();
+    const Scalar er = (T06.linear() - T.linear()).norm();
     if (!std::isfinite(ep) || !std::isfinite(er)) return false;
     if (ep < 1e-12 && er < 1e-12) return true;
   }
@@ -128,6 +135,7 @@ bool refine(const DhParams& p, const Iso3& T06, ArmJoints& q) noexcept {
 struct Candidate {
   ArmJoints q{};
   bool singular = false;
+  bool exact = false;  ///< closed form reproduces the pose to rounding: no refinement needed
 };
 
 // Closed-form branches (before limits and before refinement). The free angle at a singularity
@@ -135,13 +143,12 @@ struct Candidate {
 std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* seed,
                         std::array<Candidate, kMaxIkSolutions>& out) noexcept {
   std::size_t n = 0;
-  const Lengths L = lengths(p);
   const auto& off = p.theta_offset;
   const Mat3 R = T06.linear();
   const Vec3 pw = T06.translation() - p.d6 * R.col(2);
   if (!pw.allFinite() || !R.allFinite()) return 0;
 
-  const Scalar rho = std::hypot(pw.x(), pw.y());
+  const Scalar rho = std::sqrt(pw.x() * pw.x() + pw.y() * pw.y());
   const bool shoulder_singular = rho < kIkShoulderSingularM;
   const Scalar th1_base =
       shoulder_singular ? (seed != nullptr ? (*seed)[0] : 0.0) + off[0] : std::atan2(pw.y(), pw.x());
@@ -167,9 +174,19 @@ std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* see
       const Scalar A = p.a2 + p.a3 * c3 - p.d4 * s3;
       const Scalar B = p.a3 * s3 + p.d4 * c3;
       const Scalar th2 = std::atan2(Y, X) - std::atan2(B, A);
-      const Iso3 T03 = dh_link(0, th1, L) * dh_link(1, th2, L) * dh_link(2, th3, L);
-      const Mat3 M = T03.linear().transpose() * R;
-      const Scalar s5 = std::hypot(M(0, 2), M(1, 2));
+      // R03 = Rz(th1) Rx(-90) Rz(th2 + th3) Rx(-90) (alpha2 = 0).
+      const Scalar c23 = std::cos(th2 + th3), s23 = std::sin(th2 + th3);
+      Mat3 R01, R13;
+      R01 << c1, 0.0, -s1, s1, 0.0, c1, 0.0, -1.0, 0.0;
+      R13 << c23, 0.0, -s23, s23, 0.0, c23, 0.0, -1.0, 0.0;
+      const Mat3 M = (R01 * R13).transpose() * R;  // R36 target
+      const Scalar s5 = std::sqrt(M(0, 2) * M(0, 2) + M(1, 2) * M(1, 2));
+      // Wrist centre of this arm branch (frame-1 plane coordinates back to the base frame).
+      const Scalar c2 = std::cos(th2), s2 = std::sin(th2);
+      const Scalar Xw = p.a1 + p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
+      const Scalar Yw = p.a2 * s2 + p.a3 * s23 + p.d4 * c23;
+      const Scalar wc_err = (Vec3(c1 * Xw, s1 * Xw, p.d1 - Yw) - pw).norm();
+      const Mat3 R03 = R01 * R13;
       std::array<std::array<Scalar, 3>, 2> wrist{};
       int wrist_count = 0;
       bool singular = shoulder_singular;
@@ -197,6 +214,12 @@ std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* see
         cand.singular = singular;
         for (std::size_t i = 0; i < kArmJoints; ++i) cand.q[i] = wrap_pi(th[i] - off[i]);
         if (!finite(cand.q)) continue;
+        // R36 = Rz(th4) Ry(th5) Rz(th6): the twists -90/+90 of links 4 and 5 make J5 a y rotation.
+        const Mat3 R36 = (Eigen::AngleAxis<Scalar>(wv[0], Vec3::UnitZ()) * Eigen::AngleAxis<Scalar>(wv[1], Vec3::UnitY()) *
+                          Eigen::AngleAxis<Scalar>(wv[2], Vec3::UnitZ()))
+                             .toRotationMatrix();
+        const Scalar rot_err = (R03 * R36 - R).norm();
+        cand.exact = wc_err < 1e-12 && rot_err < 1e-12;
         if (n < out.size()) out[n++] = cand;
       }
     }
@@ -300,7 +323,7 @@ IkSolutions ArmKinematics::solve(const Iso3& T_world_tool) const noexcept {
   std::size_t verified = 0;
   for (std::size_t i = 0; i < n; ++i) {
     ArmJoints q = cand[i].q;
-    if (!refine(dh, T06, q)) continue;
+    if (!refine(dh, T06, q, cand[i].exact)) continue;
     for (auto& v : q) v = wrap_pi(v);
     ++verified;
     if (!place_in_limits(q, q_min, q_max, zero)) continue;
@@ -353,7 +376,7 @@ bool ArmKinematics::solve_nearest(const Iso3& T_world_tool, const ArmJoints& see
     if (best == n) break;
     usable[best] = false;
     ArmJoints q = cand[best].q;
-    if (!refine(dh, T06, q) || !place_in_limits(q, q_min, q_max, target)) continue;
+    if (!refine(dh, T06, q, cand[best].exact) || !place_in_limits(q, q_min, q_max, target)) continue;
     found = true;
     out = q;
     singular = cand[best].singular;
