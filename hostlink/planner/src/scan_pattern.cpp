@@ -94,7 +94,13 @@ Result<ScanPath, Error<ScanError>> make_scan(const ScanParams& p, std::size_t ma
   switch (p.kind) {
     case PatternKind::Cylindrical: {
       const Scalar r = p.part_radius_m + p.standoff_m;
+      const bool explicit_z = p.ring_z_low_m >= 0.0 && p.ring_z_high_m >= 0.0;
       auto height = [&](int k) {
+        if (explicit_z) {
+          if (p.passes == 1) return 0.5 * (p.ring_z_low_m + p.ring_z_high_m);
+          return p.ring_z_low_m + (p.ring_z_high_m - p.ring_z_low_m) * static_cast<Scalar>(k) /
+                                      static_cast<Scalar>(p.passes - 1);
+        }
         return p.part_height_m * (static_cast<Scalar>(k) + 0.5) / static_cast<Scalar>(p.passes);
       };
       auto ring_pose = [&](Scalar phi, Scalar z) {

@@ -20,6 +20,8 @@ const char* to_string(PatternKind k) noexcept;
 /// Parses "grid", "cylindrical", "spherical"; false when unknown.
 [[nodiscard]] bool parse_pattern(const std::string& s, PatternKind& out) noexcept;
 
+/// Cylindrical rings sit at passes evenly spaced heights: from ring_z_low to ring_z_high when
+/// both are set, else at part_height * (k + 0.5) / passes.
 /// The part frame has its origin at the centre of the part's base on the table top, z up
 /// along the table axis. The probe's TCP z axis is its viewing direction (towards the part),
 /// its x axis is rotated by tool_roll about z from the pattern's reference direction.
@@ -33,6 +35,8 @@ struct ScanParams {
   Scalar standoff_m = 0.10;       ///< TCP distance from the part's surface along the view
   Scalar speed_m_s = 0.05;        ///< probe speed relative to the part
   Scalar dt_s = 0.2;              ///< time step of the map and the program
+  Scalar ring_z_low_m = -1.0;     ///< cylindrical: height of the first ring (< 0: auto)
+  Scalar ring_z_high_m = -1.0;    ///< cylindrical: height of the last ring (< 0: auto)
   Scalar elevation_min_rad = deg2rad(10.0);  ///< spherical: lowest ring
   Scalar elevation_max_rad = deg2rad(50.0);  ///< spherical: highest ring
   Scalar tool_roll_rad = 0.0;

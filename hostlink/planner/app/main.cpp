@@ -1,0 +1,499 @@
+// vigil-plan: scan path planning for the arm and rotary table (paper section IV).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "vigil/cell/cell_model.hpp"
+#include "vigil/geometry/scene.hpp"
+#include "vigil/planner/map_image.hpp"
+#include "vigil/planner/planner_config.hpp"
+#include "vigil/planner/program_writer.hpp"
+#include "vigil/planner/scan_planner.hpp"
+#include "vigil/planner/scene_distances.hpp"
+
+namespace fs = std::filesystem;
+using namespace vigil;
+using namespace vigil::planner;
+
+namespace {
+
+constexpr const char* kUsage = R"(usage: vigil-plan [OPTIONS]
+
+Plans a scan of the part on the rotary table (paper section IV): builds the configuration
+maps f(theta_R, t) from the arm's IK and the constraints (joint limits eq. 4, singularity,
+collision eq. 5), runs Ray Shooting on every IK branch, compares it with the exact DP optimum,
+and writes the program the controller emulator runs. With no options it plans the default
+cylindrical scan of the reference cell.
+
+Inputs:
+  --cell DIR            cell folder (cell.urdf, cell.srdf, params.yaml); default: reference cell
+  --params FILE         parameter file whose planner: section is read (default DIR/params.yaml)
+Scan:
+  --pattern P           grid | cylindrical | spherical
+  --part-radius M       part radius (cylindrical, spherical), m
+  --part-height M       part height, m
+  --grid-size X Y       grid raster extent, m
+  --passes N            rings or rows
+  --standoff M          TCP distance from the part surface, m
+  --ring-z LOW HIGH     cylindrical ring heights in the part frame, m
+  --elevation MIN MAX   spherical ring elevations, deg
+  --roll DEG            probe roll about its view axis
+  --speed M/S           probe speed relative to the part
+  --dt S                time step
+Map and planner:
+  --rows N              theta rows of the map (one revolution)
+  --substeps N          table positions per map row
+  --table-speed DEG/S   table max angular speed (capped by the URDF limit)
+  --table-accel DEG/S2  table max angular acceleration
+  --k-a W --k-omega W --k-f W   cost weights (acceleration, speed, low f)
+  --horizon N           ray look-ahead, steps
+  --start-stride N      try every N-th row as the start
+  --branch auto|0..7    IK branch (default auto: the cheapest)
+  --gamma-joint G       gamma_j of eq. 4 for all six joints
+  --gamma-collision G   gamma_C of eq. 5
+  --combine product|min how pair factors combine into f_C
+  --no-dp               skip the DP optimum
+  --no-collision        leave the collision constraint out (maps only; not for programs)
+Outputs:
+  --out DIR             folder for the pictures and the program (default: current folder)
+  --program FILE        program file (default OUT/plan.prg)
+  --json FILE           JSON summary
+  --quiet               no progress on stderr
+  --help
+Exit status: 0 planned and verified, 1 bad input, 2 no collision-free plan.
+)";
+
+struct Args {
+  fs::path cell_dir;
+  std::optional<fs::path> params;
+  fs::path out_dir = ".";
+  std::optional<fs::path> program, json;
+  bool quiet = false;
+  bool no_collision = false;
+  std::vector<std::pair<std::string, std::vector<std::string>>> overrides;
+};
+
+[[noreturn]] void fail(int code, const std::string& msg) {
+  std::cerr << "vigil-plan: " << msg << "\n";
+  std::exit(code);
+}
+
+double number(const std::string& opt, const std::string& v) {
+  char* end = nullptr;
+  const double d = std::strtod(v.c_str(), &end);
+  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(d)) {
+    fail(1, opt + ": '" + v + "' is not a number");
+  }
+  return d;
+}
+
+int integer(const std::string& opt, const std::string& v) {
+  const double d = number(opt, v);
+  if (d != std::floor(d) || std::abs(d) > 1e9) fail(1, opt + ": '" + v + "' is not an integer");
+  return static_cast<int>(d);
+}
+
+/// Options that set a planner value: name -> number of arguments.
+int arity(const std::string& opt) {
+  static const std::vector<std::pair<std::string, int>> kOpts{
+      {"--pattern", 1}, {"--part-radius", 1}, {"--part-height", 1}, {"--grid-size", 2},
+      {"--passes", 1}, {"--standoff", 1}, {"--ring-z", 2}, {"--elevation", 2}, {"--roll", 1},
+      {"--speed", 1}, {"--dt", 1}, {"--rows", 1}, {"--substeps", 1}, {"--table-speed", 1},
+      {"--table-accel", 1}, {"--k-a", 1}, {"--k-omega", 1}, {"--k-f", 1}, {"--horizon", 1},
+      {"--start-stride", 1}, {"--branch", 1}, {"--gamma-joint", 1}, {"--gamma-collision", 1},
+      {"--combine", 1}, {"--no-dp", 0}};
+  for (const auto& [name, n] : kOpts) {
+    if (name == opt) return n;
+  }
+  return -1;
+}
+
+Args parse_args(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string opt = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) fail(1, opt + " needs a value (see --help)");
+      return argv[++i];
+    };
+    if (opt == "--help" || opt == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    } else if (opt == "--cell") {
+      a.cell_dir = value();
+    } else if (opt == "--params") {
+      a.params = fs::path(value());
+    } else if (opt == "--out") {
+      a.out_dir = value();
+    } else if (opt == "--program") {
+      a.program = fs::path(value());
+    } else if (opt == "--json") {
+      a.json = fs::path(value());
+    } else if (opt == "--quiet") {
+      a.quiet = true;
+    } else if (opt == "--no-collision") {
+      a.no_collision = true;
+    } else if (const int n = arity(opt); n >= 0) {
+      std::vector<std::string> vals;
+      for (int k = 0; k < n; ++k) vals.push_back(value());
+      a.overrides.emplace_back(opt, vals);
+    } else {
+      fail(1, "unknown option '" + opt + "' (see --help)");
+    }
+  }
+  return a;
+}
+
+void apply_overrides(const Args& a, PlannerConfig& cfg) {
+  PlanSettings& s = cfg.settings;
+  ScanParams& p = s.scan;
+  for (const auto& [opt, v] : a.overrides) {
+    auto num = [&](std::size_t k = 0) { return number(opt, v[k]); };
+    auto positive = [&](std::size_t k = 0) {
+      const double d = num(k);
+      if (!(d > 0.0)) fail(1, opt + " must be > 0");
+      return d;
+    };
+    if (opt == "--pattern") {
+      if (!parse_pattern(v[0], p.kind)) fail(1, "--pattern: '" + v[0] + "' is not grid, cylindrical or spherical");
+    } else if (opt == "--part-radius") { p.part_radius_m = positive();
+    } else if (opt == "--part-height") { p.part_height_m = positive();
+    } else if (opt == "--grid-size") { p.grid_size_x_m = positive(0); p.grid_size_y_m = num(1);
+    } else if (opt == "--passes") { p.passes = integer(opt, v[0]);
+    } else if (opt == "--standoff") { p.standoff_m = num();
+    } else if (opt == "--ring-z") { p.ring_z_low_m = num(0); p.ring_z_high_m = num(1);
+    } else if (opt == "--elevation") { p.elevation_min_rad = deg2rad(num(0)); p.elevation_max_rad = deg2rad(num(1));
+    } else if (opt == "--roll") { p.tool_roll_rad = deg2rad(num());
+    } else if (opt == "--speed") { p.speed_m_s = positive();
+    } else if (opt == "--dt") { p.dt_s = positive();
+    } else if (opt == "--rows") { s.theta_rows = static_cast<std::size_t>(std::max(0, integer(opt, v[0])));
+    } else if (opt == "--substeps") { s.substeps = integer(opt, v[0]);
+    } else if (opt == "--table-speed") { cfg.table_speed_max_rad_s = deg2rad(positive());
+    } else if (opt == "--table-accel") { cfg.table_accel_max_rad_s2 = deg2rad(positive());
+    } else if (opt == "--k-a") { s.weights.k_a = num();
+    } else if (opt == "--k-omega") { s.weights.k_omega = num();
+    } else if (opt == "--k-f") { s.weights.k_f = num();
+    } else if (opt == "--horizon") { s.ray.horizon = static_cast<std::size_t>(std::max(0, integer(opt, v[0])));
+    } else if (opt == "--start-stride") {
+      s.ray.start_stride = static_cast<std::size_t>(std::max(1, integer(opt, v[0])));
+      s.dp.start_stride = s.ray.start_stride;
+    } else if (opt == "--branch") {
+      if (v[0] == "auto") {
+        s.branch = -1;
+      } else {
+        s.branch = integer(opt, v[0]);
+        if (s.branch < 0 || s.branch >= kArmBranches) fail(1, "--branch must be auto or 0..7");
+      }
+    } else if (opt == "--gamma-joint") { cfg.joint_gamma.fill(num());
+    } else if (opt == "--gamma-collision") { cfg.collision_gamma = num();
+    } else if (opt == "--combine") {
+      if (v[0] == "product") cfg.pair_combine = PairCombine::Product;
+      else if (v[0] == "min") cfg.pair_combine = PairCombine::Min;
+      else fail(1, "--combine: '" + v[0] + "' is not product or min");
+    } else if (opt == "--no-dp") { s.run_dp = false;
+    }
+  }
+}
+
+/// Defaults tuned for the reference cell (docs/planner.md); params.yaml and options override.
+PlannerConfig reference_defaults() {
+  PlannerConfig cfg;
+  ScanParams& p = cfg.settings.scan;
+  p.kind = PatternKind::Cylindrical;
+  p.part_radius_m = 0.085;   // circumscribed cylinder of the 0.12 m cube
+  p.part_height_m = 0.12;
+  p.grid_size_x_m = 0.12;
+  p.grid_size_y_m = 0.12;
+  p.passes = 3;
+  p.standoff_m = 0.0;        // the reference TCP is the probe's measuring point
+  p.ring_z_low_m = 0.055;    // probe body >= 30 mm above the table plate
+  p.ring_z_high_m = 0.105;
+  p.speed_m_s = 0.05;
+  p.dt_s = 0.2;
+  cfg.settings.theta_rows = 180;
+  cfg.settings.substeps = 4;
+  cfg.joint_gamma = {0.5, 0.5, 0.5, 0.5, 0.5, 0.2};
+  // Paper's example: probe vs table 20/50 mm; arm-internal pairs that sit close by design
+  // (upper arm/forearm at the elbow, forearm/flange and probe at the wrist) 2/10 mm.
+  cfg.pairs = {{"probe", "table_top", 0.020, 0.050}, {"probe", "part", 0.010, 0.030},
+               {"link2", "link4", 0.002, 0.010}, {"link4", "link6", 0.002, 0.010},
+               {"link4", "probe", 0.002, 0.010}};
+  return cfg;
+}
+
+struct Clock {
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  [[nodiscard]] double ms() const {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse_args(argc, argv);
+  const fs::path cell_dir = args.cell_dir.empty() ? cell::reference_cell_dir() : args.cell_dir;
+  auto cell = cell::load_cell(cell_dir);
+  if (!cell) fail(1, cell.error().message);
+
+  PlannerConfig cfg = reference_defaults();
+  const fs::path params_file = args.params ? *args.params : cell_dir / "params.yaml";
+  bool params_used = false;
+  if (args.params || fs::exists(params_file)) {
+    auto st = load_planner_config(params_file, cfg);
+    if (!st) fail(1, st.error().message);
+    params_used = true;
+  }
+  apply_overrides(args, cfg);
+
+  auto geo = CellGeometry::from_cell(*cell, cfg.part_link);
+  if (!geo) fail(1, geo.error().message);
+
+  auto scene = geometry::Scene::from_cell(*cell);
+  if (!scene) fail(1, "scene: " + scene.error().message);
+  scene->set_all_thresholds(cfg.d_low_m, cfg.d_high_m);
+  for (const PairThreshold& t : cfg.pairs) {
+    auto st = scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
+    if (!st) fail(1, "pair " + t.link_a + "/" + t.link_b + ": " + st.error().message);
+  }
+  SceneDistances distances(*scene);
+  ConstraintSet constraints =
+      make_constraints(cfg, geo->arm(), args.no_collision ? nullptr : &distances);
+
+  PlanSettings& s = cfg.settings;
+  s.table.continuous = false;
+  s.table.theta_min_rad = geo->table_min_rad();
+  s.table.theta_max_rad = geo->table_max_rad();
+  s.table.omega_max_rad_s = geo->table_speed_max_rad_s() > 0.0
+                                ? std::min(cfg.table_speed_max_rad_s, geo->table_speed_max_rad_s())
+                                : cfg.table_speed_max_rad_s;
+  s.table.alpha_max_rad_s2 = cfg.table_accel_max_rad_s2;
+
+  std::size_t last_pct = 101;
+  const Progress progress = [&](const char* stage, std::size_t done, std::size_t total) {
+    if (args.quiet || total == 0) return;
+    const std::size_t pct = 100 * done / total;
+    if (std::string(stage) == "map") {
+      if (pct / 10 != last_pct / 10 || done == total) {
+        std::cerr << "[vigil-plan] map " << done << "/" << total << " rows\n";
+        last_pct = pct;
+      }
+    } else {
+      std::cerr << "[vigil-plan] " << stage << " branch " << done << "\n";
+    }
+  };
+
+  if (!args.quiet) {
+    std::cerr << "[vigil-plan] cell " << cell->name << ", " << to_string(s.scan.kind)
+              << " scan, " << s.theta_rows << " theta rows, " << scene->pair_count()
+              << " collision pairs" << (params_used ? ", params " + params_file.string() : "")
+              << "\n";
+  }
+  std::error_code ec;
+  fs::create_directories(args.out_dir, ec);
+  if (ec) fail(1, args.out_dir.string() + ": " + ec.message());
+  Clock total;
+  auto plan = plan_scan(*geo, s, constraints, progress);
+  if (!plan) fail(1, std::string(to_string(plan.error().code)) + ": " + plan.error().message);
+  if (plan->chosen < 0) {
+    auto st = write_png(args.out_dir / "config_map.png", render_map(plan->maps.best, {}));
+    if (!st) fail(1, st.error().message);
+    for (const BranchPlan& b : plan->branches) {
+      std::cerr << "[vigil-plan] branch " << b.branch << " (" << branch_name(b.branch)
+                << "): max f " << plan->maps.branch[static_cast<std::size_t>(b.branch)].max_value()
+                << ", " << (b.feasible ? "feasible" : b.failure) << "\n";
+    }
+    fail(2, "no plan: " + plan->failure + " (map written to " +
+                (args.out_dir / "config_map.png").string() + ")");
+  }
+  const BranchPlan& chosen = plan->branches[static_cast<std::size_t>(plan->chosen)];
+
+  // Approach from home (table at 0): the table turns first, then the arm moves in (through a
+  // lifted via point when the direct move would pass too close); the retreat is the same
+  // planned from home at the end angle, run backwards. The table stays at its end angle.
+  const JointArray home = geo->home();
+  const std::size_t ti = static_cast<std::size_t>(geo->table_q_index());
+  const Scalar transit_margin_m = 0.005;
+  const JointArray& q_first = plan->joints.q.front();
+  const JointArray& q_last = plan->joints.q.back();
+  auto approach_tr = plan_transit(*geo, distances, home, q_first,
+                                  geo->T_world_part(q_first[ti]) * plan->scan.T_part_tool.front(),
+                                  chosen.branch, transit_margin_m);
+  JointArray home_at_end = home;
+  home_at_end[ti] = q_last[ti];
+  auto retreat_tr = plan_transit(*geo, distances, home_at_end, q_last,
+                                 geo->T_world_part(q_last[ti]) * plan->scan.T_part_tool.back(),
+                                 chosen.branch, transit_margin_m);
+  std::vector<JointArray> approach;
+  std::vector<JointArray> retreat;
+  PathClearance approach_clear;
+  PathClearance retreat_clear;
+  approach_clear.min_distance_m = retreat_clear.min_distance_m = -1.0;
+  if (approach_tr) {
+    approach = approach_tr->q;
+    approach.pop_back();  // the scan's first point is written by the scan
+    approach_clear = approach_tr->clearance;
+  } else {
+    std::cerr << "vigil-plan: approach: " << approach_tr.error().message << "\n";
+  }
+  if (retreat_tr) {
+    // Reverse: q_last -> vias -> home_at_end (drop q_last itself, end at home).
+    std::vector<JointArray> fwd{home_at_end};
+    fwd.insert(fwd.end(), retreat_tr->q.begin(), retreat_tr->q.end());
+    for (std::size_t k = fwd.size() - 1; k-- > 0;) retreat.push_back(fwd[k]);
+    retreat_clear = retreat_tr->clearance;
+  } else {
+    std::cerr << "vigil-plan: retreat: " << retreat_tr.error().message << "\n";
+  }
+
+  // Verification: clearance along every joint-interpolated segment of the scan.
+  Clock verify_clock;
+  const PathClearance scan_clear = check_clearance(distances, plan->joints.q, 8);
+  const double verify_ms = verify_clock.ms();
+  const bool collision_free = approach_tr.ok() && retreat_tr.ok() &&
+                              scan_clear.min_distance_m > 0.0 && !scan_clear.query_failed;
+
+  // Program.
+  ProgramOptions po;
+  po.dt_s = plan->scan.dt_s;
+  po.table_index = geo->table_q_index();
+  for (std::size_t j = 0; j < kArmJoints; ++j) po.qd_max_rad_s[j] = geo->arm().qd_max[j];
+  po.qd_max_rad_s[ti] = geo->table_speed_max_rad_s();
+  {
+    std::ostringstream c;
+    c << "vigil-plan: " << to_string(s.scan.kind) << " scan of '" << cfg.part_link << "', "
+      << plan->scan.size() << " steps of " << plan->scan.dt_s << " s, IK branch "
+      << chosen.branch << " (" << branch_name(chosen.branch) << ")";
+    po.comments.push_back(c.str());
+    std::ostringstream d;
+    d << "path_min_f " << plan->joints.min_f << ", min clearance "
+      << 1000.0 * scan_clear.min_distance_m << " mm (" << scan_clear.min_pair << ")";
+    po.comments.push_back(d.str());
+  }
+  const fs::path program_file = args.program ? *args.program : args.out_dir / "plan.prg";
+  if (collision_free) {
+    std::ofstream out(program_file);
+    out << make_program(approach, plan->joints.q, retreat, po);
+    if (!out) fail(1, program_file.string() + ": cannot write");
+  }
+
+  // Pictures: best map (all branches) and the chosen branch's map, paths drawn over both.
+  std::vector<MapOverlay> overlays;
+  if (!plan->dp_theta_rad.empty()) overlays.push_back({plan->dp_theta_rad, {40, 200, 255}});
+  overlays.push_back({plan->theta_rad, {255, 40, 40}});
+  const fs::path map_png = args.out_dir / "config_map.png";
+  const fs::path branch_png = args.out_dir / "config_map_branch.png";
+  for (const auto& [file, map] :
+       {std::pair{map_png, &plan->maps.best},
+        std::pair{branch_png, &plan->maps.branch[static_cast<std::size_t>(chosen.branch)]}}) {
+    auto st = write_png(file, render_map(*map, overlays));
+    if (!st) fail(1, st.error().message);
+  }
+
+  // Summary.
+  const Scalar ray_cost = chosen.ray.cost;
+  const Scalar dp_cost = chosen.dp ? chosen.dp->cost : std::nan("");
+  nlohmann::json j;
+  j["cell"] = cell->name;
+  j["pattern"] = to_string(s.scan.kind);
+  j["steps"] = plan->scan.size();
+  j["dt_s"] = plan->scan.dt_s;
+  j["scan_duration_s"] = plan->scan.dt_s * static_cast<double>(plan->scan.size() - 1);
+  j["map"] = {{"rows", s.theta_rows},
+              {"cols", plan->scan.size()},
+              {"cells", s.theta_rows * plan->scan.size()},
+              {"ik_calls", plan->maps.ik_calls},
+              {"evaluations", plan->maps.evaluations},
+              {"full_evaluations", plan->maps.full_evaluations},
+              {"forbidden_fraction", plan->maps.best.forbidden_fraction()},
+              {"collision_pairs", scene->pair_count()}};
+  j["lattice"] = {{"substeps", s.substeps},
+                  {"delta_deg", rad2deg(plan->delta_rad)},
+                  {"v_max_units", plan->v_max},
+                  {"n_max_units", plan->n_max},
+                  {"table_speed_max_deg_s", rad2deg(s.table.omega_max_rad_s)},
+                  {"table_accel_max_deg_s2", rad2deg(s.table.alpha_max_rad_s2)}};
+  j["weights"] = {{"k_a", s.weights.k_a}, {"k_omega", s.weights.k_omega}, {"k_f", s.weights.k_f}};
+  j["branch"] = chosen.branch;
+  j["branch_name"] = branch_name(chosen.branch);
+  j["path_min_f"] = plan->joints.min_f;
+  j["path_min_f_step"] = plan->joints.min_f_step;
+  j["path_min_map_f"] = chosen.ray_min_map_f;
+  j["ray_cost"] = ray_cost;
+  if (chosen.dp) {
+    j["dp_cost"] = dp_cost;
+    j["cost_gap_to_optimum"] = dp_cost > 0.0 ? (ray_cost - dp_cost) / dp_cost : 0.0;
+  } else {
+    j["dp_cost"] = nullptr;
+    j["cost_gap_to_optimum"] = nullptr;
+  }
+  j["timings_ms"] = {{"map_build", plan->map_ms},
+                     {"ray_shooting", plan->ray_ms_total},
+                     {"dp", plan->dp_ms_total},
+                     {"ray_shooting_chosen_branch", chosen.ray_ms},
+                     {"dp_chosen_branch", chosen.dp_ms},
+                     {"verify", verify_ms},
+                     {"total", total.ms()}};
+  nlohmann::json branches = nlohmann::json::array();
+  for (const BranchPlan& b : plan->branches) {
+    nlohmann::json e{{"branch", b.branch}, {"name", branch_name(b.branch)}, {"feasible", b.feasible},
+                     {"map_max_f", plan->maps.branch[static_cast<std::size_t>(b.branch)].max_value()},
+                     {"ray_ms", b.ray_ms}, {"dp_ms", b.dp_ms}};
+    if (b.feasible) {
+      e["ray_cost"] = b.ray.cost;
+      e["ray_starts_succeeded"] = b.ray.starts_succeeded;
+      e["ray_starts_tried"] = b.ray.starts_tried;
+    } else {
+      e["failure"] = b.failure;
+    }
+    if (b.dp) e["dp_cost"] = b.dp->cost;
+    branches.push_back(e);
+  }
+  j["branches"] = branches;
+  auto clearance_json = [](const PathClearance& c) {
+    return nlohmann::json{{"min_distance_mm", 1000.0 * c.min_distance_m},
+                          {"min_pair", c.min_pair},
+                          {"min_step", c.min_step},
+                          {"samples", c.samples},
+                          {"samples_below_d_low", c.below_d_low},
+                          {"query_failed", c.query_failed}};
+  };
+  j["clearance"] = {{"scan", clearance_json(scan_clear)},
+                    {"approach", clearance_json(approach_clear)},
+                    {"retreat", clearance_json(retreat_clear)}};
+  j["collision_free"] = collision_free;
+  j["program"] = collision_free ? program_file.string() : "";
+  j["pictures"] = {map_png.string(), branch_png.string()};
+  if (args.json) {
+    std::ofstream out(*args.json);
+    out << j.dump(2) << "\n";
+    if (!out) fail(1, args.json->string() + ": cannot write");
+  }
+
+  std::printf("%s scan: %zu steps x %zu rows, branch %d (%s)\n", to_string(s.scan.kind),
+              plan->scan.size(), s.theta_rows, chosen.branch, branch_name(chosen.branch).c_str());
+  std::printf("map %.0f ms, ray shooting %.1f ms, DP %.1f ms\n", plan->map_ms, plan->ray_ms_total,
+              plan->dp_ms_total);
+  std::printf("cost: ray %.4f, DP %.4f, gap %.2f %%\n", ray_cost, dp_cost,
+              chosen.dp ? 100.0 * (ray_cost - dp_cost) / dp_cost : std::nan(""));
+  std::printf("path_min_f %.3f, min clearance %.1f mm (%s), approach %.1f mm, retreat %.1f mm\n",
+              plan->joints.min_f, 1000.0 * scan_clear.min_distance_m, scan_clear.min_pair.c_str(),
+              1000.0 * approach_clear.min_distance_m, 1000.0 * retreat_clear.min_distance_m);
+  if (!collision_free) {
+    std::cerr << "vigil-plan: the verified path touches an obstacle; no program written\n";
+    return 2;
+  }
+  std::printf("program %s, pictures %s %s\n", program_file.c_str(), map_png.c_str(),
+              branch_png.c_str());
+  return 0;
+}

@@ -1,0 +1,116 @@
+#include "vigil/planner/planner_config.hpp"
+
+#include <array>
+#include <string_view>
+
+namespace vigil::planner {
+namespace {
+
+using config::Range;
+
+Scalar deg(config::Reader& r, std::string_view key, Scalar fallback_rad, const Range& range) {
+  return deg2rad(r.number(key, rad2deg(fallback_rad), range));
+}
+
+}  // namespace
+
+void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
+  PlanSettings& s = cfg.settings;
+  ScanParams& scan = s.scan;
+  static constexpr std::array<std::string_view, 3> kPatterns{"grid", "cylindrical", "spherical"};
+  scan.kind = static_cast<PatternKind>(r.choice("pattern", kPatterns, static_cast<std::size_t>(scan.kind)));
+  cfg.part_link = r.text("part_link", cfg.part_link);
+  scan.part_radius_m = r.number("part_radius_m", scan.part_radius_m, {1e-3, 2.0, "m"});
+  scan.part_height_m = r.number("part_height_m", scan.part_height_m, {1e-3, 2.0, "m"});
+  const auto grid = r.numbers("grid_size_m", 2, 2, {0.0, 2.0, "m"},
+                              {scan.grid_size_x_m, scan.grid_size_y_m});
+  if (grid.size() == 2) {
+    scan.grid_size_x_m = grid[0];
+    scan.grid_size_y_m = grid[1];
+  }
+  scan.passes = static_cast<int>(r.integer("passes", scan.passes, {1, 100}));
+  scan.standoff_m = r.number("standoff_m", scan.standoff_m, {0.0, 1.0, "m"});
+  const auto rings = r.numbers("ring_z_m", 2, 2, {-1.0, 2.0, "m"}, {scan.ring_z_low_m, scan.ring_z_high_m});
+  if (rings.size() == 2) {
+    scan.ring_z_low_m = rings[0];
+    scan.ring_z_high_m = rings[1];
+  }
+  const auto el = r.numbers("elevation_deg", 2, 2, {-90.0, 90.0, "deg"},
+                            {rad2deg(scan.elevation_min_rad), rad2deg(scan.elevation_max_rad)});
+  if (el.size() == 2) {
+    if (el[0] > el[1]) r.fail("elevation_deg", config::ConfigError::InvalidValue, "min above max");
+    scan.elevation_min_rad = deg2rad(el[0]);
+    scan.elevation_max_rad = deg2rad(el[1]);
+  }
+  scan.tool_roll_rad = deg(r, "tool_roll_deg", scan.tool_roll_rad, {-360.0, 360.0, "deg"});
+  scan.speed_m_s = r.number("speed_m_s", scan.speed_m_s, {1e-4, 2.0, "m/s"});
+  scan.dt_s = r.number("dt_s", scan.dt_s, {0.016, 10.0, "s"});
+
+  s.theta_rows = static_cast<std::size_t>(r.integer("theta_rows", static_cast<std::int64_t>(s.theta_rows), {8, 7200}));
+  s.substeps = static_cast<int>(r.integer("substeps", s.substeps, {1, 64}));
+  cfg.table_speed_max_rad_s = deg(r, "table_speed_max_deg_s", cfg.table_speed_max_rad_s, {0.01, 3600.0, "deg/s"});
+  cfg.table_accel_max_rad_s2 = deg(r, "table_accel_max_deg_s2", cfg.table_accel_max_rad_s2, {0.01, 36000.0, "deg/s^2"});
+  s.weights.k_a = r.number("k_a", s.weights.k_a, {0.0, 1e9});
+  s.weights.k_omega = r.number("k_omega", s.weights.k_omega, {0.0, 1e9});
+  s.weights.k_f = r.number("k_f", s.weights.k_f, {0.0, 1e9});
+  s.ray.horizon = static_cast<std::size_t>(r.integer("horizon_steps", static_cast<std::int64_t>(s.ray.horizon), {1, 1000}));
+  s.ray.start_stride = static_cast<std::size_t>(r.integer("start_stride", static_cast<std::int64_t>(s.ray.start_stride), {1, 7200}));
+  s.dp.start_stride = s.ray.start_stride;
+  s.run_dp = r.boolean("run_dp", s.run_dp);
+
+  const auto jg = r.numbers("joint_gamma", 6, 6, {0.0, 100.0}, {cfg.joint_gamma.begin(), cfg.joint_gamma.end()});
+  if (jg.size() == 6) std::copy(jg.begin(), jg.end(), cfg.joint_gamma.begin());
+  cfg.collision_gamma = r.number("collision_gamma", cfg.collision_gamma, {0.0, 100.0});
+  static constexpr std::array<std::string_view, 2> kCombine{"product", "min"};
+  cfg.pair_combine = static_cast<PairCombine>(r.choice("pair_combine", kCombine, static_cast<std::size_t>(cfg.pair_combine)));
+  cfg.d_low_m = r.number("d_low_m", cfg.d_low_m, {-1.0, 1.0, "m"});
+  cfg.d_high_m = r.number("d_high_m", cfg.d_high_m, {-1.0, 1.0, "m"});
+  if (cfg.d_high_m < cfg.d_low_m) r.fail("d_high_m", config::ConfigError::InvalidValue, "d_high_m is below d_low_m");
+
+  config::Reader sing = r.section("singularity");
+  SingularityParams& sp = cfg.singularity;
+  auto ramp = [&](std::string_view key, Scalar& lo, Scalar& hi, Scalar max) {
+    const auto v = sing.numbers(key, 2, 2, {0.0, max}, {lo, hi});
+    if (v.size() != 2) return;
+    if (v[0] > v[1]) sing.fail(key, config::ConfigError::InvalidValue, "low above high");
+    lo = v[0];
+    hi = v[1];
+  };
+  ramp("shoulder_m", sp.shoulder_low_m, sp.shoulder_high_m, 2.0);
+  ramp("elbow_sin", sp.elbow_low_sin, sp.elbow_high_sin, 1.0);
+  ramp("wrist_sin", sp.wrist_low_sin, sp.wrist_high_sin, 1.0);
+  sp.gamma = sing.number("gamma", sp.gamma, {0.0, 100.0});
+
+  for (config::Reader& p : r.list("pairs", 0, 256)) {
+    PairThreshold t;
+    t.link_a = p.text("a", "", true);
+    t.link_b = p.text("b", "", true);
+    t.d_low_m = p.number("d_low_m", cfg.d_low_m, {-1.0, 1.0, "m"}, true);
+    t.d_high_m = p.number("d_high_m", cfg.d_high_m, {-1.0, 1.0, "m"}, true);
+    if (t.d_high_m < t.d_low_m) p.fail("d_high_m", config::ConfigError::InvalidValue, "d_high_m is below d_low_m");
+    cfg.pairs.push_back(t);
+  }
+}
+
+Status<config::ConfigErrorInfo> load_planner_config(const std::filesystem::path& file,
+                                                    PlannerConfig& cfg) {
+  auto reader = config::Reader::from_file(file);
+  if (!reader) return reader.error();
+  config::Reader planner = reader->section("planner");
+  read_planner_section(planner, cfg);
+  reader->skip_known_sections();
+  return reader->finish();
+}
+
+ConstraintSet make_constraints(const PlannerConfig& cfg, const kinematics::ArmKinematics& arm,
+                               DistanceProvider* distances) {
+  ConstraintSet set;
+  set.add(std::make_unique<JointLimitConstraint>(arm.q_min, arm.q_max, cfg.joint_gamma));
+  set.add(std::make_unique<SingularityConstraint>(arm, cfg.singularity));
+  if (distances) {
+    set.add(std::make_unique<CollisionConstraint>(*distances, cfg.collision_gamma, cfg.pair_combine));
+  }
+  return set;
+}
+
+}  // namespace vigil::planner
