@@ -1,0 +1,79 @@
+// vigil-controller's DDS options (--domain, --dds-config, --link-*, --no-dds) and the factory of
+// its DdsHostLink: registered in link_extensions() (src/options.cpp).
+#include "vigil/sim/dds_extension.hpp"
+
+#include <cstdio>
+#include <ctime>
+
+#include "vigil/sim/dds_host_link.hpp"
+#include "vigil/wire/link_options.hpp"
+
+namespace vigil::sim {
+namespace {
+
+class DdsExtension final : public OptionExtension {
+ public:
+  [[nodiscard]] std::string help() const override {
+    return wire::link_options_help() +
+           "  --no-dds                   no DDS link (real time without a watchdog; supervision off)\n"
+           "In real time the DDS link is on unless --no-dds or --heartbeat-script is given.\n";
+  }
+  int parse(std::span<const std::string> args, std::size_t i, std::string& error) override {
+    if (args[i] == "--no-dds") {
+      no_dds_ = true;
+      return 1;
+    }
+    const int n = wire::parse_link_option(args, i, options_, error);
+    if (n > 0) link_flags_ = true;
+    return n;
+  }
+  bool validate(const Options& o, std::string& error) const override {
+    if (o.virtual_time && link_flags_) {
+      error = "--domain, --dds-config and --link-* need real time: --virtual-time runs without any network";
+      return false;
+    }
+    if (no_dds_ && link_flags_) {
+      error = "--no-dds cannot be combined with --domain, --dds-config or --link-*";
+      return false;
+    }
+    return true;
+  }
+  Result<std::unique_ptr<HostLink>, std::string> make_link(const LinkContext& ctx) override {
+    active_ = false;
+    if (ctx.options.virtual_time || no_dds_ || !ctx.options.heartbeat_script.empty()) {
+      return std::unique_ptr<HostLink>{};
+    }
+    DdsHostLinkConfig cfg;
+    cfg.link = options_;
+    cfg.publish_every_cycles = ctx.params.link.publish_every_cycles;
+    cfg.heartbeat_period_ns = ctx.params.controller.heartbeat.nominal_period_ns;
+    cfg.dof = static_cast<std::uint8_t>(ctx.params.controller.dof);
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    auto link = DdsHostLink::create(cfg, static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec);
+    if (!link.ok()) return link.error();
+    std::fprintf(stderr, "vigil-controller: DDS domain %u, config: %s, state every %u cycle(s)\n", cfg.link.domain_id,
+                 (*link)->dds_config().origin.c_str(), cfg.publish_every_cycles);
+    if (cfg.link.plan.active(wire::Direction::Tx) || cfg.link.plan.active(wire::Direction::Rx)) {
+      std::fprintf(stderr, "vigil-controller: link impairment: %s\n", wire::describe(cfg.link.plan).c_str());
+    }
+    active_ = true;
+    return std::unique_ptr<HostLink>(std::move(link).value());
+  }
+  [[nodiscard]] bool provides_heartbeats() const override { return active_; }
+
+ private:
+  wire::LinkOptions options_{};
+  bool link_flags_ = false;
+  bool no_dds_ = false;
+  bool active_ = false;
+};
+
+}  // namespace
+
+OptionExtension& dds_extension() {
+  static DdsExtension e;
+  return e;
+}
+
+}  // namespace vigil::sim

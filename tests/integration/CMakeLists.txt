@@ -1,0 +1,8 @@
+# Real processes / real DDS on loopback (label integration). Each test uses its own DDS domain
+# (210..229) so parallel ctest runs never cross.
+if(NOT TARGET vigil::sim OR NOT TARGET vigil::link OR NOT TARGET vigil_sim_alloc_hook)
+  return()
+endif()
+vigil_add_test(NAME test_link_endpoints LABEL integration TIMEOUT 60
+  SOURCES test_link_endpoints.cpp $<TARGET_OBJECTS:vigil_sim_alloc_hook>
+  LIBS vigil::sim vigil::link)

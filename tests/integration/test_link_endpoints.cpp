@@ -1,0 +1,294 @@
+// Both link endpoints in one process over real Cyclone DDS (loopback config): heartbeats and
+// states flow, the round trip excludes the controller's cycle wait, duplicates / reordered /
+// stale messages are dropped by sequence number, a restarted watchdog is renumbered, requests
+// are acknowledged with the PC's sequence, and poll()/publish() allocate nothing.
+// Domains 210..216 (one per test: ctest may run them in parallel).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
+#include <thread>
+#include <vector>
+
+#include "vigil/link/watchdog_link.hpp"
+#include "vigil/sim/alloc_counter.hpp"
+#include "vigil/sim/dds_host_link.hpp"
+
+using namespace vigil;
+
+namespace {
+
+std::int64_t mono_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+struct Endpoints {
+  std::unique_ptr<sim::DdsHostLink> controller;
+  std::unique_ptr<link::WatchdogLink> watchdog;
+};
+
+class LinkEndpoints : public ::testing::Test {
+ protected:
+  void SetUp() override { unsetenv("CYCLONEDDS_URI"); }
+
+  static std::unique_ptr<sim::DdsHostLink> make_controller(std::uint32_t domain, const std::vector<std::string>& flags = {}) {
+    sim::DdsHostLinkConfig cfg;
+    cfg.link.domain_id = domain;
+    parse(flags, cfg.link);
+    auto c = sim::DdsHostLink::create(cfg, mono_ns());
+    EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error());
+    return c.ok() ? std::move(c).value() : nullptr;
+  }
+  static std::unique_ptr<link::WatchdogLink> make_watchdog(std::uint32_t domain, const std::vector<std::string>& flags = {}) {
+    link::WatchdogLinkConfig cfg;
+    cfg.link.domain_id = domain;
+    parse(flags, cfg.link);
+    auto w = link::WatchdogLink::create(cfg, mono_ns());
+    EXPECT_TRUE(w.ok()) << (w.ok() ? "" : w.error().message);
+    return w.ok() ? std::move(w).value() : nullptr;
+  }
+  static void parse(const std::vector<std::string>& flags, wire::LinkOptions& o) {
+    for (std::size_t i = 0; i < flags.size();) {
+      std::string err;
+      const int n = wire::parse_link_option(flags, i, o, err);
+      ASSERT_GT(n, 0) << err;
+      i += static_cast<std::size_t>(n);
+    }
+  }
+
+  /// Runs both sides for `seconds` of real time: the controller every 16 ms (poll, step echo,
+  /// publish), the watchdog every 1 ms. Collects what each side got.
+  struct Run {
+    std::vector<firmware::HostMessage> inbox;
+    std::vector<wire::RobotState> states;
+    std::vector<wire::Ack> acks;
+    std::uint64_t cycles = 0;
+  };
+  static void drive(sim::DdsHostLink& c, link::WatchdogLink* w, double seconds, Run& r,
+                    const std::vector<firmware::Ack>* acks_to_send = nullptr) {
+    const std::int64_t t0 = mono_ns();
+    std::int64_t next_cycle = t0;
+    const auto end = t0 + static_cast<std::int64_t>(seconds * 1e9);
+    firmware::StepOutput out;
+    while (mono_ns() < end) {
+      const std::int64_t now = mono_ns();
+      if (now >= next_cycle) {
+        FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle> in;
+        c.poll(now, in);
+        out.acks.clear();
+        for (const auto& m : in) {
+          r.inbox.push_back(m);
+          if (m.kind != firmware::HostMessageKind::Heartbeat) {
+            (void)out.acks.push_back(firmware::Ack{m.kind, m.seq, firmware::AckCode::Accepted});
+          }
+        }
+        if (acks_to_send && r.cycles == 5) {
+          for (const auto& a : *acks_to_send) (void)out.acks.push_back(a);
+        }
+        out.cycle = r.cycles++;
+        out.time_ns = now;
+        c.publish(now, out);
+        next_cycle += 16'000'000;
+      }
+      if (w) {
+        wire::RobotState s;
+        while (w->next_state(now, s)) r.states.push_back(s);
+        wire::Ack a;
+        while (w->next_ack(now, a)) r.acks.push_back(a);
+        w->service(now);
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+  }
+  /// Until both sides have discovered each other (bounded).
+  static bool connect(sim::DdsHostLink& c, link::WatchdogLink& w) {
+    for (int i = 0; i < 400; ++i) {
+      if (c.connected() && w.connected()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return false;
+  }
+  static std::size_t count(const std::vector<firmware::HostMessage>& v, firmware::HostMessageKind k) {
+    std::size_t n = 0;
+    for (const auto& m : v) n += m.kind == k;
+    return n;
+  }
+  static void expect_increasing(const std::vector<firmware::HostMessage>& v) {
+    std::uint32_t last[5] = {};
+    for (const auto& m : v) {
+      const auto k = static_cast<std::size_t>(m.kind);
+      EXPECT_GT(m.seq, last[k]) << "kind " << k;
+      last[k] = m.seq;
+    }
+  }
+};
+
+}  // namespace
+
+TEST_F(LinkEndpoints, HeartbeatsAndStatesFlowBothWaysWithRoundTrip) {
+  auto c = make_controller(210);
+  auto w = make_watchdog(210);
+  ASSERT_TRUE(c && w);
+  ASSERT_TRUE(connect(*c, *w));
+  Run r;
+  drive(*c, w.get(), 1.6, r);
+  const auto st = w->stats(mono_ns());
+  const auto cc = c->counters();
+  // 1.6 s at 32 ms: about 50 each way; the link is lossless on loopback.
+  EXPECT_GE(st.heartbeats_sent, 45u);
+  EXPECT_GE(count(r.inbox, firmware::HostMessageKind::Heartbeat) + 2, st.heartbeats_sent);
+  EXPECT_EQ(cc.states_published, (r.cycles + 1) / 2) << "a state every 2 cycles";
+  EXPECT_GE(r.states.size() + 2, cc.states_published);
+  EXPECT_EQ(st.states_lost, 0u);
+  expect_increasing(r.inbox);
+  for (std::size_t i = 1; i < r.states.size(); ++i) EXPECT_EQ(r.states[i].seq, r.states[i - 1].seq + 1);
+  ASSERT_GT(w->rtt().count(), 30u);
+  // The controller's wait for its next cycle (up to 32 ms) is subtracted: what remains is the
+  // two DDS deliveries plus the watchdog's 0.5 ms polling.
+  EXPECT_LT(st.rtt_p50_ns, 8'000'000);
+  EXPECT_GE(st.rtt_p50_ns, 0);
+  EXPECT_EQ(cc.duplicates_dropped + cc.stale_dropped, 0u);
+}
+
+TEST_F(LinkEndpoints, PublishEveryCycleWhenConfigured) {
+  sim::DdsHostLinkConfig cfg;
+  cfg.link.domain_id = 211;
+  cfg.publish_every_cycles = 1;
+  auto c = sim::DdsHostLink::create(cfg, mono_ns());
+  ASSERT_TRUE(c.ok()) << c.error();
+  auto w = make_watchdog(211);
+  ASSERT_TRUE(connect(**c, *w));
+  Run r;
+  drive(**c, w.get(), 0.5, r);
+  EXPECT_EQ((*c)->counters().states_published, r.cycles);
+  cfg.publish_every_cycles = 0;
+  cfg.link.domain_id = 212;
+  auto bad = sim::DdsHostLink::create(cfg, mono_ns());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().find("publish_every_cycles"), std::string::npos);
+}
+
+TEST_F(LinkEndpoints, DuplicatedReorderedAndStaleMessagesAreIgnoredBySequence) {
+  // Both sides duplicate and reorder what they send.
+  auto c = make_controller(213, {"--link-duplicate", "0.4", "--link-reorder", "tx:0.3", "--link-seed", "3"});
+  auto w = make_watchdog(213, {"--link-duplicate", "0.4", "--link-reorder", "tx:0.3", "--link-seed", "4"});
+  ASSERT_TRUE(c && w);
+  ASSERT_TRUE(connect(*c, *w));
+  Run r;
+  drive(*c, w.get(), 2.0, r);
+  const auto cc = c->counters();
+  const auto st = w->stats(mono_ns());
+  EXPECT_GT(cc.tx.duplicated, 5u);
+  EXPECT_GT(cc.rx.offered, 0u);
+  EXPECT_GT(cc.duplicates_dropped, 5u) << "duplicated heartbeats reached the filter";
+  EXPECT_GT(cc.stale_dropped, 3u) << "reordered heartbeats arrive after newer ones";
+  EXPECT_GT(st.states_duplicate, 5u);
+  EXPECT_GT(st.states_stale, 3u);
+  expect_increasing(r.inbox);
+  for (std::size_t i = 1; i < r.states.size(); ++i) EXPECT_GT(r.states[i].seq, r.states[i - 1].seq);
+  // Accepted + dropped = what arrived.
+  EXPECT_EQ(st.states_received + st.states_duplicate + st.states_stale, w->counters().rx.delivered);
+}
+
+TEST_F(LinkEndpoints, RestartedWatchdogIsRenumberedAndAccepted) {
+  auto c = make_controller(214);
+  ASSERT_TRUE(c);
+  Run r;
+  {
+    auto w1 = make_watchdog(214);
+    ASSERT_TRUE(connect(*c, *w1));
+    drive(*c, w1.get(), 0.5, r);
+  }
+  const std::size_t first = count(r.inbox, firmware::HostMessageKind::Heartbeat);
+  ASSERT_GT(first, 5u);
+  auto w2 = make_watchdog(214);  // sequence numbers start at 1 again
+  ASSERT_TRUE(connect(*c, *w2));
+  drive(*c, w2.get(), 0.5, r);
+  EXPECT_GT(count(r.inbox, firmware::HostMessageKind::Heartbeat), first + 5);
+  expect_increasing(r.inbox);
+  EXPECT_EQ(c->counters().watchdog_restarts, 1u);
+  EXPECT_EQ(c->counters().stale_dropped, 0u) << "the new watchdog's heartbeats are not stale";
+  EXPECT_GT(w2->rtt().count(), 3u) << "the echo of the new watchdog's heartbeats gives its RTT";
+  EXPECT_EQ(w2->counters().heartbeat_echo_unknown + w2->rtt().count() > 0, true);
+}
+
+TEST_F(LinkEndpoints, RequestsAndMotionsAreAcknowledgedWithThePcSequence) {
+  auto c = make_controller(215);
+  auto w = make_watchdog(215);
+  ASSERT_TRUE(connect(*c, *w));
+  const auto now = mono_ns();
+  const std::uint32_t s1 = w->send_monitor_speed(now, 40.0);
+  const std::uint32_t s2 = w->send_feedback(now, 5, 77);
+  wire::Move mv;
+  mv.type = wire::MoveType::Joint;
+  mv.q_target_rad[0] = 0.3;
+  mv.id = 9;
+  const std::uint32_t s3 = w->send_motion(now, mv);
+  Run r;
+  drive(*c, w.get(), 0.4, r);
+  bool speed = false, feedback = false, motion = false;
+  for (const auto& m : r.inbox) {
+    if (m.kind == firmware::HostMessageKind::MonitorSpeed) speed = m.monitor_speed_pct == 40.0;
+    if (m.kind == firmware::HostMessageKind::PendantFeedback) feedback = m.beep_level == 5 && m.message_code == 77;
+    if (m.kind == firmware::HostMessageKind::Motion) motion = m.move.q_target_rad[0] == 0.3 && m.move.id == 9;
+  }
+  EXPECT_TRUE(speed && feedback && motion);
+  ASSERT_EQ(r.acks.size(), 3u);
+  for (const auto& a : r.acks) {
+    EXPECT_EQ(a.code, wire::AckCode::Accepted);
+    if (a.kind == wire::RequestKind::MonitorSpeed) EXPECT_EQ(a.seq, s1);
+    if (a.kind == wire::RequestKind::PendantFeedback) EXPECT_EQ(a.seq, s2);
+    if (a.kind == wire::RequestKind::Motion) EXPECT_EQ(a.seq, s3);
+  }
+}
+
+TEST_F(LinkEndpoints, PollAndPublishAllocateNothingAfterInit) {
+  ASSERT_TRUE(sim::alloc::hook_installed());
+  auto c = make_controller(216, {"--link-delay-ms", "20", "--link-jitter-ms", "5", "--link-duplicate", "0.1"});
+  auto w = make_watchdog(216);
+  ASSERT_TRUE(connect(*c, *w));
+  std::atomic<bool> stop{false};
+  // The watchdog runs on its own thread, as in its own process.
+  std::thread pc([&] {
+    while (!stop.load()) {
+      const auto now = mono_ns();
+      wire::RobotState s;
+      while (w->next_state(now, s)) {
+      }
+      w->service(now);
+      w->wait(std::min(w->next_due_ns(), now + 2'000'000));
+    }
+  });
+  firmware::StepOutput out;
+  FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle> in;
+  // Warm-up: the first samples through a writer may allocate inside Cyclone.
+  std::int64_t next = mono_ns();
+  for (int i = 0; i < 20; ++i) {
+    in.clear();
+    c->poll(next, in);
+    c->publish(next, out);
+    next += 16'000'000;
+    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
+  }
+  const std::uint64_t before = sim::alloc::counted();
+  sim::alloc::begin_counting_this_thread();
+  std::uint64_t heartbeats = 0;
+  for (int i = 0; i < 120; ++i) {
+    in.clear();
+    c->poll(next, in);
+    for (const auto& m : in) heartbeats += m.kind == firmware::HostMessageKind::Heartbeat;
+    out.cycle = static_cast<std::uint64_t>(i);
+    c->publish(next, out);
+    next += 16'000'000;
+    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
+  }
+  sim::alloc::end_counting_this_thread();
+  const std::uint64_t allocs = sim::alloc::counted() - before;
+  stop = true;
+  pc.join();
+  EXPECT_GT(heartbeats, 30u);
+  EXPECT_EQ(allocs, 0u) << "poll()/publish() allocated on the loop thread";
+}
