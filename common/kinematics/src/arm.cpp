@@ -149,9 +149,13 @@ std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* see
   if (!pw.allFinite() || !R.allFinite()) return 0;
 
   const Scalar rho = std::sqrt(pw.x() * pw.x() + pw.y() * pw.y());
+  // Singular (status) within the documented thresholds; the free angle is taken from the seed
+  // only where the closed form is numerically degenerate (below kDegenerate): in between, atan2
+  // is still exact for the pose (the pose barely depends on the ill-conditioned angle).
+  constexpr Scalar kDegenerate = 1e-12;
   const bool shoulder_singular = rho < kIkShoulderSingularM;
   const Scalar th1_base =
-      shoulder_singular ? (seed != nullptr ? (*seed)[0] : 0.0) + off[0] : std::atan2(pw.y(), pw.x());
+      rho < kDegenerate ? (seed != nullptr ? (*seed)[0] : 0.0) + off[0] : std::atan2(pw.y(), pw.x());
 
   const Scalar L34sq = p.a3 * p.a3 + p.d4 * p.d4;
   const Scalar L34 = std::sqrt(L34sq);
@@ -189,23 +193,25 @@ std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* see
       const Mat3 R03 = R01 * R13;
       std::array<std::array<Scalar, 3>, 2> wrist{};
       int wrist_count = 0;
-      bool singular = shoulder_singular;
-      if (s5 > kIkWristSingularSin) {
+      const bool singular = shoulder_singular || s5 <= kIkWristSingularSin;
+      if (s5 > kDegenerate) {
         const Scalar th5 = std::atan2(s5, M(2, 2));
         const Scalar th4 = std::atan2(M(1, 2), M(0, 2));
-        const Scalar th6 = std::atan2(M(2, 1), -M(2, 0));
-        wrist[0] = {th4, th5, th6};
-        wrist[1] = {th4 + kPi, -th5, th6 + kPi};
+        wrist[0] = {th4, th5, 0.0};
+        wrist[1] = {th4 + kPi, -th5, 0.0};
         wrist_count = 2;
       } else {
-        singular = true;
-        const Scalar th4 = (seed != nullptr ? (*seed)[3] : 0.0) + off[3];
-        if (M(2, 2) > 0.0) {
-          wrist[0] = {th4, 0.0, std::atan2(M(1, 0), M(0, 0)) - th4};
-        } else {
-          wrist[0] = {th4, kPi, th4 - std::atan2(-M(1, 0), -M(0, 0))};
-        }
+        wrist[0] = {(seed != nullptr ? (*seed)[3] : 0.0) + off[3], M(2, 2) > 0.0 ? 0.0 : kPi, 0.0};
         wrist_count = 1;
+      }
+      for (int w = 0; w < wrist_count; ++w) {
+        // th6 from the rotation left after th4, th5: exact roll even where th4 is ill-conditioned.
+        auto& wv = wrist[static_cast<std::size_t>(w)];
+        const Mat3 N = (Eigen::AngleAxis<Scalar>(wv[0], Vec3::UnitZ()) * Eigen::AngleAxis<Scalar>(wv[1], Vec3::UnitY()))
+                           .toRotationMatrix()
+                           .transpose() *
+                       M;
+        wv[2] = std::atan2(N(1, 0), N(0, 0));
       }
       for (int w = 0; w < wrist_count; ++w) {
         const auto& wv = wrist[static_cast<std::size_t>(w)];

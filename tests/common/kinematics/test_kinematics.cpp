@@ -204,6 +204,55 @@ TEST(ArmIk, ShoulderSingularGivesSingularWithFiniteSolutions) {
   EXPECT_NEAR(near[0], 0.7, 1e-6);
 }
 
+// Poses approaching each singularity: always solutions, all finite and exact, never NaN.
+TEST(ArmIk, NearSingularPosesStayFiniteAndAccurate) {
+  const ArmKinematics k = mounted_arm();
+  std::mt19937_64 rng(11);
+  const Scalar elbow_stretched = kPi - std::atan2(0.295, 0.090);  // q3 where the elbow is straight
+  int cases = 0;
+  for (Scalar eps : {0.0, 1e-12, 1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-3}) {
+    for (int kind = 0; kind < 3; ++kind) {
+      for (int n = 0; n < 40; ++n) {
+        ArmJoints q = random_q(rng, k);
+        if (kind == 0) q[4] = (n % 2 ? eps : -eps);               // wrist
+        if (kind == 1) q[2] = elbow_stretched + (n % 2 ? eps : -eps);  // elbow
+        const Iso3 T = k.tool_pose(q);
+        const IkSolutions sol = k.solve(T);
+        ASSERT_TRUE(sol.status == IkStatus::Ok || sol.status == IkStatus::Singular)
+            << to_string(sol.status) << " kind " << kind << " eps " << eps;
+        ASSERT_FALSE(sol.q.empty());
+        for (const ArmJoints& s : sol.q) {
+          for (Scalar v : s) ASSERT_TRUE(std::isfinite(v));
+          Scalar ep = 0, er = 0;
+          ArmKinematics::pose_error(k.tool_pose(s), T, ep, er);
+          ASSERT_LT(ep, 1e-6) << "kind " << kind << " eps " << eps;
+          ASSERT_LT(er, 1e-6) << "kind " << kind << " eps " << eps;
+        }
+        ArmJoints near{};
+        ASSERT_TRUE(k.solve_nearest(T, q, near));
+        Scalar ep = 0, er = 0;
+        ArmKinematics::pose_error(k.tool_pose(near), T, ep, er);
+        ASSERT_LT(ep, 1e-6);
+        ASSERT_LT(er, 1e-6);
+        ++cases;
+      }
+    }
+    // Shoulder: wrist centre eps away from the J1 axis (base frame = world here).
+    ArmKinematics plain;
+    Iso3 T = Iso3::Identity();
+    T.translation() = Vec3(eps, 0.3 * eps, 0.6 + 0.080);
+    const IkSolutions sol = plain.solve(T);
+    ASSERT_TRUE(sol.status == IkStatus::Ok || sol.status == IkStatus::Singular) << to_string(sol.status);
+    for (const ArmJoints& s : sol.q) {
+      Scalar ep = 0, er = 0;
+      ArmKinematics::pose_error(plain.tool_pose(s), T, ep, er);
+      ASSERT_LT(ep, 1e-6) << "shoulder eps " << eps;
+      ASSERT_LT(er, 1e-6);
+    }
+  }
+  EXPECT_GT(cases, 900);
+}
+
 TEST(ArmIk, UnreachablePosesGiveUnreachableWithoutNaN) {
   const ArmKinematics k = mounted_arm();
   for (const Vec3& p : {Vec3(5, 0, 0), Vec3(0, 0, 3), Vec3(-2, 1, -1), Vec3(1e6, 1e6, 1e6)}) {
