@@ -11,6 +11,8 @@
 #include <sstream>
 #include <thread>
 
+#include <yaml-cpp/yaml.h>
+
 #include "vigil/scenario/csv.hpp"
 #include "vigil/scenario/plot.hpp"
 #include "vigil/scenario/process.hpp"
@@ -97,11 +99,50 @@ Result<std::filesystem::path, ScenarioErr> instantiate_input(const Scenario& s, 
   return out;
 }
 
+Result<std::filesystem::path, ScenarioErr> instantiate_params(const Scenario& s, const std::filesystem::path& dir) {
+  if (s.initial_joints_deg.empty()) return s.params_file;
+  std::filesystem::path base = s.params_file;
+  if (base.empty()) {
+    std::filesystem::path cell = s.cell_dir;
+    if (cell.empty()) {
+      const char* env = std::getenv("VIGIL_CELL_DIR");
+#ifdef VIGIL_SOURCE_DIR
+      cell = env != nullptr && *env != '\0' ? std::filesystem::path(env)
+                                             : std::filesystem::path(VIGIL_SOURCE_DIR) / "common/cell/reference";
+#else
+      cell = env != nullptr ? env : "common/cell/reference";
+#endif
+    }
+    base = cell / "params.yaml";
+  }
+  YAML::Node root;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(base, ec)) {
+    try {
+      root = YAML::LoadFile(base.string());
+    } catch (const YAML::Exception& e) {
+      return ScenarioErr{ScenarioError::Parse, base.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
+    }
+  }
+  if (!root.IsMap()) root = YAML::Node(YAML::NodeType::Map);
+  YAML::Node joints(YAML::NodeType::Sequence);
+  for (double q : s.initial_joints_deg) joints.push_back(q);
+  joints.SetStyle(YAML::EmitterStyle::Flow);
+  root["controller"]["initial_joints_deg"] = joints;
+  YAML::Emitter out;
+  out << root;
+  const auto file = dir / "params.yaml";
+  auto w = write_text_file(file, std::string("# ") + base.string() + " with the scenario's start pose\n" + out.c_str() + "\n");
+  if (!w) return w.error();
+  return file;
+}
+
 std::vector<std::string> controller_command(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir,
-                                            const std::filesystem::path& input, bool with_watchdog, int domain) {
+                                            const std::filesystem::path& input, const std::filesystem::path& params,
+                                            bool with_watchdog, int domain) {
   std::vector<std::string> a{(o.bin_dir / "vigil-controller").string()};
   if (!s.cell_dir.empty()) a.insert(a.end(), {"--cell", s.cell_dir.string()});
-  if (!s.params_file.empty()) a.insert(a.end(), {"--params", s.params_file.string()});
+  if (!params.empty()) a.insert(a.end(), {"--params", params.string()});
   if (s.input == InputKind::Program) a.insert(a.end(), {"--program", input.string()});
   if (s.input == InputKind::Pendant) a.insert(a.end(), {"--pendant", input.string()});
   a.insert(a.end(), {"--duration", format_number(s.duration_s), "--report", (dir / "controller.json").string(),
@@ -143,7 +184,12 @@ RunOutcome run_without_watchdog(const Scenario& s, const RunnerOptions& o, const
     r.failure = input.error().message;
     return r;
   }
-  const auto cmd = controller_command(s, o, dir, *input, false, 0);
+  auto params = instantiate_params(s, dir);
+  if (!params) {
+    r.failure = params.error().message;
+    return r;
+  }
+  const auto cmd = controller_command(s, o, dir, *input, *params, false, 0);
   log_line(dir / "commands.txt", command_line(cmd));
   auto p = Process::spawn(cmd, dir / "controller.log");
   if (!p) {
@@ -186,6 +232,11 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
     r.failure = input.error().message;
     return r;
   }
+  auto params = instantiate_params(s, dir);
+  if (!params) {
+    r.failure = params.error().message;
+    return r;
+  }
   // The watchdog outlives the controller (grace) so that the end of the run is not a heartbeat loss.
   const double wd_duration = s.duration_s + o.watchdog_grace_s + 2.0;
   int wd_index = 1;
@@ -198,7 +249,7 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
     return r;
   }
   std::vector<Process> old_watchdogs;
-  const auto ccmd = controller_command(s, o, dir, *input, true, domain);
+  const auto ccmd = controller_command(s, o, dir, *input, *params, true, domain);
   log_line(dir / "commands.txt", command_line(ccmd));
   auto ctl = Process::spawn(ccmd, dir / "controller.log");
   if (!ctl) {

@@ -52,6 +52,7 @@ std::string Scenario::baseline_key() const {
     << cell_dir.string() << '|' << duration_s << '|';
   for (const auto& [n, v] : vars) k << n << '=' << v << ';';
   for (const auto& a : controller_args) k << a << ' ';
+  for (double q : initial_joints_deg) k << q << ',';
   return k.str();
 }
 
@@ -239,7 +240,7 @@ struct Reader {
   bool load(const YAML::Node& root, std::vector<Scenario>& out) {
     if (!check_keys(root,
                     {"name", "description", "cell", "params", "program", "pendant", "vars", "speed", "speeds",
-                     "link", "links", "faults", "duration_s", "expect", "controller_args", "watchdog_args"},
+                     "link", "links", "faults", "initial_joints_deg", "duration_s", "expect", "controller_args", "watchdog_args"},
                     "scenario"))
       return false;
     Scenario base;
@@ -280,6 +281,16 @@ struct Reader {
     if (root["link"] && root["links"]) return fail(root["links"], "give either 'link' or 'links', not both");
     if (root["link"] && !link(root["link"], base.link, base.link_label)) return false;
     if (root["faults"] && !faults(root["faults"], base.faults)) return false;
+    if (root["initial_joints_deg"]) {
+      const YAML::Node j = root["initial_joints_deg"];
+      if (!j.IsSequence() || j.size() < 6 || j.size() > 8)
+        return fail(j, "'initial_joints_deg' must list 6 to 8 joint values in degrees (J1..J6, then the table)");
+      for (const auto& e : j) {
+        double v = 0.0;
+        if (!number(e, "initial_joints_deg", -720.0, 720.0, v)) return false;
+        base.initial_joints_deg.push_back(v);
+      }
+    }
     if (root["duration_s"] && !number(root["duration_s"], "duration_s", 0.5, 120.0, base.duration_s)) return false;
     if (!root["expect"]) return fail(root, "missing 'expect' (with at least 'danger: true|false')");
     {

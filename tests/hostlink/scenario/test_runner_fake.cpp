@@ -147,3 +147,28 @@ TEST(RunnerFake, BatterySharesBaselinesAcrossLinkProfiles) {
   EXPECT_EQ(j["scenarios_with_contacts_without_watchdog"], 2);
   EXPECT_EQ(j["contacts_with_watchdog"], 0);
 }
+
+TEST(RunnerFake, StartPoseGoesIntoACopyOfTheParams) {
+  TempDir d;
+  d.write("base.yaml", "controller:\n  cycle_ms: 16\nheartbeat:\n  late_ms: 100\n");
+  auto s = load(d,
+                "program: p.prog\nparams: base.yaml\ninitial_joints_deg: [10, -90, 180, 0, 90, 0, 45]\n"
+                "expect: {danger: false}\n",
+                "x\n");
+  ASSERT_EQ(s.size(), 1u);
+  ASSERT_EQ(s[0].initial_joints_deg.size(), 7u);
+  auto p = vs::instantiate_params(s[0], d.path());
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  const std::string text = slurp(*p);
+  EXPECT_NE(text.find("cycle_ms: 16"), std::string::npos) << text;
+  EXPECT_NE(text.find("late_ms: 100"), std::string::npos) << text;
+  EXPECT_NE(text.find("initial_joints_deg: [10, -90, 180, 0, 90, 0, 45]"), std::string::npos) << text;
+  const auto o = options(d);
+  auto r = vs::run_without_watchdog(s[0], o, d.path() / "base");
+  ASSERT_TRUE(r.ran) << r.failure;
+  EXPECT_NE(slurp(d.path() / "base/controller-args.txt").find("--params " + (d.path() / "base/params.yaml").string()),
+            std::string::npos);
+  // Without a start pose the scenario's own params file is passed through unchanged.
+  auto plain = load(d, "program: p.prog\nparams: base.yaml\nexpect: {danger: false}\n", "x\n");
+  EXPECT_EQ(*vs::instantiate_params(plain[0], d.path()), d.path() / "base.yaml");
+}

@@ -121,6 +121,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"program: p.prog\npendant: p.prog\nexpect: {danger: true}\n", "not both", 2},
                       BadCase{"program: p.prog\nspeeds: {}\nexpect: {danger: true}\n", "must map labels", 2},
                       BadCase{"program: [p.prog\n", "bad.yaml:", -1},
+                      BadCase{"program: p.prog\ninitial_joints_deg: [1, 2, 3]\nexpect: {danger: true}\n",
+                              "6 to 8 joint values", 2},
                       BadCase{"name: bad name\nprogram: p.prog\nexpect: {danger: true}\n", "may only hold", 1}));
 
 TEST(ScenarioFile, MissingFile) {

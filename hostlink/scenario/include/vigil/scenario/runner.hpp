@@ -35,9 +35,15 @@ int default_domain_base();
 /// its path (empty for InputKind::Default).
 Result<std::filesystem::path, ScenarioErr> instantiate_input(const Scenario& s, const std::filesystem::path& dir);
 
+/// The controller's parameter file for this run: the scenario's params (default: the cell's
+/// params.yaml) with controller.initial_joints_deg set when the scenario gives a start pose.
+/// Returns the file to pass with --params (empty: none needed).
+Result<std::filesystem::path, ScenarioErr> instantiate_params(const Scenario& s, const std::filesystem::path& dir);
+
 /// Command lines (exposed for tests and for the run's command.txt).
 std::vector<std::string> controller_command(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir,
-                                            const std::filesystem::path& input, bool with_watchdog, int domain);
+                                            const std::filesystem::path& input, const std::filesystem::path& params,
+                                            bool with_watchdog, int domain);
 std::vector<std::string> watchdog_command(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir,
                                           int domain, double duration_s, const std::string& report_name);
 

@@ -65,6 +65,8 @@ struct Scenario {
   std::string link_label = "clean";
   LinkSettings link;
   std::vector<Fault> faults;
+  /// Start pose (deg, J1..J6 then the table); empty: the params file's (SRDF home by default).
+  std::vector<double> initial_joints_deg;
   double duration_s = 8.0;
   bool danger = false;                 ///< something is hit if nobody intervenes
   bool expect_program_completed = false;  ///< program must run to its end (with the watchdog)
