@@ -190,41 +190,46 @@ std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* see
       const Scalar Xw = p.a1 + p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
       const Scalar Yw = p.a2 * s2 + p.a3 * s23 + p.d4 * c23;
       const Scalar wc_err = (Vec3(c1 * Xw, s1 * Xw, p.d1 - Yw) - pw).norm();
-      const Mat3 R03 = R01 * R13;
-      std::array<std::array<Scalar, 3>, 2> wrist{};
+      // Wrist: R36 = Rz(th4) Ry(th5) Rz(th6) (the twists -90/+90 of links 4 and 5 make J5 a
+      // y rotation). Sines and cosines come straight from M where possible (no trig).
+      struct Wrist {
+        Scalar th4, th5, c4, s4, c5, s5;
+      };
+      std::array<Wrist, 2> wrist{};
       int wrist_count = 0;
       const bool singular = shoulder_singular || s5 <= kIkWristSingularSin;
       if (s5 > kDegenerate) {
-        const Scalar th5 = std::atan2(s5, M(2, 2));
-        const Scalar th4 = std::atan2(M(1, 2), M(0, 2));
-        wrist[0] = {th4, th5, 0.0};
-        wrist[1] = {th4 + kPi, -th5, 0.0};
+        const Scalar r5 = std::sqrt(s5 * s5 + M(2, 2) * M(2, 2));
+        const Scalar c4 = M(0, 2) / s5, s4 = M(1, 2) / s5;
+        const Scalar th4 = std::atan2(M(1, 2), M(0, 2)), th5 = std::atan2(s5, M(2, 2));
+        wrist[0] = {th4, th5, c4, s4, M(2, 2) / r5, s5 / r5};
+        wrist[1] = {th4 + kPi, -th5, -c4, -s4, M(2, 2) / r5, -s5 / r5};
         wrist_count = 2;
       } else {
-        wrist[0] = {(seed != nullptr ? (*seed)[3] : 0.0) + off[3], M(2, 2) > 0.0 ? 0.0 : kPi, 0.0};
+        const Scalar th4 = (seed != nullptr ? (*seed)[3] : 0.0) + off[3];
+        const Scalar c5 = M(2, 2) > 0.0 ? 1.0 : -1.0;
+        wrist[0] = {th4, c5 > 0.0 ? 0.0 : kPi, std::cos(th4), std::sin(th4), c5, 0.0};
         wrist_count = 1;
       }
       for (int w = 0; w < wrist_count; ++w) {
-        // th6 from the rotation left after th4, th5: exact roll even where th4 is ill-conditioned.
-        auto& wv = wrist[static_cast<std::size_t>(w)];
-        const Mat3 N = (Eigen::AngleAxis<Scalar>(wv[0], Vec3::UnitZ()) * Eigen::AngleAxis<Scalar>(wv[1], Vec3::UnitY()))
-                           .toRotationMatrix()
-                           .transpose() *
-                       M;
-        wv[2] = std::atan2(N(1, 0), N(0, 0));
-      }
-      for (int w = 0; w < wrist_count; ++w) {
-        const auto& wv = wrist[static_cast<std::size_t>(w)];
-        const std::array<Scalar, kArmJoints> th{th1, th2, th3, wv[0], wv[1], wv[2]};
+        const Wrist& wv = wrist[static_cast<std::size_t>(w)];
+        // th6 from the rotation left after th4, th5: the roll is exact even where th4 is
+        // ill-conditioned; what remains of N beyond Rz(th6) is the closed form's residual.
+        Mat3 A;
+        A << wv.c4 * wv.c5, -wv.s4, wv.c4 * wv.s5,  //
+            wv.s4 * wv.c5, wv.c4, wv.s4 * wv.s5,    //
+            -wv.s5, 0.0, wv.c5;
+        const Mat3 N = A.transpose() * M;
+        const Scalar th6 = std::atan2(N(1, 0), N(0, 0));
+        const Scalar r6 = std::sqrt(N(0, 0) * N(0, 0) + N(1, 0) * N(1, 0));
+        Mat3 Rz6 = Mat3::Identity();
+        if (r6 > 0.0) Rz6 << N(0, 0) / r6, -N(1, 0) / r6, 0.0, N(1, 0) / r6, N(0, 0) / r6, 0.0, 0.0, 0.0, 1.0;
+        const Scalar rot_err = (Rz6 - N).norm();
+        const std::array<Scalar, kArmJoints> th{th1, th2, th3, wv.th4, wv.th5, th6};
         Candidate cand;
         cand.singular = singular;
         for (std::size_t i = 0; i < kArmJoints; ++i) cand.q[i] = wrap_pi(th[i] - off[i]);
         if (!finite(cand.q)) continue;
-        // R36 = Rz(th4) Ry(th5) Rz(th6): the twists -90/+90 of links 4 and 5 make J5 a y rotation.
-        const Mat3 R36 = (Eigen::AngleAxis<Scalar>(wv[0], Vec3::UnitZ()) * Eigen::AngleAxis<Scalar>(wv[1], Vec3::UnitY()) *
-                          Eigen::AngleAxis<Scalar>(wv[2], Vec3::UnitZ()))
-                             .toRotationMatrix();
-        const Scalar rot_err = (R03 * R36 - R).norm();
         cand.exact = wc_err < 1e-12 && rot_err < 1e-12;
         if (n < out.size()) out[n++] = cand;
       }
