@@ -212,7 +212,6 @@ TEST_F(LinkEndpoints, RestartedWatchdogIsRenumberedAndAccepted) {
   EXPECT_EQ(c->counters().watchdog_restarts, 1u);
   EXPECT_EQ(c->counters().stale_dropped, 0u) << "the new watchdog's heartbeats are not stale";
   EXPECT_GT(w2->rtt().count(), 3u) << "the echo of the new watchdog's heartbeats gives its RTT";
-  EXPECT_EQ(w2->counters().heartbeat_echo_unknown + w2->rtt().count() > 0, true);
 }
 
 TEST_F(LinkEndpoints, RequestsAndMotionsAreAcknowledgedWithThePcSequence) {
@@ -239,9 +238,10 @@ TEST_F(LinkEndpoints, RequestsAndMotionsAreAcknowledgedWithThePcSequence) {
   ASSERT_EQ(r.acks.size(), 3u);
   for (const auto& a : r.acks) {
     EXPECT_EQ(a.code, wire::AckCode::Accepted);
-    if (a.kind == wire::RequestKind::MonitorSpeed) EXPECT_EQ(a.seq, s1);
-    if (a.kind == wire::RequestKind::PendantFeedback) EXPECT_EQ(a.seq, s2);
-    if (a.kind == wire::RequestKind::Motion) EXPECT_EQ(a.seq, s3);
+    const std::uint32_t expect = a.kind == wire::RequestKind::MonitorSpeed      ? s1
+                                 : a.kind == wire::RequestKind::PendantFeedback ? s2
+                                                                                 : s3;
+    EXPECT_EQ(a.seq, expect) << wire::to_string(a.kind);
   }
 }
 

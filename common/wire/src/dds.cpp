@@ -3,6 +3,8 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include "vigil_loopback_config.hpp"
@@ -83,6 +85,17 @@ Result<DdsConfig, Error<DdsError>> resolve_config(const std::string& dds_config_
                    loopback_config_xml()};
 }
 
+struct Participant::DomainHold {
+  Entity domain;
+  std::string xml;
+  std::string origin;
+};
+
+namespace {
+std::mutex g_domains_mutex;
+std::map<std::uint32_t, std::weak_ptr<Participant::DomainHold>> g_domains;
+}  // namespace
+
 Result<Participant, Error<DdsError>> Participant::create(std::uint32_t domain_id, const DdsConfig& config) {
   if (domain_id > 230) {
     return Error<DdsError>{DdsError::BadParameter, "domain id " + std::to_string(domain_id) +
@@ -90,12 +103,25 @@ Result<Participant, Error<DdsError>> Participant::create(std::uint32_t domain_id
   }
   Participant p;
   p.domain_id_ = domain_id;
-  const dds_entity_t d = dds_create_domain(domain_id, config.xml.c_str());
-  if (d < 0) {
-    return Error<DdsError>{from_retcode(d), "creating DDS domain " + std::to_string(domain_id) + " with " +
-                                                config.origin + ": " + dds_strretcode(d)};
+  {
+    const std::lock_guard<std::mutex> lock(g_domains_mutex);
+    auto& slot = g_domains[domain_id];
+    p.domain_ = slot.lock();
+    if (p.domain_ && p.domain_->xml != config.xml) {
+      return Error<DdsError>{DdsError::PreconditionNotMet,
+                             "creating DDS domain " + std::to_string(domain_id) + " with " + config.origin +
+                                 ": already created in this process with " + p.domain_->origin};
+    }
+    if (!p.domain_) {
+      const dds_entity_t d = dds_create_domain(domain_id, config.xml.c_str());
+      if (d < 0) {
+        return Error<DdsError>{from_retcode(d), "creating DDS domain " + std::to_string(domain_id) + " with " +
+                                                    config.origin + ": " + dds_strretcode(d)};
+      }
+      p.domain_ = std::make_shared<DomainHold>(DomainHold{Entity(d), config.xml, config.origin});
+      slot = p.domain_;
+    }
   }
-  p.domain_ = Entity(d);
   const dds_entity_t pp = dds_create_participant(domain_id, nullptr, nullptr);
   if (pp < 0) return make_dds_error("creating DDS participant", pp);
   p.participant_ = Entity(pp);

@@ -154,11 +154,17 @@ TEST_F(DdsLayer, DomainErrorsAreVigilErrors) {
 
   auto first = Participant::create(201, loopback());
   ASSERT_TRUE(first.ok()) << first.error().message;
-  auto again = Participant::create(201, loopback());
-  ASSERT_FALSE(again.ok());
-  EXPECT_EQ(again.error().code, DdsError::PreconditionNotMet);
-  EXPECT_NE(again.error().message.find("creating DDS domain 201"), std::string::npos);
-  EXPECT_NE(again.error().message.find(dds_strretcode(DDS_RETCODE_PRECONDITION_NOT_MET)), std::string::npos);
+  auto shared = Participant::create(201, loopback());
+  ASSERT_TRUE(shared.ok()) << "a second participant on the same domain shares it";
+  DdsConfig other{DdsConfigSource::File, "other.xml", "<CycloneDDS><Domain id=\"any\"/></CycloneDDS>"};
+  auto clash = Participant::create(201, other);
+  ASSERT_FALSE(clash.ok());
+  EXPECT_EQ(clash.error().code, DdsError::PreconditionNotMet);
+  EXPECT_NE(clash.error().message.find("creating DDS domain 201 with other.xml"), std::string::npos);
+  first->close();
+  // The domain lives on with its last participant: topics can still be created.
+  auto t = Topic::create(*shared, &vigil_wire_Ack_desc, kAckTopic);
+  EXPECT_TRUE(t.ok()) << (t.ok() ? "" : t.error().message);
 
   DdsConfig broken{DdsConfigSource::File, "broken.xml", "<CycloneDDS><Domain><General><Bogus>1</Bogus></General></Domain></CycloneDDS>"};
   auto b = Participant::create(202, broken);

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -96,22 +97,25 @@ struct TopicQos {
   std::int64_t max_blocking_ns = 10'000'000;  ///< reliable writers: bound on a full history
 };
 
-/// The domain (with its configuration) and one participant in it.
+/// The domain (with its configuration) and one participant in it. Participants of one process
+/// on the same domain id share the domain (created once, deleted with its last participant);
+/// they must ask for the same configuration.
 class Participant {
  public:
   [[nodiscard]] static Result<Participant, Error<DdsError>> create(std::uint32_t domain_id, const DdsConfig& config);
   [[nodiscard]] dds_entity_t handle() const noexcept { return participant_.handle(); }
   [[nodiscard]] std::uint32_t domain_id() const noexcept { return domain_id_; }
   /// Deletes the participant (and every reader, writer and listener under it: Cyclone waits
-  /// for running listener callbacks to return), then the domain. Idempotent.
+  /// for running listener callbacks to return), then the domain if this was its last user.
   void close() noexcept {
     participant_.reset();
     domain_.reset();
   }
+  struct DomainHold;
 
  private:
   // Declaration order: the participant is deleted before the domain.
-  Entity domain_;
+  std::shared_ptr<DomainHold> domain_;
   Entity participant_;
   std::uint32_t domain_id_ = 0;
 };
