@@ -4,6 +4,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
+#include <iterator>
+#include <unistd.h>
 #include <fstream>
 #include <memory>
 #include <random>
@@ -322,6 +325,36 @@ TEST(ReferenceCell, ProbeComesAboutTenMillimetresFromForearm) {
   q[4] = deg2rad(best_q5 > 0 ? 135.0 : -135.0);
   c.tree.forward(q, P);
   EXPECT_LT(probe_forearm_vertices(c, P, forearm), 0.0);
+}
+
+std::vector<float> stl_floats(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<float> out;
+  for (std::size_t off = 84; off + 50 <= bytes.size(); off += 50) {
+    for (int k = 0; k < 12; ++k) {
+      float f;
+      std::memcpy(&f, bytes.data() + off + 4 * static_cast<std::size_t>(k), 4);
+      out.push_back(f);
+    }
+  }
+  return out;
+}
+
+TEST(ReferenceCell, CommittedMeshesMatchTheGenerator) {
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("vigil_cellgen_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(tmp);
+  const std::string cmd = std::string(VIGIL_CELLGEN) + " " + tmp.string() + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  for (const char* n : {"link1.stl", "link2.stl", "link3.stl", "link4.stl"}) {
+    const auto fresh = stl_floats(tmp / n), committed = stl_floats(kReference / "meshes" / n);
+    ASSERT_EQ(fresh.size(), committed.size()) << n;
+    ASSERT_FALSE(fresh.empty()) << n;
+    float worst = 0.0F;
+    for (std::size_t i = 0; i < fresh.size(); ++i) worst = std::max(worst, std::abs(fresh[i] - committed[i]));
+    EXPECT_LT(worst, 1e-6F) << n << ": regenerate with vigil-cellgen (docs/cell.md)";
+  }
+  std::filesystem::remove_all(tmp);
 }
 
 TEST(ReferenceCell, DirOverrideByEnvironment) {
