@@ -1,0 +1,22 @@
+# Benchmarks (Google Benchmark): every binary is named bench_* and lands in ${CMAKE_BINARY_DIR}/bin;
+# tests/bench/run.sh runs them all and merges their JSON into bench-results.json.
+# Add yours with vigil_add_bench(NAME bench_<area> SOURCES ... LIBS ...).
+function(vigil_add_bench)
+  cmake_parse_arguments(B "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${B_NAME} ${B_SOURCES})
+  vigil_target_defaults(${B_NAME})
+  target_link_libraries(${B_NAME} PRIVATE ${B_LIBS} benchmark::benchmark Threads::Threads)
+  set_target_properties(${B_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endfunction()
+
+# Merges the benchmark JSON files (not a benchmark itself: no bench_ prefix).
+add_executable(vigil-bench-merge merge_bench.cpp)
+vigil_target_defaults(vigil-bench-merge)
+target_link_libraries(vigil-bench-merge PRIVATE nlohmann_json::nlohmann_json)
+set_target_properties(vigil-bench-merge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+if(TARGET vigil::geometry AND TARGET vigil::cell)
+  vigil_add_bench(NAME bench_geometry SOURCES bench_geometry.cpp
+    LIBS vigil::geometry vigil::cell fcl ccd)
+  target_include_directories(bench_geometry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/geometry)
+endif()

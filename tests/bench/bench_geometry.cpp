@@ -1,0 +1,408 @@
+// Geometry benchmarks, side by side with FCL and libccd in one run (Google Benchmark, JSON).
+//
+// pair_*:  one hull pair (100 / 500 / 1500 vertices), random relative poses.
+// scene_*: the whole reference cell, all pairs, at random joint configurations (and along a
+//          smooth trajectory); ours vs FCL's DynamicAABBTree manager + distance on the SAME
+//          pairs and the SAME geometry (hulls as fcl::Convex).
+// Each benchmark times every query and reports median_us / p99_us / mean_us counters.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <ccd/ccd.h>
+#include <fcl/fcl.h>
+
+#include "fcl_oracle.hpp"
+#include "vigil/cell/cell_model.hpp"
+#include "vigil/geometry/distance.hpp"
+#include "vigil/geometry/scene.hpp"
+
+namespace {
+
+using namespace vigil;
+using namespace vigil::geometry;
+using Clock = std::chrono::steady_clock;
+
+// Per-query timing -> median / p99 / mean counters (wall clock). Scene benchmarks also time
+// each query in thread CPU time (cpu_*_us): on a shared machine preemption inflates the wall
+// clock's tail, the CPU clock shows the work itself.
+double thread_cpu_us() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
+}
+
+class Timings {
+ public:
+  explicit Timings(std::size_t n) { t_.reserve(n); }
+  void add(Clock::duration d) { t_.push_back(std::chrono::duration<double, std::micro>(d).count()); }
+  void add_cpu(double us) { cpu_.push_back(us); }
+  void report(benchmark::State& state) {
+    put(state, t_, "");
+    put(state, cpu_, "cpu_");
+  }
+
+ private:
+  static void put(benchmark::State& state, std::vector<double> s, const std::string& prefix) {
+    if (s.empty()) return;
+    std::sort(s.begin(), s.end());
+    const auto at = [&](double q) {
+      return s[std::min(s.size() - 1, static_cast<std::size_t>(q * static_cast<double>(s.size())))];
+    };
+    double sum = 0;
+    for (double x : s) sum += x;
+    state.counters[prefix + "median_us"] = at(0.5);
+    state.counters[prefix + "p99_us"] = at(0.99);
+    state.counters[prefix + "mean_us"] = sum / static_cast<double>(s.size());
+    if (prefix.empty()) state.counters["queries"] = static_cast<double>(s.size());
+  }
+  std::vector<double> t_, cpu_;
+};
+
+// ---- Single pair ----
+
+std::vector<Vec3> ellipsoid_points(std::mt19937_64& rng, int n, const Vec3& axes) {
+  std::normal_distribution<Scalar> g(0.0, 1.0);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < n; ++i) {
+    Vec3 d(g(rng), g(rng), g(rng));
+    pts.push_back(d.normalized().cwiseProduct(axes));
+  }
+  return pts;
+}
+
+struct PairFixture {
+  ConvexShape a, b;
+  std::shared_ptr<fcl::CollisionGeometryd> fa, fb;
+  std::vector<Iso3> poses;   // B relative to A (A at identity), random
+  std::vector<Iso3> smooth;  // B along a smooth path (warm-start case)
+};
+
+const PairFixture& pair_fixture(int n) {
+  static std::map<int, PairFixture> cache;
+  auto it = cache.find(n);
+  if (it != cache.end()) return it->second;
+  std::mt19937_64 rng(1000 + static_cast<unsigned>(n));
+  PairFixture f;
+  f.a = *ConvexShape::hull(ellipsoid_points(rng, n, Vec3(0.25, 0.18, 0.12)));
+  f.b = *ConvexShape::hull(ellipsoid_points(rng, n, Vec3(0.2, 0.22, 0.15)));
+  f.fa = oracle::to_fcl(f.a);
+  f.fb = oracle::to_fcl(f.b);
+  std::normal_distribution<Scalar> g(0.0, 1.0);
+  std::uniform_real_distribution<Scalar> r(0.45, 0.8);
+  for (int i = 0; i < 4096; ++i) {
+    Quat q(g(rng), g(rng), g(rng), g(rng));
+    q.normalize();
+    Iso3 T = Iso3::Identity();
+    T.linear() = q.toRotationMatrix();
+    T.translation() = Vec3(g(rng), g(rng), g(rng)).normalized() * r(rng);
+    f.poses.push_back(T);
+  }
+  for (int i = 0; i < 4096; ++i) {
+    const Scalar s = 0.002 * i;
+    Iso3 T = Iso3::Identity();
+    T.linear() = (Eigen::AngleAxisd(s, Vec3(0.2, 0.9, 0.4).normalized())).toRotationMatrix();
+    T.translation() = Vec3(0.55 * std::cos(s), 0.55 * std::sin(s), 0.1 * std::sin(3 * s));
+    f.smooth.push_back(T);
+  }
+  return cache.emplace(n, std::move(f)).first->second;
+}
+
+void pair_ours(benchmark::State& state) {
+  const auto& f = pair_fixture(static_cast<int>(state.range(0)));
+  Timings t(1 << 20);
+  std::size_t i = 0;
+  DistanceRequest req;
+  DistanceResult r;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    distance(f.a, Iso3::Identity(), f.b, f.poses[i++ % f.poses.size()], req, r, nullptr);
+    t.add(Clock::now() - t0);
+    benchmark::DoNotOptimize(r.distance);
+  }
+  state.counters["vertices"] = static_cast<double>(f.a.hull_data()->vertices.size());
+  t.report(state);
+}
+
+void pair_ours_warm(benchmark::State& state) {
+  const auto& f = pair_fixture(static_cast<int>(state.range(0)));
+  Timings t(1 << 20);
+  std::size_t i = 0;
+  DistanceRequest req;
+  DistanceResult r;
+  GjkCache cache;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    distance(f.a, Iso3::Identity(), f.b, f.smooth[i++ % f.smooth.size()], req, r, &cache);
+    t.add(Clock::now() - t0);
+    benchmark::DoNotOptimize(r.distance);
+  }
+  t.report(state);
+}
+
+void pair_ours_boolean(benchmark::State& state) {
+  const auto& f = pair_fixture(static_cast<int>(state.range(0)));
+  Timings t(1 << 20);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    const bool hit = closer_than(f.a, Iso3::Identity(), f.b, f.poses[i++ % f.poses.size()], 0.0);
+    t.add(Clock::now() - t0);
+    benchmark::DoNotOptimize(hit);
+  }
+  t.report(state);
+}
+
+void pair_fcl(benchmark::State& state, fcl::GJKSolverType solver) {
+  const auto& f = pair_fixture(static_cast<int>(state.range(0)));
+  fcl::CollisionObjectd oa(f.fa), ob(f.fb);
+  fcl::DistanceRequestd req;
+  req.gjk_solver_type = solver;
+  Timings t(1 << 20);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    ob.setTransform(oracle::to_fcl(f.poses[i++ % f.poses.size()]));
+    fcl::DistanceResultd res;
+    fcl::distance(&oa, &ob, req, res);
+    t.add(Clock::now() - t0);
+    benchmark::DoNotOptimize(res.min_distance);
+  }
+  t.report(state);
+}
+void pair_fcl_libccd(benchmark::State& s) { pair_fcl(s, fcl::GST_LIBCCD); }
+void pair_fcl_indep(benchmark::State& s) { pair_fcl(s, fcl::GST_INDEP); }
+
+// libccd boolean GJK with the usual brute-force vertex support (world frame).
+struct CcdHull {
+  const std::vector<Vec3>* v;
+  Iso3 T;
+};
+void ccd_hull_support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
+  const auto* h = static_cast<const CcdHull*>(obj);
+  const Vec3 d = h->T.linear().transpose() * Vec3(dir->v[0], dir->v[1], dir->v[2]);
+  std::size_t best = 0;
+  Scalar best_dot = (*h->v)[0].dot(d);
+  for (std::size_t i = 1; i < h->v->size(); ++i) {
+    const Scalar s = (*h->v)[i].dot(d);
+    if (s > best_dot) {
+      best_dot = s;
+      best = i;
+    }
+  }
+  const Vec3 p = h->T * (*h->v)[best];
+  out->v[0] = p.x();
+  out->v[1] = p.y();
+  out->v[2] = p.z();
+}
+
+void pair_ccd_gjk_intersect(benchmark::State& state) {
+  const auto& f = pair_fixture(static_cast<int>(state.range(0)));
+  CcdHull ha{&f.a.hull_data()->vertices, Iso3::Identity()};
+  CcdHull hb{&f.b.hull_data()->vertices, Iso3::Identity()};
+  ccd_t ccd;
+  CCD_INIT(&ccd);
+  ccd.support1 = ccd_hull_support;
+  ccd.support2 = ccd_hull_support;
+  ccd.max_iterations = 128;
+  Timings t(1 << 20);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    hb.T = f.poses[i++ % f.poses.size()];
+    const int hit = ccdGJKIntersect(&ha, &hb, &ccd);
+    t.add(Clock::now() - t0);
+    benchmark::DoNotOptimize(hit);
+  }
+  t.report(state);
+}
+
+BENCHMARK(pair_ours)->Arg(100)->Arg(500)->Arg(1500)->Iterations(20000);
+BENCHMARK(pair_ours_warm)->Arg(100)->Arg(500)->Arg(1500)->Iterations(20000);
+BENCHMARK(pair_ours_boolean)->Arg(100)->Arg(500)->Arg(1500)->Iterations(20000);
+BENCHMARK(pair_fcl_libccd)->Arg(100)->Arg(500)->Arg(1500)->Iterations(20000);
+BENCHMARK(pair_fcl_indep)->Arg(100)->Arg(500)->Arg(1500)->Iterations(20000);
+BENCHMARK(pair_ccd_gjk_intersect)->Arg(100)->Arg(500)->Arg(1500)->Iterations(20000);
+
+// ---- Whole reference cell ----
+
+struct SceneFixture {
+  cell::CellModel cell;
+  Scene scene;
+  std::vector<JointArray> random_q, smooth_q;
+  bool ok = false;
+};
+
+SceneFixture& scene_fixture() {
+  static SceneFixture f;
+  static bool done = false;
+  if (done) return f;
+  done = true;
+  auto c = cell::load_cell(cell::reference_cell_dir());
+  if (!c) return f;
+  f.cell = std::move(*c);
+  auto s = Scene::from_cell(f.cell);
+  if (!s) return f;
+  f.scene = std::move(*s);
+  std::mt19937_64 rng(7);
+  const int n = std::getenv("VIGIL_BENCH_QUICK") ? 512 : 4096;
+  for (int i = 0; i < n; ++i) {
+    JointArray q{};
+    for (const auto& j : f.cell.tree.joints) {
+      if (j.q_index < 0) continue;
+      const Scalar lo = std::isfinite(j.lower) ? j.lower : -kPi;
+      const Scalar hi = std::isfinite(j.upper) ? j.upper : kPi;
+      q[static_cast<std::size_t>(j.q_index)] = std::uniform_real_distribution<Scalar>(lo, hi)(rng);
+    }
+    f.random_q.push_back(q);
+  }
+  // Smooth path between random configurations (about 1 degree per sample on the largest joint).
+  for (std::size_t k = 0; k + 1 < std::min<std::size_t>(f.random_q.size(), 33); ++k) {
+    const JointArray& a = f.random_q[k];
+    const JointArray& b = f.random_q[k + 1];
+    Scalar span = 0;
+    for (std::size_t j = 0; j < a.size(); ++j) span = std::max(span, std::abs(b[j] - a[j]));
+    const int steps = std::max(2, static_cast<int>(span / deg2rad(1.0)));
+    for (int s = 0; s < steps; ++s) {
+      JointArray q{};
+      for (std::size_t j = 0; j < a.size(); ++j) q[j] = a[j] + (b[j] - a[j]) * s / steps;
+      f.smooth_q.push_back(q);
+    }
+  }
+  f.ok = true;
+  return f;
+}
+
+void scene_ours(benchmark::State& state, bool smooth) {
+  auto& f = scene_fixture();
+  if (!f.ok) {
+    state.SkipWithError("reference cell did not load");
+    return;
+  }
+  const auto& qs = smooth ? f.smooth_q : f.random_q;
+  ClearanceRequest req;
+  ClearanceResult res;
+  f.scene.reset_warm_starts();
+  Timings t(1 << 20);
+  std::size_t i = 0;
+  double exact = 0;
+  for (auto _ : state) {
+    const double c0 = thread_cpu_us();
+    const auto t0 = Clock::now();
+    f.scene.clearance(qs[i++ % qs.size()], req, res);
+    t.add(Clock::now() - t0);
+    t.add_cpu(thread_cpu_us() - c0);
+    exact += res.exact_queries;
+    benchmark::DoNotOptimize(res.min_distance);
+  }
+  state.counters["bodies"] = static_cast<double>(f.scene.body_count());
+  state.counters["pairs"] = static_cast<double>(f.scene.pair_count());
+  state.counters["configs"] = static_cast<double>(qs.size());
+  state.counters["exact_pairs_per_query"] = exact / static_cast<double>(state.iterations());
+  t.report(state);
+}
+void scene_clearance_ours(benchmark::State& s) { scene_ours(s, false); }
+void scene_clearance_ours_smooth(benchmark::State& s) { scene_ours(s, true); }
+
+// FCL: every body a CollisionObject (hull bodies as fcl::Convex), a DynamicAABBTree manager,
+// moving objects re-posed and the tree updated per query, then manager->distance() whose
+// callback computes fcl::distance only for the scene's own pair list.
+struct FclScene {
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  std::vector<int> body_of;  // by object index (user data)
+  std::vector<std::vector<char>> allowed;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  fcl::GJKSolverType solver = fcl::GST_LIBCCD;
+  double min_distance = 0;
+  int distance_calls = 0;
+};
+
+bool fcl_distance_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data,
+                           double& dist) {
+  auto* s = static_cast<FclScene*>(data);
+  const auto a = static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(o1->getUserData()));
+  const auto b = static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(o2->getUserData()));
+  if (!s->allowed[a][b]) return false;
+  fcl::DistanceRequestd req;
+  req.gjk_solver_type = s->solver;
+  fcl::DistanceResultd res;
+  fcl::distance(o1, o2, req, res);
+  ++s->distance_calls;
+  if (res.min_distance < s->min_distance) s->min_distance = res.min_distance;
+  dist = s->min_distance;
+  return dist <= 0;
+}
+
+void scene_fcl(benchmark::State& state, fcl::GJKSolverType solver, bool smooth) {
+  auto& f = scene_fixture();
+  if (!f.ok) {
+    state.SkipWithError("reference cell did not load");
+    return;
+  }
+  const auto& qs = smooth ? f.smooth_q : f.random_q;
+  FclScene fs;
+  fs.solver = solver;
+  const std::size_t nb = f.scene.body_count();
+  fs.allowed.assign(nb, std::vector<char>(nb, 0));
+  for (const auto& p : f.scene.pairs()) fs.allowed[p.body_a][p.body_b] = fs.allowed[p.body_b][p.body_a] = 1;
+  kinematics::LinkPoses P;
+  f.scene.tree().forward(f.random_q[0], P);
+  std::vector<fcl::CollisionObjectd*> raw;
+  for (std::size_t i = 0; i < nb; ++i) {
+    const auto& b = f.scene.body(static_cast<int>(i));
+    auto o = std::make_unique<fcl::CollisionObjectd>(
+        oracle::to_fcl(b.shape), oracle::to_fcl(P[static_cast<std::size_t>(b.link)] * b.T_link_body));
+    o->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+    o->computeAABB();
+    raw.push_back(o.get());
+    fs.objects.push_back(std::move(o));
+  }
+  fs.manager.registerObjects(raw);
+  fs.manager.setup();
+  Timings t(1 << 20);
+  std::size_t i = 0;
+  double calls = 0;
+  for (auto _ : state) {
+    const double c0 = thread_cpu_us();
+    const auto t0 = Clock::now();
+    f.scene.tree().forward(qs[i++ % qs.size()], P);
+    for (std::size_t k = 0; k < nb; ++k) {
+      const auto& b = f.scene.body(static_cast<int>(k));
+      if (!b.moving) continue;
+      fs.objects[k]->setTransform(oracle::to_fcl(P[static_cast<std::size_t>(b.link)] * b.T_link_body));
+      fs.objects[k]->computeAABB();
+    }
+    fs.manager.update();
+    fs.min_distance = std::numeric_limits<double>::max();
+    fs.distance_calls = 0;
+    fs.manager.distance(&fs, fcl_distance_callback);
+    t.add(Clock::now() - t0);
+    t.add_cpu(thread_cpu_us() - c0);
+    calls += fs.distance_calls;
+    benchmark::DoNotOptimize(fs.min_distance);
+  }
+  state.counters["exact_pairs_per_query"] = calls / static_cast<double>(state.iterations());
+  t.report(state);
+}
+void scene_clearance_fcl(benchmark::State& s) { scene_fcl(s, fcl::GST_LIBCCD, false); }
+void scene_clearance_fcl_indep(benchmark::State& s) { scene_fcl(s, fcl::GST_INDEP, false); }
+void scene_clearance_fcl_smooth(benchmark::State& s) { scene_fcl(s, fcl::GST_LIBCCD, true); }
+
+const int kSceneIterations = std::getenv("VIGIL_BENCH_QUICK") ? 1024 : 3 * 4096;
+BENCHMARK(scene_clearance_ours)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
+BENCHMARK(scene_clearance_fcl)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
+BENCHMARK(scene_clearance_fcl_indep)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
+BENCHMARK(scene_clearance_ours_smooth)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
+BENCHMARK(scene_clearance_fcl_smooth)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,154 @@
+// Merges Google Benchmark JSON files into bench-results.json (headline figures + everything).
+//
+// usage: vigil-bench-merge OUT.json BENCH_JSON...
+// Every input goes under "benchmarks".<file stem> as Google Benchmark wrote it; the geometry
+// figures (scene_clearance_us, fcl_scene_clearance_us, ratio, per-pair) are lifted to the top.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using nlohmann::json;
+
+// {median, p99, mean} from the wall-clock counters, and "cpu" from the thread-CPU ones.
+json figures(const json& b) {
+  json f;
+  for (const char* k : {"median", "p99", "mean"}) {
+    if (b.contains(std::string(k) + "_us")) f[k] = b[std::string(k) + "_us"];
+    if (b.contains("cpu_" + std::string(k) + "_us")) f["cpu"][k] = b["cpu_" + std::string(k) + "_us"];
+  }
+  return f;
+}
+
+double ratio(const json& slow, const json& fast, const char* k) {
+  if (!slow.contains(k) || !fast.contains(k)) return 0.0;
+  const double f = fast[k].get<double>();
+  return f > 0 ? slow[k].get<double>() / f : 0.0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: %s OUT.json BENCH_JSON...\n", argv[0]);
+    return 2;
+  }
+  json out;
+  out["command"] = "./vigil bench (tests/bench/run.sh)";
+  out["benchmarks"] = json::object();
+  for (int i = 2; i < argc; ++i) {
+    const std::filesystem::path p(argv[i]);
+    std::ifstream in(p);
+    json j;
+    try {
+      in >> j;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "vigil-bench-merge: %s: not valid JSON (%s)\n", argv[i], e.what());
+      return 1;
+    }
+    const std::string name = p.stem().string();
+    out["benchmarks"][name] = j.value("benchmarks", json::array());
+    if (j.contains("context") && !out.contains("host")) {
+      const auto& c = j["context"];
+      out["date"] = c.value("date", "");
+      out["host"] = {{"host_name", c.value("host_name", "")},
+                     {"num_cpus", c.value("num_cpus", 0)},
+                     {"mhz_per_cpu", c.value("mhz_per_cpu", 0)},
+                     {"cpu_scaling_enabled", c.value("cpu_scaling_enabled", false)},
+                     {"library_build_type", c.value("library_build_type", "")}};
+    }
+  }
+  if (out["benchmarks"].contains("bench_geometry")) {
+    const json& g = out["benchmarks"]["bench_geometry"];
+    // Google Benchmark names carry the fixed iteration count as a suffix.
+    const auto named = [&](const std::string& prefix) -> const json* {
+      for (const auto& b : g) {
+        const std::string n = b.value("name", "");
+        if (n == prefix || n.rfind(prefix + "/", 0) == 0) return &b;
+      }
+      return nullptr;
+    };
+    const json* ours = named("scene_clearance_ours");
+    const json* fcl = named("scene_clearance_fcl");
+    if (ours != nullptr) out["scene_clearance_us"] = figures(*ours);
+    if (fcl != nullptr) out["fcl_scene_clearance_us"] = figures(*fcl);
+    if (const json* b = named("scene_clearance_fcl_indep")) out["fcl_indep_scene_clearance_us"] = figures(*b);
+    if (const json* b = named("scene_clearance_ours_smooth")) out["scene_clearance_smooth_us"] = figures(*b);
+    if (const json* b = named("scene_clearance_fcl_smooth")) out["fcl_scene_clearance_smooth_us"] = figures(*b);
+    if (ours != nullptr && fcl != nullptr) {
+      out["scene_speedup_vs_fcl"] = {{"median", ratio(*fcl, *ours, "median_us")},
+                                     {"p99", ratio(*fcl, *ours, "p99_us")},
+                                     {"mean", ratio(*fcl, *ours, "mean_us")},
+                                     {"cpu_median", ratio(*fcl, *ours, "cpu_median_us")},
+                                     {"cpu_p99", ratio(*fcl, *ours, "cpu_p99_us")}};
+      out["scene"] = {{"bodies", ours->value("bodies", 0.0)},
+                      {"pairs", ours->value("pairs", 0.0)},
+                      {"configs", ours->value("configs", 0.0)},
+                      {"exact_pairs_per_query", ours->value("exact_pairs_per_query", 0.0)},
+                      {"fcl_distance_calls_per_query", fcl->value("exact_pairs_per_query", 0.0)}};
+      const double med = ours->value("median_us", 1e9);
+      const double speed = ratio(*fcl, *ours, "median_us");
+      out["target"] = {{"median_us_max", 20.0}, {"speedup_min", 3.0},
+                       {"met", med < 20.0 && speed >= 3.0}};
+    }
+    json pairs = json::object();
+    for (const auto& b : g) {
+      const std::string n = b.value("name", "");
+      if (n.rfind("pair_", 0) != 0) continue;
+      // pair_<impl>/<vertices>/iterations:N
+      const auto s1 = n.find('/');
+      if (s1 == std::string::npos) continue;
+      const auto s2 = n.find('/', s1 + 1);
+      const std::string impl = n.substr(5, s1 - 5);
+      const std::string verts = n.substr(s1 + 1, s2 == std::string::npos ? std::string::npos : s2 - s1 - 1);
+      pairs["hull_" + verts][impl] = figures(b);
+    }
+    for (auto& [k, v] : pairs.items()) {
+      if (v.contains("ours") && v.contains("fcl_libccd")) {
+        v["speedup_vs_fcl_libccd"] = ratio(v["fcl_libccd"], v["ours"], "median");
+      }
+      if (v.contains("ours") && v.contains("fcl_indep")) {
+        v["speedup_vs_fcl_indep"] = ratio(v["fcl_indep"], v["ours"], "median");
+      }
+    }
+    out["pair_distance_us"] = pairs;
+  }
+  // One-screen summary.
+  const auto show = [&](const char* label, const char* key) {
+    if (!out.contains(key)) return;
+    const auto& f = out[key];
+    std::printf("%-34s median %9.2f us   p99 %9.2f us", label, f.value("median", 0.0), f.value("p99", 0.0));
+    if (f.contains("cpu")) {
+      std::printf("   (thread CPU: median %.2f, p99 %.2f)", f["cpu"].value("median", 0.0), f["cpu"].value("p99", 0.0));
+    }
+    std::printf("\n");
+  };
+  show("scene clearance, ours", "scene_clearance_us");
+  show("scene clearance, FCL (libccd)", "fcl_scene_clearance_us");
+  show("scene clearance, FCL (indep)", "fcl_indep_scene_clearance_us");
+  if (out.contains("scene_speedup_vs_fcl")) {
+    std::printf("%-34s median %9.2fx   p99 %9.2fx\n", "speed-up vs FCL",
+                out["scene_speedup_vs_fcl"].value("median", 0.0), out["scene_speedup_vs_fcl"].value("p99", 0.0));
+  }
+  if (out.contains("pair_distance_us")) {
+    for (const auto& [k, v] : out["pair_distance_us"].items()) {
+      std::printf("pair %-10s", k.c_str());
+      for (const char* impl : {"ours", "ours_warm", "fcl_libccd", "fcl_indep", "ccd_gjk_intersect"}) {
+        if (v.contains(impl)) std::printf("  %s %.2f", impl, v[impl].value("median", 0.0));
+      }
+      std::printf("  (median us)\n");
+    }
+  }
+  std::ofstream o(argv[1]);
+  if (!o) {
+    std::fprintf(stderr, "vigil-bench-merge: cannot write %s\n", argv[1]);
+    return 1;
+  }
+  o << out.dump(2) << "\n";
+  return 0;
+}
