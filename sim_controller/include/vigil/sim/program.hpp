@@ -1,0 +1,51 @@
+// V+-like motion program (docs/formats/program.md) parsed at init into firmware::MoveSpec.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "vigil/core/result.hpp"
+#include "vigil/core/types.hpp"
+#include "vigil/firmware/types.hpp"
+#include "vigil/kinematics/arm.hpp"
+
+namespace vigil::sim {
+
+enum class ProgramError : std::uint8_t {
+  FileNotFound,
+  Syntax,        ///< unknown instruction, bad argument list, malformed number
+  OutOfRange,    ///< SPEED/ACCEL/DELAY value or a joint outside its limits
+  Unreachable,   ///< Cartesian target that the arm cannot reach
+  Structure,     ///< .PROGRAM/.END misuse, MOVES to a joint target, too many instructions
+};
+const char* to_string(ProgramError e) noexcept;
+
+/// What the parser needs to know about the cell.
+struct ProgramContext {
+  const kinematics::ArmKinematics* arm = nullptr;  ///< base frame and IK; null: no IK check
+  std::size_t dof = 7;
+  int table_q_index = 6;                           ///< -1: no table
+  JointArray q_min_rad{}, q_max_rad{};
+  JointArray initial_q_rad{};                      ///< table value before the first table move
+  std::size_t max_instructions = 256;
+};
+
+struct Program {
+  std::string name;                      ///< from .PROGRAM name(), else the file stem
+  std::vector<firmware::MoveSpec> moves; ///< id = source line
+};
+
+Result<Program, Error<ProgramError>> parse_program(const std::filesystem::path& file,
+                                                   const ProgramContext& ctx);
+Result<Program, Error<ProgramError>> parse_program_text(const std::string& text,
+                                                        const std::string& origin,
+                                                        const ProgramContext& ctx);
+
+/// V+ TRANS(x, y, z, yaw, pitch, roll): mm and degrees, orientation Rz(yaw) Ry(pitch) Rz(roll)
+/// (Euler ZYZ, as V+), in the robot base frame.
+Iso3 trans_to_pose(Scalar x_mm, Scalar y_mm, Scalar z_mm, Scalar yaw_deg, Scalar pitch_deg,
+                   Scalar roll_deg) noexcept;
+
+}  // namespace vigil::sim

@@ -1,0 +1,38 @@
+// JSON run report (docs/reports/controller-report.md).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "vigil/sim/loop.hpp"
+
+namespace vigil::sim {
+
+class GroundTruth;
+
+/// Facts about the run that the loop does not know.
+struct RunInfo {
+  bool virtual_time = false;
+  double period_ms = 16.0;
+  std::string heartbeat_supervision = "off";   ///< "on" or "off"
+  std::string heartbeat_source;                ///< e.g. "script FILE", "dds", "none"
+  std::string program;                         ///< program file ("" when none)
+  std::string pendant;                         ///< pendant file ("" when none)
+  std::size_t program_instructions = 0;
+  RtSetup rt;
+  std::int64_t heap_allocations_after_init = -1;  ///< -1: counting hook not linked
+  std::uint64_t trace_dropped = 0;
+  std::uint64_t trace_written = 0;
+  double wall_s = 0.0;
+  /// Ground truth of the run (contacts, minimum clearance and pair); null: not computed.
+  const GroundTruth* ground_truth = nullptr;
+};
+
+/// Builds the report as JSON text (pretty-printed).
+std::string report_json(const RunStats& stats, const RunInfo& info);
+/// Writes it; false with `error` when the file cannot be written.
+bool write_report(const std::filesystem::path& file, const RunStats& stats, const RunInfo& info,
+                  std::string& error);
+
+}  // namespace vigil::sim

@@ -1,0 +1,223 @@
+// Cycle loop: absolute deadlines on CLOCK_MONOTONIC (or virtual time), stats, stop rules.
+#include "vigil/sim/loop.hpp"
+
+#include "vigil/sim/ground_truth.hpp"
+
+#include <sched.h>
+#include <sys/mman.h>
+#include <time.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace vigil::sim {
+
+const char* to_string(LoopEnd e) noexcept {
+  switch (e) {
+    case LoopEnd::Cycles: return "cycles";
+    case LoopEnd::Duration: return "duration";
+    case LoopEnd::Done: return "done";
+    case LoopEnd::Signal: return "signal";
+    case LoopEnd::VirtualTimeLimit: return "virtual_time_limit";
+  }
+  return "?";
+}
+
+namespace {
+
+std::int64_t mono_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
+}
+
+timespec to_timespec(std::int64_t ns) noexcept {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(ns / 1'000'000'000LL);
+  ts.tv_nsec = static_cast<long>(ns % 1'000'000'000LL);
+  return ts;
+}
+
+/// Touches stack pages now so that the loop never page-faults on them.
+void prefault_stack() noexcept {
+  volatile unsigned char buf[256 * 1024];
+  for (std::size_t i = 0; i < sizeof buf; i += 4096) buf[i] = 0;
+}
+
+}  // namespace
+
+RtSetup setup_realtime(int priority) {
+  RtSetup r;
+  if (priority <= 0) {
+    r.note = "real-time scheduling not requested (--rt-priority 0)";
+    return r;
+  }
+  std::string why;
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
+    r.memory_locked = true;
+  } else {
+    why += std::string("mlockall: ") + std::strerror(errno);
+  }
+  sched_param sp{};
+  sp.sched_priority = priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
+    r.sched_fifo = true;
+    r.priority = priority;
+  } else {
+    if (!why.empty()) why += "; ";
+    why += std::string("SCHED_FIFO: ") + std::strerror(errno);
+  }
+  prefault_stack();
+  if (r.sched_fifo && r.memory_locked) {
+    r.note = "real-time: SCHED_FIFO priority " + std::to_string(priority) + ", memory locked";
+  } else {
+    r.note = std::string("real-time scheduling partly unavailable (") + why +
+             "): running with " + (r.sched_fifo ? "SCHED_FIFO" : "the default scheduler") +
+             (r.memory_locked ? ", memory locked" : ", memory not locked");
+  }
+  return r;
+}
+
+Loop::Loop(const LoopConfig& cfg, CycleCore& core, HostLink& link, Plant& plant,
+           PendantSampler* pendant, TraceWriter* trace) noexcept
+    : cfg_(cfg), core_(&core), link_(&link), plant_(&plant), pendant_(pendant), trace_(trace) {}
+
+bool Loop::finished_work(const firmware::StepOutput& out) const noexcept {
+  if (out.moving) return false;
+  if (pendant_ && !pendant_->finished()) return false;
+  if (cfg_.program_instructions > 0) {
+    const bool completed = out.program_state == firmware::ProgramState::Completed;
+    const bool stopped = out.stop_reason != firmware::StopReason::None ||
+                         out.program_state == firmware::ProgramState::Aborted;
+    if (!completed && !stopped) return false;
+  }
+  return true;
+}
+
+LoopEnd Loop::run(const std::atomic<bool>& stop, RunStats& st) noexcept {
+  firmware::StepInput in{};
+  firmware::StepOutput& out = st.last;
+  const std::int64_t period = cfg_.cycle_ns;
+  const std::int64_t start = mono_ns();
+  std::int64_t deadline = start;
+  std::uint64_t k = 0;           // nominal cycle index (advances over skipped deadlines too)
+  std::int64_t done_since = -1;
+  bool standstill_recorded = false;
+  LoopEnd end = LoopEnd::Signal;
+
+  while (true) {
+    if (stop.load(std::memory_order_relaxed)) {
+      end = LoopEnd::Signal;
+      st.stopped_by_signal = true;
+      break;
+    }
+    const std::int64_t nominal = static_cast<std::int64_t>(k) * period;
+    if (cfg_.max_cycles > 0 && st.cycles >= cfg_.max_cycles) {
+      end = LoopEnd::Cycles;
+      break;
+    }
+    if (cfg_.max_duration_ns > 0 && nominal >= cfg_.max_duration_ns) {
+      end = LoopEnd::Duration;
+      break;
+    }
+    if (cfg_.virtual_time && nominal > cfg_.virtual_time_limit_ns) {
+      end = LoopEnd::VirtualTimeLimit;
+      break;
+    }
+
+    std::int64_t wake = 0;
+    if (!cfg_.virtual_time) {
+      const timespec ts = to_timespec(deadline);
+      int rc = 0;
+      while ((rc = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr)) == EINTR) {
+        if (stop.load(std::memory_order_relaxed)) break;
+      }
+      if (stop.load(std::memory_order_relaxed)) {
+        end = LoopEnd::Signal;
+        st.stopped_by_signal = true;
+        break;
+      }
+      wake = mono_ns();
+      st.wake_latency.record_ns(wake - deadline);
+    } else {
+      wake = mono_ns();
+    }
+
+    // Cycle start: what the PC sent, the pendant, the plant.
+    in.time_ns = nominal;
+    in.host.clear();
+    link_->poll(nominal, in.host);
+    for (const auto& m : in.host) {
+      ++st.host_messages;
+      if (m.kind == firmware::HostMessageKind::Heartbeat) {
+        ++st.heartbeats_received;
+        st.last_heartbeat_ns = nominal;
+      }
+    }
+    if (pendant_) {
+      pendant_->sample(nominal, in.pendant);
+    } else {
+      in.pendant = firmware::PendantInput{};
+    }
+    in.plant = plant_->feedback();
+
+    core_->step(in, out);
+    plant_->advance(out.q_cmd_rad);
+    if (truth_) truth_->update(plant_->feedback().q_rad);
+    if (trace_) {
+      TraceRecord rec = make_trace_record(out, cfg_.dof);
+      if (truth_) rec.true_clearance_mm = truth_->last_clearance_mm();
+      trace_->push(rec);
+    }
+    link_->publish(nominal, out);
+
+    const std::int64_t work_end = mono_ns();
+    st.compute.record_ns(work_end - wake);
+    ++st.cycles;
+    st.elapsed_ns = nominal;
+
+    // Statistics of the step's output.
+    // Before the first heartbeat (Waiting) the speed is held at 0 by design: not a slow-down.
+    if (out.supervision != firmware::Supervision::Waiting && out.monitor_speed_eff_pct < st.monitor_speed_min_pct) {
+      st.monitor_speed_min_pct = out.monitor_speed_eff_pct;
+    }
+    if (out.supervision != firmware::Supervision::Off && out.supervision != firmware::Supervision::Waiting) {
+      st.heartbeat_age.record_ns(out.heartbeat_age_ns);
+    }
+    st.degradations = out.degradations;
+    if (cfg_.program_instructions > 0 && out.program_state == firmware::ProgramState::Completed) {
+      st.program_completed = true;
+    }
+    if (!standstill_recorded && out.stop_reason == firmware::StopReason::HeartbeatLost && !out.moving) {
+      standstill_recorded = true;
+      st.heartbeat_loss_to_standstill_ms = static_cast<double>(out.heartbeat_age_ns) * 1e-6;
+    }
+
+    if (cfg_.stop_when_done) {
+      if (finished_work(out)) {
+        if (done_since < 0) done_since = nominal;
+        if (nominal - done_since >= cfg_.settle_ns) {
+          end = LoopEnd::Done;
+          break;
+        }
+      } else {
+        done_since = -1;
+      }
+    }
+
+    ++k;
+    deadline += period;
+    if (!cfg_.virtual_time && work_end > deadline) {
+      // Overrun: the next deadline has passed. Skip ahead to the next one in the future
+      // (ros2_control habit) instead of running late cycles back to back.
+      ++st.overruns;
+      const std::int64_t behind = (work_end - deadline) / period + 1;
+      deadline += behind * period;
+      k += static_cast<std::uint64_t>(behind);
+      st.skipped_cycles += static_cast<std::uint64_t>(behind);
+    }
+  }
+  return end;
+}
+
+}  // namespace vigil::sim

@@ -1,0 +1,115 @@
+// Command-line parsing for vigil-controller, with link extensions (DDS) in one place.
+#include "vigil/sim/options.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+namespace vigil::sim {
+
+// ---------------------------------------------------------------------------------------
+// Link extensions: the DDS helper registers its OptionExtension here (and nowhere else).
+std::vector<OptionExtension*> link_extensions() { return {}; }
+// ---------------------------------------------------------------------------------------
+
+namespace {
+
+bool parse_double(const std::string& s, double& out) {
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(out);
+}
+
+bool parse_u64(const std::string& s, std::uint64_t& out) {
+  if (s.empty() || s[0] == '-') return false;
+  char* end = nullptr;
+  out = std::strtoull(s.c_str(), &end, 10);
+  return end == s.c_str() + s.size();
+}
+
+}  // namespace
+
+std::string usage(std::span<OptionExtension* const> extensions) {
+  std::string u =
+      "usage: vigil-controller [OPTIONS]\n"
+      "\n"
+      "Emulated robot controller: 16 ms loop around the firmware core.\n"
+      "\n"
+      "  --virtual-time          run without sleeping and without network (deterministic)\n"
+      "  --duration S            stop after S seconds (nominal controller time)\n"
+      "  --cycles N              stop after N cycles\n"
+      "  --cell DIR              cell folder (cell.urdf, cell.srdf, params.yaml); default: reference cell\n"
+      "  --params FILE           parameter file; default: DIR/params.yaml\n"
+      "  --program FILE          V+-like motion program (docs/formats/program.md)\n"
+      "  --pendant FILE          pendant script (docs/formats/pendant.md)\n"
+      "  --heartbeat-script FILE scripted heartbeats (docs/formats/pendant.md)\n"
+      "  --report FILE           write the JSON run report at exit\n"
+      "  --trace FILE            write a CSV line per cycle\n"
+      "  --rt-priority N         SCHED_FIFO priority (default 80; 0: do not ask)\n"
+      "  --help                  this text\n"
+      "\n"
+      "With neither --program nor --pendant the cell's programs/default.prg runs. Without\n"
+      "--duration/--cycles it runs until SIGINT/SIGTERM (in virtual time: until the program\n"
+      "and the pendant script are done, plus 0.5 s).\n";
+  for (auto* e : extensions) u += "\n" + e->help();
+  return u;
+}
+
+Result<Options, std::string> parse_options(std::span<const std::string> args,
+                                           std::span<OptionExtension* const> extensions) {
+  Options o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](std::string& out) -> bool {
+      if (i + 1 >= args.size()) return false;
+      out = args[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--help" || a == "-h") {
+      o.help = true;
+    } else if (a == "--virtual-time") {
+      o.virtual_time = true;
+    } else if (a == "--duration") {
+      double d = 0;
+      if (!value(v) || !parse_double(v, d) || d <= 0.0 || d > 1e7) {
+        return std::string("--duration needs a number of seconds in (0, 1e7]");
+      }
+      o.duration_s = d;
+    } else if (a == "--cycles") {
+      std::uint64_t n = 0;
+      if (!value(v) || !parse_u64(v, n) || n == 0) return std::string("--cycles needs a positive integer");
+      o.cycles = n;
+    } else if (a == "--rt-priority") {
+      std::uint64_t n = 0;
+      if (!value(v) || !parse_u64(v, n) || n > 99) return std::string("--rt-priority needs 0..99");
+      o.rt_priority = static_cast<int>(n);
+    } else if (a == "--cell" || a == "--params" || a == "--program" || a == "--pendant" ||
+               a == "--heartbeat-script" || a == "--report" || a == "--trace") {
+      if (!value(v) || v.empty() || v.rfind("--", 0) == 0) return a + " needs a path";
+      if (a == "--cell") o.cell_dir = v;
+      if (a == "--params") o.params_file = v;
+      if (a == "--program") o.program_file = v;
+      if (a == "--pendant") o.pendant_file = v;
+      if (a == "--heartbeat-script") o.heartbeat_script = v;
+      if (a == "--report") o.report_file = v;
+      if (a == "--trace") o.trace_file = v;
+    } else {
+      int used = 0;
+      for (auto* e : extensions) {
+        std::string err;
+        used = e->parse(args, i, err);
+        if (used < 0) return err;
+        if (used > 0) break;
+      }
+      if (used == 0) return "unknown option '" + a + "' (see --help)";
+      i += static_cast<std::size_t>(used) - 1;
+    }
+  }
+  for (auto* e : extensions) {
+    std::string err;
+    if (!e->validate(o, err)) return err;
+  }
+  return o;
+}
+
+}  // namespace vigil::sim

@@ -1,0 +1,146 @@
+// JSON run report (fields documented in docs/reports/controller-report.md).
+#include "vigil/sim/report.hpp"
+
+#include <fstream>
+
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "vigil/sim/ground_truth.hpp"
+
+namespace vigil::sim {
+
+namespace {
+
+nlohmann::json percentiles_us(const LatencyHistogram& h) {
+  auto us = [](std::int64_t ns) { return static_cast<double>(ns) * 1e-3; };
+  return {{"count", h.count()},
+          {"p50", us(h.percentile_ns(0.50))},
+          {"p99", us(h.percentile_ns(0.99))},
+          {"p999", us(h.percentile_ns(0.999))},
+          {"max", us(h.max_ns())},
+          {"mean", h.mean_ns() * 1e-3}};
+}
+
+nlohmann::json percentiles_ms(const LatencyHistogram& h) {
+  auto ms = [](std::int64_t ns) { return static_cast<double>(ns) * 1e-6; };
+  return {{"count", h.count()},
+          {"p50", ms(h.percentile_ns(0.50))},
+          {"p99", ms(h.percentile_ns(0.99))},
+          {"max", ms(h.max_ns())}};
+}
+
+const char* stop_text(firmware::StopReason r) {
+  switch (r) {
+    case firmware::StopReason::None: return "none";
+    case firmware::StopReason::EStopPendant: return "estop_pendant";
+    case firmware::StopReason::EStopHost: return "estop_host";
+    case firmware::StopReason::HeartbeatLost: return "heartbeat_lost";
+    case firmware::StopReason::NativeObstacle: return "native_obstacle";
+    case firmware::StopReason::JointLimit: return "joint_limit";
+    case firmware::StopReason::Unreachable: return "unreachable";
+    case firmware::StopReason::ProgramError: return "program_error";
+  }
+  return "unknown";
+}
+
+const char* supervision_text(firmware::Supervision s) {
+  switch (s) {
+    case firmware::Supervision::Off: return "off";
+    case firmware::Supervision::Waiting: return "waiting";
+    case firmware::Supervision::Ok: return "ok";
+    case firmware::Supervision::Late: return "late";
+    case firmware::Supervision::Lost: return "lost";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+std::string report_json(const RunStats& st, const RunInfo& info) {
+  const auto& o = st.last;
+  nlohmann::json j;
+  j["cycles"] = st.cycles;
+  j["period_ms"] = info.period_ms;
+  j["virtual_time"] = info.virtual_time;
+  j["duration_s"] = static_cast<double>(st.elapsed_ns) * 1e-9 + info.period_ms * 1e-3;
+  j["wall_s"] = info.wall_s;
+  j["wake_latency_us"] = percentiles_us(st.wake_latency);
+  j["compute_us"] = percentiles_us(st.compute);
+  j["overruns"] = st.overruns;
+  j["skipped_cycles"] = st.skipped_cycles;
+  j["rt"] = {{"sched_fifo", info.rt.sched_fifo},
+             {"priority", info.rt.priority},
+             {"memory_locked", info.rt.memory_locked},
+             {"note", info.rt.note}};
+  if (info.heap_allocations_after_init >= 0) {
+    j["heap_allocations_after_init"] = info.heap_allocations_after_init;
+  } else {
+    j["heap_allocations_after_init"] = nullptr;  // hook not linked: unknown, not zero
+  }
+  j["final_mode"] = o.mode == firmware::Mode::Manual ? "MANUAL" : "AUTO";
+  j["stop_reason"] = stop_text(o.stop_reason);
+  j["fault_code"] = o.fault_code;
+  j["estop_latched"] = o.estop_latched;
+  j["end_reason"] = st.end_reason;
+  j["program"] = info.program;
+  j["pendant"] = info.pendant;
+  j["program_instructions"] = info.program_instructions;
+  j["instructions_done"] = o.instructions_done;
+  j["program_completed"] = st.program_completed;
+  j["monitor_speed_min"] = st.monitor_speed_min_pct;
+  j["monitor_speed_final"] = o.monitor_speed_eff_pct;
+  j["heartbeat_supervision"] = info.heartbeat_supervision;
+  j["heartbeat_source"] = info.heartbeat_source;
+  j["supervision_final"] = supervision_text(o.supervision);
+  j["heartbeats_received"] = st.heartbeats_received;
+  j["host_messages"] = st.host_messages;
+  j["heartbeat_age_ms"] = percentiles_ms(st.heartbeat_age);
+  j["degradations"] = st.degradations;
+  if (st.heartbeat_loss_to_standstill_ms >= 0.0) {
+    j["heartbeat_loss_to_standstill_ms"] = st.heartbeat_loss_to_standstill_ms;
+  } else {
+    j["heartbeat_loss_to_standstill_ms"] = nullptr;
+  }
+  std::vector<double> q;
+  for (std::size_t i = 0; i < 7 && i < o.q_meas_rad.size(); ++i) q.push_back(rad2deg(o.q_meas_rad[i]));
+  j["final_joints_deg"] = q;
+  j["final_tool_mm"] = {o.tool_p_m[0] * 1e3, o.tool_p_m[1] * 1e3, o.tool_p_m[2] * 1e3};
+  j["trace_records"] = info.trace_written;
+  j["trace_dropped"] = info.trace_dropped;
+  if (info.ground_truth != nullptr) {  // docs/scenarios.md, "ground truth"
+    const GroundTruth& g = *info.ground_truth;
+    j["contacts"] = g.contacts();
+    const double min_mm = g.min_clearance_m() * 1000.0;
+    if (std::isfinite(min_mm)) {
+      j["min_true_clearance_mm"] = min_mm;
+    } else {
+      j["min_true_clearance_mm"] = nullptr;
+    }
+    j["min_true_clearance_pair"] = g.min_pair_name();
+    j["first_contact_s"] = g.first_contact_s();
+    j["ground_truth_failed_queries"] = g.failed_queries();
+    j["ground_truth_pairs"] = g.pair_count();
+    j["ground_truth_query_us"] = percentiles_us(g.query_cost());
+  }
+  return j.dump(2) + "\n";
+}
+
+bool write_report(const std::filesystem::path& file, const RunStats& stats, const RunInfo& info,
+                  std::string& error) {
+  std::ofstream f(file);
+  if (!f) {
+    error = file.string() + ": cannot open report file for writing";
+    return false;
+  }
+  f << report_json(stats, info);
+  f.close();
+  if (!f) {
+    error = file.string() + ": write failed";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace vigil::sim

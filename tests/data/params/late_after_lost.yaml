@@ -1,0 +1,3 @@
+heartbeat:
+  late_ms: 100
+  lost_ms: 50

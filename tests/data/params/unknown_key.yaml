@@ -1,0 +1,3 @@
+controller:
+  cycle_ms: 16
+  cylce_ms: 8

@@ -1,0 +1,4 @@
+controller:
+  cycle_ms: 16
+watchdogg:
+  x: 1
