@@ -110,6 +110,41 @@ motion::MotionLimits motion_limits(const ControllerConfig& c) noexcept {
   return l;
 }
 
+motion::MoveRequest move_request(const MoveSpec& spec, const ControllerConfig& cfg) noexcept {
+  motion::MoveRequest req;
+  req.kind = static_cast<motion::MoveKind>(spec.type);
+  req.speed_pct = spec.speed_pct;
+  req.accel_pct = spec.accel_pct;
+  req.decel_pct = spec.decel_pct;
+  req.delay_s = spec.delay_s;
+  req.q_dest_rad = spec.q_target_rad;
+  if (spec.cartesian_target) {
+    const Quat r = Quat(spec.quat_target_wxyz[0], spec.quat_target_wxyz[1], spec.quat_target_wxyz[2],
+                        spec.quat_target_wxyz[3]).normalized();
+    req.T_world_tool_dest.linear() = r.toRotationMatrix();
+    req.T_world_tool_dest.translation() = Vec3(spec.p_target_m[0], spec.p_target_m[1], spec.p_target_m[2]);
+  } else {
+    req.T_world_tool_dest = cfg.arm.tool_pose(motion::arm_part(spec.q_target_rad));
+  }
+  return req;
+}
+
+bool rebuild_move_state(const ControllerConfig& cfg, const MoveSpec& resolved, const JointArray& q_start,
+                        Scalar path_s, Scalar path_sd, const JointArray& q_cmd, bool stopping,
+                        motion::MoveState& out) noexcept {
+  motion::MoveState st;
+  if (motion::plan(move_request(resolved, cfg), q_start, cfg.arm, motion_limits(cfg), st) !=
+      motion::PlanStatus::Ok) {
+    return false;
+  }
+  st.s = path_s;
+  st.sd = path_sd;
+  st.q_rad = q_cmd;
+  st.stopping = stopping;
+  out = st;
+  return true;
+}
+
 Controller::Controller(const ControllerConfig& cfg) noexcept : cfg_(cfg) {
   if (const char* e = config_error(cfg)) {
     std::fprintf(stderr, "vigil::firmware::Controller: invalid config: %s\n", e);
@@ -305,29 +340,20 @@ void Controller::start_next_move() noexcept {
     latch(StopReason::ProgramError, static_cast<std::uint16_t>(spec.id & 0xFFFF));
     return;
   }
-  motion::MoveRequest req;
-  req.kind = static_cast<motion::MoveKind>(spec.type);
-  req.speed_pct = spec.speed_pct;
-  req.accel_pct = spec.accel_pct;
-  req.decel_pct = spec.decel_pct;
-  req.delay_s = spec.delay_s;
-  req.q_dest_rad = q_cmd_;
   const auto& arm = cfg_.arm;
   const int t = cfg_.table_q_index;
   if (spec.type == MoveType::Joint || spec.type == MoveType::Linear) {
     if (spec.cartesian_target) {
-      const Quat r = Quat(spec.quat_target_wxyz[0], spec.quat_target_wxyz[1], spec.quat_target_wxyz[2],
-                          spec.quat_target_wxyz[3]).normalized();
-      Iso3 T = Iso3::Identity();
-      T.linear() = r.toRotationMatrix();
-      T.translation() = Vec3(spec.p_target_m[0], spec.p_target_m[1], spec.p_target_m[2]);
+      // Resolve the tool pose to joints now, nearest to where the robot is.
+      const Iso3 T = move_request(spec, cfg_).T_world_tool_dest;
+      JointArray q_dest = q_cmd_;
       if (t >= 0) {
         const auto ti = static_cast<std::size_t>(t);
         if (spec.table_target_rad < cfg_.q_min_rad[ti] || spec.table_target_rad > cfg_.q_max_rad[ti]) {
           latch(StopReason::ProgramError, static_cast<std::uint16_t>(t));
           return;
         }
-        req.q_dest_rad[ti] = spec.table_target_rad;
+        q_dest[ti] = spec.table_target_rad;
       }
       ArmJoints qa{};
       kinematics::IkStatus ik = kinematics::IkStatus::Unreachable;
@@ -335,20 +361,18 @@ void Controller::start_next_move() noexcept {
         latch(ik == kinematics::IkStatus::OutOfLimits ? StopReason::ProgramError : StopReason::Unreachable, 0);
         return;
       }
-      for (std::size_t j = 0; j < kArmJoints; ++j) req.q_dest_rad[j] = qa[j];
-      req.T_world_tool_dest = T;
-      for (std::size_t j = 0; j < cfg_.dof; ++j) spec.q_target_rad[j] = req.q_dest_rad[j];
+      for (std::size_t j = 0; j < kArmJoints; ++j) q_dest[j] = qa[j];
+      for (std::size_t j = 0; j < kMaxJoints; ++j) spec.q_target_rad[j] = j < cfg_.dof ? q_dest[j] : 0.0;
     } else {
       for (std::size_t j = 0; j < cfg_.dof; ++j) {
         if (spec.q_target_rad[j] < cfg_.q_min_rad[j] || spec.q_target_rad[j] > cfg_.q_max_rad[j]) {
           latch(StopReason::ProgramError, static_cast<std::uint16_t>(j));
           return;
         }
-        req.q_dest_rad[j] = spec.q_target_rad[j];
       }
-      req.T_world_tool_dest = arm.tool_pose(motion::arm_part(req.q_dest_rad));
     }
   }
+  const motion::MoveRequest req = move_request(spec, cfg_);
   int fj = -1;
   motion::MoveState st;
   const motion::PlanStatus ps = motion::plan(req, q_cmd_, arm, lim_, st, &fj);
@@ -377,13 +401,7 @@ void Controller::run_auto() noexcept {
     bool moved = false;
     for (std::size_t j = 0; j < cfg_.dof; ++j) moved = moved || q_cmd_[j] != move_.q_rad[j];
     if (moved) {
-      motion::MoveRequest req;
-      req.kind = move_.kind;
-      req.q_dest_rad = move_.q_dest_rad;
-      req.T_world_tool_dest = motion::line_pose(move_, 1.0);
-      req.speed_pct = move_spec_.speed_pct;
-      req.accel_pct = move_spec_.accel_pct;
-      req.decel_pct = move_spec_.decel_pct;
+      motion::MoveRequest req = move_request(move_spec_, cfg_);
       req.delay_s = move_.delay_s * (1.0 - move_.s);
       int fj = -1;
       motion::MoveState st;

@@ -310,6 +310,18 @@ void expect_prediction_matches(Rig& rig, int horizon, bool stop_now) {
   const std::size_t n = stop_now ? motion::predict_stop(snap.motion.state, snap.motion.speed, arm, kDt, pred.data(), pred.size())
                                  : motion::predict(snap.motion.state, snap.motion.speed, arm, kDt, pred.data(), pred.size());
   ASSERT_GT(n, 10u);
+  {
+    // The same from the fields a state message carries (spec, q_start, s, sd, q_cmd).
+    motion::MoveState rebuilt;
+    ASSERT_TRUE(rebuild_move_state(rig.ctl->config(), snap.motion.spec, snap.motion.q_start_rad, snap.motion.path_s,
+                                   snap.motion.path_sd, snap.q_cmd_rad, snap.motion.state.stopping, rebuilt));
+    std::vector<motion::PredictedSample> pred2(pred.size());
+    const std::size_t n2 = motion::predict(rebuilt, snap.motion.speed, arm, kDt, pred2.data(), pred2.size());
+    if (!stop_now) {
+      ASSERT_EQ(n2, n);
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(pred2[i].q_rad, pred[i].q_rad) << "rebuilt, cycle " << i;
+    }
+  }
   if (stop_now) {
     HostMessage e;
     e.kind = HostMessageKind::EStop;

@@ -19,6 +19,19 @@ namespace vigil::firmware {
 /// motion::plan; motion::step itself only needs the published MoveState and the arm).
 [[nodiscard]] motion::MotionLimits motion_limits(const ControllerConfig& cfg) noexcept;
 
+/// The motion::MoveRequest the controller plans for a move whose targets are resolved (as
+/// published in CurrentMotion::spec: joint targets filled in for Cartesian targets).
+[[nodiscard]] motion::MoveRequest move_request(const MoveSpec& resolved, const ControllerConfig& cfg) noexcept;
+
+/// Rebuilds the executor state from the fields a state message carries (resolved spec,
+/// q_start, path s / sd, the current command, whether a stop is in progress): plans the move
+/// from q_start exactly as the controller did, then sets the progress. The result equals the
+/// published CurrentMotion::state (up to the informational `cycles`). False if it cannot be planned.
+[[nodiscard]] bool rebuild_move_state(const ControllerConfig& cfg, const MoveSpec& resolved,
+                                      const JointArray& q_start, Scalar path_s, Scalar path_sd,
+                                      const JointArray& q_cmd, bool stopping,
+                                      motion::MoveState& out) noexcept;
+
 /// Adept-style controller core (docs/firmware.md). No heap, no exceptions, no syscalls, no
 /// global state after construction; the same input sequence gives bit-identical outputs.
 class Controller {
