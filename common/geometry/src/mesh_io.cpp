@@ -155,7 +155,10 @@ R load_mesh_vertices(const std::filesystem::path& file, const Vec3& scale) {
       std::memcpy(&n, bytes.data() + 80, 4);
       binary = bytes.size() == 84 + static_cast<std::size_t>(n) * 50;
     }
-    const bool ascii = bytes.compare(0, 5, "solid") == 0 && !binary;
+    // Binary files may start with "solid" too; text has no NUL bytes.
+    const bool text = bytes.find('\0') == std::string::npos ||
+                      bytes.find('\0') > std::min<std::size_t>(bytes.size(), 512);
+    const bool ascii = bytes.compare(0, 5, "solid") == 0 && !binary && text;
     if (binary) {
       r = read_binary_stl(file, bytes, scale);
     } else if (ascii) {

@@ -10,3 +10,6 @@ if(TARGET vigil::cell)
     SOURCES test_scene.cpp
     LIBS vigil::geometry vigil::cell fcl)
 endif()
+vigil_add_test(NAME test_geometry_shapes LABEL unit
+  SOURCES test_shapes.cpp
+  LIBS vigil::geometry)
