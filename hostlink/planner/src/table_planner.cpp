@@ -84,18 +84,23 @@ std::size_t TableLattice::row_of(int p) const noexcept {
 
 bool TableLattice::passable(int p, int q, std::size_t t) const noexcept {
   if (t + 1 >= map_->cols()) return false;
-  const int ra = floor_div(2 * p + substeps_, 2 * substeps_);
-  const int rb = floor_div(2 * q + substeps_, 2 * substeps_);
-  const int lo = std::min(ra, rb);
-  const int hi = std::max(ra, rb);
+  // Cells span half a step either side of their column and half a row either side of their
+  // row: the straight segment (t, p) -> (t + 1, q) lies in column t up to half-time (rows
+  // from p's to the midpoint's) and in column t + 1 after it (midpoint's to q's).
+  const int two_s = 2 * substeps_;
+  const int ra = floor_div(2 * p + substeps_, two_s);
+  const int rm = floor_div(p + q + substeps_, two_s);
+  const int rb = floor_div(2 * q + substeps_, two_s);
   const int rows = static_cast<int>(map_->rows());
-  // More than one revolution in a step crosses every row; bound the loop anyway.
-  const int span = std::min(hi - lo, rows);
-  for (int k = 0; k <= span; ++k) {
-    const auto row = static_cast<std::size_t>(floor_mod(lo + k, rows));
-    if (map_->at(row, t) <= 0.0F || map_->at(row, t + 1) <= 0.0F) return false;
-  }
-  return true;
+  auto clear = [&](int r0, int r1, std::size_t col) {
+    const int lo = std::min(r0, r1);
+    const int span = std::min(std::max(r0, r1) - lo, rows);  // bounded even past a revolution
+    for (int k = 0; k <= span; ++k) {
+      if (map_->at(static_cast<std::size_t>(floor_mod(lo + k, rows)), col) <= 0.0F) return false;
+    }
+    return true;
+  };
+  return clear(ra, rm, t) && clear(rm, rb, t + 1);
 }
 
 Scalar TableLattice::cell_cost(int p, std::size_t col) const noexcept {
@@ -156,13 +161,19 @@ float path_min_map_f(const TableLattice& lattice, const std::vector<int>& p) {
   const int s = lattice.substeps();
   const int rows = static_cast<int>(map.rows());
   float f = lattice.f_at(p[0], 0);
+  auto scan = [&](int r0, int r1, std::size_t col) {
+    const int lo = std::min(r0, r1);
+    const int span = std::min(std::max(r0, r1) - lo, rows);
+    for (int k = 0; k <= span; ++k) {
+      f = std::min(f, map.at(static_cast<std::size_t>(floor_mod(lo + k, rows)), col));
+    }
+  };
   for (std::size_t t = 0; t + 1 < p.size(); ++t) {
     const int ra = floor_div(2 * p[t] + s, 2 * s);
+    const int rm = floor_div(p[t] + p[t + 1] + s, 2 * s);
     const int rb = floor_div(2 * p[t + 1] + s, 2 * s);
-    for (int r = std::min(ra, rb); r <= std::max(ra, rb) && r - std::min(ra, rb) <= rows; ++r) {
-      const auto row = static_cast<std::size_t>(floor_mod(r, rows));
-      f = std::min({f, map.at(row, t), map.at(row, t + 1)});
-    }
+    scan(ra, rm, t);
+    scan(rm, rb, t + 1);
   }
   return f;
 }

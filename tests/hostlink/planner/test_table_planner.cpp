@@ -44,20 +44,22 @@ void expect_legal(const TableLattice& l, const std::vector<int>& p, const TableL
     EXPECT_LE(std::abs(v - v_prev) * delta / (dt * dt), lim.alpha_max_rad_s2 * (1 + 1e-12))
         << "acceleration at step " << t;
     v_prev = v;
-    // Every row the step crosses is nonzero in both columns.
-    const int s = l.substeps();
+    // The segment's supercover is nonzero: rows up to the midpoint in column t, from the
+    // midpoint on in column t + 1 (independent float arithmetic).
+    const double s = l.substeps();
     const auto rows = static_cast<int>(l.map().rows());
-    auto row_unwrapped = [&](int q) {
-      return static_cast<int>(std::floor((static_cast<double>(q) / s) + 0.5));
+    auto row_at = [&](double q) { return static_cast<int>(std::floor(q / s + 0.5)); };
+    const int ra = row_at(p[t]);
+    const int rm = row_at(0.5 * (p[t] + p[t + 1]));
+    const int rb = row_at(p[t + 1]);
+    auto expect_clear = [&](int r0, int r1, std::size_t col) {
+      for (int r = std::min(r0, r1); r <= std::max(r0, r1); ++r) {
+        const int row = ((r % rows) + rows) % rows;
+        EXPECT_GT(l.map().at(static_cast<std::size_t>(row), col), 0.0F) << "t " << col << " row " << row;
+      }
     };
-    const int ra = row_unwrapped(p[t]);
-    const int rb = row_unwrapped(p[t + 1]);
-    for (int r = std::min(ra, rb); r <= std::max(ra, rb); ++r) {
-      const int row = ((r % rows) + rows) % rows;
-      EXPECT_GT(l.map().at(static_cast<std::size_t>(row), t), 0.0F) << "t " << t << " row " << row;
-      EXPECT_GT(l.map().at(static_cast<std::size_t>(row), t + 1), 0.0F)
-          << "t " << t + 1 << " row " << row;
-    }
+    expect_clear(ra, rm, t);
+    expect_clear(rm, rb, t + 1);
   }
   EXPECT_GT(l.f_at(p[0], 0), 0.0F);
 }
@@ -98,9 +100,16 @@ TEST(TableLattice, RowsWrapAndCrossingsAreChecked) {
   EXPECT_EQ(l->row_of(-1), 0U);  // -0.5 rounds up to row 0
   EXPECT_EQ(l->row_of(-2), 7U);  // wraps
   EXPECT_EQ(l->row_of(16), 0U);
-  // From row 1 to row 3 at t = 0 crosses row 2, which is forbidden in column 1.
+  // Row 1 -> row 3 from column 0: rows 1..2 in column 0, rows 2..3 in column 1, where
+  // row 2 is forbidden.
   EXPECT_FALSE(l->passable(2, 6, 0));
-  EXPECT_FALSE(l->passable(2, 6, 1));  // same rows, columns 1 and 2
+  // Row 3 -> row 1 from column 1: rows 3..2 in column 1 (forbidden row 2).
+  EXPECT_FALSE(l->passable(6, 2, 1));
+  // Row 0 -> row 2 from column 1: rows 0..1 in column 1, rows 1..2 in column 2: clear.
+  EXPECT_TRUE(l->passable(0, 4, 1));
+  // Row 1 -> row 3 from column 1 reaches row 2 in column 1 only if the midpoint does:
+  // midpoint p = 4 is row 2: blocked.
+  EXPECT_FALSE(l->passable(2, 6, 1));
   EXPECT_TRUE(l->passable(6, 8, 1));   // rows 3..4 in columns 1, 2
   EXPECT_FALSE(l->passable(6, 8, 2));  // no column after the last one
   // A forbidden start column is rejected as a start.

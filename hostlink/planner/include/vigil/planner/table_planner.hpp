@@ -47,8 +47,10 @@ struct CostWeights {
 /// constant speed over step t (units delta/dt), n_t = v_t - v_{t-1} the acceleration
 /// (units delta/dt^2). The table starts at rest (v_{-1} = 0). Every step obeys
 /// |v| <= v_max = floor(omega_max dt / delta) and |n| <= n_max = floor(alpha_max dt^2 / delta),
-/// so the executed table motion holds the limits exactly. A step is forbidden when any map
-/// row it crosses (both end rows included) has f = 0 in column t or t+1.
+/// so the executed table motion holds the limits exactly. Cells span half a step and half a
+/// row around their centres; a step is forbidden when the straight segment (t, p) ->
+/// (t+1, p+v) touches a cell with f = 0: rows from p's to the midpoint's in column t, from
+/// the midpoint's to p+v's in column t+1 (a supercover of the segment).
 class TableLattice {
  public:
   [[nodiscard]] static Result<TableLattice, PlanErrorInfo> make(const ConfigMap& map, Scalar dt_s,
@@ -123,7 +125,7 @@ struct TablePath {
 /// step is forbidden or breaks a limit. Both planners report exactly this value.
 [[nodiscard]] Scalar path_cost(const TableLattice& lattice, const std::vector<int>& p);
 
-/// Minimum f over the cells a path touches (sample cells and the rows crossed between).
+/// Minimum f over the cells a path touches (its supercover, as in passable()).
 [[nodiscard]] float path_min_map_f(const TableLattice& lattice, const std::vector<int>& p);
 
 struct RayShootingOptions {
