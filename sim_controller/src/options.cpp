@@ -1,5 +1,6 @@
 // Command-line parsing for vigil-controller, with link extensions (DDS) in one place.
 #include "vigil/sim/options.hpp"
+#include "vigil/sim/dds_extension.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -8,7 +9,7 @@ namespace vigil::sim {
 
 // ---------------------------------------------------------------------------------------
 // Link extensions: the DDS helper registers its OptionExtension here (and nowhere else).
-std::vector<OptionExtension*> link_extensions() { return {}; }
+std::vector<OptionExtension*> link_extensions() { return {&dds_extension()}; }
 // ---------------------------------------------------------------------------------------
 
 namespace {

@@ -80,7 +80,12 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
     j["heap_allocations_after_init"] = nullptr;  // hook not linked: unknown, not zero
   }
   j["final_mode"] = o.mode == firmware::Mode::Manual ? "MANUAL" : "AUTO";
-  j["stop_reason"] = stop_text(o.stop_reason);
+  // The active reason at exit, else the most recent stop of the run (a heartbeat loss that
+  // recovered still names itself); stop_active says which.
+  j["stop_reason"] = stop_text(o.stop_reason != firmware::StopReason::None ? o.stop_reason : o.last_stop_reason);
+  j["stop_active"] = o.stop_reason != firmware::StopReason::None;
+  j["stops"] = o.stops;
+  j["program_state"] = firmware::to_string(o.program_state);
   j["fault_code"] = o.fault_code;
   j["estop_latched"] = o.estop_latched;
   j["end_reason"] = st.end_reason;
@@ -107,6 +112,7 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   for (std::size_t i = 0; i < 7 && i < o.q_meas_rad.size(); ++i) q.push_back(rad2deg(o.q_meas_rad[i]));
   j["final_joints_deg"] = q;
   j["final_tool_mm"] = {o.tool_p_m[0] * 1e3, o.tool_p_m[1] * 1e3, o.tool_p_m[2] * 1e3};
+  if (!info.link_json.empty()) j["link"] = nlohmann::json::parse(info.link_json, nullptr, false);
   j["trace_records"] = info.trace_written;
   j["trace_dropped"] = info.trace_dropped;
   if (info.ground_truth != nullptr) {  // docs/scenarios.md, "ground truth"

@@ -20,3 +20,9 @@ if(TARGET vigil::geometry AND TARGET vigil::cell)
     LIBS vigil::geometry vigil::cell fcl ccd)
   target_include_directories(bench_geometry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/geometry)
 endif()
+
+# Real-time jitter of the controller process (runs vigil-controller --duration 10).
+if(TARGET vigil-controller)
+  vigil_add_bench(NAME bench_jitter SOURCES bench_jitter.cpp LIBS nlohmann_json::nlohmann_json)
+  add_dependencies(bench_jitter vigil-controller)
+endif()

@@ -25,6 +25,7 @@ struct RunInfo {
   std::uint64_t trace_dropped = 0;
   std::uint64_t trace_written = 0;
   double wall_s = 0.0;
+  std::string link_json;   ///< the link's own report section ("link"), JSON object text; "" = none
   /// Ground truth of the run (contacts, minimum clearance and pair); null: not computed.
   const GroundTruth* ground_truth = nullptr;
 };
