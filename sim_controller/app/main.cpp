@@ -13,6 +13,7 @@
 #include "vigil/firmware/controller.hpp"
 #include "vigil/sim/ground_truth.hpp"
 #include "vigil/sim/alloc_counter.hpp"
+#include "vigil/sim/dds_host_link.hpp"
 #include "vigil/sim/firmware_core.hpp"
 #include "vigil/sim/heartbeat_script.hpp"
 #include "vigil/sim/loop.hpp"
@@ -197,6 +198,10 @@ int main(int argc, char** argv) {
 
   // ---- Shutdown: trace, report, summary -----------------------------------------------
   stats->end_reason = to_string(end);
+  if (const auto* dds = dynamic_cast<const DdsHostLink*>(link.get())) {
+    info.link_json = link_report_json(*dds);
+    info.heartbeat_source = "dds";
+  }
   if (trace) {
     trace->close();
     info.trace_dropped = trace->dropped();

@@ -10,6 +10,8 @@
 #include <mutex>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "vigil/wire/codec.hpp"
 #include "vigil/wire/sequence.hpp"
 #include "vigil/wire/spsc_ring.hpp"
@@ -476,6 +478,39 @@ const DdsHostLinkConfig& DdsHostLink::config() const noexcept { return impl_->cf
 
 bool DdsHostLink::connected() const noexcept {
   return impl_->heartbeat_reader.matched_writers() > 0 && impl_->state_writer.matched_readers() > 0;
+}
+
+std::string link_report_json(const DdsHostLink& link) {
+  const DdsLinkCounters c = link.counters();
+  const auto imp = [](const wire::ImpairmentStats& x) {
+    return nlohmann::json{{"offered", x.offered},       {"delivered", x.delivered},   {"lost", x.lost},
+                          {"outage_dropped", x.outage_dropped}, {"duplicated", x.duplicated},
+                          {"reordered", x.reordered},   {"overflow", x.overflow}};
+  };
+  const DdsHostLinkConfig& cfg = link.config();
+  nlohmann::json j;
+  j["transport"] = "dds";
+  j["domain"] = cfg.link.domain_id;
+  j["dds_config"] = link.dds_config().origin;
+  j["publish_every_cycles"] = cfg.publish_every_cycles;
+  j["impairment"] = wire::describe(cfg.link.plan);
+  j["states_published"] = c.states_published;
+  j["acks_published"] = c.acks_published;
+  j["heartbeats_taken"] = c.heartbeats_taken;
+  j["requests_taken"] = c.requests_taken;
+  j["motions_taken"] = c.motions_taken;
+  j["duplicates_dropped"] = c.duplicates_dropped;
+  j["stale_dropped"] = c.stale_dropped;
+  j["gaps"] = c.gaps;
+  j["watchdog_restarts"] = c.watchdog_restarts;
+  j["ring_overflow"] = c.ring_overflow;
+  j["malformed"] = c.malformed;
+  j["write_errors"] = c.write_errors;
+  j["take_errors"] = c.take_errors;
+  j["heartbeat_deadline_missed"] = c.heartbeat_deadline_missed;
+  j["tx"] = imp(c.tx);
+  j["rx"] = imp(c.rx);
+  return j.dump();
 }
 
 }  // namespace vigil::sim

@@ -69,4 +69,8 @@ class DdsHostLink final : public HostLink {
   std::unique_ptr<Impl> impl_;
 };
 
+/// The `link` section of the controller's report (JSON object text): domain, configuration,
+/// publish rate, the counters above and the impairment per direction.
+std::string link_report_json(const DdsHostLink& link);
+
 }  // namespace vigil::sim
