@@ -60,8 +60,8 @@ link:
 
 # The predictive watchdog (docs/watchdog.md). Distances in mm, times in ms.
 watchdog:
-  d_low_mm: 10                      # default for every pair: never closer than this
-  d_high_mm: 40                     # default: fully clear above this (eq. 5)
+  d_low_mm: 5                       # default for every pair: never closer than this
+  d_high_mm: 25                     # default: fully clear above this (eq. 5)
   gamma_c: 1.0                      # eq. 5 exponent
   pairs:                            # per link pair (either order), paper's example values
     - {a: probe, b: table_top, d_low_mm: 20, d_high_mm: 50}
@@ -70,6 +70,7 @@ watchdog:
     - {a: probe, b: cnc, d_low_mm: 20, d_high_mm: 50}
     - {a: probe, b: work_table, d_low_mm: 20, d_high_mm: 50}
     - {a: probe, b: link4, d_low_mm: 3, d_high_mm: 10}   # 10 mm apart by design
+    - {a: link2, b: link4, d_low_mm: 3, d_high_mm: 10}   # the folded elbow is close by design
   stop_margin_mm: 5                 # kept before d_low on top of the stopping distance
   brake_factor: 0.8                 # assume 80 % of the controller's stop deceleration
   slow_decel_factor: 0.5            # speed law brakes at half the achievable path decel

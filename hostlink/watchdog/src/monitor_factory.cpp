@@ -1,8 +1,9 @@
-// Which Monitor vigil-watchdog runs. Until the collision logic is configured, a passive one:
-// it never acts, so the link, heartbeats and report work on their own.
+// Which Monitor vigil-watchdog runs: the predictive collision monitor on a cell (default: the
+// reference cell and its params.yaml), or `--monitor passive`, which never acts (link tests).
 #include <nlohmann/json.hpp>
 
 #include "vigil/watchdog/monitor.hpp"
+#include "vigil/watchdog/predictive_monitor.hpp"
 
 namespace vigil::watchdog {
 namespace {
@@ -32,13 +33,66 @@ const char* to_string(MonitorError e) noexcept {
   return "invalid";
 }
 
-Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<const std::string> args) {
-  if (!args.empty()) {
-    return Error<MonitorError>{MonitorError::BadArgument, "unknown option '" + args.front() + "'"};
+namespace {
+
+/// Owns the cell, scene and oracle the predictive monitor refers to.
+class OwningPredictive final : public Monitor {
+ public:
+  explicit OwningPredictive(PredictiveSetup s) : s_(std::move(s)) {}
+  [[nodiscard]] const char* name() const noexcept override { return s_.monitor->name(); }
+  [[nodiscard]] Actions on_state(const wire::RobotState& st, const link::LinkStats& stats,
+                                 std::int64_t now_ns) noexcept override {
+    return s_.monitor->on_state(st, stats, now_ns);
   }
-  return std::unique_ptr<Monitor>(std::make_unique<PassiveMonitor>());
+  [[nodiscard]] MotionVerdict check_motion(const wire::MotionInstruction& m,
+                                           const wire::RobotState& latest) noexcept override {
+    return s_.monitor->check_motion(m, latest);
+  }
+  void write_report(nlohmann::json& report) const override { s_.monitor->write_report(report); }
+
+ private:
+  PredictiveSetup s_;
+};
+
+}  // namespace
+
+Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<const std::string> args) {
+  std::string kind = "predictive";
+  std::filesystem::path cell_dir = cell::reference_cell_dir();
+  std::filesystem::path params;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](std::string& out) {
+      if (i + 1 >= args.size()) return false;
+      out = args[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--monitor") {
+      if (!value(v) || (v != "predictive" && v != "passive"))
+        return Error<MonitorError>{MonitorError::BadArgument, "--monitor: expected predictive or passive"};
+      kind = v;
+    } else if (a == "--cell") {
+      if (!value(v)) return Error<MonitorError>{MonitorError::BadArgument, "--cell: missing folder"};
+      cell_dir = v;
+    } else if (a == "--params") {
+      if (!value(v)) return Error<MonitorError>{MonitorError::BadArgument, "--params: missing file"};
+      params = v;
+    } else {
+      return Error<MonitorError>{MonitorError::BadArgument, "unknown option '" + a + "'"};
+    }
+  }
+  if (kind == "passive") return std::unique_ptr<Monitor>(std::make_unique<PassiveMonitor>());
+  if (params.empty()) params = cell_dir / "params.yaml";
+  auto setup = make_predictive(cell_dir, params);
+  if (!setup) return setup.error();
+  return std::unique_ptr<Monitor>(std::make_unique<OwningPredictive>(std::move(setup.value())));
 }
 
-const char* monitor_usage() noexcept { return ""; }
+const char* monitor_usage() noexcept {
+  return "  --monitor predictive|passive  collision logic (default predictive; passive never acts)\n"
+         "  --cell DIR                    cell folder (default: the reference cell)\n"
+         "  --params FILE                 parameters (default: DIR/params.yaml, section watchdog:)\n";
+}
 
 }  // namespace vigil::watchdog

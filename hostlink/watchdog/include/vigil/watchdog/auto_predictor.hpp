@@ -1,0 +1,62 @@
+// AUTO prediction: rebuild the controller's move executor from the published motion and step
+// it forward with common/motion (the firmware's own code) over the horizon.
+#pragma once
+
+#include <array>
+
+#include "vigil/core/fixed_vector.hpp"
+#include "vigil/kinematics/arm.hpp"
+#include "vigil/motion/move.hpp"
+#include "vigil/watchdog/decision.hpp"
+#include "vigil/watchdog/swept_check.hpp"
+#include "vigil/watchdog/watchdog_params.hpp"
+#include "vigil/wire/messages.hpp"
+
+namespace vigil::watchdog {
+
+/// Cycles one prediction may step (horizon / cycle), before subsampling to kMaxPathPoints.
+inline constexpr std::size_t kMaxPredictCycles = 512;
+
+/// A predicted path with the stopping figures in its own path units.
+struct PredictedPath {
+  FixedVector<PathPoint, kMaxPathPoints> points;
+  MotionContext ctx;   ///< speed, decelerations, stop distance (mode/time filled by the caller)
+};
+
+/// Appends `p` to the path, keeping at most kMaxPathPoints (later points replace the last).
+void append_point(PredictedPath& path, const PathPoint& p) noexcept;
+
+class AutoPredictor {
+ public:
+  AutoPredictor(const kinematics::ArmKinematics& arm, const ControllerLimits& limits) noexcept
+      : arm_(arm), limits_(limits) {}
+
+  /// Rebuilds the executor state of the current move (motion::plan from the published start,
+  /// then the published s, ds/dt and command joints) and the speed state. False when no
+  /// joint/linear move is in progress or the move cannot be re-planned.
+  [[nodiscard]] bool reconstruct(const wire::RobotState& st, motion::MoveState& move,
+                                 motion::SpeedState& speed) const noexcept;
+
+  /// Steps the move forward until reaction_s + braking + lookahead_s (or the move's end) and
+  /// fills `out` with poses every step_s; sigma = path parameter s (0..1 of this move).
+  /// Stop distance: the path after reaction_s on the nominal profile, then the controller's
+  /// controlled stop (motion::stopping), divided by brake_factor.
+  void predict(const motion::MoveState& move, const motion::SpeedState& speed, const JointArray& q_now,
+               Scalar reaction_s, Scalar lookahead_s, Scalar brake_factor, Scalar slow_factor,
+               Scalar step_s, PredictedPath& out) noexcept;
+
+  /// Whole path of a move from q_start (pre-motion check): poses at n+1 evenly spaced s.
+  [[nodiscard]] motion::PlanStatus plan_path(const motion::MoveRequest& req, const JointArray& q_start,
+                                             std::size_t n, PredictedPath& out,
+                                             motion::MoveState* state_out = nullptr) const noexcept;
+
+  [[nodiscard]] const ControllerLimits& limits() const noexcept { return limits_; }
+  [[nodiscard]] Scalar dt() const noexcept { return static_cast<Scalar>(limits_.cycle_ns) * 1e-9; }
+
+ private:
+  const kinematics::ArmKinematics& arm_;
+  ControllerLimits limits_;
+  std::array<motion::PredictedSample, kMaxPredictCycles> scratch_{};
+};
+
+}  // namespace vigil::watchdog

@@ -1,0 +1,91 @@
+// The predictive collision monitor (paper section III): per state sample, predict the motion
+// (AUTO: the firmware's motion code; MANUAL: eq. 1/2 identification), sweep the predicted
+// path through the scene and decide feedback, monitor speed and e-stop.
+#pragma once
+
+#include <memory>
+
+#include "vigil/cell/cell_model.hpp"
+#include "vigil/core/histogram.hpp"
+#include "vigil/geometry/scene.hpp"
+#include "vigil/watchdog/auto_predictor.hpp"
+#include "vigil/watchdog/clearance_oracle.hpp"
+#include "vigil/watchdog/decision.hpp"
+#include "vigil/watchdog/horizon.hpp"
+#include "vigil/watchdog/jog_identifier.hpp"
+#include "vigil/watchdog/monitor.hpp"
+#include "vigil/watchdog/swept_check.hpp"
+#include "vigil/watchdog/watchdog_params.hpp"
+
+namespace vigil::watchdog {
+
+/// What the last sample did (tests, traces).
+struct MonitorTrace {
+  OperatingMode mode = OperatingMode::Manual;
+  JogModel jog_model = JogModel::Unknown;
+  Horizon horizon;
+  std::size_t path_points = 0;
+  std::size_t queries = 0;
+  DecisionDetail detail;
+  Decision decision;
+  Scalar stop_distance = 0.0;
+};
+
+class PredictiveMonitor final : public Monitor {
+ public:
+  /// The monitor queries `oracle` (normally a SceneOracle over the cell's Scene, with the
+  /// params' thresholds applied); both must outlive it. Not real-time (allocates once).
+  PredictiveMonitor(const cell::CellModel& cell, const WatchdogParams& params, ClearanceOracle& oracle);
+
+  [[nodiscard]] const char* name() const noexcept override { return "predictive"; }
+  [[nodiscard]] Actions on_state(const wire::RobotState& state, const link::LinkStats& stats,
+                                 std::int64_t now_ns) noexcept override;
+  /// Pre-motion check (semi-automatic mode): the instruction's whole path, swept.
+  [[nodiscard]] MotionVerdict check_motion(const wire::MotionInstruction& instruction,
+                                           const wire::RobotState& latest) noexcept override;
+  void write_report(nlohmann::json& report) const override;
+
+  [[nodiscard]] const MonitorTrace& last() const noexcept { return trace_; }
+  [[nodiscard]] const Decider& decider() const noexcept { return decider_; }
+  [[nodiscard]] const LatencyHistogram& query_time() const noexcept { return query_ns_; }
+  [[nodiscard]] Scalar min_predicted_clearance_m() const noexcept { return min_predicted_m_; }
+  [[nodiscard]] const SweptResult& last_sweep() const noexcept { return swept_; }
+  /// Checks a move from q_start offline (vigil-check program). verdict.reason as above.
+  [[nodiscard]] MotionVerdict check_move(const wire::Move& move, const JointArray& q_start,
+                                         JointArray* q_end = nullptr) noexcept;
+
+ private:
+  void predict_manual(const wire::RobotState& st, const Horizon& h) noexcept;
+  void predict_auto(const wire::RobotState& st, const LinkTiming& timing) noexcept;
+
+  const cell::CellModel& cell_;
+  WatchdogParams params_;
+  ClearanceOracle& oracle_;
+  SweptChecker checker_;
+  JogIdentifier jog_;
+  AutoPredictor auto_;
+  Decider decider_;
+  PredictedPath path_;
+  SweptResult swept_;
+  MonitorTrace trace_;
+  LatencyHistogram query_ns_;
+  Scalar min_predicted_m_ = std::numeric_limits<Scalar>::infinity();
+  std::uint64_t samples_ = 0;
+  std::int64_t last_controller_ns_ = 0;
+  bool have_mode_ = false;
+  wire::Mode last_mode_ = wire::Mode::Auto;
+  std::uint64_t motion_checks_ = 0, motion_refused_ = 0;
+};
+
+/// Builds the monitor from a cell folder and a params file: loads the cell, the Scene, applies
+/// the pair thresholds. Errors name the file and field.
+struct PredictiveSetup {
+  std::unique_ptr<cell::CellModel> cell;
+  std::unique_ptr<geometry::Scene> scene;
+  std::unique_ptr<ClearanceOracle> oracle;
+  std::unique_ptr<PredictiveMonitor> monitor;
+};
+[[nodiscard]] Result<PredictiveSetup, Error<MonitorError>> make_predictive(const std::filesystem::path& cell_dir,
+                                                                           const std::filesystem::path& params_file);
+
+}  // namespace vigil::watchdog

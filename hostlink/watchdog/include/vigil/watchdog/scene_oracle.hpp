@@ -1,0 +1,44 @@
+// ClearanceOracle over geometry::Scene: per-pair clearances and swept-bound coefficients
+// derived from the kinematic tree and each body's bounding sphere.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "vigil/geometry/scene.hpp"
+#include "vigil/watchdog/clearance_oracle.hpp"
+
+namespace vigil::watchdog {
+
+/// Reach of every body from every joint axis: a bound on |p - axis_j| for all points p of the
+/// body, valid in every configuration (sum of the link offsets from joint j down to the body,
+/// plus the bounding sphere's centre distance and radius; prismatic joints count their range).
+/// coef[body][q_index], m per rad (1 per m for prismatic joints).
+[[nodiscard]] std::vector<JointArray> body_reach(const geometry::Scene& scene);
+
+class SceneOracle final : public ClearanceOracle {
+ public:
+  /// Keeps a reference to the scene (which must outlive the oracle). Not real-time.
+  explicit SceneOracle(geometry::Scene& scene);
+
+  [[nodiscard]] std::size_t pair_count() const noexcept override { return scene_.pair_count(); }
+  [[nodiscard]] Scalar d_low(std::size_t p) const noexcept override { return d_low_[p]; }
+  [[nodiscard]] Scalar d_high(std::size_t p) const noexcept override { return d_high_[p]; }
+  [[nodiscard]] const char* pair_name(std::size_t p) const noexcept override { return names_[p].c_str(); }
+  [[nodiscard]] bool query(const JointArray& q, std::span<Scalar> out_m) noexcept override;
+  void sweep_coefficients(std::size_t pair, JointArray& coef) const noexcept override { coef = coef_[pair]; }
+
+  [[nodiscard]] geometry::Scene& scene() noexcept { return scene_; }
+  /// Re-reads the pair thresholds (call after changing them on the scene).
+  void refresh_thresholds();
+
+ private:
+  geometry::Scene& scene_;
+  geometry::ClearanceRequest request_{};
+  geometry::ClearanceResult result_{};
+  std::vector<std::string> names_;
+  std::vector<JointArray> coef_;
+  std::vector<Scalar> d_low_, d_high_;
+};
+
+}  // namespace vigil::watchdog

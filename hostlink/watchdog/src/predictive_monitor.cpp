@@ -1,0 +1,298 @@
+// PredictiveMonitor: prediction -> swept check -> decision, per state sample.
+#include "vigil/watchdog/predictive_monitor.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "vigil/watchdog/scene_oracle.hpp"
+
+namespace vigil::watchdog {
+namespace {
+
+Scalar finite_or(Scalar v, Scalar fallback) noexcept { return std::isfinite(v) ? v : fallback; }
+
+}  // namespace
+
+PredictiveMonitor::PredictiveMonitor(const cell::CellModel& cell, const WatchdogParams& params,
+                                     ClearanceOracle& oracle)
+    : cell_(cell),
+      params_(params),
+      oracle_(oracle),
+      checker_(oracle, params.swept),
+      jog_(params.jog),
+      auto_(cell.arm, params.controller),
+      decider_(params.decision) {}
+
+void PredictiveMonitor::predict_manual(const wire::RobotState& st, const Horizon& h0) noexcept {
+  JogSample s;
+  s.time_ns = st.controller_time_ns;
+  s.q_rad = st.q_meas_rad;
+  s.tool_p_m = Vec3(st.tool_p_m[0], st.tool_p_m[1], st.tool_p_m[2]);
+  s.tool_R = Quat(st.tool_quat_wxyz[0], st.tool_quat_wxyz[1], st.tool_quat_wxyz[2], st.tool_quat_wxyz[3]).normalized();
+  jog_.push(s);
+  const JogEstimate e = jog_.identify(cell_.arm.jacobian(motion::arm_part(st.q_meas_rad)));
+  trace_.jog_model = e.model;
+  path_.points.clear();
+  MotionContext& c = path_.ctx;
+  c = MotionContext{};
+  c.reaction_s = h0.reaction_s;
+  c.margin = params_.stop_margin_m;
+  if (e.model != JogModel::Joint && e.model != JogModel::Cartesian) {
+    append_point(path_, PathPoint{st.q_meas_rad, 0.0});
+    trace_.horizon = h0;
+    return;
+  }
+  const ControllerLimits& L = params_.controller;
+  const Scalar v = e.speed_m_s;
+  const Scalar v_cap = jog_speed_cap(e, L.jog);
+  // Braking in sigma units: the slowest of the moving axes decides (e-stop at the limits).
+  Scalar a_b = std::numeric_limits<Scalar>::infinity();
+  if (e.model == JogModel::Joint) {
+    for (std::size_t j = 0; j < kMaxJoints; ++j) {
+      const Scalar rate = std::abs(e.dq_dsigma[j]);
+      if (rate > 1e-6 && L.joint_stop_decel_rad_s2[j] > 0.0) a_b = std::min(a_b, L.joint_stop_decel_rad_s2[j] / rate);
+    }
+  } else {
+    const Scalar lin = e.dp_dsigma.norm();
+    if (lin > 1e-6) a_b = std::min(a_b, L.linear_stop_decel_m_s2 / lin);
+    if (std::abs(e.dtheta_dsigma) > 1e-6) a_b = std::min(a_b, L.angular_stop_decel_rad_s2 / std::abs(e.dtheta_dsigma));
+  }
+  if (!std::isfinite(a_b) || a_b <= 0.0) a_b = 1.0;
+  a_b *= std::clamp(params_.brake_factor, 0.05, 1.0);
+  const Scalar t_r = h0.reaction_s;
+  const Scalar v_r = std::min(v_cap, std::max(v, v + std::max(e.accel_m_s2, 0.0) * t_r));
+  const Horizon h = [&] {
+    Horizon x = h0;
+    const Scalar brake_s = v_r / a_b;
+    x.stop_s = x.reaction_s + brake_s;
+    x.warn_s = x.stop_s + params_.horizon.warn_lookahead_s;
+    return x;
+  }();
+  trace_.horizon = h;
+  c.speed = v;
+  c.estop_decel = a_b;
+  c.stop_distance = jog_travel(v, e.accel_m_s2, v_cap, t_r) + v_r * v_r / (2.0 * a_b);
+  // Warning path: keep jogging as identified (no braking) for the whole warning horizon.
+  const Scalar sigma_end = std::max(c.stop_distance, jog_travel(v, std::max(e.accel_m_s2, 0.0), v_cap, h.warn_s));
+  const Scalar step = std::max(v_r, 1e-3) * params_.path_step_s;
+  const auto n = static_cast<std::size_t>(std::clamp(std::ceil(sigma_end / std::max(step, 1e-6)), 1.0,
+                                                     static_cast<Scalar>(kMaxPathPoints - 1)));
+  ArmJoints seed = motion::arm_part(e.model == JogModel::Joint ? e.q_now_rad : st.q_meas_rad);
+  for (std::size_t i = 0; i <= n; ++i) {
+    const Scalar sigma = sigma_end * static_cast<Scalar>(i) / static_cast<Scalar>(n);
+    PathPoint p;
+    p.sigma = sigma;
+    if (e.model == JogModel::Joint) {
+      p.q_rad = jog_joints_at(e, sigma);
+    } else {
+      ArmJoints qa{};
+      if (!cell_.arm.solve_nearest(jog_tool_at(e, sigma), seed, qa)) break;  // the jog stops there
+      p.q_rad = st.q_meas_rad;
+      for (std::size_t j = 0; j < kArmJoints; ++j) p.q_rad[j] = qa[j];
+      if (cell_.table_q_index >= 0) p.q_rad[static_cast<std::size_t>(cell_.table_q_index)] = e.table_rad;
+      seed = qa;
+    }
+    append_point(path_, p);
+  }
+  if (path_.points.empty()) append_point(path_, PathPoint{st.q_meas_rad, 0.0});
+}
+
+void PredictiveMonitor::predict_auto(const wire::RobotState& st, const LinkTiming& timing) noexcept {
+  motion::MoveState move;
+  motion::SpeedState speed;
+  path_.points.clear();
+  path_.ctx = MotionContext{};
+  if (!auto_.reconstruct(st, move, speed)) {
+    trace_.horizon = compute_horizon(params_.horizon, timing, 0.0);
+    path_.ctx.reaction_s = trace_.horizon.reaction_s;
+    append_point(path_, PathPoint{st.q_cmd_rad, 0.0});
+    return;
+  }
+  const motion::StopEstimate stop = motion::stopping(move, auto_.dt());
+  const Horizon h = compute_horizon(params_.horizon, timing, stop.time_s / std::clamp(params_.brake_factor, 0.05, 1.0));
+  trace_.horizon = h;
+  auto_.predict(move, speed, st.q_cmd_rad, h.reaction_s, params_.horizon.warn_lookahead_s, params_.brake_factor,
+                params_.slow_decel_factor, params_.path_step_s, path_);
+  // The stop margin is in metres; convert to path units with the fastest body's travel per
+  // unit s (swept-bound coefficients times the joint change over the move).
+  Scalar body_per_s = 0.0;
+  for (std::size_t p = 0; p < oracle_.pair_count(); ++p) {
+    JointArray coef{};
+    oracle_.sweep_coefficients(p, coef);
+    Scalar m = 0.0;
+    for (std::size_t j = 0; j < kMaxJoints; ++j) m += coef[j] * std::abs(move.q_dest_rad[j] - move.q_start_rad[j]);
+    body_per_s = std::max(body_per_s, m);
+  }
+  path_.ctx.margin = body_per_s > 1e-9 ? params_.stop_margin_m / body_per_s : 0.0;
+}
+
+Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::LinkStats& stats,
+                                    std::int64_t now_ns) noexcept {
+  const auto t0 = std::chrono::steady_clock::now();
+  ++samples_;
+  if (!have_mode_ || st.mode != last_mode_ || st.controller_time_ns <= last_controller_ns_) jog_.reset();
+  have_mode_ = true;
+  last_mode_ = st.mode;
+  last_controller_ns_ = st.controller_time_ns;
+  LinkTiming timing;
+  timing.rtt_last_ns = stats.rtt_last_ns;
+  timing.rtt_p99_ns = stats.rtt_p99_ns;
+  timing.state_interval_ns = stats.state_interval_ns;
+  timing.state_age_ns = stats.state_age_ns;
+  const bool manual = st.mode == wire::Mode::Manual;
+  trace_.mode = manual ? OperatingMode::Manual : OperatingMode::Auto;
+  if (manual) {
+    predict_manual(st, compute_horizon(params_.horizon, timing, 0.0));
+  } else {
+    trace_.jog_model = JogModel::Unknown;
+    predict_auto(st, timing);
+  }
+  checker_.check(std::span<const PathPoint>(path_.points.data(), path_.points.size()), swept_);
+  MotionContext ctx = path_.ctx;
+  ctx.mode = trace_.mode;
+  ctx.now_ns = now_ns;
+  ctx.estop_latched = st.estop_latched;
+  if (manual) {
+    ctx.monitor_pct = st.monitor_speed_eff_pct;
+    ctx.monitor_cmd_pct = st.monitor_speed_cmd_pct;
+  }
+  const Decision d = decider_.decide(swept_, oracle_, ctx, &trace_.detail);
+  trace_.decision = d;
+  trace_.path_points = path_.points.size();
+  trace_.queries = swept_.queries;
+  trace_.stop_distance = ctx.stop_distance;
+  if (swept_.ok) {
+    for (std::size_t p = 0; p < swept_.pair_count; ++p)
+      min_predicted_m_ = std::min(min_predicted_m_, swept_.pairs[p].min_sample_m);
+  }
+  Actions a;
+  a.beep_level = d.beep_level;
+  a.message_code = d.message_code;
+  a.estop = d.estop;
+  a.set_monitor_speed = !manual && d.set_monitor_speed;  // MANUAL: the controller rejects it
+  a.monitor_speed_pct = std::clamp(finite_or(d.monitor_speed_pct, 0.0), 0.0, 100.0);
+  const auto t1 = std::chrono::steady_clock::now();
+  query_ns_.record_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+  return a;
+}
+
+MotionVerdict PredictiveMonitor::check_move(const wire::Move& move, const JointArray& q_start,
+                                            JointArray* q_end) noexcept {
+  MotionVerdict v;
+  ++motion_checks_;
+  if (q_end) *q_end = q_start;
+  if (move.type != wire::MoveType::Joint && move.type != wire::MoveType::Linear) return v;
+  motion::MoveRequest req;
+  req.kind = move.type == wire::MoveType::Joint ? motion::MoveKind::Joint : motion::MoveKind::Linear;
+  req.speed_pct = move.speed_pct;
+  req.accel_pct = move.accel_pct;
+  req.decel_pct = move.decel_pct;
+  req.q_dest_rad = q_start;
+  if (move.cartesian_target) {
+    Iso3 T = Iso3::Identity();
+    T.linear() = Quat(move.quat_target_wxyz[0], move.quat_target_wxyz[1], move.quat_target_wxyz[2],
+                      move.quat_target_wxyz[3]).normalized().toRotationMatrix();
+    T.translation() = Vec3(move.p_target_m[0], move.p_target_m[1], move.p_target_m[2]);
+    ArmJoints qa{};
+    if (!cell_.arm.solve_nearest(T, motion::arm_part(q_start), qa)) {
+      v.allowed = false;
+      std::snprintf(v.reason, sizeof v.reason, "instruction %u: target pose unreachable", move.id);
+      ++motion_refused_;
+      return v;
+    }
+    for (std::size_t j = 0; j < kArmJoints; ++j) req.q_dest_rad[j] = qa[j];
+    if (cell_.table_q_index >= 0) req.q_dest_rad[static_cast<std::size_t>(cell_.table_q_index)] = move.table_target_rad;
+    req.T_world_tool_dest = T;
+  } else {
+    req.q_dest_rad = move.q_target_rad;
+    req.T_world_tool_dest = cell_.arm.tool_pose(motion::arm_part(move.q_target_rad));
+  }
+  const motion::PlanStatus ps = auto_.plan_path(req, q_start, kMaxPathPoints - 1, path_);
+  if (ps != motion::PlanStatus::Ok) {
+    v.allowed = false;
+    std::snprintf(v.reason, sizeof v.reason, "instruction %u: the controller would refuse it (%s)", move.id,
+                  motion::to_string(ps));
+    ++motion_refused_;
+    return v;
+  }
+  if (q_end) *q_end = path_.points.back().q_rad;
+  checker_.check(std::span<const PathPoint>(path_.points.data(), path_.points.size()), swept_);
+  if (!swept_.ok) {
+    v.allowed = false;
+    std::snprintf(v.reason, sizeof v.reason, "instruction %u: geometry query failed (counts as a collision)", move.id);
+    ++motion_refused_;
+    return v;
+  }
+  if (swept_.first_violation_pair >= 0) {
+    const auto p = static_cast<std::size_t>(swept_.first_violation_pair);
+    const PairSweep& ps2 = swept_.pairs[p];
+    v.allowed = false;
+    std::snprintf(v.reason, sizeof v.reason,
+                  "instruction %u: %s clearance %.1f mm < d_low %.1f mm at s=%.2f", move.id, oracle_.pair_name(p),
+                  1e3 * std::min(ps2.min_sample_m, ps2.min_bound_m), 1e3 * oracle_.d_low(p), swept_.first_violation_sigma);
+    ++motion_refused_;
+  }
+  return v;
+}
+
+MotionVerdict PredictiveMonitor::check_motion(const wire::MotionInstruction& instruction,
+                                              const wire::RobotState& latest) noexcept {
+  // The instruction runs after the current move: it starts at that move's destination.
+  const bool busy = latest.motion.spec.type == wire::MoveType::Joint || latest.motion.spec.type == wire::MoveType::Linear;
+  const JointArray start = busy ? latest.motion.q_dest_rad : latest.q_cmd_rad;
+  return check_move(instruction.move, start);
+}
+
+void PredictiveMonitor::write_report(nlohmann::json& j) const {
+  auto us = [](std::int64_t ns) { return static_cast<double>(ns) / 1000.0; };
+  const nlohmann::json q = {{"p50", us(query_ns_.percentile_ns(0.5))},
+                            {"p99", us(query_ns_.percentile_ns(0.99))},
+                            {"max", us(query_ns_.max_ns())},
+                            {"count", query_ns_.count()}};
+  const nlohmann::json mpc = std::isfinite(min_predicted_m_) ? nlohmann::json(1e3 * min_predicted_m_) : nlohmann::json(nullptr);
+  j["query_us"] = q;
+  j["warnings"] = decider_.warnings();
+  j["estops"] = decider_.estops();
+  j["min_predicted_clearance_mm"] = mpc;
+  j["monitor"] = {{"name", name()},
+                  {"samples", samples_},
+                  {"query_us", q},
+                  {"warnings", decider_.warnings()},
+                  {"speed_requests", decider_.speed_requests()},
+                  {"estops", decider_.estops()},
+                  {"query_failures", decider_.query_failures()},
+                  {"min_predicted_clearance_mm", mpc},
+                  {"motion_checks", motion_checks_},
+                  {"motion_refused", motion_refused_},
+                  {"pairs", oracle_.pair_count()}};
+}
+
+Result<PredictiveSetup, Error<MonitorError>> make_predictive(const std::filesystem::path& cell_dir,
+                                                             const std::filesystem::path& params_file) {
+  PredictiveSetup s;
+  auto cell = cell::load_cell(cell_dir);
+  if (!cell) return Error<MonitorError>{MonitorError::LoadFailed, cell.error().message};
+  s.cell = std::make_unique<cell::CellModel>(std::move(cell.value()));
+  auto params = load_watchdog_params(params_file, *s.cell);
+  if (!params) return Error<MonitorError>{MonitorError::LoadFailed, params.error().message};
+  auto scene = geometry::Scene::from_cell(*s.cell);
+  if (!scene) return Error<MonitorError>{MonitorError::LoadFailed, scene.error().message};
+  s.scene = std::make_unique<geometry::Scene>(std::move(scene.value()));
+  s.scene->set_all_thresholds(params->default_d_low_m, params->default_d_high_m);
+  for (const auto& t : params->pairs) {
+    auto st = s.scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
+    if (!st) {
+      return Error<MonitorError>{MonitorError::LoadFailed, params_file.string() + ": watchdog.pairs " + t.link_a +
+                                                               "/" + t.link_b + ": " + st.error().message};
+    }
+  }
+  s.oracle = std::make_unique<SceneOracle>(*s.scene);
+  s.monitor = std::make_unique<PredictiveMonitor>(*s.cell, *params, *s.oracle);
+  return s;
+}
+
+}  // namespace vigil::watchdog

@@ -1,0 +1,323 @@
+// Closed loop firmware <-> PredictiveMonitor in virtual time (no DDS): a program or a jog that
+// drives into the table makes contact without the watchdog and none with it; a collision-free
+// program is never slowed or stopped; the AUTO prediction equals the firmware's future.
+#include <gtest/gtest.h>
+
+#include "closed_loop.hpp"
+#include "test_oracles.hpp"
+
+namespace vigil::watchdog {
+namespace {
+
+using testing::ClosedLoop;
+using testing::LoopResult;
+
+struct World {
+  cell::CellModel cell;
+  WatchdogParams params;
+  std::unique_ptr<geometry::Scene> scene, truth;
+  std::unique_ptr<SceneOracle> oracle;
+
+  World() {
+    auto c = cell::load_cell(cell::reference_cell_dir());
+    if (!c) ADD_FAILURE() << c.error().message;
+    cell = std::move(c.value());
+    auto p = load_watchdog_params_text(testing::kLoopParams, "<loop params>", cell);
+    if (!p) ADD_FAILURE() << p.error().message;
+    params = p.value();
+    scene = std::make_unique<geometry::Scene>(std::move(geometry::Scene::from_cell(cell).value()));
+    truth = std::make_unique<geometry::Scene>(std::move(geometry::Scene::from_cell(cell).value()));
+    scene->set_all_thresholds(params.default_d_low_m, params.default_d_high_m);
+    for (const auto& t : params.pairs) EXPECT_TRUE(scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m).ok());
+    oracle = std::make_unique<SceneOracle>(*scene);
+  }
+  std::unique_ptr<PredictiveMonitor> monitor() { return std::make_unique<PredictiveMonitor>(cell, params, *oracle); }
+  firmware::ControllerConfig config(bool noise = false) const { return testing::controller_config(cell, params.controller, noise); }
+};
+
+World& world() {
+  static World w;
+  return w;
+}
+
+firmware::MoveSpec cart(firmware::MoveType type, Scalar x, Scalar y, Scalar z, Scalar speed_pct, std::uint32_t id) {
+  firmware::MoveSpec m;
+  m.type = type;
+  m.cartesian_target = true;
+  m.p_target_m = {x, y, z};
+  m.quat_target_wxyz = {0.0, 0.0, 1.0, 0.0};  // tool pointing down (pi about y), as at home
+  m.speed_pct = speed_pct;
+  m.id = id;
+  return m;
+}
+
+firmware::PendantInput auto_mode(std::size_t) { return firmware::PendantInput{}; }
+
+LoopResult run_program(const std::vector<firmware::MoveSpec>& prog, bool watch, std::int64_t delay_ns,
+                       std::size_t cycles = 2500) {
+  World& w = world();
+  auto mon = w.monitor();
+  ClosedLoop loop(w.cell, *w.truth, watch ? mon.get() : nullptr, w.config(), delay_ns);
+  EXPECT_TRUE(loop.controller().load_program(prog.data(), prog.size()));
+  return loop.run(cycles, auto_mode);
+}
+
+std::vector<firmware::MoveSpec> into_table(Scalar speed_pct) {
+  // Above the part, then a straight line down through part and table (wrong part height).
+  return {cart(firmware::MoveType::Joint, 0.42, 0.0, 0.45, 50, 1),
+          cart(firmware::MoveType::Linear, 0.42, 0.0, 0.05, speed_pct, 2)};
+}
+
+std::vector<firmware::MoveSpec> collision_free() {
+  return {cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 1), cart(firmware::MoveType::Linear, 0.35, 0.15, 0.50, 100, 2),
+          cart(firmware::MoveType::Linear, 0.45, 0.15, 0.45, 100, 3), cart(firmware::MoveType::Linear, 0.45, -0.15, 0.45, 100, 4),
+          cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 5)};
+}
+
+TEST(ClosedLoop, ProgramIntoTheTableContactsWithoutTheWatchdog) {
+  const LoopResult r = run_program(into_table(100), false, 0);
+  EXPECT_GT(r.contacts, 0u) << "min " << r.min_true_clearance_m << " " << r.min_pair;
+}
+
+class AutoIntoTable : public ::testing::TestWithParam<std::tuple<Scalar, int>> {};
+
+TEST_P(AutoIntoTable, NoContactWithTheWatchdog) {
+  const auto [speed, delay_ms] = GetParam();
+  const LoopResult r = run_program(into_table(speed), true, std::int64_t{delay_ms} * 1'000'000);
+  EXPECT_EQ(r.contacts, 0u) << "min " << r.min_true_clearance_m << " " << r.min_pair;
+  EXPECT_GE(r.min_true_clearance_m, 0.0);
+  EXPECT_LT(r.instructions_done, 2u);  // the colliding line never completed
+  EXPECT_TRUE(r.estops > 0 || r.min_monitor_speed_pct < 1.0);
+  std::printf("speed %.0f %% delay %d ms: min true clearance %.1f mm (%s), estops %zu, speed requests %zu, min monitor %.1f %%\n",
+              speed, delay_ms, 1e3 * r.min_true_clearance_m, r.min_pair.c_str(), r.estops, r.speed_requests,
+              r.min_monitor_speed_pct);
+}
+
+INSTANTIATE_TEST_SUITE_P(SpeedsAndDelays, AutoIntoTable,
+                         ::testing::Combine(::testing::Values(20.0, 60.0, 100.0), ::testing::Values(0, 50)));
+
+// 100 ms each way (200 ms round trip) without the controller's heartbeat slow-down: still no
+// contact at 20 % and 60 %. (At 100 % the robot covers the distance before an e-stop can arrive
+// once the colliding line starts: the next queued move is not on the wire, so the watchdog sees
+// it only when it begins; there the controller's heartbeat supervision must act.)
+INSTANTIATE_TEST_SUITE_P(LongDelay, AutoIntoTable,
+                         ::testing::Combine(::testing::Values(20.0, 60.0), ::testing::Values(100)));
+
+TEST(ClosedLoop, CollisionFreeProgramRunsAtFullSpeed) {
+  const LoopResult bare = run_program(collision_free(), false, 0);
+  ASSERT_EQ(bare.contacts, 0u);
+  const LoopResult r = run_program(collision_free(), true, 50'000'000);
+  EXPECT_EQ(r.contacts, 0u);
+  EXPECT_EQ(r.estops, 0u);
+  EXPECT_EQ(r.speed_requests, 0u);
+  EXPECT_DOUBLE_EQ(r.min_monitor_speed_pct, 100.0);
+  EXPECT_EQ(r.instructions_done, 5u);
+  EXPECT_EQ(r.cycles, bare.cycles);  // same duration: never slowed
+}
+
+LoopResult run_jog(firmware::JogMode mode, std::uint8_t axis, std::int8_t dir, Scalar pct, bool watch,
+                   std::int64_t delay_ns, const JointArray& q0) {
+  World& w = world();
+  auto mon = w.monitor();
+  auto cfg = w.config(true);
+  cfg.initial_q_rad = q0;
+  ClosedLoop loop(w.cell, *w.truth, watch ? mon.get() : nullptr, cfg, delay_ns);
+  return loop.run(
+      600,
+      [&](std::size_t k) {
+        firmware::PendantInput p;
+        p.mode_switch = firmware::Mode::Manual;
+        if (k > 5) {
+          p.jog_mode = mode;
+          p.jog_axis = axis;
+          p.jog_direction = dir;
+          p.jog_speed_pct = pct;
+        }
+        return p;
+      },
+      false);
+}
+
+JointArray above_table(Scalar z = 0.40) {
+  World& w = world();
+  Iso3 T = Iso3::Identity();
+  T.linear() = Quat(0.0, 0.0, 1.0, 0.0).toRotationMatrix();
+  T.translation() = Vec3(0.42, 0.0, z);
+  ArmJoints qa{};
+  EXPECT_TRUE(w.cell.arm.solve_nearest(T, motion::arm_part(w.cell.home), qa));
+  JointArray q = w.cell.home;
+  for (std::size_t j = 0; j < 6; ++j) q[j] = qa[j];
+  return q;
+}
+
+TEST(ClosedLoop, WorldJogDownIntoThePart) {
+  const JointArray q0 = above_table();
+  const LoopResult bare = run_jog(firmware::JogMode::World, 2, -1, 100, false, 0, q0);
+  EXPECT_GT(bare.contacts, 0u);
+  for (int delay_ms : {0, 50, 100}) {
+    const LoopResult r = run_jog(firmware::JogMode::World, 2, -1, 100, true, delay_ms * 1'000'000, q0);
+    EXPECT_EQ(r.contacts, 0u) << delay_ms << " ms: min " << r.min_true_clearance_m << " " << r.min_pair;
+    EXPECT_GT(r.estops, 0u);
+    EXPECT_GT(r.warnings_samples, 0u);
+    EXPECT_EQ(r.speed_requests, 0u);  // MANUAL: never a speed change
+  }
+}
+
+TEST(ClosedLoop, JointJogIntoThePart) {
+  const JointArray q0 = above_table();
+  const LoopResult bare = run_jog(firmware::JogMode::Joint, 1, +1, 100, false, 0, q0);
+  if (bare.contacts == 0u) GTEST_SKIP() << "J2 jog does not reach the part from this pose";
+  for (int delay_ms : {0, 100}) {
+    const LoopResult r = run_jog(firmware::JogMode::Joint, 1, +1, 100, true, delay_ms * 1'000'000, q0);
+    EXPECT_EQ(r.contacts, 0u) << delay_ms << " ms: min " << r.min_true_clearance_m << " " << r.min_pair;
+  }
+}
+
+TEST(ClosedLoop, JogAwayFromThePartIsSilent) {
+  // Start 30-40 mm above the part (inside its d_high of 50 mm) and jog straight up: no
+  // warning about the part or the table, no stop. (The wrist folding towards the forearm on
+  // the way up is a genuine approach of another pair and may beep.)
+  World& w = world();
+  geometry::ClearanceRequest req;
+  req.per_pair = true;
+  geometry::ClearanceResult res;
+  JointArray q0{};
+  Scalar part = 1e9;
+  for (Scalar z = 0.45; z > 0.2 && !(part < 0.040); z -= 0.002) {
+    q0 = above_table(z);
+    w.truth->clearance(q0, req, res);
+    part = 1e9;
+    for (std::size_t p = 0; p < w.truth->pair_count(); ++p)
+      if (const std::string n = w.truth->pair_name(static_cast<int>(p));
+          n.find("part/") != std::string::npos && n.find("probe/") != std::string::npos)
+        part = std::min(part, res.pairs[p].distance);
+  }
+  ASSERT_LT(part, 0.050);
+  ASSERT_GT(part, 0.020);
+  const LoopResult r = run_jog(firmware::JogMode::World, 2, +1, 50, true, 0, q0);
+  EXPECT_EQ(r.estops, 0u);
+  for (const auto& name : r.warned_pairs) {
+    EXPECT_EQ(name.find("part"), std::string::npos) << name;
+    EXPECT_EQ(name.find("table"), std::string::npos) << name;
+  }
+}
+
+TEST(AutoPrediction, EqualsTheFirmwaresFuture) {
+  World& w = world();
+  auto cfg = w.config();
+  firmware::Controller ctl(cfg);
+  const auto prog = into_table(60);
+  ASSERT_TRUE(ctl.load_program(prog.data(), prog.size()));
+  firmware::StepInput in;
+  firmware::StepOutput out;
+  std::vector<firmware::StepOutput> outs;
+  JointArray q = cfg.initial_q_rad;
+  for (int k = 0; k < 400; ++k) {
+    in = firmware::StepInput{};
+    in.time_ns = std::int64_t{k} * 16'000'000;
+    in.plant.q_rad = q;
+    ctl.step(in, out);
+    q = out.q_cmd_rad;
+    outs.push_back(out);
+  }
+  AutoPredictor pred(w.cell.arm, w.params.controller);
+  int checked = 0, linear = 0;
+  for (int k = 5; k < 380; k += 7) {
+    const wire::RobotState st = testing::to_wire(outs[static_cast<std::size_t>(k)], 1);
+    motion::MoveState ms;
+    motion::SpeedState sp;
+    if (!pred.reconstruct(st, ms, sp)) continue;
+    if (ms.kind == motion::MoveKind::Linear) ++linear;
+    std::array<motion::PredictedSample, 40> fut{};
+    const std::size_t n = motion::predict(ms, sp, w.cell.arm, 0.016, fut.data(), fut.size());
+    for (std::size_t i = 0; i < n && k + 1 + static_cast<int>(i) < 400; ++i) {
+      const auto& later = outs[static_cast<std::size_t>(k) + 1 + i];
+      if (later.motion.spec.id != st.motion.spec.id) break;  // the next move started
+      for (std::size_t j = 0; j < 7; ++j) ASSERT_NEAR(fut[i].q_rad[j], later.q_cmd_rad[j], 1e-9) << k << " +" << i;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 150);
+  EXPECT_GT(linear, 3);
+}
+
+TEST(PreMotionCheck, RefusesTheCollidingLineWithPairAndClearance) {
+  World& w = world();
+  auto mon = w.monitor();
+  const JointArray q0 = above_table();
+  wire::Move down;
+  down.type = wire::MoveType::Linear;
+  down.cartesian_target = true;
+  down.p_target_m = {0.42, 0.0, 0.05};
+  down.quat_target_wxyz = {0.0, 0.0, 1.0, 0.0};
+  down.id = 7;
+  const MotionVerdict v = mon->check_move(down, q0);
+  EXPECT_FALSE(v.allowed);
+  EXPECT_NE(std::string(v.reason).find("probe"), std::string::npos) << v.reason;
+  EXPECT_NE(std::string(v.reason).find("d_low"), std::string::npos) << v.reason;
+  wire::Move side = down;
+  side.p_target_m = {0.35, 0.15, 0.45};
+  const MotionVerdict ok = mon->check_move(side, q0);
+  EXPECT_TRUE(ok.allowed) << ok.reason;
+}
+
+}  // namespace
+}  // namespace vigil::watchdog
+
+namespace vigil::watchdog {
+namespace {
+
+TEST(WatchdogParams, ReferenceFileBuildsTheMonitor) {
+  const auto dir = cell::reference_cell_dir();
+  auto setup = make_predictive(dir, dir / "params.yaml");
+  ASSERT_TRUE(setup.ok()) << setup.error().message;
+  EXPECT_GT(setup->oracle->pair_count(), 50u);
+  bool probe_table = false;
+  for (std::size_t p = 0; p < setup->oracle->pair_count(); ++p) {
+    const std::string n = setup->oracle->pair_name(p);
+    if (n.find("probe/") != std::string::npos && n.find("table_top/") != std::string::npos) {
+      probe_table = true;
+      EXPECT_DOUBLE_EQ(setup->oracle->d_low(p), 0.020);
+      EXPECT_DOUBLE_EQ(setup->oracle->d_high(p), 0.050);
+    }
+  }
+  EXPECT_TRUE(probe_table);
+}
+
+TEST(WatchdogParams, ErrorsNameTheKeyAndLine) {
+  const cell::CellModel& c = world().cell;
+  auto unknown = load_watchdog_params_text("watchdog:\n  d_low_mm: 5\n  gama_c: 2\n", "t.yaml", c);
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.error().message.find("gama_c"), std::string::npos) << unknown.error().message;
+  EXPECT_NE(unknown.error().message.find("t.yaml:3"), std::string::npos) << unknown.error().message;
+  auto link = load_watchdog_params_text("watchdog:\n  pairs:\n    - {a: probe, b: tabel, d_low_mm: 1, d_high_mm: 2}\n", "t.yaml", c);
+  ASSERT_FALSE(link.ok());
+  EXPECT_NE(link.error().message.find("tabel"), std::string::npos) << link.error().message;
+  auto order = load_watchdog_params_text("watchdog:\n  d_low_mm: 30\n  d_high_mm: 20\n", "t.yaml", c);
+  ASSERT_FALSE(order.ok());
+  auto range = load_watchdog_params_text("watchdog:\n  swept:\n    max_depth: 99\n", "t.yaml", c);
+  ASSERT_FALSE(range.ok());
+  // Other executables' keys in controller: are not this parser's business.
+  auto other = load_watchdog_params_text("controller:\n  servo_bandwidth_hz: 0\n  cycle_ms: 16\n", "t.yaml", c);
+  EXPECT_TRUE(other.ok()) << (other.ok() ? "" : other.error().message);
+}
+
+TEST(PredictiveMonitor, FailedGeometryQueryStopsTheRobot) {
+  World& w = world();
+  testing::WallOracle broken;  // any oracle: make it fail
+  broken.fail = true;
+  PredictiveMonitor mon(w.cell, w.params, broken);
+  firmware::ControllerConfig cfg = w.config();
+  firmware::Controller ctl(cfg);
+  firmware::StepInput in;
+  firmware::StepOutput out;
+  in.plant.q_rad = cfg.initial_q_rad;
+  ctl.step(in, out);
+  link::LinkStats stats;
+  const Actions a = mon.on_state(testing::to_wire(out, 1), stats, 0);
+  EXPECT_TRUE(a.estop);
+  EXPECT_EQ(mon.decider().query_failures(), 1u);
+}
+
+}  // namespace
+}  // namespace vigil::watchdog
