@@ -26,3 +26,8 @@ if(TARGET vigil-controller)
   vigil_add_bench(NAME bench_jitter SOURCES bench_jitter.cpp LIBS nlohmann_json::nlohmann_json)
   add_dependencies(bench_jitter vigil-controller)
 endif()
+
+# Controller core step cost (ns per cycle, p50/p99): busy AUTO straight lines and jogging.
+if(TARGET vigil::firmware)
+  vigil_add_bench(NAME bench_firmware SOURCES bench_firmware.cpp LIBS vigil::firmware)
+endif()
