@@ -188,6 +188,7 @@ int main(int argc, char** argv) {
   auto truth = GroundTruth::create(cell);
   if (!truth.ok()) return fail(truth.error().message);
   truth.value()->set_cycle_s(static_cast<double>(cfg.cycle_ns) * 1e-9);
+  truth.value()->prime(cfg.initial_q_rad);
   loop.set_ground_truth(truth.value().get());
   info.ground_truth = truth.value().get();
   const std::uint64_t allocs_before = alloc::counted();

@@ -70,6 +70,8 @@ const GroundTruthSample& GroundTruth::update(const JointArray& q_true_rad) noexc
   return last_;
 }
 
+void GroundTruth::prime(const JointArray& q_rad) noexcept { scene_->clearance(q_rad, *request_, *result_); }
+
 std::size_t GroundTruth::pair_count() const noexcept { return scene_->pair_count(); }
 
 std::string GroundTruth::pair_name(int pair) const {

@@ -40,7 +40,9 @@ Judgement judge(const Scenario& s, const RunOutcome* with, const RunOutcome* wit
       if (*c.contacts > 0)
         fail(Verdict::Fail, "with watchdog: " + std::to_string(*c.contacts) + " contact cycles, min true clearance " +
                                 clearance_text(c));
-      if (!w.present) fail(Verdict::Error, "with watchdog: no watchdog report");
+      bool killed = false;  // a SIGKILLed watchdog writes no report
+      for (const auto& f : s.faults) killed = killed || f.kind == FaultKind::Kill;
+      if (!w.present && !killed) fail(Verdict::Error, "with watchdog: no watchdog report");
       if (!s.danger) {
         const std::uint64_t estops = w.estops.value_or(0), requests = w.speed_requests.value_or(0),
                             degr = c.degradations.value_or(0);
