@@ -82,12 +82,17 @@ class CaptureOutput : public console_bridge::OutputHandler {
       if (!text_.empty()) text_ += "; ";
       text_ += text;
     }
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors_ = true;
   }
   [[nodiscard]] const std::string& text() const { return text_; }
+  /// urdfdom logs an error and drops the element (e.g. a collision with a bad size) but may
+  /// still return a model: any error means the model is not what the file says.
+  [[nodiscard]] bool errors() const { return errors_; }
 
  private:
   console_bridge::OutputHandler* previous_;
   std::string text_;
+  bool errors_ = false;
 };
 
 // Line numbers of URDF elements by name, from the tinyxml2 pre-parse.
@@ -106,7 +111,11 @@ Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const st
   UrdfLines lines;
   for (const auto* l = robot->FirstChildElement("link"); l != nullptr; l = l->NextSiblingElement("link")) {
     const char* name = l->Attribute("name");
-    if (name == nullptr) continue;
+    if (name == nullptr) return fail(CellError::UrdfParse, where(file, l->GetLineNum()) + ": <link> without a name");
+    if (lines.link.count(name) != 0) {
+      return fail(CellError::UrdfParse, where(file, l->GetLineNum()) + ": duplicate link '" + name + "' (first on line " +
+                                            std::to_string(lines.link[name]) + ")");
+    }
     lines.link[name] = l->GetLineNum();
     for (const auto* c = l->FirstChildElement("collision"); c != nullptr; c = c->NextSiblingElement("collision")) {
       const auto* g = c->FirstChildElement("geometry");
@@ -116,11 +125,36 @@ Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const st
       }
     }
   }
+  // Tree structure checked here (with lines) so urdfdom's own failure paths, which leak, are
+  // never taken: unique names, known parent/child links, one parent per link, one root, no cycle.
+  std::map<std::string, std::string> parent_of;  // child link -> parent link
+  std::map<std::string, std::string> joint_of;   // child link -> joint name
   for (const auto* j = robot->FirstChildElement("joint"); j != nullptr; j = j->NextSiblingElement("joint")) {
     const char* name = j->Attribute("name");
     const char* type = j->Attribute("type");
     const std::string jn = name != nullptr ? name : "";
+    const std::string at = where(file, j->GetLineNum());
+    if (jn.empty()) return fail(CellError::UrdfParse, at + ": <joint> without a name");
+    if (lines.joint.count(jn) != 0) return fail(CellError::UrdfParse, at + ": duplicate joint '" + jn + "'");
     lines.joint[jn] = j->GetLineNum();
+    const auto* pe = j->FirstChildElement("parent");
+    const auto* ce = j->FirstChildElement("child");
+    const char* pl = pe != nullptr ? pe->Attribute("link") : nullptr;
+    const char* cl = ce != nullptr ? ce->Attribute("link") : nullptr;
+    if (pl == nullptr || cl == nullptr) {
+      return fail(CellError::UrdfParse, at + ": joint '" + jn + "' needs <parent link=...> and <child link=...>");
+    }
+    for (const char* ln : {pl, cl}) {
+      if (lines.link.count(ln) == 0) {
+        return fail(CellError::UrdfParse, at + ": joint '" + jn + "' names unknown link '" + ln + "'");
+      }
+    }
+    if (parent_of.count(cl) != 0) {
+      return fail(CellError::UrdfParse, at + ": link '" + std::string(cl) + "' has two parent joints ('" +
+                                            joint_of[cl] + "' and '" + jn + "')");
+    }
+    parent_of[cl] = pl;
+    joint_of[cl] = jn;
     const std::string t = type != nullptr ? type : "";
     if (t == "planar" || t == "floating") {
       return fail(CellError::UrdfStructure, where(file, j->GetLineNum()) + ": joint '" + jn + "' has type '" + t +
@@ -128,6 +162,28 @@ Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const st
     }
     if (t != "fixed" && t != "revolute" && t != "continuous" && t != "prismatic") {
       return fail(CellError::UrdfParse, where(file, j->GetLineNum()) + ": joint '" + jn + "' has unknown type '" + t + "'");
+    }
+  }
+  std::vector<std::string> roots;
+  for (const auto& [ln, line] : lines.link) {
+    if (parent_of.count(ln) == 0) roots.push_back(ln);
+  }
+  if (roots.size() != 1) {
+    std::string list;
+    for (const auto& r : roots) list += (list.empty() ? "" : ", ") + r;
+    return fail(CellError::UrdfParse, file.string() + ": the link tree needs exactly one root link, found " +
+                                          std::to_string(roots.size()) + (list.empty() ? "" : ": " + list));
+  }
+  for (const auto& [ln, line] : lines.link) {  // every link must reach the root (no cycle)
+    std::string at = ln;
+    std::size_t steps = 0;
+    while (parent_of.count(at) != 0 && steps <= lines.link.size()) {
+      at = parent_of[at];
+      ++steps;
+    }
+    if (at != roots[0]) {
+      return fail(CellError::UrdfParse,
+                  where(file, line) + ": link '" + ln + "' is in a cycle of joints, not below the root");
     }
   }
   return lines;
@@ -272,10 +328,25 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
   urdf::ModelInterfaceSharedPtr model;
   {
     CaptureOutput capture;
-    model = urdf::parseURDF(xml);
+    std::string thrown;
+    try {
+      model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {  // urdfdom may throw on malformed numbers
+      thrown = e.what();
+    } catch (...) {
+      thrown = "unknown exception";
+    }
     if (!model) {
+      if (!thrown.empty()) {
+        return fail(CellError::UrdfParse, urdf_file.string() + ": urdfdom rejected the model: " + thrown +
+                                              (capture.text().empty() ? "" : "; " + capture.text()));
+      }
       return fail(CellError::UrdfParse, urdf_file.string() + ": urdfdom rejected the model: " +
                                             (capture.text().empty() ? "(no message)" : capture.text()));
+    }
+    if (capture.errors()) {
+      return fail(CellError::UrdfParse, urdf_file.string() + ": urdfdom dropped elements it could not parse: " +
+                                            capture.text());
     }
   }
 
@@ -387,8 +458,12 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
           return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
                                                     "' has an unsupported type");
       }
+      if (!tj.T_parent_joint.matrix().allFinite()) {
+        return fail(CellError::UrdfStructure,
+                    where(urdf_file, joint_line(j->name)) + ": joint '" + j->name + "' has a non-finite origin");
+      }
       if (tj.type != kinematics::JointType::Fixed) {
-        if (!(axis.norm() > 1e-9)) {
+        if (!(axis.norm() > 1e-9) || !axis.allFinite()) {
           return fail(CellError::UrdfStructure,
                       where(urdf_file, joint_line(j->name)) + ": joint '" + j->name + "' has a zero axis");
         }
@@ -401,13 +476,13 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
         } else if (j->limits) {
           tj.lower = j->limits->lower;
           tj.upper = j->limits->upper;
-          if (!(tj.lower <= tj.upper)) {
+          if (!(tj.lower <= tj.upper) || !std::isfinite(tj.lower) || !std::isfinite(tj.upper)) {
             return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
-                                                      "' has lower limit above upper limit");
+                                                      "' needs finite limits with lower <= upper");
           }
         }
         tj.velocity_limit = j->limits ? j->limits->velocity : 0.0;
-        if (!(tj.velocity_limit > 0.0)) {
+        if (!(tj.velocity_limit > 0.0) || !std::isfinite(tj.velocity_limit)) {
           return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
                                                     "' needs <limit velocity=\"...\"> above 0 (rad/s or m/s)");
         }
@@ -467,6 +542,21 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
         default:
           return fail(CellError::UrdfStructure,
                       where(urdf_file, link_line(l->name)) + ": link '" + l->name + "' has an unsupported geometry");
+      }
+      const bool dims_ok = [&] {
+        switch (s.kind) {
+          case ShapeKind::Sphere: return std::isfinite(s.radius) && s.radius > 0.0;
+          case ShapeKind::Box: return s.size.allFinite() && s.size.minCoeff() > 0.0;
+          case ShapeKind::Cylinder:
+            return std::isfinite(s.radius) && s.radius > 0.0 && std::isfinite(s.length) && s.length > 0.0;
+          case ShapeKind::Mesh: return s.mesh_scale.allFinite() && s.mesh_scale.cwiseAbs().minCoeff() > 0.0;
+          default: return false;
+        }
+      }();
+      if (!dims_ok || !s.T_link_shape.matrix().allFinite()) {
+        return fail(CellError::UrdfStructure, where(urdf_file, link_line(l->name)) + ": link '" + l->name +
+                                                  "' collision '" + s.name +
+                                                  "' has a non-positive or non-finite size or origin");
       }
       cell.links[i].collision.push_back(std::move(s));
     }

@@ -470,6 +470,59 @@ TEST(CellFixtures, BadSrdf) {
   EXPECT_NE(e.message.find("joint9"), std::string::npos) << e.message;
 }
 
+// Corrupted variants of a good URDF: always a clean error (or a clean load), never a crash.
+TEST(CellFixtures, CorruptedUrdfNeverCrashes) {
+  std::ifstream in(kData / "good_arm.urdf");
+  const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("vigil_corrupt_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(tmp);
+  std::vector<std::pair<std::string, std::string>> edits = {
+      {"xyz=\"0.075 0 0.335\"", "xyz=\"abc 0 0.335\""},
+      {"xyz=\"0.075 0 0.335\"", "xyz=\"0.075 0\""},
+      {"radius=\"0.1\"", "radius=\"-1\""},
+      {"radius=\"0.1\"", "radius=\"1e999\""},
+      {"<box size=\"0.3 0.1 0.1\"/>", "<box size=\"0.3 0.1\"/>"},
+      {"<link name=\"link3\"/>", "<link name=\"link2\"/>"},
+      {"<child link=\"link4\"/>", "<child link=\"link2\"/>"},
+      {"lower=\"-2.9\"", "lower=\"nan\""},
+      {"velocity=\"5\"", "velocity=\"-5\""},
+      {"<axis xyz=\"0 0 1\"/><limit lower=\"-2.9\"", "<axis xyz=\"0 0 0\"/><limit lower=\"-2.9\""},
+      {"rpy=\"-1.5707963267948966 0 0\"", "rpy=\"x y z\""},
+      {"<robot name=\"fixture\">", "<robot>"},
+      {"<parent link=\"link3\"/>", "<parent link=\"link5\"/>"},  // cycle link4 -> link5 -> link4
+  };
+  std::mt19937 rng(17);
+  for (int n = 0; n < 40; ++n) {  // truncations at seeded positions
+    edits.emplace_back("", good.substr(0, std::uniform_int_distribution<std::size_t>(0, good.size() - 10)(rng)));
+  }
+  int errors = 0;
+  for (std::size_t i = 0; i < edits.size(); ++i) {
+    std::string text = good;
+    if (edits[i].first.empty()) {
+      text = edits[i].second;
+    } else {
+      const auto at = text.find(edits[i].first);
+      ASSERT_NE(at, std::string::npos) << edits[i].first;
+      text.replace(at, edits[i].first.size(), edits[i].second);
+    }
+    const auto file = tmp / ("variant_" + std::to_string(i) + ".urdf");
+    std::ofstream(file) << text;
+    auto r = load_cell(file, {});
+    if (!r.ok()) {
+      ++errors;
+      EXPECT_FALSE(r.error().message.empty());
+      EXPECT_NE(r.error().message.find(file.filename().string()), std::string::npos) << r.error().message;
+    } else {
+      // Whatever loads must still be a consistent model (FK finite everywhere).
+      kinematics::LinkPoses P;
+      r.value().tree.forward(JointArray{}, P);
+      for (std::size_t l = 0; l < r.value().tree.link_count; ++l) EXPECT_TRUE(P[l].matrix().allFinite());
+    }
+  }
+  EXPECT_EQ(errors, static_cast<int>(edits.size()));  // every variant is invalid
+  std::filesystem::remove_all(tmp);
+}
+
 TEST(CellErrorNames, AllNamed) {
   EXPECT_STREQ(to_string(CellError::FileNotFound), "FileNotFound");
   EXPECT_STREQ(to_string(CellError::UrdfParse), "UrdfParse");
