@@ -146,9 +146,10 @@ inline Scalar percentile(std::vector<Scalar> v, Scalar q) {
 }
 
 /// Predicted tool pose after h seconds from an estimate.
-inline Iso3 predict_tool(const kinematics::ArmKinematics& arm, const JogEstimate& e, Scalar h) {
+inline Iso3 predict_tool(const kinematics::ArmKinematics& arm, const JogEstimate& e, Scalar h,
+                         const JogLimits& lim) {
   const Scalar ds = e.model == JogModel::Joint || e.model == JogModel::Cartesian
-                        ? jog_travel(e.speed_m_s, e.accel_m_s2, jog_speed_cap(e, jog_limits(arm)), h)
+                        ? jog_travel(e.speed_m_s, e.accel_m_s2, jog_speed_cap(e, lim), h)
                         : 0.0;
   if (e.model == JogModel::Cartesian) return jog_tool_at(e, ds);
   const JointArray q = jog_joints_at(e, ds);
@@ -158,7 +159,8 @@ inline Iso3 predict_tool(const kinematics::ArmKinematics& arm, const JogEstimate
 /// Runs the identifier over a trace: from the first full window on, every sample whose true
 /// motion has started is a decision; the horizon error compares with the truth h later.
 inline void evaluate(const kinematics::ArmKinematics& arm, const Trace& tr, const JogFitConfig& cfg,
-                     Scalar horizon_s, EvalRow& row) {
+                     Scalar horizon_s, EvalRow& row, const JogLimits* limits = nullptr) {
+  const JogLimits lim = limits ? *limits : jog_limits(arm);
   JogIdentifier id(cfg);
   const auto steps_ahead = static_cast<std::size_t>(std::lround(horizon_s / 0.032));
   for (std::size_t k = 0; k < tr.measured.size(); ++k) {
@@ -171,7 +173,7 @@ inline void evaluate(const kinematics::ArmKinematics& arm, const Trace& tr, cons
     const bool want_cart = cartesian(tr.mode);
     if ((want_cart && e.model == JogModel::Cartesian) || (!want_cart && e.model == JogModel::Joint)) ++row.correct;
     if (k + steps_ahead < tr.measured.size()) {
-      const Iso3 T = predict_tool(arm, e, static_cast<Scalar>(steps_ahead) * 0.032);
+      const Iso3 T = predict_tool(arm, e, static_cast<Scalar>(steps_ahead) * 0.032, lim);
       row.err_mm.push_back((T.translation() - tr.truth_p[k + steps_ahead]).norm() * 1e3);
       row.err_deg.push_back(rad2deg(Quat(T.rotation()).angularDistance(tr.truth_R[k + steps_ahead])));
     }

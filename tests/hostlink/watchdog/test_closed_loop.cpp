@@ -53,13 +53,23 @@ firmware::MoveSpec cart(firmware::MoveType type, Scalar x, Scalar y, Scalar z, S
 
 firmware::PendantInput auto_mode(std::size_t) { return firmware::PendantInput{}; }
 
+// Wall-clock cost per state sample (printed, never asserted: tests assert behaviour).
+void print_query_time(const PredictiveMonitor& m, const char* what) {
+  const LatencyHistogram& h = m.query_time();
+  std::printf("query_us %s: p50 %.0f p99 %.0f max %.0f (n %llu, last sample %zu queries)\n", what,
+              static_cast<double>(h.percentile_ns(0.5)) / 1e3, static_cast<double>(h.percentile_ns(0.99)) / 1e3,
+              static_cast<double>(h.max_ns()) / 1e3, static_cast<unsigned long long>(h.count()), m.last().queries);
+}
+
 LoopResult run_program(const std::vector<firmware::MoveSpec>& prog, bool watch, std::int64_t delay_ns,
                        std::size_t cycles = 2500) {
   World& w = world();
   auto mon = w.monitor();
   ClosedLoop loop(w.cell, *w.truth, watch ? mon.get() : nullptr, w.config(), delay_ns);
   EXPECT_TRUE(loop.controller().load_program(prog.data(), prog.size()));
-  return loop.run(cycles, auto_mode);
+  LoopResult r = loop.run(cycles, auto_mode);
+  if (watch) print_query_time(*mon, "auto");
+  return r;
 }
 
 std::vector<firmware::MoveSpec> into_table(Scalar speed_pct) {
@@ -122,6 +132,13 @@ LoopResult run_jog(firmware::JogMode mode, std::uint8_t axis, std::int8_t dir, S
   auto cfg = w.config(true);
   cfg.initial_q_rad = q0;
   ClosedLoop loop(w.cell, *w.truth, watch ? mon.get() : nullptr, cfg, delay_ns);
+  struct Print {
+    const PredictiveMonitor& m;
+    bool on;
+    ~Print() {
+      if (on) print_query_time(m, "manual");
+    }
+  } print{*mon, watch};
   return loop.run(
       600,
       [&](std::size_t k) {
@@ -317,6 +334,53 @@ TEST(PredictiveMonitor, FailedGeometryQueryStopsTheRobot) {
   const Actions a = mon.on_state(testing::to_wire(out, 1), stats, 0);
   EXPECT_TRUE(a.estop);
   EXPECT_EQ(mon.decider().query_failures(), 1u);
+}
+
+}  // namespace
+}  // namespace vigil::watchdog
+
+#include "fw_traces.hpp"
+
+namespace vigil::watchdog {
+namespace {
+
+// Firmware-generated jogs (params.yaml noise 0.005 deg on): every jog mode and axis from one
+// pose. J6 is excluded from the model count: the reference probe's TCP lies on the J6 axis, so
+// a J6 jog is exactly a tool rotation about tool z (eq. 2 fits it as well as eq. 1; the tie
+// goes to eq. 2 and the prediction is the same) -- its horizon error is asserted instead.
+TEST(JogIdentifierFirmware, EveryJogModeFromTheController) {
+  World& w = world();
+  auto cfg = w.config(true);
+  Iso3 T = Iso3::Identity();
+  T.linear() = Quat(0.0, 0.0, 1.0, 0.0).toRotationMatrix();
+  T.translation() = Vec3(0.35, 0.20, 0.45);
+  ArmJoints qa{};
+  ASSERT_TRUE(w.cell.arm.solve_nearest(T, motion::arm_part(w.cell.home), qa));
+  JointArray q0 = w.cell.home;
+  for (std::size_t j = 0; j < 6; ++j) q0[j] = qa[j];
+  testing::EvalRow counted, j6;
+  std::uint64_t seed = 1;
+  using testing::TraceMode;
+  for (auto mode : {TraceMode::Joint, TraceMode::WorldTranslate, TraceMode::WorldRotate, TraceMode::ToolTranslate,
+                    TraceMode::ToolRotate}) {
+    const int axes = mode == TraceMode::Joint ? 7 : 3;
+    for (int axis = 0; axis < axes; ++axis) {
+      const int ax = mode == TraceMode::WorldRotate || mode == TraceMode::ToolRotate ? axis + 3 : axis;
+      const auto tr = testing::make_fw_trace(cfg, q0, mode, ax, axis % 2 ? -1 : 1, 60.0, 1.0, ++seed);
+      testing::EvalRow one;
+      testing::evaluate(w.cell.arm, tr, w.params.jog, 0.32, one, &w.params.controller.jog);
+      testing::EvalRow& into = (mode == TraceMode::Joint && axis == 5) ? j6 : counted;
+      into.decisions += one.decisions;
+      into.correct += one.correct;
+      into.err_mm.insert(into.err_mm.end(), one.err_mm.begin(), one.err_mm.end());
+    }
+  }
+  ASSERT_GT(counted.decisions, 300u);
+  EXPECT_GE(static_cast<double>(counted.correct) / static_cast<double>(counted.decisions), 0.98)
+      << counted.correct << "/" << counted.decisions;
+  EXPECT_LT(testing::percentile(counted.err_mm, 0.5), 1.0);
+  EXPECT_LT(testing::percentile(counted.err_mm, 0.95), 3.0);
+  EXPECT_LT(testing::percentile(j6.err_mm, 0.95), 0.5);
 }
 
 }  // namespace
