@@ -42,4 +42,11 @@ for b in "${bins[@]}"; do
   jsons+=("$BENCH_DIR/$name.json")
 done
 "$merge" "$OUT" "${jsons[@]}"
+# Link round trip (the two processes beside ddsperf, docs/link.md): adds rtt_us, ddsperf_rtt_us.
+link_sh="$(dirname "${BASH_SOURCE[0]}")/link_rtt.sh"
+if [[ -x "$link_sh" && -x "$BUILD/bin/vigil-watchdog" && -x "$BUILD/bin/vigil-controller" ]]; then
+  "$link_sh" "$BUILD" "$BENCH_DIR/link_rtt.json" "${VIGIL_BENCH_QUICK:+3}"
+  python3 -c 'import json,sys; o=json.load(open(sys.argv[1])); o.update(json.load(open(sys.argv[2]))); json.dump(o,open(sys.argv[1],"w"),indent=2)' \
+    "$OUT" "$BENCH_DIR/link_rtt.json"
+fi
 log "wrote $OUT"
