@@ -1,4 +1,5 @@
 // vigil-plan: scan path planning for the arm and rotary table (paper section IV).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -67,6 +68,8 @@ Map and planner:
 Outputs:
   --out DIR             folder for the pictures and the program (default: current folder)
   --program FILE        program file (default OUT/plan.prg)
+  --program-accel PCT   ACCEL of the scan moves (default: the table's acceleration at most
+                        the planner's --table-accel)
   --json FILE           JSON summary
   --quiet               no progress on stderr
   --help
@@ -80,6 +83,7 @@ struct Args {
   std::optional<fs::path> program, json;
   bool quiet = false;
   bool no_collision = false;
+  std::optional<double> program_accel_pct;
   std::vector<std::pair<std::string, std::vector<std::string>>> overrides;
 };
 
@@ -143,6 +147,12 @@ Args parse_args(int argc, char** argv) {
       a.quiet = true;
     } else if (opt == "--no-collision") {
       a.no_collision = true;
+    } else if (opt == "--program-accel") {
+      const std::string v = value();
+      a.program_accel_pct = number(opt, v);
+      if (!(*a.program_accel_pct > 0.0 && *a.program_accel_pct <= 100.0)) {
+        fail(1, "--program-accel must be in (0, 100] %");
+      }
     } else if (const int n = arity(opt); n >= 0) {
       std::vector<std::string> vals;
       for (int k = 0; k < n; ++k) vals.push_back(value());
@@ -221,7 +231,7 @@ PlannerConfig reference_defaults() {
   p.speed_m_s = 0.05;
   p.dt_s = 0.2;
   cfg.settings.theta_rows = 180;
-  cfg.settings.substeps = 4;
+  cfg.settings.substeps = 2;
   cfg.joint_gamma = {0.5, 0.5, 0.5, 0.5, 0.5, 0.2};
   // Paper's example: probe vs table 20/50 mm; arm-internal pairs that sit close by design
   // (upper arm/forearm at the elbow, forearm/flange and probe at the wrist) 2/10 mm.
@@ -271,13 +281,30 @@ int main(int argc, char** argv) {
       make_constraints(cfg, geo->arm(), args.no_collision ? nullptr : &distances);
 
   PlanSettings& s = cfg.settings;
+  const std::size_t ti = static_cast<std::size_t>(geo->table_q_index());
   s.table.continuous = false;
   s.table.theta_min_rad = geo->table_min_rad();
   s.table.theta_max_rad = geo->table_max_rad();
-  s.table.omega_max_rad_s = geo->table_speed_max_rad_s() > 0.0
-                                ? std::min(cfg.table_speed_max_rad_s, geo->table_speed_max_rad_s())
-                                : cfg.table_speed_max_rad_s;
-  s.table.alpha_max_rad_s2 = cfg.table_accel_max_rad_s2;
+  // Table limits: the planner's own when set, else the controller's, never above the URDF's.
+  {
+    Scalar omega = cfg.table_speed_max_rad_s;
+    Scalar alpha = cfg.table_accel_max_rad_s2;
+    if (!(omega > 0.0) && cfg.controller_speed_deg_s.size() > ti) {
+      omega = deg2rad(cfg.controller_speed_deg_s[ti]);
+    }
+    if (!(alpha > 0.0) && cfg.controller_accel_deg_s2.size() > ti) {
+      alpha = deg2rad(cfg.controller_accel_deg_s2[ti]);
+    }
+    if (geo->table_speed_max_rad_s() > 0.0) {
+      omega = omega > 0.0 ? std::min(omega, geo->table_speed_max_rad_s()) : geo->table_speed_max_rad_s();
+    }
+    if (!(omega > 0.0) || !(alpha > 0.0)) {
+      fail(1, "no table speed/acceleration limit: set planner.table_speed_max_deg_s and "
+              "table_accel_max_deg_s2, or controller.joint_*_max in " + params_file.string());
+    }
+    s.table.omega_max_rad_s = omega;
+    s.table.alpha_max_rad_s2 = alpha;
+  }
 
   std::size_t last_pct = 101;
   const Progress progress = [&](const char* stage, std::size_t done, std::size_t total) {
@@ -322,7 +349,6 @@ int main(int argc, char** argv) {
   // lifted via point when the direct move would pass too close); the retreat is the same
   // planned from home at the end angle, run backwards. The table stays at its end angle.
   const JointArray home = geo->home();
-  const std::size_t ti = static_cast<std::size_t>(geo->table_q_index());
   const Scalar transit_margin_m = 0.005;
   const JointArray& q_first = plan->joints.q.front();
   const JointArray& q_last = plan->joints.q.back();
@@ -340,8 +366,7 @@ int main(int argc, char** argv) {
   PathClearance retreat_clear;
   approach_clear.min_distance_m = retreat_clear.min_distance_m = -1.0;
   if (approach_tr) {
-    approach = approach_tr->q;
-    approach.pop_back();  // the scan's first point is written by the scan
+    approach = approach_tr->q;  // ends at the scan's first point
     approach_clear = approach_tr->clearance;
   } else {
     std::cerr << "vigil-plan: approach: " << approach_tr.error().message << "\n";
@@ -369,6 +394,20 @@ int main(int argc, char** argv) {
   po.table_index = geo->table_q_index();
   for (std::size_t j = 0; j < kArmJoints; ++j) po.qd_max_rad_s[j] = geo->arm().qd_max[j];
   po.qd_max_rad_s[ti] = geo->table_speed_max_rad_s();
+  // The controller's limits at 100 % (params.yaml controller:), which SPEED/ACCEL scale.
+  for (std::size_t j = 0; j < cfg.controller_speed_deg_s.size() && j < kMaxJoints; ++j) {
+    if (cfg.controller_speed_deg_s[j] > 0.0) po.qd_max_rad_s[j] = deg2rad(cfg.controller_speed_deg_s[j]);
+  }
+  for (std::size_t j = 0; j < cfg.controller_accel_deg_s2.size() && j < kMaxJoints; ++j) {
+    po.qdd_max_rad_s2[j] = deg2rad(cfg.controller_accel_deg_s2[j]);
+  }
+  // ACCEL: by default the table's acceleration in the program stays within the planner's.
+  po.accel_pct = 100.0;
+  if (args.program_accel_pct) {
+    po.accel_pct = *args.program_accel_pct;
+  } else if (po.qdd_max_rad_s2[ti] > 0.0) {
+    po.accel_pct = std::clamp(100.0 * s.table.alpha_max_rad_s2 / po.qdd_max_rad_s2[ti], 1.0, 100.0);
+  }
   {
     std::ostringstream c;
     c << "vigil-plan: " << to_string(s.scan.kind) << " scan of '" << cfg.part_link << "', "
@@ -437,6 +476,28 @@ int main(int argc, char** argv) {
     j["dp_cost"] = nullptr;
     j["cost_gap_to_optimum"] = nullptr;
   }
+  auto motion_stats = [&](const std::vector<int>& p) {
+    const Scalar d = plan->delta_rad;
+    const Scalar dt = plan->scan.dt_s;
+    Scalar w_max = 0.0, a_max = 0.0, a_sq = 0.0;
+    int v_prev = 0;
+    for (std::size_t t = 0; t + 1 < p.size(); ++t) {
+      const int v = p[t + 1] - p[t];
+      w_max = std::max(w_max, std::abs(v) * d / dt);
+      const Scalar a = (v - v_prev) * d / (dt * dt);
+      a_max = std::max(a_max, std::abs(a));
+      a_sq += a * a;
+      v_prev = v;
+    }
+    return nlohmann::json{{"theta_start_deg", rad2deg(p.front() * d)},
+                          {"theta_end_deg", rad2deg(p.back() * d)},
+                          {"speed_max_deg_s", rad2deg(w_max)},
+                          {"accel_max_deg_s2", rad2deg(a_max)},
+                          {"accel_rms_deg_s2",
+                           rad2deg(std::sqrt(a_sq / std::max<std::size_t>(1, p.size() - 1)))}};
+  };
+  j["table_path"] = {{"ray_shooting", motion_stats(chosen.ray.p)}};
+  if (chosen.dp) j["table_path"]["dp"] = motion_stats(chosen.dp->p);
   j["timings_ms"] = {{"map_build", plan->map_ms},
                      {"ray_shooting", plan->ray_ms_total},
                      {"dp", plan->dp_ms_total},
@@ -472,6 +533,8 @@ int main(int argc, char** argv) {
                     {"approach", clearance_json(approach_clear)},
                     {"retreat", clearance_json(retreat_clear)}};
   j["collision_free"] = collision_free;
+  j["program_accel_pct"] = po.accel_pct;
+  j["program_moves"] = approach.size() + plan->joints.q.size() - 1 + retreat.size();
   j["program"] = collision_free ? program_file.string() : "";
   j["pictures"] = {map_png.string(), branch_png.string()};
   if (args.json) {

@@ -48,8 +48,8 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
 
   s.theta_rows = static_cast<std::size_t>(r.integer("theta_rows", static_cast<std::int64_t>(s.theta_rows), {8, 7200}));
   s.substeps = static_cast<int>(r.integer("substeps", s.substeps, {1, 64}));
-  cfg.table_speed_max_rad_s = deg(r, "table_speed_max_deg_s", cfg.table_speed_max_rad_s, {0.01, 3600.0, "deg/s"});
-  cfg.table_accel_max_rad_s2 = deg(r, "table_accel_max_deg_s2", cfg.table_accel_max_rad_s2, {0.01, 36000.0, "deg/s^2"});
+  cfg.table_speed_max_rad_s = deg(r, "table_speed_max_deg_s", cfg.table_speed_max_rad_s, {0.0, 3600.0, "deg/s"});
+  cfg.table_accel_max_rad_s2 = deg(r, "table_accel_max_deg_s2", cfg.table_accel_max_rad_s2, {0.0, 36000.0, "deg/s^2"});
   s.weights.k_a = r.number("k_a", s.weights.k_a, {0.0, 1e9});
   s.weights.k_omega = r.number("k_omega", s.weights.k_omega, {0.0, 1e9});
   s.weights.k_f = r.number("k_f", s.weights.k_f, {0.0, 1e9});
@@ -98,6 +98,16 @@ Status<config::ConfigErrorInfo> load_planner_config(const std::filesystem::path&
   if (!reader) return reader.error();
   config::Reader planner = reader->section("planner");
   read_planner_section(planner, cfg);
+  config::Reader controller = reader->section("controller");
+  if (controller.present()) {
+    cfg.controller_speed_deg_s =
+        controller.numbers("joint_speed_max_deg_s", 1, kMaxJoints, {0.0, 1e5, "deg/s"}, {});
+    cfg.controller_accel_deg_s2 =
+        controller.numbers("joint_accel_max_deg_s2", 1, kMaxJoints, {0.0, 1e6, "deg/s^2"}, {});
+    for (const std::string& k : controller.keys()) {
+      if (k != "joint_speed_max_deg_s" && k != "joint_accel_max_deg_s2") controller.skip(k);
+    }
+  }
   reader->skip_known_sections();
   return reader->finish();
 }
