@@ -7,7 +7,7 @@ file(GLOB VIGIL_CHECK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/
 add_executable(vigil-check ${VIGIL_CHECK_SOURCES})
 target_include_directories(vigil-check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vigil-check PRIVATE vigil::geometry vigil::cell nlohmann_json::nlohmann_json)
-foreach(dep vigil::config vigil::motion vigil::firmware vigil::sim)
+foreach(dep vigil::config vigil::motion vigil::firmware vigil::sim vigil::watchdog)
   if(TARGET ${dep})
     target_link_libraries(vigil-check PRIVATE ${dep})
   endif()
