@@ -3,7 +3,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -326,6 +328,20 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
   return r;
 }
 
+void read_trace_facts(RunOutcome& run) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(run.dir / "trace.csv", ec)) return;
+  auto t = read_csv(run.dir / "trace.csv");
+  if (!t) return;
+  const int mc = t->column({"moving"}), ec2 = t->column({"monitor_eff_pct", "monitor_speed_eff_pct"});
+  if (mc < 0 || ec2 < 0) return;
+  const auto moving = t->numbers(mc), eff = t->numbers(ec2);
+  double m = 100.0;
+  for (std::size_t i = 0; i < moving.size(); ++i)
+    if (moving[i] > 0.5 && std::isfinite(eff[i])) m = std::min(m, eff[i]);
+  run.monitor_speed_min_moving = m;
+}
+
 std::filesystem::path write_plot(const Scenario& s, RunOutcome& run, const std::string& verdict) {
   std::error_code ec;
   const auto trace = run.dir / "trace.csv";
@@ -386,6 +402,7 @@ std::vector<ScenarioResult> run_battery(const std::vector<Scenario>& scenarios, 
     if (b.with_watchdog && !cancelled(o)) {
       const int domain = o.domain_base + (run_index++ % std::max(1, o.domain_count));
       res.with = run_with_watchdog(s, o, dir / "with", domain);
+      read_trace_facts(res.with);
       res.has_with = true;
     }
     res.judgement = judge(s, res.has_with ? &res.with : nullptr, res.has_without ? &res.without : nullptr);

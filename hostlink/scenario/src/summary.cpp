@@ -40,6 +40,7 @@ json run_json(const RunOutcome& r) {
   j["program_completed"] = opt(r.controller.program_completed);
   j["stop_reason"] = r.controller.stop_reason;
   j["monitor_speed_min"] = opt(r.controller.monitor_speed_min);
+  j["monitor_speed_min_moving"] = opt(r.monitor_speed_min_moving);
   j["controller_cycles"] = r.controller.cycles;
   j["duration_s"] = std::round(static_cast<double>(r.controller.cycles) * r.controller.period_ms / 10.0) / 100.0;
   if (r.with_watchdog) {

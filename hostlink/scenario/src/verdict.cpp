@@ -52,9 +52,11 @@ Judgement judge(const Scenario& s, const RunOutcome* with, const RunOutcome* wit
           fail(Verdict::Fail, "false slow-down: " + std::to_string(requests) + " speed requests in a safe scenario");
         if (degr > 0)
           fail(Verdict::Fail, "false slow-down: heartbeat supervision degraded " + std::to_string(degr) + " times");
-        if (c.monitor_speed_min && *c.monitor_speed_min < 99.9) {
+        // While the robot moves: the start-up ramp before the first heartbeat slows nothing.
+        const std::optional<double> ms = with->monitor_speed_min_moving ? with->monitor_speed_min_moving : c.monitor_speed_min;
+        if (ms && *ms < 99.9) {
           if (fs == 0) fs = 1;
-          fail(Verdict::Fail, "false slow-down: monitor speed fell to " + format_number(*c.monitor_speed_min) + " %");
+          fail(Verdict::Fail, "false slow-down: monitor speed fell to " + format_number(*ms) + " % while moving");
         }
         if (stopped(c.stop_reason)) {
           if (fs == 0) fs = 1;

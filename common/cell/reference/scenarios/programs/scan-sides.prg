@@ -5,6 +5,7 @@
 ; far too big pulls the near side of the U back towards the robot, where the probe meets the
 ; robot's own upper arm.
 .PROGRAM scan_sides()
+  DELAY 1.5                                             ; the controller's start-up ramp (heartbeats) ends first
   SPEED {{speed_pct}} ALWAYS
   MOVE TRANS(420, 0, 460, 0, 180, 0)                                   ; above the part
   MOVES TRANS(420, {{-(part_size_mm / 2 + 60)}}, 400, 0, 180, 0)        ; out to the -y side

@@ -4,6 +4,7 @@
 ; (the lens 95 mm over it). Right: 3 passes of 20 mm (lowest lens height 55 mm over the part).
 ; Wrong: too many passes walk the lens into the part.
 .PROGRAM scan_top()
+  DELAY 1.5                                             ; the controller's start-up ramp (heartbeats) ends first
   SPEED {{speed_pct}} ALWAYS
   MOVE TRANS(420, 0, 460, 0, 180, 0)                    ; above the part, probe down
 {{#for k in 0..passes}}

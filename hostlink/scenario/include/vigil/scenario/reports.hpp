@@ -66,6 +66,9 @@ struct RunOutcome {
   ControllerReport controller;
   WatchdogReport watchdog;
   std::filesystem::path plot;     ///< SVG, empty if none was written
+  /// Minimum effective monitor speed over the cycles in which the robot moved (from the
+  /// trace): a slow-down that actually slowed the robot. Empty without a trace.
+  std::optional<double> monitor_speed_min_moving;
 };
 
 enum class Verdict : std::uint8_t { Pass, Fail, Error };

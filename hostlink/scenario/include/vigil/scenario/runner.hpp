@@ -59,6 +59,9 @@ struct ScenarioResult {
   Judgement judgement;
 };
 
+/// Fills the facts the verdict reads from the run's trace (monitor speed while moving).
+void read_trace_facts(RunOutcome& run);
+
 /// Writes the per-run SVG from the run's trace(s); returns the path or empty when no trace.
 std::filesystem::path write_plot(const Scenario& s, RunOutcome& run, const std::string& verdict);
 
