@@ -198,9 +198,9 @@ struct Penetration {
 };
 
 Penetration mpr_penetration(const ConvexShape& a, const ConvexShape& b, const Mat3& R,
-                            const Vec3& t, int max_iterations) {
-  CcdObject oa{&a, Mat3::Identity(), Vec3::Zero(), 0, 4 * max_iterations + 32, Vec3::Zero()};
-  CcdObject ob{&b, R, t, 0, 4 * max_iterations + 32, t};
+                            const Vec3& t, int max_iterations, int hint_a, int hint_b) {
+  CcdObject oa{&a, Mat3::Identity(), Vec3::Zero(), hint_a, 4 * max_iterations + 32, Vec3::Zero()};
+  CcdObject ob{&b, R, t, hint_b, 4 * max_iterations + 32, t};
   ccd_t ccd;
   CCD_INIT(&ccd);
   ccd.support1 = ccd_support;
@@ -394,7 +394,7 @@ void distance(const ConvexShape& A, const Iso3& T_world_a, const ConvexShape& B,
     finish(pa, pb, Vec3::UnitX());
     return;
   }
-  const Penetration p = mpr_penetration(A, B, R, t, req.max_penetration_iterations);
+  const Penetration p = mpr_penetration(A, B, R, t, req.max_penetration_iterations, ha, hb);
   if (p.rc == 0) {
     if (p.depth <= touch_tol && inflation <= touch_tol) {
       res.status = DistanceStatus::Touching;

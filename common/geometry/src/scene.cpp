@@ -249,27 +249,29 @@ void Scene::clearance_at(const kinematics::LinkPoses& T_world_link,
     sphere_world_[i] = T_world_body_[i] * b.bounds.sphere.centre;
     obb_ready_[i] = false;
   }
-  // Sphere pretest for every pair, then closest-first so the running minimum culls the rest.
+  // Sphere pretest for every pair. The pair with the smallest bound goes first, so the running
+  // minimum culls the others from the start; the rest follow in list order (a sort costs more
+  // than it saves: pairs below d_high are computed whatever the order).
+  std::size_t first = 0;
   for (std::size_t k = 0; k < np; ++k) {
     const ScenePair& p = pairs_[k];
     const Scalar lower = (sphere_world_[p.body_a] - sphere_world_[p.body_b]).norm() -
                          bodies_[p.body_a].bounds.sphere.radius -
                          bodies_[p.body_b].bounds.sphere.radius;
-    order_[k] = Order{std::isfinite(lower) ? lower : -kInf, static_cast<std::uint16_t>(k)};
-    result.pairs[k] = PairDistance{std::max(lower, Scalar(0)), DistanceStatus::NotRun, false};
+    lower_[k] = std::isfinite(lower) ? lower : -kInf;
+    result.pairs[k] = PairDistance{std::max(lower_[k], Scalar(0)), DistanceStatus::NotRun, false};
+    if (lower_[k] < lower_[first]) first = k;
   }
-  std::sort(order_.begin(), order_.begin() + static_cast<std::ptrdiff_t>(np),
-            [](const Order& x, const Order& y) { return x.lower < y.lower; });
 
   Scalar best = kInf;
   DistanceRequest dreq = request.distance;
   DistanceResult r;
-  for (std::size_t k = 0; k < np; ++k) {
-    const std::size_t pi = order_[k].pair;
+  for (std::size_t step = 0; step < np; ++step) {
+    const std::size_t pi = step == 0 ? first : (step <= first ? step - 1 : step);
     const ScenePair& p = pairs_[pi];
     Scalar need = request.per_pair ? kInf : std::max(best, p.d_high);
     need = std::min(need, request.skip_beyond);
-    Scalar lower = order_[k].lower;
+    Scalar lower = lower_[pi];
     if (lower >= need) {
       ++result.sphere_culled;
       continue;
@@ -314,7 +316,7 @@ void Scene::clearance_at(const kinematics::LinkPoses& T_world_link,
   }
   if (result.closest_pair < 0) {
     // Everything culled: the smallest bound stands for the minimum.
-    const std::size_t pi = order_[0].pair;
+    const std::size_t pi = first;
     result.closest_pair = static_cast<int>(pi);
     result.min_distance = result.pairs[pi].distance;
     result.min_exact = false;

@@ -157,11 +157,7 @@ class Scene {
   std::array<Vec3, kMaxBodies> sphere_world_{};
   std::array<Obb, kMaxBodies> obb_world_{};
   std::array<bool, kMaxBodies> obb_ready_{};
-  struct Order {
-    Scalar lower;
-    std::uint16_t pair;
-  };
-  std::array<Order, kMaxPairs> order_{};
+  std::array<Scalar, kMaxPairs> lower_{};  ///< sphere bound per pair
 };
 
 template <typename Keep>
