@@ -125,15 +125,17 @@ TEST(TwoProcesses, StateAndHeartbeatsFlowBothWaysAndCountsMatchDurations) {
   ASSERT_TRUE(wr.contains("states_received")) << slurp(f.wlog);
   const double d = wr["duration_s"].get<double>();
   EXPECT_NEAR(d, 4.0, 0.05);
-  // Heartbeats at the 32 ms state rate, for 4 s.
+  // Heartbeats at the 32 ms state rate, for 4 s: 125. A wake-up later than a whole period
+  // (a loaded machine) skips one rather than sending a burst, hence the 10 % below.
   const auto hb_sent = wr["heartbeats_sent"].get<std::uint64_t>();
-  EXPECT_GE(hb_sent, 120u);
-  EXPECT_LE(hb_sent, 127u);
+  EXPECT_GE(hb_sent, 112u);
+  EXPECT_LE(hb_sent, 126u);
   // States every 2 cycles; the first ones may go by before discovery completes.
   const auto states = wr["states_received"].get<std::uint64_t>();
   EXPECT_GE(states, static_cast<std::uint64_t>((d - 0.6) / 0.032));
   EXPECT_LE(states, static_cast<std::uint64_t>(d / 0.032) + 2);
-  EXPECT_LE(wr["states_lost"].get<std::uint64_t>(), 2u);
+  // Best effort, keep last 1: a state is only lost if the watchdog stalls a whole period.
+  EXPECT_LE(wr["states_lost"].get<std::uint64_t>(), states / 16);
   const auto hb_rx = cr["heartbeats_received"].get<std::uint64_t>();
   EXPECT_LE(hb_rx, hb_sent);
   EXPECT_GE(hb_rx + 20, hb_sent) << "heartbeats lost beyond discovery";
@@ -332,7 +334,9 @@ TEST(TwoProcesses, DuplicatedReorderedAndStaleMessagesAreIgnored) {
   EXPECT_GT(cr["link"]["duplicates_dropped"].get<int>(), 10);
   EXPECT_GT(cr["link"]["stale_dropped"].get<int>(), 5);
   EXPECT_EQ(cr["heartbeats_received"].get<int>(), cr["link"]["heartbeats_taken"].get<int>());
-  EXPECT_EQ(cr["link"]["rx"]["delivered"].get<int>(), cr["link"]["heartbeats_taken"].get<int>() +
-                                                         cr["link"]["duplicates_dropped"].get<int>() +
-                                                         cr["link"]["stale_dropped"].get<int>());
+  const auto& l = cr["link"];
+  EXPECT_EQ(l["rx"]["delivered"].get<int>(), l["heartbeats_taken"].get<int>() + l["requests_taken"].get<int>() +
+                                                 l["motions_taken"].get<int>() + l["duplicates_dropped"].get<int>() +
+                                                 l["stale_dropped"].get<int>() + l["malformed"].get<int>())
+      << "every message the link delivered is either taken once or dropped";
 }
