@@ -32,6 +32,9 @@ foreach(dep vigil::geometry vigil::wire)
     target_link_libraries(vigil_sim PUBLIC ${dep})
   endif()
 endforeach()
+if(TARGET vigil::wire AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/dds_extension.cpp)
+  target_compile_definitions(vigil_sim PRIVATE VIGIL_SIM_HAVE_DDS=1)
+endif()
 vigil_target_defaults(vigil_sim)
 
 # The allocation hook: only in executables (replaces global operator new / malloc).

@@ -1,6 +1,9 @@
 // Command-line parsing for vigil-controller, with link extensions (DDS) in one place.
 #include "vigil/sim/options.hpp"
+
+#if defined(VIGIL_SIM_HAVE_DDS)
 #include "vigil/sim/dds_extension.hpp"
+#endif
 
 #include <cmath>
 #include <cstdlib>
@@ -8,8 +11,15 @@
 namespace vigil::sim {
 
 // ---------------------------------------------------------------------------------------
-// Link extensions: the DDS helper registers its OptionExtension here (and nowhere else).
-std::vector<OptionExtension*> link_extensions() { return {&dds_extension()}; }
+// Link extensions: every OptionExtension is registered here (and nowhere else). The DDS link
+// (src/dds_extension.cpp) is built when common/wire exists (VIGIL_SIM_HAVE_DDS, CMakeLists).
+std::vector<OptionExtension*> link_extensions() {
+#if defined(VIGIL_SIM_HAVE_DDS)
+  return {&dds_extension()};
+#else
+  return {};
+#endif
+}
 // ---------------------------------------------------------------------------------------
 
 namespace {

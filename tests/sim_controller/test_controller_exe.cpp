@@ -60,6 +60,12 @@ Run run(const std::vector<std::string>& args) {
   return r;
 }
 
+/// Real-time runs must not open the DDS link (no watchdog, no network in tests).
+std::vector<std::string> no_network() {
+  static const bool has = run({"--help"}).output.find("--no-dds") != std::string::npos;
+  return has ? std::vector<std::string>{"--no-dds"} : std::vector<std::string>{};
+}
+
 nlohmann::json report(const fs::path& p) {
   std::ifstream in(p);
   EXPECT_TRUE(in.good()) << p;
@@ -206,6 +212,7 @@ TEST(ControllerExe, BadInputExitsNonZeroWithMessage) {
 TEST(ControllerExe, SigtermShutsDownCleanlyInRealTime) {
   const auto rep = tmp("sigterm.json");
   fs::remove(rep);
+  const std::vector<std::string> extra = no_network();  // before fork: it runs the binary
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -213,7 +220,7 @@ TEST(ControllerExe, SigtermShutsDownCleanlyInRealTime) {
     std::freopen(out.c_str(), "w", stdout);
     std::freopen(out.c_str(), "a", stderr);
     ::execl(kBin.c_str(), kBin.c_str(), "--report", rep.string().c_str(), "--rt-priority", "0",
-            static_cast<char*>(nullptr));
+            extra.empty() ? static_cast<char*>(nullptr) : extra[0].c_str(), static_cast<char*>(nullptr));
     std::_Exit(127);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(700));
@@ -231,7 +238,10 @@ TEST(ControllerExe, SigtermShutsDownCleanlyInRealTime) {
 
 TEST(ControllerExe, DurationBoundsARealTimeRun) {
   const auto rep = tmp("duration.json");
-  const auto r = run({"--duration", "0.32", "--rt-priority", "0", "--report", rep.string()});
+  auto args = no_network();
+  for (const char* a : {"--duration", "0.32", "--rt-priority", "0", "--report"}) args.emplace_back(a);
+  args.push_back(rep.string());
+  const auto r = run(args);
   ASSERT_EQ(r.code(), 0) << r.output;
   const auto j = report(rep);
   EXPECT_EQ(j["end_reason"], "duration");
