@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
   using namespace vigil;
   using namespace vigil::sim;
   const auto wall_start = std::chrono::steady_clock::now();
+  // First: a SIGTERM during start-up must still end in a clean shutdown (and a report).
+  install_signal_handlers();
 
   // ---- Command line ----------------------------------------------------------------
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -175,7 +177,6 @@ int main(int argc, char** argv) {
   info.program_instructions = program.moves.size();
 
   auto stats = std::make_unique<RunStats>();
-  install_signal_handlers();
   if (!opt.virtual_time) {
     info.rt = setup_realtime(opt.rt_priority);
     std::fprintf(stderr, "vigil-controller: %s\n", info.rt.note.c_str());

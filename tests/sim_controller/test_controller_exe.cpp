@@ -213,17 +213,22 @@ TEST(ControllerExe, SigtermShutsDownCleanlyInRealTime) {
   const auto rep = tmp("sigterm.json");
   fs::remove(rep);
   const std::vector<std::string> extra = no_network();  // before fork: it runs the binary
+  const fs::path out = tmp("sigterm_out.txt");          // before fork: named after our pid
+  fs::remove(out);
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    const std::string out = tmp("sigterm_out.txt").string();
     std::freopen(out.c_str(), "w", stdout);
     std::freopen(out.c_str(), "a", stderr);
     ::execl(kBin.c_str(), kBin.c_str(), "--report", rep.string().c_str(), "--rt-priority", "0",
             extra.empty() ? static_cast<char*>(nullptr) : extra[0].c_str(), static_cast<char*>(nullptr));
     std::_Exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // Wait until the loop runs (its real-time line is printed just before), at most 30 s.
+  for (int i = 0; i < 300 && slurp(out).find("real-time") == std::string::npos; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
@@ -245,7 +250,13 @@ TEST(ControllerExe, DurationBoundsARealTimeRun) {
   ASSERT_EQ(r.code(), 0) << r.output;
   const auto j = report(rep);
   EXPECT_EQ(j["end_reason"], "duration");
-  EXPECT_EQ(j["cycles"].get<int>() + j["skipped_cycles"].get<int>(), 20);
+  // 20 deadlines in 0.32 s; after an overrun on a loaded machine the skip-ahead may jump past
+  // the bound, so executed + skipped deadlines cover at least 20.
+  EXPECT_LE(j["cycles"].get<int>(), 20);
+  EXPECT_GE(j["cycles"].get<int>() + j["skipped_cycles"].get<int>(), 20);
+  if (j["overruns"].get<int>() == 0) {
+    EXPECT_EQ(j["cycles"].get<int>(), 20);
+  }
 }
 
 }  // namespace
