@@ -3,6 +3,7 @@
 // usage: vigil-bench-merge OUT.json BENCH_JSON...
 // Every input goes under "benchmarks".<file stem> as Google Benchmark wrote it; the geometry
 // figures (scene_clearance_us, fcl_scene_clearance_us, ratio, per-pair) are lifted to the top.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -91,10 +92,12 @@ int main(int argc, char** argv) {
                       {"configs", ours->value("configs", 0.0)},
                       {"exact_pairs_per_query", ours->value("exact_pairs_per_query", 0.0)},
                       {"fcl_distance_calls_per_query", fcl->value("exact_pairs_per_query", 0.0)}};
-      const double med = ours->value("median_us", 1e9);
-      const double speed = ratio(*fcl, *ours, "median_us");
-      out["target"] = {{"median_us_max", 20.0}, {"speedup_min", 3.0},
-                       {"met", med < 20.0 && speed >= 3.0}};
+      // The target holds only if it holds on both clocks (a busy machine skews the wall clock).
+      const double med = std::max(ours->value("median_us", 1e9), ours->value("cpu_median_us", 0.0));
+      double speed = ratio(*fcl, *ours, "median_us");
+      if (ours->contains("cpu_median_us")) speed = std::min(speed, ratio(*fcl, *ours, "cpu_median_us"));
+      out["target"] = {{"median_us_max", 20.0}, {"speedup_min", 3.0}, {"median_us", med},
+                       {"speedup", speed}, {"met", med < 20.0 && speed >= 3.0}};
     }
     json pairs = json::object();
     for (const auto& b : g) {
