@@ -100,3 +100,45 @@ watchdog:
     standstill_travel_mm: 1.5
     standstill_speed_mm_s: 5
     cartesian_bias: 1.15
+
+# Scan planner (vigil-plan, docs/planner.md): pattern, map, Ray Shooting, constraints.
+planner:
+  pattern: cylindrical              # grid | cylindrical | spherical
+  part_link: part                   # link of the scanned part (turns with the table)
+  part_radius_m: 0.085              # circumscribed cylinder of the 120 mm cube
+  part_height_m: 0.12
+  grid_size_m: [0.12, 0.12]         # grid pattern: raster extent
+  passes: 3                         # rings (cylindrical, spherical) or rows (grid)
+  standoff_m: 0.01                  # TCP (the probe's measuring point) off the surface
+  ring_z_m: [0.055, 0.105]          # cylindrical: first and last ring height in the part frame
+  elevation_deg: [10, 50]           # spherical: lowest and highest ring
+  tool_roll_deg: 0
+  speed_m_s: 0.05                   # probe speed relative to the part
+  dt_s: 0.2                         # time step of the map and of the program
+  theta_rows: 180                   # map rows over one table revolution (2 deg)
+  substeps: 2                       # table positions per row (1 deg)
+  # table_speed_max_deg_s / table_accel_max_deg_s2: absent -> the controller's table limits
+  k_a: 1.0                          # cost weight of the table acceleration (rad/s^2)^2
+  k_omega: 1.0                      # cost weight of the table speed (rad/s)^2
+  k_f: 10.0                         # cost weight of (1 - f)
+  horizon_steps: 12                 # ray look-ahead
+  start_stride: 1                   # try every row of the first column as the start
+  run_dp: true                      # exact optimum for the cost gap
+  joint_gamma: [0.5, 0.5, 0.5, 0.5, 0.5, 0.2]   # eq. 4 exponents (J6 has two turns)
+  collision_gamma: 1.0              # eq. 5 exponent
+  pair_combine: product             # product | min of the per-pair factors
+  singularity:                      # eq. 5-style ramps on the singularity distances
+    shoulder_m: [0.03, 0.12]        # wrist centre from the J1 axis
+    elbow_sin: [0.05, 0.30]         # |sin| upper arm / forearm
+    wrist_sin: [0.09, 0.35]         # |sin| J4 / J6 axes
+    gamma: 1.0
+  d_low_mm: 5                       # every pair not listed (same values as the watchdog)
+  d_high_mm: 25
+  pairs:
+    - {a: probe, b: table_top, d_low_mm: 20, d_high_mm: 50}
+    - {a: probe, b: part, d_low_mm: 20, d_high_mm: 50}
+    - {a: probe, b: rotary_base, d_low_mm: 20, d_high_mm: 50}
+    - {a: probe, b: cnc, d_low_mm: 20, d_high_mm: 50}
+    - {a: probe, b: work_table, d_low_mm: 20, d_high_mm: 50}
+    - {a: probe, b: link4, d_low_mm: 3, d_high_mm: 10}
+    - {a: link2, b: link4, d_low_mm: 3, d_high_mm: 10}

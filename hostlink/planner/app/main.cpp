@@ -225,7 +225,8 @@ PlannerConfig reference_defaults() {
   p.grid_size_x_m = 0.12;
   p.grid_size_y_m = 0.12;
   p.passes = 3;
-  p.standoff_m = 0.0;        // the reference TCP is the probe's measuring point
+  p.standoff_m = 0.01;       // the reference TCP is the probe's measuring point (45 mm
+                             // ahead of the lens); 10 mm out keeps the lens 20 mm off corners
   p.ring_z_low_m = 0.055;    // probe body >= 30 mm above the table plate
   p.ring_z_high_m = 0.105;
   p.speed_m_s = 0.05;
@@ -233,11 +234,14 @@ PlannerConfig reference_defaults() {
   cfg.settings.theta_rows = 180;
   cfg.settings.substeps = 2;
   cfg.joint_gamma = {0.5, 0.5, 0.5, 0.5, 0.5, 0.2};
-  // Paper's example: probe vs table 20/50 mm; arm-internal pairs that sit close by design
-  // (upper arm/forearm at the elbow, forearm/flange and probe at the wrist) 2/10 mm.
-  cfg.pairs = {{"probe", "table_top", 0.020, 0.050}, {"probe", "part", 0.010, 0.030},
-               {"link2", "link4", 0.002, 0.010}, {"link4", "link6", 0.002, 0.010},
-               {"link4", "probe", 0.002, 0.010}};
+  // The watchdog's thresholds (params.yaml watchdog:), so that the planned scan never enters
+  // its d_low band: paper's example probe vs table 20/50 mm, pairs close by design 3/10 mm.
+  cfg.d_low_m = 0.005;
+  cfg.d_high_m = 0.025;
+  cfg.pairs = {{"probe", "table_top", 0.020, 0.050}, {"probe", "part", 0.020, 0.050},
+               {"probe", "rotary_base", 0.020, 0.050}, {"probe", "cnc", 0.020, 0.050},
+               {"probe", "work_table", 0.020, 0.050}, {"probe", "link4", 0.003, 0.010},
+               {"link2", "link4", 0.003, 0.010}};
   return cfg;
 }
 

@@ -63,9 +63,9 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
   cfg.collision_gamma = r.number("collision_gamma", cfg.collision_gamma, {0.0, 100.0});
   static constexpr std::array<std::string_view, 2> kCombine{"product", "min"};
   cfg.pair_combine = static_cast<PairCombine>(r.choice("pair_combine", kCombine, static_cast<std::size_t>(cfg.pair_combine)));
-  cfg.d_low_m = r.number("d_low_m", cfg.d_low_m, {-1.0, 1.0, "m"});
-  cfg.d_high_m = r.number("d_high_m", cfg.d_high_m, {-1.0, 1.0, "m"});
-  if (cfg.d_high_m < cfg.d_low_m) r.fail("d_high_m", config::ConfigError::InvalidValue, "d_high_m is below d_low_m");
+  cfg.d_low_m = 1e-3 * r.number("d_low_mm", 1e3 * cfg.d_low_m, {-1000.0, 1000.0, "mm"});
+  cfg.d_high_m = 1e-3 * r.number("d_high_mm", 1e3 * cfg.d_high_m, {-1000.0, 1000.0, "mm"});
+  if (cfg.d_high_m < cfg.d_low_m) r.fail("d_high_mm", config::ConfigError::InvalidValue, "d_high_mm is below d_low_mm");
 
   config::Reader sing = r.section("singularity");
   SingularityParams& sp = cfg.singularity;
@@ -85,9 +85,9 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
     PairThreshold t;
     t.link_a = p.text("a", "", true);
     t.link_b = p.text("b", "", true);
-    t.d_low_m = p.number("d_low_m", cfg.d_low_m, {-1.0, 1.0, "m"}, true);
-    t.d_high_m = p.number("d_high_m", cfg.d_high_m, {-1.0, 1.0, "m"}, true);
-    if (t.d_high_m < t.d_low_m) p.fail("d_high_m", config::ConfigError::InvalidValue, "d_high_m is below d_low_m");
+    t.d_low_m = 1e-3 * p.number("d_low_mm", 0.0, {-1000.0, 1000.0, "mm"}, true);
+    t.d_high_m = 1e-3 * p.number("d_high_mm", 0.0, {-1000.0, 1000.0, "mm"}, true);
+    if (t.d_high_m < t.d_low_m) p.fail("d_high_mm", config::ConfigError::InvalidValue, "d_high_mm is below d_low_mm");
     cfg.pairs.push_back(t);
   }
 }

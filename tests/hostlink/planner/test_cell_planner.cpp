@@ -239,7 +239,7 @@ TEST(PlannerConfig, ReadsThePlannerSectionStrictly) {
     std::ofstream f(file);
     f << "controller:\n  cycle_ms: 16\nplanner:\n  pattern: spherical\n  passes: 4\n"
          "  k_a: 2.5\n  joint_gamma: [1, 1, 1, 1, 1, 0.1]\n  singularity:\n    wrist_sin: [0.1, 0.4]\n"
-         "  pairs:\n    - {a: probe, b: part, d_low_m: 0.01, d_high_m: 0.03}\n";
+         "  pairs:\n    - {a: probe, b: part, d_low_mm: 10, d_high_mm: 30}\n";
   }
   PlannerConfig cfg;
   auto st = load_planner_config(file, cfg);
@@ -251,6 +251,7 @@ TEST(PlannerConfig, ReadsThePlannerSectionStrictly) {
   EXPECT_EQ(cfg.singularity.wrist_high_sin, 0.4);
   ASSERT_EQ(cfg.pairs.size(), 1U);
   EXPECT_EQ(cfg.pairs[0].link_b, "part");
+  EXPECT_NEAR(cfg.pairs[0].d_high_m, 0.030, 1e-15);
   {
     std::ofstream f(file);
     f << "planner:\n  passes: 3\n  pases: 4\n";
@@ -262,7 +263,7 @@ TEST(PlannerConfig, ReadsThePlannerSectionStrictly) {
   EXPECT_NE(typo.error().message.find("pases"), std::string::npos);
   {
     std::ofstream f(file);
-    f << "planner:\n  d_low_m: 0.05\n  d_high_m: 0.01\n";
+    f << "planner:\n  d_low_mm: 50\n  d_high_mm: 10\n";
   }
   auto inconsistent = load_planner_config(file, bad);
   ASSERT_FALSE(inconsistent.ok());
