@@ -2,6 +2,9 @@
 // its DdsHostLink: registered in link_extensions() (src/options.cpp).
 #include "vigil/sim/dds_extension.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <cstdio>
 #include <ctime>
 
@@ -48,6 +51,15 @@ class DdsExtension final : public OptionExtension {
     cfg.publish_every_cycles = ctx.params.link.publish_every_cycles;
     cfg.heartbeat_period_ns = ctx.params.controller.heartbeat.nominal_period_ns;
     cfg.dof = static_cast<std::uint8_t>(ctx.params.controller.dof);
+    // Cyclone's receive threads (our listeners run on them) and the writer thread inherit the
+    // creating thread's scheduling: with real time asked for, they get SCHED_FIFO one below the
+    // loop, so other load on the machine cannot delay heartbeats on their way in. Best effort;
+    // the loop's own set-up prints what it got.
+    if (ctx.options.rt_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = ctx.options.rt_priority > 1 ? ctx.options.rt_priority - 1 : 1;
+      (void)pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    }
     timespec ts{};
     clock_gettime(CLOCK_MONOTONIC, &ts);
     auto link = DdsHostLink::create(cfg, static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec);

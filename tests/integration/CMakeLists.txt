@@ -8,4 +8,4 @@ vigil_add_test(NAME test_link_endpoints LABEL integration TIMEOUT 60
   LIBS vigil::sim vigil::link)
 vigil_add_test(NAME test_two_processes LABEL integration TIMEOUT 120
   SOURCES test_two_processes.cpp
-  LIBS nlohmann_json::nlohmann_json)
+  LIBS vigil::wire nlohmann_json::nlohmann_json)

@@ -19,6 +19,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vigil/wire/codec.hpp"
+#include "vigil/wire/dds.hpp"
+
 namespace vigil::test {
 
 namespace fs = std::filesystem;
@@ -149,5 +152,29 @@ inline Trace read_trace(const fs::path& p) {
 }
 
 inline void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+/// Waits (bounded) until the controller's loop runs: a first RobotState on `domain`, seen by a
+/// short-lived reader of our own. The controller's start-up (cell, meshes, ground truth) takes a
+/// variable time; fault schedules are timed from here.
+inline bool wait_for_state(std::uint32_t domain, double timeout_s = 30.0) {
+  ::unsetenv("CYCLONEDDS_URI");
+  auto conf = vigil::wire::resolve_config("");
+  if (!conf) return false;
+  auto p = vigil::wire::Participant::create(domain, *conf);
+  if (!p) return false;
+  auto t = vigil::wire::Topic::create(*p, &vigil_wire_RobotState_desc, vigil::wire::kStateTopic);
+  if (!t) return false;
+  auto r = vigil::wire::Reader<vigil_wire_RobotState>::create(*p, *t, vigil::wire::TopicQos{false, 1, 0});
+  if (!r) return false;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  vigil_wire_RobotState s{};
+  dds_sample_info_t info{};
+  while (std::chrono::steady_clock::now() < end) {
+    const auto st = r->take(&s, &info, 1);
+    if (st.ok() && st.rc > 0 && info.valid_data) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
 
 }  // namespace vigil::test

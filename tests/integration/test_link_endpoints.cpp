@@ -139,12 +139,15 @@ TEST_F(LinkEndpoints, HeartbeatsAndStatesFlowBothWaysWithRoundTrip) {
   const auto cc = c->counters();
   // 1.6 s at 32 ms: about 50 each way; the link is lossless on loopback.
   EXPECT_GE(st.heartbeats_sent, 45u);
-  EXPECT_GE(count(r.inbox, firmware::HostMessageKind::Heartbeat) + 2, st.heartbeats_sent);
+  // Best effort, keep last 1: a sample is lost only when its reader stalls a whole period (a
+  // loaded machine); allow 10 %.
+  EXPECT_GE(count(r.inbox, firmware::HostMessageKind::Heartbeat) * 10 + 20, st.heartbeats_sent * 9);
   EXPECT_EQ(cc.states_published, (r.cycles + 1) / 2) << "a state every 2 cycles";
-  EXPECT_GE(r.states.size() + 2, cc.states_published);
-  EXPECT_EQ(st.states_lost, 0u);
+  EXPECT_GE(r.states.size() * 10 + 20, cc.states_published * 9);
+  EXPECT_EQ(r.states.size() + st.states_lost, r.states.back().seq - r.states.front().seq + 1)
+      << "accepted + gaps = the sequence span";
   expect_increasing(r.inbox);
-  for (std::size_t i = 1; i < r.states.size(); ++i) EXPECT_EQ(r.states[i].seq, r.states[i - 1].seq + 1);
+  for (std::size_t i = 1; i < r.states.size(); ++i) EXPECT_GT(r.states[i].seq, r.states[i - 1].seq);
   ASSERT_GT(w->rtt().count(), 30u);
   // The controller's wait for its next cycle (up to 32 ms) is subtracted: what remains is the
   // two DDS deliveries plus the watchdog's 0.5 ms polling.

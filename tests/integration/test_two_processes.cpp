@@ -32,6 +32,8 @@ struct Files {
 
 std::vector<std::string> controller_args(int domain, double duration_s, const Files& f,
                                          std::vector<std::string> extra = {}) {
+  // Normal scheduling (as the other tests): SCHED_FIFO processes of parallel tests on a shared
+  // 2-core machine end up throttled together, which is worse than plain CFS.
   std::vector<std::string> a = {"--domain", std::to_string(domain), "--duration", std::to_string(duration_s),
                                 "--rt-priority", "0", "--report", f.creport.string(), "--trace", f.ctrace.string()};
   a.insert(a.end(), extra.begin(), extra.end());
@@ -40,7 +42,7 @@ std::vector<std::string> controller_args(int domain, double duration_s, const Fi
 std::vector<std::string> watchdog_args(int domain, double duration_s, const fs::path& report,
                                        std::vector<std::string> extra = {}) {
   std::vector<std::string> a = {"--domain", std::to_string(domain), "--duration", std::to_string(duration_s),
-                                "--quiet", "--report", report.string()};
+                                "--rt-priority", "0", "--quiet", "--report", report.string()};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
@@ -116,7 +118,7 @@ LossAnalysis analyse_loss(const Trace& tr, const Cols& c) {
 TEST(TwoProcesses, StateAndHeartbeatsFlowBothWaysAndCountsMatchDurations) {
   Files f("flow");
   Process c(bin("vigil-controller"), controller_args(220, 5.0, f), f.clog);
-  sleep_s(0.3);
+  ASSERT_TRUE(wait_for_state(220)) << slurp(f.clog);
   Process w(bin("vigil-watchdog"), watchdog_args(220, 4.0, f.wreport), f.wlog);
   ASSERT_EQ(w.wait(std::chrono::seconds(10)), 0) << slurp(f.wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
@@ -160,7 +162,7 @@ TEST(TwoProcesses, InjectedDelayBelowLateGivesNoSlowDown) {
   std::ofstream(tl) << "# 30 ms more on the heartbeats from 1.5 s on: one 62 ms gap, below late (100 ms)\n"
                        "1.5 delay_ms=30 dir=tx\n";
   Process c(bin("vigil-controller"), controller_args(221, 4.0, f), f.clog);
-  sleep_s(0.2);
+  ASSERT_TRUE(wait_for_state(221)) << slurp(f.clog);
   Process w(bin("vigil-watchdog"), watchdog_args(221, 5.0, f.wreport, {"--link-timeline", tl.string()}), f.wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   w.kill_now();
@@ -186,7 +188,7 @@ TEST(TwoProcesses, InjectedDelayAboveLateSlowsDownAlongTheDocumentedCurve) {
   std::ofstream(tl) << "# 200 ms more on the heartbeats from 2 s on: one ~232 ms gap, between late and lost\n"
                        "2.0 delay_ms=200 dir=tx\n";
   Process c(bin("vigil-controller"), controller_args(222, 4.5, f), f.clog);
-  sleep_s(0.2);
+  ASSERT_TRUE(wait_for_state(222)) << slurp(f.clog);
   Process w(bin("vigil-watchdog"), watchdog_args(222, 6.0, f.wreport, {"--link-timeline", tl.string()}), f.wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   w.kill_now();
@@ -221,7 +223,7 @@ TEST(TwoProcesses, InjectedDelayAboveLateSlowsDownAlongTheDocumentedCurve) {
 TEST(TwoProcesses, OutageStopsWithinTheDocumentedTimeThenRampsBackUp) {
   Files f("outage");
   Process c(bin("vigil-controller"), controller_args(223, 6.0, f), f.clog);
-  sleep_s(0.2);
+  ASSERT_TRUE(wait_for_state(223)) << slurp(f.clog);
   Process w(bin("vigil-watchdog"), watchdog_args(223, 7.0, f.wreport, {"--link-outage", "2.5:1.0"}), f.wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(12)), 0) << slurp(f.clog);
   w.kill_now();
@@ -250,7 +252,7 @@ TEST(TwoProcesses, SigkillOfTheWatchdogStopsAndARestartedWatchdogResumesMotion) 
   Files f("sigkill");
   const fs::path w2report = scratch("sigkill_w2.json"), w2log = scratch("sigkill_w2.log");
   Process c(bin("vigil-controller"), controller_args(224, 8.0, f), f.clog);
-  sleep_s(0.2);
+  ASSERT_TRUE(wait_for_state(224)) << slurp(f.clog);
   {
     Process w(bin("vigil-watchdog"), watchdog_args(224, 20.0, f.wreport), f.wlog);
     sleep_s(2.5);
@@ -282,7 +284,7 @@ TEST(TwoProcesses, SigkillOfTheWatchdogStopsAndARestartedWatchdogResumesMotion) 
 TEST(TwoProcesses, SigstopThenSigcontOfTheWatchdogStopsThenRecovers) {
   Files f("sigstop");
   Process c(bin("vigil-controller"), controller_args(225, 6.0, f), f.clog);
-  sleep_s(0.2);
+  ASSERT_TRUE(wait_for_state(225)) << slurp(f.clog);
   Process w(bin("vigil-watchdog"), watchdog_args(225, 5.5, f.wreport), f.wlog);
   sleep_s(2.3);
   w.signal(SIGSTOP);
@@ -315,7 +317,7 @@ TEST(TwoProcesses, DuplicatedReorderedAndStaleMessagesAreIgnored) {
   auto cargs = imp;
   cargs.insert(cargs.end(), {"--link-seed", "11"});
   Process c(bin("vigil-controller"), controller_args(226, 4.0, f, cargs), f.clog);
-  sleep_s(0.2);
+  ASSERT_TRUE(wait_for_state(226)) << slurp(f.clog);
   auto wargs = imp;
   wargs.insert(wargs.end(), {"--link-seed", "12"});
   Process w(bin("vigil-watchdog"), watchdog_args(226, 5.0, f.wreport, wargs), f.wlog);

@@ -23,6 +23,7 @@ void usage() {
       "  --quiet                    no live status line\n"
       "  --status-interval S        status line period (default 0.5)\n"
       "  --heartbeat-period-ms MS   heartbeat period, = the state period (default 32)\n"
+      "  --rt-priority N            SCHED_FIFO priority when permitted (default 70; 0: do not ask)\n"
       "%s%s",
       vigil::wire::link_options_help().c_str(), vigil::watchdog::monitor_usage());
 }
@@ -69,6 +70,10 @@ int main(int argc, char** argv) {
       double ms = 0;
       if (!value(1, 1000, ms)) return 2;
       opt.link.heartbeat_period_ns = static_cast<std::int64_t>(ms * 1e6);
+    } else if (a == "--rt-priority") {
+      double p = 0;
+      if (!value(0, 99, p)) return 2;
+      opt.rt_priority = static_cast<int>(p);
     } else if (a == "--report") {
       if (i + 1 >= args.size()) {
         std::fprintf(stderr, "vigil-watchdog: --report: missing file name\n");

@@ -1,7 +1,12 @@
 // The vigil-watchdog loop (runtime.hpp).
 #include "vigil/watchdog/runtime.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
+#include <cerrno>
 #include <cinttypes>
+#include <cstring>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -75,6 +80,21 @@ void status_line(const link::LinkStats& st, const wire::RobotState* s, double t_
 }  // namespace
 
 int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& stop) {
+  // Before the link exists, so that Cyclone's threads inherit it: heartbeats must leave on time
+  // even when the machine is busy.
+  if (opt.rt_priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = opt.rt_priority;
+    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    if (!opt.quiet) {
+      if (rc == 0) {
+        std::fprintf(stderr, "[vigil-watchdog] SCHED_FIFO priority %d\n", opt.rt_priority);
+      } else {
+        std::fprintf(stderr, "[vigil-watchdog] real-time scheduling not permitted (%s): normal scheduling\n",
+                     std::strerror(rc));
+      }
+    }
+  }
   const std::int64_t t0 = mono_ns();
   auto created = link::WatchdogLink::create(opt.link, t0);
   if (!created) {

@@ -17,6 +17,7 @@ struct RuntimeOptions {
   std::string report_file;          ///< empty: no report
   bool quiet = false;               ///< no live status line
   double status_interval_s = 0.5;   ///< status line rate limit
+  int rt_priority = 70;             ///< SCHED_FIFO priority when permitted; 0: do not ask
   link::WatchdogLinkConfig link{};
   std::vector<std::string> monitor_args;  ///< arguments for make_monitor()
 };
