@@ -80,6 +80,7 @@ watchdog:
     period_ms: 32                   # state / heartbeat period
     margin_ms: 30
     warn_lookahead_ms: 500          # warnings look this far beyond the stopping horizon
+    retry_periods: 1                # a lost e-stop request is re-sent one period later
   swept:
     max_depth: 6
     max_queries: 96                 # per sample; unproven segments count as violations

@@ -14,7 +14,8 @@ Horizon compute_horizon(const HorizonConfig& c, const LinkTiming& link, Scalar b
       std::max(c.watchdog_period_ns, link.state_interval_ns), 0, 10'000'000'000);
   const std::int64_t cycle = std::max<std::int64_t>(c.controller_cycle_ns, 0);
   Horizon h;
-  h.reaction_s = static_cast<Scalar>(rtt + age + period + cycle) * 1e-9 + std::max(c.margin_s, 0.0);
+  const std::int64_t periods = period * (1 + std::clamp(c.retry_periods, 0, 10));
+  h.reaction_s = static_cast<Scalar>(rtt + age + periods + cycle) * 1e-9 + std::max(c.margin_s, 0.0);
   const Scalar brake = std::isfinite(braking_s) ? std::clamp(braking_s, 0.0, 60.0) : 60.0;
   h.stop_s = h.reaction_s + brake;
   h.warn_s = h.stop_s + std::max(c.warn_lookahead_s, 0.0);

@@ -91,6 +91,7 @@ void read_watchdog(Reader& root, const cell::CellModel& cell, WatchdogParams& p)
   p.horizon.watchdog_period_ns = ms_to_ns(h.number("period_ms", 32.0, {1.0, 1000.0, "ms"}));
   p.horizon.margin_s = h.number("margin_ms", 30.0, {0.0, 5000.0, "ms"}) * 1e-3;
   p.horizon.warn_lookahead_s = h.number("warn_lookahead_ms", 500.0, {0.0, 10000.0, "ms"}) * 1e-3;
+  p.horizon.retry_periods = static_cast<int>(h.integer("retry_periods", 1, {0, 10}));
 
   Reader sw = w.section("swept");
   p.swept.max_depth = static_cast<std::size_t>(sw.integer("max_depth", 6, {0, static_cast<double>(kMaxSweepDepth)}));

@@ -43,6 +43,7 @@ TEST(Horizon, SumsLatencyPeriodCycleBrakingAndMargin) {
   HorizonConfig c;
   c.margin_s = 0.02;
   c.warn_lookahead_s = 0.5;
+  c.retry_periods = 0;
   LinkTiming l;
   l.rtt_last_ns = 40'000'000;
   l.rtt_p99_ns = 60'000'000;
@@ -55,6 +56,8 @@ TEST(Horizon, SumsLatencyPeriodCycleBrakingAndMargin) {
   l.rtt_last_ns = -1;  // not measured yet: the default
   EXPECT_NEAR(compute_horizon(c, l, 0.0).reaction_s, 0.050 + 0.001 + 0.032 + 0.016 + 0.02, 1e-12);
   EXPECT_TRUE(std::isfinite(compute_horizon(c, l, std::nan("")).stop_s));
+  c.retry_periods = 1;  // one more period: a lost e-stop request is re-sent with the next sample
+  EXPECT_NEAR(compute_horizon(c, l, 0.0).reaction_s, 0.050 + 0.001 + 0.064 + 0.016 + 0.02, 1e-12);
 }
 
 std::vector<PathPoint> line_x(Scalar xa, Scalar xb, int n) {

@@ -13,6 +13,7 @@ struct HorizonConfig {
   std::int64_t controller_cycle_ns = 16'000'000;
   Scalar margin_s = 0.030;                   ///< extra reaction time (scheduling jitter)
   Scalar warn_lookahead_s = 0.5;             ///< warnings look this much further than the stop
+  int retry_periods = 1;                     ///< extra periods for a lost request to be re-sent
 };
 
 /// Measured link figures for one sample (from link::LinkStats).
@@ -29,8 +30,8 @@ struct Horizon {
   Scalar warn_s = 0.0;      ///< stop + warning look-ahead
 };
 
-/// reaction = max(rtt_last, rtt_p99 | default) + state_age + max(period, interval) + cycle
-///            + margin; stop = reaction + braking_s; warn = stop + lookahead. The state is
+/// reaction = max(rtt_last, rtt_p99 | default) + state_age + max(period, interval) x (1 +
+///            retry_periods) + cycle + margin; stop = reaction + braking_s; warn = stop + lookahead. The state is
 /// already one one-way latency old when it arrives and the e-stop needs another one to reach
 /// the controller: the round trip covers both. Never NaN, never negative.
 [[nodiscard]] Horizon compute_horizon(const HorizonConfig& config, const LinkTiming& link,
