@@ -385,6 +385,28 @@ int main(int argc, char** argv) {
     std::cerr << "vigil-plan: retreat: " << retreat_tr.error().message << "\n";
   }
 
+  // Transit moves are split into joint steps of at most 10 deg (the same joint-space line), so
+  // that a swept pre-motion check (vigil-check program, the watchdog) proves each one within
+  // its bisection budget.
+  auto subdivide = [](const JointArray& start, const std::vector<JointArray>& chain) {
+    std::vector<JointArray> out;
+    JointArray prev = start;
+    for (const JointArray& q : chain) {
+      Scalar span = 0.0;
+      for (std::size_t j = 0; j < kMaxJoints; ++j) span = std::max(span, std::abs(q[j] - prev[j]));
+      const int n = std::max(1, static_cast<int>(std::ceil(span / deg2rad(10.0))));
+      for (int k = 1; k <= n; ++k) {
+        JointArray m{};
+        for (std::size_t j = 0; j < kMaxJoints; ++j) m[j] = prev[j] + (q[j] - prev[j]) * k / n;
+        out.push_back(m);
+      }
+      prev = q;
+    }
+    return out;
+  };
+  approach = subdivide(home, approach);
+  retreat = subdivide(q_last, retreat);
+
   // Verification: clearance along every joint-interpolated segment of the scan.
   Clock verify_clock;
   const PathClearance scan_clear = check_clearance(distances, plan->joints.q, 8);

@@ -9,4 +9,8 @@ if(TARGET vigil-controller AND TARGET vigil::sim AND TARGET vigil-plan)
     SOURCES test_plan_emulator.cpp
     LIBS vigil::sim vigil::geometry vigil::cell nlohmann_json::nlohmann_json)
   add_dependencies(test_planner_emulator vigil-plan vigil-controller)
+  if(TARGET vigil-check)
+    add_dependencies(test_planner_emulator vigil-check)
+    target_compile_definitions(test_planner_emulator PRIVATE VIGIL_HAVE_CHECK=1)
+  endif()
 endif()

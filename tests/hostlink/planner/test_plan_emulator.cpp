@@ -76,6 +76,13 @@ TEST(PlanEmulator, DefaultScanRunsWithZeroContacts) {
   ASSERT_TRUE(program.ok()) << program.error().message;
   EXPECT_EQ(program->moves.size(), s["program_moves"].get<std::size_t>());
 
+#ifdef VIGIL_HAVE_CHECK
+  // 2b. The watchdog's pre-motion check (swept, its own thresholds) accepts every move.
+  const std::string check_cmd = bin("vigil-check").string() + " program " + prg.string() +
+                                " > " + (dir / "check.log").string() + " 2>&1";
+  EXPECT_EQ(run(check_cmd), 0) << check_cmd << " (see " << (dir / "check.log") << ")";
+#endif
+
   // 3. Run in virtual time with the ground-truth contact counter.
   const std::string run_cmd = bin("vigil-controller").string() + " --virtual-time --program " +
                               prg.string() + " --report " + (dir / "r.json").string() +
