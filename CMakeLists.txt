@@ -76,7 +76,8 @@ if(VIGIL_BUILD_TESTS)
     set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
     gtest_discover_tests(${T_NAME}
       PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
-                 ENVIRONMENT "VIGIL_BIN_DIR=${CMAKE_BINARY_DIR}/bin;VIGIL_SOURCE_DIR=${VIGIL_SOURCE_DIR}"
+                 ENVIRONMENT "VIGIL_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
+                 ENVIRONMENT_MODIFICATION "VIGIL_SOURCE_DIR=set:${VIGIL_SOURCE_DIR}"
       DISCOVERY_TIMEOUT 60)
   endfunction()
   vigil_add_subdirectories(tests)
