@@ -1,6 +1,7 @@
 // End to end: a small subset of the shipped battery with both real processes over DDS.
 // With the watchdog there is no contact; without it the dangerous jog hits; the
 // collision-free program runs to its end at full speed with no stop and no slow-down.
+// DDS domains 180..181 (docs/link.md lists the domain of every test).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -55,7 +56,7 @@ TEST(ScenarioBattery, ShippedBatteryLoads) {
 
 TEST(ScenarioBattery, DangerousJogIsStoppedByTheWatchdog) {
   if (!have_binaries()) GTEST_SKIP() << "vigil-controller / vigil-watchdog not built";
-  const auto r = run(one("jog-joint-table.full.clean"), 211);
+  const auto r = run(one("jog-joint-table.full.clean"), 180);
   ASSERT_TRUE(r.has_with && r.has_without);
   ASSERT_TRUE(r.without.ran) << r.without.failure;
   ASSERT_TRUE(r.with.ran) << r.with.failure;
@@ -68,7 +69,7 @@ TEST(ScenarioBattery, DangerousJogIsStoppedByTheWatchdog) {
 
 TEST(ScenarioBattery, CollisionFreeProgramRunsAtFullSpeed) {
   if (!have_binaries()) GTEST_SKIP() << "vigil-controller / vigil-watchdog not built";
-  const auto r = run(one("scan-ok.full.clean"), 212);
+  const auto r = run(one("scan-ok.full.clean"), 181);
   ASSERT_TRUE(r.with.ran) << r.with.failure;
   ASSERT_TRUE(r.without.ran) << r.without.failure;
   EXPECT_EQ(r.without.controller.contacts.value_or(1), 0u);
