@@ -314,6 +314,12 @@ void Controller::update_supervision(std::int64_t now_ns) noexcept {
     if (ok_cycles_ >= h.recover_ok_cycles) hb_hold_ = false;
   }
   speed_.hb_target = hb_hold_ ? 0.0 : target;
+  // First heartbeat: nothing has moved yet (Waiting holds all motion), so the scale may
+  // start at its target; the path profile's acceleration limit still governs the start.
+  // Without this the program would begin under a 1 s ramp that is not a slow-down.
+  if (before == Supervision::Waiting && supervision_ == Supervision::Ok && !move_active_ && !jog_.active) {
+    speed_.hb_scale = speed_.hb_target;
+  }
 }
 
 void Controller::abort_program() noexcept {

@@ -42,7 +42,9 @@ TEST(Heartbeat, WaitingHoldsMotionUntilTheFirstHeartbeat) {
   EXPECT_EQ(rig.out->supervision, Supervision::Ok);
   EXPECT_EQ(rig.out->heartbeat_age_ns, kCycleNs);  // arrival stamp: the cycle it came in
   EXPECT_TRUE(rig.out->moving);
-  EXPECT_NEAR(rig.out->heartbeat_scale, reference_config().heartbeat.ramp_up_per_s * kDt, 1e-12);
+  // Nothing moved while waiting, so the first heartbeat sets the scale at once: the program
+  // starts at full speed (its own acceleration limit governs the start), not under a ramp.
+  EXPECT_EQ(rig.out->heartbeat_scale, 1.0);
 }
 
 TEST(Heartbeat, CurveTraceMatchesTheFormulaAndTheRamp) {

@@ -77,8 +77,10 @@ std::size_t find_sup(const Trace& tr, const Cols& c, const std::string& sup, std
 }
 
 /// Checks the scale ramps: never falls faster than ramp_down, never rises faster than ramp_up.
+/// The first heartbeat (leaving "waiting", nothing has moved yet) may set the scale at once.
 void expect_ramped(const Trace& tr, const Cols& c, std::size_t from, std::size_t to) {
   for (std::size_t i = std::max<std::size_t>(from, 1); i < to && i < tr.rows.size(); ++i) {
+    if (tr.str(i - 1, c.sup) == "waiting") continue;
     const double d = tr.num(i, c.scale) - tr.num(i - 1, c.scale);
     EXPECT_LE(d, kRampUpPerS * kCycleS + 2e-4) << "row " << i << ": a step up";
     EXPECT_GE(d, -kRampDownPerS * kCycleS - 2e-4) << "row " << i << ": a step down";
