@@ -322,6 +322,33 @@ void Controller::update_supervision(std::int64_t now_ns) noexcept {
   }
 }
 
+void Controller::publish_next_motion(CurrentMotion& m) const noexcept {
+  m.next = MoveSpec{};
+  m.next_delay_s = 0.0;
+  Scalar delay = 0.0;
+  std::size_t looked = 0;
+  // Returns true when `spec` ends the search (a motion found).
+  auto consider = [&](const MoveSpec& spec) noexcept {
+    ++looked;
+    if (spec.type == MoveType::Delay) {
+      if (std::isfinite(spec.delay_s) && spec.delay_s > 0.0) delay += spec.delay_s;
+      return false;
+    }
+    if (spec.type != MoveType::Joint && spec.type != MoveType::Linear) return false;
+    m.next = spec;
+    m.next_delay_s = delay;
+    return true;
+  };
+  for (std::size_t i = 0; i < queue_count_ && looked < kNextMotionLookahead; ++i) {
+    if (consider(queue_[(queue_head_ + i) % kMotionQueueCapacity])) return;
+  }
+  const bool program_feeds = program_state_ == ProgramState::Running || program_state_ == ProgramState::Ready;
+  if (!program_feeds) return;
+  for (std::size_t i = pc_; i < program_len_ && looked < kNextMotionLookahead; ++i) {
+    if (consider(program_[i])) return;
+  }
+}
+
 void Controller::abort_program() noexcept {
   move_active_ = false;
   move_ = motion::MoveState{};
@@ -724,6 +751,7 @@ void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
     m.held = false;
     m.state = motion::MoveState{};
   }
+  publish_next_motion(m);
   out.jog_mode = jog_.active ? jog_.mode : JogMode::None;
   StopReason reason = latched_;
   if (reason == StopReason::None && hb_hold_) reason = StopReason::HeartbeatLost;

@@ -76,6 +76,8 @@ void encode(const RobotState& in, vigil_wire_RobotState& out) noexcept {
   out.monitor_speed_cmd_pct = in.monitor_speed_cmd_pct;
   out.monitor_speed_eff_pct = in.monitor_speed_eff_pct;
   out.heartbeat_scale = in.heartbeat_scale;
+  out.heartbeat_target = in.heartbeat_target;
+  out.monitor_speed_slewed_pct = in.monitor_speed_slewed_pct;
   out.heartbeat_age_ns = in.heartbeat_age_ns;
   out.supervision = static_cast<std::uint8_t>(in.supervision);
   out.degradations = in.degradations;
@@ -85,6 +87,9 @@ void encode(const RobotState& in, vigil_wire_RobotState& out) noexcept {
   out.motion_path_s = in.motion.path_s;
   out.motion_path_sd_per_s = in.motion.path_sd_per_s;
   out.motion_queue_length = in.motion.queue_length;
+  out.motion_stopping = in.motion.stopping;
+  encode_move(in.motion.next, out.motion_next);
+  out.motion_next_delay_s = in.motion.next_delay_s;
   out.stop_reason = static_cast<std::uint8_t>(in.stop_reason);
   out.fault_code = in.fault_code;
   out.instructions_done = in.instructions_done;
@@ -114,7 +119,8 @@ bool decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
     return false;
   }
   if (!finite(in.monitor_speed_cmd_pct) || !finite(in.monitor_speed_eff_pct) || !finite(in.heartbeat_scale) ||
-      !finite(in.motion_path_s) || !finite(in.motion_path_sd_per_s)) {
+      !finite(in.motion_path_s) || !finite(in.motion_path_sd_per_s) || !finite(in.heartbeat_target) ||
+      !finite(in.monitor_speed_slewed_pct) || !finite(in.motion_next_delay_s) || in.motion_next_delay_s < 0.0) {
     return false;
   }
   s.mode = static_cast<Mode>(in.mode);
@@ -123,6 +129,8 @@ bool decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
   s.monitor_speed_cmd_pct = in.monitor_speed_cmd_pct;
   s.monitor_speed_eff_pct = in.monitor_speed_eff_pct;
   s.heartbeat_scale = in.heartbeat_scale;
+  s.heartbeat_target = in.heartbeat_target;
+  s.monitor_speed_slewed_pct = in.monitor_speed_slewed_pct;
   s.heartbeat_age_ns = in.heartbeat_age_ns;
   s.supervision = static_cast<Supervision>(in.supervision);
   s.degradations = in.degradations;
@@ -130,6 +138,9 @@ bool decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
   s.motion.path_s = in.motion_path_s;
   s.motion.path_sd_per_s = in.motion_path_sd_per_s;
   s.motion.queue_length = in.motion_queue_length;
+  s.motion.stopping = in.motion_stopping;
+  if (!decode_move(in.motion_next, s.motion.next)) return false;
+  s.motion.next_delay_s = in.motion_next_delay_s;
   s.stop_reason = static_cast<StopReason>(in.stop_reason);
   s.fault_code = in.fault_code;
   s.instructions_done = in.instructions_done;

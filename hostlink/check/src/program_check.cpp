@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "vigil/sim/dds_state_encoding.hpp"
 #include "vigil/sim/program.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
 
@@ -20,22 +21,6 @@ int usage() {
                "  Sweeps every move of the program through the cell (watchdog: thresholds of\n"
                "  params.yaml); exit 0 when every move keeps d_low, 1 otherwise or on bad input.\n");
   return 2;
-}
-
-wire::Move to_wire(const firmware::MoveSpec& m) {
-  wire::Move w;
-  w.type = static_cast<wire::MoveType>(m.type);
-  w.cartesian_target = m.cartesian_target;
-  w.q_target_rad = m.q_target_rad;
-  w.p_target_m = m.p_target_m;
-  w.quat_target_wxyz = m.quat_target_wxyz;
-  w.table_target_rad = m.table_target_rad;
-  w.speed_pct = m.speed_pct;
-  w.accel_pct = m.accel_pct;
-  w.decel_pct = m.decel_pct;
-  w.delay_s = m.delay_s;
-  w.id = m.id;
-  return w;
 }
 
 int run(int argc, char** argv) {
@@ -86,7 +71,7 @@ int run(int argc, char** argv) {
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& m : prog->moves) {
     JointArray q_end = q;
-    const watchdog::MotionVerdict v = setup->monitor->check_move(to_wire(m), q, &q_end);
+    const watchdog::MotionVerdict v = setup->monitor->check_move(sim::to_wire(m), q, &q_end);
     // Smallest clearance seen along this move's path (queried poses) and its pair.
     const watchdog::SweptResult& sw = setup->monitor->last_sweep();
     double min_mm = 1e9;

@@ -10,6 +10,16 @@ void append_point(PredictedPath& path, const PathPoint& p) noexcept {
   if (!path.points.push_back(p)) path.points.back() = p;
 }
 
+motion::SpeedState AutoPredictor::speed_state(const wire::RobotState& st) const noexcept {
+  motion::SpeedState speed;
+  speed.monitor_cmd_pct = std::clamp(st.monitor_speed_cmd_pct, 0.0, 100.0);
+  speed.monitor_pct = std::clamp(st.monitor_speed_slewed_pct, 0.0, 100.0);
+  speed.hb_scale = std::clamp(st.heartbeat_scale, 0.0, 1.0);
+  speed.hb_target = std::clamp(st.heartbeat_target, 0.0, 1.0);
+  speed.slew_pct_per_s = limits_.monitor_slew_pct_per_s;
+  return speed;
+}
+
 bool AutoPredictor::reconstruct(const wire::RobotState& st, motion::MoveState& move,
                                 motion::SpeedState& speed) const noexcept {
   const wire::Move& spec = st.motion.spec;
@@ -32,64 +42,153 @@ bool AutoPredictor::reconstruct(const wire::RobotState& st, motion::MoveState& m
   move.s = std::clamp(st.motion.path_s, 0.0, 1.0);
   move.sd = std::max(st.motion.path_sd_per_s, 0.0);
   move.q_rad = st.q_cmd_rad;
-  move.stopping = st.estop_latched || st.mode != wire::Mode::Auto;
+  move.stopping = st.motion.stopping || st.estop_latched || st.mode != wire::Mode::Auto;
   move.done = false;
-  speed = motion::SpeedState{};
-  speed.monitor_cmd_pct = st.monitor_speed_cmd_pct;
-  speed.hb_scale = std::clamp(st.heartbeat_scale, 0.0, 1.0);
-  speed.hb_target = speed.hb_scale;
-  speed.monitor_pct = speed.hb_scale > 1e-9 ? st.monitor_speed_eff_pct / speed.hb_scale : st.monitor_speed_cmd_pct;
-  speed.slew_pct_per_s = limits_.monitor_slew_pct_per_s;
+  speed = speed_state(st);
+  return true;
+}
+
+bool AutoPredictor::resolve(const wire::Move& m, const JointArray& q_from, motion::MoveRequest& req) const noexcept {
+  req = motion::MoveRequest{};
+  if (m.type != wire::MoveType::Joint && m.type != wire::MoveType::Linear) return false;
+  req.kind = m.type == wire::MoveType::Joint ? motion::MoveKind::Joint : motion::MoveKind::Linear;
+  req.speed_pct = m.speed_pct;
+  req.accel_pct = m.accel_pct;
+  req.decel_pct = m.decel_pct;
+  if (!m.cartesian_target) {
+    req.q_dest_rad = m.q_target_rad;
+    req.T_world_tool_dest = arm_.tool_pose(motion::arm_part(m.q_target_rad));
+    return true;
+  }
+  Iso3 T = Iso3::Identity();
+  T.linear() = Quat(m.quat_target_wxyz[0], m.quat_target_wxyz[1], m.quat_target_wxyz[2], m.quat_target_wxyz[3])
+                   .normalized().toRotationMatrix();
+  T.translation() = Vec3(m.p_target_m[0], m.p_target_m[1], m.p_target_m[2]);
+  ArmJoints qa{};
+  if (!arm_.solve_nearest(T, motion::arm_part(q_from), qa)) return false;
+  req.q_dest_rad = q_from;
+  for (std::size_t j = 0; j < kArmJoints; ++j) req.q_dest_rad[j] = qa[j];
+  const int t = limits_.motion.table_index;
+  if (t >= 0 && static_cast<std::size_t>(t) < kMaxJoints) req.q_dest_rad[static_cast<std::size_t>(t)] = m.table_target_rad;
+  req.T_world_tool_dest = T;
+  return true;
+}
+
+bool AutoPredictor::reconstruct_next(const wire::RobotState& st, const JointArray& q_from,
+                                     NextMove& next) const noexcept {
+  motion::MoveRequest req;
+  if (!resolve(st.motion.next, q_from, req)) return false;
+  if (motion::plan(req, q_from, arm_, limits_.motion, next.move) != motion::PlanStatus::Ok) return false;
+  Scalar gap = std::max(st.motion.next_delay_s, 0.0);
+  if (st.motion.spec.type == wire::MoveType::Delay) {
+    gap += std::max(st.motion.spec.delay_s, 0.0) * (1.0 - std::clamp(st.motion.path_s, 0.0, 1.0));
+  }
+  next.gap_s = std::isfinite(gap) ? gap : 0.0;
   return true;
 }
 
 void AutoPredictor::predict(const motion::MoveState& move, const motion::SpeedState& speed,
                             const JointArray& q_now, Scalar reaction_s, Scalar lookahead_s,
                             Scalar brake_factor, Scalar slow_factor, Scalar step_s,
-                            PredictedPath& out) noexcept {
+                            PredictedPath& out, const NextMove* next) noexcept {
   out.points.clear();
+  out.has_next = false;
+  out.next_sigma0 = 0.0;
+  out.next_ctx = MotionContext{};
   const Scalar dt = this->dt();
-  const Scalar s0 = move.s;
+  const bool current = move.kind == motion::MoveKind::Joint || move.kind == motion::MoveKind::Linear;
+  const Scalar s0 = current ? move.s : 0.0;
   append_point(out, PathPoint{q_now, 0.0});
   MotionContext& c = out.ctx;
-  c.speed = move.sd;
+  c.speed = current ? move.sd : 0.0;
   const Scalar bf = std::clamp(brake_factor, 0.05, 1.0);
-  c.estop_decel = move.stop_decel * bf;
-  // Reaction phase on the nominal profile, then the controller's controlled stop.
-  const auto n_react = static_cast<std::size_t>(std::clamp(std::ceil(reaction_s / dt), 0.0, static_cast<Scalar>(kMaxPredictCycles)));
-  Scalar s_react = s0, sd_react = move.sd;
-  std::size_t n = 0;
-  const Scalar stop_time_guess = move.stop_decel > 0.0 ? move.sd / (move.stop_decel * bf) : 0.0;
-  const Scalar horizon_s = reaction_s + stop_time_guess + std::max(lookahead_s, 0.0);
-  const auto n_total = static_cast<std::size_t>(std::clamp(std::ceil(horizon_s / dt), 1.0, static_cast<Scalar>(kMaxPredictCycles)));
-  n = motion::predict(move, speed, arm_, dt, scratch_.data(), n_total);
-  if (n_react > 0 && n > 0) {
-    const std::size_t i = std::min(n_react, n) - 1;
-    s_react = scratch_[i].s;
-    sd_react = scratch_[i].sd;
-  }
-  motion::MoveState at_react = move;
-  at_react.s = s_react;
-  at_react.sd = sd_react;
-  const motion::StopEstimate stop = motion::stopping(at_react, dt);
-  c.stop_distance = (s_react - s0) + stop.distance / bf;
+  c.estop_decel = current ? move.stop_decel * bf : 1.0;
   c.reaction_s = reaction_s;
-  // Speed law units: path speed per % of monitor speed; a monitor-speed reduction brakes at
-  // the slower of the profile's decel and the monitor slew (times a safety factor).
-  const Scalar scale_per_pct = speed.hb_scale / 100.0;
-  c.speed_per_pct = move.v_max * scale_per_pct;
-  c.slow_decel = std::clamp(slow_factor, 0.05, 1.0) *
-                 std::min(move.decel, move.v_max * speed.hb_scale * speed.slew_pct_per_s / 100.0);
+  const auto cycles = [dt](Scalar t) {
+    return static_cast<std::size_t>(std::clamp(std::ceil(std::max(t, 0.0) / dt), 0.0, static_cast<Scalar>(kMaxPredictCycles)));
+  };
+  // Horizon: reaction, braking from the faster of this move's speed and the next move's
+  // cruise, and the warning look-ahead.
+  const Scalar stop_time_cur = current && move.stop_decel > 0.0 ? move.sd / (move.stop_decel * bf) : 0.0;
+  const Scalar stop_time_next = next && next->move.stop_decel > 0.0
+                                    ? next->move.v_max * speed.scale() / (next->move.stop_decel * bf) : 0.0;
+  const std::size_t n_react = cycles(reaction_s);
+  const std::size_t n_total = std::max<std::size_t>(
+      1, cycles(reaction_s + std::max(stop_time_cur, stop_time_next) + std::max(lookahead_s, 0.0)));
+  const std::size_t n_cur = current ? motion::predict(move, speed, arm_, dt, scratch_.data(), n_total) : 0;
+
+  // Across the end of the move: standstill for the gap, then the next move from rest.
+  std::size_t n_gap = 0, n_next = 0;
+  motion::SpeedState sp = speed;
+  const bool reaches_end = !current || (n_cur > 0 && scratch_[n_cur - 1].status == motion::StepStatus::Done);
+  if (next && reaches_end && n_cur < n_total) {
+    for (std::size_t i = 0; i < n_cur; ++i) sp.step(dt);
+    n_gap = std::min(cycles(next->gap_s), n_total - n_cur);
+    for (std::size_t i = 0; i < n_gap; ++i) sp.step(dt);
+    if (n_cur + n_gap < n_total) {
+      n_next = motion::predict(next->move, sp, arm_, dt, scratch_.data() + n_cur, n_total - n_cur - n_gap);
+    }
+  }
+
+  // Stop distance of the current move: nominal for the reaction, then the controlled stop.
+  if (current) {
+    Scalar s_react = s0, sd_react = move.sd;
+    if (n_react > 0 && n_cur > 0) {
+      const std::size_t i = std::min(n_react, n_cur) - 1;
+      s_react = scratch_[i].s;
+      sd_react = scratch_[i].sd;
+    }
+    motion::MoveState at_react = move;
+    at_react.s = s_react;
+    at_react.sd = sd_react;
+    const motion::StopEstimate stop = motion::stopping(at_react, dt);
+    c.stop_distance = (s_react - s0) + stop.distance / bf;
+    // Speed law units: path speed per % of monitor speed; a monitor-speed reduction brakes at
+    // the slower of the profile's decel and the monitor slew (times a safety factor).
+    c.speed_per_pct = move.v_max * speed.hb_scale / 100.0;
+    c.slow_decel = std::clamp(slow_factor, 0.05, 1.0) *
+                   std::min(move.decel, move.v_max * speed.hb_scale * speed.slew_pct_per_s / 100.0);
+  }
   c.monitor_pct = speed.monitor_pct * speed.hb_scale;
   c.monitor_cmd_pct = speed.monitor_cmd_pct;
+
+  if (n_next > 0) {
+    out.has_next = true;
+    out.next_sigma0 = current ? 1.0 - s0 : 0.0;
+    MotionContext& x = out.next_ctx;
+    const motion::MoveState& nm = next->move;
+    x.sigma_origin = out.next_sigma0;
+    x.reaction_s = reaction_s;
+    x.estop_decel = nm.stop_decel * bf;
+    // If an e-stop sent now takes effect only inside the next move, it stops there.
+    const std::size_t first_next = n_cur + n_gap;
+    if (n_react > first_next) {
+      const std::size_t i = std::min(n_react - first_next, n_next) - 1;
+      motion::MoveState at = nm;
+      at.s = scratch_[n_cur + i].s;
+      at.sd = scratch_[n_cur + i].sd;
+      x.stop_distance = at.s + motion::stopping(at, dt).distance / bf;
+      x.speed = at.sd;
+    }
+    x.speed_per_pct = nm.v_max * sp.hb_scale / 100.0;
+    x.slow_decel = std::clamp(slow_factor, 0.05, 1.0) *
+                   std::min(nm.decel, nm.v_max * sp.hb_scale * sp.slew_pct_per_s / 100.0);
+    x.monitor_pct = c.monitor_pct;
+    x.monitor_cmd_pct = c.monitor_cmd_pct;
+  }
+
   // Subsample the predicted cycles: every step_s, and never more than kMaxPathPoints.
+  const std::size_t n = n_cur + n_next;
   const auto stride_t = static_cast<std::size_t>(std::max(1.0, std::round(step_s / dt)));
   const std::size_t stride = std::max(stride_t, (n + kMaxPathPoints - 2) / (kMaxPathPoints - 1));
   for (std::size_t i = 0; i < n; ++i) {
-    const bool last = i + 1 == n;
+    const bool in_next = i >= n_cur;
+    const bool last = i + 1 == n || i + 1 == n_cur;  // keep each move's last point
     if ((i + 1) % stride != 0 && !last) continue;
+    // A failing step: the controller stops there (fault), nothing follows.
     if (scratch_[i].status == motion::StepStatus::Unreachable || scratch_[i].status == motion::StepStatus::JointLimit) break;
-    append_point(out, PathPoint{scratch_[i].q_rad, scratch_[i].s - s0});
+    const Scalar sigma = in_next ? out.next_sigma0 + scratch_[i].s : scratch_[i].s - s0;
+    append_point(out, PathPoint{scratch_[i].q_rad, sigma});
   }
 }
 

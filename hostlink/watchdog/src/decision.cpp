@@ -74,7 +74,7 @@ Decision Decider::decide(const SweptResult& swept, const ClearanceOracle& oracle
     }
     if (swept.first_violation_pair >= 0) {
       d.violation_ahead = true;
-      d.distance_to_violation = std::max(swept.first_violation_sigma, 0.0);
+      d.distance_to_violation = std::max(swept.first_violation_sigma - ctx.sigma_origin, 0.0);
       if (d.distance_to_violation <= ctx.stop_distance + ctx.margin) want_estop = true;
     }
   }

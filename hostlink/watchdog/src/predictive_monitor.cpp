@@ -101,22 +101,7 @@ void PredictiveMonitor::predict_manual(const wire::RobotState& st, const Horizon
   if (path_.points.empty()) append_point(path_, PathPoint{st.q_meas_rad, 0.0});
 }
 
-void PredictiveMonitor::predict_auto(const wire::RobotState& st, const LinkTiming& timing) noexcept {
-  motion::MoveState move;
-  motion::SpeedState speed;
-  path_.points.clear();
-  path_.ctx = MotionContext{};
-  if (!auto_.reconstruct(st, move, speed)) {
-    trace_.horizon = compute_horizon(params_.horizon, timing, 0.0);
-    path_.ctx.reaction_s = trace_.horizon.reaction_s;
-    append_point(path_, PathPoint{st.q_cmd_rad, 0.0});
-    return;
-  }
-  const motion::StopEstimate stop = motion::stopping(move, auto_.dt());
-  const Horizon h = compute_horizon(params_.horizon, timing, stop.time_s / std::clamp(params_.brake_factor, 0.05, 1.0));
-  trace_.horizon = h;
-  auto_.predict(move, speed, st.q_cmd_rad, h.reaction_s, params_.horizon.warn_lookahead_s, params_.brake_factor,
-                params_.slow_decel_factor, params_.path_step_s, path_);
+Scalar PredictiveMonitor::margin_units(const motion::MoveState& move) const noexcept {
   // The stop margin is in metres; convert to path units with the fastest body's travel per
   // unit s (swept-bound coefficients times the joint change over the move).
   Scalar body_per_s = 0.0;
@@ -127,7 +112,35 @@ void PredictiveMonitor::predict_auto(const wire::RobotState& st, const LinkTimin
     for (std::size_t j = 0; j < kMaxJoints; ++j) m += coef[j] * std::abs(move.q_dest_rad[j] - move.q_start_rad[j]);
     body_per_s = std::max(body_per_s, m);
   }
-  path_.ctx.margin = body_per_s > 1e-9 ? params_.stop_margin_m / body_per_s : 0.0;
+  return body_per_s > 1e-9 ? params_.stop_margin_m / body_per_s : 0.0;
+}
+
+void PredictiveMonitor::predict_auto(const wire::RobotState& st, const LinkTiming& timing) noexcept {
+  motion::MoveState move;
+  motion::SpeedState speed = auto_.speed_state(st);
+  path_.points.clear();
+  path_.ctx = MotionContext{};
+  path_.has_next = false;
+  const bool current = auto_.reconstruct(st, move, speed);
+  if (!current) move = motion::MoveState{};
+  // The next move: only when the controller will go on by itself (AUTO, no stop latched).
+  NextMove next;
+  const bool runs_on = st.mode == wire::Mode::Auto && !st.estop_latched;
+  const bool have_next = runs_on && auto_.reconstruct_next(st, current ? st.motion.q_dest_rad : st.q_cmd_rad, next);
+  if (!current && !have_next) {
+    trace_.horizon = compute_horizon(params_.horizon, timing, 0.0);
+    path_.ctx.reaction_s = trace_.horizon.reaction_s;
+    append_point(path_, PathPoint{st.q_cmd_rad, 0.0});
+    return;
+  }
+  const Scalar bf = std::clamp(params_.brake_factor, 0.05, 1.0);
+  const Scalar stop_s = current ? motion::stopping(move, auto_.dt()).time_s / bf : 0.0;
+  const Horizon h = compute_horizon(params_.horizon, timing, stop_s);
+  trace_.horizon = h;
+  auto_.predict(move, speed, st.q_cmd_rad, h.reaction_s, params_.horizon.warn_lookahead_s, params_.brake_factor,
+                params_.slow_decel_factor, params_.path_step_s, path_, have_next ? &next : nullptr);
+  path_.ctx.margin = current ? margin_units(move) : 0.0;
+  if (path_.has_next) path_.next_ctx.margin = margin_units(next.move);
 }
 
 Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::LinkStats& stats,
@@ -152,7 +165,10 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
     predict_auto(st, timing);
   }
   checker_.check(std::span<const PathPoint>(path_.points.data(), path_.points.size()), swept_);
-  MotionContext ctx = path_.ctx;
+  // The units of the move in which the first violation lies (the next move: its own).
+  const bool in_next = !manual && path_.has_next && swept_.ok && swept_.first_violation_pair >= 0 &&
+                       swept_.first_violation_sigma >= path_.next_sigma0;
+  MotionContext ctx = in_next ? path_.next_ctx : path_.ctx;
   ctx.mode = trace_.mode;
   ctx.now_ns = now_ns;
   ctx.estop_latched = st.estop_latched;
@@ -187,29 +203,11 @@ MotionVerdict PredictiveMonitor::check_move(const wire::Move& move, const JointA
   if (q_end) *q_end = q_start;
   if (move.type != wire::MoveType::Joint && move.type != wire::MoveType::Linear) return v;
   motion::MoveRequest req;
-  req.kind = move.type == wire::MoveType::Joint ? motion::MoveKind::Joint : motion::MoveKind::Linear;
-  req.speed_pct = move.speed_pct;
-  req.accel_pct = move.accel_pct;
-  req.decel_pct = move.decel_pct;
-  req.q_dest_rad = q_start;
-  if (move.cartesian_target) {
-    Iso3 T = Iso3::Identity();
-    T.linear() = Quat(move.quat_target_wxyz[0], move.quat_target_wxyz[1], move.quat_target_wxyz[2],
-                      move.quat_target_wxyz[3]).normalized().toRotationMatrix();
-    T.translation() = Vec3(move.p_target_m[0], move.p_target_m[1], move.p_target_m[2]);
-    ArmJoints qa{};
-    if (!cell_.arm.solve_nearest(T, motion::arm_part(q_start), qa)) {
-      v.allowed = false;
-      std::snprintf(v.reason, sizeof v.reason, "instruction %u: target pose unreachable", move.id);
-      ++motion_refused_;
-      return v;
-    }
-    for (std::size_t j = 0; j < kArmJoints; ++j) req.q_dest_rad[j] = qa[j];
-    if (cell_.table_q_index >= 0) req.q_dest_rad[static_cast<std::size_t>(cell_.table_q_index)] = move.table_target_rad;
-    req.T_world_tool_dest = T;
-  } else {
-    req.q_dest_rad = move.q_target_rad;
-    req.T_world_tool_dest = cell_.arm.tool_pose(motion::arm_part(move.q_target_rad));
+  if (!auto_.resolve(move, q_start, req)) {
+    v.allowed = false;
+    std::snprintf(v.reason, sizeof v.reason, "instruction %u: target pose unreachable", move.id);
+    ++motion_refused_;
+    return v;
   }
   const motion::PlanStatus ps = auto_.plan_path(req, q_start, kMaxPathPoints - 1, path_);
   if (ps != motion::PlanStatus::Ok) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vigil/firmware/controller.hpp"
+#include "vigil/sim/dds_state_encoding.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
 #include "vigil/watchdog/scene_oracle.hpp"
 
@@ -41,46 +42,10 @@ watchdog:
     - {a: link2, b: link4, d_low_mm: 3, d_high_mm: 10}
 )";
 
-/// wire::RobotState from a firmware output (as the controller's DDS link encodes it).
+/// wire::RobotState from a firmware output: the controller endpoint's own encoder.
 inline wire::RobotState to_wire(const firmware::StepOutput& out, std::uint32_t seq) {
-  wire::RobotState s;
+  wire::RobotState s = sim::to_wire_state(out, 7);
   s.seq = seq;
-  s.controller_time_ns = out.time_ns;
-  s.publish_time_ns = out.time_ns;
-  s.cycle = out.cycle;
-  s.q_cmd_rad = out.q_cmd_rad;
-  s.q_meas_rad = out.q_meas_rad;
-  s.qd_meas_rad_s = out.qd_meas_rad_s;
-  s.tool_p_m = out.tool_p_m;
-  s.tool_quat_wxyz = out.tool_quat_wxyz;
-  s.mode = static_cast<wire::Mode>(out.mode);
-  s.estop_latched = out.estop_latched;
-  s.moving = out.moving;
-  s.monitor_speed_cmd_pct = out.monitor_speed_cmd_pct;
-  s.monitor_speed_eff_pct = out.monitor_speed_eff_pct;
-  s.heartbeat_scale = out.heartbeat_scale;
-  s.heartbeat_age_ns = out.heartbeat_age_ns;
-  s.supervision = static_cast<wire::Supervision>(out.supervision);
-  const firmware::MoveSpec& m = out.motion.spec;
-  s.motion.spec.type = static_cast<wire::MoveType>(m.type);
-  s.motion.spec.cartesian_target = m.cartesian_target;
-  s.motion.spec.q_target_rad = m.q_target_rad;
-  s.motion.spec.p_target_m = m.p_target_m;
-  s.motion.spec.quat_target_wxyz = m.quat_target_wxyz;
-  s.motion.spec.table_target_rad = m.table_target_rad;
-  s.motion.spec.speed_pct = m.speed_pct;
-  s.motion.spec.accel_pct = m.accel_pct;
-  s.motion.spec.decel_pct = m.decel_pct;
-  s.motion.spec.delay_s = m.delay_s;
-  s.motion.spec.id = m.id;
-  s.motion.q_start_rad = out.motion.q_start_rad;
-  s.motion.q_dest_rad = out.motion.q_dest_rad;
-  s.motion.path_s = out.motion.path_s;
-  s.motion.path_sd_per_s = out.motion.path_sd;
-  s.motion.queue_length = out.motion.queue_length;
-  s.stop_reason = static_cast<wire::StopReason>(out.stop_reason);
-  s.instructions_done = out.instructions_done;
-  s.program_idle = out.program_idle;
   return s;
 }
 

@@ -70,6 +70,7 @@ class Controller {
   void run_auto() noexcept;
   void start_next_move() noexcept;
   void abort_program() noexcept;
+  void publish_next_motion(CurrentMotion& m) const noexcept;
   void run_jog(const PendantInput& p) noexcept;
   void jog_cycle(const PendantInput& p, bool key_same, bool allow) noexcept;
   void native_check() noexcept;

@@ -123,6 +123,13 @@ struct CurrentMotion {
   Scalar path_sd = 0.0;            ///< d s / d t, 1/s
   Scalar progress = 0.0;           ///< = path_s, kept for readers
   std::uint32_t queue_length = 0;  ///< instructions waiting behind this one
+  /// The next motion after this one: the first joint or straight-line move waiting in the
+  /// queue or, once the queue is empty, in the running (or ready) program, looking at most
+  /// kNextMotionLookahead instructions ahead. Cartesian targets are not resolved yet (the
+  /// firmware resolves them when the move starts, nearest to the joints it then has).
+  /// type None: nothing known ahead. The watchdog predicts across the end of the current move.
+  MoveSpec next{};
+  Scalar next_delay_s = 0.0;       ///< DELAYs queued between the current move and `next`
   bool active = false;             ///< a move is in progress (possibly held)
   bool held = false;               ///< stopped on its path (mode switch, heartbeat, fault)
   /// Exact executor state: copy it and run motion::predict() to get the future path.

@@ -22,6 +22,9 @@ inline constexpr std::size_t kMaxIkSolutions = 8;
 inline constexpr std::size_t kMotionQueueCapacity = 64;
 /// Instructions of the program loaded into the controller at init (AUTO mode).
 inline constexpr std::size_t kMaxProgramLength = 1024;
+/// Instructions the controller looks ahead (queue, then program) for the next motion it
+/// publishes (DELAYs in between are summed; firmware::CurrentMotion::next).
+inline constexpr std::size_t kNextMotionLookahead = 8;
 /// Messages from the PC that one controller cycle accepts; the rest wait.
 inline constexpr std::size_t kMaxHostMessagesPerCycle = 16;
 /// Acknowledgements the controller emits in one cycle.

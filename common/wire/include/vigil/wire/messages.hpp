@@ -58,6 +58,11 @@ struct MotionState {
   Scalar path_s = 0.0;        ///< path parameter 0..1
   Scalar path_sd_per_s = 0.0; ///< d s / d t
   std::uint32_t queue_length = 0;
+  bool stopping = false;      ///< the current move is in a controlled stop (held)
+  /// The next joint/linear move after the current one (type None: none known); Cartesian
+  /// targets unresolved (the controller resolves them when the move starts).
+  Move next{};
+  Scalar next_delay_s = 0.0;  ///< DELAYs between the current move and `next`
 };
 
 /// Controller -> PC, every publish_every_cycles cycles. Topic "vigil_state".
@@ -78,6 +83,8 @@ struct RobotState {
   Scalar monitor_speed_cmd_pct = 100.0;
   Scalar monitor_speed_eff_pct = 100.0;
   Scalar heartbeat_scale = 1.0;
+  Scalar heartbeat_target = 1.0;          ///< curve value the scale ramps towards
+  Scalar monitor_speed_slewed_pct = 100.0;  ///< slewed monitor speed; eff = slewed * heartbeat_scale
   std::int64_t heartbeat_age_ns = 0;
   Supervision supervision = Supervision::Off;
   std::uint32_t degradations = 0;

@@ -18,9 +18,23 @@ namespace vigil::watchdog {
 inline constexpr std::size_t kMaxPredictCycles = 512;
 
 /// A predicted path with the stopping figures in its own path units.
+///
+/// AUTO paths may run across the end of the current move into the next one (the controller
+/// publishes it): points of the next move have sigma = next_sigma0 + s of the next move, and
+/// `next_ctx` holds that move's stopping figures in its own units, with sigma_origin =
+/// next_sigma0. The decision takes the context of the move in which the first violation lies.
 struct PredictedPath {
   FixedVector<PathPoint, kMaxPathPoints> points;
   MotionContext ctx;   ///< speed, decelerations, stop distance (mode/time filled by the caller)
+  bool has_next = false;       ///< points beyond the current move belong to the next move
+  Scalar next_sigma0 = 0.0;    ///< sigma at which the next move starts
+  MotionContext next_ctx;      ///< the next move's figures (margin filled by the caller)
+};
+
+/// The next move as the controller will start it.
+struct NextMove {
+  motion::MoveState move{};    ///< planned from where the current move ends
+  Scalar gap_s = 0.0;          ///< standstill before it starts (DELAYs, the rest of a current DELAY)
 };
 
 /// Appends `p` to the path, keeping at most kMaxPathPoints (later points replace the last).
@@ -37,13 +51,28 @@ class AutoPredictor {
   [[nodiscard]] bool reconstruct(const wire::RobotState& st, motion::MoveState& move,
                                  motion::SpeedState& speed) const noexcept;
 
+  /// Speed state of the published sample (slewed monitor speed, heartbeat scale and target).
+  [[nodiscard]] motion::SpeedState speed_state(const wire::RobotState& st) const noexcept;
+
+  /// The published next move, resolved and planned as the firmware will when it starts it:
+  /// from `q_from` (where the current move ends, or the command joints when none runs).
+  /// False when there is none or the controller would refuse it (it stops there).
+  [[nodiscard]] bool reconstruct_next(const wire::RobotState& st, const JointArray& q_from,
+                                      NextMove& next) const noexcept;
+
+  /// The motion request of a wire move started at q_from: Cartesian targets resolved to the
+  /// joints nearest q_from (table from the move), as the firmware does. False: unreachable.
+  [[nodiscard]] bool resolve(const wire::Move& m, const JointArray& q_from, motion::MoveRequest& req) const noexcept;
+
   /// Steps the move forward until reaction_s + braking + lookahead_s (or the move's end) and
   /// fills `out` with poses every step_s; sigma = path parameter s (0..1 of this move).
   /// Stop distance: the path after reaction_s on the nominal profile, then the controller's
-  /// controlled stop (motion::stopping), divided by brake_factor.
+  /// controlled stop (motion::stopping), divided by brake_factor. With `next`, the prediction
+  /// continues into the next move when the current one ends within the horizon (`move` may
+  /// then be a finished/empty move: kind None means "standing, next move ahead").
   void predict(const motion::MoveState& move, const motion::SpeedState& speed, const JointArray& q_now,
                Scalar reaction_s, Scalar lookahead_s, Scalar brake_factor, Scalar slow_factor,
-               Scalar step_s, PredictedPath& out) noexcept;
+               Scalar step_s, PredictedPath& out, const NextMove* next = nullptr) noexcept;
 
   /// Whole path of a move from q_start (pre-motion check): poses at n+1 evenly spaced s.
   [[nodiscard]] motion::PlanStatus plan_path(const motion::MoveRequest& req, const JointArray& q_start,

@@ -50,6 +50,7 @@ struct MotionContext {
   Scalar estop_decel = 1.0;        ///< path decel of an e-stop, units/s^2
   Scalar stop_distance = 0.0;      ///< path distance an e-stop sent now needs (reaction + braking)
   Scalar margin = 0.0;             ///< extra path distance kept before a d_low violation
+  Scalar sigma_origin = 0.0;       ///< sigma of the swept path where these units start (next move)
   // AUTO only:
   Scalar slow_decel = 1.0;         ///< path decel a monitor-speed reduction achieves, units/s^2
   Scalar speed_per_pct = 0.0;      ///< cruise path speed per % of monitor speed (0: unknown)

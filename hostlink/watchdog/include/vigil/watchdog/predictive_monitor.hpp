@@ -56,6 +56,7 @@ class PredictiveMonitor final : public Monitor {
 
  private:
   void predict_manual(const wire::RobotState& st, const Horizon& h) noexcept;
+  [[nodiscard]] Scalar margin_units(const motion::MoveState& move) const noexcept;
   void predict_auto(const wire::RobotState& st, const LinkTiming& timing) noexcept;
 
   const cell::CellModel& cell_;

@@ -1,0 +1,97 @@
+// The controller's state sample from a firmware cycle (dds_state_encoding.hpp).
+#include "vigil/sim/dds_state_encoding.hpp"
+
+namespace vigil::sim {
+namespace {
+
+namespace fw = vigil::firmware;
+
+// The wire enumerations carry the firmware's numbering: conversions are plain casts.
+static_assert(static_cast<int>(wire::Mode::Auto) == static_cast<int>(fw::Mode::Auto));
+static_assert(static_cast<int>(wire::Mode::Manual) == static_cast<int>(fw::Mode::Manual));
+static_assert(static_cast<int>(wire::MoveType::Linear) == static_cast<int>(fw::MoveType::Linear));
+static_assert(static_cast<int>(wire::MoveType::Delay) == static_cast<int>(fw::MoveType::Delay));
+static_assert(static_cast<int>(wire::Supervision::Lost) == static_cast<int>(fw::Supervision::Lost));
+static_assert(static_cast<int>(wire::Supervision::Late) == static_cast<int>(fw::Supervision::Late));
+static_assert(static_cast<int>(wire::StopReason::HeartbeatLost) == static_cast<int>(fw::StopReason::HeartbeatLost));
+static_assert(static_cast<int>(wire::StopReason::ProgramError) == static_cast<int>(fw::StopReason::ProgramError));
+static_assert(static_cast<int>(wire::RequestKind::Motion) == static_cast<int>(fw::HostMessageKind::Motion));
+static_assert(static_cast<int>(wire::RequestKind::EStop) == static_cast<int>(fw::HostMessageKind::EStop));
+static_assert(static_cast<int>(wire::RequestKind::PendantFeedback) ==
+              static_cast<int>(fw::HostMessageKind::PendantFeedback));
+static_assert(static_cast<int>(wire::AckCode::RejectedStale) == static_cast<int>(fw::AckCode::RejectedStale));
+
+}  // namespace
+
+wire::Move to_wire(const firmware::MoveSpec& m) noexcept {
+  wire::Move w;
+  w.type = static_cast<wire::MoveType>(m.type);
+  w.cartesian_target = m.cartesian_target;
+  w.q_target_rad = m.q_target_rad;
+  w.p_target_m = m.p_target_m;
+  w.quat_target_wxyz = m.quat_target_wxyz;
+  w.table_target_rad = m.table_target_rad;
+  w.speed_pct = m.speed_pct;
+  w.accel_pct = m.accel_pct;
+  w.decel_pct = m.decel_pct;
+  w.delay_s = m.delay_s;
+  w.id = m.id;
+  return w;
+}
+firmware::MoveSpec to_firmware(const wire::Move& w) noexcept {
+  firmware::MoveSpec m;
+  m.type = static_cast<firmware::MoveType>(w.type);
+  m.cartesian_target = w.cartesian_target;
+  m.q_target_rad = w.q_target_rad;
+  m.p_target_m = w.p_target_m;
+  m.quat_target_wxyz = w.quat_target_wxyz;
+  m.table_target_rad = w.table_target_rad;
+  m.speed_pct = w.speed_pct;
+  m.accel_pct = w.accel_pct;
+  m.decel_pct = w.decel_pct;
+  m.delay_s = w.delay_s;
+  m.id = w.id;
+  return m;
+}
+
+wire::RobotState to_wire_state(const firmware::StepOutput& out, std::uint8_t dof) noexcept {
+  wire::RobotState s;
+  s.controller_time_ns = out.time_ns;
+  s.publish_time_ns = out.time_ns;
+  s.cycle = out.cycle;
+  s.dof = dof;
+  s.q_cmd_rad = out.q_cmd_rad;
+  s.q_meas_rad = out.q_meas_rad;
+  s.qd_meas_rad_s = out.qd_meas_rad_s;
+  s.tool_p_m = out.tool_p_m;
+  s.tool_quat_wxyz = out.tool_quat_wxyz;
+  s.mode = static_cast<wire::Mode>(out.mode);
+  s.estop_latched = out.estop_latched;
+  s.moving = out.moving;
+  s.monitor_speed_cmd_pct = out.monitor_speed_cmd_pct;
+  s.monitor_speed_eff_pct = out.monitor_speed_eff_pct;
+  s.heartbeat_scale = out.heartbeat_scale;
+  s.heartbeat_target = out.motion.speed.hb_target;
+  s.monitor_speed_slewed_pct = out.motion.speed.monitor_pct;
+  s.heartbeat_age_ns = out.heartbeat_age_ns;
+  s.supervision = static_cast<wire::Supervision>(out.supervision);
+  s.degradations = out.degradations;
+  s.motion.spec = to_wire(out.motion.spec);
+  s.motion.q_start_rad = out.motion.q_start_rad;
+  s.motion.q_dest_rad = out.motion.q_dest_rad;
+  s.motion.path_s = out.motion.path_s;
+  s.motion.path_sd_per_s = out.motion.path_sd;
+  s.motion.queue_length = out.motion.queue_length;
+  s.motion.stopping = out.motion.active && out.motion.state.stopping;
+  s.motion.next = to_wire(out.motion.next);
+  s.motion.next_delay_s = out.motion.next_delay_s;
+  s.stop_reason = static_cast<wire::StopReason>(out.stop_reason);
+  s.fault_code = out.fault_code;
+  s.instructions_done = out.instructions_done;
+  s.program_idle = out.program_idle;
+  s.beep_level = out.beep_level;
+  s.message_code = out.message_code;
+  return s;
+}
+
+}  // namespace vigil::sim
