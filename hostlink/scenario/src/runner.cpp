@@ -167,7 +167,8 @@ std::vector<std::string> watchdog_command(const Scenario& s, const RunnerOptions
   if (!s.cell_dir.empty()) a.insert(a.end(), {"--cell", s.cell_dir.string()});
   if (!s.params_file.empty()) a.insert(a.end(), {"--params", s.params_file.string()});
   a.insert(a.end(), {"--domain", std::to_string(domain), "--duration", format_number(duration_s), "--report",
-                     (dir / (report_name + ".json")).string(), "--quiet"});
+                     (dir / (report_name + ".json")).string(), "--quiet", "--trace",
+                     (dir / (report_name + "-trace.csv")).string()});
   if (s.link.side != LinkSide::Controller) append_link_args(a, s.link);
   a.insert(a.end(), s.watchdog_args.begin(), s.watchdog_args.end());
   return a;

@@ -48,6 +48,7 @@ class OwningPredictive final : public Monitor {
                                            const wire::RobotState& latest) noexcept override {
     return s_.monitor->check_motion(m, latest);
   }
+  void at_exit() override { s_.monitor->at_exit(); }
   void write_report(nlohmann::json& report) const override { s_.monitor->write_report(report); }
 
  private:
@@ -59,7 +60,7 @@ class OwningPredictive final : public Monitor {
 Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<const std::string> args) {
   std::string kind = "predictive";
   std::filesystem::path cell_dir = cell::reference_cell_dir();
-  std::filesystem::path params;
+  std::filesystem::path params, trace;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&](std::string& out) {
@@ -78,21 +79,36 @@ Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<con
     } else if (a == "--params") {
       if (!value(v)) return Error<MonitorError>{MonitorError::BadArgument, "--params: missing file"};
       params = v;
+    } else if (a == "--trace") {
+      if (!value(v)) return Error<MonitorError>{MonitorError::BadArgument, "--trace: missing file"};
+      trace = v;
     } else {
       return Error<MonitorError>{MonitorError::BadArgument, "unknown option '" + a + "'"};
     }
   }
-  if (kind == "passive") return std::unique_ptr<Monitor>(std::make_unique<PassiveMonitor>());
+  if (kind == "passive") {
+    if (!trace.empty()) return Error<MonitorError>{MonitorError::BadArgument, "--trace needs the predictive monitor"};
+    return std::unique_ptr<Monitor>(std::make_unique<PassiveMonitor>());
+  }
   if (params.empty()) params = cell_dir / "params.yaml";
   auto setup = make_predictive(cell_dir, params);
   if (!setup) return setup.error();
+  if (!trace.empty()) {
+    std::error_code ec;
+    const auto parent = trace.parent_path();
+    if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+      return Error<MonitorError>{MonitorError::BadArgument, "--trace " + trace.string() + ": no such folder"};
+    setup->monitor->enable_trace(trace);
+  }
   return std::unique_ptr<Monitor>(std::make_unique<OwningPredictive>(std::move(setup.value())));
 }
 
 const char* monitor_usage() noexcept {
   return "  --monitor predictive|passive  collision logic (default predictive; passive never acts)\n"
          "  --cell DIR                    cell folder (default: the reference cell)\n"
-         "  --params FILE                 parameters (default: DIR/params.yaml, section watchdog:)\n";
+         "  --params FILE                 parameters (default: DIR/params.yaml, section watchdog:)\n"
+         "  --trace FILE                  CSV row per state sample (prediction, clearance, decision),\n"
+         "                                written at exit (docs/reports/watchdog-trace.md)\n";
 }
 
 }  // namespace vigil::watchdog

@@ -192,8 +192,84 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
   a.set_monitor_speed = !manual && d.set_monitor_speed;  // MANUAL: the controller rejects it
   a.monitor_speed_pct = std::clamp(finite_or(d.monitor_speed_pct, 0.0), 0.0, 100.0);
   const auto t1 = std::chrono::steady_clock::now();
-  query_ns_.record_ns(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+  const std::int64_t query_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+  query_ns_.record_ns(query_ns);
+  if (!trace_file_.empty()) record_trace(st, ctx, in_next, query_ns);
   return a;
+}
+
+void PredictiveMonitor::at_exit() {
+  if (trace_file_.empty()) return;
+  trace_error_.clear();
+  trace_written_ = write_trace(trace_error_);
+  if (!trace_written_) std::fprintf(stderr, "vigil-watchdog: %s\n", trace_error_.c_str());
+}
+
+void PredictiveMonitor::enable_trace(const std::filesystem::path& file) {
+  trace_file_ = file;
+  trace_rows_.clear();
+  trace_rows_.reserve(kMaxWatchdogTraceRows);
+}
+
+void PredictiveMonitor::record_trace(const wire::RobotState& st, const MotionContext& ctx, bool in_next,
+                                     std::int64_t query_ns) noexcept {
+  if (trace_rows_.size() >= trace_rows_.capacity()) {
+    ++trace_dropped_;  // the reserve is the bound: never reallocate on the per-sample path
+    return;
+  }
+  TraceRow r;
+  r.cycle = st.cycle;
+  r.seq = st.seq;
+  r.mode = trace_.mode;
+  r.jog_model = trace_.jog_model;
+  r.next_move = in_next;
+  r.reaction_s = trace_.horizon.reaction_s;
+  r.stop_s = trace_.horizon.stop_s;
+  r.path_points = static_cast<std::uint16_t>(std::min<std::size_t>(trace_.path_points, 65535));
+  r.queries = static_cast<std::uint16_t>(std::min<std::size_t>(trace_.queries, 65535));
+  if (swept_.ok) {
+    for (std::size_t p = 0; p < swept_.pair_count; ++p) {
+      r.now_clearance_m = std::min(r.now_clearance_m, swept_.pairs[p].now_m);
+      r.min_predicted_m = std::min(r.min_predicted_m, swept_.pairs[p].min_sample_m);
+    }
+  }
+  r.closing_predicted_m = trace_.detail.predicted_clearance_m;
+  r.worst_pair = trace_.detail.worst_pair;
+  r.distance_to_violation = trace_.detail.distance_to_violation;
+  r.stop_distance = ctx.stop_distance;
+  r.beep_level = trace_.decision.beep_level;
+  r.estop = trace_.decision.estop;
+  r.set_speed = trace_.decision.set_monitor_speed;
+  r.speed_pct = trace_.decision.monitor_speed_pct;
+  r.query_ns = query_ns;
+  trace_rows_.push_back(r);
+}
+
+bool PredictiveMonitor::write_trace(std::string& error) const {
+  std::FILE* f = std::fopen(trace_file_.c_str(), "w");
+  if (f == nullptr) {
+    error = trace_file_.string() + ": cannot write the trace";
+    return false;
+  }
+  auto mm = [](Scalar m) { return std::isfinite(m) && m < kNoViolation ? 1e3 * m : std::nan(""); };
+  auto num = [](Scalar v) { return std::isfinite(v) && v < kNoViolation ? v : std::nan(""); };
+  const Scalar cycle_s = static_cast<Scalar>(params_.controller.cycle_ns) * 1e-9;
+  std::fprintf(f,
+               "time_s,cycle,seq,mode,jog_model,violation_in_next_move,reaction_s,stop_horizon_s,path_points,queries,"
+               "now_clearance_mm,min_predicted_clearance_mm,predicted_clearance_mm,worst_pair,"
+               "distance_to_violation,stop_distance,beep_level,estop,speed_request,speed_pct,query_us\n");
+  for (const TraceRow& r : trace_rows_) {
+    const char* pair = r.worst_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.worst_pair)) : "";
+    std::fprintf(f, "%.3f,%llu,%u,%s,%s,%d,%.4f,%.4f,%u,%u,%.2f,%.2f,%.2f,%s,%.5g,%.5g,%u,%d,%d,%.1f,%.1f\n",
+                 static_cast<double>(r.cycle) * cycle_s, static_cast<unsigned long long>(r.cycle), r.seq,
+                 r.mode == OperatingMode::Auto ? "AUTO" : "MANUAL", to_string(r.jog_model), r.next_move ? 1 : 0,
+                 r.reaction_s, r.stop_s, r.path_points, r.queries, mm(r.now_clearance_m), mm(r.min_predicted_m),
+                 mm(r.closing_predicted_m), pair, num(r.distance_to_violation), num(r.stop_distance), r.beep_level,
+                 r.estop ? 1 : 0, r.set_speed ? 1 : 0, r.speed_pct, static_cast<double>(r.query_ns) / 1000.0);
+  }
+  const bool ok = std::fclose(f) == 0;
+  if (!ok) error = trace_file_.string() + ": write failed";
+  return ok;
 }
 
 MotionVerdict PredictiveMonitor::check_move(const wire::Move& move, const JointArray& q_start,
@@ -267,6 +343,11 @@ void PredictiveMonitor::write_report(nlohmann::json& j) const {
                   {"motion_checks", motion_checks_},
                   {"motion_refused", motion_refused_},
                   {"pairs", oracle_.pair_count()}};
+  if (!trace_file_.empty()) {
+    j["trace"] = {{"file", trace_file_.string()}, {"rows", trace_rows_.size()}, {"dropped", trace_dropped_},
+                  {"written", trace_written_}};
+    if (!trace_error_.empty()) j["trace"]["error"] = trace_error_;
+  }
 }
 
 Result<PredictiveSetup, Error<MonitorError>> make_predictive(const std::filesystem::path& cell_dir,

@@ -27,6 +27,10 @@ double us(std::int64_t ns) { return static_cast<double>(ns) / 1000.0; }
 /// Turns the Monitor's wishes into requests, without repeating what the controller has.
 class ActionSender {
  public:
+  /// The e-stop is re-sent on every state sample that still wants it until the state shows it
+  /// latched (at most every `estop_resend_ns`): a lost request costs one sample period, which
+  /// is what the horizon's retry_periods assumes (docs/watchdog.md, "Horizon").
+  explicit ActionSender(std::int64_t estop_resend_ns) noexcept : estop_resend_ns_(estop_resend_ns) {}
   void apply(link::WatchdogLink& l, const wire::RobotState& s, const Actions& a, std::int64_t now) noexcept {
     if (a.beep_level != sent_beep_ || a.message_code != sent_code_) {
       (void)l.send_feedback(now, a.beep_level, a.message_code);
@@ -45,7 +49,7 @@ class ActionSender {
         ++speed_requests;
       }
     }
-    if (a.estop && !s.estop_latched && now - sent_estop_ns_ > 100'000'000) {
+    if (a.estop && !s.estop_latched && now - sent_estop_ns_ >= estop_resend_ns_) {
       (void)l.send_estop(now);
       sent_estop_ns_ = now;
       ++estop_requests;
@@ -60,6 +64,7 @@ class ActionSender {
   double sent_speed_pct_ = 100.0;
   std::int64_t sent_speed_ns_ = 0;
   std::int64_t sent_estop_ns_ = INT64_MIN / 2;
+  std::int64_t estop_resend_ns_;
 };
 
 void status_line(const link::LinkStats& st, const wire::RobotState* s, double t_s, bool connected) {
@@ -115,7 +120,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   std::int64_t next_status = t0;
   wire::RobotState latest{};
   bool have_latest = false;
-  ActionSender sender;
+  ActionSender sender(opt.link.heartbeat_period_ns / 2);
   std::uint64_t acks_seen = 0, monitor_calls = 0, monitor_estops = 0;
   std::uint8_t max_beep = 0;
   double min_speed_target = 100.0;
@@ -157,6 +162,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                  duration_s, st.states_received, st.states_lost, st.states_duplicate, st.states_stale,
                  st.heartbeats_sent, us(st.rtt_p50_ns), us(st.rtt_p99_ns), us(st.rtt_max_ns));
   }
+  monitor.at_exit();
   if (!opt.report_file.empty()) {
     const auto imp = [](const wire::ImpairmentStats& x) {
       return nlohmann::json{{"offered", x.offered},         {"delivered", x.delivered},

@@ -531,5 +531,58 @@ TEST(CellErrorNames, AllNamed) {
   EXPECT_STREQ(to_string(CellError::MeshNotFound), "MeshNotFound");
 }
 
+// The jog-probe-link4 scenario's cell (scenarios/cells/probe-connector/) must stay the reference
+// cell plus one collision element on the probe: same links, joints, limits, shapes, SRDF pairs.
+TEST(ReferenceCell, ProbeConnectorVariantDiffersOnlyInTheProbe) {
+  const CellModel& ref = reference();
+  auto var = load_cell(kReference / "scenarios/cells/probe-connector");
+  ASSERT_TRUE(var.ok()) << var.error().message;
+  ASSERT_EQ(var->links.size(), ref.links.size());
+  EXPECT_EQ(var->joint_names, ref.joint_names);
+  EXPECT_EQ(var->disabled_pairs, ref.disabled_pairs);
+  EXPECT_EQ(var->table_q_index, ref.table_q_index);
+  EXPECT_EQ(var->tool_link, ref.tool_link);
+  for (std::size_t j = 0; j < kArmJoints; ++j) {
+    EXPECT_EQ(var->arm.q_min[j], ref.arm.q_min[j]);
+    EXPECT_EQ(var->arm.q_max[j], ref.arm.q_max[j]);
+  }
+  for (std::size_t i = 0; i < kMaxJoints; ++i) EXPECT_EQ(var->home[i], ref.home[i]);
+  // Same kinematics: the tool pose agrees at a few poses.
+  for (const double q5 : {-90.0, 0.0, 74.0, 113.0}) {
+    ArmJoints q{};
+    for (std::size_t j = 0; j < kArmJoints; ++j) q[j] = ref.home[j];
+    q[4] = deg2rad(q5);
+    EXPECT_TRUE(var->arm.tool_pose(q).isApprox(ref.arm.tool_pose(q), 1e-12)) << q5;
+  }
+  auto same_mesh = [](const ShapeSpec& a, const ShapeSpec& b) {
+    if (a.mesh_file.empty() || b.mesh_file.empty()) return a.mesh_file.empty() && b.mesh_file.empty();
+    std::error_code ec;
+    return std::filesystem::equivalent(a.mesh_file, b.mesh_file, ec);
+  };
+  auto same_shape = [&](const ShapeSpec& a, const ShapeSpec& b) {
+    return a.kind == b.kind && a.name == b.name && a.T_link_shape.isApprox(b.T_link_shape, 1e-12) &&
+           a.radius == b.radius && a.length == b.length && a.size == b.size && same_mesh(a, b);
+  };
+  for (std::size_t l = 0; l < ref.links.size(); ++l) {
+    const LinkSpec& a = ref.links[l];
+    const LinkSpec& b = var->links[l];
+    ASSERT_EQ(a.name, b.name);
+    std::vector<ShapeSpec> extra;
+    for (const ShapeSpec& s : b.collision) {
+      bool found = false;
+      for (const ShapeSpec& r : a.collision) found = found || same_shape(r, s);
+      if (!found) extra.push_back(s);
+    }
+    if (a.name == "probe") {
+      ASSERT_EQ(extra.size(), 1u);
+      EXPECT_EQ(extra[0].name, "probe_connector");
+      EXPECT_EQ(b.collision.size(), a.collision.size() + 1);
+    } else {
+      EXPECT_TRUE(extra.empty()) << a.name;
+      EXPECT_EQ(b.collision.size(), a.collision.size()) << a.name;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace vigil::cell

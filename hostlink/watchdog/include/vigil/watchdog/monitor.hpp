@@ -46,6 +46,8 @@ class Monitor {
                                                    const wire::RobotState& /*latest*/) noexcept {
     return {};
   }
+  /// At exit, before the report (not real-time): flush what the Monitor keeps (e.g. a trace).
+  virtual void at_exit() {}
   /// At exit (not real-time): add the Monitor's own fields to the watchdog's JSON report.
   virtual void write_report(nlohmann::json& /*report*/) const {}
 };

@@ -3,7 +3,11 @@
 // path through the scene and decide feedback, monitor speed and e-stop.
 #pragma once
 
+#include <filesystem>
 #include <memory>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/core/histogram.hpp"
@@ -31,6 +35,30 @@ struct MonitorTrace {
   Scalar stop_distance = 0.0;
 };
 
+/// One row of the watchdog trace (--trace FILE): what one state sample predicted and did.
+struct TraceRow {
+  std::uint64_t cycle = 0;             ///< controller cycle of the sample (time = cycle * period)
+  std::uint32_t seq = 0;
+  OperatingMode mode = OperatingMode::Manual;
+  JogModel jog_model = JogModel::Unknown;
+  bool next_move = false;              ///< the first violation lies in the next move (its units)
+  Scalar reaction_s = 0.0;
+  Scalar stop_s = 0.0;
+  std::uint16_t path_points = 0;
+  std::uint16_t queries = 0;
+  Scalar now_clearance_m = kNoViolation;        ///< smallest clearance at the first path point
+  Scalar min_predicted_m = kNoViolation;        ///< smallest predicted clearance, any pair
+  Scalar closing_predicted_m = kNoViolation;    ///< smallest predicted clearance of a closing pair
+  int worst_pair = -1;
+  Scalar distance_to_violation = kNoViolation;  ///< path units (kNoViolation: none ahead)
+  Scalar stop_distance = 0.0;                   ///< same units
+  std::uint8_t beep_level = 0;
+  bool estop = false;
+  bool set_speed = false;
+  Scalar speed_pct = 100.0;
+  std::int64_t query_ns = 0;
+};
+
 class PredictiveMonitor final : public Monitor {
  public:
   /// The monitor queries `oracle` (normally a SceneOracle over the cell's Scene, with the
@@ -43,9 +71,16 @@ class PredictiveMonitor final : public Monitor {
   /// Pre-motion check (semi-automatic mode): the instruction's whole path, swept.
   [[nodiscard]] MotionVerdict check_motion(const wire::MotionInstruction& instruction,
                                            const wire::RobotState& latest) noexcept override;
+  void at_exit() override;   ///< writes the trace (enable_trace)
   void write_report(nlohmann::json& report) const override;
 
   [[nodiscard]] const MonitorTrace& last() const noexcept { return trace_; }
+  /// Keeps a row per state sample (up to kMaxWatchdogTraceRows, reserved here) and writes
+  /// them as CSV to `file` at exit (at_exit()). Not real-time (allocates once).
+  void enable_trace(const std::filesystem::path& file);
+  [[nodiscard]] std::span<const TraceRow> trace_rows() const noexcept { return trace_rows_; }
+  /// Writes the trace CSV; false (and `error`) when the file cannot be written.
+  [[nodiscard]] bool write_trace(std::string& error) const;
   [[nodiscard]] const Decider& decider() const noexcept { return decider_; }
   [[nodiscard]] const LatencyHistogram& query_time() const noexcept { return query_ns_; }
   [[nodiscard]] Scalar min_predicted_clearance_m() const noexcept { return min_predicted_m_; }
@@ -76,6 +111,12 @@ class PredictiveMonitor final : public Monitor {
   bool have_mode_ = false;
   wire::Mode last_mode_ = wire::Mode::Auto;
   std::uint64_t motion_checks_ = 0, motion_refused_ = 0;
+  std::filesystem::path trace_file_;
+  std::vector<TraceRow> trace_rows_;   ///< reserved once; never grows past its capacity
+  std::uint64_t trace_dropped_ = 0;
+  bool trace_written_ = false;
+  std::string trace_error_;
+  void record_trace(const wire::RobotState& st, const MotionContext& ctx, bool in_next, std::int64_t query_ns) noexcept;
 };
 
 /// Builds the monitor from a cell folder and a params file: loads the cell, the Scene, applies
