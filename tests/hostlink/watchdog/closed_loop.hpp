@@ -4,6 +4,7 @@
 #pragma once
 
 #include <deque>
+#include <functional>
 #include <memory>
 #include <set>
 #include <string>
@@ -101,6 +102,13 @@ struct LoopResult {
   std::uint32_t instructions_done = 0;
   firmware::StopReason stop_reason = firmware::StopReason::None;
   bool program_idle = false;
+  // When the watchdog first acted (e-stop or monitor-speed request sent), -1: never.
+  long first_estop_cycle = -1, first_speed_cycle = -1;
+  std::uint32_t first_action_state_spec_id = 0;   ///< current move id in the sample it acted on
+  std::uint32_t first_action_state_done = 0;      ///< instructions_done in that sample
+  std::uint32_t first_action_ctl_spec_id = 0;     ///< move the controller ran when it was sent
+  long estop_latched_cycle = -1;                  ///< first cycle the controller was latched
+  std::vector<std::uint32_t> move_id;             ///< per cycle: running move id (0: none)
 };
 
 /// The loop. pendant(k) gives the pendant input of cycle k. watch = false: no monitor (the
@@ -114,6 +122,9 @@ class ClosedLoop {
   }
 
   firmware::Controller& controller() { return ctl_; }
+
+  /// Applied to every state sample before the monitor sees it (tests that hide a field).
+  std::function<void(wire::RobotState&)> state_filter;
 
   template <typename Pendant>
   LoopResult run(std::size_t cycles, Pendant pendant, bool stop_when_idle = true) {
@@ -154,7 +165,12 @@ class ClosedLoop {
       r.instructions_done = out.instructions_done;
       r.stop_reason = out.stop_reason;
       r.program_idle = out.program_idle;
-      if (k % 2 == 0) to_pc.emplace_back(t + delay_ns_, to_wire(out, ++seq));
+      r.move_id.push_back(out.motion.active ? out.motion.spec.id : 0u);
+      if (out.estop_latched && r.estop_latched_cycle < 0) r.estop_latched_cycle = static_cast<long>(k);
+      if (k % 2 == 0) {
+        to_pc.emplace_back(t + delay_ns_, to_wire(out, ++seq));
+        if (state_filter) state_filter(to_pc.back().second);
+      }
       while (monitor_ && !to_pc.empty() && to_pc.front().first <= t) {
         const wire::RobotState st = to_pc.front().second;
         to_pc.pop_front();
@@ -165,6 +181,14 @@ class ClosedLoop {
           r.warned_pairs.insert(name);
         }
         if (a.beep_level > 0) ++r.warnings_samples;
+        if ((a.set_monitor_speed || (a.estop && !st.estop_latched)) && r.first_estop_cycle < 0 &&
+            r.first_speed_cycle < 0) {
+          r.first_action_state_spec_id = st.motion.spec.id;
+          r.first_action_state_done = st.instructions_done;
+          r.first_action_ctl_spec_id = out.motion.active ? out.motion.spec.id : 0u;
+        }
+        if (a.set_monitor_speed && r.first_speed_cycle < 0) r.first_speed_cycle = static_cast<long>(k);
+        if (a.estop && !st.estop_latched && r.first_estop_cycle < 0) r.first_estop_cycle = static_cast<long>(k);
         if (a.set_monitor_speed) {
           firmware::HostMessage m;
           m.kind = firmware::HostMessageKind::MonitorSpeed;

@@ -107,11 +107,13 @@ INSTANTIATE_TEST_SUITE_P(SpeedsAndDelays, AutoIntoTable,
                          ::testing::Combine(::testing::Values(20.0, 60.0, 100.0), ::testing::Values(0, 50)));
 
 // 100 ms each way (200 ms round trip) without the controller's heartbeat slow-down: still no
-// contact at 20 % and 60 %. (At 100 % the robot covers the distance before an e-stop can arrive
-// once the colliding line starts: the next queued move is not on the wire, so the watchdog sees
-// it only when it begins; there the controller's heartbeat supervision must act.)
+// contact at 20 %, 60 % and 100 %. At 100 % this needs the next-move look-ahead: the colliding
+// line is on the wire (motion_next) while the approach move still runs; before the controller
+// published it the watchdog saw the line only when it began, and the robot covered the distance
+// before an e-stop could arrive. (At 200 ms each way the line starts ~80 ms after the program
+// and reaches the part before any e-stop can arrive: there the heartbeat supervision must act.)
 INSTANTIATE_TEST_SUITE_P(LongDelay, AutoIntoTable,
-                         ::testing::Combine(::testing::Values(20.0, 60.0), ::testing::Values(100)));
+                         ::testing::Combine(::testing::Values(20.0, 60.0, 100.0), ::testing::Values(100)));
 
 TEST(ClosedLoop, CollisionFreeProgramRunsAtFullSpeed) {
   const LoopResult bare = run_program(collision_free(), false, 0);
@@ -256,6 +258,275 @@ TEST(AutoPrediction, EqualsTheFirmwaresFuture) {
   }
   EXPECT_GT(checked, 150);
   EXPECT_GT(linear, 3);
+}
+
+// ---- Next-move look-ahead (the controller publishes the next joint/linear move) ----
+
+firmware::MoveSpec delay_spec(Scalar s, std::uint32_t id) {
+  firmware::MoveSpec m;
+  m.type = firmware::MoveType::Delay;
+  m.delay_s = s;
+  m.id = id;
+  return m;
+}
+
+// Firmware outputs of a program (ideal servo); speed_pct requested at cycle speed_cycle.
+std::vector<firmware::StepOutput> firmware_outputs(const firmware::ControllerConfig& cfg,
+                                                   const std::vector<firmware::MoveSpec>& prog, int cycles,
+                                                   int speed_cycle, Scalar speed_pct) {
+  firmware::Controller ctl(cfg);
+  EXPECT_TRUE(ctl.load_program(prog.data(), prog.size()));
+  firmware::StepInput in;
+  firmware::StepOutput out;
+  std::vector<firmware::StepOutput> outs;
+  JointArray q = cfg.initial_q_rad;
+  for (int k = 0; k < cycles; ++k) {
+    in = firmware::StepInput{};
+    in.time_ns = std::int64_t{k} * 16'000'000;
+    in.plant.q_rad = q;
+    if (k == speed_cycle) {
+      firmware::HostMessage m;
+      m.kind = firmware::HostMessageKind::MonitorSpeed;
+      m.seq = 1;
+      m.monitor_speed_pct = speed_pct;
+      (void)in.host.push_back(m);
+    }
+    ctl.step(in, out);
+    q = out.q_cmd_rad;
+    outs.push_back(out);
+    if (out.program_state == firmware::ProgramState::Completed) break;
+  }
+  return outs;
+}
+
+// Joint -> line -> DELAY -> joint -> line: boundaries without a gap, with a DELAY between,
+// and the DELAY itself as the current instruction.
+std::vector<firmware::MoveSpec> boundaries_program() {
+  return {cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 1), cart(firmware::MoveType::Linear, 0.35, 0.15, 0.50, 100, 2),
+          delay_spec(0.2, 3), cart(firmware::MoveType::Joint, 0.45, -0.15, 0.45, 100, 4),
+          cart(firmware::MoveType::Linear, 0.45, 0.15, 0.45, 60, 5)};
+}
+
+struct AcrossStats {
+  int samples = 0;              ///< samples whose prediction ran into the next move
+  int next_points = 0;          ///< predicted points of the next move compared
+  Scalar max_err_rad = 0.0;     ///< over all compared points (current and next move)
+  Scalar max_err_gap_shifted = 0.0;  ///< same, with the gap one cycle too long (must differ)
+  std::set<std::pair<std::uint32_t, std::uint32_t>> boundaries;  ///< (current id, next id)
+};
+
+// From every sample whose horizon reaches beyond the current instruction: the predicted path
+// (reconstruct + reconstruct_next + predict with the next move) against the firmware's own
+// future, cycle by cycle (stride 1: path_step_s = one cycle, horizon < kMaxPathPoints cycles).
+AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs, const ControllerLimits& limits) {
+  World& w = world();
+  AutoPredictor pred(w.cell.arm, limits);
+  AcrossStats r;
+  const auto n_out = static_cast<long>(outs.size());
+  for (long k = 1; k + 1 < n_out; ++k) {
+    const wire::RobotState st = testing::to_wire(outs[static_cast<std::size_t>(k)], 1);
+    motion::MoveState ms;
+    motion::SpeedState sp;
+    const bool current = pred.reconstruct(st, ms, sp);
+    if (!current) {
+      ms = motion::MoveState{};
+      sp = pred.speed_state(st);
+    }
+    watchdog::NextMove nx;
+    if (!pred.reconstruct_next(st, current ? st.motion.q_dest_rad : st.q_cmd_rad, nx)) continue;
+    PredictedPath path;
+    pred.predict(ms, sp, st.q_cmd_rad, 0.2, 0.3, 1.0, 1.0, 0.016, path, &nx);
+    if (!path.has_next) continue;
+    EXPECT_LT(path.points.size(), kMaxPathPoints) << "stride must be one cycle for this comparison";
+    // Firmware: the cycle the current move is done, the first cycle of the next move.
+    long done = k;
+    if (current) {
+      while (done < n_out && outs[static_cast<std::size_t>(done)].motion.active &&
+             outs[static_cast<std::size_t>(done)].motion.spec.id == st.motion.spec.id) {
+        ++done;
+      }
+    }
+    long start = k + 1;
+    while (start < n_out && !(outs[static_cast<std::size_t>(start)].motion.active &&
+                              outs[static_cast<std::size_t>(start)].motion.spec.id == st.motion.next.id)) {
+      ++start;
+    }
+    if (start >= n_out) {
+      ADD_FAILURE() << "cycle " << k << ": the published next move " << st.motion.next.id << " never ran";
+      continue;
+    }
+    const auto n_cur = static_cast<std::size_t>(done - k);
+    EXPECT_GT(path.points.size(), n_cur + 1) << k;
+    if (path.points.size() <= n_cur + 1) continue;
+    EXPECT_EQ(path.points[n_cur].sigma, path.next_sigma0) << "the current move's last point, cycle " << k;
+    const auto err_at = [&](const PredictedPath& p, std::size_t i, long cycle) {
+      Scalar e = 0.0;
+      for (std::size_t j = 0; j < 7; ++j) {
+        e = std::max(e, std::fabs(p.points[i].q_rad[j] - outs[static_cast<std::size_t>(cycle)].q_cmd_rad[j]));
+      }
+      return e;
+    };
+    for (std::size_t i = 1; i < path.points.size(); ++i) {
+      const long cycle = i <= n_cur ? k + static_cast<long>(i) : start + static_cast<long>(i - n_cur - 1);
+      if (cycle >= n_out) break;
+      const Scalar e = err_at(path, i, cycle);
+      r.max_err_rad = std::max(r.max_err_rad, e);
+      EXPECT_LT(e, 1e-6) << "sample cycle " << k << " point " << i << " (firmware cycle " << cycle << ", current "
+                         << st.motion.spec.id << " -> next " << st.motion.next.id << ")";
+      if (i > n_cur) {
+        ++r.next_points;
+        const firmware::StepOutput& o = outs[static_cast<std::size_t>(cycle)];
+        if (o.motion.active) {
+          EXPECT_NEAR(path.points[i].sigma - path.next_sigma0, o.motion.path_s, 1e-9) << k << " point " << i;
+        }
+      }
+    }
+    // The same with the gap one cycle too long: the firmware's future must tell it apart
+    // (the monitor speed slews meanwhile), else the comparison above proves nothing.
+    watchdog::NextMove late = nx;
+    late.gap_s += 0.016;
+    PredictedPath shifted;
+    pred.predict(ms, sp, st.q_cmd_rad, 0.2, 0.3, 1.0, 1.0, 0.016, shifted, &late);
+    for (std::size_t i = n_cur + 1; i < shifted.points.size(); ++i) {
+      const long cycle = start + static_cast<long>(i - n_cur - 1);
+      if (cycle >= n_out) break;
+      r.max_err_gap_shifted = std::max(r.max_err_gap_shifted, err_at(shifted, i, cycle));
+    }
+    ++r.samples;
+    r.boundaries.insert({st.motion.spec.id, st.motion.next.id});
+  }
+  return r;
+}
+
+TEST(AutoPrediction, AcrossTheMoveBoundaryEqualsTheFirmwaresFuture) {
+  World& w = world();
+  // A slow monitor-speed slew runs through the whole program, so the timing of the next
+  // move's start (the gap) shows in its profile.
+  ControllerLimits limits = w.params.controller;
+  limits.monitor_slew_pct_per_s = 12.0;
+  firmware::ControllerConfig cfg = w.config();
+  cfg.monitor_speed_slew_pct_per_s = 12.0;
+  for (const Scalar pct : {100.0, 35.0}) {
+    const auto outs = firmware_outputs(cfg, boundaries_program(), 4000, pct < 100.0 ? 20 : -1, pct);
+    ASSERT_EQ(outs.back().program_state, firmware::ProgramState::Completed) << pct;
+    ASSERT_EQ(outs.back().instructions_done, 5u);
+    const AcrossStats r = compare_across(outs, limits);
+    std::printf("monitor %.0f %%: %d samples across a boundary, %d next-move points, max error %.3g rad, "
+                "gap one cycle late: %.3g rad\n",
+                pct, r.samples, r.next_points, r.max_err_rad, r.max_err_gap_shifted);
+    EXPECT_GT(r.samples, 40) << pct;
+    EXPECT_GT(r.next_points, 400) << pct;
+    // Joint -> line, line -> (DELAY) -> joint, DELAY -> joint, done/idle -> joint, joint -> line.
+    EXPECT_TRUE(r.boundaries.count({1, 2})) << pct;
+    EXPECT_TRUE(r.boundaries.count({2, 4})) << pct;
+    EXPECT_TRUE(r.boundaries.count({3, 4})) << pct;
+    EXPECT_TRUE(r.boundaries.count({4, 5})) << pct;
+    if (pct < 100.0) {
+      EXPECT_GT(r.max_err_gap_shifted, 1e-4) << "a one-cycle gap error must be visible";
+    }
+  }
+}
+
+// Down to just above the part (clear of d_low), then on down into part and table: the
+// colliding move follows a move that ends close to the obstacle.
+struct SplitDescent {
+  Scalar z_contact = 0.0;   ///< tool height at which the straight descent first touches
+  std::vector<firmware::MoveSpec> prog;
+};
+
+SplitDescent split_descent(Scalar end_clearance_m) {
+  World& w = world();
+  SplitDescent d;
+  geometry::ClearanceRequest req;
+  geometry::ClearanceResult res;
+  for (Scalar z = 0.45; z > 0.0; z -= 0.0005) {
+    w.truth->clearance(above_table(z), req, res);
+    if (res.min_distance < 0.0 || res.collision) {
+      d.z_contact = z;
+      break;
+    }
+  }
+  EXPECT_GT(d.z_contact, 0.06);
+  d.prog = {cart(firmware::MoveType::Joint, 0.42, 0.0, 0.45, 50, 1),
+            cart(firmware::MoveType::Linear, 0.42, 0.0, d.z_contact + end_clearance_m, 100, 2),
+            cart(firmware::MoveType::Linear, 0.42, 0.0, 0.05, 100, 3)};
+  return d;
+}
+
+LoopResult run_split(const SplitDescent& d, bool watch, std::int64_t delay_ns, bool hide_next) {
+  World& w = world();
+  auto mon = w.monitor();
+  ClosedLoop loop(w.cell, *w.truth, watch ? mon.get() : nullptr, w.config(), delay_ns);
+  if (hide_next) {
+    loop.state_filter = [](wire::RobotState& s) {
+      s.motion.next = wire::Move{};
+      s.motion.next_delay_s = 0.0;
+    };
+  }
+  EXPECT_TRUE(loop.controller().load_program(d.prog.data(), d.prog.size()));
+  return loop.run(2500, auto_mode);
+}
+
+long first_cycle_of(const LoopResult& r, std::uint32_t id) {
+  for (std::size_t k = 0; k < r.move_id.size(); ++k) {
+    if (r.move_id[k] == id) return static_cast<long>(k);
+  }
+  return -1;
+}
+
+TEST(ClosedLoop, CollidingMoveAfterAMoveEndingNearThePartIsStoppedWith100msDelay) {
+  const SplitDescent d = split_descent(0.035);
+  {
+    // Move 2 ends clear of every pair's d_low: by itself it needs no stop.
+    World& w = world();
+    geometry::ClearanceRequest req;
+    req.per_pair = true;
+    geometry::ClearanceResult res;
+    w.scene->clearance(above_table(d.z_contact + 0.035), req, res);
+    EXPECT_TRUE(res.under_low.empty()) << res.under_low.size() << " pairs under d_low, first "
+                                       << (res.under_low.empty() ? "" : w.scene->pair_name(res.under_low[0]));
+    EXPECT_FALSE(res.collision);
+    std::printf("end of move 2: min clearance %.1f mm (%s)\n", 1e3 * res.min_distance,
+                res.closest_pair >= 0 ? w.scene->pair_name(res.closest_pair).c_str() : "");
+  }
+  const LoopResult bare = run_split(d, false, 0, false);
+  ASSERT_GT(bare.contacts, 0u) << "the program must collide without the watchdog";
+  const long bare_start3 = first_cycle_of(bare, 3);
+  ASSERT_GT(bare_start3, 0);
+
+  const LoopResult r = run_split(d, true, 100'000'000, false);
+  const long start3 = first_cycle_of(r, 3);
+  std::printf("split descent (contact at z %.1f mm): with watchdog min %.1f mm (%s), contacts %zu, estop sent %ld "
+              "latched %ld, speed request %ld, move 3 starts %ld (bare %ld); acted on sample of move %u (done %u), "
+              "controller ran %u, min monitor %.1f %%\n",
+              1e3 * d.z_contact, 1e3 * r.min_true_clearance_m, r.min_pair.c_str(), r.contacts, r.first_estop_cycle,
+              r.estop_latched_cycle, r.first_speed_cycle, start3, bare_start3, r.first_action_state_spec_id,
+              r.first_action_state_done, r.first_action_ctl_spec_id, r.min_monitor_speed_pct);
+  EXPECT_EQ(r.contacts, 0u) << "min " << r.min_true_clearance_m << " " << r.min_pair;
+  EXPECT_GE(r.min_true_clearance_m, 0.0);
+  EXPECT_LT(r.instructions_done, 3u) << "the colliding line never completed";
+  EXPECT_GE(r.estop_latched_cycle, 0);
+  // The watchdog acted while the approach (move 2) ran, on a sample of move 2, well before
+  // the colliding move began in the unwatched run: it saw move 3 on the wire as the next move.
+  const long first_action = std::min(r.first_speed_cycle < 0 ? r.first_estop_cycle : r.first_speed_cycle,
+                                     r.first_estop_cycle < 0 ? r.first_speed_cycle : r.first_estop_cycle);
+  ASSERT_GE(first_action, 0);
+  EXPECT_LT(first_action, bare_start3);
+  EXPECT_EQ(r.first_action_state_spec_id, 2u);
+  EXPECT_EQ(r.first_action_state_done, 1u);
+  EXPECT_EQ(r.first_action_ctl_spec_id, 2u);
+
+  // The same watchdog without the look-ahead (motion_next hidden, as before the controller
+  // published it): nothing to act on until move 3 shows, then too late at 100 ms each way.
+  const LoopResult hidden = run_split(d, true, 100'000'000, true);
+  const long hidden_start3 = first_cycle_of(hidden, 3);
+  std::printf("same with motion_next hidden from the watchdog: min %.1f mm (%s), contacts %zu, estop sent %ld "
+              "latched %ld, speed request %ld, move 3 starts %ld; acted on sample of move %u (done %u)\n",
+              1e3 * hidden.min_true_clearance_m, hidden.min_pair.c_str(), hidden.contacts, hidden.first_estop_cycle,
+              hidden.estop_latched_cycle, hidden.first_speed_cycle, hidden_start3, hidden.first_action_state_spec_id,
+              hidden.first_action_state_done);
+  EXPECT_GT(hidden.contacts, 0u);
+  EXPECT_EQ(hidden.first_action_state_spec_id, 3u) << "move 2 alone must not trigger the watchdog";
 }
 
 TEST(PreMotionCheck, RefusesTheCollidingLineWithPairAndClearance) {
