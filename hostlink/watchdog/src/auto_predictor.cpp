@@ -123,7 +123,9 @@ void AutoPredictor::predict(const motion::MoveState& move, const motion::SpeedSt
   const bool reaches_end = !current || (n_cur > 0 && scratch_[n_cur - 1].status == motion::StepStatus::Done);
   if (next && reaches_end && n_cur < n_total) {
     for (std::size_t i = 0; i < n_cur; ++i) sp.step(dt);
-    n_gap = std::min(cycles(next->gap_s), n_total - n_cur);
+    // The firmware ends a DELAY once s >= 1 - 1e-9 (motion::step): a gap of a whole number of
+    // cycles (e.g. the rest of a running DELAY) must not round up to one cycle more.
+    n_gap = std::min(cycles(next->gap_s - 1e-9 * dt), n_total - n_cur);
     for (std::size_t i = 0; i < n_gap; ++i) sp.step(dt);
     if (n_cur + n_gap < n_total) {
       n_next = motion::predict(next->move, sp, arm_, dt, scratch_.data() + n_cur, n_total - n_cur - n_gap);

@@ -301,10 +301,12 @@ std::vector<firmware::StepOutput> firmware_outputs(const firmware::ControllerCon
 
 // Joint -> line -> DELAY -> joint -> line: boundaries without a gap, with a DELAY between,
 // and the DELAY itself as the current instruction.
+// The DELAYs last whole numbers of cycles (10 and 7): the rest of a running DELAY is then a
+// whole number of cycles too, where rounding must not add one.
 std::vector<firmware::MoveSpec> boundaries_program() {
   return {cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 1), cart(firmware::MoveType::Linear, 0.35, 0.15, 0.50, 100, 2),
-          delay_spec(0.2, 3), cart(firmware::MoveType::Joint, 0.45, -0.15, 0.45, 100, 4),
-          cart(firmware::MoveType::Linear, 0.45, 0.15, 0.45, 60, 5)};
+          delay_spec(0.16, 3), cart(firmware::MoveType::Joint, 0.45, -0.15, 0.45, 100, 4), delay_spec(0.112, 5),
+          cart(firmware::MoveType::Linear, 0.45, 0.15, 0.45, 60, 6)};
 }
 
 struct AcrossStats {
@@ -313,6 +315,11 @@ struct AcrossStats {
   Scalar max_err_rad = 0.0;     ///< over all compared points (current and next move)
   Scalar max_err_gap_shifted = 0.0;  ///< same, with the gap one cycle too long (must differ)
   std::set<std::pair<std::uint32_t, std::uint32_t>> boundaries;  ///< (current id, next id)
+  int start_mismatches = 0;     ///< samples whose gap puts the next move's start on another cycle
+  int react_in_next = 0;        ///< samples whose reaction ends inside the next move (speed matched)
+  int react_late = 0, react_early = 0;  ///< mismatches explained by a next move predicted late / early
+  int react_unexplained = 0;    ///< mismatches no shift of 1..4 cycles explains
+  std::string first_mismatch;
 };
 
 // From every sample whose horizon reaches beyond the current instruction: the predicted path
@@ -354,6 +361,43 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs, const 
     if (start >= n_out) {
       ADD_FAILURE() << "cycle " << k << ": the published next move " << st.motion.next.id << " never ran";
       continue;
+    }
+    // Timing of the next move as the decision sees it: the path speed at the end of the
+    // reaction (0.2 s = 13 cycles) in the next move's units, 0 when the reaction ends before
+    // the next move starts. Equal to the firmware's at that cycle only if the predicted gap
+    // (DELAYs, the rest of a running DELAY) has the firmware's number of cycles.
+    const long c_react = k + 13;
+    if (c_react < n_out) {
+      const firmware::StepOutput& o = outs[static_cast<std::size_t>(c_react)];
+      const Scalar want = o.motion.active && o.motion.spec.id == st.motion.next.id ? o.motion.path_sd : 0.0;
+      if (std::fabs(path.next_ctx.speed - want) > 1e-9) {
+        // By how many cycles is the predicted next move early (+) or late (-)? The predicted
+        // state at the reaction end is the firmware's that many cycles later.
+        bool found = false;
+        for (long d = 1; d <= 4 && !found; ++d) {
+          for (const long shift : {d, -d}) {
+            const long c = c_react + shift;
+            if (c < 0 || c >= n_out) continue;
+            const firmware::StepOutput& f = outs[static_cast<std::size_t>(c)];
+            const Scalar v = f.motion.active && f.motion.spec.id == st.motion.next.id ? f.motion.path_sd : 0.0;
+            if (v > 0.0 && std::fabs(path.next_ctx.speed - v) <= 1e-9) {
+              (shift > 0 ? r.react_early : r.react_late) += 1;
+              found = true;
+              break;
+            }
+          }
+        }
+        if (!found) ++r.react_unexplained;
+        ++r.start_mismatches;
+        if (r.first_mismatch.empty()) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "sample %ld (%u -> %u, gap %.6f s): speed at reaction end %.6f, firmware %.6f",
+                        k, st.motion.spec.id, st.motion.next.id, nx.gap_s, path.next_ctx.speed, want);
+          r.first_mismatch = buf;
+        }
+      } else if (want > 0.0) {
+        ++r.react_in_next;
+      }
     }
     const auto n_cur = static_cast<std::size_t>(done - k);
     EXPECT_GT(path.points.size(), n_cur + 1) << k;
@@ -409,21 +453,48 @@ TEST(AutoPrediction, AcrossTheMoveBoundaryEqualsTheFirmwaresFuture) {
   for (const Scalar pct : {100.0, 35.0}) {
     const auto outs = firmware_outputs(cfg, boundaries_program(), 4000, pct < 100.0 ? 20 : -1, pct);
     ASSERT_EQ(outs.back().program_state, firmware::ProgramState::Completed) << pct;
-    ASSERT_EQ(outs.back().instructions_done, 5u);
+    ASSERT_EQ(outs.back().instructions_done, 6u);
     const AcrossStats r = compare_across(outs, limits);
     std::printf("monitor %.0f %%: %d samples across a boundary, %d next-move points, max error %.3g rad, "
                 "gap one cycle late: %.3g rad\n",
                 pct, r.samples, r.next_points, r.max_err_rad, r.max_err_gap_shifted);
+    EXPECT_EQ(r.start_mismatches, 0) << r.first_mismatch;
+    EXPECT_GT(r.react_in_next, 15) << pct;
     EXPECT_GT(r.samples, 40) << pct;
     EXPECT_GT(r.next_points, 400) << pct;
-    // Joint -> line, line -> (DELAY) -> joint, DELAY -> joint, done/idle -> joint, joint -> line.
-    EXPECT_TRUE(r.boundaries.count({1, 2})) << pct;
-    EXPECT_TRUE(r.boundaries.count({2, 4})) << pct;
-    EXPECT_TRUE(r.boundaries.count({3, 4})) << pct;
-    EXPECT_TRUE(r.boundaries.count({4, 5})) << pct;
+    // Joint -> line, line -> (DELAY) -> joint, DELAY -> joint, joint -> (DELAY) -> line,
+    // DELAY -> line; id 0: the cycle a move is done.
+    for (const auto& b : std::vector<std::pair<std::uint32_t, std::uint32_t>>{{1, 2}, {2, 4}, {3, 4}, {0, 4}, {4, 6}, {5, 6}}) {
+      EXPECT_TRUE(r.boundaries.count(b)) << pct << ": " << b.first << " -> " << b.second;
+    }
     if (pct < 100.0) {
       EXPECT_GT(r.max_err_gap_shifted, 1e-4) << "a one-cycle gap error must be visible";
     }
+  }
+}
+
+// Several DELAYs in a row, and a zero DELAY: the wire carries only their sum, and the firmware
+// runs each for whole cycles (a zero DELAY too takes one), so the watchdog may see the next
+// move start early, never late (the safe side). Measured: early for these programs.
+TEST(AutoPrediction, SeveralDelaysNeverPredictTheNextMoveLate) {
+  World& w = world();
+  for (const std::vector<Scalar>& delays : {std::vector<Scalar>{0.05, 0.05, 0.05}, std::vector<Scalar>{0.0},
+                                             std::vector<Scalar>{0.024, 0.024}}) {
+    std::vector<firmware::MoveSpec> prog = {cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 1),
+                                            cart(firmware::MoveType::Linear, 0.35, 0.15, 0.50, 100, 2)};
+    std::uint32_t id = 3;
+    for (const Scalar d : delays) prog.push_back(delay_spec(d, id++));
+    prog.push_back(cart(firmware::MoveType::Joint, 0.45, -0.15, 0.45, 100, 10));
+    const auto outs = firmware_outputs(w.config(), prog, 4000, -1, 100.0);
+    ASSERT_EQ(outs.back().program_state, firmware::ProgramState::Completed);
+    const AcrossStats r = compare_across(outs, w.params.controller);
+    std::printf("%zu DELAYs of %.3f s: %d samples, next move predicted early in %d, late in %d, other %d (%s)\n",
+                delays.size(), delays[0], r.samples, r.react_early, r.react_late, r.react_unexplained,
+                r.first_mismatch.c_str());
+    EXPECT_EQ(r.react_late, 0) << r.first_mismatch;
+    EXPECT_EQ(r.react_unexplained, 0) << r.first_mismatch;
+    EXPECT_GT(r.samples, 20);
+    EXPECT_LT(r.max_err_rad, 1e-6);
   }
 }
 
