@@ -299,10 +299,10 @@ std::vector<firmware::StepOutput> firmware_outputs(const firmware::ControllerCon
   return outs;
 }
 
-// Joint -> line -> DELAY -> joint -> line: boundaries without a gap, with a DELAY between,
-// and the DELAY itself as the current instruction.
-// The DELAYs last whole numbers of cycles (10 and 7): the rest of a running DELAY is then a
-// whole number of cycles too, where rounding must not add one.
+// Joint -> line -> DELAY -> joint -> DELAY -> line: boundaries without a gap, with a DELAY
+// between, and the DELAY itself as the current instruction. The DELAYs last whole numbers of
+// cycles (10 and 7): the rest of a running DELAY is then a whole number of cycles too, where
+// rounding must not add one.
 std::vector<firmware::MoveSpec> boundaries_program() {
   return {cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 1), cart(firmware::MoveType::Linear, 0.35, 0.15, 0.50, 100, 2),
           delay_spec(0.16, 3), cart(firmware::MoveType::Joint, 0.45, -0.15, 0.45, 100, 4), delay_spec(0.112, 5),
