@@ -12,4 +12,9 @@ foreach(dep vigil::config vigil::motion vigil::firmware vigil::sim vigil::watchd
     target_link_libraries(vigil-check PRIVATE ${dep})
   endif()
 endforeach()
+# Scenario templates ({{ expr }}): vigil-check program renders them (vigil::scenario is
+# defined after this folder, so test for its folder, not its target).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../scenario/CMakeLists.txt)
+  target_link_libraries(vigil-check PRIVATE vigil::scenario)
+endif()
 vigil_target_defaults(vigil-check)

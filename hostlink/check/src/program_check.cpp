@@ -1,13 +1,19 @@
 // vigil-check program FILE: the pre-motion check of the watchdog (semi-automatic mode) run
 // offline over a whole V+-like program: every move's path is swept through the cell from
 // where the previous move ends; colliding instructions are listed with the pair and clearance.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "vigil/sim/dds_state_encoding.hpp"
+#include "vigil/scenario/template.hpp"
 #include "vigil/sim/program.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
 
@@ -17,20 +23,34 @@ using namespace vigil;
 
 int usage() {
   std::fprintf(stderr,
-               "usage: vigil-check program FILE [--cell DIR] [--params FILE] [--json]\n"
+               "usage: vigil-check program FILE [--cell DIR] [--params FILE] [--var NAME=VALUE]... [--json]\n"
                "  Sweeps every move of the program through the cell (watchdog: thresholds of\n"
-               "  params.yaml); exit 0 when every move keeps d_low, 1 otherwise or on bad input.\n");
+               "  params.yaml); exit 0 when every move keeps d_low, 1 otherwise or on bad input.\n"
+               "  A scenario template ({{ expr }}, docs/scenarios.md) is rendered first with the\n"
+               "  --var values (speed_pct defaults to 100), e.g. --var part_size_mm=400.\n");
   return 2;
 }
 
 int run(int argc, char** argv) {
   std::string file, cell_dir = cell::reference_cell_dir().string(), params;
+  std::map<std::string, double> vars;
   bool json = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--cell" && i + 1 < argc) cell_dir = argv[++i];
     else if (a == "--params" && i + 1 < argc) params = argv[++i];
     else if (a == "--json") json = true;
+    else if (a == "--var" && i + 1 < argc) {
+      const std::string kv = argv[++i];
+      const auto eq = kv.find('=');
+      char* end = nullptr;
+      const double v = eq == std::string::npos ? 0.0 : std::strtod(kv.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || eq == 0 || end == kv.c_str() + eq + 1 || *end != '\0' || !std::isfinite(v)) {
+        std::fprintf(stderr, "vigil-check program: --var '%s': expected NAME=NUMBER\n", kv.c_str());
+        return 1;
+      }
+      vars[kv.substr(0, eq)] = v;
+    }
     else if (a == "-h" || a == "--help") return usage();
     else if (!a.empty() && a[0] != '-' && file.empty()) file = a;
     else {
@@ -61,7 +81,22 @@ int run(int argc, char** argv) {
     }
   }
   ctx.initial_q_rad = c.home;
-  auto prog = sim::parse_program(file, ctx);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    std::fprintf(stderr, "vigil-check program: %s: cannot read the file\n", file.c_str());
+    return 1;
+  }
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.find("{{") != std::string::npos || !vars.empty()) {
+    if (!vars.count("speed_pct")) vars["speed_pct"] = 100.0;
+    auto rendered = scenario::render_template(text, vars, file);
+    if (!rendered) {
+      std::fprintf(stderr, "vigil-check program: %s\n", rendered.error().message.c_str());
+      return 1;
+    }
+    text = std::move(*rendered);
+  }
+  auto prog = sim::parse_program_text(text, file, ctx);
   if (!prog) {
     std::fprintf(stderr, "vigil-check program: %s\n", prog.error().message.c_str());
     return 1;

@@ -174,37 +174,24 @@ void WatchdogLink::wait(std::int64_t deadline_ns) noexcept {
 void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
   Impl& m = *impl_;
   // 1. Whatever DDS holds enters the rx impairment at its arrival (now).
-  for (;;) {
-    const auto st = m.state_reader.take(m.take_states.data(), m.infos.data(), m.take_states.size());
-    if (!st.ok()) {
-      ++m.counters.take_errors;
-      break;
-    }
-    if (st.rc == 0) break;
-    for (int i = 0; i < st.rc; ++i) {
-      if (!m.infos[i].valid_data) continue;
-      RxPacket p;
-      p.topic = kRxState;
-      p.writer = m.infos[i].publication_handle;
-      p.u.state = m.take_states[i];
-      m.rx.offer(p, now_ns);
-    }
+  const auto offer = [&](std::uint8_t topic, const dds_sample_info_t& info, auto fill) {
+    RxPacket p;
+    p.topic = topic;
+    p.writer = info.publication_handle;
+    fill(p);
+    m.rx.offer(p, now_ns);
+  };
+  if (!m.state_reader.drain(m.take_states.data(), m.infos.data(), m.take_states.size(),
+                            [&](const vigil_wire_RobotState& s, const dds_sample_info_t& info) {
+                              offer(kRxState, info, [&](RxPacket& p) { p.u.state = s; });
+                            })) {
+    ++m.counters.take_errors;
   }
-  for (;;) {
-    const auto st = m.ack_reader.take(m.take_acks.data(), m.infos.data(), m.take_acks.size());
-    if (!st.ok()) {
-      ++m.counters.take_errors;
-      break;
-    }
-    if (st.rc == 0) break;
-    for (int i = 0; i < st.rc; ++i) {
-      if (!m.infos[i].valid_data) continue;
-      RxPacket p;
-      p.topic = kRxAck;
-      p.writer = m.infos[i].publication_handle;
-      p.u.ack = m.take_acks[i];
-      m.rx.offer(p, now_ns);
-    }
+  if (!m.ack_reader.drain(m.take_acks.data(), m.infos.data(), m.take_acks.size(),
+                          [&](const vigil_wire_Ack& a, const dds_sample_info_t& info) {
+                            offer(kRxAck, info, [&](RxPacket& p) { p.u.ack = a; });
+                          })) {
+    ++m.counters.take_errors;
   }
   // 2. What the impaired link releases by now is filtered by sequence and dispatched.
   RxPacket p;

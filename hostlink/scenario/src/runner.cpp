@@ -174,25 +174,48 @@ std::vector<std::string> watchdog_command(const Scenario& s, const RunnerOptions
   return a;
 }
 
+/// A clean run folder with the rendered input and parameter files; false (r.failure) if not.
+bool prepare_run(const Scenario& s, const std::filesystem::path& dir, RunOutcome& r, std::filesystem::path& input,
+                 std::filesystem::path& params) {
+  std::error_code ec;
+  std::filesystem::remove_all(dir, ec);
+  std::filesystem::create_directories(dir, ec);
+  auto in = instantiate_input(s, dir);
+  if (!in) {
+    r.failure = in.error().message;
+    return false;
+  }
+  auto pa = instantiate_params(s, dir);
+  if (!pa) {
+    r.failure = pa.error().message;
+    return false;
+  }
+  input = *in;
+  params = *pa;
+  return true;
+}
+
+/// The controller's report and exit code into r (the first failure is kept).
+void read_controller_outcome(const std::filesystem::path& dir, RunOutcome& r) {
+  auto rep = read_controller_report(dir / "controller.json");
+  if (!rep) {
+    if (r.failure.empty()) r.failure = rep.error().message;
+    return;
+  }
+  r.controller = *rep;
+  if (r.failure.empty() && r.controller_exit != 0)
+    r.failure = "controller exited with " + std::to_string(r.controller_exit) + " (see " + (dir / "controller.log").string() + ")";
+  if (r.failure.empty() && !r.controller.present) r.failure = "controller wrote no report";
+}
+
 RunOutcome run_without_watchdog(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir) {
   RunOutcome r;
   r.with_watchdog = false;
   r.dir = dir;
   const auto t0 = Clock::now();
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
-  std::filesystem::create_directories(dir, ec);
-  auto input = instantiate_input(s, dir);
-  if (!input) {
-    r.failure = input.error().message;
-    return r;
-  }
-  auto params = instantiate_params(s, dir);
-  if (!params) {
-    r.failure = params.error().message;
-    return r;
-  }
-  const auto cmd = controller_command(s, o, dir, *input, *params, false, 0);
+  std::filesystem::path input, params;
+  if (!prepare_run(s, dir, r, input, params)) return r;
+  const auto cmd = controller_command(s, o, dir, input, params, false, 0);
   log_line(dir / "commands.txt", command_line(cmd));
   auto p = Process::spawn(cmd, dir / "controller.log");
   if (!p) {
@@ -209,15 +232,7 @@ RunOutcome run_without_watchdog(const Scenario& s, const RunnerOptions& o, const
   }
   r.controller_exit = p->exit_code();
   r.wall_s = seconds_since(t0);
-  auto rep = read_controller_report(dir / "controller.json");
-  if (!rep) {
-    r.failure = rep.error().message;
-    return r;
-  }
-  r.controller = *rep;
-  if (r.failure.empty() && r.controller_exit != 0)
-    r.failure = "controller exited with " + std::to_string(r.controller_exit) + " (see " + (dir / "controller.log").string() + ")";
-  if (r.failure.empty() && !r.controller.present) r.failure = "controller wrote no report";
+  read_controller_outcome(dir, r);
   r.ran = r.failure.empty();
   return r;
 }
@@ -227,19 +242,8 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
   r.with_watchdog = true;
   r.dir = dir;
   const auto t0 = Clock::now();
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
-  std::filesystem::create_directories(dir, ec);
-  auto input = instantiate_input(s, dir);
-  if (!input) {
-    r.failure = input.error().message;
-    return r;
-  }
-  auto params = instantiate_params(s, dir);
-  if (!params) {
-    r.failure = params.error().message;
-    return r;
-  }
+  std::filesystem::path input, params;
+  if (!prepare_run(s, dir, r, input, params)) return r;
   // The watchdog outlives the controller (grace) so that the end of the run is not a heartbeat loss.
   const double wd_duration = s.duration_s + o.watchdog_grace_s + 2.0;
   int wd_index = 1;
@@ -252,7 +256,7 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
     return r;
   }
   std::vector<Process> old_watchdogs;
-  const auto ccmd = controller_command(s, o, dir, *input, *params, true, domain);
+  const auto ccmd = controller_command(s, o, dir, input, params, true, domain);
   log_line(dir / "commands.txt", command_line(ccmd));
   auto ctl = Process::spawn(ccmd, dir / "controller.log");
   if (!ctl) {
@@ -306,12 +310,7 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
   r.watchdog_exit = wd->exit_code();
   r.wall_s = seconds_since(t0);
 
-  auto rep = read_controller_report(dir / "controller.json");
-  if (!rep) {
-    if (r.failure.empty()) r.failure = rep.error().message;
-  } else {
-    r.controller = *rep;
-  }
+  read_controller_outcome(dir, r);
   for (int i = 1; i <= wd_index; ++i) {
     const auto name = i == 1 ? std::string("watchdog") : "watchdog-" + std::to_string(i);
     auto w = read_watchdog_report(dir / (name + ".json"));
@@ -319,11 +318,8 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
     else if (r.failure.empty()) r.failure = w.error().message;
   }
   const bool killed_on_purpose = !s.faults.empty();
-  if (r.failure.empty() && r.controller_exit != 0)
-    r.failure = "controller exited with " + std::to_string(r.controller_exit) + " (see " + (dir / "controller.log").string() + ")";
   if (r.failure.empty() && !killed_on_purpose && r.watchdog_exit != 0 && r.watchdog_exit != 128 + SIGINT)
     r.failure = "watchdog exited with " + std::to_string(r.watchdog_exit) + " (see " + (dir / "watchdog.log").string() + ")";
-  if (r.failure.empty() && !r.controller.present) r.failure = "controller wrote no report";
   if (r.failure.empty() && !r.watchdog.present && !killed_on_purpose) r.failure = "watchdog wrote no report";
   r.ran = r.failure.empty();
   return r;

@@ -17,6 +17,8 @@ motion::SpeedState AutoPredictor::speed_state(const wire::RobotState& st) const 
   speed.hb_scale = std::clamp(st.heartbeat_scale, 0.0, 1.0);
   speed.hb_target = std::clamp(st.heartbeat_target, 0.0, 1.0);
   speed.slew_pct_per_s = limits_.monitor_slew_pct_per_s;
+  speed.hb_ramp_down_per_s = limits_.hb_ramp_down_per_s;
+  speed.hb_ramp_up_per_s = limits_.hb_ramp_up_per_s;
   return speed;
 }
 

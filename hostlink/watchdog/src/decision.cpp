@@ -72,6 +72,12 @@ Decision Decider::decide(const SweptResult& swept, const ClearanceOracle& oracle
       }
       d.predicted_clearance_m = std::min(d.predicted_clearance_m, c);
     }
+    // A pair already inside d_low that is still closing: stop now, whatever the distance
+    // (d_low is "never enter"; a slow creep would otherwise keep its violation just ahead).
+    for (std::size_t p = 0; p < swept.pair_count; ++p) {
+      const PairSweep& ps = swept.pairs[p];
+      if (ps.now_m < oracle.d_low(p) && ps.sigma_violation < kNoViolation) want_estop = true;
+    }
     if (swept.first_violation_pair >= 0) {
       d.violation_ahead = true;
       d.distance_to_violation = std::max(swept.first_violation_sigma - ctx.sigma_origin, 0.0);

@@ -15,6 +15,14 @@ namespace {
 
 Scalar finite_or(Scalar v, Scalar fallback) noexcept { return std::isfinite(v) ? v : fallback; }
 
+/// The pre-motion check is not on the per-sample path: it may bisect to the deepest level with
+/// a budget large enough that a clear move is proven clear rather than refused as unproven.
+SweptConfig premotion_config(SweptConfig c) noexcept {
+  c.max_depth = kMaxSweepDepth;
+  c.max_queries = std::max<std::size_t>(c.max_queries, kPremotionSweepQueries);
+  return c;
+}
+
 }  // namespace
 
 PredictiveMonitor::PredictiveMonitor(const cell::CellModel& cell, const WatchdogParams& params,
@@ -23,6 +31,7 @@ PredictiveMonitor::PredictiveMonitor(const cell::CellModel& cell, const Watchdog
       params_(params),
       oracle_(oracle),
       checker_(oracle, params.swept),
+      premotion_checker_(oracle, premotion_config(params.swept)),
       jog_(params.jog),
       auto_(cell.arm, params.controller),
       decider_(params.decision) {}
@@ -256,7 +265,7 @@ bool PredictiveMonitor::write_trace(std::string& error) const {
   const Scalar cycle_s = static_cast<Scalar>(params_.controller.cycle_ns) * 1e-9;
   std::fprintf(f,
                "time_s,cycle,seq,mode,jog_model,violation_in_next_move,reaction_s,stop_horizon_s,path_points,queries,"
-               "now_clearance_mm,min_predicted_clearance_mm,predicted_clearance_mm,worst_pair,"
+               "now_clearance_mm,predicted_clearance_mm,closing_clearance_mm,worst_pair,"
                "distance_to_violation,stop_distance,beep_level,estop,speed_request,speed_pct,query_us\n");
   for (const TraceRow& r : trace_rows_) {
     const char* pair = r.worst_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.worst_pair)) : "";
@@ -294,7 +303,7 @@ MotionVerdict PredictiveMonitor::check_move(const wire::Move& move, const JointA
     return v;
   }
   if (q_end) *q_end = path_.points.back().q_rad;
-  checker_.check(std::span<const PathPoint>(path_.points.data(), path_.points.size()), swept_);
+  premotion_checker_.check(std::span<const PathPoint>(path_.points.data(), path_.points.size()), swept_);
   if (!swept_.ok) {
     v.allowed = false;
     std::snprintf(v.reason, sizeof v.reason, "instruction %u: geometry query failed (counts as a collision)", move.id);
@@ -305,9 +314,18 @@ MotionVerdict PredictiveMonitor::check_move(const wire::Move& move, const JointA
     const auto p = static_cast<std::size_t>(swept_.first_violation_pair);
     const PairSweep& ps2 = swept_.pairs[p];
     v.allowed = false;
-    std::snprintf(v.reason, sizeof v.reason,
-                  "instruction %u: %s clearance %.1f mm < d_low %.1f mm at s=%.2f", move.id, oracle_.pair_name(p),
-                  1e3 * std::min(ps2.min_sample_m, ps2.min_bound_m), 1e3 * oracle_.d_low(p), swept_.first_violation_sigma);
+    // The smallest queried clearance when it is below d_low; otherwise only the certified
+    // bound is (the swept bound between samples), which is no distance a user can read.
+    if (ps2.min_sample_m < oracle_.d_low(p)) {
+      std::snprintf(v.reason, sizeof v.reason, "instruction %u: %s clearance %.1f mm < d_low %.1f mm at s=%.2f",
+                    move.id, oracle_.pair_name(p), 1e3 * ps2.min_sample_m, 1e3 * oracle_.d_low(p),
+                    swept_.first_violation_sigma);
+    } else {
+      std::snprintf(v.reason, sizeof v.reason,
+                    "instruction %u: %s not proven above d_low %.1f mm from s=%.2f (smallest sampled clearance %.1f mm)",
+                    move.id, oracle_.pair_name(p), 1e3 * oracle_.d_low(p), swept_.first_violation_sigma,
+                    1e3 * ps2.min_sample_m);
+    }
     ++motion_refused_;
   }
   return v;

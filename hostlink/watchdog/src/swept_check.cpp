@@ -105,7 +105,10 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
   for (std::size_t p = 0; p < pairs_; ++p) {
     out.pairs[p].now_m = anchor_[p];
     out.pairs[p].min_bound_m = anchor_[p];
-    tau_[p] = std::min(d_low_[p], anchor_[p] - config_.closer_epsilon_m);
+    // Outside d_low, entering it is the violation. Already inside (a start pose, a stop that
+    // ended there), only getting closer by more than the noise is; min(d_low, now - eps) would
+    // trail a slow approach by eps every sample and let it creep through d_low.
+    tau_[p] = anchor_[p] >= d_low_[p] ? d_low_[p] : anchor_[p] - config_.closer_epsilon_m;
   }
   Mask all{};
   for (std::size_t p = 0; p < pairs_; ++p) all[p] = true;

@@ -59,6 +59,10 @@ void read_controller_limits(Reader& root, const cell::CellModel& cell, Controlle
   c.linear_stop_decel_m_s2 = std::max(estop_pct, jog_accel_pct) / 100.0 * m.linear_accel_max_m_s2;
   c.angular_stop_decel_rad_s2 = std::max(estop_pct, jog_accel_pct) / 100.0 * m.angular_accel_max_rad_s2;
   c.monitor_slew_pct_per_s = s.number("monitor_speed_slew_pct_s", 100.0, {1.0, 10000.0, "%/s"});
+  // The heartbeat scale's ramps (same keys and ranges as the emulator's heartbeat: section).
+  Reader h = root.section("heartbeat");
+  c.hb_ramp_down_per_s = h.number("ramp_down_per_s", 4.0, {0.01, 1000.0, "1/s"});
+  c.hb_ramp_up_per_s = h.number("ramp_up_per_s", 1.0, {0.01, 1000.0, "1/s"});
 }
 
 void read_watchdog(Reader& root, const cell::CellModel& cell, WatchdogParams& p) {

@@ -160,6 +160,19 @@ TEST(Decider, EstopOnlyWhenDLowIsReachedWithinTheStoppingDistance) {
   EXPECT_EQ(rig.decider.estops(), 1u);
 }
 
+TEST(Decider, ClosingInsideDLowStopsAtOnceWhateverTheDistance) {
+  Rig rig;
+  // 15 mm from the wall (inside d_low 20 mm), creeping 3 mm closer at 1 mm/s: the violation
+  // is far beyond the tiny stopping distance, but d_low is "never enter": stop now.
+  Decision d = rig.run(0.475, 0.478, 1'000'000'000, OperatingMode::Auto, 0.001);
+  EXPECT_TRUE(d.estop);
+  // Inside d_low but moving away: no stop, no warning.
+  Rig away;
+  d = away.run(0.475, 0.46, 1'000'000'000, OperatingMode::Auto, 0.001);
+  EXPECT_FALSE(d.estop);
+  EXPECT_EQ(d.beep_level, 0);
+}
+
 TEST(Decider, FailedQueryStops) {
   Rig rig;
   rig.oracle.fail = true;

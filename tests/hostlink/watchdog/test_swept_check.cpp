@@ -110,6 +110,28 @@ TEST(SweptCheck, MovingAwayFromInsideDLowIsNoViolation) {
   EXPECT_EQ(r.first_violation_pair, -1);
 }
 
+// WallOracle: d_low 20 mm, ball clearance 0.49 - x. A pair just outside d_low (20.5 mm, less
+// than closer_epsilon above it) that creeps 1 mm closer must report entering d_low, at the
+// d_low crossing; the old tau = min(d_low, now - eps) waited for now - 1 mm, i.e. trailed
+// every slow approach by eps and let it creep through d_low sample by sample.
+TEST(SweptCheck, EnteringDLowIsAViolationEvenJustOutsideIt) {
+  testing::WallOracle o;
+  SweptChecker chk(o);
+  SweptResult r;
+  chk.check(line(0.4695, 0.0, 0.4705, 0.0, 6), r);  // 20.5 -> 19.5 mm
+  ASSERT_TRUE(r.ok);
+  EXPECT_GT(r.pairs[0].now_m, 0.020);
+  ASSERT_EQ(r.first_violation_pair, 0);
+  EXPECT_LE(r.first_violation_sigma, 0.5 + 1e-9);  // the crossing is half-way
+  // Already inside d_low (15 mm): only getting closer by more than eps is a violation.
+  SweptResult in;
+  chk.check(line(0.475, 0.0, 0.4755, 0.0, 6), in);  // 15 -> 14.5 mm: noise
+  ASSERT_TRUE(in.ok);
+  EXPECT_EQ(in.first_violation_pair, -1);
+  chk.check(line(0.475, 0.0, 0.478, 0.0, 6), in);  // 15 -> 12 mm: closer
+  EXPECT_EQ(in.first_violation_pair, 0);
+}
+
 TEST(SweptCheck, FailedQueryIsReported) {
   testing::WallOracle o;
   o.fail = true;

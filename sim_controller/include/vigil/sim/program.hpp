@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "vigil/core/limits.hpp"
 #include "vigil/core/result.hpp"
 #include "vigil/core/types.hpp"
 #include "vigil/firmware/types.hpp"
@@ -29,7 +30,7 @@ struct ProgramContext {
   int table_q_index = 6;                           ///< -1: no table
   JointArray q_min_rad{}, q_max_rad{};
   JointArray initial_q_rad{};                      ///< table value before the first table move
-  std::size_t max_instructions = 256;
+  std::size_t max_instructions = kMaxProgramLength;  ///< the firmware's program capacity
 };
 
 struct Program {

@@ -37,11 +37,17 @@ inline constexpr std::size_t kMaxHullVertices = 4096;
 inline constexpr std::size_t kMaxFitWindow = 64;
 /// Predicted poses along the watchdog's horizon (one path, before swept refinement).
 inline constexpr std::size_t kMaxPathPoints = 64;
+/// Geometry queries the pre-motion check of one move may spend (not per state sample).
+inline constexpr std::size_t kPremotionSweepQueries = 4096;
 /// Rows the watchdog's --trace keeps (one per state sample: over 8 min at 32 ms).
 inline constexpr std::size_t kMaxWatchdogTraceRows = 16384;
 /// Bisection depth of the watchdog's swept check between two predicted poses.
 inline constexpr std::size_t kMaxSweepDepth = 8;
 /// Packets a link-impairment delay queue can hold per direction.
 inline constexpr std::size_t kLinkQueueCapacity = 1024;
+
+/// Link impairment: outage windows per direction and timeline entries one plan can hold.
+inline constexpr std::size_t kMaxLinkOutages = 16;
+inline constexpr std::size_t kMaxLinkTimelineEntries = 64;
 
 }  // namespace vigil

@@ -165,6 +165,20 @@ class Reader {
     for (std::size_t i = 0; i < max; ++i) ptrs[i] = &samples[i];
     return DdsStatus{dds_take(e_.handle(), ptrs, infos, max, static_cast<std::uint32_t>(max))};
   }
+  /// Takes whatever the reader holds, `max` samples at a time, and calls on_valid(sample, info)
+  /// for each one with valid data. False when a take failed (what is left stays in the
+  /// reader). Each batch ends when the reader is empty; its history depth bounds a batch.
+  template <typename F>
+  bool drain(T* samples, dds_sample_info_t* infos, std::size_t max, F&& on_valid) noexcept {
+    for (;;) {
+      const DdsStatus st = take(samples, infos, max);
+      if (!st.ok()) return false;
+      if (st.rc == 0) return true;
+      for (int i = 0; i < st.rc; ++i) {
+        if (infos[i].valid_data) on_valid(samples[i], infos[i]);
+      }
+    }
+  }
   /// Total requested-deadline-missed count so far (0 when the topic has no deadline).
   [[nodiscard]] std::uint64_t deadline_missed_total() const noexcept;
   [[nodiscard]] int matched_writers() const noexcept;

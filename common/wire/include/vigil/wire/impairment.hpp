@@ -14,10 +14,6 @@
 
 namespace vigil::wire {
 
-/// Outage windows and timeline entries one plan can hold.
-inline constexpr std::size_t kMaxLinkOutages = 16;
-inline constexpr std::size_t kMaxLinkTimelineEntries = 64;
-
 /// tx: what this process sends; rx: what it receives.
 enum class Direction : std::uint8_t { Tx = 0, Rx = 1 };
 const char* to_string(Direction d) noexcept;

@@ -98,6 +98,7 @@ class PredictiveMonitor final : public Monitor {
   WatchdogParams params_;
   ClearanceOracle& oracle_;
   SweptChecker checker_;
+  SweptChecker premotion_checker_;   ///< whole-move check: deeper, larger budget
   JogIdentifier jog_;
   AutoPredictor auto_;
   Decider decider_;

@@ -39,8 +39,9 @@ struct PairSweep {
   Scalar min_sample_m = kNoViolation;  ///< smallest exact/queried clearance along the path
   Scalar min_bound_m = kNoViolation;   ///< certified lower bound over the whole path
   Scalar sigma_min_sample = 0.0;       ///< where min_sample_m was seen
-  /// First path coordinate where the certified bound drops below min(d_low, now - eps)
-  /// (kNoViolation: none). Conservative: the start of the offending sub-segment.
+  /// First path coordinate where the certified bound drops below tau = d_low (now >= d_low) or
+  /// now - eps (already inside d_low) (kNoViolation: none). Conservative: the start of the
+  /// offending sub-segment.
   Scalar sigma_violation = kNoViolation;
 };
 

@@ -31,6 +31,8 @@ struct ControllerLimits {
   Scalar linear_stop_decel_m_s2 = 4.0;
   Scalar angular_stop_decel_rad_s2 = 12.0;
   Scalar monitor_slew_pct_per_s = 100.0;
+  Scalar hb_ramp_down_per_s = 4.0;    ///< heartbeat scale ramps (params `heartbeat:`)
+  Scalar hb_ramp_up_per_s = 1.0;
 };
 
 struct WatchdogParams {
