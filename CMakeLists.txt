@@ -74,8 +74,15 @@ if(VIGIL_BUILD_TESTS)
     vigil_target_defaults(${T_NAME})
     target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
     set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+    # Scenario tests judge real-time safety end to end (two processes, DDS, a 16 ms loop):
+    # they run alone, not beside other tests on a 2-core runner, so that what they measure is
+    # Vigil and not the machine's load.
+    set(_serial FALSE)
+    if(T_LABEL STREQUAL "scenario")
+      set(_serial TRUE)
+    endif()
     gtest_discover_tests(${T_NAME}
-      PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
+      PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT} RUN_SERIAL ${_serial}
                  ENVIRONMENT "VIGIL_BIN_DIR=${CMAKE_BINARY_DIR}/bin"
                  ENVIRONMENT_MODIFICATION "VIGIL_SOURCE_DIR=set:${VIGIL_SOURCE_DIR}"
       DISCOVERY_TIMEOUT 60)
