@@ -174,6 +174,11 @@ std::vector<std::string> watchdog_command(const Scenario& s, const RunnerOptions
   return a;
 }
 
+/// Report/trace file stem of the index-th watchdog of a run (a restart fault starts a second).
+std::string watchdog_name(int index) {
+  return index == 1 ? std::string("watchdog") : "watchdog-" + std::to_string(index);
+}
+
 /// A clean run folder with the rendered input and parameter files; false (r.failure) if not.
 bool prepare_run(const Scenario& s, const std::filesystem::path& dir, RunOutcome& r, std::filesystem::path& input,
                  std::filesystem::path& params) {
@@ -247,7 +252,7 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
   // The watchdog outlives the controller (grace) so that the end of the run is not a heartbeat loss.
   const double wd_duration = s.duration_s + o.watchdog_grace_s + 2.0;
   int wd_index = 1;
-  const auto wd_name = [&] { return wd_index == 1 ? std::string("watchdog") : "watchdog-" + std::to_string(wd_index); };
+  const auto wd_name = [&] { return watchdog_name(wd_index); };
   const auto wcmd = watchdog_command(s, o, dir, domain, wd_duration, wd_name());
   log_line(dir / "commands.txt", command_line(wcmd));
   auto wd = Process::spawn(wcmd, dir / "watchdog.log");
@@ -312,8 +317,7 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
 
   read_controller_outcome(dir, r);
   for (int i = 1; i <= wd_index; ++i) {
-    const auto name = i == 1 ? std::string("watchdog") : "watchdog-" + std::to_string(i);
-    auto w = read_watchdog_report(dir / (name + ".json"));
+    auto w = read_watchdog_report(dir / (watchdog_name(i) + ".json"));
     if (w) merge_watchdog(r.watchdog, *w);
     else if (r.failure.empty()) r.failure = w.error().message;
   }

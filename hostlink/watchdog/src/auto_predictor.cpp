@@ -10,6 +10,19 @@ void append_point(PredictedPath& path, const PathPoint& p) noexcept {
   if (!path.points.push_back(p)) path.points.back() = p;
 }
 
+namespace {
+
+/// The tool pose of a Cartesian wire move (position, unit quaternion w x y z).
+Iso3 target_pose(const wire::Move& m) noexcept {
+  Iso3 T = Iso3::Identity();
+  T.linear() = Quat(m.quat_target_wxyz[0], m.quat_target_wxyz[1], m.quat_target_wxyz[2], m.quat_target_wxyz[3])
+                   .normalized().toRotationMatrix();
+  T.translation() = Vec3(m.p_target_m[0], m.p_target_m[1], m.p_target_m[2]);
+  return T;
+}
+
+}  // namespace
+
 motion::SpeedState AutoPredictor::speed_state(const wire::RobotState& st) const noexcept {
   motion::SpeedState speed;
   speed.monitor_cmd_pct = std::clamp(st.monitor_speed_cmd_pct, 0.0, 100.0);
@@ -32,14 +45,7 @@ bool AutoPredictor::reconstruct(const wire::RobotState& st, motion::MoveState& m
   req.speed_pct = spec.speed_pct;
   req.accel_pct = spec.accel_pct;
   req.decel_pct = spec.decel_pct;
-  if (spec.cartesian_target) {
-    const Quat r = Quat(spec.quat_target_wxyz[0], spec.quat_target_wxyz[1], spec.quat_target_wxyz[2],
-                        spec.quat_target_wxyz[3]).normalized();
-    req.T_world_tool_dest.linear() = r.toRotationMatrix();
-    req.T_world_tool_dest.translation() = Vec3(spec.p_target_m[0], spec.p_target_m[1], spec.p_target_m[2]);
-  } else {
-    req.T_world_tool_dest = arm_.tool_pose(motion::arm_part(st.motion.q_dest_rad));
-  }
+  req.T_world_tool_dest = spec.cartesian_target ? target_pose(spec) : arm_.tool_pose(motion::arm_part(st.motion.q_dest_rad));
   if (motion::plan(req, st.motion.q_start_rad, arm_, limits_.motion, move) != motion::PlanStatus::Ok) return false;
   move.s = std::clamp(st.motion.path_s, 0.0, 1.0);
   move.sd = std::max(st.motion.path_sd_per_s, 0.0);
@@ -62,10 +68,7 @@ bool AutoPredictor::resolve(const wire::Move& m, const JointArray& q_from, motio
     req.T_world_tool_dest = arm_.tool_pose(motion::arm_part(m.q_target_rad));
     return true;
   }
-  Iso3 T = Iso3::Identity();
-  T.linear() = Quat(m.quat_target_wxyz[0], m.quat_target_wxyz[1], m.quat_target_wxyz[2], m.quat_target_wxyz[3])
-                   .normalized().toRotationMatrix();
-  T.translation() = Vec3(m.p_target_m[0], m.p_target_m[1], m.p_target_m[2]);
+  const Iso3 T = target_pose(m);
   ArmJoints qa{};
   if (!arm_.solve_nearest(T, motion::arm_part(q_from), qa)) return false;
   req.q_dest_rad = q_from;

@@ -63,6 +63,9 @@ Decision Decider::decide(const SweptResult& swept, const ClearanceOracle& oracle
       const bool closer = violation || ps.min_sample_m < ps.now_m - config_.closer_epsilon_m;
       if (!closer) continue;  // moving away or parallel: silent
       d.heading_closer = true;
+      // Already inside d_low and still closing: stop now, whatever the distance (d_low is
+      // "never enter"; a slow creep would otherwise keep its violation just ahead).
+      if (violation && ps.now_m < oracle.d_low(p)) want_estop = true;
       Scalar c = ps.min_sample_m;
       if (violation) c = std::min(c, oracle.d_low(p) - 1e-6);
       const std::uint8_t lvl = beep_level_for(c, oracle.d_low(p), oracle.d_high(p), config_.gamma_c);
@@ -71,12 +74,6 @@ Decision Decider::decide(const SweptResult& swept, const ClearanceOracle& oracle
         d.worst_pair = static_cast<int>(p);
       }
       d.predicted_clearance_m = std::min(d.predicted_clearance_m, c);
-    }
-    // A pair already inside d_low that is still closing: stop now, whatever the distance
-    // (d_low is "never enter"; a slow creep would otherwise keep its violation just ahead).
-    for (std::size_t p = 0; p < swept.pair_count; ++p) {
-      const PairSweep& ps = swept.pairs[p];
-      if (ps.now_m < oracle.d_low(p) && ps.sigma_violation < kNoViolation) want_estop = true;
     }
     if (swept.first_violation_pair >= 0) {
       d.violation_ahead = true;

@@ -112,16 +112,12 @@ void PredictiveMonitor::predict_manual(const wire::RobotState& st, const Horizon
 
 Scalar PredictiveMonitor::margin_units(const motion::MoveState& move) const noexcept {
   // The stop margin is in metres; convert to path units with the fastest body's travel per
-  // unit s (swept-bound coefficients times the joint change over the move).
+  // unit s: the swept check's own motion bound over the whole move.
   Scalar body_per_s = 0.0;
-  for (std::size_t p = 0; p < oracle_.pair_count(); ++p) {
-    JointArray coef{};
-    oracle_.sweep_coefficients(p, coef);
-    Scalar m = 0.0;
-    for (std::size_t j = 0; j < kMaxJoints; ++j) m += coef[j] * std::abs(move.q_dest_rad[j] - move.q_start_rad[j]);
-    body_per_s = std::max(body_per_s, m);
-  }
-  return body_per_s > 1e-9 ? params_.stop_margin_m / body_per_s : 0.0;
+  const std::size_t pairs = std::min(oracle_.pair_count(), kMaxPairs);  // what the checker covers
+  for (std::size_t p = 0; p < pairs; ++p)
+    body_per_s = std::max(body_per_s, checker_.motion_bound(p, move.q_start_rad, move.q_dest_rad));
+  return body_per_s > 1e-9 && std::isfinite(body_per_s) ? params_.stop_margin_m / body_per_s : 0.0;
 }
 
 void PredictiveMonitor::predict_auto(const wire::RobotState& st, const LinkTiming& timing) noexcept {
