@@ -9,7 +9,7 @@ if(TARGET vigil::firmware AND TARGET vigil::geometry AND TARGET vigil::sim)
   get_target_property(_wd_fw_type vigil_firmware TYPE)
   if(NOT _wd_fw_type STREQUAL "INTERFACE_LIBRARY")
     vigil_add_test(NAME test_watchdog_loop LABEL unit
-      SOURCES test_closed_loop.cpp
+      SOURCES test_closed_loop.cpp test_motion_bound.cpp
       LIBS vigil::watchdog vigil::firmware vigil::sim vigil::geometry vigil::cell)
     # jog_eval: prints the identification tables of docs/reports/jog-identification.md.
     add_executable(jog_eval jog_eval.cpp)

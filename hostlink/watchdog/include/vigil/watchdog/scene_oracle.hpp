@@ -16,6 +16,13 @@ namespace vigil::watchdog {
 /// coef[body][q_index], m per rad (1 per m for prismatic joints).
 [[nodiscard]] std::vector<JointArray> body_reach(const geometry::Scene& scene);
 
+/// Swept-bound coefficients of a body pair, m per rad (1 per m for prismatic joints): along a
+/// straight joint segment no point of either body moves relative to the other by more than
+/// sum_j coef[j] |dq_j|. Only the joints on the kinematic tree path between the two bodies'
+/// links count; a joint upstream of both moves them rigidly together (coefficient 0).
+[[nodiscard]] JointArray pair_motion_coefficients(const geometry::Scene& scene, std::size_t body_a,
+                                                  std::size_t body_b);
+
 class SceneOracle final : public ClearanceOracle {
  public:
   /// Keeps a reference to the scene (which must outlive the oracle). Not real-time.
