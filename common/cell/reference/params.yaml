@@ -75,6 +75,7 @@ watchdog:
   brake_factor: 0.8                 # assume 80 % of the controller's stop deceleration
   slow_decel_factor: 0.5            # speed law brakes at half the achievable path decel
   path_step_ms: 32                  # predicted pose spacing before swept refinement
+  frozen_after_ms: 146              # no new state this long: frozen-controller alarm (3 periods + 50)
   horizon:
     default_rtt_ms: 50              # until the link has measured a round trip
     period_ms: 32                   # state / heartbeat period
@@ -83,7 +84,7 @@ watchdog:
     retry_periods: 1                # a lost e-stop request is re-sent one period later
   swept:
     max_depth: 6
-    max_queries: 96                 # per sample; unproven segments count as violations
+    max_queries: 96                 # per sample; an unproven segment stops like a violation (own cause)
   decision:
     closer_epsilon_mm: 1
     beep_hold_ms: 400

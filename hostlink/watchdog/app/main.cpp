@@ -20,7 +20,10 @@ void usage() {
       "usage: vigil-watchdog [OPTIONS]\n"
       "  --duration S               run S seconds (default: until SIGINT/SIGTERM)\n"
       "  --report FILE              write the JSON report at exit\n"
-      "  --quiet                    no live status line\n"
+      "  --quiet                    no live status line (event lines and the exit summary still print)\n"
+      "  --events FILE              also write the event lines (one per decision change) to FILE\n"
+      "  --frozen-after-ms MS       frozen-controller alarm after MS without a new state\n"
+      "                             (default: params watchdog.frozen_after_ms, 3 periods + 50 ms)\n"
       "  --status-interval S        status line period (default 0.5)\n"
       "  --heartbeat-period-ms MS   heartbeat period, = the state period (default 32)\n"
       "  --rt-priority N            SCHED_FIFO priority when permitted (default 70; 0: do not ask)\n"
@@ -80,6 +83,14 @@ int main(int argc, char** argv) {
         return 2;
       }
       opt.report_file = args[++i];
+    } else if (a == "--events") {
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "vigil-watchdog: --events: missing file name\n");
+        return 2;
+      }
+      opt.events_file = args[++i];
+    } else if (a == "--frozen-after-ms") {
+      if (!value(1, 60000, opt.frozen_after_ms)) return 2;
     } else if (a == "--quiet") {
       opt.quiet = true;
     } else {

@@ -51,23 +51,34 @@ Decision Decider::decide(const SweptResult& swept, const ClearanceOracle& oracle
 
   bool want_estop = false;
   std::uint8_t raw = 0;
+  int inside_pair = -1;  // a pair already inside d_low and still closing: the e-stop's cause
+  Cause inside_cause = Cause::None;
   if (!swept.ok) {
     // A failed geometry query counts as a collision: stop.
     ++query_failures_;
     want_estop = true;
     raw = 10;
+    d.cause = Cause::QueryFailed;
   } else {
     for (std::size_t p = 0; p < swept.pair_count; ++p) {
       const PairSweep& ps = swept.pairs[p];
+      // An unproven segment is treated like a violation there (fail safe), under its own cause.
       const bool violation = ps.sigma_violation < kNoViolation;
-      const bool closer = violation || ps.min_sample_m < ps.now_m - config_.closer_epsilon_m;
+      const bool unproven = ps.sigma_unproven < kNoViolation;
+      const bool closer = violation || unproven || ps.min_sample_m < ps.now_m - config_.closer_epsilon_m;
       if (!closer) continue;  // moving away or parallel: silent
       d.heading_closer = true;
       // Already inside d_low and still closing: stop now, whatever the distance (d_low is
       // "never enter"; a slow creep would otherwise keep its violation just ahead).
-      if (violation && ps.now_m < oracle.d_low(p)) want_estop = true;
+      if ((violation || unproven) && ps.now_m < oracle.d_low(p)) {
+        want_estop = true;
+        if (inside_pair < 0 || violation) {
+          inside_pair = static_cast<int>(p);
+          inside_cause = violation ? Cause::PredictedViolation : Cause::Unproven;
+        }
+      }
       Scalar c = ps.min_sample_m;
-      if (violation) c = std::min(c, oracle.d_low(p) - 1e-6);
+      if (violation || unproven) c = std::min(c, oracle.d_low(p) - 1e-6);
       const std::uint8_t lvl = beep_level_for(c, oracle.d_low(p), oracle.d_high(p), config_.gamma_c);
       if (lvl > raw || (lvl == raw && c < d.predicted_clearance_m)) {
         raw = std::max(raw, lvl);
@@ -75,10 +86,27 @@ Decision Decider::decide(const SweptResult& swept, const ClearanceOracle& oracle
       }
       d.predicted_clearance_m = std::min(d.predicted_clearance_m, c);
     }
+    // The point ahead to stop before: the earlier of a predicted violation and an unproven
+    // segment.
+    Scalar sigma = kNoViolation;
     if (swept.first_violation_pair >= 0) {
+      sigma = swept.first_violation_sigma;
+      d.cause = Cause::PredictedViolation;
+      d.cause_pair = swept.first_violation_pair;
+    }
+    if (swept.first_unproven_pair >= 0 && swept.first_unproven_sigma < sigma) {
+      sigma = swept.first_unproven_sigma;
+      d.cause = Cause::Unproven;
+      d.cause_pair = swept.first_unproven_pair;
+    }
+    if (d.cause != Cause::None) {
       d.violation_ahead = true;
-      d.distance_to_violation = std::max(swept.first_violation_sigma - ctx.sigma_origin, 0.0);
+      d.distance_to_violation = std::max(sigma - ctx.sigma_origin, 0.0);
       if (d.distance_to_violation <= ctx.stop_distance + ctx.margin) want_estop = true;
+    }
+    if (inside_pair >= 0) {
+      d.cause = inside_cause;
+      d.cause_pair = inside_pair;
     }
   }
   d.raw_beep = raw;
@@ -108,7 +136,9 @@ Decision Decider::decide(const SweptResult& swept, const ClearanceOracle& oracle
   if (beep_ > 0) out.message_code = config_.message_warning;
 
   // AUTO: speed law. Only a predicted d_low violation ahead (of a closing pair) slows down.
-  if (ctx.mode == OperatingMode::Auto && swept.ok) {
+  // Nothing is requested while the e-stop is latched: the robot stands, and a release to the
+  // operator's speed would only be noise (and a surprise when the latch is reset).
+  if (ctx.mode == OperatingMode::Auto && swept.ok && !ctx.estop_latched) {
     if (!speed_active_) baseline_pct_ = std::clamp(ctx.monitor_cmd_pct, 0.0, 100.0);
     Scalar target = baseline_pct_;
     if (d.violation_ahead && ctx.speed_per_pct > 0.0) {
@@ -159,6 +189,7 @@ Decision Decider::decide(const SweptResult& swept, const ClearanceOracle& oracle
     if (!estop_ && !ctx.estop_latched) ++estops_;
   }
   estop_ = want_estop;
+  out.slowing = speed_active_;
   if (detail) *detail = d;
   return out;
 }

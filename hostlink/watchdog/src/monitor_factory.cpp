@@ -49,6 +49,7 @@ class OwningPredictive final : public Monitor {
     return s_.monitor->check_motion(m, latest);
   }
   void at_exit() override { s_.monitor->at_exit(); }
+  [[nodiscard]] std::int64_t frozen_after_ns() const noexcept override { return s_.monitor->frozen_after_ns(); }
   void write_report(nlohmann::json& report) const override { s_.monitor->write_report(report); }
 
  private:

@@ -196,11 +196,43 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
   a.estop = d.estop;
   a.set_monitor_speed = !manual && d.set_monitor_speed;  // MANUAL: the controller rejects it
   a.monitor_speed_pct = std::clamp(finite_or(d.monitor_speed_pct, 0.0), 0.0, 100.0);
+  a.slowing = !manual && d.slowing;
+  a.cause = trace_.detail.cause;
+  a.horizon_s = trace_.horizon.stop_s;
+  a.time_s = static_cast<Scalar>(st.cycle) * static_cast<Scalar>(params_.controller.cycle_ns) * 1e-9;
+  a.queries = static_cast<std::uint16_t>(std::min<std::size_t>(swept_.queries, 65535));
+  if (swept_.budget_exhausted) ++unproven_samples_;
+  describe(a);
   const auto t1 = std::chrono::steady_clock::now();
   const std::int64_t query_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
   query_ns_.record_ns(query_ns);
   if (!trace_file_.empty()) record_trace(st, ctx, in_next, query_ns);
   return a;
+}
+
+void PredictiveMonitor::describe(Actions& a) const noexcept {
+  if (!swept_.ok) return;
+  // The pair behind the decision: the cause's, else the one driving the beep.
+  const int p = trace_.detail.cause_pair >= 0 ? trace_.detail.cause_pair : trace_.detail.worst_pair;
+  if (p >= 0 && static_cast<std::size_t>(p) < swept_.pair_count) {
+    const auto pi = static_cast<std::size_t>(p);
+    const PairSweep& ps = swept_.pairs[pi];
+    a.pair = oracle_.pair_name(pi);
+    a.pair_now_m = ps.now_m;
+    a.pair_predicted_m = std::min(ps.min_sample_m, ps.min_bound_m);
+    a.pair_d_low_m = oracle_.d_low(pi);
+  }
+  // The pair nearest its d_low now (the status line's).
+  Scalar best = kNoViolation;
+  for (std::size_t q = 0; q < swept_.pair_count; ++q) {
+    const Scalar above = swept_.pairs[q].now_m - oracle_.d_low(q);
+    if (above < best) {
+      best = above;
+      a.closest_pair = oracle_.pair_name(q);
+      a.closest_m = swept_.pairs[q].now_m;
+      a.closest_d_low_m = oracle_.d_low(q);
+    }
+  }
 }
 
 void PredictiveMonitor::at_exit() {
@@ -240,6 +272,9 @@ void PredictiveMonitor::record_trace(const wire::RobotState& st, const MotionCon
   }
   r.closing_predicted_m = trace_.detail.predicted_clearance_m;
   r.worst_pair = trace_.detail.worst_pair;
+  r.cause = trace_.detail.cause;
+  r.cause_pair = trace_.detail.cause_pair;
+  r.budget_exhausted = swept_.budget_exhausted;
   r.distance_to_violation = trace_.detail.distance_to_violation;
   r.stop_distance = ctx.stop_distance;
   r.beep_level = trace_.decision.beep_level;
@@ -261,15 +296,17 @@ bool PredictiveMonitor::write_trace(std::string& error) const {
   const Scalar cycle_s = static_cast<Scalar>(params_.controller.cycle_ns) * 1e-9;
   std::fprintf(f,
                "time_s,cycle,seq,mode,jog_model,violation_in_next_move,reaction_s,stop_horizon_s,path_points,queries,"
-               "now_clearance_mm,predicted_clearance_mm,closing_clearance_mm,worst_pair,"
+               "now_clearance_mm,predicted_clearance_mm,closing_clearance_mm,worst_pair,cause,cause_pair,budget_exhausted,"
                "distance_to_violation,stop_distance,beep_level,estop,speed_request,speed_pct,query_us\n");
   for (const TraceRow& r : trace_rows_) {
     const char* pair = r.worst_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.worst_pair)) : "";
-    std::fprintf(f, "%.3f,%llu,%u,%s,%s,%d,%.4f,%.4f,%u,%u,%.2f,%.2f,%.2f,%s,%.5g,%.5g,%u,%d,%d,%.1f,%.1f\n",
+    const char* cpair = r.cause_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.cause_pair)) : "";
+    std::fprintf(f, "%.3f,%llu,%u,%s,%s,%d,%.4f,%.4f,%u,%u,%.2f,%.2f,%.2f,%s,%s,%s,%d,%.5g,%.5g,%u,%d,%d,%.1f,%.1f\n",
                  static_cast<double>(r.cycle) * cycle_s, static_cast<unsigned long long>(r.cycle), r.seq,
                  r.mode == OperatingMode::Auto ? "AUTO" : "MANUAL", to_string(r.jog_model), r.next_move ? 1 : 0,
                  r.reaction_s, r.stop_s, r.path_points, r.queries, mm(r.now_clearance_m), mm(r.min_predicted_m),
-                 mm(r.closing_predicted_m), pair, num(r.distance_to_violation), num(r.stop_distance), r.beep_level,
+                 mm(r.closing_predicted_m), pair, r.cause == Cause::None ? "" : to_string(r.cause), cpair,
+                 r.budget_exhausted ? 1 : 0, num(r.distance_to_violation), num(r.stop_distance), r.beep_level,
                  r.estop ? 1 : 0, r.set_speed ? 1 : 0, r.speed_pct, static_cast<double>(r.query_ns) / 1000.0);
   }
   const bool ok = std::fclose(f) == 0;
@@ -306,7 +343,19 @@ MotionVerdict PredictiveMonitor::check_move(const wire::Move& move, const JointA
     ++motion_refused_;
     return v;
   }
-  if (swept_.first_violation_pair >= 0) {
+  // The earlier of a predicted violation and an unproven segment decides (fail safe), and the
+  // reason names which of the two it is.
+  const bool unproven_first = swept_.first_unproven_pair >= 0 &&
+                              (swept_.first_violation_pair < 0 || swept_.first_unproven_sigma < swept_.first_violation_sigma);
+  if (unproven_first) {
+    const auto p = static_cast<std::size_t>(swept_.first_unproven_pair);
+    v.allowed = false;
+    std::snprintf(v.reason, sizeof v.reason,
+                  "instruction %u: budget exhausted on pair %s from s=%.2f (%zu queries; smallest sampled clearance %.1f mm)",
+                  move.id, oracle_.pair_name(p), swept_.first_unproven_sigma, swept_.queries,
+                  1e3 * swept_.pairs[p].min_sample_m);
+    ++motion_refused_;
+  } else if (swept_.first_violation_pair >= 0) {
     const auto p = static_cast<std::size_t>(swept_.first_violation_pair);
     const PairSweep& ps2 = swept_.pairs[p];
     v.allowed = false;
@@ -354,6 +403,7 @@ void PredictiveMonitor::write_report(nlohmann::json& j) const {
                   {"estops", decider_.estops()},
                   {"query_failures", decider_.query_failures()},
                   {"min_predicted_clearance_mm", mpc},
+                  {"budget_exhausted_samples", unproven_samples_},
                   {"motion_checks", motion_checks_},
                   {"motion_refused", motion_refused_},
                   {"pairs", oracle_.pair_count()}};

@@ -4,12 +4,16 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <array>
 #include <cerrno>
 #include <cinttypes>
+#include <cmath>
 #include <cstring>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -38,7 +42,7 @@ class ActionSender {
       sent_code_ = a.message_code;
       ++feedback_requests;
     }
-    if (a.set_monitor_speed && s.mode == wire::Mode::Auto) {
+    if (a.set_monitor_speed && s.mode == wire::Mode::Auto && !s.estop_latched) {
       const bool differs = !have_speed_ || a.monitor_speed_pct != sent_speed_pct_ ||
                            (s.monitor_speed_cmd_pct != a.monitor_speed_pct && now - sent_speed_ns_ > 200'000'000);
       if (differs) {
@@ -67,18 +71,162 @@ class ActionSender {
   std::int64_t estop_resend_ns_;
 };
 
-void status_line(const link::LinkStats& st, const wire::RobotState* s, double t_s, bool connected) {
+double mm(Scalar m) { return std::isfinite(m) ? 1e3 * m : std::nan(""); }
+
+/// Event lines (one per decision change), to stderr whatever --quiet says, and to the events
+/// file. Also keeps the stops and slow-downs for the report (reserved once, bounded).
+class EventLog {
+ public:
+  static constexpr std::size_t kMaxKept = 512;
+  struct Kept {
+    const char* kind = "";
+    Cause cause = Cause::None;
+    char pair[128] = {};
+    double time_s = 0.0, now_mm = 0.0, predicted_mm = 0.0, d_low_mm = 0.0, horizon_s = 0.0;
+  };
+
+  explicit EventLog(std::FILE* file) : file_(file) { kept_.reserve(kMaxKept); }
+  /// `what` describes the event; the pair fields are appended when `a` names a pair.
+  void line(double pc_s, const Actions* a, const char* kind, const char* what) {
+    char pair[256] = "";
+    if (a != nullptr && a->pair != nullptr) {
+      std::snprintf(pair, sizeof pair, " pair \"%s\" now %.1f mm predicted %.1f mm d_low %.1f mm horizon %.3f s queries %u",
+                    a->pair, mm(a->pair_now_m), mm(a->pair_predicted_m), mm(a->pair_d_low_m), a->horizon_s,
+                    static_cast<unsigned>(a->queries));
+    }
+    char t[64];
+    if (a != nullptr && std::isfinite(a->time_s)) {
+      std::snprintf(t, sizeof t, "t=%.3fs (pc %.3fs)", a->time_s, pc_s);
+    } else {
+      std::snprintf(t, sizeof t, "pc %.3fs", pc_s);
+    }
+    char buf[640];
+    std::snprintf(buf, sizeof buf, "[vigil-watchdog] event %s %s%s%s%s\n", t, kind, what[0] ? " " : "", what, pair);
+    std::fputs(buf, stderr);
+    if (file_ != nullptr) {
+      std::fputs(buf + std::strlen("[vigil-watchdog] event "), file_);
+      std::fflush(file_);
+    }
+    ++lines;
+  }
+  void keep(const char* kind, const Actions& a) noexcept {
+    if (kept_.size() >= kMaxKept) {
+      ++dropped;
+      return;
+    }
+    Kept k;
+    k.kind = kind;
+    k.cause = a.cause;
+    std::snprintf(k.pair, sizeof k.pair, "%s", a.pair ? a.pair : "");
+    k.time_s = a.time_s;
+    k.now_mm = mm(a.pair_now_m);
+    k.predicted_mm = mm(a.pair_predicted_m);
+    k.d_low_mm = mm(a.pair_d_low_m);
+    k.horizon_s = a.horizon_s;
+    kept_.push_back(k);  // within the reserve: no allocation
+  }
+  [[nodiscard]] const std::vector<Kept>& kept() const noexcept { return kept_; }
+  std::uint64_t lines = 0, dropped = 0;
+
+ private:
+  std::FILE* file_;
+  std::vector<Kept> kept_;
+};
+
+/// Counts by cause and the decision changes, from the Monitor's Actions and the states.
+struct Tracker {
+  std::array<std::uint64_t, kCauseCount> stops{}, slowdowns{};
+  std::uint64_t frozen_alarms = 0, late_samples = 0, controller_stops_other = 0;
+  std::int64_t sample_max_ns = 0;
+  std::uint8_t beep = 0;
+  bool estop = false, slowing = false, latched = false, frozen = false, have_state = false;
+  wire::Supervision supervision = wire::Supervision::Off;
+  double min_speed_pct = 100.0;
+  std::array<std::uint64_t, 8> controller_stops{};  ///< by wire::StopReason value
+
+  void on_sample(EventLog& log, const wire::RobotState& s, const Actions& a, double pc_s) {
+    char what[160];
+    if (a.estop && !estop && !s.estop_latched) {
+      ++stops[static_cast<std::size_t>(a.cause)];
+      std::snprintf(what, sizeof what, "cause %s", to_string(a.cause));
+      log.line(pc_s, &a, "e-stop", what);
+      log.keep("e-stop", a);
+    }
+    estop = a.estop;
+    if (a.slowing && !slowing) {
+      ++slowdowns[static_cast<std::size_t>(a.cause)];
+      min_speed_pct = a.monitor_speed_pct;
+      std::snprintf(what, sizeof what, "to %.0f %% cause %s", a.monitor_speed_pct, to_string(a.cause));
+      log.line(pc_s, &a, "slow-down", what);
+      log.keep("slow-down", a);
+    } else if (a.slowing && a.set_monitor_speed && a.monitor_speed_pct < min_speed_pct - 0.5) {
+      min_speed_pct = a.monitor_speed_pct;  // deeper: one line, same slow-down
+      std::snprintf(what, sizeof what, "to %.0f %% cause %s", a.monitor_speed_pct, to_string(a.cause));
+      log.line(pc_s, &a, "slow-down", what);
+    } else if (!a.slowing && slowing) {
+      std::snprintf(what, sizeof what, "speed back to %.0f %%", a.monitor_speed_pct);
+      log.line(pc_s, nullptr, "release", what);
+    }
+    if (!a.slowing) min_speed_pct = 100.0;
+    slowing = a.slowing;
+    if (a.beep_level != beep) {
+      std::snprintf(what, sizeof what, "%u -> %u", beep, a.beep_level);
+      log.line(pc_s, a.beep_level > beep ? &a : nullptr, "beep", what);
+      beep = a.beep_level;
+    }
+    // What the controller itself did: its latch (and why), its heartbeat supervision.
+    if (have_state && s.estop_latched && !latched) {
+      const char* reason = wire::to_string(s.stop_reason);
+      if (s.stop_reason == wire::StopReason::HeartbeatLost) {
+        ++stops[static_cast<std::size_t>(Cause::LinkFault)];
+      } else if (s.stop_reason != wire::StopReason::EStopHost) {
+        ++controller_stops[static_cast<std::size_t>(s.stop_reason) % controller_stops.size()];
+      }
+      std::snprintf(what, sizeof what, "controller stop reason %s", reason);
+      log.line(pc_s, nullptr, "latched", what);
+    } else if (have_state && !s.estop_latched && latched) {
+      log.line(pc_s, nullptr, "release", "e-stop latch reset");
+    }
+    latched = s.estop_latched;
+    if (have_state && s.supervision != supervision &&
+        (s.supervision == wire::Supervision::Late || s.supervision == wire::Supervision::Lost)) {
+      if (supervision == wire::Supervision::Ok) ++slowdowns[static_cast<std::size_t>(Cause::LinkFault)];
+      std::snprintf(what, sizeof what, "controller heartbeat supervision %s -> %s (link fault)",
+                    wire::to_string(supervision), wire::to_string(s.supervision));
+      log.line(pc_s, nullptr, "supervision", what);
+    } else if (have_state && s.supervision == wire::Supervision::Ok &&
+               (supervision == wire::Supervision::Late || supervision == wire::Supervision::Lost)) {
+      std::snprintf(what, sizeof what, "controller heartbeat supervision %s -> ok", wire::to_string(supervision));
+      log.line(pc_s, nullptr, "supervision", what);
+    }
+    supervision = s.supervision;
+    have_state = true;
+  }
+};
+
+void status_line(const link::LinkStats& st, const wire::RobotState* s, const Actions& a, double t_s, bool connected,
+                 double frozen_s) {
   if (s == nullptr) {
     std::fprintf(stderr, "\r[vigil-watchdog] t=%6.1fs %s, no state yet, heartbeats %" PRIu64 "      ", t_s,
                  connected ? "matched" : "discovering", st.heartbeats_sent);
     return;
   }
+  char closest[200] = "";
+  if (a.closest_pair != nullptr) {
+    std::snprintf(closest, sizeof closest, " closest %s %.1f mm (d_low %.1f, %+.1f)", a.closest_pair, mm(a.closest_m),
+                  mm(a.closest_d_low_m), mm(a.closest_m - a.closest_d_low_m));
+  }
+  char sup[64];
+  if (frozen_s > 0.0) {
+    std::snprintf(sup, sizeof sup, "FROZEN: no state for %.1f s", frozen_s);
+  } else {
+    std::snprintf(sup, sizeof sup, "%s", wire::to_string(s->supervision));
+  }
   std::fprintf(stderr,
-               "\r[vigil-watchdog] t=%6.1fs seq %u rx %" PRIu64 " lost %" PRIu64 " hb %" PRIu64
-               " rtt %.0f/%.0f us %s %s speed %5.1f%% hb-age %5.1f ms %s  ",
-               t_s, s->seq, st.states_received, st.states_lost, st.heartbeats_sent, us(st.rtt_p50_ns),
-               us(st.rtt_max_ns), wire::to_string(s->mode), wire::to_string(s->supervision), s->monitor_speed_eff_pct,
-               static_cast<double>(s->heartbeat_age_ns) / 1e6,
+               "\r[vigil-watchdog] t=%6.1fs seq %u rx %" PRIu64 " lost %" PRIu64
+               " rtt %.0f/%.0f us %s %s speed %5.1f%% beep %2u%s %s  ",
+               t_s, s->seq, st.states_received, st.states_lost, us(st.rtt_p50_ns), us(st.rtt_max_ns),
+               wire::to_string(s->mode), sup, s->monitor_speed_eff_pct, a.beep_level, closest,
                s->stop_reason != wire::StopReason::None ? wire::to_string(s->stop_reason) : "");
 }
 
@@ -114,16 +262,33 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       std::fprintf(stderr, "[vigil-watchdog] link impairment: %s\n", wire::describe(opt.link.link.plan).c_str());
     }
   }
+  std::FILE* events = nullptr;
+  if (!opt.events_file.empty()) {
+    events = std::fopen(opt.events_file.c_str(), "w");
+    if (events == nullptr) {
+      std::fprintf(stderr, "vigil-watchdog: --events %s: cannot write (%s)\n", opt.events_file.c_str(), std::strerror(errno));
+      return 1;
+    }
+  }
+  EventLog log(events);
+  Tracker track;
+  const std::int64_t period_ns = opt.link.heartbeat_period_ns;
+  const std::int64_t frozen_ns = opt.frozen_after_ms > 0 ? static_cast<std::int64_t>(opt.frozen_after_ms * 1e6)
+                                 : monitor.frozen_after_ns() > 0 ? monitor.frozen_after_ns()
+                                                                 : 3 * period_ns + 50'000'000;
   const std::int64_t end_ns =
       opt.duration_s > 0 ? t0 + static_cast<std::int64_t>(opt.duration_s * 1e9) : INT64_MAX;
   const auto status_every = static_cast<std::int64_t>(opt.status_interval_s * 1e9);
   std::int64_t next_status = t0;
   wire::RobotState latest{};
+  Actions last_actions{};
   bool have_latest = false;
+  std::int64_t latest_pc_ns = t0, frozen_since_ns = 0;
   ActionSender sender(opt.link.heartbeat_period_ns / 2);
   std::uint64_t acks_seen = 0, monitor_calls = 0, monitor_estops = 0;
   std::uint8_t max_beep = 0;
   double min_speed_target = 100.0;
+  const auto pc_s = [&](std::int64_t t) { return static_cast<double>(t - t0) / 1e9; };
 
   std::int64_t now = t0;
   while (!stop.load(std::memory_order_relaxed) && now < end_ns) {
@@ -132,21 +297,54 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     now = mono_ns();
     wire::RobotState s;
     while (l.next_state(now, s)) {
+      if (track.frozen) {
+        track.frozen = false;
+        char what[96];
+        std::snprintf(what, sizeof what, "new state seq %u after %.3f s without one", s.seq, pc_s(now) - pc_s(latest_pc_ns));
+        log.line(pc_s(now), nullptr, "resumed", what);
+      }
       const link::LinkStats st = l.stats(now);
       const Actions a = monitor.on_state(s, st, now);
+      const std::int64_t done = mono_ns();
       ++monitor_calls;
+      // A sample that takes longer than the state period delays the next one: counted, and
+      // the first few are event lines.
+      track.sample_max_ns = std::max(track.sample_max_ns, done - now);
+      if (done - now > period_ns) {
+        ++track.late_samples;
+        if (track.late_samples <= 5) {
+          char what[128];
+          std::snprintf(what, sizeof what, "sample seq %u took %.1f ms, longer than the %.0f ms state period%s", s.seq,
+                        static_cast<double>(done - now) / 1e6, static_cast<double>(period_ns) / 1e6,
+                        track.late_samples == 5 ? " (further ones only counted)" : "");
+          log.line(pc_s(now), &a, "late-sample", what);
+        }
+      }
       if (a.estop) ++monitor_estops;
       if (a.beep_level > max_beep) max_beep = a.beep_level;
       if (a.set_monitor_speed && a.monitor_speed_pct < min_speed_target) min_speed_target = a.monitor_speed_pct;
+      track.on_sample(log, s, a, pc_s(now));
       sender.apply(l, s, a, now);
       latest = s;
+      last_actions = a;
       have_latest = true;
+      latest_pc_ns = now;
+    }
+    if (have_latest && !track.frozen && now - latest_pc_ns > frozen_ns) {
+      track.frozen = true;
+      frozen_since_ns = latest_pc_ns;
+      ++track.frozen_alarms;
+      char what[160];
+      std::snprintf(what, sizeof what, "frozen or lost controller: no new state for %.0f ms (last seq %u, %s)",
+                    static_cast<double>(now - latest_pc_ns) / 1e6, latest.seq, wire::to_string(latest.supervision));
+      log.line(pc_s(now), nullptr, "frozen", what);
     }
     wire::Ack ack;
     while (l.next_ack(now, ack)) ++acks_seen;
     l.service(now);
     if (!opt.quiet && now >= next_status) {
-      status_line(l.stats(now), have_latest ? &latest : nullptr, static_cast<double>(now - t0) / 1e9, l.connected());
+      status_line(l.stats(now), have_latest ? &latest : nullptr, last_actions, pc_s(now), l.connected(),
+                  track.frozen ? pc_s(now) - pc_s(frozen_since_ns) : 0.0);
       next_status = now + status_every;
     }
   }
@@ -162,6 +360,32 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                  duration_s, st.states_received, st.states_lost, st.states_duplicate, st.states_stale,
                  st.heartbeats_sent, us(st.rtt_p50_ns), us(st.rtt_p99_ns), us(st.rtt_max_ns));
   }
+  {
+    // What the watchdog did, always (the runner starts it with --quiet).
+    const auto by_cause = [](const std::array<std::uint64_t, kCauseCount>& c) {
+      std::string out;
+      std::uint64_t total = 0;
+      for (std::size_t i = 1; i < kCauseCount; ++i) {
+        total += c[i];
+        if (c[i] == 0) continue;
+        out += (out.empty() ? "" : ", ") + std::string(to_string(static_cast<Cause>(i))) + " " + std::to_string(c[i]);
+      }
+      return std::to_string(total) + (out.empty() ? "" : " (" + out + ")");
+    };
+    std::string ctl;
+    for (std::size_t r = 0; r < track.controller_stops.size(); ++r)
+      if (track.controller_stops[r] > 0)
+        ctl += (ctl.empty() ? "" : ", ") + std::string(wire::to_string(static_cast<wire::StopReason>(r))) + " " +
+               std::to_string(track.controller_stops[r]);
+    std::fprintf(stderr,
+                 "[vigil-watchdog] summary: %" PRIu64 " samples, e-stops %s, slow-downs %s, controller's own stops %s, "
+                 "max beep %u, frozen-controller alarms %" PRIu64 ", samples over the %.0f ms period %" PRIu64
+                 " (longest %.1f ms), speed requests %" PRIu64 ", event lines %" PRIu64 "\n",
+                 monitor_calls, by_cause(track.stops).c_str(), by_cause(track.slowdowns).c_str(),
+                 ctl.empty() ? "none" : ctl.c_str(), max_beep, track.frozen_alarms, static_cast<double>(period_ns) / 1e6,
+                 track.late_samples, static_cast<double>(track.sample_max_ns) / 1e6, sender.speed_requests, log.lines);
+  }
+  if (events != nullptr) std::fclose(events);
   monitor.at_exit();
   if (!opt.report_file.empty()) {
     const auto imp = [](const wire::ImpairmentStats& x) {
@@ -205,6 +429,32 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     j["monitor_estop_samples"] = monitor_estops;
     j["max_beep_level"] = max_beep;
     j["min_monitor_speed_target_pct"] = min_speed_target;
+    const auto causes = [](const std::array<std::uint64_t, kCauseCount>& c) {
+      nlohmann::json o = nlohmann::json::object();
+      for (std::size_t i = 1; i < kCauseCount; ++i) o[to_string(static_cast<Cause>(i))] = c[i];
+      return o;
+    };
+    j["stops_by_cause"] = causes(track.stops);
+    j["slowdowns_by_cause"] = causes(track.slowdowns);
+    nlohmann::json ctl = nlohmann::json::object();
+    for (std::size_t r = 0; r < track.controller_stops.size(); ++r)
+      if (track.controller_stops[r] > 0) ctl[wire::to_string(static_cast<wire::StopReason>(r))] = track.controller_stops[r];
+    j["controller_stops"] = ctl;
+    j["frozen_controller_alarms"] = track.frozen_alarms;
+    j["frozen_after_ms"] = static_cast<double>(frozen_ns) / 1e6;
+    j["samples_over_period"] = track.late_samples;
+    j["sample_ms_max"] = static_cast<double>(track.sample_max_ns) / 1e6;
+    nlohmann::json decisions = nlohmann::json::array();
+    for (const auto& k : log.kept()) {
+      const auto n = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+      decisions.push_back({{"kind", k.kind}, {"time_s", n(k.time_s)}, {"cause", to_string(k.cause)}, {"pair", k.pair},
+                           {"now_mm", n(k.now_mm)}, {"predicted_mm", n(k.predicted_mm)}, {"d_low_mm", n(k.d_low_mm)},
+                           {"horizon_s", n(k.horizon_s)}});
+    }
+    j["decisions"] = decisions;
+    j["decisions_dropped"] = log.dropped;
+    j["event_lines"] = log.lines;
+    if (!opt.events_file.empty()) j["events_file"] = opt.events_file;
     if (have_latest) {
       j["last_state"] = {{"seq", latest.seq},
                          {"mode", wire::to_string(latest.mode)},

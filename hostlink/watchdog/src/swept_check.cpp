@@ -47,6 +47,23 @@ bool SweptChecker::query(const JointArray& q, Distances& d, SweptResult& out,
   return true;
 }
 
+void SweptChecker::mark(std::size_t p, Scalar sigma, bool unproven, SweptResult& out) noexcept {
+  PairSweep& ps = out.pairs[p];
+  if (unproven) {
+    ps.sigma_unproven = std::min(ps.sigma_unproven, sigma);
+    if (sigma < out.first_unproven_sigma) {
+      out.first_unproven_sigma = sigma;
+      out.first_unproven_pair = static_cast<int>(p);
+    }
+  } else {
+    ps.sigma_violation = std::min(ps.sigma_violation, sigma);
+    if (sigma < out.first_violation_sigma) {
+      out.first_violation_sigma = sigma;
+      out.first_violation_pair = static_cast<int>(p);
+    }
+  }
+}
+
 void SweptChecker::segment(const PathPoint& a, const Distances& da, const PathPoint& b,
                            const Distances& db, std::size_t depth, const Mask& active,
                            SweptResult& out) noexcept {
@@ -66,18 +83,18 @@ void SweptChecker::segment(const PathPoint& a, const Distances& da, const PathPo
   }
   if (!need) return;
   if (depth >= config_.max_depth || out.queries >= config_.max_queries) {
-    if (out.queries >= config_.max_queries) out.budget_exhausted = true;
+    // At the deepest level the bound (or a sample) is below tau: a predicted violation. Out of
+    // budget before that: unproven, its own cause.
+    const bool unproven = depth < config_.max_depth;
+    if (unproven) out.budget_exhausted = true;
     for (std::size_t p = 0; p < pairs_; ++p) {
       if (!child[p]) continue;
       const Scalar m = motion_bound(p, a.q_rad, b.q_rad);
       const Scalar lb = std::min({0.5 * (da[p] + db[p] - m), da[p], db[p]});
       PairSweep& ps = out.pairs[p];
       ps.min_bound_m = std::min(ps.min_bound_m, lb);
-      ps.sigma_violation = std::min(ps.sigma_violation, a.sigma);
-      if (a.sigma < out.first_violation_sigma) {
-        out.first_violation_sigma = a.sigma;
-        out.first_violation_pair = static_cast<int>(p);
-      }
+      // A queried end below tau is a violation whatever the budget.
+      mark(p, a.sigma, unproven && std::min(da[p], db[p]) >= tau_[p], out);
     }
     return;
   }
@@ -98,6 +115,8 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
   out.pair_count = pairs_;
   out.first_violation_pair = -1;
   out.first_violation_sigma = kNoViolation;
+  out.first_unproven_pair = -1;
+  out.first_unproven_sigma = kNoViolation;
   for (std::size_t p = 0; p < pairs_; ++p) out.pairs[p] = PairSweep{};
   const std::size_t n = std::min(path.size(), kMaxPathPoints);
   if (n == 0) return;
@@ -141,21 +160,15 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
       }
     }
     if (out.queries >= config_.max_queries) {
-      // No budget left for the rest of the path: unproven, hence reported as a violation
-      // at the first unproven point for every pair the bound cannot clear.
+      // No budget left for the rest of the path: unproven from the first unproven point for
+      // every pair the bound cannot clear (a violation if the anchor itself is below tau).
       out.budget_exhausted = true;
       for (std::size_t p = 0; p < pairs_; ++p) {
         Scalar c = cum[p];
         for (std::size_t i = k; i < n; ++i) c += motion_bound(p, path[i - 1].q_rad, path[i].q_rad);
         const Scalar lb = anchor_[p] - c;
         out.pairs[p].min_bound_m = std::min(out.pairs[p].min_bound_m, lb);
-        if (lb < tau_[p]) {
-          out.pairs[p].sigma_violation = std::min(out.pairs[p].sigma_violation, path[k - 1].sigma);
-          if (path[k - 1].sigma < out.first_violation_sigma) {
-            out.first_violation_sigma = path[k - 1].sigma;
-            out.first_violation_pair = static_cast<int>(p);
-          }
-        }
+        if (lb < tau_[p]) mark(p, path[k - 1].sigma, anchor_[p] >= tau_[p], out);
       }
       return;
     }

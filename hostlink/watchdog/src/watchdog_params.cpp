@@ -96,6 +96,9 @@ void read_watchdog(Reader& root, const cell::CellModel& cell, WatchdogParams& p)
   p.horizon.margin_s = h.number("margin_ms", 30.0, {0.0, 5000.0, "ms"}) * 1e-3;
   p.horizon.warn_lookahead_s = h.number("warn_lookahead_ms", 500.0, {0.0, 10000.0, "ms"}) * 1e-3;
   p.horizon.retry_periods = static_cast<int>(h.integer("retry_periods", 1, {0, 10}));
+  // Frozen-controller alarm: no new state for this long (default 3 state periods + 50 ms).
+  const double frozen_default_ms = 3.0 * static_cast<double>(p.horizon.watchdog_period_ns) / 1e6 + 50.0;
+  p.frozen_after_ns = ms_to_ns(w.number("frozen_after_ms", frozen_default_ms, {1.0, 60000.0, "ms"}));
 
   Reader sw = w.section("swept");
   p.swept.max_depth = static_cast<std::size_t>(sw.integer("max_depth", 6, {0, static_cast<double>(kMaxSweepDepth)}));

@@ -75,10 +75,12 @@ struct Rig {
   SweptChecker checker{oracle};
   Decider decider;
   SweptResult swept;
+  bool latched = false;
   Decision run(Scalar xa, Scalar xb, std::int64_t t_ns, OperatingMode mode = OperatingMode::Manual,
                Scalar speed = 0.1, DecisionDetail* det = nullptr) {
     checker.check(line_x(xa, xb, 6), swept);
     MotionContext ctx;
+    ctx.estop_latched = latched;
     ctx.mode = mode;
     ctx.now_ns = t_ns;
     ctx.speed = speed;
@@ -208,6 +210,75 @@ TEST(Decider, AutoSlowsSoThatTheRobotCanStopBeforeDLow) {
       pct = r.monitor_speed_pct;
       released = pct >= 100.0;
     }
+  }
+  EXPECT_TRUE(released);
+}
+
+TEST(Decider, EachStopNamesItsCauseAndPair) {
+  Rig rig;
+  DecisionDetail det;
+  // Through the wall, close: a predicted violation of pair 0 (ball-wall).
+  Decision d = rig.run(0.458, 0.52, 1'000'000'000, OperatingMode::Manual, 0.1, &det);
+  EXPECT_TRUE(d.estop);
+  EXPECT_EQ(det.cause, Cause::PredictedViolation);
+  EXPECT_EQ(det.cause_pair, 0);
+  // Far from everything: no cause.
+  Rig far;
+  far.run(0.1, 0.2, 1'000'000'000, OperatingMode::Manual, 0.1, &det);
+  EXPECT_EQ(det.cause, Cause::None);
+  EXPECT_EQ(det.cause_pair, -1);
+  // A failed query.
+  Rig failed;
+  failed.oracle.fail = true;
+  failed.run(0.0, 0.01, 1'000'000'000, OperatingMode::Manual, 0.1, &det);
+  EXPECT_EQ(det.cause, Cause::QueryFailed);
+}
+
+TEST(Decider, UnprovenSegmentStopsFailSafeUnderItsOwnCause) {
+  Rig rig;
+  SweptConfig c;
+  c.max_queries = 2;  // not enough to prove the path clear of the wall
+  SweptChecker tight(rig.oracle, c);
+  // Sliding along the wall 30 mm from it (x fixed, y moves 0.2 m): the clearance never
+  // changes, but the bound of the long segment cannot prove it within two queries.
+  std::vector<PathPoint> along(2);
+  along[0].q_rad[0] = along[1].q_rad[0] = 0.46;
+  along[1].q_rad[1] = 0.2;
+  along[1].sigma = 0.2;
+  tight.check(along, rig.swept);
+  ASSERT_TRUE(rig.swept.budget_exhausted);
+  ASSERT_EQ(rig.swept.first_violation_pair, -1);
+  MotionContext ctx;
+  ctx.now_ns = 1'000'000'000;
+  ctx.stop_distance = 0.05;  // the unproven segment starts at the robot: within reach
+  DecisionDetail det;
+  const Decision d = rig.decider.decide(rig.swept, rig.oracle, ctx, &det);
+  EXPECT_TRUE(d.estop) << "an unproven segment counts as a collision";
+  EXPECT_EQ(det.cause, Cause::Unproven);
+  EXPECT_EQ(det.cause_pair, 0);
+  EXPECT_STREQ(to_string(det.cause), "unproven_within_budget");
+}
+
+TEST(Decider, NothingIsRequestedWhileTheEstopIsLatched) {
+  Rig rig;
+  const Decision slow = rig.run(0.32, 0.6, 1'000'000'000, OperatingMode::Auto, 0.3);
+  ASSERT_TRUE(slow.set_monitor_speed);
+  ASSERT_TRUE(slow.slowing);
+  // Latched: the robot stands, the path is clear; for seconds no speed request goes out.
+  rig.latched = true;
+  std::int64_t t = 1'000'000'000;
+  for (int k = 0; k < 100; ++k) {
+    t += 32'000'000;
+    const Decision d = rig.run(0.32, 0.32, t, OperatingMode::Auto, 0.0);
+    EXPECT_FALSE(d.set_monitor_speed) << k;
+  }
+  // Reset: the slow-down is released as usual (hold, then the ramp) up to 100 %.
+  rig.latched = false;
+  bool released = false;
+  for (int k = 0; k < 200 && !released; ++k) {
+    t += 32'000'000;
+    const Decision d = rig.run(0.32, 0.32, t, OperatingMode::Auto, 0.0);
+    released = d.set_monitor_speed && d.monitor_speed_pct >= 100.0 && !d.slowing;
   }
   EXPECT_TRUE(released);
 }

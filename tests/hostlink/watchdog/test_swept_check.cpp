@@ -141,16 +141,43 @@ TEST(SweptCheck, FailedQueryIsReported) {
   EXPECT_FALSE(r.ok);
 }
 
-TEST(SweptCheck, ExhaustedBudgetCountsAsViolation) {
+TEST(SweptCheck, ExhaustedBudgetIsUnprovenNotAViolation) {
   testing::WallOracle o;
   SweptConfig c;
-  c.max_queries = 3;
+  c.max_queries = 2;  // the two ends, then no budget left for the bisection
   SweptChecker chk(o, c);
   SweptResult r;
   chk.check(line(0.2, 0.0, 0.8, 0.0, 2), r);
   ASSERT_TRUE(r.ok);
-  EXPECT_LE(r.queries, 3u);
+  EXPECT_LE(r.queries, 2u);
+  EXPECT_TRUE(r.budget_exhausted);
+  // Both queried ends are 0.29 m clear: nothing says the wall is reached, only that the
+  // budget could not prove it is not. Reported as its own cause, at the segment's start.
+  EXPECT_EQ(r.first_violation_pair, -1);
+  EXPECT_EQ(r.first_unproven_pair, 0);
+  EXPECT_EQ(r.first_unproven_sigma, 0.0);
+  EXPECT_EQ(r.pairs[0].sigma_violation, kNoViolation);
+  EXPECT_EQ(r.pairs[0].sigma_unproven, 0.0);
+  EXPECT_EQ(r.pairs[1].sigma_unproven, kNoViolation) << "the floor is far: proven clear";
+  // With the default budget the same path is a predicted violation and nothing is unproven.
+  SweptChecker full(o);
+  full.check(line(0.2, 0.0, 0.8, 0.0, 2), r);
+  EXPECT_FALSE(r.budget_exhausted);
   EXPECT_EQ(r.first_violation_pair, 0);
+  EXPECT_EQ(r.first_unproven_pair, -1);
+}
+
+TEST(SweptCheck, QueriedSampleInsideDLowIsAViolationEvenOutOfBudget) {
+  testing::WallOracle o;
+  SweptConfig c;
+  c.max_queries = 3;  // ends and the midpoint, which lies inside the wall
+  SweptChecker chk(o, c);
+  SweptResult r;
+  chk.check(line(0.2, 0.0, 0.8, 0.0, 2), r);
+  ASSERT_TRUE(r.ok);
+  EXPECT_TRUE(r.budget_exhausted);
+  EXPECT_EQ(r.first_violation_pair, 0);
+  EXPECT_LT(r.pairs[0].min_sample_m, 0.0);
 }
 
 }  // namespace

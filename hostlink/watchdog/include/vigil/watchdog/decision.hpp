@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "vigil/core/types.hpp"
+#include "vigil/watchdog/cause.hpp"
 #include "vigil/watchdog/swept_check.hpp"
 
 namespace vigil::watchdog {
@@ -68,6 +69,10 @@ struct DecisionDetail {
   Scalar distance_to_violation = kNoViolation;  ///< path units
   Scalar allowed_speed = kNoViolation;          ///< path units/s
   std::uint8_t raw_beep = 0;
+  /// Why the e-stop (if any) or else the slow-down point ahead: a predicted violation, a
+  /// segment the budget left unproven, or a failed query; None when neither.
+  Cause cause = Cause::None;
+  int cause_pair = -1;                   ///< the pair behind `cause` (-1: none / query failed)
 };
 
 /// The decision for one sample (the monitor turns it into watchdog Actions).
@@ -77,9 +82,11 @@ struct Decision {
   bool set_monitor_speed = false;     ///< AUTO only
   Scalar monitor_speed_pct = 100.0;
   bool estop = false;
+  bool slowing = false;               ///< a monitor-speed reduction of ours is in force
 };
 
-/// Stateful decider (hysteresis). noexcept, no heap.
+/// Stateful decider (hysteresis). noexcept, no heap. While the state shows the e-stop latched
+/// it requests no monitor speed (its slow-down state is kept for after the release).
 class Decider {
  public:
   explicit Decider(const DecisionConfig& config = {}) noexcept : config_(config) {}

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -11,9 +12,13 @@
 #include "vigil/core/result.hpp"
 #include "vigil/core/types.hpp"
 #include "vigil/link/link_stats.hpp"
+#include "vigil/watchdog/cause.hpp"
 #include "vigil/wire/messages.hpp"
 
 namespace vigil::watchdog {
+
+/// "Not known" in the Actions' measurement fields.
+inline constexpr Scalar kNan = std::numeric_limits<Scalar>::quiet_NaN();
 
 /// What the Monitor wants done after one state sample. The runtime turns it into requests:
 /// feedback and monitor speed are sent when they change (and re-sent if the controller rejected
@@ -24,6 +29,20 @@ struct Actions {
   bool set_monitor_speed = false;        ///< AUTO only: false = no opinion this sample
   Scalar monitor_speed_pct = 100.0;      ///< target when set_monitor_speed, 0..100 %
   bool estop = false;                    ///< request the emergency stop
+  bool slowing = false;                  ///< a monitor-speed reduction of the Monitor's is in force
+
+  // Why (event lines, counts by cause, status line); the runtime only reports these.
+  Cause cause = Cause::None;             ///< of the e-stop, else of the slow-down point ahead
+  const char* pair = nullptr;            ///< pair behind the decision (cause, else the beep); nullptr: none
+  Scalar pair_now_m = kNan;              ///< its clearance now, m
+  Scalar pair_predicted_m = kNan;        ///< its smallest predicted clearance along the horizon, m
+  Scalar pair_d_low_m = kNan;            ///< its d_low, m
+  Scalar time_s = kNan;                  ///< controller time of the sample (cycle x cycle period), s
+  Scalar horizon_s = kNan;               ///< stop horizon of this sample (reaction + braking), s
+  std::uint16_t queries = 0;             ///< geometry queries this sample
+  const char* closest_pair = nullptr;    ///< pair with the least clearance above its d_low now
+  Scalar closest_m = kNan;               ///< its clearance now, m
+  Scalar closest_d_low_m = kNan;         ///< its d_low, m
 };
 
 /// A motion instruction the PC is about to send (semi-automatic mode), and the verdict on it.
@@ -50,6 +69,9 @@ class Monitor {
   virtual void at_exit() {}
   /// At exit (not real-time): add the Monitor's own fields to the watchdog's JSON report.
   virtual void write_report(nlohmann::json& /*report*/) const {}
+  /// No new state for this long is the frozen-controller alarm (params), ns; 0: the runtime's
+  /// default (or its --frozen-after-ms).
+  [[nodiscard]] virtual std::int64_t frozen_after_ns() const noexcept { return 0; }
 };
 
 enum class MonitorError : std::uint8_t { BadArgument = 0, LoadFailed = 1 };

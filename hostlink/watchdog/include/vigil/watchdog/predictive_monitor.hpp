@@ -50,6 +50,9 @@ struct TraceRow {
   Scalar min_predicted_m = kNoViolation;        ///< smallest predicted clearance, any pair
   Scalar closing_predicted_m = kNoViolation;    ///< smallest predicted clearance of a closing pair
   int worst_pair = -1;
+  Cause cause = Cause::None;                    ///< DecisionDetail::cause
+  int cause_pair = -1;
+  bool budget_exhausted = false;                ///< the query budget left a segment unproven
   Scalar distance_to_violation = kNoViolation;  ///< path units (kNoViolation: none ahead)
   Scalar stop_distance = 0.0;                   ///< same units
   std::uint8_t beep_level = 0;
@@ -73,6 +76,7 @@ class PredictiveMonitor final : public Monitor {
                                            const wire::RobotState& latest) noexcept override;
   void at_exit() override;   ///< writes the trace (enable_trace)
   void write_report(nlohmann::json& report) const override;
+  [[nodiscard]] std::int64_t frozen_after_ns() const noexcept override { return params_.frozen_after_ns; }
 
   [[nodiscard]] const MonitorTrace& last() const noexcept { return trace_; }
   /// Keeps a row per state sample (up to kMaxWatchdogTraceRows, reserved here) and writes
@@ -90,6 +94,7 @@ class PredictiveMonitor final : public Monitor {
                                          JointArray* q_end = nullptr) noexcept;
 
  private:
+  void describe(Actions& a) const noexcept;
   void predict_manual(const wire::RobotState& st, const Horizon& h) noexcept;
   [[nodiscard]] Scalar margin_units(const motion::MoveState& move) const noexcept;
   void predict_auto(const wire::RobotState& st, const LinkTiming& timing) noexcept;
@@ -112,6 +117,7 @@ class PredictiveMonitor final : public Monitor {
   bool have_mode_ = false;
   wire::Mode last_mode_ = wire::Mode::Auto;
   std::uint64_t motion_checks_ = 0, motion_refused_ = 0;
+  std::uint64_t unproven_samples_ = 0;  ///< samples whose query budget left a segment unproven
   std::filesystem::path trace_file_;
   std::vector<TraceRow> trace_rows_;   ///< reserved once; never grows past its capacity
   std::uint64_t trace_dropped_ = 0;

@@ -4,8 +4,10 @@
 // relative to the other by more than M = sum_j coef_j |dq_j| (ClearanceOracle). With the exact
 // (or lower-bound) clearances d_a, d_b at the ends, every intermediate clearance is at least
 // (d_a + d_b - M) / 2. Where that bound falls below the level that matters, the segment is
-// bisected (bounded depth and query budget); whatever stays unproven counts as a violation.
-// Nothing thin can slip between two samples.
+// bisected (bounded depth and query budget). A segment still below the level at the deepest
+// bisection is a predicted violation; one left unproven because the query budget ran out is
+// reported apart (sigma_unproven: "budget exhausted on pair X"), and the decision treats it
+// like a violation there (fail safe). Nothing thin can slip between two samples.
 #pragma once
 
 #include <array>
@@ -40,19 +42,23 @@ struct PairSweep {
   Scalar min_bound_m = kNoViolation;   ///< certified lower bound over the whole path
   Scalar sigma_min_sample = 0.0;       ///< where min_sample_m was seen
   /// First path coordinate where the certified bound drops below tau = d_low (now >= d_low) or
-  /// now - eps (already inside d_low) (kNoViolation: none). Conservative: the start of the
-  /// offending sub-segment.
+  /// now - eps (already inside d_low) at the deepest bisection (kNoViolation: none).
+  /// Conservative: the start of the offending sub-segment.
   Scalar sigma_violation = kNoViolation;
+  /// First path coordinate the query budget left unproven for this pair (kNoViolation: none).
+  Scalar sigma_unproven = kNoViolation;
 };
 
 struct SweptResult {
   bool ok = true;                 ///< false: a query failed (treat as collision)
-  bool budget_exhausted = false;  ///< some segment stayed unproven (reported as violation)
+  bool budget_exhausted = false;  ///< some segment stayed unproven (first_unproven_*)
   std::size_t queries = 0;
   std::size_t pair_count = 0;
   std::array<PairSweep, kMaxPairs> pairs{};
-  int first_violation_pair = -1;           ///< pair of the earliest violation along the path
+  int first_violation_pair = -1;           ///< pair of the earliest predicted violation
   Scalar first_violation_sigma = kNoViolation;
+  int first_unproven_pair = -1;            ///< pair of the earliest budget-unproven segment
+  Scalar first_unproven_sigma = kNoViolation;
 };
 
 class SweptChecker {
@@ -74,6 +80,7 @@ class SweptChecker {
   using Distances = std::array<Scalar, kMaxPairs>;
   using Mask = std::array<bool, kMaxPairs>;
   bool query(const JointArray& q, Distances& d, SweptResult& out, Scalar sigma) noexcept;
+  void mark(std::size_t pair, Scalar sigma, bool unproven, SweptResult& out) noexcept;
   void segment(const PathPoint& a, const Distances& da, const PathPoint& b, const Distances& db,
                std::size_t depth, const Mask& active, SweptResult& out) noexcept;
 

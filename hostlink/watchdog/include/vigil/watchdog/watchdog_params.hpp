@@ -48,6 +48,7 @@ struct WatchdogParams {
   Scalar brake_factor = 0.8;          ///< the predictor assumes this fraction of the stop decel
   Scalar slow_decel_factor = 0.5;     ///< speed law: fraction of the achievable path decel
   Scalar path_step_s = 0.032;         ///< spacing of predicted poses (before refinement)
+  std::int64_t frozen_after_ns = 146'000'000;  ///< no new state this long: frozen-controller alarm
 };
 
 /// Reads `watchdog:` strictly (unknown keys are errors naming file:line) and the limits from
