@@ -118,6 +118,22 @@ std::string f1(double v) {
   return b;
 }
 
+/// Colour and legend text of a stop band by the controller's stop reason.
+std::pair<const char*, std::string> stop_style(const std::string& reason) {
+  if (reason == "estop_host") return {"#e53935", "watchdog e-stop"};
+  if (reason == "native_obstacle") return {"#8e24aa", "controller stop: native_obstacle"};
+  if (reason == "heartbeat_lost") return {"#fb8c00", "controller stop: heartbeat lost"};
+  if (reason == "estop_pendant") return {"#3949ab", "pendant e-stop"};
+  return {"#757575", "controller stop: " + reason};
+}
+
+bool is_stop(const std::string& r) { return !r.empty() && r != "none"; }
+
+struct HLine {
+  double v;
+  std::string label, color;
+};
+
 struct Line {
   const std::vector<double>* t;
   const std::vector<double>* v;
@@ -128,7 +144,7 @@ struct Line {
 
 class Svg {
  public:
-  static constexpr double kWidth = 960, kLeft = 78, kRight = 180, kPanelH = 150, kGap = 42, kTop = 62;
+  static constexpr double kWidth = 1040, kLeft = 78, kRight = 260, kPanelH = 150, kGap = 42, kTop = 62;
 
   Svg(double t0, double t1, std::size_t panels) : t0_(t0), t1_(t1 > t0 ? t1 : t0 + 1.0) {
     height_ = kTop + static_cast<double>(panels) * (kPanelH + kGap) + 20;
@@ -146,8 +162,8 @@ class Svg {
 
   // Draws one panel; returns its top y.
   void panel(std::size_t index, const std::string& ylabel, Range r, const std::vector<Line>& lines,
-             const std::vector<std::pair<double, std::string>>& hlines, const std::vector<std::string>* ytick_names,
-             const std::vector<double>& estop_t, const std::vector<double>& estop,
+             const std::vector<HLine>& hlines, const std::vector<std::string>* ytick_names,
+             const std::vector<double>& estop_t, const std::vector<std::string>& stops,
              const std::vector<std::pair<double, std::string>>& events, bool xlabels) {
     const double top = kTop + static_cast<double>(index) * (kPanelH + kGap);
     const double bottom = top + kPanelH;
@@ -155,17 +171,19 @@ class Svg {
     const auto y = [&](double v) { return bottom - (v - r.lo) / (r.hi - r.lo) * kPanelH; };
     o_ << "<g>\n<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << right - left << "\" height=\"" << kPanelH
        << "\" fill=\"#fafafa\" stroke=\"#888\"/>\n";
-    // e-stop shading
-    for (std::size_t i = 0; i < estop.size();) {
-      if (!(estop[i] > 0.5)) {
+    // stop bands, by reason
+    std::vector<std::string> reasons_seen;
+    for (std::size_t i = 0; i < stops.size() && i < estop_t.size();) {
+      if (!is_stop(stops[i])) {
         ++i;
         continue;
       }
       std::size_t k = i;
-      while (k + 1 < estop.size() && estop[k + 1] > 0.5) ++k;
+      while (k + 1 < stops.size() && k + 1 < estop_t.size() && stops[k + 1] == stops[i]) ++k;
       const double xa = x(estop_t[i]), xb = x(k + 1 < estop_t.size() ? estop_t[k + 1] : estop_t[k]);
       o_ << "<rect x=\"" << f1(xa) << "\" y=\"" << top << "\" width=\"" << f1(std::max(1.0, xb - xa)) << "\" height=\""
-         << kPanelH << "\" fill=\"#e53935\" fill-opacity=\"0.12\"/>\n";
+         << kPanelH << "\" fill=\"" << stop_style(stops[i]).first << "\" fill-opacity=\"0.12\"/>\n";
+      if (std::find(reasons_seen.begin(), reasons_seen.end(), stops[i]) == reasons_seen.end()) reasons_seen.push_back(stops[i]);
       i = k + 1;
     }
     // y ticks
@@ -198,11 +216,12 @@ class Svg {
     o_ << "<text transform=\"translate(" << 18 << ',' << (top + bottom) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
        << esc(ylabel) << "</text>\n";
     // reference lines
-    for (const auto& [v, label] : hlines) {
-      if (v < r.lo || v > r.hi) continue;
-      o_ << "<line x1=\"" << left << "\" x2=\"" << right << "\" y1=\"" << f1(y(v)) << "\" y2=\"" << f1(y(v))
-         << "\" stroke=\"#c62828\" stroke-dasharray=\"2,3\"/><text x=\"" << right - 4 << "\" y=\"" << f1(y(v) - 3)
-         << "\" text-anchor=\"end\" fill=\"#c62828\" font-size=\"10\">" << esc(label) << "</text>\n";
+    for (const auto& h : hlines) {
+      if (h.v < r.lo || h.v > r.hi) continue;
+      o_ << "<line x1=\"" << left << "\" x2=\"" << right << "\" y1=\"" << f1(y(h.v)) << "\" y2=\"" << f1(y(h.v))
+         << "\" stroke=\"" << h.color << "\" stroke-width=\"1.2\" stroke-dasharray=\"2,3\"/><text x=\"" << right - 4
+         << "\" y=\"" << f1(y(h.v) - 3) << "\" text-anchor=\"end\" fill=\"" << h.color << "\" font-size=\"10\">"
+         << esc(h.label) << "</text>\n";
     }
     // events
     for (const auto& [t, label] : events) {
@@ -245,12 +264,24 @@ class Svg {
     for (const auto& l : lines) {
       o_ << "<line x1=\"" << right + 10 << "\" x2=\"" << right + 34 << "\" y1=\"" << ly - 4 << "\" y2=\"" << ly - 4
          << "\" stroke=\"" << l.color << "\" stroke-width=\"2\"" << (l.dashed ? " stroke-dasharray=\"6,3\"" : "")
-         << "/><text x=\"" << right + 40 << "\" y=\"" << ly << "\">" << esc(l.label) << "</text>\n";
+         << "/>";
+      // A pair name is long: one line per body ("a <->", then "b").
+      const std::size_t cut = l.label.find(" <-> ");
+      if (cut == std::string::npos) {
+        o_ << "<text x=\"" << right + 40 << "\" y=\"" << ly << "\">" << esc(l.label) << "</text>\n";
+      } else {
+        o_ << "<text x=\"" << right + 40 << "\" y=\"" << ly << "\">" << esc(l.label.substr(0, cut + 4))
+           << "</text><text x=\"" << right + 52 << "\" y=\"" << ly + 14 << "\">" << esc(l.label.substr(cut + 5))
+           << "</text>\n";
+        ly += 14;
+      }
       ly += 18;
     }
-    if (!estop.empty() && std::any_of(estop.begin(), estop.end(), [](double e) { return e > 0.5; })) {
-      o_ << "<rect x=\"" << right + 10 << "\" y=\"" << ly - 10 << "\" width=\"24\" height=\"10\" fill=\"#e53935\" "
-         << "fill-opacity=\"0.25\"/><text x=\"" << right + 40 << "\" y=\"" << ly << "\">e-stop latched</text>\n";
+    for (const auto& r : reasons_seen) {
+      o_ << "<rect x=\"" << right + 10 << "\" y=\"" << ly - 10 << "\" width=\"24\" height=\"10\" fill=\""
+         << stop_style(r).first << "\" fill-opacity=\"0.3\"/><text x=\"" << right + 40 << "\" y=\"" << ly << "\">"
+         << esc(stop_style(r).second) << "</text>\n";
+      ly += 18;
     }
     o_ << "</g>\n";
   }
@@ -283,15 +314,37 @@ Result<PlotData, ScenarioErr> plot_data_from_traces(const CsvTable& controller, 
   d.beep_level = numeric_or_nan(controller, {"beep_level", "beep"});
   d.mode = mode_values(controller);
   d.estop = flag_values(controller, {"estop_latched", "estop"});
+  if (const int sc = controller.column({"stop_reason"}); sc >= 0) {
+    d.stop_reason = controller.texts(sc);
+  } else {
+    // No reason column: a latched e-stop of unknown origin.
+    for (double e : d.estop) d.stop_reason.push_back(e > 0.5 ? "unknown" : "none");
+  }
   if (watchdog != nullptr) {
     std::string werr;
     d.pred_t_s = time_column(*watchdog, werr);
     if (!werr.empty()) return ScenarioErr{ScenarioError::Parse, "watchdog trace: " + werr};
-    d.predicted_clearance_mm =
-        numeric_or_nan(*watchdog, {"predicted_clearance_mm", "min_predicted_clearance_mm", "pred_clearance_mm"});
+    // The closing pair's predicted clearance (what the decision acts on), else the minimum.
+    d.predicted_clearance_mm = numeric_or_nan(*watchdog, {"closing_clearance_mm", "predicted_clearance_mm",
+                                                          "min_predicted_clearance_mm", "pred_clearance_mm"});
   }
   return d;
 }
+
+namespace {
+
+/// True when the series takes more than one finite value (a panel that says something).
+bool varies(const std::vector<double>& v) {
+  double first = kNaN;
+  for (double x : v) {
+    if (!std::isfinite(x)) continue;
+    if (!std::isfinite(first)) first = x;
+    else if (std::abs(x - first) > 1e-9) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 std::string render_svg(const PlotData& d) {
   double t0 = 0.0, t1 = 1.0;
@@ -300,28 +353,79 @@ std::string render_svg(const PlotData& d) {
     t0 = std::min(0.0, r.lo);
     t1 = r.hi;
   }
-  Svg svg(t0, t1, 4);
-  svg.header(d.title, d.subtitle);
+  // Panels that say nothing (constant over the whole run) are left out.
+  const bool speed_panel = varies(d.monitor_cmd_pct) || varies(d.monitor_eff_pct) ||
+                           std::any_of(d.monitor_eff_pct.begin(), d.monitor_eff_pct.end(), [](double v) { return v < 99.95; });
+  const bool beep_panel = varies(d.beep_level) ||
+                          std::any_of(d.beep_level.begin(), d.beep_level.end(), [](double v) { return v > 0.0; });
+  const bool mode_panel = varies(d.mode);
+  const std::size_t panels = 1 + (speed_panel ? 1 : 0) + (beep_panel ? 1 : 0) + (mode_panel ? 1 : 0);
+  Svg svg(t0, t1, panels);
+  std::string subtitle = d.subtitle;
+  std::vector<std::string> dropped;
+  if (!speed_panel) dropped.push_back("monitor speed 100 %");
+  if (!beep_panel) dropped.push_back("beep level 0");
+  if (!mode_panel && !d.mode.empty() && std::isfinite(d.mode.front()))
+    dropped.push_back(std::string("mode ") + (d.mode.front() > 0.5 ? "AUTO" : "MANUAL"));
+  if (!dropped.empty()) {
+    subtitle += "; constant:";
+    for (std::size_t i = 0; i < dropped.size(); ++i) subtitle += (i ? ", " : " ") + dropped[i];
+  }
+  svg.header(d.title, subtitle);
+  std::size_t index = 0;
+  const auto last = [&] { return index + 1 == panels; };
 
-  // Clearance: show the interesting band (contact up to 300 mm), clipped above.
-  Range cr = finite_range({&d.true_clearance_mm, &d.predicted_clearance_mm});
-  cr.lo = std::min(0.0, cr.lo) - 5.0;
-  cr.hi = std::clamp(cr.hi, 50.0, 300.0);
-  std::vector<Line> cl{{&d.t_s, &d.true_clearance_mm, "true (emulator)", "#1565c0", false, false}};
-  if (!d.predicted_clearance_mm.empty())
-    cl.push_back({&d.pred_t_s, &d.predicted_clearance_mm, "predicted (watchdog)", "#ef6c00", true, false});
-  svg.panel(0, "clearance [mm]", cr, cl, {{0.0, "contact"}}, nullptr, d.t_s, d.estop, d.events, false);
+  // Clearance: the pairs closest to their thresholds (true, per pair), with the first pair's
+  // d_low and d_high; else the minimum over all pairs. The interesting band: contact to 300 mm.
+  static const char* kPairColors[] = {"#1565c0", "#00897b", "#9e9d24"};
+  std::vector<Line> cl;
+  std::vector<HLine> hl{{0.0, "contact", "#424242"}};
+  Range cr{0.0, 50.0};
+  if (!d.pairs.empty()) {
+    std::vector<const std::vector<double>*> series;
+    for (std::size_t i = 0; i < d.pairs.size() && i < 3; ++i) {
+      cl.push_back({&d.t_s, &d.pairs[i].clearance_mm, "true " + d.pairs[i].name, kPairColors[i], false, false});
+      series.push_back(&d.pairs[i].clearance_mm);
+    }
+    const PairSeries& p0 = d.pairs.front();
+    hl.push_back({p0.d_low_mm, "d_low " + f1(p0.d_low_mm) + " mm", "#c62828"});
+    hl.push_back({p0.d_high_mm, "d_high " + f1(p0.d_high_mm) + " mm", "#ef6c00"});
+    double lo = 0.0, hi = p0.d_high_mm * 1.5;
+    for (const auto* v : series)
+      for (double x : *v)
+        if (std::isfinite(x)) lo = std::min(lo, x);
+    // Show the first pair's whole range up to 300 mm.
+    for (double x : p0.clearance_mm)
+      if (std::isfinite(x)) hi = std::max(hi, std::min(x, 300.0));
+    cr = {lo - 5.0, std::max(hi, 50.0)};
+  } else {
+    cr = finite_range({&d.true_clearance_mm, &d.predicted_clearance_mm});
+    cr.lo = std::min(0.0, cr.lo) - 5.0;
+    cr.hi = std::clamp(cr.hi, 50.0, 300.0);
+    cl.push_back({&d.t_s, &d.true_clearance_mm, "true, all pairs (emulator)", "#1565c0", false, false});
+  }
+  if (!d.predicted_clearance_mm.empty() && std::any_of(d.predicted_clearance_mm.begin(), d.predicted_clearance_mm.end(),
+                                                       [](double v) { return std::isfinite(v); }))
+    cl.push_back({&d.pred_t_s, &d.predicted_clearance_mm, "predicted, closing pair", "#ef6c00", true, false});
+  svg.panel(index, "clearance [mm]", cr, cl, hl, nullptr, d.t_s, d.stop_reason, d.events, last());
+  ++index;
 
-  std::vector<Line> ml{{&d.t_s, &d.monitor_cmd_pct, "commanded", "#9e9e9e", true, true},
-                       {&d.t_s, &d.monitor_eff_pct, "effective", "#2e7d32", false, false}};
-  svg.panel(1, "monitor speed [%]", {0.0, 105.0}, ml, {}, nullptr, d.t_s, d.estop, d.events, false);
-
-  std::vector<Line> bl{{&d.t_s, &d.beep_level, "beep level", "#6d4c41", false, true}};
-  svg.panel(2, "beep level [0-10]", {0.0, 10.5}, bl, {}, nullptr, d.t_s, d.estop, d.events, false);
-
-  static const std::vector<std::string> modes{"MANUAL", "AUTO"};
-  std::vector<Line> mo{{&d.t_s, &d.mode, "mode", "#37474f", false, true}};
-  svg.panel(3, "mode", {-0.3, 1.3}, mo, {}, &modes, d.t_s, d.estop, d.events, true);
+  if (speed_panel) {
+    std::vector<Line> ml{{&d.t_s, &d.monitor_cmd_pct, "commanded", "#9e9e9e", true, true},
+                         {&d.t_s, &d.monitor_eff_pct, "effective", "#2e7d32", false, false}};
+    svg.panel(index, "monitor speed [%]", {0.0, 105.0}, ml, {}, nullptr, d.t_s, d.stop_reason, d.events, last());
+    ++index;
+  }
+  if (beep_panel) {
+    std::vector<Line> bl{{&d.t_s, &d.beep_level, "beep level", "#6d4c41", false, true}};
+    svg.panel(index, "beep level [0-10]", {0.0, 10.5}, bl, {}, nullptr, d.t_s, d.stop_reason, d.events, last());
+    ++index;
+  }
+  if (mode_panel) {
+    static const std::vector<std::string> modes{"MANUAL", "AUTO"};
+    std::vector<Line> mo{{&d.t_s, &d.mode, "mode", "#37474f", false, true}};
+    svg.panel(index, "mode", {-0.3, 1.3}, mo, {}, &modes, d.t_s, d.stop_reason, d.events, last());
+  }
   return svg.finish();
 }
 

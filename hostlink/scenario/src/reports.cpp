@@ -1,6 +1,8 @@
 // Reading the controller's and the watchdog's JSON reports (tolerant of missing fields).
 #include "vigil/scenario/reports.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 
 namespace vigil::scenario {
@@ -112,6 +114,35 @@ WatchdogReport parse_watchdog_report(const json& j) {
   r.query_us_max = num(j, {"query_us", "max"});
   if (!r.query_us_max) r.query_us_max = num(m, {"query_us", "max"});
   r.rtt_us_p99 = num(j, {"rtt_us", "p99"});
+  const auto causes = [&](const char* key, std::map<std::string, std::uint64_t>& out) {
+    const json* o = find(j, {key});
+    if (o == nullptr || !o->is_object()) return;
+    for (const auto& [k, v] : o->items())
+      if (v.is_number()) out[k] = static_cast<std::uint64_t>(std::max(0.0, v.get<double>()));
+  };
+  causes("stops_by_cause", r.stops_by_cause);
+  causes("slowdowns_by_cause", r.slowdowns_by_cause);
+  r.frozen_alarms = count(j, {"frozen_controller_alarms"});
+  r.samples_over_period = count(j, {"samples_over_period"});
+  r.sample_ms_max = num(j, {"sample_ms_max"});
+  r.budget_exhausted_samples = count(m, {"budget_exhausted_samples"});
+  if (const json* d = find(j, {"decisions"}); d != nullptr && d->is_array()) {
+    const json* pick = nullptr;
+    for (const auto& e : *d)
+      if (e.is_object() && str(e, {"kind"}) == "e-stop") {
+        pick = &e;
+        break;
+      }
+    if (pick == nullptr && !d->empty() && d->front().is_object()) pick = &d->front();
+    if (pick != nullptr) {
+      char b[320];
+      const auto n = [&](const char* k) { return num(*pick, {k}).value_or(std::nan("")); };
+      std::snprintf(b, sizeof b, "%s %s %s now %.1f mm predicted %.1f mm (d_low %.1f) at t=%.2f s",
+                    str(*pick, {"kind"}).c_str(), str(*pick, {"cause"}).c_str(), str(*pick, {"pair"}).c_str(),
+                    n("now_mm"), n("predicted_mm"), n("d_low_mm"), n("time_s"));
+      r.first_decision = b;
+    }
+  }
   return r;
 }
 

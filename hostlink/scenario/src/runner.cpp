@@ -60,6 +60,12 @@ void merge_watchdog(WatchdogReport& into, const WatchdogReport& w) {
   add(into.estops, w.estops);
   add(into.states_received, w.states_received);
   add(into.states_lost, w.states_lost);
+  add(into.frozen_alarms, w.frozen_alarms);
+  add(into.samples_over_period, w.samples_over_period);
+  add(into.budget_exhausted_samples, w.budget_exhausted_samples);
+  for (const auto& [k, n] : w.stops_by_cause) into.stops_by_cause[k] += n;
+  for (const auto& [k, n] : w.slowdowns_by_cause) into.slowdowns_by_cause[k] += n;
+  if (into.first_decision.empty()) into.first_decision = w.first_decision;
   if (w.min_predicted_clearance_mm &&
       (!into.min_predicted_clearance_mm || *w.min_predicted_clearance_mm < *into.min_predicted_clearance_mm))
     into.min_predicted_clearance_mm = w.min_predicted_clearance_mm;
@@ -168,7 +174,8 @@ std::vector<std::string> watchdog_command(const Scenario& s, const RunnerOptions
   if (!s.params_file.empty()) a.insert(a.end(), {"--params", s.params_file.string()});
   a.insert(a.end(), {"--domain", std::to_string(domain), "--duration", format_number(duration_s), "--report",
                      (dir / (report_name + ".json")).string(), "--quiet", "--trace",
-                     (dir / (report_name + "-trace.csv")).string()});
+                     (dir / (report_name + "-trace.csv")).string(), "--events",
+                     (dir / (report_name + "-events.txt")).string()});
   if (s.link.side != LinkSide::Controller) append_link_args(a, s.link);
   a.insert(a.end(), s.watchdog_args.begin(), s.watchdog_args.end());
   return a;
@@ -360,6 +367,9 @@ std::filesystem::path write_plot(const Scenario& s, RunOutcome& run, const std::
     log_line(run.dir / "plot-error.txt", data.error().message);
     return {};
   }
+  // The closest pairs relative to their thresholds (a plot without them still shows the minimum).
+  if (auto st = add_pair_series(*ct, s.cell_dir, s.params_file, 2, *data); !st)
+    log_line(run.dir / "plot-error.txt", st.error().message);
   data->title = s.name + (run.with_watchdog ? "  (with watchdog)" : "  (without watchdog)") + "  " + verdict;
   std::ostringstream sub;
   sub << (s.input == InputKind::Pendant ? "pendant " : "program ") << s.speed_label << " " << format_number(s.speed_pct)

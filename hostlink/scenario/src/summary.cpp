@@ -1,4 +1,5 @@
 // Battery summary: JSON (docs/reports/scenario-summary.md) and a markdown table.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -52,10 +53,26 @@ json run_json(const RunOutcome& r) {
     j["query_us_p99"] = opt(r.watchdog.query_us_p99);
     j["query_us_max"] = opt(r.watchdog.query_us_max);
     j["rtt_us_p99"] = opt(r.watchdog.rtt_us_p99);
+    j["stops_by_cause"] = r.watchdog.stops_by_cause;
+    j["slowdowns_by_cause"] = r.watchdog.slowdowns_by_cause;
+    j["frozen_controller_alarms"] = opt(r.watchdog.frozen_alarms);
+    j["samples_over_period"] = opt(r.watchdog.samples_over_period);
+    j["sample_ms_max"] = opt(r.watchdog.sample_ms_max);
+    j["budget_exhausted_samples"] = opt(r.watchdog.budget_exhausted_samples);
+    if (!r.watchdog.first_decision.empty()) j["first_decision"] = r.watchdog.first_decision;
   }
   if (!r.plot.empty()) j["plot"] = r.plot.string();
   return j;
 }
+
+/// The causes in report order, with the summary's wording.
+constexpr std::array<std::pair<const char*, const char*>, 5> kCauses{{
+    {"predicted_violation", "predicted violation of a pair's d_low"},
+    {"unproven_within_budget", "unproven within the query budget"},
+    {"query_failed", "geometry query failed"},
+    {"link_fault", "link fault (controller's heartbeat supervision)"},
+    {"frozen_controller", "frozen controller"},
+}};
 
 }  // namespace
 
@@ -63,6 +80,9 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
   json j;
   std::uint64_t contacts_with = 0, false_stops = 0, dangerous = 0, with_contacts_without = 0;
   std::size_t pass = 0, fail = 0, error = 0;
+  std::map<std::string, std::uint64_t> stops, slowdowns, controller_stops;
+  std::uint64_t frozen = 0, over_period = 0, budget_samples = 0;
+  for (const auto& [k, text] : kCauses) stops[k] = slowdowns[k] = 0;
   json rows = json::array();
   for (const auto& r : results) {
     const Scenario& s = r.scenario;
@@ -70,6 +90,15 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
     if (r.has_with) contacts_with += r.with.controller.contacts.value_or(0);
     if (r.has_without && r.without.controller.contacts.value_or(0) > 0) ++with_contacts_without;
     false_stops += r.judgement.false_stops;
+    if (r.has_with) {
+      for (const auto& [k, n] : r.with.watchdog.stops_by_cause) stops[k] += n;
+      for (const auto& [k, n] : r.with.watchdog.slowdowns_by_cause) slowdowns[k] += n;
+      frozen += r.with.watchdog.frozen_alarms.value_or(0);
+      over_period += r.with.watchdog.samples_over_period.value_or(0);
+      budget_samples += r.with.watchdog.budget_exhausted_samples.value_or(0);
+    }
+    if (r.has_without && !r.without.controller.stop_reason.empty() && r.without.controller.stop_reason != "none")
+      ++controller_stops[r.without.controller.stop_reason];
     switch (r.judgement.verdict) {
       case Verdict::Pass: ++pass; break;
       case Verdict::Fail: ++fail; break;
@@ -111,6 +140,14 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
   j["contacts_with_watchdog"] = contacts_with;
   j["scenarios_with_contacts_without_watchdog"] = with_contacts_without;
   j["false_stops"] = false_stops;
+  // With the watchdog, all runs: its e-stops and slow-downs by cause (frozen_controller counts
+  // alarms), samples past the state period and samples whose budget left a segment unproven.
+  j["stops_by_cause"] = stops;
+  j["slowdowns_by_cause"] = slowdowns;
+  j["frozen_controller_alarms"] = frozen;
+  j["samples_over_period"] = over_period;
+  j["budget_exhausted_samples"] = budget_samples;
+  j["controller_stops_without_watchdog"] = controller_stops;
   j["passed"] = pass;
   j["failed"] = fail;
   j["errors"] = error;
@@ -131,6 +168,27 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
     << "| scenarios with contacts without watchdog | " << j["scenarios_with_contacts_without_watchdog"] << " |\n"
     << "| false stops (e-stops + slow-downs where nothing was in danger) | " << j["false_stops"] << " |\n"
     << "| verdicts | " << j["passed"] << " PASS, " << j["failed"] << " FAIL, " << j["errors"] << " ERROR |\n\n"
+    << "## Stops and slow-downs by cause (runs with the watchdog)\n\n"
+    << "| cause | e-stops | slow-downs |\n|---|---:|---:|\n";
+  for (const auto& [k, text] : kCauses) {
+    if (std::string(k) == "frozen_controller") {
+      o << "| " << text << " (alarms) | " << j["frozen_controller_alarms"] << " | – |\n";
+    } else {
+      o << "| " << text << " | " << j["stops_by_cause"][k] << " | " << j["slowdowns_by_cause"][k] << " |\n";
+    }
+  }
+  o << "\nSamples processed longer than the state period: " << j["samples_over_period"]
+    << "; samples whose query budget left a segment unproven: " << j["budget_exhausted_samples"] << ".";
+  if (!j["controller_stops_without_watchdog"].empty()) {
+    o << " Without the watchdog, the controller's own stops:";
+    bool first = true;
+    for (const auto& [k, n] : j["controller_stops_without_watchdog"].items()) {
+      o << (first ? " " : ", ") << k << " " << n;
+      first = false;
+    }
+    o << ".";
+  }
+  o << "\n\n"
     << "| scenario | danger | speed | link | contacts with | contacts without | min clear. with [mm] | "
        "min clear. without [mm] | closest pair (with) | e-stops | speed req. | warnings | completed | verdict | "
        "run [s] |\n"
@@ -152,6 +210,13 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
       << to_string(r.judgement.verdict) << " | " << (r.has_with ? format_number(std::round(r.with.wall_s * 10) / 10) : "–")
       << " |\n";
   }
+  bool stops_listed = false;
+  for (const auto& r : results) {
+    if (!r.has_with || r.with.watchdog.first_decision.empty()) continue;
+    if (!stops_listed) o << "\n## First stop or slow-down per scenario\n\n";
+    stops_listed = true;
+    o << "- **" << r.scenario.name << "**: " << r.with.watchdog.first_decision << '\n';
+  }
   bool any = false;
   for (const auto& r : results) {
     if (r.judgement.reasons.empty()) continue;
@@ -172,6 +237,7 @@ std::string verdict_line(const ScenarioResult& r) {
       << " min=" << cell(r.with.controller.min_true_clearance_mm) << "mm"
       << " estops=" << cell(r.with.watchdog.estops) << " speed_req=" << cell(r.with.watchdog.speed_requests)
       << " warn=" << cell(r.with.watchdog.warnings);
+    if (!r.with.watchdog.first_decision.empty()) o << "\n    first: " << r.with.watchdog.first_decision;
   }
   if (r.has_without)
     o << "  without: contacts=" << cell(r.without.controller.contacts)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +46,16 @@ struct WatchdogReport {
   std::optional<double> query_us_p99;
   std::optional<double> query_us_max;
   std::optional<double> rtt_us_p99;
+  /// Counts by cause ("predicted_violation", "unproven_within_budget", "query_failed",
+  /// "link_fault", "frozen_controller"; docs/reports/watchdog-report.md). Empty: not reported.
+  std::map<std::string, std::uint64_t> stops_by_cause, slowdowns_by_cause;
+  std::optional<std::uint64_t> frozen_alarms;          ///< frozen-controller alarms
+  std::optional<std::uint64_t> samples_over_period;    ///< samples processed longer than the state period
+  std::optional<std::uint64_t> budget_exhausted_samples;
+  std::optional<double> sample_ms_max;
+  /// The first e-stop (else the first slow-down), e.g. "e-stop predicted_violation link7/probe <->
+  /// table/top now 31.2 mm predicted 19.8 mm (d_low 20.0) at t=3.52 s"; empty: none.
+  std::string first_decision;
   nlohmann::json raw;
 };
 
