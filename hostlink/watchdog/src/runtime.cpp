@@ -86,8 +86,9 @@ class EventLog {
   };
 
   explicit EventLog(std::FILE* file) : file_(file) { kept_.reserve(kMaxKept); }
-  /// `what` describes the event; the pair fields are appended when `a` names a pair.
-  void line(double pc_s, const Actions* a, const char* kind, const char* what) {
+  /// `what` describes the event; the pair fields are appended when `a` names a pair; `t_s` is the
+  /// sample's controller time (NaN: none, e.g. the frozen alarm).
+  void line(double pc_s, double t_s, const Actions* a, const char* kind, const char* what) {
     char pair[256] = "";
     if (a != nullptr && a->pair != nullptr) {
       std::snprintf(pair, sizeof pair, " pair \"%s\" now %.1f mm predicted %.1f mm d_low %.1f mm horizon %.3f s queries %u",
@@ -95,8 +96,8 @@ class EventLog {
                     static_cast<unsigned>(a->queries));
     }
     char t[64];
-    if (a != nullptr && std::isfinite(a->time_s)) {
-      std::snprintf(t, sizeof t, "t=%.3fs (pc %.3fs)", a->time_s, pc_s);
+    if (std::isfinite(t_s)) {
+      std::snprintf(t, sizeof t, "t=%.3fs (pc %.3fs)", t_s, pc_s);
     } else {
       std::snprintf(t, sizeof t, "pc %.3fs", pc_s);
     }
@@ -149,7 +150,7 @@ struct Tracker {
     if (a.estop && !estop && !s.estop_latched) {
       ++stops[static_cast<std::size_t>(a.cause)];
       std::snprintf(what, sizeof what, "cause %s", to_string(a.cause));
-      log.line(pc_s, &a, "e-stop", what);
+      log.line(pc_s, a.time_s, &a, "e-stop", what);
       log.keep("e-stop", a);
     }
     estop = a.estop;
@@ -157,21 +158,21 @@ struct Tracker {
       ++slowdowns[static_cast<std::size_t>(a.cause)];
       min_speed_pct = a.monitor_speed_pct;
       std::snprintf(what, sizeof what, "to %.0f %% cause %s", a.monitor_speed_pct, to_string(a.cause));
-      log.line(pc_s, &a, "slow-down", what);
+      log.line(pc_s, a.time_s, &a, "slow-down", what);
       log.keep("slow-down", a);
     } else if (a.slowing && a.set_monitor_speed && a.monitor_speed_pct < min_speed_pct - 0.5) {
       min_speed_pct = a.monitor_speed_pct;  // deeper: one line, same slow-down
       std::snprintf(what, sizeof what, "to %.0f %% cause %s", a.monitor_speed_pct, to_string(a.cause));
-      log.line(pc_s, &a, "slow-down", what);
+      log.line(pc_s, a.time_s, &a, "slow-down", what);
     } else if (!a.slowing && slowing) {
       std::snprintf(what, sizeof what, "speed back to %.0f %%", a.monitor_speed_pct);
-      log.line(pc_s, nullptr, "release", what);
+      log.line(pc_s, a.time_s, nullptr, "release", what);
     }
     if (!a.slowing) min_speed_pct = 100.0;
     slowing = a.slowing;
     if (a.beep_level != beep) {
       std::snprintf(what, sizeof what, "%u -> %u", beep, a.beep_level);
-      log.line(pc_s, a.beep_level > beep ? &a : nullptr, "beep", what);
+      log.line(pc_s, a.time_s, a.beep_level > beep ? &a : nullptr, "beep", what);
       beep = a.beep_level;
     }
     // What the controller itself did: its latch (and why), its heartbeat supervision.
@@ -183,9 +184,9 @@ struct Tracker {
         ++controller_stops[static_cast<std::size_t>(s.stop_reason) % controller_stops.size()];
       }
       std::snprintf(what, sizeof what, "controller stop reason %s", reason);
-      log.line(pc_s, nullptr, "latched", what);
+      log.line(pc_s, a.time_s, nullptr, "latched", what);
     } else if (have_state && !s.estop_latched && latched) {
-      log.line(pc_s, nullptr, "release", "e-stop latch reset");
+      log.line(pc_s, a.time_s, nullptr, "release", "e-stop latch reset");
     }
     latched = s.estop_latched;
     if (have_state && s.supervision != supervision &&
@@ -193,11 +194,11 @@ struct Tracker {
       if (supervision == wire::Supervision::Ok) ++slowdowns[static_cast<std::size_t>(Cause::LinkFault)];
       std::snprintf(what, sizeof what, "controller heartbeat supervision %s -> %s (link fault)",
                     wire::to_string(supervision), wire::to_string(s.supervision));
-      log.line(pc_s, nullptr, "supervision", what);
+      log.line(pc_s, a.time_s, nullptr, "supervision", what);
     } else if (have_state && s.supervision == wire::Supervision::Ok &&
                (supervision == wire::Supervision::Late || supervision == wire::Supervision::Lost)) {
       std::snprintf(what, sizeof what, "controller heartbeat supervision %s -> ok", wire::to_string(supervision));
-      log.line(pc_s, nullptr, "supervision", what);
+      log.line(pc_s, a.time_s, nullptr, "supervision", what);
     }
     supervision = s.supervision;
     have_state = true;
@@ -301,7 +302,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
         track.frozen = false;
         char what[96];
         std::snprintf(what, sizeof what, "new state seq %u after %.3f s without one", s.seq, pc_s(now) - pc_s(latest_pc_ns));
-        log.line(pc_s(now), nullptr, "resumed", what);
+        log.line(pc_s(now), kNan, nullptr, "resumed", what);
       }
       const link::LinkStats st = l.stats(now);
       const Actions a = monitor.on_state(s, st, now);
@@ -317,7 +318,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
           std::snprintf(what, sizeof what, "sample seq %u took %.1f ms, longer than the %.0f ms state period%s", s.seq,
                         static_cast<double>(done - now) / 1e6, static_cast<double>(period_ns) / 1e6,
                         track.late_samples == 5 ? " (further ones only counted)" : "");
-          log.line(pc_s(now), &a, "late-sample", what);
+          log.line(pc_s(now), a.time_s, &a, "late-sample", what);
         }
       }
       if (a.estop) ++monitor_estops;
@@ -337,7 +338,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       char what[160];
       std::snprintf(what, sizeof what, "frozen or lost controller: no new state for %.0f ms (last seq %u, %s)",
                     static_cast<double>(now - latest_pc_ns) / 1e6, latest.seq, wire::to_string(latest.supervision));
-      log.line(pc_s(now), nullptr, "frozen", what);
+      log.line(pc_s(now), kNan, nullptr, "frozen", what);
     }
     wire::Ack ack;
     while (l.next_ack(now, ack)) ++acks_seen;
