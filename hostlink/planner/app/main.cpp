@@ -373,7 +373,7 @@ int main(int argc, char** argv) {
     approach = approach_tr->q;  // ends at the scan's first point
     approach_clear = approach_tr->clearance;
   } else {
-    std::cerr << "vigil-plan: approach: " << approach_tr.error().message << "\n";
+    std::cerr << "vigil-plan: approach from home: " << approach_tr.error().message << "\n";
   }
   if (retreat_tr) {
     // Reverse: q_last -> vias -> home_at_end (drop q_last itself, end at home).
@@ -382,7 +382,7 @@ int main(int argc, char** argv) {
     for (std::size_t k = fwd.size() - 1; k-- > 0;) retreat.push_back(fwd[k]);
     retreat_clear = retreat_tr->clearance;
   } else {
-    std::cerr << "vigil-plan: retreat: " << retreat_tr.error().message << "\n";
+    std::cerr << "vigil-plan: retreat to home: " << retreat_tr.error().message << "\n";
   }
 
   // Transit moves are split into joint steps of at most 10 deg (the same joint-space line), so
@@ -454,14 +454,19 @@ int main(int argc, char** argv) {
 
   // Pictures: best map (all branches) and the chosen branch's map, paths drawn over both.
   std::vector<MapOverlay> overlays;
-  if (!plan->dp_theta_rad.empty()) overlays.push_back({plan->dp_theta_rad, {40, 200, 255}});
-  overlays.push_back({plan->theta_rad, {255, 40, 40}});
+  if (!plan->dp_theta_rad.empty()) overlays.push_back({plan->dp_theta_rad, {20, 90, 230}, "DP path (reference)"});
+  overlays.push_back({plan->theta_rad, {230, 30, 30}, "planned path (ray shooting)"});
+  MapImageOptions map_opts;
+  map_opts.dt_s = plan->scan.dt_s;
   const fs::path map_png = args.out_dir / "config_map.png";
   const fs::path branch_png = args.out_dir / "config_map_branch.png";
   for (const auto& [file, map] :
        {std::pair{map_png, &plan->maps.best},
         std::pair{branch_png, &plan->maps.branch[static_cast<std::size_t>(chosen.branch)]}}) {
-    auto st = write_png(file, render_map(*map, overlays));
+    map_opts.title = file == map_png ? "configuration map f(theta, t), best of all IK branches"
+                                     : "configuration map f(theta, t), IK branch " + std::to_string(chosen.branch) + " (" +
+                                           branch_name(chosen.branch) + ")";
+    auto st = write_png(file, render_map(*map, overlays, map_opts));
     if (!st) fail(1, st.error().message);
   }
 
@@ -548,6 +553,7 @@ int main(int argc, char** argv) {
   }
   j["branches"] = branches;
   auto clearance_json = [](const PathClearance& c) {
+    if (c.samples == 0) return nlohmann::json(nullptr);  // not computed (the transit failed)
     return nlohmann::json{{"min_distance_mm", 1000.0 * c.min_distance_m},
                           {"min_pair", c.min_pair},
                           {"min_step", c.min_step},
@@ -575,11 +581,28 @@ int main(int argc, char** argv) {
               plan->dp_ms_total);
   std::printf("cost: ray %.4f, DP %.4f, gap %.2f %%\n", ray_cost, dp_cost,
               chosen.dp ? 100.0 * (ray_cost - dp_cost) / dp_cost : std::nan(""));
-  std::printf("path_min_f %.3f, min clearance %.1f mm (%s), approach %.1f mm, retreat %.1f mm\n",
-              plan->joints.min_f, 1000.0 * scan_clear.min_distance_m, scan_clear.min_pair.c_str(),
-              1000.0 * approach_clear.min_distance_m, 1000.0 * retreat_clear.min_distance_m);
+  // A transit that was not planned has no clearance to show: say so, not a placeholder number.
+  auto transit_text = [](bool ok, const PathClearance& c) {
+    char b[96];
+    if (!ok || c.samples == 0) return std::string("not computed");
+    std::snprintf(b, sizeof b, "%.1f mm", 1000.0 * c.min_distance_m);
+    return std::string(b);
+  };
+  std::printf("path_min_f %.3f, min clearance %.1f mm (%s), approach %s, retreat %s\n", plan->joints.min_f,
+              1000.0 * scan_clear.min_distance_m, scan_clear.min_pair.c_str(),
+              transit_text(approach_tr.ok(), approach_clear).c_str(), transit_text(retreat_tr.ok(), retreat_clear).c_str());
   if (!collision_free) {
-    std::cerr << "vigil-plan: the verified path touches an obstacle; no program written\n";
+    // Name what failed: the transit from / to home, or the scan path itself.
+    std::string why;
+    if (!approach_tr.ok()) why = "no approach from home (" + approach_tr.error().message + ")";
+    if (!retreat_tr.ok()) why += (why.empty() ? "" : "; ") + std::string("no retreat to home (") + retreat_tr.error().message + ")";
+    if (scan_clear.query_failed || !(scan_clear.min_distance_m > 0.0)) {
+      char b[200];
+      std::snprintf(b, sizeof b, "the scan path touches an obstacle (%.1f mm, %s)", 1000.0 * scan_clear.min_distance_m,
+                    scan_clear.min_pair.c_str());
+      why += (why.empty() ? "" : "; ") + std::string(b);
+    }
+    std::cerr << "vigil-plan: " << why << "; no program written\n";
     return 2;
   }
   std::printf("program %s, pictures %s %s\n", program_file.c_str(), map_png.c_str(),

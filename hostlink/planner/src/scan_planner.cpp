@@ -211,6 +211,19 @@ Result<Transit, PlanErrorInfo> plan_transit(const CellGeometry& cell, DistancePr
   static constexpr std::array<std::array<Scalar, 2>, 9> kOffsets{
       {{0.0, 0.0}, {0.10, 0.0}, {0.0, 0.10}, {0.10, 0.10}, {0.20, 0.0}, {0.20, 0.10},
        {0.10, 0.20}, {0.20, 0.20}, {0.30, 0.15}}};
+  // A start pose that is itself too close blocks every move from it: say so rather than blame
+  // the path (a cell whose new body overlaps the home pose).
+  const PathClearance at_start = check_clearance(distances, {from}, 1);
+  if (at_start.query_failed || at_start.min_distance_m < margin_m) {
+    std::ostringstream os;
+    if (at_start.query_failed) {
+      os << "the start pose cannot be checked (geometry query failed)";
+    } else {
+      os << "the start pose itself is blocked: " << 1000.0 * at_start.min_distance_m << " mm clearance ("
+         << at_start.min_pair << "), below the " << 1000.0 * margin_m << " mm transit margin";
+    }
+    return PlanErrorInfo{PlanError::NoPath, os.str()};
+  }
   std::string best_why = "no via point keeps the clearance margin";
   Scalar best_clear = -std::numeric_limits<Scalar>::infinity();
   for (const auto& off : kOffsets) {
