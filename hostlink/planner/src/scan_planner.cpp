@@ -257,7 +257,7 @@ Result<Transit, PlanErrorInfo> plan_transit(const CellGeometry& cell, DistancePr
     if (tr.clearance.min_distance_m > best_clear) {
       best_clear = tr.clearance.min_distance_m;
       std::ostringstream os;
-      os << "no approach keeps " << 1000.0 * margin_m << " mm of clearance (best "
+      os << "no transit (direct or via a lifted / backed-off point) keeps " << 1000.0 * margin_m << " mm of clearance (best "
          << 1000.0 * best_clear << " mm, " << tr.clearance.min_pair << ")";
       best_why = os.str();
     }
