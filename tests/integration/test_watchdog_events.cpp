@@ -38,7 +38,7 @@ TEST(WatchdogEvents, FrozenControllerAlarmEventLinesAndSummaryWithQuiet) {
   ASSERT_TRUE(wr.contains("frozen_controller_alarms")) << log;
   EXPECT_EQ(wr["frozen_controller_alarms"].get<int>(), 1) << log;
   EXPECT_DOUBLE_EQ(wr["frozen_after_ms"].get<double>(), 250.0);
-  EXPECT_EQ(count_of(ev, "frozen or lost controller: no new state for"), 1u) << ev;
+  EXPECT_EQ(count_of(ev, " frozen or lost controller: no new state for"), 1u) << ev;
   EXPECT_EQ(count_of(log, "[vigil-watchdog] event "), count_of(ev, "\n")) << "the file has every event line";
   EXPECT_NE(log.find("[vigil-watchdog] summary: "), std::string::npos) << log;
   EXPECT_NE(log.find("frozen-controller alarms 1"), std::string::npos) << log;

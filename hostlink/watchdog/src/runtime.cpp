@@ -103,6 +103,8 @@ class EventLog {
     }
     char buf[640];
     std::snprintf(buf, sizeof buf, "[vigil-watchdog] event %s %s%s%s%s\n", t, kind, what[0] ? " " : "", what, pair);
+    if (status_open) std::fputc('\n', stderr);  // end the live status line first
+    status_open = false;
     std::fputs(buf, stderr);
     if (file_ != nullptr) {
       std::fputs(buf + std::strlen("[vigil-watchdog] event "), file_);
@@ -128,6 +130,7 @@ class EventLog {
   }
   [[nodiscard]] const std::vector<Kept>& kept() const noexcept { return kept_; }
   std::uint64_t lines = 0, dropped = 0;
+  bool status_open = false;  ///< the live status line is on stderr without its newline
 
  private:
   std::FILE* file_;
@@ -336,7 +339,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       frozen_since_ns = latest_pc_ns;
       ++track.frozen_alarms;
       char what[160];
-      std::snprintf(what, sizeof what, "frozen or lost controller: no new state for %.0f ms (last seq %u, %s)",
+      std::snprintf(what, sizeof what, "or lost controller: no new state for %.0f ms (last seq %u, %s)",
                     static_cast<double>(now - latest_pc_ns) / 1e6, latest.seq, wire::to_string(latest.supervision));
       log.line(pc_s(now), kNan, nullptr, "frozen", what);
     }
@@ -347,9 +350,10 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       status_line(l.stats(now), have_latest ? &latest : nullptr, last_actions, pc_s(now), l.connected(),
                   track.frozen ? pc_s(now) - pc_s(frozen_since_ns) : 0.0);
       next_status = now + status_every;
+      log.status_open = true;
     }
   }
-  if (!opt.quiet) std::fputc('\n', stderr);
+  if (!opt.quiet && log.status_open) std::fputc('\n', stderr);
 
   const link::LinkStats st = l.stats(now);
   const link::WireCounters wc = l.counters();
