@@ -67,3 +67,41 @@ TEST(Summary, MarkdownTableHasARowPerScenarioAndTheReasons) {
   EXPECT_NE(md.find("2 speed requests"), std::string::npos);
   EXPECT_NE(md.find("`cmd`"), std::string::npos);
 }
+
+TEST(Summary, StopsAndSlowDownsAreCountedByCause) {
+  std::vector<vs::ScenarioResult> rs{result("a", true, 0, 20, 0), result("b", true, 0, 10, 0)};
+  rs[0].with.watchdog = vs::parse_watchdog_report(
+      {{"estops", 1},
+       {"stops_by_cause", {{"predicted_violation", 1}, {"unproven_within_budget", 0}, {"link_fault", 0}}},
+       {"slowdowns_by_cause", {{"predicted_violation", 2}}},
+       {"frozen_controller_alarms", 1},
+       {"samples_over_period", 3},
+       {"monitor", {{"budget_exhausted_samples", 7}}},
+       {"decisions",
+        json::array({{{"kind", "slow-down"}, {"time_s", 1.0}, {"cause", "predicted_violation"}, {"pair", "a <-> b"},
+                      {"now_mm", 40.0}, {"predicted_mm", 18.0}, {"d_low_mm", 20.0}},
+                     {{"kind", "e-stop"}, {"time_s", 2.5}, {"cause", "predicted_violation"}, {"pair", "p <-> t"},
+                      {"now_mm", 31.2}, {"predicted_mm", 19.4}, {"d_low_mm", 20.0}}})}});
+  rs[1].with.watchdog = vs::parse_watchdog_report(
+      {{"estops", 1}, {"stops_by_cause", {{"unproven_within_budget", 1}, {"link_fault", 1}}}});
+  rs[1].without.controller = vs::parse_controller_report({{"contacts", 10}, {"stop_reason", "native_obstacle"}});
+  const json j = vs::summary_json(rs, 1.0, "x");
+  EXPECT_EQ(j["stops_by_cause"]["predicted_violation"], 1);
+  EXPECT_EQ(j["stops_by_cause"]["unproven_within_budget"], 1);
+  EXPECT_EQ(j["stops_by_cause"]["link_fault"], 1);
+  EXPECT_EQ(j["stops_by_cause"]["query_failed"], 0);
+  EXPECT_EQ(j["slowdowns_by_cause"]["predicted_violation"], 2);
+  EXPECT_EQ(j["frozen_controller_alarms"], 1);
+  EXPECT_EQ(j["samples_over_period"], 3);
+  EXPECT_EQ(j["budget_exhausted_samples"], 7);
+  EXPECT_EQ(j["controller_stops_without_watchdog"]["native_obstacle"], 1);
+  // The first e-stop (not the earlier slow-down) is the one a row names.
+  const std::string first = j["rows"][0]["with_watchdog"]["first_decision"];
+  EXPECT_NE(first.find("e-stop predicted_violation p <-> t now 31.2 mm predicted 19.4 mm (d_low 20.0)"), std::string::npos)
+      << first;
+  const std::string md = vs::summary_markdown(rs, 1.0, "x");
+  for (const char* s : {"## Stops and slow-downs by cause", "| predicted violation of a pair's d_low | 1 | 2 |",
+                        "| unproven within the query budget | 1 | 0 |", "| frozen controller (alarms) | 1 |",
+                        "native_obstacle 1", "## First stop or slow-down per scenario", "**a**: e-stop"})
+    EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
+}
