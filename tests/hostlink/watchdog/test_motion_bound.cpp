@@ -56,7 +56,7 @@ Scalar bound(const JointArray& coef, const JointArray& a, const JointArray& b) {
   return m;
 }
 
-// The issue-16 case: a J2 jog moves upper_arm (link2) and forearm (link4) rigidly together, so
+// The case that made the bound per-path: a J2 jog moves upper_arm (link2) and forearm (link4) rigidly together, so
 // it cannot change their distance; the old bound r(A) + r(B) counted J1 and J2 for both bodies
 // and spent the whole query budget proving that pair clear.
 TEST(MotionBound, JointsUpstreamOfBothBodiesDoNotCount) {
