@@ -144,7 +144,7 @@ struct Line {
 
 class Svg {
  public:
-  static constexpr double kWidth = 1040, kLeft = 78, kRight = 260, kPanelH = 150, kGap = 42, kTop = 62;
+  static constexpr double kWidth = 1040, kLeft = 78, kRight = 260, kPanelH = 150, kGap = 42, kTop = 76;
 
   Svg(double t0, double t1, std::size_t panels) : t0_(t0), t1_(t1 > t0 ? t1 : t0 + 1.0) {
     height_ = kTop + static_cast<double>(panels) * (kPanelH + kGap) + 20;
@@ -153,11 +153,20 @@ class Svg {
   double x(double t) const { return kLeft + (t - t0_) / (t1_ - t0_) * (kWidth - kLeft - kRight); }
 
   void header(const std::string& title, const std::string& subtitle) {
+    std::size_t cut = subtitle.size();
+    if (subtitle.size() > 120) {
+      cut = subtitle.find("; constant:");
+      if (cut == std::string::npos || cut > 140) cut = subtitle.rfind(", ", 120);
+      if (cut == std::string::npos) cut = subtitle.size();
+    }
     o_ << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\"" << height_
        << "\" viewBox=\"0 0 " << kWidth << ' ' << height_ << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
        << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
        << "<text x=\"" << kLeft << "\" y=\"24\" font-size=\"16\" font-weight=\"bold\">" << esc(title) << "</text>\n"
-       << "<text x=\"" << kLeft << "\" y=\"44\" fill=\"#444\">" << esc(subtitle) << "</text>\n";
+       << "<text x=\"" << kLeft << "\" y=\"42\" fill=\"#444\">" << esc(subtitle.substr(0, cut)) << "</text>\n";
+    // A long subtitle goes on two lines, split before "; constant:" (or at a comma).
+    if (cut < subtitle.size())
+      o_ << "<text x=\"" << kLeft << "\" y=\"58\" fill=\"#444\">" << esc(subtitle.substr(cut + 2)) << "</text>\n";
   }
 
   // Draws one panel; returns its top y.
