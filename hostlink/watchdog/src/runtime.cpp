@@ -163,8 +163,9 @@ struct Tracker {
       std::snprintf(what, sizeof what, "to %.0f %% cause %s", a.monitor_speed_pct, to_string(a.cause));
       log.line(pc_s, a.time_s, &a, "slow-down", what);
       log.keep("slow-down", a);
-    } else if (a.slowing && a.set_monitor_speed && a.monitor_speed_pct < min_speed_pct - 0.5) {
-      min_speed_pct = a.monitor_speed_pct;  // deeper: one line, same slow-down
+    } else if (a.slowing && a.set_monitor_speed &&
+               (a.monitor_speed_pct <= min_speed_pct - 10.0 || (a.monitor_speed_pct == 0.0 && min_speed_pct > 0.0))) {
+      min_speed_pct = a.monitor_speed_pct;  // 10 points deeper (or a halt): one line, same slow-down
       std::snprintf(what, sizeof what, "to %.0f %% cause %s", a.monitor_speed_pct, to_string(a.cause));
       log.line(pc_s, a.time_s, &a, "slow-down", what);
     } else if (!a.slowing && slowing) {
