@@ -2,11 +2,13 @@
 #include "vigil/config/reader.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <optional>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
+
+#include "vigil/config/yaml_limits.hpp"
+#include "vigil/core/parse_number.hpp"
 
 namespace vigil::config {
 
@@ -124,16 +126,21 @@ Reader::Reader(std::shared_ptr<detail::State> state, int entry)
 Reader::~Reader() = default;
 
 ConfigResult<Reader> Reader::from_file(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) {
-    return ConfigErrorInfo{ConfigError::FileNotFound, file.string() + ": cannot open file"};
+  auto text = read_config_file(file);
+  if (!text) return text.error();
+  auto r = from_string(*text, file.string());
+  // An empty file (or one of comments only) would silently mean "every default": a
+  // parameter file that was truncated or is the wrong file must not drop safety settings.
+  if (r && r->keys().empty()) {
+    return ConfigErrorInfo{ConfigError::MissingKey,
+                           file.string() + ": the parameter file is empty (no sections); a params file must "
+                                           "set what it is for (docs/params.md)"};
   }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return from_string(ss.str(), file.string());
+  return r;
 }
 
 ConfigResult<Reader> Reader::from_string(const std::string& text, const std::string& origin) {
+  if (auto st = check_yaml_limits(text, origin); !st) return st.error();
   auto s = std::make_shared<detail::State>();
   s->origin = origin;
   try {
@@ -299,10 +306,21 @@ std::vector<Reader> Reader::list(std::string_view key, std::size_t min_count, st
 }
 
 namespace {
+/// The strict number parser on the scalar's text (no ".inf", hex, or trailing junk).
 bool decode_double(const YAML::Node& n, double& v) {
   if (!n.IsScalar()) return false;
-  if (!YAML::convert<double>::decode(n, v)) return false;
-  return std::isfinite(v);
+  const auto r = parse_double(n.Scalar());
+  if (!r) return false;
+  v = *r;
+  return true;
+}
+
+bool decode_int(const YAML::Node& n, std::int64_t& v) {
+  if (!n.IsScalar()) return false;
+  const auto r = parse_int<std::int64_t>(n.Scalar());
+  if (!r) return false;
+  v = *r;
+  return true;
 }
 }  // namespace
 
@@ -328,7 +346,7 @@ std::int64_t Reader::integer(std::string_view key, std::int64_t fallback, const 
   auto* it = take(*this, *state_, entry_, key, required);
   if (!it) return fallback;
   std::int64_t v = 0;
-  if (!it->value.IsScalar() || !YAML::convert<std::int64_t>::decode(it->value, v)) {
+  if (!decode_int(it->value, v)) {
     fail(key, ConfigError::WrongType,
          it->value.IsScalar() ? "expected an integer, found '" + it->value.Scalar() + "'"
                               : std::string("expected an integer, found ") + kind_name(it->value));

@@ -183,6 +183,63 @@ TEST(ConfigReader, EmptyDocumentGivesDefaults) {
   EXPECT_TRUE(r.finish().ok());
 }
 
+TEST(ConfigReader, EmptyOrCommentOnlyFileIsAnError) {
+  // A params file that says nothing would silently mean "every default": no native obstacles.
+  for (const char* text : {"", "# only a comment\n\n"}) {
+    const auto p = std::filesystem::temp_directory_path() / "vigil_cfg_empty.yaml";
+    std::ofstream(p, std::ios::trunc) << text;
+    auto r = Reader::from_file(p);
+    ASSERT_FALSE(r.ok()) << "'" << text << "'";
+    EXPECT_EQ(r.error().code, ConfigError::MissingKey);
+    EXPECT_NE(r.error().message.find(p.string() + ": the parameter file is empty"), std::string::npos)
+        << r.error().message;
+    std::filesystem::remove(p);
+  }
+}
+
+TEST(ConfigReader, DirectoryAndDeviceAreRefused) {
+  for (const char* path : {"/tmp", "/dev/zero", "/dev/urandom"}) {
+    auto r = Reader::from_file(path);
+    ASSERT_FALSE(r.ok()) << path;
+    EXPECT_EQ(r.error().code, ConfigError::FileNotFound);
+    EXPECT_NE(r.error().message.find("expected a regular file"), std::string::npos) << r.error().message;
+  }
+}
+
+TEST(ConfigReader, HugeListIsRefusedBeforeTheTreeIsBuilt) {
+  // 1 M items under a section nobody reads took 6-9 s and 920 MB before its error.
+  std::string text = "planner:\n  big: [";
+  for (int i = 0; i < 1000000; ++i) text += "0,";
+  text += "0]\n";
+  auto r = Reader::from_string(text, "big.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ConfigError::OutOfRange);
+  EXPECT_NE(r.error().message.find("big.yaml:2:"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("kMaxYamlNodes = 20000"), std::string::npos) << r.error().message;
+}
+
+TEST(ConfigReader, DeepNestingIsRefused) {
+  std::string text = "planner:\n  x: ";
+  for (int i = 0; i < 100; ++i) text += "[";
+  for (int i = 0; i < 100; ++i) text += "]";
+  auto r = Reader::from_string(text + "\n", "deep.yaml");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("kMaxYamlDepth = 32"), std::string::npos) << r.error().message;
+}
+
+TEST(ConfigReader, NumbersAreStrict) {
+  for (const char* v : {".inf", "-.inf", ".nan", "0x10", "1e999", "5abc", "1_000"}) {
+    auto r = parse(std::string("s:\n  x: ") + v + "\n");
+    auto s = r.section("s");
+    (void)s.number("x", 0.0, {});
+    EXPECT_FALSE(r.finish().ok()) << v;
+  }
+  auto r = parse("s:\n  n: 0x10\n  m: 3\n");
+  auto s = r.section("s");
+  (void)s.integer("n", 0, {});
+  EXPECT_FALSE(r.finish().ok());
+}
+
 TEST(ConfigReader, MissingFile) {
   auto r = Reader::from_file("/nonexistent/dir/params.yaml");
   ASSERT_FALSE(r.ok());

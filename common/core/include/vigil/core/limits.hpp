@@ -6,6 +6,12 @@
 
 namespace vigil {
 
+/// A file-size limit and its name, for messages ("above kMaxParamsFileBytes = 1048576 bytes").
+struct ByteLimit {
+  std::size_t bytes;
+  const char* name;
+};
+
 /// Joints of the whole cell mechanism (6 arm joints + rotary table + spare).
 inline constexpr std::size_t kMaxJoints = 8;
 /// Joints of the arm itself (Viper s650 class).
@@ -49,5 +55,46 @@ inline constexpr std::size_t kLinkQueueCapacity = 1024;
 /// Link impairment: outage windows per direction and timeline entries one plan can hold.
 inline constexpr std::size_t kMaxLinkOutages = 16;
 inline constexpr std::size_t kMaxLinkTimelineEntries = 64;
+
+// ---- Input limits (docs/limits.md): checked before the work they bound ---------------
+// File sizes: every reader goes through read_text_file (vigil/core/text_file.hpp), which
+// refuses non-regular files and anything above its limit before reading it.
+
+/// params.yaml (every section): the reference file is 8 KB.
+inline constexpr ByteLimit kMaxParamsFileBytes{1u << 20, "kMaxParamsFileBytes"};
+/// Programs (.prg), also as scenario templates before rendering.
+inline constexpr ByteLimit kMaxProgramFileBytes{1u << 20, "kMaxProgramFileBytes"};
+/// Pendant (.pnd/.pendant) and heartbeat (.hb) scripts, also as templates.
+inline constexpr ByteLimit kMaxScriptFileBytes{1u << 20, "kMaxScriptFileBytes"};
+/// Scenario files (.yaml) and link-impairment timelines.
+inline constexpr ByteLimit kMaxScenarioFileBytes{1u << 20, "kMaxScenarioFileBytes"};
+/// URDF and SRDF files.
+inline constexpr ByteLimit kMaxCellFileBytes{4u << 20, "kMaxCellFileBytes"};
+/// --dds-config XML (Cyclone DDS configuration).
+inline constexpr ByteLimit kMaxDdsConfigFileBytes{256u << 10, "kMaxDdsConfigFileBytes"};
+/// Mesh files (STL/OBJ): a binary STL of kMaxMeshTriangles is 10 MB.
+inline constexpr ByteLimit kMaxMeshFileBytes{32u << 20, "kMaxMeshFileBytes"};
+/// CSV files read back by the scenario tools (traces, ground truth).
+inline constexpr ByteLimit kMaxCsvFileBytes{256u << 20, "kMaxCsvFileBytes"};
+
+/// YAML documents: nodes (scalars, lists, mappings) and nesting, counted by an event pass
+/// before any node tree is built (a 1 MB file of "[0,0,0,..." would otherwise take 100+ MB).
+inline constexpr std::size_t kMaxYamlNodes = 20000;
+inline constexpr std::size_t kMaxYamlDepth = 32;
+
+/// Template expressions ({{ ... }}, FOR bounds): characters and nesting of (), unary signs
+/// and calls; the parser recurses once per level.
+inline constexpr std::size_t kMaxExpressionChars = 4096;
+inline constexpr std::size_t kMaxExpressionDepth = 64;
+/// Nested {{#for}} blocks of one template.
+inline constexpr std::size_t kMaxTemplateLoopDepth = 8;
+
+/// Meshes, checked before qhull runs: triangles of an STL, vertices of a mesh (before the
+/// hull; qhull's time and memory grow with them), and the largest coordinate after scaling.
+inline constexpr std::size_t kMaxMeshTriangles = 200000;
+inline constexpr std::size_t kMaxMeshVertices = 100000;
+/// Largest coordinate of any mesh vertex, pose or shape, metres: a cell is a few metres;
+/// 1e37 m would turn every clearance into rounding noise.
+inline constexpr double kMaxCoordinateM = 100.0;
 
 }  // namespace vigil
