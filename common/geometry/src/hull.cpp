@@ -44,11 +44,22 @@ Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3>
                                "convex hull needs at least 4 points, got " +
                                    std::to_string(points.size())};
   }
+  // Bounded before qhull runs: its time and memory grow with the points it is given.
+  if (points.size() > kMaxMeshVertices) {
+    return GeometryResultError{GeometryError::TooManyVertices,
+                               std::to_string(points.size()) + " hull points, above kMaxMeshVertices = " +
+                                   std::to_string(kMaxMeshVertices)};
+  }
   std::vector<coordT> coords;
   coords.reserve(points.size() * 3);
   for (const Vec3& p : points) {
     if (!p.allFinite()) {
       return GeometryResultError{GeometryError::InvalidShape, "non-finite hull point"};
+    }
+    if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinateM)) {
+      return GeometryResultError{GeometryError::InvalidShape,
+                                 "hull point coordinate " + std::to_string(p.cwiseAbs().maxCoeff()) +
+                                     " m above kMaxCoordinateM = " + std::to_string(kMaxCoordinateM) + " m"};
     }
     coords.push_back(p.x());
     coords.push_back(p.y());

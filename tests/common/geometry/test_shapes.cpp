@@ -1,6 +1,8 @@
 // Shapes, hulls, mesh readers and bounding volumes.
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -58,14 +60,14 @@ TEST(MeshIo, BinaryAsciiStlAndObj) {
   write_binary_stl(bin, tetra());
   auto v = load_mesh_vertices(bin);
   ASSERT_TRUE(v) << v.error().message;
-  EXPECT_EQ(v->size(), 12u);
+  EXPECT_EQ(v->size(), 4u);  // distinct vertices: each corner is in three triangles
   const auto ascii = tmp("a.STL");
   write(ascii, "solid t\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 0\n endloop\nendfacet\n"
                "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 0 2\n endloop\nendfacet\nendsolid t\n");
   auto va = load_mesh_vertices(ascii, Vec3(2, 2, 2));
   ASSERT_TRUE(va) << va.error().message;
-  EXPECT_EQ(va->size(), 6u);
-  EXPECT_EQ((*va)[5], Vec3(0, 0, 4));
+  EXPECT_EQ(va->size(), 4u);
+  EXPECT_EQ((*va)[3], Vec3(0, 0, 4));  // first-occurrence order kept
   const auto obj = tmp("t.obj");
   write(obj, "# tetra\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\nf 1 3 2\nf 1//1 2//1 4//1\nf -4 -1 -2\n");
   auto vo = load_mesh_vertices(obj);
@@ -75,6 +77,69 @@ TEST(MeshIo, BinaryAsciiStlAndObj) {
   ASSERT_TRUE(h);
   EXPECT_EQ(h->hull_data()->vertices.size(), 4u);
   EXPECT_NEAR(h->hull_data()->volume, 1.0 / 6.0, 1e-12);
+}
+
+TEST(MeshIo, HugeCoordinatesAreRefused) {
+  // 1e37 m used to be accepted, and a body inside it reported "Touching 0.000 mm".
+  auto huge = tetra();
+  huge[3][2] = Vec3(0, 0, 1e37);
+  const auto f = tmp("huge.stl");
+  write_binary_stl(f, huge);
+  auto r = load_mesh_vertices(f);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, GeometryError::InvalidShape);
+  EXPECT_NE(r.error().message.find("huge.stl:triangle 4 vertex 3"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("kMaxCoordinateM = 100"), std::string::npos) << r.error().message;
+  // Scaling counts: 0.2 km is too far, 0.2 m (mm mesh, scale 1e-3) is fine.
+  const auto o = tmp("far.obj");
+  write(o, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 200000\n");
+  EXPECT_FALSE(load_mesh_vertices(o));
+  EXPECT_TRUE(load_mesh_vertices(o, Vec3::Constant(1e-3)));
+  std::vector<Vec3> pts = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1e37}};
+  auto h = ConvexShape::hull(pts, 0.0);
+  ASSERT_FALSE(h);
+  EXPECT_EQ(h.error().code, GeometryError::InvalidShape);
+}
+
+TEST(MeshIo, CountsAreCheckedBeforeTheHull) {
+  // A binary STL declaring more than kMaxMeshTriangles is refused from the header, before
+  // any vertex is read or qhull runs (1 M triangles used to take 103 s and 2.3 GB in qhull;
+  // that file, 50 MB, is now refused from its size by kMaxMeshFileBytes).
+  const auto f = tmp("million.stl");
+  {
+    const std::uint32_t n = kMaxMeshTriangles + 1;
+    std::string bytes(84 + std::size_t{n} * 50u, '\0');
+    std::memcpy(bytes.data() + 80, &n, 4);
+    write(f, bytes);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = load_mesh_vertices(f);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, GeometryError::TooManyVertices);
+  EXPECT_NE(r.error().message.find("million.stl:header: more than kMaxMeshTriangles = 200000"), std::string::npos)
+      << r.error().message;
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
+  // Distinct OBJ vertices above kMaxMeshVertices: refused while reading.
+  std::string obj;
+  for (std::size_t i = 0; i <= kMaxMeshVertices; ++i) obj += "v " + std::to_string(i) + " 0 0\n";
+  write(tmp("many.obj"), obj);
+  r = load_mesh_vertices(tmp("many.obj"), Vec3::Constant(1e-4));
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("kMaxMeshVertices = 100000"), std::string::npos) << r.error().message;
+  std::vector<Vec3> many(kMaxMeshVertices + 1, Vec3::Zero());
+  auto h = ConvexShape::hull(many, 0.0);
+  ASSERT_FALSE(h);
+  EXPECT_EQ(h.error().code, GeometryError::TooManyVertices);
+}
+
+TEST(MeshIo, DevicesAndFoldersAreRefused) {
+  auto r = load_mesh_vertices("/dev/zero");
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, GeometryError::FileNotFound);
+  EXPECT_NE(r.error().message.find("character device"), std::string::npos) << r.error().message;
+  r = load_mesh_vertices(std::filesystem::temp_directory_path());
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("directory"), std::string::npos) << r.error().message;
 }
 
 TEST(MeshIo, ErrorsNameFileAndLine) {

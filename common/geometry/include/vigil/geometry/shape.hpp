@@ -7,6 +7,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vigil/core/result.hpp"
@@ -122,7 +123,14 @@ class ConvexShape {
 
 /// Mesh vertices of an STL (binary or ASCII) or OBJ file, scaled. Errors name file and
 /// line (ASCII) or triangle (binary).
+/// Distinct vertices only (first occurrence order); at most kMaxMeshVertices, each
+/// coordinate within kMaxCoordinateM after scaling; the file is at most kMaxMeshFileBytes.
 Result<std::vector<Vec3>, GeometryResultError> load_mesh_vertices(
     const std::filesystem::path& file, const Vec3& scale = Vec3::Ones());
+/// The same from the file's bytes; `file` names it in messages, `extension` (".stl", ".obj")
+/// picks the format.
+Result<std::vector<Vec3>, GeometryResultError> parse_mesh_vertices(std::string_view bytes, const std::string& file,
+                                                                   const std::string& extension,
+                                                                   const Vec3& scale = Vec3::Ones());
 
 }  // namespace vigil::geometry
