@@ -3,6 +3,8 @@
 // the URDF chain.
 #include "vigil/cell/cell_model.hpp"
 
+#include "vigil/core/text_file.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,6 +12,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <console_bridge/console.h>
@@ -107,7 +110,10 @@ Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const st
                 where(file, doc.ErrorLineNum()) + ": XML error: " + std::string(doc.ErrorStr() ? doc.ErrorStr() : ""));
   }
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
-  if (robot == nullptr) return fail(CellError::UrdfParse, file.string() + ": no <robot> root element");
+  if (robot == nullptr) return fail(CellError::UrdfParse, where(file, 1) + ": no <robot> root element");
+  if (robot->FirstChildElement("link") == nullptr) {
+    return fail(CellError::UrdfParse, where(file, robot->GetLineNum()) + ": <robot> has no <link>");
+  }
   UrdfLines lines;
   for (const auto* l = robot->FirstChildElement("link"); l != nullptr; l = l->NextSiblingElement("link")) {
     const char* name = l->Attribute("name");
@@ -168,11 +174,31 @@ Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const st
   for (const auto& [ln, line] : lines.link) {
     if (parent_of.count(ln) == 0) roots.push_back(ln);
   }
+  if (roots.empty()) {
+    // Every link has a parent joint: the joints form a cycle. Name the joint (and its line)
+    // that closes it, walking up from the first link in document order.
+    const tinyxml2::XMLElement* first = robot->FirstChildElement("link");
+    std::string at = first->Attribute("name");
+    std::set<std::string> seen;
+    while (seen.insert(at).second) at = parent_of[at];
+    const std::string& jn = joint_of[at];
+    return fail(CellError::UrdfParse, where(file, lines.joint[jn]) + ": joint '" + jn +
+                                          "' closes a cycle of joints through link '" + at +
+                                          "': the link tree has no root link");
+  }
   if (roots.size() != 1) {
     std::string list;
     for (const auto& r : roots) list += (list.empty() ? "" : ", ") + r;
-    return fail(CellError::UrdfParse, file.string() + ": the link tree needs exactly one root link, found " +
-                                          std::to_string(roots.size()) + (list.empty() ? "" : ": " + list));
+    // The root that comes second in the file is the stray one: point at it.
+    int first_line = lines.link[roots[0]];
+    for (const auto& r : roots) first_line = std::min(first_line, lines.link[r]);
+    int stray = 0;
+    for (const auto& r : roots) {
+      const int l = lines.link[r];
+      if (l != first_line && (stray == 0 || l < stray)) stray = l;
+    }
+    return fail(CellError::UrdfParse, where(file, stray) + ": the link tree needs exactly one root link, found " +
+                                          std::to_string(roots.size()) + ": " + list);
   }
   for (const auto& [ln, line] : lines.link) {  // every link must reach the root (no cycle)
     std::string at = ln;
@@ -218,11 +244,9 @@ struct SrdfData {
 Result<SrdfData, Err> parse_srdf(const std::filesystem::path& file) {
   SrdfData data;
   if (file.empty()) return data;
-  std::ifstream in(file);
-  if (!in) return fail(CellError::FileNotFound, file.string() + ": cannot open SRDF file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string xml = ss.str();
+  auto text = read_text_file(file, kMaxCellFileBytes);
+  if (!text) return fail(CellError::FileNotFound, "SRDF " + text.error().message);
+  const std::string& xml = *text;
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
     return fail(CellError::SrdfParse,
@@ -310,16 +334,14 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
   std::error_code ec;
   const std::filesystem::path urdf_file = std::filesystem::absolute(urdf_in, ec);
   const std::filesystem::path srdf_file = srdf_in.empty() ? srdf_in : std::filesystem::absolute(srdf_in, ec);
-  std::ifstream in(urdf_file);
-  if (!std::filesystem::is_regular_file(urdf_file, ec) || !in) {
-    return fail(CellError::FileNotFound, urdf_file.string() + ": cannot open URDF file");
+  auto text = read_text_file(urdf_file, kMaxCellFileBytes);
+  if (!text) return fail(CellError::FileNotFound, "URDF " + text.error().message);
+  if (!srdf_file.empty()) {
+    // Checked before the URDF is parsed: a bad SRDF path fails fast, whatever the URDF holds.
+    auto srdf_text = read_text_file(srdf_file, kMaxCellFileBytes);
+    if (!srdf_text) return fail(CellError::FileNotFound, "SRDF " + srdf_text.error().message);
   }
-  if (!srdf_file.empty() && !std::filesystem::is_regular_file(srdf_file, ec)) {
-    return fail(CellError::FileNotFound, srdf_file.string() + ": cannot open SRDF file");
-  }
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string xml = ss.str();
+  const std::string& xml = *text;
 
   auto lines_r = preparse_urdf(urdf_file, xml);
   if (!lines_r) return lines_r.error();
@@ -462,6 +484,11 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
         return fail(CellError::UrdfStructure,
                     where(urdf_file, joint_line(j->name)) + ": joint '" + j->name + "' has a non-finite origin");
       }
+      if (!(tj.T_parent_joint.translation().cwiseAbs().maxCoeff() <= kMaxCoordinateM)) {
+        return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
+                                                  "' origin is more than kMaxCoordinateM = " +
+                                                  std::to_string(kMaxCoordinateM) + " m away");
+      }
       if (tj.type != kinematics::JointType::Fixed) {
         if (!(axis.norm() > 1e-9) || !axis.allFinite()) {
           return fail(CellError::UrdfStructure,
@@ -557,6 +584,13 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
         return fail(CellError::UrdfStructure, where(urdf_file, link_line(l->name)) + ": link '" + l->name +
                                                   "' collision '" + s.name +
                                                   "' has a non-positive or non-finite size or origin");
+      }
+      const Scalar extent = std::max({s.T_link_shape.translation().cwiseAbs().maxCoeff(), s.radius, s.length,
+                                      s.size.maxCoeff()});
+      if (!(extent <= kMaxCoordinateM)) {
+        return fail(CellError::UrdfStructure, where(urdf_file, link_line(l->name)) + ": link '" + l->name +
+                                                  "' collision '" + s.name + "' size or origin above kMaxCoordinateM = " +
+                                                  std::to_string(kMaxCoordinateM) + " m");
       }
       cell.links[i].collision.push_back(std::move(s));
     }

@@ -406,6 +406,35 @@ TEST(CellFixtures, MissingFiles) {
   EXPECT_EQ(r.error().code, CellError::FileNotFound);
 }
 
+TEST(CellFixtures, CycleNoLinksAndTwoRootsNameTheLine) {
+  auto e = load_error("cycle.urdf");
+  EXPECT_EQ(e.code, CellError::UrdfParse);
+  EXPECT_NE(e.message.find("cycle.urdf:9: joint 'ca' closes a cycle"), std::string::npos) << e.message;
+  e = load_error("no_links.urdf");
+  EXPECT_EQ(e.code, CellError::UrdfParse);
+  EXPECT_NE(e.message.find("no_links.urdf:3: <robot> has no <link>"), std::string::npos) << e.message;
+  e = load_error("two_roots.urdf");
+  EXPECT_NE(e.message.find("two_roots.urdf:6: the link tree needs exactly one root link, found 2"), std::string::npos)
+      << e.message;
+}
+
+TEST(CellFixtures, OriginsBeyondTheCoordinateLimit) {
+  const auto e = load_error("far_origin.urdf", "good_arm.srdf");
+  EXPECT_EQ(e.code, CellError::UrdfStructure);
+  EXPECT_NE(e.message.find("far_origin.urdf:8: joint 'joint1' origin is more than kMaxCoordinateM"), std::string::npos)
+      << e.message;
+}
+
+TEST(CellFixtures, DirectoryOrDeviceAsUrdf) {
+  auto r = load_cell("/dev/zero", {});
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, CellError::FileNotFound);
+  EXPECT_NE(r.error().message.find("character device"), std::string::npos) << r.error().message;
+  r = load_cell(kData / "good_arm.urdf", "/dev/urandom");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, CellError::FileNotFound);
+}
+
 TEST(CellFixtures, MalformedXmlNamesFileAndLine) {
   const auto e = load_error("malformed.urdf");
   EXPECT_EQ(e.code, CellError::UrdfParse);
