@@ -25,7 +25,7 @@ add_library(vigil_sim STATIC ${VIGIL_SIM_SOURCES})
 add_library(vigil::sim ALIAS vigil_sim)
 target_include_directories(vigil_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(vigil_sim PUBLIC vigil::firmware vigil::cell vigil::kinematics vigil::config
+target_link_libraries(vigil_sim PUBLIC vigil::firmware vigil::cell vigil::kinematics vigil::config vigil::params
                                 PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 foreach(dep vigil::geometry vigil::wire)
   if(TARGET ${dep})
@@ -44,5 +44,5 @@ vigil_target_defaults(vigil_sim_alloc_hook)
 
 file(GLOB VIGIL_SIM_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_executable(vigil-controller ${VIGIL_SIM_APP_SOURCES} $<TARGET_OBJECTS:vigil_sim_alloc_hook>)
-target_link_libraries(vigil-controller PRIVATE vigil::sim)
+target_link_libraries(vigil-controller PRIVATE vigil::sim nlohmann_json::nlohmann_json)
 vigil_target_defaults(vigil-controller)

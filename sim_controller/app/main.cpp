@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/firmware/controller.hpp"
 #include "vigil/sim/ground_truth.hpp"
@@ -77,10 +79,9 @@ int main(int argc, char** argv) {
   }
   std::filesystem::path params_file = opt.params_file;
   if (params_file.empty()) params_file = default_params_file(cell_dir);
-  config::ConfigResult<SimParams> params_r =
-      (opt.params_file.empty() && !std::filesystem::exists(params_file))
-          ? load_params_text("", "<built-in defaults>", cell, link_hook)
-          : load_params(params_file, cell, link_hook);
+  // A cell folder without params.yaml is an error, as in vigil-watchdog and vigil-check:
+  // built-in defaults would run without the cell's native obstacles (docs/params.md).
+  config::ConfigResult<SimParams> params_r = load_params(params_file, cell, link_hook);
   if (!params_r.ok()) return fail("params: " + params_r.error().message);
   SimParams params = std::move(params_r).value();
   auto& cfg = params.controller;
@@ -175,6 +176,30 @@ int main(int argc, char** argv) {
   info.program = program_file.string();
   info.pendant = opt.pendant_file.string();
   info.program_instructions = program.moves.size();
+  info.params = params_file.string();
+  {
+    // The obstacles in force, as read: a report shows that none vanished.
+    nlohmann::json obs = nlohmann::json::array();
+    static constexpr const char* kKind[] = {"box", "cylinder", "sphere", "frustum"};
+    for (std::size_t i = 0; i < cfg.native_obstacles.size(); ++i) {
+      const auto& o = cfg.native_obstacles[i];
+      nlohmann::json e;
+      e["name"] = i < params.obstacle_names.size() ? params.obstacle_names[i] : std::to_string(i);
+      e["kind"] = kKind[static_cast<std::size_t>(o.kind) % 4];
+      e["center_mm"] = {o.center_m[0] * 1e3, o.center_m[1] * 1e3, o.center_m[2] * 1e3};
+      if (o.kind == firmware::NativeObstacleKind::Box) {
+        e["size_mm"] = {o.half_extents_m[0] * 2e3, o.half_extents_m[1] * 2e3, o.half_extents_m[2] * 2e3};
+      } else {
+        e["radius_mm"] = o.radius_m * 1e3;
+      }
+      if (o.kind == firmware::NativeObstacleKind::Frustum) e["radius_top_mm"] = o.radius_top_m * 1e3;
+      if (o.kind == firmware::NativeObstacleKind::Cylinder || o.kind == firmware::NativeObstacleKind::Frustum) {
+        e["height_mm"] = o.height_m * 1e3;
+      }
+      obs.push_back(std::move(e));
+    }
+    info.native_obstacles_json = obs.dump();
+  }
 
   auto stats = std::make_unique<RunStats>();
   if (!opt.virtual_time) {

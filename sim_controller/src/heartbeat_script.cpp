@@ -112,8 +112,8 @@ Result<HeartbeatScript, Error<HeartbeatScriptError>> parse_heartbeat_script_text
 
 Result<HeartbeatScript, Error<HeartbeatScriptError>> parse_heartbeat_script(
     const std::filesystem::path& file) {
-  auto t = text::read_file(file.string());
-  if (!t) return Err{HeartbeatScriptError::FileNotFound, file.string() + ": cannot open heartbeat script"};
+  auto t = text::read_file(file.string(), kMaxScriptFileBytes);
+  if (!t) return Err{HeartbeatScriptError::FileNotFound, "heartbeat script " + t.error().message};
   return parse_heartbeat_script_text(*t, file.string());
 }
 

@@ -169,8 +169,8 @@ Result<PendantScript, Error<PendantError>> parse_pendant_text(const std::string&
 
 Result<PendantScript, Error<PendantError>> parse_pendant(const std::filesystem::path& file,
                                                          std::size_t dof) {
-  auto t = text::read_file(file.string());
-  if (!t) return Err{PendantError::FileNotFound, file.string() + ": cannot open pendant script"};
+  auto t = text::read_file(file.string(), kMaxScriptFileBytes);
+  if (!t) return Err{PendantError::FileNotFound, "pendant script " + t.error().message};
   return parse_pendant_text(*t, file.string(), dof);
 }
 

@@ -299,8 +299,8 @@ Result<Program, Error<ProgramError>> parse_program_text(const std::string& text,
 
 Result<Program, Error<ProgramError>> parse_program(const std::filesystem::path& file,
                                                    const ProgramContext& ctx) {
-  auto t = text::read_file(file.string());
-  if (!t) return Err{ProgramError::FileNotFound, file.string() + ": cannot open program file"};
+  auto t = text::read_file(file.string(), kMaxProgramFileBytes);
+  if (!t) return Err{ProgramError::FileNotFound, "program file " + t.error().message};
   auto r = parse_program_text(*t, file.string(), ctx);
   if (r.ok() && r->name.empty()) {
     auto prog = std::move(r).value();

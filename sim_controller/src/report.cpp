@@ -91,6 +91,10 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   j["end_reason"] = st.end_reason;
   j["program"] = info.program;
   j["pendant"] = info.pendant;
+  j["params"] = info.params;
+  if (!info.native_obstacles_json.empty()) {
+    j["native_obstacles"] = nlohmann::json::parse(info.native_obstacles_json, nullptr, false);
+  }
   j["program_instructions"] = info.program_instructions;
   j["instructions_done"] = o.instructions_done;
   j["program_completed"] = st.program_completed;

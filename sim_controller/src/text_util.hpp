@@ -3,13 +3,13 @@
 
 #include <cctype>
 #include <cmath>
-#include <cstdlib>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "vigil/core/parse_number.hpp"
+#include "vigil/core/text_file.hpp"
 
 namespace vigil::sim::text {
 
@@ -39,32 +39,20 @@ inline std::vector<std::string> words(std::string_view s) {
   return out;
 }
 
-/// A finite decimal number spanning the whole of s.
+/// A finite decimal number spanning the whole of s (blanks around it allowed): the strict
+/// parser of vigil/core/parse_number.hpp.
 inline std::optional<double> number(std::string_view s) {
   s = trim(s);
-  if (s.empty() || s.size() > 64) return std::nullopt;
-  const std::string tmp(s);
-  char* end = nullptr;
-  const double v = std::strtod(tmp.c_str(), &end);
-  if (end != tmp.c_str() + tmp.size()) return std::nullopt;
-  if (!std::isfinite(v)) return std::nullopt;
-  // Reject hex floats and words strtod accepts ("inf", "nan", "0x1p3").
-  for (char c : tmp) {
-    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '+' ||
-          c == 'e' || c == 'E')) {
-      return std::nullopt;
-    }
-  }
-  return v;
+  if (s.size() > 64) return std::nullopt;
+  const auto r = parse_double(s);
+  if (!r) return std::nullopt;
+  return *r;
 }
 
-/// Reads a whole file; nullopt when it cannot be opened.
-inline std::optional<std::string> read_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+/// Reads a whole regular file of at most `limit` bytes; the error message names the path
+/// and, for a directory, device, FIFO or an oversized file, why.
+inline Result<std::string, FileErrorInfo> read_file(const std::string& path, const ByteLimit& limit) {
+  return read_text_file(path, limit);
 }
 
 /// Splits text into lines (without the newline; a trailing '\r' removed).

@@ -92,6 +92,12 @@ TEST(ControllerExe, DefaultProgramCompletesWithoutAllocations) {
   EXPECT_EQ(j["end_reason"], "done");
   EXPECT_DOUBLE_EQ(j["period_ms"].get<double>(), 16.0);
   EXPECT_EQ(j["overruns"].get<int>(), 0);
+  // The obstacles in force are listed: none vanished on the way from params.yaml.
+  ASSERT_TRUE(j["native_obstacles"].is_array()) << j.dump(2);
+  ASSERT_EQ(j["native_obstacles"].size(), 3u);
+  EXPECT_EQ(j["native_obstacles"][0]["name"], "cnc_envelope");
+  EXPECT_EQ(j["native_obstacles"][1]["kind"], "cylinder");
+  EXPECT_NE(j["params"].get<std::string>().find("params.yaml"), std::string::npos);
   // A realistic tour: between 10 and 20 s of controller time.
   const double s = j["cycles"].get<double>() * 0.016;
   EXPECT_GT(s, 10.0);
@@ -178,6 +184,14 @@ TEST(ControllerExe, BadInputExitsNonZeroWithMessage) {
       {{"--params", d + "/params/unknown_section.yaml"}, "unknown_section.yaml:3:1: watchdogg"},
       {{"--params", d + "/params/negative_size.yaml"}, "native_obstacles[0].size_mm"},
       {{"--params", d + "/params/nonexistent.yaml"}, "nonexistent.yaml"},
+      // Not a params file: an error, never "every default" without the native obstacles.
+      {{"--params", d + "/params"}, "/params: is a directory, expected a regular file"},
+      {{"--params", d + "/params/empty.yaml"}, "empty.yaml: the parameter file is empty"},
+      {{"--params", "/dev/zero"}, "/dev/zero: is a character device"},
+      {{"--params", d + "/params/publish_500.yaml"}, "publish_500.yaml:2:3: link.publish_every_cycles"},
+      {{"--program", "/dev/urandom"}, "/dev/urandom: is a character device"},
+      {{"--pendant", d + "/pendant"}, "is a directory"},
+      {{"--heartbeat-script", "/dev/zero"}, "/dev/zero: is a character device"},
       {{"--program", d + "/programs/unknown_instruction.prg"}, "unknown_instruction.prg:4:"},
       {{"--program", d + "/programs/joint_out_of_range.prg"}, "joint_out_of_range.prg:2:"},
       {{"--program", d + "/programs/moves_to_joint_target.prg"}, "moves_to_joint_target.prg:1:"},
@@ -207,6 +221,21 @@ TEST(ControllerExe, BadInputExitsNonZeroWithMessage) {
     EXPECT_NE(r.output.find(c.needle), std::string::npos) << "expected '" << c.needle << "' in: " << r.output;
     EXPECT_NE(r.output.find("vigil-controller:"), std::string::npos) << r.output;
   }
+}
+
+TEST(ControllerExe, CellFolderWithoutParamsIsAnError) {
+  // As in vigil-watchdog and vigil-check: no built-in defaults (they have no native obstacles).
+  const auto cell = tmp("cell_without_params");
+  fs::create_directories(cell);
+  const fs::path ref = kSrc / "common/cell/reference";
+  fs::copy_file(ref / "cell.urdf", cell / "cell.urdf", fs::copy_options::overwrite_existing);
+  fs::copy_file(ref / "cell.srdf", cell / "cell.srdf", fs::copy_options::overwrite_existing);
+  std::error_code ec;
+  fs::create_directory_symlink(ref / "meshes", cell / "meshes", ec);
+  const auto r = run({"--virtual-time", "--cell", cell.string(), "--program", (ref / "programs/default.prg").string()});
+  EXPECT_TRUE(r.exited()) << r.output;
+  EXPECT_NE(r.code(), 0) << r.output;
+  EXPECT_NE(r.output.find((cell / "params.yaml").string() + ": cannot open"), std::string::npos) << r.output;
 }
 
 TEST(ControllerExe, SigtermShutsDownCleanlyInRealTime) {

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vigil/params/controller_sections.hpp"
+
 namespace vigil::watchdog {
 namespace {
 
@@ -13,56 +15,36 @@ using config::Reader;
 
 std::int64_t ms_to_ns(double ms) { return static_cast<std::int64_t>(std::llround(ms * 1e6)); }
 
+/// The controller's limits, through the reader every executable shares (common/params): the
+/// same keys, ranges and errors as vigil-controller, so a file is refused by both or neither.
 void read_controller_limits(Reader& root, const cell::CellModel& cell, ControllerLimits& c) {
-  // Same defaults and keys as the emulator (sim_controller/src/params.cpp); the emulator's
-  // parser is the one that validates this section strictly.
-  Reader s = root.section("controller");
-  const std::size_t dof = std::min<std::size_t>(cell.tree.dof ? cell.tree.dof : 7, kMaxJoints);
-  c.cycle_ns = ms_to_ns(s.number("cycle_ms", 16.0, {1.0, 1000.0, "ms"}));
-  JointArray qd{}, qdd{};
-  for (std::size_t j = 0; j < dof; ++j) {
-    qd[j] = deg2rad(90.0);
-    for (const auto& tj : cell.tree.joints) {
-      if (tj.q_index == static_cast<int>(j) && tj.velocity_limit > 0.0) qd[j] = tj.velocity_limit;
-    }
-    if (j < kArmJoints && cell.arm.qd_max[j] > 0.0) qd[j] = cell.arm.qd_max[j];
-    qdd[j] = 4.0 * qd[j];
-  }
-  auto joint_list = [&](const char* key, const Range& range, JointArray& out) {
-    std::vector<double> fb;
-    for (std::size_t j = 0; j < dof; ++j) fb.push_back(rad2deg(out[j]));
-    const auto v = s.numbers(key, dof, dof, range, fb);
-    for (std::size_t j = 0; j < v.size() && j < dof; ++j) out[j] = deg2rad(v[j]);
-  };
-  joint_list("joint_speed_max_deg_s", {0.1, 3600.0, "deg/s"}, qd);
-  joint_list("joint_accel_max_deg_s2", {1.0, 100000.0, "deg/s^2"}, qdd);
+  const params::CellLimits limits = params::cell_limits(cell);
+  const params::ControllerSections s = params::read_controller_sections(root, limits);
+  const std::size_t dof = limits.dof;
+  c.cycle_ns = s.cycle_ns;
   motion::MotionLimits& m = c.motion;
   m.dof = dof;
   m.table_index = cell.table_q_index;
-  m.qd_max_rad_s = qd;
-  m.qdd_max_rad_s2 = qdd;
-  m.linear_speed_max_m_s = s.number("linear_speed_max_mm_s", 1000.0, {1.0, 5000.0, "mm/s"}) * 1e-3;
-  m.linear_accel_max_m_s2 = s.number("linear_accel_max_mm_s2", 4000.0, {10.0, 100000.0, "mm/s^2"}) * 1e-3;
-  m.angular_speed_max_rad_s = deg2rad(s.number("angular_speed_max_deg_s", 180.0, {1.0, 2000.0, "deg/s"}));
-  m.angular_accel_max_rad_s2 = deg2rad(s.number("angular_accel_max_deg_s2", 720.0, {1.0, 100000.0, "deg/s^2"}));
-  m.max_joint_step_rad = deg2rad(s.number("ik_max_joint_step_deg", 11.5, {0.1, 90.0, "deg"}));
-  const double estop_pct = s.number("estop_decel_pct", 100.0, {1.0, 100.0, "%"});
-  m.stop_decel_pct = estop_pct;
-  const double jog_pct = s.number("jog_joint_speed_pct", 25.0, {0.1, 100.0, "%"});
-  const double jog_accel_pct = s.number("jog_accel_pct", 50.0, {0.1, 100.0, "%"});
-  c.jog.tcp_speed_m_s = s.number("jog_tool_speed_cap_mm_s", 250.0, {1.0, 250.0, "mm/s"}) * 1e-3;
-  c.jog.angular_speed_rad_s = deg2rad(s.number("jog_angular_speed_max_deg_s", 28.6, {0.1, 360.0, "deg/s"}));
+  m.qd_max_rad_s = s.qd_max_rad_s;
+  m.qdd_max_rad_s2 = s.qdd_max_rad_s2;
+  m.linear_speed_max_m_s = s.linear_speed_max_m_s;
+  m.linear_accel_max_m_s2 = s.linear_accel_max_m_s2;
+  m.angular_speed_max_rad_s = s.angular_speed_max_rad_s;
+  m.angular_accel_max_rad_s2 = s.angular_accel_max_rad_s2;
+  m.max_joint_step_rad = s.ik_max_joint_step_rad;
+  m.stop_decel_pct = s.estop_decel_pct;
+  c.jog.tcp_speed_m_s = s.jog_tool_speed_cap_m_s;
+  c.jog.angular_speed_rad_s = s.jog_angular_speed_max_rad_s;
+  const double stop_pct = std::max(s.estop_decel_pct, s.jog_accel_pct);
   for (std::size_t j = 0; j < dof; ++j) {
-    c.jog.joint_speed_rad_s[j] = jog_pct / 100.0 * qd[j];
-    c.joint_stop_decel_rad_s2[j] = std::max(estop_pct, jog_accel_pct) / 100.0 * qdd[j];
+    c.jog.joint_speed_rad_s[j] = s.jog_joint_speed_pct / 100.0 * s.qd_max_rad_s[j];
+    c.joint_stop_decel_rad_s2[j] = stop_pct / 100.0 * s.qdd_max_rad_s2[j];
   }
-  c.linear_stop_decel_m_s2 = std::max(estop_pct, jog_accel_pct) / 100.0 * m.linear_accel_max_m_s2;
-  c.angular_stop_decel_rad_s2 = std::max(estop_pct, jog_accel_pct) / 100.0 * m.angular_accel_max_rad_s2;
-  c.monitor_slew_pct_per_s = s.number("monitor_speed_slew_pct_s", 100.0, {1.0, 10000.0, "%/s"});
-  // The heartbeat scale's ramps (same keys and ranges as the emulator's heartbeat: section).
-  Reader h = root.section("heartbeat");
-  c.hb_ramp_down_per_s = h.number("ramp_down_per_s", 4.0, {0.01, 1000.0, "1/s"});
-  c.hb_ramp_up_per_s = h.number("ramp_up_per_s", 1.0, {0.01, 1000.0, "1/s"});
+  c.linear_stop_decel_m_s2 = stop_pct / 100.0 * m.linear_accel_max_m_s2;
+  c.angular_stop_decel_rad_s2 = stop_pct / 100.0 * m.angular_accel_max_rad_s2;
+  c.monitor_slew_pct_per_s = s.monitor_speed_slew_pct_per_s;
+  c.hb_ramp_down_per_s = s.heartbeat_ramp_down_per_s;
+  c.hb_ramp_up_per_s = s.heartbeat_ramp_up_per_s;
 }
 
 void read_watchdog(Reader& root, const cell::CellModel& cell, WatchdogParams& p) {
@@ -124,26 +106,16 @@ void read_watchdog(Reader& root, const cell::CellModel& cell, WatchdogParams& p)
   p.jog.dof = std::min<std::size_t>(cell.tree.dof ? cell.tree.dof : 7, 7);
 }
 
-/// `strict` and `limits` are two parses of the same text: the first reads `watchdog:` and
-/// must consume every key of it; the second only reads the controller limits (its other keys
-/// are the emulator's, validated by the emulator's own strict parser).
-config::ConfigResult<WatchdogParams> finish(config::ConfigResult<Reader> strict,
-                                            config::ConfigResult<Reader> limits,
-                                            const cell::CellModel& cell) {
-  if (!strict) return strict.error();
-  if (!limits) return limits.error();
-  Reader root = std::move(strict.value());
+/// One strict parse: `watchdog:` and the controller's sections, every key consumed.
+config::ConfigResult<WatchdogParams> finish(config::ConfigResult<Reader> parsed, const cell::CellModel& cell) {
+  if (!parsed) return parsed.error();
+  Reader root = std::move(parsed.value());
   WatchdogParams p;
+  read_controller_limits(root, cell, p.controller);
   read_watchdog(root, cell, p);
   root.skip_known_sections();
   auto st = root.finish();
   if (!st) return st.error();
-  Reader other = std::move(limits.value());
-  read_controller_limits(other, cell, p.controller);
-  if (other.failed()) {
-    auto e = other.finish();
-    if (!e) return e.error();
-  }
   return p;
 }
 
@@ -151,13 +123,13 @@ config::ConfigResult<WatchdogParams> finish(config::ConfigResult<Reader> strict,
 
 config::ConfigResult<WatchdogParams> load_watchdog_params(const std::filesystem::path& file,
                                                           const cell::CellModel& cell) {
-  return finish(Reader::from_file(file), Reader::from_file(file), cell);
+  return finish(Reader::from_file(file), cell);
 }
 
 config::ConfigResult<WatchdogParams> load_watchdog_params_text(const std::string& text,
                                                                const std::string& origin,
                                                                const cell::CellModel& cell) {
-  return finish(Reader::from_string(text, origin), Reader::from_string(text, origin), cell);
+  return finish(Reader::from_string(text, origin), cell);
 }
 
 }  // namespace vigil::watchdog

@@ -10,6 +10,7 @@
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/config/reader.hpp"
 #include "vigil/firmware/config.hpp"
+#include "vigil/params/controller_sections.hpp"
 
 namespace vigil::sim {
 
@@ -29,7 +30,7 @@ struct SimParams {
 
 /// Extra keys of the `link:` section read by a link extension (e.g. DDS); called with the
 /// section's reader before finish(), so keys it does not consume are still errors.
-using LinkSectionHook = std::function<void(config::Reader& link)>;
+using LinkSectionHook = params::LinkSectionHook;
 
 /// Reads `controller`, `heartbeat`, `noise`, `native_obstacles` and `link` and skips the other
 /// known sections. Arm kinematics and joint limits come from the cell; YAML values override

@@ -19,6 +19,10 @@ struct RunInfo {
   std::string heartbeat_source;                ///< e.g. "script FILE", "dds", "none"
   std::string program;                         ///< program file ("" when none)
   std::string pendant;                         ///< pendant file ("" when none)
+  std::string params;                          ///< parameter file the run used
+  /// The native obstacles in force (name, kind, centre/size in mm), so a run shows that no
+  /// safety setting vanished; JSON array text, "" = not given.
+  std::string native_obstacles_json;
   std::size_t program_instructions = 0;
   RtSetup rt;
   std::int64_t heap_allocations_after_init = -1;  ///< -1: counting hook not linked

@@ -50,9 +50,10 @@ struct WatchdogParams {
   Scalar path_step_s = 0.032;         ///< spacing of predicted poses (before refinement)
 };
 
-/// Reads `watchdog:` strictly (unknown keys are errors naming file:line) and the limits from
-/// `controller:` (validated by the emulator's own parser; here only read). Absent file
-/// sections give the defaults. Arm limits come from the cell.
+/// Reads `watchdog:` and the controller's sections (`controller`, `heartbeat`, `noise`,
+/// `native_obstacles`, `link`, through common/params, the reader vigil-controller uses) in one
+/// strict parse: unknown keys and out-of-range values are errors naming file:line, exactly as
+/// in vigil-controller. Absent sections give the defaults. Arm limits come from the cell.
 config::ConfigResult<WatchdogParams> load_watchdog_params(const std::filesystem::path& file,
                                                           const cell::CellModel& cell);
 config::ConfigResult<WatchdogParams> load_watchdog_params_text(const std::string& text,

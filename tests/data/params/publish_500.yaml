@@ -1,0 +1,2 @@
+link:
+  publish_every_cycles: 500
