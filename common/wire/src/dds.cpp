@@ -1,6 +1,8 @@
 // RAII over the Cyclone C API: error mapping, configuration resolution, entity creation.
 #include "vigil/wire/dds.hpp"
 
+#include "vigil/core/text_file.hpp"
+
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -68,11 +70,9 @@ const char* loopback_config_xml() noexcept { return detail::kLoopbackConfigXml; 
 
 Result<DdsConfig, Error<DdsError>> resolve_config(const std::string& dds_config_file) {
   if (!dds_config_file.empty()) {
-    std::ifstream in(dds_config_file);
-    if (!in) return Error<DdsError>{DdsError::ConfigFile, dds_config_file + ": cannot read the DDS configuration file"};
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string xml = ss.str();
+    auto text = read_text_file(dds_config_file, kMaxDdsConfigFileBytes);
+    if (!text) return Error<DdsError>{DdsError::ConfigFile, "DDS configuration file " + text.error().message};
+    std::string xml = std::move(text).value();
     if (xml.find("<CycloneDDS") == std::string::npos) {
       return Error<DdsError>{DdsError::ConfigFile, dds_config_file + ": not a Cyclone DDS configuration (no <CycloneDDS> element)"};
     }

@@ -1,6 +1,9 @@
 // Link impairment: the per-packet model, flag parsing and the timeline file.
 #include "vigil/wire/impairment.hpp"
 
+#include "vigil/core/parse_number.hpp"
+#include "vigil/core/text_file.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -137,11 +140,12 @@ namespace {
 
 using Err = Error<ImpairmentError>;
 
+/// The strict number parser (vigil/core/parse_number.hpp): whole text, finite, decimal.
 bool parse_double(const std::string& s, double& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(out);
+  const auto r = vigil::parse_double(s);
+  if (!r) return false;
+  out = *r;
+  return true;
 }
 
 /// Splits an optional "tx:" / "rx:" prefix; returns the direction mask.
@@ -316,11 +320,9 @@ Status<Err> parse_timeline(ImpairmentPlan& plan, const std::string& text, const 
 }
 
 Status<Err> load_timeline(ImpairmentPlan& plan, const std::string& file) {
-  std::ifstream in(file);
-  if (!in) return Err{ImpairmentError::TimelineFile, file + ": cannot read the link timeline"};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_timeline(plan, ss.str(), file);
+  auto text = read_text_file(file, kMaxScenarioFileBytes);
+  if (!text) return Err{ImpairmentError::TimelineFile, "link timeline " + text.error().message};
+  return parse_timeline(plan, *text, file);
 }
 
 std::string describe(const ImpairmentPlan& plan) {
