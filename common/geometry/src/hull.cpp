@@ -69,7 +69,11 @@ Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3>
   qhT qh_storage;
   qhT* qh = &qh_storage;
   qh_zero(qh, err.f);
-  char options[] = "qhull Qt";
+  // TAn: qhull stops once the hull has more vertices than kMaxHullVertices allows, so its
+  // work is bounded by the limit, not by the input (all 100 000 points on a sphere would
+  // otherwise be hulled in full before the count check below refuses them).
+  char options[64];
+  std::snprintf(options, sizeof options, "qhull Qt TA%zu", kMaxHullVertices - 2);
   const int exitcode = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(),
                                     False, options, nullptr, err.f);
   auto data = std::make_shared<HullData>();
@@ -131,9 +135,8 @@ Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3>
   if (!failure.empty()) return GeometryResultError{GeometryError::HullFailed, failure};
   if (data->vertices.size() > kMaxHullVertices) {
     return GeometryResultError{GeometryError::TooManyVertices,
-                               "hull has " + std::to_string(data->vertices.size()) +
-                                   " vertices, limit kMaxHullVertices = " +
-                                   std::to_string(kMaxHullVertices)};
+                               "the hull has more than kMaxHullVertices = " + std::to_string(kMaxHullVertices) +
+                                   " vertices (qhull stopped there)"};
   }
   // Hulls stay in the caller's frame; the tolerance scale follows the coordinates' magnitude.
   Scalar scale = 0.0;
