@@ -17,6 +17,23 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 option(VIGIL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VIGIL_BUILD_TESTS "Build the test suite" ON)
 option(VIGIL_BUILD_BENCH "Build the benchmarks" ON)
+# libFuzzer build (clang only, ./vigil fuzz; docs/fuzzing.md): every library is built with
+# coverage, ASan and UBSan; only the fuzz targets of tests/fuzz are linked.
+option(VIGIL_FUZZ "Build the libFuzzer targets (clang) instead of the tests" OFF)
+if(VIGIL_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "VIGIL_FUZZ needs clang (CXX=clang++-14); found ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  set(VIGIL_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(VIGIL_BUILD_BENCH OFF CACHE BOOL "" FORCE)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(VIGIL_FUZZ=1)
+  # Line tables are all a fuzzer's stack traces need; -O1 keeps ASan fast and builds quicker.
+  set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O1 -gline-tables-only -DNDEBUG")
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -gline-tables-only -DNDEBUG")
+endif()
 
 if(VIGIL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -46,7 +63,11 @@ set(VIGIL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Warnings as errors on Vigil's own code only.
 function(vigil_target_defaults target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
+  if(VIGIL_FUZZ)  # clang warns differently from the g++ build that keeps -Werror
+    target_compile_options(${target} PRIVATE -Wall -Wextra)
+  else()
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
+  endif()
   target_compile_definitions(${target} PRIVATE VIGIL_SOURCE_DIR="${VIGIL_SOURCE_DIR}")
 endfunction()
 
@@ -88,4 +109,7 @@ if(VIGIL_BUILD_TESTS)
       DISCOVERY_TIMEOUT 60)
   endfunction()
   vigil_add_subdirectories(tests)
+endif()
+if(VIGIL_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,0 +1,29 @@
+// Fuzz target: a whole params.yaml through every section reader (controller, heartbeat,
+// noise, native_obstacles, link, watchdog, planner), as each executable reads it.
+#include <cstdint>
+
+#include "fuzz_support.hpp"
+#include "vigil/config/reader.hpp"
+#include "vigil/planner/planner_config.hpp"
+#include "vigil/sim/params.hpp"
+#include "vigil/watchdog/watchdog_params.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace vigil;
+  const std::string yaml = fuzz::text(data, size);
+  const cell::CellModel& cell = fuzz::reference_cell();
+  auto sim = sim::load_params_text(yaml, "fuzz.yaml", cell);
+  auto wd = watchdog::load_watchdog_params_text(yaml, "fuzz.yaml", cell);
+  if (sim && sim->controller.native_obstacles.size() != sim->obstacle_names.size()) {
+    fuzz::property_failed("every native obstacle read has its name");
+  }
+  auto root = config::Reader::from_string(yaml, "fuzz.yaml");
+  if (root) {
+    planner::PlannerConfig cfg;
+    config::Reader p = root->section("planner");
+    planner::read_planner_section(p, cfg);
+    root->skip_known_sections();
+    (void)root->finish();
+  }
+  return 0;
+}
