@@ -14,7 +14,7 @@ add_library(vigil::scenario ALIAS vigil_scenario)
 target_include_directories(vigil_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vigil_scenario PUBLIC vigil::core nlohmann_json::nlohmann_json
-                                     PRIVATE yaml-cpp Threads::Threads)
+                                     PRIVATE vigil::config yaml-cpp Threads::Threads)
 vigil_target_defaults(vigil_scenario)
 
 add_executable(vigil-scenario app/main.cpp)

@@ -1,6 +1,9 @@
 // CSV reading for traces.
 #include "vigil/scenario/csv.hpp"
 
+#include "vigil/core/parse_number.hpp"
+#include "vigil/core/text_file.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -49,9 +52,8 @@ std::vector<double> CsvTable::numbers(int col) const {
   v.reserve(rows.size());
   for (const auto& r : rows) {
     const std::string& s = r[static_cast<std::size_t>(col)];
-    char* end = nullptr;
-    const double x = std::strtod(s.c_str(), &end);
-    v.push_back(s.empty() || end == s.c_str() || *end != '\0' ? std::numeric_limits<double>::quiet_NaN() : x);
+    const auto x = parse_double(s);
+    v.push_back(x ? *x : std::numeric_limits<double>::quiet_NaN());
   }
   return v;
 }
@@ -86,11 +88,9 @@ Result<CsvTable, ScenarioErr> parse_csv(const std::string& text, const std::stri
 }
 
 Result<CsvTable, ScenarioErr> read_csv(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) return ScenarioErr{ScenarioError::FileNotFound, file.string() + ": cannot open"};
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_csv(ss.str(), file.string());
+  auto text = read_text_file(file, kMaxCsvFileBytes);
+  if (!text) return ScenarioErr{ScenarioError::FileNotFound, text.error().message};
+  return parse_csv(*text, file.string());
 }
 
 }  // namespace vigil::scenario

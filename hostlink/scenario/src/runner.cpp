@@ -15,6 +15,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vigil/config/yaml_limits.hpp"
+#include "vigil/core/text_file.hpp"
 #include "vigil/scenario/csv.hpp"
 #include "vigil/scenario/plot.hpp"
 #include "vigil/scenario/process.hpp"
@@ -38,12 +40,9 @@ void append_link_args(std::vector<std::string>& a, const LinkSettings& l) {
   if (l.impaired()) a.insert(a.end(), {"--link-seed", std::to_string(l.seed)});
 }
 
-std::string read_file(const std::filesystem::path& p, bool& ok) {
-  std::ifstream in(p);
-  ok = static_cast<bool>(in);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+/// A template (program or pendant script) of at most kMaxProgramFileBytes.
+Result<std::string, FileErrorInfo> read_template(const std::filesystem::path& p) {
+  return read_text_file(p, kMaxProgramFileBytes);
 }
 
 void merge_watchdog(WatchdogReport& into, const WatchdogReport& w) {
@@ -88,10 +87,9 @@ int default_domain_base() {
 
 Result<std::filesystem::path, ScenarioErr> instantiate_input(const Scenario& s, const std::filesystem::path& dir) {
   if (s.input == InputKind::Default) return std::filesystem::path{};
-  bool ok = false;
-  const std::string text = read_file(s.input_template, ok);
-  if (!ok) return ScenarioErr{ScenarioError::FileNotFound, s.input_template.string() + ": cannot read"};
-  auto rendered = render_template(text, s.vars, s.input_template.string());
+  const auto text = read_template(s.input_template);
+  if (!text) return ScenarioErr{ScenarioError::FileNotFound, text.error().message};
+  auto rendered = render_template(*text, s.vars, s.input_template.string());
   if (!rendered) return rendered.error();
   std::string ext = s.input_template.extension().string();
   if (ext == ".tmpl" || ext == ".in") ext = s.input_template.stem().extension().string();
@@ -118,10 +116,15 @@ Result<std::filesystem::path, ScenarioErr> instantiate_params(const Scenario& s,
     base = cell / "params.yaml";
   }
   YAML::Node root;
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(base, ec)) {
+  {
+    // The same rule as every executable: the params file must exist, be regular and bounded.
+    auto text = config::read_config_file(base);
+    if (!text) return ScenarioErr{ScenarioError::FileNotFound, text.error().message};
+    if (auto st = config::check_yaml_limits(*text, base.string()); !st) {
+      return ScenarioErr{ScenarioError::Parse, st.error().message};
+    }
     try {
-      root = YAML::LoadFile(base.string());
+      root = YAML::Load(*text);
     } catch (const YAML::Exception& e) {
       return ScenarioErr{ScenarioError::Parse, base.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
     }

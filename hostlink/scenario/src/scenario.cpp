@@ -9,6 +9,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vigil/config/yaml_limits.hpp"
+#include "vigil/core/parse_number.hpp"
+#include "vigil/core/text_file.hpp"
+
 namespace vigil::scenario {
 
 const char* to_string(ScenarioError e) noexcept {
@@ -109,11 +113,9 @@ struct Reader {
 
   bool number(const YAML::Node& n, const std::string& key, double lo, double hi, double& out) {
     if (!n.IsScalar()) return fail(n, "'" + key + "' must be a number");
-    try {
-      out = n.as<double>();
-    } catch (const YAML::Exception&) {
-      return fail(n, "'" + key + "' must be a number, got '" + n.Scalar() + "'");
-    }
+    const auto v = parse_double(n.Scalar());
+    if (!v) return fail(n, "'" + key + "' must be a number, got '" + n.Scalar() + "' (" + to_string(v.error()) + ")");
+    out = *v;
     if (!std::isfinite(out) || out < lo || out > hi) {
       std::ostringstream s;
       s << "'" << key << "' = " << n.Scalar() << " is out of range [" << lo << ", " << hi << "]";
@@ -192,10 +194,9 @@ struct Reader {
       for (std::size_t i = 0; i < out.outages.size(); ++i) {
         const std::string& o = out.outages[i];
         const auto colon = o.find(':');
-        char* end = nullptr;
-        const double a = colon == std::string::npos ? -1 : std::strtod(o.c_str(), &end);
-        const double b = colon == std::string::npos ? -1 : std::strtod(o.c_str() + colon + 1, &end);
-        if (colon == std::string::npos || !(a >= 0.0) || !(b > 0.0) || *end != '\0')
+        const auto a = parse_double(std::string_view(o).substr(0, colon == std::string::npos ? 0 : colon), 0.0);
+        const auto b = parse_double(colon == std::string::npos ? std::string_view() : std::string_view(o).substr(colon + 1));
+        if (colon == std::string::npos || !a || !b || !(*b > 0.0))
           return fail(n["outages"][i], "outage '" + o + "' must be START_S:DURATION_S");
       }
     }
@@ -358,12 +359,20 @@ struct Reader {
 }  // namespace
 
 Result<std::vector<Scenario>, ScenarioErr> load_scenario_file(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    return Err{ScenarioError::FileNotFound, file.string() + ": no such scenario file"};
+  auto text = read_text_file(file, kMaxScenarioFileBytes);
+  if (!text) return Err{ScenarioError::FileNotFound, "scenario file " + text.error().message};
+  return parse_scenario_text(*text, file);
+}
+
+Result<std::vector<Scenario>, ScenarioErr> parse_scenario_text(const std::string& text,
+                                                              const std::filesystem::path& file) {
+  if (auto st = config::check_yaml_limits(text, file.string()); !st) {
+    return Err{st.error().code == config::ConfigError::Syntax ? ScenarioError::Parse : ScenarioError::Field,
+               st.error().message};
+  }
   YAML::Node root;
   try {
-    root = YAML::LoadFile(file.string());
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     return Err{ScenarioError::Parse, file.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
   }

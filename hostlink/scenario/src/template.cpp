@@ -7,16 +7,27 @@
 #include <sstream>
 #include <vector>
 
+#include "vigil/core/limits.hpp"
+#include "vigil/core/parse_number.hpp"
+
 namespace vigil::scenario {
 namespace {
 
 constexpr int kMaxRepetitions = 10000;
 
+/// Recursive descent over + - * / %, unary signs, () and calls: linear in the text, one
+/// level of recursion per nesting level, at most kMaxExpressionDepth levels.
 class Parser {
  public:
   Parser(const std::string& s, const std::map<std::string, double>& vars) : s_(s), vars_(vars) {}
 
   bool parse(double& out) {
+    if (s_.size() > kMaxExpressionChars) {
+      ok_ = false;
+      err_ = "expression of " + std::to_string(s_.size()) + " characters, above kMaxExpressionChars = " +
+             std::to_string(kMaxExpressionChars);
+      return false;
+    }
     out = expr();
     skip();
     if (ok_ && pos_ != s_.size()) fail("unexpected '" + s_.substr(pos_, 1) + "'");
@@ -33,6 +44,35 @@ class Parser {
       ok_ = false;
       err_ = why + " at column " + std::to_string(pos_ + 1) + " of '" + s_ + "'";
     }
+  }
+  /// One nesting level deeper; false (and an error) past kMaxExpressionDepth.
+  bool enter() {
+    if (++depth_ > kMaxExpressionDepth) {
+      fail("expression nested deeper than kMaxExpressionDepth = " + std::to_string(kMaxExpressionDepth));
+      return false;
+    }
+    return true;
+  }
+  /// Length of the decimal literal at pos_: digits [. digits] [e [+-] digits].
+  std::size_t literal_length() const {
+    std::size_t i = pos_;
+    const auto digits = [&] {
+      while (i < s_.size() && std::isdigit(static_cast<unsigned char>(s_[i]))) ++i;
+    };
+    digits();
+    if (i < s_.size() && s_[i] == '.') {
+      ++i;
+      digits();
+    }
+    if (i < s_.size() && (s_[i] == 'e' || s_[i] == 'E')) {
+      std::size_t j = i + 1;
+      if (j < s_.size() && (s_[j] == '+' || s_[j] == '-')) ++j;
+      if (j < s_.size() && std::isdigit(static_cast<unsigned char>(s_[j]))) {
+        i = j;
+        digits();
+      }
+    }
+    return i - pos_;
   }
   bool eat(char c) {
     skip();
@@ -71,9 +111,14 @@ class Parser {
     return v;
   }
   double unary() {
-    if (eat('-')) return -unary();
-    if (eat('+')) return unary();
-    return primary();
+    // Signs loop instead of recursing: "- - - -1" costs no stack.
+    bool negative = false;
+    while (ok_) {
+      if (eat('-')) negative = !negative;
+      else if (!eat('+')) break;
+    }
+    const double v = primary();
+    return negative ? -v : v;
   }
   double primary() {
     skip();
@@ -83,28 +128,33 @@ class Parser {
       return 0.0;
     }
     if (eat('(')) {
+      if (!enter()) return 0.0;
       const double v = expr();
+      --depth_;
       if (!eat(')')) fail("missing ')'");
       return v;
     }
     const char c = s_[pos_];
     if (std::isdigit(static_cast<unsigned char>(c)) || c == '.') {
-      std::size_t used = 0;
-      double v = 0.0;
-      try {
-        v = std::stod(s_.substr(pos_), &used);
-      } catch (...) {
-        fail("bad number");
+      const std::size_t used = literal_length();
+      const auto v = parse_double(std::string_view(s_).substr(pos_, used));
+      if (!v) {
+        fail(std::string("bad number (") + to_string(v.error()) + ")");
         return 0.0;
       }
       pos_ += used;
-      return v;
+      return *v;
     }
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
       const std::size_t start = pos_;
       while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '_')) ++pos_;
       const std::string id = s_.substr(start, pos_ - start);
-      if (eat('(')) return call(id);
+      if (eat('(')) {
+        if (!enter()) return 0.0;
+        const double v = call(id);
+        --depth_;
+        return v;
+      }
       const auto it = vars_.find(id);
       if (it == vars_.end()) {
         fail("unknown variable '" + id + "'");
@@ -162,6 +212,7 @@ class Parser {
   std::string s_;  // a copy: callers pass temporaries
   const std::map<std::string, double>& vars_;
   std::size_t pos_ = 0;
+  std::size_t depth_ = 0;
   bool ok_ = true;
   std::string err_;
 };
@@ -173,26 +224,50 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a);
 }
 
+/// Text a template may render to, and lines it may process in all (loops re-process theirs):
+/// the output is a program or pendant script, bounded like the file it stands for.
+constexpr std::size_t kMaxRenderedBytes = kMaxProgramFileBytes.bytes;
+constexpr std::size_t kMaxTemplateWorkBytes = 64u << 20;
+
 struct Renderer {
   const std::vector<std::string>& lines;
   const std::string& origin;
   std::string out;
   std::string err;
   int repetitions = 0;
+  std::size_t work = 0;
+  std::vector<std::size_t> close_of;  ///< for each {{#for}} line, its {{/for}}; else lines.size()
 
   ScenarioErr error(std::size_t line, const std::string& why) const {
     return {ScenarioError::Template, origin + ":" + std::to_string(line + 1) + ": " + why};
   }
 
-  // Index of the {{/for}} closing the block opened at `open`, or lines.size().
-  std::size_t find_close(std::size_t open) const {
-    int depth = 0;
-    for (std::size_t i = open; i < lines.size(); ++i) {
+  /// Matches every {{#for}} with its {{/for}} in one pass; bounds the nesting.
+  bool match_blocks(ScenarioErr& e) {
+    close_of.assign(lines.size(), lines.size());
+    std::vector<std::size_t> open;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
       const std::string t = trim(lines[i]);
-      if (t.rfind("{{#for", 0) == 0) ++depth;
-      if (t == "{{/for}}" && --depth == 0) return i;
+      if (t.rfind("{{#for", 0) == 0) {
+        if (open.size() >= kMaxTemplateLoopDepth) {
+          e = error(i, "{{#for}} nested deeper than kMaxTemplateLoopDepth = " + std::to_string(kMaxTemplateLoopDepth));
+          return false;
+        }
+        open.push_back(i);
+      } else if (t == "{{/for}}") {
+        if (open.empty()) {
+          e = error(i, "{{/for}} without {{#for}}");
+          return false;
+        }
+        close_of[open.back()] = i;
+        open.pop_back();
+      }
     }
-    return lines.size();
+    if (!open.empty()) {
+      e = error(open.back(), "{{#for}} without {{/for}}");
+      return false;
+    }
+    return true;
   }
 
   bool substitute(std::size_t li, const std::map<std::string, double>& vars, std::string& result,
@@ -231,6 +306,12 @@ struct Renderer {
   bool render(std::size_t begin, std::size_t end, std::map<std::string, double>& vars, ScenarioErr& e) {
     std::string line;
     for (std::size_t i = begin; i < end; ++i) {
+      work += lines[i].size() + 1;
+      if (work > kMaxTemplateWorkBytes) {
+        e = error(i, "template expands past " + std::to_string(kMaxTemplateWorkBytes) +
+                         " bytes of lines processed (loops too large)");
+        return false;
+      }
       const std::string t = trim(lines[i]);
       if (t == "{{/for}}") {
         e = error(i, "{{/for}} without {{#for}}");
@@ -260,9 +341,14 @@ struct Renderer {
           e = error(i, pt.error());
           return false;
         }
-        const std::size_t close = find_close(i);
+        const std::size_t close = close_of[i];
         if (close == lines.size()) {
           e = error(i, "{{#for}} without {{/for}}");
+          return false;
+        }
+        // Bounds within the repetition limit before they are rounded (lround of 1e300 is undefined).
+        if (std::fabs(from) > 1e9 || std::fabs(to) > 1e9) {
+          e = error(i, "loop bounds beyond +-1e9");
           return false;
         }
         const bool had = vars.count(name) != 0;
@@ -281,6 +367,11 @@ struct Renderer {
         continue;
       }
       if (!substitute(i, vars, line, e)) return false;
+      if (out.size() + line.size() + 1 > kMaxRenderedBytes) {
+        e = error(i, "rendered text above " + std::to_string(kMaxRenderedBytes) +
+                         " bytes (kMaxProgramFileBytes, the limit of the file it stands for)");
+        return false;
+      }
       out += line;
       out += '\n';
     }
@@ -304,9 +395,10 @@ Result<std::string, ScenarioErr> render_template(const std::string& text,
   std::vector<std::string> lines;
   std::istringstream in(text);
   for (std::string l; std::getline(in, l);) lines.push_back(l);
-  Renderer r{lines, origin, {}, {}, 0};
+  Renderer r{lines, origin, {}, {}, 0, 0, {}};
   std::map<std::string, double> scope = vars;
   ScenarioErr e;
+  if (!r.match_blocks(e)) return e;
   if (!r.render(0, lines.size(), scope, e)) return e;
   return std::move(r.out);
 }

@@ -1,6 +1,7 @@
 // Template language of scenario programs and pendant scripts.
 #include <gtest/gtest.h>
 
+#include "vigil/core/limits.hpp"
 #include "vigil/scenario/template.hpp"
 
 namespace vs = vigil::scenario;
@@ -79,4 +80,73 @@ TEST(Template, NumberFormatting) {
   EXPECT_EQ(vs::format_number(0.125), "0.125");
   EXPECT_EQ(vs::format_number(-12.5), "-12.5");
   EXPECT_EQ(vs::format_number(1.0 / 3.0), "0.333333");
+}
+
+// ---- Limits (docs/limits.md): deep or huge input gives an error, never a crash or a stall --
+
+TEST(TemplateLimits, DeepParenthesesAreAnErrorNotAStackOverflow) {
+  // 30,000 nested parentheses used to overflow the stack (SIGSEGV).
+  const std::string deep = std::string(30000, '(') + "1" + std::string(30000, ')');
+  auto e = vs::evaluate(deep, {});
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("kMaxExpressionChars"), std::string::npos) << e.error().message.substr(0, 200);
+  // Within the size limit, the depth limit speaks.
+  const std::string d100 = std::string(100, '(') + "1" + std::string(100, ')');
+  auto d = vs::evaluate(d100, {});
+  ASSERT_FALSE(d.ok());
+  EXPECT_NE(d.error().message.find("kMaxExpressionDepth = 64"), std::string::npos) << d.error().message.substr(0, 200);
+  std::string calls;
+  for (int i = 0; i < 100; ++i) calls += "abs(";
+  calls += "1" + std::string(100, ')');
+  auto c = vs::evaluate(calls, {});
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().message.find("kMaxExpressionDepth"), std::string::npos);
+  const std::string ok64 = std::string(64, '(') + "2" + std::string(64, ')');
+  EXPECT_DOUBLE_EQ(*vs::evaluate(ok64, {}), 2.0);
+}
+
+TEST(TemplateLimits, ManySignsDoNotRecurse) {
+  EXPECT_DOUBLE_EQ(*vs::evaluate(std::string(4000, '-') + "3", {}), 3.0);
+  EXPECT_DOUBLE_EQ(*vs::evaluate(std::string(3999, '-') + "3", {}), -3.0);
+}
+
+TEST(TemplateLimits, LongExpressionInATemplateIsAnErrorWithItsLine) {
+  std::string ex = "1";
+  for (int i = 0; i < 1000000; ++i) ex += "+1";
+  auto r = vs::render_template("SPEED 10\nDELAY {{ " + ex + " }}\n", {}, "p.prg");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().message.rfind("p.prg:2: expression of ", 0), 0u) << r.error().message.substr(0, 200);
+  // Just under the limit: evaluated, and linear (no copy of the rest of the text per number).
+  std::string ok = "1";
+  while (ok.size() + 2 <= vigil::kMaxExpressionChars) ok += "+1";
+  EXPECT_DOUBLE_EQ(*vs::evaluate(ok, {}), static_cast<double>((ok.size() + 1) / 2));
+}
+
+TEST(TemplateLimits, NestedLoopsAndOutputAreBounded) {
+  std::string t;
+  for (int i = 0; i < 9; ++i) t += "{{#for i" + std::to_string(i) + " in 0..1}}\n";
+  t += "X\n";
+  for (int i = 0; i < 9; ++i) t += "{{/for}}\n";
+  auto r = vs::render_template(t, {}, "n.prg");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("n.prg:9: {{#for}} nested deeper than kMaxTemplateLoopDepth = 8"),
+            std::string::npos)
+      << r.error().message;
+  // 10000 repetitions of a 1 KB line: 10 MB, above the program-file limit.
+  auto big = vs::render_template("{{#for i in 0..10000}}\n" + std::string(1000, 'x') + "\n{{/for}}\n", {}, "b.prg");
+  ASSERT_FALSE(big.ok());
+  EXPECT_NE(big.error().message.find("kMaxProgramFileBytes"), std::string::npos) << big.error().message;
+  auto huge = vs::render_template("{{#for i in 0..1e300}}\nX\n{{/for}}\n", {}, "h.prg");
+  ASSERT_FALSE(huge.ok());
+  EXPECT_NE(huge.error().message.find("h.prg:1: loop bounds"), std::string::npos) << huge.error().message;
+  auto unclosed = vs::render_template("{{#for i in 0..2}}\nX\n", {}, "u.prg");
+  ASSERT_FALSE(unclosed.ok());
+  EXPECT_NE(unclosed.error().message.find("u.prg:1: {{#for}} without {{/for}}"), std::string::npos);
+}
+
+TEST(TemplateLimits, NumbersAreStrict) {
+  EXPECT_FALSE(vs::evaluate("1e999", {}).ok());
+  EXPECT_FALSE(vs::evaluate("1.5.5", {}).ok());
+  EXPECT_DOUBLE_EQ(*vs::evaluate("1.5e1", {}), 15.0);
+  EXPECT_DOUBLE_EQ(*vs::evaluate(".5 + 2.", {}), 2.5);
 }

@@ -82,6 +82,9 @@ struct Scenario {
 
 /// Loads a scenario file and expands its matrix. Errors name the file, line and field.
 Result<std::vector<Scenario>, ScenarioErr> load_scenario_file(const std::filesystem::path& file);
+/// The same from text; `file` names it in messages and anchors its relative paths.
+Result<std::vector<Scenario>, ScenarioErr> parse_scenario_text(const std::string& text,
+                                                              const std::filesystem::path& file);
 
 /// Loads every *.yaml of a folder (sorted by name), expanded.
 Result<std::vector<Scenario>, ScenarioErr> load_battery(const std::filesystem::path& dir);
