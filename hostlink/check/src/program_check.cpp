@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "vigil/core/text_file.hpp"
 #include "vigil/sim/dds_state_encoding.hpp"
 #include "vigil/scenario/template.hpp"
 #include "vigil/sim/program.hpp"
@@ -81,12 +82,12 @@ int run(int argc, char** argv) {
     }
   }
   ctx.initial_q_rad = c.home;
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    std::fprintf(stderr, "vigil-check program: %s: cannot read the file\n", file.c_str());
+  auto read = read_text_file(file, kMaxProgramFileBytes);
+  if (!read) {
+    std::fprintf(stderr, "vigil-check program: %s\n", read.error().message.c_str());
     return 1;
   }
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string text = std::move(read).value();
   if (text.find("{{") != std::string::npos || !vars.empty()) {
     if (!vars.count("speed_pct")) vars["speed_pct"] = 100.0;
     auto rendered = scenario::render_template(text, vars, file);

@@ -262,8 +262,10 @@ int main(int argc, char** argv) {
 
   PlannerConfig cfg = reference_defaults();
   const fs::path params_file = args.params ? *args.params : cell_dir / "params.yaml";
+  // A cell folder without params.yaml is an error here as in every executable (docs/limits.md):
+  // the watchdog thresholds the plan must keep live in it.
   bool params_used = false;
-  if (args.params || fs::exists(params_file)) {
+  {
     auto st = load_planner_config(params_file, cfg);
     if (!st) fail(1, st.error().message);
     params_used = true;
