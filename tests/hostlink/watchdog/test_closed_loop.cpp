@@ -656,9 +656,13 @@ TEST(WatchdogParams, ErrorsNameTheKeyAndLine) {
   ASSERT_FALSE(order.ok());
   auto range = load_watchdog_params_text("watchdog:\n  swept:\n    max_depth: 99\n", "t.yaml", c);
   ASSERT_FALSE(range.ok());
-  // Other executables' keys in controller: are not this parser's business.
+  // The controller's sections go through the reader vigil-controller uses (common/params):
+  // its keys pass, a key it refuses is refused here too, with the same file:line.
   auto other = load_watchdog_params_text("controller:\n  servo_bandwidth_hz: 0\n  cycle_ms: 16\n", "t.yaml", c);
   EXPECT_TRUE(other.ok()) << (other.ok() ? "" : other.error().message);
+  auto typo = load_watchdog_params_text("controller:\n  cycle_ms: 16\n  cylce_ms: 16\n", "t.yaml", c);
+  ASSERT_FALSE(typo.ok());
+  EXPECT_NE(typo.error().message.find("t.yaml:3:3: controller.cylce_ms"), std::string::npos) << typo.error().message;
 }
 
 TEST(PredictiveMonitor, FailedGeometryQueryStopsTheRobot) {
