@@ -1,6 +1,8 @@
 // Reading the controller's and the watchdog's JSON reports (tolerant of missing fields).
 #include "vigil/scenario/reports.hpp"
 
+#include "vigil/core/text_file.hpp"
+
 #include <fstream>
 
 namespace vigil::scenario {
@@ -50,9 +52,10 @@ Result<json, ScenarioErr> read_json(const std::filesystem::path& file, bool& pre
   std::error_code ec;
   present = std::filesystem::is_regular_file(file, ec);
   if (!present) return json::object();
-  std::ifstream in(file);
+  auto text = read_text_file(file, kMaxCsvFileBytes);
+  if (!text) return ScenarioErr{ScenarioError::Parse, text.error().message};
   try {
-    return json::parse(in);
+    return json::parse(*text);
   } catch (const json::exception& e) {
     return ScenarioErr{ScenarioError::Parse, file.string() + ": not valid JSON: " + e.what()};
   }
