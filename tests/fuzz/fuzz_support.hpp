@@ -32,14 +32,21 @@ inline const cell::CellModel& reference_cell() {
   return cell;
 }
 
-/// A folder of this process only (targets that must hand a parser a file write it here).
+/// A folder of this process only (targets that must hand a parser a file write it here),
+/// removed at exit.
 inline const std::filesystem::path& scratch_dir() {
-  static const std::filesystem::path dir = [] {
-    const auto d = std::filesystem::temp_directory_path() / ("vigil-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+  struct Scratch {
+    std::filesystem::path dir;
+    Scratch() : dir(std::filesystem::temp_directory_path() / ("vigil-fuzz-" + std::to_string(::getpid()))) {
+      std::filesystem::create_directories(dir);
+    }
+    ~Scratch() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  };
+  static const Scratch scratch;
+  return scratch.dir;
 }
 
 inline void write_file(const std::filesystem::path& p, const std::string& content) {
