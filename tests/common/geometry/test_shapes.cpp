@@ -90,9 +90,9 @@ TEST(MeshIo, HugeCoordinatesAreRefused) {
   EXPECT_EQ(r.error().code, GeometryError::InvalidShape);
   EXPECT_NE(r.error().message.find("huge.stl:triangle 4 vertex 3"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("kMaxCoordinateM = 100"), std::string::npos) << r.error().message;
-  // Scaling counts: 0.2 km is too far, 0.2 m (mm mesh, scale 1e-3) is fine.
+  // Scaling counts: 20000 m is too far, 20000 mm (scale 1e-3) = 20 m is fine.
   const auto o = tmp("far.obj");
-  write(o, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 200000\n");
+  write(o, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 20000\n");
   EXPECT_FALSE(load_mesh_vertices(o));
   EXPECT_TRUE(load_mesh_vertices(o, Vec3::Constant(1e-3)));
   std::vector<Vec3> pts = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1e37}};

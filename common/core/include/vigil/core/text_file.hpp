@@ -67,7 +67,14 @@ struct Fd {
   detail::Fd f;
   f.fd = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
   if (f.fd < 0) {
-    return FileErrorInfo{FileError::NotFound, name + ": cannot open (" + std::strerror(errno) + ")"};
+    const int open_errno = errno;
+    struct stat st {};
+    // A socket (ENXIO) or a device without a driver cannot be opened: say what it is.
+    if (::stat(name.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+      return FileErrorInfo{FileError::NotRegular,
+                           name + ": is " + detail::file_kind(st.st_mode) + ", expected a regular file"};
+    }
+    return FileErrorInfo{FileError::NotFound, name + ": cannot open (" + std::strerror(open_errno) + ")"};
   }
   struct stat st {};
   if (::fstat(f.fd, &st) != 0) {
