@@ -56,10 +56,12 @@ template <typename T>
       // "-0" is zero; any other negative value would wrap.
       std::string_view digits = s.substr(1);
       if (digits.empty()) return ParseNumberError::NotANumber;
-      for (char c : digits) {
+      bool zero = true;
+      for (char c : digits) {  // junk anywhere is NotANumber, even after a non-zero digit
         if (c < '0' || c > '9') return ParseNumberError::NotANumber;
-        if (c != '0') return ParseNumberError::OutOfRange;
+        if (c != '0') zero = false;
       }
+      if (!zero) return ParseNumberError::OutOfRange;
       if (min_value > 0) return ParseNumberError::OutOfRange;
       return T{0};
     }
