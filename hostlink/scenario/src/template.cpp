@@ -227,7 +227,7 @@ std::string trim(const std::string& s) {
 /// Text a template may render to, and lines it may process in all (loops re-process theirs):
 /// the output is a program or pendant script, bounded like the file it stands for.
 constexpr std::size_t kMaxRenderedBytes = kMaxProgramFileBytes.bytes;
-constexpr std::size_t kMaxTemplateWorkBytes = 64u << 20;
+constexpr std::size_t kMaxTemplateWorkBytes = 16u << 20;
 
 struct Renderer {
   const std::vector<std::string>& lines;
