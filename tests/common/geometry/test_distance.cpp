@@ -314,7 +314,7 @@ TEST(DistanceThreshold, EarlyExitIsALowerBound) {
   EXPECT_GT(early, kPairs / 4);
 }
 
-// ---- Pinned failure cases of convex collision libraries (facts.md) ----
+// ---- Pinned failure cases of convex collision libraries (docs/reference-data.md) ----
 
 TEST(DistancePinned, BoxesFarApartAlongOneAxis) {
   const auto a = ConvexShape::box(Vec3(1, 1, 1)), b = ConvexShape::box(Vec3(1, 1, 1));

@@ -1,7 +1,7 @@
 # Joint jog of J5 (+) bends the wrist until the probe's cable connector hits the robot's own
 # fourth link, the forearm (at J5 of about 113 deg, 39 deg of travel). The cell is the
 # reference cell with that connector housing on the probe (cells/probe-connector/; the
-# reference probe itself stays 10 mm from link 4 by design, facts.md).
+# reference probe itself stays 10 mm from link 4 by design, docs/reference-data.md).
 # Without the watchdog: contact (probe vs link4 (forearm)); the controller's own tool-point check does not see it.
 description: "Joint jog of J5 (+) folds the probe's connector onto the robot's own fourth link, the forearm (J5 about 113 deg)."
 cell: cells/probe-connector

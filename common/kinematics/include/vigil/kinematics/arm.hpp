@@ -9,7 +9,7 @@
 
 namespace vigil::kinematics {
 
-/// Classic DH parameters, metres (facts.md). Joint offsets map joint values to DH theta:
+/// Classic DH parameters, metres (docs/reference-data.md). Joint offsets map joint values to DH theta:
 /// theta_i = q_i + theta_offset_i. Link i: T = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i) with the
 /// fixed Viper twists alpha = (-90, 0, -90, -90, +90, 0) deg. The default offsets (0, 0, 180,
 /// 180, 0, 0) deg reproduce ViSP's Viper650 joint convention: at q = 0 the upper arm points
@@ -55,10 +55,10 @@ class ArmKinematics {
   DhParams dh;
   Iso3 T_world_base = Iso3::Identity();    ///< arm base frame (DH frame 0) in world
   Iso3 T_flange_tool = Iso3::Identity();   ///< tool centre point in the flange frame
-  /// Joint limits, rad; defaults are the Viper s650 software limits (facts.md).
+  /// Joint limits, rad; defaults are the Viper s650 software limits (docs/reference-data.md).
   ArmJoints q_min{deg2rad(-170), deg2rad(-190), deg2rad(-29), deg2rad(-190), deg2rad(-120), deg2rad(-360)};
   ArmJoints q_max{deg2rad(170), deg2rad(45), deg2rad(256), deg2rad(190), deg2rad(120), deg2rad(360)};
-  /// Joint speed limits, rad/s; defaults are the Viper s650 datasheet values (facts.md).
+  /// Joint speed limits, rad/s; defaults are the Viper s650 datasheet values (docs/reference-data.md, unverified).
   ArmJoints qd_max{deg2rad(328), deg2rad(300), deg2rad(375), deg2rad(375), deg2rad(375), deg2rad(600)};
 
   /// Pose of the flange (DH frame 6) in world.
