@@ -1,10 +1,11 @@
 # Cell loading (URDF via urdfdom, SRDF via tinyxml2) and the reference cell files.
 find_package(tinyxml2 REQUIRED)
-add_library(vigil_cell STATIC src/cell_model.cpp)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+add_library(vigil_cell STATIC src/cell_model.cpp src/fingerprint.cpp)
 add_library(vigil::cell ALIAS vigil_cell)
 target_include_directories(vigil_cell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(vigil_cell SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(vigil_cell PUBLIC vigil::kinematics PRIVATE ${urdfdom_LIBRARIES} tinyxml2::tinyxml2)
+target_link_libraries(vigil_cell PUBLIC vigil::kinematics PRIVATE ${urdfdom_LIBRARIES} tinyxml2::tinyxml2 yaml-cpp OpenSSL::Crypto)
 vigil_target_defaults(vigil_cell)
 
 # Generator of the reference cell meshes (not needed at run time; the STL files are committed).

@@ -51,6 +51,8 @@ class DdsExtension final : public OptionExtension {
     cfg.publish_every_cycles = ctx.params.link.publish_every_cycles;
     cfg.heartbeat_period_ns = ctx.params.controller.heartbeat.nominal_period_ns;
     cfg.dof = static_cast<std::uint8_t>(ctx.params.controller.dof);
+    cfg.cell_fingerprint = ctx.cell_fingerprint;
+    cfg.cell_label = ctx.cell_label;
     // Cyclone's receive threads (our listeners run on them) and the writer thread inherit the
     // creating thread's scheduling: with real time asked for, they get SCHED_FIFO one below the
     // loop, so other load on the machine cannot delay heartbeats on their way in. Best effort;

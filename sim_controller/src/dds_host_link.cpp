@@ -374,6 +374,8 @@ void DdsHostLink::publish(std::int64_t /*now_ns*/, const firmware::StepOutput& o
     s.echo_heartbeat_seq = m.echo_seq;
     s.echo_heartbeat_send_time_ns = m.echo_send_time_ns;
     s.echo_hold_ns = m.echo_seq != 0 ? t - m.echo_release_ns : 0;
+    s.cell_fingerprint = m.cfg.cell_fingerprint;
+    s.cell_label = m.cfg.cell_label;
     TxOffer o;
     o.item.topic = kTxState;
     o.t_ns = t;

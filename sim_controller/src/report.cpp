@@ -63,6 +63,9 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   nlohmann::json j;
   j["cycles"] = st.cycles;
   j["period_ms"] = info.period_ms;
+  j["cell_dir"] = info.cell_dir;
+  j["cell_fingerprint"] = info.cell_fingerprint;
+  j["params_file"] = info.params_file;
   j["virtual_time"] = info.virtual_time;
   j["duration_s"] = static_cast<double>(st.elapsed_ns) * 1e-9 + info.period_ms * 1e-3;
   j["wall_s"] = info.wall_s;
@@ -100,6 +103,8 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   j["heartbeat_source"] = info.heartbeat_source;
   j["supervision_final"] = supervision_text(o.supervision);
   j["heartbeats_received"] = st.heartbeats_received;
+  // Supervision on and not one heartbeat: the controller waited for a watchdog the whole run.
+  j["waited_for_heartbeats"] = info.heartbeat_supervision == "on" && st.heartbeats_received == 0;
   j["host_messages"] = st.host_messages;
   j["heartbeat_age_ms"] = percentiles_ms(st.heartbeat_age);
   j["degradations"] = st.degradations;

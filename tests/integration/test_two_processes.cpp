@@ -129,10 +129,11 @@ TEST(TwoProcesses, StateAndHeartbeatsFlowBothWaysAndCountsMatchDurations) {
   ASSERT_TRUE(wr.contains("states_received")) << slurp(f.wlog);
   const double d = wr["duration_s"].get<double>();
   EXPECT_NEAR(d, 4.0, 0.05);
-  // Heartbeats at the 32 ms state rate, for 4 s: 125. A wake-up later than a whole period
-  // (a loaded machine) skips one rather than sending a burst, hence the 10 % below.
+  // Heartbeats at the 32 ms state rate, for 4 s: 125, from the first state on (none before the
+  // controller's cell fingerprint has been seen, docs/cell.md). A wake-up later than a whole
+  // period (a loaded machine) skips one rather than sending a burst, hence the margin below.
   const auto hb_sent = wr["heartbeats_sent"].get<std::uint64_t>();
-  EXPECT_GE(hb_sent, 112u);
+  EXPECT_GE(hb_sent, static_cast<std::uint64_t>((d - 0.6) / 0.032 * 0.95));
   EXPECT_LE(hb_sent, 126u);
   // States every 2 cycles; the first ones may go by before discovery completes.
   const auto states = wr["states_received"].get<std::uint64_t>();

@@ -99,6 +99,10 @@ void encode(const RobotState& in, vigil_wire_RobotState& out) noexcept {
   out.echo_heartbeat_seq = in.echo_heartbeat_seq;
   out.echo_heartbeat_send_time_ns = in.echo_heartbeat_send_time_ns;
   out.echo_hold_ns = in.echo_hold_ns;
+  static_assert(sizeof out.cell_fingerprint == kCellFingerprintBytes && sizeof out.cell_label == kCellLabelChars);
+  std::memcpy(out.cell_fingerprint, in.cell_fingerprint.data(), kCellFingerprintBytes);
+  std::memcpy(out.cell_label, in.cell_label.data(), kCellLabelChars);
+  out.cell_label[kCellLabelChars - 1] = '\0';
 }
 
 bool decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
@@ -150,6 +154,9 @@ bool decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
   s.echo_heartbeat_seq = in.echo_heartbeat_seq;
   s.echo_heartbeat_send_time_ns = in.echo_heartbeat_send_time_ns;
   s.echo_hold_ns = in.echo_hold_ns;
+  std::memcpy(s.cell_fingerprint.data(), in.cell_fingerprint, kCellFingerprintBytes);
+  std::memcpy(s.cell_label.data(), in.cell_label, kCellLabelChars);
+  s.cell_label[kCellLabelChars - 1] = '\0';  // an unterminated label is cut, never read past
   out = s;
   return true;
 }

@@ -284,7 +284,7 @@ void WatchdogLink::send_heartbeat(std::int64_t now_ns) noexcept {
 
 void WatchdogLink::service(std::int64_t now_ns) noexcept {
   if (now_ns >= next_heartbeat_ns_) {
-    send_heartbeat(now_ns);
+    if (!heartbeats_held_) send_heartbeat(now_ns);
     // Fixed rate without drift; after a long pause (SIGSTOP) restart from now, no burst.
     next_heartbeat_ns_ += cfg_.heartbeat_period_ns;
     if (next_heartbeat_ns_ <= now_ns) next_heartbeat_ns_ = now_ns + cfg_.heartbeat_period_ns;

@@ -1,9 +1,13 @@
 // Which Monitor vigil-watchdog runs: the predictive collision monitor on a cell (default: the
 // reference cell and its params.yaml), or `--monitor passive`, which never acts (link tests).
+#include <cstdio>
+
 #include <nlohmann/json.hpp>
 
+#include "vigil/cell/fingerprint.hpp"
 #include "vigil/watchdog/monitor.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
+#include "vigil/watchdog/watchdog_params.hpp"
 
 namespace vigil::watchdog {
 namespace {
@@ -38,8 +42,9 @@ namespace {
 /// Owns the cell, scene and oracle the predictive monitor refers to.
 class OwningPredictive final : public Monitor {
  public:
-  explicit OwningPredictive(PredictiveSetup s) : s_(std::move(s)) {}
+  OwningPredictive(PredictiveSetup s, GuardedCell guarded) : s_(std::move(s)), guarded_(std::move(guarded)) {}
   [[nodiscard]] const char* name() const noexcept override { return s_.monitor->name(); }
+  [[nodiscard]] GuardedCell guarded_cell() const override { return guarded_; }
   [[nodiscard]] Actions on_state(const wire::RobotState& st, const link::LinkStats& stats,
                                  std::int64_t now_ns) noexcept override {
     return s_.monitor->on_state(st, stats, now_ns);
@@ -53,6 +58,7 @@ class OwningPredictive final : public Monitor {
 
  private:
   PredictiveSetup s_;
+  GuardedCell guarded_;
 };
 
 }  // namespace
@@ -93,6 +99,30 @@ Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<con
   if (params.empty()) params = cell_dir / "params.yaml";
   auto setup = make_predictive(cell_dir, params);
   if (!setup) return setup.error();
+  auto fingerprint = cell::cell_fingerprint(*setup->cell, params);
+  if (!fingerprint) return Error<MonitorError>{MonitorError::LoadFailed, fingerprint.error().message};
+  GuardedCell guarded;
+  guarded.fingerprint = fingerprint->sha256;
+  guarded.dir = cell_dir.string();
+  guarded.params_file = params.string();
+  if (auto wp = load_watchdog_params(params, *setup->cell)) {
+    std::string names;
+    std::size_t n = 0;
+    for (const auto& link : setup->cell->links) {
+      if (link.collision.empty()) continue;
+      bool named = false;
+      for (const auto& p : wp->pairs) named = named || p.link_a == link.name || p.link_b == link.name;
+      if (named) continue;
+      names += (n++ ? ", " : "") + link.name;
+    }
+    if (n > 0) {
+      char thresholds[96];
+      std::snprintf(thresholds, sizeof thresholds, "the defaults d_low %.1f mm, d_high %.1f mm",
+                    wp->default_d_low_m * 1e3, wp->default_d_high_m * 1e3);
+      guarded.default_threshold_note = std::to_string(n) + " link(s) named in no watchdog.pairs entry use " +
+                                       thresholds + " for every pair: " + names;
+    }
+  }
   if (!trace.empty()) {
     std::error_code ec;
     const auto parent = trace.parent_path();
@@ -100,7 +130,7 @@ Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<con
       return Error<MonitorError>{MonitorError::BadArgument, "--trace " + trace.string() + ": no such folder"};
     setup->monitor->enable_trace(trace);
   }
-  return std::unique_ptr<Monitor>(std::make_unique<OwningPredictive>(std::move(setup.value())));
+  return std::unique_ptr<Monitor>(std::make_unique<OwningPredictive>(std::move(setup.value()), std::move(guarded)));
 }
 
 const char* monitor_usage() noexcept {

@@ -4,6 +4,7 @@
 #include <pthread.h>
 #include <sched.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cinttypes>
 #include <cstring>
@@ -12,6 +13,8 @@
 #include <fstream>
 
 #include <nlohmann/json.hpp>
+
+#include "vigil/cell/fingerprint.hpp"
 
 namespace vigil::watchdog {
 namespace {
@@ -23,6 +26,12 @@ std::int64_t mono_ns() noexcept {
 }
 
 double us(std::int64_t ns) { return static_cast<double>(ns) / 1000.0; }
+
+std::string hex(const std::array<std::uint8_t, kCellFingerprintBytes>& f) {
+  cell::CellFingerprint c;
+  c.sha256 = f;
+  return c.hex();
+}
 
 /// Turns the Monitor's wishes into requests, without repeating what the controller has.
 class ActionSender {
@@ -114,6 +123,20 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       std::fprintf(stderr, "[vigil-watchdog] link impairment: %s\n", wire::describe(opt.link.link.plan).c_str());
     }
   }
+  // No heartbeat before the controller has shown the same cell fingerprint: a controller on
+  // another cell (or other thresholds) never leaves standstill (docs/cell.md).
+  const GuardedCell guarded = monitor.guarded_cell();
+  const bool check_cell = !guarded.empty();
+  if (check_cell) {
+    l.hold_heartbeats(true);
+    std::fprintf(stderr, "[vigil-watchdog] cell %s (fingerprint %s), params %s\n", guarded.dir.c_str(),
+                 hex(guarded.fingerprint).substr(0, 16).c_str(), guarded.params_file.c_str());
+    if (!guarded.default_threshold_note.empty()) {
+      std::fprintf(stderr, "[vigil-watchdog] note: %s\n", guarded.default_threshold_note.c_str());
+    }
+  }
+  bool cell_mismatch = false, cell_matched = false;
+  wire::RobotState mismatched{};
   const std::int64_t end_ns =
       opt.duration_s > 0 ? t0 + static_cast<std::int64_t>(opt.duration_s * 1e9) : INT64_MAX;
   const auto status_every = static_cast<std::int64_t>(opt.status_interval_s * 1e9);
@@ -132,6 +155,16 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     now = mono_ns();
     wire::RobotState s;
     while (l.next_state(now, s)) {
+      if (check_cell && s.cell_fingerprint != guarded.fingerprint) {
+        cell_mismatch = true;
+        mismatched = s;
+        break;
+      }
+      if (check_cell && !cell_matched) {
+        cell_matched = true;
+        l.hold_heartbeats(false);
+        if (!opt.quiet) std::fprintf(stderr, "[vigil-watchdog] the controller runs the same cell: heartbeating\n");
+      }
       const link::LinkStats st = l.stats(now);
       const Actions a = monitor.on_state(s, st, now);
       ++monitor_calls;
@@ -142,6 +175,14 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       latest = s;
       have_latest = true;
     }
+    if (cell_mismatch) {
+      l.hold_heartbeats(true);
+      // A controller that changed cell after heartbeats had started: stop it at once rather
+      // than wait for the heartbeat loss (best effort, the process ends next).
+      if (cell_matched) (void)l.send_estop(now);
+      l.service(now);
+      break;
+    }
     wire::Ack ack;
     while (l.next_ack(now, ack)) ++acks_seen;
     l.service(now);
@@ -151,6 +192,18 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     }
   }
   if (!opt.quiet) std::fputc('\n', stderr);
+  if (cell_mismatch) {
+    const bool none = std::all_of(mismatched.cell_fingerprint.begin(), mismatched.cell_fingerprint.end(),
+                                  [](std::uint8_t b) { return b == 0; });
+    const std::string theirs = cell::label_text(mismatched.cell_label);
+    std::fprintf(stderr,
+                 "vigil-watchdog: CELL MISMATCH: the controller runs cell %s (fingerprint %s), this watchdog guards "
+                 "cell %s with params %s (fingerprint %s). No heartbeat sent: the controller stays at standstill. "
+                 "Start both processes with the same --cell and --params (docs/cell.md, \"Cell fingerprint\").\n",
+                 theirs.empty() ? "<not published>" : theirs.c_str(),
+                 none ? "<none published>" : hex(mismatched.cell_fingerprint).c_str(), guarded.dir.c_str(),
+                 guarded.params_file.c_str(), hex(guarded.fingerprint).c_str());
+  }
 
   const link::LinkStats st = l.stats(now);
   const link::WireCounters wc = l.counters();
@@ -198,6 +251,17 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                  {"malformed", wc.malformed},
                  {"heartbeat_echo_unknown", wc.heartbeat_echo_unknown}};
     j["monitor_name"] = monitor.name();
+    if (check_cell) {
+      j["cell"] = {{"dir", guarded.dir}, {"params_file", guarded.params_file}, {"fingerprint", hex(guarded.fingerprint)}};
+    } else {
+      j["cell"] = nullptr;
+    }
+    if (cell_mismatch) {
+      j["cell_mismatch"] = {{"controller_cell", cell::label_text(mismatched.cell_label)},
+                            {"controller_fingerprint", hex(mismatched.cell_fingerprint)}};
+    } else {
+      j["cell_mismatch"] = nullptr;
+    }
     j["monitor_calls"] = monitor_calls;
     j["feedback_requests"] = sender.feedback_requests;
     j["speed_requests"] = sender.speed_requests;
@@ -221,7 +285,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       return 1;
     }
   }
-  return 0;
+  return cell_mismatch ? kExitCellMismatch : 0;
 }
 
 }  // namespace vigil::watchdog

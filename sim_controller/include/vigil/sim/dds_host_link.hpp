@@ -4,11 +4,13 @@
 // the loop drains the rings, runs them through the rx impairment, and writes at cycle end.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
 
+#include "vigil/core/limits.hpp"
 #include "vigil/core/result.hpp"
 #include "vigil/sim/host_link.hpp"
 #include "vigil/wire/impairment.hpp"
@@ -22,6 +24,8 @@ struct DdsHostLinkConfig {
   std::uint32_t publish_every_cycles = 2;       ///< RobotState every N cycles (1..100)
   std::int64_t heartbeat_period_ns = 32'000'000;  ///< requested deadline on the heartbeat topic
   std::uint8_t dof = 7;
+  std::array<std::uint8_t, kCellFingerprintBytes> cell_fingerprint{};  ///< copied into every state
+  std::array<char, kCellLabelChars> cell_label{};                      ///< copied into every state
 };
 
 /// Counters for the controller's report (docs/reports/controller-report.md, "link").

@@ -1,6 +1,7 @@
 // vigil-controller command line, with an extension hook for link options (DDS).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "vigil/core/limits.hpp"
 #include "vigil/core/result.hpp"
 #include "vigil/sim/host_link.hpp"
 #include "vigil/sim/params.hpp"
@@ -34,6 +36,9 @@ struct Options {
 struct LinkContext {
   const Options& options;
   const SimParams& params;
+  /// Published in every state so the watchdog can check it guards the same cell (docs/cell.md).
+  std::array<std::uint8_t, kCellFingerprintBytes> cell_fingerprint{};
+  std::array<char, kCellLabelChars> cell_label{};
 };
 
 /// A group of command-line options that can provide the HostLink (the DDS helper adds one;

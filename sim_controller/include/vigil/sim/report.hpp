@@ -28,6 +28,9 @@ struct RunInfo {
   std::string link_json;   ///< the link's own report section ("link"), JSON object text; "" = none
   /// Ground truth of the run (contacts, minimum clearance and pair); null: not computed.
   const GroundTruth* ground_truth = nullptr;
+  std::string cell_dir;           ///< the cell folder loaded
+  std::string cell_fingerprint;   ///< its fingerprint, 64 hex digits (docs/cell.md)
+  std::string params_file;        ///< the params file loaded ("" = built-in defaults)
 };
 
 /// Builds the report as JSON text (pretty-printed).

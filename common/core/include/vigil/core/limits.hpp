@@ -49,5 +49,9 @@ inline constexpr std::size_t kLinkQueueCapacity = 1024;
 /// Link impairment: outage windows per direction and timeline entries one plan can hold.
 inline constexpr std::size_t kMaxLinkOutages = 16;
 inline constexpr std::size_t kMaxLinkTimelineEntries = 64;
+/// Cell fingerprint on the wire: SHA-256 (docs/cell.md, "Cell fingerprint").
+inline constexpr std::size_t kCellFingerprintBytes = 32;
+/// Cell label on the wire (the controller's cell folder, tail kept), NUL included.
+inline constexpr std::size_t kCellLabelChars = 64;
 
 }  // namespace vigil

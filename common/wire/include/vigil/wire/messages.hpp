@@ -101,6 +101,11 @@ struct RobotState {
   /// Controller time between that heartbeat's delivery by the link and this sample's write:
   /// the PC subtracts it, so the RTT holds the network (and injected) delays only.
   std::int64_t echo_hold_ns = 0;
+  /// SHA-256 of the cell and params the controller loaded (docs/cell.md, "Cell fingerprint");
+  /// all zero: none published. The watchdog refuses to heartbeat a cell that is not its own.
+  std::array<std::uint8_t, kCellFingerprintBytes> cell_fingerprint{};
+  /// The controller's cell folder (the tail if longer), NUL-terminated.
+  std::array<char, kCellLabelChars> cell_label{};
 };
 
 /// PC -> controller, at the state rate. Topic "vigil_heartbeat".

@@ -52,8 +52,12 @@ class WatchdogLink {
   [[nodiscard]] bool next_state(std::int64_t now_ns, wire::RobotState& out) noexcept;
   /// Next acknowledgement due by now_ns.
   [[nodiscard]] bool next_ack(std::int64_t now_ns, wire::Ack& out) noexcept;
-  /// Sends the heartbeat when its period is due, and every delayed packet that is due.
+  /// Sends the heartbeat when its period is due (unless held), and every delayed packet that is due.
   void service(std::int64_t now_ns) noexcept;
+  /// Holds or releases the heartbeats (held: none is sent, the controller does not move; the
+  /// watchdog holds them until it has seen the controller's cell fingerprint match its own).
+  void hold_heartbeats(bool hold) noexcept { heartbeats_held_ = hold; }
+  [[nodiscard]] bool heartbeats_held() const noexcept { return heartbeats_held_; }
   /// Requests (sequence numbers are assigned here, per kind). Return the sequence used.
   std::uint32_t send_monitor_speed(std::int64_t now_ns, double pct) noexcept;
   std::uint32_t send_estop(std::int64_t now_ns) noexcept;
@@ -87,6 +91,7 @@ class WatchdogLink {
   std::int64_t last_state_controller_time_ns_ = 0;
   std::uint32_t last_echo_seq_ = 0;
   std::uint32_t heartbeat_seq_ = 0;
+  bool heartbeats_held_ = false;
   std::uint32_t request_seq_[5] = {};
 };
 

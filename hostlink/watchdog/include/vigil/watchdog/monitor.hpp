@@ -1,6 +1,7 @@
 // The seam between the watchdog loop (link, heartbeats, report) and the collision logic.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -8,6 +9,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "vigil/core/limits.hpp"
 #include "vigil/core/result.hpp"
 #include "vigil/core/types.hpp"
 #include "vigil/link/link_stats.hpp"
@@ -32,12 +34,32 @@ struct MotionVerdict {
   char reason[160] = {};                 ///< why not (e.g. the pair and the clearance)
 };
 
+/// The cell a Monitor guards (docs/cell.md, "Cell fingerprint"). An empty fingerprint (all zero)
+/// means the Monitor has no cell (the passive monitor) and heartbeats any controller.
+struct GuardedCell {
+  std::array<std::uint8_t, kCellFingerprintBytes> fingerprint{};
+  std::string dir;          ///< the cell folder loaded
+  std::string params_file;  ///< the params file loaded
+  /// Links with collision geometry that no `watchdog.pairs` entry names: every pair with them
+  /// uses the section's default d_low/d_high. The runtime says so at start (docs/cell.md).
+  std::string default_threshold_note;
+  [[nodiscard]] bool empty() const noexcept {
+    for (std::uint8_t b : fingerprint) {
+      if (b != 0) return false;
+    }
+    return true;
+  }
+};
+
 /// The collision logic. Called from the watchdog loop on every accepted state sample
 /// (newest first; stale, duplicate and reordered samples never reach it).
 class Monitor {
  public:
   virtual ~Monitor() = default;
   [[nodiscard]] virtual const char* name() const noexcept = 0;
+  /// The cell this Monitor's decisions are computed for; the runtime heartbeats only a
+  /// controller that publishes the same fingerprint. Default: none (no check).
+  [[nodiscard]] virtual GuardedCell guarded_cell() const { return {}; }
   /// Per-sample path: noexcept, no heap, bounded. now_ns: PC CLOCK_MONOTONIC.
   [[nodiscard]] virtual Actions on_state(const wire::RobotState& state, const link::LinkStats& stats,
                                          std::int64_t now_ns) noexcept = 0;

@@ -22,6 +22,9 @@ struct RuntimeOptions {
   std::vector<std::string> monitor_args;  ///< arguments for make_monitor()
 };
 
+/// Exit code when the controller's cell fingerprint is not the watchdog's (docs/cli.md).
+inline constexpr int kExitCellMismatch = 4;
+
 /// Runs until the duration has passed or `stop` is set. Returns the exit code (0 = fine).
 int run(const RuntimeOptions& options, Monitor& monitor, const std::atomic<bool>& stop);
 
