@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +12,9 @@
 
 #include "commands.hpp"
 #include "vigil/cell/cell_model.hpp"
+#include "vigil/cell/fingerprint.hpp"
+#include "vigil/core/parse_number.hpp"
+#include "vigil/watchdog/watchdog_params.hpp"
 #include "vigil/geometry/distance.hpp"
 #include "vigil/geometry/scene.hpp"
 
@@ -20,38 +25,59 @@ using nlohmann::json;
 using namespace vigil::geometry;
 
 constexpr const char* kUsage = R"(usage:
-  vigil-check clearance [--cell DIR | --urdf FILE [--srdf FILE]] [--joints J1,...,J7 | --joints home]
-                        [--margin M] [--all-pairs] [--fail-below MM] [--json]
+  vigil-check clearance [--cell DIR [--params FILE] | --urdf FILE [--srdf FILE]]
+                        [--joints J1,...,J7 | --joints home]
+                        [--margin-mm MM] [--all-pairs] [--fail-below-mm MM] [--json FILE|-]
   vigil-check clearance --mesh-a FILE [--pose-a x,y,z,r,p,y] [--scale-a S]
-                        --mesh-b FILE [--pose-b x,y,z,r,p,y] [--scale-b S] [--margin M] [--json]
+                        --mesh-b FILE [--pose-b x,y,z,r,p,y] [--scale-b S] [--margin-mm MM] [--json FILE|-]
 
   --joints      joint values in DEGREES, comma-separated, in cell order: arm J1..J6 then the
                 rotary table (7 values; a cell with fewer joints takes that many). Default: the
                 SRDF "home" state.
   --pose-*      x,y,z in metres, roll,pitch,yaw in degrees (URDF rpy: fixed axes X, Y, Z).
   --scale-*     uniform mesh scale (e.g. 0.001 for an STL in millimetres). Default 1.
-  --margin      protective margin added to every body, metres. Default 0.
+  --params      parameter file whose watchdog: section gives the pair thresholds d_low/d_high
+                (default DIR/params.yaml when it exists; without one: the scene defaults 10/50 mm).
+  --margin-mm   protective margin added to every body, millimetres. Default 0.
   --all-pairs   compute and print every pair's distance (text: sorted, nearest first).
-  --fail-below  exit 3 when the minimum clearance is below MM millimetres (or a collision).
-  --json        machine-readable output on stdout.
-exit: 0 ok, 1 bad input (file, value), 2 usage, 3 below --fail-below.
+  --fail-below-mm  exit 1 when the minimum clearance is below MM millimetres (or a collision).
+  --json FILE   write the JSON result to FILE ('-': stdout, instead of the text).
+exit (docs/cli.md): 0 ok, 1 below --fail-below-mm, 2 bad option or value, 3 bad input file.
 )";
 
+/// A bad input file (cell, params, mesh): exit 3.
 int fail(const std::string& msg) {
   std::fprintf(stderr, "vigil-check clearance: %s\n", msg.c_str());
-  return 1;
+  return 3;
 }
+/// A bad option or option value: exit 2, one line.
 int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "vigil-check clearance: %s\n%s", msg.c_str(), kUsage);
+  std::fprintf(stderr, "vigil-check clearance: %s (see vigil-check clearance --help)\n", msg.c_str());
   return 2;
+}
+
+/// Writes the JSON to the --json target ('-': stdout). False when the file cannot be written.
+bool emit_json(const std::string& target, const json& j) {
+  const std::string text = j.dump(2) + "\n";
+  if (target == "-") {
+    std::fputs(text.c_str(), stdout);
+    return true;
+  }
+  std::ofstream out(target);
+  out << text;
+  if (!out) {
+    std::fprintf(stderr, "vigil-check clearance: %s: cannot write\n", target.c_str());
+    return false;
+  }
+  return true;
 }
 
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 struct Options {
-  std::string cell_dir, urdf, srdf, joints, mesh_a, mesh_b, pose_a, pose_b;
-  double scale_a = 1.0, scale_b = 1.0, margin = 0.0, fail_below_mm = -1.0;
-  bool json = false, all_pairs = false, fail_below = false;
+  std::string cell_dir, params, urdf, srdf, joints, mesh_a, mesh_b, pose_a, pose_b, json_file;
+  double scale_a = 1.0, scale_b = 1.0, margin_m = 0.0, fail_below_mm = -1.0;
+  bool json = false, all_pairs = false, fail_below = false;  ///< json: JSON on stdout instead of text
 };
 
 bool parse_pose(const std::string& text, Iso3& T) {
@@ -71,14 +97,14 @@ int run_meshes(const Options& o) {
   if (o.mesh_a.empty() || o.mesh_b.empty()) return usage_error("--mesh-a and --mesh-b go together");
   Iso3 Ta = Iso3::Identity(), Tb = Iso3::Identity();
   if (!o.pose_a.empty() && !parse_pose(o.pose_a, Ta)) {
-    return fail("--pose-a '" + o.pose_a + "': expected 6 numbers x,y,z,roll,pitch,yaw");
+    return usage_error("--pose-a '" + o.pose_a + "': expected 6 numbers x,y,z,roll,pitch,yaw");
   }
   if (!o.pose_b.empty() && !parse_pose(o.pose_b, Tb)) {
-    return fail("--pose-b '" + o.pose_b + "': expected 6 numbers x,y,z,roll,pitch,yaw");
+    return usage_error("--pose-b '" + o.pose_b + "': expected 6 numbers x,y,z,roll,pitch,yaw");
   }
-  auto a = ConvexShape::from_mesh_file(o.mesh_a, Vec3::Constant(o.scale_a), o.margin);
+  auto a = ConvexShape::from_mesh_file(o.mesh_a, Vec3::Constant(o.scale_a), o.margin_m);
   if (!a) return fail(a.error().message);
-  auto b = ConvexShape::from_mesh_file(o.mesh_b, Vec3::Constant(o.scale_b), o.margin);
+  auto b = ConvexShape::from_mesh_file(o.mesh_b, Vec3::Constant(o.scale_b), o.margin_m);
   if (!b) return fail(b.error().message);
   DistanceResult r;
   distance(*a, Ta, *b, Tb, DistanceRequest{}, r);
@@ -95,8 +121,9 @@ int run_meshes(const Options& o) {
               {"witness_a", vec(r.point_a)},
               {"witness_b", vec(r.point_b)},
               {"normal", vec(r.normal)}};
-    std::printf("%s\n", j.dump(2).c_str());
-  } else {
+    if (!emit_json(o.json_file, j)) return 1;
+  }
+  if (!o.json) {
     std::printf("mesh a: %s (hull of %zu vertices)\n", o.mesh_a.c_str(), a->hull_data()->vertices.size());
     std::printf("mesh b: %s (hull of %zu vertices)\n", o.mesh_b.c_str(), b->hull_data()->vertices.size());
     std::printf("distance: %.3f mm (%s)%s\n", r.distance * 1e3, to_string(r.status),
@@ -104,7 +131,7 @@ int run_meshes(const Options& o) {
     std::printf("witness a: %.6f %.6f %.6f m\nwitness b: %.6f %.6f %.6f m\n", r.point_a.x(),
                 r.point_a.y(), r.point_a.z(), r.point_b.x(), r.point_b.y(), r.point_b.z());
   }
-  if (o.fail_below && (collision || r.distance * 1e3 < o.fail_below_mm)) return 3;
+  if (o.fail_below && (collision || r.distance * 1e3 < o.fail_below_mm)) return 1;
   return 0;
 }
 
@@ -113,21 +140,46 @@ int run_cell(const Options& o) {
                               : cell::load_cell(o.cell_dir.empty() ? cell::reference_cell_dir()
                                                                    : std::filesystem::path(o.cell_dir));
   if (!cell) return fail(cell.error().message);
+  const std::filesystem::path cell_dir = !o.urdf.empty() ? std::filesystem::path(o.urdf).parent_path()
+                                         : o.cell_dir.empty() ? cell::reference_cell_dir()
+                                                              : std::filesystem::path(o.cell_dir);
+  // The watchdog's thresholds (its watchdog: section), so that "under d_low" means what the
+  // watchdog would act on. Explicit --params must exist; the default one may be absent.
+  std::filesystem::path params = o.params;
+  if (params.empty() && o.urdf.empty() && std::filesystem::exists(cell_dir / "params.yaml")) {
+    params = cell_dir / "params.yaml";
+  }
+  std::optional<watchdog::WatchdogParams> wd;
+  if (!params.empty()) {
+    auto p = watchdog::load_watchdog_params(params, *cell);
+    if (!p) return fail(p.error().message);
+    wd = std::move(p).value();
+  }
+  auto fingerprint = cell::cell_fingerprint(*cell, params);
+  if (!fingerprint) return fail(fingerprint.error().message);
   SceneOptions so;
-  so.margin = o.margin;
+  so.margin = o.margin_m;
   auto scene = Scene::from_cell(*cell, so);
   if (!scene) return fail(scene.error().message);
+  if (wd) {
+    scene->set_all_thresholds(wd->default_d_low_m, wd->default_d_high_m);
+    for (const auto& t : wd->pairs) {
+      auto st = scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
+      if (!st) return fail(params.string() + ": watchdog.pairs " + t.link_a + "/" + t.link_b + ": " + st.error().message);
+    }
+  }
+  const std::string thresholds = wd ? "watchdog: section of " + params.string() : "scene defaults (10/50 mm)";
   const std::size_t dof = cell->tree.dof;
   JointArray q = cell->home;
   if (!o.joints.empty() && o.joints != "home") {
     double v[kMaxJoints];
     std::size_t n = 0;
     if (!parse_list(o.joints, 0, v, n) || n > kMaxJoints) {
-      return fail("--joints '" + o.joints + "': expected " + std::to_string(dof) +
+      return usage_error("--joints '" + o.joints + "': expected " + std::to_string(dof) +
                   " comma-separated numbers (degrees)");
     }
     if (n != dof) {
-      return fail("--joints: got " + std::to_string(n) + " values, the cell has " +
+      return usage_error("--joints: got " + std::to_string(n) + " values, the cell has " +
                   std::to_string(dof) + " joints (arm J1..J6, then the table)");
     }
     q = JointArray{};
@@ -142,7 +194,7 @@ int run_cell(const Options& o) {
         char buf[200];
         std::snprintf(buf, sizeof buf, "--joints: %s = %.3f deg is outside its limits [%.3f, %.3f] deg",
                       name.c_str(), rad2deg(x), rad2deg(j.lower), rad2deg(j.upper));
-        return fail(buf);
+        return usage_error(buf);
       }
     }
   }
@@ -172,6 +224,10 @@ int run_cell(const Options& o) {
   if (o.json) {
     json j = {{"mode", "cell"},
               {"cell", cell->name},
+              {"cell_dir", cell_dir.string()},
+              {"params_file", params.string()},
+              {"thresholds", thresholds},
+              {"cell_fingerprint", fingerprint->hex()},
               {"urdf", cell->urdf_file.string()},
               {"srdf", cell->srdf_file.string()},
               {"bodies", scene->body_count()},
@@ -193,9 +249,12 @@ int run_cell(const Options& o) {
       for (std::size_t k = 0; k < scene->pair_count(); ++k) all.push_back(pair_json(static_cast<int>(k)));
       j["pair_distances"] = all;
     }
-    std::printf("%s\n", j.dump(2).c_str());
-  } else {
-    std::printf("cell: %s (%zu bodies, %zu pairs)\n", cell->name.c_str(), scene->body_count(), scene->pair_count());
+    if (!emit_json(o.json_file, j)) return 1;
+  }
+  if (!o.json) {
+    std::printf("cell: %s (%s, %zu bodies, %zu pairs), fingerprint %s\n", cell_dir.string().c_str(),
+                cell->name.c_str(), scene->body_count(), scene->pair_count(), fingerprint->short_hex().c_str());
+    std::printf("thresholds: %s\n", thresholds.c_str());
     std::printf("joints (deg):");
     for (double d : joints_deg) std::printf(" %.3f", d);
     std::printf("\nmin clearance: %.3f mm  %s <-> %s  (%s%s)\n", res.min_distance * 1e3, closest_a.c_str(),
@@ -216,7 +275,7 @@ int run_cell(const Options& o) {
       }
     }
   }
-  if (o.fail_below && (res.collision || res.min_distance * 1e3 < o.fail_below_mm)) return 3;
+  if (o.fail_below && (res.collision || res.min_distance * 1e3 < o.fail_below_mm)) return 1;
   return 0;
 }
 
@@ -229,17 +288,29 @@ int run(int argc, char** argv) {
       out = argv[++i];
       return true;
     };
-    const auto number = [&](double& out) {
+    std::string bad_number;  // set by number(): the strict parser's message
+    const auto number = [&](double& out, double lo, double hi, const char* expected) {
       std::string s;
       if (!value(s)) return false;
-      return parse_double(s, out);
+      const auto r = vigil::parse_double(s, lo, hi);
+      if (!r) {
+        bad_number = describe_number_error(a, s, r.error(), expected);
+        return false;
+      }
+      out = *r;
+      return true;
     };
     bool ok = true;
     if (a == "--help" || a == "-h") {
       std::printf("%s", kUsage);
       return 0;
     } else if (a == "--json") {
-      o.json = true;
+      ok = value(o.json_file) && !o.json_file.empty();
+      o.json = o.json_file == "-";
+    } else if (a == "--params") {
+      ok = value(o.params) && !o.params.empty();
+    } else if (a == "--margin" || a == "--fail-below") {
+      return usage_error(a + " was renamed " + a + "-mm (millimetres)");
     } else if (a == "--all-pairs") {
       o.all_pairs = true;
     } else if (a == "--cell") {
@@ -259,18 +330,20 @@ int run(int argc, char** argv) {
     } else if (a == "--pose-b") {
       ok = value(o.pose_b);
     } else if (a == "--scale-a") {
-      ok = number(o.scale_a) && o.scale_a > 0;
+      ok = number(o.scale_a, 1e-9, 1e9, "a scale in (0, 1e9]");
     } else if (a == "--scale-b") {
-      ok = number(o.scale_b) && o.scale_b > 0;
-    } else if (a == "--margin") {
-      ok = number(o.margin) && o.margin >= 0;
-    } else if (a == "--fail-below") {
-      ok = number(o.fail_below_mm);
+      ok = number(o.scale_b, 1e-9, 1e9, "a scale in (0, 1e9]");
+    } else if (a == "--margin-mm") {
+      double mm = 0;
+      ok = number(mm, 0.0, 1e4, "millimetres in [0, 10000]");
+      o.margin_m = mm * 1e-3;
+    } else if (a == "--fail-below-mm") {
+      ok = number(o.fail_below_mm, -1e6, 1e6, "millimetres in [-1e6, 1e6]");
       o.fail_below = true;
     } else {
       return usage_error("unknown option '" + a + "'");
     }
-    if (!ok) return usage_error("option " + a + ": missing or invalid value");
+    if (!ok) return usage_error(bad_number.empty() ? a + ": missing or invalid value" : bad_number);
   }
   const bool meshes = !o.mesh_a.empty() || !o.mesh_b.empty();
   if (meshes && (!o.cell_dir.empty() || !o.urdf.empty() || !o.joints.empty())) {
@@ -278,6 +351,7 @@ int run(int argc, char** argv) {
   }
   if (!o.cell_dir.empty() && !o.urdf.empty()) return usage_error("--cell and --urdf exclude each other");
   if (!o.srdf.empty() && o.urdf.empty()) return usage_error("--srdf needs --urdf");
+  if (!o.params.empty() && meshes) return usage_error("--params is for cell mode, not with --mesh-a/--mesh-b");
   return meshes ? run_meshes(o) : run_cell(o);
 }
 

@@ -3,7 +3,8 @@
 //   namespace { int run(int argc, char** argv) { ... } }
 //   VIGIL_CHECK_COMMAND(program, "check a program against the cell", run);
 //
-// argv[0] is the subcommand name. Exit codes: 0 ok, 1 bad input or failed check, 2 usage.
+// argv[0] is the subcommand name. Exit codes (docs/cli.md): 0 ok, 1 the check failed, 2 bad
+// option or value, 3 bad input file. `COMMAND --help` prints to stdout and exits 0.
 #pragma once
 
 #include <cstdio>

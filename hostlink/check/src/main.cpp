@@ -1,13 +1,13 @@
 // vigil-check: dispatches to the subcommand named by the first argument.
 #include <algorithm>
-#include <charconv>
-#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "commands.hpp"
+#include "vigil/core/parse_number.hpp"
 
 namespace vigil::check {
 
@@ -31,12 +31,14 @@ bool register_command(const Command& c) {
 }
 
 bool parse_double(const std::string& text, double& out) {
-  const char* b = text.data();
-  const char* e = b + text.size();
-  while (b < e && *b == ' ') ++b;
-  if (b < e && *b == '+') ++b;
-  const auto r = std::from_chars(b, e, out);
-  return r.ec == std::errc() && r.ptr == e && std::isfinite(out);
+  // List items may carry blanks after the comma ("0, -90"); the number itself is strict.
+  std::string_view s = text;
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  const auto r = vigil::parse_double(s);
+  if (!r) return false;
+  out = *r;
+  return true;
 }
 
 bool parse_list(const std::string& text, std::size_t count, double* out, std::size_t& n) {

@@ -1,7 +1,12 @@
 // vigil-check program FILE: the pre-motion check of the watchdog (semi-automatic mode) run
 // offline over a whole V+-like program: every move's path is swept through the cell from
 // where the previous move ends; colliding instructions are listed with the pair and clearance.
+// Then the controller's own program run is replayed (firmware core, virtual time, the cell's
+// `controller:` and `native_obstacles:` parameters): an instruction the controller would abort
+// (native_obstacle, joint limit, unreachable) is refused as well.
 #include <cmath>
+#include <memory>
+#include <vector>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -12,7 +17,13 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "vigil/core/parse_number.hpp"
+#include "vigil/cell/fingerprint.hpp"
+#include "vigil/firmware/controller.hpp"
 #include "vigil/sim/dds_state_encoding.hpp"
+#include "vigil/sim/options.hpp"
+#include "vigil/sim/params.hpp"
+#include "vigil/sim/plant.hpp"
 #include "vigil/scenario/template.hpp"
 #include "vigil/sim/program.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
@@ -21,87 +32,146 @@ namespace {
 
 using namespace vigil;
 
-int usage() {
-  std::fprintf(stderr,
-               "usage: vigil-check program FILE [--cell DIR] [--params FILE] [--var NAME=VALUE]... [--json]\n"
-               "  Sweeps every move of the program through the cell (watchdog: thresholds of\n"
-               "  params.yaml); exit 0 when every move keeps d_low, 1 otherwise or on bad input.\n"
-               "  A scenario template ({{ expr }}, docs/scenarios.md) is rendered first with the\n"
-               "  --var values (speed_pct defaults to 100), e.g. --var part_size_mm=400.\n");
+constexpr const char* kUsage =
+    "usage: vigil-check program FILE [--cell DIR] [--params FILE] [--var NAME=VALUE]... [--json FILE|-]\n"
+    "  Sweeps every move of the program through the cell (watchdog: thresholds of\n"
+    "  params.yaml), then replays the controller's own run of it (firmware core, virtual time,\n"
+    "  the controller: and native_obstacles: sections): an instruction the controller would\n"
+    "  abort (native_obstacle, joint limit, unreachable) is refused too.\n"
+    "  A scenario template ({{ expr }}, docs/scenarios.md) is rendered first with the\n"
+    "  --var values (speed_pct defaults to 100), e.g. --var part_size_mm=400.\n"
+    "  --json FILE   write the JSON result to FILE ('-': stdout, instead of the text)\n"
+    "Exit status: 0 every move keeps d_low and the controller completes the program, 1 a move\n"
+    "is refused, 2 bad option, 3 bad input file (docs/cli.md).\n";
+
+int usage_error(const std::string& msg) {
+  std::fprintf(stderr, "vigil-check program: %s (see vigil-check program --help)\n", msg.c_str());
   return 2;
+}
+int input_error(const std::string& msg) {
+  std::fprintf(stderr, "vigil-check program: %s\n", msg.c_str());
+  return 3;
+}
+
+/// How the controller itself runs the program (virtual time, no watchdog, ideal start).
+struct ControllerReplay {
+  bool completed = false;
+  bool aborted = false;
+  std::size_t instruction = 0;   ///< index of the aborted instruction
+  std::string reason;            ///< e.g. "native_obstacle work_table_envelope"
+  double time_s = 0.0;           ///< controller time of the abort
+};
+
+ControllerReplay replay_controller(const sim::SimParams& params, const std::vector<firmware::MoveSpec>& moves) {
+  ControllerReplay r;
+  firmware::ControllerConfig cfg = params.controller;
+  cfg.heartbeat.enabled = false;  // no watchdog: the controller's own checks only
+  auto ctl = std::make_unique<firmware::Controller>(cfg);
+  if (!ctl->load_program(moves.data(), moves.size())) {
+    r.aborted = true;
+    r.reason = "the controller refused the program (" + std::to_string(moves.size()) + " instructions)";
+    return r;
+  }
+  const double dt = static_cast<double>(cfg.cycle_ns) * 1e-9;
+  sim::Plant plant(cfg.dof, dt, params.servo_bandwidth_hz, cfg.initial_q_rad);
+  auto out = std::make_unique<firmware::StepOutput>();
+  firmware::StepInput in;
+  in.pendant.mode_switch = firmware::Mode::Auto;
+  // At most an hour of controller time: a program that has not ended by then is reported.
+  const std::uint64_t max_cycles = static_cast<std::uint64_t>(3600.0 / dt);
+  for (std::uint64_t k = 0; k < max_cycles; ++k) {
+    in.time_ns = static_cast<std::int64_t>(k) * cfg.cycle_ns;
+    in.plant = plant.feedback();
+    ctl->step(in, *out);
+    plant.advance(out->q_cmd_rad);
+    if (out->stop_reason != firmware::StopReason::None) {
+      r.aborted = true;
+      r.instruction = out->instructions_done;
+      r.time_s = static_cast<double>(in.time_ns) * 1e-9;
+      r.reason = firmware::to_string(out->stop_reason);
+      if (out->stop_reason == firmware::StopReason::NativeObstacle && out->fault_code < params.obstacle_names.size()) {
+        r.reason += " " + params.obstacle_names[out->fault_code];
+      }
+      return r;
+    }
+    if (out->program_state == firmware::ProgramState::Completed) {
+      r.completed = true;
+      return r;
+    }
+  }
+  r.reason = "not completed within 3600 s of controller time";
+  return r;
 }
 
 int run(int argc, char** argv) {
-  std::string file, cell_dir = cell::reference_cell_dir().string(), params;
+  std::string file, cell_dir = cell::reference_cell_dir().string(), params, json_file;
   std::map<std::string, double> vars;
-  bool json = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--cell" && i + 1 < argc) cell_dir = argv[++i];
-    else if (a == "--params" && i + 1 < argc) params = argv[++i];
-    else if (a == "--json") json = true;
-    else if (a == "--var" && i + 1 < argc) {
-      const std::string kv = argv[++i];
-      const auto eq = kv.find('=');
-      char* end = nullptr;
-      const double v = eq == std::string::npos ? 0.0 : std::strtod(kv.c_str() + eq + 1, &end);
-      if (eq == std::string::npos || eq == 0 || end == kv.c_str() + eq + 1 || *end != '\0' || !std::isfinite(v)) {
-        std::fprintf(stderr, "vigil-check program: --var '%s': expected NAME=NUMBER\n", kv.c_str());
-        return 1;
+    const bool has_value = i + 1 < argc;
+    if (a == "-h" || a == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (a == "--cell" || a == "--params" || a == "--json" || a == "--var") {
+      if (!has_value || argv[i + 1][0] == '\0') return usage_error(a + ": missing value");
+      const std::string v = argv[++i];
+      if (a == "--cell") cell_dir = v;
+      if (a == "--params") params = v;
+      if (a == "--json") json_file = v;
+      if (a == "--var") {
+        const auto eq = v.find('=');
+        if (eq == std::string::npos || eq == 0) return usage_error("--var '" + v + "': expected NAME=NUMBER");
+        const std::string text = v.substr(eq + 1);
+        const auto num = parse_double(text);
+        if (!num) return usage_error(describe_number_error("--var " + v.substr(0, eq), text, num.error(), "a number"));
+        vars[v.substr(0, eq)] = *num;
       }
-      vars[kv.substr(0, eq)] = v;
-    }
-    else if (a == "-h" || a == "--help") return usage();
-    else if (!a.empty() && a[0] != '-' && file.empty()) file = a;
-    else {
-      std::fprintf(stderr, "vigil-check program: unknown argument '%s'\n", a.c_str());
-      return usage();
+    } else if (!a.empty() && a[0] != '-' && file.empty()) {
+      file = a;
+    } else {
+      return usage_error("unknown argument '" + a + "'");
     }
   }
-  if (file.empty()) return usage();
+  const bool json = json_file == "-";  // JSON on stdout replaces the text
+  if (file.empty()) return usage_error("missing the program FILE");
   if (params.empty()) params = (std::filesystem::path(cell_dir) / "params.yaml").string();
   auto setup = watchdog::make_predictive(cell_dir, params);
-  if (!setup) {
-    std::fprintf(stderr, "vigil-check program: %s\n", setup.error().message.c_str());
-    return 1;
-  }
+  if (!setup) return input_error(setup.error().message);
   const cell::CellModel& c = *setup->cell;
+  sim::LinkSectionHook link_hook;
+  for (auto* e : sim::link_extensions()) {
+    if (auto h = e->link_section_hook()) link_hook = h;
+  }
+  auto sim_params = sim::load_params(params, c, link_hook);
+  if (!sim_params) return input_error("params: " + sim_params.error().message);
+  auto fingerprint = cell::cell_fingerprint(c, params);
+  if (!fingerprint) return input_error(fingerprint.error().message);
+  const firmware::ControllerConfig& cfg = sim_params->controller;
+  // The controller's own program context (limits and start pose from its parameters).
   sim::ProgramContext ctx;
-  ctx.arm = &c.arm;
-  ctx.dof = c.tree.dof;
-  ctx.table_q_index = c.table_q_index;
-  for (std::size_t j = 0; j < kArmJoints; ++j) {
-    ctx.q_min_rad[j] = c.arm.q_min[j];
-    ctx.q_max_rad[j] = c.arm.q_max[j];
-  }
-  for (const auto& tj : c.tree.joints) {
-    if (tj.q_index >= static_cast<int>(kArmJoints) && static_cast<std::size_t>(tj.q_index) < kMaxJoints) {
-      ctx.q_min_rad[static_cast<std::size_t>(tj.q_index)] = tj.lower;
-      ctx.q_max_rad[static_cast<std::size_t>(tj.q_index)] = tj.upper;
-    }
-  }
-  ctx.initial_q_rad = c.home;
+  ctx.arm = &cfg.arm;
+  ctx.dof = cfg.dof;
+  ctx.table_q_index = cfg.table_q_index;
+  ctx.q_min_rad = cfg.q_min_rad;
+  ctx.q_max_rad = cfg.q_max_rad;
+  ctx.initial_q_rad = cfg.initial_q_rad;
+  ctx.max_instructions = kMaxProgramLength;
   std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    std::fprintf(stderr, "vigil-check program: %s: cannot read the file\n", file.c_str());
-    return 1;
-  }
+  if (!in) return input_error(file + ": cannot read the file");
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (text.find("{{") != std::string::npos || !vars.empty()) {
     if (!vars.count("speed_pct")) vars["speed_pct"] = 100.0;
     auto rendered = scenario::render_template(text, vars, file);
-    if (!rendered) {
-      std::fprintf(stderr, "vigil-check program: %s\n", rendered.error().message.c_str());
-      return 1;
-    }
+    if (!rendered) return input_error(rendered.error().message);
     text = std::move(*rendered);
   }
   auto prog = sim::parse_program_text(text, file, ctx);
-  if (!prog) {
-    std::fprintf(stderr, "vigil-check program: %s\n", prog.error().message.c_str());
-    return 1;
+  if (!prog) return input_error(prog.error().message);
+  if (!json) {
+    std::printf("cell %s (fingerprint %s), params %s\n", cell_dir.c_str(), fingerprint->short_hex().c_str(),
+                params.c_str());
   }
-  JointArray q = c.home;
+  JointArray q = cfg.initial_q_rad;
   std::size_t refused = 0;
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& m : prog->moves) {
@@ -130,16 +200,53 @@ int run(int argc, char** argv) {
       q = q_end;
     }
   }
-  if (json) {
-    std::printf("%s\n", nlohmann::json({{"program", prog->name},
-                                         {"file", file},
-                                         {"moves", prog->moves.size()},
-                                         {"refused", refused},
-                                         {"instructions", rows}})
-                            .dump(2)
-                            .c_str());
-  } else {
-    std::printf("%s: %zu moves, %zu refused\n", file.c_str(), prog->moves.size(), refused);
+  // The controller's own run: its native envelopes, joint limits and IK on the same program.
+  const ControllerReplay replay = replay_controller(*sim_params, prog->moves);
+  nlohmann::json controller_json = {{"completed", replay.completed}, {"aborted", replay.aborted},
+                                    {"reason", replay.reason}};
+  if (replay.aborted) {
+    const std::uint32_t line =
+        replay.instruction < prog->moves.size() ? prog->moves[replay.instruction].id : 0;
+    controller_json["line"] = line;
+    controller_json["time_s"] = replay.time_s;
+    ++refused;
+    if (!json) {
+      std::printf("%s:%u: REFUSED the controller aborts the program here (%s at %.2f s)\n", file.c_str(), line,
+                  replay.reason.c_str(), replay.time_s);
+    }
+    for (auto& row : rows) {
+      if (row["line"] == line) {
+        row["allowed"] = false;
+        row["controller_abort"] = replay.reason;
+      }
+    }
+  } else if (!replay.completed) {
+    ++refused;
+    if (!json) std::printf("%s: REFUSED %s\n", file.c_str(), replay.reason.c_str());
+  }
+  if (!json) std::printf("%s: %zu moves, %zu refused\n", file.c_str(), prog->moves.size(), refused);
+  if (!json_file.empty()) {
+    const std::string text_out = nlohmann::json({{"program", prog->name},
+                                                 {"file", file},
+                                                 {"cell_dir", cell_dir},
+                                                 {"params_file", params},
+                                                 {"cell_fingerprint", fingerprint->hex()},
+                                                 {"moves", prog->moves.size()},
+                                                 {"refused", refused},
+                                                 {"controller", controller_json},
+                                                 {"instructions", rows}})
+                                     .dump(2) +
+                                 "\n";
+    if (json_file == "-") {
+      std::fputs(text_out.c_str(), stdout);
+    } else {
+      std::ofstream out(json_file);
+      out << text_out;
+      if (!out) {
+        std::fprintf(stderr, "vigil-check program: %s: cannot write\n", json_file.c_str());
+        return 1;
+      }
+    }
   }
   return refused ? 1 : 0;
 }
