@@ -70,7 +70,15 @@ const GroundTruthSample& GroundTruth::update(const JointArray& q_true_rad) noexc
   return last_;
 }
 
-void GroundTruth::prime(const JointArray& q_rad) noexcept { scene_->clearance(q_rad, *request_, *result_); }
+GroundTruthSample GroundTruth::prime(const JointArray& q_rad) noexcept {
+  scene_->clearance(q_rad, *request_, *result_);
+  GroundTruthSample s;
+  s.clearance_m = result_->min_distance;
+  s.exact = result_->min_exact;
+  s.pair = result_->closest_pair;
+  s.contact = result_->collision || s.clearance_m < 0.0;
+  return s;
+}
 
 std::size_t GroundTruth::pair_count() const noexcept { return scene_->pair_count(); }
 

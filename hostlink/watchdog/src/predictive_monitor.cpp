@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vigil/geometry/start_pose.hpp"
 #include "vigil/watchdog/scene_oracle.hpp"
 
 namespace vigil::watchdog {
@@ -382,6 +383,11 @@ Result<PredictiveSetup, Error<MonitorError>> make_predictive(const std::filesyst
       return Error<MonitorError>{MonitorError::LoadFailed, params_file.string() + ": watchdog.pairs " + t.link_a +
                                                                "/" + t.link_b + ": " + st.error().message};
     }
+  }
+  // A home pose in collision is an error at load (docs/cell.md, "Bring your own cell").
+  if (const std::string why = geometry::start_pose_collision(*s.scene, s.cell->home); !why.empty()) {
+    return Error<MonitorError>{MonitorError::LoadFailed,
+                               s.cell->srdf_file.string() + ": the home pose is in collision: " + why};
   }
   s.oracle = std::make_unique<SceneOracle>(*s.scene);
   s.monitor = std::make_unique<PredictiveMonitor>(*s.cell, *params, *s.oracle);

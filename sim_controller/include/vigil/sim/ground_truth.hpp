@@ -51,7 +51,8 @@ class GroundTruth {
   GroundTruth& operator=(const GroundTruth&) = delete;
 
   /// At init: one query at q that is not counted (touches the scene's memory, warms the caches).
-  void prime(const JointArray& q_rad) noexcept;
+  /// Returns that pose's clearance: the controller refuses a start pose in contact.
+  GroundTruthSample prime(const JointArray& q_rad) noexcept;
 
   /// One cycle: clearance at the plant's true joints (rad). noexcept, no heap, bounded.
   const GroundTruthSample& update(const JointArray& q_true_rad) noexcept;
