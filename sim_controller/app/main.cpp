@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "vigil/cell/cell_model.hpp"
+#include "vigil/cell/fingerprint.hpp"
 #include "vigil/firmware/controller.hpp"
 #include "vigil/sim/ground_truth.hpp"
 #include "vigil/sim/alloc_counter.hpp"
@@ -30,6 +32,9 @@ namespace {
 std::atomic<bool> g_stop{false};
 
 extern "C" void on_signal(int) { g_stop.store(true); }
+
+/// Exit codes (docs/cli.md): 0 ok, 1 run-time failure, 2 command line, 3 bad input file.
+constexpr int kExitBadInput = 3;
 
 int fail(const std::string& msg, int code = 1) {
   std::fprintf(stderr, "vigil-controller: %s\n", msg.c_str());
@@ -68,7 +73,7 @@ int main(int argc, char** argv) {
   // ---- Cell, parameters, inputs (everything is checked before anything runs) --------
   const std::filesystem::path cell_dir = opt.cell_dir.empty() ? cell::reference_cell_dir() : opt.cell_dir;
   auto cell_r = cell::load_cell(cell_dir);
-  if (!cell_r.ok()) return fail("cell: " + cell_r.error().message);
+  if (!cell_r.ok()) return fail("cell: " + cell_r.error().message, kExitBadInput);
   const cell::CellModel& cell = cell_r.value();
 
   LinkSectionHook link_hook;
@@ -77,11 +82,16 @@ int main(int argc, char** argv) {
   }
   std::filesystem::path params_file = opt.params_file;
   if (params_file.empty()) params_file = default_params_file(cell_dir);
-  config::ConfigResult<SimParams> params_r =
-      (opt.params_file.empty() && !std::filesystem::exists(params_file))
-          ? load_params_text("", "<built-in defaults>", cell, link_hook)
-          : load_params(params_file, cell, link_hook);
-  if (!params_r.ok()) return fail("params: " + params_r.error().message);
+  const bool builtin_params = opt.params_file.empty() && !std::filesystem::exists(params_file);
+  config::ConfigResult<SimParams> params_r = builtin_params
+                                                 ? load_params_text("", "<built-in defaults>", cell, link_hook)
+                                                 : load_params(params_file, cell, link_hook);
+  if (!params_r.ok()) return fail("params: " + params_r.error().message, kExitBadInput);
+  // What the watchdog checks before it heartbeats (docs/cell.md, "Cell fingerprint").
+  auto fingerprint = cell::cell_fingerprint(cell, builtin_params ? std::filesystem::path() : params_file);
+  if (!fingerprint.ok()) return fail("cell fingerprint: " + fingerprint.error().message, kExitBadInput);
+  std::fprintf(stderr, "vigil-controller: cell %s (fingerprint %s), params %s\n", cell_dir.string().c_str(),
+               fingerprint->short_hex().c_str(), builtin_params ? "<built-in defaults>" : params_file.string().c_str());
   SimParams params = std::move(params_r).value();
   auto& cfg = params.controller;
 
@@ -98,19 +108,19 @@ int main(int argc, char** argv) {
     ctx.initial_q_rad = cfg.initial_q_rad;
     ctx.max_instructions = kMaxProgramLength;
     auto p = parse_program(program_file, ctx);
-    if (!p.ok()) return fail("program: " + p.error().message);
+    if (!p.ok()) return fail("program: " + p.error().message, kExitBadInput);
     program = std::move(p).value();
   }
   PendantScript pendant_script;
   if (!opt.pendant_file.empty()) {
     auto p = parse_pendant(opt.pendant_file, cfg.dof);
-    if (!p.ok()) return fail("pendant: " + p.error().message);
+    if (!p.ok()) return fail("pendant: " + p.error().message, kExitBadInput);
     pendant_script = std::move(p).value();
   }
   HeartbeatScript hb_script;
   if (!opt.heartbeat_script.empty()) {
     auto h = parse_heartbeat_script(opt.heartbeat_script);
-    if (!h.ok()) return fail("heartbeat script: " + h.error().message);
+    if (!h.ok()) return fail("heartbeat script: " + h.error().message, kExitBadInput);
     hb_script = std::move(h).value();
   }
 
@@ -119,7 +129,10 @@ int main(int argc, char** argv) {
   std::unique_ptr<HostLink> link;
   bool link_heartbeats = false;
   for (auto* e : extensions) {
-    auto l = e->make_link(LinkContext{opt, params});
+    LinkContext ctx{opt, params};
+    ctx.cell_fingerprint = fingerprint->sha256;
+    ctx.cell_label = cell::cell_label(cell_dir);
+    auto l = e->make_link(ctx);
     if (!l.ok()) return fail("link: " + l.error());
     if (l.value()) {
       link = std::move(l).value();
@@ -143,6 +156,13 @@ int main(int argc, char** argv) {
                  opt.virtual_time ? "virtual time without --heartbeat-script" : "no link and no --heartbeat-script");
   }
   info.heartbeat_supervision = cfg.heartbeat.enabled ? "on" : "off";
+  info.cell_dir = cell_dir.string();
+  info.cell_fingerprint = fingerprint->hex();
+  info.params_file = builtin_params ? "" : params_file.string();
+  if (cfg.heartbeat.enabled && !opt.virtual_time) {
+    std::fprintf(stderr, "vigil-controller: waiting for heartbeats (%s): nothing moves until the first arrives\n",
+                 info.heartbeat_source.c_str());
+  }
 
   if (const char* why = firmware::config_error(cfg)) return fail(std::string("controller config: ") + why);
   auto core = std::make_unique<FirmwareCore>(cfg);
@@ -189,7 +209,16 @@ int main(int argc, char** argv) {
   auto truth = GroundTruth::create(cell);
   if (!truth.ok()) return fail(truth.error().message);
   truth.value()->set_cycle_s(static_cast<double>(cfg.cycle_ns) * 1e-9);
-  truth.value()->prime(cfg.initial_q_rad);
+  // A start pose in collision is an error at load (docs/cell.md, "Bring your own cell").
+  const GroundTruthSample start = truth.value()->prime(cfg.initial_q_rad);
+  if (start.contact) {
+    char depth[48];
+    std::snprintf(depth, sizeof depth, "%.1f mm", -start.clearance_m * 1000.0);
+    return fail(cell_dir.string() + ": the start pose (controller.initial_joints_deg, else the SRDF home) is in "
+                "collision: " + (start.pair >= 0 ? truth.value()->pair_name(start.pair) : std::string("a pair")) +
+                    " overlap by " + depth,
+                kExitBadInput);
+  }
   loop.set_ground_truth(truth.value().get());
   info.ground_truth = truth.value().get();
   const std::uint64_t allocs_before = alloc::counted();
@@ -216,16 +245,27 @@ int main(int argc, char** argv) {
     if (!write_report(opt.report_file, *stats, info, err)) return fail("report: " + err);
   }
   const auto& o = stats->last;
+  const bool waited = cfg.heartbeat.enabled && stats->heartbeats_received == 0;
+  std::string heartbeat_text = "heartbeat supervision " + info.heartbeat_supervision;
+  if (waited) heartbeat_text = "WAITED FOR HEARTBEATS the whole run (none received: no watchdog?)";
+  const GroundTruth& gt = *truth.value();
+  char contacts_text[160];
+  const double gt_min_mm = gt.min_clearance_m() * 1000.0;
+  std::snprintf(contacts_text, sizeof contacts_text, "ground truth contacts %llu (min clearance %.1f mm, %s)",
+                static_cast<unsigned long long>(gt.contacts()), std::isfinite(gt_min_mm) ? gt_min_mm : 0.0,
+                gt.min_pair_name().c_str());
   std::printf(
       "vigil-controller: %llu cycles (%.3f s %s), ended by %s; program %s (%u/%zu), mode %s, stop "
-      "%s, monitor speed min %.1f %%, heartbeat supervision %s, allocations after init %lld\n",
+      "%s, monitor speed min %.1f %%, %s, %s, allocations after init %lld; cell %s (fingerprint %s)\n",
       static_cast<unsigned long long>(stats->cycles),
       static_cast<double>(stats->cycles) * info.period_ms * 1e-3,
       opt.virtual_time ? "virtual" : "real", to_string(end),
       program.moves.empty() ? "none" : (stats->program_completed ? "completed" : "not completed"),
       o.instructions_done, program.moves.size(), firmware::to_string(o.mode),
-      firmware::to_string(o.stop_reason), stats->monitor_speed_min_pct, info.heartbeat_supervision.c_str(),
-      static_cast<long long>(info.heap_allocations_after_init));
+      waited ? "none (never started: waiting for heartbeats)" : firmware::to_string(o.stop_reason),
+      stats->monitor_speed_min_pct, heartbeat_text.c_str(), contacts_text,
+      static_cast<long long>(info.heap_allocations_after_init), cell_dir.string().c_str(),
+      fingerprint->short_hex().c_str());
   if (!opt.virtual_time && stats->wake_latency.count() > 0) {
     std::printf("vigil-controller: wake latency us p50 %.1f p99 %.1f p999 %.1f max %.1f; overruns %llu\n",
                 stats->wake_latency.percentile_ns(0.5) * 1e-3, stats->wake_latency.percentile_ns(0.99) * 1e-3,

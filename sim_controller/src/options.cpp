@@ -5,8 +5,7 @@
 #include "vigil/sim/dds_extension.hpp"
 #endif
 
-#include <cmath>
-#include <cstdlib>
+#include "vigil/core/parse_number.hpp"
 
 namespace vigil::sim {
 
@@ -22,22 +21,6 @@ std::vector<OptionExtension*> link_extensions() {
 }
 // ---------------------------------------------------------------------------------------
 
-namespace {
-
-bool parse_double(const std::string& s, double& out) {
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size() && std::isfinite(out);
-}
-
-bool parse_u64(const std::string& s, std::uint64_t& out) {
-  if (s.empty() || s[0] == '-') return false;
-  char* end = nullptr;
-  out = std::strtoull(s.c_str(), &end, 10);
-  return end == s.c_str() + s.size();
-}
-
-}  // namespace
 
 std::string usage(std::span<OptionExtension* const> extensions) {
   std::string u =
@@ -46,7 +29,8 @@ std::string usage(std::span<OptionExtension* const> extensions) {
       "Emulated robot controller: 16 ms loop around the firmware core.\n"
       "\n"
       "  --virtual-time          run without sleeping and without network (deterministic)\n"
-      "  --duration S            stop after S seconds (nominal controller time)\n"
+      "  --duration S            stop after S seconds of controller time (in real time: since start,\n"
+      "                          CLOCK_MONOTONIC, as the watchdog's --duration)\n"
       "  --cycles N              stop after N cycles\n"
       "  --cell DIR              cell folder (cell.urdf, cell.srdf, params.yaml); default: reference cell\n"
       "  --params FILE           parameter file; default: DIR/params.yaml\n"
@@ -60,7 +44,10 @@ std::string usage(std::span<OptionExtension* const> extensions) {
       "\n"
       "With neither --program nor --pendant the cell's programs/default.prg runs. Without\n"
       "--duration/--cycles it runs until SIGINT/SIGTERM (in virtual time: until the program\n"
-      "and the pendant script are done, plus 0.5 s).\n";
+      "and the pendant script are done, plus 0.5 s).\n"
+      "\n"
+      "Exit status (docs/cli.md): 0 ok, 1 run-time failure, 2 bad option or value, 3 bad input\n"
+      "file (cell, params, program, pendant, heartbeat script).\n";
   for (auto* e : extensions) u += "\n" + e->help();
   return u;
 }
@@ -81,22 +68,25 @@ Result<Options, std::string> parse_options(std::span<const std::string> args,
     } else if (a == "--virtual-time") {
       o.virtual_time = true;
     } else if (a == "--duration") {
-      double d = 0;
-      if (!value(v) || !parse_double(v, d) || d <= 0.0 || d > 1e7) {
-        return std::string("--duration needs a number of seconds in (0, 1e7]");
+      if (!value(v)) return std::string("--duration: missing value (seconds)");
+      const auto d = parse_double(v, 0.0, 1e7);
+      if (!d || *d <= 0.0) {
+        return describe_number_error(a, v, d ? ParseNumberError::OutOfRange : d.error(), "seconds in (0, 1e7]");
       }
-      o.duration_s = d;
+      o.duration_s = *d;
     } else if (a == "--cycles") {
-      std::uint64_t n = 0;
-      if (!value(v) || !parse_u64(v, n) || n == 0) return std::string("--cycles needs a positive integer");
-      o.cycles = n;
+      if (!value(v)) return std::string("--cycles: missing value");
+      const auto n = parse_int<std::uint64_t>(v, 1, 1'000'000'000'000ULL);
+      if (!n) return describe_number_error(a, v, n.error(), "an integer in [1, 1e12]");
+      o.cycles = *n;
     } else if (a == "--rt-priority") {
-      std::uint64_t n = 0;
-      if (!value(v) || !parse_u64(v, n) || n > 99) return std::string("--rt-priority needs 0..99");
-      o.rt_priority = static_cast<int>(n);
+      if (!value(v)) return std::string("--rt-priority: missing value");
+      const auto n = parse_int<int>(v, 0, 99);
+      if (!n) return describe_number_error(a, v, n.error(), "an integer in [0, 99]");
+      o.rt_priority = *n;
     } else if (a == "--cell" || a == "--params" || a == "--program" || a == "--pendant" ||
                a == "--heartbeat-script" || a == "--report" || a == "--trace") {
-      if (!value(v) || v.empty() || v.rfind("--", 0) == 0) return a + " needs a path";
+      if (!value(v) || v.empty() || v.rfind("--", 0) == 0) return a + ": missing path";
       if (a == "--cell") o.cell_dir = v;
       if (a == "--params") o.params_file = v;
       if (a == "--program") o.program_file = v;
@@ -112,7 +102,7 @@ Result<Options, std::string> parse_options(std::span<const std::string> args,
         if (used < 0) return err;
         if (used > 0) break;
       }
-      if (used == 0) return "unknown option '" + a + "' (see --help)";
+      if (used == 0) return "unknown option '" + a + "'";
       i += static_cast<std::size_t>(used) - 1;
     }
   }

@@ -9,3 +9,8 @@ vigil_add_test(NAME test_link_endpoints LABEL integration TIMEOUT 60
 vigil_add_test(NAME test_two_processes LABEL integration TIMEOUT 120
   SOURCES test_two_processes.cpp
   LIBS vigil::wire nlohmann_json::nlohmann_json)
+# docs/cli.md for every executable (no DDS traffic: every case exits before the link opens).
+vigil_add_test(NAME test_cli LABEL integration TIMEOUT 120 SOURCES test_cli.cpp)
+vigil_add_test(NAME test_cell_fingerprint LABEL integration TIMEOUT 120
+  SOURCES test_cell_fingerprint.cpp
+  LIBS vigil::wire nlohmann_json::nlohmann_json)

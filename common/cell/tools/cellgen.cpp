@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -123,11 +124,28 @@ bool write_stl(const std::string& path, const Mesh& m, const char* name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: vigil-cellgen <meshes folder>\n");
+  // docs/cli.md: --help to stdout, exit 0, nothing written; a bad option or a missing folder
+  // argument exits 2 with one line on stderr.
+  if (argc == 2 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+    std::printf(
+        "usage: vigil-cellgen MESHES_DIR\n"
+        "Writes the reference cell's arm link meshes (link1.stl .. link4.stl, binary STL) into\n"
+        "MESHES_DIR, which must exist. The shipped files in common/cell/reference/meshes/ were made\n"
+        "with it; run it only to change the arm's shapes (docs/cell.md).\n"
+        "Exit status: 0 written, 1 a file could not be written, 2 bad arguments.\n");
+    return 0;
+  }
+  if (argc != 2 || argv[1][0] == '-' || argv[1][0] == '\0') {
+    std::fprintf(stderr, "vigil-cellgen: %s (see vigil-cellgen --help)\n",
+                 argc != 2 ? "expected one argument, the meshes folder" : "unknown option");
     return 2;
   }
   const std::string dir = argv[1];
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    std::fprintf(stderr, "vigil-cellgen: %s: no such folder\n", dir.c_str());
+    return 2;
+  }
   // Link frames: docs/cell.md "Arm link frames". Dimensions in metres.
   const std::vector<TubeSpec> specs = {
       // link1, turret: from the base top up to and around the shoulder (J2) axis.

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "vigil/core/parse_number.hpp"
+
 namespace vigil::wire {
 
 const char* to_string(Direction d) noexcept { return d == Direction::Tx ? "tx" : "rx"; }
@@ -137,11 +139,12 @@ namespace {
 
 using Err = Error<ImpairmentError>;
 
+/// The strict parser of vigil/core/parse_number.hpp: the whole text, finite, no hex.
 bool parse_double(const std::string& s, double& out) {
-  if (s.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return end == s.c_str() + s.size() && std::isfinite(out);
+  const auto r = vigil::parse_double(s);
+  if (!r) return false;
+  out = *r;
+  return true;
 }
 
 /// Splits an optional "tx:" / "rx:" prefix; returns the direction mask.
@@ -202,12 +205,12 @@ Status<Err> apply_link_flag(ImpairmentPlan& plan, const std::string& flag, const
   std::string value = value_in;
   const std::string where = "--link-" + flag + " " + value_in;
   if (flag == "seed") {
-    char* end = nullptr;
-    const unsigned long long s = std::strtoull(value.c_str(), &end, 10);
-    if (value.empty() || end != value.c_str() + value.size()) {
-      return Err{ImpairmentError::BadValue, where + ": expected an unsigned integer"};
+    const auto s = parse_int<std::uint64_t>(value);
+    if (!s) {
+      return Err{ImpairmentError::BadValue,
+                 describe_number_error("--link-seed", value, s.error(), "an integer in [0, 18446744073709551615]")};
     }
-    plan.seed = s;
+    plan.seed = *s;
     return {};
   }
   if (flag == "timeline") return load_timeline(plan, value);

@@ -1,7 +1,7 @@
 // --domain, --dds-config and --link-* parsing.
 #include "vigil/wire/link_options.hpp"
 
-#include <cstdlib>
+#include "vigil/core/parse_number.hpp"
 
 namespace vigil::wire {
 
@@ -27,13 +27,12 @@ int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOpti
   }
   const int used = inline_value ? 1 : 2;
   if (name == "domain") {
-    char* end = nullptr;
-    const long d = std::strtol(value.c_str(), &end, 10);
-    if (value.empty() || end != value.c_str() + value.size() || d < 0 || d > 230) {
-      error = "--domain " + value + ": expected a DDS domain id in 0..230";
+    const auto d = parse_int<std::uint32_t>(value, 0, 230);
+    if (!d) {
+      error = describe_number_error("--domain", value, d.error(), "a DDS domain id in 0..230");
       return -1;
     }
-    o.domain_id = static_cast<std::uint32_t>(d);
+    o.domain_id = *d;
     o.domain_set = true;
     return used;
   }

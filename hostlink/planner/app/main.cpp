@@ -15,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "vigil/cell/cell_model.hpp"
+#include "vigil/cell/fingerprint.hpp"
+#include "vigil/core/parse_number.hpp"
 #include "vigil/geometry/scene.hpp"
 #include "vigil/planner/map_image.hpp"
 #include "vigil/planner/planner_config.hpp"
@@ -70,10 +72,11 @@ Outputs:
   --program FILE        program file (default OUT/plan.prg)
   --program-accel PCT   ACCEL of the scan moves (default: the table's acceleration at most
                         the planner's --table-accel)
-  --json FILE           JSON summary
+  --json FILE           JSON summary ('-': stdout)
   --quiet               no progress on stderr
   --help
-Exit status: 0 planned and verified, 1 bad input, 2 no collision-free plan.
+Exit status (docs/cli.md): 0 planned and verified, 1 no collision-free plan (or an output
+could not be written), 2 bad option or value, 3 bad input file (cell, params).
 )";
 
 struct Args {
@@ -92,19 +95,21 @@ struct Args {
   std::exit(code);
 }
 
+// Exit codes (docs/cli.md): 0 planned, 1 no collision-free plan or a write failed, 2 bad
+// option or value, 3 bad input file.
+constexpr int kExitUsage = 2;
+constexpr int kExitBadInput = 3;
+
 double number(const std::string& opt, const std::string& v) {
-  char* end = nullptr;
-  const double d = std::strtod(v.c_str(), &end);
-  if (v.empty() || end != v.c_str() + v.size() || !std::isfinite(d)) {
-    fail(1, opt + ": '" + v + "' is not a number");
-  }
-  return d;
+  const auto d = parse_double(v);
+  if (!d) fail(kExitUsage, describe_number_error(opt, v, d.error(), "a number"));
+  return *d;
 }
 
 int integer(const std::string& opt, const std::string& v) {
-  const double d = number(opt, v);
-  if (d != std::floor(d) || std::abs(d) > 1e9) fail(1, opt + ": '" + v + "' is not an integer");
-  return static_cast<int>(d);
+  const auto n = parse_int<int>(v, -1'000'000'000, 1'000'000'000);
+  if (!n) fail(kExitUsage, describe_number_error(opt, v, n.error(), "an integer in [-1e9, 1e9]"));
+  return *n;
 }
 
 /// Options that set a planner value: name -> number of arguments.
@@ -127,7 +132,7 @@ Args parse_args(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string opt = argv[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= argc) fail(1, opt + " needs a value (see --help)");
+      if (i + 1 >= argc) fail(kExitUsage, opt + ": missing value (see vigil-plan --help)");
       return argv[++i];
     };
     if (opt == "--help" || opt == "-h") {
@@ -151,14 +156,14 @@ Args parse_args(int argc, char** argv) {
       const std::string v = value();
       a.program_accel_pct = number(opt, v);
       if (!(*a.program_accel_pct > 0.0 && *a.program_accel_pct <= 100.0)) {
-        fail(1, "--program-accel must be in (0, 100] %");
+        fail(kExitUsage, "--program-accel must be in (0, 100] %");
       }
     } else if (const int n = arity(opt); n >= 0) {
       std::vector<std::string> vals;
       for (int k = 0; k < n; ++k) vals.push_back(value());
       a.overrides.emplace_back(opt, vals);
     } else {
-      fail(1, "unknown option '" + opt + "' (see --help)");
+      fail(kExitUsage, "unknown option '" + opt + "' (see vigil-plan --help)");
     }
   }
   return a;
@@ -171,11 +176,11 @@ void apply_overrides(const Args& a, PlannerConfig& cfg) {
     auto num = [&](std::size_t k = 0) { return number(opt, v[k]); };
     auto positive = [&](std::size_t k = 0) {
       const double d = num(k);
-      if (!(d > 0.0)) fail(1, opt + " must be > 0");
+      if (!(d > 0.0)) fail(kExitUsage, opt + " must be > 0");
       return d;
     };
     if (opt == "--pattern") {
-      if (!parse_pattern(v[0], p.kind)) fail(1, "--pattern: '" + v[0] + "' is not grid, cylindrical or spherical");
+      if (!parse_pattern(v[0], p.kind)) fail(kExitUsage, "--pattern: '" + v[0] + "' is not grid, cylindrical or spherical");
     } else if (opt == "--part-radius") { p.part_radius_m = positive();
     } else if (opt == "--part-height") { p.part_height_m = positive();
     } else if (opt == "--grid-size") { p.grid_size_x_m = positive(0); p.grid_size_y_m = num(1);
@@ -202,14 +207,14 @@ void apply_overrides(const Args& a, PlannerConfig& cfg) {
         s.branch = -1;
       } else {
         s.branch = integer(opt, v[0]);
-        if (s.branch < 0 || s.branch >= kArmBranches) fail(1, "--branch must be auto or 0..7");
+        if (s.branch < 0 || s.branch >= kArmBranches) fail(kExitUsage, "--branch must be auto or 0..7");
       }
     } else if (opt == "--gamma-joint") { cfg.joint_gamma.fill(num());
     } else if (opt == "--gamma-collision") { cfg.collision_gamma = num();
     } else if (opt == "--combine") {
       if (v[0] == "product") cfg.pair_combine = PairCombine::Product;
       else if (v[0] == "min") cfg.pair_combine = PairCombine::Min;
-      else fail(1, "--combine: '" + v[0] + "' is not product or min");
+      else fail(kExitUsage, "--combine: '" + v[0] + "' is not product or min");
     } else if (opt == "--no-dp") { s.run_dp = false;
     }
   }
@@ -258,27 +263,33 @@ int main(int argc, char** argv) {
   const Args args = parse_args(argc, argv);
   const fs::path cell_dir = args.cell_dir.empty() ? cell::reference_cell_dir() : args.cell_dir;
   auto cell = cell::load_cell(cell_dir);
-  if (!cell) fail(1, cell.error().message);
+  if (!cell) fail(kExitBadInput, cell.error().message);
 
   PlannerConfig cfg = reference_defaults();
   const fs::path params_file = args.params ? *args.params : cell_dir / "params.yaml";
   bool params_used = false;
   if (args.params || fs::exists(params_file)) {
     auto st = load_planner_config(params_file, cfg);
-    if (!st) fail(1, st.error().message);
+    if (!st) fail(kExitBadInput, st.error().message);
     params_used = true;
   }
   apply_overrides(args, cfg);
+  const auto fingerprint = cell::cell_fingerprint(*cell, params_used ? params_file : fs::path());
+  if (!fingerprint) fail(kExitBadInput, fingerprint.error().message);
+  if (!args.quiet) {
+    std::cerr << "vigil-plan: cell " << cell_dir.string() << " (fingerprint " << fingerprint->short_hex()
+              << "), params " << (params_used ? params_file.string() : "<built-in defaults>") << "\n";
+  }
 
   auto geo = CellGeometry::from_cell(*cell, cfg.part_link);
-  if (!geo) fail(1, geo.error().message);
+  if (!geo) fail(kExitBadInput, geo.error().message);
 
   auto scene = geometry::Scene::from_cell(*cell);
-  if (!scene) fail(1, "scene: " + scene.error().message);
+  if (!scene) fail(kExitBadInput, "scene: " + scene.error().message);
   scene->set_all_thresholds(cfg.d_low_m, cfg.d_high_m);
   for (const PairThreshold& t : cfg.pairs) {
     auto st = scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
-    if (!st) fail(1, "pair " + t.link_a + "/" + t.link_b + ": " + st.error().message);
+    if (!st) fail(kExitBadInput, "pair " + t.link_a + "/" + t.link_b + ": " + st.error().message);
   }
   SceneDistances distances(*scene);
   ConstraintSet constraints =
@@ -303,7 +314,7 @@ int main(int argc, char** argv) {
       omega = omega > 0.0 ? std::min(omega, geo->table_speed_max_rad_s()) : geo->table_speed_max_rad_s();
     }
     if (!(omega > 0.0) || !(alpha > 0.0)) {
-      fail(1, "no table speed/acceleration limit: set planner.table_speed_max_deg_s and "
+      fail(kExitBadInput, "no table speed/acceleration limit: set planner.table_speed_max_deg_s and "
               "table_accel_max_deg_s2, or controller.joint_*_max in " + params_file.string());
     }
     s.table.omega_max_rad_s = omega;
@@ -344,7 +355,7 @@ int main(int argc, char** argv) {
                 << "): max f " << plan->maps.branch[static_cast<std::size_t>(b.branch)].max_value()
                 << ", " << (b.feasible ? "feasible" : b.failure) << "\n";
     }
-    fail(2, "no plan: " + plan->failure + " (map written to " +
+    fail(1, "no plan: " + plan->failure + " (map written to " +
                 (args.out_dir / "config_map.png").string() + ")");
   }
   const BranchPlan& chosen = plan->branches[static_cast<std::size_t>(plan->chosen)];
@@ -558,12 +569,16 @@ int main(int argc, char** argv) {
   j["clearance"] = {{"scan", clearance_json(scan_clear)},
                     {"approach", clearance_json(approach_clear)},
                     {"retreat", clearance_json(retreat_clear)}};
+  j["cell_dir"] = cell_dir.string();
+  j["cell_fingerprint"] = fingerprint->hex();
   j["collision_free"] = collision_free;
   j["program_accel_pct"] = po.accel_pct;
   j["program_moves"] = approach.size() + plan->joints.q.size() - 1 + retreat.size();
   j["program"] = collision_free ? program_file.string() : "";
   j["pictures"] = {map_png.string(), branch_png.string()};
-  if (args.json) {
+  if (args.json && *args.json == "-") {
+    std::cout << j.dump(2) << "\n";
+  } else if (args.json) {
     std::ofstream out(*args.json);
     out << j.dump(2) << "\n";
     if (!out) fail(1, args.json->string() + ": cannot write");
@@ -580,7 +595,7 @@ int main(int argc, char** argv) {
               1000.0 * approach_clear.min_distance_m, 1000.0 * retreat_clear.min_distance_m);
   if (!collision_free) {
     std::cerr << "vigil-plan: the verified path touches an obstacle; no program written\n";
-    return 2;
+    return 1;
   }
   std::printf("program %s, pictures %s %s\n", program_file.c_str(), map_png.c_str(),
               branch_png.c_str());

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "vigil/core/parse_number.hpp"
 #include "vigil/scenario/plot.hpp"
 #include "vigil/scenario/runner.hpp"
 #include "vigil/scenario/scenario.hpp"
@@ -28,9 +29,18 @@ int usage(int code) {
                "options: --dir DIR (scenario folder, default %s)\n"
                "         --bin DIR (vigil-controller/vigil-watchdog, default: beside this executable)\n"
                "         --domain N (first DDS domain; runs count up from it)\n"
-               "NAME is a scenario file stem, an expanded name (base.speed.link) or a glob.\n",
+               "NAME is a scenario file stem, an expanded name (base.speed.link) or a glob.\n"
+               "--json FILE / --md FILE: the summary (default OUT/summary.json, OUT/summary.md); '-': stdout.\n"
+               "Exit status (docs/cli.md): 0 every verdict PASS, 1 a verdict is not PASS, 2 bad option or\n"
+               "value, 3 bad scenario file, 130 interrupted.\n",
                default_battery_dir().c_str());
   return code;
+}
+
+/// A bad option or value: one line on stderr, exit 2 (docs/cli.md).
+int usage_error(const std::string& msg) {
+  std::fprintf(stderr, "vigil-scenario: %s (see vigil-scenario --help)\n", msg.c_str());
+  return 2;
 }
 
 struct Args {
@@ -67,13 +77,12 @@ bool parse(int argc, char** argv, Args& a, std::string& err) {
     else if (s == "--bin") { if (!value(v)) return false; a.bin = v; }
     else if (s == "--domain") {
       if (!value(v)) return false;
-      char* end = nullptr;
-      const long d = std::strtol(v.c_str(), &end, 10);
-      if (*end != '\0' || d < 0 || d > 200) {
-        err = "--domain must be 0..200, got '" + v + "'";
+      const auto d = vigil::parse_int<int>(v, 0, 200);
+      if (!d) {
+        err = vigil::describe_number_error("--domain", v, d.error(), "a first DDS domain id in 0..200");
         return false;
       }
-      a.domain = static_cast<int>(d);
+      a.domain = *d;
     } else if (s == "-h" || s == "--help") {
       a.cmd = "help";
     } else if (!s.empty() && s[0] == '-') {
@@ -100,30 +109,21 @@ std::string joined(int argc, char** argv) {
 int main(int argc, char** argv) {
   Args a;
   std::string err;
-  if (!parse(argc, argv, a, err)) {
-    std::fprintf(stderr, "vigil-scenario: %s\n", err.c_str());
-    return usage(2);
-  }
+  if (!parse(argc, argv, a, err)) return usage_error(err);
   if (a.cmd == "help" || a.cmd == "-h" || a.cmd == "--help") return usage(0);
-  if (a.cmd != "run" && a.cmd != "battery" && a.cmd != "list") {
-    std::fprintf(stderr, "vigil-scenario: unknown command '%s'\n", a.cmd.c_str());
-    return usage(2);
-  }
+  if (a.cmd != "run" && a.cmd != "battery" && a.cmd != "list") return usage_error("unknown command '" + a.cmd + "'");
   const std::filesystem::path dir = a.dir.empty() ? default_battery_dir() : a.dir;
 
   vigil::Result<std::vector<Scenario>, ScenarioErr> loaded = ScenarioErr{};
   if (a.cmd == "run") {
-    if (a.target.empty()) {
-      std::fprintf(stderr, "vigil-scenario run: give a scenario NAME or FILE\n");
-      return usage(2);
-    }
+    if (a.target.empty()) return usage_error("run: give a scenario NAME or FILE");
     loaded = resolve(a.target, dir);
   } else {
     loaded = a.target.empty() ? load_battery(dir) : resolve(a.target, dir);
   }
   if (!loaded) {
     std::fprintf(stderr, "vigil-scenario: %s: %s\n", to_string(loaded.error().code), loaded.error().message.c_str());
-    return 1;
+    return 3;
   }
   std::vector<Scenario> scenarios;
   for (auto& s : *loaded)
@@ -154,8 +154,7 @@ int main(int argc, char** argv) {
   b.with_watchdog = !a.no_watchdog;
   b.without_watchdog = !a.no_baseline;
   if (!b.with_watchdog && !b.without_watchdog) {
-    std::fprintf(stderr, "vigil-scenario: --no-watchdog and --no-baseline leave nothing to run\n");
-    return 2;
+    return usage_error("--no-watchdog and --no-baseline leave nothing to run");
   }
   b.on_result = [](const ScenarioResult& r, std::size_t i, std::size_t n) {
     std::printf("[%zu/%zu] %s\n", i + 1, n, verdict_line(r).c_str());
@@ -174,10 +173,17 @@ int main(int argc, char** argv) {
   const std::string md = summary_markdown(results, wall, command);
   if (a.cmd == "battery" || results.size() > 1) std::printf("\n%s", md.c_str());
   const auto md_file = a.md.empty() ? o.out_dir / "summary.md" : std::filesystem::path(a.md);
-  if (auto w = write_text_file(md_file, md); !w) std::fprintf(stderr, "vigil-scenario: %s\n", w.error().message.c_str());
   const auto json_file = a.json.empty() ? o.out_dir / "summary.json" : std::filesystem::path(a.json);
-  if (auto w = write_text_file(json_file, summary_json(results, wall, command).dump(2) + "\n"); !w)
-    std::fprintf(stderr, "vigil-scenario: %s\n", w.error().message.c_str());
+  // '-' writes to stdout (docs/cli.md, "--json FILE").
+  const auto emit = [](const std::filesystem::path& f, const std::string& text) {
+    if (f == "-") {
+      std::fputs(text.c_str(), stdout);
+    } else if (auto w = write_text_file(f, text); !w) {
+      std::fprintf(stderr, "vigil-scenario: %s\n", w.error().message.c_str());
+    }
+  };
+  emit(md_file, md);
+  emit(json_file, summary_json(results, wall, command).dump(2) + "\n");
   std::printf("summary: %s, %s (%.1f s)\n", md_file.c_str(), json_file.c_str(), wall);
   if (g_cancel.load()) return 130;
   bool ok = results.size() == scenarios.size();

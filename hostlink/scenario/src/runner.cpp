@@ -71,6 +71,24 @@ void log_line(const std::filesystem::path& log, const std::string& line) {
   out << line << '\n';
 }
 
+/// commands.txt: a shell script that starts the run's processes again as the runner did (the
+/// watchdog in the background, then the controller, then wait), for `sh commands.txt`.
+/// Faults (kill, stop, restart) are listed as comments, not replayed.
+void write_commands_script(const std::filesystem::path& file, const std::string& watchdog_cmd,
+                           const std::string& controller_cmd) {
+  std::ofstream out(file, std::ios::trunc);
+  out << "#!/bin/sh\n# This run's processes, as vigil-scenario started them: sh commands.txt\n";
+  if (!watchdog_cmd.empty()) {
+    out << watchdog_cmd << " &\nwatchdog=$!\n" << controller_cmd << "\nwait \"$watchdog\"\n";
+  } else {
+    out << controller_cmd << "\n";
+  }
+  out << "# faults (not replayed):\n";
+  std::error_code ec;
+  std::filesystem::permissions(file, std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec,
+                               std::filesystem::perm_options::add, ec);
+}
+
 }  // namespace
 
 std::filesystem::path default_bin_dir() {
@@ -221,7 +239,7 @@ RunOutcome run_without_watchdog(const Scenario& s, const RunnerOptions& o, const
   std::filesystem::path input, params;
   if (!prepare_run(s, dir, r, input, params)) return r;
   const auto cmd = controller_command(s, o, dir, input, params, false, 0);
-  log_line(dir / "commands.txt", command_line(cmd));
+  write_commands_script(dir / "commands.txt", "", command_line(cmd));
   auto p = Process::spawn(cmd, dir / "controller.log");
   if (!p) {
     r.failure = p.error().message;
@@ -254,15 +272,14 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
   int wd_index = 1;
   const auto wd_name = [&] { return watchdog_name(wd_index); };
   const auto wcmd = watchdog_command(s, o, dir, domain, wd_duration, wd_name());
-  log_line(dir / "commands.txt", command_line(wcmd));
+  const auto ccmd = controller_command(s, o, dir, input, params, true, domain);
+  write_commands_script(dir / "commands.txt", command_line(wcmd), command_line(ccmd));
   auto wd = Process::spawn(wcmd, dir / "watchdog.log");
   if (!wd) {
     r.failure = wd.error().message;
     return r;
   }
   std::vector<Process> old_watchdogs;
-  const auto ccmd = controller_command(s, o, dir, input, params, true, domain);
-  log_line(dir / "commands.txt", command_line(ccmd));
   auto ctl = Process::spawn(ccmd, dir / "controller.log");
   if (!ctl) {
     r.failure = ctl.error().message;
@@ -285,13 +302,16 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
           old_watchdogs.back().kill_and_reap();
           ++wd_index;
           const auto rcmd = watchdog_command(s, o, dir, domain, wd_duration - f.at_s, wd_name());
-          log_line(dir / "commands.txt", command_line(rcmd));
+          log_line(dir / "commands.txt", "#   " + format_number(f.at_s) + " s: restart: " + command_line(rcmd));
           auto nw = Process::spawn(rcmd, dir / "watchdog.log");
           if (nw) *wd = std::move(*nw);
           break;
         }
       }
       log_line(dir / "faults.txt", format_number(t) + " " + to_string(f.kind));
+      if (f.kind != FaultKind::Restart) {
+        log_line(dir / "commands.txt", "#   " + format_number(t) + " s: " + to_string(f.kind) + " the watchdog");
+      }
     }
     if (cancelled(o)) {
       r.failure = "cancelled";

@@ -62,11 +62,13 @@ json run_json(const RunOutcome& r) {
 json summary_json(const std::vector<ScenarioResult>& results, double wall_s, const std::string& command) {
   json j;
   std::uint64_t contacts_with = 0, false_stops = 0, dangerous = 0, with_contacts_without = 0;
-  std::size_t pass = 0, fail = 0, error = 0;
+  std::size_t pass = 0, fail = 0, error = 0, runs_with = 0, runs_without = 0;
   json rows = json::array();
   for (const auto& r : results) {
     const Scenario& s = r.scenario;
     if (s.danger) ++dangerous;
+    if (r.has_with) ++runs_with;
+    if (r.has_without) ++runs_without;
     if (r.has_with) contacts_with += r.with.controller.contacts.value_or(0);
     if (r.has_without && r.without.controller.contacts.value_or(0) > 0) ++with_contacts_without;
     false_stops += r.judgement.false_stops;
@@ -108,8 +110,11 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
   }
   j["scenarios"] = results.size();
   j["dangerous_scenarios"] = dangerous;
-  j["contacts_with_watchdog"] = contacts_with;
-  j["scenarios_with_contacts_without_watchdog"] = with_contacts_without;
+  // A run kind that never happened (--no-watchdog, --no-baseline) is "not run", never 0.
+  j["runs_with_watchdog"] = runs_with;
+  j["runs_without_watchdog"] = runs_without;
+  j["contacts_with_watchdog"] = runs_with > 0 ? json(contacts_with) : json("not run");
+  j["scenarios_with_contacts_without_watchdog"] = runs_without > 0 ? json(with_contacts_without) : json("not run");
   j["false_stops"] = false_stops;
   j["passed"] = pass;
   j["failed"] = fail;
@@ -120,6 +125,9 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
   return j;
 }
 
+/// A JSON scalar as table text (strings without quotes).
+static std::string plain(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+
 std::string summary_markdown(const std::vector<ScenarioResult>& results, double wall_s, const std::string& command) {
   const json j = summary_json(results, wall_s, command);
   std::ostringstream o;
@@ -127,8 +135,9 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
     << "Command: `" << command << "` (wall time " << format_number(std::round(wall_s)) << " s)\n\n"
     << "| | |\n|---|---|\n"
     << "| scenarios | " << j["scenarios"] << " (" << j["dangerous_scenarios"] << " dangerous) |\n"
-    << "| contacts with watchdog (cycles, all runs) | " << j["contacts_with_watchdog"] << " |\n"
-    << "| scenarios with contacts without watchdog | " << j["scenarios_with_contacts_without_watchdog"] << " |\n"
+    << "| contacts with watchdog (cycles, all runs) | " << plain(j["contacts_with_watchdog"]) << " |\n"
+    << "| scenarios with contacts without watchdog | " << plain(j["scenarios_with_contacts_without_watchdog"])
+    << " |\n"
     << "| false stops (e-stops + slow-downs where nothing was in danger) | " << j["false_stops"] << " |\n"
     << "| verdicts | " << j["passed"] << " PASS, " << j["failed"] << " FAIL, " << j["errors"] << " ERROR |\n\n"
     << "| scenario | danger | speed | link | contacts with | contacts without | min clear. with [mm] | "
@@ -139,8 +148,8 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
     const Scenario& s = r.scenario;
     o << "| " << s.name << " | " << (s.danger ? "yes" : "no") << " | " << s.speed_label << " "
       << format_number(s.speed_pct) << "% | " << s.link_label << " | "
-      << (r.has_with ? cell(r.with.controller.contacts) : "–") << " | "
-      << (r.has_without ? cell(r.without.controller.contacts) : "–") << " | "
+      << (r.has_with ? cell(r.with.controller.contacts) : "not run") << " | "
+      << (r.has_without ? cell(r.without.controller.contacts) : "not run") << " | "
       << (r.has_with ? cell(r.with.controller.min_true_clearance_mm) : "–") << " | "
       << (r.has_without ? cell(r.without.controller.min_true_clearance_mm) : "–") << " | "
       << (r.has_with ? r.with.controller.min_true_clearance_pair : "") << " | "
@@ -173,9 +182,12 @@ std::string verdict_line(const ScenarioResult& r) {
       << " estops=" << cell(r.with.watchdog.estops) << " speed_req=" << cell(r.with.watchdog.speed_requests)
       << " warn=" << cell(r.with.watchdog.warnings);
   }
+  if (!r.has_with) o << "  with: not run";
   if (r.has_without)
     o << "  without: contacts=" << cell(r.without.controller.contacts)
       << " min=" << cell(r.without.controller.min_true_clearance_mm) << "mm";
+  else
+    o << "  without: not run";
   for (const auto& why : r.judgement.reasons) o << "\n    - " << why;
   return o.str();
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "vigil/core/parse_number.hpp"
 #include "vigil/watchdog/monitor.hpp"
 #include "vigil/watchdog/runtime.hpp"
 #include "vigil/wire/link_options.hpp"
@@ -18,21 +19,19 @@ void on_signal(int) { g_stop.store(true); }
 void usage() {
   std::printf(
       "usage: vigil-watchdog [OPTIONS]\n"
-      "  --duration S               run S seconds (default: until SIGINT/SIGTERM)\n"
+      "  --duration S               stop S seconds after start (CLOCK_MONOTONIC, as the\n"
+      "                             controller's --duration in real time; default: until SIGINT/SIGTERM)\n"
       "  --report FILE              write the JSON report at exit\n"
       "  --quiet                    no live status line\n"
       "  --status-interval S        status line period (default 0.5)\n"
       "  --heartbeat-period-ms MS   heartbeat period, = the state period (default 32)\n"
       "  --rt-priority N            SCHED_FIFO priority when permitted (default 70; 0: do not ask)\n"
-      "%s%s",
+      "%s%s"
+      "Exit status (docs/cli.md): 0 ok, 1 run-time failure (link, report), 2 bad option or value,\n"
+      "3 bad input file (cell, params), 4 the controller runs another cell (fingerprint mismatch).\n",
       vigil::wire::link_options_help().c_str(), vigil::watchdog::monitor_usage());
 }
 
-bool parse_number(const std::string& s, double lo, double hi, double& out) {
-  char* end = nullptr;
-  out = std::strtod(s.c_str(), &end);
-  return !s.empty() && end == s.c_str() + s.size() && out >= lo && out <= hi;
-}
 
 }  // namespace
 
@@ -52,10 +51,19 @@ int main(int argc, char** argv) {
       continue;
     }
     const auto value = [&](double lo, double hi, double& out) {
-      if (i + 1 >= args.size() || !parse_number(args[i + 1], lo, hi, out)) {
-        std::fprintf(stderr, "vigil-watchdog: %s: expected a number in [%g, %g]\n", a.c_str(), lo, hi);
+      char range[80];
+      std::snprintf(range, sizeof range, "a number in [%g, %g]", lo, hi);
+      if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "vigil-watchdog: %s: missing value (expected %s)\n", a.c_str(), range);
         return false;
       }
+      const auto r = vigil::parse_double(args[i + 1], lo, hi);
+      if (!r) {
+        std::fprintf(stderr, "vigil-watchdog: %s\n",
+                     vigil::describe_number_error(a, args[i + 1], r.error(), range).c_str());
+        return false;
+      }
+      out = *r;
       ++i;
       return true;
     };
@@ -71,11 +79,20 @@ int main(int argc, char** argv) {
       if (!value(1, 1000, ms)) return 2;
       opt.link.heartbeat_period_ns = static_cast<std::int64_t>(ms * 1e6);
     } else if (a == "--rt-priority") {
-      double p = 0;
-      if (!value(0, 99, p)) return 2;
-      opt.rt_priority = static_cast<int>(p);
-    } else if (a == "--report") {
       if (i + 1 >= args.size()) {
+        std::fprintf(stderr, "vigil-watchdog: --rt-priority: missing value\n");
+        return 2;
+      }
+      const auto p = vigil::parse_int<int>(args[i + 1], 0, 99);
+      if (!p) {
+        std::fprintf(stderr, "vigil-watchdog: %s\n",
+                     vigil::describe_number_error(a, args[i + 1], p.error(), "an integer in [0, 99]").c_str());
+        return 2;
+      }
+      opt.rt_priority = *p;
+      ++i;
+    } else if (a == "--report") {
+      if (i + 1 >= args.size() || args[i + 1].empty()) {
         std::fprintf(stderr, "vigil-watchdog: --report: missing file name\n");
         return 2;
       }
@@ -88,8 +105,10 @@ int main(int argc, char** argv) {
   }
   auto monitor = vigil::watchdog::make_monitor(opt.monitor_args);
   if (!monitor) {
-    std::fprintf(stderr, "vigil-watchdog: %s (see --help)\n", monitor.error().message.c_str());
-    return 2;
+    // docs/cli.md: a bad option exits 2, a bad input file (cell, params) 3.
+    const bool usage_error = monitor.error().code == vigil::watchdog::MonitorError::BadArgument;
+    std::fprintf(stderr, "vigil-watchdog: %s%s\n", monitor.error().message.c_str(), usage_error ? " (see --help)" : "");
+    return usage_error ? 2 : 3;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -1,0 +1,189 @@
+// docs/cli.md, checked for every executable: --help on stdout with exit 0 and no side effect,
+// one line on stderr with exit 2 for a bad option or value, 3 for a bad input file, the strict
+// number parser on command lines.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string env_or(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return v && *v ? v : fallback;
+}
+const std::string kBin = env_or("VIGIL_BIN_DIR", "build/bin");
+const fs::path kSrc = env_or("VIGIL_SOURCE_DIR", VIGIL_SOURCE_DIR);
+
+fs::path scratch() {
+  const fs::path d = fs::temp_directory_path() / ("vigil_cli_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// Runs `command` (a shell command line) in the scratch folder, with stdout and stderr apart.
+Run run(const std::string& command) {
+  const fs::path d = scratch();
+  const std::string line = "cd '" + d.string() + "' && " + command + " > out.txt 2> err.txt < /dev/null";
+  const int st = std::system(line.c_str());
+  Run r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.out = slurp(d / "out.txt");
+  r.err = slurp(d / "err.txt");
+  return r;
+}
+std::string exe(const std::string& name) { return kBin + "/" + name; }
+
+std::size_t lines(const std::string& s) {
+  std::size_t n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+void expect_help(const std::string& command) {
+  const Run r = run(command);
+  EXPECT_EQ(r.code, 0) << command << "\n" << r.err;
+  EXPECT_NE(r.out.find("usage"), std::string::npos) << command << ": no usage on stdout\n" << r.out;
+  EXPECT_TRUE(r.err.empty()) << command << ": stderr not empty\n" << r.err;
+}
+
+void expect_bad_option(const std::string& command, const std::string& names) {
+  const Run r = run(command);
+  EXPECT_EQ(r.code, 2) << command << "\n" << r.err;
+  EXPECT_EQ(lines(r.err), 1U) << command << ": expected one line on stderr\n" << r.err;
+  EXPECT_NE(r.err.find(names), std::string::npos) << command << ": stderr does not name " << names << "\n" << r.err;
+  const auto first = r.err.find("see ");
+  if (first != std::string::npos) {
+    EXPECT_EQ(r.err.find("see ", first + 1), std::string::npos) << "repeated hint: " << r.err;
+  }
+  EXPECT_TRUE(r.out.empty()) << command << ": stdout not empty\n" << r.out;
+}
+
+TEST(Cli, HelpGoesToStdoutAndExitsZeroEverywhere) {
+  for (const char* name : {"vigil-controller", "vigil-watchdog", "vigil-check", "vigil-plan", "vigil-scenario",
+                           "vigil-cellgen"}) {
+    expect_help(exe(name) + " --help");
+    expect_help(exe(name) + " -h");
+  }
+  expect_help(exe("vigil-check") + " program --help");
+  expect_help(exe("vigil-check") + " clearance --help");
+  expect_help(exe("vigil-scenario") + " run --help");
+  expect_help(exe("vigil-scenario") + " battery --help");
+}
+
+TEST(Cli, HelpHasNoSideEffect) {
+  const fs::path d = scratch();
+  fs::remove_all(d / "--help");
+  expect_help(exe("vigil-cellgen") + " --help");
+  EXPECT_FALSE(fs::exists(d / "--help")) << "vigil-cellgen --help wrote files";
+  EXPECT_FALSE(fs::exists(d / "--help" / "link1.stl"));
+  fs::remove(d / "plan.prg");
+  expect_help(exe("vigil-plan") + " --help");
+  EXPECT_FALSE(fs::exists(d / "plan.prg"));
+  // ./vigil demo --help prints the script's usage: no build, no demo.
+  const Run demo = run("'" + (kSrc / "vigil").string() + "' demo --help");
+  EXPECT_EQ(demo.code, 0) << demo.err;
+  EXPECT_NE(demo.out.find("usage: ./vigil"), std::string::npos) << demo.out;
+  EXPECT_EQ(demo.out.find("== vigil-controller"), std::string::npos) << "the demo ran:\n" << demo.out;
+  EXPECT_TRUE(demo.err.empty()) << demo.err;
+}
+
+TEST(Cli, ABadOptionExitsTwoWithOneLineNamingIt) {
+  for (const char* name : {"vigil-controller", "vigil-watchdog", "vigil-plan", "vigil-scenario"}) {
+    expect_bad_option(exe(name) + " --no-such-option", "--no-such-option");
+  }
+  expect_bad_option(exe("vigil-check") + " clearance --no-such-option", "--no-such-option");
+  expect_bad_option(exe("vigil-check") + " program x.prg --no-such-option", "--no-such-option");
+  expect_bad_option(exe("vigil-cellgen") + " --no-such-option", "option");
+  expect_bad_option(exe("vigil-check") + " clearance --margin 0.01", "--margin-mm");
+  const Run v = run("'" + (kSrc / "vigil").string() + "' no-such-command");
+  EXPECT_EQ(v.code, 2);
+  EXPECT_EQ(lines(v.err), 1U) << v.err;
+}
+
+TEST(Cli, NumbersAreParsedStrictlyAndTheOptionIsNamed) {
+  expect_bad_option(exe("vigil-controller") + " --virtual-time --cycles 99999999999999999999999", "--cycles");
+  expect_bad_option(exe("vigil-controller") + " --virtual-time --cycles -5", "--cycles");
+  expect_bad_option(exe("vigil-controller") + " --virtual-time --duration 1e400", "--duration");
+  expect_bad_option(exe("vigil-controller") + " --virtual-time --duration nan", "--duration");
+  expect_bad_option(exe("vigil-controller") + " --rt-priority 0x10", "--rt-priority");
+  expect_bad_option(exe("vigil-controller") + " --link-seed -5", "--link-seed");
+  expect_bad_option(exe("vigil-controller") + " --domain 231", "--domain");
+  expect_bad_option(exe("vigil-watchdog") + " --link-seed -5", "--link-seed");
+  expect_bad_option(exe("vigil-watchdog") + " --duration 5s", "--duration");
+  expect_bad_option(exe("vigil-watchdog") + " --rt-priority 1.5", "--rt-priority");
+  expect_bad_option(exe("vigil-watchdog") + " --link-loss 2", "--link-loss");
+  expect_bad_option(exe("vigil-plan") + " --quiet --passes 3x", "--passes");
+  expect_bad_option(exe("vigil-plan") + " --quiet --rows 99999999999999999999", "--rows");
+  expect_bad_option(exe("vigil-scenario") + " list --domain -1", "--domain");
+  expect_bad_option(exe("vigil-check") + " clearance --margin-mm inf", "--margin-mm");
+  expect_bad_option(exe("vigil-check") + " clearance --fail-below-mm 0x1p3", "--fail-below-mm");
+  expect_bad_option(exe("vigil-check") + " clearance --joints 0,0,0,0,0,0,abc", "--joints");
+  expect_bad_option(exe("vigil-check") + " program x.prg --var speed_pct=1e999", "--var");
+}
+
+TEST(Cli, ABadInputFileExitsThreeEverywhere) {
+  const fs::path d = scratch() / "badcell";
+  fs::create_directories(d);
+  {
+    std::ofstream f(d / "cell.urdf");
+    f << "<robot name='x'><link name='a'></robot>\n";  // not XML
+  }
+  const std::string cell = " --cell '" + d.string() + "'";
+  for (const std::string& cmd : {exe("vigil-controller") + " --virtual-time --cycles 1" + cell,
+                                 exe("vigil-watchdog") + " --duration 0.1" + cell,
+                                 exe("vigil-check") + " clearance" + cell,
+                                 exe("vigil-plan") + " --quiet" + cell}) {
+    const Run r = run(cmd);
+    EXPECT_EQ(r.code, 3) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find("cell.urdf"), std::string::npos) << cmd << "\n" << r.err;
+  }
+  const fs::path prg = kSrc / "common/cell/reference/programs/default.prg";
+  const Run p = run(exe("vigil-check") + " program '" + prg.string() + "'" + cell);
+  EXPECT_EQ(p.code, 3) << p.err;
+  {
+    std::ofstream f(d / "broken-scenario.yaml");
+    f << "name: [unclosed\n";
+  }
+  const Run s = run(exe("vigil-scenario") + " list '" + (d / "broken-scenario.yaml").string() + "'");
+  EXPECT_EQ(s.code, 3) << s.err;
+  const Run m = run(exe("vigil-controller") + " --virtual-time --program /nonexistent/x.prg");
+  EXPECT_EQ(m.code, 3) << m.err;
+}
+
+TEST(Cli, JsonTakesAFileOrDashForStdout) {
+  const fs::path f = scratch() / "clearance.json";
+  fs::remove(f);
+  const Run file = run(exe("vigil-check") + " clearance --json '" + f.string() + "'");
+  EXPECT_EQ(file.code, 0) << file.err;
+  EXPECT_NE(slurp(f).find("\"min_clearance_m\""), std::string::npos);
+  EXPECT_NE(file.out.find("min clearance:"), std::string::npos) << "text output expected beside --json FILE";
+  const Run dash = run(exe("vigil-check") + " clearance --json -");
+  EXPECT_EQ(dash.code, 0) << dash.err;
+  EXPECT_EQ(dash.out.rfind("{", 0), 0U) << dash.out;
+  EXPECT_NE(dash.out.find("\"cell_fingerprint\""), std::string::npos);
+  expect_bad_option(exe("vigil-check") + " clearance --json", "--json");
+}
+
+}  // namespace
