@@ -64,6 +64,41 @@ Result<std::string, FingerprintError> file_sha256_hex(const std::filesystem::pat
   return h->hex();
 }
 
+/// Canonical text of a YAML node: structure and scalar text only (no comments, no layout,
+/// no flow/block style), keys in file order.
+void canonical(const YAML::Node& n, std::string& out) {
+  switch (n.Type()) {
+    case YAML::NodeType::Undefined:
+    case YAML::NodeType::Null: out += "~"; return;
+    case YAML::NodeType::Scalar:
+      out += '"';
+      for (char c : n.Scalar()) {
+        if (c == '"' || c == '\\') out += '\\';
+        out += c;
+      }
+      out += '"';
+      return;
+    case YAML::NodeType::Sequence:
+      out += '[';
+      for (const auto& item : n) {
+        canonical(item, out);
+        out += ',';
+      }
+      out += ']';
+      return;
+    case YAML::NodeType::Map:
+      out += '{';
+      for (const auto& kv : n) {
+        canonical(kv.first, out);
+        out += ':';
+        canonical(kv.second, out);
+        out += ',';
+      }
+      out += '}';
+      return;
+  }
+}
+
 Result<std::string, FingerprintError> params_text(const std::filesystem::path& file) {
   std::error_code ec;
   if (file.empty() || !std::filesystem::exists(file, ec)) return std::string("params: none\n");
@@ -75,16 +110,16 @@ Result<std::string, FingerprintError> params_text(const std::filesystem::path& f
   }
   std::string out = "params:\n";
   for (const char* section : kSafetySections) {
-    YAML::Emitter em;
-    em.SetIndent(2);
-    em.SetDoublePrecision(17);
-    em.SetFloatPrecision(9);
-    if (root.IsMap() && root[section]) {
-      em << root[section];
-    } else {
-      em << YAML::Null;
+    YAML::Node node = root.IsMap() ? YAML::Clone(root[section]) : YAML::Node();
+    // The start pose is not part of the safety model (the watchdog reads the pose from the
+    // state): a scenario's params copy that only sets it fingerprints like its base.
+    if (std::string(section) == "controller" && node.IsMap()) {
+      node.remove("initial_joints_deg");
+      if (node.size() == 0) node = YAML::Node();
     }
-    out += std::string(section) + ":\n" + em.c_str() + "\n";
+    out += std::string(section) + ": ";
+    canonical(node, out);
+    out += "\n";
   }
   return out;
 }

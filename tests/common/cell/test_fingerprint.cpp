@@ -111,6 +111,16 @@ TEST(CellFingerprint, CommentsLayoutAndThePlannerSectionDoNotCount) {
   EXPECT_EQ(fingerprint_of(d), reference_fingerprint());
 }
 
+TEST(CellFingerprint, TheStartPoseAndTheYamlStyleDoNotCount) {
+  // What vigil-scenario does for a scenario's start pose: a re-emitted copy with
+  // controller.initial_joints_deg set (the watchdog keeps the base file).
+  const fs::path d = copy_reference("start_pose");
+  replace_once(d / "params.yaml", "  cycle_ms: 16 ", "  initial_joints_deg: [10, -90, 180, 0, 90, 0, 45]\n  cycle_ms: 16 ");
+  replace_once(d / "params.yaml", "    - {a: probe, b: part, d_low_mm: 20, d_high_mm: 50}",
+               "    - a: probe\n      b: part\n      d_low_mm: 20\n      d_high_mm: 50");
+  EXPECT_EQ(fingerprint_of(d), reference_fingerprint());
+}
+
 TEST(CellFingerprint, NoParamsFileIsItsOwnValueAndABrokenOneAnError) {
   auto cell = load_cell(kReference);
   ASSERT_TRUE(cell.ok());

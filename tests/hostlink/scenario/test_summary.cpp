@@ -67,3 +67,27 @@ TEST(Summary, MarkdownTableHasARowPerScenarioAndTheReasons) {
   EXPECT_NE(md.find("2 speed requests"), std::string::npos);
   EXPECT_NE(md.find("`cmd`"), std::string::npos);
 }
+
+TEST(Summary, ARunKindThatNeverHappenedIsNotRunNeverZero) {
+  // --no-watchdog: only the baseline ran.
+  vs::ScenarioResult only_without = result("a", true, 0, 20, 0);
+  only_without.has_with = false;
+  only_without.judgement = vs::judge(only_without.scenario, nullptr, &only_without.without);
+  const json j = vs::summary_json({only_without}, 1.0, "vigil-scenario run a --no-watchdog");
+  EXPECT_EQ(j["runs_with_watchdog"], 0);
+  EXPECT_EQ(j["contacts_with_watchdog"], "not run");
+  EXPECT_EQ(j["scenarios_with_contacts_without_watchdog"], 1);
+  EXPECT_TRUE(j["rows"][0]["contacts_with_watchdog"].is_null());
+  EXPECT_NE(vs::verdict_line(only_without).find("with: not run"), std::string::npos) << vs::verdict_line(only_without);
+  const std::string md = vs::summary_markdown({only_without}, 1.0, "t");
+  EXPECT_NE(md.find("| contacts with watchdog (cycles, all runs) | not run |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("| contacts with watchdog (cycles, all runs) | 0 |"), std::string::npos) << md;
+  // --no-baseline: only the run with the watchdog.
+  vs::ScenarioResult only_with = result("b", true, 0, 20, 0);
+  only_with.has_without = false;
+  only_with.judgement = vs::judge(only_with.scenario, &only_with.with, nullptr);
+  const json k = vs::summary_json({only_with}, 1.0, "vigil-scenario run b --no-baseline");
+  EXPECT_EQ(k["contacts_with_watchdog"], 0);
+  EXPECT_EQ(k["scenarios_with_contacts_without_watchdog"], "not run");
+  EXPECT_NE(vs::verdict_line(only_with).find("without: not run"), std::string::npos) << vs::verdict_line(only_with);
+}

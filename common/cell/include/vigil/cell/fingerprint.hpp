@@ -35,9 +35,10 @@ struct CellFingerprint {
 /// velocity limits), the joint names, tool link and table joint, the home pose, every
 /// collision shape (kind, pose, dimensions, and for meshes the file's content, not its path),
 /// the SRDF's disabled pairs, and the params file's safety sections (`controller`,
-/// `heartbeat`, `native_obstacles`, `link`, `watchdog`) as parsed YAML (comments and layout do
-/// not count; `planner` and `noise` do not). `params_file` empty or absent: hashed as "no
-/// params file". Errors (unreadable mesh, unreadable or invalid YAML) name the file.
+/// `heartbeat`, `native_obstacles`, `link`, `watchdog`) as parsed YAML (comments, layout and
+/// flow/block style do not count; `planner`, `noise` and `controller.initial_joints_deg`, the
+/// start pose, do not either). `params_file` empty or absent: hashed as "no params file".
+/// Errors (unreadable mesh, unreadable or invalid YAML) name the file.
 [[nodiscard]] Result<CellFingerprint, FingerprintError> cell_fingerprint(const CellModel& cell,
                                                                     const std::filesystem::path& params_file);
 
