@@ -163,3 +163,21 @@ TEST(Codec, StopReasonNamesContainHeartbeat) {
   EXPECT_NE(std::string(to_string(StopReason::HeartbeatLost)).find("heartbeat"), std::string::npos);
   for (int k = 0; k <= 4; ++k) EXPECT_STRNE(to_string(static_cast<RequestKind>(k)), "invalid");
 }
+
+TEST(Codec, CellFingerprintAndLabelRoundTripAndALabelIsAlwaysTerminated) {
+  RobotState s = sample_state();
+  for (std::size_t i = 0; i < s.cell_fingerprint.size(); ++i) s.cell_fingerprint[i] = static_cast<std::uint8_t>(i * 7 + 1);
+  const char* label = "/tmp/mycell";
+  std::memcpy(s.cell_label.data(), label, std::strlen(label));
+  vigil_wire_RobotState c{};
+  encode(s, c);
+  RobotState back;
+  ASSERT_TRUE(decode(c, back));
+  EXPECT_EQ(back.cell_fingerprint, s.cell_fingerprint);
+  EXPECT_STREQ(back.cell_label.data(), label);
+  // A sender that fills the whole label without a NUL: cut at the last character, never read past.
+  std::memset(c.cell_label, 'x', sizeof c.cell_label);
+  ASSERT_TRUE(decode(c, back));
+  EXPECT_EQ(back.cell_label.back(), '\0');
+  EXPECT_EQ(std::strlen(back.cell_label.data()), back.cell_label.size() - 1);
+}
