@@ -62,14 +62,14 @@ std::size_t lines(const std::string& s) {
 }
 
 void expect_help(const std::string& command) {
-  const Run r = run(command);
+  const auto r = run(command);
   EXPECT_EQ(r.code, 0) << command << "\n" << r.err;
   EXPECT_NE(r.out.find("usage"), std::string::npos) << command << ": no usage on stdout\n" << r.out;
   EXPECT_TRUE(r.err.empty()) << command << ": stderr not empty\n" << r.err;
 }
 
 void expect_bad_option(const std::string& command, const std::string& names) {
-  const Run r = run(command);
+  const auto r = run(command);
   EXPECT_EQ(r.code, 2) << command << "\n" << r.err;
   EXPECT_EQ(lines(r.err), 1U) << command << ": expected one line on stderr\n" << r.err;
   EXPECT_NE(r.err.find(names), std::string::npos) << command << ": stderr does not name " << names << "\n" << r.err;
@@ -102,7 +102,7 @@ TEST(Cli, HelpHasNoSideEffect) {
   expect_help(exe("vigil-plan") + " --help");
   EXPECT_FALSE(fs::exists(d / "plan.prg"));
   // ./vigil demo --help prints the script's usage: no build, no demo.
-  const Run demo = run("'" + (kSrc / "vigil").string() + "' demo --help");
+  const auto demo = run("'" + (kSrc / "vigil").string() + "' demo --help");
   EXPECT_EQ(demo.code, 0) << demo.err;
   EXPECT_NE(demo.out.find("usage: ./vigil"), std::string::npos) << demo.out;
   EXPECT_EQ(demo.out.find("== vigil-controller"), std::string::npos) << "the demo ran:\n" << demo.out;
@@ -117,7 +117,7 @@ TEST(Cli, ABadOptionExitsTwoWithOneLineNamingIt) {
   expect_bad_option(exe("vigil-check") + " program x.prg --no-such-option", "--no-such-option");
   expect_bad_option(exe("vigil-cellgen") + " --no-such-option", "option");
   expect_bad_option(exe("vigil-check") + " clearance --margin 0.01", "--margin-mm");
-  const Run v = run("'" + (kSrc / "vigil").string() + "' no-such-command");
+  const auto v = run("'" + (kSrc / "vigil").string() + "' no-such-command");
   EXPECT_EQ(v.code, 2);
   EXPECT_EQ(lines(v.err), 1U) << v.err;
 }
@@ -155,31 +155,31 @@ TEST(Cli, ABadInputFileExitsThreeEverywhere) {
                                  exe("vigil-watchdog") + " --duration 0.1" + cell,
                                  exe("vigil-check") + " clearance" + cell,
                                  exe("vigil-plan") + " --quiet" + cell}) {
-    const Run r = run(cmd);
+    const auto r = run(cmd);
     EXPECT_EQ(r.code, 3) << cmd << "\n" << r.err;
     EXPECT_NE(r.err.find("cell.urdf"), std::string::npos) << cmd << "\n" << r.err;
   }
   const fs::path prg = kSrc / "common/cell/reference/programs/default.prg";
-  const Run p = run(exe("vigil-check") + " program '" + prg.string() + "'" + cell);
+  const auto p = run(exe("vigil-check") + " program '" + prg.string() + "'" + cell);
   EXPECT_EQ(p.code, 3) << p.err;
   {
     std::ofstream f(d / "broken-scenario.yaml");
     f << "name: [unclosed\n";
   }
-  const Run s = run(exe("vigil-scenario") + " list '" + (d / "broken-scenario.yaml").string() + "'");
+  const auto s = run(exe("vigil-scenario") + " list '" + (d / "broken-scenario.yaml").string() + "'");
   EXPECT_EQ(s.code, 3) << s.err;
-  const Run m = run(exe("vigil-controller") + " --virtual-time --program /nonexistent/x.prg");
+  const auto m = run(exe("vigil-controller") + " --virtual-time --program /nonexistent/x.prg");
   EXPECT_EQ(m.code, 3) << m.err;
 }
 
 TEST(Cli, JsonTakesAFileOrDashForStdout) {
   const fs::path f = scratch() / "clearance.json";
   fs::remove(f);
-  const Run file = run(exe("vigil-check") + " clearance --json '" + f.string() + "'");
+  const auto file = run(exe("vigil-check") + " clearance --json '" + f.string() + "'");
   EXPECT_EQ(file.code, 0) << file.err;
   EXPECT_NE(slurp(f).find("\"min_clearance_m\""), std::string::npos);
   EXPECT_NE(file.out.find("min clearance:"), std::string::npos) << "text output expected beside --json FILE";
-  const Run dash = run(exe("vigil-check") + " clearance --json -");
+  const auto dash = run(exe("vigil-check") + " clearance --json -");
   EXPECT_EQ(dash.code, 0) << dash.err;
   EXPECT_EQ(dash.out.rfind("{", 0), 0U) << dash.out;
   EXPECT_NE(dash.out.find("\"cell_fingerprint\""), std::string::npos);

@@ -109,7 +109,7 @@ int run_meshes(const Options& o) {
   DistanceResult r;
   distance(*a, Ta, *b, Tb, DistanceRequest{}, r);
   const bool collision = counts_as_collision(r.status);
-  if (o.json) {
+  if (!o.json_file.empty()) {
     json j = {{"mode", "meshes"},
               {"mesh_a", o.mesh_a},
               {"mesh_b", o.mesh_b},
@@ -221,7 +221,7 @@ int run_cell(const Options& o) {
   for (std::size_t i = 0; i < dof; ++i) joints_deg.push_back(rad2deg(q[i]));
   const std::string closest_a = res.closest_pair >= 0 ? scene->body(scene->pair(res.closest_pair).body_a).name : "";
   const std::string closest_b = res.closest_pair >= 0 ? scene->body(scene->pair(res.closest_pair).body_b).name : "";
-  if (o.json) {
+  if (!o.json_file.empty()) {
     json j = {{"mode", "cell"},
               {"cell", cell->name},
               {"cell_dir", cell_dir.string()},

@@ -205,7 +205,7 @@ TEST(CheckClearance, UsesTheWatchdogThresholdsOfTheParamsFile) {
 
 TEST(CheckProgram, RefusesWhatTheControllerWouldAbortOnItsNativeEnvelopes) {
   const fs::path prg = kCellDir / "programs/into_table.prg";
-  const Run r = run("program '" + prg.string() + "'");
+  const auto r = run("program '" + prg.string() + "'");
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   EXPECT_NE(r.out.find("native_obstacle"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("REFUSED"), std::string::npos) << r.out;
@@ -217,14 +217,14 @@ TEST(CheckProgram, RefusesWhatTheControllerWouldAbortOnItsNativeEnvelopes) {
 }
 
 TEST(CheckProgram, AcceptsAProgramTheControllerCompletes) {
-  const Run r = run("program '" + (kCellDir / "programs/default.prg").string() + "'");
+  const auto r = run("program '" + (kCellDir / "programs/default.prg").string() + "'");
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("0 refused"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("fingerprint"), std::string::npos) << r.out;
 }
 
 TEST(CheckProgram, HelpAndErrorsFollowTheConvention) {
-  const Run h = run("program --help");
+  const auto h = run("program --help");
   EXPECT_EQ(h.code, 0);
   EXPECT_NE(h.out.find("usage"), std::string::npos);
   EXPECT_TRUE(h.err.empty()) << h.err;
