@@ -171,7 +171,9 @@ TEST(CheckClearance, UsesTheWatchdogThresholdsOfTheParamsFile) {
   bool found = false;
   for (const auto& p : j["pair_distances"]) {
     const std::string a = p["a"], b = p["b"];
-    if (a.rfind("probe/", 0) == 0 && b.rfind("table_top/", 0) == 0) {
+    const bool probe_table = (a.rfind("probe/", 0) == 0 && b.rfind("table_top/", 0) == 0) ||
+                             (b.rfind("probe/", 0) == 0 && a.rfind("table_top/", 0) == 0);
+    if (probe_table) {
       EXPECT_NEAR(p["d_low_m"].get<double>(), 0.020, 1e-12) << p.dump();
       EXPECT_NEAR(p["d_high_m"].get<double>(), 0.050, 1e-12) << p.dump();
       found = true;
@@ -195,7 +197,9 @@ TEST(CheckClearance, UsesTheWatchdogThresholdsOfTheParamsFile) {
   const auto k = nlohmann::json::parse(run("clearance --json - --all-pairs --params '" + params.string() + "'").out);
   for (const auto& p : k["pair_distances"]) {
     const std::string a = p["a"], b = p["b"];
-    if (a.rfind("probe/", 0) == 0 && b.rfind("table_top/", 0) == 0) {
+    const bool probe_table = (a.rfind("probe/", 0) == 0 && b.rfind("table_top/", 0) == 0) ||
+                             (b.rfind("probe/", 0) == 0 && a.rfind("table_top/", 0) == 0);
+    if (probe_table) {
       EXPECT_NEAR(p["d_low_m"].get<double>(), 0.033, 1e-12) << p.dump();
     }
   }
