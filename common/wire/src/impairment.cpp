@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+
 namespace vigil::wire {
 
 const char* to_string(Direction d) noexcept { return d == Direction::Tx ? "tx" : "rx"; }
@@ -206,12 +207,12 @@ Status<Err> apply_link_flag(ImpairmentPlan& plan, const std::string& flag, const
   std::string value = value_in;
   const std::string where = "--link-" + flag + " " + value_in;
   if (flag == "seed") {
-    char* end = nullptr;
-    const unsigned long long s = std::strtoull(value.c_str(), &end, 10);
-    if (value.empty() || end != value.c_str() + value.size()) {
-      return Err{ImpairmentError::BadValue, where + ": expected an unsigned integer"};
+    const auto s = parse_int<std::uint64_t>(value);
+    if (!s) {
+      return Err{ImpairmentError::BadValue,
+                 describe_number_error("--link-seed", value, s.error(), "an integer in [0, 18446744073709551615]")};
     }
-    plan.seed = s;
+    plan.seed = *s;
     return {};
   }
   if (flag == "timeline") return load_timeline(plan, value);

@@ -79,7 +79,7 @@ constexpr std::array<std::pair<const char*, const char*>, 5> kCauses{{
 json summary_json(const std::vector<ScenarioResult>& results, double wall_s, const std::string& command) {
   json j;
   std::uint64_t contacts_with = 0, false_stops = 0, dangerous = 0, with_contacts_without = 0;
-  std::size_t pass = 0, fail = 0, error = 0;
+  std::size_t pass = 0, fail = 0, error = 0, runs_with = 0, runs_without = 0;
   std::map<std::string, std::uint64_t> stops, slowdowns, controller_stops;
   std::uint64_t frozen = 0, over_period = 0, budget_samples = 0;
   for (const auto& [k, text] : kCauses) stops[k] = slowdowns[k] = 0;
@@ -87,6 +87,8 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
   for (const auto& r : results) {
     const Scenario& s = r.scenario;
     if (s.danger) ++dangerous;
+    if (r.has_with) ++runs_with;
+    if (r.has_without) ++runs_without;
     if (r.has_with) contacts_with += r.with.controller.contacts.value_or(0);
     if (r.has_without && r.without.controller.contacts.value_or(0) > 0) ++with_contacts_without;
     false_stops += r.judgement.false_stops;
@@ -137,8 +139,11 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
   }
   j["scenarios"] = results.size();
   j["dangerous_scenarios"] = dangerous;
-  j["contacts_with_watchdog"] = contacts_with;
-  j["scenarios_with_contacts_without_watchdog"] = with_contacts_without;
+  // A run kind that never happened (--no-watchdog, --no-baseline) is "not run", never 0.
+  j["runs_with_watchdog"] = runs_with;
+  j["runs_without_watchdog"] = runs_without;
+  j["contacts_with_watchdog"] = runs_with > 0 ? json(contacts_with) : json("not run");
+  j["scenarios_with_contacts_without_watchdog"] = runs_without > 0 ? json(with_contacts_without) : json("not run");
   j["false_stops"] = false_stops;
   // With the watchdog, all runs: its e-stops and slow-downs by cause (frozen_controller counts
   // alarms), samples past the state period and samples whose budget left a segment unproven.
@@ -157,6 +162,9 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
   return j;
 }
 
+/// A JSON scalar as table text (strings without quotes).
+static std::string plain(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
+
 std::string summary_markdown(const std::vector<ScenarioResult>& results, double wall_s, const std::string& command) {
   const json j = summary_json(results, wall_s, command);
   std::ostringstream o;
@@ -164,8 +172,9 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
     << "Command: `" << command << "` (wall time " << format_number(std::round(wall_s)) << " s)\n\n"
     << "| | |\n|---|---|\n"
     << "| scenarios | " << j["scenarios"] << " (" << j["dangerous_scenarios"] << " dangerous) |\n"
-    << "| contacts with watchdog (cycles, all runs) | " << j["contacts_with_watchdog"] << " |\n"
-    << "| scenarios with contacts without watchdog | " << j["scenarios_with_contacts_without_watchdog"] << " |\n"
+    << "| contacts with watchdog (cycles, all runs) | " << plain(j["contacts_with_watchdog"]) << " |\n"
+    << "| scenarios with contacts without watchdog | " << plain(j["scenarios_with_contacts_without_watchdog"])
+    << " |\n"
     << "| false stops (e-stops + slow-downs where nothing was in danger) | " << j["false_stops"] << " |\n"
     << "| verdicts | " << j["passed"] << " PASS, " << j["failed"] << " FAIL, " << j["errors"] << " ERROR |\n\n"
     << "## Stops and slow-downs by cause (runs with the watchdog)\n\n"
@@ -197,8 +206,8 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
     const Scenario& s = r.scenario;
     o << "| " << s.name << " | " << (s.danger ? "yes" : "no") << " | " << s.speed_label << " "
       << format_number(s.speed_pct) << "% | " << s.link_label << " | "
-      << (r.has_with ? cell(r.with.controller.contacts) : "–") << " | "
-      << (r.has_without ? cell(r.without.controller.contacts) : "–") << " | "
+      << (r.has_with ? cell(r.with.controller.contacts) : "not run") << " | "
+      << (r.has_without ? cell(r.without.controller.contacts) : "not run") << " | "
       << (r.has_with ? cell(r.with.controller.min_true_clearance_mm) : "–") << " | "
       << (r.has_without ? cell(r.without.controller.min_true_clearance_mm) : "–") << " | "
       << (r.has_with ? r.with.controller.min_true_clearance_pair : "") << " | "
@@ -239,9 +248,12 @@ std::string verdict_line(const ScenarioResult& r) {
       << " warn=" << cell(r.with.watchdog.warnings);
     if (!r.with.watchdog.first_decision.empty()) o << "\n    first: " << r.with.watchdog.first_decision;
   }
+  if (!r.has_with) o << "  with: not run";
   if (r.has_without)
     o << "  without: contacts=" << cell(r.without.controller.contacts)
       << " min=" << cell(r.without.controller.min_true_clearance_mm) << "mm";
+  else
+    o << "  without: not run";
   for (const auto& why : r.judgement.reasons) o << "\n    - " << why;
   return o.str();
 }
