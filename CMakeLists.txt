@@ -34,6 +34,7 @@ find_package(CycloneDDS REQUIRED)
 find_package(PNG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # DDS Security: certificate checks (docs/security.md)
 # Test and benchmark peers only: never linked into a product target.
 if(VIGIL_BUILD_TESTS OR VIGIL_BUILD_BENCH)
   find_package(GTest REQUIRED)

@@ -23,3 +23,31 @@ target_link_libraries(vigil_wire PUBLIC vigil::core CycloneDDS::ddsc)
 target_compile_definitions(vigil_wire PUBLIC
   VIGIL_LOOPBACK_CONFIG_FILE="${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml")
 vigil_target_defaults(vigil_wire)
+
+# DDS Security (docs/security.md): Cyclone's own plugins, certificates checked with libcrypto
+# before Cyclone sees them, and the development PKI in <build>/security by default.
+find_library(VIGIL_DDS_SECURITY_AUTH_LIB NAMES dds_security_auth PATH_SUFFIXES libddsc0debian
+             DOC "Cyclone DDS authentication plugin (Debian: libddsc0debian)")
+if(NOT VIGIL_DDS_SECURITY_AUTH_LIB)
+  message(FATAL_ERROR "Cyclone DDS security plugins (libdds_security_auth.so) not found: install libddsc0debian")
+endif()
+get_filename_component(VIGIL_DDS_SECURITY_PLUGIN_DIR ${VIGIL_DDS_SECURITY_AUTH_LIB} DIRECTORY)
+set(VIGIL_DEFAULT_SECURITY_DIR ${CMAKE_BINARY_DIR}/security)
+target_link_libraries(vigil_wire PRIVATE OpenSSL::Crypto)
+target_compile_definitions(vigil_wire PRIVATE
+  VIGIL_DDS_SECURITY_PLUGIN_DIR="${VIGIL_DDS_SECURITY_PLUGIN_DIR}"
+  VIGIL_DEFAULT_SECURITY_DIR="${VIGIL_DEFAULT_SECURITY_DIR}")
+# The development PKI: (re)made when the script or its templates change; ./vigil also runs the
+# script before every build and test run, which renews certificates close to expiry.
+set(VIGIL_DEV_PKI_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/security/make_dev_pki.sh)
+add_custom_command(
+  OUTPUT ${VIGIL_DEFAULT_SECURITY_DIR}/.templates
+  COMMAND ${VIGIL_DEV_PKI_SCRIPT} ${VIGIL_DEFAULT_SECURITY_DIR}
+  DEPENDS ${VIGIL_DEV_PKI_SCRIPT} ${CMAKE_CURRENT_SOURCE_DIR}/security/governance.xml.in
+          ${CMAKE_CURRENT_SOURCE_DIR}/security/permissions.xml.in
+  COMMENT "Development PKI for DDS Security in ${VIGIL_DEFAULT_SECURITY_DIR}"
+  VERBATIM)
+add_custom_target(vigil_dev_pki ALL DEPENDS ${VIGIL_DEFAULT_SECURITY_DIR}/.templates)
+add_dependencies(vigil_wire vigil_dev_pki)
+# For tests: where the script is (throw-away PKIs in temp folders) and the default folder.
+target_compile_definitions(vigil_wire PUBLIC VIGIL_DEV_PKI_SCRIPT="${VIGIL_DEV_PKI_SCRIPT}")

@@ -32,11 +32,11 @@ class DdsExtension final : public OptionExtension {
   }
   bool validate(const Options& o, std::string& error) const override {
     if (o.virtual_time && link_flags_) {
-      error = "--domain, --dds-config and --link-* need real time: --virtual-time runs without any network";
+      error = "--domain, --dds-config, --security, --insecure and --link-* need real time: --virtual-time runs without any network";
       return false;
     }
     if (no_dds_ && link_flags_) {
-      error = "--no-dds cannot be combined with --domain, --dds-config or --link-*";
+      error = "--no-dds cannot be combined with --domain, --dds-config, --security, --insecure or --link-*";
       return false;
     }
     return true;
@@ -66,6 +66,7 @@ class DdsExtension final : public OptionExtension {
     if (!link.ok()) return link.error();
     std::fprintf(stderr, "vigil-controller: DDS domain %u, config: %s, state every %u cycle(s)\n", cfg.link.domain_id,
                  (*link)->dds_config().origin.c_str(), cfg.publish_every_cycles);
+    std::fprintf(stderr, "vigil-controller: %s\n", wire::security_summary((*link)->security()).c_str());
     if (cfg.link.plan.active(wire::Direction::Tx) || cfg.link.plan.active(wire::Direction::Rx)) {
       std::fprintf(stderr, "vigil-controller: link impairment: %s\n", wire::describe(cfg.link.plan).c_str());
     }

@@ -66,6 +66,7 @@ struct DdsHostLink::Impl {
 
   DdsHostLinkConfig cfg;
   wire::DdsConfig dds_config;
+  wire::SecurityConfig security;
   std::array<ListenerArg, 3> listener_args{};
   std::array<wire::SpscRing<RxItem, kRingCapacity>, 3> rings{};
   std::atomic<std::uint64_t> ring_overflow{0};
@@ -211,13 +212,17 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
   if (cfg.dof == 0 || cfg.dof > kMaxJoints) return std::string("dof out of range");
   auto conf = wire::resolve_config(cfg.link.dds_config);
   if (!conf) return conf.error().message;
+  // Checked before anything else exists: bad credentials stop the controller before its loop.
+  auto sec = wire::resolve_security(cfg.link.security, wire::SecurityRole::Controller);
+  if (!sec) return "DDS Security: " + sec.error().message;
 
   std::unique_ptr<DdsHostLink> self(new DdsHostLink());
   self->impl_ = std::make_unique<Impl>();
   Impl& m = *self->impl_;
   m.cfg = cfg;
   m.dds_config = *conf;
-  auto pp = wire::Participant::create(cfg.link.domain_id, m.dds_config);
+  m.security = *sec;
+  auto pp = wire::Participant::create(cfg.link.domain_id, m.dds_config, m.security);
   if (!pp) return pp.error().message;
   m.participant = std::move(*pp);
 
@@ -400,6 +405,7 @@ DdsLinkCounters DdsHostLink::counters() const noexcept {
 }
 
 const wire::DdsConfig& DdsHostLink::dds_config() const noexcept { return impl_->dds_config; }
+const wire::SecurityConfig& DdsHostLink::security() const noexcept { return impl_->security; }
 const DdsHostLinkConfig& DdsHostLink::config() const noexcept { return impl_->cfg; }
 
 bool DdsHostLink::connected() const noexcept {
@@ -418,6 +424,11 @@ std::string link_report_json(const DdsHostLink& link) {
   j["transport"] = "dds";
   j["domain"] = cfg.link.domain_id;
   j["dds_config"] = link.dds_config().origin;
+  const wire::SecurityConfig& sec = link.security();
+  j["security"] = sec.enabled ? nlohmann::json{{"mode", "secure"}, {"role", wire::to_string(sec.role)},
+                                               {"dir", sec.dir}, {"dir_origin", sec.dir_origin},
+                                               {"governance", sec.governance}, {"permissions", sec.permissions}}
+                              : nlohmann::json{{"mode", "insecure"}, {"warning", wire::insecure_warning()}};
   j["publish_every_cycles"] = cfg.publish_every_cycles;
   j["impairment"] = wire::describe(cfg.link.plan);
   j["states_published"] = c.states_published;

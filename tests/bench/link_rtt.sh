@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Round trip between vigil-controller and vigil-watchdog (heartbeat echo, docs/link.md) beside
-# raw Cyclone DDS ping/pong (ddsperf) on the same loopback configuration, in the same run.
-# Writes a JSON object {rtt_us, ddsperf_rtt_us, ddsperf_rtt_us_saturated, ...} to OUT_JSON.
+# raw Cyclone DDS ping/pong (ddsperf) on the same loopback configuration, in the same run; both
+# with DDS Security encrypting, signing, and off (docs/security.md).
+# Writes a JSON object {rtt_us, ddsperf_rtt_us, ddsperf_rtt_us_saturated, security, ...} to OUT_JSON.
 #   usage: tests/bench/link_rtt.sh BUILD_DIR OUT_JSON [SECONDS]
 set -euo pipefail
 BUILD="${1:?usage: link_rtt.sh BUILD_DIR OUT_JSON [SECONDS]}"
@@ -16,32 +17,76 @@ trap cleanup EXIT
 log() { printf '[bench/link] %s\n' "$*" >&2; }
 command -v ddsperf >/dev/null || { log "ddsperf missing (Debian package cyclonedds-tools)"; exit 1; }
 
-log "vigil-controller + vigil-watchdog, ${SECS} s, domain 91 (built-in loopback config)"
-env -u CYCLONEDDS_URI "$BUILD/bin/vigil-controller" --domain 91 --duration "$((SECS + 2))" --rt-priority 0 \
-  --report "$TMP/c.json" >"$TMP/c.log" 2>&1 &
-pids+=($!)
-sleep 0.3
-env -u CYCLONEDDS_URI "$BUILD/bin/vigil-watchdog" --domain 91 --duration "$SECS" --quiet --report "$TMP/w.json" \
-  >"$TMP/w.log" 2>&1
-wait "${pids[0]}" || true
+# DDS Security (docs/security.md): the pair runs three times, in one bench run: encrypted (the
+# default governance), signed only (governance-sign.p7s), and --insecure.
+SEC="${VIGIL_SECURITY_DIR:-$BUILD/security}"
+[[ -s "$SEC/governance-sign.p7s" ]] || { log "no development PKI in $SEC (./vigil build makes it)"; exit 1; }
+mkdir -p "$TMP/sec-sign"
+cp -p "$SEC"/*.pem "$SEC"/*.key "$SEC"/*.p7s "$TMP/sec-sign/"
+cp -p "$SEC/governance-sign.p7s" "$TMP/sec-sign/governance.p7s"
+mkdir -p "$TMP/sec-encrypt"
+cp -p "$SEC"/*.pem "$SEC"/*.key "$SEC"/*.p7s "$TMP/sec-encrypt/"
+cp -p "$SEC/governance-encrypt.p7s" "$TMP/sec-encrypt/governance.p7s"
 
-log "ddsperf ping 31 Hz / pong, ${SECS} s, domain 92, CYCLONEDDS_URI=$CONFIG"
-export CYCLONEDDS_URI="file://$CONFIG"
-ddsperf -i 92 -D "$((SECS + 3))" pong >"$TMP/pong.txt" 2>&1 &
-pids+=($!)
-sleep 0.5
-ddsperf -i 92 -D "$SECS" ping 31Hz >"$TMP/ping.txt" 2>&1 || true
+run_pair() {  # MODE DOMAIN SECURITY_ARGS...
+  local mode="$1" dom="$2"; shift 2
+  log "vigil-controller + vigil-watchdog ($mode), ${SECS} s, domain $dom (built-in loopback config)"
+  env -u CYCLONEDDS_URI "$BUILD/bin/vigil-controller" --domain "$dom" --duration "$((SECS + 2))" --rt-priority 0 \
+    --report "$TMP/c-$mode.json" "$@" >"$TMP/c-$mode.log" 2>&1 &
+  local cpid=$!
+  pids+=("$cpid")
+  sleep 0.3
+  env -u CYCLONEDDS_URI "$BUILD/bin/vigil-watchdog" --domain "$dom" --duration "$SECS" --quiet \
+    --report "$TMP/w-$mode.json" "$@" >"$TMP/w-$mode.log" 2>&1 || { log "watchdog ($mode) failed:"; cat "$TMP/w-$mode.log" >&2; }
+  wait "$cpid" || { log "controller ($mode) failed:"; cat "$TMP/c-$mode.log" >&2; }
+}
+run_pair encrypt 91 --security "$TMP/sec-encrypt"
+run_pair sign 94 --security "$TMP/sec-sign"
+run_pair insecure 95 --insecure
+
+# ddsperf with the same security set-up: a <Security> element in its CYCLONEDDS_URI, identity
+# "bench" (permissions: ddsperf's topics only).
+PLUGINS="$(dirname "$(find /usr/lib -name libdds_security_auth.so -print -quit 2>/dev/null)")"
+secure_config() {  # GOVERNANCE_DIR OUT
+  local d="$1" lib="$PLUGINS/libdds_security"
+  sed "s|<Domain id=\"any\">|<Domain id=\"any\"><Security>\
+<Authentication><Library path=\"${lib}_auth.so\" initFunction=\"init_authentication\" finalizeFunction=\"finalize_authentication\"/>\
+<IdentityCA>file:$d/ca.pem</IdentityCA><IdentityCertificate>file:$d/bench.pem</IdentityCertificate>\
+<PrivateKey>file:$d/bench.key</PrivateKey></Authentication>\
+<Cryptographic><Library path=\"${lib}_crypto.so\" initFunction=\"init_crypto\" finalizeFunction=\"finalize_crypto\"/></Cryptographic>\
+<AccessControl><Library path=\"${lib}_ac.so\" initFunction=\"init_access_control\" finalizeFunction=\"finalize_access_control\"/>\
+<PermissionsCA>file:$d/ca.pem</PermissionsCA><Governance>file:$d/governance.p7s</Governance>\
+<Permissions>file:$d/permissions.p7s</Permissions></AccessControl></Security>|" "$CONFIG" >"$2"
+}
+secure_config "$TMP/sec-encrypt" "$TMP/dds-encrypt.xml"
+secure_config "$TMP/sec-sign" "$TMP/dds-sign.xml"
+
+run_ddsperf() {  # NAME DOMAIN CONFIG
+  log "ddsperf ping 31 Hz / pong ($1), ${SECS} s, domain $2, CYCLONEDDS_URI=$3"
+  CYCLONEDDS_URI="file://$3" ddsperf -i "$2" -D "$((SECS + 3))" pong >"$TMP/pong-$1.txt" 2>&1 &
+  pids+=($!)
+  sleep 0.5
+  CYCLONEDDS_URI="file://$3" ddsperf -i "$2" -D "$SECS" ping 31Hz >"$TMP/ping-$1.txt" 2>&1 || true
+}
+run_ddsperf insecure 92 "$CONFIG"
+run_ddsperf encrypt 96 "$TMP/dds-encrypt.xml"
+run_ddsperf sign 97 "$TMP/dds-sign.xml"
 log "ddsperf ping back-to-back / pong, 3 s, domain 93"
-ddsperf -i 93 -D 5 pong >"$TMP/pong2.txt" 2>&1 &
+CYCLONEDDS_URI="file://$CONFIG" ddsperf -i 93 -D 5 pong >"$TMP/pong2.txt" 2>&1 &
 pids+=($!)
 sleep 0.5
-ddsperf -i 93 -D 3 ping >"$TMP/ping2.txt" 2>&1 || true
-unset CYCLONEDDS_URI
+CYCLONEDDS_URI="file://$CONFIG" ddsperf -i 93 -D 3 ping >"$TMP/ping2.txt" 2>&1 || true
 
-python3 - "$TMP/w.json" "$TMP/c.json" "$TMP/ping.txt" "$TMP/ping2.txt" "$OUT" "$SECS" <<'PY'
-import json, re, sys
-w = json.load(open(sys.argv[1]))
-c = json.load(open(sys.argv[2]))
+python3 - "$TMP" "$OUT" "$SECS" <<'PY'
+import json, os, re, sys
+tmp = sys.argv[1]
+def load(name):
+    try:
+        return json.load(open(os.path.join(tmp, name)))
+    except (OSError, ValueError):
+        return {}
+w = load("w-encrypt.json")
+c = load("c-encrypt.json")
 def ddsperf(path):
     # ddsperf prints one summary per second: "... 50% Xus 90% Yus 99% Zus max Mus cnt N".
     rows = []
@@ -62,21 +107,43 @@ def ddsperf(path):
     return {"p50": p50, "p99": max(r[4] for r in rows), "max": max(r[5] for r in rows),
             "mean": sum(r[0] * r[6] for r in rows) / n, "count": int(n),
             "method": "ddsperf 1 s summaries: count-weighted median of medians, worst p99, max"}
+def mode(m):
+    wm, cm = load(f"w-{m}.json"), load(f"c-{m}.json")
+    return {"rtt_us": wm.get("rtt_us"), "discovery_ms": wm.get("discovery_ms"),
+            "states_received": wm.get("states_received"), "states_lost": wm.get("states_lost"),
+            "controller_compute_us": cm.get("compute_us"), "controller_wake_latency_us": cm.get("wake_latency_us"),
+            "controller_overruns": cm.get("overruns"),
+            "ddsperf_rtt_us": ddsperf(os.path.join(tmp, f"ping-{m}.txt"))}
 out = {
-    "rtt_us": w["rtt_us"],
-    "ddsperf_rtt_us": ddsperf(sys.argv[3]),
-    "ddsperf_rtt_us_saturated": ddsperf(sys.argv[4]),
+    "rtt_us": w.get("rtt_us"),
+    "ddsperf_rtt_us": ddsperf(os.path.join(tmp, "ping-insecure.txt")),
+    "ddsperf_rtt_us_saturated": ddsperf(os.path.join(tmp, "ping2.txt")),
+    "security": {
+        "note": "same run; encrypt = default governance (docs/security.md), sign = governance-sign.p7s, "
+                "insecure = --insecure. discovery_ms: watchdog start to its first state / first heartbeat echo",
+        "encrypt": mode("encrypt"), "sign": mode("sign"), "insecure": mode("insecure"),
+    },
     "link_bench": {
-        "seconds": float(sys.argv[6]),
+        "seconds": float(sys.argv[3]),
         "ours": "vigil-watchdog heartbeat -> vigil-controller (listener ring, firmware cycle) -> state echo; controller hold subtracted",
         "ddsperf_rate": "ping at 31 Hz (the heartbeat rate), pong replies from its listener",
-        "states_received": w["states_received"], "states_lost": w["states_lost"],
+        "states_received": w.get("states_received"), "states_lost": w.get("states_lost"),
         "controller_heap_allocations_after_init": c.get("heap_allocations_after_init"),
         "controller_wake_latency_us": c.get("wake_latency_us"),
     },
 }
-json.dump(out, open(sys.argv[5], "w"), indent=2)
-print(f"[bench/link] ours  rtt us: p50 {out['rtt_us']['p50']:.0f} p99 {out['rtt_us']['p99']:.0f} max {out['rtt_us']['max']:.0f} (n={out['rtt_us']['count']})", file=sys.stderr)
+json.dump(out, open(sys.argv[2], "w"), indent=2)
+for m in ("encrypt", "sign", "insecure"):
+    r = out["security"][m]
+    if r["rtt_us"]:
+        d = r["discovery_ms"] or {}
+        cu = r["controller_compute_us"] or {}
+        print(f"[bench/link] ours ({m:8s}) rtt us: p50 {r['rtt_us']['p50']:.0f} p99 {r['rtt_us']['p99']:.0f} "
+              f"max {r['rtt_us']['max']:.0f} (n={r['rtt_us']['count']}); first state {d.get('first_state')} ms, "
+              f"first echo {d.get('first_echo')} ms; controller compute {json.dumps(cu)}", file=sys.stderr)
+    if r["ddsperf_rtt_us"]:
+        dp = r["ddsperf_rtt_us"]
+        print(f"[bench/link] ddsperf ({m:8s}) rtt us: p50 {dp['p50']:.0f} p99 {dp['p99']:.0f} max {dp['max']:.0f}", file=sys.stderr)
 for k in ("ddsperf_rtt_us", "ddsperf_rtt_us_saturated"):
     d = out[k]
     if d:

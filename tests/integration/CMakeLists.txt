@@ -9,3 +9,7 @@ vigil_add_test(NAME test_link_endpoints LABEL integration TIMEOUT 60
 vigil_add_test(NAME test_two_processes LABEL integration TIMEOUT 120
   SOURCES test_two_processes.cpp
   LIBS vigil::wire nlohmann_json::nlohmann_json)
+# DDS Security (docs/security.md): domains 100..109.
+vigil_add_test(NAME test_security LABEL integration TIMEOUT 240
+  SOURCES test_security.cpp
+  LIBS vigil::wire nlohmann_json::nlohmann_json OpenSSL::Crypto)

@@ -160,7 +160,10 @@ inline bool wait_for_state(std::uint32_t domain, double timeout_s = 30.0) {
   ::unsetenv("CYCLONEDDS_URI");
   auto conf = vigil::wire::resolve_config("");
   if (!conf) return false;
-  auto p = vigil::wire::Participant::create(domain, *conf);
+  // The read-only role: the controller runs with DDS Security by default (docs/security.md).
+  auto sec = vigil::wire::resolve_security({}, vigil::wire::SecurityRole::Viewer);
+  if (!sec) return false;
+  auto p = vigil::wire::Participant::create(domain, *conf, *sec);
   if (!p) return false;
   auto t = vigil::wire::Topic::create(*p, &vigil_wire_RobotState_desc, vigil::wire::kStateTopic);
   if (!t) return false;

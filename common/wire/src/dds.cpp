@@ -96,7 +96,8 @@ std::mutex g_domains_mutex;
 std::map<std::uint32_t, std::weak_ptr<Participant::DomainHold>> g_domains;
 }  // namespace
 
-Result<Participant, Error<DdsError>> Participant::create(std::uint32_t domain_id, const DdsConfig& config) {
+Result<Participant, Error<DdsError>> Participant::create(std::uint32_t domain_id, const DdsConfig& config,
+                                                        const SecurityConfig& security) {
   if (domain_id > 230) {
     return Error<DdsError>{DdsError::BadParameter, "domain id " + std::to_string(domain_id) +
                                                       " out of range 0..230 (UDP port numbers)"};
@@ -122,9 +123,23 @@ Result<Participant, Error<DdsError>> Participant::create(std::uint32_t domain_id
       slot = p.domain_;
     }
   }
-  const dds_entity_t pp = dds_create_participant(domain_id, nullptr, nullptr);
+  dds_qos_t* qos = dds_create_qos();
+  apply_security_qos(security, qos);
+  const dds_entity_t pp = dds_create_participant(domain_id, qos, nullptr);
+  dds_delete_qos(qos);
+  if (pp < 0 && security.enabled) {
+    // Cyclone says only "error" here; its log (stderr) has the plugin's reason.
+    return Error<DdsError>{DdsError::NotAllowedBySecurity,
+                           std::string("creating DDS participant with DDS Security (role ") + to_string(security.role) +
+                               "): Cyclone's security plugins refused it (" + dds_strretcode(pp) + "; their reason is "
+                               "in the Cyclone log above). Files: identity " + security.certificate + ", key " +
+                               security.private_key + ", identity CA " + security.identity_ca + ", permissions " +
+                               security.permissions + ", governance " + security.governance + ", permissions CA " +
+                               security.permissions_ca};
+  }
   if (pp < 0) return make_dds_error("creating DDS participant", pp);
   p.participant_ = Entity(pp);
+  p.secure_ = security.enabled;
   return p;
 }
 

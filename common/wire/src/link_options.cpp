@@ -1,4 +1,4 @@
-// --domain, --dds-config and --link-* parsing.
+// --domain, --dds-config, --security, --insecure and --link-* parsing.
 #include "vigil/wire/link_options.hpp"
 
 #include <cstdlib>
@@ -16,8 +16,16 @@ int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOpti
     name.resize(eq);
     inline_value = true;
   }
+  if (name == "insecure") {
+    if (inline_value) {
+      error = "--insecure takes no value";
+      return -1;
+    }
+    o.security.insecure = true;
+    return 1;
+  }
   const bool is_link = name.rfind("link-", 0) == 0;
-  if (name != "domain" && name != "dds-config" && !is_link) return 0;
+  if (name != "domain" && name != "dds-config" && name != "security" && !is_link) return 0;
   if (!inline_value) {
     if (i + 1 >= args.size()) {
       error = "--" + name + ": missing value";
@@ -45,6 +53,14 @@ int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOpti
     o.dds_config = value;
     return used;
   }
+  if (name == "security") {
+    if (value.empty()) {
+      error = "--security: empty folder name";
+      return -1;
+    }
+    o.security.dir = value;
+    return used;
+  }
   auto st = apply_link_flag(o.plan, name.substr(5), value);
   if (!st.ok()) {
     error = st.error().message;
@@ -58,6 +74,10 @@ std::string link_options_help() {
   --domain N                 DDS domain id, 0..230 (default 0)
   --dds-config FILE          Cyclone DDS XML configuration (default: CYCLONEDDS_URI if set,
                              else the built-in loopback-only configuration)
+  --security DIR             DDS Security folder: CA, role identity, signed governance and
+                             permissions (default: $VIGIL_SECURITY_DIR if set, else the build's
+                             development PKI, docs/security.md)
+  --insecure                 no DDS Security (experiments only: warns on every start)
 Link impairment, per process (VALUE may start with tx: or rx: for one direction only):
   --link-delay-ms MS         fixed one-way delay
   --link-jitter-ms MS        plus a seeded uniform delay in [0, MS] (order kept)

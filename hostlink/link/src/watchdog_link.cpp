@@ -15,6 +15,7 @@ const char* to_string(LinkError e) noexcept {
   switch (e) {
     case LinkError::Dds: return "dds";
     case LinkError::BadConfig: return "bad_config";
+    case LinkError::Security: return "security";
   }
   return "invalid";
 }
@@ -98,12 +99,15 @@ Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(con
   }
   auto conf = wire::resolve_config(cfg.link.dds_config);
   if (!conf) return dds_fail(conf.error());
-  auto pp = wire::Participant::create(cfg.link.domain_id, *conf);
+  auto sec = wire::resolve_security(cfg.link.security, wire::SecurityRole::Watchdog);
+  if (!sec) return Error<LinkError>{LinkError::Security, "DDS Security: " + sec.error().message};
+  auto pp = wire::Participant::create(cfg.link.domain_id, *conf, *sec);
   if (!pp) return dds_fail(pp.error());
 
   std::unique_ptr<WatchdogLink> self(new WatchdogLink());
   self->cfg_ = cfg;
   self->dds_config_ = *conf;
+  self->security_ = *sec;
   self->impl_ = std::make_unique<Impl>();
   Impl& m = *self->impl_;
   m.participant = std::move(*pp);

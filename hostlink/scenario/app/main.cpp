@@ -28,6 +28,7 @@ int usage(int code) {
                "options: --dir DIR (scenario folder, default %s)\n"
                "         --bin DIR (vigil-controller/vigil-watchdog, default: beside this executable)\n"
                "         --domain N (first DDS domain; runs count up from it)\n"
+               "         --security DIR | --insecure (DDS Security of both processes, docs/security.md)\n"
                "NAME is a scenario file stem, an expanded name (base.speed.link) or a glob.\n",
                default_battery_dir().c_str());
   return code;
@@ -38,6 +39,8 @@ struct Args {
   std::filesystem::path out, dir, bin;
   int domain = -1;
   bool no_watchdog = false, no_baseline = false;
+  std::string security_dir;  // passed through to both processes
+  bool insecure = false;
 };
 
 bool parse(int argc, char** argv, Args& a, std::string& err) {
@@ -65,6 +68,8 @@ bool parse(int argc, char** argv, Args& a, std::string& err) {
     else if (s == "--out") { if (!value(v)) return false; a.out = v; }
     else if (s == "--dir") { if (!value(v)) return false; a.dir = v; }
     else if (s == "--bin") { if (!value(v)) return false; a.bin = v; }
+    else if (s == "--security") { if (!value(a.security_dir)) return false; }
+    else if (s == "--insecure") a.insecure = true;
     else if (s == "--domain") {
       if (!value(v)) return false;
       char* end = nullptr;
@@ -146,6 +151,12 @@ int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
 
   RunnerOptions o;
+  o.security_dir = a.security_dir;
+  o.insecure = a.insecure;
+  if (a.insecure) {
+    std::fprintf(stderr, "vigil-scenario: WARNING: --insecure: both processes run without DDS Security "
+                         "(docs/security.md); their reports say so\n");
+  }
   o.bin_dir = a.bin.empty() ? default_bin_dir() : a.bin;
   o.out_dir = a.out.empty() ? std::filesystem::current_path() / "out" / "scenarios" : a.out;
   o.domain_base = a.domain >= 0 ? a.domain : default_domain_base();

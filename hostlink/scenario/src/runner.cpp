@@ -29,6 +29,11 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 
 bool cancelled(const RunnerOptions& o) { return o.cancel != nullptr && o.cancel->load(); }
 
+void append_security_args(std::vector<std::string>& a, const RunnerOptions& o) {
+  if (!o.security_dir.empty()) a.insert(a.end(), {"--security", o.security_dir});
+  if (o.insecure) a.push_back("--insecure");
+}
+
 void append_link_args(std::vector<std::string>& a, const LinkSettings& l) {
   if (l.delay_ms > 0.0) a.insert(a.end(), {"--link-delay-ms", format_number(l.delay_ms)});
   if (l.jitter_ms > 0.0) a.insert(a.end(), {"--link-jitter-ms", format_number(l.jitter_ms)});
@@ -151,6 +156,7 @@ std::vector<std::string> controller_command(const Scenario& s, const RunnerOptio
                      "--trace", (dir / "trace.csv").string()});
   if (with_watchdog) {
     a.insert(a.end(), {"--domain", std::to_string(domain)});
+    append_security_args(a, o);
     if (s.link.side != LinkSide::Watchdog) append_link_args(a, s.link);
   } else if (o.baseline_virtual_time) {
     a.push_back("--virtual-time");  // no network, no heartbeat script: supervision off
@@ -169,6 +175,7 @@ std::vector<std::string> watchdog_command(const Scenario& s, const RunnerOptions
   a.insert(a.end(), {"--domain", std::to_string(domain), "--duration", format_number(duration_s), "--report",
                      (dir / (report_name + ".json")).string(), "--quiet", "--trace",
                      (dir / (report_name + "-trace.csv")).string()});
+  append_security_args(a, o);
   if (s.link.side != LinkSide::Controller) append_link_args(a, s.link);
   a.insert(a.end(), s.watchdog_args.begin(), s.watchdog_args.end());
   return a;

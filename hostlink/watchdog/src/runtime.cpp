@@ -107,7 +107,10 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     return 1;
   }
   link::WatchdogLink& l = **created;
+  // The --insecure warning is printed on every start, --quiet or not.
+  if (!l.security().enabled) std::fprintf(stderr, "vigil-watchdog: %s\n", wire::insecure_warning());
   if (!opt.quiet) {
+    if (l.security().enabled) std::fprintf(stderr, "[vigil-watchdog] %s\n", wire::security_summary(l.security()).c_str());
     std::fprintf(stderr, "[vigil-watchdog] domain %u, DDS config: %s, monitor: %s\n", opt.link.link.domain_id,
                  l.dds_config().origin.c_str(), monitor.name());
     if (opt.link.link.plan.active(wire::Direction::Tx) || opt.link.link.plan.active(wire::Direction::Rx)) {
@@ -125,6 +128,9 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   std::uint8_t max_beep = 0;
   double min_speed_target = 100.0;
 
+  // Discovery (docs/security.md): start to the first state, and to the first state that echoes
+  // one of our heartbeats (both directions matched; with DDS Security, handshake included).
+  std::int64_t first_state_ns = -1, first_echo_ns = -1;
   std::int64_t now = t0;
   while (!stop.load(std::memory_order_relaxed) && now < end_ns) {
     const std::int64_t wake = std::min({l.next_due_ns(), end_ns, next_status});
@@ -132,6 +138,8 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     now = mono_ns();
     wire::RobotState s;
     while (l.next_state(now, s)) {
+      if (first_state_ns < 0) first_state_ns = now - t0;
+      if (first_echo_ns < 0 && l.rtt().count() > 0) first_echo_ns = now - t0;
       const link::LinkStats st = l.stats(now);
       const Actions a = monitor.on_state(s, st, now);
       ++monitor_calls;
@@ -182,13 +190,25 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     j["acks_received"] = acks_seen;
     j["acks_accepted"] = st.acks_accepted;
     j["acks_rejected"] = st.acks_rejected;
+    const auto ms_or_null = [](std::int64_t ns) {
+      return ns < 0 ? nlohmann::json(nullptr) : nlohmann::json(static_cast<double>(ns) / 1e6);
+    };
+    j["discovery_ms"] = {{"first_state", ms_or_null(first_state_ns)}, {"first_echo", ms_or_null(first_echo_ns)}};
     j["rtt_us"] = {{"p50", us(st.rtt_p50_ns)},
                    {"p99", us(st.rtt_p99_ns)},
                    {"max", us(st.rtt_max_ns)},
                    {"mean", l.rtt().mean_ns() / 1000.0},
                    {"count", l.rtt().count()}};
+    const wire::SecurityConfig& sec = l.security();
     j["link"] = {{"domain", opt.link.link.domain_id},
                  {"dds_config", l.dds_config().origin},
+                 {"security", sec.enabled ? nlohmann::json{{"mode", "secure"},
+                                                           {"role", wire::to_string(sec.role)},
+                                                           {"dir", sec.dir},
+                                                           {"dir_origin", sec.dir_origin},
+                                                           {"governance", sec.governance},
+                                                           {"permissions", sec.permissions}}
+                                          : nlohmann::json{{"mode", "insecure"}, {"warning", wire::insecure_warning()}}},
                  {"heartbeat_period_ms", static_cast<double>(opt.link.heartbeat_period_ns) / 1e6},
                  {"impairment", wire::describe(opt.link.link.plan)},
                  {"tx", imp(wc.tx)},

@@ -58,6 +58,8 @@ class DdsHostLink final : public HostLink {
 
   [[nodiscard]] DdsLinkCounters counters() const noexcept;
   [[nodiscard]] const wire::DdsConfig& dds_config() const noexcept;
+  /// DDS Security in use (role controller), or disabled with --insecure.
+  [[nodiscard]] const wire::SecurityConfig& security() const noexcept;
   [[nodiscard]] const DdsHostLinkConfig& config() const noexcept;
   /// Heartbeat and state endpoints matched with a watchdog (discovery done).
   [[nodiscard]] bool connected() const noexcept;

@@ -1,5 +1,5 @@
-// Command-line options shared by vigil-controller and vigil-watchdog: --domain, --dds-config
-// and the --link-* impairment flags (docs/link.md).
+// Command-line options shared by vigil-controller and vigil-watchdog: --domain, --dds-config,
+// --security, --insecure and the --link-* impairment flags (docs/link.md, docs/security.md).
 #pragma once
 
 #include <cstddef>
@@ -8,6 +8,7 @@
 #include <string>
 
 #include "vigil/wire/impairment.hpp"
+#include "vigil/wire/security.hpp"
 
 namespace vigil::wire {
 
@@ -16,6 +17,7 @@ struct LinkOptions {
   bool domain_set = false;
   std::string dds_config;       ///< empty: CYCLONEDDS_URI if set, else the shipped loopback config
   ImpairmentPlan plan{};
+  SecurityOptions security{};   ///< --security DIR, --insecure (docs/security.md)
 };
 
 /// Tries args[i] ("--flag VALUE" or "--flag=VALUE"). Returns how many arguments it consumed

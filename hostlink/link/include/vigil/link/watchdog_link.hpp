@@ -22,7 +22,7 @@ struct WatchdogLinkConfig {
   std::int64_t heartbeat_period_ns = 32'000'000;  ///< the controller's nominal period
 };
 
-enum class LinkError : std::uint8_t { Dds = 0, BadConfig = 1 };
+enum class LinkError : std::uint8_t { Dds = 0, BadConfig = 1, Security = 2 };
 const char* to_string(LinkError e) noexcept;
 
 /// Counters of the wire itself (for reports).
@@ -66,6 +66,8 @@ class WatchdogLink {
   [[nodiscard]] WireCounters counters() const noexcept;
   [[nodiscard]] bool have_state() const noexcept { return state_seq_.have(); }
   [[nodiscard]] const wire::DdsConfig& dds_config() const noexcept { return dds_config_; }
+  /// DDS Security in use (role watchdog), or disabled with --insecure.
+  [[nodiscard]] const wire::SecurityConfig& security() const noexcept { return security_; }
   /// Controller's state readers/writers matched (discovery complete both ways).
   [[nodiscard]] bool connected() const noexcept;
 
@@ -78,6 +80,7 @@ class WatchdogLink {
 
   std::unique_ptr<Impl> impl_;
   wire::DdsConfig dds_config_;
+  wire::SecurityConfig security_;
   WatchdogLinkConfig cfg_;
   LinkStats stats_{};
   LatencyHistogram rtt_{};

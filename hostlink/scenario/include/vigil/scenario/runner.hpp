@@ -23,6 +23,8 @@ struct RunnerOptions {
   double watchdog_grace_s = 3.0;       ///< watchdog keeps running this long after the controller
   bool baseline_virtual_time = true;   ///< the no-watchdog baseline runs in --virtual-time
   bool quiet = false;
+  std::string security_dir;            ///< --security DIR for both processes (empty: their default)
+  bool insecure = false;               ///< --insecure for both processes
   std::atomic<bool>* cancel = nullptr; ///< set (e.g. by SIGINT) to stop and clean up
 };
 
