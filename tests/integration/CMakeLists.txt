@@ -12,4 +12,4 @@ vigil_add_test(NAME test_two_processes LABEL integration TIMEOUT 120
 # DDS Security (docs/security.md): domains 100..109.
 vigil_add_test(NAME test_security LABEL integration TIMEOUT 240
   SOURCES test_security.cpp
-  LIBS vigil::wire nlohmann_json::nlohmann_json OpenSSL::Crypto)
+  LIBS vigil::wire vigil::scenario nlohmann_json::nlohmann_json OpenSSL::Crypto)

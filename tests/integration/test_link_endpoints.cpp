@@ -37,6 +37,11 @@ class LinkEndpoints : public ::testing::Test {
   static std::unique_ptr<sim::DdsHostLink> make_controller(std::uint32_t domain, const std::vector<std::string>& flags = {}) {
     sim::DdsHostLinkConfig cfg;
     cfg.link.domain_id = domain;
+    // Both endpoints live in this one process, and Cyclone 0.10's access-control plugin keeps
+    // one set of local permissions per domain (the first participant's): a secure pair cannot
+    // share a process (docs/security.md). These tests are about the link, not security, which
+    // tests/integration/test_security.cpp covers with two processes.
+    cfg.link.security.insecure = true;
     parse(flags, cfg.link);
     auto c = sim::DdsHostLink::create(cfg, mono_ns());
     EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error());
@@ -45,6 +50,7 @@ class LinkEndpoints : public ::testing::Test {
   static std::unique_ptr<link::WatchdogLink> make_watchdog(std::uint32_t domain, const std::vector<std::string>& flags = {}) {
     link::WatchdogLinkConfig cfg;
     cfg.link.domain_id = domain;
+    cfg.link.security.insecure = true;  // as make_controller says
     parse(flags, cfg.link);
     auto w = link::WatchdogLink::create(cfg, mono_ns());
     EXPECT_TRUE(w.ok()) << (w.ok() ? "" : w.error().message);
@@ -159,6 +165,7 @@ TEST_F(LinkEndpoints, HeartbeatsAndStatesFlowBothWaysWithRoundTrip) {
 TEST_F(LinkEndpoints, PublishEveryCycleWhenConfigured) {
   sim::DdsHostLinkConfig cfg;
   cfg.link.domain_id = 211;
+  cfg.link.security.insecure = true;  // as make_controller says
   cfg.publish_every_cycles = 1;
   auto c = sim::DdsHostLink::create(cfg, mono_ns());
   ASSERT_TRUE(c.ok()) << c.error();

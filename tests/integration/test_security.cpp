@@ -7,9 +7,12 @@
 #include <openssl/pem.h>
 #include <openssl/x509.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "process.hpp"
+#include "vigil/scenario/runner.hpp"
+#include "vigil/wire/link_options.hpp"
 #include "vigil/wire/security.hpp"
 
 using namespace vigil::test;
@@ -119,6 +122,40 @@ TEST(SecurityConfig, DefaultFolderValidatesForEveryRole) {
   auto both = wire::resolve_security({"/x", true}, wire::SecurityRole::Controller);
   ASSERT_FALSE(both.ok());
   EXPECT_EQ(both.error().code, wire::SecurityError::Conflict);
+}
+
+TEST(SecurityConfig, OptionsParseSecurityAndInsecure) {
+  const std::vector<std::string> args = {"--security", "/etc/vigil", "--insecure", "--security=", "--insecure=1",
+                                         "--security"};
+  wire::LinkOptions o;
+  std::string err;
+  EXPECT_EQ(wire::parse_link_option(args, 0, o, err), 2);
+  EXPECT_EQ(o.security.dir, "/etc/vigil");
+  EXPECT_EQ(wire::parse_link_option(args, 2, o, err), 1);
+  EXPECT_TRUE(o.security.insecure);
+  EXPECT_EQ(wire::parse_link_option(args, 3, o, err), -1);
+  EXPECT_NE(err.find("--security"), std::string::npos);
+  EXPECT_EQ(wire::parse_link_option(args, 4, o, err), -1);
+  EXPECT_NE(err.find("--insecure"), std::string::npos);
+  EXPECT_EQ(wire::parse_link_option(args, 5, o, err), -1) << "missing value";
+}
+
+TEST(SecurityConfig, ScenarioRunnerPassesSecurityToBothProcesses) {
+  vigil::scenario::Scenario s;
+  vigil::scenario::RunnerOptions o;
+  o.bin_dir = "/bin";
+  const auto has = [](const std::vector<std::string>& a, const std::vector<std::string>& seq) {
+    return std::search(a.begin(), a.end(), seq.begin(), seq.end()) != a.end();
+  };
+  o.security_dir = "/etc/vigil";
+  EXPECT_TRUE(has(vigil::scenario::controller_command(s, o, "/tmp", "", "", true, 100), {"--security", "/etc/vigil"}));
+  EXPECT_TRUE(has(vigil::scenario::watchdog_command(s, o, "/tmp", 100, 1.0, "w"), {"--security", "/etc/vigil"}));
+  o.security_dir.clear();
+  o.insecure = true;
+  EXPECT_TRUE(has(vigil::scenario::controller_command(s, o, "/tmp", "", "", true, 100), {"--insecure"}));
+  EXPECT_TRUE(has(vigil::scenario::watchdog_command(s, o, "/tmp", 100, 1.0, "w"), {"--insecure"}));
+  // The no-watchdog baseline has no network at all: nothing to pass.
+  EXPECT_FALSE(has(vigil::scenario::controller_command(s, o, "/tmp", "", "", false, 100), {"--insecure"}));
 }
 
 TEST(SecurityConfig, EveryErrorNamesItsFile) {
