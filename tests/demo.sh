@@ -56,6 +56,10 @@ rows = list(csv.DictReader(open(sys.argv[2])))
 t = lambda r: float(r['time_s'])
 age = c['heartbeat_age_ms']
 print(f"   link: {c.get('link', {}).get('dds_config', '?')}")
+sec = c.get('link', {}).get('security', {})
+print(f"   DDS Security: {sec.get('mode', '?')}" + (f" (role {sec.get('role')}, {sec.get('dir')}; docs/security.md)" if sec.get('mode') == 'secure' else f" -- {sec.get('warning', '')}"))
+if w.get('discovery_ms'):
+    print(f"   discovery: first state {w['discovery_ms']['first_state']:.0f} ms after the watchdog's start")
 print(f"   heartbeats: {w['heartbeats_sent']} sent, {c['heartbeats_received']} received; age p50 {age['p50']:.0f} ms, p99 {age['p99']:.0f} ms, max {age['max']:.0f} ms")
 print(f"   states: {w['states_received']} received by the watchdog, {w['states_lost']} lost")
 print(f"   round trip: p50 {w['rtt_us']['p50']:.0f} us, p99 {w['rtt_us']['p99']:.0f} us, max {w['rtt_us']['max']:.0f} us ({w['rtt_us']['count']} echoes)")
