@@ -299,6 +299,41 @@ TEST(SecurityProcesses, PlainParticipantGetsNothingAndDeliversNothing) {
   const auto cj = read_json(creport);
   ASSERT_TRUE(cj.contains("link"));
   EXPECT_EQ(cj["link"]["heartbeats_taken"], 0) << "forged heartbeats reached the controller";
+  EXPECT_EQ(cj["link"]["rx"]["offered"], 0) << "nothing at all may arrive from it";
+}
+
+TEST(SecurityProcesses, PlainParticipantCannotFeedASecureWatchdog) {
+  const int domain = 106;
+  const fs::path wreport = scratch("plain_w.json");
+  Process w(bin("vigil-watchdog"), watchdog_args(domain, 4, wreport), scratch("plain_w.log"));
+  auto p = wire::Participant::create(domain, loopback());  // no credentials
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  auto st = wire::Topic::create(*p, &vigil_wire_RobotState_desc, wire::kStateTopic);
+  auto ht = wire::Topic::create(*p, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic);
+  ASSERT_TRUE(st.ok() && ht.ok());
+  auto sw = wire::Writer<vigil_wire_RobotState>::create(*p, *st, wire::TopicQos{false, 1, 0});
+  auto hr = wire::Reader<vigil_wire_Heartbeat>::create(*p, *ht, wire::TopicQos{false, 8, 0});
+  ASSERT_TRUE(sw.ok() && hr.ok());
+  vigil_wire_RobotState s{};
+  int heartbeats = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (std::chrono::steady_clock::now() < end) {
+    ++s.seq;
+    (void)sw->write(s);
+    vigil_wire_Heartbeat h[8];
+    dds_sample_info_t info[8];
+    const auto t = hr->take(h, info, 8);
+    for (int i = 0; t.ok() && i < t.rc; ++i) heartbeats += info[i].valid_data ? 1 : 0;
+    std::this_thread::sleep_for(std::chrono::milliseconds(32));
+  }
+  EXPECT_EQ(heartbeats, 0) << "a participant without credentials read the watchdog's heartbeats";
+  EXPECT_EQ(sw->matched_readers(), 0);
+  ASSERT_GE(w.wait(std::chrono::seconds(30)), 0);
+  const auto wj = read_json(wreport);
+  ASSERT_TRUE(wj.contains("link")) << slurp(scratch("plain_w.log"));
+  EXPECT_EQ(wj["states_received"], 0) << "forged states reached the watchdog";
+  EXPECT_EQ(wj["link"]["rx"]["offered"], 0);
+  EXPECT_TRUE(wj["discovery_ms"]["first_state"].is_null());
 }
 
 TEST(SecurityProcesses, InsecureControllerWarnsAndReportsIt) {
