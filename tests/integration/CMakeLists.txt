@@ -17,3 +17,7 @@ vigil_add_test(NAME test_cli LABEL integration TIMEOUT 120 SOURCES test_cli.cpp)
 vigil_add_test(NAME test_cell_fingerprint LABEL integration TIMEOUT 120
   SOURCES test_cell_fingerprint.cpp
   LIBS vigil::wire nlohmann_json::nlohmann_json)
+# DDS Security (docs/security.md): domains 100..109.
+vigil_add_test(NAME test_security LABEL integration TIMEOUT 240
+  SOURCES test_security.cpp
+  LIBS vigil::wire vigil::scenario nlohmann_json::nlohmann_json OpenSSL::Crypto)
