@@ -17,6 +17,7 @@ using Mat6 = Eigen::Matrix<Scalar, 6, 6>;
 
 constexpr Scalar kLimitTolRad = 1e-9;      // rounding allowed at a joint limit
 constexpr Scalar kJogLimitMarginRad = 1e-6;  // Cartesian jog stops this short of a limit
+constexpr Scalar kReachMarginM = 0.01;       // reach sphere: rounding, not a working margin
 
 bool finite(Scalar v) noexcept { return std::isfinite(v); }
 bool pct_ok(Scalar p) noexcept { return std::isfinite(p) && p > 0.0 && p <= 100.0; }
@@ -38,6 +39,42 @@ bool spec_valid(const MoveSpec& m, std::size_t dof) noexcept {
     for (std::size_t j = 0; j < dof; ++j) if (!finite(m.q_target_rad[j])) return false;
   }
   return true;
+}
+
+/// Reach sphere of the arm (docs/firmware.md, "PC motions"): centred on the shoulder (DH frame
+/// 0 origin raised by d1), radius the sum of the link lengths past it plus the tool offset.
+/// Every reachable tool point lies inside; a target outside can never be reached.
+void reach_sphere(const kinematics::ArmKinematics& arm, Vec3& centre, Scalar& radius) noexcept {
+  const kinematics::DhParams& d = arm.dh;
+  centre = arm.T_world_base * Vec3(0.0, 0.0, d.d1);
+  radius = std::fabs(d.a1) + std::fabs(d.a2) + std::hypot(d.a3, d.d4) + std::fabs(d.d6) +
+           arm.T_flange_tool.translation().norm() + kReachMarginM;
+}
+
+/// A PC motion checked against this controller: well formed, inside the joint limits (joint
+/// targets, the table for Cartesian ones) and inside the reach sphere (Cartesian targets).
+AckCode host_motion_check(const MoveSpec& m, const ControllerConfig& c) noexcept {
+  if (!spec_valid(m, c.dof)) return AckCode::RejectedInvalid;
+  if (m.type == MoveType::Delay) return AckCode::Accepted;
+  if (m.cartesian_target) {
+    if (c.table_q_index >= 0) {
+      const auto ti = static_cast<std::size_t>(c.table_q_index);
+      if (m.table_target_rad < c.q_min_rad[ti] || m.table_target_rad > c.q_max_rad[ti]) {
+        return AckCode::RejectedJointLimit;
+      }
+    }
+    Vec3 centre;
+    Scalar radius = 0.0;
+    reach_sphere(c.arm, centre, radius);
+    const Vec3 p(m.p_target_m[0], m.p_target_m[1], m.p_target_m[2]);
+    return (p - centre).norm() <= radius ? AckCode::Accepted : AckCode::RejectedWorkspace;
+  }
+  for (std::size_t j = 0; j < c.dof; ++j) {
+    if (m.q_target_rad[j] < c.q_min_rad[j] - kLimitTolRad || m.q_target_rad[j] > c.q_max_rad[j] + kLimitTolRad) {
+      return AckCode::RejectedJointLimit;
+    }
+  }
+  return AckCode::Accepted;
 }
 
 Scalar clamp01(Scalar v) noexcept { return std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0; }
@@ -260,8 +297,8 @@ void Controller::apply_host_messages(const StepInput& in, StepOutput& out) noexc
           ack.code = AckCode::RejectedManualMode;
         } else if (latched_ != StopReason::None) {
           ack.code = AckCode::RejectedEStopLatched;
-        } else if (!spec_valid(m.move, cfg_.dof)) {
-          ack.code = AckCode::RejectedInvalid;
+        } else if (const AckCode why = host_motion_check(m.move, cfg_); why != AckCode::Accepted) {
+          ack.code = why;
         } else if (!queue_push(m.move)) {
           ack.code = AckCode::RejectedQueueFull;
         }

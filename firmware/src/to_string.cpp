@@ -26,6 +26,9 @@ const char* to_string(AckCode c) noexcept {
     case AckCode::RejectedEStopLatched: return "rejected_estop_latched";
     case AckCode::RejectedInvalid: return "rejected_invalid";
     case AckCode::RejectedStale: return "rejected_stale";
+    case AckCode::RejectedMalformed: return "rejected_malformed";
+    case AckCode::RejectedJointLimit: return "rejected_joint_limit";
+    case AckCode::RejectedWorkspace: return "rejected_workspace";
   }
   return "unknown";
 }

@@ -50,6 +50,8 @@ class DdsExtension final : public OptionExtension {
     cfg.link = options_;
     cfg.publish_every_cycles = ctx.params.link.publish_every_cycles;
     cfg.heartbeat_period_ns = ctx.params.controller.heartbeat.nominal_period_ns;
+    cfg.heartbeat_late_ns = ctx.params.controller.heartbeat.late_ns;
+    cfg.heartbeat_lost_ns = ctx.params.controller.heartbeat.lost_ns;
     cfg.dof = static_cast<std::uint8_t>(ctx.params.controller.dof);
     // Cyclone's receive threads (our listeners run on them) and the writer thread inherit the
     // creating thread's scheduling: with real time asked for, they get SCHED_FIFO one below the

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cstring>
 #include <ctime>
 #include <mutex>
 #include <thread>
@@ -24,12 +25,24 @@ namespace fw = vigil::firmware;
 
 enum RxTopic : std::uint8_t { kRxHeartbeat = 0, kRxRequest = 1, kRxMotion = 2 };
 enum TxTopic : std::uint8_t { kTxState = 0, kTxAck = 1 };
-constexpr std::size_t kKinds = 5;  // firmware::HostMessageKind values
-constexpr std::size_t kRingCapacity = 256;
+constexpr std::size_t kKinds = kHostKinds;  // firmware::HostMessageKind values
+constexpr std::size_t kRingCapacity = 256;  // writer thread ring
+constexpr std::size_t kHb = static_cast<std::size_t>(fw::HostMessageKind::Heartbeat);
+constexpr std::size_t kMonitor = static_cast<std::size_t>(fw::HostMessageKind::MonitorSpeed);
+constexpr std::size_t kEStop = static_cast<std::size_t>(fw::HostMessageKind::EStop);
+constexpr std::size_t kFeedback = static_cast<std::size_t>(fw::HostMessageKind::PendantFeedback);
+constexpr std::size_t kMotion = static_cast<std::size_t>(fw::HostMessageKind::Motion);
+/// Hand-over order to the firmware, and each kind's share of the cycle (limits.hpp).
+constexpr std::array<std::size_t, kKinds> kPriority{kEStop, kHb, kMonitor, kFeedback, kMotion};
+constexpr std::array<std::size_t, kKinds> kBudget{kHostBudgetHeartbeat, kHostBudgetMonitorSpeed, kHostBudgetEStop,
+                                                  kHostBudgetFeedback, kHostBudgetMotion};
 
 struct RxItem {
   std::uint8_t topic = kRxHeartbeat;
-  std::uint64_t writer = 0;
+  std::uint8_t kind = 0;            ///< firmware::HostMessageKind (requests: from the sample; unknown -> feedback)
+  std::uint64_t writer = 0;         ///< DDS publication handle
+  std::uint64_t participant = 0;    ///< the writing participant (Cyclone instance handle)
+  std::array<std::uint8_t, 16> guid{};  ///< the writing participant's GUID (reports)
   std::int64_t arrival_ns = 0;
   union {
     vigil_wire_Heartbeat heartbeat;
@@ -44,6 +57,35 @@ struct TxItem {
     vigil_wire_Ack ack;
   } u{};
 };
+/// A sample released by the rx link, waiting for its kind's share of a cycle.
+struct Staged {
+  RxItem item{};
+  std::int64_t release_ns = 0;
+};
+
+/// Fixed FIFO (loop thread only).
+template <typename T, std::size_t N>
+class Fifo {
+ public:
+  bool push(const T& v) noexcept {
+    if (n_ == N) return false;
+    a_[(h_ + n_++) % N] = v;
+    return true;
+  }
+  bool pop(T& v) noexcept {
+    if (n_ == 0) return false;
+    v = a_[h_];
+    h_ = (h_ + 1) % N;
+    --n_;
+    return true;
+  }
+  [[nodiscard]] bool empty() const noexcept { return n_ == 0; }
+
+ private:
+  std::array<T, N> a_{};
+  std::size_t h_ = 0, n_ = 0;
+};
+
 /// What publish() hands to the writer thread: the sample and its logical send time.
 struct TxOffer {
   TxItem item{};
@@ -59,15 +101,37 @@ std::int64_t mono_ns() noexcept {
 }  // namespace
 
 struct DdsHostLink::Impl {
+  /// Per listener (Cyclone calls one reader's listener from one thread at a time).
   struct ListenerArg {
     Impl* self = nullptr;
     std::uint8_t topic = 0;
+    /// publication handle -> participant, so that dds_get_matched_publication_data (which
+    /// allocates) runs once per writer, on Cyclone's thread, never on the loop.
+    struct CacheEntry {
+      std::uint64_t writer = 0;
+      std::uint64_t participant = 0;
+      std::array<std::uint8_t, 16> guid{};
+    };
+    std::array<CacheEntry, 16> cache{};
+    std::size_t cache_next = 0;
+    /// Foreign participants heard while one is bound, for the loop to mark as intruders.
+    wire::SpscRing<std::uint64_t, 16> foreign{};
+    std::uint64_t last_foreign = 0;
+    std::int64_t last_foreign_ns = 0;
   };
 
   DdsHostLinkConfig cfg;
   wire::DdsConfig dds_config;
   std::array<ListenerArg, 3> listener_args{};
-  std::array<wire::SpscRing<RxItem, kRingCapacity>, 3> rings{};
+  std::array<wire::SpscRing<RxItem, kHostRxRingCapacity>, kKinds> rings{};  ///< one per message kind
+  std::array<Fifo<Staged, kHostStagingCapacity>, kKinds> staged{};
+  /// The bound watchdog participant as the listeners see it (0: none bound); the loop owns it.
+  std::atomic<std::uint64_t> bound_atomic{0};
+  /// Heartbeat writers that left (publication-matched listener), for the loop.
+  wire::SpscRing<std::uint64_t, 16> writers_gone{};
+  std::array<std::atomic<std::uint64_t>, kKinds> refused_at_listener{};
+  std::array<std::atomic<std::uint64_t>, kKinds> ring_overflow_kind{};
+  std::atomic<std::uint64_t> unknown_writer{0};
   std::atomic<std::uint64_t> ring_overflow{0};
   std::atomic<std::uint64_t> take_errors{0};
   std::atomic<std::uint64_t> deadline_missed{0};
@@ -132,6 +196,74 @@ struct DdsHostLink::Impl {
   std::uint64_t publish_calls = 0;
   std::uint32_t state_seq = 0;
   DdsLinkCounters c{};
+  // Binding (loop thread): who the one accepted watchdog is.
+  std::uint64_t bound = 0;
+  std::uint64_t bound_hb_writer = 0;      ///< its heartbeat writer (publication handle)
+  std::int64_t bound_hb_arrival_ns = 0;   ///< arrival of its newest heartbeat
+  std::uint64_t first_bound = 0;          ///< the first participant ever bound (restart counting)
+  std::array<std::uint64_t, kMaxIntruders> intruders{};
+  std::size_t intruder_count = 0, intruder_next = 0;
+
+  [[nodiscard]] bool is_intruder(std::uint64_t p) const noexcept {
+    for (std::size_t i = 0; i < intruder_count; ++i) {
+      if (intruders[i] == p) return true;
+    }
+    return false;
+  }
+  /// Marks p when the bound watchdog is live (its heartbeat younger than late_ns): a second
+  /// live writer. Once marked, p is never bound while it lives (the table keeps the last 16).
+  void notice_foreign(std::uint64_t p, std::int64_t t_ns) noexcept {
+    if (bound == 0 || p == bound || p == 0 || is_intruder(p)) return;
+    if (t_ns - bound_hb_arrival_ns > cfg.heartbeat_late_ns) return;
+    intruders[intruder_next] = p;
+    intruder_next = (intruder_next + 1) % intruders.size();
+    if (intruder_count < intruders.size()) ++intruder_count;
+    ++c.intruders;
+  }
+  void unbind() noexcept {
+    bound = 0;
+    bound_hb_writer = 0;
+    bound_atomic.store(0, std::memory_order_release);
+    c.bound_participant = 0;
+    c.bound_guid = {};
+  }
+  void bind(const RxItem& it) noexcept {
+    bound = it.participant;
+    bound_hb_writer = it.writer;
+    bound_hb_arrival_ns = it.arrival_ns;
+    bound_atomic.store(bound, std::memory_order_release);
+    ++c.bindings;
+    if (first_bound == 0) first_bound = bound;
+    else if (bound != last_bound) ++c.watchdog_restarts;
+    last_bound = bound;
+    c.bound_participant = bound;
+    c.bound_guid = it.guid;
+    for (auto& f : filter) f.reset();  // a new binding starts new sequences
+  }
+  std::uint64_t last_bound = 0;
+
+  /// The link's own NACK of a request or motion it rejected (the PC's sequence number).
+  void nack(std::size_t kind, std::uint32_t pc_seq, fw::AckCode code, std::int64_t t_ns) noexcept {
+    wire::Ack w;
+    w.kind = static_cast<wire::RequestKind>(kind);
+    w.seq = pc_seq;
+    w.code = static_cast<wire::AckCode>(code);
+    w.controller_time_ns = t_ns;
+    TxOffer o;
+    o.item.topic = kTxAck;
+    o.t_ns = t_ns;
+    wire::encode(w, o.item.u.ack);
+    if (tx_ring.push(o)) {
+      ++c.acks_published;
+      ++c.nacks;
+    } else {
+      tx_ring_overflow.fetch_add(1, std::memory_order_relaxed);
+    }
+  }
+  void reject(wire::RejectReason r) noexcept {
+    ++c.rejected[static_cast<std::size_t>(r)];
+    ++c.malformed;
+  }
 
   // Last: deleted first (explicitly, in ~DdsHostLink), so no listener runs on freed rings.
   wire::Participant participant;
@@ -142,7 +274,30 @@ struct DdsHostLink::Impl {
   wire::Reader<vigil_wire_Request> request_reader;
   wire::Reader<vigil_wire_MotionInstruction> motion_reader;
 
-  /// Runs on a Cyclone thread: take everything into the topic's ring, stamped on arrival.
+  /// The participant that owns publication `writer` (0 when Cyclone no longer knows it).
+  static std::uint64_t participant_of(dds_entity_t reader, std::uint64_t writer, ListenerArg& a,
+                                      std::array<std::uint8_t, 16>& guid) {
+    for (const auto& e : a.cache) {
+      if (e.writer == writer && e.participant != 0) {
+        guid = e.guid;
+        return e.participant;
+      }
+    }
+    dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
+    if (ep == nullptr) return 0;
+    ListenerArg::CacheEntry e;
+    e.writer = writer;
+    e.participant = ep->participant_instance_handle;
+    std::memcpy(e.guid.data(), ep->participant_key.v, e.guid.size());
+    dds_builtintopic_free_endpoint(ep);
+    a.cache[a.cache_next++ % a.cache.size()] = e;
+    guid = e.guid;
+    return e.participant;
+  }
+
+  /// Runs on a Cyclone thread: takes everything, drops what a participant other than the
+  /// bound watchdog wrote (counted, noticed for the loop), and pushes the rest, stamped on
+  /// arrival, into its kind's ring: a flood of one kind cannot fill another kind's ring.
   static void on_data(dds_entity_t reader, void* arg) {
     auto* a = static_cast<ListenerArg*>(arg);
     Impl& m = *a->self;
@@ -165,14 +320,49 @@ struct DdsHostLink::Impl {
       }
       if (n == 0) return;
       const std::int64_t t = mono_ns();
+      const std::uint64_t bound = m.bound_atomic.load(std::memory_order_acquire);
       for (dds_return_t i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;
-        items[i].topic = a->topic;
-        items[i].writer = infos[i].publication_handle;
-        items[i].arrival_ns = t;
-        if (!m.rings[a->topic].push(items[i])) m.ring_overflow.fetch_add(1, std::memory_order_relaxed);
+        RxItem& it = items[i];
+        it.topic = a->topic;
+        switch (a->topic) {
+          case kRxHeartbeat: it.kind = static_cast<std::uint8_t>(kHb); break;
+          case kRxMotion: it.kind = static_cast<std::uint8_t>(kMotion); break;
+          default: {
+            const std::uint8_t k = it.u.request.kind;
+            // Unknown kinds go with the lowest-priority requests; decoding rejects them there.
+            it.kind = (k == kMonitor || k == kEStop) ? k : static_cast<std::uint8_t>(kFeedback);
+            break;
+          }
+        }
+        it.writer = infos[i].publication_handle;
+        it.participant = participant_of(reader, it.writer, *a, it.guid);
+        it.arrival_ns = t;
+        if (it.participant == 0) {
+          m.unknown_writer.fetch_add(1, std::memory_order_relaxed);
+          continue;
+        }
+        if (bound != 0 && it.participant != bound) {
+          m.refused_at_listener[it.kind].fetch_add(1, std::memory_order_relaxed);
+          if (it.participant != a->last_foreign || t - a->last_foreign_ns > 10'000'000) {
+            if (a->foreign.push(it.participant)) {
+              a->last_foreign = it.participant;
+              a->last_foreign_ns = t;
+            }
+          }
+          continue;
+        }
+        if (!m.rings[it.kind].push(it)) {
+          m.ring_overflow.fetch_add(1, std::memory_order_relaxed);
+          m.ring_overflow_kind[it.kind].fetch_add(1, std::memory_order_relaxed);
+        }
       }
     }
+  }
+  /// Discovery thread: a heartbeat writer left (the watchdog ended): the loop may unbind at once.
+  static void on_publication_matched(dds_entity_t, const dds_subscription_matched_status_t st, void* arg) {
+    auto* a = static_cast<ListenerArg*>(arg);
+    if (st.current_count_change < 0) (void)a->self->writers_gone.push(st.last_publication_handle);
   }
   static void on_deadline_missed(dds_entity_t, const dds_requested_deadline_missed_status_t st, void* arg) {
     auto* a = static_cast<ListenerArg*>(arg);
@@ -187,13 +377,11 @@ struct DdsHostLink::Impl {
     switch (filter[kind].check(writer, pc_seq, gap, new_writer)) {
       case wire::SeqVerdict::Duplicate: ++c.duplicates_dropped; return false;
       case wire::SeqVerdict::Stale: ++c.stale_dropped; return false;
+      case wire::SeqVerdict::Jump: reject(wire::RejectReason::SequenceJump); return false;
       case wire::SeqVerdict::Accept: break;
     }
     c.gaps += gap;
-    if (new_writer) {
-      offset[kind] = delivered_last[kind];
-      if (new_writer && kind == static_cast<std::size_t>(fw::HostMessageKind::Heartbeat)) ++c.watchdog_restarts;
-    }
+    if (new_writer) offset[kind] = delivered_last[kind];
     fw_seq = offset[kind] + pc_seq;
     if (fw_seq <= delivered_last[kind]) {  // a new writer starting below (should not happen)
       offset[kind] = delivered_last[kind] + 1 - pc_seq;
@@ -209,6 +397,9 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
     return std::string("link.publish_every_cycles must be within 1..100");
   }
   if (cfg.dof == 0 || cfg.dof > kMaxJoints) return std::string("dof out of range");
+  if (cfg.heartbeat_late_ns <= 0 || cfg.heartbeat_lost_ns <= cfg.heartbeat_late_ns) {
+    return std::string("heartbeat thresholds: need 0 < late < lost");
+  }
   auto conf = wire::resolve_config(cfg.link.dds_config);
   if (!conf) return conf.error().message;
 
@@ -245,11 +436,13 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
 
   dds_listener_t* listeners[3] = {};
   for (std::uint8_t t = 0; t < 3; ++t) {
-    m.listener_args[t] = Impl::ListenerArg{&m, t};
+    m.listener_args[t].self = &m;
+    m.listener_args[t].topic = t;
     listeners[t] = dds_create_listener(&m.listener_args[t]);
     dds_lset_data_available(listeners[t], &Impl::on_data);
   }
   dds_lset_requested_deadline_missed(listeners[kRxHeartbeat], &Impl::on_deadline_missed);
+  dds_lset_subscription_matched(listeners[kRxHeartbeat], &Impl::on_publication_matched);
   auto hb = wire::Reader<vigil_wire_Heartbeat>::create(m.participant, m.heartbeat_topic, heartbeat_qos,
                                                        listeners[kRxHeartbeat]);
   auto rq = wire::Reader<vigil_wire_Request>::create(m.participant, m.request_topic, request_qos,
@@ -286,65 +479,130 @@ void DdsHostLink::poll(std::int64_t /*now_ns*/,
   Impl& m = *impl_;
   // Link time is the real clock (the listeners stamp arrivals with it), not the loop's nominal time.
   const std::int64_t t = mono_ns();
-  RxItem item;
-  for (auto& ring : m.rings) {
-    while (ring.pop(item)) m.rx.offer(item, item.arrival_ns);
-  }
-  std::int64_t release = 0;
-  while (!inbox.full() && m.rx.pop_due(t, item, &release)) {
-    fw::HostMessage msg;
-    std::uint32_t fw_seq = 0;
-    switch (item.topic) {
-      case kRxHeartbeat: {
-        wire::Heartbeat h;
-        if (!wire::decode(item.u.heartbeat, h)) {
-          ++m.c.malformed;
-          continue;
-        }
-        if (!m.admit(static_cast<std::size_t>(fw::HostMessageKind::Heartbeat), item.writer, h.seq, fw_seq)) continue;
-        msg.kind = fw::HostMessageKind::Heartbeat;
-        msg.seq = fw_seq;
-        msg.send_time_ns = h.send_time_ns;
-        msg.last_state_seq = h.last_state_seq;
-        m.echo_seq = h.seq;
-        m.echo_send_time_ns = h.send_time_ns;
-        m.echo_release_ns = release;
-        ++m.c.heartbeats_taken;
-        break;
-      }
-      case kRxRequest: {
-        wire::Request r;
-        if (!wire::decode(item.u.request, r)) {
-          ++m.c.malformed;
-          continue;
-        }
-        const auto kind = static_cast<std::size_t>(r.kind);
-        if (!m.admit(kind, item.writer, r.seq, fw_seq)) continue;
-        msg.kind = static_cast<fw::HostMessageKind>(r.kind);
-        msg.seq = fw_seq;
-        msg.send_time_ns = r.send_time_ns;
-        msg.monitor_speed_pct = r.monitor_speed_pct;
-        msg.beep_level = r.beep_level;
-        msg.message_code = r.message_code;
-        ++m.c.requests_taken;
-        break;
-      }
-      default: {
-        wire::MotionInstruction mi;
-        if (!wire::decode(item.u.motion, mi)) {
-          ++m.c.malformed;
-          continue;
-        }
-        if (!m.admit(static_cast<std::size_t>(fw::HostMessageKind::Motion), item.writer, mi.seq, fw_seq)) continue;
-        msg.kind = fw::HostMessageKind::Motion;
-        msg.seq = fw_seq;
-        msg.send_time_ns = mi.send_time_ns;
-        msg.move = to_firmware(mi.move);
-        ++m.c.motions_taken;
-        break;
-      }
+
+  // 1. Binding upkeep: the bound watchdog ended (its heartbeat writer left) or is lost.
+  std::uint64_t gone = 0;
+  while (m.writers_gone.pop(gone)) {
+    if (m.bound != 0 && gone == m.bound_hb_writer) {
+      m.unbind();
+      ++m.c.binding_ended;
     }
-    (void)inbox.push_back(msg);
+  }
+  if (m.bound != 0 && t - m.bound_hb_arrival_ns > m.cfg.heartbeat_lost_ns) {
+    m.unbind();
+    ++m.c.binding_lost;
+  }
+  std::uint64_t foreign = 0;
+  for (auto& la : m.listener_args) {
+    while (la.foreign.pop(foreign)) m.notice_foreign(foreign, t);
+  }
+
+  // 2. The listener rings (the bound watchdog's samples, or anyone's while none is bound) into
+  //    the rx link. Heartbeats first, so that a watchdog binds before its requests are judged.
+  //    Each ring holds at most kHostRxRingCapacity: the work is bounded.
+  RxItem item;
+  const std::array<std::size_t, kKinds> drain_order{kHb, kEStop, kMonitor, kFeedback, kMotion};
+  for (const std::size_t k : drain_order) {
+    while (m.rings[k].pop(item)) {
+      if (m.bound == 0) {
+        if (k != kHb || m.is_intruder(item.participant)) {
+          ++m.c.refused[k];
+          continue;
+        }
+        m.bind(item);
+      }
+      if (item.participant != m.bound) {  // queued before the binding changed
+        ++m.c.refused[k];
+        m.notice_foreign(item.participant, t);
+        continue;
+      }
+      if (k == kHb) m.bound_hb_arrival_ns = std::max(m.bound_hb_arrival_ns, item.arrival_ns);
+      m.rx.offer(item, item.arrival_ns);
+    }
+  }
+
+  // 3. What the rx link releases goes to its kind's staging queue (full: dropped, counted).
+  Staged st;
+  while (m.rx.pop_due(t, st.item, &st.release_ns)) {
+    if (!m.staged[st.item.kind].push(st)) ++m.c.flood_dropped[st.item.kind];
+  }
+
+  // 4. Hand over by priority, each kind within its budget: e-stops first, then the newest
+  //    heartbeat, then the rest. Every sample is validated before use.
+  for (const std::size_t k : kPriority) {
+    std::size_t given = 0;
+    bool have_hb = false;
+    fw::HostMessage hb_msg;
+    while (given < kBudget[k] && m.staged[k].pop(st)) {
+      const RxItem& it = st.item;
+      fw::HostMessage msg;
+      std::uint32_t fw_seq = 0;
+      switch (it.topic) {
+        case kRxHeartbeat: {
+          wire::Heartbeat h;
+          if (const wire::DecodeStatus d = wire::decode(it.u.heartbeat, h); !d) {
+            m.reject(d.reason);
+            continue;
+          }
+          if (!m.admit(kHb, it.writer, h.seq, fw_seq)) continue;
+          if (have_hb) ++m.c.heartbeats_superseded;
+          have_hb = true;
+          hb_msg.kind = fw::HostMessageKind::Heartbeat;
+          hb_msg.seq = fw_seq;
+          hb_msg.send_time_ns = h.send_time_ns;
+          hb_msg.last_state_seq = h.last_state_seq;
+          m.echo_seq = h.seq;
+          m.echo_send_time_ns = h.send_time_ns;
+          m.echo_release_ns = st.release_ns;
+          // Only the newest heartbeat of a cycle matters: keep taking them (bounded by staging).
+          if (!m.staged[k].empty()) continue;
+          msg = hb_msg;
+          have_hb = false;
+          ++m.c.heartbeats_taken;
+          break;
+        }
+        case kRxRequest: {
+          wire::Request r;
+          if (const wire::DecodeStatus d = wire::decode(it.u.request, r); !d) {
+            m.reject(d.reason);
+            const std::uint8_t raw = it.u.request.kind;
+            if (raw == kMonitor || raw == kEStop || raw == kFeedback) {
+              m.nack(raw, it.u.request.seq, fw::AckCode::RejectedMalformed, t);
+            }
+            continue;
+          }
+          const auto kind = static_cast<std::size_t>(r.kind);
+          if (!m.admit(kind, it.writer, r.seq, fw_seq)) continue;
+          msg.kind = static_cast<fw::HostMessageKind>(r.kind);
+          msg.seq = fw_seq;
+          msg.send_time_ns = r.send_time_ns;
+          msg.monitor_speed_pct = r.monitor_speed_pct;
+          msg.beep_level = r.beep_level;
+          msg.message_code = r.message_code;
+          ++m.c.requests_taken;
+          break;
+        }
+        default: {
+          wire::MotionInstruction mi;
+          if (const wire::DecodeStatus d = wire::decode(it.u.motion, mi); !d) {
+            m.reject(d.reason);
+            m.nack(kMotion, it.u.motion.seq, fw::AckCode::RejectedMalformed, t);
+            continue;
+          }
+          if (!m.admit(kMotion, it.writer, mi.seq, fw_seq)) continue;
+          msg.kind = fw::HostMessageKind::Motion;
+          msg.seq = fw_seq;
+          msg.send_time_ns = mi.send_time_ns;
+          msg.move = to_firmware(mi.move);
+          ++m.c.motions_taken;
+          break;
+        }
+      }
+      if (inbox.push_back(msg)) ++given;
+    }
+    if (have_hb) {  // the newest heartbeat was followed only by rejected ones
+      if (inbox.push_back(hb_msg)) ++m.c.heartbeats_taken;
+    }
   }
 }
 
@@ -395,6 +653,11 @@ DdsLinkCounters DdsHostLink::counters() const noexcept {
   }
   c.tx.overflow += impl_->tx_ring_overflow.load(std::memory_order_relaxed);
   c.ring_overflow = impl_->ring_overflow.load(std::memory_order_relaxed);
+  c.unknown_writer = impl_->unknown_writer.load(std::memory_order_relaxed);
+  for (std::size_t k = 0; k < kKinds; ++k) {
+    c.refused[k] += impl_->refused_at_listener[k].load(std::memory_order_relaxed);
+    c.flood_dropped[k] += impl_->ring_overflow_kind[k].load(std::memory_order_relaxed);
+  }
   c.rx = impl_->rx.stats();
   return c;
 }
@@ -404,6 +667,17 @@ const DdsHostLinkConfig& DdsHostLink::config() const noexcept { return impl_->cf
 
 bool DdsHostLink::connected() const noexcept {
   return impl_->heartbeat_reader.matched_writers() > 0 && impl_->state_writer.matched_readers() > 0;
+}
+
+std::string guid_text(const std::array<std::uint8_t, 16>& g) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string s;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (i > 0 && i % 4 == 0) s += ':';
+    s += kHex[g[i] >> 4];
+    s += kHex[g[i] & 15];
+  }
+  return s;
 }
 
 std::string link_report_json(const DdsHostLink& link) {
@@ -434,6 +708,27 @@ std::string link_report_json(const DdsHostLink& link) {
   j["write_errors"] = c.write_errors;
   j["take_errors"] = c.take_errors;
   j["heartbeat_deadline_missed"] = c.heartbeat_deadline_missed;
+  const auto per_kind = [](const std::array<std::uint64_t, kHostKinds>& a) {
+    nlohmann::json o = nlohmann::json::object();
+    for (std::size_t k = 0; k < kHostKinds; ++k) o[wire::to_string(static_cast<wire::RequestKind>(k))] = a[k];
+    return o;
+  };
+  nlohmann::json b;
+  b["bound"] = c.bound_participant != 0;
+  b["bound_guid"] = c.bound_participant != 0 ? guid_text(c.bound_guid) : std::string();
+  b["bindings"] = c.bindings;
+  b["lost"] = c.binding_lost;
+  b["ended"] = c.binding_ended;
+  b["intruders"] = c.intruders;
+  b["refused"] = per_kind(c.refused);
+  b["unknown_writer"] = c.unknown_writer;
+  j["binding"] = b;
+  j["flood_dropped"] = per_kind(c.flood_dropped);
+  nlohmann::json rj = nlohmann::json::object();
+  for (std::size_t r = 1; r < wire::kRejectReasons; ++r) rj[wire::to_string(static_cast<wire::RejectReason>(r))] = c.rejected[r];
+  j["rejected"] = rj;
+  j["heartbeats_superseded"] = c.heartbeats_superseded;
+  j["nacks"] = c.nacks;
   j["tx"] = imp(c.tx);
   j["rx"] = imp(c.rx);
   return j.dump();

@@ -20,6 +20,8 @@ static_assert(static_cast<int>(wire::RequestKind::EStop) == static_cast<int>(fw:
 static_assert(static_cast<int>(wire::RequestKind::PendantFeedback) ==
               static_cast<int>(fw::HostMessageKind::PendantFeedback));
 static_assert(static_cast<int>(wire::AckCode::RejectedStale) == static_cast<int>(fw::AckCode::RejectedStale));
+static_assert(static_cast<int>(wire::AckCode::RejectedWorkspace) == static_cast<int>(fw::AckCode::RejectedWorkspace));
+static_assert(static_cast<int>(wire::AckCode::RejectedMalformed) == static_cast<int>(fw::AckCode::RejectedMalformed));
 
 }  // namespace
 

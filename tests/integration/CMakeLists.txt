@@ -1,5 +1,5 @@
 # Real processes / real DDS on loopback (label integration). Each test uses its own DDS domain
-# (210..229) so parallel ctest runs never cross.
+# (110..119, 210..229) so parallel ctest runs never cross.
 if(NOT TARGET vigil::sim OR NOT TARGET vigil::link OR NOT TARGET vigil_sim_alloc_hook)
   return()
 endif()
@@ -9,3 +9,11 @@ vigil_add_test(NAME test_link_endpoints LABEL integration TIMEOUT 60
 vigil_add_test(NAME test_two_processes LABEL integration TIMEOUT 120
   SOURCES test_two_processes.cpp
   LIBS vigil::wire nlohmann_json::nlohmann_json)
+# The attacker participant (docs/link.md, "Attacks the tests make") and the tests that use it.
+add_executable(vigil-attacker attacker.cpp)
+vigil_target_defaults(vigil-attacker)
+target_link_libraries(vigil-attacker PRIVATE vigil::wire vigil::core nlohmann_json::nlohmann_json)
+vigil_add_test(NAME test_attacks LABEL integration TIMEOUT 180
+  SOURCES test_attacks.cpp
+  LIBS vigil::wire nlohmann_json::nlohmann_json)
+add_dependencies(test_attacks vigil-attacker vigil-controller vigil-watchdog)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <initializer_list>
 
 namespace vigil::wire {
 namespace {
@@ -11,15 +12,32 @@ template <std::size_t N>
 void copy_out(const std::array<Scalar, N>& a, double (&c)[N]) noexcept {
   for (std::size_t i = 0; i < N; ++i) c[i] = a[i];
 }
+using R = RejectReason;
+constexpr Scalar kQuatComponentMax = 1.0 + 1e-3;  // unit quaternion components, with rounding
+/// Copies a finite array whose entries all lie within +-bound.
 template <std::size_t N>
-bool copy_in(const double (&c)[N], std::array<Scalar, N>& a) noexcept {
+R copy_in(const double (&c)[N], std::array<Scalar, N>& a, Scalar bound) noexcept {
   for (std::size_t i = 0; i < N; ++i) {
-    if (!std::isfinite(c[i])) return false;
+    if (!std::isfinite(c[i])) return R::NonFinite;
+    if (std::fabs(c[i]) > bound) return R::OutOfRange;
     a[i] = c[i];
   }
-  return true;
+  return R::None;
 }
-bool finite(double v) noexcept { return std::isfinite(v); }
+/// Finite and within [lo, hi].
+R in_range(double v, double lo, double hi) noexcept {
+  if (!std::isfinite(v)) return R::NonFinite;
+  return v >= lo && v <= hi ? R::None : R::OutOfRange;
+}
+R time_ok(std::int64_t t_ns) noexcept { return t_ns >= 0 ? R::None : R::TimeImplausible; }
+R hold_ok(std::int64_t d_ns) noexcept { return d_ns >= 0 && d_ns <= kMaxHoldNs ? R::None : R::TimeImplausible; }
+/// The first failing check, or None.
+R first(std::initializer_list<R> rs) noexcept {
+  for (R r : rs) {
+    if (r != R::None) return r;
+  }
+  return R::None;
+}
 
 void encode_move(const Move& in, vigil_wire_Move& out) noexcept {
   out.type = static_cast<std::uint8_t>(in.type);
@@ -34,25 +52,24 @@ void encode_move(const Move& in, vigil_wire_Move& out) noexcept {
   out.delay_s = in.delay_s;
   out.id = in.id;
 }
-bool decode_move(const vigil_wire_Move& in, Move& out) noexcept {
-  if (in.type > static_cast<std::uint8_t>(MoveType::Delay)) return false;
+R decode_move(const vigil_wire_Move& in, Move& out) noexcept {
+  if (in.type > static_cast<std::uint8_t>(MoveType::Delay)) return R::UnknownEnum;
   out.type = static_cast<MoveType>(in.type);
   out.cartesian_target = in.cartesian_target;
-  if (!copy_in(in.q_target_rad, out.q_target_rad) || !copy_in(in.p_target_m, out.p_target_m) ||
-      !copy_in(in.quat_target_wxyz, out.quat_target_wxyz)) {
-    return false;
-  }
-  if (!finite(in.table_target_rad) || !finite(in.speed_pct) || !finite(in.accel_pct) || !finite(in.decel_pct) ||
-      !finite(in.delay_s)) {
-    return false;
-  }
+  const R r = first({copy_in(in.q_target_rad, out.q_target_rad, kMaxAbsJointRad),
+                     copy_in(in.p_target_m, out.p_target_m, kMaxAbsPositionM),
+                     copy_in(in.quat_target_wxyz, out.quat_target_wxyz, kQuatComponentMax),
+                     in_range(in.table_target_rad, -kMaxAbsJointRad, kMaxAbsJointRad),
+                     in_range(in.speed_pct, 0.0, 100.0), in_range(in.accel_pct, 0.0, 100.0),
+                     in_range(in.decel_pct, 0.0, 100.0), in_range(in.delay_s, 0.0, kMaxDelayS)});
+  if (r != R::None) return r;
   out.table_target_rad = in.table_target_rad;
   out.speed_pct = in.speed_pct;
   out.accel_pct = in.accel_pct;
   out.decel_pct = in.decel_pct;
   out.delay_s = in.delay_s;
   out.id = in.id;
-  return true;
+  return R::None;
 }
 bool valid_kind(std::uint8_t k) noexcept { return k <= static_cast<std::uint8_t>(RequestKind::Motion); }
 
@@ -101,28 +118,38 @@ void encode(const RobotState& in, vigil_wire_RobotState& out) noexcept {
   out.echo_hold_ns = in.echo_hold_ns;
 }
 
-bool decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
-  if (in.dof == 0 || in.dof > kMaxJoints) return false;
-  if (in.mode > static_cast<std::uint8_t>(Mode::Auto)) return false;
-  if (in.supervision > static_cast<std::uint8_t>(Supervision::Lost)) return false;
-  if (in.stop_reason > static_cast<std::uint8_t>(StopReason::ProgramError)) return false;
+DecodeStatus decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
+  if (in.dof == 0 || in.dof > kMaxJoints) return {R::BadCount};
+  if (in.mode > static_cast<std::uint8_t>(Mode::Auto) ||
+      in.supervision > static_cast<std::uint8_t>(Supervision::Lost) ||
+      in.stop_reason > static_cast<std::uint8_t>(StopReason::ProgramError)) {
+    return {R::UnknownEnum};
+  }
   RobotState s;
   s.seq = in.seq;
   s.controller_time_ns = in.controller_time_ns;
   s.publish_time_ns = in.publish_time_ns;
   s.cycle = in.cycle;
   s.dof = in.dof;
-  if (!copy_in(in.q_cmd_rad, s.q_cmd_rad) || !copy_in(in.q_meas_rad, s.q_meas_rad) ||
-      !copy_in(in.qd_meas_rad_s, s.qd_meas_rad_s) || !copy_in(in.tool_p_m, s.tool_p_m) ||
-      !copy_in(in.tool_quat_wxyz, s.tool_quat_wxyz) || !copy_in(in.motion_q_start_rad, s.motion.q_start_rad) ||
-      !copy_in(in.motion_q_dest_rad, s.motion.q_dest_rad)) {
-    return false;
-  }
-  if (!finite(in.monitor_speed_cmd_pct) || !finite(in.monitor_speed_eff_pct) || !finite(in.heartbeat_scale) ||
-      !finite(in.motion_path_s) || !finite(in.motion_path_sd_per_s) || !finite(in.heartbeat_target) ||
-      !finite(in.monitor_speed_slewed_pct) || !finite(in.motion_next_delay_s) || in.motion_next_delay_s < 0.0) {
-    return false;
-  }
+  const R arrays = first({copy_in(in.q_cmd_rad, s.q_cmd_rad, kMaxAbsJointRad),
+                          copy_in(in.q_meas_rad, s.q_meas_rad, kMaxAbsJointRad),
+                          copy_in(in.qd_meas_rad_s, s.qd_meas_rad_s, kMaxAbsJointSpeedRadS),
+                          copy_in(in.tool_p_m, s.tool_p_m, kMaxAbsPositionM),
+                          copy_in(in.tool_quat_wxyz, s.tool_quat_wxyz, kQuatComponentMax),
+                          copy_in(in.motion_q_start_rad, s.motion.q_start_rad, kMaxAbsJointRad),
+                          copy_in(in.motion_q_dest_rad, s.motion.q_dest_rad, kMaxAbsJointRad)});
+  if (arrays != R::None) return {arrays};
+  const R scalars = first({in_range(in.monitor_speed_cmd_pct, 0.0, 100.0), in_range(in.monitor_speed_eff_pct, 0.0, 100.0),
+                           in_range(in.monitor_speed_slewed_pct, 0.0, 100.0), in_range(in.heartbeat_scale, 0.0, 1.0),
+                           in_range(in.heartbeat_target, 0.0, 1.0), in_range(in.motion_path_s, -1e-6, kQuatComponentMax),
+                           in_range(in.motion_path_sd_per_s, -1e6, 1e6),
+                           in_range(in.motion_next_delay_s, 0.0, kMaxDelayS * 8.0)});
+  if (scalars != R::None) return {scalars};
+  const R times = first({time_ok(in.controller_time_ns), time_ok(in.publish_time_ns),
+                         time_ok(in.echo_heartbeat_send_time_ns), time_ok(in.echo_hold_ns),
+                         time_ok(in.heartbeat_age_ns)});
+  if (times != R::None) return {times};
+  if (in.motion_queue_length > kMotionQueueCapacity || in.beep_level > 10) return {R::OutOfRange};
   s.mode = static_cast<Mode>(in.mode);
   s.estop_latched = in.estop_latched;
   s.moving = in.moving;
@@ -134,12 +161,12 @@ bool decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
   s.heartbeat_age_ns = in.heartbeat_age_ns;
   s.supervision = static_cast<Supervision>(in.supervision);
   s.degradations = in.degradations;
-  if (!decode_move(in.motion_spec, s.motion.spec)) return false;
+  if (const R r = decode_move(in.motion_spec, s.motion.spec); r != R::None) return {r};
   s.motion.path_s = in.motion_path_s;
   s.motion.path_sd_per_s = in.motion_path_sd_per_s;
   s.motion.queue_length = in.motion_queue_length;
   s.motion.stopping = in.motion_stopping;
-  if (!decode_move(in.motion_next, s.motion.next)) return false;
+  if (const R r = decode_move(in.motion_next, s.motion.next); r != R::None) return {r};
   s.motion.next_delay_s = in.motion_next_delay_s;
   s.stop_reason = static_cast<StopReason>(in.stop_reason);
   s.fault_code = in.fault_code;
@@ -151,7 +178,7 @@ bool decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
   s.echo_heartbeat_send_time_ns = in.echo_heartbeat_send_time_ns;
   s.echo_hold_ns = in.echo_hold_ns;
   out = s;
-  return true;
+  return {};
 }
 
 void encode(const Heartbeat& in, vigil_wire_Heartbeat& out) noexcept {
@@ -161,14 +188,17 @@ void encode(const Heartbeat& in, vigil_wire_Heartbeat& out) noexcept {
   out.echo_state_time_ns = in.echo_state_time_ns;
   out.pc_hold_ns = in.pc_hold_ns;
 }
-bool decode(const vigil_wire_Heartbeat& in, Heartbeat& out) noexcept {
-  if (in.pc_hold_ns < 0) return false;
+DecodeStatus decode(const vigil_wire_Heartbeat& in, Heartbeat& out) noexcept {
+  if (const R r = first({time_ok(in.send_time_ns), time_ok(in.echo_state_time_ns), hold_ok(in.pc_hold_ns)});
+      r != R::None) {
+    return {r};
+  }
   out.seq = in.seq;
   out.send_time_ns = in.send_time_ns;
   out.last_state_seq = in.last_state_seq;
   out.echo_state_time_ns = in.echo_state_time_ns;
   out.pc_hold_ns = in.pc_hold_ns;
-  return true;
+  return {};
 }
 
 void encode(const Request& in, vigil_wire_Request& out) noexcept {
@@ -179,20 +209,23 @@ void encode(const Request& in, vigil_wire_Request& out) noexcept {
   out.beep_level = in.beep_level;
   out.message_code = in.message_code;
 }
-bool decode(const vigil_wire_Request& in, Request& out) noexcept {
+DecodeStatus decode(const vigil_wire_Request& in, Request& out) noexcept {
   if (in.kind != static_cast<std::uint8_t>(RequestKind::MonitorSpeed) &&
       in.kind != static_cast<std::uint8_t>(RequestKind::EStop) &&
       in.kind != static_cast<std::uint8_t>(RequestKind::PendantFeedback)) {
-    return false;
+    return {R::UnknownEnum};
   }
-  if (!finite(in.monitor_speed_pct)) return false;
+  if (const R r = first({in_range(in.monitor_speed_pct, 0.0, 100.0), time_ok(in.send_time_ns)}); r != R::None) {
+    return {r};
+  }
+  if (in.beep_level > 10) return {R::OutOfRange};
   out.kind = static_cast<RequestKind>(in.kind);
   out.seq = in.seq;
   out.send_time_ns = in.send_time_ns;
   out.monitor_speed_pct = in.monitor_speed_pct;
   out.beep_level = in.beep_level;
   out.message_code = in.message_code;
-  return true;
+  return {};
 }
 
 void encode(const MotionInstruction& in, vigil_wire_MotionInstruction& out) noexcept {
@@ -201,13 +234,14 @@ void encode(const MotionInstruction& in, vigil_wire_MotionInstruction& out) noex
   out.send_time_ns = in.send_time_ns;
   encode_move(in.move, out.move);
 }
-bool decode(const vigil_wire_MotionInstruction& in, MotionInstruction& out) noexcept {
+DecodeStatus decode(const vigil_wire_MotionInstruction& in, MotionInstruction& out) noexcept {
   MotionInstruction m;
   m.seq = in.seq;
   m.send_time_ns = in.send_time_ns;
-  if (!decode_move(in.move, m.move)) return false;
+  if (const R r = time_ok(in.send_time_ns); r != R::None) return {r};
+  if (const R r = decode_move(in.move, m.move); r != R::None) return {r};
   out = m;
-  return true;
+  return {};
 }
 
 void encode(const Ack& in, vigil_wire_Ack& out) noexcept {
@@ -216,13 +250,14 @@ void encode(const Ack& in, vigil_wire_Ack& out) noexcept {
   out.code = static_cast<std::uint8_t>(in.code);
   out.controller_time_ns = in.controller_time_ns;
 }
-bool decode(const vigil_wire_Ack& in, Ack& out) noexcept {
-  if (!valid_kind(in.kind) || in.code > static_cast<std::uint8_t>(AckCode::RejectedStale)) return false;
+DecodeStatus decode(const vigil_wire_Ack& in, Ack& out) noexcept {
+  if (!valid_kind(in.kind) || in.code > kAckCodeMax) return {R::UnknownEnum};
+  if (in.controller_time_ns < 0) return {R::TimeImplausible};
   out.kind = static_cast<RequestKind>(in.kind);
   out.seq = in.seq;
   out.code = static_cast<AckCode>(in.code);
   out.controller_time_ns = in.controller_time_ns;
-  return true;
+  return {};
 }
 
 }  // namespace vigil::wire

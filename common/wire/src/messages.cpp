@@ -61,6 +61,23 @@ const char* to_string(AckCode c) noexcept {
     case AckCode::RejectedEStopLatched: return "rejected_estop_latched";
     case AckCode::RejectedInvalid: return "rejected_invalid";
     case AckCode::RejectedStale: return "rejected_stale";
+    case AckCode::RejectedMalformed: return "rejected_malformed";
+    case AckCode::RejectedJointLimit: return "rejected_joint_limit";
+    case AckCode::RejectedWorkspace: return "rejected_workspace";
+  }
+  return "invalid";
+}
+const char* to_string(RejectReason r) noexcept {
+  switch (r) {
+    case RejectReason::None: return "none";
+    case RejectReason::NonFinite: return "non_finite";
+    case RejectReason::UnknownEnum: return "unknown_enum";
+    case RejectReason::BadCount: return "bad_count";
+    case RejectReason::OutOfRange: return "out_of_range";
+    case RejectReason::TimeImplausible: return "time_implausible";
+    case RejectReason::SequenceJump: return "sequence_jump";
+    case RejectReason::JointLimit: return "joint_limit";
+    case RejectReason::Workspace: return "workspace";
   }
   return "invalid";
 }

@@ -5,6 +5,9 @@
 #include <array>
 #include <cstring>
 #include <ctime>
+#include <mutex>
+
+#include "vigil/wire/spsc_ring.hpp"
 
 #include "vigil/wire/codec.hpp"
 #include "vigil/wire/sequence.hpp"
@@ -27,6 +30,7 @@ enum TxTopic : std::uint8_t { kTxHeartbeat = 0, kTxRequest = 1, kTxMotion = 2 };
 struct RxPacket {
   std::uint8_t topic = kRxState;
   std::uint64_t writer = 0;
+  std::uint64_t epoch = 0;  ///< state: the binding it arrived under (a new binding restarts the sequence)
   union {
     vigil_wire_RobotState state;
     vigil_wire_Ack ack;
@@ -65,6 +69,71 @@ class Fifo {
 
 Error<LinkError> dds_fail(const Error<wire::DdsError>& e) { return {LinkError::Dds, e.message}; }
 
+std::int64_t mono_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+/// One controller at a time. Runs on Cyclone's threads only (the state reader's listeners),
+/// under its own mutex: the watchdog loop never waits for it except in counters().
+struct ControllerBinding {
+  std::mutex mu;
+  std::int64_t live_ns = 100'000'000, lost_ns = 1'000'000'000;
+  std::uint64_t bound = 0, bound_writer = 0, first = 0, epoch = 0;
+  std::int64_t last_ns = 0;
+  std::array<std::uint64_t, kMaxIntruders> intruders{};
+  std::size_t n_intruders = 0, next_intruder = 0;
+  struct Cache {
+    std::uint64_t writer = 0, participant = 0;
+    std::array<std::uint8_t, 16> guid{};
+  };
+  std::array<Cache, 16> cache{};
+  std::size_t next_cache = 0;
+  WireCounters c{};
+  std::uint64_t restarts = 0;
+
+  bool intruder(std::uint64_t p) const noexcept {
+    for (std::size_t i = 0; i < n_intruders; ++i) {
+      if (intruders[i] == p) return true;
+    }
+    return false;
+  }
+  /// True when a state of `writer` (participant p) arriving at t is the bound controller's.
+  bool admit(std::uint64_t writer, std::uint64_t p, const std::array<std::uint8_t, 16>& guid, std::int64_t t) noexcept {
+    if (bound != 0 && t - last_ns > lost_ns) {  // silent too long: the next one may bind
+      bound = 0;
+      ++c.controller_lost;
+    }
+    if (bound == 0) {
+      if (intruder(p)) {
+        ++c.foreign_states;
+        return false;
+      }
+      bound = p;
+      ++epoch;
+      ++c.controller_bindings;
+      if (first == 0) first = p;
+      else if (p != first) ++restarts;
+      first = p;
+      c.bound_guid = guid;
+    }
+    if (p != bound) {
+      ++c.foreign_states;
+      if (t - last_ns <= live_ns && !intruder(p)) {
+        intruders[next_intruder] = p;
+        next_intruder = (next_intruder + 1) % intruders.size();
+        if (n_intruders < intruders.size()) ++n_intruders;
+        ++c.controller_intruders;
+      }
+      return false;
+    }
+    bound_writer = writer;
+    last_ns = t;
+    return true;
+  }
+};
+
 }  // namespace
 
 struct WatchdogLink::Impl {
@@ -77,6 +146,72 @@ struct WatchdogLink::Impl {
   wire::Writer<vigil_wire_Request> request_writer;
   wire::Writer<vigil_wire_MotionInstruction> motion_writer;
   wire::Entity waitset;
+  wire::Entity wake;  ///< guard condition: the state listener took something
+  ControllerBinding binding;
+  wire::SpscRing<RxPacket, kStateRxRingCapacity> state_ring{};  ///< bound controller's states (listener -> loop)
+  std::uint64_t epoch_seen = 0;
+
+  /// Cyclone thread: every state is taken on arrival (a flood cannot overwrite the genuine one
+  /// in the reader's history), the foreign ones dropped, the bound controller's queued.
+  static void on_state(dds_entity_t reader, void* arg) {
+    auto& m = *static_cast<Impl*>(arg);
+    vigil_wire_RobotState samples[4];
+    dds_sample_info_t infos[4];
+    void* ptrs[4] = {&samples[0], &samples[1], &samples[2], &samples[3]};
+    bool any = false;
+    for (;;) {
+      const dds_return_t n = dds_take(reader, ptrs, infos, 4, 4);
+      if (n <= 0) break;
+      const std::int64_t t = mono_ns();
+      const std::lock_guard<std::mutex> lock(m.binding.mu);
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        std::array<std::uint8_t, 16> guid{};
+        const std::uint64_t p = participant_of(reader, infos[i].publication_handle, m.binding, guid);
+        if (p == 0) {
+          ++m.binding.c.unknown_writer;
+          continue;
+        }
+        if (!m.binding.admit(infos[i].publication_handle, p, guid, t)) continue;
+        RxPacket pk;
+        pk.topic = kRxState;
+        pk.writer = infos[i].publication_handle;
+        pk.epoch = m.binding.epoch;
+        pk.u.state = samples[i];
+        if (!m.state_ring.push(pk)) ++m.binding.c.state_ring_overflow;
+        any = true;
+      }
+    }
+    if (any) (void)dds_set_guardcondition(m.wake.handle(), true);
+  }
+  static void on_state_matched(dds_entity_t, const dds_subscription_matched_status_t st, void* arg) {
+    auto& m = *static_cast<Impl*>(arg);
+    if (st.current_count_change >= 0) return;
+    const std::lock_guard<std::mutex> lock(m.binding.mu);
+    if (m.binding.bound != 0 && st.last_publication_handle == m.binding.bound_writer) {
+      m.binding.bound = 0;
+      ++m.binding.c.controller_ended;
+    }
+  }
+  static std::uint64_t participant_of(dds_entity_t reader, std::uint64_t writer, ControllerBinding& b,
+                                      std::array<std::uint8_t, 16>& guid) {
+    for (const auto& e : b.cache) {
+      if (e.writer == writer && e.participant != 0) {
+        guid = e.guid;
+        return e.participant;
+      }
+    }
+    dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
+    if (ep == nullptr) return 0;
+    ControllerBinding::Cache e;
+    e.writer = writer;
+    e.participant = ep->participant_instance_handle;
+    std::memcpy(e.guid.data(), ep->participant_key.v, e.guid.size());
+    dds_builtintopic_free_endpoint(ep);
+    b.cache[b.next_cache++ % b.cache.size()] = e;
+    guid = e.guid;
+    return e.participant;
+  }
   wire::ImpairedChannel<RxPacket> rx;
   wire::ImpairedChannel<TxPacket> tx;
   wire::ImpairmentPlan plan;
@@ -126,7 +261,20 @@ Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(con
   const wire::TopicQos request_qos{true, 16, 0};
   const wire::TopicQos motion_qos{true, 64, 0};
   const wire::TopicQos ack_qos{true, 64, 0};
-  VIGIL_TRY(m.state_reader, wire::Reader<vigil_wire_RobotState>::create(m.participant, m.state_topic, state_qos));
+  m.binding.live_ns = cfg.controller_live_ns;
+  m.binding.lost_ns = cfg.controller_lost_ns;
+  const dds_entity_t gc = dds_create_guardcondition(m.participant.handle());
+  if (gc < 0) return dds_fail(wire::make_dds_error("creating guard condition", gc));
+  m.wake = wire::Entity(gc);
+  {
+    dds_listener_t* l = dds_create_listener(&m);
+    dds_lset_data_available(l, &Impl::on_state);
+    dds_lset_subscription_matched(l, &Impl::on_state_matched);
+    auto r = wire::Reader<vigil_wire_RobotState>::create(m.participant, m.state_topic, state_qos, l);
+    dds_delete_listener(l);
+    if (!r) return dds_fail(r.error());
+    m.state_reader = std::move(*r);
+  }
   VIGIL_TRY(m.ack_reader, wire::Reader<vigil_wire_Ack>::create(m.participant, m.ack_topic, ack_qos));
   VIGIL_TRY(m.heartbeat_writer,
             wire::Writer<vigil_wire_Heartbeat>::create(m.participant, m.heartbeat_topic, heartbeat_qos));
@@ -138,11 +286,13 @@ Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(con
   const dds_entity_t ws = dds_create_waitset(m.participant.handle());
   if (ws < 0) return dds_fail(wire::make_dds_error("creating waitset", ws));
   m.waitset = wire::Entity(ws);
-  for (dds_entity_t r : {m.state_reader.handle(), m.ack_reader.handle()}) {
-    const dds_entity_t rc = dds_create_readcondition(r, DDS_ANY_STATE);
+  {
+    const dds_entity_t rc = dds_create_readcondition(m.ack_reader.handle(), DDS_ANY_STATE);
     if (rc < 0) return dds_fail(wire::make_dds_error("creating read condition", rc));
-    const dds_return_t a = dds_waitset_attach(ws, rc, r);
+    const dds_return_t a = dds_waitset_attach(ws, rc, m.ack_reader.handle());
     if (a < 0) return dds_fail(wire::make_dds_error("attaching read condition", a));
+    const dds_return_t g = dds_waitset_attach(ws, m.wake.handle(), m.wake.handle());
+    if (g < 0) return dds_fail(wire::make_dds_error("attaching guard condition", g));
   }
 
   m.plan = cfg.link.plan;
@@ -152,7 +302,10 @@ Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(con
   return self;
 }
 
-WatchdogLink::~WatchdogLink() = default;
+WatchdogLink::~WatchdogLink() {
+  // The state listener uses members declared after the participant: stop it first.
+  if (impl_) impl_->participant.close();
+}
 
 bool WatchdogLink::connected() const noexcept {
   return impl_->state_reader.matched_writers() > 0 && impl_->heartbeat_writer.matched_readers() > 0;
@@ -181,11 +334,12 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
     fill(p);
     m.rx.offer(p, now_ns);
   };
-  if (!m.state_reader.drain(m.take_states.data(), m.infos.data(), m.take_states.size(),
-                            [&](const vigil_wire_RobotState& s, const dds_sample_info_t& info) {
-                              offer(kRxState, info, [&](RxPacket& p) { p.u.state = s; });
-                            })) {
-    ++m.counters.take_errors;
+  bool woke = false;
+  (void)dds_take_guardcondition(m.wake.handle(), &woke);
+  {
+    // Bounded: at most the ring's capacity per pass (the listener drops beyond it, counted).
+    RxPacket sp;
+    for (std::size_t i = 0; i < kStateRxRingCapacity && m.state_ring.pop(sp); ++i) m.rx.offer(sp, now_ns);
   }
   if (!m.ack_reader.drain(m.take_acks.data(), m.infos.data(), m.take_acks.size(),
                           [&](const vigil_wire_Ack& a, const dds_sample_info_t& info) {
@@ -198,8 +352,9 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
   while (m.rx.pop_due(now_ns, p)) {
     if (p.topic == kRxAck) {
       wire::Ack a;
-      if (!wire::decode(p.u.ack, a)) {
+      if (const wire::DecodeStatus d = wire::decode(p.u.ack, a); !d) {
         ++m.counters.malformed;
+        ++m.counters.rejected[static_cast<std::size_t>(d.reason)];
         continue;
       }
       if (a.code == wire::AckCode::Accepted) ++stats_.acks_accepted;
@@ -208,18 +363,26 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
       continue;
     }
     wire::RobotState s;
-    if (!wire::decode(p.u.state, s)) {
+    if (const wire::DecodeStatus d = wire::decode(p.u.state, s); !d) {
       ++m.counters.malformed;
+      ++m.counters.rejected[static_cast<std::size_t>(d.reason)];
       continue;
+    }
+    if (p.epoch != m.epoch_seen) {  // a new binding: its sequence starts afresh
+      m.epoch_seen = p.epoch;
+      state_seq_.reset();
     }
     std::uint32_t gap = 0;
     bool new_writer = false;
     switch (state_seq_.check(p.writer, s.seq, gap, new_writer)) {
       case wire::SeqVerdict::Duplicate: ++stats_.states_duplicate; continue;
       case wire::SeqVerdict::Stale: ++stats_.states_stale; continue;
+      case wire::SeqVerdict::Jump:
+        ++m.counters.malformed;
+        ++m.counters.rejected[static_cast<std::size_t>(wire::RejectReason::SequenceJump)];
+        continue;
       case wire::SeqVerdict::Accept: break;
     }
-    if (new_writer) ++stats_.controller_restarts;
     stats_.states_lost += gap;
     ++stats_.states_received;
     stats_.state_interval_ns = last_state_delivery_ns_ >= 0 ? now_ns - last_state_delivery_ns_ : 0;
@@ -365,11 +528,27 @@ LinkStats WatchdogLink::stats(std::int64_t now_ns) const noexcept {
   s.rtt_max_ns = rtt_.max_ns();
   s.state_age_ns = last_state_delivery_ns_ >= 0 ? now_ns - last_state_delivery_ns_ : 0;
   s.state_deadline_missed = impl_->state_reader.deadline_missed_total();
+  {
+    const std::lock_guard<std::mutex> lock(impl_->binding.mu);
+    s.controller_restarts = impl_->binding.restarts;
+  }
   return s;
 }
 
 WireCounters WatchdogLink::counters() const noexcept {
   WireCounters c = impl_->counters;
+  {
+    const std::lock_guard<std::mutex> lock(impl_->binding.mu);
+    const WireCounters& b = impl_->binding.c;
+    c.controller_bindings = b.controller_bindings;
+    c.controller_lost = b.controller_lost;
+    c.controller_ended = b.controller_ended;
+    c.controller_intruders = b.controller_intruders;
+    c.foreign_states = b.foreign_states;
+    c.unknown_writer = b.unknown_writer;
+    c.state_ring_overflow = b.state_ring_overflow;
+    c.bound_guid = impl_->binding.bound != 0 ? b.bound_guid : std::array<std::uint8_t, 16>{};
+  }
   c.tx = impl_->tx.stats();
   c.rx = impl_->rx.stats();
   return c;

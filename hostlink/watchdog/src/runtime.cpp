@@ -196,7 +196,21 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                  {"write_errors", wc.write_errors},
                  {"take_errors", wc.take_errors},
                  {"malformed", wc.malformed},
-                 {"heartbeat_echo_unknown", wc.heartbeat_echo_unknown}};
+                 {"heartbeat_echo_unknown", wc.heartbeat_echo_unknown},
+                 {"controller_bindings", wc.controller_bindings},
+                 {"controller_lost", wc.controller_lost},
+                 {"controller_ended", wc.controller_ended},
+                 {"controller_intruders", wc.controller_intruders},
+                 {"foreign_states", wc.foreign_states},
+                 {"unknown_writer", wc.unknown_writer},
+                 {"state_ring_overflow", wc.state_ring_overflow}};
+    {
+      nlohmann::json rj = nlohmann::json::object();
+      for (std::size_t r = 1; r < wire::kRejectReasons; ++r) {
+        rj[wire::to_string(static_cast<wire::RejectReason>(r))] = wc.rejected[r];
+      }
+      j["link"]["rejected"] = rj;
+    }
     j["monitor_name"] = monitor.name();
     j["monitor_calls"] = monitor_calls;
     j["feedback_requests"] = sender.feedback_requests;

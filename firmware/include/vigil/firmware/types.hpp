@@ -51,6 +51,9 @@ enum class AckCode : std::uint8_t {
   RejectedEStopLatched = 4,
   RejectedInvalid = 5,
   RejectedStale = 6,       ///< sequence number not newer than the last one applied
+  RejectedMalformed = 7,   ///< failed the link's validation before reaching the core
+  RejectedJointLimit = 8,  ///< joint target outside q_min_rad..q_max_rad
+  RejectedWorkspace = 9,   ///< Cartesian target outside the arm's reach sphere
 };
 const char* to_string(AckCode c) noexcept;
 

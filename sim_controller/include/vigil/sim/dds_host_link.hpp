@@ -4,6 +4,7 @@
 // the loop drains the rings, runs them through the rx impairment, and writes at cycle end.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "vigil/wire/impairment.hpp"
 #include "vigil/wire/link_options.hpp"
 #include "vigil/wire/dds.hpp"
+#include "vigil/wire/messages.hpp"
 
 namespace vigil::sim {
 
@@ -22,7 +24,15 @@ struct DdsHostLinkConfig {
   std::uint32_t publish_every_cycles = 2;       ///< RobotState every N cycles (1..100)
   std::int64_t heartbeat_period_ns = 32'000'000;  ///< requested deadline on the heartbeat topic
   std::uint8_t dof = 7;
+  /// The firmware's heartbeat thresholds: the bound watchdog counts as live while its last
+  /// heartbeat is younger than late_ns (another participant heard then is an intruder) and is
+  /// lost (a new watchdog may bind) once it is older than lost_ns (docs/link.md, "One watchdog").
+  std::int64_t heartbeat_late_ns = 100'000'000;
+  std::int64_t heartbeat_lost_ns = 300'000'000;
 };
+
+/// PC message kinds as the link counts them (firmware::HostMessageKind numbering).
+inline constexpr std::size_t kHostKinds = 5;
 
 /// Counters for the controller's report (docs/reports/controller-report.md, "link").
 struct DdsLinkCounters {
@@ -40,6 +50,19 @@ struct DdsLinkCounters {
   std::uint64_t write_errors = 0;
   std::uint64_t take_errors = 0;
   std::uint64_t heartbeat_deadline_missed = 0;  ///< DDS requested-deadline-missed, heartbeat topic
+  // One watchdog at a time (docs/link.md, "One watchdog at a time").
+  std::uint64_t bindings = 0;             ///< times a watchdog participant was bound
+  std::uint64_t binding_lost = 0;         ///< the bound watchdog lost (no heartbeat for lost_ns)
+  std::uint64_t binding_ended = 0;        ///< the bound watchdog's heartbeat writer left
+  std::uint64_t intruders = 0;            ///< participants heard while another was bound and live
+  std::uint64_t unknown_writer = 0;       ///< samples whose writer could not be resolved to a participant
+  std::array<std::uint64_t, kHostKinds> refused{};        ///< per kind: from a participant not bound
+  std::array<std::uint64_t, kHostKinds> flood_dropped{};  ///< per kind: listener ring or staging full
+  std::array<std::uint64_t, wire::kRejectReasons> rejected{};  ///< per validation reason
+  std::uint64_t heartbeats_superseded = 0;  ///< a newer heartbeat of the same cycle was delivered instead
+  std::uint64_t nacks = 0;                ///< requests/motions NACKed by the link (validation)
+  std::uint64_t bound_participant = 0;    ///< Cyclone instance handle of the bound watchdog (0: none)
+  std::array<std::uint8_t, 16> bound_guid{};  ///< its participant GUID
   wire::ImpairmentStats tx{}, rx{};
 };
 
@@ -68,6 +91,9 @@ class DdsHostLink final : public HostLink {
   DdsHostLink() = default;
   std::unique_ptr<Impl> impl_;
 };
+
+/// A participant GUID as text (4-byte groups in hex, ':' between).
+std::string guid_text(const std::array<std::uint8_t, 16>& guid);
 
 /// The `link` section of the controller's report (JSON object text): domain, configuration,
 /// publish rate, the counters above and the impairment per direction.

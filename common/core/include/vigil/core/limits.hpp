@@ -27,6 +27,27 @@ inline constexpr std::size_t kMaxProgramLength = 1024;
 inline constexpr std::size_t kNextMotionLookahead = 8;
 /// Messages from the PC that one controller cycle accepts; the rest wait.
 inline constexpr std::size_t kMaxHostMessagesPerCycle = 16;
+/// Per-cycle budget per PC message kind, in firmware::HostMessageKind order (heartbeat,
+/// monitor speed, e-stop, pendant feedback, motion). E-stops are handed over first, then the
+/// newest heartbeat, then the rest; a flood of one kind cannot use another kind's share.
+inline constexpr std::size_t kHostBudgetHeartbeat = 1;
+inline constexpr std::size_t kHostBudgetMonitorSpeed = 2;
+inline constexpr std::size_t kHostBudgetEStop = 4;
+inline constexpr std::size_t kHostBudgetFeedback = 2;
+inline constexpr std::size_t kHostBudgetMotion = 7;
+static_assert(kHostBudgetHeartbeat + kHostBudgetMonitorSpeed + kHostBudgetEStop + kHostBudgetFeedback +
+                  kHostBudgetMotion <= kMaxHostMessagesPerCycle);
+/// Controller listener ring per PC message kind (samples that arrived, not yet polled).
+inline constexpr std::size_t kHostRxRingCapacity = 128;
+/// Controller: samples per kind waiting for their per-cycle budget after the rx link; a
+/// flood beyond this is dropped and counted per kind.
+inline constexpr std::size_t kHostStagingCapacity = 128;
+/// Foreign (unbound) participants either endpoint remembers as intruders.
+inline constexpr std::size_t kMaxIntruders = 16;
+/// A sequence step larger than this from the same writer is implausible: rejected.
+inline constexpr std::uint32_t kMaxSequenceStep = 1024;
+/// Watchdog: RobotState samples of the bound controller held between two loop passes.
+inline constexpr std::size_t kStateRxRingCapacity = 64;
 /// Acknowledgements the controller emits in one cycle.
 inline constexpr std::size_t kMaxAcksPerCycle = 16;
 /// The controller's own obstacles (tool point check), as on the real controller.

@@ -27,7 +27,39 @@ enum class RequestKind : std::uint8_t { Heartbeat = 0, MonitorSpeed = 1, EStop =
 enum class AckCode : std::uint8_t {
   Accepted = 0, RejectedManualMode = 1, RejectedOutOfRange = 2, RejectedQueueFull = 3,
   RejectedEStopLatched = 4, RejectedInvalid = 5, RejectedStale = 6,
+  RejectedMalformed = 7,   ///< failed the link's validation (RejectReason, docs/link.md)
+  RejectedJointLimit = 8,  ///< joint target outside the controller's joint limits
+  RejectedWorkspace = 9,   ///< Cartesian target outside the arm's reach sphere
 };
+inline constexpr std::uint8_t kAckCodeMax = 9;
+
+/// Why a received sample was rejected before use (both endpoints count each reason).
+enum class RejectReason : std::uint8_t {
+  None = 0,
+  NonFinite = 1,         ///< NaN or infinity in a number
+  UnknownEnum = 2,       ///< kind, mode, move type, supervision, stop reason or code unknown
+  BadCount = 3,          ///< dof outside 1..kMaxJoints
+  OutOfRange = 4,        ///< a number outside its documented plausible range
+  TimeImplausible = 5,   ///< negative or implausibly large time or duration
+  SequenceJump = 6,      ///< sequence step larger than kMaxSequenceStep
+  JointLimit = 7,        ///< (controller) joint target outside the joint limits
+  Workspace = 8,         ///< (controller) Cartesian target outside the reach sphere
+};
+inline constexpr std::size_t kRejectReasons = 9;
+const char* to_string(RejectReason r) noexcept;
+
+/// Result of decode(): None means the sample is valid and was written out.
+struct [[nodiscard]] DecodeStatus {
+  RejectReason reason = RejectReason::None;
+  explicit operator bool() const noexcept { return reason == RejectReason::None; }
+};
+
+/// Plausibility bounds every decoder applies (docs/link.md, "Validation").
+inline constexpr Scalar kMaxAbsJointRad = 100.0;        ///< a joint angle (table included)
+inline constexpr Scalar kMaxAbsJointSpeedRadS = 100.0;  ///< a joint speed
+inline constexpr Scalar kMaxAbsPositionM = 10.0;        ///< a Cartesian coordinate, world
+inline constexpr Scalar kMaxDelayS = 3600.0;            ///< a DELAY instruction
+inline constexpr std::int64_t kMaxHoldNs = 3'600'000'000'000;  ///< the PC's hold of a state (1 h)
 const char* to_string(Mode m) noexcept;
 const char* to_string(MoveType t) noexcept;
 const char* to_string(Supervision s) noexcept;

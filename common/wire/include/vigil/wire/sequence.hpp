@@ -1,12 +1,15 @@
 // Sequence filtering per writer: newer samples pass, duplicates and stale ones are dropped,
-// gaps are counted; a new writer (e.g. a restarted process) starts a new sequence.
+// gaps are counted, implausible jumps rejected; a new writer (e.g. a restarted process) starts a
+// new sequence.
 #pragma once
 
 #include <cstdint>
 
+#include "vigil/core/limits.hpp"
+
 namespace vigil::wire {
 
-enum class SeqVerdict : std::uint8_t { Accept = 0, Duplicate = 1, Stale = 2 };
+enum class SeqVerdict : std::uint8_t { Accept = 0, Duplicate = 1, Stale = 2, Jump = 3 };
 
 class SequenceFilter {
  public:
@@ -24,12 +27,16 @@ class SequenceFilter {
     }
     if (seq == last_) return SeqVerdict::Duplicate;
     if (seq < last_) return SeqVerdict::Stale;
+    // Implausible step (e.g. a forged 0xFFFFFFFE): rejected, the last good one stays.
+    if (seq - last_ > kMaxSequenceStep) return SeqVerdict::Jump;
     gap = seq - last_ - 1;
     last_ = seq;
     return SeqVerdict::Accept;
   }
   [[nodiscard]] std::uint32_t last() const noexcept { return last_; }
   [[nodiscard]] bool have() const noexcept { return have_; }
+  /// Forgets the writer: the next sample starts a new sequence (a new binding).
+  void reset() noexcept { have_ = false; }
 
  private:
   std::uint64_t writer_ = 0;

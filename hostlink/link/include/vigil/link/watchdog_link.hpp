@@ -3,6 +3,7 @@
 // reordered states by sequence number. Impairment applies to both directions (docs/link.md).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 
@@ -20,6 +21,11 @@ namespace vigil::link {
 struct WatchdogLinkConfig {
   wire::LinkOptions link{};
   std::int64_t heartbeat_period_ns = 32'000'000;  ///< the controller's nominal period
+  /// The bound controller is live while its last state is younger than this (another
+  /// participant heard then is an intruder, never bound) and lost (another may bind) past
+  /// controller_lost_ns.
+  std::int64_t controller_live_ns = 100'000'000;
+  std::int64_t controller_lost_ns = 1'000'000'000;
 };
 
 enum class LinkError : std::uint8_t { Dds = 0, BadConfig = 1 };
@@ -32,6 +38,16 @@ struct WireCounters {
   std::uint64_t take_errors = 0;
   std::uint64_t malformed = 0;         ///< samples that failed decode()
   std::uint64_t heartbeat_echo_unknown = 0;  ///< echoes of heartbeats this process did not send
+  // One controller at a time (docs/link.md, "One watchdog at a time"): counted on Cyclone's thread.
+  std::uint64_t controller_bindings = 0;   ///< times a controller participant was bound
+  std::uint64_t controller_lost = 0;       ///< the bound controller silent for controller_lost_ns
+  std::uint64_t controller_ended = 0;      ///< the bound controller's state writer left
+  std::uint64_t controller_intruders = 0;  ///< participants heard while another controller was bound and live
+  std::uint64_t foreign_states = 0;        ///< states of a participant not bound: dropped before use
+  std::uint64_t unknown_writer = 0;        ///< states whose writer could not be resolved
+  std::uint64_t state_ring_overflow = 0;   ///< bound controller's states beyond kStateRxRingCapacity
+  std::array<std::uint64_t, wire::kRejectReasons> rejected{};  ///< states/acks per validation reason
+  std::array<std::uint8_t, 16> bound_guid{};  ///< the bound controller's participant GUID (zero: none)
 };
 
 class WatchdogLink {
