@@ -292,6 +292,46 @@ TEST(Auto, PcMotionQueueAppendsRejectsWhenFullAndStale) {
   EXPECT_EQ(rig.out->acks[0].code, AckCode::RejectedManualMode);
 }
 
+// PC motions are checked against this controller before they are queued: outside the joint
+// limits or the reach sphere they are NACKed with their reason and never executed.
+TEST(Auto, PcMotionOutsideJointLimitsOrReachIsNackedWithItsReason) {
+  Rig rig;
+  MoveSpec j3 = joint_move(target_q());
+  j3.q_target_rad[2] = deg2rad(300.0);  // J3 limit: 256 deg
+  rig.send(motion_msg(j3, 1));
+  rig.step();
+  rig.step();
+  ASSERT_EQ(rig.out->acks.size(), 1u);
+  EXPECT_EQ(rig.out->acks[0].code, AckCode::RejectedJointLimit);
+  MoveSpec far;
+  far.type = MoveType::Linear;
+  far.cartesian_target = true;
+  far.p_target_m = {5.0, 0.0, 0.5};  // 5 m: beyond any reach of this arm
+  far.table_target_rad = 0.0;
+  rig.send(motion_msg(far, 2));
+  rig.step();
+  rig.step();
+  ASSERT_EQ(rig.out->acks.size(), 1u);
+  EXPECT_EQ(rig.out->acks[0].code, AckCode::RejectedWorkspace);
+  MoveSpec table = far;
+  table.p_target_m = rig.out->tool_p_m;
+  table.table_target_rad = 1e3;  // the table joint's limits
+  rig.send(motion_msg(table, 3));
+  rig.step();
+  rig.step();
+  ASSERT_EQ(rig.out->acks.size(), 1u);
+  EXPECT_EQ(rig.out->acks[0].code, AckCode::RejectedJointLimit);
+  // The current tool point is inside the reach sphere: accepted.
+  MoveSpec here = far;
+  here.p_target_m = rig.out->tool_p_m;
+  rig.send(motion_msg(here, 4));
+  rig.step();
+  rig.step();
+  ASSERT_EQ(rig.out->acks.size(), 1u);
+  EXPECT_EQ(rig.out->acks[0].code, AckCode::Accepted);
+  EXPECT_EQ(rig.out->stop_reason, StopReason::None);
+}
+
 TEST(Auto, PcMotionRunsWithoutAProgram) {
   Rig rig;
   rig.send(motion_msg(joint_move(target_q()), 1));

@@ -2,9 +2,10 @@
 // states flow, the round trip excludes the controller's cycle wait, duplicates / reordered /
 // stale messages are dropped by sequence number, a restarted watchdog is renumbered, requests
 // are acknowledged with the PC's sequence, and poll()/publish() allocate nothing.
-// Domains 210..216 (one per test: ctest may run them in parallel).
+// Domains 210..216 and 116..117 (one per test: ctest may run them in parallel).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
@@ -294,4 +295,88 @@ TEST_F(LinkEndpoints, PollAndPublishAllocateNothingAfterInit) {
   pc.join();
   EXPECT_GT(heartbeats, 30u);
   EXPECT_EQ(allocs, 0u) << "poll()/publish() allocated on the loop thread";
+}
+
+// Priority: an e-stop behind a flood of the bound watchdog's own requests is handed over in
+// the first poll after it arrived, first of all, with the newest heartbeat (one queue per
+// kind, e-stops first; before, one shared queue of 16 held it back for many cycles).
+TEST_F(LinkEndpoints, EStopBehindARequestFloodIsHandedOverFirstInTheNextPoll) {
+  auto c = make_controller(116);
+  auto w = make_watchdog(116);
+  ASSERT_TRUE(connect(*c, *w));
+  Run r;
+  drive(*c, w.get(), 0.4, r);  // binds the watchdog
+  ASSERT_GT(count(r.inbox, firmware::HostMessageKind::Heartbeat), 5u);
+  std::int64_t now = mono_ns();
+  for (int i = 0; i < 120; ++i) (void)w->send_feedback(now, 2, 7);
+  (void)w->send_estop(now);
+  w->service(now + 40'000'000);  // one more heartbeat behind them
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));  // all arrived, none polled
+  FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle> in;
+  c->poll(mono_ns(), in);
+  ASSERT_FALSE(in.empty());
+  EXPECT_EQ(in[0].kind, firmware::HostMessageKind::EStop) << "the e-stop comes first";
+  EXPECT_EQ(count(std::vector<firmware::HostMessage>(in.begin(), in.end()), firmware::HostMessageKind::Heartbeat), 1u);
+  EXPECT_LE(count(std::vector<firmware::HostMessage>(in.begin(), in.end()), firmware::HostMessageKind::PendantFeedback),
+            kHostBudgetFeedback);
+}
+
+// A foreign participant floods heartbeats: refused and counted, the bound watchdog's
+// heartbeats still arrive every cycle or two (age bounded), its e-stop within two polls.
+TEST_F(LinkEndpoints, ForeignHeartbeatFloodNeitherStarvesHeartbeatsNorDelaysTheEStop) {
+  auto c = make_controller(117);
+  auto w = make_watchdog(117);
+  ASSERT_TRUE(connect(*c, *w));
+  Run r;
+  drive(*c, w.get(), 0.4, r);
+  auto conf = wire::resolve_config("");
+  ASSERT_TRUE(conf);
+  auto ap = wire::Participant::create(117, *conf);
+  ASSERT_TRUE(ap);
+  auto at = wire::Topic::create(*ap, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic);
+  ASSERT_TRUE(at);
+  auto aw = wire::Writer<vigil_wire_Heartbeat>::create(*ap, *at, wire::TopicQos{false, 1, 32'000'000});
+  ASSERT_TRUE(aw);
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> flooded{0};
+  std::thread flood([&] {
+    vigil_wire_Heartbeat h{};
+    while (!stop.load()) {
+      for (int i = 0; i < 50; ++i) {
+        ++h.seq;
+        h.send_time_ns = mono_ns();
+        if (aw->write(h).ok()) flooded.fetch_add(1);
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
+  });
+  Run f;
+  drive(*c, w.get(), 0.6, f);
+  const std::int64_t sent = mono_ns();
+  (void)w->send_estop(sent);
+  int polls = 0;
+  bool seen = false;
+  std::int64_t next = mono_ns();
+  firmware::StepOutput out;
+  while (!seen && polls < 20) {
+    next += 16'000'000;
+    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
+    FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle> in;
+    c->poll(next, in);
+    ++polls;
+    for (const auto& m : in) seen = seen || m.kind == firmware::HostMessageKind::EStop;
+    w->service(mono_ns());
+    c->publish(next, out);
+  }
+  stop = true;
+  flood.join();
+  EXPECT_TRUE(seen);
+  EXPECT_LE(polls, 2) << "e-stop handed over " << polls << " polls after it was sent";
+  EXPECT_GT(flooded.load(), 1000u);
+  const auto cc = c->counters();
+  EXPECT_GT(cc.refused[0], 1000u) << "the foreign heartbeats are refused";
+  EXPECT_GE(cc.intruders, 1u);
+  EXPECT_EQ(cc.bindings, 1u);
+  // 0.6 s at 32 ms: about 18 heartbeats; none refused from the bound watchdog.
+  EXPECT_GE(count(f.inbox, firmware::HostMessageKind::Heartbeat), 14u);
 }

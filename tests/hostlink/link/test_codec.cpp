@@ -163,3 +163,76 @@ TEST(Codec, StopReasonNamesContainHeartbeat) {
   EXPECT_NE(std::string(to_string(StopReason::HeartbeatLost)).find("heartbeat"), std::string::npos);
   for (int k = 0; k <= 4; ++k) EXPECT_STRNE(to_string(static_cast<RequestKind>(k)), "invalid");
 }
+
+// Every reason decode() gives, provoked on a sample that decodes before it is spoilt.
+TEST(Codec, EachRejectReasonIsNamedAndProvoked) {
+  const RobotState s = sample_state();
+  vigil_wire_RobotState c{};
+  RobotState out;
+  const auto reason = [&](auto spoil) {
+    encode(s, c);
+    spoil(c);
+    return decode(c, out).reason;
+  };
+  encode(s, c);
+  ASSERT_TRUE(decode(c, out));
+  EXPECT_EQ(reason([](auto& x) { x.dof = 0; }), RejectReason::BadCount);
+  EXPECT_EQ(reason([](auto& x) { x.mode = 7; }), RejectReason::UnknownEnum);
+  EXPECT_EQ(reason([](auto& x) { x.q_cmd_rad[2] = std::nan(""); }), RejectReason::NonFinite);
+  EXPECT_EQ(reason([](auto& x) { x.q_meas_rad[2] = 1e300; }), RejectReason::OutOfRange);
+  EXPECT_EQ(reason([](auto& x) { x.tool_p_m[0] = 11.0; }), RejectReason::OutOfRange);
+  EXPECT_EQ(reason([](auto& x) { x.monitor_speed_cmd_pct = 250.0; }), RejectReason::OutOfRange);
+  EXPECT_EQ(reason([](auto& x) { x.heartbeat_scale = 1.5; }), RejectReason::OutOfRange);
+  EXPECT_EQ(reason([](auto& x) { x.motion_spec.speed_pct = -1.0; }), RejectReason::OutOfRange);
+  EXPECT_EQ(reason([](auto& x) { x.motion_queue_length = 1'000'000; }), RejectReason::OutOfRange);
+  EXPECT_EQ(reason([](auto& x) { x.controller_time_ns = -5; }), RejectReason::TimeImplausible);
+  EXPECT_EQ(reason([](auto& x) { x.echo_hold_ns = INT64_MIN; }), RejectReason::TimeImplausible);
+
+  Heartbeat h{9, 100, 8, 77, 5};
+  vigil_wire_Heartbeat hc{};
+  Heartbeat hb;
+  encode(h, hc);
+  ASSERT_TRUE(decode(hc, hb));
+  hc.send_time_ns = INT64_MIN + 1;
+  EXPECT_EQ(decode(hc, hb).reason, RejectReason::TimeImplausible);
+  encode(h, hc);
+  hc.pc_hold_ns = INT64_MAX;
+  EXPECT_EQ(decode(hc, hb).reason, RejectReason::TimeImplausible);
+
+  Request r;
+  r.kind = RequestKind::MonitorSpeed;
+  r.monitor_speed_pct = 50.0;
+  vigil_wire_Request rc{};
+  Request rb;
+  encode(r, rc);
+  ASSERT_TRUE(decode(rc, rb));
+  rc.monitor_speed_pct = 101.0;
+  EXPECT_EQ(decode(rc, rb).reason, RejectReason::OutOfRange);
+  encode(r, rc);
+  rc.beep_level = 11;
+  EXPECT_EQ(decode(rc, rb).reason, RejectReason::OutOfRange);
+  encode(r, rc);
+  rc.kind = 9;
+  EXPECT_EQ(decode(rc, rb).reason, RejectReason::UnknownEnum);
+
+  MotionInstruction mi;
+  mi.move.type = MoveType::Linear;
+  mi.move.cartesian_target = true;
+  vigil_wire_MotionInstruction mc{};
+  MotionInstruction mb;
+  encode(mi, mc);
+  ASSERT_TRUE(decode(mc, mb));
+  mc.move.p_target_m[0] = 1e300;  // the 1e300 m target
+  EXPECT_EQ(decode(mc, mb).reason, RejectReason::OutOfRange);
+  encode(mi, mc);
+  mc.move.delay_s = 1e9;
+  EXPECT_EQ(decode(mc, mb).reason, RejectReason::OutOfRange);
+
+  for (std::size_t i = 0; i < kRejectReasons; ++i) {
+    EXPECT_STRNE(to_string(static_cast<RejectReason>(i)), "invalid") << i;
+  }
+  EXPECT_STREQ(to_string(static_cast<RejectReason>(kRejectReasons)), "invalid");
+  for (std::uint8_t code = 0; code <= kAckCodeMax; ++code) {
+    EXPECT_STRNE(to_string(static_cast<AckCode>(code)), "invalid") << int{code};
+  }
+}

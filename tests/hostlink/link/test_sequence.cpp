@@ -35,6 +35,24 @@ TEST(SequenceFilter, ANewWriterStartsANewSequence) {
   EXPECT_FALSE(nw);
 }
 
+// A forged 0xFFFFFFFE after 3 must not count four billion lost samples: an implausible step
+// is rejected and the good sequence goes on; a reset (a new binding) starts afresh.
+TEST(SequenceFilter, AnImplausibleJumpIsRejectedAndTheSequenceGoesOn) {
+  SequenceFilter f;
+  std::uint32_t gap = 0;
+  bool nw = false;
+  EXPECT_EQ(f.check(1, 3, gap, nw), SeqVerdict::Accept);
+  EXPECT_EQ(f.check(1, 0xFFFFFFFEu, gap, nw), SeqVerdict::Jump);
+  EXPECT_EQ(f.last(), 3u);
+  EXPECT_EQ(f.check(1, 3 + kMaxSequenceStep + 1, gap, nw), SeqVerdict::Jump);
+  EXPECT_EQ(f.check(1, 3 + kMaxSequenceStep, gap, nw), SeqVerdict::Accept);
+  EXPECT_EQ(gap, kMaxSequenceStep - 1);
+  f.reset();
+  EXPECT_EQ(f.check(1, 0xFFFFFFFEu, gap, nw), SeqVerdict::Accept);
+  EXPECT_FALSE(nw);
+  EXPECT_EQ(gap, 0u);
+}
+
 TEST(SpscRing, FifoAndFull) {
   SpscRing<int, 4> r;
   for (int i = 0; i < 4; ++i) ASSERT_TRUE(r.push(i));
