@@ -15,6 +15,7 @@
 #include "vigil/link/watchdog_link.hpp"
 #include "vigil/sim/alloc_counter.hpp"
 #include "vigil/sim/dds_host_link.hpp"
+#include "vigil/wire/codec.hpp"
 
 using namespace vigil;
 

@@ -155,7 +155,7 @@ TEST(Codec, RequestsHeartbeatsMotionsAcksRoundTripAndRejectBadKinds) {
   ASSERT_TRUE(decode(ac, ab));
   EXPECT_EQ(ab.code, AckCode::RejectedManualMode);
   EXPECT_STREQ(to_string(ab.code), "rejected_manual_mode");
-  ac.code = 7;
+  ac.code = kAckCodeMax + 1;  // one past the last code (rejected_workspace)
   EXPECT_FALSE(decode(ac, ab));
 }
 

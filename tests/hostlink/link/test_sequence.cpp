@@ -44,9 +44,9 @@ TEST(SequenceFilter, AnImplausibleJumpIsRejectedAndTheSequenceGoesOn) {
   EXPECT_EQ(f.check(1, 3, gap, nw), SeqVerdict::Accept);
   EXPECT_EQ(f.check(1, 0xFFFFFFFEu, gap, nw), SeqVerdict::Jump);
   EXPECT_EQ(f.last(), 3u);
-  EXPECT_EQ(f.check(1, 3 + kMaxSequenceStep + 1, gap, nw), SeqVerdict::Jump);
-  EXPECT_EQ(f.check(1, 3 + kMaxSequenceStep, gap, nw), SeqVerdict::Accept);
-  EXPECT_EQ(gap, kMaxSequenceStep - 1);
+  EXPECT_EQ(f.check(1, 3 + vigil::kMaxSequenceStep + 1, gap, nw), SeqVerdict::Jump);
+  EXPECT_EQ(f.check(1, 3 + vigil::kMaxSequenceStep, gap, nw), SeqVerdict::Accept);
+  EXPECT_EQ(gap, vigil::kMaxSequenceStep - 1);
   f.reset();
   EXPECT_EQ(f.check(1, 0xFFFFFFFEu, gap, nw), SeqVerdict::Accept);
   EXPECT_FALSE(nw);
