@@ -37,7 +37,11 @@ std::vector<std::string> attacker_args(int domain, const std::string& mode, doub
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
-std::uint64_t u(const nlohmann::json& j) { return j.is_number() ? j.get<std::uint64_t>() : 0; }
+/// The counter at a JSON pointer ("/link/nacks"), 0 when absent (an older report fails cleanly).
+std::uint64_t u(const nlohmann::json& j, const std::string& ptr) {
+  const nlohmann::json::json_pointer p(ptr);
+  return j.contains(p) && j.at(p).is_number() ? j.at(p).get<std::uint64_t>() : 0;
+}
 
 }  // namespace
 
@@ -54,11 +58,10 @@ TEST(Attacks, KilledWatchdogEndsInAHeartbeatStopWhileAnAttackerForgesHeartbeats)
   ASSERT_EQ(a.wait(std::chrono::seconds(10)), 0) << slurp(f.alog);
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   const auto cr = read_json(f.creport);
-  const auto& b = cr["link"]["binding"];
-  EXPECT_GT(u(b["refused"]["heartbeat"]), 50u) << cr["link"].dump(2);
-  EXPECT_GE(u(b["intruders"]), 1u) << "the attacker was heard while the watchdog was live";
-  EXPECT_EQ(u(b["bindings"]), 1u) << "only the genuine watchdog was ever bound";
-  EXPECT_EQ(u(b["lost"]), 1u);
+  EXPECT_GT(u(cr, "/link/binding/refused/heartbeat"), 50u) << cr.dump(2);
+  EXPECT_GE(u(cr, "/link/binding/intruders"), 1u) << "the attacker was heard while the watchdog was live";
+  EXPECT_EQ(u(cr, "/link/binding/bindings"), 1u) << "only the genuine watchdog was ever bound";
+  EXPECT_EQ(u(cr, "/link/binding/lost"), 1u);
   // After the kill: lost, and never ok again, although forged heartbeats kept coming.
   const Trace tr = read_trace(f.ctrace);
   const int sup = tr.col("supervision"), moving = tr.col("moving"), t = tr.col("time_s");
@@ -88,10 +91,10 @@ TEST(Attacks, ForgedMotionIsNeitherAcknowledgedNorExecuted) {
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   const auto cr = read_json(f.creport);
   const auto ar = read_json(f.areport);
-  ASSERT_EQ(u(ar["sent"]["motion_forged"]), 1u) << ar.dump(2);
-  EXPECT_EQ(u(cr["link"]["motions_taken"]), 0u) << "the watchdog sends no motions: any taken is forged";
-  EXPECT_GE(u(cr["link"]["binding"]["refused"]["motion"]), 1u) << cr["link"].dump(2);
-  EXPECT_TRUE(ar["acks_seen"].find("motion:accepted") == ar["acks_seen"].end()) << ar.dump(2);
+  ASSERT_EQ(u(ar, "/sent/motion_forged"), 1u) << ar.dump(2);
+  EXPECT_EQ(u(cr, "/link/motions_taken"), 0u) << "the watchdog sends no motions: any taken is forged";
+  EXPECT_GE(u(cr, "/link/binding/refused/motion"), 1u) << cr.dump(2);
+  EXPECT_EQ(u(ar, "/acks_seen/motion:accepted"), 0u) << ar.dump(2);
 }
 
 TEST(Attacks, ForgedSpeedRequestsDoNotOverrideTheWatchdog) {
@@ -105,8 +108,8 @@ TEST(Attacks, ForgedSpeedRequestsDoNotOverrideTheWatchdog) {
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   const auto cr = read_json(f.creport);
   const auto ar = read_json(f.areport);
-  EXPECT_GT(u(ar["sent"]["monitor_speed"]), 100u) << ar.dump(2);
-  EXPECT_GT(u(cr["link"]["binding"]["refused"]["monitor_speed"]), 100u) << cr["link"].dump(2);
+  EXPECT_GT(u(ar, "/sent/monitor_speed"), 100u) << ar.dump(2);
+  EXPECT_GT(u(cr, "/link/binding/refused/monitor_speed"), 100u) << cr.dump(2);
   const Trace tr = read_trace(f.ctrace);
   const int cmd = tr.col("monitor_cmd_pct");
   ASSERT_GE(cmd, 0);
@@ -126,13 +129,13 @@ TEST(Attacks, ForgedStatesDoNotReachTheWatchdogsDecision) {
   ASSERT_EQ(w.wait(std::chrono::seconds(10)), 0) << slurp(f.wlog);
   const auto wr = read_json(f.wreport);
   const auto ar = read_json(f.areport);
-  EXPECT_GT(u(ar["sent"]["state"]), 500u) << ar.dump(2);
-  EXPECT_GT(u(wr["link"]["foreign_states"]), 500u) << wr["link"].dump(2);
-  EXPECT_GE(u(wr["link"]["controller_intruders"]), 1u);
-  EXPECT_EQ(u(wr["controller_restarts"]), 0u) << "forged states must not look like a controller restart";
-  EXPECT_EQ(u(wr["estop_requests"]), 0u) << "no false e-stop from forged states";
-  EXPECT_LT(wr["rtt_us"]["p99"].get<double>(), 1e6) << "forged echoes never enter the RTT";
-  EXPECT_GT(u(wr["states_received"]), 60u) << "the genuine states still arrive";
+  EXPECT_GT(u(ar, "/sent/state"), 500u) << ar.dump(2);
+  EXPECT_GT(u(wr, "/link/foreign_states"), 500u) << wr.dump(2);
+  EXPECT_GE(u(wr, "/link/controller_intruders"), 1u);
+  EXPECT_EQ(u(wr, "/controller_restarts"), 0u) << "forged states must not look like a controller restart";
+  EXPECT_EQ(u(wr, "/estop_requests"), 0u) << "no false e-stop from forged states";
+  EXPECT_LT(wr.value(nlohmann::json::json_pointer("/rtt_us/p99"), 1e9), 1e6) << "forged echoes never enter the RTT";
+  EXPECT_GT(u(wr, "/states_received"), 60u) << "the genuine states still arrive";
 }
 
 TEST(Attacks, OutOfRangeMotionsAreNackedWithTheirReason) {
@@ -145,13 +148,13 @@ TEST(Attacks, OutOfRangeMotionsAreNackedWithTheirReason) {
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   const auto cr = read_json(f.creport);
   const auto ar = read_json(f.areport);
-  const auto& acks = ar["acks_seen"];
-  EXPECT_EQ(u(acks["motion:rejected_joint_limit"]), 1u) << ar.dump(2);
-  EXPECT_EQ(u(acks["motion:rejected_malformed"]), 1u) << ar.dump(2);
+  const nlohmann::json acks = ar.contains("acks_seen") ? ar["acks_seen"] : nlohmann::json::object();
+  EXPECT_EQ(u(acks, "/motion:rejected_joint_limit"), 1u) << ar.dump(2);
+  EXPECT_EQ(u(acks, "/motion:rejected_malformed"), 1u) << ar.dump(2);
   EXPECT_TRUE(acks.find("motion:accepted") == acks.end()) << ar.dump(2);
-  EXPECT_GE(u(cr["link"]["rejected"]["out_of_range"]), 1u) << cr["link"].dump(2);
-  EXPECT_GE(u(cr["link"]["nacks"]), 1u);
-  EXPECT_NE(cr["stop_reason"].is_string() ? cr["stop_reason"].get<std::string>() : "", "program_error")
+  EXPECT_GE(u(cr, "/link/rejected/out_of_range"), 1u) << cr.dump(2);
+  EXPECT_GE(u(cr, "/link/nacks"), 1u);
+  EXPECT_NE(cr.value("stop_reason", std::string()), "program_error")
       << "a rejected motion never reaches the queue";
 }
 
@@ -163,9 +166,9 @@ TEST(Attacks, OutOfRangeHeartbeatsAreRejectedAndCounted) {
   ASSERT_EQ(a.wait(std::chrono::seconds(8)), 0) << slurp(f.alog);
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   const auto cr = read_json(f.creport);
-  const auto& l = cr["link"];
-  EXPECT_GE(u(l["rejected"]["sequence_jump"]), 3u) << l.dump(2);
-  EXPECT_GE(u(l["rejected"]["time_implausible"]), 3u) << l.dump(2);
-  EXPECT_LT(u(l["gaps"]), 100u) << "an extreme sequence number must not drive the gap counter";
-  EXPECT_GT(u(l["heartbeats_taken"]), 30u) << "the valid heartbeats in between are taken";
+  const nlohmann::json l = cr.contains("link") ? cr["link"] : nlohmann::json::object();
+  EXPECT_GE(u(l, "/rejected/sequence_jump"), 3u) << l.dump(2);
+  EXPECT_GE(u(l, "/rejected/time_implausible"), 3u) << l.dump(2);
+  EXPECT_LT(u(l, "/gaps"), 100u) << "an extreme sequence number must not drive the gap counter";
+  EXPECT_GT(u(l, "/heartbeats_taken"), 30u) << "the valid heartbeats in between are taken";
 }
