@@ -324,6 +324,8 @@ TEST(Auto, PcMotionOutsideJointLimitsOrReachIsNackedWithItsReason) {
   // The current tool point is inside the reach sphere: accepted.
   MoveSpec here = far;
   here.p_target_m = rig.out->tool_p_m;
+  here.quat_target_wxyz = rig.out->tool_quat_wxyz;  // the pose it has: reachable
+  here.table_target_rad = rig.out->q_cmd_rad[6];
   rig.send(motion_msg(here, 4));
   rig.step();
   rig.step();
