@@ -159,7 +159,6 @@ int main(int argc, char** argv) {
   info.heartbeat_supervision = cfg.heartbeat.enabled ? "on" : "off";
   info.cell_dir = cell_dir.string();
   info.cell_fingerprint = fingerprint->hex();
-  info.params_file = builtin_params ? "" : params_file.string();
   if (cfg.heartbeat.enabled && !opt.virtual_time) {
     std::fprintf(stderr, "vigil-controller: waiting for heartbeats (%s): nothing moves until the first arrives\n",
                  info.heartbeat_source.c_str());

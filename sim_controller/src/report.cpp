@@ -65,7 +65,6 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   j["period_ms"] = info.period_ms;
   j["cell_dir"] = info.cell_dir;
   j["cell_fingerprint"] = info.cell_fingerprint;
-  j["params_file"] = info.params_file;
   j["virtual_time"] = info.virtual_time;
   j["duration_s"] = static_cast<double>(st.elapsed_ns) * 1e-9 + info.period_ms * 1e-3;
   j["wall_s"] = info.wall_s;

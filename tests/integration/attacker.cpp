@@ -3,7 +3,13 @@
 // sample and writes what it sent and which acknowledgements it saw as JSON.
 //
 //   vigil-attacker --mode MODE [--domain N] [--dds-config FILE] [--duration S] [--rate-hz R]
-//                  [--report FILE] [--pct P]
+//                  [--report FILE] [--pct P] [--identity none|viewer|watchdog|controller]
+//                  [--security DIR]
+//
+// --identity none (default) is a participant without DDS Security (no credentials); another
+// value joins with that role's identity from the security folder (--security DIR, else the
+// default folder, docs/security.md). A writer that access control refuses is left out and
+// listed in the report's `writers_refused`; the attack goes on with what it has.
 //
 // Modes: forge-heartbeats, forge-motion (a joint move, with forged heartbeats beside it),
 // forge-speed (monitor-speed requests), heartbeat-flood, feedback-flood, forge-state
@@ -26,6 +32,7 @@
 #include "vigil/core/parse_number.hpp"
 #include "vigil/wire/codec.hpp"
 #include "vigil/wire/dds.hpp"
+#include "vigil/wire/security.hpp"
 
 namespace {
 
@@ -45,6 +52,8 @@ struct Options {
   double rate_hz = -1.0;  // < 0: the mode's default
   double pct = 98.0;
   std::string report;
+  std::string identity = "none";  ///< none: no DDS Security; else the role whose identity it uses
+  std::string security_dir;       ///< empty: $VIGIL_SECURITY_DIR, else the default folder
 };
 
 int usage(const std::string& why) {
@@ -62,12 +71,22 @@ struct Endpoints {
   wire::Writer<vigil_wire_MotionInstruction> motion;
   wire::Writer<vigil_wire_RobotState> state;
   wire::Reader<vigil_wire_Ack> ack;
+  std::vector<std::string> writers_refused;  ///< "topic: reason" for each refused writer
 };
 
 std::string open_endpoints(const Options& o, Endpoints& e) {
   auto conf = wire::resolve_config(o.dds_config);
   if (!conf) return conf.error().message;
-  auto p = wire::Participant::create(o.domain, *conf);
+  wire::SecurityConfig sec;  // disabled: a participant without credentials
+  if (o.identity != "none") {
+    const wire::SecurityRole role = o.identity == "viewer"     ? wire::SecurityRole::Viewer
+                                    : o.identity == "watchdog" ? wire::SecurityRole::Watchdog
+                                                               : wire::SecurityRole::Controller;
+    auto r = wire::resolve_security(wire::SecurityOptions{o.security_dir, false}, role);
+    if (!r) return r.error().message;
+    sec = std::move(*r);
+  }
+  auto p = wire::Participant::create(o.domain, *conf, sec);
   if (!p) return p.error().message;
   e.participant = std::move(*p);
 #define ATT_TRY(dst, expr)                 \
@@ -76,19 +95,35 @@ std::string open_endpoints(const Options& o, Endpoints& e) {
     if (!r_) return r_.error().message;    \
     dst = std::move(*r_);                  \
   } while (0)
+  // With an identity, access control may refuse a writer (the viewer may write nothing): the
+  // attack goes on with the writers it got, and the report lists the refused ones.
+#define ATT_WRITER(dst, topic, expr)                                         \
+  do {                                                                       \
+    auto r_ = (expr);                                                        \
+    if (r_) {                                                                \
+      dst = std::move(*r_);                                                  \
+    } else if (sec.enabled) {                                                \
+      e.writers_refused.push_back(std::string(topic) + ": " + r_.error().message); \
+    } else {                                                                 \
+      return r_.error().message;                                             \
+    }                                                                        \
+  } while (0)
   ATT_TRY(e.state_t, wire::Topic::create(e.participant, &vigil_wire_RobotState_desc, wire::kStateTopic));
   ATT_TRY(e.heartbeat_t, wire::Topic::create(e.participant, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic));
   ATT_TRY(e.request_t, wire::Topic::create(e.participant, &vigil_wire_Request_desc, wire::kRequestTopic));
   ATT_TRY(e.motion_t, wire::Topic::create(e.participant, &vigil_wire_MotionInstruction_desc, wire::kMotionTopic));
   ATT_TRY(e.ack_t, wire::Topic::create(e.participant, &vigil_wire_Ack_desc, wire::kAckTopic));
   // The same QoS as the genuine endpoints (docs/link.md), or nothing would match.
-  ATT_TRY(e.heartbeat, wire::Writer<vigil_wire_Heartbeat>::create(e.participant, e.heartbeat_t,
-                                                                   wire::TopicQos{false, 1, 32'000'000}));
-  ATT_TRY(e.request, wire::Writer<vigil_wire_Request>::create(e.participant, e.request_t, wire::TopicQos{true, 16, 0}));
-  ATT_TRY(e.motion,
-          wire::Writer<vigil_wire_MotionInstruction>::create(e.participant, e.motion_t, wire::TopicQos{true, 64, 0}));
-  ATT_TRY(e.state, wire::Writer<vigil_wire_RobotState>::create(e.participant, e.state_t, wire::TopicQos{false, 1, 0}));
+  ATT_WRITER(e.heartbeat, wire::kHeartbeatTopic,
+             wire::Writer<vigil_wire_Heartbeat>::create(e.participant, e.heartbeat_t, wire::TopicQos{false, 1, 32'000'000}));
+  ATT_WRITER(e.request, wire::kRequestTopic,
+             wire::Writer<vigil_wire_Request>::create(e.participant, e.request_t, wire::TopicQos{true, 16, 0}));
+  ATT_WRITER(e.motion, wire::kMotionTopic,
+             wire::Writer<vigil_wire_MotionInstruction>::create(e.participant, e.motion_t, wire::TopicQos{true, 64, 0}));
+  ATT_WRITER(e.state, wire::kStateTopic,
+             wire::Writer<vigil_wire_RobotState>::create(e.participant, e.state_t, wire::TopicQos{false, 1, 0}));
   ATT_TRY(e.ack, wire::Reader<vigil_wire_Ack>::create(e.participant, e.ack_t, wire::TopicQos{true, 64, 0}));
+#undef ATT_WRITER
 #undef ATT_TRY
   return {};
 }
@@ -185,6 +220,13 @@ int main(int argc, char** argv) {
       o.pct = *d;
     } else if (a == "--report") {
       o.report = v;
+    } else if (a == "--identity") {
+      if (v != "none" && v != "viewer" && v != "watchdog" && v != "controller") {
+        return usage("--identity " + v + ": expected none, viewer, watchdog or controller");
+      }
+      o.identity = v;
+    } else if (a == "--security") {
+      o.security_dir = v;
     } else {
       return usage("unknown option " + a);
     }
@@ -257,6 +299,8 @@ int main(int argc, char** argv) {
   j["domain"] = o.domain;
   j["duration_s"] = o.duration_s;
   j["rate_hz"] = o.rate_hz;
+  j["identity"] = o.identity;
+  j["writers_refused"] = e.writers_refused;
   j["sent"] = s.sent;
   j["acks_seen"] = acks;
   if (!o.report.empty()) {

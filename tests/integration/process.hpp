@@ -155,13 +155,16 @@ inline void sleep_s(double s) { std::this_thread::sleep_for(std::chrono::duratio
 
 /// Waits (bounded) until the controller's loop runs: a first RobotState on `domain`, seen by a
 /// short-lived reader of our own. The controller's start-up (cell, meshes, ground truth) takes a
-/// variable time; fault schedules are timed from here.
-inline bool wait_for_state(std::uint32_t domain, double timeout_s = 30.0) {
+/// variable time; fault schedules are timed from here. secure = false for a controller started
+/// with --insecure (a secure reader would never match it).
+inline bool wait_for_state(std::uint32_t domain, double timeout_s = 30.0, bool secure = true) {
   ::unsetenv("CYCLONEDDS_URI");
   auto conf = vigil::wire::resolve_config("");
   if (!conf) return false;
   // The read-only role: the controller runs with DDS Security by default (docs/security.md).
-  auto sec = vigil::wire::resolve_security({}, vigil::wire::SecurityRole::Viewer);
+  auto sec = secure ? vigil::wire::resolve_security({}, vigil::wire::SecurityRole::Viewer)
+                    : decltype(vigil::wire::resolve_security({}, vigil::wire::SecurityRole::Viewer))(
+                          vigil::wire::SecurityConfig{});
   if (!sec) return false;
   auto p = vigil::wire::Participant::create(domain, *conf, *sec);
   if (!p) return false;

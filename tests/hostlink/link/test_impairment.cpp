@@ -293,7 +293,9 @@ TEST(LinkFlags, BadValuesAreErrorsNamingTheOption) {
       {"burst", "0.5", "--link-burst 0.5"},
       {"outage", "3", "START_S:DURATION_S"},
       {"outage", "1:0", "DURATION_S > 0"},
-      {"seed", "x", "unsigned integer"},
+      {"seed", "x", "--link-seed x: not a number"},
+      {"seed", "-5", "--link-seed -5: out of range"},
+      {"seed", "99999999999999999999999", "out of range"},
       {"bogus", "1", "unknown option --link-bogus"},
   };
   for (const auto& c : cases) {

@@ -90,6 +90,7 @@ TEST(Summary, ARunKindThatNeverHappenedIsNotRunNeverZero) {
   EXPECT_EQ(k["contacts_with_watchdog"], 0);
   EXPECT_EQ(k["scenarios_with_contacts_without_watchdog"], "not run");
   EXPECT_NE(vs::verdict_line(only_with).find("without: not run"), std::string::npos) << vs::verdict_line(only_with);
+}
 
 TEST(Summary, StopsAndSlowDownsAreCountedByCause) {
   std::vector<vs::ScenarioResult> rs{result("a", true, 0, 20, 0), result("b", true, 0, 10, 0)};

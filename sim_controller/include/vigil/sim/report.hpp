@@ -34,7 +34,6 @@ struct RunInfo {
   const GroundTruth* ground_truth = nullptr;
   std::string cell_dir;           ///< the cell folder loaded
   std::string cell_fingerprint;   ///< its fingerprint, 64 hex digits (docs/cell.md)
-  std::string params_file;        ///< the params file loaded ("" = built-in defaults)
 };
 
 /// Builds the report as JSON text (pretty-printed).
