@@ -1,6 +1,9 @@
 // The controller's DDS endpoint (dds_host_link.hpp).
 #include "vigil/sim/dds_host_link.hpp"
 
+#include "vigil/core/fixed_fifo.hpp"
+#include "vigil/wire/writer_identity.hpp"
+
 #include <semaphore.h>
 
 #include <algorithm>
@@ -63,29 +66,6 @@ struct Staged {
   std::int64_t release_ns = 0;
 };
 
-/// Fixed FIFO (loop thread only).
-template <typename T, std::size_t N>
-class Fifo {
- public:
-  bool push(const T& v) noexcept {
-    if (n_ == N) return false;
-    a_[(h_ + n_++) % N] = v;
-    return true;
-  }
-  bool pop(T& v) noexcept {
-    if (n_ == 0) return false;
-    v = a_[h_];
-    h_ = (h_ + 1) % N;
-    --n_;
-    return true;
-  }
-  [[nodiscard]] bool empty() const noexcept { return n_ == 0; }
-
- private:
-  std::array<T, N> a_{};
-  std::size_t h_ = 0, n_ = 0;
-};
-
 /// What publish() hands to the writer thread: the sample and its logical send time.
 struct TxOffer {
   TxItem item{};
@@ -107,13 +87,7 @@ struct DdsHostLink::Impl {
     std::uint8_t topic = 0;
     /// publication handle -> participant, so that dds_get_matched_publication_data (which
     /// allocates) runs once per writer, on Cyclone's thread, never on the loop.
-    struct CacheEntry {
-      std::uint64_t writer = 0;
-      std::uint64_t participant = 0;
-      std::array<std::uint8_t, 16> guid{};
-    };
-    std::array<CacheEntry, 16> cache{};
-    std::size_t cache_next = 0;
+    wire::WriterIdentityCache<16> writers{};
     /// Foreign participants heard while one is bound, for the loop to mark as intruders.
     wire::SpscRing<std::uint64_t, 16> foreign{};
     std::uint64_t last_foreign = 0;
@@ -125,7 +99,7 @@ struct DdsHostLink::Impl {
   wire::SecurityConfig security;
   std::array<ListenerArg, 3> listener_args{};
   std::array<wire::SpscRing<RxItem, kHostRxRingCapacity>, kKinds> rings{};  ///< one per message kind
-  std::array<Fifo<Staged, kHostStagingCapacity>, kKinds> staged{};
+  std::array<FixedFifo<Staged, kHostStagingCapacity>, kKinds> staged{};
   /// The bound watchdog participant as the listeners see it (0: none bound); the loop owns it.
   std::atomic<std::uint64_t> bound_atomic{0};
   /// Heartbeat writers that left (publication-matched listener), for the loop.
@@ -275,27 +249,6 @@ struct DdsHostLink::Impl {
   wire::Reader<vigil_wire_Request> request_reader;
   wire::Reader<vigil_wire_MotionInstruction> motion_reader;
 
-  /// The participant that owns publication `writer` (0 when Cyclone no longer knows it).
-  static std::uint64_t participant_of(dds_entity_t reader, std::uint64_t writer, ListenerArg& a,
-                                      std::array<std::uint8_t, 16>& guid) {
-    for (const auto& e : a.cache) {
-      if (e.writer == writer && e.participant != 0) {
-        guid = e.guid;
-        return e.participant;
-      }
-    }
-    dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
-    if (ep == nullptr) return 0;
-    ListenerArg::CacheEntry e;
-    e.writer = writer;
-    e.participant = ep->participant_instance_handle;
-    std::memcpy(e.guid.data(), ep->participant_key.v, e.guid.size());
-    dds_builtintopic_free_endpoint(ep);
-    a.cache[a.cache_next++ % a.cache.size()] = e;
-    guid = e.guid;
-    return e.participant;
-  }
-
   /// Runs on a Cyclone thread: takes everything, drops what a participant other than the
   /// bound watchdog wrote (counted, noticed for the loop), and pushes the rest, stamped on
   /// arrival, into its kind's ring: a flood of one kind cannot fill another kind's ring.
@@ -337,7 +290,7 @@ struct DdsHostLink::Impl {
           }
         }
         it.writer = infos[i].publication_handle;
-        it.participant = participant_of(reader, it.writer, *a, it.guid);
+        it.participant = a->writers.participant_of(reader, it.writer, it.guid);
         it.arrival_ns = t;
         if (it.participant == 0) {
           m.unknown_writer.fetch_add(1, std::memory_order_relaxed);

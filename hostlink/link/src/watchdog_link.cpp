@@ -1,6 +1,9 @@
 // PC side of the link (see watchdog_link.hpp).
 #include "vigil/link/watchdog_link.hpp"
 
+#include "vigil/core/fixed_fifo.hpp"
+#include "vigil/wire/writer_identity.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cstring>
@@ -46,28 +49,6 @@ struct TxPacket {
   } u{};
 };
 
-/// Small fixed FIFO for the dispatched, due packets.
-template <typename T, std::size_t N>
-class Fifo {
- public:
-  bool push(const T& v) noexcept {
-    if (n_ == N) return false;
-    a_[(h_ + n_++) % N] = v;
-    return true;
-  }
-  bool pop(T& v) noexcept {
-    if (n_ == 0) return false;
-    v = a_[h_];
-    h_ = (h_ + 1) % N;
-    --n_;
-    return true;
-  }
-
- private:
-  std::array<T, N> a_{};
-  std::size_t h_ = 0, n_ = 0;
-};
-
 Error<LinkError> dds_fail(const Error<wire::DdsError>& e) { return {LinkError::Dds, e.message}; }
 
 std::int64_t mono_ns() noexcept {
@@ -85,12 +66,7 @@ struct ControllerBinding {
   std::int64_t last_ns = 0;
   std::array<std::uint64_t, kMaxIntruders> intruders{};
   std::size_t n_intruders = 0, next_intruder = 0;
-  struct Cache {
-    std::uint64_t writer = 0, participant = 0;
-    std::array<std::uint8_t, 16> guid{};
-  };
-  std::array<Cache, 16> cache{};
-  std::size_t next_cache = 0;
+  wire::WriterIdentityCache<16> writers{};
   WireCounters c{};
   std::uint64_t restarts = 0;
 
@@ -168,7 +144,7 @@ struct WatchdogLink::Impl {
       for (dds_return_t i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;
         std::array<std::uint8_t, 16> guid{};
-        const std::uint64_t p = participant_of(reader, infos[i].publication_handle, m.binding, guid);
+        const std::uint64_t p = m.binding.writers.participant_of(reader, infos[i].publication_handle, guid);
         if (p == 0) {
           ++m.binding.c.unknown_writer;
           continue;
@@ -194,31 +170,12 @@ struct WatchdogLink::Impl {
       ++m.binding.c.controller_ended;
     }
   }
-  static std::uint64_t participant_of(dds_entity_t reader, std::uint64_t writer, ControllerBinding& b,
-                                      std::array<std::uint8_t, 16>& guid) {
-    for (const auto& e : b.cache) {
-      if (e.writer == writer && e.participant != 0) {
-        guid = e.guid;
-        return e.participant;
-      }
-    }
-    dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, writer);
-    if (ep == nullptr) return 0;
-    ControllerBinding::Cache e;
-    e.writer = writer;
-    e.participant = ep->participant_instance_handle;
-    std::memcpy(e.guid.data(), ep->participant_key.v, e.guid.size());
-    dds_builtintopic_free_endpoint(ep);
-    b.cache[b.next_cache++ % b.cache.size()] = e;
-    guid = e.guid;
-    return e.participant;
-  }
   wire::ImpairedChannel<RxPacket> rx;
   wire::ImpairedChannel<TxPacket> tx;
   wire::ImpairmentPlan plan;
-  Fifo<wire::RobotState, 64> states;
-  Fifo<std::int64_t, 64> state_delivery_ns;
-  Fifo<wire::Ack, 64> acks;
+  FixedFifo<wire::RobotState, 64> states;
+  FixedFifo<std::int64_t, 64> state_delivery_ns;
+  FixedFifo<wire::Ack, 64> acks;
   /// Heartbeats sent (seq -> send time), to recognise this process's echoes.
   std::array<std::pair<std::uint32_t, std::int64_t>, 128> sent{};
   WireCounters counters{};

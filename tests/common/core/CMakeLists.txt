@@ -1,1 +1,1 @@
-vigil_add_test(NAME test_core LABEL unit SOURCES test_parse_number.cpp test_text_file.cpp LIBS vigil::core)
+vigil_add_test(NAME test_core LABEL unit SOURCES test_parse_number.cpp test_text_file.cpp test_fixed_fifo.cpp LIBS vigil::core)
