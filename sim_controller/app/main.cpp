@@ -100,14 +100,7 @@ int main(int argc, char** argv) {
   if (program_file.empty() && opt.pendant_file.empty()) program_file = cell_dir / "programs" / "default.prg";
   Program program;
   if (!program_file.empty()) {
-    ProgramContext ctx;
-    ctx.arm = &cfg.arm;
-    ctx.dof = cfg.dof;
-    ctx.table_q_index = cfg.table_q_index;
-    ctx.q_min_rad = cfg.q_min_rad;
-    ctx.q_max_rad = cfg.q_max_rad;
-    ctx.initial_q_rad = cfg.initial_q_rad;
-    ctx.max_instructions = kMaxProgramLength;
+    const ProgramContext ctx = program_context(cfg);
     auto p = parse_program(program_file, ctx);
     if (!p.ok()) return fail("program: " + p.error().message, kExitBadInput);
     program = std::move(p).value();

@@ -149,14 +149,7 @@ int run(int argc, char** argv) {
   if (!fingerprint) return input_error(fingerprint.error().message);
   const firmware::ControllerConfig& cfg = sim_params->controller;
   // The controller's own program context (limits and start pose from its parameters).
-  sim::ProgramContext ctx;
-  ctx.arm = &cfg.arm;
-  ctx.dof = cfg.dof;
-  ctx.table_q_index = cfg.table_q_index;
-  ctx.q_min_rad = cfg.q_min_rad;
-  ctx.q_max_rad = cfg.q_max_rad;
-  ctx.initial_q_rad = cfg.initial_q_rad;
-  ctx.max_instructions = kMaxProgramLength;
+  const sim::ProgramContext ctx = sim::program_context(cfg);
   auto read = read_text_file(file, kMaxProgramFileBytes);
   if (!read) return input_error(read.error().message);
   std::string text = std::move(read).value();

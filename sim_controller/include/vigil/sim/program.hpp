@@ -9,6 +9,7 @@
 #include "vigil/core/limits.hpp"
 #include "vigil/core/result.hpp"
 #include "vigil/core/types.hpp"
+#include "vigil/firmware/config.hpp"
 #include "vigil/firmware/types.hpp"
 #include "vigil/kinematics/arm.hpp"
 
@@ -32,6 +33,20 @@ struct ProgramContext {
   JointArray initial_q_rad{};                      ///< table value before the first table move
   std::size_t max_instructions = kMaxProgramLength;  ///< the firmware's program capacity
 };
+
+/// The context the controller itself checks a program in: its arm, joint limits and start
+/// pose (vigil-controller and vigil-check program call this, so both judge a program alike).
+[[nodiscard]] inline ProgramContext program_context(const firmware::ControllerConfig& cfg) noexcept {
+  ProgramContext ctx;
+  ctx.arm = &cfg.arm;
+  ctx.dof = cfg.dof;
+  ctx.table_q_index = cfg.table_q_index;
+  ctx.q_min_rad = cfg.q_min_rad;
+  ctx.q_max_rad = cfg.q_max_rad;
+  ctx.initial_q_rad = cfg.initial_q_rad;
+  ctx.max_instructions = kMaxProgramLength;
+  return ctx;
+}
 
 struct Program {
   std::string name;                      ///< from .PROGRAM name(), else the file stem
