@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/core/limits.hpp"
 #include "vigil/core/parse_number.hpp"
 #include "vigil/watchdog/watchdog_params.hpp"
 #include "vigil/geometry/distance.hpp"
@@ -80,27 +81,40 @@ struct Options {
   bool json = false, all_pairs = false, fail_below = false;  ///< json: JSON on stdout instead of text
 };
 
-bool parse_pose(const std::string& text, Iso3& T) {
+/// x,y,z (m) and roll,pitch,yaw (deg) of --pose-a/--pose-b; an empty string when it is
+/// valid, else the reason, naming the option and the limit.
+std::string parse_pose(const std::string& option, const std::string& text, Iso3& T) {
   double v[6];
   std::size_t n = 0;
-  if (!parse_list(text, 6, v, n)) return false;
+  if (!parse_list(text, 6, v, n)) return option + " '" + text + "': expected 6 numbers x,y,z,roll,pitch,yaw";
+  static constexpr const char* kNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
+  for (std::size_t i = 0; i < 6; ++i) {
+    const bool angle = i >= 3;
+    const double limit = angle ? kMaxAngleDeg : kMaxCoordinateM;
+    if (std::fabs(v[i]) > limit) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "%s: %s = %g %s is beyond %s = %g %s", option.c_str(), kNames[i], v[i],
+                    angle ? "deg" : "m", angle ? "kMaxAngleDeg" : "kMaxCoordinateM", limit, angle ? "deg" : "m");
+      return buf;
+    }
+  }
   T = Iso3::Identity();
   T.translation() = Vec3(v[0], v[1], v[2]);
   T.linear() = (Eigen::AngleAxisd(deg2rad(v[5]), Vec3::UnitZ()) *
                 Eigen::AngleAxisd(deg2rad(v[4]), Vec3::UnitY()) *
                 Eigen::AngleAxisd(deg2rad(v[3]), Vec3::UnitX()))
                    .toRotationMatrix();
-  return true;
+  return "";
 }
 
 int run_meshes(const Options& o) {
   if (o.mesh_a.empty() || o.mesh_b.empty()) return usage_error("--mesh-a and --mesh-b go together");
   Iso3 Ta = Iso3::Identity(), Tb = Iso3::Identity();
-  if (!o.pose_a.empty() && !parse_pose(o.pose_a, Ta)) {
-    return usage_error("--pose-a '" + o.pose_a + "': expected 6 numbers x,y,z,roll,pitch,yaw");
+  if (!o.pose_a.empty()) {
+    if (const std::string why = parse_pose("--pose-a", o.pose_a, Ta); !why.empty()) return usage_error(why);
   }
-  if (!o.pose_b.empty() && !parse_pose(o.pose_b, Tb)) {
-    return usage_error("--pose-b '" + o.pose_b + "': expected 6 numbers x,y,z,roll,pitch,yaw");
+  if (!o.pose_b.empty()) {
+    if (const std::string why = parse_pose("--pose-b", o.pose_b, Tb); !why.empty()) return usage_error(why);
   }
   auto a = ConvexShape::from_mesh_file(o.mesh_a, Vec3::Constant(o.scale_a), o.margin_m);
   if (!a) return fail(a.error().message);
@@ -183,7 +197,16 @@ int run_cell(const Options& o) {
                   std::to_string(dof) + " joints (arm J1..J6, then the table)");
     }
     q = JointArray{};
-    for (std::size_t i = 0; i < n; ++i) q[i] = deg2rad(v[i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      // Joints without finite limits (the continuous table) are still bounded.
+      if (std::fabs(v[i]) > kMaxAngleDeg) {
+        char buf[200];
+        std::snprintf(buf, sizeof buf, "--joints: value %zu = %g deg is beyond kMaxAngleDeg = %g deg", i + 1, v[i],
+                      kMaxAngleDeg);
+        return usage_error(buf);
+      }
+      q[i] = deg2rad(v[i]);
+    }
     for (const auto& j : cell->tree.joints) {
       if (j.q_index < 0 || j.type != kinematics::JointType::Revolute) continue;
       const Scalar x = q[static_cast<std::size_t>(j.q_index)];

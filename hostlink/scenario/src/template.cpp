@@ -13,8 +13,6 @@
 namespace vigil::scenario {
 namespace {
 
-constexpr int kMaxRepetitions = 10000;
-
 /// Recursive descent over + - * / %, unary signs, () and calls: linear in the text, one
 /// level of recursion per nesting level, at most kMaxExpressionDepth levels.
 class Parser {
@@ -224,27 +222,29 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a);
 }
 
-/// Text a template may render to, and lines it may process in all (loops re-process theirs):
-/// the output is a program or pendant script, bounded like the file it stands for.
-constexpr std::size_t kMaxRenderedBytes = kMaxProgramFileBytes.bytes;
-constexpr std::size_t kMaxTemplateWorkBytes = 16u << 20;
-
 struct Renderer {
   const std::vector<std::string>& lines;
   const std::string& origin;
   std::string out;
   std::string err;
-  int repetitions = 0;
+  std::size_t repetitions = 0;
   std::size_t work = 0;
   std::vector<std::size_t> close_of;  ///< for each {{#for}} line, its {{/for}}; else lines.size()
+  std::vector<std::size_t> prefix;    ///< prefix[i]: bytes (with newlines) of lines [0, i)
 
   ScenarioErr error(std::size_t line, const std::string& why) const {
     return {ScenarioError::Template, origin + ":" + std::to_string(line + 1) + ": " + why};
+  }
+  ScenarioErr work_error(std::size_t line) const {
+    return error(line, "template expands past " + std::string(kMaxTemplateWorkBytes.name) + " = " +
+                           std::to_string(kMaxTemplateWorkBytes.bytes) + " bytes of lines processed (loops too large)");
   }
 
   /// Matches every {{#for}} with its {{/for}} in one pass; bounds the nesting.
   bool match_blocks(ScenarioErr& e) {
     close_of.assign(lines.size(), lines.size());
+    prefix.assign(lines.size() + 1, 0);
+    for (std::size_t i = 0; i < lines.size(); ++i) prefix[i + 1] = prefix[i] + lines[i].size() + 1;
     std::vector<std::size_t> open;
     for (std::size_t i = 0; i < lines.size(); ++i) {
       const std::string t = trim(lines[i]);
@@ -307,9 +307,8 @@ struct Renderer {
     std::string line;
     for (std::size_t i = begin; i < end; ++i) {
       work += lines[i].size() + 1;
-      if (work > kMaxTemplateWorkBytes) {
-        e = error(i, "template expands past " + std::to_string(kMaxTemplateWorkBytes) +
-                         " bytes of lines processed (loops too large)");
+      if (work > kMaxTemplateWorkBytes.bytes) {
+        e = work_error(i);
         return false;
       }
       const std::string t = trim(lines[i]);
@@ -347,17 +346,29 @@ struct Renderer {
           return false;
         }
         // Bounds within the repetition limit before they are rounded (lround of 1e300 is undefined).
-        if (std::fabs(from) > 1e9 || std::fabs(to) > 1e9) {
-          e = error(i, "loop bounds beyond +-1e9");
+        if (std::fabs(from) > kMaxTemplateLoopBound || std::fabs(to) > kMaxTemplateLoopBound) {
+          e = error(i, "loop bounds beyond +-kMaxTemplateLoopBound = " + format_number(kMaxTemplateLoopBound));
           return false;
         }
+        // Both bounds of the loop's work before its first pass: its repetitions, and the lines
+        // its body makes the renderer process (nested loops add theirs when they start).
+        const long first = std::lround(from), last = std::lround(to);
+        const std::size_t count = last > first ? static_cast<std::size_t>(last - first) : 0;
+        if (count > kMaxTemplateRepetitions - repetitions) {
+          e = error(i, "{{#for}} of " + std::to_string(count) + " repetitions, " + std::to_string(repetitions) +
+                           " before it: above kMaxTemplateRepetitions = " +
+                           std::to_string(kMaxTemplateRepetitions));
+          return false;
+        }
+        const std::size_t body = prefix[close] - prefix[i + 1];
+        if (count > 0 && body > (kMaxTemplateWorkBytes.bytes - work) / count) {
+          e = work_error(i);
+          return false;
+        }
+        repetitions += count;
         const bool had = vars.count(name) != 0;
         const double saved = had ? vars[name] : 0.0;
-        for (long k = std::lround(from); k < std::lround(to); ++k) {
-          if (++repetitions > kMaxRepetitions) {
-            e = error(i, "more than " + std::to_string(kMaxRepetitions) + " loop repetitions");
-            return false;
-          }
+        for (long k = first; k < last; ++k) {
           vars[name] = static_cast<double>(k);
           if (!render(i + 1, close, vars, e)) return false;
         }
@@ -367,9 +378,10 @@ struct Renderer {
         continue;
       }
       if (!substitute(i, vars, line, e)) return false;
-      if (out.size() + line.size() + 1 > kMaxRenderedBytes) {
-        e = error(i, "rendered text above " + std::to_string(kMaxRenderedBytes) +
-                         " bytes (kMaxProgramFileBytes, the limit of the file it stands for)");
+      if (out.size() + line.size() + 1 > kMaxTemplateRenderedBytes.bytes) {
+        e = error(i, "rendered text above " + std::string(kMaxTemplateRenderedBytes.name) + " = " +
+                         std::to_string(kMaxTemplateRenderedBytes.bytes) +
+                         " bytes (the limit of the program or script file it stands for)");
         return false;
       }
       out += line;
@@ -395,7 +407,7 @@ Result<std::string, ScenarioErr> render_template(const std::string& text,
   std::vector<std::string> lines;
   std::istringstream in(text);
   for (std::string l; std::getline(in, l);) lines.push_back(l);
-  Renderer r{lines, origin, {}, {}, 0, 0, {}};
+  Renderer r{lines, origin, {}, {}, 0, 0, {}, {}};
   std::map<std::string, double> scope = vars;
   ScenarioErr e;
   if (!r.match_blocks(e)) return e;

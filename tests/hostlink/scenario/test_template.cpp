@@ -135,13 +135,55 @@ TEST(TemplateLimits, NestedLoopsAndOutputAreBounded) {
   // 10000 repetitions of a 1 KB line: 10 MB, above the program-file limit.
   auto big = vs::render_template("{{#for i in 0..10000}}\n" + std::string(1000, 'x') + "\n{{/for}}\n", {}, "b.prg");
   ASSERT_FALSE(big.ok());
-  EXPECT_NE(big.error().message.find("kMaxProgramFileBytes"), std::string::npos) << big.error().message;
+  EXPECT_NE(big.error().message.find("kMaxTemplateRenderedBytes"), std::string::npos) << big.error().message;
   auto huge = vs::render_template("{{#for i in 0..1e300}}\nX\n{{/for}}\n", {}, "h.prg");
   ASSERT_FALSE(huge.ok());
-  EXPECT_NE(huge.error().message.find("h.prg:1: loop bounds"), std::string::npos) << huge.error().message;
+  EXPECT_NE(huge.error().message.find("h.prg:1: loop bounds beyond +-kMaxTemplateLoopBound"), std::string::npos)
+      << huge.error().message;
   auto unclosed = vs::render_template("{{#for i in 0..2}}\nX\n", {}, "u.prg");
   ASSERT_FALSE(unclosed.ok());
   EXPECT_NE(unclosed.error().message.find("u.prg:1: {{#for}} without {{/for}}"), std::string::npos);
+}
+
+TEST(TemplateLimits, RepetitionsAreCountedBeforeTheLoopRuns) {
+  // An empty body costs nothing but its repetitions: only the count bounds it.
+  const std::string n = std::to_string(vigil::kMaxTemplateRepetitions);
+  EXPECT_TRUE(vs::render_template("{{#for k in 0.." + n + "}}\n{{/for}}\n", {}, "r.prg").ok());
+  auto over = vs::render_template("A\n{{#for k in 0.." + n + " + 1}}\n{{/for}}\n", {}, "r.prg");
+  ASSERT_FALSE(over.ok());
+  EXPECT_NE(over.error().message.find("r.prg:2: {{#for}} of 10001 repetitions, 0 before it: above "
+                                      "kMaxTemplateRepetitions = 10000"),
+            std::string::npos)
+      << over.error().message;
+  // Checked before the first pass: the body's error (line 3) is never reached.
+  auto first = vs::render_template("A\n{{#for k in 0..20000}}\nB {{ 1 / 0 }}\n{{/for}}\n", {}, "r.prg");
+  ASSERT_FALSE(first.ok());
+  EXPECT_NE(first.error().message.find("r.prg:2: {{#for}} of 20000"), std::string::npos) << first.error().message;
+  // Nested loops: 100 outer passes of 100 inner ones fit with the outer 100; one more inner does not.
+  const std::string nested = "{{#for i in 0..100}}\n{{#for j in 0..INNER}}\n{{/for}}\n{{/for}}\n";
+  auto fits = vs::render_template(nested, {{"INNER", 99}}, "r.prg");
+  EXPECT_TRUE(fits.ok()) << fits.error().message;
+  auto nested_over = vs::render_template("{{#for i in 0..100}}\n{{#for j in 0..100}}\n{{/for}}\n{{/for}}\n", {}, "r.prg");
+  ASSERT_FALSE(nested_over.ok());
+  EXPECT_NE(nested_over.error().message.find("r.prg:2: {{#for}} of 100 repetitions, 10000 before it"),
+            std::string::npos)
+      << nested_over.error().message;
+}
+
+TEST(TemplateLimits, WorkIsBoundedEvenWhenNothingIsRendered) {
+  // Inner loops of no pass render nothing, yet each outer pass processes their 4 KB lines:
+  // 5000 passes x 2 x 4 KB = 40 MB of work, within the repetition and rendered-size limits.
+  const std::string empty_loop = "{{#for j in 0..0" + std::string(4000, ' ') + "}}\n{{/for}}\n";
+  const std::string t = "{{#for i in 0..5000}}\n" + empty_loop + empty_loop + "{{/for}}\n";
+  auto r = vs::render_template(t, {}, "w.prg");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("w.prg:1: template expands past kMaxTemplateWorkBytes = 16777216 bytes"),
+            std::string::npos)
+      << r.error().message;
+  // The same body a few times is fine (and renders nothing).
+  auto few = vs::render_template("{{#for i in 0..10}}\n" + empty_loop + empty_loop + "{{/for}}\n", {}, "w.prg");
+  ASSERT_TRUE(few.ok()) << few.error().message;
+  EXPECT_EQ(*few, "");
 }
 
 TEST(TemplateLimits, NumbersAreStrict) {

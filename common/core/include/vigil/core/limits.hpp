@@ -113,6 +113,15 @@ inline constexpr std::size_t kMaxExpressionChars = 4096;
 inline constexpr std::size_t kMaxExpressionDepth = 64;
 /// Nested {{#for}} blocks of one template.
 inline constexpr std::size_t kMaxTemplateLoopDepth = 8;
+/// Loop bodies one template renders in all (every {{#for}}, nested ones counted per pass).
+inline constexpr std::size_t kMaxTemplateRepetitions = 10000;
+/// Largest magnitude of a {{#for}} bound, refused before it is rounded to an integer.
+inline constexpr double kMaxTemplateLoopBound = 1e9;
+/// Text a template renders to: a program or pendant script, bounded like the file it stands for.
+inline constexpr ByteLimit kMaxTemplateRenderedBytes{kMaxProgramFileBytes.bytes, "kMaxTemplateRenderedBytes"};
+/// Template lines processed in all, loops re-processing theirs (the work of one rendering):
+/// a worst case, 16 MiB of 4000-character expressions, fails in under a second.
+inline constexpr ByteLimit kMaxTemplateWorkBytes{16u << 20, "kMaxTemplateWorkBytes"};
 
 /// Meshes, checked before qhull runs: triangles of an STL, vertices of a mesh (before the
 /// hull; qhull's time and memory grow with them), and the largest coordinate after scaling.
@@ -121,5 +130,8 @@ inline constexpr std::size_t kMaxMeshVertices = 100000;
 /// Largest coordinate of any mesh vertex, pose or shape, metres: a cell is a few metres;
 /// 1e37 m would turn every clearance into rounding noise.
 inline constexpr double kMaxCoordinateM = 100.0;
+/// Largest magnitude of an angle given where no joint limit bounds it (pose roll/pitch/yaw on
+/// a command line, a continuous or unlimited joint in --joints), degrees: two turns.
+inline constexpr double kMaxAngleDeg = 720.0;
 
 }  // namespace vigil
