@@ -1,5 +1,5 @@
 # The one reader of the controller's sections of params.yaml (controller, heartbeat, noise,
-# native_obstacles, link), shared by vigil-controller, vigil-watchdog and vigil-check so that
+# native_obstacles, link), shared by vigil-controller, vigil-watchdog, vigil-check and vigil-plan so that
 # a file is accepted or refused the same way by each (docs/params.md).
 add_library(vigil_params STATIC src/controller_sections.cpp)
 add_library(vigil::params ALIAS vigil_params)

@@ -3,7 +3,6 @@
 #include <cstdint>
 
 #include "fuzz_support.hpp"
-#include "vigil/config/reader.hpp"
 #include "vigil/planner/planner_config.hpp"
 #include "vigil/sim/params.hpp"
 #include "vigil/watchdog/watchdog_params.hpp"
@@ -17,13 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (sim && sim->controller.native_obstacles.size() != sim->obstacle_names.size()) {
     fuzz::property_failed("every native obstacle read has its name");
   }
-  auto root = config::Reader::from_string(yaml, "fuzz.yaml");
-  if (root) {
-    planner::PlannerConfig cfg;
-    config::Reader p = root->section("planner");
-    planner::read_planner_section(p, cfg);
-    root->skip_known_sections();
-    (void)root->finish();
-  }
+  // vigil-plan: planner: and the controller's sections through the shared reader.
+  planner::PlannerConfig cfg;
+  (void)planner::load_planner_config_text(yaml, "fuzz.yaml", cell, cfg);
   return 0;
 }

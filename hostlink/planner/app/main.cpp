@@ -106,9 +106,24 @@ double number(const std::string& opt, const std::string& v) {
   return *d;
 }
 
-int integer(const std::string& opt, const std::string& v) {
-  const auto n = parse_int<int>(v, -1'000'000'000, 1'000'000'000);
-  if (!n) fail(kExitUsage, describe_number_error(opt, v, n.error(), "an integer in [-1e9, 1e9]"));
+/// "[lo, hi] unit" of a planner: key's range, for messages.
+std::string range_text(const config::Range& r) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "[%g, %g]%s%.*s", r.min, r.max, r.unit.empty() ? "" : " ",
+                static_cast<int>(r.unit.size()), r.unit.data());
+  return buf;
+}
+
+/// A planner value from an option, within the range the planner: section allows for it.
+double number(const std::string& opt, const std::string& v, const config::Range& r) {
+  const auto d = parse_double(v, r.min, r.max);
+  if (!d) fail(kExitUsage, describe_number_error(opt, v, d.error(), "a number in " + range_text(r)));
+  return *d;
+}
+
+int integer(const std::string& opt, const std::string& v, const config::Range& r) {
+  const auto n = parse_int<int>(v, static_cast<int>(r.min), static_cast<int>(r.max));
+  if (!n) fail(kExitUsage, describe_number_error(opt, v, n.error(), "an integer in " + range_text(r)));
   return *n;
 }
 
@@ -169,48 +184,53 @@ Args parse_args(int argc, char** argv) {
   return a;
 }
 
+/// Options override planner: keys, within the same ranges (planner::ranges).
 void apply_overrides(const Args& a, PlannerConfig& cfg) {
+  namespace rg = vigil::planner::ranges;
   PlanSettings& s = cfg.settings;
   ScanParams& p = s.scan;
   for (const auto& [opt, v] : a.overrides) {
-    auto num = [&](std::size_t k = 0) { return number(opt, v[k]); };
-    auto positive = [&](std::size_t k = 0) {
-      const double d = num(k);
+    auto num = [&](const config::Range& r, std::size_t k = 0) { return number(opt, v[k], r); };
+    auto positive = [&](const config::Range& r, std::size_t k = 0) {
+      const double d = num(r, k);
       if (!(d > 0.0)) fail(kExitUsage, opt + " must be > 0");
       return d;
     };
+    auto whole = [&](const config::Range& r) { return integer(opt, v[0], r); };
     if (opt == "--pattern") {
       if (!parse_pattern(v[0], p.kind)) fail(kExitUsage, "--pattern: '" + v[0] + "' is not grid, cylindrical or spherical");
-    } else if (opt == "--part-radius") { p.part_radius_m = positive();
-    } else if (opt == "--part-height") { p.part_height_m = positive();
-    } else if (opt == "--grid-size") { p.grid_size_x_m = positive(0); p.grid_size_y_m = num(1);
-    } else if (opt == "--passes") { p.passes = integer(opt, v[0]);
-    } else if (opt == "--standoff") { p.standoff_m = num();
-    } else if (opt == "--ring-z") { p.ring_z_low_m = num(0); p.ring_z_high_m = num(1);
-    } else if (opt == "--elevation") { p.elevation_min_rad = deg2rad(num(0)); p.elevation_max_rad = deg2rad(num(1));
-    } else if (opt == "--roll") { p.tool_roll_rad = deg2rad(num());
-    } else if (opt == "--speed") { p.speed_m_s = positive();
-    } else if (opt == "--dt") { p.dt_s = positive();
-    } else if (opt == "--rows") { s.theta_rows = static_cast<std::size_t>(std::max(0, integer(opt, v[0])));
-    } else if (opt == "--substeps") { s.substeps = integer(opt, v[0]);
-    } else if (opt == "--table-speed") { cfg.table_speed_max_rad_s = deg2rad(positive());
-    } else if (opt == "--table-accel") { cfg.table_accel_max_rad_s2 = deg2rad(positive());
-    } else if (opt == "--k-a") { s.weights.k_a = num();
-    } else if (opt == "--k-omega") { s.weights.k_omega = num();
-    } else if (opt == "--k-f") { s.weights.k_f = num();
-    } else if (opt == "--horizon") { s.ray.horizon = static_cast<std::size_t>(std::max(0, integer(opt, v[0])));
+    } else if (opt == "--part-radius") { p.part_radius_m = num(rg::kPartSizeM);
+    } else if (opt == "--part-height") { p.part_height_m = num(rg::kPartSizeM);
+    } else if (opt == "--grid-size") { p.grid_size_x_m = positive(rg::kGridSizeM, 0); p.grid_size_y_m = num(rg::kGridSizeM, 1);
+    } else if (opt == "--passes") { p.passes = whole(rg::kPasses);
+    } else if (opt == "--standoff") { p.standoff_m = num(rg::kStandoffM);
+    } else if (opt == "--ring-z") { p.ring_z_low_m = num(rg::kRingZM, 0); p.ring_z_high_m = num(rg::kRingZM, 1);
+    } else if (opt == "--elevation") {
+      p.elevation_min_rad = deg2rad(num(rg::kElevationDeg, 0));
+      p.elevation_max_rad = deg2rad(num(rg::kElevationDeg, 1));
+      if (p.elevation_min_rad > p.elevation_max_rad) fail(kExitUsage, "--elevation: min above max");
+    } else if (opt == "--roll") { p.tool_roll_rad = deg2rad(num(rg::kToolRollDeg));
+    } else if (opt == "--speed") { p.speed_m_s = num(rg::kSpeedMS);
+    } else if (opt == "--dt") { p.dt_s = num(rg::kDtS);
+    } else if (opt == "--rows") { s.theta_rows = static_cast<std::size_t>(whole(rg::kThetaRows));
+    } else if (opt == "--substeps") { s.substeps = whole(rg::kSubsteps);
+    } else if (opt == "--table-speed") { cfg.table_speed_max_rad_s = deg2rad(positive(rg::kTableSpeedDegS));
+    } else if (opt == "--table-accel") { cfg.table_accel_max_rad_s2 = deg2rad(positive(rg::kTableAccelDegS2));
+    } else if (opt == "--k-a") { s.weights.k_a = num(rg::kWeight);
+    } else if (opt == "--k-omega") { s.weights.k_omega = num(rg::kWeight);
+    } else if (opt == "--k-f") { s.weights.k_f = num(rg::kWeight);
+    } else if (opt == "--horizon") { s.ray.horizon = static_cast<std::size_t>(whole(rg::kHorizonSteps));
     } else if (opt == "--start-stride") {
-      s.ray.start_stride = static_cast<std::size_t>(std::max(1, integer(opt, v[0])));
+      s.ray.start_stride = static_cast<std::size_t>(whole(rg::kStartStride));
       s.dp.start_stride = s.ray.start_stride;
     } else if (opt == "--branch") {
       if (v[0] == "auto") {
         s.branch = -1;
       } else {
-        s.branch = integer(opt, v[0]);
-        if (s.branch < 0 || s.branch >= kArmBranches) fail(kExitUsage, "--branch must be auto or 0..7");
+        s.branch = integer(opt, v[0], {0, kArmBranches - 1});
       }
-    } else if (opt == "--gamma-joint") { cfg.joint_gamma.fill(num());
-    } else if (opt == "--gamma-collision") { cfg.collision_gamma = num();
+    } else if (opt == "--gamma-joint") { cfg.joint_gamma.fill(num(rg::kGamma));
+    } else if (opt == "--gamma-collision") { cfg.collision_gamma = num(rg::kGamma);
     } else if (opt == "--combine") {
       if (v[0] == "product") cfg.pair_combine = PairCombine::Product;
       else if (v[0] == "min") cfg.pair_combine = PairCombine::Min;
@@ -271,7 +291,7 @@ int main(int argc, char** argv) {
   // the watchdog thresholds the plan must keep live in it.
   bool params_used = false;
   {
-    auto st = load_planner_config(params_file, cfg);
+    auto st = load_planner_config(params_file, *cell, cfg);
     if (!st) fail(kExitBadInput, st.error().message);
     params_used = true;
   }

@@ -3,6 +3,8 @@
 #include <array>
 #include <string_view>
 
+#include "vigil/params/controller_sections.hpp"
+
 namespace vigil::planner {
 namespace {
 
@@ -20,47 +22,47 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
   static constexpr std::array<std::string_view, 3> kPatterns{"grid", "cylindrical", "spherical"};
   scan.kind = static_cast<PatternKind>(r.choice("pattern", kPatterns, static_cast<std::size_t>(scan.kind)));
   cfg.part_link = r.text("part_link", cfg.part_link);
-  scan.part_radius_m = r.number("part_radius_m", scan.part_radius_m, {1e-3, 2.0, "m"});
-  scan.part_height_m = r.number("part_height_m", scan.part_height_m, {1e-3, 2.0, "m"});
-  const auto grid = r.numbers("grid_size_m", 2, 2, {0.0, 2.0, "m"},
+  scan.part_radius_m = r.number("part_radius_m", scan.part_radius_m, ranges::kPartSizeM);
+  scan.part_height_m = r.number("part_height_m", scan.part_height_m, ranges::kPartSizeM);
+  const auto grid = r.numbers("grid_size_m", 2, 2, ranges::kGridSizeM,
                               {scan.grid_size_x_m, scan.grid_size_y_m});
   if (grid.size() == 2) {
     scan.grid_size_x_m = grid[0];
     scan.grid_size_y_m = grid[1];
   }
-  scan.passes = static_cast<int>(r.integer("passes", scan.passes, {1, 100}));
-  scan.standoff_m = r.number("standoff_m", scan.standoff_m, {0.0, 1.0, "m"});
-  const auto rings = r.numbers("ring_z_m", 2, 2, {-1.0, 2.0, "m"}, {scan.ring_z_low_m, scan.ring_z_high_m});
+  scan.passes = static_cast<int>(r.integer("passes", scan.passes, ranges::kPasses));
+  scan.standoff_m = r.number("standoff_m", scan.standoff_m, ranges::kStandoffM);
+  const auto rings = r.numbers("ring_z_m", 2, 2, ranges::kRingZM, {scan.ring_z_low_m, scan.ring_z_high_m});
   if (rings.size() == 2) {
     scan.ring_z_low_m = rings[0];
     scan.ring_z_high_m = rings[1];
   }
-  const auto el = r.numbers("elevation_deg", 2, 2, {-90.0, 90.0, "deg"},
+  const auto el = r.numbers("elevation_deg", 2, 2, ranges::kElevationDeg,
                             {rad2deg(scan.elevation_min_rad), rad2deg(scan.elevation_max_rad)});
   if (el.size() == 2) {
     if (el[0] > el[1]) r.fail("elevation_deg", config::ConfigError::InvalidValue, "min above max");
     scan.elevation_min_rad = deg2rad(el[0]);
     scan.elevation_max_rad = deg2rad(el[1]);
   }
-  scan.tool_roll_rad = deg(r, "tool_roll_deg", scan.tool_roll_rad, {-360.0, 360.0, "deg"});
-  scan.speed_m_s = r.number("speed_m_s", scan.speed_m_s, {1e-4, 2.0, "m/s"});
-  scan.dt_s = r.number("dt_s", scan.dt_s, {0.016, 10.0, "s"});
+  scan.tool_roll_rad = deg(r, "tool_roll_deg", scan.tool_roll_rad, ranges::kToolRollDeg);
+  scan.speed_m_s = r.number("speed_m_s", scan.speed_m_s, ranges::kSpeedMS);
+  scan.dt_s = r.number("dt_s", scan.dt_s, ranges::kDtS);
 
-  s.theta_rows = static_cast<std::size_t>(r.integer("theta_rows", static_cast<std::int64_t>(s.theta_rows), {8, 7200}));
-  s.substeps = static_cast<int>(r.integer("substeps", s.substeps, {1, 64}));
-  cfg.table_speed_max_rad_s = deg(r, "table_speed_max_deg_s", cfg.table_speed_max_rad_s, {0.0, 3600.0, "deg/s"});
-  cfg.table_accel_max_rad_s2 = deg(r, "table_accel_max_deg_s2", cfg.table_accel_max_rad_s2, {0.0, 36000.0, "deg/s^2"});
-  s.weights.k_a = r.number("k_a", s.weights.k_a, {0.0, 1e9});
-  s.weights.k_omega = r.number("k_omega", s.weights.k_omega, {0.0, 1e9});
-  s.weights.k_f = r.number("k_f", s.weights.k_f, {0.0, 1e9});
-  s.ray.horizon = static_cast<std::size_t>(r.integer("horizon_steps", static_cast<std::int64_t>(s.ray.horizon), {1, 1000}));
-  s.ray.start_stride = static_cast<std::size_t>(r.integer("start_stride", static_cast<std::int64_t>(s.ray.start_stride), {1, 7200}));
+  s.theta_rows = static_cast<std::size_t>(r.integer("theta_rows", static_cast<std::int64_t>(s.theta_rows), ranges::kThetaRows));
+  s.substeps = static_cast<int>(r.integer("substeps", s.substeps, ranges::kSubsteps));
+  cfg.table_speed_max_rad_s = deg(r, "table_speed_max_deg_s", cfg.table_speed_max_rad_s, ranges::kTableSpeedDegS);
+  cfg.table_accel_max_rad_s2 = deg(r, "table_accel_max_deg_s2", cfg.table_accel_max_rad_s2, ranges::kTableAccelDegS2);
+  s.weights.k_a = r.number("k_a", s.weights.k_a, ranges::kWeight);
+  s.weights.k_omega = r.number("k_omega", s.weights.k_omega, ranges::kWeight);
+  s.weights.k_f = r.number("k_f", s.weights.k_f, ranges::kWeight);
+  s.ray.horizon = static_cast<std::size_t>(r.integer("horizon_steps", static_cast<std::int64_t>(s.ray.horizon), ranges::kHorizonSteps));
+  s.ray.start_stride = static_cast<std::size_t>(r.integer("start_stride", static_cast<std::int64_t>(s.ray.start_stride), ranges::kStartStride));
   s.dp.start_stride = s.ray.start_stride;
   s.run_dp = r.boolean("run_dp", s.run_dp);
 
-  const auto jg = r.numbers("joint_gamma", 6, 6, {0.0, 100.0}, {cfg.joint_gamma.begin(), cfg.joint_gamma.end()});
+  const auto jg = r.numbers("joint_gamma", 6, 6, ranges::kGamma, {cfg.joint_gamma.begin(), cfg.joint_gamma.end()});
   if (jg.size() == 6) std::copy(jg.begin(), jg.end(), cfg.joint_gamma.begin());
-  cfg.collision_gamma = r.number("collision_gamma", cfg.collision_gamma, {0.0, 100.0});
+  cfg.collision_gamma = r.number("collision_gamma", cfg.collision_gamma, ranges::kGamma);
   static constexpr std::array<std::string_view, 2> kCombine{"product", "min"};
   cfg.pair_combine = static_cast<PairCombine>(r.choice("pair_combine", kCombine, static_cast<std::size_t>(cfg.pair_combine)));
   cfg.d_low_m = 1e-3 * r.number("d_low_mm", 1e3 * cfg.d_low_m, {-1000.0, 1000.0, "mm"});
@@ -92,24 +94,39 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
   }
 }
 
-Status<config::ConfigErrorInfo> load_planner_config(const std::filesystem::path& file,
-                                                    PlannerConfig& cfg) {
-  auto reader = config::Reader::from_file(file);
-  if (!reader) return reader.error();
-  config::Reader planner = reader->section("planner");
+namespace {
+
+/// One strict parse: `planner:` and the controller's sections, every key consumed.
+Status<config::ConfigErrorInfo> load_from(config::ConfigResult<config::Reader> parsed, const cell::CellModel& cell,
+                                          PlannerConfig& cfg) {
+  if (!parsed) return parsed.error();
+  config::Reader& root = parsed.value();
+  config::Reader planner = root.section("planner");
   read_planner_section(planner, cfg);
-  config::Reader controller = reader->section("controller");
-  if (controller.present()) {
-    cfg.controller_speed_deg_s =
-        controller.numbers("joint_speed_max_deg_s", 1, kMaxJoints, {0.0, 1e5, "deg/s"}, {});
-    cfg.controller_accel_deg_s2 =
-        controller.numbers("joint_accel_max_deg_s2", 1, kMaxJoints, {0.0, 1e6, "deg/s^2"}, {});
-    for (const std::string& k : controller.keys()) {
-      if (k != "joint_speed_max_deg_s" && k != "joint_accel_max_deg_s2") controller.skip(k);
-    }
+  // The controller's sections through the reader every executable shares (common/params): the
+  // same keys, ranges and errors as vigil-controller, vigil-watchdog and vigil-check.
+  const params::CellLimits limits = params::cell_limits(cell);
+  const params::ControllerSections s = params::read_controller_sections(root, limits);
+  cfg.controller_speed_deg_s.clear();
+  cfg.controller_accel_deg_s2.clear();
+  for (std::size_t j = 0; j < limits.dof; ++j) {
+    cfg.controller_speed_deg_s.push_back(rad2deg(s.qd_max_rad_s[j]));
+    cfg.controller_accel_deg_s2.push_back(rad2deg(s.qdd_max_rad_s2[j]));
   }
-  reader->skip_known_sections();
-  return reader->finish();
+  root.skip_known_sections();
+  return root.finish();
+}
+
+}  // namespace
+
+Status<config::ConfigErrorInfo> load_planner_config(const std::filesystem::path& file, const cell::CellModel& cell,
+                                                    PlannerConfig& cfg) {
+  return load_from(config::Reader::from_file(file), cell, cfg);
+}
+
+Status<config::ConfigErrorInfo> load_planner_config_text(const std::string& text, const std::string& origin,
+                                                         const cell::CellModel& cell, PlannerConfig& cfg) {
+  return load_from(config::Reader::from_string(text, origin), cell, cfg);
 }
 
 ConstraintSet make_constraints(const PlannerConfig& cfg, const kinematics::ArmKinematics& arm,

@@ -1,6 +1,6 @@
-// One reader of the controller's sections: vigil-controller (sim::load_params) and
-// vigil-watchdog / vigil-check (watchdog::load_watchdog_params) accept and refuse the same files
-// with the same message.
+// One reader of the controller's sections: vigil-controller (sim::load_params),
+// vigil-watchdog / vigil-check (watchdog::load_watchdog_params) and vigil-plan
+// (planner::load_planner_config) accept and refuse the same files with the same message.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -8,6 +8,7 @@
 
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/params/controller_sections.hpp"
+#include "vigil/planner/planner_config.hpp"
 #include "vigil/sim/params.hpp"
 #include "vigil/watchdog/watchdog_params.hpp"
 
@@ -32,6 +33,11 @@ Outcome watchdog_side(const std::string& yaml) {
   auto r = watchdog::load_watchdog_params_text(yaml, "p.yaml", ref());
   return {r.ok(), r.ok() ? "" : r.error().message};
 }
+Outcome planner_side(const std::string& yaml) {
+  planner::PlannerConfig cfg;
+  auto r = planner::load_planner_config_text(yaml, "p.yaml", ref(), cfg);
+  return {r.ok(), r.ok() ? "" : r.error().message};
+}
 
 TEST(ControllerSections, SameVerdictAndMessageEverywhere) {
   const std::vector<std::string> files = {
@@ -51,9 +57,11 @@ TEST(ControllerSections, SameVerdictAndMessageEverywhere) {
       "link:\n  bogus: 1\n",
   };
   for (const auto& f : files) {
-    const Outcome c = controller(f), w = watchdog_side(f);
+    const Outcome c = controller(f), w = watchdog_side(f), p = planner_side(f);
     EXPECT_EQ(c.ok, w.ok) << f << "controller: " << c.message << "\nwatchdog: " << w.message;
     EXPECT_EQ(c.message, w.message) << f;
+    EXPECT_EQ(c.ok, p.ok) << f << "controller: " << c.message << "\nvigil-plan: " << p.message;
+    EXPECT_EQ(c.message, p.message) << f;
   }
 }
 

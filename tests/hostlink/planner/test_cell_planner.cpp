@@ -242,7 +242,7 @@ TEST(PlannerConfig, ReadsThePlannerSectionStrictly) {
          "  pairs:\n    - {a: probe, b: part, d_low_mm: 10, d_high_mm: 30}\n";
   }
   PlannerConfig cfg;
-  auto st = load_planner_config(file, cfg);
+  auto st = load_planner_config(file, reference_cell(), cfg);
   ASSERT_TRUE(st.ok()) << st.error().message;
   EXPECT_EQ(cfg.settings.scan.kind, PatternKind::Spherical);
   EXPECT_EQ(cfg.settings.scan.passes, 4);
@@ -257,7 +257,7 @@ TEST(PlannerConfig, ReadsThePlannerSectionStrictly) {
     f << "planner:\n  passes: 3\n  pases: 4\n";
   }
   PlannerConfig bad;
-  auto typo = load_planner_config(file, bad);
+  auto typo = load_planner_config(file, reference_cell(), bad);
   ASSERT_FALSE(typo.ok());
   EXPECT_EQ(typo.error().code, config::ConfigError::UnknownKey);
   EXPECT_NE(typo.error().message.find("pases"), std::string::npos);
@@ -265,10 +265,38 @@ TEST(PlannerConfig, ReadsThePlannerSectionStrictly) {
     std::ofstream f(file);
     f << "planner:\n  d_low_mm: 50\n  d_high_mm: 10\n";
   }
-  auto inconsistent = load_planner_config(file, bad);
+  auto inconsistent = load_planner_config(file, reference_cell(), bad);
   ASSERT_FALSE(inconsistent.ok());
   EXPECT_EQ(inconsistent.error().code, config::ConfigError::InvalidValue);
   std::filesystem::remove(file);
+}
+
+TEST(PlannerConfig, ReadsTheControllerSectionsThroughTheSharedReader) {
+  // Every key of controller: is the shared reader's: an unknown one (the planner's own reader
+  // used to skip it) is refused with file:line, and ranges are the controller's.
+  PlannerConfig cfg;
+  auto typo = load_planner_config_text("planner:\n  passes: 3\ncontroller:\n  cycle_ms: 16\n  cylce_ms: 16\n",
+                                       "p.yaml", reference_cell(), cfg);
+  ASSERT_FALSE(typo.ok());
+  EXPECT_EQ(typo.error().code, config::ConfigError::UnknownKey);
+  EXPECT_NE(typo.error().message.find("p.yaml:5:3: controller.cylce_ms: unknown key"), std::string::npos)
+      << typo.error().message;
+  auto range = load_planner_config_text("controller:\n  cycle_ms: 0\n", "p.yaml", reference_cell(), cfg);
+  ASSERT_FALSE(range.ok());
+  EXPECT_NE(range.error().message.find("p.yaml:2:"), std::string::npos) << range.error().message;
+  // The other controller sections are checked too (they were skipped unread before).
+  auto link = load_planner_config_text("link:\n  publish_every_cycles: 500\n", "p.yaml", reference_cell(), cfg);
+  ASSERT_FALSE(link.ok());
+  EXPECT_NE(link.error().message.find("link.publish_every_cycles"), std::string::npos) << link.error().message;
+  // The joint limits are those the controller uses: the file's, else the cell's.
+  PlannerConfig ok;
+  auto st = load_planner_config_text("controller:\n  joint_speed_max_deg_s: [100, 100, 100, 100, 100, 100, 45]\n",
+                                     "p.yaml", reference_cell(), ok);
+  ASSERT_TRUE(st.ok()) << st.error().message;
+  ASSERT_EQ(ok.controller_speed_deg_s.size(), reference_cell().tree.dof);
+  EXPECT_NEAR(ok.controller_speed_deg_s[6], 45.0, 1e-9);
+  ASSERT_EQ(ok.controller_accel_deg_s2.size(), reference_cell().tree.dof);
+  EXPECT_GT(ok.controller_accel_deg_s2[6], 0.0);
 }
 
 }  // namespace
