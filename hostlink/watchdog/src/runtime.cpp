@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/watchdog/action_sender.hpp"
 
 namespace vigil::watchdog {
 namespace {
@@ -36,49 +37,6 @@ std::string hex(const std::array<std::uint8_t, kCellFingerprintBytes>& f) {
   c.sha256 = f;
   return c.hex();
 }
-
-/// Turns the Monitor's wishes into requests, without repeating what the controller has.
-class ActionSender {
- public:
-  /// The e-stop is re-sent on every state sample that still wants it until the state shows it
-  /// latched (at most every `estop_resend_ns`): a lost request costs one sample period, which
-  /// is what the horizon's retry_periods assumes (docs/watchdog.md, "Horizon").
-  explicit ActionSender(std::int64_t estop_resend_ns) noexcept : estop_resend_ns_(estop_resend_ns) {}
-  void apply(link::WatchdogLink& l, const wire::RobotState& s, const Actions& a, std::int64_t now) noexcept {
-    if (a.beep_level != sent_beep_ || a.message_code != sent_code_) {
-      (void)l.send_feedback(now, a.beep_level, a.message_code);
-      sent_beep_ = a.beep_level;
-      sent_code_ = a.message_code;
-      ++feedback_requests;
-    }
-    if (a.set_monitor_speed && s.mode == wire::Mode::Auto && !s.estop_latched) {
-      const bool differs = !have_speed_ || a.monitor_speed_pct != sent_speed_pct_ ||
-                           (s.monitor_speed_cmd_pct != a.monitor_speed_pct && now - sent_speed_ns_ > 200'000'000);
-      if (differs) {
-        (void)l.send_monitor_speed(now, a.monitor_speed_pct);
-        have_speed_ = true;
-        sent_speed_pct_ = a.monitor_speed_pct;
-        sent_speed_ns_ = now;
-        ++speed_requests;
-      }
-    }
-    if (a.estop && !s.estop_latched && now - sent_estop_ns_ >= estop_resend_ns_) {
-      (void)l.send_estop(now);
-      sent_estop_ns_ = now;
-      ++estop_requests;
-    }
-  }
-  std::uint64_t feedback_requests = 0, speed_requests = 0, estop_requests = 0;
-
- private:
-  std::uint8_t sent_beep_ = 0;
-  std::uint16_t sent_code_ = 0;
-  bool have_speed_ = false;
-  double sent_speed_pct_ = 100.0;
-  std::int64_t sent_speed_ns_ = 0;
-  std::int64_t sent_estop_ns_ = INT64_MIN / 2;
-  std::int64_t estop_resend_ns_;
-};
 
 double mm(Scalar m) { return std::isfinite(m) ? 1e3 * m : std::nan(""); }
 
@@ -218,11 +176,20 @@ struct Tracker {
   }
 };
 
+/// `held`: heartbeats are held for the cell check (no state with the guarded fingerprint yet);
+/// `fingerprint` is then the guarded one, shortened.
 void status_line(const link::LinkStats& st, const wire::RobotState* s, const Actions& a, double t_s, bool connected,
-                 double frozen_s) {
+                 double frozen_s, bool held, const std::string& fingerprint) {
+  char hb[160];
+  if (held) {
+    std::snprintf(hb, sizeof hb, "heartbeats HELD until the controller shows cell fingerprint %s",
+                  fingerprint.c_str());
+  } else {
+    std::snprintf(hb, sizeof hb, "heartbeats %" PRIu64, st.heartbeats_sent);
+  }
   if (s == nullptr) {
-    std::fprintf(stderr, "\r[vigil-watchdog] t=%6.1fs %s, no state yet, heartbeats %" PRIu64 "      ", t_s,
-                 connected ? "matched" : "discovering", st.heartbeats_sent);
+    std::fprintf(stderr, "\r[vigil-watchdog] t=%6.1fs %s, no state yet, %s      ", t_s,
+                 connected ? "matched" : "discovering", hb);
     return;
   }
   char closest[200] = "";
@@ -238,10 +205,11 @@ void status_line(const link::LinkStats& st, const wire::RobotState* s, const Act
   }
   std::fprintf(stderr,
                "\r[vigil-watchdog] t=%6.1fs seq %u rx %" PRIu64 " lost %" PRIu64
-               " rtt %.0f/%.0f us %s %s speed %5.1f%% beep %2u%s %s  ",
+               " rtt %.0f/%.0f us %s %s speed %5.1f%% beep %2u%s %s%s%s  ",
                t_s, s->seq, st.states_received, st.states_lost, us(st.rtt_p50_ns), us(st.rtt_max_ns),
                wire::to_string(s->mode), sup, s->monitor_speed_eff_pct, a.beep_level, closest,
-               s->stop_reason != wire::StopReason::None ? wire::to_string(s->stop_reason) : "");
+               s->stop_reason != wire::StopReason::None ? wire::to_string(s->stop_reason) : "", held ? " " : "",
+               held ? hb : "");
 }
 
 }  // namespace
@@ -291,6 +259,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       std::fprintf(stderr, "[vigil-watchdog] note: %s\n", guarded.default_threshold_note.c_str());
     }
   }
+  const std::string guarded_short = hex(guarded.fingerprint).substr(0, 16);
   bool cell_mismatch = false, cell_matched = false;
   wire::RobotState mismatched{};
   std::FILE* events = nullptr;
@@ -370,7 +339,10 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       if (a.beep_level > max_beep) max_beep = a.beep_level;
       if (a.set_monitor_speed && a.monitor_speed_pct < min_speed_target) min_speed_target = a.monitor_speed_pct;
       track.on_sample(log, s, a, pc_s(now));
-      sender.apply(l, s, a, now);
+      const Requests r = sender.plan(s, a, now);
+      if (r.feedback) (void)l.send_feedback(now, a.beep_level, a.message_code);
+      if (r.monitor_speed) (void)l.send_monitor_speed(now, a.monitor_speed_pct);
+      if (r.estop) (void)l.send_estop(now);
       latest = s;
       last_actions = a;
       have_latest = true;
@@ -398,7 +370,8 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     l.service(now);
     if (!opt.quiet && now >= next_status) {
       status_line(l.stats(now), have_latest ? &latest : nullptr, last_actions, pc_s(now), l.connected(),
-                  track.frozen ? pc_s(now) - pc_s(frozen_since_ns) : 0.0);
+                  track.frozen ? pc_s(now) - pc_s(frozen_since_ns) : 0.0, check_cell && !cell_matched,
+                  guarded_short);
       next_status = now + status_every;
       log.status_open = true;
     }
