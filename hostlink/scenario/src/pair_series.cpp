@@ -2,6 +2,7 @@
 // controller trace's joints with the watchdog's own cell geometry and thresholds.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/geometry/scene.hpp"
@@ -60,6 +61,23 @@ Status<ScenarioErr> add_pair_series(const CsvTable& controller, const std::files
   all.resize(std::min(top, all.size()));
   data.pairs = std::move(all);
   return {};
+}
+
+std::optional<ClosestPair> closest_relative(const std::vector<PairSeries>& pairs) {
+  const PairSeries* best = nullptr;
+  double min_mm = 0.0;
+  for (const PairSeries& p : pairs) {
+    if (!std::isfinite(p.worst) || (best != nullptr && p.worst >= best->worst)) continue;
+    double m = std::numeric_limits<double>::infinity();
+    for (double d : p.clearance_mm) {
+      if (std::isfinite(d)) m = std::min(m, d);
+    }
+    if (!std::isfinite(m)) continue;
+    best = &p;
+    min_mm = m;
+  }
+  if (best == nullptr) return std::nullopt;
+  return ClosestPair{best->name, min_mm, best->d_low_mm, best->d_high_mm};
 }
 
 }  // namespace vigil::scenario

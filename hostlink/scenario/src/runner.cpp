@@ -400,6 +400,7 @@ std::filesystem::path write_plot(const Scenario& s, RunOutcome& run, const std::
   // The closest pairs relative to their thresholds (a plot without them still shows the minimum).
   if (auto st = add_pair_series(*ct, s.cell_dir, s.params_file, 2, *data); !st)
     log_line(run.dir / "plot-error.txt", st.error().message);
+  run.closest_relative = closest_relative(data->pairs);
   data->title = s.name + (run.with_watchdog ? "  (with watchdog)" : "  (without watchdog)") + "  " + verdict;
   std::ostringstream sub;
   sub << (s.input == InputKind::Pendant ? "pendant " : "program ") << s.speed_label << " " << format_number(s.speed_pct)

@@ -62,7 +62,28 @@ json run_json(const RunOutcome& r) {
     if (!r.watchdog.first_decision.empty()) j["first_decision"] = r.watchdog.first_decision;
   }
   if (!r.plot.empty()) j["plot"] = r.plot.string();
+  if (r.closest_relative) {
+    const ClosestPair& c = *r.closest_relative;
+    j["closest_pair_relative"] = {{"pair", c.name},
+                                  {"min_clearance_mm", std::round(c.min_clearance_mm * 10.0) / 10.0},
+                                  {"d_low_mm", c.d_low_mm},
+                                  {"d_high_mm", c.d_high_mm},
+                                  {"margin_to_d_low_mm", std::round(c.margin_to_d_low_mm() * 10.0) / 10.0}};
+  } else {
+    j["closest_pair_relative"] = nullptr;
+  }
   return j;
+}
+
+/// The table's "closest to d_low" cell: the pair nearest its thresholds, its smallest
+/// clearance, its d_low and the margin between them ("–" without a trace).
+std::string closest_cell(const RunOutcome& r) {
+  if (!r.closest_relative) return "–";
+  const ClosestPair& c = *r.closest_relative;
+  char b[256];
+  std::snprintf(b, sizeof b, "%s: %.1f mm, d_low %.1f (%+.1f)", c.name.c_str(), c.min_clearance_mm, c.d_low_mm,
+                c.margin_to_d_low_mm());
+  return b;
 }
 
 /// The causes in report order, with the summary's wording.
@@ -199,7 +220,7 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
   }
   o << "\n\n"
     << "| scenario | danger | speed | link | contacts with | contacts without | min clear. with [mm] | "
-       "min clear. without [mm] | closest pair (with) | e-stops | speed req. | warnings | completed | verdict | "
+       "min clear. without [mm] | closest to d_low (with) | e-stops | speed req. | warnings | completed | verdict | "
        "run [s] |\n"
     << "|---|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|---|---|---:|\n";
   for (const auto& r : results) {
@@ -210,7 +231,7 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
       << (r.has_without ? cell(r.without.controller.contacts) : "not run") << " | "
       << (r.has_with ? cell(r.with.controller.min_true_clearance_mm) : "–") << " | "
       << (r.has_without ? cell(r.without.controller.min_true_clearance_mm) : "–") << " | "
-      << (r.has_with ? r.with.controller.min_true_clearance_pair : "") << " | "
+      << (r.has_with ? closest_cell(r.with) : "not run") << " | "
       << (r.has_with ? cell(r.with.watchdog.estops) : "–") << " | "
       << (r.has_with ? cell(r.with.watchdog.speed_requests) : "–") << " | "
       << (r.has_with ? cell(r.with.watchdog.warnings) : "–") << " | ";

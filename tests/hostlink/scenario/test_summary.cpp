@@ -1,6 +1,9 @@
 // Battery summary: the JSON fields the issue asks for, and the markdown table.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "vigil/scenario/plot.hpp"
 #include "vigil/scenario/runner.hpp"
 
 namespace vs = vigil::scenario;
@@ -128,4 +131,45 @@ TEST(Summary, StopsAndSlowDownsAreCountedByCause) {
                         "| unproven within the query budget | 1 | 0 |", "| frozen controller (alarms) | 1 |",
                         "native_obstacle 1", "## First stop or slow-down per scenario", "**a**: e-stop"})
     EXPECT_NE(md.find(s), std::string::npos) << s << "\n" << md;
+}
+
+TEST(Summary, ClosestPairIsRelativeToItsThresholds) {
+  // A self pair at 15 mm (d_low 3) is nearer in millimetres; the probe at 25 mm against its
+  // d_low of 20 is nearer its thresholds, and is the one the column names.
+  vs::PairSeries self, probe;
+  self.name = "link2/upper_arm <-> link4/forearm";
+  self.d_low_mm = 3.0;
+  self.d_high_mm = 50.0;
+  self.clearance_mm = {30.0, 15.0, 20.0};
+  self.worst = (15.0 - 3.0) / (50.0 - 3.0);
+  probe.name = "table_top/table_plate <-> probe/probe_body";
+  probe.d_low_mm = 20.0;
+  probe.d_high_mm = 50.0;
+  probe.clearance_mm = {80.0, std::nan(""), 25.0};
+  probe.worst = (25.0 - 20.0) / (50.0 - 20.0);
+  const auto c = vs::closest_relative({self, probe});
+  ASSERT_TRUE(c.has_value());
+  EXPECT_EQ(c->name, probe.name);
+  EXPECT_DOUBLE_EQ(c->min_clearance_mm, 25.0);
+  EXPECT_DOUBLE_EQ(c->d_low_mm, 20.0);
+  EXPECT_DOUBLE_EQ(c->margin_to_d_low_mm(), 5.0);
+  EXPECT_FALSE(vs::closest_relative({}).has_value());
+
+  vs::ScenarioResult r = result("near-table", true, 0, 5, 0);
+  r.with.controller.min_true_clearance_pair = self.name;  // the absolute minimum: not what the column shows
+  r.with.closest_relative = c;
+  const std::string md = vs::summary_markdown({r}, 1.0, "x");
+  EXPECT_NE(md.find("| closest to d_low (with) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| table_top/table_plate <-> probe/probe_body: 25.0 mm, d_low 20.0 (+5.0) |"), std::string::npos)
+      << md;
+  const json row = vs::summary_json({r}, 1.0, "x")["rows"][0]["with_watchdog"];
+  ASSERT_TRUE(row["closest_pair_relative"].is_object()) << row.dump(2);
+  EXPECT_EQ(row["closest_pair_relative"]["pair"], probe.name);
+  EXPECT_DOUBLE_EQ(row["closest_pair_relative"]["margin_to_d_low_mm"].get<double>(), 5.0);
+  // Inside d_low: a negative margin.
+  r.with.closest_relative = vs::ClosestPair{probe.name, 12.5, 20.0, 50.0};
+  EXPECT_NE(vs::summary_markdown({r}, 1.0, "x").find("12.5 mm, d_low 20.0 (-7.5)"), std::string::npos);
+  // No trace: a dash, never a made-up pair.
+  r.with.closest_relative.reset();
+  EXPECT_TRUE(vs::summary_json({r}, 1.0, "x")["rows"][0]["with_watchdog"]["closest_pair_relative"].is_null());
 }

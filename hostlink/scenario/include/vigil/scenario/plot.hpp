@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "vigil/scenario/csv.hpp"
+#include "vigil/scenario/reports.hpp"
 
 namespace vigil::scenario {
 
@@ -49,6 +50,10 @@ Result<PlotData, ScenarioErr> plot_data_from_traces(const CsvTable& controller, 
 /// thresholds. Errors name the file.
 Status<ScenarioErr> add_pair_series(const CsvTable& controller, const std::filesystem::path& cell_dir,
                                     const std::filesystem::path& params_file, std::size_t top, PlotData& data);
+
+/// The series that comes closest relative to its thresholds (least `worst`, not least
+/// clearance in mm), with its smallest finite clearance; empty when there is none.
+[[nodiscard]] std::optional<ClosestPair> closest_relative(const std::vector<PairSeries>& pairs);
 
 /// A self-contained SVG: stacked panels sharing the time axis, each with axes, ticks, labels and
 /// a legend. Clearance of the closest pairs with their d_low / d_high; monitor speed, beep level

@@ -66,6 +66,16 @@ ControllerReport parse_controller_report(const nlohmann::json& j);
 WatchdogReport parse_watchdog_report(const nlohmann::json& j);
 
 /// One process run of a scenario (with or without the watchdog).
+/// The pair that came closest relative to its thresholds in a run: ground truth recomputed
+/// from the controller trace with the watchdog's thresholds (the plot's first pair).
+struct ClosestPair {
+  std::string name;
+  double min_clearance_mm = 0.0;  ///< its smallest true clearance over the run
+  double d_low_mm = 0.0, d_high_mm = 0.0;
+  /// Its clearance above d_low at its worst (negative: inside d_low), mm.
+  [[nodiscard]] double margin_to_d_low_mm() const noexcept { return min_clearance_mm - d_low_mm; }
+};
+
 struct RunOutcome {
   bool ran = false;               ///< processes started and the controller report was read
   bool with_watchdog = true;
@@ -80,6 +90,8 @@ struct RunOutcome {
   /// Minimum effective monitor speed over the cycles in which the robot moved (from the
   /// trace): a slow-down that actually slowed the robot. Empty without a trace.
   std::optional<double> monitor_speed_min_moving;
+  /// Empty without a trace (or when its pairs could not be recomputed).
+  std::optional<ClosestPair> closest_relative;
 };
 
 enum class Verdict : std::uint8_t { Pass, Fail, Error };
