@@ -6,7 +6,7 @@ endif()
 vigil_add_test(NAME test_link_endpoints LABEL integration TIMEOUT 60
   SOURCES test_link_endpoints.cpp $<TARGET_OBJECTS:vigil_sim_alloc_hook>
   LIBS vigil::sim vigil::link)
-vigil_add_test(NAME test_watchdog_events LABEL integration TIMEOUT 60
+vigil_add_test(NAME test_watchdog_events LABEL integration TIMEOUT 180
   SOURCES test_watchdog_events.cpp
   LIBS vigil::wire nlohmann_json::nlohmann_json)
 vigil_add_test(NAME test_two_processes LABEL integration TIMEOUT 120

@@ -1,7 +1,7 @@
 // Both processes must model the same cell (docs/cell.md, "Cell fingerprint"): a controller on a
 // copy of the reference cell with one extra box and a watchdog on the reference cell. The
 // watchdog refuses to heartbeat, says why (both cells, both fingerprints) and exits 4; the
-// controller never leaves standstill and says it waited for heartbeats. DDS domains 140..141.
+// controller never leaves standstill and says it waited for heartbeats. DDS domains 140..142.
 #include <cmath>
 #include <string>
 
@@ -98,6 +98,24 @@ TEST(CellFingerprint, TheSameCellInAnotherFolderIsAccepted) {
   EXPECT_FALSE(cr["waited_for_heartbeats"].get<bool>());
   EXPECT_GT(cr["instructions_done"].get<int>(), 0) << "the program did not start with heartbeats on";
   EXPECT_EQ(cr["cell_fingerprint"], wr["cell"]["fingerprint"]);
+}
+
+TEST(CellFingerprint, TheStatusLineSaysHeartbeatsAreHeldUntilTheCellIsConfirmed) {
+  // No controller on domain 142: the watchdog waits with its heartbeats held, and its live
+  // line says so (it used to read like a normal start, "heartbeats 0").
+  const fs::path wreport = scratch("held_w.json"), wlog = scratch("held_w.log");
+  Process w(bin("vigil-watchdog"), {"--domain", "142", "--duration", "1.5", "--rt-priority", "0", "--status-interval",
+                                    "0.1", "--report", wreport.string()},
+            wlog);
+  EXPECT_EQ(w.wait(std::chrono::seconds(20)), 0) << slurp(wlog);
+  const std::string text = slurp(wlog);
+  const auto wr = read_json(wreport);
+  const std::string ours = wr["cell"]["fingerprint"];
+  EXPECT_NE(text.find("no state yet, heartbeats HELD until the controller shows cell fingerprint " + ours.substr(0, 16)),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(text.find("no state yet, heartbeats 0"), std::string::npos) << text;
+  EXPECT_EQ(wr["heartbeats_sent"].get<std::uint64_t>(), 0U);
 }
 
 }  // namespace

@@ -136,11 +136,29 @@ TEST(Cli, NumbersAreParsedStrictlyAndTheOptionIsNamed) {
   expect_bad_option(exe("vigil-watchdog") + " --link-loss 2", "--link-loss");
   expect_bad_option(exe("vigil-plan") + " --quiet --passes 3x", "--passes");
   expect_bad_option(exe("vigil-plan") + " --quiet --rows 99999999999999999999", "--rows");
+  // Options keep the planner: key's range (a map of a million rows used to be built).
+  expect_bad_option(exe("vigil-plan") + " --quiet --rows 1000000", "--rows 1000000: out of range (expected an integer in [8, 7200])");
+  expect_bad_option(exe("vigil-plan") + " --quiet --passes 1000000", "--passes");
+  expect_bad_option(exe("vigil-plan") + " --quiet --part-radius 1e300", "--part-radius");
+  expect_bad_option(exe("vigil-plan") + " --quiet --substeps 100000", "--substeps");
   expect_bad_option(exe("vigil-scenario") + " list --domain -1", "--domain");
   expect_bad_option(exe("vigil-check") + " clearance --margin-mm inf", "--margin-mm");
   expect_bad_option(exe("vigil-check") + " clearance --fail-below-mm 0x1p3", "--fail-below-mm");
   expect_bad_option(exe("vigil-check") + " clearance --joints 0,0,0,0,0,0,abc", "--joints");
   expect_bad_option(exe("vigil-check") + " program x.prg --var speed_pct=1e999", "--var");
+}
+
+TEST(Cli, PoseAndJointMagnitudesAreBounded) {
+  // Checked before any mesh is read: the mesh files need not exist.
+  const std::string meshes = " --mesh-a a.stl --mesh-b b.stl";
+  expect_bad_option(exe("vigil-check") + " clearance" + meshes + " --pose-a 1e37,0,0,0,0,0",
+                    "--pose-a: x = 1e+37 m is beyond kMaxCoordinateM = 100 m");
+  expect_bad_option(exe("vigil-check") + " clearance" + meshes + " --pose-b 0,0,-101,0,0,0",
+                    "--pose-b: z = -101 m is beyond kMaxCoordinateM");
+  expect_bad_option(exe("vigil-check") + " clearance" + meshes + " --pose-b 0,0,0,0,0,1e300",
+                    "--pose-b: yaw = 1e+300 deg is beyond kMaxAngleDeg = 720 deg");
+  expect_bad_option(exe("vigil-check") + " clearance --joints 0,0,0,0,0,0,1e12",
+                    "--joints: value 7 = 1e+12 deg is beyond kMaxAngleDeg");
 }
 
 TEST(Cli, ABadInputFileExitsThreeEverywhere) {
@@ -170,6 +188,61 @@ TEST(Cli, ABadInputFileExitsThreeEverywhere) {
   EXPECT_EQ(s.code, 3) << s.err;
   const auto m = run(exe("vigil-controller") + " --virtual-time --program /nonexistent/x.prg");
   EXPECT_EQ(m.code, 3) << m.err;
+}
+
+TEST(Cli, AParamsFileIsRefusedTheSameWayEverywhere) {
+  // An unknown key in controller: (vigil-plan used to skip it with its own reader).
+  const fs::path f = scratch() / "unknown-controller-key.yaml";
+  {
+    std::ofstream o(f);
+    o << "controller:\n  cycle_ms: 16\n  cylce_ms: 16\n";
+  }
+  const std::string params = " --params '" + f.string() + "'";
+  const std::string where = f.string() + ":3:3: controller.cylce_ms: unknown key";
+  const fs::path prg = kSrc / "common/cell/reference/programs/default.prg";
+  for (const std::string& cmd : {exe("vigil-controller") + " --virtual-time --cycles 1" + params,
+                                 exe("vigil-watchdog") + " --duration 0.1" + params,
+                                 exe("vigil-check") + " clearance" + params,
+                                 exe("vigil-check") + " program '" + prg.string() + "'" + params,
+                                 exe("vigil-plan") + " --quiet" + params}) {
+    const auto r = run(cmd);
+    EXPECT_EQ(r.code, 3) << cmd << "\n" << r.err;
+    EXPECT_NE(r.err.find(where), std::string::npos) << cmd << "\n" << r.err;
+  }
+}
+
+TEST(Cli, AHomePoseInCollisionIsRefusedAtLoad) {
+  // A copy of the reference cell with a fixed box where the arm's shoulder is at home.
+  const fs::path d = scratch() / "homecollides";
+  fs::remove_all(d);
+  fs::create_directories(d);
+  fs::copy(kSrc / "common/cell/reference", d, fs::copy_options::recursive);
+  {
+    std::string urdf = slurp(d / "cell.urdf");
+    urdf.insert(urdf.rfind("</robot>"),
+                "  <link name=\"fixture\"><collision><origin xyz=\"0 0 0.45\"/>"
+                "<geometry><box size=\"0.3 0.3 0.3\"/></geometry></collision></link>\n"
+                "  <joint name=\"world_fixture\" type=\"fixed\"><parent link=\"world\"/>"
+                "<child link=\"fixture\"/></joint>\n");
+    std::ofstream(d / "cell.urdf", std::ios::trunc) << urdf;
+  }
+  const std::string cell = " --cell '" + d.string() + "'";
+  // The controller: its start pose (no initial_joints_deg in the file: the SRDF home).
+  const auto c = run(exe("vigil-controller") + " --virtual-time --no-dds --cycles 1" + cell);
+  EXPECT_EQ(c.code, 3) << c.err;
+  EXPECT_NE(c.err.find(d.string() + ": the start pose (controller.initial_joints_deg, else the SRDF home) is in "
+                       "collision: "),
+            std::string::npos)
+      << c.err;
+  EXPECT_NE(c.err.find("fixture"), std::string::npos) << "the pair is not named:\n" << c.err;
+  // The watchdog: the SRDF home, before any link is set up.
+  const auto w = run(exe("vigil-watchdog") + " --duration 0.1" + cell);
+  EXPECT_EQ(w.code, 3) << w.err;
+  EXPECT_NE(w.err.find((d / "cell.srdf").string() + ": the home pose is in collision: "), std::string::npos) << w.err;
+  EXPECT_NE(w.err.find("fixture"), std::string::npos) << "the pair is not named:\n" << w.err;
+  // The reference cell itself loads (the box is what makes the difference).
+  const auto ok = run(exe("vigil-controller") + " --virtual-time --no-dds --cycles 1");
+  EXPECT_EQ(ok.code, 0) << ok.err;
 }
 
 TEST(Cli, JsonTakesAFileOrDashForStdout) {

@@ -1,8 +1,11 @@
 // vigil-watchdog's event lines, exit summary, counts by cause and the frozen-controller alarm,
-// with a real controller over real DDS on loopback. Domains 120..129 (docs/link.md).
+// with a real controller over real DDS on loopback. Domains 120..129 and 143 (docs/link.md).
 #include <gtest/gtest.h>
 
+#include <regex>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "process.hpp"
 
@@ -53,6 +56,87 @@ TEST(WatchdogEvents, FrozenControllerAlarmEventLinesAndSummaryWithQuiet) {
   EXPECT_TRUE(wr.contains("samples_over_period"));
   EXPECT_GT(wr["sample_ms_max"].get<double>(), 0.0);
   EXPECT_EQ(wr["event_lines"].get<std::uint64_t>(), count_of(ev, "\n"));
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+// The e-stop and slow-down lines of a real stop (docs/tools/vigil-watchdog.md, "Event lines"):
+// the side scan whose wrong part size brings the probe onto the upper arm, run by the scenario
+// runner as the battery runs it; its watchdog-events.txt is parsed field by field.
+TEST(WatchdogEvents, EStopAndSlowDownLinesCarryTimePairClearancesAndHorizon) {
+  const fs::path out = scratch("ev_scenario");
+  fs::remove_all(out);
+  const std::string name = "auto-part-too-big.medium.clean";
+  Process run(bin("vigil-scenario"), {"run", name, "--no-baseline", "--domain", "143", "--out", out.string()},
+              scratch("ev_scenario.log"));
+  const int code = run.wait(std::chrono::seconds(120));
+  const fs::path dir = out / name / "with";
+  ASSERT_TRUE(fs::exists(dir / "watchdog-events.txt")) << "exit " << code << "\n" << slurp(scratch("ev_scenario.log"));
+  const std::string ev = slurp(dir / "watchdog-events.txt"), log = slurp(dir / "watchdog.log");
+  const auto report = read_json(dir / "watchdog.json");
+
+  // t=CONTROLLER_S (pc WATCHDOG_S) KIND WHAT pair "A <-> B" now MM predicted MM d_low MM horizon S queries N
+  const std::string pair_fields =
+      R"( pair "([^"]+ <-> [^"]+)" now (-?[0-9]+\.[0-9]) mm predicted (-?[0-9]+\.[0-9]) mm d_low ([0-9]+\.[0-9]) mm)"
+      R"( horizon ([0-9]+\.[0-9]{3}) s queries ([0-9]+))";
+  const std::string causes = "(predicted_violation|unproven_within_budget|query_failed)";
+  const std::regex estop("^t=([0-9]+\\.[0-9]{3})s \\(pc ([0-9]+\\.[0-9]{3})s\\) e-stop cause " + causes + pair_fields + "$");
+  const std::regex slow("^t=([0-9]+\\.[0-9]{3})s \\(pc ([0-9]+\\.[0-9]{3})s\\) slow-down to ([0-9]+) % cause " + causes +
+                        pair_fields + "$");
+  const std::regex any_time("^t=([0-9]+\\.[0-9]{3})s \\(pc [0-9]+\\.[0-9]{3}s\\) ");
+  std::size_t estops = 0, slowdowns = 0;
+  double last_t = -1.0, estop_t = -1.0;
+  bool latched_after_estop = false;
+  for (const std::string& l : lines_of(ev)) {
+    std::smatch m;
+    if (std::regex_search(l, m, any_time)) {
+      const double t = std::stod(m[1]);
+      EXPECT_GE(t, last_t) << "controller times go back: " << l;
+      last_t = t;
+    }
+    if (l.find(" e-stop ") != std::string::npos) {
+      ASSERT_TRUE(std::regex_match(l, m, estop)) << "e-stop line out of format: " << l;
+      ++estops;
+      estop_t = std::stod(m[1]);
+      const std::string cause = m[3];
+      const double now = std::stod(m[5]), predicted = std::stod(m[6]), d_low = std::stod(m[7]);
+      const double horizon = std::stod(m[8]);
+      EXPECT_GT(horizon, 0.0) << l;
+      EXPECT_LT(horizon, 5.0) << l;
+      EXPECT_GT(std::stoi(m[9]), 0) << "an e-stop without a query: " << l;
+      if (cause == "predicted_violation") {
+        EXPECT_LE(predicted, d_low + 0.05) << "a predicted violation above d_low: " << l;
+        EXPECT_LE(predicted, now + 0.05) << "the prediction is above the clearance now: " << l;
+      }
+      EXPECT_NE(m[4].str().find("probe/"), std::string::npos) << "not the probe's pair: " << l;
+    } else if (l.find(" slow-down ") != std::string::npos) {
+      ASSERT_TRUE(std::regex_match(l, m, slow)) << "slow-down line out of format: " << l;
+      ++slowdowns;
+      const int pct = std::stoi(m[3]);
+      EXPECT_GE(pct, 0) << l;
+      EXPECT_LT(pct, 100) << "a slow-down to full speed: " << l;
+      if (m[4] == "predicted_violation") {
+        EXPECT_LE(std::stod(m[7]), std::stod(m[8]) + 0.05) << "a predicted violation above d_low: " << l;
+      }
+    } else if (estop_t >= 0.0 && l.find(" latched controller stop reason estop_host") != std::string::npos) {
+      latched_after_estop = true;
+    }
+  }
+  EXPECT_EQ(estops, 1u) << ev;
+  EXPECT_GE(slowdowns, 1u) << ev;
+  EXPECT_TRUE(latched_after_estop) << "no latched line after the e-stop:\n" << ev;
+  // The report counts the same e-stop, and stderr has every line of the file, prefixed.
+  std::uint64_t stops = 0;
+  for (const auto& [cause, n] : report["stops_by_cause"].items()) stops += n.get<std::uint64_t>();
+  EXPECT_EQ(stops, estops) << report["stops_by_cause"].dump();
+  for (const std::string& l : lines_of(ev)) {
+    EXPECT_NE(log.find("[vigil-watchdog] event " + l), std::string::npos) << "not on stderr: " << l;
+  }
 }
 
 TEST(WatchdogEvents, UnwritableEventsFileIsAnErrorNamingIt) {
