@@ -114,6 +114,7 @@ const char* config_error(const ControllerConfig& c) noexcept {
   if (!(c.standstill_rad_s >= 0.0) || !finite(c.standstill_rad_s)) return "standstill_rad_s: must be >= 0";
   const HeartbeatConfig& h = c.heartbeat;
   if (h.late_ns <= 0 || h.lost_ns <= h.late_ns) return "heartbeat: need 0 < late_ns < lost_ns";
+  if (h.echo_late_ns <= 0 || h.echo_lost_ns <= h.echo_late_ns) return "heartbeat: need 0 < echo_late_ns < echo_lost_ns";
   if (h.nominal_period_ns <= 0) return "heartbeat.nominal_period_ns: must be > 0";
   if (!pos(h.ramp_down_per_s) || !pos(h.ramp_up_per_s)) return "heartbeat.ramp_*_per_s: must be > 0";
   if (!pos(h.curve_exponent) || h.curve_exponent > 10.0) return "heartbeat.curve_exponent: must be in (0, 10]";
@@ -252,6 +253,77 @@ bool Controller::standstill(const StepInput& in) const noexcept {
   return true;
 }
 
+AckCode Controller::apply_request(const HostMessage& m) noexcept {
+  switch (m.kind) {
+    case HostMessageKind::Heartbeat:
+      break;
+    case HostMessageKind::MonitorSpeed:
+      if (mode_ != Mode::Auto) return AckCode::RejectedManualMode;
+      if (!finite(m.monitor_speed_pct) || m.monitor_speed_pct < 0.0 || m.monitor_speed_pct > 100.0) {
+        return AckCode::RejectedOutOfRange;
+      }
+      monitor_cmd_pct_ = m.monitor_speed_pct;
+      break;
+    case HostMessageKind::EStop:
+      latch(StopReason::EStopHost, 0);
+      break;
+    case HostMessageKind::PendantFeedback:
+      if (m.beep_level > 10) return AckCode::RejectedOutOfRange;
+      beep_level_ = m.beep_level;
+      message_code_ = m.message_code;
+      break;
+    case HostMessageKind::Motion:
+      if (mode_ != Mode::Auto) return AckCode::RejectedManualMode;
+      if (latched_ != StopReason::None) return AckCode::RejectedEStopLatched;
+      if (const AckCode why = host_motion_check(m.move, cfg_); why != AckCode::Accepted) return why;
+      if (!queue_push(m.move)) return AckCode::RejectedQueueFull;
+      break;
+  }
+  return AckCode::Accepted;
+}
+
+void Controller::apply_decision(const HeartbeatDecision& d) noexcept {
+  // Each part is the request of that kind with that seq: applied once, as the request would
+  // be, if not seen yet. An older decision (seq not newer) never undoes a newer request.
+  HostMessage copies[3];
+  std::size_t n = 0;
+  if (d.estop_wanted && d.estop_seq != 0) {
+    copies[n].kind = HostMessageKind::EStop;
+    copies[n++].seq = d.estop_seq;
+  }
+  if (d.monitor_speed_seq != 0) {
+    copies[n].kind = HostMessageKind::MonitorSpeed;
+    copies[n].seq = d.monitor_speed_seq;
+    copies[n++].monitor_speed_pct = d.monitor_speed_pct;
+  }
+  if (d.feedback_seq != 0) {
+    copies[n].kind = HostMessageKind::PendantFeedback;
+    copies[n].seq = d.feedback_seq;
+    copies[n].beep_level = d.beep_level;
+    copies[n++].message_code = d.message_code;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const HostMessage& c = copies[i];
+    const auto k = static_cast<std::size_t>(c.kind);
+    if (seen_seq_[k] && c.seq <= last_seq_[k]) continue;
+    hb_copy_code_[k] = apply_request(c);
+    hb_copy_seq_[k] = c.seq;
+    seen_seq_[k] = true;
+    last_seq_[k] = c.seq;
+  }
+}
+
+void Controller::note_echo(std::uint32_t state_seq) noexcept {
+  if (state_seq == 0) return;  // the PC has seen no state yet
+  const EchoEntry& e = echo_ring_[state_seq % kEchoRingCapacity];
+  if (e.seq != state_seq) {  // older than the ring, or never published: no echo (fail safe)
+    ++echo_unknown_;
+    return;
+  }
+  if (!echo_seen_ || e.time_ns > echo_state_time_ns_) echo_state_time_ns_ = e.time_ns;
+  echo_seen_ = true;
+}
+
 void Controller::apply_host_messages(const StepInput& in, StepOutput& out) noexcept {
   (void)in;
   for (const HostMessage& m : pending_) {
@@ -263,85 +335,82 @@ void Controller::apply_host_messages(const StepInput& in, StepOutput& out) noexc
       continue;
     }
     if (seen_seq_[k] && m.seq <= last_seq_[k]) {
-      ack.code = AckCode::RejectedStale;
+      // The request a heartbeat already carried: acknowledged as it was applied then.
+      ack.code = (m.kind != HostMessageKind::Heartbeat && m.seq == hb_copy_seq_[k]) ? hb_copy_code_[k]
+                                                                                  : AckCode::RejectedStale;
+      if (m.seq == hb_copy_seq_[k]) hb_copy_seq_[k] = 0;
       (void)out.acks.push_back(ack);
       continue;
     }
-    switch (m.kind) {
-      case HostMessageKind::Heartbeat:
-        hb_seen_ = true;
-        hb_arrival_ns_ = pending_time_ns_;
-        break;
-      case HostMessageKind::MonitorSpeed:
-        if (mode_ != Mode::Auto) {
-          ack.code = AckCode::RejectedManualMode;
-        } else if (!finite(m.monitor_speed_pct) || m.monitor_speed_pct < 0.0 || m.monitor_speed_pct > 100.0) {
-          ack.code = AckCode::RejectedOutOfRange;
-        } else {
-          monitor_cmd_pct_ = m.monitor_speed_pct;
-        }
-        break;
-      case HostMessageKind::EStop:
-        latch(StopReason::EStopHost, 0);
-        break;
-      case HostMessageKind::PendantFeedback:
-        if (m.beep_level > 10) {
-          ack.code = AckCode::RejectedOutOfRange;
-        } else {
-          beep_level_ = m.beep_level;
-          message_code_ = m.message_code;
-        }
-        break;
-      case HostMessageKind::Motion:
-        if (mode_ != Mode::Auto) {
-          ack.code = AckCode::RejectedManualMode;
-        } else if (latched_ != StopReason::None) {
-          ack.code = AckCode::RejectedEStopLatched;
-        } else if (const AckCode why = host_motion_check(m.move, cfg_); why != AckCode::Accepted) {
-          ack.code = why;
-        } else if (!queue_push(m.move)) {
-          ack.code = AckCode::RejectedQueueFull;
-        }
-        break;
+    if (m.kind == HostMessageKind::Heartbeat) {
+      hb_seen_ = true;
+      hb_arrival_ns_ = pending_time_ns_;
+      note_echo(m.last_state_seq);
+    } else {
+      ack.code = apply_request(m);
     }
     // A request counts as seen (for staleness) whether or not it was accepted.
     seen_seq_[k] = true;
     last_seq_[k] = m.seq;
     (void)out.acks.push_back(ack);
+    if (m.kind == HostMessageKind::Heartbeat) apply_decision(m.decision);
   }
   pending_.clear();
 }
 
+namespace {
+
+/// Supervision state and curve target of one age on its thresholds (docs/firmware.md).
+Supervision age_state(std::int64_t age_ns, std::int64_t late_ns, std::int64_t lost_ns, Scalar exponent,
+                      Scalar& target) noexcept {
+  if (age_ns <= late_ns) {
+    target = 1.0;
+    return Supervision::Ok;
+  }
+  if (age_ns < lost_ns) {
+    const Scalar x = static_cast<Scalar>(lost_ns - age_ns) / static_cast<Scalar>(lost_ns - late_ns);
+    target = std::pow(clamp01(x), exponent);
+    return Supervision::Late;
+  }
+  target = 0.0;
+  return Supervision::Lost;
+}
+
+int rank(Supervision s) noexcept { return s == Supervision::Late ? 1 : s == Supervision::Lost ? 2 : 0; }
+
+}  // namespace
+
 void Controller::update_supervision(std::int64_t now_ns) noexcept {
   const HeartbeatConfig& h = cfg_.heartbeat;
   if (!h.enabled) {
-    supervision_ = Supervision::Off;
+    supervision_ = hb_supervision_ = echo_supervision_ = Supervision::Off;
     speed_.hb_target = 1.0;
     hb_age_ns_ = 0;
+    echo_age_ns_ = 0;
     hb_hold_ = false;
     return;
   }
   const Supervision before = supervision_;
-  Scalar target = 0.0;
-  if (!hb_seen_) {
+  // Both ages in the controller's own clock: since the cycle that delivered the newest
+  // heartbeat, and since the cycle of the newest state that heartbeats have echoed.
+  Scalar hb_target = 0.0;
+  Scalar echo_target = 0.0;
+  hb_age_ns_ = now_ns - (hb_seen_ ? hb_arrival_ns_ : start_time_ns_);
+  echo_age_ns_ = now_ns - (echo_seen_ ? echo_state_time_ns_ : start_time_ns_);
+  hb_supervision_ = hb_seen_ ? age_state(hb_age_ns_, h.late_ns, h.lost_ns, h.curve_exponent, hb_target)
+                             : Supervision::Waiting;
+  echo_supervision_ = echo_seen_ ? age_state(echo_age_ns_, h.echo_late_ns, h.echo_lost_ns, h.curve_exponent,
+                                             echo_target)
+                                 : Supervision::Waiting;
+  // The worse of the two: a blind or lagging watchdog counts like a silent one. Until the PC
+  // has heard the controller and seen one of its states, nothing moves (Waiting).
+  Scalar target = std::min(hb_target, echo_target);
+  if (hb_supervision_ == Supervision::Waiting || echo_supervision_ == Supervision::Waiting) {
     supervision_ = Supervision::Waiting;
-    hb_age_ns_ = now_ns - start_time_ns_;
+    target = 0.0;
   } else {
-    hb_age_ns_ = now_ns - hb_arrival_ns_;
-    if (hb_age_ns_ <= h.late_ns) {
-      supervision_ = Supervision::Ok;
-      target = 1.0;
-    } else if (hb_age_ns_ < h.lost_ns) {
-      supervision_ = Supervision::Late;
-      const Scalar x = static_cast<Scalar>(h.lost_ns - hb_age_ns_) / static_cast<Scalar>(h.lost_ns - h.late_ns);
-      target = std::pow(clamp01(x), h.curve_exponent);
-    } else {
-      supervision_ = Supervision::Lost;
-    }
+    supervision_ = rank(echo_supervision_) > rank(hb_supervision_) ? echo_supervision_ : hb_supervision_;
   }
-  const auto rank = [](Supervision s) {
-    return s == Supervision::Late ? 1 : s == Supervision::Lost ? 2 : 0;
-  };
   if (rank(supervision_) > rank(before)) ++degradations_;
   if (supervision_ == Supervision::Lost) {
     hb_hold_ = true;
@@ -686,6 +755,12 @@ void Controller::step(const StepInput& in, StepOutput& out) noexcept {
   mode_ = p.mode_switch == Mode::Auto ? Mode::Auto : Mode::Manual;  // unknown values: the safer mode
   if (p.estop_pressed) latch(StopReason::EStopPendant, 0);
 
+  // The state published from the previous cycle's output carries that cycle's time.
+  if (in.published_state_seq != 0 && cycle_ > 1) {
+    echo_ring_[in.published_state_seq % kEchoRingCapacity] = EchoEntry{in.published_state_seq, prev_step_time_ns_};
+  }
+  prev_step_time_ns_ = in.time_ns;
+
   apply_host_messages(in, out);
   pending_ = in.host;
   pending_time_ns_ = in.time_ns;
@@ -763,6 +838,10 @@ void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
   out.heartbeat_scale = speed_.hb_scale;
   out.heartbeat_age_ns = hb_age_ns_;
   out.supervision = supervision_;
+  out.heartbeat_supervision = hb_supervision_;
+  out.echo_supervision = echo_supervision_;
+  out.echo_age_ns = echo_age_ns_;
+  out.echo_unknown = echo_unknown_;
   out.degradations = degradations_;
 
   CurrentMotion& m = out.motion;

@@ -116,6 +116,7 @@ struct DdsHostLink::Impl {
   std::array<wire::SequenceFilter, kKinds> filter{};
   std::array<std::uint32_t, kKinds> offset{};          ///< PC seq -> firmware seq, per writer
   std::array<std::uint32_t, kKinds> delivered_last{};  ///< last firmware seq delivered
+  std::array<std::uint64_t, kKinds> numbering_owner{};  ///< participant whose numbering `offset` maps
   // Writer thread: dds_write allocates inside Cyclone (instance map, serdata), so the loop
   // never calls it. publish() pushes into tx_ring and posts tx_sem; the thread runs the tx
   // impairment with exact release times and writes.
@@ -325,7 +326,28 @@ struct DdsHostLink::Impl {
 
   /// Accepts or drops one PC message by (writer, sequence); renumbers it so that the firmware
   /// sees one increasing sequence per kind even across watchdog restarts.
-  bool admit(std::size_t kind, std::uint64_t writer, std::uint32_t pc_seq, std::uint32_t& fw_seq) noexcept {
+  /// A watchdog participant numbers each kind from 1: its numbering starts after everything
+  /// delivered so far, the first time one of its requests or heartbeat-carried decisions is seen.
+  void own_numbering(std::size_t kind, std::uint64_t participant) noexcept {
+    if (numbering_owner[kind] == participant) return;
+    numbering_owner[kind] = participant;
+    offset[kind] = delivered_last[kind];
+  }
+  /// The firmware seq of request `pc_seq` of `kind` that a heartbeat's decision names (0: none,
+  /// or an implausible step past the last one delivered). Delivers nothing: the request itself
+  /// gets the same number when it arrives.
+  std::uint32_t decision_seq(std::size_t kind, std::uint64_t participant, std::uint32_t pc_seq) noexcept {
+    if (pc_seq == 0) return 0;
+    own_numbering(kind, participant);
+    const std::uint32_t pc_last = delivered_last[kind] - offset[kind];
+    if (pc_seq > pc_last && pc_seq - pc_last > kMaxSequenceStep) {
+      reject(wire::RejectReason::SequenceJump);
+      return 0;
+    }
+    return offset[kind] + pc_seq;
+  }
+  bool admit(std::size_t kind, std::uint64_t writer, std::uint64_t participant, std::uint32_t pc_seq,
+             std::uint32_t& fw_seq) noexcept {
     std::uint32_t gap = 0;
     bool new_writer = false;
     switch (filter[kind].check(writer, pc_seq, gap, new_writer)) {
@@ -336,6 +358,7 @@ struct DdsHostLink::Impl {
     }
     c.gaps += gap;
     if (new_writer) offset[kind] = delivered_last[kind];
+    own_numbering(kind, participant);
     fw_seq = offset[kind] + pc_seq;
     if (fw_seq <= delivered_last[kind]) {  // a new writer starting below (should not happen)
       offset[kind] = delivered_last[kind] + 1 - pc_seq;
@@ -502,13 +525,20 @@ void DdsHostLink::poll(std::int64_t /*now_ns*/,
             m.reject(d.reason);
             continue;
           }
-          if (!m.admit(kHb, it.writer, h.seq, fw_seq)) continue;
+          if (!m.admit(kHb, it.writer, it.participant, h.seq, fw_seq)) continue;
           if (have_hb) ++m.c.heartbeats_superseded;
           have_hb = true;
           hb_msg.kind = fw::HostMessageKind::Heartbeat;
           hb_msg.seq = fw_seq;
           hb_msg.send_time_ns = h.send_time_ns;
           hb_msg.last_state_seq = h.last_state_seq;
+          hb_msg.decision.estop_wanted = h.estop_wanted;
+          hb_msg.decision.estop_seq = m.decision_seq(kEStop, it.participant, h.estop_request_seq);
+          hb_msg.decision.monitor_speed_pct = h.monitor_speed_target_pct;
+          hb_msg.decision.monitor_speed_seq = m.decision_seq(kMonitor, it.participant, h.monitor_speed_request_seq);
+          hb_msg.decision.beep_level = h.beep_level;
+          hb_msg.decision.message_code = h.message_code;
+          hb_msg.decision.feedback_seq = m.decision_seq(kFeedback, it.participant, h.feedback_request_seq);
           m.echo_seq = h.seq;
           m.echo_send_time_ns = h.send_time_ns;
           m.echo_release_ns = st.release_ns;
@@ -530,7 +560,7 @@ void DdsHostLink::poll(std::int64_t /*now_ns*/,
             continue;
           }
           const auto kind = static_cast<std::size_t>(r.kind);
-          if (!m.admit(kind, it.writer, r.seq, fw_seq)) continue;
+          if (!m.admit(kind, it.writer, it.participant, r.seq, fw_seq)) continue;
           msg.kind = static_cast<fw::HostMessageKind>(r.kind);
           msg.seq = fw_seq;
           msg.send_time_ns = r.send_time_ns;
@@ -547,7 +577,7 @@ void DdsHostLink::poll(std::int64_t /*now_ns*/,
             m.nack(kMotion, it.u.motion.seq, fw::AckCode::RejectedMalformed, t);
             continue;
           }
-          if (!m.admit(kMotion, it.writer, mi.seq, fw_seq)) continue;
+          if (!m.admit(kMotion, it.writer, it.participant, mi.seq, fw_seq)) continue;
           msg.kind = fw::HostMessageKind::Motion;
           msg.seq = fw_seq;
           msg.send_time_ns = mi.send_time_ns;
@@ -564,7 +594,7 @@ void DdsHostLink::poll(std::int64_t /*now_ns*/,
   }
 }
 
-void DdsHostLink::publish(std::int64_t /*now_ns*/, const firmware::StepOutput& out) noexcept {
+std::uint32_t DdsHostLink::publish(std::int64_t /*now_ns*/, const firmware::StepOutput& out) noexcept {
   Impl& m = *impl_;
   const std::int64_t t = mono_ns();
   for (const fw::Ack& a : out.acks) {
@@ -583,6 +613,7 @@ void DdsHostLink::publish(std::int64_t /*now_ns*/, const firmware::StepOutput& o
     if (m.tx_ring.push(o)) ++m.c.acks_published;
     else m.tx_ring_overflow.fetch_add(1, std::memory_order_relaxed);
   }
+  std::uint32_t published = 0;
   if (m.publish_calls++ % m.cfg.publish_every_cycles == 0) {
     wire::RobotState s = to_wire_state(out, m.cfg.dof);
     s.seq = ++m.state_seq;
@@ -598,8 +629,10 @@ void DdsHostLink::publish(std::int64_t /*now_ns*/, const firmware::StepOutput& o
     wire::encode(s, o.item.u.state);
     if (m.tx_ring.push(o)) ++m.c.states_published;
     else m.tx_ring_overflow.fetch_add(1, std::memory_order_relaxed);
+    published = s.seq;  // numbered even if the ring was full: an echo of it cannot come, no harm
   }
   sem_post(&m.tx_sem);  // never blocks; wakes the writer thread
+  return published;
 }
 
 DdsLinkCounters DdsHostLink::counters() const noexcept {

@@ -93,6 +93,8 @@ wire::RobotState to_wire_state(const firmware::StepOutput& out, std::uint8_t dof
   s.program_idle = out.program_idle;
   s.beep_level = out.beep_level;
   s.message_code = out.message_code;
+  s.echo_age_ns = out.echo_age_ns;
+  s.echo_supervision = static_cast<wire::Supervision>(out.echo_supervision);
   return s;
 }
 

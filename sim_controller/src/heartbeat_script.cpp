@@ -164,8 +164,9 @@ void ScriptedHeartbeatLink::poll(std::int64_t now_ns,
   }
 }
 
-void ScriptedHeartbeatLink::publish(std::int64_t, const firmware::StepOutput&) noexcept {
-  if (cycles_++ % publish_every_ == 0) ++state_seq_;
+std::uint32_t ScriptedHeartbeatLink::publish(std::int64_t, const firmware::StepOutput&) noexcept {
+  if (cycles_++ % publish_every_ != 0) return 0;
+  return ++state_seq_;
 }
 
 }  // namespace vigil::sim

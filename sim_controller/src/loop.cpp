@@ -169,7 +169,7 @@ LoopEnd Loop::run(const std::atomic<bool>& stop, RunStats& st) noexcept {
       if (truth_) rec.true_clearance_mm = truth_->last_clearance_mm();
       trace_->push(rec);
     }
-    link_->publish(nominal, out);
+    in.published_state_seq = link_->publish(nominal, out);
 
     const std::int64_t work_end = mono_ns();
     st.compute.record_ns(work_end - wake);
@@ -183,6 +183,7 @@ LoopEnd Loop::run(const std::atomic<bool>& stop, RunStats& st) noexcept {
     }
     if (out.supervision != firmware::Supervision::Off && out.supervision != firmware::Supervision::Waiting) {
       st.heartbeat_age.record_ns(out.heartbeat_age_ns);
+      st.echo_age.record_ns(out.echo_age_ns);
     }
     st.degradations = out.degradations;
     if (cfg_.program_instructions > 0 && out.program_state == firmware::ProgramState::Completed) {
@@ -190,7 +191,11 @@ LoopEnd Loop::run(const std::atomic<bool>& stop, RunStats& st) noexcept {
     }
     if (!standstill_recorded && out.stop_reason == firmware::StopReason::HeartbeatLost && !out.moving) {
       standstill_recorded = true;
-      st.heartbeat_loss_to_standstill_ms = static_cast<double>(out.heartbeat_age_ns) * 1e-6;
+      if (out.heartbeat_supervision == firmware::Supervision::Lost) {
+        st.heartbeat_loss_to_standstill_ms = static_cast<double>(out.heartbeat_age_ns) * 1e-6;
+      } else {
+        st.echo_loss_to_standstill_ms = static_cast<double>(out.echo_age_ns) * 1e-6;
+      }
     }
 
     if (cfg_.stop_when_done) {

@@ -60,6 +60,8 @@ config::ConfigResult<SimParams> load_params_from(Reader root, const cell::CellMo
   h.ramp_up_per_s = s.heartbeat_ramp_up_per_s;
   h.curve_exponent = s.heartbeat_curve_exponent;
   h.recover_ok_cycles = s.heartbeat_recover_ok_cycles;
+  h.echo_late_ns = s.heartbeat_echo_late_ns;
+  h.echo_lost_ns = s.heartbeat_echo_lost_ns;
   auto& n = c.noise;
   n.enabled = s.noise_enabled;
   n.seed = s.noise_seed;

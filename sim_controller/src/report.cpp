@@ -116,6 +116,13 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   } else {
     j["heartbeat_loss_to_standstill_ms"] = nullptr;
   }
+  j["echo_age_ms"] = percentiles_ms(st.echo_age);
+  j["echo_unknown"] = o.echo_unknown;
+  if (st.echo_loss_to_standstill_ms >= 0.0) {
+    j["echo_loss_to_standstill_ms"] = st.echo_loss_to_standstill_ms;
+  } else {
+    j["echo_loss_to_standstill_ms"] = nullptr;
+  }
   std::vector<double> q;
   for (std::size_t i = 0; i < 7 && i < o.q_meas_rad.size(); ++i) q.push_back(rad2deg(o.q_meas_rad[i]));
   j["final_joints_deg"] = q;

@@ -24,6 +24,8 @@ TraceRecord make_trace_record(const firmware::StepOutput& o, std::size_t dof) no
   r.monitor_speed_eff_pct = o.monitor_speed_eff_pct;
   r.heartbeat_scale = o.heartbeat_scale;
   r.heartbeat_age_ns = o.heartbeat_age_ns;
+  r.echo_age_ns = o.echo_age_ns;
+  r.echo_supervision = o.echo_supervision;
   r.supervision = o.supervision;
   r.motion_type = o.motion.spec.type;
   r.motion_id = o.motion.spec.id;
@@ -44,7 +46,7 @@ std::string trace_header(std::size_t dof) {
   h += ",tool_x_mm,tool_y_mm,tool_z_mm,tool_qw,tool_qx,tool_qy,tool_qz,mode,estop,moving,"
        "monitor_cmd_pct,monitor_eff_pct,heartbeat_scale,heartbeat_age_ms,supervision,"
        "motion_type,motion_id,progress,jog_mode,stop_reason,fault_code,beep_level,message_code,"
-       "instructions_done,true_clearance_mm\n";
+       "instructions_done,true_clearance_mm,echo_age_ms,echo_supervision\n";
   return h;
 }
 
@@ -115,8 +117,10 @@ int format_trace_line(const TraceRecord& r, char* buf, std::size_t size) noexcep
                     static_cast<unsigned>(r.beep_level), static_cast<unsigned>(r.message_code),
                     r.instructions_done));
   // Ground truth: empty cell when the emulator runs without it.
-  if (std::isfinite(r.true_clearance_mm)) put(std::snprintf(buf + n, size - n, ",%.3f\n", r.true_clearance_mm));
-  else put(std::snprintf(buf + n, size - n, ",\n"));
+  if (std::isfinite(r.true_clearance_mm)) put(std::snprintf(buf + n, size - n, ",%.3f", r.true_clearance_mm));
+  else put(std::snprintf(buf + n, size - n, ","));
+  put(std::snprintf(buf + n, size - n, ",%.3f,%s\n", static_cast<double>(r.echo_age_ns) * 1e-6,
+                    sup_name(r.echo_supervision)));
   return static_cast<int>(n);
 }
 

@@ -54,6 +54,8 @@ struct Rig {
     prev_q = out->q_cmd_rad;
     ctl->step(in, *out);
     in.host.clear();
+    // The link publishes every publish_every cycles, from the first: the next step learns the seq.
+    in.published_state_seq = (cycles++ % publish_every == 0) ? ++state_seq : 0;
     t_ns += kCycleNs;
     return *out;
   }
@@ -70,10 +72,14 @@ struct Rig {
     return -1;
   }
   void send(const HostMessage& m) { (void)in.host.push_back(m); }
-  void heartbeat() {
+  /// A heartbeat that echoes the newest published state (as a watchdog that sees every state).
+  void heartbeat() { heartbeat_echoing(state_seq); }
+  void heartbeat_echoing(std::uint32_t last_state_seq, const HeartbeatDecision& d = HeartbeatDecision{}) {
     HostMessage m;
     m.kind = HostMessageKind::Heartbeat;
     m.seq = ++hb_seq;
+    m.last_state_seq = last_state_seq;
+    m.decision = d;
     send(m);
   }
 
@@ -83,6 +89,9 @@ struct Rig {
   JointArray prev_q{};
   std::int64_t t_ns = 0;
   std::uint32_t hb_seq = 0;
+  std::uint32_t publish_every = 2;  ///< cycles per published state
+  std::uint32_t state_seq = 0;      ///< newest published state
+  std::uint32_t cycles = 0;
 };
 
 inline MoveSpec joint_move(const JointArray& q, Scalar speed = 100.0) {

@@ -29,7 +29,7 @@ void fix(vigil_wire_RobotState& s) {
   fix_move(s.motion_spec);
   fix_move(s.motion_next);
 }
-void fix(vigil_wire_Heartbeat&) {}
+void fix(vigil_wire_Heartbeat& h) { fix_bool(h.estop_wanted); }
 void fix(vigil_wire_Request&) {}
 void fix(vigil_wire_MotionInstruction& m) { fix_move(m.move); }
 void fix(vigil_wire_Ack&) {}

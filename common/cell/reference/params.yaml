@@ -30,6 +30,8 @@ heartbeat:
   ramp_up_per_s: 1                  # and rises at most 1/s once heartbeats are back
   curve_exponent: 1                 # shape of the target between late and lost
   recover_ok_cycles: 3              # on-time cycles after a loss before motion may resume
+  echo_late_ms: 400                 # same curve on the age of the newest state the watchdog echoed
+  echo_lost_ms: 600                 #   (docs/firmware.md, "Echo age")
 
 noise:
   enabled: false                    # vibration on the measured joints (paper, section III.A)

@@ -92,12 +92,24 @@ void read_heartbeat(Reader& root, ControllerSections& h) {
   h.heartbeat_ramp_up_per_s = s.number("ramp_up_per_s", 1.0, {0.01, 1000.0, "1/s"});
   h.heartbeat_curve_exponent = s.number("curve_exponent", 1.0, {0.1, 10.0});
   h.heartbeat_recover_ok_cycles = static_cast<std::uint32_t>(s.integer("recover_ok_cycles", 3, {1, 1000, "cycles"}));
+  // The echo age (newest state the watchdog has seen) has its own thresholds: its nominal
+  // includes a state period, the watchdog's hold and the round trip (docs/firmware.md).
+  const double echo_late = s.number("echo_late_ms", 400.0, {1.0, 60000.0, "ms"});
+  const double echo_lost = s.number("echo_lost_ms", 600.0, {1.0, 60000.0, "ms"});
   if (!s.failed() && late <= period) {
     s.fail("late_ms", ConfigError::InvalidValue, "must be greater than period_ms (" + std::to_string(period) + ")");
   }
   if (!s.failed() && lost <= late) {
     s.fail("lost_ms", ConfigError::InvalidValue, "must be greater than late_ms (" + std::to_string(late) + ")");
   }
+  if (!s.failed() && echo_late < late) {
+    s.fail("echo_late_ms", ConfigError::InvalidValue, "must not be below late_ms (" + std::to_string(late) + "): the echo age is never smaller than the heartbeat age");
+  }
+  if (!s.failed() && echo_lost <= echo_late) {
+    s.fail("echo_lost_ms", ConfigError::InvalidValue, "must be greater than echo_late_ms (" + std::to_string(echo_late) + ")");
+  }
+  h.heartbeat_echo_late_ns = static_cast<std::int64_t>(std::llround(echo_late * kMsToNs));
+  h.heartbeat_echo_lost_ns = static_cast<std::int64_t>(std::llround(echo_lost * kMsToNs));
   h.heartbeat_period_ns = static_cast<std::int64_t>(std::llround(period * kMsToNs));
   h.heartbeat_late_ns = static_cast<std::int64_t>(std::llround(late * kMsToNs));
   h.heartbeat_lost_ns = static_cast<std::int64_t>(std::llround(lost * kMsToNs));

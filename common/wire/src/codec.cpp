@@ -120,12 +120,15 @@ void encode(const RobotState& in, vigil_wire_RobotState& out) noexcept {
   std::memcpy(out.cell_fingerprint, in.cell_fingerprint.data(), kCellFingerprintBytes);
   std::memcpy(out.cell_label, in.cell_label.data(), kCellLabelChars);
   out.cell_label[kCellLabelChars - 1] = '\0';
+  out.echo_age_ns = in.echo_age_ns;
+  out.echo_supervision = static_cast<std::uint8_t>(in.echo_supervision);
 }
 
 DecodeStatus decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
   if (in.dof == 0 || in.dof > kMaxJoints) return {R::BadCount};
   if (in.mode > static_cast<std::uint8_t>(Mode::Auto) ||
       in.supervision > static_cast<std::uint8_t>(Supervision::Lost) ||
+      in.echo_supervision > static_cast<std::uint8_t>(Supervision::Lost) ||
       in.stop_reason > static_cast<std::uint8_t>(StopReason::ProgramError)) {
     return {R::UnknownEnum};
   }
@@ -151,7 +154,7 @@ DecodeStatus decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
   if (scalars != R::None) return {scalars};
   const R times = first({time_ok(in.controller_time_ns), time_ok(in.publish_time_ns),
                          time_ok(in.echo_heartbeat_send_time_ns), time_ok(in.echo_hold_ns),
-                         time_ok(in.heartbeat_age_ns)});
+                         time_ok(in.heartbeat_age_ns), time_ok(in.echo_age_ns)});
   if (times != R::None) return {times};
   if (in.motion_queue_length > kMotionQueueCapacity || in.beep_level > 10) return {R::OutOfRange};
   s.mode = static_cast<Mode>(in.mode);
@@ -184,6 +187,8 @@ DecodeStatus decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
   std::memcpy(s.cell_fingerprint.data(), in.cell_fingerprint, kCellFingerprintBytes);
   std::memcpy(s.cell_label.data(), in.cell_label, kCellLabelChars);
   s.cell_label[kCellLabelChars - 1] = '\0';  // an unterminated label is cut, never read past
+  s.echo_age_ns = in.echo_age_ns;
+  s.echo_supervision = static_cast<Supervision>(in.echo_supervision);
   out = s;
   return {};
 }
@@ -194,17 +199,40 @@ void encode(const Heartbeat& in, vigil_wire_Heartbeat& out) noexcept {
   out.last_state_seq = in.last_state_seq;
   out.echo_state_time_ns = in.echo_state_time_ns;
   out.pc_hold_ns = in.pc_hold_ns;
+  out.estop_wanted = in.estop_wanted;
+  out.estop_request_seq = in.estop_request_seq;
+  out.monitor_speed_target_pct = in.monitor_speed_target_pct;
+  out.monitor_speed_request_seq = in.monitor_speed_request_seq;
+  out.beep_level = in.beep_level;
+  out.message_code = in.message_code;
+  out.feedback_request_seq = in.feedback_request_seq;
 }
 DecodeStatus decode(const vigil_wire_Heartbeat& in, Heartbeat& out) noexcept {
   if (const R r = first({time_ok(in.send_time_ns), time_ok(in.echo_state_time_ns), hold_ok(in.pc_hold_ns)});
       r != R::None) {
     return {r};
   }
+  // The decision: a boolean is 0 or 1 on the wire, the target a percentage, the beep 0..10,
+  // and an e-stop wanted names the request that carried it.
+  std::uint8_t flag = 0;  // read as a byte: a bool holding another value must not be loaded
+  static_assert(sizeof in.estop_wanted == 1);
+  std::memcpy(&flag, &in.estop_wanted, 1);
+  if (flag > 1) return {R::UnknownEnum};
+  if (const R r = in_range(in.monitor_speed_target_pct, 0.0, 100.0); r != R::None) return {r};
+  if (in.beep_level > 10) return {R::OutOfRange};
+  if (flag == 1 && in.estop_request_seq == 0) return {R::OutOfRange};
   out.seq = in.seq;
   out.send_time_ns = in.send_time_ns;
   out.last_state_seq = in.last_state_seq;
   out.echo_state_time_ns = in.echo_state_time_ns;
   out.pc_hold_ns = in.pc_hold_ns;
+  out.estop_wanted = flag == 1;
+  out.estop_request_seq = in.estop_request_seq;
+  out.monitor_speed_target_pct = in.monitor_speed_target_pct;
+  out.monitor_speed_request_seq = in.monitor_speed_request_seq;
+  out.beep_level = in.beep_level;
+  out.message_code = in.message_code;
+  out.feedback_request_seq = in.feedback_request_seq;
   return {};
 }
 

@@ -399,6 +399,14 @@ void WatchdogLink::send_heartbeat(std::int64_t now_ns) noexcept {
   hb.last_state_seq = state_seq_.have() ? state_seq_.last() : 0;
   hb.echo_state_time_ns = last_state_controller_time_ns_;
   hb.pc_hold_ns = last_state_delivery_ns_ >= 0 ? now_ns - last_state_delivery_ns_ : 0;
+  const auto last = [this](wire::RequestKind k) { return request_seq_[static_cast<int>(k)]; };
+  hb.estop_request_seq = last(wire::RequestKind::EStop);
+  hb.estop_wanted = estop_wanted_ && hb.estop_request_seq != 0;  // a wish names the request carrying it
+  hb.monitor_speed_request_seq = last(wire::RequestKind::MonitorSpeed);
+  hb.monitor_speed_target_pct = last_speed_pct_;
+  hb.feedback_request_seq = last(wire::RequestKind::PendantFeedback);
+  hb.beep_level = last_beep_level_;
+  hb.message_code = last_message_code_;
   impl_->sent[hb.seq % impl_->sent.size()] = {hb.seq, hb.send_time_ns};
   vigil_wire_Heartbeat c{};
   wire::encode(hb, c);
@@ -432,6 +440,7 @@ std::uint32_t WatchdogLink::send_monitor_speed(std::int64_t now_ns, double pct) 
   r.seq = ++request_seq_[static_cast<int>(r.kind)];
   r.send_time_ns = now_ns;
   r.monitor_speed_pct = pct;
+  last_speed_pct_ = pct;
   vigil_wire_Request c{};
   wire::encode(r, c);
   enqueue_tx(kTxRequest, &c, now_ns);
@@ -461,6 +470,8 @@ std::uint32_t WatchdogLink::send_feedback(std::int64_t now_ns, std::uint8_t beep
   r.send_time_ns = now_ns;
   r.beep_level = beep_level;
   r.message_code = message_code;
+  last_beep_level_ = beep_level;
+  last_message_code_ = message_code;
   vigil_wire_Request c{};
   wire::encode(r, c);
   enqueue_tx(kTxRequest, &c, now_ns);

@@ -62,6 +62,8 @@ class ActionSender {
         ++speed_requests;
       }
     }
+    // The wish travels in every heartbeat too (with the seq of the last e-stop request).
+    l.set_estop_wanted(a.estop && !s.estop_latched);
     if (a.estop && !s.estop_latched && now - sent_estop_ns_ >= estop_resend_ns_) {
       (void)l.send_estop(now);
       sent_estop_ns_ = now;

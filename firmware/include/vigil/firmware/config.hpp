@@ -33,6 +33,9 @@ struct HeartbeatConfig {
   Scalar ramp_up_per_s = 1.0;     ///< max rise rate once heartbeats are back (1/s)
   Scalar curve_exponent = 1.0;    ///< target = ((lost - age) / (lost - late))^exponent in (late, lost)
   std::uint32_t recover_ok_cycles = 3;  ///< Ok cycles after Lost before motion may resume
+  /// Echo age (newest state the PC has seen) thresholds, same curve (docs/firmware.md).
+  std::int64_t echo_late_ns = 400'000'000;
+  std::int64_t echo_lost_ns = 600'000'000;
 };
 
 struct NoiseConfig {

@@ -65,6 +65,9 @@ class Controller {
 
   void latch(StopReason r, std::uint16_t code) noexcept;
   void apply_host_messages(const StepInput& in, StepOutput& out) noexcept;
+  [[nodiscard]] AckCode apply_request(const HostMessage& m) noexcept;
+  void apply_decision(const HeartbeatDecision& d) noexcept;
+  void note_echo(std::uint32_t state_seq) noexcept;
   void update_supervision(std::int64_t now_ns) noexcept;
   [[nodiscard]] bool standstill(const StepInput& in) const noexcept;
   void run_auto() noexcept;
@@ -110,6 +113,24 @@ class Controller {
   std::int64_t hb_arrival_ns_ = 0;
   std::int64_t hb_age_ns_ = 0;
   Supervision supervision_ = Supervision::Off;
+  Supervision hb_supervision_ = Supervision::Off;
+  Supervision echo_supervision_ = Supervision::Off;
+
+  /// Published states: seq -> controller time of the cycle they came from (0 seq = empty).
+  struct EchoEntry {
+    std::uint32_t seq = 0;
+    std::int64_t time_ns = 0;
+  };
+  std::array<EchoEntry, kEchoRingCapacity> echo_ring_{};
+  std::int64_t prev_step_time_ns_ = 0;
+  bool echo_seen_ = false;
+  std::int64_t echo_state_time_ns_ = 0;
+  std::int64_t echo_age_ns_ = 0;
+  std::uint32_t echo_unknown_ = 0;
+  /// Per kind: the request seq last applied from a heartbeat's decision and its outcome, so
+  /// that the request itself, arriving later, is acknowledged with the same code.
+  std::array<std::uint32_t, 5> hb_copy_seq_{};
+  std::array<AckCode, 5> hb_copy_code_{};
   std::uint32_t degradations_ = 0;
   std::uint32_t ok_cycles_ = 0;
   bool hb_hold_ = false;

@@ -92,12 +92,28 @@ struct MoveSpec {
 
 enum class HostMessageKind : std::uint8_t { Heartbeat = 0, MonitorSpeed = 1, EStop = 2, PendantFeedback = 3, Motion = 4 };
 
+/// The watchdog's decision as carried in every heartbeat (docs/firmware.md, "The decision in
+/// every heartbeat").
+struct HeartbeatDecision {
+  bool estop_wanted = false;
+  std::uint32_t estop_seq = 0;           ///< the EStop request of this decision
+  Scalar monitor_speed_pct = 100.0;      ///< the monitor-speed target
+  std::uint32_t monitor_speed_seq = 0;   ///< the MonitorSpeed request that carried it
+  std::uint8_t beep_level = 0;           ///< 0 = silent .. 10 = continuous
+  std::uint16_t message_code = 0;
+  std::uint32_t feedback_seq = 0;        ///< the PendantFeedback request that carried them
+};
+
 /// One message from the PC, already decoded from the wire.
 struct HostMessage {
   HostMessageKind kind = HostMessageKind::Heartbeat;
   std::uint32_t seq = 0;               ///< per-kind sequence number (stale ones are rejected)
   std::int64_t send_time_ns = 0;       ///< PC send time
-  std::uint32_t last_state_seq = 0;    ///< heartbeat: last state sequence the PC saw
+  std::uint32_t last_state_seq = 0;    ///< heartbeat: last state sequence the PC saw (0 = none)
+  /// Heartbeat: the PC's current decision, each part with the sequence number (this core's
+  /// numbering, 0 = none yet) of the request of that kind that carried the same decision. The
+  /// core applies such a copy as that request, once, whichever copy arrives first.
+  HeartbeatDecision decision{};
   Scalar monitor_speed_pct = 100.0;    ///< MonitorSpeed
   std::uint8_t beep_level = 0;         ///< PendantFeedback: 0 = silent .. 10 = continuous
   std::uint16_t message_code = 0;      ///< PendantFeedback: code shown on the pendant
@@ -109,6 +125,9 @@ struct StepInput {
   PlantFeedback plant{};
   PendantInput pendant{};
   FixedVector<HostMessage, kMaxHostMessagesPerCycle> host{};
+  /// Sequence number of the RobotState the link published from the previous cycle's output
+  /// (0 = none): the core maps it to that cycle's time for the echo age.
+  std::uint32_t published_state_seq = 0;
 };
 
 struct Ack {
@@ -169,8 +188,14 @@ struct StepOutput {
   Scalar monitor_speed_eff_pct = 100.0;   ///< after heartbeat degradation and ramp
   Scalar heartbeat_scale = 1.0;           ///< 0..1 factor from the heartbeat curve
   std::int64_t heartbeat_age_ns = 0;
-  Supervision supervision = Supervision::Off;
+  Supervision supervision = Supervision::Off;  ///< the worse of the heartbeat and the echo state
   std::uint32_t degradations = 0;         ///< times supervision entered Late or Lost
+  /// Controller time since the cycle of the newest state the PC has echoed (from the start
+  /// while none has been echoed); echo_supervision is its state on the echo thresholds.
+  std::int64_t echo_age_ns = 0;
+  Supervision echo_supervision = Supervision::Off;
+  Supervision heartbeat_supervision = Supervision::Off;  ///< the heartbeat age alone
+  std::uint32_t echo_unknown = 0;         ///< heartbeats echoing a state seq not in the ring (no echo)
   CurrentMotion motion{};
   JogMode jog_mode = JogMode::None;       ///< for the trace only: the watchdog does not read it
   StopReason stop_reason = StopReason::None;

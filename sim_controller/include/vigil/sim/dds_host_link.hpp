@@ -80,7 +80,7 @@ class DdsHostLink final : public HostLink {
   DdsHostLink& operator=(const DdsHostLink&) = delete;
 
   void poll(std::int64_t now_ns, FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle>& inbox) noexcept override;
-  void publish(std::int64_t now_ns, const firmware::StepOutput& out) noexcept override;
+  std::uint32_t publish(std::int64_t now_ns, const firmware::StepOutput& out) noexcept override;
 
   [[nodiscard]] DdsLinkCounters counters() const noexcept;
   [[nodiscard]] const wire::DdsConfig& dds_config() const noexcept;

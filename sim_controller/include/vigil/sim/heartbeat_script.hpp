@@ -52,7 +52,7 @@ class ScriptedHeartbeatLink final : public HostLink {
   explicit ScriptedHeartbeatLink(const HeartbeatScript& script, std::uint32_t publish_every_cycles = 2);
   void poll(std::int64_t now_ns,
             FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle>& inbox) noexcept override;
-  void publish(std::int64_t now_ns, const firmware::StepOutput& out) noexcept override;
+  std::uint32_t publish(std::int64_t now_ns, const firmware::StepOutput& out) noexcept override;
 
   [[nodiscard]] std::uint32_t sent() const noexcept { return seq_; }
   [[nodiscard]] std::uint32_t dropped() const noexcept { return dropped_; }  ///< queue overflow

@@ -57,6 +57,7 @@ struct RunStats {
   LatencyHistogram wake_latency;       ///< actual wake-up minus scheduled deadline (real time)
   LatencyHistogram compute;            ///< cycle start to end of publish
   LatencyHistogram heartbeat_age;      ///< out.heartbeat_age_ns while supervision is on
+  LatencyHistogram echo_age;           ///< out.echo_age_ns once the PC has echoed a state
   double monitor_speed_min_pct = 100.0;
   std::uint64_t heartbeats_received = 0;
   std::uint64_t host_messages = 0;
@@ -65,6 +66,9 @@ struct RunStats {
   /// Heartbeat loss to standstill (ms): last heartbeat delivery to the first standstill cycle
   /// after a HeartbeatLost stop; -1 when no such stop happened.
   double heartbeat_loss_to_standstill_ms = -1.0;
+  /// The same for a stop the echo age caused while heartbeats were on time (a blind or
+  /// lagging watchdog): the echo age at the first standstill cycle; -1 when none.
+  double echo_loss_to_standstill_ms = -1.0;
   bool program_completed = false;
   bool stopped_by_signal = false;
   std::string end_reason;                ///< why the loop ended (set after the loop)

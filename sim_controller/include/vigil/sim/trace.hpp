@@ -32,6 +32,8 @@ struct TraceRecord {
   Scalar monitor_speed_eff_pct = 0.0;
   Scalar heartbeat_scale = 1.0;
   std::int64_t heartbeat_age_ns = 0;
+  std::int64_t echo_age_ns = 0;
+  firmware::Supervision echo_supervision = firmware::Supervision::Off;
   firmware::Supervision supervision = firmware::Supervision::Off;
   firmware::MoveType motion_type = firmware::MoveType::None;
   std::uint32_t motion_id = 0;

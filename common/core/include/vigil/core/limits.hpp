@@ -54,6 +54,9 @@ inline constexpr std::size_t kMaxIntruders = 16;
 inline constexpr std::uint32_t kMaxSequenceStep = 1024;
 /// Watchdog: RobotState samples of the bound controller held between two loop passes.
 inline constexpr std::size_t kStateRxRingCapacity = 64;
+/// Published states the controller remembers (seq -> its controller time) for the echo age:
+/// 64 states at the 32 ms state period = 2 s, beyond every echo threshold (docs/firmware.md).
+inline constexpr std::size_t kEchoRingCapacity = 64;
 /// Acknowledgements the controller emits in one cycle.
 inline constexpr std::size_t kMaxAcksPerCycle = 16;
 /// The controller's own obstacles (tool point check), as on the real controller.

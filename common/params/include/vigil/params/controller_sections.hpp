@@ -55,6 +55,7 @@ struct ControllerSections {
   std::int64_t heartbeat_period_ns = 32'000'000, heartbeat_late_ns = 100'000'000, heartbeat_lost_ns = 300'000'000;
   double heartbeat_ramp_down_per_s = 4.0, heartbeat_ramp_up_per_s = 1.0, heartbeat_curve_exponent = 1.0;
   std::uint32_t heartbeat_recover_ok_cycles = 3;
+  std::int64_t heartbeat_echo_late_ns = 400'000'000, heartbeat_echo_lost_ns = 600'000'000;
   // noise:
   bool noise_enabled = false;
   std::uint64_t noise_seed = 1;

@@ -138,6 +138,10 @@ struct RobotState {
   std::array<std::uint8_t, kCellFingerprintBytes> cell_fingerprint{};
   /// The controller's cell folder (the tail if longer), NUL-terminated.
   std::array<char, kCellLabelChars> cell_label{};
+  /// Controller time since the cycle of the newest state the PC has echoed in a heartbeat
+  /// (docs/firmware.md, "Echo age"), and that age's state on the echo thresholds.
+  std::int64_t echo_age_ns = 0;
+  Supervision echo_supervision = Supervision::Off;
 };
 
 /// PC -> controller, at the state rate. Topic "vigil_heartbeat".
@@ -150,6 +154,15 @@ struct Heartbeat {
   /// picture in its own clock, so no clock synchronisation is needed between two machines.
   std::int64_t echo_state_time_ns = 0;
   std::int64_t pc_hold_ns = 0;
+  /// The watchdog's current decision, each part with the seq of the request of that kind
+  /// that carried it (0 = none yet): any heartbeat that gets through carries it.
+  bool estop_wanted = false;
+  std::uint32_t estop_request_seq = 0;
+  Scalar monitor_speed_target_pct = 100.0;   ///< 0..100
+  std::uint32_t monitor_speed_request_seq = 0;
+  std::uint8_t beep_level = 0;               ///< 0..10
+  std::uint16_t message_code = 0;
+  std::uint32_t feedback_request_seq = 0;
 };
 
 /// PC -> controller requests. Topic "vigil_request" (reliable).

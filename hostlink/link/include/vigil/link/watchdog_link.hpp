@@ -79,6 +79,10 @@ class WatchdogLink {
   std::uint32_t send_estop(std::int64_t now_ns) noexcept;
   std::uint32_t send_feedback(std::int64_t now_ns, std::uint8_t beep_level, std::uint16_t message_code) noexcept;
   std::uint32_t send_motion(std::int64_t now_ns, const wire::Move& move) noexcept;
+  /// The watchdog's current e-stop wish. Every heartbeat carries it with the last e-stop
+  /// request's seq, and the last monitor-speed and feedback requests (value and seq), so that
+  /// any heartbeat that gets through carries the decision (docs/link.md, "Decision in the heartbeat").
+  void set_estop_wanted(bool wanted) noexcept { estop_wanted_ = wanted; }
 
   /// Stats with the RTT percentiles filled in (cheap: the histogram is fixed size).
   [[nodiscard]] LinkStats stats(std::int64_t now_ns) const noexcept;
@@ -112,6 +116,10 @@ class WatchdogLink {
   std::uint32_t heartbeat_seq_ = 0;
   bool heartbeats_held_ = false;
   std::uint32_t request_seq_[5] = {};
+  bool estop_wanted_ = false;
+  double last_speed_pct_ = 100.0;
+  std::uint8_t last_beep_level_ = 0;
+  std::uint16_t last_message_code_ = 0;
 };
 
 }  // namespace vigil::link
