@@ -265,6 +265,7 @@ AckCode Controller::apply_request(const HostMessage& m) noexcept {
       monitor_cmd_pct_ = m.monitor_speed_pct;
       break;
     case HostMessageKind::EStop:
+      if (latched_ == StopReason::None) estop_from_heartbeat_ = false;  // a heartbeat copy sets it again
       latch(StopReason::EStopHost, 0);
       break;
     case HostMessageKind::PendantFeedback:
@@ -306,7 +307,9 @@ void Controller::apply_decision(const HeartbeatDecision& d) noexcept {
     const HostMessage& c = copies[i];
     const auto k = static_cast<std::size_t>(c.kind);
     if (seen_seq_[k] && c.seq <= last_seq_[k]) continue;
+    const bool was_latched = latched_ != StopReason::None;
     hb_copy_code_[k] = apply_request(c);
+    if (!was_latched && latched_ == StopReason::EStopHost) estop_from_heartbeat_ = true;
     hb_copy_seq_[k] = c.seq;
     seen_seq_[k] = true;
     last_seq_[k] = c.seq;
@@ -346,6 +349,7 @@ void Controller::apply_host_messages(const StepInput& in, StepOutput& out) noexc
       hb_seen_ = true;
       hb_arrival_ns_ = pending_time_ns_;
       note_echo(m.last_state_seq);
+      if (m.decision.estop_wanted) ++heartbeat_estops_;
     } else {
       ack.code = apply_request(m);
     }
@@ -842,6 +846,8 @@ void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
   out.echo_supervision = echo_supervision_;
   out.echo_age_ns = echo_age_ns_;
   out.echo_unknown = echo_unknown_;
+  out.heartbeat_estops = heartbeat_estops_;
+  out.estop_from_heartbeat = estop_from_heartbeat_;
   out.degradations = degradations_;
 
   CurrentMotion& m = out.motion;

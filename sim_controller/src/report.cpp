@@ -118,6 +118,8 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   }
   j["echo_age_ms"] = percentiles_ms(st.echo_age);
   j["echo_unknown"] = o.echo_unknown;
+  j["heartbeat_estops"] = o.heartbeat_estops;
+  j["estop_from_heartbeat"] = o.estop_from_heartbeat;
   if (st.echo_loss_to_standstill_ms >= 0.0) {
     j["echo_loss_to_standstill_ms"] = st.echo_loss_to_standstill_ms;
   } else {

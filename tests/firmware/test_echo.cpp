@@ -277,6 +277,8 @@ TEST(Decision, EStopInAHeartbeatLatchesTheFirstCycleItIsSeen) {
   EXPECT_TRUE(rig.out->estop_latched);
   EXPECT_EQ(rig.out->stop_reason, StopReason::EStopHost);
   EXPECT_EQ(rig.out->acks.size(), 1u);  // the heartbeat's own ack only
+  EXPECT_TRUE(rig.out->estop_from_heartbeat);
+  EXPECT_EQ(rig.out->heartbeat_estops, 1u);
   // The request itself, arriving later, is acknowledged as applied; nothing else changes.
   HostMessage r;
   r.kind = HostMessageKind::EStop;

@@ -29,3 +29,11 @@ vigil_add_test(NAME test_attacks LABEL integration TIMEOUT 180
   SOURCES test_attacks.cpp
   LIBS vigil::wire nlohmann_json::nlohmann_json)
 add_dependencies(test_attacks vigil-attacker vigil-controller vigil-watchdog)
+# Echo-age supervision and the decision in every heartbeat, with the watchdog's link impaired
+# (docs/firmware.md, "Echo age"): domains 122..123.
+if(TARGET vigil::scenario)
+  vigil_add_test(NAME test_echo_link LABEL integration TIMEOUT 120
+    SOURCES test_echo_link.cpp
+    LIBS vigil::scenario)
+  add_dependencies(test_echo_link vigil-controller vigil-watchdog)
+endif()

@@ -159,6 +159,72 @@ TEST(Codec, RequestsHeartbeatsMotionsAcksRoundTripAndRejectBadKinds) {
   EXPECT_FALSE(decode(ac, ab));
 }
 
+TEST(Codec, HeartbeatDecisionRoundTripsAndIsValidated) {
+  Heartbeat h;
+  h.seq = 4;
+  h.send_time_ns = 1000;
+  h.last_state_seq = 30;
+  h.estop_wanted = true;
+  h.estop_request_seq = 2;
+  h.monitor_speed_target_pct = 35.5;
+  h.monitor_speed_request_seq = 7;
+  h.beep_level = 6;
+  h.message_code = 12;
+  h.feedback_request_seq = 3;
+  vigil_wire_Heartbeat c{};
+  encode(h, c);
+  Heartbeat b;
+  ASSERT_TRUE(decode(c, b));
+  EXPECT_TRUE(b.estop_wanted);
+  EXPECT_EQ(b.estop_request_seq, 2u);
+  EXPECT_EQ(b.monitor_speed_target_pct, 35.5);
+  EXPECT_EQ(b.monitor_speed_request_seq, 7u);
+  EXPECT_EQ(b.beep_level, 6);
+  EXPECT_EQ(b.message_code, 12);
+  EXPECT_EQ(b.feedback_request_seq, 3u);
+  auto reason = [](vigil_wire_Heartbeat x) {
+    Heartbeat out;
+    return decode(x, out).reason;
+  };
+  vigil_wire_Heartbeat bad = c;
+  bad.monitor_speed_target_pct = 100.5;
+  EXPECT_EQ(reason(bad), RejectReason::OutOfRange);
+  bad = c;
+  bad.monitor_speed_target_pct = std::nan("");
+  EXPECT_EQ(reason(bad), RejectReason::NonFinite);
+  bad = c;
+  bad.beep_level = 11;
+  EXPECT_EQ(reason(bad), RejectReason::OutOfRange);
+  bad = c;
+  bad.estop_request_seq = 0;  // a wish must name the request that carried it
+  EXPECT_EQ(reason(bad), RejectReason::OutOfRange);
+  bad = c;
+  const unsigned char two = 2;  // not a boolean (Cyclone refuses it before delivery; decode too)
+  std::memcpy(&bad.estop_wanted, &two, 1);
+  EXPECT_EQ(reason(bad), RejectReason::UnknownEnum);
+  bad = c;
+  bad.estop_wanted = false;
+  bad.estop_request_seq = 0;
+  EXPECT_EQ(reason(bad), RejectReason::None);
+}
+
+TEST(Codec, EchoAgeAndEchoSupervisionTravelInTheState) {
+  RobotState s;
+  s.echo_age_ns = 123'000'000;
+  s.echo_supervision = Supervision::Late;
+  vigil_wire_RobotState c{};
+  encode(s, c);
+  RobotState b;
+  ASSERT_TRUE(decode(c, b));
+  EXPECT_EQ(b.echo_age_ns, 123'000'000);
+  EXPECT_EQ(b.echo_supervision, Supervision::Late);
+  c.echo_supervision = 5;
+  EXPECT_EQ(decode(c, b).reason, RejectReason::UnknownEnum);
+  c.echo_supervision = 2;
+  c.echo_age_ns = -1;
+  EXPECT_EQ(decode(c, b).reason, RejectReason::TimeImplausible);
+}
+
 TEST(Codec, StopReasonNamesContainHeartbeat) {
   EXPECT_NE(std::string(to_string(StopReason::HeartbeatLost)).find("heartbeat"), std::string::npos);
   for (int k = 0; k <= 4; ++k) EXPECT_STRNE(to_string(static_cast<RequestKind>(k)), "invalid");

@@ -127,6 +127,8 @@ class Controller {
   std::int64_t echo_state_time_ns_ = 0;
   std::int64_t echo_age_ns_ = 0;
   std::uint32_t echo_unknown_ = 0;
+  std::uint32_t heartbeat_estops_ = 0;
+  bool estop_from_heartbeat_ = false;
   /// Per kind: the request seq last applied from a heartbeat's decision and its outcome, so
   /// that the request itself, arriving later, is acknowledged with the same code.
   std::array<std::uint32_t, 5> hb_copy_seq_{};

@@ -196,6 +196,8 @@ struct StepOutput {
   Supervision echo_supervision = Supervision::Off;
   Supervision heartbeat_supervision = Supervision::Off;  ///< the heartbeat age alone
   std::uint32_t echo_unknown = 0;         ///< heartbeats echoing a state seq not in the ring (no echo)
+  std::uint32_t heartbeat_estops = 0;     ///< accepted heartbeats whose decision wanted the e-stop
+  bool estop_from_heartbeat = false;      ///< the EStopHost latch was first set by a heartbeat's decision
   CurrentMotion motion{};
   JogMode jog_mode = JogMode::None;       ///< for the trace only: the watchdog does not read it
   StopReason stop_reason = StopReason::None;
