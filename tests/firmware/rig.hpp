@@ -36,6 +36,20 @@ inline ControllerConfig reference_config() {
   return c;
 }
 
+/// The reference config with heartbeat and echo supervision on (the defaults of docs/firmware.md).
+inline ControllerConfig supervised_config() {
+  ControllerConfig c = reference_config();
+  c.heartbeat.enabled = true;
+  return c;
+}
+
+/// A joint target far from home (a long J1 move).
+inline JointArray far_q() {
+  JointArray q = home_q();
+  q[0] -= 2.8;
+  return q;
+}
+
 /// Controller + ideal plant (q_meas = q_cmd of the previous cycle), virtual time.
 struct Rig {
   explicit Rig(const ControllerConfig& cfg = reference_config())
@@ -72,6 +86,14 @@ struct Rig {
     return -1;
   }
   void send(const HostMessage& m) { (void)in.host.push_back(m); }
+  /// MANUAL with a jog key held at pendant 100 %.
+  void hold_jog_key(JogMode mode, std::uint8_t axis) {
+    in.pendant.mode_switch = Mode::Manual;
+    in.pendant.jog_mode = mode;
+    in.pendant.jog_axis = axis;
+    in.pendant.jog_direction = 1;
+    in.pendant.jog_speed_pct = 100;
+  }
   /// A heartbeat that echoes the newest published state (as a watchdog that sees every state).
   void heartbeat() { heartbeat_echoing(state_seq); }
   void heartbeat_echoing(std::uint32_t last_state_seq, const HeartbeatDecision& d = HeartbeatDecision{}) {

@@ -9,17 +9,8 @@
 namespace vigil::firmware::test {
 namespace {
 
-ControllerConfig hb_config() {
-  ControllerConfig c = reference_config();
-  c.heartbeat.enabled = true;
-  return c;
-}
+ControllerConfig hb_config() { return supervised_config(); }
 
-JointArray far_q() {
-  JointArray q = home_q();
-  q[0] -= 2.8;
-  return q;
-}
 
 /// The curve of docs/firmware.md on the echo thresholds.
 Scalar echo_curve(std::int64_t age_ns, const HeartbeatConfig& h) {
@@ -201,11 +192,7 @@ TEST(Echo, LossToStandstillFiguresInAutoAndManualAreWithinTheBounds) {
     ASSERT_TRUE(a.out->moving);
     (blind ? f.auto_echo_ms : f.auto_hb_ms) = run_to_standstill(a, blind != 0);
     Rig j(cfg);
-    j.in.pendant.mode_switch = Mode::Manual;
-    j.in.pendant.jog_mode = JogMode::World;
-    j.in.pendant.jog_axis = 0;
-    j.in.pendant.jog_direction = 1;
-    j.in.pendant.jog_speed_pct = 100;
+    j.hold_jog_key(JogMode::World, 0);
     run_seeing(j, 40);
     ASSERT_TRUE(j.out->moving);
     (blind ? f.jog_echo_ms : f.jog_hb_ms) = run_to_standstill(j, blind != 0);
@@ -228,11 +215,7 @@ TEST(Echo, LossToStandstillFiguresInAutoAndManualAreWithinTheBounds) {
 TEST(Echo, ManualJogFollowsTheEchoCurve) {
   const ControllerConfig cfg = hb_config();
   Rig rig(cfg);
-  rig.in.pendant.mode_switch = Mode::Manual;
-  rig.in.pendant.jog_mode = JogMode::Joint;
-  rig.in.pendant.jog_axis = 0;
-  rig.in.pendant.jog_direction = 1;
-  rig.in.pendant.jog_speed_pct = 100;
+  rig.hold_jog_key(JogMode::Joint, 0);
   run_seeing(rig, 100);
   const Scalar v = rig.out->qd_cmd_rad_s[0];
   ASSERT_GT(v, 0.0);

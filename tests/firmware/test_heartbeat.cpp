@@ -8,11 +8,7 @@
 namespace vigil::firmware::test {
 namespace {
 
-ControllerConfig hb_config() {
-  ControllerConfig c = reference_config();
-  c.heartbeat.enabled = true;
-  return c;
-}
+ControllerConfig hb_config() { return supervised_config(); }
 
 /// The curve of docs/firmware.md.
 Scalar curve(std::int64_t age_ns, const HeartbeatConfig& h) {
@@ -21,11 +17,6 @@ Scalar curve(std::int64_t age_ns, const HeartbeatConfig& h) {
   return std::pow(static_cast<Scalar>(h.lost_ns - age_ns) / static_cast<Scalar>(h.lost_ns - h.late_ns), h.curve_exponent);
 }
 
-JointArray far_q() {
-  JointArray q = home_q();
-  q[0] -= 2.8;
-  return q;
-}
 
 TEST(Heartbeat, WaitingHoldsMotionUntilTheFirstHeartbeat) {
   Rig rig(hb_config());

@@ -34,6 +34,6 @@ add_dependencies(test_attacks vigil-attacker vigil-controller vigil-watchdog)
 if(TARGET vigil::scenario)
   vigil_add_test(NAME test_echo_link LABEL integration TIMEOUT 120
     SOURCES test_echo_link.cpp
-    LIBS vigil::scenario)
+    LIBS vigil::scenario vigil::wire nlohmann_json::nlohmann_json)
   add_dependencies(test_echo_link vigil-controller vigil-watchdog)
 endif()

@@ -7,11 +7,10 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "process.hpp"
 #include "vigil/scenario/runner.hpp"
 #include "vigil/scenario/scenario.hpp"
 
@@ -54,35 +53,6 @@ vs::RunOutcome run_with(vs::Scenario s, const std::vector<std::string>& watchdog
   return results.empty() ? vs::RunOutcome{} : results.front().with;
 }
 
-/// The controller trace as rows of cells, with the header's column indices.
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  [[nodiscard]] int col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return static_cast<int>(i);
-    }
-    return -1;
-  }
-};
-
-Csv read_csv(const std::filesystem::path& p) {
-  Csv c;
-  std::ifstream in(p);
-  std::string line;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::stringstream ss(l);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
-    if (!l.empty() && l.back() == ',') cells.emplace_back();
-    return cells;
-  };
-  if (std::getline(in, line)) c.header = split(line);
-  while (std::getline(in, line)) c.rows.push_back(split(line));
-  return c;
-}
-
 }  // namespace
 
 TEST(EchoLink, BlindWatchdogIsSlowedAndStoppedWhileItsHeartbeatsFlow) {
@@ -103,19 +73,17 @@ TEST(EchoLink, BlindWatchdogIsSlowedAndStoppedWhileItsHeartbeatsFlow) {
   EXPECT_LE(echo_ms, kEchoBoundMs);
   EXPECT_TRUE(j["heartbeat_loss_to_standstill_ms"].is_null());
   // In the trace: the robot was held by the echo (supervision lost) with a heartbeat on time.
-  const Csv t = read_csv(r.dir / "trace.csv");
-  const int age = t.col("heartbeat_age_ms"), sup = t.col("supervision"), esup = t.col("echo_supervision"),
-            stop = t.col("stop_reason"), moving = t.col("moving");
-  ASSERT_TRUE(age >= 0 && sup >= 0 && esup >= 0 && stop >= 0 && moving >= 0);
+  const vigil::test::Trace t = vigil::test::read_trace(r.dir / "trace.csv");
+  const int age = t.col("heartbeat_age_ms"), esup = t.col("echo_supervision"), stop = t.col("stop_reason"),
+            moving = t.col("moving");
+  ASSERT_TRUE(age >= 0 && esup >= 0 && stop >= 0 && moving >= 0);
   std::size_t held_blind = 0, slowed_blind = 0;
-  for (const auto& row : t.rows) {
-    if (row.size() < t.header.size()) continue;
-    const bool hb_on_time = std::stod(row[static_cast<std::size_t>(age)]) <= kLateMs;
-    if (hb_on_time && row[static_cast<std::size_t>(esup)] == "lost" && row[static_cast<std::size_t>(stop)] == "heartbeat_lost" &&
-        row[static_cast<std::size_t>(moving)] == "0") {
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const bool hb_on_time = t.num(i, age) <= kLateMs;
+    if (hb_on_time && t.str(i, esup) == "lost" && t.str(i, stop) == "heartbeat_lost" && t.str(i, moving) == "0") {
       ++held_blind;
     }
-    if (hb_on_time && row[static_cast<std::size_t>(esup)] == "late") ++slowed_blind;
+    if (hb_on_time && t.str(i, esup) == "late") ++slowed_blind;
   }
   EXPECT_GT(held_blind, 0u);
   EXPECT_GT(slowed_blind, 0u);
