@@ -388,3 +388,49 @@ TEST_F(LinkEndpoints, ForeignHeartbeatFloodNeitherStarvesHeartbeatsNorDelaysTheE
   // 0.6 s at 32 ms: about 18 heartbeats; none refused from the bound watchdog.
   EXPECT_GE(count(f.inbox, firmware::HostMessageKind::Heartbeat), 14u);
 }
+
+// The decision in every heartbeat (docs/link.md): the seqs it names are in the firmware's
+// numbering, the same the requests themselves get, also for a restarted watchdog. Domain 124.
+TEST_F(LinkEndpoints, HeartbeatsCarryTheDecisionInTheFirmwaresNumbering) {
+  auto c = make_controller(124);
+  ASSERT_TRUE(c);
+  Run r;
+  const auto last_request = [&r](firmware::HostMessageKind k) {
+    std::uint32_t seq = 0;
+    for (const auto& m : r.inbox) {
+      if (m.kind == k) seq = m.seq;
+    }
+    return seq;
+  };
+  const auto last_heartbeat = [&r]() {
+    firmware::HostMessage hb;
+    for (const auto& m : r.inbox) {
+      if (m.kind == firmware::HostMessageKind::Heartbeat) hb = m;
+    }
+    return hb;
+  };
+  for (int round = 0; round < 2; ++round) {  // the second watchdog numbers from 1 again
+    auto w = make_watchdog(124);
+    ASSERT_TRUE(connect(*c, *w));
+    drive(*c, w.get(), 0.3, r);
+    (void)w->send_monitor_speed(mono_ns(), 40.0 + round);
+    (void)w->send_feedback(mono_ns(), 4, 17);
+    (void)w->send_estop(mono_ns());
+    w->set_estop_wanted(true);
+    drive(*c, w.get(), 0.4, r);
+    const firmware::HostMessage hb = last_heartbeat();
+    const auto& d = hb.decision;
+    EXPECT_TRUE(d.estop_wanted) << "round " << round;
+    EXPECT_EQ(d.estop_seq, last_request(firmware::HostMessageKind::EStop)) << "round " << round;
+    EXPECT_EQ(d.monitor_speed_seq, last_request(firmware::HostMessageKind::MonitorSpeed)) << "round " << round;
+    EXPECT_EQ(d.monitor_speed_pct, 40.0 + round);
+    EXPECT_EQ(d.feedback_seq, last_request(firmware::HostMessageKind::PendantFeedback)) << "round " << round;
+    EXPECT_EQ(d.beep_level, 4);
+    EXPECT_EQ(d.message_code, 17);
+    EXPECT_EQ(d.estop_seq, static_cast<std::uint32_t>(round + 1)) << "numbered after the first watchdog's";
+    w->set_estop_wanted(false);
+    drive(*c, w.get(), 0.2, r);
+    EXPECT_FALSE(last_heartbeat().decision.estop_wanted);
+  }
+  expect_increasing(r.inbox);
+}
