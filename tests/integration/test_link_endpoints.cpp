@@ -412,12 +412,13 @@ TEST_F(LinkEndpoints, HeartbeatsCarryTheDecisionInTheFirmwaresNumbering) {
   for (int round = 0; round < 2; ++round) {  // the second watchdog numbers from 1 again
     auto w = make_watchdog(124);
     ASSERT_TRUE(connect(*c, *w));
-    drive(*c, w.get(), 0.3, r);
+    // Long enough for the controller to let the first watchdog go and bind the second.
+    drive(*c, w.get(), 1.0, r);
     (void)w->send_monitor_speed(mono_ns(), 40.0 + round);
     (void)w->send_feedback(mono_ns(), 4, 17);
     (void)w->send_estop(mono_ns());
     w->set_estop_wanted(true);
-    drive(*c, w.get(), 0.4, r);
+    drive(*c, w.get(), 0.5, r);
     const firmware::HostMessage hb = last_heartbeat();
     const auto& d = hb.decision;
     EXPECT_TRUE(d.estop_wanted) << "round " << round;
