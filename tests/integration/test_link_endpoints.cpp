@@ -412,8 +412,7 @@ TEST_F(LinkEndpoints, HeartbeatsCarryTheDecisionInTheFirmwaresNumbering) {
   for (int round = 0; round < 2; ++round) {  // the second watchdog numbers from 1 again
     auto w = make_watchdog(124);
     ASSERT_TRUE(connect(*c, *w));
-    // Long enough for the controller to let the first watchdog go and bind the second.
-    drive(*c, w.get(), 1.0, r);
+    drive(*c, w.get(), 0.5, r);
     (void)w->send_monitor_speed(mono_ns(), 40.0 + round);
     (void)w->send_feedback(mono_ns(), 4, 17);
     (void)w->send_estop(mono_ns());
@@ -432,6 +431,10 @@ TEST_F(LinkEndpoints, HeartbeatsCarryTheDecisionInTheFirmwaresNumbering) {
     w->set_estop_wanted(false);
     drive(*c, w.get(), 0.2, r);
     EXPECT_FALSE(last_heartbeat().decision.estop_wanted);
+    w.reset();
+    // The old watchdog's last heartbeat must be past late_ms before the next one appears, or
+    // the next one counts as an intruder (docs/link.md, "One watchdog at a time").
+    drive(*c, nullptr, 0.4, r);
   }
   expect_increasing(r.inbox);
 }

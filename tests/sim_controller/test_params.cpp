@@ -69,7 +69,7 @@ TEST_F(Params, ReadsEverySection) {
       "  jog_tool_speed_cap_mm_s: 200\n"
       "  initial_joints_deg: [0, -90, 180, 0, 45, 0, 30]\n"
       "  servo_bandwidth_hz: 8\n"
-      "heartbeat:\n  late_ms: 80\n  lost_ms: 250\n  ramp_down_per_s: 5\n"
+      "heartbeat:\n  late_ms: 80\n  lost_ms: 250\n  ramp_down_per_s: 5\n  echo_late_ms: 350\n  echo_lost_ms: 520\n"
       "noise:\n  enabled: true\n  seed: 42\n  amplitude_deg: 0.01\n"
       "native_obstacles:\n"
       "  - {name: cnc, kind: box, center_mm: [150, 875, 260], size_mm: [840, 590, 1720]}\n"
@@ -90,6 +90,8 @@ TEST_F(Params, ReadsEverySection) {
   EXPECT_DOUBLE_EQ(r->servo_bandwidth_hz, 8.0);
   EXPECT_EQ(c.heartbeat.late_ns, 80'000'000);
   EXPECT_EQ(c.heartbeat.lost_ns, 250'000'000);
+  EXPECT_EQ(c.heartbeat.echo_late_ns, 350'000'000);
+  EXPECT_EQ(c.heartbeat.echo_lost_ns, 520'000'000);
   EXPECT_TRUE(c.noise.enabled);
   EXPECT_EQ(c.noise.seed, 42u);
   ASSERT_EQ(c.native_obstacles.size(), 4u);
@@ -128,6 +130,9 @@ TEST_F(Params, ErrorsNameKeyAndLine) {
       {"heartbeat:\n  late_ms: 300\n  lost_ms: 200\n", config::ConfigError::InvalidValue,
        "p.yaml:3:3: heartbeat.lost_ms"},
       {"heartbeat:\n  period_ms: 32\n  late_ms: 20\n", config::ConfigError::InvalidValue, "heartbeat.late_ms"},
+      {"heartbeat:\n  echo_late_ms: 50\n", config::ConfigError::InvalidValue, "p.yaml:2:3: heartbeat.echo_late_ms"},
+      {"heartbeat:\n  echo_late_ms: 500\n  echo_lost_ms: 450\n", config::ConfigError::InvalidValue,
+       "p.yaml:3:3: heartbeat.echo_lost_ms"},
       {"heartbeat:\n  enabled: perhaps\n", config::ConfigError::WrongType, "p.yaml:2:3: heartbeat.enabled"},
       {"noise:\n  frequency_hz: 40\n", config::ConfigError::OutOfRange, "noise.frequency_hz"},
       {"noise:\n  amplitude_deg: 5\n", config::ConfigError::OutOfRange, "p.yaml:2:3: noise.amplitude_deg"},
