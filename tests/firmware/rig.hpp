@@ -144,6 +144,13 @@ inline HostMessage motion_msg(const MoveSpec& m, std::uint32_t seq) {
   return h;
 }
 
+inline HostMessage estop_msg(std::uint32_t seq) {
+  HostMessage h;
+  h.kind = HostMessageKind::EStop;
+  h.seq = seq;
+  return h;
+}
+
 inline HostMessage speed_msg(Scalar pct, std::uint32_t seq) {
   HostMessage h;
   h.kind = HostMessageKind::MonitorSpeed;

@@ -263,9 +263,7 @@ TEST(Decision, EStopInAHeartbeatLatchesTheFirstCycleItIsSeen) {
   EXPECT_TRUE(rig.out->estop_from_heartbeat);
   EXPECT_EQ(rig.out->heartbeat_estops, 1u);
   // The request itself, arriving later, is acknowledged as applied; nothing else changes.
-  HostMessage r;
-  r.kind = HostMessageKind::EStop;
-  r.seq = 1;
+  const HostMessage r = estop_msg(1);
   rig.send(r);
   rig.step();
   rig.step();

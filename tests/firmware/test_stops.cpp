@@ -79,10 +79,7 @@ TEST(Stops, ResetOnlyAtStandstill) {
   const MoveSpec m = joint_move(far_q(), 30.0);
   ASSERT_TRUE(rig.ctl->load_program(&m, 1));
   rig.run(40);
-  HostMessage e;
-  e.kind = HostMessageKind::EStop;
-  e.seq = 1;
-  rig.send(e);
+  rig.send(estop_msg(1));
   rig.step();
   rig.step();
   ASSERT_EQ(rig.out->acks.size(), 1u);
