@@ -36,6 +36,20 @@ inline ControllerConfig reference_config() {
   return c;
 }
 
+/// The reference config with heartbeat and echo supervision on (the defaults of docs/firmware.md).
+inline ControllerConfig supervised_config() {
+  ControllerConfig c = reference_config();
+  c.heartbeat.enabled = true;
+  return c;
+}
+
+/// A joint target far from home (a long J1 move).
+inline JointArray far_q() {
+  JointArray q = home_q();
+  q[0] -= 2.8;
+  return q;
+}
+
 /// Controller + ideal plant (q_meas = q_cmd of the previous cycle), virtual time.
 struct Rig {
   explicit Rig(const ControllerConfig& cfg = reference_config())
@@ -54,6 +68,8 @@ struct Rig {
     prev_q = out->q_cmd_rad;
     ctl->step(in, *out);
     in.host.clear();
+    // The link publishes every publish_every cycles, from the first: the next step learns the seq.
+    in.published_state_seq = (cycles++ % publish_every == 0) ? ++state_seq : 0;
     t_ns += kCycleNs;
     return *out;
   }
@@ -70,10 +86,22 @@ struct Rig {
     return -1;
   }
   void send(const HostMessage& m) { (void)in.host.push_back(m); }
-  void heartbeat() {
+  /// MANUAL with a jog key held at pendant 100 %.
+  void hold_jog_key(JogMode mode, std::uint8_t axis) {
+    in.pendant.mode_switch = Mode::Manual;
+    in.pendant.jog_mode = mode;
+    in.pendant.jog_axis = axis;
+    in.pendant.jog_direction = 1;
+    in.pendant.jog_speed_pct = 100;
+  }
+  /// A heartbeat that echoes the newest published state (as a watchdog that sees every state).
+  void heartbeat() { heartbeat_echoing(state_seq); }
+  void heartbeat_echoing(std::uint32_t last_state_seq, const HeartbeatDecision& d = HeartbeatDecision{}) {
     HostMessage m;
     m.kind = HostMessageKind::Heartbeat;
     m.seq = ++hb_seq;
+    m.last_state_seq = last_state_seq;
+    m.decision = d;
     send(m);
   }
 
@@ -83,6 +111,9 @@ struct Rig {
   JointArray prev_q{};
   std::int64_t t_ns = 0;
   std::uint32_t hb_seq = 0;
+  std::uint32_t publish_every = 2;  ///< cycles per published state
+  std::uint32_t state_seq = 0;      ///< newest published state
+  std::uint32_t cycles = 0;
 };
 
 inline MoveSpec joint_move(const JointArray& q, Scalar speed = 100.0) {
@@ -110,6 +141,13 @@ inline HostMessage motion_msg(const MoveSpec& m, std::uint32_t seq) {
   h.kind = HostMessageKind::Motion;
   h.seq = seq;
   h.move = m;
+  return h;
+}
+
+inline HostMessage estop_msg(std::uint32_t seq) {
+  HostMessage h;
+  h.kind = HostMessageKind::EStop;
+  h.seq = seq;
   return h;
 }
 
