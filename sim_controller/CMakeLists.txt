@@ -25,7 +25,7 @@ add_library(vigil_sim STATIC ${VIGIL_SIM_SOURCES})
 add_library(vigil::sim ALIAS vigil_sim)
 target_include_directories(vigil_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(vigil_sim PUBLIC vigil::firmware vigil::cell vigil::kinematics vigil::config vigil::params
+target_link_libraries(vigil_sim PUBLIC vigil::firmware vigil::cell vigil::kinematics vigil::config vigil::params vigil::rt
                                 PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 foreach(dep vigil::geometry vigil::wire)
   if(TARGET ${dep})

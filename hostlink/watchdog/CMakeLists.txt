@@ -7,7 +7,7 @@ add_library(vigil_watchdog STATIC ${VIGIL_WATCHDOG_SOURCES})
 add_library(vigil::watchdog ALIAS vigil_watchdog)
 target_include_directories(vigil_watchdog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-foreach(dep vigil::core vigil::kinematics vigil::cell vigil::motion vigil::geometry vigil::config vigil::params vigil::link vigil::wire)
+foreach(dep vigil::core vigil::kinematics vigil::cell vigil::motion vigil::geometry vigil::config vigil::params vigil::link vigil::wire vigil::rt)
   if(TARGET ${dep})
     target_link_libraries(vigil_watchdog PUBLIC ${dep})
   endif()

@@ -8,6 +8,7 @@
 
 #include "vigil/core/histogram.hpp"
 #include "vigil/firmware/types.hpp"
+#include "vigil/rt/realtime.hpp"
 #include "vigil/sim/host_link.hpp"
 #include "vigil/sim/pendant.hpp"
 #include "vigil/sim/plant.hpp"
@@ -39,15 +40,9 @@ struct LoopConfig {
   std::int64_t virtual_time_limit_ns = 3600LL * 1'000'000'000LL;
 };
 
-/// Outcome of setting up real-time scheduling.
-struct RtSetup {
-  bool sched_fifo = false;
-  int priority = 0;
-  bool memory_locked = false;
-  std::string note;   ///< one line: what was done or why not
-};
-/// mlockall(MCL_CURRENT | MCL_FUTURE) and SCHED_FIFO at `priority`, when permitted.
-RtSetup setup_realtime(int priority);
+/// Real-time set-up: shared with vigil-watchdog (common/rt).
+using rt::RtSetup;
+using rt::setup_realtime;
 
 /// Everything the report needs from a run (fixed memory: safe to fill from the loop).
 struct RunStats {
