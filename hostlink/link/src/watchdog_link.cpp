@@ -35,6 +35,8 @@ struct RxPacket {
   std::uint8_t topic = kRxState;
   std::uint64_t writer = 0;
   std::uint64_t epoch = 0;  ///< state: the binding it arrived under (a new binding restarts the sequence)
+  std::int64_t arrival_ns = 0;  ///< state: taken from DDS (listener, PC CLOCK_MONOTONIC); 0: unknown
+  std::int64_t offered_ns = 0;  ///< handed to the rx impairment (its delay counts from here)
   union {
     vigil_wire_RobotState state;
     vigil_wire_Ack ack;
@@ -154,6 +156,7 @@ struct WatchdogLink::Impl {
         pk.topic = kRxState;
         pk.writer = infos[i].publication_handle;
         pk.epoch = m.binding.epoch;
+        pk.arrival_ns = t;
         pk.u.state = samples[i];
         if (!m.state_ring.push(pk)) ++m.binding.c.state_ring_overflow;
         any = true;
@@ -174,7 +177,17 @@ struct WatchdogLink::Impl {
   wire::ImpairedChannel<TxPacket> tx;
   wire::ImpairmentPlan plan;
   FixedFifo<wire::RobotState, 64> states;
-  FixedFifo<std::int64_t, 64> state_delivery_ns;
+  /// Per queued state: when it was due for processing (arrival + the impairment's own delay).
+  FixedFifo<std::int64_t, 64> state_due_ns;
+  /// Requests awaiting their acknowledgement (kind, seq, send time); the oldest is dropped when full.
+  struct Pending {
+    wire::RequestKind kind = wire::RequestKind::MonitorSpeed;
+    std::uint32_t seq = 0;
+    std::int64_t sent_ns = 0;
+    bool used = false;
+  };
+  std::array<Pending, kMaxPendingRequests> pending{};
+  std::size_t pending_next = 0;
   FixedFifo<wire::Ack, 64> acks;
   /// Heartbeats sent (seq -> send time), to recognise this process's echoes.
   std::array<std::pair<std::uint32_t, std::int64_t>, 128> sent{};
@@ -300,7 +313,10 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
   {
     // Bounded: at most the ring's capacity per pass (the listener drops beyond it, counted).
     RxPacket sp;
-    for (std::size_t i = 0; i < kStateRxRingCapacity && m.state_ring.pop(sp); ++i) m.rx.offer(sp, now_ns);
+    for (std::size_t i = 0; i < kStateRxRingCapacity && m.state_ring.pop(sp); ++i) {
+      sp.offered_ns = now_ns;
+      m.rx.offer(sp, now_ns);
+    }
   }
   if (!m.ack_reader.drain(m.take_acks.data(), m.infos.data(), m.take_acks.size(),
                           [&](const vigil_wire_Ack& a, const dds_sample_info_t& info) {
@@ -310,7 +326,8 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
   }
   // 2. What the impaired link releases by now is filtered by sequence and dispatched.
   RxPacket p;
-  while (m.rx.pop_due(now_ns, p)) {
+  std::int64_t release_ns = 0;
+  while (m.rx.pop_due(now_ns, p, &release_ns)) {
     if (p.topic == kRxAck) {
       wire::Ack a;
       if (const wire::DecodeStatus d = wire::decode(p.u.ack, a); !d) {
@@ -320,6 +337,7 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
       }
       if (a.code == wire::AckCode::Accepted) ++stats_.acks_accepted;
       else ++stats_.acks_rejected;
+      settle_request(a.kind, a.seq);
       (void)m.acks.push(a);
       continue;
     }
@@ -364,15 +382,55 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
       }
     }
     if (!m.states.push(s)) continue;
-    (void)m.state_delivery_ns.push(now_ns);
+    // Due: when it reached this process, plus the delay the rx impairment meant to add.
+    const std::int64_t arrived = p.arrival_ns > 0 ? std::min(p.arrival_ns, p.offered_ns) : p.offered_ns;
+    (void)m.state_due_ns.push(arrived + std::max<std::int64_t>(0, release_ns - p.offered_ns));
+  }
+  expire_requests(now_ns);
+}
+
+void WatchdogLink::track_request(wire::RequestKind kind, std::uint32_t seq, std::int64_t now_ns) noexcept {
+  Impl& m = *impl_;
+  Impl::Pending& slot = m.pending[m.pending_next];
+  if (slot.used) {  // the ring is full: the oldest counts as missed
+    ++stats_.acks_missed;
+    ++stats_.ack_miss_run;
+  }
+  slot = Impl::Pending{kind, seq, now_ns, true};
+  m.pending_next = (m.pending_next + 1) % m.pending.size();
+}
+
+void WatchdogLink::settle_request(wire::RequestKind kind, std::uint32_t seq) noexcept {
+  for (Impl::Pending& q : impl_->pending) {
+    if (q.used && q.kind == kind && q.seq == seq) {
+      q.used = false;
+      stats_.ack_miss_run = 0;  // an acknowledgement came back in time: the run of misses ends
+      return;
+    }
+  }
+}
+
+void WatchdogLink::expire_requests(std::int64_t now_ns) noexcept {
+  // In time: two round trips (the newest measured, else none) plus two heartbeat periods.
+  const std::int64_t timeout = 2 * std::max<std::int64_t>(0, stats_.rtt_last_ns) + 2 * cfg_.heartbeat_period_ns;
+  for (Impl::Pending& q : impl_->pending) {
+    if (q.used && now_ns - q.sent_ns > timeout) {
+      q.used = false;
+      ++stats_.acks_missed;
+      ++stats_.ack_miss_run;
+    }
   }
 }
 
 bool WatchdogLink::next_state(std::int64_t now_ns, wire::RobotState& out) noexcept {
+  std::int64_t due = 0;
+  return next_state(now_ns, out, due);
+}
+
+bool WatchdogLink::next_state(std::int64_t now_ns, wire::RobotState& out, std::int64_t& due_ns) noexcept {
   pump_rx(now_ns);
-  std::int64_t t = 0;
   if (!impl_->states.pop(out)) return false;
-  (void)impl_->state_delivery_ns.pop(t);
+  if (!impl_->state_due_ns.pop(due_ns)) due_ns = now_ns;
   return true;
 }
 
@@ -432,6 +490,7 @@ std::uint32_t WatchdogLink::send_monitor_speed(std::int64_t now_ns, double pct) 
   r.seq = ++request_seq_[static_cast<int>(r.kind)];
   r.send_time_ns = now_ns;
   r.monitor_speed_pct = pct;
+  track_request(r.kind, r.seq, now_ns);
   vigil_wire_Request c{};
   wire::encode(r, c);
   enqueue_tx(kTxRequest, &c, now_ns);
@@ -445,6 +504,7 @@ std::uint32_t WatchdogLink::send_estop(std::int64_t now_ns) noexcept {
   r.kind = wire::RequestKind::EStop;
   r.seq = ++request_seq_[static_cast<int>(r.kind)];
   r.send_time_ns = now_ns;
+  track_request(r.kind, r.seq, now_ns);
   vigil_wire_Request c{};
   wire::encode(r, c);
   enqueue_tx(kTxRequest, &c, now_ns);
@@ -461,6 +521,7 @@ std::uint32_t WatchdogLink::send_feedback(std::int64_t now_ns, std::uint8_t beep
   r.send_time_ns = now_ns;
   r.beep_level = beep_level;
   r.message_code = message_code;
+  track_request(r.kind, r.seq, now_ns);
   vigil_wire_Request c{};
   wire::encode(r, c);
   enqueue_tx(kTxRequest, &c, now_ns);
@@ -487,6 +548,7 @@ LinkStats WatchdogLink::stats(std::int64_t now_ns) const noexcept {
   s.rtt_p50_ns = rtt_.percentile_ns(0.50);
   s.rtt_p99_ns = rtt_.percentile_ns(0.99);
   s.rtt_max_ns = rtt_.max_ns();
+  s.rtt_count = rtt_.count();
   s.state_age_ns = last_state_delivery_ns_ >= 0 ? now_ns - last_state_delivery_ns_ : 0;
   s.state_deadline_missed = impl_->state_reader.deadline_missed_total();
   {

@@ -66,6 +66,9 @@ class WatchdogLink {
   /// Takes what DDS has (non-blocking) into the rx delay queue, then hands out the next
   /// accepted state due by now_ns. Call until it returns false.
   [[nodiscard]] bool next_state(std::int64_t now_ns, wire::RobotState& out) noexcept;
+  /// The same, with the PC time the state was due for processing: its arrival in this process
+  /// plus the rx impairment's intended delay (processing start - due = the loop's lateness).
+  [[nodiscard]] bool next_state(std::int64_t now_ns, wire::RobotState& out, std::int64_t& due_ns) noexcept;
   /// Next acknowledgement due by now_ns.
   [[nodiscard]] bool next_ack(std::int64_t now_ns, wire::Ack& out) noexcept;
   /// Sends the heartbeat when its period is due (unless held), and every delayed packet that is due.
@@ -97,6 +100,10 @@ class WatchdogLink {
   void pump_rx(std::int64_t now_ns) noexcept;
   void send_heartbeat(std::int64_t now_ns) noexcept;
   void enqueue_tx(int topic, const void* sample, std::int64_t now_ns) noexcept;
+  // Acknowledgements in time (LinkStats::acks_missed, ack_miss_run; docs/watchdog.md, "Horizon").
+  void track_request(wire::RequestKind kind, std::uint32_t seq, std::int64_t now_ns) noexcept;
+  void settle_request(wire::RequestKind kind, std::uint32_t seq) noexcept;
+  void expire_requests(std::int64_t now_ns) noexcept;
 
   std::unique_ptr<Impl> impl_;
   wire::DdsConfig dds_config_;
