@@ -35,7 +35,9 @@ PredictiveMonitor::PredictiveMonitor(const cell::CellModel& cell, const Watchdog
       premotion_checker_(oracle, premotion_config(params.swept)),
       jog_(params.jog),
       auto_(cell.arm, params.controller),
-      decider_(params.decision) {}
+      decider_(params.decision),
+      link_health_(LinkHealthConfig{params.horizon.watchdog_period_ns, params.horizon.burst_window_ns,
+                                    params.horizon.burst_decay_ns}) {}
 
 void PredictiveMonitor::predict_manual(const wire::RobotState& st, const Horizon& h0) noexcept {
   JogSample s;
@@ -157,11 +159,17 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
   have_mode_ = true;
   last_mode_ = st.mode;
   last_controller_ns_ = st.controller_time_ns;
+  // The link as it is lately (bursts, RTT tail): the horizon widens with it (docs/watchdog.md).
+  link_health_.on_sample(LinkSample{stats.states_lost, st.controller_time_ns, st.echo_heartbeat_seq, stats.ack_miss_run,
+                                    stats.rtt_count, stats.rtt_last_ns},
+                         now_ns);
+  trace_.link = link_health_.estimate(now_ns);
   LinkTiming timing;
   timing.rtt_last_ns = stats.rtt_last_ns;
-  timing.rtt_p99_ns = stats.rtt_p99_ns;
+  timing.rtt_tail_ns = std::max<std::int64_t>(trace_.link.rtt_tail_ns, 0);
   timing.state_interval_ns = stats.state_interval_ns;
   timing.state_age_ns = stats.state_age_ns;
+  timing.burst_packets = trace_.link.burst;
   const bool manual = st.mode == wire::Mode::Manual;
   trace_.mode = manual ? OperatingMode::Manual : OperatingMode::Auto;
   if (manual) {
@@ -204,6 +212,38 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
   a.queries = static_cast<std::uint16_t>(std::min<std::size_t>(swept_.queries, 65535));
   if (swept_.budget_exhausted) ++unproven_samples_;
   describe(a);
+  if (trace_.horizon.retry_periods > params_.horizon.retry_periods) ++widened_samples_;
+  max_retry_used_ = std::max(max_retry_used_, trace_.horizon.retry_periods);
+  rtt_tail_max_ns_ = std::max(rtt_tail_max_ns_, trace_.link.rtt_tail_ns);
+  if (trace_.horizon.capped) {
+    // The link loses more in a row than the capped horizon allows for: fail safe. AUTO halts by
+    // monitor speed (the program resumes once the burst has decayed below the cap); a MANUAL jog
+    // that moves is stopped (docs/watchdog.md, "Horizon").
+    ++capped_samples_;
+    const bool jogging = trace_.jog_model == JogModel::Joint || trace_.jog_model == JogModel::Cartesian;
+    if (!manual && !st.estop_latched) {
+      a.set_monitor_speed = true;
+      a.monitor_speed_pct = 0.0;
+      a.slowing = true;
+      if (a.cause == Cause::None) a.cause = Cause::LinkFault;
+      link_halt_ = true;
+    } else if (manual && jogging && !a.estop) {
+      a.estop = true;
+      a.cause = Cause::LinkFault;
+    }
+  } else if (link_halt_) {
+    // The burst has decayed below the cap: release the halt (the decider's own target, else
+    // full speed) until the controller has taken it.
+    if (manual || st.estop_latched) {
+      link_halt_ = false;
+    } else {
+      if (!a.set_monitor_speed) {
+        a.set_monitor_speed = true;
+        a.monitor_speed_pct = 100.0;
+      }
+      if (st.monitor_speed_cmd_pct >= a.monitor_speed_pct - 1e-6) link_halt_ = false;
+    }
+  }
   const auto t1 = std::chrono::steady_clock::now();
   const std::int64_t query_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
   query_ns_.record_ns(query_ns);
@@ -283,6 +323,9 @@ void PredictiveMonitor::record_trace(const wire::RobotState& st, const MotionCon
   r.set_speed = trace_.decision.set_monitor_speed;
   r.speed_pct = trace_.decision.monitor_speed_pct;
   r.query_ns = query_ns;
+  r.link = trace_.link;
+  r.retry_periods = trace_.horizon.retry_periods;
+  r.horizon_capped = trace_.horizon.capped;
   trace_rows_.push_back(r);
 }
 
@@ -298,17 +341,22 @@ bool PredictiveMonitor::write_trace(std::string& error) const {
   std::fprintf(f,
                "time_s,cycle,seq,mode,jog_model,violation_in_next_move,reaction_s,stop_horizon_s,path_points,queries,"
                "now_clearance_mm,predicted_clearance_mm,closing_clearance_mm,worst_pair,cause,cause_pair,budget_exhausted,"
-               "distance_to_violation,stop_distance,beep_level,estop,speed_request,speed_pct,query_us\n");
+               "distance_to_violation,stop_distance,beep_level,estop,speed_request,speed_pct,query_us,"
+               "rx_burst,tx_burst,ack_burst,burst,retry_periods,horizon_capped,rtt_tail_ms\n");
   for (const TraceRow& r : trace_rows_) {
     const char* pair = r.worst_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.worst_pair)) : "";
     const char* cpair = r.cause_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.cause_pair)) : "";
-    std::fprintf(f, "%.3f,%llu,%u,%s,%s,%d,%.4f,%.4f,%u,%u,%.2f,%.2f,%.2f,%s,%s,%s,%d,%.5g,%.5g,%u,%d,%d,%.1f,%.1f\n",
+    const double rtt_tail_ms = r.link.rtt_tail_ns >= 0 ? static_cast<double>(r.link.rtt_tail_ns) / 1e6 : std::nan("");
+    std::fprintf(f, "%.3f,%llu,%u,%s,%s,%d,%.4f,%.4f,%u,%u,%.2f,%.2f,%.2f,%s,%s,%s,%d,%.5g,%.5g,%u,%d,%d,%.1f,%.1f,"
+                    "%d,%d,%d,%d,%d,%d,%.3f\n",
                  static_cast<double>(r.cycle) * cycle_s, static_cast<unsigned long long>(r.cycle), r.seq,
                  r.mode == OperatingMode::Auto ? "AUTO" : "MANUAL", to_string(r.jog_model), r.next_move ? 1 : 0,
                  r.reaction_s, r.stop_s, r.path_points, r.queries, mm(r.now_clearance_m), mm(r.min_predicted_m),
                  mm(r.closing_predicted_m), pair, r.cause == Cause::None ? "" : to_string(r.cause), cpair,
                  r.budget_exhausted ? 1 : 0, num(r.distance_to_violation), num(r.stop_distance), r.beep_level,
-                 r.estop ? 1 : 0, r.set_speed ? 1 : 0, r.speed_pct, static_cast<double>(r.query_ns) / 1000.0);
+                 r.estop ? 1 : 0, r.set_speed ? 1 : 0, r.speed_pct, static_cast<double>(r.query_ns) / 1000.0,
+                 r.link.rx_burst, r.link.tx_burst, r.link.ack_burst, r.link.burst, r.retry_periods,
+                 r.horizon_capped ? 1 : 0, rtt_tail_ms);
   }
   const bool ok = std::fclose(f) == 0;
   if (!ok) error = trace_file_.string() + ": write failed";
@@ -408,6 +456,16 @@ void PredictiveMonitor::write_report(nlohmann::json& j) const {
                   {"motion_checks", motion_checks_},
                   {"motion_refused", motion_refused_},
                   {"pairs", oracle_.pair_count()}};
+  j["horizon"] = {{"retry_periods", params_.horizon.retry_periods},
+                  {"max_retry_periods", params_.horizon.max_retry_periods},
+                  {"burst_window_s", static_cast<double>(params_.horizon.burst_window_ns) / 1e9},
+                  {"burst_decay_ms", static_cast<double>(params_.horizon.burst_decay_ns) / 1e6},
+                  {"max_burst", link_health_.max_burst()},
+                  {"max_retry_periods_used", max_retry_used_},
+                  {"widened_samples", widened_samples_},
+                  {"capped_samples", capped_samples_},
+                  {"rtt_tail_ms_max", rtt_tail_max_ns_ >= 0 ? nlohmann::json(static_cast<double>(rtt_tail_max_ns_) / 1e6)
+                                                            : nlohmann::json(nullptr)}};
   if (!trace_file_.empty()) {
     j["trace"] = {{"file", trace_file_.string()}, {"rows", trace_rows_.size()}, {"dropped", trace_dropped_},
                   {"written", trace_written_}};

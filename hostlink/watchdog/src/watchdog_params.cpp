@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "vigil/params/controller_sections.hpp"
+#include "vigil/watchdog/link_health.hpp"
 
 namespace vigil::watchdog {
 namespace {
@@ -78,6 +79,13 @@ void read_watchdog(Reader& root, const cell::CellModel& cell, WatchdogParams& p)
   p.horizon.margin_s = h.number("margin_ms", 30.0, {0.0, 5000.0, "ms"}) * 1e-3;
   p.horizon.warn_lookahead_s = h.number("warn_lookahead_ms", 500.0, {0.0, 10000.0, "ms"}) * 1e-3;
   p.horizon.retry_periods = static_cast<int>(h.integer("retry_periods", 1, {0, 10}));
+  // Adaptive horizon (docs/watchdog.md, "Horizon"): the measured burst widens it up to the cap.
+  p.horizon.max_retry_periods =
+      static_cast<int>(h.integer("max_retry_periods", 10, {1, static_cast<double>(kMaxRetryPeriods)}));
+  if (p.horizon.max_retry_periods < p.horizon.retry_periods)
+    h.fail("max_retry_periods", ConfigError::InvalidValue, "max_retry_periods must be >= retry_periods");
+  p.horizon.burst_window_ns = ms_to_ns(h.number("burst_window_s", 10.0, {1.0, 30.0, "s"}) * 1e3);
+  p.horizon.burst_decay_ns = ms_to_ns(h.number("burst_decay_ms", 1000.0, {100.0, 2000.0, "ms"}));
   // Frozen-controller alarm: no new state for this long (default 3 state periods + 50 ms).
   const double frozen_default_ms = 3.0 * static_cast<double>(p.horizon.watchdog_period_ns) / 1e6 + 50.0;
   p.frozen_after_ns = ms_to_ns(w.number("frozen_after_ms", frozen_default_ms, {1.0, 60000.0, "ms"}));

@@ -3,7 +3,7 @@ if(NOT TARGET vigil::watchdog OR NOT TARGET vigil::kinematics)
   return()
 endif()
 vigil_add_test(NAME test_watchdog_prediction LABEL unit
-  SOURCES test_jog_identifier.cpp test_swept_check.cpp test_decision.cpp
+  SOURCES test_jog_identifier.cpp test_swept_check.cpp test_decision.cpp test_link_health.cpp
   LIBS vigil::watchdog vigil::kinematics)
 if(TARGET vigil::firmware AND TARGET vigil::geometry AND TARGET vigil::sim)
   get_target_property(_wd_fw_type vigil_firmware TYPE)

@@ -46,7 +46,7 @@ TEST(Horizon, SumsLatencyPeriodCycleBrakingAndMargin) {
   c.retry_periods = 0;
   LinkTiming l;
   l.rtt_last_ns = 40'000'000;
-  l.rtt_p99_ns = 60'000'000;
+  l.rtt_tail_ns = 60'000'000;
   l.state_interval_ns = 32'000'000;
   l.state_age_ns = 1'000'000;
   const Horizon h = compute_horizon(c, l, 0.25);

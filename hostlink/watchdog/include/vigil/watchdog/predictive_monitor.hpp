@@ -17,6 +17,7 @@
 #include "vigil/watchdog/decision.hpp"
 #include "vigil/watchdog/horizon.hpp"
 #include "vigil/watchdog/jog_identifier.hpp"
+#include "vigil/watchdog/link_health.hpp"
 #include "vigil/watchdog/monitor.hpp"
 #include "vigil/watchdog/swept_check.hpp"
 #include "vigil/watchdog/watchdog_params.hpp"
@@ -33,6 +34,7 @@ struct MonitorTrace {
   DecisionDetail detail;
   Decision decision;
   Scalar stop_distance = 0.0;
+  LinkHealthEstimate link;   ///< the link estimate behind the horizon
 };
 
 /// One row of the watchdog trace (--trace FILE): what one state sample predicted and did.
@@ -60,6 +62,9 @@ struct TraceRow {
   bool set_speed = false;
   Scalar speed_pct = 100.0;
   std::int64_t query_ns = 0;
+  LinkHealthEstimate link;                      ///< the measured bursts and RTT tail behind the horizon
+  int retry_periods = 0;                        ///< periods the horizon allowed for lost packets
+  bool horizon_capped = false;                  ///< the burst needed more than the cap: fail safe
 };
 
 class PredictiveMonitor final : public Monitor {
@@ -87,6 +92,7 @@ class PredictiveMonitor final : public Monitor {
   [[nodiscard]] bool write_trace(std::string& error) const;
   [[nodiscard]] const Decider& decider() const noexcept { return decider_; }
   [[nodiscard]] const LatencyHistogram& query_time() const noexcept { return query_ns_; }
+  [[nodiscard]] const LinkHealth& link_health() const noexcept { return link_health_; }
   [[nodiscard]] Scalar min_predicted_clearance_m() const noexcept { return min_predicted_m_; }
   [[nodiscard]] const SweptResult& last_sweep() const noexcept { return swept_; }
   /// Checks a move from q_start offline (vigil-check program). verdict.reason as above.
@@ -118,6 +124,12 @@ class PredictiveMonitor final : public Monitor {
   wire::Mode last_mode_ = wire::Mode::Auto;
   std::uint64_t motion_checks_ = 0, motion_refused_ = 0;
   std::uint64_t unproven_samples_ = 0;  ///< samples whose query budget left a segment unproven
+  LinkHealth link_health_;
+  std::uint64_t widened_samples_ = 0;   ///< samples whose horizon allowed more than retry_periods
+  std::uint64_t capped_samples_ = 0;    ///< samples whose measured burst exceeded max_retry_periods
+  int max_retry_used_ = 0;
+  bool link_halt_ = false;              ///< AUTO halted by the capped horizon, not yet released
+  std::int64_t rtt_tail_max_ns_ = -1;
   std::filesystem::path trace_file_;
   std::vector<TraceRow> trace_rows_;   ///< reserved once; never grows past its capacity
   std::uint64_t trace_dropped_ = 0;

@@ -1,0 +1,82 @@
+// The link's current loss bursts and round-trip tail, as the watchdog measures them for the
+// adaptive horizon (docs/watchdog.md, "Horizon"). Virtual time: every call takes the PC time.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "vigil/core/limits.hpp"
+
+namespace vigil {
+// Capacities of the adaptive horizon. Beside their only users rather than in core/limits.hpp:
+// that header is included by every target, and these concern the watchdog alone.
+/// Link-health estimator: 1 s buckets of loss bursts kept (window + decay, docs/watchdog.md).
+inline constexpr std::size_t kLinkHealthBuckets = 64;
+/// Link-health estimator: newest round trips the windowed RTT tail (p99) is taken over.
+inline constexpr std::size_t kRttTailSamples = 256;
+/// Horizon: largest number of extra state periods for lost packets (horizon.max_retry_periods <= this).
+inline constexpr int kMaxRetryPeriods = 16;
+}  // namespace vigil
+
+namespace vigil::watchdog {
+
+struct LinkHealthConfig {
+  std::int64_t period_ns = 32'000'000;        ///< nominal state (and heartbeat) period
+  std::int64_t window_ns = 10'000'000'000;    ///< a burst counts in full this long (1 s buckets)
+  std::int64_t decay_ns = 1'000'000'000;      ///< then one packet less per decay_ns
+};
+
+/// What one accepted state sample tells about the link (from it and from link::LinkStats).
+struct LinkSample {
+  std::uint64_t states_lost = 0;         ///< cumulative sequence gaps (LinkStats::states_lost)
+  std::int64_t controller_time_ns = 0;   ///< the state's controller time stamp
+  std::uint32_t echo_heartbeat_seq = 0;  ///< newest heartbeat the controller had (0: none yet)
+  std::uint64_t ack_miss_run = 0;        ///< requests in a row without an acknowledgement in time
+  std::uint64_t rtt_count = 0;           ///< round trips measured so far (LinkStats::rtt_count)
+  std::int64_t rtt_last_ns = -1;         ///< the newest of them (-1: none)
+};
+
+/// The estimate the horizon uses. Bursts in packets (state periods) lost in a row.
+struct LinkHealthEstimate {
+  int rx_burst = 0;    ///< states: longest sequence gap held
+  int tx_burst = 0;    ///< heartbeats: longest stall of the echoed heartbeat held (one period tolerated)
+  int ack_burst = 0;   ///< requests: longest run of missed acknowledgements held
+  int burst = 0;       ///< max of the three
+  std::int64_t rtt_tail_ns = -1;  ///< p99 of the newest kRttTailSamples round trips (-1: none)
+};
+
+/// Peak-hold with slow decay over 1 s buckets: a burst of n counts n for window_ns after the
+/// bucket it fell in ends, then n - 1 for decay_ns, n - 2 ... Bounded, no heap, noexcept.
+class LinkHealth {
+ public:
+  explicit LinkHealth(const LinkHealthConfig& config = {}) noexcept : config_(config) {}
+  /// Feeds one accepted state sample at PC time now_ns (non-decreasing).
+  void on_sample(const LinkSample& s, std::int64_t now_ns) noexcept;
+  /// The estimate at now_ns (bursts decay with time even without samples).
+  [[nodiscard]] LinkHealthEstimate estimate(std::int64_t now_ns) const noexcept;
+  /// Largest burst (any kind) seen since the start.
+  [[nodiscard]] int max_burst() const noexcept { return max_burst_; }
+  void reset() noexcept { *this = LinkHealth(config_); }
+
+ private:
+  struct Bucket {
+    std::int64_t index = -1;  ///< now_ns / 1 s; -1: empty
+    int rx = 0, tx = 0, ack = 0;
+  };
+  void record(std::int64_t now_ns, int rx, int tx, int ack) noexcept;
+  [[nodiscard]] int held(const Bucket& b, int value, std::int64_t now_ns) const noexcept;
+
+  LinkHealthConfig config_;
+  std::array<Bucket, kLinkHealthBuckets> buckets_{};
+  std::array<std::int64_t, kRttTailSamples> rtts_{};
+  std::size_t rtt_n_ = 0, rtt_next_ = 0;
+  std::uint64_t rtt_count_seen_ = 0;
+  std::int64_t rtt_tail_ns_ = -1;
+  bool have_ = false;
+  std::uint64_t states_lost_ = 0;
+  std::uint32_t echo_seq_ = 0;
+  std::int64_t echo_since_ns_ = 0;  ///< controller time of the first state showing echo_seq_
+  int max_burst_ = 0;
+};
+
+}  // namespace vigil::watchdog
