@@ -1,9 +1,6 @@
 // The vigil-watchdog loop (runtime.hpp).
 #include "vigil/watchdog/runtime.hpp"
 
-#include <pthread.h>
-#include <sched.h>
-
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -19,6 +16,8 @@
 #include <nlohmann/json.hpp>
 
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/core/histogram.hpp"
+#include "vigil/rt/realtime.hpp"
 
 namespace vigil::watchdog {
 namespace {
@@ -248,20 +247,11 @@ void status_line(const link::LinkStats& st, const wire::RobotState* s, const Act
 
 int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& stop) {
   // Before the link exists, so that Cyclone's threads inherit it: heartbeats must leave on time
-  // even when the machine is busy.
-  if (opt.rt_priority > 0) {
-    sched_param sp{};
-    sp.sched_priority = opt.rt_priority;
-    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    if (!opt.quiet) {
-      if (rc == 0) {
-        std::fprintf(stderr, "[vigil-watchdog] SCHED_FIFO priority %d\n", opt.rt_priority);
-      } else {
-        std::fprintf(stderr, "[vigil-watchdog] real-time scheduling not permitted (%s): normal scheduling\n",
-                     std::strerror(rc));
-      }
-    }
-  }
+  // even when the machine is busy. The same set-up (and line) as vigil-controller's; what was not
+  // permitted is said whatever --quiet says.
+  const rt::RtSetup rt_setup = rt::setup_realtime(opt.rt_priority);
+  const bool rt_partial = opt.rt_priority > 0 && !(rt_setup.sched_fifo && rt_setup.memory_locked);
+  if (!opt.quiet || rt_partial) std::fprintf(stderr, "[vigil-watchdog] %s\n", rt_setup.note.c_str());
   const std::int64_t t0 = mono_ns();
   auto created = link::WatchdogLink::create(opt.link, t0);
   if (!created) {
@@ -317,6 +307,9 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   std::int64_t latest_pc_ns = t0, frozen_since_ns = 0;
   ActionSender sender(opt.link.heartbeat_period_ns / 2);
   std::uint64_t acks_seen = 0, monitor_calls = 0, monitor_estops = 0;
+  // The watchdog's own timing (docs/reports/watchdog-report.md, "timing_us"): how late each state
+  // is processed after it was due, and how long its processing takes (Monitor + requests).
+  LatencyHistogram wake_late, processing;
   std::uint8_t max_beep = 0;
   double min_speed_target = 100.0;
   const auto pc_s = [&](std::int64_t t) { return static_cast<double>(t - t0) / 1e9; };
@@ -330,7 +323,10 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     l.wait(wake);
     now = mono_ns();
     wire::RobotState s;
-    while (l.next_state(now, s)) {
+    std::int64_t due_ns = 0;
+    while (l.next_state(now, s, due_ns)) {
+      const std::int64_t sample_start = mono_ns();
+      wake_late.record_ns(std::max<std::int64_t>(0, sample_start - due_ns));
       if (first_state_ns < 0) first_state_ns = now - t0;
       if (first_echo_ns < 0 && l.rtt().count() > 0) first_echo_ns = now - t0;
       if (check_cell && s.cell_fingerprint != guarded.fingerprint) {
@@ -371,6 +367,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       if (a.set_monitor_speed && a.monitor_speed_pct < min_speed_target) min_speed_target = a.monitor_speed_pct;
       track.on_sample(log, s, a, pc_s(now));
       sender.apply(l, s, a, now);
+      processing.record_ns(mono_ns() - sample_start);
       latest = s;
       last_actions = a;
       have_latest = true;
@@ -451,6 +448,13 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                  monitor_calls, by_cause(track.stops).c_str(), by_cause(track.slowdowns).c_str(),
                  ctl.empty() ? "none" : ctl.c_str(), max_beep, track.frozen_alarms, static_cast<double>(period_ns) / 1e6,
                  track.late_samples, static_cast<double>(track.sample_max_ns) / 1e6, sender.speed_requests, log.lines);
+    std::fprintf(stderr,
+                 "[vigil-watchdog] timing: %s; wake-up late p50 %.0f us p99 %.0f us max %.0f us, processing p50 %.0f "
+                 "us p99 %.0f us max %.0f us (%" PRIu64 " samples)\n",
+                 rt_setup.sched_fifo ? ("SCHED_FIFO " + std::to_string(rt_setup.priority)).c_str() : "default scheduler",
+                 us(wake_late.percentile_ns(0.5)), us(wake_late.percentile_ns(0.99)), us(wake_late.max_ns()),
+                 us(processing.percentile_ns(0.5)), us(processing.percentile_ns(0.99)), us(processing.max_ns()),
+                 processing.count());
   }
   if (events != nullptr) std::fclose(events);
   monitor.at_exit();
@@ -546,6 +550,16 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     j["controller_stops"] = ctl;
     j["frozen_controller_alarms"] = track.frozen_alarms;
     j["frozen_after_ms"] = static_cast<double>(frozen_ns) / 1e6;
+    const auto pct = [](const LatencyHistogram& h) {
+      return nlohmann::json{{"p50", us(h.percentile_ns(0.5))}, {"p99", us(h.percentile_ns(0.99))},
+                            {"max", us(h.max_ns())}, {"count", h.count()}};
+    };
+    j["timing_us"] = {{"wake_late", pct(wake_late)}, {"processing", pct(processing)}};
+    j["rt"] = {{"sched_fifo", rt_setup.sched_fifo},
+               {"priority", rt_setup.priority},
+               {"memory_locked", rt_setup.memory_locked},
+               {"note", rt_setup.note}};
+    j["acks_missed"] = st.acks_missed;
     j["samples_over_period"] = track.late_samples;
     j["sample_ms_max"] = static_cast<double>(track.sample_max_ns) / 1e6;
     nlohmann::json decisions = nlohmann::json::array();
