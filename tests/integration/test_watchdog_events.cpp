@@ -55,6 +55,48 @@ TEST(WatchdogEvents, FrozenControllerAlarmEventLinesAndSummaryWithQuiet) {
   EXPECT_EQ(wr["event_lines"].get<std::uint64_t>(), count_of(ev, "\n"));
 }
 
+// The watchdog's own timing (wake-up lateness, processing time) and real-time set-up in the
+// report and on the exit summary, and the frozen-controller alarm on the live status line
+// (without --quiet). --rt-priority 0 as in the other tests (no SCHED_FIFO processes of parallel
+// tests on the shared machine): the "not requested" line. Domain 130.
+TEST(WatchdogEvents, TimingReportAndFrozenOnTheStatusLine) {
+  const int domain = 130;
+  const fs::path creport = scratch("tm_c.json"), clog = scratch("tm_c.log"), wreport = scratch("tm_w.json"),
+                 wlog = scratch("tm_w.log");
+  Process c(bin("vigil-controller"),
+            {"--domain", std::to_string(domain), "--duration", "1.5", "--rt-priority", "0", "--report", creport.string()},
+            clog);
+  ASSERT_TRUE(wait_for_state(domain)) << slurp(clog);
+  Process w(bin("vigil-watchdog"),
+            {"--domain", std::to_string(domain), "--duration", "3.0", "--rt-priority", "0", "--report", wreport.string(),
+             "--status-interval", "0.1", "--frozen-after-ms", "250"},
+            wlog);
+  ASSERT_EQ(c.wait(std::chrono::seconds(15)), 0) << slurp(clog);
+  ASSERT_EQ(w.wait(std::chrono::seconds(15)), 0) << slurp(wlog);
+  const std::string log = slurp(wlog);
+  const auto wr = read_json(wreport);
+  EXPECT_NE(log.find("FROZEN: no state for"), std::string::npos) << log;
+  EXPECT_NE(log.find("real-time scheduling not requested (--rt-priority 0)"), std::string::npos) << log;
+  EXPECT_NE(log.find("[vigil-watchdog] timing: default scheduler; wake-up late p50 "), std::string::npos) << log;
+  ASSERT_TRUE(wr.contains("rt")) << log;
+  EXPECT_FALSE(wr["rt"]["sched_fifo"].get<bool>());
+  EXPECT_FALSE(wr["rt"]["memory_locked"].get<bool>());
+  ASSERT_TRUE(wr.contains("timing_us")) << log;
+  const auto n = wr["states_received"].get<std::uint64_t>();
+  EXPECT_GT(n, 10u);
+  for (const char* k : {"wake_late", "processing"}) {
+    const auto& t = wr["timing_us"][k];
+    EXPECT_EQ(t["count"].get<std::uint64_t>(), n) << k << ": one per accepted state";
+    EXPECT_LE(t["p50"].get<double>(), t["p99"].get<double>()) << k;
+    EXPECT_LE(t["p99"].get<double>(), t["max"].get<double>()) << k;
+  }
+  EXPECT_GT(wr["timing_us"]["processing"]["max"].get<double>(), 0.0);
+  EXPECT_EQ(wr["frozen_controller_alarms"].get<int>(), 1) << log;
+  ASSERT_TRUE(wr.contains("horizon")) << log;
+  EXPECT_EQ(wr["horizon"]["capped_samples"].get<int>(), 0);  // a clean loopback link
+  EXPECT_EQ(wr["acks_missed"].get<int>(), 0);
+}
+
 TEST(WatchdogEvents, UnwritableEventsFileIsAnErrorNamingIt) {
   const fs::path wlog = scratch("ev_bad_w.log");
   Process w(bin("vigil-watchdog"),

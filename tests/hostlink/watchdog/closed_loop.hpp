@@ -125,6 +125,9 @@ class ClosedLoop {
 
   /// Applied to every state sample before the monitor sees it (tests that hide a field).
   std::function<void(wire::RobotState&)> state_filter;
+  /// Applied to the link figures before every sample (tests of the adaptive horizon): t is the
+  /// loop's virtual time.
+  std::function<void(link::LinkStats&, std::int64_t)> stats_filter;
 
   template <typename Pendant>
   LoopResult run(std::size_t cycles, Pendant pendant, bool stop_when_idle = true) {
@@ -174,6 +177,7 @@ class ClosedLoop {
       while (monitor_ && !to_pc.empty() && to_pc.front().first <= t) {
         const wire::RobotState st = to_pc.front().second;
         to_pc.pop_front();
+        if (stats_filter) stats_filter(stats, t);
         const Actions a = monitor_->on_state(st, stats, t);
         if (a.beep_level > 0 && monitor_->last().detail.worst_pair >= 0) {
           const std::string name = truth_.pair_name(monitor_->last().detail.worst_pair);

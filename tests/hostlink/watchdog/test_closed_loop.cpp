@@ -182,6 +182,109 @@ TEST(ClosedLoop, WorldJogDownIntoThePart) {
   }
 }
 
+// The adaptive horizon in the loop: the link lost six states in a row shortly before (the
+// estimator holds that burst for its window), so the horizon allows six periods instead of one
+// for lost requests and the world jog into the part is stopped five state periods (10 cycles)
+// earlier than on a clean link. Beyond the cap the watchdog stops the moving jog at once.
+struct BurstRun {
+  LoopResult r;
+  int retry_periods = 0;
+  bool capped = false;
+  Scalar stop_distance = 0.0;  ///< path units (m of TCP travel) of the e-stop sample
+};
+
+BurstRun world_jog_with_burst(std::uint64_t burst, std::int64_t burst_at_ns) {
+  World& w = world();
+  auto mon = w.monitor();
+  auto cfg = w.config(true);
+  cfg.initial_q_rad = above_table(0.52);  // far enough for the jog to reach its full speed
+  ClosedLoop loop(w.cell, *w.truth, mon.get(), cfg, 0);
+  loop.stats_filter = [&](link::LinkStats& s, std::int64_t t) {
+    if (t >= burst_at_ns) s.states_lost = burst;
+  };
+  BurstRun b;
+  bool have_stop = false;
+  loop.state_filter = [&](wire::RobotState&) {  // runs before the monitor sees the state: last() is the previous one's
+    b.retry_periods = std::max(b.retry_periods, mon->last().horizon.retry_periods);
+    b.capped = b.capped || mon->last().horizon.capped;
+    if (!have_stop && mon->last().decision.estop) {
+      have_stop = true;
+      b.stop_distance = mon->last().stop_distance;
+    }
+  };
+  b.r = loop.run(
+      600,
+      [](std::size_t k) {
+        firmware::PendantInput p;
+        p.mode_switch = firmware::Mode::Manual;
+        if (k > 5) {
+          p.jog_mode = firmware::JogMode::World;
+          p.jog_axis = 2;
+          p.jog_direction = -1;
+          p.jog_speed_pct = 100;
+        }
+        return p;
+      },
+      false);
+  return b;
+}
+
+TEST(AdaptiveHorizon, SixLostInARowStopTheJogFivePeriodsEarlier) {
+  const BurstRun clean = world_jog_with_burst(0, 0);
+  const BurstRun bursty = world_jog_with_burst(6, 160'000'000);
+  ASSERT_GE(clean.r.first_estop_cycle, 0);
+  ASSERT_GE(bursty.r.first_estop_cycle, 0);
+  EXPECT_EQ(clean.r.contacts, 0u);
+  EXPECT_EQ(bursty.r.contacts, 0u);
+  EXPECT_EQ(clean.retry_periods, 1);
+  EXPECT_EQ(bursty.retry_periods, 6);
+  EXPECT_FALSE(bursty.capped);
+  // 5 more periods of 32 ms = 10 controller cycles at the jog's constant speed (one sample of
+  // tolerance for where the samples fall).
+  EXPECT_LE(bursty.r.first_estop_cycle, clean.r.first_estop_cycle - 8)
+      << "clean " << clean.r.first_estop_cycle << " bursty " << bursty.r.first_estop_cycle;
+  EXPECT_GT(bursty.stop_distance, clean.stop_distance);
+  std::printf("world jog into the part: e-stop at cycle %ld (clean, stop distance %.1f mm, closest %.1f mm) vs %ld "
+              "(burst of 6, %.1f mm, closest %.1f mm)\n",
+              clean.r.first_estop_cycle, 1e3 * clean.stop_distance, 1e3 * clean.r.min_true_clearance_m,
+              bursty.r.first_estop_cycle, 1e3 * bursty.stop_distance, 1e3 * bursty.r.min_true_clearance_m);
+}
+
+TEST(AdaptiveHorizon, BurstBeyondTheCapStopsAMovingJogAtOnce) {
+  const BurstRun clean = world_jog_with_burst(0, 0);
+  const BurstRun capped = world_jog_with_burst(11, 160'000'000);  // cap 10 (params default)
+  ASSERT_GE(capped.r.first_estop_cycle, 0);
+  EXPECT_TRUE(capped.capped);
+  EXPECT_EQ(capped.retry_periods, 10);
+  EXPECT_EQ(capped.r.contacts, 0u);
+  // Stopped as soon as the jog is identified, long before the prediction would have asked.
+  EXPECT_LT(capped.r.first_estop_cycle, clean.r.first_estop_cycle - 20);
+}
+
+TEST(AdaptiveHorizon, BurstBeyondTheCapHaltsAutoUntilItDecays) {
+  World& w = world();
+  auto mon = w.monitor();
+  ClosedLoop loop(w.cell, *w.truth, mon.get(), w.config(), 0);
+  const auto prog = collision_free();
+  ASSERT_TRUE(loop.controller().load_program(prog.data(), prog.size()));
+  // 12 states lost in a row at 0.5 s: beyond the cap (10) until the burst has decayed to 10
+  // (window 10 s after its 1 s bucket, then 1 packet per second: about 12 s in).
+  loop.stats_filter = [](link::LinkStats& s, std::int64_t t) {
+    if (t >= 500'000'000) s.states_lost = 12;
+  };
+  std::int64_t capped_until = -1;
+  loop.state_filter = [&](wire::RobotState& st) {
+    if (mon->last().horizon.capped) capped_until = st.controller_time_ns;
+  };
+  const LoopResult r = loop.run(3000, auto_mode);
+  EXPECT_EQ(r.estops, 0u);
+  EXPECT_LE(r.min_monitor_speed_pct, 1.0);  // halted by monitor speed, not stopped
+  EXPECT_EQ(r.contacts, 0u);
+  EXPECT_GT(capped_until, 11'000'000'000);
+  EXPECT_LT(capped_until, 13'500'000'000);
+  EXPECT_EQ(r.instructions_done, prog.size()) << "the program resumes once the burst has decayed";
+}
+
 TEST(ClosedLoop, JointJogIntoThePart) {
   const JointArray q0 = above_table();
   const LoopResult bare = run_jog(firmware::JogMode::Joint, 1, +1, 100, false, 0, q0);
