@@ -158,15 +158,25 @@ TEST(LinkHealth, RttTailIsTheP99OfTheNewestRoundTripsAndForgetsOldOnes) {
   EXPECT_EQ(h.estimate(400 * kP).rtt_tail_ns, 2'000'000);  // the slow ones left the window
 }
 
-TEST(AdaptiveHorizon, EachPacketOfTheBurstAddsOnePeriodUpToTheCap) {
+HorizonConfig horizon_config(Scalar margin_s, int retry_periods) {
   HorizonConfig c;
-  c.margin_s = 0.02;
-  c.retry_periods = 1;
+  c.margin_s = margin_s;
+  c.retry_periods = retry_periods;
   c.max_retry_periods = 10;
+  return c;
+}
+
+LinkTiming timing(std::int64_t rtt_last_ns, std::int64_t rtt_tail_ns) {
   LinkTiming l;
-  l.rtt_last_ns = 1'000'000;
-  l.rtt_tail_ns = 2'000'000;
+  l.rtt_last_ns = rtt_last_ns;
+  l.rtt_tail_ns = rtt_tail_ns;
   l.state_interval_ns = kP;
+  return l;
+}
+
+TEST(AdaptiveHorizon, EachPacketOfTheBurstAddsOnePeriodUpToTheCap) {
+  HorizonConfig c = horizon_config(0.02, 1);
+  LinkTiming l = timing(1'000'000, 2'000'000);
   const Horizon h0 = compute_horizon(c, l, 0.0);
   EXPECT_EQ(h0.retry_periods, 1);  // the floor
   EXPECT_FALSE(h0.capped);
@@ -192,13 +202,8 @@ TEST(AdaptiveHorizon, EachPacketOfTheBurstAddsOnePeriodUpToTheCap) {
 }
 
 TEST(AdaptiveHorizon, TheWindowedRttTailCountsNotTheWholeRun) {
-  HorizonConfig c;
-  c.retry_periods = 0;
-  c.margin_s = 0.0;
-  LinkTiming l;
-  l.rtt_last_ns = 10'000'000;
-  l.rtt_tail_ns = 80'000'000;
-  l.state_interval_ns = kP;
+  const HorizonConfig c = horizon_config(0.0, 0);
+  LinkTiming l = timing(10'000'000, 80'000'000);
   EXPECT_NEAR(compute_horizon(c, l, 0.0).reaction_s, 0.080 + 0.032 + 0.016, 1e-12);
   l.rtt_tail_ns = 0;  // the tail decayed: the newest round trip alone
   EXPECT_NEAR(compute_horizon(c, l, 0.0).reaction_s, 0.010 + 0.032 + 0.016, 1e-12);
