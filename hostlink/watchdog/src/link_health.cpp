@@ -23,22 +23,23 @@ void LinkHealth::record(std::int64_t now_ns, int rx, int tx, int ack) noexcept {
 }
 
 void LinkHealth::on_sample(const LinkSample& s, std::int64_t now_ns) noexcept {
-  const std::int64_t period = std::max<std::int64_t>(config_.period_ns, 1);
   // States: the gap just before this one (a restart of the counters is no gap).
   const int rx = have_ && s.states_lost >= states_lost_ ? clamp_packets(static_cast<std::int64_t>(s.states_lost - states_lost_)) : 0;
   states_lost_ = s.states_lost;
-  // Heartbeats: the echo normally advances every state period; it stalls while heartbeats are
-  // lost (or states, which the gap already counts). A stall of one period is also phase (two
-  // heartbeats in one controller cycle): the horizon's retry_periods floor of 1 covers it.
+  // Heartbeats: the echo normally advances with every published state; it stalls while
+  // heartbeats are lost (or states, which the gap already counts). Counted in states, not in
+  // controller time: a controller that did not publish (frozen) lost no heartbeat. A stall of
+  // one state is also phase (two heartbeats in one controller cycle): the horizon's
+  // retry_periods floor of 1 covers it.
   int tx = 0;
   if (s.echo_heartbeat_seq != 0) {
-    if (echo_seq_ == 0 || s.echo_heartbeat_seq != echo_seq_ || s.controller_time_ns < echo_since_ns_) {
-      if (echo_seq_ != 0 && s.controller_time_ns >= echo_since_ns_)
-        tx = clamp_packets((s.controller_time_ns - echo_since_ns_ + period / 2) / period - 1);
+    const bool restarted = s.seq < echo_since_seq_;
+    if (echo_seq_ == 0 || s.echo_heartbeat_seq != echo_seq_ || restarted) {
+      if (echo_seq_ != 0 && !restarted) tx = clamp_packets(static_cast<std::int64_t>(s.seq - echo_since_seq_) - 1);
       echo_seq_ = s.echo_heartbeat_seq;
-      echo_since_ns_ = s.controller_time_ns;
+      echo_since_seq_ = s.seq;
     } else {
-      tx = clamp_packets((s.controller_time_ns - echo_since_ns_ + period / 2) / period);  // stall in progress
+      tx = clamp_packets(static_cast<std::int64_t>(s.seq - echo_since_seq_));  // stall in progress
     }
   }
   const int ack = clamp_packets(static_cast<std::int64_t>(std::min<std::uint64_t>(s.ack_miss_run, 1'000'000)));

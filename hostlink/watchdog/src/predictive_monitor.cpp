@@ -36,8 +36,7 @@ PredictiveMonitor::PredictiveMonitor(const cell::CellModel& cell, const Watchdog
       jog_(params.jog),
       auto_(cell.arm, params.controller),
       decider_(params.decision),
-      link_health_(LinkHealthConfig{params.horizon.watchdog_period_ns, params.horizon.burst_window_ns,
-                                    params.horizon.burst_decay_ns}) {}
+      link_health_(LinkHealthConfig{params.horizon.burst_window_ns, params.horizon.burst_decay_ns}) {}
 
 void PredictiveMonitor::predict_manual(const wire::RobotState& st, const Horizon& h0) noexcept {
   JogSample s;
@@ -160,7 +159,7 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
   last_mode_ = st.mode;
   last_controller_ns_ = st.controller_time_ns;
   // The link as it is lately (bursts, RTT tail): the horizon widens with it (docs/watchdog.md).
-  link_health_.on_sample(LinkSample{stats.states_lost, st.controller_time_ns, st.echo_heartbeat_seq, stats.ack_miss_run,
+  link_health_.on_sample(LinkSample{stats.states_lost, st.seq, st.echo_heartbeat_seq, stats.ack_miss_run,
                                     stats.rtt_count, stats.rtt_last_ns},
                          now_ns);
   trace_.link = link_health_.estimate(now_ns);

@@ -23,7 +23,7 @@ struct Feed {
   /// `lost`: states lost just before this one.
   void step(std::uint32_t echo_step = 1, std::uint64_t lost = 0) {
     now += kP * static_cast<std::int64_t>(1 + lost);
-    s.controller_time_ns = now;
+    s.seq += static_cast<std::uint32_t>(1 + lost);
     s.states_lost += lost;
     s.echo_heartbeat_seq += echo_step + static_cast<std::uint32_t>(lost);
     h.on_sample(s, now);
@@ -94,13 +94,13 @@ TEST(LinkHealth, MissedAcksInARow) {
 }
 
 TEST(LinkHealth, HeldForTheWindowThenDecaysOnePacketPerDecayPeriod) {
-  LinkHealth h(LinkHealthConfig{kP, 10 * kS, kS});
+  LinkHealth h(LinkHealthConfig{10 * kS, kS});
   LinkSample s;
   s.echo_heartbeat_seq = 0;  // no echo: only the state gaps count
-  s.controller_time_ns = kS / 4;
+  s.seq = 8;
   h.on_sample(s, kS / 4);
   s.states_lost = 6;
-  s.controller_time_ns = kS / 2;
+  s.seq = 15;
   h.on_sample(s, kS / 2);  // bucket [0, 1 s): held in full until 11 s
   EXPECT_EQ(h.estimate(kS).burst, 6);
   EXPECT_EQ(h.estimate(11 * kS).burst, 6);
@@ -112,7 +112,7 @@ TEST(LinkHealth, HeldForTheWindowThenDecaysOnePacketPerDecayPeriod) {
 }
 
 TEST(LinkHealth, ASmallerLaterBurstOutlivesTheDecayOfABiggerOne) {
-  LinkHealth h(LinkHealthConfig{kP, 10 * kS, kS});
+  LinkHealth h(LinkHealthConfig{10 * kS, kS});
   LinkSample s;
   h.on_sample(s, 0);
   s.states_lost = 8;
@@ -134,9 +134,19 @@ TEST(LinkHealth, CounterRestartAndControllerTimeGoingBackAreNoBurst) {
   f.s.states_lost = 0;  // counters restarted (a new binding): no gap
   f.h.on_sample(f.s, f.now + kP);
   EXPECT_EQ(f.at(f.now + kP).rx_burst, 0);
-  f.s.controller_time_ns = 0;  // a restarted controller: its clock starts again
+  f.s.seq = 1;  // a restarted controller: its sequence starts again
   f.h.on_sample(f.s, f.now + 2 * kP);
   EXPECT_EQ(f.at(f.now + 2 * kP).tx_burst, 0);
+}
+
+TEST(LinkHealth, AFrozenControllerLostNoHeartbeat) {
+  // SIGSTOP for 2 s: no state published, so none lost; the next one echoes a newer heartbeat.
+  Feed f;
+  f.s.echo_heartbeat_seq = 1;
+  for (int i = 0; i < 10; ++i) f.step();
+  f.now += 2 * kS;
+  f.step(62);
+  EXPECT_EQ(f.at(f.now).burst, 0);
 }
 
 TEST(LinkHealth, RttTailIsTheP99OfTheNewestRoundTripsAndForgetsOldOnes) {

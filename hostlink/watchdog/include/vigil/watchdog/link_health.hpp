@@ -21,7 +21,6 @@ inline constexpr int kMaxRetryPeriods = 16;
 namespace vigil::watchdog {
 
 struct LinkHealthConfig {
-  std::int64_t period_ns = 32'000'000;        ///< nominal state (and heartbeat) period
   std::int64_t window_ns = 10'000'000'000;    ///< a burst counts in full this long (1 s buckets)
   std::int64_t decay_ns = 1'000'000'000;      ///< then one packet less per decay_ns
 };
@@ -29,7 +28,7 @@ struct LinkHealthConfig {
 /// What one accepted state sample tells about the link (from it and from link::LinkStats).
 struct LinkSample {
   std::uint64_t states_lost = 0;         ///< cumulative sequence gaps (LinkStats::states_lost)
-  std::int64_t controller_time_ns = 0;   ///< the state's controller time stamp
+  std::uint32_t seq = 0;                 ///< the state's sequence number (+1 per published state)
   std::uint32_t echo_heartbeat_seq = 0;  ///< newest heartbeat the controller had (0: none yet)
   std::uint64_t ack_miss_run = 0;        ///< requests in a row without an acknowledgement in time
   std::uint64_t rtt_count = 0;           ///< round trips measured so far (LinkStats::rtt_count)
@@ -39,7 +38,7 @@ struct LinkSample {
 /// The estimate the horizon uses. Bursts in packets (state periods) lost in a row.
 struct LinkHealthEstimate {
   int rx_burst = 0;    ///< states: longest sequence gap held
-  int tx_burst = 0;    ///< heartbeats: longest stall of the echoed heartbeat held (one period tolerated)
+  int tx_burst = 0;    ///< heartbeats: longest stall of the echoed heartbeat held, in states
   int ack_burst = 0;   ///< requests: longest run of missed acknowledgements held
   int burst = 0;       ///< max of the three
   std::int64_t rtt_tail_ns = -1;  ///< p99 of the newest kRttTailSamples round trips (-1: none)
@@ -75,7 +74,7 @@ class LinkHealth {
   bool have_ = false;
   std::uint64_t states_lost_ = 0;
   std::uint32_t echo_seq_ = 0;
-  std::int64_t echo_since_ns_ = 0;  ///< controller time of the first state showing echo_seq_
+  std::uint32_t echo_since_seq_ = 0;  ///< sequence number of the first state showing echo_seq_
   int max_burst_ = 0;
 };
 
