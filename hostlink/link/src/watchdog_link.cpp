@@ -411,8 +411,10 @@ void WatchdogLink::settle_request(wire::RequestKind kind, std::uint32_t seq) noe
 }
 
 void WatchdogLink::expire_requests(std::int64_t now_ns) noexcept {
-  // In time: two round trips (the newest measured, else none) plus two heartbeat periods.
-  const std::int64_t timeout = 2 * std::max<std::int64_t>(0, stats_.rtt_last_ns) + 2 * cfg_.heartbeat_period_ns;
+  // In time: two of the longest round trip measured plus two heartbeat periods; before the first
+  // round trip nothing is known about the link: one second.
+  const std::int64_t rtt = rtt_.count() > 0 ? std::max(stats_.rtt_last_ns, rtt_.max_ns()) : 500'000'000;
+  const std::int64_t timeout = 2 * std::max<std::int64_t>(0, rtt) + 2 * cfg_.heartbeat_period_ns;
   for (Impl::Pending& q : impl_->pending) {
     if (q.used && now_ns - q.sent_ns > timeout) {
       q.used = false;

@@ -20,8 +20,9 @@ struct LinkStats {
   std::uint64_t requests_sent = 0;
   std::uint64_t acks_accepted = 0;
   std::uint64_t acks_rejected = 0;
-  /// Requests (speed, e-stop, feedback) whose acknowledgement did not come back within two round
-  /// trips + two heartbeat periods, and the current run of them (reset by one that did).
+  /// Requests (speed, e-stop, feedback) whose acknowledgement did not come back within two of the
+  /// longest round trip + two heartbeat periods (1 s + two periods before the first round trip),
+  /// and the current run of them (reset by one that did).
   std::uint64_t acks_missed = 0;
   std::uint64_t ack_miss_run = 0;
   std::uint64_t state_deadline_missed = 0;  ///< DDS requested-deadline-missed on the state
