@@ -8,6 +8,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include "vigil/scenario/runner.hpp"
 #include "vigil/scenario/scenario.hpp"
@@ -48,10 +49,61 @@ bool have_binaries() {
 TEST(ScenarioBattery, ShippedBatteryLoads) {
   auto all = vs::load_battery(vs::default_battery_dir());
   ASSERT_TRUE(all.ok()) << all.error().message;
-  std::size_t dangerous = 0, safe = 0;
-  for (const auto& s : *all) (s.danger ? dangerous : safe)++;
-  EXPECT_GE(dangerous, 13u * 3u * 4u);  // 13 dangerous bases x 3 speeds x 4 link profiles at least
-  EXPECT_GE(safe, 2u);
+  // The counts of docs/scenarios.md, "What the battery covers".
+  const std::vector<std::string> families{"blind-", "bursty-", "frozen-controller-", "load-"};
+  std::map<std::string, std::pair<std::size_t, std::size_t>> count;  // prefix -> (dangerous, safe)
+  for (const auto& s : *all) {
+    std::string family = "base";
+    for (const auto& f : families)
+      if (s.base_name.rfind(f, 0) == 0) family = f;
+    (s.danger ? count[family].first : count[family].second)++;
+  }
+  EXPECT_EQ(all->size(), 227u);
+  EXPECT_EQ(count["base"], (std::pair<std::size_t, std::size_t>{182, 8}));  // 15 bases x 12, 2 faults; 2 x 4 safe
+  EXPECT_EQ(count["blind-"], (std::pair<std::size_t, std::size_t>{8, 0}));
+  EXPECT_EQ(count["bursty-"], (std::pair<std::size_t, std::size_t>{12, 4}));
+  EXPECT_EQ(count["frozen-controller-"], (std::pair<std::size_t, std::size_t>{4, 0}));
+  EXPECT_EQ(count["load-"], (std::pair<std::size_t, std::size_t>{5, 4}));
+}
+
+TEST(ScenarioBattery, FamiliesReplayTheirBaseUnderOneNewCondition) {
+  auto all = vs::load_battery(vs::default_battery_dir());
+  ASSERT_TRUE(all.ok()) << all.error().message;
+  std::map<std::string, const vs::Scenario*> bases;
+  for (const auto& s : *all) bases.emplace(s.base_name, &s);
+  std::size_t checked = 0;
+  for (const auto& s : *all) {
+    for (const std::string prefix : {"blind-", "bursty-", "frozen-controller-", "load-"}) {
+      if (s.base_name.rfind(prefix, 0) != 0) continue;
+      const auto it = bases.find(s.base_name.substr(prefix.size()));
+      ASSERT_NE(it, bases.end()) << s.name << ": no base " << s.base_name.substr(prefix.size());
+      const vs::Scenario& b = *it->second;
+      EXPECT_EQ(s.danger, b.danger) << s.name;
+      EXPECT_EQ(s.input_template, b.input_template) << s.name;
+      EXPECT_EQ(s.initial_joints_deg, b.initial_joints_deg) << s.name;
+      EXPECT_EQ(s.duration_s, b.duration_s) << s.name;
+      EXPECT_EQ(s.speed_label == "full" ? 100.0 : 50.0, s.speed_pct) << s.name;
+      if (prefix == "blind-") {
+        EXPECT_EQ(s.link.direction, vs::LinkDirection::Rx) << s.name;
+        EXPECT_GE(s.link.loss, 0.9) << s.name;
+      }
+      if (prefix == "bursty-") {
+        EXPECT_GE(s.link.burst, 3.0) << s.name;
+        EXPECT_LE(s.link.burst, 8.0) << s.name;
+        EXPECT_GE(s.link.loss, 0.1) << s.name;
+        EXPECT_LE(s.link.loss, 0.3) << s.name;
+      }
+      if (prefix == "frozen-controller-") {
+        EXPECT_TRUE(s.expect_frozen_alarm) << s.name;
+        ASSERT_EQ(s.faults.size(), 2u) << s.name;
+        EXPECT_EQ(s.faults[0].target, vs::FaultTarget::Controller);
+        EXPECT_NEAR(s.faults[1].at_s - s.faults[0].at_s, 2.0, 1e-9) << s.name;
+      }
+      if (prefix == "load-") EXPECT_EQ(s.load, 2) << s.name;
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 37u);
 }
 
 TEST(ScenarioBattery, DangerousJogIsStoppedByTheWatchdog) {

@@ -30,6 +30,8 @@ int usage(int code) {
                "         --bin DIR (vigil-controller/vigil-watchdog, default: beside this executable)\n"
                "         --domain N (first DDS domain; runs count up from it)\n"
                "         --security DIR | --insecure (DDS Security of both processes, docs/security.md)\n"
+               "         --load N (at least N busy processes beside both executables in every run with\n"
+               "                   the watchdog; a scenario's 'load:' may ask for more; 0..16)\n"
                "NAME is a scenario file stem, an expanded name (base.speed.link) or a glob.\n"
                "--json FILE / --md FILE: the summary (default OUT/summary.json, OUT/summary.md); '-': stdout.\n"
                "Exit status (docs/cli.md): 0 every verdict PASS, 1 a verdict is not PASS, 2 bad option or\n"
@@ -48,6 +50,7 @@ struct Args {
   std::string cmd, target, json, md, filter;
   std::filesystem::path out, dir, bin;
   int domain = -1;
+  int load = 0;
   bool no_watchdog = false, no_baseline = false;
   std::string security_dir;  // passed through to both processes
   bool insecure = false;
@@ -88,6 +91,14 @@ bool parse(int argc, char** argv, Args& a, std::string& err) {
         return false;
       }
       a.domain = *d;
+    } else if (s == "--load") {
+      if (!value(v)) return false;
+      const auto n = vigil::parse_int<int>(v, 0, kMaxLoadProcesses);
+      if (!n) {
+        err = vigil::describe_number_error("--load", v, n.error(), "a number of busy processes in 0..16");
+        return false;
+      }
+      a.load = *n;
     } else if (s == "-h" || s == "--help") {
       a.cmd = "help";
     } else if (!s.empty() && s[0] == '-') {
@@ -139,9 +150,9 @@ int main(int argc, char** argv) {
   }
   if (a.cmd == "list") {
     for (const auto& s : scenarios)
-      std::printf("%-48s danger=%-5s %s %5.1f%%  link=%s%s\n", s.name.c_str(), s.danger ? "true" : "false",
+      std::printf("%-48s danger=%-5s %s %5.1f%%  link=%s%s%s\n", s.name.c_str(), s.danger ? "true" : "false",
                   s.input == InputKind::Pendant ? "pendant" : "program", s.speed_pct, s.link_label.c_str(),
-                  s.faults.empty() ? "" : "  (faults)");
+                  s.faults.empty() ? "" : "  (faults)", s.load > 0 ? ("  load=" + std::to_string(s.load)).c_str() : "");
     std::printf("%zu scenarios\n", scenarios.size());
     return 0;
   }
@@ -153,6 +164,7 @@ int main(int argc, char** argv) {
   RunnerOptions o;
   o.security_dir = a.security_dir;
   o.insecure = a.insecure;
+  o.load = a.load;
   if (a.insecure) {
     std::fprintf(stderr, "vigil-scenario: WARNING: --insecure: both processes run without DDS Security "
                          "(docs/security.md); their reports say so\n");

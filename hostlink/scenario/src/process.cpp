@@ -3,12 +3,14 @@
 
 #include <fcntl.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <cstring>
 #include <thread>
 
@@ -58,6 +60,56 @@ Result<Process, ScenarioErr> Process::spawn(const std::vector<std::string>& argv
   Process p;
   p.pid_ = pid;
   return p;
+}
+
+Result<Process, ScenarioErr> Process::spawn_busy() {
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) return ScenarioErr{ScenarioError::Io, std::string("fork (busy process): ") + std::strerror(errno)};
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    ::prctl(PR_SET_NAME, "vigil-busy", 0, 0, 0);
+    // Nice 0 whatever the runner's (raising it back needs privilege: then it stays as inherited).
+    ::setpriority(PRIO_PROCESS, 0, 0);
+    // Hold none of the runner's files open (a pipe held open would keep a reader waiting).
+    const int devnull = ::open("/dev/null", O_RDWR);
+    if (devnull >= 0) {
+      ::dup2(devnull, STDIN_FILENO);
+      ::dup2(devnull, STDOUT_FILENO);
+      ::dup2(devnull, STDERR_FILENO);
+    }
+    ::close_range(3, ~0U, 0);
+    volatile std::uint64_t spins = 0;
+    for (;;) spins = spins + 1;
+  }
+  Process p;
+  p.pid_ = pid;
+  return p;
+}
+
+Result<BusyLoad, ScenarioErr> BusyLoad::start(int n) {
+  if (n < 0 || n > kMaxLoadProcesses)
+    return ScenarioErr{ScenarioError::Field, "load " + std::to_string(n) + " is out of range [0, " +
+                                                 std::to_string(kMaxLoadProcesses) + "]"};
+  BusyLoad load;
+  for (int i = 0; i < n; ++i) {
+    auto p = Process::spawn_busy();
+    if (!p) return p.error();  // `load` kills the ones already started
+    load.procs_.push_back(std::move(*p));
+  }
+  return load;
+}
+
+void BusyLoad::stop() noexcept {
+  for (auto& p : procs_) p.kill_and_reap();
+  procs_.clear();
+}
+
+std::vector<pid_t> BusyLoad::pids() const {
+  std::vector<pid_t> v;
+  for (const auto& p : procs_) v.push_back(p.pid());
+  return v;
 }
 
 void Process::reap(int status) noexcept {

@@ -37,10 +37,13 @@ void append_security_args(std::vector<std::string>& a, const RunnerOptions& o) {
 }
 
 void append_link_args(std::vector<std::string>& a, const LinkSettings& l) {
-  if (l.delay_ms > 0.0) a.insert(a.end(), {"--link-delay-ms", format_number(l.delay_ms)});
-  if (l.jitter_ms > 0.0) a.insert(a.end(), {"--link-jitter-ms", format_number(l.jitter_ms)});
-  if (l.loss > 0.0) a.insert(a.end(), {"--link-loss", format_number(l.loss)});
-  for (const auto& o : l.outages) a.insert(a.end(), {"--link-outage", o});
+  // "rx:0.95": the value for one direction of the impaired process only (docs/link.md).
+  const std::string dir = l.direction == LinkDirection::Both ? std::string() : std::string(to_string(l.direction)) + ":";
+  if (l.delay_ms > 0.0) a.insert(a.end(), {"--link-delay-ms", dir + format_number(l.delay_ms)});
+  if (l.jitter_ms > 0.0) a.insert(a.end(), {"--link-jitter-ms", dir + format_number(l.jitter_ms)});
+  if (l.loss > 0.0) a.insert(a.end(), {"--link-loss", dir + format_number(l.loss)});
+  if (l.burst > 1.0) a.insert(a.end(), {"--link-burst", dir + format_number(l.burst)});
+  for (const auto& o : l.outages) a.insert(a.end(), {"--link-outage", dir + o});
   if (!l.timeline.empty()) a.insert(a.end(), {"--link-timeline", l.timeline.string()});
   if (l.impaired()) a.insert(a.end(), {"--link-seed", std::to_string(l.seed)});
 }
@@ -82,12 +85,17 @@ void log_line(const std::filesystem::path& log, const std::string& line) {
 }
 
 /// commands.txt: a shell script that starts the run's processes again as the runner did (the
-/// watchdog in the background, then the controller, then wait), for `sh commands.txt`.
-/// Faults (kill, stop, restart) are listed as comments, not replayed.
+/// busy load processes, the watchdog in the background, then the controller, then wait), for
+/// `sh commands.txt`. Faults (kill, stop, restart) are listed as comments, not replayed.
 void write_commands_script(const std::filesystem::path& file, const std::string& watchdog_cmd,
-                           const std::string& controller_cmd) {
+                           const std::string& controller_cmd, int load = 0) {
   std::ofstream out(file, std::ios::trunc);
   out << "#!/bin/sh\n# This run's processes, as vigil-scenario started them: sh commands.txt\n";
+  if (load > 0) {
+    out << "# load: " << load << " busy processes (CPU spin, nice 0) beside both executables\n"
+        << "load_pids=\"\"\nfor i in $(seq " << load << "); do nice -n 0 sh -c 'while :; do :; done' & "
+        << "load_pids=\"$load_pids $!\"; done\ntrap 'kill $load_pids' EXIT\n";
+  }
   if (!watchdog_cmd.empty()) {
     out << watchdog_cmd << " &\nwatchdog=$!\n" << controller_cmd << "\nwait \"$watchdog\"\n";
   } else {
@@ -290,7 +298,20 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
   const auto wd_name = [&] { return watchdog_name(wd_index); };
   const auto wcmd = watchdog_command(s, o, dir, domain, wd_duration, wd_name());
   const auto ccmd = controller_command(s, o, dir, input, params, true, domain);
-  write_commands_script(dir / "commands.txt", command_line(wcmd), command_line(ccmd));
+  const int load_n = std::max(s.load, o.load);
+  write_commands_script(dir / "commands.txt", command_line(wcmd), command_line(ccmd), load_n);
+  // The load runs beside both executables for the whole run and is reaped with it.
+  auto load = BusyLoad::start(load_n);
+  if (!load) {
+    r.failure = load.error().message;
+    return r;
+  }
+  r.load_processes = static_cast<int>(load->size());
+  if (load_n > 0) {
+    std::string pids;
+    for (const pid_t p : load->pids()) pids += " " + std::to_string(p);
+    log_line(dir / "commands.txt", "# load processes (this run's pids):" + pids);
+  }
   auto wd = Process::spawn(wcmd, dir / "watchdog.log");
   if (!wd) {
     r.failure = wd.error().message;
@@ -310,6 +331,12 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
     const double t = seconds_since(c0);
     while (next_fault < s.faults.size() && s.faults[next_fault].at_s <= t) {
       const Fault& f = s.faults[next_fault++];
+      if (f.target == FaultTarget::Controller) {
+        ctl->signal(f.kind == FaultKind::Stop ? SIGSTOP : SIGCONT);  // only stop/cont (scenario.cpp)
+        log_line(dir / "faults.txt", format_number(t) + " " + to_string(f.kind) + " controller");
+        log_line(dir / "commands.txt", "#   " + format_number(t) + " s: " + to_string(f.kind) + " the controller");
+        continue;
+      }
       switch (f.kind) {
         case FaultKind::Kill: wd->signal(SIGKILL); break;
         case FaultKind::Stop: wd->signal(SIGSTOP); break;
@@ -350,6 +377,7 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
     if (r.failure.empty()) r.failure = "watchdog did not exit after SIGINT (killed)";
   }
   r.watchdog_exit = wd->exit_code();
+  load->stop();
   r.wall_s = seconds_since(t0);
 
   read_controller_outcome(dir, r);
@@ -358,7 +386,8 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
     if (w) merge_watchdog(r.watchdog, *w);
     else if (r.failure.empty()) r.failure = w.error().message;
   }
-  const bool killed_on_purpose = !s.faults.empty();
+  const bool killed_on_purpose = std::any_of(s.faults.begin(), s.faults.end(),
+                                             [](const Fault& f) { return f.target == FaultTarget::Watchdog; });
   if (r.failure.empty() && !killed_on_purpose && r.watchdog_exit != 0 && r.watchdog_exit != 128 + SIGINT)
     r.failure = "watchdog exited with " + std::to_string(r.watchdog_exit) + " (see " + (dir / "watchdog.log").string() + ")";
   if (r.failure.empty() && !r.watchdog.present && !killed_on_purpose) r.failure = "watchdog wrote no report";
@@ -368,6 +397,13 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
 
 void read_trace_facts(RunOutcome& run) {
   std::error_code ec;
+  if (auto events = read_text_file(run.dir / "watchdog-events.txt", kMaxProgramFileBytes); events) {
+    std::uint64_t resumed = 0;
+    std::istringstream lines(*events);
+    for (std::string line; std::getline(lines, line);)
+      if (line.find(" resumed new state seq ") != std::string::npos) ++resumed;
+    run.frozen_resumed = resumed;
+  }
   if (!std::filesystem::is_regular_file(run.dir / "trace.csv", ec)) return;
   auto t = read_csv(run.dir / "trace.csv");
   if (!t) return;
@@ -411,7 +447,8 @@ std::filesystem::path write_plot(const Scenario& s, RunOutcome& run, const std::
   if (run.with_watchdog && run.watchdog.estops) sub << ", e-stops " << *run.watchdog.estops;
   data->subtitle = sub.str();
   if (run.with_watchdog)
-    for (const auto& f : s.faults) data->events.emplace_back(f.at_s, std::string("watchdog ") + to_string(f.kind));
+    for (const auto& f : s.faults)
+      data->events.emplace_back(f.at_s, std::string(to_string(f.target)) + " " + to_string(f.kind));
   const auto out = run.dir / "plot.svg";
   if (!write_text_file(out, render_svg(*data))) return {};
   run.plot = out;

@@ -36,6 +36,23 @@ const char* to_string(LinkSide s) noexcept {
   return "unknown";
 }
 
+const char* to_string(LinkDirection d) noexcept {
+  switch (d) {
+    case LinkDirection::Both: return "both";
+    case LinkDirection::Tx: return "tx";
+    case LinkDirection::Rx: return "rx";
+  }
+  return "unknown";
+}
+
+const char* to_string(FaultTarget t) noexcept {
+  switch (t) {
+    case FaultTarget::Watchdog: return "watchdog";
+    case FaultTarget::Controller: return "controller";
+  }
+  return "unknown";
+}
+
 const char* to_string(FaultKind k) noexcept {
   switch (k) {
     case FaultKind::Kill: return "kill";
@@ -47,7 +64,7 @@ const char* to_string(FaultKind k) noexcept {
 }
 
 bool LinkSettings::impaired() const noexcept {
-  return delay_ms > 0.0 || jitter_ms > 0.0 || loss > 0.0 || !outages.empty() || !timeline.empty();
+  return delay_ms > 0.0 || jitter_ms > 0.0 || loss > 0.0 || burst > 1.0 || !outages.empty() || !timeline.empty();
 }
 
 std::string Scenario::baseline_key() const {
@@ -75,6 +92,21 @@ const std::map<std::string, LinkSettings>& builtin_link_profiles() {
     jl.jitter_ms = 20.0;
     jl.loss = 0.05;
     m["jitter_loss"] = jl;
+    // The watchdog sees about one state in twenty while its heartbeats flow untouched.
+    LinkSettings blind;
+    blind.loss = 0.95;
+    blind.direction = LinkDirection::Rx;
+    m["blind"] = blind;
+    // Gilbert loss in both directions of the watchdog: 20 % in bursts of 4 on average ...
+    LinkSettings bursty;
+    bursty.loss = 0.2;
+    bursty.burst = 4.0;
+    m["bursty"] = bursty;
+    // ... and 30 % in bursts of 8 (the top of the range issue 11 asks to survive).
+    LinkSettings heavy;
+    heavy.loss = 0.3;
+    heavy.burst = 8.0;
+    m["bursty_heavy"] = heavy;
     return m;
   }();
   return profiles;
@@ -176,7 +208,9 @@ struct Reader {
       label = it->first;
       return true;
     }
-    if (!check_keys(n, {"name", "profile", "delay_ms", "jitter_ms", "loss", "outages", "timeline", "seed", "side"},
+    if (!check_keys(n,
+                    {"name", "profile", "delay_ms", "jitter_ms", "loss", "burst", "direction", "outages", "timeline",
+                     "seed", "side"},
                     "link"))
       return false;
     if (n["profile"]) {
@@ -188,6 +222,15 @@ struct Reader {
     if (n["delay_ms"] && !number(n["delay_ms"], "delay_ms", 0.0, 10000.0, out.delay_ms)) return false;
     if (n["jitter_ms"] && !number(n["jitter_ms"], "jitter_ms", 0.0, 10000.0, out.jitter_ms)) return false;
     if (n["loss"] && !number(n["loss"], "loss", 0.0, 1.0, out.loss)) return false;
+    if (n["burst"] && !number(n["burst"], "burst", 1.0, 1000.0, out.burst)) return false;
+    if (n["direction"]) {
+      std::string d;
+      if (!text(n["direction"], "direction", d)) return false;
+      if (d == "both") out.direction = LinkDirection::Both;
+      else if (d == "tx") out.direction = LinkDirection::Tx;
+      else if (d == "rx") out.direction = LinkDirection::Rx;
+      else return fail(n["direction"], "'direction' must be tx, rx or both, got '" + d + "'");
+    }
     if (n["outages"]) {
       out.outages.clear();
       if (!strings(n["outages"], "outages", out.outages)) return false;
@@ -221,7 +264,7 @@ struct Reader {
   bool faults(const YAML::Node& n, std::vector<Fault>& out) {
     if (!n.IsSequence()) return fail(n, "'faults' must be a list");
     for (const auto& f : n) {
-      if (!check_keys(f, {"at_s", "kind"}, "fault")) return false;
+      if (!check_keys(f, {"at_s", "kind", "target"}, "fault")) return false;
       if (!f["at_s"] || !f["kind"]) return fail(f, "a fault needs 'at_s' and 'kind'");
       Fault fault;
       if (!number(f["at_s"], "at_s", 0.0, 3600.0, fault.at_s)) return false;
@@ -232,16 +275,74 @@ struct Reader {
       else if (k == "cont" || k == "SIGCONT") fault.kind = FaultKind::Cont;
       else if (k == "restart") fault.kind = FaultKind::Restart;
       else return fail(f["kind"], "fault kind must be kill, stop, cont or restart, got '" + k + "'");
+      if (f["target"]) {
+        std::string t;
+        if (!text(f["target"], "target", t)) return false;
+        if (t == "watchdog") fault.target = FaultTarget::Watchdog;
+        else if (t == "controller") fault.target = FaultTarget::Controller;
+        else return fail(f["target"], "fault target must be watchdog or controller, got '" + t + "'");
+      }
+      // The controller writes the report the verdict needs: it may only be paused and resumed.
+      if (fault.target == FaultTarget::Controller && fault.kind != FaultKind::Stop && fault.kind != FaultKind::Cont)
+        return fail(f["kind"], std::string("a controller fault must be stop or cont, got '") + to_string(fault.kind) + "'");
       out.push_back(fault);
     }
     std::stable_sort(out.begin(), out.end(), [](const Fault& a, const Fault& b) { return a.at_s < b.at_s; });
+    // Every controller stop is resumed before the run ends (a stopped controller never finishes).
+    bool stopped = false;
+    for (const auto& f : out) {
+      if (f.target != FaultTarget::Controller) continue;
+      if ((f.kind == FaultKind::Stop) == stopped)
+        return fail(n, stopped ? "the controller is stopped twice without a 'cont' in between"
+                               : "a controller 'cont' without a 'stop' before it");
+      stopped = f.kind == FaultKind::Stop;
+    }
+    if (stopped) return fail(n, "the controller's last 'stop' has no 'cont' after it: the run could never end");
     return true;
   }
 
-  bool load(const YAML::Node& root, std::vector<Scenario>& out) {
+  /// `base: FILE`: the keys of another scenario file of the same folder, each replaced by the
+  /// same key here (`speed`/`speeds` and `link`/`links` replace each other).
+  bool inherit(YAML::Node& root) {
+    const YAML::Node b = root["base"];
+    std::string name;
+    if (!text(b, "base", name)) return false;
+    if (name.empty() || name.find('/') != std::string::npos || std::filesystem::path(name).extension() != ".yaml")
+      return fail(b, "'base' must name a scenario file (*.yaml) in the same folder, got '" + name + "'");
+    const auto path = file.parent_path() / name;
+    if (path == file) return fail(b, "'base' names this file itself");
+    auto text_of = read_text_file(path, kMaxScenarioFileBytes);
+    if (!text_of) return fail(b, "'base': " + text_of.error().message);
+    if (auto st = config::check_yaml_limits(*text_of, path.string()); !st) return fail(b, "'base': " + st.error().message);
+    YAML::Node parent;
+    try {
+      parent = YAML::Load(*text_of);
+    } catch (const YAML::Exception& e) {
+      return fail(b, "'base': " + path.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    }
+    if (!parent.IsMap()) return fail(b, "'base': " + path.string() + " is not a scenario mapping");
+    if (parent["base"]) return fail(b, "'base': " + path.string() + " has a 'base' of its own (one level only)");
+    const std::map<std::string, std::string> replaces{{"speed", "speeds"}, {"speeds", "speed"},
+                                                      {"link", "links"}, {"links", "link"}};
+    YAML::Node merged(YAML::NodeType::Map);
+    for (const auto& kv : parent) {
+      const std::string key = kv.first.as<std::string>();
+      const auto other = replaces.find(key);
+      if (key == "name" || root[key] || (other != replaces.end() && root[other->second])) continue;
+      merged[key] = kv.second;
+    }
+    for (const auto& kv : root)
+      if (kv.first.as<std::string>() != "base") merged[kv.first] = kv.second;
+    root = merged;
+    return true;
+  }
+
+  bool load(YAML::Node root, std::vector<Scenario>& out) {
+    if (root.IsMap() && root["base"] && !inherit(root)) return false;
     if (!check_keys(root,
                     {"name", "description", "cell", "params", "program", "pendant", "vars", "speed", "speeds",
-                     "link", "links", "faults", "initial_joints_deg", "duration_s", "expect", "controller_args", "watchdog_args"},
+                     "link", "links", "faults", "initial_joints_deg", "duration_s", "load", "expect", "controller_args",
+                     "watchdog_args"},
                     "scenario"))
       return false;
     Scenario base;
@@ -293,15 +394,22 @@ struct Reader {
       }
     }
     if (root["duration_s"] && !number(root["duration_s"], "duration_s", 0.5, 120.0, base.duration_s)) return false;
+    if (root["load"]) {
+      double l = 0.0;
+      if (!number(root["load"], "load", 0.0, kMaxLoadProcesses, l)) return false;
+      if (l != std::floor(l)) return fail(root["load"], "'load' must be a whole number of busy processes");
+      base.load = static_cast<int>(l);
+    }
     if (!root["expect"]) return fail(root, "missing 'expect' (with at least 'danger: true|false')");
     {
       const YAML::Node e = root["expect"];
-      if (!check_keys(e, {"danger", "program_completed"}, "expect")) return false;
+      if (!check_keys(e, {"danger", "program_completed", "frozen_alarm"}, "expect")) return false;
       if (!e["danger"]) return fail(e, "'expect' needs 'danger: true|false'");
       if (!boolean(e["danger"], "danger", base.danger)) return false;
       base.expect_program_completed = !base.danger && base.input != InputKind::Pendant;
       if (e["program_completed"] && !boolean(e["program_completed"], "program_completed", base.expect_program_completed))
         return false;
+      if (e["frozen_alarm"] && !boolean(e["frozen_alarm"], "frozen_alarm", base.expect_frozen_alarm)) return false;
     }
     if (root["controller_args"] && !strings(root["controller_args"], "controller_args", base.controller_args)) return false;
     if (root["watchdog_args"] && !strings(root["watchdog_args"], "watchdog_args", base.watchdog_args)) return false;

@@ -45,6 +45,7 @@ json run_json(const RunOutcome& r) {
   j["controller_cycles"] = r.controller.cycles;
   j["duration_s"] = std::round(static_cast<double>(r.controller.cycles) * r.controller.period_ms / 10.0) / 100.0;
   if (r.with_watchdog) {
+    j["load_processes"] = r.load_processes;
     j["degradations"] = opt(r.controller.degradations);
     j["estops"] = opt(r.watchdog.estops);
     j["speed_requests"] = opt(r.watchdog.speed_requests);
@@ -56,6 +57,7 @@ json run_json(const RunOutcome& r) {
     j["stops_by_cause"] = r.watchdog.stops_by_cause;
     j["slowdowns_by_cause"] = r.watchdog.slowdowns_by_cause;
     j["frozen_controller_alarms"] = opt(r.watchdog.frozen_alarms);
+    j["frozen_alarms_resumed"] = opt(r.frozen_resumed);
     j["samples_over_period"] = opt(r.watchdog.samples_over_period);
     j["sample_ms_max"] = opt(r.watchdog.sample_ms_max);
     j["budget_exhausted_samples"] = opt(r.watchdog.budget_exhausted_samples);
@@ -118,9 +120,13 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
     row["link_delay_ms"] = s.link.delay_ms;
     row["link_jitter_ms"] = s.link.jitter_ms;
     row["link_loss"] = s.link.loss;
+    row["link_burst"] = s.link.burst;
+    row["link_direction"] = to_string(s.link.direction);
     json faults = json::array();
-    for (const auto& f : s.faults) faults.push_back({{"kind", to_string(f.kind)}, {"at_s", f.at_s}});
+    for (const auto& f : s.faults)
+      faults.push_back({{"kind", to_string(f.kind)}, {"at_s", f.at_s}, {"target", to_string(f.target)}});
     row["faults"] = faults;
+    row["load"] = s.load;
     row["duration_s"] = s.duration_s;
     row["contacts_with_watchdog"] = r.has_with ? opt(r.with.controller.contacts) : json(nullptr);
     row["contacts_without_watchdog"] = r.has_without ? opt(r.without.controller.contacts) : json(nullptr);
@@ -205,7 +211,9 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
   for (const auto& r : results) {
     const Scenario& s = r.scenario;
     o << "| " << s.name << " | " << (s.danger ? "yes" : "no") << " | " << s.speed_label << " "
-      << format_number(s.speed_pct) << "% | " << s.link_label << " | "
+      << format_number(s.speed_pct) << "% | " << s.link_label
+      << (r.has_with && r.with.load_processes > 0 ? ", load " + std::to_string(r.with.load_processes) : std::string())
+      << " | "
       << (r.has_with ? cell(r.with.controller.contacts) : "not run") << " | "
       << (r.has_without ? cell(r.without.controller.contacts) : "not run") << " | "
       << (r.has_with ? cell(r.with.controller.min_true_clearance_mm) : "–") << " | "

@@ -64,6 +64,15 @@ Judgement judge(const Scenario& s, const RunOutcome* with, const RunOutcome* wit
         }
         j.false_stops = fs;
       }
+      // The alarm must come during the run: the one at its end (the controller exits first)
+      // never sees the controller come back, so only an alarm that "resumed" counts.
+      if (s.expect_frozen_alarm && (w.frozen_alarms.value_or(0) == 0 || with->frozen_resumed.value_or(0) == 0))
+        fail(Verdict::Fail,
+             std::string("with watchdog: no frozen-controller alarm during the run (frozen_controller_alarms ") +
+                 (w.frozen_alarms ? std::to_string(*w.frozen_alarms) : std::string("not reported")) +
+                 ", alarms ended by a new state " +
+                 (with->frozen_resumed ? std::to_string(*with->frozen_resumed) : std::string("unknown: no event file")) +
+                 ")");
       if (s.expect_program_completed && c.program_completed != true)
         fail(Verdict::Fail, std::string("with watchdog: program not completed") +
                                 (stopped(c.stop_reason) ? " (stop: " + c.stop_reason + ")" : std::string()));

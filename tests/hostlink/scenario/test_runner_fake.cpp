@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <cstdlib>
+#include <sstream>
 
 #include "test_util.hpp"
 #include "vigil/scenario/runner.hpp"
@@ -171,4 +172,75 @@ TEST(RunnerFake, StartPoseGoesIntoACopyOfTheParams) {
   // Without a start pose the scenario's own params file is passed through unchanged.
   auto plain = load(d, "program: p.prog\nparams: base.yaml\nexpect: {danger: false}\n", "x\n");
   EXPECT_EQ(*vs::instantiate_params(plain[0], d.path()), d.path() / "base.yaml");
+}
+
+TEST(RunnerFake, LoadProcessesRunBesideBothExecutablesAndAreReaped) {
+  TempDir d;
+  auto s = load(d, "program: p.prog\nduration_s: 0.5\nload: 1\nlink: blind\nexpect: {danger: false}\n", "x\n");
+  ASSERT_EQ(s.size(), 1u);
+  auto o = options(d);
+  o.load = 2;  // --load: at least 2, more than the scenario's 1
+  auto r = vs::run_with_watchdog(s[0], o, d.path() / "with", 9);
+  ASSERT_TRUE(r.ran) << r.failure;
+  EXPECT_EQ(r.load_processes, 2);
+  std::istringstream seen(slurp(d.path() / "with/busy-pids.txt"));
+  std::vector<pid_t> pids;
+  pid_t pid = 0;
+  std::string state;
+  while (seen >> pid >> state) {
+    pids.push_back(pid);
+    EXPECT_NE(state, "T") << pid;  // spinning, not stopped
+  }
+  ASSERT_EQ(pids.size(), 2u) << slurp(d.path() / "with/busy-pids.txt");
+  for (const pid_t p : pids) EXPECT_NE(::kill(p, 0), 0) << "busy process " << p << " outlived the run";
+  const std::string commands = slurp(d.path() / "with/commands.txt");
+  EXPECT_NE(commands.find("# load: 2 busy processes"), std::string::npos) << commands;
+  EXPECT_NE(commands.find("# load processes (this run's pids): " + std::to_string(pids[0])), std::string::npos)
+      << commands;
+  // The blind profile: loss on the watchdog's receive side only.
+  EXPECT_NE(slurp(d.path() / "with/watchdog-args.txt").find("--link-loss rx:0.95"), std::string::npos);
+  const auto j = vs::summary_json({vs::ScenarioResult{s[0], true, false, r, {}, {}}}, 1.0, "t");
+  EXPECT_EQ(j["rows"][0]["with_watchdog"]["load_processes"], 2);
+  EXPECT_EQ(j["rows"][0]["load"], 1);
+  EXPECT_EQ(j["rows"][0]["link_direction"], "rx");
+  // The baseline never runs under load.
+  auto base = vs::run_without_watchdog(s[0], o, d.path() / "base");
+  ASSERT_TRUE(base.ran) << base.failure;
+  EXPECT_EQ(base.load_processes, 0);
+  EXPECT_EQ(slurp(d.path() / "base/busy-pids.txt"), "");
+}
+
+TEST(RunnerFake, ControllerFaultsPauseAndResumeTheController) {
+  TempDir d;
+  auto s = load(d,
+                "program: p.prog\nduration_s: 0.6\nlink: bursty\n"
+                "faults: [{at_s: 0.1, kind: stop, target: controller}, {at_s: 0.3, kind: cont, target: controller}]\n"
+                "expect: {danger: false}\n",
+                "x\n");
+  ASSERT_EQ(s.size(), 1u);
+  auto r = vs::run_with_watchdog(s[0], options(d), d.path() / "with", 9);
+  ASSERT_TRUE(r.ran) << r.failure;
+  const std::string faults = slurp(d.path() / "with/faults.txt");
+  EXPECT_NE(faults.find("stop controller"), std::string::npos) << faults;
+  EXPECT_NE(faults.find("cont controller"), std::string::npos) << faults;
+  EXPECT_NE(slurp(d.path() / "with/commands.txt").find("s: stop the controller"), std::string::npos);
+  // The watchdog was left alone: it ended on SIGINT and wrote its report.
+  EXPECT_TRUE(r.watchdog.present);
+  EXPECT_NE(slurp(d.path() / "with/watchdog-events.txt").find("sigint"), std::string::npos);
+  const std::string wargs = slurp(d.path() / "with/watchdog-args.txt");
+  EXPECT_NE(wargs.find("--link-loss 0.2 --link-burst 4"), std::string::npos) << wargs;
+}
+
+TEST(RunnerFake, ResumedFrozenAlarmsAreCountedFromTheEventFile) {
+  TempDir d;
+  vs::RunOutcome r;
+  r.dir = d.path();
+  vs::read_trace_facts(r);
+  EXPECT_FALSE(r.frozen_resumed.has_value());  // no event file: unknown, not 0
+  d.write("watchdog-events.txt",
+          "pc 0.900s frozen no new state for 0.146 s (last seq 20)\n"
+          "pc 2.812s resumed new state seq 21 after 1.950 s without one\n"
+          "pc 6.500s frozen no new state for 0.146 s (last seq 180)\n");
+  vs::read_trace_facts(r);
+  EXPECT_EQ(r.frozen_resumed, 1u);
 }

@@ -123,7 +123,84 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"program: [p.prog\n", "bad.yaml:", -1},
                       BadCase{"program: p.prog\ninitial_joints_deg: [1, 2, 3]\nexpect: {danger: true}\n",
                               "6 to 8 joint values", 2},
-                      BadCase{"name: bad name\nprogram: p.prog\nexpect: {danger: true}\n", "may only hold", 1}));
+                      BadCase{"name: bad name\nprogram: p.prog\nexpect: {danger: true}\n", "may only hold", 1},
+                      BadCase{"program: p.prog\nlink: {loss: 0.2, burst: 0.5}\nexpect: {danger: true}\n",
+                              "'burst' = 0.5 is out of range", 2},
+                      BadCase{"program: p.prog\nlink: {loss: 0.2, direction: up}\nexpect: {danger: true}\n",
+                              "'direction' must be tx, rx or both", 2},
+                      BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: stop, target: pc}]\nexpect: {danger: true}\n",
+                              "fault target must be watchdog or controller", 2},
+                      BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: kill, target: controller}]\n"
+                              "expect: {danger: true}\n",
+                              "a controller fault must be stop or cont, got 'kill'", 2},
+                      BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: stop, target: controller}]\n"
+                              "expect: {danger: true}\n",
+                              "has no 'cont' after it", 2},
+                      BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: cont, target: controller}]\n"
+                              "expect: {danger: true}\n",
+                              "'cont' without a 'stop'", 2},
+                      BadCase{"program: p.prog\nload: 2.5\nexpect: {danger: true}\n", "whole number", 2},
+                      BadCase{"program: p.prog\nload: 17\nexpect: {danger: true}\n", "'load' = 17 is out of range", 2},
+                      BadCase{"program: p.prog\nexpect: {danger: true, frozen_alarm: often}\n", "true or false", 2},
+                      BadCase{"base: ../other.yaml\nexpect: {danger: true}\n", "in the same folder", 1},
+                      BadCase{"base: missing.yaml\nexpect: {danger: true}\n", "'base':", 1},
+                      BadCase{"base: bad.yaml\n", "this file itself", 1}));
+
+TEST(ScenarioFile, BaseFileIsInheritedKeyByKey) {
+  TempDir d;
+  d.write("jog.pendant", "0.5 jog joint 1 + {{speed_pct}}\n");
+  d.write("jog-table.yaml", kMatrix);
+  d.write("blind-jog-table.yaml",
+          "base: jog-table.yaml\ndescription: blind\nspeeds: {full: 100}\nlinks: [blind, bursty, bursty_heavy]\n"
+          "load: 2\n");
+  auto r = vs::load_scenario_file(d.path() / "blind-jog-table.yaml");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->size(), 3u);  // the base's 3 speeds x 4 links are replaced
+  const auto& blind = (*r)[0];
+  EXPECT_EQ(blind.name, "blind-jog-table.full.blind");  // the name is this file's, not the base's
+  EXPECT_EQ(blind.description, "blind");
+  EXPECT_EQ(blind.input, vs::InputKind::Pendant);       // inherited
+  EXPECT_EQ(blind.input_template, (d.path() / "jog.pendant").lexically_normal());
+  EXPECT_DOUBLE_EQ(blind.duration_s, 6.0);
+  EXPECT_DOUBLE_EQ(blind.vars.at("depth_mm"), 20.0);
+  EXPECT_TRUE(blind.danger);
+  EXPECT_EQ(blind.load, 2);
+  EXPECT_DOUBLE_EQ(blind.link.loss, 0.95);
+  EXPECT_EQ(blind.link.direction, vs::LinkDirection::Rx);
+  EXPECT_EQ(blind.link.side, vs::LinkSide::Watchdog);
+  EXPECT_DOUBLE_EQ((*r)[1].link.loss, 0.2);
+  EXPECT_DOUBLE_EQ((*r)[1].link.burst, 4.0);
+  EXPECT_EQ((*r)[1].link.direction, vs::LinkDirection::Both);
+  EXPECT_DOUBLE_EQ((*r)[2].link.loss, 0.3);
+  EXPECT_DOUBLE_EQ((*r)[2].link.burst, 8.0);
+  // A base of a base is refused (one level only).
+  d.write("twice.yaml", "base: blind-jog-table.yaml\n");
+  auto twice = vs::load_scenario_file(d.path() / "twice.yaml");
+  ASSERT_FALSE(twice.ok());
+  EXPECT_NE(twice.error().message.find("one level only"), std::string::npos) << twice.error().message;
+}
+
+TEST(ScenarioFile, ControllerFaultsLinkDirectionAndFrozenExpectation) {
+  TempDir d;
+  d.write("p.prog", "x\n");
+  auto r = vs::parse_scenario_text(
+      "program: p.prog\nlink: {loss: 0.3, burst: 6, direction: tx}\n"
+      "faults: [{at_s: 2.8, kind: cont, target: controller}, {at_s: 0.8, kind: stop, target: controller},"
+      " {at_s: 1, kind: stop}]\nexpect: {danger: true, frozen_alarm: true}\n",
+      d.path() / "f.yaml");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const auto& s = (*r)[0];
+  EXPECT_DOUBLE_EQ(s.link.burst, 6.0);
+  EXPECT_EQ(s.link.direction, vs::LinkDirection::Tx);
+  EXPECT_TRUE(s.link.impaired());
+  ASSERT_EQ(s.faults.size(), 3u);
+  EXPECT_EQ(s.faults[0].target, vs::FaultTarget::Controller);
+  EXPECT_EQ(s.faults[0].kind, vs::FaultKind::Stop);
+  EXPECT_EQ(s.faults[1].target, vs::FaultTarget::Watchdog);  // the default target
+  EXPECT_EQ(s.faults[2].kind, vs::FaultKind::Cont);
+  EXPECT_TRUE(s.expect_frozen_alarm);
+  EXPECT_EQ(s.load, 0);
+}
 
 TEST(ScenarioFile, MissingFile) {
   auto r = vs::load_scenario_file("/nonexistent/x.yaml");

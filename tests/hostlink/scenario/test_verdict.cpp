@@ -150,3 +150,35 @@ TEST(Verdict, MissingGroundTruthOrFailedRunIsAnError) {
   EXPECT_EQ(j.verdict, vs::Verdict::Error);
   EXPECT_TRUE(mentions(j, "did not finish"));
 }
+
+TEST(Verdict, FrozenAlarmMustComeDuringTheRun) {
+  auto s = scenario(true, false);
+  s.expect_frozen_alarm = true;
+  json w = wd(1, 0, 0);
+  w["frozen_controller_alarms"] = 0;
+  auto with = run(true, ctl(0, 12.0, false), w);
+  with.frozen_resumed = 0;
+  const auto without = run(false, ctl(40, -20.0, false));
+  const auto j = vs::judge(s, &with, &without);
+  EXPECT_EQ(j.verdict, vs::Verdict::Fail);
+  ASSERT_EQ(j.reasons.size(), 1u);
+  EXPECT_NE(j.reasons[0].find("no frozen-controller alarm during the run (frozen_controller_alarms 0"),
+            std::string::npos) << j.reasons[0];
+  // The alarm at the end of a run (the controller exits first) never resumes: not enough.
+  w["frozen_controller_alarms"] = 1;
+  auto at_end = run(true, ctl(0, 12.0, false), w);
+  at_end.frozen_resumed = 0;
+  EXPECT_EQ(vs::judge(s, &at_end, &without).verdict, vs::Verdict::Fail);
+  // Without the event file the count is unknown, and says so.
+  const auto unknown = run(true, ctl(0, 12.0, false), w);
+  const auto ju = vs::judge(s, &unknown, &without);
+  ASSERT_EQ(ju.reasons.size(), 1u);
+  EXPECT_NE(ju.reasons[0].find("unknown: no event file"), std::string::npos) << ju.reasons[0];
+  w["frozen_controller_alarms"] = 2;
+  auto alarmed = run(true, ctl(0, 12.0, false), w);
+  alarmed.frozen_resumed = 1;
+  EXPECT_EQ(vs::judge(s, &alarmed, &without).verdict, vs::Verdict::Pass);
+  // Not expected: no alarm is fine.
+  s.expect_frozen_alarm = false;
+  EXPECT_EQ(vs::judge(s, &with, &without).verdict, vs::Verdict::Pass);
+}

@@ -24,6 +24,9 @@ class Process {
   /// Starts argv[0] with stdout and stderr appended to `log`. The child dies with the
   /// runner (PR_SET_PDEATHSIG), so nothing outlives a crashed or killed runner.
   static Result<Process, ScenarioErr> spawn(const std::vector<std::string>& argv, const std::filesystem::path& log);
+  /// Forks a child that only spins on the CPU (nice 0, no files open, named "vigil-busy")
+  /// until it is killed; it too dies with the runner.
+  static Result<Process, ScenarioErr> spawn_busy();
 
   [[nodiscard]] bool running();
   void signal(int sig) noexcept;
@@ -41,6 +44,27 @@ class Process {
   pid_t pid_ = -1;
   int exit_code_ = -1;
   bool signaled_ = false;
+};
+
+/// N busy processes (a pure CPU spin each, nice 0, named "vigil-busy") that load the machine
+/// beside a run. Each dies with the runner (PR_SET_PDEATHSIG); stop() and the destructor kill
+/// and reap every one, so none outlives the run.
+class BusyLoad {
+ public:
+  BusyLoad() = default;
+  BusyLoad(BusyLoad&&) noexcept = default;
+  BusyLoad& operator=(BusyLoad&&) noexcept = default;
+  ~BusyLoad() { stop(); }
+
+  /// Starts n spinners (n in 0..kMaxLoadProcesses); on a failed fork none is left running.
+  static Result<BusyLoad, ScenarioErr> start(int n);
+  /// Kills and reaps all of them.
+  void stop() noexcept;
+  [[nodiscard]] std::vector<pid_t> pids() const;
+  [[nodiscard]] std::size_t size() const noexcept { return procs_.size(); }
+
+ private:
+  std::vector<Process> procs_;
 };
 
 /// Text of a shell-quoted command line, for logs.

@@ -73,6 +73,7 @@ struct RunOutcome {
   int controller_exit = 0;
   int watchdog_exit = 0;
   double wall_s = 0.0;
+  int load_processes = 0;         ///< busy processes that ran beside both executables
   std::filesystem::path dir;      ///< where its files are
   ControllerReport controller;
   WatchdogReport watchdog;
@@ -80,6 +81,9 @@ struct RunOutcome {
   /// Minimum effective monitor speed over the cycles in which the robot moved (from the
   /// trace): a slow-down that actually slowed the robot. Empty without a trace.
   std::optional<double> monitor_speed_min_moving;
+  /// Frozen-controller alarms that ended with a new state (watchdog-events.txt "resumed"
+  /// lines): a freeze during the run, unlike the alarm at its end. Empty without the file.
+  std::optional<std::uint64_t> frozen_resumed;
 };
 
 enum class Verdict : std::uint8_t { Pass, Fail, Error };

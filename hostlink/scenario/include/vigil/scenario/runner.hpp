@@ -25,6 +25,7 @@ struct RunnerOptions {
   bool quiet = false;
   std::string security_dir;            ///< --security DIR for both processes (empty: their default)
   bool insecure = false;               ///< --insecure for both processes
+  int load = 0;                        ///< at least this many busy processes in runs with the watchdog
   std::atomic<bool>* cancel = nullptr; ///< set (e.g. by SIGINT) to stop and clean up
 };
 

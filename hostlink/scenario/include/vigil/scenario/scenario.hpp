@@ -26,25 +26,38 @@ using ScenarioErr = Error<ScenarioError>;
 enum class LinkSide : std::uint8_t { Watchdog, Controller, Both };
 const char* to_string(LinkSide s) noexcept;
 
+/// Which direction of the impaired executable the values apply to: tx (what it sends), rx
+/// (what it receives) or both (docs/link.md, "Link impairment").
+enum class LinkDirection : std::uint8_t { Both, Tx, Rx };
+const char* to_string(LinkDirection d) noexcept;
+
 /// Link impairment passed to the executables (docs/link.md for the semantics).
 struct LinkSettings {
   double delay_ms = 0.0;
   double jitter_ms = 0.0;
   double loss = 0.0;                     ///< 0..1
+  double burst = 1.0;                    ///< mean loss-burst length in packets (1: independent loss)
   std::vector<std::string> outages;      ///< "START_S:DURATION_S"
   std::filesystem::path timeline;        ///< --link-timeline FILE (empty: none)
   std::uint64_t seed = 1;
   LinkSide side = LinkSide::Watchdog;
+  LinkDirection direction = LinkDirection::Both;  ///< prefix of the --link-* values
   [[nodiscard]] bool impaired() const noexcept;
 };
 
 enum class FaultKind : std::uint8_t { Kill, Stop, Cont, Restart };
 const char* to_string(FaultKind k) noexcept;
 
-/// A blunt fault on the watchdog process at a time after the controller started.
+/// Which process a fault is applied to.
+enum class FaultTarget : std::uint8_t { Watchdog, Controller };
+const char* to_string(FaultTarget t) noexcept;
+
+/// A blunt fault on the watchdog (kill, stop, cont, restart) or the controller (stop, cont)
+/// at a time after the controller started.
 struct Fault {
   FaultKind kind = FaultKind::Kill;
   double at_s = 0.0;
+  FaultTarget target = FaultTarget::Watchdog;
 };
 
 enum class InputKind : std::uint8_t { Program, Pendant, Default };
@@ -70,6 +83,9 @@ struct Scenario {
   double duration_s = 8.0;
   bool danger = false;                 ///< something is hit if nobody intervenes
   bool expect_program_completed = false;  ///< program must run to its end (with the watchdog)
+  bool expect_frozen_alarm = false;    ///< the watchdog must count a frozen-controller alarm
+  /// Busy processes (CPU spin) beside both executables for the run with the watchdog.
+  int load = 0;
   std::vector<std::string> controller_args;  ///< extra arguments, passed verbatim
   std::vector<std::string> watchdog_args;
   /// Variants that share this key share one baseline run (link settings and faults do not
@@ -77,7 +93,11 @@ struct Scenario {
   [[nodiscard]] std::string baseline_key() const;
 };
 
-/// Named link profiles: clean, delay50, delay100, jitter_loss (docs/formats/scenario.md).
+/// Most busy processes a scenario or --load may ask for.
+inline constexpr int kMaxLoadProcesses = 16;
+
+/// Named link profiles: clean, delay50, delay100, jitter_loss, blind, bursty, bursty_heavy
+/// (docs/formats/scenario.md).
 [[nodiscard]] const std::map<std::string, LinkSettings>& builtin_link_profiles();
 
 /// Loads a scenario file and expands its matrix. Errors name the file, line and field.

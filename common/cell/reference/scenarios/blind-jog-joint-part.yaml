@@ -1,0 +1,7 @@
+# Blind watchdog: the watchdog receives about 5 % of the states (profile blind,
+# rx loss 0.95 on its side), its heartbeats flow untouched.
+# Danger and start: jog-joint-part.yaml.
+base: jog-joint-part.yaml
+description: "Blind watchdog (5 % of the states reach it), full speed: jog-joint-part."
+speeds: {full: 100}
+links: [blind]

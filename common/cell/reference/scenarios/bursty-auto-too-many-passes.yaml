@@ -1,0 +1,6 @@
+# Bursty loss: Gilbert loss in both directions of the watchdog, 20 % in bursts
+# of 4 (bursty) and 30 % in bursts of 8 (bursty_heavy). Danger and start: auto-too-many-passes.yaml.
+base: auto-too-many-passes.yaml
+description: "Bursty loss (20 %/4, 30 %/8), full speed: auto-too-many-passes."
+speeds: {full: 100}
+links: [bursty, bursty_heavy]
