@@ -99,7 +99,9 @@ TEST(ScenarioBattery, FamiliesReplayTheirBaseUnderOneNewCondition) {
         EXPECT_EQ(s.faults[0].target, vs::FaultTarget::Controller);
         EXPECT_NEAR(s.faults[1].at_s - s.faults[0].at_s, 2.0, 1e-9) << s.name;
       }
-      if (prefix == "load-") EXPECT_EQ(s.load, 2) << s.name;
+      if (prefix == "load-") {
+        EXPECT_EQ(s.load, 2) << s.name;
+      }
       ++checked;
     }
   }

@@ -63,9 +63,17 @@ Result<Process, ScenarioErr> Process::spawn(const std::vector<std::string>& argv
 }
 
 Result<Process, ScenarioErr> Process::spawn_busy() {
+  // The child says on this pipe when it is set up (named, niced), so callers see it as such.
+  int ready[2];
+  if (::pipe2(ready, O_CLOEXEC) != 0)
+    return ScenarioErr{ScenarioError::Io, std::string("pipe (busy process): ") + std::strerror(errno)};
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
-  if (pid < 0) return ScenarioErr{ScenarioError::Io, std::string("fork (busy process): ") + std::strerror(errno)};
+  if (pid < 0) {
+    ::close(ready[0]);
+    ::close(ready[1]);
+    return ScenarioErr{ScenarioError::Io, std::string("fork (busy process): ") + std::strerror(errno)};
+  }
   if (pid == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(127);
@@ -79,13 +87,22 @@ Result<Process, ScenarioErr> Process::spawn_busy() {
       ::dup2(devnull, STDOUT_FILENO);
       ::dup2(devnull, STDERR_FILENO);
     }
+    const char ok = 1;
+    if (::write(ready[1], &ok, 1) != 1) ::_exit(127);
     ::close_range(3, ~0U, 0);
     volatile std::uint64_t spins = 0;
     for (;;) spins = spins + 1;
   }
+  ::close(ready[1]);
   Process p;
   p.pid_ = pid;
-  return p;
+  char ok = 0;
+  ssize_t n = 0;
+  while ((n = ::read(ready[0], &ok, 1)) < 0 && errno == EINTR) {
+  }
+  ::close(ready[0]);
+  if (n != 1) return ScenarioErr{ScenarioError::Io, "busy process " + std::to_string(pid) + " died while starting"};
+  return p;  // (on the error path p's destructor reaps the child)
 }
 
 Result<BusyLoad, ScenarioErr> BusyLoad::start(int n) {
