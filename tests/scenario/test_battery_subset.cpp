@@ -81,8 +81,12 @@ TEST(ScenarioBattery, FamiliesReplayTheirBaseUnderOneNewCondition) {
       EXPECT_EQ(s.danger, b.danger) << s.name;
       EXPECT_EQ(s.input_template, b.input_template) << s.name;
       EXPECT_EQ(s.initial_joints_deg, b.initial_joints_deg) << s.name;
-      EXPECT_EQ(s.duration_s, b.duration_s) << s.name;
-      EXPECT_EQ(s.speed_label == "full" ? 100.0 : 50.0, s.speed_pct) << s.name;
+      if (prefix == "frozen-controller-") {
+        EXPECT_EQ(s.duration_s, 8.0) << s.name;  // the controller's time stands still for 2 s
+      } else {
+        EXPECT_EQ(s.duration_s, b.duration_s) << s.name;
+        EXPECT_EQ(s.speed_pct, 100.0) << s.name;
+      }
       if (prefix == "blind-") {
         EXPECT_EQ(s.link.direction, vs::LinkDirection::Rx) << s.name;
         EXPECT_GE(s.link.loss, 0.9) << s.name;
