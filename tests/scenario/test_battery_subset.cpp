@@ -58,10 +58,10 @@ TEST(ScenarioBattery, ShippedBatteryLoads) {
       if (s.base_name.rfind(f, 0) == 0) family = f;
     (s.danger ? count[family].first : count[family].second)++;
   }
-  EXPECT_EQ(all->size(), 227u);
+  EXPECT_EQ(all->size(), 223u);
   EXPECT_EQ(count["base"], (std::pair<std::size_t, std::size_t>{182, 8}));  // 15 bases x 12, 2 faults; 2 x 4 safe
   EXPECT_EQ(count["blind-"], (std::pair<std::size_t, std::size_t>{8, 0}));
-  EXPECT_EQ(count["bursty-"], (std::pair<std::size_t, std::size_t>{12, 4}));
+  EXPECT_EQ(count["bursty-"], (std::pair<std::size_t, std::size_t>{12, 0}));
   EXPECT_EQ(count["frozen-controller-"], (std::pair<std::size_t, std::size_t>{4, 0}));
   EXPECT_EQ(count["load-"], (std::pair<std::size_t, std::size_t>{5, 4}));
 }
@@ -109,7 +109,7 @@ TEST(ScenarioBattery, FamiliesReplayTheirBaseUnderOneNewCondition) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 37u);
+  EXPECT_EQ(checked, 33u);
 }
 
 TEST(ScenarioBattery, DangerousJogIsStoppedByTheWatchdog) {
