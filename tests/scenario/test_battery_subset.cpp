@@ -1,14 +1,16 @@
 // End to end: a small subset of the shipped battery with both real processes over DDS.
 // With the watchdog there is no contact; without it the dangerous jog hits; the
 // collision-free program runs to its end at full speed with no stop and no slow-down.
-// DDS domains 180..181 (docs/link.md lists the domain of every test).
+// DDS domains 180..181 and 135 (docs/link.md lists the domain of every test).
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 
 #include "vigil/scenario/runner.hpp"
 #include "vigil/scenario/scenario.hpp"
@@ -137,5 +139,37 @@ TEST(ScenarioBattery, CollisionFreeProgramRunsAtFullSpeed) {
   EXPECT_EQ(r.with.watchdog.speed_requests.value_or(1), 0u);
   EXPECT_GE(r.with.controller.monitor_speed_min.value_or(0.0), 99.9);
   EXPECT_EQ(r.judgement.false_stops, 0u);
+  EXPECT_EQ(r.judgement.verdict, vs::Verdict::Pass) << vs::verdict_line(r);
+}
+
+namespace {
+
+/// Processes named vigil-busy whose parent is this test (the runner's load processes).
+std::size_t busy_children() {
+  std::size_t n = 0;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream in(e.path() / "stat");
+    std::string line;
+    if (!std::getline(in, line) || line.find("(vigil-busy)") == std::string::npos) continue;
+    const auto close = line.rfind(')');
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    long ppid = 0;
+    if (rest >> state >> ppid && ppid == ::getpid() && state != 'Z') ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(ScenarioBattery, CollisionFreeProgramUnderTwoBusyProcesses) {
+  if (!have_binaries()) GTEST_SKIP() << "vigil-controller / vigil-watchdog not built";
+  const auto r = run(one("load-scan-ok.full.clean"), 135);
+  ASSERT_TRUE(r.with.ran) << r.with.failure;
+  EXPECT_EQ(r.with.load_processes, 2);
+  EXPECT_EQ(busy_children(), 0u) << "load processes outlived the run";
+  EXPECT_EQ(r.with.controller.contacts.value_or(1), 0u);
+  EXPECT_EQ(r.with.controller.program_completed, true);
+  EXPECT_EQ(r.judgement.false_stops, 0u) << vs::verdict_line(r);
   EXPECT_EQ(r.judgement.verdict, vs::Verdict::Pass) << vs::verdict_line(r);
 }
