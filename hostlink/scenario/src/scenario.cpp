@@ -322,6 +322,8 @@ struct Reader {
     }
     if (!parent.IsMap()) return fail(b, "'base': " + path.string() + " is not a scenario mapping");
     if (parent["base"]) return fail(b, "'base': " + path.string() + " has a 'base' of its own (one level only)");
+    // The base must stand on its own: its errors then name its own file and line.
+    if (auto own = parse_scenario_text(*text_of, path); !own) return fail(b, "'base': " + own.error().message);
     const std::map<std::string, std::string> replaces{{"speed", "speeds"}, {"speeds", "speed"},
                                                       {"link", "links"}, {"links", "link"}};
     YAML::Node merged(YAML::NodeType::Map);

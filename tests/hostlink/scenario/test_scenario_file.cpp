@@ -178,6 +178,13 @@ TEST(ScenarioFile, BaseFileIsInheritedKeyByKey) {
   auto twice = vs::load_scenario_file(d.path() / "twice.yaml");
   ASSERT_FALSE(twice.ok());
   EXPECT_NE(twice.error().message.find("one level only"), std::string::npos) << twice.error().message;
+  // An error in the base names the base's own file and line.
+  d.write("broken.yaml", "pendant: jog.pendant\nspeed: 500\nexpect: {danger: true}\n");
+  d.write("child.yaml", "base: broken.yaml\nspeed: 50\n");
+  auto child = vs::load_scenario_file(d.path() / "child.yaml");
+  ASSERT_FALSE(child.ok());
+  EXPECT_NE(child.error().message.find("broken.yaml:2"), std::string::npos) << child.error().message;
+  EXPECT_NE(child.error().message.find("child.yaml:1"), std::string::npos) << child.error().message;
 }
 
 TEST(ScenarioFile, ControllerFaultsLinkDirectionAndFrozenExpectation) {
