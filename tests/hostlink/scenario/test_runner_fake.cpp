@@ -203,6 +203,8 @@ TEST(RunnerFake, LoadProcessesRunBesideBothExecutablesAndAreReaped) {
   EXPECT_EQ(j["rows"][0]["with_watchdog"]["load_processes"], 2);
   EXPECT_EQ(j["rows"][0]["load"], 1);
   EXPECT_EQ(j["rows"][0]["link_direction"], "rx");
+  const std::string md = vs::summary_markdown({vs::ScenarioResult{s[0], true, false, r, {}, {}}}, 1.0, "t");
+  EXPECT_NE(md.find("| blind, load 2 |"), std::string::npos) << md;
   // The baseline never runs under load.
   auto base = vs::run_without_watchdog(s[0], o, d.path() / "base");
   ASSERT_TRUE(base.ran) << base.failure;
