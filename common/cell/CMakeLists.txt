@@ -11,3 +11,10 @@ vigil_target_defaults(vigil_cell)
 # Generator of the reference cell meshes (not needed at run time; the STL files are committed).
 add_executable(vigil-cellgen tools/cellgen.cpp)
 vigil_target_defaults(vigil-cellgen)
+
+# The build tree mirrors the install layout (docs/install.md, "Data folder"): the reference cell
+# is build/share/vigil/cell/reference, a link to this folder so that edits show at once.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/vigil/cell)
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/reference ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/vigil/cell/reference
+     SYMBOLIC)
+install(DIRECTORY reference/ DESTINATION ${CMAKE_INSTALL_DATADIR}/vigil/cell/reference)

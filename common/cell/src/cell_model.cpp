@@ -3,6 +3,7 @@
 // the URDF chain.
 #include "vigil/cell/cell_model.hpp"
 
+#include "vigil/core/data_dir.hpp"
 #include "vigil/core/text_file.hpp"
 
 #include <algorithm>
@@ -59,7 +60,7 @@ std::filesystem::path reference_cell_dir() {
   if (const char* env = std::getenv("VIGIL_CELL_DIR"); env != nullptr && env[0] != '\0') {
     return std::filesystem::path(env);
   }
-  return std::filesystem::path(VIGIL_SOURCE_DIR "/common/cell/reference");
+  return core::data_dir_candidate().path / "cell" / "reference";
 }
 
 namespace {
@@ -323,6 +324,12 @@ CellResult load_cell(const std::filesystem::path& dir) {
     return load_cell(dir, std::filesystem::exists(srdf, ec) ? srdf : std::filesystem::path());
   }
   if (!std::filesystem::is_directory(dir, ec)) {
+    // The default cell lives in the data folder: when that is missing, say so (and how to fix it).
+    if (dir == reference_cell_dir()) {
+      if (auto data = core::data_dir(); !data) {
+        return fail(CellError::FileNotFound, dir.string() + ": no reference cell: " + data.error().message);
+      }
+    }
     return fail(CellError::FileNotFound, dir.string() + ": no such cell folder or URDF file");
   }
   const std::filesystem::path urdf = dir / "cell.urdf";

@@ -15,6 +15,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vigil/cell/cell_model.hpp"
 #include "vigil/config/yaml_limits.hpp"
 #include "vigil/core/text_file.hpp"
 #include "vigil/scenario/csv.hpp"
@@ -134,13 +135,7 @@ Result<std::filesystem::path, ScenarioErr> instantiate_params(const Scenario& s,
   if (base.empty()) {
     std::filesystem::path cell = s.cell_dir;
     if (cell.empty()) {
-      const char* env = std::getenv("VIGIL_CELL_DIR");
-#ifdef VIGIL_SOURCE_DIR
-      cell = env != nullptr && *env != '\0' ? std::filesystem::path(env)
-                                             : std::filesystem::path(VIGIL_SOURCE_DIR) / "common/cell/reference";
-#else
-      cell = env != nullptr ? env : "common/cell/reference";
-#endif
+      cell = cell::reference_cell_dir();
     }
     base = cell / "params.yaml";
   }

@@ -9,6 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "vigil/cell/cell_model.hpp"
 #include "vigil/config/yaml_limits.hpp"
 #include "vigil/core/parse_number.hpp"
 #include "vigil/core/text_file.hpp"
@@ -450,11 +451,7 @@ bool glob_match(const std::string& pattern, const std::string& text) noexcept {
 
 std::filesystem::path default_battery_dir() {
   if (const char* env = std::getenv("VIGIL_SCENARIO_DIR"); env != nullptr && *env != '\0') return env;
-#ifdef VIGIL_SOURCE_DIR
-  return std::filesystem::path(VIGIL_SOURCE_DIR) / "common/cell/reference/scenarios";
-#else
-  return "common/cell/reference/scenarios";
-#endif
+  return cell::reference_cell_dir() / "scenarios";
 }
 
 }  // namespace vigil::scenario

@@ -72,8 +72,9 @@ Result<CellModel, Error<CellError>> load_cell(const std::filesystem::path& dir);
 Result<CellModel, Error<CellError>> load_cell(const std::filesystem::path& urdf,
                                               const std::filesystem::path& srdf);
 
-/// Folder of the built-in reference cell (compiled-in source path, overridable by
-/// the VIGIL_CELL_DIR environment variable).
+/// Folder of the reference cell: $VIGIL_CELL_DIR, else <data folder>/cell/reference
+/// (vigil/core/data_dir.hpp: <executable>/../share/vigil or $VIGIL_DATA_DIR). Unchecked:
+/// load_cell says when it, or the data folder, is missing.
 std::filesystem::path reference_cell_dir();
 
 }  // namespace vigil::cell

@@ -97,7 +97,7 @@ Result<std::vector<Scenario>, ScenarioErr> resolve(const std::string& name_or_fi
 /// Glob-style match ('*' and '?') used by --filter.
 [[nodiscard]] bool glob_match(const std::string& pattern, const std::string& text) noexcept;
 
-/// The shipped battery folder: $VIGIL_SCENARIO_DIR or <source>/common/cell/reference/scenarios.
+/// The shipped battery folder: $VIGIL_SCENARIO_DIR or <reference cell>/scenarios (cell::reference_cell_dir()).
 [[nodiscard]] std::filesystem::path default_battery_dir();
 
 }  // namespace vigil::scenario
