@@ -52,6 +52,8 @@ find_package(PNG REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # DDS Security: certificate checks (docs/security.md)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)  # sd_notify of the service (docs/install.md)
 # Test and benchmark peers only: never linked into a product target.
 if(VIGIL_BUILD_TESTS OR VIGIL_BUILD_BENCH)
   find_package(GTest REQUIRED)
@@ -59,8 +61,10 @@ if(VIGIL_BUILD_TESTS OR VIGIL_BUILD_BENCH)
   find_package(fcl REQUIRED)
 endif()
 
-# Source folder, for default data (the reference cell, the DDS loopback config).
+# Source folder: tests only (their data under tests/data). Product binaries find theirs in
+# <executable>/../share/vigil (vigil/core/data_dir.hpp), in the build tree as when installed.
 set(VIGIL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+include(GNUInstallDirs)
 
 # Warnings as errors on Vigil's own code only.
 function(vigil_target_defaults target)
@@ -69,7 +73,6 @@ function(vigil_target_defaults target)
   else()
     target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wno-error=deprecated-declarations)
   endif()
-  target_compile_definitions(${target} PRIVATE VIGIL_SOURCE_DIR="${VIGIL_SOURCE_DIR}")
 endfunction()
 
 # add_subdirectory for folders that exist (lets the tree grow one folder at a time).
@@ -82,6 +85,8 @@ macro(vigil_add_subdirectories)
 endmacro()
 
 vigil_add_subdirectories(common firmware sim_controller hostlink)
+# Install rules, systemd units, the Debian package (docs/install.md).
+vigil_add_subdirectories(packaging)
 
 if(VIGIL_BUILD_TESTS)
   enable_testing()
@@ -94,6 +99,7 @@ if(VIGIL_BUILD_TESTS)
     endif()
     add_executable(${T_NAME} ${T_SOURCES})
     vigil_target_defaults(${T_NAME})
+    target_compile_definitions(${T_NAME} PRIVATE VIGIL_SOURCE_DIR="${VIGIL_SOURCE_DIR}")
     target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
     set_target_properties(${T_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
     # Scenario tests judge real-time safety end to end (two processes, DDS, a 16 ms loop):

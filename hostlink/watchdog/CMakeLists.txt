@@ -12,7 +12,7 @@ foreach(dep vigil::core vigil::kinematics vigil::cell vigil::motion vigil::geome
     target_link_libraries(vigil_watchdog PUBLIC ${dep})
   endif()
 endforeach()
-target_link_libraries(vigil_watchdog PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(vigil_watchdog PRIVATE nlohmann_json::nlohmann_json Threads::Threads PkgConfig::SYSTEMD)
 vigil_target_defaults(vigil_watchdog)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)

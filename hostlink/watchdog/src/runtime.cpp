@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/watchdog/service_notify.hpp"
 
 namespace vigil::watchdog {
 namespace {
@@ -244,6 +245,18 @@ void status_line(const link::LinkStats& st, const wire::RobotState* s, const Act
                s->stop_reason != wire::StopReason::None ? wire::to_string(s->stop_reason) : "");
 }
 
+/// The STATUS= line of the systemd service (systemctl status): one short sentence.
+std::string service_status(const wire::RobotState* s, const Actions& a, bool connected, bool frozen) {
+  if (s == nullptr) return connected ? "matched, no state yet" : "discovering the controller";
+  if (frozen) return "FROZEN: no new state from the controller";
+  char text[200];
+  char closest[120] = "";
+  if (a.closest_pair != nullptr) std::snprintf(closest, sizeof closest, ", closest %s %.0f mm", a.closest_pair, mm(a.closest_m));
+  std::snprintf(text, sizeof text, "guarding: %s, speed %.0f%%%s%s", wire::to_string(s->mode), s->monitor_speed_eff_pct,
+                closest, s->stop_reason != wire::StopReason::None ? ", e-stop" : "");
+  return text;
+}
+
 }  // namespace
 
 int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& stop) {
@@ -291,7 +304,15 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       std::fprintf(stderr, "[vigil-watchdog] note: %s\n", guarded.default_threshold_note.c_str());
     }
   }
+  // Under systemd (docs/install.md): READY=1 now that the link is up, WATCHDOG=1 from this loop.
+  ServiceNotifier service;
+  {
+    char text[160];
+    std::snprintf(text, sizeof text, "link up on domain %u, waiting for the controller", opt.link.link.domain_id);
+    service.ready(text);
+  }
   bool cell_mismatch = false, cell_matched = false;
+  bool last_sample_late = false;  ///< the latest sample took longer than the state period
   wire::RobotState mismatched{};
   std::FILE* events = nullptr;
   if (!opt.events_file.empty()) {
@@ -325,6 +346,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   // one of our heartbeats (both directions matched; with DDS Security, handshake included).
   std::int64_t first_state_ns = -1, first_echo_ns = -1;
   std::int64_t now = t0;
+  std::int64_t next_service_status = t0;
   while (!stop.load(std::memory_order_relaxed) && now < end_ns) {
     const std::int64_t wake = std::min({l.next_due_ns(), end_ns, next_status});
     l.wait(wake);
@@ -356,6 +378,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       // A sample that takes longer than the state period delays the next one: counted, and
       // the first few are event lines.
       track.sample_max_ns = std::max(track.sample_max_ns, done - now);
+      last_sample_late = done - now > period_ns;
       if (done - now > period_ns) {
         ++track.late_samples;
         if (track.late_samples <= 5) {
@@ -396,6 +419,14 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     wire::Ack ack;
     while (l.next_ack(now, ack)) ++acks_seen;
     l.service(now);
+    // Healthy: the loop runs and the latest sample was computed within the state period. A
+    // frozen controller is not the watchdog's fault (a restart would not mend it): still healthy,
+    // and the status says so.
+    service.tick(now, !last_sample_late);
+    if (service.active() && now >= next_service_status) {
+      service.status(service_status(have_latest ? &latest : nullptr, last_actions, l.connected(), track.frozen));
+      next_service_status = now + 1'000'000'000;
+    }
     if (!opt.quiet && now >= next_status) {
       status_line(l.stats(now), have_latest ? &latest : nullptr, last_actions, pc_s(now), l.connected(),
                   track.frozen ? pc_s(now) - pc_s(frozen_since_ns) : 0.0);
@@ -404,6 +435,8 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     }
   }
   if (!opt.quiet && log.status_open) std::fputc('\n', stderr);
+  if (cell_mismatch) service.status("CELL MISMATCH: the controller runs another cell");
+  service.stopping();
   if (cell_mismatch) {
     const bool none = std::all_of(mismatched.cell_fingerprint.begin(), mismatched.cell_fingerprint.end(),
                                   [](std::uint8_t b) { return b == 0; });

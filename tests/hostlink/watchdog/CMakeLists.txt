@@ -18,3 +18,5 @@ if(TARGET vigil::firmware AND TARGET vigil::geometry AND TARGET vigil::sim)
     set_target_properties(jog_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   endif()
 endif()
+# sd_notify of the systemd service against a test NOTIFY_SOCKET (docs/install.md).
+vigil_add_test(NAME test_service_notify LABEL unit SOURCES test_service_notify.cpp LIBS vigil::watchdog)

@@ -1,0 +1,47 @@
+// The systemd service protocol of vigil-watchdog (sd_notify, libsystemd): READY=1 once the link
+// is up, WATCHDOG=1 from the main loop while it is healthy, a STATUS= line (docs/install.md).
+// Outside systemd (no NOTIFY_SOCKET) every call does nothing.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace vigil::watchdog {
+
+class ServiceNotifier {
+ public:
+  /// Reads NOTIFY_SOCKET and the service watchdog's WATCHDOG_USEC / WATCHDOG_PID (sd_watchdog_enabled).
+  ServiceNotifier();
+
+  /// Under a service manager (NOTIFY_SOCKET set).
+  [[nodiscard]] bool active() const noexcept { return active_; }
+  /// Period of WATCHDOG=1: half of WatchdogSec, as sd_watchdog_enabled(3) advises; 0 when
+  /// the unit has no WatchdogSec.
+  [[nodiscard]] std::int64_t ping_interval_ns() const noexcept { return ping_interval_ns_; }
+
+  /// READY=1 with a STATUS= line (once; later calls only update the status).
+  void ready(const std::string& status);
+  /// One main-loop pass at now_ns: WATCHDOG=1 when healthy and a ping is due. An unhealthy
+  /// loop sends none, so systemd restarts the service after WatchdogSec. The loop passes at
+  /// least once per heartbeat period (at most 1 s), far inside any WatchdogSec of seconds.
+  void tick(std::int64_t now_ns, bool healthy);
+  /// STATUS=<text> when it differs from the last one sent.
+  void status(const std::string& text);
+  /// STOPPING=1 before the process ends.
+  void stopping();
+
+  /// Pings sent so far (for the report and the tests).
+  [[nodiscard]] std::uint64_t pings() const noexcept { return pings_; }
+
+ private:
+  bool send(const std::string& state);
+
+  bool active_ = false;
+  bool ready_sent_ = false;
+  std::int64_t ping_interval_ns_ = 0;
+  std::int64_t last_ping_ns_ = INT64_MIN;
+  std::uint64_t pings_ = 0;
+  std::string last_status_;
+};
+
+}  // namespace vigil::watchdog
