@@ -6,6 +6,7 @@ add_library(vigil_scenario STATIC
   src/reports.cpp
   src/verdict.cpp
   src/summary.cpp
+  src/summary_html.cpp
   src/csv.cpp
   src/plot.cpp
   src/pair_series.cpp

@@ -24,7 +24,8 @@ void on_signal(int) { g_cancel.store(true); }
 int usage(int code) {
   std::fprintf(code == 0 ? stdout : stderr,
                "usage: vigil-scenario run NAME|FILE [--no-watchdog] [--no-baseline] [--out DIR] [options]\n"
-               "       vigil-scenario battery [--json FILE] [--md FILE] [--out DIR] [--filter PATTERN] [options]\n"
+               "       vigil-scenario battery [--json FILE] [--md FILE] [--html FILE] [--out DIR] [--filter PATTERN]\n"
+               "                              [options]\n"
                "       vigil-scenario list [--filter PATTERN] [--dir DIR]\n"
                "options: --dir DIR (scenario folder, default %s)\n"
                "         --bin DIR (vigil-controller/vigil-watchdog, default: beside this executable)\n"
@@ -32,6 +33,8 @@ int usage(int code) {
                "         --security DIR | --insecure (DDS Security of both processes, docs/security.md)\n"
                "NAME is a scenario file stem, an expanded name (base.speed.link) or a glob.\n"
                "--json FILE / --md FILE: the summary (default OUT/summary.json, OUT/summary.md); '-': stdout.\n"
+               "--html FILE: the summary as one page, sortable and filterable, linking each run's plots\n"
+               "             (default OUT/summary.html).\n"
                "Exit status (docs/cli.md): 0 every verdict PASS, 1 a verdict is not PASS, 2 bad option or\n"
                "value, 3 bad scenario file, 130 interrupted.\n",
                default_battery_dir().c_str());
@@ -45,7 +48,7 @@ int usage_error(const std::string& msg) {
 }
 
 struct Args {
-  std::string cmd, target, json, md, filter;
+  std::string cmd, target, json, md, html, filter;
   std::filesystem::path out, dir, bin;
   int domain = -1;
   bool no_watchdog = false, no_baseline = false;
@@ -74,6 +77,7 @@ bool parse(int argc, char** argv, Args& a, std::string& err) {
     else if (s == "--no-baseline") a.no_baseline = true;
     else if (s == "--json") { if (!value(a.json)) return false; }
     else if (s == "--md") { if (!value(a.md)) return false; }
+    else if (s == "--html") { if (!value(a.html)) return false; }
     else if (s == "--filter") { if (!value(a.filter)) return false; }
     else if (s == "--out") { if (!value(v)) return false; a.out = v; }
     else if (s == "--dir") { if (!value(v)) return false; a.dir = v; }
@@ -194,8 +198,11 @@ int main(int argc, char** argv) {
     }
   };
   emit(md_file, md);
-  emit(json_file, summary_json(results, wall, command).dump(2) + "\n");
-  std::printf("summary: %s, %s (%.1f s)\n", md_file.c_str(), json_file.c_str(), wall);
+  const nlohmann::json summary = summary_json(results, wall, command);
+  emit(json_file, summary.dump(2) + "\n");
+  const auto html_file = a.html.empty() ? o.out_dir / "summary.html" : std::filesystem::path(a.html);
+  emit(html_file, summary_html(summary, html_file == "-" ? o.out_dir / "summary.html" : html_file));
+  std::printf("summary: %s, %s, %s (%.1f s)\n", md_file.c_str(), json_file.c_str(), html_file.c_str(), wall);
   if (g_cancel.load()) return 130;
   bool ok = results.size() == scenarios.size();
   for (const auto& r : results) ok = ok && r.judgement.verdict == Verdict::Pass;

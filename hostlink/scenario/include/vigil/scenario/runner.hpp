@@ -80,6 +80,9 @@ std::vector<ScenarioResult> run_battery(const std::vector<Scenario>& scenarios, 
 /// Summary (docs/reports/scenario-summary.md describes every field).
 nlohmann::json summary_json(const std::vector<ScenarioResult>& results, double wall_s, const std::string& command);
 std::string summary_markdown(const std::vector<ScenarioResult>& results, double wall_s, const std::string& command);
+/// The summary (summary_json) as one self-contained HTML page: sortable, filterable table, links
+/// to each run's plots and folders relative to page_file's folder, the replay command per row.
+std::string summary_html(const nlohmann::json& summary, const std::filesystem::path& page_file);
 /// One line per scenario for the terminal.
 std::string verdict_line(const ScenarioResult& r);
 
