@@ -51,7 +51,8 @@ TEST(CellFingerprint, AWatchdogOnAnotherCellKeepsTheControllerAtStandstillAndSay
   const std::string wtext = slurp(wlog);
   EXPECT_NE(wtext.find("CELL MISMATCH"), std::string::npos) << wtext;
   EXPECT_NE(wtext.find(cell.string()), std::string::npos) << "the controller's cell is not named:\n" << wtext;
-  EXPECT_NE(wtext.find("common/cell/reference"), std::string::npos) << "the watchdog's cell is not named:\n" << wtext;
+  // The watchdog's default cell: the reference cell of its data folder (build/share/vigil).
+  EXPECT_NE(wtext.find("share/vigil/cell/reference"), std::string::npos) << "the watchdog's cell is not named:\n" << wtext;
   const auto wr = read_json(wreport);
   ASSERT_TRUE(wr.contains("cell_mismatch")) << wr.dump(2);
   ASSERT_TRUE(wr["cell_mismatch"].is_object()) << wr.dump(2);

@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "vigil/cell/cell_model.hpp"
+#include "vigil/core/data_dir.hpp"
 
 namespace vigil::cell {
 namespace {
@@ -361,8 +362,22 @@ TEST(ReferenceCell, DirOverrideByEnvironment) {
   ::setenv("VIGIL_CELL_DIR", "/tmp/some_cell", 1);
   EXPECT_EQ(reference_cell_dir(), std::filesystem::path("/tmp/some_cell"));
   ::unsetenv("VIGIL_CELL_DIR");
-  EXPECT_EQ(reference_cell_dir(), kReference);
+  // Default: the data folder beside the executable; in the build tree a link to the sources.
+  EXPECT_EQ(reference_cell_dir(), vigil::core::data_dir_candidate().path / "cell/reference");
+  EXPECT_TRUE(std::filesystem::equivalent(reference_cell_dir(), kReference));
   EXPECT_TRUE(std::filesystem::exists(reference_cell_dir() / "cell.urdf"));
+}
+
+TEST(ReferenceCell, MissingDataFolderIsNamedWhenTheCellIsLoaded) {
+  ::setenv("VIGIL_DATA_DIR", "/nonexistent/share/vigil", 1);
+  auto r = load_cell(reference_cell_dir());
+  ::unsetenv("VIGIL_DATA_DIR");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, CellError::FileNotFound);
+  EXPECT_NE(r.error().message.find("no reference cell: Vigil's data folder /nonexistent/share/vigil (VIGIL_DATA_DIR) "
+                                   "does not exist"),
+            std::string::npos)
+      << r.error().message;
 }
 
 // ---- fixtures: each CellError ----------------------------------------------------------------

@@ -1,1 +1,2 @@
-vigil_add_test(NAME test_core LABEL unit SOURCES test_parse_number.cpp test_text_file.cpp test_fixed_fifo.cpp LIBS vigil::core)
+vigil_add_test(NAME test_core LABEL unit SOURCES test_parse_number.cpp test_text_file.cpp test_fixed_fifo.cpp test_data_dir.cpp
+  LIBS vigil::core)
