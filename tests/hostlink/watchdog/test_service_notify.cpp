@@ -2,74 +2,17 @@
 // READY=1 with STATUS, WATCHDOG=1 at half of WATCHDOG_USEC and only while healthy, nothing at
 // all outside a service manager.
 #include <gtest/gtest.h>
-#include <poll.h>
-#include <sys/socket.h>
-#include <sys/un.h>
-#include <unistd.h>
 
 #include <cstdlib>
-#include <filesystem>
 #include <string>
-#include <vector>
 
+#include "notify_socket.hpp"
 #include "vigil/watchdog/service_notify.hpp"
 
 namespace {
 
+using vigil::test::NotifySocket;
 using vigil::watchdog::ServiceNotifier;
-
-/// A bound datagram socket standing in for systemd's notification socket; sets NOTIFY_SOCKET.
-class NotifySocket {
- public:
-  explicit NotifySocket(const char* watchdog_usec) {
-    dir_ = std::filesystem::temp_directory_path() / ("vigil-notify-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir_);
-    path_ = (dir_ / "notify").string();
-    std::filesystem::remove(path_);
-    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    path_.copy(addr.sun_path, sizeof addr.sun_path - 1);
-    ok_ = fd_ >= 0 && ::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) == 0;
-    ::setenv("NOTIFY_SOCKET", path_.c_str(), 1);
-    if (watchdog_usec != nullptr) {
-      ::setenv("WATCHDOG_USEC", watchdog_usec, 1);
-      ::setenv("WATCHDOG_PID", std::to_string(::getpid()).c_str(), 1);
-    } else {
-      ::unsetenv("WATCHDOG_USEC");
-      ::unsetenv("WATCHDOG_PID");
-    }
-  }
-  ~NotifySocket() {
-    ::unsetenv("NOTIFY_SOCKET");
-    ::unsetenv("WATCHDOG_USEC");
-    ::unsetenv("WATCHDOG_PID");
-    if (fd_ >= 0) ::close(fd_);
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-  [[nodiscard]] bool ok() const { return ok_; }
-
-  /// Every datagram waiting now (none arrive later: sd_notify sends synchronously).
-  std::vector<std::string> drain() {
-    std::vector<std::string> out;
-    for (;;) {
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, 0) <= 0) break;
-      char buf[4096];
-      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) break;
-      out.emplace_back(buf, static_cast<std::size_t>(n));
-    }
-    return out;
-  }
-
- private:
-  std::filesystem::path dir_;
-  std::string path_;
-  int fd_ = -1;
-  bool ok_ = false;
-};
 
 constexpr std::int64_t kSecond = 1'000'000'000;
 
