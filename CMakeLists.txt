@@ -65,6 +65,9 @@ endif()
 # <executable>/../share/vigil (vigil/core/data_dir.hpp), in the build tree as when installed.
 set(VIGIL_SOURCE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
 include(GNUInstallDirs)
+# cmake --install and cpack take what is built (./vigil install / package build first): a
+# package test in ctest must not start a build.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 
 # Warnings as errors on Vigil's own code only.
 function(vigil_target_defaults target)

@@ -132,9 +132,8 @@ TEST(InstallTree, RunsFromACopiedPrefixWithTheTreesGone) {
   fs::remove_all(t.path() / "prefix");
   const bool hide = can_hide_trees();
   if (!hide) std::printf("note: no private mount namespace here: the source and build trees stay visible\n");
-  if (hide) {  // the hiding works: the source and build trees look empty from inside
+  if (hide) {  // the hiding works: the source and build trees look empty (or absent) from inside
     const Ran ls = isolated("ls -A " + q(kSource) + " " + q(kBuild), true, t.path());
-    EXPECT_EQ(ls.rc, 0) << ls.out;
     EXPECT_EQ(ls.out.find("CMakeLists.txt"), std::string::npos) << ls.out;
     EXPECT_EQ(ls.out.find("CMakeCache.txt"), std::string::npos) << ls.out;
   }

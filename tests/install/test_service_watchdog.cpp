@@ -6,10 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "../hostlink/watchdog/notify_socket.hpp"
@@ -47,9 +49,17 @@ TEST(ServiceWatchdog, ReadyPingsStatusAndStoppingFromARealRun) {
                           " --domain " + d + " --duration 7 > '" + (dir / "controller.log").string() +
                           "' 2>&1 & env -u CYCLONEDDS_URI " + bin("vigil-watchdog") + " --domain " + d +
                           " --duration 5 --quiet > '" + (dir / "watchdog.log").string() + "' 2>&1; rc=$?; wait; exit $rc";
-  ASSERT_EQ(sh(cmd), 0) << "watchdog log in " << dir;
-
-  const std::vector<std::string> got = sock.drain();
+  // Read while they run, as systemd does: the socket queue holds only net.unix.max_dgram_qlen
+  // datagrams (10 by default).
+  std::atomic<int> rc{-1};
+  std::thread run([&] { rc = sh(cmd); });
+  std::vector<std::string> got;
+  while (rc.load() < 0) {
+    for (auto& m : sock.drain(100)) got.push_back(std::move(m));
+  }
+  run.join();
+  for (auto& m : sock.drain(500)) got.push_back(std::move(m));
+  ASSERT_EQ(rc.load(), 0) << "watchdog log in " << dir;
   std::string all;
   for (const auto& m : got) all += "[" + m + "] ";
   ASSERT_FALSE(got.empty());

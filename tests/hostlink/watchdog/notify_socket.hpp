@@ -50,12 +50,13 @@ class NotifySocket {
   }
   [[nodiscard]] bool ok() const { return ok_; }
 
-  /// Every datagram waiting now (sd_notify sends synchronously: none is still on its way).
-  std::vector<std::string> drain() {
+  /// Every datagram that arrives until none has for window_ms (the notifier sends from its own
+  /// thread: a message may still be on its way when the call that posted it returns).
+  std::vector<std::string> drain(int window_ms = 300) {
     std::vector<std::string> out;
     for (;;) {
       pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, 0) <= 0) break;
+      if (::poll(&p, 1, window_ms) <= 0) break;
       char buf[4096];
       const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
       if (n <= 0) break;

@@ -85,3 +85,27 @@ TEST(ServiceNotify, WatchdogOfAnotherProcessIsIgnored) {
 }
 
 }  // namespace
+
+TEST(ServiceNotify, AManagerThatDoesNotReadNeverBlocksTheCaller) {
+  NotifySocket sock("4000000");
+  ASSERT_TRUE(sock.ok());
+  {
+    ServiceNotifier n;
+    n.ready("r");
+    // Far more messages than a socket queue holds (net.unix.max_dgram_qlen, 10 by default),
+    // nobody reading: every call returns (a blocking one would hang this test).
+    for (int i = 0; i < 200; ++i) {
+      n.tick(static_cast<std::int64_t>(i) * 3 * kSecond, true);
+      n.status("s" + std::to_string(i));
+    }
+    EXPECT_EQ(n.pings(), 200u);
+  }  // and so does the destructor, with the queue still full
+  const auto got = sock.drain();
+  ASSERT_FALSE(got.empty());
+  EXPECT_EQ(got.front(), "READY=1\nSTATUS=r");
+  // Messages not yet sent coalesce: the newest status is the one that arrives last.
+  std::string last_status;
+  for (const auto& m : got)
+    if (m.rfind("STATUS=", 0) == 0) last_status = m;
+  EXPECT_EQ(last_status, "STATUS=s199");
+}

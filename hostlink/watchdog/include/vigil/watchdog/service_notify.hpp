@@ -1,17 +1,28 @@
 // The systemd service protocol of vigil-watchdog (sd_notify, libsystemd): READY=1 once the link
 // is up, WATCHDOG=1 from the main loop while it is healthy, a STATUS= line (docs/install.md).
-// Outside systemd (no NOTIFY_SOCKET) every call does nothing.
+// Outside systemd (no NOTIFY_SOCKET) every call does nothing. Under it the messages leave from
+// a sender thread, so that a manager that reads late never blocks the caller.
 #pragma once
 
+#include <condition_variable>
 #include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 
 namespace vigil::watchdog {
 
 class ServiceNotifier {
  public:
-  /// Reads NOTIFY_SOCKET and the service watchdog's WATCHDOG_USEC / WATCHDOG_PID (sd_watchdog_enabled).
+  /// Reads NOTIFY_SOCKET and the service watchdog's WATCHDOG_USEC / WATCHDOG_PID (sd_watchdog_enabled);
+  /// under a manager starts the sender thread.
   ServiceNotifier();
+  /// Lets the sender deliver what is pending, waiting a second at most.
+  ~ServiceNotifier();
+  ServiceNotifier(const ServiceNotifier&) = delete;
+  ServiceNotifier& operator=(const ServiceNotifier&) = delete;
 
   /// Under a service manager (NOTIFY_SOCKET set).
   [[nodiscard]] bool active() const noexcept { return active_; }
@@ -25,16 +36,19 @@ class ServiceNotifier {
   /// loop sends none, so systemd restarts the service after WatchdogSec. The loop passes at
   /// least once per heartbeat period (at most 1 s), far inside any WatchdogSec of seconds.
   void tick(std::int64_t now_ns, bool healthy);
-  /// STATUS=<text> when it differs from the last one sent.
+  /// STATUS=<text> when it differs from the last one (a newer one replaces one not yet sent).
   void status(const std::string& text);
   /// STOPPING=1 before the process ends.
   void stopping();
 
-  /// Pings sent so far (for the report and the tests).
+  /// What the sender thread has still to send (flags coalesce; service_notify.cpp).
+  struct Mailbox;
+
+  /// Pings handed to the sender so far (for the tests).
   [[nodiscard]] std::uint64_t pings() const noexcept { return pings_; }
 
  private:
-  bool send(const std::string& state);
+  void post(const std::function<void(Mailbox&)>& put);
 
   bool active_ = false;
   bool ready_sent_ = false;
@@ -42,6 +56,8 @@ class ServiceNotifier {
   std::int64_t last_ping_ns_ = INT64_MIN;
   std::uint64_t pings_ = 0;
   std::string last_status_;
+  std::shared_ptr<Mailbox> box_;
+  std::thread sender_;
 };
 
 }  // namespace vigil::watchdog
