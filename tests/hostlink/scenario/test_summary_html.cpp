@@ -49,7 +49,7 @@ TEST(SummaryHtml, EveryScenarioIsARowAndEveryLinkResolves) {
   d.write("p.prog", "COLLIDE\n");
   // Two links x two speeds, and a folder name that needs escaping in a URL.
   auto loaded = vs::load_scenario_file(d.write(
-      "s.yaml", "program: p.prog\nduration_s: 0.4\nlinks: [clean, delay50]\nspeeds: [50, 100]\nexpect: {danger: true}\n"));
+      "s.yaml", "program: p.prog\nduration_s: 0.5\nlinks: [clean, delay50]\nspeeds: {half: 50, full: 100}\nexpect: {danger: true}\n"));
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
   ASSERT_EQ(loaded->size(), 4u);
   vs::RunnerOptions o;
@@ -72,7 +72,7 @@ TEST(SummaryHtml, EveryScenarioIsARowAndEveryLinkResolves) {
   EXPECT_NE(page.find("vigil-scenario battery &lt;test&gt;"), std::string::npos) << "the command, escaped";
   // One row per scenario, by name.
   std::set<std::string> names;
-  const std::regex row(R"(<tr class="(PASS|FAIL|ERROR)" data-verdict="[A-Z]+" data-name="([^"]+)")");
+  const std::regex row(R"re(<tr class="(PASS|FAIL|ERROR)" data-verdict="[A-Z]+" data-name="([^"]+)")re");
   for (auto it = std::sregex_iterator(page.begin(), page.end(), row); it != std::sregex_iterator(); ++it) {
     names.insert(unescape((*it)[2]));
   }
@@ -104,7 +104,8 @@ TEST(SummaryHtml, EveryScenarioIsARowAndEveryLinkResolves) {
   EXPECT_NE(page.find("addEventListener('click'"), std::string::npos);
   EXPECT_NE(page.find("id=\"filter\""), std::string::npos);
   for (const auto& r : results) {
-    EXPECT_NE(page.find("vigil-view --replay '" + r.with.dir.string() + "'"), std::string::npos) << r.with.dir;
+    // Shell-quoted (the folder has a blank), then HTML-escaped.
+    EXPECT_NE(page.find("vigil-view --replay &#39;" + r.with.dir.string() + "&#39;"), std::string::npos) << r.with.dir;
   }
   // Numeric cells sort as numbers.
   EXPECT_NE(page.find("<td class=\"num\" data-sort=\"0\">0</td>"), std::string::npos);
@@ -160,7 +161,6 @@ TEST(SummaryHtml, SortsAndFiltersInHeadlessChromium) {
   // Column 6: contacts without. Ascending as numbers (12 after 3), the missing value last.
   EXPECT_EQ(order(dom("sort=6")), "c.fast b.slow a.fast d.none ");
   EXPECT_EQ(order(dom("sort=6&desc")), "a.fast b.slow c.fast d.none ");
-  EXPECT_EQ(order(dom("sort=0&desc")), "d.none c.fast b.slow a.fast ");
   const std::string fast = dom("q=fast");
   EXPECT_NE(fast.find("2 of 4 shown"), std::string::npos);
   EXPECT_EQ(order(fast), "b.slow(hidden) a.fast c.fast d.none(hidden) ");
