@@ -1,6 +1,6 @@
 // Fuzz target: the wire decoders of every received message type (common/wire codec).
 // Byte 0 picks the type (RobotState and Ack reach the watchdog; Heartbeat, Request and
-// MotionInstruction reach the controller); the rest fills the idlc C sample. Cyclone's CDR
+// MotionInstruction reach the controller; 0xFF: Diagnostics, which reach vigil-view); the rest fills the idlc C sample. Cyclone's CDR
 // normalizer refuses booleans other than 0 and 1 before a sample is delivered, so those
 // bytes are reduced to 0/1 here. Property: what decode accepts, encode gives back, and
 // decoding that again gives the same sample byte for byte.
@@ -33,6 +33,10 @@ void fix(vigil_wire_Heartbeat&) {}
 void fix(vigil_wire_Request&) {}
 void fix(vigil_wire_MotionInstruction& m) { fix_move(m.move); }
 void fix(vigil_wire_Ack&) {}
+void fix(vigil_wire_Diagnostics& d) {
+  fix_bool(d.set_speed);
+  fix_bool(d.query_ok);
+}
 
 template <typename C, typename M>
 void round_trip(const std::uint8_t* data, std::size_t size) {
@@ -57,7 +61,8 @@ void round_trip(const std::uint8_t* data, std::size_t size) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace vigil::wire;
   if (size < 1) return 0;
-  const std::uint8_t type = data[0] % 5;
+  // 0xFF: Diagnostics (the viewers' topic); every other byte keeps its old meaning (corpus).
+  const std::uint8_t type = data[0] == 0xFF ? 5 : data[0] % 5;
   ++data;
   --size;
   switch (type) {
@@ -65,7 +70,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     case 1: round_trip<vigil_wire_Heartbeat, Heartbeat>(data, size); break;
     case 2: round_trip<vigil_wire_Request, Request>(data, size); break;
     case 3: round_trip<vigil_wire_MotionInstruction, MotionInstruction>(data, size); break;
-    default: round_trip<vigil_wire_Ack, Ack>(data, size); break;
+    case 4: round_trip<vigil_wire_Ack, Ack>(data, size); break;
+    default: round_trip<vigil_wire_Diagnostics, Diagnostics>(data, size); break;
   }
   return 0;
 }

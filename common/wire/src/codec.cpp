@@ -2,6 +2,7 @@
 #include "vigil/wire/codec.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <initializer_list>
 
@@ -264,6 +265,120 @@ DecodeStatus decode(const vigil_wire_Ack& in, Ack& out) noexcept {
   out.seq = in.seq;
   out.code = static_cast<AckCode>(in.code);
   out.controller_time_ns = in.controller_time_ns;
+  return {};
+}
+
+namespace {
+static_assert(sizeof(vigil_wire_Diagnostics::path_tool_m) / sizeof(double) == kMaxPathPoints * 3);
+static_assert(sizeof(vigil_wire_Diagnostics::path_q_rad) / sizeof(double) == kMaxPathPoints * kMaxJoints);
+static_assert(sizeof(vigil_wire_DiagPair::name) == kDiagPairChars);
+
+/// Not known (or no violation ahead): NaN on the wire; infinities never leave the encoder.
+double finite_or_nan(Scalar v) noexcept { return std::isfinite(v) ? v : std::nan(""); }
+/// NaN ("not known") or finite within +-bound.
+R nan_or_within(double v, double bound) noexcept {
+  if (std::isnan(v)) return R::None;
+  if (!std::isfinite(v)) return R::NonFinite;
+  return std::fabs(v) <= bound ? R::None : R::OutOfRange;
+}
+
+void encode_pair(const DiagPair& in, vigil_wire_DiagPair& out) noexcept {
+  out.index = in.index;
+  std::memcpy(out.name, in.name.data(), kDiagPairChars);
+  out.name[kDiagPairChars - 1] = '\0';
+  out.now_m = finite_or_nan(in.now_m);
+  out.predicted_m = finite_or_nan(in.predicted_m);
+  out.d_low_m = finite_or_nan(in.d_low_m);
+  out.d_high_m = finite_or_nan(in.d_high_m);
+}
+R decode_pair(const vigil_wire_DiagPair& in, DiagPair& out) noexcept {
+  if (in.index < -1 || in.index >= static_cast<int>(kMaxPairs)) return R::OutOfRange;
+  if (const R r = first({nan_or_within(in.now_m, kMaxAbsPositionM), nan_or_within(in.predicted_m, kMaxAbsPositionM),
+                         nan_or_within(in.d_low_m, kMaxAbsPositionM), nan_or_within(in.d_high_m, kMaxAbsPositionM)});
+      r != R::None) {
+    return r;
+  }
+  out.index = in.index;
+  std::memcpy(out.name.data(), in.name, kDiagPairChars);
+  out.name[kDiagPairChars - 1] = '\0';  // an unterminated name is cut, never read past
+  out.now_m = in.now_m;
+  out.predicted_m = in.predicted_m;
+  out.d_low_m = in.d_low_m;
+  out.d_high_m = in.d_high_m;
+  return R::None;
+}
+}  // namespace
+
+void encode(const Diagnostics& in, vigil_wire_Diagnostics& out) noexcept {
+  std::memset(&out, 0, sizeof out);
+  out.state_seq = in.state_seq;
+  out.cycle = in.cycle;
+  out.publish_time_ns = in.publish_time_ns;
+  out.mode = static_cast<std::uint8_t>(in.mode);
+  out.dof = in.dof;
+  out.path_count = static_cast<std::uint16_t>(std::min<std::size_t>(in.path_count, kMaxPathPoints));
+  for (std::size_t i = 0; i < out.path_count; ++i) {
+    for (std::size_t k = 0; k < 3; ++k) out.path_tool_m[3 * i + k] = in.path_tool_m[i][k];
+    for (std::size_t j = 0; j < kMaxJoints; ++j) out.path_q_rad[kMaxJoints * i + j] = in.path_q_rad[i][j];
+  }
+  out.horizon_s = finite_or_nan(in.horizon_s);
+  out.reaction_s = finite_or_nan(in.reaction_s);
+  out.queries = in.queries;
+  encode_pair(in.worst, out.worst);
+  encode_pair(in.closest, out.closest);
+  out.decision = static_cast<std::uint8_t>(in.decision);
+  out.beep_level = in.beep_level;
+  out.set_speed = in.set_speed;
+  out.speed_target_pct = in.speed_target_pct;
+  out.cause = in.cause;
+  out.query_ok = in.query_ok;
+}
+
+DecodeStatus decode(const vigil_wire_Diagnostics& in, Diagnostics& out) noexcept {
+  if (in.dof == 0 || in.dof > kMaxJoints || in.path_count > kMaxPathPoints) return {R::BadCount};
+  if (in.mode > static_cast<std::uint8_t>(Mode::Auto) || in.decision > static_cast<std::uint8_t>(DiagDecision::EStop) ||
+      in.cause > kDiagCauseMax) {
+    return {R::UnknownEnum};
+  }
+  if (in.beep_level > 10) return {R::OutOfRange};
+  if (const R r = first({time_ok(in.publish_time_ns), in_range(in.speed_target_pct, 0.0, 100.0),
+                         nan_or_within(in.horizon_s, kMaxDelayS), nan_or_within(in.reaction_s, kMaxDelayS)});
+      r != R::None) {
+    return {r};
+  }
+  if ((!std::isnan(in.horizon_s) && in.horizon_s < 0.0) || (!std::isnan(in.reaction_s) && in.reaction_s < 0.0)) {
+    return {R::OutOfRange};
+  }
+  Diagnostics d;
+  for (std::size_t i = 0; i < in.path_count; ++i) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double v = in.path_tool_m[3 * i + k];
+      if (const R r = in_range(v, -kMaxAbsPositionM, kMaxAbsPositionM); r != R::None) return {r};
+      d.path_tool_m[i][k] = v;
+    }
+    for (std::size_t j = 0; j < kMaxJoints; ++j) {
+      const double v = in.path_q_rad[kMaxJoints * i + j];
+      if (const R r = in_range(v, -kMaxAbsJointRad, kMaxAbsJointRad); r != R::None) return {r};
+      d.path_q_rad[i][j] = v;
+    }
+  }
+  if (const R r = first({decode_pair(in.worst, d.worst), decode_pair(in.closest, d.closest)}); r != R::None) return {r};
+  d.state_seq = in.state_seq;
+  d.cycle = in.cycle;
+  d.publish_time_ns = in.publish_time_ns;
+  d.mode = static_cast<Mode>(in.mode);
+  d.dof = in.dof;
+  d.path_count = in.path_count;
+  d.horizon_s = in.horizon_s;
+  d.reaction_s = in.reaction_s;
+  d.queries = in.queries;
+  d.decision = static_cast<DiagDecision>(in.decision);
+  d.beep_level = in.beep_level;
+  d.set_speed = in.set_speed;
+  d.speed_target_pct = in.speed_target_pct;
+  d.cause = in.cause;
+  d.query_ok = in.query_ok;
+  out = d;
   return {};
 }
 

@@ -82,4 +82,14 @@ const char* to_string(RejectReason r) noexcept {
   return "invalid";
 }
 
+const char* to_string(DiagDecision d) noexcept {
+  switch (d) {
+    case DiagDecision::None: return "none";
+    case DiagDecision::Beep: return "beep";
+    case DiagDecision::Slow: return "slow";
+    case DiagDecision::EStop: return "estop";
+  }
+  return "invalid";
+}
+
 }  // namespace vigil::wire

@@ -116,12 +116,14 @@ struct ControllerBinding {
 struct WatchdogLink::Impl {
   // Declared first, destroyed last: deleting the participant deletes every child entity.
   wire::Participant participant;
-  wire::Topic state_topic, heartbeat_topic, request_topic, motion_topic, ack_topic;
+  wire::Topic state_topic, heartbeat_topic, request_topic, motion_topic, ack_topic, diagnostics_topic;
   wire::Reader<vigil_wire_RobotState> state_reader;
   wire::Reader<vigil_wire_Ack> ack_reader;
   wire::Writer<vigil_wire_Heartbeat> heartbeat_writer;
   wire::Writer<vigil_wire_Request> request_writer;
   wire::Writer<vigil_wire_MotionInstruction> motion_writer;
+  wire::Writer<vigil_wire_Diagnostics> diagnostics_writer;
+  vigil_wire_Diagnostics diagnostics_sample{};  ///< encoded into, reused (no heap per sample)
   wire::Entity waitset;
   wire::Entity wake;  ///< guard condition: the state listener took something
   ControllerBinding binding;
@@ -222,6 +224,7 @@ Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(con
   const wire::TopicQos request_qos{true, 16, 0};
   const wire::TopicQos motion_qos{true, 64, 0};
   const wire::TopicQos ack_qos{true, 64, 0};
+  const wire::TopicQos diagnostics_qos{false, 1, 0};  // best effort: a write never blocks
   m.binding.live_ns = cfg.controller_live_ns;
   m.binding.lost_ns = cfg.controller_lost_ns;
   const dds_entity_t gc = dds_create_guardcondition(m.participant.handle());
@@ -243,6 +246,19 @@ Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(con
   VIGIL_TRY(m.motion_writer,
             wire::Writer<vigil_wire_MotionInstruction>::create(m.participant, m.motion_topic, motion_qos));
 #undef VIGIL_TRY
+  // The viewers' topic is never a reason not to guard: a permissions document made before it
+  // existed refuses the writer, and the watchdog then runs without diagnostics (said at start).
+  if (auto t = wire::Topic::create(m.participant, &vigil_wire_Diagnostics_desc, wire::kDiagnosticsTopic); !t) {
+    self->diagnostics_error_ = t.error().message;
+  } else {
+    m.diagnostics_topic = std::move(*t);
+    auto w = wire::Writer<vigil_wire_Diagnostics>::create(m.participant, m.diagnostics_topic, diagnostics_qos);
+    if (w) {
+      m.diagnostics_writer = std::move(*w);
+    } else {
+      self->diagnostics_error_ = w.error().message;
+    }
+  }
 
   const dds_entity_t ws = dds_create_waitset(m.participant.handle());
   if (ws < 0) return dds_fail(wire::make_dds_error("creating waitset", ws));
@@ -494,6 +510,17 @@ LinkStats WatchdogLink::stats(std::int64_t now_ns) const noexcept {
     s.controller_restarts = impl_->binding.restarts;
   }
   return s;
+}
+
+void WatchdogLink::publish_diagnostics(const wire::Diagnostics& d) noexcept {
+  // Straight to DDS, past the impairment queues: the viewers' topic is not the control link.
+  if (impl_->diagnostics_writer.handle() <= 0) return;  // no writer (diagnostics_error())
+  wire::encode(d, impl_->diagnostics_sample);
+  if (impl_->diagnostics_writer.write(impl_->diagnostics_sample).ok()) {
+    ++impl_->counters.diagnostics_published;
+  } else {
+    ++impl_->counters.diagnostics_write_errors;
+  }
 }
 
 WireCounters WatchdogLink::counters() const noexcept {

@@ -236,6 +236,59 @@ void PredictiveMonitor::describe(Actions& a) const noexcept {
   }
 }
 
+static_assert(static_cast<std::uint8_t>(Cause::FrozenController) == wire::kDiagCauseMax);
+
+bool PredictiveMonitor::diagnostics(const wire::RobotState& st, const Actions& a, wire::Diagnostics& d) const noexcept {
+  d.state_seq = st.seq;
+  d.cycle = st.cycle;
+  d.mode = st.mode;
+  d.dof = st.dof;
+  const std::size_t n = std::min(path_.points.size(), kMaxPathPoints);
+  d.path_count = static_cast<std::uint16_t>(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const JointArray& q = path_.points[i].q_rad;
+    const Vec3 p = cell_.arm.tool_pose(motion::arm_part(q)).translation();
+    d.path_tool_m[i] = {p.x(), p.y(), p.z()};
+    d.path_q_rad[i] = q;
+  }
+  d.horizon_s = trace_.horizon.stop_s;
+  d.reaction_s = trace_.horizon.reaction_s;
+  d.queries = a.queries;
+  const auto fill = [&](int index, wire::DiagPair& out) noexcept {
+    out = wire::DiagPair{};
+    if (!swept_.ok || index < 0 || static_cast<std::size_t>(index) >= swept_.pair_count) return;
+    const auto pi = static_cast<std::size_t>(index);
+    out.index = static_cast<std::int16_t>(index);
+    std::snprintf(out.name.data(), out.name.size(), "%s", oracle_.pair_name(pi));
+    out.now_m = swept_.pairs[pi].now_m;
+    out.predicted_m = std::min(swept_.pairs[pi].min_sample_m, swept_.pairs[pi].min_bound_m);
+    out.d_low_m = oracle_.d_low(pi);
+    out.d_high_m = oracle_.d_high(pi);
+  };
+  fill(trace_.detail.cause_pair >= 0 ? trace_.detail.cause_pair : trace_.detail.worst_pair, d.worst);
+  // The pair nearest its d_low now, as describe() picks it for the status line.
+  int closest = -1;
+  Scalar best = kNoViolation;
+  for (std::size_t q = 0; swept_.ok && q < swept_.pair_count; ++q) {
+    const Scalar above = swept_.pairs[q].now_m - oracle_.d_low(q);
+    if (above < best) {
+      best = above;
+      closest = static_cast<int>(q);
+    }
+  }
+  fill(closest, d.closest);
+  d.decision = a.estop     ? wire::DiagDecision::EStop
+               : a.slowing ? wire::DiagDecision::Slow
+               : a.beep_level > 0 ? wire::DiagDecision::Beep
+                                  : wire::DiagDecision::None;
+  d.beep_level = a.beep_level;
+  d.set_speed = a.set_monitor_speed;
+  d.speed_target_pct = a.monitor_speed_pct;
+  d.cause = static_cast<std::uint8_t>(a.cause);
+  d.query_ok = swept_.ok;
+  return true;
+}
+
 void PredictiveMonitor::at_exit() {
   if (trace_file_.empty()) return;
   trace_error_.clear();

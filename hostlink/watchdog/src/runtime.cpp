@@ -279,6 +279,10 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       std::fprintf(stderr, "[vigil-watchdog] link impairment: %s\n", wire::describe(opt.link.link.plan).c_str());
     }
   }
+  if (!l.diagnostics_error().empty()) {
+    std::fprintf(stderr, "vigil-watchdog: warning: no diagnostics for viewers (%s); guarding as usual\n",
+                 l.diagnostics_error().c_str());
+  }
   // No heartbeat before the controller has shown the same cell fingerprint: a controller on
   // another cell (or other thresholds) never leaves standstill (docs/cell.md).
   const GuardedCell guarded = monitor.guarded_cell();
@@ -325,6 +329,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   // one of our heartbeats (both directions matched; with DDS Security, handshake included).
   std::int64_t first_state_ns = -1, first_echo_ns = -1;
   std::int64_t now = t0;
+  wire::Diagnostics diag{};  // reused: the diagnostics topic, written after each decision
   while (!stop.load(std::memory_order_relaxed) && now < end_ns) {
     const std::int64_t wake = std::min({l.next_due_ns(), end_ns, next_status});
     l.wait(wake);
@@ -371,6 +376,11 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       if (a.set_monitor_speed && a.monitor_speed_pct < min_speed_target) min_speed_target = a.monitor_speed_pct;
       track.on_sample(log, s, a, pc_s(now));
       sender.apply(l, s, a, now);
+      // After the decision and its requests: viewers get what the Monitor saw (never blocks).
+      if (monitor.diagnostics(s, a, diag)) {
+        diag.publish_time_ns = mono_ns();
+        l.publish_diagnostics(diag);
+      }
       latest = s;
       last_actions = a;
       have_latest = true;
@@ -506,7 +516,9 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                  {"controller_intruders", wc.controller_intruders},
                  {"foreign_states", wc.foreign_states},
                  {"unknown_writer", wc.unknown_writer},
-                 {"state_ring_overflow", wc.state_ring_overflow}};
+                 {"state_ring_overflow", wc.state_ring_overflow},
+                 {"diagnostics_published", wc.diagnostics_published},
+                 {"diagnostics_write_errors", wc.diagnostics_write_errors}};
     {
       nlohmann::json rj = nlohmann::json::object();
       for (std::size_t r = 1; r < wire::kRejectReasons; ++r) {

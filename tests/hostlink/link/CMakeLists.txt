@@ -2,5 +2,5 @@ vigil_add_test(NAME test_link_impairment LABEL unit
   SOURCES test_impairment.cpp test_sequence.cpp
   LIBS vigil::wire)
 vigil_add_test(NAME test_link_dds LABEL unit
-  SOURCES test_dds_layer.cpp test_codec.cpp test_codec_next.cpp
+  SOURCES test_dds_layer.cpp test_codec.cpp test_codec_next.cpp test_codec_diagnostics.cpp
   LIBS vigil::wire vigil::link)

@@ -14,6 +14,7 @@
 #include "vigil/sim/dds_state_encoding.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
 #include "vigil/watchdog/scene_oracle.hpp"
+#include "vigil/wire/codec.hpp"
 
 namespace vigil::watchdog::testing {
 
@@ -104,6 +105,9 @@ struct LoopResult {
   bool program_idle = false;
   // When the watchdog first acted (e-stop or monitor-speed request sent), -1: never.
   long first_estop_cycle = -1, first_speed_cycle = -1;
+  std::uint64_t diagnostics = 0;        ///< samples with diagnostics (the viewers' topic)
+  std::uint64_t diagnostics_wrong = 0;  ///< ... that disagree with the Actions or fail the codec
+  std::uint64_t diagnostics_estops = 0; ///< ... that say e-stop
   std::uint32_t first_action_state_spec_id = 0;   ///< current move id in the sample it acted on
   std::uint32_t first_action_state_done = 0;      ///< instructions_done in that sample
   std::uint32_t first_action_ctl_spec_id = 0;     ///< move the controller ran when it was sent
@@ -125,6 +129,28 @@ class ClosedLoop {
 
   /// Applied to every state sample before the monitor sees it (tests that hide a field).
   std::function<void(wire::RobotState&)> state_filter;
+
+  /// The diagnostics of a sample say what its Actions say, and survive the codec.
+  void check_diagnostics(const wire::RobotState& st, const Actions& a, LoopResult& r) {
+    wire::Diagnostics d;
+    if (!monitor_->diagnostics(st, a, d)) return;
+    ++r.diagnostics;
+    bool ok = d.state_seq == st.seq && d.path_count == std::min(monitor_->last().path_points, kMaxPathPoints) &&
+              (d.decision == wire::DiagDecision::EStop) == a.estop && d.beep_level == a.beep_level &&
+              d.cause == static_cast<std::uint8_t>(a.cause) &&
+              (a.pair == nullptr || std::string(d.worst.name.data()) == a.pair) &&
+              (a.closest_pair == nullptr || std::string(d.closest.name.data()) == a.closest_pair);
+    if (d.path_count > 0) {
+      const Vec3 p0 = cell_.arm.tool_pose(motion::arm_part(d.path_q_rad[0])).translation();
+      ok = ok && (p0 - Vec3(d.path_tool_m[0][0], d.path_tool_m[0][1], d.path_tool_m[0][2])).norm() < 1e-12;
+    }
+    vigil_wire_Diagnostics c;
+    wire::encode(d, c);
+    wire::Diagnostics back;
+    ok = ok && static_cast<bool>(wire::decode(c, back));
+    if (!ok) ++r.diagnostics_wrong;
+    if (d.decision == wire::DiagDecision::EStop) ++r.diagnostics_estops;
+  }
 
   template <typename Pendant>
   LoopResult run(std::size_t cycles, Pendant pendant, bool stop_when_idle = true) {
@@ -175,6 +201,7 @@ class ClosedLoop {
         const wire::RobotState st = to_pc.front().second;
         to_pc.pop_front();
         const Actions a = monitor_->on_state(st, stats, t);
+        check_diagnostics(st, a, r);
         if (a.beep_level > 0 && monitor_->last().detail.worst_pair >= 0) {
           const std::string name = truth_.pair_name(monitor_->last().detail.worst_pair);
           if (r.warnings_samples == 0) r.warn_pair = name;

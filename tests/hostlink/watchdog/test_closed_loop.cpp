@@ -179,6 +179,10 @@ TEST(ClosedLoop, WorldJogDownIntoThePart) {
     EXPECT_GT(r.estops, 0u);
     EXPECT_GT(r.warnings_samples, 0u);
     EXPECT_EQ(r.speed_requests, 0u);  // MANUAL: never a speed change
+    // The viewers' diagnostics: one per sample, saying what the Actions say, e-stop included.
+    EXPECT_GT(r.diagnostics, 0u);
+    EXPECT_EQ(r.diagnostics_wrong, 0u);
+    EXPECT_GT(r.diagnostics_estops, 0u);
   }
 }
 

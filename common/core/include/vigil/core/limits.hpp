@@ -80,6 +80,17 @@ inline constexpr std::size_t kMaxLinkTimelineEntries = 64;
 inline constexpr std::size_t kCellFingerprintBytes = 32;
 /// Cell label on the wire (the controller's cell folder, tail kept), NUL included.
 inline constexpr std::size_t kCellLabelChars = 64;
+/// Watchdog diagnostics on the wire: a pair's name, NUL included.
+inline constexpr std::size_t kDiagPairChars = 96;
+
+/// vigil-view (docs/tools/vigil-view.md): WebSocket clients at once, HTTP request header
+/// bytes, WebSocket control message bytes, messages queued per client before it is dropped.
+inline constexpr std::size_t kViewerMaxClients = 32;
+inline constexpr std::size_t kViewerMaxHeaderBytes = 8192;
+inline constexpr std::size_t kViewerMaxWsMessageBytes = 1024;
+inline constexpr std::size_t kViewerMaxQueuedMessages = 64;
+/// vigil-view --replay: rows of one trace (a 10 min run at 16 ms is 37500 rows).
+inline constexpr std::size_t kViewerMaxReplayRows = 200000;
 
 // ---- Input limits (docs/limits.md): checked before the work they bound ---------------
 // File sizes: every reader goes through read_text_file (vigil/core/text_file.hpp), which

@@ -13,12 +13,14 @@ void encode(const Heartbeat& in, vigil_wire_Heartbeat& out) noexcept;
 void encode(const Request& in, vigil_wire_Request& out) noexcept;
 void encode(const MotionInstruction& in, vigil_wire_MotionInstruction& out) noexcept;
 void encode(const Ack& in, vigil_wire_Ack& out) noexcept;
+void encode(const Diagnostics& in, vigil_wire_Diagnostics& out) noexcept;
 
 DecodeStatus decode(const vigil_wire_RobotState& in, RobotState& out) noexcept;
 DecodeStatus decode(const vigil_wire_Heartbeat& in, Heartbeat& out) noexcept;
 DecodeStatus decode(const vigil_wire_Request& in, Request& out) noexcept;
 DecodeStatus decode(const vigil_wire_MotionInstruction& in, MotionInstruction& out) noexcept;
 DecodeStatus decode(const vigil_wire_Ack& in, Ack& out) noexcept;
+DecodeStatus decode(const vigil_wire_Diagnostics& in, Diagnostics& out) noexcept;
 
 /// Topic names and descriptors, one place for both sides.
 inline constexpr const char* kStateTopic = "vigil_state";
@@ -26,5 +28,6 @@ inline constexpr const char* kHeartbeatTopic = "vigil_heartbeat";
 inline constexpr const char* kRequestTopic = "vigil_request";
 inline constexpr const char* kMotionTopic = "vigil_motion";
 inline constexpr const char* kAckTopic = "vigil_ack";
+inline constexpr const char* kDiagnosticsTopic = "vigil_diagnostics";
 
 }  // namespace vigil::wire

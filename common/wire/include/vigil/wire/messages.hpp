@@ -177,6 +177,46 @@ struct Ack {
   std::int64_t controller_time_ns = 0;
 };
 
+/// What a watchdog decided on one sample, for the diagnostics topic.
+enum class DiagDecision : std::uint8_t { None = 0, Beep = 1, Slow = 2, EStop = 3 };
+const char* to_string(DiagDecision d) noexcept;
+/// Same numbering as watchdog::Cause (the watchdog static_asserts it).
+inline constexpr std::uint8_t kDiagCauseMax = 5;
+
+/// One pair on a diagnostics sample (index -1: none; clearances NaN: not known).
+struct DiagPair {
+  std::int16_t index = -1;                       ///< into the watchdog's pair list
+  std::array<char, kDiagPairChars> name{};       ///< NUL-terminated
+  Scalar now_m = 0.0;                            ///< clearance at the sample's pose, m
+  Scalar predicted_m = 0.0;                      ///< smallest predicted along the horizon, m
+  Scalar d_low_m = 0.0;
+  Scalar d_high_m = 0.0;
+};
+
+/// Watchdog -> viewers, after the decision of each state sample. Topic "vigil_diagnostics".
+struct Diagnostics {
+  std::uint32_t state_seq = 0;                   ///< RobotState::seq of the sample
+  std::uint64_t cycle = 0;
+  std::int64_t publish_time_ns = 0;              ///< watchdog CLOCK_MONOTONIC
+  Mode mode = Mode::Auto;
+  std::uint8_t dof = 7;
+  std::uint16_t path_count = 0;                  ///< valid path points (the first is now)
+  std::array<std::array<Scalar, 3>, kMaxPathPoints> path_tool_m{};  ///< tool point, world, m
+  std::array<JointArray, kMaxPathPoints> path_q_rad{};
+  Scalar horizon_s = 0.0;                        ///< stop horizon, s
+  Scalar reaction_s = 0.0;
+  std::uint16_t queries = 0;
+  DiagPair worst{};                              ///< behind the decision (cause, else beep)
+  DiagPair closest{};                            ///< nearest its d_low now
+  DiagDecision decision = DiagDecision::None;
+  std::uint8_t beep_level = 0;
+  bool set_speed = false;
+  Scalar speed_target_pct = 100.0;
+  std::uint8_t cause = 0;                        ///< watchdog::Cause
+  bool query_ok = true;
+};
+
+static_assert(std::is_trivially_copyable_v<Diagnostics>);
 static_assert(std::is_trivially_copyable_v<RobotState>);
 static_assert(std::is_trivially_copyable_v<Heartbeat>);
 static_assert(std::is_trivially_copyable_v<Request>);

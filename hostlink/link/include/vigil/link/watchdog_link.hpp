@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "vigil/core/histogram.hpp"
 #include "vigil/core/result.hpp"
@@ -46,6 +47,8 @@ struct WireCounters {
   std::uint64_t foreign_states = 0;        ///< states of a participant not bound: dropped before use
   std::uint64_t unknown_writer = 0;        ///< states whose writer could not be resolved
   std::uint64_t state_ring_overflow = 0;   ///< bound controller's states beyond kStateRxRingCapacity
+  std::uint64_t diagnostics_published = 0;     ///< vigil_diagnostics samples written
+  std::uint64_t diagnostics_write_errors = 0;  ///< writes DDS refused (counted, never fatal)
   std::array<std::uint64_t, wire::kRejectReasons> rejected{};  ///< states/acks per validation reason
   std::array<std::uint8_t, 16> bound_guid{};  ///< the bound controller's participant GUID (zero: none)
 };
@@ -79,6 +82,12 @@ class WatchdogLink {
   std::uint32_t send_estop(std::int64_t now_ns) noexcept;
   std::uint32_t send_feedback(std::int64_t now_ns, std::uint8_t beep_level, std::uint16_t message_code) noexcept;
   std::uint32_t send_motion(std::int64_t now_ns, const wire::Move& move) noexcept;
+  /// Writes one diagnostics sample (best effort, keep last 1: never blocks, never queues). A
+  /// refused write is counted in counters().diagnostics_write_errors and otherwise ignored.
+  void publish_diagnostics(const wire::Diagnostics& d) noexcept;
+  /// Why the diagnostics writer could not be created (e.g. the permissions do not grant the
+  /// topic); empty when it was. The watchdog runs on without diagnostics.
+  [[nodiscard]] const std::string& diagnostics_error() const noexcept { return diagnostics_error_; }
 
   /// Stats with the RTT percentiles filled in (cheap: the histogram is fixed size).
   [[nodiscard]] LinkStats stats(std::int64_t now_ns) const noexcept;
@@ -101,6 +110,7 @@ class WatchdogLink {
   std::unique_ptr<Impl> impl_;
   wire::DdsConfig dds_config_;
   wire::SecurityConfig security_;
+  std::string diagnostics_error_;
   WatchdogLinkConfig cfg_;
   LinkStats stats_{};
   LatencyHistogram rtt_{};

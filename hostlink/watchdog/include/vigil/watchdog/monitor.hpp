@@ -82,6 +82,12 @@ class Monitor {
   /// Per-sample path: noexcept, no heap, bounded. now_ns: PC CLOCK_MONOTONIC.
   [[nodiscard]] virtual Actions on_state(const wire::RobotState& state, const link::LinkStats& stats,
                                          std::int64_t now_ns) noexcept = 0;
+  /// After the decision of a sample (not on the decision path): what the Monitor predicted and
+  /// decided, for the diagnostics topic. noexcept, no heap. False: nothing to publish (default).
+  [[nodiscard]] virtual bool diagnostics(const wire::RobotState& /*state*/, const Actions& /*actions*/,
+                                         wire::Diagnostics& /*out*/) const noexcept {
+    return false;
+  }
   /// Called before a motion instruction leaves the PC; the default allows everything.
   [[nodiscard]] virtual MotionVerdict check_motion(const wire::MotionInstruction&,
                                                    const wire::RobotState& /*latest*/) noexcept {

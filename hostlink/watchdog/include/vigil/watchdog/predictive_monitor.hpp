@@ -74,6 +74,9 @@ class PredictiveMonitor final : public Monitor {
   /// Pre-motion check (semi-automatic mode): the instruction's whole path, swept.
   [[nodiscard]] MotionVerdict check_motion(const wire::MotionInstruction& instruction,
                                            const wire::RobotState& latest) noexcept override;
+  /// The last sample's path (tool point and joints per point), pairs, decision and cause.
+  [[nodiscard]] bool diagnostics(const wire::RobotState& state, const Actions& actions,
+                                 wire::Diagnostics& out) const noexcept override;
   void at_exit() override;   ///< writes the trace (enable_trace)
   void write_report(nlohmann::json& report) const override;
   [[nodiscard]] std::int64_t frozen_after_ns() const noexcept override { return params_.frozen_after_ns; }
