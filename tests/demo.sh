@@ -46,6 +46,19 @@ sleep 0.3
 env -u CYCLONEDDS_URI "$WD" --domain "$DOMAIN" --duration 10 --link-outage 3.0:0.6 \
   --report "$OUT/w.json" --status-interval 1 2>"$OUT/w.log" &
 pids+=($!)
+# The live viewer beside them (docs/tools/vigil-view.md): read-only, on 127.0.0.1.
+VIEW="$BUILD/bin/vigil-view"
+PORT="${VIGIL_DEMO_PORT:-8031}"
+if [[ -x "$VIEW" ]]; then
+  env -u CYCLONEDDS_URI "$VIEW" --domain "$DOMAIN" --port "$PORT" --duration 11 >"$OUT/v.out" 2>"$OUT/v.log" &
+  pids+=($!)
+  for _ in $(seq 50); do grep -q "serving" "$OUT/v.out" 2>/dev/null && break; sleep 0.1; done
+  if grep -q "serving" "$OUT/v.out"; then
+    echo "   viewer: $(sed -n 's/^vigil-view: serving //p' "$OUT/v.out") (open it in a browser while the demo runs)"
+  else
+    echo "   viewer: did not start:"; cat "$OUT/v.log"
+  fi
+fi
 wait "${pids[0]}" || { echo "demo: vigil-controller failed:"; cat "$OUT/c.log"; exit 1; }
 kill -TERM "${pids[1]}" 2>/dev/null || true
 wait "${pids[1]}" || true

@@ -29,3 +29,12 @@ vigil_add_test(NAME test_attacks LABEL integration TIMEOUT 180
   SOURCES test_attacks.cpp
   LIBS vigil::wire nlohmann_json::nlohmann_json)
 add_dependencies(test_attacks vigil-attacker vigil-controller vigil-watchdog)
+# vigil-view in headless Chromium (docs/tools/vigil-view.md): domains 168..175.
+if(TARGET vigil-view)
+  find_package(PNG REQUIRED)
+  find_package(Boost 1.74 REQUIRED)
+  vigil_add_test(NAME test_viewer LABEL integration TIMEOUT 300
+    SOURCES test_viewer.cpp
+    LIBS vigil::wire nlohmann_json::nlohmann_json Boost::boost PNG::PNG)
+  add_dependencies(test_viewer vigil-view vigil-controller vigil-watchdog)
+endif()

@@ -82,7 +82,7 @@ void expect_bad_option(const std::string& command, const std::string& names) {
 
 TEST(Cli, HelpGoesToStdoutAndExitsZeroEverywhere) {
   for (const char* name : {"vigil-controller", "vigil-watchdog", "vigil-check", "vigil-plan", "vigil-scenario",
-                           "vigil-cellgen"}) {
+                           "vigil-cellgen", "vigil-view"}) {
     expect_help(exe(name) + " --help");
     expect_help(exe(name) + " -h");
   }
@@ -110,9 +110,11 @@ TEST(Cli, HelpHasNoSideEffect) {
 }
 
 TEST(Cli, ABadOptionExitsTwoWithOneLineNamingIt) {
-  for (const char* name : {"vigil-controller", "vigil-watchdog", "vigil-plan", "vigil-scenario"}) {
+  for (const char* name : {"vigil-controller", "vigil-watchdog", "vigil-plan", "vigil-scenario", "vigil-view"}) {
     expect_bad_option(exe(name) + " --no-such-option", "--no-such-option");
   }
+  expect_bad_option(exe("vigil-view") + " --port 65536", "--port");
+  expect_bad_option(exe("vigil-view") + " --link-loss 0.5", "--link-loss");
   expect_bad_option(exe("vigil-check") + " clearance --no-such-option", "--no-such-option");
   expect_bad_option(exe("vigil-check") + " program x.prg --no-such-option", "--no-such-option");
   expect_bad_option(exe("vigil-cellgen") + " --no-such-option", "option");

@@ -53,6 +53,10 @@ class OwningPredictive final : public Monitor {
                                            const wire::RobotState& latest) noexcept override {
     return s_.monitor->check_motion(m, latest);
   }
+  [[nodiscard]] bool diagnostics(const wire::RobotState& st, const Actions& a,
+                                 wire::Diagnostics& out) const noexcept override {
+    return s_.monitor->diagnostics(st, a, out);
+  }
   void at_exit() override { s_.monitor->at_exit(); }
   [[nodiscard]] std::int64_t frozen_after_ns() const noexcept override { return s_.monitor->frozen_after_ns(); }
   void write_report(nlohmann::json& report) const override { s_.monitor->write_report(report); }

@@ -1,0 +1,214 @@
+// vigil-view in a real browser (docs/tools/vigil-view.md): controller, watchdog and viewer as
+// processes on DDS domains 168..175, the page in headless Chromium driven over CDP. Checks
+// from the page itself that the robot drawn follows the state, that the closest-pair text is
+// shown and that a screenshot is not blank; then the same for --replay of a recorded run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+#include <set>
+
+#include "cdp.hpp"
+#include "process.hpp"
+
+namespace vigil::test {
+namespace {
+
+/// The viewer's address from its log ("vigil-view: serving http://127.0.0.1:PORT/").
+std::string viewer_url(const fs::path& log, double timeout_s) {
+  const std::regex re("serving (http://127\\.0\\.0\\.1:[0-9]+/)");
+  std::smatch m;
+  for (int i = 0; i < static_cast<int>(timeout_s * 10); ++i) {
+    const std::string text = slurp(log);
+    if (std::regex_search(text, m, re)) return m[1];
+    sleep_s(0.1);
+  }
+  return "";
+}
+unsigned short url_port(const std::string& url) {
+  return static_cast<unsigned short>(std::stoi(url.substr(url.rfind(':') + 1)));
+}
+
+/// Whether the page drew state `seq` with exactly the joints `q` (read back from its scene graph).
+bool drew(const nlohmann::json& drawn, std::uint32_t seq, const std::vector<double>& q) {
+  for (const auto& d : drawn) {
+    if (d["seq"].get<std::uint32_t>() != seq) continue;
+    if (d["q"].size() < q.size()) return false;
+    for (std::size_t j = 0; j < q.size(); ++j) {
+      if (std::abs(d["q"][j].get<double>() - q[j]) > 1e-12) return false;
+    }
+    return true;
+  }
+  return false;
+}
+
+void expect_not_blank(Browser& b, const fs::path& file) {
+  const std::string png = b.screenshot();
+  std::ofstream(file, std::ios::binary) << png;
+  const long colours = distinct_colours(png);
+  std::printf("screenshot %s: %ld distinct colours\n", file.c_str(), colours);
+  // A blank or 2D-only page has a few dozen colours; the shaded 3D cell has thousands.
+  EXPECT_GT(colours, 500) << "the screenshot looks blank: " << file;
+}
+
+TEST(Viewer, LivePageFollowsTheState) {
+  const std::uint32_t domain = 168;
+  const auto dir = scratch("viewer_live");
+  fs::create_directories(dir);
+  const std::string d = std::to_string(domain);
+  const auto cell = source_dir() / "common/cell/reference";
+  Process controller(bin("vigil-controller"), {"--domain", d, "--duration", "60", "--rt-priority", "0", "--program",
+                                               (cell / "programs/scan_loop.prg").string()},
+                     dir / "controller.log");
+  Process watchdog(bin("vigil-watchdog"), {"--domain", d, "--duration", "60", "--rt-priority", "0", "--quiet"},
+                   dir / "watchdog.log");
+  Process viewer(bin("vigil-view"), {"--domain", d, "--port", "0", "--duration", "60"}, dir / "viewer.log");
+  const std::string url = viewer_url(dir / "viewer.log", 30);
+  ASSERT_FALSE(url.empty()) << slurp(dir / "viewer.log");
+
+  // The HTTP side on its own: the cell, bad requests.
+  const std::string cell_reply = http_get(url_port(url), "/api/cell");
+  ASSERT_EQ(cell_reply.substr(0, 4), "200\n");
+  const auto cell_json = nlohmann::json::parse(cell_reply.substr(4));
+  EXPECT_GE(cell_json["links"].size(), 10u);
+  EXPECT_EQ(http_get(url_port(url), "/../../etc/passwd").substr(0, 4), "404\n");
+  EXPECT_EQ(http_get(url_port(url), "/cell/mesh/99.stl").substr(0, 4), "404\n");
+
+  Browser b(dir);
+  b.navigate(url);
+  ASSERT_TRUE(b.wait_for("window.vigil && window.vigil.ready && window.vigil.messages > 30", 60))
+      << "page: " << b.eval("window.vigil ? JSON.stringify({e: window.vigil.error, m: window.vigil.messages}) : 'none'")
+      << "\nviewer: " << slurp(dir / "viewer.log") << "\nwatchdog: " << slurp(dir / "watchdog.log");
+
+  // The robot drawn follows the state: every state /api/state reports reaches the page with
+  // the same joints, and every state the page drew is in its scene graph with exactly the
+  // joints it received. (The page draws the newest sample per animation frame: on a loaded
+  // machine with software WebGL it skips some, which is what a 31 Hz view should do.)
+  int received = 0;
+  std::vector<std::vector<double>> seen;
+  for (int probe = 0; probe < 6; ++probe) {
+    const auto api = b.eval("fetch('/api/state').then(r => r.json())");
+    ASSERT_TRUE(api.contains("state")) << api.dump();
+    const auto seq = api["state"]["seq"].get<std::uint32_t>();
+    const auto q = api["state"]["q_rad"].get<std::vector<double>>();
+    seen.push_back(q);
+    ASSERT_TRUE(b.wait_for("window.vigil.seq >= " + std::to_string(seq), 10));
+    if (drew(b.eval("window.vigil.received"), seq, q)) ++received;
+    sleep_s(0.4);
+  }
+  EXPECT_GE(received, 5) << "states /api/state reported never reached the page";
+  EXPECT_NE(seen.front(), seen.back()) << "the robot did not move during the probes";
+  const auto drawn = b.eval("window.vigil.drawn");
+  const auto got = b.eval("window.vigil.received");
+  std::size_t matched = 0;
+  std::set<std::uint32_t> drawn_seqs;
+  for (const auto& d : drawn) {
+    drawn_seqs.insert(d["seq"].get<std::uint32_t>());
+    if (drew(got, d["seq"].get<std::uint32_t>(), d["q"].get<std::vector<double>>())) ++matched;
+  }
+  EXPECT_GE(drawn_seqs.size(), 5u) << "the page drew too few states";
+  // Drawn entries older than the received ring cannot be matched: compare within it.
+  const auto oldest = got.empty() ? 0u : got[0]["seq"].get<std::uint32_t>();
+  std::size_t comparable = 0;
+  for (const auto& d : drawn) comparable += d["seq"].get<std::uint32_t>() >= oldest;
+  EXPECT_EQ(matched, comparable) << "a drawn robot pose is not the state's joints";
+  // The scene graph's joints are the last drawn state's.
+  const auto last = b.eval("({q: window.vigil.sceneJoints(), d: window.vigil.drawn[window.vigil.drawn.length - 1]})");
+  EXPECT_EQ(last["q"], last["d"]["q"]);
+
+  // The closest pair, from the watchdog's diagnostics, in the panel.
+  ASSERT_TRUE(b.wait_for("window.vigil.closestText.includes('(watchdog)')", 10)) << b.eval("window.vigil.closestText");
+  const std::string closest = b.eval("document.getElementById('closest').textContent");
+  EXPECT_NE(closest.find(" mm now"), std::string::npos) << closest;
+  EXPECT_NE(closest.find("<->"), std::string::npos) << closest;
+  EXPECT_EQ(closest, b.eval("window.vigil.closestText").get<std::string>());
+
+  // The update rate, as the page measures it (reported, not asserted: the machine is shared).
+  const auto rate = b.eval("window.vigil.rate");
+  std::printf("page rate: %.1f messages/s, %.1f scene updates/s\n", rate["messages_per_s"].get<double>(),
+              rate["frames_per_s"].get<double>());
+  RecordProperty("messages_per_s", std::to_string(rate["messages_per_s"].get<double>()));
+  RecordProperty("updates_per_s", std::to_string(rate["frames_per_s"].get<double>()));
+  expect_not_blank(b, dir / "live.png");
+  if (const char* keep = std::getenv("VIGIL_VIEW_SCREENSHOT")) fs::copy_file(dir / "live.png", keep, fs::copy_options::overwrite_existing);
+
+  const auto status = nlohmann::json::parse(http_get(url_port(url), "/api/status").substr(4));
+  EXPECT_EQ(status["rejected_states"], 0);
+  EXPECT_EQ(status["rejected_diagnostics"], 0);
+  EXPECT_GT(status["diagnostics"].get<int>(), 30);
+}
+
+TEST(Viewer, ReplayPlaysPausesAndSeeks) {
+  const auto dir = scratch("viewer_replay");
+  const auto run = dir / "run";
+  fs::create_directories(run);
+  const auto cell = source_dir() / "common/cell/reference";
+  // A recorded run: the controller's trace in virtual time (no DDS), and a watchdog trace row.
+  Process controller(bin("vigil-controller"), {"--virtual-time", "--trace", (run / "trace.csv").string(), "--report",
+                                               (run / "controller.json").string()},
+                     dir / "controller.log");
+  ASSERT_EQ(controller.wait(std::chrono::seconds(120)), 0) << slurp(dir / "controller.log");
+  const Trace trace = read_trace(run / "trace.csv");
+  ASSERT_GT(trace.rows.size(), 100u);
+
+  Process viewer(bin("vigil-view"), {"--replay", run.string(), "--port", "0", "--duration", "60"}, dir / "viewer.log");
+  const std::string url = viewer_url(dir / "viewer.log", 30);
+  ASSERT_FALSE(url.empty()) << slurp(dir / "viewer.log");
+  Browser b(dir);
+  b.navigate(url);
+  ASSERT_TRUE(b.wait_for("window.vigil && window.vigil.ready && window.vigil.messages > 10", 60))
+      << slurp(dir / "viewer.log");
+  EXPECT_EQ(b.eval("window.vigil.source"), "replay");
+
+  // Pause, then the drawn state is a row of trace.csv, joints exactly as recorded.
+  b.eval("window.vigil.command({cmd: 'pause'})");
+  sleep_s(0.5);
+  const auto seq = b.eval("window.vigil.seq").get<std::uint32_t>();
+  sleep_s(0.5);
+  EXPECT_EQ(b.eval("window.vigil.seq").get<std::uint32_t>(), seq) << "paused, yet the page kept moving";
+  ASSERT_GE(seq, 1u);
+  ASSERT_LE(seq, trace.rows.size());
+  std::vector<double> q;
+  for (int j = 1; j <= 7; ++j) q.push_back(trace.num(seq - 1, trace.col("q" + std::to_string(j) + "_deg")) * (M_PI / 180.0));
+  EXPECT_TRUE(drew(b.eval("window.vigil.drawn"), seq, q)) << "seq " << seq;
+
+  // Seek to 2.0 s: the page shows the row at 2.0 s.
+  b.eval("window.vigil.command({cmd: 'seek', t_s: 2.0})");
+  ASSERT_TRUE(b.wait_for("Math.abs(window.vigil.time_s - 2.0) < 0.02", 10)) << b.eval("window.vigil.time_s");
+  const std::string closest = b.eval("window.vigil.closestText");
+  EXPECT_NE(closest.find(" mm"), std::string::npos) << closest;
+  // A bad command is answered, never crashes the server.
+  b.eval("window.vigil.command({cmd: 'warp'})");
+  ASSERT_TRUE(b.wait_for("window.vigil.lastError.includes('unknown command')", 5));
+  b.eval("window.vigil.command({cmd: 'play'})");
+  ASSERT_TRUE(b.wait_for("window.vigil.time_s > 2.3", 20));
+  expect_not_blank(b, dir / "replay.png");
+  EXPECT_EQ(http_get(url_port(url), "/api/state").substr(0, 4), "200\n");
+}
+
+TEST(Viewer, BadInputIsAClearErrorAndExitCode) {
+  const auto dir = scratch("viewer_bad");
+  fs::create_directories(dir / "empty");
+  {
+    Process v(bin("vigil-view"), {"--replay", (dir / "empty").string(), "--port", "0"}, dir / "a.log");
+    EXPECT_EQ(v.wait(std::chrono::seconds(30)), 3);
+    EXPECT_NE(slurp(dir / "a.log").find("no trace.csv"), std::string::npos) << slurp(dir / "a.log");
+  }
+  {
+    std::ofstream(dir / "empty" / "trace.csv") << "cycle,time_s,q1_deg,q1_cmd_deg\n0,0,abc,0\n";
+    Process v(bin("vigil-view"), {"--replay", (dir / "empty").string(), "--port", "0"}, dir / "b.log");
+    EXPECT_EQ(v.wait(std::chrono::seconds(30)), 3);
+    EXPECT_NE(slurp(dir / "b.log").find("q1_deg"), std::string::npos) << slurp(dir / "b.log");
+  }
+  {
+    Process v(bin("vigil-view"), {"--port", "70000"}, dir / "c.log");
+    EXPECT_EQ(v.wait(std::chrono::seconds(30)), 2);
+  }
+  {
+    Process v(bin("vigil-view"), {"--link-loss", "0.5"}, dir / "d.log");
+    EXPECT_EQ(v.wait(std::chrono::seconds(30)), 2);
+  }
+}
+
+}  // namespace
+}  // namespace vigil::test
