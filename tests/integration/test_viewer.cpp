@@ -143,11 +143,17 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
   const auto run = dir / "run";
   fs::create_directories(run);
   const auto cell = source_dir() / "common/cell/reference";
-  // A recorded run: the controller's trace in virtual time (no DDS), and a watchdog trace row.
-  Process controller(bin("vigil-controller"), {"--virtual-time", "--trace", (run / "trace.csv").string(), "--report",
-                                               (run / "controller.json").string()},
+  // A recorded run as the scenario runner records one: both processes with their traces.
+  const std::string d = "169";
+  Process controller(bin("vigil-controller"), {"--domain", d, "--duration", "8", "--rt-priority", "0", "--trace",
+                                               (run / "trace.csv").string(), "--report", (run / "controller.json").string()},
                      dir / "controller.log");
+  Process watchdog(bin("vigil-watchdog"), {"--domain", d, "--duration", "9", "--rt-priority", "0", "--quiet", "--trace",
+                                           (run / "watchdog-trace.csv").string()},
+                   dir / "watchdog.log");
   ASSERT_EQ(controller.wait(std::chrono::seconds(120)), 0) << slurp(dir / "controller.log");
+  ASSERT_EQ(watchdog.wait(std::chrono::seconds(60)), 0) << slurp(dir / "watchdog.log");
+  ASSERT_TRUE(fs::exists(run / "watchdog-trace.csv"));
   const Trace trace = read_trace(run / "trace.csv");
   ASSERT_GT(trace.rows.size(), 100u);
 
@@ -175,8 +181,10 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
   // Seek to 2.0 s: the page shows the row at 2.0 s.
   b.eval("window.vigil.command({cmd: 'seek', t_s: 2.0})");
   ASSERT_TRUE(b.wait_for("Math.abs(window.vigil.time_s - 2.0) < 0.02", 10)) << b.eval("window.vigil.time_s");
+  // The watchdog's pair from its trace (the watchdog ran), with its clearance.
+  ASSERT_TRUE(b.wait_for("window.vigil.closestText.includes('(watchdog)')", 10)) << b.eval("window.vigil.closestText");
   const std::string closest = b.eval("window.vigil.closestText");
-  EXPECT_NE(closest.find(" mm"), std::string::npos) << closest;
+  EXPECT_NE(closest.find(" mm now"), std::string::npos) << closest;
   // A bad command is answered, never crashes the server.
   b.eval("window.vigil.command({cmd: 'warp'})");
   ASSERT_TRUE(b.wait_for("window.vigil.lastError.includes('unknown command')", 5));

@@ -24,6 +24,21 @@ namespace {
 /// pushed without them (no watchdog running, or its sample was lost).
 constexpr std::int64_t kDiagWaitNs = 12'000'000;
 
+/// Takes what a reader holds; each sample that passes decode() goes to on_valid, the others
+/// are counted in `rejected`. False when a take failed.
+template <typename M, typename C, std::size_t N, typename F>
+bool take_decoded(wire::Reader<C>& reader, std::array<C, N>& buf, std::uint64_t& rejected, F&& on_valid) {
+  std::array<dds_sample_info_t, N> infos{};
+  return reader.drain(buf.data(), infos.data(), N, [&](const C& c, const dds_sample_info_t&) {
+    M m;
+    if (!wire::decode(c, m)) {
+      ++rejected;
+      return;
+    }
+    on_valid(m);
+  });
+}
+
 class LiveFeed final : public Feed {
  public:
   LiveFeed(const cell::CellModel& cell) : witness_(cell) {}
@@ -57,30 +72,18 @@ class LiveFeed final : public Feed {
   }
 
   void poll(std::int64_t now_ns, std::vector<std::string>& out) override {
-    const bool s_ok = state_reader_.drain(state_buf_.data(), infos_.data(), state_buf_.size(),
-                                          [&](const vigil_wire_RobotState& c, const dds_sample_info_t&) {
-                                            wire::RobotState s;
-                                            if (!wire::decode(c, s)) {
-                                              ++rejected_states_;
-                                              return;
-                                            }
-                                            if (have_pending_) flush(out, false);
-                                            pending_ = s;
-                                            have_pending_ = true;
-                                            pending_ns_ = now_ns;
-                                            ++states_;
-                                          });
-    const bool d_ok = diag_reader_.drain(diag_buf_.data(), infos_.data(), diag_buf_.size(),
-                                         [&](const vigil_wire_Diagnostics& c, const dds_sample_info_t&) {
-                                           wire::Diagnostics d;
-                                           if (!wire::decode(c, d)) {
-                                             ++rejected_diags_;
-                                             return;
-                                           }
-                                           diag_ = d;
-                                           have_diag_ = true;
-                                           ++diags_seen_;
-                                         });
+    const bool s_ok = take_decoded<wire::RobotState>(state_reader_, state_buf_, rejected_states_, [&](const wire::RobotState& s) {
+      if (have_pending_) flush(out, false);
+      pending_ = s;
+      have_pending_ = true;
+      pending_ns_ = now_ns;
+      ++states_;
+    });
+    const bool d_ok = take_decoded<wire::Diagnostics>(diag_reader_, diag_buf_, rejected_diags_, [&](const wire::Diagnostics& d) {
+      diag_ = d;
+      have_diag_ = true;
+      ++diags_seen_;
+    });
     if (!s_ok || !d_ok) ++take_errors_;
     if (have_pending_ && ((have_diag_ && diag_.state_seq == pending_.seq) || now_ns - pending_ns_ > kDiagWaitNs)) {
       flush(out, true);
@@ -123,7 +126,6 @@ class LiveFeed final : public Feed {
   wire::Reader<vigil_wire_Diagnostics> diag_reader_;
   std::array<vigil_wire_RobotState, 8> state_buf_{};
   std::array<vigil_wire_Diagnostics, 8> diag_buf_{};
-  std::array<dds_sample_info_t, 8> infos_{};
   Witness witness_;
   wire::RobotState pending_{};
   bool have_pending_ = false;

@@ -25,7 +25,9 @@ Result<std::vector<double>, Error<ViewerError>> numbers(const scenario::CsvTable
   std::vector<double> v = t.numbers(c);
   for (std::size_t r = 0; r < v.size(); ++r) {
     if (std::isfinite(v[r])) continue;
-    if (optional_cells && t.rows[r][static_cast<std::size_t>(c)].empty()) continue;
+    // The watchdog trace writes "not known" as an empty cell or as nan.
+    const std::string& cell = t.rows[r][static_cast<std::size_t>(c)];
+    if (optional_cells && (cell.empty() || cell == "nan" || cell == "-nan")) continue;
     return bad(file + ": data row " + std::to_string(r + 1) + ", column '" + name + "': '" +
                t.rows[r][static_cast<std::size_t>(c)] + "' is not a number");
   }
@@ -126,9 +128,17 @@ class ReplayFeed final : public Feed {
     return load_watchdog(dir / "watchdog-trace.csv");
   }
 
+  // Nobody watching, nothing played: the clock starts with the first client.
+  void on_client() override {
+    if (started_) return;
+    started_ = true;
+    playing_ = true;
+    force_ = true;
+  }
+
   void poll(std::int64_t now_ns, std::vector<std::string>& out) override {
     if (last_ns_ == 0) last_ns_ = now_ns;
-    if (playing_) {
+    if (playing_ && started_) {
       t_ += static_cast<double>(now_ns - last_ns_) * 1e-9 * speed_;
       if (t_ >= times_.back()) {
         t_ = times_.back();
@@ -157,8 +167,10 @@ class ReplayFeed final : public Feed {
     if (c == "play") {
       if (t_ >= times_.back()) t_ = times_.front();
       playing_ = true;
+      started_ = true;
     } else if (c == "pause") {
       playing_ = false;
+      started_ = true;
     } else if (c == "seek") {
       if (!cmd.contains("t_s") || !cmd["t_s"].is_number() || !std::isfinite(cmd["t_s"].get<double>())) {
         return "seek: t_s (a number of seconds) is missing";
@@ -214,9 +226,11 @@ class ReplayFeed final : public Feed {
       const std::string& cp = w.rows[r][static_cast<std::size_t>(cpair_c)];
       const std::string& wp = w.rows[r][static_cast<std::size_t>(pair_c)];
       const std::string& pair = cp.empty() ? wp : cp;
-      if (!pair.empty()) {
+      // The trace names the pair only while one approaches; its clearances are of all pairs.
+      if (!pair.empty() || std::isfinite(n[0][r])) {
         d.worst.index = 0;  // the trace names the pair, not its index
-        std::snprintf(d.worst.name.data(), d.worst.name.size(), "%s", pair.c_str());
+        std::snprintf(d.worst.name.data(), d.worst.name.size(), "%s",
+                      pair.empty() ? "all pairs (none approaching)" : pair.c_str());
         d.worst.now_m = n[0][r] / 1e3;
         d.worst.predicted_m = (std::isfinite(n[1][r]) ? n[1][r] : n[2][r]) / 1e3;
         d.worst.d_low_m = std::nan("");
@@ -269,7 +283,7 @@ class ReplayFeed final : public Feed {
   std::vector<wire::RobotState> states_;
   std::vector<wire::Diagnostics> diags_;
   double t_ = 0.0, speed_ = 1.0;
-  bool playing_ = true, force_ = true;
+  bool playing_ = false, force_ = true, started_ = false;
   std::size_t shown_ = SIZE_MAX;
   std::int64_t last_ns_ = 0, pushed_ns_ = 0;
   std::uint64_t pushed_ = 0;

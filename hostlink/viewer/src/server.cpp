@@ -70,6 +70,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
       if (ec) return;
       self->hub_.clients.insert(self.get());
+      self->hub_.feed.on_client();
       if (const std::string l = self->hub_.feed.latest(); l.find("\"have_state\":false") == std::string::npos) {
         self->send(std::make_shared<const std::string>(l));
       }

@@ -29,6 +29,8 @@ class Feed {
   [[nodiscard]] virtual std::string latest() const = 0;
   /// A control message from a page; returns "" when done, else why not (sent back to the page).
   virtual std::string command(const nlohmann::json& cmd, std::int64_t now_ns) = 0;
+  /// A WebSocket client has connected (replay: the first one starts the clock).
+  virtual void on_client() {}
   /// /api/status: source, counters, replay position.
   [[nodiscard]] virtual nlohmann::json status() const = 0;
 };
