@@ -250,6 +250,10 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       std::fprintf(stderr, "[vigil-watchdog] link impairment: %s\n", wire::describe(opt.link.link.plan).c_str());
     }
   }
+  if (!l.diagnostics_error().empty()) {
+    std::fprintf(stderr, "vigil-watchdog: warning: no diagnostics for viewers (%s); guarding as usual\n",
+                 l.diagnostics_error().c_str());
+  }
   // No heartbeat before the controller has shown the same cell fingerprint: a controller on
   // another cell (or other thresholds) never leaves standstill (docs/cell.md).
   const GuardedCell guarded = monitor.guarded_cell();
@@ -309,6 +313,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   std::int64_t first_state_ns = -1, first_echo_ns = -1;
   std::int64_t now = t0;
   std::int64_t next_service_status = t0;
+  wire::Diagnostics diag{};  // reused: the diagnostics topic, written after each decision
   while (!stop.load(std::memory_order_relaxed) && now < end_ns) {
     const std::int64_t wake = std::min({l.next_due_ns(), end_ns, next_status});
     l.wait(wake);
@@ -365,6 +370,11 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       if (r.monitor_speed) (void)l.send_monitor_speed(now, a.monitor_speed_pct);
       if (r.estop) (void)l.send_estop(now);
       processing.record_ns(mono_ns() - sample_start);
+      // After the decision and its requests: viewers get what the Monitor saw (never blocks).
+      if (monitor.diagnostics(s, a, diag)) {
+        diag.publish_time_ns = mono_ns();
+        l.publish_diagnostics(diag);
+      }
       latest = s;
       last_actions = a;
       have_latest = true;
@@ -518,7 +528,9 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                  {"controller_intruders", wc.controller_intruders},
                  {"foreign_states", wc.foreign_states},
                  {"unknown_writer", wc.unknown_writer},
-                 {"state_ring_overflow", wc.state_ring_overflow}};
+                 {"state_ring_overflow", wc.state_ring_overflow},
+                 {"diagnostics_published", wc.diagnostics_published},
+                 {"diagnostics_write_errors", wc.diagnostics_write_errors}};
     {
       nlohmann::json rj = nlohmann::json::object();
       for (std::size_t r = 1; r < wire::kRejectReasons; ++r) {
