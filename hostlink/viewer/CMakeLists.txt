@@ -45,6 +45,5 @@ add_custom_command(
 add_custom_target(vigil_view_web ALL DEPENDS ${VIGIL_WEB_OUT}/app.js ${VIGIL_WEB_OUT}/index.html)
 add_dependencies(vigil-view vigil_view_web)
 
-# Installed like the build tree: <prefix>/bin/vigil-view finds <prefix>/share/vigil/web.
-install(TARGETS vigil-view RUNTIME DESTINATION bin)
-install(DIRECTORY ${VIGIL_WEB_OUT}/ DESTINATION share/vigil/web)
+# Installed by packaging/CMakeLists.txt like the build tree: <prefix>/bin/vigil-view finds
+# <prefix>/share/vigil/web.
