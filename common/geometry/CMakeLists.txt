@@ -1,9 +1,9 @@
-# Collision geometry: shapes, hulls (qhull), bounding volumes, GJK, MPR (libccd), scene clearance.
+# Collision geometry: shapes, hulls (qhull), bounding volumes, GJK, EPA, scene clearance.
 add_library(vigil_geometry STATIC
   src/bounds.cpp src/distance.cpp src/hull.cpp src/mesh_io.cpp src/scene.cpp src/shape.cpp)
 add_library(vigil::geometry ALIAS vigil_geometry)
 target_include_directories(vigil_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vigil_geometry PUBLIC vigil::core PRIVATE ccd Qhull::qhull_r)
+target_link_libraries(vigil_geometry PUBLIC vigil::core PRIVATE Qhull::qhull_r)
 # The scene poses bodies through the kinematics tree and reads CellModel data (header only).
 if(TARGET vigil::kinematics)
   target_link_libraries(vigil_geometry PUBLIC vigil::kinematics)

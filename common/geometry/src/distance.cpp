@@ -1,11 +1,11 @@
-// GJK distance (Eigen, fixed simplex storage, bounded) and libccd MPR penetration depth.
+// GJK distance (Eigen, fixed simplex storage, bounded) and EPA penetration depth.
 #include "vigil/geometry/distance.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-#include <ccd/ccd.h>
+#include "vigil/core/limits.hpp"
 
 namespace vigil::geometry {
 
@@ -159,71 +159,323 @@ Vec3 project_tetra(Simplex& s, bool& inside) {
   return best_v;
 }
 
-// libccd glue, in A's frame (large world offsets cancel in the relative pose).
-struct CcdObject {
-  const ConvexShape* shape;
-  Mat3 R;
-  Vec3 t;
-  mutable int hint;
-  mutable int budget;  // support calls left; then a fixed point, which ends MPR's loops
-  mutable Vec3 last;
+// Expanding polytope (EPA) on the cores' Minkowski difference D = A - B, in A's frame, grown
+// from GJK's final simplex (coal's scheme: blow the simplex up to a tetrahedron, then expand
+// the face closest to the origin by the support point along its normal). Every polytope
+// vertex is a support point, so the polytope lies inside D: the closest face's plane distance
+// is a LOWER bound of D's depth, and the support value along that face's normal an UPPER bound
+// (moving B by it along the normal makes the cores touch). Both bounds are reported.
+constexpr std::size_t kEpaFaces = 2 * kMaxEpaVertices;
+constexpr std::size_t kEpaEdges = 3 * kEpaFaces;
+
+struct EpaFace {
+  std::array<std::uint16_t, 3> v{};
+  Vec3 n = Vec3::UnitX();  // outward unit normal
+  Scalar d = 0.0;          // plane distance from the origin (>= 0 while the origin is inside)
+  bool alive = false;
 };
 
-void ccd_support(const void* obj, const ccd_vec3_t* dir, ccd_vec3_t* out) {
-  const auto* o = static_cast<const CcdObject*>(obj);
-  if (o->budget > 0) {
-    --o->budget;
-    const Vec3 d(dir->v[0], dir->v[1], dir->v[2]);
-    o->last = o->R * o->shape->support(o->R.transpose() * d, o->hint) + o->t;
+enum class EpaStatus : std::uint8_t { Converged, Flat, Degenerate, Capacity, IterationLimit };
+
+struct EpaResult {
+  EpaStatus status = EpaStatus::Degenerate;
+  Scalar upper = 0.0;  // support value along `normal`: moving B by it along normal separates
+  Scalar lower = 0.0;  // proven lower bound of the core depth
+  Vec3 normal = Vec3::UnitX();
+  Vec3 pa = Vec3::Zero(), pb = Vec3::Zero();  // core witnesses, A frame
+  int iterations = 0;
+};
+
+class Epa {
+ public:
+  Epa(const ConvexShape& a, const ConvexShape& b, const Mat3& R, const Vec3& t, int& ha, int& hb,
+      Scalar tolerance, Scalar rel_tolerance, Scalar scale) noexcept
+      : a_(a), b_(b), R_(R), Rt_(R.transpose()), t_(t), ha_(ha), hb_(hb), tol_(tolerance),
+        rel_(rel_tolerance), scale_(scale) {}
+
+  void run(const Simplex& gjk, int max_iterations, EpaResult& out) noexcept;
+
+ private:
+  SV support(const Vec3& d) noexcept {
+    const Vec3 sa = a_.support_core(d, ha_);
+    const Vec3 sb = R_ * b_.support_core(-(Rt_ * d), hb_) + t_;
+    return SV{sa - sb, sa, sb};
+  }
+  bool blow_up(Simplex& s, EpaResult& out) noexcept;
+  bool make_face(std::uint16_t i, std::uint16_t j, std::uint16_t k, std::size_t slot) noexcept;
+  bool add_face(std::uint16_t i, std::uint16_t j, std::uint16_t k) noexcept;
+  void witness(const EpaFace& f, EpaResult& out) const noexcept;
+  void toggle_edge(std::uint16_t x, std::uint16_t y) noexcept;
+
+  const ConvexShape& a_;
+  const ConvexShape& b_;
+  const Mat3& R_;
+  const Mat3 Rt_;
+  const Vec3& t_;
+  int& ha_;
+  int& hb_;
+  Scalar tol_, rel_, scale_;
+  std::array<SV, kMaxEpaVertices> vert_;
+  std::size_t nv_ = 0;
+  std::array<EpaFace, kEpaFaces> face_;
+  std::size_t nf_ = 0;  // slots in use (alive or dead)
+  std::array<std::uint16_t, kEpaFaces> free_{};
+  std::size_t nfree_ = 0;
+  std::array<std::array<std::uint16_t, 2>, kEpaEdges> edge_{};
+  std::size_t ne_ = 0;
+  bool edges_overflow_ = false;
+};
+
+bool Epa::make_face(std::uint16_t i, std::uint16_t j, std::uint16_t k, std::size_t slot) noexcept {
+  const Vec3& p = vert_[i].w;
+  Vec3 n = (vert_[j].w - p).cross(vert_[k].w - p);
+  const Scalar len = n.norm();
+  // A sliver face has no trustworthy normal: the polytope cannot be grown further.
+  if (!(len > 1e-13 * scale_ * scale_) || !std::isfinite(len)) return false;
+  n /= len;
+  EpaFace& f = face_[slot];
+  f.v = {i, j, k};
+  f.n = n;
+  f.d = n.dot(p);
+  f.alive = true;
+  return true;
+}
+
+bool Epa::add_face(std::uint16_t i, std::uint16_t j, std::uint16_t k) noexcept {
+  std::size_t slot = 0;
+  if (nfree_ > 0) {
+    slot = free_[--nfree_];
+  } else if (nf_ < kEpaFaces) {
+    slot = nf_++;
   } else {
-    o->budget = -1;
+    return false;
   }
-  out->v[0] = o->last.x();
-  out->v[1] = o->last.y();
-  out->v[2] = o->last.z();
+  if (make_face(i, j, k, slot)) return true;
+  face_[slot].alive = false;
+  free_[nfree_++] = static_cast<std::uint16_t>(slot);
+  return false;
 }
 
-void ccd_center(const void* obj, ccd_vec3_t* out) {
-  const auto* o = static_cast<const CcdObject*>(obj);
-  const Vec3 c = o->R * o->shape->interior_point() + o->t;
-  out->v[0] = c.x();
-  out->v[1] = c.y();
-  out->v[2] = c.z();
+void Epa::toggle_edge(std::uint16_t x, std::uint16_t y) noexcept {
+  // The horizon is every edge of the removed faces that only one removed face has.
+  for (std::size_t e = 0; e < ne_; ++e) {
+    if (edge_[e][0] == y && edge_[e][1] == x) {
+      edge_[e] = edge_[--ne_];
+      return;
+    }
+  }
+  if (ne_ >= kEpaEdges) {
+    edges_overflow_ = true;
+    return;
+  }
+  edge_[ne_++] = {x, y};
 }
 
-struct Penetration {
-  int rc = -1;  // 0 intersecting, -1 not, -3 budget exhausted
-  Scalar depth = 0.0;
-  Vec3 dir = Vec3::UnitX(), pos = Vec3::Zero();
-};
+void Epa::witness(const EpaFace& f, EpaResult& out) const noexcept {
+  // Barycentric coordinates of the origin's projection onto the face.
+  const SV& A = vert_[f.v[0]];
+  const SV& B = vert_[f.v[1]];
+  const SV& C = vert_[f.v[2]];
+  const Vec3 p = f.d * f.n;
+  const Scalar area = (B.w - A.w).cross(C.w - A.w).dot(f.n);
+  Scalar la = (B.w - p).cross(C.w - p).dot(f.n) / area;
+  Scalar lb = (C.w - p).cross(A.w - p).dot(f.n) / area;
+  Scalar lc = 1.0 - la - lb;
+  la = std::max(la, Scalar(0));
+  lb = std::max(lb, Scalar(0));
+  lc = std::max(lc, Scalar(0));
+  const Scalar sum = la + lb + lc;
+  if (!(sum > 0.0) || !std::isfinite(sum)) {
+    out.pa = A.a;
+    out.pb = A.b;
+    return;
+  }
+  out.pa = (la * A.a + lb * B.a + lc * C.a) / sum;
+  out.pb = (la * A.b + lb * B.b + lc * C.b) / sum;
+}
 
-Penetration mpr_penetration(const ConvexShape& a, const ConvexShape& b, const Mat3& R,
-                            const Vec3& t, int max_iterations, int hint_a, int hint_b) {
-  CcdObject oa{&a, Mat3::Identity(), Vec3::Zero(), hint_a, 4 * max_iterations + 32, Vec3::Zero()};
-  CcdObject ob{&b, R, t, hint_b, 4 * max_iterations + 32, t};
-  ccd_t ccd;
-  CCD_INIT(&ccd);
-  ccd.support1 = ccd_support;
-  ccd.support2 = ccd_support;
-  ccd.center1 = ccd_center;
-  ccd.center2 = ccd_center;
-  ccd.max_iterations = static_cast<unsigned long>(max_iterations);
-  ccd.mpr_tolerance = 1e-9 * std::max(a.size_scale(), b.size_scale());
-  ccd_real_t depth = 0;
-  ccd_vec3_t dir, pos;
-  Penetration p;
-  p.rc = ccdMPRPenetration(&oa, &ob, &ccd, &depth, &dir, &pos);
-  if (oa.budget < 0 || ob.budget < 0) {
-    p.rc = -3;
-    return p;
+// Grows GJK's simplex (which holds the origin, within tolerance) to a tetrahedron. False when D
+// is flat (a point, segment or polygon to within the tolerance): then `out` is final, with the
+// flat set's normal and its (tiny) support value as the depth.
+bool Epa::blow_up(Simplex& s, EpaResult& out) noexcept {
+  const Scalar eps = tol_;
+  if (s.n == 1) {
+    Scalar best = 0.0;
+    SV best_v = s.v[0];
+    for (int axis = 0; axis < 6; ++axis) {
+      Vec3 d = Vec3::Zero();
+      d[axis / 2] = axis % 2 == 0 ? 1.0 : -1.0;
+      const SV w = support(d);
+      const Scalar off = (w.w - s.v[0].w).norm();
+      if (off > best) {
+        best = off;
+        best_v = w;
+      }
+    }
+    if (!(best > eps)) {
+      out.status = EpaStatus::Flat;
+      out.pa = s.v[0].a;
+      out.pb = s.v[0].b;
+      return false;
+    }
+    s.v[1] = best_v;
+    s.n = 2;
   }
-  if (p.rc == 0) {
-    p.depth = depth;
-    p.dir = Vec3(dir.v[0], dir.v[1], dir.v[2]);
-    p.pos = Vec3(pos.v[0], pos.v[1], pos.v[2]);
-    if (!std::isfinite(p.depth) || !p.dir.allFinite() || !p.pos.allFinite()) p.rc = -3;
+  if (s.n == 2) {
+    const Vec3 u = (s.v[1].w - s.v[0].w).normalized();
+    const Vec3 helper = std::abs(u.x()) < 0.6 ? Vec3::UnitX() : Vec3::UnitY();
+    const Vec3 e1 = u.cross(helper).normalized();
+    const Vec3 e2 = u.cross(e1);
+    Scalar best = 0.0;
+    SV best_v = s.v[0];
+    for (int k = 0; k < 6; ++k) {
+      const Scalar ang = kPi * k / 3.0;
+      const SV w = support(std::cos(ang) * e1 + std::sin(ang) * e2);
+      const Vec3 r = w.w - s.v[0].w;
+      const Scalar off = (r - r.dot(u) * u).norm();
+      if (off > best) {
+        best = off;
+        best_v = w;
+      }
+    }
+    if (!(best > eps)) {
+      out.status = EpaStatus::Flat;
+      out.normal = e1;
+      out.upper = std::max(Scalar(0), e1.dot(support(e1).w));
+      out.pa = s.v[0].a;
+      out.pb = s.v[0].b;
+      return false;
+    }
+    s.v[2] = best_v;
+    s.n = 3;
   }
-  return p;
+  if (s.n == 3) {
+    Vec3 n = (s.v[1].w - s.v[0].w).cross(s.v[2].w - s.v[0].w);
+    const Scalar len = n.norm();
+    if (!(len > 1e-13 * scale_ * scale_)) {
+      // Collinear (GJK's degenerate triangle): retry from its longest edge.
+      int far = 1;
+      if ((s.v[2].w - s.v[0].w).squaredNorm() > (s.v[1].w - s.v[0].w).squaredNorm()) far = 2;
+      s.v[1] = s.v[static_cast<std::size_t>(far)];
+      s.n = 2;
+      return blow_up(s, out);
+    }
+    n /= len;
+    const SV up = support(n), down = support(-n);
+    const Scalar off_up = n.dot(up.w - s.v[0].w), off_down = -n.dot(down.w - s.v[0].w);
+    if (!(std::max(off_up, off_down) > eps)) {
+      const Scalar h_up = n.dot(up.w), h_down = -n.dot(down.w);
+      out.status = EpaStatus::Flat;
+      out.normal = h_up <= h_down ? n : Vec3(-n);
+      out.upper = std::max(Scalar(0), std::min(h_up, h_down));
+      out.pa = s.v[0].a;
+      out.pb = s.v[0].b;
+      return false;
+    }
+    s.v[3] = off_up >= off_down ? up : down;
+    s.n = 4;
+  }
+  return true;
+}
+
+void Epa::run(const Simplex& gjk, int max_iterations, EpaResult& out) noexcept {
+  out = EpaResult{};
+  Simplex s = gjk;
+  if (s.n < 4 && !blow_up(s, out)) return;
+  nv_ = 4;
+  for (std::size_t i = 0; i < 4; ++i) vert_[i] = s.v[i];
+  // Tetrahedron, faces wound outwards (the opposite vertex behind each face).
+  static constexpr std::uint16_t kTet[4][4] = {{0, 1, 2, 3}, {0, 3, 1, 2}, {0, 2, 3, 1}, {1, 3, 2, 0}};
+  for (const auto& f : kTet) {
+    std::uint16_t i = f[0], j = f[1], k = f[2];
+    const Vec3 n = (vert_[j].w - vert_[i].w).cross(vert_[k].w - vert_[i].w);
+    if (n.dot(vert_[f[3]].w - vert_[i].w) > 0.0) std::swap(j, k);
+    if (!add_face(i, j, k)) {
+      // Flat tetrahedron: expand from its face nearest the origin instead.
+      nf_ = nfree_ = 0;
+      if (s.n == 4 && gjk.n == 4) {
+        // Drop the vertex farthest from the origin, keeping the origin's face.
+        int drop = 0;
+        for (int q = 1; q < 4; ++q) {
+          if (s.v[static_cast<std::size_t>(q)].w.squaredNorm() >
+              s.v[static_cast<std::size_t>(drop)].w.squaredNorm()) {
+            drop = q;
+          }
+        }
+        Simplex t3;
+        for (int q = 0, m = 0; q < 4; ++q) {
+          if (q != drop) t3.v[static_cast<std::size_t>(m++)] = s.v[static_cast<std::size_t>(q)];
+        }
+        t3.n = 3;
+        run(t3, max_iterations, out);
+        return;
+      }
+      out.status = EpaStatus::Degenerate;
+      return;
+    }
+  }
+  const int iterations = std::min(max_iterations, static_cast<int>(kMaxEpaVertices) - 4);
+  Scalar best_upper = std::numeric_limits<Scalar>::infinity();
+  for (int it = 0;; ++it) {
+    out.iterations = it;
+    std::size_t closest = kEpaFaces;
+    for (std::size_t f = 0; f < nf_; ++f) {
+      if (face_[f].alive && (closest == kEpaFaces || face_[f].d < face_[closest].d)) closest = f;
+    }
+    if (closest == kEpaFaces) {
+      out.status = EpaStatus::Degenerate;
+      return;
+    }
+    const EpaFace& cf = face_[closest];
+    out.lower = std::max(Scalar(0), cf.d);
+    const SV w = support(cf.n);
+    const Scalar h = cf.n.dot(w.w);
+    if (h < best_upper) {
+      // Best certificate so far: moving B by h along this normal makes the cores touch.
+      best_upper = h;
+      out.upper = std::max(h, Scalar(0));
+      out.normal = cf.n;
+      witness(cf, out);
+    }
+    if (best_upper - cf.d <= std::max(tol_, rel_ * best_upper)) {
+      out.status = EpaStatus::Converged;
+      return;
+    }
+    if (it >= iterations) {
+      out.status = EpaStatus::IterationLimit;
+      return;
+    }
+    if (nv_ >= kMaxEpaVertices) {
+      out.status = EpaStatus::Capacity;
+      return;
+    }
+    const auto wi = static_cast<std::uint16_t>(nv_);
+    vert_[nv_++] = w;
+    ne_ = 0;
+    edges_overflow_ = false;
+    for (std::size_t f = 0; f < nf_; ++f) {
+      EpaFace& g = face_[f];
+      if (!g.alive) continue;
+      // Faces whose plane holds w count as visible: curved cores (cone generators, cylinder
+      // walls) give support points collinear with a horizon edge, a sliver face otherwise.
+      if (f != closest && g.n.dot(w.w - vert_[g.v[0]].w) <= -1e-10 * scale_) continue;
+      g.alive = false;
+      free_[nfree_++] = static_cast<std::uint16_t>(f);
+      toggle_edge(g.v[0], g.v[1]);
+      toggle_edge(g.v[1], g.v[2]);
+      toggle_edge(g.v[2], g.v[0]);
+    }
+    if (edges_overflow_ || ne_ < 3) {
+      out.status = EpaStatus::Degenerate;
+      return;
+    }
+    for (std::size_t e = 0; e < ne_; ++e) {
+      if (!add_face(edge_[e][0], edge_[e][1], wi)) {
+        out.status = EpaStatus::Degenerate;
+        return;
+      }
+    }
+  }
 }
 
 bool finite_pose(const Iso3& T) { return T.matrix().allFinite(); }
@@ -380,7 +632,15 @@ void distance(const ConvexShape& A, const Iso3& T_world_a, const ConvexShape& B,
       res.status = DistanceStatus::Touching;
       res.distance = 0.0;
     } else {
-      res.status = DistanceStatus::Overlap;  // round cores: exact depth
+      // Round cores closer than their inflation: depth = inflation - core distance. Report it
+      // from the core distance's LOWER bound along the final normal (the separating plane of
+      // one more support call), so moving B by the depth along normal always separates.
+      res.status = DistanceStatus::Overlap;
+      int ha2 = ha, hb2 = hb;
+      const Vec3 w = A.support_core(-v, ha2) - (R * B.support_core(Rt * v, hb2) + t);
+      const Scalar lower_core = std::clamp(v.dot(w) / core, Scalar(0), core);
+      res.distance = lower_core - inflation;
+      res.depth_gap = core - lower_core;
     }
     return;
   }
@@ -394,32 +654,30 @@ void distance(const ConvexShape& A, const Iso3& T_world_a, const ConvexShape& B,
     finish(pa, pb, Vec3::UnitX());
     return;
   }
-  const Penetration p = mpr_penetration(A, B, R, t, req.max_penetration_iterations, ha, hb);
-  if (p.rc == 0) {
-    if (p.depth <= touch_tol && inflation <= touch_tol) {
+  const Scalar pen_tol = std::max(req.penetration_tolerance, touch_tol);
+  Epa epa(A, B, R, t, ha, hb, pen_tol, req.rel_tolerance, scale);
+  EpaResult e;
+  epa.run(s, req.max_penetration_iterations, e);
+  res.iterations += e.iterations;
+  const Vec3 n = e.normal;
+  const Scalar depth = e.upper + inflation;
+  res.depth_gap = std::max(Scalar(0), e.upper - e.lower);
+  if (e.status == EpaStatus::Converged || e.status == EpaStatus::Flat) {
+    finish(e.pa + A.inflation() * n, e.pb - B.inflation() * n, n);
+    if (depth <= touch_tol && inflation <= touch_tol) {
       res.status = DistanceStatus::Touching;
       res.distance = 0.0;
-      const Vec3 n = p.dir.squaredNorm() > 0.5 ? p.dir.normalized() : Vec3::UnitX();
-      finish(p.pos, p.pos, n);
       return;
     }
     res.status = DistanceStatus::Overlap;
-    res.distance = -p.depth;
-    const Vec3 n = p.dir.squaredNorm() > 0.5 ? p.dir.normalized() : Vec3::UnitX();
-    // Moving B by depth along n separates them: A's deepest point is ahead along n.
-    finish(p.pos + 0.5 * p.depth * n, p.pos - 0.5 * p.depth * n, n);
+    res.distance = -depth;
     return;
   }
-  if (p.rc == -1 && inflation <= touch_tol && s.n < 4) {
-    // MPR sees no intersection and GJK only reached the boundary: touching.
-    res.status = DistanceStatus::Touching;
-    res.distance = 0.0;
-    finish(pa, pb, Vec3::UnitX());
-    return;
-  }
+  // No certified depth. The best normal's support value is still an upper bound of the depth
+  // (moving B by it separates), so the distance stays conservative; the scene fails safe.
   res.status = DistanceStatus::PenetrationFailed;
-  res.distance = -inflation;
-  finish(pa, pb, Vec3::UnitX());
+  res.distance = -std::max(depth, inflation);
+  finish(e.pa + A.inflation() * n, e.pb - B.inflation() * n, n);
 }
 
 bool closer_than(const ConvexShape& a, const Iso3& T_world_a, const ConvexShape& b,

@@ -6,6 +6,9 @@ vigil_add_test(NAME test_geometry_distance LABEL unit
   SOURCES test_distance.cpp
   LIBS vigil::geometry fcl)
 if(TARGET vigil::cell)
+  vigil_add_test(NAME test_geometry_penetration LABEL unit
+    SOURCES test_penetration.cpp
+    LIBS vigil::geometry vigil::cell fcl)
   vigil_add_test(NAME test_geometry_scene LABEL unit
     SOURCES test_scene.cpp
     LIBS vigil::geometry vigil::cell fcl)

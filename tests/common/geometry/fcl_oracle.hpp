@@ -57,9 +57,10 @@ inline double fcl_distance(const fcl::CollisionObjectd& a, const fcl::CollisionO
   return res.min_distance;
 }
 
-inline bool fcl_collide(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b) {
+inline bool fcl_collide(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b,
+                        fcl::GJKSolverType solver = fcl::GST_INDEP) {
   fcl::CollisionRequestd req;
-  req.gjk_solver_type = fcl::GST_INDEP;
+  req.gjk_solver_type = solver;
   fcl::CollisionResultd res;
   return fcl::collide(&a, &b, req, res) > 0;
 }

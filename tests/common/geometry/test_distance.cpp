@@ -1,4 +1,4 @@
-// GJK/MPR distance against analytic results and FCL over seeded random pairs; pinned cases.
+// GJK/EPA distance against analytic results and FCL over seeded random pairs; pinned cases.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -143,12 +143,12 @@ TEST(DistanceAnalytic, AlignedBoxes) {
     } else if (gap.maxCoeff() < -1e-9) {
       ++overlaps;
       ASSERT_EQ(r.status, DistanceStatus::Overlap) << "pair " << i;
-      // MPR's depth is along its portal normal: never below the true minimum translation
-      // (the smallest axis overlap), and moving B by it along the normal separates the pair.
-      ASSERT_GE(-r.distance, -gap.maxCoeff() - 1e-6) << "pair " << i;
+      // EPA's depth is the minimum translation: the smallest axis overlap of aligned boxes;
+      // moving B by it along the normal makes them touch.
+      ASSERT_NEAR(-r.distance, -gap.maxCoeff(), 1e-9) << "pair " << i;
       const auto moved = query(a, at(ca), b, at(cb + (1e-6 - r.distance) * r.normal));
       ASSERT_GE(moved.distance, 0.0) << "pair " << i;
-      ASSERT_LE(moved.distance, 1e-5 + 0.05 * -r.distance) << "pair " << i;
+      ASSERT_LE(moved.distance, 2e-6) << "pair " << i;
     }
   }
   EXPECT_GT(overlaps, 100);
@@ -182,11 +182,14 @@ TEST_P(DistanceVsFcl, RandomPairs) {
     fcl::CollisionObjectd oa(fcl_of(a), oracle::to_fcl(Ta)), ob(fcl_of(b), oracle::to_fcl(Tb));
     const double d_fcl = oracle::fcl_distance(oa, ob);
     if (d_fcl > 1e-5 && r.status == DistanceStatus::Overlap) {
-      // FCL misses some near-contact overlaps of curved shapes. Certify ours with a point that
-      // lies inside both shapes (the middle of the penetration witnesses).
+      // FCL's GJK misses some near-contact overlaps of curved shapes. Certify ours with a point
+      // inside both shapes (the middle of the EPA witnesses, inside both for most pairs) or
+      // with a second, independent solver (libccd's MPR through FCL) that sees the overlap.
       const Vec3 mid = 0.5 * (r.point_a + r.point_b);
-      ASSERT_LE(surface_residual(a, Ta, mid), 1e-9) << "pair " << i << " fcl " << d_fcl;
-      ASSERT_LE(surface_residual(b, Tb, mid), 1e-9) << "pair " << i << " fcl " << d_fcl;
+      const bool common_point = surface_residual(a, Ta, mid) <= 1e-9 &&
+                                surface_residual(b, Tb, mid) <= 1e-9;
+      ASSERT_TRUE(common_point || oracle::fcl_collide(oa, ob, fcl::GST_LIBCCD))
+          << "pair " << i << " fcl " << d_fcl << " ours " << r.distance;
       ++fcl_off;
     } else if (d_fcl > 1e-5) {
       ++separated;

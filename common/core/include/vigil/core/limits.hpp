@@ -19,9 +19,12 @@ inline constexpr std::size_t kArmJoints = 6;
 /// Links of a cell's kinematic tree (URDF links, fixed bodies included).
 inline constexpr std::size_t kMaxLinks = 32;
 /// Collision bodies of a scene (one convex shape each; a link may own several).
-inline constexpr std::size_t kMaxBodies = 64;
+inline constexpr std::size_t kMaxBodies = 512;
 /// Collision pairs that a scene tests.
-inline constexpr std::size_t kMaxPairs = 512;
+inline constexpr std::size_t kMaxPairs = 4096;
+/// Vertices of the expanding polytope of one penetration-depth query (EPA): the GJK
+/// tetrahedron plus one per iteration (DistanceRequest::max_penetration_iterations is capped).
+inline constexpr std::size_t kMaxEpaVertices = 260;
 /// Inverse-kinematics solutions of a 6R spherical-wrist arm.
 inline constexpr std::size_t kMaxIkSolutions = 8;
 /// Motion instructions queued in the controller (AUTO mode).

@@ -1,4 +1,4 @@
-// Signed distance between two convex shapes: own GJK (separated), libccd MPR (overlapping).
+// Signed distance between two convex shapes: own GJK (separated), own EPA (overlapping).
 #pragma once
 
 #include <cstdint>
@@ -16,8 +16,8 @@ enum class DistanceStatus : std::uint8_t {
   Separated,          ///< exact distance > 0 within tolerance, witness points valid
   Touching,           ///< |distance| below tolerance; distance 0
   BeyondThreshold,    ///< early exit: proven farther than the threshold; distance = lower bound
-  Overlap,            ///< penetration; distance = -depth (libccd MPR or exact for round cores)
-  PenetrationFailed,  ///< overlap proven, depth not found; distance = -inflation sum (<= 0)
+  Overlap,            ///< penetration; distance = -depth (EPA, certified to depth_gap)
+  PenetrationFailed,  ///< overlap proven, depth not certified; distance = -(an upper bound)
   IterationLimit,     ///< GJK did not converge in max_iterations; distance = lower bound
   InvalidInput,       ///< non-finite pose or invalid shape
 };
@@ -37,9 +37,12 @@ struct DistanceRequest {
   /// Absolute tolerance floor, m (relevant near contact).
   Scalar abs_tolerance = 1e-9;
   int max_iterations = 128;
-  /// Compute the penetration depth when overlapping (libccd MPR). When false, an overlap is
-  /// reported as Overlap with distance 0 (collision known, depth not computed).
+  /// Compute the penetration depth when overlapping (EPA). When false, an overlap is
+  /// reported as Overlap with distance -inflation or 0 (collision known, depth not computed).
   bool penetration = true;
+  /// EPA stops when the depth's upper and lower bounds are this close (m), or within
+  /// rel_tolerance of the depth. At most kMaxEpaVertices - 4 iterations.
+  Scalar penetration_tolerance = 1e-9;
   int max_penetration_iterations = 128;
 };
 
@@ -49,7 +52,10 @@ struct DistanceResult {
   Vec3 point_a = Vec3::Zero();     ///< witness on A, world frame
   Vec3 point_b = Vec3::Zero();     ///< witness on B, world frame
   Vec3 normal = Vec3::UnitX();     ///< unit, from A towards B (separation direction of B)
-  int iterations = 0;              ///< GJK iterations used
+  int iterations = 0;              ///< GJK (+ EPA) iterations used
+  /// Overlap: certified gap between the reported depth (an upper bound: moving B by it along
+  /// normal separates the pair) and the proven lower bound of the depth; m.
+  Scalar depth_gap = 0.0;
 };
 
 /// Warm start of one pair, kept across queries (coal habit): last separating direction in A's
