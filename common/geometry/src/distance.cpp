@@ -299,19 +299,29 @@ void Epa::witness(const EpaFace& f, EpaResult& out) const noexcept {
 // flat set's normal and its (tiny) support value as the depth.
 bool Epa::blow_up(Simplex& s, EpaResult& out) noexcept {
   const Scalar eps = tol_;
-  if (s.n == 1) {
-    Scalar best = 0.0;
+  // The support point among six directions farthest (by `offset`) from the simplex.
+  const auto farthest = [&](auto direction, auto offset, Scalar& best) {
+    best = 0.0;
     SV best_v = s.v[0];
-    for (int axis = 0; axis < 6; ++axis) {
-      Vec3 d = Vec3::Zero();
-      d[axis / 2] = axis % 2 == 0 ? 1.0 : -1.0;
-      const SV w = support(d);
-      const Scalar off = (w.w - s.v[0].w).norm();
+    for (int k = 0; k < 6; ++k) {
+      const SV w = support(direction(k));
+      const Scalar off = offset(w.w - s.v[0].w);
       if (off > best) {
         best = off;
         best_v = w;
       }
     }
+    return best_v;
+  };
+  if (s.n == 1) {
+    Scalar best = 0.0;
+    const SV best_v = farthest(
+        [](int axis) {
+          Vec3 d = Vec3::Zero();
+          d[axis / 2] = axis % 2 == 0 ? 1.0 : -1.0;
+          return d;
+        },
+        [](const Vec3& r) { return r.norm(); }, best);
     if (!(best > eps)) {
       out.status = EpaStatus::Flat;
       out.pa = s.v[0].a;
@@ -327,17 +337,12 @@ bool Epa::blow_up(Simplex& s, EpaResult& out) noexcept {
     const Vec3 e1 = u.cross(helper).normalized();
     const Vec3 e2 = u.cross(e1);
     Scalar best = 0.0;
-    SV best_v = s.v[0];
-    for (int k = 0; k < 6; ++k) {
-      const Scalar ang = kPi * k / 3.0;
-      const SV w = support(std::cos(ang) * e1 + std::sin(ang) * e2);
-      const Vec3 r = w.w - s.v[0].w;
-      const Scalar off = (r - r.dot(u) * u).norm();
-      if (off > best) {
-        best = off;
-        best_v = w;
-      }
-    }
+    const SV best_v = farthest(
+        [&](int k) {
+          const Scalar ang = kPi * k / 3.0;
+          return Vec3(std::cos(ang) * e1 + std::sin(ang) * e2);
+        },
+        [&](const Vec3& r) { return Vec3(r - r.dot(u) * u).norm(); }, best);
     if (!(best > eps)) {
       out.status = EpaStatus::Flat;
       out.normal = e1;

@@ -239,21 +239,8 @@ TEST_P(DistanceVsFcl, RandomPairs) {
               to_string(ka), to_string(kb), separated, worst, fcl_off, overlapping);
 }
 
-std::vector<std::pair<ShapeKind, ShapeKind>> all_combinations() {
-  std::vector<std::pair<ShapeKind, ShapeKind>> v;
-  const ShapeKind ks[] = {ShapeKind::Sphere, ShapeKind::Box, ShapeKind::Cylinder,
-                          ShapeKind::Capsule, ShapeKind::Cone, ShapeKind::Hull};
-  for (int i = 0; i < 6; ++i) {
-    for (int j = i; j < 6; ++j) v.emplace_back(ks[i], ks[j]);
-  }
-  return v;
-}
-
-INSTANTIATE_TEST_SUITE_P(AllKinds, DistanceVsFcl, ::testing::ValuesIn(all_combinations()),
-                         [](const auto& info) {
-                           return std::string(to_string(info.param.first)) + "_" +
-                                  to_string(info.param.second);
-                         });
+INSTANTIATE_TEST_SUITE_P(AllKinds, DistanceVsFcl, ::testing::ValuesIn(testing::all_kind_pairs()),
+                         [](const auto& info) { return testing::kind_pair_name(info.param); });
 
 TEST(DistanceProperties, NonNegativeWhenSeparatedAndNeverNan) {
   std::mt19937_64 rng(7);

@@ -164,21 +164,8 @@ TEST_P(PenetrationVsFcl, CertifiedAndMatchesFclEpa) {
   EXPECT_LT(t.fcl_off, t.overlaps / 20 + 2);
 }
 
-std::vector<std::pair<ShapeKind, ShapeKind>> all_combinations() {
-  std::vector<std::pair<ShapeKind, ShapeKind>> v;
-  const ShapeKind ks[] = {ShapeKind::Sphere, ShapeKind::Box, ShapeKind::Cylinder,
-                          ShapeKind::Capsule, ShapeKind::Cone, ShapeKind::Hull};
-  for (int i = 0; i < 6; ++i) {
-    for (int j = i; j < 6; ++j) v.emplace_back(ks[i], ks[j]);
-  }
-  return v;
-}
-
-INSTANTIATE_TEST_SUITE_P(AllKinds, PenetrationVsFcl, ::testing::ValuesIn(all_combinations()),
-                         [](const auto& info) {
-                           return std::string(to_string(info.param.first)) + "_" +
-                                  to_string(info.param.second);
-                         });
+INSTANTIATE_TEST_SUITE_P(AllKinds, PenetrationVsFcl, ::testing::ValuesIn(testing::all_kind_pairs()),
+                         [](const auto& info) { return testing::kind_pair_name(info.param); });
 
 // Hulls of mesh files, scaled to about 0.3 m, at random overlapping poses.
 void mesh_battery(const std::vector<std::filesystem::path>& files, const char* name, int poses,

@@ -4,11 +4,29 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "vigil/geometry/shape.hpp"
 
 namespace vigil::geometry::testing {
+
+/// Every unordered pair of shape kinds (21), for parameterised tests.
+inline std::vector<std::pair<ShapeKind, ShapeKind>> all_kind_pairs() {
+  std::vector<std::pair<ShapeKind, ShapeKind>> v;
+  const ShapeKind ks[] = {ShapeKind::Sphere, ShapeKind::Box, ShapeKind::Cylinder,
+                          ShapeKind::Capsule, ShapeKind::Cone, ShapeKind::Hull};
+  for (int i = 0; i < 6; ++i) {
+    for (int j = i; j < 6; ++j) v.emplace_back(ks[i], ks[j]);
+  }
+  return v;
+}
+
+/// Test name suffix of a kind pair: "Sphere_Box".
+inline std::string kind_pair_name(const std::pair<ShapeKind, ShapeKind>& p) {
+  return std::string(to_string(p.first)) + "_" + to_string(p.second);
+}
 
 inline Iso3 random_pose(std::mt19937_64& rng, Scalar extent) {
   std::normal_distribution<Scalar> n(0.0, 1.0);
