@@ -313,6 +313,15 @@ bool Epa::blow_up(Simplex& s, EpaResult& out) noexcept {
     }
     return best_v;
   };
+  // D is flat here: its normal and support value along it are the answer.
+  const auto flat = [&](const Vec3& normal, Scalar upper) {
+    out.status = EpaStatus::Flat;
+    out.normal = normal;
+    out.upper = std::max(Scalar(0), upper);
+    out.pa = s.v[0].a;
+    out.pb = s.v[0].b;
+    return false;
+  };
   if (s.n == 1) {
     Scalar best = 0.0;
     const SV best_v = farthest(
@@ -322,12 +331,7 @@ bool Epa::blow_up(Simplex& s, EpaResult& out) noexcept {
           return d;
         },
         [](const Vec3& r) { return r.norm(); }, best);
-    if (!(best > eps)) {
-      out.status = EpaStatus::Flat;
-      out.pa = s.v[0].a;
-      out.pb = s.v[0].b;
-      return false;
-    }
+    if (!(best > eps)) return flat(Vec3::UnitX(), 0.0);
     s.v[1] = best_v;
     s.n = 2;
   }
@@ -343,14 +347,7 @@ bool Epa::blow_up(Simplex& s, EpaResult& out) noexcept {
           return Vec3(std::cos(ang) * e1 + std::sin(ang) * e2);
         },
         [&](const Vec3& r) { return Vec3(r - r.dot(u) * u).norm(); }, best);
-    if (!(best > eps)) {
-      out.status = EpaStatus::Flat;
-      out.normal = e1;
-      out.upper = std::max(Scalar(0), e1.dot(support(e1).w));
-      out.pa = s.v[0].a;
-      out.pb = s.v[0].b;
-      return false;
-    }
+    if (!(best > eps)) return flat(e1, e1.dot(support(e1).w));
     s.v[2] = best_v;
     s.n = 3;
   }
@@ -370,12 +367,7 @@ bool Epa::blow_up(Simplex& s, EpaResult& out) noexcept {
     const Scalar off_up = n.dot(up.w - s.v[0].w), off_down = -n.dot(down.w - s.v[0].w);
     if (!(std::max(off_up, off_down) > eps)) {
       const Scalar h_up = n.dot(up.w), h_down = -n.dot(down.w);
-      out.status = EpaStatus::Flat;
-      out.normal = h_up <= h_down ? n : Vec3(-n);
-      out.upper = std::max(Scalar(0), std::min(h_up, h_down));
-      out.pa = s.v[0].a;
-      out.pb = s.v[0].b;
-      return false;
+      return flat(h_up <= h_down ? n : Vec3(-n), std::min(h_up, h_down));
     }
     s.v[3] = off_up >= off_down ? up : down;
     s.n = 4;
