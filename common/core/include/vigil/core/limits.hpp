@@ -22,6 +22,9 @@ inline constexpr std::size_t kMaxLinks = 32;
 inline constexpr std::size_t kMaxBodies = 64;
 /// Collision pairs that a scene tests.
 inline constexpr std::size_t kMaxPairs = 512;
+/// Vertices of the expanding polytope of one penetration-depth query (EPA): the GJK
+/// tetrahedron plus one per iteration (DistanceRequest::max_penetration_iterations is capped).
+inline constexpr std::size_t kMaxEpaVertices = 260;
 /// Inverse-kinematics solutions of a 6R spherical-wrist arm.
 inline constexpr std::size_t kMaxIkSolutions = 8;
 /// Motion instructions queued in the controller (AUTO mode).
