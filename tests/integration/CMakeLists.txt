@@ -30,9 +30,10 @@ vigil_add_test(NAME test_attacks LABEL integration TIMEOUT 180
   LIBS vigil::wire nlohmann_json::nlohmann_json)
 add_dependencies(test_attacks vigil-attacker vigil-controller vigil-watchdog)
 # Echo-age supervision and the decision in every heartbeat, with the watchdog's link impaired
-# (docs/firmware.md, "Echo age"): domains 122..123.
+# (docs/firmware.md, "Echo age"): domains 122..123. Labelled scenario: it judges real-time
+# safety end to end, so it runs alone (RUN_SERIAL), not beside other tests on a 2-core runner.
 if(TARGET vigil::scenario)
-  vigil_add_test(NAME test_echo_link LABEL integration TIMEOUT 120
+  vigil_add_test(NAME test_echo_link LABEL scenario TIMEOUT 120
     SOURCES test_echo_link.cpp
     LIBS vigil::scenario vigil::wire nlohmann_json::nlohmann_json)
   add_dependencies(test_echo_link vigil-controller vigil-watchdog)

@@ -167,10 +167,20 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
   EXPECT_EQ(b.eval("window.vigil.source"), "replay");
 
   // Pause, then the drawn state is a row of trace.csv, joints exactly as recorded.
+  // The pause reaches the server over the WebSocket and states already sent still arrive; on a
+  // loaded machine that can take longer than a fixed wait. Paused: the drawn seq stops changing
+  // (within 10 s) and then stays put for a whole second.
   b.eval("window.vigil.command({cmd: 'pause'})");
-  sleep_s(0.5);
-  const auto seq = b.eval("window.vigil.seq").get<std::uint32_t>();
-  sleep_s(0.5);
+  std::uint32_t seq = b.eval("window.vigil.seq").get<std::uint32_t>();
+  bool settled = false;
+  for (int i = 0; i < 20 && !settled; ++i) {
+    sleep_s(0.5);
+    const auto now = b.eval("window.vigil.seq").get<std::uint32_t>();
+    settled = now == seq;
+    seq = now;
+  }
+  ASSERT_TRUE(settled) << "paused, yet the page kept moving for 10 s (seq " << seq << ")";
+  sleep_s(1.0);
   EXPECT_EQ(b.eval("window.vigil.seq").get<std::uint32_t>(), seq) << "paused, yet the page kept moving";
   ASSERT_GE(seq, 1u);
   ASSERT_LE(seq, trace.rows.size());
