@@ -8,6 +8,7 @@ Requests ActionSender::plan(const wire::RobotState& s, const Actions& a, std::in
   // A latched e-stop: the controller acts on nothing but its reset; feedback and speed
   // requests would only be noise in its log (and a beep the operator cannot act on).
   if (s.estop_latched) return r;
+  r.estop_wanted = a.estop;
   if (a.beep_level != sent_beep_ || a.message_code != sent_code_) {
     r.feedback = true;
     sent_beep_ = a.beep_level;

@@ -365,7 +365,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       track.on_sample(log, s, a, pc_s(now));
       const Requests r = sender.plan(s, a, now);
       // The wish travels in every heartbeat too (docs/link.md, "Decision in the heartbeat").
-      l.set_estop_wanted(a.estop && !s.estop_latched);
+      l.set_estop_wanted(r.estop_wanted);
       if (r.feedback) (void)l.send_feedback(now, a.beep_level, a.message_code);
       if (r.monitor_speed) (void)l.send_monitor_speed(now, a.monitor_speed_pct);
       if (r.estop) (void)l.send_estop(now);

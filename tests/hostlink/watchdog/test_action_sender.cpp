@@ -82,6 +82,19 @@ TEST(ActionSender, EStopIsResentUntilLatchedAtMostEveryResendPeriod) {
   EXPECT_EQ(s.estop_requests, 2u);
 }
 
+// The heartbeat's wish is the Monitor's, every sample, between request re-sends too; none once
+// the controller shows the e-stop latched.
+TEST(ActionSender, HeartbeatWishFollowsTheMonitorUntilLatched) {
+  ActionSender s(16 * kMs);
+  Actions a;
+  a.estop = true;
+  EXPECT_TRUE(s.plan(state(false), a, 0).estop_wanted);
+  EXPECT_TRUE(s.plan(state(false), a, 10 * kMs).estop_wanted);
+  EXPECT_FALSE(s.plan(state(true), a, 20 * kMs).estop_wanted);
+  a.estop = false;
+  EXPECT_FALSE(s.plan(state(false), a, 40 * kMs).estop_wanted);
+}
+
 TEST(ActionSender, SpeedOnlyInAutoAndOnlyWhenItDiffers) {
   ActionSender s(16 * kMs);
   Actions a;

@@ -12,7 +12,8 @@ namespace vigil::watchdog {
 struct Requests {
   bool feedback = false;       ///< pendant feedback: Actions::beep_level, message_code
   bool monitor_speed = false;  ///< Actions::monitor_speed_pct
-  bool estop = false;
+  bool estop = false;          ///< the e-stop request (re-sent at most every estop_resend_ns)
+  bool estop_wanted = false;   ///< the e-stop wish every heartbeat carries (docs/link.md)
 };
 
 /// Turns the Monitor's wishes into requests, without repeating what the controller has, and
