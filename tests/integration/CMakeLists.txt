@@ -38,11 +38,14 @@ if(TARGET vigil::scenario)
     LIBS vigil::scenario vigil::wire nlohmann_json::nlohmann_json)
   add_dependencies(test_echo_link vigil-controller vigil-watchdog)
 endif()
-# vigil-view in headless Chromium (docs/tools/vigil-view.md): domains 168..175.
+# vigil-view in headless Chromium (docs/tools/vigil-view.md): domains 168..175. Labelled
+# scenario so it runs alone (RUN_SERIAL): it reads what the page drew, and beside other tests on
+# 2 cores the software-rendered page redraws late (the replay pause check saw a frame drawn 1 s
+# after the pause settled).
 if(TARGET vigil-view)
   find_package(PNG REQUIRED)
   find_package(Boost 1.74 REQUIRED)
-  vigil_add_test(NAME test_viewer LABEL integration TIMEOUT 300
+  vigil_add_test(NAME test_viewer LABEL scenario TIMEOUT 300
     SOURCES test_viewer.cpp
     LIBS vigil::wire nlohmann_json::nlohmann_json Boost::boost PNG::PNG)
   add_dependencies(test_viewer vigil-view vigil-controller vigil-watchdog)
