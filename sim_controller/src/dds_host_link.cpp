@@ -177,24 +177,18 @@ struct DdsHostLink::Impl {
   std::uint64_t bound_hb_writer = 0;      ///< its heartbeat writer (publication handle)
   std::int64_t bound_hb_arrival_ns = 0;   ///< arrival of its newest heartbeat
   std::uint64_t first_bound = 0;          ///< the first participant ever bound (restart counting)
-  std::array<std::uint64_t, kMaxIntruders> intruders{};
-  std::size_t intruder_count = 0, intruder_next = 0;
+  wire::RecentHandles<kMaxIntruders> intruders{};
+  /// Heartbeat writers that left the domain: a sample of theirs still queued never binds (it
+  /// would bind a watchdog that is gone, and its successor would then be taken for an intruder).
+  wire::RecentHandles<kMaxIntruders> ended_writers{};
 
-  [[nodiscard]] bool is_intruder(std::uint64_t p) const noexcept {
-    for (std::size_t i = 0; i < intruder_count; ++i) {
-      if (intruders[i] == p) return true;
-    }
-    return false;
-  }
+  [[nodiscard]] bool is_intruder(std::uint64_t p) const noexcept { return intruders.contains(p); }
   /// Marks p when the bound watchdog is live (its heartbeat younger than late_ns): a second
   /// live writer. Once marked, p is never bound while it lives (the table keeps the last 16).
   void notice_foreign(std::uint64_t p, std::int64_t t_ns) noexcept {
     if (bound == 0 || p == bound || p == 0 || is_intruder(p)) return;
     if (t_ns - bound_hb_arrival_ns > cfg.heartbeat_late_ns) return;
-    intruders[intruder_next] = p;
-    intruder_next = (intruder_next + 1) % intruders.size();
-    if (intruder_count < intruders.size()) ++intruder_count;
-    ++c.intruders;
+    if (intruders.insert(p)) ++c.intruders;
   }
   void unbind() noexcept {
     bound = 0;
@@ -464,6 +458,7 @@ void DdsHostLink::poll(std::int64_t /*now_ns*/,
   // 1. Binding upkeep: the bound watchdog ended (its heartbeat writer left) or is lost.
   std::uint64_t gone = 0;
   while (m.writers_gone.pop(gone)) {
+    (void)m.ended_writers.insert(gone);
     if (m.bound != 0 && gone == m.bound_hb_writer) {
       m.unbind();
       ++m.c.binding_ended;
@@ -486,7 +481,7 @@ void DdsHostLink::poll(std::int64_t /*now_ns*/,
   for (const std::size_t k : drain_order) {
     while (m.rings[k].pop(item)) {
       if (m.bound == 0) {
-        if (k != kHb || m.is_intruder(item.participant)) {
+        if (k != kHb || m.is_intruder(item.participant) || m.ended_writers.contains(item.writer)) {
           ++m.c.refused[k];
           continue;
         }

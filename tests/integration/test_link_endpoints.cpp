@@ -226,6 +226,36 @@ TEST_F(LinkEndpoints, RestartedWatchdogIsRenumberedAndAccepted) {
   EXPECT_GT(w2->rtt().count(), 3u) << "the echo of the new watchdog's heartbeats gives its RTT";
 }
 
+TEST_F(LinkEndpoints, AHeartbeatQueuedByAWatchdogThatLeftNeverBindsIt) {
+  // The race a loaded machine produced: the old watchdog's last heartbeat is still in the
+  // controller's ring when its writer leaves. Binding from it would bind a watchdog that is gone,
+  // and its successor, heard while that binding looked live, would be refused as an intruder.
+  auto c = make_controller(217);
+  ASSERT_TRUE(c);
+  Run r;
+  {
+    auto w1 = make_watchdog(217);
+    ASSERT_TRUE(connect(*c, *w1));
+    drive(*c, w1.get(), 0.3, r);
+    // One more heartbeat, delivered to the controller's listener but not yet polled.
+    const auto sent = w1->stats(mono_ns()).heartbeats_sent;
+    for (int i = 0; i < 200 && w1->stats(mono_ns()).heartbeats_sent == sent; ++i) {
+      w1->service(mono_ns());
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ASSERT_GT(w1->stats(mono_ns()).heartbeats_sent, sent);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  auto w2 = make_watchdog(217);
+  ASSERT_TRUE(connect(*c, *w2));
+  drive(*c, w2.get(), 0.5, r);
+  const auto cc = c->counters();
+  EXPECT_EQ(cc.binding_ended, 1u);
+  EXPECT_EQ(cc.intruders, 0u) << "the successor is not an intruder";
+  EXPECT_EQ(cc.watchdog_restarts, 1u) << "the new watchdog is bound";
+  EXPECT_GT(w2->rtt().count(), 3u);
+}
+
 TEST_F(LinkEndpoints, RequestsAndMotionsAreAcknowledgedWithThePcSequence) {
   auto c = make_controller(215);
   auto w = make_watchdog(215);

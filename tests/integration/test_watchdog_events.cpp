@@ -82,7 +82,7 @@ TEST(WatchdogEvents, EStopAndSlowDownLinesCarryTimePairClearancesAndHorizon) {
 
   // t=CONTROLLER_S (pc WATCHDOG_S) KIND WHAT pair "A <-> B" now MM predicted MM d_low MM horizon S queries N
   const std::string pair_fields =
-      R"re( pair "([^"]+ <-> [^"]+)" now (-?[0-9]+\.[0-9]) mm predicted (-?[0-9]+\.[0-9]) mm d_low ([0-9]+\.[0-9]) mm)re"
+      R"re( pair "([^"]+ <-> [^"]+)" now (-?[0-9]+\.[0-9]) mm predicted >= (-?[0-9]+\.[0-9]) mm d_low ([0-9]+\.[0-9]) mm)re"
       R"re( horizon ([0-9]+\.[0-9]{3}) s queries ([0-9]+))re";
   const std::string causes = "(predicted_violation|unproven_within_budget|query_failed)";
   const std::regex estop("^t=([0-9]+\\.[0-9]{3})s \\(pc ([0-9]+\\.[0-9]{3})s\\) e-stop cause " + causes + pair_fields + "$");

@@ -66,18 +66,15 @@ struct ControllerBinding {
   std::int64_t live_ns = 100'000'000, lost_ns = 1'000'000'000;
   std::uint64_t bound = 0, bound_writer = 0, first = 0, epoch = 0;
   std::int64_t last_ns = 0;
-  std::array<std::uint64_t, kMaxIntruders> intruders{};
-  std::size_t n_intruders = 0, next_intruder = 0;
+  wire::RecentHandles<kMaxIntruders> intruders{};
+  /// State writers that left the domain: a late sample of theirs never binds a controller
+  /// that is gone (its successor would be taken for an intruder).
+  wire::RecentHandles<kMaxIntruders> ended_writers{};
   wire::WriterIdentityCache<16> writers{};
   WireCounters c{};
   std::uint64_t restarts = 0;
 
-  bool intruder(std::uint64_t p) const noexcept {
-    for (std::size_t i = 0; i < n_intruders; ++i) {
-      if (intruders[i] == p) return true;
-    }
-    return false;
-  }
+  bool intruder(std::uint64_t p) const noexcept { return intruders.contains(p); }
   /// True when a state of `writer` (participant p) arriving at t is the bound controller's.
   bool admit(std::uint64_t writer, std::uint64_t p, const std::array<std::uint8_t, 16>& guid, std::int64_t t) noexcept {
     if (bound != 0 && t - last_ns > lost_ns) {  // silent too long: the next one may bind
@@ -85,7 +82,7 @@ struct ControllerBinding {
       ++c.controller_lost;
     }
     if (bound == 0) {
-      if (intruder(p)) {
+      if (intruder(p) || ended_writers.contains(writer)) {
         ++c.foreign_states;
         return false;
       }
@@ -99,12 +96,7 @@ struct ControllerBinding {
     }
     if (p != bound) {
       ++c.foreign_states;
-      if (t - last_ns <= live_ns && !intruder(p)) {
-        intruders[next_intruder] = p;
-        next_intruder = (next_intruder + 1) % intruders.size();
-        if (n_intruders < intruders.size()) ++n_intruders;
-        ++c.controller_intruders;
-      }
+      if (t - last_ns <= live_ns && intruders.insert(p)) ++c.controller_intruders;
       return false;
     }
     bound_writer = writer;
@@ -170,6 +162,7 @@ struct WatchdogLink::Impl {
     auto& m = *static_cast<Impl*>(arg);
     if (st.current_count_change >= 0) return;
     const std::lock_guard<std::mutex> lock(m.binding.mu);
+    (void)m.binding.ended_writers.insert(st.last_publication_handle);
     if (m.binding.bound != 0 && st.last_publication_handle == m.binding.bound_writer) {
       m.binding.bound = 0;
       ++m.binding.c.controller_ended;

@@ -140,7 +140,7 @@ WatchdogReport parse_watchdog_report(const json& j) {
     if (pick != nullptr) {
       char b[320];
       const auto n = [&](const char* k) { return num(*pick, {k}).value_or(std::nan("")); };
-      std::snprintf(b, sizeof b, "%s %s %s now %.1f mm predicted %.1f mm (d_low %.1f) at t=%.2f s",
+      std::snprintf(b, sizeof b, "%s %s %s now %.1f mm predicted >= %.1f mm (d_low %.1f) at t=%.2f s",
                     str(*pick, {"kind"}).c_str(), str(*pick, {"cause"}).c_str(), str(*pick, {"pair"}).c_str(),
                     n("now_mm"), n("predicted_mm"), n("d_low_mm"), n("time_s"));
       r.first_decision = b;

@@ -58,7 +58,7 @@ class EventLog {
   void line(double pc_s, double t_s, const Actions* a, const char* kind, const char* what) {
     char pair[256] = "";
     if (a != nullptr && a->pair != nullptr) {
-      std::snprintf(pair, sizeof pair, " pair \"%s\" now %.1f mm predicted %.1f mm d_low %.1f mm horizon %.3f s queries %u",
+      std::snprintf(pair, sizeof pair, " pair \"%s\" now %.1f mm predicted >= %.1f mm d_low %.1f mm horizon %.3f s queries %u",
                     a->pair, mm(a->pair_now_m), mm(a->pair_predicted_m), mm(a->pair_d_low_m), a->horizon_s,
                     static_cast<unsigned>(a->queries));
     }

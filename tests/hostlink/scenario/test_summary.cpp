@@ -124,7 +124,7 @@ TEST(Summary, StopsAndSlowDownsAreCountedByCause) {
   EXPECT_EQ(j["controller_stops_without_watchdog"]["native_obstacle"], 1);
   // The first e-stop (not the earlier slow-down) is the one a row names.
   const std::string first = j["rows"][0]["with_watchdog"]["first_decision"];
-  EXPECT_NE(first.find("e-stop predicted_violation p <-> t now 31.2 mm predicted 19.4 mm (d_low 20.0)"), std::string::npos)
+  EXPECT_NE(first.find("e-stop predicted_violation p <-> t now 31.2 mm predicted >= 19.4 mm (d_low 20.0)"), std::string::npos)
       << first;
   const std::string md = vs::summary_markdown(rs, 1.0, "x");
   for (const char* s : {"## Stops and slow-downs by cause", "| predicted violation of a pair's d_low | 1 | 2 |",

@@ -51,4 +51,30 @@ class WriterIdentityCache {
   std::size_t next_ = 0;
 };
 
+/// The last N distinct instance handles noted (intruders, writers that left): a fixed ring, the
+/// oldest forgotten first. Handle 0 (none) is never held. No heap; one thread (or one lock).
+template <std::size_t N>
+class RecentHandles {
+ public:
+  [[nodiscard]] bool contains(std::uint64_t h) const noexcept {
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (items_[i] == h) return true;
+    }
+    return false;
+  }
+  /// Notes h; false when it was already held (or is 0).
+  bool insert(std::uint64_t h) noexcept {
+    if (h == 0 || contains(h)) return false;
+    items_[next_] = h;
+    next_ = (next_ + 1) % N;
+    if (count_ < N) ++count_;
+    return true;
+  }
+  [[nodiscard]] std::size_t size() const noexcept { return count_; }
+
+ private:
+  std::array<std::uint64_t, N> items_{};
+  std::size_t count_ = 0, next_ = 0;
+};
+
 }  // namespace vigil::wire

@@ -54,7 +54,7 @@ struct WatchdogReport {
   std::optional<std::uint64_t> budget_exhausted_samples;
   std::optional<double> sample_ms_max;
   /// The first e-stop (else the first slow-down), e.g. "e-stop predicted_violation link7/probe <->
-  /// table/top now 31.2 mm predicted 19.8 mm (d_low 20.0) at t=3.52 s"; empty: none.
+  /// table/top now 31.2 mm predicted >= 19.8 mm (d_low 20.0) at t=3.52 s"; empty: none.
   std::string first_decision;
   nlohmann::json raw;
 };
