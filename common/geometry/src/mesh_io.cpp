@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <numeric>
 #include <string>
@@ -69,10 +70,10 @@ bool checked_vertex(const std::string& f, const std::string& where, const Vec3& 
   }
   out = raw.cwiseProduct(scale);
   if (!(out.cwiseAbs().maxCoeff() <= kMaxCoordinateM)) {
-    err = {GeometryError::InvalidShape, f + ":" + where + ": vertex coordinate " +
-                                            std::to_string(out.cwiseAbs().maxCoeff()) +
-                                            " m (after scaling) above kMaxCoordinateM = " +
-                                            std::to_string(kMaxCoordinateM) + " m"};
+    char b[96];  // %g: "1e+37 m", not 38 digits of std::to_string
+    std::snprintf(b, sizeof b, ": vertex coordinate %g m (after scaling) above kMaxCoordinateM = %g m",
+                  out.cwiseAbs().maxCoeff(), kMaxCoordinateM);
+    err = {GeometryError::InvalidShape, f + ":" + where + b};
     return false;
   }
   return true;

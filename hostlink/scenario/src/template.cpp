@@ -1,6 +1,7 @@
 // Template rendering and the small expression language of scenario parameters.
 #include "vigil/scenario/template.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -40,8 +41,17 @@ class Parser {
   void fail(const std::string& why) {
     if (ok_) {
       ok_ = false;
-      err_ = why + " at column " + std::to_string(pos_ + 1) + " of '" + s_ + "'";
+      err_ = why + " at column " + std::to_string(pos_ + 1) + " of '" + excerpt() + "'";
     }
+  }
+  /// The expression for a message: whole up to kQuoteChars, else the kQuoteChars before the
+  /// error column (a 4 KB expression would otherwise fill the terminal).
+  std::string excerpt() const {
+    constexpr std::size_t kQuoteChars = 60;
+    if (s_.size() <= kQuoteChars) return s_;
+    const std::size_t end = std::min(s_.size(), pos_ + 1);
+    const std::size_t begin = end > kQuoteChars ? end - kQuoteChars : 0;
+    return (begin > 0 ? "..." : "") + s_.substr(begin, end - begin) + (end < s_.size() ? "..." : "");
   }
   /// One nesting level deeper; false (and an error) past kMaxExpressionDepth.
   bool enter() {

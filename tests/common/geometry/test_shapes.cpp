@@ -89,7 +89,9 @@ TEST(MeshIo, HugeCoordinatesAreRefused) {
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, GeometryError::InvalidShape);
   EXPECT_NE(r.error().message.find("huge.stl:triangle 4 vertex 3"), std::string::npos) << r.error().message;
-  EXPECT_NE(r.error().message.find("kMaxCoordinateM = 100"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("vertex coordinate 1e+37 m (after scaling) above kMaxCoordinateM = 100 m"),
+            std::string::npos)
+      << r.error().message;
   // Scaling counts: 20000 m is too far, 20000 mm (scale 1e-3) = 20 m is fine.
   const auto o = tmp("far.obj");
   write(o, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 20000\n");

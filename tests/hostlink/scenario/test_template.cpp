@@ -95,6 +95,13 @@ TEST(TemplateLimits, DeepParenthesesAreAnErrorNotAStackOverflow) {
   auto d = vs::evaluate(d100, {});
   ASSERT_FALSE(d.ok());
   EXPECT_NE(d.error().message.find("kMaxExpressionDepth = 64"), std::string::npos) << d.error().message.substr(0, 200);
+  // The message quotes the text before the column, not the whole expression.
+  const std::string d2000 = std::string(2000, '(') + "1" + std::string(2000, ')');
+  auto q = vs::evaluate(d2000, {});
+  ASSERT_FALSE(q.ok());
+  EXPECT_NE(q.error().message.find("at column 66 of '..." + std::string(60, '(') + "...'"), std::string::npos)
+      << q.error().message.substr(0, 300);
+  EXPECT_LT(q.error().message.size(), 200u) << q.error().message.substr(0, 300);
   std::string calls;
   for (int i = 0; i < 100; ++i) calls += "abs(";
   calls += "1" + std::string(100, ')');
