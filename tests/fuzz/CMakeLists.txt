@@ -80,6 +80,7 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/targets.txt "${_targets}\n")
 # Every case exits before any DDS traffic; the few that could reach a link use domain 183.
 if(NOT VIGIL_FUZZ AND TARGET vigil-controller AND TARGET vigil-watchdog AND TARGET vigil-check
    AND TARGET vigil-scenario AND TARGET vigil-plan)
-  vigil_add_test(NAME test_hostile_inputs LABEL integration TIMEOUT 300 SOURCES test_hostile_inputs.cpp)
+  vigil_add_test(NAME test_hostile_inputs LABEL integration TIMEOUT 300 SOURCES test_hostile_inputs.cpp
+    LIBS vigil::wire nlohmann_json::nlohmann_json)  # for tests/integration/process.hpp
   add_dependencies(test_hostile_inputs vigil-controller vigil-watchdog vigil-check vigil-scenario vigil-plan)
 endif()

@@ -21,14 +21,13 @@
 
 #include <gtest/gtest.h>
 
+#include "../integration/process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
+using vigil::test::env_or;
 
-std::string env_or(const char* name, const std::string& fallback) {
-  const char* v = std::getenv(name);
-  return v && *v ? v : fallback;
-}
 const std::string kBin = env_or("VIGIL_BIN_DIR", "build/bin");
 const fs::path kSrc = env_or("VIGIL_SOURCE_DIR", VIGIL_SOURCE_DIR);
 // A hang detector, not a speed assertion: every case fails in well under a second alone.
