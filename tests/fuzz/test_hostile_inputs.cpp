@@ -42,6 +42,16 @@ const fs::path& scratch() {
   return d;
 }
 
+/// Removes the scratch folder (its inputs are about 100 MB) when every test has run.
+class RemoveScratch : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(scratch(), ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const kRemoveScratch = ::testing::AddGlobalTestEnvironment(new RemoveScratch);
+
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 std::string exe(const std::string& name) { return q(fs::path(kBin) / name); }
 
