@@ -210,7 +210,8 @@ TEST(HostileInputs, HugeAndMissingParams) {
   expect_refused("controller: publish_every_cycles: 500", controller + q(publish), "publish_500.yaml:");
   expect_refused("watchdog: publish_every_cycles: 500", watchdog + q(publish), "publish_500.yaml:");
   expect_refused("watchdog: unknown controller: key", watchdog + q(unknown), "unknown-controller-key.yaml:3:3");
-  expect_refused("check: unknown controller: key", check + q(unknown), "unknown-controller-key.yaml:3:3");
+  expect_refused("check: unknown controller: key", check + q(unknown),
+                 "unknown-controller-key.yaml:3:3: controller.cylce_ms: unknown key\n");
 }
 
 // ---- Devices, FIFOs and directories as input files ---------------------------------------

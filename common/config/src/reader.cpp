@@ -222,7 +222,7 @@ Status<ConfigErrorInfo> Reader::finish() const {
         for (auto k : kKnownSections) reason += " " + std::string(k);
         reason += ")";
       } else {
-        reason = "unknown key (line " + std::to_string(it.mark.line + 1) + ")";
+        reason = "unknown key";  // the line and column lead the message
       }
       return ConfigErrorInfo{ConfigError::UnknownKey,
                              loc(state_->origin, it.mark) + ": " + join(e.path, it.key) + ": " +
