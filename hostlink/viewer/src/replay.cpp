@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "vigil/core/parse_number.hpp"
 #include "vigil/scenario/csv.hpp"
 #include "vigil/viewer/feed.hpp"
 
@@ -217,6 +218,21 @@ class ReplayFeed final : public Feed {
     if (pair_c < 0 || cause_c < 0 || cpair_c < 0 || mode_c < 0) {
       return bad(f + ": no column 'worst_pair', 'cause', 'cause_pair' or 'mode'");
     }
+    // What the viewer drew live (newer traces): the pairs with their bands and the path.
+    const bool drawn = w.column({"path_tool_mm"}) >= 0;
+    std::vector<std::vector<double>> v;
+    int closest_c = -1, path_c = -1;
+    if (drawn) {
+      for (const char* name : {"pair_now_mm", "pair_predicted_mm", "pair_d_low_mm", "pair_d_high_mm", "closest_now_mm",
+                               "closest_predicted_mm", "closest_d_low_mm", "closest_d_high_mm"}) {
+        auto a = numbers(w, f, name, true);
+        if (!a) return a.error();
+        v.push_back(std::move(*a));
+      }
+      closest_c = w.column({"closest_pair"});
+      path_c = w.column({"path_tool_mm"});
+      if (closest_c < 0) return bad(f + ": no column 'closest_pair'");
+    }
     wd_times_ = *t;
     for (std::size_t r = 0; r < w.rows.size(); ++r) {
       if (r > 0 && wd_times_[r] < wd_times_[r - 1]) return bad(f + ": data row " + std::to_string(r + 1) + ": time_s goes back");
@@ -226,15 +242,18 @@ class ReplayFeed final : public Feed {
       const std::string& cp = w.rows[r][static_cast<std::size_t>(cpair_c)];
       const std::string& wp = w.rows[r][static_cast<std::size_t>(pair_c)];
       const std::string& pair = cp.empty() ? wp : cp;
-      // The trace names the pair only while one approaches; its clearances are of all pairs.
-      if (!pair.empty() || std::isfinite(n[0][r])) {
-        d.worst.index = 0;  // the trace names the pair, not its index
-        std::snprintf(d.worst.name.data(), d.worst.name.size(), "%s",
-                      pair.empty() ? "all pairs (none approaching)" : pair.c_str());
-        d.worst.now_m = n[0][r] / 1e3;
-        d.worst.predicted_m = (std::isfinite(n[1][r]) ? n[1][r] : n[2][r]) / 1e3;
-        d.worst.d_low_m = std::nan("");
-        d.worst.d_high_m = std::nan("");
+      if (drawn) {
+        // The trace names pairs, not their index: 0 marks "present".
+        if (!pair.empty() && std::isfinite(v[0][r])) set_pair(d.worst, pair, v[0][r], v[1][r], v[2][r], v[3][r]);
+        const std::string& closest = w.rows[r][static_cast<std::size_t>(closest_c)];
+        if (!closest.empty()) set_pair(d.closest, closest, v[4][r], v[5][r], v[6][r], v[7][r]);
+        auto path = path_points(w.rows[r][static_cast<std::size_t>(path_c)], d);
+        if (!path.empty()) return bad(f + ": data row " + std::to_string(r + 1) + ", column 'path_tool_mm': " + path);
+      } else if (!pair.empty() || std::isfinite(n[0][r])) {
+        // Older traces name the pair only while one approaches; their clearances are of all pairs,
+        // and they have neither the path nor the bands.
+        set_pair(d.worst, pair.empty() ? "all pairs (none approaching)" : pair, n[0][r],
+                 std::isfinite(n[1][r]) ? n[1][r] : n[2][r], std::nan(""), std::nan(""));
       }
       d.horizon_s = n[3][r];
       d.beep_level = static_cast<std::uint8_t>(std::clamp(std::isfinite(n[4][r]) ? n[4][r] : 0.0, 0.0, 10.0));
@@ -249,6 +268,43 @@ class ReplayFeed final : public Feed {
       diags_.push_back(d);
     }
     return {};
+  }
+
+  static void set_pair(wire::DiagPair& p, const std::string& name, double now_mm, double predicted_mm, double d_low_mm,
+                       double d_high_mm) {
+    p.index = 0;
+    std::snprintf(p.name.data(), p.name.size(), "%s", name.c_str());
+    p.now_m = now_mm / 1e3;
+    p.predicted_m = predicted_mm / 1e3;
+    p.d_low_m = d_low_mm / 1e3;
+    p.d_high_m = d_high_mm / 1e3;
+  }
+
+  /// "x y z;x y z;..." (mm) into d.path_tool_m (m); "" when fine, else what is wrong.
+  static std::string path_points(const std::string& cell, wire::Diagnostics& d) {
+    d.path_count = 0;
+    if (cell.empty()) return "";
+    std::size_t start = 0;
+    while (start <= cell.size()) {
+      const std::size_t end = std::min(cell.find(';', start), cell.size());
+      if (d.path_count >= kMaxPathPoints) return "more than kMaxPathPoints = " + std::to_string(kMaxPathPoints) + " points";
+      const std::string point = cell.substr(start, end - start);
+      auto& out = d.path_tool_m[d.path_count];
+      std::size_t coords = 0, at = 0;
+      while ((at = point.find_first_not_of(' ', at)) != std::string::npos) {
+        const std::size_t to = std::min(point.find(' ', at), point.size());
+        const auto x = parse_double(std::string_view(point).substr(at, to - at), -1e5, 1e5);
+        if (!x || coords == 3) break;
+        out[coords++] = *x / 1e3;
+        at = to;
+      }
+      if (coords != 3 || at != std::string::npos) {
+        return "point " + std::to_string(d.path_count + 1) + " '" + point + "' is not three numbers x y z (mm)";
+      }
+      ++d.path_count;
+      start = end + 1;
+    }
+    return "";
   }
 
   [[nodiscard]] std::size_t index_at(double t) const {

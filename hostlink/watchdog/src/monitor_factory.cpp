@@ -57,6 +57,7 @@ class OwningPredictive final : public Monitor {
                                  wire::Diagnostics& out) const noexcept override {
     return s_.monitor->diagnostics(st, a, out);
   }
+  void on_diagnostics(const wire::Diagnostics& published) noexcept override { s_.monitor->on_diagnostics(published); }
   void at_exit() override { s_.monitor->at_exit(); }
   [[nodiscard]] std::int64_t frozen_after_ns() const noexcept override { return s_.monitor->frozen_after_ns(); }
   void write_report(nlohmann::json& report) const override { s_.monitor->write_report(report); }

@@ -328,6 +328,26 @@ bool PredictiveMonitor::diagnostics(const wire::RobotState& st, const Actions& a
   return true;
 }
 
+void PredictiveMonitor::on_diagnostics(const wire::Diagnostics& d) noexcept {
+  // Only the row of this very sample (a dropped row leaves the last kept one alone).
+  if (trace_rows_.empty() || trace_rows_.back().seq != d.state_seq || trace_rows_.back().cycle != d.cycle) return;
+  TraceRow& r = trace_rows_.back();
+  r.decision_pair = d.worst.index;
+  r.decision_now_m = static_cast<float>(d.worst.now_m);
+  r.decision_predicted_m = static_cast<float>(d.worst.predicted_m);
+  r.closest_pair = d.closest.index;
+  r.closest_now_m = static_cast<float>(d.closest.now_m);
+  r.closest_predicted_m = static_cast<float>(d.closest.predicted_m);
+  // Decimated evenly, first and last point kept.
+  const std::size_t n = std::min<std::size_t>(d.path_count, kMaxPathPoints);
+  const std::size_t keep = std::min(n, kWatchdogTracePathPoints);
+  for (std::size_t k = 0; k < keep; ++k) {
+    const std::size_t i = keep > 1 ? (k * (n - 1) + (keep - 1) / 2) / (keep - 1) : 0;
+    for (std::size_t c = 0; c < 3; ++c) r.path_tool_m[k][c] = static_cast<float>(d.path_tool_m[i][c]);
+  }
+  r.path_count = static_cast<std::uint8_t>(keep);
+}
+
 void PredictiveMonitor::at_exit() {
   if (trace_file_.empty()) return;
   trace_error_.clear();
@@ -394,13 +414,20 @@ bool PredictiveMonitor::write_trace(std::string& error) const {
                "time_s,cycle,seq,mode,jog_model,violation_in_next_move,reaction_s,stop_horizon_s,path_points,queries,"
                "now_clearance_mm,predicted_clearance_mm,closing_clearance_mm,worst_pair,cause,cause_pair,budget_exhausted,"
                "distance_to_violation,stop_distance,beep_level,estop,speed_request,speed_pct,query_us,"
-               "rx_burst,tx_burst,ack_burst,burst,retry_periods,horizon_capped,rtt_tail_ms\n");
+               "rx_burst,tx_burst,ack_burst,burst,retry_periods,horizon_capped,rtt_tail_ms,"
+               "path_tool_mm,pair_now_mm,pair_predicted_mm,pair_d_low_mm,pair_d_high_mm,closest_pair,closest_now_mm,"
+               "closest_predicted_mm,closest_d_low_mm,closest_d_high_mm\n");
+  const auto pair_ok = [&](int p) { return p >= 0 && static_cast<std::size_t>(p) < oracle_.pair_count(); };
+  const auto band = [&](int p, bool high) {
+    return pair_ok(p) ? mm(high ? oracle_.d_high(static_cast<std::size_t>(p)) : oracle_.d_low(static_cast<std::size_t>(p)))
+                      : std::nan("");
+  };
   for (const TraceRow& r : trace_rows_) {
     const char* pair = r.worst_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.worst_pair)) : "";
     const char* cpair = r.cause_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.cause_pair)) : "";
     const double rtt_tail_ms = r.link.rtt_tail_ns >= 0 ? static_cast<double>(r.link.rtt_tail_ns) / 1e6 : std::nan("");
     std::fprintf(f, "%.3f,%llu,%u,%s,%s,%d,%.4f,%.4f,%u,%u,%.2f,%.2f,%.2f,%s,%s,%s,%d,%.5g,%.5g,%u,%d,%d,%.1f,%.1f,"
-                    "%d,%d,%d,%d,%d,%d,%.3f\n",
+                    "%d,%d,%d,%d,%d,%d,%.3f",
                  static_cast<double>(r.cycle) * cycle_s, static_cast<unsigned long long>(r.cycle), r.seq,
                  r.mode == OperatingMode::Auto ? "AUTO" : "MANUAL", to_string(r.jog_model), r.next_move ? 1 : 0,
                  r.reaction_s, r.stop_s, r.path_points, r.queries, mm(r.now_clearance_m), mm(r.min_predicted_m),
@@ -409,6 +436,19 @@ bool PredictiveMonitor::write_trace(std::string& error) const {
                  r.estop ? 1 : 0, r.set_speed ? 1 : 0, r.speed_pct, static_cast<double>(r.query_ns) / 1000.0,
                  r.link.rx_burst, r.link.tx_burst, r.link.ack_burst, r.link.burst, r.retry_periods,
                  r.horizon_capped ? 1 : 0, rtt_tail_ms);
+    // What the viewer drew: the path (never the last cell: it may be empty), the decision pair
+    // and the closest pair with their bands.
+    std::fputc(',', f);
+    for (std::size_t k = 0; k < r.path_count; ++k) {
+      std::fprintf(f, "%s%.1f %.1f %.1f", k ? ";" : "", 1e3 * static_cast<double>(r.path_tool_m[k][0]),
+                   1e3 * static_cast<double>(r.path_tool_m[k][1]), 1e3 * static_cast<double>(r.path_tool_m[k][2]));
+    }
+    const bool dp = pair_ok(r.decision_pair), cp = pair_ok(r.closest_pair);
+    std::fprintf(f, ",%.2f,%.2f,%.2f,%.2f,%s,%.2f,%.2f,%.2f,%.2f", dp ? mm(r.decision_now_m) : std::nan(""),
+                 dp ? mm(r.decision_predicted_m) : std::nan(""), band(r.decision_pair, false), band(r.decision_pair, true),
+                 cp ? oracle_.pair_name(static_cast<std::size_t>(r.closest_pair)) : "", cp ? mm(r.closest_now_m) : std::nan(""),
+                 cp ? mm(r.closest_predicted_m) : std::nan(""), band(r.closest_pair, false), band(r.closest_pair, true));
+    std::fputc('\n', f);
   }
   const bool ok = std::fclose(f) == 0;
   if (!ok) error = trace_file_.string() + ": write failed";

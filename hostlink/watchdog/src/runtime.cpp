@@ -374,6 +374,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       if (monitor.diagnostics(s, a, diag)) {
         diag.publish_time_ns = mono_ns();
         l.publish_diagnostics(diag);
+        monitor.on_diagnostics(diag);  // the trace keeps what the viewer drew (replay)
       }
       latest = s;
       last_actions = a;

@@ -88,6 +88,9 @@ class Monitor {
                                          wire::Diagnostics& /*out*/) const noexcept {
     return false;
   }
+  /// The diagnostics of a sample as published (after its decision and requests, not on the
+  /// decision path): a Monitor with a trace keeps what viewers drew. noexcept, no heap.
+  virtual void on_diagnostics(const wire::Diagnostics& /*published*/) noexcept {}
   /// Called before a motion instruction leaves the PC; the default allows everything.
   [[nodiscard]] virtual MotionVerdict check_motion(const wire::MotionInstruction&,
                                                    const wire::RobotState& /*latest*/) noexcept {

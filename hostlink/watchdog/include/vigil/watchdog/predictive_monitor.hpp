@@ -3,6 +3,7 @@
 // path through the scene and decide feedback, monitor speed and e-stop.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <span>
@@ -65,6 +66,14 @@ struct TraceRow {
   LinkHealthEstimate link;                      ///< the measured bursts and RTT tail behind the horizon
   int retry_periods = 0;                        ///< periods the horizon allowed for lost packets
   bool horizon_capped = false;                  ///< the burst needed more than the cap: fail safe
+  /// Filled after the decision from the sample's published diagnostics (on_diagnostics): what
+  /// vigil-view draws live, for its replay. path_count 0 and pairs -1 until then.
+  std::int16_t decision_pair = -1;              ///< the diagnostics' `worst` (cause pair, else worst pair)
+  float decision_now_m = 0.0F, decision_predicted_m = 0.0F;
+  std::int16_t closest_pair = -1;               ///< the pair nearest its d_low now
+  float closest_now_m = 0.0F, closest_predicted_m = 0.0F;
+  std::uint8_t path_count = 0;                  ///< predicted tool points kept (decimated)
+  std::array<std::array<float, 3>, kWatchdogTracePathPoints> path_tool_m{};  ///< world, m
 };
 
 class PredictiveMonitor final : public Monitor {
@@ -82,6 +91,9 @@ class PredictiveMonitor final : public Monitor {
   /// The last sample's path (tool point and joints per point), pairs, decision and cause.
   [[nodiscard]] bool diagnostics(const wire::RobotState& state, const Actions& actions,
                                  wire::Diagnostics& out) const noexcept override;
+  /// Keeps the published diagnostics' path and pairs in the sample's trace row (after the
+  /// decision; a copy of at most kWatchdogTracePathPoints points, no heap).
+  void on_diagnostics(const wire::Diagnostics& published) noexcept override;
   void at_exit() override;   ///< writes the trace (enable_trace)
   void write_report(nlohmann::json& report) const override;
   [[nodiscard]] std::int64_t frozen_after_ns() const noexcept override { return params_.frozen_after_ns; }
