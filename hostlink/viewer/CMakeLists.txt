@@ -3,7 +3,7 @@
 # (npm, pinned by web/package-lock.json) into ${CMAKE_BINARY_DIR}/share/vigil/web.
 find_package(Boost 1.74 REQUIRED)
 find_package(PNG REQUIRED)
-add_library(vigil_viewer STATIC src/feed.cpp src/json.cpp src/replay.cpp src/server.cpp)
+add_library(vigil_viewer STATIC src/feed.cpp src/json.cpp src/replay.cpp src/replay_root.cpp src/server.cpp)
 add_library(vigil::viewer ALIAS vigil_viewer)
 target_include_directories(vigil_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vigil_viewer PUBLIC vigil::wire vigil::cell vigil::geometry vigil::core Boost::boost

@@ -4,7 +4,9 @@
 // shown and that a screenshot is not blank; then the same for --replay of a recorded run.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <sstream>
 #include <regex>
 #include <set>
 
@@ -122,6 +124,9 @@ TEST(Viewer, LivePageFollowsTheState) {
   EXPECT_NE(closest.find(" mm now"), std::string::npos) << closest;
   EXPECT_NE(closest.find("<->"), std::string::npos) << closest;
   EXPECT_EQ(closest, b.eval("window.vigil.closestText").get<std::string>());
+  // The predicted path and the pair's d_low / d_high bands (the program keeps the arm moving).
+  ASSERT_TRUE(b.wait_for("window.vigil.pathPoints > 1 && / \\/ .* mm$/.test(window.vigil.bandsText)", 10))
+      << b.eval("({p: window.vigil.pathPoints, b: window.vigil.bandsText})");
 
   // The update rate, as the page measures it (reported, not asserted: the machine is shared).
   const auto rate = b.eval("window.vigil.rate");
@@ -195,6 +200,45 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
   ASSERT_TRUE(b.wait_for("window.vigil.closestText.includes('(watchdog)')", 10)) << b.eval("window.vigil.closestText");
   const std::string closest = b.eval("window.vigil.closestText");
   EXPECT_NE(closest.find(" mm now"), std::string::npos) << closest;
+  // The predicted path and the bands, exactly as the watchdog published them live: the page
+  // draws the path of the watchdog trace's row for the shown state (decimated, in mm) and that
+  // row's closest pair with its d_low / d_high.
+  const Trace wt = read_trace(run / "watchdog-trace.csv");
+  ASSERT_GT(wt.rows.size(), 50u);
+  ASSERT_GE(wt.col("path_tool_mm"), 0);
+  // A moment the arm moves: the first row after 1 s whose path has several points.
+  double t_moving = -1.0;
+  for (std::size_t r = 0; r < wt.rows.size() && t_moving < 0; ++r) {
+    if (wt.num(r, wt.col("time_s")) >= 1.0 && wt.str(r, wt.col("path_tool_mm")).find(';') != std::string::npos &&
+        !wt.str(r, wt.col("closest_pair")).empty()) {
+      t_moving = wt.num(r, wt.col("time_s"));
+    }
+  }
+  ASSERT_GT(t_moving, 0.0) << "the recorded run never moved";
+  b.eval("window.vigil.command({cmd: 'seek', t_s: " + std::to_string(t_moving) + "})");
+  ASSERT_TRUE(b.wait_for("Math.abs(window.vigil.time_s - " + std::to_string(t_moving) + ") < 0.02 && window.vigil.pathPoints > 1", 10))
+      << b.eval("({t: window.vigil.time_s, n: window.vigil.pathPoints})");
+  const auto shown = b.eval("({t: window.vigil.time_s, path: window.vigil.path, bands: window.vigil.bandsText})");
+  std::size_t row = 0;
+  for (std::size_t r = 0; r < wt.rows.size(); ++r)
+    if (wt.num(r, wt.col("time_s")) <= shown["t"].get<double>() + 1e-9) row = r;
+  std::vector<std::array<double, 3>> points;
+  {
+    std::stringstream ss(wt.str(row, wt.col("path_tool_mm")));
+    for (std::string pt; std::getline(ss, pt, ';');) {
+      std::array<double, 3> x{};
+      std::istringstream(pt) >> x[0] >> x[1] >> x[2];
+      points.push_back(x);
+    }
+  }
+  ASSERT_EQ(shown["path"].size(), points.size()) << "row at " << wt.str(row, 0) << ": " << shown.dump();
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(shown["path"][k][c].get<double>(), points[k][c] / 1e3, 1e-9) << k;
+  }
+  char bands[96];
+  std::snprintf(bands, sizeof bands, "%.1f / %.1f mm", wt.num(row, wt.col("closest_d_low_mm")),
+                wt.num(row, wt.col("closest_d_high_mm")));
+  EXPECT_EQ(shown["bands"].get<std::string>(), bands) << wt.str(row, wt.col("closest_pair"));
   // A bad command is answered, never crashes the server.
   b.eval("window.vigil.command({cmd: 'warp'})");
   ASSERT_TRUE(b.wait_for("window.vigil.lastError.includes('unknown command')", 5));
@@ -202,6 +246,62 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
   ASSERT_TRUE(b.wait_for("window.vigil.time_s > 2.3", 20));
   expect_not_blank(b, dir / "replay.png");
   EXPECT_EQ(http_get(url_port(url), "/api/state").substr(0, 4), "200\n");
+}
+
+// --replay-root: a battery's output folder, every run in it; / lists them, /?run=NAME plays one.
+TEST(Viewer, ReplayRootListsAndPlaysEveryRun) {
+  const auto dir = scratch("viewer_root");
+  const auto root = dir / "out";
+  fs::remove_all(root);
+  // Two recorded runs (virtual time: no DDS) laid out as the battery lays them out, one of them
+  // with a name that needs URL encoding.
+  for (const char* name : {"scan.full/with", "jog probe/with"}) {
+    fs::create_directories(root / name);
+    Process c(bin("vigil-controller"), {"--virtual-time", "--cycles", "400", "--trace", (root / name / "trace.csv").string(),
+                                        "--report", (root / name / "controller.json").string()},
+              dir / "controller.log");
+    ASSERT_EQ(c.wait(std::chrono::seconds(120)), 0) << slurp(dir / "controller.log");
+  }
+  fs::create_directories(root / "scan.full" / "plots");  // not a run: no trace.csv
+  Process viewer(bin("vigil-view"), {"--replay-root", root.string(), "--port", "0", "--duration", "60"}, dir / "viewer.log");
+  const std::string url = viewer_url(dir / "viewer.log", 30);
+  ASSERT_FALSE(url.empty()) << slurp(dir / "viewer.log");
+  const auto port = url_port(url);
+  const std::string list = http_get(port, "/");
+  ASSERT_EQ(list.substr(0, 4), "200\n") << list;
+  EXPECT_NE(list.find("<a href=\"/?run=jog%20probe/with\">jog probe/with</a>"), std::string::npos) << list;
+  EXPECT_NE(list.find("<a href=\"/?run=scan.full/with\">scan.full/with</a>"), std::string::npos) << list;
+  EXPECT_EQ(list.find("plots"), std::string::npos) << list;
+  EXPECT_EQ(http_get(port, "/api/state?run=nope/with").substr(0, 4), "404\n");
+  EXPECT_EQ(http_get(port, "/api/state?run=../../etc").substr(0, 4), "404\n");
+  EXPECT_EQ(http_get(port, "/api/state").substr(0, 4), "404\n") << "a run must be named";
+  const std::string cell = http_get(port, "/api/cell?run=jog%20probe/with");
+  ASSERT_EQ(cell.substr(0, 4), "200\n");
+  const auto cell_json = nlohmann::json::parse(cell.substr(4));
+  EXPECT_GE(cell_json["links"].size(), 10u);
+
+  // The page plays the run it was opened for, with that run's joints.
+  Browser b(dir);
+  b.navigate(url + "?run=jog%20probe/with");
+  ASSERT_TRUE(b.wait_for("window.vigil && window.vigil.ready && window.vigil.messages > 5", 60)) << slurp(dir / "viewer.log");
+  EXPECT_EQ(b.eval("window.vigil.run"), "jog probe/with");
+  EXPECT_EQ(b.eval("window.vigil.source"), "replay");
+  b.eval("window.vigil.command({cmd: 'pause'})");
+  b.eval("window.vigil.command({cmd: 'seek', t_s: 1.0})");
+  ASSERT_TRUE(b.wait_for("Math.abs(window.vigil.time_s - 1.0) < 0.02", 10)) << b.eval("window.vigil.time_s");
+  const Trace trace = read_trace(root / "jog probe/with/trace.csv");
+  const auto seq = b.eval("window.vigil.seq").get<std::uint32_t>();
+  ASSERT_GE(seq, 1u);
+  ASSERT_LE(seq, trace.rows.size());
+  std::vector<double> q;
+  for (int j = 1; j <= 7; ++j) q.push_back(trace.num(seq - 1, trace.col("q" + std::to_string(j) + "_deg")) * (M_PI / 180.0));
+  EXPECT_TRUE(drew(b.eval("window.vigil.drawn"), seq, q)) << "seq " << seq;
+  // The other run plays on its own feed: its state is its own first row, not the paused one.
+  const std::string other = http_get(port, "/api/state?run=scan.full/with");
+  ASSERT_EQ(other.substr(0, 4), "200\n") << other;
+  const auto status = nlohmann::json::parse(http_get(port, "/api/status?run=jog%20probe/with").substr(4));
+  EXPECT_EQ(status["source"], "replay");
+  EXPECT_FALSE(status["replay"]["playing"].get<bool>());
 }
 
 TEST(Viewer, BadInputIsAClearErrorAndExitCode) {
@@ -217,6 +317,27 @@ TEST(Viewer, BadInputIsAClearErrorAndExitCode) {
     Process v(bin("vigil-view"), {"--replay", (dir / "empty").string(), "--port", "0"}, dir / "b.log");
     EXPECT_EQ(v.wait(std::chrono::seconds(30)), 3);
     EXPECT_NE(slurp(dir / "b.log").find("q1_deg"), std::string::npos) << slurp(dir / "b.log");
+  }
+  {
+    Process v(bin("vigil-view"), {"--replay-root", (dir / "empty").string(), "--port", "0"}, dir / "e.log");
+    EXPECT_EQ(v.wait(std::chrono::seconds(30)), 3) << slurp(dir / "e.log");
+    EXPECT_NE(slurp(dir / "e.log").find("no run folder"), std::string::npos) << slurp(dir / "e.log");
+  }
+  {
+    // A watchdog trace whose path cell is not points: the row and column are named.
+    fs::create_directories(dir / "badpath");
+    Process c(bin("vigil-controller"), {"--virtual-time", "--cycles", "50", "--trace", (dir / "badpath" / "trace.csv").string()},
+              dir / "controller.log");
+    ASSERT_EQ(c.wait(std::chrono::seconds(60)), 0) << slurp(dir / "controller.log");
+    std::ofstream(dir / "badpath" / "watchdog-trace.csv")
+        << "time_s,seq,mode,worst_pair,cause,cause_pair,now_clearance_mm,closing_clearance_mm,predicted_clearance_mm,"
+           "stop_horizon_s,beep_level,estop,speed_request,speed_pct,path_tool_mm,pair_now_mm,pair_predicted_mm,"
+           "pair_d_low_mm,pair_d_high_mm,closest_pair,closest_now_mm,closest_predicted_mm,closest_d_low_mm,"
+           "closest_d_high_mm\n0,1,AUTO,,,,5,,5,0.2,0,0,0,100,1 2 3;4 5,nan,nan,nan,nan,,nan,nan,nan,nan\n";
+    Process v(bin("vigil-view"), {"--replay", (dir / "badpath").string(), "--port", "0"}, dir / "f.log");
+    EXPECT_EQ(v.wait(std::chrono::seconds(30)), 3);
+    EXPECT_NE(slurp(dir / "f.log").find("data row 1, column 'path_tool_mm': point 2 '4 5'"), std::string::npos)
+        << slurp(dir / "f.log");
   }
   {
     Process v(bin("vigil-view"), {"--port", "70000"}, dir / "c.log");

@@ -22,12 +22,15 @@ void usage() {
   std::printf(
       "usage: vigil-view [OPTIONS]            the live cell: state and watchdog diagnostics over DDS\n"
       "       vigil-view --replay RUN_DIR [OPTIONS]   a scenario run folder, with play/pause/seek\n"
+      "       vigil-view --replay-root DIR [OPTIONS]  every run folder below DIR (a battery's output):\n"
+      "                             / lists them, /?run=NAME plays one\n"
       "  --port P                   HTTP port, 0..65535 (default 8031; 0: any free port)\n"
       "  --bind ADDR                address to listen on (default 127.0.0.1: this machine only)\n"
       "  --cell DIR                 cell folder to draw (default: the run's cell in replay, else the\n"
       "                             reference cell)\n"
       "  --web DIR                  the page's folder (default: <executable>/../share/vigil/web)\n"
       "  --replay RUN_DIR           play RUN_DIR/trace.csv and RUN_DIR/watchdog-trace.csv (no DDS)\n"
+      "  --replay-root DIR          serve every run folder below DIR, each with its own cell (no DDS)\n"
       "  --duration S               stop after S seconds (default: until SIGINT/SIGTERM)\n"
       "%s"
       "The viewer is a read-only participant (DDS Security role viewer): it never writes a topic.\n"
@@ -49,7 +52,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   vigil::wire::LinkOptions link;
   vigil::viewer::ServerOptions sopt;
-  std::string cell_dir, replay_dir, web_dir;
+  std::string cell_dir, replay_dir, replay_root, web_dir;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
@@ -71,7 +74,8 @@ int main(int argc, char** argv) {
       i += static_cast<std::size_t>(used) - 1;
       continue;
     }
-    if (a != "--port" && a != "--bind" && a != "--cell" && a != "--web" && a != "--replay" && a != "--duration") {
+    if (a != "--port" && a != "--bind" && a != "--cell" && a != "--web" && a != "--replay" && a != "--replay-root" &&
+        a != "--duration") {
       std::fprintf(stderr, "vigil-view: unknown option '%s' (--help lists them)\n", a.c_str());
       return 2;
     }
@@ -103,12 +107,19 @@ int main(int argc, char** argv) {
       cell_dir = v;
     } else if (a == "--web") {
       web_dir = v;
+    } else if (a == "--replay-root") {
+      replay_root = v;
     } else {
       replay_dir = v;
     }
   }
-  if (!replay_dir.empty() && (link.domain_set || !link.dds_config.empty())) {
-    std::fprintf(stderr, "vigil-view: --replay reads a run folder: --domain and --dds-config do not apply\n");
+  if (!replay_dir.empty() && !replay_root.empty()) {
+    std::fprintf(stderr, "vigil-view: --replay and --replay-root exclude each other\n");
+    return 2;
+  }
+  if ((!replay_dir.empty() || !replay_root.empty()) && (link.domain_set || !link.dds_config.empty())) {
+    std::fprintf(stderr, "vigil-view: %s reads run folders: --domain and --dds-config do not apply\n",
+                 replay_dir.empty() ? "--replay-root" : "--replay");
     return 2;
   }
 
@@ -125,6 +136,19 @@ int main(int argc, char** argv) {
     files.files[std::string("/") + f] = fs::canonical(web / f, ec);
   }
 
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGPIPE, SIG_IGN);
+  if (!replay_root.empty()) {
+    // Each run's cell is loaded when a page first opens the run (its controller.json, or --cell).
+    auto catalog = vigil::viewer::make_replay_root(replay_root, cell_dir, files.files);
+    if (!catalog) {
+      std::fprintf(stderr, "vigil-view: --replay-root %s: %s\n", replay_root.c_str(), catalog.error().message.c_str());
+      return 3;
+    }
+    std::fprintf(stderr, "[vigil-view] replay root %s\n", replay_root.c_str());
+    return vigil::viewer::serve(sopt, **catalog, g_stop);
+  }
   if (cell_dir.empty() && !replay_dir.empty()) {
     const fs::path run_cell = vigil::viewer::run_cell_dir(replay_dir);
     if (!run_cell.empty() && fs::is_directory(run_cell, ec)) cell_dir = run_cell.string();
@@ -157,8 +181,5 @@ int main(int argc, char** argv) {
     if (link.security.insecure) std::fprintf(stderr, "vigil-view: %s\n", vigil::wire::insecure_warning());
     std::fprintf(stderr, "[vigil-view] %s, cell %s\n", banner.c_str(), cdir.string().c_str());
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-  std::signal(SIGPIPE, SIG_IGN);
   return vigil::viewer::serve(sopt, *feed, files, g_stop);
 }

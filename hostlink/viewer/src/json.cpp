@@ -96,7 +96,8 @@ nlohmann::json diag_json(const wire::Diagnostics& d) {
           {"query_ok", d.query_ok}};
 }
 
-nlohmann::json cell_json(const cell::CellModel& cell, std::map<std::string, std::filesystem::path>& mesh_files) {
+nlohmann::json cell_json(const cell::CellModel& cell, std::map<std::string, std::filesystem::path>& mesh_files,
+                         const std::string& url_prefix) {
   nlohmann::json links = nlohmann::json::array();
   for (std::size_t i = 0; i < cell.links.size(); ++i) {
     nlohmann::json shapes = nlohmann::json::array();
@@ -117,7 +118,7 @@ nlohmann::json cell_json(const cell::CellModel& cell, std::map<std::string, std:
           break;
         case cell::ShapeKind::Mesh: {
           const std::string ext = s.mesh_file.extension().string();
-          const std::string url = "/cell/mesh/" + std::to_string(mesh_files.size()) + ext;
+          const std::string url = url_prefix + std::to_string(mesh_files.size()) + ext;
           mesh_files[url] = s.mesh_file;
           j["url"] = url;
           j["format"] = ext.size() > 1 ? ext.substr(1) : "";

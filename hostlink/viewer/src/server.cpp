@@ -3,6 +3,7 @@
 
 #include <time.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <deque>
@@ -49,10 +50,33 @@ const char* mime(const std::filesystem::path& p) {
 
 class WsSession;
 
+/// The value of `key` in a URL query ("run=a%2Fb&x=1"), percent-decoded; "" when absent.
+std::string query_value(const std::string& query, const std::string& key) {
+  std::size_t at = 0;
+  while (at <= query.size()) {
+    const std::size_t end = std::min(query.find('&', at), query.size());
+    const std::string item = query.substr(at, end - at);
+    if (item.compare(0, key.size() + 1, key + "=") == 0) {
+      std::string out;
+      for (std::size_t i = key.size() + 1; i < item.size(); ++i) {
+        const auto hex = [](char c) { return std::isxdigit(static_cast<unsigned char>(c)) != 0; };
+        if (item[i] == '%' && i + 2 < item.size() && hex(item[i + 1]) && hex(item[i + 2])) {
+          out += static_cast<char>(std::stoi(item.substr(i + 1, 2), nullptr, 16));
+          i += 2;
+        } else {
+          out += item[i] == '+' ? ' ' : item[i];
+        }
+      }
+      return out;
+    }
+    at = end + 1;
+  }
+  return "";
+}
+
 /// Everything the sessions share (one thread: no locks).
 struct Hub {
-  Feed& feed;
-  const ServedFiles& files;
+  Catalog& catalog;
   std::set<WsSession*> clients;
   std::size_t http_sessions = 0;
   std::uint64_t requests = 0, bad_requests = 0, ws_dropped_messages = 0, refused_clients = 0;
@@ -61,8 +85,14 @@ struct Hub {
 
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
-  WsSession(tcp::socket&& socket, Hub& hub) : ws_(std::move(socket)), hub_(hub) {}
-  ~WsSession() { hub_.clients.erase(this); }
+  WsSession(tcp::socket&& socket, Hub& hub, Feed& feed) : ws_(std::move(socket)), hub_(hub), feed_(feed) {
+    hub_.catalog.attach(feed_);
+  }
+  ~WsSession() {
+    hub_.clients.erase(this);
+    hub_.catalog.detach(feed_);
+  }
+  [[nodiscard]] const Feed& feed() const noexcept { return feed_; }
 
   void start(http::request<http::empty_body> req) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
@@ -70,8 +100,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
     ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
       if (ec) return;
       self->hub_.clients.insert(self.get());
-      self->hub_.feed.on_client();
-      if (const std::string l = self->hub_.feed.latest(); l.find("\"have_state\":false") == std::string::npos) {
+      self->feed_.on_client();
+      if (const std::string l = self->feed_.latest(); l.find("\"have_state\":false") == std::string::npos) {
         self->send(std::make_shared<const std::string>(l));
       }
       self->read();
@@ -114,7 +144,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       const std::string text = beast::buffers_to_string(self->in_.data());
       self->in_.consume(self->in_.size());
       const nlohmann::json cmd = nlohmann::json::parse(text, nullptr, false);
-      std::string err = cmd.is_discarded() ? "not JSON" : self->hub_.feed.command(cmd, mono_ns());
+      std::string err = cmd.is_discarded() ? "not JSON" : self->feed_.command(cmd, mono_ns());
       if (!err.empty()) {
         self->send(std::make_shared<const std::string>(nlohmann::json{{"type", "error"}, {"error", err}}.dump()));
       }
@@ -124,6 +154,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   websocket::stream<beast::tcp_stream> ws_;
   Hub& hub_;
+  Feed& feed_;
   beast::flat_buffer in_;
   std::deque<std::shared_ptr<const std::string>> queue_;
   bool writing_ = false;
@@ -163,46 +194,66 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
   void handle(http::request<http::empty_body> req) {
     ++hub_.requests;
-    std::string path(req.target());
-    if (const auto q = path.find('?'); q != std::string::npos) path.resize(q);
+    std::string path(req.target()), query;
+    if (const auto q = path.find('?'); q != std::string::npos) {
+      query = path.substr(q + 1);
+      path.resize(q);
+    }
+    const std::string run = query_value(query, "run");
+    // The feed a request names: ?run=NAME in a replay root, the only one otherwise.
+    const auto named_feed = [&]() -> Feed* {
+      std::string why;
+      Feed* f = hub_.catalog.feed(run, why);
+      if (f == nullptr) reply_error(http::status::not_found, why, req.version(), req.keep_alive());
+      return f;
+    };
     if (path == "/ws") {
       if (!websocket::is_upgrade(req)) return reply_error(http::status::bad_request, "/ws is a WebSocket", req.version(), req.keep_alive());
       if (hub_.sessions() > kViewerMaxClients) {
         ++hub_.refused_clients;
         return reply_error(http::status::service_unavailable, "too many clients", req.version(), false);
       }
+      Feed* f = named_feed();
+      if (f == nullptr) return;
       stream_.expires_never();
-      std::make_shared<WsSession>(stream_.release_socket(), hub_)->start(std::move(req));
+      std::make_shared<WsSession>(stream_.release_socket(), hub_, *f)->start(std::move(req));
       return;
     }
     if (req.method() != http::verb::get && req.method() != http::verb::head) {
       return reply_error(http::status::method_not_allowed, "only GET and HEAD", req.version(), req.keep_alive());
     }
-    if (path == "/api/state") return reply(http::status::ok, "application/json", hub_.feed.latest(), req);
-    if (path == "/api/cell") return reply(http::status::ok, "application/json", hub_.files.cell_json, req);
-    if (path == "/api/status") {
-      nlohmann::json j = hub_.feed.status();
+    if (path == "/" && run.empty()) {
+      if (std::string page = hub_.catalog.index_page(); !page.empty()) {
+        return reply(http::status::ok, "text/html; charset=utf-8", std::move(page), req);
+      }
+    }
+    if (path == "/api/state" || path == "/api/cell" || path == "/api/status") {
+      Feed* f = named_feed();
+      if (f == nullptr) return;
+      if (path == "/api/state") return reply(http::status::ok, "application/json", f->latest(), req);
+      if (path == "/api/cell") return reply(http::status::ok, "application/json", hub_.catalog.cell_json(*f), req);
+      nlohmann::json j = f->status();
       j["server"] = {{"clients", hub_.clients.size()},     {"requests", hub_.requests},
                      {"bad_requests", hub_.bad_requests},  {"ws_dropped_messages", hub_.ws_dropped_messages},
                      {"refused_clients", hub_.refused_clients}};
       return reply(http::status::ok, "application/json", j.dump(), req);
     }
-    const auto it = hub_.files.files.find(path == "/" ? "/index.html" : path);
-    if (it == hub_.files.files.end()) {
+    const std::filesystem::path* file = hub_.catalog.file(path == "/" ? "/index.html" : path);
+    if (file == nullptr) {
       return reply_error(http::status::not_found, "no such page: " + path.substr(0, 200), req.version(), req.keep_alive());
     }
     std::error_code fec;
-    const auto size = std::filesystem::file_size(it->second, fec);
+    const auto size = std::filesystem::file_size(*file, fec);
     if (fec || size > kMaxServedFileBytes) {
-      return reply_error(http::status::internal_server_error, "cannot read " + it->second.string(), req.version(), false);
+      return reply_error(http::status::internal_server_error, "cannot read " + file->string(), req.version(), false);
     }
-    std::ifstream in(it->second, std::ios::binary);
+    std::ifstream in(*file, std::ios::binary);
     std::ostringstream body;
     body << in.rdbuf();
     if (!in && !in.eof()) {
-      return reply_error(http::status::internal_server_error, "cannot read " + it->second.string(), req.version(), false);
+      return reply_error(http::status::internal_server_error, "cannot read " + file->string(), req.version(), false);
     }
-    reply(http::status::ok, mime(it->second), body.str(), req);
+    reply(http::status::ok, mime(*file), body.str(), req);
   }
 
   void reply(http::status status, const char* type, std::string body, const http::request<http::empty_body>& req) {
@@ -242,9 +293,20 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
 }  // namespace
 
-int serve(const ServerOptions& opt, Feed& feed, const ServedFiles& files, const std::atomic<bool>& stop) {
+Feed* SingleCatalog::feed(const std::string& run, std::string& error) {
+  if (run.empty()) return &feed_;
+  error = "?run=: this viewer plays one source (run folders are named in --replay-root mode)";
+  return nullptr;
+}
+
+const std::filesystem::path* SingleCatalog::file(const std::string& url) const {
+  const auto it = files_.files.find(url);
+  return it == files_.files.end() ? nullptr : &it->second;
+}
+
+int serve(const ServerOptions& opt, Catalog& catalog, const std::atomic<bool>& stop) {
   // The hub first: sessions still queued on the context when it is destroyed use it.
-  Hub hub{feed, files, {}, 0, 0, 0, 0, 0};
+  Hub hub{catalog, {}, 0, 0, 0, 0, 0};
   asio::io_context io;
   beast::error_code ec;
   const auto address = asio::ip::make_address(opt.bind_address, ec);
@@ -288,6 +350,7 @@ int serve(const ServerOptions& opt, Feed& feed, const ServedFiles& files, const 
   const std::int64_t end = opt.duration_s > 0 ? t0 + static_cast<std::int64_t>(opt.duration_s * 1e9) : INT64_MAX;
   asio::steady_timer timer(io);
   std::vector<std::string> out;
+  std::vector<Feed*> feeds;
   std::function<void()> tick;
   tick = [&] {
     const std::int64_t now = mono_ns();
@@ -298,11 +361,16 @@ int serve(const ServerOptions& opt, Feed& feed, const ServedFiles& files, const 
       io.stop();
       return;
     }
-    out.clear();
-    feed.poll(now, out);
-    for (std::string& m : out) {
-      const auto msg = std::make_shared<const std::string>(std::move(m));
-      for (WsSession* c : hub.clients) c->send(msg);
+    feeds.clear();
+    catalog.feeds(feeds);
+    for (Feed* feed : feeds) {
+      out.clear();
+      feed->poll(now, out);
+      for (std::string& m : out) {
+        const auto msg = std::make_shared<const std::string>(std::move(m));
+        for (WsSession* c : hub.clients)
+          if (&c->feed() == feed) c->send(msg);
+      }
     }
     timer.expires_after(std::chrono::nanoseconds(opt.poll_period_ns));
     timer.async_wait([&](beast::error_code tec) {

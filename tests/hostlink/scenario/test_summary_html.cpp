@@ -79,8 +79,9 @@ TEST(SummaryHtml, EveryScenarioIsARowAndEveryLinkResolves) {
   ASSERT_EQ(names.size(), results.size());
   for (const auto& r : results) EXPECT_TRUE(names.count(r.scenario.name)) << r.scenario.name;
 
-  // Every href is relative and names an existing file or folder; each row has its plots.
-  const std::regex link(R"re(href="([^"]*)")re");
+  // Every href but the replay links is relative and names an existing file or folder; each row
+  // has its plots.
+  const std::regex link(R"re(<a href="([^"]*)")re");
   std::size_t links = 0, plots = 0;
   for (auto it = std::sregex_iterator(page.begin(), page.end(), link); it != std::sregex_iterator(); ++it) {
     const std::string h = unescape((*it)[1]);
@@ -107,6 +108,23 @@ TEST(SummaryHtml, EveryScenarioIsARowAndEveryLinkResolves) {
     // Shell-quoted (the folder has a blank), then HTML-escaped.
     EXPECT_NE(page.find("vigil-view --replay &#39;" + r.with.dir.string() + "&#39;"), std::string::npos) << r.with.dir;
   }
+  // Each row links its replay in the one vigil-view --replay-root that the top of the page names:
+  // the run's folder below that root, a run folder (with trace.csv).
+  const std::regex top(R"re(<p id="replay-server">Replays: start <code>vigil-view --replay-root &#39;([^&]+)&#39; --port 8031</code>)re");
+  std::smatch tm;
+  ASSERT_TRUE(std::regex_search(page, tm, top)) << "the one command, shell-quoted, at the top";
+  const std::filesystem::path root = tm[1].str();
+  EXPECT_EQ(root, o.out_dir);
+  const std::regex replay(R"re(<a class="replay" href="http://127\.0\.0\.1:8031/\?run=([^"]+)">replay</a>)re");
+  std::set<std::string> replayed;
+  for (auto it = std::sregex_iterator(page.begin(), page.end(), replay); it != std::sregex_iterator(); ++it) {
+    const std::string run = url_decode(unescape((*it)[1]));
+    EXPECT_TRUE(std::filesystem::is_regular_file(root / run / "trace.csv")) << run;
+    replayed.insert(run);
+  }
+  EXPECT_EQ(replayed.size(), results.size()) << "one replay link per row";
+  for (const auto& r : results) EXPECT_TRUE(replayed.count(r.scenario.name + "/with")) << r.scenario.name;
+  EXPECT_EQ(page.find("?run=run%20folder"), std::string::npos) << "names are below the root, not the root's path";
   // Numeric cells sort as numbers.
   EXPECT_NE(page.find("<td class=\"num\" data-sort=\"0\">0</td>"), std::string::npos);
 }

@@ -5,12 +5,34 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { STLLoader } from 'three/examples/jsm/loaders/STLLoader.js';
 import { OBJLoader } from 'three/examples/jsm/loaders/OBJLoader.js';
 
-const $ = (id) => document.getElementById(id);
+const elements = new Map();
+const $ = (id) => {
+  let e = elements.get(id);
+  if (!e) { e = document.getElementById(id); elements.set(id, e); }
+  return e;
+};
+// DOM writes only when the text changes: an unchanged panel costs no style or layout work.
+const shown = new Map();
+function setText(id, text) {
+  if (shown.get(id) === text) return;
+  shown.set(id, text);
+  $(id).textContent = text;
+}
+function setClass(id, name) {
+  const key = `class:${id}`;
+  if (shown.get(key) === name) return;
+  shown.set(key, name);
+  $(id).className = name;
+}
+// --replay-root: the run this page plays (/?run=NAME), passed on to every API call.
+const run = new URLSearchParams(location.search).get('run');
+const runQuery = run ? `?run=${encodeURIComponent(run)}` : '';
 const fmt = (v, d = 1) => (v === null || v === undefined || !Number.isFinite(v) ? '–' : v.toFixed(d));
 
 // What tests (and curious users) can read: window.vigil.
 const vigil = {
-  ready: false, error: null, messages: 0, frames: 0, seq: 0, joints: [], closestText: '',
+  ready: false, error: null, messages: 0, frames: 0, seq: 0, joints: [], closestText: '', bandsText: '', pathPoints: 0, path: [],
+  run: run || '',
   drawn: [], received: [], rate: { messages_per_s: 0, frames_per_s: 0 }, source: '', time_s: 0, lastError: '',
   sceneJoints: () => sceneJoints(),
   command: (cmd) => send(cmd),   // replay: {cmd: 'play' | 'pause' | 'seek' (t_s) | 'speed' (x)}
@@ -19,6 +41,7 @@ window.vigil = vigil;
 
 // ---- scene ----------------------------------------------------------------------------
 const view = $('view');
+const chart = $('chart');
 const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
 renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
 view.appendChild(renderer.domElement);
@@ -62,8 +85,13 @@ const witnessEnds = [0, 1].map(() => {
   return m;
 });
 
+// Sizes are read here only (on resize), never between DOM writes of a frame: no forced layout.
+let chartW = 0, chartH = 0;
 function resize() {
   dirty = true;
+  chartDirty = true;
+  chartW = chart.clientWidth;
+  chartH = chart.clientHeight;
   const w = view.clientWidth, h = view.clientHeight;
   renderer.setSize(w, h, false);
   camera.aspect = w / Math.max(h, 1);
@@ -116,7 +144,7 @@ async function loadMesh(s, material, group) {
 }
 
 async function loadCell() {
-  const r = await fetch('/api/cell');
+  const r = await fetch(`/api/cell${runQuery}`);
   if (!r.ok) throw new Error(`/api/cell: HTTP ${r.status}`);
   const cell = await r.json();
   cellJoints = cell.joints;
@@ -169,11 +197,11 @@ function sceneJoints() {
 }
 
 // ---- strip chart ----------------------------------------------------------------------
-const chart = $('chart');
+let chartDirty = true;
 const history = [];   // {t, clear_mm, speed, target, dlow}
 const kChartSeconds = 20;
 function drawChart() {
-  const w = chart.clientWidth, h = chart.clientHeight, dpr = window.devicePixelRatio || 1;
+  const w = chartW, h = chartH, dpr = window.devicePixelRatio || 1;
   if (chart.width !== Math.round(w * dpr)) { chart.width = Math.round(w * dpr); chart.height = Math.round(h * dpr); }
   const c = chart.getContext('2d');
   c.setTransform(dpr, 0, 0, dpr, 0, 0);
@@ -182,7 +210,8 @@ function drawChart() {
   if (!history.length) return;
   const tEnd = history[history.length - 1].t, tStart = tEnd - kChartSeconds;
   const x = (t) => 40 + ((t - tStart) / kChartSeconds) * (w - 50);
-  const maxMm = Math.max(100, ...history.map((p) => (Number.isFinite(p.clear_mm) ? Math.min(p.clear_mm, 400) : 0)));
+  let maxMm = 100;
+  for (const p of history) if (Number.isFinite(p.clear_mm)) maxMm = Math.max(maxMm, Math.min(p.clear_mm, 400));
   const yc = (mm) => h - 18 - (Math.max(0, Math.min(mm, maxMm)) / maxMm) * (h - 30);
   const ys = (pct) => h - 18 - (pct / 100) * (h - 30);
   c.strokeStyle = '#2c323c'; c.lineWidth = 1;
@@ -211,41 +240,47 @@ function pairText(p) {
 }
 function updatePanel(m) {
   const s = m.state, d = m.diag, w = m.witness;
-  $('source').textContent = m.source === 'replay' ? '(replay)' : '(live)';
+  setText('source', m.source === 'replay' ? (run ? `(replay: ${run})` : '(replay)') : '(live)');
   const decision = d ? d.decision : 'none';
-  $('decision').textContent = d ? { none: 'clear', beep: 'warning (beep)', slow: 'slowing', estop: 'E-STOP' }[decision] : 'no watchdog';
-  $('decision').className = 'big ' + decision;
-  $('cause').textContent = d && d.cause !== 'none' ? d.cause.replace(/_/g, ' ') : '–';
+  setText('decision', d ? { none: 'clear', beep: 'warning (beep)', slow: 'slowing', estop: 'E-STOP' }[decision] : 'no watchdog');
+  setClass('decision', 'big ' + decision);
+  setText('cause', d && d.cause !== 'none' ? d.cause.replace(/_/g, ' ') : '–');
   const pair = d ? d.closest || d.worst : null;
   let text;
   if (pair) text = `closest pair (watchdog): ${pairText(pair)}`;
   else if (w) text = `closest pair (geometry): ${w.pair}: ${fmt(w.clearance_mm)} mm`;
   else text = 'closest pair: –';
   if (d && d.worst && (!d.closest || d.worst.name !== d.closest.name)) text += `; decision pair ${pairText(d.worst)}`;
-  $('closest').textContent = text;
+  setText('closest', text);
   vigil.closestText = text;
   const now = pair ? pair.now_mm : w ? w.clearance_mm : null;
-  $('clear_now').textContent = `${fmt(now)} mm`;
-  $('clear_pred').textContent = pair ? `${fmt(pair.predicted_mm)} mm` : '–';
-  $('bands').textContent = pair && pair.d_low_mm !== null ? `${fmt(pair.d_low_mm)} / ${fmt(pair.d_high_mm)} mm` : '–';
-  $('horizon').textContent = d && d.horizon_s !== null ? `${fmt(d.horizon_s * 1000, 0)} ms, ${d.path_tool_m.length} points` : '–';
-  $('mode').textContent = s.mode + (s.moving ? ', moving' : ', still');
-  $('estop').textContent = s.estop_latched ? `LATCHED (${s.stop_reason})` : 'released';
-  $('estop').className = s.estop_latched ? 'on' : '';
-  $('speed').textContent = `${fmt(s.monitor_speed_cmd_pct, 0)} % / ${fmt(s.monitor_speed_eff_pct, 0)} %`;
-  $('target').textContent = d ? `${fmt(d.speed_target_pct, 0)} %${d.set_speed ? ' (asked)' : ''}` : '–';
-  $('hb').textContent = `${fmt(s.heartbeat_age_ms, 0)} ms, ${s.supervision}`;
-  $('echo').textContent = `#${s.echo_heartbeat_seq}, ${fmt(s.echo_hold_ms, 1)} ms`;
-  $('beep').textContent = `${s.beep_level} / 10`;
-  $('beepfill').style.width = `${s.beep_level * 10}%`;
+  setText('clear_now', `${fmt(now)} mm`);
+  setText('clear_pred', pair ? `${fmt(pair.predicted_mm)} mm` : '–');
+  const bands = pair && pair.d_low_mm !== null ? `${fmt(pair.d_low_mm)} / ${fmt(pair.d_high_mm)} mm` : '–';
+  setText('bands', bands);
+  vigil.bandsText = bands;
+  setText('horizon', d && d.horizon_s !== null ? `${fmt(d.horizon_s * 1000, 0)} ms, ${d.path_tool_m.length} points` : '–');
+  setText('mode', s.mode + (s.moving ? ', moving' : ', still'));
+  setText('estop', s.estop_latched ? `LATCHED (${s.stop_reason})` : 'released');
+  setClass('estop', s.estop_latched ? 'on' : '');
+  setText('speed', `${fmt(s.monitor_speed_cmd_pct, 0)} % / ${fmt(s.monitor_speed_eff_pct, 0)} %`);
+  setText('target', d ? `${fmt(d.speed_target_pct, 0)} %${d.set_speed ? ' (asked)' : ''}` : '–');
+  setText('hb', `${fmt(s.heartbeat_age_ms, 0)} ms, ${s.supervision}`);
+  setText('echo', `#${s.echo_heartbeat_seq}, ${fmt(s.echo_hold_ms, 1)} ms`);
+  setText('beep', `${s.beep_level} / 10`);
+  const fill = `${s.beep_level * 10}%`;
+  if (shown.get('beepfill') !== fill) { shown.set('beepfill', fill); $('beepfill').style.width = fill; }
   const t = s.time_s !== undefined ? s.time_s : s.cycle * 0.016;
-  $('seq').textContent = `${s.seq}, ${fmt(t, 2)} s`;
-  $('joints').textContent = s.q_rad.map((v) => (v * 180 / Math.PI).toFixed(1)).join(' ');
+  setText('seq', `${s.seq}, ${fmt(t, 2)} s`);
+  setText('joints', s.q_rad.map((v) => (v * 180 / Math.PI).toFixed(1)).join(' '));
   if (m.replay) {
-    $('replay').style.display = 'block';
-    $('play').textContent = m.replay.playing ? 'pause' : 'play';
-    $('rtime').textContent = `${fmt(m.replay.t_s, 2)} / ${fmt(m.replay.end_s, 2)} s`;
-    if (!seeking) $('seek').value = String((m.replay.t_s - m.replay.start_s) / Math.max(1e-9, m.replay.end_s - m.replay.start_s));
+    if (shown.get('replay') !== 'block') { shown.set('replay', 'block'); $('replay').style.display = 'block'; }
+    setText('play', m.replay.playing ? 'pause' : 'play');
+    setText('rtime', `${fmt(m.replay.t_s, 2)} / ${fmt(m.replay.end_s, 2)} s`);
+    if (!seeking) {
+      const v = String((m.replay.t_s - m.replay.start_s) / Math.max(1e-9, m.replay.end_s - m.replay.start_s));
+      if (shown.get('seek') !== v) { shown.set('seek', v); $('seek').value = v; }
+    }
   }
 }
 
@@ -257,6 +292,8 @@ function updateScene(m) {
   for (let i = 0; i < pts.length && i < 64; i++) a.setXYZ(i, pts[i][0], pts[i][1], pts[i][2]);
   a.needsUpdate = true;
   path.geometry.setDrawRange(0, Math.min(pts.length, 64));
+  vigil.pathPoints = Math.min(pts.length, 64);
+  vigil.path = pts;
   const pair = d ? d.closest || d.worst : null;
   const colour = d && d.decision === 'estop' ? 0xff6188 : d && d.decision !== 'none' ? 0xffd866 : 0x7bd88f;
   path.material.color.setHex(colour);
@@ -289,7 +326,7 @@ function updateScene(m) {
 let latest = null, drawnSeq = -1, ws = null, seeking = false;
 const msgTimes = [], frameTimes = [];
 function connect() {
-  ws = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws`);
+  ws = new WebSocket(`${location.protocol === 'https:' ? 'wss' : 'ws'}://${location.host}/ws${runQuery}`);
   ws.onopen = () => { $('conn').textContent = `connected to ${location.host}`; };
   ws.onclose = () => { $('conn').textContent = 'disconnected: retrying…'; setTimeout(connect, 1000); };
   ws.onmessage = (ev) => {
@@ -322,6 +359,10 @@ function rate(times, now) {
   return times.length / 2;
 }
 
+// One animation frame: at most one scene update, panel and chart per received sample (the newest;
+// older ones not yet drawn are skipped), a render only when something changed, and the rate
+// text twice a second rather than every frame.
+let nextRateText = 0;
 function frame() {
   requestAnimationFrame(frame);
   const now = performance.now();
@@ -334,17 +375,24 @@ function frame() {
     vigil.joints = sceneJoints();
     vigil.drawn.push({ seq: drawnSeq, q: vigil.joints.slice() });
     if (vigil.drawn.length > 400) vigil.drawn.shift();
-    drawChart();
+    chartDirty = true;
     frameTimes.push(now);
     dirty = true;
+  }
+  if (chartDirty) {
+    drawChart();
+    chartDirty = false;
   }
   if (dirty) {
     renderer.render(scene, camera);
     vigil.frames++;
     dirty = false;
   }
-  vigil.rate = { messages_per_s: rate(msgTimes, now), frames_per_s: rate(frameTimes, now) };
-  $('rate').textContent = `${vigil.rate.messages_per_s.toFixed(1)} msg/s, ${vigil.rate.frames_per_s.toFixed(1)} updates/s`;
+  if (now >= nextRateText) {
+    vigil.rate = { messages_per_s: rate(msgTimes, now), frames_per_s: rate(frameTimes, now) };
+    setText('rate', `${vigil.rate.messages_per_s.toFixed(1)} msg/s, ${vigil.rate.frames_per_s.toFixed(1)} updates/s`);
+    nextRateText = now + 500;
+  }
 }
 
 resize();

@@ -74,6 +74,9 @@ inline constexpr std::size_t kMaxPathPoints = 64;
 inline constexpr std::size_t kPremotionSweepQueries = 4096;
 /// Rows the watchdog's --trace keeps (one per state sample: over 8 min at 32 ms).
 inline constexpr std::size_t kMaxWatchdogTraceRows = 16384;
+/// Predicted tool points a watchdog trace row keeps (the path decimated evenly, first and last
+/// kept) for vigil-view --replay: 12 bytes each, reserved with the rows.
+inline constexpr std::size_t kWatchdogTracePathPoints = 32;
 /// Bisection depth of the watchdog's swept check between two predicted poses.
 inline constexpr std::size_t kMaxSweepDepth = 8;
 /// Packets a link-impairment delay queue can hold per direction.
@@ -97,6 +100,10 @@ inline constexpr std::size_t kViewerMaxWsMessageBytes = 1024;
 inline constexpr std::size_t kViewerMaxQueuedMessages = 64;
 /// vigil-view --replay: rows of one trace (a 10 min run at 16 ms is 37500 rows).
 inline constexpr std::size_t kViewerMaxReplayRows = 200000;
+/// vigil-view --replay-root: run folders listed, and runs loaded at once (each holds its traces
+/// and its cell's Scene; one without a watching page is unloaded for a new one).
+inline constexpr std::size_t kViewerMaxReplayRuns = 4096;
+inline constexpr std::size_t kViewerMaxOpenRuns = 8;
 
 // ---- Input limits (docs/limits.md): checked before the work they bound ---------------
 // File sizes: every reader goes through read_text_file (vigil/core/text_file.hpp), which
