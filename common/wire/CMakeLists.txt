@@ -35,8 +35,11 @@ get_filename_component(VIGIL_DDS_SECURITY_PLUGIN_DIR ${VIGIL_DDS_SECURITY_AUTH_L
 set(VIGIL_DEFAULT_SECURITY_DIR ${CMAKE_BINARY_DIR}/security)
 target_link_libraries(vigil_wire PRIVATE OpenSSL::Crypto)
 target_compile_definitions(vigil_wire PRIVATE
-  VIGIL_DDS_SECURITY_PLUGIN_DIR="${VIGIL_DDS_SECURITY_PLUGIN_DIR}"
-  VIGIL_DEFAULT_SECURITY_DIR="${VIGIL_DEFAULT_SECURITY_DIR}")
+  VIGIL_DDS_SECURITY_PLUGIN_DIR="${VIGIL_DDS_SECURITY_PLUGIN_DIR}")
+# Executables look for <prefix>/etc/vigil/security beside themselves (wire::default_security_dir,
+# no path compiled in); in the build tree that is a link to the development PKI.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/etc/vigil)
+file(CREATE_LINK ../../security ${CMAKE_BINARY_DIR}/etc/vigil/security SYMBOLIC)
 # The development PKI: (re)made when the script or its templates change; ./vigil also runs the
 # script before every build and test run, which renews certificates close to expiry.
 set(VIGIL_DEV_PKI_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/security/make_dev_pki.sh)

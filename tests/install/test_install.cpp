@@ -91,6 +91,16 @@ Ran isolated(const std::string& cmd, bool hide_trees, const fs::path& dir) {
 /// Whether this process may make a private mount namespace (root where the container allows it).
 bool can_hide_trees() { return sh("unshare -m true").rc == 0; }
 
+/// Whether a private mount namespace can mount an overlay of / (writes into a tmpfs), for dpkg.
+bool can_overlay_root(const fs::path& dir) {
+  const fs::path p = dir / "overlay-probe";
+  fs::create_directories(p);
+  return sh("unshare -m sh -c " + q("mount -t tmpfs probe " + p.string() + " && mkdir " + p.string() + "/u " + p.string() +
+                                    "/w " + p.string() + "/m && mount -t overlay overlay -o lowerdir=/,upperdir=" +
+                                    p.string() + "/u,workdir=" + p.string() + "/w " + p.string() + "/m"))
+             .rc == 0;
+}
+
 }  // namespace
 
 TEST(InstallTree, LayoutOfThePrefix) {
@@ -154,6 +164,29 @@ TEST(InstallTree, RunsFromACopiedPrefixWithTheTreesGone) {
   const auto j = nlohmann::json::parse(slurp(report), nullptr, false);
   ASSERT_FALSE(j.is_discarded()) << slurp(report);
   EXPECT_NE(j.dump().find(cell.string()), std::string::npos) << "the report names the installed cell: " << j.dump(1);
+
+  // The default DDS Security folder is the prefix's, <prefix>/etc/vigil/security: missing at
+  // first (the error names it), then made with the installed development PKI script. The
+  // watchdog runs in a private network namespace (domain 176, docs/link.md), loopback only.
+  const fs::path sec = p / "etc/vigil/security";
+  const fs::path wd_report = t.path() / "watchdog.json";
+  const fs::path wd_script = t.path() / "watchdog.sh";
+  std::ofstream(wd_script) << "ip link set lo up && exec " << q(p / "bin/vigil-watchdog")
+                           << " --domain 176 --duration 1 --quiet --rt-priority 0 --report " << q(wd_report) << "\n";
+  const std::string watchdog = "unshare -n sh " + q(wd_script);
+  const Ran missing = isolated(watchdog, hide, t.path());
+  EXPECT_EQ(missing.rc, 1) << missing.out;
+  EXPECT_NE(missing.out.find(sec.string() + " (default): DDS Security folder does not exist"), std::string::npos)
+      << missing.out;
+  const Ran pki = isolated(q(p / "share/vigil/security/make_dev_pki.sh") + " " + q(sec), hide, t.path());
+  ASSERT_EQ(pki.rc, 0) << pki.out;
+  const Ran secured = isolated(watchdog, hide, t.path());
+  ASSERT_EQ(secured.rc, 0) << secured.out;
+  const auto w = nlohmann::json::parse(slurp(wd_report), nullptr, false);
+  ASSERT_FALSE(w.is_discarded()) << slurp(wd_report);
+  EXPECT_EQ(w["link"]["security"]["mode"], "secure") << w["link"].dump(1);
+  EXPECT_EQ(w["link"]["security"]["dir"], sec.string()) << w["link"].dump(1);
+  EXPECT_EQ(w["link"]["security"]["dir_origin"], "default") << w["link"].dump(1);
 }
 
 TEST(InstallTree, ABinaryWithoutItsDataFolderSaysSo) {
@@ -254,4 +287,51 @@ TEST(DebianPackage, ContentsAndMaintainerScripts) {
   ASSERT_EQ(sh("dpkg-deb -x " + q(deb) + " " + q(root)).rc, 0);
   EXPECT_NE(slurp(root / "usr/lib/systemd/system/vigil-watchdog.service").find("ExecStart=/usr/bin/vigil-watchdog "),
             std::string::npos);
+
+  // The maintainer scripts under a real dpkg, without touching this machine: install, a local
+  // edit, reinstall (the edit stays), remove (settings stay), purge (settings go, the keys'
+  // folder stays), all inside a chroot onto an overlay of / whose writes land in a tmpfs, in
+  // private mount and network namespaces (docs/install.md, "The package under a real dpkg").
+  if (!can_overlay_root(t.path())) {
+    std::printf("note: no private mount namespace with overlayfs here: dpkg -i not exercised\n");
+    return;
+  }
+  const bool host_etc = fs::exists("/etc/vigil"), host_user = sh("getent passwd vigil").rc == 0;
+  const fs::path ov = t.path() / "ov";
+  fs::create_directories(ov);
+  std::ofstream(t.path() / "in-chroot.sh")
+      << "set -e\n"
+         "dpkg -i /tmp/vigil.deb\n"
+         "echo \"user: $(getent passwd vigil | cut -d: -f1,6,7)\"\n"
+         "stat -c 'mode: %n %U:%G %a' /etc/vigil /etc/vigil/security /etc/vigil/watchdog.conf /etc/vigil/controller.conf\n"
+         "echo 'VIGIL_DOMAIN=7' >> /etc/vigil/watchdog.conf\n"
+         "dpkg -i /tmp/vigil.deb\n"
+         "echo \"edit kept: $(grep -c '^VIGIL_DOMAIN=7$' /etc/vigil/watchdog.conf)\"\n"
+         "dpkg -r vigil\n"
+         "test -e /usr/bin/vigil-watchdog || echo 'binaries removed'\n"
+         "test -e /etc/vigil/watchdog.conf && echo 'settings kept on remove'\n"
+         "dpkg -P vigil\n"
+         "test -e /etc/vigil/watchdog.conf || echo 'settings purged'\n"
+         "test -d /etc/vigil/security && echo 'security folder kept'\n"
+         "getent passwd vigil >/dev/null && echo 'user kept'\n";
+  std::ofstream(t.path() / "dpkg.sh")
+      << "set -e\nmount -t tmpfs vigil-dpkg " << q(ov) << "\nmkdir " << q(ov / "upper") << " " << q(ov / "work") << " "
+      << q(ov / "root") << "\nmount -t overlay overlay -o lowerdir=/,upperdir=" << q(ov / "upper")
+      << ",workdir=" << q(ov / "work") << " " << q(ov / "root") << "\ncp " << q(deb) << " " << q(ov / "root/tmp/vigil.deb")
+      << "\ncp " << q(t.path() / "in-chroot.sh") << " " << q(ov / "root/tmp/in-chroot.sh")
+      << "\nexec chroot " << q(ov / "root") << " /bin/sh /tmp/in-chroot.sh\n";
+  const Ran dpkg = sh("unshare -m -n sh " + q(t.path() / "dpkg.sh"));
+  ASSERT_EQ(dpkg.rc, 0) << dpkg.out;
+  EXPECT_NE(dpkg.out.find("user: vigil:/var/lib/vigil:/usr/sbin/nologin"), std::string::npos) << dpkg.out;
+  EXPECT_NE(dpkg.out.find("mode: /etc/vigil root:vigil 750"), std::string::npos) << dpkg.out;
+  EXPECT_NE(dpkg.out.find("mode: /etc/vigil/security root:vigil 750"), std::string::npos) << dpkg.out;
+  EXPECT_NE(dpkg.out.find("mode: /etc/vigil/watchdog.conf root:vigil 640"), std::string::npos) << dpkg.out;
+  EXPECT_NE(dpkg.out.find("put this machine's DDS Security identity into /etc/vigil/security"), std::string::npos) << dpkg.out;
+  EXPECT_NE(dpkg.out.find("edit kept: 1"), std::string::npos) << dpkg.out;
+  for (const char* line : {"binaries removed", "settings kept on remove", "settings purged", "security folder kept", "user kept"}) {
+    EXPECT_NE(dpkg.out.find(line), std::string::npos) << line << "\n" << dpkg.out;
+  }
+  // Nothing of it reached this machine.
+  EXPECT_EQ(fs::exists("/etc/vigil"), host_etc) << "the overlay leaked";
+  EXPECT_EQ(sh("getent passwd vigil").rc == 0, host_user) << "the overlay leaked";
 }

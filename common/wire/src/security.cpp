@@ -42,7 +42,14 @@ const char* to_string(SecurityError e) noexcept {
   return "invalid";
 }
 
-const char* default_security_dir() noexcept { return VIGIL_DEFAULT_SECURITY_DIR; }
+std::string default_security_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec || exe.empty()) return "";
+  const fs::path prefix = exe.parent_path().parent_path();
+  // The FHS's /usr keeps its configuration in /etc (GNUInstallDirs' CMAKE_INSTALL_FULL_SYSCONFDIR).
+  return ((prefix == "/usr" ? fs::path("/etc") : prefix / "etc") / "vigil" / "security").string();
+}
 
 const char* insecure_warning() noexcept {
   return "WARNING: DDS Security is OFF (--insecure): any process that reaches this DDS domain can read, "
@@ -193,13 +200,18 @@ Result<SecurityConfig, Error<SecurityError>> resolve_security(const SecurityOpti
   } else {
     c.dir = default_security_dir();
     c.dir_origin = "default";
+    if (c.dir.empty()) {
+      return SecErr{SecurityError::NoFolder, "no default DDS Security folder: /proc/self/exe is unreadable; give "
+                                             "--security DIR or set VIGIL_SECURITY_DIR (docs/security.md)"};
+    }
   }
   std::error_code ec;
   const fs::path dir = fs::absolute(c.dir, ec);
   if (ec || !fs::is_directory(dir, ec)) {
     return SecErr{SecurityError::NoFolder,
                   c.dir + " (" + c.dir_origin + "): DDS Security folder does not exist; `./vigil build` creates the "
-                  "development PKI, or give --security DIR (docs/security.md), or --insecure for experiments"};
+                  "development PKI of the build tree, <prefix>/share/vigil/security/make_dev_pki.sh DIR one for an "
+                  "installed tree; or give --security DIR (docs/security.md), or --insecure for experiments"};
   }
   c.dir = dir.lexically_normal().string();
   c.identity_ca = first_existing(dir, "identity_ca.pem", "ca.pem");

@@ -55,9 +55,12 @@ struct SecurityConfig {
   std::string permissions;     ///< permissions.p7s
 };
 
-/// The folder used when neither --security nor $VIGIL_SECURITY_DIR is given: `security/` in
-/// the build tree (created by the build with common/wire/security/make_dev_pki.sh).
-const char* default_security_dir() noexcept;
+/// The folder used when neither --security nor $VIGIL_SECURITY_DIR is given, found from the
+/// running executable like its data folder (docs/install.md): `<prefix>/etc/vigil/security` with
+/// <prefix> the folder above the executable's, `/etc/vigil/security` for the prefix /usr. In the
+/// build tree (build/bin, build/tests) that is build/etc/vigil/security, a link to the
+/// development PKI in build/security. Empty when /proc/self/exe cannot be read.
+[[nodiscard]] std::string default_security_dir();
 
 /// Picks the folder and the role's files and validates them: every file exists and is readable,
 /// certificates are PEM X.509 within their validity, the identity certificate is signed by the
