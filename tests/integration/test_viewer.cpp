@@ -130,8 +130,9 @@ TEST(Viewer, LivePageFollowsTheState) {
 
   // The update rate, as the page measures it (reported, not asserted: the machine is shared).
   const auto rate = b.eval("window.vigil.rate");
-  std::printf("page rate: %.1f messages/s, %.1f scene updates/s\n", rate["messages_per_s"].get<double>(),
-              rate["frames_per_s"].get<double>());
+  std::printf("page rate: %.1f messages/s, %.1f scene updates/s, %.1f animation frames/s, %.1f ms of script per busy frame\n",
+              rate["messages_per_s"].get<double>(), rate["frames_per_s"].get<double>(),
+              rate["animation_frames_per_s"].get<double>(), rate["work_ms"].get<double>());
   RecordProperty("messages_per_s", std::to_string(rate["messages_per_s"].get<double>()));
   RecordProperty("updates_per_s", std::to_string(rate["frames_per_s"].get<double>()));
   expect_not_blank(b, dir / "live.png");

@@ -32,7 +32,7 @@ const fmt = (v, d = 1) => (v === null || v === undefined || !Number.isFinite(v) 
 // What tests (and curious users) can read: window.vigil.
 const vigil = {
   ready: false, error: null, messages: 0, frames: 0, seq: 0, joints: [], closestText: '', bandsText: '', pathPoints: 0, path: [],
-  run: run || '',
+  run: run || '', softwareRenderer: software,
   drawn: [], received: [], rate: { messages_per_s: 0, frames_per_s: 0 }, source: '', time_s: 0, lastError: '',
   sceneJoints: () => sceneJoints(),
   command: (cmd) => send(cmd),   // replay: {cmd: 'play' | 'pause' | 'seek' (t_s) | 'speed' (x)}
@@ -42,7 +42,21 @@ window.vigil = vigil;
 // ---- scene ----------------------------------------------------------------------------
 const view = $('view');
 const chart = $('chart');
-const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+// A software rasteriser (no GPU: SwiftShader, llvmpipe) pays for every multisample: there the
+// page draws without MSAA, which keeps it at the state rate on more machines.
+function softwareRenderer() {
+  try {
+    const gl = document.createElement('canvas').getContext('webgl2') || document.createElement('canvas').getContext('webgl');
+    const info = gl && gl.getExtension('WEBGL_debug_renderer_info');
+    const name = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
+    gl?.getExtension('WEBGL_lose_context')?.loseContext();
+    return /swiftshader|llvmpipe|softpipe|software/i.test(name) ? name : '';
+  } catch (e) {
+    return '';
+  }
+}
+const software = softwareRenderer();
+const renderer = new THREE.WebGLRenderer({ antialias: !software, preserveDrawingBuffer: false });
 renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
 view.appendChild(renderer.domElement);
 const scene = new THREE.Scene();
@@ -363,9 +377,11 @@ function rate(times, now) {
 // older ones not yet drawn are skipped), a render only when something changed, and the rate
 // text twice a second rather than every frame.
 let nextRateText = 0;
+const workTimes = [], workMs = [], rafTimes = [];
 function frame() {
   requestAnimationFrame(frame);
   const now = performance.now();
+  rafTimes.push(now);
   if (latest && vigil.ready && latest.state.seq !== drawnSeq) {
     updateScene(latest);
     updatePanel(latest);
@@ -388,8 +404,15 @@ function frame() {
     vigil.frames++;
     dirty = false;
   }
+  const spent = performance.now() - now;
+  if (spent > 0.05) { workTimes.push(now); workMs.push(spent); }
+  while (workTimes.length && workTimes[0] < now - 2000) { workTimes.shift(); workMs.shift(); }
   if (now >= nextRateText) {
-    vigil.rate = { messages_per_s: rate(msgTimes, now), frames_per_s: rate(frameTimes, now) };
+    vigil.rate = {
+      messages_per_s: rate(msgTimes, now), frames_per_s: rate(frameTimes, now),
+      work_ms: workMs.length ? workMs.reduce((x, y) => x + y, 0) / workMs.length : 0,
+      animation_frames_per_s: rate(rafTimes, now),
+    };
     setText('rate', `${vigil.rate.messages_per_s.toFixed(1)} msg/s, ${vigil.rate.frames_per_s.toFixed(1)} updates/s`);
     nextRateText = now + 500;
   }
