@@ -108,6 +108,8 @@ struct LoopResult {
   std::uint64_t diagnostics = 0;        ///< samples with diagnostics (the viewers' topic)
   std::uint64_t diagnostics_wrong = 0;  ///< ... that disagree with the Actions or fail the codec
   std::uint64_t diagnostics_estops = 0; ///< ... that say e-stop
+  std::uint64_t trace_rows_checked = 0; ///< trace rows (--trace) that took the published diagnostics
+  std::uint64_t trace_rows_wrong = 0;   ///< ... whose path or pairs are not the published ones
   std::uint32_t first_action_state_spec_id = 0;   ///< current move id in the sample it acted on
   std::uint32_t first_action_state_done = 0;      ///< instructions_done in that sample
   std::uint32_t first_action_ctl_spec_id = 0;     ///< move the controller ran when it was sent
@@ -153,6 +155,31 @@ class ClosedLoop {
     ok = ok && static_cast<bool>(wire::decode(c, back));
     if (!ok) ++r.diagnostics_wrong;
     if (d.decision == wire::DiagDecision::EStop) ++r.diagnostics_estops;
+    // As the runtime does after publishing: the trace row of this sample keeps what viewers drew.
+    monitor_->on_diagnostics(d);
+    const auto rows = monitor_->trace_rows();
+    if (!rows.empty() && rows.back().seq == st.seq) {
+      const TraceRow& t = rows.back();
+      ++r.trace_rows_checked;
+      const std::size_t n = std::min<std::size_t>(t.path_count, kWatchdogTracePathPoints);
+      bool same = t.path_count == std::min<std::size_t>(d.path_count, kWatchdogTracePathPoints) &&
+                  t.decision_pair == d.worst.index && t.closest_pair == d.closest.index &&
+                  (d.closest.index < 0 || static_cast<double>(t.closest_now_m) == static_cast<double>(static_cast<float>(d.closest.now_m)));
+      // Decimated evenly: first and last point kept, every kept point one of the path's, in order.
+      const auto is = [&](std::size_t k, std::size_t i) {
+        return t.path_tool_m[k][0] == static_cast<float>(d.path_tool_m[i][0]) &&
+               t.path_tool_m[k][1] == static_cast<float>(d.path_tool_m[i][1]) &&
+               t.path_tool_m[k][2] == static_cast<float>(d.path_tool_m[i][2]);
+      };
+      if (same && n > 0) same = is(0, 0) && is(n - 1, d.path_count - 1u);
+      std::size_t from = 1;
+      for (std::size_t k = 1; same && k + 1 < n; ++k) {
+        while (from + 1 < d.path_count && !is(k, from)) ++from;
+        same = from + 1 < d.path_count;
+        ++from;
+      }
+      if (!same) ++r.trace_rows_wrong;
+    }
   }
 
   template <typename Pendant>

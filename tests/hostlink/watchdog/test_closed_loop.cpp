@@ -2,6 +2,11 @@
 // drives into the table makes contact without the watchdog and none with it; a collision-free
 // program is never slowed or stopped; the AUTO prediction equals the firmware's future.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 
 #include "closed_loop.hpp"
 #include "test_oracles.hpp"
@@ -167,6 +172,91 @@ JointArray above_table(Scalar z = 0.40) {
   JointArray q = w.cell.home;
   for (std::size_t j = 0; j < 6; ++j) q[j] = qa[j];
   return q;
+}
+
+// The trace keeps what the viewers drew (docs/reports/watchdog-trace.md): each row takes its
+// sample's published path (decimated to kWatchdogTracePathPoints, ends kept) and pairs, and the
+// CSV has them as columns vigil-view --replay reads. `what` names the run in failures.
+void check_trace(PredictiveMonitor& mon, const LoopResult& r, const std::filesystem::path& file, const char* what,
+                 std::size_t min_with_path) {
+  EXPECT_GT(r.trace_rows_checked, 40u) << what;
+  EXPECT_EQ(r.trace_rows_wrong, 0u) << what;
+  std::string error;
+  ASSERT_TRUE(mon.write_trace(error)) << error;
+  std::ifstream in(file);
+  std::string header, line;
+  ASSERT_TRUE(std::getline(in, header));
+  const auto cells = [](const std::string& l) {
+    std::vector<std::string> v(1);
+    for (const char c : l) {
+      if (c == ',') {
+        v.emplace_back();
+      } else {
+        v.back().push_back(c);
+      }
+    }
+    return v;
+  };
+  const auto names = cells(header);
+  const auto col = [&](const char* n) { return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin()); };
+  ASSERT_LT(col("path_tool_mm"), names.size());
+  ASSERT_LT(col("closest_d_high_mm"), names.size());
+  std::size_t rows = 0, with_path = 0, with_bands = 0;
+  while (std::getline(in, line)) {
+    const auto c = cells(line);
+    ASSERT_EQ(c.size(), names.size()) << line;
+    ++rows;
+    const std::string& path = c[col("path_tool_mm")];
+    const auto points = path.empty() ? 0 : 1 + std::count(path.begin(), path.end(), ';');
+    EXPECT_LE(points, static_cast<long>(kWatchdogTracePathPoints)) << line;
+    with_path += points > 1;
+    if (!c[col("closest_pair")].empty()) {
+      const double lo = std::stod(c[col("closest_d_low_mm")]), hi = std::stod(c[col("closest_d_high_mm")]);
+      with_bands += lo > 0.0 && hi > lo;
+    }
+  }
+  std::filesystem::remove(file);
+  EXPECT_EQ(rows, mon.trace_rows().size()) << what;
+  EXPECT_GE(with_path, min_with_path) << what << " (" << rows << " rows)";
+  EXPECT_GT(with_bands, rows / 2) << what;
+}
+
+TEST(WatchdogTrace, KeepsThePublishedPathAndPairs) {
+  World& w = world();
+  const auto file = std::filesystem::temp_directory_path() / ("vigil-trace-" + std::to_string(::getpid()) + ".csv");
+  {  // AUTO: the collision-free program
+    auto mon = w.monitor();
+    mon->enable_trace(file);
+    ClosedLoop loop(w.cell, *w.truth, mon.get(), w.config(), 0);
+    const auto prog = collision_free();
+    ASSERT_TRUE(loop.controller().load_program(prog.data(), prog.size()));
+    check_trace(*mon, loop.run(2500, auto_mode), file, "auto", 30);  // it moves most of the time
+  }
+  {  // MANUAL: the world jog down into the part, whose warning path is longer than the trace keeps
+    auto mon = w.monitor();
+    mon->enable_trace(file);
+    auto cfg = w.config(true);
+    cfg.initial_q_rad = above_table();
+    ClosedLoop loop(w.cell, *w.truth, mon.get(), cfg, 0);
+    const LoopResult r = loop.run(
+        600,
+        [](std::size_t k) {
+          firmware::PendantInput p;
+          p.mode_switch = firmware::Mode::Manual;
+          if (k > 5) {
+            p.jog_mode = firmware::JogMode::World;
+            p.jog_axis = 2;
+            p.jog_direction = -1;
+            p.jog_speed_pct = 100;
+          }
+          return p;
+        },
+        false);
+    std::size_t decimated = 0;
+    for (const TraceRow& t : mon->trace_rows()) decimated += t.path_count == kWatchdogTracePathPoints;
+    EXPECT_GT(decimated, 0u) << "no path longer than the trace keeps: the decimation went untested";
+    check_trace(*mon, r, file, "manual", 10);  // until the e-stop
+  }
 }
 
 TEST(ClosedLoop, WorldJogDownIntoThePart) {
