@@ -133,6 +133,7 @@ TEST(Viewer, LivePageFollowsTheState) {
   std::printf("page rate: %.1f messages/s, %.1f scene updates/s, %.1f animation frames/s, %.1f ms of script per busy frame\n",
               rate["messages_per_s"].get<double>(), rate["frames_per_s"].get<double>(),
               rate["animation_frames_per_s"].get<double>(), rate["work_ms"].get<double>());
+  std::printf("WebGL: %s\n", b.eval("window.vigil.softwareRenderer || 'hardware'").get<std::string>().c_str());
   RecordProperty("messages_per_s", std::to_string(rate["messages_per_s"].get<double>()));
   RecordProperty("updates_per_s", std::to_string(rate["frames_per_s"].get<double>()));
   expect_not_blank(b, dir / "live.png");

@@ -32,7 +32,7 @@ const fmt = (v, d = 1) => (v === null || v === undefined || !Number.isFinite(v) 
 // What tests (and curious users) can read: window.vigil.
 const vigil = {
   ready: false, error: null, messages: 0, frames: 0, seq: 0, joints: [], closestText: '', bandsText: '', pathPoints: 0, path: [],
-  run: run || '', softwareRenderer: software,
+  run: run || '', softwareRenderer: '',
   drawn: [], received: [], rate: { messages_per_s: 0, frames_per_s: 0 }, source: '', time_s: 0, lastError: '',
   sceneJoints: () => sceneJoints(),
   command: (cmd) => send(cmd),   // replay: {cmd: 'play' | 'pause' | 'seek' (t_s) | 'speed' (x)}
@@ -56,6 +56,7 @@ function softwareRenderer() {
   }
 }
 const software = softwareRenderer();
+vigil.softwareRenderer = software;
 const renderer = new THREE.WebGLRenderer({ antialias: !software, preserveDrawingBuffer: false });
 renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
 view.appendChild(renderer.domElement);
