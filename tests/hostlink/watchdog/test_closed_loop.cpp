@@ -174,6 +174,19 @@ JointArray above_table(Scalar z = 0.40) {
   return q;
 }
 
+/// MANUAL, then from cycle 6 the world jog down (z-) at full speed.
+firmware::PendantInput world_jog_down(std::size_t k) {
+  firmware::PendantInput p;
+  p.mode_switch = firmware::Mode::Manual;
+  if (k > 5) {
+    p.jog_mode = firmware::JogMode::World;
+    p.jog_axis = 2;
+    p.jog_direction = -1;
+    p.jog_speed_pct = 100;
+  }
+  return p;
+}
+
 // The trace keeps what the viewers drew (docs/reports/watchdog-trace.md): each row takes its
 // sample's published path (decimated to kWatchdogTracePathPoints, ends kept) and pairs, and the
 // CSV has them as columns vigil-view --replay reads. `what` names the run in failures.
@@ -240,17 +253,7 @@ TEST(WatchdogTrace, KeepsThePublishedPathAndPairs) {
     ClosedLoop loop(w.cell, *w.truth, mon.get(), cfg, 0);
     const LoopResult r = loop.run(
         600,
-        [](std::size_t k) {
-          firmware::PendantInput p;
-          p.mode_switch = firmware::Mode::Manual;
-          if (k > 5) {
-            p.jog_mode = firmware::JogMode::World;
-            p.jog_axis = 2;
-            p.jog_direction = -1;
-            p.jog_speed_pct = 100;
-          }
-          return p;
-        },
+        world_jog_down,
         false);
     std::size_t decimated = 0;
     for (const TraceRow& t : mon->trace_rows()) decimated += t.path_count == kWatchdogTracePathPoints;
@@ -308,17 +311,7 @@ BurstRun world_jog_with_burst(std::uint64_t burst, std::int64_t burst_at_ns) {
   };
   b.r = loop.run(
       600,
-      [](std::size_t k) {
-        firmware::PendantInput p;
-        p.mode_switch = firmware::Mode::Manual;
-        if (k > 5) {
-          p.jog_mode = firmware::JogMode::World;
-          p.jog_axis = 2;
-          p.jog_direction = -1;
-          p.jog_speed_pct = 100;
-        }
-        return p;
-      },
+      world_jog_down,
       false);
   return b;
 }
