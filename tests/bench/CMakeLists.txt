@@ -31,3 +31,11 @@ endif()
 if(TARGET vigil::firmware)
   vigil_add_bench(NAME bench_firmware SOURCES bench_firmware.cpp LIBS vigil::firmware)
 endif()
+
+# The watchdog's per-sample work over the battery's scenarios, recorded in the in-process closed
+# loop (virtual time, no DDS) and replayed (docs/watchdog.md, "Costs").
+if(TARGET vigil::watchdog AND TARGET vigil::scenario AND TARGET vigil::sim)
+  vigil_add_bench(NAME bench_watchdog SOURCES bench_watchdog.cpp
+    LIBS vigil::watchdog vigil::scenario vigil::sim vigil::firmware vigil::geometry vigil::cell vigil::wire)
+  target_include_directories(bench_watchdog PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hostlink/watchdog)
+endif()

@@ -132,6 +132,8 @@ class ClosedLoop {
   /// Applied to the link figures before every sample (tests of the adaptive horizon): t is the
   /// loop's virtual time.
   std::function<void(link::LinkStats&, std::int64_t)> stats_filter;
+  /// Sees every sample as the monitor gets it, with its Actions (bench_watchdog records them).
+  std::function<void(const wire::RobotState&, const link::LinkStats&, std::int64_t, const Actions&)> on_sample;
 
   /// The diagnostics of a sample say what its Actions say, and survive the codec.
   void check_diagnostics(const wire::RobotState& st, const Actions& a, LoopResult& r) {
@@ -205,6 +207,7 @@ class ClosedLoop {
         to_pc.pop_front();
         if (stats_filter) stats_filter(stats, t);
         const Actions a = monitor_->on_state(st, stats, t);
+        if (on_sample) on_sample(st, stats, t, a);
         check_diagnostics(st, a, r);
         if (a.beep_level > 0 && monitor_->last().detail.worst_pair >= 0) {
           const std::string name = truth_.pair_name(monitor_->last().detail.worst_pair);
