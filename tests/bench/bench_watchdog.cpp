@@ -11,7 +11,9 @@
 // env: VIGIL_BENCH_QUICK=1 (full speed, clean link only), VIGIL_BENCH_WATCHDOG_FILTER=GLOB
 // (scenario names; default: every base scenario without faults, links clean and delay100),
 // VIGIL_BENCH_WATCHDOG_DECISIONS=FILE (writes every recorded sample's decision as CSV: two
-// builds' files diff to the decisions that changed).
+// builds' files diff to the decisions that changed), VIGIL_BENCH_WATCHDOG_TRACES=DIR (the
+// recording's watchdog trace per scenario, DIR/<scenario>.csv, docs/reports/watchdog-trace.md),
+// VIGIL_BENCH_WATCHDOG_TOP=N (prints the N costliest samples of the last pass: where to profile).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -119,6 +121,10 @@ Workload record(const scenario::Scenario& s, const std::filesystem::path& dir) {
     script = std::move(*p);
   }
   sim::PendantSampler sampler(script);
+  if (const char* traces = std::getenv("VIGIL_BENCH_WATCHDOG_TRACES"); traces != nullptr && *traces != '\0') {
+    std::filesystem::create_directories(traces);
+    w.setup.monitor->enable_trace(std::filesystem::path(traces) / (s.name + ".csv"));
+  }
   loop.on_sample = [&](const wire::RobotState& st, const link::LinkStats& ls, std::int64_t t,
                        const watchdog::Actions& a) {
     w.samples.push_back(Sample{st, ls, t, a.estop, a.beep_level, a.set_monitor_speed, a.monitor_speed_pct, a.cause});
@@ -133,6 +139,7 @@ Workload record(const scenario::Scenario& s, const std::filesystem::path& dir) {
       },
       false);
   w.contacts = r.contacts;
+  w.setup.monitor->at_exit();  // writes the trace when asked for
   w.name = s.name;
   return w;
 }
@@ -186,17 +193,27 @@ void watchdog_sample(benchmark::State& state) {
     return;
   }
   std::vector<double> wall, cpu, queries;
+  struct Costly {
+    double cpu_us;
+    std::size_t queries;
+    const Workload* w;
+    std::size_t index;
+  };
+  std::vector<Costly> costly;
   std::size_t mismatches = 0, contacts = 0, estop_samples = 0, samples = 0;
   for (auto _ : state) {
+    costly.clear();
     for (auto& w : all) {
       w.setup.scene->reset_warm_starts();
       watchdog::PredictiveMonitor monitor(*w.setup.cell, w.params, *w.setup.oracle);
-      for (const Sample& s : w.samples) {
+      for (std::size_t i = 0; i < w.samples.size(); ++i) {
+        const Sample& s = w.samples[i];
         const double c0 = thread_cpu_us();
         const auto t0 = Clock::now();
         const watchdog::Actions a = monitor.on_state(s.state, s.stats, s.now_ns);
         wall.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
         cpu.push_back(thread_cpu_us() - c0);
+        costly.push_back(Costly{cpu.back(), a.queries, &w, i});
         queries.push_back(static_cast<double>(a.queries));
         if (a.estop != s.estop || a.beep_level != s.beep) ++mismatches;
         if (a.estop) ++estop_samples;
@@ -205,6 +222,14 @@ void watchdog_sample(benchmark::State& state) {
     }
   }
   for (const auto& w : all) contacts += w.contacts;
+  if (const char* top = std::getenv("VIGIL_BENCH_WATCHDOG_TOP"); top != nullptr) {
+    const auto n = std::min<std::size_t>(costly.size(), static_cast<std::size_t>(std::max(0, std::atoi(top))));
+    std::partial_sort(costly.begin(), costly.begin() + static_cast<std::ptrdiff_t>(n), costly.end(),
+                      [](const Costly& x, const Costly& y) { return x.cpu_us > y.cpu_us; });
+    for (std::size_t i = 0; i < n; ++i)
+      std::fprintf(stderr, "costly sample: %s #%zu (seq %u) %.0f us CPU, %zu queries\n", costly[i].w->name.c_str(),
+                   costly[i].index, costly[i].w->samples[costly[i].index].state.seq, costly[i].cpu_us, costly[i].queries);
+  }
   state.counters["scenarios"] = static_cast<double>(all.size());
   state.counters["samples"] = static_cast<double>(samples);
   state.counters["contacts_with"] = static_cast<double>(contacts);

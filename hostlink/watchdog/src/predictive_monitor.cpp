@@ -21,6 +21,13 @@ Scalar finite_or(Scalar v, Scalar fallback) noexcept { return std::isfinite(v) ?
 SweptConfig premotion_config(SweptConfig c) noexcept {
   c.max_depth = kMaxSweepDepth;
   c.max_queries = std::max<std::size_t>(c.max_queries, kPremotionSweepQueries);
+  c.stop_after_violation = false;  // the refusal names the smallest clearance of the whole move
+  return c;
+}
+
+/// Per sample the decision acts on the first violation: the sweep need not go beyond it.
+SweptConfig per_sample_config(SweptConfig c) noexcept {
+  c.stop_after_violation = true;
   return c;
 }
 
@@ -31,7 +38,7 @@ PredictiveMonitor::PredictiveMonitor(const cell::CellModel& cell, const Watchdog
     : cell_(cell),
       params_(params),
       oracle_(oracle),
-      checker_(oracle, params.swept),
+      checker_(oracle, per_sample_config(params.swept)),
       premotion_checker_(oracle, premotion_config(params.swept)),
       jog_(params.jog),
       auto_(cell.arm, params.controller),

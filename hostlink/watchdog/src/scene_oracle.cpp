@@ -117,4 +117,24 @@ bool SceneOracle::query(const JointArray& q, std::span<Scalar> out) noexcept {
   return true;
 }
 
+bool SceneOracle::query_pairs(const JointArray& q, std::span<const bool> wanted, std::span<Scalar> out) noexcept {
+  scene_.tree().forward(q, poses_);
+  const std::size_t n = std::min({out.size(), wanted.size(), scene_.pair_count()});
+  geometry::DistanceRequest dreq = request_.distance;
+  geometry::DistanceResult r;
+  for (std::size_t p = 0; p < n; ++p) {
+    if (!wanted[p]) continue;
+    // Exact below d_high (as the whole-scene query), a proven lower bound above it.
+    dreq.threshold = d_high_[p];
+    scene_.pair_distance(static_cast<int>(p), poses_, dreq, r);
+    if (r.status == geometry::DistanceStatus::InvalidInput || r.status == geometry::DistanceStatus::PenetrationFailed ||
+        std::isnan(r.distance)) {
+      return false;
+    }
+    // IterationLimit keeps its lower bound, clamped to a collision as the scene does.
+    out[p] = geometry::counts_as_collision(r.status) ? std::min(r.distance, Scalar(0)) : r.distance;
+  }
+  return true;
+}
+
 }  // namespace vigil::watchdog

@@ -1,4 +1,5 @@
-// Swept check: lazy skipping where the bound proves "fully clear", bisection where it does not.
+// Swept check: lazy skipping where the bound proves "fully clear", bisection where it does not;
+// only the pairs the bound has not cleared are queried.
 #include "vigil/watchdog/swept_check.hpp"
 
 #include <algorithm>
@@ -10,6 +11,7 @@ SweptChecker::SweptChecker(ClearanceOracle& oracle, const SweptConfig& config) n
     : oracle_(oracle), config_(config) {
   config_.max_depth = std::min(config_.max_depth, kMaxSweepDepth);
   config_.max_queries = std::max<std::size_t>(config_.max_queries, 1);
+  if (!(config_.sample_band_m >= 0.0) || !std::isfinite(config_.sample_band_m)) config_.sample_band_m = 0.0;
   pairs_ = std::min(oracle_.pair_count(), kMaxPairs);
   for (std::size_t p = 0; p < pairs_; ++p) {
     oracle_.sweep_coefficients(p, coef_[p]);
@@ -26,14 +28,20 @@ Scalar SweptChecker::motion_bound(std::size_t pair, const JointArray& a,
   return std::isfinite(m) ? m : std::numeric_limits<Scalar>::infinity();
 }
 
-bool SweptChecker::query(const JointArray& q, Distances& d, SweptResult& out,
+bool SweptChecker::query(const JointArray& q, const Mask& wanted, Distances& d, SweptResult& out,
                          Scalar sigma) noexcept {
   ++out.queries;
-  if (!oracle_.query(q, std::span<Scalar>(d.data(), pairs_))) {
+  const bool every = std::all_of(wanted.begin(), wanted.begin() + static_cast<std::ptrdiff_t>(pairs_),
+                                 [](bool w) { return w; });
+  const std::span<Scalar> values(d.data(), pairs_);
+  const bool ok = every ? oracle_.query(q, values)
+                        : oracle_.query_pairs(q, std::span<const bool>(wanted.data(), pairs_), values);
+  if (!ok) {
     out.ok = false;
     return false;
   }
   for (std::size_t p = 0; p < pairs_; ++p) {
+    if (!wanted[p]) continue;
     if (!std::isfinite(d[p]) && !(d[p] > 0)) {  // NaN or -inf from the oracle: fail safe
       out.ok = false;
       return false;
@@ -45,6 +53,24 @@ bool SweptChecker::query(const JointArray& q, Distances& d, SweptResult& out,
     }
   }
   return true;
+}
+
+bool SweptChecker::query_next(const Distances& d_prev, const Distances& m, const JointArray& q, Distances& d,
+                              SweptResult& out, Scalar sigma) noexcept {
+  // Carried bound: no point moves relative to the other body by more than m on the way, so
+  // d(q) >= d_prev - m. A pair that stays clear of its level by one more such step keeps it.
+  for (std::size_t p = 0; p < pairs_; ++p) {
+    const Scalar carried = d_prev[p] - m[p];
+    wanted_[p] = tracked(p, out) && !(carried - m[p] >= clear_level(p));
+    if (!wanted_[p]) d[p] = carried;
+  }
+  return query(q, wanted_, d, out, sigma);
+}
+
+void SweptChecker::step_bounds(std::span<const PathPoint> path, std::size_t k) noexcept {
+  if (step_k_ == k) return;
+  for (std::size_t p = 0; p < pairs_; ++p) step_[p] = motion_bound(p, path[k - 1].q_rad, path[k].q_rad);
+  step_k_ = k;
 }
 
 void SweptChecker::mark(std::size_t p, Scalar sigma, bool unproven, SweptResult& out) noexcept {
@@ -65,15 +91,20 @@ void SweptChecker::mark(std::size_t p, Scalar sigma, bool unproven, SweptResult&
 }
 
 void SweptChecker::segment(const PathPoint& a, const Distances& da, const PathPoint& b,
-                           const Distances& db, std::size_t depth, const Mask& active,
-                           SweptResult& out) noexcept {
+                           const Distances& db, const Distances& m, std::size_t depth, const Mask& known,
+                           const Mask& active, SweptResult& out) noexcept {
   Mask& child = masks_[depth];
+  Mask& sample = known_[depth];
   bool need = false;
   for (std::size_t p = 0; p < pairs_; ++p) {
     child[p] = false;
+    sample[p] = false;
+    if (!known[p] || !tracked(p, out)) continue;
+    const Scalar lb = std::min({0.5 * (da[p] + db[p] - m[p]), da[p], db[p]});
+    // A pair whose bound clears d_high (and tau) here needs no value inside: every sample would
+    // be fully clear. The others are sampled (their smallest clearance drives the beep).
+    sample[p] = lb < clear_level(p);
     if (!active[p]) continue;
-    const Scalar m = motion_bound(p, a.q_rad, b.q_rad);
-    const Scalar lb = std::min({0.5 * (da[p] + db[p] - m), da[p], db[p]});
     if (lb >= tau_[p]) {
       out.pairs[p].min_bound_m = std::min(out.pairs[p].min_bound_m, lb);
     } else {
@@ -89,8 +120,7 @@ void SweptChecker::segment(const PathPoint& a, const Distances& da, const PathPo
     if (unproven) out.budget_exhausted = true;
     for (std::size_t p = 0; p < pairs_; ++p) {
       if (!child[p]) continue;
-      const Scalar m = motion_bound(p, a.q_rad, b.q_rad);
-      const Scalar lb = std::min({0.5 * (da[p] + db[p] - m), da[p], db[p]});
+      const Scalar lb = std::min({0.5 * (da[p] + db[p] - m[p]), da[p], db[p]});
       PairSweep& ps = out.pairs[p];
       ps.min_bound_m = std::min(ps.min_bound_m, lb);
       // A queried end below tau is a violation whatever the budget.
@@ -102,10 +132,15 @@ void SweptChecker::segment(const PathPoint& a, const Distances& da, const PathPo
   for (std::size_t j = 0; j < kMaxJoints; ++j) mid.q_rad[j] = 0.5 * (a.q_rad[j] + b.q_rad[j]);
   mid.sigma = 0.5 * (a.sigma + b.sigma);
   Distances& dm = pool_[depth];
-  if (!query(mid.q_rad, dm, out, mid.sigma)) return;
-  segment(a, da, mid, dm, depth + 1, child, out);
+  if (!query(mid.q_rad, sample, dm, out, mid.sigma)) return;
+  // Each half of a straight joint segment moves half as far; the factor covers the rounding of
+  // the midpoint.
+  Distances& half = half_[depth];
+  for (std::size_t p = 0; p < pairs_; ++p)
+    if (sample[p]) half[p] = 0.5 * m[p] * (1.0 + 1e-12);
+  segment(a, da, mid, dm, half, depth + 1, sample, child, out);
   if (!out.ok) return;
-  segment(mid, dm, b, db, depth + 1, child, out);
+  segment(mid, dm, b, db, half, depth + 1, sample, child, out);
 }
 
 void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noexcept {
@@ -120,7 +155,8 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
   for (std::size_t p = 0; p < pairs_; ++p) out.pairs[p] = PairSweep{};
   const std::size_t n = std::min(path.size(), kMaxPathPoints);
   if (n == 0) return;
-  if (!query(path[0].q_rad, anchor_, out, path[0].sigma)) return;
+  for (std::size_t p = 0; p < pairs_; ++p) all_[p] = true;
+  if (!query(path[0].q_rad, all_, anchor_, out, path[0].sigma)) return;
   for (std::size_t p = 0; p < pairs_; ++p) {
     out.pairs[p].now_m = anchor_[p];
     out.pairs[p].min_bound_m = anchor_[p];
@@ -128,22 +164,27 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
     // ended there), only getting closer by more than the noise is; min(d_low, now - eps) would
     // trail a slow approach by eps every sample and let it creep through d_low.
     tau_[p] = anchor_[p] >= d_low_[p] ? d_low_[p] : anchor_[p] - config_.closer_epsilon_m;
+    inside_[p] = anchor_[p] < d_low_[p];
   }
-  Mask all{};
-  for (std::size_t p = 0; p < pairs_; ++p) all[p] = true;
-
-  std::array<Scalar, kMaxPairs> cum{};  // bound accumulated from the anchor along the polyline
+  const bool any_inside = std::any_of(inside_.begin(), inside_.begin() + static_cast<std::ptrdiff_t>(pairs_),
+                                      [](bool i) { return i; });
+  Distances cum{};  // bound accumulated from the anchor along the polyline
+  step_k_ = 0;
   std::size_t anchor = 0;
   std::size_t k = 1;
   while (k < n) {
+    // Past the first violation only the pairs inside d_low matter (stop_after_violation).
+    if (config_.stop_after_violation && out.first_violation_pair >= 0 && !any_inside) return;
+    step_bounds(path, k);
     bool certified = true;
     for (std::size_t p = 0; p < pairs_ && certified; ++p) {
-      const Scalar c = cum[p] + motion_bound(p, path[k - 1].q_rad, path[k].q_rad);
+      if (!tracked(p, out)) continue;
+      const Scalar c = cum[p] + step_[p];
       if (anchor_[p] - c < std::max(d_high_[p], tau_[p])) certified = false;
     }
     if (certified) {  // path[k] and everything before it proven fully clear from the anchor
       for (std::size_t p = 0; p < pairs_; ++p) {
-        cum[p] += motion_bound(p, path[k - 1].q_rad, path[k].q_rad);
+        cum[p] += step_[p];
         out.pairs[p].min_bound_m = std::min(out.pairs[p].min_bound_m, anchor_[p] - cum[p]);
       }
       ++k;
@@ -153,7 +194,8 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
       if (out.queries >= config_.max_queries) {
         out.budget_exhausted = true;
       } else {
-        if (!query(path[k - 1].q_rad, anchor_, out, path[k - 1].sigma)) return;
+        // cum: the polyline's bound from the anchor to path[k - 1] (never below the chord's).
+        if (!query_next(anchor_, cum, path[k - 1].q_rad, anchor_, out, path[k - 1].sigma)) return;
         anchor = k - 1;
         cum.fill(0.0);
         continue;
@@ -164,6 +206,7 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
       // every pair the bound cannot clear (a violation if the anchor itself is below tau).
       out.budget_exhausted = true;
       for (std::size_t p = 0; p < pairs_; ++p) {
+        if (!tracked(p, out)) continue;
         Scalar c = cum[p];
         for (std::size_t i = k; i < n; ++i) c += motion_bound(p, path[i - 1].q_rad, path[i].q_rad);
         const Scalar lb = anchor_[p] - c;
@@ -173,8 +216,8 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
       return;
     }
     // Segment anchor -> k (the anchor is path[k - 1] here): query its end and sweep it.
-    if (!query(path[k].q_rad, next_, out, path[k].sigma)) return;
-    segment(path[k - 1], anchor_, path[k], next_, 0, all, out);
+    if (!query_next(anchor_, step_, path[k].q_rad, next_, out, path[k].sigma)) return;
+    segment(path[k - 1], anchor_, path[k], next_, step_, 0, all_, all_, out);
     if (!out.ok) return;
     anchor_ = next_;
     anchor = k;

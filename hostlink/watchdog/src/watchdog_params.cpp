@@ -97,6 +97,7 @@ void read_watchdog(Reader& root, const cell::CellModel& cell, WatchdogParams& p)
   Reader d = w.section("decision");
   p.decision.closer_epsilon_m = d.number("closer_epsilon_mm", 1.0, {0.0, 100.0, "mm"}) * 1e-3;
   p.swept.closer_epsilon_m = p.decision.closer_epsilon_m;
+  p.swept.sample_band_m = p.decision.beep_leave_band_m;  // the beep's hysteresis looks that far above d_high
   p.decision.beep_hold_ns = ms_to_ns(d.number("beep_hold_ms", 400.0, {0.0, 60000.0, "ms"}));
   p.decision.beep_leave_band_m = d.number("beep_leave_band_mm", 3.0, {0.0, 100.0, "mm"}) * 1e-3;
   p.decision.speed_hold_ns = ms_to_ns(d.number("speed_hold_ms", 500.0, {0.0, 60000.0, "ms"}));

@@ -22,6 +22,15 @@ class ClearanceOracle {
   /// exact or a proven lower bound. False when the query failed (the caller treats it as a
   /// collision). noexcept, no heap.
   [[nodiscard]] virtual bool query(const JointArray& q, std::span<Scalar> out_m) noexcept = 0;
+  /// The same for the pairs with wanted[p] only (the swept check's bisection needs the few
+  /// pairs its bound has not cleared yet); out_m[p] of the others is unspecified. Each wanted
+  /// value is exact below the pair's d_high and a proven lower bound above it. The default
+  /// computes every pair.
+  [[nodiscard]] virtual bool query_pairs(const JointArray& q, std::span<const bool> wanted,
+                                         std::span<Scalar> out_m) noexcept {
+    (void)wanted;
+    return query(q, out_m);
+  }
   /// Swept bound: along the straight joint segment q_a -> q_b, no point of the pair's bodies
   /// moves relative to the other body by more than sum_j coef[j] * |q_b[j] - q_a[j]| (m).
   virtual void sweep_coefficients(std::size_t pair, JointArray& coef_m_per_rad) const noexcept = 0;

@@ -33,6 +33,9 @@ class SceneOracle final : public ClearanceOracle {
   [[nodiscard]] Scalar d_high(std::size_t p) const noexcept override { return d_high_[p]; }
   [[nodiscard]] const char* pair_name(std::size_t p) const noexcept override { return names_[p].c_str(); }
   [[nodiscard]] bool query(const JointArray& q, std::span<Scalar> out_m) noexcept override;
+  /// Forward kinematics once, then GJK (warm-started, threshold d_high) on the wanted pairs.
+  [[nodiscard]] bool query_pairs(const JointArray& q, std::span<const bool> wanted,
+                                 std::span<Scalar> out_m) noexcept override;
   void sweep_coefficients(std::size_t pair, JointArray& coef) const noexcept override { coef = coef_[pair]; }
 
   [[nodiscard]] geometry::Scene& scene() noexcept { return scene_; }
@@ -43,6 +46,7 @@ class SceneOracle final : public ClearanceOracle {
   geometry::Scene& scene_;
   geometry::ClearanceRequest request_{};
   geometry::ClearanceResult result_{};
+  kinematics::LinkPoses poses_{};
   std::vector<std::string> names_;
   std::vector<JointArray> coef_;
   std::vector<Scalar> d_low_, d_high_;

@@ -32,6 +32,15 @@ struct SweptConfig {
   std::size_t max_depth = 6;         ///< bisection depth per segment (<= kMaxSweepDepth)
   std::size_t max_queries = 96;      ///< oracle queries per check, path points included
   Scalar closer_epsilon_m = 1.0e-3;  ///< "closer than now" must beat measurement noise
+  /// Pairs are sampled while their bound is below d_high + this (m): the decision's beep
+  /// hysteresis reads predicted clearances up to that far above d_high (beep_leave_band).
+  Scalar sample_band_m = 0.0;
+  /// Once a violation is found, sweep on only the pairs already inside d_low (a violation of
+  /// theirs anywhere is an e-stop). The decision reads no other pair beyond the first
+  /// violation (it stops or slows for the first one), so the rest of the budget is not spent
+  /// there; per-pair figures (min_sample_m, sigma_violation) then end at that point. Off for
+  /// the pre-motion check, whose refusal names the smallest clearance along the whole move.
+  bool stop_after_violation = false;
 };
 
 inline constexpr Scalar kNoViolation = std::numeric_limits<Scalar>::infinity();
@@ -79,18 +88,43 @@ class SweptChecker {
  private:
   using Distances = std::array<Scalar, kMaxPairs>;
   using Mask = std::array<bool, kMaxPairs>;
-  bool query(const JointArray& q, Distances& d, SweptResult& out, Scalar sigma) noexcept;
+  /// Queries the pairs of `wanted` at q into d (the others of d are left as they are).
+  bool query(const JointArray& q, const Mask& wanted, Distances& d, SweptResult& out, Scalar sigma) noexcept;
+  /// A path point after `prev` (values at the previous path point): a pair whose carried bound
+  /// d_prev - M stays clear of its level by one more such step is not queried, it keeps the
+  /// carried bound (exact or lower bound, never more).
+  /// m: each pair's motion bound from q_prev to q.
+  bool query_next(const Distances& d_prev, const Distances& m, const JointArray& q, Distances& d,
+                  SweptResult& out, Scalar sigma) noexcept;
+  /// step_[p] = motion bound of path[k - 1] -> path[k] (computed once per k).
+  void step_bounds(std::span<const PathPoint> path, std::size_t k) noexcept;
   void mark(std::size_t pair, Scalar sigma, bool unproven, SweptResult& out) noexcept;
+  /// known: the pairs whose values da, db hold (the others are proven fully clear on the
+  /// segment); active: those of them whose bound is still below tau.
+  /// m: each known pair's motion bound on the segment (halved for each bisection).
   void segment(const PathPoint& a, const Distances& da, const PathPoint& b, const Distances& db,
-               std::size_t depth, const Mask& active, SweptResult& out) noexcept;
+               const Distances& m, std::size_t depth, const Mask& known, const Mask& active,
+               SweptResult& out) noexcept;
+  /// False for a pair the sweep no longer follows (stop_after_violation).
+  [[nodiscard]] bool tracked(std::size_t p, const SweptResult& out) const noexcept {
+    return !config_.stop_after_violation || out.first_violation_pair < 0 || inside_[p];
+  }
+  /// The level above which a pair needs no value: fully clear (d_high + sample band) and above tau.
+  [[nodiscard]] Scalar clear_level(std::size_t p) const noexcept {
+    return std::max(d_high_[p] + config_.sample_band_m, tau_[p]);
+  }
 
   ClearanceOracle& oracle_;
   SweptConfig config_;
   std::size_t pairs_ = 0;
   std::array<JointArray, kMaxPairs> coef_{};
   std::array<Scalar, kMaxPairs> d_low_{}, d_high_{}, tau_{};
-  std::array<Distances, kMaxSweepDepth + 1> pool_{};
-  std::array<Mask, kMaxSweepDepth + 1> masks_{};
+  std::array<Distances, kMaxSweepDepth + 1> pool_{}, half_{};
+  Distances step_{};
+  std::size_t step_k_ = 0;  ///< the k of step_ (0: none yet)
+  std::array<Mask, kMaxSweepDepth + 1> masks_{}, known_{};
+  Mask all_{}, wanted_{};
+  Mask inside_{};  ///< pairs inside d_low at the first path point
   Distances anchor_{}, next_{};
 };
 
