@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace vigil::watchdog {
 
@@ -19,6 +20,12 @@ Iso3 target_pose(const wire::Move& m) noexcept {
                    .normalized().toRotationMatrix();
   T.translation() = Vec3(m.p_target_m[0], m.p_target_m[1], m.p_target_m[2]);
   return T;
+}
+
+bool same_key(const wire::Move& spec, const JointArray& q_a, const JointArray& q_b, const wire::Move& key_spec,
+              const JointArray& key_a, const JointArray& key_b) noexcept {
+  return std::memcmp(&spec, &key_spec, sizeof spec) == 0 && std::memcmp(q_a.data(), key_a.data(), sizeof q_a) == 0 &&
+         std::memcmp(q_b.data(), key_b.data(), sizeof q_b) == 0;
 }
 
 }  // namespace
@@ -39,14 +46,14 @@ bool AutoPredictor::reconstruct(const wire::RobotState& st, motion::MoveState& m
                                 motion::SpeedState& speed) const noexcept {
   const wire::Move& spec = st.motion.spec;
   if (spec.type != wire::MoveType::Joint && spec.type != wire::MoveType::Linear) return false;
-  motion::MoveRequest req;
-  req.kind = spec.type == wire::MoveType::Joint ? motion::MoveKind::Joint : motion::MoveKind::Linear;
-  req.q_dest_rad = st.motion.q_dest_rad;
-  req.speed_pct = spec.speed_pct;
-  req.accel_pct = spec.accel_pct;
-  req.decel_pct = spec.decel_pct;
-  req.T_world_tool_dest = spec.cartesian_target ? target_pose(spec) : arm_.tool_pose(motion::arm_part(st.motion.q_dest_rad));
-  if (motion::plan(req, st.motion.q_start_rad, arm_, limits_.motion, move) != motion::PlanStatus::Ok) return false;
+  if (!current_valid_ || !same_key(spec, st.motion.q_start_rad, st.motion.q_dest_rad, current_key_.spec,
+                                   current_key_.q_a, current_key_.q_b)) {
+    current_key_ = PlanKey{spec, st.motion.q_start_rad, st.motion.q_dest_rad};
+    current_status_ = plan_current(st, current_plan_);
+    current_valid_ = true;
+  }
+  if (current_status_ != motion::PlanStatus::Ok) return false;
+  move = current_plan_;
   move.s = std::clamp(st.motion.path_s, 0.0, 1.0);
   move.sd = std::max(st.motion.path_sd_per_s, 0.0);
   move.q_rad = st.q_cmd_rad;
@@ -54,6 +61,18 @@ bool AutoPredictor::reconstruct(const wire::RobotState& st, motion::MoveState& m
   move.done = false;
   speed = speed_state(st);
   return true;
+}
+
+motion::PlanStatus AutoPredictor::plan_current(const wire::RobotState& st, motion::MoveState& move) const noexcept {
+  const wire::Move& spec = st.motion.spec;
+  motion::MoveRequest req;
+  req.kind = spec.type == wire::MoveType::Joint ? motion::MoveKind::Joint : motion::MoveKind::Linear;
+  req.q_dest_rad = st.motion.q_dest_rad;
+  req.speed_pct = spec.speed_pct;
+  req.accel_pct = spec.accel_pct;
+  req.decel_pct = spec.decel_pct;
+  req.T_world_tool_dest = spec.cartesian_target ? target_pose(spec) : arm_.tool_pose(motion::arm_part(st.motion.q_dest_rad));
+  return motion::plan(req, st.motion.q_start_rad, arm_, limits_.motion, move);
 }
 
 bool AutoPredictor::resolve(const wire::Move& m, const JointArray& q_from, motion::MoveRequest& req) const noexcept {
@@ -81,9 +100,15 @@ bool AutoPredictor::resolve(const wire::Move& m, const JointArray& q_from, motio
 
 bool AutoPredictor::reconstruct_next(const wire::RobotState& st, const JointArray& q_from,
                                      NextMove& next) const noexcept {
-  motion::MoveRequest req;
-  if (!resolve(st.motion.next, q_from, req)) return false;
-  if (motion::plan(req, q_from, arm_, limits_.motion, next.move) != motion::PlanStatus::Ok) return false;
+  if (!next_valid_ || !same_key(st.motion.next, q_from, q_from, next_key_.spec, next_key_.q_a, next_key_.q_b)) {
+    next_key_ = PlanKey{st.motion.next, q_from, q_from};
+    motion::MoveRequest req;
+    next_resolved_ = resolve(st.motion.next, q_from, req);
+    if (next_resolved_) next_status_ = motion::plan(req, q_from, arm_, limits_.motion, next_plan_);
+    next_valid_ = true;
+  }
+  if (!next_resolved_ || next_status_ != motion::PlanStatus::Ok) return false;
+  next.move = next_plan_;
   Scalar gap = std::max(st.motion.next_delay_s, 0.0);
   if (st.motion.spec.type == wire::MoveType::Delay) {
     gap += std::max(st.motion.spec.delay_s, 0.0) * (1.0 - std::clamp(st.motion.path_s, 0.0, 1.0));

@@ -85,7 +85,20 @@ class AutoPredictor {
  private:
   const kinematics::ArmKinematics& arm_;
   ControllerLimits limits_;
+  [[nodiscard]] motion::PlanStatus plan_current(const wire::RobotState& st, motion::MoveState& move) const noexcept;
   std::array<motion::PredictedSample, kMaxPredictCycles> scratch_{};
+  // motion::plan is a pure function of the move, its start and the (fixed) arm and limits:
+  // successive samples of one move replan the same inputs, so the last plan is kept. The key
+  // is compared bytewise (equal bytes, equal inputs; a mismatch only replans).
+  struct PlanKey {
+    wire::Move spec{};
+    JointArray q_a{}, q_b{};
+  };
+  mutable PlanKey current_key_{}, next_key_{};
+  mutable motion::MoveState current_plan_{}, next_plan_{};
+  mutable bool current_valid_ = false, next_valid_ = false;
+  mutable motion::PlanStatus current_status_ = motion::PlanStatus::Ok, next_status_ = motion::PlanStatus::Ok;
+  mutable bool next_resolved_ = false;
 };
 
 }  // namespace vigil::watchdog
