@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
+#include <span>
+#include <vector>
 #include <string>
 
 #include "vigil/cell/cell_model.hpp"
@@ -144,6 +147,101 @@ TEST(MotionBound, OverApproximatesTheTrueClearanceChangeOnRandomSegments) {
   EXPECT_GT(checks, 10000u);
   EXPECT_GT(tight, 0u) << "the test never came near the bound";
   std::printf("motion bound: %zu checks, %zu within 4x of the bound\n", checks, tight);
+}
+
+/// The whole-scene oracle for every query (the swept check before it asked for single pairs).
+class WholeSceneOracle final : public ClearanceOracle {
+ public:
+  explicit WholeSceneOracle(SceneOracle& o) : o_(o) {}
+  std::size_t pair_count() const noexcept override { return o_.pair_count(); }
+  Scalar d_low(std::size_t p) const noexcept override { return o_.d_low(p); }
+  Scalar d_high(std::size_t p) const noexcept override { return o_.d_high(p); }
+  const char* pair_name(std::size_t p) const noexcept override { return o_.pair_name(p); }
+  bool query(const JointArray& q, std::span<Scalar> out) noexcept override { return o_.query(q, out); }
+  void sweep_coefficients(std::size_t p, JointArray& c) const noexcept override { o_.sweep_coefficients(p, c); }
+
+ private:
+  SceneOracle& o_;
+};
+
+// Pair-wise queries, carried bounds and the stop after the first violation are shortcuts: on
+// random paths through the reference cell, checked against a dense exact truth (64 poses per
+// segment, every pair), the first reported violation or unproven segment never comes after the
+// first pose where a pair truly falls below its level tau (d_low, or now - eps inside d_low).
+TEST(SweptCheckScene, PairQueriesNeverReportTheFirstViolationLate) {
+  geometry::Scene scene = *ref().scene;  // own warm starts
+  geometry::Scene truth = *ref().scene;
+  scene.set_all_thresholds(0.005, 0.025);
+  truth.set_all_thresholds(0.005, 0.025);
+  SceneOracle oracle(scene);
+  WholeSceneOracle whole(oracle);
+  SweptConfig cfg;
+  cfg.max_queries = 100000;  // no budget limit: violations only
+  cfg.sample_band_m = 0.003;
+  cfg.stop_after_violation = true;
+  SweptChecker fast(oracle, cfg);
+  SweptConfig full_cfg = cfg;
+  full_cfg.stop_after_violation = false;
+  SweptChecker reference(whole, full_cfg);
+  const kinematics::Tree& tree = scene.tree();
+  JointArray lo{}, hi{};
+  for (const auto& tj : tree.joints) {
+    if (tj.q_index < 0) continue;
+    const auto qi = static_cast<std::size_t>(tj.q_index);
+    lo[qi] = std::isfinite(tj.lower) ? tj.lower : -kPi;
+    hi[qi] = std::isfinite(tj.upper) ? tj.upper : kPi;
+  }
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<Scalar> u(0.0, 1.0);
+  constexpr Scalar kEps = 1e-3;
+  std::size_t violating = 0, clear = 0, same_first = 0;
+  auto res = std::make_unique<SweptResult>();
+  auto ref_res = std::make_unique<SweptResult>();
+  for (int trial = 0; trial < 160; ++trial) {
+    std::vector<PathPoint> path(8);
+    JointArray step{};
+    for (std::size_t j = 0; j < tree.dof; ++j) {
+      path[0].q_rad[j] = lo[j] + (hi[j] - lo[j]) * u(rng);
+      step[j] = (u(rng) - 0.5) * (trial % 2 == 0 ? 0.15 : 0.05);
+    }
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      for (std::size_t j = 0; j < kMaxJoints; ++j) path[i].q_rad[j] = std::clamp(path[i - 1].q_rad[j] + step[j], lo[j], hi[j]);
+      path[i].sigma = static_cast<Scalar>(i);
+    }
+    const auto d0 = clearances(truth, path[0].q_rad);
+    // The first pose (dense) where a pair is truly below its tau.
+    Scalar first_truth = kNoViolation;
+    for (std::size_t i = 1; i < path.size() && first_truth == kNoViolation; ++i) {
+      for (int k = 1; k <= 64 && first_truth == kNoViolation; ++k) {
+        const Scalar t = k / 64.0;
+        JointArray q{};
+        for (std::size_t j = 0; j < kMaxJoints; ++j) q[j] = path[i - 1].q_rad[j] + t * (path[i].q_rad[j] - path[i - 1].q_rad[j]);
+        const auto d = clearances(truth, q);
+        for (std::size_t p = 0; p < d.size(); ++p) {
+          const Scalar tau = d0[p] >= 0.005 ? 0.005 : d0[p] - kEps;
+          if (d[p] < tau - 1e-6) first_truth = path[i - 1].sigma + t;
+        }
+      }
+    }
+    fast.check(path, *res);
+    reference.check(path, *ref_res);
+    ASSERT_TRUE(res->ok);
+    const Scalar reported = std::min(res->first_violation_sigma, res->first_unproven_sigma);
+    const Scalar ref_reported = std::min(ref_res->first_violation_sigma, ref_res->first_unproven_sigma);
+    if (first_truth < kNoViolation) {
+      ++violating;
+      ASSERT_LE(reported, first_truth) << "trial " << trial << ": the pair-wise sweep reported the first violation late";
+    } else {
+      ++clear;
+    }
+    if (reported == ref_reported) ++same_first;
+    // Both ways certify the same kind of answer: a violation where the whole-scene sweep sees one.
+    EXPECT_EQ(reported < kNoViolation, ref_reported < kNoViolation) << "trial " << trial;
+  }
+  EXPECT_GT(violating, 20u);
+  EXPECT_GT(clear, 20u);
+  std::printf("pair-wise sweep: %zu paths with a violation, %zu clear, first report equal to the whole-scene sweep in %zu\n",
+              violating, clear, same_first);
 }
 
 }  // namespace
