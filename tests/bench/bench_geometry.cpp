@@ -20,6 +20,7 @@
 #include <ccd/ccd.h>
 #include <fcl/fcl.h>
 
+#include "bench_clock.hpp"
 #include "fcl_oracle.hpp"
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/geometry/distance.hpp"
@@ -32,13 +33,8 @@ using namespace vigil::geometry;
 using Clock = std::chrono::steady_clock;
 
 // Per-query timing -> median / p99 / mean counters (wall clock). Scene benchmarks also time
-// each query in thread CPU time (cpu_*_us): on a shared machine preemption inflates the wall
-// clock's tail, the CPU clock shows the work itself.
-double thread_cpu_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
-}
+// each query in thread CPU time (cpu_*_us, bench_clock.hpp).
+using bench::thread_cpu_us;
 
 class Timings {
  public:
@@ -281,7 +277,7 @@ SceneFixture& scene_fixture() {
   return f;
 }
 
-void scene_ours(benchmark::State& state, bool smooth) {
+void scene_ours(benchmark::State& state, bool smooth, bool first_contact = false) {
   auto& f = scene_fixture();
   if (!f.ok) {
     state.SkipWithError("reference cell did not load");
@@ -289,6 +285,12 @@ void scene_ours(benchmark::State& state, bool smooth) {
   }
   const auto& qs = smooth ? f.smooth_q : f.random_q;
   ClearanceRequest req;
+  if (first_contact) {
+    // FCL's question: the minimum distance, stopping at the first pair found in contact (its
+    // callback returns at dist <= 0), no penetration depth.
+    req.stop_below = 0.0;
+    req.distance.penetration = false;
+  }
   ClearanceResult res;
   f.scene.reset_warm_starts();
   Timings t(1 << 20);
@@ -311,6 +313,7 @@ void scene_ours(benchmark::State& state, bool smooth) {
 }
 void scene_clearance_ours(benchmark::State& s) { scene_ours(s, false); }
 void scene_clearance_ours_smooth(benchmark::State& s) { scene_ours(s, true); }
+void scene_clearance_ours_first_contact(benchmark::State& s) { scene_ours(s, false, true); }
 
 // FCL: every body a CollisionObject (hull bodies as fcl::Convex), a DynamicAABBTree manager,
 // moving objects re-posed and the tree updated per query, then manager->distance() whose
@@ -399,6 +402,7 @@ void scene_clearance_fcl_smooth(benchmark::State& s) { scene_fcl(s, fcl::GST_LIB
 const int kSceneIterations = std::getenv("VIGIL_BENCH_QUICK") ? 1024 : 3 * 4096;
 BENCHMARK(scene_clearance_ours)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
 BENCHMARK(scene_clearance_fcl)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
+BENCHMARK(scene_clearance_ours_first_contact)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
 BENCHMARK(scene_clearance_fcl_indep)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
 BENCHMARK(scene_clearance_ours_smooth)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
 BENCHMARK(scene_clearance_fcl_smooth)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);

@@ -19,7 +19,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -27,6 +26,7 @@
 
 #include <unistd.h>
 
+#include "bench_clock.hpp"
 #include "closed_loop.hpp"
 #include "vigil/scenario/runner.hpp"
 #include "vigil/scenario/scenario.hpp"
@@ -39,11 +39,7 @@ namespace {
 using namespace vigil;
 using Clock = std::chrono::steady_clock;
 
-double thread_cpu_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
-}
+using bench::thread_cpu_us;
 
 struct Sample {
   wire::RobotState state;

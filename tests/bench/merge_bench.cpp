@@ -99,6 +99,17 @@ int main(int argc, char** argv) {
       out["target"] = {{"median_us_max", 20.0}, {"speedup_min", 3.0}, {"median_us", med},
                        {"speedup", speed}, {"met", med < 20.0 && speed >= 3.0}};
     }
+    // The same question FCL's manager answers (minimum distance, stop at the first contact, no
+    // depth): ClearanceRequest{stop_below = 0, penetration = false}, side by side.
+    if (const json* b = named("scene_clearance_ours_first_contact")) {
+      out["scene_clearance_first_contact_us"] = figures(*b);
+      if (fcl != nullptr) {
+        out["scene_first_contact_speedup_vs_fcl"] = {{"median", ratio(*fcl, *b, "median_us")},
+                                                     {"p99", ratio(*fcl, *b, "p99_us")},
+                                                     {"cpu_median", ratio(*fcl, *b, "cpu_median_us")},
+                                                     {"cpu_p99", ratio(*fcl, *b, "cpu_p99_us")}};
+      }
+    }
     json pairs = json::object();
     for (const auto& b : g) {
       const std::string n = b.value("name", "");
@@ -121,6 +132,24 @@ int main(int argc, char** argv) {
     }
     out["pair_distance_us"] = pairs;
   }
+  // The watchdog's per-sample work over the battery's scenarios (bench_watchdog, virtual time).
+  if (out["benchmarks"].contains("bench_watchdog")) {
+    for (const auto& b : out["benchmarks"]["bench_watchdog"]) {
+      if (b.value("name", "").rfind("watchdog_sample", 0) != 0) continue;
+      const auto v = [&](const char* k) { return b.value(k, 0.0); };
+      out["watchdog_sample_us"] = {{"median", v("median_us")}, {"p99", v("p99_us")}, {"max", v("max_us")},
+                                   {"cpu", {{"median", v("cpu_median_us")}, {"p99", v("cpu_p99_us")}, {"max", v("cpu_max_us")}}}};
+      out["watchdog_workload"] = {{"scenarios", v("scenarios")}, {"samples", v("samples")},
+                                  {"queries_p50", v("queries_p50")}, {"queries_p99", v("queries_p99")},
+                                  {"queries_max", v("queries_max")}, {"contacts_with", v("contacts_with")},
+                                  {"replay_mismatches", v("replay_mismatches")}};
+      // Issue 15: p99 under 250 us and max under 1 ms. Judged on the thread-CPU clock (the work;
+      // the wall clock of a shared machine adds preemption), the wall figures beside it.
+      out["watchdog_target"] = {{"p99_us_max", 250.0}, {"max_us_max", 1000.0},
+                                {"cpu_p99_us", v("cpu_p99_us")}, {"cpu_max_us", v("cpu_max_us")},
+                                {"met", v("cpu_p99_us") < 250.0 && v("cpu_max_us") < 1000.0}};
+    }
+  }
   // One-screen summary.
   const auto show = [&](const char* label, const char* key) {
     if (!out.contains(key)) return;
@@ -134,9 +163,16 @@ int main(int argc, char** argv) {
   show("scene clearance, ours", "scene_clearance_us");
   show("scene clearance, FCL (libccd)", "fcl_scene_clearance_us");
   show("scene clearance, FCL (indep)", "fcl_indep_scene_clearance_us");
+  show("scene clearance, first contact", "scene_clearance_first_contact_us");
+  show("watchdog per state sample", "watchdog_sample_us");
   if (out.contains("scene_speedup_vs_fcl")) {
     std::printf("%-34s median %9.2fx   p99 %9.2fx\n", "speed-up vs FCL",
                 out["scene_speedup_vs_fcl"].value("median", 0.0), out["scene_speedup_vs_fcl"].value("p99", 0.0));
+  }
+  if (out.contains("scene_first_contact_speedup_vs_fcl")) {
+    std::printf("%-34s median %9.2fx   p99 %9.2fx\n", "first-contact speed-up vs FCL",
+                out["scene_first_contact_speedup_vs_fcl"].value("median", 0.0),
+                out["scene_first_contact_speedup_vs_fcl"].value("p99", 0.0));
   }
   if (out.contains("pair_distance_us")) {
     for (const auto& [k, v] : out["pair_distance_us"].items()) {

@@ -53,6 +53,16 @@ std::vector<Scalar> clearances(geometry::Scene& s, const JointArray& q) {
   return d;
 }
 
+/// Joint limits of the tree (a continuous joint: +-pi), rad.
+void joint_limits(const kinematics::Tree& tree, JointArray& lo, JointArray& hi) {
+  for (const auto& tj : tree.joints) {
+    if (tj.q_index < 0) continue;
+    const auto qi = static_cast<std::size_t>(tj.q_index);
+    lo[qi] = std::isfinite(tj.lower) ? tj.lower : -kPi;
+    hi[qi] = std::isfinite(tj.upper) ? tj.upper : kPi;
+  }
+}
+
 Scalar bound(const JointArray& coef, const JointArray& a, const JointArray& b) {
   Scalar m = 0.0;
   for (std::size_t j = 0; j < kMaxJoints; ++j) m += coef[j] * std::abs(b[j] - a[j]);
@@ -107,13 +117,7 @@ TEST(MotionBound, OverApproximatesTheTrueClearanceChangeOnRandomSegments) {
   for (std::size_t p = 0; p < s.pair_count(); ++p)
     coef[p] = pair_motion_coefficients(s, s.pair(static_cast<int>(p)).body_a, s.pair(static_cast<int>(p)).body_b);
   JointArray lo{}, hi{};
-  for (std::size_t j = 0; j < tree.joints.size(); ++j) {
-    const kinematics::TreeJoint& tj = tree.joints[j];
-    if (tj.q_index < 0) continue;
-    const auto qi = static_cast<std::size_t>(tj.q_index);
-    lo[qi] = std::isfinite(tj.lower) ? tj.lower : -kPi;
-    hi[qi] = std::isfinite(tj.upper) ? tj.upper : kPi;
-  }
+  joint_limits(tree, lo, hi);
   std::mt19937_64 rng(16);
   std::uniform_real_distribution<Scalar> u(0.0, 1.0);
   std::size_t checks = 0, tight = 0;
@@ -185,12 +189,7 @@ TEST(SweptCheckScene, PairQueriesNeverReportTheFirstViolationLate) {
   SweptChecker reference(whole, full_cfg);
   const kinematics::Tree& tree = scene.tree();
   JointArray lo{}, hi{};
-  for (const auto& tj : tree.joints) {
-    if (tj.q_index < 0) continue;
-    const auto qi = static_cast<std::size_t>(tj.q_index);
-    lo[qi] = std::isfinite(tj.lower) ? tj.lower : -kPi;
-    hi[qi] = std::isfinite(tj.upper) ? tj.upper : kPi;
-  }
+  joint_limits(tree, lo, hi);
   std::mt19937_64 rng(15);
   std::uniform_real_distribution<Scalar> u(0.0, 1.0);
   constexpr Scalar kEps = 1e-3;
