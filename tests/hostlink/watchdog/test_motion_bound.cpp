@@ -2,6 +2,7 @@
 // between the two bodies count, and the bound over-approximates the true clearance change.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <random>
@@ -241,6 +242,42 @@ TEST(SweptCheckScene, PairQueriesNeverReportTheFirstViolationLate) {
   EXPECT_GT(clear, 20u);
   std::printf("pair-wise sweep: %zu paths with a violation, %zu clear, first report equal to the whole-scene sweep in %zu\n",
               violating, clear, same_first);
+}
+
+// query_pairs (the sweep's pair-wise query) keeps the whole-scene query's rule: exact below
+// d_high, a proven lower bound above.
+TEST(SceneOracle, PairQueriesAreExactBelowDHighAndLowerBoundsAbove) {
+  geometry::Scene scene = *ref().scene;
+  geometry::Scene truth = *ref().scene;
+  scene.set_all_thresholds(0.005, 0.025);
+  SceneOracle oracle(scene);
+  JointArray lo{}, hi{};
+  joint_limits(scene.tree(), lo, hi);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<Scalar> u(0.0, 1.0);
+  std::array<bool, kMaxPairs> wanted{};
+  std::vector<Scalar> got(scene.pair_count());
+  std::size_t exact = 0, bounds = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    JointArray q{};
+    for (std::size_t j = 0; j < scene.tree().dof; ++j) q[j] = lo[j] + (hi[j] - lo[j]) * u(rng);
+    for (std::size_t p = 0; p < scene.pair_count(); ++p) wanted[p] = (p + static_cast<std::size_t>(trial)) % 3 != 0;
+    ASSERT_TRUE(oracle.query_pairs(q, std::span<const bool>(wanted.data(), scene.pair_count()), got));
+    const auto d = clearances(truth, q);
+    for (std::size_t p = 0; p < scene.pair_count(); ++p) {
+      if (!wanted[p] || d[p] < 0.0) continue;  // overlaps: EPA depths, compared in the geometry tests
+      ASSERT_LE(got[p], d[p] + 1e-6) << scene.pair_name(static_cast<int>(p)) << " trial " << trial;
+      if (d[p] < 0.025) {
+        ASSERT_NEAR(got[p], d[p], 1e-6) << scene.pair_name(static_cast<int>(p)) << " trial " << trial;
+        ++exact;
+      } else {
+        ASSERT_GE(got[p], 0.025 - 1e-9) << scene.pair_name(static_cast<int>(p)) << " trial " << trial;
+        ++bounds;
+      }
+    }
+  }
+  EXPECT_GT(exact, 100u);
+  EXPECT_GT(bounds, 1000u);
 }
 
 }  // namespace
