@@ -122,9 +122,21 @@ bool SceneOracle::query_pairs(const JointArray& q, std::span<const bool> wanted,
   const std::size_t n = std::min({out.size(), wanted.size(), scene_.pair_count()});
   geometry::DistanceRequest dreq = request_.distance;
   geometry::DistanceResult r;
+  const auto& pairs = scene_.pairs();
+  const auto& bodies = scene_.bodies();
   for (std::size_t p = 0; p < n; ++p) {
     if (!wanted[p]) continue;
-    // Exact below d_high (as the whole-scene query), a proven lower bound above it.
+    // Exact below d_high (as the whole-scene query), a proven lower bound above it: first the
+    // bounding spheres (the whole-scene query's cull), then GJK with threshold d_high.
+    const geometry::SceneBody& ba = bodies[pairs[p].body_a];
+    const geometry::SceneBody& bb = bodies[pairs[p].body_b];
+    const Vec3 ca = poses_[static_cast<std::size_t>(ba.link)] * ba.sphere_link.centre;
+    const Vec3 cb = poses_[static_cast<std::size_t>(bb.link)] * bb.sphere_link.centre;
+    const Scalar lower = (ca - cb).norm() - ba.sphere_link.radius - bb.sphere_link.radius;
+    if (std::isfinite(lower) && lower >= d_high_[p]) {
+      out[p] = lower;
+      continue;
+    }
     dreq.threshold = d_high_[p];
     scene_.pair_distance(static_cast<int>(p), poses_, dreq, r);
     if (r.status == geometry::DistanceStatus::InvalidInput || r.status == geometry::DistanceStatus::PenetrationFailed ||
