@@ -129,10 +129,12 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
     // trail a slow approach by eps every sample and let it creep through d_low.
     tau_[p] = anchor_[p] >= d_low_[p] ? d_low_[p] : anchor_[p] - config_.closer_epsilon_m;
   }
-  Mask all{};
-  for (std::size_t p = 0; p < pairs_; ++p) all[p] = true;
-
-  std::array<Scalar, kMaxPairs> cum{};  // bound accumulated from the anchor along the polyline
+  // Only the first pairs_ entries are used: filling the whole capacity (kMaxPairs) per sample
+  // and per re-anchor would cost more than the scene's queries in a small cell.
+  Mask all;
+  std::fill_n(all.begin(), pairs_, true);
+  std::array<Scalar, kMaxPairs> cum;  // bound accumulated from the anchor along the polyline
+  std::fill_n(cum.begin(), pairs_, 0.0);
   std::size_t anchor = 0;
   std::size_t k = 1;
   while (k < n) {
@@ -155,7 +157,7 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
       } else {
         if (!query(path[k - 1].q_rad, anchor_, out, path[k - 1].sigma)) return;
         anchor = k - 1;
-        cum.fill(0.0);
+        std::fill_n(cum.begin(), pairs_, 0.0);
         continue;
       }
     }
@@ -178,7 +180,7 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
     if (!out.ok) return;
     anchor_ = next_;
     anchor = k;
-    cum.fill(0.0);
+    std::fill_n(cum.begin(), pairs_, 0.0);
     ++k;
   }
 }

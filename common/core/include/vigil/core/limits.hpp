@@ -16,12 +16,15 @@ struct ByteLimit {
 inline constexpr std::size_t kMaxJoints = 8;
 /// Joints of the arm itself (Viper s650 class).
 inline constexpr std::size_t kArmJoints = 6;
-/// Links of a cell's kinematic tree (URDF links, fixed bodies included).
-inline constexpr std::size_t kMaxLinks = 32;
-/// Collision bodies of a scene (one convex shape each; a link may own several).
-inline constexpr std::size_t kMaxBodies = 64;
-/// Collision pairs that a scene tests.
-inline constexpr std::size_t kMaxPairs = 512;
+/// Links of a cell's kinematic tree (URDF links, fixed bodies included): room for four arms
+/// beside the reference cell's fixtures (docs/limits.md, "Capacities").
+inline constexpr std::size_t kMaxLinks = 64;
+/// Collision bodies of a scene (one convex shape each; a link may own several): a cell of
+/// about 400 bodies (docs/geometry.md, "Scale"), with room to spare.
+inline constexpr std::size_t kMaxBodies = 512;
+/// Collision pairs that a scene tests: one arm among about 400 bodies is about 4700 pairs.
+/// Every per-pair array of the watchdog's swept check is this long (docs/limits.md).
+inline constexpr std::size_t kMaxPairs = 8192;
 /// Vertices of the expanding polytope of one penetration-depth query (EPA): the GJK
 /// tetrahedron plus one per iteration (DistanceRequest::max_penetration_iterations is capped).
 inline constexpr std::size_t kMaxEpaVertices = 260;
