@@ -12,6 +12,14 @@ if(TARGET vigil::cell)
   vigil_add_test(NAME test_geometry_scene LABEL unit
     SOURCES test_scene.cpp
     LIBS vigil::geometry vigil::cell fcl)
+  # Generated cells of many bodies (scale benchmarks, tests/bench/bench_scale.cpp).
+  add_library(vigil_scale_cell STATIC scale_cell.cpp)
+  vigil_target_defaults(vigil_scale_cell)
+  target_include_directories(vigil_scale_cell PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(vigil_scale_cell PUBLIC vigil::geometry vigil::cell)
+  vigil_add_test(NAME test_geometry_scale LABEL unit
+    SOURCES test_scale.cpp
+    LIBS vigil_scale_cell vigil::geometry vigil::cell)
 endif()
 vigil_add_test(NAME test_geometry_shapes LABEL unit
   SOURCES test_shapes.cpp
