@@ -117,6 +117,11 @@ Result<int, GE> Scene::add_body(std::string name, int link, ConvexShape shape,
   b.shape = std::move(shape);
   b.T_link_body = T_link_body;
   b.sphere_link = {T_link_body * b.bounds.sphere.centre, b.bounds.sphere.radius};
+  sphere_radius_[bodies_.size()] = b.bounds.sphere.radius;
+  if (!moving) {
+    (void)static_bodies_.push_back(static_cast<std::uint16_t>(bodies_.size()));
+    static_link_placed_[static_cast<std::size_t>(link)] = false;  // place the new body too
+  }
   bodies_.push_back(std::move(b));
   if (link_names_.size() <= static_cast<std::size_t>(link)) {
     link_names_.resize(static_cast<std::size_t>(link) + 1);
@@ -243,24 +248,43 @@ void Scene::clearance_at(const kinematics::LinkPoses& T_world_link,
   const std::size_t np = pairs_.size();
   if (np == 0) return;
 
-  for (std::size_t i = 0; i < nb; ++i) {
+  const auto place = [&](std::size_t i) {
     const SceneBody& b = bodies_[i];
     T_world_body_[i] = T_world_link[static_cast<std::size_t>(b.link)] * b.T_link_body;
     sphere_world_[i] = T_world_body_[i] * b.bounds.sphere.centre;
+  };
+  for (std::size_t i = 0; i < nb; ++i) {
+    if (bodies_[i].moving) place(i);
     obb_ready_[i] = false;
+  }
+  // World-fixed bodies: placed again only where their link's pose differs (exactly) from the
+  // one they were placed at, so the result is the same as placing them every query.
+  for (const std::uint16_t i : static_bodies_) {
+    const auto l = static_cast<std::size_t>(bodies_[i].link);
+    if (!static_link_placed_[l] || !(static_link_pose_[l].matrix() == T_world_link[l].matrix())) place(i);
+  }
+  for (const std::uint16_t i : static_bodies_) {
+    const auto l = static_cast<std::size_t>(bodies_[i].link);
+    static_link_pose_[l] = T_world_link[l];
+    static_link_placed_[l] = true;
   }
   // Sphere pretest for every pair. The pair with the smallest bound goes first, so the running
   // minimum culls the others from the start; the rest follow in list order (a sort costs more
-  // than it saves: pairs below d_high are computed whatever the order).
+  // than it saves: pairs below d_high are computed whatever the order). The smallest bound is
+  // kept in a register and the radii come packed: this loop is what grows with the pairs.
   std::size_t first = 0;
+  Scalar first_lower = kInf;
   for (std::size_t k = 0; k < np; ++k) {
     const ScenePair& p = pairs_[k];
     const Scalar lower = (sphere_world_[p.body_a] - sphere_world_[p.body_b]).norm() -
-                         bodies_[p.body_a].bounds.sphere.radius -
-                         bodies_[p.body_b].bounds.sphere.radius;
-    lower_[k] = std::isfinite(lower) ? lower : -kInf;
-    result.pairs[k] = PairDistance{std::max(lower_[k], Scalar(0)), DistanceStatus::NotRun, false};
-    if (lower_[k] < lower_[first]) first = k;
+                         sphere_radius_[p.body_a] - sphere_radius_[p.body_b];
+    const Scalar l = std::isfinite(lower) ? lower : -kInf;
+    lower_[k] = l;
+    result.pairs[k] = PairDistance{std::max(l, Scalar(0)), DistanceStatus::NotRun, false};
+    if (l < first_lower) {
+      first_lower = l;
+      first = k;
+    }
   }
 
   Scalar best = kInf;

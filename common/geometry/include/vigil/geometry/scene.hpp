@@ -155,6 +155,13 @@ class Scene {
   kinematics::LinkPoses poses_{};
   std::array<Iso3, kMaxBodies> T_world_body_{};
   std::array<Vec3, kMaxBodies> sphere_world_{};
+  // Broadphase data (docs/geometry.md, "Scale"): bounding-sphere radii packed for the pair loop;
+  // world-fixed bodies are re-placed only when their link's pose changes (it never does for
+  // clearance(q)), so a cell of many fixtures costs per query what its moving bodies cost.
+  std::array<Scalar, kMaxBodies> sphere_radius_{};
+  FixedVector<std::uint16_t, kMaxBodies> static_bodies_;  ///< bodies with moving == false
+  std::array<Iso3, kMaxLinks> static_link_pose_{};        ///< link pose they were placed at
+  std::array<bool, kMaxLinks> static_link_placed_{};      ///< ... valid (false: place again)
   std::array<Obb, kMaxBodies> obb_world_{};
   std::array<bool, kMaxBodies> obb_ready_{};
   std::array<Scalar, kMaxPairs> lower_{};  ///< sphere bound per pair
