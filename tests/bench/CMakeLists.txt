@@ -21,6 +21,15 @@ if(TARGET vigil::geometry AND TARGET vigil::cell)
   target_include_directories(bench_geometry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/geometry)
 endif()
 
+# Cost against cell size: generated cells (vigil_scale_cell), FCL beside, the watchdog's
+# per-sample work in virtual time (docs/geometry.md, "Scale").
+if(TARGET vigil_scale_cell AND TARGET vigil::watchdog AND TARGET vigil::firmware AND TARGET vigil::sim)
+  vigil_add_bench(NAME bench_scale SOURCES bench_scale.cpp
+    LIBS vigil_scale_cell vigil::watchdog vigil::firmware vigil::sim vigil::geometry vigil::cell fcl ccd)
+  target_include_directories(bench_scale PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/geometry
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/../hostlink/watchdog)
+endif()
+
 # Real-time jitter of the controller process (runs vigil-controller --duration 10).
 if(TARGET vigil-controller)
   vigil_add_bench(NAME bench_jitter SOURCES bench_jitter.cpp LIBS nlohmann_json::nlohmann_json)

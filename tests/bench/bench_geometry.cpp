@@ -20,6 +20,7 @@
 #include <ccd/ccd.h>
 #include <fcl/fcl.h>
 
+#include "bench_support.hpp"
 #include "fcl_oracle.hpp"
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/geometry/distance.hpp"
@@ -29,43 +30,9 @@ namespace {
 
 using namespace vigil;
 using namespace vigil::geometry;
-using Clock = std::chrono::steady_clock;
-
-// Per-query timing -> median / p99 / mean counters (wall clock). Scene benchmarks also time
-// each query in thread CPU time (cpu_*_us): on a shared machine preemption inflates the wall
-// clock's tail, the CPU clock shows the work itself.
-double thread_cpu_us() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) * 1e6 + static_cast<double>(ts.tv_nsec) * 1e-3;
-}
-
-class Timings {
- public:
-  explicit Timings(std::size_t n) { t_.reserve(n); }
-  void add(Clock::duration d) { t_.push_back(std::chrono::duration<double, std::micro>(d).count()); }
-  void add_cpu(double us) { cpu_.push_back(us); }
-  void report(benchmark::State& state) {
-    put(state, t_, "");
-    put(state, cpu_, "cpu_");
-  }
-
- private:
-  static void put(benchmark::State& state, std::vector<double> s, const std::string& prefix) {
-    if (s.empty()) return;
-    std::sort(s.begin(), s.end());
-    const auto at = [&](double q) {
-      return s[std::min(s.size() - 1, static_cast<std::size_t>(q * static_cast<double>(s.size())))];
-    };
-    double sum = 0;
-    for (double x : s) sum += x;
-    state.counters[prefix + "median_us"] = at(0.5);
-    state.counters[prefix + "p99_us"] = at(0.99);
-    state.counters[prefix + "mean_us"] = sum / static_cast<double>(s.size());
-    if (prefix.empty()) state.counters["queries"] = static_cast<double>(s.size());
-  }
-  std::vector<double> t_, cpu_;
-};
+using bench::Clock;
+using bench::thread_cpu_us;
+using bench::Timings;
 
 // ---- Single pair ----
 
@@ -252,18 +219,7 @@ SceneFixture& scene_fixture() {
   auto s = Scene::from_cell(f.cell);
   if (!s) return f;
   f.scene = std::move(*s);
-  std::mt19937_64 rng(7);
-  const int n = std::getenv("VIGIL_BENCH_QUICK") ? 512 : 4096;
-  for (int i = 0; i < n; ++i) {
-    JointArray q{};
-    for (const auto& j : f.cell.tree.joints) {
-      if (j.q_index < 0) continue;
-      const Scalar lo = std::isfinite(j.lower) ? j.lower : -kPi;
-      const Scalar hi = std::isfinite(j.upper) ? j.upper : kPi;
-      q[static_cast<std::size_t>(j.q_index)] = std::uniform_real_distribution<Scalar>(lo, hi)(rng);
-    }
-    f.random_q.push_back(q);
-  }
+  f.random_q = bench::random_configurations(f.cell.tree, std::getenv("VIGIL_BENCH_QUICK") ? 512 : 4096, 7);
   // Smooth path between random configurations (about 1 degree per sample on the largest joint).
   for (std::size_t k = 0; k + 1 < std::min<std::size_t>(f.random_q.size(), 33); ++k) {
     const JointArray& a = f.random_q[k];
@@ -312,35 +268,7 @@ void scene_ours(benchmark::State& state, bool smooth) {
 void scene_clearance_ours(benchmark::State& s) { scene_ours(s, false); }
 void scene_clearance_ours_smooth(benchmark::State& s) { scene_ours(s, true); }
 
-// FCL: every body a CollisionObject (hull bodies as fcl::Convex), a DynamicAABBTree manager,
-// moving objects re-posed and the tree updated per query, then manager->distance() whose
-// callback computes fcl::distance only for the scene's own pair list.
-struct FclScene {
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
-  std::vector<int> body_of;  // by object index (user data)
-  std::vector<std::vector<char>> allowed;
-  fcl::DynamicAABBTreeCollisionManagerd manager;
-  fcl::GJKSolverType solver = fcl::GST_LIBCCD;
-  double min_distance = 0;
-  int distance_calls = 0;
-};
-
-bool fcl_distance_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data,
-                           double& dist) {
-  auto* s = static_cast<FclScene*>(data);
-  const auto a = static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(o1->getUserData()));
-  const auto b = static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(o2->getUserData()));
-  if (!s->allowed[a][b]) return false;
-  fcl::DistanceRequestd req;
-  req.gjk_solver_type = s->solver;
-  fcl::DistanceResultd res;
-  fcl::distance(o1, o2, req, res);
-  ++s->distance_calls;
-  if (res.min_distance < s->min_distance) s->min_distance = res.min_distance;
-  dist = s->min_distance;
-  return dist <= 0;
-}
-
+// FCL on the same bodies and pairs (bench_support.hpp).
 void scene_fcl(benchmark::State& state, fcl::GJKSolverType solver, bool smooth) {
   auto& f = scene_fixture();
   if (!f.ok) {
@@ -348,46 +276,18 @@ void scene_fcl(benchmark::State& state, fcl::GJKSolverType solver, bool smooth) 
     return;
   }
   const auto& qs = smooth ? f.smooth_q : f.random_q;
-  FclScene fs;
-  fs.solver = solver;
-  const std::size_t nb = f.scene.body_count();
-  fs.allowed.assign(nb, std::vector<char>(nb, 0));
-  for (const auto& p : f.scene.pairs()) fs.allowed[p.body_a][p.body_b] = fs.allowed[p.body_b][p.body_a] = 1;
+  auto fs = bench::make_fcl_scene(f.scene, f.random_q[0], solver);
   kinematics::LinkPoses P;
-  f.scene.tree().forward(f.random_q[0], P);
-  std::vector<fcl::CollisionObjectd*> raw;
-  for (std::size_t i = 0; i < nb; ++i) {
-    const auto& b = f.scene.body(static_cast<int>(i));
-    auto o = std::make_unique<fcl::CollisionObjectd>(
-        oracle::to_fcl(b.shape), oracle::to_fcl(P[static_cast<std::size_t>(b.link)] * b.T_link_body));
-    o->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
-    o->computeAABB();
-    raw.push_back(o.get());
-    fs.objects.push_back(std::move(o));
-  }
-  fs.manager.registerObjects(raw);
-  fs.manager.setup();
   Timings t(1 << 20);
   std::size_t i = 0;
   double calls = 0;
   for (auto _ : state) {
     const double c0 = thread_cpu_us();
     const auto t0 = Clock::now();
-    f.scene.tree().forward(qs[i++ % qs.size()], P);
-    for (std::size_t k = 0; k < nb; ++k) {
-      const auto& b = f.scene.body(static_cast<int>(k));
-      if (!b.moving) continue;
-      fs.objects[k]->setTransform(oracle::to_fcl(P[static_cast<std::size_t>(b.link)] * b.T_link_body));
-      fs.objects[k]->computeAABB();
-    }
-    fs.manager.update();
-    fs.min_distance = std::numeric_limits<double>::max();
-    fs.distance_calls = 0;
-    fs.manager.distance(&fs, fcl_distance_callback);
+    benchmark::DoNotOptimize(bench::fcl_scene_clearance(*fs, f.scene, qs[i++ % qs.size()], P));
     t.add(Clock::now() - t0);
     t.add_cpu(thread_cpu_us() - c0);
-    calls += fs.distance_calls;
-    benchmark::DoNotOptimize(fs.min_distance);
+    calls += fs->distance_calls;
   }
   state.counters["exact_pairs_per_query"] = calls / static_cast<double>(state.iterations());
   t.report(state);

@@ -4,11 +4,14 @@
 // Every input goes under "benchmarks".<file stem> as Google Benchmark wrote it; the geometry
 // figures (scene_clearance_us, fcl_scene_clearance_us, ratio, per-pair) are lifted to the top.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -30,6 +33,142 @@ double ratio(const json& slow, const json& fast, const char* k) {
   if (!slow.contains(k) || !fast.contains(k)) return 0.0;
   const double f = fast[k].get<double>();
   return f > 0 ? slow[k].get<double>() / f : 0.0;
+}
+
+// Least-squares slope of log(y) against log(x): the growth exponent (y ~ x^k). NaN with fewer
+// than two usable points.
+double log_slope(const std::vector<std::pair<double, double>>& xy) {
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (const auto& [x, y] : xy) {
+    if (!(x > 0) || !(y > 0)) continue;
+    const double lx = std::log(x), ly = std::log(y);
+    n += 1;
+    sx += lx;
+    sy += ly;
+    sxx += lx * lx;
+    sxy += lx * ly;
+  }
+  const double den = n * sxx - sx * sx;
+  return n >= 2 && den > 0 ? (n * sxy - sx * sy) / den : std::nan("");
+}
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+// Exponents of one series (rows with "bodies", "pairs" and the timing figures).
+json exponents(const json& rows) {
+  json e;
+  for (const char* x : {"pairs", "bodies"}) {
+    for (const auto& [label, path] : std::vector<std::pair<std::string, std::vector<std::string>>>{
+             {"median", {"median"}}, {"mean", {"mean"}}, {"cpu_median", {"cpu", "median"}}}) {
+      std::vector<std::pair<double, double>> xy;
+      for (const auto& r : rows) {
+        const json* v = &r;
+        for (const auto& k : path) v = v->contains(k) ? &(*v)[k] : nullptr;
+        if (v != nullptr && v->is_number()) xy.emplace_back(r.value(x, 0.0), v->get<double>());
+        if (v == nullptr) break;
+      }
+      e[std::string("vs_") + x][label] = number_or_null(log_slope(xy));
+    }
+  }
+  return e;
+}
+
+// bench_scale: the cost-against-size tables and their fitted exponents (docs/geometry.md).
+json scale_section(const json& benches) {
+  json clearance = json::object(), watchdog = json::object();
+  for (const auto& b : benches) {
+    const std::string n = b.value("name", "");
+    // scale_clearance_<impl>/<bodies>/iterations:N
+    for (const char* impl : {"ours", "fcl"}) {
+      const std::string pre = std::string("scale_clearance_") + impl + "/";
+      if (n.rfind(pre, 0) != 0) continue;
+      const std::string bodies = n.substr(pre.size(), n.find('/', pre.size()) - pre.size());
+      json& row = clearance[bodies];
+      row["bodies"] = b.value("bodies", 0.0);
+      row["pairs"] = b.value("pairs", 0.0);
+      if (std::string(impl) == "ours") {
+        row["pairs_after_sphere"] = b.value("pairs_after_sphere", 0.0);
+        row["exact_pairs_per_query"] = b.value("exact_pairs_per_query", 0.0);
+      } else {
+        row["fcl_distance_calls_per_query"] = b.value("exact_pairs_per_query", 0.0);
+      }
+      row[impl] = figures(b);
+    }
+    // scale_watchdog/bodies:B/horizon:H/robots:R/iterations:N
+    if (n.rfind("scale_watchdog/", 0) == 0) {
+      const int h = static_cast<int>(b.value("horizon_factor", 0.0));
+      const int r = static_cast<int>(b.value("robots", 0.0));
+      const std::string series = "horizon_x" + std::to_string(h) + "_robots_" + std::to_string(r);
+      json row = figures(b);
+      for (const char* k : {"bodies", "pairs", "robots", "horizon_factor", "horizon_s", "queries_per_sample",
+                            "path_points", "budget_exhausted_pct", "max_us"}) {
+        if (b.contains(k)) row[k] = b[k];
+      }
+      watchdog[series].push_back(row);
+    }
+  }
+  if (clearance.empty() && watchdog.empty()) return nullptr;
+  json out;
+  json rows = json::array();
+  for (auto& [k, v] : clearance.items()) {
+    if (v.contains("ours") && v.contains("fcl")) {
+      v["speedup_vs_fcl"] = {{"median", ratio(v["fcl"], v["ours"], "median")}, {"p99", ratio(v["fcl"], v["ours"], "p99")}};
+    }
+    rows.push_back(v);
+  }
+  std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a.value("bodies", 0.0) < b.value("bodies", 0.0); });
+  out["clearance"] = rows;
+  json ours = json::array(), fcl = json::array();
+  for (const auto& r : rows) {
+    for (auto [impl, list] : {std::pair<const char*, json*>{"ours", &ours}, {"fcl", &fcl}}) {
+      if (!r.contains(impl)) continue;
+      json f = r[impl];
+      f["bodies"] = r["bodies"];
+      f["pairs"] = r["pairs"];
+      list->push_back(f);
+    }
+  }
+  out["exponents"]["clearance_ours"] = exponents(ours);
+  out["exponents"]["clearance_fcl"] = exponents(fcl);
+  for (auto& [series, list] : watchdog.items()) {
+    std::sort(list.begin(), list.end(), [](const json& a, const json& b) { return a.value("bodies", 0.0) < b.value("bodies", 0.0); });
+    out["exponents"]["watchdog_" + series] = exponents(list);
+  }
+  out["watchdog"] = watchdog;
+  out["fit"] = "least-squares slope of log(time) against log(pairs) and log(bodies) over the cells of one series";
+  return out;
+}
+
+void print_scale(const json& s) {
+  std::printf("scale: whole-scene clearance (median us, wall / thread CPU)\n");
+  for (const auto& r : s["clearance"]) {
+    std::printf("  %4.0f bodies %6.0f pairs (%7.1f after sphere, %5.1f exact)", r.value("bodies", 0.0),
+                r.value("pairs", 0.0), r.value("pairs_after_sphere", 0.0), r.value("exact_pairs_per_query", 0.0));
+    for (const char* impl : {"ours", "fcl"}) {
+      if (!r.contains(impl)) continue;
+      std::printf("  %s %8.2f / %8.2f", impl, r[impl].value("median", 0.0),
+                  r[impl].contains("cpu") ? r[impl]["cpu"].value("median", 0.0) : 0.0);
+    }
+    std::printf("\n");
+  }
+  std::printf("scale: watchdog per sample (median / p99 / max us, wall)\n");
+  for (const auto& [series, list] : s["watchdog"].items()) {
+    for (const auto& r : list) {
+      std::printf("  %-22s %4.0f bodies %6.0f pairs  %9.1f / %9.1f / %9.1f  queries %5.1f  horizon %.2f s\n",
+                  series.c_str(), r.value("bodies", 0.0), r.value("pairs", 0.0), r.value("median", 0.0),
+                  r.value("p99", 0.0), r.value("max_us", 0.0), r.value("queries_per_sample", 0.0),
+                  r.value("horizon_s", 0.0));
+    }
+  }
+  std::printf("scale: growth exponents (time ~ x^k; median wall, thread CPU)\n");
+  for (const auto& [name, e] : s["exponents"].items()) {
+    const auto v = [&](const char* x, const char* k) {
+      const json& j = e[std::string("vs_") + x][k];
+      return j.is_number() ? j.get<double>() : std::nan("");
+    };
+    std::printf("  %-34s vs pairs %5.2f / %5.2f   vs bodies %5.2f / %5.2f\n", name.c_str(), v("pairs", "median"),
+                v("pairs", "cpu_median"), v("bodies", "median"), v("bodies", "cpu_median"));
+  }
 }
 
 }  // namespace
@@ -121,6 +260,10 @@ int main(int argc, char** argv) {
     }
     out["pair_distance_us"] = pairs;
   }
+  if (out["benchmarks"].contains("bench_scale")) {
+    json sc = scale_section(out["benchmarks"]["bench_scale"]);
+    if (!sc.is_null()) out["scale"] = sc;
+  }
   // One-screen summary.
   const auto show = [&](const char* label, const char* key) {
     if (!out.contains(key)) return;
@@ -147,6 +290,7 @@ int main(int argc, char** argv) {
       std::printf("  (median us)\n");
     }
   }
+  if (out.contains("scale")) print_scale(out["scale"]);
   std::ofstream o(argv[1]);
   if (!o) {
     std::fprintf(stderr, "vigil-bench-merge: cannot write %s\n", argv[1]);

@@ -259,14 +259,16 @@ void Scene::clearance_at(const kinematics::LinkPoses& T_world_link,
   }
   // World-fixed bodies: placed again only where their link's pose differs (exactly) from the
   // one they were placed at, so the result is the same as placing them every query.
+  std::array<std::int8_t, kMaxLinks> moved;  // per link: -1 not compared yet, 0 same, 1 moved
+  moved.fill(-1);
   for (const std::uint16_t i : static_bodies_) {
     const auto l = static_cast<std::size_t>(bodies_[i].link);
-    if (!static_link_placed_[l] || !(static_link_pose_[l].matrix() == T_world_link[l].matrix())) place(i);
-  }
-  for (const std::uint16_t i : static_bodies_) {
-    const auto l = static_cast<std::size_t>(bodies_[i].link);
-    static_link_pose_[l] = T_world_link[l];
-    static_link_placed_[l] = true;
+    if (moved[l] < 0) {
+      moved[l] = !static_link_placed_[l] || !(static_link_pose_[l].matrix() == T_world_link[l].matrix());
+      static_link_pose_[l] = T_world_link[l];
+      static_link_placed_[l] = true;
+    }
+    if (moved[l] > 0) place(i);
   }
   // Sphere pretest for every pair. The pair with the smallest bound goes first, so the running
   // minimum culls the others from the start; the rest follow in list order (a sort costs more

@@ -185,6 +185,38 @@ TEST(ScaleCell, ClearanceMatchesEveryPairComputedExactly) {
   EXPECT_GT(exact, 60u * 5u);
 }
 
+// World-fixed bodies are placed again only when their link's pose changes: a query at other
+// link poses (the world frame moved) reports what a scene that never saw the first poses reports.
+TEST(ScaleCell, FixedBodiesFollowTheirLinkPose) {
+  auto c = make_scale_cell(reference(), {100, 1, 4});
+  ASSERT_TRUE(c) << c.error();
+  const Scene fresh = c->scene;  // no query yet
+  kinematics::LinkPoses P, moved;
+  c->scene.tree().forward(reference().home, P);
+  moved = P;
+  Iso3 shift = Iso3::Identity();
+  shift.translation() = Vec3(0.7, -0.2, 0.0);
+  for (std::size_t l = 0; l < c->cell.links.size(); ++l) moved[l] = shift * P[l];  // world moved under the cell
+  moved[1] = P[1];  // ... but not the pedestal: its pairs change
+  ClearanceRequest req;
+  auto a = std::make_unique<ClearanceResult>();
+  auto b = std::make_unique<ClearanceResult>();
+  for (const auto* poses : {&P, &moved, &P}) {
+    Scene other = fresh;
+    c->scene.reset_warm_starts();  // both cold: the same work, bit for bit
+    c->scene.clearance_at(*poses, req, *a);
+    other.clearance_at(*poses, req, *b);
+    ASSERT_EQ(a->closest_pair, b->closest_pair);
+    ASSERT_EQ(a->min_distance, b->min_distance);
+    ASSERT_EQ(a->exact_queries, b->exact_queries);
+    for (std::size_t p = 0; p < c->scene.pair_count(); ++p) {
+      ASSERT_EQ(a->pairs[p].distance, b->pairs[p].distance) << c->scene.pair_name(static_cast<int>(p));
+      ASSERT_EQ(a->pairs[p].status, b->pairs[p].status) << c->scene.pair_name(static_cast<int>(p));
+    }
+  }
+  EXPECT_NE(a->pairs[0].distance, 0.0);
+}
+
 TEST(ScaleCell, ErrorsNameTheLimit) {
   auto none = make_scale_cell(reference(), {100, 0, 1});
   ASSERT_FALSE(none);
