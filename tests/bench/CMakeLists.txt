@@ -15,9 +15,9 @@ vigil_target_defaults(vigil-bench-merge)
 target_link_libraries(vigil-bench-merge PRIVATE nlohmann_json::nlohmann_json)
 set_target_properties(vigil-bench-merge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-if(TARGET vigil::geometry AND TARGET vigil::cell)
+if(TARGET vigil::geometry AND TARGET vigil::cell AND TARGET vigil_scale_cell)
   vigil_add_bench(NAME bench_geometry SOURCES bench_geometry.cpp
-    LIBS vigil::geometry vigil::cell fcl ccd)
+    LIBS vigil_scale_cell vigil::geometry vigil::cell fcl ccd)
   target_include_directories(bench_geometry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/geometry)
 endif()
 

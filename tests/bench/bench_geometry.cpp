@@ -219,7 +219,7 @@ SceneFixture& scene_fixture() {
   auto s = Scene::from_cell(f.cell);
   if (!s) return f;
   f.scene = std::move(*s);
-  f.random_q = bench::random_configurations(f.cell.tree, std::getenv("VIGIL_BENCH_QUICK") ? 512 : 4096, 7);
+  f.random_q = scale::random_configurations(f.cell.tree, std::getenv("VIGIL_BENCH_QUICK") ? 512 : 4096, 7);
   // Smooth path between random configurations (about 1 degree per sample on the largest joint).
   for (std::size_t k = 0; k + 1 < std::min<std::size_t>(f.random_q.size(), 33); ++k) {
     const JointArray& a = f.random_q[k];
@@ -243,27 +243,7 @@ void scene_ours(benchmark::State& state, bool smooth) {
     state.SkipWithError("reference cell did not load");
     return;
   }
-  const auto& qs = smooth ? f.smooth_q : f.random_q;
-  ClearanceRequest req;
-  ClearanceResult res;
-  f.scene.reset_warm_starts();
-  Timings t(1 << 20);
-  std::size_t i = 0;
-  double exact = 0;
-  for (auto _ : state) {
-    const double c0 = thread_cpu_us();
-    const auto t0 = Clock::now();
-    f.scene.clearance(qs[i++ % qs.size()], req, res);
-    t.add(Clock::now() - t0);
-    t.add_cpu(thread_cpu_us() - c0);
-    exact += res.exact_queries;
-    benchmark::DoNotOptimize(res.min_distance);
-  }
-  state.counters["bodies"] = static_cast<double>(f.scene.body_count());
-  state.counters["pairs"] = static_cast<double>(f.scene.pair_count());
-  state.counters["configs"] = static_cast<double>(qs.size());
-  state.counters["exact_pairs_per_query"] = exact / static_cast<double>(state.iterations());
-  t.report(state);
+  bench::bench_scene_ours(state, f.scene, smooth ? f.smooth_q : f.random_q);
 }
 void scene_clearance_ours(benchmark::State& s) { scene_ours(s, false); }
 void scene_clearance_ours_smooth(benchmark::State& s) { scene_ours(s, true); }
@@ -275,22 +255,7 @@ void scene_fcl(benchmark::State& state, fcl::GJKSolverType solver, bool smooth) 
     state.SkipWithError("reference cell did not load");
     return;
   }
-  const auto& qs = smooth ? f.smooth_q : f.random_q;
-  auto fs = bench::make_fcl_scene(f.scene, f.random_q[0], solver);
-  kinematics::LinkPoses P;
-  Timings t(1 << 20);
-  std::size_t i = 0;
-  double calls = 0;
-  for (auto _ : state) {
-    const double c0 = thread_cpu_us();
-    const auto t0 = Clock::now();
-    benchmark::DoNotOptimize(bench::fcl_scene_clearance(*fs, f.scene, qs[i++ % qs.size()], P));
-    t.add(Clock::now() - t0);
-    t.add_cpu(thread_cpu_us() - c0);
-    calls += fs->distance_calls;
-  }
-  state.counters["exact_pairs_per_query"] = calls / static_cast<double>(state.iterations());
-  t.report(state);
+  bench::bench_scene_fcl(state, f.scene, smooth ? f.smooth_q : f.random_q, solver);
 }
 void scene_clearance_fcl(benchmark::State& s) { scene_fcl(s, fcl::GST_LIBCCD, false); }
 void scene_clearance_fcl_indep(benchmark::State& s) { scene_fcl(s, fcl::GST_INDEP, false); }

@@ -153,62 +153,20 @@ Cell& scale_cell(std::size_t bodies, int robots, int robot = 0) {
   geometry::Scene& s = slot->cell.scene;
   s.set_all_thresholds(ref.params.default_d_low_m, ref.params.default_d_high_m);
   for (const auto& t : ref.params.pairs) (void)s.set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
-  slot->random_q = bench::random_configurations(s.tree(), kQuick ? 128 : 1024, 7);
+  slot->random_q = geometry::scale::random_configurations(s.tree(), kQuick ? 128 : 1024, 7);
   return *slot;
-}
-
-void put_cell_counters(benchmark::State& state, const geometry::Scene& s) {
-  state.counters["bodies"] = static_cast<double>(s.body_count());
-  state.counters["pairs"] = static_cast<double>(s.pair_count());
 }
 
 void scale_clearance_ours(benchmark::State& state) {
   Cell& c = scale_cell(static_cast<std::size_t>(state.range(0)), 1);
   if (!c.error.empty()) return state.SkipWithError(c.error.c_str());
-  geometry::Scene& s = c.cell.scene;
-  geometry::ClearanceRequest req;
-  auto res = std::make_unique<geometry::ClearanceResult>();
-  s.reset_warm_starts();
-  Timings t(1 << 16);
-  std::size_t i = 0;
-  double exact = 0, after_sphere = 0;
-  for (auto _ : state) {
-    const double c0 = thread_cpu_us();
-    const auto t0 = Clock::now();
-    s.clearance(c.random_q[i++ % c.random_q.size()], req, *res);
-    t.add(Clock::now() - t0);
-    t.add_cpu(thread_cpu_us() - c0);
-    exact += res->exact_queries;
-    after_sphere += static_cast<double>(s.pair_count()) - res->sphere_culled;
-    benchmark::DoNotOptimize(res->min_distance);
-  }
-  const auto n = static_cast<double>(state.iterations());
-  put_cell_counters(state, s);
-  state.counters["pairs_after_sphere"] = after_sphere / n;
-  state.counters["exact_pairs_per_query"] = exact / n;
-  t.report(state);
+  bench::bench_scene_ours(state, c.cell.scene, c.random_q);
 }
 
 void scale_clearance_fcl(benchmark::State& state) {
   Cell& c = scale_cell(static_cast<std::size_t>(state.range(0)), 1);
   if (!c.error.empty()) return state.SkipWithError(c.error.c_str());
-  const geometry::Scene& s = c.cell.scene;
-  auto fs = bench::make_fcl_scene(s, c.random_q[0], fcl::GST_LIBCCD);
-  kinematics::LinkPoses P;
-  Timings t(1 << 16);
-  std::size_t i = 0;
-  double calls = 0;
-  for (auto _ : state) {
-    const double c0 = thread_cpu_us();
-    const auto t0 = Clock::now();
-    benchmark::DoNotOptimize(bench::fcl_scene_clearance(*fs, s, c.random_q[i++ % c.random_q.size()], P));
-    t.add(Clock::now() - t0);
-    t.add_cpu(thread_cpu_us() - c0);
-    calls += fs->distance_calls;
-  }
-  put_cell_counters(state, s);
-  state.counters["exact_pairs_per_query"] = calls / static_cast<double>(state.iterations());
-  t.report(state);
+  bench::bench_scene_fcl(state, c.cell.scene, c.random_q, fcl::GST_LIBCCD);
 }
 
 /// One robot's watchdog: its scene, the oracle over it and the monitor.

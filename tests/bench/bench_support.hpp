@@ -11,13 +11,13 @@
 #include <ctime>
 #include <limits>
 #include <memory>
-#include <random>
 #include <string>
 #include <vector>
 
 #include <fcl/fcl.h>
 
 #include "fcl_oracle.hpp"
+#include "scale_cell.hpp"
 #include "vigil/geometry/scene.hpp"
 
 namespace vigil::bench {
@@ -60,23 +60,6 @@ class Timings {
   }
   std::vector<double> t_, cpu_;
 };
-
-/// n joint configurations drawn uniformly within the tree's joint limits (+-pi where unlimited).
-inline std::vector<JointArray> random_configurations(const kinematics::Tree& tree, int n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<JointArray> out;
-  for (int i = 0; i < n; ++i) {
-    JointArray q{};
-    for (const auto& j : tree.joints) {
-      if (j.q_index < 0) continue;
-      const Scalar lo = std::isfinite(j.lower) ? j.lower : -kPi;
-      const Scalar hi = std::isfinite(j.upper) ? j.upper : kPi;
-      q[static_cast<std::size_t>(j.q_index)] = std::uniform_real_distribution<Scalar>(lo, hi)(rng);
-    }
-    out.push_back(q);
-  }
-  return out;
-}
 
 // FCL: every body a CollisionObject (hull bodies as fcl::Convex), a DynamicAABBTree manager,
 // moving objects re-posed and the tree updated per query, then manager->distance() whose
@@ -146,6 +129,56 @@ inline double fcl_scene_clearance(FclScene& fs, const geometry::Scene& scene, co
   fs.distance_calls = 0;
   fs.manager.distance(&fs, fcl_distance_callback);
   return fs.min_distance;
+}
+
+/// Whole-scene clearance, ours (default request), timed per query over qs in turn.
+inline void bench_scene_ours(benchmark::State& state, geometry::Scene& scene, const std::vector<JointArray>& qs) {
+  geometry::ClearanceRequest req;
+  auto res = std::make_unique<geometry::ClearanceResult>();
+  scene.reset_warm_starts();
+  Timings t(1 << 20);
+  std::size_t i = 0;
+  double exact = 0, after_sphere = 0;
+  for (auto _ : state) {
+    const double c0 = thread_cpu_us();
+    const auto t0 = Clock::now();
+    scene.clearance(qs[i++ % qs.size()], req, *res);
+    t.add(Clock::now() - t0);
+    t.add_cpu(thread_cpu_us() - c0);
+    exact += res->exact_queries;
+    after_sphere += static_cast<double>(scene.pair_count()) - res->sphere_culled;
+    benchmark::DoNotOptimize(res->min_distance);
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["bodies"] = static_cast<double>(scene.body_count());
+  state.counters["pairs"] = static_cast<double>(scene.pair_count());
+  state.counters["configs"] = static_cast<double>(qs.size());
+  state.counters["pairs_after_sphere"] = after_sphere / n;
+  state.counters["exact_pairs_per_query"] = exact / n;
+  t.report(state);
+}
+
+/// The same in FCL (make_fcl_scene, fcl_scene_clearance); exact_pairs_per_query counts its
+/// fcl::distance calls.
+inline void bench_scene_fcl(benchmark::State& state, const geometry::Scene& scene, const std::vector<JointArray>& qs,
+                            fcl::GJKSolverType solver) {
+  auto fs = make_fcl_scene(scene, qs.front(), solver);
+  kinematics::LinkPoses P;
+  Timings t(1 << 20);
+  std::size_t i = 0;
+  double calls = 0;
+  for (auto _ : state) {
+    const double c0 = thread_cpu_us();
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(fcl_scene_clearance(*fs, scene, qs[i++ % qs.size()], P));
+    t.add(Clock::now() - t0);
+    t.add_cpu(thread_cpu_us() - c0);
+    calls += fs->distance_calls;
+  }
+  state.counters["bodies"] = static_cast<double>(scene.body_count());
+  state.counters["pairs"] = static_cast<double>(scene.pair_count());
+  state.counters["exact_pairs_per_query"] = calls / static_cast<double>(state.iterations());
+  t.report(state);
 }
 
 }  // namespace vigil::bench

@@ -191,4 +191,20 @@ Result<ScaleCell, std::string> make_scale_cell(const cell::CellModel& reference,
   return out;
 }
 
+std::vector<JointArray> random_configurations(const kinematics::Tree& tree, int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<JointArray> out;
+  for (int i = 0; i < n; ++i) {
+    JointArray q{};
+    for (const auto& j : tree.joints) {
+      if (j.q_index < 0) continue;
+      const Scalar lo = std::isfinite(j.lower) ? j.lower : -kPi;
+      const Scalar hi = std::isfinite(j.upper) ? j.upper : kPi;
+      q[static_cast<std::size_t>(j.q_index)] = std::uniform_real_distribution<Scalar>(lo, hi)(rng);
+    }
+    out.push_back(q);
+  }
+  return out;
+}
+
 }  // namespace vigil::geometry::scale

@@ -46,4 +46,7 @@ struct ScaleCell {
 [[nodiscard]] Result<ScaleCell, std::string> make_scale_cell(const cell::CellModel& reference,
                                                              const ScaleCellSpec& spec, int robot = 0);
 
+/// n joint configurations drawn uniformly within the tree's joint limits (+-pi where unlimited).
+[[nodiscard]] std::vector<JointArray> random_configurations(const kinematics::Tree& tree, int n, std::uint64_t seed);
+
 }  // namespace vigil::geometry::scale

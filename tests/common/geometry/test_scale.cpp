@@ -24,17 +24,7 @@ const cell::CellModel& reference() {
 }
 
 std::vector<JointArray> random_q(const kinematics::Tree& tree, int n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<JointArray> out;
-  for (int i = 0; i < n; ++i) {
-    JointArray q{};
-    for (const auto& j : tree.joints) {
-      if (j.q_index < 0) continue;
-      q[static_cast<std::size_t>(j.q_index)] = std::uniform_real_distribution<Scalar>(j.lower, j.upper)(rng);
-    }
-    out.push_back(q);
-  }
-  return out;
+  return random_configurations(tree, n, seed);
 }
 
 TEST(ScaleCell, SameSpecSameCellAndTheCountsAskedFor) {
