@@ -7,7 +7,7 @@
 //   sample of a firmware program run (the real predictor, swept check and decision); with
 //   several robots one monitor per robot in this process, each guarding its own pairs, and one
 //   iteration is one sample of every robot.
-// Counters: bodies, pairs (total and left after the sphere / box tests), exact pair queries;
+// Counters: bodies, pairs (total and left after the sphere test), exact pair queries;
 // per-sample queries, horizon and budget-exhausted samples. vigil-bench-merge fits the growth
 // exponents (bench-results.json "scale").
 #include <benchmark/benchmark.h>
@@ -152,6 +152,8 @@ Cell& scale_cell(std::size_t bodies, int robots, int robot = 0) {
   slot->cell = std::move(*c);
   geometry::Scene& s = slot->cell.scene;
   s.set_all_thresholds(ref.params.default_d_low_m, ref.params.default_d_high_m);
+  // A robot's own scene lacks the other robots' pairs: a params entry without a pair here
+  // (UnknownPair) belongs to another robot's watchdog.
   for (const auto& t : ref.params.pairs) (void)s.set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
   slot->random_q = geometry::scale::random_configurations(s.tree(), kQuick ? 128 : 1024, 7);
   return *slot;
