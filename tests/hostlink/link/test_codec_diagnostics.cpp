@@ -110,7 +110,7 @@ TEST(CodecDiagnostics, EveryMalformedFieldIsRejectedWithItsReason) {
   EXPECT_EQ(with([](auto& c) { c.path_tool_m[4] = 1e300; }), RejectReason::OutOfRange);
   EXPECT_EQ(with([](auto& c) { c.path_q_rad[3] = std::nan(""); }), RejectReason::NonFinite);
   EXPECT_EQ(with([](auto& c) { c.worst.index = -2; }), RejectReason::OutOfRange);
-  EXPECT_EQ(with([](auto& c) { c.closest.index = 512; }), RejectReason::OutOfRange);
+  EXPECT_EQ(with([](auto& c) { c.closest.index = static_cast<std::int16_t>(kMaxPairs); }), RejectReason::OutOfRange);
   EXPECT_EQ(with([](auto& c) { c.worst.now_m = 11.0; }), RejectReason::OutOfRange);
   EXPECT_EQ(with([](auto& c) { c.worst.d_low_m = -std::numeric_limits<double>::infinity(); }), RejectReason::NonFinite);
   // Points past the count are not looked at.
