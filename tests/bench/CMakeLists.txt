@@ -15,10 +15,19 @@ vigil_target_defaults(vigil-bench-merge)
 target_link_libraries(vigil-bench-merge PRIVATE nlohmann_json::nlohmann_json)
 set_target_properties(vigil-bench-merge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-if(TARGET vigil::geometry AND TARGET vigil::cell)
+if(TARGET vigil::geometry AND TARGET vigil::cell AND TARGET vigil_scale_cell)
   vigil_add_bench(NAME bench_geometry SOURCES bench_geometry.cpp
-    LIBS vigil::geometry vigil::cell fcl ccd)
+    LIBS vigil_scale_cell vigil::geometry vigil::cell fcl ccd)
   target_include_directories(bench_geometry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/geometry)
+endif()
+
+# Cost against cell size: generated cells (vigil_scale_cell), FCL beside, the watchdog's
+# per-sample work in virtual time (docs/geometry.md, "Scale").
+if(TARGET vigil_scale_cell AND TARGET vigil::watchdog AND TARGET vigil::firmware AND TARGET vigil::sim)
+  vigil_add_bench(NAME bench_scale SOURCES bench_scale.cpp
+    LIBS vigil_scale_cell vigil::watchdog vigil::firmware vigil::sim vigil::geometry vigil::cell fcl ccd)
+  target_include_directories(bench_scale PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/geometry
+                                                 ${CMAKE_CURRENT_SOURCE_DIR}/../hostlink/watchdog)
 endif()
 
 # Real-time jitter of the controller process (runs vigil-controller --duration 10).

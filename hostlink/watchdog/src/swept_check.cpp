@@ -168,7 +168,10 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
   }
   const bool any_inside = std::any_of(inside_.begin(), inside_.begin() + static_cast<std::ptrdiff_t>(pairs_),
                                       [](bool i) { return i; });
-  Distances cum{};  // bound accumulated from the anchor along the polyline
+  // Only the first pairs_ entries are used: filling the whole capacity (kMaxPairs) per sample
+  // and per re-anchor would cost more than the scene's queries in a small cell.
+  Distances cum;  // bound accumulated from the anchor along the polyline
+  std::fill_n(cum.begin(), pairs_, 0.0);
   step_k_ = 0;
   std::size_t anchor = 0;
   std::size_t k = 1;
@@ -197,7 +200,7 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
         // cum: the polyline's bound from the anchor to path[k - 1] (never below the chord's).
         if (!query_next(anchor_, cum, path[k - 1].q_rad, anchor_, out, path[k - 1].sigma)) return;
         anchor = k - 1;
-        cum.fill(0.0);
+        std::fill_n(cum.begin(), pairs_, 0.0);
         continue;
       }
     }
@@ -221,7 +224,7 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
     if (!out.ok) return;
     anchor_ = next_;
     anchor = k;
-    cum.fill(0.0);
+    std::fill_n(cum.begin(), pairs_, 0.0);
     ++k;
   }
 }

@@ -1,0 +1,179 @@
+// Shared by the geometry benchmarks: per-query timing counters and FCL's whole-scene clearance
+// over the same bodies and pairs as a vigil Scene (the peer, side by side in one run).
+#pragma once
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <ctime>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fcl/fcl.h>
+
+#include "bench_clock.hpp"
+#include "fcl_oracle.hpp"
+#include "scale_cell.hpp"
+#include "vigil/geometry/scene.hpp"
+
+namespace vigil::bench {
+
+using Clock = std::chrono::steady_clock;
+
+// Per-query timing -> median / p99 / mean counters (wall clock). Scene benchmarks also time
+// each query in thread CPU time (cpu_*_us, bench_clock.hpp).
+
+class Timings {
+ public:
+  explicit Timings(std::size_t n) { t_.reserve(n); }
+  void add(Clock::duration d) { t_.push_back(std::chrono::duration<double, std::micro>(d).count()); }
+  void add_cpu(double us) { cpu_.push_back(us); }
+  void report(benchmark::State& state) {
+    put(state, t_, "");
+    put(state, cpu_, "cpu_");
+  }
+
+ private:
+  static void put(benchmark::State& state, std::vector<double> s, const std::string& prefix) {
+    if (s.empty()) return;
+    std::sort(s.begin(), s.end());
+    const auto at = [&](double q) {
+      return s[std::min(s.size() - 1, static_cast<std::size_t>(q * static_cast<double>(s.size())))];
+    };
+    double sum = 0;
+    for (double x : s) sum += x;
+    state.counters[prefix + "median_us"] = at(0.5);
+    state.counters[prefix + "p99_us"] = at(0.99);
+    state.counters[prefix + "mean_us"] = sum / static_cast<double>(s.size());
+    state.counters[prefix + "max_us"] = s.back();
+    if (prefix.empty()) state.counters["queries"] = static_cast<double>(s.size());
+  }
+  std::vector<double> t_, cpu_;
+};
+
+// FCL: every body a CollisionObject (hull bodies as fcl::Convex), a DynamicAABBTree manager,
+// moving objects re-posed and the tree updated per query, then manager->distance() whose
+// callback computes fcl::distance only for the scene's own pair list.
+struct FclScene {
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  std::vector<std::vector<char>> allowed;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  fcl::GJKSolverType solver = fcl::GST_LIBCCD;
+  double min_distance = 0;
+  int distance_calls = 0;
+};
+
+inline bool fcl_distance_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data, double& dist) {
+  auto* s = static_cast<FclScene*>(data);
+  const auto a = static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(o1->getUserData()));
+  const auto b = static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(o2->getUserData()));
+  if (!s->allowed[a][b]) return false;
+  fcl::DistanceRequestd req;
+  req.gjk_solver_type = s->solver;
+  fcl::DistanceResultd res;
+  fcl::distance(o1, o2, req, res);
+  ++s->distance_calls;
+  if (res.min_distance < s->min_distance) s->min_distance = res.min_distance;
+  dist = s->min_distance;
+  return dist <= 0;
+}
+
+/// The scene's bodies and pairs in FCL, posed at q0 (the static ones stay there).
+inline std::unique_ptr<FclScene> make_fcl_scene(const geometry::Scene& scene, const JointArray& q0,
+                                                fcl::GJKSolverType solver) {
+  auto fs = std::make_unique<FclScene>();
+  fs->solver = solver;
+  const std::size_t nb = scene.body_count();
+  fs->allowed.assign(nb, std::vector<char>(nb, 0));
+  for (const auto& p : scene.pairs()) fs->allowed[p.body_a][p.body_b] = fs->allowed[p.body_b][p.body_a] = 1;
+  kinematics::LinkPoses P;
+  scene.tree().forward(q0, P);
+  std::vector<fcl::CollisionObjectd*> raw;
+  for (std::size_t i = 0; i < nb; ++i) {
+    const auto& b = scene.body(static_cast<int>(i));
+    auto o = std::make_unique<fcl::CollisionObjectd>(
+        geometry::oracle::to_fcl(b.shape),
+        geometry::oracle::to_fcl(P[static_cast<std::size_t>(b.link)] * b.T_link_body));
+    o->setUserData(reinterpret_cast<void*>(static_cast<std::intptr_t>(i)));
+    o->computeAABB();
+    raw.push_back(o.get());
+    fs->objects.push_back(std::move(o));
+  }
+  fs->manager.registerObjects(raw);
+  fs->manager.setup();
+  return fs;
+}
+
+/// One whole-scene clearance in FCL at q (forward kinematics included, like Scene::clearance).
+inline double fcl_scene_clearance(FclScene& fs, const geometry::Scene& scene, const JointArray& q,
+                                  kinematics::LinkPoses& P) {
+  scene.tree().forward(q, P);
+  for (std::size_t k = 0; k < fs.objects.size(); ++k) {
+    const auto& b = scene.body(static_cast<int>(k));
+    if (!b.moving) continue;
+    fs.objects[k]->setTransform(geometry::oracle::to_fcl(P[static_cast<std::size_t>(b.link)] * b.T_link_body));
+    fs.objects[k]->computeAABB();
+  }
+  fs.manager.update();
+  fs.min_distance = std::numeric_limits<double>::max();
+  fs.distance_calls = 0;
+  fs.manager.distance(&fs, fcl_distance_callback);
+  return fs.min_distance;
+}
+
+/// Whole-scene clearance, ours (the default request unless given), timed per query over qs in turn.
+inline void bench_scene_ours(benchmark::State& state, geometry::Scene& scene, const std::vector<JointArray>& qs,
+                             const geometry::ClearanceRequest& req = {}) {
+  auto res = std::make_unique<geometry::ClearanceResult>();
+  scene.reset_warm_starts();
+  Timings t(1 << 20);
+  std::size_t i = 0;
+  double exact = 0, after_sphere = 0;
+  for (auto _ : state) {
+    const double c0 = thread_cpu_us();
+    const auto t0 = Clock::now();
+    scene.clearance(qs[i++ % qs.size()], req, *res);
+    t.add(Clock::now() - t0);
+    t.add_cpu(thread_cpu_us() - c0);
+    exact += res->exact_queries;
+    after_sphere += static_cast<double>(scene.pair_count()) - res->sphere_culled;
+    benchmark::DoNotOptimize(res->min_distance);
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["bodies"] = static_cast<double>(scene.body_count());
+  state.counters["pairs"] = static_cast<double>(scene.pair_count());
+  state.counters["configs"] = static_cast<double>(qs.size());
+  state.counters["pairs_after_sphere"] = after_sphere / n;
+  state.counters["exact_pairs_per_query"] = exact / n;
+  t.report(state);
+}
+
+/// The same in FCL (make_fcl_scene, fcl_scene_clearance); exact_pairs_per_query counts its
+/// fcl::distance calls.
+inline void bench_scene_fcl(benchmark::State& state, const geometry::Scene& scene, const std::vector<JointArray>& qs,
+                            fcl::GJKSolverType solver) {
+  auto fs = make_fcl_scene(scene, qs.front(), solver);
+  kinematics::LinkPoses P;
+  Timings t(1 << 20);
+  std::size_t i = 0;
+  double calls = 0;
+  for (auto _ : state) {
+    const double c0 = thread_cpu_us();
+    const auto t0 = Clock::now();
+    benchmark::DoNotOptimize(fcl_scene_clearance(*fs, scene, qs[i++ % qs.size()], P));
+    t.add(Clock::now() - t0);
+    t.add_cpu(thread_cpu_us() - c0);
+    calls += fs->distance_calls;
+  }
+  state.counters["bodies"] = static_cast<double>(scene.body_count());
+  state.counters["pairs"] = static_cast<double>(scene.pair_count());
+  state.counters["exact_pairs_per_query"] = calls / static_cast<double>(state.iterations());
+  t.report(state);
+}
+
+}  // namespace vigil::bench
