@@ -3,6 +3,6 @@
 add_library(vigil_motion STATIC src/profile.cpp src/move.cpp)
 add_library(vigil::motion ALIAS vigil_motion)
 target_include_directories(vigil_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vigil_motion PUBLIC vigil::core vigil::kinematics)
+target_link_libraries(vigil_motion PUBLIC vigil::core vigil::protocol vigil::kinematics)
 vigil_target_defaults(vigil_motion)
 target_compile_options(vigil_motion PRIVATE -fno-exceptions)

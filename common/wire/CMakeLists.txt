@@ -19,7 +19,7 @@ add_dependencies(vigil_wire vigil_wire_idl_generate)
 add_library(vigil::wire ALIAS vigil_wire)
 target_include_directories(vigil_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_BINARY_DIR}
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(vigil_wire PUBLIC vigil::core CycloneDDS::ddsc)
+target_link_libraries(vigil_wire PUBLIC vigil::core vigil::protocol CycloneDDS::ddsc)
 target_compile_definitions(vigil_wire PUBLIC
   VIGIL_LOOPBACK_CONFIG_FILE="${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds-loopback.xml")
 vigil_target_defaults(vigil_wire)

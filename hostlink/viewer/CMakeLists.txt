@@ -6,7 +6,7 @@ find_package(PNG REQUIRED)
 add_library(vigil_viewer STATIC src/feed.cpp src/json.cpp src/replay.cpp src/server.cpp)
 add_library(vigil::viewer ALIAS vigil_viewer)
 target_include_directories(vigil_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vigil_viewer PUBLIC vigil::wire vigil::cell vigil::geometry vigil::core Boost::boost
+target_link_libraries(vigil_viewer PUBLIC vigil::wire vigil::protocol vigil::cell vigil::geometry vigil::core Boost::boost
                                           nlohmann_json::nlohmann_json Threads::Threads
                                    PRIVATE vigil::scenario)
 vigil_target_defaults(vigil_viewer)

@@ -2,32 +2,9 @@
 #include "vigil/sim/dds_state_encoding.hpp"
 
 namespace vigil::sim {
-namespace {
-
-namespace fw = vigil::firmware;
-
-// The wire enumerations carry the firmware's numbering: conversions are plain casts.
-static_assert(static_cast<int>(wire::Mode::Auto) == static_cast<int>(fw::Mode::Auto));
-static_assert(static_cast<int>(wire::Mode::Manual) == static_cast<int>(fw::Mode::Manual));
-static_assert(static_cast<int>(wire::MoveType::Linear) == static_cast<int>(fw::MoveType::Linear));
-static_assert(static_cast<int>(wire::MoveType::Delay) == static_cast<int>(fw::MoveType::Delay));
-static_assert(static_cast<int>(wire::Supervision::Lost) == static_cast<int>(fw::Supervision::Lost));
-static_assert(static_cast<int>(wire::Supervision::Late) == static_cast<int>(fw::Supervision::Late));
-static_assert(static_cast<int>(wire::StopReason::HeartbeatLost) == static_cast<int>(fw::StopReason::HeartbeatLost));
-static_assert(static_cast<int>(wire::StopReason::ProgramError) == static_cast<int>(fw::StopReason::ProgramError));
-static_assert(static_cast<int>(wire::RequestKind::Motion) == static_cast<int>(fw::HostMessageKind::Motion));
-static_assert(static_cast<int>(wire::RequestKind::EStop) == static_cast<int>(fw::HostMessageKind::EStop));
-static_assert(static_cast<int>(wire::RequestKind::PendantFeedback) ==
-              static_cast<int>(fw::HostMessageKind::PendantFeedback));
-static_assert(static_cast<int>(wire::AckCode::RejectedStale) == static_cast<int>(fw::AckCode::RejectedStale));
-static_assert(static_cast<int>(wire::AckCode::RejectedWorkspace) == static_cast<int>(fw::AckCode::RejectedWorkspace));
-static_assert(static_cast<int>(wire::AckCode::RejectedMalformed) == static_cast<int>(fw::AckCode::RejectedMalformed));
-
-}  // namespace
-
 wire::Move to_wire(const firmware::MoveSpec& m) noexcept {
   wire::Move w;
-  w.type = static_cast<wire::MoveType>(m.type);
+  w.type = m.type;
   w.cartesian_target = m.cartesian_target;
   w.q_target_rad = m.q_target_rad;
   w.p_target_m = m.p_target_m;
@@ -42,7 +19,7 @@ wire::Move to_wire(const firmware::MoveSpec& m) noexcept {
 }
 firmware::MoveSpec to_firmware(const wire::Move& w) noexcept {
   firmware::MoveSpec m;
-  m.type = static_cast<firmware::MoveType>(w.type);
+  m.type = w.type;
   m.cartesian_target = w.cartesian_target;
   m.q_target_rad = w.q_target_rad;
   m.p_target_m = w.p_target_m;
@@ -67,7 +44,7 @@ wire::RobotState to_wire_state(const firmware::StepOutput& out, std::uint8_t dof
   s.qd_meas_rad_s = out.qd_meas_rad_s;
   s.tool_p_m = out.tool_p_m;
   s.tool_quat_wxyz = out.tool_quat_wxyz;
-  s.mode = static_cast<wire::Mode>(out.mode);
+  s.mode = out.mode;
   s.estop_latched = out.estop_latched;
   s.moving = out.moving;
   s.monitor_speed_cmd_pct = out.monitor_speed_cmd_pct;
@@ -76,7 +53,7 @@ wire::RobotState to_wire_state(const firmware::StepOutput& out, std::uint8_t dof
   s.heartbeat_target = out.motion.speed.hb_target;
   s.monitor_speed_slewed_pct = out.motion.speed.monitor_pct;
   s.heartbeat_age_ns = out.heartbeat_age_ns;
-  s.supervision = static_cast<wire::Supervision>(out.supervision);
+  s.supervision = out.supervision;
   s.degradations = out.degradations;
   s.motion.spec = to_wire(out.motion.spec);
   s.motion.q_start_rad = out.motion.q_start_rad;
@@ -87,14 +64,14 @@ wire::RobotState to_wire_state(const firmware::StepOutput& out, std::uint8_t dof
   s.motion.stopping = out.motion.active && out.motion.state.stopping;
   s.motion.next = to_wire(out.motion.next);
   s.motion.next_delay_s = out.motion.next_delay_s;
-  s.stop_reason = static_cast<wire::StopReason>(out.stop_reason);
+  s.stop_reason = out.stop_reason;
   s.fault_code = out.fault_code;
   s.instructions_done = out.instructions_done;
   s.program_idle = out.program_idle;
   s.beep_level = out.beep_level;
   s.message_code = out.message_code;
   s.echo_age_ns = out.echo_age_ns;
-  s.echo_supervision = static_cast<wire::Supervision>(out.echo_supervision);
+  s.echo_supervision = out.echo_supervision;
   return s;
 }
 

@@ -31,31 +31,6 @@ nlohmann::json percentiles_ms(const LatencyHistogram& h) {
           {"max", ms(h.max_ns())}};
 }
 
-const char* stop_text(firmware::StopReason r) {
-  switch (r) {
-    case firmware::StopReason::None: return "none";
-    case firmware::StopReason::EStopPendant: return "estop_pendant";
-    case firmware::StopReason::EStopHost: return "estop_host";
-    case firmware::StopReason::HeartbeatLost: return "heartbeat_lost";
-    case firmware::StopReason::NativeObstacle: return "native_obstacle";
-    case firmware::StopReason::JointLimit: return "joint_limit";
-    case firmware::StopReason::Unreachable: return "unreachable";
-    case firmware::StopReason::ProgramError: return "program_error";
-  }
-  return "unknown";
-}
-
-const char* supervision_text(firmware::Supervision s) {
-  switch (s) {
-    case firmware::Supervision::Off: return "off";
-    case firmware::Supervision::Waiting: return "waiting";
-    case firmware::Supervision::Ok: return "ok";
-    case firmware::Supervision::Late: return "late";
-    case firmware::Supervision::Lost: return "lost";
-  }
-  return "unknown";
-}
-
 }  // namespace
 
 std::string report_json(const RunStats& st, const RunInfo& info) {
@@ -84,7 +59,7 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   j["final_mode"] = o.mode == firmware::Mode::Manual ? "MANUAL" : "AUTO";
   // The active reason at exit, else the most recent stop of the run (a heartbeat loss that
   // recovered still names itself); stop_active says which.
-  j["stop_reason"] = stop_text(o.stop_reason != firmware::StopReason::None ? o.stop_reason : o.last_stop_reason);
+  j["stop_reason"] = to_string(o.stop_reason != firmware::StopReason::None ? o.stop_reason : o.last_stop_reason);
   j["stop_active"] = o.stop_reason != firmware::StopReason::None;
   j["stops"] = o.stops;
   j["program_state"] = firmware::to_string(o.program_state);
@@ -104,7 +79,7 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   j["monitor_speed_final"] = o.monitor_speed_eff_pct;
   j["heartbeat_supervision"] = info.heartbeat_supervision;
   j["heartbeat_source"] = info.heartbeat_source;
-  j["supervision_final"] = supervision_text(o.supervision);
+  j["supervision_final"] = to_string(o.supervision);
   j["heartbeats_received"] = st.heartbeats_received;
   // Supervision on and not one heartbeat: the controller waited for a watchdog the whole run.
   j["waited_for_heartbeats"] = info.heartbeat_supervision == "on" && st.heartbeats_received == 0;

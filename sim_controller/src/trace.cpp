@@ -52,45 +52,12 @@ std::string trace_header(std::size_t dof) {
 
 namespace {
 const char* mode_name(firmware::Mode m) { return m == firmware::Mode::Manual ? "MANUAL" : "AUTO"; }
-const char* sup_name(firmware::Supervision s) {
-  switch (s) {
-    case firmware::Supervision::Off: return "off";
-    case firmware::Supervision::Waiting: return "waiting";
-    case firmware::Supervision::Ok: return "ok";
-    case firmware::Supervision::Late: return "late";
-    case firmware::Supervision::Lost: return "lost";
-  }
-  return "?";
-}
-const char* move_name(firmware::MoveType t) {
-  switch (t) {
-    case firmware::MoveType::None: return "none";
-    case firmware::MoveType::Joint: return "joint";
-    case firmware::MoveType::Linear: return "linear";
-    case firmware::MoveType::Delay: return "delay";
-  }
-  return "?";
-}
 const char* jog_name(firmware::JogMode j) {
   switch (j) {
     case firmware::JogMode::None: return "none";
     case firmware::JogMode::Joint: return "joint";
     case firmware::JogMode::World: return "world";
     case firmware::JogMode::Tool: return "tool";
-  }
-  return "?";
-}
-// Stop reasons by code; the firmware's to_string gives the long text elsewhere.
-const char* stop_name(firmware::StopReason r) {
-  switch (r) {
-    case firmware::StopReason::None: return "none";
-    case firmware::StopReason::EStopPendant: return "estop_pendant";
-    case firmware::StopReason::EStopHost: return "estop_host";
-    case firmware::StopReason::HeartbeatLost: return "heartbeat_lost";
-    case firmware::StopReason::NativeObstacle: return "native_obstacle";
-    case firmware::StopReason::JointLimit: return "joint_limit";
-    case firmware::StopReason::Unreachable: return "unreachable";
-    case firmware::StopReason::ProgramError: return "program_error";
   }
   return "?";
 }
@@ -111,16 +78,16 @@ int format_trace_line(const TraceRecord& r, char* buf, std::size_t size) noexcep
   put(std::snprintf(buf + n, size - n, ",%s,%d,%d,%.3f,%.3f,%.4f,%.3f,%s,%s,%u,%.5f,%s,%s,%u,%u,%u,%u",
                     mode_name(r.mode), r.estop_latched ? 1 : 0, r.moving ? 1 : 0,
                     r.monitor_speed_cmd_pct, r.monitor_speed_eff_pct, r.heartbeat_scale,
-                    static_cast<double>(r.heartbeat_age_ns) * 1e-6, sup_name(r.supervision),
-                    move_name(r.motion_type), r.motion_id, r.progress, jog_name(r.jog_mode),
-                    stop_name(r.stop_reason), static_cast<unsigned>(r.fault_code),
+                    static_cast<double>(r.heartbeat_age_ns) * 1e-6, to_string(r.supervision),
+                    to_string(r.motion_type), r.motion_id, r.progress, jog_name(r.jog_mode),
+                    to_string(r.stop_reason), static_cast<unsigned>(r.fault_code),
                     static_cast<unsigned>(r.beep_level), static_cast<unsigned>(r.message_code),
                     r.instructions_done));
   // Ground truth: empty cell when the emulator runs without it.
   if (std::isfinite(r.true_clearance_mm)) put(std::snprintf(buf + n, size - n, ",%.3f", r.true_clearance_mm));
   else put(std::snprintf(buf + n, size - n, ","));
   put(std::snprintf(buf + n, size - n, ",%.3f,%s\n", static_cast<double>(r.echo_age_ns) * 1e-6,
-                    sup_name(r.echo_supervision)));
+                    to_string(r.echo_supervision)));
   return static_cast<int>(n);
 }
 

@@ -1,1 +1,1 @@
-vigil_add_subdirectories(core kinematics cell geometry motion config params wire)
+vigil_add_subdirectories(core protocol kinematics cell geometry motion config params wire)

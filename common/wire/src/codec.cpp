@@ -30,6 +30,9 @@ R in_range(double v, double lo, double hi) noexcept {
   if (!std::isfinite(v)) return R::NonFinite;
   return v >= lo && v <= hi ? R::None : R::OutOfRange;
 }
+/// A wire number that the protocol enum E's name table lists.
+template <protocol::NamedEnum E>
+bool known(std::uint8_t raw) noexcept { return protocol::from_raw<E>(raw).has_value(); }
 R time_ok(std::int64_t t_ns) noexcept { return t_ns >= 0 ? R::None : R::TimeImplausible; }
 R hold_ok(std::int64_t d_ns) noexcept { return d_ns >= 0 && d_ns <= kMaxHoldNs ? R::None : R::TimeImplausible; }
 /// The first failing check, or None.
@@ -54,7 +57,7 @@ void encode_move(const Move& in, vigil_wire_Move& out) noexcept {
   out.id = in.id;
 }
 R decode_move(const vigil_wire_Move& in, Move& out) noexcept {
-  if (in.type > static_cast<std::uint8_t>(MoveType::Delay)) return R::UnknownEnum;
+  if (!known<MoveType>(in.type)) return R::UnknownEnum;
   out.type = static_cast<MoveType>(in.type);
   out.cartesian_target = in.cartesian_target;
   const R r = first({copy_in(in.q_target_rad, out.q_target_rad, kMaxAbsJointRad),
@@ -72,7 +75,7 @@ R decode_move(const vigil_wire_Move& in, Move& out) noexcept {
   out.id = in.id;
   return R::None;
 }
-bool valid_kind(std::uint8_t k) noexcept { return k <= static_cast<std::uint8_t>(RequestKind::Motion); }
+bool valid_kind(std::uint8_t k) noexcept { return known<RequestKind>(k); }
 
 }  // namespace
 
@@ -127,10 +130,8 @@ void encode(const RobotState& in, vigil_wire_RobotState& out) noexcept {
 
 DecodeStatus decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
   if (in.dof == 0 || in.dof > kMaxJoints) return {R::BadCount};
-  if (in.mode > static_cast<std::uint8_t>(Mode::Auto) ||
-      in.supervision > static_cast<std::uint8_t>(Supervision::Lost) ||
-      in.echo_supervision > static_cast<std::uint8_t>(Supervision::Lost) ||
-      in.stop_reason > static_cast<std::uint8_t>(StopReason::ProgramError)) {
+  if (!known<Mode>(in.mode) || !known<Supervision>(in.supervision) ||
+      !known<Supervision>(in.echo_supervision) || !known<StopReason>(in.stop_reason)) {
     return {R::UnknownEnum};
   }
   RobotState s;
@@ -287,7 +288,7 @@ void encode(const Ack& in, vigil_wire_Ack& out) noexcept {
   out.controller_time_ns = in.controller_time_ns;
 }
 DecodeStatus decode(const vigil_wire_Ack& in, Ack& out) noexcept {
-  if (!valid_kind(in.kind) || in.code > kAckCodeMax) return {R::UnknownEnum};
+  if (!valid_kind(in.kind) || !known<AckCode>(in.code)) return {R::UnknownEnum};
   if (in.controller_time_ns < 0) return {R::TimeImplausible};
   out.kind = static_cast<RequestKind>(in.kind);
   out.seq = in.seq;
@@ -364,7 +365,7 @@ void encode(const Diagnostics& in, vigil_wire_Diagnostics& out) noexcept {
 
 DecodeStatus decode(const vigil_wire_Diagnostics& in, Diagnostics& out) noexcept {
   if (in.dof == 0 || in.dof > kMaxJoints || in.path_count > kMaxPathPoints) return {R::BadCount};
-  if (in.mode > static_cast<std::uint8_t>(Mode::Auto) || in.decision > static_cast<std::uint8_t>(DiagDecision::EStop) ||
+  if (!known<Mode>(in.mode) || in.decision > static_cast<std::uint8_t>(DiagDecision::EStop) ||
       in.cause > kDiagCauseMax) {
     return {R::UnknownEnum};
   }

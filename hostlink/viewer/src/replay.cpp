@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "vigil/protocol/parse_enum.hpp"
 #include "vigil/scenario/csv.hpp"
 #include "vigil/viewer/feed.hpp"
 
@@ -40,21 +41,6 @@ std::uint8_t cause_code(const std::string& s) {
   for (std::uint8_t i = 0; i <= wire::kDiagCauseMax; ++i)
     if (s == names[i]) return i;
   return 0;
-}
-
-wire::Supervision supervision(const std::string& s) {
-  if (s == "waiting") return wire::Supervision::Waiting;
-  if (s == "ok") return wire::Supervision::Ok;
-  if (s == "late") return wire::Supervision::Late;
-  if (s == "lost") return wire::Supervision::Lost;
-  return wire::Supervision::Off;
-}
-
-wire::StopReason stop_reason(const std::string& s) {
-  for (std::uint8_t r = 0; r <= static_cast<std::uint8_t>(wire::StopReason::ProgramError); ++r) {
-    if (s == wire::to_string(static_cast<wire::StopReason>(r))) return static_cast<wire::StopReason>(r);
-  }
-  return wire::StopReason::None;
 }
 
 class ReplayFeed final : public Feed {
@@ -120,8 +106,15 @@ class ReplayFeed final : public Feed {
       s.moving = n[11][r] != 0.0;
       s.instructions_done = static_cast<std::uint32_t>(std::max(0.0, n[12][r]));
       s.mode = c.rows[r][static_cast<std::size_t>(mode_c)] == "MANUAL" ? wire::Mode::Manual : wire::Mode::Auto;
-      s.supervision = supervision(c.rows[r][static_cast<std::size_t>(sup_c)]);
-      s.stop_reason = stop_reason(c.rows[r][static_cast<std::size_t>(stop_c)]);
+      const std::string row = cfile + ": data row " + std::to_string(r + 1);
+      const auto sup = protocol::parse_enum<wire::Supervision>(c.rows[r][static_cast<std::size_t>(sup_c)],
+                                                               row + ", column 'supervision'");
+      if (!sup) return bad(sup.error().message);
+      const auto stop = protocol::parse_enum<wire::StopReason>(c.rows[r][static_cast<std::size_t>(stop_c)],
+                                                               row + ", column 'stop_reason'");
+      if (!stop) return bad(stop.error().message);
+      s.supervision = *sup;
+      s.stop_reason = *stop;
       states_.push_back(s);
     }
     if (const int tc = c.column({"true_clearance_mm"}); tc >= 0) true_mm_ = c.numbers(tc);

@@ -10,52 +10,21 @@
 #include "vigil/core/limits.hpp"
 #include "vigil/core/types.hpp"
 #include "vigil/motion/move.hpp"
+#include "vigil/protocol/vocabulary.hpp"
 
 namespace vigil::firmware {
 
-enum class Mode : std::uint8_t { Manual = 0, Auto = 1 };
+// The controller's vocabulary, defined once in common/protocol (the wire uses the same).
+using protocol::AckCode;
+using protocol::Mode;
+using protocol::MoveType;
+using protocol::StopReason;
+using protocol::Supervision;
+using protocol::to_string;
+/// What a PC message is about (protocol::RequestKind).
+using HostMessageKind = protocol::RequestKind;
 
 enum class JogMode : std::uint8_t { None = 0, Joint = 1, World = 2, Tool = 3 };
-
-/// Motion type of the current AUTO move.
-enum class MoveType : std::uint8_t { None = 0, Joint = 1, Linear = 2, Delay = 3 };
-
-/// Heartbeat supervision state (see docs/controller.md for the curve).
-enum class Supervision : std::uint8_t {
-  Off = 0,       ///< disabled by config (virtual time without a heartbeat script)
-  Waiting = 1,   ///< no heartbeat seen yet: motion held at zero speed
-  Ok = 2,        ///< heartbeat age below the late threshold
-  Late = 3,      ///< between late and lost: speed scaled down along the curve
-  Lost = 4,      ///< past lost: controlled stop
-};
-
-/// Why the robot stopped or refuses to move (latched until cleared).
-enum class StopReason : std::uint8_t {
-  None = 0,
-  EStopPendant = 1,       ///< e-stop pressed on the pendant
-  EStopHost = 2,          ///< e-stop requested by the PC watchdog
-  HeartbeatLost = 3,      ///< heartbeat older than the lost threshold
-  NativeObstacle = 4,     ///< the controller's own tool-point check tripped
-  JointLimit = 5,         ///< a joint would leave its software limits
-  Unreachable = 6,        ///< a Cartesian target or straight line left the workspace
-  ProgramError = 7,       ///< invalid instruction (e.g. outside limits) reached the queue head
-};
-const char* to_string(StopReason r) noexcept;
-
-/// Reason codes for acknowledgements of PC requests.
-enum class AckCode : std::uint8_t {
-  Accepted = 0,
-  RejectedManualMode = 1,  ///< speed change refused in MANUAL, as on the real controller
-  RejectedOutOfRange = 2,
-  RejectedQueueFull = 3,
-  RejectedEStopLatched = 4,
-  RejectedInvalid = 5,
-  RejectedStale = 6,       ///< sequence number not newer than the last one applied
-  RejectedMalformed = 7,   ///< failed the link's validation before reaching the core
-  RejectedJointLimit = 8,  ///< joint target outside q_min_rad..q_max_rad
-  RejectedWorkspace = 9,   ///< Cartesian target outside the arm's reach sphere
-};
-const char* to_string(AckCode c) noexcept;
 
 /// Pendant state sampled this cycle (held keys, not edges: the core detects edges).
 struct PendantInput {
@@ -89,8 +58,6 @@ struct MoveSpec {
   Scalar delay_s = 0.0;            ///< for MoveType::Delay
   std::uint32_t id = 0;            ///< instruction id (program line or PC sequence)
 };
-
-enum class HostMessageKind : std::uint8_t { Heartbeat = 0, MonitorSpeed = 1, EStop = 2, PendantFeedback = 3, Motion = 4 };
 
 /// The watchdog's decision as carried in every heartbeat (docs/firmware.md, "The decision in
 /// every heartbeat").
@@ -169,8 +136,6 @@ enum class ProgramState : std::uint8_t {
   Aborted = 4,    ///< flushed by a fault stop; a pendant start restarts it
 };
 const char* to_string(ProgramState s) noexcept;
-const char* to_string(Supervision s) noexcept;
-const char* to_string(Mode m) noexcept;
 
 struct StepOutput {
   std::uint64_t cycle = 0;

@@ -12,11 +12,12 @@
 #include "vigil/core/types.hpp"
 #include "vigil/kinematics/arm.hpp"
 #include "vigil/motion/profile.hpp"
+#include "vigil/protocol/vocabulary.hpp"
 
 namespace vigil::motion {
 
-/// Same values as firmware::MoveType.
-enum class MoveKind : std::uint8_t { None = 0, Joint = 1, Linear = 2, Delay = 3 };
+/// The kind of a move: the protocol's move type (vigil/protocol/vocabulary.hpp).
+using MoveKind = protocol::MoveType;
 
 /// Limits of the mechanism at 100 %, shared by all moves (from ControllerConfig).
 struct MotionLimits {

@@ -8,30 +8,20 @@
 
 #include "vigil/core/limits.hpp"
 #include "vigil/core/types.hpp"
+#include "vigil/protocol/vocabulary.hpp"
 
 namespace vigil::wire {
 
-// Enum values equal the firmware's (firmware/include/vigil/firmware/types.hpp); the controller's
-// conversion code static_asserts it. The PC side does not depend on the firmware.
-enum class Mode : std::uint8_t { Manual = 0, Auto = 1 };
-enum class MoveType : std::uint8_t { None = 0, Joint = 1, Linear = 2, Delay = 3 };
-enum class Supervision : std::uint8_t { Off = 0, Waiting = 1, Ok = 2, Late = 3, Lost = 4 };
-/// Same numbering as firmware::StopReason.
-enum class StopReason : std::uint8_t {
-  None = 0, EStopPendant = 1, EStopHost = 2, HeartbeatLost = 3, NativeObstacle = 4,
-  JointLimit = 5, Unreachable = 6, ProgramError = 7,
-};
-/// Same numbering as firmware::HostMessageKind: what a Request or an Ack is about.
-enum class RequestKind : std::uint8_t { Heartbeat = 0, MonitorSpeed = 1, EStop = 2, PendantFeedback = 3, Motion = 4 };
-/// Same numbering as firmware::AckCode.
-enum class AckCode : std::uint8_t {
-  Accepted = 0, RejectedManualMode = 1, RejectedOutOfRange = 2, RejectedQueueFull = 3,
-  RejectedEStopLatched = 4, RejectedInvalid = 5, RejectedStale = 6,
-  RejectedMalformed = 7,   ///< failed the link's validation (RejectReason, docs/link.md)
-  RejectedJointLimit = 8,  ///< joint target outside the controller's joint limits
-  RejectedWorkspace = 9,   ///< Cartesian target outside the arm's reach sphere
-};
-inline constexpr std::uint8_t kAckCodeMax = 9;
+// The controller's vocabulary, defined once in common/protocol for both ends.
+using protocol::AckCode;
+using protocol::Mode;
+using protocol::MoveType;
+using protocol::RequestKind;
+using protocol::StopReason;
+using protocol::Supervision;
+using protocol::to_string;
+inline constexpr std::uint8_t kAckCodeMax =
+    static_cast<std::uint8_t>(protocol::kEnumCount<AckCode> - 1);
 
 /// Why a received sample was rejected before use (both endpoints count each reason).
 enum class RejectReason : std::uint8_t {
@@ -60,12 +50,6 @@ inline constexpr Scalar kMaxAbsJointSpeedRadS = 100.0;  ///< a joint speed
 inline constexpr Scalar kMaxAbsPositionM = 10.0;        ///< a Cartesian coordinate, world
 inline constexpr Scalar kMaxDelayS = 3600.0;            ///< a DELAY instruction
 inline constexpr std::int64_t kMaxHoldNs = 3'600'000'000'000;  ///< the PC's hold of a state (1 h)
-const char* to_string(Mode m) noexcept;
-const char* to_string(MoveType t) noexcept;
-const char* to_string(Supervision s) noexcept;
-const char* to_string(StopReason r) noexcept;
-const char* to_string(RequestKind k) noexcept;
-const char* to_string(AckCode c) noexcept;
 
 /// A move as the program or the PC gives it (mirrors firmware::MoveSpec).
 struct Move {
