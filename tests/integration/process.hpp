@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -38,6 +39,46 @@ inline fs::path scratch(const std::string& name) {
   const auto d = fs::temp_directory_path() / ("vigil_integration_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d / name;
+}
+
+/// The files of one controller + watchdog run, in the scratch directory: <tag>_c.json (report),
+/// <tag>_c.csv (trace), <tag>_c.log, <tag>_w.json, <tag>_w.log.
+struct RunFiles {
+  fs::path creport, ctrace, clog, wreport, wlog;
+  explicit RunFiles(const std::string& tag)
+      : creport(scratch(tag + "_c.json")),
+        ctrace(scratch(tag + "_c.csv")),
+        clog(scratch(tag + "_c.log")),
+        wreport(scratch(tag + "_w.json")),
+        wlog(scratch(tag + "_w.log")) {}
+};
+
+/// The arguments every test run of an executable starts with: its domain and duration, normal
+/// scheduling (--rt-priority 0: SCHED_FIFO processes of parallel tests on a shared 2-core
+/// machine end up throttled together, which is worse than plain CFS) and its report; then extra.
+inline std::vector<std::string> run_args(int domain, double duration_s, const fs::path& report,
+                                         std::vector<std::string> extra) {
+  std::vector<std::string> a = {"--domain", std::to_string(domain), "--duration", std::to_string(duration_s),
+                                "--rt-priority", "0", "--report", report.string()};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+/// vigil-controller: run_args and extra.
+inline std::vector<std::string> controller_args(int domain, double duration_s, const fs::path& report,
+                                                std::vector<std::string> extra = {}) {
+  return run_args(domain, duration_s, report, std::move(extra));
+}
+/// vigil-controller with the run's report and trace.
+inline std::vector<std::string> controller_args(int domain, double duration_s, const RunFiles& f,
+                                                std::vector<std::string> extra = {}) {
+  extra.insert(extra.begin(), {"--trace", f.ctrace.string()});
+  return run_args(domain, duration_s, f.creport, std::move(extra));
+}
+/// vigil-watchdog, --quiet (no live status line in the log), and extra.
+inline std::vector<std::string> watchdog_args(int domain, double duration_s, const fs::path& report,
+                                              std::vector<std::string> extra = {}) {
+  extra.insert(extra.begin(), "--quiet");
+  return run_args(domain, duration_s, report, std::move(extra));
 }
 
 /// One child process; killed (SIGKILL) and reaped on destruction unless it has been waited for.

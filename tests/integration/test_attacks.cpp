@@ -42,31 +42,22 @@ int domain(LinkSetup s, int k) {
   return 0;
 }
 
-struct Files {
-  fs::path creport, ctrace, clog, wreport, wlog, areport, alog;
+/// The controller/watchdog files and the attacker's report and log.
+struct Files : RunFiles {
+  fs::path areport, alog;
   explicit Files(const std::string& tag)
-      : creport(scratch(tag + "_c.json")),
-        ctrace(scratch(tag + "_c.csv")),
-        clog(scratch(tag + "_c.log")),
-        wreport(scratch(tag + "_w.json")),
-        wlog(scratch(tag + "_w.log")),
-        areport(scratch(tag + "_a.json")),
-        alog(scratch(tag + "_a.log")) {}
+      : RunFiles(tag), areport(scratch(tag + "_a.json")), alog(scratch(tag + "_a.log")) {}
 };
 
-std::vector<std::string> with_setup(std::vector<std::string> a, LinkSetup s) {
-  if (!secure(s)) a.emplace_back("--insecure");
-  return a;
+std::vector<std::string> setup_args(LinkSetup s) {
+  if (!secure(s)) return {"--insecure"};
+  return {};
 }
 std::vector<std::string> controller_args(LinkSetup s, int domain, double duration_s, const Files& f) {
-  return with_setup({"--domain", std::to_string(domain), "--duration", std::to_string(duration_s), "--rt-priority",
-                     "0", "--report", f.creport.string(), "--trace", f.ctrace.string()},
-                    s);
+  return vigil::test::controller_args(domain, duration_s, f, setup_args(s));
 }
 std::vector<std::string> watchdog_args(LinkSetup s, int domain, double duration_s, const Files& f) {
-  return with_setup({"--domain", std::to_string(domain), "--duration", std::to_string(duration_s), "--rt-priority",
-                     "0", "--quiet", "--report", f.wreport.string()},
-                    s);
+  return vigil::test::watchdog_args(domain, duration_s, f.wreport, setup_args(s));
 }
 std::vector<std::string> attacker_args(LinkSetup s, int domain, const std::string& mode, double duration_s,
                                        const Files& f, std::vector<std::string> extra = {}) {

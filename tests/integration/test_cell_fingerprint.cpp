@@ -33,8 +33,7 @@ fs::path copy_cell(const std::string& name, bool extra_box) {
 }
 
 std::vector<std::string> controller(int domain, const fs::path& cell, const fs::path& report) {
-  return {"--domain", std::to_string(domain), "--duration", "4", "--rt-priority", "0",
-          "--cell", cell.string(), "--report", report.string()};
+  return controller_args(domain, 4, report, {"--cell", cell.string()});
 }
 
 TEST(CellFingerprint, AWatchdogOnAnotherCellKeepsTheControllerAtStandstillAndSaysWhy) {
@@ -87,9 +86,7 @@ TEST(CellFingerprint, TheSameCellInAnotherFolderIsAccepted) {
   const fs::path wreport = scratch("match_w.json"), wlog = scratch("match_w.log");
   Process c(bin("vigil-controller"), controller(141, cell, creport), clog);
   ASSERT_TRUE(wait_for_state(141)) << slurp(clog);
-  Process w(bin("vigil-watchdog"), {"--domain", "141", "--duration", "5", "--rt-priority", "0", "--quiet",
-                                    "--cell", cell.string(), "--report", wreport.string()},
-            wlog);
+  Process w(bin("vigil-watchdog"), watchdog_args(141, 5, wreport, {"--cell", cell.string()}), wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(20)), 0) << slurp(clog);
   EXPECT_EQ(w.wait(std::chrono::seconds(20)), 0) << slurp(wlog);
   const auto wr = read_json(wreport);

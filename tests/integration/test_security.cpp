@@ -69,21 +69,6 @@ bool write_certificate(const fs::path& dir, const std::string& file, const std::
   return ok;
 }
 
-std::vector<std::string> controller_args(int domain, double duration_s, const fs::path& report,
-                                         std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = {"--domain", std::to_string(domain), "--duration", std::to_string(duration_s),
-                                "--rt-priority", "0", "--report", report.string()};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
-}
-std::vector<std::string> watchdog_args(int domain, double duration_s, const fs::path& report,
-                                       std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = {"--domain", std::to_string(domain), "--duration", std::to_string(duration_s),
-                                "--rt-priority", "0", "--quiet", "--report", report.string()};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
-}
-
 wire::DdsConfig loopback() {
   ::unsetenv("CYCLONEDDS_URI");
   auto c = wire::resolve_config("");

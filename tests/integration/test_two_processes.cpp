@@ -20,32 +20,7 @@ constexpr double kLateMs = 100.0, kLostMs = 300.0, kRampDownPerS = 4.0, kRampUpP
 /// (the motion profile's last deceleration and the 16 ms quantisation of the age).
 constexpr double kStandstillBoundMs = kLateMs + 1000.0 / kRampDownPerS + 100.0;
 
-struct Files {
-  fs::path creport, ctrace, clog, wreport, wlog;
-  explicit Files(const std::string& tag)
-      : creport(scratch(tag + "_c.json")),
-        ctrace(scratch(tag + "_c.csv")),
-        clog(scratch(tag + "_c.log")),
-        wreport(scratch(tag + "_w.json")),
-        wlog(scratch(tag + "_w.log")) {}
-};
-
-std::vector<std::string> controller_args(int domain, double duration_s, const Files& f,
-                                         std::vector<std::string> extra = {}) {
-  // Normal scheduling (as the other tests): SCHED_FIFO processes of parallel tests on a shared
-  // 2-core machine end up throttled together, which is worse than plain CFS.
-  std::vector<std::string> a = {"--domain", std::to_string(domain), "--duration", std::to_string(duration_s),
-                                "--rt-priority", "0", "--report", f.creport.string(), "--trace", f.ctrace.string()};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
-}
-std::vector<std::string> watchdog_args(int domain, double duration_s, const fs::path& report,
-                                       std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = {"--domain", std::to_string(domain), "--duration", std::to_string(duration_s),
-                                "--rt-priority", "0", "--quiet", "--report", report.string()};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
-}
+using Files = RunFiles;
 
 /// Trace columns used here.
 struct Cols {

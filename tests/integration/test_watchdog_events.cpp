@@ -27,13 +27,10 @@ TEST(WatchdogEvents, FrozenControllerAlarmEventLinesAndSummaryWithQuiet) {
   const fs::path creport = scratch("ev_c.json"), clog = scratch("ev_c.log"), wreport = scratch("ev_w.json"),
                  wlog = scratch("ev_w.log"), events = scratch("ev_w_events.txt");
   Process c(bin("vigil-controller"),
-            {"--domain", std::to_string(domain), "--duration", "2.0", "--rt-priority", "0", "--report", creport.string()},
-            clog);
+            controller_args(domain, 2.0, creport), clog);
   ASSERT_TRUE(wait_for_state(domain)) << slurp(clog);
   Process w(bin("vigil-watchdog"),
-            {"--domain", std::to_string(domain), "--duration", "3.5", "--rt-priority", "0", "--quiet", "--report",
-             wreport.string(), "--events", events.string(), "--frozen-after-ms", "250"},
-            wlog);
+            watchdog_args(domain, 3.5, wreport, {"--events", events.string(), "--frozen-after-ms", "250"}), wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(15)), 0) << slurp(clog);
   ASSERT_EQ(w.wait(std::chrono::seconds(15)), 0) << slurp(wlog);
   const std::string log = slurp(wlog), ev = slurp(events);
@@ -148,8 +145,7 @@ TEST(WatchdogEvents, TimingReportAndFrozenOnTheStatusLine) {
   const fs::path creport = scratch("tm_c.json"), clog = scratch("tm_c.log"), wreport = scratch("tm_w.json"),
                  wlog = scratch("tm_w.log");
   Process c(bin("vigil-controller"),
-            {"--domain", std::to_string(domain), "--duration", "1.5", "--rt-priority", "0", "--report", creport.string()},
-            clog);
+            controller_args(domain, 1.5, creport), clog);
   ASSERT_TRUE(wait_for_state(domain)) << slurp(clog);
   Process w(bin("vigil-watchdog"),
             {"--domain", std::to_string(domain), "--duration", "3.0", "--rt-priority", "0", "--report", wreport.string(),
