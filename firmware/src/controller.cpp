@@ -8,6 +8,8 @@
 
 #include <Eigen/LU>
 
+#include "vigil/motion/move_planning.hpp"
+
 namespace vigil::firmware {
 
 namespace {
@@ -149,22 +151,7 @@ motion::MotionLimits motion_limits(const ControllerConfig& c) noexcept {
 }
 
 motion::MoveRequest move_request(const MoveSpec& spec, const ControllerConfig& cfg) noexcept {
-  motion::MoveRequest req;
-  req.kind = static_cast<motion::MoveKind>(spec.type);
-  req.speed_pct = spec.speed_pct;
-  req.accel_pct = spec.accel_pct;
-  req.decel_pct = spec.decel_pct;
-  req.delay_s = spec.delay_s;
-  req.q_dest_rad = spec.q_target_rad;
-  if (spec.cartesian_target) {
-    const Quat r = Quat(spec.quat_target_wxyz[0], spec.quat_target_wxyz[1], spec.quat_target_wxyz[2],
-                        spec.quat_target_wxyz[3]).normalized();
-    req.T_world_tool_dest.linear() = r.toRotationMatrix();
-    req.T_world_tool_dest.translation() = Vec3(spec.p_target_m[0], spec.p_target_m[1], spec.p_target_m[2]);
-  } else {
-    req.T_world_tool_dest = cfg.arm.tool_pose(motion::arm_part(spec.q_target_rad));
-  }
-  return req;
+  return motion::move_request(spec, cfg.arm);
 }
 
 bool rebuild_move_state(const ControllerConfig& cfg, const MoveSpec& resolved, const JointArray& q_start,
@@ -487,25 +474,20 @@ void Controller::start_next_move() noexcept {
   const int t = cfg_.table_q_index;
   if (spec.type == MoveType::Joint || spec.type == MoveType::Linear) {
     if (spec.cartesian_target) {
-      // Resolve the tool pose to joints now, nearest to where the robot is.
-      const Iso3 T = move_request(spec, cfg_).T_world_tool_dest;
-      JointArray q_dest = q_cmd_;
+      // Resolve the tool pose to joints now, nearest to where the robot is (the watchdog
+      // predicts the next move with the same motion::resolve_target).
       if (t >= 0) {
         const auto ti = static_cast<std::size_t>(t);
         if (spec.table_target_rad < cfg_.q_min_rad[ti] || spec.table_target_rad > cfg_.q_max_rad[ti]) {
           latch(StopReason::ProgramError, static_cast<std::uint16_t>(t));
           return;
         }
-        q_dest[ti] = spec.table_target_rad;
       }
-      ArmJoints qa{};
       kinematics::IkStatus ik = kinematics::IkStatus::Unreachable;
-      if (!arm.solve_nearest(T, motion::arm_part(q_cmd_), qa, &ik)) {
+      if (!motion::resolve_target(spec, q_cmd_, arm, lim_, spec.q_target_rad, &ik)) {
         latch(ik == kinematics::IkStatus::OutOfLimits ? StopReason::ProgramError : StopReason::Unreachable, 0);
         return;
       }
-      for (std::size_t j = 0; j < kArmJoints; ++j) q_dest[j] = qa[j];
-      for (std::size_t j = 0; j < kMaxJoints; ++j) spec.q_target_rad[j] = j < cfg_.dof ? q_dest[j] : 0.0;
     } else {
       for (std::size_t j = 0; j < cfg_.dof; ++j) {
         if (spec.q_target_rad[j] < cfg_.q_min_rad[j] || spec.q_target_rad[j] > cfg_.q_max_rad[j]) {
@@ -515,7 +497,7 @@ void Controller::start_next_move() noexcept {
       }
     }
   }
-  const motion::MoveRequest req = move_request(spec, cfg_);
+  const motion::MoveRequest req = motion::move_request(spec, arm);
   int fj = -1;
   motion::MoveState st;
   const motion::PlanStatus ps = motion::plan(req, q_cmd_, arm, lim_, st, &fj);
@@ -544,7 +526,7 @@ void Controller::run_auto() noexcept {
     bool moved = false;
     for (std::size_t j = 0; j < cfg_.dof; ++j) moved = moved || q_cmd_[j] != move_.q_rad[j];
     if (moved) {
-      motion::MoveRequest req = move_request(move_spec_, cfg_);
+      motion::MoveRequest req = motion::move_request(move_spec_, cfg_.arm);
       req.delay_s = move_.delay_s * (1.0 - move_.s);
       int fj = -1;
       motion::MoveState st;

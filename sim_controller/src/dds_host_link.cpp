@@ -581,7 +581,7 @@ void DdsHostLink::poll(std::int64_t /*now_ns*/,
           msg.kind = fw::HostMessageKind::Motion;
           msg.seq = fw_seq;
           msg.send_time_ns = mi.send_time_ns;
-          msg.move = to_firmware(mi.move);
+          msg.move = mi.move;
           ++m.c.motions_taken;
           break;
         }

@@ -2,37 +2,6 @@
 #include "vigil/sim/dds_state_encoding.hpp"
 
 namespace vigil::sim {
-wire::Move to_wire(const firmware::MoveSpec& m) noexcept {
-  wire::Move w;
-  w.type = m.type;
-  w.cartesian_target = m.cartesian_target;
-  w.q_target_rad = m.q_target_rad;
-  w.p_target_m = m.p_target_m;
-  w.quat_target_wxyz = m.quat_target_wxyz;
-  w.table_target_rad = m.table_target_rad;
-  w.speed_pct = m.speed_pct;
-  w.accel_pct = m.accel_pct;
-  w.decel_pct = m.decel_pct;
-  w.delay_s = m.delay_s;
-  w.id = m.id;
-  return w;
-}
-firmware::MoveSpec to_firmware(const wire::Move& w) noexcept {
-  firmware::MoveSpec m;
-  m.type = w.type;
-  m.cartesian_target = w.cartesian_target;
-  m.q_target_rad = w.q_target_rad;
-  m.p_target_m = w.p_target_m;
-  m.quat_target_wxyz = w.quat_target_wxyz;
-  m.table_target_rad = w.table_target_rad;
-  m.speed_pct = w.speed_pct;
-  m.accel_pct = w.accel_pct;
-  m.decel_pct = w.decel_pct;
-  m.delay_s = w.delay_s;
-  m.id = w.id;
-  return m;
-}
-
 wire::RobotState to_wire_state(const firmware::StepOutput& out, std::uint8_t dof) noexcept {
   wire::RobotState s;
   s.controller_time_ns = out.time_ns;
@@ -55,14 +24,14 @@ wire::RobotState to_wire_state(const firmware::StepOutput& out, std::uint8_t dof
   s.heartbeat_age_ns = out.heartbeat_age_ns;
   s.supervision = out.supervision;
   s.degradations = out.degradations;
-  s.motion.spec = to_wire(out.motion.spec);
+  s.motion.spec = out.motion.spec;
   s.motion.q_start_rad = out.motion.q_start_rad;
   s.motion.q_dest_rad = out.motion.q_dest_rad;
   s.motion.path_s = out.motion.path_s;
   s.motion.path_sd_per_s = out.motion.path_sd;
   s.motion.queue_length = out.motion.queue_length;
   s.motion.stopping = out.motion.active && out.motion.state.stopping;
-  s.motion.next = to_wire(out.motion.next);
+  s.motion.next = out.motion.next;
   s.motion.next_delay_s = out.motion.next_delay_s;
   s.stop_reason = out.stop_reason;
   s.fault_code = out.fault_code;

@@ -170,7 +170,7 @@ int run(int argc, char** argv) {
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& m : prog->moves) {
     JointArray q_end = q;
-    const watchdog::MotionVerdict v = setup->monitor->check_move(sim::to_wire(m), q, &q_end);
+    const watchdog::MotionVerdict v = setup->monitor->check_move(m, q, &q_end);
     // Smallest clearance seen along this move's path (queried poses) and its pair.
     const watchdog::SweptResult& sw = setup->monitor->last_sweep();
     double min_mm = 1e9;

@@ -4,24 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vigil/motion/move_planning.hpp"
+
 namespace vigil::watchdog {
 
 void append_point(PredictedPath& path, const PathPoint& p) noexcept {
   if (!path.points.push_back(p)) path.points.back() = p;
 }
-
-namespace {
-
-/// The tool pose of a Cartesian wire move (position, unit quaternion w x y z).
-Iso3 target_pose(const wire::Move& m) noexcept {
-  Iso3 T = Iso3::Identity();
-  T.linear() = Quat(m.quat_target_wxyz[0], m.quat_target_wxyz[1], m.quat_target_wxyz[2], m.quat_target_wxyz[3])
-                   .normalized().toRotationMatrix();
-  T.translation() = Vec3(m.p_target_m[0], m.p_target_m[1], m.p_target_m[2]);
-  return T;
-}
-
-}  // namespace
 
 motion::SpeedState AutoPredictor::speed_state(const wire::RobotState& st) const noexcept {
   motion::SpeedState speed;
@@ -39,13 +28,10 @@ bool AutoPredictor::reconstruct(const wire::RobotState& st, motion::MoveState& m
                                 motion::SpeedState& speed) const noexcept {
   const wire::Move& spec = st.motion.spec;
   if (spec.type != wire::MoveType::Joint && spec.type != wire::MoveType::Linear) return false;
-  motion::MoveRequest req;
-  req.kind = spec.type == wire::MoveType::Joint ? motion::MoveKind::Joint : motion::MoveKind::Linear;
-  req.q_dest_rad = st.motion.q_dest_rad;
-  req.speed_pct = spec.speed_pct;
-  req.accel_pct = spec.accel_pct;
-  req.decel_pct = spec.decel_pct;
-  req.T_world_tool_dest = spec.cartesian_target ? target_pose(spec) : arm_.tool_pose(motion::arm_part(st.motion.q_dest_rad));
+  // The move as the firmware started it: its joint destination resolved (published).
+  wire::Move resolved = spec;
+  resolved.q_target_rad = st.motion.q_dest_rad;
+  const motion::MoveRequest req = motion::move_request(resolved, arm_);
   if (motion::plan(req, st.motion.q_start_rad, arm_, limits_.motion, move) != motion::PlanStatus::Ok) return false;
   move.s = std::clamp(st.motion.path_s, 0.0, 1.0);
   move.sd = std::max(st.motion.path_sd_per_s, 0.0);
@@ -59,23 +45,12 @@ bool AutoPredictor::reconstruct(const wire::RobotState& st, motion::MoveState& m
 bool AutoPredictor::resolve(const wire::Move& m, const JointArray& q_from, motion::MoveRequest& req) const noexcept {
   req = motion::MoveRequest{};
   if (m.type != wire::MoveType::Joint && m.type != wire::MoveType::Linear) return false;
-  req.kind = m.type == wire::MoveType::Joint ? motion::MoveKind::Joint : motion::MoveKind::Linear;
-  req.speed_pct = m.speed_pct;
-  req.accel_pct = m.accel_pct;
-  req.decel_pct = m.decel_pct;
-  if (!m.cartesian_target) {
-    req.q_dest_rad = m.q_target_rad;
-    req.T_world_tool_dest = arm_.tool_pose(motion::arm_part(m.q_target_rad));
-    return true;
+  // What the firmware does when it starts the move (motion::resolve_target, move_request).
+  wire::Move resolved = m;
+  if (m.cartesian_target && !motion::resolve_target(m, q_from, arm_, limits_.motion, resolved.q_target_rad)) {
+    return false;
   }
-  const Iso3 T = target_pose(m);
-  ArmJoints qa{};
-  if (!arm_.solve_nearest(T, motion::arm_part(q_from), qa)) return false;
-  req.q_dest_rad = q_from;
-  for (std::size_t j = 0; j < kArmJoints; ++j) req.q_dest_rad[j] = qa[j];
-  const int t = limits_.motion.table_index;
-  if (t >= 0 && static_cast<std::size_t>(t) < kMaxJoints) req.q_dest_rad[static_cast<std::size_t>(t)] = m.table_target_rad;
-  req.T_world_tool_dest = T;
+  req = motion::move_request(resolved, arm_);
   return true;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "vigil/motion/move.hpp"
+#include "vigil/motion/move_planning.hpp"
 #include "vigil/motion/profile.hpp"
 
 namespace vigil::motion {
@@ -242,6 +243,78 @@ TEST(Speed, MonitorSlewAndHeartbeatRamp) {
   for (int i = 0; i < 1000; ++i) s.step(0.016);
   EXPECT_EQ(s.monitor_pct, 50.0);
   EXPECT_EQ(s.hb_scale, 0.0);
+}
+
+
+// move_planning.hpp: what the firmware does when a move starts, and the watchdog to predict it.
+protocol::Move cartesian_move_to(const Iso3& T) {
+  protocol::Move m;
+  m.type = MoveKind::Linear;
+  m.cartesian_target = true;
+  const Quat q(T.linear());
+  m.quat_target_wxyz = {q.w(), q.x(), q.y(), q.z()};
+  m.p_target_m = {T.translation().x(), T.translation().y(), T.translation().z()};
+  return m;
+}
+
+TEST(MovePlanning, JointTargetRequestAimsAtTheToolPoseOfItsJoints) {
+  protocol::Move m;
+  m.type = MoveKind::Joint;
+  m.q_target_rad = {0.9, -0.5, 2.0, -0.4, 1.2, 0.8, 0.5, 0.0};
+  m.speed_pct = 40;
+  m.accel_pct = 30;
+  m.decel_pct = 20;
+  const MoveRequest r = move_request(m, arm());
+  EXPECT_EQ(r.kind, MoveKind::Joint);
+  EXPECT_EQ(r.q_dest_rad, m.q_target_rad);
+  EXPECT_EQ(r.speed_pct, 40);
+  EXPECT_EQ(r.accel_pct, 30);
+  EXPECT_EQ(r.decel_pct, 20);
+  EXPECT_TRUE(r.T_world_tool_dest.isApprox(arm().tool_pose(arm_part(m.q_target_rad)), 1e-12));
+}
+
+TEST(MovePlanning, CartesianTargetResolvesNearestWithTheTableAndReachesThePose) {
+  const JointArray q_goal{0.5, -0.9, 2.5, 0.2, 1.0, 0.4, 0.0, 0.0};
+  const Iso3 T = arm().tool_pose(arm_part(q_goal));
+  protocol::Move m = cartesian_move_to(T);
+  m.table_target_rad = 0.4;
+  JointArray q_from = q_goal;
+  for (std::size_t j = 0; j < 6; ++j) q_from[j] += 0.05;  // near the goal's branch
+  q_from[7] = 5.0;                                          // beyond dof = 7: cleared
+  JointArray q_dest{};
+  kinematics::IkStatus ik = kinematics::IkStatus::Unreachable;
+  ASSERT_TRUE(resolve_target(m, q_from, arm(), limits(), q_dest, &ik));
+  EXPECT_EQ(ik, kinematics::IkStatus::Ok);
+  for (std::size_t j = 0; j < 6; ++j) EXPECT_NEAR(q_dest[j], q_goal[j], 1e-6) << "joint " << j;
+  EXPECT_EQ(q_dest[6], 0.4);
+  EXPECT_EQ(q_dest[7], 0.0);
+  Scalar pos_m = 1, rot_rad = 1;
+  kinematics::ArmKinematics::pose_error(arm().tool_pose(arm_part(q_dest)), T, pos_m, rot_rad);
+  EXPECT_LT(pos_m, 1e-9);
+  EXPECT_LT(rot_rad, 1e-8);
+  // The request of the resolved move aims at the given pose, not at FK of the joints.
+  protocol::Move resolved = m;
+  resolved.q_target_rad = q_dest;
+  const MoveRequest r = move_request(resolved, arm());
+  EXPECT_EQ(r.kind, MoveKind::Linear);
+  EXPECT_TRUE(r.T_world_tool_dest.isApprox(target_pose(m), 0.0));
+  EXPECT_TRUE(target_pose(m).isApprox(T, 1e-12));
+  // Resolving in place (the firmware writes into the move's own joint target) is the same.
+  protocol::Move in_place = m;
+  ASSERT_TRUE(resolve_target(in_place, q_from, arm(), limits(), in_place.q_target_rad));
+  EXPECT_EQ(in_place.q_target_rad, q_dest);
+}
+
+TEST(MovePlanning, UnreachableTargetIsRefusedAndLeavesTheDestination) {
+  Iso3 T = Iso3::Identity();
+  T.translation() = Vec3(5.0, 0.0, 0.5);  // far outside the reach
+  const protocol::Move m = cartesian_move_to(T);
+  JointArray q_dest{};
+  q_dest.fill(7.0);
+  kinematics::IkStatus ik = kinematics::IkStatus::Ok;
+  EXPECT_FALSE(resolve_target(m, kQ0, arm(), limits(), q_dest, &ik));
+  EXPECT_EQ(ik, kinematics::IkStatus::Unreachable);
+  for (const Scalar q : q_dest) EXPECT_EQ(q, 7.0);
 }
 
 }  // namespace

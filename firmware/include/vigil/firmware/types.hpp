@@ -10,6 +10,7 @@
 #include "vigil/core/limits.hpp"
 #include "vigil/core/types.hpp"
 #include "vigil/motion/move.hpp"
+#include "vigil/protocol/move.hpp"
 #include "vigil/protocol/vocabulary.hpp"
 
 namespace vigil::firmware {
@@ -44,20 +45,8 @@ struct PlantFeedback {
   JointArray qd_rad_s{};
 };
 
-/// A move as the program or the PC gives it. Cartesian targets are world tool poses.
-struct MoveSpec {
-  MoveType type = MoveType::None;
-  bool cartesian_target = false;   ///< destination given as a tool pose (IK at start of move)
-  JointArray q_target_rad{};       ///< joint target (all joints, table included)
-  std::array<Scalar, 3> p_target_m{};      ///< tool position target, world
-  std::array<Scalar, 4> quat_target_wxyz{1, 0, 0, 0};  ///< tool orientation target, world
-  Scalar table_target_rad = 0.0;   ///< table joint target for Cartesian targets
-  Scalar speed_pct = 100.0;        ///< program SPEED, 0..100 % of the limits
-  Scalar accel_pct = 100.0;        ///< program ACCEL, 0..100 %
-  Scalar decel_pct = 100.0;        ///< program DECEL, 0..100 %
-  Scalar delay_s = 0.0;            ///< for MoveType::Delay
-  std::uint32_t id = 0;            ///< instruction id (program line or PC sequence)
-};
+/// A move as the program or the PC gives it (the one definition, vigil/protocol/move.hpp).
+using MoveSpec = protocol::Move;
 
 /// The watchdog's decision as carried in every heartbeat (docs/firmware.md, "The decision in
 /// every heartbeat").

@@ -10,12 +10,6 @@
 
 namespace vigil::sim {
 
-/// wire::Move from a firmware MoveSpec (the enumerations share their numbering).
-[[nodiscard]] wire::Move to_wire(const firmware::MoveSpec& m) noexcept;
-
-/// firmware::MoveSpec from a wire::Move (decoded, so its fields are finite and in range).
-[[nodiscard]] firmware::MoveSpec to_firmware(const wire::Move& w) noexcept;
-
 /// The state sample of one cycle. Filled: everything the firmware knows. Left to the endpoint:
 /// seq, publish_time_ns and the heartbeat echo (echo_*), which belong to the link.
 [[nodiscard]] wire::RobotState to_wire_state(const firmware::StepOutput& out, std::uint8_t dof) noexcept;

@@ -8,6 +8,7 @@
 
 #include "vigil/core/limits.hpp"
 #include "vigil/core/types.hpp"
+#include "vigil/protocol/move.hpp"
 #include "vigil/protocol/vocabulary.hpp"
 
 namespace vigil::wire {
@@ -51,20 +52,8 @@ inline constexpr Scalar kMaxAbsPositionM = 10.0;        ///< a Cartesian coordin
 inline constexpr Scalar kMaxDelayS = 3600.0;            ///< a DELAY instruction
 inline constexpr std::int64_t kMaxHoldNs = 3'600'000'000'000;  ///< the PC's hold of a state (1 h)
 
-/// A move as the program or the PC gives it (mirrors firmware::MoveSpec).
-struct Move {
-  MoveType type = MoveType::None;
-  bool cartesian_target = false;
-  JointArray q_target_rad{};
-  std::array<Scalar, 3> p_target_m{};
-  std::array<Scalar, 4> quat_target_wxyz{1, 0, 0, 0};
-  Scalar table_target_rad = 0.0;
-  Scalar speed_pct = 100.0;
-  Scalar accel_pct = 100.0;
-  Scalar decel_pct = 100.0;
-  Scalar delay_s = 0.0;
-  std::uint32_t id = 0;
-};
+/// A move as the program or the PC gives it (the one definition, vigil/protocol/move.hpp).
+using Move = protocol::Move;
 
 /// The current AUTO motion (mirrors firmware::CurrentMotion).
 struct MotionState {
