@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "vigil/motion/move_planning.hpp"
+
 namespace vigil::watchdog {
 
 void append_point(PredictedPath& path, const PathPoint& p) noexcept {
@@ -12,15 +14,6 @@ void append_point(PredictedPath& path, const PathPoint& p) noexcept {
 }
 
 namespace {
-
-/// The tool pose of a Cartesian wire move (position, unit quaternion w x y z).
-Iso3 target_pose(const wire::Move& m) noexcept {
-  Iso3 T = Iso3::Identity();
-  T.linear() = Quat(m.quat_target_wxyz[0], m.quat_target_wxyz[1], m.quat_target_wxyz[2], m.quat_target_wxyz[3])
-                   .normalized().toRotationMatrix();
-  T.translation() = Vec3(m.p_target_m[0], m.p_target_m[1], m.p_target_m[2]);
-  return T;
-}
 
 bool same_key(const wire::Move& spec, const JointArray& q_a, const JointArray& q_b, const wire::Move& key_spec,
               const JointArray& key_a, const JointArray& key_b) noexcept {
@@ -64,37 +57,21 @@ bool AutoPredictor::reconstruct(const wire::RobotState& st, motion::MoveState& m
 }
 
 motion::PlanStatus AutoPredictor::plan_current(const wire::RobotState& st, motion::MoveState& move) const noexcept {
-  const wire::Move& spec = st.motion.spec;
-  motion::MoveRequest req;
-  req.kind = spec.type == wire::MoveType::Joint ? motion::MoveKind::Joint : motion::MoveKind::Linear;
-  req.q_dest_rad = st.motion.q_dest_rad;
-  req.speed_pct = spec.speed_pct;
-  req.accel_pct = spec.accel_pct;
-  req.decel_pct = spec.decel_pct;
-  req.T_world_tool_dest = spec.cartesian_target ? target_pose(spec) : arm_.tool_pose(motion::arm_part(st.motion.q_dest_rad));
-  return motion::plan(req, st.motion.q_start_rad, arm_, limits_.motion, move);
+  // The move as the firmware started it: its joint destination resolved (published).
+  wire::Move resolved = st.motion.spec;
+  resolved.q_target_rad = st.motion.q_dest_rad;
+  return motion::plan(motion::move_request(resolved, arm_), st.motion.q_start_rad, arm_, limits_.motion, move);
 }
 
 bool AutoPredictor::resolve(const wire::Move& m, const JointArray& q_from, motion::MoveRequest& req) const noexcept {
   req = motion::MoveRequest{};
   if (m.type != wire::MoveType::Joint && m.type != wire::MoveType::Linear) return false;
-  req.kind = m.type == wire::MoveType::Joint ? motion::MoveKind::Joint : motion::MoveKind::Linear;
-  req.speed_pct = m.speed_pct;
-  req.accel_pct = m.accel_pct;
-  req.decel_pct = m.decel_pct;
-  if (!m.cartesian_target) {
-    req.q_dest_rad = m.q_target_rad;
-    req.T_world_tool_dest = arm_.tool_pose(motion::arm_part(m.q_target_rad));
-    return true;
+  // What the firmware does when it starts the move (motion::resolve_target, move_request).
+  wire::Move resolved = m;
+  if (m.cartesian_target && !motion::resolve_target(m, q_from, arm_, limits_.motion, resolved.q_target_rad)) {
+    return false;
   }
-  const Iso3 T = target_pose(m);
-  ArmJoints qa{};
-  if (!arm_.solve_nearest(T, motion::arm_part(q_from), qa)) return false;
-  req.q_dest_rad = q_from;
-  for (std::size_t j = 0; j < kArmJoints; ++j) req.q_dest_rad[j] = qa[j];
-  const int t = limits_.motion.table_index;
-  if (t >= 0 && static_cast<std::size_t>(t) < kMaxJoints) req.q_dest_rad[static_cast<std::size_t>(t)] = m.table_target_rad;
-  req.T_world_tool_dest = T;
+  req = motion::move_request(resolved, arm_);
   return true;
 }
 
