@@ -315,8 +315,13 @@ TEST(TwoProcesses, DuplicatedReorderedAndStaleMessagesAreIgnored) {
   EXPECT_GT(cr["link"]["stale_dropped"].get<int>(), 5);
   EXPECT_EQ(cr["heartbeats_received"].get<int>(), cr["link"]["heartbeats_taken"].get<int>());
   const auto& l = cr["link"];
+  // Two heartbeats in one cycle (a late cycle on a loaded machine): only the newest is taken,
+  // the older one is superseded; a full staging queue drops (flood_dropped).
+  int flood = 0;
+  for (const auto& [kind, n] : l["flood_dropped"].items()) flood += n.get<int>();
   EXPECT_EQ(l["rx"]["delivered"].get<int>(), l["heartbeats_taken"].get<int>() + l["requests_taken"].get<int>() +
                                                  l["motions_taken"].get<int>() + l["duplicates_dropped"].get<int>() +
-                                                 l["stale_dropped"].get<int>() + l["malformed"].get<int>())
-      << "every message the link delivered is either taken once or dropped";
+                                                 l["stale_dropped"].get<int>() + l["malformed"].get<int>() +
+                                                 l["heartbeats_superseded"].get<int>() + flood)
+      << "every message the link delivered is either taken once or dropped: " << l.dump();
 }
