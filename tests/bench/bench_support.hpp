@@ -1,4 +1,4 @@
-// Shared by the geometry benchmarks: per-query timing counters and FCL's whole-scene clearance
+// Shared by the geometry benchmarks (timing counters: bench_clock.hpp): FCL's whole-scene clearance
 // over the same bodies and pairs as a vigil Scene (the peer, side by side in one run).
 #pragma once
 
@@ -22,39 +22,6 @@
 #include "vigil/geometry/scene.hpp"
 
 namespace vigil::bench {
-
-using Clock = std::chrono::steady_clock;
-
-// Per-query timing -> median / p99 / mean counters (wall clock). Scene benchmarks also time
-// each query in thread CPU time (cpu_*_us, bench_clock.hpp).
-
-class Timings {
- public:
-  explicit Timings(std::size_t n) { t_.reserve(n); }
-  void add(Clock::duration d) { t_.push_back(std::chrono::duration<double, std::micro>(d).count()); }
-  void add_cpu(double us) { cpu_.push_back(us); }
-  void report(benchmark::State& state) {
-    put(state, t_, "");
-    put(state, cpu_, "cpu_");
-  }
-
- private:
-  static void put(benchmark::State& state, std::vector<double> s, const std::string& prefix) {
-    if (s.empty()) return;
-    std::sort(s.begin(), s.end());
-    const auto at = [&](double q) {
-      return s[std::min(s.size() - 1, static_cast<std::size_t>(q * static_cast<double>(s.size())))];
-    };
-    double sum = 0;
-    for (double x : s) sum += x;
-    state.counters[prefix + "median_us"] = at(0.5);
-    state.counters[prefix + "p99_us"] = at(0.99);
-    state.counters[prefix + "mean_us"] = sum / static_cast<double>(s.size());
-    state.counters[prefix + "max_us"] = s.back();
-    if (prefix.empty()) state.counters["queries"] = static_cast<double>(s.size());
-  }
-  std::vector<double> t_, cpu_;
-};
 
 // FCL: every body a CollisionObject (hull bodies as fcl::Convex), a DynamicAABBTree manager,
 // moving objects re-posed and the tree updated per query, then manager->distance() whose

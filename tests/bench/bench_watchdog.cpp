@@ -37,7 +37,7 @@
 namespace {
 
 using namespace vigil;
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
 
 using bench::thread_cpu_us;
 
@@ -176,19 +176,14 @@ std::vector<Workload>& workloads() {
   return all;
 }
 
-double at(std::vector<double>& v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
-}
-
 void watchdog_sample(benchmark::State& state) {
   auto& all = workloads();
   if (all.empty()) {
     state.SkipWithError("no battery scenario recorded");
     return;
   }
-  std::vector<double> wall, cpu, queries;
+  bench::Timings timings(1 << 16);
+  std::vector<double> queries;
   struct Costly {
     double cpu_us;
     std::size_t queries;
@@ -196,7 +191,7 @@ void watchdog_sample(benchmark::State& state) {
     std::size_t index;
   };
   std::vector<Costly> costly;
-  std::size_t mismatches = 0, contacts = 0, estop_samples = 0, samples = 0;
+  std::size_t mismatches = 0, contacts = 0, estop_samples = 0;
   for (auto _ : state) {
     costly.clear();
     for (auto& w : all) {
@@ -207,13 +202,13 @@ void watchdog_sample(benchmark::State& state) {
         const double c0 = thread_cpu_us();
         const auto t0 = Clock::now();
         const watchdog::Actions a = monitor.on_state(s.state, s.stats, s.now_ns);
-        wall.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-        cpu.push_back(thread_cpu_us() - c0);
-        costly.push_back(Costly{cpu.back(), a.queries, &w, i});
+        timings.add(Clock::now() - t0);
+        const double cpu_us = thread_cpu_us() - c0;
+        timings.add_cpu(cpu_us);
+        costly.push_back(Costly{cpu_us, a.queries, &w, i});
         queries.push_back(static_cast<double>(a.queries));
         if (a.estop != s.estop || a.beep_level != s.beep) ++mismatches;
         if (a.estop) ++estop_samples;
-        ++samples;
       }
     }
   }
@@ -227,19 +222,13 @@ void watchdog_sample(benchmark::State& state) {
                    costly[i].index, costly[i].w->samples[costly[i].index].state.seq, costly[i].cpu_us, costly[i].queries);
   }
   state.counters["scenarios"] = static_cast<double>(all.size());
-  state.counters["samples"] = static_cast<double>(samples);
   state.counters["contacts_with"] = static_cast<double>(contacts);
   state.counters["estop_samples"] = static_cast<double>(estop_samples);
   state.counters["replay_mismatches"] = static_cast<double>(mismatches);
-  state.counters["queries_p50"] = at(queries, 0.5);
-  state.counters["queries_p99"] = at(queries, 0.99);
-  state.counters["queries_max"] = at(queries, 1.0);
-  state.counters["median_us"] = at(wall, 0.5);
-  state.counters["p99_us"] = at(wall, 0.99);
-  state.counters["max_us"] = at(wall, 1.0);
-  state.counters["cpu_median_us"] = at(cpu, 0.5);
-  state.counters["cpu_p99_us"] = at(cpu, 0.99);
-  state.counters["cpu_max_us"] = at(cpu, 1.0);
+  state.counters["queries_p50"] = bench::quantile(queries, 0.5);
+  state.counters["queries_p99"] = bench::quantile(queries, 0.99);
+  state.counters["queries_max"] = bench::quantile(queries, 1.0);
+  timings.report(state, "samples");
 }
 
 BENCHMARK(watchdog_sample)->Iterations(std::getenv("VIGIL_BENCH_QUICK") ? 1 : 3)->Unit(benchmark::kMillisecond);

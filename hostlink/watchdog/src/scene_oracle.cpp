@@ -11,6 +11,14 @@ namespace vigil::watchdog {
 
 namespace {
 
+/// A distance the watchdog may use: overlap is a real (negative) clearance and IterationLimit
+/// keeps its proven lower bound; a failed or invalid query is not a number we may trust (the
+/// caller fails safe).
+bool trusted(geometry::DistanceStatus status, Scalar distance) noexcept {
+  return status != geometry::DistanceStatus::InvalidInput && status != geometry::DistanceStatus::PenetrationFailed &&
+         !std::isnan(distance);
+}
+
 /// One joint on a body's chain to the root, with the reach of the body from its axis.
 struct ChainJoint {
   std::size_t tree_joint = 0;
@@ -106,12 +114,7 @@ bool SceneOracle::query(const JointArray& q, std::span<Scalar> out) noexcept {
   const std::size_t n = std::min(out.size(), scene_.pair_count());
   for (std::size_t p = 0; p < n; ++p) {
     const geometry::PairDistance& pd = result_.pairs[p];
-    // Overlap is a real (negative) clearance; a failed or invalid query is not a number we
-    // may trust: fail safe. IterationLimit keeps its proven lower bound.
-    if (pd.status == geometry::DistanceStatus::InvalidInput ||
-        pd.status == geometry::DistanceStatus::PenetrationFailed || std::isnan(pd.distance)) {
-      return false;
-    }
+    if (!trusted(pd.status, pd.distance)) return false;
     out[p] = pd.distance;
   }
   return true;
@@ -139,10 +142,7 @@ bool SceneOracle::query_pairs(const JointArray& q, std::span<const bool> wanted,
     }
     dreq.threshold = d_high_[p];
     scene_.pair_distance(static_cast<int>(p), poses_, dreq, r);
-    if (r.status == geometry::DistanceStatus::InvalidInput || r.status == geometry::DistanceStatus::PenetrationFailed ||
-        std::isnan(r.distance)) {
-      return false;
-    }
+    if (!trusted(r.status, r.distance)) return false;
     // IterationLimit keeps its lower bound, clamped to a collision as the scene does.
     out[p] = geometry::counts_as_collision(r.status) ? std::min(r.distance, Scalar(0)) : r.distance;
   }
