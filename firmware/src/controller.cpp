@@ -17,7 +17,7 @@ namespace {
 using Vec6 = Eigen::Matrix<Scalar, 6, 1>;
 using Mat6 = Eigen::Matrix<Scalar, 6, 6>;
 
-constexpr Scalar kLimitTolRad = 1e-9;      // rounding allowed at a joint limit
+constexpr Scalar kLimitTolRad = 1e-9;        // rounding allowed at a joint limit
 constexpr Scalar kJogLimitMarginRad = 1e-6;  // Cartesian jog stops this short of a limit
 constexpr Scalar kReachMarginM = 0.01;       // reach sphere: rounding, not a working margin
 
@@ -25,11 +25,14 @@ bool finite(Scalar v) noexcept { return std::isfinite(v); }
 bool pct_ok(Scalar p) noexcept { return std::isfinite(p) && p > 0.0 && p <= 100.0; }
 
 bool spec_valid(const MoveSpec& m, std::size_t dof) noexcept {
-  if (m.type != MoveType::Joint && m.type != MoveType::Linear && m.type != MoveType::Delay) return false;
-  if (m.type == MoveType::Delay) return finite(m.delay_s) && m.delay_s >= 0.0 && m.delay_s <= 3600.0;
+  if (m.type != MoveType::Joint && m.type != MoveType::Linear && m.type != MoveType::Delay)
+    return false;
+  if (m.type == MoveType::Delay)
+    return finite(m.delay_s) && m.delay_s >= 0.0 && m.delay_s <= 3600.0;
   if (!pct_ok(m.speed_pct) || !pct_ok(m.accel_pct) || !pct_ok(m.decel_pct)) return false;
   if (m.cartesian_target) {
-    for (Scalar v : m.p_target_m) if (!finite(v)) return false;
+    for (Scalar v : m.p_target_m)
+      if (!finite(v)) return false;
     Scalar n2 = 0.0;
     for (Scalar v : m.quat_target_wxyz) {
       if (!finite(v)) return false;
@@ -38,7 +41,8 @@ bool spec_valid(const MoveSpec& m, std::size_t dof) noexcept {
     if (!(n2 > 1e-12)) return false;
     if (!finite(m.table_target_rad)) return false;
   } else {
-    for (std::size_t j = 0; j < dof; ++j) if (!finite(m.q_target_rad[j])) return false;
+    for (std::size_t j = 0; j < dof; ++j)
+      if (!finite(m.q_target_rad[j])) return false;
   }
   return true;
 }
@@ -72,7 +76,8 @@ AckCode host_motion_check(const MoveSpec& m, const ControllerConfig& c) noexcept
     return (p - centre).norm() <= radius ? AckCode::Accepted : AckCode::RejectedWorkspace;
   }
   for (std::size_t j = 0; j < c.dof; ++j) {
-    if (m.q_target_rad[j] < c.q_min_rad[j] - kLimitTolRad || m.q_target_rad[j] > c.q_max_rad[j] + kLimitTolRad) {
+    if (m.q_target_rad[j] < c.q_min_rad[j] - kLimitTolRad ||
+        m.q_target_rad[j] > c.q_max_rad[j] + kLimitTolRad) {
       return AckCode::RejectedJointLimit;
     }
   }
@@ -86,16 +91,18 @@ Scalar clamp01(Scalar v) noexcept { return std::isfinite(v) ? std::clamp(v, 0.0,
 const char* config_error(const ControllerConfig& c) noexcept {
   if (c.dof < kArmJoints || c.dof > kMaxJoints) return "dof: must be in [6, kMaxJoints]";
   if (c.cycle_ns <= 0 || c.cycle_ns > 1'000'000'000) return "cycle_ns: must be in (0, 1 s]";
-  if (c.table_q_index != -1 &&
-      (c.table_q_index < static_cast<int>(kArmJoints) || c.table_q_index >= static_cast<int>(c.dof))) {
+  if (c.table_q_index != -1 && (c.table_q_index < static_cast<int>(kArmJoints) ||
+                                c.table_q_index >= static_cast<int>(c.dof))) {
     return "table_q_index: must be -1 or an index in [6, dof)";
   }
   for (std::size_t j = 0; j < c.dof; ++j) {
     if (!finite(c.q_min_rad[j]) || !finite(c.q_max_rad[j]) || !(c.q_min_rad[j] < c.q_max_rad[j])) {
       return "q_min_rad/q_max_rad: need finite q_min < q_max for every joint";
     }
-    if (!(c.qd_max_rad_s[j] > 0.0) || !finite(c.qd_max_rad_s[j])) return "qd_max_rad_s: must be > 0";
-    if (!(c.qdd_max_rad_s2[j] > 0.0) || !finite(c.qdd_max_rad_s2[j])) return "qdd_max_rad_s2: must be > 0";
+    if (!(c.qd_max_rad_s[j] > 0.0) || !finite(c.qd_max_rad_s[j]))
+      return "qd_max_rad_s: must be > 0";
+    if (!(c.qdd_max_rad_s2[j] > 0.0) || !finite(c.qdd_max_rad_s2[j]))
+      return "qdd_max_rad_s2: must be > 0";
     if (!finite(c.initial_q_rad[j]) || c.initial_q_rad[j] < c.q_min_rad[j] ||
         c.initial_q_rad[j] > c.q_max_rad[j]) {
       return "initial_q_rad: outside the joint limits";
@@ -113,24 +120,33 @@ const char* config_error(const ControllerConfig& c) noexcept {
   if (!pct_ok(c.jog_accel_pct)) return "jog_accel_pct: must be in (0, 100]";
   if (!pct_ok(c.estop_decel_pct)) return "estop_decel_pct: must be in (0, 100]";
   if (!pos(c.monitor_speed_slew_pct_per_s)) return "monitor_speed_slew_pct_per_s: must be > 0";
-  if (!(c.standstill_rad_s >= 0.0) || !finite(c.standstill_rad_s)) return "standstill_rad_s: must be >= 0";
+  if (!(c.standstill_rad_s >= 0.0) || !finite(c.standstill_rad_s))
+    return "standstill_rad_s: must be >= 0";
   const HeartbeatConfig& h = c.heartbeat;
   if (h.late_ns <= 0 || h.lost_ns <= h.late_ns) return "heartbeat: need 0 < late_ns < lost_ns";
-  if (h.echo_late_ns <= 0 || h.echo_lost_ns <= h.echo_late_ns) return "heartbeat: need 0 < echo_late_ns < echo_lost_ns";
+  if (h.echo_late_ns <= 0 || h.echo_lost_ns <= h.echo_late_ns)
+    return "heartbeat: need 0 < echo_late_ns < echo_lost_ns";
   if (h.nominal_period_ns <= 0) return "heartbeat.nominal_period_ns: must be > 0";
-  if (!pos(h.ramp_down_per_s) || !pos(h.ramp_up_per_s)) return "heartbeat.ramp_*_per_s: must be > 0";
-  if (!pos(h.curve_exponent) || h.curve_exponent > 10.0) return "heartbeat.curve_exponent: must be in (0, 10]";
+  if (!pos(h.ramp_down_per_s) || !pos(h.ramp_up_per_s))
+    return "heartbeat.ramp_*_per_s: must be > 0";
+  if (!pos(h.curve_exponent) || h.curve_exponent > 10.0)
+    return "heartbeat.curve_exponent: must be in (0, 10]";
   const NoiseConfig& n = c.noise;
-  if (!(n.amplitude_rad >= 0.0) || !finite(n.amplitude_rad)) return "noise.amplitude_rad: must be >= 0";
-  if (!(n.frequency_hz >= 0.0) || !finite(n.frequency_hz)) return "noise.frequency_hz: must be >= 0";
+  if (!(n.amplitude_rad >= 0.0) || !finite(n.amplitude_rad))
+    return "noise.amplitude_rad: must be >= 0";
+  if (!(n.frequency_hz >= 0.0) || !finite(n.frequency_hz))
+    return "noise.frequency_hz: must be >= 0";
   for (const NativeObstacle& o : c.native_obstacles) {
-    for (Scalar v : o.center_m) if (!finite(v)) return "native_obstacles: non-finite centre";
-    for (Scalar v : o.half_extents_m) if (!(v >= 0.0) || !finite(v)) return "native_obstacles: bad half_extents";
-    if (!(o.radius_m >= 0.0) || !(o.radius_top_m >= 0.0) || !(o.height_m >= 0.0) || !finite(o.radius_m) ||
-        !finite(o.radius_top_m) || !finite(o.height_m)) {
+    for (Scalar v : o.center_m)
+      if (!finite(v)) return "native_obstacles: non-finite centre";
+    for (Scalar v : o.half_extents_m)
+      if (!(v >= 0.0) || !finite(v)) return "native_obstacles: bad half_extents";
+    if (!(o.radius_m >= 0.0) || !(o.radius_top_m >= 0.0) || !(o.height_m >= 0.0) ||
+        !finite(o.radius_m) || !finite(o.radius_top_m) || !finite(o.height_m)) {
       return "native_obstacles: radius/height must be finite and >= 0";
     }
-    if (static_cast<int>(o.kind) > static_cast<int>(NativeObstacleKind::Frustum)) return "native_obstacles: bad kind";
+    if (static_cast<int>(o.kind) > static_cast<int>(NativeObstacleKind::Frustum))
+      return "native_obstacles: bad kind";
   }
   return nullptr;
 }
@@ -154,9 +170,9 @@ motion::MoveRequest move_request(const MoveSpec& spec, const ControllerConfig& c
   return motion::move_request(spec, cfg.arm);
 }
 
-bool rebuild_move_state(const ControllerConfig& cfg, const MoveSpec& resolved, const JointArray& q_start,
-                        Scalar path_s, Scalar path_sd, const JointArray& q_cmd, bool stopping,
-                        motion::MoveState& out) noexcept {
+bool rebuild_move_state(const ControllerConfig& cfg, const MoveSpec& resolved,
+                        const JointArray& q_start, Scalar path_s, Scalar path_sd,
+                        const JointArray& q_cmd, bool stopping, motion::MoveState& out) noexcept {
   motion::MoveState st;
   if (motion::plan(move_request(resolved, cfg), q_start, cfg.arm, motion_limits(cfg), st) !=
       motion::PlanStatus::Ok) {
@@ -246,13 +262,15 @@ AckCode Controller::apply_request(const HostMessage& m) noexcept {
       break;
     case HostMessageKind::MonitorSpeed:
       if (mode_ != Mode::Auto) return AckCode::RejectedManualMode;
-      if (!finite(m.monitor_speed_pct) || m.monitor_speed_pct < 0.0 || m.monitor_speed_pct > 100.0) {
+      if (!finite(m.monitor_speed_pct) || m.monitor_speed_pct < 0.0 ||
+          m.monitor_speed_pct > 100.0) {
         return AckCode::RejectedOutOfRange;
       }
       monitor_cmd_pct_ = m.monitor_speed_pct;
       break;
     case HostMessageKind::EStop:
-      if (latched_ == StopReason::None) estop_from_heartbeat_ = false;  // a heartbeat copy sets it again
+      if (latched_ == StopReason::None)
+        estop_from_heartbeat_ = false;  // a heartbeat copy sets it again
       latch(StopReason::EStopHost, 0);
       break;
     case HostMessageKind::PendantFeedback:
@@ -326,8 +344,9 @@ void Controller::apply_host_messages(const StepInput& in, StepOutput& out) noexc
     }
     if (seen_seq_[k] && m.seq <= last_seq_[k]) {
       // The request a heartbeat already carried: acknowledged as it was applied then.
-      ack.code = (m.kind != HostMessageKind::Heartbeat && m.seq == hb_copy_seq_[k]) ? hb_copy_code_[k]
-                                                                                  : AckCode::RejectedStale;
+      ack.code = (m.kind != HostMessageKind::Heartbeat && m.seq == hb_copy_seq_[k])
+                     ? hb_copy_code_[k]
+                     : AckCode::RejectedStale;
       if (m.seq == hb_copy_seq_[k]) hb_copy_seq_[k] = 0;
       (void)out.acks.push_back(ack);
       continue;
@@ -352,8 +371,8 @@ void Controller::apply_host_messages(const StepInput& in, StepOutput& out) noexc
 namespace {
 
 /// Supervision state and curve target of one age on its thresholds (docs/firmware.md).
-Supervision age_state(std::int64_t age_ns, std::int64_t late_ns, std::int64_t lost_ns, Scalar exponent,
-                      Scalar& target) noexcept {
+Supervision age_state(std::int64_t age_ns, std::int64_t late_ns, std::int64_t lost_ns,
+                      Scalar exponent, Scalar& target) noexcept {
   if (age_ns <= late_ns) {
     target = 1.0;
     return Supervision::Ok;
@@ -367,7 +386,9 @@ Supervision age_state(std::int64_t age_ns, std::int64_t late_ns, std::int64_t lo
   return Supervision::Lost;
 }
 
-int rank(Supervision s) noexcept { return s == Supervision::Late ? 1 : s == Supervision::Lost ? 2 : 0; }
+int rank(Supervision s) noexcept {
+  return s == Supervision::Late ? 1 : s == Supervision::Lost ? 2 : 0;
+}
 
 }  // namespace
 
@@ -388,10 +409,11 @@ void Controller::update_supervision(std::int64_t now_ns) noexcept {
   Scalar echo_target = 0.0;
   hb_age_ns_ = now_ns - (hb_seen_ ? hb_arrival_ns_ : start_time_ns_);
   echo_age_ns_ = now_ns - (echo_seen_ ? echo_state_time_ns_ : start_time_ns_);
-  hb_supervision_ = hb_seen_ ? age_state(hb_age_ns_, h.late_ns, h.lost_ns, h.curve_exponent, hb_target)
-                             : Supervision::Waiting;
-  echo_supervision_ = echo_seen_ ? age_state(echo_age_ns_, h.echo_late_ns, h.echo_lost_ns, h.curve_exponent,
-                                             echo_target)
+  hb_supervision_ = hb_seen_
+                        ? age_state(hb_age_ns_, h.late_ns, h.lost_ns, h.curve_exponent, hb_target)
+                        : Supervision::Waiting;
+  echo_supervision_ = echo_seen_ ? age_state(echo_age_ns_, h.echo_late_ns, h.echo_lost_ns,
+                                             h.curve_exponent, echo_target)
                                  : Supervision::Waiting;
   // The worse of the two: a blind or lagging watchdog counts like a silent one. Until the PC
   // has heard the controller and seen one of its states, nothing moves (Waiting).
@@ -400,7 +422,8 @@ void Controller::update_supervision(std::int64_t now_ns) noexcept {
     supervision_ = Supervision::Waiting;
     target = 0.0;
   } else {
-    supervision_ = rank(echo_supervision_) > rank(hb_supervision_) ? echo_supervision_ : hb_supervision_;
+    supervision_ =
+        rank(echo_supervision_) > rank(hb_supervision_) ? echo_supervision_ : hb_supervision_;
   }
   if (rank(supervision_) > rank(before)) ++degradations_;
   if (supervision_ == Supervision::Lost) {
@@ -414,7 +437,8 @@ void Controller::update_supervision(std::int64_t now_ns) noexcept {
   // First heartbeat: nothing has moved yet (Waiting holds all motion), so the scale may
   // start at its target; the path profile's acceleration limit still governs the start.
   // Without this the program would begin under a 1 s ramp that is not a slow-down.
-  if (before == Supervision::Waiting && supervision_ == Supervision::Ok && !move_active_ && !jog_.active) {
+  if (before == Supervision::Waiting && supervision_ == Supervision::Ok && !move_active_ &&
+      !jog_.active) {
     speed_.hb_scale = speed_.hb_target;
   }
 }
@@ -439,7 +463,8 @@ void Controller::publish_next_motion(CurrentMotion& m) const noexcept {
   for (std::size_t i = 0; i < queue_count_ && looked < kNextMotionLookahead; ++i) {
     if (consider(queue_[(queue_head_ + i) % kMotionQueueCapacity])) return;
   }
-  const bool program_feeds = program_state_ == ProgramState::Running || program_state_ == ProgramState::Ready;
+  const bool program_feeds =
+      program_state_ == ProgramState::Running || program_state_ == ProgramState::Ready;
   if (!program_feeds) return;
   for (std::size_t i = pc_; i < program_len_ && looked < kNextMotionLookahead; ++i) {
     if (consider(program_[i])) return;
@@ -463,7 +488,8 @@ void Controller::start_next_move() noexcept {
   }
   MoveSpec spec;
   if (!queue_pop(spec)) {
-    if (program_state_ == ProgramState::Running && pc_ >= program_len_) program_state_ = ProgramState::Completed;
+    if (program_state_ == ProgramState::Running && pc_ >= program_len_)
+      program_state_ = ProgramState::Completed;
     return;
   }
   if (!spec_valid(spec, cfg_.dof)) {
@@ -478,14 +504,17 @@ void Controller::start_next_move() noexcept {
       // predicts the next move with the same motion::resolve_target).
       if (t >= 0) {
         const auto ti = static_cast<std::size_t>(t);
-        if (spec.table_target_rad < cfg_.q_min_rad[ti] || spec.table_target_rad > cfg_.q_max_rad[ti]) {
+        if (spec.table_target_rad < cfg_.q_min_rad[ti] ||
+            spec.table_target_rad > cfg_.q_max_rad[ti]) {
           latch(StopReason::ProgramError, static_cast<std::uint16_t>(t));
           return;
         }
       }
       kinematics::IkStatus ik = kinematics::IkStatus::Unreachable;
       if (!motion::resolve_target(spec, q_cmd_, arm, lim_, spec.q_target_rad, &ik)) {
-        latch(ik == kinematics::IkStatus::OutOfLimits ? StopReason::ProgramError : StopReason::Unreachable, 0);
+        latch(ik == kinematics::IkStatus::OutOfLimits ? StopReason::ProgramError
+                                                      : StopReason::Unreachable,
+              0);
         return;
       }
     } else {
@@ -502,7 +531,7 @@ void Controller::start_next_move() noexcept {
   motion::MoveState st;
   const motion::PlanStatus ps = motion::plan(req, q_cmd_, arm, lim_, st, &fj);
   if (ps != motion::PlanStatus::Ok) {
-    const StopReason r = ps == motion::PlanStatus::Unreachable ? StopReason::Unreachable
+    const StopReason r = ps == motion::PlanStatus::Unreachable  ? StopReason::Unreachable
                          : ps == motion::PlanStatus::JointLimit ? StopReason::JointLimit
                                                                 : StopReason::ProgramError;
     latch(r, static_cast<std::uint16_t>(fj < 0 ? 0 : fj));
@@ -532,8 +561,9 @@ void Controller::run_auto() noexcept {
       motion::MoveState st;
       const motion::PlanStatus ps = motion::plan(req, q_cmd_, cfg_.arm, lim_, st, &fj);
       if (ps != motion::PlanStatus::Ok) {
-        latch(ps == motion::PlanStatus::JointLimit ? StopReason::JointLimit : StopReason::Unreachable,
-              static_cast<std::uint16_t>(fj < 0 ? 0 : fj));
+        latch(
+            ps == motion::PlanStatus::JointLimit ? StopReason::JointLimit : StopReason::Unreachable,
+            static_cast<std::uint16_t>(fj < 0 ? 0 : fj));
         return;
       }
       move_ = st;
@@ -600,7 +630,8 @@ void Controller::jog_cycle(const PendantInput& p, bool key_same, bool allow) noe
   const bool stop_hard = latched_ != StopReason::None || hb_hold_ || mode_ != Mode::Manual;
   const ArmJoints qa = motion::arm_part(q_cmd_);
   const Mat6 J = cfg_.arm.jacobian(qa);
-  Scalar v_nom = 0.0, v_cap = motion::kNoEnd, accel = 0.0, stop_decel = 0.0, remaining = motion::kNoEnd;
+  Scalar v_nom = 0.0, v_cap = motion::kNoEnd, accel = 0.0, stop_decel = 0.0,
+         remaining = motion::kNoEnd;
 
   if (jog_.mode == JogMode::Joint) {
     const std::size_t k = jog_.axis;
@@ -639,7 +670,8 @@ void Controller::jog_cycle(const PendantInput& p, bool key_same, bool allow) noe
       for (std::size_t j = 0; j < kArmJoints; ++j) {
         const Scalar r = dqdu[static_cast<Eigen::Index>(j)];
         if (std::fabs(r) > 1e-12) {
-          v_cap = std::min(v_cap, cfg_.jog_joint_speed_pct_max / 100.0 * cfg_.qd_max_rad_s[j] / std::fabs(r));
+          v_cap = std::min(
+              v_cap, cfg_.jog_joint_speed_pct_max / 100.0 * cfg_.qd_max_rad_s[j] / std::fabs(r));
           const Scalar room = r > 0.0 ? cfg_.q_max_rad[j] - kJogLimitMarginRad - q_cmd_[j]
                                       : q_cmd_[j] - (cfg_.q_min_rad[j] + kJogLimitMarginRad);
           ahead = std::min(ahead, std::max(room, 0.0) / std::fabs(r));
@@ -681,7 +713,8 @@ void Controller::jog_cycle(const PendantInput& p, bool key_same, bool allow) noe
       for (std::size_t j = 0; ok && j < kArmJoints; ++j) {
         if (std::fabs(sol[j] - qa[j]) > cfg_.ik_max_joint_step_rad) ok = false;
       }
-      if (ok) for (std::size_t j = 0; j < kArmJoints; ++j) q[j] = sol[j];
+      if (ok)
+        for (std::size_t j = 0; j < kArmJoints; ++j) q[j] = sol[j];
     }
   }
   if (!ok) {  // boundary of the reachable/limited space: stop here until the key is released
@@ -724,7 +757,8 @@ void Controller::native_check() noexcept {
         }
         break;
     }
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) in = true;  // fail safe
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+      in = true;  // fail safe
     if (in && !inside_[i]) latch(StopReason::NativeObstacle, static_cast<std::uint16_t>(i));
     inside_[i] = in;
   }
@@ -738,12 +772,14 @@ void Controller::step(const StepInput& in, StepOutput& out) noexcept {
   }
   out.acks.clear();
   const PendantInput& p = in.pendant;
-  mode_ = p.mode_switch == Mode::Auto ? Mode::Auto : Mode::Manual;  // unknown values: the safer mode
+  mode_ =
+      p.mode_switch == Mode::Auto ? Mode::Auto : Mode::Manual;  // unknown values: the safer mode
   if (p.estop_pressed) latch(StopReason::EStopPendant, 0);
 
   // The state published from the previous cycle's output carries that cycle's time.
   if (in.published_state_seq != 0 && cycle_ > 1) {
-    echo_ring_[in.published_state_seq % kEchoRingCapacity] = EchoEntry{in.published_state_seq, prev_step_time_ns_};
+    echo_ring_[in.published_state_seq % kEchoRingCapacity] =
+        EchoEntry{in.published_state_seq, prev_step_time_ns_};
   }
   prev_step_time_ns_ = in.time_ns;
 
@@ -782,7 +818,8 @@ void Controller::step(const StepInput& in, StepOutput& out) noexcept {
 
   // Last line of defence: never command beyond a joint limit.
   for (std::size_t j = 0; j < cfg_.dof; ++j) {
-    if (q_cmd_[j] > cfg_.q_max_rad[j] + kLimitTolRad || q_cmd_[j] < cfg_.q_min_rad[j] - kLimitTolRad) {
+    if (q_cmd_[j] > cfg_.q_max_rad[j] + kLimitTolRad ||
+        q_cmd_[j] < cfg_.q_min_rad[j] - kLimitTolRad) {
       latch(StopReason::JointLimit, static_cast<std::uint16_t>(j));
     }
     q_cmd_[j] = std::clamp(q_cmd_[j], cfg_.q_min_rad[j], cfg_.q_max_rad[j]);
@@ -817,7 +854,8 @@ void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
   out.mode = mode_;
   out.estop_latched = latched_ != StopReason::None;
   bool moving = false;
-  for (std::size_t j = 0; j < cfg_.dof; ++j) moving = moving || std::fabs(out.qd_cmd_rad_s[j]) > cfg_.standstill_rad_s;
+  for (std::size_t j = 0; j < cfg_.dof; ++j)
+    moving = moving || std::fabs(out.qd_cmd_rad_s[j]) > cfg_.standstill_rad_s;
   out.moving = moving;
   out.monitor_speed_cmd_pct = monitor_cmd_pct_;
   out.monitor_speed_eff_pct = speed_.monitor_pct * speed_.hb_scale;
@@ -867,7 +905,8 @@ void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
   out.last_stop_reason = last_stop_;
   out.stops = stops_;
   out.instructions_done = instructions_done_;
-  out.program_idle = !move_active_ && queue_count_ == 0 && program_state_ != ProgramState::Running &&
+  out.program_idle = !move_active_ && queue_count_ == 0 &&
+                     program_state_ != ProgramState::Running &&
                      program_state_ != ProgramState::Ready;
   out.program_state = program_state_;
   out.program_counter = static_cast<std::uint32_t>(pc_);

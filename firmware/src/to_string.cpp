@@ -6,11 +6,16 @@ namespace vigil::firmware {
 
 const char* to_string(ProgramState s) noexcept {
   switch (s) {
-    case ProgramState::None: return "none";
-    case ProgramState::Ready: return "ready";
-    case ProgramState::Running: return "running";
-    case ProgramState::Completed: return "completed";
-    case ProgramState::Aborted: return "aborted";
+    case ProgramState::None:
+      return "none";
+    case ProgramState::Ready:
+      return "ready";
+    case ProgramState::Running:
+      return "running";
+    case ProgramState::Completed:
+      return "completed";
+    case ProgramState::Aborted:
+      return "aborted";
   }
   return "unknown";
 }

@@ -15,10 +15,10 @@
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/cell/fingerprint.hpp"
 #include "vigil/firmware/controller.hpp"
-#include "vigil/sim/ground_truth.hpp"
 #include "vigil/sim/alloc_counter.hpp"
 #include "vigil/sim/dds_host_link.hpp"
 #include "vigil/sim/firmware_core.hpp"
+#include "vigil/sim/ground_truth.hpp"
 #include "vigil/sim/heartbeat_script.hpp"
 #include "vigil/sim/loop.hpp"
 #include "vigil/sim/options.hpp"
@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
   }
 
   // ---- Cell, parameters, inputs (everything is checked before anything runs) --------
-  const std::filesystem::path cell_dir = opt.cell_dir.empty() ? cell::reference_cell_dir() : opt.cell_dir;
+  const std::filesystem::path cell_dir =
+      opt.cell_dir.empty() ? cell::reference_cell_dir() : opt.cell_dir;
   auto cell_r = cell::load_cell(cell_dir);
   if (!cell_r.ok()) return fail("cell: " + cell_r.error().message, kExitBadInput);
   const cell::CellModel& cell = cell_r.value();
@@ -90,14 +91,17 @@ int main(int argc, char** argv) {
   if (!params_r.ok()) return fail("params: " + params_r.error().message, kExitBadInput);
   // What the watchdog checks before it heartbeats (docs/cell.md, "Cell fingerprint").
   auto fingerprint = cell::cell_fingerprint(cell, params_file);
-  if (!fingerprint.ok()) return fail("cell fingerprint: " + fingerprint.error().message, kExitBadInput);
-  std::fprintf(stderr, "vigil-controller: cell %s (fingerprint %s), params %s\n", cell_dir.string().c_str(),
-               fingerprint->short_hex().c_str(), params_file.string().c_str());
+  if (!fingerprint.ok())
+    return fail("cell fingerprint: " + fingerprint.error().message, kExitBadInput);
+  std::fprintf(stderr, "vigil-controller: cell %s (fingerprint %s), params %s\n",
+               cell_dir.string().c_str(), fingerprint->short_hex().c_str(),
+               params_file.string().c_str());
   SimParams params = std::move(params_r).value();
   auto& cfg = params.controller;
 
   std::filesystem::path program_file = opt.program_file;
-  if (program_file.empty() && opt.pendant_file.empty()) program_file = cell_dir / "programs" / "default.prg";
+  if (program_file.empty() && opt.pendant_file.empty())
+    program_file = cell_dir / "programs" / "default.prg";
   Program program;
   if (!program_file.empty()) {
     const ProgramContext ctx = program_context(cfg);
@@ -147,24 +151,29 @@ int main(int argc, char** argv) {
   if (!link_heartbeats && cfg.heartbeat.enabled) {
     cfg.heartbeat.enabled = false;
     std::fprintf(stderr, "vigil-controller: no heartbeat source (%s): heartbeat supervision off\n",
-                 opt.virtual_time ? "virtual time without --heartbeat-script" : "no link and no --heartbeat-script");
+                 opt.virtual_time ? "virtual time without --heartbeat-script"
+                                  : "no link and no --heartbeat-script");
   }
   info.heartbeat_supervision = cfg.heartbeat.enabled ? "on" : "off";
   info.cell_dir = cell_dir.string();
   info.cell_fingerprint = fingerprint->hex();
   if (cfg.heartbeat.enabled && !opt.virtual_time) {
-    std::fprintf(stderr, "vigil-controller: waiting for heartbeats (%s): nothing moves until the first arrives\n",
-                 info.heartbeat_source.c_str());
+    std::fprintf(
+        stderr,
+        "vigil-controller: waiting for heartbeats (%s): nothing moves until the first arrives\n",
+        info.heartbeat_source.c_str());
   }
 
-  if (const char* why = firmware::config_error(cfg)) return fail(std::string("controller config: ") + why);
+  if (const char* why = firmware::config_error(cfg))
+    return fail(std::string("controller config: ") + why);
   auto core = std::make_unique<FirmwareCore>(cfg);
   if (!program.moves.empty() &&
       !core->controller().load_program(program.moves.data(), program.moves.size())) {
     return fail("program: " + program_file.string() + ": the controller refused the program (" +
                 std::to_string(program.moves.size()) + " instructions)");
   }
-  Plant plant(cfg.dof, static_cast<double>(cfg.cycle_ns) * 1e-9, params.servo_bandwidth_hz, cfg.initial_q_rad);
+  Plant plant(cfg.dof, static_cast<double>(cfg.cycle_ns) * 1e-9, params.servo_bandwidth_hz,
+              cfg.initial_q_rad);
   PendantSampler pendant(pendant_script);
 
   std::unique_ptr<TraceWriter> trace;
@@ -200,12 +209,15 @@ int main(int argc, char** argv) {
       e["kind"] = kKind[static_cast<std::size_t>(o.kind) % 4];
       e["center_mm"] = {o.center_m[0] * 1e3, o.center_m[1] * 1e3, o.center_m[2] * 1e3};
       if (o.kind == firmware::NativeObstacleKind::Box) {
-        e["size_mm"] = {o.half_extents_m[0] * 2e3, o.half_extents_m[1] * 2e3, o.half_extents_m[2] * 2e3};
+        e["size_mm"] = {o.half_extents_m[0] * 2e3, o.half_extents_m[1] * 2e3,
+                        o.half_extents_m[2] * 2e3};
       } else {
         e["radius_mm"] = o.radius_m * 1e3;
       }
-      if (o.kind == firmware::NativeObstacleKind::Frustum) e["radius_top_mm"] = o.radius_top_m * 1e3;
-      if (o.kind == firmware::NativeObstacleKind::Cylinder || o.kind == firmware::NativeObstacleKind::Frustum) {
+      if (o.kind == firmware::NativeObstacleKind::Frustum)
+        e["radius_top_mm"] = o.radius_top_m * 1e3;
+      if (o.kind == firmware::NativeObstacleKind::Cylinder ||
+          o.kind == firmware::NativeObstacleKind::Frustum) {
         e["height_mm"] = o.height_m * 1e3;
       }
       obs.push_back(std::move(e));
@@ -231,10 +243,13 @@ int main(int argc, char** argv) {
   if (start.contact) {
     char depth[48];
     std::snprintf(depth, sizeof depth, "%.1f mm", -start.clearance_m * 1000.0);
-    return fail(cell_dir.string() + ": the start pose (controller.initial_joints_deg, else the SRDF home) is in "
-                "collision: " + (start.pair >= 0 ? truth.value()->pair_name(start.pair) : std::string("a pair")) +
-                    " overlap by " + depth,
-                kExitBadInput);
+    return fail(
+        cell_dir.string() +
+            ": the start pose (controller.initial_joints_deg, else the SRDF home) is in "
+            "collision: " +
+            (start.pair >= 0 ? truth.value()->pair_name(start.pair) : std::string("a pair")) +
+            " overlap by " + depth,
+        kExitBadInput);
   }
   loop.set_ground_truth(truth.value().get());
   info.ground_truth = truth.value().get();
@@ -255,8 +270,10 @@ int main(int argc, char** argv) {
     info.trace_dropped = trace->dropped();
     info.trace_written = trace->written();
   }
-  info.heap_allocations_after_init = alloc::hook_installed() ? static_cast<std::int64_t>(allocs) : -1;
-  info.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  info.heap_allocations_after_init =
+      alloc::hook_installed() ? static_cast<std::int64_t>(allocs) : -1;
+  info.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (!opt.report_file.empty()) {
     std::string err;
     if (!write_report(opt.report_file, *stats, info, err)) return fail("report: " + err);
@@ -268,12 +285,14 @@ int main(int argc, char** argv) {
   const GroundTruth& gt = *truth.value();
   char contacts_text[160];
   const double gt_min_mm = gt.min_clearance_m() * 1000.0;
-  std::snprintf(contacts_text, sizeof contacts_text, "ground truth contacts %llu (min clearance %.1f mm, %s)",
-                static_cast<unsigned long long>(gt.contacts()), std::isfinite(gt_min_mm) ? gt_min_mm : 0.0,
-                gt.min_pair_name().c_str());
+  std::snprintf(contacts_text, sizeof contacts_text,
+                "ground truth contacts %llu (min clearance %.1f mm, %s)",
+                static_cast<unsigned long long>(gt.contacts()),
+                std::isfinite(gt_min_mm) ? gt_min_mm : 0.0, gt.min_pair_name().c_str());
   std::printf(
       "vigil-controller: %llu cycles (%.3f s %s), ended by %s; program %s (%u/%zu), mode %s, stop "
-      "%s, monitor speed min %.1f %%, %s, %s, allocations after init %lld; cell %s (fingerprint %s)\n",
+      "%s, monitor speed min %.1f %%, %s, %s, allocations after init %lld; cell %s (fingerprint "
+      "%s)\n",
       static_cast<unsigned long long>(stats->cycles),
       static_cast<double>(stats->cycles) * info.period_ms * 1e-3,
       opt.virtual_time ? "virtual" : "real", to_string(end),
@@ -284,10 +303,12 @@ int main(int argc, char** argv) {
       static_cast<long long>(info.heap_allocations_after_init), cell_dir.string().c_str(),
       fingerprint->short_hex().c_str());
   if (!opt.virtual_time && stats->wake_latency.count() > 0) {
-    std::printf("vigil-controller: wake latency us p50 %.1f p99 %.1f p999 %.1f max %.1f; overruns %llu\n",
-                stats->wake_latency.percentile_ns(0.5) * 1e-3, stats->wake_latency.percentile_ns(0.99) * 1e-3,
-                stats->wake_latency.percentile_ns(0.999) * 1e-3, stats->wake_latency.max_ns() * 1e-3,
-                static_cast<unsigned long long>(stats->overruns));
+    std::printf(
+        "vigil-controller: wake latency us p50 %.1f p99 %.1f p999 %.1f max %.1f; overruns %llu\n",
+        stats->wake_latency.percentile_ns(0.5) * 1e-3,
+        stats->wake_latency.percentile_ns(0.99) * 1e-3,
+        stats->wake_latency.percentile_ns(0.999) * 1e-3, stats->wake_latency.max_ns() * 1e-3,
+        static_cast<unsigned long long>(stats->overruns));
   }
   return 0;
 }

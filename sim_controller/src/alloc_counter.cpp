@@ -20,11 +20,11 @@ void* checked(void* p) {
 
 #if !defined(VIGIL_SANITIZE)
 extern "C" {
-void* __libc_malloc(std::size_t);                    // NOLINT
-void* __libc_calloc(std::size_t, std::size_t);       // NOLINT
-void* __libc_realloc(void*, std::size_t);            // NOLINT
-void* __libc_memalign(std::size_t, std::size_t);     // NOLINT
-void __libc_free(void*);                             // NOLINT
+void* __libc_malloc(std::size_t);                 // NOLINT
+void* __libc_calloc(std::size_t, std::size_t);    // NOLINT
+void* __libc_realloc(void*, std::size_t);         // NOLINT
+void* __libc_memalign(std::size_t, std::size_t);  // NOLINT
+void __libc_free(void*);                          // NOLINT
 
 void* malloc(std::size_t n) {
   on_allocation();

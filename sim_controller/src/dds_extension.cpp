@@ -18,7 +18,8 @@ class DdsExtension final : public OptionExtension {
  public:
   [[nodiscard]] std::string help() const override {
     return wire::link_options_help() +
-           "  --no-dds                   no DDS link (real time without a watchdog; supervision off)\n"
+           "  --no-dds                   no DDS link (real time without a watchdog; supervision "
+           "off)\n"
            "In real time the DDS link is on unless --no-dds or --heartbeat-script is given.\n";
   }
   int parse(std::span<const std::string> args, std::size_t i, std::string& error) override {
@@ -32,11 +33,15 @@ class DdsExtension final : public OptionExtension {
   }
   bool validate(const Options& o, std::string& error) const override {
     if (o.virtual_time && link_flags_) {
-      error = "--domain, --dds-config, --security, --insecure and --link-* need real time: --virtual-time runs without any network";
+      error =
+          "--domain, --dds-config, --security, --insecure and --link-* need real time: "
+          "--virtual-time runs without any network";
       return false;
     }
     if (no_dds_ && link_flags_) {
-      error = "--no-dds cannot be combined with --domain, --dds-config, --security, --insecure or --link-*";
+      error =
+          "--no-dds cannot be combined with --domain, --dds-config, --security, --insecure or "
+          "--link-*";
       return false;
     }
     return true;
@@ -66,13 +71,17 @@ class DdsExtension final : public OptionExtension {
     }
     timespec ts{};
     clock_gettime(CLOCK_MONOTONIC, &ts);
-    auto link = DdsHostLink::create(cfg, static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec);
+    auto link =
+        DdsHostLink::create(cfg, static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec);
     if (!link.ok()) return link.error();
-    std::fprintf(stderr, "vigil-controller: DDS domain %u, config: %s, state every %u cycle(s)\n", cfg.link.domain_id,
-                 (*link)->dds_config().origin.c_str(), cfg.publish_every_cycles);
-    std::fprintf(stderr, "vigil-controller: %s\n", wire::security_summary((*link)->security()).c_str());
+    std::fprintf(stderr, "vigil-controller: DDS domain %u, config: %s, state every %u cycle(s)\n",
+                 cfg.link.domain_id, (*link)->dds_config().origin.c_str(),
+                 cfg.publish_every_cycles);
+    std::fprintf(stderr, "vigil-controller: %s\n",
+                 wire::security_summary((*link)->security()).c_str());
     if (cfg.link.plan.active(wire::Direction::Tx) || cfg.link.plan.active(wire::Direction::Rx)) {
-      std::fprintf(stderr, "vigil-controller: link impairment: %s\n", wire::describe(cfg.link.plan).c_str());
+      std::fprintf(stderr, "vigil-controller: link impairment: %s\n",
+                   wire::describe(cfg.link.plan).c_str());
     }
     active_ = true;
     return std::unique_ptr<HostLink>(std::move(link).value());

@@ -37,14 +37,16 @@ constexpr std::size_t kFeedback = static_cast<std::size_t>(fw::HostMessageKind::
 constexpr std::size_t kMotion = static_cast<std::size_t>(fw::HostMessageKind::Motion);
 /// Hand-over order to the firmware, and each kind's share of the cycle (limits.hpp).
 constexpr std::array<std::size_t, kKinds> kPriority{kEStop, kHb, kMonitor, kFeedback, kMotion};
-constexpr std::array<std::size_t, kKinds> kBudget{kHostBudgetHeartbeat, kHostBudgetMonitorSpeed, kHostBudgetEStop,
-                                                  kHostBudgetFeedback, kHostBudgetMotion};
+constexpr std::array<std::size_t, kKinds> kBudget{kHostBudgetHeartbeat, kHostBudgetMonitorSpeed,
+                                                  kHostBudgetEStop, kHostBudgetFeedback,
+                                                  kHostBudgetMotion};
 
 struct RxItem {
   std::uint8_t topic = kRxHeartbeat;
-  std::uint8_t kind = 0;            ///< firmware::HostMessageKind (requests: from the sample; unknown -> feedback)
-  std::uint64_t writer = 0;         ///< DDS publication handle
-  std::uint64_t participant = 0;    ///< the writing participant (Cyclone instance handle)
+  std::uint8_t kind =
+      0;  ///< firmware::HostMessageKind (requests: from the sample; unknown -> feedback)
+  std::uint64_t writer = 0;             ///< DDS publication handle
+  std::uint64_t participant = 0;        ///< the writing participant (Cyclone instance handle)
   std::array<std::uint8_t, 16> guid{};  ///< the writing participant's GUID (reports)
   std::int64_t arrival_ns = 0;
   union {
@@ -98,7 +100,8 @@ struct DdsHostLink::Impl {
   wire::DdsConfig dds_config;
   wire::SecurityConfig security;
   std::array<ListenerArg, 3> listener_args{};
-  std::array<wire::SpscRing<RxItem, kHostRxRingCapacity>, kKinds> rings{};  ///< one per message kind
+  std::array<wire::SpscRing<RxItem, kHostRxRingCapacity>, kKinds>
+      rings{};  ///< one per message kind
   std::array<FixedFifo<Staged, kHostStagingCapacity>, kKinds> staged{};
   /// The bound watchdog participant as the listeners see it (0: none bound); the loop owns it.
   std::atomic<std::uint64_t> bound_atomic{0};
@@ -116,7 +119,8 @@ struct DdsHostLink::Impl {
   std::array<wire::SequenceFilter, kKinds> filter{};
   std::array<std::uint32_t, kKinds> offset{};          ///< PC seq -> firmware seq, per writer
   std::array<std::uint32_t, kKinds> delivered_last{};  ///< last firmware seq delivered
-  std::array<std::uint64_t, kKinds> numbering_owner{};  ///< participant whose numbering `offset` maps
+  std::array<std::uint64_t, kKinds>
+      numbering_owner{};  ///< participant whose numbering `offset` maps
   // Writer thread: dds_write allocates inside Cyclone (instance map, serdata), so the loop
   // never calls it. publish() pushes into tx_ring and posts tx_sem; the thread runs the tx
   // impairment with exact release times and writes.
@@ -128,7 +132,7 @@ struct DdsHostLink::Impl {
   std::thread tx_thread;
   mutable std::mutex tx_stats_mutex;  ///< never taken by the loop thread
   wire::ImpairmentStats tx_stats_snapshot{};
-  std::uint64_t write_errors = 0;     ///< guarded by tx_stats_mutex
+  std::uint64_t write_errors = 0;  ///< guarded by tx_stats_mutex
 
   void writer_main() {
     TxOffer o;
@@ -138,7 +142,8 @@ struct DdsHostLink::Impl {
       const std::int64_t now0 = mono_ns();
       std::int64_t until = std::min(next, now0 + 100'000'000);
       if (until > now0) {
-        timespec ts{static_cast<time_t>(until / 1'000'000'000), static_cast<long>(until % 1'000'000'000)};
+        timespec ts{static_cast<time_t>(until / 1'000'000'000),
+                    static_cast<long>(until % 1'000'000'000)};
         while (sem_clockwait(&tx_sem, CLOCK_MONOTONIC, &ts) != 0 && errno == EINTR) {
         }
       }
@@ -147,8 +152,8 @@ struct DdsHostLink::Impl {
       const std::int64_t now = mono_ns();
       std::uint64_t errors = 0;
       while (tx.pop_due(now, item)) {
-        const wire::DdsStatus st =
-            item.topic == kTxState ? state_writer.write(item.u.state) : ack_writer.write(item.u.ack);
+        const wire::DdsStatus st = item.topic == kTxState ? state_writer.write(item.u.state)
+                                                          : ack_writer.write(item.u.ack);
         if (!st.ok()) ++errors;
       }
       {
@@ -174,9 +179,9 @@ struct DdsHostLink::Impl {
   DdsLinkCounters c{};
   // Binding (loop thread): who the one accepted watchdog is.
   std::uint64_t bound = 0;
-  std::uint64_t bound_hb_writer = 0;      ///< its heartbeat writer (publication handle)
-  std::int64_t bound_hb_arrival_ns = 0;   ///< arrival of its newest heartbeat
-  std::uint64_t first_bound = 0;          ///< the first participant ever bound (restart counting)
+  std::uint64_t bound_hb_writer = 0;     ///< its heartbeat writer (publication handle)
+  std::int64_t bound_hb_arrival_ns = 0;  ///< arrival of its newest heartbeat
+  std::uint64_t first_bound = 0;         ///< the first participant ever bound (restart counting)
   wire::RecentHandles<kMaxIntruders> intruders{};
   /// Heartbeat writers that left the domain: a sample of theirs still queued never binds (it
   /// would bind a watchdog that is gone, and its successor would then be taken for an intruder).
@@ -203,8 +208,10 @@ struct DdsHostLink::Impl {
     bound_hb_arrival_ns = it.arrival_ns;
     bound_atomic.store(bound, std::memory_order_release);
     ++c.bindings;
-    if (first_bound == 0) first_bound = bound;
-    else if (bound != last_bound) ++c.watchdog_restarts;
+    if (first_bound == 0)
+      first_bound = bound;
+    else if (bound != last_bound)
+      ++c.watchdog_restarts;
     last_bound = bound;
     c.bound_participant = bound;
     c.bound_guid = it.guid;
@@ -257,9 +264,15 @@ struct DdsHostLink::Impl {
     for (;;) {
       for (std::size_t i = 0; i < kBatch; ++i) {
         switch (a->topic) {
-          case kRxHeartbeat: ptrs[i] = &items[i].u.heartbeat; break;
-          case kRxRequest: ptrs[i] = &items[i].u.request; break;
-          default: ptrs[i] = &items[i].u.motion; break;
+          case kRxHeartbeat:
+            ptrs[i] = &items[i].u.heartbeat;
+            break;
+          case kRxRequest:
+            ptrs[i] = &items[i].u.request;
+            break;
+          default:
+            ptrs[i] = &items[i].u.motion;
+            break;
         }
       }
       const dds_return_t n = dds_take(reader, ptrs, infos, kBatch, kBatch);
@@ -275,8 +288,12 @@ struct DdsHostLink::Impl {
         RxItem& it = items[i];
         it.topic = a->topic;
         switch (a->topic) {
-          case kRxHeartbeat: it.kind = static_cast<std::uint8_t>(kHb); break;
-          case kRxMotion: it.kind = static_cast<std::uint8_t>(kMotion); break;
+          case kRxHeartbeat:
+            it.kind = static_cast<std::uint8_t>(kHb);
+            break;
+          case kRxMotion:
+            it.kind = static_cast<std::uint8_t>(kMotion);
+            break;
           default: {
             const std::uint8_t k = it.u.request.kind;
             // Unknown kinds go with the lowest-priority requests; decoding rejects them there.
@@ -309,11 +326,13 @@ struct DdsHostLink::Impl {
     }
   }
   /// Discovery thread: a heartbeat writer left (the watchdog ended): the loop may unbind at once.
-  static void on_publication_matched(dds_entity_t, const dds_subscription_matched_status_t st, void* arg) {
+  static void on_publication_matched(dds_entity_t, const dds_subscription_matched_status_t st,
+                                     void* arg) {
     auto* a = static_cast<ListenerArg*>(arg);
     if (st.current_count_change < 0) (void)a->self->writers_gone.push(st.last_publication_handle);
   }
-  static void on_deadline_missed(dds_entity_t, const dds_requested_deadline_missed_status_t st, void* arg) {
+  static void on_deadline_missed(dds_entity_t, const dds_requested_deadline_missed_status_t st,
+                                 void* arg) {
     auto* a = static_cast<ListenerArg*>(arg);
     a->self->deadline_missed.store(st.total_count, std::memory_order_relaxed);
   }
@@ -330,7 +349,8 @@ struct DdsHostLink::Impl {
   /// The firmware seq of request `pc_seq` of `kind` that a heartbeat's decision names (0: none,
   /// or an implausible step past the last one delivered). Delivers nothing: the request itself
   /// gets the same number when it arrives.
-  std::uint32_t decision_seq(std::size_t kind, std::uint64_t participant, std::uint32_t pc_seq) noexcept {
+  std::uint32_t decision_seq(std::size_t kind, std::uint64_t participant,
+                             std::uint32_t pc_seq) noexcept {
     if (pc_seq == 0) return 0;
     own_numbering(kind, participant);
     const std::uint32_t pc_last = delivered_last[kind] - offset[kind];
@@ -340,15 +360,22 @@ struct DdsHostLink::Impl {
     }
     return offset[kind] + pc_seq;
   }
-  bool admit(std::size_t kind, std::uint64_t writer, std::uint64_t participant, std::uint32_t pc_seq,
-             std::uint32_t& fw_seq) noexcept {
+  bool admit(std::size_t kind, std::uint64_t writer, std::uint64_t participant,
+             std::uint32_t pc_seq, std::uint32_t& fw_seq) noexcept {
     std::uint32_t gap = 0;
     bool new_writer = false;
     switch (filter[kind].check(writer, pc_seq, gap, new_writer)) {
-      case wire::SeqVerdict::Duplicate: ++c.duplicates_dropped; return false;
-      case wire::SeqVerdict::Stale: ++c.stale_dropped; return false;
-      case wire::SeqVerdict::Jump: reject(wire::RejectReason::SequenceJump); return false;
-      case wire::SeqVerdict::Accept: break;
+      case wire::SeqVerdict::Duplicate:
+        ++c.duplicates_dropped;
+        return false;
+      case wire::SeqVerdict::Stale:
+        ++c.stale_dropped;
+        return false;
+      case wire::SeqVerdict::Jump:
+        reject(wire::RejectReason::SequenceJump);
+        return false;
+      case wire::SeqVerdict::Accept:
+        break;
     }
     c.gaps += gap;
     if (new_writer) offset[kind] = delivered_last[kind];
@@ -363,7 +390,8 @@ struct DdsHostLink::Impl {
   }
 };
 
-Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsHostLinkConfig& cfg, std::int64_t now_ns) {
+Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsHostLinkConfig& cfg,
+                                                                      std::int64_t now_ns) {
   if (cfg.publish_every_cycles < 1 || cfg.publish_every_cycles > 100) {
     return std::string("link.publish_every_cycles must be within 1..100");
   }
@@ -387,16 +415,20 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
   if (!pp) return pp.error().message;
   m.participant = std::move(*pp);
 
-#define VIGIL_TRY(dst, expr)                     \
-  do {                                           \
-    auto r_ = (expr);                            \
+#define VIGIL_TRY(dst, expr)                         \
+  do {                                               \
+    auto r_ = (expr);                                \
     if (!r_) return std::string(r_.error().message); \
-    dst = std::move(*r_);                        \
+    dst = std::move(*r_);                            \
   } while (0)
-  VIGIL_TRY(m.state_topic, wire::Topic::create(m.participant, &vigil_wire_RobotState_desc, wire::kStateTopic));
-  VIGIL_TRY(m.heartbeat_topic, wire::Topic::create(m.participant, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic));
-  VIGIL_TRY(m.request_topic, wire::Topic::create(m.participant, &vigil_wire_Request_desc, wire::kRequestTopic));
-  VIGIL_TRY(m.motion_topic, wire::Topic::create(m.participant, &vigil_wire_MotionInstruction_desc, wire::kMotionTopic));
+  VIGIL_TRY(m.state_topic,
+            wire::Topic::create(m.participant, &vigil_wire_RobotState_desc, wire::kStateTopic));
+  VIGIL_TRY(m.heartbeat_topic,
+            wire::Topic::create(m.participant, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic));
+  VIGIL_TRY(m.request_topic,
+            wire::Topic::create(m.participant, &vigil_wire_Request_desc, wire::kRequestTopic));
+  VIGIL_TRY(m.motion_topic, wire::Topic::create(m.participant, &vigil_wire_MotionInstruction_desc,
+                                                wire::kMotionTopic));
   VIGIL_TRY(m.ack_topic, wire::Topic::create(m.participant, &vigil_wire_Ack_desc, wire::kAckTopic));
 
   // QoS per topic: docs/link.md, "Topics and QoS" (the PC side uses the same values).
@@ -406,8 +438,10 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
   const wire::TopicQos motion_qos{true, 64, 0};
   // Acks are written from the 16 ms loop: a full reliable history must never block it.
   const wire::TopicQos ack_qos{true, 64, 0, 0};
-  VIGIL_TRY(m.state_writer, wire::Writer<vigil_wire_RobotState>::create(m.participant, m.state_topic, state_qos));
-  VIGIL_TRY(m.ack_writer, wire::Writer<vigil_wire_Ack>::create(m.participant, m.ack_topic, ack_qos));
+  VIGIL_TRY(m.state_writer,
+            wire::Writer<vigil_wire_RobotState>::create(m.participant, m.state_topic, state_qos));
+  VIGIL_TRY(m.ack_writer,
+            wire::Writer<vigil_wire_Ack>::create(m.participant, m.ack_topic, ack_qos));
 
   dds_listener_t* listeners[3] = {};
   for (std::uint8_t t = 0; t < 3; ++t) {
@@ -418,12 +452,12 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
   }
   dds_lset_requested_deadline_missed(listeners[kRxHeartbeat], &Impl::on_deadline_missed);
   dds_lset_subscription_matched(listeners[kRxHeartbeat], &Impl::on_publication_matched);
-  auto hb = wire::Reader<vigil_wire_Heartbeat>::create(m.participant, m.heartbeat_topic, heartbeat_qos,
-                                                       listeners[kRxHeartbeat]);
+  auto hb = wire::Reader<vigil_wire_Heartbeat>::create(m.participant, m.heartbeat_topic,
+                                                       heartbeat_qos, listeners[kRxHeartbeat]);
   auto rq = wire::Reader<vigil_wire_Request>::create(m.participant, m.request_topic, request_qos,
                                                      listeners[kRxRequest]);
-  auto mo = wire::Reader<vigil_wire_MotionInstruction>::create(m.participant, m.motion_topic, motion_qos,
-                                                               listeners[kRxMotion]);
+  auto mo = wire::Reader<vigil_wire_MotionInstruction>::create(m.participant, m.motion_topic,
+                                                               motion_qos, listeners[kRxMotion]);
   for (auto* l : listeners) dds_delete_listener(l);
   if (!hb) return hb.error().message;
   if (!rq) return rq.error().message;
@@ -436,7 +470,8 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
   m.plan = cfg.link.plan;
   m.rx.configure(m.plan, wire::Direction::Rx, now_ns);
   m.tx.configure(m.plan, wire::Direction::Tx, now_ns);
-  if (sem_init(&m.tx_sem, 0, 0) != 0) return std::string("sem_init failed for the DDS writer thread");
+  if (sem_init(&m.tx_sem, 0, 0) != 0)
+    return std::string("sem_init failed for the DDS writer thread");
   m.tx_sem_ok = true;
   m.tx_thread = std::thread([&m] { m.writer_main(); });
   return self;
@@ -449,10 +484,12 @@ DdsHostLink::~DdsHostLink() {
   if (impl_->tx_sem_ok) sem_destroy(&impl_->tx_sem);
 }
 
-void DdsHostLink::poll(std::int64_t /*now_ns*/,
-                       FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle>& inbox) noexcept {
+void DdsHostLink::poll(
+    std::int64_t /*now_ns*/,
+    FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle>& inbox) noexcept {
   Impl& m = *impl_;
-  // Link time is the real clock (the listeners stamp arrivals with it), not the loop's nominal time.
+  // Link time is the real clock (the listeners stamp arrivals with it), not the loop's nominal
+  // time.
   const std::int64_t t = mono_ns();
 
   // 1. Binding upkeep: the bound watchdog ended (its heartbeat writer left) or is lost.
@@ -530,10 +567,12 @@ void DdsHostLink::poll(std::int64_t /*now_ns*/,
           hb_msg.decision.estop_wanted = h.estop_wanted;
           hb_msg.decision.estop_seq = m.decision_seq(kEStop, it.participant, h.estop_request_seq);
           hb_msg.decision.monitor_speed_pct = h.monitor_speed_target_pct;
-          hb_msg.decision.monitor_speed_seq = m.decision_seq(kMonitor, it.participant, h.monitor_speed_request_seq);
+          hb_msg.decision.monitor_speed_seq =
+              m.decision_seq(kMonitor, it.participant, h.monitor_speed_request_seq);
           hb_msg.decision.beep_level = h.beep_level;
           hb_msg.decision.message_code = h.message_code;
-          hb_msg.decision.feedback_seq = m.decision_seq(kFeedback, it.participant, h.feedback_request_seq);
+          hb_msg.decision.feedback_seq =
+              m.decision_seq(kFeedback, it.participant, h.feedback_request_seq);
           m.echo_seq = h.seq;
           m.echo_send_time_ns = h.send_time_ns;
           m.echo_release_ns = st.release_ns;
@@ -589,11 +628,13 @@ void DdsHostLink::poll(std::int64_t /*now_ns*/,
   }
 }
 
-std::uint32_t DdsHostLink::publish(std::int64_t /*now_ns*/, const firmware::StepOutput& out) noexcept {
+std::uint32_t DdsHostLink::publish(std::int64_t /*now_ns*/,
+                                   const firmware::StepOutput& out) noexcept {
   Impl& m = *impl_;
   const std::int64_t t = mono_ns();
   for (const fw::Ack& a : out.acks) {
-    if (a.kind == fw::HostMessageKind::Heartbeat) continue;  // heartbeats are acknowledged by the state echo
+    if (a.kind == fw::HostMessageKind::Heartbeat)
+      continue;  // heartbeats are acknowledged by the state echo
     const auto kind = static_cast<std::size_t>(a.kind);
     if (kind >= kKinds) continue;
     wire::Ack w;
@@ -605,8 +646,10 @@ std::uint32_t DdsHostLink::publish(std::int64_t /*now_ns*/, const firmware::Step
     o.item.topic = kTxAck;
     o.t_ns = t;
     wire::encode(w, o.item.u.ack);
-    if (m.tx_ring.push(o)) ++m.c.acks_published;
-    else m.tx_ring_overflow.fetch_add(1, std::memory_order_relaxed);
+    if (m.tx_ring.push(o))
+      ++m.c.acks_published;
+    else
+      m.tx_ring_overflow.fetch_add(1, std::memory_order_relaxed);
   }
   std::uint32_t published = 0;
   if (m.publish_calls++ % m.cfg.publish_every_cycles == 0) {
@@ -622,8 +665,10 @@ std::uint32_t DdsHostLink::publish(std::int64_t /*now_ns*/, const firmware::Step
     o.item.topic = kTxState;
     o.t_ns = t;
     wire::encode(s, o.item.u.state);
-    if (m.tx_ring.push(o)) ++m.c.states_published;
-    else m.tx_ring_overflow.fetch_add(1, std::memory_order_relaxed);
+    if (m.tx_ring.push(o))
+      ++m.c.states_published;
+    else
+      m.tx_ring_overflow.fetch_add(1, std::memory_order_relaxed);
     published = s.seq;  // numbered even if the ring was full: an echo of it cannot come, no harm
   }
   sem_post(&m.tx_sem);  // never blocks; wakes the writer thread
@@ -672,9 +717,13 @@ std::string guid_text(const std::array<std::uint8_t, 16>& g) {
 std::string link_report_json(const DdsHostLink& link) {
   const DdsLinkCounters c = link.counters();
   const auto imp = [](const wire::ImpairmentStats& x) {
-    return nlohmann::json{{"offered", x.offered},       {"delivered", x.delivered},   {"lost", x.lost},
-                          {"outage_dropped", x.outage_dropped}, {"duplicated", x.duplicated},
-                          {"reordered", x.reordered},   {"overflow", x.overflow}};
+    return nlohmann::json{{"offered", x.offered},
+                          {"delivered", x.delivered},
+                          {"lost", x.lost},
+                          {"outage_dropped", x.outage_dropped},
+                          {"duplicated", x.duplicated},
+                          {"reordered", x.reordered},
+                          {"overflow", x.overflow}};
   };
   const DdsHostLinkConfig& cfg = link.config();
   nlohmann::json j;
@@ -682,10 +731,14 @@ std::string link_report_json(const DdsHostLink& link) {
   j["domain"] = cfg.link.domain_id;
   j["dds_config"] = link.dds_config().origin;
   const wire::SecurityConfig& sec = link.security();
-  j["security"] = sec.enabled ? nlohmann::json{{"mode", "secure"}, {"role", wire::to_string(sec.role)},
-                                               {"dir", sec.dir}, {"dir_origin", sec.dir_origin},
-                                               {"governance", sec.governance}, {"permissions", sec.permissions}}
-                              : nlohmann::json{{"mode", "insecure"}, {"warning", wire::insecure_warning()}};
+  j["security"] = sec.enabled
+                      ? nlohmann::json{{"mode", "secure"},
+                                       {"role", wire::to_string(sec.role)},
+                                       {"dir", sec.dir},
+                                       {"dir_origin", sec.dir_origin},
+                                       {"governance", sec.governance},
+                                       {"permissions", sec.permissions}}
+                      : nlohmann::json{{"mode", "insecure"}, {"warning", wire::insecure_warning()}};
   j["publish_every_cycles"] = cfg.publish_every_cycles;
   j["impairment"] = wire::describe(cfg.link.plan);
   j["states_published"] = c.states_published;
@@ -704,7 +757,8 @@ std::string link_report_json(const DdsHostLink& link) {
   j["heartbeat_deadline_missed"] = c.heartbeat_deadline_missed;
   const auto per_kind = [](const std::array<std::uint64_t, kHostKinds>& a) {
     nlohmann::json o = nlohmann::json::object();
-    for (std::size_t k = 0; k < kHostKinds; ++k) o[wire::to_string(static_cast<wire::RequestKind>(k))] = a[k];
+    for (std::size_t k = 0; k < kHostKinds; ++k)
+      o[wire::to_string(static_cast<wire::RequestKind>(k))] = a[k];
     return o;
   };
   nlohmann::json b;
@@ -719,7 +773,8 @@ std::string link_report_json(const DdsHostLink& link) {
   j["binding"] = b;
   j["flood_dropped"] = per_kind(c.flood_dropped);
   nlohmann::json rj = nlohmann::json::object();
-  for (std::size_t r = 1; r < wire::kRejectReasons; ++r) rj[wire::to_string(static_cast<wire::RejectReason>(r))] = c.rejected[r];
+  for (std::size_t r = 1; r < wire::kRejectReasons; ++r)
+    rj[wire::to_string(static_cast<wire::RejectReason>(r))] = c.rejected[r];
   j["rejected"] = rj;
   j["heartbeats_superseded"] = c.heartbeats_superseded;
   j["nacks"] = c.nacks;

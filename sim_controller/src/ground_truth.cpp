@@ -20,17 +20,20 @@ std::int64_t mono_ns() noexcept {
 
 const char* to_string(GroundTruthError e) noexcept {
   switch (e) {
-    case GroundTruthError::Scene: return "ground-truth scene could not be built";
+    case GroundTruthError::Scene:
+      return "ground-truth scene could not be built";
   }
   return "unknown ground-truth error";
 }
 
 GroundTruth::~GroundTruth() = default;
 
-Result<std::unique_ptr<GroundTruth>, Error<GroundTruthError>> GroundTruth::create(const cell::CellModel& cell,
-                                                                                 const GroundTruthOptions& options) {
+Result<std::unique_ptr<GroundTruth>, Error<GroundTruthError>> GroundTruth::create(
+    const cell::CellModel& cell, const GroundTruthOptions& options) {
   auto scene = geometry::Scene::from_cell(cell);
-  if (!scene) return Error<GroundTruthError>{GroundTruthError::Scene, "ground truth: " + scene.error().message};
+  if (!scene)
+    return Error<GroundTruthError>{GroundTruthError::Scene,
+                                   "ground truth: " + scene.error().message};
   std::unique_ptr<GroundTruth> g(new GroundTruth());
   g->scene_ = std::make_unique<geometry::Scene>(std::move(*scene));
   g->request_ = std::make_unique<geometry::ClearanceRequest>();
@@ -47,13 +50,15 @@ const GroundTruthSample& GroundTruth::update(const JointArray& q_true_rad) noexc
   cost_.record_ns(mono_ns() - t0);
   const geometry::ClearanceResult& r = *result_;
   GroundTruthSample s;
-  s.clearance_m = std::isnan(r.min_distance) ? -std::numeric_limits<Scalar>::infinity() : r.min_distance;
+  s.clearance_m =
+      std::isnan(r.min_distance) ? -std::numeric_limits<Scalar>::infinity() : r.min_distance;
   s.exact = r.min_exact;
   s.pair = r.closest_pair;
   bool failed = std::isnan(r.min_distance);
   for (std::size_t i = 0; i < r.under_low.size() && !failed; ++i) {
     const auto st = r.pairs[r.under_low[i]].status;
-    failed = st == geometry::DistanceStatus::IterationLimit || st == geometry::DistanceStatus::InvalidInput;
+    failed = st == geometry::DistanceStatus::IterationLimit ||
+             st == geometry::DistanceStatus::InvalidInput;
   }
   s.contact = r.collision || s.clearance_m < 0.0 || failed;
   if (failed) ++failed_;

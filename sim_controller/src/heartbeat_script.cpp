@@ -10,9 +10,12 @@ namespace vigil::sim {
 
 const char* to_string(HeartbeatScriptError e) noexcept {
   switch (e) {
-    case HeartbeatScriptError::FileNotFound: return "file not found";
-    case HeartbeatScriptError::Syntax: return "syntax error";
-    case HeartbeatScriptError::OutOfRange: return "value out of range";
+    case HeartbeatScriptError::FileNotFound:
+      return "file not found";
+    case HeartbeatScriptError::Syntax:
+      return "syntax error";
+    case HeartbeatScriptError::OutOfRange:
+      return "value out of range";
   }
   return "unknown heartbeat script error";
 }
@@ -54,29 +57,34 @@ Result<HeartbeatScript, Error<HeartbeatScriptError>> parse_heartbeat_script_text
     };
     auto window = [&](double start_s, double dur_s) -> std::optional<Err> {
       if (start_s < 0.0 || start_s > 1e6) {
-        return err(HeartbeatScriptError::OutOfRange, "start " + fmt(start_s) + " s is outside [0, 1e6]");
+        return err(HeartbeatScriptError::OutOfRange,
+                   "start " + fmt(start_s) + " s is outside [0, 1e6]");
       }
       if (dur_s <= 0.0 || dur_s > 1e6) {
-        return err(HeartbeatScriptError::OutOfRange, "duration " + fmt(dur_s) + " s is outside (0, 1e6]");
+        return err(HeartbeatScriptError::OutOfRange,
+                   "duration " + fmt(dur_s) + " s is outside (0, 1e6]");
       }
       return std::nullopt;
     };
     if (cmd == "PERIOD") {
       if (auto e = want(1, "period MS")) return *e;
       if (v[0] < 1.0 || v[0] > 10000.0) {
-        return err(HeartbeatScriptError::OutOfRange, "period " + fmt(v[0]) + " ms is outside [1, 10000]");
+        return err(HeartbeatScriptError::OutOfRange,
+                   "period " + fmt(v[0]) + " ms is outside [1, 10000]");
       }
       s.period_ns = s2ns(v[0] * 1e-3);
     } else if (cmd == "START") {
       if (auto e = want(1, "start S")) return *e;
       if (v[0] < 0.0 || v[0] > 1e6) {
-        return err(HeartbeatScriptError::OutOfRange, "start " + fmt(v[0]) + " s is outside [0, 1e6]");
+        return err(HeartbeatScriptError::OutOfRange,
+                   "start " + fmt(v[0]) + " s is outside [0, 1e6]");
       }
       s.start_ns = s2ns(v[0]);
     } else if (cmd == "STOP") {
       if (auto e = want(1, "stop S")) return *e;
       if (v[0] < 0.0 || v[0] > 1e6) {
-        return err(HeartbeatScriptError::OutOfRange, "stop " + fmt(v[0]) + " s is outside [0, 1e6]");
+        return err(HeartbeatScriptError::OutOfRange,
+                   "stop " + fmt(v[0]) + " s is outside [0, 1e6]");
       }
       s.stop_ns = s2ns(v[0]);
     } else if (cmd == "GAP") {
@@ -87,7 +95,8 @@ Result<HeartbeatScript, Error<HeartbeatScriptError>> parse_heartbeat_script_text
       if (auto e = want(3, "delay START_S DURATION_S MS")) return *e;
       if (auto e = window(v[0], v[1])) return *e;
       if (v[2] <= 0.0 || v[2] > 10000.0) {
-        return err(HeartbeatScriptError::OutOfRange, "delay " + fmt(v[2]) + " ms is outside (0, 10000]");
+        return err(HeartbeatScriptError::OutOfRange,
+                   "delay " + fmt(v[2]) + " ms is outside (0, 10000]");
       }
       if (v[2] > max_delay_ms) {
         max_delay_ms = v[2];
@@ -123,8 +132,9 @@ ScriptedHeartbeatLink::ScriptedHeartbeatLink(const HeartbeatScript& script,
       publish_every_(publish_every_cycles == 0 ? 1 : publish_every_cycles),
       next_send_ns_(script.start_ns) {}
 
-void ScriptedHeartbeatLink::poll(std::int64_t now_ns,
-                                 FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle>& inbox) noexcept {
+void ScriptedHeartbeatLink::poll(
+    std::int64_t now_ns,
+    FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle>& inbox) noexcept {
   // Send everything due by now (bounded: one per period since the last call, capped).
   for (int guard = 0; next_send_ns_ <= now_ns && guard < 100000; ++guard) {
     const std::int64_t t = next_send_ns_;
@@ -149,7 +159,8 @@ void ScriptedHeartbeatLink::poll(std::int64_t now_ns,
     for (std::size_t i = 0; i < pending_.size(); ++i) {
       if (pending_[i].deliver_ns > now_ns) continue;
       if (best == pending_.size() || pending_[i].deliver_ns < pending_[best].deliver_ns ||
-          (pending_[i].deliver_ns == pending_[best].deliver_ns && pending_[i].seq < pending_[best].seq)) {
+          (pending_[i].deliver_ns == pending_[best].deliver_ns &&
+           pending_[i].seq < pending_[best].seq)) {
         best = i;
       }
     }

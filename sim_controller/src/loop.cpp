@@ -9,11 +9,16 @@ namespace vigil::sim {
 
 const char* to_string(LoopEnd e) noexcept {
   switch (e) {
-    case LoopEnd::Cycles: return "cycles";
-    case LoopEnd::Duration: return "duration";
-    case LoopEnd::Done: return "done";
-    case LoopEnd::Signal: return "signal";
-    case LoopEnd::VirtualTimeLimit: return "virtual_time_limit";
+    case LoopEnd::Cycles:
+      return "cycles";
+    case LoopEnd::Duration:
+      return "duration";
+    case LoopEnd::Done:
+      return "done";
+    case LoopEnd::Signal:
+      return "signal";
+    case LoopEnd::VirtualTimeLimit:
+      return "virtual_time_limit";
   }
   return "?";
 }
@@ -57,7 +62,7 @@ LoopEnd Loop::run(const std::atomic<bool>& stop, RunStats& st) noexcept {
   const std::int64_t period = cfg_.cycle_ns;
   const std::int64_t start = mono_ns();
   std::int64_t deadline = start;
-  std::uint64_t k = 0;           // nominal cycle index (advances over skipped deadlines too)
+  std::uint64_t k = 0;  // nominal cycle index (advances over skipped deadlines too)
   std::int64_t done_since = -1;
   bool standstill_recorded = false;
   LoopEnd end = LoopEnd::Signal;
@@ -135,10 +140,12 @@ LoopEnd Loop::run(const std::atomic<bool>& stop, RunStats& st) noexcept {
 
     // Statistics of the step's output.
     // Before the first heartbeat (Waiting) the speed is held at 0 by design: not a slow-down.
-    if (out.supervision != firmware::Supervision::Waiting && out.monitor_speed_eff_pct < st.monitor_speed_min_pct) {
+    if (out.supervision != firmware::Supervision::Waiting &&
+        out.monitor_speed_eff_pct < st.monitor_speed_min_pct) {
       st.monitor_speed_min_pct = out.monitor_speed_eff_pct;
     }
-    if (out.supervision != firmware::Supervision::Off && out.supervision != firmware::Supervision::Waiting) {
+    if (out.supervision != firmware::Supervision::Off &&
+        out.supervision != firmware::Supervision::Waiting) {
       st.heartbeat_age.record_ns(out.heartbeat_age_ns);
       st.echo_age.record_ns(out.echo_age_ns);
     }
@@ -146,7 +153,8 @@ LoopEnd Loop::run(const std::atomic<bool>& stop, RunStats& st) noexcept {
     if (cfg_.program_instructions > 0 && out.program_state == firmware::ProgramState::Completed) {
       st.program_completed = true;
     }
-    if (!standstill_recorded && out.stop_reason == firmware::StopReason::HeartbeatLost && !out.moving) {
+    if (!standstill_recorded && out.stop_reason == firmware::StopReason::HeartbeatLost &&
+        !out.moving) {
       standstill_recorded = true;
       if (out.heartbeat_supervision == firmware::Supervision::Lost) {
         st.heartbeat_loss_to_standstill_ms = static_cast<double>(out.heartbeat_age_ns) * 1e-6;

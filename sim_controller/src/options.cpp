@@ -21,7 +21,6 @@ std::vector<OptionExtension*> link_extensions() {
 }
 // ---------------------------------------------------------------------------------------
 
-
 std::string usage(std::span<OptionExtension* const> extensions) {
   std::string u =
       "usage: vigil-controller [OPTIONS]\n"
@@ -29,10 +28,12 @@ std::string usage(std::span<OptionExtension* const> extensions) {
       "Emulated robot controller: 16 ms loop around the firmware core.\n"
       "\n"
       "  --virtual-time          run without sleeping and without network (deterministic)\n"
-      "  --duration S            stop after S seconds of controller time (in real time: since start,\n"
+      "  --duration S            stop after S seconds of controller time (in real time: since "
+      "start,\n"
       "                          CLOCK_MONOTONIC, as the watchdog's --duration)\n"
       "  --cycles N              stop after N cycles\n"
-      "  --cell DIR              cell folder (cell.urdf, cell.srdf, params.yaml); default: reference cell\n"
+      "  --cell DIR              cell folder (cell.urdf, cell.srdf, params.yaml); default: "
+      "reference cell\n"
       "  --params FILE           parameter file; default: DIR/params.yaml\n"
       "  --program FILE          V+-like motion program (docs/formats/program.md)\n"
       "  --pendant FILE          pendant script (docs/formats/pendant.md)\n"
@@ -71,7 +72,8 @@ Result<Options, std::string> parse_options(std::span<const std::string> args,
       if (!value(v)) return std::string("--duration: missing value (seconds)");
       const auto d = parse_double(v, 0.0, 1e7);
       if (!d || *d <= 0.0) {
-        return describe_number_error(a, v, d ? ParseNumberError::OutOfRange : d.error(), "seconds in (0, 1e7]");
+        return describe_number_error(a, v, d ? ParseNumberError::OutOfRange : d.error(),
+                                     "seconds in (0, 1e7]");
       }
       o.duration_s = *d;
     } else if (a == "--cycles") {

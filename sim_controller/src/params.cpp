@@ -76,15 +76,17 @@ config::ConfigResult<SimParams> load_params_from(Reader root, const cell::CellMo
     ob.radius_top_m = o.radius_top_m;
     ob.height_m = o.height_m;
     if (!c.native_obstacles.push_back(ob)) {  // list() bounds the count; never silently drop one
-      return config::ConfigErrorInfo{ConfigError::OutOfRange,
-                                     root.origin() + ": more than kMaxNativeObstacles native obstacles"};
+      return config::ConfigErrorInfo{
+          ConfigError::OutOfRange,
+          root.origin() + ": more than kMaxNativeObstacles native obstacles"};
     }
     p.obstacle_names.push_back(o.name);
   }
   p.link.publish_every_cycles = s.publish_every_cycles;
   if (const char* why = firmware::config_error(p.controller)) {
-    return config::ConfigErrorInfo{ConfigError::InvalidValue,
-                                   root.origin() + ": parameters rejected by the controller: " + why};
+    return config::ConfigErrorInfo{
+        ConfigError::InvalidValue,
+        root.origin() + ": parameters rejected by the controller: " + why};
   }
   return p;
 }

@@ -10,10 +10,14 @@ namespace vigil::sim {
 
 const char* to_string(PendantError e) noexcept {
   switch (e) {
-    case PendantError::FileNotFound: return "file not found";
-    case PendantError::Syntax: return "syntax error";
-    case PendantError::OutOfRange: return "value out of range";
-    case PendantError::TimeOrder: return "time goes backwards";
+    case PendantError::FileNotFound:
+      return "file not found";
+    case PendantError::Syntax:
+      return "syntax error";
+    case PendantError::OutOfRange:
+      return "value out of range";
+    case PendantError::TimeOrder:
+      return "time goes backwards";
   }
   return "unknown pendant error";
 }
@@ -50,14 +54,17 @@ Result<PendantScript, Error<PendantError>> parse_pendant_text(const std::string&
     double t = last_t;
     if (auto v = text::number(w[0])) {
       t = *v;
-      if (t < 0.0 || t > 1e6) return err(PendantError::OutOfRange, "time " + fmt(t) + " s is outside [0, 1e6]");
+      if (t < 0.0 || t > 1e6)
+        return err(PendantError::OutOfRange, "time " + fmt(t) + " s is outside [0, 1e6]");
       if (t < last_t) {
-        return err(PendantError::TimeOrder,
-                   "time " + fmt(t) + " s is earlier than the previous line's " + fmt(last_t) + " s");
+        return err(
+            PendantError::TimeOrder,
+            "time " + fmt(t) + " s is earlier than the previous line's " + fmt(last_t) + " s");
       }
       k = 1;
       if (w.size() == 1) return err(PendantError::Syntax, "a time needs a command after it");
-    } else if (std::isdigit(static_cast<unsigned char>(w[0][0])) || w[0][0] == '-' || w[0][0] == '.') {
+    } else if (std::isdigit(static_cast<unsigned char>(w[0][0])) || w[0][0] == '-' ||
+               w[0][0] == '.') {
       return err(PendantError::Syntax, "'" + w[0] + "' is not a valid time");
     }
     last_t = t;
@@ -104,7 +111,8 @@ Result<PendantScript, Error<PendantError>> parse_pendant_text(const std::string&
         e.jog_mode = firmware::JogMode::Joint;
         const auto j = text::number(axis);
         if (!j || *j != std::floor(*j)) {
-          return err(PendantError::Syntax, "JOG JOINT takes a joint number, got '" + w[k + 2] + "'");
+          return err(PendantError::Syntax,
+                     "JOG JOINT takes a joint number, got '" + w[k + 2] + "'");
         }
         if (*j < 1 || *j > static_cast<double>(dof)) {
           return err(PendantError::OutOfRange,
@@ -159,8 +167,9 @@ Result<PendantScript, Error<PendantError>> parse_pendant_text(const std::string&
       if (auto x = want(0)) return *x;
       e.action = PendantAction::Start;
     } else {
-      return err(PendantError::Syntax, "unknown command '" + w[k] +
-                                           "' (MODE, JOG, RELEASE, SPEED, ESTOP, ESTOP_RELEASE, RESET, START)");
+      return err(PendantError::Syntax,
+                 "unknown command '" + w[k] +
+                     "' (MODE, JOG, RELEASE, SPEED, ESTOP, ESTOP_RELEASE, RESET, START)");
     }
     s.events.push_back(e);
   }

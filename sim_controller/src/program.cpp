@@ -10,11 +10,16 @@ namespace vigil::sim {
 
 const char* to_string(ProgramError e) noexcept {
   switch (e) {
-    case ProgramError::FileNotFound: return "file not found";
-    case ProgramError::Syntax: return "syntax error";
-    case ProgramError::OutOfRange: return "value out of range";
-    case ProgramError::Unreachable: return "target unreachable";
-    case ProgramError::Structure: return "program structure";
+    case ProgramError::FileNotFound:
+      return "file not found";
+    case ProgramError::Syntax:
+      return "syntax error";
+    case ProgramError::OutOfRange:
+      return "value out of range";
+    case ProgramError::Unreachable:
+      return "target unreachable";
+    case ProgramError::Structure:
+      return "program structure";
   }
   return "unknown program error";
 }
@@ -66,7 +71,8 @@ struct Parser {
     std::size_t i = 0;
     while (true) {
       std::size_t j = inner.find(',', i);
-      std::string_view tok = inner.substr(i, j == std::string_view::npos ? std::string_view::npos : j - i);
+      std::string_view tok =
+          inner.substr(i, j == std::string_view::npos ? std::string_view::npos : j - i);
       auto v = text::number(tok);
       if (!v) {
         return err(line, ProgramError::Syntax,
@@ -146,8 +152,7 @@ struct Parser {
         table_rad = deg2rad(v[6]);
       }
       const Iso3 T_base_tool = trans_to_pose(v[0], v[1], v[2], v[3], v[4], v[5]);
-      const Iso3 T_world_tool =
-          ctx.arm ? Iso3(ctx.arm->T_world_base * T_base_tool) : T_base_tool;
+      const Iso3 T_world_tool = ctx.arm ? Iso3(ctx.arm->T_world_base * T_base_tool) : T_base_tool;
       if (ctx.arm) {
         const auto sol = ctx.arm->solve(T_world_tool);
         if (sol.status == kinematics::IkStatus::Unreachable || sol.q.empty()) {
@@ -237,7 +242,8 @@ struct Parser {
       }
       const auto a = text::words(r);
       if (a.empty() || a.size() > 2) {
-        return err(n, ProgramError::Syntax, "ACCEL takes an acceleration and an optional deceleration (%)");
+        return err(n, ProgramError::Syntax,
+                   "ACCEL takes an acceleration and an optional deceleration (%)");
       }
       double vals[2] = {accel, decel};
       for (std::size_t i = 0; i < a.size(); ++i) {
@@ -283,16 +289,19 @@ Result<Program, Error<ProgramError>> parse_program_text(const std::string& text,
                                                         const std::string& origin,
                                                         const ProgramContext& ctx) {
   Parser p{origin, ctx, {}};
-  if (ctx.table_q_index >= 0) p.table_rad = ctx.initial_q_rad[static_cast<std::size_t>(ctx.table_q_index)];
+  if (ctx.table_q_index >= 0)
+    p.table_rad = ctx.initial_q_rad[static_cast<std::size_t>(ctx.table_q_index)];
   const auto ls = text::lines(text);
   for (std::size_t i = 0; i < ls.size(); ++i) {
     if (auto e = p.line(i + 1, ls[i])) return *e;
   }
   if (p.in_program && !p.ended) {
-    return Err{ProgramError::Structure, origin + ":" + std::to_string(ls.size()) + ": .PROGRAM without .END"};
+    return Err{ProgramError::Structure,
+               origin + ":" + std::to_string(ls.size()) + ": .PROGRAM without .END"};
   }
   if (p.prog.moves.empty()) {
-    return Err{ProgramError::Structure, origin + ":" + std::to_string(ls.size()) + ": no motion instruction"};
+    return Err{ProgramError::Structure,
+               origin + ":" + std::to_string(ls.size()) + ": no motion instruction"};
   }
   return std::move(p.prog);
 }

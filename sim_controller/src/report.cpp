@@ -59,7 +59,8 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   j["final_mode"] = o.mode == firmware::Mode::Manual ? "MANUAL" : "AUTO";
   // The active reason at exit, else the most recent stop of the run (a heartbeat loss that
   // recovered still names itself); stop_active says which.
-  j["stop_reason"] = to_string(o.stop_reason != firmware::StopReason::None ? o.stop_reason : o.last_stop_reason);
+  j["stop_reason"] =
+      to_string(o.stop_reason != firmware::StopReason::None ? o.stop_reason : o.last_stop_reason);
   j["stop_active"] = o.stop_reason != firmware::StopReason::None;
   j["stops"] = o.stops;
   j["program_state"] = firmware::to_string(o.program_state);
@@ -101,7 +102,8 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
     j["echo_loss_to_standstill_ms"] = nullptr;
   }
   std::vector<double> q;
-  for (std::size_t i = 0; i < 7 && i < o.q_meas_rad.size(); ++i) q.push_back(rad2deg(o.q_meas_rad[i]));
+  for (std::size_t i = 0; i < 7 && i < o.q_meas_rad.size(); ++i)
+    q.push_back(rad2deg(o.q_meas_rad[i]));
   j["final_joints_deg"] = q;
   j["final_tool_mm"] = {o.tool_p_m[0] * 1e3, o.tool_p_m[1] * 1e3, o.tool_p_m[2] * 1e3};
   if (!info.link_json.empty()) j["link"] = nlohmann::json::parse(info.link_json, nullptr, false);

@@ -51,7 +51,8 @@ inline std::optional<double> number(std::string_view s) {
 
 /// Reads a whole regular file of at most `limit` bytes; the error message names the path
 /// and, for a directory, device, FIFO or an oversized file, why.
-inline Result<std::string, FileErrorInfo> read_file(const std::string& path, const ByteLimit& limit) {
+inline Result<std::string, FileErrorInfo> read_file(const std::string& path,
+                                                    const ByteLimit& limit) {
   return read_text_file(path, limit);
 }
 

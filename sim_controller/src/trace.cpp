@@ -2,8 +2,8 @@
 #include "vigil/sim/trace.hpp"
 
 #include <chrono>
-#include <cmath>
 #include <cinttypes>
+#include <cmath>
 #include <cstring>
 
 namespace vigil::sim {
@@ -54,10 +54,14 @@ namespace {
 const char* mode_name(firmware::Mode m) { return m == firmware::Mode::Manual ? "MANUAL" : "AUTO"; }
 const char* jog_name(firmware::JogMode j) {
   switch (j) {
-    case firmware::JogMode::None: return "none";
-    case firmware::JogMode::Joint: return "joint";
-    case firmware::JogMode::World: return "world";
-    case firmware::JogMode::Tool: return "tool";
+    case firmware::JogMode::None:
+      return "none";
+    case firmware::JogMode::Joint:
+      return "joint";
+    case firmware::JogMode::World:
+      return "world";
+    case firmware::JogMode::Tool:
+      return "tool";
   }
   return "?";
 }
@@ -70,31 +74,39 @@ int format_trace_line(const TraceRecord& r, char* buf, std::size_t size) noexcep
     if (n > size) n = size;
   };
   put(std::snprintf(buf, size, "%" PRIu64 ",%.3f", r.cycle, static_cast<double>(r.time_ns) * 1e-9));
-  for (std::size_t j = 0; j < r.dof; ++j) put(std::snprintf(buf + n, size - n, ",%.6f", rad2deg(r.q_meas_rad[j])));
-  for (std::size_t j = 0; j < r.dof; ++j) put(std::snprintf(buf + n, size - n, ",%.6f", rad2deg(r.q_cmd_rad[j])));
+  for (std::size_t j = 0; j < r.dof; ++j)
+    put(std::snprintf(buf + n, size - n, ",%.6f", rad2deg(r.q_meas_rad[j])));
+  for (std::size_t j = 0; j < r.dof; ++j)
+    put(std::snprintf(buf + n, size - n, ",%.6f", rad2deg(r.q_cmd_rad[j])));
   put(std::snprintf(buf + n, size - n, ",%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f", r.tool_p_m[0] * 1e3,
-                    r.tool_p_m[1] * 1e3, r.tool_p_m[2] * 1e3, r.tool_quat_wxyz[0], r.tool_quat_wxyz[1],
-                    r.tool_quat_wxyz[2], r.tool_quat_wxyz[3]));
-  put(std::snprintf(buf + n, size - n, ",%s,%d,%d,%.3f,%.3f,%.4f,%.3f,%s,%s,%u,%.5f,%s,%s,%u,%u,%u,%u",
-                    mode_name(r.mode), r.estop_latched ? 1 : 0, r.moving ? 1 : 0,
-                    r.monitor_speed_cmd_pct, r.monitor_speed_eff_pct, r.heartbeat_scale,
-                    static_cast<double>(r.heartbeat_age_ns) * 1e-6, to_string(r.supervision),
-                    to_string(r.motion_type), r.motion_id, r.progress, jog_name(r.jog_mode),
-                    to_string(r.stop_reason), static_cast<unsigned>(r.fault_code),
-                    static_cast<unsigned>(r.beep_level), static_cast<unsigned>(r.message_code),
-                    r.instructions_done));
+                    r.tool_p_m[1] * 1e3, r.tool_p_m[2] * 1e3, r.tool_quat_wxyz[0],
+                    r.tool_quat_wxyz[1], r.tool_quat_wxyz[2], r.tool_quat_wxyz[3]));
+  put(std::snprintf(
+      buf + n, size - n, ",%s,%d,%d,%.3f,%.3f,%.4f,%.3f,%s,%s,%u,%.5f,%s,%s,%u,%u,%u,%u",
+      mode_name(r.mode), r.estop_latched ? 1 : 0, r.moving ? 1 : 0, r.monitor_speed_cmd_pct,
+      r.monitor_speed_eff_pct, r.heartbeat_scale, static_cast<double>(r.heartbeat_age_ns) * 1e-6,
+      to_string(r.supervision), to_string(r.motion_type), r.motion_id, r.progress,
+      jog_name(r.jog_mode), to_string(r.stop_reason), static_cast<unsigned>(r.fault_code),
+      static_cast<unsigned>(r.beep_level), static_cast<unsigned>(r.message_code),
+      r.instructions_done));
   // Ground truth: empty cell when the emulator runs without it.
-  if (std::isfinite(r.true_clearance_mm)) put(std::snprintf(buf + n, size - n, ",%.3f", r.true_clearance_mm));
-  else put(std::snprintf(buf + n, size - n, ","));
+  if (std::isfinite(r.true_clearance_mm))
+    put(std::snprintf(buf + n, size - n, ",%.3f", r.true_clearance_mm));
+  else
+    put(std::snprintf(buf + n, size - n, ","));
   put(std::snprintf(buf + n, size - n, ",%.3f,%s\n", static_cast<double>(r.echo_age_ns) * 1e-6,
                     to_string(r.echo_supervision)));
   return static_cast<int>(n);
 }
 
 Result<std::unique_ptr<TraceWriter>, Error<TraceError>> TraceWriter::open(
-    const std::filesystem::path& file, std::size_t dof, bool blocking_when_full, std::size_t capacity) {
+    const std::filesystem::path& file, std::size_t dof, bool blocking_when_full,
+    std::size_t capacity) {
   std::FILE* f = std::fopen(file.string().c_str(), "w");
-  if (!f) return Error<TraceError>{TraceError::CannotOpen, file.string() + ": cannot open trace file for writing: " + std::strerror(errno)};
+  if (!f)
+    return Error<TraceError>{
+        TraceError::CannotOpen,
+        file.string() + ": cannot open trace file for writing: " + std::strerror(errno)};
   std::unique_ptr<TraceWriter> w(new TraceWriter(f, capacity, blocking_when_full));
   const std::string h = trace_header(dof);
   std::fwrite(h.data(), 1, h.size(), f);
@@ -128,7 +140,8 @@ void TraceWriter::run() {
     const std::uint64_t t = tail_.load(std::memory_order_relaxed);
     const std::uint64_t h = head_.load(std::memory_order_acquire);
     if (t == h) {
-      if (stop_.load(std::memory_order_acquire) && head_.load(std::memory_order_acquire) == t) break;
+      if (stop_.load(std::memory_order_acquire) && head_.load(std::memory_order_acquire) == t)
+        break;
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
       continue;
     }

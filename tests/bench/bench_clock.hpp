@@ -36,7 +36,9 @@ class Timings {
     t_.reserve(n);
     cpu_.reserve(n);
   }
-  void add(Clock::duration d) { t_.push_back(std::chrono::duration<double, std::micro>(d).count()); }
+  void add(Clock::duration d) {
+    t_.push_back(std::chrono::duration<double, std::micro>(d).count());
+  }
   void add_cpu(double us) { cpu_.push_back(us); }
   void report(benchmark::State& state, const char* count_name = "queries") {
     put(state, t_, "");

@@ -50,12 +50,14 @@ std::vector<MoveSpec> line_program(const ControllerConfig& c) {
   ArmJoints a{};
   for (std::size_t j = 0; j < kArmJoints; ++j) a[j] = home()[j];
   const Iso3 T0 = c.arm.tool_pose(a);
-  const Vec3 corners[4] = {{0.05, 0.05, 0.0}, {-0.05, 0.05, 0.03}, {-0.05, -0.05, 0.0}, {0.05, -0.05, -0.03}};
+  const Vec3 corners[4] = {
+      {0.05, 0.05, 0.0}, {-0.05, 0.05, 0.03}, {-0.05, -0.05, 0.0}, {0.05, -0.05, -0.03}};
   std::vector<MoveSpec> p;
   for (int k = 0; k < 4; ++k) {
     Iso3 T = T0;
     T.translation() += corners[k];
-    T.linear() = (Eigen::AngleAxis<Scalar>(0.15 * (k % 2 ? 1 : -1), Vec3::UnitZ()) * T0.rotation()).eval();
+    T.linear() =
+        (Eigen::AngleAxis<Scalar>(0.15 * (k % 2 ? 1 : -1), Vec3::UnitZ()) * T0.rotation()).eval();
     MoveSpec m;
     m.type = MoveType::Linear;
     m.cartesian_target = true;
@@ -70,7 +72,8 @@ std::vector<MoveSpec> line_program(const ControllerConfig& c) {
 }
 
 struct Runner {
-  explicit Runner(const ControllerConfig& cfg) : ctl(std::make_unique<Controller>(cfg)), out(std::make_unique<StepOutput>()) {
+  explicit Runner(const ControllerConfig& cfg)
+      : ctl(std::make_unique<Controller>(cfg)), out(std::make_unique<StepOutput>()) {
     std::memset(static_cast<void*>(out.get()), 0, sizeof(StepOutput));
     out->q_cmd_rad = cfg.initial_q_rad;
   }
@@ -93,7 +96,10 @@ struct Runner {
 void report(benchmark::State& state, std::vector<std::int64_t>& ns) {
   if (ns.empty()) return;
   std::sort(ns.begin(), ns.end());
-  auto pct = [&](double q) { return static_cast<double>(ns[static_cast<std::size_t>(q * static_cast<double>(ns.size() - 1))]); };
+  auto pct = [&](double q) {
+    return static_cast<double>(
+        ns[static_cast<std::size_t>(q * static_cast<double>(ns.size() - 1))]);
+  };
   state.counters["p50_ns"] = pct(0.50);
   state.counters["p99_ns"] = pct(0.99);
   state.counters["max_ns"] = static_cast<double>(ns.back());
@@ -123,7 +129,8 @@ void BM_StepAutoStraightLines(benchmark::State& state) {
     r.ctl->step(r.in, *r.out);
     const auto t1 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(r.out->q_cmd_rad);
-    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+    if (ns.size() < ns.capacity())
+      ns.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
     ++i;
   }
   state.counters["instructions_done"] = r.out->instructions_done;
@@ -152,10 +159,12 @@ void BM_StepJog(benchmark::State& state) {
     const auto t1 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(r.out->q_cmd_rad);
     moving += r.out->moving ? 1 : 0;
-    if (ns.size() < ns.capacity()) ns.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
+    if (ns.size() < ns.capacity())
+      ns.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
     ++i;
   }
-  state.counters["moving_pct"] = 100.0 * static_cast<double>(moving) / static_cast<double>(std::max<std::int64_t>(i, 1));
+  state.counters["moving_pct"] =
+      100.0 * static_cast<double>(moving) / static_cast<double>(std::max<std::int64_t>(i, 1));
   report(state, ns);
 }
 BENCHMARK(BM_StepJog)->Iterations(50000);

@@ -10,8 +10,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <cstdlib>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <random>
@@ -219,7 +219,8 @@ SceneFixture& scene_fixture() {
   auto s = Scene::from_cell(f.cell);
   if (!s) return f;
   f.scene = std::move(*s);
-  f.random_q = scale::random_configurations(f.cell.tree, std::getenv("VIGIL_BENCH_QUICK") ? 512 : 4096, 7);
+  f.random_q =
+      scale::random_configurations(f.cell.tree, std::getenv("VIGIL_BENCH_QUICK") ? 512 : 4096, 7);
   // Smooth path between random configurations (about 1 degree per sample on the largest joint).
   for (std::size_t k = 0; k + 1 < std::min<std::size_t>(f.random_q.size(), 33); ++k) {
     const JointArray& a = f.random_q[k];
@@ -272,7 +273,9 @@ void scene_clearance_fcl_smooth(benchmark::State& s) { scene_fcl(s, fcl::GST_LIB
 const int kSceneIterations = std::getenv("VIGIL_BENCH_QUICK") ? 1024 : 3 * 4096;
 BENCHMARK(scene_clearance_ours)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
 BENCHMARK(scene_clearance_fcl)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
-BENCHMARK(scene_clearance_ours_first_contact)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
+BENCHMARK(scene_clearance_ours_first_contact)
+    ->Iterations(kSceneIterations)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(scene_clearance_fcl_indep)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
 BENCHMARK(scene_clearance_ours_smooth)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);
 BENCHMARK(scene_clearance_fcl_smooth)->Iterations(kSceneIterations)->Unit(benchmark::kMicrosecond);

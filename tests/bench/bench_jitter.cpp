@@ -24,11 +24,13 @@ std::filesystem::path controller_path() {
 void BM_ControllerJitter(benchmark::State& state) {
   double seconds = std::getenv("VIGIL_BENCH_QUICK") ? 2.0 : 10.0;
   if (const char* s = std::getenv("VIGIL_JITTER_S")) seconds = std::atof(s);
-  const auto report = std::filesystem::temp_directory_path() / ("vigil_jitter_" + std::to_string(::getpid()) + ".json");
+  const auto report = std::filesystem::temp_directory_path() /
+                      ("vigil_jitter_" + std::to_string(::getpid()) + ".json");
   nlohmann::json j;
   for (auto _ : state) {
-    const std::string cmd = "'" + controller_path().string() + "' --duration " + std::to_string(seconds) +
-                            " --report '" + report.string() + "' >/dev/null 2>&1";
+    const std::string cmd = "'" + controller_path().string() + "' --duration " +
+                            std::to_string(seconds) + " --report '" + report.string() +
+                            "' >/dev/null 2>&1";
     if (std::system(cmd.c_str()) != 0) {
       state.SkipWithError("vigil-controller failed");
       return;

@@ -45,7 +45,8 @@ struct Reference {
   std::string error;
 };
 
-firmware::MoveSpec cart(firmware::MoveType type, Scalar x, Scalar y, Scalar z, Scalar speed_pct, std::uint32_t id) {
+firmware::MoveSpec cart(firmware::MoveType type, Scalar x, Scalar y, Scalar z, Scalar speed_pct,
+                        std::uint32_t id) {
   firmware::MoveSpec m;
   m.type = type;
   m.cartesian_target = true;
@@ -60,10 +61,14 @@ firmware::MoveSpec cart(firmware::MoveType type, Scalar x, Scalar y, Scalar z, S
 /// lines at 30 %, joint moves at 50 %, so that a move lasts longer than the default horizon.
 std::vector<firmware::MoveSpec> scale_program() {
   using firmware::MoveType;
-  return {cart(MoveType::Joint, 0.35, 0.0, 0.50, 50, 1),   cart(MoveType::Linear, 0.45, 0.15, 0.45, 30, 2),
-          cart(MoveType::Linear, 0.45, -0.15, 0.45, 30, 3), cart(MoveType::Joint, 0.15, -0.50, 0.40, 50, 4),
-          cart(MoveType::Linear, 0.30, -0.45, 0.35, 30, 5), cart(MoveType::Joint, 0.35, 0.0, 0.50, 50, 6),
-          cart(MoveType::Joint, 0.15, 0.45, 0.45, 50, 7),   cart(MoveType::Linear, 0.25, 0.45, 0.45, 30, 8),
+  return {cart(MoveType::Joint, 0.35, 0.0, 0.50, 50, 1),
+          cart(MoveType::Linear, 0.45, 0.15, 0.45, 30, 2),
+          cart(MoveType::Linear, 0.45, -0.15, 0.45, 30, 3),
+          cart(MoveType::Joint, 0.15, -0.50, 0.40, 50, 4),
+          cart(MoveType::Linear, 0.30, -0.45, 0.35, 30, 5),
+          cart(MoveType::Joint, 0.35, 0.0, 0.50, 50, 6),
+          cart(MoveType::Joint, 0.15, 0.45, 0.45, 50, 7),
+          cart(MoveType::Linear, 0.25, 0.45, 0.45, 30, 8),
           cart(MoveType::Joint, 0.35, 0.0, 0.50, 50, 9)};
 }
 
@@ -102,9 +107,11 @@ std::string load_reference(Reference& r) {
     if (k % 2 == 0) r.states.push_back(watchdog::testing::to_wire(out, ++seq));
     if (out.program_state == firmware::ProgramState::Completed) break;
   }
-  if (out.program_state != firmware::ProgramState::Completed || out.instructions_done != prog.size()) {
+  if (out.program_state != firmware::ProgramState::Completed ||
+      out.instructions_done != prog.size()) {
     return "scale program did not complete (" + std::to_string(out.instructions_done) + " of " +
-           std::to_string(prog.size()) + " instructions, stop " + firmware::to_string(out.stop_reason) + ")";
+           std::to_string(prog.size()) + " instructions, stop " +
+           firmware::to_string(out.stop_reason) + ")";
   }
   return {};
 }
@@ -122,7 +129,8 @@ wire::RobotState sample(const Reference& ref, std::size_t i) {
   const std::size_t n = ref.states.size();
   wire::RobotState st = ref.states[i % n];
   st.seq = static_cast<std::uint32_t>(i + 1);
-  st.controller_time_ns += static_cast<std::int64_t>(i / n) * static_cast<std::int64_t>(n) * 32'000'000;
+  st.controller_time_ns +=
+      static_cast<std::int64_t>(i / n) * static_cast<std::int64_t>(n) * 32'000'000;
   return st;
 }
 
@@ -154,7 +162,8 @@ Cell& scale_cell(std::size_t bodies, int robots, int robot = 0) {
   s.set_all_thresholds(ref.params.default_d_low_m, ref.params.default_d_high_m);
   // A robot's own scene lacks the other robots' pairs: a params entry without a pair here
   // (UnknownPair) belongs to another robot's watchdog.
-  for (const auto& t : ref.params.pairs) (void)s.set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
+  for (const auto& t : ref.params.pairs)
+    (void)s.set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
   slot->random_q = geometry::scale::random_configurations(s.tree(), kQuick ? 128 : 1024, 7);
   return *slot;
 }
@@ -253,17 +262,38 @@ void scale_watchdog(benchmark::State& state) {
 
 const int kClearanceIterations = kQuick ? 256 : 2048;
 const int kSampleIterations = kQuick ? 64 : 400;
-BENCHMARK(scale_clearance_ours)->Arg(25)->Arg(100)->Arg(400)->Iterations(kClearanceIterations)->Unit(benchmark::kMicrosecond);
-BENCHMARK(scale_clearance_fcl)->Arg(25)->Arg(100)->Arg(400)->Iterations(kClearanceIterations)->Unit(benchmark::kMicrosecond);
+BENCHMARK(scale_clearance_ours)
+    ->Arg(25)
+    ->Arg(100)
+    ->Arg(400)
+    ->Iterations(kClearanceIterations)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(scale_clearance_fcl)
+    ->Arg(25)
+    ->Arg(100)
+    ->Arg(400)
+    ->Iterations(kClearanceIterations)
+    ->Unit(benchmark::kMicrosecond);
 // {bodies, horizon factor, robots}
 BENCHMARK(scale_watchdog)
     ->ArgNames({"bodies", "horizon", "robots"})
-    ->Args({25, 1, 1})->Args({100, 1, 1})->Args({400, 1, 1})
-    ->Args({25, 2, 1})->Args({100, 2, 1})->Args({400, 2, 1})
-    ->Args({25, 4, 1})->Args({100, 4, 1})->Args({400, 4, 1})
-    ->Args({25, 1, 2})->Args({100, 1, 2})->Args({400, 1, 2})
-    ->Args({25, 1, 4})->Args({100, 1, 4})->Args({400, 1, 4})
-    ->Iterations(kSampleIterations)->Unit(benchmark::kMicrosecond);
+    ->Args({25, 1, 1})
+    ->Args({100, 1, 1})
+    ->Args({400, 1, 1})
+    ->Args({25, 2, 1})
+    ->Args({100, 2, 1})
+    ->Args({400, 2, 1})
+    ->Args({25, 4, 1})
+    ->Args({100, 4, 1})
+    ->Args({400, 4, 1})
+    ->Args({25, 1, 2})
+    ->Args({100, 1, 2})
+    ->Args({400, 1, 2})
+    ->Args({25, 1, 4})
+    ->Args({100, 1, 4})
+    ->Args({400, 1, 4})
+    ->Iterations(kSampleIterations)
+    ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

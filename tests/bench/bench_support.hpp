@@ -35,7 +35,8 @@ struct FclScene {
   int distance_calls = 0;
 };
 
-inline bool fcl_distance_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data, double& dist) {
+inline bool fcl_distance_callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data,
+                                  double& dist) {
   auto* s = static_cast<FclScene*>(data);
   const auto a = static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(o1->getUserData()));
   const auto b = static_cast<std::size_t>(reinterpret_cast<std::intptr_t>(o2->getUserData()));
@@ -57,7 +58,8 @@ inline std::unique_ptr<FclScene> make_fcl_scene(const geometry::Scene& scene, co
   fs->solver = solver;
   const std::size_t nb = scene.body_count();
   fs->allowed.assign(nb, std::vector<char>(nb, 0));
-  for (const auto& p : scene.pairs()) fs->allowed[p.body_a][p.body_b] = fs->allowed[p.body_b][p.body_a] = 1;
+  for (const auto& p : scene.pairs())
+    fs->allowed[p.body_a][p.body_b] = fs->allowed[p.body_b][p.body_a] = 1;
   kinematics::LinkPoses P;
   scene.tree().forward(q0, P);
   std::vector<fcl::CollisionObjectd*> raw;
@@ -83,7 +85,8 @@ inline double fcl_scene_clearance(FclScene& fs, const geometry::Scene& scene, co
   for (std::size_t k = 0; k < fs.objects.size(); ++k) {
     const auto& b = scene.body(static_cast<int>(k));
     if (!b.moving) continue;
-    fs.objects[k]->setTransform(geometry::oracle::to_fcl(P[static_cast<std::size_t>(b.link)] * b.T_link_body));
+    fs.objects[k]->setTransform(
+        geometry::oracle::to_fcl(P[static_cast<std::size_t>(b.link)] * b.T_link_body));
     fs.objects[k]->computeAABB();
   }
   fs.manager.update();
@@ -94,7 +97,8 @@ inline double fcl_scene_clearance(FclScene& fs, const geometry::Scene& scene, co
 }
 
 /// Whole-scene clearance, ours (the default request unless given), timed per query over qs in turn.
-inline void bench_scene_ours(benchmark::State& state, geometry::Scene& scene, const std::vector<JointArray>& qs,
+inline void bench_scene_ours(benchmark::State& state, geometry::Scene& scene,
+                             const std::vector<JointArray>& qs,
                              const geometry::ClearanceRequest& req = {}) {
   auto res = std::make_unique<geometry::ClearanceResult>();
   scene.reset_warm_starts();
@@ -122,8 +126,8 @@ inline void bench_scene_ours(benchmark::State& state, geometry::Scene& scene, co
 
 /// The same in FCL (make_fcl_scene, fcl_scene_clearance); exact_pairs_per_query counts its
 /// fcl::distance calls.
-inline void bench_scene_fcl(benchmark::State& state, const geometry::Scene& scene, const std::vector<JointArray>& qs,
-                            fcl::GJKSolverType solver) {
+inline void bench_scene_fcl(benchmark::State& state, const geometry::Scene& scene,
+                            const std::vector<JointArray>& qs, fcl::GJKSolverType solver) {
   auto fs = make_fcl_scene(scene, qs.front(), solver);
   kinematics::LinkPoses P;
   Timings t(1 << 20);

@@ -66,7 +66,8 @@ bool selected(const scenario::Scenario& s, bool quick, const char* filter) {
   // The families replay a base under link conditions this loop does not model.
   for (const char* family : {"blind-", "bursty-", "frozen-", "load-"})
     if (s.base_name.rfind(family, 0) == 0) return false;
-  if (quick) return s.link_label == "clean" && (s.speed_label == "full" || s.speed_label == "custom");
+  if (quick)
+    return s.link_label == "clean" && (s.speed_label == "full" || s.speed_label == "custom");
   return s.link_label == "clean" || s.link_label == "delay100";
 }
 
@@ -81,7 +82,8 @@ Workload record(const scenario::Scenario& s, const std::filesystem::path& dir) {
                  (!params_file ? params_file.error() : input.error()).message.c_str());
     return w;
   }
-  const std::filesystem::path cell_dir = s.cell_dir.empty() ? cell::reference_cell_dir() : s.cell_dir;
+  const std::filesystem::path cell_dir =
+      s.cell_dir.empty() ? cell::reference_cell_dir() : s.cell_dir;
   const std::filesystem::path pf = params_file->empty() ? cell_dir / "params.yaml" : *params_file;
   auto setup = watchdog::make_predictive(cell_dir, pf);
   if (!setup) {
@@ -117,15 +119,18 @@ Workload record(const scenario::Scenario& s, const std::filesystem::path& dir) {
     script = std::move(*p);
   }
   sim::PendantSampler sampler(script);
-  if (const char* traces = std::getenv("VIGIL_BENCH_WATCHDOG_TRACES"); traces != nullptr && *traces != '\0') {
+  if (const char* traces = std::getenv("VIGIL_BENCH_WATCHDOG_TRACES");
+      traces != nullptr && *traces != '\0') {
     std::filesystem::create_directories(traces);
     w.setup.monitor->enable_trace(std::filesystem::path(traces) / (s.name + ".csv"));
   }
   loop.on_sample = [&](const wire::RobotState& st, const link::LinkStats& ls, std::int64_t t,
                        const watchdog::Actions& a) {
-    w.samples.push_back(Sample{st, ls, t, a.estop, a.beep_level, a.set_monitor_speed, a.monitor_speed_pct, a.cause});
+    w.samples.push_back(Sample{st, ls, t, a.estop, a.beep_level, a.set_monitor_speed,
+                               a.monitor_speed_pct, a.cause});
   };
-  const auto cycles = static_cast<std::size_t>(s.duration_s * 1e9 / static_cast<double>(cfg.cycle_ns));
+  const auto cycles =
+      static_cast<std::size_t>(s.duration_s * 1e9 / static_cast<double>(cfg.cycle_ns));
   const auto r = loop.run(
       cycles,
       [&](std::size_t k) {
@@ -152,7 +157,8 @@ std::vector<Workload>& workloads() {
   }
   const bool quick = std::getenv("VIGIL_BENCH_QUICK") != nullptr;
   const char* filter = std::getenv("VIGIL_BENCH_WATCHDOG_FILTER");
-  const auto dir = std::filesystem::temp_directory_path() / ("vigil-bench-watchdog-" + std::to_string(::getpid()));
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("vigil-bench-watchdog-" + std::to_string(::getpid()));
   for (const auto& s : *battery) {
     if (!selected(s, quick, filter)) continue;
     Workload w = record(s, dir / s.name);
@@ -165,9 +171,9 @@ std::vector<Workload>& workloads() {
       std::fprintf(out, "scenario,contacts,seq,cycle,estop,beep,speed_request,speed_pct,cause\n");
       for (const auto& w : all)
         for (const auto& s : w.samples)
-          std::fprintf(out, "%s,%zu,%u,%llu,%d,%u,%d,%.1f,%s\n", w.name.c_str(), w.contacts, s.state.seq,
-                       static_cast<unsigned long long>(s.state.cycle), s.estop ? 1 : 0, s.beep, s.speed ? 1 : 0,
-                       s.speed_pct, watchdog::to_string(s.cause));
+          std::fprintf(out, "%s,%zu,%u,%llu,%d,%u,%d,%.1f,%s\n", w.name.c_str(), w.contacts,
+                       s.state.seq, static_cast<unsigned long long>(s.state.cycle), s.estop ? 1 : 0,
+                       s.beep, s.speed ? 1 : 0, s.speed_pct, watchdog::to_string(s.cause));
       std::fclose(out);
     } else {
       std::fprintf(stderr, "bench_watchdog: %s: cannot write\n", f);
@@ -214,12 +220,15 @@ void watchdog_sample(benchmark::State& state) {
   }
   for (const auto& w : all) contacts += w.contacts;
   if (const char* top = std::getenv("VIGIL_BENCH_WATCHDOG_TOP"); top != nullptr) {
-    const auto n = std::min<std::size_t>(costly.size(), static_cast<std::size_t>(std::max(0, std::atoi(top))));
+    const auto n =
+        std::min<std::size_t>(costly.size(), static_cast<std::size_t>(std::max(0, std::atoi(top))));
     std::partial_sort(costly.begin(), costly.begin() + static_cast<std::ptrdiff_t>(n), costly.end(),
                       [](const Costly& x, const Costly& y) { return x.cpu_us > y.cpu_us; });
     for (std::size_t i = 0; i < n; ++i)
-      std::fprintf(stderr, "costly sample: %s #%zu (seq %u) %.0f us CPU, %zu queries\n", costly[i].w->name.c_str(),
-                   costly[i].index, costly[i].w->samples[costly[i].index].state.seq, costly[i].cpu_us, costly[i].queries);
+      std::fprintf(stderr, "costly sample: %s #%zu (seq %u) %.0f us CPU, %zu queries\n",
+                   costly[i].w->name.c_str(), costly[i].index,
+                   costly[i].w->samples[costly[i].index].state.seq, costly[i].cpu_us,
+                   costly[i].queries);
   }
   state.counters["scenarios"] = static_cast<double>(all.size());
   state.counters["contacts_with"] = static_cast<double>(contacts);
@@ -231,7 +240,9 @@ void watchdog_sample(benchmark::State& state) {
   timings.report(state, "samples");
 }
 
-BENCHMARK(watchdog_sample)->Iterations(std::getenv("VIGIL_BENCH_QUICK") ? 1 : 3)->Unit(benchmark::kMillisecond);
+BENCHMARK(watchdog_sample)
+    ->Iterations(std::getenv("VIGIL_BENCH_QUICK") ? 1 : 3)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

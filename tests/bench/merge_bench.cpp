@@ -24,7 +24,8 @@ json figures(const json& b) {
   json f;
   for (const char* k : {"median", "p99", "mean"}) {
     if (b.contains(std::string(k) + "_us")) f[k] = b[std::string(k) + "_us"];
-    if (b.contains("cpu_" + std::string(k) + "_us")) f["cpu"][k] = b["cpu_" + std::string(k) + "_us"];
+    if (b.contains("cpu_" + std::string(k) + "_us"))
+      f["cpu"][k] = b["cpu_" + std::string(k) + "_us"];
   }
   return f;
 }
@@ -100,8 +101,9 @@ json scale_section(const json& benches) {
       const int r = static_cast<int>(b.value("robots", 0.0));
       const std::string series = "horizon_x" + std::to_string(h) + "_robots_" + std::to_string(r);
       json row = figures(b);
-      for (const char* k : {"bodies", "pairs", "robots", "horizon_factor", "horizon_s", "queries_per_sample",
-                            "path_points", "budget_exhausted_pct", "max_us"}) {
+      for (const char* k :
+           {"bodies", "pairs", "robots", "horizon_factor", "horizon_s", "queries_per_sample",
+            "path_points", "budget_exhausted_pct", "max_us"}) {
         if (b.contains(k)) row[k] = b[k];
       }
       watchdog[series].push_back(row);
@@ -112,11 +114,14 @@ json scale_section(const json& benches) {
   json rows = json::array();
   for (auto& [k, v] : clearance.items()) {
     if (v.contains("ours") && v.contains("fcl")) {
-      v["speedup_vs_fcl"] = {{"median", ratio(v["fcl"], v["ours"], "median")}, {"p99", ratio(v["fcl"], v["ours"], "p99")}};
+      v["speedup_vs_fcl"] = {{"median", ratio(v["fcl"], v["ours"], "median")},
+                             {"p99", ratio(v["fcl"], v["ours"], "p99")}};
     }
     rows.push_back(v);
   }
-  std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) { return a.value("bodies", 0.0) < b.value("bodies", 0.0); });
+  std::sort(rows.begin(), rows.end(), [](const json& a, const json& b) {
+    return a.value("bodies", 0.0) < b.value("bodies", 0.0);
+  });
   out["clearance"] = rows;
   json ours = json::array(), fcl = json::array();
   for (const auto& r : rows) {
@@ -131,19 +136,24 @@ json scale_section(const json& benches) {
   out["exponents"]["clearance_ours"] = exponents(ours);
   out["exponents"]["clearance_fcl"] = exponents(fcl);
   for (auto& [series, list] : watchdog.items()) {
-    std::sort(list.begin(), list.end(), [](const json& a, const json& b) { return a.value("bodies", 0.0) < b.value("bodies", 0.0); });
+    std::sort(list.begin(), list.end(), [](const json& a, const json& b) {
+      return a.value("bodies", 0.0) < b.value("bodies", 0.0);
+    });
     out["exponents"]["watchdog_" + series] = exponents(list);
   }
   out["watchdog"] = watchdog;
-  out["fit"] = "least-squares slope of log(time) against log(pairs) and log(bodies) over the cells of one series";
+  out["fit"] =
+      "least-squares slope of log(time) against log(pairs) and log(bodies) over the cells of one "
+      "series";
   return out;
 }
 
 void print_scale(const json& s) {
   std::printf("scale: whole-scene clearance (median us, wall / thread CPU)\n");
   for (const auto& r : s["clearance"]) {
-    std::printf("  %4.0f bodies %6.0f pairs (%7.1f after sphere, %5.1f exact)", r.value("bodies", 0.0),
-                r.value("pairs", 0.0), r.value("pairs_after_sphere", 0.0), r.value("exact_pairs_per_query", 0.0));
+    std::printf("  %4.0f bodies %6.0f pairs (%7.1f after sphere, %5.1f exact)",
+                r.value("bodies", 0.0), r.value("pairs", 0.0), r.value("pairs_after_sphere", 0.0),
+                r.value("exact_pairs_per_query", 0.0));
     for (const char* impl : {"ours", "fcl"}) {
       if (!r.contains(impl)) continue;
       std::printf("  %s %8.2f / %8.2f", impl, r[impl].value("median", 0.0),
@@ -154,10 +164,12 @@ void print_scale(const json& s) {
   std::printf("scale: watchdog per sample (median / p99 / max us, wall)\n");
   for (const auto& [series, list] : s["watchdog"].items()) {
     for (const auto& r : list) {
-      std::printf("  %-22s %4.0f bodies %6.0f pairs  %9.1f / %9.1f / %9.1f  queries %5.1f  horizon %.2f s\n",
-                  series.c_str(), r.value("bodies", 0.0), r.value("pairs", 0.0), r.value("median", 0.0),
-                  r.value("p99", 0.0), r.value("max_us", 0.0), r.value("queries_per_sample", 0.0),
-                  r.value("horizon_s", 0.0));
+      std::printf(
+          "  %-22s %4.0f bodies %6.0f pairs  %9.1f / %9.1f / %9.1f  queries %5.1f  horizon %.2f "
+          "s\n",
+          series.c_str(), r.value("bodies", 0.0), r.value("pairs", 0.0), r.value("median", 0.0),
+          r.value("p99", 0.0), r.value("max_us", 0.0), r.value("queries_per_sample", 0.0),
+          r.value("horizon_s", 0.0));
     }
   }
   std::printf("scale: growth exponents (time ~ x^k; median wall, thread CPU)\n");
@@ -166,8 +178,9 @@ void print_scale(const json& s) {
       const json& j = e[std::string("vs_") + x][k];
       return j.is_number() ? j.get<double>() : std::nan("");
     };
-    std::printf("  %-34s vs pairs %5.2f / %5.2f   vs bodies %5.2f / %5.2f\n", name.c_str(), v("pairs", "median"),
-                v("pairs", "cpu_median"), v("bodies", "median"), v("bodies", "cpu_median"));
+    std::printf("  %-34s vs pairs %5.2f / %5.2f   vs bodies %5.2f / %5.2f\n", name.c_str(),
+                v("pairs", "median"), v("pairs", "cpu_median"), v("bodies", "median"),
+                v("bodies", "cpu_median"));
   }
 }
 
@@ -217,9 +230,12 @@ int main(int argc, char** argv) {
     const json* fcl = named("scene_clearance_fcl");
     if (ours != nullptr) out["scene_clearance_us"] = figures(*ours);
     if (fcl != nullptr) out["fcl_scene_clearance_us"] = figures(*fcl);
-    if (const json* b = named("scene_clearance_fcl_indep")) out["fcl_indep_scene_clearance_us"] = figures(*b);
-    if (const json* b = named("scene_clearance_ours_smooth")) out["scene_clearance_smooth_us"] = figures(*b);
-    if (const json* b = named("scene_clearance_fcl_smooth")) out["fcl_scene_clearance_smooth_us"] = figures(*b);
+    if (const json* b = named("scene_clearance_fcl_indep"))
+      out["fcl_indep_scene_clearance_us"] = figures(*b);
+    if (const json* b = named("scene_clearance_ours_smooth"))
+      out["scene_clearance_smooth_us"] = figures(*b);
+    if (const json* b = named("scene_clearance_fcl_smooth"))
+      out["fcl_scene_clearance_smooth_us"] = figures(*b);
     if (ours != nullptr && fcl != nullptr) {
       out["scene_speedup_vs_fcl"] = {{"median", ratio(*fcl, *ours, "median_us")},
                                      {"p99", ratio(*fcl, *ours, "p99_us")},
@@ -234,19 +250,24 @@ int main(int argc, char** argv) {
       // The target holds only if it holds on both clocks (a busy machine skews the wall clock).
       const double med = std::max(ours->value("median_us", 1e9), ours->value("cpu_median_us", 0.0));
       double speed = ratio(*fcl, *ours, "median_us");
-      if (ours->contains("cpu_median_us")) speed = std::min(speed, ratio(*fcl, *ours, "cpu_median_us"));
-      out["target"] = {{"median_us_max", 20.0}, {"speedup_min", 3.0}, {"median_us", med},
-                       {"speedup", speed}, {"met", med < 20.0 && speed >= 3.0}};
+      if (ours->contains("cpu_median_us"))
+        speed = std::min(speed, ratio(*fcl, *ours, "cpu_median_us"));
+      out["target"] = {{"median_us_max", 20.0},
+                       {"speedup_min", 3.0},
+                       {"median_us", med},
+                       {"speedup", speed},
+                       {"met", med < 20.0 && speed >= 3.0}};
     }
     // The same question FCL's manager answers (minimum distance, stop at the first contact, no
     // depth): ClearanceRequest{stop_below = 0, penetration = false}, side by side.
     if (const json* b = named("scene_clearance_ours_first_contact")) {
       out["scene_clearance_first_contact_us"] = figures(*b);
       if (fcl != nullptr) {
-        out["scene_first_contact_speedup_vs_fcl"] = {{"median", ratio(*fcl, *b, "median_us")},
-                                                     {"p99", ratio(*fcl, *b, "p99_us")},
-                                                     {"cpu_median", ratio(*fcl, *b, "cpu_median_us")},
-                                                     {"cpu_p99", ratio(*fcl, *b, "cpu_p99_us")}};
+        out["scene_first_contact_speedup_vs_fcl"] = {
+            {"median", ratio(*fcl, *b, "median_us")},
+            {"p99", ratio(*fcl, *b, "p99_us")},
+            {"cpu_median", ratio(*fcl, *b, "cpu_median_us")},
+            {"cpu_p99", ratio(*fcl, *b, "cpu_p99_us")}};
       }
     }
     json pairs = json::object();
@@ -258,7 +279,8 @@ int main(int argc, char** argv) {
       if (s1 == std::string::npos) continue;
       const auto s2 = n.find('/', s1 + 1);
       const std::string impl = n.substr(5, s1 - 5);
-      const std::string verts = n.substr(s1 + 1, s2 == std::string::npos ? std::string::npos : s2 - s1 - 1);
+      const std::string verts =
+          n.substr(s1 + 1, s2 == std::string::npos ? std::string::npos : s2 - s1 - 1);
       pairs["hull_" + verts][impl] = figures(b);
     }
     for (auto& [k, v] : pairs.items()) {
@@ -276,16 +298,25 @@ int main(int argc, char** argv) {
     for (const auto& b : out["benchmarks"]["bench_watchdog"]) {
       if (b.value("name", "").rfind("watchdog_sample", 0) != 0) continue;
       const auto v = [&](const char* k) { return b.value(k, 0.0); };
-      out["watchdog_sample_us"] = {{"median", v("median_us")}, {"p99", v("p99_us")}, {"max", v("max_us")},
-                                   {"cpu", {{"median", v("cpu_median_us")}, {"p99", v("cpu_p99_us")}, {"max", v("cpu_max_us")}}}};
-      out["watchdog_workload"] = {{"scenarios", v("scenarios")}, {"samples", v("samples")},
-                                  {"queries_p50", v("queries_p50")}, {"queries_p99", v("queries_p99")},
-                                  {"queries_max", v("queries_max")}, {"contacts_with", v("contacts_with")},
+      out["watchdog_sample_us"] = {
+          {"median", v("median_us")},
+          {"p99", v("p99_us")},
+          {"max", v("max_us")},
+          {"cpu",
+           {{"median", v("cpu_median_us")}, {"p99", v("cpu_p99_us")}, {"max", v("cpu_max_us")}}}};
+      out["watchdog_workload"] = {{"scenarios", v("scenarios")},
+                                  {"samples", v("samples")},
+                                  {"queries_p50", v("queries_p50")},
+                                  {"queries_p99", v("queries_p99")},
+                                  {"queries_max", v("queries_max")},
+                                  {"contacts_with", v("contacts_with")},
                                   {"replay_mismatches", v("replay_mismatches")}};
       // Issue 15: p99 under 250 us and max under 1 ms. Judged on the thread-CPU clock (the work;
       // the wall clock of a shared machine adds preemption), the wall figures beside it.
-      out["watchdog_target"] = {{"p99_us_max", 250.0}, {"max_us_max", 1000.0},
-                                {"cpu_p99_us", v("cpu_p99_us")}, {"cpu_max_us", v("cpu_max_us")},
+      out["watchdog_target"] = {{"p99_us_max", 250.0},
+                                {"max_us_max", 1000.0},
+                                {"cpu_p99_us", v("cpu_p99_us")},
+                                {"cpu_max_us", v("cpu_max_us")},
                                 {"met", v("cpu_p99_us") < 250.0 && v("cpu_max_us") < 1000.0}};
     }
   }
@@ -297,9 +328,11 @@ int main(int argc, char** argv) {
   const auto show = [&](const char* label, const char* key) {
     if (!out.contains(key)) return;
     const auto& f = out[key];
-    std::printf("%-34s median %9.2f us   p99 %9.2f us", label, f.value("median", 0.0), f.value("p99", 0.0));
+    std::printf("%-34s median %9.2f us   p99 %9.2f us", label, f.value("median", 0.0),
+                f.value("p99", 0.0));
     if (f.contains("cpu")) {
-      std::printf("   (thread CPU: median %.2f, p99 %.2f)", f["cpu"].value("median", 0.0), f["cpu"].value("p99", 0.0));
+      std::printf("   (thread CPU: median %.2f, p99 %.2f)", f["cpu"].value("median", 0.0),
+                  f["cpu"].value("p99", 0.0));
     }
     std::printf("\n");
   };
@@ -310,7 +343,8 @@ int main(int argc, char** argv) {
   show("watchdog per state sample", "watchdog_sample_us");
   if (out.contains("scene_speedup_vs_fcl")) {
     std::printf("%-34s median %9.2fx   p99 %9.2fx\n", "speed-up vs FCL",
-                out["scene_speedup_vs_fcl"].value("median", 0.0), out["scene_speedup_vs_fcl"].value("p99", 0.0));
+                out["scene_speedup_vs_fcl"].value("median", 0.0),
+                out["scene_speedup_vs_fcl"].value("p99", 0.0));
   }
   if (out.contains("scene_first_contact_speedup_vs_fcl")) {
     std::printf("%-34s median %9.2fx   p99 %9.2fx\n", "first-contact speed-up vs FCL",
@@ -320,7 +354,8 @@ int main(int argc, char** argv) {
   if (out.contains("pair_distance_us")) {
     for (const auto& [k, v] : out["pair_distance_us"].items()) {
       std::printf("pair %-10s", k.c_str());
-      for (const char* impl : {"ours", "ours_warm", "fcl_libccd", "fcl_indep", "ccd_gjk_intersect"}) {
+      for (const char* impl :
+           {"ours", "ours_warm", "fcl_libccd", "fcl_indep", "ccd_gjk_intersect"}) {
         if (v.contains(impl)) std::printf("  %s %.2f", impl, v[impl].value("median", 0.0));
       }
       std::printf("  (median us)\n");

@@ -64,7 +64,8 @@ struct Rig {
   const StepOutput& step() {
     in.time_ns = t_ns;
     in.plant.q_rad = out->q_cmd_rad;
-    for (std::size_t j = 0; j < kMaxJoints; ++j) in.plant.qd_rad_s[j] = (out->q_cmd_rad[j] - prev_q[j]) / kDt;
+    for (std::size_t j = 0; j < kMaxJoints; ++j)
+      in.plant.qd_rad_s[j] = (out->q_cmd_rad[j] - prev_q[j]) / kDt;
     prev_q = out->q_cmd_rad;
     ctl->step(in, *out);
     in.host.clear();
@@ -96,7 +97,8 @@ struct Rig {
   }
   /// A heartbeat that echoes the newest published state (as a watchdog that sees every state).
   void heartbeat() { heartbeat_echoing(state_seq); }
-  void heartbeat_echoing(std::uint32_t last_state_seq, const HeartbeatDecision& d = HeartbeatDecision{}) {
+  void heartbeat_echoing(std::uint32_t last_state_seq,
+                         const HeartbeatDecision& d = HeartbeatDecision{}) {
     HostMessage m;
     m.kind = HostMessageKind::Heartbeat;
     m.seq = ++hb_seq;

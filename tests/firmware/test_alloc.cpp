@@ -15,7 +15,8 @@ namespace {
 std::atomic<long> g_allocations{0};
 std::atomic<bool> g_counting{false};
 void note() {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (g_counting.load(std::memory_order_relaxed))
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
 }
 }  // namespace
 
@@ -29,7 +30,9 @@ void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
   note();
   return std::malloc(n ? n : 1);
 }
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept { return ::operator new(n, t); }
+void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept {
+  return ::operator new(n, t);
+}
 void* operator new(std::size_t n, std::align_val_t a) {
   note();
   void* p = nullptr;
@@ -118,14 +121,16 @@ TEST(Alloc, BusyProgramTenThousandCyclesAllocatesNothing) {
         f.beep_level = static_cast<std::uint8_t>(i % 11);
         rig.send(f);
       }
-      rig.in.pendant.start_pressed = rig.out->program_state == ProgramState::Completed && !rig.in.pendant.start_pressed;
+      rig.in.pendant.start_pressed =
+          rig.out->program_state == ProgramState::Completed && !rig.in.pendant.start_pressed;
       if (rig.in.pendant.start_pressed) ++restarts;
       rig.step();
     }
     EXPECT_EQ(c.count(), 0);
     done = rig.out->instructions_done;
   }
-  EXPECT_GT(done, 50u) << to_string(rig.out->last_stop_reason) << " fault " << rig.out->fault_code;  // it really was busy
+  EXPECT_GT(done, 50u) << to_string(rig.out->last_stop_reason) << " fault "
+                       << rig.out->fault_code;  // it really was busy
   EXPECT_GT(restarts, 2u);
 }
 
@@ -137,7 +142,8 @@ TEST(Alloc, JogSequenceTenThousandCyclesAllocatesNothing) {
     Counting c;
     for (int i = 0; i < 10000; ++i) {
       const int phase = (i / 60) % 14;
-      rig.in.pendant.jog_mode = phase < 7 ? JogMode::Joint : (phase < 11 ? JogMode::World : JogMode::Tool);
+      rig.in.pendant.jog_mode =
+          phase < 7 ? JogMode::Joint : (phase < 11 ? JogMode::World : JogMode::Tool);
       rig.in.pendant.jog_axis = static_cast<std::uint8_t>(phase < 7 ? phase : phase % 6);
       rig.in.pendant.jog_direction = (i % 60) < 45 ? ((i / 840) % 2 ? 1 : -1) : 0;
       rig.in.pendant.jog_speed_pct = 30.0 + (i % 7) * 10.0;

@@ -69,7 +69,8 @@ TEST(Auto, StraightLineKeepsTheToolOnTheLineAndRotatesAboutAConstantAxis) {
   const Iso3 T0 = tool(cfg, home_q());
   Iso3 T1 = T0;
   T1.translation() += Vec3(-0.08, -0.1, 0.05);
-  T1.linear() = (Eigen::AngleAxis<Scalar>(0.4, Vec3(0.3, 0.5, 0.8).normalized()) * T0.rotation()).eval();
+  T1.linear() =
+      (Eigen::AngleAxis<Scalar>(0.4, Vec3(0.3, 0.5, 0.8).normalized()) * T0.rotation()).eval();
   const MoveSpec m = linear_to(T1, 0.3, 50.0);
   ASSERT_TRUE(rig.ctl->load_program(&m, 1));
   const Vec3 d = T1.translation() - T0.translation();
@@ -95,7 +96,8 @@ TEST(Auto, StraightLineKeepsTheToolOnTheLineAndRotatesAboutAConstantAxis) {
       EXPECT_LE(std::fabs(o.q_cmd_rad[j] - prev[j]) / kDt, cfg.qd_max_rad_s[j] * (1 + 1e-9));
     }
     // Tool speed within SPEED 50 of the linear limit.
-    EXPECT_LE((T.translation() - tool(cfg, prev).translation()).norm() / kDt, 0.5 * cfg.linear_speed_max_m_s + 1e-9);
+    EXPECT_LE((T.translation() - tool(cfg, prev).translation()).norm() / kDt,
+              0.5 * cfg.linear_speed_max_m_s + 1e-9);
     prev = o.q_cmd_rad;
   }
   ASSERT_EQ(rig.out->program_state, ProgramState::Completed);
@@ -141,7 +143,8 @@ TEST(Auto, CartesianJointMoveResolvesIkNearestAtStart) {
   const Iso3 Tq = tool(cfg, qd);
   EXPECT_LT((Tq.translation() - T1.translation()).norm(), 1e-9);
   EXPECT_EQ(rig.out->motion.spec.q_target_rad[6], 0.5);
-  rig.run_until([](const StepOutput& o) { return o.program_state == ProgramState::Completed; }, 3000);
+  rig.run_until([](const StepOutput& o) { return o.program_state == ProgramState::Completed; },
+                3000);
   EXPECT_LT(max_abs_diff(rig.out->q_cmd_rad, target_q()), 1e-6);
 }
 
@@ -170,20 +173,23 @@ TEST(Auto, SpeedPercentScalesTheDurationAndDelayWaits) {
   d.type = MoveType::Delay;
   d.delay_s = 0.5;
   ASSERT_TRUE(rig.ctl->load_program(&d, 1));
-  const int n = rig.run_until([](const StepOutput& o) { return o.program_state == ProgramState::Completed; }, 100);
+  const int n = rig.run_until(
+      [](const StepOutput& o) { return o.program_state == ProgramState::Completed; }, 100);
   EXPECT_EQ(n, 32);  // ceil(0.5 / 0.016) = 32 cycles
   EXPECT_EQ(rig.out->q_cmd_rad, home_q());
 }
 
 TEST(Auto, ProgramRunsInOrderThenCompletes) {
   Rig rig;
-  std::vector<MoveSpec> prog = {joint_move(target_q()), joint_move(home_q(), 50.0), joint_move(target_q(), 80.0)};
+  std::vector<MoveSpec> prog = {joint_move(target_q()), joint_move(home_q(), 50.0),
+                                joint_move(target_q(), 80.0)};
   for (std::size_t i = 0; i < prog.size(); ++i) prog[i].id = static_cast<std::uint32_t>(i + 1);
   ASSERT_TRUE(rig.ctl->load_program(prog.data(), prog.size()));
   std::vector<std::uint32_t> ids;
   for (int i = 0; i < 5000 && rig.out->program_state != ProgramState::Completed; ++i) {
     const StepOutput& o = rig.step();
-    if (o.motion.active && (ids.empty() || ids.back() != o.motion.spec.id)) ids.push_back(o.motion.spec.id);
+    if (o.motion.active && (ids.empty() || ids.back() != o.motion.spec.id))
+      ids.push_back(o.motion.spec.id);
   }
   EXPECT_EQ(ids, (std::vector<std::uint32_t>{1, 2, 3}));
   EXPECT_EQ(rig.out->instructions_done, 3u);
@@ -222,7 +228,8 @@ TEST(Auto, MonitorSpeedAppliedNextCycleSlewedAndNeverBeyondDecel) {
   EXPECT_NEAR(rig.out->monitor_speed_eff_pct, 10.0, 1e-9);
   EXPECT_NEAR(rig.out->motion.path_sd, 0.1 * rig.out->motion.state.v_max, 1e-9);
   rig.send(speed_msg(100.0, 2));
-  const int n = rig.run_until([](const StepOutput& o) { return o.program_state == ProgramState::Completed; }, 3000);
+  const int n = rig.run_until(
+      [](const StepOutput& o) { return o.program_state == ProgramState::Completed; }, 3000);
   EXPECT_GT(n, 0);
 }
 
@@ -349,19 +356,24 @@ void expect_prediction_matches(Rig& rig, int horizon, bool stop_now) {
   ASSERT_TRUE(snap.motion.active);
   std::vector<motion::PredictedSample> pred(static_cast<std::size_t>(horizon));
   const auto& arm = rig.ctl->config().arm;
-  const std::size_t n = stop_now ? motion::predict_stop(snap.motion.state, snap.motion.speed, arm, kDt, pred.data(), pred.size())
-                                 : motion::predict(snap.motion.state, snap.motion.speed, arm, kDt, pred.data(), pred.size());
+  const std::size_t n = stop_now ? motion::predict_stop(snap.motion.state, snap.motion.speed, arm,
+                                                        kDt, pred.data(), pred.size())
+                                 : motion::predict(snap.motion.state, snap.motion.speed, arm, kDt,
+                                                   pred.data(), pred.size());
   ASSERT_GT(n, 10u);
   {
     // The same from the fields a state message carries (spec, q_start, s, sd, q_cmd).
     motion::MoveState rebuilt;
-    ASSERT_TRUE(rebuild_move_state(rig.ctl->config(), snap.motion.spec, snap.motion.q_start_rad, snap.motion.path_s,
-                                   snap.motion.path_sd, snap.q_cmd_rad, snap.motion.state.stopping, rebuilt));
+    ASSERT_TRUE(rebuild_move_state(rig.ctl->config(), snap.motion.spec, snap.motion.q_start_rad,
+                                   snap.motion.path_s, snap.motion.path_sd, snap.q_cmd_rad,
+                                   snap.motion.state.stopping, rebuilt));
     std::vector<motion::PredictedSample> pred2(pred.size());
-    const std::size_t n2 = motion::predict(rebuilt, snap.motion.speed, arm, kDt, pred2.data(), pred2.size());
+    const std::size_t n2 =
+        motion::predict(rebuilt, snap.motion.speed, arm, kDt, pred2.data(), pred2.size());
     if (!stop_now) {
       ASSERT_EQ(n2, n);
-      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(pred2[i].q_rad, pred[i].q_rad) << "rebuilt, cycle " << i;
+      for (std::size_t i = 0; i < n; ++i)
+        ASSERT_EQ(pred2[i].q_rad, pred[i].q_rad) << "rebuilt, cycle " << i;
     }
   }
   if (stop_now) {
@@ -372,11 +384,13 @@ void expect_prediction_matches(Rig& rig, int horizon, bool stop_now) {
     rig.step();  // the request is applied in the next cycle: the stop starts there
     // Re-take the snapshot from this cycle (the one in which the firmware still moved normally).
     const StepOutput snap2 = *rig.out;
-    const std::size_t n2 = motion::predict_stop(snap2.motion.state, snap2.motion.speed, arm, kDt, pred.data(), pred.size());
+    const std::size_t n2 = motion::predict_stop(snap2.motion.state, snap2.motion.speed, arm, kDt,
+                                                pred.data(), pred.size());
     ASSERT_GT(n2, 1u);
     for (std::size_t i = 0; i < n2; ++i) {
       const StepOutput& o = rig.step();
-      for (std::size_t j = 0; j < 7; ++j) ASSERT_EQ(o.q_cmd_rad[j], pred[i].q_rad[j]) << "cycle " << i << " joint " << j;
+      for (std::size_t j = 0; j < 7; ++j)
+        ASSERT_EQ(o.q_cmd_rad[j], pred[i].q_rad[j]) << "cycle " << i << " joint " << j;
       ASSERT_EQ(o.motion.active ? o.motion.path_s : pred[i].s, pred[i].s);
     }
     EXPECT_EQ(pred[n2 - 1].sd, 0.0);
@@ -384,7 +398,8 @@ void expect_prediction_matches(Rig& rig, int horizon, bool stop_now) {
   }
   for (std::size_t i = 0; i < n; ++i) {
     const StepOutput& o = rig.step();
-    for (std::size_t j = 0; j < 7; ++j) ASSERT_EQ(o.q_cmd_rad[j], pred[i].q_rad[j]) << "cycle " << i << " joint " << j;
+    for (std::size_t j = 0; j < 7; ++j)
+      ASSERT_EQ(o.q_cmd_rad[j], pred[i].q_rad[j]) << "cycle " << i << " joint " << j;
   }
   EXPECT_EQ(pred[n - 1].status, motion::StepStatus::Done);
 }

@@ -19,25 +19,73 @@ bool bits_equal(const T& a, const T& b) {
 bool outputs_bit_identical(const StepOutput& a, const StepOutput& b) {
 #define SAME(f) \
   if (!bits_equal(a.f, b.f)) return false
-  SAME(cycle); SAME(time_ns); SAME(q_cmd_rad); SAME(q_meas_rad); SAME(qd_meas_rad_s); SAME(qd_cmd_rad_s);
-  SAME(tool_p_m); SAME(tool_quat_wxyz); SAME(mode); SAME(estop_latched); SAME(moving);
-  SAME(monitor_speed_cmd_pct); SAME(monitor_speed_eff_pct); SAME(heartbeat_scale); SAME(heartbeat_age_ns);
-  SAME(supervision); SAME(degradations); SAME(jog_mode); SAME(stop_reason); SAME(fault_code);
-  SAME(last_stop_reason); SAME(stops); SAME(program_state); SAME(program_counter); SAME(jog_blocked);
-  SAME(instructions_done); SAME(program_idle); SAME(beep_level); SAME(message_code);
-  SAME(motion.q_start_rad); SAME(motion.q_dest_rad); SAME(motion.path_s); SAME(motion.path_sd);
-  SAME(motion.progress); SAME(motion.queue_length); SAME(motion.active); SAME(motion.held);
-  SAME(motion.spec.type); SAME(motion.spec.q_target_rad); SAME(motion.spec.id);
-  SAME(motion.state.kind); SAME(motion.state.stopping); SAME(motion.state.done); SAME(motion.state.q_rad);
-  SAME(motion.state.q_start_rad); SAME(motion.state.q_dest_rad); SAME(motion.state.p_start_m);
-  SAME(motion.state.p_delta_m); SAME(motion.state.quat_start_wxyz); SAME(motion.state.axis);
-  SAME(motion.state.angle_rad); SAME(motion.state.v_max); SAME(motion.state.accel); SAME(motion.state.decel);
-  SAME(motion.state.stop_decel); SAME(motion.state.s); SAME(motion.state.sd); SAME(motion.state.cycles);
-  SAME(motion.speed.monitor_cmd_pct); SAME(motion.speed.monitor_pct); SAME(motion.speed.hb_scale);
+  SAME(cycle);
+  SAME(time_ns);
+  SAME(q_cmd_rad);
+  SAME(q_meas_rad);
+  SAME(qd_meas_rad_s);
+  SAME(qd_cmd_rad_s);
+  SAME(tool_p_m);
+  SAME(tool_quat_wxyz);
+  SAME(mode);
+  SAME(estop_latched);
+  SAME(moving);
+  SAME(monitor_speed_cmd_pct);
+  SAME(monitor_speed_eff_pct);
+  SAME(heartbeat_scale);
+  SAME(heartbeat_age_ns);
+  SAME(supervision);
+  SAME(degradations);
+  SAME(jog_mode);
+  SAME(stop_reason);
+  SAME(fault_code);
+  SAME(last_stop_reason);
+  SAME(stops);
+  SAME(program_state);
+  SAME(program_counter);
+  SAME(jog_blocked);
+  SAME(instructions_done);
+  SAME(program_idle);
+  SAME(beep_level);
+  SAME(message_code);
+  SAME(motion.q_start_rad);
+  SAME(motion.q_dest_rad);
+  SAME(motion.path_s);
+  SAME(motion.path_sd);
+  SAME(motion.progress);
+  SAME(motion.queue_length);
+  SAME(motion.active);
+  SAME(motion.held);
+  SAME(motion.spec.type);
+  SAME(motion.spec.q_target_rad);
+  SAME(motion.spec.id);
+  SAME(motion.state.kind);
+  SAME(motion.state.stopping);
+  SAME(motion.state.done);
+  SAME(motion.state.q_rad);
+  SAME(motion.state.q_start_rad);
+  SAME(motion.state.q_dest_rad);
+  SAME(motion.state.p_start_m);
+  SAME(motion.state.p_delta_m);
+  SAME(motion.state.quat_start_wxyz);
+  SAME(motion.state.axis);
+  SAME(motion.state.angle_rad);
+  SAME(motion.state.v_max);
+  SAME(motion.state.accel);
+  SAME(motion.state.decel);
+  SAME(motion.state.stop_decel);
+  SAME(motion.state.s);
+  SAME(motion.state.sd);
+  SAME(motion.state.cycles);
+  SAME(motion.speed.monitor_cmd_pct);
+  SAME(motion.speed.monitor_pct);
+  SAME(motion.speed.hb_scale);
   SAME(motion.speed.hb_target);
   if (a.acks.size() != b.acks.size()) return false;
   for (std::size_t i = 0; i < a.acks.size(); ++i) {
-    SAME(acks[i].kind); SAME(acks[i].seq); SAME(acks[i].code);
+    SAME(acks[i].kind);
+    SAME(acks[i].seq);
+    SAME(acks[i].code);
   }
 #undef SAME
   return true;
@@ -104,7 +152,8 @@ TEST(Core, TwoRunsAreBitIdentical) {
   const auto a = scripted_run(1200);
   const auto b = scripted_run(1200);
   ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_TRUE(outputs_bit_identical(a[i], b[i])) << "cycle " << i;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_TRUE(outputs_bit_identical(a[i], b[i])) << "cycle " << i;
   // The run did what it was scripted to do (so the comparison covers real behaviour).
   bool moved = false, estop = false, late = false, jogged = false;
   for (const auto& o : a) {

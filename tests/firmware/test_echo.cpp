@@ -1,4 +1,5 @@
-// Echo-age supervision (the PC must have seen a recent state) and the decision every heartbeat carries.
+// Echo-age supervision (the PC must have seen a recent state) and the decision every heartbeat
+// carries.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,12 +12,12 @@ namespace {
 
 ControllerConfig hb_config() { return supervised_config(); }
 
-
 /// The curve of docs/firmware.md on the echo thresholds.
 Scalar echo_curve(std::int64_t age_ns, const HeartbeatConfig& h) {
   if (age_ns <= h.echo_late_ns) return 1.0;
   if (age_ns >= h.echo_lost_ns) return 0.0;
-  return std::pow(static_cast<Scalar>(h.echo_lost_ns - age_ns) / static_cast<Scalar>(h.echo_lost_ns - h.echo_late_ns),
+  return std::pow(static_cast<Scalar>(h.echo_lost_ns - age_ns) /
+                      static_cast<Scalar>(h.echo_lost_ns - h.echo_late_ns),
                   h.curve_exponent);
 }
 
@@ -89,7 +90,8 @@ TEST(Echo, BlindButHeartbeatingFollowsTheEchoCurveAndStops) {
     const StepOutput& o = *rig.out;
     EXPECT_EQ(o.heartbeat_supervision, Supervision::Ok) << "heartbeats keep flowing";
     const Scalar target = echo_curve(o.echo_age_ns, h);
-    EXPECT_NEAR(o.heartbeat_scale, std::max(std::min(target, scale), scale - h.ramp_down_per_s * kDt), 1e-12)
+    EXPECT_NEAR(o.heartbeat_scale,
+                std::max(std::min(target, scale), scale - h.ramp_down_per_s * kDt), 1e-12)
         << "echo age " << o.echo_age_ns;
     scale = o.heartbeat_scale;
     if (o.echo_age_ns <= h.echo_late_ns) {
@@ -111,7 +113,8 @@ TEST(Echo, BlindButHeartbeatingFollowsTheEchoCurveAndStops) {
   EXPECT_FALSE(rig.out->estop_latched);
   // The documented bound: echo_late + 1/ramp_down + 100 ms (docs/firmware.md).
   ASSERT_GT(standstill_age, 0);
-  EXPECT_LE(standstill_age, h.echo_late_ns + static_cast<std::int64_t>(1e9 / h.ramp_down_per_s) + 100'000'000);
+  EXPECT_LE(standstill_age,
+            h.echo_late_ns + static_cast<std::int64_t>(1e9 / h.ramp_down_per_s) + 100'000'000);
 }
 
 TEST(Echo, FreshEchoesAgainRecoverAndTheMoveFinishes) {
@@ -128,7 +131,8 @@ TEST(Echo, FreshEchoesAgainRecoverAndTheMoveFinishes) {
   EXPECT_EQ(rig.out->supervision, Supervision::Ok);
   EXPECT_NEAR(rig.out->heartbeat_scale, 1.0, 1e-12);
   EXPECT_NEAR(rig.out->motion.path_sd, v_cruise, 1e-9);
-  for (int i = 0; i < 3000 && rig.out->program_state != ProgramState::Completed; ++i) run_seeing(rig, 1);
+  for (int i = 0; i < 3000 && rig.out->program_state != ProgramState::Completed; ++i)
+    run_seeing(rig, 1);
   EXPECT_EQ(rig.out->program_state, ProgramState::Completed);
 }
 
@@ -197,9 +201,10 @@ TEST(Echo, LossToStandstillFiguresInAutoAndManualAreWithinTheBounds) {
     ASSERT_TRUE(j.out->moving);
     (blind ? f.jog_echo_ms : f.jog_hb_ms) = run_to_standstill(j, blind != 0);
   }
-  std::printf("loss to standstill (ms): auto heartbeat %lld echo %lld; jog heartbeat %lld echo %lld\n",
-              static_cast<long long>(f.auto_hb_ms), static_cast<long long>(f.auto_echo_ms),
-              static_cast<long long>(f.jog_hb_ms), static_cast<long long>(f.jog_echo_ms));
+  std::printf(
+      "loss to standstill (ms): auto heartbeat %lld echo %lld; jog heartbeat %lld echo %lld\n",
+      static_cast<long long>(f.auto_hb_ms), static_cast<long long>(f.auto_echo_ms),
+      static_cast<long long>(f.jog_hb_ms), static_cast<long long>(f.jog_echo_ms));
   const std::int64_t hb_bound = h.late_ns / 1'000'000 + ramp_ms + 100;
   const std::int64_t echo_bound = h.echo_late_ns / 1'000'000 + ramp_ms + 100;
   for (std::int64_t v : {f.auto_hb_ms, f.jog_hb_ms}) {
@@ -355,7 +360,8 @@ TEST(Decision, SameBehaviourWhicheverCopyArrivesFirst) {
     for (const Ack& x : a.out->acks) {
       if (x.kind == HostMessageKind::Heartbeat) continue;
       bool found = false;
-      for (const Ack& y : b.out->acks) found = found || (y.kind == x.kind && y.seq == x.seq && y.code == x.code);
+      for (const Ack& y : b.out->acks)
+        found = found || (y.kind == x.kind && y.seq == x.seq && y.code == x.code);
       EXPECT_TRUE(found) << "cycle " << i;
     }
   }

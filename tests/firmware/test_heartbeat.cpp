@@ -14,9 +14,10 @@ ControllerConfig hb_config() { return supervised_config(); }
 Scalar curve(std::int64_t age_ns, const HeartbeatConfig& h) {
   if (age_ns <= h.late_ns) return 1.0;
   if (age_ns >= h.lost_ns) return 0.0;
-  return std::pow(static_cast<Scalar>(h.lost_ns - age_ns) / static_cast<Scalar>(h.lost_ns - h.late_ns), h.curve_exponent);
+  return std::pow(
+      static_cast<Scalar>(h.lost_ns - age_ns) / static_cast<Scalar>(h.lost_ns - h.late_ns),
+      h.curve_exponent);
 }
-
 
 TEST(Heartbeat, WaitingHoldsMotionUntilTheFirstHeartbeat) {
   Rig rig(hb_config());

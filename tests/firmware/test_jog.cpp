@@ -40,7 +40,8 @@ TEST(Jog, JointModeMovesOneJointAtPendantSpeedWithAccelLimits) {
     prev_v = o.qd_cmd_rad_s[5];
   }
   EXPECT_EQ(rig.out->jog_mode, JogMode::Joint);
-  EXPECT_NEAR(rig.out->qd_cmd_rad_s[5], 0.4 * cfg.jog_joint_speed_pct_max / 100.0 * cfg.qd_max_rad_s[5], 1e-9);
+  EXPECT_NEAR(rig.out->qd_cmd_rad_s[5],
+              0.4 * cfg.jog_joint_speed_pct_max / 100.0 * cfg.qd_max_rad_s[5], 1e-9);
   rig.release();
   int n = 0;
   while (rig.out->moving && n < 100) {
@@ -55,7 +56,8 @@ TEST(Jog, JointModeMovesOneJointAtPendantSpeedWithAccelLimits) {
 
 TEST(Jog, JointJogTcpSpeedCapped) {
   JogRig rig;
-  rig.press(JogMode::Joint, 0, 1, 100.0);  // J1 at 25 % of 328 deg/s would move the probe > 250 mm/s
+  rig.press(JogMode::Joint, 0, 1,
+            100.0);  // J1 at 25 % of 328 deg/s would move the probe > 250 mm/s
   Scalar peak = 0.0;
   JointArray prev = home_q();
   for (int i = 0; i < 100; ++i) {
@@ -168,11 +170,13 @@ TEST(Jog, IgnoredInAutoAndStoppedByModeSwitch) {
   Scalar prev = rig.out->qd_cmd_rad_s[5];
   const ControllerConfig cfg = reference_config();
   const Scalar stop = cfg.estop_decel_pct / 100.0 * cfg.qdd_max_rad_s2[5];
-  rig.run_until([&](const StepOutput& o) {
-    EXPECT_LE(prev - o.qd_cmd_rad_s[5], stop * kDt * (1 + 1e-9));
-    prev = o.qd_cmd_rad_s[5];
-    return !o.moving;
-  }, 100);
+  rig.run_until(
+      [&](const StepOutput& o) {
+        EXPECT_LE(prev - o.qd_cmd_rad_s[5], stop * kDt * (1 + 1e-9));
+        prev = o.qd_cmd_rad_s[5];
+        return !o.moving;
+      },
+      100);
   EXPECT_FALSE(rig.out->moving);
   EXPECT_EQ(rig.out->mode, Mode::Auto);
 }

@@ -51,15 +51,16 @@ TEST(NextMotion, FollowingProgramMoveWithTheDelaysBetweenSummed) {
   MoveSpec line = with_id(linear_to(T, 0.1, 70.0), 4);
   line.accel_pct = 80.0;
   line.decel_pct = 60.0;
-  const std::vector<MoveSpec> prog = {with_id(joint_move(pose_a(), 80.0), 1), delay(0.2, 2), delay(0.3, 3), line,
-                                      with_id(joint_move(pose_b(), 90.0), 5)};
+  const std::vector<MoveSpec> prog = {with_id(joint_move(pose_a(), 80.0), 1), delay(0.2, 2),
+                                      delay(0.3, 3), line, with_id(joint_move(pose_b(), 90.0), 5)};
   ASSERT_TRUE(rig.ctl->load_program(prog.data(), prog.size()));
   // What must be published while instruction `id` runs: the next motion's index and the delay.
   struct Want {
     int next_index;  // -1: none
     Scalar delay_s;
   };
-  const std::map<std::uint32_t, Want> want = {{1, {3, 0.5}}, {2, {3, 0.3}}, {3, {3, 0.0}}, {4, {4, 0.0}}, {5, {-1, 0.0}}};
+  const std::map<std::uint32_t, Want> want = {
+      {1, {3, 0.5}}, {2, {3, 0.3}}, {3, {3, 0.0}}, {4, {4, 0.0}}, {5, {-1, 0.0}}};
   std::map<std::uint32_t, int> seen;
   int idle_between = 0;
   for (int k = 0; k < 3000 && rig.out->program_state != ProgramState::Completed; ++k) {
@@ -82,7 +83,8 @@ TEST(NextMotion, FollowingProgramMoveWithTheDelaysBetweenSummed) {
         EXPECT_EQ(m.next_delay_s, 0.0);
       } else {
         ASSERT_GE(w.next_index, 0);
-        expect_same_spec(m.next, prog[static_cast<std::size_t>(w.next_index)], "between moves, delay ahead");
+        expect_same_spec(m.next, prog[static_cast<std::size_t>(w.next_index)],
+                         "between moves, delay ahead");
         // The upcoming DELAY counts too.
         EXPECT_NEAR(m.next_delay_s, w.delay_s + prog[upcoming - 1].delay_s, 1e-15);
       }
@@ -100,7 +102,8 @@ TEST(NextMotion, FollowingProgramMoveWithTheDelaysBetweenSummed) {
   }
   ASSERT_EQ(rig.out->program_state, ProgramState::Completed);
   EXPECT_EQ(rig.out->instructions_done, 5u);
-  for (std::uint32_t id = 1; id <= 5; ++id) EXPECT_GT(seen[id], 0) << "instruction " << id << " never observed";
+  for (std::uint32_t id = 1; id <= 5; ++id)
+    EXPECT_GT(seen[id], 0) << "instruction " << id << " never observed";
   EXPECT_GT(idle_between, 0);
   // Completed: nothing ahead, and it stays so.
   for (int k = 0; k < 5; ++k) {
@@ -125,7 +128,8 @@ TEST(NextMotion, ReadyProgramPublishesItsFirstMoveWhileHeld) {
 
 TEST(NextMotion, HostQueuedMotionComesBeforeTheProgram) {
   Rig rig;
-  const std::vector<MoveSpec> prog = {with_id(joint_move(pose_a(), 30.0), 1), with_id(joint_move(pose_b()), 2)};
+  const std::vector<MoveSpec> prog = {with_id(joint_move(pose_a(), 30.0), 1),
+                                      with_id(joint_move(pose_b()), 2)};
   ASSERT_TRUE(rig.ctl->load_program(prog.data(), prog.size()));
   rig.run(3);
   ASSERT_TRUE(rig.out->motion.active);
@@ -228,7 +232,8 @@ TEST(NextMotion, LooksAtMostTheLookaheadInstructionsAhead) {
     rig.run(2);
     ASSERT_EQ(rig.out->motion.spec.id, 1u);
     expect_same_spec(rig.out->motion.next, prog.back(), "within the look-ahead");
-    EXPECT_NEAR(rig.out->motion.next_delay_s, 0.05 * static_cast<Scalar>(kNextMotionLookahead - 1), 1e-12);
+    EXPECT_NEAR(rig.out->motion.next_delay_s, 0.05 * static_cast<Scalar>(kNextMotionLookahead - 1),
+                1e-12);
   }
   {
     // kNextMotionLookahead DELAYs: the move lies beyond; nothing is published (no delay either).
@@ -240,10 +245,12 @@ TEST(NextMotion, LooksAtMostTheLookaheadInstructionsAhead) {
     EXPECT_EQ(rig.out->motion.next.type, MoveType::None);
     EXPECT_EQ(rig.out->motion.next_delay_s, 0.0);
     // Once the first DELAY runs the move is within reach again, with the remaining DELAYs.
-    const int n = rig.run_until([](const StepOutput& o) { return o.motion.active && o.motion.spec.id == 2; }, 3000);
+    const int n = rig.run_until(
+        [](const StepOutput& o) { return o.motion.active && o.motion.spec.id == 2; }, 3000);
     ASSERT_GT(n, 0);
     expect_same_spec(rig.out->motion.next, prog.back(), "after the first delay started");
-    EXPECT_NEAR(rig.out->motion.next_delay_s, 0.05 * static_cast<Scalar>(kNextMotionLookahead - 1), 1e-12);
+    EXPECT_NEAR(rig.out->motion.next_delay_s, 0.05 * static_cast<Scalar>(kNextMotionLookahead - 1),
+                1e-12);
   }
   {
     // The queue counts towards the look-ahead: host DELAYs plus program DELAYs.
@@ -251,7 +258,8 @@ TEST(NextMotion, LooksAtMostTheLookaheadInstructionsAhead) {
     const auto prog = delays_then_move(3);
     ASSERT_TRUE(rig.ctl->load_program(prog.data(), prog.size()));
     rig.run(2);
-    for (std::uint32_t i = 0; i < kNextMotionLookahead - 3; ++i) rig.send(motion_msg(delay(0.01, 200 + i), i + 1));
+    for (std::uint32_t i = 0; i < kNextMotionLookahead - 3; ++i)
+      rig.send(motion_msg(delay(0.01, 200 + i), i + 1));
     rig.run(2);
     ASSERT_EQ(rig.out->motion.spec.id, 1u);
     ASSERT_EQ(rig.out->motion.queue_length, kNextMotionLookahead - 3);
@@ -277,7 +285,8 @@ TEST(NextMotion, NoneOnceTheProgramIsAborted) {
     } else {
       rig.in.pendant.estop_pressed = true;
     }
-    const int n = rig.run_until([](const StepOutput& o) { return o.program_state == ProgramState::Aborted; }, 500);
+    const int n = rig.run_until(
+        [](const StepOutput& o) { return o.program_state == ProgramState::Aborted; }, 500);
     ASSERT_GT(n, 0) << (host ? "host" : "pendant");
     EXPECT_EQ(rig.out->motion.next.type, MoveType::None);
     EXPECT_EQ(rig.out->motion.next_delay_s, 0.0);

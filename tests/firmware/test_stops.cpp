@@ -23,7 +23,8 @@ Scalar run_and_max_decel(Rig& rig, int n) {
   for (int i = 0; i < n; ++i) {
     rig.step();
     for (std::size_t j = 0; j < 7; ++j) {
-      worst = std::max(worst, std::fabs(rig.out->qd_cmd_rad_s[j] - prev[j]) / kDt / cfg.qdd_max_rad_s2[j]);
+      worst = std::max(worst,
+                       std::fabs(rig.out->qd_cmd_rad_s[j] - prev[j]) / kDt / cfg.qdd_max_rad_s2[j]);
     }
     prev = rig.out->qd_cmd_rad_s;
   }
@@ -123,7 +124,8 @@ TEST(Stops, ModeSwitchHoldsTheMoveAndAutoResumesIt) {
   EXPECT_EQ(rig.out->stop_reason, StopReason::None);
   EXPECT_EQ(rig.out->program_state, ProgramState::Running);
   rig.in.pendant.mode_switch = Mode::Auto;
-  const int n = rig.run_until([](const StepOutput& o) { return o.program_state == ProgramState::Completed; }, 3000);
+  const int n = rig.run_until(
+      [](const StepOutput& o) { return o.program_state == ProgramState::Completed; }, 3000);
   ASSERT_GT(n, 0);
   EXPECT_EQ(rig.out->q_cmd_rad, far_q());
 }
@@ -143,7 +145,8 @@ TEST(Stops, HeldMoveReplannedAfterJogging) {
   rig.in.pendant.jog_direction = 0;
   rig.run(60);
   rig.in.pendant.mode_switch = Mode::Auto;
-  const int n = rig.run_until([](const StepOutput& o) { return o.program_state == ProgramState::Completed; }, 3000);
+  const int n = rig.run_until(
+      [](const StepOutput& o) { return o.program_state == ProgramState::Completed; }, 3000);
   ASSERT_GT(n, 0);
   EXPECT_EQ(rig.out->q_cmd_rad, far_q());
 }
@@ -167,10 +170,12 @@ TEST(Stops, NativeObstacleEachKindStopsWithItsIndex) {
   for (int kind = 0; kind < 4; ++kind) {
     ControllerConfig cfg = base;
     // A harmless obstacle first, so the index is not always 0.
-    ASSERT_TRUE(cfg.native_obstacles.push_back(obstacle_at(NativeObstacleKind::Sphere, Vec3(5, 5, 5))));
+    ASSERT_TRUE(
+        cfg.native_obstacles.push_back(obstacle_at(NativeObstacleKind::Sphere, Vec3(5, 5, 5))));
     Vec3 c = mid;
     if (kind == 1 || kind == 3) c.z() -= 0.03;  // cylinder / frustum: base centre below the line
-    ASSERT_TRUE(cfg.native_obstacles.push_back(obstacle_at(static_cast<NativeObstacleKind>(kind), c)));
+    ASSERT_TRUE(
+        cfg.native_obstacles.push_back(obstacle_at(static_cast<NativeObstacleKind>(kind), c)));
     Rig rig(cfg);
     Iso3 T1 = T0;
     T1.translation() += dir;

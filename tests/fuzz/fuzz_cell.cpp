@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto d = fuzz::scratch_dir() / "cell";
     std::filesystem::create_directories(d);
     std::error_code ec;
-    std::filesystem::create_directory_symlink(cell::reference_cell_dir() / "meshes", d / "meshes", ec);
+    std::filesystem::create_directory_symlink(cell::reference_cell_dir() / "meshes", d / "meshes",
+                                              ec);
     return d;
   }();
   const std::string in = fuzz::text(data, size);

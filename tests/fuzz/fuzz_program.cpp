@@ -18,7 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       x.q_max_rad[j] = c.arm.q_max[j];
     }
     for (const auto& tj : c.tree.joints) {
-      if (tj.q_index >= static_cast<int>(kArmJoints) && static_cast<std::size_t>(tj.q_index) < kMaxJoints) {
+      if (tj.q_index >= static_cast<int>(kArmJoints) &&
+          static_cast<std::size_t>(tj.q_index) < kMaxJoints) {
         x.q_min_rad[static_cast<std::size_t>(tj.q_index)] = tj.lower;
         x.q_max_rad[static_cast<std::size_t>(tj.q_index)] = tj.upper;
       }
@@ -28,6 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return x;
   }();
   auto p = sim::parse_program_text(fuzz::text(data, size), "fuzz.prg", ctx);
-  if (p && p->moves.size() > kMaxProgramLength) fuzz::property_failed("program within kMaxProgramLength");
+  if (p && p->moves.size() > kMaxProgramLength)
+    fuzz::property_failed("program within kMaxProgramLength");
   return 0;
 }

@@ -6,7 +6,8 @@
 #include "vigil/scenario/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  static const std::filesystem::path file = vigil::cell::reference_cell_dir() / "scenarios" / "fuzz.yaml";
+  static const std::filesystem::path file =
+      vigil::cell::reference_cell_dir() / "scenarios" / "fuzz.yaml";
   auto r = vigil::scenario::parse_scenario_text(vigil::fuzz::text(data, size), file);
   (void)r;
   return 0;

@@ -37,7 +37,9 @@ inline const cell::CellModel& reference_cell() {
 inline const std::filesystem::path& scratch_dir() {
   struct Scratch {
     std::filesystem::path dir;
-    Scratch() : dir(std::filesystem::temp_directory_path() / ("vigil-fuzz-" + std::to_string(::getpid()))) {
+    Scratch()
+        : dir(std::filesystem::temp_directory_path() /
+              ("vigil-fuzz-" + std::to_string(::getpid()))) {
       std::filesystem::create_directories(dir);
     }
     ~Scratch() {

@@ -1,9 +1,9 @@
 // Fuzz target: the wire decoders of every received message type (common/wire codec).
 // Byte 0 picks the type (RobotState and Ack reach the watchdog; Heartbeat, Request and
-// MotionInstruction reach the controller; 0xFF: Diagnostics, which reach vigil-view); the rest fills the idlc C sample. Cyclone's CDR
-// normalizer refuses booleans other than 0 and 1 before a sample is delivered, so those
-// bytes are reduced to 0/1 here. Property: what decode accepts, encode gives back, and
-// decoding that again gives the same sample byte for byte.
+// MotionInstruction reach the controller; 0xFF: Diagnostics, which reach vigil-view); the rest
+// fills the idlc C sample. Cyclone's CDR normalizer refuses booleans other than 0 and 1 before a
+// sample is delivered, so those bytes are reduced to 0/1 here. Property: what decode accepts,
+// encode gives back, and decoding that again gives the same sample byte for byte.
 #include <cstdint>
 #include <cstring>
 
@@ -53,7 +53,8 @@ void round_trip(const std::uint8_t* data, std::size_t size) {
   M again{};
   if (!vigil::wire::decode(once, again)) vigil::fuzz::property_failed("an encoded message decodes");
   vigil::wire::encode(again, twice);
-  if (std::memcmp(&once, &twice, sizeof once) != 0) vigil::fuzz::property_failed("decode(encode(m)) == m");
+  if (std::memcmp(&once, &twice, sizeof once) != 0)
+    vigil::fuzz::property_failed("decode(encode(m)) == m");
 }
 
 }  // namespace
@@ -66,12 +67,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   ++data;
   --size;
   switch (type) {
-    case 0: round_trip<vigil_wire_RobotState, RobotState>(data, size); break;
-    case 1: round_trip<vigil_wire_Heartbeat, Heartbeat>(data, size); break;
-    case 2: round_trip<vigil_wire_Request, Request>(data, size); break;
-    case 3: round_trip<vigil_wire_MotionInstruction, MotionInstruction>(data, size); break;
-    case 4: round_trip<vigil_wire_Ack, Ack>(data, size); break;
-    default: round_trip<vigil_wire_Diagnostics, Diagnostics>(data, size); break;
+    case 0:
+      round_trip<vigil_wire_RobotState, RobotState>(data, size);
+      break;
+    case 1:
+      round_trip<vigil_wire_Heartbeat, Heartbeat>(data, size);
+      break;
+    case 2:
+      round_trip<vigil_wire_Request, Request>(data, size);
+      break;
+    case 3:
+      round_trip<vigil_wire_MotionInstruction, MotionInstruction>(data, size);
+      break;
+    case 4:
+      round_trip<vigil_wire_Ack, Ack>(data, size);
+      break;
+    default:
+      round_trip<vigil_wire_Diagnostics, Diagnostics>(data, size);
+      break;
   }
   return 0;
 }

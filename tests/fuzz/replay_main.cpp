@@ -1,6 +1,7 @@
 // Replays a fuzz target over files and folders (its corpus and saved crash reproducers), so
 // the ordinary g++ build runs every target as a ctest test and a regression fails CI. An
 // input that runs longer than VIGIL_FUZZ_INPUT_TIMEOUT_S (default 10) seconds is a failure.
+#include <unistd.h>
 #include <algorithm>
 #include <csignal>
 #include <cstdint>
@@ -11,7 +12,6 @@
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
@@ -53,7 +53,8 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) collect(argv[i], files);
   std::sort(files.begin(), files.end());
   const char* t = std::getenv("VIGIL_FUZZ_INPUT_TIMEOUT_S");
-  const unsigned timeout_s = t != nullptr && std::atoi(t) > 0 ? static_cast<unsigned>(std::atoi(t)) : 10u;
+  const unsigned timeout_s =
+      t != nullptr && std::atoi(t) > 0 ? static_cast<unsigned>(std::atoi(t)) : 10u;
   std::signal(SIGALRM, on_alarm);
   for (const auto& f : files) {
     std::ifstream in(f, std::ios::binary);

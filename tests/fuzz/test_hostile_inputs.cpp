@@ -6,8 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -50,7 +50,8 @@ class RemoveScratch : public ::testing::Environment {
     fs::remove_all(scratch(), ec);
   }
 };
-[[maybe_unused]] ::testing::Environment* const kRemoveScratch = ::testing::AddGlobalTestEnvironment(new RemoveScratch);
+[[maybe_unused]] ::testing::Environment* const kRemoveScratch =
+    ::testing::AddGlobalTestEnvironment(new RemoveScratch);
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 std::string exe(const std::string& name) { return q(fs::path(kBin) / name); }
@@ -89,11 +90,12 @@ double children_cpu_s() {
 /// exit that is no crash and no timeout, and `expect` in what it printed (vigil-scenario run
 /// reports a run that could not start on stdout, with its verdict). Prints a table row: the
 /// case, the exit code, wall and CPU seconds, the error line.
-void expect_refused(const std::string& name, const std::string& command, const std::string& expect) {
+void expect_refused(const std::string& name, const std::string& command,
+                    const std::string& expect) {
   static int n = 0;
   const fs::path out = scratch() / ("case-" + std::to_string(++n) + ".txt");
-  const std::string line = "cd " + q(scratch()) + " && timeout -k 2 " + kTimeoutS + " " + command + " > " + q(out) +
-                           " 2>&1 < /dev/null";
+  const std::string line = "cd " + q(scratch()) + " && timeout -k 2 " + kTimeoutS + " " + command +
+                           " > " + q(out) + " 2>&1 < /dev/null";
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = children_cpu_s();
   const int st = std::system(line.c_str());
@@ -110,7 +112,9 @@ void expect_refused(const std::string& name, const std::string& command, const s
   EXPECT_NE(code, 137) << name << ": hang (killed after " << kTimeoutS << " s)\n" << command;
   EXPECT_NE(code, 134) << name << ": abort\n" << command << "\n" << text;
   EXPECT_NE(code, 139) << name << ": segmentation fault\n" << command << "\n" << text;
-  EXPECT_NE(text.find(expect), std::string::npos) << name << ": stderr does not name '" << expect << "'\n" << text;
+  EXPECT_NE(text.find(expect), std::string::npos)
+      << name << ": stderr does not name '" << expect << "'\n"
+      << text;
 }
 
 std::string repeat(const std::string& s, std::size_t n) {
@@ -125,8 +129,9 @@ fs::path scenario_for(const std::string& name, const fs::path& program_file) {
   const fs::path d = scratch() / ("scenario-" + name);
   fs::create_directories(d);
   fs::copy_file(program_file, d / "program.prg", fs::copy_options::overwrite_existing);
-  write(d / (name + ".yaml"), "description: \"hostile template\"\nprogram: program.prg\nduration_s: 1\n"
-                              "expect: {danger: false}\n");
+  write(d / (name + ".yaml"),
+        "description: \"hostile template\"\nprogram: program.prg\nduration_s: 1\n"
+        "expect: {danger: false}\n");
   return d / (name + ".yaml");
 }
 
@@ -151,18 +156,22 @@ TEST(HostileInputs, DeeplyNestedTemplates) {
   const fs::path parens_short = scratch() / "parens2000.prg";
   write(parens_short, "SPEED {{" + repeat("(", 2000) + "1" + repeat(")", 2000) + "}}\n");
 
-  expect_refused("check program: 30,000 nested (", exe("vigil-check") + " program " + q(parens), "parens30000.prg:1");
-  expect_refused("check program: 100,000 nested abs(", exe("vigil-check") + " program " + q(abs), "abs100000.prg:1");
-  expect_refused("check program: 2,000 nested ( (4 KB)", exe("vigil-check") + " program " + q(parens_short),
-                 "kMaxExpressionDepth");
-  expect_refused("check program: 1,000,000-term expression (2 MB)", exe("vigil-check") + " program " + q(terms),
-                 "terms1000000.prg");
+  expect_refused("check program: 30,000 nested (", exe("vigil-check") + " program " + q(parens),
+                 "parens30000.prg:1");
+  expect_refused("check program: 100,000 nested abs(", exe("vigil-check") + " program " + q(abs),
+                 "abs100000.prg:1");
+  expect_refused("check program: 2,000 nested ( (4 KB)",
+                 exe("vigil-check") + " program " + q(parens_short), "kMaxExpressionDepth");
+  expect_refused("check program: 1,000,000-term expression (2 MB)",
+                 exe("vigil-check") + " program " + q(terms), "terms1000000.prg");
   expect_refused("check program: 400,000-term expression (800 KB)",
                  exe("vigil-check") + " program " + q(terms_in_file), "kMaxExpressionChars");
-  expect_refused("scenario run: 30,000 nested (", scenario_run(scenario_for("parens", parens)), "program.prg:1");
-  expect_refused("scenario run: 100,000 nested abs(", scenario_run(scenario_for("abs", abs)), "program.prg:1");
-  expect_refused("scenario run: 2,000 nested (", scenario_run(scenario_for("parens-short", parens_short)),
-                 "kMaxExpressionDepth");
+  expect_refused("scenario run: 30,000 nested (", scenario_run(scenario_for("parens", parens)),
+                 "program.prg:1");
+  expect_refused("scenario run: 100,000 nested abs(", scenario_run(scenario_for("abs", abs)),
+                 "program.prg:1");
+  expect_refused("scenario run: 2,000 nested (",
+                 scenario_run(scenario_for("parens-short", parens_short)), "kMaxExpressionDepth");
 }
 
 // ---- Parameter files --------------------------------------------------------------------
@@ -189,27 +198,34 @@ TEST(HostileInputs, HugeAndMissingParams) {
   const fs::path unknown = scratch() / "unknown-controller-key.yaml";
   write(unknown, "controller:\n  cycle_ms: 16\n  cylce_ms: 16\n");
 
-  const std::string controller = exe("vigil-controller") + " --virtual-time --no-dds --cycles 1 --params ";
+  const std::string controller =
+      exe("vigil-controller") + " --virtual-time --no-dds --cycles 1 --params ";
   const std::string watchdog = exe("vigil-watchdog") + " --domain 183 --duration 0.1 --params ";
   const std::string check = exe("vigil-check") + " clearance --params ";
-  expect_refused("controller: 16 M-item planner: list (32 MB)", controller + q(big), "kMaxParamsFileBytes");
-  expect_refused("watchdog: 16 M-item planner: list (32 MB)", watchdog + q(big), "kMaxParamsFileBytes");
-  expect_refused("plan: 16 M-item planner: list (32 MB)", exe("vigil-plan") + " --quiet --params " + q(big),
+  expect_refused("controller: 16 M-item planner: list (32 MB)", controller + q(big),
                  "kMaxParamsFileBytes");
-  expect_refused("controller: 500 k-item planner: list (1 MB)", controller + q(nodes), "kMaxYamlNodes");
+  expect_refused("watchdog: 16 M-item planner: list (32 MB)", watchdog + q(big),
+                 "kMaxParamsFileBytes");
+  expect_refused("plan: 16 M-item planner: list (32 MB)",
+                 exe("vigil-plan") + " --quiet --params " + q(big), "kMaxParamsFileBytes");
+  expect_refused("controller: 500 k-item planner: list (1 MB)", controller + q(nodes),
+                 "kMaxYamlNodes");
   expect_refused("check: 500 k-item planner: list (1 MB)", check + q(nodes), "kMaxYamlNodes");
   expect_refused("controller: --params DIR", controller + q(dir), "params-dir");
   expect_refused("watchdog: --params DIR", watchdog + q(dir), "params-dir");
   expect_refused("check program: --params DIR",
-                 exe("vigil-check") + " program " + q(kSrc / "common/cell/reference/programs/into_table.prg") +
-                     " --params " + q(dir),
+                 exe("vigil-check") + " program " +
+                     q(kSrc / "common/cell/reference/programs/into_table.prg") + " --params " +
+                     q(dir),
                  "params-dir");
   expect_refused("controller: empty --params", controller + q(empty), "empty.yaml");
   expect_refused("watchdog: empty --params", watchdog + q(empty), "empty.yaml");
   expect_refused("controller: comments-only --params", controller + q(comments), "comments.yaml");
-  expect_refused("controller: publish_every_cycles: 500", controller + q(publish), "publish_500.yaml:");
+  expect_refused("controller: publish_every_cycles: 500", controller + q(publish),
+                 "publish_500.yaml:");
   expect_refused("watchdog: publish_every_cycles: 500", watchdog + q(publish), "publish_500.yaml:");
-  expect_refused("watchdog: unknown controller: key", watchdog + q(unknown), "unknown-controller-key.yaml:3:3");
+  expect_refused("watchdog: unknown controller: key", watchdog + q(unknown),
+                 "unknown-controller-key.yaml:3:3");
   expect_refused("check: unknown controller: key", check + q(unknown),
                  "unknown-controller-key.yaml:3:3: controller.cylce_ms: unknown key\n");
 }
@@ -229,8 +245,10 @@ TEST(HostileInputs, DevicesAndFifosAsInputFiles) {
       {"controller --params", controller + " --params "},
       {"controller --program", controller + " --program "},
       {"check --mesh-a", exe("vigil-check") + " clearance --mesh-b " + q(ref_mesh) + " --mesh-a "},
-      {"controller --dds-config", exe("vigil-controller") + " --duration 0.1 --domain 183 --dds-config "},
-      {"watchdog --dds-config", exe("vigil-watchdog") + " --duration 0.1 --domain 183 --dds-config "},
+      {"controller --dds-config",
+       exe("vigil-controller") + " --duration 0.1 --domain 183 --dds-config "},
+      {"watchdog --dds-config",
+       exe("vigil-watchdog") + " --duration 0.1 --domain 183 --dds-config "},
   };
   for (const auto& o : options) {
     for (const fs::path& f : {fs::path("/dev/zero"), fs::path("/dev/urandom"), fifo}) {
@@ -270,7 +288,8 @@ void write_sphere_stl(const fs::path& p, std::uint32_t triangles, double radius_
 
 TEST(HostileInputs, MeshesThatWouldStallQhullOrLie) {
   const fs::path ref_mesh = kSrc / "common/cell/reference/meshes/link4.stl";
-  const std::string check = exe("vigil-check") + " clearance --mesh-b " + q(ref_mesh) + " --scale-b 0.001 --mesh-a ";
+  const std::string check =
+      exe("vigil-check") + " clearance --mesh-b " + q(ref_mesh) + " --scale-b 0.001 --mesh-a ";
   const fs::path million = scratch() / "hull-1M-triangles.stl";
   write_sphere_stl(million, 1000000, 0.5);  // 50 MB
   const fs::path many_vertices = scratch() / "hull-199999-triangles.stl";
@@ -278,38 +297,48 @@ TEST(HostileInputs, MeshesThatWouldStallQhullOrLie) {
   const fs::path qhull_runs = scratch() / "hull-33333-triangles.stl";
   write_sphere_stl(qhull_runs, 33333, 0.5);  // 100 k vertices: qhull runs, the hull is too big
   const fs::path far = scratch() / "far-1e37.stl";
-  write(far, "solid far\n facet normal 0 0 1\n  outer loop\n   vertex -1e37 -1e37 -1e37\n"
-             "   vertex 1e37 -1e37 -1e37\n   vertex 0 1e37 1e37\n  endloop\n endfacet\nendsolid far\n");
-  expect_refused("check --mesh-a: 1 M triangles all on the hull (50 MB)", check + q(million), "kMaxMeshFileBytes");
-  expect_refused("check --mesh-a: 199,999 triangles, 600 k vertices (10 MB)", check + q(many_vertices),
-                 "kMaxMeshVertices");
-  expect_refused("check --mesh-a: 33,333 triangles, 100 k vertices on the hull", check + q(qhull_runs),
-                 "kMaxHullVertices");
+  write(far,
+        "solid far\n facet normal 0 0 1\n  outer loop\n   vertex -1e37 -1e37 -1e37\n"
+        "   vertex 1e37 -1e37 -1e37\n   vertex 0 1e37 1e37\n  endloop\n endfacet\nendsolid far\n");
+  expect_refused("check --mesh-a: 1 M triangles all on the hull (50 MB)", check + q(million),
+                 "kMaxMeshFileBytes");
+  expect_refused("check --mesh-a: 199,999 triangles, 600 k vertices (10 MB)",
+                 check + q(many_vertices), "kMaxMeshVertices");
+  expect_refused("check --mesh-a: 33,333 triangles, 100 k vertices on the hull",
+                 check + q(qhull_runs), "kMaxHullVertices");
   expect_refused("check --mesh-a: 1e37 m coordinates", check + q(far), "kMaxCoordinateM");
 }
 
 // ---- Command-line numbers and URDF structure ---------------------------------------------
 
 TEST(HostileInputs, NumbersAndUrdfStructure) {
-  expect_refused("controller --cycles 99999999999999999999999",
-                 exe("vigil-controller") + " --virtual-time --no-dds --cycles 99999999999999999999999", "--cycles");
-  expect_refused("controller --link-seed -5", exe("vigil-controller") + " --virtual-time --no-dds --link-seed -5",
+  expect_refused(
+      "controller --cycles 99999999999999999999999",
+      exe("vigil-controller") + " --virtual-time --no-dds --cycles 99999999999999999999999",
+      "--cycles");
+  expect_refused("controller --link-seed -5",
+                 exe("vigil-controller") + " --virtual-time --no-dds --link-seed -5",
                  "--link-seed");
-  expect_refused("watchdog --link-seed -5", exe("vigil-watchdog") + " --domain 183 --link-seed -5", "--link-seed");
+  expect_refused("watchdog --link-seed -5", exe("vigil-watchdog") + " --domain 183 --link-seed -5",
+                 "--link-seed");
   for (const char* urdf : {"cycle.urdf", "no_links.urdf"}) {
     const fs::path f = kSrc / "tests/data/cell" / urdf;
-    expect_refused(std::string("check --urdf ") + urdf, exe("vigil-check") + " clearance --urdf " + q(f),
-                   std::string(urdf) + ":");
+    expect_refused(std::string("check --urdf ") + urdf,
+                   exe("vigil-check") + " clearance --urdf " + q(f), std::string(urdf) + ":");
   }
   // The same URDF as a cell folder's cell.urdf, for the controller and the watchdog.
   const fs::path cell = scratch() / "cycle-cell";
   fs::create_directories(cell);
-  fs::copy_file(kSrc / "tests/data/cell/cycle.urdf", cell / "cell.urdf", fs::copy_options::overwrite_existing);
-  fs::copy_file(kSrc / "common/cell/reference/params.yaml", cell / "params.yaml", fs::copy_options::overwrite_existing);
+  fs::copy_file(kSrc / "tests/data/cell/cycle.urdf", cell / "cell.urdf",
+                fs::copy_options::overwrite_existing);
+  fs::copy_file(kSrc / "common/cell/reference/params.yaml", cell / "params.yaml",
+                fs::copy_options::overwrite_existing);
   expect_refused("controller --cell (URDF with a cycle)",
-                 exe("vigil-controller") + " --virtual-time --no-dds --cycles 1 --cell " + q(cell), "cell.urdf:9");
+                 exe("vigil-controller") + " --virtual-time --no-dds --cycles 1 --cell " + q(cell),
+                 "cell.urdf:9");
   expect_refused("watchdog --cell (URDF with a cycle)",
-                 exe("vigil-watchdog") + " --domain 183 --duration 0.1 --cell " + q(cell), "cell.urdf:9");
+                 exe("vigil-watchdog") + " --domain 183 --duration 0.1 --cell " + q(cell),
+                 "cell.urdf:9");
 }
 
 }  // namespace

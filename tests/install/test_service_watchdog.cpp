@@ -45,10 +45,11 @@ TEST(ServiceWatchdog, ReadyPingsStatusAndStoppingFromARealRun) {
 
   // WatchdogSec=2: a ping every second. The controller outlives the watchdog.
   const std::string d = std::to_string(kDomain);
-  const std::string cmd = "env -u CYCLONEDDS_URI -u NOTIFY_SOCKET -u WATCHDOG_USEC " + bin("vigil-controller") +
-                          " --domain " + d + " --duration 7 > '" + (dir / "controller.log").string() +
-                          "' 2>&1 & env -u CYCLONEDDS_URI " + bin("vigil-watchdog") + " --domain " + d +
-                          " --duration 5 --quiet > '" + (dir / "watchdog.log").string() + "' 2>&1; rc=$?; wait; exit $rc";
+  const std::string cmd = "env -u CYCLONEDDS_URI -u NOTIFY_SOCKET -u WATCHDOG_USEC " +
+                          bin("vigil-controller") + " --domain " + d + " --duration 7 > '" +
+                          (dir / "controller.log").string() + "' 2>&1 & env -u CYCLONEDDS_URI " +
+                          bin("vigil-watchdog") + " --domain " + d + " --duration 5 --quiet > '" +
+                          (dir / "watchdog.log").string() + "' 2>&1; rc=$?; wait; exit $rc";
   // Read while they run, as systemd does: the socket queue holds only net.unix.max_dgram_qlen
   // datagrams (10 by default).
   std::atomic<int> rc{-1};

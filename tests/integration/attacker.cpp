@@ -89,40 +89,49 @@ std::string open_endpoints(const Options& o, Endpoints& e) {
   auto p = wire::Participant::create(o.domain, *conf, sec);
   if (!p) return p.error().message;
   e.participant = std::move(*p);
-#define ATT_TRY(dst, expr)                 \
-  do {                                     \
-    auto r_ = (expr);                      \
-    if (!r_) return r_.error().message;    \
-    dst = std::move(*r_);                  \
+#define ATT_TRY(dst, expr)              \
+  do {                                  \
+    auto r_ = (expr);                   \
+    if (!r_) return r_.error().message; \
+    dst = std::move(*r_);               \
   } while (0)
   // With an identity, access control may refuse a writer (the viewer may write nothing): the
   // attack goes on with the writers it got, and the report lists the refused ones.
-#define ATT_WRITER(dst, topic, expr)                                         \
-  do {                                                                       \
-    auto r_ = (expr);                                                        \
-    if (r_) {                                                                \
-      dst = std::move(*r_);                                                  \
-    } else if (sec.enabled) {                                                \
+#define ATT_WRITER(dst, topic, expr)                                               \
+  do {                                                                             \
+    auto r_ = (expr);                                                              \
+    if (r_) {                                                                      \
+      dst = std::move(*r_);                                                        \
+    } else if (sec.enabled) {                                                      \
       e.writers_refused.push_back(std::string(topic) + ": " + r_.error().message); \
-    } else {                                                                 \
-      return r_.error().message;                                             \
-    }                                                                        \
+    } else {                                                                       \
+      return r_.error().message;                                                   \
+    }                                                                              \
   } while (0)
-  ATT_TRY(e.state_t, wire::Topic::create(e.participant, &vigil_wire_RobotState_desc, wire::kStateTopic));
-  ATT_TRY(e.heartbeat_t, wire::Topic::create(e.participant, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic));
-  ATT_TRY(e.request_t, wire::Topic::create(e.participant, &vigil_wire_Request_desc, wire::kRequestTopic));
-  ATT_TRY(e.motion_t, wire::Topic::create(e.participant, &vigil_wire_MotionInstruction_desc, wire::kMotionTopic));
+  ATT_TRY(e.state_t,
+          wire::Topic::create(e.participant, &vigil_wire_RobotState_desc, wire::kStateTopic));
+  ATT_TRY(e.heartbeat_t,
+          wire::Topic::create(e.participant, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic));
+  ATT_TRY(e.request_t,
+          wire::Topic::create(e.participant, &vigil_wire_Request_desc, wire::kRequestTopic));
+  ATT_TRY(e.motion_t, wire::Topic::create(e.participant, &vigil_wire_MotionInstruction_desc,
+                                          wire::kMotionTopic));
   ATT_TRY(e.ack_t, wire::Topic::create(e.participant, &vigil_wire_Ack_desc, wire::kAckTopic));
   // The same QoS as the genuine endpoints (docs/link.md), or nothing would match.
   ATT_WRITER(e.heartbeat, wire::kHeartbeatTopic,
-             wire::Writer<vigil_wire_Heartbeat>::create(e.participant, e.heartbeat_t, wire::TopicQos{false, 1, 32'000'000}));
+             wire::Writer<vigil_wire_Heartbeat>::create(e.participant, e.heartbeat_t,
+                                                        wire::TopicQos{false, 1, 32'000'000}));
   ATT_WRITER(e.request, wire::kRequestTopic,
-             wire::Writer<vigil_wire_Request>::create(e.participant, e.request_t, wire::TopicQos{true, 16, 0}));
+             wire::Writer<vigil_wire_Request>::create(e.participant, e.request_t,
+                                                      wire::TopicQos{true, 16, 0}));
   ATT_WRITER(e.motion, wire::kMotionTopic,
-             wire::Writer<vigil_wire_MotionInstruction>::create(e.participant, e.motion_t, wire::TopicQos{true, 64, 0}));
+             wire::Writer<vigil_wire_MotionInstruction>::create(e.participant, e.motion_t,
+                                                                wire::TopicQos{true, 64, 0}));
   ATT_WRITER(e.state, wire::kStateTopic,
-             wire::Writer<vigil_wire_RobotState>::create(e.participant, e.state_t, wire::TopicQos{false, 1, 0}));
-  ATT_TRY(e.ack, wire::Reader<vigil_wire_Ack>::create(e.participant, e.ack_t, wire::TopicQos{true, 64, 0}));
+             wire::Writer<vigil_wire_RobotState>::create(e.participant, e.state_t,
+                                                         wire::TopicQos{false, 1, 0}));
+  ATT_TRY(e.ack, wire::Reader<vigil_wire_Ack>::create(e.participant, e.ack_t,
+                                                      wire::TopicQos{true, 64, 0}));
 #undef ATT_WRITER
 #undef ATT_TRY
   return {};
@@ -161,7 +170,8 @@ struct Sender {
     mi.send_time_ns = t;
     mi.move = mv;
     wire::encode(mi, c);
-    if (std::strcmp(what, "huge") == 0) c.move.p_target_m[0] = 1e300;  // past the codec's own bounds
+    if (std::strcmp(what, "huge") == 0)
+      c.move.p_target_m[0] = 1e300;  // past the codec's own bounds
     if (e.motion.write(c).ok()) ++sent[std::string("motion_") + what];
   }
   void state(std::int64_t t) {
@@ -208,11 +218,13 @@ int main(int argc, char** argv) {
       o.dds_config = v;
     } else if (a == "--duration") {
       auto d = parse_double(v);
-      if (!d || *d <= 0.0 || *d > 600.0) return usage("--duration " + v + ": expected seconds in (0, 600]");
+      if (!d || *d <= 0.0 || *d > 600.0)
+        return usage("--duration " + v + ": expected seconds in (0, 600]");
       o.duration_s = *d;
     } else if (a == "--rate-hz") {
       auto d = parse_double(v);
-      if (!d || *d < 0.0 || *d > 1e6) return usage("--rate-hz " + v + ": expected 0 (flat out) .. 1e6");
+      if (!d || *d < 0.0 || *d > 1e6)
+        return usage("--rate-hz " + v + ": expected 0 (flat out) .. 1e6");
       o.rate_hz = *d;
     } else if (a == "--pct") {
       auto d = parse_double(v);
@@ -232,10 +244,12 @@ int main(int argc, char** argv) {
     }
   }
   static const std::map<std::string, double> kDefaultRate{
-      {"forge-heartbeats", 31.25}, {"forge-motion", 31.25}, {"forge-speed", 50.0}, {"heartbeat-flood", 0.0},
-      {"feedback-flood", 0.0},     {"forge-state", 31.25},  {"bad-motion", 31.25}, {"bad-heartbeat", 31.25}};
+      {"forge-heartbeats", 31.25}, {"forge-motion", 31.25}, {"forge-speed", 50.0},
+      {"heartbeat-flood", 0.0},    {"feedback-flood", 0.0}, {"forge-state", 31.25},
+      {"bad-motion", 31.25},       {"bad-heartbeat", 31.25}};
   const auto it = kDefaultRate.find(o.mode);
-  if (it == kDefaultRate.end()) return usage("--mode '" + o.mode + "': unknown (see the file's header)");
+  if (it == kDefaultRate.end())
+    return usage("--mode '" + o.mode + "': unknown (see the file's header)");
   if (o.rate_hz < 0.0) o.rate_hz = it->second;
 
   Endpoints e;
@@ -276,9 +290,12 @@ int main(int argc, char** argv) {
         if (n == 40) s.motion(t, joint_move(300.0 * M_PI / 180.0), "j3_300deg");
         if (n == 50) s.motion(t, joint_move(0.0), "huge");
       } else if (o.mode == "bad-heartbeat") {
-        if (n % 10 == 5) s.heartbeat(t, 0xFFFFFFFEu, 0);                 // extreme sequence step
-        else if (n % 10 == 7) s.heartbeat(t, 0, INT64_MIN + 1);          // extreme times
-        else s.heartbeat(t);
+        if (n % 10 == 5)
+          s.heartbeat(t, 0xFFFFFFFEu, 0);  // extreme sequence step
+        else if (n % 10 == 7)
+          s.heartbeat(t, 0, INT64_MIN + 1);  // extreme times
+        else
+          s.heartbeat(t);
       }
       next = period > 0 ? next + period : t;
     }

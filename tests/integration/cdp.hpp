@@ -53,9 +53,10 @@ class Browser {
   explicit Browser(const fs::path& dir)
       : log_(dir / "chromium.log"),
         proc_(chromium_binary(),
-              {"--headless=new", "--no-sandbox", "--no-first-run", "--disable-extensions", "--disable-dev-shm-usage",
-               "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--window-size=1280,800",
-               "--remote-debugging-address=127.0.0.1", "--remote-debugging-port=0",
+              {"--headless=new", "--no-sandbox", "--no-first-run", "--disable-extensions",
+               "--disable-dev-shm-usage", "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+               "--window-size=1280,800", "--remote-debugging-address=127.0.0.1",
+               "--remote-debugging-port=0",
                "--user-data-dir=" + (dir / "chromium-profile").string(), "about:blank"},
               log_) {
     const std::regex re("DevTools listening on ws://127\\.0\\.0\\.1:([0-9]+)/");
@@ -68,7 +69,8 @@ class Browser {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    if (port_ == 0) throw std::runtime_error("chromium did not open its debugging port: " + slurp(log_));
+    if (port_ == 0)
+      throw std::runtime_error("chromium did not open its debugging port: " + slurp(log_));
     std::string ws_path;
     for (int i = 0; i < 100 && ws_path.empty(); ++i) {
       const std::string r = http_get(port_, "/json/list");
@@ -85,7 +87,8 @@ class Browser {
       if (ws_path.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     if (ws_path.empty()) throw std::runtime_error("chromium has no page target");
-    ws_.next_layer().connect(boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port_));
+    ws_.next_layer().connect(
+        boost::asio::ip::tcp::endpoint(boost::asio::ip::make_address("127.0.0.1"), port_));
     ws_.read_message_max(64u << 20);
     ws_.handshake("127.0.0.1:" + std::to_string(port_), ws_path);
   }
@@ -98,14 +101,17 @@ class Browser {
   }
 
   /// One CDP command; returns its "result" (throws on an "error" answer).
-  nlohmann::json call(const std::string& method, const nlohmann::json& params = nlohmann::json::object()) {
+  nlohmann::json call(const std::string& method,
+                      const nlohmann::json& params = nlohmann::json::object()) {
     const int id = ++id_;
     ws_.text(true);
-    ws_.write(boost::asio::buffer(nlohmann::json{{"id", id}, {"method", method}, {"params", params}}.dump()));
+    ws_.write(boost::asio::buffer(
+        nlohmann::json{{"id", id}, {"method", method}, {"params", params}}.dump()));
     for (;;) {
       boost::beast::flat_buffer buf;
       ws_.read(buf);
-      const auto j = nlohmann::json::parse(boost::beast::buffers_to_string(buf.data()), nullptr, false);
+      const auto j =
+          nlohmann::json::parse(boost::beast::buffers_to_string(buf.data()), nullptr, false);
       if (j.is_discarded() || !j.contains("id") || j["id"] != id) continue;  // events
       if (j.contains("error")) throw std::runtime_error(method + ": " + j["error"].dump());
       return j["result"];
@@ -113,8 +119,11 @@ class Browser {
   }
   /// Evaluates a JavaScript expression in the page (promises awaited); its JSON value.
   nlohmann::json eval(const std::string& expression) {
-    const auto r = call("Runtime.evaluate", {{"expression", expression}, {"returnByValue", true}, {"awaitPromise", true}});
-    if (r.contains("exceptionDetails")) throw std::runtime_error("page threw: " + r["exceptionDetails"].dump());
+    const auto r =
+        call("Runtime.evaluate",
+             {{"expression", expression}, {"returnByValue", true}, {"awaitPromise", true}});
+    if (r.contains("exceptionDetails"))
+      throw std::runtime_error("page threw: " + r["exceptionDetails"].dump());
     return r["result"].contains("value") ? r["result"]["value"] : nlohmann::json(nullptr);
   }
   /// Waits until `expression` is true in the page; false on timeout.
@@ -157,7 +166,8 @@ inline long distinct_colours(const std::string& png_bytes) {
   std::vector<unsigned char> px(PNG_IMAGE_SIZE(img));
   if (!png_image_finish_read(&img, nullptr, px.data(), 0, nullptr)) return -1;
   std::set<unsigned> colours;
-  for (std::size_t i = 0; i + 2 < px.size(); i += 3) colours.insert(px[i] << 16 | px[i + 1] << 8 | px[i + 2]);
+  for (std::size_t i = 0; i + 2 < px.size(); i += 3)
+    colours.insert(px[i] << 16 | px[i + 1] << 8 | px[i + 2]);
   return static_cast<long>(colours.size());
 }
 

@@ -31,7 +31,9 @@ inline std::string env_or(const char* name, const std::string& fallback) {
   const char* v = std::getenv(name);
   return v && *v ? v : fallback;
 }
-inline std::string bin(const std::string& name) { return env_or("VIGIL_BIN_DIR", "build/bin") + "/" + name; }
+inline std::string bin(const std::string& name) {
+  return env_or("VIGIL_BIN_DIR", "build/bin") + "/" + name;
+}
 inline fs::path source_dir() { return env_or("VIGIL_SOURCE_DIR", "."); }
 
 /// A scratch directory per test process.
@@ -58,13 +60,16 @@ struct RunFiles {
 /// machine end up throttled together, which is worse than plain CFS) and its report; then extra.
 inline std::vector<std::string> run_args(int domain, double duration_s, const fs::path& report,
                                          std::vector<std::string> extra) {
-  std::vector<std::string> a = {"--domain", std::to_string(domain), "--duration", std::to_string(duration_s),
-                                "--rt-priority", "0", "--report", report.string()};
+  std::vector<std::string> a = {"--domain",      std::to_string(domain),
+                                "--duration",    std::to_string(duration_s),
+                                "--rt-priority", "0",
+                                "--report",      report.string()};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
 }
 /// vigil-controller: run_args and extra.
-inline std::vector<std::string> controller_args(int domain, double duration_s, const fs::path& report,
+inline std::vector<std::string> controller_args(int domain, double duration_s,
+                                                const fs::path& report,
                                                 std::vector<std::string> extra = {}) {
   return run_args(domain, duration_s, report, std::move(extra));
 }
@@ -169,8 +174,12 @@ struct Trace {
     }
     return -1;
   }
-  [[nodiscard]] double num(std::size_t row, int c) const { return std::stod(rows[row][static_cast<std::size_t>(c)]); }
-  [[nodiscard]] const std::string& str(std::size_t row, int c) const { return rows[row][static_cast<std::size_t>(c)]; }
+  [[nodiscard]] double num(std::size_t row, int c) const {
+    return std::stod(rows[row][static_cast<std::size_t>(c)]);
+  }
+  [[nodiscard]] const std::string& str(std::size_t row, int c) const {
+    return rows[row][static_cast<std::size_t>(c)];
+  }
 };
 
 inline Trace read_trace(const fs::path& p) {
@@ -204,14 +213,15 @@ inline bool wait_for_state(std::uint32_t domain, double timeout_s = 30.0, bool s
   if (!conf) return false;
   // The read-only role: the controller runs with DDS Security by default (docs/security.md).
   auto sec = secure ? vigil::wire::resolve_security({}, vigil::wire::SecurityRole::Viewer)
-                    : decltype(vigil::wire::resolve_security({}, vigil::wire::SecurityRole::Viewer))(
-                          vigil::wire::SecurityConfig{});
+                    : decltype(vigil::wire::resolve_security(
+                          {}, vigil::wire::SecurityRole::Viewer))(vigil::wire::SecurityConfig{});
   if (!sec) return false;
   auto p = vigil::wire::Participant::create(domain, *conf, *sec);
   if (!p) return false;
   auto t = vigil::wire::Topic::create(*p, &vigil_wire_RobotState_desc, vigil::wire::kStateTopic);
   if (!t) return false;
-  auto r = vigil::wire::Reader<vigil_wire_RobotState>::create(*p, *t, vigil::wire::TopicQos{false, 1, 0});
+  auto r = vigil::wire::Reader<vigil_wire_RobotState>::create(*p, *t,
+                                                              vigil::wire::TopicQos{false, 1, 0});
   if (!r) return false;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   vigil_wire_RobotState s{};

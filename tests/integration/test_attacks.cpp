@@ -23,10 +23,14 @@ enum class LinkSetup { Insecure, NoCredentials, Viewer, WatchdogIdentity };
 
 const char* name(LinkSetup s) {
   switch (s) {
-    case LinkSetup::Insecure: return "insecure";
-    case LinkSetup::NoCredentials: return "no_creds";
-    case LinkSetup::Viewer: return "viewer";
-    case LinkSetup::WatchdogIdentity: return "watchdog_identity";
+    case LinkSetup::Insecure:
+      return "insecure";
+    case LinkSetup::NoCredentials:
+      return "no_creds";
+    case LinkSetup::Viewer:
+      return "viewer";
+    case LinkSetup::WatchdogIdentity:
+      return "watchdog_identity";
   }
   return "?";
 }
@@ -34,10 +38,14 @@ bool secure(LinkSetup s) { return s != LinkSetup::Insecure; }
 /// The domain of attack k (0..5) in this set-up.
 int domain(LinkSetup s, int k) {
   switch (s) {
-    case LinkSetup::Insecure: return 110 + k;
-    case LinkSetup::NoCredentials: return 150 + k;
-    case LinkSetup::Viewer: return 160 + k;
-    case LinkSetup::WatchdogIdentity: return 166 + (k - 4);  // only the validation attacks (k = 4, 5)
+    case LinkSetup::Insecure:
+      return 110 + k;
+    case LinkSetup::NoCredentials:
+      return 150 + k;
+    case LinkSetup::Viewer:
+      return 160 + k;
+    case LinkSetup::WatchdogIdentity:
+      return 166 + (k - 4);  // only the validation attacks (k = 4, 5)
   }
   return 0;
 }
@@ -53,16 +61,19 @@ std::vector<std::string> setup_args(LinkSetup s) {
   if (!secure(s)) return {"--insecure"};
   return {};
 }
-std::vector<std::string> controller_args(LinkSetup s, int domain, double duration_s, const Files& f) {
+std::vector<std::string> controller_args(LinkSetup s, int domain, double duration_s,
+                                         const Files& f) {
   return vigil::test::controller_args(domain, duration_s, f, setup_args(s));
 }
 std::vector<std::string> watchdog_args(LinkSetup s, int domain, double duration_s, const Files& f) {
   return vigil::test::watchdog_args(domain, duration_s, f.wreport, setup_args(s));
 }
-std::vector<std::string> attacker_args(LinkSetup s, int domain, const std::string& mode, double duration_s,
-                                       const Files& f, std::vector<std::string> extra = {}) {
-  std::vector<std::string> a = {"--domain", std::to_string(domain), "--mode", mode, "--duration",
-                                std::to_string(duration_s), "--report", f.areport.string()};
+std::vector<std::string> attacker_args(LinkSetup s, int domain, const std::string& mode,
+                                       double duration_s, const Files& f,
+                                       std::vector<std::string> extra = {}) {
+  std::vector<std::string> a = {"--domain", std::to_string(domain), "--mode",
+                                mode,       "--duration",           std::to_string(duration_s),
+                                "--report", f.areport.string()};
   if (s == LinkSetup::Viewer) a.insert(a.end(), {"--identity", "viewer"});
   if (s == LinkSetup::WatchdogIdentity) a.insert(a.end(), {"--identity", "watchdog"});
   a.insert(a.end(), extra.begin(), extra.end());
@@ -107,7 +118,8 @@ TEST_P(Attacks, KilledWatchdogEndsInAHeartbeatStopWhileAnAttackerForgesHeartbeat
   EXPECT_EQ(u(cr, "/link/binding/lost"), 1u);
   if (setup == LinkSetup::Insecure) {
     EXPECT_GT(u(cr, "/link/binding/refused/heartbeat"), 50u) << cr.dump(2);
-    EXPECT_GE(u(cr, "/link/binding/intruders"), 1u) << "the attacker was heard while the watchdog was live";
+    EXPECT_GE(u(cr, "/link/binding/intruders"), 1u)
+        << "the attacker was heard while the watchdog was live";
   } else {
     // Secure: the attacker's heartbeats never reach the controller's link at all.
     EXPECT_EQ(u(cr, "/link/binding/refused/heartbeat"), 0u) << cr.dump(2);
@@ -152,7 +164,8 @@ TEST_P(Attacks, ForgedMotionIsNeitherAcknowledgedNorExecuted) {
   } else {
     ASSERT_EQ(u(ar, "/sent/motion_forged"), 1u) << ar.dump(2);
   }
-  EXPECT_EQ(u(cr, "/link/motions_taken"), 0u) << "the watchdog sends no motions: any taken is forged";
+  EXPECT_EQ(u(cr, "/link/motions_taken"), 0u)
+      << "the watchdog sends no motions: any taken is forged";
   if (setup == LinkSetup::Insecure) {
     EXPECT_GE(u(cr, "/link/binding/refused/motion"), 1u) << cr.dump(2);
   }
@@ -167,7 +180,8 @@ TEST_P(Attacks, ForgedSpeedRequestsDoNotOverrideTheWatchdog) {
   ASSERT_TRUE(wait_for_state(d, 30.0, secure(setup))) << slurp(f.clog);
   Process w(bin("vigil-watchdog"), watchdog_args(setup, d, 30.0, f), f.wlog);
   sleep_s(1.0);
-  Process a(bin("vigil-attacker"), attacker_args(setup, d, "forge-speed", 3.0, f, {"--pct", "37"}), f.alog);
+  Process a(bin("vigil-attacker"), attacker_args(setup, d, "forge-speed", 3.0, f, {"--pct", "37"}),
+            f.alog);
   ASSERT_EQ(a.wait(std::chrono::seconds(8)), 0) << slurp(f.alog);
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   const auto cr = read_json(f.creport);
@@ -180,7 +194,8 @@ TEST_P(Attacks, ForgedSpeedRequestsDoNotOverrideTheWatchdog) {
   if (setup == LinkSetup::Insecure) {
     EXPECT_GT(u(cr, "/link/binding/refused/monitor_speed"), 100u) << cr.dump(2);
   } else {
-    EXPECT_EQ(u(cr, "/link/binding/refused/monitor_speed"), 0u) << "nothing of the attacker arrives";
+    EXPECT_EQ(u(cr, "/link/binding/refused/monitor_speed"), 0u)
+        << "nothing of the attacker arrives";
   }
   const Trace tr = read_trace(f.ctrace);
   const int cmd = tr.col("monitor_cmd_pct");
@@ -199,7 +214,8 @@ TEST_P(Attacks, ForgedStatesDoNotReachTheWatchdogsDecision) {
   ASSERT_TRUE(wait_for_state(d, 30.0, secure(setup))) << slurp(f.clog);
   Process w(bin("vigil-watchdog"), watchdog_args(setup, d, 4.0, f), f.wlog);
   sleep_s(1.0);
-  Process a(bin("vigil-attacker"), attacker_args(setup, d, "forge-state", 2.5, f, {"--rate-hz", "500"}), f.alog);
+  Process a(bin("vigil-attacker"),
+            attacker_args(setup, d, "forge-state", 2.5, f, {"--rate-hz", "500"}), f.alog);
   ASSERT_EQ(a.wait(std::chrono::seconds(8)), 0) << slurp(f.alog);
   ASSERT_EQ(w.wait(std::chrono::seconds(10)), 0) << slurp(f.wlog);
   const auto wr = read_json(f.wreport);
@@ -215,9 +231,11 @@ TEST_P(Attacks, ForgedStatesDoNotReachTheWatchdogsDecision) {
   } else {
     EXPECT_EQ(u(wr, "/link/foreign_states"), 0u) << "no forged state arrives at a secure watchdog";
   }
-  EXPECT_EQ(u(wr, "/controller_restarts"), 0u) << "forged states must not look like a controller restart";
+  EXPECT_EQ(u(wr, "/controller_restarts"), 0u)
+      << "forged states must not look like a controller restart";
   EXPECT_EQ(u(wr, "/estop_requests"), 0u) << "no false e-stop from forged states";
-  EXPECT_LT(wr.value(nlohmann::json::json_pointer("/rtt_us/p99"), 1e9), 1e6) << "forged echoes never enter the RTT";
+  EXPECT_LT(wr.value(nlohmann::json::json_pointer("/rtt_us/p99"), 1e9), 1e6)
+      << "forged echoes never enter the RTT";
   EXPECT_GT(u(wr, "/states_received"), 60u) << "the genuine states still arrive";
 }
 
@@ -260,7 +278,14 @@ TEST_P(Validation, OutOfRangeHeartbeatsAreRejectedAndCounted) {
   EXPECT_GT(u(l, "/heartbeats_taken"), 30u) << "the valid heartbeats in between are taken";
 }
 
-INSTANTIATE_TEST_SUITE_P(Setups, Attacks, ::testing::Values(LinkSetup::Insecure, LinkSetup::NoCredentials, LinkSetup::Viewer),
-                         [](const ::testing::TestParamInfo<LinkSetup>& i) { return std::string(name(i.param)); });
-INSTANTIATE_TEST_SUITE_P(Setups, Validation, ::testing::Values(LinkSetup::Insecure, LinkSetup::WatchdogIdentity),
-                         [](const ::testing::TestParamInfo<LinkSetup>& i) { return std::string(name(i.param)); });
+INSTANTIATE_TEST_SUITE_P(Setups, Attacks,
+                         ::testing::Values(LinkSetup::Insecure, LinkSetup::NoCredentials,
+                                           LinkSetup::Viewer),
+                         [](const ::testing::TestParamInfo<LinkSetup>& i) {
+                           return std::string(name(i.param));
+                         });
+INSTANTIATE_TEST_SUITE_P(Setups, Validation,
+                         ::testing::Values(LinkSetup::Insecure, LinkSetup::WatchdogIdentity),
+                         [](const ::testing::TestParamInfo<LinkSetup>& i) {
+                           return std::string(name(i.param));
+                         });

@@ -42,16 +42,21 @@ TEST(CellFingerprint, AWatchdogOnAnotherCellKeepsTheControllerAtStandstillAndSay
   const fs::path wreport = scratch("mismatch_w.json"), wlog = scratch("mismatch_w.log");
   Process c(bin("vigil-controller"), controller(140, cell, creport), clog);
   ASSERT_TRUE(wait_for_state(140)) << slurp(clog);
-  Process w(bin("vigil-watchdog"),
-            {"--domain", "140", "--duration", "6", "--rt-priority", "0", "--report", wreport.string()}, wlog);
+  Process w(
+      bin("vigil-watchdog"),
+      {"--domain", "140", "--duration", "6", "--rt-priority", "0", "--report", wreport.string()},
+      wlog);
   EXPECT_EQ(w.wait(std::chrono::seconds(20)), 4) << slurp(wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(20)), 0) << slurp(clog);
 
   const std::string wtext = slurp(wlog);
   EXPECT_NE(wtext.find("CELL MISMATCH"), std::string::npos) << wtext;
-  EXPECT_NE(wtext.find(cell.string()), std::string::npos) << "the controller's cell is not named:\n" << wtext;
+  EXPECT_NE(wtext.find(cell.string()), std::string::npos) << "the controller's cell is not named:\n"
+                                                          << wtext;
   // The watchdog's default cell: the reference cell of its data folder (build/share/vigil).
-  EXPECT_NE(wtext.find("share/vigil/cell/reference"), std::string::npos) << "the watchdog's cell is not named:\n" << wtext;
+  EXPECT_NE(wtext.find("share/vigil/cell/reference"), std::string::npos)
+      << "the watchdog's cell is not named:\n"
+      << wtext;
   const auto wr = read_json(wreport);
   ASSERT_TRUE(wr.contains("cell_mismatch")) << wr.dump(2);
   ASSERT_TRUE(wr["cell_mismatch"].is_object()) << wr.dump(2);
@@ -61,7 +66,8 @@ TEST(CellFingerprint, AWatchdogOnAnotherCellKeepsTheControllerAtStandstillAndSay
   EXPECT_NE(theirs, ours);
   EXPECT_NE(wtext.find(theirs), std::string::npos);
   EXPECT_NE(wtext.find(ours), std::string::npos);
-  EXPECT_EQ(wr["heartbeats_sent"].get<std::uint64_t>(), 0U) << "a heartbeat left for a cell it does not guard";
+  EXPECT_EQ(wr["heartbeats_sent"].get<std::uint64_t>(), 0U)
+      << "a heartbeat left for a cell it does not guard";
 
   const auto cr = read_json(creport);
   EXPECT_EQ(cr["heartbeats_received"].get<std::uint64_t>(), 0U);
@@ -73,7 +79,8 @@ TEST(CellFingerprint, AWatchdogOnAnotherCellKeepsTheControllerAtStandstillAndSay
   const std::vector<double> home = {0, -90, 180, 0, 90, 0, 0};
   const auto q = cr["final_joints_deg"];
   ASSERT_EQ(q.size(), home.size());
-  for (std::size_t i = 0; i < home.size(); ++i) EXPECT_NEAR(q[i].get<double>(), home[i], 1e-9) << "joint " << i;
+  for (std::size_t i = 0; i < home.size(); ++i)
+    EXPECT_NEAR(q[i].get<double>(), home[i], 1e-9) << "joint " << i;
   const std::string ctext = slurp(clog);
   EXPECT_NE(ctext.find("waiting for heartbeats"), std::string::npos) << ctext;
   EXPECT_NE(ctext.find("WAITED FOR HEARTBEATS"), std::string::npos) << ctext;
@@ -94,7 +101,8 @@ TEST(CellFingerprint, TheSameCellInAnotherFolderIsAccepted) {
   EXPECT_GT(wr["heartbeats_sent"].get<std::uint64_t>(), 50U);
   const auto cr = read_json(creport);
   EXPECT_FALSE(cr["waited_for_heartbeats"].get<bool>());
-  EXPECT_GT(cr["instructions_done"].get<int>(), 0) << "the program did not start with heartbeats on";
+  EXPECT_GT(cr["instructions_done"].get<int>(), 0)
+      << "the program did not start with heartbeats on";
   EXPECT_EQ(cr["cell_fingerprint"], wr["cell"]["fingerprint"]);
 }
 
@@ -102,14 +110,16 @@ TEST(CellFingerprint, TheStatusLineSaysHeartbeatsAreHeldUntilTheCellIsConfirmed)
   // No controller on domain 142: the watchdog waits with its heartbeats held, and its live
   // line says so (it used to read like a normal start, "heartbeats 0").
   const fs::path wreport = scratch("held_w.json"), wlog = scratch("held_w.log");
-  Process w(bin("vigil-watchdog"), {"--domain", "142", "--duration", "1.5", "--rt-priority", "0", "--status-interval",
-                                    "0.1", "--report", wreport.string()},
+  Process w(bin("vigil-watchdog"),
+            {"--domain", "142", "--duration", "1.5", "--rt-priority", "0", "--status-interval",
+             "0.1", "--report", wreport.string()},
             wlog);
   EXPECT_EQ(w.wait(std::chrono::seconds(20)), 0) << slurp(wlog);
   const std::string text = slurp(wlog);
   const auto wr = read_json(wreport);
   const std::string ours = wr["cell"]["fingerprint"];
-  EXPECT_NE(text.find("no state yet, heartbeats HELD until the controller shows cell fingerprint " + ours.substr(0, 16)),
+  EXPECT_NE(text.find("no state yet, heartbeats HELD until the controller shows cell fingerprint " +
+                      ours.substr(0, 16)),
             std::string::npos)
       << text;
   EXPECT_EQ(text.find("no state yet, heartbeats 0"), std::string::npos) << text;

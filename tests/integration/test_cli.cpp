@@ -45,7 +45,8 @@ std::string slurp(const fs::path& p) {
 /// Runs `command` (a shell command line) in the scratch folder, with stdout and stderr apart.
 Run run(const std::string& command) {
   const fs::path d = scratch();
-  const std::string line = "cd '" + d.string() + "' && " + command + " > out.txt 2> err.txt < /dev/null";
+  const std::string line =
+      "cd '" + d.string() + "' && " + command + " > out.txt 2> err.txt < /dev/null";
   const int st = std::system(line.c_str());
   Run r;
   r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
@@ -72,7 +73,9 @@ void expect_bad_option(const std::string& command, const std::string& names) {
   const auto r = run(command);
   EXPECT_EQ(r.code, 2) << command << "\n" << r.err;
   EXPECT_EQ(lines(r.err), 1U) << command << ": expected one line on stderr\n" << r.err;
-  EXPECT_NE(r.err.find(names), std::string::npos) << command << ": stderr does not name " << names << "\n" << r.err;
+  EXPECT_NE(r.err.find(names), std::string::npos)
+      << command << ": stderr does not name " << names << "\n"
+      << r.err;
   const auto first = r.err.find("see ");
   if (first != std::string::npos) {
     EXPECT_EQ(r.err.find("see ", first + 1), std::string::npos) << "repeated hint: " << r.err;
@@ -81,8 +84,8 @@ void expect_bad_option(const std::string& command, const std::string& names) {
 }
 
 TEST(Cli, HelpGoesToStdoutAndExitsZeroEverywhere) {
-  for (const char* name : {"vigil-controller", "vigil-watchdog", "vigil-check", "vigil-plan", "vigil-scenario",
-                           "vigil-cellgen", "vigil-view"}) {
+  for (const char* name : {"vigil-controller", "vigil-watchdog", "vigil-check", "vigil-plan",
+                           "vigil-scenario", "vigil-cellgen", "vigil-view"}) {
     expect_help(exe(name) + " --help");
     expect_help(exe(name) + " -h");
   }
@@ -105,12 +108,14 @@ TEST(Cli, HelpHasNoSideEffect) {
   const auto demo = run("'" + (kSrc / "vigil").string() + "' demo --help");
   EXPECT_EQ(demo.code, 0) << demo.err;
   EXPECT_NE(demo.out.find("usage: ./vigil"), std::string::npos) << demo.out;
-  EXPECT_EQ(demo.out.find("== vigil-controller"), std::string::npos) << "the demo ran:\n" << demo.out;
+  EXPECT_EQ(demo.out.find("== vigil-controller"), std::string::npos) << "the demo ran:\n"
+                                                                     << demo.out;
   EXPECT_TRUE(demo.err.empty()) << demo.err;
 }
 
 TEST(Cli, ABadOptionExitsTwoWithOneLineNamingIt) {
-  for (const char* name : {"vigil-controller", "vigil-watchdog", "vigil-plan", "vigil-scenario", "vigil-view"}) {
+  for (const char* name :
+       {"vigil-controller", "vigil-watchdog", "vigil-plan", "vigil-scenario", "vigil-view"}) {
     expect_bad_option(exe(name) + " --no-such-option", "--no-such-option");
   }
   expect_bad_option(exe("vigil-view") + " --port 65536", "--port");
@@ -125,7 +130,8 @@ TEST(Cli, ABadOptionExitsTwoWithOneLineNamingIt) {
 }
 
 TEST(Cli, NumbersAreParsedStrictlyAndTheOptionIsNamed) {
-  expect_bad_option(exe("vigil-controller") + " --virtual-time --cycles 99999999999999999999999", "--cycles");
+  expect_bad_option(exe("vigil-controller") + " --virtual-time --cycles 99999999999999999999999",
+                    "--cycles");
   expect_bad_option(exe("vigil-controller") + " --virtual-time --cycles -5", "--cycles");
   expect_bad_option(exe("vigil-controller") + " --virtual-time --duration 1e400", "--duration");
   expect_bad_option(exe("vigil-controller") + " --virtual-time --duration nan", "--duration");
@@ -139,7 +145,8 @@ TEST(Cli, NumbersAreParsedStrictlyAndTheOptionIsNamed) {
   expect_bad_option(exe("vigil-plan") + " --quiet --passes 3x", "--passes");
   expect_bad_option(exe("vigil-plan") + " --quiet --rows 99999999999999999999", "--rows");
   // Options keep the planner: key's range (a map of a million rows used to be built).
-  expect_bad_option(exe("vigil-plan") + " --quiet --rows 1000000", "--rows 1000000: out of range (expected an integer in [8, 7200])");
+  expect_bad_option(exe("vigil-plan") + " --quiet --rows 1000000",
+                    "--rows 1000000: out of range (expected an integer in [8, 7200])");
   expect_bad_option(exe("vigil-plan") + " --quiet --passes 1000000", "--passes");
   expect_bad_option(exe("vigil-plan") + " --quiet --part-radius 1e300", "--part-radius");
   expect_bad_option(exe("vigil-plan") + " --quiet --substeps 100000", "--substeps");
@@ -171,10 +178,10 @@ TEST(Cli, ABadInputFileExitsThreeEverywhere) {
     f << "<robot name='x'><link name='a'></robot>\n";  // not XML
   }
   const std::string cell = " --cell '" + d.string() + "'";
-  for (const std::string& cmd : {exe("vigil-controller") + " --virtual-time --cycles 1" + cell,
-                                 exe("vigil-watchdog") + " --duration 0.1" + cell,
-                                 exe("vigil-check") + " clearance" + cell,
-                                 exe("vigil-plan") + " --quiet" + cell}) {
+  for (const std::string& cmd :
+       {exe("vigil-controller") + " --virtual-time --cycles 1" + cell,
+        exe("vigil-watchdog") + " --duration 0.1" + cell, exe("vigil-check") + " clearance" + cell,
+        exe("vigil-plan") + " --quiet" + cell}) {
     const auto r = run(cmd);
     EXPECT_EQ(r.code, 3) << cmd << "\n" << r.err;
     EXPECT_NE(r.err.find("cell.urdf"), std::string::npos) << cmd << "\n" << r.err;
@@ -186,7 +193,8 @@ TEST(Cli, ABadInputFileExitsThreeEverywhere) {
     std::ofstream f(d / "broken-scenario.yaml");
     f << "name: [unclosed\n";
   }
-  const auto s = run(exe("vigil-scenario") + " list '" + (d / "broken-scenario.yaml").string() + "'");
+  const auto s =
+      run(exe("vigil-scenario") + " list '" + (d / "broken-scenario.yaml").string() + "'");
   EXPECT_EQ(s.code, 3) << s.err;
   const auto m = run(exe("vigil-controller") + " --virtual-time --program /nonexistent/x.prg");
   EXPECT_EQ(m.code, 3) << m.err;
@@ -232,7 +240,8 @@ TEST(Cli, AHomePoseInCollisionIsRefusedAtLoad) {
   // The controller: its start pose (no initial_joints_deg in the file: the SRDF home).
   const auto c = run(exe("vigil-controller") + " --virtual-time --no-dds --cycles 1" + cell);
   EXPECT_EQ(c.code, 3) << c.err;
-  EXPECT_NE(c.err.find(d.string() + ": the start pose (controller.initial_joints_deg, else the SRDF home) is in "
+  EXPECT_NE(c.err.find(d.string() +
+                       ": the start pose (controller.initial_joints_deg, else the SRDF home) is in "
                        "collision: "),
             std::string::npos)
       << c.err;
@@ -240,7 +249,9 @@ TEST(Cli, AHomePoseInCollisionIsRefusedAtLoad) {
   // The watchdog: the SRDF home, before any link is set up.
   const auto w = run(exe("vigil-watchdog") + " --duration 0.1" + cell);
   EXPECT_EQ(w.code, 3) << w.err;
-  EXPECT_NE(w.err.find((d / "cell.srdf").string() + ": the home pose is in collision: "), std::string::npos) << w.err;
+  EXPECT_NE(w.err.find((d / "cell.srdf").string() + ": the home pose is in collision: "),
+            std::string::npos)
+      << w.err;
   EXPECT_NE(w.err.find("fixture"), std::string::npos) << "the pair is not named:\n" << w.err;
   // The reference cell itself loads (the box is what makes the difference).
   const auto ok = run(exe("vigil-controller") + " --virtual-time --no-dds --cycles 1");
@@ -253,7 +264,8 @@ TEST(Cli, JsonTakesAFileOrDashForStdout) {
   const auto file = run(exe("vigil-check") + " clearance --json '" + f.string() + "'");
   EXPECT_EQ(file.code, 0) << file.err;
   EXPECT_NE(slurp(f).find("\"min_clearance_m\""), std::string::npos);
-  EXPECT_NE(file.out.find("min clearance:"), std::string::npos) << "text output expected beside --json FILE";
+  EXPECT_NE(file.out.find("min clearance:"), std::string::npos)
+      << "text output expected beside --json FILE";
   const auto dash = run(exe("vigil-check") + " clearance --json -");
   EXPECT_EQ(dash.code, 0) << dash.err;
   EXPECT_EQ(dash.out.rfind("{", 0), 0U) << dash.out;

@@ -36,7 +36,8 @@ class LinkEndpoints : public ::testing::Test {
  protected:
   void SetUp() override { unsetenv("CYCLONEDDS_URI"); }
 
-  static std::unique_ptr<sim::DdsHostLink> make_controller(std::uint32_t domain, const std::vector<std::string>& flags = {}) {
+  static std::unique_ptr<sim::DdsHostLink> make_controller(
+      std::uint32_t domain, const std::vector<std::string>& flags = {}) {
     sim::DdsHostLinkConfig cfg;
     cfg.link.domain_id = domain;
     // Both endpoints live in this one process, and Cyclone 0.10's access-control plugin keeps
@@ -49,7 +50,8 @@ class LinkEndpoints : public ::testing::Test {
     EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error());
     return c.ok() ? std::move(c).value() : nullptr;
   }
-  static std::unique_ptr<link::WatchdogLink> make_watchdog(std::uint32_t domain, const std::vector<std::string>& flags = {}) {
+  static std::unique_ptr<link::WatchdogLink> make_watchdog(
+      std::uint32_t domain, const std::vector<std::string>& flags = {}) {
     link::WatchdogLinkConfig cfg;
     cfg.link.domain_id = domain;
     cfg.link.security.insecure = true;  // as make_controller says
@@ -119,7 +121,8 @@ class LinkEndpoints : public ::testing::Test {
     }
     return false;
   }
-  static std::size_t count(const std::vector<firmware::HostMessage>& v, firmware::HostMessageKind k) {
+  static std::size_t count(const std::vector<firmware::HostMessage>& v,
+                           firmware::HostMessageKind k) {
     std::size_t n = 0;
     for (const auto& m : v) n += m.kind == k;
     return n;
@@ -185,8 +188,10 @@ TEST_F(LinkEndpoints, PublishEveryCycleWhenConfigured) {
 
 TEST_F(LinkEndpoints, DuplicatedReorderedAndStaleMessagesAreIgnoredBySequence) {
   // Both sides duplicate and reorder what they send.
-  auto c = make_controller(213, {"--link-duplicate", "0.4", "--link-reorder", "tx:0.3", "--link-seed", "3"});
-  auto w = make_watchdog(213, {"--link-duplicate", "0.4", "--link-reorder", "tx:0.3", "--link-seed", "4"});
+  auto c = make_controller(
+      213, {"--link-duplicate", "0.4", "--link-reorder", "tx:0.3", "--link-seed", "3"});
+  auto w = make_watchdog(
+      213, {"--link-duplicate", "0.4", "--link-reorder", "tx:0.3", "--link-seed", "4"});
   ASSERT_TRUE(c && w);
   ASSERT_TRUE(connect(*c, *w));
   Run r;
@@ -273,8 +278,10 @@ TEST_F(LinkEndpoints, RequestsAndMotionsAreAcknowledgedWithThePcSequence) {
   bool speed = false, feedback = false, motion = false;
   for (const auto& m : r.inbox) {
     if (m.kind == firmware::HostMessageKind::MonitorSpeed) speed = m.monitor_speed_pct == 40.0;
-    if (m.kind == firmware::HostMessageKind::PendantFeedback) feedback = m.beep_level == 5 && m.message_code == 77;
-    if (m.kind == firmware::HostMessageKind::Motion) motion = m.move.q_target_rad[0] == 0.3 && m.move.id == 9;
+    if (m.kind == firmware::HostMessageKind::PendantFeedback)
+      feedback = m.beep_level == 5 && m.message_code == 77;
+    if (m.kind == firmware::HostMessageKind::Motion)
+      motion = m.move.q_target_rad[0] == 0.3 && m.move.id == 9;
   }
   EXPECT_TRUE(speed && feedback && motion);
   ASSERT_EQ(r.acks.size(), 3u);
@@ -282,14 +289,15 @@ TEST_F(LinkEndpoints, RequestsAndMotionsAreAcknowledgedWithThePcSequence) {
     EXPECT_EQ(a.code, wire::AckCode::Accepted);
     const std::uint32_t expect = a.kind == wire::RequestKind::MonitorSpeed      ? s1
                                  : a.kind == wire::RequestKind::PendantFeedback ? s2
-                                                                                 : s3;
+                                                                                : s3;
     EXPECT_EQ(a.seq, expect) << wire::to_string(a.kind);
   }
 }
 
 TEST_F(LinkEndpoints, PollAndPublishAllocateNothingAfterInit) {
   ASSERT_TRUE(sim::alloc::hook_installed());
-  auto c = make_controller(216, {"--link-delay-ms", "20", "--link-jitter-ms", "5", "--link-duplicate", "0.1"});
+  auto c = make_controller(
+      216, {"--link-delay-ms", "20", "--link-jitter-ms", "5", "--link-duplicate", "0.1"});
   auto w = make_watchdog(216);
   ASSERT_TRUE(connect(*c, *w));
   std::atomic<bool> stop{false};
@@ -313,7 +321,8 @@ TEST_F(LinkEndpoints, PollAndPublishAllocateNothingAfterInit) {
     c->poll(next, in);
     c->publish(next, out);
     next += 16'000'000;
-    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
+    std::this_thread::sleep_until(
+        std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
   }
   const std::uint64_t before = sim::alloc::counted();
   sim::alloc::begin_counting_this_thread();
@@ -325,7 +334,8 @@ TEST_F(LinkEndpoints, PollAndPublishAllocateNothingAfterInit) {
     out.cycle = static_cast<std::uint64_t>(i);
     c->publish(next, out);
     next += 16'000'000;
-    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
+    std::this_thread::sleep_until(
+        std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
   }
   sim::alloc::end_counting_this_thread();
   const std::uint64_t allocs = sim::alloc::counted() - before;
@@ -348,14 +358,17 @@ TEST_F(LinkEndpoints, EStopBehindARequestFloodIsHandedOverFirstInTheNextPoll) {
   std::int64_t now = mono_ns();
   for (int i = 0; i < 120; ++i) (void)w->send_feedback(now, 2, 7);
   (void)w->send_estop(now);
-  w->service(now + 40'000'000);  // one more heartbeat behind them
+  w->service(now + 40'000'000);                                 // one more heartbeat behind them
   std::this_thread::sleep_for(std::chrono::milliseconds(150));  // all arrived, none polled
   FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle> in;
   c->poll(mono_ns(), in);
   ASSERT_FALSE(in.empty());
   EXPECT_EQ(in[0].kind, firmware::HostMessageKind::EStop) << "the e-stop comes first";
-  EXPECT_EQ(count(std::vector<firmware::HostMessage>(in.begin(), in.end()), firmware::HostMessageKind::Heartbeat), 1u);
-  EXPECT_LE(count(std::vector<firmware::HostMessage>(in.begin(), in.end()), firmware::HostMessageKind::PendantFeedback),
+  EXPECT_EQ(count(std::vector<firmware::HostMessage>(in.begin(), in.end()),
+                  firmware::HostMessageKind::Heartbeat),
+            1u);
+  EXPECT_LE(count(std::vector<firmware::HostMessage>(in.begin(), in.end()),
+                  firmware::HostMessageKind::PendantFeedback),
             kHostBudgetFeedback);
 }
 
@@ -373,7 +386,8 @@ TEST_F(LinkEndpoints, ForeignHeartbeatFloodNeitherStarvesHeartbeatsNorDelaysTheE
   ASSERT_TRUE(ap);
   auto at = wire::Topic::create(*ap, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic);
   ASSERT_TRUE(at);
-  auto aw = wire::Writer<vigil_wire_Heartbeat>::create(*ap, *at, wire::TopicQos{false, 1, 32'000'000});
+  auto aw =
+      wire::Writer<vigil_wire_Heartbeat>::create(*ap, *at, wire::TopicQos{false, 1, 32'000'000});
   ASSERT_TRUE(aw);
   std::atomic<bool> stop{false};
   std::atomic<std::uint64_t> flooded{0};
@@ -398,7 +412,8 @@ TEST_F(LinkEndpoints, ForeignHeartbeatFloodNeitherStarvesHeartbeatsNorDelaysTheE
   firmware::StepOutput out;
   while (!seen && polls < 20) {
     next += 16'000'000;
-    std::this_thread::sleep_until(std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
+    std::this_thread::sleep_until(
+        std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
     FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle> in;
     c->poll(next, in);
     ++polls;
@@ -452,12 +467,15 @@ TEST_F(LinkEndpoints, HeartbeatsCarryTheDecisionInTheFirmwaresNumbering) {
     const auto& d = hb.decision;
     EXPECT_TRUE(d.estop_wanted) << "round " << round;
     EXPECT_EQ(d.estop_seq, last_request(firmware::HostMessageKind::EStop)) << "round " << round;
-    EXPECT_EQ(d.monitor_speed_seq, last_request(firmware::HostMessageKind::MonitorSpeed)) << "round " << round;
+    EXPECT_EQ(d.monitor_speed_seq, last_request(firmware::HostMessageKind::MonitorSpeed))
+        << "round " << round;
     EXPECT_EQ(d.monitor_speed_pct, 40.0 + round);
-    EXPECT_EQ(d.feedback_seq, last_request(firmware::HostMessageKind::PendantFeedback)) << "round " << round;
+    EXPECT_EQ(d.feedback_seq, last_request(firmware::HostMessageKind::PendantFeedback))
+        << "round " << round;
     EXPECT_EQ(d.beep_level, 4);
     EXPECT_EQ(d.message_code, 17);
-    EXPECT_EQ(d.estop_seq, static_cast<std::uint32_t>(round + 1)) << "numbered after the first watchdog's";
+    EXPECT_EQ(d.estop_seq, static_cast<std::uint32_t>(round + 1))
+        << "numbered after the first watchdog's";
     w->set_estop_wanted(false);
     drive(*c, w.get(), 0.2, r);
     EXPECT_FALSE(last_heartbeat().decision.estop_wanted);

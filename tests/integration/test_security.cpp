@@ -26,14 +26,16 @@ constexpr std::chrono::seconds kExitTimeout{30};
 fs::path make_pki(const std::string& name) {
   const fs::path dir = scratch(name);
   fs::remove_all(dir);
-  const std::string cmd = std::string(VIGIL_DEV_PKI_SCRIPT) + " --force '" + dir.string() + "' 2>/dev/null";
+  const std::string cmd =
+      std::string(VIGIL_DEV_PKI_SCRIPT) + " --force '" + dir.string() + "' 2>/dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return dir;
 }
 
 /// Writes a certificate for CN=<cn> signed by dir/ca.key, valid [now + from_s, now + to_s],
 /// with a fresh P-256 key, over dir/<file>.pem and dir/<file>.key.
-bool write_certificate(const fs::path& dir, const std::string& file, const std::string& cn, long from_s, long to_s) {
+bool write_certificate(const fs::path& dir, const std::string& file, const std::string& cn,
+                       long from_s, long to_s) {
   bool ok = false;
   FILE* f = std::fopen((dir / "ca.key").c_str(), "r");
   EVP_PKEY* ca_key = f ? PEM_read_PrivateKey(f, nullptr, nullptr, nullptr) : nullptr;
@@ -49,15 +51,18 @@ bool write_certificate(const fs::path& dir, const std::string& file, const std::
     X509_gmtime_adj(X509_getm_notBefore(x), from_s);
     X509_gmtime_adj(X509_getm_notAfter(x), to_s);
     X509_NAME* n = X509_get_subject_name(x);
-    X509_NAME_add_entry_by_txt(n, "O", MBSTRING_ASC, reinterpret_cast<const unsigned char*>("Vigil development PKI"),
-                               -1, -1, 0);
-    X509_NAME_add_entry_by_txt(n, "CN", MBSTRING_ASC, reinterpret_cast<const unsigned char*>(cn.c_str()), -1, -1, 0);
+    X509_NAME_add_entry_by_txt(n, "O", MBSTRING_ASC,
+                               reinterpret_cast<const unsigned char*>("Vigil development PKI"), -1,
+                               -1, 0);
+    X509_NAME_add_entry_by_txt(n, "CN", MBSTRING_ASC,
+                               reinterpret_cast<const unsigned char*>(cn.c_str()), -1, -1, 0);
     X509_set_issuer_name(x, X509_get_subject_name(ca));
     X509_set_pubkey(x, key);
     if (X509_sign(x, ca_key, EVP_sha256()) > 0) {
       FILE* c = std::fopen((dir / (file + ".pem")).c_str(), "w");
       FILE* k = std::fopen((dir / (file + ".key")).c_str(), "w");
-      ok = c && k && PEM_write_X509(c, x) == 1 && PEM_write_PrivateKey(k, key, nullptr, nullptr, 0, nullptr, nullptr) == 1;
+      ok = c && k && PEM_write_X509(c, x) == 1 &&
+           PEM_write_PrivateKey(k, key, nullptr, nullptr, 0, nullptr, nullptr) == 1;
       if (c) std::fclose(c);
       if (k) std::fclose(k);
     }
@@ -78,24 +83,28 @@ wire::DdsConfig loopback() {
 
 /// The executable refuses `dir` before doing anything: non-zero exit, the file named in its
 /// output, no report (its loop never ran, so nothing moved).
-void expect_refused(const std::string& exe, int domain, const fs::path& dir, const std::string& file,
-                    const std::string& tag) {
+void expect_refused(const std::string& exe, int domain, const fs::path& dir,
+                    const std::string& file, const std::string& tag) {
   const fs::path report = scratch(tag + ".json"), log = scratch(tag + ".log");
   fs::remove(report);
-  const auto args = exe == "vigil-controller" ? controller_args(domain, 3, report, {"--security", dir.string()})
-                                              : watchdog_args(domain, 3, report, {"--security", dir.string()});
+  const auto args = exe == "vigil-controller"
+                        ? controller_args(domain, 3, report, {"--security", dir.string()})
+                        : watchdog_args(domain, 3, report, {"--security", dir.string()});
   Process p(bin(exe), args, log);
   const int rc = p.wait(kExitTimeout);
   const std::string out = slurp(log);
   EXPECT_NE(rc, 0) << out;
-  EXPECT_NE(out.find((dir / file).string()), std::string::npos) << "the message names " << file << ":\n" << out;
+  EXPECT_NE(out.find((dir / file).string()), std::string::npos)
+      << "the message names " << file << ":\n"
+      << out;
   EXPECT_FALSE(fs::exists(report)) << exe << " ran its loop with bad credentials";
 }
 
 }  // namespace
 
 TEST(SecurityConfig, DefaultFolderValidatesForEveryRole) {
-  for (auto role : {wire::SecurityRole::Controller, wire::SecurityRole::Watchdog, wire::SecurityRole::Viewer}) {
+  for (auto role :
+       {wire::SecurityRole::Controller, wire::SecurityRole::Watchdog, wire::SecurityRole::Viewer}) {
     auto s = wire::resolve_security({}, role);
     ASSERT_TRUE(s.ok()) << s.error().message;
     EXPECT_TRUE(s->enabled);
@@ -110,8 +119,8 @@ TEST(SecurityConfig, DefaultFolderValidatesForEveryRole) {
 }
 
 TEST(SecurityConfig, OptionsParseSecurityAndInsecure) {
-  const std::vector<std::string> args = {"--security", "/etc/vigil", "--insecure", "--security=", "--insecure=1",
-                                         "--security"};
+  const std::vector<std::string> args = {"--security",  "/etc/vigil",   "--insecure",
+                                         "--security=", "--insecure=1", "--security"};
   wire::LinkOptions o;
   std::string err;
   EXPECT_EQ(wire::parse_link_option(args, 0, o, err), 2);
@@ -133,14 +142,18 @@ TEST(SecurityConfig, ScenarioRunnerPassesSecurityToBothProcesses) {
     return std::search(a.begin(), a.end(), seq.begin(), seq.end()) != a.end();
   };
   o.security_dir = "/etc/vigil";
-  EXPECT_TRUE(has(vigil::scenario::controller_command(s, o, "/tmp", "", "", true, 100), {"--security", "/etc/vigil"}));
-  EXPECT_TRUE(has(vigil::scenario::watchdog_command(s, o, "/tmp", 100, 1.0, "w"), {"--security", "/etc/vigil"}));
+  EXPECT_TRUE(has(vigil::scenario::controller_command(s, o, "/tmp", "", "", true, 100),
+                  {"--security", "/etc/vigil"}));
+  EXPECT_TRUE(has(vigil::scenario::watchdog_command(s, o, "/tmp", 100, 1.0, "w"),
+                  {"--security", "/etc/vigil"}));
   o.security_dir.clear();
   o.insecure = true;
-  EXPECT_TRUE(has(vigil::scenario::controller_command(s, o, "/tmp", "", "", true, 100), {"--insecure"}));
+  EXPECT_TRUE(
+      has(vigil::scenario::controller_command(s, o, "/tmp", "", "", true, 100), {"--insecure"}));
   EXPECT_TRUE(has(vigil::scenario::watchdog_command(s, o, "/tmp", 100, 1.0, "w"), {"--insecure"}));
   // The no-watchdog baseline has no network at all: nothing to pass.
-  EXPECT_FALSE(has(vigil::scenario::controller_command(s, o, "/tmp", "", "", false, 100), {"--insecure"}));
+  EXPECT_FALSE(
+      has(vigil::scenario::controller_command(s, o, "/tmp", "", "", false, 100), {"--insecure"}));
 }
 
 TEST(SecurityConfig, EveryErrorNamesItsFile) {
@@ -148,7 +161,8 @@ TEST(SecurityConfig, EveryErrorNamesItsFile) {
   auto ok = wire::resolve_security({dir.string(), false}, wire::SecurityRole::Watchdog);
   ASSERT_TRUE(ok.ok()) << ok.error().message;
 
-  auto none = wire::resolve_security({(dir / "nope").string(), false}, wire::SecurityRole::Watchdog);
+  auto none =
+      wire::resolve_security({(dir / "nope").string(), false}, wire::SecurityRole::Watchdog);
   ASSERT_FALSE(none.ok());
   EXPECT_EQ(none.error().code, wire::SecurityError::NoFolder);
 
@@ -156,7 +170,8 @@ TEST(SecurityConfig, EveryErrorNamesItsFile) {
     auto r = wire::resolve_security({dir.string(), false}, wire::SecurityRole::Watchdog);
     ASSERT_FALSE(r.ok()) << file;
     EXPECT_EQ(r.error().code, code) << r.error().message;
-    EXPECT_NE(r.error().message.find((dir / file).string()), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find((dir / file).string()), std::string::npos)
+        << r.error().message;
   };
   fs::rename(dir / "watchdog.key", dir / "k");
   expect(wire::SecurityError::MissingFile, "watchdog.key");
@@ -166,7 +181,8 @@ TEST(SecurityConfig, EveryErrorNamesItsFile) {
   fs::rename(dir / "k", dir / "watchdog.key");
 
   fs::copy_file(dir / "governance.p7s", dir / "g");
-  fs::copy_file(dir / "governance.xml", dir / "governance.p7s", fs::copy_options::overwrite_existing);
+  fs::copy_file(dir / "governance.xml", dir / "governance.p7s",
+                fs::copy_options::overwrite_existing);
   expect(wire::SecurityError::BadSignature, "governance.p7s");  // not signed at all
   fs::rename(dir / "g", dir / "governance.p7s");
 
@@ -188,7 +204,8 @@ TEST(SecurityConfig, EveryErrorNamesItsFile) {
   fs::rename(dir / "w.key", dir / "watchdog.key");
 
   fs::copy_file(dir / "permissions.p7s", dir / "p");
-  fs::copy_file(other / "permissions.p7s", dir / "permissions.p7s", fs::copy_options::overwrite_existing);
+  fs::copy_file(other / "permissions.p7s", dir / "permissions.p7s",
+                fs::copy_options::overwrite_existing);
   expect(wire::SecurityError::BadSignature, "permissions.p7s");  // signed by another CA
   fs::rename(dir / "p", dir / "permissions.p7s");
   // A separate permissions CA file takes precedence over ca.pem: here the wrong one.
@@ -212,8 +229,10 @@ TEST(SecurityProcesses, BadCredentialsStopBothExecutablesBeforeTheyRun) {
   // Signed by another CA.
   const fs::path wrong = make_pki("pki_wrong_ca");
   const fs::path other = make_pki("pki_wrong_ca_other");
-  fs::copy_file(other / "controller.pem", wrong / "controller.pem", fs::copy_options::overwrite_existing);
-  fs::copy_file(other / "controller.key", wrong / "controller.key", fs::copy_options::overwrite_existing);
+  fs::copy_file(other / "controller.pem", wrong / "controller.pem",
+                fs::copy_options::overwrite_existing);
+  fs::copy_file(other / "controller.key", wrong / "controller.key",
+                fs::copy_options::overwrite_existing);
   expect_refused("vigil-controller", 100, wrong, "controller.pem", "wrong_c");
 }
 
@@ -223,7 +242,8 @@ TEST(SecurityProcesses, CycloneRefusalBecomesAClearError) {
   const fs::path dir = make_pki("pki_no_grant");
   ASSERT_TRUE(write_certificate(dir, "controller", "vigil-intruder", -60, 86400));
   const fs::path report = scratch("nogrant.json"), log = scratch("nogrant.log");
-  Process c(bin("vigil-controller"), controller_args(101, 3, report, {"--security", dir.string()}), log);
+  Process c(bin("vigil-controller"), controller_args(101, 3, report, {"--security", dir.string()}),
+            log);
   const int rc = c.wait(kExitTimeout);
   const std::string out = slurp(log);
   EXPECT_NE(rc, 0) << out;
@@ -351,7 +371,8 @@ TEST(SecurityProcesses, InsecureControllerWarnsAndReportsIt) {
 
 TEST(SecurityProcesses, ViewerReadsStateButMayNotWriteCommands) {
   const int domain = 105;
-  Process c(bin("vigil-controller"), controller_args(domain, 4, scratch("viewer_c.json")), scratch("viewer_c.log"));
+  Process c(bin("vigil-controller"), controller_args(domain, 4, scratch("viewer_c.json")),
+            scratch("viewer_c.log"));
   ASSERT_TRUE(wait_for_state(domain)) << "the viewer role reads vigil_state";
   auto sec = wire::resolve_security({}, wire::SecurityRole::Viewer);
   ASSERT_TRUE(sec.ok()) << sec.error().message;

@@ -15,7 +15,8 @@ namespace {
 
 // The reference cell's heartbeat parameters (common/cell/reference/params.yaml, documented in
 // docs/firmware.md "Heartbeat supervision").
-constexpr double kLateMs = 100.0, kLostMs = 300.0, kRampDownPerS = 4.0, kRampUpPerS = 1.0, kCycleS = 0.016;
+constexpr double kLateMs = 100.0, kLostMs = 300.0, kRampDownPerS = 4.0, kRampUpPerS = 1.0,
+                 kCycleS = 0.016;
 /// Documented bound (docs/link.md): last heartbeat to standstill <= late + 1/ramp_down + 100 ms
 /// (the motion profile's last deceleration and the 16 ms quantisation of the age).
 constexpr double kStandstillBoundMs = kLateMs + 1000.0 / kRampDownPerS + 100.0;
@@ -34,7 +35,9 @@ struct Cols {
         eff(tr.col("monitor_eff_pct")),
         stop(tr.col("stop_reason")),
         done(tr.col("instructions_done")) {}
-  [[nodiscard]] bool ok() const { return t >= 0 && scale >= 0 && age >= 0 && sup >= 0 && moving >= 0 && eff >= 0; }
+  [[nodiscard]] bool ok() const {
+    return t >= 0 && scale >= 0 && age >= 0 && sup >= 0 && moving >= 0 && eff >= 0;
+  }
 };
 
 double curve_target(double age_ms, const std::string& sup) {
@@ -127,7 +130,8 @@ TEST(TwoProcesses, StateAndHeartbeatsFlowBothWaysAndCountsMatchDurations) {
   EXPECT_EQ(cr["heap_allocations_after_init"].get<int>(), 0) << "the loop allocated with DDS on";
   EXPECT_EQ(cr["heartbeat_supervision"], "on");
   // The watchdog stopped 0.7 s before the controller: heartbeats lost, controlled stop.
-  EXPECT_NE(cr["stop_reason"].get<std::string>().find("heartbeat"), std::string::npos) << cr.dump(2);
+  EXPECT_NE(cr["stop_reason"].get<std::string>().find("heartbeat"), std::string::npos)
+      << cr.dump(2);
   ASSERT_FALSE(cr["heartbeat_loss_to_standstill_ms"].is_null());
   EXPECT_LE(cr["heartbeat_loss_to_standstill_ms"].get<double>(), kStandstillBoundMs);
   EXPECT_GE(cr["degradations"].get<int>(), 1);
@@ -137,11 +141,13 @@ TEST(TwoProcesses, StateAndHeartbeatsFlowBothWaysAndCountsMatchDurations) {
 TEST(TwoProcesses, InjectedDelayBelowLateGivesNoSlowDown) {
   Files f("delay_low");
   const fs::path tl = scratch("delay_low.timeline");
-  std::ofstream(tl) << "# 30 ms more on the heartbeats from 1.5 s on: one 62 ms gap, below late (100 ms)\n"
-                       "1.5 delay_ms=30 dir=tx\n";
+  std::ofstream(tl)
+      << "# 30 ms more on the heartbeats from 1.5 s on: one 62 ms gap, below late (100 ms)\n"
+         "1.5 delay_ms=30 dir=tx\n";
   Process c(bin("vigil-controller"), controller_args(221, 4.0, f), f.clog);
   ASSERT_TRUE(wait_for_state(221)) << slurp(f.clog);
-  Process w(bin("vigil-watchdog"), watchdog_args(221, 5.0, f.wreport, {"--link-timeline", tl.string()}), f.wlog);
+  Process w(bin("vigil-watchdog"),
+            watchdog_args(221, 5.0, f.wreport, {"--link-timeline", tl.string()}), f.wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   w.kill_now();
   const auto cr = read_json(f.creport);
@@ -163,11 +169,13 @@ TEST(TwoProcesses, InjectedDelayBelowLateGivesNoSlowDown) {
 TEST(TwoProcesses, InjectedDelayAboveLateSlowsDownAlongTheDocumentedCurve) {
   Files f("delay_high");
   const fs::path tl = scratch("delay_high.timeline");
-  std::ofstream(tl) << "# 200 ms more on the heartbeats from 2 s on: one ~232 ms gap, between late and lost\n"
-                       "2.0 delay_ms=200 dir=tx\n";
+  std::ofstream(tl)
+      << "# 200 ms more on the heartbeats from 2 s on: one ~232 ms gap, between late and lost\n"
+         "2.0 delay_ms=200 dir=tx\n";
   Process c(bin("vigil-controller"), controller_args(222, 4.5, f), f.clog);
   ASSERT_TRUE(wait_for_state(222)) << slurp(f.clog);
-  Process w(bin("vigil-watchdog"), watchdog_args(222, 6.0, f.wreport, {"--link-timeline", tl.string()}), f.wlog);
+  Process w(bin("vigil-watchdog"),
+            watchdog_args(222, 6.0, f.wreport, {"--link-timeline", tl.string()}), f.wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   w.kill_now();
   const auto cr = read_json(f.creport);
@@ -202,7 +210,8 @@ TEST(TwoProcesses, OutageStopsWithinTheDocumentedTimeThenRampsBackUp) {
   Files f("outage");
   Process c(bin("vigil-controller"), controller_args(223, 6.0, f), f.clog);
   ASSERT_TRUE(wait_for_state(223)) << slurp(f.clog);
-  Process w(bin("vigil-watchdog"), watchdog_args(223, 7.0, f.wreport, {"--link-outage", "2.5:1.0"}), f.wlog);
+  Process w(bin("vigil-watchdog"), watchdog_args(223, 7.0, f.wreport, {"--link-outage", "2.5:1.0"}),
+            f.wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(12)), 0) << slurp(f.clog);
   w.kill_now();
   const auto cr = read_json(f.creport);
@@ -255,7 +264,8 @@ TEST(TwoProcesses, SigkillOfTheWatchdogStopsAndARestartedWatchdogResumesMotion) 
   EXPECT_GT(a.moving_again, a.recovered) << "motion resumes with the new watchdog";
   const auto w2r = read_json(f.wreport.parent_path() / "sigkill_w2.json");
   EXPECT_GT(w2r["states_received"].get<std::uint64_t>(), 50u);
-  EXPECT_GT(w2r["rtt_us"]["count"].get<std::uint64_t>(), 20u) << "RTT measured with the new watchdog";
+  EXPECT_GT(w2r["rtt_us"]["count"].get<std::uint64_t>(), 20u)
+      << "RTT measured with the new watchdog";
   EXPECT_EQ(cr["link"]["watchdog_restarts"].get<int>(), 1);
 }
 
@@ -284,14 +294,15 @@ TEST(TwoProcesses, SigstopThenSigcontOfTheWatchdogStopsThenRecovers) {
   EXPECT_TRUE(a.full_speed_again);
   const auto wr = read_json(f.wreport);
   // No burst of stale heartbeats after SIGCONT: the period restarts from the wake-up.
-  EXPECT_LE(wr["heartbeats_sent"].get<std::uint64_t>(), static_cast<std::uint64_t>(4.5 / 0.032) + 4);
+  EXPECT_LE(wr["heartbeats_sent"].get<std::uint64_t>(),
+            static_cast<std::uint64_t>(4.5 / 0.032) + 4);
 }
 
 TEST(TwoProcesses, DuplicatedReorderedAndStaleMessagesAreIgnored) {
   Files f("dup");
   // Reordered samples are held 40 ms: longer than the 32 ms period, so the next one overtakes.
-  const std::vector<std::string> imp = {"--link-duplicate", "0.3", "--link-reorder", "tx:0.2", "--link-reorder-extra-ms",
-                                        "40"};
+  const std::vector<std::string> imp = {
+      "--link-duplicate", "0.3", "--link-reorder", "tx:0.2", "--link-reorder-extra-ms", "40"};
   auto cargs = imp;
   cargs.insert(cargs.end(), {"--link-seed", "11"});
   Process c(bin("vigil-controller"), controller_args(226, 4.0, f, cargs), f.clog);
@@ -307,7 +318,8 @@ TEST(TwoProcesses, DuplicatedReorderedAndStaleMessagesAreIgnored) {
   // PC side: the copies and the overtaken samples never reach the monitor.
   EXPECT_GT(wr["states_duplicate"].get<int>(), 10);
   EXPECT_GT(wr["states_stale"].get<int>(), 5);
-  EXPECT_EQ(wr["states_received"].get<int>() + wr["states_duplicate"].get<int>() + wr["states_stale"].get<int>(),
+  EXPECT_EQ(wr["states_received"].get<int>() + wr["states_duplicate"].get<int>() +
+                wr["states_stale"].get<int>(),
             wr["link"]["rx"]["delivered"].get<int>());
   EXPECT_EQ(wr["monitor_calls"].get<int>(), wr["states_received"].get<int>());
   // Controller side: dropped before the firmware, which gets each heartbeat once, in order.
@@ -319,9 +331,10 @@ TEST(TwoProcesses, DuplicatedReorderedAndStaleMessagesAreIgnored) {
   // the older one is superseded; a full staging queue drops (flood_dropped).
   int flood = 0;
   for (const auto& [kind, n] : l["flood_dropped"].items()) flood += n.get<int>();
-  EXPECT_EQ(l["rx"]["delivered"].get<int>(), l["heartbeats_taken"].get<int>() + l["requests_taken"].get<int>() +
-                                                 l["motions_taken"].get<int>() + l["duplicates_dropped"].get<int>() +
-                                                 l["stale_dropped"].get<int>() + l["malformed"].get<int>() +
-                                                 l["heartbeats_superseded"].get<int>() + flood)
+  EXPECT_EQ(l["rx"]["delivered"].get<int>(),
+            l["heartbeats_taken"].get<int>() + l["requests_taken"].get<int>() +
+                l["motions_taken"].get<int>() + l["duplicates_dropped"].get<int>() +
+                l["stale_dropped"].get<int>() + l["malformed"].get<int>() +
+                l["heartbeats_superseded"].get<int>() + flood)
       << "every message the link delivered is either taken once or dropped: " << l.dump();
 }

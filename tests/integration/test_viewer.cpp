@@ -6,9 +6,9 @@
 
 #include <array>
 #include <cmath>
-#include <sstream>
 #include <regex>
 #include <set>
+#include <sstream>
 
 #include "cdp.hpp"
 #include "process.hpp"
@@ -59,12 +59,15 @@ TEST(Viewer, LivePageFollowsTheState) {
   fs::create_directories(dir);
   const std::string d = std::to_string(domain);
   const auto cell = source_dir() / "common/cell/reference";
-  Process controller(bin("vigil-controller"), {"--domain", d, "--duration", "60", "--rt-priority", "0", "--program",
-                                               (cell / "programs/scan_loop.prg").string()},
+  Process controller(bin("vigil-controller"),
+                     {"--domain", d, "--duration", "60", "--rt-priority", "0", "--program",
+                      (cell / "programs/scan_loop.prg").string()},
                      dir / "controller.log");
-  Process watchdog(bin("vigil-watchdog"), {"--domain", d, "--duration", "60", "--rt-priority", "0", "--quiet"},
+  Process watchdog(bin("vigil-watchdog"),
+                   {"--domain", d, "--duration", "60", "--rt-priority", "0", "--quiet"},
                    dir / "watchdog.log");
-  Process viewer(bin("vigil-view"), {"--domain", d, "--port", "0", "--duration", "60"}, dir / "viewer.log");
+  Process viewer(bin("vigil-view"), {"--domain", d, "--port", "0", "--duration", "60"},
+                 dir / "viewer.log");
   const std::string url = viewer_url(dir / "viewer.log", 30);
   ASSERT_FALSE(url.empty()) << slurp(dir / "viewer.log");
 
@@ -79,7 +82,10 @@ TEST(Viewer, LivePageFollowsTheState) {
   Browser b(dir);
   b.navigate(url);
   ASSERT_TRUE(b.wait_for("window.vigil && window.vigil.ready && window.vigil.messages > 30", 60))
-      << "page: " << b.eval("window.vigil ? JSON.stringify({e: window.vigil.error, m: window.vigil.messages}) : 'none'")
+      << "page: "
+      << b.eval(
+             "window.vigil ? JSON.stringify({e: window.vigil.error, m: window.vigil.messages}) : "
+             "'none'")
       << "\nviewer: " << slurp(dir / "viewer.log") << "\nwatchdog: " << slurp(dir / "watchdog.log");
 
   // The robot drawn follows the state: every state /api/state reports reaches the page with
@@ -115,29 +121,36 @@ TEST(Viewer, LivePageFollowsTheState) {
   for (const auto& d : drawn) comparable += d["seq"].get<std::uint32_t>() >= oldest;
   EXPECT_EQ(matched, comparable) << "a drawn robot pose is not the state's joints";
   // The scene graph's joints are the last drawn state's.
-  const auto last = b.eval("({q: window.vigil.sceneJoints(), d: window.vigil.drawn[window.vigil.drawn.length - 1]})");
+  const auto last = b.eval(
+      "({q: window.vigil.sceneJoints(), d: window.vigil.drawn[window.vigil.drawn.length - 1]})");
   EXPECT_EQ(last["q"], last["d"]["q"]);
 
   // The closest pair, from the watchdog's diagnostics, in the panel.
-  ASSERT_TRUE(b.wait_for("window.vigil.closestText.includes('(watchdog)')", 10)) << b.eval("window.vigil.closestText");
+  ASSERT_TRUE(b.wait_for("window.vigil.closestText.includes('(watchdog)')", 10))
+      << b.eval("window.vigil.closestText");
   const std::string closest = b.eval("document.getElementById('closest').textContent");
   EXPECT_NE(closest.find(" mm now"), std::string::npos) << closest;
   EXPECT_NE(closest.find("<->"), std::string::npos) << closest;
   EXPECT_EQ(closest, b.eval("window.vigil.closestText").get<std::string>());
   // The predicted path and the pair's d_low / d_high bands (the program keeps the arm moving).
-  ASSERT_TRUE(b.wait_for("window.vigil.pathPoints > 1 && / \\/ .* mm$/.test(window.vigil.bandsText)", 10))
+  ASSERT_TRUE(
+      b.wait_for("window.vigil.pathPoints > 1 && / \\/ .* mm$/.test(window.vigil.bandsText)", 10))
       << b.eval("({p: window.vigil.pathPoints, b: window.vigil.bandsText})");
 
   // The update rate, as the page measures it (reported, not asserted: the machine is shared).
   const auto rate = b.eval("window.vigil.rate");
-  std::printf("page rate: %.1f messages/s, %.1f scene updates/s, %.1f animation frames/s, %.1f ms of script per busy frame\n",
-              rate["messages_per_s"].get<double>(), rate["frames_per_s"].get<double>(),
-              rate["animation_frames_per_s"].get<double>(), rate["work_ms"].get<double>());
-  std::printf("WebGL: %s\n", b.eval("window.vigil.softwareRenderer || 'hardware'").get<std::string>().c_str());
+  std::printf(
+      "page rate: %.1f messages/s, %.1f scene updates/s, %.1f animation frames/s, %.1f ms of "
+      "script per busy frame\n",
+      rate["messages_per_s"].get<double>(), rate["frames_per_s"].get<double>(),
+      rate["animation_frames_per_s"].get<double>(), rate["work_ms"].get<double>());
+  std::printf("WebGL: %s\n",
+              b.eval("window.vigil.softwareRenderer || 'hardware'").get<std::string>().c_str());
   RecordProperty("messages_per_s", std::to_string(rate["messages_per_s"].get<double>()));
   RecordProperty("updates_per_s", std::to_string(rate["frames_per_s"].get<double>()));
   expect_not_blank(b, dir / "live.png");
-  if (const char* keep = std::getenv("VIGIL_VIEW_SCREENSHOT")) fs::copy_file(dir / "live.png", keep, fs::copy_options::overwrite_existing);
+  if (const char* keep = std::getenv("VIGIL_VIEW_SCREENSHOT"))
+    fs::copy_file(dir / "live.png", keep, fs::copy_options::overwrite_existing);
 
   const auto status = nlohmann::json::parse(http_get(url_port(url), "/api/status").substr(4));
   EXPECT_EQ(status["rejected_states"], 0);
@@ -152,11 +165,13 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
   const auto cell = source_dir() / "common/cell/reference";
   // A recorded run as the scenario runner records one: both processes with their traces.
   const std::string d = "169";
-  Process controller(bin("vigil-controller"), {"--domain", d, "--duration", "8", "--rt-priority", "0", "--trace",
-                                               (run / "trace.csv").string(), "--report", (run / "controller.json").string()},
+  Process controller(bin("vigil-controller"),
+                     {"--domain", d, "--duration", "8", "--rt-priority", "0", "--trace",
+                      (run / "trace.csv").string(), "--report", (run / "controller.json").string()},
                      dir / "controller.log");
-  Process watchdog(bin("vigil-watchdog"), {"--domain", d, "--duration", "9", "--rt-priority", "0", "--quiet", "--trace",
-                                           (run / "watchdog-trace.csv").string()},
+  Process watchdog(bin("vigil-watchdog"),
+                   {"--domain", d, "--duration", "9", "--rt-priority", "0", "--quiet", "--trace",
+                    (run / "watchdog-trace.csv").string()},
                    dir / "watchdog.log");
   ASSERT_EQ(controller.wait(std::chrono::seconds(120)), 0) << slurp(dir / "controller.log");
   ASSERT_EQ(watchdog.wait(std::chrono::seconds(60)), 0) << slurp(dir / "watchdog.log");
@@ -164,7 +179,8 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
   const Trace trace = read_trace(run / "trace.csv");
   ASSERT_GT(trace.rows.size(), 100u);
 
-  Process viewer(bin("vigil-view"), {"--replay", run.string(), "--port", "0", "--duration", "60"}, dir / "viewer.log");
+  Process viewer(bin("vigil-view"), {"--replay", run.string(), "--port", "0", "--duration", "60"},
+                 dir / "viewer.log");
   const std::string url = viewer_url(dir / "viewer.log", 30);
   ASSERT_FALSE(url.empty()) << slurp(dir / "viewer.log");
   Browser b(dir);
@@ -188,18 +204,22 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
   }
   ASSERT_TRUE(settled) << "paused, yet the page kept moving for 10 s (seq " << seq << ")";
   sleep_s(1.0);
-  EXPECT_EQ(b.eval("window.vigil.seq").get<std::uint32_t>(), seq) << "paused, yet the page kept moving";
+  EXPECT_EQ(b.eval("window.vigil.seq").get<std::uint32_t>(), seq)
+      << "paused, yet the page kept moving";
   ASSERT_GE(seq, 1u);
   ASSERT_LE(seq, trace.rows.size());
   std::vector<double> q;
-  for (int j = 1; j <= 7; ++j) q.push_back(trace.num(seq - 1, trace.col("q" + std::to_string(j) + "_deg")) * (M_PI / 180.0));
+  for (int j = 1; j <= 7; ++j)
+    q.push_back(trace.num(seq - 1, trace.col("q" + std::to_string(j) + "_deg")) * (M_PI / 180.0));
   EXPECT_TRUE(drew(b.eval("window.vigil.drawn"), seq, q)) << "seq " << seq;
 
   // Seek to 2.0 s: the page shows the row at 2.0 s.
   b.eval("window.vigil.command({cmd: 'seek', t_s: 2.0})");
-  ASSERT_TRUE(b.wait_for("Math.abs(window.vigil.time_s - 2.0) < 0.02", 10)) << b.eval("window.vigil.time_s");
+  ASSERT_TRUE(b.wait_for("Math.abs(window.vigil.time_s - 2.0) < 0.02", 10))
+      << b.eval("window.vigil.time_s");
   // The watchdog's pair from its trace (the watchdog ran), with its clearance.
-  ASSERT_TRUE(b.wait_for("window.vigil.closestText.includes('(watchdog)')", 10)) << b.eval("window.vigil.closestText");
+  ASSERT_TRUE(b.wait_for("window.vigil.closestText.includes('(watchdog)')", 10))
+      << b.eval("window.vigil.closestText");
   const std::string closest = b.eval("window.vigil.closestText");
   EXPECT_NE(closest.find(" mm now"), std::string::npos) << closest;
   // The predicted path and the bands, exactly as the watchdog published them live: the page
@@ -211,16 +231,20 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
   // A moment the arm moves: the first row after 1 s whose path has several points.
   double t_moving = -1.0;
   for (std::size_t r = 0; r < wt.rows.size() && t_moving < 0; ++r) {
-    if (wt.num(r, wt.col("time_s")) >= 1.0 && wt.str(r, wt.col("path_tool_mm")).find(';') != std::string::npos &&
+    if (wt.num(r, wt.col("time_s")) >= 1.0 &&
+        wt.str(r, wt.col("path_tool_mm")).find(';') != std::string::npos &&
         !wt.str(r, wt.col("closest_pair")).empty()) {
       t_moving = wt.num(r, wt.col("time_s"));
     }
   }
   ASSERT_GT(t_moving, 0.0) << "the recorded run never moved";
   b.eval("window.vigil.command({cmd: 'seek', t_s: " + std::to_string(t_moving) + "})");
-  ASSERT_TRUE(b.wait_for("Math.abs(window.vigil.time_s - " + std::to_string(t_moving) + ") < 0.02 && window.vigil.pathPoints > 1", 10))
+  ASSERT_TRUE(b.wait_for("Math.abs(window.vigil.time_s - " + std::to_string(t_moving) +
+                             ") < 0.02 && window.vigil.pathPoints > 1",
+                         10))
       << b.eval("({t: window.vigil.time_s, n: window.vigil.pathPoints})");
-  const auto shown = b.eval("({t: window.vigil.time_s, path: window.vigil.path, bands: window.vigil.bandsText})");
+  const auto shown =
+      b.eval("({t: window.vigil.time_s, path: window.vigil.path, bands: window.vigil.bandsText})");
   std::size_t row = 0;
   for (std::size_t r = 0; r < wt.rows.size(); ++r)
     if (wt.num(r, wt.col("time_s")) <= shown["t"].get<double>() + 1e-9) row = r;
@@ -233,9 +257,11 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
       points.push_back(x);
     }
   }
-  ASSERT_EQ(shown["path"].size(), points.size()) << "row at " << wt.str(row, 0) << ": " << shown.dump();
+  ASSERT_EQ(shown["path"].size(), points.size())
+      << "row at " << wt.str(row, 0) << ": " << shown.dump();
   for (std::size_t k = 0; k < points.size(); ++k) {
-    for (std::size_t c = 0; c < 3; ++c) EXPECT_NEAR(shown["path"][k][c].get<double>(), points[k][c] / 1e3, 1e-9) << k;
+    for (std::size_t c = 0; c < 3; ++c)
+      EXPECT_NEAR(shown["path"][k][c].get<double>(), points[k][c] / 1e3, 1e-9) << k;
   }
   char bands[96];
   std::snprintf(bands, sizeof bands, "%.1f / %.1f mm", wt.num(row, wt.col("closest_d_low_mm")),
@@ -259,20 +285,25 @@ TEST(Viewer, ReplayRootListsAndPlaysEveryRun) {
   // with a name that needs URL encoding.
   for (const char* name : {"scan.full/with", "jog probe/with"}) {
     fs::create_directories(root / name);
-    Process c(bin("vigil-controller"), {"--virtual-time", "--cycles", "400", "--trace", (root / name / "trace.csv").string(),
-                                        "--report", (root / name / "controller.json").string()},
+    Process c(bin("vigil-controller"),
+              {"--virtual-time", "--cycles", "400", "--trace", (root / name / "trace.csv").string(),
+               "--report", (root / name / "controller.json").string()},
               dir / "controller.log");
     ASSERT_EQ(c.wait(std::chrono::seconds(120)), 0) << slurp(dir / "controller.log");
   }
   fs::create_directories(root / "scan.full" / "plots");  // not a run: no trace.csv
-  Process viewer(bin("vigil-view"), {"--replay-root", root.string(), "--port", "0", "--duration", "60"}, dir / "viewer.log");
+  Process viewer(bin("vigil-view"),
+                 {"--replay-root", root.string(), "--port", "0", "--duration", "60"},
+                 dir / "viewer.log");
   const std::string url = viewer_url(dir / "viewer.log", 30);
   ASSERT_FALSE(url.empty()) << slurp(dir / "viewer.log");
   const auto port = url_port(url);
   const std::string list = http_get(port, "/");
   ASSERT_EQ(list.substr(0, 4), "200\n") << list;
-  EXPECT_NE(list.find("<a href=\"/?run=jog%20probe/with\">jog probe/with</a>"), std::string::npos) << list;
-  EXPECT_NE(list.find("<a href=\"/?run=scan.full/with\">scan.full/with</a>"), std::string::npos) << list;
+  EXPECT_NE(list.find("<a href=\"/?run=jog%20probe/with\">jog probe/with</a>"), std::string::npos)
+      << list;
+  EXPECT_NE(list.find("<a href=\"/?run=scan.full/with\">scan.full/with</a>"), std::string::npos)
+      << list;
   EXPECT_EQ(list.find("plots"), std::string::npos) << list;
   EXPECT_EQ(http_get(port, "/api/state?run=nope/with").substr(0, 4), "404\n");
   EXPECT_EQ(http_get(port, "/api/state?run=../../etc").substr(0, 4), "404\n");
@@ -285,23 +316,27 @@ TEST(Viewer, ReplayRootListsAndPlaysEveryRun) {
   // The page plays the run it was opened for, with that run's joints.
   Browser b(dir);
   b.navigate(url + "?run=jog%20probe/with");
-  ASSERT_TRUE(b.wait_for("window.vigil && window.vigil.ready && window.vigil.messages > 5", 60)) << slurp(dir / "viewer.log");
+  ASSERT_TRUE(b.wait_for("window.vigil && window.vigil.ready && window.vigil.messages > 5", 60))
+      << slurp(dir / "viewer.log");
   EXPECT_EQ(b.eval("window.vigil.run"), "jog probe/with");
   EXPECT_EQ(b.eval("window.vigil.source"), "replay");
   b.eval("window.vigil.command({cmd: 'pause'})");
   b.eval("window.vigil.command({cmd: 'seek', t_s: 1.0})");
-  ASSERT_TRUE(b.wait_for("Math.abs(window.vigil.time_s - 1.0) < 0.02", 10)) << b.eval("window.vigil.time_s");
+  ASSERT_TRUE(b.wait_for("Math.abs(window.vigil.time_s - 1.0) < 0.02", 10))
+      << b.eval("window.vigil.time_s");
   const Trace trace = read_trace(root / "jog probe/with/trace.csv");
   const auto seq = b.eval("window.vigil.seq").get<std::uint32_t>();
   ASSERT_GE(seq, 1u);
   ASSERT_LE(seq, trace.rows.size());
   std::vector<double> q;
-  for (int j = 1; j <= 7; ++j) q.push_back(trace.num(seq - 1, trace.col("q" + std::to_string(j) + "_deg")) * (M_PI / 180.0));
+  for (int j = 1; j <= 7; ++j)
+    q.push_back(trace.num(seq - 1, trace.col("q" + std::to_string(j) + "_deg")) * (M_PI / 180.0));
   EXPECT_TRUE(drew(b.eval("window.vigil.drawn"), seq, q)) << "seq " << seq;
   // The other run plays on its own feed: its state is its own first row, not the paused one.
   const std::string other = http_get(port, "/api/state?run=scan.full/with");
   ASSERT_EQ(other.substr(0, 4), "200\n") << other;
-  const auto status = nlohmann::json::parse(http_get(port, "/api/status?run=jog%20probe/with").substr(4));
+  const auto status =
+      nlohmann::json::parse(http_get(port, "/api/status?run=jog%20probe/with").substr(4));
   EXPECT_EQ(status["source"], "replay");
   EXPECT_FALSE(status["replay"]["playing"].get<bool>());
 }
@@ -310,35 +345,47 @@ TEST(Viewer, BadInputIsAClearErrorAndExitCode) {
   const auto dir = scratch("viewer_bad");
   fs::create_directories(dir / "empty");
   {
-    Process v(bin("vigil-view"), {"--replay", (dir / "empty").string(), "--port", "0"}, dir / "a.log");
+    Process v(bin("vigil-view"), {"--replay", (dir / "empty").string(), "--port", "0"},
+              dir / "a.log");
     EXPECT_EQ(v.wait(std::chrono::seconds(30)), 3);
     EXPECT_NE(slurp(dir / "a.log").find("no trace.csv"), std::string::npos) << slurp(dir / "a.log");
   }
   {
     std::ofstream(dir / "empty" / "trace.csv") << "cycle,time_s,q1_deg,q1_cmd_deg\n0,0,abc,0\n";
-    Process v(bin("vigil-view"), {"--replay", (dir / "empty").string(), "--port", "0"}, dir / "b.log");
+    Process v(bin("vigil-view"), {"--replay", (dir / "empty").string(), "--port", "0"},
+              dir / "b.log");
     EXPECT_EQ(v.wait(std::chrono::seconds(30)), 3);
     EXPECT_NE(slurp(dir / "b.log").find("q1_deg"), std::string::npos) << slurp(dir / "b.log");
   }
   {
-    Process v(bin("vigil-view"), {"--replay-root", (dir / "empty").string(), "--port", "0"}, dir / "e.log");
+    Process v(bin("vigil-view"), {"--replay-root", (dir / "empty").string(), "--port", "0"},
+              dir / "e.log");
     EXPECT_EQ(v.wait(std::chrono::seconds(30)), 3) << slurp(dir / "e.log");
-    EXPECT_NE(slurp(dir / "e.log").find("no run folder"), std::string::npos) << slurp(dir / "e.log");
+    EXPECT_NE(slurp(dir / "e.log").find("no run folder"), std::string::npos)
+        << slurp(dir / "e.log");
   }
   {
     // A watchdog trace whose path cell is not points: the row and column are named.
     fs::create_directories(dir / "badpath");
-    Process c(bin("vigil-controller"), {"--virtual-time", "--cycles", "50", "--trace", (dir / "badpath" / "trace.csv").string()},
-              dir / "controller.log");
+    Process c(
+        bin("vigil-controller"),
+        {"--virtual-time", "--cycles", "50", "--trace", (dir / "badpath" / "trace.csv").string()},
+        dir / "controller.log");
     ASSERT_EQ(c.wait(std::chrono::seconds(60)), 0) << slurp(dir / "controller.log");
     std::ofstream(dir / "badpath" / "watchdog-trace.csv")
-        << "time_s,seq,mode,worst_pair,cause,cause_pair,now_clearance_mm,closing_clearance_mm,predicted_clearance_mm,"
-           "stop_horizon_s,beep_level,estop,speed_request,speed_pct,path_tool_mm,pair_now_mm,pair_predicted_mm,"
-           "pair_d_low_mm,pair_d_high_mm,closest_pair,closest_now_mm,closest_predicted_mm,closest_d_low_mm,"
-           "closest_d_high_mm\n0,1,AUTO,,,,5,,5,0.2,0,0,0,100,1 2 3;4 5,nan,nan,nan,nan,,nan,nan,nan,nan\n";
-    Process v(bin("vigil-view"), {"--replay", (dir / "badpath").string(), "--port", "0"}, dir / "f.log");
+        << "time_s,seq,mode,worst_pair,cause,cause_pair,now_clearance_mm,closing_clearance_mm,"
+           "predicted_clearance_mm,"
+           "stop_horizon_s,beep_level,estop,speed_request,speed_pct,path_tool_mm,pair_now_mm,pair_"
+           "predicted_mm,"
+           "pair_d_low_mm,pair_d_high_mm,closest_pair,closest_now_mm,closest_predicted_mm,closest_"
+           "d_low_mm,"
+           "closest_d_high_mm\n0,1,AUTO,,,,5,,5,0.2,0,0,0,100,1 2 3;4 "
+           "5,nan,nan,nan,nan,,nan,nan,nan,nan\n";
+    Process v(bin("vigil-view"), {"--replay", (dir / "badpath").string(), "--port", "0"},
+              dir / "f.log");
     EXPECT_EQ(v.wait(std::chrono::seconds(30)), 3);
-    EXPECT_NE(slurp(dir / "f.log").find("data row 1, column 'path_tool_mm': point 2 '4 5'"), std::string::npos)
+    EXPECT_NE(slurp(dir / "f.log").find("data row 1, column 'path_tool_mm': point 2 '4 5'"),
+              std::string::npos)
         << slurp(dir / "f.log");
   }
   {

@@ -24,13 +24,15 @@ std::size_t count_of(const std::string& hay, const std::string& needle) {
 // summary and report give every count by cause.
 TEST(WatchdogEvents, FrozenControllerAlarmEventLinesAndSummaryWithQuiet) {
   const int domain = 120;
-  const fs::path creport = scratch("ev_c.json"), clog = scratch("ev_c.log"), wreport = scratch("ev_w.json"),
-                 wlog = scratch("ev_w.log"), events = scratch("ev_w_events.txt");
-  Process c(bin("vigil-controller"),
-            controller_args(domain, 2.0, creport), clog);
+  const fs::path creport = scratch("ev_c.json"), clog = scratch("ev_c.log"),
+                 wreport = scratch("ev_w.json"), wlog = scratch("ev_w.log"),
+                 events = scratch("ev_w_events.txt");
+  Process c(bin("vigil-controller"), controller_args(domain, 2.0, creport), clog);
   ASSERT_TRUE(wait_for_state(domain)) << slurp(clog);
   Process w(bin("vigil-watchdog"),
-            watchdog_args(domain, 3.5, wreport, {"--events", events.string(), "--frozen-after-ms", "250"}), wlog);
+            watchdog_args(domain, 3.5, wreport,
+                          {"--events", events.string(), "--frozen-after-ms", "250"}),
+            wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(15)), 0) << slurp(clog);
   ASSERT_EQ(w.wait(std::chrono::seconds(15)), 0) << slurp(wlog);
   const std::string log = slurp(wlog), ev = slurp(events);
@@ -39,13 +41,15 @@ TEST(WatchdogEvents, FrozenControllerAlarmEventLinesAndSummaryWithQuiet) {
   EXPECT_EQ(wr["frozen_controller_alarms"].get<int>(), 1) << log;
   EXPECT_DOUBLE_EQ(wr["frozen_after_ms"].get<double>(), 250.0);
   EXPECT_EQ(count_of(ev, " frozen or lost controller: no new state for"), 1u) << ev;
-  EXPECT_EQ(count_of(log, "[vigil-watchdog] event "), count_of(ev, "\n")) << "the file has every event line";
+  EXPECT_EQ(count_of(log, "[vigil-watchdog] event "), count_of(ev, "\n"))
+      << "the file has every event line";
   EXPECT_NE(log.find("[vigil-watchdog] summary: "), std::string::npos) << log;
   EXPECT_NE(log.find("frozen-controller alarms 1"), std::string::npos) << log;
   // Standstill at home: nothing to stop or slow for, and every cause is counted (as 0).
   for (const char* key : {"stops_by_cause", "slowdowns_by_cause"}) {
     ASSERT_TRUE(wr[key].is_object()) << key;
-    for (const char* cause : {"predicted_violation", "unproven_within_budget", "query_failed", "link_fault"})
+    for (const char* cause :
+         {"predicted_violation", "unproven_within_budget", "query_failed", "link_fault"})
       EXPECT_EQ(wr[key][cause].get<int>(), 0) << key << " " << cause;
   }
   EXPECT_TRUE(wr["decisions"].is_array());
@@ -69,22 +73,27 @@ TEST(WatchdogEvents, EStopAndSlowDownLinesCarryTimePairClearancesAndHorizon) {
   const fs::path out = scratch("ev_scenario");
   fs::remove_all(out);
   const std::string name = "auto-part-too-big.medium.clean";
-  Process run(bin("vigil-scenario"), {"run", name, "--no-baseline", "--domain", "143", "--out", out.string()},
+  Process run(bin("vigil-scenario"),
+              {"run", name, "--no-baseline", "--domain", "143", "--out", out.string()},
               scratch("ev_scenario.log"));
   const int code = run.wait(std::chrono::seconds(120));
   const fs::path dir = out / name / "with";
-  ASSERT_TRUE(fs::exists(dir / "watchdog-events.txt")) << "exit " << code << "\n" << slurp(scratch("ev_scenario.log"));
+  ASSERT_TRUE(fs::exists(dir / "watchdog-events.txt")) << "exit " << code << "\n"
+                                                       << slurp(scratch("ev_scenario.log"));
   const std::string ev = slurp(dir / "watchdog-events.txt"), log = slurp(dir / "watchdog.log");
   const auto report = read_json(dir / "watchdog.json");
 
-  // t=CONTROLLER_S (pc WATCHDOG_S) KIND WHAT pair "A <-> B" now MM predicted MM d_low MM horizon S queries N
+  // t=CONTROLLER_S (pc WATCHDOG_S) KIND WHAT pair "A <-> B" now MM predicted MM d_low MM horizon S
+  // queries N
   const std::string pair_fields =
       R"re( pair "([^"]+ <-> [^"]+)" now (-?[0-9]+\.[0-9]) mm predicted >= (-?[0-9]+\.[0-9]) mm d_low ([0-9]+\.[0-9]) mm)re"
       R"re( horizon ([0-9]+\.[0-9]{3}) s queries ([0-9]+))re";
   const std::string causes = "(predicted_violation|unproven_within_budget|query_failed)";
-  const std::regex estop("^t=([0-9]+\\.[0-9]{3})s \\(pc ([0-9]+\\.[0-9]{3})s\\) e-stop cause " + causes + pair_fields + "$");
-  const std::regex slow("^t=([0-9]+\\.[0-9]{3})s \\(pc ([0-9]+\\.[0-9]{3})s\\) slow-down to ([0-9]+) % cause " + causes +
-                        pair_fields + "$");
+  const std::regex estop("^t=([0-9]+\\.[0-9]{3})s \\(pc ([0-9]+\\.[0-9]{3})s\\) e-stop cause " +
+                         causes + pair_fields + "$");
+  const std::regex slow(
+      "^t=([0-9]+\\.[0-9]{3})s \\(pc ([0-9]+\\.[0-9]{3})s\\) slow-down to ([0-9]+) % cause " +
+      causes + pair_fields + "$");
   const std::regex any_time("^t=([0-9]+\\.[0-9]{3})s \\(pc [0-9]+\\.[0-9]{3}s\\) ");
   std::size_t estops = 0, slowdowns = 0;
   double last_t = -1.0, estop_t = -1.0;
@@ -118,9 +127,11 @@ TEST(WatchdogEvents, EStopAndSlowDownLinesCarryTimePairClearancesAndHorizon) {
       EXPECT_GE(pct, 0) << l;
       EXPECT_LT(pct, 100) << "a slow-down to full speed: " << l;
       if (m[4] == "predicted_violation") {
-        EXPECT_LE(std::stod(m[7]), std::stod(m[8]) + 0.05) << "a predicted violation above d_low: " << l;
+        EXPECT_LE(std::stod(m[7]), std::stod(m[8]) + 0.05)
+            << "a predicted violation above d_low: " << l;
       }
-    } else if (estop_t >= 0.0 && l.find(" latched controller stop reason estop_host") != std::string::npos) {
+    } else if (estop_t >= 0.0 &&
+               l.find(" latched controller stop reason estop_host") != std::string::npos) {
       latched_after_estop = true;
     }
   }
@@ -142,22 +153,24 @@ TEST(WatchdogEvents, EStopAndSlowDownLinesCarryTimePairClearancesAndHorizon) {
 // tests on the shared machine): the "not requested" line. Domain 130.
 TEST(WatchdogEvents, TimingReportAndFrozenOnTheStatusLine) {
   const int domain = 130;
-  const fs::path creport = scratch("tm_c.json"), clog = scratch("tm_c.log"), wreport = scratch("tm_w.json"),
-                 wlog = scratch("tm_w.log");
-  Process c(bin("vigil-controller"),
-            controller_args(domain, 1.5, creport), clog);
+  const fs::path creport = scratch("tm_c.json"), clog = scratch("tm_c.log"),
+                 wreport = scratch("tm_w.json"), wlog = scratch("tm_w.log");
+  Process c(bin("vigil-controller"), controller_args(domain, 1.5, creport), clog);
   ASSERT_TRUE(wait_for_state(domain)) << slurp(clog);
   Process w(bin("vigil-watchdog"),
-            {"--domain", std::to_string(domain), "--duration", "3.0", "--rt-priority", "0", "--report", wreport.string(),
-             "--status-interval", "0.1", "--frozen-after-ms", "250"},
+            {"--domain", std::to_string(domain), "--duration", "3.0", "--rt-priority", "0",
+             "--report", wreport.string(), "--status-interval", "0.1", "--frozen-after-ms", "250"},
             wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(15)), 0) << slurp(clog);
   ASSERT_EQ(w.wait(std::chrono::seconds(15)), 0) << slurp(wlog);
   const std::string log = slurp(wlog);
   const auto wr = read_json(wreport);
   EXPECT_NE(log.find("FROZEN: no state for"), std::string::npos) << log;
-  EXPECT_NE(log.find("real-time scheduling not requested (--rt-priority 0)"), std::string::npos) << log;
-  EXPECT_NE(log.find("[vigil-watchdog] timing: default scheduler; wake-up late p50 "), std::string::npos) << log;
+  EXPECT_NE(log.find("real-time scheduling not requested (--rt-priority 0)"), std::string::npos)
+      << log;
+  EXPECT_NE(log.find("[vigil-watchdog] timing: default scheduler; wake-up late p50 "),
+            std::string::npos)
+      << log;
   ASSERT_TRUE(wr.contains("rt")) << log;
   EXPECT_FALSE(wr["rt"]["sched_fifo"].get<bool>());
   EXPECT_FALSE(wr["rt"]["memory_locked"].get<bool>());
@@ -180,7 +193,8 @@ TEST(WatchdogEvents, TimingReportAndFrozenOnTheStatusLine) {
 TEST(WatchdogEvents, UnwritableEventsFileIsAnErrorNamingIt) {
   const fs::path wlog = scratch("ev_bad_w.log");
   Process w(bin("vigil-watchdog"),
-            {"--domain", "121", "--duration", "0.5", "--rt-priority", "0", "--quiet", "--events", "/nonexistent-dir/e.txt"},
+            {"--domain", "121", "--duration", "0.5", "--rt-priority", "0", "--quiet", "--events",
+             "/nonexistent-dir/e.txt"},
             wlog);
   EXPECT_EQ(w.wait(std::chrono::seconds(15)), 1);
   EXPECT_NE(slurp(wlog).find("/nonexistent-dir/e.txt"), std::string::npos) << slurp(wlog);

@@ -34,7 +34,8 @@ vs::Scenario one(const std::string& name) {
 vs::ScenarioResult run(const vs::Scenario& s, int domain) {
   vs::RunnerOptions o;
   o.bin_dir = bin_dir();
-  o.out_dir = std::filesystem::temp_directory_path() / ("vigil-scenario-test-" + std::to_string(::getpid()));
+  o.out_dir = std::filesystem::temp_directory_path() /
+              ("vigil-scenario-test-" + std::to_string(::getpid()));
   o.domain_base = domain;  // distinct from every other test's domains
   o.domain_count = 1;
   auto results = vs::run_battery({s}, o, vs::BatteryOptions{});
@@ -43,7 +44,8 @@ vs::ScenarioResult run(const vs::Scenario& s, int domain) {
 }
 
 bool have_binaries() {
-  return std::filesystem::exists(bin_dir() / "vigil-controller") && std::filesystem::exists(bin_dir() / "vigil-watchdog");
+  return std::filesystem::exists(bin_dir() / "vigil-controller") &&
+         std::filesystem::exists(bin_dir() / "vigil-watchdog");
 }
 
 }  // namespace
@@ -61,7 +63,8 @@ TEST(ScenarioBattery, ShippedBatteryLoads) {
     (s.danger ? count[family].first : count[family].second)++;
   }
   EXPECT_EQ(all->size(), 223u);
-  EXPECT_EQ(count["base"], (std::pair<std::size_t, std::size_t>{182, 8}));  // 15 bases x 12, 2 faults; 2 x 4 safe
+  EXPECT_EQ(count["base"],
+            (std::pair<std::size_t, std::size_t>{182, 8}));  // 15 bases x 12, 2 faults; 2 x 4 safe
   EXPECT_EQ(count["blind-"], (std::pair<std::size_t, std::size_t>{8, 0}));
   EXPECT_EQ(count["bursty-"], (std::pair<std::size_t, std::size_t>{12, 0}));
   EXPECT_EQ(count["frozen-controller-"], (std::pair<std::size_t, std::size_t>{4, 0}));

@@ -102,7 +102,8 @@ TEST(GroundTruth, BoundedQueryAgreesWithExhaustiveQuery) {
     const auto s = (*gt)->update(q);
     oracle->clearance(q, req, *res);
     const bool oracle_contact = res->collision || res->min_distance < 0.0;
-    ASSERT_EQ(s.contact, oracle_contact) << "case " << k << ": " << s.clearance_m << " vs " << res->min_distance;
+    ASSERT_EQ(s.contact, oracle_contact)
+        << "case " << k << ": " << s.clearance_m << " vs " << res->min_distance;
     if (oracle_contact) ++contacts;
     if (res->min_distance < opt.exact_within_m) {
       ++near;

@@ -125,8 +125,8 @@ TEST(ControllerExe, BusyProgramAndJogScriptTenThousandCyclesWithoutAllocations) 
 }
 
 TEST(ControllerExe, TraceIsBitIdenticalAcrossRuns) {
-  const std::vector<std::string> common = {
-      "--virtual-time", "--heartbeat-script", (kCell / "pendant/heartbeat_gap.hb").string()};
+  const std::vector<std::string> common = {"--virtual-time", "--heartbeat-script",
+                                           (kCell / "pendant/heartbeat_gap.hb").string()};
   std::string first;
   for (int i = 0; i < 2; ++i) {
     const auto trace = tmp("trace" + std::to_string(i) + ".csv");
@@ -147,8 +147,8 @@ TEST(ControllerExe, TraceIsBitIdenticalAcrossRuns) {
 
 TEST(ControllerExe, HeartbeatGapSlowsDownAndRecovers) {
   const auto rep = tmp("hb.json");
-  const auto r = run({"--virtual-time", "--heartbeat-script", (kCell / "pendant/heartbeat_gap.hb").string(),
-                      "--report", rep.string()});
+  const auto r = run({"--virtual-time", "--heartbeat-script",
+                      (kCell / "pendant/heartbeat_gap.hb").string(), "--report", rep.string()});
   ASSERT_EQ(r.code(), 0) << r.output;
   const auto j = report(rep);
   EXPECT_EQ(j["heartbeat_supervision"], "on");
@@ -161,8 +161,8 @@ TEST(ControllerExe, HeartbeatGapSlowsDownAndRecovers) {
 
 TEST(ControllerExe, HeartbeatStopGivesAHeartbeatStop) {
   const auto rep = tmp("hbstop.json");
-  const auto r = run({"--virtual-time", "--heartbeat-script", (kCell / "pendant/heartbeat_stop.hb").string(),
-                      "--report", rep.string()});
+  const auto r = run({"--virtual-time", "--heartbeat-script",
+                      (kCell / "pendant/heartbeat_stop.hb").string(), "--report", rep.string()});
   ASSERT_EQ(r.code(), 0) << r.output;
   const auto j = report(rep);
   EXPECT_NE(j["stop_reason"].get<std::string>().find("heartbeat"), std::string::npos) << j.dump(2);
@@ -180,7 +180,8 @@ TEST(ControllerExe, BadInputExitsNonZeroWithMessage) {
   const std::vector<Case> cases = {
       {{"--params", d + "/params/malformed.yaml"}, "malformed.yaml:"},
       {{"--params", d + "/params/unknown_key.yaml"}, "unknown_key.yaml:3:3: controller.cylce_ms"},
-      {{"--params", d + "/params/late_after_lost.yaml"}, "late_after_lost.yaml:3:3: heartbeat.lost_ms"},
+      {{"--params", d + "/params/late_after_lost.yaml"},
+       "late_after_lost.yaml:3:3: heartbeat.lost_ms"},
       {{"--params", d + "/params/unknown_section.yaml"}, "unknown_section.yaml:3:1: watchdogg"},
       {{"--params", d + "/params/negative_size.yaml"}, "native_obstacles[0].size_mm"},
       {{"--params", d + "/params/nonexistent.yaml"}, "nonexistent.yaml"},
@@ -188,7 +189,8 @@ TEST(ControllerExe, BadInputExitsNonZeroWithMessage) {
       {{"--params", d + "/params"}, "/params: is a directory, expected a regular file"},
       {{"--params", d + "/params/empty.yaml"}, "empty.yaml: the parameter file is empty"},
       {{"--params", "/dev/zero"}, "/dev/zero: is a character device"},
-      {{"--params", d + "/params/publish_500.yaml"}, "publish_500.yaml:2:3: link.publish_every_cycles"},
+      {{"--params", d + "/params/publish_500.yaml"},
+       "publish_500.yaml:2:3: link.publish_every_cycles"},
       {{"--program", "/dev/urandom"}, "/dev/urandom: is a character device"},
       {{"--pendant", d + "/pendant"}, "is a directory"},
       {{"--heartbeat-script", "/dev/zero"}, "/dev/zero: is a character device"},
@@ -218,7 +220,8 @@ TEST(ControllerExe, BadInputExitsNonZeroWithMessage) {
     const auto r = run(args);
     EXPECT_TRUE(r.exited()) << "crashed: " << c.args[0] << " " << r.output;
     EXPECT_NE(r.code(), 0) << c.args[0] << (c.args.size() > 1 ? " " + c.args[1] : "");
-    EXPECT_NE(r.output.find(c.needle), std::string::npos) << "expected '" << c.needle << "' in: " << r.output;
+    EXPECT_NE(r.output.find(c.needle), std::string::npos)
+        << "expected '" << c.needle << "' in: " << r.output;
     EXPECT_NE(r.output.find("vigil-controller:"), std::string::npos) << r.output;
   }
 }
@@ -232,10 +235,12 @@ TEST(ControllerExe, CellFolderWithoutParamsIsAnError) {
   fs::copy_file(ref / "cell.srdf", cell / "cell.srdf", fs::copy_options::overwrite_existing);
   std::error_code ec;
   fs::create_directory_symlink(ref / "meshes", cell / "meshes", ec);
-  const auto r = run({"--virtual-time", "--cell", cell.string(), "--program", (ref / "programs/default.prg").string()});
+  const auto r = run({"--virtual-time", "--cell", cell.string(), "--program",
+                      (ref / "programs/default.prg").string()});
   EXPECT_TRUE(r.exited()) << r.output;
   EXPECT_NE(r.code(), 0) << r.output;
-  EXPECT_NE(r.output.find((cell / "params.yaml").string() + ": cannot open"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find((cell / "params.yaml").string() + ": cannot open"), std::string::npos)
+      << r.output;
 }
 
 TEST(ControllerExe, SigtermShutsDownCleanlyInRealTime) {
@@ -250,7 +255,8 @@ TEST(ControllerExe, SigtermShutsDownCleanlyInRealTime) {
     std::freopen(out.c_str(), "w", stdout);
     std::freopen(out.c_str(), "a", stderr);
     ::execl(kBin.c_str(), kBin.c_str(), "--report", rep.string().c_str(), "--rt-priority", "0",
-            extra.empty() ? static_cast<char*>(nullptr) : extra[0].c_str(), static_cast<char*>(nullptr));
+            extra.empty() ? static_cast<char*>(nullptr) : extra[0].c_str(),
+            static_cast<char*>(nullptr));
     std::_Exit(127);
   }
   // Wait until the loop runs (its real-time line is printed just before), at most 30 s.
@@ -273,7 +279,8 @@ TEST(ControllerExe, SigtermShutsDownCleanlyInRealTime) {
 TEST(ControllerExe, DurationBoundsARealTimeRun) {
   const auto rep = tmp("duration.json");
   auto args = no_network();
-  for (const char* a : {"--duration", "0.32", "--rt-priority", "0", "--report"}) args.emplace_back(a);
+  for (const char* a : {"--duration", "0.32", "--rt-priority", "0", "--report"})
+    args.emplace_back(a);
   args.push_back(rep.string());
   const auto r = run(args);
   ASSERT_EQ(r.code(), 0) << r.output;

@@ -120,7 +120,8 @@ TEST(HeartbeatScript, Errors) {
     EXPECT_EQ(r.error().code, c.code) << c.text << " -> " << r.error().message;
     EXPECT_EQ(r.error().message.rfind(c.where, 0), 0u) << r.error().message;
   }
-  EXPECT_EQ(parse_heartbeat_script("/nonexistent.hb").error().code, HeartbeatScriptError::FileNotFound);
+  EXPECT_EQ(parse_heartbeat_script("/nonexistent.hb").error().code,
+            HeartbeatScriptError::FileNotFound);
   for (int i = 0; i <= static_cast<int>(HeartbeatScriptError::OutOfRange); ++i) {
     EXPECT_STRNE(to_string(static_cast<HeartbeatScriptError>(i)), "unknown heartbeat script error");
   }

@@ -38,7 +38,8 @@ class MockCore final : public CycleCore {
     out.moving = moving;
     out.program_idle = !moving;
     out.instructions_done = moving ? 0 : 1;
-    out.program_state = moving ? firmware::ProgramState::Running : firmware::ProgramState::Completed;
+    out.program_state =
+        moving ? firmware::ProgramState::Running : firmware::ProgramState::Completed;
     out.monitor_speed_eff_pct = moving ? 50.0 : 100.0;
   }
 
@@ -65,7 +66,8 @@ TEST_F(LoopTest, VirtualTimeRunsExactCyclesOnNominalTime) {
   EXPECT_EQ(st->compute.count(), 100u);
   EXPECT_EQ(st->wake_latency.count(), 0u);  // nothing slept
   ASSERT_EQ(core.times.size(), 100u);
-  for (std::size_t k = 0; k < core.times.size(); ++k) EXPECT_EQ(core.times[k], static_cast<std::int64_t>(k) * 16 * kMs);
+  for (std::size_t k = 0; k < core.times.size(); ++k)
+    EXPECT_EQ(core.times[k], static_cast<std::int64_t>(k) * 16 * kMs);
   EXPECT_DOUBLE_EQ(st->monitor_speed_min_pct, 50.0);
   EXPECT_NEAR(plant.feedback().q_rad[0], 0.10, 1e-12);  // the plant followed the command
 }
@@ -163,7 +165,7 @@ TEST_F(LoopTest, OverrunsSkipAheadOnTheGrid) {
   EXPECT_EQ(st->overruns, 5u);
   EXPECT_GE(st->skipped_cycles, 10u);  // >= 2 deadlines missed per 5 ms of work
   for (std::size_t k = 1; k < core.times.size(); ++k) {
-    EXPECT_EQ(core.times[k] % (2 * kMs), 0);           // still on the period grid
+    EXPECT_EQ(core.times[k] % (2 * kMs), 0);                // still on the period grid
     EXPECT_GE(core.times[k] - core.times[k - 1], 6 * kMs);  // skipped, not run back to back
   }
 }
@@ -209,10 +211,11 @@ TEST(Report, HasEveryDocumentedField) {
   RunInfo info;
   info.heap_allocations_after_init = 0;
   const auto j = nlohmann::json::parse(report_json(*st, info));
-  for (const char* k : {"cycles", "period_ms", "virtual_time", "wake_latency_us", "compute_us", "overruns",
-                        "heap_allocations_after_init", "final_mode", "stop_reason", "program_completed",
-                        "monitor_speed_min", "heartbeat_supervision", "heartbeats_received",
-                        "heartbeat_age_ms", "degradations", "heartbeat_loss_to_standstill_ms"}) {
+  for (const char* k :
+       {"cycles", "period_ms", "virtual_time", "wake_latency_us", "compute_us", "overruns",
+        "heap_allocations_after_init", "final_mode", "stop_reason", "program_completed",
+        "monitor_speed_min", "heartbeat_supervision", "heartbeats_received", "heartbeat_age_ms",
+        "degradations", "heartbeat_loss_to_standstill_ms"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   for (const char* k : {"p50", "p99", "p999", "max"}) {
@@ -221,7 +224,8 @@ TEST(Report, HasEveryDocumentedField) {
   }
   EXPECT_DOUBLE_EQ(j["wake_latency_us"]["max"].get<double>(), 12.0);
   info.heap_allocations_after_init = -1;
-  EXPECT_TRUE(nlohmann::json::parse(report_json(*st, info))["heap_allocations_after_init"].is_null());
+  EXPECT_TRUE(
+      nlohmann::json::parse(report_json(*st, info))["heap_allocations_after_init"].is_null());
 }
 
 }  // namespace

@@ -69,13 +69,16 @@ TEST_F(Params, ReadsEverySection) {
       "  jog_tool_speed_cap_mm_s: 200\n"
       "  initial_joints_deg: [0, -90, 180, 0, 45, 0, 30]\n"
       "  servo_bandwidth_hz: 8\n"
-      "heartbeat:\n  late_ms: 80\n  lost_ms: 250\n  ramp_down_per_s: 5\n  echo_late_ms: 350\n  echo_lost_ms: 520\n"
+      "heartbeat:\n  late_ms: 80\n  lost_ms: 250\n  ramp_down_per_s: 5\n  echo_late_ms: 350\n  "
+      "echo_lost_ms: 520\n"
       "noise:\n  enabled: true\n  seed: 42\n  amplitude_deg: 0.01\n"
       "native_obstacles:\n"
       "  - {name: cnc, kind: box, center_mm: [150, 875, 260], size_mm: [840, 590, 1720]}\n"
-      "  - {name: table, kind: cylinder, center_mm: [420, 0, -600], radius_mm: 190, height_mm: 840}\n"
+      "  - {name: table, kind: cylinder, center_mm: [420, 0, -600], radius_mm: 190, height_mm: "
+      "840}\n"
       "  - {kind: sphere, center_mm: [0, 0, 1500], radius_mm: 100}\n"
-      "  - {kind: frustum, center_mm: [0, -500, 0], radius_mm: 100, radius_top_mm: 50, height_mm: 200}\n"
+      "  - {kind: frustum, center_mm: [0, -500, 0], radius_mm: 100, radius_top_mm: 50, height_mm: "
+      "200}\n"
       "link:\n  publish_every_cycles: 1\n"
       "watchdog:\n  anything: goes\n"
       "planner: {}\n";
@@ -115,44 +118,53 @@ TEST_F(Params, ErrorsNameKeyAndLine) {
       {"controller:\n  cycle_ms: 16\n  cycle_time: 3\n", config::ConfigError::UnknownKey,
        "p.yaml:3:3: controller.cycle_time"},
       {"controler:\n  cycle_ms: 16\n", config::ConfigError::UnknownKey, "p.yaml:1:1: controler"},
-      {"controller:\n  cycle_ms: 0\n", config::ConfigError::OutOfRange, "p.yaml:2:3: controller.cycle_ms"},
-      {"controller:\n  cycle_ms: fast\n", config::ConfigError::WrongType, "p.yaml:2:3: controller.cycle_ms"},
+      {"controller:\n  cycle_ms: 0\n", config::ConfigError::OutOfRange,
+       "p.yaml:2:3: controller.cycle_ms"},
+      {"controller:\n  cycle_ms: fast\n", config::ConfigError::WrongType,
+       "p.yaml:2:3: controller.cycle_ms"},
       {"controller:\n  jog_tool_speed_cap_mm_s: 300\n", config::ConfigError::OutOfRange,
        "controller.jog_tool_speed_cap_mm_s"},
       {"controller:\n  joint_speed_max_deg_s: [1, 2, 3]\n", config::ConfigError::OutOfRange,
        "p.yaml:2:3: controller.joint_speed_max_deg_s"},
       {"controller:\n  joint_speed_max_deg_s: [300, 300, 300, 300, 300, 700, 60]\n",
        config::ConfigError::OutOfRange, "controller.joint_speed_max_deg_s: joint 6"},
-      {"controller:\n  initial_joints_deg: [0, -90, 300, 0, 0, 0, 0]\n", config::ConfigError::OutOfRange,
-       "controller.initial_joints_deg: joint 3"},
+      {"controller:\n  initial_joints_deg: [0, -90, 300, 0, 0, 0, 0]\n",
+       config::ConfigError::OutOfRange, "controller.initial_joints_deg: joint 3"},
       {"controller:\n  servo_bandwidth_hz: 0.01\n", config::ConfigError::OutOfRange,
        "controller.servo_bandwidth_hz"},
       {"heartbeat:\n  late_ms: 300\n  lost_ms: 200\n", config::ConfigError::InvalidValue,
        "p.yaml:3:3: heartbeat.lost_ms"},
-      {"heartbeat:\n  period_ms: 32\n  late_ms: 20\n", config::ConfigError::InvalidValue, "heartbeat.late_ms"},
-      {"heartbeat:\n  echo_late_ms: 50\n", config::ConfigError::InvalidValue, "p.yaml:2:3: heartbeat.echo_late_ms"},
+      {"heartbeat:\n  period_ms: 32\n  late_ms: 20\n", config::ConfigError::InvalidValue,
+       "heartbeat.late_ms"},
+      {"heartbeat:\n  echo_late_ms: 50\n", config::ConfigError::InvalidValue,
+       "p.yaml:2:3: heartbeat.echo_late_ms"},
       {"heartbeat:\n  echo_late_ms: 500\n  echo_lost_ms: 450\n", config::ConfigError::InvalidValue,
        "p.yaml:3:3: heartbeat.echo_lost_ms"},
-      {"heartbeat:\n  enabled: perhaps\n", config::ConfigError::WrongType, "p.yaml:2:3: heartbeat.enabled"},
+      {"heartbeat:\n  enabled: perhaps\n", config::ConfigError::WrongType,
+       "p.yaml:2:3: heartbeat.enabled"},
       {"noise:\n  frequency_hz: 40\n", config::ConfigError::OutOfRange, "noise.frequency_hz"},
-      {"noise:\n  amplitude_deg: 5\n", config::ConfigError::OutOfRange, "p.yaml:2:3: noise.amplitude_deg"},
-      {"native_obstacles:\n  - {kind: cone, center_mm: [0, 0, 0]}\n", config::ConfigError::InvalidValue,
-       "native_obstacles[0].kind"},
-      {"native_obstacles:\n  - {kind: box, center_mm: [0, 0, 0]}\n", config::ConfigError::MissingKey,
-       "native_obstacles[0].size_mm"},
+      {"noise:\n  amplitude_deg: 5\n", config::ConfigError::OutOfRange,
+       "p.yaml:2:3: noise.amplitude_deg"},
+      {"native_obstacles:\n  - {kind: cone, center_mm: [0, 0, 0]}\n",
+       config::ConfigError::InvalidValue, "native_obstacles[0].kind"},
+      {"native_obstacles:\n  - {kind: box, center_mm: [0, 0, 0]}\n",
+       config::ConfigError::MissingKey, "native_obstacles[0].size_mm"},
       {"native_obstacles:\n  - {kind: sphere, center_mm: [0, 0, 0], radius_mm: 5, height_mm: 3}\n",
        config::ConfigError::UnknownKey, "native_obstacles[0].height_mm"},
       {"native_obstacles:\n"
-           "  - {kind: sphere, center_mm: [0, 0, 0], radius_mm: 5}\n"
-           "  - {kind: sphere, center_mm: [0, 0, 0], radius_mm: 5}\n"
-           "  - {kind: sphere, center_mm: [0, 0, 0], radius_mm: 5}\n"
-           "  - {kind: sphere, center_mm: [0, 0, 0], radius_mm: 5}\n"
-           "  - {kind: sphere, center_mm: [0, 0, 0], radius_mm: 5}\n",
+       "  - {kind: sphere, center_mm: [0, 0, 0], radius_mm: 5}\n"
+       "  - {kind: sphere, center_mm: [0, 0, 0], radius_mm: 5}\n"
+       "  - {kind: sphere, center_mm: [0, 0, 0], radius_mm: 5}\n"
+       "  - {kind: sphere, center_mm: [0, 0, 0], radius_mm: 5}\n"
+       "  - {kind: sphere, center_mm: [0, 0, 0], radius_mm: 5}\n",
        config::ConfigError::OutOfRange, "native_obstacles: 5 entries"},
-      {"link:\n  publish_every_cycles: 0\n", config::ConfigError::OutOfRange, "link.publish_every_cycles"},
-      {"link:\n  publish_every: 2\n", config::ConfigError::UnknownKey, "p.yaml:2:3: link.publish_every"},
+      {"link:\n  publish_every_cycles: 0\n", config::ConfigError::OutOfRange,
+       "link.publish_every_cycles"},
+      {"link:\n  publish_every: 2\n", config::ConfigError::UnknownKey,
+       "p.yaml:2:3: link.publish_every"},
       {"controller: [1, 2]\n", config::ConfigError::WrongType, "controller"},
-      {"controller:\n  cycle_ms: 16\n  cycle_ms: 8\n", config::ConfigError::DuplicateKey, "p.yaml:3:3"},
+      {"controller:\n  cycle_ms: 16\n  cycle_ms: 8\n", config::ConfigError::DuplicateKey,
+       "p.yaml:3:3"},
   };
   for (const auto& c : cases) {
     const auto e = error_of(c.yaml);
@@ -173,7 +185,9 @@ TEST_F(Params, SyntaxErrorAndMissingFile) {
 TEST_F(Params, LinkHookSeesTheLinkSection) {
   int seen = -1;
   auto r = load_params_text("link:\n  publish_every_cycles: 2\n  domain: 7\n", "p.yaml", cell,
-                            [&](config::Reader& link) { seen = static_cast<int>(link.integer("domain", 0, {0, 232})); });
+                            [&](config::Reader& link) {
+                              seen = static_cast<int>(link.integer("domain", 0, {0, 232}));
+                            });
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(seen, 7);
 }

@@ -15,19 +15,20 @@ PendantScript ok(const std::string& t) {
 }
 
 TEST(Pendant, ParsesEveryCommand) {
-  const auto s = ok("# jog session\n"
-                    "0.0 MODE MANUAL\n"
-                    "0.5 JOG JOINT 2 + 50\n"
-                    "1.0 JOG WORLD X - 30   ; comment\n"
-                    "    JOG TOOL RZ + 20\n"
-                    "2.0 RELEASE\n"
-                    "2.1 SPEED 10\n"
-                    "3.0 ESTOP\n"
-                    "3.2 ESTOP HOLD\n"
-                    "3.4 ESTOP_RELEASE\n"
-                    "3.5 RESET\n"
-                    "4.0 mode auto\n"
-                    "4.5 START\n");
+  const auto s =
+      ok("# jog session\n"
+         "0.0 MODE MANUAL\n"
+         "0.5 JOG JOINT 2 + 50\n"
+         "1.0 JOG WORLD X - 30   ; comment\n"
+         "    JOG TOOL RZ + 20\n"
+         "2.0 RELEASE\n"
+         "2.1 SPEED 10\n"
+         "3.0 ESTOP\n"
+         "3.2 ESTOP HOLD\n"
+         "3.4 ESTOP_RELEASE\n"
+         "3.5 RESET\n"
+         "4.0 mode auto\n"
+         "4.5 START\n");
   ASSERT_EQ(s.events.size(), 12u);
   EXPECT_EQ(s.events[0].action, PendantAction::Mode);
   EXPECT_EQ(s.events[0].mode, firmware::Mode::Manual);
@@ -95,8 +96,9 @@ TEST(Pendant, ErrorsNameFileAndLine) {
 }
 
 TEST(Pendant, SamplerHoldsKeysAndPulsesPresses) {
-  const auto s = ok("0.0 MODE MANUAL\n0.1 JOG JOINT 3 - 40\n0.2 RELEASE\n0.3 ESTOP\n"
-                    "0.4 ESTOP HOLD\n0.5 ESTOP_RELEASE\n0.5 RESET\n0.6 START\n");
+  const auto s =
+      ok("0.0 MODE MANUAL\n0.1 JOG JOINT 3 - 40\n0.2 RELEASE\n0.3 ESTOP\n"
+         "0.4 ESTOP HOLD\n0.5 ESTOP_RELEASE\n0.5 RESET\n0.6 START\n");
   PendantSampler p(s);
   firmware::PendantInput in;
   p.sample(0, in);

@@ -55,25 +55,33 @@ std::string reachable_trans(const kinematics::ArmKinematics& arm) {
   const double a = std::atan2(R(1, 2), R(0, 2));
   const double c = std::atan2(R(2, 1), -R(2, 0));
   char buf[256];
-  std::snprintf(buf, sizeof buf, "TRANS(%.6f, %.6f, %.6f, %.6f, %.6f, %.6f)", T.translation().x() * 1e3,
-                T.translation().y() * 1e3, T.translation().z() * 1e3, rad2deg(a), rad2deg(b), rad2deg(c));
+  std::snprintf(buf, sizeof buf, "TRANS(%.6f, %.6f, %.6f, %.6f, %.6f, %.6f)",
+                T.translation().x() * 1e3, T.translation().y() * 1e3, T.translation().z() * 1e3,
+                rad2deg(a), rad2deg(b), rad2deg(c));
   return buf;
 }
 
 TEST_F(Fixture, ParsesAllInstructions) {
   const std::string trans = reachable_trans(arm);
-  const auto p = ok(".PROGRAM tour()\n"
-                    "  ; a comment line\n"
-                    "  SPEED 50 ALWAYS\n"
-                    "  ACCEL 80, 60\n"
-                    "  MOVE #PPOINT(0, -90, 180, 0, 0, 0)   ; home\n"
-                    "  SPEED 20\n"
-                    "  MOVE #PPOINT(10, -80, 170, 0, 10, 0, 45)\n"
-                    "  MOVE " + trans + "\n"
-                    "  move " + trans + "\n"
-                    "  MOVES " + trans + "\n"
-                    "  DELAY 0.5\n"
-                    ".END\n");
+  const auto p =
+      ok(".PROGRAM tour()\n"
+         "  ; a comment line\n"
+         "  SPEED 50 ALWAYS\n"
+         "  ACCEL 80, 60\n"
+         "  MOVE #PPOINT(0, -90, 180, 0, 0, 0)   ; home\n"
+         "  SPEED 20\n"
+         "  MOVE #PPOINT(10, -80, 170, 0, 10, 0, 45)\n"
+         "  MOVE " +
+         trans +
+         "\n"
+         "  move " +
+         trans +
+         "\n"
+         "  MOVES " +
+         trans +
+         "\n"
+         "  DELAY 0.5\n"
+         ".END\n");
   EXPECT_EQ(p.name, "tour");
   ASSERT_EQ(p.moves.size(), 6u);
   const auto& m0 = p.moves[0];
@@ -84,8 +92,8 @@ TEST_F(Fixture, ParsesAllInstructions) {
   EXPECT_DOUBLE_EQ(m0.decel_pct, 60.0);
   EXPECT_NEAR(m0.q_target_rad[2], deg2rad(180), 1e-12);
   EXPECT_NEAR(m0.q_target_rad[6], deg2rad(10), 1e-12);  // table keeps its initial angle
-  EXPECT_EQ(m0.id, 5u);                                  // source line
-  EXPECT_DOUBLE_EQ(p.moves[1].speed_pct, 20.0);          // SPEED without ALWAYS: this move only
+  EXPECT_EQ(m0.id, 5u);                                 // source line
+  EXPECT_DOUBLE_EQ(p.moves[1].speed_pct, 20.0);         // SPEED without ALWAYS: this move only
   EXPECT_NEAR(p.moves[1].q_target_rad[6], deg2rad(45), 1e-12);
   EXPECT_DOUBLE_EQ(p.moves[2].speed_pct, 50.0);
   EXPECT_TRUE(p.moves[2].cartesian_target);
@@ -121,8 +129,10 @@ TEST(ProgramTrans, EulerZyzAsVplus) {
   const Iso3 Y = trans_to_pose(0, 0, 0, 90, 0, 0);
   EXPECT_NEAR((Y.linear() * Vec3::UnitX() - Vec3::UnitY()).norm(), 0.0, 1e-12);
   const Iso3 A = trans_to_pose(0, 0, 0, 30, 40, 50);
-  const Mat3 R = (Eigen::AngleAxisd(deg2rad(30), Vec3::UnitZ()) * Eigen::AngleAxisd(deg2rad(40), Vec3::UnitY()) *
-                  Eigen::AngleAxisd(deg2rad(50), Vec3::UnitZ())).toRotationMatrix();
+  const Mat3 R = (Eigen::AngleAxisd(deg2rad(30), Vec3::UnitZ()) *
+                  Eigen::AngleAxisd(deg2rad(40), Vec3::UnitY()) *
+                  Eigen::AngleAxisd(deg2rad(50), Vec3::UnitZ()))
+                     .toRotationMatrix();
   EXPECT_NEAR((A.linear() - R).norm(), 0.0, 1e-12);
 }
 

@@ -24,11 +24,16 @@ namespace vigil::cell {
 
 const char* to_string(CellError e) noexcept {
   switch (e) {
-    case CellError::FileNotFound: return "FileNotFound";
-    case CellError::UrdfParse: return "UrdfParse";
-    case CellError::UrdfStructure: return "UrdfStructure";
-    case CellError::SrdfParse: return "SrdfParse";
-    case CellError::MeshNotFound: return "MeshNotFound";
+    case CellError::FileNotFound:
+      return "FileNotFound";
+    case CellError::UrdfParse:
+      return "UrdfParse";
+    case CellError::UrdfStructure:
+      return "UrdfStructure";
+    case CellError::SrdfParse:
+      return "SrdfParse";
+    case CellError::MeshNotFound:
+      return "MeshNotFound";
   }
   return "Unknown";
 }
@@ -42,7 +47,8 @@ int CellModel::link_index(const std::string& link_name) const noexcept {
 
 bool CellModel::adjacent(int link_a, int link_b) const noexcept {
   for (const kinematics::TreeJoint& j : tree.joints) {
-    if ((j.parent_link == link_a && j.child_link == link_b) || (j.parent_link == link_b && j.child_link == link_a)) {
+    if ((j.parent_link == link_a && j.child_link == link_b) ||
+        (j.parent_link == link_b && j.child_link == link_a)) {
       return true;
     }
   }
@@ -51,9 +57,11 @@ bool CellModel::adjacent(int link_a, int link_b) const noexcept {
 
 bool CellModel::collision_disabled(int link_a, int link_b) const noexcept {
   if (link_a == link_b || adjacent(link_a, link_b)) return true;
-  return std::any_of(disabled_pairs.begin(), disabled_pairs.end(), [&](const std::pair<int, int>& p) {
-    return (p.first == link_a && p.second == link_b) || (p.first == link_b && p.second == link_a);
-  });
+  return std::any_of(disabled_pairs.begin(), disabled_pairs.end(),
+                     [&](const std::pair<int, int>& p) {
+                       return (p.first == link_a && p.second == link_b) ||
+                              (p.first == link_b && p.second == link_a);
+                     });
 }
 
 std::filesystem::path reference_cell_dir() {
@@ -77,7 +85,9 @@ std::string where(const std::filesystem::path& file, int line) {
 // Collects urdfdom's console_bridge messages instead of printing them.
 class CaptureOutput : public console_bridge::OutputHandler {
  public:
-  CaptureOutput() : previous_(console_bridge::getOutputHandler()) { console_bridge::useOutputHandler(this); }
+  CaptureOutput() : previous_(console_bridge::getOutputHandler()) {
+    console_bridge::useOutputHandler(this);
+  }
   ~CaptureOutput() override { console_bridge::useOutputHandler(previous_); }
   CaptureOutput(const CaptureOutput&) = delete;
   CaptureOutput& operator=(const CaptureOutput&) = delete;
@@ -107,24 +117,29 @@ struct UrdfLines {
 Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const std::string& xml) {
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    return fail(CellError::UrdfParse,
-                where(file, doc.ErrorLineNum()) + ": XML error: " + std::string(doc.ErrorStr() ? doc.ErrorStr() : ""));
+    return fail(CellError::UrdfParse, where(file, doc.ErrorLineNum()) + ": XML error: " +
+                                          std::string(doc.ErrorStr() ? doc.ErrorStr() : ""));
   }
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
-  if (robot == nullptr) return fail(CellError::UrdfParse, where(file, 1) + ": no <robot> root element");
+  if (robot == nullptr)
+    return fail(CellError::UrdfParse, where(file, 1) + ": no <robot> root element");
   if (robot->FirstChildElement("link") == nullptr) {
     return fail(CellError::UrdfParse, where(file, robot->GetLineNum()) + ": <robot> has no <link>");
   }
   UrdfLines lines;
-  for (const auto* l = robot->FirstChildElement("link"); l != nullptr; l = l->NextSiblingElement("link")) {
+  for (const auto* l = robot->FirstChildElement("link"); l != nullptr;
+       l = l->NextSiblingElement("link")) {
     const char* name = l->Attribute("name");
-    if (name == nullptr) return fail(CellError::UrdfParse, where(file, l->GetLineNum()) + ": <link> without a name");
+    if (name == nullptr)
+      return fail(CellError::UrdfParse, where(file, l->GetLineNum()) + ": <link> without a name");
     if (lines.link.count(name) != 0) {
-      return fail(CellError::UrdfParse, where(file, l->GetLineNum()) + ": duplicate link '" + name + "' (first on line " +
-                                            std::to_string(lines.link[name]) + ")");
+      return fail(CellError::UrdfParse, where(file, l->GetLineNum()) + ": duplicate link '" + name +
+                                            "' (first on line " + std::to_string(lines.link[name]) +
+                                            ")");
     }
     lines.link[name] = l->GetLineNum();
-    for (const auto* c = l->FirstChildElement("collision"); c != nullptr; c = c->NextSiblingElement("collision")) {
+    for (const auto* c = l->FirstChildElement("collision"); c != nullptr;
+         c = c->NextSiblingElement("collision")) {
       const auto* g = c->FirstChildElement("geometry");
       const auto* m = g != nullptr ? g->FirstChildElement("mesh") : nullptr;
       if (m != nullptr && m->Attribute("filename") != nullptr) {
@@ -136,39 +151,46 @@ Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const st
   // never taken: unique names, known parent/child links, one parent per link, one root, no cycle.
   std::map<std::string, std::string> parent_of;  // child link -> parent link
   std::map<std::string, std::string> joint_of;   // child link -> joint name
-  for (const auto* j = robot->FirstChildElement("joint"); j != nullptr; j = j->NextSiblingElement("joint")) {
+  for (const auto* j = robot->FirstChildElement("joint"); j != nullptr;
+       j = j->NextSiblingElement("joint")) {
     const char* name = j->Attribute("name");
     const char* type = j->Attribute("type");
     const std::string jn = name != nullptr ? name : "";
     const std::string at = where(file, j->GetLineNum());
     if (jn.empty()) return fail(CellError::UrdfParse, at + ": <joint> without a name");
-    if (lines.joint.count(jn) != 0) return fail(CellError::UrdfParse, at + ": duplicate joint '" + jn + "'");
+    if (lines.joint.count(jn) != 0)
+      return fail(CellError::UrdfParse, at + ": duplicate joint '" + jn + "'");
     lines.joint[jn] = j->GetLineNum();
     const auto* pe = j->FirstChildElement("parent");
     const auto* ce = j->FirstChildElement("child");
     const char* pl = pe != nullptr ? pe->Attribute("link") : nullptr;
     const char* cl = ce != nullptr ? ce->Attribute("link") : nullptr;
     if (pl == nullptr || cl == nullptr) {
-      return fail(CellError::UrdfParse, at + ": joint '" + jn + "' needs <parent link=...> and <child link=...>");
+      return fail(CellError::UrdfParse,
+                  at + ": joint '" + jn + "' needs <parent link=...> and <child link=...>");
     }
     for (const char* ln : {pl, cl}) {
       if (lines.link.count(ln) == 0) {
-        return fail(CellError::UrdfParse, at + ": joint '" + jn + "' names unknown link '" + ln + "'");
+        return fail(CellError::UrdfParse,
+                    at + ": joint '" + jn + "' names unknown link '" + ln + "'");
       }
     }
     if (parent_of.count(cl) != 0) {
-      return fail(CellError::UrdfParse, at + ": link '" + std::string(cl) + "' has two parent joints ('" +
-                                            joint_of[cl] + "' and '" + jn + "')");
+      return fail(CellError::UrdfParse, at + ": link '" + std::string(cl) +
+                                            "' has two parent joints ('" + joint_of[cl] +
+                                            "' and '" + jn + "')");
     }
     parent_of[cl] = pl;
     joint_of[cl] = jn;
     const std::string t = type != nullptr ? type : "";
     if (t == "planar" || t == "floating") {
-      return fail(CellError::UrdfStructure, where(file, j->GetLineNum()) + ": joint '" + jn + "' has type '" + t +
-                                                "': Vigil supports fixed, revolute, continuous and prismatic joints");
+      return fail(CellError::UrdfStructure,
+                  where(file, j->GetLineNum()) + ": joint '" + jn + "' has type '" + t +
+                      "': Vigil supports fixed, revolute, continuous and prismatic joints");
     }
     if (t != "fixed" && t != "revolute" && t != "continuous" && t != "prismatic") {
-      return fail(CellError::UrdfParse, where(file, j->GetLineNum()) + ": joint '" + jn + "' has unknown type '" + t + "'");
+      return fail(CellError::UrdfParse, where(file, j->GetLineNum()) + ": joint '" + jn +
+                                            "' has unknown type '" + t + "'");
     }
   }
   std::vector<std::string> roots;
@@ -198,7 +220,8 @@ Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const st
       const int l = lines.link[r];
       if (l != first_line && (stray == 0 || l < stray)) stray = l;
     }
-    return fail(CellError::UrdfParse, where(file, stray) + ": the link tree needs exactly one root link, found " +
+    return fail(CellError::UrdfParse, where(file, stray) +
+                                          ": the link tree needs exactly one root link, found " +
                                           std::to_string(roots.size()) + ": " + list);
   }
   for (const auto& [ln, line] : lines.link) {  // every link must reach the root (no cycle)
@@ -209,8 +232,8 @@ Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const st
       ++steps;
     }
     if (at != roots[0]) {
-      return fail(CellError::UrdfParse,
-                  where(file, line) + ": link '" + ln + "' is in a cycle of joints, not below the root");
+      return fail(CellError::UrdfParse, where(file, line) + ": link '" + ln +
+                                            "' is in a cycle of joints, not below the root");
     }
   }
   return lines;
@@ -250,18 +273,22 @@ Result<SrdfData, Err> parse_srdf(const std::filesystem::path& file) {
   const std::string& xml = *text;
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    return fail(CellError::SrdfParse,
-                where(file, doc.ErrorLineNum()) + ": XML error: " + std::string(doc.ErrorStr() ? doc.ErrorStr() : ""));
+    return fail(CellError::SrdfParse, where(file, doc.ErrorLineNum()) + ": XML error: " +
+                                          std::string(doc.ErrorStr() ? doc.ErrorStr() : ""));
   }
   const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
-  if (robot == nullptr) return fail(CellError::SrdfParse, file.string() + ": no <robot> root element");
-  for (const auto* g = robot->FirstChildElement("group"); g != nullptr; g = g->NextSiblingElement("group")) {
+  if (robot == nullptr)
+    return fail(CellError::SrdfParse, file.string() + ": no <robot> root element");
+  for (const auto* g = robot->FirstChildElement("group"); g != nullptr;
+       g = g->NextSiblingElement("group")) {
     const char* name = g->Attribute("name");
     if (name == nullptr || std::string(name) != "arm") continue;
     const auto* chain = g->FirstChildElement("chain");
-    if (chain == nullptr || chain->Attribute("base_link") == nullptr || chain->Attribute("tip_link") == nullptr) {
+    if (chain == nullptr || chain->Attribute("base_link") == nullptr ||
+        chain->Attribute("tip_link") == nullptr) {
       return fail(CellError::SrdfParse,
-                  where(file, g->GetLineNum()) + ": group 'arm' needs <chain base_link=\"...\" tip_link=\"...\"/>");
+                  where(file, g->GetLineNum()) +
+                      ": group 'arm' needs <chain base_link=\"...\" tip_link=\"...\"/>");
     }
     data.chain_base = chain->Attribute("base_link");
     data.chain_tip = chain->Attribute("tip_link");
@@ -272,19 +299,24 @@ Result<SrdfData, Err> parse_srdf(const std::filesystem::path& file) {
     const char* a = d->Attribute("link1");
     const char* b = d->Attribute("link2");
     if (a == nullptr || b == nullptr) {
-      return fail(CellError::SrdfParse, where(file, d->GetLineNum()) + ": disable_collisions needs link1 and link2");
+      return fail(CellError::SrdfParse,
+                  where(file, d->GetLineNum()) + ": disable_collisions needs link1 and link2");
     }
     data.disabled.push_back({a, b, d->GetLineNum()});
   }
-  for (const auto* s = robot->FirstChildElement("group_state"); s != nullptr; s = s->NextSiblingElement("group_state")) {
+  for (const auto* s = robot->FirstChildElement("group_state"); s != nullptr;
+       s = s->NextSiblingElement("group_state")) {
     const char* name = s->Attribute("name");
     if (name == nullptr || std::string(name) != "home") continue;
-    for (const auto* j = s->FirstChildElement("joint"); j != nullptr; j = j->NextSiblingElement("joint")) {
+    for (const auto* j = s->FirstChildElement("joint"); j != nullptr;
+         j = j->NextSiblingElement("joint")) {
       const char* jn = j->Attribute("name");
       double v = 0.0;
-      if (jn == nullptr || j->QueryDoubleAttribute("value", &v) != tinyxml2::XML_SUCCESS || !std::isfinite(v)) {
+      if (jn == nullptr || j->QueryDoubleAttribute("value", &v) != tinyxml2::XML_SUCCESS ||
+          !std::isfinite(v)) {
         return fail(CellError::SrdfParse,
-                    where(file, j->GetLineNum()) + ": group_state 'home' joint needs a name and a numeric value");
+                    where(file, j->GetLineNum()) +
+                        ": group_state 'home' joint needs a name and a numeric value");
       }
       data.home.push_back({jn, v, j->GetLineNum()});
     }
@@ -301,7 +333,8 @@ std::string fmt(const char* f, double a, double b = 0, double c = 0) {
 // Identifies the DH lengths from the joint axes at q = 0 (in the arm base frame), under the
 // documented zero-pose convention (J2/J3/J5 axes along base y, J1/J4 along base z, upper arm
 // along +x). The FK check afterwards rejects anything that does not follow the convention.
-kinematics::DhParams identify_dh(const std::array<Iso3, kArmJoints>& T_base_joint, const Iso3& T_base_flange) {
+kinematics::DhParams identify_dh(const std::array<Iso3, kArmJoints>& T_base_joint,
+                                 const Iso3& T_base_flange) {
   kinematics::DhParams p;
   const Vec3 j2 = T_base_joint[1].translation(), j3 = T_base_joint[2].translation();
   const Vec3 j4 = T_base_joint[3].translation(), j5 = T_base_joint[4].translation();
@@ -327,7 +360,8 @@ CellResult load_cell(const std::filesystem::path& dir) {
     // The default cell lives in the data folder: when that is missing, say so (and how to fix it).
     if (dir == reference_cell_dir()) {
       if (auto data = core::data_dir(); !data) {
-        return fail(CellError::FileNotFound, dir.string() + ": no reference cell: " + data.error().message);
+        return fail(CellError::FileNotFound,
+                    dir.string() + ": no reference cell: " + data.error().message);
       }
     }
     return fail(CellError::FileNotFound, dir.string() + ": no such cell folder or URDF file");
@@ -340,7 +374,8 @@ CellResult load_cell(const std::filesystem::path& dir) {
 CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem::path& srdf_in) {
   std::error_code ec;
   const std::filesystem::path urdf_file = std::filesystem::absolute(urdf_in, ec);
-  const std::filesystem::path srdf_file = srdf_in.empty() ? srdf_in : std::filesystem::absolute(srdf_in, ec);
+  const std::filesystem::path srdf_file =
+      srdf_in.empty() ? srdf_in : std::filesystem::absolute(srdf_in, ec);
   auto text = read_text_file(urdf_file, kMaxCellFileBytes);
   if (!text) return fail(CellError::FileNotFound, "URDF " + text.error().message);
   if (!srdf_file.empty()) {
@@ -367,15 +402,18 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
     }
     if (!model) {
       if (!thrown.empty()) {
-        return fail(CellError::UrdfParse, urdf_file.string() + ": urdfdom rejected the model: " + thrown +
-                                              (capture.text().empty() ? "" : "; " + capture.text()));
+        return fail(CellError::UrdfParse,
+                    urdf_file.string() + ": urdfdom rejected the model: " + thrown +
+                        (capture.text().empty() ? "" : "; " + capture.text()));
       }
-      return fail(CellError::UrdfParse, urdf_file.string() + ": urdfdom rejected the model: " +
-                                            (capture.text().empty() ? "(no message)" : capture.text()));
+      return fail(CellError::UrdfParse,
+                  urdf_file.string() + ": urdfdom rejected the model: " +
+                      (capture.text().empty() ? "(no message)" : capture.text()));
     }
     if (capture.errors()) {
-      return fail(CellError::UrdfParse, urdf_file.string() + ": urdfdom dropped elements it could not parse: " +
-                                            capture.text());
+      return fail(
+          CellError::UrdfParse,
+          urdf_file.string() + ": urdfdom dropped elements it could not parse: " + capture.text());
     }
   }
 
@@ -397,7 +435,8 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
   }
   if (order.size() > kMaxLinks) {
     return fail(CellError::UrdfStructure, urdf_file.string() + ": " + std::to_string(order.size()) +
-                                              " links, Vigil supports at most " + std::to_string(kMaxLinks));
+                                              " links, Vigil supports at most " +
+                                              std::to_string(kMaxLinks));
   }
   std::map<std::string, int> index;
   for (std::size_t i = 0; i < order.size(); ++i) index[order[i]->name] = static_cast<int>(i);
@@ -415,11 +454,12 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
   // Arm chain: SRDF group "arm" or, without one, base_link -> tcp.
   const std::string chain_base = srdf.chain_base;
   std::string chain_tip = srdf.chain_tip.empty() ? "tcp" : srdf.chain_tip;
-  const std::string chain_src = srdf.chain_tip.empty() ? urdf_file.string() + " (default arm chain base_link -> tcp)"
-                                                       : where(srdf_file, srdf.chain_line);
+  const std::string chain_src = srdf.chain_tip.empty()
+                                    ? urdf_file.string() + " (default arm chain base_link -> tcp)"
+                                    : where(srdf_file, srdf.chain_line);
   if (index.count(chain_base) == 0 || index.count(chain_tip) == 0) {
-    return fail(CellError::UrdfStructure, chain_src + ": arm chain " + chain_base + " -> " + chain_tip +
-                                              " names a link the URDF does not have");
+    return fail(CellError::UrdfStructure, chain_src + ": arm chain " + chain_base + " -> " +
+                                              chain_tip + " names a link the URDF does not have");
   }
   std::vector<urdf::JointConstSharedPtr> arm_joints;  // base to tip, movable only
   {
@@ -427,8 +467,9 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
     urdf::LinkConstSharedPtr l = order[static_cast<std::size_t>(index[chain_tip])];
     while (l && l->name != chain_base) {
       if (!l->parent_joint) {
-        return fail(CellError::UrdfStructure,
-                    chain_src + ": link '" + chain_tip + "' is not below '" + chain_base + "' in the URDF tree");
+        return fail(CellError::UrdfStructure, chain_src + ": link '" + chain_tip +
+                                                  "' is not below '" + chain_base +
+                                                  "' in the URDF tree");
       }
       if (l->parent_joint->type != urdf::Joint::FIXED) up.push_back(l->parent_joint);
       l = l->getParent();
@@ -436,15 +477,17 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
     arm_joints.assign(up.rbegin(), up.rend());
   }
   if (arm_joints.size() != kArmJoints) {
-    return fail(CellError::UrdfStructure, "arm chain is not a Viper-class DH chain: " + chain_base + " -> " +
-                                              chain_tip + " has " + std::to_string(arm_joints.size()) +
+    return fail(CellError::UrdfStructure, "arm chain is not a Viper-class DH chain: " + chain_base +
+                                              " -> " + chain_tip + " has " +
+                                              std::to_string(arm_joints.size()) +
                                               " movable joints, expected 6 revolute");
   }
   for (const auto& j : arm_joints) {
     if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS) {
-      return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) +
-                                                ": arm chain is not a Viper-class DH chain: joint '" + j->name +
-                                                "' is not revolute");
+      return fail(CellError::UrdfStructure,
+                  where(urdf_file, joint_line(j->name)) +
+                      ": arm chain is not a Viper-class DH chain: joint '" + j->name +
+                      "' is not revolute");
     }
   }
 
@@ -479,27 +522,35 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
       tj.T_parent_joint = to_iso(j->parent_to_joint_origin_transform);
       Vec3 axis(j->axis.x, j->axis.y, j->axis.z);
       switch (j->type) {
-        case urdf::Joint::FIXED: tj.type = kinematics::JointType::Fixed; break;
+        case urdf::Joint::FIXED:
+          tj.type = kinematics::JointType::Fixed;
+          break;
         case urdf::Joint::REVOLUTE:
-        case urdf::Joint::CONTINUOUS: tj.type = kinematics::JointType::Revolute; break;
-        case urdf::Joint::PRISMATIC: tj.type = kinematics::JointType::Prismatic; break;
+        case urdf::Joint::CONTINUOUS:
+          tj.type = kinematics::JointType::Revolute;
+          break;
+        case urdf::Joint::PRISMATIC:
+          tj.type = kinematics::JointType::Prismatic;
+          break;
         default:
-          return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
+          return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) +
+                                                    ": joint '" + j->name +
                                                     "' has an unsupported type");
       }
       if (!tj.T_parent_joint.matrix().allFinite()) {
-        return fail(CellError::UrdfStructure,
-                    where(urdf_file, joint_line(j->name)) + ": joint '" + j->name + "' has a non-finite origin");
+        return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" +
+                                                  j->name + "' has a non-finite origin");
       }
       if (!(tj.T_parent_joint.translation().cwiseAbs().maxCoeff() <= kMaxCoordinateM)) {
-        return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
+        return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" +
+                                                  j->name +
                                                   "' origin is more than kMaxCoordinateM = " +
                                                   std::to_string(kMaxCoordinateM) + " m away");
       }
       if (tj.type != kinematics::JointType::Fixed) {
         if (!(axis.norm() > 1e-9) || !axis.allFinite()) {
-          return fail(CellError::UrdfStructure,
-                      where(urdf_file, joint_line(j->name)) + ": joint '" + j->name + "' has a zero axis");
+          return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) +
+                                                    ": joint '" + j->name + "' has a zero axis");
         }
         tj.axis = axis.normalized();
         tj.q_index = static_cast<std::int16_t>(q_of[j->name]);
@@ -511,14 +562,16 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
           tj.lower = j->limits->lower;
           tj.upper = j->limits->upper;
           if (!(tj.lower <= tj.upper) || !std::isfinite(tj.lower) || !std::isfinite(tj.upper)) {
-            return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
+            return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) +
+                                                      ": joint '" + j->name +
                                                       "' needs finite limits with lower <= upper");
           }
         }
         tj.velocity_limit = j->limits ? j->limits->velocity : 0.0;
         if (!(tj.velocity_limit > 0.0) || !std::isfinite(tj.velocity_limit)) {
-          return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
-                                                    "' needs <limit velocity=\"...\"> above 0 (rad/s or m/s)");
+          return fail(CellError::UrdfStructure,
+                      where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
+                          "' needs <limit velocity=\"...\"> above 0 (rad/s or m/s)");
         }
       }
       if (!cell.tree.joints.push_back(tj)) {
@@ -557,46 +610,53 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
           auto ml = lines.mesh_by_link.find(l->name + "|" + m->filename);
           const int line = ml == lines.mesh_by_link.end() ? link_line(l->name) : ml->second;
           if (fn.rfind("package://", 0) == 0) {
-            return fail(CellError::MeshNotFound, where(urdf_file, line) + ": mesh '" + fn + "' of link '" + l->name +
-                                                     "': package:// paths are not resolved; use a path "
-                                                     "relative to the URDF folder");
+            return fail(CellError::MeshNotFound,
+                        where(urdf_file, line) + ": mesh '" + fn + "' of link '" + l->name +
+                            "': package:// paths are not resolved; use a path "
+                            "relative to the URDF folder");
           }
           if (fn.rfind("file://", 0) == 0) fn = fn.substr(7);
           std::filesystem::path p(fn);
           if (p.is_relative()) p = urdf_dir / p;
           p = p.lexically_normal();
           if (!std::filesystem::is_regular_file(p, ec)) {
-            return fail(CellError::MeshNotFound, where(urdf_file, line) + ": mesh file '" + m->filename +
-                                                     "' of link '" + l->name + "' not found (looked for " +
-                                                     p.string() + ")");
+            return fail(CellError::MeshNotFound, where(urdf_file, line) + ": mesh file '" +
+                                                     m->filename + "' of link '" + l->name +
+                                                     "' not found (looked for " + p.string() + ")");
           }
           s.mesh_file = p;
           break;
         }
         default:
-          return fail(CellError::UrdfStructure,
-                      where(urdf_file, link_line(l->name)) + ": link '" + l->name + "' has an unsupported geometry");
+          return fail(CellError::UrdfStructure, where(urdf_file, link_line(l->name)) + ": link '" +
+                                                    l->name + "' has an unsupported geometry");
       }
       const bool dims_ok = [&] {
         switch (s.kind) {
-          case ShapeKind::Sphere: return std::isfinite(s.radius) && s.radius > 0.0;
-          case ShapeKind::Box: return s.size.allFinite() && s.size.minCoeff() > 0.0;
+          case ShapeKind::Sphere:
+            return std::isfinite(s.radius) && s.radius > 0.0;
+          case ShapeKind::Box:
+            return s.size.allFinite() && s.size.minCoeff() > 0.0;
           case ShapeKind::Cylinder:
-            return std::isfinite(s.radius) && s.radius > 0.0 && std::isfinite(s.length) && s.length > 0.0;
-          case ShapeKind::Mesh: return s.mesh_scale.allFinite() && s.mesh_scale.cwiseAbs().minCoeff() > 0.0;
-          default: return false;
+            return std::isfinite(s.radius) && s.radius > 0.0 && std::isfinite(s.length) &&
+                   s.length > 0.0;
+          case ShapeKind::Mesh:
+            return s.mesh_scale.allFinite() && s.mesh_scale.cwiseAbs().minCoeff() > 0.0;
+          default:
+            return false;
         }
       }();
       if (!dims_ok || !s.T_link_shape.matrix().allFinite()) {
-        return fail(CellError::UrdfStructure, where(urdf_file, link_line(l->name)) + ": link '" + l->name +
-                                                  "' collision '" + s.name +
-                                                  "' has a non-positive or non-finite size or origin");
+        return fail(CellError::UrdfStructure,
+                    where(urdf_file, link_line(l->name)) + ": link '" + l->name + "' collision '" +
+                        s.name + "' has a non-positive or non-finite size or origin");
       }
-      const Scalar extent = std::max({s.T_link_shape.translation().cwiseAbs().maxCoeff(), s.radius, s.length,
-                                      s.size.maxCoeff()});
+      const Scalar extent = std::max({s.T_link_shape.translation().cwiseAbs().maxCoeff(), s.radius,
+                                      s.length, s.size.maxCoeff()});
       if (!(extent <= kMaxCoordinateM)) {
-        return fail(CellError::UrdfStructure, where(urdf_file, link_line(l->name)) + ": link '" + l->name +
-                                                  "' collision '" + s.name + "' size or origin above kMaxCoordinateM = " +
+        return fail(CellError::UrdfStructure, where(urdf_file, link_line(l->name)) + ": link '" +
+                                                  l->name + "' collision '" + s.name +
+                                                  "' size or origin above kMaxCoordinateM = " +
                                                   std::to_string(kMaxCoordinateM) + " m");
       }
       cell.links[i].collision.push_back(std::move(s));
@@ -612,17 +672,20 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
   const int tip_i = index[chain_tip];
   kinematics::ArmKinematics& arm = cell.arm;
   arm.T_world_base = P[static_cast<std::size_t>(base_i)];
-  arm.T_flange_tool = P[static_cast<std::size_t>(flange_i)].inverse() * P[static_cast<std::size_t>(tip_i)];
+  arm.T_flange_tool =
+      P[static_cast<std::size_t>(flange_i)].inverse() * P[static_cast<std::size_t>(tip_i)];
   std::array<Iso3, kArmJoints> T_base_joint;
   for (std::size_t k = 0; k < kArmJoints; ++k) {
     const int child = index[arm_joints[k]->child_link_name];
     const auto& tj = cell.tree.joints[static_cast<std::size_t>(child - 1)];
-    T_base_joint[k] = arm.T_world_base.inverse() * P[static_cast<std::size_t>(tj.parent_link)] * tj.T_parent_joint;
+    T_base_joint[k] = arm.T_world_base.inverse() * P[static_cast<std::size_t>(tj.parent_link)] *
+                      tj.T_parent_joint;
     arm.q_min[k] = tj.lower;
     arm.q_max[k] = tj.upper;
     arm.qd_max[k] = tj.velocity_limit;
   }
-  arm.dh = identify_dh(T_base_joint, arm.T_world_base.inverse() * P[static_cast<std::size_t>(flange_i)]);
+  arm.dh =
+      identify_dh(T_base_joint, arm.T_world_base.inverse() * P[static_cast<std::size_t>(flange_i)]);
 
   // The URDF chain and the DH model must agree (they are two descriptions of one arm).
   {
@@ -649,14 +712,17 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
       kinematics::ArmKinematics::pose_error(urdf_flange, dh_flange, ep, er);
       if (!(ep < 1e-9 && er < 1e-9)) {
         std::string qs;
-        for (std::size_t k = 0; k < kArmJoints; ++k) qs += (k ? ", " : "") + fmt("%.1f", rad2deg(q[k]));
+        for (std::size_t k = 0; k < kArmJoints; ++k)
+          qs += (k ? ", " : "") + fmt("%.1f", rad2deg(q[k]));
         return fail(CellError::UrdfStructure,
                     where(urdf_file, joint_line(arm_joints[0]->name)) +
-                        ": arm chain is not a Viper-class DH chain: at q = (" + qs + ") deg the URDF flange '" +
-                        arm_joints[5]->child_link_name + "' differs from the DH model (" +
+                        ": arm chain is not a Viper-class DH chain: at q = (" + qs +
+                        ") deg the URDF flange '" + arm_joints[5]->child_link_name +
+                        "' differs from the DH model (" +
                         fmt("a1 %.4f a2 %.4f a3 %.4f", arm.dh.a1, arm.dh.a2, arm.dh.a3) +
                         fmt(" d1 %.4f d4 %.4f d6 %.4f", arm.dh.d1, arm.dh.d4, arm.dh.d6) + ") by " +
-                        fmt("%.3g m, %.3g rad", ep, er) + "; see docs/cell.md for the link frame convention");
+                        fmt("%.3g m, %.3g rad", ep, er) +
+                        "; see docs/cell.md for the link frame convention");
       }
     }
   }
@@ -683,7 +749,8 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
   for (const auto& d : srdf.disabled) {
     const auto a = index.find(d.a), b = index.find(d.b);
     if (a == index.end() || b == index.end()) {
-      return fail(CellError::SrdfParse, where(srdf_file, d.line) + ": disable_collisions names unknown link '" +
+      return fail(CellError::SrdfParse, where(srdf_file, d.line) +
+                                            ": disable_collisions names unknown link '" +
                                             (a == index.end() ? d.a : d.b) + "'");
     }
     cell.disabled_pairs.emplace_back(a->second, b->second);
@@ -692,15 +759,17 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
   for (const auto& h : srdf.home) {
     const auto it = q_of.find(h.joint);
     if (it == q_of.end()) {
-      return fail(CellError::SrdfParse,
-                  where(srdf_file, h.line) + ": group_state 'home' names unknown or fixed joint '" + h.joint + "'");
+      return fail(CellError::SrdfParse, where(srdf_file, h.line) +
+                                            ": group_state 'home' names unknown or fixed joint '" +
+                                            h.joint + "'");
     }
     const kinematics::TreeJoint* tj = nullptr;
     for (const auto& j : cell.tree.joints) {
       if (j.q_index == it->second) tj = &j;
     }
     if (tj == nullptr || h.value < tj->lower || h.value > tj->upper) {
-      return fail(CellError::SrdfParse, where(srdf_file, h.line) + ": group_state 'home' value of joint '" + h.joint +
+      return fail(CellError::SrdfParse, where(srdf_file, h.line) +
+                                            ": group_state 'home' value of joint '" + h.joint +
                                             "' is outside its limits");
     }
     cell.home[static_cast<std::size_t>(it->second)] = h.value;

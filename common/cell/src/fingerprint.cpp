@@ -16,7 +16,8 @@ namespace vigil::cell {
 namespace {
 
 /// Sections of params.yaml the watchdog's decisions depend on (docs/cell.md).
-constexpr const char* kSafetySections[] = {"controller", "heartbeat", "native_obstacles", "link", "watchdog"};
+constexpr const char* kSafetySections[] = {"controller", "heartbeat", "native_obstacles", "link",
+                                           "watchdog"};
 
 Result<CellFingerprint, FingerprintError> sha256(const std::string& data) {
   CellFingerprint f;
@@ -44,19 +45,26 @@ void put_iso(std::ostringstream& o, const Iso3& T) {
 
 const char* kind_name(ShapeKind k) {
   switch (k) {
-    case ShapeKind::Sphere: return "sphere";
-    case ShapeKind::Box: return "box";
-    case ShapeKind::Cylinder: return "cylinder";
-    case ShapeKind::Capsule: return "capsule";
-    case ShapeKind::Cone: return "cone";
-    case ShapeKind::Mesh: return "mesh";
+    case ShapeKind::Sphere:
+      return "sphere";
+    case ShapeKind::Box:
+      return "box";
+    case ShapeKind::Cylinder:
+      return "cylinder";
+    case ShapeKind::Capsule:
+      return "capsule";
+    case ShapeKind::Cone:
+      return "cone";
+    case ShapeKind::Mesh:
+      return "mesh";
   }
   return "unknown";
 }
 
 Result<std::string, FingerprintError> file_sha256_hex(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) return FingerprintError{file.string() + ": cannot read the mesh for the cell fingerprint"};
+  if (!in)
+    return FingerprintError{file.string() + ": cannot read the mesh for the cell fingerprint"};
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) return FingerprintError{file.string() + ": read error (cell fingerprint)"};
   auto h = sha256(bytes);
@@ -69,7 +77,9 @@ Result<std::string, FingerprintError> file_sha256_hex(const std::filesystem::pat
 void canonical(const YAML::Node& n, std::string& out) {
   switch (n.Type()) {
     case YAML::NodeType::Undefined:
-    case YAML::NodeType::Null: out += "~"; return;
+    case YAML::NodeType::Null:
+      out += "~";
+      return;
     case YAML::NodeType::Scalar:
       out += '"';
       for (char c : n.Scalar()) {
@@ -159,19 +169,22 @@ std::string label_text(const std::array<char, kCellLabelChars>& label) {
   return std::string(label.begin(), end);
 }
 
-Result<std::string, FingerprintError> fingerprint_text(const CellModel& cell, const std::filesystem::path& params_file) {
+Result<std::string, FingerprintError> fingerprint_text(const CellModel& cell,
+                                                       const std::filesystem::path& params_file) {
   std::ostringstream o;
   o << "vigil cell fingerprint v1\n";
   o << "links " << cell.tree.link_count << " dof " << cell.tree.dof << "\n";
   for (std::size_t i = 0; i < cell.tree.joints.size(); ++i) {
     const kinematics::TreeJoint& j = cell.tree.joints[i];
-    o << "joint " << static_cast<int>(j.type) << ' ' << j.parent_link << ' ' << j.child_link << ' ' << j.q_index;
+    o << "joint " << static_cast<int>(j.type) << ' ' << j.parent_link << ' ' << j.child_link << ' '
+      << j.q_index;
     put_iso(o, j.T_parent_joint);
-    o << " axis " << num(j.axis.x()) << ' ' << num(j.axis.y()) << ' ' << num(j.axis.z()) << " limits "
-      << num(j.lower) << ' ' << num(j.upper) << ' ' << (j.continuous ? 1 : 0) << " velocity " << num(j.velocity_limit)
-      << "\n";
+    o << " axis " << num(j.axis.x()) << ' ' << num(j.axis.y()) << ' ' << num(j.axis.z())
+      << " limits " << num(j.lower) << ' ' << num(j.upper) << ' ' << (j.continuous ? 1 : 0)
+      << " velocity " << num(j.velocity_limit) << "\n";
   }
-  for (std::size_t i = 0; i < cell.joint_names.size(); ++i) o << "q " << i << ' ' << cell.joint_names[i] << "\n";
+  for (std::size_t i = 0; i < cell.joint_names.size(); ++i)
+    o << "q " << i << ' ' << cell.joint_names[i] << "\n";
   o << "tool_link " << cell.tool_link << " table_q " << cell.table_q_index << "\nhome";
   for (Scalar v : cell.home) o << ' ' << num(v);
   o << "\n";
@@ -181,13 +194,13 @@ Result<std::string, FingerprintError> fingerprint_text(const CellModel& cell, co
     for (const ShapeSpec& s : l.collision) {
       o << "  " << kind_name(s.kind);
       put_iso(o, s.T_link_shape);
-      o << " r " << num(s.radius) << " rt " << num(s.radius_top) << " len " << num(s.length) << " size "
-        << num(s.size.x()) << ' ' << num(s.size.y()) << ' ' << num(s.size.z());
+      o << " r " << num(s.radius) << " rt " << num(s.radius_top) << " len " << num(s.length)
+        << " size " << num(s.size.x()) << ' ' << num(s.size.y()) << ' ' << num(s.size.z());
       if (s.kind == ShapeKind::Mesh) {
         auto h = file_sha256_hex(s.mesh_file);
         if (!h) return h.error();
-        o << " scale " << num(s.mesh_scale.x()) << ' ' << num(s.mesh_scale.y()) << ' ' << num(s.mesh_scale.z())
-          << " mesh-sha256 " << *h;
+        o << " scale " << num(s.mesh_scale.x()) << ' ' << num(s.mesh_scale.y()) << ' '
+          << num(s.mesh_scale.z()) << " mesh-sha256 " << *h;
       }
       o << "\n";
     }
@@ -203,7 +216,8 @@ Result<std::string, FingerprintError> fingerprint_text(const CellModel& cell, co
   return o.str();
 }
 
-Result<CellFingerprint, FingerprintError> cell_fingerprint(const CellModel& cell, const std::filesystem::path& params_file) {
+Result<CellFingerprint, FingerprintError> cell_fingerprint(
+    const CellModel& cell, const std::filesystem::path& params_file) {
   auto text = fingerprint_text(cell, params_file);
   if (!text) return text.error();
   return sha256(*text);

@@ -11,8 +11,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -25,7 +25,9 @@ V3 operator+(V3 a, V3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 V3 operator-(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 V3 operator*(double s, V3 a) { return {s * a.x, s * a.y, s * a.z}; }
 double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-V3 cross(V3 a, V3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+V3 cross(V3 a, V3 b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
 V3 normalized(V3 a) { return (1.0 / std::sqrt(dot(a, a))) * a; }
 
 constexpr double kPi = 3.14159265358979323846;
@@ -38,11 +40,11 @@ struct Groove {
 
 struct TubeSpec {
   const char* name;
-  V3 p0, p1;         ///< spine end points, link frame, m
-  V3 u_hint;         ///< direction of the first cross-section axis
-  double ru, rv;     ///< cross-section semi-axes along u and v, m
-  double cap;        ///< end cap length, m
-  double exponent;   ///< superellipse exponent (2 = ellipse, larger = boxier)
+  V3 p0, p1;        ///< spine end points, link frame, m
+  V3 u_hint;        ///< direction of the first cross-section axis
+  double ru, rv;    ///< cross-section semi-axes along u and v, m
+  double cap;       ///< end cap length, m
+  double exponent;  ///< superellipse exponent (2 = ellipse, larger = boxier)
   std::vector<Groove> grooves;
 };
 
@@ -75,7 +77,8 @@ Mesh tube(const TubeSpec& t) {
   }
   for (auto& [s, r] : prof) {
     if (s < 0.0 || s > L) continue;
-    for (const Groove& g : t.grooves) r *= 1.0 - g.depth * std::exp(-std::pow((s - g.s) / g.width, 2));
+    for (const Groove& g : t.grooves)
+      r *= 1.0 - g.depth * std::exp(-std::pow((s - g.s) / g.width, 2));
   }
   m.v.push_back(t.p0 + (-t.cap) * w);  // pole 0
   for (const auto& [s, r] : prof) {
@@ -89,7 +92,9 @@ Mesh tube(const TubeSpec& t) {
   }
   m.v.push_back(t.p1 + t.cap * w);  // pole 1
   const auto rings = static_cast<std::uint32_t>(prof.size());
-  auto at = [&](std::uint32_t ring, int j) { return 1 + ring * kPhi + static_cast<std::uint32_t>((j + kPhi) % kPhi); };
+  auto at = [&](std::uint32_t ring, int j) {
+    return 1 + ring * kPhi + static_cast<std::uint32_t>((j + kPhi) % kPhi);
+  };
   for (int j = 0; j < kPhi; ++j) m.f.push_back({0, at(0, j + 1), at(0, j)});
   for (std::uint32_t r = 0; r + 1 < rings; ++r) {
     for (int j = 0; j < kPhi; ++j) {
@@ -113,8 +118,9 @@ bool write_stl(const std::string& path, const Mesh& m, const char* name) {
   for (const auto& f : m.f) {
     const V3 a = m.v[f[0]], b = m.v[f[1]], c = m.v[f[2]];
     const V3 nrm = normalized(cross(b - a, c - a));
-    const float data[12] = {float(nrm.x), float(nrm.y), float(nrm.z), float(a.x), float(a.y), float(a.z),
-                            float(b.x),   float(b.y),   float(b.z),   float(c.x), float(c.y), float(c.z)};
+    const float data[12] = {float(nrm.x), float(nrm.y), float(nrm.z), float(a.x),
+                            float(a.y),   float(a.z),   float(b.x),   float(b.y),
+                            float(b.z),   float(c.x),   float(c.y),   float(c.z)};
     const std::uint16_t attr = 0;
     ok = ok && std::fwrite(data, sizeof data, 1, fp) == 1 && std::fwrite(&attr, 2, 1, fp) == 1;
   }
@@ -130,7 +136,8 @@ int main(int argc, char** argv) {
     std::printf(
         "usage: vigil-cellgen MESHES_DIR\n"
         "Writes the reference cell's arm link meshes (link1.stl .. link4.stl, binary STL) into\n"
-        "MESHES_DIR, which must exist. The shipped files in common/cell/reference/meshes/ were made\n"
+        "MESHES_DIR, which must exist. The shipped files in common/cell/reference/meshes/ were "
+        "made\n"
         "with it; run it only to change the arm's shapes (docs/cell.md).\n"
         "Exit status: 0 written, 1 a file could not be written, 2 bad arguments.\n");
     return 0;
@@ -149,16 +156,44 @@ int main(int argc, char** argv) {
   // Link frames: docs/cell.md "Arm link frames". Dimensions in metres.
   const std::vector<TubeSpec> specs = {
       // link1, turret: from the base top up to and around the shoulder (J2) axis.
-      {"link1", {0.0, 0.0, 0.245}, {0.04, 0.0, 0.335}, {0, 1, 0}, 0.085, 0.092, 0.05, 3.0,
+      {"link1",
+       {0.0, 0.0, 0.245},
+       {0.04, 0.0, 0.335},
+       {0, 1, 0},
+       0.085,
+       0.092,
+       0.05,
+       3.0,
        {{0.04, 0.010, 0.06}}},
       // link2, upper arm: J2 axis (origin) to J3 axis (x = a2), lateral along link z.
-      {"link2", {0.0, 0.0, 0.0}, {0.27, 0.0, 0.0}, {0, 1, 0}, 0.052, 0.066, 0.062, 3.0,
+      {"link2",
+       {0.0, 0.0, 0.0},
+       {0.27, 0.0, 0.0},
+       {0, 1, 0},
+       0.052,
+       0.066,
+       0.062,
+       3.0,
        {{0.085, 0.012, 0.07}, {0.135, 0.012, 0.07}, {0.185, 0.012, 0.07}}},
       // link3, elbow housing: J3 axis (origin) towards the forearm root (x = a3, y up the forearm).
-      {"link3", {0.0, 0.0, 0.0}, {0.09, 0.06, 0.0}, {0, 0, 1}, 0.064, 0.056, 0.056, 3.0,
+      {"link3",
+       {0.0, 0.0, 0.0},
+       {0.09, 0.06, 0.0},
+       {0, 0, 1},
+       0.064,
+       0.056,
+       0.056,
+       3.0,
        {{0.055, 0.008, 0.06}}},
       // link4, forearm tube along link z, ending below the wrist centre (z = d4 = 0.295).
-      {"link4", {0.0, 0.0, 0.08}, {0.0, 0.0, 0.208}, {1, 0, 0}, 0.042, 0.042, 0.03, 2.0,
+      {"link4",
+       {0.0, 0.0, 0.08},
+       {0.0, 0.0, 0.208},
+       {1, 0, 0},
+       0.042,
+       0.042,
+       0.03,
+       2.0,
        {{0.025, 0.008, 0.08}, {0.06, 0.008, 0.08}, {0.095, 0.008, 0.08}}},
   };
   for (const TubeSpec& s : specs) {

@@ -14,14 +14,22 @@ namespace vigil::config {
 
 const char* to_string(ConfigError e) noexcept {
   switch (e) {
-    case ConfigError::FileNotFound: return "file not found";
-    case ConfigError::Syntax: return "syntax error";
-    case ConfigError::UnknownKey: return "unknown key";
-    case ConfigError::DuplicateKey: return "duplicate key";
-    case ConfigError::MissingKey: return "missing key";
-    case ConfigError::WrongType: return "wrong type";
-    case ConfigError::OutOfRange: return "out of range";
-    case ConfigError::InvalidValue: return "invalid value";
+    case ConfigError::FileNotFound:
+      return "file not found";
+    case ConfigError::Syntax:
+      return "syntax error";
+    case ConfigError::UnknownKey:
+      return "unknown key";
+    case ConfigError::DuplicateKey:
+      return "duplicate key";
+    case ConfigError::MissingKey:
+      return "missing key";
+    case ConfigError::WrongType:
+      return "wrong type";
+    case ConfigError::OutOfRange:
+      return "out of range";
+    case ConfigError::InvalidValue:
+      return "invalid value";
   }
   return "unknown config error";
 }
@@ -76,11 +84,16 @@ std::string range_text(const Range& r) {
 
 const char* kind_name(const YAML::Node& n) {
   switch (n.Type()) {
-    case YAML::NodeType::Null: return "nothing";
-    case YAML::NodeType::Scalar: return "a scalar";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "an undefined node";
+    case YAML::NodeType::Null:
+      return "nothing";
+    case YAML::NodeType::Scalar:
+      return "a scalar";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    default:
+      return "an undefined node";
   }
 }
 
@@ -133,8 +146,9 @@ ConfigResult<Reader> Reader::from_file(const std::filesystem::path& file) {
   // parameter file that was truncated or is the wrong file must not drop safety settings.
   if (r && r->keys().empty()) {
     return ConfigErrorInfo{ConfigError::MissingKey,
-                           file.string() + ": the parameter file is empty (no sections); a params file must "
-                                           "set what it is for (docs/params.md)"};
+                           file.string() +
+                               ": the parameter file is empty (no sections); a params file must "
+                               "set what it is for (docs/params.md)"};
   }
   return r;
 }
@@ -152,9 +166,9 @@ ConfigResult<Reader> Reader::from_string(const std::string& text, const std::str
     s->root = YAML::Node(YAML::NodeType::Map);  // an empty file: all defaults
   }
   if (!s->root.IsMap()) {
-    return ConfigErrorInfo{ConfigError::WrongType,
-                           loc(origin, s->root.Mark()) + ": top level must be a mapping, found " +
-                               kind_name(s->root)};
+    return ConfigErrorInfo{
+        ConfigError::WrongType,
+        loc(origin, s->root.Mark()) + ": top level must be a mapping, found " + kind_name(s->root)};
   }
   const int e = add_entry(*s, s->root, "");
   return Reader(std::move(s), e);
@@ -169,7 +183,8 @@ std::string Reader::path(std::string_view key) const { return join(path_, key); 
 std::vector<std::string> Reader::keys() const {
   std::vector<std::string> out;
   if (entry_ < 0) return out;
-  for (const auto& it : state_->entries[static_cast<std::size_t>(entry_)].items) out.push_back(it.key);
+  for (const auto& it : state_->entries[static_cast<std::size_t>(entry_)].items)
+    out.push_back(it.key);
   return out;
 }
 
@@ -224,9 +239,8 @@ Status<ConfigErrorInfo> Reader::finish() const {
       } else {
         reason = "unknown key";  // the line and column lead the message
       }
-      return ConfigErrorInfo{ConfigError::UnknownKey,
-                             loc(state_->origin, it.mark) + ": " + join(e.path, it.key) + ": " +
-                                 reason};
+      return ConfigErrorInfo{ConfigError::UnknownKey, loc(state_->origin, it.mark) + ": " +
+                                                          join(e.path, it.key) + ": " + reason};
     }
   }
   return {};
@@ -258,7 +272,8 @@ Reader Reader::section(std::string_view key, bool required) {
     return r;
   }
   if (!it->value.IsMap()) {
-    fail(key, ConfigError::WrongType, std::string("expected a mapping, found ") + kind_name(it->value));
+    fail(key, ConfigError::WrongType,
+         std::string("expected a mapping, found ") + kind_name(it->value));
     Reader r(state_, -1);
     r.path_ = path(key);
     return r;
@@ -273,12 +288,14 @@ std::vector<Reader> Reader::list(std::string_view key, std::size_t min_count, st
   auto* it = take(*this, *state_, entry_, key, required);
   if (!it || it->value.IsNull()) {
     if (it && min_count > 0) {
-      fail(key, ConfigError::OutOfRange, "expected at least " + std::to_string(min_count) + " entries");
+      fail(key, ConfigError::OutOfRange,
+           "expected at least " + std::to_string(min_count) + " entries");
     }
     return out;
   }
   if (!it->value.IsSequence()) {
-    fail(key, ConfigError::WrongType, std::string("expected a list, found ") + kind_name(it->value));
+    fail(key, ConfigError::WrongType,
+         std::string("expected a list, found ") + kind_name(it->value));
     return out;
   }
   const std::size_t n = it->value.size();
@@ -294,9 +311,9 @@ std::vector<Reader> Reader::list(std::string_view key, std::size_t min_count, st
     const std::string p = path(key) + "[" + std::to_string(i) + "]";
     if (!el.IsMap()) {
       if (!state_->error) {
-        state_->error = ConfigErrorInfo{ConfigError::WrongType, loc(state_->origin, el.Mark()) + ": " +
-                                                                     p + ": expected a mapping, found " +
-                                                                     kind_name(el)};
+        state_->error = ConfigErrorInfo{ConfigError::WrongType,
+                                        loc(state_->origin, el.Mark()) + ": " + p +
+                                            ": expected a mapping, found " + kind_name(el)};
       }
       return {};
     }
@@ -365,8 +382,9 @@ bool Reader::boolean(std::string_view key, bool fallback, bool required) {
   bool v = false;
   if (!it->value.IsScalar() || !YAML::convert<bool>::decode(it->value, v)) {
     fail(key, ConfigError::WrongType,
-         it->value.IsScalar() ? "expected true or false, found '" + it->value.Scalar() + "'"
-                              : std::string("expected true or false, found ") + kind_name(it->value));
+         it->value.IsScalar()
+             ? "expected true or false, found '" + it->value.Scalar() + "'"
+             : std::string("expected true or false, found ") + kind_name(it->value));
     return fallback;
   }
   return v;
@@ -405,16 +423,17 @@ std::vector<double> Reader::numbers(std::string_view key, std::size_t min_count,
   auto* it = take(*this, *state_, entry_, key, required);
   if (!it) return fallback;
   if (!it->value.IsSequence()) {
-    fail(key, ConfigError::WrongType, std::string("expected a list of numbers, found ") +
-                                          kind_name(it->value));
+    fail(key, ConfigError::WrongType,
+         std::string("expected a list of numbers, found ") + kind_name(it->value));
     return fallback;
   }
   const std::size_t n = it->value.size();
   if (n < min_count || n > max_count) {
     fail(key, ConfigError::OutOfRange,
          std::to_string(n) + " values, expected " +
-             (min_count == max_count ? std::to_string(min_count)
-                                     : std::to_string(min_count) + " to " + std::to_string(max_count)));
+             (min_count == max_count
+                  ? std::to_string(min_count)
+                  : std::to_string(min_count) + " to " + std::to_string(max_count)));
     return fallback;
   }
   std::vector<double> out;
@@ -425,16 +444,17 @@ std::vector<double> Reader::numbers(std::string_view key, std::size_t min_count,
     const std::string p = path(key) + "[" + std::to_string(i) + "]";
     if (!decode_double(el, v)) {
       if (!state_->error) {
-        state_->error = ConfigErrorInfo{ConfigError::WrongType, loc(state_->origin, el.Mark()) + ": " +
-                                                                     p + ": expected a finite number"};
+        state_->error =
+            ConfigErrorInfo{ConfigError::WrongType, loc(state_->origin, el.Mark()) + ": " + p +
+                                                        ": expected a finite number"};
       }
       return fallback;
     }
     if (v < range.min || v > range.max) {
       if (!state_->error) {
-        state_->error = ConfigErrorInfo{ConfigError::OutOfRange, loc(state_->origin, el.Mark()) + ": " +
-                                                                      p + ": " + fmt_num(v) +
-                                                                      " is outside " + range_text(range)};
+        state_->error = ConfigErrorInfo{
+            ConfigError::OutOfRange, loc(state_->origin, el.Mark()) + ": " + p + ": " + fmt_num(v) +
+                                         " is outside " + range_text(range)};
       }
       return fallback;
     }

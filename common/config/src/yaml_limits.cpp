@@ -30,12 +30,17 @@ class Counter final : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
   void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { node(m); }
-  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { node(m); }
-  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    node(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
     open(m);
   }
   void OnSequenceEnd() override { --depth_; }
-  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
     open(m);
   }
   void OnMapEnd() override { --depth_; }
@@ -43,15 +48,16 @@ class Counter final : public YAML::EventHandler {
  private:
   void node(const YAML::Mark& m) {
     if (++nodes_ > kMaxYamlNodes) {
-      throw LimitHit{at(origin_, m) + ": more than kMaxYamlNodes = " + std::to_string(kMaxYamlNodes) +
+      throw LimitHit{at(origin_, m) +
+                     ": more than kMaxYamlNodes = " + std::to_string(kMaxYamlNodes) +
                      " YAML nodes (scalars, lists, mappings) in one file"};
     }
   }
   void open(const YAML::Mark& m) {
     node(m);
     if (++depth_ > kMaxYamlDepth) {
-      throw LimitHit{at(origin_, m) + ": YAML nested deeper than kMaxYamlDepth = " + std::to_string(kMaxYamlDepth) +
-                     " levels"};
+      throw LimitHit{at(origin_, m) + ": YAML nested deeper than kMaxYamlDepth = " +
+                     std::to_string(kMaxYamlDepth) + " levels"};
     }
   }
   const std::string& origin_;

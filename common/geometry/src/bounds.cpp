@@ -27,9 +27,18 @@ ShapeBounds compute_bounds(const ConvexShape& s) {
   Vec3 half = Vec3::Zero();
   Scalar radius = 0.0;
   switch (s.core()) {
-    case CoreKind::Point: half = Vec3::Constant(i); radius = i; break;
-    case CoreKind::Segment: half = Vec3(i, i, p.z() + i); radius = p.z() + i; break;
-    case CoreKind::Box: half = p + Vec3::Constant(i); radius = p.norm() + i; break;
+    case CoreKind::Point:
+      half = Vec3::Constant(i);
+      radius = i;
+      break;
+    case CoreKind::Segment:
+      half = Vec3(i, i, p.z() + i);
+      radius = p.z() + i;
+      break;
+    case CoreKind::Box:
+      half = p + Vec3::Constant(i);
+      radius = p.norm() + i;
+      break;
     case CoreKind::Cylinder:
       half = Vec3(p.x() + i, p.x() + i, p.z() + i);
       radius = std::hypot(p.x(), p.z()) + i;

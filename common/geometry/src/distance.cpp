@@ -11,14 +11,22 @@ namespace vigil::geometry {
 
 const char* to_string(DistanceStatus s) noexcept {
   switch (s) {
-    case DistanceStatus::NotRun: return "NotRun";
-    case DistanceStatus::Separated: return "Separated";
-    case DistanceStatus::Touching: return "Touching";
-    case DistanceStatus::BeyondThreshold: return "BeyondThreshold";
-    case DistanceStatus::Overlap: return "Overlap";
-    case DistanceStatus::PenetrationFailed: return "PenetrationFailed";
-    case DistanceStatus::IterationLimit: return "IterationLimit";
-    case DistanceStatus::InvalidInput: return "InvalidInput";
+    case DistanceStatus::NotRun:
+      return "NotRun";
+    case DistanceStatus::Separated:
+      return "Separated";
+    case DistanceStatus::Touching:
+      return "Touching";
+    case DistanceStatus::BeyondThreshold:
+      return "BeyondThreshold";
+    case DistanceStatus::Overlap:
+      return "Overlap";
+    case DistanceStatus::PenetrationFailed:
+      return "PenetrationFailed";
+    case DistanceStatus::IterationLimit:
+      return "IterationLimit";
+    case DistanceStatus::InvalidInput:
+      return "InvalidInput";
   }
   return "unknown";
 }
@@ -190,8 +198,16 @@ class Epa {
  public:
   Epa(const ConvexShape& a, const ConvexShape& b, const Mat3& R, const Vec3& t, int& ha, int& hb,
       Scalar tolerance, Scalar rel_tolerance, Scalar scale) noexcept
-      : a_(a), b_(b), R_(R), Rt_(R.transpose()), t_(t), ha_(ha), hb_(hb), tol_(tolerance),
-        rel_(rel_tolerance), scale_(scale) {}
+      : a_(a),
+        b_(b),
+        R_(R),
+        Rt_(R.transpose()),
+        t_(t),
+        ha_(ha),
+        hb_(hb),
+        tol_(tolerance),
+        rel_(rel_tolerance),
+        scale_(scale) {}
 
   void run(const Simplex& gjk, int max_iterations, EpaResult& out) noexcept;
 
@@ -382,7 +398,8 @@ void Epa::run(const Simplex& gjk, int max_iterations, EpaResult& out) noexcept {
   nv_ = 4;
   for (std::size_t i = 0; i < 4; ++i) vert_[i] = s.v[i];
   // Tetrahedron, faces wound outwards (the opposite vertex behind each face).
-  static constexpr std::uint16_t kTet[4][4] = {{0, 1, 2, 3}, {0, 3, 1, 2}, {0, 2, 3, 1}, {1, 3, 2, 0}};
+  static constexpr std::uint16_t kTet[4][4] = {
+      {0, 1, 2, 3}, {0, 3, 1, 2}, {0, 2, 3, 1}, {1, 3, 2, 0}};
   for (const auto& f : kTet) {
     std::uint16_t i = f[0], j = f[1], k = f[2];
     const Vec3 n = (vert_[j].w - vert_[i].w).cross(vert_[k].w - vert_[i].w);
@@ -552,10 +569,19 @@ void distance(const ConvexShape& A, const Iso3& T_world_a, const ConvexShape& B,
     Vec3 nv;
     bool inside = false;
     switch (s.n) {
-      case 1: nv = w; s.l[0] = 1.0; break;
-      case 2: nv = project_segment(s); break;
-      case 3: nv = project_triangle(s); break;
-      default: nv = project_tetra(s, inside); break;
+      case 1:
+        nv = w;
+        s.l[0] = 1.0;
+        break;
+      case 2:
+        nv = project_segment(s);
+        break;
+      case 3:
+        nv = project_triangle(s);
+        break;
+      default:
+        nv = project_tetra(s, inside);
+        break;
     }
     if (inside) {
       overlap = true;

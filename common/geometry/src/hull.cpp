@@ -40,15 +40,16 @@ struct MemStream {
 Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3> points,
                                                            Scalar margin) {
   if (points.size() < 4) {
-    return GeometryResultError{GeometryError::HullFailed,
-                               "convex hull needs at least 4 points, got " +
-                                   std::to_string(points.size())};
+    return GeometryResultError{
+        GeometryError::HullFailed,
+        "convex hull needs at least 4 points, got " + std::to_string(points.size())};
   }
   // Bounded before qhull runs: its time and memory grow with the points it is given.
   if (points.size() > kMaxMeshVertices) {
-    return GeometryResultError{GeometryError::TooManyVertices,
-                               std::to_string(points.size()) + " hull points, above kMaxMeshVertices = " +
-                                   std::to_string(kMaxMeshVertices)};
+    return GeometryResultError{
+        GeometryError::TooManyVertices,
+        std::to_string(points.size()) +
+            " hull points, above kMaxMeshVertices = " + std::to_string(kMaxMeshVertices)};
   }
   std::vector<coordT> coords;
   coords.reserve(points.size() * 3);
@@ -57,9 +58,10 @@ Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3>
       return GeometryResultError{GeometryError::InvalidShape, "non-finite hull point"};
     }
     if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinateM)) {
-      return GeometryResultError{GeometryError::InvalidShape,
-                                 "hull point coordinate " + std::to_string(p.cwiseAbs().maxCoeff()) +
-                                     " m above kMaxCoordinateM = " + std::to_string(kMaxCoordinateM) + " m"};
+      return GeometryResultError{
+          GeometryError::InvalidShape,
+          "hull point coordinate " + std::to_string(p.cwiseAbs().maxCoeff()) +
+              " m above kMaxCoordinateM = " + std::to_string(kMaxCoordinateM) + " m"};
     }
     coords.push_back(p.x());
     coords.push_back(p.y());
@@ -74,8 +76,8 @@ Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3>
   // otherwise be hulled in full before the count check below refuses them).
   char options[64];
   std::snprintf(options, sizeof options, "qhull Qt TA%zu", kMaxHullVertices - 2);
-  const int exitcode = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(),
-                                    False, options, nullptr, err.f);
+  const int exitcode = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False,
+                                    options, nullptr, err.f);
   auto data = std::make_shared<HullData>();
   std::string failure;
   if (exitcode != 0) {
@@ -134,9 +136,10 @@ Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3>
   qh_memfreeshort(qh, &curlong, &totlong);
   if (!failure.empty()) return GeometryResultError{GeometryError::HullFailed, failure};
   if (data->vertices.size() > kMaxHullVertices) {
-    return GeometryResultError{GeometryError::TooManyVertices,
-                               "the hull has more than kMaxHullVertices = " + std::to_string(kMaxHullVertices) +
-                                   " vertices (qhull stopped there)"};
+    return GeometryResultError{
+        GeometryError::TooManyVertices,
+        "the hull has more than kMaxHullVertices = " + std::to_string(kMaxHullVertices) +
+            " vertices (qhull stopped there)"};
   }
   // Hulls stay in the caller's frame; the tolerance scale follows the coordinates' magnitude.
   Scalar scale = 0.0;

@@ -22,7 +22,8 @@ namespace {
 
 using R = Result<std::vector<Vec3>, GeometryResultError>;
 
-GeometryResultError parse_error(const std::string& f, const std::string& where, const std::string& what) {
+GeometryResultError parse_error(const std::string& f, const std::string& where,
+                                const std::string& what) {
   return {GeometryError::MeshParse, f + ":" + where + ": " + what};
 }
 
@@ -62,8 +63,8 @@ bool for_each_line(std::string_view text, F&& f) {
 }
 
 /// The scaled vertex, or an error naming where and the limit it breaks.
-bool checked_vertex(const std::string& f, const std::string& where, const Vec3& raw, const Vec3& scale, Vec3& out,
-                    GeometryResultError& err) {
+bool checked_vertex(const std::string& f, const std::string& where, const Vec3& raw,
+                    const Vec3& scale, Vec3& out, GeometryResultError& err) {
   if (!raw.allFinite()) {
     err = parse_error(f, where, "non-finite vertex");
     return false;
@@ -71,7 +72,8 @@ bool checked_vertex(const std::string& f, const std::string& where, const Vec3& 
   out = raw.cwiseProduct(scale);
   if (!(out.cwiseAbs().maxCoeff() <= kMaxCoordinateM)) {
     char b[96];  // %g: "1e+37 m", not 38 digits of std::to_string
-    std::snprintf(b, sizeof b, ": vertex coordinate %g m (after scaling) above kMaxCoordinateM = %g m",
+    std::snprintf(b, sizeof b,
+                  ": vertex coordinate %g m (after scaling) above kMaxCoordinateM = %g m",
                   out.cwiseAbs().maxCoeff(), kMaxCoordinateM);
     err = {GeometryError::InvalidShape, f + ":" + where + b};
     return false;
@@ -79,16 +81,18 @@ bool checked_vertex(const std::string& f, const std::string& where, const Vec3& 
   return true;
 }
 
-GeometryResultError too_many(const std::string& f, const std::string& where, const char* what, std::size_t limit,
-                             const char* name) {
-  return {GeometryError::TooManyVertices, f + ":" + where + ": more than " + name + " = " + std::to_string(limit) +
-                                              " " + what + " (checked before the hull is built)"};
+GeometryResultError too_many(const std::string& f, const std::string& where, const char* what,
+                             std::size_t limit, const char* name) {
+  return {GeometryError::TooManyVertices, f + ":" + where + ": more than " + name + " = " +
+                                              std::to_string(limit) + " " + what +
+                                              " (checked before the hull is built)"};
 }
 
 R read_binary_stl(const std::string& f, std::string_view bytes, const Vec3& scale) {
   std::uint32_t n = 0;
   std::memcpy(&n, bytes.data() + 80, 4);
-  if (n > kMaxMeshTriangles) return too_many(f, "header", "triangles", kMaxMeshTriangles, "kMaxMeshTriangles");
+  if (n > kMaxMeshTriangles)
+    return too_many(f, "header", "triangles", kMaxMeshTriangles, "kMaxMeshTriangles");
   std::vector<Vec3> pts;
   pts.reserve(static_cast<std::size_t>(n) * 3);
   GeometryResultError err;
@@ -98,7 +102,8 @@ R read_binary_stl(const std::string& f, std::string_view bytes, const Vec3& scal
       float xyz[3];
       std::memcpy(xyz, rec + 12 + 12 * k, 12);
       Vec3 p;
-      if (!checked_vertex(f, "triangle " + std::to_string(t + 1) + " vertex " + std::to_string(k + 1),
+      if (!checked_vertex(f,
+                          "triangle " + std::to_string(t + 1) + " vertex " + std::to_string(k + 1),
                           Vec3(xyz[0], xyz[1], xyz[2]), scale, p, err)) {
         return err;
       }
@@ -136,9 +141,11 @@ R read_ascii_stl(const std::string& f, std::string_view text, const Vec3& scale)
     } else if (word == "vertex") {
       if (in_loop < 0) return (err = parse_error(f, where, "'vertex' outside 'outer loop'")), false;
       Vec3 raw;
-      if (w.size() != 4 || !three(w, 1, raw)) return (err = parse_error(f, where, "expected 'vertex x y z'")), false;
+      if (w.size() != 4 || !three(w, 1, raw))
+        return (err = parse_error(f, where, "expected 'vertex x y z'")), false;
       if (pts.size() >= 3 * kMaxMeshTriangles) {
-        return (err = too_many(f, where, "triangles", kMaxMeshTriangles, "kMaxMeshTriangles")), false;
+        return (err = too_many(f, where, "triangles", kMaxMeshTriangles, "kMaxMeshTriangles")),
+               false;
       }
       Vec3 p;
       if (!checked_vertex(f, where, raw, scale, p, err)) return false;
@@ -148,15 +155,18 @@ R read_ascii_stl(const std::string& f, std::string_view text, const Vec3& scale)
       in_loop = 0;
     } else if (word == "endloop") {
       if (in_loop != 3) {
-        err = parse_error(f, where,
-                          "facet loop has " + std::to_string(std::max(in_loop, 0)) + " vertices, expected 3");
+        err = parse_error(
+            f, where,
+            "facet loop has " + std::to_string(std::max(in_loop, 0)) + " vertices, expected 3");
         return false;
       }
       in_loop = -1;
     } else if (word == "facet" || word == "endfacet" || word == "endsolid") {
       // nothing to check
     } else {
-      return (err = parse_error(f, where, "unexpected keyword '" + std::string(w[0].substr(0, 40)) + "'")), false;
+      return (err = parse_error(f, where,
+                                "unexpected keyword '" + std::string(w[0].substr(0, 40)) + "'")),
+             false;
     }
     return true;
   });
@@ -191,16 +201,22 @@ R read_obj(const std::string& f, std::string_view text, const Vec3& scale) {
       if (!checked_vertex(f, where, raw, scale, p, err)) return false;
       pts.push_back(p);
     } else if (w[0] == "f") {
-      if (w.size() < 4) return (err = parse_error(f, where, "face with fewer than 3 vertices")), false;
+      if (w.size() < 4)
+        return (err = parse_error(f, where, "face with fewer than 3 vertices")), false;
       for (std::size_t k = 1; k < w.size(); ++k) {
         // "i", "i/t", "i/t/n" or "i//n": the vertex index is the part before the first '/'.
         const std::string_view tok = w[k].substr(0, w[k].find('/'));
-        const auto idx = parse_int<long>(tok, -static_cast<long>(kMaxMeshVertices), static_cast<long>(kMaxMeshVertices));
+        const auto idx = parse_int<long>(tok, -static_cast<long>(kMaxMeshVertices),
+                                         static_cast<long>(kMaxMeshVertices));
         if (!idx || *idx == 0) {
-          return (err = parse_error(f, where, "bad face index '" + std::string(w[k].substr(0, 40)) + "'")), false;
+          return (err = parse_error(f, where,
+                                    "bad face index '" + std::string(w[k].substr(0, 40)) + "'")),
+                 false;
         }
         if (refs.size() >= 3 * kMaxMeshTriangles) {
-          return (err = too_many(f, where, "face corners", 3 * kMaxMeshTriangles, "3 * kMaxMeshTriangles")), false;
+          return (err = too_many(f, where, "face corners", 3 * kMaxMeshTriangles,
+                                 "3 * kMaxMeshTriangles")),
+                 false;
         }
         refs.push_back({*idx < 0 ? static_cast<long>(pts.size()) + *idx + 1 : *idx, line_no});
       }
@@ -212,8 +228,8 @@ R read_obj(const std::string& f, std::string_view text, const Vec3& scale) {
   for (const Face& r : refs) {
     if (r.index < 1 || r.index > static_cast<long>(pts.size())) {
       return parse_error(f, "line " + std::to_string(r.line),
-                         "face index " + std::to_string(r.index) + " out of range (1.." + std::to_string(pts.size()) +
-                             ")");
+                         "face index " + std::to_string(r.index) + " out of range (1.." +
+                             std::to_string(pts.size()) + ")");
     }
   }
   return pts;
@@ -242,9 +258,10 @@ Status<GeometryResultError> dedupe(const std::string& f, std::vector<Vec3>& pts)
   }
   pts.resize(n);
   if (n > kMaxMeshVertices) {
-    return GeometryResultError{GeometryError::TooManyVertices,
-                               f + ": " + std::to_string(n) + " distinct vertices, above kMaxMeshVertices = " +
-                                   std::to_string(kMaxMeshVertices) + " (checked before the hull is built)"};
+    return GeometryResultError{
+        GeometryError::TooManyVertices,
+        f + ": " + std::to_string(n) + " distinct vertices, above kMaxMeshVertices = " +
+            std::to_string(kMaxMeshVertices) + " (checked before the hull is built)"};
   }
   return {};
 }
@@ -254,7 +271,8 @@ Status<GeometryResultError> dedupe(const std::string& f, std::vector<Vec3>& pts)
 R parse_mesh_vertices(std::string_view bytes, const std::string& file, const std::string& extension,
                       const Vec3& scale) {
   if (!scale.allFinite() || !(scale.cwiseAbs().minCoeff() > 0.0)) {
-    return GeometryResultError{GeometryError::InvalidShape, file + ": mesh scale must be finite and non-zero"};
+    return GeometryResultError{GeometryError::InvalidShape,
+                               file + ": mesh scale must be finite and non-zero"};
   }
   const std::string ext = lower(extension);
   R r = std::vector<Vec3>{};
@@ -267,7 +285,8 @@ R parse_mesh_vertices(std::string_view bytes, const std::string& file, const std
     }
     // Binary files may start with "solid" too; text has no NUL bytes.
     const auto nul = bytes.find('\0');
-    const bool text = nul == std::string_view::npos || nul > std::min<std::size_t>(bytes.size(), 512);
+    const bool text =
+        nul == std::string_view::npos || nul > std::min<std::size_t>(bytes.size(), 512);
     const bool ascii = bytes.substr(0, 5) == "solid" && !binary && text;
     if (binary) {
       r = read_binary_stl(file, bytes, scale);
@@ -276,16 +295,16 @@ R parse_mesh_vertices(std::string_view bytes, const std::string& file, const std
     } else if (bytes.size() >= 84) {
       return parse_error(file, "header",
                          "binary STL declares " + std::to_string(n) + " triangles (" +
-                             std::to_string(84 + static_cast<std::size_t>(n) * 50) + " bytes) but the file has " +
-                             std::to_string(bytes.size()) + " bytes");
+                             std::to_string(84 + static_cast<std::size_t>(n) * 50) +
+                             " bytes) but the file has " + std::to_string(bytes.size()) + " bytes");
     } else {
       return parse_error(file, "header", "too short for an STL file");
     }
   } else if (ext == ".obj") {
     r = read_obj(file, bytes, scale);
   } else {
-    return GeometryResultError{GeometryError::UnknownFormat,
-                               file + ": unknown mesh format '" + ext + "' (expected .stl or .obj)"};
+    return GeometryResultError{GeometryError::UnknownFormat, file + ": unknown mesh format '" +
+                                                                 ext + "' (expected .stl or .obj)"};
   }
   if (!r) return r;
   if (r->empty()) return GeometryResultError{GeometryError::MeshEmpty, file + ": no vertices"};
@@ -295,7 +314,8 @@ R parse_mesh_vertices(std::string_view bytes, const std::string& file, const std
 
 R load_mesh_vertices(const std::filesystem::path& file, const Vec3& scale) {
   auto bytes = read_text_file(file, kMaxMeshFileBytes);
-  if (!bytes) return GeometryResultError{GeometryError::FileNotFound, "mesh " + bytes.error().message};
+  if (!bytes)
+    return GeometryResultError{GeometryError::FileNotFound, "mesh " + bytes.error().message};
   return parse_mesh_vertices(*bytes, file.string(), file.extension().string(), scale);
 }
 

@@ -12,13 +12,18 @@ using GE = GeometryResultError;
 
 Result<ConvexShape, GE> make_shape(const cell::ShapeSpec& s, Scalar margin) {
   switch (s.kind) {
-    case cell::ShapeKind::Sphere: return ConvexShape::sphere(s.radius, margin);
-    case cell::ShapeKind::Box: return ConvexShape::box(s.size, margin);
-    case cell::ShapeKind::Cylinder: return ConvexShape::cylinder(s.radius, s.length, margin);
-    case cell::ShapeKind::Capsule: return ConvexShape::capsule(s.radius, s.length, margin);
+    case cell::ShapeKind::Sphere:
+      return ConvexShape::sphere(s.radius, margin);
+    case cell::ShapeKind::Box:
+      return ConvexShape::box(s.size, margin);
+    case cell::ShapeKind::Cylinder:
+      return ConvexShape::cylinder(s.radius, s.length, margin);
+    case cell::ShapeKind::Capsule:
+      return ConvexShape::capsule(s.radius, s.length, margin);
     case cell::ShapeKind::Cone:
       return ConvexShape::cone(s.radius, s.radius_top, s.length, margin);
-    case cell::ShapeKind::Mesh: return ConvexShape::from_mesh_file(s.mesh_file, s.mesh_scale, margin);
+    case cell::ShapeKind::Mesh:
+      return ConvexShape::from_mesh_file(s.mesh_file, s.mesh_scale, margin);
   }
   return GE{GeometryError::InvalidShape, "unknown shape kind"};
 }
@@ -35,8 +40,8 @@ Result<Scene, GE> Scene::from_cell(const cell::CellModel& cell, const SceneOptio
   scene.tree_ = cell.tree;
   const std::size_t links = std::max(cell.links.size(), cell.tree.link_count);
   if (links > kMaxLinks) {
-    return GE{GeometryError::BadLink, "cell has " + std::to_string(links) + " links, limit " +
-                                          std::to_string(kMaxLinks)};
+    return GE{GeometryError::BadLink,
+              "cell has " + std::to_string(links) + " links, limit " + std::to_string(kMaxLinks)};
   }
   scene.link_names_.resize(links);
   for (std::size_t i = 0; i < cell.links.size(); ++i) scene.link_names_[i] = cell.links[i].name;
@@ -54,7 +59,8 @@ Result<Scene, GE> Scene::from_cell(const cell::CellModel& cell, const SceneOptio
   for (std::size_t i = 0; i < links; ++i) {
     int l = static_cast<int>(i);
     for (std::size_t guard = 0; guard <= links && l > 0; ++guard) {
-      if (!fixed_joint[static_cast<std::size_t>(l)] || parent[static_cast<std::size_t>(l)] < 0) break;
+      if (!fixed_joint[static_cast<std::size_t>(l)] || parent[static_cast<std::size_t>(l)] < 0)
+        break;
       l = parent[static_cast<std::size_t>(l)];
     }
     root[i] = std::max(l, 0);
@@ -69,9 +75,9 @@ Result<Scene, GE> Scene::from_cell(const cell::CellModel& cell, const SceneOptio
       auto shape = make_shape(spec, options.margin);
       if (!shape) return GE{shape.error().code, "link '" + name + "': " + shape.error().message};
       if (!shape->valid()) {
-        return GE{GeometryError::InvalidShape,
-                  "link '" + name + "': invalid " + std::string(to_string(shape->kind())) +
-                      " dimensions"};
+        return GE{GeometryError::InvalidShape, "link '" + name + "': invalid " +
+                                                   std::string(to_string(shape->kind())) +
+                                                   " dimensions"};
       }
       auto b = scene.add_body(name, static_cast<int>(li), std::move(*shape), spec.T_link_shape,
                               root[li] != 0);
@@ -84,11 +90,11 @@ Result<Scene, GE> Scene::from_cell(const cell::CellModel& cell, const SceneOptio
       const int ra = root[static_cast<std::size_t>(la)], rb = root[static_cast<std::size_t>(lb)];
       if (ra == rb) continue;
       // Parent/child links (MoveIt's "Adjacent") and the SRDF list, from the model's data.
-      const bool adjacent = parent[static_cast<std::size_t>(la)] == lb ||
-                            parent[static_cast<std::size_t>(lb)] == la;
+      const bool adjacent =
+          parent[static_cast<std::size_t>(la)] == lb || parent[static_cast<std::size_t>(lb)] == la;
       if (adjacent) continue;
-      const bool disabled = std::any_of(
-          cell.disabled_pairs.begin(), cell.disabled_pairs.end(), [&](const auto& d) {
+      const bool disabled =
+          std::any_of(cell.disabled_pairs.begin(), cell.disabled_pairs.end(), [&](const auto& d) {
             return (d.first == la && d.second == lb) || (d.first == lb && d.second == la);
           });
       if (disabled) continue;
@@ -232,8 +238,8 @@ void Scene::pair_distance(int pair, const kinematics::LinkPoses& T_world_link,
            &caches_[static_cast<std::size_t>(pair)]);
 }
 
-void Scene::clearance_at(const kinematics::LinkPoses& T_world_link,
-                         const ClearanceRequest& request, ClearanceResult& result) noexcept {
+void Scene::clearance_at(const kinematics::LinkPoses& T_world_link, const ClearanceRequest& request,
+                         ClearanceResult& result) noexcept {
   constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   result.min_distance = kInf;
   result.min_exact = false;
@@ -264,7 +270,8 @@ void Scene::clearance_at(const kinematics::LinkPoses& T_world_link,
   for (const std::uint16_t i : static_bodies_) {
     const auto l = static_cast<std::size_t>(bodies_[i].link);
     if (moved[l] < 0) {
-      moved[l] = !static_link_placed_[l] || !(static_link_pose_[l].matrix() == T_world_link[l].matrix());
+      moved[l] =
+          !static_link_placed_[l] || !(static_link_pose_[l].matrix() == T_world_link[l].matrix());
       static_link_pose_[l] = T_world_link[l];
       static_link_placed_[l] = true;
     }
@@ -321,8 +328,7 @@ void Scene::clearance_at(const kinematics::LinkPoses& T_world_link,
     ++result.exact_queries;
     const bool failed = counts_as_collision(r.status);
     const Scalar d = failed ? std::min(r.distance, Scalar(0)) : r.distance;
-    result.pairs[pi] =
-        PairDistance{d, r.status, r.status != DistanceStatus::BeyondThreshold};
+    result.pairs[pi] = PairDistance{d, r.status, r.status != DistanceStatus::BeyondThreshold};
     if (failed) result.collision = true;
     if (failed || d < p.d_low) (void)result.under_low.push_back(static_cast<std::uint16_t>(pi));
     if (d < best || (failed && result.closest_pair >= 0 &&

@@ -8,29 +8,46 @@ namespace vigil::geometry {
 
 const char* to_string(ShapeKind k) noexcept {
   switch (k) {
-    case ShapeKind::Sphere: return "sphere";
-    case ShapeKind::Box: return "box";
-    case ShapeKind::Cylinder: return "cylinder";
-    case ShapeKind::Capsule: return "capsule";
-    case ShapeKind::Cone: return "cone";
-    case ShapeKind::Hull: return "hull";
+    case ShapeKind::Sphere:
+      return "sphere";
+    case ShapeKind::Box:
+      return "box";
+    case ShapeKind::Cylinder:
+      return "cylinder";
+    case ShapeKind::Capsule:
+      return "capsule";
+    case ShapeKind::Cone:
+      return "cone";
+    case ShapeKind::Hull:
+      return "hull";
   }
   return "unknown";
 }
 
 const char* to_string(GeometryError e) noexcept {
   switch (e) {
-    case GeometryError::FileNotFound: return "FileNotFound";
-    case GeometryError::MeshParse: return "MeshParse";
-    case GeometryError::MeshEmpty: return "MeshEmpty";
-    case GeometryError::UnknownFormat: return "UnknownFormat";
-    case GeometryError::HullFailed: return "HullFailed";
-    case GeometryError::TooManyVertices: return "TooManyVertices";
-    case GeometryError::InvalidShape: return "InvalidShape";
-    case GeometryError::TooManyBodies: return "TooManyBodies";
-    case GeometryError::TooManyPairs: return "TooManyPairs";
-    case GeometryError::BadLink: return "BadLink";
-    case GeometryError::UnknownPair: return "UnknownPair";
+    case GeometryError::FileNotFound:
+      return "FileNotFound";
+    case GeometryError::MeshParse:
+      return "MeshParse";
+    case GeometryError::MeshEmpty:
+      return "MeshEmpty";
+    case GeometryError::UnknownFormat:
+      return "UnknownFormat";
+    case GeometryError::HullFailed:
+      return "HullFailed";
+    case GeometryError::TooManyVertices:
+      return "TooManyVertices";
+    case GeometryError::InvalidShape:
+      return "InvalidShape";
+    case GeometryError::TooManyBodies:
+      return "TooManyBodies";
+    case GeometryError::TooManyPairs:
+      return "TooManyPairs";
+    case GeometryError::BadLink:
+      return "BadLink";
+    case GeometryError::UnknownPair:
+      return "UnknownPair";
   }
   return "unknown";
 }
@@ -123,8 +140,10 @@ Vec3 ConvexShape::hull_support(const Vec3& d, int& hint) const noexcept {
 
 Vec3 ConvexShape::support_core(const Vec3& d, int& hint) const noexcept {
   switch (core_) {
-    case CoreKind::Point: return Vec3::Zero();
-    case CoreKind::Segment: return Vec3(0, 0, d.z() >= 0 ? p_.z() : -p_.z());
+    case CoreKind::Point:
+      return Vec3::Zero();
+    case CoreKind::Segment:
+      return Vec3(0, 0, d.z() >= 0 ? p_.z() : -p_.z());
     case CoreKind::Box:
       return Vec3(d.x() >= 0 ? p_.x() : -p_.x(), d.y() >= 0 ? p_.y() : -p_.y(),
                   d.z() >= 0 ? p_.z() : -p_.z());
@@ -147,7 +166,8 @@ Vec3 ConvexShape::support_core(const Vec3& d, int& hint) const noexcept {
       const Scalar k = r / rn;
       return Vec3(k * d.x(), k * d.y(), z);
     }
-    case CoreKind::Hull: return hull_support(d, hint);
+    case CoreKind::Hull:
+      return hull_support(d, hint);
   }
   return Vec3::Zero();
 }
@@ -165,7 +185,9 @@ std::vector<Vec3> ConvexShape::core_points(int ring) const {
   std::vector<Vec3> pts;
   ring = std::max(ring, 3);
   switch (core_) {
-    case CoreKind::Point: pts.push_back(Vec3::Zero()); break;
+    case CoreKind::Point:
+      pts.push_back(Vec3::Zero());
+      break;
     case CoreKind::Segment:
       pts.emplace_back(0, 0, -p_.z());
       pts.emplace_back(0, 0, p_.z());

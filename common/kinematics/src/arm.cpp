@@ -10,10 +10,14 @@ namespace vigil::kinematics {
 
 const char* to_string(IkStatus s) noexcept {
   switch (s) {
-    case IkStatus::Ok: return "Ok";
-    case IkStatus::Unreachable: return "Unreachable";
-    case IkStatus::Singular: return "Singular";
-    case IkStatus::OutOfLimits: return "OutOfLimits";
+    case IkStatus::Ok:
+      return "Ok";
+    case IkStatus::Unreachable:
+      return "Unreachable";
+    case IkStatus::Singular:
+      return "Singular";
+    case IkStatus::OutOfLimits:
+      return "OutOfLimits";
   }
   return "Unknown";
 }
@@ -50,7 +54,8 @@ Iso3 dh_link(int i, Scalar theta, const Lengths& L) noexcept {
 }
 
 // All DH frames 0..6 in the base frame.
-void base_frames(const DhParams& p, const ArmJoints& q, std::array<Iso3, kArmJoints + 1>& F) noexcept {
+void base_frames(const DhParams& p, const ArmJoints& q,
+                 std::array<Iso3, kArmJoints + 1>& F) noexcept {
   const Lengths L = lengths(p);
   F[0] = Iso3::Identity();
   for (int i = 0; i < static_cast<int>(kArmJoints); ++i) {
@@ -154,8 +159,8 @@ std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* see
   // is still exact for the pose (the pose barely depends on the ill-conditioned angle).
   constexpr Scalar kDegenerate = 1e-12;
   const bool shoulder_singular = rho < kIkShoulderSingularM;
-  const Scalar th1_base =
-      rho < kDegenerate ? (seed != nullptr ? (*seed)[0] : 0.0) + off[0] : std::atan2(pw.y(), pw.x());
+  const Scalar th1_base = rho < kDegenerate ? (seed != nullptr ? (*seed)[0] : 0.0) + off[0]
+                                            : std::atan2(pw.y(), pw.x());
 
   const Scalar L34sq = p.a3 * p.a3 + p.d4 * p.d4;
   const Scalar L34 = std::sqrt(L34sq);
@@ -223,7 +228,8 @@ std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* see
         const Scalar th6 = std::atan2(N(1, 0), N(0, 0));
         const Scalar r6 = std::sqrt(N(0, 0) * N(0, 0) + N(1, 0) * N(1, 0));
         Mat3 Rz6 = Mat3::Identity();
-        if (r6 > 0.0) Rz6 << N(0, 0) / r6, -N(1, 0) / r6, 0.0, N(1, 0) / r6, N(0, 0) / r6, 0.0, 0.0, 0.0, 1.0;
+        if (r6 > 0.0)
+          Rz6 << N(0, 0) / r6, -N(1, 0) / r6, 0.0, N(1, 0) / r6, N(0, 0) / r6, 0.0, 0.0, 0.0, 1.0;
         const Scalar rot_err = (Rz6 - N).norm();
         const std::array<Scalar, kArmJoints> th{th1, th2, th3, wv.th4, wv.th5, th6};
         Candidate cand;
@@ -240,7 +246,8 @@ std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* see
 
 // Moves each joint value by multiples of 2*pi into [lo, hi], choosing the copy nearest
 // `target`. False when no copy is within limits.
-bool place_in_limits(ArmJoints& q, const ArmJoints& lo, const ArmJoints& hi, const ArmJoints& target) noexcept {
+bool place_in_limits(ArmJoints& q, const ArmJoints& lo, const ArmJoints& hi,
+                     const ArmJoints& target) noexcept {
   for (std::size_t i = 0; i < kArmJoints; ++i) {
     bool found = false;
     Scalar best = 0.0, best_d = 0.0;
@@ -279,9 +286,13 @@ Iso3 ArmKinematics::base_flange(const ArmJoints& q) const noexcept {
   return T;
 }
 
-Iso3 ArmKinematics::flange_pose(const ArmJoints& q) const noexcept { return T_world_base * base_flange(q); }
+Iso3 ArmKinematics::flange_pose(const ArmJoints& q) const noexcept {
+  return T_world_base * base_flange(q);
+}
 
-Iso3 ArmKinematics::tool_pose(const ArmJoints& q) const noexcept { return flange_pose(q) * T_flange_tool; }
+Iso3 ArmKinematics::tool_pose(const ArmJoints& q) const noexcept {
+  return flange_pose(q) * T_flange_tool;
+}
 
 Iso3 ArmKinematics::frame(const ArmJoints& q, int i) const noexcept {
   const Lengths L = lengths(dh);
@@ -315,7 +326,8 @@ bool ArmKinematics::within_limits(const ArmJoints& q) const noexcept {
   return true;
 }
 
-void ArmKinematics::pose_error(const Iso3& a, const Iso3& b, Scalar& pos_m, Scalar& rot_rad) noexcept {
+void ArmKinematics::pose_error(const Iso3& a, const Iso3& b, Scalar& pos_m,
+                               Scalar& rot_rad) noexcept {
   pos_m = (a.translation() - b.translation()).norm();
   rot_rad = rotation_vector(a.linear().transpose() * b.linear()).norm();
 }
@@ -375,7 +387,8 @@ bool ArmKinematics::solve_nearest(const Iso3& T_world_tool, const ArmJoints& see
     if (!usable[i]) continue;
     ++in_limits;
     Scalar d = 0.0;
-    for (std::size_t k = 0; k < kArmJoints; ++k) d += (cand[i].q[k] - target[k]) * (cand[i].q[k] - target[k]);
+    for (std::size_t k = 0; k < kArmJoints; ++k)
+      d += (cand[i].q[k] - target[k]) * (cand[i].q[k] - target[k]);
     dist[i] = d;
   }
   bool found = false, singular = false;
@@ -387,7 +400,8 @@ bool ArmKinematics::solve_nearest(const Iso3& T_world_tool, const ArmJoints& see
     if (best == n) break;
     usable[best] = false;
     ArmJoints q = cand[best].q;
-    if (!refine(dh, T06, q, cand[best].exact) || !place_in_limits(q, q_min, q_max, target)) continue;
+    if (!refine(dh, T06, q, cand[best].exact) || !place_in_limits(q, q_min, q_max, target))
+      continue;
     found = true;
     out = q;
     singular = cand[best].singular;

@@ -66,20 +66,28 @@ StepStatus classify_failure(const MoveState& st, const kinematics::ArmKinematics
 
 const char* to_string(PlanStatus s) noexcept {
   switch (s) {
-    case PlanStatus::Ok: return "ok";
-    case PlanStatus::Invalid: return "invalid move";
-    case PlanStatus::Unreachable: return "unreachable";
-    case PlanStatus::JointLimit: return "joint limit";
+    case PlanStatus::Ok:
+      return "ok";
+    case PlanStatus::Invalid:
+      return "invalid move";
+    case PlanStatus::Unreachable:
+      return "unreachable";
+    case PlanStatus::JointLimit:
+      return "joint limit";
   }
   return "unknown";
 }
 
 const char* to_string(StepStatus s) noexcept {
   switch (s) {
-    case StepStatus::Moving: return "moving";
-    case StepStatus::Done: return "done";
-    case StepStatus::Unreachable: return "unreachable";
-    case StepStatus::JointLimit: return "joint limit";
+    case StepStatus::Moving:
+      return "moving";
+    case StepStatus::Done:
+      return "done";
+    case StepStatus::Unreachable:
+      return "unreachable";
+    case StepStatus::JointLimit:
+      return "joint limit";
   }
   return "unknown";
 }
@@ -104,8 +112,9 @@ Iso3 line_pose(const MoveState& st, Scalar s) noexcept {
   const Quat q0 = to_quat(st.quat_start_wxyz);
   const Quat qs = Quat(Eigen::AngleAxis<Scalar>(s * st.angle_rad, axis)) * q0;
   T.linear() = qs.toRotationMatrix();
-  T.translation() = Vec3(st.p_start_m[0] + s * st.p_delta_m[0], st.p_start_m[1] + s * st.p_delta_m[1],
-                         st.p_start_m[2] + s * st.p_delta_m[2]);
+  T.translation() =
+      Vec3(st.p_start_m[0] + s * st.p_delta_m[0], st.p_start_m[1] + s * st.p_delta_m[1],
+           st.p_start_m[2] + s * st.p_delta_m[2]);
   return T;
 }
 
@@ -131,16 +140,17 @@ bool joints_at(const MoveState& st, const kinematics::ArmKinematics& arm, Scalar
   return true;
 }
 
-PlanStatus plan(const MoveRequest& req, const JointArray& q_now, const kinematics::ArmKinematics& arm,
-                const MotionLimits& lim, MoveState& out, int* fail_joint) noexcept {
+PlanStatus plan(const MoveRequest& req, const JointArray& q_now,
+                const kinematics::ArmKinematics& arm, const MotionLimits& lim, MoveState& out,
+                int* fail_joint) noexcept {
   if (fail_joint) *fail_joint = -1;
   MoveState st;
   st.kind = req.kind;
   st.dof = static_cast<std::uint8_t>(std::min(lim.dof, kMaxJoints));
-  st.table_index = static_cast<std::int8_t>(
-      lim.table_index >= static_cast<int>(kArmJoints) && lim.table_index < static_cast<int>(st.dof)
-          ? lim.table_index
-          : -1);
+  st.table_index = static_cast<std::int8_t>(lim.table_index >= static_cast<int>(kArmJoints) &&
+                                                    lim.table_index < static_cast<int>(st.dof)
+                                                ? lim.table_index
+                                                : -1);
   st.q_start_rad = q_now;
   st.q_rad = q_now;
   st.q_dest_rad = q_now;
@@ -242,8 +252,8 @@ PlanStatus plan(const MoveRequest& req, const JointArray& q_now, const kinematic
   return PlanStatus::Ok;
 }
 
-StepStatus step(MoveState& st, const kinematics::ArmKinematics& arm, Scalar speed_scale, Scalar dt_s,
-                int* fail_joint) noexcept {
+StepStatus step(MoveState& st, const kinematics::ArmKinematics& arm, Scalar speed_scale,
+                Scalar dt_s, int* fail_joint) noexcept {
   if (fail_joint) *fail_joint = -1;
   if (st.done || st.kind == MoveKind::None) {
     st.sd = 0.0;
@@ -337,15 +347,15 @@ StepStatus step(MoveState& st, const kinematics::ArmKinematics& arm, Scalar spee
   for (std::size_t j = 0; j < kArmJoints; ++j) st.q_rad[j] = qa[j];
   if (st.table_index >= 0) {
     const auto t = static_cast<std::size_t>(st.table_index);
-    st.q_rad[t] = end ? st.q_dest_rad[t]
-                      : st.q_start_rad[t] + st.s * (st.q_dest_rad[t] - st.q_start_rad[t]);
+    st.q_rad[t] =
+        end ? st.q_dest_rad[t] : st.q_start_rad[t] + st.s * (st.q_dest_rad[t] - st.q_start_rad[t]);
   }
   if (end) st.done = true;
   return end ? StepStatus::Done : StepStatus::Moving;
 }
 
-std::size_t predict(MoveState state, SpeedState speed, const kinematics::ArmKinematics& arm, Scalar dt_s,
-                    PredictedSample* out, std::size_t n) noexcept {
+std::size_t predict(MoveState state, SpeedState speed, const kinematics::ArmKinematics& arm,
+                    Scalar dt_s, PredictedSample* out, std::size_t n) noexcept {
   if (out == nullptr) return 0;
   for (std::size_t i = 0; i < n; ++i) {
     speed.step(dt_s);

@@ -5,18 +5,21 @@ namespace vigil::motion {
 
 Iso3 target_pose(const protocol::Move& m) noexcept {
   Iso3 T = Iso3::Identity();
-  T.linear() = Quat(m.quat_target_wxyz[0], m.quat_target_wxyz[1], m.quat_target_wxyz[2], m.quat_target_wxyz[3])
+  T.linear() = Quat(m.quat_target_wxyz[0], m.quat_target_wxyz[1], m.quat_target_wxyz[2],
+                    m.quat_target_wxyz[3])
                    .normalized()
                    .toRotationMatrix();
   T.translation() = Vec3(m.p_target_m[0], m.p_target_m[1], m.p_target_m[2]);
   return T;
 }
 
-bool resolve_target(const protocol::Move& m, const JointArray& q_from, const kinematics::ArmKinematics& arm,
-                    const MotionLimits& lim, JointArray& q_dest, kinematics::IkStatus* ik) noexcept {
+bool resolve_target(const protocol::Move& m, const JointArray& q_from,
+                    const kinematics::ArmKinematics& arm, const MotionLimits& lim,
+                    JointArray& q_dest, kinematics::IkStatus* ik) noexcept {
   JointArray q = q_from;
   const int t = lim.table_index;
-  if (t >= 0 && static_cast<std::size_t>(t) < kMaxJoints) q[static_cast<std::size_t>(t)] = m.table_target_rad;
+  if (t >= 0 && static_cast<std::size_t>(t) < kMaxJoints)
+    q[static_cast<std::size_t>(t)] = m.table_target_rad;
   ArmJoints qa{};
   if (!arm.solve_nearest(target_pose(m), arm_part(q_from), qa, ik)) return false;
   for (std::size_t j = 0; j < kArmJoints; ++j) q[j] = qa[j];
@@ -32,7 +35,8 @@ MoveRequest move_request(const protocol::Move& m, const kinematics::ArmKinematic
   req.decel_pct = m.decel_pct;
   req.delay_s = m.delay_s;
   req.q_dest_rad = m.q_target_rad;
-  req.T_world_tool_dest = m.cartesian_target ? target_pose(m) : arm.tool_pose(arm_part(m.q_target_rad));
+  req.T_world_tool_dest =
+      m.cartesian_target ? target_pose(m) : arm.tool_pose(arm_part(m.q_target_rad));
   return req;
 }
 

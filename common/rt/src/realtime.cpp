@@ -44,8 +44,8 @@ RtSetup setup_realtime(int priority) {
   if (r.sched_fifo && r.memory_locked) {
     r.note = "real-time: SCHED_FIFO priority " + std::to_string(priority) + ", memory locked";
   } else {
-    r.note = std::string("real-time scheduling partly unavailable (") + why +
-             "): running with " + (r.sched_fifo ? "SCHED_FIFO" : "the default scheduler") +
+    r.note = std::string("real-time scheduling partly unavailable (") + why + "): running with " +
+             (r.sched_fifo ? "SCHED_FIFO" : "the default scheduler") +
              (r.memory_locked ? ", memory locked" : ", memory not locked");
   }
   return r;

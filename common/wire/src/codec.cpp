@@ -1,8 +1,8 @@
 // C sample <-> C++ message conversions.
 #include "vigil/wire/codec.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <initializer_list>
 
@@ -32,9 +32,13 @@ R in_range(double v, double lo, double hi) noexcept {
 }
 /// A wire number that the protocol enum E's name table lists.
 template <protocol::NamedEnum E>
-bool known(std::uint8_t raw) noexcept { return protocol::from_raw<E>(raw).has_value(); }
+bool known(std::uint8_t raw) noexcept {
+  return protocol::from_raw<E>(raw).has_value();
+}
 R time_ok(std::int64_t t_ns) noexcept { return t_ns >= 0 ? R::None : R::TimeImplausible; }
-R hold_ok(std::int64_t d_ns) noexcept { return d_ns >= 0 && d_ns <= kMaxHoldNs ? R::None : R::TimeImplausible; }
+R hold_ok(std::int64_t d_ns) noexcept {
+  return d_ns >= 0 && d_ns <= kMaxHoldNs ? R::None : R::TimeImplausible;
+}
 /// The first failing check, or None.
 R first(std::initializer_list<R> rs) noexcept {
   for (R r : rs) {
@@ -120,7 +124,8 @@ void encode(const RobotState& in, vigil_wire_RobotState& out) noexcept {
   out.echo_heartbeat_seq = in.echo_heartbeat_seq;
   out.echo_heartbeat_send_time_ns = in.echo_heartbeat_send_time_ns;
   out.echo_hold_ns = in.echo_hold_ns;
-  static_assert(sizeof out.cell_fingerprint == kCellFingerprintBytes && sizeof out.cell_label == kCellLabelChars);
+  static_assert(sizeof out.cell_fingerprint == kCellFingerprintBytes &&
+                sizeof out.cell_label == kCellLabelChars);
   std::memcpy(out.cell_fingerprint, in.cell_fingerprint.data(), kCellFingerprintBytes);
   std::memcpy(out.cell_label, in.cell_label.data(), kCellLabelChars);
   out.cell_label[kCellLabelChars - 1] = '\0';
@@ -148,11 +153,14 @@ DecodeStatus decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
                           copy_in(in.motion_q_start_rad, s.motion.q_start_rad, kMaxAbsJointRad),
                           copy_in(in.motion_q_dest_rad, s.motion.q_dest_rad, kMaxAbsJointRad)});
   if (arrays != R::None) return {arrays};
-  const R scalars = first({in_range(in.monitor_speed_cmd_pct, 0.0, 100.0), in_range(in.monitor_speed_eff_pct, 0.0, 100.0),
-                           in_range(in.monitor_speed_slewed_pct, 0.0, 100.0), in_range(in.heartbeat_scale, 0.0, 1.0),
-                           in_range(in.heartbeat_target, 0.0, 1.0), in_range(in.motion_path_s, -1e-6, kQuatComponentMax),
-                           in_range(in.motion_path_sd_per_s, -1e6, 1e6),
-                           in_range(in.motion_next_delay_s, 0.0, kMaxDelayS * 8.0)});
+  const R scalars =
+      first({in_range(in.monitor_speed_cmd_pct, 0.0, 100.0),
+             in_range(in.monitor_speed_eff_pct, 0.0, 100.0),
+             in_range(in.monitor_speed_slewed_pct, 0.0, 100.0),
+             in_range(in.heartbeat_scale, 0.0, 1.0), in_range(in.heartbeat_target, 0.0, 1.0),
+             in_range(in.motion_path_s, -1e-6, kQuatComponentMax),
+             in_range(in.motion_path_sd_per_s, -1e6, 1e6),
+             in_range(in.motion_next_delay_s, 0.0, kMaxDelayS * 8.0)});
   if (scalars != R::None) return {scalars};
   const R times = first({time_ok(in.controller_time_ns), time_ok(in.publish_time_ns),
                          time_ok(in.echo_heartbeat_send_time_ns), time_ok(in.echo_hold_ns),
@@ -210,7 +218,8 @@ void encode(const Heartbeat& in, vigil_wire_Heartbeat& out) noexcept {
   out.feedback_request_seq = in.feedback_request_seq;
 }
 DecodeStatus decode(const vigil_wire_Heartbeat& in, Heartbeat& out) noexcept {
-  if (const R r = first({time_ok(in.send_time_ns), time_ok(in.echo_state_time_ns), hold_ok(in.pc_hold_ns)});
+  if (const R r =
+          first({time_ok(in.send_time_ns), time_ok(in.echo_state_time_ns), hold_ok(in.pc_hold_ns)});
       r != R::None) {
     return {r};
   }
@@ -252,7 +261,8 @@ DecodeStatus decode(const vigil_wire_Request& in, Request& out) noexcept {
       in.kind != static_cast<std::uint8_t>(RequestKind::PendantFeedback)) {
     return {R::UnknownEnum};
   }
-  if (const R r = first({in_range(in.monitor_speed_pct, 0.0, 100.0), time_ok(in.send_time_ns)}); r != R::None) {
+  if (const R r = first({in_range(in.monitor_speed_pct, 0.0, 100.0), time_ok(in.send_time_ns)});
+      r != R::None) {
     return {r};
   }
   if (in.beep_level > 10) return {R::OutOfRange};
@@ -299,7 +309,8 @@ DecodeStatus decode(const vigil_wire_Ack& in, Ack& out) noexcept {
 
 namespace {
 static_assert(sizeof(vigil_wire_Diagnostics::path_tool_m) / sizeof(double) == kMaxPathPoints * 3);
-static_assert(sizeof(vigil_wire_Diagnostics::path_q_rad) / sizeof(double) == kMaxPathPoints * kMaxJoints);
+static_assert(sizeof(vigil_wire_Diagnostics::path_q_rad) / sizeof(double) ==
+              kMaxPathPoints * kMaxJoints);
 static_assert(sizeof(vigil_wire_DiagPair::name) == kDiagPairChars);
 
 /// Not known (or no violation ahead): NaN on the wire; infinities never leave the encoder.
@@ -322,8 +333,10 @@ void encode_pair(const DiagPair& in, vigil_wire_DiagPair& out) noexcept {
 }
 R decode_pair(const vigil_wire_DiagPair& in, DiagPair& out) noexcept {
   if (in.index < -1 || in.index >= static_cast<int>(kMaxPairs)) return R::OutOfRange;
-  if (const R r = first({nan_or_within(in.now_m, kMaxAbsPositionM), nan_or_within(in.predicted_m, kMaxAbsPositionM),
-                         nan_or_within(in.d_low_m, kMaxAbsPositionM), nan_or_within(in.d_high_m, kMaxAbsPositionM)});
+  if (const R r = first({nan_or_within(in.now_m, kMaxAbsPositionM),
+                         nan_or_within(in.predicted_m, kMaxAbsPositionM),
+                         nan_or_within(in.d_low_m, kMaxAbsPositionM),
+                         nan_or_within(in.d_high_m, kMaxAbsPositionM)});
       r != R::None) {
     return r;
   }
@@ -348,7 +361,8 @@ void encode(const Diagnostics& in, vigil_wire_Diagnostics& out) noexcept {
   out.path_count = static_cast<std::uint16_t>(std::min<std::size_t>(in.path_count, kMaxPathPoints));
   for (std::size_t i = 0; i < out.path_count; ++i) {
     for (std::size_t k = 0; k < 3; ++k) out.path_tool_m[3 * i + k] = in.path_tool_m[i][k];
-    for (std::size_t j = 0; j < kMaxJoints; ++j) out.path_q_rad[kMaxJoints * i + j] = in.path_q_rad[i][j];
+    for (std::size_t j = 0; j < kMaxJoints; ++j)
+      out.path_q_rad[kMaxJoints * i + j] = in.path_q_rad[i][j];
   }
   out.horizon_s = finite_or_nan(in.horizon_s);
   out.reaction_s = finite_or_nan(in.reaction_s);
@@ -371,11 +385,13 @@ DecodeStatus decode(const vigil_wire_Diagnostics& in, Diagnostics& out) noexcept
   }
   if (in.beep_level > 10) return {R::OutOfRange};
   if (const R r = first({time_ok(in.publish_time_ns), in_range(in.speed_target_pct, 0.0, 100.0),
-                         nan_or_within(in.horizon_s, kMaxDelayS), nan_or_within(in.reaction_s, kMaxDelayS)});
+                         nan_or_within(in.horizon_s, kMaxDelayS),
+                         nan_or_within(in.reaction_s, kMaxDelayS)});
       r != R::None) {
     return {r};
   }
-  if ((!std::isnan(in.horizon_s) && in.horizon_s < 0.0) || (!std::isnan(in.reaction_s) && in.reaction_s < 0.0)) {
+  if ((!std::isnan(in.horizon_s) && in.horizon_s < 0.0) ||
+      (!std::isnan(in.reaction_s) && in.reaction_s < 0.0)) {
     return {R::OutOfRange};
   }
   Diagnostics d;
@@ -391,7 +407,9 @@ DecodeStatus decode(const vigil_wire_Diagnostics& in, Diagnostics& out) noexcept
       d.path_q_rad[i][j] = v;
     }
   }
-  if (const R r = first({decode_pair(in.worst, d.worst), decode_pair(in.closest, d.closest)}); r != R::None) return {r};
+  if (const R r = first({decode_pair(in.worst, d.worst), decode_pair(in.closest, d.closest)});
+      r != R::None)
+    return {r};
   d.state_seq = in.state_seq;
   d.cycle = in.cycle;
   d.publish_time_ns = in.publish_time_ns;

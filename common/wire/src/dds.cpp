@@ -15,41 +15,70 @@ namespace vigil::wire {
 
 const char* to_string(DdsError e) noexcept {
   switch (e) {
-    case DdsError::Error: return "error";
-    case DdsError::Unsupported: return "unsupported";
-    case DdsError::BadParameter: return "bad_parameter";
-    case DdsError::PreconditionNotMet: return "precondition_not_met";
-    case DdsError::OutOfResources: return "out_of_resources";
-    case DdsError::NotEnabled: return "not_enabled";
-    case DdsError::ImmutablePolicy: return "immutable_policy";
-    case DdsError::InconsistentPolicy: return "inconsistent_policy";
-    case DdsError::AlreadyDeleted: return "already_deleted";
-    case DdsError::Timeout: return "timeout";
-    case DdsError::NoData: return "no_data";
-    case DdsError::IllegalOperation: return "illegal_operation";
-    case DdsError::NotAllowedBySecurity: return "not_allowed_by_security";
-    case DdsError::Unknown: return "unknown";
-    case DdsError::ConfigFile: return "config_file";
+    case DdsError::Error:
+      return "error";
+    case DdsError::Unsupported:
+      return "unsupported";
+    case DdsError::BadParameter:
+      return "bad_parameter";
+    case DdsError::PreconditionNotMet:
+      return "precondition_not_met";
+    case DdsError::OutOfResources:
+      return "out_of_resources";
+    case DdsError::NotEnabled:
+      return "not_enabled";
+    case DdsError::ImmutablePolicy:
+      return "immutable_policy";
+    case DdsError::InconsistentPolicy:
+      return "inconsistent_policy";
+    case DdsError::AlreadyDeleted:
+      return "already_deleted";
+    case DdsError::Timeout:
+      return "timeout";
+    case DdsError::NoData:
+      return "no_data";
+    case DdsError::IllegalOperation:
+      return "illegal_operation";
+    case DdsError::NotAllowedBySecurity:
+      return "not_allowed_by_security";
+    case DdsError::Unknown:
+      return "unknown";
+    case DdsError::ConfigFile:
+      return "config_file";
   }
   return "invalid";
 }
 
 DdsError from_retcode(dds_return_t rc) noexcept {
   switch (rc) {
-    case DDS_RETCODE_ERROR: return DdsError::Error;
-    case DDS_RETCODE_UNSUPPORTED: return DdsError::Unsupported;
-    case DDS_RETCODE_BAD_PARAMETER: return DdsError::BadParameter;
-    case DDS_RETCODE_PRECONDITION_NOT_MET: return DdsError::PreconditionNotMet;
-    case DDS_RETCODE_OUT_OF_RESOURCES: return DdsError::OutOfResources;
-    case DDS_RETCODE_NOT_ENABLED: return DdsError::NotEnabled;
-    case DDS_RETCODE_IMMUTABLE_POLICY: return DdsError::ImmutablePolicy;
-    case DDS_RETCODE_INCONSISTENT_POLICY: return DdsError::InconsistentPolicy;
-    case DDS_RETCODE_ALREADY_DELETED: return DdsError::AlreadyDeleted;
-    case DDS_RETCODE_TIMEOUT: return DdsError::Timeout;
-    case DDS_RETCODE_NO_DATA: return DdsError::NoData;
-    case DDS_RETCODE_ILLEGAL_OPERATION: return DdsError::IllegalOperation;
-    case DDS_RETCODE_NOT_ALLOWED_BY_SECURITY: return DdsError::NotAllowedBySecurity;
-    default: return DdsError::Unknown;
+    case DDS_RETCODE_ERROR:
+      return DdsError::Error;
+    case DDS_RETCODE_UNSUPPORTED:
+      return DdsError::Unsupported;
+    case DDS_RETCODE_BAD_PARAMETER:
+      return DdsError::BadParameter;
+    case DDS_RETCODE_PRECONDITION_NOT_MET:
+      return DdsError::PreconditionNotMet;
+    case DDS_RETCODE_OUT_OF_RESOURCES:
+      return DdsError::OutOfResources;
+    case DDS_RETCODE_NOT_ENABLED:
+      return DdsError::NotEnabled;
+    case DDS_RETCODE_IMMUTABLE_POLICY:
+      return DdsError::ImmutablePolicy;
+    case DDS_RETCODE_INCONSISTENT_POLICY:
+      return DdsError::InconsistentPolicy;
+    case DDS_RETCODE_ALREADY_DELETED:
+      return DdsError::AlreadyDeleted;
+    case DDS_RETCODE_TIMEOUT:
+      return DdsError::Timeout;
+    case DDS_RETCODE_NO_DATA:
+      return DdsError::NoData;
+    case DDS_RETCODE_ILLEGAL_OPERATION:
+      return DdsError::IllegalOperation;
+    case DDS_RETCODE_NOT_ALLOWED_BY_SECURITY:
+      return DdsError::NotAllowedBySecurity;
+    default:
+      return DdsError::Unknown;
   }
 }
 
@@ -59,9 +88,12 @@ Error<DdsError> make_dds_error(const char* what, dds_return_t rc) {
 
 const char* to_string(DdsConfigSource s) noexcept {
   switch (s) {
-    case DdsConfigSource::File: return "file";
-    case DdsConfigSource::Environment: return "environment";
-    case DdsConfigSource::Loopback: return "loopback";
+    case DdsConfigSource::File:
+      return "file";
+    case DdsConfigSource::Environment:
+      return "environment";
+    case DdsConfigSource::Loopback:
+      return "loopback";
   }
   return "invalid";
 }
@@ -71,17 +103,22 @@ const char* loopback_config_xml() noexcept { return detail::kLoopbackConfigXml; 
 Result<DdsConfig, Error<DdsError>> resolve_config(const std::string& dds_config_file) {
   if (!dds_config_file.empty()) {
     auto text = read_text_file(dds_config_file, kMaxDdsConfigFileBytes);
-    if (!text) return Error<DdsError>{DdsError::ConfigFile, "DDS configuration file " + text.error().message};
+    if (!text)
+      return Error<DdsError>{DdsError::ConfigFile,
+                             "DDS configuration file " + text.error().message};
     std::string xml = std::move(text).value();
     if (xml.find("<CycloneDDS") == std::string::npos) {
-      return Error<DdsError>{DdsError::ConfigFile, dds_config_file + ": not a Cyclone DDS configuration (no <CycloneDDS> element)"};
+      return Error<DdsError>{
+          DdsError::ConfigFile,
+          dds_config_file + ": not a Cyclone DDS configuration (no <CycloneDDS> element)"};
     }
     return DdsConfig{DdsConfigSource::File, dds_config_file, std::move(xml)};
   }
   if (const char* env = std::getenv("CYCLONEDDS_URI"); env != nullptr && env[0] != '\0') {
     return DdsConfig{DdsConfigSource::Environment, std::string("CYCLONEDDS_URI=") + env, env};
   }
-  return DdsConfig{DdsConfigSource::Loopback, "built-in loopback (common/wire/cyclonedds-loopback.xml)",
+  return DdsConfig{DdsConfigSource::Loopback,
+                   "built-in loopback (common/wire/cyclonedds-loopback.xml)",
                    loopback_config_xml()};
 }
 
@@ -96,11 +133,12 @@ std::mutex g_domains_mutex;
 std::map<std::uint32_t, std::weak_ptr<Participant::DomainHold>> g_domains;
 }  // namespace
 
-Result<Participant, Error<DdsError>> Participant::create(std::uint32_t domain_id, const DdsConfig& config,
-                                                        const SecurityConfig& security) {
+Result<Participant, Error<DdsError>> Participant::create(std::uint32_t domain_id,
+                                                         const DdsConfig& config,
+                                                         const SecurityConfig& security) {
   if (domain_id > 230) {
     return Error<DdsError>{DdsError::BadParameter, "domain id " + std::to_string(domain_id) +
-                                                      " out of range 0..230 (UDP port numbers)"};
+                                                       " out of range 0..230 (UDP port numbers)"};
   }
   Participant p;
   p.domain_id_ = domain_id;
@@ -110,14 +148,16 @@ Result<Participant, Error<DdsError>> Participant::create(std::uint32_t domain_id
     p.domain_ = slot.lock();
     if (p.domain_ && p.domain_->xml != config.xml) {
       return Error<DdsError>{DdsError::PreconditionNotMet,
-                             "creating DDS domain " + std::to_string(domain_id) + " with " + config.origin +
-                                 ": already created in this process with " + p.domain_->origin};
+                             "creating DDS domain " + std::to_string(domain_id) + " with " +
+                                 config.origin + ": already created in this process with " +
+                                 p.domain_->origin};
     }
     if (!p.domain_) {
       const dds_entity_t d = dds_create_domain(domain_id, config.xml.c_str());
       if (d < 0) {
-        return Error<DdsError>{from_retcode(d), "creating DDS domain " + std::to_string(domain_id) + " with " +
-                                                    config.origin + ": " + dds_strretcode(d)};
+        return Error<DdsError>{from_retcode(d), "creating DDS domain " + std::to_string(domain_id) +
+                                                    " with " + config.origin + ": " +
+                                                    dds_strretcode(d)};
       }
       p.domain_ = std::make_shared<DomainHold>(DomainHold{Entity(d), config.xml, config.origin});
       slot = p.domain_;
@@ -130,12 +170,15 @@ Result<Participant, Error<DdsError>> Participant::create(std::uint32_t domain_id
   if (pp < 0 && security.enabled) {
     // Cyclone says only "error" here; its log (stderr) has the plugin's reason.
     return Error<DdsError>{DdsError::NotAllowedBySecurity,
-                           std::string("creating DDS participant with DDS Security (role ") + to_string(security.role) +
-                               "): Cyclone's security plugins refused it (" + dds_strretcode(pp) + "; their reason is "
-                               "in the Cyclone log above). Files: identity " + security.certificate + ", key " +
-                               security.private_key + ", identity CA " + security.identity_ca + ", permissions " +
-                               security.permissions + ", governance " + security.governance + ", permissions CA " +
-                               security.permissions_ca};
+                           std::string("creating DDS participant with DDS Security (role ") +
+                               to_string(security.role) +
+                               "): Cyclone's security plugins refused it (" + dds_strretcode(pp) +
+                               "; their reason is "
+                               "in the Cyclone log above). Files: identity " +
+                               security.certificate + ", key " + security.private_key +
+                               ", identity CA " + security.identity_ca + ", permissions " +
+                               security.permissions + ", governance " + security.governance +
+                               ", permissions CA " + security.permissions_ca};
   }
   if (pp < 0) return make_dds_error("creating DDS participant", pp);
   p.participant_ = Entity(pp);
@@ -143,7 +186,8 @@ Result<Participant, Error<DdsError>> Participant::create(std::uint32_t domain_id
   return p;
 }
 
-Result<Topic, Error<DdsError>> Topic::create(const Participant& p, const dds_topic_descriptor_t* desc, const char* name) {
+Result<Topic, Error<DdsError>> Topic::create(const Participant& p,
+                                             const dds_topic_descriptor_t* desc, const char* name) {
   const dds_entity_t t = dds_create_topic(p.handle(), desc, name, nullptr, nullptr);
   if (t < 0) return make_dds_error((std::string("creating topic ") + name).c_str(), t);
   Topic topic;
@@ -177,23 +221,29 @@ class Qos {
   dds_qos_t* qos_;
 };
 
-std::string what(const char* verb, const Topic& t) { return std::string(verb) + " on topic " + t.name(); }
+std::string what(const char* verb, const Topic& t) {
+  return std::string(verb) + " on topic " + t.name();
+}
 
 }  // namespace
 
 namespace detail {
 
-Result<dds_entity_t, Error<DdsError>> create_writer(const Participant& p, const Topic& t, const TopicQos& qos) {
-  if (qos.history_depth < 1) return Error<DdsError>{DdsError::BadParameter, what("history depth < 1 for writer", t)};
+Result<dds_entity_t, Error<DdsError>> create_writer(const Participant& p, const Topic& t,
+                                                    const TopicQos& qos) {
+  if (qos.history_depth < 1)
+    return Error<DdsError>{DdsError::BadParameter, what("history depth < 1 for writer", t)};
   const Qos q(qos);
   const dds_entity_t w = dds_create_writer(p.handle(), t.handle(), q.get(), nullptr);
   if (w < 0) return make_dds_error(what("creating writer", t).c_str(), w);
   return w;
 }
 
-Result<dds_entity_t, Error<DdsError>> create_reader(const Participant& p, const Topic& t, const TopicQos& qos,
+Result<dds_entity_t, Error<DdsError>> create_reader(const Participant& p, const Topic& t,
+                                                    const TopicQos& qos,
                                                     const dds_listener_t* listener) {
-  if (qos.history_depth < 1) return Error<DdsError>{DdsError::BadParameter, what("history depth < 1 for reader", t)};
+  if (qos.history_depth < 1)
+    return Error<DdsError>{DdsError::BadParameter, what("history depth < 1 for reader", t)};
   const Qos q(qos);
   const dds_entity_t r = dds_create_reader(p.handle(), t.handle(), q.get(), listener);
   if (r < 0) return make_dds_error(what("creating reader", t).c_str(), r);

@@ -10,16 +10,18 @@
 #include <fstream>
 #include <sstream>
 
-
 namespace vigil::wire {
 
 const char* to_string(Direction d) noexcept { return d == Direction::Tx ? "tx" : "rx"; }
 
 const char* to_string(ImpairmentError e) noexcept {
   switch (e) {
-    case ImpairmentError::BadValue: return "bad_value";
-    case ImpairmentError::TooMany: return "too_many";
-    case ImpairmentError::TimelineFile: return "timeline_file";
+    case ImpairmentError::BadValue:
+      return "bad_value";
+    case ImpairmentError::TooMany:
+      return "too_many";
+    case ImpairmentError::TimelineFile:
+      return "timeline_file";
   }
   return "invalid";
 }
@@ -35,12 +37,14 @@ bool ImpairmentPlan::active(Direction d) const noexcept {
 
 // ---- model -----------------------------------------------------------------------------
 
-ImpairmentModel::ImpairmentModel(const ImpairmentPlan& plan, Direction dir, std::int64_t start_ns) noexcept
+ImpairmentModel::ImpairmentModel(const ImpairmentPlan& plan, Direction dir,
+                                 std::int64_t start_ns) noexcept
     : plan_(&plan),
       dir_(dir),
       start_ns_(start_ns),
       current_(plan.base[static_cast<std::size_t>(dir)]),
-      rng_(plan.seed * 0x9E3779B97F4A7C15ULL + (dir == Direction::Tx ? 0x1234567ULL : 0x7654321ULL)),
+      rng_(plan.seed * 0x9E3779B97F4A7C15ULL +
+           (dir == Direction::Tx ? 0x1234567ULL : 0x7654321ULL)),
       active_(plan.active(dir)) {}
 
 const ImpairmentSettings& ImpairmentModel::settings_at(std::int64_t now_ns) noexcept {
@@ -163,15 +167,16 @@ std::uint8_t split_direction(std::string& v) {
 }
 
 struct FieldSpec {
-  const char* flag;     // --link-<flag>
-  const char* key;      // timeline key
+  const char* flag;  // --link-<flag>
+  const char* key;   // timeline key
   std::uint16_t bit;
   double min, max;
   double ImpairmentSettings::*member;
 };
 constexpr FieldSpec kFields[] = {
     {"delay-ms", "delay_ms", TimelineEntry::kDelay, 0.0, 60'000.0, &ImpairmentSettings::delay_ms},
-    {"jitter-ms", "jitter_ms", TimelineEntry::kJitter, 0.0, 60'000.0, &ImpairmentSettings::jitter_ms},
+    {"jitter-ms", "jitter_ms", TimelineEntry::kJitter, 0.0, 60'000.0,
+     &ImpairmentSettings::jitter_ms},
     {"loss", "loss", TimelineEntry::kLoss, 0.0, 1.0, &ImpairmentSettings::loss},
     {"burst", "burst", TimelineEntry::kBurst, 1.0, 1e6, &ImpairmentSettings::burst},
     {"duplicate", "duplicate", TimelineEntry::kDuplicate, 0.0, 1.0, &ImpairmentSettings::duplicate},
@@ -186,7 +191,8 @@ std::string range_text(const FieldSpec& f) {
   return b;
 }
 
-Status<Err> add_outage(ImpairmentPlan& plan, std::uint8_t dirs, double start_s, double dur_s, const std::string& where) {
+Status<Err> add_outage(ImpairmentPlan& plan, std::uint8_t dirs, double start_s, double dur_s,
+                       const std::string& where) {
   if (start_s < 0.0 || dur_s <= 0.0 || start_s > 1e6 || dur_s > 1e6) {
     return Err{ImpairmentError::BadValue, where + ": outage needs START_S >= 0 and DURATION_S > 0"};
   }
@@ -195,7 +201,8 @@ Status<Err> add_outage(ImpairmentPlan& plan, std::uint8_t dirs, double start_s, 
     OutageWindow w{static_cast<std::int64_t>(std::llround(start_s * 1e9)),
                    static_cast<std::int64_t>(std::llround(dur_s * 1e9))};
     if (!plan.outages[d].push_back(w)) {
-      return Err{ImpairmentError::TooMany, where + ": more than " + std::to_string(kMaxLinkOutages) + " outages"};
+      return Err{ImpairmentError::TooMany,
+                 where + ": more than " + std::to_string(kMaxLinkOutages) + " outages"};
     }
   }
   return {};
@@ -203,14 +210,16 @@ Status<Err> add_outage(ImpairmentPlan& plan, std::uint8_t dirs, double start_s, 
 
 }  // namespace
 
-Status<Err> apply_link_flag(ImpairmentPlan& plan, const std::string& flag, const std::string& value_in) {
+Status<Err> apply_link_flag(ImpairmentPlan& plan, const std::string& flag,
+                            const std::string& value_in) {
   std::string value = value_in;
   const std::string where = "--link-" + flag + " " + value_in;
   if (flag == "seed") {
     const auto s = parse_int<std::uint64_t>(value);
     if (!s) {
       return Err{ImpairmentError::BadValue,
-                 describe_number_error("--link-seed", value, s.error(), "an integer in [0, 18446744073709551615]")};
+                 describe_number_error("--link-seed", value, s.error(),
+                                       "an integer in [0, 18446744073709551615]")};
     }
     plan.seed = *s;
     return {};
@@ -240,7 +249,8 @@ Status<Err> apply_link_flag(ImpairmentPlan& plan, const std::string& flag, const
   return Err{ImpairmentError::BadValue, "unknown option --link-" + flag};
 }
 
-Status<Err> parse_timeline(ImpairmentPlan& plan, const std::string& text, const std::string& origin) {
+Status<Err> parse_timeline(ImpairmentPlan& plan, const std::string& text,
+                           const std::string& origin) {
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
@@ -255,11 +265,13 @@ Status<Err> parse_timeline(ImpairmentPlan& plan, const std::string& text, const 
     if (!(ls >> time_tok)) continue;
     double t_s = 0;
     if (!parse_double(time_tok, t_s) || t_s < 0.0 || t_s > 1e6) {
-      return Err{ImpairmentError::TimelineFile, where + ": expected a time in seconds >= 0, got '" + time_tok + "'"};
+      return Err{ImpairmentError::TimelineFile,
+                 where + ": expected a time in seconds >= 0, got '" + time_tok + "'"};
     }
     const auto at_ns = static_cast<std::int64_t>(std::llround(t_s * 1e9));
     if (at_ns < last_at) {
-      return Err{ImpairmentError::TimelineFile, where + ": times must not decrease (" + time_tok + ")"};
+      return Err{ImpairmentError::TimelineFile,
+                 where + ": times must not decrease (" + time_tok + ")"};
     }
     last_at = at_ns;
     TimelineEntry e;
@@ -277,10 +289,14 @@ Status<Err> parse_timeline(ImpairmentPlan& plan, const std::string& text, const 
       std::string key = kv.substr(0, eq);
       std::string value = kv.substr(eq + 1);
       if (key == "dir") {
-        if (value == "tx") dirs = 1;
-        else if (value == "rx") dirs = 2;
-        else if (value == "both") dirs = 3;
-        else return Err{ImpairmentError::TimelineFile, where + ": dir must be tx, rx or both"};
+        if (value == "tx")
+          dirs = 1;
+        else if (value == "rx")
+          dirs = 2;
+        else if (value == "both")
+          dirs = 3;
+        else
+          return Err{ImpairmentError::TimelineFile, where + ": dir must be tx, rx or both"};
         continue;
       }
       if (key == "outage_s") {
@@ -296,11 +312,13 @@ Status<Err> parse_timeline(ImpairmentPlan& plan, const std::string& text, const 
       if (spec == nullptr) {
         return Err{ImpairmentError::TimelineFile,
                    where + ": unknown key '" + key +
-                       "' (known: delay_ms jitter_ms loss burst duplicate reorder reorder_extra_ms outage_s dir)"};
+                       "' (known: delay_ms jitter_ms loss burst duplicate reorder reorder_extra_ms "
+                       "outage_s dir)"};
       }
       double v = 0;
       if (!parse_double(value, v) || v < spec->min || v > spec->max) {
-        return Err{ImpairmentError::TimelineFile, where + ": " + key + ": expected " + range_text(*spec)};
+        return Err{ImpairmentError::TimelineFile,
+                   where + ": " + key + ": expected " + range_text(*spec)};
       }
       e.set |= spec->bit;
       e.values.*(spec->member) = v;
@@ -312,8 +330,9 @@ Status<Err> parse_timeline(ImpairmentPlan& plan, const std::string& text, const 
     }
     e.directions = dirs;
     if (e.set != 0 && !out.timeline.push_back(e)) {
-      return Err{ImpairmentError::TooMany,
-                 where + ": more than " + std::to_string(kMaxLinkTimelineEntries) + " timeline entries"};
+      return Err{
+          ImpairmentError::TooMany,
+          where + ": more than " + std::to_string(kMaxLinkTimelineEntries) + " timeline entries"};
     }
   }
   plan = out;
@@ -331,9 +350,11 @@ std::string describe(const ImpairmentPlan& plan) {
   char b[256];
   for (std::size_t d = 0; d < 2; ++d) {
     const auto& x = plan.base[d];
-    std::snprintf(b, sizeof b, "%s: delay %g ms, jitter %g ms, loss %g (burst %g), dup %g, reorder %g (+%g ms), %zu outage(s); ",
-                  d == 0 ? "tx" : "rx", x.delay_ms, x.jitter_ms, x.loss, x.burst, x.duplicate, x.reorder,
-                  x.reorder_extra_ms, plan.outages[d].size());
+    std::snprintf(b, sizeof b,
+                  "%s: delay %g ms, jitter %g ms, loss %g (burst %g), dup %g, reorder %g (+%g ms), "
+                  "%zu outage(s); ",
+                  d == 0 ? "tx" : "rx", x.delay_ms, x.jitter_ms, x.loss, x.burst, x.duplicate,
+                  x.reorder, x.reorder_extra_ms, plan.outages[d].size());
     s += b;
   }
   std::snprintf(b, sizeof b, "%zu timeline entries, seed %llu", plan.timeline.size(),

@@ -5,7 +5,8 @@
 
 namespace vigil::wire {
 
-int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOptions& o, std::string& error) {
+int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOptions& o,
+                      std::string& error) {
   const std::string& a = args[i];
   if (a.rfind("--", 0) != 0) return 0;
   std::string name = a.substr(2);

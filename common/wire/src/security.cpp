@@ -18,26 +18,40 @@ namespace fs = std::filesystem;
 
 const char* to_string(SecurityRole r) noexcept {
   switch (r) {
-    case SecurityRole::Controller: return "controller";
-    case SecurityRole::Watchdog: return "watchdog";
-    case SecurityRole::Viewer: return "viewer";
+    case SecurityRole::Controller:
+      return "controller";
+    case SecurityRole::Watchdog:
+      return "watchdog";
+    case SecurityRole::Viewer:
+      return "viewer";
   }
   return "invalid";
 }
 
 const char* to_string(SecurityError e) noexcept {
   switch (e) {
-    case SecurityError::NoFolder: return "no_folder";
-    case SecurityError::MissingFile: return "missing_file";
-    case SecurityError::UnreadableFile: return "unreadable_file";
-    case SecurityError::BadCertificate: return "bad_certificate";
-    case SecurityError::Expired: return "expired";
-    case SecurityError::NotYetValid: return "not_yet_valid";
-    case SecurityError::WrongCa: return "wrong_ca";
-    case SecurityError::BadKey: return "bad_key";
-    case SecurityError::BadSignature: return "bad_signature";
-    case SecurityError::PluginMissing: return "plugin_missing";
-    case SecurityError::Conflict: return "conflict";
+    case SecurityError::NoFolder:
+      return "no_folder";
+    case SecurityError::MissingFile:
+      return "missing_file";
+    case SecurityError::UnreadableFile:
+      return "unreadable_file";
+    case SecurityError::BadCertificate:
+      return "bad_certificate";
+    case SecurityError::Expired:
+      return "expired";
+    case SecurityError::NotYetValid:
+      return "not_yet_valid";
+    case SecurityError::WrongCa:
+      return "wrong_ca";
+    case SecurityError::BadKey:
+      return "bad_key";
+    case SecurityError::BadSignature:
+      return "bad_signature";
+    case SecurityError::PluginMissing:
+      return "plugin_missing";
+    case SecurityError::Conflict:
+      return "conflict";
   }
   return "invalid";
 }
@@ -52,7 +66,8 @@ std::string default_security_dir() {
 }
 
 const char* insecure_warning() noexcept {
-  return "WARNING: DDS Security is OFF (--insecure): any process that reaches this DDS domain can read, "
+  return "WARNING: DDS Security is OFF (--insecure): any process that reaches this DDS domain can "
+         "read, "
          "forge or silence the controller/watchdog link. For experiments only.";
 }
 
@@ -94,13 +109,17 @@ std::string openssl_reason() {
 
 Result<BioPtr, SecErr> open_file(const std::string& path, const char* what) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) return SecErr{SecurityError::MissingFile, path + ": " + what + " missing"};
-  if (!fs::is_regular_file(path, ec)) return SecErr{SecurityError::UnreadableFile, path + ": " + what + " is not a file"};
+  if (!fs::exists(path, ec))
+    return SecErr{SecurityError::MissingFile, path + ": " + what + " missing"};
+  if (!fs::is_regular_file(path, ec))
+    return SecErr{SecurityError::UnreadableFile, path + ": " + what + " is not a file"};
   if (::access(path.c_str(), R_OK) != 0) {
-    return SecErr{SecurityError::UnreadableFile, path + ": " + what + " not readable (permissions)"};
+    return SecErr{SecurityError::UnreadableFile,
+                  path + ": " + what + " not readable (permissions)"};
   }
   BioPtr b(BIO_new_file(path.c_str(), "r"));
-  if (!b) return SecErr{SecurityError::UnreadableFile, path + ": cannot open " + what + openssl_reason()};
+  if (!b)
+    return SecErr{SecurityError::UnreadableFile, path + ": cannot open " + what + openssl_reason()};
   return b;
 }
 
@@ -108,12 +127,18 @@ Result<X509Ptr, SecErr> load_certificate(const std::string& path, const char* wh
   auto b = open_file(path, what);
   if (!b) return b.error();
   X509Ptr c(PEM_read_bio_X509(b->get(), nullptr, nullptr, nullptr));
-  if (!c) return SecErr{SecurityError::BadCertificate, path + ": " + what + " is not a PEM X.509 certificate" + openssl_reason()};
+  if (!c)
+    return SecErr{SecurityError::BadCertificate,
+                  path + ": " + what + " is not a PEM X.509 certificate" + openssl_reason()};
   if (X509_cmp_current_time(X509_get0_notAfter(c.get())) <= 0) {
-    return SecErr{SecurityError::Expired, path + ": " + what + " has expired (notAfter in the past); reissue it (docs/security.md)"};
+    return SecErr{
+        SecurityError::Expired,
+        path + ": " + what + " has expired (notAfter in the past); reissue it (docs/security.md)"};
   }
   if (X509_cmp_current_time(X509_get0_notBefore(c.get())) >= 0) {
-    return SecErr{SecurityError::NotYetValid, path + ": " + what + " is not valid yet (notBefore in the future; check the clock)"};
+    return SecErr{
+        SecurityError::NotYetValid,
+        path + ": " + what + " is not valid yet (notBefore in the future; check the clock)"};
   }
   return c;
 }
@@ -142,35 +167,41 @@ Status<SecErr> check_key(const std::string& path, X509* cert, const std::string&
   return {};
 }
 
-Status<SecErr> check_chain(X509* cert, const std::string& cert_path, X509* ca, const std::string& ca_path) {
+Status<SecErr> check_chain(X509* cert, const std::string& cert_path, X509* ca,
+                           const std::string& ca_path) {
   auto store = store_with(ca);
   std::unique_ptr<X509_STORE_CTX, StoreCtxFree> ctx(X509_STORE_CTX_new());
   if (!store || !ctx || X509_STORE_CTX_init(ctx.get(), store.get(), cert, nullptr) != 1) {
-    return SecErr{SecurityError::WrongCa, cert_path + ": cannot set up the certificate check" + openssl_reason()};
+    return SecErr{SecurityError::WrongCa,
+                  cert_path + ": cannot set up the certificate check" + openssl_reason()};
   }
   if (X509_verify_cert(ctx.get()) != 1) {
     const int err = X509_STORE_CTX_get_error(ctx.get());
     ERR_clear_error();
-    return SecErr{SecurityError::WrongCa, cert_path + ": not signed by the identity CA " + ca_path + " (" +
-                                              X509_verify_cert_error_string(err) + ")"};
+    return SecErr{SecurityError::WrongCa, cert_path + ": not signed by the identity CA " + ca_path +
+                                              " (" + X509_verify_cert_error_string(err) + ")"};
   }
   return {};
 }
 
-Status<SecErr> check_signed(const std::string& path, const char* what, X509* ca, const std::string& ca_path) {
+Status<SecErr> check_signed(const std::string& path, const char* what, X509* ca,
+                            const std::string& ca_path) {
   auto b = open_file(path, what);
   if (!b) return b.error();
   BIO* content = nullptr;
   std::unique_ptr<PKCS7, Pkcs7Free> p7(SMIME_read_PKCS7(b->get(), &content));
   BioPtr content_owner(content);
   if (!p7) {
-    return SecErr{SecurityError::BadSignature, path + ": " + what + " is not an S/MIME signed document" + openssl_reason()};
+    return SecErr{SecurityError::BadSignature,
+                  path + ": " + what + " is not an S/MIME signed document" + openssl_reason()};
   }
   auto store = store_with(ca);
   BioPtr out(BIO_new(BIO_s_mem()));
-  if (!store || !out || PKCS7_verify(p7.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1) {
-    return SecErr{SecurityError::BadSignature,
-                  path + ": " + what + " is not signed by the permissions CA " + ca_path + openssl_reason()};
+  if (!store || !out ||
+      PKCS7_verify(p7.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1) {
+    return SecErr{
+        SecurityError::BadSignature,
+        path + ": " + what + " is not signed by the permissions CA " + ca_path + openssl_reason()};
   }
   return {};
 }
@@ -184,34 +215,41 @@ std::string first_existing(const fs::path& dir, const char* preferred, const cha
 
 }  // namespace
 
-Result<SecurityConfig, Error<SecurityError>> resolve_security(const SecurityOptions& options, SecurityRole role) {
+Result<SecurityConfig, Error<SecurityError>> resolve_security(const SecurityOptions& options,
+                                                              SecurityRole role) {
   SecurityConfig c;
   c.role = role;
   if (options.insecure && !options.dir.empty()) {
-    return SecErr{SecurityError::Conflict, "--security " + options.dir + " and --insecure exclude each other"};
+    return SecErr{SecurityError::Conflict,
+                  "--security " + options.dir + " and --insecure exclude each other"};
   }
   if (options.insecure) return c;
   if (!options.dir.empty()) {
     c.dir = options.dir;
     c.dir_origin = "--security";
-  } else if (const char* env = std::getenv("VIGIL_SECURITY_DIR"); env != nullptr && env[0] != '\0') {
+  } else if (const char* env = std::getenv("VIGIL_SECURITY_DIR");
+             env != nullptr && env[0] != '\0') {
     c.dir = env;
     c.dir_origin = "VIGIL_SECURITY_DIR";
   } else {
     c.dir = default_security_dir();
     c.dir_origin = "default";
     if (c.dir.empty()) {
-      return SecErr{SecurityError::NoFolder, "no default DDS Security folder: /proc/self/exe is unreadable; give "
-                                             "--security DIR or set VIGIL_SECURITY_DIR (docs/security.md)"};
+      return SecErr{SecurityError::NoFolder,
+                    "no default DDS Security folder: /proc/self/exe is unreadable; give "
+                    "--security DIR or set VIGIL_SECURITY_DIR (docs/security.md)"};
     }
   }
   std::error_code ec;
   const fs::path dir = fs::absolute(c.dir, ec);
   if (ec || !fs::is_directory(dir, ec)) {
     return SecErr{SecurityError::NoFolder,
-                  c.dir + " (" + c.dir_origin + "): DDS Security folder does not exist; `./vigil build` creates the "
-                  "development PKI of the build tree, <prefix>/share/vigil/security/make_dev_pki.sh DIR one for an "
-                  "installed tree; or give --security DIR (docs/security.md), or --insecure for experiments"};
+                  c.dir + " (" + c.dir_origin +
+                      "): DDS Security folder does not exist; `./vigil build` creates the "
+                      "development PKI of the build tree, "
+                      "<prefix>/share/vigil/security/make_dev_pki.sh DIR one for an "
+                      "installed tree; or give --security DIR (docs/security.md), or --insecure "
+                      "for experiments"};
   }
   c.dir = dir.lexically_normal().string();
   c.identity_ca = first_existing(dir, "identity_ca.pem", "ca.pem");
@@ -221,11 +259,13 @@ Result<SecurityConfig, Error<SecurityError>> resolve_security(const SecurityOpti
   c.governance = (dir / "governance.p7s").string();
   c.permissions = (dir / "permissions.p7s").string();
 
-  for (const char* lib : {"libdds_security_auth.so", "libdds_security_ac.so", "libdds_security_crypto.so"}) {
+  for (const char* lib :
+       {"libdds_security_auth.so", "libdds_security_ac.so", "libdds_security_crypto.so"}) {
     const fs::path p = fs::path(VIGIL_DDS_SECURITY_PLUGIN_DIR) / lib;
     if (!fs::exists(p, ec)) {
-      return SecErr{SecurityError::PluginMissing,
-                    p.string() + ": Cyclone DDS security plugin missing (Debian package libddsc0debian)"};
+      return SecErr{
+          SecurityError::PluginMissing,
+          p.string() + ": Cyclone DDS security plugin missing (Debian package libddsc0debian)"};
     }
   }
   auto id_ca = load_certificate(c.identity_ca, "identity CA certificate");
@@ -234,12 +274,16 @@ Result<SecurityConfig, Error<SecurityError>> resolve_security(const SecurityOpti
   if (!perm_ca) return perm_ca.error();
   auto cert = load_certificate(c.certificate, "identity certificate");
   if (!cert) return cert.error();
-  if (auto st = check_chain(cert->get(), c.certificate, id_ca->get(), c.identity_ca); !st) return st.error();
+  if (auto st = check_chain(cert->get(), c.certificate, id_ca->get(), c.identity_ca); !st)
+    return st.error();
   if (auto st = check_key(c.private_key, cert->get(), c.certificate); !st) return st.error();
-  if (auto st = check_signed(c.governance, "governance document", perm_ca->get(), c.permissions_ca); !st) {
+  if (auto st = check_signed(c.governance, "governance document", perm_ca->get(), c.permissions_ca);
+      !st) {
     return st.error();
   }
-  if (auto st = check_signed(c.permissions, "permissions document", perm_ca->get(), c.permissions_ca); !st) {
+  if (auto st =
+          check_signed(c.permissions, "permissions document", perm_ca->get(), c.permissions_ca);
+      !st) {
     return st.error();
   }
   c.enabled = true;
@@ -253,7 +297,8 @@ void apply_security_qos(const SecurityConfig& c, dds_qos_t* qos) {
   dds_qset_prop(qos, "dds.sec.auth.library.path", (plugins + "/libdds_security_auth.so").c_str());
   dds_qset_prop(qos, "dds.sec.auth.library.init", "init_authentication");
   dds_qset_prop(qos, "dds.sec.auth.library.finalize", "finalize_authentication");
-  dds_qset_prop(qos, "dds.sec.crypto.library.path", (plugins + "/libdds_security_crypto.so").c_str());
+  dds_qset_prop(qos, "dds.sec.crypto.library.path",
+                (plugins + "/libdds_security_crypto.so").c_str());
   dds_qset_prop(qos, "dds.sec.crypto.library.init", "init_crypto");
   dds_qset_prop(qos, "dds.sec.crypto.library.finalize", "finalize_crypto");
   dds_qset_prop(qos, "dds.sec.access.library.path", (plugins + "/libdds_security_ac.so").c_str());
@@ -269,7 +314,8 @@ void apply_security_qos(const SecurityConfig& c, dds_qos_t* qos) {
 
 std::string security_summary(const SecurityConfig& c) {
   if (!c.enabled) return insecure_warning();
-  return std::string("DDS Security on (role ") + to_string(c.role) + ", " + c.dir + " from " + c.dir_origin + ")";
+  return std::string("DDS Security on (role ") + to_string(c.role) + ", " + c.dir + " from " +
+         c.dir_origin + ")";
 }
 
 }  // namespace vigil::wire

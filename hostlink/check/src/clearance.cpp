@@ -15,9 +15,9 @@
 #include "vigil/cell/fingerprint.hpp"
 #include "vigil/core/limits.hpp"
 #include "vigil/core/parse_number.hpp"
-#include "vigil/watchdog/watchdog_params.hpp"
 #include "vigil/geometry/distance.hpp"
 #include "vigil/geometry/scene.hpp"
+#include "vigil/watchdog/watchdog_params.hpp"
 
 namespace vigil::check {
 namespace {
@@ -53,7 +53,8 @@ int fail(const std::string& msg) {
 }
 /// A bad option or option value: exit 2, one line.
 int usage_error(const std::string& msg) {
-  std::fprintf(stderr, "vigil-check clearance: %s (see vigil-check clearance --help)\n", msg.c_str());
+  std::fprintf(stderr, "vigil-check clearance: %s (see vigil-check clearance --help)\n",
+               msg.c_str());
   return 2;
 }
 
@@ -78,7 +79,8 @@ json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 struct Options {
   std::string cell_dir, params, urdf, srdf, joints, mesh_a, mesh_b, pose_a, pose_b, json_file;
   double scale_a = 1.0, scale_b = 1.0, margin_m = 0.0, fail_below_mm = -1.0;
-  bool json = false, all_pairs = false, fail_below = false;  ///< json: JSON on stdout instead of text
+  bool json = false, all_pairs = false,
+       fail_below = false;  ///< json: JSON on stdout instead of text
 };
 
 /// x,y,z (m) and roll,pitch,yaw (deg) of --pose-a/--pose-b; an empty string when it is
@@ -86,15 +88,17 @@ struct Options {
 std::string parse_pose(const std::string& option, const std::string& text, Iso3& T) {
   double v[6];
   std::size_t n = 0;
-  if (!parse_list(text, 6, v, n)) return option + " '" + text + "': expected 6 numbers x,y,z,roll,pitch,yaw";
+  if (!parse_list(text, 6, v, n))
+    return option + " '" + text + "': expected 6 numbers x,y,z,roll,pitch,yaw";
   static constexpr const char* kNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
   for (std::size_t i = 0; i < 6; ++i) {
     const bool angle = i >= 3;
     const double limit = angle ? kMaxAngleDeg : kMaxCoordinateM;
     if (std::fabs(v[i]) > limit) {
       char buf[200];
-      std::snprintf(buf, sizeof buf, "%s: %s = %g %s is beyond %s = %g %s", option.c_str(), kNames[i], v[i],
-                    angle ? "deg" : "m", angle ? "kMaxAngleDeg" : "kMaxCoordinateM", limit, angle ? "deg" : "m");
+      std::snprintf(buf, sizeof buf, "%s: %s = %g %s is beyond %s = %g %s", option.c_str(),
+                    kNames[i], v[i], angle ? "deg" : "m",
+                    angle ? "kMaxAngleDeg" : "kMaxCoordinateM", limit, angle ? "deg" : "m");
       return buf;
     }
   }
@@ -111,10 +115,12 @@ int run_meshes(const Options& o) {
   if (o.mesh_a.empty() || o.mesh_b.empty()) return usage_error("--mesh-a and --mesh-b go together");
   Iso3 Ta = Iso3::Identity(), Tb = Iso3::Identity();
   if (!o.pose_a.empty()) {
-    if (const std::string why = parse_pose("--pose-a", o.pose_a, Ta); !why.empty()) return usage_error(why);
+    if (const std::string why = parse_pose("--pose-a", o.pose_a, Ta); !why.empty())
+      return usage_error(why);
   }
   if (!o.pose_b.empty()) {
-    if (const std::string why = parse_pose("--pose-b", o.pose_b, Tb); !why.empty()) return usage_error(why);
+    if (const std::string why = parse_pose("--pose-b", o.pose_b, Tb); !why.empty())
+      return usage_error(why);
   }
   auto a = ConvexShape::from_mesh_file(o.mesh_a, Vec3::Constant(o.scale_a), o.margin_m);
   if (!a) return fail(a.error().message);
@@ -138,8 +144,10 @@ int run_meshes(const Options& o) {
     if (!emit_json(o.json_file, j)) return 1;
   }
   if (!o.json) {
-    std::printf("mesh a: %s (hull of %zu vertices)\n", o.mesh_a.c_str(), a->hull_data()->vertices.size());
-    std::printf("mesh b: %s (hull of %zu vertices)\n", o.mesh_b.c_str(), b->hull_data()->vertices.size());
+    std::printf("mesh a: %s (hull of %zu vertices)\n", o.mesh_a.c_str(),
+                a->hull_data()->vertices.size());
+    std::printf("mesh b: %s (hull of %zu vertices)\n", o.mesh_b.c_str(),
+                b->hull_data()->vertices.size());
     std::printf("distance: %.3f mm (%s)%s\n", r.distance * 1e3, to_string(r.status),
                 collision ? "  COLLISION" : "");
     std::printf("witness a: %.6f %.6f %.6f m\nwitness b: %.6f %.6f %.6f m\n", r.point_a.x(),
@@ -150,11 +158,13 @@ int run_meshes(const Options& o) {
 }
 
 int run_cell(const Options& o) {
-  auto cell = !o.urdf.empty() ? cell::load_cell(o.urdf, o.srdf)
-                              : cell::load_cell(o.cell_dir.empty() ? cell::reference_cell_dir()
-                                                                   : std::filesystem::path(o.cell_dir));
+  auto cell = !o.urdf.empty()
+                  ? cell::load_cell(o.urdf, o.srdf)
+                  : cell::load_cell(o.cell_dir.empty() ? cell::reference_cell_dir()
+                                                       : std::filesystem::path(o.cell_dir));
   if (!cell) return fail(cell.error().message);
-  const std::filesystem::path cell_dir = !o.urdf.empty() ? std::filesystem::path(o.urdf).parent_path()
+  const std::filesystem::path cell_dir = !o.urdf.empty()
+                                             ? std::filesystem::path(o.urdf).parent_path()
                                          : o.cell_dir.empty() ? cell::reference_cell_dir()
                                                               : std::filesystem::path(o.cell_dir);
   // The watchdog's thresholds (its watchdog: section), so that "under d_low" means what the
@@ -179,10 +189,13 @@ int run_cell(const Options& o) {
     scene->set_all_thresholds(wd->default_d_low_m, wd->default_d_high_m);
     for (const auto& t : wd->pairs) {
       auto st = scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
-      if (!st) return fail(params.string() + ": watchdog.pairs " + t.link_a + "/" + t.link_b + ": " + st.error().message);
+      if (!st)
+        return fail(params.string() + ": watchdog.pairs " + t.link_a + "/" + t.link_b + ": " +
+                    st.error().message);
     }
   }
-  const std::string thresholds = wd ? "watchdog: section of " + params.string() : "scene defaults (10/50 mm)";
+  const std::string thresholds =
+      wd ? "watchdog: section of " + params.string() : "scene defaults (10/50 mm)";
   const std::size_t dof = cell->tree.dof;
   JointArray q = cell->home;
   if (!o.joints.empty() && o.joints != "home") {
@@ -190,18 +203,19 @@ int run_cell(const Options& o) {
     std::size_t n = 0;
     if (!parse_list(o.joints, 0, v, n) || n > kMaxJoints) {
       return usage_error("--joints '" + o.joints + "': expected " + std::to_string(dof) +
-                  " comma-separated numbers (degrees)");
+                         " comma-separated numbers (degrees)");
     }
     if (n != dof) {
       return usage_error("--joints: got " + std::to_string(n) + " values, the cell has " +
-                  std::to_string(dof) + " joints (arm J1..J6, then the table)");
+                         std::to_string(dof) + " joints (arm J1..J6, then the table)");
     }
     q = JointArray{};
     for (std::size_t i = 0; i < n; ++i) {
       // Joints without finite limits (the continuous table) are still bounded.
       if (std::fabs(v[i]) > kMaxAngleDeg) {
         char buf[200];
-        std::snprintf(buf, sizeof buf, "--joints: value %zu = %g deg is beyond kMaxAngleDeg = %g deg", i + 1, v[i],
+        std::snprintf(buf, sizeof buf,
+                      "--joints: value %zu = %g deg is beyond kMaxAngleDeg = %g deg", i + 1, v[i],
                       kMaxAngleDeg);
         return usage_error(buf);
       }
@@ -210,12 +224,14 @@ int run_cell(const Options& o) {
     for (const auto& j : cell->tree.joints) {
       if (j.q_index < 0 || j.type != kinematics::JointType::Revolute) continue;
       const Scalar x = q[static_cast<std::size_t>(j.q_index)];
-      if (std::isfinite(j.lower) && std::isfinite(j.upper) && (x < j.lower - 1e-9 || x > j.upper + 1e-9)) {
+      if (std::isfinite(j.lower) && std::isfinite(j.upper) &&
+          (x < j.lower - 1e-9 || x > j.upper + 1e-9)) {
         const std::string name = static_cast<std::size_t>(j.q_index) < cell->joint_names.size()
                                      ? cell->joint_names[static_cast<std::size_t>(j.q_index)]
                                      : "joint " + std::to_string(j.q_index + 1);
         char buf[200];
-        std::snprintf(buf, sizeof buf, "--joints: %s = %.3f deg is outside its limits [%.3f, %.3f] deg",
+        std::snprintf(buf, sizeof buf,
+                      "--joints: %s = %.3f deg is outside its limits [%.3f, %.3f] deg",
                       name.c_str(), rad2deg(x), rad2deg(j.lower), rad2deg(j.upper));
         return usage_error(buf);
       }
@@ -238,12 +254,15 @@ int run_cell(const Options& o) {
   std::vector<int> order(scene->pair_count());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
   std::sort(order.begin(), order.end(), [&](int x, int y) {
-    return res.pairs[static_cast<std::size_t>(x)].distance < res.pairs[static_cast<std::size_t>(y)].distance;
+    return res.pairs[static_cast<std::size_t>(x)].distance <
+           res.pairs[static_cast<std::size_t>(y)].distance;
   });
   std::vector<double> joints_deg;
   for (std::size_t i = 0; i < dof; ++i) joints_deg.push_back(rad2deg(q[i]));
-  const std::string closest_a = res.closest_pair >= 0 ? scene->body(scene->pair(res.closest_pair).body_a).name : "";
-  const std::string closest_b = res.closest_pair >= 0 ? scene->body(scene->pair(res.closest_pair).body_b).name : "";
+  const std::string closest_a =
+      res.closest_pair >= 0 ? scene->body(scene->pair(res.closest_pair).body_a).name : "";
+  const std::string closest_b =
+      res.closest_pair >= 0 ? scene->body(scene->pair(res.closest_pair).body_b).name : "";
   if (!o.json_file.empty()) {
     json j = {{"mode", "cell"},
               {"cell", cell->name},
@@ -269,22 +288,27 @@ int run_cell(const Options& o) {
     j["under_d_low"] = under;
     if (o.all_pairs) {
       json all = json::array();
-      for (std::size_t k = 0; k < scene->pair_count(); ++k) all.push_back(pair_json(static_cast<int>(k)));
+      for (std::size_t k = 0; k < scene->pair_count(); ++k)
+        all.push_back(pair_json(static_cast<int>(k)));
       j["pair_distances"] = all;
     }
     if (!emit_json(o.json_file, j)) return 1;
   }
   if (!o.json) {
     std::printf("cell: %s (%s, %zu bodies, %zu pairs), fingerprint %s\n", cell_dir.string().c_str(),
-                cell->name.c_str(), scene->body_count(), scene->pair_count(), fingerprint->short_hex().c_str());
+                cell->name.c_str(), scene->body_count(), scene->pair_count(),
+                fingerprint->short_hex().c_str());
     std::printf("thresholds: %s\n", thresholds.c_str());
     std::printf("joints (deg):");
     for (double d : joints_deg) std::printf(" %.3f", d);
-    std::printf("\nmin clearance: %.3f mm  %s <-> %s  (%s%s)\n", res.min_distance * 1e3, closest_a.c_str(),
-                closest_b.c_str(), to_string(res.closest_status), res.min_exact ? "" : ", lower bound");
-    std::printf("witness a: %.6f %.6f %.6f m\nwitness b: %.6f %.6f %.6f m\n", res.point_a.x(), res.point_a.y(),
-                res.point_a.z(), res.point_b.x(), res.point_b.y(), res.point_b.z());
-    std::printf("collision: %s\npairs under d_low: %zu\n", res.collision ? "YES" : "no", res.under_low.size());
+    std::printf("\nmin clearance: %.3f mm  %s <-> %s  (%s%s)\n", res.min_distance * 1e3,
+                closest_a.c_str(), closest_b.c_str(), to_string(res.closest_status),
+                res.min_exact ? "" : ", lower bound");
+    std::printf("witness a: %.6f %.6f %.6f m\nwitness b: %.6f %.6f %.6f m\n", res.point_a.x(),
+                res.point_a.y(), res.point_a.z(), res.point_b.x(), res.point_b.y(),
+                res.point_b.z());
+    std::printf("collision: %s\npairs under d_low: %zu\n", res.collision ? "YES" : "no",
+                res.under_low.size());
     for (auto k : res.under_low) {
       std::printf("  %-44s %9.3f mm (d_low %.1f mm)\n", scene->pair_name(k).c_str(),
                   res.pairs[k].distance * 1e3, scene->pair(k).d_low * 1e3);
@@ -372,9 +396,11 @@ int run(int argc, char** argv) {
   if (meshes && (!o.cell_dir.empty() || !o.urdf.empty() || !o.joints.empty())) {
     return usage_error("--mesh-a/--mesh-b cannot be combined with --cell, --urdf or --joints");
   }
-  if (!o.cell_dir.empty() && !o.urdf.empty()) return usage_error("--cell and --urdf exclude each other");
+  if (!o.cell_dir.empty() && !o.urdf.empty())
+    return usage_error("--cell and --urdf exclude each other");
   if (!o.srdf.empty() && o.urdf.empty()) return usage_error("--srdf needs --urdf");
-  if (!o.params.empty() && meshes) return usage_error("--params is for cell mode, not with --mesh-a/--mesh-b");
+  if (!o.params.empty() && meshes)
+    return usage_error("--params is for cell mode, not with --mesh-a/--mesh-b");
   return meshes ? run_meshes(o) : run_cell(o);
 }
 

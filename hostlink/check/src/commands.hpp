@@ -30,8 +30,8 @@ bool parse_list(const std::string& text, std::size_t count, double* out, std::si
 
 }  // namespace vigil::check
 
-#define VIGIL_CHECK_COMMAND(ident, summary, fn)                                  \
-  namespace {                                                                    \
-  [[maybe_unused]] const bool vigil_check_registered_##ident =                   \
-      ::vigil::check::register_command({#ident, summary, fn});                   \
+#define VIGIL_CHECK_COMMAND(ident, summary, fn)                \
+  namespace {                                                  \
+  [[maybe_unused]] const bool vigil_check_registered_##ident = \
+      ::vigil::check::register_command({#ident, summary, fn}); \
   }

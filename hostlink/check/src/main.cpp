@@ -18,9 +18,11 @@ std::vector<Command>& registry() {
 }
 
 void usage(FILE* f) {
-  std::fprintf(f, "usage: vigil-check COMMAND [OPTIONS]   (vigil-check COMMAND --help)\n\ncommands:\n");
+  std::fprintf(
+      f, "usage: vigil-check COMMAND [OPTIONS]   (vigil-check COMMAND --help)\n\ncommands:\n");
   auto cmds = registry();
-  std::sort(cmds.begin(), cmds.end(), [](const Command& a, const Command& b) { return std::strcmp(a.name, b.name) < 0; });
+  std::sort(cmds.begin(), cmds.end(),
+            [](const Command& a, const Command& b) { return std::strcmp(a.name, b.name) < 0; });
   for (const auto& c : cmds) std::fprintf(f, "  %-12s %s\n", c.name, c.summary);
 }
 }  // namespace
@@ -46,7 +48,8 @@ bool parse_list(const std::string& text, std::size_t count, double* out, std::si
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (count > 0 && n >= count) return false;
     double v = 0;
     if (!parse_double(item, v)) return false;

@@ -5,27 +5,27 @@
 // `controller:` and `native_obstacles:` parameters): an instruction the controller would abort
 // (native_obstacle, joint limit, unreachable) is refused as well.
 #include <cmath>
-#include <memory>
-#include <vector>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "vigil/core/text_file.hpp"
-#include "vigil/core/parse_number.hpp"
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/core/parse_number.hpp"
+#include "vigil/core/text_file.hpp"
 #include "vigil/firmware/controller.hpp"
+#include "vigil/scenario/template.hpp"
 #include "vigil/sim/dds_state_encoding.hpp"
 #include "vigil/sim/options.hpp"
 #include "vigil/sim/params.hpp"
 #include "vigil/sim/plant.hpp"
-#include "vigil/scenario/template.hpp"
 #include "vigil/sim/program.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
 
@@ -34,7 +34,8 @@ namespace {
 using namespace vigil;
 
 constexpr const char* kUsage =
-    "usage: vigil-check program FILE [--cell DIR] [--params FILE] [--var NAME=VALUE]... [--json FILE|-]\n"
+    "usage: vigil-check program FILE [--cell DIR] [--params FILE] [--var NAME=VALUE]... [--json "
+    "FILE|-]\n"
     "  Sweeps every move of the program through the cell (watchdog: thresholds of\n"
     "  params.yaml), then replays the controller's own run of it (firmware core, virtual time,\n"
     "  the controller: and native_obstacles: sections): an instruction the controller would\n"
@@ -58,19 +59,21 @@ int input_error(const std::string& msg) {
 struct ControllerReplay {
   bool completed = false;
   bool aborted = false;
-  std::size_t instruction = 0;   ///< index of the aborted instruction
-  std::string reason;            ///< e.g. "native_obstacle work_table_envelope"
-  double time_s = 0.0;           ///< controller time of the abort
+  std::size_t instruction = 0;  ///< index of the aborted instruction
+  std::string reason;           ///< e.g. "native_obstacle work_table_envelope"
+  double time_s = 0.0;          ///< controller time of the abort
 };
 
-ControllerReplay replay_controller(const sim::SimParams& params, const std::vector<firmware::MoveSpec>& moves) {
+ControllerReplay replay_controller(const sim::SimParams& params,
+                                   const std::vector<firmware::MoveSpec>& moves) {
   ControllerReplay r;
   firmware::ControllerConfig cfg = params.controller;
   cfg.heartbeat.enabled = false;  // no watchdog: the controller's own checks only
   auto ctl = std::make_unique<firmware::Controller>(cfg);
   if (!ctl->load_program(moves.data(), moves.size())) {
     r.aborted = true;
-    r.reason = "the controller refused the program (" + std::to_string(moves.size()) + " instructions)";
+    r.reason =
+        "the controller refused the program (" + std::to_string(moves.size()) + " instructions)";
     return r;
   }
   const double dt = static_cast<double>(cfg.cycle_ns) * 1e-9;
@@ -90,7 +93,8 @@ ControllerReplay replay_controller(const sim::SimParams& params, const std::vect
       r.instruction = out->instructions_done;
       r.time_s = static_cast<double>(in.time_ns) * 1e-9;
       r.reason = firmware::to_string(out->stop_reason);
-      if (out->stop_reason == firmware::StopReason::NativeObstacle && out->fault_code < params.obstacle_names.size()) {
+      if (out->stop_reason == firmware::StopReason::NativeObstacle &&
+          out->fault_code < params.obstacle_names.size()) {
         r.reason += " " + params.obstacle_names[out->fault_code];
       }
       return r;
@@ -121,10 +125,13 @@ int run(int argc, char** argv) {
       if (a == "--json") json_file = v;
       if (a == "--var") {
         const auto eq = v.find('=');
-        if (eq == std::string::npos || eq == 0) return usage_error("--var '" + v + "': expected NAME=NUMBER");
+        if (eq == std::string::npos || eq == 0)
+          return usage_error("--var '" + v + "': expected NAME=NUMBER");
         const std::string text = v.substr(eq + 1);
         const auto num = parse_double(text);
-        if (!num) return usage_error(describe_number_error("--var " + v.substr(0, eq), text, num.error(), "a number"));
+        if (!num)
+          return usage_error(
+              describe_number_error("--var " + v.substr(0, eq), text, num.error(), "a number"));
         vars[v.substr(0, eq)] = *num;
       }
     } else if (!a.empty() && a[0] != '-' && file.empty()) {
@@ -162,8 +169,8 @@ int run(int argc, char** argv) {
   auto prog = sim::parse_program_text(text, file, ctx);
   if (!prog) return input_error(prog.error().message);
   if (!json) {
-    std::printf("cell %s (fingerprint %s), params %s\n", cell_dir.c_str(), fingerprint->short_hex().c_str(),
-                params.c_str());
+    std::printf("cell %s (fingerprint %s), params %s\n", cell_dir.c_str(),
+                fingerprint->short_hex().c_str(), params.c_str());
   }
   JointArray q = cfg.initial_q_rad;
   std::size_t refused = 0;
@@ -181,11 +188,15 @@ int run(int argc, char** argv) {
         min_pair = setup->oracle->pair_name(p);
       }
     }
-    rows.push_back({{"line", m.id}, {"allowed", v.allowed}, {"reason", v.reason},
-                    {"min_clearance_mm", min_mm < 1e9 ? nlohmann::json(min_mm) : nlohmann::json(nullptr)},
-                    {"pair", min_pair}});
+    rows.push_back(
+        {{"line", m.id},
+         {"allowed", v.allowed},
+         {"reason", v.reason},
+         {"min_clearance_mm", min_mm < 1e9 ? nlohmann::json(min_mm) : nlohmann::json(nullptr)},
+         {"pair", min_pair}});
     if (v.allowed && !json && min_mm < 1e9)
-      std::printf("%s:%u: ok, min clearance %.1f mm (%s)\n", file.c_str(), m.id, min_mm, min_pair.c_str());
+      std::printf("%s:%u: ok, min clearance %.1f mm (%s)\n", file.c_str(), m.id, min_mm,
+                  min_pair.c_str());
     if (!v.allowed) {
       ++refused;
       if (!json) std::printf("%s:%u: REFUSED %s\n", file.c_str(), m.id, v.reason);
@@ -196,8 +207,8 @@ int run(int argc, char** argv) {
   }
   // The controller's own run: its native envelopes, joint limits and IK on the same program.
   const ControllerReplay replay = replay_controller(*sim_params, prog->moves);
-  nlohmann::json controller_json = {{"completed", replay.completed}, {"aborted", replay.aborted},
-                                    {"reason", replay.reason}};
+  nlohmann::json controller_json = {
+      {"completed", replay.completed}, {"aborted", replay.aborted}, {"reason", replay.reason}};
   if (replay.aborted) {
     const std::uint32_t line =
         replay.instruction < prog->moves.size() ? prog->moves[replay.instruction].id : 0;
@@ -205,8 +216,8 @@ int run(int argc, char** argv) {
     controller_json["time_s"] = replay.time_s;
     ++refused;
     if (!json) {
-      std::printf("%s:%u: REFUSED the controller aborts the program here (%s at %.2f s)\n", file.c_str(), line,
-                  replay.reason.c_str(), replay.time_s);
+      std::printf("%s:%u: REFUSED the controller aborts the program here (%s at %.2f s)\n",
+                  file.c_str(), line, replay.reason.c_str(), replay.time_s);
     }
     for (auto& row : rows) {
       if (row["line"] == line) {
@@ -247,4 +258,5 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-VIGIL_CHECK_COMMAND(program, "sweep every move of a program through the cell (pre-motion check)", run);
+VIGIL_CHECK_COMMAND(program, "sweep every move of a program through the cell (pre-motion check)",
+                    run);

@@ -19,9 +19,12 @@ namespace vigil::link {
 
 const char* to_string(LinkError e) noexcept {
   switch (e) {
-    case LinkError::Dds: return "dds";
-    case LinkError::BadConfig: return "bad_config";
-    case LinkError::Security: return "security";
+    case LinkError::Dds:
+      return "dds";
+    case LinkError::BadConfig:
+      return "bad_config";
+    case LinkError::Security:
+      return "security";
   }
   return "invalid";
 }
@@ -34,8 +37,10 @@ enum TxTopic : std::uint8_t { kTxHeartbeat = 0, kTxRequest = 1, kTxMotion = 2 };
 struct RxPacket {
   std::uint8_t topic = kRxState;
   std::uint64_t writer = 0;
-  std::uint64_t epoch = 0;  ///< state: the binding it arrived under (a new binding restarts the sequence)
-  std::int64_t arrival_ns = 0;  ///< state: taken from DDS (listener, PC CLOCK_MONOTONIC); 0: unknown
+  std::uint64_t epoch =
+      0;  ///< state: the binding it arrived under (a new binding restarts the sequence)
+  std::int64_t arrival_ns =
+      0;  ///< state: taken from DDS (listener, PC CLOCK_MONOTONIC); 0: unknown
   std::int64_t offered_ns = 0;  ///< handed to the rx impairment (its delay counts from here)
   union {
     vigil_wire_RobotState state;
@@ -76,7 +81,8 @@ struct ControllerBinding {
 
   bool intruder(std::uint64_t p) const noexcept { return intruders.contains(p); }
   /// True when a state of `writer` (participant p) arriving at t is the bound controller's.
-  bool admit(std::uint64_t writer, std::uint64_t p, const std::array<std::uint8_t, 16>& guid, std::int64_t t) noexcept {
+  bool admit(std::uint64_t writer, std::uint64_t p, const std::array<std::uint8_t, 16>& guid,
+             std::int64_t t) noexcept {
     if (bound != 0 && t - last_ns > lost_ns) {  // silent too long: the next one may bind
       bound = 0;
       ++c.controller_lost;
@@ -89,8 +95,10 @@ struct ControllerBinding {
       bound = p;
       ++epoch;
       ++c.controller_bindings;
-      if (first == 0) first = p;
-      else if (p != first) ++restarts;
+      if (first == 0)
+        first = p;
+      else if (p != first)
+        ++restarts;
       first = p;
       c.bound_guid = guid;
     }
@@ -110,7 +118,8 @@ struct ControllerBinding {
 struct WatchdogLink::Impl {
   // Declared first, destroyed last: deleting the participant deletes every child entity.
   wire::Participant participant;
-  wire::Topic state_topic, heartbeat_topic, request_topic, motion_topic, ack_topic, diagnostics_topic;
+  wire::Topic state_topic, heartbeat_topic, request_topic, motion_topic, ack_topic,
+      diagnostics_topic;
   wire::Reader<vigil_wire_RobotState> state_reader;
   wire::Reader<vigil_wire_Ack> ack_reader;
   wire::Writer<vigil_wire_Heartbeat> heartbeat_writer;
@@ -121,7 +130,8 @@ struct WatchdogLink::Impl {
   wire::Entity waitset;
   wire::Entity wake;  ///< guard condition: the state listener took something
   ControllerBinding binding;
-  wire::SpscRing<RxPacket, kStateRxRingCapacity> state_ring{};  ///< bound controller's states (listener -> loop)
+  wire::SpscRing<RxPacket, kStateRxRingCapacity>
+      state_ring{};  ///< bound controller's states (listener -> loop)
   std::uint64_t epoch_seen = 0;
 
   /// Cyclone thread: every state is taken on arrival (a flood cannot overwrite the genuine one
@@ -140,7 +150,8 @@ struct WatchdogLink::Impl {
       for (dds_return_t i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;
         std::array<std::uint8_t, 16> guid{};
-        const std::uint64_t p = m.binding.writers.participant_of(reader, infos[i].publication_handle, guid);
+        const std::uint64_t p =
+            m.binding.writers.participant_of(reader, infos[i].publication_handle, guid);
         if (p == 0) {
           ++m.binding.c.unknown_writer;
           continue;
@@ -158,7 +169,8 @@ struct WatchdogLink::Impl {
     }
     if (any) (void)dds_set_guardcondition(m.wake.handle(), true);
   }
-  static void on_state_matched(dds_entity_t, const dds_subscription_matched_status_t st, void* arg) {
+  static void on_state_matched(dds_entity_t, const dds_subscription_matched_status_t st,
+                               void* arg) {
     auto& m = *static_cast<Impl*>(arg);
     if (st.current_count_change >= 0) return;
     const std::lock_guard<std::mutex> lock(m.binding.mu);
@@ -174,7 +186,8 @@ struct WatchdogLink::Impl {
   FixedFifo<wire::RobotState, 64> states;
   /// Per queued state: when it was due for processing (arrival + the impairment's own delay).
   FixedFifo<std::int64_t, 64> state_due_ns;
-  /// Requests awaiting their acknowledgement (kind, seq, send time); the oldest is dropped when full.
+  /// Requests awaiting their acknowledgement (kind, seq, send time); the oldest is dropped when
+  /// full.
   struct Pending {
     wire::RequestKind kind = wire::RequestKind::MonitorSpeed;
     std::uint32_t seq = 0;
@@ -192,8 +205,8 @@ struct WatchdogLink::Impl {
   std::array<dds_sample_info_t, 8> infos{};
 };
 
-Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(const WatchdogLinkConfig& cfg,
-                                                                             std::int64_t now_ns) {
+Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(
+    const WatchdogLinkConfig& cfg, std::int64_t now_ns) {
   if (cfg.heartbeat_period_ns < 1'000'000 || cfg.heartbeat_period_ns > 1'000'000'000) {
     return Error<LinkError>{LinkError::BadConfig, "heartbeat period must be within 1..1000 ms"};
   }
@@ -212,16 +225,20 @@ Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(con
   Impl& m = *self->impl_;
   m.participant = std::move(*pp);
 
-#define VIGIL_TRY(dst, expr)          \
-  do {                                \
-    auto r_ = (expr);                 \
+#define VIGIL_TRY(dst, expr)              \
+  do {                                    \
+    auto r_ = (expr);                     \
     if (!r_) return dds_fail(r_.error()); \
-    dst = std::move(*r_);             \
+    dst = std::move(*r_);                 \
   } while (0)
-  VIGIL_TRY(m.state_topic, wire::Topic::create(m.participant, &vigil_wire_RobotState_desc, wire::kStateTopic));
-  VIGIL_TRY(m.heartbeat_topic, wire::Topic::create(m.participant, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic));
-  VIGIL_TRY(m.request_topic, wire::Topic::create(m.participant, &vigil_wire_Request_desc, wire::kRequestTopic));
-  VIGIL_TRY(m.motion_topic, wire::Topic::create(m.participant, &vigil_wire_MotionInstruction_desc, wire::kMotionTopic));
+  VIGIL_TRY(m.state_topic,
+            wire::Topic::create(m.participant, &vigil_wire_RobotState_desc, wire::kStateTopic));
+  VIGIL_TRY(m.heartbeat_topic,
+            wire::Topic::create(m.participant, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic));
+  VIGIL_TRY(m.request_topic,
+            wire::Topic::create(m.participant, &vigil_wire_Request_desc, wire::kRequestTopic));
+  VIGIL_TRY(m.motion_topic, wire::Topic::create(m.participant, &vigil_wire_MotionInstruction_desc,
+                                                wire::kMotionTopic));
   VIGIL_TRY(m.ack_topic, wire::Topic::create(m.participant, &vigil_wire_Ack_desc, wire::kAckTopic));
 
   // QoS per topic: docs/link.md, "Topics and QoS".
@@ -240,25 +257,31 @@ Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(con
     dds_listener_t* l = dds_create_listener(&m);
     dds_lset_data_available(l, &Impl::on_state);
     dds_lset_subscription_matched(l, &Impl::on_state_matched);
-    auto r = wire::Reader<vigil_wire_RobotState>::create(m.participant, m.state_topic, state_qos, l);
+    auto r =
+        wire::Reader<vigil_wire_RobotState>::create(m.participant, m.state_topic, state_qos, l);
     dds_delete_listener(l);
     if (!r) return dds_fail(r.error());
     m.state_reader = std::move(*r);
   }
-  VIGIL_TRY(m.ack_reader, wire::Reader<vigil_wire_Ack>::create(m.participant, m.ack_topic, ack_qos));
-  VIGIL_TRY(m.heartbeat_writer,
-            wire::Writer<vigil_wire_Heartbeat>::create(m.participant, m.heartbeat_topic, heartbeat_qos));
-  VIGIL_TRY(m.request_writer, wire::Writer<vigil_wire_Request>::create(m.participant, m.request_topic, request_qos));
-  VIGIL_TRY(m.motion_writer,
-            wire::Writer<vigil_wire_MotionInstruction>::create(m.participant, m.motion_topic, motion_qos));
+  VIGIL_TRY(m.ack_reader,
+            wire::Reader<vigil_wire_Ack>::create(m.participant, m.ack_topic, ack_qos));
+  VIGIL_TRY(m.heartbeat_writer, wire::Writer<vigil_wire_Heartbeat>::create(
+                                    m.participant, m.heartbeat_topic, heartbeat_qos));
+  VIGIL_TRY(m.request_writer,
+            wire::Writer<vigil_wire_Request>::create(m.participant, m.request_topic, request_qos));
+  VIGIL_TRY(m.motion_writer, wire::Writer<vigil_wire_MotionInstruction>::create(
+                                 m.participant, m.motion_topic, motion_qos));
 #undef VIGIL_TRY
   // The viewers' topic is never a reason not to guard: a permissions document made before it
   // existed refuses the writer, and the watchdog then runs without diagnostics (said at start).
-  if (auto t = wire::Topic::create(m.participant, &vigil_wire_Diagnostics_desc, wire::kDiagnosticsTopic); !t) {
+  if (auto t =
+          wire::Topic::create(m.participant, &vigil_wire_Diagnostics_desc, wire::kDiagnosticsTopic);
+      !t) {
     self->diagnostics_error_ = t.error().message;
   } else {
     m.diagnostics_topic = std::move(*t);
-    auto w = wire::Writer<vigil_wire_Diagnostics>::create(m.participant, m.diagnostics_topic, diagnostics_qos);
+    auto w = wire::Writer<vigil_wire_Diagnostics>::create(m.participant, m.diagnostics_topic,
+                                                          diagnostics_qos);
     if (w) {
       m.diagnostics_writer = std::move(*w);
     } else {
@@ -344,8 +367,10 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
         ++m.counters.rejected[static_cast<std::size_t>(d.reason)];
         continue;
       }
-      if (a.code == wire::AckCode::Accepted) ++stats_.acks_accepted;
-      else ++stats_.acks_rejected;
+      if (a.code == wire::AckCode::Accepted)
+        ++stats_.acks_accepted;
+      else
+        ++stats_.acks_rejected;
       settle_request(a.kind, a.seq);
       (void)m.acks.push(a);
       continue;
@@ -363,13 +388,18 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
     std::uint32_t gap = 0;
     bool new_writer = false;
     switch (state_seq_.check(p.writer, s.seq, gap, new_writer)) {
-      case wire::SeqVerdict::Duplicate: ++stats_.states_duplicate; continue;
-      case wire::SeqVerdict::Stale: ++stats_.states_stale; continue;
+      case wire::SeqVerdict::Duplicate:
+        ++stats_.states_duplicate;
+        continue;
+      case wire::SeqVerdict::Stale:
+        ++stats_.states_stale;
+        continue;
       case wire::SeqVerdict::Jump:
         ++m.counters.malformed;
         ++m.counters.rejected[static_cast<std::size_t>(wire::RejectReason::SequenceJump)];
         continue;
-      case wire::SeqVerdict::Accept: break;
+      case wire::SeqVerdict::Accept:
+        break;
     }
     stats_.states_lost += gap;
     ++stats_.states_received;
@@ -381,7 +411,8 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
       const auto& slot = m.sent[s.echo_heartbeat_seq % m.sent.size()];
       if (slot.first == s.echo_heartbeat_seq && slot.second == s.echo_heartbeat_send_time_ns) {
         last_echo_seq_ = s.echo_heartbeat_seq;
-        const std::int64_t rtt = now_ns - s.echo_heartbeat_send_time_ns - std::max<std::int64_t>(0, s.echo_hold_ns);
+        const std::int64_t rtt =
+            now_ns - s.echo_heartbeat_send_time_ns - std::max<std::int64_t>(0, s.echo_hold_ns);
         if (rtt >= 0) {
           rtt_.record_ns(rtt);
           stats_.rtt_last_ns = rtt;
@@ -392,13 +423,15 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
     }
     if (!m.states.push(s)) continue;
     // Due: when it reached this process, plus the delay the rx impairment meant to add.
-    const std::int64_t arrived = p.arrival_ns > 0 ? std::min(p.arrival_ns, p.offered_ns) : p.offered_ns;
+    const std::int64_t arrived =
+        p.arrival_ns > 0 ? std::min(p.arrival_ns, p.offered_ns) : p.offered_ns;
     (void)m.state_due_ns.push(arrived + std::max<std::int64_t>(0, release_ns - p.offered_ns));
   }
   expire_requests(now_ns);
 }
 
-void WatchdogLink::track_request(wire::RequestKind kind, std::uint32_t seq, std::int64_t now_ns) noexcept {
+void WatchdogLink::track_request(wire::RequestKind kind, std::uint32_t seq,
+                                 std::int64_t now_ns) noexcept {
   Impl& m = *impl_;
   Impl::Pending& slot = m.pending[m.pending_next];
   if (slot.used) {  // the ring is full: the oldest counts as missed
@@ -422,7 +455,8 @@ void WatchdogLink::settle_request(wire::RequestKind kind, std::uint32_t seq) noe
 void WatchdogLink::expire_requests(std::int64_t now_ns) noexcept {
   // In time: two of the longest round trip measured plus two heartbeat periods; before the first
   // round trip nothing is known about the link: one second.
-  const std::int64_t rtt = rtt_.count() > 0 ? std::max(stats_.rtt_last_ns, rtt_.max_ns()) : 500'000'000;
+  const std::int64_t rtt =
+      rtt_.count() > 0 ? std::max(stats_.rtt_last_ns, rtt_.max_ns()) : 500'000'000;
   const std::int64_t timeout = 2 * std::max<std::int64_t>(0, rtt) + 2 * cfg_.heartbeat_period_ns;
   for (Impl::Pending& q : impl_->pending) {
     if (q.used && now_ns - q.sent_ns > timeout) {
@@ -438,7 +472,8 @@ bool WatchdogLink::next_state(std::int64_t now_ns, wire::RobotState& out) noexce
   return next_state(now_ns, out, due);
 }
 
-bool WatchdogLink::next_state(std::int64_t now_ns, wire::RobotState& out, std::int64_t& due_ns) noexcept {
+bool WatchdogLink::next_state(std::int64_t now_ns, wire::RobotState& out,
+                              std::int64_t& due_ns) noexcept {
   pump_rx(now_ns);
   if (!impl_->states.pop(out)) return false;
   if (!impl_->state_due_ns.pop(due_ns)) due_ns = now_ns;
@@ -454,9 +489,15 @@ void WatchdogLink::enqueue_tx(int topic, const void* sample, std::int64_t now_ns
   TxPacket p;
   p.topic = static_cast<std::uint8_t>(topic);
   switch (topic) {
-    case kTxHeartbeat: std::memcpy(&p.u.heartbeat, sample, sizeof p.u.heartbeat); break;
-    case kTxRequest: std::memcpy(&p.u.request, sample, sizeof p.u.request); break;
-    default: std::memcpy(&p.u.motion, sample, sizeof p.u.motion); break;
+    case kTxHeartbeat:
+      std::memcpy(&p.u.heartbeat, sample, sizeof p.u.heartbeat);
+      break;
+    case kTxRequest:
+      std::memcpy(&p.u.request, sample, sizeof p.u.request);
+      break;
+    default:
+      std::memcpy(&p.u.motion, sample, sizeof p.u.motion);
+      break;
   }
   impl_->tx.offer(p, now_ns);
 }
@@ -470,7 +511,8 @@ void WatchdogLink::send_heartbeat(std::int64_t now_ns) noexcept {
   hb.pc_hold_ns = last_state_delivery_ns_ >= 0 ? now_ns - last_state_delivery_ns_ : 0;
   const auto last = [this](wire::RequestKind k) { return request_seq_[static_cast<int>(k)]; };
   hb.estop_request_seq = last(wire::RequestKind::EStop);
-  hb.estop_wanted = estop_wanted_ && hb.estop_request_seq != 0;  // a wish names the request carrying it
+  hb.estop_wanted =
+      estop_wanted_ && hb.estop_request_seq != 0;  // a wish names the request carrying it
   hb.monitor_speed_request_seq = last(wire::RequestKind::MonitorSpeed);
   hb.monitor_speed_target_pct = last_speed_pct_;
   hb.feedback_request_seq = last(wire::RequestKind::PendantFeedback);
@@ -495,9 +537,15 @@ void WatchdogLink::service(std::int64_t now_ns) noexcept {
   while (m.tx.pop_due(now_ns, p)) {
     wire::DdsStatus st{};
     switch (p.topic) {
-      case kTxHeartbeat: st = m.heartbeat_writer.write(p.u.heartbeat); break;
-      case kTxRequest: st = m.request_writer.write(p.u.request); break;
-      default: st = m.motion_writer.write(p.u.motion); break;
+      case kTxHeartbeat:
+        st = m.heartbeat_writer.write(p.u.heartbeat);
+        break;
+      case kTxRequest:
+        st = m.request_writer.write(p.u.request);
+        break;
+      default:
+        st = m.motion_writer.write(p.u.motion);
+        break;
     }
     if (!st.ok()) ++m.counters.write_errors;
   }

@@ -117,25 +117,45 @@ std::string range_text(const config::Range& r) {
 /// A planner value from an option, within the range the planner: section allows for it.
 double number(const std::string& opt, const std::string& v, const config::Range& r) {
   const auto d = parse_double(v, r.min, r.max);
-  if (!d) fail(kExitUsage, describe_number_error(opt, v, d.error(), "a number in " + range_text(r)));
+  if (!d)
+    fail(kExitUsage, describe_number_error(opt, v, d.error(), "a number in " + range_text(r)));
   return *d;
 }
 
 int integer(const std::string& opt, const std::string& v, const config::Range& r) {
   const auto n = parse_int<int>(v, static_cast<int>(r.min), static_cast<int>(r.max));
-  if (!n) fail(kExitUsage, describe_number_error(opt, v, n.error(), "an integer in " + range_text(r)));
+  if (!n)
+    fail(kExitUsage, describe_number_error(opt, v, n.error(), "an integer in " + range_text(r)));
   return *n;
 }
 
 /// Options that set a planner value: name -> number of arguments.
 int arity(const std::string& opt) {
-  static const std::vector<std::pair<std::string, int>> kOpts{
-      {"--pattern", 1}, {"--part-radius", 1}, {"--part-height", 1}, {"--grid-size", 2},
-      {"--passes", 1}, {"--standoff", 1}, {"--ring-z", 2}, {"--elevation", 2}, {"--roll", 1},
-      {"--speed", 1}, {"--dt", 1}, {"--rows", 1}, {"--substeps", 1}, {"--table-speed", 1},
-      {"--table-accel", 1}, {"--k-a", 1}, {"--k-omega", 1}, {"--k-f", 1}, {"--horizon", 1},
-      {"--start-stride", 1}, {"--branch", 1}, {"--gamma-joint", 1}, {"--gamma-collision", 1},
-      {"--combine", 1}, {"--no-dp", 0}};
+  static const std::vector<std::pair<std::string, int>> kOpts{{"--pattern", 1},
+                                                              {"--part-radius", 1},
+                                                              {"--part-height", 1},
+                                                              {"--grid-size", 2},
+                                                              {"--passes", 1},
+                                                              {"--standoff", 1},
+                                                              {"--ring-z", 2},
+                                                              {"--elevation", 2},
+                                                              {"--roll", 1},
+                                                              {"--speed", 1},
+                                                              {"--dt", 1},
+                                                              {"--rows", 1},
+                                                              {"--substeps", 1},
+                                                              {"--table-speed", 1},
+                                                              {"--table-accel", 1},
+                                                              {"--k-a", 1},
+                                                              {"--k-omega", 1},
+                                                              {"--k-f", 1},
+                                                              {"--horizon", 1},
+                                                              {"--start-stride", 1},
+                                                              {"--branch", 1},
+                                                              {"--gamma-joint", 1},
+                                                              {"--gamma-collision", 1},
+                                                              {"--combine", 1},
+                                                              {"--no-dp", 0}};
   for (const auto& [name, n] : kOpts) {
     if (name == opt) return n;
   }
@@ -198,28 +218,48 @@ void apply_overrides(const Args& a, PlannerConfig& cfg) {
     };
     auto whole = [&](const config::Range& r) { return integer(opt, v[0], r); };
     if (opt == "--pattern") {
-      if (!parse_pattern(v[0], p.kind)) fail(kExitUsage, "--pattern: '" + v[0] + "' is not grid, cylindrical or spherical");
-    } else if (opt == "--part-radius") { p.part_radius_m = num(rg::kPartSizeM);
-    } else if (opt == "--part-height") { p.part_height_m = num(rg::kPartSizeM);
-    } else if (opt == "--grid-size") { p.grid_size_x_m = positive(rg::kGridSizeM, 0); p.grid_size_y_m = num(rg::kGridSizeM, 1);
-    } else if (opt == "--passes") { p.passes = whole(rg::kPasses);
-    } else if (opt == "--standoff") { p.standoff_m = num(rg::kStandoffM);
-    } else if (opt == "--ring-z") { p.ring_z_low_m = num(rg::kRingZM, 0); p.ring_z_high_m = num(rg::kRingZM, 1);
+      if (!parse_pattern(v[0], p.kind))
+        fail(kExitUsage, "--pattern: '" + v[0] + "' is not grid, cylindrical or spherical");
+    } else if (opt == "--part-radius") {
+      p.part_radius_m = num(rg::kPartSizeM);
+    } else if (opt == "--part-height") {
+      p.part_height_m = num(rg::kPartSizeM);
+    } else if (opt == "--grid-size") {
+      p.grid_size_x_m = positive(rg::kGridSizeM, 0);
+      p.grid_size_y_m = num(rg::kGridSizeM, 1);
+    } else if (opt == "--passes") {
+      p.passes = whole(rg::kPasses);
+    } else if (opt == "--standoff") {
+      p.standoff_m = num(rg::kStandoffM);
+    } else if (opt == "--ring-z") {
+      p.ring_z_low_m = num(rg::kRingZM, 0);
+      p.ring_z_high_m = num(rg::kRingZM, 1);
     } else if (opt == "--elevation") {
       p.elevation_min_rad = deg2rad(num(rg::kElevationDeg, 0));
       p.elevation_max_rad = deg2rad(num(rg::kElevationDeg, 1));
       if (p.elevation_min_rad > p.elevation_max_rad) fail(kExitUsage, "--elevation: min above max");
-    } else if (opt == "--roll") { p.tool_roll_rad = deg2rad(num(rg::kToolRollDeg));
-    } else if (opt == "--speed") { p.speed_m_s = num(rg::kSpeedMS);
-    } else if (opt == "--dt") { p.dt_s = num(rg::kDtS);
-    } else if (opt == "--rows") { s.theta_rows = static_cast<std::size_t>(whole(rg::kThetaRows));
-    } else if (opt == "--substeps") { s.substeps = whole(rg::kSubsteps);
-    } else if (opt == "--table-speed") { cfg.table_speed_max_rad_s = deg2rad(positive(rg::kTableSpeedDegS));
-    } else if (opt == "--table-accel") { cfg.table_accel_max_rad_s2 = deg2rad(positive(rg::kTableAccelDegS2));
-    } else if (opt == "--k-a") { s.weights.k_a = num(rg::kWeight);
-    } else if (opt == "--k-omega") { s.weights.k_omega = num(rg::kWeight);
-    } else if (opt == "--k-f") { s.weights.k_f = num(rg::kWeight);
-    } else if (opt == "--horizon") { s.ray.horizon = static_cast<std::size_t>(whole(rg::kHorizonSteps));
+    } else if (opt == "--roll") {
+      p.tool_roll_rad = deg2rad(num(rg::kToolRollDeg));
+    } else if (opt == "--speed") {
+      p.speed_m_s = num(rg::kSpeedMS);
+    } else if (opt == "--dt") {
+      p.dt_s = num(rg::kDtS);
+    } else if (opt == "--rows") {
+      s.theta_rows = static_cast<std::size_t>(whole(rg::kThetaRows));
+    } else if (opt == "--substeps") {
+      s.substeps = whole(rg::kSubsteps);
+    } else if (opt == "--table-speed") {
+      cfg.table_speed_max_rad_s = deg2rad(positive(rg::kTableSpeedDegS));
+    } else if (opt == "--table-accel") {
+      cfg.table_accel_max_rad_s2 = deg2rad(positive(rg::kTableAccelDegS2));
+    } else if (opt == "--k-a") {
+      s.weights.k_a = num(rg::kWeight);
+    } else if (opt == "--k-omega") {
+      s.weights.k_omega = num(rg::kWeight);
+    } else if (opt == "--k-f") {
+      s.weights.k_f = num(rg::kWeight);
+    } else if (opt == "--horizon") {
+      s.ray.horizon = static_cast<std::size_t>(whole(rg::kHorizonSteps));
     } else if (opt == "--start-stride") {
       s.ray.start_stride = static_cast<std::size_t>(whole(rg::kStartStride));
       s.dp.start_stride = s.ray.start_stride;
@@ -229,13 +269,19 @@ void apply_overrides(const Args& a, PlannerConfig& cfg) {
       } else {
         s.branch = integer(opt, v[0], {0, kArmBranches - 1});
       }
-    } else if (opt == "--gamma-joint") { cfg.joint_gamma.fill(num(rg::kGamma));
-    } else if (opt == "--gamma-collision") { cfg.collision_gamma = num(rg::kGamma);
+    } else if (opt == "--gamma-joint") {
+      cfg.joint_gamma.fill(num(rg::kGamma));
+    } else if (opt == "--gamma-collision") {
+      cfg.collision_gamma = num(rg::kGamma);
     } else if (opt == "--combine") {
-      if (v[0] == "product") cfg.pair_combine = PairCombine::Product;
-      else if (v[0] == "min") cfg.pair_combine = PairCombine::Min;
-      else fail(kExitUsage, "--combine: '" + v[0] + "' is not product or min");
-    } else if (opt == "--no-dp") { s.run_dp = false;
+      if (v[0] == "product")
+        cfg.pair_combine = PairCombine::Product;
+      else if (v[0] == "min")
+        cfg.pair_combine = PairCombine::Min;
+      else
+        fail(kExitUsage, "--combine: '" + v[0] + "' is not product or min");
+    } else if (opt == "--no-dp") {
+      s.run_dp = false;
     }
   }
 }
@@ -245,14 +291,14 @@ PlannerConfig reference_defaults() {
   PlannerConfig cfg;
   ScanParams& p = cfg.settings.scan;
   p.kind = PatternKind::Cylindrical;
-  p.part_radius_m = 0.085;   // circumscribed cylinder of the 0.12 m cube
+  p.part_radius_m = 0.085;  // circumscribed cylinder of the 0.12 m cube
   p.part_height_m = 0.12;
   p.grid_size_x_m = 0.12;
   p.grid_size_y_m = 0.12;
   p.passes = 3;
-  p.standoff_m = 0.01;       // the reference TCP is the probe's measuring point (45 mm
-                             // ahead of the lens); 10 mm out keeps the lens 20 mm off corners
-  p.ring_z_low_m = 0.055;    // probe body >= 30 mm above the table plate
+  p.standoff_m = 0.01;     // the reference TCP is the probe's measuring point (45 mm
+                           // ahead of the lens); 10 mm out keeps the lens 20 mm off corners
+  p.ring_z_low_m = 0.055;  // probe body >= 30 mm above the table plate
   p.ring_z_high_m = 0.105;
   p.speed_m_s = 0.05;
   p.dt_s = 0.2;
@@ -263,9 +309,9 @@ PlannerConfig reference_defaults() {
   // its d_low band: paper's example probe vs table 20/50 mm, pairs close by design 3/10 mm.
   cfg.d_low_m = 0.005;
   cfg.d_high_m = 0.025;
-  cfg.pairs = {{"probe", "table_top", 0.020, 0.050}, {"probe", "part", 0.020, 0.050},
+  cfg.pairs = {{"probe", "table_top", 0.020, 0.050},   {"probe", "part", 0.020, 0.050},
                {"probe", "rotary_base", 0.020, 0.050}, {"probe", "cnc", 0.020, 0.050},
-               {"probe", "work_table", 0.020, 0.050}, {"probe", "link4", 0.003, 0.010},
+               {"probe", "work_table", 0.020, 0.050},  {"probe", "link4", 0.003, 0.010},
                {"link2", "link4", 0.003, 0.010}};
   return cfg;
 }
@@ -299,8 +345,9 @@ int main(int argc, char** argv) {
   const auto fingerprint = cell::cell_fingerprint(*cell, params_used ? params_file : fs::path());
   if (!fingerprint) fail(kExitBadInput, fingerprint.error().message);
   if (!args.quiet) {
-    std::cerr << "vigil-plan: cell " << cell_dir.string() << " (fingerprint " << fingerprint->short_hex()
-              << "), params " << (params_used ? params_file.string() : "<built-in defaults>") << "\n";
+    std::cerr << "vigil-plan: cell " << cell_dir.string() << " (fingerprint "
+              << fingerprint->short_hex() << "), params "
+              << (params_used ? params_file.string() : "<built-in defaults>") << "\n";
   }
 
   auto geo = CellGeometry::from_cell(*cell, cfg.part_link);
@@ -333,11 +380,14 @@ int main(int argc, char** argv) {
       alpha = deg2rad(cfg.controller_accel_deg_s2[ti]);
     }
     if (geo->table_speed_max_rad_s() > 0.0) {
-      omega = omega > 0.0 ? std::min(omega, geo->table_speed_max_rad_s()) : geo->table_speed_max_rad_s();
+      omega = omega > 0.0 ? std::min(omega, geo->table_speed_max_rad_s())
+                          : geo->table_speed_max_rad_s();
     }
     if (!(omega > 0.0) || !(alpha > 0.0)) {
-      fail(kExitBadInput, "no table speed/acceleration limit: set planner.table_speed_max_deg_s and "
-              "table_accel_max_deg_s2, or controller.joint_*_max in " + params_file.string());
+      fail(kExitBadInput,
+           "no table speed/acceleration limit: set planner.table_speed_max_deg_s and "
+           "table_accel_max_deg_s2, or controller.joint_*_max in " +
+               params_file.string());
     }
     s.table.omega_max_rad_s = omega;
     s.table.alpha_max_rad_s2 = alpha;
@@ -358,10 +408,9 @@ int main(int argc, char** argv) {
   };
 
   if (!args.quiet) {
-    std::cerr << "[vigil-plan] cell " << cell->name << ", " << to_string(s.scan.kind)
-              << " scan, " << s.theta_rows << " theta rows, " << scene->pair_count()
-              << " collision pairs" << (params_used ? ", params " + params_file.string() : "")
-              << "\n";
+    std::cerr << "[vigil-plan] cell " << cell->name << ", " << to_string(s.scan.kind) << " scan, "
+              << s.theta_rows << " theta rows, " << scene->pair_count() << " collision pairs"
+              << (params_used ? ", params " + params_file.string() : "") << "\n";
   }
   std::error_code ec;
   fs::create_directories(args.out_dir, ec);
@@ -455,7 +504,8 @@ int main(int argc, char** argv) {
   po.qd_max_rad_s[ti] = geo->table_speed_max_rad_s();
   // The controller's limits at 100 % (params.yaml controller:), which SPEED/ACCEL scale.
   for (std::size_t j = 0; j < cfg.controller_speed_deg_s.size() && j < kMaxJoints; ++j) {
-    if (cfg.controller_speed_deg_s[j] > 0.0) po.qd_max_rad_s[j] = deg2rad(cfg.controller_speed_deg_s[j]);
+    if (cfg.controller_speed_deg_s[j] > 0.0)
+      po.qd_max_rad_s[j] = deg2rad(cfg.controller_speed_deg_s[j]);
   }
   for (std::size_t j = 0; j < cfg.controller_accel_deg_s2.size() && j < kMaxJoints; ++j) {
     po.qdd_max_rad_s2[j] = deg2rad(cfg.controller_accel_deg_s2[j]);
@@ -470,8 +520,8 @@ int main(int argc, char** argv) {
   {
     std::ostringstream c;
     c << "vigil-plan: " << to_string(s.scan.kind) << " scan of '" << cfg.part_link << "', "
-      << plan->scan.size() << " steps of " << plan->scan.dt_s << " s, IK branch "
-      << chosen.branch << " (" << branch_name(chosen.branch) << ")";
+      << plan->scan.size() << " steps of " << plan->scan.dt_s << " s, IK branch " << chosen.branch
+      << " (" << branch_name(chosen.branch) << ")";
     po.comments.push_back(c.str());
     std::ostringstream d;
     d << "path_min_f " << plan->joints.min_f << ", min clearance "
@@ -487,7 +537,8 @@ int main(int argc, char** argv) {
 
   // Pictures: best map (all branches) and the chosen branch's map, paths drawn over both.
   std::vector<MapOverlay> overlays;
-  if (!plan->dp_theta_rad.empty()) overlays.push_back({plan->dp_theta_rad, {20, 90, 230}, "DP path (reference)"});
+  if (!plan->dp_theta_rad.empty())
+    overlays.push_back({plan->dp_theta_rad, {20, 90, 230}, "DP path (reference)"});
   overlays.push_back({plan->theta_rad, {230, 30, 30}, "planned path (ray shooting)"});
   MapImageOptions map_opts;
   map_opts.dt_s = plan->scan.dt_s;
@@ -497,7 +548,8 @@ int main(int argc, char** argv) {
        {std::pair{map_png, &plan->maps.best},
         std::pair{branch_png, &plan->maps.branch[static_cast<std::size_t>(chosen.branch)]}}) {
     map_opts.title = file == map_png ? "configuration map f(theta, t), best of all IK branches"
-                                     : "configuration map f(theta, t), IK branch " + std::to_string(chosen.branch) + " (" +
+                                     : "configuration map f(theta, t), IK branch " +
+                                           std::to_string(chosen.branch) + " (" +
                                            branch_name(chosen.branch) + ")";
     auto st = write_png(file, render_map(*map, overlays, map_opts));
     if (!st) fail(1, st.error().message);
@@ -553,12 +605,12 @@ int main(int argc, char** argv) {
       a_sq += a * a;
       v_prev = v;
     }
-    return nlohmann::json{{"theta_start_deg", rad2deg(p.front() * d)},
-                          {"theta_end_deg", rad2deg(p.back() * d)},
-                          {"speed_max_deg_s", rad2deg(w_max)},
-                          {"accel_max_deg_s2", rad2deg(a_max)},
-                          {"accel_rms_deg_s2",
-                           rad2deg(std::sqrt(a_sq / std::max<std::size_t>(1, p.size() - 1)))}};
+    return nlohmann::json{
+        {"theta_start_deg", rad2deg(p.front() * d)},
+        {"theta_end_deg", rad2deg(p.back() * d)},
+        {"speed_max_deg_s", rad2deg(w_max)},
+        {"accel_max_deg_s2", rad2deg(a_max)},
+        {"accel_rms_deg_s2", rad2deg(std::sqrt(a_sq / std::max<std::size_t>(1, p.size() - 1)))}};
   };
   j["table_path"] = {{"ray_shooting", motion_stats(chosen.ray.p)}};
   if (chosen.dp) j["table_path"]["dp"] = motion_stats(chosen.dp->p);
@@ -571,9 +623,13 @@ int main(int argc, char** argv) {
                      {"total", total.ms()}};
   nlohmann::json branches = nlohmann::json::array();
   for (const BranchPlan& b : plan->branches) {
-    nlohmann::json e{{"branch", b.branch}, {"name", branch_name(b.branch)}, {"feasible", b.feasible},
-                     {"map_max_f", plan->maps.branch[static_cast<std::size_t>(b.branch)].max_value()},
-                     {"ray_ms", b.ray_ms}, {"dp_ms", b.dp_ms}};
+    nlohmann::json e{
+        {"branch", b.branch},
+        {"name", branch_name(b.branch)},
+        {"feasible", b.feasible},
+        {"map_max_f", plan->maps.branch[static_cast<std::size_t>(b.branch)].max_value()},
+        {"ray_ms", b.ray_ms},
+        {"dp_ms", b.dp_ms}};
     if (b.feasible) {
       e["ray_cost"] = b.ray.cost;
       e["ray_starts_succeeded"] = b.ray.starts_succeeded;
@@ -625,18 +681,21 @@ int main(int argc, char** argv) {
     std::snprintf(b, sizeof b, "%.1f mm", 1000.0 * c.min_distance_m);
     return std::string(b);
   };
-  std::printf("path_min_f %.3f, min clearance %.1f mm (%s), approach %s, retreat %s\n", plan->joints.min_f,
-              1000.0 * scan_clear.min_distance_m, scan_clear.min_pair.c_str(),
-              transit_text(approach_tr.ok(), approach_clear).c_str(), transit_text(retreat_tr.ok(), retreat_clear).c_str());
+  std::printf("path_min_f %.3f, min clearance %.1f mm (%s), approach %s, retreat %s\n",
+              plan->joints.min_f, 1000.0 * scan_clear.min_distance_m, scan_clear.min_pair.c_str(),
+              transit_text(approach_tr.ok(), approach_clear).c_str(),
+              transit_text(retreat_tr.ok(), retreat_clear).c_str());
   if (!collision_free) {
     // Name what failed: the transit from / to home, or the scan path itself.
     std::string why;
     if (!approach_tr.ok()) why = "no approach from home (" + approach_tr.error().message + ")";
-    if (!retreat_tr.ok()) why += (why.empty() ? "" : "; ") + std::string("no retreat to home (") + retreat_tr.error().message + ")";
+    if (!retreat_tr.ok())
+      why += (why.empty() ? "" : "; ") + std::string("no retreat to home (") +
+             retreat_tr.error().message + ")";
     if (scan_clear.query_failed || !(scan_clear.min_distance_m > 0.0)) {
       char b[200];
-      std::snprintf(b, sizeof b, "the scan path touches an obstacle (%.1f mm, %s)", 1000.0 * scan_clear.min_distance_m,
-                    scan_clear.min_pair.c_str());
+      std::snprintf(b, sizeof b, "the scan path touches an obstacle (%.1f mm, %s)",
+                    1000.0 * scan_clear.min_distance_m, scan_clear.min_pair.c_str());
       why += (why.empty() ? "" : "; ") + std::string(b);
     }
     std::cerr << "vigil-plan: " << why << "; no program written\n";

@@ -97,8 +97,8 @@ void ConstraintSet::add(std::unique_ptr<Constraint> c) {
   if (c->expensive()) {
     items_.push_back(std::move(c));
   } else {
-    const auto first_expensive = std::find_if(items_.begin(), items_.end(),
-                                              [](const auto& x) { return x->expensive(); });
+    const auto first_expensive =
+        std::find_if(items_.begin(), items_.end(), [](const auto& x) { return x->expensive(); });
     items_.insert(first_expensive, std::move(c));
   }
 }

@@ -13,9 +13,9 @@
 namespace vigil::planner {
 namespace {
 
-constexpr int kGapPx = 40;                  // between the flat map and the cylinder view
+constexpr int kGapPx = 40;  // between the flat map and the cylinder view
 constexpr int kLeftPx = 78, kTopPx = 64, kBottomPx = 76, kBarPx = 200;
-constexpr int kScale = 2;                   // font pixels per glyph pixel
+constexpr int kScale = 2;  // font pixels per glyph pixel
 using Rgb = std::array<std::uint8_t, 3>;
 constexpr Rgb kInk{30, 30, 30}, kAxis{90, 90, 90}, kHatch{175, 175, 175};
 
@@ -54,7 +54,8 @@ int text_width(const std::string& t) noexcept {
 }
 
 /// Text with its top-left corner at (x, y); align -1 left, 0 centre, 1 right of x.
-void text(RgbImage& img, int x, int y, const std::string& t, const Rgb& c, int align = -1) noexcept {
+void text(RgbImage& img, int x, int y, const std::string& t, const Rgb& c,
+          int align = -1) noexcept {
   if (align == 0) x -= text_width(t) / 2;
   if (align == 1) x -= text_width(t);
   for (char ch : t) {
@@ -82,8 +83,10 @@ void text_up(RgbImage& img, int x, int y, const std::string& t, const Rgb& c) no
 
 std::string num(Scalar v) {
   char b[32];
-  if (std::abs(v - std::round(v)) < 1e-9) std::snprintf(b, sizeof b, "%.0f", v);
-  else std::snprintf(b, sizeof b, "%.1f", v);
+  if (std::abs(v - std::round(v)) < 1e-9)
+    std::snprintf(b, sizeof b, "%.0f", v);
+  else
+    std::snprintf(b, sizeof b, "%.1f", v);
   return b;
 }
 
@@ -96,8 +99,8 @@ Scalar nice_step(Scalar span, int ticks) {
 }
 
 /// Line of width 3 px, clipped to [x_lo, x_hi).
-void line(RgbImage& img, Scalar x0, Scalar y0, Scalar x1, Scalar y1,
-          const Rgb& c, int x_lo, int x_hi) noexcept {
+void line(RgbImage& img, Scalar x0, Scalar y0, Scalar x1, Scalar y1, const Rgb& c, int x_lo,
+          int x_hi) noexcept {
   const Scalar len = std::max(std::abs(x1 - x0), std::abs(y1 - y0));
   const int n = std::max(1, static_cast<int>(std::ceil(len)));
   for (int i = 0; i <= n; ++i) {
@@ -115,7 +118,8 @@ void line(RgbImage& img, Scalar x0, Scalar y0, Scalar x1, Scalar y1,
 Rgb shaded(const Rgb& c, Scalar shade) noexcept {
   Rgb o{};
   for (std::size_t i = 0; i < 3; ++i)
-    o[i] = static_cast<std::uint8_t>(std::clamp(std::lround(c[i] * std::clamp<Scalar>(shade, 0.0, 1.0)), 0L, 255L));
+    o[i] = static_cast<std::uint8_t>(
+        std::clamp(std::lround(c[i] * std::clamp<Scalar>(shade, 0.0, 1.0)), 0L, 255L));
   return o;
 }
 
@@ -138,7 +142,8 @@ std::array<std::uint8_t, 3> map_color(float f) noexcept {
 
 MapLayout map_layout(const MapImageOptions& o) noexcept {
   MapLayout l;
-  const int wf = std::max(16, o.flat_width_px), h = std::max(32, o.height_px), wc = std::max(16, o.cylinder_width_px);
+  const int wf = std::max(16, o.flat_width_px), h = std::max(32, o.height_px),
+            wc = std::max(16, o.cylinder_width_px);
   l.flat_x = kLeftPx;
   l.flat_y = kTopPx;
   l.cylinder_x = kLeftPx + wf + kGapPx;
@@ -152,9 +157,12 @@ MapLayout map_layout(const MapImageOptions& o) noexcept {
 
 const char* to_string(ImageError e) noexcept {
   switch (e) {
-    case ImageError::OpenFailed: return "OpenFailed";
-    case ImageError::EncodeFailed: return "EncodeFailed";
-    case ImageError::EmptyImage: return "EmptyImage";
+    case ImageError::OpenFailed:
+      return "OpenFailed";
+    case ImageError::EncodeFailed:
+      return "EncodeFailed";
+    case ImageError::EmptyImage:
+      return "EmptyImage";
   }
   return "?";
 }
@@ -200,7 +208,8 @@ RgbImage render_map(const ConfigMap& map, const std::vector<MapOverlay>& paths,
   const std::array<Scalar, 2> theta_c{0.0, kPi};
   for (int v = 0; v < 2; ++v) {
     for (int y = L.cylinder_y; y < L.cylinder_y + h; ++y) {
-      const Scalar s = (static_cast<Scalar>(y) + 0.5 - centre_y[static_cast<std::size_t>(v)]) / radius;
+      const Scalar s =
+          (static_cast<Scalar>(y) + 0.5 - centre_y[static_cast<std::size_t>(v)]) / radius;
       if (std::abs(s) > 1.0) continue;
       const Scalar phi = std::asin(-s);
       const std::size_t r = row_of(theta_c[static_cast<std::size_t>(v)] + phi);
@@ -231,7 +240,8 @@ RgbImage render_map(const ConfigMap& map, const std::vector<MapOverlay>& paths,
         const Scalar s = (edge - ua) / (ub - ua);
         const Scalar xm = xa + s * (xb - xa);
         line(img, xa, fy(ua), xm, fy(edge), path.rgb, L.flat_x, flat_right);
-        line(img, xm, fy(2.0 * kPi - edge), xb, fy(ub - edge + (2.0 * kPi - edge)), path.rgb, L.flat_x, flat_right);
+        line(img, xm, fy(2.0 * kPi - edge), xb, fy(ub - edge + (2.0 * kPi - edge)), path.rgb,
+             L.flat_x, flat_right);
       }
       // Cylinder: only the half facing the viewer.
       for (int v = 0; v < 2; ++v) {
@@ -239,9 +249,9 @@ RgbImage render_map(const ConfigMap& map, const std::vector<MapOverlay>& paths,
         const Scalar pa = wrap_pi(a - theta_c[vi]);
         const Scalar pb = pa + (b - a);
         if (std::abs(pa) >= kPi / 2 || std::abs(pb) >= kPi / 2) continue;
-        line(img, x0 + (static_cast<Scalar>(t) + 0.5) * wc / cols, centre_y[vi] - radius * std::sin(pa),
-             x0 + (static_cast<Scalar>(t) + 1.5) * wc / cols, centre_y[vi] - radius * std::sin(pb),
-             path.rgb, x0, x0 + wc);
+        line(img, x0 + (static_cast<Scalar>(t) + 0.5) * wc / cols,
+             centre_y[vi] - radius * std::sin(pa), x0 + (static_cast<Scalar>(t) + 1.5) * wc / cols,
+             centre_y[vi] - radius * std::sin(pb), path.rgb, x0, x0 + wc);
       }
     }
   }
@@ -262,8 +272,10 @@ RgbImage render_map(const ConfigMap& map, const std::vector<MapOverlay>& paths,
     rect(img, x, bottom + 1, 1, 6, kAxis);
     text(img, x, bottom + 10, num(t), kInk, 0);
   }
-  text(img, L.flat_x + wf / 2, bottom + 34, options.dt_s > 0.0 ? "scan time t [s]" : "scan step", kInk, 0);
-  text(img, L.flat_x, 8, options.title.empty() ? "configuration map f(theta, t)" : options.title, kInk);
+  text(img, L.flat_x + wf / 2, bottom + 34, options.dt_s > 0.0 ? "scan time t [s]" : "scan step",
+       kInk, 0);
+  text(img, L.flat_x, 8, options.title.empty() ? "configuration map f(theta, t)" : options.title,
+       kInk);
   text(img, L.flat_x, L.flat_y - 22, "flat map", kInk);
   // The cylinder view's labels (outside the panel: nothing drawn over the map).
   frame(img, x0, L.cylinder_y, wc, h, kAxis);
@@ -275,7 +287,8 @@ RgbImage render_map(const ConfigMap& map, const std::vector<MapOverlay>& paths,
   const int bx = L.colorbar_x, by = L.colorbar_y + 16;
   text(img, bx, L.colorbar_y, "f", kInk);
   for (int y = 0; y < bar_h; ++y) {
-    const float f = std::max(1e-3F, static_cast<float>(bar_h - 1 - y) / static_cast<float>(bar_h - 1));
+    const float f =
+        std::max(1e-3F, static_cast<float>(bar_h - 1 - y) / static_cast<float>(bar_h - 1));
     rect(img, bx, by + y, bar_w, 1, map_color(f));
   }
   frame(img, bx, by, bar_w, bar_h, kAxis);
@@ -310,8 +323,8 @@ namespace {
                                   png_bytepp rows) noexcept {
   if (setjmp(png_jmpbuf(png))) return false;  // NOLINT(cert-err52-cpp): libpng's error channel
   png_init_io(png, fp);
-  png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-               PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, width, height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   png_write_image(png, rows);
   png_write_end(png, nullptr);
@@ -326,7 +339,8 @@ Status<Error<ImageError>> write_png(const std::filesystem::path& file, const Rgb
     return Error<ImageError>{ImageError::EmptyImage, file.string() + ": empty image"};
   }
   std::unique_ptr<FILE, int (*)(FILE*)> fp(std::fopen(file.c_str(), "wb"), &std::fclose);
-  if (!fp) return Error<ImageError>{ImageError::OpenFailed, file.string() + ": cannot open for writing"};
+  if (!fp)
+    return Error<ImageError>{ImageError::OpenFailed, file.string() + ": cannot open for writing"};
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
@@ -335,11 +349,13 @@ Status<Error<ImageError>> write_png(const std::filesystem::path& file, const Rgb
   }
   std::vector<png_bytep> rows(static_cast<std::size_t>(image.height));
   for (int y = 0; y < image.height; ++y) {
-    rows[y] = const_cast<png_bytep>(image.rgb.data() + static_cast<std::size_t>(y) * image.width * 3);
+    rows[y] =
+        const_cast<png_bytep>(image.rgb.data() + static_cast<std::size_t>(y) * image.width * 3);
   }
   const bool encoded = encode_png(png, info, fp.get(), image.width, image.height, rows.data());
   png_destroy_write_struct(&png, &info);
-  if (!encoded) return Error<ImageError>{ImageError::EncodeFailed, file.string() + ": libpng write failed"};
+  if (!encoded)
+    return Error<ImageError>{ImageError::EncodeFailed, file.string() + ": libpng write failed"};
   if (std::fflush(fp.get()) != 0) {
     return Error<ImageError>{ImageError::EncodeFailed, file.string() + ": write failed"};
   }

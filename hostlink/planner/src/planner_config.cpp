@@ -20,19 +20,21 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
   PlanSettings& s = cfg.settings;
   ScanParams& scan = s.scan;
   static constexpr std::array<std::string_view, 3> kPatterns{"grid", "cylindrical", "spherical"};
-  scan.kind = static_cast<PatternKind>(r.choice("pattern", kPatterns, static_cast<std::size_t>(scan.kind)));
+  scan.kind =
+      static_cast<PatternKind>(r.choice("pattern", kPatterns, static_cast<std::size_t>(scan.kind)));
   cfg.part_link = r.text("part_link", cfg.part_link);
   scan.part_radius_m = r.number("part_radius_m", scan.part_radius_m, ranges::kPartSizeM);
   scan.part_height_m = r.number("part_height_m", scan.part_height_m, ranges::kPartSizeM);
-  const auto grid = r.numbers("grid_size_m", 2, 2, ranges::kGridSizeM,
-                              {scan.grid_size_x_m, scan.grid_size_y_m});
+  const auto grid =
+      r.numbers("grid_size_m", 2, 2, ranges::kGridSizeM, {scan.grid_size_x_m, scan.grid_size_y_m});
   if (grid.size() == 2) {
     scan.grid_size_x_m = grid[0];
     scan.grid_size_y_m = grid[1];
   }
   scan.passes = static_cast<int>(r.integer("passes", scan.passes, ranges::kPasses));
   scan.standoff_m = r.number("standoff_m", scan.standoff_m, ranges::kStandoffM);
-  const auto rings = r.numbers("ring_z_m", 2, 2, ranges::kRingZM, {scan.ring_z_low_m, scan.ring_z_high_m});
+  const auto rings =
+      r.numbers("ring_z_m", 2, 2, ranges::kRingZM, {scan.ring_z_low_m, scan.ring_z_high_m});
   if (rings.size() == 2) {
     scan.ring_z_low_m = rings[0];
     scan.ring_z_high_m = rings[1];
@@ -48,26 +50,34 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
   scan.speed_m_s = r.number("speed_m_s", scan.speed_m_s, ranges::kSpeedMS);
   scan.dt_s = r.number("dt_s", scan.dt_s, ranges::kDtS);
 
-  s.theta_rows = static_cast<std::size_t>(r.integer("theta_rows", static_cast<std::int64_t>(s.theta_rows), ranges::kThetaRows));
+  s.theta_rows = static_cast<std::size_t>(
+      r.integer("theta_rows", static_cast<std::int64_t>(s.theta_rows), ranges::kThetaRows));
   s.substeps = static_cast<int>(r.integer("substeps", s.substeps, ranges::kSubsteps));
-  cfg.table_speed_max_rad_s = deg(r, "table_speed_max_deg_s", cfg.table_speed_max_rad_s, ranges::kTableSpeedDegS);
-  cfg.table_accel_max_rad_s2 = deg(r, "table_accel_max_deg_s2", cfg.table_accel_max_rad_s2, ranges::kTableAccelDegS2);
+  cfg.table_speed_max_rad_s =
+      deg(r, "table_speed_max_deg_s", cfg.table_speed_max_rad_s, ranges::kTableSpeedDegS);
+  cfg.table_accel_max_rad_s2 =
+      deg(r, "table_accel_max_deg_s2", cfg.table_accel_max_rad_s2, ranges::kTableAccelDegS2);
   s.weights.k_a = r.number("k_a", s.weights.k_a, ranges::kWeight);
   s.weights.k_omega = r.number("k_omega", s.weights.k_omega, ranges::kWeight);
   s.weights.k_f = r.number("k_f", s.weights.k_f, ranges::kWeight);
-  s.ray.horizon = static_cast<std::size_t>(r.integer("horizon_steps", static_cast<std::int64_t>(s.ray.horizon), ranges::kHorizonSteps));
-  s.ray.start_stride = static_cast<std::size_t>(r.integer("start_stride", static_cast<std::int64_t>(s.ray.start_stride), ranges::kStartStride));
+  s.ray.horizon = static_cast<std::size_t>(
+      r.integer("horizon_steps", static_cast<std::int64_t>(s.ray.horizon), ranges::kHorizonSteps));
+  s.ray.start_stride = static_cast<std::size_t>(r.integer(
+      "start_stride", static_cast<std::int64_t>(s.ray.start_stride), ranges::kStartStride));
   s.dp.start_stride = s.ray.start_stride;
   s.run_dp = r.boolean("run_dp", s.run_dp);
 
-  const auto jg = r.numbers("joint_gamma", 6, 6, ranges::kGamma, {cfg.joint_gamma.begin(), cfg.joint_gamma.end()});
+  const auto jg = r.numbers("joint_gamma", 6, 6, ranges::kGamma,
+                            {cfg.joint_gamma.begin(), cfg.joint_gamma.end()});
   if (jg.size() == 6) std::copy(jg.begin(), jg.end(), cfg.joint_gamma.begin());
   cfg.collision_gamma = r.number("collision_gamma", cfg.collision_gamma, ranges::kGamma);
   static constexpr std::array<std::string_view, 2> kCombine{"product", "min"};
-  cfg.pair_combine = static_cast<PairCombine>(r.choice("pair_combine", kCombine, static_cast<std::size_t>(cfg.pair_combine)));
+  cfg.pair_combine = static_cast<PairCombine>(
+      r.choice("pair_combine", kCombine, static_cast<std::size_t>(cfg.pair_combine)));
   cfg.d_low_m = 1e-3 * r.number("d_low_mm", 1e3 * cfg.d_low_m, {-1000.0, 1000.0, "mm"});
   cfg.d_high_m = 1e-3 * r.number("d_high_mm", 1e3 * cfg.d_high_m, {-1000.0, 1000.0, "mm"});
-  if (cfg.d_high_m < cfg.d_low_m) r.fail("d_high_mm", config::ConfigError::InvalidValue, "d_high_mm is below d_low_mm");
+  if (cfg.d_high_m < cfg.d_low_m)
+    r.fail("d_high_mm", config::ConfigError::InvalidValue, "d_high_mm is below d_low_mm");
 
   config::Reader sing = r.section("singularity");
   SingularityParams& sp = cfg.singularity;
@@ -89,7 +99,8 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
     t.link_b = p.text("b", "", true);
     t.d_low_m = 1e-3 * p.number("d_low_mm", 0.0, {-1000.0, 1000.0, "mm"}, true);
     t.d_high_m = 1e-3 * p.number("d_high_mm", 0.0, {-1000.0, 1000.0, "mm"}, true);
-    if (t.d_high_m < t.d_low_m) p.fail("d_high_mm", config::ConfigError::InvalidValue, "d_high_mm is below d_low_mm");
+    if (t.d_high_m < t.d_low_m)
+      p.fail("d_high_mm", config::ConfigError::InvalidValue, "d_high_mm is below d_low_mm");
     cfg.pairs.push_back(t);
   }
 }
@@ -97,8 +108,8 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
 namespace {
 
 /// One strict parse: `planner:` and the controller's sections, every key consumed.
-Status<config::ConfigErrorInfo> load_from(config::ConfigResult<config::Reader> parsed, const cell::CellModel& cell,
-                                          PlannerConfig& cfg) {
+Status<config::ConfigErrorInfo> load_from(config::ConfigResult<config::Reader> parsed,
+                                          const cell::CellModel& cell, PlannerConfig& cfg) {
   if (!parsed) return parsed.error();
   config::Reader& root = parsed.value();
   config::Reader planner = root.section("planner");
@@ -119,13 +130,16 @@ Status<config::ConfigErrorInfo> load_from(config::ConfigResult<config::Reader> p
 
 }  // namespace
 
-Status<config::ConfigErrorInfo> load_planner_config(const std::filesystem::path& file, const cell::CellModel& cell,
+Status<config::ConfigErrorInfo> load_planner_config(const std::filesystem::path& file,
+                                                    const cell::CellModel& cell,
                                                     PlannerConfig& cfg) {
   return load_from(config::Reader::from_file(file), cell, cfg);
 }
 
-Status<config::ConfigErrorInfo> load_planner_config_text(const std::string& text, const std::string& origin,
-                                                         const cell::CellModel& cell, PlannerConfig& cfg) {
+Status<config::ConfigErrorInfo> load_planner_config_text(const std::string& text,
+                                                         const std::string& origin,
+                                                         const cell::CellModel& cell,
+                                                         PlannerConfig& cfg) {
   return load_from(config::Reader::from_string(text, origin), cell, cfg);
 }
 
@@ -135,7 +149,8 @@ ConstraintSet make_constraints(const PlannerConfig& cfg, const kinematics::ArmKi
   set.add(std::make_unique<JointLimitConstraint>(arm.q_min, arm.q_max, cfg.joint_gamma));
   set.add(std::make_unique<SingularityConstraint>(arm, cfg.singularity));
   if (distances) {
-    set.add(std::make_unique<CollisionConstraint>(*distances, cfg.collision_gamma, cfg.pair_combine));
+    set.add(
+        std::make_unique<CollisionConstraint>(*distances, cfg.collision_gamma, cfg.pair_combine));
   }
   return set;
 }

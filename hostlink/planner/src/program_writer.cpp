@@ -27,7 +27,8 @@ Scalar speed_for_step(const JointArray& a, const JointArray& b,
   bool accel_known = true;
   const std::size_t n = options.arm_joints + (options.table_index >= 0 ? 1 : 0);
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t j = k < options.arm_joints ? k : static_cast<std::size_t>(options.table_index);
+    const std::size_t j =
+        k < options.arm_joints ? k : static_cast<std::size_t>(options.table_index);
     if (j >= kMaxJoints) continue;
     const Scalar d = std::abs(b[j] - a[j]);
     if (!(d > 0.0)) continue;

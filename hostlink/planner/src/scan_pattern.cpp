@@ -29,9 +29,12 @@ Error<ScanError> bad(const std::string& what) { return {ScanError::InvalidParame
 
 const char* to_string(PatternKind k) noexcept {
   switch (k) {
-    case PatternKind::Grid: return "grid";
-    case PatternKind::Cylindrical: return "cylindrical";
-    case PatternKind::Spherical: return "spherical";
+    case PatternKind::Grid:
+      return "grid";
+    case PatternKind::Cylindrical:
+      return "cylindrical";
+    case PatternKind::Spherical:
+      return "spherical";
   }
   return "?";
 }
@@ -48,8 +51,10 @@ bool parse_pattern(const std::string& s, PatternKind& out) noexcept {
 
 const char* to_string(ScanError e) noexcept {
   switch (e) {
-    case ScanError::InvalidParameter: return "InvalidParameter";
-    case ScanError::TooManySteps: return "TooManySteps";
+    case ScanError::InvalidParameter:
+      return "InvalidParameter";
+    case ScanError::TooManySteps:
+      return "TooManySteps";
   }
   return "?";
 }
@@ -79,7 +84,8 @@ Result<ScanPath, Error<ScanError>> make_scan(const ScanParams& p, std::size_t ma
   // Appends a segment of the given length; the first pose is skipped when it repeats the
   // previous segment's last one.
   auto append = [&](const PoseAt& at, Scalar length, int pass, bool first) {
-    const auto n = static_cast<std::size_t>(std::max<Scalar>(1.0, std::ceil(length / spacing - 1e-9)));
+    const auto n =
+        static_cast<std::size_t>(std::max<Scalar>(1.0, std::ceil(length / spacing - 1e-9)));
     for (std::size_t i = first ? 0 : 1; i <= n; ++i) {
       if (out.T_part_tool.size() >= max_steps) {
         too_many = true;

@@ -41,7 +41,7 @@ Scalar joint_move_time(const ArmJoints& a, const ArmJoints& b,
 }  // namespace
 
 Result<CellGeometry, PlanErrorInfo> CellGeometry::from_cell(const cell::CellModel& cell,
-                                                           const std::string& part_link) {
+                                                            const std::string& part_link) {
   CellGeometry g;
   g.arm_ = cell.arm;
   g.tree_ = cell.tree;
@@ -53,9 +53,8 @@ Result<CellGeometry, PlanErrorInfo> CellGeometry::from_cell(const cell::CellMode
   }
   g.part_link_ = cell.link_index(part_link);
   if (g.part_link_ < 0) {
-    return PlanErrorInfo{PlanError::InvalidArgument,
-                         cell.urdf_file.string() + ": no link named '" + part_link +
-                             "' (the scanned part)"};
+    return PlanErrorInfo{PlanError::InvalidArgument, cell.urdf_file.string() + ": no link named '" +
+                                                         part_link + "' (the scanned part)"};
   }
   for (const kinematics::TreeJoint& j : cell.tree.joints) {
     if (j.q_index == g.table_q_) {
@@ -208,9 +207,15 @@ Result<Transit, PlanErrorInfo> plan_transit(const CellGeometry& cell, DistancePr
   ArmJoints to_arm{};
   std::copy_n(to.begin(), kArmJoints, to_arm.begin());
   // Via candidates: lift (world z) and back-off (along -view), simplest first.
-  static constexpr std::array<std::array<Scalar, 2>, 9> kOffsets{
-      {{0.0, 0.0}, {0.10, 0.0}, {0.0, 0.10}, {0.10, 0.10}, {0.20, 0.0}, {0.20, 0.10},
-       {0.10, 0.20}, {0.20, 0.20}, {0.30, 0.15}}};
+  static constexpr std::array<std::array<Scalar, 2>, 9> kOffsets{{{0.0, 0.0},
+                                                                  {0.10, 0.0},
+                                                                  {0.0, 0.10},
+                                                                  {0.10, 0.10},
+                                                                  {0.20, 0.0},
+                                                                  {0.20, 0.10},
+                                                                  {0.10, 0.20},
+                                                                  {0.20, 0.20},
+                                                                  {0.30, 0.15}}};
   // A start pose that is itself too close blocks every move from it: say so rather than blame
   // the path (a cell whose new body overlaps the home pose).
   const PathClearance at_start = check_clearance(distances, {from}, 1);
@@ -219,8 +224,9 @@ Result<Transit, PlanErrorInfo> plan_transit(const CellGeometry& cell, DistancePr
     if (at_start.query_failed) {
       os << "the start pose cannot be checked (geometry query failed)";
     } else {
-      os << "the start pose itself is blocked: " << 1000.0 * at_start.min_distance_m << " mm clearance ("
-         << at_start.min_pair << "), below the " << 1000.0 * margin_m << " mm transit margin";
+      os << "the start pose itself is blocked: " << 1000.0 * at_start.min_distance_m
+         << " mm clearance (" << at_start.min_pair << "), below the " << 1000.0 * margin_m
+         << " mm transit margin";
     }
     return PlanErrorInfo{PlanError::NoPath, os.str()};
   }
@@ -257,8 +263,9 @@ Result<Transit, PlanErrorInfo> plan_transit(const CellGeometry& cell, DistancePr
     if (tr.clearance.min_distance_m > best_clear) {
       best_clear = tr.clearance.min_distance_m;
       std::ostringstream os;
-      os << "no transit (direct or via a lifted / backed-off point) keeps " << 1000.0 * margin_m << " mm of clearance (best "
-         << 1000.0 * best_clear << " mm, " << tr.clearance.min_pair << ")";
+      os << "no transit (direct or via a lifted / backed-off point) keeps " << 1000.0 * margin_m
+         << " mm of clearance (best " << 1000.0 * best_clear << " mm, " << tr.clearance.min_pair
+         << ")";
       best_why = os.str();
     }
   }

@@ -17,8 +17,8 @@ bool SceneDistances::distances(const JointArray& q, std::span<Scalar> out) {
   const std::size_t n = std::min(out.size(), pairs_.size());
   for (std::size_t i = 0; i < n; ++i) {
     const geometry::PairDistance& d = result_.pairs[i];
-    out[i] = geometry::counts_as_collision(d.status) ? std::min<Scalar>(d.distance, 0.0)
-                                                      : d.distance;
+    out[i] =
+        geometry::counts_as_collision(d.status) ? std::min<Scalar>(d.distance, 0.0) : d.distance;
   }
   return true;
 }

@@ -23,10 +23,14 @@ PlanErrorInfo invalid(const std::string& what) { return {PlanError::InvalidArgum
 
 const char* to_string(PlanError e) noexcept {
   switch (e) {
-    case PlanError::InvalidArgument: return "InvalidArgument";
-    case PlanError::LatticeTooCoarse: return "LatticeTooCoarse";
-    case PlanError::TooLarge: return "TooLarge";
-    case PlanError::NoPath: return "NoPath";
+    case PlanError::InvalidArgument:
+      return "InvalidArgument";
+    case PlanError::LatticeTooCoarse:
+      return "LatticeTooCoarse";
+    case PlanError::TooLarge:
+      return "TooLarge";
+    case PlanError::NoPath:
+      return "NoPath";
   }
   return "?";
 }
@@ -275,9 +279,7 @@ Result<TablePath, PlanErrorInfo> optimum_dp(const TableLattice& lattice, const D
     return PlanErrorInfo{PlanError::TooLarge, os.str()};
   }
   const int p_base = periodic ? 0 : lattice.p_min();
-  auto index_of = [&](int p) {
-    return periodic ? floor_mod(p, np) : p - p_base;
-  };
+  auto index_of = [&](int p) { return periodic ? floor_mod(p, np) : p - p_base; };
 
   TablePath out;
   std::vector<Scalar> cur(layer, kInf);
@@ -323,8 +325,8 @@ Result<TablePath, PlanErrorInfo> optimum_dp(const TableLattice& lattice, const D
           const Scalar b = base[row + (v + v_max)];
           if (!(b < kInf)) continue;
           const Scalar total = c + b + accel_cost[n + n_max];
-          const std::size_t j = static_cast<std::size_t>(index_of(pi + p_base + v)) * nv +
-                                (v + v_max);
+          const std::size_t j =
+              static_cast<std::size_t>(index_of(pi + p_base + v)) * nv + (v + v_max);
           if (total < next[j]) {
             next[j] = total;
             bp[j] = static_cast<std::int8_t>(n + n_max);
@@ -353,8 +355,7 @@ Result<TablePath, PlanErrorInfo> optimum_dp(const TableLattice& lattice, const D
   int pi = static_cast<int>(best_j / nv);
   int v = static_cast<int>(best_j % nv) - v_max;
   for (std::size_t t = steps - 1; t >= 1; --t) {
-    const int n =
-        back[t * layer + static_cast<std::size_t>(pi) * nv + (v + v_max)] - n_max;
+    const int n = back[t * layer + static_cast<std::size_t>(pi) * nv + (v + v_max)] - n_max;
     speeds[t - 1] = v;
     pi = index_of(pi + p_base - v);
     v -= n;

@@ -79,11 +79,13 @@ Result<CsvTable, ScenarioErr> parse_csv(const std::string& text, const std::stri
     }
     if (cells.size() != t.columns.size())
       return ScenarioErr{ScenarioError::Parse, origin + ":" + std::to_string(line_no) + ": " +
-                                                   std::to_string(cells.size()) + " cells, the header has " +
+                                                   std::to_string(cells.size()) +
+                                                   " cells, the header has " +
                                                    std::to_string(t.columns.size())};
     t.rows.push_back(std::move(cells));
   }
-  if (t.columns.empty()) return ScenarioErr{ScenarioError::Parse, origin + ": empty CSV (no header)"};
+  if (t.columns.empty())
+    return ScenarioErr{ScenarioError::Parse, origin + ": empty CSV (no header)"};
   return t;
 }
 

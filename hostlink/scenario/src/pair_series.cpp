@@ -11,8 +11,10 @@
 
 namespace vigil::scenario {
 
-Status<ScenarioErr> add_pair_series(const CsvTable& controller, const std::filesystem::path& cell_dir,
-                                    const std::filesystem::path& params_file, std::size_t top, PlotData& data) {
+Status<ScenarioErr> add_pair_series(const CsvTable& controller,
+                                    const std::filesystem::path& cell_dir,
+                                    const std::filesystem::path& params_file, std::size_t top,
+                                    PlotData& data) {
   const std::filesystem::path dir = cell_dir.empty() ? cell::reference_cell_dir() : cell_dir;
   const std::filesystem::path params = params_file.empty() ? dir / "params.yaml" : params_file;
   auto setup = watchdog::make_predictive(dir, params);
@@ -23,7 +25,8 @@ Status<ScenarioErr> add_pair_series(const CsvTable& controller, const std::files
   for (std::size_t j = 0; j < dof; ++j) {
     const std::string name = "q" + std::to_string(j + 1) + "_deg";
     qcol[j] = controller.column({name.c_str()});
-    if (qcol[j] < 0) return ScenarioErr{ScenarioError::Parse, "plot: controller trace has no column " + name};
+    if (qcol[j] < 0)
+      return ScenarioErr{ScenarioError::Parse, "plot: controller trace has no column " + name};
   }
   std::vector<std::vector<double>> q(dof);
   for (std::size_t j = 0; j < dof; ++j) q[j] = controller.numbers(qcol[j]);
@@ -57,7 +60,8 @@ Status<ScenarioErr> add_pair_series(const CsvTable& controller, const std::files
       s.worst = std::min(s.worst, (mm - s.d_low_mm) / band);
     }
   }
-  std::sort(all.begin(), all.end(), [](const PairSeries& a, const PairSeries& b) { return a.worst < b.worst; });
+  std::sort(all.begin(), all.end(),
+            [](const PairSeries& a, const PairSeries& b) { return a.worst < b.worst; });
   all.resize(std::min(top, all.size()));
   data.pairs = std::move(all);
   return {};

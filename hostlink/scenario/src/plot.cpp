@@ -17,7 +17,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   return s;
 }
 
@@ -48,9 +49,12 @@ std::vector<double> mode_values(const CsvTable& t) {
   if (c < 0) return std::vector<double>(t.rows.size(), kNaN);
   for (const auto& s : t.texts(c)) {
     const std::string l = lower(s);
-    if (l == "auto" || l == "1") v.push_back(1.0);
-    else if (l == "manual" || l == "0") v.push_back(0.0);
-    else v.push_back(kNaN);
+    if (l == "auto" || l == "1")
+      v.push_back(1.0);
+    else if (l == "manual" || l == "0")
+      v.push_back(0.0);
+    else
+      v.push_back(kNaN);
   }
   return v;
 }
@@ -103,11 +107,16 @@ double nice_step(double span, int ticks) {
 std::string esc(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
+    if (c == '<')
+      o += "&lt;";
+    else if (c == '>')
+      o += "&gt;";
+    else if (c == '&')
+      o += "&amp;";
+    else if (c == '"')
+      o += "&quot;";
+    else
+      o += c;
   }
   return o;
 }
@@ -144,7 +153,8 @@ struct Line {
 
 class Svg {
  public:
-  static constexpr double kWidth = 1040, kLeft = 78, kRight = 260, kPanelH = 150, kGap = 42, kTop = 76;
+  static constexpr double kWidth = 1040, kLeft = 78, kRight = 260, kPanelH = 150, kGap = 42,
+                          kTop = 76;
 
   Svg(double t0, double t1, std::size_t panels) : t0_(t0), t1_(t1 > t0 ? t1 : t0 + 1.0) {
     height_ = kTop + static_cast<double>(panels) * (kPanelH + kGap) + 20;
@@ -159,14 +169,18 @@ class Svg {
       if (cut == std::string::npos || cut > 140) cut = subtitle.rfind(", ", 120);
       if (cut == std::string::npos) cut = subtitle.size();
     }
-    o_ << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\"" << height_
-       << "\" viewBox=\"0 0 " << kWidth << ' ' << height_ << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+    o_ << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\""
+       << height_ << "\" viewBox=\"0 0 " << kWidth << ' ' << height_
+       << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
        << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-       << "<text x=\"" << kLeft << "\" y=\"24\" font-size=\"16\" font-weight=\"bold\">" << esc(title) << "</text>\n"
-       << "<text x=\"" << kLeft << "\" y=\"42\" fill=\"#444\">" << esc(subtitle.substr(0, cut)) << "</text>\n";
+       << "<text x=\"" << kLeft << "\" y=\"24\" font-size=\"16\" font-weight=\"bold\">"
+       << esc(title) << "</text>\n"
+       << "<text x=\"" << kLeft << "\" y=\"42\" fill=\"#444\">" << esc(subtitle.substr(0, cut))
+       << "</text>\n";
     // A long subtitle goes on two lines, split before "; constant:" (or at a comma).
     if (cut < subtitle.size())
-      o_ << "<text x=\"" << kLeft << "\" y=\"58\" fill=\"#444\">" << esc(subtitle.substr(cut + 2)) << "</text>\n";
+      o_ << "<text x=\"" << kLeft << "\" y=\"58\" fill=\"#444\">" << esc(subtitle.substr(cut + 2))
+         << "</text>\n";
   }
 
   // Draws one panel; returns its top y.
@@ -178,8 +192,8 @@ class Svg {
     const double bottom = top + kPanelH;
     const double left = kLeft, right = kWidth - kRight;
     const auto y = [&](double v) { return bottom - (v - r.lo) / (r.hi - r.lo) * kPanelH; };
-    o_ << "<g>\n<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << right - left << "\" height=\"" << kPanelH
-       << "\" fill=\"#fafafa\" stroke=\"#888\"/>\n";
+    o_ << "<g>\n<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << right - left
+       << "\" height=\"" << kPanelH << "\" fill=\"#fafafa\" stroke=\"#888\"/>\n";
     // stop bands, by reason
     std::vector<std::string> reasons_seen;
     for (std::size_t i = 0; i < stops.size() && i < estop_t.size();) {
@@ -190,62 +204,68 @@ class Svg {
       std::size_t k = i;
       while (k + 1 < stops.size() && k + 1 < estop_t.size() && stops[k + 1] == stops[i]) ++k;
       const double xa = x(estop_t[i]), xb = x(k + 1 < estop_t.size() ? estop_t[k + 1] : estop_t[k]);
-      o_ << "<rect x=\"" << f1(xa) << "\" y=\"" << top << "\" width=\"" << f1(std::max(1.0, xb - xa)) << "\" height=\""
-         << kPanelH << "\" fill=\"" << stop_style(stops[i]).first << "\" fill-opacity=\"0.12\"/>\n";
-      if (std::find(reasons_seen.begin(), reasons_seen.end(), stops[i]) == reasons_seen.end()) reasons_seen.push_back(stops[i]);
+      o_ << "<rect x=\"" << f1(xa) << "\" y=\"" << top << "\" width=\""
+         << f1(std::max(1.0, xb - xa)) << "\" height=\"" << kPanelH << "\" fill=\""
+         << stop_style(stops[i]).first << "\" fill-opacity=\"0.12\"/>\n";
+      if (std::find(reasons_seen.begin(), reasons_seen.end(), stops[i]) == reasons_seen.end())
+        reasons_seen.push_back(stops[i]);
       i = k + 1;
     }
     // y ticks
     if (ytick_names != nullptr) {
       for (std::size_t k = 0; k < ytick_names->size(); ++k) {
         const double yy = y(static_cast<double>(k));
-        o_ << "<line x1=\"" << left << "\" x2=\"" << right << "\" y1=\"" << f1(yy) << "\" y2=\"" << f1(yy)
-           << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << f1(yy + 4) << "\" text-anchor=\"end\">"
-           << esc((*ytick_names)[k]) << "</text>\n";
+        o_ << "<line x1=\"" << left << "\" x2=\"" << right << "\" y1=\"" << f1(yy) << "\" y2=\""
+           << f1(yy) << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << f1(yy + 4)
+           << "\" text-anchor=\"end\">" << esc((*ytick_names)[k]) << "</text>\n";
       }
     } else {
       const double step = nice_step(r.hi - r.lo, 5);
       for (double v = std::ceil(r.lo / step) * step; v <= r.hi + 1e-9; v += step) {
         const double yy = y(v);
-        o_ << "<line x1=\"" << left << "\" x2=\"" << right << "\" y1=\"" << f1(yy) << "\" y2=\"" << f1(yy)
-           << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << f1(yy + 4) << "\" text-anchor=\"end\">"
-           << format_number(std::round(v * 1000.0) / 1000.0) << "</text>\n";
+        o_ << "<line x1=\"" << left << "\" x2=\"" << right << "\" y1=\"" << f1(yy) << "\" y2=\""
+           << f1(yy) << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << f1(yy + 4)
+           << "\" text-anchor=\"end\">" << format_number(std::round(v * 1000.0) / 1000.0)
+           << "</text>\n";
       }
     }
     // x ticks
     const double xs = nice_step(t1_ - t0_, 10);
     for (double t = std::ceil(t0_ / xs) * xs; t <= t1_ + 1e-9; t += xs) {
       const double xx = x(t);
-      o_ << "<line x1=\"" << f1(xx) << "\" x2=\"" << f1(xx) << "\" y1=\"" << top << "\" y2=\"" << bottom
-         << "\" stroke=\"#eee\"/><text x=\"" << f1(xx) << "\" y=\"" << bottom + 14 << "\" text-anchor=\"middle\">"
-         << format_number(std::round(t * 100.0) / 100.0) << "</text>\n";
+      o_ << "<line x1=\"" << f1(xx) << "\" x2=\"" << f1(xx) << "\" y1=\"" << top << "\" y2=\""
+         << bottom << "\" stroke=\"#eee\"/><text x=\"" << f1(xx) << "\" y=\"" << bottom + 14
+         << "\" text-anchor=\"middle\">" << format_number(std::round(t * 100.0) / 100.0)
+         << "</text>\n";
     }
     if (xlabels)
-      o_ << "<text x=\"" << (left + right) / 2 << "\" y=\"" << bottom + 32 << "\" text-anchor=\"middle\">time [s]</text>\n";
-    o_ << "<text transform=\"translate(" << 18 << ',' << (top + bottom) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-       << esc(ylabel) << "</text>\n";
+      o_ << "<text x=\"" << (left + right) / 2 << "\" y=\"" << bottom + 32
+         << "\" text-anchor=\"middle\">time [s]</text>\n";
+    o_ << "<text transform=\"translate(" << 18 << ',' << (top + bottom) / 2
+       << ") rotate(-90)\" text-anchor=\"middle\">" << esc(ylabel) << "</text>\n";
     // reference lines
     for (const auto& h : hlines) {
       if (h.v < r.lo || h.v > r.hi) continue;
-      o_ << "<line x1=\"" << left << "\" x2=\"" << right << "\" y1=\"" << f1(y(h.v)) << "\" y2=\"" << f1(y(h.v))
-         << "\" stroke=\"" << h.color << "\" stroke-width=\"1.2\" stroke-dasharray=\"2,3\"/><text x=\"" << right - 4
-         << "\" y=\"" << f1(y(h.v) - 3) << "\" text-anchor=\"end\" fill=\"" << h.color << "\" font-size=\"10\">"
+      o_ << "<line x1=\"" << left << "\" x2=\"" << right << "\" y1=\"" << f1(y(h.v)) << "\" y2=\""
+         << f1(y(h.v)) << "\" stroke=\"" << h.color
+         << "\" stroke-width=\"1.2\" stroke-dasharray=\"2,3\"/><text x=\"" << right - 4 << "\" y=\""
+         << f1(y(h.v) - 3) << "\" text-anchor=\"end\" fill=\"" << h.color << "\" font-size=\"10\">"
          << esc(h.label) << "</text>\n";
     }
     // events
     for (const auto& [t, label] : events) {
       if (t < t0_ || t > t1_) continue;
-      o_ << "<line x1=\"" << f1(x(t)) << "\" x2=\"" << f1(x(t)) << "\" y1=\"" << top << "\" y2=\"" << bottom
-         << "\" stroke=\"#6a1b9a\" stroke-dasharray=\"5,3\"/>";
+      o_ << "<line x1=\"" << f1(x(t)) << "\" x2=\"" << f1(x(t)) << "\" y1=\"" << top << "\" y2=\""
+         << bottom << "\" stroke=\"#6a1b9a\" stroke-dasharray=\"5,3\"/>";
       if (index == 0)
-        o_ << "<text x=\"" << f1(x(t) + 3) << "\" y=\"" << top + 12 << "\" fill=\"#6a1b9a\" font-size=\"10\">"
-           << esc(label) << "</text>";
+        o_ << "<text x=\"" << f1(x(t) + 3) << "\" y=\"" << top + 12
+           << "\" fill=\"#6a1b9a\" font-size=\"10\">" << esc(label) << "</text>";
       o_ << '\n';
     }
     // series (clipped to the panel)
-    o_ << "<clipPath id=\"clip" << index << "\"><rect x=\"" << left << "\" y=\"" << top - 1 << "\" width=\""
-       << right - left << "\" height=\"" << kPanelH + 2 << "\"/></clipPath>\n<g clip-path=\"url(#clip" << index
-       << ")\">\n";
+    o_ << "<clipPath id=\"clip" << index << "\"><rect x=\"" << left << "\" y=\"" << top - 1
+       << "\" width=\"" << right - left << "\" height=\"" << kPanelH + 2
+       << "\"/></clipPath>\n<g clip-path=\"url(#clip" << index << ")\">\n";
     for (const auto& l : lines) {
       std::string d;
       bool pen = false;
@@ -264,31 +284,32 @@ class Svg {
         pen = true;
       }
       if (d.empty()) continue;
-      o_ << "<path d=\"" << d << "\" fill=\"none\" stroke=\"" << l.color << "\" stroke-width=\"1.6\""
-         << (l.dashed ? " stroke-dasharray=\"6,3\"" : "") << "/>\n";
+      o_ << "<path d=\"" << d << "\" fill=\"none\" stroke=\"" << l.color
+         << "\" stroke-width=\"1.6\"" << (l.dashed ? " stroke-dasharray=\"6,3\"" : "") << "/>\n";
     }
     o_ << "</g>\n";
     // legend
     double ly = top + 14;
     for (const auto& l : lines) {
-      o_ << "<line x1=\"" << right + 10 << "\" x2=\"" << right + 34 << "\" y1=\"" << ly - 4 << "\" y2=\"" << ly - 4
-         << "\" stroke=\"" << l.color << "\" stroke-width=\"2\"" << (l.dashed ? " stroke-dasharray=\"6,3\"" : "")
-         << "/>";
+      o_ << "<line x1=\"" << right + 10 << "\" x2=\"" << right + 34 << "\" y1=\"" << ly - 4
+         << "\" y2=\"" << ly - 4 << "\" stroke=\"" << l.color << "\" stroke-width=\"2\""
+         << (l.dashed ? " stroke-dasharray=\"6,3\"" : "") << "/>";
       // A pair name is long: one line per body ("a <->", then "b").
       const std::size_t cut = l.label.find(" <-> ");
       if (cut == std::string::npos) {
         o_ << "<text x=\"" << right + 40 << "\" y=\"" << ly << "\">" << esc(l.label) << "</text>\n";
       } else {
-        o_ << "<text x=\"" << right + 40 << "\" y=\"" << ly << "\">" << esc(l.label.substr(0, cut + 4))
-           << "</text><text x=\"" << right + 52 << "\" y=\"" << ly + 14 << "\">" << esc(l.label.substr(cut + 5))
-           << "</text>\n";
+        o_ << "<text x=\"" << right + 40 << "\" y=\"" << ly << "\">"
+           << esc(l.label.substr(0, cut + 4)) << "</text><text x=\"" << right + 52 << "\" y=\""
+           << ly + 14 << "\">" << esc(l.label.substr(cut + 5)) << "</text>\n";
         ly += 14;
       }
       ly += 18;
     }
     for (const auto& r : reasons_seen) {
-      o_ << "<rect x=\"" << right + 10 << "\" y=\"" << ly - 10 << "\" width=\"24\" height=\"10\" fill=\""
-         << stop_style(r).first << "\" fill-opacity=\"0.3\"/><text x=\"" << right + 40 << "\" y=\"" << ly << "\">"
+      o_ << "<rect x=\"" << right + 10 << "\" y=\"" << ly - 10
+         << "\" width=\"24\" height=\"10\" fill=\"" << stop_style(r).first
+         << "\" fill-opacity=\"0.3\"/><text x=\"" << right + 40 << "\" y=\"" << ly << "\">"
          << esc(stop_style(r).second) << "</text>\n";
       ly += 18;
     }
@@ -307,7 +328,8 @@ class Svg {
 
 }  // namespace
 
-Result<PlotData, ScenarioErr> plot_data_from_traces(const CsvTable& controller, const CsvTable* watchdog) {
+Result<PlotData, ScenarioErr> plot_data_from_traces(const CsvTable& controller,
+                                                    const CsvTable* watchdog) {
   PlotData d;
   std::string err;
   d.t_s = time_column(controller, err);
@@ -319,7 +341,8 @@ Result<PlotData, ScenarioErr> plot_data_from_traces(const CsvTable& controller, 
   }
   d.true_clearance_mm = numeric_or_nan(controller, {"true_clearance_mm", "clearance_mm"});
   d.monitor_cmd_pct = numeric_or_nan(controller, {"monitor_speed_cmd_pct", "monitor_cmd_pct"});
-  d.monitor_eff_pct = numeric_or_nan(controller, {"monitor_speed_eff_pct", "monitor_eff_pct", "monitor_speed_pct"});
+  d.monitor_eff_pct =
+      numeric_or_nan(controller, {"monitor_speed_eff_pct", "monitor_eff_pct", "monitor_speed_pct"});
   d.beep_level = numeric_or_nan(controller, {"beep_level", "beep"});
   d.mode = mode_values(controller);
   d.estop = flag_values(controller, {"estop_latched", "estop"});
@@ -334,8 +357,9 @@ Result<PlotData, ScenarioErr> plot_data_from_traces(const CsvTable& controller, 
     d.pred_t_s = time_column(*watchdog, werr);
     if (!werr.empty()) return ScenarioErr{ScenarioError::Parse, "watchdog trace: " + werr};
     // The closing pair's predicted clearance (what the decision acts on), else the minimum.
-    d.predicted_clearance_mm = numeric_or_nan(*watchdog, {"closing_clearance_mm", "predicted_clearance_mm",
-                                                          "min_predicted_clearance_mm", "pred_clearance_mm"});
+    d.predicted_clearance_mm =
+        numeric_or_nan(*watchdog, {"closing_clearance_mm", "predicted_clearance_mm",
+                                   "min_predicted_clearance_mm", "pred_clearance_mm"});
   }
   return d;
 }
@@ -347,8 +371,10 @@ bool varies(const std::vector<double>& v) {
   double first = kNaN;
   for (double x : v) {
     if (!std::isfinite(x)) continue;
-    if (!std::isfinite(first)) first = x;
-    else if (std::abs(x - first) > 1e-9) return true;
+    if (!std::isfinite(first))
+      first = x;
+    else if (std::abs(x - first) > 1e-9)
+      return true;
   }
   return false;
 }
@@ -364,11 +390,14 @@ std::string render_svg(const PlotData& d) {
   }
   // Panels that say nothing (constant over the whole run) are left out.
   const bool speed_panel = varies(d.monitor_cmd_pct) || varies(d.monitor_eff_pct) ||
-                           std::any_of(d.monitor_eff_pct.begin(), d.monitor_eff_pct.end(), [](double v) { return v < 99.95; });
-  const bool beep_panel = varies(d.beep_level) ||
-                          std::any_of(d.beep_level.begin(), d.beep_level.end(), [](double v) { return v > 0.0; });
+                           std::any_of(d.monitor_eff_pct.begin(), d.monitor_eff_pct.end(),
+                                       [](double v) { return v < 99.95; });
+  const bool beep_panel =
+      varies(d.beep_level) ||
+      std::any_of(d.beep_level.begin(), d.beep_level.end(), [](double v) { return v > 0.0; });
   const bool mode_panel = varies(d.mode);
-  const std::size_t panels = 1 + (speed_panel ? 1 : 0) + (beep_panel ? 1 : 0) + (mode_panel ? 1 : 0);
+  const std::size_t panels =
+      1 + (speed_panel ? 1 : 0) + (beep_panel ? 1 : 0) + (mode_panel ? 1 : 0);
   Svg svg(t0, t1, panels);
   std::string subtitle = d.subtitle;
   std::vector<std::string> dropped;
@@ -393,7 +422,8 @@ std::string render_svg(const PlotData& d) {
   if (!d.pairs.empty()) {
     std::vector<const std::vector<double>*> series;
     for (std::size_t i = 0; i < d.pairs.size() && i < 3; ++i) {
-      cl.push_back({&d.t_s, &d.pairs[i].clearance_mm, "true " + d.pairs[i].name, kPairColors[i], false, false});
+      cl.push_back({&d.t_s, &d.pairs[i].clearance_mm, "true " + d.pairs[i].name, kPairColors[i],
+                    false, false});
       series.push_back(&d.pairs[i].clearance_mm);
     }
     const PairSeries& p0 = d.pairs.front();
@@ -411,23 +441,28 @@ std::string render_svg(const PlotData& d) {
     cr = finite_range({&d.true_clearance_mm, &d.predicted_clearance_mm});
     cr.lo = std::min(0.0, cr.lo) - 5.0;
     cr.hi = std::clamp(cr.hi, 50.0, 300.0);
-    cl.push_back({&d.t_s, &d.true_clearance_mm, "true, all pairs (emulator)", "#1565c0", false, false});
+    cl.push_back(
+        {&d.t_s, &d.true_clearance_mm, "true, all pairs (emulator)", "#1565c0", false, false});
   }
-  if (!d.predicted_clearance_mm.empty() && std::any_of(d.predicted_clearance_mm.begin(), d.predicted_clearance_mm.end(),
-                                                       [](double v) { return std::isfinite(v); }))
-    cl.push_back({&d.pred_t_s, &d.predicted_clearance_mm, "predicted, closing pair", "#ef6c00", true, false});
+  if (!d.predicted_clearance_mm.empty() &&
+      std::any_of(d.predicted_clearance_mm.begin(), d.predicted_clearance_mm.end(),
+                  [](double v) { return std::isfinite(v); }))
+    cl.push_back({&d.pred_t_s, &d.predicted_clearance_mm, "predicted, closing pair", "#ef6c00",
+                  true, false});
   svg.panel(index, "clearance [mm]", cr, cl, hl, nullptr, d.t_s, d.stop_reason, d.events, last());
   ++index;
 
   if (speed_panel) {
     std::vector<Line> ml{{&d.t_s, &d.monitor_cmd_pct, "commanded", "#9e9e9e", true, true},
                          {&d.t_s, &d.monitor_eff_pct, "effective", "#2e7d32", false, false}};
-    svg.panel(index, "monitor speed [%]", {0.0, 105.0}, ml, {}, nullptr, d.t_s, d.stop_reason, d.events, last());
+    svg.panel(index, "monitor speed [%]", {0.0, 105.0}, ml, {}, nullptr, d.t_s, d.stop_reason,
+              d.events, last());
     ++index;
   }
   if (beep_panel) {
     std::vector<Line> bl{{&d.t_s, &d.beep_level, "beep level", "#6d4c41", false, true}};
-    svg.panel(index, "beep level [0-10]", {0.0, 10.5}, bl, {}, nullptr, d.t_s, d.stop_reason, d.events, last());
+    svg.panel(index, "beep level [0-10]", {0.0, 10.5}, bl, {}, nullptr, d.t_s, d.stop_reason,
+              d.events, last());
     ++index;
   }
   if (mode_panel) {

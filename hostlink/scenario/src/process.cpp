@@ -16,7 +16,10 @@
 
 namespace vigil::scenario {
 
-Process::Process(Process&& o) noexcept : pid_(o.pid_), exit_code_(o.exit_code_), signaled_(o.signaled_) { o.pid_ = -1; }
+Process::Process(Process&& o) noexcept
+    : pid_(o.pid_), exit_code_(o.exit_code_), signaled_(o.signaled_) {
+  o.pid_ = -1;
+}
 
 Process& Process::operator=(Process&& o) noexcept {
   if (this != &o) {
@@ -31,10 +34,12 @@ Process& Process::operator=(Process&& o) noexcept {
 
 Process::~Process() { kill_and_reap(); }
 
-Result<Process, ScenarioErr> Process::spawn(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+Result<Process, ScenarioErr> Process::spawn(const std::vector<std::string>& argv,
+                                            const std::filesystem::path& log) {
   if (argv.empty()) return ScenarioErr{ScenarioError::Io, "empty command"};
   if (::access(argv[0].c_str(), X_OK) != 0)
-    return ScenarioErr{ScenarioError::FileNotFound, argv[0] + ": not an executable (build it first: ./vigil build)"};
+    return ScenarioErr{ScenarioError::FileNotFound,
+                       argv[0] + ": not an executable (build it first: ./vigil build)"};
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) return ScenarioErr{ScenarioError::Io, log.string() + ": " + std::strerror(errno)};
   std::vector<char*> args;
@@ -66,13 +71,15 @@ Result<Process, ScenarioErr> Process::spawn_busy() {
   // The child says on this pipe when it is set up (named, niced), so callers see it as such.
   int ready[2];
   if (::pipe2(ready, O_CLOEXEC) != 0)
-    return ScenarioErr{ScenarioError::Io, std::string("pipe (busy process): ") + std::strerror(errno)};
+    return ScenarioErr{ScenarioError::Io,
+                       std::string("pipe (busy process): ") + std::strerror(errno)};
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(ready[0]);
     ::close(ready[1]);
-    return ScenarioErr{ScenarioError::Io, std::string("fork (busy process): ") + std::strerror(errno)};
+    return ScenarioErr{ScenarioError::Io,
+                       std::string("fork (busy process): ") + std::strerror(errno)};
   }
   if (pid == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
@@ -101,7 +108,9 @@ Result<Process, ScenarioErr> Process::spawn_busy() {
   while ((n = ::read(ready[0], &ok, 1)) < 0 && errno == EINTR) {
   }
   ::close(ready[0]);
-  if (n != 1) return ScenarioErr{ScenarioError::Io, "busy process " + std::to_string(pid) + " died while starting"};
+  if (n != 1)
+    return ScenarioErr{ScenarioError::Io,
+                       "busy process " + std::to_string(pid) + " died while starting"};
   return p;  // (on the error path p's destructor reaps the child)
 }
 
@@ -145,8 +154,10 @@ bool Process::running() {
   if (pid_ <= 0) return false;
   int status = 0;
   const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-  if (r == pid_) reap(status);
-  else if (r < 0 && errno == ECHILD) pid_ = -1;
+  if (r == pid_)
+    reap(status);
+  else if (r < 0 && errno == ECHILD)
+    pid_ = -1;
   return pid_ > 0;
 }
 
@@ -184,8 +195,10 @@ std::string command_line(const std::vector<std::string>& argv) {
     } else {
       s += '\'';
       for (char c : a) {
-        if (c == '\'') s += "'\\''";
-        else s += c;
+        if (c == '\'')
+          s += "'\\''";
+        else
+          s += c;
       }
       s += '\'';
     }

@@ -32,7 +32,8 @@ std::optional<double> num(const json& j, std::initializer_list<const char*> path
 std::optional<std::uint64_t> count(const json& j, std::initializer_list<const char*> path) {
   const json* v = find(j, path);
   if (v == nullptr) return std::nullopt;
-  if (v->is_number_unsigned() || v->is_number_integer()) return static_cast<std::uint64_t>(std::max<std::int64_t>(0, v->get<std::int64_t>()));
+  if (v->is_number_unsigned() || v->is_number_integer())
+    return static_cast<std::uint64_t>(std::max<std::int64_t>(0, v->get<std::int64_t>()));
   if (v->is_number()) return static_cast<std::uint64_t>(std::max(0.0, v->get<double>()));
   // {"count": n} or {"total": n} objects
   if (v->is_object()) {
@@ -67,9 +68,12 @@ Result<json, ScenarioErr> read_json(const std::filesystem::path& file, bool& pre
 
 const char* to_string(Verdict v) noexcept {
   switch (v) {
-    case Verdict::Pass: return "PASS";
-    case Verdict::Fail: return "FAIL";
-    case Verdict::Error: return "ERROR";
+    case Verdict::Pass:
+      return "PASS";
+    case Verdict::Fail:
+      return "FAIL";
+    case Verdict::Error:
+      return "ERROR";
   }
   return "?";
 }
@@ -80,10 +84,12 @@ ControllerReport parse_controller_report(const json& j) {
   r.raw = j;
   r.cycles = count(j, {"cycles"}).value_or(0);
   r.period_ms = num(j, {"period_ms"}).value_or(16.0);
-  if (const json* v = find(j, {"virtual_time"}); v != nullptr && v->is_boolean()) r.virtual_time = v->get<bool>();
+  if (const json* v = find(j, {"virtual_time"}); v != nullptr && v->is_boolean())
+    r.virtual_time = v->get<bool>();
   r.final_mode = str(j, {"final_mode"});
   r.stop_reason = str(j, {"stop_reason"});
-  if (const json* v = find(j, {"program_completed"}); v != nullptr && v->is_boolean()) r.program_completed = v->get<bool>();
+  if (const json* v = find(j, {"program_completed"}); v != nullptr && v->is_boolean())
+    r.program_completed = v->get<bool>();
   r.monitor_speed_min = num(j, {"monitor_speed_min"});
   r.contacts = count(j, {"contacts"});
   r.min_true_clearance_mm = num(j, {"min_true_clearance_mm"});
@@ -111,7 +117,8 @@ WatchdogReport parse_watchdog_report(const json& j) {
   r.estops = count(j, {"estops"});
   if (!r.estops) r.estops = count(m, {"estops"});
   r.min_predicted_clearance_mm = num(j, {"min_predicted_clearance_mm"});
-  if (!r.min_predicted_clearance_mm) r.min_predicted_clearance_mm = num(m, {"min_predicted_clearance_mm"});
+  if (!r.min_predicted_clearance_mm)
+    r.min_predicted_clearance_mm = num(m, {"min_predicted_clearance_mm"});
   r.query_us_p99 = num(j, {"query_us", "p99"});
   if (!r.query_us_p99) r.query_us_p99 = num(m, {"query_us", "p99"});
   r.query_us_max = num(j, {"query_us", "max"});
@@ -140,9 +147,10 @@ WatchdogReport parse_watchdog_report(const json& j) {
     if (pick != nullptr) {
       char b[320];
       const auto n = [&](const char* k) { return num(*pick, {k}).value_or(std::nan("")); };
-      std::snprintf(b, sizeof b, "%s %s %s now %.1f mm predicted >= %.1f mm (d_low %.1f) at t=%.2f s",
-                    str(*pick, {"kind"}).c_str(), str(*pick, {"cause"}).c_str(), str(*pick, {"pair"}).c_str(),
-                    n("now_mm"), n("predicted_mm"), n("d_low_mm"), n("time_s"));
+      std::snprintf(
+          b, sizeof b, "%s %s %s now %.1f mm predicted >= %.1f mm (d_low %.1f) at t=%.2f s",
+          str(*pick, {"kind"}).c_str(), str(*pick, {"cause"}).c_str(), str(*pick, {"pair"}).c_str(),
+          n("now_mm"), n("predicted_mm"), n("d_low_mm"), n("time_s"));
       r.first_decision = b;
     }
   }

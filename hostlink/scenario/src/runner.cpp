@@ -28,7 +28,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 bool cancelled(const RunnerOptions& o) { return o.cancel != nullptr && o.cancel->load(); }
 
@@ -39,7 +41,9 @@ void append_security_args(std::vector<std::string>& a, const RunnerOptions& o) {
 
 void append_link_args(std::vector<std::string>& a, const LinkSettings& l) {
   // "rx:0.95": the value for one direction of the impaired process only (docs/link.md).
-  const std::string dir = l.direction == LinkDirection::Both ? std::string() : std::string(to_string(l.direction)) + ":";
+  const std::string dir = l.direction == LinkDirection::Both
+                              ? std::string()
+                              : std::string(to_string(l.direction)) + ":";
   if (l.delay_ms > 0.0) a.insert(a.end(), {"--link-delay-ms", dir + format_number(l.delay_ms)});
   if (l.jitter_ms > 0.0) a.insert(a.end(), {"--link-jitter-ms", dir + format_number(l.jitter_ms)});
   if (l.loss > 0.0) a.insert(a.end(), {"--link-loss", dir + format_number(l.loss)});
@@ -75,9 +79,11 @@ void merge_watchdog(WatchdogReport& into, const WatchdogReport& w) {
   for (const auto& [k, n] : w.slowdowns_by_cause) into.slowdowns_by_cause[k] += n;
   if (into.first_decision.empty()) into.first_decision = w.first_decision;
   if (w.min_predicted_clearance_mm &&
-      (!into.min_predicted_clearance_mm || *w.min_predicted_clearance_mm < *into.min_predicted_clearance_mm))
+      (!into.min_predicted_clearance_mm ||
+       *w.min_predicted_clearance_mm < *into.min_predicted_clearance_mm))
     into.min_predicted_clearance_mm = w.min_predicted_clearance_mm;
-  if (w.query_us_max && (!into.query_us_max || *w.query_us_max > *into.query_us_max)) into.query_us_max = w.query_us_max;
+  if (w.query_us_max && (!into.query_us_max || *w.query_us_max > *into.query_us_max))
+    into.query_us_max = w.query_us_max;
 }
 
 void log_line(const std::filesystem::path& log, const std::string& line) {
@@ -94,7 +100,8 @@ void write_commands_script(const std::filesystem::path& file, const std::string&
   out << "#!/bin/sh\n# This run's processes, as vigil-scenario started them: sh commands.txt\n";
   if (load > 0) {
     out << "# load: " << load << " busy processes (CPU spin, nice 0) beside both executables\n"
-        << "load_pids=\"\"\nfor i in $(seq " << load << "); do nice -n 0 sh -c 'while :; do :; done' & "
+        << "load_pids=\"\"\nfor i in $(seq " << load
+        << "); do nice -n 0 sh -c 'while :; do :; done' & "
         << "load_pids=\"$load_pids $!\"; done\ntrap 'kill $load_pids' EXIT\n";
   }
   if (!watchdog_cmd.empty()) {
@@ -104,8 +111,9 @@ void write_commands_script(const std::filesystem::path& file, const std::string&
   }
   out << "# faults (not replayed):\n";
   std::error_code ec;
-  std::filesystem::permissions(file, std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec,
-                               std::filesystem::perm_options::add, ec);
+  std::filesystem::permissions(
+      file, std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec,
+      std::filesystem::perm_options::add, ec);
 }
 
 }  // namespace
@@ -119,11 +127,13 @@ std::filesystem::path default_bin_dir() {
 }
 
 int default_domain_base() {
-  if (const char* env = std::getenv("VIGIL_SCENARIO_DOMAIN"); env != nullptr && *env != '\0') return std::atoi(env);
+  if (const char* env = std::getenv("VIGIL_SCENARIO_DOMAIN"); env != nullptr && *env != '\0')
+    return std::atoi(env);
   return 100 + static_cast<int>(::getpid() % 60);
 }
 
-Result<std::filesystem::path, ScenarioErr> instantiate_input(const Scenario& s, const std::filesystem::path& dir) {
+Result<std::filesystem::path, ScenarioErr> instantiate_input(const Scenario& s,
+                                                             const std::filesystem::path& dir) {
   if (s.input == InputKind::Default) return std::filesystem::path{};
   const auto text = read_template(s.input_template);
   if (!text) return ScenarioErr{ScenarioError::FileNotFound, text.error().message};
@@ -137,7 +147,8 @@ Result<std::filesystem::path, ScenarioErr> instantiate_input(const Scenario& s, 
   return out;
 }
 
-Result<std::filesystem::path, ScenarioErr> instantiate_params(const Scenario& s, const std::filesystem::path& dir) {
+Result<std::filesystem::path, ScenarioErr> instantiate_params(const Scenario& s,
+                                                              const std::filesystem::path& dir) {
   if (s.initial_joints_deg.empty()) return s.params_file;
   std::filesystem::path base = s.params_file;
   if (base.empty()) {
@@ -158,7 +169,8 @@ Result<std::filesystem::path, ScenarioErr> instantiate_params(const Scenario& s,
     try {
       root = YAML::Load(*text);
     } catch (const YAML::Exception& e) {
-      return ScenarioErr{ScenarioError::Parse, base.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
+      return ScenarioErr{ScenarioError::Parse,
+                         base.string() + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg};
     }
   }
   if (!root.IsMap()) root = YAML::Node(YAML::NodeType::Map);
@@ -169,21 +181,24 @@ Result<std::filesystem::path, ScenarioErr> instantiate_params(const Scenario& s,
   YAML::Emitter out;
   out << root;
   const auto file = dir / "params.yaml";
-  auto w = write_text_file(file, std::string("# ") + base.string() + " with the scenario's start pose\n" + out.c_str() + "\n");
+  auto w = write_text_file(file, std::string("# ") + base.string() +
+                                     " with the scenario's start pose\n" + out.c_str() + "\n");
   if (!w) return w.error();
   return file;
 }
 
-std::vector<std::string> controller_command(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir,
-                                            const std::filesystem::path& input, const std::filesystem::path& params,
-                                            bool with_watchdog, int domain) {
+std::vector<std::string> controller_command(const Scenario& s, const RunnerOptions& o,
+                                            const std::filesystem::path& dir,
+                                            const std::filesystem::path& input,
+                                            const std::filesystem::path& params, bool with_watchdog,
+                                            int domain) {
   std::vector<std::string> a{(o.bin_dir / "vigil-controller").string()};
   if (!s.cell_dir.empty()) a.insert(a.end(), {"--cell", s.cell_dir.string()});
   if (!params.empty()) a.insert(a.end(), {"--params", params.string()});
   if (s.input == InputKind::Program) a.insert(a.end(), {"--program", input.string()});
   if (s.input == InputKind::Pendant) a.insert(a.end(), {"--pendant", input.string()});
-  a.insert(a.end(), {"--duration", format_number(s.duration_s), "--report", (dir / "controller.json").string(),
-                     "--trace", (dir / "trace.csv").string()});
+  a.insert(a.end(), {"--duration", format_number(s.duration_s), "--report",
+                     (dir / "controller.json").string(), "--trace", (dir / "trace.csv").string()});
   if (with_watchdog) {
     a.insert(a.end(), {"--domain", std::to_string(domain)});
     append_security_args(a, o);
@@ -197,13 +212,14 @@ std::vector<std::string> controller_command(const Scenario& s, const RunnerOptio
   return a;
 }
 
-std::vector<std::string> watchdog_command(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir,
-                                          int domain, double duration_s, const std::string& report_name) {
+std::vector<std::string> watchdog_command(const Scenario& s, const RunnerOptions& o,
+                                          const std::filesystem::path& dir, int domain,
+                                          double duration_s, const std::string& report_name) {
   std::vector<std::string> a{(o.bin_dir / "vigil-watchdog").string()};
   if (!s.cell_dir.empty()) a.insert(a.end(), {"--cell", s.cell_dir.string()});
   if (!s.params_file.empty()) a.insert(a.end(), {"--params", s.params_file.string()});
-  a.insert(a.end(), {"--domain", std::to_string(domain), "--duration", format_number(duration_s), "--report",
-                     (dir / (report_name + ".json")).string(), "--quiet", "--trace",
+  a.insert(a.end(), {"--domain", std::to_string(domain), "--duration", format_number(duration_s),
+                     "--report", (dir / (report_name + ".json")).string(), "--quiet", "--trace",
                      (dir / (report_name + "-trace.csv")).string(), "--events",
                      (dir / (report_name + "-events.txt")).string()});
   append_security_args(a, o);
@@ -218,8 +234,8 @@ std::string watchdog_name(int index) {
 }
 
 /// A clean run folder with the rendered input and parameter files; false (r.failure) if not.
-bool prepare_run(const Scenario& s, const std::filesystem::path& dir, RunOutcome& r, std::filesystem::path& input,
-                 std::filesystem::path& params) {
+bool prepare_run(const Scenario& s, const std::filesystem::path& dir, RunOutcome& r,
+                 std::filesystem::path& input, std::filesystem::path& params) {
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
   std::filesystem::create_directories(dir, ec);
@@ -247,11 +263,13 @@ void read_controller_outcome(const std::filesystem::path& dir, RunOutcome& r) {
   }
   r.controller = *rep;
   if (r.failure.empty() && r.controller_exit != 0)
-    r.failure = "controller exited with " + std::to_string(r.controller_exit) + " (see " + (dir / "controller.log").string() + ")";
+    r.failure = "controller exited with " + std::to_string(r.controller_exit) + " (see " +
+                (dir / "controller.log").string() + ")";
   if (r.failure.empty() && !r.controller.present) r.failure = "controller wrote no report";
 }
 
-RunOutcome run_without_watchdog(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir) {
+RunOutcome run_without_watchdog(const Scenario& s, const RunnerOptions& o,
+                                const std::filesystem::path& dir) {
   RunOutcome r;
   r.with_watchdog = false;
   r.dir = dir;
@@ -265,13 +283,16 @@ RunOutcome run_without_watchdog(const Scenario& s, const RunnerOptions& o, const
     r.failure = p.error().message;
     return r;
   }
-  const double limit = (o.baseline_virtual_time ? s.duration_s * 0.5 + 30.0 : s.duration_s) + o.slack_s;
+  const double limit =
+      (o.baseline_virtual_time ? s.duration_s * 0.5 + 30.0 : s.duration_s) + o.slack_s;
   while (!p->wait_for(0.05)) {
     if (cancelled(o) || seconds_since(t0) > limit) break;
   }
   if (p->running()) {
     p->kill_and_reap();
-    r.failure = cancelled(o) ? "cancelled" : "controller did not finish within " + format_number(limit) + " s (killed)";
+    r.failure = cancelled(o)
+                    ? "cancelled"
+                    : "controller did not finish within " + format_number(limit) + " s (killed)";
   }
   r.controller_exit = p->exit_code();
   r.wall_s = seconds_since(t0);
@@ -280,14 +301,16 @@ RunOutcome run_without_watchdog(const Scenario& s, const RunnerOptions& o, const
   return r;
 }
 
-RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const std::filesystem::path& dir, int domain) {
+RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o,
+                             const std::filesystem::path& dir, int domain) {
   RunOutcome r;
   r.with_watchdog = true;
   r.dir = dir;
   const auto t0 = Clock::now();
   std::filesystem::path input, params;
   if (!prepare_run(s, dir, r, input, params)) return r;
-  // The watchdog outlives the controller (grace) so that the end of the run is not a heartbeat loss.
+  // The watchdog outlives the controller (grace) so that the end of the run is not a heartbeat
+  // loss.
   const double wd_duration = s.duration_s + o.watchdog_grace_s + 2.0;
   int wd_index = 1;
   const auto wd_name = [&] { return watchdog_name(wd_index); };
@@ -327,21 +350,30 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
     while (next_fault < s.faults.size() && s.faults[next_fault].at_s <= t) {
       const Fault& f = s.faults[next_fault++];
       if (f.target == FaultTarget::Controller) {
-        ctl->signal(f.kind == FaultKind::Stop ? SIGSTOP : SIGCONT);  // only stop/cont (scenario.cpp)
+        ctl->signal(f.kind == FaultKind::Stop ? SIGSTOP
+                                              : SIGCONT);  // only stop/cont (scenario.cpp)
         log_line(dir / "faults.txt", format_number(t) + " " + to_string(f.kind) + " controller");
-        log_line(dir / "commands.txt", "#   " + format_number(t) + " s: " + to_string(f.kind) + " the controller");
+        log_line(dir / "commands.txt",
+                 "#   " + format_number(t) + " s: " + to_string(f.kind) + " the controller");
         continue;
       }
       switch (f.kind) {
-        case FaultKind::Kill: wd->signal(SIGKILL); break;
-        case FaultKind::Stop: wd->signal(SIGSTOP); break;
-        case FaultKind::Cont: wd->signal(SIGCONT); break;
+        case FaultKind::Kill:
+          wd->signal(SIGKILL);
+          break;
+        case FaultKind::Stop:
+          wd->signal(SIGSTOP);
+          break;
+        case FaultKind::Cont:
+          wd->signal(SIGCONT);
+          break;
         case FaultKind::Restart: {
           old_watchdogs.push_back(std::move(*wd));
           old_watchdogs.back().kill_and_reap();
           ++wd_index;
           const auto rcmd = watchdog_command(s, o, dir, domain, wd_duration - f.at_s, wd_name());
-          log_line(dir / "commands.txt", "#   " + format_number(f.at_s) + " s: restart: " + command_line(rcmd));
+          log_line(dir / "commands.txt",
+                   "#   " + format_number(f.at_s) + " s: restart: " + command_line(rcmd));
           auto nw = Process::spawn(rcmd, dir / "watchdog.log");
           if (nw) *wd = std::move(*nw);
           break;
@@ -349,7 +381,8 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
       }
       log_line(dir / "faults.txt", format_number(t) + " " + to_string(f.kind));
       if (f.kind != FaultKind::Restart) {
-        log_line(dir / "commands.txt", "#   " + format_number(t) + " s: " + to_string(f.kind) + " the watchdog");
+        log_line(dir / "commands.txt",
+                 "#   " + format_number(t) + " s: " + to_string(f.kind) + " the watchdog");
       }
     }
     if (cancelled(o)) {
@@ -378,14 +411,20 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o, const st
   read_controller_outcome(dir, r);
   for (int i = 1; i <= wd_index; ++i) {
     auto w = read_watchdog_report(dir / (watchdog_name(i) + ".json"));
-    if (w) merge_watchdog(r.watchdog, *w);
-    else if (r.failure.empty()) r.failure = w.error().message;
+    if (w)
+      merge_watchdog(r.watchdog, *w);
+    else if (r.failure.empty())
+      r.failure = w.error().message;
   }
-  const bool killed_on_purpose = std::any_of(s.faults.begin(), s.faults.end(),
-                                             [](const Fault& f) { return f.target == FaultTarget::Watchdog; });
-  if (r.failure.empty() && !killed_on_purpose && r.watchdog_exit != 0 && r.watchdog_exit != 128 + SIGINT)
-    r.failure = "watchdog exited with " + std::to_string(r.watchdog_exit) + " (see " + (dir / "watchdog.log").string() + ")";
-  if (r.failure.empty() && !r.watchdog.present && !killed_on_purpose) r.failure = "watchdog wrote no report";
+  const bool killed_on_purpose = std::any_of(s.faults.begin(), s.faults.end(), [](const Fault& f) {
+    return f.target == FaultTarget::Watchdog;
+  });
+  if (r.failure.empty() && !killed_on_purpose && r.watchdog_exit != 0 &&
+      r.watchdog_exit != 128 + SIGINT)
+    r.failure = "watchdog exited with " + std::to_string(r.watchdog_exit) + " (see " +
+                (dir / "watchdog.log").string() + ")";
+  if (r.failure.empty() && !r.watchdog.present && !killed_on_purpose)
+    r.failure = "watchdog wrote no report";
   r.ran = r.failure.empty();
   return r;
 }
@@ -402,7 +441,8 @@ void read_trace_facts(RunOutcome& run) {
   if (!std::filesystem::is_regular_file(run.dir / "trace.csv", ec)) return;
   auto t = read_csv(run.dir / "trace.csv");
   if (!t) return;
-  const int mc = t->column({"moving"}), ec2 = t->column({"monitor_eff_pct", "monitor_speed_eff_pct"});
+  const int mc = t->column({"moving"}),
+            ec2 = t->column({"monitor_eff_pct", "monitor_speed_eff_pct"});
   if (mc < 0 || ec2 < 0) return;
   const auto moving = t->numbers(mc), eff = t->numbers(ec2);
   double m = 100.0;
@@ -432,14 +472,17 @@ std::filesystem::path write_plot(const Scenario& s, RunOutcome& run, const std::
   if (auto st = add_pair_series(*ct, s.cell_dir, s.params_file, 2, *data); !st)
     log_line(run.dir / "plot-error.txt", st.error().message);
   run.closest_relative = closest_relative(data->pairs);
-  data->title = s.name + (run.with_watchdog ? "  (with watchdog)" : "  (without watchdog)") + "  " + verdict;
+  data->title =
+      s.name + (run.with_watchdog ? "  (with watchdog)" : "  (without watchdog)") + "  " + verdict;
   std::ostringstream sub;
-  sub << (s.input == InputKind::Pendant ? "pendant " : "program ") << s.speed_label << " " << format_number(s.speed_pct)
-      << " %, link " << s.link_label;
+  sub << (s.input == InputKind::Pendant ? "pendant " : "program ") << s.speed_label << " "
+      << format_number(s.speed_pct) << " %, link " << s.link_label;
   if (run.controller.contacts) sub << ", contacts " << *run.controller.contacts;
   if (run.controller.min_true_clearance_mm)
-    sub << ", min true clearance " << format_number(std::round(*run.controller.min_true_clearance_mm * 10) / 10) << " mm";
-  if (!run.controller.min_true_clearance_pair.empty()) sub << " (" << run.controller.min_true_clearance_pair << ")";
+    sub << ", min true clearance "
+        << format_number(std::round(*run.controller.min_true_clearance_mm * 10) / 10) << " mm";
+  if (!run.controller.min_true_clearance_pair.empty())
+    sub << " (" << run.controller.min_true_clearance_pair << ")";
   if (run.with_watchdog && run.watchdog.estops) sub << ", e-stops " << *run.watchdog.estops;
   data->subtitle = sub.str();
   if (run.with_watchdog)
@@ -451,8 +494,8 @@ std::filesystem::path write_plot(const Scenario& s, RunOutcome& run, const std::
   return out;
 }
 
-std::vector<ScenarioResult> run_battery(const std::vector<Scenario>& scenarios, const RunnerOptions& o,
-                                        const BatteryOptions& b) {
+std::vector<ScenarioResult> run_battery(const std::vector<Scenario>& scenarios,
+                                        const RunnerOptions& o, const BatteryOptions& b) {
   std::vector<ScenarioResult> results;
   std::map<std::string, RunOutcome> baselines;
   int run_index = 0;
@@ -467,7 +510,9 @@ std::vector<ScenarioResult> run_battery(const std::vector<Scenario>& scenarios, 
       auto it = baselines.find(key);
       if (it == baselines.end()) {
         RunOutcome base = run_without_watchdog(s, o, dir / "without");
-        write_plot(s, base, base.ran ? (base.controller.contacts.value_or(0) > 0 ? "CONTACT" : "no contact") : "ERROR");
+        write_plot(s, base,
+                   base.ran ? (base.controller.contacts.value_or(0) > 0 ? "CONTACT" : "no contact")
+                            : "ERROR");
         it = baselines.emplace(key, std::move(base)).first;
       }
       res.without = it->second;
@@ -479,7 +524,8 @@ std::vector<ScenarioResult> run_battery(const std::vector<Scenario>& scenarios, 
       read_trace_facts(res.with);
       res.has_with = true;
     }
-    res.judgement = judge(s, res.has_with ? &res.with : nullptr, res.has_without ? &res.without : nullptr);
+    res.judgement =
+        judge(s, res.has_with ? &res.with : nullptr, res.has_without ? &res.without : nullptr);
     if (res.has_with) write_plot(s, res.with, to_string(res.judgement.verdict));
     if (b.on_result) b.on_result(res, i, scenarios.size());
     results.push_back(std::move(res));

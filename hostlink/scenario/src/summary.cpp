@@ -43,7 +43,8 @@ json run_json(const RunOutcome& r) {
   j["monitor_speed_min"] = opt(r.controller.monitor_speed_min);
   j["monitor_speed_min_moving"] = opt(r.monitor_speed_min_moving);
   j["controller_cycles"] = r.controller.cycles;
-  j["duration_s"] = std::round(static_cast<double>(r.controller.cycles) * r.controller.period_ms / 10.0) / 100.0;
+  j["duration_s"] =
+      std::round(static_cast<double>(r.controller.cycles) * r.controller.period_ms / 10.0) / 100.0;
   if (r.with_watchdog) {
     j["load_processes"] = r.load_processes;
     j["degradations"] = opt(r.controller.degradations);
@@ -66,11 +67,12 @@ json run_json(const RunOutcome& r) {
   if (!r.plot.empty()) j["plot"] = r.plot.string();
   if (r.closest_relative) {
     const ClosestPair& c = *r.closest_relative;
-    j["closest_pair_relative"] = {{"pair", c.name},
-                                  {"min_clearance_mm", std::round(c.min_clearance_mm * 10.0) / 10.0},
-                                  {"d_low_mm", c.d_low_mm},
-                                  {"d_high_mm", c.d_high_mm},
-                                  {"margin_to_d_low_mm", std::round(c.margin_to_d_low_mm() * 10.0) / 10.0}};
+    j["closest_pair_relative"] = {
+        {"pair", c.name},
+        {"min_clearance_mm", std::round(c.min_clearance_mm * 10.0) / 10.0},
+        {"d_low_mm", c.d_low_mm},
+        {"d_high_mm", c.d_high_mm},
+        {"margin_to_d_low_mm", std::round(c.margin_to_d_low_mm() * 10.0) / 10.0}};
   } else {
     j["closest_pair_relative"] = nullptr;
   }
@@ -83,8 +85,8 @@ std::string closest_cell(const RunOutcome& r) {
   if (!r.closest_relative) return "–";
   const ClosestPair& c = *r.closest_relative;
   char b[256];
-  std::snprintf(b, sizeof b, "%s: %.1f mm, d_low %.1f (%+.1f)", c.name.c_str(), c.min_clearance_mm, c.d_low_mm,
-                c.margin_to_d_low_mm());
+  std::snprintf(b, sizeof b, "%s: %.1f mm, d_low %.1f (%+.1f)", c.name.c_str(), c.min_clearance_mm,
+                c.d_low_mm, c.margin_to_d_low_mm());
   return b;
 }
 
@@ -99,7 +101,8 @@ constexpr std::array<std::pair<const char*, const char*>, 5> kCauses{{
 
 }  // namespace
 
-json summary_json(const std::vector<ScenarioResult>& results, double wall_s, const std::string& command) {
+json summary_json(const std::vector<ScenarioResult>& results, double wall_s,
+                  const std::string& command) {
   json j;
   std::uint64_t contacts_with = 0, false_stops = 0, dangerous = 0, with_contacts_without = 0;
   std::size_t pass = 0, fail = 0, error = 0, runs_with = 0, runs_without = 0;
@@ -122,18 +125,27 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
       over_period += r.with.watchdog.samples_over_period.value_or(0);
       budget_samples += r.with.watchdog.budget_exhausted_samples.value_or(0);
     }
-    if (r.has_without && !r.without.controller.stop_reason.empty() && r.without.controller.stop_reason != "none")
+    if (r.has_without && !r.without.controller.stop_reason.empty() &&
+        r.without.controller.stop_reason != "none")
       ++controller_stops[r.without.controller.stop_reason];
     switch (r.judgement.verdict) {
-      case Verdict::Pass: ++pass; break;
-      case Verdict::Fail: ++fail; break;
-      case Verdict::Error: ++error; break;
+      case Verdict::Pass:
+        ++pass;
+        break;
+      case Verdict::Fail:
+        ++fail;
+        break;
+      case Verdict::Error:
+        ++error;
+        break;
     }
     json row;
     row["name"] = s.name;
     row["base"] = s.base_name;
     row["file"] = s.file.string();
-    row["input"] = s.input == InputKind::Pendant ? "pendant" : s.input == InputKind::Program ? "program" : "default";
+    row["input"] = s.input == InputKind::Pendant   ? "pendant"
+                   : s.input == InputKind::Program ? "program"
+                                                   : "default";
     row["danger"] = s.danger;
     row["speed"] = s.speed_label;
     row["speed_pct"] = s.speed_pct;
@@ -145,13 +157,16 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
     row["link_direction"] = to_string(s.link.direction);
     json faults = json::array();
     for (const auto& f : s.faults)
-      faults.push_back({{"kind", to_string(f.kind)}, {"at_s", f.at_s}, {"target", to_string(f.target)}});
+      faults.push_back(
+          {{"kind", to_string(f.kind)}, {"at_s", f.at_s}, {"target", to_string(f.target)}});
     row["faults"] = faults;
     row["load"] = s.load;
     row["duration_s"] = s.duration_s;
     row["contacts_with_watchdog"] = r.has_with ? opt(r.with.controller.contacts) : json(nullptr);
-    row["contacts_without_watchdog"] = r.has_without ? opt(r.without.controller.contacts) : json(nullptr);
-    row["min_true_clearance_mm_with"] = r.has_with ? round1(r.with.controller.min_true_clearance_mm) : json(nullptr);
+    row["contacts_without_watchdog"] =
+        r.has_without ? opt(r.without.controller.contacts) : json(nullptr);
+    row["min_true_clearance_mm_with"] =
+        r.has_with ? round1(r.with.controller.min_true_clearance_mm) : json(nullptr);
     row["min_true_clearance_mm_without"] =
         r.has_without ? round1(r.without.controller.min_true_clearance_mm) : json(nullptr);
     row["estops"] = r.has_with ? opt(r.with.watchdog.estops) : json(nullptr);
@@ -170,7 +185,8 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
   j["runs_with_watchdog"] = runs_with;
   j["runs_without_watchdog"] = runs_without;
   j["contacts_with_watchdog"] = runs_with > 0 ? json(contacts_with) : json("not run");
-  j["scenarios_with_contacts_without_watchdog"] = runs_without > 0 ? json(with_contacts_without) : json("not run");
+  j["scenarios_with_contacts_without_watchdog"] =
+      runs_without > 0 ? json(with_contacts_without) : json("not run");
   j["false_stops"] = false_stops;
   // With the watchdog, all runs: its e-stops and slow-downs by cause (frozen_controller counts
   // alarms), samples past the state period and samples whose budget left a segment unproven.
@@ -192,29 +208,35 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s, con
 /// A JSON scalar as table text (strings without quotes).
 static std::string plain(const json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
 
-std::string summary_markdown(const std::vector<ScenarioResult>& results, double wall_s, const std::string& command) {
+std::string summary_markdown(const std::vector<ScenarioResult>& results, double wall_s,
+                             const std::string& command) {
   const json j = summary_json(results, wall_s, command);
   std::ostringstream o;
   o << "# Scenario battery summary\n\n"
     << "Command: `" << command << "` (wall time " << format_number(std::round(wall_s)) << " s)\n\n"
     << "| | |\n|---|---|\n"
     << "| scenarios | " << j["scenarios"] << " (" << j["dangerous_scenarios"] << " dangerous) |\n"
-    << "| contacts with watchdog (cycles, all runs) | " << plain(j["contacts_with_watchdog"]) << " |\n"
-    << "| scenarios with contacts without watchdog | " << plain(j["scenarios_with_contacts_without_watchdog"])
+    << "| contacts with watchdog (cycles, all runs) | " << plain(j["contacts_with_watchdog"])
     << " |\n"
-    << "| false stops (e-stops + slow-downs where nothing was in danger) | " << j["false_stops"] << " |\n"
-    << "| verdicts | " << j["passed"] << " PASS, " << j["failed"] << " FAIL, " << j["errors"] << " ERROR |\n\n"
+    << "| scenarios with contacts without watchdog | "
+    << plain(j["scenarios_with_contacts_without_watchdog"]) << " |\n"
+    << "| false stops (e-stops + slow-downs where nothing was in danger) | " << j["false_stops"]
+    << " |\n"
+    << "| verdicts | " << j["passed"] << " PASS, " << j["failed"] << " FAIL, " << j["errors"]
+    << " ERROR |\n\n"
     << "## Stops and slow-downs by cause (runs with the watchdog)\n\n"
     << "| cause | e-stops | slow-downs |\n|---|---:|---:|\n";
   for (const auto& [k, text] : kCauses) {
     if (std::string(k) == "frozen_controller") {
       o << "| " << text << " (alarms) | " << j["frozen_controller_alarms"] << " | – |\n";
     } else {
-      o << "| " << text << " | " << j["stops_by_cause"][k] << " | " << j["slowdowns_by_cause"][k] << " |\n";
+      o << "| " << text << " | " << j["stops_by_cause"][k] << " | " << j["slowdowns_by_cause"][k]
+        << " |\n";
     }
   }
   o << "\nSamples processed longer than the state period: " << j["samples_over_period"]
-    << "; samples whose query budget left a segment unproven: " << j["budget_exhausted_samples"] << ".";
+    << "; samples whose query budget left a segment unproven: " << j["budget_exhausted_samples"]
+    << ".";
   if (!j["controller_stops_without_watchdog"].empty()) {
     o << " Without the watchdog, the controller's own stops:";
     bool first = true;
@@ -225,17 +247,20 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
     o << ".";
   }
   o << "\n\n"
-    << "| scenario | danger | speed | link | contacts with | contacts without | min clear. with [mm] | "
-       "min clear. without [mm] | closest to d_low (with) | e-stops | speed req. | warnings | completed | verdict | "
+    << "| scenario | danger | speed | link | contacts with | contacts without | min clear. with "
+       "[mm] | "
+       "min clear. without [mm] | closest to d_low (with) | e-stops | speed req. | warnings | "
+       "completed | verdict | "
        "run [s] |\n"
     << "|---|---|---|---|---:|---:|---:|---:|---|---:|---:|---:|---|---|---:|\n";
   for (const auto& r : results) {
     const Scenario& s = r.scenario;
     o << "| " << s.name << " | " << (s.danger ? "yes" : "no") << " | " << s.speed_label << " "
       << format_number(s.speed_pct) << "% | " << s.link_label
-      << (r.has_with && r.with.load_processes > 0 ? ", load " + std::to_string(r.with.load_processes) : std::string())
-      << " | "
-      << (r.has_with ? cell(r.with.controller.contacts) : "not run") << " | "
+      << (r.has_with && r.with.load_processes > 0
+              ? ", load " + std::to_string(r.with.load_processes)
+              : std::string())
+      << " | " << (r.has_with ? cell(r.with.controller.contacts) : "not run") << " | "
       << (r.has_without ? cell(r.without.controller.contacts) : "not run") << " | "
       << (r.has_with ? cell(r.with.controller.min_true_clearance_mm) : "–") << " | "
       << (r.has_without ? cell(r.without.controller.min_true_clearance_mm) : "–") << " | "
@@ -244,9 +269,11 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
       << (r.has_with ? cell(r.with.watchdog.speed_requests) : "–") << " | "
       << (r.has_with ? cell(r.with.watchdog.warnings) : "–") << " | ";
     const RunOutcome* run = r.has_with ? &r.with : r.has_without ? &r.without : nullptr;
-    o << (run && run->controller.program_completed ? (*run->controller.program_completed ? "yes" : "no") : "–") << " | "
-      << to_string(r.judgement.verdict) << " | " << (r.has_with ? format_number(std::round(r.with.wall_s * 10) / 10) : "–")
-      << " |\n";
+    o << (run && run->controller.program_completed
+              ? (*run->controller.program_completed ? "yes" : "no")
+              : "–")
+      << " | " << to_string(r.judgement.verdict) << " | "
+      << (r.has_with ? format_number(std::round(r.with.wall_s * 10) / 10) : "–") << " |\n";
   }
   bool stops_listed = false;
   for (const auto& r : results) {
@@ -261,7 +288,8 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
     if (!any) o << "\n## Why\n\n";
     any = true;
     o << "- **" << r.scenario.name << "** (" << to_string(r.judgement.verdict) << "): ";
-    for (std::size_t i = 0; i < r.judgement.reasons.size(); ++i) o << (i ? "; " : "") << r.judgement.reasons[i];
+    for (std::size_t i = 0; i < r.judgement.reasons.size(); ++i)
+      o << (i ? "; " : "") << r.judgement.reasons[i];
     o << '\n';
   }
   return o.str();
@@ -269,13 +297,16 @@ std::string summary_markdown(const std::vector<ScenarioResult>& results, double 
 
 std::string verdict_line(const ScenarioResult& r) {
   std::ostringstream o;
-  o << to_string(r.judgement.verdict) << "  " << r.scenario.name << "  danger=" << (r.scenario.danger ? "yes" : "no");
+  o << to_string(r.judgement.verdict) << "  " << r.scenario.name
+    << "  danger=" << (r.scenario.danger ? "yes" : "no");
   if (r.has_with) {
     o << "  with: contacts=" << cell(r.with.controller.contacts)
       << " min=" << cell(r.with.controller.min_true_clearance_mm) << "mm"
-      << " estops=" << cell(r.with.watchdog.estops) << " speed_req=" << cell(r.with.watchdog.speed_requests)
+      << " estops=" << cell(r.with.watchdog.estops)
+      << " speed_req=" << cell(r.with.watchdog.speed_requests)
       << " warn=" << cell(r.with.watchdog.warnings);
-    if (!r.with.watchdog.first_decision.empty()) o << "\n    first: " << r.with.watchdog.first_decision;
+    if (!r.with.watchdog.first_decision.empty())
+      o << "\n    first: " << r.with.watchdog.first_decision;
   }
   if (!r.has_with) o << "  with: not run";
   if (r.has_without)

@@ -49,7 +49,8 @@ std::string href(const fs::path& target, const fs::path& page_dir) {
 
 /// Single-quoted for a POSIX shell (the replay command is copied into a terminal).
 std::string shell_quote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789/._-+=:") ==
+  if (!s.empty() && s.find_first_not_of(
+                        "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789/._-+=:") ==
                         std::string::npos) {
     return s;
   }
@@ -153,12 +154,23 @@ std::string html_escape(const std::string& s) {
   o.reserve(s.size());
   for (const char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&#39;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      case '\'':
+        o += "&#39;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -184,17 +196,22 @@ std::string summary_html(const json& j, const fs::path& page_file) {
   // The replay links: run folders are <out>/<scenario>/{with,without}; one vigil-view
   // --replay-root <out> serves them all, by their path below <out>.
   const auto replay_dir = [&](const json& r) -> const json& {
-    return field(r, "with_watchdog", "dir").is_string() ? field(r, "with_watchdog", "dir") : field(r, "without_watchdog", "dir");
+    return field(r, "with_watchdog", "dir").is_string() ? field(r, "with_watchdog", "dir")
+                                                        : field(r, "without_watchdog", "dir");
   };
   fs::path runs_root;
   for (const json& r : j.value("rows", json::array())) {
     if (!replay_dir(r).is_string()) continue;
-    runs_root = fs::absolute(replay_dir(r).get<std::string>(), ec).lexically_normal().parent_path().parent_path();
+    runs_root = fs::absolute(replay_dir(r).get<std::string>(), ec)
+                    .lexically_normal()
+                    .parent_path()
+                    .parent_path();
     break;
   }
   const auto run_name = [&](const json& dir) {
     if (runs_root.empty() || !dir.is_string()) return std::string();
-    const fs::path rel = fs::absolute(dir.get<std::string>(), ec).lexically_normal().lexically_relative(runs_root);
+    const fs::path rel =
+        fs::absolute(dir.get<std::string>(), ec).lexically_normal().lexically_relative(runs_root);
     const std::string n = rel.generic_string();
     return n.empty() || n.rfind("..", 0) == 0 ? std::string() : n;
   };
@@ -202,21 +219,24 @@ std::string summary_html(const json& j, const fs::path& page_file) {
   o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
     << "<title>Vigil scenario battery</title>\n<style>" << kStyle << "</style>\n</head>\n<body>\n"
     << "<h1>Vigil scenario battery</h1>\n"
-    << "<p>Command: <code>" << html_escape(text(j.value("command", json()))) << "</code>, wall time "
-    << html_escape(text(j.value("wall_time_s", json()))) << " s.</p>\n"
+    << "<p>Command: <code>" << html_escape(text(j.value("command", json())))
+    << "</code>, wall time " << html_escape(text(j.value("wall_time_s", json()))) << " s.</p>\n"
     << "<table class=\"totals\">\n"
     << "<tr><td>scenarios</td><td>" << html_escape(text(j.value("scenarios", json()))) << " ("
     << html_escape(text(j.value("dangerous_scenarios", json()))) << " dangerous)</td></tr>\n"
-    << "<tr><td>verdicts</td><td id=\"verdicts\">" << html_escape(text(j.value("passed", json()))) << " PASS, "
-    << html_escape(text(j.value("failed", json()))) << " FAIL, " << html_escape(text(j.value("errors", json())))
-    << " ERROR</td></tr>\n"
+    << "<tr><td>verdicts</td><td id=\"verdicts\">" << html_escape(text(j.value("passed", json())))
+    << " PASS, " << html_escape(text(j.value("failed", json()))) << " FAIL, "
+    << html_escape(text(j.value("errors", json()))) << " ERROR</td></tr>\n"
     << "<tr><td>contacts with watchdog (cycles, all runs)</td><td>"
     << html_escape(text(j.value("contacts_with_watchdog", json()))) << "</td></tr>\n"
     << "<tr><td>scenarios with contacts without watchdog</td><td>"
-    << html_escape(text(j.value("scenarios_with_contacts_without_watchdog", json()))) << "</td></tr>\n"
-    << "<tr><td>false stops</td><td>" << html_escape(text(j.value("false_stops", json()))) << "</td></tr>\n"
+    << html_escape(text(j.value("scenarios_with_contacts_without_watchdog", json())))
+    << "</td></tr>\n"
+    << "<tr><td>false stops</td><td>" << html_escape(text(j.value("false_stops", json())))
+    << "</td></tr>\n"
     << "</table>\n"
-    << "<div class=\"controls\"><input id=\"filter\" type=\"search\" placeholder=\"filter: words that the row "
+    << "<div class=\"controls\"><input id=\"filter\" type=\"search\" placeholder=\"filter: words "
+       "that the row "
        "must contain\" aria-label=\"filter\">"
     << "<select id=\"verdict\" aria-label=\"verdict\"><option value=\"\">all verdicts</option>"
        "<option>PASS</option><option>FAIL</option><option>ERROR</option></select>"
@@ -224,26 +244,41 @@ std::string summary_html(const json& j, const fs::path& page_file) {
   if (!runs_root.empty()) {
     o << "<p id=\"replay-server\">Replays: start <code>vigil-view --replay-root "
       << html_escape(shell_quote(runs_root.string())) << " --port " << kReplayPort
-      << "</code><button class=\"copy\" type=\"button\" title=\"copy the command\">copy</button> once; each row's "
+      << "</code><button class=\"copy\" type=\"button\" title=\"copy the command\">copy</button> "
+         "once; each row's "
          "<em>replay</em> link then opens that run in it (http://127.0.0.1:"
       << kReplayPort << "/ lists them all).</p>\n";
   }
 
-  static constexpr const char* kHeads[] = {
-      "scenario", "danger", "input", "speed [%]", "link", "contacts with", "contacts without",
-      "min clear. with [mm]", "min clear. without [mm]", "closest pair (with)", "e-stops", "speed req.",
-      "warnings", "verdict", "run [s]", "plots and runs", "replay"};
+  static constexpr const char* kHeads[] = {"scenario",
+                                           "danger",
+                                           "input",
+                                           "speed [%]",
+                                           "link",
+                                           "contacts with",
+                                           "contacts without",
+                                           "min clear. with [mm]",
+                                           "min clear. without [mm]",
+                                           "closest pair (with)",
+                                           "e-stops",
+                                           "speed req.",
+                                           "warnings",
+                                           "verdict",
+                                           "run [s]",
+                                           "plots and runs",
+                                           "replay"};
   o << "<table class=\"battery\" id=\"battery\">\n<thead><tr>";
   for (const char* h : kHeads) o << "<th>" << html_escape(h) << "</th>";
   o << "</tr></thead>\n<tbody>\n";
 
   const auto num = [&](const json& v) {
-    o << "<td class=\"num\" data-sort=\"" << sort_key(v) << "\">" << html_escape(text(v)) << "</td>";
+    o << "<td class=\"num\" data-sort=\"" << sort_key(v) << "\">" << html_escape(text(v))
+      << "</td>";
   };
   for (const json& r : j.value("rows", json::array())) {
     const std::string verdict = r.value("verdict", "");
-    o << "<tr class=\"" << html_escape(verdict) << "\" data-verdict=\"" << html_escape(verdict) << "\" data-name=\""
-      << html_escape(r.value("name", "")) << "\">";
+    o << "<tr class=\"" << html_escape(verdict) << "\" data-verdict=\"" << html_escape(verdict)
+      << "\" data-name=\"" << html_escape(r.value("name", "")) << "\">";
     o << "<td>" << html_escape(r.value("name", "")) << "</td>";
     o << "<td>" << (r.value("danger", false) ? "yes" : "no") << "</td>";
     o << "<td>" << html_escape(r.value("input", "")) << "</td>";
@@ -253,7 +288,8 @@ std::string summary_html(const json& j, const fs::path& page_file) {
     num(r.value("contacts_without_watchdog", json()));
     num(r.value("min_true_clearance_mm_with", json()));
     num(r.value("min_true_clearance_mm_without", json()));
-    o << "<td>" << html_escape(text(field(r, "with_watchdog", "min_true_clearance_pair"))) << "</td>";
+    o << "<td>" << html_escape(text(field(r, "with_watchdog", "min_true_clearance_pair")))
+      << "</td>";
     num(r.value("estops", json()));
     num(r.value("speed_requests", json()));
     num(r.value("warnings", json()));
@@ -261,7 +297,8 @@ std::string summary_html(const json& j, const fs::path& page_file) {
     const json reasons = r.value("reasons", json::array());
     if (!reasons.empty()) {
       o << "<div class=\"why\">";
-      for (std::size_t i = 0; i < reasons.size(); ++i) o << (i ? "; " : "") << html_escape(text(reasons[i]));
+      for (std::size_t i = 0; i < reasons.size(); ++i)
+        o << (i ? "; " : "") << html_escape(text(reasons[i]));
       o << "</div>";
     }
     o << "</td>";
@@ -271,8 +308,8 @@ std::string summary_html(const json& j, const fs::path& page_file) {
     bool first = true;
     const auto link = [&](const json& target, const char* label) {
       if (!target.is_string() || target.get<std::string>().empty()) return;
-      o << (first ? "" : " · ") << "<a href=\"" << html_escape(href(target.get<std::string>(), page_dir)) << "\">"
-        << label << "</a>";
+      o << (first ? "" : " · ") << "<a href=\""
+        << html_escape(href(target.get<std::string>(), page_dir)) << "\">" << label << "</a>";
       first = false;
     };
     link(field(r, "with_watchdog", "plot"), "plot with");
@@ -282,8 +319,8 @@ std::string summary_html(const json& j, const fs::path& page_file) {
     o << "</td><td>";
     if (const json& dir = replay_dir(r); dir.is_string()) {
       if (const std::string name = run_name(dir); !name.empty()) {
-        o << "<a class=\"replay\" href=\"http://127.0.0.1:" << kReplayPort << "/?run=" << html_escape(url_path_escape(name))
-          << "\">replay</a> ";
+        o << "<a class=\"replay\" href=\"http://127.0.0.1:" << kReplayPort
+          << "/?run=" << html_escape(url_path_escape(name)) << "\">replay</a> ";
       }
       o << "<code class=\"replay\">vigil-view --replay "
         << html_escape(shell_quote(fs::absolute(dir.get<std::string>(), ec).string())) << "</code>"

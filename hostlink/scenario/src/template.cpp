@@ -23,8 +23,8 @@ class Parser {
   bool parse(double& out) {
     if (s_.size() > kMaxExpressionChars) {
       ok_ = false;
-      err_ = "expression of " + std::to_string(s_.size()) + " characters, above kMaxExpressionChars = " +
-             std::to_string(kMaxExpressionChars);
+      err_ = "expression of " + std::to_string(s_.size()) +
+             " characters, above kMaxExpressionChars = " + std::to_string(kMaxExpressionChars);
       return false;
     }
     out = expr();
@@ -51,12 +51,14 @@ class Parser {
     if (s_.size() <= kQuoteChars) return s_;
     const std::size_t end = std::min(s_.size(), pos_ + 1);
     const std::size_t begin = end > kQuoteChars ? end - kQuoteChars : 0;
-    return (begin > 0 ? "..." : "") + s_.substr(begin, end - begin) + (end < s_.size() ? "..." : "");
+    return (begin > 0 ? "..." : "") + s_.substr(begin, end - begin) +
+           (end < s_.size() ? "..." : "");
   }
   /// One nesting level deeper; false (and an error) past kMaxExpressionDepth.
   bool enter() {
     if (++depth_ > kMaxExpressionDepth) {
-      fail("expression nested deeper than kMaxExpressionDepth = " + std::to_string(kMaxExpressionDepth));
+      fail("expression nested deeper than kMaxExpressionDepth = " +
+           std::to_string(kMaxExpressionDepth));
       return false;
     }
     return true;
@@ -93,9 +95,12 @@ class Parser {
   double expr() {
     double v = term();
     while (ok_) {
-      if (eat('+')) v += term();
-      else if (eat('-')) v -= term();
-      else break;
+      if (eat('+'))
+        v += term();
+      else if (eat('-'))
+        v -= term();
+      else
+        break;
     }
     return v;
   }
@@ -106,12 +111,16 @@ class Parser {
         v *= unary();
       } else if (eat('/')) {
         const double d = unary();
-        if (d == 0.0) fail("division by zero");
-        else v /= d;
+        if (d == 0.0)
+          fail("division by zero");
+        else
+          v /= d;
       } else if (eat('%')) {
         const double d = unary();
-        if (d == 0.0) fail("modulo by zero");
-        else v = std::fmod(v, d);
+        if (d == 0.0)
+          fail("modulo by zero");
+        else
+          v = std::fmod(v, d);
       } else {
         break;
       }
@@ -122,8 +131,10 @@ class Parser {
     // Signs loop instead of recursing: "- - - -1" costs no stack.
     bool negative = false;
     while (ok_) {
-      if (eat('-')) negative = !negative;
-      else if (!eat('+')) break;
+      if (eat('-'))
+        negative = !negative;
+      else if (!eat('+'))
+        break;
     }
     const double v = primary();
     return negative ? -v : v;
@@ -155,7 +166,9 @@ class Parser {
     }
     if (std::isalpha(static_cast<unsigned char>(c)) || c == '_') {
       const std::size_t start = pos_;
-      while (pos_ < s_.size() && (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '_')) ++pos_;
+      while (pos_ < s_.size() &&
+             (std::isalnum(static_cast<unsigned char>(s_[pos_])) || s_[pos_] == '_'))
+        ++pos_;
       const std::string id = s_.substr(start, pos_ - start);
       if (eat('(')) {
         if (!enter()) return 0.0;
@@ -247,7 +260,8 @@ struct Renderer {
   }
   ScenarioErr work_error(std::size_t line) const {
     return error(line, "template expands past " + std::string(kMaxTemplateWorkBytes.name) + " = " +
-                           std::to_string(kMaxTemplateWorkBytes.bytes) + " bytes of lines processed (loops too large)");
+                           std::to_string(kMaxTemplateWorkBytes.bytes) +
+                           " bytes of lines processed (loops too large)");
   }
 
   /// Matches every {{#for}} with its {{/for}} in one pass; bounds the nesting.
@@ -260,7 +274,8 @@ struct Renderer {
       const std::string t = trim(lines[i]);
       if (t.rfind("{{#for", 0) == 0) {
         if (open.size() >= kMaxTemplateLoopDepth) {
-          e = error(i, "{{#for}} nested deeper than kMaxTemplateLoopDepth = " + std::to_string(kMaxTemplateLoopDepth));
+          e = error(i, "{{#for}} nested deeper than kMaxTemplateLoopDepth = " +
+                           std::to_string(kMaxTemplateLoopDepth));
           return false;
         }
         open.push_back(i);
@@ -313,7 +328,8 @@ struct Renderer {
     }
   }
 
-  bool render(std::size_t begin, std::size_t end, std::map<std::string, double>& vars, ScenarioErr& e) {
+  bool render(std::size_t begin, std::size_t end, std::map<std::string, double>& vars,
+              ScenarioErr& e) {
     std::string line;
     for (std::size_t i = begin; i < end; ++i) {
       work += lines[i].size() + 1;
@@ -355,9 +371,11 @@ struct Renderer {
           e = error(i, "{{#for}} without {{/for}}");
           return false;
         }
-        // Bounds within the repetition limit before they are rounded (lround of 1e300 is undefined).
+        // Bounds within the repetition limit before they are rounded (lround of 1e300 is
+        // undefined).
         if (std::fabs(from) > kMaxTemplateLoopBound || std::fabs(to) > kMaxTemplateLoopBound) {
-          e = error(i, "loop bounds beyond +-kMaxTemplateLoopBound = " + format_number(kMaxTemplateLoopBound));
+          e = error(i, "loop bounds beyond +-kMaxTemplateLoopBound = " +
+                           format_number(kMaxTemplateLoopBound));
           return false;
         }
         // Both bounds of the loop's work before its first pass: its repetitions, and the lines
@@ -365,7 +383,8 @@ struct Renderer {
         const long first = std::lround(from), last = std::lround(to);
         const std::size_t count = last > first ? static_cast<std::size_t>(last - first) : 0;
         if (count > kMaxTemplateRepetitions - repetitions) {
-          e = error(i, "{{#for}} of " + std::to_string(count) + " repetitions, " + std::to_string(repetitions) +
+          e = error(i, "{{#for}} of " + std::to_string(count) + " repetitions, " +
+                           std::to_string(repetitions) +
                            " before it: above kMaxTemplateRepetitions = " +
                            std::to_string(kMaxTemplateRepetitions));
           return false;
@@ -382,8 +401,10 @@ struct Renderer {
           vars[name] = static_cast<double>(k);
           if (!render(i + 1, close, vars, e)) return false;
         }
-        if (had) vars[name] = saved;
-        else vars.erase(name);
+        if (had)
+          vars[name] = saved;
+        else
+          vars.erase(name);
         i = close;
         continue;
       }
@@ -403,11 +424,13 @@ struct Renderer {
 
 }  // namespace
 
-Result<double, ScenarioErr> evaluate(const std::string& expr, const std::map<std::string, double>& vars) {
+Result<double, ScenarioErr> evaluate(const std::string& expr,
+                                     const std::map<std::string, double>& vars) {
   Parser p(expr, vars);
   double v = 0.0;
   if (!p.parse(v)) return ScenarioErr{ScenarioError::Template, p.error()};
-  if (!std::isfinite(v)) return ScenarioErr{ScenarioError::Template, "'" + expr + "' is not finite"};
+  if (!std::isfinite(v))
+    return ScenarioErr{ScenarioError::Template, "'" + expr + "' is not finite"};
   return v;
 }
 

@@ -20,17 +20,22 @@ void on_signal(int) { g_stop.store(true); }
 
 void usage() {
   std::printf(
-      "usage: vigil-view [OPTIONS]            the live cell: state and watchdog diagnostics over DDS\n"
+      "usage: vigil-view [OPTIONS]            the live cell: state and watchdog diagnostics over "
+      "DDS\n"
       "       vigil-view --replay RUN_DIR [OPTIONS]   a scenario run folder, with play/pause/seek\n"
-      "       vigil-view --replay-root DIR [OPTIONS]  every run folder below DIR (a battery's output):\n"
+      "       vigil-view --replay-root DIR [OPTIONS]  every run folder below DIR (a battery's "
+      "output):\n"
       "                             / lists them, /?run=NAME plays one\n"
       "  --port P                   HTTP port, 0..65535 (default 8031; 0: any free port)\n"
       "  --bind ADDR                address to listen on (default 127.0.0.1: this machine only)\n"
-      "  --cell DIR                 cell folder to draw (default: the run's cell in replay, else the\n"
+      "  --cell DIR                 cell folder to draw (default: the run's cell in replay, else "
+      "the\n"
       "                             reference cell)\n"
       "  --web DIR                  the page's folder (default: <executable>/../share/vigil/web)\n"
-      "  --replay RUN_DIR           play RUN_DIR/trace.csv and RUN_DIR/watchdog-trace.csv (no DDS)\n"
-      "  --replay-root DIR          serve every run folder below DIR, each with its own cell (no DDS)\n"
+      "  --replay RUN_DIR           play RUN_DIR/trace.csv and RUN_DIR/watchdog-trace.csv (no "
+      "DDS)\n"
+      "  --replay-root DIR          serve every run folder below DIR, each with its own cell (no "
+      "DDS)\n"
       "  --duration S               stop after S seconds (default: until SIGINT/SIGTERM)\n"
       "%s"
       "The viewer is a read-only participant (DDS Security role viewer): it never writes a topic.\n"
@@ -67,15 +72,17 @@ int main(int argc, char** argv) {
     }
     if (used > 0) {
       if (args[i].rfind("--link-", 0) == 0) {
-        std::fprintf(stderr, "vigil-view: %s: link impairment is for the controller and the watchdog, not the viewer\n",
+        std::fprintf(stderr,
+                     "vigil-view: %s: link impairment is for the controller and the watchdog, not "
+                     "the viewer\n",
                      args[i].c_str());
         return 2;
       }
       i += static_cast<std::size_t>(used) - 1;
       continue;
     }
-    if (a != "--port" && a != "--bind" && a != "--cell" && a != "--web" && a != "--replay" && a != "--replay-root" &&
-        a != "--duration") {
+    if (a != "--port" && a != "--bind" && a != "--cell" && a != "--web" && a != "--replay" &&
+        a != "--replay-root" && a != "--duration") {
       std::fprintf(stderr, "vigil-view: unknown option '%s' (--help lists them)\n", a.c_str());
       return 2;
     }
@@ -87,14 +94,18 @@ int main(int argc, char** argv) {
     if (a == "--port") {
       const auto p = vigil::parse_int<std::uint16_t>(v, 0, 65535);
       if (!p) {
-        std::fprintf(stderr, "vigil-view: %s\n", vigil::describe_number_error("--port", v, p.error(), "a TCP port in 0..65535").c_str());
+        std::fprintf(
+            stderr, "vigil-view: %s\n",
+            vigil::describe_number_error("--port", v, p.error(), "a TCP port in 0..65535").c_str());
         return 2;
       }
       sopt.port = *p;
     } else if (a == "--duration") {
       const auto d = vigil::parse_double(v, 0.0, 1e9);
       if (!d) {
-        std::fprintf(stderr, "vigil-view: %s\n", vigil::describe_number_error("--duration", v, d.error(), "seconds in [0, 1e9]").c_str());
+        std::fprintf(stderr, "vigil-view: %s\n",
+                     vigil::describe_number_error("--duration", v, d.error(), "seconds in [0, 1e9]")
+                         .c_str());
         return 2;
       }
       sopt.duration_s = *d;
@@ -117,19 +128,24 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "vigil-view: --replay and --replay-root exclude each other\n");
     return 2;
   }
-  if ((!replay_dir.empty() || !replay_root.empty()) && (link.domain_set || !link.dds_config.empty())) {
-    std::fprintf(stderr, "vigil-view: %s reads run folders: --domain and --dds-config do not apply\n",
+  if ((!replay_dir.empty() || !replay_root.empty()) &&
+      (link.domain_set || !link.dds_config.empty())) {
+    std::fprintf(stderr,
+                 "vigil-view: %s reads run folders: --domain and --dds-config do not apply\n",
                  replay_dir.empty() ? "--replay-root" : "--replay");
     return 2;
   }
 
   // The page: built into <build>/share/vigil/web, installed into <prefix>/share/vigil/web.
-  const fs::path web = web_dir.empty() ? exe_dir() / ".." / "share" / "vigil" / "web" : fs::path(web_dir);
+  const fs::path web =
+      web_dir.empty() ? exe_dir() / ".." / "share" / "vigil" / "web" : fs::path(web_dir);
   vigil::viewer::ServedFiles files;
   std::error_code ec;
   for (const char* f : {"index.html", "app.js"}) {
     if (!fs::is_regular_file(web / f, ec)) {
-      std::fprintf(stderr, "vigil-view: the page folder %s has no %s (build it with ./vigil build, or give --web DIR)\n",
+      std::fprintf(stderr,
+                   "vigil-view: the page folder %s has no %s (build it with ./vigil build, or give "
+                   "--web DIR)\n",
                    web.string().c_str(), f);
       return 3;
     }
@@ -143,7 +159,8 @@ int main(int argc, char** argv) {
     // Each run's cell is loaded when a page first opens the run (its controller.json, or --cell).
     auto catalog = vigil::viewer::make_replay_root(replay_root, cell_dir, files.files);
     if (!catalog) {
-      std::fprintf(stderr, "vigil-view: --replay-root %s: %s\n", replay_root.c_str(), catalog.error().message.c_str());
+      std::fprintf(stderr, "vigil-view: --replay-root %s: %s\n", replay_root.c_str(),
+                   catalog.error().message.c_str());
       return 3;
     }
     std::fprintf(stderr, "[vigil-view] replay root %s\n", replay_root.c_str());
@@ -156,7 +173,8 @@ int main(int argc, char** argv) {
   const fs::path cdir = cell_dir.empty() ? vigil::cell::reference_cell_dir() : fs::path(cell_dir);
   auto cell = vigil::cell::load_cell(cdir);
   if (!cell) {
-    std::fprintf(stderr, "vigil-view: cell %s: %s\n", cdir.string().c_str(), cell.error().message.c_str());
+    std::fprintf(stderr, "vigil-view: cell %s: %s\n", cdir.string().c_str(),
+                 cell.error().message.c_str());
     return 3;
   }
   files.cell_json = vigil::viewer::cell_json(*cell, files.files).dump();
@@ -165,11 +183,13 @@ int main(int argc, char** argv) {
   if (!replay_dir.empty()) {
     auto f = vigil::viewer::make_replay_feed(replay_dir, *cell);
     if (!f) {
-      std::fprintf(stderr, "vigil-view: --replay %s: %s\n", replay_dir.c_str(), f.error().message.c_str());
+      std::fprintf(stderr, "vigil-view: --replay %s: %s\n", replay_dir.c_str(),
+                   f.error().message.c_str());
       return 3;
     }
     feed = std::move(*f);
-    std::fprintf(stderr, "[vigil-view] replay of %s, cell %s\n", replay_dir.c_str(), cdir.string().c_str());
+    std::fprintf(stderr, "[vigil-view] replay of %s, cell %s\n", replay_dir.c_str(),
+                 cdir.string().c_str());
   } else {
     std::string banner;
     auto f = vigil::viewer::make_live_feed(link, *cell, banner);
@@ -178,7 +198,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     feed = std::move(*f);
-    if (link.security.insecure) std::fprintf(stderr, "vigil-view: %s\n", vigil::wire::insecure_warning());
+    if (link.security.insecure)
+      std::fprintf(stderr, "vigil-view: %s\n", vigil::wire::insecure_warning());
     std::fprintf(stderr, "[vigil-view] %s, cell %s\n", banner.c_str(), cdir.string().c_str());
   }
   return vigil::viewer::serve(sopt, *feed, files, g_stop);

@@ -10,10 +10,14 @@ namespace vigil::viewer {
 
 const char* to_string(ViewerError e) noexcept {
   switch (e) {
-    case ViewerError::BadInput: return "bad_input";
-    case ViewerError::Dds: return "dds";
-    case ViewerError::Security: return "security";
-    case ViewerError::Io: return "io";
+    case ViewerError::BadInput:
+      return "bad_input";
+    case ViewerError::Dds:
+      return "dds";
+    case ViewerError::Security:
+      return "security";
+    case ViewerError::Io:
+      return "io";
   }
   return "invalid";
 }
@@ -27,7 +31,8 @@ constexpr std::int64_t kDiagWaitNs = 12'000'000;
 /// Takes what a reader holds; each sample that passes decode() goes to on_valid, the others
 /// are counted in `rejected`. False when a take failed.
 template <typename M, typename C, std::size_t N, typename F>
-bool take_decoded(wire::Reader<C>& reader, std::array<C, N>& buf, std::uint64_t& rejected, F&& on_valid) {
+bool take_decoded(wire::Reader<C>& reader, std::array<C, N>& buf, std::uint64_t& rejected,
+                  F&& on_valid) {
   std::array<dds_sample_info_t, N> infos{};
   return reader.drain(buf.data(), infos.data(), N, [&](const C& c, const dds_sample_info_t&) {
     M m;
@@ -47,14 +52,16 @@ class LiveFeed final : public Feed {
     auto conf = wire::resolve_config(link.dds_config);
     if (!conf) return Error<ViewerError>{ViewerError::Dds, conf.error().message};
     auto sec = wire::resolve_security(link.security, wire::SecurityRole::Viewer);
-    if (!sec) return Error<ViewerError>{ViewerError::Security, "DDS Security: " + sec.error().message};
+    if (!sec)
+      return Error<ViewerError>{ViewerError::Security, "DDS Security: " + sec.error().message};
     auto pp = wire::Participant::create(link.domain_id, *conf, *sec);
     if (!pp) return Error<ViewerError>{ViewerError::Dds, pp.error().message};
     participant_ = std::move(*pp);
     auto st = wire::Topic::create(participant_, &vigil_wire_RobotState_desc, wire::kStateTopic);
     if (!st) return Error<ViewerError>{ViewerError::Dds, st.error().message};
     state_topic_ = std::move(*st);
-    auto dt = wire::Topic::create(participant_, &vigil_wire_Diagnostics_desc, wire::kDiagnosticsTopic);
+    auto dt =
+        wire::Topic::create(participant_, &vigil_wire_Diagnostics_desc, wire::kDiagnosticsTopic);
     if (!dt) return Error<ViewerError>{ViewerError::Dds, dt.error().message};
     diag_topic_ = std::move(*dt);
     // Best effort like the writers; a few samples deep so that a late poll loses none.
@@ -72,26 +79,31 @@ class LiveFeed final : public Feed {
   }
 
   void poll(std::int64_t now_ns, std::vector<std::string>& out) override {
-    const bool s_ok = take_decoded<wire::RobotState>(state_reader_, state_buf_, rejected_states_, [&](const wire::RobotState& s) {
-      if (have_pending_) flush(out, false);
-      pending_ = s;
-      have_pending_ = true;
-      pending_ns_ = now_ns;
-      ++states_;
-    });
-    const bool d_ok = take_decoded<wire::Diagnostics>(diag_reader_, diag_buf_, rejected_diags_, [&](const wire::Diagnostics& d) {
-      diag_ = d;
-      have_diag_ = true;
-      ++diags_seen_;
-    });
+    const bool s_ok = take_decoded<wire::RobotState>(state_reader_, state_buf_, rejected_states_,
+                                                     [&](const wire::RobotState& s) {
+                                                       if (have_pending_) flush(out, false);
+                                                       pending_ = s;
+                                                       have_pending_ = true;
+                                                       pending_ns_ = now_ns;
+                                                       ++states_;
+                                                     });
+    const bool d_ok = take_decoded<wire::Diagnostics>(diag_reader_, diag_buf_, rejected_diags_,
+                                                      [&](const wire::Diagnostics& d) {
+                                                        diag_ = d;
+                                                        have_diag_ = true;
+                                                        ++diags_seen_;
+                                                      });
     if (!s_ok || !d_ok) ++take_errors_;
-    if (have_pending_ && ((have_diag_ && diag_.state_seq == pending_.seq) || now_ns - pending_ns_ > kDiagWaitNs)) {
+    if (have_pending_ &&
+        ((have_diag_ && diag_.state_seq == pending_.seq) || now_ns - pending_ns_ > kDiagWaitNs)) {
       flush(out, true);
     }
   }
 
   [[nodiscard]] std::string latest() const override { return latest_; }
-  std::string command(const nlohmann::json&, std::int64_t) override { return "the live view takes no commands"; }
+  std::string command(const nlohmann::json&, std::int64_t) override {
+    return "the live view takes no commands";
+  }
   [[nodiscard]] nlohmann::json status() const override {
     return {{"source", "live"},
             {"domain", participant_.domain_id()},
@@ -109,7 +121,8 @@ class LiveFeed final : public Feed {
     nlohmann::json j = {{"type", "sample"}, {"source", "live"}, {"state", state_json(pending_)}};
     // Controller time since the first state this viewer saw (the chart's time axis).
     if (first_controller_ns_ < 0) first_controller_ns_ = pending_.controller_time_ns;
-    j["state"]["time_s"] = static_cast<double>(pending_.controller_time_ns - first_controller_ns_) * 1e-9;
+    j["state"]["time_s"] =
+        static_cast<double>(pending_.controller_time_ns - first_controller_ns_) * 1e-9;
     j["diag"] = have_diag_ ? diag_json(diag_) : nlohmann::json(nullptr);
     j["diag_current"] = have_diag_ && diag_.state_seq == pending_.seq;
     j["witness"] = witness_.at(pending_.q_meas_rad);
@@ -135,13 +148,15 @@ class LiveFeed final : public Feed {
   bool have_diag_ = false;
   std::string latest_ = R"({"have_state":false})";
   std::string security_;
-  std::uint64_t states_ = 0, diags_seen_ = 0, rejected_states_ = 0, rejected_diags_ = 0, take_errors_ = 0, pushed_ = 0;
+  std::uint64_t states_ = 0, diags_seen_ = 0, rejected_states_ = 0, rejected_diags_ = 0,
+                take_errors_ = 0, pushed_ = 0;
 };
 
 }  // namespace
 
 Result<std::unique_ptr<Feed>, Error<ViewerError>> make_live_feed(const wire::LinkOptions& link,
-                                                                 const cell::CellModel& cell, std::string& banner) {
+                                                                 const cell::CellModel& cell,
+                                                                 std::string& banner) {
   auto feed = std::make_unique<LiveFeed>(cell);
   if (auto st = feed->open(link, banner); !st) return st.error();
   return std::unique_ptr<Feed>(std::move(feed));

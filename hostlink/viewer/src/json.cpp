@@ -24,12 +24,18 @@ nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), 
 double ms(std::int64_t ns) { return static_cast<double>(ns) / 1e6; }
 const char* kind_name(cell::ShapeKind k) {
   switch (k) {
-    case cell::ShapeKind::Sphere: return "sphere";
-    case cell::ShapeKind::Box: return "box";
-    case cell::ShapeKind::Cylinder: return "cylinder";
-    case cell::ShapeKind::Capsule: return "capsule";
-    case cell::ShapeKind::Cone: return "cone";
-    case cell::ShapeKind::Mesh: return "mesh";
+    case cell::ShapeKind::Sphere:
+      return "sphere";
+    case cell::ShapeKind::Box:
+      return "box";
+    case cell::ShapeKind::Cylinder:
+      return "cylinder";
+    case cell::ShapeKind::Capsule:
+      return "capsule";
+    case cell::ShapeKind::Cone:
+      return "cone";
+    case cell::ShapeKind::Mesh:
+      return "mesh";
   }
   return "?";
 }
@@ -43,14 +49,17 @@ nlohmann::json pair_json(const wire::DiagPair& p) {
           {"d_high_mm", mm_or_null(p.d_high_m)}};
 }
 const char* cause_name(std::uint8_t c) {
-  static const char* const names[] = {"none", "predicted_violation", "unproven_within_budget", "query_failed",
-                                      "link_fault", "frozen_controller"};
+  static const char* const names[] = {
+      "none",         "predicted_violation", "unproven_within_budget",
+      "query_failed", "link_fault",          "frozen_controller"};
   return c <= wire::kDiagCauseMax ? names[c] : "invalid";
 }
 
 }  // namespace
 
-nlohmann::json mm_or_null(double m) { return std::isfinite(m) ? nlohmann::json(1e3 * m) : nlohmann::json(nullptr); }
+nlohmann::json mm_or_null(double m) {
+  return std::isfinite(m) ? nlohmann::json(1e3 * m) : nlohmann::json(nullptr);
+}
 
 nlohmann::json state_json(const wire::RobotState& s) {
   return {{"seq", s.seq},
@@ -84,7 +93,8 @@ nlohmann::json diag_json(const wire::Diagnostics& d) {
   return {{"state_seq", d.state_seq},
           {"mode", wire::to_string(d.mode)},
           {"path_tool_m", path},
-          {"horizon_s", std::isfinite(d.horizon_s) ? nlohmann::json(d.horizon_s) : nlohmann::json(nullptr)},
+          {"horizon_s",
+           std::isfinite(d.horizon_s) ? nlohmann::json(d.horizon_s) : nlohmann::json(nullptr)},
           {"queries", d.queries},
           {"worst", pair_json(d.worst)},
           {"closest", pair_json(d.closest)},
@@ -96,16 +106,22 @@ nlohmann::json diag_json(const wire::Diagnostics& d) {
           {"query_ok", d.query_ok}};
 }
 
-nlohmann::json cell_json(const cell::CellModel& cell, std::map<std::string, std::filesystem::path>& mesh_files,
+nlohmann::json cell_json(const cell::CellModel& cell,
+                         std::map<std::string, std::filesystem::path>& mesh_files,
                          const std::string& url_prefix) {
   nlohmann::json links = nlohmann::json::array();
   for (std::size_t i = 0; i < cell.links.size(); ++i) {
     nlohmann::json shapes = nlohmann::json::array();
     for (const cell::ShapeSpec& s : cell.links[i].collision) {
-      nlohmann::json j = {{"kind", kind_name(s.kind)}, {"name", s.name}, {"T", matrix(s.T_link_shape)}};
+      nlohmann::json j = {
+          {"kind", kind_name(s.kind)}, {"name", s.name}, {"T", matrix(s.T_link_shape)}};
       switch (s.kind) {
-        case cell::ShapeKind::Sphere: j["radius"] = s.radius; break;
-        case cell::ShapeKind::Box: j["size"] = vec(s.size); break;
+        case cell::ShapeKind::Sphere:
+          j["radius"] = s.radius;
+          break;
+        case cell::ShapeKind::Box:
+          j["size"] = vec(s.size);
+          break;
         case cell::ShapeKind::Cylinder:
         case cell::ShapeKind::Capsule:
           j["radius"] = s.radius;
@@ -159,14 +175,16 @@ Witness::Witness(const cell::CellModel& cell) {
     return;
   }
   scene_ = std::make_unique<geometry::Scene>(std::move(scene.value()));
-  for (std::size_t p = 0; p < scene_->pair_count(); ++p) names_.push_back(scene_->pair_name(static_cast<int>(p)));
+  for (std::size_t p = 0; p < scene_->pair_count(); ++p)
+    names_.push_back(scene_->pair_name(static_cast<int>(p)));
 }
 
 nlohmann::json Witness::at(const JointArray& q) {
   if (!scene_ || scene_->pair_count() == 0) return nullptr;
   geometry::ClearanceRequest req;
   scene_->clearance(q, req, result_);
-  if (result_.closest_pair < 0 || static_cast<std::size_t>(result_.closest_pair) >= names_.size()) return nullptr;
+  if (result_.closest_pair < 0 || static_cast<std::size_t>(result_.closest_pair) >= names_.size())
+    return nullptr;
   return {{"pair", names_[static_cast<std::size_t>(result_.closest_pair)]},
           {"clearance_mm", mm_or_null(result_.min_distance)},
           {"a", vec(result_.point_a)},

@@ -20,8 +20,9 @@ constexpr std::int64_t kPushEveryNs = 32'000'000;
 Error<ViewerError> bad(const std::string& what) { return {ViewerError::BadInput, what}; }
 
 /// Column `name` as numbers; every cell must be a number (empty allowed when `optional_cells`).
-Result<std::vector<double>, Error<ViewerError>> numbers(const scenario::CsvTable& t, const std::string& file,
-                                                        const char* name, bool optional_cells = false) {
+Result<std::vector<double>, Error<ViewerError>> numbers(const scenario::CsvTable& t,
+                                                        const std::string& file, const char* name,
+                                                        bool optional_cells = false) {
   const int c = t.column({name});
   if (c < 0) return bad(file + ": no column '" + name + "'");
   std::vector<double> v = t.numbers(c);
@@ -37,8 +38,9 @@ Result<std::vector<double>, Error<ViewerError>> numbers(const scenario::CsvTable
 }
 
 std::uint8_t cause_code(const std::string& s) {
-  static const char* const names[] = {"", "predicted_violation", "unproven_within_budget", "query_failed",
-                                      "link_fault", "frozen_controller"};
+  static const char* const names[] = {
+      "",           "predicted_violation", "unproven_within_budget", "query_failed",
+      "link_fault", "frozen_controller"};
   for (std::uint8_t i = 0; i <= wire::kDiagCauseMax; ++i)
     if (s == names[i]) return i;
   return 0;
@@ -51,18 +53,20 @@ class ReplayFeed final : public Feed {
   Status<Error<ViewerError>> load(const std::filesystem::path& dir) {
     const std::string cfile = (dir / "trace.csv").string();
     if (!std::filesystem::is_regular_file(cfile)) {
-      return bad(dir.string() + ": not a run folder (no trace.csv; docs/scenarios.md lists a run folder's files)");
+      return bad(dir.string() +
+                 ": not a run folder (no trace.csv; docs/scenarios.md lists a run folder's files)");
     }
     auto ct = scenario::read_csv(cfile);
     if (!ct) return bad(ct.error().message);
     const scenario::CsvTable& c = *ct;
     if (c.rows.empty()) return bad(cfile + ": no data rows");
     if (c.rows.size() > kViewerMaxReplayRows) {
-      return bad(cfile + ": " + std::to_string(c.rows.size()) + " rows, more than kViewerMaxReplayRows = " +
-                 std::to_string(kViewerMaxReplayRows));
+      return bad(cfile + ": " + std::to_string(c.rows.size()) +
+                 " rows, more than kViewerMaxReplayRows = " + std::to_string(kViewerMaxReplayRows));
     }
     std::size_t dof = 0;
-    while (dof < kMaxJoints && c.column({("q" + std::to_string(dof + 1) + "_deg").c_str()}) >= 0) ++dof;
+    while (dof < kMaxJoints && c.column({("q" + std::to_string(dof + 1) + "_deg").c_str()}) >= 0)
+      ++dof;
     if (dof == 0) return bad(cfile + ": no joint columns (q1_deg ...)");
     std::vector<std::vector<double>> q(dof), qc(dof);
     for (std::size_t j = 0; j < dof; ++j) {
@@ -73,17 +77,20 @@ class ReplayFeed final : public Feed {
       if (!b) return b.error();
       qc[j] = std::move(*b);
     }
-    const char* num_cols[] = {"time_s", "cycle", "tool_x_mm", "tool_y_mm", "tool_z_mm", "monitor_cmd_pct",
-                              "monitor_eff_pct", "heartbeat_scale", "heartbeat_age_ms", "beep_level", "estop",
-                              "moving", "instructions_done"};
+    const char* num_cols[] = {
+        "time_s",          "cycle",           "tool_x_mm",        "tool_y_mm",        "tool_z_mm",
+        "monitor_cmd_pct", "monitor_eff_pct", "heartbeat_scale",  "heartbeat_age_ms", "beep_level",
+        "estop",           "moving",          "instructions_done"};
     std::vector<std::vector<double>> n;
     for (const char* name : num_cols) {
       auto a = numbers(c, cfile, name);
       if (!a) return a.error();
       n.push_back(std::move(*a));
     }
-    const int mode_c = c.column({"mode"}), sup_c = c.column({"supervision"}), stop_c = c.column({"stop_reason"});
-    if (mode_c < 0 || sup_c < 0 || stop_c < 0) return bad(cfile + ": no column 'mode', 'supervision' or 'stop_reason'");
+    const int mode_c = c.column({"mode"}), sup_c = c.column({"supervision"}),
+              stop_c = c.column({"stop_reason"});
+    if (mode_c < 0 || sup_c < 0 || stop_c < 0)
+      return bad(cfile + ": no column 'mode', 'supervision' or 'stop_reason'");
     for (std::size_t r = 0; r < c.rows.size(); ++r) {
       wire::RobotState s;
       times_.push_back(n[0][r]);
@@ -106,13 +113,14 @@ class ReplayFeed final : public Feed {
       s.estop_latched = n[10][r] != 0.0;
       s.moving = n[11][r] != 0.0;
       s.instructions_done = static_cast<std::uint32_t>(std::max(0.0, n[12][r]));
-      s.mode = c.rows[r][static_cast<std::size_t>(mode_c)] == "MANUAL" ? wire::Mode::Manual : wire::Mode::Auto;
+      s.mode = c.rows[r][static_cast<std::size_t>(mode_c)] == "MANUAL" ? wire::Mode::Manual
+                                                                       : wire::Mode::Auto;
       const std::string row = cfile + ": data row " + std::to_string(r + 1);
-      const auto sup = protocol::parse_enum<wire::Supervision>(c.rows[r][static_cast<std::size_t>(sup_c)],
-                                                               row + ", column 'supervision'");
+      const auto sup = protocol::parse_enum<wire::Supervision>(
+          c.rows[r][static_cast<std::size_t>(sup_c)], row + ", column 'supervision'");
       if (!sup) return bad(sup.error().message);
-      const auto stop = protocol::parse_enum<wire::StopReason>(c.rows[r][static_cast<std::size_t>(stop_c)],
-                                                               row + ", column 'stop_reason'");
+      const auto stop = protocol::parse_enum<wire::StopReason>(
+          c.rows[r][static_cast<std::size_t>(stop_c)], row + ", column 'stop_reason'");
       if (!stop) return bad(stop.error().message);
       s.supervision = *sup;
       s.stop_reason = *stop;
@@ -166,13 +174,15 @@ class ReplayFeed final : public Feed {
       playing_ = false;
       started_ = true;
     } else if (c == "seek") {
-      if (!cmd.contains("t_s") || !cmd["t_s"].is_number() || !std::isfinite(cmd["t_s"].get<double>())) {
+      if (!cmd.contains("t_s") || !cmd["t_s"].is_number() ||
+          !std::isfinite(cmd["t_s"].get<double>())) {
         return "seek: t_s (a number of seconds) is missing";
       }
       t_ = std::clamp(cmd["t_s"].get<double>(), times_.front(), times_.back());
       shown_ = SIZE_MAX;
     } else if (c == "speed") {
-      if (!cmd.contains("x") || !cmd["x"].is_number() || !(cmd["x"].get<double>() >= 0.05 && cmd["x"].get<double>() <= 20.0)) {
+      if (!cmd.contains("x") || !cmd["x"].is_number() ||
+          !(cmd["x"].get<double>() >= 0.05 && cmd["x"].get<double>() <= 20.0)) {
         return "speed: x must be a number in [0.05, 20]";
       }
       speed_ = cmd["x"].get<double>();
@@ -184,8 +194,11 @@ class ReplayFeed final : public Feed {
   }
 
   [[nodiscard]] nlohmann::json status() const override {
-    return {{"source", "replay"}, {"replay", position()}, {"rows", states_.size()},
-            {"watchdog_rows", wd_times_.size()}, {"pushed", pushed_}};
+    return {{"source", "replay"},
+            {"replay", position()},
+            {"rows", states_.size()},
+            {"watchdog_rows", wd_times_.size()},
+            {"pushed", pushed_}};
   }
 
  private:
@@ -195,18 +208,27 @@ class ReplayFeed final : public Feed {
     auto wt = scenario::read_csv(file);
     if (!wt) return bad(wt.error().message);
     const scenario::CsvTable& w = *wt;
-    if (w.rows.size() > kViewerMaxReplayRows) return bad(f + ": more than kViewerMaxReplayRows rows");
+    if (w.rows.size() > kViewerMaxReplayRows)
+      return bad(f + ": more than kViewerMaxReplayRows rows");
     auto t = numbers(w, f, "time_s");
     if (!t) return t.error();
-    const char* opt_cols[] = {"now_clearance_mm", "closing_clearance_mm", "predicted_clearance_mm", "stop_horizon_s",
-                              "beep_level", "estop", "speed_request", "speed_pct", "seq"};
+    const char* opt_cols[] = {"now_clearance_mm",
+                              "closing_clearance_mm",
+                              "predicted_clearance_mm",
+                              "stop_horizon_s",
+                              "beep_level",
+                              "estop",
+                              "speed_request",
+                              "speed_pct",
+                              "seq"};
     std::vector<std::vector<double>> n;
     for (const char* name : opt_cols) {
       auto a = numbers(w, f, name, true);
       if (!a) return a.error();
       n.push_back(std::move(*a));
     }
-    const int pair_c = w.column({"worst_pair"}), cause_c = w.column({"cause"}), cpair_c = w.column({"cause_pair"});
+    const int pair_c = w.column({"worst_pair"}), cause_c = w.column({"cause"}),
+              cpair_c = w.column({"cause_pair"});
     const int mode_c = w.column({"mode"});
     if (pair_c < 0 || cause_c < 0 || cpair_c < 0 || mode_c < 0) {
       return bad(f + ": no column 'worst_pair', 'cause', 'cause_pair' or 'mode'");
@@ -216,8 +238,9 @@ class ReplayFeed final : public Feed {
     std::vector<std::vector<double>> v;
     int closest_c = -1, path_c = -1;
     if (drawn) {
-      for (const char* name : {"pair_now_mm", "pair_predicted_mm", "pair_d_low_mm", "pair_d_high_mm", "closest_now_mm",
-                               "closest_predicted_mm", "closest_d_low_mm", "closest_d_high_mm"}) {
+      for (const char* name :
+           {"pair_now_mm", "pair_predicted_mm", "pair_d_low_mm", "pair_d_high_mm", "closest_now_mm",
+            "closest_predicted_mm", "closest_d_low_mm", "closest_d_high_mm"}) {
         auto a = numbers(w, f, name, true);
         if (!a) return a.error();
         v.push_back(std::move(*a));
@@ -228,20 +251,26 @@ class ReplayFeed final : public Feed {
     }
     wd_times_ = *t;
     for (std::size_t r = 0; r < w.rows.size(); ++r) {
-      if (r > 0 && wd_times_[r] < wd_times_[r - 1]) return bad(f + ": data row " + std::to_string(r + 1) + ": time_s goes back");
+      if (r > 0 && wd_times_[r] < wd_times_[r - 1])
+        return bad(f + ": data row " + std::to_string(r + 1) + ": time_s goes back");
       wire::Diagnostics d;
-      d.state_seq = static_cast<std::uint32_t>(std::max(0.0, std::isfinite(n[8][r]) ? n[8][r] : 0.0));
-      d.mode = w.rows[r][static_cast<std::size_t>(mode_c)] == "MANUAL" ? wire::Mode::Manual : wire::Mode::Auto;
+      d.state_seq =
+          static_cast<std::uint32_t>(std::max(0.0, std::isfinite(n[8][r]) ? n[8][r] : 0.0));
+      d.mode = w.rows[r][static_cast<std::size_t>(mode_c)] == "MANUAL" ? wire::Mode::Manual
+                                                                       : wire::Mode::Auto;
       const std::string& cp = w.rows[r][static_cast<std::size_t>(cpair_c)];
       const std::string& wp = w.rows[r][static_cast<std::size_t>(pair_c)];
       const std::string& pair = cp.empty() ? wp : cp;
       if (drawn) {
         // The trace names pairs, not their index: 0 marks "present".
-        if (!pair.empty() && std::isfinite(v[0][r])) set_pair(d.worst, pair, v[0][r], v[1][r], v[2][r], v[3][r]);
+        if (!pair.empty() && std::isfinite(v[0][r]))
+          set_pair(d.worst, pair, v[0][r], v[1][r], v[2][r], v[3][r]);
         const std::string& closest = w.rows[r][static_cast<std::size_t>(closest_c)];
         if (!closest.empty()) set_pair(d.closest, closest, v[4][r], v[5][r], v[6][r], v[7][r]);
         auto path = path_points(w.rows[r][static_cast<std::size_t>(path_c)], d);
-        if (!path.empty()) return bad(f + ": data row " + std::to_string(r + 1) + ", column 'path_tool_mm': " + path);
+        if (!path.empty())
+          return bad(f + ": data row " + std::to_string(r + 1) +
+                     ", column 'path_tool_mm': " + path);
       } else if (!pair.empty() || std::isfinite(n[0][r])) {
         // Older traces name the pair only while one approaches; their clearances are of all pairs,
         // and they have neither the path nor the bands.
@@ -249,22 +278,23 @@ class ReplayFeed final : public Feed {
                  std::isfinite(n[1][r]) ? n[1][r] : n[2][r], std::nan(""), std::nan(""));
       }
       d.horizon_s = n[3][r];
-      d.beep_level = static_cast<std::uint8_t>(std::clamp(std::isfinite(n[4][r]) ? n[4][r] : 0.0, 0.0, 10.0));
+      d.beep_level =
+          static_cast<std::uint8_t>(std::clamp(std::isfinite(n[4][r]) ? n[4][r] : 0.0, 0.0, 10.0));
       const bool estop = n[5][r] == 1.0, speed = n[6][r] == 1.0;
       d.set_speed = speed;
       d.speed_target_pct = std::isfinite(n[7][r]) ? n[7][r] : 100.0;
-      d.decision = estop                         ? wire::DiagDecision::EStop
+      d.decision = estop                                 ? wire::DiagDecision::EStop
                    : speed && d.speed_target_pct < 100.0 ? wire::DiagDecision::Slow
-                   : d.beep_level > 0            ? wire::DiagDecision::Beep
-                                                 : wire::DiagDecision::None;
+                   : d.beep_level > 0                    ? wire::DiagDecision::Beep
+                                                         : wire::DiagDecision::None;
       d.cause = cause_code(w.rows[r][static_cast<std::size_t>(cause_c)]);
       diags_.push_back(d);
     }
     return {};
   }
 
-  static void set_pair(wire::DiagPair& p, const std::string& name, double now_mm, double predicted_mm, double d_low_mm,
-                       double d_high_mm) {
+  static void set_pair(wire::DiagPair& p, const std::string& name, double now_mm,
+                       double predicted_mm, double d_low_mm, double d_high_mm) {
     p.index = 0;
     std::snprintf(p.name.data(), p.name.size(), "%s", name.c_str());
     p.now_m = now_mm / 1e3;
@@ -280,7 +310,8 @@ class ReplayFeed final : public Feed {
     std::size_t start = 0;
     while (start <= cell.size()) {
       const std::size_t end = std::min(cell.find(';', start), cell.size());
-      if (d.path_count >= kMaxPathPoints) return "more than kMaxPathPoints = " + std::to_string(kMaxPathPoints) + " points";
+      if (d.path_count >= kMaxPathPoints)
+        return "more than kMaxPathPoints = " + std::to_string(kMaxPathPoints) + " points";
       const std::string point = cell.substr(start, end - start);
       auto& out = d.path_tool_m[d.path_count];
       std::size_t coords = 0, at = 0;
@@ -292,7 +323,8 @@ class ReplayFeed final : public Feed {
         at = to;
       }
       if (coords != 3 || at != std::string::npos) {
-        return "point " + std::to_string(d.path_count + 1) + " '" + point + "' is not three numbers x y z (mm)";
+        return "point " + std::to_string(d.path_count + 1) + " '" + point +
+               "' is not three numbers x y z (mm)";
       }
       ++d.path_count;
       start = end + 1;
@@ -306,14 +338,20 @@ class ReplayFeed final : public Feed {
   }
 
   [[nodiscard]] nlohmann::json position() const {
-    return {{"t_s", t_}, {"start_s", times_.front()}, {"end_s", times_.back()}, {"playing", playing_}, {"speed", speed_}};
+    return {{"t_s", t_},
+            {"start_s", times_.front()},
+            {"end_s", times_.back()},
+            {"playing", playing_},
+            {"speed", speed_}};
   }
 
   nlohmann::json message(std::size_t i) {
     const wire::RobotState& s = states_[i];
-    nlohmann::json j = {{"type", "sample"}, {"source", "replay"}, {"state", state_json(s)}, {"replay", position()}};
+    nlohmann::json j = {
+        {"type", "sample"}, {"source", "replay"}, {"state", state_json(s)}, {"replay", position()}};
     j["state"]["time_s"] = times_[i];
-    j["true_clearance_mm"] = i < true_mm_.size() ? mm_or_null(true_mm_[i] / 1e3) : nlohmann::json(nullptr);
+    j["true_clearance_mm"] =
+        i < true_mm_.size() ? mm_or_null(true_mm_[i] / 1e3) : nlohmann::json(nullptr);
     const auto it = std::upper_bound(wd_times_.begin(), wd_times_.end(), times_[i] + 1e-9);
     if (it != wd_times_.begin()) {
       const auto k = static_cast<std::size_t>(it - wd_times_.begin()) - 1;
@@ -341,8 +379,8 @@ class ReplayFeed final : public Feed {
 
 }  // namespace
 
-Result<std::unique_ptr<Feed>, Error<ViewerError>> make_replay_feed(const std::filesystem::path& run_dir,
-                                                                   const cell::CellModel& cell) {
+Result<std::unique_ptr<Feed>, Error<ViewerError>> make_replay_feed(
+    const std::filesystem::path& run_dir, const cell::CellModel& cell) {
   auto feed = std::make_unique<ReplayFeed>(cell);
   if (auto st = feed->load(run_dir); !st) return st.error();
   return std::unique_ptr<Feed>(std::move(feed));
@@ -352,7 +390,8 @@ std::filesystem::path run_cell_dir(const std::filesystem::path& run_dir) {
   std::ifstream in(run_dir / "controller.json");
   if (!in) return {};
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("cell_dir") || !j["cell_dir"].is_string()) return {};
+  if (j.is_discarded() || !j.is_object() || !j.contains("cell_dir") || !j["cell_dir"].is_string())
+    return {};
   return j["cell_dir"].get<std::string>();
 }
 

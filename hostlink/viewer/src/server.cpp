@@ -7,9 +7,9 @@
 #include <chrono>
 #include <cstdio>
 #include <deque>
+#include <fstream>
 #include <functional>
 #include <optional>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -85,7 +85,8 @@ struct Hub {
 
 class WsSession : public std::enable_shared_from_this<WsSession> {
  public:
-  WsSession(tcp::socket&& socket, Hub& hub, Feed& feed) : ws_(std::move(socket)), hub_(hub), feed_(feed) {
+  WsSession(tcp::socket&& socket, Hub& hub, Feed& feed)
+      : ws_(std::move(socket)), hub_(hub), feed_(feed) {
     hub_.catalog.attach(feed_);
   }
   ~WsSession() {
@@ -101,7 +102,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       if (ec) return;
       self->hub_.clients.insert(self.get());
       self->feed_.on_client();
-      if (const std::string l = self->feed_.latest(); l.find("\"have_state\":false") == std::string::npos) {
+      if (const std::string l = self->feed_.latest();
+          l.find("\"have_state\":false") == std::string::npos) {
         self->send(std::make_shared<const std::string>(l));
       }
       self->read();
@@ -127,12 +129,13 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   void write() {
     writing_ = true;
     ws_.text(true);
-    ws_.async_write(asio::buffer(*queue_.front()), [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      self->queue_.pop_front();
-      self->writing_ = false;
-      if (ec) return self->close();
-      if (!self->queue_.empty()) self->write();
-    });
+    ws_.async_write(asio::buffer(*queue_.front()),
+                    [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                      self->queue_.pop_front();
+                      self->writing_ = false;
+                      if (ec) return self->close();
+                      if (!self->queue_.empty()) self->write();
+                    });
   }
 
   void read() {
@@ -146,7 +149,8 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       const nlohmann::json cmd = nlohmann::json::parse(text, nullptr, false);
       std::string err = cmd.is_discarded() ? "not JSON" : self->feed_.command(cmd, mono_ns());
       if (!err.empty()) {
-        self->send(std::make_shared<const std::string>(nlohmann::json{{"type", "error"}, {"error", err}}.dump()));
+        self->send(std::make_shared<const std::string>(
+            nlohmann::json{{"type", "error"}, {"error", err}}.dump()));
       }
       self->read();
     });
@@ -162,7 +166,9 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(tcp::socket&& socket, Hub& hub) : stream_(std::move(socket)), hub_(hub) { ++hub_.http_sessions; }
+  HttpSession(tcp::socket&& socket, Hub& hub) : stream_(std::move(socket)), hub_(hub) {
+    ++hub_.http_sessions;
+  }
   ~HttpSession() { --hub_.http_sessions; }
 
   void start() { read(); }
@@ -173,18 +179,20 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     parser_->header_limit(static_cast<std::uint32_t>(kViewerMaxHeaderBytes));
     parser_->body_limit(0);
     stream_.expires_after(std::chrono::seconds(30));
-    http::async_read(stream_, buffer_, *parser_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
-      if (ec == http::error::end_of_stream) return self->shutdown();
-      if (ec) {
-        if (ec != beast::error::timeout && ec != asio::error::operation_aborted &&
-            ec != asio::error::connection_reset) {
-          ++self->hub_.bad_requests;
-          self->reply_error(http::status::bad_request, "bad request: " + ec.message(), 11, false);
-        }
-        return;
-      }
-      self->handle(self->parser_->release());
-    });
+    http::async_read(stream_, buffer_, *parser_,
+                     [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                       if (ec == http::error::end_of_stream) return self->shutdown();
+                       if (ec) {
+                         if (ec != beast::error::timeout && ec != asio::error::operation_aborted &&
+                             ec != asio::error::connection_reset) {
+                           ++self->hub_.bad_requests;
+                           self->reply_error(http::status::bad_request,
+                                             "bad request: " + ec.message(), 11, false);
+                         }
+                         return;
+                       }
+                       self->handle(self->parser_->release());
+                     });
   }
 
   void shutdown() {
@@ -208,10 +216,13 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       return f;
     };
     if (path == "/ws") {
-      if (!websocket::is_upgrade(req)) return reply_error(http::status::bad_request, "/ws is a WebSocket", req.version(), req.keep_alive());
+      if (!websocket::is_upgrade(req))
+        return reply_error(http::status::bad_request, "/ws is a WebSocket", req.version(),
+                           req.keep_alive());
       if (hub_.sessions() > kViewerMaxClients) {
         ++hub_.refused_clients;
-        return reply_error(http::status::service_unavailable, "too many clients", req.version(), false);
+        return reply_error(http::status::service_unavailable, "too many clients", req.version(),
+                           false);
       }
       Feed* f = named_feed();
       if (f == nullptr) return;
@@ -220,7 +231,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       return;
     }
     if (req.method() != http::verb::get && req.method() != http::verb::head) {
-      return reply_error(http::status::method_not_allowed, "only GET and HEAD", req.version(), req.keep_alive());
+      return reply_error(http::status::method_not_allowed, "only GET and HEAD", req.version(),
+                         req.keep_alive());
     }
     if (path == "/" && run.empty()) {
       if (std::string page = hub_.catalog.index_page(); !page.empty()) {
@@ -230,33 +242,41 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     if (path == "/api/state" || path == "/api/cell" || path == "/api/status") {
       Feed* f = named_feed();
       if (f == nullptr) return;
-      if (path == "/api/state") return reply(http::status::ok, "application/json", f->latest(), req);
-      if (path == "/api/cell") return reply(http::status::ok, "application/json", hub_.catalog.cell_json(*f), req);
+      if (path == "/api/state")
+        return reply(http::status::ok, "application/json", f->latest(), req);
+      if (path == "/api/cell")
+        return reply(http::status::ok, "application/json", hub_.catalog.cell_json(*f), req);
       nlohmann::json j = f->status();
-      j["server"] = {{"clients", hub_.clients.size()},     {"requests", hub_.requests},
-                     {"bad_requests", hub_.bad_requests},  {"ws_dropped_messages", hub_.ws_dropped_messages},
+      j["server"] = {{"clients", hub_.clients.size()},
+                     {"requests", hub_.requests},
+                     {"bad_requests", hub_.bad_requests},
+                     {"ws_dropped_messages", hub_.ws_dropped_messages},
                      {"refused_clients", hub_.refused_clients}};
       return reply(http::status::ok, "application/json", j.dump(), req);
     }
     const std::filesystem::path* file = hub_.catalog.file(path == "/" ? "/index.html" : path);
     if (file == nullptr) {
-      return reply_error(http::status::not_found, "no such page: " + path.substr(0, 200), req.version(), req.keep_alive());
+      return reply_error(http::status::not_found, "no such page: " + path.substr(0, 200),
+                         req.version(), req.keep_alive());
     }
     std::error_code fec;
     const auto size = std::filesystem::file_size(*file, fec);
     if (fec || size > kMaxServedFileBytes) {
-      return reply_error(http::status::internal_server_error, "cannot read " + file->string(), req.version(), false);
+      return reply_error(http::status::internal_server_error, "cannot read " + file->string(),
+                         req.version(), false);
     }
     std::ifstream in(*file, std::ios::binary);
     std::ostringstream body;
     body << in.rdbuf();
     if (!in && !in.eof()) {
-      return reply_error(http::status::internal_server_error, "cannot read " + file->string(), req.version(), false);
+      return reply_error(http::status::internal_server_error, "cannot read " + file->string(),
+                         req.version(), false);
     }
     reply(http::status::ok, mime(*file), body.str(), req);
   }
 
-  void reply(http::status status, const char* type, std::string body, const http::request<http::empty_body>& req) {
+  void reply(http::status status, const char* type, std::string body,
+             const http::request<http::empty_body>& req) {
     auto res = std::make_shared<http::response<http::string_body>>(status, req.version());
     res->set(http::field::server, "vigil-view");
     res->set(http::field::content_type, type);
@@ -267,7 +287,8 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     send(res);
   }
 
-  void reply_error(http::status status, const std::string& text, unsigned version, bool keep_alive) {
+  void reply_error(http::status status, const std::string& text, unsigned version,
+                   bool keep_alive) {
     auto res = std::make_shared<http::response<http::string_body>>(status, version);
     res->set(http::field::server, "vigil-view");
     res->set(http::field::content_type, "text/plain; charset=utf-8");
@@ -278,11 +299,12 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   }
 
   void send(const std::shared_ptr<http::response<http::string_body>>& res) {
-    http::async_write(stream_, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
-      if (ec) return;
-      if (!res->keep_alive()) return self->shutdown();
-      self->read();
-    });
+    http::async_write(stream_, *res,
+                      [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
+                        if (ec) return;
+                        if (!res->keep_alive()) return self->shutdown();
+                        self->read();
+                      });
   }
 
   beast::tcp_stream stream_;
@@ -321,8 +343,8 @@ int serve(const ServerOptions& opt, Catalog& catalog, const std::atomic<bool>& s
   if (!ec) acceptor.bind(ep, ec);
   if (!ec) acceptor.listen(asio::socket_base::max_listen_connections, ec);
   if (ec) {
-    std::fprintf(stderr, "vigil-view: cannot listen on %s:%u: %s\n", opt.bind_address.c_str(), opt.port,
-                 ec.message().c_str());
+    std::fprintf(stderr, "vigil-view: cannot listen on %s:%u: %s\n", opt.bind_address.c_str(),
+                 opt.port, ec.message().c_str());
     return 1;
   }
   const auto port = acceptor.local_endpoint().port();
@@ -347,7 +369,8 @@ int serve(const ServerOptions& opt, Catalog& catalog, const std::atomic<bool>& s
   accept();
 
   const std::int64_t t0 = mono_ns();
-  const std::int64_t end = opt.duration_s > 0 ? t0 + static_cast<std::int64_t>(opt.duration_s * 1e9) : INT64_MAX;
+  const std::int64_t end =
+      opt.duration_s > 0 ? t0 + static_cast<std::int64_t>(opt.duration_s * 1e9) : INT64_MAX;
   asio::steady_timer timer(io);
   std::vector<std::string> out;
   std::vector<Feed*> feeds;

@@ -20,21 +20,24 @@ void usage() {
   std::printf(
       "usage: vigil-watchdog [OPTIONS]\n"
       "  --duration S               stop S seconds after start (CLOCK_MONOTONIC, as the\n"
-      "                             controller's --duration in real time; default: until SIGINT/SIGTERM)\n"
+      "                             controller's --duration in real time; default: until "
+      "SIGINT/SIGTERM)\n"
       "  --report FILE              write the JSON report at exit\n"
-      "  --quiet                    no live status line (event lines and the exit summary still print)\n"
+      "  --quiet                    no live status line (event lines and the exit summary still "
+      "print)\n"
       "  --events FILE              also write the event lines (one per decision change) to FILE\n"
       "  --frozen-after-ms MS       frozen-controller alarm after MS without a new state\n"
       "                             (default: params watchdog.frozen_after_ms, 3 periods + 50 ms)\n"
       "  --status-interval S        status line period (default 0.5)\n"
       "  --heartbeat-period-ms MS   heartbeat period, = the state period (default 32)\n"
-      "  --rt-priority N            SCHED_FIFO priority when permitted (default 70; 0: do not ask)\n"
+      "  --rt-priority N            SCHED_FIFO priority when permitted (default 70; 0: do not "
+      "ask)\n"
       "%s%s"
       "Exit status (docs/cli.md): 0 ok, 1 run-time failure (link, report), 2 bad option or value,\n"
-      "3 bad input file (cell, params), 4 the controller runs another cell (fingerprint mismatch).\n",
+      "3 bad input file (cell, params), 4 the controller runs another cell (fingerprint "
+      "mismatch).\n",
       vigil::wire::link_options_help().c_str(), vigil::watchdog::monitor_usage());
 }
-
 
 }  // namespace
 
@@ -88,8 +91,10 @@ int main(int argc, char** argv) {
       }
       const auto p = vigil::parse_int<int>(args[i + 1], 0, 99);
       if (!p) {
-        std::fprintf(stderr, "vigil-watchdog: %s\n",
-                     vigil::describe_number_error(a, args[i + 1], p.error(), "an integer in [0, 99]").c_str());
+        std::fprintf(
+            stderr, "vigil-watchdog: %s\n",
+            vigil::describe_number_error(a, args[i + 1], p.error(), "an integer in [0, 99]")
+                .c_str());
         return 2;
       }
       opt.rt_priority = *p;
@@ -118,7 +123,8 @@ int main(int argc, char** argv) {
   if (!monitor) {
     // docs/cli.md: a bad option exits 2, a bad input file (cell, params) 3.
     const bool usage_error = monitor.error().code == vigil::watchdog::MonitorError::BadArgument;
-    std::fprintf(stderr, "vigil-watchdog: %s%s\n", monitor.error().message.c_str(), usage_error ? " (see --help)" : "");
+    std::fprintf(stderr, "vigil-watchdog: %s%s\n", monitor.error().message.c_str(),
+                 usage_error ? " (see --help)" : "");
     return usage_error ? 2 : 3;
   }
   std::signal(SIGINT, on_signal);

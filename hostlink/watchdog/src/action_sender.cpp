@@ -3,7 +3,8 @@
 
 namespace vigil::watchdog {
 
-Requests ActionSender::plan(const wire::RobotState& s, const Actions& a, std::int64_t now) noexcept {
+Requests ActionSender::plan(const wire::RobotState& s, const Actions& a,
+                            std::int64_t now) noexcept {
   Requests r;
   // A latched e-stop: the controller acts on nothing but its reset; feedback and speed
   // requests would only be noise in its log (and a beep the operator cannot act on).
@@ -16,8 +17,9 @@ Requests ActionSender::plan(const wire::RobotState& s, const Actions& a, std::in
     ++feedback_requests;
   }
   if (a.set_monitor_speed && s.mode == wire::Mode::Auto) {
-    const bool differs = !have_speed_ || a.monitor_speed_pct != sent_speed_pct_ ||
-                         (s.monitor_speed_cmd_pct != a.monitor_speed_pct && now - sent_speed_ns_ > 200'000'000);
+    const bool differs =
+        !have_speed_ || a.monitor_speed_pct != sent_speed_pct_ ||
+        (s.monitor_speed_cmd_pct != a.monitor_speed_pct && now - sent_speed_ns_ > 200'000'000);
     if (differs) {
       r.monitor_speed = true;
       have_speed_ = true;

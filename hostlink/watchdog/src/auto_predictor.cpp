@@ -15,9 +15,11 @@ void append_point(PredictedPath& path, const PathPoint& p) noexcept {
 
 namespace {
 
-bool same_key(const wire::Move& spec, const JointArray& q_a, const JointArray& q_b, const wire::Move& key_spec,
-              const JointArray& key_a, const JointArray& key_b) noexcept {
-  return std::memcmp(&spec, &key_spec, sizeof spec) == 0 && std::memcmp(q_a.data(), key_a.data(), sizeof q_a) == 0 &&
+bool same_key(const wire::Move& spec, const JointArray& q_a, const JointArray& q_b,
+              const wire::Move& key_spec, const JointArray& key_a,
+              const JointArray& key_b) noexcept {
+  return std::memcmp(&spec, &key_spec, sizeof spec) == 0 &&
+         std::memcmp(q_a.data(), key_a.data(), sizeof q_a) == 0 &&
          std::memcmp(q_b.data(), key_b.data(), sizeof q_b) == 0;
 }
 
@@ -39,8 +41,8 @@ bool AutoPredictor::reconstruct(const wire::RobotState& st, motion::MoveState& m
                                 motion::SpeedState& speed) const noexcept {
   const wire::Move& spec = st.motion.spec;
   if (spec.type != wire::MoveType::Joint && spec.type != wire::MoveType::Linear) return false;
-  if (!current_valid_ || !same_key(spec, st.motion.q_start_rad, st.motion.q_dest_rad, current_key_.spec,
-                                   current_key_.q_a, current_key_.q_b)) {
+  if (!current_valid_ || !same_key(spec, st.motion.q_start_rad, st.motion.q_dest_rad,
+                                   current_key_.spec, current_key_.q_a, current_key_.q_b)) {
     current_key_ = PlanKey{spec, st.motion.q_start_rad, st.motion.q_dest_rad};
     current_status_ = plan_current(st, current_plan_);
     current_valid_ = true;
@@ -56,19 +58,23 @@ bool AutoPredictor::reconstruct(const wire::RobotState& st, motion::MoveState& m
   return true;
 }
 
-motion::PlanStatus AutoPredictor::plan_current(const wire::RobotState& st, motion::MoveState& move) const noexcept {
+motion::PlanStatus AutoPredictor::plan_current(const wire::RobotState& st,
+                                               motion::MoveState& move) const noexcept {
   // The move as the firmware started it: its joint destination resolved (published).
   wire::Move resolved = st.motion.spec;
   resolved.q_target_rad = st.motion.q_dest_rad;
-  return motion::plan(motion::move_request(resolved, arm_), st.motion.q_start_rad, arm_, limits_.motion, move);
+  return motion::plan(motion::move_request(resolved, arm_), st.motion.q_start_rad, arm_,
+                      limits_.motion, move);
 }
 
-bool AutoPredictor::resolve(const wire::Move& m, const JointArray& q_from, motion::MoveRequest& req) const noexcept {
+bool AutoPredictor::resolve(const wire::Move& m, const JointArray& q_from,
+                            motion::MoveRequest& req) const noexcept {
   req = motion::MoveRequest{};
   if (m.type != wire::MoveType::Joint && m.type != wire::MoveType::Linear) return false;
   // What the firmware does when it starts the move (motion::resolve_target, move_request).
   wire::Move resolved = m;
-  if (m.cartesian_target && !motion::resolve_target(m, q_from, arm_, limits_.motion, resolved.q_target_rad)) {
+  if (m.cartesian_target &&
+      !motion::resolve_target(m, q_from, arm_, limits_.motion, resolved.q_target_rad)) {
     return false;
   }
   req = motion::move_request(resolved, arm_);
@@ -77,7 +83,8 @@ bool AutoPredictor::resolve(const wire::Move& m, const JointArray& q_from, motio
 
 bool AutoPredictor::reconstruct_next(const wire::RobotState& st, const JointArray& q_from,
                                      NextMove& next) const noexcept {
-  if (!next_valid_ || !same_key(st.motion.next, q_from, q_from, next_key_.spec, next_key_.q_a, next_key_.q_b)) {
+  if (!next_valid_ ||
+      !same_key(st.motion.next, q_from, q_from, next_key_.spec, next_key_.q_a, next_key_.q_b)) {
     next_key_ = PlanKey{st.motion.next, q_from, q_from};
     motion::MoveRequest req;
     next_resolved_ = resolve(st.motion.next, q_from, req);
@@ -103,7 +110,8 @@ void AutoPredictor::predict(const motion::MoveState& move, const motion::SpeedSt
   out.next_sigma0 = 0.0;
   out.next_ctx = MotionContext{};
   const Scalar dt = this->dt();
-  const bool current = move.kind == motion::MoveKind::Joint || move.kind == motion::MoveKind::Linear;
+  const bool current =
+      move.kind == motion::MoveKind::Joint || move.kind == motion::MoveKind::Linear;
   const Scalar s0 = current ? move.s : 0.0;
   append_point(out, PathPoint{q_now, 0.0});
   MotionContext& c = out.ctx;
@@ -112,22 +120,28 @@ void AutoPredictor::predict(const motion::MoveState& move, const motion::SpeedSt
   c.estop_decel = current ? move.stop_decel * bf : 1.0;
   c.reaction_s = reaction_s;
   const auto cycles = [dt](Scalar t) {
-    return static_cast<std::size_t>(std::clamp(std::ceil(std::max(t, 0.0) / dt), 0.0, static_cast<Scalar>(kMaxPredictCycles)));
+    return static_cast<std::size_t>(
+        std::clamp(std::ceil(std::max(t, 0.0) / dt), 0.0, static_cast<Scalar>(kMaxPredictCycles)));
   };
   // Horizon: reaction, braking from the faster of this move's speed and the next move's
   // cruise, and the warning look-ahead.
-  const Scalar stop_time_cur = current && move.stop_decel > 0.0 ? move.sd / (move.stop_decel * bf) : 0.0;
-  const Scalar stop_time_next = next && next->move.stop_decel > 0.0
-                                    ? next->move.v_max * speed.scale() / (next->move.stop_decel * bf) : 0.0;
+  const Scalar stop_time_cur =
+      current && move.stop_decel > 0.0 ? move.sd / (move.stop_decel * bf) : 0.0;
+  const Scalar stop_time_next =
+      next && next->move.stop_decel > 0.0
+          ? next->move.v_max * speed.scale() / (next->move.stop_decel * bf)
+          : 0.0;
   const std::size_t n_react = cycles(reaction_s);
   const std::size_t n_total = std::max<std::size_t>(
       1, cycles(reaction_s + std::max(stop_time_cur, stop_time_next) + std::max(lookahead_s, 0.0)));
-  const std::size_t n_cur = current ? motion::predict(move, speed, arm_, dt, scratch_.data(), n_total) : 0;
+  const std::size_t n_cur =
+      current ? motion::predict(move, speed, arm_, dt, scratch_.data(), n_total) : 0;
 
   // Across the end of the move: standstill for the gap, then the next move from rest.
   std::size_t n_gap = 0, n_next = 0;
   motion::SpeedState sp = speed;
-  const bool reaches_end = !current || (n_cur > 0 && scratch_[n_cur - 1].status == motion::StepStatus::Done);
+  const bool reaches_end =
+      !current || (n_cur > 0 && scratch_[n_cur - 1].status == motion::StepStatus::Done);
   if (next && reaches_end && n_cur < n_total) {
     for (std::size_t i = 0; i < n_cur; ++i) sp.step(dt);
     // The firmware ends a DELAY once s >= 1 - 1e-9 (motion::step): a gap of a whole number of
@@ -135,7 +149,8 @@ void AutoPredictor::predict(const motion::MoveState& move, const motion::SpeedSt
     n_gap = std::min(cycles(next->gap_s - 1e-9 * dt), n_total - n_cur);
     for (std::size_t i = 0; i < n_gap; ++i) sp.step(dt);
     if (n_cur + n_gap < n_total) {
-      n_next = motion::predict(next->move, sp, arm_, dt, scratch_.data() + n_cur, n_total - n_cur - n_gap);
+      n_next = motion::predict(next->move, sp, arm_, dt, scratch_.data() + n_cur,
+                               n_total - n_cur - n_gap);
     }
   }
 
@@ -195,14 +210,17 @@ void AutoPredictor::predict(const motion::MoveState& move, const motion::SpeedSt
     const bool last = i + 1 == n || i + 1 == n_cur;  // keep each move's last point
     if ((i + 1) % stride != 0 && !last) continue;
     // A failing step: the controller stops there (fault), nothing follows.
-    if (scratch_[i].status == motion::StepStatus::Unreachable || scratch_[i].status == motion::StepStatus::JointLimit) break;
+    if (scratch_[i].status == motion::StepStatus::Unreachable ||
+        scratch_[i].status == motion::StepStatus::JointLimit)
+      break;
     const Scalar sigma = in_next ? out.next_sigma0 + scratch_[i].s : scratch_[i].s - s0;
     append_point(out, PathPoint{scratch_[i].q_rad, sigma});
   }
 }
 
-motion::PlanStatus AutoPredictor::plan_path(const motion::MoveRequest& req, const JointArray& q_start,
-                                            std::size_t n, PredictedPath& out,
+motion::PlanStatus AutoPredictor::plan_path(const motion::MoveRequest& req,
+                                            const JointArray& q_start, std::size_t n,
+                                            PredictedPath& out,
                                             motion::MoveState* state_out) const noexcept {
   out.points.clear();
   motion::MoveState st;

@@ -46,7 +46,8 @@ Decision Decider::decide(const SweptResult& swept, const ClearanceOracle& oracle
   Decision out;
   DecisionDetail d;
   const std::int64_t now = ctx.now_ns;
-  const Scalar dt_s = last_ns_ != 0 ? std::clamp(static_cast<Scalar>(now - last_ns_) * 1e-9, 0.0, 1.0) : 0.0;
+  const Scalar dt_s =
+      last_ns_ != 0 ? std::clamp(static_cast<Scalar>(now - last_ns_) * 1e-9, 0.0, 1.0) : 0.0;
   last_ns_ = now;
 
   bool want_estop = false;
@@ -65,7 +66,8 @@ Decision Decider::decide(const SweptResult& swept, const ClearanceOracle& oracle
       // An unproven segment is treated like a violation there (fail safe), under its own cause.
       const bool violation = ps.sigma_violation < kNoViolation;
       const bool unproven = ps.sigma_unproven < kNoViolation;
-      const bool closer = violation || unproven || ps.min_sample_m < ps.now_m - config_.closer_epsilon_m;
+      const bool closer =
+          violation || unproven || ps.min_sample_m < ps.now_m - config_.closer_epsilon_m;
       if (!closer) continue;  // moving away or parallel: silent
       d.heading_closer = true;
       // Already inside d_low and still closing: stop now, whatever the distance (d_low is
@@ -79,7 +81,8 @@ Decision Decider::decide(const SweptResult& swept, const ClearanceOracle& oracle
       }
       Scalar c = ps.min_sample_m;
       if (violation || unproven) c = std::min(c, oracle.d_low(p) - 1e-6);
-      const std::uint8_t lvl = beep_level_for(c, oracle.d_low(p), oracle.d_high(p), config_.gamma_c);
+      const std::uint8_t lvl =
+          beep_level_for(c, oracle.d_low(p), oracle.d_high(p), config_.gamma_c);
       if (lvl > raw || (lvl == raw && c < d.predicted_clearance_m)) {
         raw = std::max(raw, lvl);
         d.worst_pair = static_cast<int>(p);

@@ -20,10 +20,14 @@ namespace vigil::watchdog {
 
 const char* to_string(JogModel m) noexcept {
   switch (m) {
-    case JogModel::Unknown: return "unknown";
-    case JogModel::Standstill: return "standstill";
-    case JogModel::Joint: return "joint";
-    case JogModel::Cartesian: return "cartesian";
+    case JogModel::Unknown:
+      return "unknown";
+    case JogModel::Standstill:
+      return "standstill";
+    case JogModel::Joint:
+      return "joint";
+    case JogModel::Cartesian:
+      return "cartesian";
   }
   return "?";
 }
@@ -156,7 +160,8 @@ Scalar jog_speed_cap(const JogEstimate& e, const JogLimits& lim) noexcept {
   if (e.model == JogModel::Joint) {
     for (std::size_t j = 0; j < kMaxJoints; ++j) {
       const Scalar rate = std::abs(e.dq_dsigma[j]);
-      if (lim.joint_speed_rad_s[j] > 0.0 && rate > 1e-9) cap = std::min(cap, lim.joint_speed_rad_s[j] / rate);
+      if (lim.joint_speed_rad_s[j] > 0.0 && rate > 1e-9)
+        cap = std::min(cap, lim.joint_speed_rad_s[j] / rate);
     }
   } else if (e.model == JogModel::Cartesian) {
     const Scalar lin = e.dp_dsigma.norm();
@@ -179,7 +184,8 @@ JointArray jog_joints_at(const JogEstimate& e, Scalar sigma) noexcept {
 Iso3 jog_tool_at(const JogEstimate& e, Scalar sigma) noexcept {
   Iso3 T = Iso3::Identity();
   T.translation() = e.p_now_m + e.dp_dsigma * sigma;
-  T.linear() = (exp_so3(e.axis * (e.dtheta_dsigma * sigma)) * e.R_now).normalized().toRotationMatrix();
+  T.linear() =
+      (exp_so3(e.axis * (e.dtheta_dsigma * sigma)) * e.R_now).normalized().toRotationMatrix();
   return T;
 }
 
@@ -336,7 +342,8 @@ void JogIdentifier::fit(std::size_t n, const Jacobian& J, JogEstimate& out) cons
   // averages out; the newest samples alone would see its 12 Hz swing as speed.
   Scalar s_full = 0.0, v_full = 0.0, a_unused = 0.0;
   fit_speed(tau.data(), sig, w, n, s_full, v_full, a_unused, false);
-  if (out.travel_m < config_.standstill_travel_m && std::abs(v_full) < config_.standstill_speed_m_s) {
+  if (out.travel_m < config_.standstill_travel_m &&
+      std::abs(v_full) < config_.standstill_speed_m_s) {
     out.model = JogModel::Standstill;
     out.speed_m_s = 0.0;
     out.accel_m_s2 = 0.0;

@@ -8,7 +8,9 @@ namespace {
 
 constexpr std::int64_t kBucketNs = 1'000'000'000;
 
-int clamp_packets(std::int64_t n) noexcept { return static_cast<int>(std::clamp<std::int64_t>(n, 0, 1'000'000)); }
+int clamp_packets(std::int64_t n) noexcept {
+  return static_cast<int>(std::clamp<std::int64_t>(n, 0, 1'000'000));
+}
 
 }  // namespace
 
@@ -24,7 +26,9 @@ void LinkHealth::record(std::int64_t now_ns, int rx, int tx, int ack) noexcept {
 
 void LinkHealth::on_sample(const LinkSample& s, std::int64_t now_ns) noexcept {
   // States: the gap just before this one (a restart of the counters is no gap).
-  const int rx = have_ && s.states_lost >= states_lost_ ? clamp_packets(static_cast<std::int64_t>(s.states_lost - states_lost_)) : 0;
+  const int rx = have_ && s.states_lost >= states_lost_
+                     ? clamp_packets(static_cast<std::int64_t>(s.states_lost - states_lost_))
+                     : 0;
   states_lost_ = s.states_lost;
   // Heartbeats: the echo normally advances with every published state; it stalls while
   // heartbeats are lost (or states, which the gap already counts). Counted in states, not in
@@ -35,14 +39,16 @@ void LinkHealth::on_sample(const LinkSample& s, std::int64_t now_ns) noexcept {
   if (s.echo_heartbeat_seq != 0) {
     const bool restarted = s.seq < echo_since_seq_;
     if (echo_seq_ == 0 || s.echo_heartbeat_seq != echo_seq_ || restarted) {
-      if (echo_seq_ != 0 && !restarted) tx = clamp_packets(static_cast<std::int64_t>(s.seq - echo_since_seq_) - 1);
+      if (echo_seq_ != 0 && !restarted)
+        tx = clamp_packets(static_cast<std::int64_t>(s.seq - echo_since_seq_) - 1);
       echo_seq_ = s.echo_heartbeat_seq;
       echo_since_seq_ = s.seq;
     } else {
       tx = clamp_packets(static_cast<std::int64_t>(s.seq - echo_since_seq_));  // stall in progress
     }
   }
-  const int ack = clamp_packets(static_cast<std::int64_t>(std::min<std::uint64_t>(s.ack_miss_run, 1'000'000)));
+  const int ack =
+      clamp_packets(static_cast<std::int64_t>(std::min<std::uint64_t>(s.ack_miss_run, 1'000'000)));
   have_ = true;
   record(now_ns, rx, tx, ack);
   // Round trips: one new value per echoed heartbeat; the tail is recomputed only then.
@@ -74,7 +80,9 @@ LinkHealthEstimate LinkHealth::estimate(std::int64_t now_ns) const noexcept {
   LinkHealthEstimate e;
   const std::int64_t now_index = std::max<std::int64_t>(0, now_ns) / kBucketNs;
   for (const Bucket& b : buckets_) {
-    if (b.index < 0 || b.index > now_index || now_index - b.index >= static_cast<std::int64_t>(buckets_.size())) continue;
+    if (b.index < 0 || b.index > now_index ||
+        now_index - b.index >= static_cast<std::int64_t>(buckets_.size()))
+      continue;
     e.rx_burst = std::max(e.rx_burst, held(b, b.rx, now_ns));
     e.tx_burst = std::max(e.tx_burst, held(b, b.tx, now_ns));
     e.ack_burst = std::max(e.ack_burst, held(b, b.ack, now_ns));

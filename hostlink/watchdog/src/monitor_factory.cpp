@@ -15,7 +15,8 @@ namespace {
 class PassiveMonitor final : public Monitor {
  public:
   [[nodiscard]] const char* name() const noexcept override { return "passive"; }
-  [[nodiscard]] Actions on_state(const wire::RobotState&, const link::LinkStats&, std::int64_t) noexcept override {
+  [[nodiscard]] Actions on_state(const wire::RobotState&, const link::LinkStats&,
+                                 std::int64_t) noexcept override {
     ++samples_;
     return {};
   }
@@ -31,8 +32,10 @@ class PassiveMonitor final : public Monitor {
 
 const char* to_string(MonitorError e) noexcept {
   switch (e) {
-    case MonitorError::BadArgument: return "bad_argument";
-    case MonitorError::LoadFailed: return "load_failed";
+    case MonitorError::BadArgument:
+      return "bad_argument";
+    case MonitorError::LoadFailed:
+      return "load_failed";
   }
   return "invalid";
 }
@@ -42,7 +45,8 @@ namespace {
 /// Owns the cell, scene and oracle the predictive monitor refers to.
 class OwningPredictive final : public Monitor {
  public:
-  OwningPredictive(PredictiveSetup s, GuardedCell guarded) : s_(std::move(s)), guarded_(std::move(guarded)) {}
+  OwningPredictive(PredictiveSetup s, GuardedCell guarded)
+      : s_(std::move(s)), guarded_(std::move(guarded)) {}
   [[nodiscard]] const char* name() const noexcept override { return s_.monitor->name(); }
   [[nodiscard]] GuardedCell guarded_cell() const override { return guarded_; }
   [[nodiscard]] Actions on_state(const wire::RobotState& st, const link::LinkStats& stats,
@@ -57,9 +61,13 @@ class OwningPredictive final : public Monitor {
                                  wire::Diagnostics& out) const noexcept override {
     return s_.monitor->diagnostics(st, a, out);
   }
-  void on_diagnostics(const wire::Diagnostics& published) noexcept override { s_.monitor->on_diagnostics(published); }
+  void on_diagnostics(const wire::Diagnostics& published) noexcept override {
+    s_.monitor->on_diagnostics(published);
+  }
   void at_exit() override { s_.monitor->at_exit(); }
-  [[nodiscard]] std::int64_t frozen_after_ns() const noexcept override { return s_.monitor->frozen_after_ns(); }
+  [[nodiscard]] std::int64_t frozen_after_ns() const noexcept override {
+    return s_.monitor->frozen_after_ns();
+  }
   void write_report(nlohmann::json& report) const override { s_.monitor->write_report(report); }
 
  private:
@@ -69,7 +77,8 @@ class OwningPredictive final : public Monitor {
 
 }  // namespace
 
-Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<const std::string> args) {
+Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(
+    std::span<const std::string> args) {
   std::string kind = "predictive";
   std::filesystem::path cell_dir = cell::reference_cell_dir();
   std::filesystem::path params, trace;
@@ -83,13 +92,16 @@ Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<con
     std::string v;
     if (a == "--monitor") {
       if (!value(v) || (v != "predictive" && v != "passive"))
-        return Error<MonitorError>{MonitorError::BadArgument, "--monitor: expected predictive or passive"};
+        return Error<MonitorError>{MonitorError::BadArgument,
+                                   "--monitor: expected predictive or passive"};
       kind = v;
     } else if (a == "--cell") {
-      if (!value(v)) return Error<MonitorError>{MonitorError::BadArgument, "--cell: missing folder"};
+      if (!value(v))
+        return Error<MonitorError>{MonitorError::BadArgument, "--cell: missing folder"};
       cell_dir = v;
     } else if (a == "--params") {
-      if (!value(v)) return Error<MonitorError>{MonitorError::BadArgument, "--params: missing file"};
+      if (!value(v))
+        return Error<MonitorError>{MonitorError::BadArgument, "--params: missing file"};
       params = v;
     } else if (a == "--trace") {
       if (!value(v)) return Error<MonitorError>{MonitorError::BadArgument, "--trace: missing file"};
@@ -99,14 +111,16 @@ Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<con
     }
   }
   if (kind == "passive") {
-    if (!trace.empty()) return Error<MonitorError>{MonitorError::BadArgument, "--trace needs the predictive monitor"};
+    if (!trace.empty())
+      return Error<MonitorError>{MonitorError::BadArgument, "--trace needs the predictive monitor"};
     return std::unique_ptr<Monitor>(std::make_unique<PassiveMonitor>());
   }
   if (params.empty()) params = cell_dir / "params.yaml";
   auto setup = make_predictive(cell_dir, params);
   if (!setup) return setup.error();
   auto fingerprint = cell::cell_fingerprint(*setup->cell, params);
-  if (!fingerprint) return Error<MonitorError>{MonitorError::LoadFailed, fingerprint.error().message};
+  if (!fingerprint)
+    return Error<MonitorError>{MonitorError::LoadFailed, fingerprint.error().message};
   GuardedCell guarded;
   guarded.fingerprint = fingerprint->sha256;
   guarded.dir = cell_dir.string();
@@ -117,7 +131,8 @@ Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<con
     for (const auto& link : setup->cell->links) {
       if (link.collision.empty()) continue;
       bool named = false;
-      for (const auto& p : wp->pairs) named = named || p.link_a == link.name || p.link_b == link.name;
+      for (const auto& p : wp->pairs)
+        named = named || p.link_a == link.name || p.link_b == link.name;
       if (named) continue;
       names += (n++ ? ", " : "") + link.name;
     }
@@ -125,7 +140,8 @@ Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<con
       char thresholds[96];
       std::snprintf(thresholds, sizeof thresholds, "the defaults d_low %.1f mm, d_high %.1f mm",
                     wp->default_d_low_m * 1e3, wp->default_d_high_m * 1e3);
-      guarded.default_threshold_note = std::to_string(n) + " link(s) named in no watchdog.pairs entry use " +
+      guarded.default_threshold_note = std::to_string(n) +
+                                       " link(s) named in no watchdog.pairs entry use " +
                                        thresholds + " for every pair: " + names;
     }
   }
@@ -133,17 +149,22 @@ Result<std::unique_ptr<Monitor>, Error<MonitorError>> make_monitor(std::span<con
     std::error_code ec;
     const auto parent = trace.parent_path();
     if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
-      return Error<MonitorError>{MonitorError::BadArgument, "--trace " + trace.string() + ": no such folder"};
+      return Error<MonitorError>{MonitorError::BadArgument,
+                                 "--trace " + trace.string() + ": no such folder"};
     setup->monitor->enable_trace(trace);
   }
-  return std::unique_ptr<Monitor>(std::make_unique<OwningPredictive>(std::move(setup.value()), std::move(guarded)));
+  return std::unique_ptr<Monitor>(
+      std::make_unique<OwningPredictive>(std::move(setup.value()), std::move(guarded)));
 }
 
 const char* monitor_usage() noexcept {
-  return "  --monitor predictive|passive  collision logic (default predictive; passive never acts)\n"
+  return "  --monitor predictive|passive  collision logic (default predictive; passive never "
+         "acts)\n"
          "  --cell DIR                    cell folder (default: the reference cell)\n"
-         "  --params FILE                 parameters (default: DIR/params.yaml, section watchdog:)\n"
-         "  --trace FILE                  CSV row per state sample (prediction, clearance, decision),\n"
+         "  --params FILE                 parameters (default: DIR/params.yaml, section "
+         "watchdog:)\n"
+         "  --trace FILE                  CSV row per state sample (prediction, clearance, "
+         "decision),\n"
          "                                written at exit (docs/reports/watchdog-trace.md)\n";
 }
 

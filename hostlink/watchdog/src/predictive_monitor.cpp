@@ -43,14 +43,17 @@ PredictiveMonitor::PredictiveMonitor(const cell::CellModel& cell, const Watchdog
       jog_(params.jog),
       auto_(cell.arm, params.controller),
       decider_(params.decision),
-      link_health_(LinkHealthConfig{params.horizon.burst_window_ns, params.horizon.burst_decay_ns}) {}
+      link_health_(
+          LinkHealthConfig{params.horizon.burst_window_ns, params.horizon.burst_decay_ns}) {}
 
 void PredictiveMonitor::predict_manual(const wire::RobotState& st, const Horizon& h0) noexcept {
   JogSample s;
   s.time_ns = st.controller_time_ns;
   s.q_rad = st.q_meas_rad;
   s.tool_p_m = Vec3(st.tool_p_m[0], st.tool_p_m[1], st.tool_p_m[2]);
-  s.tool_R = Quat(st.tool_quat_wxyz[0], st.tool_quat_wxyz[1], st.tool_quat_wxyz[2], st.tool_quat_wxyz[3]).normalized();
+  s.tool_R =
+      Quat(st.tool_quat_wxyz[0], st.tool_quat_wxyz[1], st.tool_quat_wxyz[2], st.tool_quat_wxyz[3])
+          .normalized();
   jog_.push(s);
   const JogEstimate e = jog_.identify(cell_.arm.jacobian(motion::arm_part(st.q_meas_rad)));
   trace_.jog_model = e.model;
@@ -72,12 +75,14 @@ void PredictiveMonitor::predict_manual(const wire::RobotState& st, const Horizon
   if (e.model == JogModel::Joint) {
     for (std::size_t j = 0; j < kMaxJoints; ++j) {
       const Scalar rate = std::abs(e.dq_dsigma[j]);
-      if (rate > 1e-6 && L.joint_stop_decel_rad_s2[j] > 0.0) a_b = std::min(a_b, L.joint_stop_decel_rad_s2[j] / rate);
+      if (rate > 1e-6 && L.joint_stop_decel_rad_s2[j] > 0.0)
+        a_b = std::min(a_b, L.joint_stop_decel_rad_s2[j] / rate);
     }
   } else {
     const Scalar lin = e.dp_dsigma.norm();
     if (lin > 1e-6) a_b = std::min(a_b, L.linear_stop_decel_m_s2 / lin);
-    if (std::abs(e.dtheta_dsigma) > 1e-6) a_b = std::min(a_b, L.angular_stop_decel_rad_s2 / std::abs(e.dtheta_dsigma));
+    if (std::abs(e.dtheta_dsigma) > 1e-6)
+      a_b = std::min(a_b, L.angular_stop_decel_rad_s2 / std::abs(e.dtheta_dsigma));
   }
   if (!std::isfinite(a_b) || a_b <= 0.0) a_b = 1.0;
   a_b *= std::clamp(params_.brake_factor, 0.05, 1.0);
@@ -95,10 +100,11 @@ void PredictiveMonitor::predict_manual(const wire::RobotState& st, const Horizon
   c.estop_decel = a_b;
   c.stop_distance = jog_travel(v, e.accel_m_s2, v_cap, t_r) + v_r * v_r / (2.0 * a_b);
   // Warning path: keep jogging as identified (no braking) for the whole warning horizon.
-  const Scalar sigma_end = std::max(c.stop_distance, jog_travel(v, std::max(e.accel_m_s2, 0.0), v_cap, h.warn_s));
+  const Scalar sigma_end =
+      std::max(c.stop_distance, jog_travel(v, std::max(e.accel_m_s2, 0.0), v_cap, h.warn_s));
   const Scalar step = std::max(v_r, 1e-3) * params_.path_step_s;
-  const auto n = static_cast<std::size_t>(std::clamp(std::ceil(sigma_end / std::max(step, 1e-6)), 1.0,
-                                                     static_cast<Scalar>(kMaxPathPoints - 1)));
+  const auto n = static_cast<std::size_t>(std::clamp(std::ceil(sigma_end / std::max(step, 1e-6)),
+                                                     1.0, static_cast<Scalar>(kMaxPathPoints - 1)));
   ArmJoints seed = motion::arm_part(e.model == JogModel::Joint ? e.q_now_rad : st.q_meas_rad);
   for (std::size_t i = 0; i <= n; ++i) {
     const Scalar sigma = sigma_end * static_cast<Scalar>(i) / static_cast<Scalar>(n);
@@ -111,7 +117,8 @@ void PredictiveMonitor::predict_manual(const wire::RobotState& st, const Horizon
       if (!cell_.arm.solve_nearest(jog_tool_at(e, sigma), seed, qa)) break;  // the jog stops there
       p.q_rad = st.q_meas_rad;
       for (std::size_t j = 0; j < kArmJoints; ++j) p.q_rad[j] = qa[j];
-      if (cell_.table_q_index >= 0) p.q_rad[static_cast<std::size_t>(cell_.table_q_index)] = e.table_rad;
+      if (cell_.table_q_index >= 0)
+        p.q_rad[static_cast<std::size_t>(cell_.table_q_index)] = e.table_rad;
       seed = qa;
     }
     append_point(path_, p);
@@ -129,7 +136,8 @@ Scalar PredictiveMonitor::margin_units(const motion::MoveState& move) const noex
   return body_per_s > 1e-9 && std::isfinite(body_per_s) ? params_.stop_margin_m / body_per_s : 0.0;
 }
 
-void PredictiveMonitor::predict_auto(const wire::RobotState& st, const LinkTiming& timing) noexcept {
+void PredictiveMonitor::predict_auto(const wire::RobotState& st,
+                                     const LinkTiming& timing) noexcept {
   motion::MoveState move;
   motion::SpeedState speed = auto_.speed_state(st);
   path_.points.clear();
@@ -140,7 +148,8 @@ void PredictiveMonitor::predict_auto(const wire::RobotState& st, const LinkTimin
   // The next move: only when the controller will go on by itself (AUTO, no stop latched).
   NextMove next;
   const bool runs_on = st.mode == wire::Mode::Auto && !st.estop_latched;
-  const bool have_next = runs_on && auto_.reconstruct_next(st, current ? st.motion.q_dest_rad : st.q_cmd_rad, next);
+  const bool have_next =
+      runs_on && auto_.reconstruct_next(st, current ? st.motion.q_dest_rad : st.q_cmd_rad, next);
   if (!current && !have_next) {
     trace_.horizon = compute_horizon(params_.horizon, timing, 0.0);
     path_.ctx.reaction_s = trace_.horizon.reaction_s;
@@ -151,8 +160,9 @@ void PredictiveMonitor::predict_auto(const wire::RobotState& st, const LinkTimin
   const Scalar stop_s = current ? motion::stopping(move, auto_.dt()).time_s / bf : 0.0;
   const Horizon h = compute_horizon(params_.horizon, timing, stop_s);
   trace_.horizon = h;
-  auto_.predict(move, speed, st.q_cmd_rad, h.reaction_s, params_.horizon.warn_lookahead_s, params_.brake_factor,
-                params_.slow_decel_factor, params_.path_step_s, path_, have_next ? &next : nullptr);
+  auto_.predict(move, speed, st.q_cmd_rad, h.reaction_s, params_.horizon.warn_lookahead_s,
+                params_.brake_factor, params_.slow_decel_factor, params_.path_step_s, path_,
+                have_next ? &next : nullptr);
   path_.ctx.margin = current ? margin_units(move) : 0.0;
   if (path_.has_next) path_.next_ctx.margin = margin_units(next.move);
 }
@@ -161,13 +171,14 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
                                     std::int64_t now_ns) noexcept {
   const auto t0 = std::chrono::steady_clock::now();
   ++samples_;
-  if (!have_mode_ || st.mode != last_mode_ || st.controller_time_ns <= last_controller_ns_) jog_.reset();
+  if (!have_mode_ || st.mode != last_mode_ || st.controller_time_ns <= last_controller_ns_)
+    jog_.reset();
   have_mode_ = true;
   last_mode_ = st.mode;
   last_controller_ns_ = st.controller_time_ns;
   // The link as it is lately (bursts, RTT tail): the horizon widens with it (docs/watchdog.md).
-  link_health_.on_sample(LinkSample{stats.states_lost, st.seq, st.echo_heartbeat_seq, stats.ack_miss_run,
-                                    stats.rtt_count, stats.rtt_last_ns},
+  link_health_.on_sample(LinkSample{stats.states_lost, st.seq, st.echo_heartbeat_seq,
+                                    stats.ack_miss_run, stats.rtt_count, stats.rtt_last_ns},
                          now_ns);
   trace_.link = link_health_.estimate(now_ns);
   LinkTiming timing;
@@ -214,7 +225,8 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
   a.slowing = !manual && d.slowing;
   a.cause = trace_.detail.cause;
   a.horizon_s = trace_.horizon.stop_s;
-  a.time_s = static_cast<Scalar>(st.cycle) * static_cast<Scalar>(params_.controller.cycle_ns) * 1e-9;
+  a.time_s =
+      static_cast<Scalar>(st.cycle) * static_cast<Scalar>(params_.controller.cycle_ns) * 1e-9;
   a.queries = static_cast<std::uint16_t>(std::min<std::size_t>(swept_.queries, 65535));
   if (swept_.budget_exhausted) ++unproven_samples_;
   describe(a);
@@ -226,7 +238,8 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
     // monitor speed (the program resumes once the burst has decayed below the cap); a MANUAL jog
     // that moves is stopped (docs/watchdog.md, "Horizon").
     ++capped_samples_;
-    const bool jogging = trace_.jog_model == JogModel::Joint || trace_.jog_model == JogModel::Cartesian;
+    const bool jogging =
+        trace_.jog_model == JogModel::Joint || trace_.jog_model == JogModel::Cartesian;
     if (!manual && !st.estop_latched) {
       a.set_monitor_speed = true;
       a.monitor_speed_pct = 0.0;
@@ -251,7 +264,8 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
     }
   }
   const auto t1 = std::chrono::steady_clock::now();
-  const std::int64_t query_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
+  const std::int64_t query_ns =
+      std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();
   query_ns_.record_ns(query_ns);
   if (!trace_file_.empty()) record_trace(st, ctx, in_next, query_ns);
   return a;
@@ -284,7 +298,8 @@ void PredictiveMonitor::describe(Actions& a) const noexcept {
 
 static_assert(static_cast<std::uint8_t>(Cause::FrozenController) == wire::kDiagCauseMax);
 
-bool PredictiveMonitor::diagnostics(const wire::RobotState& st, const Actions& a, wire::Diagnostics& d) const noexcept {
+bool PredictiveMonitor::diagnostics(const wire::RobotState& st, const Actions& a,
+                                    wire::Diagnostics& d) const noexcept {
   d.state_seq = st.seq;
   d.cycle = st.cycle;
   d.mode = st.mode;
@@ -311,7 +326,8 @@ bool PredictiveMonitor::diagnostics(const wire::RobotState& st, const Actions& a
     out.d_low_m = oracle_.d_low(pi);
     out.d_high_m = oracle_.d_high(pi);
   };
-  fill(trace_.detail.cause_pair >= 0 ? trace_.detail.cause_pair : trace_.detail.worst_pair, d.worst);
+  fill(trace_.detail.cause_pair >= 0 ? trace_.detail.cause_pair : trace_.detail.worst_pair,
+       d.worst);
   // The pair nearest its d_low now, as describe() picks it for the status line.
   int closest = -1;
   Scalar best = kNoViolation;
@@ -323,8 +339,8 @@ bool PredictiveMonitor::diagnostics(const wire::RobotState& st, const Actions& a
     }
   }
   fill(closest, d.closest);
-  d.decision = a.estop     ? wire::DiagDecision::EStop
-               : a.slowing ? wire::DiagDecision::Slow
+  d.decision = a.estop            ? wire::DiagDecision::EStop
+               : a.slowing        ? wire::DiagDecision::Slow
                : a.beep_level > 0 ? wire::DiagDecision::Beep
                                   : wire::DiagDecision::None;
   d.beep_level = a.beep_level;
@@ -337,7 +353,9 @@ bool PredictiveMonitor::diagnostics(const wire::RobotState& st, const Actions& a
 
 void PredictiveMonitor::on_diagnostics(const wire::Diagnostics& d) noexcept {
   // Only the row of this very sample (a dropped row leaves the last kept one alone).
-  if (trace_rows_.empty() || trace_rows_.back().seq != d.state_seq || trace_rows_.back().cycle != d.cycle) return;
+  if (trace_rows_.empty() || trace_rows_.back().seq != d.state_seq ||
+      trace_rows_.back().cycle != d.cycle)
+    return;
   TraceRow& r = trace_rows_.back();
   r.decision_pair = d.worst.index;
   r.decision_now_m = static_cast<float>(d.worst.now_m);
@@ -350,7 +368,8 @@ void PredictiveMonitor::on_diagnostics(const wire::Diagnostics& d) noexcept {
   const std::size_t keep = std::min(n, kWatchdogTracePathPoints);
   for (std::size_t k = 0; k < keep; ++k) {
     const std::size_t i = keep > 1 ? (k * (n - 1) + (keep - 1) / 2) / (keep - 1) : 0;
-    for (std::size_t c = 0; c < 3; ++c) r.path_tool_m[k][c] = static_cast<float>(d.path_tool_m[i][c]);
+    for (std::size_t c = 0; c < 3; ++c)
+      r.path_tool_m[k][c] = static_cast<float>(d.path_tool_m[i][c]);
   }
   r.path_count = static_cast<std::uint8_t>(keep);
 }
@@ -368,8 +387,8 @@ void PredictiveMonitor::enable_trace(const std::filesystem::path& file) {
   trace_rows_.reserve(kMaxWatchdogTraceRows);
 }
 
-void PredictiveMonitor::record_trace(const wire::RobotState& st, const MotionContext& ctx, bool in_next,
-                                     std::int64_t query_ns) noexcept {
+void PredictiveMonitor::record_trace(const wire::RobotState& st, const MotionContext& ctx,
+                                     bool in_next, std::int64_t query_ns) noexcept {
   if (trace_rows_.size() >= trace_rows_.capacity()) {
     ++trace_dropped_;  // the reserve is the bound: never reallocate on the per-sample path
     return;
@@ -417,44 +436,63 @@ bool PredictiveMonitor::write_trace(std::string& error) const {
   auto mm = [](Scalar m) { return std::isfinite(m) && m < kNoViolation ? 1e3 * m : std::nan(""); };
   auto num = [](Scalar v) { return std::isfinite(v) && v < kNoViolation ? v : std::nan(""); };
   const Scalar cycle_s = static_cast<Scalar>(params_.controller.cycle_ns) * 1e-9;
-  std::fprintf(f,
-               "time_s,cycle,seq,mode,jog_model,violation_in_next_move,reaction_s,stop_horizon_s,path_points,queries,"
-               "now_clearance_mm,predicted_clearance_mm,closing_clearance_mm,worst_pair,cause,cause_pair,budget_exhausted,"
-               "distance_to_violation,stop_distance,beep_level,estop,speed_request,speed_pct,query_us,"
-               "rx_burst,tx_burst,ack_burst,burst,retry_periods,horizon_capped,rtt_tail_ms,"
-               "path_tool_mm,pair_now_mm,pair_predicted_mm,pair_d_low_mm,pair_d_high_mm,closest_pair,closest_now_mm,"
-               "closest_predicted_mm,closest_d_low_mm,closest_d_high_mm\n");
-  const auto pair_ok = [&](int p) { return p >= 0 && static_cast<std::size_t>(p) < oracle_.pair_count(); };
+  std::fprintf(
+      f,
+      "time_s,cycle,seq,mode,jog_model,violation_in_next_move,reaction_s,stop_horizon_s,path_"
+      "points,queries,"
+      "now_clearance_mm,predicted_clearance_mm,closing_clearance_mm,worst_pair,cause,cause_pair,"
+      "budget_exhausted,"
+      "distance_to_violation,stop_distance,beep_level,estop,speed_request,speed_pct,query_us,"
+      "rx_burst,tx_burst,ack_burst,burst,retry_periods,horizon_capped,rtt_tail_ms,"
+      "path_tool_mm,pair_now_mm,pair_predicted_mm,pair_d_low_mm,pair_d_high_mm,closest_pair,"
+      "closest_now_mm,"
+      "closest_predicted_mm,closest_d_low_mm,closest_d_high_mm\n");
+  const auto pair_ok = [&](int p) {
+    return p >= 0 && static_cast<std::size_t>(p) < oracle_.pair_count();
+  };
   const auto band = [&](int p, bool high) {
-    return pair_ok(p) ? mm(high ? oracle_.d_high(static_cast<std::size_t>(p)) : oracle_.d_low(static_cast<std::size_t>(p)))
+    return pair_ok(p) ? mm(high ? oracle_.d_high(static_cast<std::size_t>(p))
+                                : oracle_.d_low(static_cast<std::size_t>(p)))
                       : std::nan("");
   };
   for (const TraceRow& r : trace_rows_) {
-    const char* pair = r.worst_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.worst_pair)) : "";
-    const char* cpair = r.cause_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.cause_pair)) : "";
-    const double rtt_tail_ms = r.link.rtt_tail_ns >= 0 ? static_cast<double>(r.link.rtt_tail_ns) / 1e6 : std::nan("");
-    std::fprintf(f, "%.3f,%llu,%u,%s,%s,%d,%.4f,%.4f,%u,%u,%.2f,%.2f,%.2f,%s,%s,%s,%d,%.5g,%.5g,%u,%d,%d,%.1f,%.1f,"
-                    "%d,%d,%d,%d,%d,%d,%.3f",
-                 static_cast<double>(r.cycle) * cycle_s, static_cast<unsigned long long>(r.cycle), r.seq,
-                 r.mode == OperatingMode::Auto ? "AUTO" : "MANUAL", to_string(r.jog_model), r.next_move ? 1 : 0,
-                 r.reaction_s, r.stop_s, r.path_points, r.queries, mm(r.now_clearance_m), mm(r.min_predicted_m),
-                 mm(r.closing_predicted_m), pair, r.cause == Cause::None ? "" : to_string(r.cause), cpair,
-                 r.budget_exhausted ? 1 : 0, num(r.distance_to_violation), num(r.stop_distance), r.beep_level,
-                 r.estop ? 1 : 0, r.set_speed ? 1 : 0, r.speed_pct, static_cast<double>(r.query_ns) / 1000.0,
-                 r.link.rx_burst, r.link.tx_burst, r.link.ack_burst, r.link.burst, r.retry_periods,
-                 r.horizon_capped ? 1 : 0, rtt_tail_ms);
+    const char* pair =
+        r.worst_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.worst_pair)) : "";
+    const char* cpair =
+        r.cause_pair >= 0 ? oracle_.pair_name(static_cast<std::size_t>(r.cause_pair)) : "";
+    const double rtt_tail_ms =
+        r.link.rtt_tail_ns >= 0 ? static_cast<double>(r.link.rtt_tail_ns) / 1e6 : std::nan("");
+    std::fprintf(f,
+                 "%.3f,%llu,%u,%s,%s,%d,%.4f,%.4f,%u,%u,%.2f,%.2f,%.2f,%s,%s,%s,%d,%.5g,%.5g,%u,%d,"
+                 "%d,%.1f,%.1f,"
+                 "%d,%d,%d,%d,%d,%d,%.3f",
+                 static_cast<double>(r.cycle) * cycle_s, static_cast<unsigned long long>(r.cycle),
+                 r.seq, r.mode == OperatingMode::Auto ? "AUTO" : "MANUAL", to_string(r.jog_model),
+                 r.next_move ? 1 : 0, r.reaction_s, r.stop_s, r.path_points, r.queries,
+                 mm(r.now_clearance_m), mm(r.min_predicted_m), mm(r.closing_predicted_m), pair,
+                 r.cause == Cause::None ? "" : to_string(r.cause), cpair,
+                 r.budget_exhausted ? 1 : 0, num(r.distance_to_violation), num(r.stop_distance),
+                 r.beep_level, r.estop ? 1 : 0, r.set_speed ? 1 : 0, r.speed_pct,
+                 static_cast<double>(r.query_ns) / 1000.0, r.link.rx_burst, r.link.tx_burst,
+                 r.link.ack_burst, r.link.burst, r.retry_periods, r.horizon_capped ? 1 : 0,
+                 rtt_tail_ms);
     // What the viewer drew: the path (never the last cell: it may be empty), the decision pair
     // and the closest pair with their bands.
     std::fputc(',', f);
     for (std::size_t k = 0; k < r.path_count; ++k) {
-      std::fprintf(f, "%s%.1f %.1f %.1f", k ? ";" : "", 1e3 * static_cast<double>(r.path_tool_m[k][0]),
-                   1e3 * static_cast<double>(r.path_tool_m[k][1]), 1e3 * static_cast<double>(r.path_tool_m[k][2]));
+      std::fprintf(f, "%s%.1f %.1f %.1f", k ? ";" : "",
+                   1e3 * static_cast<double>(r.path_tool_m[k][0]),
+                   1e3 * static_cast<double>(r.path_tool_m[k][1]),
+                   1e3 * static_cast<double>(r.path_tool_m[k][2]));
     }
     const bool dp = pair_ok(r.decision_pair), cp = pair_ok(r.closest_pair);
-    std::fprintf(f, ",%.2f,%.2f,%.2f,%.2f,%s,%.2f,%.2f,%.2f,%.2f", dp ? mm(r.decision_now_m) : std::nan(""),
-                 dp ? mm(r.decision_predicted_m) : std::nan(""), band(r.decision_pair, false), band(r.decision_pair, true),
-                 cp ? oracle_.pair_name(static_cast<std::size_t>(r.closest_pair)) : "", cp ? mm(r.closest_now_m) : std::nan(""),
-                 cp ? mm(r.closest_predicted_m) : std::nan(""), band(r.closest_pair, false), band(r.closest_pair, true));
+    std::fprintf(
+        f, ",%.2f,%.2f,%.2f,%.2f,%s,%.2f,%.2f,%.2f,%.2f", dp ? mm(r.decision_now_m) : std::nan(""),
+        dp ? mm(r.decision_predicted_m) : std::nan(""), band(r.decision_pair, false),
+        band(r.decision_pair, true),
+        cp ? oracle_.pair_name(static_cast<std::size_t>(r.closest_pair)) : "",
+        cp ? mm(r.closest_now_m) : std::nan(""), cp ? mm(r.closest_predicted_m) : std::nan(""),
+        band(r.closest_pair, false), band(r.closest_pair, true));
     std::fputc('\n', f);
   }
   const bool ok = std::fclose(f) == 0;
@@ -478,28 +516,32 @@ MotionVerdict PredictiveMonitor::check_move(const wire::Move& move, const JointA
   const motion::PlanStatus ps = auto_.plan_path(req, q_start, kMaxPathPoints - 1, path_);
   if (ps != motion::PlanStatus::Ok) {
     v.allowed = false;
-    std::snprintf(v.reason, sizeof v.reason, "instruction %u: the controller would refuse it (%s)", move.id,
-                  motion::to_string(ps));
+    std::snprintf(v.reason, sizeof v.reason, "instruction %u: the controller would refuse it (%s)",
+                  move.id, motion::to_string(ps));
     ++motion_refused_;
     return v;
   }
   if (q_end) *q_end = path_.points.back().q_rad;
-  premotion_checker_.check(std::span<const PathPoint>(path_.points.data(), path_.points.size()), swept_);
+  premotion_checker_.check(std::span<const PathPoint>(path_.points.data(), path_.points.size()),
+                           swept_);
   if (!swept_.ok) {
     v.allowed = false;
-    std::snprintf(v.reason, sizeof v.reason, "instruction %u: geometry query failed (counts as a collision)", move.id);
+    std::snprintf(v.reason, sizeof v.reason,
+                  "instruction %u: geometry query failed (counts as a collision)", move.id);
     ++motion_refused_;
     return v;
   }
   // The earlier of a predicted violation and an unproven segment decides (fail safe), and the
   // reason names which of the two it is.
   const bool unproven_first = swept_.first_unproven_pair >= 0 &&
-                              (swept_.first_violation_pair < 0 || swept_.first_unproven_sigma < swept_.first_violation_sigma);
+                              (swept_.first_violation_pair < 0 ||
+                               swept_.first_unproven_sigma < swept_.first_violation_sigma);
   if (unproven_first) {
     const auto p = static_cast<std::size_t>(swept_.first_unproven_pair);
     v.allowed = false;
     std::snprintf(v.reason, sizeof v.reason,
-                  "instruction %u: budget exhausted on pair %s from s=%.2f (%zu queries; smallest sampled clearance %.1f mm)",
+                  "instruction %u: budget exhausted on pair %s from s=%.2f (%zu queries; smallest "
+                  "sampled clearance %.1f mm)",
                   move.id, oracle_.pair_name(p), swept_.first_unproven_sigma, swept_.queries,
                   1e3 * swept_.pairs[p].min_sample_m);
     ++motion_refused_;
@@ -510,14 +552,16 @@ MotionVerdict PredictiveMonitor::check_move(const wire::Move& move, const JointA
     // The smallest queried clearance when it is below d_low; otherwise only the certified
     // bound is (the swept bound between samples), which is no distance a user can read.
     if (ps2.min_sample_m < oracle_.d_low(p)) {
-      std::snprintf(v.reason, sizeof v.reason, "instruction %u: %s clearance %.1f mm < d_low %.1f mm at s=%.2f",
-                    move.id, oracle_.pair_name(p), 1e3 * ps2.min_sample_m, 1e3 * oracle_.d_low(p),
+      std::snprintf(v.reason, sizeof v.reason,
+                    "instruction %u: %s clearance %.1f mm < d_low %.1f mm at s=%.2f", move.id,
+                    oracle_.pair_name(p), 1e3 * ps2.min_sample_m, 1e3 * oracle_.d_low(p),
                     swept_.first_violation_sigma);
     } else {
       std::snprintf(v.reason, sizeof v.reason,
-                    "instruction %u: %s not proven above d_low %.1f mm from s=%.2f (smallest sampled clearance %.1f mm)",
-                    move.id, oracle_.pair_name(p), 1e3 * oracle_.d_low(p), swept_.first_violation_sigma,
-                    1e3 * ps2.min_sample_m);
+                    "instruction %u: %s not proven above d_low %.1f mm from s=%.2f (smallest "
+                    "sampled clearance %.1f mm)",
+                    move.id, oracle_.pair_name(p), 1e3 * oracle_.d_low(p),
+                    swept_.first_violation_sigma, 1e3 * ps2.min_sample_m);
     }
     ++motion_refused_;
   }
@@ -527,7 +571,8 @@ MotionVerdict PredictiveMonitor::check_move(const wire::Move& move, const JointA
 MotionVerdict PredictiveMonitor::check_motion(const wire::MotionInstruction& instruction,
                                               const wire::RobotState& latest) noexcept {
   // The instruction runs after the current move: it starts at that move's destination.
-  const bool busy = latest.motion.spec.type == wire::MoveType::Joint || latest.motion.spec.type == wire::MoveType::Linear;
+  const bool busy = latest.motion.spec.type == wire::MoveType::Joint ||
+                    latest.motion.spec.type == wire::MoveType::Linear;
   const JointArray start = busy ? latest.motion.q_dest_rad : latest.q_cmd_rad;
   return check_move(instruction.move, start);
 }
@@ -538,7 +583,9 @@ void PredictiveMonitor::write_report(nlohmann::json& j) const {
                             {"p99", us(query_ns_.percentile_ns(0.99))},
                             {"max", us(query_ns_.max_ns())},
                             {"count", query_ns_.count()}};
-  const nlohmann::json mpc = std::isfinite(min_predicted_m_) ? nlohmann::json(1e3 * min_predicted_m_) : nlohmann::json(nullptr);
+  const nlohmann::json mpc = std::isfinite(min_predicted_m_)
+                                 ? nlohmann::json(1e3 * min_predicted_m_)
+                                 : nlohmann::json(nullptr);
   j["query_us"] = q;
   j["warnings"] = decider_.warnings();
   j["estops"] = decider_.estops();
@@ -555,25 +602,29 @@ void PredictiveMonitor::write_report(nlohmann::json& j) const {
                   {"motion_checks", motion_checks_},
                   {"motion_refused", motion_refused_},
                   {"pairs", oracle_.pair_count()}};
-  j["horizon"] = {{"retry_periods", params_.horizon.retry_periods},
-                  {"max_retry_periods", params_.horizon.max_retry_periods},
-                  {"burst_window_s", static_cast<double>(params_.horizon.burst_window_ns) / 1e9},
-                  {"burst_decay_ms", static_cast<double>(params_.horizon.burst_decay_ns) / 1e6},
-                  {"max_burst", link_health_.max_burst()},
-                  {"max_retry_periods_used", max_retry_used_},
-                  {"widened_samples", widened_samples_},
-                  {"capped_samples", capped_samples_},
-                  {"rtt_tail_ms_max", rtt_tail_max_ns_ >= 0 ? nlohmann::json(static_cast<double>(rtt_tail_max_ns_) / 1e6)
-                                                            : nlohmann::json(nullptr)}};
+  j["horizon"] = {
+      {"retry_periods", params_.horizon.retry_periods},
+      {"max_retry_periods", params_.horizon.max_retry_periods},
+      {"burst_window_s", static_cast<double>(params_.horizon.burst_window_ns) / 1e9},
+      {"burst_decay_ms", static_cast<double>(params_.horizon.burst_decay_ns) / 1e6},
+      {"max_burst", link_health_.max_burst()},
+      {"max_retry_periods_used", max_retry_used_},
+      {"widened_samples", widened_samples_},
+      {"capped_samples", capped_samples_},
+      {"rtt_tail_ms_max", rtt_tail_max_ns_ >= 0
+                              ? nlohmann::json(static_cast<double>(rtt_tail_max_ns_) / 1e6)
+                              : nlohmann::json(nullptr)}};
   if (!trace_file_.empty()) {
-    j["trace"] = {{"file", trace_file_.string()}, {"rows", trace_rows_.size()}, {"dropped", trace_dropped_},
+    j["trace"] = {{"file", trace_file_.string()},
+                  {"rows", trace_rows_.size()},
+                  {"dropped", trace_dropped_},
                   {"written", trace_written_}};
     if (!trace_error_.empty()) j["trace"]["error"] = trace_error_;
   }
 }
 
-Result<PredictiveSetup, Error<MonitorError>> make_predictive(const std::filesystem::path& cell_dir,
-                                                             const std::filesystem::path& params_file) {
+Result<PredictiveSetup, Error<MonitorError>> make_predictive(
+    const std::filesystem::path& cell_dir, const std::filesystem::path& params_file) {
   PredictiveSetup s;
   auto cell = cell::load_cell(cell_dir);
   if (!cell) return Error<MonitorError>{MonitorError::LoadFailed, cell.error().message};
@@ -587,14 +638,17 @@ Result<PredictiveSetup, Error<MonitorError>> make_predictive(const std::filesyst
   for (const auto& t : params->pairs) {
     auto st = s.scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
     if (!st) {
-      return Error<MonitorError>{MonitorError::LoadFailed, params_file.string() + ": watchdog.pairs " + t.link_a +
-                                                               "/" + t.link_b + ": " + st.error().message};
+      return Error<MonitorError>{MonitorError::LoadFailed,
+                                 params_file.string() + ": watchdog.pairs " + t.link_a + "/" +
+                                     t.link_b + ": " + st.error().message};
     }
   }
   // A home pose in collision is an error at load (docs/cell.md, "Bring your own cell").
-  if (const std::string why = geometry::start_pose_collision(*s.scene, s.cell->home); !why.empty()) {
-    return Error<MonitorError>{MonitorError::LoadFailed,
-                               s.cell->srdf_file.string() + ": the home pose is in collision: " + why};
+  if (const std::string why = geometry::start_pose_collision(*s.scene, s.cell->home);
+      !why.empty()) {
+    return Error<MonitorError>{
+        MonitorError::LoadFailed,
+        s.cell->srdf_file.string() + ": the home pose is in collision: " + why};
   }
   s.oracle = std::make_unique<SceneOracle>(*s.scene);
   s.monitor = std::make_unique<PredictiveMonitor>(*s.cell, *params, *s.oracle);

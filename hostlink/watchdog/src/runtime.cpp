@@ -6,8 +6,8 @@
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <string>
@@ -16,9 +16,9 @@
 #include <nlohmann/json.hpp>
 
 #include "vigil/cell/fingerprint.hpp"
-#include "vigil/watchdog/action_sender.hpp"
 #include "vigil/core/histogram.hpp"
 #include "vigil/rt/realtime.hpp"
+#include "vigil/watchdog/action_sender.hpp"
 #include "vigil/watchdog/service_notify.hpp"
 
 namespace vigil::watchdog {
@@ -58,9 +58,11 @@ class EventLog {
   void line(double pc_s, double t_s, const Actions* a, const char* kind, const char* what) {
     char pair[256] = "";
     if (a != nullptr && a->pair != nullptr) {
-      std::snprintf(pair, sizeof pair, " pair \"%s\" now %.1f mm predicted >= %.1f mm d_low %.1f mm horizon %.3f s queries %u",
-                    a->pair, mm(a->pair_now_m), mm(a->pair_predicted_m), mm(a->pair_d_low_m), a->horizon_s,
-                    static_cast<unsigned>(a->queries));
+      std::snprintf(
+          pair, sizeof pair,
+          " pair \"%s\" now %.1f mm predicted >= %.1f mm d_low %.1f mm horizon %.3f s queries %u",
+          a->pair, mm(a->pair_now_m), mm(a->pair_predicted_m), mm(a->pair_d_low_m), a->horizon_s,
+          static_cast<unsigned>(a->queries));
     }
     char t[64];
     if (std::isfinite(t_s)) {
@@ -69,7 +71,8 @@ class EventLog {
       std::snprintf(t, sizeof t, "pc %.3fs", pc_s);
     }
     char buf[640];
-    std::snprintf(buf, sizeof buf, "[vigil-watchdog] event %s %s%s%s%s\n", t, kind, what[0] ? " " : "", what, pair);
+    std::snprintf(buf, sizeof buf, "[vigil-watchdog] event %s %s%s%s%s\n", t, kind,
+                  what[0] ? " " : "", what, pair);
     if (status_open) std::fputc('\n', stderr);  // end the live status line first
     status_open = false;
     std::fputs(buf, stderr);
@@ -127,13 +130,17 @@ struct Tracker {
     if (a.slowing && !slowing) {
       ++slowdowns[static_cast<std::size_t>(a.cause)];
       min_speed_pct = a.monitor_speed_pct;
-      std::snprintf(what, sizeof what, "to %.0f %% cause %s", a.monitor_speed_pct, to_string(a.cause));
+      std::snprintf(what, sizeof what, "to %.0f %% cause %s", a.monitor_speed_pct,
+                    to_string(a.cause));
       log.line(pc_s, a.time_s, &a, "slow-down", what);
       log.keep("slow-down", a);
     } else if (a.slowing && a.set_monitor_speed &&
-               (a.monitor_speed_pct <= min_speed_pct - 10.0 || (a.monitor_speed_pct == 0.0 && min_speed_pct > 0.0))) {
-      min_speed_pct = a.monitor_speed_pct;  // 10 points deeper (or a halt): one line, same slow-down
-      std::snprintf(what, sizeof what, "to %.0f %% cause %s", a.monitor_speed_pct, to_string(a.cause));
+               (a.monitor_speed_pct <= min_speed_pct - 10.0 ||
+                (a.monitor_speed_pct == 0.0 && min_speed_pct > 0.0))) {
+      min_speed_pct =
+          a.monitor_speed_pct;  // 10 points deeper (or a halt): one line, same slow-down
+      std::snprintf(what, sizeof what, "to %.0f %% cause %s", a.monitor_speed_pct,
+                    to_string(a.cause));
       log.line(pc_s, a.time_s, &a, "slow-down", what);
     } else if (!a.slowing && slowing) {
       std::snprintf(what, sizeof what, "speed back to %.0f %%", a.monitor_speed_pct);
@@ -162,13 +169,15 @@ struct Tracker {
     latched = s.estop_latched;
     if (have_state && s.supervision != supervision &&
         (s.supervision == wire::Supervision::Late || s.supervision == wire::Supervision::Lost)) {
-      if (supervision == wire::Supervision::Ok) ++slowdowns[static_cast<std::size_t>(Cause::LinkFault)];
+      if (supervision == wire::Supervision::Ok)
+        ++slowdowns[static_cast<std::size_t>(Cause::LinkFault)];
       std::snprintf(what, sizeof what, "controller heartbeat supervision %s -> %s (link fault)",
                     wire::to_string(supervision), wire::to_string(s.supervision));
       log.line(pc_s, a.time_s, nullptr, "supervision", what);
     } else if (have_state && s.supervision == wire::Supervision::Ok &&
                (supervision == wire::Supervision::Late || supervision == wire::Supervision::Lost)) {
-      std::snprintf(what, sizeof what, "controller heartbeat supervision %s -> ok", wire::to_string(supervision));
+      std::snprintf(what, sizeof what, "controller heartbeat supervision %s -> ok",
+                    wire::to_string(supervision));
       log.line(pc_s, a.time_s, nullptr, "supervision", what);
     }
     supervision = s.supervision;
@@ -178,8 +187,8 @@ struct Tracker {
 
 /// `held`: heartbeats are held for the cell check (no state with the guarded fingerprint yet);
 /// `fingerprint` is then the guarded one, shortened.
-void status_line(const link::LinkStats& st, const wire::RobotState* s, const Actions& a, double t_s, bool connected,
-                 double frozen_s, bool held, const std::string& fingerprint) {
+void status_line(const link::LinkStats& st, const wire::RobotState* s, const Actions& a, double t_s,
+                 bool connected, double frozen_s, bool held, const std::string& fingerprint) {
   char hb[160];
   if (held) {
     std::snprintf(hb, sizeof hb, "heartbeats HELD until the controller shows cell fingerprint %s",
@@ -194,8 +203,9 @@ void status_line(const link::LinkStats& st, const wire::RobotState* s, const Act
   }
   char closest[200] = "";
   if (a.closest_pair != nullptr) {
-    std::snprintf(closest, sizeof closest, " closest %s %.1f mm (d_low %.1f, %+.1f)", a.closest_pair, mm(a.closest_m),
-                  mm(a.closest_d_low_m), mm(a.closest_m - a.closest_d_low_m));
+    std::snprintf(closest, sizeof closest, " closest %s %.1f mm (d_low %.1f, %+.1f)",
+                  a.closest_pair, mm(a.closest_m), mm(a.closest_d_low_m),
+                  mm(a.closest_m - a.closest_d_low_m));
   }
   char sup[64];
   if (frozen_s > 0.0) {
@@ -206,21 +216,25 @@ void status_line(const link::LinkStats& st, const wire::RobotState* s, const Act
   std::fprintf(stderr,
                "\r[vigil-watchdog] t=%6.1fs seq %u rx %" PRIu64 " lost %" PRIu64
                " rtt %.0f/%.0f us %s %s speed %5.1f%% beep %2u%s %s%s%s  ",
-               t_s, s->seq, st.states_received, st.states_lost, us(st.rtt_p50_ns), us(st.rtt_max_ns),
-               wire::to_string(s->mode), sup, s->monitor_speed_eff_pct, a.beep_level, closest,
-               s->stop_reason != wire::StopReason::None ? wire::to_string(s->stop_reason) : "", held ? " " : "",
-               held ? hb : "");
+               t_s, s->seq, st.states_received, st.states_lost, us(st.rtt_p50_ns),
+               us(st.rtt_max_ns), wire::to_string(s->mode), sup, s->monitor_speed_eff_pct,
+               a.beep_level, closest,
+               s->stop_reason != wire::StopReason::None ? wire::to_string(s->stop_reason) : "",
+               held ? " " : "", held ? hb : "");
 }
 
 /// The STATUS= line of the systemd service (systemctl status): one short sentence.
-std::string service_status(const wire::RobotState* s, const Actions& a, bool connected, bool frozen) {
+std::string service_status(const wire::RobotState* s, const Actions& a, bool connected,
+                           bool frozen) {
   if (s == nullptr) return connected ? "matched, no state yet" : "discovering the controller";
   if (frozen) return "FROZEN: no new state from the controller";
   char text[200];
   char closest[120] = "";
-  if (a.closest_pair != nullptr) std::snprintf(closest, sizeof closest, ", closest %s %.0f mm", a.closest_pair, mm(a.closest_m));
-  std::snprintf(text, sizeof text, "guarding: %s, speed %.0f%%%s%s", wire::to_string(s->mode), s->monitor_speed_eff_pct,
-                closest, s->stop_reason != wire::StopReason::None ? ", e-stop" : "");
+  if (a.closest_pair != nullptr)
+    std::snprintf(closest, sizeof closest, ", closest %s %.0f mm", a.closest_pair, mm(a.closest_m));
+  std::snprintf(text, sizeof text, "guarding: %s, speed %.0f%%%s%s", wire::to_string(s->mode),
+                s->monitor_speed_eff_pct, closest,
+                s->stop_reason != wire::StopReason::None ? ", e-stop" : "");
   return text;
 }
 
@@ -232,7 +246,8 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   // permitted is said whatever --quiet says.
   const rt::RtSetup rt_setup = rt::setup_realtime(opt.rt_priority);
   const bool rt_partial = opt.rt_priority > 0 && !(rt_setup.sched_fifo && rt_setup.memory_locked);
-  if (!opt.quiet || rt_partial) std::fprintf(stderr, "[vigil-watchdog] %s\n", rt_setup.note.c_str());
+  if (!opt.quiet || rt_partial)
+    std::fprintf(stderr, "[vigil-watchdog] %s\n", rt_setup.note.c_str());
   const std::int64_t t0 = mono_ns();
   auto created = link::WatchdogLink::create(opt.link, t0);
   if (!created) {
@@ -243,15 +258,19 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   // The --insecure warning is printed on every start, --quiet or not.
   if (!l.security().enabled) std::fprintf(stderr, "vigil-watchdog: %s\n", wire::insecure_warning());
   if (!opt.quiet) {
-    if (l.security().enabled) std::fprintf(stderr, "[vigil-watchdog] %s\n", wire::security_summary(l.security()).c_str());
-    std::fprintf(stderr, "[vigil-watchdog] domain %u, DDS config: %s, monitor: %s\n", opt.link.link.domain_id,
-                 l.dds_config().origin.c_str(), monitor.name());
-    if (opt.link.link.plan.active(wire::Direction::Tx) || opt.link.link.plan.active(wire::Direction::Rx)) {
-      std::fprintf(stderr, "[vigil-watchdog] link impairment: %s\n", wire::describe(opt.link.link.plan).c_str());
+    if (l.security().enabled)
+      std::fprintf(stderr, "[vigil-watchdog] %s\n", wire::security_summary(l.security()).c_str());
+    std::fprintf(stderr, "[vigil-watchdog] domain %u, DDS config: %s, monitor: %s\n",
+                 opt.link.link.domain_id, l.dds_config().origin.c_str(), monitor.name());
+    if (opt.link.link.plan.active(wire::Direction::Tx) ||
+        opt.link.link.plan.active(wire::Direction::Rx)) {
+      std::fprintf(stderr, "[vigil-watchdog] link impairment: %s\n",
+                   wire::describe(opt.link.link.plan).c_str());
     }
   }
   if (!l.diagnostics_error().empty()) {
-    std::fprintf(stderr, "vigil-watchdog: warning: no diagnostics for viewers (%s); guarding as usual\n",
+    std::fprintf(stderr,
+                 "vigil-watchdog: warning: no diagnostics for viewers (%s); guarding as usual\n",
                  l.diagnostics_error().c_str());
   }
   // No heartbeat before the controller has shown the same cell fingerprint: a controller on
@@ -260,8 +279,9 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   const bool check_cell = !guarded.empty();
   if (check_cell) {
     l.hold_heartbeats(true);
-    std::fprintf(stderr, "[vigil-watchdog] cell %s (fingerprint %s), params %s\n", guarded.dir.c_str(),
-                 hex(guarded.fingerprint).substr(0, 16).c_str(), guarded.params_file.c_str());
+    std::fprintf(stderr, "[vigil-watchdog] cell %s (fingerprint %s), params %s\n",
+                 guarded.dir.c_str(), hex(guarded.fingerprint).substr(0, 16).c_str(),
+                 guarded.params_file.c_str());
     if (!guarded.default_threshold_note.empty()) {
       std::fprintf(stderr, "[vigil-watchdog] note: %s\n", guarded.default_threshold_note.c_str());
     }
@@ -271,7 +291,8 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   ServiceNotifier service;
   {
     char text[160];
-    std::snprintf(text, sizeof text, "link up on domain %u, waiting for the controller", opt.link.link.domain_id);
+    std::snprintf(text, sizeof text, "link up on domain %u, waiting for the controller",
+                  opt.link.link.domain_id);
     service.ready(text);
   }
   bool cell_mismatch = false, cell_matched = false;
@@ -281,14 +302,16 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   if (!opt.events_file.empty()) {
     events = std::fopen(opt.events_file.c_str(), "w");
     if (events == nullptr) {
-      std::fprintf(stderr, "vigil-watchdog: --events %s: cannot write (%s)\n", opt.events_file.c_str(), std::strerror(errno));
+      std::fprintf(stderr, "vigil-watchdog: --events %s: cannot write (%s)\n",
+                   opt.events_file.c_str(), std::strerror(errno));
       return 1;
     }
   }
   EventLog log(events);
   Tracker track;
   const std::int64_t period_ns = opt.link.heartbeat_period_ns;
-  const std::int64_t frozen_ns = opt.frozen_after_ms > 0 ? static_cast<std::int64_t>(opt.frozen_after_ms * 1e6)
+  const std::int64_t frozen_ns = opt.frozen_after_ms > 0
+                                     ? static_cast<std::int64_t>(opt.frozen_after_ms * 1e6)
                                  : monitor.frozen_after_ns() > 0 ? monitor.frozen_after_ns()
                                                                  : 3 * period_ns + 50'000'000;
   const std::int64_t end_ns =
@@ -333,12 +356,15 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       if (check_cell && !cell_matched) {
         cell_matched = true;
         l.hold_heartbeats(false);
-        if (!opt.quiet) std::fprintf(stderr, "[vigil-watchdog] the controller runs the same cell: heartbeating\n");
+        if (!opt.quiet)
+          std::fprintf(stderr,
+                       "[vigil-watchdog] the controller runs the same cell: heartbeating\n");
       }
       if (track.frozen) {
         track.frozen = false;
         char what[96];
-        std::snprintf(what, sizeof what, "new state seq %u after %.3f s without one", s.seq, pc_s(now) - pc_s(latest_pc_ns));
+        std::snprintf(what, sizeof what, "new state seq %u after %.3f s without one", s.seq,
+                      pc_s(now) - pc_s(latest_pc_ns));
         log.line(pc_s(now), kNan, nullptr, "resumed", what);
       }
       const link::LinkStats st = l.stats(now);
@@ -353,7 +379,8 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
         ++track.late_samples;
         if (track.late_samples <= 5) {
           char what[128];
-          std::snprintf(what, sizeof what, "sample seq %u took %.1f ms, longer than the %.0f ms state period%s", s.seq,
+          std::snprintf(what, sizeof what,
+                        "sample seq %u took %.1f ms, longer than the %.0f ms state period%s", s.seq,
                         static_cast<double>(done - now) / 1e6, static_cast<double>(period_ns) / 1e6,
                         track.late_samples == 5 ? " (further ones only counted)" : "");
           log.line(pc_s(now), a.time_s, &a, "late-sample", what);
@@ -361,7 +388,8 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       }
       if (a.estop) ++monitor_estops;
       if (a.beep_level > max_beep) max_beep = a.beep_level;
-      if (a.set_monitor_speed && a.monitor_speed_pct < min_speed_target) min_speed_target = a.monitor_speed_pct;
+      if (a.set_monitor_speed && a.monitor_speed_pct < min_speed_target)
+        min_speed_target = a.monitor_speed_pct;
       track.on_sample(log, s, a, pc_s(now));
       const Requests r = sender.plan(s, a, now);
       // The wish travels in every heartbeat too (docs/link.md, "Decision in the heartbeat").
@@ -386,8 +414,10 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       frozen_since_ns = latest_pc_ns;
       ++track.frozen_alarms;
       char what[160];
-      std::snprintf(what, sizeof what, "or lost controller: no new state for %.0f ms (last seq %u, %s)",
-                    static_cast<double>(now - latest_pc_ns) / 1e6, latest.seq, wire::to_string(latest.supervision));
+      std::snprintf(what, sizeof what,
+                    "or lost controller: no new state for %.0f ms (last seq %u, %s)",
+                    static_cast<double>(now - latest_pc_ns) / 1e6, latest.seq,
+                    wire::to_string(latest.supervision));
       log.line(pc_s(now), kNan, nullptr, "frozen", what);
     }
     if (cell_mismatch) {
@@ -406,13 +436,14 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     // and the status says so.
     service.tick(now, !last_sample_late);
     if (service.active() && now >= next_service_status) {
-      service.status(service_status(have_latest ? &latest : nullptr, last_actions, l.connected(), track.frozen));
+      service.status(service_status(have_latest ? &latest : nullptr, last_actions, l.connected(),
+                                    track.frozen));
       next_service_status = now + 1'000'000'000;
     }
     if (!opt.quiet && now >= next_status) {
-      status_line(l.stats(now), have_latest ? &latest : nullptr, last_actions, pc_s(now), l.connected(),
-                  track.frozen ? pc_s(now) - pc_s(frozen_since_ns) : 0.0, check_cell && !cell_matched,
-                  guarded_short);
+      status_line(l.stats(now), have_latest ? &latest : nullptr, last_actions, pc_s(now),
+                  l.connected(), track.frozen ? pc_s(now) - pc_s(frozen_since_ns) : 0.0,
+                  check_cell && !cell_matched, guarded_short);
       next_status = now + status_every;
       log.status_open = true;
     }
@@ -421,27 +452,33 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   if (cell_mismatch) service.status("CELL MISMATCH: the controller runs another cell");
   service.stopping();
   if (cell_mismatch) {
-    const bool none = std::all_of(mismatched.cell_fingerprint.begin(), mismatched.cell_fingerprint.end(),
-                                  [](std::uint8_t b) { return b == 0; });
+    const bool none =
+        std::all_of(mismatched.cell_fingerprint.begin(), mismatched.cell_fingerprint.end(),
+                    [](std::uint8_t b) { return b == 0; });
     const std::string theirs = cell::label_text(mismatched.cell_label);
     std::fprintf(stderr,
-                 "vigil-watchdog: CELL MISMATCH: the controller runs cell %s (fingerprint %s), this watchdog guards "
-                 "cell %s with params %s (fingerprint %s). No heartbeat sent: the controller stays at standstill. "
-                 "Start both processes with the same --cell and --params (docs/cell.md, \"Cell fingerprint\").\n",
+                 "vigil-watchdog: CELL MISMATCH: the controller runs cell %s (fingerprint %s), "
+                 "this watchdog guards "
+                 "cell %s with params %s (fingerprint %s). No heartbeat sent: the controller stays "
+                 "at standstill. "
+                 "Start both processes with the same --cell and --params (docs/cell.md, \"Cell "
+                 "fingerprint\").\n",
                  theirs.empty() ? "<not published>" : theirs.c_str(),
-                 none ? "<none published>" : hex(mismatched.cell_fingerprint).c_str(), guarded.dir.c_str(),
-                 guarded.params_file.c_str(), hex(guarded.fingerprint).c_str());
+                 none ? "<none published>" : hex(mismatched.cell_fingerprint).c_str(),
+                 guarded.dir.c_str(), guarded.params_file.c_str(),
+                 hex(guarded.fingerprint).c_str());
   }
 
   const link::LinkStats st = l.stats(now);
   const link::WireCounters wc = l.counters();
   const double duration_s = static_cast<double>(now - t0) / 1e9;
   if (!opt.quiet) {
-    std::fprintf(stderr,
-                 "[vigil-watchdog] %.1f s: states %" PRIu64 " (lost %" PRIu64 ", duplicate %" PRIu64 ", stale %" PRIu64
-                 "), heartbeats %" PRIu64 ", rtt p50 %.0f us p99 %.0f us max %.0f us\n",
-                 duration_s, st.states_received, st.states_lost, st.states_duplicate, st.states_stale,
-                 st.heartbeats_sent, us(st.rtt_p50_ns), us(st.rtt_p99_ns), us(st.rtt_max_ns));
+    std::fprintf(
+        stderr,
+        "[vigil-watchdog] %.1f s: states %" PRIu64 " (lost %" PRIu64 ", duplicate %" PRIu64
+        ", stale %" PRIu64 "), heartbeats %" PRIu64 ", rtt p50 %.0f us p99 %.0f us max %.0f us\n",
+        duration_s, st.states_received, st.states_lost, st.states_duplicate, st.states_stale,
+        st.heartbeats_sent, us(st.rtt_p50_ns), us(st.rtt_p99_ns), us(st.rtt_max_ns));
   }
   {
     // What the watchdog did, always (the runner starts it with --quiet).
@@ -451,37 +488,47 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       for (std::size_t i = 1; i < kCauseCount; ++i) {
         total += c[i];
         if (c[i] == 0) continue;
-        out += (out.empty() ? "" : ", ") + std::string(to_string(static_cast<Cause>(i))) + " " + std::to_string(c[i]);
+        out += (out.empty() ? "" : ", ") + std::string(to_string(static_cast<Cause>(i))) + " " +
+               std::to_string(c[i]);
       }
       return std::to_string(total) + (out.empty() ? "" : " (" + out + ")");
     };
     std::string ctl;
     for (std::size_t r = 0; r < track.controller_stops.size(); ++r)
       if (track.controller_stops[r] > 0)
-        ctl += (ctl.empty() ? "" : ", ") + std::string(wire::to_string(static_cast<wire::StopReason>(r))) + " " +
+        ctl += (ctl.empty() ? "" : ", ") +
+               std::string(wire::to_string(static_cast<wire::StopReason>(r))) + " " +
                std::to_string(track.controller_stops[r]);
     std::fprintf(stderr,
-                 "[vigil-watchdog] summary: %" PRIu64 " samples, e-stops %s, slow-downs %s, controller's own stops %s, "
-                 "max beep %u, frozen-controller alarms %" PRIu64 ", samples over the %.0f ms period %" PRIu64
+                 "[vigil-watchdog] summary: %" PRIu64
+                 " samples, e-stops %s, slow-downs %s, controller's own stops %s, "
+                 "max beep %u, frozen-controller alarms %" PRIu64
+                 ", samples over the %.0f ms period %" PRIu64
                  " (longest %.1f ms), speed requests %" PRIu64 ", event lines %" PRIu64 "\n",
                  monitor_calls, by_cause(track.stops).c_str(), by_cause(track.slowdowns).c_str(),
-                 ctl.empty() ? "none" : ctl.c_str(), max_beep, track.frozen_alarms, static_cast<double>(period_ns) / 1e6,
-                 track.late_samples, static_cast<double>(track.sample_max_ns) / 1e6, sender.speed_requests, log.lines);
+                 ctl.empty() ? "none" : ctl.c_str(), max_beep, track.frozen_alarms,
+                 static_cast<double>(period_ns) / 1e6, track.late_samples,
+                 static_cast<double>(track.sample_max_ns) / 1e6, sender.speed_requests, log.lines);
     std::fprintf(stderr,
-                 "[vigil-watchdog] timing: %s; wake-up late p50 %.0f us p99 %.0f us max %.0f us, processing p50 %.0f "
+                 "[vigil-watchdog] timing: %s; wake-up late p50 %.0f us p99 %.0f us max %.0f us, "
+                 "processing p50 %.0f "
                  "us p99 %.0f us max %.0f us (%" PRIu64 " samples)\n",
-                 rt_setup.sched_fifo ? ("SCHED_FIFO " + std::to_string(rt_setup.priority)).c_str() : "default scheduler",
-                 us(wake_late.percentile_ns(0.5)), us(wake_late.percentile_ns(0.99)), us(wake_late.max_ns()),
-                 us(processing.percentile_ns(0.5)), us(processing.percentile_ns(0.99)), us(processing.max_ns()),
-                 processing.count());
+                 rt_setup.sched_fifo ? ("SCHED_FIFO " + std::to_string(rt_setup.priority)).c_str()
+                                     : "default scheduler",
+                 us(wake_late.percentile_ns(0.5)), us(wake_late.percentile_ns(0.99)),
+                 us(wake_late.max_ns()), us(processing.percentile_ns(0.5)),
+                 us(processing.percentile_ns(0.99)), us(processing.max_ns()), processing.count());
   }
   if (events != nullptr) std::fclose(events);
   monitor.at_exit();
   if (!opt.report_file.empty()) {
     const auto imp = [](const wire::ImpairmentStats& x) {
-      return nlohmann::json{{"offered", x.offered},         {"delivered", x.delivered},
-                            {"lost", x.lost},               {"outage_dropped", x.outage_dropped},
-                            {"duplicated", x.duplicated},   {"reordered", x.reordered},
+      return nlohmann::json{{"offered", x.offered},
+                            {"delivered", x.delivered},
+                            {"lost", x.lost},
+                            {"outage_dropped", x.outage_dropped},
+                            {"duplicated", x.duplicated},
+                            {"reordered", x.reordered},
                             {"overflow", x.overflow}};
     };
     nlohmann::json j;
@@ -499,7 +546,8 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     const auto ms_or_null = [](std::int64_t ns) {
       return ns < 0 ? nlohmann::json(nullptr) : nlohmann::json(static_cast<double>(ns) / 1e6);
     };
-    j["discovery_ms"] = {{"first_state", ms_or_null(first_state_ns)}, {"first_echo", ms_or_null(first_echo_ns)}};
+    j["discovery_ms"] = {{"first_state", ms_or_null(first_state_ns)},
+                         {"first_echo", ms_or_null(first_echo_ns)}};
     j["rtt_us"] = {{"p50", us(st.rtt_p50_ns)},
                    {"p99", us(st.rtt_p99_ns)},
                    {"max", us(st.rtt_max_ns)},
@@ -514,7 +562,8 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                                                            {"dir_origin", sec.dir_origin},
                                                            {"governance", sec.governance},
                                                            {"permissions", sec.permissions}}
-                                          : nlohmann::json{{"mode", "insecure"}, {"warning", wire::insecure_warning()}}},
+                                          : nlohmann::json{{"mode", "insecure"},
+                                                           {"warning", wire::insecure_warning()}}},
                  {"heartbeat_period_ms", static_cast<double>(opt.link.heartbeat_period_ns) / 1e6},
                  {"impairment", wire::describe(opt.link.link.plan)},
                  {"tx", imp(wc.tx)},
@@ -541,7 +590,9 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     }
     j["monitor_name"] = monitor.name();
     if (check_cell) {
-      j["cell"] = {{"dir", guarded.dir}, {"params_file", guarded.params_file}, {"fingerprint", hex(guarded.fingerprint)}};
+      j["cell"] = {{"dir", guarded.dir},
+                   {"params_file", guarded.params_file},
+                   {"fingerprint", hex(guarded.fingerprint)}};
     } else {
       j["cell"] = nullptr;
     }
@@ -567,13 +618,16 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     j["slowdowns_by_cause"] = causes(track.slowdowns);
     nlohmann::json ctl = nlohmann::json::object();
     for (std::size_t r = 0; r < track.controller_stops.size(); ++r)
-      if (track.controller_stops[r] > 0) ctl[wire::to_string(static_cast<wire::StopReason>(r))] = track.controller_stops[r];
+      if (track.controller_stops[r] > 0)
+        ctl[wire::to_string(static_cast<wire::StopReason>(r))] = track.controller_stops[r];
     j["controller_stops"] = ctl;
     j["frozen_controller_alarms"] = track.frozen_alarms;
     j["frozen_after_ms"] = static_cast<double>(frozen_ns) / 1e6;
     const auto pct = [](const LatencyHistogram& h) {
-      return nlohmann::json{{"p50", us(h.percentile_ns(0.5))}, {"p99", us(h.percentile_ns(0.99))},
-                            {"max", us(h.max_ns())}, {"count", h.count()}};
+      return nlohmann::json{{"p50", us(h.percentile_ns(0.5))},
+                            {"p99", us(h.percentile_ns(0.99))},
+                            {"max", us(h.max_ns())},
+                            {"count", h.count()}};
     };
     j["timing_us"] = {{"wake_late", pct(wake_late)}, {"processing", pct(processing)}};
     j["rt"] = {{"sched_fifo", rt_setup.sched_fifo},
@@ -585,9 +639,16 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     j["sample_ms_max"] = static_cast<double>(track.sample_max_ns) / 1e6;
     nlohmann::json decisions = nlohmann::json::array();
     for (const auto& k : log.kept()) {
-      const auto n = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-      decisions.push_back({{"kind", k.kind}, {"time_s", n(k.time_s)}, {"cause", to_string(k.cause)}, {"pair", k.pair},
-                           {"now_mm", n(k.now_mm)}, {"predicted_mm", n(k.predicted_mm)}, {"d_low_mm", n(k.d_low_mm)},
+      const auto n = [](double v) {
+        return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+      };
+      decisions.push_back({{"kind", k.kind},
+                           {"time_s", n(k.time_s)},
+                           {"cause", to_string(k.cause)},
+                           {"pair", k.pair},
+                           {"now_mm", n(k.now_mm)},
+                           {"predicted_mm", n(k.predicted_mm)},
+                           {"d_low_mm", n(k.d_low_mm)},
                            {"horizon_s", n(k.horizon_s)}});
     }
     j["decisions"] = decisions;
@@ -606,7 +667,8 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     std::ofstream out(opt.report_file);
     out << j.dump(2) << "\n";
     if (!out) {
-      std::fprintf(stderr, "vigil-watchdog: %s: cannot write the report\n", opt.report_file.c_str());
+      std::fprintf(stderr, "vigil-watchdog: %s: cannot write the report\n",
+                   opt.report_file.c_str());
       return 1;
     }
   }

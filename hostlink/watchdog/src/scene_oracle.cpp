@@ -15,8 +15,8 @@ namespace {
 /// keeps its proven lower bound; a failed or invalid query is not a number we may trust (the
 /// caller fails safe).
 bool trusted(geometry::DistanceStatus status, Scalar distance) noexcept {
-  return status != geometry::DistanceStatus::InvalidInput && status != geometry::DistanceStatus::PenetrationFailed &&
-         !std::isnan(distance);
+  return status != geometry::DistanceStatus::InvalidInput &&
+         status != geometry::DistanceStatus::PenetrationFailed && !std::isnan(distance);
 }
 
 /// One joint on a body's chain to the root, with the reach of the body from its axis.
@@ -33,7 +33,8 @@ std::vector<ChainJoint> body_chain(const geometry::Scene& scene, std::size_t b) 
   std::vector<int> parent_joint(kMaxLinks, -1);
   for (std::size_t j = 0; j < tree.joints.size(); ++j) {
     const int child = tree.joints[j].child_link;
-    if (child >= 0 && static_cast<std::size_t>(child) < kMaxLinks) parent_joint[static_cast<std::size_t>(child)] = static_cast<int>(j);
+    if (child >= 0 && static_cast<std::size_t>(child) < kMaxLinks)
+      parent_joint[static_cast<std::size_t>(child)] = static_cast<int>(j);
   }
   std::vector<ChainJoint> chain;
   const geometry::SceneBody& body = scene.body(static_cast<int>(b));
@@ -59,7 +60,8 @@ std::vector<ChainJoint> body_chain(const geometry::Scene& scene, std::size_t b) 
 }
 
 bool on_chain(const std::vector<ChainJoint>& chain, std::size_t tree_joint) {
-  return std::any_of(chain.begin(), chain.end(), [&](const ChainJoint& c) { return c.tree_joint == tree_joint; });
+  return std::any_of(chain.begin(), chain.end(),
+                     [&](const ChainJoint& c) { return c.tree_joint == tree_joint; });
 }
 
 }  // namespace
@@ -74,7 +76,8 @@ std::vector<JointArray> body_reach(const geometry::Scene& scene) {
   return reach;
 }
 
-JointArray pair_motion_coefficients(const geometry::Scene& scene, std::size_t body_a, std::size_t body_b) {
+JointArray pair_motion_coefficients(const geometry::Scene& scene, std::size_t body_a,
+                                    std::size_t body_b) {
   const auto chain_a = body_chain(scene, body_a);
   const auto chain_b = body_chain(scene, body_b);
   JointArray coef{};
@@ -120,7 +123,8 @@ bool SceneOracle::query(const JointArray& q, std::span<Scalar> out) noexcept {
   return true;
 }
 
-bool SceneOracle::query_pairs(const JointArray& q, std::span<const bool> wanted, std::span<Scalar> out) noexcept {
+bool SceneOracle::query_pairs(const JointArray& q, std::span<const bool> wanted,
+                              std::span<Scalar> out) noexcept {
   scene_.tree().forward(q, poses_);
   const std::size_t n = std::min({out.size(), wanted.size(), scene_.pair_count()});
   geometry::DistanceRequest dreq = request_.distance;

@@ -23,8 +23,11 @@ namespace {
 void send_loop(const std::shared_ptr<ServiceNotifier::Mailbox>& box) {
   std::unique_lock lock(box->m);
   for (;;) {
-    box->cv.wait(lock, [&] { return box->ready || box->ping || box->has_status || box->stopping || box->quit; });
-    const bool ready = box->ready, ping = box->ping, stopping = box->stopping, has_status = box->has_status;
+    box->cv.wait(lock, [&] {
+      return box->ready || box->ping || box->has_status || box->stopping || box->quit;
+    });
+    const bool ready = box->ready, ping = box->ping, stopping = box->stopping,
+               has_status = box->has_status;
     const std::string ready_status = box->ready_status, status = box->status;
     box->ready = box->ping = box->stopping = box->has_status = false;
     const bool quit = box->quit;
@@ -48,7 +51,8 @@ ServiceNotifier::ServiceNotifier() {
   if (!active_) return;
   std::uint64_t usec = 0;
   // > 0: WatchdogSec is set for this process (WATCHDOG_PID, when present, is ours).
-  if (sd_watchdog_enabled(0, &usec) > 0 && usec > 0) ping_interval_ns_ = static_cast<std::int64_t>(usec) * 1000 / 2;
+  if (sd_watchdog_enabled(0, &usec) > 0 && usec > 0)
+    ping_interval_ns_ = static_cast<std::int64_t>(usec) * 1000 / 2;
   box_ = std::make_shared<Mailbox>();
   sender_ = std::thread([box = box_] { send_loop(box); });
 }

@@ -11,7 +11,8 @@ SweptChecker::SweptChecker(ClearanceOracle& oracle, const SweptConfig& config) n
     : oracle_(oracle), config_(config) {
   config_.max_depth = std::min(config_.max_depth, kMaxSweepDepth);
   config_.max_queries = std::max<std::size_t>(config_.max_queries, 1);
-  if (!(config_.sample_band_m >= 0.0) || !std::isfinite(config_.sample_band_m)) config_.sample_band_m = 0.0;
+  if (!(config_.sample_band_m >= 0.0) || !std::isfinite(config_.sample_band_m))
+    config_.sample_band_m = 0.0;
   pairs_ = std::min(oracle_.pair_count(), kMaxPairs);
   for (std::size_t p = 0; p < pairs_; ++p) {
     oracle_.sweep_coefficients(p, coef_[p]);
@@ -31,11 +32,13 @@ Scalar SweptChecker::motion_bound(std::size_t pair, const JointArray& a,
 bool SweptChecker::query(const JointArray& q, const Mask& wanted, Distances& d, SweptResult& out,
                          Scalar sigma) noexcept {
   ++out.queries;
-  const bool every = std::all_of(wanted.begin(), wanted.begin() + static_cast<std::ptrdiff_t>(pairs_),
-                                 [](bool w) { return w; });
+  const bool every =
+      std::all_of(wanted.begin(), wanted.begin() + static_cast<std::ptrdiff_t>(pairs_),
+                  [](bool w) { return w; });
   const std::span<Scalar> values(d.data(), pairs_);
-  const bool ok = every ? oracle_.query(q, values)
-                        : oracle_.query_pairs(q, std::span<const bool>(wanted.data(), pairs_), values);
+  const bool ok =
+      every ? oracle_.query(q, values)
+            : oracle_.query_pairs(q, std::span<const bool>(wanted.data(), pairs_), values);
   if (!ok) {
     out.ok = false;
     return false;
@@ -55,8 +58,8 @@ bool SweptChecker::query(const JointArray& q, const Mask& wanted, Distances& d, 
   return true;
 }
 
-bool SweptChecker::query_next(const Distances& d_prev, const Distances& m, const JointArray& q, Distances& d,
-                              SweptResult& out, Scalar sigma) noexcept {
+bool SweptChecker::query_next(const Distances& d_prev, const Distances& m, const JointArray& q,
+                              Distances& d, SweptResult& out, Scalar sigma) noexcept {
   // Carried bound: no point moves relative to the other body by more than m on the way, so
   // d(q) >= d_prev - m. A pair that stays clear of its level by one more such step keeps it.
   for (std::size_t p = 0; p < pairs_; ++p) {
@@ -69,7 +72,8 @@ bool SweptChecker::query_next(const Distances& d_prev, const Distances& m, const
 
 void SweptChecker::step_bounds(std::span<const PathPoint> path, std::size_t k) noexcept {
   if (step_k_ == k) return;
-  for (std::size_t p = 0; p < pairs_; ++p) step_[p] = motion_bound(p, path[k - 1].q_rad, path[k].q_rad);
+  for (std::size_t p = 0; p < pairs_; ++p)
+    step_[p] = motion_bound(p, path[k - 1].q_rad, path[k].q_rad);
   step_k_ = k;
 }
 
@@ -91,8 +95,8 @@ void SweptChecker::mark(std::size_t p, Scalar sigma, bool unproven, SweptResult&
 }
 
 void SweptChecker::segment(const PathPoint& a, const Distances& da, const PathPoint& b,
-                           const Distances& db, const Distances& m, std::size_t depth, const Mask& known,
-                           const Mask& active, SweptResult& out) noexcept {
+                           const Distances& db, const Distances& m, std::size_t depth,
+                           const Mask& known, const Mask& active, SweptResult& out) noexcept {
   Mask& child = masks_[depth];
   Mask& sample = known_[depth];
   bool need = false;
@@ -166,8 +170,9 @@ void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noex
     tau_[p] = anchor_[p] >= d_low_[p] ? d_low_[p] : anchor_[p] - config_.closer_epsilon_m;
     inside_[p] = anchor_[p] < d_low_[p];
   }
-  const bool any_inside = std::any_of(inside_.begin(), inside_.begin() + static_cast<std::ptrdiff_t>(pairs_),
-                                      [](bool i) { return i; });
+  const bool any_inside =
+      std::any_of(inside_.begin(), inside_.begin() + static_cast<std::ptrdiff_t>(pairs_),
+                  [](bool i) { return i; });
   // Only the first pairs_ entries are used: filling the whole capacity (kMaxPairs) per sample
   // and per re-anchor would cost more than the scene's queries in a small cell.
   Distances cum;  // bound accumulated from the anchor along the polyline

@@ -61,10 +61,12 @@ void read_watchdog(Reader& root, const cell::CellModel& cell, WatchdogParams& p)
     t.link_b = e.text("b", "", true);
     t.d_low_m = e.number("d_low_mm", 10.0, {0.0, 1000.0, "mm"}, true) * 1e-3;
     t.d_high_m = e.number("d_high_mm", 50.0, {0.0, 1000.0, "mm"}, true) * 1e-3;
-    if (t.d_high_m < t.d_low_m) e.fail("d_high_mm", ConfigError::InvalidValue, "d_high_mm must be >= d_low_mm");
+    if (t.d_high_m < t.d_low_m)
+      e.fail("d_high_mm", ConfigError::InvalidValue, "d_high_mm must be >= d_low_mm");
     for (const auto* name : {&t.link_a, &t.link_b}) {
       if (!name->empty() && cell.link_index(*name) < 0)
-        e.fail(name == &t.link_a ? "a" : "b", ConfigError::InvalidValue, "no link '" + *name + "' in the cell");
+        e.fail(name == &t.link_a ? "a" : "b", ConfigError::InvalidValue,
+               "no link '" + *name + "' in the cell");
     }
     p.pairs.push_back(t);
   }
@@ -80,24 +82,29 @@ void read_watchdog(Reader& root, const cell::CellModel& cell, WatchdogParams& p)
   p.horizon.warn_lookahead_s = h.number("warn_lookahead_ms", 500.0, {0.0, 10000.0, "ms"}) * 1e-3;
   p.horizon.retry_periods = static_cast<int>(h.integer("retry_periods", 1, {0, 10}));
   // Adaptive horizon (docs/watchdog.md, "Horizon"): the measured burst widens it up to the cap.
-  p.horizon.max_retry_periods =
-      static_cast<int>(h.integer("max_retry_periods", 10, {1, static_cast<double>(kMaxRetryPeriods)}));
+  p.horizon.max_retry_periods = static_cast<int>(
+      h.integer("max_retry_periods", 10, {1, static_cast<double>(kMaxRetryPeriods)}));
   if (p.horizon.max_retry_periods < p.horizon.retry_periods)
-    h.fail("max_retry_periods", ConfigError::InvalidValue, "max_retry_periods must be >= retry_periods");
+    h.fail("max_retry_periods", ConfigError::InvalidValue,
+           "max_retry_periods must be >= retry_periods");
   p.horizon.burst_window_ns = ms_to_ns(h.number("burst_window_s", 10.0, {1.0, 30.0, "s"}) * 1e3);
   p.horizon.burst_decay_ns = ms_to_ns(h.number("burst_decay_ms", 1000.0, {100.0, 2000.0, "ms"}));
   // Frozen-controller alarm: no new state for this long (default 3 state periods + 50 ms).
-  const double frozen_default_ms = 3.0 * static_cast<double>(p.horizon.watchdog_period_ns) / 1e6 + 50.0;
-  p.frozen_after_ns = ms_to_ns(w.number("frozen_after_ms", frozen_default_ms, {1.0, 60000.0, "ms"}));
+  const double frozen_default_ms =
+      3.0 * static_cast<double>(p.horizon.watchdog_period_ns) / 1e6 + 50.0;
+  p.frozen_after_ns =
+      ms_to_ns(w.number("frozen_after_ms", frozen_default_ms, {1.0, 60000.0, "ms"}));
 
   Reader sw = w.section("swept");
-  p.swept.max_depth = static_cast<std::size_t>(sw.integer("max_depth", 6, {0, static_cast<double>(kMaxSweepDepth)}));
+  p.swept.max_depth = static_cast<std::size_t>(
+      sw.integer("max_depth", 6, {0, static_cast<double>(kMaxSweepDepth)}));
   p.swept.max_queries = static_cast<std::size_t>(sw.integer("max_queries", 96, {1, 10000}));
 
   Reader d = w.section("decision");
   p.decision.closer_epsilon_m = d.number("closer_epsilon_mm", 1.0, {0.0, 100.0, "mm"}) * 1e-3;
   p.swept.closer_epsilon_m = p.decision.closer_epsilon_m;
-  p.swept.sample_band_m = p.decision.beep_leave_band_m;  // the beep's hysteresis looks that far above d_high
+  p.swept.sample_band_m =
+      p.decision.beep_leave_band_m;  // the beep's hysteresis looks that far above d_high
   p.decision.beep_hold_ns = ms_to_ns(d.number("beep_hold_ms", 400.0, {0.0, 60000.0, "ms"}));
   p.decision.beep_leave_band_m = d.number("beep_leave_band_mm", 3.0, {0.0, 100.0, "mm"}) * 1e-3;
   p.decision.speed_hold_ns = ms_to_ns(d.number("speed_hold_ms", 500.0, {0.0, 60000.0, "ms"}));
@@ -105,10 +112,14 @@ void read_watchdog(Reader& root, const cell::CellModel& cell, WatchdogParams& p)
   p.decision.speed_min_step_pct = d.number("speed_min_step_pct", 2.0, {0.0, 50.0, "%"});
 
   Reader j = w.section("jog");
-  p.jog.window = static_cast<std::size_t>(j.integer("window", 12, {4, static_cast<double>(kMaxFitWindow)}));
-  p.jog.min_samples = static_cast<std::size_t>(j.integer("min_samples", 5, {3, static_cast<double>(kMaxFitWindow)}));
-  if (p.jog.min_samples > p.jog.window) j.fail("min_samples", ConfigError::InvalidValue, "min_samples must be <= window");
-  p.jog.speed_window = static_cast<std::size_t>(j.integer("speed_window", 6, {3, static_cast<double>(kMaxFitWindow)}));
+  p.jog.window =
+      static_cast<std::size_t>(j.integer("window", 12, {4, static_cast<double>(kMaxFitWindow)}));
+  p.jog.min_samples = static_cast<std::size_t>(
+      j.integer("min_samples", 5, {3, static_cast<double>(kMaxFitWindow)}));
+  if (p.jog.min_samples > p.jog.window)
+    j.fail("min_samples", ConfigError::InvalidValue, "min_samples must be <= window");
+  p.jog.speed_window = static_cast<std::size_t>(
+      j.integer("speed_window", 6, {3, static_cast<double>(kMaxFitWindow)}));
   p.jog.huber_m = j.number("huber_mm", 0.4, {0.001, 100.0, "mm"}) * 1e-3;
   p.jog.rotation_length_m = j.number("rotation_length_mm", 100.0, {1.0, 10000.0, "mm"}) * 1e-3;
   p.jog.table_length_m = j.number("table_length_mm", 300.0, {1.0, 10000.0, "mm"}) * 1e-3;
@@ -119,7 +130,8 @@ void read_watchdog(Reader& root, const cell::CellModel& cell, WatchdogParams& p)
 }
 
 /// One strict parse: `watchdog:` and the controller's sections, every key consumed.
-config::ConfigResult<WatchdogParams> finish(config::ConfigResult<Reader> parsed, const cell::CellModel& cell) {
+config::ConfigResult<WatchdogParams> finish(config::ConfigResult<Reader> parsed,
+                                            const cell::CellModel& cell) {
   if (!parsed) return parsed.error();
   Reader root = std::move(parsed.value());
   WatchdogParams p;

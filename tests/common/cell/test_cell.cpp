@@ -1,13 +1,13 @@
 // The reference cell loads as designed (links, joints, arm model, SRDF pairs, home pose,
 // probe-forearm clearance checked with FCL as an independent oracle), and every CellError is
 // provoked by a fixture in tests/data/cell/.
+#include <unistd.h>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <iterator>
-#include <unistd.h>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <random>
 #include <set>
@@ -22,7 +22,8 @@ namespace vigil::cell {
 namespace {
 
 const std::filesystem::path kData = std::filesystem::path(VIGIL_SOURCE_DIR) / "tests/data/cell";
-const std::filesystem::path kReference = std::filesystem::path(VIGIL_SOURCE_DIR) / "common/cell/reference";
+const std::filesystem::path kReference =
+    std::filesystem::path(VIGIL_SOURCE_DIR) / "common/cell/reference";
 
 const CellModel& reference() {
   static const CellModel cell = [] {
@@ -52,7 +53,8 @@ ArmJoints arm_of(const JointArray& q) {
 
 using FclObjects = std::vector<std::unique_ptr<fcl::CollisionObjectd>>;
 
-std::shared_ptr<fcl::CollisionGeometryd> read_stl(const std::filesystem::path& file, const Vec3& scale) {
+std::shared_ptr<fcl::CollisionGeometryd> read_stl(const std::filesystem::path& file,
+                                                  const Vec3& scale) {
   std::ifstream in(file, std::ios::binary);
   char header[80];
   std::uint32_t n = 0;
@@ -66,7 +68,8 @@ std::shared_ptr<fcl::CollisionGeometryd> read_stl(const std::filesystem::path& f
     in.read(reinterpret_cast<char*>(d), sizeof d);
     in.read(reinterpret_cast<char*>(&attr), 2);
     for (int k = 0; k < 3; ++k) {
-      pts.emplace_back(d[3 + 3 * k] * scale.x(), d[4 + 3 * k] * scale.y(), d[5 + 3 * k] * scale.z());
+      pts.emplace_back(d[3 + 3 * k] * scale.x(), d[4 + 3 * k] * scale.y(),
+                       d[5 + 3 * k] * scale.z());
     }
     tris.emplace_back(pts.size() - 3, pts.size() - 2, pts.size() - 1);
   }
@@ -82,11 +85,21 @@ FclObjects fcl_objects(const CellModel& c, int link, const Iso3& T_world_link) {
   for (const ShapeSpec& s : c.links[static_cast<std::size_t>(link)].collision) {
     std::shared_ptr<fcl::CollisionGeometryd> g;
     switch (s.kind) {
-      case ShapeKind::Box: g = std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z()); break;
-      case ShapeKind::Cylinder: g = std::make_shared<fcl::Cylinderd>(s.radius, s.length); break;
-      case ShapeKind::Sphere: g = std::make_shared<fcl::Sphered>(s.radius); break;
-      case ShapeKind::Mesh: g = read_stl(s.mesh_file, s.mesh_scale); break;
-      default: ADD_FAILURE() << "unexpected shape kind"; continue;
+      case ShapeKind::Box:
+        g = std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+        break;
+      case ShapeKind::Cylinder:
+        g = std::make_shared<fcl::Cylinderd>(s.radius, s.length);
+        break;
+      case ShapeKind::Sphere:
+        g = std::make_shared<fcl::Sphered>(s.radius);
+        break;
+      case ShapeKind::Mesh:
+        g = read_stl(s.mesh_file, s.mesh_scale);
+        break;
+      default:
+        ADD_FAILURE() << "unexpected shape kind";
+        continue;
     }
     const Iso3 T = T_world_link * s.T_link_shape;
     out.push_back(std::make_unique<fcl::CollisionObjectd>(g, fcl::Transform3d(T.matrix())));
@@ -118,11 +131,12 @@ double link_distance(const CellModel& c, const kinematics::LinkPoses& P, int a, 
 TEST(ReferenceCell, LoadsWithSevenDofAndExpectedLinks) {
   const CellModel& c = reference();
   EXPECT_EQ(c.tree.dof, 7u);
-  EXPECT_EQ(c.joint_names, (std::vector<std::string>{"joint1", "joint2", "joint3", "joint4", "joint5", "joint6",
-                                                      "table_joint"}));
+  EXPECT_EQ(c.joint_names, (std::vector<std::string>{"joint1", "joint2", "joint3", "joint4",
+                                                     "joint5", "joint6", "table_joint"}));
   EXPECT_EQ(c.table_q_index, 6);
-  for (const char* n : {"world", "pedestal", "base_link", "link1", "link2", "link3", "link4", "link5", "link6", "probe",
-                        "tcp", "rotary_base", "table_top", "part", "cnc", "work_table"}) {
+  for (const char* n :
+       {"world", "pedestal", "base_link", "link1", "link2", "link3", "link4", "link5", "link6",
+        "probe", "tcp", "rotary_base", "table_top", "part", "cnc", "work_table"}) {
     EXPECT_GE(c.link_index(n), 0) << n;
   }
   EXPECT_EQ(c.link_index("no_such_link"), -1);
@@ -149,8 +163,10 @@ TEST(ReferenceCell, LoadsWithSevenDofAndExpectedLinks) {
     EXPECT_EQ(std::filesystem::file_size(shapes[0].mesh_file), 84u + 50u * tris) << n;
   }
   // Rotary table: two stacked cylinders, the part turns with the top.
-  EXPECT_EQ(c.links[static_cast<std::size_t>(idx(c, "rotary_base"))].collision[0].kind, ShapeKind::Cylinder);
-  EXPECT_EQ(c.links[static_cast<std::size_t>(idx(c, "table_top"))].collision[0].kind, ShapeKind::Cylinder);
+  EXPECT_EQ(c.links[static_cast<std::size_t>(idx(c, "rotary_base"))].collision[0].kind,
+            ShapeKind::Cylinder);
+  EXPECT_EQ(c.links[static_cast<std::size_t>(idx(c, "table_top"))].collision[0].kind,
+            ShapeKind::Cylinder);
   const auto& tj = c.tree.joints[static_cast<std::size_t>(idx(c, "table_top") - 1)];
   EXPECT_EQ(tj.type, kinematics::JointType::Revolute);
   EXPECT_EQ(tj.q_index, 6);
@@ -166,7 +182,8 @@ TEST(ReferenceCell, ArmModelMatchesFacts) {
   EXPECT_NEAR(arm.dh.d1, 0.335, 1e-12);
   EXPECT_NEAR(arm.dh.d4, 0.295, 1e-12);
   EXPECT_NEAR(arm.dh.d6, 0.080, 1e-12);
-  const std::array<double, 6> lo{-170, -190, -29, -190, -120, -360}, hi{170, 45, 256, 190, 120, 360};
+  const std::array<double, 6> lo{-170, -190, -29, -190, -120, -360},
+      hi{170, 45, 256, 190, 120, 360};
   const std::array<double, 6> v{328, 300, 375, 375, 375, 600};
   for (std::size_t i = 0; i < kArmJoints; ++i) {
     EXPECT_NEAR(arm.q_min[i], deg2rad(lo[i]), 1e-12) << i;
@@ -189,8 +206,12 @@ TEST(ReferenceCell, UrdfTreeMatchesArmKinematics) {
     }
     q[6] = std::uniform_real_distribution<Scalar>(-kPi, kPi)(rng);
     c.tree.forward(q, P);
-    EXPECT_LT((P[static_cast<std::size_t>(tcp)].matrix() - c.arm.tool_pose(arm_of(q)).matrix()).norm(), 1e-9);
-    EXPECT_LT((P[static_cast<std::size_t>(flange)].matrix() - c.arm.flange_pose(arm_of(q)).matrix()).norm(), 1e-9);
+    EXPECT_LT(
+        (P[static_cast<std::size_t>(tcp)].matrix() - c.arm.tool_pose(arm_of(q)).matrix()).norm(),
+        1e-9);
+    EXPECT_LT((P[static_cast<std::size_t>(flange)].matrix() - c.arm.flange_pose(arm_of(q)).matrix())
+                  .norm(),
+              1e-9);
     // The part turns with the table about the table axis at (0.42, 0).
     const Vec3 part = P[static_cast<std::size_t>(idx(c, "part"))].translation();
     EXPECT_LT((part - Vec3(0.42, 0, 0.22)).norm(), 1e-12);
@@ -202,7 +223,9 @@ TEST(ReferenceCell, UrdfTreeMatchesArmKinematics) {
 TEST(ReferenceCell, DisabledPairsFromSrdf) {
   const CellModel& c = reference();
   EXPECT_GT(c.disabled_pairs.size(), 20u);
-  auto dis = [&](const char* a, const char* b) { return c.collision_disabled(idx(c, a), idx(c, b)); };
+  auto dis = [&](const char* a, const char* b) {
+    return c.collision_disabled(idx(c, a), idx(c, b));
+  };
   EXPECT_TRUE(dis("cnc", "work_table"));
   EXPECT_TRUE(dis("work_table", "cnc"));
   EXPECT_TRUE(dis("base_link", "link1"));
@@ -212,10 +235,20 @@ TEST(ReferenceCell, DisabledPairsFromSrdf) {
   EXPECT_TRUE(c.adjacent(idx(c, "link3"), idx(c, "link4")));
   EXPECT_FALSE(c.adjacent(idx(c, "link3"), idx(c, "link5")));
   // Pairs that can collide stay enabled.
-  for (auto [a, b] : std::vector<std::pair<const char*, const char*>>{
-           {"probe", "link3"}, {"probe", "link4"}, {"probe", "table_top"}, {"probe", "part"}, {"probe", "rotary_base"},
-           {"probe", "cnc"}, {"probe", "work_table"}, {"link6", "link4"}, {"link4", "cnc"}, {"link3", "part"},
-           {"link5", "table_top"}, {"probe", "link2"}, {"link3", "link1"}, {"probe", "pedestal"}}) {
+  for (auto [a, b] : std::vector<std::pair<const char*, const char*>>{{"probe", "link3"},
+                                                                      {"probe", "link4"},
+                                                                      {"probe", "table_top"},
+                                                                      {"probe", "part"},
+                                                                      {"probe", "rotary_base"},
+                                                                      {"probe", "cnc"},
+                                                                      {"probe", "work_table"},
+                                                                      {"link6", "link4"},
+                                                                      {"link4", "cnc"},
+                                                                      {"link3", "part"},
+                                                                      {"link5", "table_top"},
+                                                                      {"probe", "link2"},
+                                                                      {"link3", "link1"},
+                                                                      {"probe", "pedestal"}}) {
     EXPECT_FALSE(dis(a, b)) << a << " vs " << b;
   }
 }
@@ -228,7 +261,8 @@ TEST(ReferenceCell, HomePoseInLimitsAndCollisionFree) {
     EXPECT_GT(home[i] - c.arm.q_min[i], deg2rad(20)) << "joint " << i << " near its lower limit";
     EXPECT_GT(c.arm.q_max[i] - home[i], deg2rad(20)) << "joint " << i << " near its upper limit";
   }
-  // Above the table: TCP over the part top, probe pointing down, well away from the wrist singularity.
+  // Above the table: TCP over the part top, probe pointing down, well away from the wrist
+  // singularity.
   const Iso3 tcp = c.arm.tool_pose(home);
   EXPECT_NEAR(tcp.translation().x(), 0.37, 1e-9);
   EXPECT_GT(tcp.translation().z(), 0.34 + 0.1);
@@ -275,14 +309,17 @@ std::vector<Vec3> stl_vertices(const std::filesystem::path& file) {
 
 // Distance from the forearm mesh vertices to the probe primitives (a sampled upper bound of
 // the true clearance; the mesh is fine enough for a ~1 mm check).
-double probe_forearm_vertices(const CellModel& c, const kinematics::LinkPoses& P, const std::vector<Vec3>& forearm) {
+double probe_forearm_vertices(const CellModel& c, const kinematics::LinkPoses& P,
+                              const std::vector<Vec3>& forearm) {
   const int probe = c.link_index("probe"), link4 = c.link_index("link4");
   double best = 1e9;
   for (const ShapeSpec& s : c.links[static_cast<std::size_t>(probe)].collision) {
-    const Iso3 T = (P[static_cast<std::size_t>(probe)] * s.T_link_shape).inverse() * P[static_cast<std::size_t>(link4)];
+    const Iso3 T = (P[static_cast<std::size_t>(probe)] * s.T_link_shape).inverse() *
+                   P[static_cast<std::size_t>(link4)];
     for (const Vec3& v : forearm) {
       const Vec3 p = T * v;
-      best = std::min(best, s.kind == ShapeKind::Box ? point_box(p, s.size) : point_cylinder(p, s.radius, s.length));
+      best = std::min(best, s.kind == ShapeKind::Box ? point_box(p, s.size)
+                                                     : point_cylinder(p, s.radius, s.length));
     }
   }
   return best;
@@ -292,7 +329,8 @@ double probe_forearm_vertices(const CellModel& c, const kinematics::LinkPoses& P
 TEST(ReferenceCell, ProbeComesAboutTenMillimetresFromForearm) {
   const CellModel& c = reference();
   const int probe = idx(c, "probe"), link4 = idx(c, "link4"), link6 = idx(c, "link6");
-  const auto forearm = stl_vertices(c.links[static_cast<std::size_t>(link4)].collision[0].mesh_file);
+  const auto forearm =
+      stl_vertices(c.links[static_cast<std::size_t>(link4)].collision[0].mesh_file);
   kinematics::LinkPoses P;
   double best = 1e9, best_q5 = 0, best_q6 = 0;
   for (double q5 = -120; q5 <= 120; q5 += 5) {
@@ -315,8 +353,10 @@ TEST(ReferenceCell, ProbeComesAboutTenMillimetresFromForearm) {
   c.tree.forward(q, P);
   const double oracle = link_distance(c, P, probe, link4);  // FCL, full mesh
   const double flange = link_distance(c, P, link6, link4);
-  std::printf("probe-forearm minimum %.4f m (FCL %.4f m) at q5 %.0f q6 %.0f deg; flange-forearm there %.4f m\n",
-              best, oracle, best_q5, best_q6, flange);
+  std::printf(
+      "probe-forearm minimum %.4f m (FCL %.4f m) at q5 %.0f q6 %.0f deg; flange-forearm there %.4f "
+      "m\n",
+      best, oracle, best_q5, best_q6, flange);
   EXPECT_NEAR(oracle, best, 0.0015);
   EXPECT_GT(oracle, 0.007);
   EXPECT_LT(oracle, 0.013);
@@ -343,7 +383,8 @@ std::vector<float> stl_floats(const std::filesystem::path& file) {
 }
 
 TEST(ReferenceCell, CommittedMeshesMatchTheGenerator) {
-  const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("vigil_cellgen_" + std::to_string(::getpid()));
+  const std::filesystem::path tmp =
+      std::filesystem::temp_directory_path() / ("vigil_cellgen_" + std::to_string(::getpid()));
   std::filesystem::create_directories(tmp);
   const std::string cmd = std::string(VIGIL_CELLGEN) + " " + tmp.string() + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
@@ -352,7 +393,8 @@ TEST(ReferenceCell, CommittedMeshesMatchTheGenerator) {
     ASSERT_EQ(fresh.size(), committed.size()) << n;
     ASSERT_FALSE(fresh.empty()) << n;
     float worst = 0.0F;
-    for (std::size_t i = 0; i < fresh.size(); ++i) worst = std::max(worst, std::abs(fresh[i] - committed[i]));
+    for (std::size_t i = 0; i < fresh.size(); ++i)
+      worst = std::max(worst, std::abs(fresh[i] - committed[i]));
     EXPECT_LT(worst, 1e-6F) << n << ": regenerate with vigil-cellgen (docs/cell.md)";
   }
   std::filesystem::remove_all(tmp);
@@ -374,8 +416,9 @@ TEST(ReferenceCell, MissingDataFolderIsNamedWhenTheCellIsLoaded) {
   ::unsetenv("VIGIL_DATA_DIR");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, CellError::FileNotFound);
-  EXPECT_NE(r.error().message.find("no reference cell: Vigil's data folder /nonexistent/share/vigil (VIGIL_DATA_DIR) "
-                                   "does not exist"),
+  EXPECT_NE(r.error().message.find(
+                "no reference cell: Vigil's data folder /nonexistent/share/vigil (VIGIL_DATA_DIR) "
+                "does not exist"),
             std::string::npos)
       << r.error().message;
 }
@@ -402,7 +445,9 @@ TEST(CellFixtures, GoodArmLoads) {
   JointArray q{};
   q[6] = 0.25;
   c.tree.forward(q, P);
-  EXPECT_LT((P[static_cast<std::size_t>(c.link_index("slider"))].translation() - Vec3(1, 0.25, 0)).norm(), 1e-12);
+  EXPECT_LT(
+      (P[static_cast<std::size_t>(c.link_index("slider"))].translation() - Vec3(1, 0.25, 0)).norm(),
+      1e-12);
   // Loading by file finds the sibling .srdf.
   auto by_file = load_cell(kData / "good_arm.urdf");
   ASSERT_TRUE(by_file.ok()) << by_file.error().message;
@@ -424,19 +469,23 @@ TEST(CellFixtures, MissingFiles) {
 TEST(CellFixtures, CycleNoLinksAndTwoRootsNameTheLine) {
   auto e = load_error("cycle.urdf");
   EXPECT_EQ(e.code, CellError::UrdfParse);
-  EXPECT_NE(e.message.find("cycle.urdf:9: joint 'ca' closes a cycle"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("cycle.urdf:9: joint 'ca' closes a cycle"), std::string::npos)
+      << e.message;
   e = load_error("no_links.urdf");
   EXPECT_EQ(e.code, CellError::UrdfParse);
-  EXPECT_NE(e.message.find("no_links.urdf:3: <robot> has no <link>"), std::string::npos) << e.message;
+  EXPECT_NE(e.message.find("no_links.urdf:3: <robot> has no <link>"), std::string::npos)
+      << e.message;
   e = load_error("two_roots.urdf");
-  EXPECT_NE(e.message.find("two_roots.urdf:6: the link tree needs exactly one root link, found 2"), std::string::npos)
+  EXPECT_NE(e.message.find("two_roots.urdf:6: the link tree needs exactly one root link, found 2"),
+            std::string::npos)
       << e.message;
 }
 
 TEST(CellFixtures, OriginsBeyondTheCoordinateLimit) {
   const auto e = load_error("far_origin.urdf", "good_arm.srdf");
   EXPECT_EQ(e.code, CellError::UrdfStructure);
-  EXPECT_NE(e.message.find("far_origin.urdf:8: joint 'joint1' origin is more than kMaxCoordinateM"), std::string::npos)
+  EXPECT_NE(e.message.find("far_origin.urdf:8: joint 'joint1' origin is more than kMaxCoordinateM"),
+            std::string::npos)
       << e.message;
 }
 
@@ -488,7 +537,8 @@ TEST(CellFixtures, ChainThatIsNotTheDhModelIsUrdfStructure) {
   for (const char* f : {"not_dh.urdf", "flipped_axis.urdf"}) {
     const auto e = load_error(f);
     EXPECT_EQ(e.code, CellError::UrdfStructure) << f;
-    EXPECT_NE(e.message.find("arm chain is not a Viper-class DH chain"), std::string::npos) << e.message;
+    EXPECT_NE(e.message.find("arm chain is not a Viper-class DH chain"), std::string::npos)
+        << e.message;
   }
   auto e = load_error("prismatic_in_arm.urdf");
   EXPECT_EQ(e.code, CellError::UrdfStructure);
@@ -518,7 +568,8 @@ TEST(CellFixtures, BadSrdf) {
 TEST(CellFixtures, CorruptedUrdfNeverCrashes) {
   std::ifstream in(kData / "good_arm.urdf");
   const std::string good((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("vigil_corrupt_" + std::to_string(::getpid()));
+  const std::filesystem::path tmp =
+      std::filesystem::temp_directory_path() / ("vigil_corrupt_" + std::to_string(::getpid()));
   std::filesystem::create_directories(tmp);
   std::vector<std::pair<std::string, std::string>> edits = {
       {"xyz=\"0.075 0 0.335\"", "xyz=\"abc 0 0.335\""},
@@ -537,7 +588,8 @@ TEST(CellFixtures, CorruptedUrdfNeverCrashes) {
   };
   std::mt19937 rng(17);
   for (int n = 0; n < 40; ++n) {  // truncations at seeded positions
-    edits.emplace_back("", good.substr(0, std::uniform_int_distribution<std::size_t>(0, good.size() - 10)(rng)));
+    edits.emplace_back(
+        "", good.substr(0, std::uniform_int_distribution<std::size_t>(0, good.size() - 10)(rng)));
   }
   int errors = 0;
   for (std::size_t i = 0; i < edits.size(); ++i) {
@@ -555,12 +607,14 @@ TEST(CellFixtures, CorruptedUrdfNeverCrashes) {
     if (!r.ok()) {
       ++errors;
       EXPECT_FALSE(r.error().message.empty());
-      EXPECT_NE(r.error().message.find(file.filename().string()), std::string::npos) << r.error().message;
+      EXPECT_NE(r.error().message.find(file.filename().string()), std::string::npos)
+          << r.error().message;
     } else {
       // Whatever loads must still be a consistent model (FK finite everywhere).
       kinematics::LinkPoses P;
       r.value().tree.forward(JointArray{}, P);
-      for (std::size_t l = 0; l < r.value().tree.link_count; ++l) EXPECT_TRUE(P[l].matrix().allFinite());
+      for (std::size_t l = 0; l < r.value().tree.link_count; ++l)
+        EXPECT_TRUE(P[l].matrix().allFinite());
     }
   }
   EXPECT_EQ(errors, static_cast<int>(edits.size()));  // every variant is invalid
@@ -599,7 +653,8 @@ TEST(ReferenceCell, ProbeConnectorVariantDiffersOnlyInTheProbe) {
     EXPECT_TRUE(var->arm.tool_pose(q).isApprox(ref.arm.tool_pose(q), 1e-12)) << q5;
   }
   auto same_mesh = [](const ShapeSpec& a, const ShapeSpec& b) {
-    if (a.mesh_file.empty() || b.mesh_file.empty()) return a.mesh_file.empty() && b.mesh_file.empty();
+    if (a.mesh_file.empty() || b.mesh_file.empty())
+      return a.mesh_file.empty() && b.mesh_file.empty();
     std::error_code ec;
     return std::filesystem::equivalent(a.mesh_file, b.mesh_file, ec);
   };

@@ -41,8 +41,10 @@ fs::path copy_reference(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("vigil_fp_" + std::to_string(::getpid())) / name;
   fs::remove_all(d);
   fs::create_directories(d / "meshes");
-  for (const char* f : {"cell.urdf", "cell.srdf", "params.yaml"}) fs::copy_file(kReference / f, d / f);
-  for (const auto& e : fs::directory_iterator(kReference / "meshes")) fs::copy_file(e.path(), d / "meshes" / e.path().filename());
+  for (const char* f : {"cell.urdf", "cell.srdf", "params.yaml"})
+    fs::copy_file(kReference / f, d / f);
+  for (const auto& e : fs::directory_iterator(kReference / "meshes"))
+    fs::copy_file(e.path(), d / "meshes" / e.path().filename());
   return d;
 }
 
@@ -65,8 +67,8 @@ TEST(CellFingerprint, IsStableAndIndependentOfTheFolder) {
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a.hex().size(), 64U);
   EXPECT_EQ(a.short_hex(), a.hex().substr(0, 16));
-  EXPECT_EQ(fingerprint_of(kReference), a);                  // same input, same value
-  EXPECT_EQ(fingerprint_of(copy_reference("copy")), a);      // another path, same content
+  EXPECT_EQ(fingerprint_of(kReference), a);              // same input, same value
+  EXPECT_EQ(fingerprint_of(copy_reference("copy")), a);  // another path, same content
 }
 
 TEST(CellFingerprint, AnExtraBoxChangesIt) {
@@ -74,14 +76,16 @@ TEST(CellFingerprint, AnExtraBoxChangesIt) {
   replace_once(d / "cell.urdf", "</robot>",
                "  <link name=\"fixture\"><collision><origin xyz=\"0.5 0.3 0.2\"/>"
                "<geometry><box size=\"0.1 0.1 0.1\"/></geometry></collision></link>\n"
-               "  <joint name=\"world_fixture\" type=\"fixed\"><parent link=\"world\"/><child link=\"fixture\"/></joint>\n"
+               "  <joint name=\"world_fixture\" type=\"fixed\"><parent link=\"world\"/><child "
+               "link=\"fixture\"/></joint>\n"
                "</robot>");
   EXPECT_NE(fingerprint_of(d), reference_fingerprint());
 }
 
 TEST(CellFingerprint, AMovedObstacleChangesIt) {
   const fs::path d = copy_reference("moved");
-  replace_once(d / "cell.urdf", "<origin xyz=\"0.15 -0.85 0.13\"", "<origin xyz=\"0.15 -0.84 0.13\"");
+  replace_once(d / "cell.urdf", "<origin xyz=\"0.15 -0.85 0.13\"",
+               "<origin xyz=\"0.15 -0.84 0.13\"");
   EXPECT_NE(fingerprint_of(d), reference_fingerprint());
 }
 
@@ -105,7 +109,8 @@ TEST(CellFingerprint, ThresholdsAndControllerLimitsCount) {
 
 TEST(CellFingerprint, CommentsLayoutAndThePlannerSectionDoNotCount) {
   const fs::path d = copy_reference("cosmetic");
-  replace_once(d / "params.yaml", "# Parameters of the Vigil reference cell", "# A comment that changed");
+  replace_once(d / "params.yaml", "# Parameters of the Vigil reference cell",
+               "# A comment that changed");
   replace_once(d / "params.yaml", "  stop_margin_mm: 5 ", "  stop_margin_mm:    5 ");
   replace_once(d / "params.yaml", "  passes: 3 ", "  passes: 4 ");
   EXPECT_EQ(fingerprint_of(d), reference_fingerprint());
@@ -115,7 +120,8 @@ TEST(CellFingerprint, TheStartPoseAndTheYamlStyleDoNotCount) {
   // What vigil-scenario does for a scenario's start pose: a re-emitted copy with
   // controller.initial_joints_deg set (the watchdog keeps the base file).
   const fs::path d = copy_reference("start_pose");
-  replace_once(d / "params.yaml", "  cycle_ms: 16 ", "  initial_joints_deg: [10, -90, 180, 0, 90, 0, 45]\n  cycle_ms: 16 ");
+  replace_once(d / "params.yaml", "  cycle_ms: 16 ",
+               "  initial_joints_deg: [10, -90, 180, 0, 90, 0, 45]\n  cycle_ms: 16 ");
   replace_once(d / "params.yaml", "    - {a: probe, b: part, d_low_mm: 20, d_high_mm: 50}",
                "    - a: probe\n      b: part\n      d_low_mm: 20\n      d_high_mm: 50");
   EXPECT_EQ(fingerprint_of(d), reference_fingerprint());
@@ -131,7 +137,8 @@ TEST(CellFingerprint, NoParamsFileIsItsOwnValueAndABrokenOneAnError) {
   write(d / "params.yaml", "watchdog: [unclosed\n");
   auto broken = cell_fingerprint(*cell, d / "params.yaml");
   ASSERT_FALSE(broken.ok());
-  EXPECT_NE(broken.error().message.find("params.yaml"), std::string::npos) << broken.error().message;
+  EXPECT_NE(broken.error().message.find("params.yaml"), std::string::npos)
+      << broken.error().message;
 }
 
 TEST(CellFingerprint, LabelKeepsTheTailOfALongPath) {

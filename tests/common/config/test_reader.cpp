@@ -191,7 +191,8 @@ TEST(ConfigReader, EmptyOrCommentOnlyFileIsAnError) {
     auto r = Reader::from_file(p);
     ASSERT_FALSE(r.ok()) << "'" << text << "'";
     EXPECT_EQ(r.error().code, ConfigError::MissingKey);
-    EXPECT_NE(r.error().message.find(p.string() + ": the parameter file is empty"), std::string::npos)
+    EXPECT_NE(r.error().message.find(p.string() + ": the parameter file is empty"),
+              std::string::npos)
         << r.error().message;
     std::filesystem::remove(p);
   }
@@ -202,7 +203,8 @@ TEST(ConfigReader, DirectoryAndDeviceAreRefused) {
     auto r = Reader::from_file(path);
     ASSERT_FALSE(r.ok()) << path;
     EXPECT_EQ(r.error().code, ConfigError::FileNotFound);
-    EXPECT_NE(r.error().message.find("expected a regular file"), std::string::npos) << r.error().message;
+    EXPECT_NE(r.error().message.find("expected a regular file"), std::string::npos)
+        << r.error().message;
   }
 }
 
@@ -215,7 +217,8 @@ TEST(ConfigReader, HugeListIsRefusedBeforeTheTreeIsBuilt) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ConfigError::OutOfRange);
   EXPECT_NE(r.error().message.find("big.yaml:2:"), std::string::npos) << r.error().message;
-  EXPECT_NE(r.error().message.find("kMaxYamlNodes = 20000"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("kMaxYamlNodes = 20000"), std::string::npos)
+      << r.error().message;
 }
 
 TEST(ConfigReader, DeepNestingIsRefused) {
@@ -249,9 +252,7 @@ TEST(ConfigReader, MissingFile) {
 
 TEST(ConfigReader, FromFileUsesPathInMessages) {
   const auto p = std::filesystem::temp_directory_path() / "vigil_cfg_test.yaml";
-  {
-    std::ofstream(p) << "link:\n  bogus: 1\n";
-  }
+  { std::ofstream(p) << "link:\n  bogus: 1\n"; }
   auto r = Reader::from_file(p);
   ASSERT_TRUE(r.ok());
   (void)r->section("link");
@@ -270,7 +271,8 @@ TEST(ConfigReader, FailRecordsCallerError) {
   if (lost <= late) h.fail("lost_ms", ConfigError::InvalidValue, "must exceed late_ms");
   auto st = r.finish();
   EXPECT_EQ(st.error().code, ConfigError::InvalidValue);
-  EXPECT_NE(st.error().message.find("t.yaml:3:3: h.lost_ms: must exceed late_ms"), std::string::npos)
+  EXPECT_NE(st.error().message.find("t.yaml:3:3: h.lost_ms: must exceed late_ms"),
+            std::string::npos)
       << st.error().message;
 }
 

@@ -26,8 +26,10 @@ class DataDirEnv : public ::testing::Test {
     ::unsetenv("VIGIL_DATA_DIR");
   }
   void TearDown() override {
-    if (had_) ::setenv("VIGIL_DATA_DIR", old_.c_str(), 1);
-    else ::unsetenv("VIGIL_DATA_DIR");
+    if (had_)
+      ::setenv("VIGIL_DATA_DIR", old_.c_str(), 1);
+    else
+      ::unsetenv("VIGIL_DATA_DIR");
   }
 
  private:
@@ -66,7 +68,8 @@ TEST_F(DataDirEnv, MissingFolderIsNamed) {
   auto d = data_dir();
   ASSERT_FALSE(d.ok());
   EXPECT_EQ(d.error().code, DataDirError::Missing);
-  EXPECT_NE(d.error().message.find("/nonexistent/vigil-data (VIGIL_DATA_DIR) does not exist"), std::string::npos)
+  EXPECT_NE(d.error().message.find("/nonexistent/vigil-data (VIGIL_DATA_DIR) does not exist"),
+            std::string::npos)
       << d.error().message;
   EXPECT_NE(d.error().message.find("docs/install.md"), std::string::npos);
   EXPECT_STREQ(to_string(DataDirError::Missing), "Missing");

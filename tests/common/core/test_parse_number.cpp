@@ -13,12 +13,14 @@ TEST(ParseInt, AcceptsPlainDecimalIntegers) {
   EXPECT_EQ(parse_int<int>("42").value(), 42);
   EXPECT_EQ(parse_int<int>("+42").value(), 42);
   EXPECT_EQ(parse_int<int>("-7").value(), -7);
-  EXPECT_EQ(parse_int<std::uint64_t>("18446744073709551615").value(), std::numeric_limits<std::uint64_t>::max());
+  EXPECT_EQ(parse_int<std::uint64_t>("18446744073709551615").value(),
+            std::numeric_limits<std::uint64_t>::max());
   EXPECT_EQ(parse_int<std::uint32_t>("-0").value(), 0U);
 }
 
 TEST(ParseInt, RejectsOverflowAndWrapAround) {
-  EXPECT_EQ(parse_int<std::uint64_t>("99999999999999999999999").error(), ParseNumberError::OutOfRange);
+  EXPECT_EQ(parse_int<std::uint64_t>("99999999999999999999999").error(),
+            ParseNumberError::OutOfRange);
   EXPECT_EQ(parse_int<std::uint64_t>("-5").error(), ParseNumberError::OutOfRange);
   EXPECT_EQ(parse_int<std::int32_t>("2147483648").error(), ParseNumberError::OutOfRange);
   EXPECT_EQ(parse_int<std::int32_t>("-2147483649").error(), ParseNumberError::OutOfRange);

@@ -45,7 +45,8 @@ TEST(TextFile, MissingFileNamesThePath) {
   auto r = read_text_file("/nonexistent/x.yaml", kSmall);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, FileError::NotFound);
-  EXPECT_NE(r.error().message.find("/nonexistent/x.yaml: cannot open"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("/nonexistent/x.yaml: cannot open"), std::string::npos)
+      << r.error().message;
 }
 
 TEST(TextFile, DirectoryIsRefused) {

@@ -17,14 +17,20 @@ inline std::shared_ptr<fcl::CollisionGeometryd> to_fcl(const ConvexShape& s) {
   const Vec3& p = s.params();
   const Scalar m = s.inflation();
   switch (s.kind()) {
-    case ShapeKind::Sphere: return std::make_shared<fcl::Sphered>(m);
-    case ShapeKind::Capsule: return std::make_shared<fcl::Capsuled>(m, 2.0 * p.z());
-    case ShapeKind::Box: return std::make_shared<fcl::Boxd>(2.0 * p);
-    case ShapeKind::Cylinder: return std::make_shared<fcl::Cylinderd>(p.x(), 2.0 * p.z());
-    case ShapeKind::Cone: return std::make_shared<fcl::Coned>(p.x(), 2.0 * p.z());
+    case ShapeKind::Sphere:
+      return std::make_shared<fcl::Sphered>(m);
+    case ShapeKind::Capsule:
+      return std::make_shared<fcl::Capsuled>(m, 2.0 * p.z());
+    case ShapeKind::Box:
+      return std::make_shared<fcl::Boxd>(2.0 * p);
+    case ShapeKind::Cylinder:
+      return std::make_shared<fcl::Cylinderd>(p.x(), 2.0 * p.z());
+    case ShapeKind::Cone:
+      return std::make_shared<fcl::Coned>(p.x(), 2.0 * p.z());
     case ShapeKind::Hull: {
       const HullData& h = *s.hull_data();
-      auto verts = std::make_shared<std::vector<fcl::Vector3d>>(h.vertices.begin(), h.vertices.end());
+      auto verts =
+          std::make_shared<std::vector<fcl::Vector3d>>(h.vertices.begin(), h.vertices.end());
       auto faces = std::make_shared<std::vector<int>>();
       faces->reserve(h.triangles.size() * 4);
       for (const auto& t : h.triangles) {
@@ -34,9 +40,11 @@ inline std::shared_ptr<fcl::CollisionGeometryd> to_fcl(const ConvexShape& s) {
       std::shared_ptr<fcl::Convexd> c;
       try {
         // Validation lets FCL walk the vertex graph (its own fast support search).
-        c = std::make_shared<fcl::Convexd>(verts, static_cast<int>(h.triangles.size()), faces, true);
+        c = std::make_shared<fcl::Convexd>(verts, static_cast<int>(h.triangles.size()), faces,
+                                           true);
       } catch (...) {
-        c = std::make_shared<fcl::Convexd>(verts, static_cast<int>(h.triangles.size()), faces, false);
+        c = std::make_shared<fcl::Convexd>(verts, static_cast<int>(h.triangles.size()), faces,
+                                           false);
       }
       c->computeLocalAABB();
       return c;

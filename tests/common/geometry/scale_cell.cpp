@@ -12,14 +12,17 @@ namespace vigil::geometry::scale {
 namespace {
 
 // Bases of the arms, world xy, m: a 2 x 2 grid, 2.2 m and 2.4 m apart (beyond two reaches).
-constexpr std::array<std::array<Scalar, 2>, kMaxScaleRobots> kBases{{{0.0, 0.0}, {-2.2, 0.0}, {0.0, 2.4}, {-2.2, 2.4}}};
+constexpr std::array<std::array<Scalar, 2>, kMaxScaleRobots> kBases{
+    {{0.0, 0.0}, {-2.2, 0.0}, {0.0, 2.4}, {-2.2, 2.4}}};
 // The reference arm stretched out reaches about 0.95 m from its base axis (probe included, plus
 // the link meshes' thickness): static bodies keep their bounding circle this far from every base.
 constexpr Scalar kKeepOutM = 1.10;
 constexpr Scalar kFloorZ = -0.60;  // the pedestal's foot (docs/cell.md)
 // The links one arm copy takes along (tcp has no collision element).
-const std::set<std::string> kArmLinks{"pedestal", "base_link", "link1", "link2", "link3", "link4", "link5", "link6", "probe"};
-const std::set<std::string> kArmMoving{"link1", "link2", "link3", "link4", "link5", "link6", "probe", "table_top", "part"};
+const std::set<std::string> kArmLinks{"pedestal", "base_link", "link1", "link2", "link3",
+                                      "link4",    "link5",     "link6", "probe"};
+const std::set<std::string> kArmMoving{"link1", "link2", "link3",     "link4", "link5",
+                                       "link6", "probe", "table_top", "part"};
 
 Iso3 translate(Scalar x, Scalar y, Scalar z) {
   Iso3 T = Iso3::Identity();
@@ -30,12 +33,14 @@ Iso3 translate(Scalar x, Scalar y, Scalar z) {
 /// Adds a copy of the reference arm at base `k` (1-based index into kBases), same q indices.
 Result<int, std::string> add_arm_copy(cell::CellModel& c, const cell::CellModel& ref, int k) {
   const std::string prefix = "r" + std::to_string(k) + "_";
-  const Iso3 offset = translate(kBases[static_cast<std::size_t>(k - 1)][0], kBases[static_cast<std::size_t>(k - 1)][1], 0.0);
+  const Iso3 offset = translate(kBases[static_cast<std::size_t>(k - 1)][0],
+                                kBases[static_cast<std::size_t>(k - 1)][1], 0.0);
   std::map<int, int> copy_of;  // reference link -> copied link
   for (const auto& j : ref.tree.joints) {
     const auto child = static_cast<std::size_t>(j.child_link);
     if (child >= ref.links.size() || kArmLinks.count(ref.links[child].name) == 0) continue;
-    if (c.tree.link_count >= kMaxLinks) return std::string("arm copy ") + std::to_string(k) + ": more than kMaxLinks";
+    if (c.tree.link_count >= kMaxLinks)
+      return std::string("arm copy ") + std::to_string(k) + ": more than kMaxLinks";
     const int link = static_cast<int>(c.tree.link_count++);
     kinematics::TreeJoint nj = j;
     nj.child_link = static_cast<std::int16_t>(link);
@@ -44,7 +49,8 @@ Result<int, std::string> add_arm_copy(cell::CellModel& c, const cell::CellModel&
     } else {
       nj.T_parent_joint = offset * j.T_parent_joint;  // hangs off the world (or a fixture)
     }
-    if (!c.tree.joints.push_back(nj)) return std::string("arm copy ") + std::to_string(k) + ": more than kMaxLinks joints";
+    if (!c.tree.joints.push_back(nj))
+      return std::string("arm copy ") + std::to_string(k) + ": more than kMaxLinks joints";
     copy_of[j.child_link] = link;
     cell::LinkSpec spec = ref.links[child];
     spec.name = prefix + spec.name;
@@ -53,7 +59,8 @@ Result<int, std::string> add_arm_copy(cell::CellModel& c, const cell::CellModel&
   }
   for (const auto& [a, b] : ref.disabled_pairs) {
     const auto ia = copy_of.find(a), ib = copy_of.find(b);
-    if (ia != copy_of.end() && ib != copy_of.end()) c.disabled_pairs.emplace_back(ia->second, ib->second);
+    if (ia != copy_of.end() && ib != copy_of.end())
+      c.disabled_pairs.emplace_back(ia->second, ib->second);
   }
   return k;
 }
@@ -85,13 +92,16 @@ bool clear_of_bases(Scalar x, Scalar y, Scalar radius_xy) {
 /// (hulls of random points) in between. The cell grows with the count at constant density.
 Result<std::vector<Placed>, std::string> place_statics(std::size_t count, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  const auto uni = [&](Scalar lo, Scalar hi) { return std::uniform_real_distribution<Scalar>(lo, hi)(rng); };
+  const auto uni = [&](Scalar lo, Scalar hi) {
+    return std::uniform_real_distribution<Scalar>(lo, hi)(rng);
+  };
   std::vector<Placed> out;
   // Centre of the robot grid; perimeter radius so that the area per body stays constant
   // (one body per square metre), at least 3 m.
   const Scalar cx = -1.1, cy = 1.2;
   const Scalar radius = std::max(3.0, std::sqrt(static_cast<Scalar>(count) / kPi));
-  const std::size_t fences = std::min<std::size_t>(count / 4, static_cast<std::size_t>(2.0 * kPi * radius / 1.3));
+  const std::size_t fences =
+      std::min<std::size_t>(count / 4, static_cast<std::size_t>(2.0 * kPi * radius / 1.3));
   for (std::size_t i = 0; i < fences; ++i) {
     const Scalar a = 2.0 * kPi * static_cast<Scalar>(i) / static_cast<Scalar>(fences);
     const Scalar x = cx + radius * std::cos(a), y = cy + radius * std::sin(a);
@@ -102,7 +112,8 @@ Result<std::vector<Placed>, std::string> place_statics(std::size_t count, std::u
   }
   for (std::size_t guard = 0; out.size() < count; ++guard) {
     const std::size_t i = out.size();
-    if (guard > 100 * count + 1000) return std::string("could not place ") + std::to_string(count) + " bodies";
+    if (guard > 100 * count + 1000)
+      return std::string("could not place ") + std::to_string(count) + " bodies";
     const Scalar r = radius * std::sqrt(uni(0.0, 1.0)) * 0.95;
     const Scalar a = uni(0.0, 2.0 * kPi);
     const Scalar x = cx + r * std::cos(a), y = cy + r * std::sin(a);
@@ -119,7 +130,8 @@ Result<std::vector<Placed>, std::string> place_statics(std::size_t count, std::u
       std::normal_distribution<Scalar> g(0.0, 1.0);
       std::vector<Vec3> pts;
       const int n = 12 + static_cast<int>(uni(0.0, 40.0));
-      for (int k = 0; k < n; ++k) pts.push_back(Vec3(g(rng), g(rng), g(rng)).normalized().cwiseProduct(axes));
+      for (int k = 0; k < n; ++k)
+        pts.push_back(Vec3(g(rng), g(rng), g(rng)).normalized().cwiseProduct(axes));
       auto hull = ConvexShape::hull(pts);
       if (!hull) return "fixture " + std::to_string(i) + ": " + hull.error().message;
       radius_xy = std::max(axes.x(), axes.y());
@@ -136,8 +148,8 @@ Result<std::vector<Placed>, std::string> place_statics(std::size_t count, std::u
 
 }  // namespace
 
-Result<ScaleCell, std::string> make_scale_cell(const cell::CellModel& reference, const ScaleCellSpec& spec,
-                                               int robot) {
+Result<ScaleCell, std::string> make_scale_cell(const cell::CellModel& reference,
+                                               const ScaleCellSpec& spec, int robot) {
   std::size_t ref_bodies = 0;
   for (const auto& l : reference.links) ref_bodies += l.collision.size();
   if (spec.robots < 1 || spec.robots > kMaxScaleRobots) {
@@ -147,11 +159,13 @@ Result<ScaleCell, std::string> make_scale_cell(const cell::CellModel& reference,
     return "robot " + std::to_string(robot) + ": need 0 (all) or 1.." + std::to_string(spec.robots);
   }
   if (spec.bodies < ref_bodies) {
-    return "bodies " + std::to_string(spec.bodies) + ": the reference cell alone has " + std::to_string(ref_bodies);
+    return "bodies " + std::to_string(spec.bodies) + ": the reference cell alone has " +
+           std::to_string(ref_bodies);
   }
   ScaleCell out;
   out.cell = reference;
-  out.cell.name = reference.name + "+scale" + std::to_string(spec.bodies) + "x" + std::to_string(spec.robots);
+  out.cell.name =
+      reference.name + "+scale" + std::to_string(spec.bodies) + "x" + std::to_string(spec.robots);
   for (int k = 2; k <= spec.robots; ++k) {
     auto r = add_arm_copy(out.cell, reference, k);
     if (!r) return r.error();
@@ -163,13 +177,15 @@ Result<ScaleCell, std::string> make_scale_cell(const cell::CellModel& reference,
     const auto mine = [&](std::size_t l) { return robot_of_link(out.cell.links[l].name) == robot; };
     for (std::size_t a = 0; a < nl; ++a)
       for (std::size_t b = a + 1; b < nl; ++b)
-        if (!mine(a) && !mine(b)) out.cell.disabled_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
+        if (!mine(a) && !mine(b))
+          out.cell.disabled_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
   }
   auto scene = Scene::from_cell(out.cell);
   if (!scene) return "scale cell: " + scene.error().message;
   out.scene = std::move(*scene);
   for (const auto& b : out.scene.bodies()) {
-    out.robot_of_body.push_back(robot_of_link(out.cell.links[static_cast<std::size_t>(b.link)].name));
+    out.robot_of_body.push_back(
+        robot_of_link(out.cell.links[static_cast<std::size_t>(b.link)].name));
   }
   const std::size_t moving_before = out.scene.body_count();
   out.generated = spec.bodies - ref_bodies;
@@ -184,14 +200,16 @@ Result<ScaleCell, std::string> make_scale_cell(const cell::CellModel& reference,
       if (!out.scene.body(static_cast<int>(m)).moving) continue;
       if (robot > 0 && out.robot_of_body[m] != robot) continue;
       auto pr = out.scene.add_pair(static_cast<int>(m), *b);
-      if (!pr) return "scale cell of " + std::to_string(spec.bodies) + " bodies, " + std::to_string(spec.robots) +
-                      " robot(s): " + pr.error().message;
+      if (!pr)
+        return "scale cell of " + std::to_string(spec.bodies) + " bodies, " +
+               std::to_string(spec.robots) + " robot(s): " + pr.error().message;
     }
   }
   return out;
 }
 
-std::vector<JointArray> random_configurations(const kinematics::Tree& tree, int n, std::uint64_t seed) {
+std::vector<JointArray> random_configurations(const kinematics::Tree& tree, int n,
+                                              std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::vector<JointArray> out;
   for (int i = 0; i < n; ++i) {

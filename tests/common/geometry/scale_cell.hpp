@@ -44,9 +44,11 @@ struct ScaleCell {
 /// Error text when the spec is out of range or the capacities (kMaxLinks, kMaxBodies,
 /// kMaxPairs) do not hold it.
 [[nodiscard]] Result<ScaleCell, std::string> make_scale_cell(const cell::CellModel& reference,
-                                                             const ScaleCellSpec& spec, int robot = 0);
+                                                             const ScaleCellSpec& spec,
+                                                             int robot = 0);
 
 /// n joint configurations drawn uniformly within the tree's joint limits (+-pi where unlimited).
-[[nodiscard]] std::vector<JointArray> random_configurations(const kinematics::Tree& tree, int n, std::uint64_t seed);
+[[nodiscard]] std::vector<JointArray> random_configurations(const kinematics::Tree& tree, int n,
+                                                            std::uint64_t seed);
 
 }  // namespace vigil::geometry::scale

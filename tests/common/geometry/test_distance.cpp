@@ -186,8 +186,8 @@ TEST_P(DistanceVsFcl, RandomPairs) {
       // inside both shapes (the middle of the EPA witnesses, inside both for most pairs) or
       // with a second, independent solver (libccd's MPR through FCL) that sees the overlap.
       const Vec3 mid = 0.5 * (r.point_a + r.point_b);
-      const bool common_point = surface_residual(a, Ta, mid) <= 1e-9 &&
-                                surface_residual(b, Tb, mid) <= 1e-9;
+      const bool common_point =
+          surface_residual(a, Ta, mid) <= 1e-9 && surface_residual(b, Tb, mid) <= 1e-9;
       ASSERT_TRUE(common_point || oracle::fcl_collide(oa, ob, fcl::GST_LIBCCD))
           << "pair " << i << " fcl " << d_fcl << " ours " << r.distance;
       ++fcl_off;
@@ -195,17 +195,19 @@ TEST_P(DistanceVsFcl, RandomPairs) {
       ++separated;
       ASSERT_EQ(r.status, DistanceStatus::Separated)
           << "pair " << i << " " << to_string(r.status) << " d=" << r.distance << " fcl=" << d_fcl
-          << "\nA " << a.params().transpose() << "\n" << Ta.matrix() << "\nB "
-          << b.params().transpose() << "\n" << Tb.matrix();
+          << "\nA " << a.params().transpose() << "\n"
+          << Ta.matrix() << "\nB " << b.params().transpose() << "\n"
+          << Tb.matrix();
       // Witness points on the surfaces, their distance the reported one; the normal's
       // separating plane proves the lower bound (optimality certificate, independent of GJK).
       // Curved rims: witnesses are chords of support points, inside by ~ tolerance x distance.
-      const auto cert = testing::certify(a, Ta, b, Tb, r.point_a, r.point_b, r.normal,
-                                         1e-6 + 2e-6 * r.distance);
+      const auto cert =
+          testing::certify(a, Ta, b, Tb, r.point_a, r.point_b, r.normal, 1e-6 + 2e-6 * r.distance);
       ASSERT_NEAR(cert.upper, r.distance, 1e-7)
           << "pair " << i << " residuals " << surface_residual(a, Ta, r.point_a) << " "
           << surface_residual(b, Tb, r.point_b);
-      ASSERT_GE(cert.lower, r.distance - (1e-7 + 2e-6 * (r.distance + a.inflation() + b.inflation())))
+      ASSERT_GE(cert.lower,
+                r.distance - (1e-7 + 2e-6 * (r.distance + a.inflation() + b.inflation())))
           << "pair " << i;
       const Scalar tol = 1e-6 + 1e-5 * d_fcl;
       if (std::abs(r.distance - d_fcl) > tol) {
@@ -234,9 +236,10 @@ TEST_P(DistanceVsFcl, RandomPairs) {
   EXPECT_GT(separated, kPairs / 5);
   // FCL's own GJK misses sometimes (boxes, thin shapes); it must stay rare.
   EXPECT_LT(fcl_off, kPairs / 50);
-  std::printf("%s-%s: %d separated (worst |ours - fcl| %.3g m where they agree; FCL off, ours "
-              "certified: %d), %d overlapping\n",
-              to_string(ka), to_string(kb), separated, worst, fcl_off, overlapping);
+  std::printf(
+      "%s-%s: %d separated (worst |ours - fcl| %.3g m where they agree; FCL off, ours "
+      "certified: %d), %d overlapping\n",
+      to_string(ka), to_string(kb), separated, worst, fcl_off, overlapping);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllKinds, DistanceVsFcl, ::testing::ValuesIn(testing::all_kind_pairs()),
@@ -246,10 +249,11 @@ TEST(DistanceProperties, NonNegativeWhenSeparatedAndNeverNan) {
   std::mt19937_64 rng(7);
   std::vector<ConvexShape> hulls;
   for (int i = 0; i < 8; ++i) hulls.push_back(testing::random_hull(rng, 40 + 60 * i, 0.3));
-  const ShapeKind ks[] = {ShapeKind::Sphere, ShapeKind::Box, ShapeKind::Cylinder,
+  const ShapeKind ks[] = {ShapeKind::Sphere,  ShapeKind::Box,  ShapeKind::Cylinder,
                           ShapeKind::Capsule, ShapeKind::Cone, ShapeKind::Hull};
   for (int i = 0; i < kPairs; ++i) {
-    const auto a = random_shape(rng, ks[i % 6], hulls), b = random_shape(rng, ks[(i / 6) % 6], hulls);
+    const auto a = random_shape(rng, ks[i % 6], hulls),
+               b = random_shape(rng, ks[(i / 6) % 6], hulls);
     const Iso3 Ta = random_pose(rng, 0.5), Tb = random_pose(rng, 0.5);
     const auto r = query(a, Ta, b, Tb);
     expect_finite(r);
@@ -284,7 +288,8 @@ TEST(DistanceThreshold, EarlyExitIsALowerBound) {
   for (int i = 0; i < 8; ++i) hulls.push_back(testing::random_hull(rng, 100, 0.2));
   int early = 0;
   for (int i = 0; i < kPairs; ++i) {
-    const auto a = random_shape(rng, ShapeKind::Hull, hulls), b = random_shape(rng, ShapeKind::Box, hulls);
+    const auto a = random_shape(rng, ShapeKind::Hull, hulls),
+               b = random_shape(rng, ShapeKind::Box, hulls);
     const Iso3 Ta = random_pose(rng, 1.0), Tb = random_pose(rng, 1.0);
     DistanceRequest req;
     req.threshold = 0.2;
@@ -404,7 +409,8 @@ TEST(DistancePinned, StackedCubesFaceToFace) {
 
 TEST(DistancePinned, TouchingBoxesHaveAFiniteDirection) {
   const auto a = ConvexShape::box(Vec3(1, 1, 1)), b = ConvexShape::box(Vec3(1, 1, 1));
-  for (const Vec3& c : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(1, 1, 1), Vec3(0.5, 0, 1)}) {
+  for (const Vec3& c :
+       {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(1, 1, 1), Vec3(0.5, 0, 1)}) {
     const auto r = query(a, Iso3::Identity(), b, at(c));
     expect_finite(r);
     EXPECT_EQ(r.status, DistanceStatus::Touching);
@@ -468,7 +474,8 @@ TEST(DistancePinned, LargeCoordinateOffsetsKeepPrecision) {
   for (int i = 0; i < 4; ++i) hulls.push_back(testing::random_hull(rng, 80, 0.3));
   const ShapeKind ks[] = {ShapeKind::Box, ShapeKind::Cylinder, ShapeKind::Capsule, ShapeKind::Hull};
   for (int i = 0; i < 2000; ++i) {
-    const auto a = random_shape(rng, ks[i % 4], hulls), b = random_shape(rng, ks[(i / 4) % 4], hulls);
+    const auto a = random_shape(rng, ks[i % 4], hulls),
+               b = random_shape(rng, ks[(i / 4) % 4], hulls);
     const Iso3 Ta = random_pose(rng, 0.6), Tb = random_pose(rng, 0.6);
     const Vec3 off(1e5, -1e5, 1e5);
     Iso3 Ta2 = Ta, Tb2 = Tb;
@@ -507,7 +514,8 @@ TEST(DistancePinned, SizeRatio25) {
     const auto rb = query(big, Iso3::Identity(), tiny_box, T);
     if (rb.status == DistanceStatus::Separated) {
       // FCL gets some of these wrong (the known failure); the certificate decides.
-      const auto cert = testing::certify(big, Iso3::Identity(), tiny_box, T, rb.point_a, rb.point_b, rb.normal);
+      const auto cert =
+          testing::certify(big, Iso3::Identity(), tiny_box, T, rb.point_a, rb.point_b, rb.normal);
       ASSERT_NEAR(cert.upper, rb.distance, 1e-9) << i;
       ASSERT_GE(cert.lower, rb.distance - 1e-6) << i;
     }
@@ -524,11 +532,12 @@ TEST(DistanceErrors, InvalidInputIsACollision) {
   EXPECT_TRUE(std::isfinite(r.distance));
   const auto neg = ConvexShape::box(Vec3(-1, 1, 1));
   EXPECT_FALSE(neg.valid());
-  EXPECT_EQ(query(neg, Iso3::Identity(), a, at(Vec3(5, 0, 0))).status, DistanceStatus::InvalidInput);
-  for (auto s : {DistanceStatus::NotRun, DistanceStatus::Separated, DistanceStatus::Touching,
-                 DistanceStatus::BeyondThreshold, DistanceStatus::Overlap,
-                 DistanceStatus::PenetrationFailed, DistanceStatus::IterationLimit,
-                 DistanceStatus::InvalidInput}) {
+  EXPECT_EQ(query(neg, Iso3::Identity(), a, at(Vec3(5, 0, 0))).status,
+            DistanceStatus::InvalidInput);
+  for (auto s :
+       {DistanceStatus::NotRun, DistanceStatus::Separated, DistanceStatus::Touching,
+        DistanceStatus::BeyondThreshold, DistanceStatus::Overlap, DistanceStatus::PenetrationFailed,
+        DistanceStatus::IterationLimit, DistanceStatus::InvalidInput}) {
     EXPECT_STRNE(to_string(s), "unknown");
   }
 }

@@ -1,5 +1,5 @@
-// EPA penetration depth: the translation certificate, FCL's signed distance as oracle, shipped and foreign
-// meshes (Debian's assimp-testmodels) at seeded random poses.
+// EPA penetration depth: the translation certificate, FCL's signed distance as oracle, shipped and
+// foreign meshes (Debian's assimp-testmodels) at seeded random poses.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -36,8 +36,8 @@ Iso3 shifted(const Iso3& T, const Vec3& d) {
 // FCL's signed distance (enable_signed_distance, libccd's GJK + EPA inside FCL): depth and
 // normal; false when FCL reports no penetration. FCL's contact depths (collide with contacts)
 // are not usable as an oracle: FCL 0.7 returns negative "depths" for most convex pairs.
-bool fcl_penetration(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b,
-                     Scalar& depth, Vec3& normal) {
+bool fcl_penetration(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b, Scalar& depth,
+                     Vec3& normal) {
   fcl::DistanceRequestd req;
   req.enable_signed_distance = true;
   req.enable_nearest_points = true;
@@ -128,9 +128,10 @@ void check_overlap(const ConvexShape& a, const Iso3& Ta, const ConvexShape& b, c
 }
 
 void report(const char* name, const Tally& t) {
-  std::printf("%s: %d overlaps, %d agree with FCL (worst %.3g m), FCL off %d (ours certified), "
-              "FCL saw no contact %d, worst depth gap %.3g m\n",
-              name, t.overlaps, t.agree, t.worst_agree, t.fcl_off, t.fcl_missed, t.worst_gap);
+  std::printf(
+      "%s: %d overlaps, %d agree with FCL (worst %.3g m), FCL off %d (ours certified), "
+      "FCL saw no contact %d, worst depth gap %.3g m\n",
+      name, t.overlaps, t.agree, t.worst_agree, t.fcl_off, t.fcl_missed, t.worst_gap);
 }
 
 class PenetrationVsFcl : public ::testing::TestWithParam<std::pair<ShapeKind, ShapeKind>> {};

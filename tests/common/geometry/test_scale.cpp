@@ -42,14 +42,17 @@ TEST(ScaleCell, SameSpecSameCellAndTheCountsAskedFor) {
       EXPECT_TRUE(x.T_link_body.isApprox(y.T_link_body, 0.0)) << x.name;
     }
     for (std::size_t p = 0; p < a->scene.pair_count(); ++p) {
-      EXPECT_EQ(a->scene.pair(static_cast<int>(p)).body_a, b->scene.pair(static_cast<int>(p)).body_a);
-      EXPECT_EQ(a->scene.pair(static_cast<int>(p)).body_b, b->scene.pair(static_cast<int>(p)).body_b);
+      EXPECT_EQ(a->scene.pair(static_cast<int>(p)).body_a,
+                b->scene.pair(static_cast<int>(p)).body_a);
+      EXPECT_EQ(a->scene.pair(static_cast<int>(p)).body_b,
+                b->scene.pair(static_cast<int>(p)).body_b);
     }
     auto other = make_scale_cell(reference(), {bodies, 1, 2});
     ASSERT_TRUE(other) << other.error();
     if (bodies > 25) {
-      EXPECT_FALSE(other->scene.body(static_cast<int>(bodies - 1)).T_link_body.isApprox(
-          a->scene.body(static_cast<int>(bodies - 1)).T_link_body, 1e-9))
+      EXPECT_FALSE(
+          other->scene.body(static_cast<int>(bodies - 1))
+              .T_link_body.isApprox(a->scene.body(static_cast<int>(bodies - 1)).T_link_body, 1e-9))
           << "another seed places the obstacles elsewhere";
     }
   }
@@ -119,7 +122,8 @@ TEST(ScaleCell, RobotScenesHoldExactlyTheirPairs) {
         const ScenePair& sp = s.pair(static_cast<int>(p));
         const auto fp = static_cast<std::size_t>(c->scene.find_pair(sp.body_a, sp.body_b));
         // Warm starts differ (other queries before): both within GJK's relative tolerance.
-        ASSERT_NEAR(part->pairs[p].distance, full->pairs[fp].distance, 1e-9 + 4e-6 * std::abs(full->pairs[fp].distance))
+        ASSERT_NEAR(part->pairs[p].distance, full->pairs[fp].distance,
+                    1e-9 + 4e-6 * std::abs(full->pairs[fp].distance))
             << s.pair_name(static_cast<int>(p));
       }
     }
@@ -166,10 +170,12 @@ TEST(ScaleCell, ClearanceMatchesEveryPairComputedExactly) {
         ASSERT_LE(pd.distance, truth[p] + tol) << s.pair_name(static_cast<int>(p));
         ++bounds;
       }
-      ASSERT_EQ(under.count(static_cast<int>(p)) == 1, truth[p] < sp.d_low) << s.pair_name(static_cast<int>(p));
+      ASSERT_EQ(under.count(static_cast<int>(p)) == 1, truth[p] < sp.d_low)
+          << s.pair_name(static_cast<int>(p));
     }
     ASSERT_NEAR(res->min_distance, best, 1e-9 + 2e-6 * std::abs(best));
-    ASSERT_NEAR(truth[static_cast<std::size_t>(res->closest_pair)], best, 2e-9 + 4e-6 * std::abs(best));
+    ASSERT_NEAR(truth[static_cast<std::size_t>(res->closest_pair)], best,
+                2e-9 + 4e-6 * std::abs(best));
   }
   EXPECT_GT(bounds, 60u * 4000u) << "most pairs are culled";
   EXPECT_GT(exact, 60u * 5u);
@@ -186,8 +192,9 @@ TEST(ScaleCell, FixedBodiesFollowTheirLinkPose) {
   moved = P;
   Iso3 shift = Iso3::Identity();
   shift.translation() = Vec3(0.7, -0.2, 0.0);
-  for (std::size_t l = 0; l < c->cell.links.size(); ++l) moved[l] = shift * P[l];  // world moved under the cell
-  moved[1] = P[1];  // ... but not the pedestal: its pairs change
+  for (std::size_t l = 0; l < c->cell.links.size(); ++l)
+    moved[l] = shift * P[l];  // world moved under the cell
+  moved[1] = P[1];            // ... but not the pedestal: its pairs change
   ClearanceRequest req;
   auto a = std::make_unique<ClearanceResult>();
   auto b = std::make_unique<ClearanceResult>();
@@ -200,7 +207,8 @@ TEST(ScaleCell, FixedBodiesFollowTheirLinkPose) {
     ASSERT_EQ(a->min_distance, b->min_distance);
     ASSERT_EQ(a->exact_queries, b->exact_queries);
     for (std::size_t p = 0; p < c->scene.pair_count(); ++p) {
-      ASSERT_EQ(a->pairs[p].distance, b->pairs[p].distance) << c->scene.pair_name(static_cast<int>(p));
+      ASSERT_EQ(a->pairs[p].distance, b->pairs[p].distance)
+          << c->scene.pair_name(static_cast<int>(p));
       ASSERT_EQ(a->pairs[p].status, b->pairs[p].status) << c->scene.pair_name(static_cast<int>(p));
     }
   }

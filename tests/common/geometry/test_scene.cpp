@@ -76,12 +76,18 @@ cell::CellModel toy_cell() {
     s.size = size;
     return s;
   };
-  c.links[1].collision.push_back(shape(cell::ShapeKind::Cylinder, at(Vec3(0, 0, 0.25)), 0.08, 0.5, Vec3::Zero()));
-  c.links[2].collision.push_back(shape(cell::ShapeKind::Box, at(Vec3(0.3, 0, 0)), 0, 0, Vec3(0.6, 0.1, 0.1)));
-  c.links[2].collision.push_back(shape(cell::ShapeKind::Sphere, at(Vec3(0.6, 0, 0)), 0.06, 0, Vec3::Zero()));
-  c.links[3].collision.push_back(shape(cell::ShapeKind::Capsule, at(Vec3(0.05, 0, 0)), 0.03, 0.1, Vec3::Zero()));
-  c.links[4].collision.push_back(shape(cell::ShapeKind::Box, Iso3::Identity(), 0, 0, Vec3(0.2, 0.2, 0.6)));
-  c.links[5].collision.push_back(shape(cell::ShapeKind::Cone, Iso3::Identity(), 0.1, 0.4, Vec3::Zero()));
+  c.links[1].collision.push_back(
+      shape(cell::ShapeKind::Cylinder, at(Vec3(0, 0, 0.25)), 0.08, 0.5, Vec3::Zero()));
+  c.links[2].collision.push_back(
+      shape(cell::ShapeKind::Box, at(Vec3(0.3, 0, 0)), 0, 0, Vec3(0.6, 0.1, 0.1)));
+  c.links[2].collision.push_back(
+      shape(cell::ShapeKind::Sphere, at(Vec3(0.6, 0, 0)), 0.06, 0, Vec3::Zero()));
+  c.links[3].collision.push_back(
+      shape(cell::ShapeKind::Capsule, at(Vec3(0.05, 0, 0)), 0.03, 0.1, Vec3::Zero()));
+  c.links[4].collision.push_back(
+      shape(cell::ShapeKind::Box, Iso3::Identity(), 0, 0, Vec3(0.2, 0.2, 0.6)));
+  c.links[5].collision.push_back(
+      shape(cell::ShapeKind::Cone, Iso3::Identity(), 0.1, 0.4, Vec3::Zero()));
   c.disabled_pairs.emplace_back(3, 1);  // tool vs l1, as an SRDF would
   return c;
 }
@@ -121,7 +127,8 @@ TEST(SceneBuild, PairListSkipsSameLinkAdjacentDisabledAndRigid) {
   for (const auto& b : scene->bodies()) {
     for (const Vec3& c : b.shape.core_points(64)) {
       const Vec3 p = b.T_link_body * c;
-      EXPECT_LE((p - b.sphere_link.centre).norm(), b.sphere_link.radius - b.shape.inflation() + 1e-12);
+      EXPECT_LE((p - b.sphere_link.centre).norm(),
+                b.sphere_link.radius - b.shape.inflation() + 1e-12);
     }
   }
   EXPECT_FALSE(scene->body(0).moving == false);
@@ -145,7 +152,8 @@ TEST(SceneQuery, MatchesBruteForceAndKeepsItsPromises) {
     scene->tree().forward(q, P);
     const auto all = brute_force(*scene, P);
     Scalar best = std::numeric_limits<Scalar>::infinity();
-    for (const auto& r : all) best = std::min(best, counts_as_collision(r.status) ? std::min(r.distance, 0.0) : r.distance);
+    for (const auto& r : all)
+      best = std::min(best, counts_as_collision(r.status) ? std::min(r.distance, 0.0) : r.distance);
     // Warm-started vs cold GJK: both within the relative tolerance of the true distance.
     const Scalar tol = 1e-9 + 2e-6 * std::abs(best) + 2e-6 * 0.1;
     ASSERT_NEAR(res.min_distance, best, tol) << i;
@@ -164,13 +172,17 @@ TEST(SceneQuery, MatchesBruteForceAndKeepsItsPromises) {
         ASSERT_TRUE(pd.exact) << i << " pair " << k;
       }
       if (pd.exact) {
-        ASSERT_NEAR(pd.distance, std::min(all[k].distance, counts_as_collision(all[k].status) ? 0.0 : all[k].distance), tol);
+        ASSERT_NEAR(
+            pd.distance,
+            std::min(all[k].distance, counts_as_collision(all[k].status) ? 0.0 : all[k].distance),
+            tol);
       } else {
         ASSERT_LE(pd.distance, all[k].distance + tol) << i << " pair " << k;
         ++culled;
       }
       ASSERT_EQ(under.count(static_cast<int>(k)) == 1,
-                all[k].distance < scene->pair(static_cast<int>(k)).d_low || counts_as_collision(all[k].status))
+                all[k].distance < scene->pair(static_cast<int>(k)).d_low ||
+                    counts_as_collision(all[k].status))
           << i << " pair " << k;
     }
     ASSERT_EQ(res.collision, best < 0.0 && res.closest_status != DistanceStatus::Touching);
@@ -300,7 +312,8 @@ TEST(SceneBuild, ErrorsNameTheLink) {
   EXPECT_EQ(over.error().code, GeometryError::TooManyBodies);
   EXPECT_FALSE(manual.add_pair(0, 0));
   Scene fresh;
-  EXPECT_EQ(fresh.add_body("bad link", -1, ConvexShape::sphere(0.1)).error().code, GeometryError::BadLink);
+  EXPECT_EQ(fresh.add_body("bad link", -1, ConvexShape::sphere(0.1)).error().code,
+            GeometryError::BadLink);
 }
 
 // ---- The reference cell ----
@@ -343,7 +356,8 @@ TEST_F(ReferenceCell, MeshesBecomeHullsAndPairsFollowTheSrdf) {
   }
   EXPECT_EQ(hulls, 4);
   for (const auto& p : scene->pairs()) {
-    EXPECT_FALSE(cell_->collision_disabled(p.link_a, p.link_b)) << scene->pair_name(&p - scene->pairs().data());
+    EXPECT_FALSE(cell_->collision_disabled(p.link_a, p.link_b))
+        << scene->pair_name(&p - scene->pairs().data());
   }
   std::printf("reference cell: %zu bodies, %zu pairs\n", scene->body_count(), scene->pair_count());
 }
@@ -366,7 +380,8 @@ TEST_F(ReferenceCell, ClearanceAgreesWithBruteForceAndFcl) {
     Scalar best = std::numeric_limits<Scalar>::infinity();
     std::size_t best_k = 0;
     for (std::size_t k = 0; k < all.size(); ++k) {
-      const Scalar d = counts_as_collision(all[k].status) ? std::min(all[k].distance, 0.0) : all[k].distance;
+      const Scalar d =
+          counts_as_collision(all[k].status) ? std::min(all[k].distance, 0.0) : all[k].distance;
       if (d < best) {
         best = d;
         best_k = k;
@@ -378,8 +393,10 @@ TEST_F(ReferenceCell, ClearanceAgreesWithBruteForceAndFcl) {
       const auto& p = scene->pair(static_cast<int>(best_k));
       const auto& a = scene->body(p.body_a);
       const auto& b = scene->body(p.body_b);
-      fcl::CollisionObjectd oa(geoms[p.body_a], oracle::to_fcl(P[static_cast<std::size_t>(a.link)] * a.T_link_body));
-      fcl::CollisionObjectd ob(geoms[p.body_b], oracle::to_fcl(P[static_cast<std::size_t>(b.link)] * b.T_link_body));
+      fcl::CollisionObjectd oa(geoms[p.body_a],
+                               oracle::to_fcl(P[static_cast<std::size_t>(a.link)] * a.T_link_body));
+      fcl::CollisionObjectd ob(geoms[p.body_b],
+                               oracle::to_fcl(P[static_cast<std::size_t>(b.link)] * b.T_link_body));
       const double d = oracle::fcl_distance(oa, ob);
       if (std::abs(best - d) > 1e-6 + 1e-5 * d) {
         // FCL off (its known GJK misses): ours must then be certified and below FCL.
@@ -403,13 +420,15 @@ TEST_F(ReferenceCell, RandomMeshBodiesPairwiseAgainstFcl) {
   ASSERT_TRUE(scene);
   std::vector<int> hulls;
   for (std::size_t i = 0; i < scene->body_count(); ++i) {
-    if (scene->body(static_cast<int>(i)).shape.kind() == ShapeKind::Hull) hulls.push_back(static_cast<int>(i));
+    if (scene->body(static_cast<int>(i)).shape.kind() == ShapeKind::Hull)
+      hulls.push_back(static_cast<int>(i));
   }
   std::mt19937_64 rng(24);
   int checked = 0;
   for (int i = 0; i < 2000; ++i) {
     const auto& a = scene->body(hulls[static_cast<std::size_t>(i) % hulls.size()]).shape;
-    const auto& b = scene->body(hulls[(static_cast<std::size_t>(i) / hulls.size()) % hulls.size()]).shape;
+    const auto& b =
+        scene->body(hulls[(static_cast<std::size_t>(i) / hulls.size()) % hulls.size()]).shape;
     const Iso3 Ta = testing::random_pose(rng, 0.4), Tb = testing::random_pose(rng, 0.4);
     DistanceResult r;
     distance(a, Ta, b, Tb, {}, r);

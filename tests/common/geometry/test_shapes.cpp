@@ -32,17 +32,20 @@ void write(const fs::path& p, const std::string& text) {
   f << text;
 }
 
-void write_binary_stl(const fs::path& p, const std::vector<std::array<Vec3, 3>>& tris, int declared = -1) {
+void write_binary_stl(const fs::path& p, const std::vector<std::array<Vec3, 3>>& tris,
+                      int declared = -1) {
   std::ofstream f(p, std::ios::binary);
   char header[80] = {};
   std::strcpy(header, "solid-looking header of a binary STL");
   f.write(header, 80);
-  const std::uint32_t n = declared < 0 ? static_cast<std::uint32_t>(tris.size()) : static_cast<std::uint32_t>(declared);
+  const std::uint32_t n =
+      declared < 0 ? static_cast<std::uint32_t>(tris.size()) : static_cast<std::uint32_t>(declared);
   f.write(reinterpret_cast<const char*>(&n), 4);
   for (const auto& t : tris) {
     float rec[12] = {0, 0, 1};
     for (int k = 0; k < 3; ++k) {
-      for (int c = 0; c < 3; ++c) rec[3 + 3 * k + c] = static_cast<float>(t[static_cast<std::size_t>(k)][c]);
+      for (int c = 0; c < 3; ++c)
+        rec[3 + 3 * k + c] = static_cast<float>(t[static_cast<std::size_t>(k)][c]);
     }
     f.write(reinterpret_cast<const char*>(rec), 48);
     const std::uint16_t attr = 0;
@@ -62,14 +65,19 @@ TEST(MeshIo, BinaryAsciiStlAndObj) {
   ASSERT_TRUE(v) << v.error().message;
   EXPECT_EQ(v->size(), 4u);  // distinct vertices: each corner is in three triangles
   const auto ascii = tmp("a.STL");
-  write(ascii, "solid t\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 0\n endloop\nendfacet\n"
-               "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 0 2\n endloop\nendfacet\nendsolid t\n");
+  write(ascii,
+        "solid t\nfacet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 1 "
+        "0\n endloop\nendfacet\n"
+        "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 0 2\n "
+        "endloop\nendfacet\nendsolid t\n");
   auto va = load_mesh_vertices(ascii, Vec3(2, 2, 2));
   ASSERT_TRUE(va) << va.error().message;
   EXPECT_EQ(va->size(), 4u);
   EXPECT_EQ((*va)[3], Vec3(0, 0, 4));  // first-occurrence order kept
   const auto obj = tmp("t.obj");
-  write(obj, "# tetra\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\nf 1 3 2\nf 1//1 2//1 4//1\nf -4 -1 -2\n");
+  write(obj,
+        "# tetra\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvn 0 0 1\nf 1 3 2\nf 1//1 2//1 4//1\nf -4 -1 "
+        "-2\n");
   auto vo = load_mesh_vertices(obj);
   ASSERT_TRUE(vo) << vo.error().message;
   EXPECT_EQ(vo->size(), 4u);
@@ -88,8 +96,10 @@ TEST(MeshIo, HugeCoordinatesAreRefused) {
   auto r = load_mesh_vertices(f);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, GeometryError::InvalidShape);
-  EXPECT_NE(r.error().message.find("huge.stl:triangle 4 vertex 3"), std::string::npos) << r.error().message;
-  EXPECT_NE(r.error().message.find("vertex coordinate 1e+37 m (after scaling) above kMaxCoordinateM = 100 m"),
+  EXPECT_NE(r.error().message.find("huge.stl:triangle 4 vertex 3"), std::string::npos)
+      << r.error().message;
+  EXPECT_NE(r.error().message.find(
+                "vertex coordinate 1e+37 m (after scaling) above kMaxCoordinateM = 100 m"),
             std::string::npos)
       << r.error().message;
   // Scaling counts: 20000 m is too far, 20000 mm (scale 1e-3) = 20 m is fine.
@@ -118,7 +128,8 @@ TEST(MeshIo, CountsAreCheckedBeforeTheHull) {
   auto r = load_mesh_vertices(f);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().code, GeometryError::TooManyVertices);
-  EXPECT_NE(r.error().message.find("million.stl:header: more than kMaxMeshTriangles = 200000"), std::string::npos)
+  EXPECT_NE(r.error().message.find("million.stl:header: more than kMaxMeshTriangles = 200000"),
+            std::string::npos)
       << r.error().message;
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
   // Distinct OBJ vertices above kMaxMeshVertices: refused while reading.
@@ -127,7 +138,8 @@ TEST(MeshIo, CountsAreCheckedBeforeTheHull) {
   write(tmp("many.obj"), obj);
   r = load_mesh_vertices(tmp("many.obj"), Vec3::Constant(1e-4));
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("kMaxMeshVertices = 100000"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("kMaxMeshVertices = 100000"), std::string::npos)
+      << r.error().message;
   std::vector<Vec3> many(kMaxMeshVertices + 1, Vec3::Zero());
   auto h = ConvexShape::hull(many, 0.0);
   ASSERT_FALSE(h);
@@ -162,7 +174,8 @@ TEST(MeshIo, ErrorsNameFileAndLine) {
   write_binary_stl(b, tetra(), 10);  // declares 10, holds 4
   r = load_mesh_vertices(b);
   ASSERT_FALSE(r);
-  EXPECT_NE(r.error().message.find("declares 10 triangles"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("declares 10 triangles"), std::string::npos)
+      << r.error().message;
 
   auto nan_tris = tetra();
   nan_tris[2][1] = Vec3(std::nan(""), 0, 0);
@@ -233,7 +246,8 @@ TEST(Hull, FiveThousandTriangleMeshBecomesItsHull) {
   const int nu = 50, nv = 50;
   auto p = [&](int i, int j) {
     const Scalar th = kPi * i / nv, ph = 2 * kPi * j / nu;
-    return Vec3(0.1 * std::sin(th) * std::cos(ph), 0.15 * std::sin(th) * std::sin(ph), 0.2 * std::cos(th));
+    return Vec3(0.1 * std::sin(th) * std::cos(ph), 0.15 * std::sin(th) * std::sin(ph),
+                0.2 * std::cos(th));
   };
   for (int i = 0; i < nv; ++i) {
     for (int j = 0; j < nu; ++j) {
@@ -259,11 +273,13 @@ TEST(Hull, FiveThousandTriangleMeshBecomesItsHull) {
 TEST(Shapes, SupportOfPrimitivesIsOnTheSurfaceAndMaximal) {
   std::mt19937_64 rng(32);
   std::normal_distribution<Scalar> g(0.0, 1.0);
-  const std::vector<ConvexShape> shapes = {
-      ConvexShape::sphere(0.2),        ConvexShape::box(Vec3(0.1, 0.2, 0.3)),
-      ConvexShape::cylinder(0.1, 0.4), ConvexShape::capsule(0.05, 0.3),
-      ConvexShape::cone(0.2, 0.0, 0.3), ConvexShape::cone(0.2, 0.1, 0.3),
-      ConvexShape::box(Vec3(0.1, 0.2, 0.3), 0.01)};
+  const std::vector<ConvexShape> shapes = {ConvexShape::sphere(0.2),
+                                           ConvexShape::box(Vec3(0.1, 0.2, 0.3)),
+                                           ConvexShape::cylinder(0.1, 0.4),
+                                           ConvexShape::capsule(0.05, 0.3),
+                                           ConvexShape::cone(0.2, 0.0, 0.3),
+                                           ConvexShape::cone(0.2, 0.1, 0.3),
+                                           ConvexShape::box(Vec3(0.1, 0.2, 0.3), 0.01)};
   for (const auto& s : shapes) {
     ASSERT_TRUE(s.valid());
     const auto pts = s.core_points(256);
@@ -271,7 +287,8 @@ TEST(Shapes, SupportOfPrimitivesIsOnTheSurfaceAndMaximal) {
       const Vec3 d(g(rng), g(rng), g(rng));
       int hint = 0;
       const Vec3 sp = s.support(d, hint);
-      EXPECT_NEAR(testing::surface_residual(s, Iso3::Identity(), sp), 0.0, 1e-12) << to_string(s.kind());
+      EXPECT_NEAR(testing::surface_residual(s, Iso3::Identity(), sp), 0.0, 1e-12)
+          << to_string(s.kind());
       // No sampled point of the shape lies farther along d.
       const Scalar dn = d.norm();
       for (const Vec3& p : pts) {
@@ -288,7 +305,7 @@ TEST(Bounds, SphereAabbObbEncloseTheShape) {
   std::mt19937_64 rng(33);
   std::normal_distribution<Scalar> g(0.0, 1.0);
   std::vector<ConvexShape> shapes = {
-      ConvexShape::sphere(0.2, 0.01),  ConvexShape::box(Vec3(0.1, 0.2, 0.3)),
+      ConvexShape::sphere(0.2, 0.01), ConvexShape::box(Vec3(0.1, 0.2, 0.3)),
       ConvexShape::cylinder(0.1, 0.4), ConvexShape::capsule(0.05, 0.3),
       ConvexShape::cone(0.2, 0.05, 0.3)};
   for (int i = 0; i < 5; ++i) {
@@ -304,7 +321,8 @@ TEST(Bounds, SphereAabbObbEncloseTheShape) {
       int hint = 0;
       const Vec3 p = s.support(d, hint);  // extreme points of the inflated shape
       EXPECT_LE((p - b.sphere.centre).norm(), b.sphere.radius + 1e-9) << to_string(s.kind());
-      EXPECT_TRUE((p.array() >= b.aabb.min.array() - 1e-9).all() && (p.array() <= b.aabb.max.array() + 1e-9).all());
+      EXPECT_TRUE((p.array() >= b.aabb.min.array() - 1e-9).all() &&
+                  (p.array() <= b.aabb.max.array() + 1e-9).all());
       const Vec3 q = b.obb.R.transpose() * (p - b.obb.centre);
       EXPECT_TRUE((q.cwiseAbs().array() <= b.obb.half.array() + 1e-9).all()) << to_string(s.kind());
     }

@@ -15,7 +15,7 @@ namespace vigil::geometry::testing {
 /// Every unordered pair of shape kinds (21), for parameterised tests.
 inline std::vector<std::pair<ShapeKind, ShapeKind>> all_kind_pairs() {
   std::vector<std::pair<ShapeKind, ShapeKind>> v;
-  const ShapeKind ks[] = {ShapeKind::Sphere, ShapeKind::Box, ShapeKind::Cylinder,
+  const ShapeKind ks[] = {ShapeKind::Sphere,  ShapeKind::Box,  ShapeKind::Cylinder,
                           ShapeKind::Capsule, ShapeKind::Cone, ShapeKind::Hull};
   for (int i = 0; i < 6; ++i) {
     for (int j = i; j < 6; ++j) v.emplace_back(ks[i], ks[j]);
@@ -59,15 +59,22 @@ inline ConvexShape random_hull(std::mt19937_64& rng, int n, Scalar size) {
   return h ? *h : ConvexShape::sphere(size);
 }
 
-inline ConvexShape random_shape(std::mt19937_64& rng, ShapeKind k, const std::vector<ConvexShape>& hulls) {
+inline ConvexShape random_shape(std::mt19937_64& rng, ShapeKind k,
+                                const std::vector<ConvexShape>& hulls) {
   std::uniform_real_distribution<Scalar> u(0.02, 0.4);
   switch (k) {
-    case ShapeKind::Sphere: return ConvexShape::sphere(u(rng));
-    case ShapeKind::Box: return ConvexShape::box(Vec3(u(rng), u(rng), u(rng)));
-    case ShapeKind::Cylinder: return ConvexShape::cylinder(u(rng), u(rng));
-    case ShapeKind::Capsule: return ConvexShape::capsule(u(rng), u(rng));
-    case ShapeKind::Cone: return ConvexShape::cone(u(rng), 0.0, u(rng));
-    case ShapeKind::Hull: return hulls[std::uniform_int_distribution<std::size_t>(0, hulls.size() - 1)(rng)];
+    case ShapeKind::Sphere:
+      return ConvexShape::sphere(u(rng));
+    case ShapeKind::Box:
+      return ConvexShape::box(Vec3(u(rng), u(rng), u(rng)));
+    case ShapeKind::Cylinder:
+      return ConvexShape::cylinder(u(rng), u(rng));
+    case ShapeKind::Capsule:
+      return ConvexShape::capsule(u(rng), u(rng));
+    case ShapeKind::Cone:
+      return ConvexShape::cone(u(rng), 0.0, u(rng));
+    case ShapeKind::Hull:
+      return hulls[std::uniform_int_distribution<std::size_t>(0, hulls.size() - 1)(rng)];
   }
   return ConvexShape::sphere(0.1);
 }
@@ -79,7 +86,9 @@ inline Scalar surface_residual(const ConvexShape& s, const Iso3& T, const Vec3& 
   const Vec3& q = s.params();
   Scalar core = 0.0;
   switch (s.core()) {
-    case CoreKind::Point: core = p.norm(); break;
+    case CoreKind::Point:
+      core = p.norm();
+      break;
     case CoreKind::Segment: {
       const Scalar z = std::clamp(p.z(), -q.z(), q.z());
       core = (p - Vec3(0, 0, z)).norm();
@@ -102,7 +111,8 @@ inline Scalar surface_residual(const ConvexShape& s, const Iso3& T, const Vec3& 
       const Scalar qx = std::hypot(p.x(), p.y()), qy = p.z();
       const Scalar k1x = r2, k1y = h, k2x = r2 - r1, k2y = 2.0 * h;
       const Scalar cax = qx - std::min(qx, qy < 0.0 ? r1 : r2), cay = std::abs(qy) - h;
-      const Scalar t = std::clamp(((k1x - qx) * k2x + (k1y - qy) * k2y) / (k2x * k2x + k2y * k2y), 0.0, 1.0);
+      const Scalar t =
+          std::clamp(((k1x - qx) * k2x + (k1y - qy) * k2y) / (k2x * k2x + k2y * k2y), 0.0, 1.0);
       const Scalar cbx = qx - k1x + k2x * t, cby = qy - k1y + k2y * t;
       const Scalar sgn = (cbx < 0.0 && cay < 0.0) ? -1.0 : 1.0;
       core = sgn * std::sqrt(std::min(cax * cax + cay * cay, cbx * cbx + cby * cby));

@@ -61,7 +61,8 @@ ArmJoints random_q(std::mt19937_64& rng, const ArmKinematics& k) {
 
 Scalar wrapped_diff(const ArmJoints& a, const ArmJoints& b) {
   Scalar m = 0.0;
-  for (std::size_t i = 0; i < kArmJoints; ++i) m = std::max(m, std::abs(std::remainder(a[i] - b[i], 2 * kPi)));
+  for (std::size_t i = 0; i < kArmJoints; ++i)
+    m = std::max(m, std::abs(std::remainder(a[i] - b[i], 2 * kPi)));
   return m;
 }
 
@@ -69,22 +70,30 @@ TEST(ArmFk, HandComputedDhPoses) {
   const ArmKinematics k;  // base = world, tool = flange
   const Scalar a1 = 0.075, a2 = 0.270, a3 = 0.090, d1 = 0.335, d4 = 0.295, d6 = 0.080;
   // Zero pose: upper arm along +x, elbow offset back by a3, forearm and flange straight up.
-  expect_pose(k.flange_pose(deg(0, 0, 0, 0, 0, 0)), Vec3(a1 + a2 - a3, 0, d1 + d4 + d6), Mat3::Identity(), "zero");
+  expect_pose(k.flange_pose(deg(0, 0, 0, 0, 0, 0)), Vec3(a1 + a2 - a3, 0, d1 + d4 + d6),
+              Mat3::Identity(), "zero");
   // J1 +90: the whole arm turned to +y.
-  expect_pose(k.flange_pose(deg(90, 0, 0, 0, 0, 0)), Vec3(0, a1 + a2 - a3, d1 + d4 + d6), Rz(kPi / 2), "J1 90");
+  expect_pose(k.flange_pose(deg(90, 0, 0, 0, 0, 0)), Vec3(0, a1 + a2 - a3, d1 + d4 + d6),
+              Rz(kPi / 2), "J1 90");
   // Ready pose: upper arm up, forearm horizontal forward, flange facing +x.
-  expect_pose(k.flange_pose(deg(0, -90, 180, 0, 0, 0)), Vec3(a1 + d4 + d6, 0, d1 + a2 + a3), Ry(kPi / 2), "ready");
+  expect_pose(k.flange_pose(deg(0, -90, 180, 0, 0, 0)), Vec3(a1 + d4 + d6, 0, d1 + a2 + a3),
+              Ry(kPi / 2), "ready");
   // Elbow +90 from zero: forearm forward, offset a3 now points up.
-  expect_pose(k.flange_pose(deg(0, 0, 90, 0, 0, 0)), Vec3(a1 + a2 + d4 + d6, 0, d1 + a3), Ry(kPi / 2), "J3 90");
+  expect_pose(k.flange_pose(deg(0, 0, 90, 0, 0, 0)), Vec3(a1 + a2 + d4 + d6, 0, d1 + a3),
+              Ry(kPi / 2), "J3 90");
   // Wrist bend J5 +90: flange axis turns from +z to +x about the wrist centre.
-  expect_pose(k.flange_pose(deg(0, 0, 0, 0, 90, 0)), Vec3(a1 + a2 - a3 + d6, 0, d1 + d4), Ry(kPi / 2), "J5 90");
+  expect_pose(k.flange_pose(deg(0, 0, 0, 0, 90, 0)), Vec3(a1 + a2 - a3 + d6, 0, d1 + d4),
+              Ry(kPi / 2), "J5 90");
   // J4 +90 then J5 +90: flange axis along +y.
-  expect_pose(k.flange_pose(deg(0, 0, 0, 90, 90, 0)), Vec3(a1 + a2 - a3, d6, d1 + d4), Rz(kPi / 2) * Ry(kPi / 2),
-              "J4 90 J5 90");
+  expect_pose(k.flange_pose(deg(0, 0, 0, 90, 90, 0)), Vec3(a1 + a2 - a3, d6, d1 + d4),
+              Rz(kPi / 2) * Ry(kPi / 2), "J4 90 J5 90");
   // J6 only turns the flange about its own axis.
-  expect_pose(k.flange_pose(deg(0, 0, 0, 0, 0, 30)), Vec3(a1 + a2 - a3, 0, d1 + d4 + d6), Rz(deg2rad(30)), "J6 30");
+  expect_pose(k.flange_pose(deg(0, 0, 0, 0, 0, 30)), Vec3(a1 + a2 - a3, 0, d1 + d4 + d6),
+              Rz(deg2rad(30)), "J6 30");
   // Frames: DH frame 4 origin is the wrist centre.
-  EXPECT_LT((k.frame(deg(0, 0, 0, 0, 0, 0), 4).translation() - Vec3(a1 + a2 - a3, 0, d1 + d4)).norm(), 1e-12);
+  EXPECT_LT(
+      (k.frame(deg(0, 0, 0, 0, 0, 0), 4).translation() - Vec3(a1 + a2 - a3, 0, d1 + d4)).norm(),
+      1e-12);
   EXPECT_LT((k.frame(deg(0, 0, 0, 0, 0, 0), 0).translation()).norm(), 1e-15);
 }
 
@@ -105,7 +114,8 @@ TEST(ArmIk, RoundTripRandomPoses) {
     const ArmJoints q = random_q(rng, k);
     const Iso3 T = k.tool_pose(q);
     const IkSolutions sol = k.solve(T);
-    ASSERT_TRUE(sol.status == IkStatus::Ok || sol.status == IkStatus::Singular) << to_string(sol.status);
+    ASSERT_TRUE(sol.status == IkStatus::Ok || sol.status == IkStatus::Singular)
+        << to_string(sol.status);
     ASSERT_GE(sol.q.size(), 1u);
     for (const ArmJoints& s : sol.q) {
       ASSERT_TRUE(k.within_limits(s));
@@ -121,7 +131,8 @@ TEST(ArmIk, RoundTripRandomPoses) {
     const Vec3 wc = k.frame(q, 4).translation() - k.T_world_base.translation();
     const Vec3 wc_base = k.T_world_base.linear().transpose() * wc;
     const Scalar elbow = std::abs(std::sin(q[2] + kPi - (-std::atan2(0.295, 0.090))));
-    if (std::abs(std::sin(q[4])) > 1e-3 && std::hypot(wc_base.x(), wc_base.y()) > 1e-3 && elbow > 1e-3) {
+    if (std::abs(std::sin(q[4])) > 1e-3 && std::hypot(wc_base.x(), wc_base.y()) > 1e-3 &&
+        elbow > 1e-3) {
       ++away;
       bool hit = false;
       for (const ArmJoints& s : sol.q) hit = hit || wrapped_diff(s, q) < 1e-6;
@@ -131,13 +142,15 @@ TEST(ArmIk, RoundTripRandomPoses) {
       ArmJoints near{};
       IkStatus st{};
       ASSERT_TRUE(k.solve_nearest(T, q, near, &st));
-      for (std::size_t i = 0; i < kArmJoints; ++i) ASSERT_NEAR(near[i], q[i], 1e-6) << "joint " << i;
+      for (std::size_t i = 0; i < kArmJoints; ++i)
+        ASSERT_NEAR(near[i], q[i], 1e-6) << "joint " << i;
     }
   }
   EXPECT_GT(away, 5000);
   EXPECT_EQ(found_original, away);
   RecordProperty("solutions_checked", checked);
-  std::printf("checked %d solutions, worst position %.3g m, rotation %.3g rad\n", checked, worst_p, worst_r);
+  std::printf("checked %d solutions, worst position %.3g m, rotation %.3g rad\n", checked, worst_p,
+              worst_r);
 }
 
 TEST(ArmIk, EightSolutionsForAGenericPose) {
@@ -152,7 +165,8 @@ TEST(ArmIk, EightSolutionsForAGenericPose) {
   ASSERT_EQ(sol.status, IkStatus::Ok);
   EXPECT_EQ(sol.q.size(), 8u);
   for (std::size_t i = 0; i < sol.q.size(); ++i) {
-    for (std::size_t j = i + 1; j < sol.q.size(); ++j) EXPECT_GT(wrapped_diff(sol.q[i], sol.q[j]), 1e-3);
+    for (std::size_t j = i + 1; j < sol.q.size(); ++j)
+      EXPECT_GT(wrapped_diff(sol.q[i], sol.q[j]), 1e-3);
   }
 }
 
@@ -214,7 +228,7 @@ TEST(ArmIk, NearSingularPosesStayFiniteAndAccurate) {
     for (int kind = 0; kind < 3; ++kind) {
       for (int n = 0; n < 40; ++n) {
         ArmJoints q = random_q(rng, k);
-        if (kind == 0) q[4] = (n % 2 ? eps : -eps);               // wrist
+        if (kind == 0) q[4] = (n % 2 ? eps : -eps);                    // wrist
         if (kind == 1) q[2] = elbow_stretched + (n % 2 ? eps : -eps);  // elbow
         const Iso3 T = k.tool_pose(q);
         const IkSolutions sol = k.solve(T);
@@ -242,7 +256,8 @@ TEST(ArmIk, NearSingularPosesStayFiniteAndAccurate) {
     Iso3 T = Iso3::Identity();
     T.translation() = Vec3(eps, 0.3 * eps, 0.6 + 0.080);
     const IkSolutions sol = plain.solve(T);
-    ASSERT_TRUE(sol.status == IkStatus::Ok || sol.status == IkStatus::Singular) << to_string(sol.status);
+    ASSERT_TRUE(sol.status == IkStatus::Ok || sol.status == IkStatus::Singular)
+        << to_string(sol.status);
     for (const ArmJoints& s : sol.q) {
       Scalar ep = 0, er = 0;
       ArmKinematics::pose_error(plain.tool_pose(s), T, ep, er);
@@ -298,7 +313,8 @@ TEST(ArmIk, NearestPicksTwoPiCopyOfJ6NearSeed) {
   const IkSolutions sol = k.solve(k.tool_pose(q));
   ASSERT_EQ(sol.status, IkStatus::Ok);
   bool has_small_copy = false;
-  for (const ArmJoints& s : sol.q) has_small_copy = has_small_copy || std::abs(s[5] - deg2rad(-60)) < 1e-6;
+  for (const ArmJoints& s : sol.q)
+    has_small_copy = has_small_copy || std::abs(s[5] - deg2rad(-60)) < 1e-6;
   EXPECT_TRUE(has_small_copy);  // solve() reports the copy with the smallest |q|
   ArmJoints near{};
   ASSERT_TRUE(k.solve_nearest(k.tool_pose(q), q, near));
@@ -357,7 +373,8 @@ Tree dh_tree(const ArmKinematics& k) {
                          Eigen::AngleAxis<Scalar>(p.theta_offset[i], Vec3::UnitZ());
     }
     EXPECT_TRUE(t.joints.push_back(j));
-    prev_tail = Eigen::Translation<Scalar, 3>(0, 0, d[i]) * Eigen::Translation<Scalar, 3>(a[i], 0, 0) *
+    prev_tail = Eigen::Translation<Scalar, 3>(0, 0, d[i]) *
+                Eigen::Translation<Scalar, 3>(a[i], 0, 0) *
                 Eigen::AngleAxis<Scalar>(kDhAlpha[i], Vec3::UnitX());
   }
   TreeJoint tool;

@@ -25,14 +25,16 @@ TEST(Profile, RandomTargetsRespectAccelDecelAndLandExactly) {
     Scalar target = vmax;
     bool landed = false;
     for (int i = 0; i < 200000 && !landed; ++i) {
-      if (i % 7 == 0) target = vmax * U(rng);  // monitor speed changes all the time
+      if (i % 7 == 0) target = vmax * U(rng);          // monitor speed changes all the time
       if (target < 0.05 * vmax) target = 0.05 * vmax;  // keep it moving towards the end
       const PathState before = st;
       landed = profile_step(st, target, accel, decel, dt, end);
       ASSERT_LE(st.sd - before.sd, accel * dt * (1 + 1e-9) + 1e-15) << "case " << c;
-      // The speed of the step just taken vs the previous one; at landing sd = 0 is the next cycle's.
+      // The speed of the step just taken vs the previous one; at landing sd = 0 is the next
+      // cycle's.
       const Scalar v_step = landed ? (st.s - before.s) / dt : st.sd;
-      ASSERT_LE(before.sd - v_step, decel * dt * (1 + 1e-6) + 1e-12) << "case " << c << " step " << i;
+      ASSERT_LE(before.sd - v_step, decel * dt * (1 + 1e-6) + 1e-12)
+          << "case " << c << " step " << i;
       if (landed) {
         ASSERT_LE(v_step, decel * dt * (1 + 1e-6) + 1e-12);
       }
@@ -245,7 +247,6 @@ TEST(Speed, MonitorSlewAndHeartbeatRamp) {
   EXPECT_EQ(s.hb_scale, 0.0);
 }
 
-
 // move_planning.hpp: what the firmware does when a move starts, and the watchdog to predict it.
 protocol::Move cartesian_move_to(const Iso3& T) {
   protocol::Move m;
@@ -280,7 +281,7 @@ TEST(MovePlanning, CartesianTargetResolvesNearestWithTheTableAndReachesThePose) 
   m.table_target_rad = 0.4;
   JointArray q_from = q_goal;
   for (std::size_t j = 0; j < 6; ++j) q_from[j] += 0.05;  // near the goal's branch
-  q_from[7] = 5.0;                                          // beyond dof = 7: cleared
+  q_from[7] = 5.0;                                        // beyond dof = 7: cleared
   JointArray q_dest{};
   kinematics::IkStatus ik = kinematics::IkStatus::Unreachable;
   ASSERT_TRUE(resolve_target(m, q_from, arm(), limits(), q_dest, &ik));

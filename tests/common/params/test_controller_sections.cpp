@@ -42,9 +42,10 @@ Outcome planner_side(const std::string& yaml) {
 TEST(ControllerSections, SameVerdictAndMessageEverywhere) {
   const std::vector<std::string> files = {
       "controller:\n  cycle_ms: 16\n",
-      "controller:\n  cylce_ms: 16\n",                     // typo: unknown key
-      "controller:\n  cycle_ms: 0\n",                      // out of range
-      "controller:\n  joint_speed_max_deg_s: [1000, 300, 375, 375, 375, 600, 90]\n",  // above the URDF
+      "controller:\n  cylce_ms: 16\n",  // typo: unknown key
+      "controller:\n  cycle_ms: 0\n",   // out of range
+      "controller:\n  joint_speed_max_deg_s: [1000, 300, 375, 375, 375, 600, 90]\n",  // above the
+                                                                                      // URDF
       "controller:\n  initial_joints_deg: [0, 0, 0, 0, 0, 0, 9999]\n",
       "controller:\n  servo_bandwidth_hz: 0.05\n",
       "heartbeat:\n  late_ms: 10\n",
@@ -69,7 +70,8 @@ TEST(ControllerSections, RangesAgreeWithTheConsumers) {
   // publish_every_cycles: the DDS link accepts 1..100; the reader says so with file:line.
   const Outcome c = controller("link:\n  publish_every_cycles: 500\n");
   ASSERT_FALSE(c.ok);
-  EXPECT_NE(c.message.find("p.yaml:2:3: link.publish_every_cycles: 500 is outside [1, 100] cycles"), std::string::npos)
+  EXPECT_NE(c.message.find("p.yaml:2:3: link.publish_every_cycles: 500 is outside [1, 100] cycles"),
+            std::string::npos)
       << c.message;
   // heartbeat.period_ms: the watchdog's link accepts 1..1000 ms.
   const Outcome h = controller("heartbeat:\n  period_ms: 5000\n  late_ms: 6000\n  lost_ms: 7000\n");

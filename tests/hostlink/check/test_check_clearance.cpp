@@ -38,7 +38,8 @@ Run run(const std::string& args) {
   const char* bin = std::getenv("VIGIL_BIN_DIR");
   const std::string exe = std::string(bin ? bin : ".") + "/vigil-check";
   const fs::path out = tmp_dir() / "out.txt", err = tmp_dir() / "err.txt";
-  const std::string cmd = "'" + exe + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string cmd =
+      "'" + exe + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   Run r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -56,7 +57,8 @@ fs::path cube_stl() {
   f << "solid cube\n";
   for (const auto& t : tris) {
     f << " facet normal 0 0 0\n  outer loop\n";
-    for (int v : t) f << "   vertex " << ((v >> 2) & 1) << " " << ((v >> 1) & 1) << " " << (v & 1) << "\n";
+    for (int v : t)
+      f << "   vertex " << ((v >> 2) & 1) << " " << ((v >> 1) & 1) << " " << (v & 1) << "\n";
     f << "  endloop\n endfacet\n";
   }
   f << "endsolid cube\n";
@@ -66,7 +68,8 @@ fs::path cube_stl() {
 fs::path cube_obj() {
   const fs::path p = tmp_dir() / "cube.obj";
   std::ofstream f(p);
-  for (int v = 0; v < 8; ++v) f << "v " << ((v >> 2) & 1) << " " << ((v >> 1) & 1) << " " << (v & 1) << "\n";
+  for (int v = 0; v < 8; ++v)
+    f << "v " << ((v >> 2) & 1) << " " << ((v >> 1) & 1) << " " << (v & 1) << "\n";
   f << "f 1 2 4\nf 1 4 3\nf 5 7 8\nf 5 8 6\n";
   return p;
 }
@@ -84,7 +87,8 @@ TEST(CheckClearance, ReferenceCellTextAndJson) {
   const double min = doc["min_clearance_m"].get<double>();
   EXPECT_TRUE(std::isfinite(min));
   double smallest = 1e9;
-  for (const auto& p : doc["pair_distances"]) smallest = std::min(smallest, p["distance_m"].get<double>());
+  for (const auto& p : doc["pair_distances"])
+    smallest = std::min(smallest, p["distance_m"].get<double>());
   EXPECT_NEAR(smallest, min, 1e-12);
   // Home is the default: same answer.
   const auto h = run("clearance --json -");
@@ -109,12 +113,13 @@ TEST(CheckClearance, TwoMeshes) {
   EXPECT_EQ(doc["status"], "Separated");
   // Millimetre meshes, b turned 90 deg about z (its x range becomes [-1, 0] mm) then moved
   // 2.5 mm along x: a 0.5 mm gap. At 1.5 mm they overlap by 0.5 mm.
-  const auto mm = run("clearance --mesh-a '" + a.string() + "' --scale-a 0.001 --mesh-b '" + b.string() +
-                      "' --scale-b 0.001 --pose-b 0.0025,0,0,0,0,90");
+  const auto mm = run("clearance --mesh-a '" + a.string() + "' --scale-a 0.001 --mesh-b '" +
+                      b.string() + "' --scale-b 0.001 --pose-b 0.0025,0,0,0,0,90");
   ASSERT_EQ(mm.code, 0) << mm.err;
   EXPECT_NE(mm.out.find("distance: 0.500 mm"), std::string::npos) << mm.out;
-  const auto ov = run("clearance --fail-below-mm 0 --mesh-a '" + a.string() + "' --scale-a 0.001 --mesh-b '" +
-                      b.string() + "' --scale-b 0.001 --pose-b 0.0015,0,0,0,0,90");
+  const auto ov =
+      run("clearance --fail-below-mm 0 --mesh-a '" + a.string() + "' --scale-a 0.001 --mesh-b '" +
+          b.string() + "' --scale-b 0.001 --pose-b 0.0015,0,0,0,0,90");
   EXPECT_EQ(ov.code, 1);
   EXPECT_NE(ov.out.find("COLLISION"), std::string::npos) << ov.out;
 }
@@ -129,7 +134,8 @@ TEST(CheckClearance, ErrorsAreClearAndNonZero) {
     std::ofstream f(bad);
     f << "solid x\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 zero\n";
   }
-  const auto parse = run("clearance --mesh-a '" + bad.string() + "' --mesh-b '" + cube_stl().string() + "'");
+  const auto parse =
+      run("clearance --mesh-a '" + bad.string() + "' --mesh-b '" + cube_stl().string() + "'");
   EXPECT_EQ(parse.code, 3);
   EXPECT_NE(parse.err.find("bad.stl:line 4"), std::string::npos) << parse.err;
 
@@ -144,8 +150,8 @@ TEST(CheckClearance, ErrorsAreClearAndNonZero) {
   const auto cell = run("clearance --cell /nonexistent/cell");
   EXPECT_EQ(cell.code, 3);
   EXPECT_NE(cell.err.find("/nonexistent/cell"), std::string::npos) << cell.err;
-  const auto pose = run("clearance --mesh-a '" + cube_stl().string() + "' --mesh-b '" + cube_stl().string() +
-                        "' --pose-b 1,2,3");
+  const auto pose = run("clearance --mesh-a '" + cube_stl().string() + "' --mesh-b '" +
+                        cube_stl().string() + "' --pose-b 1,2,3");
   EXPECT_EQ(pose.code, 2);
   EXPECT_NE(pose.err.find("--pose-b"), std::string::npos);
 
@@ -194,7 +200,8 @@ TEST(CheckClearance, UsesTheWatchdogThresholdsOfTheParamsFile) {
     t.replace(t.find(from), from.size(), "{a: probe, b: table_top, d_low_mm: 33, d_high_mm: 60}");
     std::ofstream(params) << t;
   }
-  const auto k = nlohmann::json::parse(run("clearance --json - --all-pairs --params '" + params.string() + "'").out);
+  const auto k = nlohmann::json::parse(
+      run("clearance --json - --all-pairs --params '" + params.string() + "'").out);
   for (const auto& p : k["pair_distances"]) {
     const std::string a = p["a"], b = p["b"];
     const bool probe_table = (a.rfind("probe/", 0) == 0 && b.rfind("table_top/", 0) == 0) ||
@@ -215,7 +222,8 @@ TEST(CheckProgram, RefusesWhatTheControllerWouldAbortOnItsNativeEnvelopes) {
   EXPECT_NE(r.out.find("REFUSED"), std::string::npos) << r.out;
   const auto j = nlohmann::json::parse(run("program '" + prg.string() + "' --json -").out);
   EXPECT_TRUE(j["controller"]["aborted"].get<bool>()) << j.dump(2);
-  EXPECT_NE(j["controller"]["reason"].get<std::string>().find("native_obstacle"), std::string::npos);
+  EXPECT_NE(j["controller"]["reason"].get<std::string>().find("native_obstacle"),
+            std::string::npos);
   EXPECT_EQ(j["controller"]["line"].get<int>(), 7) << "the MOVES into the table is line 7";
   EXPECT_GE(j["refused"].get<int>(), 1);
 }

@@ -232,7 +232,8 @@ TEST(Codec, StopReasonNamesContainHeartbeat) {
 
 TEST(Codec, CellFingerprintAndLabelRoundTripAndALabelIsAlwaysTerminated) {
   RobotState s = sample_state();
-  for (std::size_t i = 0; i < s.cell_fingerprint.size(); ++i) s.cell_fingerprint[i] = static_cast<std::uint8_t>(i * 7 + 1);
+  for (std::size_t i = 0; i < s.cell_fingerprint.size(); ++i)
+    s.cell_fingerprint[i] = static_cast<std::uint8_t>(i * 7 + 1);
   const char* label = "/tmp/mycell";
   std::memcpy(s.cell_label.data(), label, std::strlen(label));
   vigil_wire_RobotState c{};

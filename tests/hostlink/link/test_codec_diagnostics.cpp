@@ -22,7 +22,8 @@ Diagnostics sample() {
   d.path_count = 3;
   for (std::size_t i = 0; i < 3; ++i) {
     d.path_tool_m[i] = {0.4 + 0.01 * static_cast<double>(i), -0.1, 0.3};
-    for (std::size_t j = 0; j < kMaxJoints; ++j) d.path_q_rad[i][j] = 0.1 * static_cast<double>(i + j);
+    for (std::size_t j = 0; j < kMaxJoints; ++j)
+      d.path_q_rad[i][j] = 0.1 * static_cast<double>(i + j);
   }
   d.horizon_s = 0.21;
   d.reaction_s = 0.09;
@@ -105,14 +106,17 @@ TEST(CodecDiagnostics, EveryMalformedFieldIsRejectedWithItsReason) {
   EXPECT_EQ(with([](auto& c) { c.speed_target_pct = 101.0; }), RejectReason::OutOfRange);
   EXPECT_EQ(with([](auto& c) { c.speed_target_pct = std::nan(""); }), RejectReason::NonFinite);
   EXPECT_EQ(with([](auto& c) { c.horizon_s = -1.0; }), RejectReason::OutOfRange);
-  EXPECT_EQ(with([](auto& c) { c.horizon_s = std::numeric_limits<double>::infinity(); }), RejectReason::NonFinite);
+  EXPECT_EQ(with([](auto& c) { c.horizon_s = std::numeric_limits<double>::infinity(); }),
+            RejectReason::NonFinite);
   EXPECT_EQ(with([](auto& c) { c.publish_time_ns = -1; }), RejectReason::TimeImplausible);
   EXPECT_EQ(with([](auto& c) { c.path_tool_m[4] = 1e300; }), RejectReason::OutOfRange);
   EXPECT_EQ(with([](auto& c) { c.path_q_rad[3] = std::nan(""); }), RejectReason::NonFinite);
   EXPECT_EQ(with([](auto& c) { c.worst.index = -2; }), RejectReason::OutOfRange);
-  EXPECT_EQ(with([](auto& c) { c.closest.index = static_cast<std::int16_t>(kMaxPairs); }), RejectReason::OutOfRange);
+  EXPECT_EQ(with([](auto& c) { c.closest.index = static_cast<std::int16_t>(kMaxPairs); }),
+            RejectReason::OutOfRange);
   EXPECT_EQ(with([](auto& c) { c.worst.now_m = 11.0; }), RejectReason::OutOfRange);
-  EXPECT_EQ(with([](auto& c) { c.worst.d_low_m = -std::numeric_limits<double>::infinity(); }), RejectReason::NonFinite);
+  EXPECT_EQ(with([](auto& c) { c.worst.d_low_m = -std::numeric_limits<double>::infinity(); }),
+            RejectReason::NonFinite);
   // Points past the count are not looked at.
   EXPECT_EQ(with([](auto& c) { c.path_tool_m[3 * 10] = std::nan(""); }), RejectReason::None);
 }

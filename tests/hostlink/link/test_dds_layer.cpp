@@ -48,12 +48,15 @@ std::vector<unsigned> bound_udp_ports() {
     std::string slot, local;
     ls >> slot >> local;
     const auto colon = local.find(':');
-    if (colon != std::string::npos) ports.push_back(std::stoul(local.substr(colon + 1), nullptr, 16));
+    if (colon != std::string::npos)
+      ports.push_back(std::stoul(local.substr(colon + 1), nullptr, 16));
   }
   return ports;
 }
 
-bool contains(const std::vector<unsigned>& v, unsigned x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool contains(const std::vector<unsigned>& v, unsigned x) {
+  return std::find(v.begin(), v.end(), x) != v.end();
+}
 
 }  // namespace
 
@@ -156,17 +159,20 @@ TEST_F(DdsLayer, DomainErrorsAreVigilErrors) {
   ASSERT_TRUE(first.ok()) << first.error().message;
   auto shared = Participant::create(201, loopback());
   ASSERT_TRUE(shared.ok()) << "a second participant on the same domain shares it";
-  DdsConfig other{DdsConfigSource::File, "other.xml", "<CycloneDDS><Domain id=\"any\"/></CycloneDDS>"};
+  DdsConfig other{DdsConfigSource::File, "other.xml",
+                  "<CycloneDDS><Domain id=\"any\"/></CycloneDDS>"};
   auto clash = Participant::create(201, other);
   ASSERT_FALSE(clash.ok());
   EXPECT_EQ(clash.error().code, DdsError::PreconditionNotMet);
-  EXPECT_NE(clash.error().message.find("creating DDS domain 201 with other.xml"), std::string::npos);
+  EXPECT_NE(clash.error().message.find("creating DDS domain 201 with other.xml"),
+            std::string::npos);
   first->close();
   // The domain lives on with its last participant: topics can still be created.
   auto t = Topic::create(*shared, &vigil_wire_Ack_desc, kAckTopic);
   EXPECT_TRUE(t.ok()) << (t.ok() ? "" : t.error().message);
 
-  DdsConfig broken{DdsConfigSource::File, "broken.xml", "<CycloneDDS><Domain><General><Bogus>1</Bogus></General></Domain></CycloneDDS>"};
+  DdsConfig broken{DdsConfigSource::File, "broken.xml",
+                   "<CycloneDDS><Domain><General><Bogus>1</Bogus></General></Domain></CycloneDDS>"};
   auto b = Participant::create(202, broken);
   ASSERT_FALSE(b.ok());
   EXPECT_NE(b.error().message.find("broken.xml"), std::string::npos);

@@ -22,7 +22,8 @@ struct Delivered {
 };
 
 /// Offers `n` packets every period through a channel and collects what comes out.
-std::vector<Delivered> run(const ImpairmentPlan& plan, Direction dir, int n, ImpairmentStats* stats = nullptr) {
+std::vector<Delivered> run(const ImpairmentPlan& plan, Direction dir, int n,
+                           ImpairmentStats* stats = nullptr) {
   ImpairedChannel<int, 4096> ch;
   ch.configure(plan, dir, 0);
   std::vector<Delivered> out;
@@ -176,11 +177,11 @@ TEST(Impairment, PacketsInFlightWhenAnOutageStartsAreDropped) {
   ASSERT_TRUE(apply_link_flag(p, "outage", "0.1:0.2").ok());
   ImpairedChannel<int, 16> ch;
   ch.configure(p, Direction::Rx, 0);
-  ch.offer(1, 0);        // released at 200 ms: inside [100, 300) ms
-  ch.offer(2, 50 * kMs); // released at 250 ms: inside
-  ch.offer(3, 90 * kMs); // released at 290 ms: inside
-  ch.offer(4, 95 * kMs); // released at 295 ms: inside
-  ch.offer(5, 99 * kMs); // 299 ms: inside
+  ch.offer(1, 0);          // released at 200 ms: inside [100, 300) ms
+  ch.offer(2, 50 * kMs);   // released at 250 ms: inside
+  ch.offer(3, 90 * kMs);   // released at 290 ms: inside
+  ch.offer(4, 95 * kMs);   // released at 295 ms: inside
+  ch.offer(5, 99 * kMs);   // 299 ms: inside
   ch.offer(6, 300 * kMs);  // after the window
   int v = 0, n = 0;
   while (ch.pop_due(600 * kMs, v)) {
@@ -273,7 +274,8 @@ TEST(Timeline, ErrorsNameFileLineAndKeyAndApplyNothing) {
 
 TEST(Timeline, TooManyEntriesIsAnError) {
   std::string text;
-  for (std::size_t i = 0; i <= kMaxLinkTimelineEntries; ++i) text += std::to_string(i) + " delay_ms=1\n";
+  for (std::size_t i = 0; i <= kMaxLinkTimelineEntries; ++i)
+    text += std::to_string(i) + " delay_ms=1\n";
   ImpairmentPlan p;
   auto st = parse_timeline(p, text, "big");
   ASSERT_FALSE(st.ok());
@@ -308,15 +310,17 @@ TEST(LinkFlags, BadValuesAreErrorsNamingTheOption) {
 
 TEST(LinkFlags, TooManyOutagesIsAnError) {
   ImpairmentPlan p;
-  for (std::size_t i = 0; i < kMaxLinkOutages; ++i) ASSERT_TRUE(apply_link_flag(p, "outage", "tx:1:1").ok());
+  for (std::size_t i = 0; i < kMaxLinkOutages; ++i)
+    ASSERT_TRUE(apply_link_flag(p, "outage", "tx:1:1").ok());
   auto st = apply_link_flag(p, "outage", "tx:1:1");
   ASSERT_FALSE(st.ok());
   EXPECT_EQ(st.error().code, ImpairmentError::TooMany);
 }
 
 TEST(LinkOptions, ParsesDomainConfigAndLinkFlagsInBothForms) {
-  const std::vector<std::string> args = {"--domain", "17", "--dds-config=x.xml", "--link-delay-ms", "rx:30",
-                                         "--link-outage=2:0.5", "--other"};
+  const std::vector<std::string> args = {"--domain",        "17",    "--dds-config=x.xml",
+                                         "--link-delay-ms", "rx:30", "--link-outage=2:0.5",
+                                         "--other"};
   LinkOptions o;
   std::string err;
   EXPECT_EQ(parse_link_option(args, 0, o, err), 2);

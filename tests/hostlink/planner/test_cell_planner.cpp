@@ -214,7 +214,7 @@ TEST(ProgramWriter, WritesMovesInDegreesWithSpeedsThatMeetTheStep) {
   o.qd_max_rad_s.fill(deg2rad(100));
   JointArray a{};
   JointArray b{};
-  b[0] = deg2rad(10);   // 10 deg in 0.5 s = 20 deg/s = 20 %
+  b[0] = deg2rad(10);  // 10 deg in 0.5 s = 20 deg/s = 20 %
   b[6] = deg2rad(-5);
   EXPECT_NEAR(speed_for_step(a, b, o), 20.0, 1e-9);
   JointArray c = b;
@@ -224,12 +224,15 @@ TEST(ProgramWriter, WritesMovesInDegreesWithSpeedsThatMeetTheStep) {
   o.comments = {"hello"};
   const std::string text = make_program({a}, {a, b}, {a}, o);
   EXPECT_EQ(text.rfind(".PROGRAM scan()\n; hello\n", 0), 0U);
-  EXPECT_NE(text.find("SPEED 20.0\nMOVE #PPOINT(10.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.0000, -5.0000)\n"),
-            std::string::npos);
+  EXPECT_NE(
+      text.find(
+          "SPEED 20.0\nMOVE #PPOINT(10.0000, 0.0000, 0.0000, 0.0000, 0.0000, 0.0000, -5.0000)\n"),
+      std::string::npos);
   EXPECT_EQ(text.substr(text.size() - 5), ".END\n");
   // approach (1) + scan steps after the first (1) + retreat (1)
   std::size_t moves = 0;
-  for (std::size_t p = text.find("MOVE "); p != std::string::npos; p = text.find("MOVE ", p + 1)) ++moves;
+  for (std::size_t p = text.find("MOVE "); p != std::string::npos; p = text.find("MOVE ", p + 1))
+    ++moves;
   EXPECT_EQ(moves, 3U);
 }
 
@@ -238,7 +241,8 @@ TEST(PlannerConfig, ReadsThePlannerSectionStrictly) {
   {
     std::ofstream f(file);
     f << "controller:\n  cycle_ms: 16\nplanner:\n  pattern: spherical\n  passes: 4\n"
-         "  k_a: 2.5\n  joint_gamma: [1, 1, 1, 1, 1, 0.1]\n  singularity:\n    wrist_sin: [0.1, 0.4]\n"
+         "  k_a: 2.5\n  joint_gamma: [1, 1, 1, 1, 1, 0.1]\n  singularity:\n    wrist_sin: [0.1, "
+         "0.4]\n"
          "  pairs:\n    - {a: probe, b: part, d_low_mm: 10, d_high_mm: 30}\n";
   }
   PlannerConfig cfg;
@@ -275,23 +279,29 @@ TEST(PlannerConfig, ReadsTheControllerSectionsThroughTheSharedReader) {
   // Every key of controller: is the shared reader's: an unknown one (the planner's own reader
   // used to skip it) is refused with file:line, and ranges are the controller's.
   PlannerConfig cfg;
-  auto typo = load_planner_config_text("planner:\n  passes: 3\ncontroller:\n  cycle_ms: 16\n  cylce_ms: 16\n",
-                                       "p.yaml", reference_cell(), cfg);
+  auto typo = load_planner_config_text(
+      "planner:\n  passes: 3\ncontroller:\n  cycle_ms: 16\n  cylce_ms: 16\n", "p.yaml",
+      reference_cell(), cfg);
   ASSERT_FALSE(typo.ok());
   EXPECT_EQ(typo.error().code, config::ConfigError::UnknownKey);
-  EXPECT_NE(typo.error().message.find("p.yaml:5:3: controller.cylce_ms: unknown key"), std::string::npos)
+  EXPECT_NE(typo.error().message.find("p.yaml:5:3: controller.cylce_ms: unknown key"),
+            std::string::npos)
       << typo.error().message;
-  auto range = load_planner_config_text("controller:\n  cycle_ms: 0\n", "p.yaml", reference_cell(), cfg);
+  auto range =
+      load_planner_config_text("controller:\n  cycle_ms: 0\n", "p.yaml", reference_cell(), cfg);
   ASSERT_FALSE(range.ok());
   EXPECT_NE(range.error().message.find("p.yaml:2:"), std::string::npos) << range.error().message;
   // The other controller sections are checked too (they were skipped unread before).
-  auto link = load_planner_config_text("link:\n  publish_every_cycles: 500\n", "p.yaml", reference_cell(), cfg);
+  auto link = load_planner_config_text("link:\n  publish_every_cycles: 500\n", "p.yaml",
+                                       reference_cell(), cfg);
   ASSERT_FALSE(link.ok());
-  EXPECT_NE(link.error().message.find("link.publish_every_cycles"), std::string::npos) << link.error().message;
+  EXPECT_NE(link.error().message.find("link.publish_every_cycles"), std::string::npos)
+      << link.error().message;
   // The joint limits are those the controller uses: the file's, else the cell's.
   PlannerConfig ok;
-  auto st = load_planner_config_text("controller:\n  joint_speed_max_deg_s: [100, 100, 100, 100, 100, 100, 45]\n",
-                                     "p.yaml", reference_cell(), ok);
+  auto st = load_planner_config_text(
+      "controller:\n  joint_speed_max_deg_s: [100, 100, 100, 100, 100, 100, 45]\n", "p.yaml",
+      reference_cell(), ok);
   ASSERT_TRUE(st.ok()) << st.error().message;
   ASSERT_EQ(ok.controller_speed_deg_s.size(), reference_cell().tree.dof);
   EXPECT_NEAR(ok.controller_speed_deg_s[6], 45.0, 1e-9);

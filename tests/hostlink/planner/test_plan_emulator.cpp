@@ -78,8 +78,8 @@ TEST(PlanEmulator, DefaultScanRunsWithZeroContacts) {
 
 #ifdef VIGIL_HAVE_CHECK
   // 2b. The watchdog's pre-motion check (swept, its own thresholds) accepts every move.
-  const std::string check_cmd = bin("vigil-check").string() + " program " + prg.string() +
-                                " > " + (dir / "check.log").string() + " 2>&1";
+  const std::string check_cmd = bin("vigil-check").string() + " program " + prg.string() + " > " +
+                                (dir / "check.log").string() + " 2>&1";
   EXPECT_EQ(run(check_cmd), 0) << check_cmd << " (see " << (dir / "check.log") << ")";
 #endif
 

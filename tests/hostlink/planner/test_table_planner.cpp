@@ -55,7 +55,8 @@ void expect_legal(const TableLattice& l, const std::vector<int>& p, const TableL
     auto expect_clear = [&](int r0, int r1, std::size_t col) {
       for (int r = std::min(r0, r1); r <= std::max(r0, r1); ++r) {
         const int row = ((r % rows) + rows) % rows;
-        EXPECT_GT(l.map().at(static_cast<std::size_t>(row), col), 0.0F) << "t " << col << " row " << row;
+        EXPECT_GT(l.map().at(static_cast<std::size_t>(row), col), 0.0F)
+            << "t " << col << " row " << row;
       }
     };
     expect_clear(ra, rm, t);
@@ -127,9 +128,9 @@ TEST(TableLattice, CostMatchesHandComputation) {
   const Scalar dt = 0.5;
   const Scalar omega = d / dt;
   const Scalar alpha = d / (dt * dt);
-  const Scalar expect = dt * 10.0 * 0.5                                     // start cell
-                        + dt * (2.0 * alpha * alpha + 3.0 * omega * omega) + dt * 10.0 * 0.5
-                        + dt * (2.0 * alpha * alpha) + dt * 10.0 * 0.5;
+  const Scalar expect = dt * 10.0 * 0.5  // start cell
+                        + dt * (2.0 * alpha * alpha + 3.0 * omega * omega) + dt * 10.0 * 0.5 +
+                        dt * (2.0 * alpha * alpha) + dt * 10.0 * 0.5;
   EXPECT_NEAR(path_cost(*l, p), expect, 1e-9 * expect);
 }
 
@@ -140,7 +141,8 @@ TEST(RayShooting, FollowsAnOpenCorridor) {
   ConfigMap m(rows, cols, 0.0F);
   for (std::size_t t = 0; t < cols; ++t) {
     for (int dr = -2; dr <= 2; ++dr) {
-      m.at(static_cast<std::size_t>((static_cast<int>(t) + dr + 40) % 40), t) = dr == 0 ? 1.0F : 0.6F;
+      m.at(static_cast<std::size_t>((static_cast<int>(t) + dr + 40) % 40), t) =
+          dr == 0 ? 1.0F : 0.6F;
     }
   }
   // One row per step needs 9 deg/step: dt = 0.1 s, 90 deg/s; alpha must reach it.

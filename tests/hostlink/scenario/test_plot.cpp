@@ -12,14 +12,18 @@ namespace {
 
 // 2 s of a jog: clearance falls, beeps rise, e-stop latches at 1.5 s (reason `reason`).
 std::string trace(const char* reason = "estop_host") {
-  std::string s = "# controller trace\ncycle,time_ns,mode,monitor_speed_cmd_pct,monitor_speed_eff_pct,beep_level,estop_latched,"
-                  "stop_reason,true_clearance_mm\n";
+  std::string s =
+      "# controller "
+      "trace\ncycle,time_ns,mode,monitor_speed_cmd_pct,monitor_speed_eff_pct,beep_level,estop_"
+      "latched,"
+      "stop_reason,true_clearance_mm\n";
   for (int i = 0; i < 125; ++i) {
     const double t = i * 0.016;
     const bool estop = t >= 1.5;
     char row[200];
-    std::snprintf(row, sizeof row, "%d,%lld,MANUAL,100,%s,%d,%d,%s,%.3f\n", i, 1'000'000'000LL + i * 16'000'000LL,
-                  estop ? "0" : "100", std::min(10, i / 10), estop ? 1 : 0, estop ? reason : "none", 200.0 - 120.0 * t);
+    std::snprintf(row, sizeof row, "%d,%lld,MANUAL,100,%s,%d,%d,%s,%.3f\n", i,
+                  1'000'000'000LL + i * 16'000'000LL, estop ? "0" : "100", std::min(10, i / 10),
+                  estop ? 1 : 0, estop ? reason : "none", 200.0 - 120.0 * t);
     s += row;
   }
   return s;
@@ -82,9 +86,10 @@ TEST(Plot, SvgHasLabelledPanelsLegendAndStopShadingByReason) {
   const std::string svg = vs::render_svg(*d);
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_NE(svg.find("</svg>"), std::string::npos);
-  for (const char* label : {"clearance [mm]", "monitor speed [%]", "beep level [0-10]", "time [s]",
-                            "true, all pairs (emulator)", "predicted, closing pair", "effective", "watchdog e-stop",
-                            "watchdog kill", "jog &lt;test&gt;", ">contact<", "constant: mode MANUAL"})
+  for (const char* label :
+       {"clearance [mm]", "monitor speed [%]", "beep level [0-10]", "time [s]",
+        "true, all pairs (emulator)", "predicted, closing pair", "effective", "watchdog e-stop",
+        "watchdog kill", "jog &lt;test&gt;", ">contact<", "constant: mode MANUAL"})
     EXPECT_NE(svg.find(label), std::string::npos) << label;
   EXPECT_EQ(svg.find(">mode<"), std::string::npos) << "a constant mode says nothing: no panel";
   EXPECT_EQ(svg.find("<test>"), std::string::npos);  // escaped
@@ -117,12 +122,15 @@ TEST(Plot, PairSeriesDrawTheirThresholds) {
   d.mode = {1, 1, 1, 1};
   d.stop_reason = {"none", "none", "none", "none"};
   const std::string svg = vs::render_svg(d);
-  for (const char* label : {"true link7/probe &lt;-&gt;</text>", ">table/top</text>", "true link2/upper_arm &lt;-&gt;", ">link4/forearm</text>",
-                            "d_low 20.0 mm", "d_high 50.0 mm", "constant: monitor speed 100 %, beep level 0, mode AUTO"})
+  for (const char* label :
+       {"true link7/probe &lt;-&gt;</text>", ">table/top</text>", "true link2/upper_arm &lt;-&gt;",
+        ">link4/forearm</text>", "d_low 20.0 mm", "d_high 50.0 mm",
+        "constant: monitor speed 100 %, beep level 0, mode AUTO"})
     EXPECT_NE(svg.find(label), std::string::npos) << label;
   EXPECT_EQ(svg.find("all pairs"), std::string::npos);
   EXPECT_EQ(svg.find("monitor speed [%]"), std::string::npos);
-  EXPECT_EQ(svg.find("time [s]") != std::string::npos, true) << "the only panel carries the time axis";
+  EXPECT_EQ(svg.find("time [s]") != std::string::npos, true)
+      << "the only panel carries the time axis";
 }
 
 TEST(Plot, PairSeriesFromTheReferenceCellPickTheClosestRelativeToThresholds) {

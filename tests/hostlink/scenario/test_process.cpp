@@ -1,11 +1,11 @@
 // Child processes: exit codes, signals, deadlines, nothing left behind.
 #include <gtest/gtest.h>
 
-#include <csignal>
-#include <fstream>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <csignal>
+#include <fstream>
 
 #include "test_util.hpp"
 #include "vigil/scenario/process.hpp"
@@ -78,7 +78,9 @@ char proc_state(pid_t pid) {
   return close == std::string::npos || close + 2 >= line.size() ? 0 : line[close + 2];
 }
 
-std::string proc_comm(pid_t pid) { return vs::testing::slurp("/proc/" + std::to_string(pid) + "/comm"); }
+std::string proc_comm(pid_t pid) {
+  return vs::testing::slurp("/proc/" + std::to_string(pid) + "/comm");
+}
 
 }  // namespace
 

@@ -27,7 +27,8 @@ vs::RunnerOptions options(const TempDir& d) {
   return o;
 }
 
-std::vector<vs::Scenario> load(const TempDir& d, const std::string& yaml, const std::string& program) {
+std::vector<vs::Scenario> load(const TempDir& d, const std::string& yaml,
+                               const std::string& program) {
   d.write("p.prog", program);
   auto r = vs::load_scenario_file(d.write("s.yaml", yaml));
   EXPECT_TRUE(r.ok()) << r.error().message;
@@ -55,17 +56,19 @@ TEST(RunnerFake, BaselineRunsInVirtualTimeWithTheRenderedProgram) {
   const std::string args = slurp(d.path() / "base/controller-args.txt");
   EXPECT_NE(args.find("--virtual-time"), std::string::npos) << args;
   EXPECT_EQ(args.find("--domain"), std::string::npos) << args;
-  EXPECT_NE(args.find("--program " + (d.path() / "base/program.prog").string()), std::string::npos) << args;
+  EXPECT_NE(args.find("--program " + (d.path() / "base/program.prog").string()), std::string::npos)
+      << args;
   EXPECT_FALSE(vs::write_plot(s[0], r, "CONTACT").empty());
   EXPECT_NE(slurp(d.path() / "base/plot.svg").find("</svg>"), std::string::npos);
 }
 
 TEST(RunnerFake, WithWatchdogPassesDomainAndLinkAndStopsTheWatchdog) {
   TempDir d;
-  auto s = load(d,
-                "program: p.prog\nspeed: 100\nlink: delay50\nduration_s: 0.6\n"
-                "faults: [{at_s: 0.1, kind: stop}, {at_s: 0.2, kind: cont}]\nexpect: {danger: false}\n",
-                "SPEED {{speed_pct}}\n");
+  auto s =
+      load(d,
+           "program: p.prog\nspeed: 100\nlink: delay50\nduration_s: 0.6\n"
+           "faults: [{at_s: 0.1, kind: stop}, {at_s: 0.2, kind: cont}]\nexpect: {danger: false}\n",
+           "SPEED {{speed_pct}}\n");
   ASSERT_EQ(s.size(), 1u);
   auto r = vs::run_with_watchdog(s[0], options(d), d.path() / "with", 9);
   ASSERT_TRUE(r.ran) << r.failure;
@@ -90,7 +93,9 @@ TEST(RunnerFake, WithWatchdogPassesDomainAndLinkAndStopsTheWatchdog) {
 
 TEST(RunnerFake, RestartFaultStartsASecondWatchdog) {
   TempDir d;
-  auto s = load(d, "program: p.prog\nduration_s: 0.6\nfaults: [{at_s: 0.2, kind: restart}]\nexpect: {danger: false}\n",
+  auto s = load(d,
+                "program: p.prog\nduration_s: 0.6\nfaults: [{at_s: 0.2, kind: restart}]\nexpect: "
+                "{danger: false}\n",
                 "x\n");
   auto r = vs::run_with_watchdog(s[0], options(d), d.path() / "with", 9);
   ASSERT_TRUE(r.ran) << r.failure;
@@ -128,7 +133,9 @@ TEST(RunnerFake, MissingBinaryIsAnError) {
 
 TEST(RunnerFake, BatterySharesBaselinesAcrossLinkProfiles) {
   TempDir d;
-  auto s = load(d, "program: p.prog\nduration_s: 0.5\nlinks: [clean, delay50]\nexpect: {danger: true}\n", "COLLIDE\n");
+  auto s =
+      load(d, "program: p.prog\nduration_s: 0.5\nlinks: [clean, delay50]\nexpect: {danger: true}\n",
+           "COLLIDE\n");
   ASSERT_EQ(s.size(), 2u);
   std::size_t callbacks = 0;
   vs::BatteryOptions b;
@@ -152,10 +159,11 @@ TEST(RunnerFake, BatterySharesBaselinesAcrossLinkProfiles) {
 TEST(RunnerFake, StartPoseGoesIntoACopyOfTheParams) {
   TempDir d;
   d.write("base.yaml", "controller:\n  cycle_ms: 16\nheartbeat:\n  late_ms: 100\n");
-  auto s = load(d,
-                "program: p.prog\nparams: base.yaml\ninitial_joints_deg: [10, -90, 180, 0, 90, 0, 45]\n"
-                "expect: {danger: false}\n",
-                "x\n");
+  auto s =
+      load(d,
+           "program: p.prog\nparams: base.yaml\ninitial_joints_deg: [10, -90, 180, 0, 90, 0, 45]\n"
+           "expect: {danger: false}\n",
+           "x\n");
   ASSERT_EQ(s.size(), 1u);
   ASSERT_EQ(s[0].initial_joints_deg.size(), 7u);
   auto p = vs::instantiate_params(s[0], d.path());
@@ -163,11 +171,13 @@ TEST(RunnerFake, StartPoseGoesIntoACopyOfTheParams) {
   const std::string text = slurp(*p);
   EXPECT_NE(text.find("cycle_ms: 16"), std::string::npos) << text;
   EXPECT_NE(text.find("late_ms: 100"), std::string::npos) << text;
-  EXPECT_NE(text.find("initial_joints_deg: [10, -90, 180, 0, 90, 0, 45]"), std::string::npos) << text;
+  EXPECT_NE(text.find("initial_joints_deg: [10, -90, 180, 0, 90, 0, 45]"), std::string::npos)
+      << text;
   const auto o = options(d);
   auto r = vs::run_without_watchdog(s[0], o, d.path() / "base");
   ASSERT_TRUE(r.ran) << r.failure;
-  EXPECT_NE(slurp(d.path() / "base/controller-args.txt").find("--params " + (d.path() / "base/params.yaml").string()),
+  EXPECT_NE(slurp(d.path() / "base/controller-args.txt")
+                .find("--params " + (d.path() / "base/params.yaml").string()),
             std::string::npos);
   // Without a start pose the scenario's own params file is passed through unchanged.
   auto plain = load(d, "program: p.prog\nparams: base.yaml\nexpect: {danger: false}\n", "x\n");
@@ -176,7 +186,9 @@ TEST(RunnerFake, StartPoseGoesIntoACopyOfTheParams) {
 
 TEST(RunnerFake, LoadProcessesRunBesideBothExecutablesAndAreReaped) {
   TempDir d;
-  auto s = load(d, "program: p.prog\nduration_s: 0.5\nload: 1\nlink: blind\nexpect: {danger: false}\n", "x\n");
+  auto s =
+      load(d, "program: p.prog\nduration_s: 0.5\nload: 1\nlink: blind\nexpect: {danger: false}\n",
+           "x\n");
   ASSERT_EQ(s.size(), 1u);
   auto o = options(d);
   o.load = 2;  // --load: at least 2, more than the scenario's 1
@@ -192,18 +204,22 @@ TEST(RunnerFake, LoadProcessesRunBesideBothExecutablesAndAreReaped) {
     EXPECT_NE(state, "T") << pid;  // spinning, not stopped
   }
   ASSERT_EQ(pids.size(), 2u) << slurp(d.path() / "with/busy-pids.txt");
-  for (const pid_t p : pids) EXPECT_NE(::kill(p, 0), 0) << "busy process " << p << " outlived the run";
+  for (const pid_t p : pids)
+    EXPECT_NE(::kill(p, 0), 0) << "busy process " << p << " outlived the run";
   const std::string commands = slurp(d.path() / "with/commands.txt");
   EXPECT_NE(commands.find("# load: 2 busy processes"), std::string::npos) << commands;
-  EXPECT_NE(commands.find("# load processes (this run's pids): " + std::to_string(pids[0])), std::string::npos)
+  EXPECT_NE(commands.find("# load processes (this run's pids): " + std::to_string(pids[0])),
+            std::string::npos)
       << commands;
   // The blind profile: loss on the watchdog's receive side only.
-  EXPECT_NE(slurp(d.path() / "with/watchdog-args.txt").find("--link-loss rx:0.95"), std::string::npos);
+  EXPECT_NE(slurp(d.path() / "with/watchdog-args.txt").find("--link-loss rx:0.95"),
+            std::string::npos);
   const auto j = vs::summary_json({vs::ScenarioResult{s[0], true, false, r, {}, {}}}, 1.0, "t");
   EXPECT_EQ(j["rows"][0]["with_watchdog"]["load_processes"], 2);
   EXPECT_EQ(j["rows"][0]["load"], 1);
   EXPECT_EQ(j["rows"][0]["link_direction"], "rx");
-  const std::string md = vs::summary_markdown({vs::ScenarioResult{s[0], true, false, r, {}, {}}}, 1.0, "t");
+  const std::string md =
+      vs::summary_markdown({vs::ScenarioResult{s[0], true, false, r, {}, {}}}, 1.0, "t");
   EXPECT_NE(md.find("| blind, load 2 |"), std::string::npos) << md;
   // The baseline never runs under load.
   auto base = vs::run_without_watchdog(s[0], o, d.path() / "base");
@@ -216,7 +232,8 @@ TEST(RunnerFake, ControllerFaultsPauseAndResumeTheController) {
   TempDir d;
   auto s = load(d,
                 "program: p.prog\nduration_s: 0.6\nlink: bursty\n"
-                "faults: [{at_s: 0.1, kind: stop, target: controller}, {at_s: 0.3, kind: cont, target: controller}]\n"
+                "faults: [{at_s: 0.1, kind: stop, target: controller}, {at_s: 0.3, kind: cont, "
+                "target: controller}]\n"
                 "expect: {danger: false}\n",
                 "x\n");
   ASSERT_EQ(s.size(), 1u);
@@ -225,7 +242,8 @@ TEST(RunnerFake, ControllerFaultsPauseAndResumeTheController) {
   const std::string faults = slurp(d.path() / "with/faults.txt");
   EXPECT_NE(faults.find("stop controller"), std::string::npos) << faults;
   EXPECT_NE(faults.find("cont controller"), std::string::npos) << faults;
-  EXPECT_NE(slurp(d.path() / "with/commands.txt").find("s: stop the controller"), std::string::npos);
+  EXPECT_NE(slurp(d.path() / "with/commands.txt").find("s: stop the controller"),
+            std::string::npos);
   // The watchdog was left alone: it ended on SIGINT and wrote its report.
   EXPECT_TRUE(r.watchdog.present);
   EXPECT_NE(slurp(d.path() / "with/watchdog-events.txt").find("sigint"), std::string::npos);

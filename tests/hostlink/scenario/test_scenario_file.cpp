@@ -104,54 +104,60 @@ TEST_P(ScenarioFileErrors, NameFileLineAndField) {
 
 INSTANTIATE_TEST_SUITE_P(
     All, ScenarioFileErrors,
-    ::testing::Values(BadCase{"program: p.prog\nexpect: {danger: true}\nspeeed: 3\n", "unknown key 'speeed'", 3},
-                      BadCase{"program: p.prog\n", "missing 'expect'", 1},
-                      BadCase{"program: p.prog\nexpect: {}\n", "danger", 2},
-                      BadCase{"program: p.prog\nexpect: {danger: maybe}\n", "true or false", 2},
-                      BadCase{"program: nothere.prog\nexpect: {danger: true}\n", "does not exist", 1},
-                      BadCase{"program: p.prog\nspeed: 150\nexpect: {danger: true}\n", "out of range", 2},
-                      BadCase{"program: p.prog\nduration_s: abc\nexpect: {danger: true}\n", "must be a number", 2},
-                      BadCase{"program: p.prog\nlinks: [clean, wobbly]\nexpect: {danger: true}\n",
-                              "unknown link profile 'wobbly'", 2},
-                      BadCase{"program: p.prog\nlink: {loss: 2}\nexpect: {danger: true}\n", "out of range", 2},
-                      BadCase{"program: p.prog\nlink: {outages: [\"1.0\"]}\nexpect: {danger: true}\n",
-                              "START_S:DURATION_S", 2},
-                      BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: nuke}]\nexpect: {danger: true}\n",
-                              "fault kind", 2},
-                      BadCase{"program: p.prog\npendant: p.prog\nexpect: {danger: true}\n", "not both", 2},
-                      BadCase{"program: p.prog\nspeeds: {}\nexpect: {danger: true}\n", "must map labels", 2},
-                      BadCase{"program: [p.prog\n", "bad.yaml:", -1},
-                      BadCase{"program: p.prog\ninitial_joints_deg: [1, 2, 3]\nexpect: {danger: true}\n",
-                              "6 to 8 joint values", 2},
-                      BadCase{"name: bad name\nprogram: p.prog\nexpect: {danger: true}\n", "may only hold", 1},
-                      BadCase{"program: p.prog\nlink: {loss: 0.2, burst: 0.5}\nexpect: {danger: true}\n",
-                              "'burst' = 0.5 is out of range", 2},
-                      BadCase{"program: p.prog\nlink: {loss: 0.2, direction: up}\nexpect: {danger: true}\n",
-                              "'direction' must be tx, rx or both", 2},
-                      BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: stop, target: pc}]\nexpect: {danger: true}\n",
-                              "fault target must be watchdog or controller", 2},
-                      BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: kill, target: controller}]\n"
-                              "expect: {danger: true}\n",
-                              "a controller fault must be stop or cont, got 'kill'", 2},
-                      BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: stop, target: controller}]\n"
-                              "expect: {danger: true}\n",
-                              "has no 'cont' after it", 2},
-                      BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: cont, target: controller}]\n"
-                              "expect: {danger: true}\n",
-                              "'cont' without a 'stop'", 2},
-                      BadCase{"program: p.prog\nload: 2.5\nexpect: {danger: true}\n", "whole number", 2},
-                      BadCase{"program: p.prog\nload: 17\nexpect: {danger: true}\n", "'load' = 17 is out of range", 2},
-                      BadCase{"program: p.prog\nexpect: {danger: true, frozen_alarm: often}\n", "true or false", 2},
-                      BadCase{"base: ../other.yaml\nexpect: {danger: true}\n", "in the same folder", 1},
-                      BadCase{"base: missing.yaml\nexpect: {danger: true}\n", "'base':", 1},
-                      BadCase{"base: bad.yaml\n", "this file itself", 1}));
+    ::testing::Values(
+        BadCase{"program: p.prog\nexpect: {danger: true}\nspeeed: 3\n", "unknown key 'speeed'", 3},
+        BadCase{"program: p.prog\n", "missing 'expect'", 1},
+        BadCase{"program: p.prog\nexpect: {}\n", "danger", 2},
+        BadCase{"program: p.prog\nexpect: {danger: maybe}\n", "true or false", 2},
+        BadCase{"program: nothere.prog\nexpect: {danger: true}\n", "does not exist", 1},
+        BadCase{"program: p.prog\nspeed: 150\nexpect: {danger: true}\n", "out of range", 2},
+        BadCase{"program: p.prog\nduration_s: abc\nexpect: {danger: true}\n", "must be a number",
+                2},
+        BadCase{"program: p.prog\nlinks: [clean, wobbly]\nexpect: {danger: true}\n",
+                "unknown link profile 'wobbly'", 2},
+        BadCase{"program: p.prog\nlink: {loss: 2}\nexpect: {danger: true}\n", "out of range", 2},
+        BadCase{"program: p.prog\nlink: {outages: [\"1.0\"]}\nexpect: {danger: true}\n",
+                "START_S:DURATION_S", 2},
+        BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: nuke}]\nexpect: {danger: true}\n",
+                "fault kind", 2},
+        BadCase{"program: p.prog\npendant: p.prog\nexpect: {danger: true}\n", "not both", 2},
+        BadCase{"program: p.prog\nspeeds: {}\nexpect: {danger: true}\n", "must map labels", 2},
+        BadCase{"program: [p.prog\n", "bad.yaml:", -1},
+        BadCase{"program: p.prog\ninitial_joints_deg: [1, 2, 3]\nexpect: {danger: true}\n",
+                "6 to 8 joint values", 2},
+        BadCase{"name: bad name\nprogram: p.prog\nexpect: {danger: true}\n", "may only hold", 1},
+        BadCase{"program: p.prog\nlink: {loss: 0.2, burst: 0.5}\nexpect: {danger: true}\n",
+                "'burst' = 0.5 is out of range", 2},
+        BadCase{"program: p.prog\nlink: {loss: 0.2, direction: up}\nexpect: {danger: true}\n",
+                "'direction' must be tx, rx or both", 2},
+        BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: stop, target: pc}]\nexpect: {danger: "
+                "true}\n",
+                "fault target must be watchdog or controller", 2},
+        BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: kill, target: controller}]\n"
+                "expect: {danger: true}\n",
+                "a controller fault must be stop or cont, got 'kill'", 2},
+        BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: stop, target: controller}]\n"
+                "expect: {danger: true}\n",
+                "has no 'cont' after it", 2},
+        BadCase{"program: p.prog\nfaults: [{at_s: 1, kind: cont, target: controller}]\n"
+                "expect: {danger: true}\n",
+                "'cont' without a 'stop'", 2},
+        BadCase{"program: p.prog\nload: 2.5\nexpect: {danger: true}\n", "whole number", 2},
+        BadCase{"program: p.prog\nload: 17\nexpect: {danger: true}\n",
+                "'load' = 17 is out of range", 2},
+        BadCase{"program: p.prog\nexpect: {danger: true, frozen_alarm: often}\n", "true or false",
+                2},
+        BadCase{"base: ../other.yaml\nexpect: {danger: true}\n", "in the same folder", 1},
+        BadCase{"base: missing.yaml\nexpect: {danger: true}\n", "'base':", 1},
+        BadCase{"base: bad.yaml\n", "this file itself", 1}));
 
 TEST(ScenarioFile, BaseFileIsInheritedKeyByKey) {
   TempDir d;
   d.write("jog.pendant", "0.5 jog joint 1 + {{speed_pct}}\n");
   d.write("jog-table.yaml", kMatrix);
   d.write("blind-jog-table.yaml",
-          "base: jog-table.yaml\ndescription: blind\nspeeds: {full: 100}\nlinks: [blind, bursty, bursty_heavy]\n"
+          "base: jog-table.yaml\ndescription: blind\nspeeds: {full: 100}\nlinks: [blind, bursty, "
+          "bursty_heavy]\n"
           "load: 2\n");
   auto r = vs::load_scenario_file(d.path() / "blind-jog-table.yaml");
   ASSERT_TRUE(r.ok()) << r.error().message;
@@ -159,7 +165,7 @@ TEST(ScenarioFile, BaseFileIsInheritedKeyByKey) {
   const auto& blind = (*r)[0];
   EXPECT_EQ(blind.name, "blind-jog-table.full.blind");  // the name is this file's, not the base's
   EXPECT_EQ(blind.description, "blind");
-  EXPECT_EQ(blind.input, vs::InputKind::Pendant);       // inherited
+  EXPECT_EQ(blind.input, vs::InputKind::Pendant);  // inherited
   EXPECT_EQ(blind.input_template, (d.path() / "jog.pendant").lexically_normal());
   EXPECT_DOUBLE_EQ(blind.duration_s, 6.0);
   EXPECT_DOUBLE_EQ(blind.vars.at("depth_mm"), 20.0);
@@ -177,13 +183,15 @@ TEST(ScenarioFile, BaseFileIsInheritedKeyByKey) {
   d.write("twice.yaml", "base: blind-jog-table.yaml\n");
   auto twice = vs::load_scenario_file(d.path() / "twice.yaml");
   ASSERT_FALSE(twice.ok());
-  EXPECT_NE(twice.error().message.find("one level only"), std::string::npos) << twice.error().message;
+  EXPECT_NE(twice.error().message.find("one level only"), std::string::npos)
+      << twice.error().message;
   // An error in the base names the base's own file and line.
   d.write("broken.yaml", "pendant: jog.pendant\nspeed: 500\nexpect: {danger: true}\n");
   d.write("child.yaml", "base: broken.yaml\nspeed: 50\n");
   auto child = vs::load_scenario_file(d.path() / "child.yaml");
   ASSERT_FALSE(child.ok());
-  EXPECT_NE(child.error().message.find("broken.yaml:2"), std::string::npos) << child.error().message;
+  EXPECT_NE(child.error().message.find("broken.yaml:2"), std::string::npos)
+      << child.error().message;
   EXPECT_NE(child.error().message.find("child.yaml:1"), std::string::npos) << child.error().message;
 }
 
@@ -192,7 +200,8 @@ TEST(ScenarioFile, ControllerFaultsLinkDirectionAndFrozenExpectation) {
   d.write("p.prog", "x\n");
   auto r = vs::parse_scenario_text(
       "program: p.prog\nlink: {loss: 0.3, burst: 6, direction: tx}\n"
-      "faults: [{at_s: 2.8, kind: cont, target: controller}, {at_s: 0.8, kind: stop, target: controller},"
+      "faults: [{at_s: 2.8, kind: cont, target: controller}, {at_s: 0.8, kind: stop, target: "
+      "controller},"
       " {at_s: 1, kind: stop}]\nexpect: {danger: true, frozen_alarm: true}\n",
       d.path() / "f.yaml");
   ASSERT_TRUE(r.ok()) << r.error().message;

@@ -15,7 +15,8 @@ TEST(Template, ArithmeticPrecedenceAndFunctions) {
   EXPECT_NEAR(*vs::evaluate("r * cos(60)", v), 50.0, 1e-9);
   EXPECT_NEAR(*vs::evaluate("r * sin(30)", v), 50.0, 1e-9);
   EXPECT_DOUBLE_EQ(*vs::evaluate("max(1, n, 2) + min(4, r)", v), 7.0);
-  EXPECT_DOUBLE_EQ(*vs::evaluate("sqrt(16) + abs(-1) + floor(2.7) + ceil(0.2) + round(1.5)", v), 10.0);
+  EXPECT_DOUBLE_EQ(*vs::evaluate("sqrt(16) + abs(-1) + floor(2.7) + ceil(0.2) + round(1.5)", v),
+                   10.0);
 }
 
 TEST(Template, ExpressionErrorsSayWhy) {
@@ -23,7 +24,8 @@ TEST(Template, ExpressionErrorsSayWhy) {
   auto e = vs::evaluate("r + q", v);
   ASSERT_FALSE(e.ok());
   EXPECT_NE(e.error().message.find("unknown variable 'q'"), std::string::npos);
-  EXPECT_NE(vs::evaluate("1 / (r - 1)", v).error().message.find("division by zero"), std::string::npos);
+  EXPECT_NE(vs::evaluate("1 / (r - 1)", v).error().message.find("division by zero"),
+            std::string::npos);
   EXPECT_NE(vs::evaluate("sqrt(-1)", v).error().message.find("negative"), std::string::npos);
   EXPECT_NE(vs::evaluate("foo(1)", v).error().message.find("unknown function"), std::string::npos);
   EXPECT_NE(vs::evaluate("(1 + 2", v).error().message.find("missing ')'"), std::string::npos);
@@ -38,7 +40,8 @@ TEST(Template, SubstitutesAndLoops) {
       "MOVES {{100 + k * 10}} 0 {{z0 - k * pitch}}\n"
       "{{/for}}\n"
       "END\n";
-  auto r = vs::render_template(text, {{"speed_pct", 50}, {"passes", 3}, {"z0", 400}, {"pitch", 12.5}}, "t.prog");
+  auto r = vs::render_template(
+      text, {{"speed_pct", 50}, {"passes", 3}, {"z0", 400}, {"pitch", 12.5}}, "t.prog");
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(*r, "SPEED 50\nMOVES 100 0 400\nMOVES 110 0 387.5\nMOVES 120 0 375\nEND\n");
 }
@@ -60,12 +63,17 @@ TEST(Template, ErrorsNameTheLine) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, vs::ScenarioError::Template);
   EXPECT_NE(r.error().message.find("prog.tmpl:2:"), std::string::npos) << r.error().message;
-  EXPECT_NE(vs::render_template("{{#for k in 0..3}}\nx\n", {}, "f").error().message.find("without {{/for}}"),
+  EXPECT_NE(vs::render_template("{{#for k in 0..3}}\nx\n", {}, "f")
+                .error()
+                .message.find("without {{/for}}"),
             std::string::npos);
-  EXPECT_NE(vs::render_template("x\n{{/for}}\n", {}, "f").error().message.find("f:2:"), std::string::npos);
-  EXPECT_NE(vs::render_template("{{#for k 0..3}}\n{{/for}}\n", {}, "f").error().message.find("expected"),
+  EXPECT_NE(vs::render_template("x\n{{/for}}\n", {}, "f").error().message.find("f:2:"),
             std::string::npos);
-  EXPECT_NE(vs::render_template("a {{ 1 + 2\n", {}, "f").error().message.find("without '}}'"), std::string::npos);
+  EXPECT_NE(
+      vs::render_template("{{#for k 0..3}}\n{{/for}}\n", {}, "f").error().message.find("expected"),
+      std::string::npos);
+  EXPECT_NE(vs::render_template("a {{ 1 + 2\n", {}, "f").error().message.find("without '}}'"),
+            std::string::npos);
 }
 
 TEST(Template, RepetitionsAreBounded) {
@@ -89,17 +97,20 @@ TEST(TemplateLimits, DeepParenthesesAreAnErrorNotAStackOverflow) {
   const std::string deep = std::string(30000, '(') + "1" + std::string(30000, ')');
   auto e = vs::evaluate(deep, {});
   ASSERT_FALSE(e.ok());
-  EXPECT_NE(e.error().message.find("kMaxExpressionChars"), std::string::npos) << e.error().message.substr(0, 200);
+  EXPECT_NE(e.error().message.find("kMaxExpressionChars"), std::string::npos)
+      << e.error().message.substr(0, 200);
   // Within the size limit, the depth limit speaks.
   const std::string d100 = std::string(100, '(') + "1" + std::string(100, ')');
   auto d = vs::evaluate(d100, {});
   ASSERT_FALSE(d.ok());
-  EXPECT_NE(d.error().message.find("kMaxExpressionDepth = 64"), std::string::npos) << d.error().message.substr(0, 200);
+  EXPECT_NE(d.error().message.find("kMaxExpressionDepth = 64"), std::string::npos)
+      << d.error().message.substr(0, 200);
   // The message quotes the text before the column, not the whole expression.
   const std::string d2000 = std::string(2000, '(') + "1" + std::string(2000, ')');
   auto q = vs::evaluate(d2000, {});
   ASSERT_FALSE(q.ok());
-  EXPECT_NE(q.error().message.find("at column 66 of '..." + std::string(60, '(') + "...'"), std::string::npos)
+  EXPECT_NE(q.error().message.find("at column 66 of '..." + std::string(60, '(') + "...'"),
+            std::string::npos)
       << q.error().message.substr(0, 300);
   EXPECT_LT(q.error().message.size(), 200u) << q.error().message.substr(0, 300);
   std::string calls;
@@ -122,7 +133,8 @@ TEST(TemplateLimits, LongExpressionInATemplateIsAnErrorWithItsLine) {
   for (int i = 0; i < 1000000; ++i) ex += "+1";
   auto r = vs::render_template("SPEED 10\nDELAY {{ " + ex + " }}\n", {}, "p.prg");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().message.rfind("p.prg:2: expression of ", 0), 0u) << r.error().message.substr(0, 200);
+  EXPECT_EQ(r.error().message.rfind("p.prg:2: expression of ", 0), 0u)
+      << r.error().message.substr(0, 200);
   // Just under the limit: evaluated, and linear (no copy of the rest of the text per number).
   std::string ok = "1";
   while (ok.size() + 2 <= vigil::kMaxExpressionChars) ok += "+1";
@@ -136,16 +148,20 @@ TEST(TemplateLimits, NestedLoopsAndOutputAreBounded) {
   for (int i = 0; i < 9; ++i) t += "{{/for}}\n";
   auto r = vs::render_template(t, {}, "n.prg");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find("n.prg:9: {{#for}} nested deeper than kMaxTemplateLoopDepth = 8"),
-            std::string::npos)
+  EXPECT_NE(
+      r.error().message.find("n.prg:9: {{#for}} nested deeper than kMaxTemplateLoopDepth = 8"),
+      std::string::npos)
       << r.error().message;
   // 10000 repetitions of a 1 KB line: 10 MB, above the program-file limit.
-  auto big = vs::render_template("{{#for i in 0..10000}}\n" + std::string(1000, 'x') + "\n{{/for}}\n", {}, "b.prg");
+  auto big = vs::render_template(
+      "{{#for i in 0..10000}}\n" + std::string(1000, 'x') + "\n{{/for}}\n", {}, "b.prg");
   ASSERT_FALSE(big.ok());
-  EXPECT_NE(big.error().message.find("kMaxTemplateRenderedBytes"), std::string::npos) << big.error().message;
+  EXPECT_NE(big.error().message.find("kMaxTemplateRenderedBytes"), std::string::npos)
+      << big.error().message;
   auto huge = vs::render_template("{{#for i in 0..1e300}}\nX\n{{/for}}\n", {}, "h.prg");
   ASSERT_FALSE(huge.ok());
-  EXPECT_NE(huge.error().message.find("h.prg:1: loop bounds beyond +-kMaxTemplateLoopBound"), std::string::npos)
+  EXPECT_NE(huge.error().message.find("h.prg:1: loop bounds beyond +-kMaxTemplateLoopBound"),
+            std::string::npos)
       << huge.error().message;
   auto unclosed = vs::render_template("{{#for i in 0..2}}\nX\n", {}, "u.prg");
   ASSERT_FALSE(unclosed.ok());
@@ -163,17 +179,22 @@ TEST(TemplateLimits, RepetitionsAreCountedBeforeTheLoopRuns) {
             std::string::npos)
       << over.error().message;
   // Checked before the first pass: the body's error (line 3) is never reached.
-  auto first = vs::render_template("A\n{{#for k in 0..20000}}\nB {{ 1 / 0 }}\n{{/for}}\n", {}, "r.prg");
+  auto first =
+      vs::render_template("A\n{{#for k in 0..20000}}\nB {{ 1 / 0 }}\n{{/for}}\n", {}, "r.prg");
   ASSERT_FALSE(first.ok());
-  EXPECT_NE(first.error().message.find("r.prg:2: {{#for}} of 20000"), std::string::npos) << first.error().message;
-  // Nested loops: 100 outer passes of 100 inner ones fit with the outer 100; one more inner does not.
+  EXPECT_NE(first.error().message.find("r.prg:2: {{#for}} of 20000"), std::string::npos)
+      << first.error().message;
+  // Nested loops: 100 outer passes of 100 inner ones fit with the outer 100; one more inner does
+  // not.
   const std::string nested = "{{#for i in 0..100}}\n{{#for j in 0..INNER}}\n{{/for}}\n{{/for}}\n";
   auto fits = vs::render_template(nested, {{"INNER", 99}}, "r.prg");
   EXPECT_TRUE(fits.ok()) << fits.error().message;
-  auto nested_over = vs::render_template("{{#for i in 0..100}}\n{{#for j in 0..100}}\n{{/for}}\n{{/for}}\n", {}, "r.prg");
+  auto nested_over = vs::render_template(
+      "{{#for i in 0..100}}\n{{#for j in 0..100}}\n{{/for}}\n{{/for}}\n", {}, "r.prg");
   ASSERT_FALSE(nested_over.ok());
-  EXPECT_NE(nested_over.error().message.find("r.prg:2: {{#for}} of 100 repetitions, 10000 before it"),
-            std::string::npos)
+  EXPECT_NE(
+      nested_over.error().message.find("r.prg:2: {{#for}} of 100 repetitions, 10000 before it"),
+      std::string::npos)
       << nested_over.error().message;
 }
 
@@ -184,11 +205,13 @@ TEST(TemplateLimits, WorkIsBoundedEvenWhenNothingIsRendered) {
   const std::string t = "{{#for i in 0..5000}}\n" + empty_loop + empty_loop + "{{/for}}\n";
   auto r = vs::render_template(t, {}, "w.prg");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find("w.prg:1: template expands past kMaxTemplateWorkBytes = 16777216 bytes"),
+  EXPECT_NE(r.error().message.find(
+                "w.prg:1: template expands past kMaxTemplateWorkBytes = 16777216 bytes"),
             std::string::npos)
       << r.error().message;
   // The same body a few times is fine (and renders nothing).
-  auto few = vs::render_template("{{#for i in 0..10}}\n" + empty_loop + empty_loop + "{{/for}}\n", {}, "w.prg");
+  auto few = vs::render_template("{{#for i in 0..10}}\n" + empty_loop + empty_loop + "{{/for}}\n",
+                                 {}, "w.prg");
   ASSERT_TRUE(few.ok()) << few.error().message;
   EXPECT_EQ(*few, "");
 }

@@ -20,15 +20,24 @@ vs::RunOutcome run(bool with_watchdog, const json& controller, const json& watch
 
 json ctl(std::uint64_t contacts, double min_mm, bool completed = true, double msmin = 100.0,
          const char* stop = "none", std::uint64_t degradations = 0) {
-  return {{"cycles", 500},        {"period_ms", 16},       {"contacts", contacts},
-          {"min_true_clearance_mm", min_mm}, {"min_true_clearance_pair", "probe/0 - table_top/0"},
-          {"program_completed", completed}, {"monitor_speed_min", msmin}, {"stop_reason", stop},
+  return {{"cycles", 500},
+          {"period_ms", 16},
+          {"contacts", contacts},
+          {"min_true_clearance_mm", min_mm},
+          {"min_true_clearance_pair", "probe/0 - table_top/0"},
+          {"program_completed", completed},
+          {"monitor_speed_min", msmin},
+          {"stop_reason", stop},
           {"degradations", degradations}};
 }
 
 json wd(std::uint64_t estops, std::uint64_t requests, std::uint64_t warnings) {
-  return {{"states_received", 250}, {"estops", estops}, {"speed_requests", requests}, {"warnings", warnings},
-          {"min_predicted_clearance_mm", 12.5}, {"query_us", {{"p50", 40}, {"p99", 90}, {"max", 200}}}};
+  return {{"states_received", 250},
+          {"estops", estops},
+          {"speed_requests", requests},
+          {"warnings", warnings},
+          {"min_predicted_clearance_mm", 12.5},
+          {"query_us", {{"p50", 40}, {"p99", 90}, {"max", 200}}}};
 }
 
 vs::Scenario scenario(bool danger, bool program = true) {
@@ -55,7 +64,8 @@ TEST(Reports, ParseFieldsAndNestedMonitor) {
   EXPECT_EQ(c.min_true_clearance_pair, "probe/0 - table_top/0");
   EXPECT_EQ(c.program_completed, false);
   EXPECT_EQ(c.stop_reason, "estop_host");
-  const auto w = vs::parse_watchdog_report({{"monitor", {{"estops", 1}, {"warnings", 4}, {"query_us", {{"p99", 80}}}}}});
+  const auto w = vs::parse_watchdog_report(
+      {{"monitor", {{"estops", 1}, {"warnings", 4}, {"query_us", {{"p99", 80}}}}}});
   EXPECT_EQ(w.estops, 1u);
   EXPECT_EQ(w.warnings, 4u);
   EXPECT_DOUBLE_EQ(*w.query_us_p99, 80.0);
@@ -162,8 +172,10 @@ TEST(Verdict, FrozenAlarmMustComeDuringTheRun) {
   const auto j = vs::judge(s, &with, &without);
   EXPECT_EQ(j.verdict, vs::Verdict::Fail);
   ASSERT_EQ(j.reasons.size(), 1u);
-  EXPECT_NE(j.reasons[0].find("no frozen-controller alarm during the run (frozen_controller_alarms 0"),
-            std::string::npos) << j.reasons[0];
+  EXPECT_NE(
+      j.reasons[0].find("no frozen-controller alarm during the run (frozen_controller_alarms 0"),
+      std::string::npos)
+      << j.reasons[0];
   // The alarm at the end of a run (the controller exits first) never resumes: not enough.
   w["frozen_controller_alarms"] = 1;
   auto at_end = run(true, ctl(0, 12.0, false), w);

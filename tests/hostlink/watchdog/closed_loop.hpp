@@ -52,8 +52,8 @@ inline wire::RobotState to_wire(const firmware::StepOutput& out, std::uint32_t s
 }
 
 /// Controller configuration built from the same limits the watchdog parsed.
-inline firmware::ControllerConfig controller_config(const cell::CellModel& cell, const ControllerLimits& L,
-                                                    bool noise) {
+inline firmware::ControllerConfig controller_config(const cell::CellModel& cell,
+                                                    const ControllerLimits& L, bool noise) {
   firmware::ControllerConfig c;
   c.cycle_ns = L.cycle_ns;
   c.dof = 7;
@@ -94,9 +94,9 @@ struct LoopResult {
   std::size_t cycles = 0;
   Scalar min_true_clearance_m = 1e9;
   std::string min_pair;
-  std::size_t contacts = 0;          ///< cycles with a pair below zero clearance
+  std::size_t contacts = 0;  ///< cycles with a pair below zero clearance
   std::size_t estops = 0, speed_requests = 0, warnings_samples = 0;
-  std::string warn_pair;             ///< pair behind the first warning
+  std::string warn_pair;               ///< pair behind the first warning
   std::set<std::string> warned_pairs;  ///< every pair that drove a warning
   Scalar min_monitor_speed_pct = 100.0;
   bool estop_latched = false;
@@ -105,16 +105,17 @@ struct LoopResult {
   bool program_idle = false;
   // When the watchdog first acted (e-stop or monitor-speed request sent), -1: never.
   long first_estop_cycle = -1, first_speed_cycle = -1;
-  std::uint64_t diagnostics = 0;        ///< samples with diagnostics (the viewers' topic)
-  std::uint64_t diagnostics_wrong = 0;  ///< ... that disagree with the Actions or fail the codec
-  std::uint64_t diagnostics_estops = 0; ///< ... that say e-stop
-  std::uint64_t trace_rows_checked = 0; ///< trace rows (--trace) that took the published diagnostics
-  std::uint64_t trace_rows_wrong = 0;   ///< ... whose path or pairs are not the published ones
-  std::uint32_t first_action_state_spec_id = 0;   ///< current move id in the sample it acted on
-  std::uint32_t first_action_state_done = 0;      ///< instructions_done in that sample
-  std::uint32_t first_action_ctl_spec_id = 0;     ///< move the controller ran when it was sent
-  long estop_latched_cycle = -1;                  ///< first cycle the controller was latched
-  std::vector<std::uint32_t> move_id;             ///< per cycle: running move id (0: none)
+  std::uint64_t diagnostics = 0;         ///< samples with diagnostics (the viewers' topic)
+  std::uint64_t diagnostics_wrong = 0;   ///< ... that disagree with the Actions or fail the codec
+  std::uint64_t diagnostics_estops = 0;  ///< ... that say e-stop
+  std::uint64_t trace_rows_checked =
+      0;                               ///< trace rows (--trace) that took the published diagnostics
+  std::uint64_t trace_rows_wrong = 0;  ///< ... whose path or pairs are not the published ones
+  std::uint32_t first_action_state_spec_id = 0;  ///< current move id in the sample it acted on
+  std::uint32_t first_action_state_done = 0;     ///< instructions_done in that sample
+  std::uint32_t first_action_ctl_spec_id = 0;    ///< move the controller ran when it was sent
+  long estop_latched_cycle = -1;                 ///< first cycle the controller was latched
+  std::vector<std::uint32_t> move_id;            ///< per cycle: running move id (0: none)
 };
 
 /// The loop. pendant(k) gives the pendant input of cycle k. watch = false: no monitor (the
@@ -123,7 +124,11 @@ class ClosedLoop {
  public:
   ClosedLoop(const cell::CellModel& cell, geometry::Scene& truth_scene, PredictiveMonitor* monitor,
              const firmware::ControllerConfig& cfg, std::int64_t one_way_delay_ns)
-      : cell_(cell), truth_(truth_scene), monitor_(monitor), ctl_(cfg), delay_ns_(one_way_delay_ns) {
+      : cell_(cell),
+        truth_(truth_scene),
+        monitor_(monitor),
+        ctl_(cfg),
+        delay_ns_(one_way_delay_ns) {
     q_plant_ = cfg.initial_q_rad;
   }
 
@@ -135,21 +140,24 @@ class ClosedLoop {
   /// loop's virtual time.
   std::function<void(link::LinkStats&, std::int64_t)> stats_filter;
   /// Sees every sample as the monitor gets it, with its Actions (bench_watchdog records them).
-  std::function<void(const wire::RobotState&, const link::LinkStats&, std::int64_t, const Actions&)> on_sample;
+  std::function<void(const wire::RobotState&, const link::LinkStats&, std::int64_t, const Actions&)>
+      on_sample;
 
   /// The diagnostics of a sample say what its Actions say, and survive the codec.
   void check_diagnostics(const wire::RobotState& st, const Actions& a, LoopResult& r) {
     wire::Diagnostics d;
     if (!monitor_->diagnostics(st, a, d)) return;
     ++r.diagnostics;
-    bool ok = d.state_seq == st.seq && d.path_count == std::min(monitor_->last().path_points, kMaxPathPoints) &&
-              (d.decision == wire::DiagDecision::EStop) == a.estop && d.beep_level == a.beep_level &&
-              d.cause == static_cast<std::uint8_t>(a.cause) &&
+    bool ok = d.state_seq == st.seq &&
+              d.path_count == std::min(monitor_->last().path_points, kMaxPathPoints) &&
+              (d.decision == wire::DiagDecision::EStop) == a.estop &&
+              d.beep_level == a.beep_level && d.cause == static_cast<std::uint8_t>(a.cause) &&
               (a.pair == nullptr || std::string(d.worst.name.data()) == a.pair) &&
               (a.closest_pair == nullptr || std::string(d.closest.name.data()) == a.closest_pair);
     if (d.path_count > 0) {
       const Vec3 p0 = cell_.arm.tool_pose(motion::arm_part(d.path_q_rad[0])).translation();
-      ok = ok && (p0 - Vec3(d.path_tool_m[0][0], d.path_tool_m[0][1], d.path_tool_m[0][2])).norm() < 1e-12;
+      ok = ok && (p0 - Vec3(d.path_tool_m[0][0], d.path_tool_m[0][1], d.path_tool_m[0][2])).norm() <
+                     1e-12;
     }
     vigil_wire_Diagnostics c;
     wire::encode(d, c);
@@ -164,9 +172,11 @@ class ClosedLoop {
       const TraceRow& t = rows.back();
       ++r.trace_rows_checked;
       const std::size_t n = std::min<std::size_t>(t.path_count, kWatchdogTracePathPoints);
-      bool same = t.path_count == std::min<std::size_t>(d.path_count, kWatchdogTracePathPoints) &&
-                  t.decision_pair == d.worst.index && t.closest_pair == d.closest.index &&
-                  (d.closest.index < 0 || static_cast<double>(t.closest_now_m) == static_cast<double>(static_cast<float>(d.closest.now_m)));
+      bool same =
+          t.path_count == std::min<std::size_t>(d.path_count, kWatchdogTracePathPoints) &&
+          t.decision_pair == d.worst.index && t.closest_pair == d.closest.index &&
+          (d.closest.index < 0 || static_cast<double>(t.closest_now_m) ==
+                                      static_cast<double>(static_cast<float>(d.closest.now_m)));
       // Decimated evenly: first and last point kept, every kept point one of the path's, in order.
       const auto is = [&](std::size_t k, std::size_t i) {
         return t.path_tool_m[k][0] == static_cast<float>(d.path_tool_m[i][0]) &&
@@ -224,7 +234,8 @@ class ClosedLoop {
       r.stop_reason = out.stop_reason;
       r.program_idle = out.program_idle;
       r.move_id.push_back(out.motion.active ? out.motion.spec.id : 0u);
-      if (out.estop_latched && r.estop_latched_cycle < 0) r.estop_latched_cycle = static_cast<long>(k);
+      if (out.estop_latched && r.estop_latched_cycle < 0)
+        r.estop_latched_cycle = static_cast<long>(k);
       if (k % 2 == 0) {
         to_pc.emplace_back(t + delay_ns_, to_wire(out, ++seq));
         if (state_filter) state_filter(to_pc.back().second);
@@ -248,8 +259,10 @@ class ClosedLoop {
           r.first_action_state_done = st.instructions_done;
           r.first_action_ctl_spec_id = out.motion.active ? out.motion.spec.id : 0u;
         }
-        if (a.set_monitor_speed && r.first_speed_cycle < 0) r.first_speed_cycle = static_cast<long>(k);
-        if (a.estop && !st.estop_latched && r.first_estop_cycle < 0) r.first_estop_cycle = static_cast<long>(k);
+        if (a.set_monitor_speed && r.first_speed_cycle < 0)
+          r.first_speed_cycle = static_cast<long>(k);
+        if (a.estop && !st.estop_latched && r.first_estop_cycle < 0)
+          r.first_estop_cycle = static_cast<long>(k);
         if (a.set_monitor_speed) {
           firmware::HostMessage m;
           m.kind = firmware::HostMessageKind::MonitorSpeed;

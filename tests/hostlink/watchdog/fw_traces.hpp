@@ -8,8 +8,9 @@ namespace vigil::watchdog::testing {
 
 /// Holds one pendant key for duration_s and records every second cycle (32 ms) the measured
 /// joints and tool pose the controller publishes; the truth is the noise-free plant.
-inline Trace make_fw_trace(const firmware::ControllerConfig& cfg_in, const JointArray& q0, TraceMode mode,
-                           int axis, int dir, Scalar pendant_pct, Scalar duration_s, std::uint64_t seed) {
+inline Trace make_fw_trace(const firmware::ControllerConfig& cfg_in, const JointArray& q0,
+                           TraceMode mode, int axis, int dir, Scalar pendant_pct, Scalar duration_s,
+                           std::uint64_t seed) {
   firmware::ControllerConfig cfg = cfg_in;
   cfg.initial_q_rad = q0;
   cfg.noise.seed = seed;
@@ -28,8 +29,9 @@ inline Trace make_fw_trace(const firmware::ControllerConfig& cfg_in, const Joint
     in.pendant.mode_switch = firmware::Mode::Manual;
     if (k >= 2) {
       in.pendant.jog_mode = mode == TraceMode::Joint ? firmware::JogMode::Joint
-                            : (mode == TraceMode::WorldTranslate || mode == TraceMode::WorldRotate) ? firmware::JogMode::World
-                                                                                                   : firmware::JogMode::Tool;
+                            : (mode == TraceMode::WorldTranslate || mode == TraceMode::WorldRotate)
+                                ? firmware::JogMode::World
+                                : firmware::JogMode::Tool;
       in.pendant.jog_axis = static_cast<std::uint8_t>(axis);
       in.pendant.jog_direction = static_cast<std::int8_t>(dir);
       in.pendant.jog_speed_pct = pendant_pct;
@@ -40,7 +42,8 @@ inline Trace make_fw_trace(const firmware::ControllerConfig& cfg_in, const Joint
       s.time_ns = out.time_ns;
       s.q_rad = out.q_meas_rad;
       s.tool_p_m = Vec3(out.tool_p_m[0], out.tool_p_m[1], out.tool_p_m[2]);
-      s.tool_R = Quat(out.tool_quat_wxyz[0], out.tool_quat_wxyz[1], out.tool_quat_wxyz[2], out.tool_quat_wxyz[3]);
+      s.tool_R = Quat(out.tool_quat_wxyz[0], out.tool_quat_wxyz[1], out.tool_quat_wxyz[2],
+                      out.tool_quat_wxyz[3]);
       tr.measured.push_back(s);
       tr.truth_q.push_back(in.plant.q_rad);
       const Iso3 T = cfg.arm.tool_pose(ArmJoints{q[0], q[1], q[2], q[3], q[4], q[5]});

@@ -30,8 +30,9 @@ void merge(testing::EvalRow& r, const testing::EvalRow& one) {
 std::string head_line(const char* what, Scalar noise, Scalar horizon, const JogFitConfig& cfg) {
   char head[300];
   std::snprintf(head, sizeof head,
-                "### %s\n\nnoise amplitude %.2e rad (+ white %.2e), horizon %.3f s, window %zu samples @ 32 ms\n\n", what,
-                noise, noise / 4, horizon, cfg.window);
+                "### %s\n\nnoise amplitude %.2e rad (+ white %.2e), horizon %.3f s, window %zu "
+                "samples @ 32 ms\n\n",
+                what, noise, noise / 4, horizon, cfg.window);
   return head;
 }
 
@@ -39,15 +40,19 @@ std::string table(const std::map<std::string, testing::EvalRow>& rows, const tes
                   const std::string& head) {
   std::ostringstream t;
   t << head
-    << "| jog mode | decisions | model correct | standstill (moving) | TCP error p50 mm | p95 mm | max mm | rotation error p95 deg | max deg |\n"
+    << "| jog mode | decisions | model correct | standstill (moving) | TCP error p50 mm | p95 mm | "
+       "max mm | rotation error p95 deg | max deg |\n"
     << "|---|---|---|---|---|---|---|---|---|\n";
   auto line = [&](const testing::EvalRow& r) {
     char buf[256];
-    std::snprintf(buf, sizeof buf, "| %s | %zu | %.1f %% | %zu | %.2f | %.2f | %.2f | %.3f | %.3f |\n", r.label.c_str(),
-                  r.decisions, 100.0 * static_cast<double>(r.correct) / static_cast<double>(std::max<std::size_t>(r.decisions, 1)),
-                  r.standstill, testing::percentile(r.err_mm, 0.5), testing::percentile(r.err_mm, 0.95),
-                  testing::percentile(r.err_mm, 1.0), testing::percentile(r.err_deg, 0.95),
-                  testing::percentile(r.err_deg, 1.0));
+    std::snprintf(buf, sizeof buf,
+                  "| %s | %zu | %.1f %% | %zu | %.2f | %.2f | %.2f | %.3f | %.3f |\n",
+                  r.label.c_str(), r.decisions,
+                  100.0 * static_cast<double>(r.correct) /
+                      static_cast<double>(std::max<std::size_t>(r.decisions, 1)),
+                  r.standstill, testing::percentile(r.err_mm, 0.5),
+                  testing::percentile(r.err_mm, 0.95), testing::percentile(r.err_mm, 1.0),
+                  testing::percentile(r.err_deg, 0.95), testing::percentile(r.err_deg, 1.0));
     t << buf;
   };
   for (const auto& [k, r] : rows) line(r);
@@ -62,9 +67,12 @@ int main(int argc, char** argv) {
   std::string md;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--noise" && i + 1 < argc) noise = std::atof(argv[++i]);
-    else if (a == "--horizon" && i + 1 < argc) horizon = std::atof(argv[++i]);
-    else if (a == "--markdown" && i + 1 < argc) md = argv[++i];
+    if (a == "--noise" && i + 1 < argc)
+      noise = std::atof(argv[++i]);
+    else if (a == "--horizon" && i + 1 < argc)
+      horizon = std::atof(argv[++i]);
+    else if (a == "--markdown" && i + 1 < argc)
+      md = argv[++i];
     else {
       std::fprintf(stderr, "usage: jog_eval [--noise RAD] [--horizon S] [--markdown FILE]\n");
       return 2;
@@ -95,7 +103,8 @@ int main(int argc, char** argv) {
             o.speed_frac = speed;
             o.seed = ++seed;
             o.duration_s = 1.5;
-            const int ax = mode == TraceMode::WorldRotate || mode == TraceMode::ToolRotate ? axis + 3 : axis;
+            const int ax =
+                mode == TraceMode::WorldRotate || mode == TraceMode::ToolRotate ? axis + 3 : axis;
             const auto tr = testing::make_trace(arm, q0, mode, ax, dir, o);
             auto& row = rows[testing::to_string(mode)];
             row.label = testing::to_string(mode);
@@ -128,7 +137,8 @@ int main(int argc, char** argv) {
     testing::EvalRow fall;
     fall.label = "all";
     std::uint64_t fseed = 1;
-    for (const Vec3& p : {Vec3(0.42, 0.0, 0.40), Vec3(0.35, 0.20, 0.45), Vec3(0.30, -0.20, 0.50), Vec3(0.45, 0.10, 0.35)}) {
+    for (const Vec3& p : {Vec3(0.42, 0.0, 0.40), Vec3(0.35, 0.20, 0.45), Vec3(0.30, -0.20, 0.50),
+                          Vec3(0.45, 0.10, 0.35)}) {
       Iso3 T = Iso3::Identity();
       T.linear() = Quat(0.0, 0.0, 1.0, 0.0).toRotationMatrix();
       T.translation() = p;
@@ -137,16 +147,19 @@ int main(int argc, char** argv) {
       JointArray q0 = cell->home;
       for (std::size_t j = 0; j < 6; ++j) q0[j] = qa[j];
       for (Scalar pct : {30.0, 100.0}) {
-        for (auto mode : {TraceMode::Joint, TraceMode::WorldTranslate, TraceMode::WorldRotate, TraceMode::ToolTranslate,
-                          TraceMode::ToolRotate}) {
+        for (auto mode : {TraceMode::Joint, TraceMode::WorldTranslate, TraceMode::WorldRotate,
+                          TraceMode::ToolTranslate, TraceMode::ToolRotate}) {
           const int axes = mode == TraceMode::Joint ? 7 : 3;
           for (int axis = 0; axis < axes; ++axis) {
             for (int dir : {-1, +1}) {
-              const int ax = mode == TraceMode::WorldRotate || mode == TraceMode::ToolRotate ? axis + 3 : axis;
+              const int ax =
+                  mode == TraceMode::WorldRotate || mode == TraceMode::ToolRotate ? axis + 3 : axis;
               const auto tr = testing::make_fw_trace(fcfg, q0, mode, ax, dir, pct, 1.5, ++fseed);
-              const std::string label = mode == TraceMode::Joint
-                                            ? std::string("joint ") + (axis < 6 ? "J" + std::to_string(axis + 1) : std::string("table"))
-                                            : testing::to_string(mode);
+              const std::string label =
+                  mode == TraceMode::Joint
+                      ? std::string("joint ") +
+                            (axis < 6 ? "J" + std::to_string(axis + 1) : std::string("table"))
+                      : testing::to_string(mode);
               auto& row = frows[label];
               row.label = label;
               testing::EvalRow one;

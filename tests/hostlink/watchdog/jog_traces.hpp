@@ -27,11 +27,16 @@ inline JogLimits jog_limits(const kinematics::ArmKinematics& arm) {
 enum class TraceMode { Joint, WorldTranslate, WorldRotate, ToolTranslate, ToolRotate };
 inline const char* to_string(TraceMode m) {
   switch (m) {
-    case TraceMode::Joint: return "joint";
-    case TraceMode::WorldTranslate: return "world translate";
-    case TraceMode::WorldRotate: return "world rotate";
-    case TraceMode::ToolTranslate: return "tool translate";
-    case TraceMode::ToolRotate: return "tool rotate";
+    case TraceMode::Joint:
+      return "joint";
+    case TraceMode::WorldTranslate:
+      return "world translate";
+    case TraceMode::WorldRotate:
+      return "world rotate";
+    case TraceMode::ToolTranslate:
+      return "tool translate";
+    case TraceMode::ToolRotate:
+      return "tool rotate";
   }
   return "?";
 }
@@ -42,15 +47,15 @@ struct Trace {
   TraceMode mode = TraceMode::Joint;
   int axis = 0;
   std::vector<JogSample> measured;
-  std::vector<JointArray> truth_q;     ///< noise-free joints at each sample
-  std::vector<Vec3> truth_p;           ///< noise-free tool position at each sample
-  std::vector<Quat> truth_R;           ///< noise-free tool orientation at each sample
+  std::vector<JointArray> truth_q;  ///< noise-free joints at each sample
+  std::vector<Vec3> truth_p;        ///< noise-free tool position at each sample
+  std::vector<Quat> truth_R;        ///< noise-free tool orientation at each sample
 };
 
 struct TraceOptions {
-  Scalar noise_rad = 2e-4;       ///< vibration amplitude (firmware NoiseConfig::amplitude_rad)
+  Scalar noise_rad = 2e-4;  ///< vibration amplitude (firmware NoiseConfig::amplitude_rad)
   Scalar noise_hz = 12.0;
-  Scalar speed_frac = 0.6;       ///< pendant speed fraction
+  Scalar speed_frac = 0.6;  ///< pendant speed fraction
   Scalar duration_s = 2.0;
   std::int64_t period_ns = 32'000'000;
   std::uint64_t seed = 1;
@@ -114,9 +119,11 @@ inline Trace make_trace(const kinematics::ArmKinematics& arm, const JointArray& 
     s.time_ns = t_ns;
     s.q_rad = q;
     for (std::size_t j = 0; j < 7; ++j) {
-      s.q_rad[j] += o.noise_rad * std::sin(2.0 * kPi * o.noise_hz * t + phase[j]) + 0.25 * o.noise_rad * uni(rng);
+      s.q_rad[j] += o.noise_rad * std::sin(2.0 * kPi * o.noise_hz * t + phase[j]) +
+                    0.25 * o.noise_rad * uni(rng);
     }
-    const Iso3 Tm = arm.tool_pose(ArmJoints{s.q_rad[0], s.q_rad[1], s.q_rad[2], s.q_rad[3], s.q_rad[4], s.q_rad[5]});
+    const Iso3 Tm = arm.tool_pose(
+        ArmJoints{s.q_rad[0], s.q_rad[1], s.q_rad[2], s.q_rad[3], s.q_rad[4], s.q_rad[5]});
     s.tool_p_m = Tm.translation();
     s.tool_R = Quat(Tm.rotation());
     tr.measured.push_back(s);
@@ -141,7 +148,8 @@ struct EvalRow {
 inline Scalar percentile(std::vector<Scalar> v, Scalar q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<Scalar>(v.size() - 1) + 0.5);
+  const auto i =
+      static_cast<std::size_t>(std::clamp(q, 0.0, 1.0) * static_cast<Scalar>(v.size() - 1) + 0.5);
   return v[std::min(i, v.size() - 1)];
 }
 
@@ -167,15 +175,18 @@ inline void evaluate(const kinematics::ArmKinematics& arm, const Trace& tr, cons
     id.push(tr.measured[k]);
     if (id.size() < cfg.window) continue;
     const JointArray& qk = tr.measured[k].q_rad;
-    const JogEstimate e = id.identify(arm.jacobian(ArmJoints{qk[0], qk[1], qk[2], qk[3], qk[4], qk[5]}));
+    const JogEstimate e =
+        id.identify(arm.jacobian(ArmJoints{qk[0], qk[1], qk[2], qk[3], qk[4], qk[5]}));
     ++row.decisions;
     if (e.model == JogModel::Standstill) ++row.standstill;
     const bool want_cart = cartesian(tr.mode);
-    if ((want_cart && e.model == JogModel::Cartesian) || (!want_cart && e.model == JogModel::Joint)) ++row.correct;
+    if ((want_cart && e.model == JogModel::Cartesian) || (!want_cart && e.model == JogModel::Joint))
+      ++row.correct;
     if (k + steps_ahead < tr.measured.size()) {
       const Iso3 T = predict_tool(arm, e, static_cast<Scalar>(steps_ahead) * 0.032, lim);
       row.err_mm.push_back((T.translation() - tr.truth_p[k + steps_ahead]).norm() * 1e3);
-      row.err_deg.push_back(rad2deg(Quat(T.rotation()).angularDistance(tr.truth_R[k + steps_ahead])));
+      row.err_deg.push_back(
+          rad2deg(Quat(T.rotation()).angularDistance(tr.truth_R[k + steps_ahead])));
     }
   }
 }

@@ -33,11 +33,16 @@ struct World {
     scene = std::make_unique<geometry::Scene>(std::move(geometry::Scene::from_cell(cell).value()));
     truth = std::make_unique<geometry::Scene>(std::move(geometry::Scene::from_cell(cell).value()));
     scene->set_all_thresholds(params.default_d_low_m, params.default_d_high_m);
-    for (const auto& t : params.pairs) EXPECT_TRUE(scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m).ok());
+    for (const auto& t : params.pairs)
+      EXPECT_TRUE(scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m).ok());
     oracle = std::make_unique<SceneOracle>(*scene);
   }
-  std::unique_ptr<PredictiveMonitor> monitor() { return std::make_unique<PredictiveMonitor>(cell, params, *oracle); }
-  firmware::ControllerConfig config(bool noise = false) const { return testing::controller_config(cell, params.controller, noise); }
+  std::unique_ptr<PredictiveMonitor> monitor() {
+    return std::make_unique<PredictiveMonitor>(cell, params, *oracle);
+  }
+  firmware::ControllerConfig config(bool noise = false) const {
+    return testing::controller_config(cell, params.controller, noise);
+  }
 };
 
 World& world() {
@@ -45,7 +50,8 @@ World& world() {
   return w;
 }
 
-firmware::MoveSpec cart(firmware::MoveType type, Scalar x, Scalar y, Scalar z, Scalar speed_pct, std::uint32_t id) {
+firmware::MoveSpec cart(firmware::MoveType type, Scalar x, Scalar y, Scalar z, Scalar speed_pct,
+                        std::uint32_t id) {
   firmware::MoveSpec m;
   m.type = type;
   m.cartesian_target = true;
@@ -62,12 +68,14 @@ firmware::PendantInput auto_mode(std::size_t) { return firmware::PendantInput{};
 void print_query_time(const PredictiveMonitor& m, const char* what) {
   const LatencyHistogram& h = m.query_time();
   std::printf("query_us %s: p50 %.0f p99 %.0f max %.0f (n %llu, last sample %zu queries)\n", what,
-              static_cast<double>(h.percentile_ns(0.5)) / 1e3, static_cast<double>(h.percentile_ns(0.99)) / 1e3,
-              static_cast<double>(h.max_ns()) / 1e3, static_cast<unsigned long long>(h.count()), m.last().queries);
+              static_cast<double>(h.percentile_ns(0.5)) / 1e3,
+              static_cast<double>(h.percentile_ns(0.99)) / 1e3,
+              static_cast<double>(h.max_ns()) / 1e3, static_cast<unsigned long long>(h.count()),
+              m.last().queries);
 }
 
-LoopResult run_program(const std::vector<firmware::MoveSpec>& prog, bool watch, std::int64_t delay_ns,
-                       std::size_t cycles = 2500) {
+LoopResult run_program(const std::vector<firmware::MoveSpec>& prog, bool watch,
+                       std::int64_t delay_ns, std::size_t cycles = 2500) {
   World& w = world();
   auto mon = w.monitor();
   ClosedLoop loop(w.cell, *w.truth, watch ? mon.get() : nullptr, w.config(), delay_ns);
@@ -84,8 +92,10 @@ std::vector<firmware::MoveSpec> into_table(Scalar speed_pct) {
 }
 
 std::vector<firmware::MoveSpec> collision_free() {
-  return {cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 1), cart(firmware::MoveType::Linear, 0.35, 0.15, 0.50, 100, 2),
-          cart(firmware::MoveType::Linear, 0.45, 0.15, 0.45, 100, 3), cart(firmware::MoveType::Linear, 0.45, -0.15, 0.45, 100, 4),
+  return {cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 1),
+          cart(firmware::MoveType::Linear, 0.35, 0.15, 0.50, 100, 2),
+          cart(firmware::MoveType::Linear, 0.45, 0.15, 0.45, 100, 3),
+          cart(firmware::MoveType::Linear, 0.45, -0.15, 0.45, 100, 4),
           cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 5)};
 }
 
@@ -103,13 +113,16 @@ TEST_P(AutoIntoTable, NoContactWithTheWatchdog) {
   EXPECT_GE(r.min_true_clearance_m, 0.0);
   EXPECT_LT(r.instructions_done, 2u);  // the colliding line never completed
   EXPECT_TRUE(r.estops > 0 || r.min_monitor_speed_pct < 1.0);
-  std::printf("speed %.0f %% delay %d ms: min true clearance %.1f mm (%s), estops %zu, speed requests %zu, min monitor %.1f %%\n",
-              speed, delay_ms, 1e3 * r.min_true_clearance_m, r.min_pair.c_str(), r.estops, r.speed_requests,
-              r.min_monitor_speed_pct);
+  std::printf(
+      "speed %.0f %% delay %d ms: min true clearance %.1f mm (%s), estops %zu, speed requests %zu, "
+      "min monitor %.1f %%\n",
+      speed, delay_ms, 1e3 * r.min_true_clearance_m, r.min_pair.c_str(), r.estops, r.speed_requests,
+      r.min_monitor_speed_pct);
 }
 
 INSTANTIATE_TEST_SUITE_P(SpeedsAndDelays, AutoIntoTable,
-                         ::testing::Combine(::testing::Values(20.0, 60.0, 100.0), ::testing::Values(0, 50)));
+                         ::testing::Combine(::testing::Values(20.0, 60.0, 100.0),
+                                            ::testing::Values(0, 50)));
 
 // 100 ms each way (200 ms round trip) without the controller's heartbeat slow-down: still no
 // contact at 20 %, 60 % and 100 %. At 100 % this needs the next-move look-ahead: the colliding
@@ -118,7 +131,8 @@ INSTANTIATE_TEST_SUITE_P(SpeedsAndDelays, AutoIntoTable,
 // before an e-stop could arrive. (At 200 ms each way the line starts ~80 ms after the program
 // and reaches the part before any e-stop can arrive: there the heartbeat supervision must act.)
 INSTANTIATE_TEST_SUITE_P(LongDelay, AutoIntoTable,
-                         ::testing::Combine(::testing::Values(20.0, 60.0, 100.0), ::testing::Values(100)));
+                         ::testing::Combine(::testing::Values(20.0, 60.0, 100.0),
+                                            ::testing::Values(100)));
 
 TEST(ClosedLoop, CollisionFreeProgramRunsAtFullSpeed) {
   const LoopResult bare = run_program(collision_free(), false, 0);
@@ -132,8 +146,8 @@ TEST(ClosedLoop, CollisionFreeProgramRunsAtFullSpeed) {
   EXPECT_EQ(r.cycles, bare.cycles);  // same duration: never slowed
 }
 
-LoopResult run_jog(firmware::JogMode mode, std::uint8_t axis, std::int8_t dir, Scalar pct, bool watch,
-                   std::int64_t delay_ns, const JointArray& q0) {
+LoopResult run_jog(firmware::JogMode mode, std::uint8_t axis, std::int8_t dir, Scalar pct,
+                   bool watch, std::int64_t delay_ns, const JointArray& q0) {
   World& w = world();
   auto mon = w.monitor();
   auto cfg = w.config(true);
@@ -190,8 +204,8 @@ firmware::PendantInput world_jog_down(std::size_t k) {
 // The trace keeps what the viewers drew (docs/reports/watchdog-trace.md): each row takes its
 // sample's published path (decimated to kWatchdogTracePathPoints, ends kept) and pairs, and the
 // CSV has them as columns vigil-view --replay reads. `what` names the run in failures.
-void check_trace(PredictiveMonitor& mon, const LoopResult& r, const std::filesystem::path& file, const char* what,
-                 std::size_t min_with_path) {
+void check_trace(PredictiveMonitor& mon, const LoopResult& r, const std::filesystem::path& file,
+                 const char* what, std::size_t min_with_path) {
   EXPECT_GT(r.trace_rows_checked, 40u) << what;
   EXPECT_EQ(r.trace_rows_wrong, 0u) << what;
   std::string error;
@@ -211,7 +225,9 @@ void check_trace(PredictiveMonitor& mon, const LoopResult& r, const std::filesys
     return v;
   };
   const auto names = cells(header);
-  const auto col = [&](const char* n) { return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin()); };
+  const auto col = [&](const char* n) {
+    return static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin());
+  };
   ASSERT_LT(col("path_tool_mm"), names.size());
   ASSERT_LT(col("closest_d_high_mm"), names.size());
   std::size_t rows = 0, with_path = 0, with_bands = 0;
@@ -224,7 +240,8 @@ void check_trace(PredictiveMonitor& mon, const LoopResult& r, const std::filesys
     EXPECT_LE(points, static_cast<long>(kWatchdogTracePathPoints)) << line;
     with_path += points > 1;
     if (!c[col("closest_pair")].empty()) {
-      const double lo = std::stod(c[col("closest_d_low_mm")]), hi = std::stod(c[col("closest_d_high_mm")]);
+      const double lo = std::stod(c[col("closest_d_low_mm")]),
+                   hi = std::stod(c[col("closest_d_high_mm")]);
       with_bands += lo > 0.0 && hi > lo;
     }
   }
@@ -236,7 +253,8 @@ void check_trace(PredictiveMonitor& mon, const LoopResult& r, const std::filesys
 
 TEST(WatchdogTrace, KeepsThePublishedPathAndPairs) {
   World& w = world();
-  const auto file = std::filesystem::temp_directory_path() / ("vigil-trace-" + std::to_string(::getpid()) + ".csv");
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("vigil-trace-" + std::to_string(::getpid()) + ".csv");
   {  // AUTO: the collision-free program
     auto mon = w.monitor();
     mon->enable_trace(file);
@@ -251,12 +269,10 @@ TEST(WatchdogTrace, KeepsThePublishedPathAndPairs) {
     auto cfg = w.config(true);
     cfg.initial_q_rad = above_table();
     ClosedLoop loop(w.cell, *w.truth, mon.get(), cfg, 0);
-    const LoopResult r = loop.run(
-        600,
-        world_jog_down,
-        false);
+    const LoopResult r = loop.run(600, world_jog_down, false);
     std::size_t decimated = 0;
-    for (const TraceRow& t : mon->trace_rows()) decimated += t.path_count == kWatchdogTracePathPoints;
+    for (const TraceRow& t : mon->trace_rows())
+      decimated += t.path_count == kWatchdogTracePathPoints;
     EXPECT_GT(decimated, 0u) << "no path longer than the trace keeps: the decimation went untested";
     check_trace(*mon, r, file, "manual", 10);  // until the e-stop
   }
@@ -267,8 +283,10 @@ TEST(ClosedLoop, WorldJogDownIntoThePart) {
   const LoopResult bare = run_jog(firmware::JogMode::World, 2, -1, 100, false, 0, q0);
   EXPECT_GT(bare.contacts, 0u);
   for (int delay_ms : {0, 50, 100}) {
-    const LoopResult r = run_jog(firmware::JogMode::World, 2, -1, 100, true, delay_ms * 1'000'000, q0);
-    EXPECT_EQ(r.contacts, 0u) << delay_ms << " ms: min " << r.min_true_clearance_m << " " << r.min_pair;
+    const LoopResult r =
+        run_jog(firmware::JogMode::World, 2, -1, 100, true, delay_ms * 1'000'000, q0);
+    EXPECT_EQ(r.contacts, 0u) << delay_ms << " ms: min " << r.min_true_clearance_m << " "
+                              << r.min_pair;
     EXPECT_GT(r.estops, 0u);
     EXPECT_GT(r.warnings_samples, 0u);
     EXPECT_EQ(r.speed_requests, 0u);  // MANUAL: never a speed change
@@ -301,7 +319,8 @@ BurstRun world_jog_with_burst(std::uint64_t burst, std::int64_t burst_at_ns) {
   };
   BurstRun b;
   bool have_stop = false;
-  loop.state_filter = [&](wire::RobotState&) {  // runs before the monitor sees the state: last() is the previous one's
+  loop.state_filter = [&](wire::RobotState&) {  // runs before the monitor sees the state: last() is
+                                                // the previous one's
     b.retry_periods = std::max(b.retry_periods, mon->last().horizon.retry_periods);
     b.capped = b.capped || mon->last().horizon.capped;
     if (!have_stop && mon->last().decision.estop) {
@@ -309,10 +328,7 @@ BurstRun world_jog_with_burst(std::uint64_t burst, std::int64_t burst_at_ns) {
       b.stop_distance = mon->last().stop_distance;
     }
   };
-  b.r = loop.run(
-      600,
-      world_jog_down,
-      false);
+  b.r = loop.run(600, world_jog_down, false);
   return b;
 }
 
@@ -331,10 +347,12 @@ TEST(AdaptiveHorizon, SixLostInARowStopTheJogFivePeriodsEarlier) {
   EXPECT_LE(bursty.r.first_estop_cycle, clean.r.first_estop_cycle - 8)
       << "clean " << clean.r.first_estop_cycle << " bursty " << bursty.r.first_estop_cycle;
   EXPECT_GT(bursty.stop_distance, clean.stop_distance);
-  std::printf("world jog into the part: e-stop at cycle %ld (clean, stop distance %.1f mm, closest %.1f mm) vs %ld "
-              "(burst of 6, %.1f mm, closest %.1f mm)\n",
-              clean.r.first_estop_cycle, 1e3 * clean.stop_distance, 1e3 * clean.r.min_true_clearance_m,
-              bursty.r.first_estop_cycle, 1e3 * bursty.stop_distance, 1e3 * bursty.r.min_true_clearance_m);
+  std::printf(
+      "world jog into the part: e-stop at cycle %ld (clean, stop distance %.1f mm, closest %.1f "
+      "mm) vs %ld "
+      "(burst of 6, %.1f mm, closest %.1f mm)\n",
+      clean.r.first_estop_cycle, 1e3 * clean.stop_distance, 1e3 * clean.r.min_true_clearance_m,
+      bursty.r.first_estop_cycle, 1e3 * bursty.stop_distance, 1e3 * bursty.r.min_true_clearance_m);
 }
 
 TEST(AdaptiveHorizon, BurstBeyondTheCapStopsAMovingJogAtOnce) {
@@ -377,8 +395,10 @@ TEST(ClosedLoop, JointJogIntoThePart) {
   const LoopResult bare = run_jog(firmware::JogMode::Joint, 1, +1, 100, false, 0, q0);
   if (bare.contacts == 0u) GTEST_SKIP() << "J2 jog does not reach the part from this pose";
   for (int delay_ms : {0, 100}) {
-    const LoopResult r = run_jog(firmware::JogMode::Joint, 1, +1, 100, true, delay_ms * 1'000'000, q0);
-    EXPECT_EQ(r.contacts, 0u) << delay_ms << " ms: min " << r.min_true_clearance_m << " " << r.min_pair;
+    const LoopResult r =
+        run_jog(firmware::JogMode::Joint, 1, +1, 100, true, delay_ms * 1'000'000, q0);
+    EXPECT_EQ(r.contacts, 0u) << delay_ms << " ms: min " << r.min_true_clearance_m << " "
+                              << r.min_pair;
   }
 }
 
@@ -442,7 +462,8 @@ TEST(AutoPrediction, EqualsTheFirmwaresFuture) {
     for (std::size_t i = 0; i < n && k + 1 + static_cast<int>(i) < 400; ++i) {
       const auto& later = outs[static_cast<std::size_t>(k) + 1 + i];
       if (later.motion.spec.id != st.motion.spec.id) break;  // the next move started
-      for (std::size_t j = 0; j < 7; ++j) ASSERT_NEAR(fut[i].q_rad[j], later.q_cmd_rad[j], 1e-9) << k << " +" << i;
+      for (std::size_t j = 0; j < 7; ++j)
+        ASSERT_NEAR(fut[i].q_rad[j], later.q_cmd_rad[j], 1e-9) << k << " +" << i;
       ++checked;
     }
   }
@@ -462,8 +483,8 @@ firmware::MoveSpec delay_spec(Scalar s, std::uint32_t id) {
 
 // Firmware outputs of a program (ideal servo); speed_pct requested at cycle speed_cycle.
 std::vector<firmware::StepOutput> firmware_outputs(const firmware::ControllerConfig& cfg,
-                                                   const std::vector<firmware::MoveSpec>& prog, int cycles,
-                                                   int speed_cycle, Scalar speed_pct) {
+                                                   const std::vector<firmware::MoveSpec>& prog,
+                                                   int cycles, int speed_cycle, Scalar speed_pct) {
   firmware::Controller ctl(cfg);
   EXPECT_TRUE(ctl.load_program(prog.data(), prog.size()));
   firmware::StepInput in;
@@ -494,28 +515,33 @@ std::vector<firmware::StepOutput> firmware_outputs(const firmware::ControllerCon
 // cycles (10 and 7): the rest of a running DELAY is then a whole number of cycles too, where
 // rounding must not add one.
 std::vector<firmware::MoveSpec> boundaries_program() {
-  return {cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 1), cart(firmware::MoveType::Linear, 0.35, 0.15, 0.50, 100, 2),
-          delay_spec(0.16, 3), cart(firmware::MoveType::Joint, 0.45, -0.15, 0.45, 100, 4), delay_spec(0.112, 5),
+  return {cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 1),
+          cart(firmware::MoveType::Linear, 0.35, 0.15, 0.50, 100, 2),
+          delay_spec(0.16, 3),
+          cart(firmware::MoveType::Joint, 0.45, -0.15, 0.45, 100, 4),
+          delay_spec(0.112, 5),
           cart(firmware::MoveType::Linear, 0.45, 0.15, 0.45, 60, 6)};
 }
 
 struct AcrossStats {
-  int samples = 0;              ///< samples whose prediction ran into the next move
-  int next_points = 0;          ///< predicted points of the next move compared
-  Scalar max_err_rad = 0.0;     ///< over all compared points (current and next move)
+  int samples = 0;                   ///< samples whose prediction ran into the next move
+  int next_points = 0;               ///< predicted points of the next move compared
+  Scalar max_err_rad = 0.0;          ///< over all compared points (current and next move)
   Scalar max_err_gap_shifted = 0.0;  ///< same, with the gap one cycle too long (must differ)
   std::set<std::pair<std::uint32_t, std::uint32_t>> boundaries;  ///< (current id, next id)
-  int start_mismatches = 0;     ///< samples whose gap puts the next move's start on another cycle
-  int react_in_next = 0;        ///< samples whose reaction ends inside the next move (speed matched)
-  int react_late = 0, react_early = 0;  ///< mismatches explained by a next move predicted late / early
-  int react_unexplained = 0;    ///< mismatches no shift of 1..4 cycles explains
+  int start_mismatches = 0;  ///< samples whose gap puts the next move's start on another cycle
+  int react_in_next = 0;     ///< samples whose reaction ends inside the next move (speed matched)
+  int react_late = 0,
+      react_early = 0;        ///< mismatches explained by a next move predicted late / early
+  int react_unexplained = 0;  ///< mismatches no shift of 1..4 cycles explains
   std::string first_mismatch;
 };
 
 // From every sample whose horizon reaches beyond the current instruction: the predicted path
 // (reconstruct + reconstruct_next + predict with the next move) against the firmware's own
 // future, cycle by cycle (stride 1: path_step_s = one cycle, horizon < kMaxPathPoints cycles).
-AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs, const ControllerLimits& limits) {
+AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs,
+                           const ControllerLimits& limits) {
   World& w = world();
   AutoPredictor pred(w.cell.arm, limits);
   AcrossStats r;
@@ -544,12 +570,14 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs, const 
       }
     }
     long start = k + 1;
-    while (start < n_out && !(outs[static_cast<std::size_t>(start)].motion.active &&
-                              outs[static_cast<std::size_t>(start)].motion.spec.id == st.motion.next.id)) {
+    while (start < n_out &&
+           !(outs[static_cast<std::size_t>(start)].motion.active &&
+             outs[static_cast<std::size_t>(start)].motion.spec.id == st.motion.next.id)) {
       ++start;
     }
     if (start >= n_out) {
-      ADD_FAILURE() << "cycle " << k << ": the published next move " << st.motion.next.id << " never ran";
+      ADD_FAILURE() << "cycle " << k << ": the published next move " << st.motion.next.id
+                    << " never ran";
       continue;
     }
     // Timing of the next move as the decision sees it: the path speed at the end of the
@@ -559,7 +587,8 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs, const 
     const long c_react = k + 13;
     if (c_react < n_out) {
       const firmware::StepOutput& o = outs[static_cast<std::size_t>(c_react)];
-      const Scalar want = o.motion.active && o.motion.spec.id == st.motion.next.id ? o.motion.path_sd : 0.0;
+      const Scalar want =
+          o.motion.active && o.motion.spec.id == st.motion.next.id ? o.motion.path_sd : 0.0;
       if (std::fabs(path.next_ctx.speed - want) > 1e-9) {
         // By how many cycles is the predicted next move early (+) or late (-)? The predicted
         // state at the reaction end is the firmware's that many cycles later.
@@ -569,7 +598,8 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs, const 
             const long c = c_react + shift;
             if (c < 0 || c >= n_out) continue;
             const firmware::StepOutput& f = outs[static_cast<std::size_t>(c)];
-            const Scalar v = f.motion.active && f.motion.spec.id == st.motion.next.id ? f.motion.path_sd : 0.0;
+            const Scalar v =
+                f.motion.active && f.motion.spec.id == st.motion.next.id ? f.motion.path_sd : 0.0;
             if (v > 0.0 && std::fabs(path.next_ctx.speed - v) <= 1e-9) {
               (shift > 0 ? r.react_early : r.react_late) += 1;
               found = true;
@@ -581,8 +611,10 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs, const 
         ++r.start_mismatches;
         if (r.first_mismatch.empty()) {
           char buf[200];
-          std::snprintf(buf, sizeof buf, "sample %ld (%u -> %u, gap %.6f s): speed at reaction end %.6f, firmware %.6f",
-                        k, st.motion.spec.id, st.motion.next.id, nx.gap_s, path.next_ctx.speed, want);
+          std::snprintf(
+              buf, sizeof buf,
+              "sample %ld (%u -> %u, gap %.6f s): speed at reaction end %.6f, firmware %.6f", k,
+              st.motion.spec.id, st.motion.next.id, nx.gap_s, path.next_ctx.speed, want);
           r.first_mismatch = buf;
         }
       } else if (want > 0.0) {
@@ -592,26 +624,31 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs, const 
     const auto n_cur = static_cast<std::size_t>(done - k);
     EXPECT_GT(path.points.size(), n_cur + 1) << k;
     if (path.points.size() <= n_cur + 1) continue;
-    EXPECT_EQ(path.points[n_cur].sigma, path.next_sigma0) << "the current move's last point, cycle " << k;
+    EXPECT_EQ(path.points[n_cur].sigma, path.next_sigma0)
+        << "the current move's last point, cycle " << k;
     const auto err_at = [&](const PredictedPath& p, std::size_t i, long cycle) {
       Scalar e = 0.0;
       for (std::size_t j = 0; j < 7; ++j) {
-        e = std::max(e, std::fabs(p.points[i].q_rad[j] - outs[static_cast<std::size_t>(cycle)].q_cmd_rad[j]));
+        e = std::max(e, std::fabs(p.points[i].q_rad[j] -
+                                  outs[static_cast<std::size_t>(cycle)].q_cmd_rad[j]));
       }
       return e;
     };
     for (std::size_t i = 1; i < path.points.size(); ++i) {
-      const long cycle = i <= n_cur ? k + static_cast<long>(i) : start + static_cast<long>(i - n_cur - 1);
+      const long cycle =
+          i <= n_cur ? k + static_cast<long>(i) : start + static_cast<long>(i - n_cur - 1);
       if (cycle >= n_out) break;
       const Scalar e = err_at(path, i, cycle);
       r.max_err_rad = std::max(r.max_err_rad, e);
-      EXPECT_LT(e, 1e-6) << "sample cycle " << k << " point " << i << " (firmware cycle " << cycle << ", current "
-                         << st.motion.spec.id << " -> next " << st.motion.next.id << ")";
+      EXPECT_LT(e, 1e-6) << "sample cycle " << k << " point " << i << " (firmware cycle " << cycle
+                         << ", current " << st.motion.spec.id << " -> next " << st.motion.next.id
+                         << ")";
       if (i > n_cur) {
         ++r.next_points;
         const firmware::StepOutput& o = outs[static_cast<std::size_t>(cycle)];
         if (o.motion.active) {
-          EXPECT_NEAR(path.points[i].sigma - path.next_sigma0, o.motion.path_s, 1e-9) << k << " point " << i;
+          EXPECT_NEAR(path.points[i].sigma - path.next_sigma0, o.motion.path_s, 1e-9)
+              << k << " point " << i;
         }
       }
     }
@@ -645,16 +682,18 @@ TEST(AutoPrediction, AcrossTheMoveBoundaryEqualsTheFirmwaresFuture) {
     ASSERT_EQ(outs.back().program_state, firmware::ProgramState::Completed) << pct;
     ASSERT_EQ(outs.back().instructions_done, 6u);
     const AcrossStats r = compare_across(outs, limits);
-    std::printf("monitor %.0f %%: %d samples across a boundary, %d next-move points, max error %.3g rad, "
-                "gap one cycle late: %.3g rad\n",
-                pct, r.samples, r.next_points, r.max_err_rad, r.max_err_gap_shifted);
+    std::printf(
+        "monitor %.0f %%: %d samples across a boundary, %d next-move points, max error %.3g rad, "
+        "gap one cycle late: %.3g rad\n",
+        pct, r.samples, r.next_points, r.max_err_rad, r.max_err_gap_shifted);
     EXPECT_EQ(r.start_mismatches, 0) << r.first_mismatch;
     EXPECT_GT(r.react_in_next, 15) << pct;
     EXPECT_GT(r.samples, 40) << pct;
     EXPECT_GT(r.next_points, 400) << pct;
     // Joint -> line, line -> (DELAY) -> joint, DELAY -> joint, joint -> (DELAY) -> line,
     // DELAY -> line; id 0: the cycle a move is done.
-    for (const auto& b : std::vector<std::pair<std::uint32_t, std::uint32_t>>{{1, 2}, {2, 4}, {3, 4}, {0, 4}, {4, 6}, {5, 6}}) {
+    for (const auto& b : std::vector<std::pair<std::uint32_t, std::uint32_t>>{
+             {1, 2}, {2, 4}, {3, 4}, {0, 4}, {4, 6}, {5, 6}}) {
       EXPECT_TRUE(r.boundaries.count(b)) << pct << ": " << b.first << " -> " << b.second;
     }
     if (pct < 100.0) {
@@ -668,19 +707,23 @@ TEST(AutoPrediction, AcrossTheMoveBoundaryEqualsTheFirmwaresFuture) {
 // move start early, never late (the safe side). Measured: early for these programs.
 TEST(AutoPrediction, SeveralDelaysNeverPredictTheNextMoveLate) {
   World& w = world();
-  for (const std::vector<Scalar>& delays : {std::vector<Scalar>{0.05, 0.05, 0.05}, std::vector<Scalar>{0.0},
-                                             std::vector<Scalar>{0.024, 0.024}}) {
-    std::vector<firmware::MoveSpec> prog = {cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 1),
-                                            cart(firmware::MoveType::Linear, 0.35, 0.15, 0.50, 100, 2)};
+  for (const std::vector<Scalar>& delays :
+       {std::vector<Scalar>{0.05, 0.05, 0.05}, std::vector<Scalar>{0.0},
+        std::vector<Scalar>{0.024, 0.024}}) {
+    std::vector<firmware::MoveSpec> prog = {
+        cart(firmware::MoveType::Joint, 0.35, 0.0, 0.50, 100, 1),
+        cart(firmware::MoveType::Linear, 0.35, 0.15, 0.50, 100, 2)};
     std::uint32_t id = 3;
     for (const Scalar d : delays) prog.push_back(delay_spec(d, id++));
     prog.push_back(cart(firmware::MoveType::Joint, 0.45, -0.15, 0.45, 100, 10));
     const auto outs = firmware_outputs(w.config(), prog, 4000, -1, 100.0);
     ASSERT_EQ(outs.back().program_state, firmware::ProgramState::Completed);
     const AcrossStats r = compare_across(outs, w.params.controller);
-    std::printf("%zu DELAYs of %.3f s: %d samples, next move predicted early in %d, late in %d, other %d (%s)\n",
-                delays.size(), delays[0], r.samples, r.react_early, r.react_late, r.react_unexplained,
-                r.first_mismatch.c_str());
+    std::printf(
+        "%zu DELAYs of %.3f s: %d samples, next move predicted early in %d, late in %d, other %d "
+        "(%s)\n",
+        delays.size(), delays[0], r.samples, r.react_early, r.react_late, r.react_unexplained,
+        r.first_mismatch.c_str());
     EXPECT_EQ(r.react_late, 0) << r.first_mismatch;
     EXPECT_EQ(r.react_unexplained, 0) << r.first_mismatch;
     EXPECT_GT(r.samples, 20);
@@ -691,7 +734,7 @@ TEST(AutoPrediction, SeveralDelaysNeverPredictTheNextMoveLate) {
 // Down to just above the part (clear of d_low), then on down into part and table: the
 // colliding move follows a move that ends close to the obstacle.
 struct SplitDescent {
-  Scalar z_contact = 0.0;   ///< tool height at which the straight descent first touches
+  Scalar z_contact = 0.0;  ///< tool height at which the straight descent first touches
   std::vector<firmware::MoveSpec> prog;
 };
 
@@ -744,8 +787,9 @@ TEST(ClosedLoop, CollidingMoveAfterAMoveEndingNearThePartIsStoppedWith100msDelay
     req.per_pair = true;
     geometry::ClearanceResult res;
     w.scene->clearance(above_table(d.z_contact + 0.035), req, res);
-    EXPECT_TRUE(res.under_low.empty()) << res.under_low.size() << " pairs under d_low, first "
-                                       << (res.under_low.empty() ? "" : w.scene->pair_name(res.under_low[0]));
+    EXPECT_TRUE(res.under_low.empty())
+        << res.under_low.size() << " pairs under d_low, first "
+        << (res.under_low.empty() ? "" : w.scene->pair_name(res.under_low[0]));
     EXPECT_FALSE(res.collision);
     std::printf("end of move 2: min clearance %.1f mm (%s)\n", 1e3 * res.min_distance,
                 res.closest_pair >= 0 ? w.scene->pair_name(res.closest_pair).c_str() : "");
@@ -757,20 +801,25 @@ TEST(ClosedLoop, CollidingMoveAfterAMoveEndingNearThePartIsStoppedWith100msDelay
 
   const LoopResult r = run_split(d, true, 100'000'000, false);
   const long start3 = first_cycle_of(r, 3);
-  std::printf("split descent (contact at z %.1f mm): with watchdog min %.1f mm (%s), contacts %zu, estop sent %ld "
-              "latched %ld, speed request %ld, move 3 starts %ld (bare %ld); acted on sample of move %u (done %u), "
-              "controller ran %u, min monitor %.1f %%\n",
-              1e3 * d.z_contact, 1e3 * r.min_true_clearance_m, r.min_pair.c_str(), r.contacts, r.first_estop_cycle,
-              r.estop_latched_cycle, r.first_speed_cycle, start3, bare_start3, r.first_action_state_spec_id,
-              r.first_action_state_done, r.first_action_ctl_spec_id, r.min_monitor_speed_pct);
+  std::printf(
+      "split descent (contact at z %.1f mm): with watchdog min %.1f mm (%s), contacts %zu, estop "
+      "sent %ld "
+      "latched %ld, speed request %ld, move 3 starts %ld (bare %ld); acted on sample of move %u "
+      "(done %u), "
+      "controller ran %u, min monitor %.1f %%\n",
+      1e3 * d.z_contact, 1e3 * r.min_true_clearance_m, r.min_pair.c_str(), r.contacts,
+      r.first_estop_cycle, r.estop_latched_cycle, r.first_speed_cycle, start3, bare_start3,
+      r.first_action_state_spec_id, r.first_action_state_done, r.first_action_ctl_spec_id,
+      r.min_monitor_speed_pct);
   EXPECT_EQ(r.contacts, 0u) << "min " << r.min_true_clearance_m << " " << r.min_pair;
   EXPECT_GE(r.min_true_clearance_m, 0.0);
   EXPECT_LT(r.instructions_done, 3u) << "the colliding line never completed";
   EXPECT_GE(r.estop_latched_cycle, 0);
   // The watchdog acted while the approach (move 2) ran, on a sample of move 2, well before
   // the colliding move began in the unwatched run: it saw move 3 on the wire as the next move.
-  const long first_action = std::min(r.first_speed_cycle < 0 ? r.first_estop_cycle : r.first_speed_cycle,
-                                     r.first_estop_cycle < 0 ? r.first_speed_cycle : r.first_estop_cycle);
+  const long first_action =
+      std::min(r.first_speed_cycle < 0 ? r.first_estop_cycle : r.first_speed_cycle,
+               r.first_estop_cycle < 0 ? r.first_speed_cycle : r.first_estop_cycle);
   ASSERT_GE(first_action, 0);
   EXPECT_LT(first_action, bare_start3);
   EXPECT_EQ(r.first_action_state_spec_id, 2u);
@@ -781,11 +830,13 @@ TEST(ClosedLoop, CollidingMoveAfterAMoveEndingNearThePartIsStoppedWith100msDelay
   // published it): nothing to act on until move 3 shows, then too late at 100 ms each way.
   const LoopResult hidden = run_split(d, true, 100'000'000, true);
   const long hidden_start3 = first_cycle_of(hidden, 3);
-  std::printf("same with motion_next hidden from the watchdog: min %.1f mm (%s), contacts %zu, estop sent %ld "
-              "latched %ld, speed request %ld, move 3 starts %ld; acted on sample of move %u (done %u)\n",
-              1e3 * hidden.min_true_clearance_m, hidden.min_pair.c_str(), hidden.contacts, hidden.first_estop_cycle,
-              hidden.estop_latched_cycle, hidden.first_speed_cycle, hidden_start3, hidden.first_action_state_spec_id,
-              hidden.first_action_state_done);
+  std::printf(
+      "same with motion_next hidden from the watchdog: min %.1f mm (%s), contacts %zu, estop sent "
+      "%ld "
+      "latched %ld, speed request %ld, move 3 starts %ld; acted on sample of move %u (done %u)\n",
+      1e3 * hidden.min_true_clearance_m, hidden.min_pair.c_str(), hidden.contacts,
+      hidden.first_estop_cycle, hidden.estop_latched_cycle, hidden.first_speed_cycle, hidden_start3,
+      hidden.first_action_state_spec_id, hidden.first_action_state_done);
   EXPECT_GT(hidden.contacts, 0u);
   EXPECT_EQ(hidden.first_action_state_spec_id, 3u) << "move 2 alone must not trigger the watchdog";
 }
@@ -839,20 +890,25 @@ TEST(WatchdogParams, ErrorsNameTheKeyAndLine) {
   ASSERT_FALSE(unknown.ok());
   EXPECT_NE(unknown.error().message.find("gama_c"), std::string::npos) << unknown.error().message;
   EXPECT_NE(unknown.error().message.find("t.yaml:3"), std::string::npos) << unknown.error().message;
-  auto link = load_watchdog_params_text("watchdog:\n  pairs:\n    - {a: probe, b: tabel, d_low_mm: 1, d_high_mm: 2}\n", "t.yaml", c);
+  auto link = load_watchdog_params_text(
+      "watchdog:\n  pairs:\n    - {a: probe, b: tabel, d_low_mm: 1, d_high_mm: 2}\n", "t.yaml", c);
   ASSERT_FALSE(link.ok());
   EXPECT_NE(link.error().message.find("tabel"), std::string::npos) << link.error().message;
-  auto order = load_watchdog_params_text("watchdog:\n  d_low_mm: 30\n  d_high_mm: 20\n", "t.yaml", c);
+  auto order =
+      load_watchdog_params_text("watchdog:\n  d_low_mm: 30\n  d_high_mm: 20\n", "t.yaml", c);
   ASSERT_FALSE(order.ok());
   auto range = load_watchdog_params_text("watchdog:\n  swept:\n    max_depth: 99\n", "t.yaml", c);
   ASSERT_FALSE(range.ok());
   // The controller's sections go through the reader vigil-controller uses (common/params):
   // its keys pass, a key it refuses is refused here too, with the same file:line.
-  auto other = load_watchdog_params_text("controller:\n  servo_bandwidth_hz: 0\n  cycle_ms: 16\n", "t.yaml", c);
+  auto other = load_watchdog_params_text("controller:\n  servo_bandwidth_hz: 0\n  cycle_ms: 16\n",
+                                         "t.yaml", c);
   EXPECT_TRUE(other.ok()) << (other.ok() ? "" : other.error().message);
-  auto typo = load_watchdog_params_text("controller:\n  cycle_ms: 16\n  cylce_ms: 16\n", "t.yaml", c);
+  auto typo =
+      load_watchdog_params_text("controller:\n  cycle_ms: 16\n  cylce_ms: 16\n", "t.yaml", c);
   ASSERT_FALSE(typo.ok());
-  EXPECT_NE(typo.error().message.find("t.yaml:3:3: controller.cylce_ms"), std::string::npos) << typo.error().message;
+  EXPECT_NE(typo.error().message.find("t.yaml:3:3: controller.cylce_ms"), std::string::npos)
+      << typo.error().message;
 }
 
 TEST(PredictiveMonitor, FailedGeometryQueryStopsTheRobot) {
@@ -897,12 +953,14 @@ TEST(JogIdentifierFirmware, EveryJogModeFromTheController) {
   testing::EvalRow counted, j6;
   std::uint64_t seed = 1;
   using testing::TraceMode;
-  for (auto mode : {TraceMode::Joint, TraceMode::WorldTranslate, TraceMode::WorldRotate, TraceMode::ToolTranslate,
-                    TraceMode::ToolRotate}) {
+  for (auto mode : {TraceMode::Joint, TraceMode::WorldTranslate, TraceMode::WorldRotate,
+                    TraceMode::ToolTranslate, TraceMode::ToolRotate}) {
     const int axes = mode == TraceMode::Joint ? 7 : 3;
     for (int axis = 0; axis < axes; ++axis) {
-      const int ax = mode == TraceMode::WorldRotate || mode == TraceMode::ToolRotate ? axis + 3 : axis;
-      const auto tr = testing::make_fw_trace(cfg, q0, mode, ax, axis % 2 ? -1 : 1, 60.0, 1.0, ++seed);
+      const int ax =
+          mode == TraceMode::WorldRotate || mode == TraceMode::ToolRotate ? axis + 3 : axis;
+      const auto tr =
+          testing::make_fw_trace(cfg, q0, mode, ax, axis % 2 ? -1 : 1, 60.0, 1.0, ++seed);
       testing::EvalRow one;
       testing::evaluate(w.cell.arm, tr, w.params.jog, 0.32, one, &w.params.controller.jog);
       testing::EvalRow& into = (mode == TraceMode::Joint && axis == 5) ? j6 : counted;

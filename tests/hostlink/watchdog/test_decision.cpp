@@ -23,7 +23,7 @@ TEST(ConstraintFc, MatchesHandComputedValues) {
   EXPECT_EQ(constraint_fc(0.050, 0.020, 0.050, 1.0), 1.0);
   EXPECT_EQ(constraint_fc(0.2, 0.020, 0.050, 3.0), 1.0);
   EXPECT_EQ(constraint_fc(std::nan(""), 0.020, 0.050, 1.0), 0.0);  // never NaN, fail safe
-  EXPECT_EQ(beep_level_for(0.035, 0.020, 0.050, 1.0), 3);            // ceil(10 * 0.29289)
+  EXPECT_EQ(beep_level_for(0.035, 0.020, 0.050, 1.0), 3);          // ceil(10 * 0.29289)
   EXPECT_EQ(beep_level_for(0.060, 0.020, 0.050, 1.0), 0);
   EXPECT_EQ(beep_level_for(0.019, 0.020, 0.050, 1.0), 10);
 }

@@ -92,7 +92,8 @@ TEST(JogIdentifier, NoiseFreeToolRotationKeepsItsAxis) {
   const JointArray& q = tr.measured[19].q_rad;
   const JogEstimate e = id.identify(a.jacobian(ArmJoints{q[0], q[1], q[2], q[3], q[4], q[5]}));
   ASSERT_EQ(e.model, JogModel::Cartesian);
-  const Iso3 T0 = a.tool_pose(ArmJoints{start_q(0)[0], start_q(0)[1], start_q(0)[2], start_q(0)[3], start_q(0)[4], start_q(0)[5]});
+  const Iso3 T0 = a.tool_pose(ArmJoints{start_q(0)[0], start_q(0)[1], start_q(0)[2], start_q(0)[3],
+                                        start_q(0)[4], start_q(0)[5]});
   const Vec3 want = T0.rotation().col(0);
   EXPECT_GT(std::abs(e.axis.dot(want)), 1.0 - 1e-6);
   EXPECT_LT(e.dp_dsigma.norm(), 1e-6);
@@ -113,7 +114,9 @@ TEST(JogIdentifier, VibrationAtStandstillIsStandstill) {
     if (id.size() < id.config().window) continue;
     ++decided;
     const JointArray& q = s.q_rad;
-    if (id.identify(a.jacobian(ArmJoints{q[0], q[1], q[2], q[3], q[4], q[5]})).model == JogModel::Standstill) ++still;
+    if (id.identify(a.jacobian(ArmJoints{q[0], q[1], q[2], q[3], q[4], q[5]})).model ==
+        JogModel::Standstill)
+      ++still;
   }
   ASSERT_GT(decided, 20);
   EXPECT_EQ(still, decided);
@@ -148,8 +151,10 @@ TEST(JogIdentifier, NoisyJogsOfEveryModeAreIdentified) {
         TraceOptions o;
         o.seed = ++seed;
         o.duration_s = 1.2;
-        const int ax = mode == TraceMode::WorldRotate || mode == TraceMode::ToolRotate ? axis + 3 : axis;
-        const auto tr = testing::make_trace(a, start_q(pose), mode, ax, (pose + axis) % 2 ? -1 : +1, o);
+        const int ax =
+            mode == TraceMode::WorldRotate || mode == TraceMode::ToolRotate ? axis + 3 : axis;
+        const auto tr =
+            testing::make_trace(a, start_q(pose), mode, ax, (pose + axis) % 2 ? -1 : +1, o);
         testing::evaluate(a, tr, cfg, 0.32, all);
       }
     }

@@ -118,7 +118,7 @@ TEST(LinkHealth, ASmallerLaterBurstOutlivesTheDecayOfABiggerOne) {
   s.states_lost = 8;
   h.on_sample(s, kS / 2);  // 8 in bucket 0: full until 11 s, 0 after 19 s
   s.states_lost = 11;
-  h.on_sample(s, 9 * kS + kS / 2);  // 3 in bucket 9: full until 20 s
+  h.on_sample(s, 9 * kS + kS / 2);                   // 3 in bucket 9: full until 20 s
   EXPECT_EQ(h.estimate(14 * kS + kS / 2).burst, 4);  // 8 - 4
   EXPECT_EQ(h.estimate(18 * kS + kS / 2).burst, 3);  // the later burst, in full
   EXPECT_EQ(h.estimate(20 * kS).burst, 3);

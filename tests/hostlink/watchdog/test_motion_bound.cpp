@@ -7,8 +7,8 @@
 #include <memory>
 #include <random>
 #include <span>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/geometry/scene.hpp"
@@ -70,9 +70,9 @@ Scalar bound(const JointArray& coef, const JointArray& a, const JointArray& b) {
   return m;
 }
 
-// The case that made the bound per-path: a J2 jog moves upper_arm (link2) and forearm (link4) rigidly together, so
-// it cannot change their distance; the old bound r(A) + r(B) counted J1 and J2 for both bodies
-// and spent the whole query budget proving that pair clear.
+// The case that made the bound per-path: a J2 jog moves upper_arm (link2) and forearm (link4)
+// rigidly together, so it cannot change their distance; the old bound r(A) + r(B) counted J1 and J2
+// for both bodies and spent the whole query budget proving that pair clear.
 TEST(MotionBound, JointsUpstreamOfBothBodiesDoNotCount) {
   geometry::Scene& s = *ref().scene;
   const int p = pair_of(s, "link2/upper_arm", "link4/forearm");
@@ -105,7 +105,8 @@ TEST(MotionBound, ArmToWorldAndTablePairsCountTheirWholeChains) {
     if (sp.link_a != 0 && sp.link_b != 0) continue;  // one body fixed to the world
     const JointArray coef = pair_motion_coefficients(s, sp.body_a, sp.body_b);
     for (std::size_t j = 0; j < kMaxJoints; ++j)
-      EXPECT_EQ(coef[j], reach[sp.body_a][j] + reach[sp.body_b][j]) << s.pair_name(static_cast<int>(p)) << " j" << j;
+      EXPECT_EQ(coef[j], reach[sp.body_a][j] + reach[sp.body_b][j])
+          << s.pair_name(static_cast<int>(p)) << " j" << j;
   }
 }
 
@@ -116,7 +117,8 @@ TEST(MotionBound, OverApproximatesTheTrueClearanceChangeOnRandomSegments) {
   const kinematics::Tree& tree = s.tree();
   std::vector<JointArray> coef(s.pair_count());
   for (std::size_t p = 0; p < s.pair_count(); ++p)
-    coef[p] = pair_motion_coefficients(s, s.pair(static_cast<int>(p)).body_a, s.pair(static_cast<int>(p)).body_b);
+    coef[p] = pair_motion_coefficients(s, s.pair(static_cast<int>(p)).body_a,
+                                       s.pair(static_cast<int>(p)).body_b);
   JointArray lo{}, hi{};
   joint_limits(tree, lo, hi);
   std::mt19937_64 rng(16);
@@ -125,7 +127,8 @@ TEST(MotionBound, OverApproximatesTheTrueClearanceChangeOnRandomSegments) {
   for (int trial = 0; trial < 600; ++trial) {
     JointArray a{}, b{};
     const bool few = trial % 2 == 1;  // every other segment moves only one or two joints
-    const std::size_t j1 = static_cast<std::size_t>(trial) % tree.dof, j2 = (j1 + 1 + static_cast<std::size_t>(trial / 7)) % tree.dof;
+    const std::size_t j1 = static_cast<std::size_t>(trial) % tree.dof,
+                      j2 = (j1 + 1 + static_cast<std::size_t>(trial / 7)) % tree.dof;
     for (std::size_t j = 0; j < tree.dof; ++j) {
       a[j] = lo[j] + (hi[j] - lo[j]) * u(rng);
       const bool moves = !few || j == j1 || (trial % 4 == 1 && j == j2);
@@ -143,7 +146,8 @@ TEST(MotionBound, OverApproximatesTheTrueClearanceChangeOnRandomSegments) {
         if (!std::isfinite(d0[p]) || !std::isfinite(d[p]) || d0[p] < 0.0 || d[p] < 0.0) continue;
         const Scalar change = std::abs(d[p] - d0[p]);
         const Scalar m = bound(coef[p], a, q);
-        ASSERT_LE(change, m + 1e-5) << s.pair_name(static_cast<int>(p)) << " trial " << trial << " t " << t << " d0 " << d0[p] << " d " << d[p];
+        ASSERT_LE(change, m + 1e-5) << s.pair_name(static_cast<int>(p)) << " trial " << trial
+                                    << " t " << t << " d0 " << d0[p] << " d " << d[p];
         ++checks;
         if (m > 1e-3 && change > 0.25 * m) ++tight;
       }
@@ -162,8 +166,12 @@ class WholeSceneOracle final : public ClearanceOracle {
   Scalar d_low(std::size_t p) const noexcept override { return o_.d_low(p); }
   Scalar d_high(std::size_t p) const noexcept override { return o_.d_high(p); }
   const char* pair_name(std::size_t p) const noexcept override { return o_.pair_name(p); }
-  bool query(const JointArray& q, std::span<Scalar> out) noexcept override { return o_.query(q, out); }
-  void sweep_coefficients(std::size_t p, JointArray& c) const noexcept override { o_.sweep_coefficients(p, c); }
+  bool query(const JointArray& q, std::span<Scalar> out) noexcept override {
+    return o_.query(q, out);
+  }
+  void sweep_coefficients(std::size_t p, JointArray& c) const noexcept override {
+    o_.sweep_coefficients(p, c);
+  }
 
  private:
   SceneOracle& o_;
@@ -205,7 +213,8 @@ TEST(SweptCheckScene, PairQueriesNeverReportTheFirstViolationLate) {
       step[j] = (u(rng) - 0.5) * (trial % 2 == 0 ? 0.15 : 0.05);
     }
     for (std::size_t i = 1; i < path.size(); ++i) {
-      for (std::size_t j = 0; j < kMaxJoints; ++j) path[i].q_rad[j] = std::clamp(path[i - 1].q_rad[j] + step[j], lo[j], hi[j]);
+      for (std::size_t j = 0; j < kMaxJoints; ++j)
+        path[i].q_rad[j] = std::clamp(path[i - 1].q_rad[j] + step[j], lo[j], hi[j]);
       path[i].sigma = static_cast<Scalar>(i);
     }
     const auto d0 = clearances(truth, path[0].q_rad);
@@ -215,7 +224,8 @@ TEST(SweptCheckScene, PairQueriesNeverReportTheFirstViolationLate) {
       for (int k = 1; k <= 64 && first_truth == kNoViolation; ++k) {
         const Scalar t = k / 64.0;
         JointArray q{};
-        for (std::size_t j = 0; j < kMaxJoints; ++j) q[j] = path[i - 1].q_rad[j] + t * (path[i].q_rad[j] - path[i - 1].q_rad[j]);
+        for (std::size_t j = 0; j < kMaxJoints; ++j)
+          q[j] = path[i - 1].q_rad[j] + t * (path[i].q_rad[j] - path[i - 1].q_rad[j]);
         const auto d = clearances(truth, q);
         for (std::size_t p = 0; p < d.size(); ++p) {
           const Scalar tau = d0[p] >= 0.005 ? 0.005 : d0[p] - kEps;
@@ -227,10 +237,12 @@ TEST(SweptCheckScene, PairQueriesNeverReportTheFirstViolationLate) {
     reference.check(path, *ref_res);
     ASSERT_TRUE(res->ok);
     const Scalar reported = std::min(res->first_violation_sigma, res->first_unproven_sigma);
-    const Scalar ref_reported = std::min(ref_res->first_violation_sigma, ref_res->first_unproven_sigma);
+    const Scalar ref_reported =
+        std::min(ref_res->first_violation_sigma, ref_res->first_unproven_sigma);
     if (first_truth < kNoViolation) {
       ++violating;
-      ASSERT_LE(reported, first_truth) << "trial " << trial << ": the pair-wise sweep reported the first violation late";
+      ASSERT_LE(reported, first_truth)
+          << "trial " << trial << ": the pair-wise sweep reported the first violation late";
     } else {
       ++clear;
     }
@@ -240,8 +252,10 @@ TEST(SweptCheckScene, PairQueriesNeverReportTheFirstViolationLate) {
   }
   EXPECT_GT(violating, 20u);
   EXPECT_GT(clear, 20u);
-  std::printf("pair-wise sweep: %zu paths with a violation, %zu clear, first report equal to the whole-scene sweep in %zu\n",
-              violating, clear, same_first);
+  std::printf(
+      "pair-wise sweep: %zu paths with a violation, %zu clear, first report equal to the "
+      "whole-scene sweep in %zu\n",
+      violating, clear, same_first);
 }
 
 // query_pairs (the sweep's pair-wise query) keeps the whole-scene query's rule: exact below
@@ -261,17 +275,22 @@ TEST(SceneOracle, PairQueriesAreExactBelowDHighAndLowerBoundsAbove) {
   for (int trial = 0; trial < 300; ++trial) {
     JointArray q{};
     for (std::size_t j = 0; j < scene.tree().dof; ++j) q[j] = lo[j] + (hi[j] - lo[j]) * u(rng);
-    for (std::size_t p = 0; p < scene.pair_count(); ++p) wanted[p] = (p + static_cast<std::size_t>(trial)) % 3 != 0;
-    ASSERT_TRUE(oracle.query_pairs(q, std::span<const bool>(wanted.data(), scene.pair_count()), got));
+    for (std::size_t p = 0; p < scene.pair_count(); ++p)
+      wanted[p] = (p + static_cast<std::size_t>(trial)) % 3 != 0;
+    ASSERT_TRUE(
+        oracle.query_pairs(q, std::span<const bool>(wanted.data(), scene.pair_count()), got));
     const auto d = clearances(truth, q);
     for (std::size_t p = 0; p < scene.pair_count(); ++p) {
-      if (!wanted[p] || d[p] < 0.0) continue;  // overlaps: EPA depths, compared in the geometry tests
+      if (!wanted[p] || d[p] < 0.0)
+        continue;  // overlaps: EPA depths, compared in the geometry tests
       ASSERT_LE(got[p], d[p] + 1e-6) << scene.pair_name(static_cast<int>(p)) << " trial " << trial;
       if (d[p] < 0.025) {
-        ASSERT_NEAR(got[p], d[p], 1e-6) << scene.pair_name(static_cast<int>(p)) << " trial " << trial;
+        ASSERT_NEAR(got[p], d[p], 1e-6)
+            << scene.pair_name(static_cast<int>(p)) << " trial " << trial;
         ++exact;
       } else {
-        ASSERT_GE(got[p], 0.025 - 1e-9) << scene.pair_name(static_cast<int>(p)) << " trial " << trial;
+        ASSERT_GE(got[p], 0.025 - 1e-9)
+            << scene.pair_name(static_cast<int>(p)) << " trial " << trial;
         ++bounds;
       }
     }

@@ -20,7 +20,9 @@ class WallOracle final : public ClearanceOracle {
   std::size_t pair_count() const noexcept override { return 2; }
   Scalar d_low(std::size_t p) const noexcept override { return low[p]; }
   Scalar d_high(std::size_t p) const noexcept override { return high[p]; }
-  const char* pair_name(std::size_t p) const noexcept override { return p == 0 ? "ball-wall" : "ball-floor"; }
+  const char* pair_name(std::size_t p) const noexcept override {
+    return p == 0 ? "ball-wall" : "ball-floor";
+  }
   Scalar wall(Scalar x) const noexcept {
     if (x < x0) return x0 - x - r;
     if (x > x1) return x - x1 - r;

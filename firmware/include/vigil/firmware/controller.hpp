@@ -21,12 +21,14 @@ namespace vigil::firmware {
 
 /// The motion::MoveRequest the controller plans for a move whose targets are resolved (as
 /// published in CurrentMotion::spec: joint targets filled in for Cartesian targets).
-[[nodiscard]] motion::MoveRequest move_request(const MoveSpec& resolved, const ControllerConfig& cfg) noexcept;
+[[nodiscard]] motion::MoveRequest move_request(const MoveSpec& resolved,
+                                               const ControllerConfig& cfg) noexcept;
 
 /// Rebuilds the executor state from the fields a state message carries (resolved spec,
 /// q_start, path s / sd, the current command, whether a stop is in progress): plans the move
 /// from q_start exactly as the controller did, then sets the progress. The result equals the
-/// published CurrentMotion::state (up to the informational `cycles`). False if it cannot be planned.
+/// published CurrentMotion::state (up to the informational `cycles`). False if it cannot be
+/// planned.
 [[nodiscard]] bool rebuild_move_state(const ControllerConfig& cfg, const MoveSpec& resolved,
                                       const JointArray& q_start, Scalar path_s, Scalar path_sd,
                                       const JointArray& q_cmd, bool stopping,
@@ -51,7 +53,7 @@ class Controller {
  private:
   struct Jog {
     bool active = false;
-    bool blocked = false;        ///< stopped at a limit / IK boundary: wait for key release
+    bool blocked = false;  ///< stopped at a limit / IK boundary: wait for key release
     JogMode mode = JogMode::None;
     std::uint8_t axis = 0;
     std::int8_t dir = 0;

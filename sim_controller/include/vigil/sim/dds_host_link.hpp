@@ -13,16 +13,16 @@
 #include "vigil/core/limits.hpp"
 #include "vigil/core/result.hpp"
 #include "vigil/sim/host_link.hpp"
+#include "vigil/wire/dds.hpp"
 #include "vigil/wire/impairment.hpp"
 #include "vigil/wire/link_options.hpp"
-#include "vigil/wire/dds.hpp"
 #include "vigil/wire/messages.hpp"
 
 namespace vigil::sim {
 
 struct DdsHostLinkConfig {
   wire::LinkOptions link{};
-  std::uint32_t publish_every_cycles = 2;       ///< RobotState every N cycles (1..100)
+  std::uint32_t publish_every_cycles = 2;         ///< RobotState every N cycles (1..100)
   std::int64_t heartbeat_period_ns = 32'000'000;  ///< requested deadline on the heartbeat topic
   std::uint8_t dof = 7;
   std::array<std::uint8_t, kCellFingerprintBytes> cell_fingerprint{};  ///< copied into every state
@@ -41,30 +41,33 @@ inline constexpr std::size_t kHostKinds = 5;
 struct DdsLinkCounters {
   std::uint64_t states_published = 0;
   std::uint64_t acks_published = 0;
-  std::uint64_t heartbeats_taken = 0;     ///< delivered to the firmware
+  std::uint64_t heartbeats_taken = 0;  ///< delivered to the firmware
   std::uint64_t requests_taken = 0;
   std::uint64_t motions_taken = 0;
-  std::uint64_t duplicates_dropped = 0;   ///< same sequence again (all PC topics)
-  std::uint64_t stale_dropped = 0;        ///< older than the newest seen (reordered or late)
-  std::uint64_t gaps = 0;                 ///< PC messages never seen (sequence gaps)
-  std::uint64_t watchdog_restarts = 0;    ///< a new heartbeat writer appeared after the first
-  std::uint64_t ring_overflow = 0;        ///< listener ring full: dropped
+  std::uint64_t duplicates_dropped = 0;  ///< same sequence again (all PC topics)
+  std::uint64_t stale_dropped = 0;       ///< older than the newest seen (reordered or late)
+  std::uint64_t gaps = 0;                ///< PC messages never seen (sequence gaps)
+  std::uint64_t watchdog_restarts = 0;   ///< a new heartbeat writer appeared after the first
+  std::uint64_t ring_overflow = 0;       ///< listener ring full: dropped
   std::uint64_t malformed = 0;
   std::uint64_t write_errors = 0;
   std::uint64_t take_errors = 0;
   std::uint64_t heartbeat_deadline_missed = 0;  ///< DDS requested-deadline-missed, heartbeat topic
   // One watchdog at a time (docs/link.md, "One watchdog at a time").
-  std::uint64_t bindings = 0;             ///< times a watchdog participant was bound
-  std::uint64_t binding_lost = 0;         ///< the bound watchdog lost (no heartbeat for lost_ns)
-  std::uint64_t binding_ended = 0;        ///< the bound watchdog's heartbeat writer left
-  std::uint64_t intruders = 0;            ///< participants heard while another was bound and live
-  std::uint64_t unknown_writer = 0;       ///< samples whose writer could not be resolved to a participant
-  std::array<std::uint64_t, kHostKinds> refused{};        ///< per kind: from a participant not bound
-  std::array<std::uint64_t, kHostKinds> flood_dropped{};  ///< per kind: listener ring or staging full
+  std::uint64_t bindings = 0;       ///< times a watchdog participant was bound
+  std::uint64_t binding_lost = 0;   ///< the bound watchdog lost (no heartbeat for lost_ns)
+  std::uint64_t binding_ended = 0;  ///< the bound watchdog's heartbeat writer left
+  std::uint64_t intruders = 0;      ///< participants heard while another was bound and live
+  std::uint64_t unknown_writer =
+      0;  ///< samples whose writer could not be resolved to a participant
+  std::array<std::uint64_t, kHostKinds> refused{};  ///< per kind: from a participant not bound
+  std::array<std::uint64_t, kHostKinds>
+      flood_dropped{};  ///< per kind: listener ring or staging full
   std::array<std::uint64_t, wire::kRejectReasons> rejected{};  ///< per validation reason
-  std::uint64_t heartbeats_superseded = 0;  ///< a newer heartbeat of the same cycle was delivered instead
-  std::uint64_t nacks = 0;                ///< requests/motions NACKed by the link (validation)
-  std::uint64_t bound_participant = 0;    ///< Cyclone instance handle of the bound watchdog (0: none)
+  std::uint64_t heartbeats_superseded =
+      0;                    ///< a newer heartbeat of the same cycle was delivered instead
+  std::uint64_t nacks = 0;  ///< requests/motions NACKed by the link (validation)
+  std::uint64_t bound_participant = 0;  ///< Cyclone instance handle of the bound watchdog (0: none)
   std::array<std::uint8_t, 16> bound_guid{};  ///< its participant GUID
   wire::ImpairmentStats tx{}, rx{};
 };
@@ -73,13 +76,14 @@ class DdsHostLink final : public HostLink {
  public:
   /// Set-up (allocates, may fail with a message naming the cause). now_ns: link start time
   /// (CLOCK_MONOTONIC), the origin of --link-outage and timeline times.
-  [[nodiscard]] static Result<std::unique_ptr<DdsHostLink>, std::string> create(const DdsHostLinkConfig& cfg,
-                                                                               std::int64_t now_ns);
+  [[nodiscard]] static Result<std::unique_ptr<DdsHostLink>, std::string> create(
+      const DdsHostLinkConfig& cfg, std::int64_t now_ns);
   ~DdsHostLink() override;
   DdsHostLink(const DdsHostLink&) = delete;
   DdsHostLink& operator=(const DdsHostLink&) = delete;
 
-  void poll(std::int64_t now_ns, FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle>& inbox) noexcept override;
+  void poll(std::int64_t now_ns,
+            FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle>& inbox) noexcept override;
   std::uint32_t publish(std::int64_t now_ns, const firmware::StepOutput& out) noexcept override;
 
   [[nodiscard]] DdsLinkCounters counters() const noexcept;

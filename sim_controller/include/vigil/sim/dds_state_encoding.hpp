@@ -12,6 +12,7 @@ namespace vigil::sim {
 
 /// The state sample of one cycle. Filled: everything the firmware knows. Left to the endpoint:
 /// seq, publish_time_ns and the heartbeat echo (echo_*), which belong to the link.
-[[nodiscard]] wire::RobotState to_wire_state(const firmware::StepOutput& out, std::uint8_t dof) noexcept;
+[[nodiscard]] wire::RobotState to_wire_state(const firmware::StepOutput& out,
+                                             std::uint8_t dof) noexcept;
 
 }  // namespace vigil::sim

@@ -32,10 +32,11 @@ struct GroundTruthOptions {
 
 /// The clearance of one cycle.
 struct GroundTruthSample {
-  Scalar clearance_m = std::numeric_limits<Scalar>::infinity();  ///< signed; a lower bound if !exact
+  Scalar clearance_m =
+      std::numeric_limits<Scalar>::infinity();  ///< signed; a lower bound if !exact
   bool exact = false;
-  bool contact = false;   ///< some pair below zero clearance, or a failed query (fail safe)
-  int pair = -1;          ///< closest pair (Scene pair index), -1 if none
+  bool contact = false;  ///< some pair below zero clearance, or a failed query (fail safe)
+  int pair = -1;         ///< closest pair (Scene pair index), -1 if none
 };
 
 enum class GroundTruthError : std::uint8_t { Scene };
@@ -74,7 +75,9 @@ class GroundTruth {
   /// "<link>/<element> <-> <link>/<element>" (not real-time: allocates).
   [[nodiscard]] std::string pair_name(int pair) const;
   /// Report time: name of the run's closest pair ("" if none).
-  [[nodiscard]] std::string min_pair_name() const { return min_pair_ >= 0 ? pair_name(min_pair_) : std::string(); }
+  [[nodiscard]] std::string min_pair_name() const {
+    return min_pair_ >= 0 ? pair_name(min_pair_) : std::string();
+  }
   /// The clearance of the last cycle in mm (NaN before the first one), for the trace.
   [[nodiscard]] double last_clearance_mm() const noexcept;
 

@@ -18,17 +18,17 @@ const char* to_string(HeartbeatScriptError e) noexcept;
 
 struct HeartbeatWindow {
   std::int64_t start_ns = 0;
-  std::int64_t end_ns = 0;     ///< exclusive
-  std::int64_t delay_ns = 0;   ///< delay windows only
+  std::int64_t end_ns = 0;    ///< exclusive
+  std::int64_t delay_ns = 0;  ///< delay windows only
 };
 
 /// docs/formats/pendant.md ("Heartbeat script").
 struct HeartbeatScript {
   std::int64_t period_ns = 32'000'000;
-  std::int64_t start_ns = 0;                    ///< first heartbeat
-  std::int64_t stop_ns = INT64_MAX;             ///< none sent from here on
-  std::vector<HeartbeatWindow> gaps;            ///< nothing sent inside
-  std::vector<HeartbeatWindow> delays;          ///< sent inside, delivered delay_ns later
+  std::int64_t start_ns = 0;            ///< first heartbeat
+  std::int64_t stop_ns = INT64_MAX;     ///< none sent from here on
+  std::vector<HeartbeatWindow> gaps;    ///< nothing sent inside
+  std::vector<HeartbeatWindow> delays;  ///< sent inside, delivered delay_ns later
 };
 
 Result<HeartbeatScript, Error<HeartbeatScriptError>> parse_heartbeat_script(
@@ -49,7 +49,8 @@ struct PendingHeartbeat {
 /// Deterministic; no allocation after construction.
 class ScriptedHeartbeatLink final : public HostLink {
  public:
-  explicit ScriptedHeartbeatLink(const HeartbeatScript& script, std::uint32_t publish_every_cycles = 2);
+  explicit ScriptedHeartbeatLink(const HeartbeatScript& script,
+                                 std::uint32_t publish_every_cycles = 2);
   void poll(std::int64_t now_ns,
             FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle>& inbox) noexcept override;
   std::uint32_t publish(std::int64_t now_ns, const firmware::StepOutput& out) noexcept override;

@@ -29,8 +29,8 @@ struct LoopConfig {
   std::int64_t cycle_ns = 16'000'000;
   std::size_t dof = 7;
   bool virtual_time = false;
-  std::uint64_t max_cycles = 0;        ///< 0: no bound
-  std::int64_t max_duration_ns = 0;    ///< 0: no bound (nominal time)
+  std::uint64_t max_cycles = 0;      ///< 0: no bound
+  std::int64_t max_duration_ns = 0;  ///< 0: no bound (nominal time)
   /// Stop once the program has finished (or stopped on a fault), the pendant script has run
   /// out and the robot stands still, plus settle_ns. Used in virtual time without a bound.
   bool stop_when_done = false;
@@ -47,17 +47,17 @@ using rt::setup_realtime;
 /// Everything the report needs from a run (fixed memory: safe to fill from the loop).
 struct RunStats {
   std::uint64_t cycles = 0;
-  std::uint64_t overruns = 0;          ///< cycles whose work ended past the next deadline
-  std::uint64_t skipped_cycles = 0;    ///< deadlines skipped after overruns (ros2_control style)
-  LatencyHistogram wake_latency;       ///< actual wake-up minus scheduled deadline (real time)
-  LatencyHistogram compute;            ///< cycle start to end of publish
-  LatencyHistogram heartbeat_age;      ///< out.heartbeat_age_ns while supervision is on
-  LatencyHistogram echo_age;           ///< out.echo_age_ns once the PC has echoed a state
+  std::uint64_t overruns = 0;        ///< cycles whose work ended past the next deadline
+  std::uint64_t skipped_cycles = 0;  ///< deadlines skipped after overruns (ros2_control style)
+  LatencyHistogram wake_latency;     ///< actual wake-up minus scheduled deadline (real time)
+  LatencyHistogram compute;          ///< cycle start to end of publish
+  LatencyHistogram heartbeat_age;    ///< out.heartbeat_age_ns while supervision is on
+  LatencyHistogram echo_age;         ///< out.echo_age_ns once the PC has echoed a state
   double monitor_speed_min_pct = 100.0;
   std::uint64_t heartbeats_received = 0;
   std::uint64_t host_messages = 0;
   std::uint32_t degradations = 0;
-  std::int64_t last_heartbeat_ns = -1;   ///< nominal time of the last heartbeat delivered
+  std::int64_t last_heartbeat_ns = -1;  ///< nominal time of the last heartbeat delivered
   /// Heartbeat loss to standstill (ms): last heartbeat delivery to the first standstill cycle
   /// after a HeartbeatLost stop; -1 when no such stop happened.
   double heartbeat_loss_to_standstill_ms = -1.0;
@@ -66,9 +66,9 @@ struct RunStats {
   double echo_loss_to_standstill_ms = -1.0;
   bool program_completed = false;
   bool stopped_by_signal = false;
-  std::string end_reason;                ///< why the loop ended (set after the loop)
+  std::string end_reason;  ///< why the loop ended (set after the loop)
   firmware::StepOutput last{};
-  std::int64_t elapsed_ns = 0;           ///< nominal time of the last cycle
+  std::int64_t elapsed_ns = 0;  ///< nominal time of the last cycle
 };
 
 enum class LoopEnd : std::uint8_t { Cycles, Duration, Done, Signal, VirtualTimeLimit };

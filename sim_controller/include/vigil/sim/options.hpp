@@ -22,14 +22,14 @@ struct Options {
   bool virtual_time = false;
   std::optional<double> duration_s;
   std::optional<std::uint64_t> cycles;
-  std::filesystem::path cell_dir;          ///< empty: the reference cell
-  std::filesystem::path params_file;       ///< empty: <cell>/params.yaml
+  std::filesystem::path cell_dir;     ///< empty: the reference cell
+  std::filesystem::path params_file;  ///< empty: <cell>/params.yaml
   std::filesystem::path program_file;
   std::filesystem::path pendant_file;
   std::filesystem::path heartbeat_script;
   std::filesystem::path report_file;
   std::filesystem::path trace_file;
-  int rt_priority = 80;                    ///< SCHED_FIFO priority; 0: do not ask for RT
+  int rt_priority = 80;  ///< SCHED_FIFO priority; 0: do not ask for RT
 };
 
 /// What a link extension gets to build its HostLink.

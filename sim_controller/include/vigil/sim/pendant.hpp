@@ -13,9 +13,9 @@ namespace vigil::sim {
 
 enum class PendantError : std::uint8_t {
   FileNotFound,
-  Syntax,       ///< unknown command, wrong argument count, malformed number
-  OutOfRange,   ///< speed outside 0..100, joint or axis outside the mechanism
-  TimeOrder,    ///< a line's time is earlier than the previous line's
+  Syntax,      ///< unknown command, wrong argument count, malformed number
+  OutOfRange,  ///< speed outside 0..100, joint or axis outside the mechanism
+  TimeOrder,   ///< a line's time is earlier than the previous line's
 };
 const char* to_string(PendantError e) noexcept;
 
@@ -36,7 +36,7 @@ struct PendantEvent {
   PendantAction action = PendantAction::Mode;
   firmware::Mode mode = firmware::Mode::Auto;
   firmware::JogMode jog_mode = firmware::JogMode::None;
-  std::uint8_t axis = 0;        ///< 0-based joint, or 0..5 = X Y Z RX RY RZ
+  std::uint8_t axis = 0;  ///< 0-based joint, or 0..5 = X Y Z RX RY RZ
   std::int8_t direction = 0;
   double speed_pct = 0.0;
   std::uint32_t line = 0;

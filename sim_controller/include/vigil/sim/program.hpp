@@ -17,10 +17,10 @@ namespace vigil::sim {
 
 enum class ProgramError : std::uint8_t {
   FileNotFound,
-  Syntax,        ///< unknown instruction, bad argument list, malformed number
-  OutOfRange,    ///< SPEED/ACCEL/DELAY value or a joint outside its limits
-  Unreachable,   ///< Cartesian target that the arm cannot reach
-  Structure,     ///< .PROGRAM/.END misuse, MOVES to a joint target, too many instructions
+  Syntax,       ///< unknown instruction, bad argument list, malformed number
+  OutOfRange,   ///< SPEED/ACCEL/DELAY value or a joint outside its limits
+  Unreachable,  ///< Cartesian target that the arm cannot reach
+  Structure,    ///< .PROGRAM/.END misuse, MOVES to a joint target, too many instructions
 };
 const char* to_string(ProgramError e) noexcept;
 
@@ -28,15 +28,16 @@ const char* to_string(ProgramError e) noexcept;
 struct ProgramContext {
   const kinematics::ArmKinematics* arm = nullptr;  ///< base frame and IK; null: no IK check
   std::size_t dof = 7;
-  int table_q_index = 6;                           ///< -1: no table
+  int table_q_index = 6;  ///< -1: no table
   JointArray q_min_rad{}, q_max_rad{};
-  JointArray initial_q_rad{};                      ///< table value before the first table move
+  JointArray initial_q_rad{};                        ///< table value before the first table move
   std::size_t max_instructions = kMaxProgramLength;  ///< the firmware's program capacity
 };
 
 /// The context the controller itself checks a program in: its arm, joint limits and start
 /// pose (vigil-controller and vigil-check program call this, so both judge a program alike).
-[[nodiscard]] inline ProgramContext program_context(const firmware::ControllerConfig& cfg) noexcept {
+[[nodiscard]] inline ProgramContext program_context(
+    const firmware::ControllerConfig& cfg) noexcept {
   ProgramContext ctx;
   ctx.arm = &cfg.arm;
   ctx.dof = cfg.dof;
@@ -49,8 +50,8 @@ struct ProgramContext {
 }
 
 struct Program {
-  std::string name;                      ///< from .PROGRAM name(), else the file stem
-  std::vector<firmware::MoveSpec> moves; ///< id = source line
+  std::string name;                       ///< from .PROGRAM name(), else the file stem
+  std::vector<firmware::MoveSpec> moves;  ///< id = source line
 };
 
 Result<Program, Error<ProgramError>> parse_program(const std::filesystem::path& file,

@@ -15,11 +15,11 @@ class GroundTruth;
 struct RunInfo {
   bool virtual_time = false;
   double period_ms = 16.0;
-  std::string heartbeat_supervision = "off";   ///< "on" or "off"
-  std::string heartbeat_source;                ///< e.g. "script FILE", "dds", "none"
-  std::string program;                         ///< program file ("" when none)
-  std::string pendant;                         ///< pendant file ("" when none)
-  std::string params;                          ///< parameter file the run used
+  std::string heartbeat_supervision = "off";  ///< "on" or "off"
+  std::string heartbeat_source;               ///< e.g. "script FILE", "dds", "none"
+  std::string program;                        ///< program file ("" when none)
+  std::string pendant;                        ///< pendant file ("" when none)
+  std::string params;                         ///< parameter file the run used
   /// The native obstacles in force (name, kind, centre/size in mm), so a run shows that no
   /// safety setting vanished; JSON array text, "" = not given.
   std::string native_obstacles_json;
@@ -29,11 +29,11 @@ struct RunInfo {
   std::uint64_t trace_dropped = 0;
   std::uint64_t trace_written = 0;
   double wall_s = 0.0;
-  std::string link_json;   ///< the link's own report section ("link"), JSON object text; "" = none
+  std::string link_json;  ///< the link's own report section ("link"), JSON object text; "" = none
   /// Ground truth of the run (contacts, minimum clearance and pair); null: not computed.
   const GroundTruth* ground_truth = nullptr;
-  std::string cell_dir;           ///< the cell folder loaded
-  std::string cell_fingerprint;   ///< its fingerprint, 64 hex digits (docs/cell.md)
+  std::string cell_dir;          ///< the cell folder loaded
+  std::string cell_fingerprint;  ///< its fingerprint, 64 hex digits (docs/cell.md)
 };
 
 /// Builds the report as JSON text (pretty-printed).

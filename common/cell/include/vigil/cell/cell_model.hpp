@@ -20,10 +20,10 @@ enum class ShapeKind : std::uint8_t { Sphere, Box, Cylinder, Capsule, Cone, Mesh
 struct ShapeSpec {
   ShapeKind kind = ShapeKind::Sphere;
   Iso3 T_link_shape = Iso3::Identity();
-  Scalar radius = 0.0;          ///< sphere, cylinder, capsule, cone bottom radius; m
-  Scalar radius_top = 0.0;      ///< cone/frustum top radius (0 for a cone); m
-  Scalar length = 0.0;          ///< cylinder, capsule (segment), cone height; m
-  Vec3 size = Vec3::Zero();     ///< box full extents; m
+  Scalar radius = 0.0;       ///< sphere, cylinder, capsule, cone bottom radius; m
+  Scalar radius_top = 0.0;   ///< cone/frustum top radius (0 for a cone); m
+  Scalar length = 0.0;       ///< cylinder, capsule (segment), cone height; m
+  Vec3 size = Vec3::Zero();  ///< box full extents; m
   Vec3 mesh_scale = Vec3::Ones();
   std::filesystem::path mesh_file;  ///< absolute path for meshes
   std::string name;                 ///< collision element name from URDF (may be empty)
@@ -44,23 +44,23 @@ struct CellModel {
   std::string name;
   std::filesystem::path urdf_file, srdf_file;
   kinematics::Tree tree;
-  std::vector<LinkSpec> links;             ///< indexed by tree link index
-  std::vector<std::string> joint_names;    ///< indexed by q index (arm J1..J6, then table)
-  kinematics::ArmKinematics arm;           ///< derived from the URDF arm chain
-  int table_q_index = -1;                  ///< q index of the rotary table joint
-  int tool_link = -1;                      ///< link carrying the tool (probe)
+  std::vector<LinkSpec> links;                      ///< indexed by tree link index
+  std::vector<std::string> joint_names;             ///< indexed by q index (arm J1..J6, then table)
+  kinematics::ArmKinematics arm;                    ///< derived from the URDF arm chain
+  int table_q_index = -1;                           ///< q index of the rotary table joint
+  int tool_link = -1;                               ///< link carrying the tool (probe)
   std::vector<std::pair<int, int>> disabled_pairs;  ///< SRDF disable_collisions, link indices
-  JointArray home{};                       ///< SRDF group_state "home" if present, else zeros
+  JointArray home{};  ///< SRDF group_state "home" if present, else zeros
 
   [[nodiscard]] int link_index(const std::string& name) const noexcept;  ///< -1 when absent
-  [[nodiscard]] bool adjacent(int link_a, int link_b) const noexcept;     ///< parent/child
+  [[nodiscard]] bool adjacent(int link_a, int link_b) const noexcept;    ///< parent/child
   [[nodiscard]] bool collision_disabled(int link_a, int link_b) const noexcept;
 };
 
 enum class CellError : std::uint8_t {
   FileNotFound,
-  UrdfParse,       ///< urdfdom rejected the file
-  UrdfStructure,   ///< unsupported joint type, too many links, missing arm chain, ...
+  UrdfParse,      ///< urdfdom rejected the file
+  UrdfStructure,  ///< unsupported joint type, too many links, missing arm chain, ...
   SrdfParse,
   MeshNotFound,
 };

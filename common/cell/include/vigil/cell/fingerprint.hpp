@@ -39,8 +39,8 @@ struct CellFingerprint {
 /// flow/block style do not count; `planner`, `noise` and `controller.initial_joints_deg`, the
 /// start pose, do not either). `params_file` empty or absent: hashed as "no params file".
 /// Errors (unreadable mesh, unreadable or invalid YAML) name the file.
-[[nodiscard]] Result<CellFingerprint, FingerprintError> cell_fingerprint(const CellModel& cell,
-                                                                    const std::filesystem::path& params_file);
+[[nodiscard]] Result<CellFingerprint, FingerprintError> cell_fingerprint(
+    const CellModel& cell, const std::filesystem::path& params_file);
 
 /// A fixed, NUL-terminated label of a cell folder for the wire: the absolute path, or its tail
 /// ("...tail") when longer than the field.
@@ -50,7 +50,7 @@ struct CellFingerprint {
 [[nodiscard]] std::string label_text(const std::array<char, kCellLabelChars>& label);
 
 /// The text that is hashed (for tests and for diagnosing a mismatch: diff two of them).
-[[nodiscard]] Result<std::string, FingerprintError> fingerprint_text(const CellModel& cell,
-                                                               const std::filesystem::path& params_file);
+[[nodiscard]] Result<std::string, FingerprintError> fingerprint_text(
+    const CellModel& cell, const std::filesystem::path& params_file);
 
 }  // namespace vigil::cell

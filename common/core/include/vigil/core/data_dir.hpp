@@ -23,8 +23,10 @@ enum class DataDirError : std::uint8_t {
 
 [[nodiscard]] constexpr const char* to_string(DataDirError e) noexcept {
   switch (e) {
-    case DataDirError::NoExecutable: return "NoExecutable";
-    case DataDirError::Missing: return "Missing";
+    case DataDirError::NoExecutable:
+      return "NoExecutable";
+    case DataDirError::Missing:
+      return "Missing";
   }
   return "Unknown";
 }
@@ -44,7 +46,8 @@ struct DataDirCandidate {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (ec || exe.empty()) return {{}, "no /proc/self/exe"};
-  return {(exe.parent_path() / ".." / "share" / "vigil").lexically_normal(), "beside " + exe.string()};
+  return {(exe.parent_path() / ".." / "share" / "vigil").lexically_normal(),
+          "beside " + exe.string()};
 }
 
 /// The data folder, checked to be a directory. The error names the folder, where it came
@@ -52,16 +55,18 @@ struct DataDirCandidate {
 [[nodiscard]] inline Result<std::filesystem::path, Error<DataDirError>> data_dir() {
   const DataDirCandidate c = data_dir_candidate();
   if (c.path.empty()) {
-    return Error<DataDirError>{DataDirError::NoExecutable,
-                               "cannot locate Vigil's data folder: /proc/self/exe is unreadable; set VIGIL_DATA_DIR "
-                               "to <prefix>/share/vigil (docs/install.md)"};
+    return Error<DataDirError>{
+        DataDirError::NoExecutable,
+        "cannot locate Vigil's data folder: /proc/self/exe is unreadable; set VIGIL_DATA_DIR "
+        "to <prefix>/share/vigil (docs/install.md)"};
   }
   std::error_code ec;
   if (!std::filesystem::is_directory(c.path, ec)) {
-    return Error<DataDirError>{DataDirError::Missing,
-                               "Vigil's data folder " + c.path.string() + " (" + c.origin +
-                                   ") does not exist: install Vigil (cmake --install, ./vigil install), run it from "
-                                   "its build tree, or set VIGIL_DATA_DIR to <prefix>/share/vigil (docs/install.md)"};
+    return Error<DataDirError>{
+        DataDirError::Missing,
+        "Vigil's data folder " + c.path.string() + " (" + c.origin +
+            ") does not exist: install Vigil (cmake --install, ./vigil install), run it from "
+            "its build tree, or set VIGIL_DATA_DIR to <prefix>/share/vigil (docs/install.md)"};
   }
   return c.path;
 }

@@ -22,7 +22,9 @@ class LatencyHistogram {
   [[nodiscard]] std::uint64_t count() const noexcept { return count_; }
   [[nodiscard]] std::int64_t max_ns() const noexcept { return count_ ? max_ns_ : 0; }
   [[nodiscard]] std::int64_t min_ns() const noexcept { return count_ ? min_ns_ : 0; }
-  [[nodiscard]] double mean_ns() const noexcept { return count_ ? sum_ns_ / static_cast<double>(count_) : 0.0; }
+  [[nodiscard]] double mean_ns() const noexcept {
+    return count_ ? sum_ns_ / static_cast<double>(count_) : 0.0;
+  }
   /// q in [0, 1]; returns 0 when empty. Never above the recorded maximum.
   [[nodiscard]] std::int64_t percentile_ns(double q) const noexcept {
     if (count_ == 0) return 0;
@@ -48,13 +50,15 @@ class LatencyHistogram {
   static std::size_t bucket(std::int64_t ns) noexcept {
     if (ns < 1'000'000) return static_cast<std::size_t>(ns / 1000);
     if (ns < 100'000'000) return kFine + static_cast<std::size_t>((ns - 1'000'000) / 10'000);
-    if (ns < 10'000'000'000) return kFine + kMid + static_cast<std::size_t>((ns - 100'000'000) / 1'000'000);
+    if (ns < 10'000'000'000)
+      return kFine + kMid + static_cast<std::size_t>((ns - 100'000'000) / 1'000'000);
     return kBuckets - 1;
   }
   static std::int64_t upper_edge(std::size_t i) noexcept {
     if (i < kFine) return static_cast<std::int64_t>(i + 1) * 1000;
     if (i < kFine + kMid) return 1'000'000 + static_cast<std::int64_t>(i - kFine + 1) * 10'000;
-    if (i < kBuckets - 1) return 100'000'000 + static_cast<std::int64_t>(i - kFine - kMid + 1) * 1'000'000;
+    if (i < kBuckets - 1)
+      return 100'000'000 + static_cast<std::int64_t>(i - kFine - kMid + 1) * 1'000'000;
     return std::numeric_limits<std::int64_t>::max();
   }
 

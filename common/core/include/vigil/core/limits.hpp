@@ -47,8 +47,9 @@ inline constexpr std::size_t kHostBudgetMonitorSpeed = 2;
 inline constexpr std::size_t kHostBudgetEStop = 4;
 inline constexpr std::size_t kHostBudgetFeedback = 2;
 inline constexpr std::size_t kHostBudgetMotion = 7;
-static_assert(kHostBudgetHeartbeat + kHostBudgetMonitorSpeed + kHostBudgetEStop + kHostBudgetFeedback +
-                  kHostBudgetMotion <= kMaxHostMessagesPerCycle);
+static_assert(kHostBudgetHeartbeat + kHostBudgetMonitorSpeed + kHostBudgetEStop +
+                  kHostBudgetFeedback + kHostBudgetMotion <=
+              kMaxHostMessagesPerCycle);
 /// Controller listener ring per PC message kind (samples that arrived, not yet polled).
 inline constexpr std::size_t kHostRxRingCapacity = 128;
 /// Controller: samples per kind waiting for their per-cycle budget after the rx link; a
@@ -145,7 +146,8 @@ inline constexpr std::size_t kMaxTemplateRepetitions = 10000;
 /// Largest magnitude of a {{#for}} bound, refused before it is rounded to an integer.
 inline constexpr double kMaxTemplateLoopBound = 1e9;
 /// Text a template renders to: a program or pendant script, bounded like the file it stands for.
-inline constexpr ByteLimit kMaxTemplateRenderedBytes{kMaxProgramFileBytes.bytes, "kMaxTemplateRenderedBytes"};
+inline constexpr ByteLimit kMaxTemplateRenderedBytes{kMaxProgramFileBytes.bytes,
+                                                     "kMaxTemplateRenderedBytes"};
 /// Template lines processed in all, loops re-processing theirs (the work of one rendering):
 /// a worst case, 16 MiB of 4000-character expressions, fails in under a second.
 inline constexpr ByteLimit kMaxTemplateWorkBytes{16u << 20, "kMaxTemplateWorkBytes"};

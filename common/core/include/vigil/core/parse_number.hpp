@@ -17,18 +17,22 @@
 namespace vigil {
 
 enum class ParseNumberError : std::uint8_t {
-  Empty,         ///< nothing to parse
-  NotANumber,    ///< not a decimal number, or characters after it
-  OutOfRange,    ///< does not fit the type, or outside [min, max]
-  NotFinite,     ///< inf, nan, or a finite literal that overflows a double
+  Empty,       ///< nothing to parse
+  NotANumber,  ///< not a decimal number, or characters after it
+  OutOfRange,  ///< does not fit the type, or outside [min, max]
+  NotFinite,   ///< inf, nan, or a finite literal that overflows a double
 };
 
 [[nodiscard]] constexpr const char* to_string(ParseNumberError e) noexcept {
   switch (e) {
-    case ParseNumberError::Empty: return "empty";
-    case ParseNumberError::NotANumber: return "not a number";
-    case ParseNumberError::OutOfRange: return "out of range";
-    case ParseNumberError::NotFinite: return "not finite";
+    case ParseNumberError::Empty:
+      return "empty";
+    case ParseNumberError::NotANumber:
+      return "not a number";
+    case ParseNumberError::OutOfRange:
+      return "out of range";
+    case ParseNumberError::NotFinite:
+      return "not finite";
   }
   return "unknown";
 }
@@ -45,9 +49,11 @@ namespace detail {
 /// An integer of type T spanning the whole of s, in [min_value, max_value].
 /// A leading '+' is accepted; a '-' on an unsigned type is OutOfRange (never wraps).
 template <typename T>
-[[nodiscard]] Result<T, ParseNumberError> parse_int(std::string_view s, T min_value = std::numeric_limits<T>::min(),
-                                                    T max_value = std::numeric_limits<T>::max()) noexcept {
-  static_assert(std::is_integral_v<T> && !std::is_same_v<T, bool>, "parse_int takes an integer type");
+[[nodiscard]] Result<T, ParseNumberError> parse_int(
+    std::string_view s, T min_value = std::numeric_limits<T>::min(),
+    T max_value = std::numeric_limits<T>::max()) noexcept {
+  static_assert(std::is_integral_v<T> && !std::is_same_v<T, bool>,
+                "parse_int takes an integer type");
   if (s.empty()) return ParseNumberError::Empty;
   if (s.front() == '+') s.remove_prefix(1);
   if (s.empty() || s.front() == '+') return ParseNumberError::NotANumber;
@@ -102,8 +108,9 @@ template <typename T>
 
 /// "expected <what>" text for an error message: "--cycles 9999999999999999999999: out of range
 /// (expected an integer in [1, 100000000])". Callers add the file/line or option name.
-[[nodiscard]] inline std::string describe_number_error(std::string_view option, std::string_view text,
-                                                       ParseNumberError e, std::string_view expected) {
+[[nodiscard]] inline std::string describe_number_error(std::string_view option,
+                                                       std::string_view text, ParseNumberError e,
+                                                       std::string_view expected) {
   std::string m;
   m.append(option).append(" ").append(text.empty() ? std::string_view("''") : text).append(": ");
   m.append(to_string(e)).append(" (expected ").append(expected).append(")");

@@ -19,8 +19,10 @@ struct Error {
 template <typename T, typename E>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : v_(std::in_place_index<0>, std::move(value)) {}  // NOLINT(google-explicit-constructor)
-  Result(E error) : v_(std::in_place_index<1>, std::move(error)) {}  // NOLINT(google-explicit-constructor)
+  Result(T value)
+      : v_(std::in_place_index<0>, std::move(value)) {}  // NOLINT(google-explicit-constructor)
+  Result(E error)
+      : v_(std::in_place_index<1>, std::move(error)) {}  // NOLINT(google-explicit-constructor)
 
   [[nodiscard]] bool ok() const noexcept { return v_.index() == 0; }
   explicit operator bool() const noexcept { return ok(); }
@@ -56,7 +58,8 @@ template <typename E>
 class [[nodiscard]] Status {
  public:
   Status() = default;
-  Status(E error) : err_(std::move(error)), has_error_(true) {}  // NOLINT(google-explicit-constructor)
+  Status(E error)
+      : err_(std::move(error)), has_error_(true) {}  // NOLINT(google-explicit-constructor)
   [[nodiscard]] bool ok() const noexcept { return !has_error_; }
   explicit operator bool() const noexcept { return ok(); }
   const E& error() const& {

@@ -28,10 +28,14 @@ enum class FileError : std::uint8_t {
 
 [[nodiscard]] constexpr const char* to_string(FileError e) noexcept {
   switch (e) {
-    case FileError::NotFound: return "cannot open";
-    case FileError::NotRegular: return "not a regular file";
-    case FileError::TooLarge: return "too large";
-    case FileError::ReadFailed: return "read failed";
+    case FileError::NotFound:
+      return "cannot open";
+    case FileError::NotRegular:
+      return "not a regular file";
+    case FileError::TooLarge:
+      return "too large";
+    case FileError::ReadFailed:
+      return "read failed";
   }
   return "unknown";
 }
@@ -61,8 +65,8 @@ struct Fd {
 
 /// The whole content of a regular file of at most `limit.bytes` bytes. Messages start with
 /// the path and name the limit: "x.yaml: 52428800 bytes, above kMaxParamsFileBytes = 1048576".
-[[nodiscard]] inline Result<std::string, FileErrorInfo> read_text_file(const std::filesystem::path& file,
-                                                                       const ByteLimit& limit) {
+[[nodiscard]] inline Result<std::string, FileErrorInfo> read_text_file(
+    const std::filesystem::path& file, const ByteLimit& limit) {
   const std::string name = file.string();
   detail::Fd f;
   f.fd = ::open(name.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
@@ -71,22 +75,25 @@ struct Fd {
     struct stat st {};
     // A socket (ENXIO) or a device without a driver cannot be opened: say what it is.
     if (::stat(name.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-      return FileErrorInfo{FileError::NotRegular,
-                           name + ": is " + detail::file_kind(st.st_mode) + ", expected a regular file"};
+      return FileErrorInfo{FileError::NotRegular, name + ": is " + detail::file_kind(st.st_mode) +
+                                                      ", expected a regular file"};
     }
-    return FileErrorInfo{FileError::NotFound, name + ": cannot open (" + std::strerror(open_errno) + ")"};
+    return FileErrorInfo{FileError::NotFound,
+                         name + ": cannot open (" + std::strerror(open_errno) + ")"};
   }
   struct stat st {};
   if (::fstat(f.fd, &st) != 0) {
-    return FileErrorInfo{FileError::NotFound, name + ": cannot stat (" + std::strerror(errno) + ")"};
+    return FileErrorInfo{FileError::NotFound,
+                         name + ": cannot stat (" + std::strerror(errno) + ")"};
   }
   if (!S_ISREG(st.st_mode)) {
-    return FileErrorInfo{FileError::NotRegular,
-                         name + ": is " + detail::file_kind(st.st_mode) + ", expected a regular file"};
+    return FileErrorInfo{FileError::NotRegular, name + ": is " + detail::file_kind(st.st_mode) +
+                                                    ", expected a regular file"};
   }
   const auto too_large = [&](std::uint64_t size) {
-    return FileErrorInfo{FileError::TooLarge, name + ": " + std::to_string(size) + " bytes, above " + limit.name +
-                                                  " = " + std::to_string(limit.bytes) + " bytes"};
+    return FileErrorInfo{FileError::TooLarge, name + ": " + std::to_string(size) +
+                                                  " bytes, above " + limit.name + " = " +
+                                                  std::to_string(limit.bytes) + " bytes"};
   };
   if (st.st_size < 0 || static_cast<std::uint64_t>(st.st_size) > limit.bytes) {
     return too_large(static_cast<std::uint64_t>(st.st_size));
@@ -103,7 +110,8 @@ struct Fd {
     const ssize_t n = ::read(f.fd, text.data() + got, text.size() - got);
     if (n < 0) {
       if (errno == EINTR) continue;
-      return FileErrorInfo{FileError::ReadFailed, name + ": read failed (" + std::strerror(errno) + ")"};
+      return FileErrorInfo{FileError::ReadFailed,
+                           name + ": read failed (" + std::strerror(errno) + ")"};
     }
     if (n == 0) break;
     got += static_cast<std::size_t>(n);

@@ -48,11 +48,11 @@ struct DistanceRequest {
 
 struct DistanceResult {
   DistanceStatus status = DistanceStatus::NotRun;
-  Scalar distance = 0.0;           ///< signed, m (negative = penetration depth)
-  Vec3 point_a = Vec3::Zero();     ///< witness on A, world frame
-  Vec3 point_b = Vec3::Zero();     ///< witness on B, world frame
-  Vec3 normal = Vec3::UnitX();     ///< unit, from A towards B (separation direction of B)
-  int iterations = 0;              ///< GJK (+ EPA) iterations used
+  Scalar distance = 0.0;        ///< signed, m (negative = penetration depth)
+  Vec3 point_a = Vec3::Zero();  ///< witness on A, world frame
+  Vec3 point_b = Vec3::Zero();  ///< witness on B, world frame
+  Vec3 normal = Vec3::UnitX();  ///< unit, from A towards B (separation direction of B)
+  int iterations = 0;           ///< GJK (+ EPA) iterations used
   /// Overlap: certified gap between the reported depth (an upper bound: moving B by it along
   /// normal separates the pair) and the proven lower bound of the depth; m.
   Scalar depth_gap = 0.0;
@@ -74,8 +74,8 @@ void distance(const ConvexShape& a, const Iso3& T_world_a, const ConvexShape& b,
               GjkCache* cache = nullptr) noexcept;
 
 /// Boolean query: true when closer than `threshold` (m) or when the query fails (fail safe).
-[[nodiscard]] bool closer_than(const ConvexShape& a, const Iso3& T_world_a,
-                               const ConvexShape& b, const Iso3& T_world_b, Scalar threshold,
+[[nodiscard]] bool closer_than(const ConvexShape& a, const Iso3& T_world_a, const ConvexShape& b,
+                               const Iso3& T_world_b, Scalar threshold,
                                GjkCache* cache = nullptr) noexcept;
 
 }  // namespace vigil::geometry

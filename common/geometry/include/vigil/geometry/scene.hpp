@@ -36,13 +36,13 @@ namespace vigil::geometry {
 
 /// One convex collision body, rigidly attached to a link of the tree.
 struct SceneBody {
-  std::string name;                      ///< "<link>/<element name or index>"
-  int link = 0;                          ///< tree link index (0 = world)
-  bool moving = false;                   ///< false when rigidly fixed to the world
+  std::string name;     ///< "<link>/<element name or index>"
+  int link = 0;         ///< tree link index (0 = world)
+  bool moving = false;  ///< false when rigidly fixed to the world
   ConvexShape shape;
   Iso3 T_link_body = Iso3::Identity();
-  ShapeBounds bounds;                    ///< in the body frame
-  BoundingSphere sphere_link;            ///< bounding sphere, centre in the LINK frame; m
+  ShapeBounds bounds;          ///< in the body frame
+  BoundingSphere sphere_link;  ///< bounding sphere, centre in the LINK frame; m
 };
 
 /// A pair the scene tests, with the paper's thresholds.
@@ -73,13 +73,13 @@ struct ClearanceRequest {
 
 struct ClearanceResult {
   Scalar min_distance = std::numeric_limits<Scalar>::infinity();  ///< m, signed
-  bool min_exact = false;          ///< false when every pair was culled (then a lower bound)
-  int closest_pair = -1;           ///< index into Scene::pairs()
+  bool min_exact = false;  ///< false when every pair was culled (then a lower bound)
+  int closest_pair = -1;   ///< index into Scene::pairs()
   DistanceStatus closest_status = DistanceStatus::NotRun;
-  Vec3 point_a = Vec3::Zero();     ///< witness on the closest pair's body_a, world; m
-  Vec3 point_b = Vec3::Zero();     ///< witness on body_b, world; m
-  bool collision = false;          ///< some pair overlaps or failed (fail safe)
-  bool early_exit = false;         ///< stopped by stop_below
+  Vec3 point_a = Vec3::Zero();  ///< witness on the closest pair's body_a, world; m
+  Vec3 point_b = Vec3::Zero();  ///< witness on body_b, world; m
+  bool collision = false;       ///< some pair overlaps or failed (fail safe)
+  bool early_exit = false;      ///< stopped by stop_below
   FixedVector<std::uint16_t, kMaxPairs> under_low;  ///< pairs with distance < d_low or failed
   std::array<PairDistance, kMaxPairs> pairs{};      ///< indexed like Scene::pairs()
   int exact_queries = 0, sphere_culled = 0, box_culled = 0;  ///< work done
@@ -116,8 +116,8 @@ class Scene {
   Status<GeometryResultError> set_pair_thresholds(int pair, Scalar d_low, Scalar d_high);
   /// All pairs between two links (by name, either order). Error when no pair matches.
   Status<GeometryResultError> set_link_pair_thresholds(const std::string& link_a,
-                                                       const std::string& link_b,
-                                                       Scalar d_low, Scalar d_high);
+                                                       const std::string& link_b, Scalar d_low,
+                                                       Scalar d_high);
   void set_all_thresholds(Scalar d_low, Scalar d_high) noexcept;
 
   /// Clearance at joint values q (rad), via the tree's forward kinematics.
@@ -134,8 +134,12 @@ class Scene {
 
   [[nodiscard]] std::size_t body_count() const noexcept { return bodies_.size(); }
   [[nodiscard]] std::size_t pair_count() const noexcept { return pairs_.size(); }
-  [[nodiscard]] const SceneBody& body(int i) const { return bodies_.at(static_cast<std::size_t>(i)); }
-  [[nodiscard]] const ScenePair& pair(int i) const { return pairs_.at(static_cast<std::size_t>(i)); }
+  [[nodiscard]] const SceneBody& body(int i) const {
+    return bodies_.at(static_cast<std::size_t>(i));
+  }
+  [[nodiscard]] const ScenePair& pair(int i) const {
+    return pairs_.at(static_cast<std::size_t>(i));
+  }
   [[nodiscard]] const std::vector<SceneBody>& bodies() const noexcept { return bodies_; }
   [[nodiscard]] const std::vector<ScenePair>& pairs() const noexcept { return pairs_; }
   /// Pair index of two bodies (either order), -1 when not in the scene.

@@ -46,9 +46,9 @@ struct HullData {
   std::vector<std::uint32_t> neighbour_offset;  ///< size vertices+1
   std::vector<std::uint32_t> neighbours;
   std::vector<std::array<std::uint32_t, 3>> triangles;  ///< outward (counter-clockwise)
-  std::size_t face_count = 0;                   ///< triangles of the (triangulated) hull
-  Scalar volume = 0.0;                          ///< m^3
-  Vec3 interior = Vec3::Zero();                 ///< vertex mean: a point strictly inside
+  std::size_t face_count = 0;                           ///< triangles of the (triangulated) hull
+  Scalar volume = 0.0;                                  ///< m^3
+  Vec3 interior = Vec3::Zero();                         ///< vertex mean: a point strictly inside
 };
 
 /// Vertices above this use hill climbing on the adjacency; below, brute force is faster.
@@ -75,8 +75,9 @@ class ConvexShape {
   static Result<ConvexShape, GeometryResultError> hull(std::span<const Vec3> points,
                                                        Scalar margin = 0.0);
   /// Hull of a mesh file (binary/ASCII STL, OBJ), each vertex scaled component-wise.
-  static Result<ConvexShape, GeometryResultError> from_mesh_file(
-      const std::filesystem::path& file, const Vec3& scale = Vec3::Ones(), Scalar margin = 0.0);
+  static Result<ConvexShape, GeometryResultError> from_mesh_file(const std::filesystem::path& file,
+                                                                 const Vec3& scale = Vec3::Ones(),
+                                                                 Scalar margin = 0.0);
 
   [[nodiscard]] bool valid() const noexcept { return valid_; }
   [[nodiscard]] ShapeKind kind() const noexcept { return kind_; }
@@ -125,12 +126,12 @@ class ConvexShape {
 /// line (ASCII) or triangle (binary).
 /// Distinct vertices only (first occurrence order); at most kMaxMeshVertices, each
 /// coordinate within kMaxCoordinateM after scaling; the file is at most kMaxMeshFileBytes.
-Result<std::vector<Vec3>, GeometryResultError> load_mesh_vertices(
-    const std::filesystem::path& file, const Vec3& scale = Vec3::Ones());
+Result<std::vector<Vec3>, GeometryResultError> load_mesh_vertices(const std::filesystem::path& file,
+                                                                  const Vec3& scale = Vec3::Ones());
 /// The same from the file's bytes; `file` names it in messages, `extension` (".stl", ".obj")
 /// picks the format.
-Result<std::vector<Vec3>, GeometryResultError> parse_mesh_vertices(std::string_view bytes, const std::string& file,
-                                                                   const std::string& extension,
-                                                                   const Vec3& scale = Vec3::Ones());
+Result<std::vector<Vec3>, GeometryResultError> parse_mesh_vertices(
+    std::string_view bytes, const std::string& file, const std::string& extension,
+    const Vec3& scale = Vec3::Ones());
 
 }  // namespace vigil::geometry

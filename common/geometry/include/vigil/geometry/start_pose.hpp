@@ -17,10 +17,12 @@ namespace vigil::geometry {
   auto result = std::make_unique<ClearanceResult>();
   scene.clearance(q, request, *result);
   if (!result->collision && result->min_distance >= 0.0) return {};
-  const std::string pair = result->closest_pair >= 0 ? scene.pair_name(result->closest_pair) : "a pair";
+  const std::string pair =
+      result->closest_pair >= 0 ? scene.pair_name(result->closest_pair) : "a pair";
   char depth[64];
   std::snprintf(depth, sizeof depth, "%.1f mm", -result->min_distance * 1000.0);
-  return pair + (result->min_distance < 0.0 ? " overlap by " + std::string(depth) : " collide (query failed)");
+  return pair + (result->min_distance < 0.0 ? " overlap by " + std::string(depth)
+                                            : " collide (query failed)");
 }
 
 }  // namespace vigil::geometry

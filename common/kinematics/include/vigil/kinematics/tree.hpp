@@ -18,7 +18,7 @@ struct TreeJoint {
   JointType type = JointType::Fixed;
   std::int16_t parent_link = -1;
   std::int16_t child_link = -1;
-  std::int16_t q_index = -1;  ///< index into JointArray, -1 for fixed joints
+  std::int16_t q_index = -1;               ///< index into JointArray, -1 for fixed joints
   Iso3 T_parent_joint = Iso3::Identity();  ///< joint frame in the parent link frame at q = 0
   Vec3 axis = Vec3::UnitZ();               ///< unit axis in the joint frame
   Scalar lower = 0.0, upper = 0.0;         ///< position limits, rad or m (+-inf if continuous)

@@ -22,36 +22,36 @@ using MoveKind = protocol::MoveType;
 /// Limits of the mechanism at 100 %, shared by all moves (from ControllerConfig).
 struct MotionLimits {
   std::size_t dof = 7;
-  int table_index = 6;                  ///< q index of the non-arm joint interpolated linearly (-1: none)
+  int table_index = 6;  ///< q index of the non-arm joint interpolated linearly (-1: none)
   JointArray qd_max_rad_s{};
   JointArray qdd_max_rad_s2{};
   Scalar linear_speed_max_m_s = 1.0;
   Scalar linear_accel_max_m_s2 = 4.0;
   Scalar angular_speed_max_rad_s = 3.0;
   Scalar angular_accel_max_rad_s2 = 12.0;
-  Scalar stop_decel_pct = 100.0;        ///< controlled stops, % of the accel limits
-  Scalar max_joint_step_rad = 0.2;      ///< straight line: larger per-cycle IK change = jump
+  Scalar stop_decel_pct = 100.0;    ///< controlled stops, % of the accel limits
+  Scalar max_joint_step_rad = 0.2;  ///< straight line: larger per-cycle IK change = jump
 };
 
 /// What a move is asked to do (the firmware resolves Cartesian targets to q_dest first).
 struct MoveRequest {
   MoveKind kind = MoveKind::None;
-  JointArray q_dest_rad{};              ///< Joint: destination; Linear: table (and arm seed) at the end
+  JointArray q_dest_rad{};  ///< Joint: destination; Linear: table (and arm seed) at the end
   Iso3 T_world_tool_dest = Iso3::Identity();  ///< Linear: destination tool pose
-  Scalar speed_pct = 100.0;             ///< program SPEED
-  Scalar accel_pct = 100.0;             ///< program ACCEL
-  Scalar decel_pct = 100.0;             ///< program DECEL
-  Scalar delay_s = 0.0;                 ///< Delay
+  Scalar speed_pct = 100.0;                   ///< program SPEED
+  Scalar accel_pct = 100.0;                   ///< program ACCEL
+  Scalar decel_pct = 100.0;                   ///< program DECEL
+  Scalar delay_s = 0.0;                       ///< Delay
 };
 
 /// Monitor speed slew and heartbeat scale: everything that sets the speed target.
 /// step() is what the firmware does every cycle after it has set the two targets.
 struct SpeedState {
-  Scalar monitor_cmd_pct = 100.0;       ///< last accepted request (target of the slew)
-  Scalar monitor_pct = 100.0;           ///< slewed monitor speed
+  Scalar monitor_cmd_pct = 100.0;  ///< last accepted request (target of the slew)
+  Scalar monitor_pct = 100.0;      ///< slewed monitor speed
   Scalar slew_pct_per_s = 100.0;
-  Scalar hb_target = 1.0;               ///< heartbeat curve value for the current age
-  Scalar hb_scale = 1.0;                ///< ramped heartbeat scale, 0..1
+  Scalar hb_target = 1.0;  ///< heartbeat curve value for the current age
+  Scalar hb_scale = 1.0;   ///< ramped heartbeat scale, 0..1
   Scalar hb_ramp_up_per_s = 1.0;
   Scalar hb_ramp_down_per_s = 4.0;
 
@@ -63,16 +63,16 @@ struct SpeedState {
 /// Everything an exact step needs; trivially copyable (published in CurrentMotion).
 struct MoveState {
   MoveKind kind = MoveKind::None;
-  bool stopping = false;   ///< controlled stop: target speed 0 at stop_decel
-  bool done = false;       ///< destination reached (sd = 0)
+  bool stopping = false;  ///< controlled stop: target speed 0 at stop_decel
+  bool done = false;      ///< destination reached (sd = 0)
   std::uint8_t dof = 0;
   std::int8_t table_index = -1;
   JointArray q_start_rad{};
   JointArray q_dest_rad{};
-  JointArray q_rad{};                   ///< joints at s (the last command; IK seed of Linear)
-  JointArray qd_max_rad_s{};            ///< Linear: joint speed limits for path-speed scaling
-  std::array<Scalar, 3> p_start_m{};    ///< Linear: start tool position, world
-  std::array<Scalar, 3> p_delta_m{};    ///< Linear: destination - start
+  JointArray q_rad{};                 ///< joints at s (the last command; IK seed of Linear)
+  JointArray qd_max_rad_s{};          ///< Linear: joint speed limits for path-speed scaling
+  std::array<Scalar, 3> p_start_m{};  ///< Linear: start tool position, world
+  std::array<Scalar, 3> p_delta_m{};  ///< Linear: destination - start
   std::array<Scalar, 4> quat_start_wxyz{1, 0, 0, 0};
   std::array<Scalar, 3> axis{1, 0, 0};  ///< Linear: constant rotation axis, world
   Scalar angle_rad = 0.0;               ///< Linear: total rotation about axis
@@ -82,26 +82,26 @@ struct MoveState {
   Scalar stop_decel = 0.0;              ///< path decel of controlled stops, 1/s^2
   Scalar max_joint_step_rad = 0.2;
   Scalar delay_s = 0.0;
-  Scalar s = 0.0;                       ///< path parameter 0..1
-  Scalar sd = 0.0;                      ///< ds/dt, 1/s
-  std::uint32_t cycles = 0;             ///< cycles stepped since the move started
+  Scalar s = 0.0;            ///< path parameter 0..1
+  Scalar sd = 0.0;           ///< ds/dt, 1/s
+  std::uint32_t cycles = 0;  ///< cycles stepped since the move started
 };
 static_assert(std::is_trivially_copyable_v<MoveState>);
 static_assert(std::is_trivially_copyable_v<SpeedState>);
 
 enum class PlanStatus : std::uint8_t {
   Ok = 0,
-  Invalid,        ///< kind None, non-finite values, percentages outside (0, 100]
-  Unreachable,    ///< Linear: a point of the line has no IK solution
-  JointLimit,     ///< Linear: the line leaves the joint limits
+  Invalid,      ///< kind None, non-finite values, percentages outside (0, 100]
+  Unreachable,  ///< Linear: a point of the line has no IK solution
+  JointLimit,   ///< Linear: the line leaves the joint limits
 };
 const char* to_string(PlanStatus s) noexcept;
 
 enum class StepStatus : std::uint8_t {
-  Moving = 0,     ///< still on the way (or held at standstill while stopping)
-  Done,           ///< destination reached, sd = 0
-  Unreachable,    ///< Linear: IK failed or jumped by more than max_joint_step_rad
-  JointLimit,     ///< Linear: the next point needs a joint beyond its limits
+  Moving = 0,   ///< still on the way (or held at standstill while stopping)
+  Done,         ///< destination reached, sd = 0
+  Unreachable,  ///< Linear: IK failed or jumped by more than max_joint_step_rad
+  JointLimit,   ///< Linear: the next point needs a joint beyond its limits
 };
 const char* to_string(StepStatus s) noexcept;
 
@@ -127,8 +127,8 @@ inline constexpr int kLinePlanSamples = 32;
 
 /// Joints of a move at path parameter s (Joint: eq. 1; Linear: eq. 2 + IK nearest to seed).
 /// False when IK fails (Linear).
-[[nodiscard]] bool joints_at(const MoveState& state, const kinematics::ArmKinematics& arm,
-                             Scalar s, const JointArray& seed, JointArray& q_out) noexcept;
+[[nodiscard]] bool joints_at(const MoveState& state, const kinematics::ArmKinematics& arm, Scalar s,
+                             const JointArray& seed, JointArray& q_out) noexcept;
 
 /// Tool pose of a Linear move at s (eq. 2).
 [[nodiscard]] Iso3 line_pose(const MoveState& state, Scalar s) noexcept;

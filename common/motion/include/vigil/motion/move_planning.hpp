@@ -25,6 +25,7 @@ namespace vigil::motion {
 /// The request of a move whose joint destination is m.q_target_rad (resolved first for a
 /// Cartesian move): Linear moves aim at target_pose(m) for Cartesian targets, else at the
 /// tool pose of the joint target.
-[[nodiscard]] MoveRequest move_request(const protocol::Move& m, const kinematics::ArmKinematics& arm) noexcept;
+[[nodiscard]] MoveRequest move_request(const protocol::Move& m,
+                                       const kinematics::ArmKinematics& arm) noexcept;
 
 }  // namespace vigil::motion

@@ -26,7 +26,7 @@ inline constexpr Scalar kNoEnd = std::numeric_limits<Scalar>::infinity();
 /// Distance and cycles the profile needs to stop from speed sd at decel (same discrete rule:
 /// speeds sd - k*decel*dt, k = 1, 2, ... while positive).
 struct StopEstimate {
-  Scalar distance = 0.0;   ///< path units
+  Scalar distance = 0.0;  ///< path units
   Scalar time_s = 0.0;
   std::uint32_t cycles = 0;
 };

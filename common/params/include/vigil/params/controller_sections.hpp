@@ -52,8 +52,10 @@ struct ControllerSections {
   JointArray initial_q_rad{};
   // heartbeat:
   bool heartbeat_enabled = true;
-  std::int64_t heartbeat_period_ns = 32'000'000, heartbeat_late_ns = 100'000'000, heartbeat_lost_ns = 300'000'000;
-  double heartbeat_ramp_down_per_s = 4.0, heartbeat_ramp_up_per_s = 1.0, heartbeat_curve_exponent = 1.0;
+  std::int64_t heartbeat_period_ns = 32'000'000, heartbeat_late_ns = 100'000'000,
+               heartbeat_lost_ns = 300'000'000;
+  double heartbeat_ramp_down_per_s = 4.0, heartbeat_ramp_up_per_s = 1.0,
+         heartbeat_curve_exponent = 1.0;
   std::uint32_t heartbeat_recover_ok_cycles = 3;
   std::int64_t heartbeat_echo_late_ns = 400'000'000, heartbeat_echo_lost_ns = 600'000'000;
   // noise:
@@ -72,7 +74,8 @@ using LinkSectionHook = std::function<void(config::Reader& link)>;
 /// Reads the five sections of `root` strictly: every key typed and ranged as documented in
 /// docs/params.md, the ranges those of the consumers (the firmware, the DDS link). Errors stay
 /// in the reader (file:line:column and key path); the caller ends with root.finish().
-[[nodiscard]] ControllerSections read_controller_sections(config::Reader& root, const CellLimits& cell,
+[[nodiscard]] ControllerSections read_controller_sections(config::Reader& root,
+                                                          const CellLimits& cell,
                                                           const LinkSectionHook& link_hook = {});
 
 }  // namespace vigil::params

@@ -38,7 +38,8 @@ Result<E, Error<ProtocolError>> parse_enum(std::string_view text, std::string_vi
 
 inline const char* to_string(ProtocolError e) noexcept {
   switch (e) {
-    case ProtocolError::UnknownName: return "unknown_name";
+    case ProtocolError::UnknownName:
+      return "unknown_name";
   }
   return kInvalidName;
 }

@@ -19,28 +19,32 @@ enum class MoveType : std::uint8_t { None = 0, Joint = 1, Linear = 2, Delay = 3 
 
 /// Heartbeat supervision state (docs/firmware.md has the curve).
 enum class Supervision : std::uint8_t {
-  Off = 0,       ///< disabled by config (virtual time without a heartbeat script)
-  Waiting = 1,   ///< no heartbeat seen yet: motion held at zero speed
-  Ok = 2,        ///< heartbeat age below the late threshold
-  Late = 3,      ///< between late and lost: speed scaled down along the curve
-  Lost = 4,      ///< past lost: controlled stop
+  Off = 0,      ///< disabled by config (virtual time without a heartbeat script)
+  Waiting = 1,  ///< no heartbeat seen yet: motion held at zero speed
+  Ok = 2,       ///< heartbeat age below the late threshold
+  Late = 3,     ///< between late and lost: speed scaled down along the curve
+  Lost = 4,     ///< past lost: controlled stop
 };
 
 /// Why the robot stopped or refuses to move (latched until cleared).
 enum class StopReason : std::uint8_t {
   None = 0,
-  EStopPendant = 1,       ///< e-stop pressed on the pendant
-  EStopHost = 2,          ///< e-stop requested by the PC watchdog
-  HeartbeatLost = 3,      ///< heartbeat older than the lost threshold
-  NativeObstacle = 4,     ///< the controller's own tool-point check tripped
-  JointLimit = 5,         ///< a joint would leave its software limits
-  Unreachable = 6,        ///< a Cartesian target or straight line left the workspace
-  ProgramError = 7,       ///< invalid instruction (e.g. outside limits) reached the queue head
+  EStopPendant = 1,    ///< e-stop pressed on the pendant
+  EStopHost = 2,       ///< e-stop requested by the PC watchdog
+  HeartbeatLost = 3,   ///< heartbeat older than the lost threshold
+  NativeObstacle = 4,  ///< the controller's own tool-point check tripped
+  JointLimit = 5,      ///< a joint would leave its software limits
+  Unreachable = 6,     ///< a Cartesian target or straight line left the workspace
+  ProgramError = 7,    ///< invalid instruction (e.g. outside limits) reached the queue head
 };
 
 /// What a PC message (Request, MotionInstruction, Heartbeat) or an Ack is about.
 enum class RequestKind : std::uint8_t {
-  Heartbeat = 0, MonitorSpeed = 1, EStop = 2, PendantFeedback = 3, Motion = 4,
+  Heartbeat = 0,
+  MonitorSpeed = 1,
+  EStop = 2,
+  PendantFeedback = 3,
+  Motion = 4,
 };
 
 /// The controller's answer to a PC request.

@@ -10,7 +10,7 @@ struct RtSetup {
   bool sched_fifo = false;
   int priority = 0;
   bool memory_locked = false;
-  std::string note;   ///< one line: what was done or why not
+  std::string note;  ///< one line: what was done or why not
 };
 
 /// mlockall(MCL_CURRENT | MCL_FUTURE) and SCHED_FIFO at `priority` for the calling thread (threads

@@ -20,12 +20,12 @@ const char* to_string(Direction d) noexcept;
 
 /// Settings of one direction at one moment.
 struct ImpairmentSettings {
-  double delay_ms = 0.0;      ///< fixed one-way delay added
-  double jitter_ms = 0.0;     ///< plus a seeded uniform delay in [0, jitter_ms]; FIFO order is kept
-  double loss = 0.0;          ///< long-run fraction of packets dropped, 0..1
-  double burst = 1.0;         ///< mean loss-burst length in packets (1 = independent losses)
-  double duplicate = 0.0;     ///< probability that a packet is delivered twice
-  double reorder = 0.0;       ///< probability that a packet is held back by reorder_extra_ms
+  double delay_ms = 0.0;   ///< fixed one-way delay added
+  double jitter_ms = 0.0;  ///< plus a seeded uniform delay in [0, jitter_ms]; FIFO order is kept
+  double loss = 0.0;       ///< long-run fraction of packets dropped, 0..1
+  double burst = 1.0;      ///< mean loss-burst length in packets (1 = independent losses)
+  double duplicate = 0.0;  ///< probability that a packet is delivered twice
+  double reorder = 0.0;    ///< probability that a packet is held back by reorder_extra_ms
   double reorder_extra_ms = 40.0;  ///< extra delay of a reordered packet (later ones overtake it)
   [[nodiscard]] bool any() const noexcept {
     return delay_ms > 0 || jitter_ms > 0 || loss > 0 || duplicate > 0 || reorder > 0;
@@ -41,17 +41,23 @@ struct OutageWindow {
 /// From at_ns on (link time), the fields flagged in `set` take the values in `values`.
 struct TimelineEntry {
   enum Field : std::uint16_t {
-    kDelay = 1, kJitter = 2, kLoss = 4, kBurst = 8, kDuplicate = 16, kReorder = 32, kReorderExtra = 64,
+    kDelay = 1,
+    kJitter = 2,
+    kLoss = 4,
+    kBurst = 8,
+    kDuplicate = 16,
+    kReorder = 32,
+    kReorderExtra = 64,
   };
   std::int64_t at_ns = 0;
-  std::uint8_t directions = 3;   ///< bit 0 tx, bit 1 rx
+  std::uint8_t directions = 3;  ///< bit 0 tx, bit 1 rx
   std::uint16_t set = 0;
   ImpairmentSettings values{};
 };
 
 /// Everything one process's link does to its traffic, both directions.
 struct ImpairmentPlan {
-  std::array<ImpairmentSettings, 2> base{};                       ///< [Tx], [Rx]
+  std::array<ImpairmentSettings, 2> base{};  ///< [Tx], [Rx]
   std::array<FixedVector<OutageWindow, kMaxLinkOutages>, 2> outages{};
   FixedVector<TimelineEntry, kMaxLinkTimelineEntries> timeline{};  ///< sorted by at_ns
   std::uint64_t seed = 1;
@@ -63,12 +69,15 @@ const char* to_string(ImpairmentError e) noexcept;
 
 /// Applies one `--link-*` flag (name without the leading "--link-", e.g. "delay-ms") with its
 /// value. A value may start with "tx:" or "rx:" to set one direction only.
-[[nodiscard]] Status<Error<ImpairmentError>> apply_link_flag(ImpairmentPlan& plan, const std::string& flag,
+[[nodiscard]] Status<Error<ImpairmentError>> apply_link_flag(ImpairmentPlan& plan,
+                                                             const std::string& flag,
                                                              const std::string& value);
 /// Reads a timeline file (docs/link.md): "TIME_S key=value ..." per line, '#' comments.
 /// Errors name file:line and the key.
-[[nodiscard]] Status<Error<ImpairmentError>> load_timeline(ImpairmentPlan& plan, const std::string& file);
-[[nodiscard]] Status<Error<ImpairmentError>> parse_timeline(ImpairmentPlan& plan, const std::string& text,
+[[nodiscard]] Status<Error<ImpairmentError>> load_timeline(ImpairmentPlan& plan,
+                                                           const std::string& file);
+[[nodiscard]] Status<Error<ImpairmentError>> parse_timeline(ImpairmentPlan& plan,
+                                                            const std::string& text,
                                                             const std::string& origin);
 /// One line describing the plan, for logs.
 std::string describe(const ImpairmentPlan& plan);
@@ -77,11 +86,11 @@ std::string describe(const ImpairmentPlan& plan);
 struct ImpairmentStats {
   std::uint64_t offered = 0;
   std::uint64_t delivered = 0;
-  std::uint64_t lost = 0;          ///< random loss (including bursts)
+  std::uint64_t lost = 0;  ///< random loss (including bursts)
   std::uint64_t outage_dropped = 0;
   std::uint64_t duplicated = 0;
   std::uint64_t reordered = 0;
-  std::uint64_t overflow = 0;      ///< queue full: dropped
+  std::uint64_t overflow = 0;  ///< queue full: dropped
 };
 
 /// Small, fast, seedable generator (splitmix64): same seed, same impairment.
@@ -95,7 +104,9 @@ class SplitMix64 {
     return z ^ (z >> 31);
   }
   /// Uniform in [0, 1).
-  double uniform() noexcept { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
+  double uniform() noexcept {
+    return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0);
+  }
 
  private:
   std::uint64_t s_;
@@ -109,7 +120,7 @@ class ImpairmentModel {
 
   /// What happens to a packet offered at now_ns: how many copies and their release times.
   struct Fate {
-    int copies = 0;                 ///< 0 (lost), 1 or 2 (duplicated)
+    int copies = 0;  ///< 0 (lost), 1 or 2 (duplicated)
     std::int64_t release_ns[2]{};
   };
   [[nodiscard]] Fate offer(std::int64_t now_ns) noexcept;
@@ -128,7 +139,7 @@ class ImpairmentModel {
   ImpairmentSettings current_{};
   std::size_t next_entry_ = 0;
   SplitMix64 rng_{1};
-  bool bad_state_ = false;          ///< Gilbert-Elliott: in a loss burst
+  bool bad_state_ = false;  ///< Gilbert-Elliott: in a loss burst
   std::int64_t last_fifo_release_ns_ = 0;
   bool active_ = false;
 };
@@ -154,7 +165,8 @@ class DelayQueue {
     return size_ ? heap_[0].release_ns : INT64_MAX;
   }
   /// Pops the earliest element if it is due at now_ns.
-  [[nodiscard]] bool pop_due(std::int64_t now_ns, T& out, std::int64_t* release_ns = nullptr) noexcept {
+  [[nodiscard]] bool pop_due(std::int64_t now_ns, T& out,
+                             std::int64_t* release_ns = nullptr) noexcept {
     if (size_ == 0 || heap_[0].release_ns > now_ns) return false;
     out = heap_[0].value;
     if (release_ns) *release_ns = heap_[0].release_ns;
@@ -205,7 +217,8 @@ class ImpairedChannel {
     }
   }
   /// Next packet due at now_ns; packets whose release falls in an outage are dropped here.
-  [[nodiscard]] bool pop_due(std::int64_t now_ns, T& out, std::int64_t* release_ns = nullptr) noexcept {
+  [[nodiscard]] bool pop_due(std::int64_t now_ns, T& out,
+                             std::int64_t* release_ns = nullptr) noexcept {
     std::int64_t r = 0;
     while (queue_.pop_due(now_ns, out, &r)) {
       if (model_.in_outage(r)) {

@@ -15,14 +15,15 @@ namespace vigil::wire {
 struct LinkOptions {
   std::uint32_t domain_id = 0;
   bool domain_set = false;
-  std::string dds_config;       ///< empty: CYCLONEDDS_URI if set, else the shipped loopback config
+  std::string dds_config;  ///< empty: CYCLONEDDS_URI if set, else the shipped loopback config
   ImpairmentPlan plan{};
-  SecurityOptions security{};   ///< --security DIR, --insecure (docs/security.md)
+  SecurityOptions security{};  ///< --security DIR, --insecure (docs/security.md)
 };
 
 /// Tries args[i] ("--flag VALUE" or "--flag=VALUE"). Returns how many arguments it consumed
 /// (0: not a link option), or -1 with `error` naming the option.
-int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOptions& options, std::string& error);
+int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOptions& options,
+                      std::string& error);
 /// Help lines for these options.
 std::string link_options_help();
 

@@ -27,14 +27,14 @@ inline constexpr std::uint8_t kAckCodeMax =
 /// Why a received sample was rejected before use (both endpoints count each reason).
 enum class RejectReason : std::uint8_t {
   None = 0,
-  NonFinite = 1,         ///< NaN or infinity in a number
-  UnknownEnum = 2,       ///< kind, mode, move type, supervision, stop reason or code unknown
-  BadCount = 3,          ///< dof outside 1..kMaxJoints
-  OutOfRange = 4,        ///< a number outside its documented plausible range
-  TimeImplausible = 5,   ///< negative or implausibly large time or duration
-  SequenceJump = 6,      ///< sequence step larger than kMaxSequenceStep
-  JointLimit = 7,        ///< (controller) joint target outside the joint limits
-  Workspace = 8,         ///< (controller) Cartesian target outside the reach sphere
+  NonFinite = 1,        ///< NaN or infinity in a number
+  UnknownEnum = 2,      ///< kind, mode, move type, supervision, stop reason or code unknown
+  BadCount = 3,         ///< dof outside 1..kMaxJoints
+  OutOfRange = 4,       ///< a number outside its documented plausible range
+  TimeImplausible = 5,  ///< negative or implausibly large time or duration
+  SequenceJump = 6,     ///< sequence step larger than kMaxSequenceStep
+  JointLimit = 7,       ///< (controller) joint target outside the joint limits
+  Workspace = 8,        ///< (controller) Cartesian target outside the reach sphere
 };
 inline constexpr std::size_t kRejectReasons = 9;
 const char* to_string(RejectReason r) noexcept;
@@ -46,10 +46,10 @@ struct [[nodiscard]] DecodeStatus {
 };
 
 /// Plausibility bounds every decoder applies (docs/link.md, "Validation").
-inline constexpr Scalar kMaxAbsJointRad = 100.0;        ///< a joint angle (table included)
-inline constexpr Scalar kMaxAbsJointSpeedRadS = 100.0;  ///< a joint speed
-inline constexpr Scalar kMaxAbsPositionM = 10.0;        ///< a Cartesian coordinate, world
-inline constexpr Scalar kMaxDelayS = 3600.0;            ///< a DELAY instruction
+inline constexpr Scalar kMaxAbsJointRad = 100.0;               ///< a joint angle (table included)
+inline constexpr Scalar kMaxAbsJointSpeedRadS = 100.0;         ///< a joint speed
+inline constexpr Scalar kMaxAbsPositionM = 10.0;               ///< a Cartesian coordinate, world
+inline constexpr Scalar kMaxDelayS = 3600.0;                   ///< a DELAY instruction
 inline constexpr std::int64_t kMaxHoldNs = 3'600'000'000'000;  ///< the PC's hold of a state (1 h)
 
 /// A move as the program or the PC gives it (the one definition, vigil/protocol/move.hpp).
@@ -60,10 +60,10 @@ struct MotionState {
   Move spec{};
   JointArray q_start_rad{};
   JointArray q_dest_rad{};
-  Scalar path_s = 0.0;        ///< path parameter 0..1
-  Scalar path_sd_per_s = 0.0; ///< d s / d t
+  Scalar path_s = 0.0;         ///< path parameter 0..1
+  Scalar path_sd_per_s = 0.0;  ///< d s / d t
   std::uint32_t queue_length = 0;
-  bool stopping = false;      ///< the current move is in a controlled stop (held)
+  bool stopping = false;  ///< the current move is in a controlled stop (held)
   /// The next joint/linear move after the current one (type None: none known); Cartesian
   /// targets unresolved (the controller resolves them when the move starts).
   Move next{};
@@ -72,9 +72,9 @@ struct MotionState {
 
 /// Controller -> PC, every publish_every_cycles cycles. Topic "vigil_state".
 struct RobotState {
-  std::uint32_t seq = 0;                 ///< +1 per published sample, from 1
-  std::int64_t controller_time_ns = 0;   ///< controller CLOCK_MONOTONIC at the cycle start
-  std::int64_t publish_time_ns = 0;      ///< controller CLOCK_MONOTONIC when written
+  std::uint32_t seq = 0;                ///< +1 per published sample, from 1
+  std::int64_t controller_time_ns = 0;  ///< controller CLOCK_MONOTONIC at the cycle start
+  std::int64_t publish_time_ns = 0;     ///< controller CLOCK_MONOTONIC when written
   std::uint64_t cycle = 0;
   std::uint8_t dof = 7;
   JointArray q_cmd_rad{};
@@ -88,8 +88,9 @@ struct RobotState {
   Scalar monitor_speed_cmd_pct = 100.0;
   Scalar monitor_speed_eff_pct = 100.0;
   Scalar heartbeat_scale = 1.0;
-  Scalar heartbeat_target = 1.0;          ///< curve value the scale ramps towards
-  Scalar monitor_speed_slewed_pct = 100.0;  ///< slewed monitor speed; eff = slewed * heartbeat_scale
+  Scalar heartbeat_target = 1.0;  ///< curve value the scale ramps towards
+  Scalar monitor_speed_slewed_pct =
+      100.0;  ///< slewed monitor speed; eff = slewed * heartbeat_scale
   std::int64_t heartbeat_age_ns = 0;
   Supervision supervision = Supervision::Off;
   std::uint32_t degradations = 0;
@@ -119,9 +120,9 @@ struct RobotState {
 
 /// PC -> controller, at the state rate. Topic "vigil_heartbeat".
 struct Heartbeat {
-  std::uint32_t seq = 0;                    ///< +1 per heartbeat, from 1
-  std::int64_t send_time_ns = 0;            ///< PC CLOCK_MONOTONIC
-  std::uint32_t last_state_seq = 0;         ///< newest state the PC has taken (0 = none)
+  std::uint32_t seq = 0;             ///< +1 per heartbeat, from 1
+  std::int64_t send_time_ns = 0;     ///< PC CLOCK_MONOTONIC
+  std::uint32_t last_state_seq = 0;  ///< newest state the PC has taken (0 = none)
   /// Controller time stamp (RobotState::controller_time_ns) of that state, echoed, and how
   /// long the PC held it before this heartbeat: the controller measures the age of the PC's
   /// picture in its own clock, so no clock synchronisation is needed between two machines.
@@ -131,9 +132,9 @@ struct Heartbeat {
   /// that carried it (0 = none yet): any heartbeat that gets through carries it.
   bool estop_wanted = false;
   std::uint32_t estop_request_seq = 0;
-  Scalar monitor_speed_target_pct = 100.0;   ///< 0..100
+  Scalar monitor_speed_target_pct = 100.0;  ///< 0..100
   std::uint32_t monitor_speed_request_seq = 0;
-  std::uint8_t beep_level = 0;               ///< 0..10
+  std::uint8_t beep_level = 0;  ///< 0..10
   std::uint16_t message_code = 0;
   std::uint32_t feedback_request_seq = 0;
 };
@@ -141,10 +142,10 @@ struct Heartbeat {
 /// PC -> controller requests. Topic "vigil_request" (reliable).
 struct Request {
   RequestKind kind = RequestKind::MonitorSpeed;  ///< MonitorSpeed, EStop or PendantFeedback
-  std::uint32_t seq = 0;                    ///< per-kind sequence, +1 per request
+  std::uint32_t seq = 0;                         ///< per-kind sequence, +1 per request
   std::int64_t send_time_ns = 0;
   Scalar monitor_speed_pct = 100.0;
-  std::uint8_t beep_level = 0;              ///< 0 silent .. 10 continuous
+  std::uint8_t beep_level = 0;  ///< 0 silent .. 10 continuous
   std::uint16_t message_code = 0;
 };
 
@@ -171,34 +172,34 @@ inline constexpr std::uint8_t kDiagCauseMax = 5;
 
 /// One pair on a diagnostics sample (index -1: none; clearances NaN: not known).
 struct DiagPair {
-  std::int16_t index = -1;                       ///< into the watchdog's pair list
-  std::array<char, kDiagPairChars> name{};       ///< NUL-terminated
-  Scalar now_m = 0.0;                            ///< clearance at the sample's pose, m
-  Scalar predicted_m = 0.0;                      ///< smallest predicted along the horizon, m
+  std::int16_t index = -1;                  ///< into the watchdog's pair list
+  std::array<char, kDiagPairChars> name{};  ///< NUL-terminated
+  Scalar now_m = 0.0;                       ///< clearance at the sample's pose, m
+  Scalar predicted_m = 0.0;                 ///< smallest predicted along the horizon, m
   Scalar d_low_m = 0.0;
   Scalar d_high_m = 0.0;
 };
 
 /// Watchdog -> viewers, after the decision of each state sample. Topic "vigil_diagnostics".
 struct Diagnostics {
-  std::uint32_t state_seq = 0;                   ///< RobotState::seq of the sample
+  std::uint32_t state_seq = 0;  ///< RobotState::seq of the sample
   std::uint64_t cycle = 0;
-  std::int64_t publish_time_ns = 0;              ///< watchdog CLOCK_MONOTONIC
+  std::int64_t publish_time_ns = 0;  ///< watchdog CLOCK_MONOTONIC
   Mode mode = Mode::Auto;
   std::uint8_t dof = 7;
-  std::uint16_t path_count = 0;                  ///< valid path points (the first is now)
+  std::uint16_t path_count = 0;  ///< valid path points (the first is now)
   std::array<std::array<Scalar, 3>, kMaxPathPoints> path_tool_m{};  ///< tool point, world, m
   std::array<JointArray, kMaxPathPoints> path_q_rad{};
-  Scalar horizon_s = 0.0;                        ///< stop horizon, s
+  Scalar horizon_s = 0.0;  ///< stop horizon, s
   Scalar reaction_s = 0.0;
   std::uint16_t queries = 0;
-  DiagPair worst{};                              ///< behind the decision (cause, else beep)
-  DiagPair closest{};                            ///< nearest its d_low now
+  DiagPair worst{};    ///< behind the decision (cause, else beep)
+  DiagPair closest{};  ///< nearest its d_low now
   DiagDecision decision = DiagDecision::None;
   std::uint8_t beep_level = 0;
   bool set_speed = false;
   Scalar speed_target_pct = 100.0;
-  std::uint8_t cause = 0;                        ///< watchdog::Cause
+  std::uint8_t cause = 0;  ///< watchdog::Cause
   bool query_ok = true;
 };
 

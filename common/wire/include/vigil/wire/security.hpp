@@ -21,17 +21,17 @@ enum class SecurityRole : std::uint8_t {
 const char* to_string(SecurityRole r) noexcept;
 
 enum class SecurityError : std::uint8_t {
-  NoFolder = 0,         ///< the security folder does not exist
-  MissingFile,          ///< a certificate, key or document is not there
-  UnreadableFile,       ///< there but cannot be read
-  BadCertificate,       ///< not a PEM X.509 certificate
-  Expired,              ///< a certificate's notAfter is in the past
-  NotYetValid,          ///< a certificate's notBefore is in the future
-  WrongCa,              ///< the identity certificate is not signed by the identity CA
-  BadKey,               ///< not a PEM private key, or not the certificate's key
-  BadSignature,         ///< governance/permissions not S/MIME-signed by the permissions CA
-  PluginMissing,        ///< one of Cyclone's security plugin libraries is not installed
-  Conflict,             ///< --security and --insecure given together
+  NoFolder = 0,    ///< the security folder does not exist
+  MissingFile,     ///< a certificate, key or document is not there
+  UnreadableFile,  ///< there but cannot be read
+  BadCertificate,  ///< not a PEM X.509 certificate
+  Expired,         ///< a certificate's notAfter is in the past
+  NotYetValid,     ///< a certificate's notBefore is in the future
+  WrongCa,         ///< the identity certificate is not signed by the identity CA
+  BadKey,          ///< not a PEM private key, or not the certificate's key
+  BadSignature,    ///< governance/permissions not S/MIME-signed by the permissions CA
+  PluginMissing,   ///< one of Cyclone's security plugin libraries is not installed
+  Conflict,        ///< --security and --insecure given together
 };
 const char* to_string(SecurityError e) noexcept;
 
@@ -67,8 +67,8 @@ struct SecurityConfig {
 /// identity CA and matches its key, governance and permissions are signed by the permissions
 /// CA, Cyclone's plugins are installed. Each error names the file. Insecure options give a
 /// disabled config without looking at any file.
-[[nodiscard]] Result<SecurityConfig, Error<SecurityError>> resolve_security(const SecurityOptions& options,
-                                                                           SecurityRole role);
+[[nodiscard]] Result<SecurityConfig, Error<SecurityError>> resolve_security(
+    const SecurityOptions& options, SecurityRole role);
 
 /// Adds the dds.sec.* properties (plugins, files as file: URIs) to a participant QoS. Nothing
 /// for a disabled config.

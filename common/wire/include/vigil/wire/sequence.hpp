@@ -15,7 +15,8 @@ class SequenceFilter {
  public:
   /// writer: the DDS publication handle of the sample (0 if unknown). gap (out): samples
   /// skipped before this accepted one. new_writer (out): true when this sample starts a writer.
-  SeqVerdict check(std::uint64_t writer, std::uint32_t seq, std::uint32_t& gap, bool& new_writer) noexcept {
+  SeqVerdict check(std::uint64_t writer, std::uint32_t seq, std::uint32_t& gap,
+                   bool& new_writer) noexcept {
     gap = 0;
     new_writer = false;
     if (!have_ || writer != writer_) {

@@ -10,7 +10,8 @@ namespace vigil::wire {
 
 template <typename T, std::size_t Capacity>
 class SpscRing {
-  static_assert(Capacity >= 2 && (Capacity & (Capacity - 1)) == 0, "capacity must be a power of two");
+  static_assert(Capacity >= 2 && (Capacity & (Capacity - 1)) == 0,
+                "capacity must be a power of two");
 
  public:
   /// Producer side; false (and the value dropped) when full.

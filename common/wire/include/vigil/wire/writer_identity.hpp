@@ -26,7 +26,8 @@ class WriterIdentityCache {
  public:
   /// The participant that owns publication `writer` as `reader` matched it (0 when Cyclone no
   /// longer knows it); `guid` receives its GUID.
-  std::uint64_t participant_of(dds_entity_t reader, std::uint64_t writer, std::array<std::uint8_t, 16>& guid) noexcept {
+  std::uint64_t participant_of(dds_entity_t reader, std::uint64_t writer,
+                               std::array<std::uint8_t, 16>& guid) noexcept {
     for (const auto& e : entries_) {
       if (e.writer == writer && e.participant != 0) {
         guid = e.guid;

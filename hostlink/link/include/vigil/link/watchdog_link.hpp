@@ -37,27 +37,30 @@ struct WireCounters {
   wire::ImpairmentStats tx{}, rx{};
   std::uint64_t write_errors = 0;
   std::uint64_t take_errors = 0;
-  std::uint64_t malformed = 0;         ///< samples that failed decode()
+  std::uint64_t malformed = 0;               ///< samples that failed decode()
   std::uint64_t heartbeat_echo_unknown = 0;  ///< echoes of heartbeats this process did not send
   // One controller at a time (docs/link.md, "One watchdog at a time"): counted on Cyclone's thread.
-  std::uint64_t controller_bindings = 0;   ///< times a controller participant was bound
-  std::uint64_t controller_lost = 0;       ///< the bound controller silent for controller_lost_ns
-  std::uint64_t controller_ended = 0;      ///< the bound controller's state writer left
-  std::uint64_t controller_intruders = 0;  ///< participants heard while another controller was bound and live
-  std::uint64_t foreign_states = 0;        ///< states of a participant not bound: dropped before use
-  std::uint64_t unknown_writer = 0;        ///< states whose writer could not be resolved
-  std::uint64_t state_ring_overflow = 0;   ///< bound controller's states beyond kStateRxRingCapacity
+  std::uint64_t controller_bindings = 0;  ///< times a controller participant was bound
+  std::uint64_t controller_lost = 0;      ///< the bound controller silent for controller_lost_ns
+  std::uint64_t controller_ended = 0;     ///< the bound controller's state writer left
+  std::uint64_t controller_intruders =
+      0;  ///< participants heard while another controller was bound and live
+  std::uint64_t foreign_states = 0;       ///< states of a participant not bound: dropped before use
+  std::uint64_t unknown_writer = 0;       ///< states whose writer could not be resolved
+  std::uint64_t state_ring_overflow = 0;  ///< bound controller's states beyond kStateRxRingCapacity
   std::uint64_t diagnostics_published = 0;     ///< vigil_diagnostics samples written
   std::uint64_t diagnostics_write_errors = 0;  ///< writes DDS refused (counted, never fatal)
-  std::array<std::uint64_t, wire::kRejectReasons> rejected{};  ///< states/acks per validation reason
-  std::array<std::uint8_t, 16> bound_guid{};  ///< the bound controller's participant GUID (zero: none)
+  std::array<std::uint64_t, wire::kRejectReasons>
+      rejected{};  ///< states/acks per validation reason
+  std::array<std::uint8_t, 16>
+      bound_guid{};  ///< the bound controller's participant GUID (zero: none)
 };
 
 class WatchdogLink {
  public:
   /// Set-up (allocates): participant, topics, readers, writers, waitset. now_ns: link start.
-  [[nodiscard]] static Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> create(const WatchdogLinkConfig& cfg,
-                                                                                      std::int64_t now_ns);
+  [[nodiscard]] static Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> create(
+      const WatchdogLinkConfig& cfg, std::int64_t now_ns);
   ~WatchdogLink();
   WatchdogLink(const WatchdogLink&) = delete;
   WatchdogLink& operator=(const WatchdogLink&) = delete;
@@ -71,10 +74,12 @@ class WatchdogLink {
   [[nodiscard]] bool next_state(std::int64_t now_ns, wire::RobotState& out) noexcept;
   /// The same, with the PC time the state was due for processing: its arrival in this process
   /// plus the rx impairment's intended delay (processing start - due = the loop's lateness).
-  [[nodiscard]] bool next_state(std::int64_t now_ns, wire::RobotState& out, std::int64_t& due_ns) noexcept;
+  [[nodiscard]] bool next_state(std::int64_t now_ns, wire::RobotState& out,
+                                std::int64_t& due_ns) noexcept;
   /// Next acknowledgement due by now_ns.
   [[nodiscard]] bool next_ack(std::int64_t now_ns, wire::Ack& out) noexcept;
-  /// Sends the heartbeat when its period is due (unless held), and every delayed packet that is due.
+  /// Sends the heartbeat when its period is due (unless held), and every delayed packet that is
+  /// due.
   void service(std::int64_t now_ns) noexcept;
   /// Holds or releases the heartbeats (held: none is sent, the controller does not move; the
   /// watchdog holds them until it has seen the controller's cell fingerprint match its own).
@@ -83,11 +88,13 @@ class WatchdogLink {
   /// Requests (sequence numbers are assigned here, per kind). Return the sequence used.
   std::uint32_t send_monitor_speed(std::int64_t now_ns, double pct) noexcept;
   std::uint32_t send_estop(std::int64_t now_ns) noexcept;
-  std::uint32_t send_feedback(std::int64_t now_ns, std::uint8_t beep_level, std::uint16_t message_code) noexcept;
+  std::uint32_t send_feedback(std::int64_t now_ns, std::uint8_t beep_level,
+                              std::uint16_t message_code) noexcept;
   std::uint32_t send_motion(std::int64_t now_ns, const wire::Move& move) noexcept;
   /// The watchdog's current e-stop wish. Every heartbeat carries it with the last e-stop
   /// request's seq, and the last monitor-speed and feedback requests (value and seq), so that
-  /// any heartbeat that gets through carries the decision (docs/link.md, "Decision in the heartbeat").
+  /// any heartbeat that gets through carries the decision (docs/link.md, "Decision in the
+  /// heartbeat").
   void set_estop_wanted(bool wanted) noexcept { estop_wanted_ = wanted; }
   /// Writes one diagnostics sample (best effort, keep last 1: never blocks, never queues). A
   /// refused write is counted in counters().diagnostics_write_errors and otherwise ignored.

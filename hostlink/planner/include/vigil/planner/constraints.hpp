@@ -21,8 +21,7 @@ namespace vigil::planner {
 /// sin((d - d_low) / (d_high - d_low) * pi / 2)^gamma between. The paper prints "* pi",
 /// which would fall back to 0 at d_high and jump to 1 just above it; pi/2 is the
 /// monotone reading (docs/planner.md). d_high <= d_low gives a step at d_low.
-[[nodiscard]] Scalar clearance_factor(Scalar d, Scalar d_low, Scalar d_high,
-                                      Scalar gamma) noexcept;
+[[nodiscard]] Scalar clearance_factor(Scalar d, Scalar d_low, Scalar d_high, Scalar gamma) noexcept;
 
 /// One static constraint. evaluate() may keep caches (warm starts), hence non-const.
 class Constraint {
@@ -74,8 +73,7 @@ enum class PairCombine : std::uint8_t {
 class CollisionConstraint final : public Constraint {
  public:
   CollisionConstraint(DistanceProvider& provider, Scalar gamma, PairCombine combine)
-      : provider_(provider), gamma_(gamma), combine_(combine),
-        d_(provider.pairs().size(), 0.0) {}
+      : provider_(provider), gamma_(gamma), combine_(combine), d_(provider.pairs().size(), 0.0) {}
   [[nodiscard]] const char* name() const noexcept override { return "collision"; }
   [[nodiscard]] Scalar evaluate(const JointArray& q) override;
   [[nodiscard]] bool expensive() const noexcept override { return true; }
@@ -92,10 +90,10 @@ class CollisionConstraint final : public Constraint {
 /// Geometric posture of the arm: the IK branch and the distances to its three
 /// singularities, all from forward kinematics (independent of joint offsets).
 struct ArmPosture {
-  int branch = 0;             ///< bit 2: shoulder back, bit 1: elbow down, bit 0: wrist flipped
-  Scalar shoulder_m = 0.0;    ///< wrist centre's distance from the J1 axis (0: shoulder singular)
-  Scalar elbow_sin = 0.0;     ///< |sin| of the upper-arm/forearm angle (0: stretched or folded)
-  Scalar wrist_sin = 0.0;     ///< |sin| of the J4/J6 axis angle (0: wrist singular)
+  int branch = 0;           ///< bit 2: shoulder back, bit 1: elbow down, bit 0: wrist flipped
+  Scalar shoulder_m = 0.0;  ///< wrist centre's distance from the J1 axis (0: shoulder singular)
+  Scalar elbow_sin = 0.0;   ///< |sin| of the upper-arm/forearm angle (0: stretched or folded)
+  Scalar wrist_sin = 0.0;   ///< |sin| of the J4/J6 axis angle (0: wrist singular)
 };
 [[nodiscard]] ArmPosture arm_posture(const kinematics::ArmKinematics& arm,
                                      const ArmJoints& q) noexcept;

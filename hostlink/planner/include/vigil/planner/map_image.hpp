@@ -16,9 +16,9 @@
 namespace vigil::planner {
 
 struct MapOverlay {
-  std::vector<Scalar> theta_rad;          ///< table angle per column (any unwrapping)
+  std::vector<Scalar> theta_rad;  ///< table angle per column (any unwrapping)
   std::array<std::uint8_t, 3> rgb{255, 0, 0};
-  std::string label;                      ///< legend text (empty: not in the legend)
+  std::string label;  ///< legend text (empty: not in the legend)
 };
 
 struct MapImageOptions {

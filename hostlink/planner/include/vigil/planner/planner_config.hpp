@@ -30,7 +30,7 @@ struct PlannerConfig {
   SingularityParams singularity;
   Scalar collision_gamma = 1.0;
   PairCombine pair_combine = PairCombine::Product;
-  Scalar d_low_m = 0.010;   ///< every pair not listed in `pairs`
+  Scalar d_low_m = 0.010;  ///< every pair not listed in `pairs`
   Scalar d_high_m = 0.050;
   std::vector<PairThreshold> pairs;
   /// The controller's joint limits at 100 % as the controller reads them (controller: keys or
@@ -71,7 +71,8 @@ void read_planner_section(config::Reader& planner, PlannerConfig& cfg);
 /// (vigil::params) against `cell`, so that a file is refused here exactly as by the
 /// controller and the watchdog; skips the other known sections, fails on anything else.
 [[nodiscard]] Status<config::ConfigErrorInfo> load_planner_config(const std::filesystem::path& file,
-                                                                  const cell::CellModel& cell, PlannerConfig& cfg);
+                                                                  const cell::CellModel& cell,
+                                                                  PlannerConfig& cfg);
 /// The same from text; `origin` names it in messages.
 [[nodiscard]] Status<config::ConfigErrorInfo> load_planner_config_text(const std::string& text,
                                                                        const std::string& origin,

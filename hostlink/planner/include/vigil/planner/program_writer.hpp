@@ -17,7 +17,7 @@ struct ProgramOptions {
   JointArray qdd_max_rad_s2{};  ///< joint accel limits at ACCEL 100 (all 0: unknown)
   Scalar accel_pct = 100.0;     ///< ACCEL of the scan moves
   Scalar min_speed_pct = 1.0;
-  Scalar transit_speed_pct = 20.0;  ///< SPEED of the approach and return moves
+  Scalar transit_speed_pct = 20.0;    ///< SPEED of the approach and return moves
   std::vector<std::string> comments;  ///< written as "; ..." lines after .PROGRAM
 };
 

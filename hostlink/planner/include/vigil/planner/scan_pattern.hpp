@@ -27,16 +27,16 @@ const char* to_string(PatternKind k) noexcept;
 /// its x axis is rotated by tool_roll about z from the pattern's reference direction.
 struct ScanParams {
   PatternKind kind = PatternKind::Cylindrical;
-  Scalar part_radius_m = 0.05;    ///< cylindrical, spherical
-  Scalar part_height_m = 0.10;    ///< all (grid: the top face's height)
-  Scalar grid_size_x_m = 0.10;    ///< grid: extent of the raster
+  Scalar part_radius_m = 0.05;  ///< cylindrical, spherical
+  Scalar part_height_m = 0.10;  ///< all (grid: the top face's height)
+  Scalar grid_size_x_m = 0.10;  ///< grid: extent of the raster
   Scalar grid_size_y_m = 0.10;
-  int passes = 3;                 ///< rings (cylindrical, spherical) or rows (grid)
-  Scalar standoff_m = 0.10;       ///< TCP distance from the part's surface along the view
-  Scalar speed_m_s = 0.05;        ///< probe speed relative to the part
-  Scalar dt_s = 0.2;              ///< time step of the map and the program
-  Scalar ring_z_low_m = -1.0;     ///< cylindrical: height of the first ring (< 0: auto)
-  Scalar ring_z_high_m = -1.0;    ///< cylindrical: height of the last ring (< 0: auto)
+  int passes = 3;               ///< rings (cylindrical, spherical) or rows (grid)
+  Scalar standoff_m = 0.10;     ///< TCP distance from the part's surface along the view
+  Scalar speed_m_s = 0.05;      ///< probe speed relative to the part
+  Scalar dt_s = 0.2;            ///< time step of the map and the program
+  Scalar ring_z_low_m = -1.0;   ///< cylindrical: height of the first ring (< 0: auto)
+  Scalar ring_z_high_m = -1.0;  ///< cylindrical: height of the last ring (< 0: auto)
   Scalar elevation_min_rad = deg2rad(10.0);  ///< spherical: lowest ring
   Scalar elevation_max_rad = deg2rad(50.0);  ///< spherical: highest ring
   Scalar tool_roll_rad = 0.0;

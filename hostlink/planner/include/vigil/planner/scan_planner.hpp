@@ -55,8 +55,8 @@ struct BranchMaps {
   std::vector<ConfigMap> branch;  ///< kArmBranches maps
   ConfigMap best;
   std::size_t ik_calls = 0;
-  std::size_t evaluations = 0;        ///< constraint-set evaluations
-  std::size_t full_evaluations = 0;   ///< evaluations that reached the expensive constraints
+  std::size_t evaluations = 0;       ///< constraint-set evaluations
+  std::size_t full_evaluations = 0;  ///< evaluations that reached the expensive constraints
 };
 
 /// For every row theta_r and step t: IK of the scan pose, every solution scored by the
@@ -102,12 +102,9 @@ struct Transit {
 /// or through a via point lifted up and backed off along the view axis. Takes the first
 /// candidate whose whole chain keeps `margin_m` of clearance; NoPath when none does. For a
 /// retreat, plan the approach from the rest pose and run it backwards.
-[[nodiscard]] Result<Transit, PlanErrorInfo> plan_transit(const CellGeometry& cell,
-                                                          DistanceProvider& distances,
-                                                          const JointArray& from,
-                                                          const JointArray& to,
-                                                          const Iso3& T_world_tool_to, int branch,
-                                                          Scalar margin_m);
+[[nodiscard]] Result<Transit, PlanErrorInfo> plan_transit(
+    const CellGeometry& cell, DistanceProvider& distances, const JointArray& from,
+    const JointArray& to, const Iso3& T_world_tool_to, int branch, Scalar margin_m);
 
 /// Everything a plan run needs besides the cell.
 struct PlanSettings {
@@ -126,8 +123,8 @@ struct PlanSettings {
 struct BranchPlan {
   int branch = -1;
   bool feasible = false;
-  std::string failure;      ///< why not, when !feasible
-  TablePath ray;            ///< ray shooting
+  std::string failure;  ///< why not, when !feasible
+  TablePath ray;        ///< ray shooting
   std::optional<TablePath> dp;
   double ray_ms = 0.0;
   double dp_ms = 0.0;

@@ -129,9 +129,9 @@ struct TablePath {
 [[nodiscard]] float path_min_map_f(const TableLattice& lattice, const std::vector<int>& p);
 
 struct RayShootingOptions {
-  std::size_t horizon = 12;          ///< look-ahead steps of each ray
-  std::size_t start_stride = 1;      ///< try every n-th row centre of the first column
-  std::optional<int> start_p;        ///< fixed start position (delta units)
+  std::size_t horizon = 12;      ///< look-ahead steps of each ray
+  std::size_t start_stride = 1;  ///< try every n-th row centre of the first column
+  std::optional<int> start_p;    ///< fixed start position (delta units)
 };
 
 /// Ray Shooting: at every step, from the current (p, v) shoot one constant-acceleration ray

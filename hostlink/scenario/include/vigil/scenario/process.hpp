@@ -23,7 +23,8 @@ class Process {
 
   /// Starts argv[0] with stdout and stderr appended to `log`. The child dies with the
   /// runner (PR_SET_PDEATHSIG), so nothing outlives a crashed or killed runner.
-  static Result<Process, ScenarioErr> spawn(const std::vector<std::string>& argv, const std::filesystem::path& log);
+  static Result<Process, ScenarioErr> spawn(const std::vector<std::string>& argv,
+                                            const std::filesystem::path& log);
   /// Forks a child that only spins on the CPU (nice 0, no files open, named "vigil-busy")
   /// until it is killed; it too dies with the runner.
   static Result<Process, ScenarioErr> spawn_busy();

@@ -30,7 +30,7 @@ struct ControllerReport {
   std::optional<std::uint64_t> heartbeats_received;
   std::optional<std::uint64_t> overruns;
   std::optional<std::uint64_t> heap_allocations_after_init;
-  std::optional<double> estop_time_s;   ///< first e-stop, when the report gives it
+  std::optional<double> estop_time_s;  ///< first e-stop, when the report gives it
   nlohmann::json raw;
 };
 
@@ -49,8 +49,9 @@ struct WatchdogReport {
   /// Counts by cause ("predicted_violation", "unproven_within_budget", "query_failed",
   /// "link_fault", "frozen_controller"; docs/reports/watchdog-report.md). Empty: not reported.
   std::map<std::string, std::uint64_t> stops_by_cause, slowdowns_by_cause;
-  std::optional<std::uint64_t> frozen_alarms;          ///< frozen-controller alarms
-  std::optional<std::uint64_t> samples_over_period;    ///< samples processed longer than the state period
+  std::optional<std::uint64_t> frozen_alarms;  ///< frozen-controller alarms
+  std::optional<std::uint64_t>
+      samples_over_period;  ///< samples processed longer than the state period
   std::optional<std::uint64_t> budget_exhausted_samples;
   std::optional<double> sample_ms_max;
   /// The first e-stop (else the first slow-down), e.g. "e-stop predicted_violation link7/probe <->
@@ -77,17 +78,17 @@ struct ClosestPair {
 };
 
 struct RunOutcome {
-  bool ran = false;               ///< processes started and the controller report was read
+  bool ran = false;  ///< processes started and the controller report was read
   bool with_watchdog = true;
-  std::string failure;            ///< why the run itself failed (crash, timeout, missing report)
+  std::string failure;  ///< why the run itself failed (crash, timeout, missing report)
   int controller_exit = 0;
   int watchdog_exit = 0;
   double wall_s = 0.0;
-  int load_processes = 0;         ///< busy processes that ran beside both executables
-  std::filesystem::path dir;      ///< where its files are
+  int load_processes = 0;     ///< busy processes that ran beside both executables
+  std::filesystem::path dir;  ///< where its files are
   ControllerReport controller;
   WatchdogReport watchdog;
-  std::filesystem::path plot;     ///< SVG, empty if none was written
+  std::filesystem::path plot;  ///< SVG, empty if none was written
   /// Minimum effective monitor speed over the cycles in which the robot moved (from the
   /// trace): a slow-down that actually slowed the robot. Empty without a trace.
   std::optional<double> monitor_speed_min_moving;
@@ -103,8 +104,8 @@ const char* to_string(Verdict v) noexcept;
 
 struct Judgement {
   Verdict verdict = Verdict::Pass;
-  std::vector<std::string> reasons;   ///< every failed expectation, with its numbers
-  std::uint64_t false_stops = 0;      ///< stops + slow-downs in a run that was in no danger
+  std::vector<std::string> reasons;  ///< every failed expectation, with its numbers
+  std::uint64_t false_stops = 0;     ///< stops + slow-downs in a run that was in no danger
 };
 
 /// Expectations (docs/scenarios.md): with the watchdog zero contacts; a dangerous scenario

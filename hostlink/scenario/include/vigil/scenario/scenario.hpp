@@ -13,10 +13,10 @@ namespace vigil::scenario {
 
 enum class ScenarioError : std::uint8_t {
   FileNotFound,
-  Parse,          ///< YAML syntax
-  Field,          ///< unknown key, wrong type, value out of range
-  Template,       ///< program or pendant template: unknown variable, bad expression
-  NotFound,       ///< no scenario of that name
+  Parse,     ///< YAML syntax
+  Field,     ///< unknown key, wrong type, value out of range
+  Template,  ///< program or pendant template: unknown variable, bad expression
+  NotFound,  ///< no scenario of that name
   Io,
 };
 const char* to_string(ScenarioError e) noexcept;
@@ -35,10 +35,10 @@ const char* to_string(LinkDirection d) noexcept;
 struct LinkSettings {
   double delay_ms = 0.0;
   double jitter_ms = 0.0;
-  double loss = 0.0;                     ///< 0..1
-  double burst = 1.0;                    ///< mean loss-burst length in packets (1: independent loss)
-  std::vector<std::string> outages;      ///< "START_S:DURATION_S"
-  std::filesystem::path timeline;        ///< --link-timeline FILE (empty: none)
+  double loss = 0.0;                 ///< 0..1
+  double burst = 1.0;                ///< mean loss-burst length in packets (1: independent loss)
+  std::vector<std::string> outages;  ///< "START_S:DURATION_S"
+  std::filesystem::path timeline;    ///< --link-timeline FILE (empty: none)
   std::uint64_t seed = 1;
   LinkSide side = LinkSide::Watchdog;
   LinkDirection direction = LinkDirection::Both;  ///< prefix of the --link-* values
@@ -64,12 +64,12 @@ enum class InputKind : std::uint8_t { Program, Pendant, Default };
 
 /// One runnable scenario (a base scenario after matrix expansion).
 struct Scenario {
-  std::string name;          ///< unique: base name + ".<speed>.<link>" for matrix variants
+  std::string name;  ///< unique: base name + ".<speed>.<link>" for matrix variants
   std::string base_name;
   std::string description;
-  std::filesystem::path file;          ///< the YAML it came from
-  std::filesystem::path cell_dir;      ///< empty: the controller's default (reference cell)
-  std::filesystem::path params_file;   ///< empty: the default params.yaml
+  std::filesystem::path file;         ///< the YAML it came from
+  std::filesystem::path cell_dir;     ///< empty: the controller's default (reference cell)
+  std::filesystem::path params_file;  ///< empty: the default params.yaml
   InputKind input = InputKind::Default;
   std::filesystem::path input_template;  ///< program or pendant script (a template)
   std::map<std::string, double> vars;    ///< template variables (speed_pct always set)
@@ -81,9 +81,9 @@ struct Scenario {
   /// Start pose (deg, J1..J6 then the table); empty: the params file's (SRDF home by default).
   std::vector<double> initial_joints_deg;
   double duration_s = 8.0;
-  bool danger = false;                 ///< something is hit if nobody intervenes
+  bool danger = false;                    ///< something is hit if nobody intervenes
   bool expect_program_completed = false;  ///< program must run to its end (with the watchdog)
-  bool expect_frozen_alarm = false;    ///< the watchdog must count a frozen-controller alarm
+  bool expect_frozen_alarm = false;       ///< the watchdog must count a frozen-controller alarm
   /// Busy processes (CPU spin) beside both executables for the run with the watchdog.
   int load = 0;
   std::vector<std::string> controller_args;  ///< extra arguments, passed verbatim
@@ -104,7 +104,7 @@ inline constexpr int kMaxLoadProcesses = 16;
 Result<std::vector<Scenario>, ScenarioErr> load_scenario_file(const std::filesystem::path& file);
 /// The same from text; `file` names it in messages and anchors its relative paths.
 Result<std::vector<Scenario>, ScenarioErr> parse_scenario_text(const std::string& text,
-                                                              const std::filesystem::path& file);
+                                                               const std::filesystem::path& file);
 
 /// Loads every *.yaml of a folder (sorted by name), expanded.
 Result<std::vector<Scenario>, ScenarioErr> load_battery(const std::filesystem::path& dir);
@@ -112,12 +112,13 @@ Result<std::vector<Scenario>, ScenarioErr> load_battery(const std::filesystem::p
 /// Resolves NAME|FILE: an existing file, or a base or expanded scenario name in dir.
 /// A base name with a matrix gives all its variants.
 Result<std::vector<Scenario>, ScenarioErr> resolve(const std::string& name_or_file,
-                                                  const std::filesystem::path& dir);
+                                                   const std::filesystem::path& dir);
 
 /// Glob-style match ('*' and '?') used by --filter.
 [[nodiscard]] bool glob_match(const std::string& pattern, const std::string& text) noexcept;
 
-/// The shipped battery folder: $VIGIL_SCENARIO_DIR or <reference cell>/scenarios (cell::reference_cell_dir()).
+/// The shipped battery folder: $VIGIL_SCENARIO_DIR or <reference cell>/scenarios
+/// (cell::reference_cell_dir()).
 [[nodiscard]] std::filesystem::path default_battery_dir();
 
 }  // namespace vigil::scenario

@@ -10,7 +10,8 @@ namespace vigil::scenario {
 
 /// Evaluates an arithmetic expression: numbers, variables, + - * / %, unary minus,
 /// parentheses, and sin cos tan (degrees), sqrt abs floor ceil round min max.
-Result<double, ScenarioErr> evaluate(const std::string& expr, const std::map<std::string, double>& vars);
+Result<double, ScenarioErr> evaluate(const std::string& expr,
+                                     const std::map<std::string, double>& vars);
 
 /// Renders a template: `{{ expr }}` is replaced by the value; a line holding only
 /// `{{#for NAME in FROM..TO}}` repeats the lines up to its `{{/for}}` for NAME = FROM..TO-1

@@ -37,14 +37,13 @@ class Feed {
 
 /// The live feed: a DDS participant with the viewer identity reading vigil_state and
 /// vigil_diagnostics. It never creates a writer.
-[[nodiscard]] Result<std::unique_ptr<Feed>, Error<ViewerError>> make_live_feed(const wire::LinkOptions& link,
-                                                                               const cell::CellModel& cell,
-                                                                               std::string& banner);
+[[nodiscard]] Result<std::unique_ptr<Feed>, Error<ViewerError>> make_live_feed(
+    const wire::LinkOptions& link, const cell::CellModel& cell, std::string& banner);
 
 /// The replay feed over RUN_DIR/trace.csv (required) and RUN_DIR/watchdog-trace.csv (optional).
 /// Errors name the file, line and column.
-[[nodiscard]] Result<std::unique_ptr<Feed>, Error<ViewerError>> make_replay_feed(const std::filesystem::path& run_dir,
-                                                                                 const cell::CellModel& cell);
+[[nodiscard]] Result<std::unique_ptr<Feed>, Error<ViewerError>> make_replay_feed(
+    const std::filesystem::path& run_dir, const cell::CellModel& cell);
 
 /// The cell folder a run used (RUN_DIR/controller.json "cell_dir"), empty when not known.
 [[nodiscard]] std::filesystem::path run_cell_dir(const std::filesystem::path& run_dir);

@@ -22,7 +22,8 @@ namespace vigil::viewer {
 /// The cell for the page: links with their collision shapes (in the link frame), the joints of
 /// the kinematic tree (origin, axis, q index) and the arm's tool offset. Meshes are named by
 /// URL (`url_prefix`<n>.<ext>); `mesh_files` receives URL -> file for the server.
-[[nodiscard]] nlohmann::json cell_json(const cell::CellModel& cell, std::map<std::string, std::filesystem::path>& mesh_files,
+[[nodiscard]] nlohmann::json cell_json(const cell::CellModel& cell,
+                                       std::map<std::string, std::filesystem::path>& mesh_files,
                                        const std::string& url_prefix = "/cell/mesh/");
 
 /// The closest pair of the whole cell at given joints, with its witness points (world, m), from

@@ -17,10 +17,10 @@ namespace vigil::viewer {
 
 struct ServerOptions {
   std::string bind_address = "127.0.0.1";
-  std::uint16_t port = 8031;                     ///< 0: any free port (printed at start)
-  std::filesystem::path web_dir;                 ///< index.html, app.js (the bundled page)
-  double duration_s = 0.0;                       ///< 0: until SIGINT/SIGTERM
-  std::int64_t poll_period_ns = 4'000'000;       ///< how often the feed is polled
+  std::uint16_t port = 8031;                ///< 0: any free port (printed at start)
+  std::filesystem::path web_dir;            ///< index.html, app.js (the bundled page)
+  double duration_s = 0.0;                  ///< 0: until SIGINT/SIGTERM
+  std::int64_t poll_period_ns = 4'000'000;  ///< how often the feed is polled
 };
 
 /// Files the server may send, by URL path: the page's folder and the cell's meshes. Nothing
@@ -57,7 +57,9 @@ class SingleCatalog final : public Catalog {
  public:
   SingleCatalog(Feed& feed, const ServedFiles& files) : feed_(feed), files_(files) {}
   [[nodiscard]] Feed* feed(const std::string& run, std::string& error) override;
-  [[nodiscard]] const std::string& cell_json(const Feed&) const override { return files_.cell_json; }
+  [[nodiscard]] const std::string& cell_json(const Feed&) const override {
+    return files_.cell_json;
+  }
   [[nodiscard]] const std::filesystem::path* file(const std::string& url) const override;
   void feeds(std::vector<Feed*>& out) override { out.push_back(&feed_); }
 
@@ -69,7 +71,8 @@ class SingleCatalog final : public Catalog {
 /// Runs until `stop` is set or the duration has passed. Prints "vigil-view: serving
 /// http://ADDR:PORT/" on stdout once listening. Returns the exit code (0 ok, 1 run-time error).
 int serve(const ServerOptions& options, Catalog& catalog, const std::atomic<bool>& stop);
-inline int serve(const ServerOptions& options, Feed& feed, const ServedFiles& files, const std::atomic<bool>& stop) {
+inline int serve(const ServerOptions& options, Feed& feed, const ServedFiles& files,
+                 const std::atomic<bool>& stop) {
   SingleCatalog catalog(feed, files);
   return serve(options, catalog, stop);
 }

@@ -24,10 +24,12 @@ class ActionSender {
   /// The e-stop is re-sent on every state sample that still wants it until the state shows it
   /// latched (at most every `estop_resend_ns`): a lost request costs one sample period, which
   /// is what the horizon's retry_periods assumes (docs/watchdog.md, "Horizon").
-  explicit ActionSender(std::int64_t estop_resend_ns) noexcept : estop_resend_ns_(estop_resend_ns) {}
+  explicit ActionSender(std::int64_t estop_resend_ns) noexcept
+      : estop_resend_ns_(estop_resend_ns) {}
 
   /// What to send for state `s` and the Monitor's `a` at `now_ns`; counts it as sent.
-  [[nodiscard]] Requests plan(const wire::RobotState& s, const Actions& a, std::int64_t now_ns) noexcept;
+  [[nodiscard]] Requests plan(const wire::RobotState& s, const Actions& a,
+                              std::int64_t now_ns) noexcept;
 
   std::uint64_t feedback_requests = 0, speed_requests = 0, estop_requests = 0;
 

@@ -25,16 +25,16 @@ inline constexpr std::size_t kMaxPredictCycles = 512;
 /// next_sigma0. The decision takes the context of the move in which the first violation lies.
 struct PredictedPath {
   FixedVector<PathPoint, kMaxPathPoints> points;
-  MotionContext ctx;   ///< speed, decelerations, stop distance (mode/time filled by the caller)
-  bool has_next = false;       ///< points beyond the current move belong to the next move
-  Scalar next_sigma0 = 0.0;    ///< sigma at which the next move starts
-  MotionContext next_ctx;      ///< the next move's figures (margin filled by the caller)
+  MotionContext ctx;      ///< speed, decelerations, stop distance (mode/time filled by the caller)
+  bool has_next = false;  ///< points beyond the current move belong to the next move
+  Scalar next_sigma0 = 0.0;  ///< sigma at which the next move starts
+  MotionContext next_ctx;    ///< the next move's figures (margin filled by the caller)
 };
 
 /// The next move as the controller will start it.
 struct NextMove {
-  motion::MoveState move{};    ///< planned from where the current move ends
-  Scalar gap_s = 0.0;          ///< standstill before it starts (DELAYs, the rest of a current DELAY)
+  motion::MoveState move{};  ///< planned from where the current move ends
+  Scalar gap_s = 0.0;        ///< standstill before it starts (DELAYs, the rest of a current DELAY)
 };
 
 /// Appends `p` to the path, keeping at most kMaxPathPoints (later points replace the last).
@@ -62,7 +62,8 @@ class AutoPredictor {
 
   /// The motion request of a wire move started at q_from: Cartesian targets resolved to the
   /// joints nearest q_from (table from the move), as the firmware does. False: unreachable.
-  [[nodiscard]] bool resolve(const wire::Move& m, const JointArray& q_from, motion::MoveRequest& req) const noexcept;
+  [[nodiscard]] bool resolve(const wire::Move& m, const JointArray& q_from,
+                             motion::MoveRequest& req) const noexcept;
 
   /// Steps the move forward until reaction_s + braking + lookahead_s (or the move's end) and
   /// fills `out` with poses every step_s; sigma = path parameter s (0..1 of this move).
@@ -70,13 +71,15 @@ class AutoPredictor {
   /// controlled stop (motion::stopping), divided by brake_factor. With `next`, the prediction
   /// continues into the next move when the current one ends within the horizon (`move` may
   /// then be a finished/empty move: kind None means "standing, next move ahead").
-  void predict(const motion::MoveState& move, const motion::SpeedState& speed, const JointArray& q_now,
-               Scalar reaction_s, Scalar lookahead_s, Scalar brake_factor, Scalar slow_factor,
-               Scalar step_s, PredictedPath& out, const NextMove* next = nullptr) noexcept;
+  void predict(const motion::MoveState& move, const motion::SpeedState& speed,
+               const JointArray& q_now, Scalar reaction_s, Scalar lookahead_s, Scalar brake_factor,
+               Scalar slow_factor, Scalar step_s, PredictedPath& out,
+               const NextMove* next = nullptr) noexcept;
 
   /// Whole path of a move from q_start (pre-motion check): poses at n+1 evenly spaced s.
-  [[nodiscard]] motion::PlanStatus plan_path(const motion::MoveRequest& req, const JointArray& q_start,
-                                             std::size_t n, PredictedPath& out,
+  [[nodiscard]] motion::PlanStatus plan_path(const motion::MoveRequest& req,
+                                             const JointArray& q_start, std::size_t n,
+                                             PredictedPath& out,
                                              motion::MoveState* state_out = nullptr) const noexcept;
 
   [[nodiscard]] const ControllerLimits& limits() const noexcept { return limits_; }
@@ -85,7 +88,8 @@ class AutoPredictor {
  private:
   const kinematics::ArmKinematics& arm_;
   ControllerLimits limits_;
-  [[nodiscard]] motion::PlanStatus plan_current(const wire::RobotState& st, motion::MoveState& move) const noexcept;
+  [[nodiscard]] motion::PlanStatus plan_current(const wire::RobotState& st,
+                                                motion::MoveState& move) const noexcept;
   std::array<motion::PredictedSample, kMaxPredictCycles> scratch_{};
   // motion::plan is a pure function of the move, its start and the (fixed) arm and limits:
   // successive samples of one move replan the same inputs, so the last plan is kept. The key
@@ -97,7 +101,8 @@ class AutoPredictor {
   mutable PlanKey current_key_{}, next_key_{};
   mutable motion::MoveState current_plan_{}, next_plan_{};
   mutable bool current_valid_ = false, next_valid_ = false;
-  mutable motion::PlanStatus current_status_ = motion::PlanStatus::Ok, next_status_ = motion::PlanStatus::Ok;
+  mutable motion::PlanStatus current_status_ = motion::PlanStatus::Ok,
+                             next_status_ = motion::PlanStatus::Ok;
   mutable bool next_resolved_ = false;
 };
 

@@ -12,8 +12,8 @@ enum class Cause : std::uint8_t {
   PredictedViolation = 1,  ///< a pair's predicted clearance enters its d_low
   Unproven = 2,            ///< the query budget ran out before a segment was proven clear
   QueryFailed = 3,         ///< a geometry query failed (counts as a collision)
-  LinkFault = 4,           ///< the controller itself stopped or slowed for its heartbeat supervision
-  FrozenController = 5,    ///< no new state for longer than the frozen-controller time
+  LinkFault = 4,         ///< the controller itself stopped or slowed for its heartbeat supervision
+  FrozenController = 5,  ///< no new state for longer than the frozen-controller time
 };
 inline constexpr std::size_t kCauseCount = 6;
 

@@ -33,14 +33,15 @@ struct JogSample {
 /// translation in m, tool rotation in rad x rotation_length_m, table rotation in rad x
 /// table_length_m; joint residuals are mapped into it through the tool Jacobian.
 struct JogFitConfig {
-  std::size_t dof = 7;                  ///< joints used: arm (6) + table
-  std::size_t window = 12;              ///< samples in the full window (<= kMaxFitWindow)
-  std::size_t min_samples = 5;          ///< fewer: JogModel::Unknown
-  Scalar rotation_length_m = 0.10;      ///< 1 rad of tool rotation weighs as this many metres
-  Scalar table_length_m = 0.30;         ///< 1 rad of table rotation weighs as this (part radius)
-  Scalar joint_floor_m_per_rad = 0.01;  ///< metric floor per joint (keeps it definite at singularities)
-  Scalar huber_m = 0.4e-3;              ///< Huber threshold on one sample's residual, m
-  int irls_iterations = 4;              ///< reweighting passes (bounded)
+  std::size_t dof = 7;              ///< joints used: arm (6) + table
+  std::size_t window = 12;          ///< samples in the full window (<= kMaxFitWindow)
+  std::size_t min_samples = 5;      ///< fewer: JogModel::Unknown
+  Scalar rotation_length_m = 0.10;  ///< 1 rad of tool rotation weighs as this many metres
+  Scalar table_length_m = 0.30;     ///< 1 rad of table rotation weighs as this (part radius)
+  Scalar joint_floor_m_per_rad =
+      0.01;                 ///< metric floor per joint (keeps it definite at singularities)
+  Scalar huber_m = 0.4e-3;  ///< Huber threshold on one sample's residual, m
+  int irls_iterations = 4;  ///< reweighting passes (bounded)
   Scalar standstill_travel_m = 1.5e-3;  ///< fitted travel over the window below this ...
   Scalar standstill_speed_m_s = 5e-3;   ///< ... and speed below this: standstill
   Scalar change_ratio = 0.5;            ///< half window wins when its loss < ratio x full loss
@@ -51,33 +52,33 @@ struct JogFitConfig {
 /// The controller's jog speed limits (at pendant 100 %): the prediction never extrapolates an
 /// acceleration beyond them.
 struct JogLimits {
-  JointArray joint_speed_rad_s{};        ///< joint jog speed per joint (0: unlimited)
-  Scalar tcp_speed_m_s = 0.25;           ///< tool-centre-point speed cap (ISO 10218-1)
-  Scalar angular_speed_rad_s = 0.5;      ///< Cartesian rotation jog speed
-  Scalar margin = 1.1;                   ///< caps are multiplied by this
+  JointArray joint_speed_rad_s{};    ///< joint jog speed per joint (0: unlimited)
+  Scalar tcp_speed_m_s = 0.25;       ///< tool-centre-point speed cap (ISO 10218-1)
+  Scalar angular_speed_rad_s = 0.5;  ///< Cartesian rotation jog speed
+  Scalar margin = 1.1;               ///< caps are multiplied by this
 };
 
 /// The identified motion. The path coordinate sigma is arc length in the TCP metric (m),
 /// sigma = 0 at the newest sample, increasing in the direction of motion.
 struct JogEstimate {
   JogModel model = JogModel::Unknown;
-  std::size_t samples = 0;           ///< samples used by the chosen window
-  std::int64_t time_ns = 0;          ///< newest sample time
+  std::size_t samples = 0;   ///< samples used by the chosen window
+  std::int64_t time_ns = 0;  ///< newest sample time
   Scalar loss_joint_m = std::numeric_limits<Scalar>::infinity();  ///< robust RMS residual, m
   Scalar loss_cart_m = std::numeric_limits<Scalar>::infinity();   ///< robust RMS residual, m
-  Scalar travel_m = 0.0;             ///< fitted travel over the window (sigma span)
-  Scalar speed_m_s = 0.0;            ///< d sigma / dt at the newest sample
-  Scalar accel_m_s2 = 0.0;           ///< d2 sigma / dt2 (quadratic fit over the window)
+  Scalar travel_m = 0.0;    ///< fitted travel over the window (sigma span)
+  Scalar speed_m_s = 0.0;   ///< d sigma / dt at the newest sample
+  Scalar accel_m_s2 = 0.0;  ///< d2 sigma / dt2 (quadratic fit over the window)
   // Joint model: q(sigma) = q_now + dq_dsigma * sigma.
   JointArray q_now_rad{};
-  JointArray dq_dsigma{};            ///< rad per metre of sigma
+  JointArray dq_dsigma{};  ///< rad per metre of sigma
   // Cartesian model: p(sigma) = p_now + dp_dsigma * sigma, R(sigma) = R_axis(w * sigma) R_now.
   Vec3 p_now_m = Vec3::Zero();
-  Vec3 dp_dsigma = Vec3::Zero();     ///< unit-less (m per m)
+  Vec3 dp_dsigma = Vec3::Zero();  ///< unit-less (m per m)
   Quat R_now = Quat::Identity();
-  Vec3 axis = Vec3::UnitZ();         ///< fixed rotation axis, world
-  Scalar dtheta_dsigma = 0.0;        ///< rad per metre of sigma, about `axis`
-  Scalar table_rad = 0.0;            ///< table joint, constant in the Cartesian model
+  Vec3 axis = Vec3::UnitZ();   ///< fixed rotation axis, world
+  Scalar dtheta_dsigma = 0.0;  ///< rad per metre of sigma, about `axis`
+  Scalar table_rad = 0.0;      ///< table joint, constant in the Cartesian model
 };
 
 /// Travel along sigma after h seconds from speed v and acceleration a: speeds up to v_cap
@@ -98,7 +99,10 @@ class JogIdentifier {
 
   explicit JogIdentifier(const JogFitConfig& config = {}) noexcept;
 
-  void reset() noexcept { count_ = 0; head_ = 0; }
+  void reset() noexcept {
+    count_ = 0;
+    head_ = 0;
+  }
   /// Appends a sample (the oldest falls out when the window is full). Samples must come in
   /// increasing time; an older or equal time resets the window.
   void push(const JogSample& sample) noexcept;
@@ -115,7 +119,7 @@ class JogIdentifier {
 
   JogFitConfig config_;
   std::array<JogSample, kMaxFitWindow> ring_{};
-  std::size_t head_ = 0;   ///< next write position
+  std::size_t head_ = 0;  ///< next write position
   std::size_t count_ = 0;
 };
 

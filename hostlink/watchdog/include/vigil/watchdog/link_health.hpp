@@ -14,15 +14,16 @@ namespace vigil {
 inline constexpr std::size_t kLinkHealthBuckets = 64;
 /// Link-health estimator: newest round trips the windowed RTT tail (p99) is taken over.
 inline constexpr std::size_t kRttTailSamples = 256;
-/// Horizon: largest number of extra state periods for lost packets (horizon.max_retry_periods <= this).
+/// Horizon: largest number of extra state periods for lost packets (horizon.max_retry_periods <=
+/// this).
 inline constexpr int kMaxRetryPeriods = 16;
 }  // namespace vigil
 
 namespace vigil::watchdog {
 
 struct LinkHealthConfig {
-  std::int64_t window_ns = 10'000'000'000;    ///< a burst counts in full this long (1 s buckets)
-  std::int64_t decay_ns = 1'000'000'000;      ///< then one packet less per decay_ns
+  std::int64_t window_ns = 10'000'000'000;  ///< a burst counts in full this long (1 s buckets)
+  std::int64_t decay_ns = 1'000'000'000;    ///< then one packet less per decay_ns
 };
 
 /// What one accepted state sample tells about the link (from it and from link::LinkStats).
@@ -37,10 +38,10 @@ struct LinkSample {
 
 /// The estimate the horizon uses. Bursts in packets (state periods) lost in a row.
 struct LinkHealthEstimate {
-  int rx_burst = 0;    ///< states: longest sequence gap held
-  int tx_burst = 0;    ///< heartbeats: longest stall of the echoed heartbeat held, in states
-  int ack_burst = 0;   ///< requests: longest run of missed acknowledgements held
-  int burst = 0;       ///< max of the three
+  int rx_burst = 0;   ///< states: longest sequence gap held
+  int tx_burst = 0;   ///< heartbeats: longest stall of the echoed heartbeat held, in states
+  int ack_burst = 0;  ///< requests: longest run of missed acknowledgements held
+  int burst = 0;      ///< max of the three
   std::int64_t rtt_tail_ns = -1;  ///< p99 of the newest kRttTailSamples round trips (-1: none)
 };
 

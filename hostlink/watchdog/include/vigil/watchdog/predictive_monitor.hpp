@@ -35,25 +35,25 @@ struct MonitorTrace {
   DecisionDetail detail;
   Decision decision;
   Scalar stop_distance = 0.0;
-  LinkHealthEstimate link;   ///< the link estimate behind the horizon
+  LinkHealthEstimate link;  ///< the link estimate behind the horizon
 };
 
 /// One row of the watchdog trace (--trace FILE): what one state sample predicted and did.
 struct TraceRow {
-  std::uint64_t cycle = 0;             ///< controller cycle of the sample (time = cycle * period)
+  std::uint64_t cycle = 0;  ///< controller cycle of the sample (time = cycle * period)
   std::uint32_t seq = 0;
   OperatingMode mode = OperatingMode::Manual;
   JogModel jog_model = JogModel::Unknown;
-  bool next_move = false;              ///< the first violation lies in the next move (its units)
+  bool next_move = false;  ///< the first violation lies in the next move (its units)
   Scalar reaction_s = 0.0;
   Scalar stop_s = 0.0;
   std::uint16_t path_points = 0;
   std::uint16_t queries = 0;
-  Scalar now_clearance_m = kNoViolation;        ///< smallest clearance at the first path point
-  Scalar min_predicted_m = kNoViolation;        ///< smallest predicted clearance, any pair
-  Scalar closing_predicted_m = kNoViolation;    ///< smallest predicted clearance of a closing pair
+  Scalar now_clearance_m = kNoViolation;      ///< smallest clearance at the first path point
+  Scalar min_predicted_m = kNoViolation;      ///< smallest predicted clearance, any pair
+  Scalar closing_predicted_m = kNoViolation;  ///< smallest predicted clearance of a closing pair
   int worst_pair = -1;
-  Cause cause = Cause::None;                    ///< DecisionDetail::cause
+  Cause cause = Cause::None;  ///< DecisionDetail::cause
   int cause_pair = -1;
   bool budget_exhausted = false;                ///< the query budget left a segment unproven
   Scalar distance_to_violation = kNoViolation;  ///< path units (kNoViolation: none ahead)
@@ -63,16 +63,16 @@ struct TraceRow {
   bool set_speed = false;
   Scalar speed_pct = 100.0;
   std::int64_t query_ns = 0;
-  LinkHealthEstimate link;                      ///< the measured bursts and RTT tail behind the horizon
-  int retry_periods = 0;                        ///< periods the horizon allowed for lost packets
-  bool horizon_capped = false;                  ///< the burst needed more than the cap: fail safe
+  LinkHealthEstimate link;      ///< the measured bursts and RTT tail behind the horizon
+  int retry_periods = 0;        ///< periods the horizon allowed for lost packets
+  bool horizon_capped = false;  ///< the burst needed more than the cap: fail safe
   /// Filled after the decision from the sample's published diagnostics (on_diagnostics): what
   /// vigil-view draws live, for its replay. path_count 0 and pairs -1 until then.
-  std::int16_t decision_pair = -1;              ///< the diagnostics' `worst` (cause pair, else worst pair)
+  std::int16_t decision_pair = -1;  ///< the diagnostics' `worst` (cause pair, else worst pair)
   float decision_now_m = 0.0F, decision_predicted_m = 0.0F;
-  std::int16_t closest_pair = -1;               ///< the pair nearest its d_low now
+  std::int16_t closest_pair = -1;  ///< the pair nearest its d_low now
   float closest_now_m = 0.0F, closest_predicted_m = 0.0F;
-  std::uint8_t path_count = 0;                  ///< predicted tool points kept (decimated)
+  std::uint8_t path_count = 0;  ///< predicted tool points kept (decimated)
   std::array<std::array<float, 3>, kWatchdogTracePathPoints> path_tool_m{};  ///< world, m
 };
 
@@ -80,7 +80,8 @@ class PredictiveMonitor final : public Monitor {
  public:
   /// The monitor queries `oracle` (normally a SceneOracle over the cell's Scene, with the
   /// params' thresholds applied); both must outlive it. Not real-time (allocates once).
-  PredictiveMonitor(const cell::CellModel& cell, const WatchdogParams& params, ClearanceOracle& oracle);
+  PredictiveMonitor(const cell::CellModel& cell, const WatchdogParams& params,
+                    ClearanceOracle& oracle);
 
   [[nodiscard]] const char* name() const noexcept override { return "predictive"; }
   [[nodiscard]] Actions on_state(const wire::RobotState& state, const link::LinkStats& stats,
@@ -94,9 +95,11 @@ class PredictiveMonitor final : public Monitor {
   /// Keeps the published diagnostics' path and pairs in the sample's trace row (after the
   /// decision; a copy of at most kWatchdogTracePathPoints points, no heap).
   void on_diagnostics(const wire::Diagnostics& published) noexcept override;
-  void at_exit() override;   ///< writes the trace (enable_trace)
+  void at_exit() override;  ///< writes the trace (enable_trace)
   void write_report(nlohmann::json& report) const override;
-  [[nodiscard]] std::int64_t frozen_after_ns() const noexcept override { return params_.frozen_after_ns; }
+  [[nodiscard]] std::int64_t frozen_after_ns() const noexcept override {
+    return params_.frozen_after_ns;
+  }
 
   [[nodiscard]] const MonitorTrace& last() const noexcept { return trace_; }
   /// Keeps a row per state sample (up to kMaxWatchdogTraceRows, reserved here) and writes
@@ -124,7 +127,7 @@ class PredictiveMonitor final : public Monitor {
   WatchdogParams params_;
   ClearanceOracle& oracle_;
   SweptChecker checker_;
-  SweptChecker premotion_checker_;   ///< whole-move check: deeper, larger budget
+  SweptChecker premotion_checker_;  ///< whole-move check: deeper, larger budget
   JogIdentifier jog_;
   AutoPredictor auto_;
   Decider decider_;
@@ -140,17 +143,18 @@ class PredictiveMonitor final : public Monitor {
   std::uint64_t motion_checks_ = 0, motion_refused_ = 0;
   std::uint64_t unproven_samples_ = 0;  ///< samples whose query budget left a segment unproven
   LinkHealth link_health_;
-  std::uint64_t widened_samples_ = 0;   ///< samples whose horizon allowed more than retry_periods
-  std::uint64_t capped_samples_ = 0;    ///< samples whose measured burst exceeded max_retry_periods
+  std::uint64_t widened_samples_ = 0;  ///< samples whose horizon allowed more than retry_periods
+  std::uint64_t capped_samples_ = 0;   ///< samples whose measured burst exceeded max_retry_periods
   int max_retry_used_ = 0;
-  bool link_halt_ = false;              ///< AUTO halted by the capped horizon, not yet released
+  bool link_halt_ = false;  ///< AUTO halted by the capped horizon, not yet released
   std::int64_t rtt_tail_max_ns_ = -1;
   std::filesystem::path trace_file_;
-  std::vector<TraceRow> trace_rows_;   ///< reserved once; never grows past its capacity
+  std::vector<TraceRow> trace_rows_;  ///< reserved once; never grows past its capacity
   std::uint64_t trace_dropped_ = 0;
   bool trace_written_ = false;
   std::string trace_error_;
-  void record_trace(const wire::RobotState& st, const MotionContext& ctx, bool in_next, std::int64_t query_ns) noexcept;
+  void record_trace(const wire::RobotState& st, const MotionContext& ctx, bool in_next,
+                    std::int64_t query_ns) noexcept;
 };
 
 /// Builds the monitor from a cell folder and a params file: loads the cell, the Scene, applies
@@ -161,7 +165,7 @@ struct PredictiveSetup {
   std::unique_ptr<ClearanceOracle> oracle;
   std::unique_ptr<PredictiveMonitor> monitor;
 };
-[[nodiscard]] Result<PredictiveSetup, Error<MonitorError>> make_predictive(const std::filesystem::path& cell_dir,
-                                                                           const std::filesystem::path& params_file);
+[[nodiscard]] Result<PredictiveSetup, Error<MonitorError>> make_predictive(
+    const std::filesystem::path& cell_dir, const std::filesystem::path& params_file);
 
 }  // namespace vigil::watchdog

@@ -31,12 +31,16 @@ class SceneOracle final : public ClearanceOracle {
   [[nodiscard]] std::size_t pair_count() const noexcept override { return scene_.pair_count(); }
   [[nodiscard]] Scalar d_low(std::size_t p) const noexcept override { return d_low_[p]; }
   [[nodiscard]] Scalar d_high(std::size_t p) const noexcept override { return d_high_[p]; }
-  [[nodiscard]] const char* pair_name(std::size_t p) const noexcept override { return names_[p].c_str(); }
+  [[nodiscard]] const char* pair_name(std::size_t p) const noexcept override {
+    return names_[p].c_str();
+  }
   [[nodiscard]] bool query(const JointArray& q, std::span<Scalar> out_m) noexcept override;
   /// Forward kinematics once, then GJK (warm-started, threshold d_high) on the wanted pairs.
   [[nodiscard]] bool query_pairs(const JointArray& q, std::span<const bool> wanted,
                                  std::span<Scalar> out_m) noexcept override;
-  void sweep_coefficients(std::size_t pair, JointArray& coef) const noexcept override { coef = coef_[pair]; }
+  void sweep_coefficients(std::size_t pair, JointArray& coef) const noexcept override {
+    coef = coef_[pair];
+  }
 
   [[nodiscard]] geometry::Scene& scene() noexcept { return scene_; }
   /// Re-reads the pair thresholds (call after changing them on the scene).

@@ -16,8 +16,8 @@ namespace vigil::watchdog {
 
 class ServiceNotifier {
  public:
-  /// Reads NOTIFY_SOCKET and the service watchdog's WATCHDOG_USEC / WATCHDOG_PID (sd_watchdog_enabled);
-  /// under a manager starts the sender thread.
+  /// Reads NOTIFY_SOCKET and the service watchdog's WATCHDOG_USEC / WATCHDOG_PID
+  /// (sd_watchdog_enabled); under a manager starts the sender thread.
   ServiceNotifier();
   /// Lets the sender deliver what is pending, waiting a second at most.
   ~ServiceNotifier();

@@ -64,9 +64,9 @@ struct SweptResult {
   std::size_t queries = 0;
   std::size_t pair_count = 0;
   std::array<PairSweep, kMaxPairs> pairs{};
-  int first_violation_pair = -1;           ///< pair of the earliest predicted violation
+  int first_violation_pair = -1;  ///< pair of the earliest predicted violation
   Scalar first_violation_sigma = kNoViolation;
-  int first_unproven_pair = -1;            ///< pair of the earliest budget-unproven segment
+  int first_unproven_pair = -1;  ///< pair of the earliest budget-unproven segment
   Scalar first_unproven_sigma = kNoViolation;
 };
 
@@ -89,7 +89,8 @@ class SweptChecker {
   using Distances = std::array<Scalar, kMaxPairs>;
   using Mask = std::array<bool, kMaxPairs>;
   /// Queries the pairs of `wanted` at q into d (the others of d are left as they are).
-  bool query(const JointArray& q, const Mask& wanted, Distances& d, SweptResult& out, Scalar sigma) noexcept;
+  bool query(const JointArray& q, const Mask& wanted, Distances& d, SweptResult& out,
+             Scalar sigma) noexcept;
   /// A path point after `prev` (values at the previous path point): a pair whose carried bound
   /// d_prev - M stays clear of its level by one more such step is not queried, it keeps the
   /// carried bound (exact or lower bound, never more).

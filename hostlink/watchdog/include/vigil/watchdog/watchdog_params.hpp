@@ -25,13 +25,13 @@ struct PairThreshold {
 /// The controller's motion limits as the predictor needs them (same keys as the emulator).
 struct ControllerLimits {
   std::int64_t cycle_ns = 16'000'000;
-  motion::MotionLimits motion;        ///< for motion::plan when reconstructing AUTO moves
-  JogLimits jog;                      ///< jog speed caps at pendant 100 %
+  motion::MotionLimits motion;           ///< for motion::plan when reconstructing AUTO moves
+  JogLimits jog;                         ///< jog speed caps at pendant 100 %
   JointArray joint_stop_decel_rad_s2{};  ///< e-stop decel per joint (estop_decel_pct of the limits)
   Scalar linear_stop_decel_m_s2 = 4.0;
   Scalar angular_stop_decel_rad_s2 = 12.0;
   Scalar monitor_slew_pct_per_s = 100.0;
-  Scalar hb_ramp_down_per_s = 4.0;    ///< heartbeat scale ramps (params `heartbeat:`)
+  Scalar hb_ramp_down_per_s = 4.0;  ///< heartbeat scale ramps (params `heartbeat:`)
   Scalar hb_ramp_up_per_s = 1.0;
 };
 
@@ -44,10 +44,10 @@ struct WatchdogParams {
   SweptConfig swept;
   JogFitConfig jog;
   ControllerLimits controller;
-  Scalar stop_margin_m = 0.005;       ///< kept before d_low on top of the stopping distance
-  Scalar brake_factor = 0.8;          ///< the predictor assumes this fraction of the stop decel
-  Scalar slow_decel_factor = 0.5;     ///< speed law: fraction of the achievable path decel
-  Scalar path_step_s = 0.032;         ///< spacing of predicted poses (before refinement)
+  Scalar stop_margin_m = 0.005;    ///< kept before d_low on top of the stopping distance
+  Scalar brake_factor = 0.8;       ///< the predictor assumes this fraction of the stop decel
+  Scalar slow_decel_factor = 0.5;  ///< speed law: fraction of the achievable path decel
+  Scalar path_step_s = 0.032;      ///< spacing of predicted poses (before refinement)
   std::int64_t frozen_after_ns = 146'000'000;  ///< no new state this long: frozen-controller alarm
 };
 
