@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "percentiles_json.hpp"
 #include "vigil/sim/dds_state_encoding.hpp"
 #include "vigil/wire/codec.hpp"
 #include "vigil/wire/sequence.hpp"
@@ -132,7 +133,8 @@ struct DdsHostLink::Impl {
   std::thread tx_thread;
   mutable std::mutex tx_stats_mutex;  ///< never taken by the loop thread
   wire::ImpairmentStats tx_stats_snapshot{};
-  std::uint64_t write_errors = 0;  ///< guarded by tx_stats_mutex
+  std::uint64_t write_errors = 0;   ///< guarded by tx_stats_mutex
+  StateWriteTiming state_timing{};  ///< guarded by tx_stats_mutex
 
   void writer_main() {
     TxOffer o;
@@ -149,13 +151,7 @@ struct DdsHostLink::Impl {
       }
       const bool stopping = tx_stop.load(std::memory_order_acquire);
       while (tx_ring.pop(o)) tx.offer(o.item, o.t_ns);
-      const std::int64_t now = mono_ns();
-      std::uint64_t errors = 0;
-      while (tx.pop_due(now, item)) {
-        const wire::DdsStatus st = item.topic == kTxState ? state_writer.write(item.u.state)
-                                                          : ack_writer.write(item.u.ack);
-        if (!st.ok()) ++errors;
-      }
+      const std::uint64_t errors = write_due(item);
       {
         const std::lock_guard<std::mutex> lock(tx_stats_mutex);
         tx_stats_snapshot = tx.stats();
@@ -163,6 +159,23 @@ struct DdsHostLink::Impl {
       }
       if (stopping) return;
     }
+  }
+  /// Writes what the tx link releases by now; returns the number of refused writes.
+  std::uint64_t write_due(TxItem& item) {
+    std::uint64_t errors = 0;
+    while (tx.pop_due(mono_ns(), item)) {
+      if (item.topic != kTxState) {
+        if (!ack_writer.write(item.u.ack).ok()) ++errors;
+        continue;
+      }
+      const std::int64_t w0 = mono_ns();
+      if (!state_writer.write(item.u.state).ok()) ++errors;
+      const std::int64_t w1 = mono_ns();
+      const std::lock_guard<std::mutex> lock(tx_stats_mutex);
+      state_timing.handoff.record_ns(w0 - item.u.state.publish_time_ns);
+      state_timing.write.record_ns(w1 - w0);
+    }
+    return errors;
   }
   void stop_writer() noexcept {
     if (!tx_thread.joinable()) return;
@@ -695,6 +708,11 @@ DdsLinkCounters DdsHostLink::counters() const noexcept {
   return c;
 }
 
+StateWriteTiming DdsHostLink::state_write_timing() const {
+  const std::lock_guard<std::mutex> lock(impl_->tx_stats_mutex);
+  return impl_->state_timing;
+}
+
 const wire::DdsConfig& DdsHostLink::dds_config() const noexcept { return impl_->dds_config; }
 const wire::SecurityConfig& DdsHostLink::security() const noexcept { return impl_->security; }
 const DdsHostLinkConfig& DdsHostLink::config() const noexcept { return impl_->cfg; }
@@ -780,6 +798,9 @@ std::string link_report_json(const DdsHostLink& link) {
   j["nacks"] = c.nacks;
   j["tx"] = imp(c.tx);
   j["rx"] = imp(c.rx);
+  const StateWriteTiming w = link.state_write_timing();
+  j["state_handoff_us"] = percentiles_us(w.handoff);
+  j["state_write_us"] = percentiles_us(w.write);
   return j.dump();
 }
 

@@ -7,21 +7,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "percentiles_json.hpp"
 #include "vigil/sim/ground_truth.hpp"
 
 namespace vigil::sim {
 
 namespace {
-
-nlohmann::json percentiles_us(const LatencyHistogram& h) {
-  auto us = [](std::int64_t ns) { return static_cast<double>(ns) * 1e-3; };
-  return {{"count", h.count()},
-          {"p50", us(h.percentile_ns(0.50))},
-          {"p99", us(h.percentile_ns(0.99))},
-          {"p999", us(h.percentile_ns(0.999))},
-          {"max", us(h.max_ns())},
-          {"mean", h.mean_ns() * 1e-3}};
-}
 
 nlohmann::json percentiles_ms(const LatencyHistogram& h) {
   auto ms = [](std::int64_t ns) { return static_cast<double>(ns) * 1e-6; };

@@ -2,7 +2,7 @@
 // states flow, the round trip excludes the controller's cycle wait, duplicates / reordered /
 // stale messages are dropped by sequence number, a restarted watchdog is renumbered, requests
 // are acknowledged with the PC's sequence, and poll()/publish() allocate nothing.
-// Domains 210..216 and 116..117 (one per test: ctest may run them in parallel).
+// Domains 210..216, 116..117 and 128 (one per test: ctest may run them in parallel).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -485,4 +485,34 @@ TEST_F(LinkEndpoints, HeartbeatsCarryTheDecisionInTheFirmwaresNumbering) {
     drive(*c, nullptr, 0.4, r);
   }
   expect_increasing(r.inbox);
+}
+
+TEST_F(LinkEndpoints, RoundTripSplitsIntoHopsThatAddUpToIt) {
+  // Domain 128. One process, one clock: heartbeat send -> controller listener, controller
+  // publish -> watchdog listener, watchdog listener -> the take; per echo they sum to its RTT.
+  auto c = make_controller(128);
+  auto w = make_watchdog(128);
+  ASSERT_TRUE(c && w);
+  ASSERT_TRUE(connect(*c, *w));
+  Run r;
+  drive(*c, w.get(), 1.6, r);
+  const LatencyHistogram& rtt = w->rtt();
+  const link::RttHops& hops = w->rtt_hops();
+  ASSERT_GT(rtt.count(), 30u);
+  EXPECT_EQ(hops.heartbeat_in.count(), rtt.count());
+  EXPECT_EQ(hops.state_out.count(), rtt.count());
+  EXPECT_EQ(hops.watchdog_wake.count(), rtt.count());
+  const double sum =
+      hops.heartbeat_in.mean_ns() + hops.state_out.mean_ns() + hops.watchdog_wake.mean_ns();
+  EXPECT_NEAR(sum, rtt.mean_ns(), 1.0) << "the hops of each echo add up to its round trip";
+  EXPECT_GT(hops.heartbeat_in.min_ns(), 0) << "a heartbeat needs time to reach the controller";
+  EXPECT_GT(hops.state_out.min_ns(), 0) << "a state needs time to reach the watchdog";
+  // The controller's writer thread timed every state it wrote (the last may still be queued).
+  const sim::StateWriteTiming wt = c->state_write_timing();
+  const std::uint64_t published = c->counters().states_published;
+  EXPECT_GE(wt.handoff.count() + 1, published);
+  EXPECT_LE(wt.handoff.count(), published);
+  EXPECT_EQ(wt.write.count(), wt.handoff.count());
+  EXPECT_LE(wt.handoff.percentile_ns(0.5), hops.state_out.max_ns())
+      << "the hand-off to the writer thread is part of the state's way out";
 }

@@ -406,21 +406,7 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
     stats_.state_interval_ns = last_state_delivery_ns_ >= 0 ? now_ns - last_state_delivery_ns_ : 0;
     last_state_delivery_ns_ = now_ns;
     last_state_controller_time_ns_ = s.controller_time_ns;
-    // Round trip: only for echoes of heartbeats this process sent, once per heartbeat.
-    if (s.echo_heartbeat_seq != 0 && s.echo_heartbeat_seq != last_echo_seq_) {
-      const auto& slot = m.sent[s.echo_heartbeat_seq % m.sent.size()];
-      if (slot.first == s.echo_heartbeat_seq && slot.second == s.echo_heartbeat_send_time_ns) {
-        last_echo_seq_ = s.echo_heartbeat_seq;
-        const std::int64_t rtt =
-            now_ns - s.echo_heartbeat_send_time_ns - std::max<std::int64_t>(0, s.echo_hold_ns);
-        if (rtt >= 0) {
-          rtt_.record_ns(rtt);
-          stats_.rtt_last_ns = rtt;
-        }
-      } else {
-        ++m.counters.heartbeat_echo_unknown;
-      }
-    }
+    record_echo(s, p.arrival_ns, now_ns);
     if (!m.states.push(s)) continue;
     // Due: when it reached this process, plus the delay the rx impairment meant to add.
     const std::int64_t arrived =
@@ -428,6 +414,33 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
     (void)m.state_due_ns.push(arrived + std::max<std::int64_t>(0, release_ns - p.offered_ns));
   }
   expire_requests(now_ns);
+}
+
+void WatchdogLink::record_echo(const wire::RobotState& s, std::int64_t arrival_ns,
+                               std::int64_t now_ns) noexcept {
+  // Round trip: only for echoes of heartbeats this process sent, once per heartbeat.
+  if (s.echo_heartbeat_seq == 0 || s.echo_heartbeat_seq == last_echo_seq_) return;
+  const auto& slot = impl_->sent[s.echo_heartbeat_seq % impl_->sent.size()];
+  if (slot.first != s.echo_heartbeat_seq || slot.second != s.echo_heartbeat_send_time_ns) {
+    ++impl_->counters.heartbeat_echo_unknown;
+    return;
+  }
+  last_echo_seq_ = s.echo_heartbeat_seq;
+  const std::int64_t hold = std::max<std::int64_t>(0, s.echo_hold_ns);
+  // A state the listener took after the loop read its clock is not older than its arrival:
+  // the round trip never ends before the listener had the state.
+  const std::int64_t taken = std::max(now_ns, arrival_ns);
+  const std::int64_t rtt = taken - s.echo_heartbeat_send_time_ns - hold;
+  if (rtt < 0) return;
+  rtt_.record_ns(rtt);
+  stats_.rtt_last_ns = rtt;
+  // The same round trip at the controller's stamps: its listener took the heartbeat at
+  // publish - hold, and published the state at publish_time (one clock only on one machine).
+  if (arrival_ns <= 0) return;
+  const std::int64_t controller_rx = s.publish_time_ns - hold;
+  rtt_hops_.heartbeat_in.record_ns(controller_rx - s.echo_heartbeat_send_time_ns);
+  rtt_hops_.state_out.record_ns(arrival_ns - s.publish_time_ns);
+  rtt_hops_.watchdog_wake.record_ns(taken - arrival_ns);
 }
 
 void WatchdogLink::track_request(wire::RequestKind kind, std::uint32_t seq,

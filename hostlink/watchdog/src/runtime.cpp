@@ -238,6 +238,22 @@ std::string service_status(const wire::RobotState* s, const Actions& a, bool con
   return text;
 }
 
+/// p50, p99, max in microseconds and the count (the report's timing objects).
+nlohmann::json percentiles_json(const LatencyHistogram& h) {
+  return {{"p50", us(h.percentile_ns(0.5))},
+          {"p99", us(h.percentile_ns(0.99))},
+          {"max", us(h.max_ns())},
+          {"count", h.count()}};
+}
+
+/// The round trips split at the controller's stamps (docs/link.md, "Round trip (RTT)").
+nlohmann::json rtt_hops_json(const link::RttHops& hops) {
+  return {{"heartbeat_in", percentiles_json(hops.heartbeat_in)},
+          {"state_out", percentiles_json(hops.state_out)},
+          {"watchdog_wake", percentiles_json(hops.watchdog_wake)},
+          {"same_host_only", true}};
+}
+
 }  // namespace
 
 int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& stop) {
@@ -553,6 +569,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                    {"max", us(st.rtt_max_ns)},
                    {"mean", l.rtt().mean_ns() / 1000.0},
                    {"count", l.rtt().count()}};
+    j["rtt_hops_us"] = rtt_hops_json(l.rtt_hops());
     const wire::SecurityConfig& sec = l.security();
     j["link"] = {{"domain", opt.link.link.domain_id},
                  {"dds_config", l.dds_config().origin},
@@ -623,13 +640,8 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
     j["controller_stops"] = ctl;
     j["frozen_controller_alarms"] = track.frozen_alarms;
     j["frozen_after_ms"] = static_cast<double>(frozen_ns) / 1e6;
-    const auto pct = [](const LatencyHistogram& h) {
-      return nlohmann::json{{"p50", us(h.percentile_ns(0.5))},
-                            {"p99", us(h.percentile_ns(0.99))},
-                            {"max", us(h.max_ns())},
-                            {"count", h.count()}};
-    };
-    j["timing_us"] = {{"wake_late", pct(wake_late)}, {"processing", pct(processing)}};
+    j["timing_us"] = {{"wake_late", percentiles_json(wake_late)},
+                      {"processing", percentiles_json(processing)}};
     j["rt"] = {{"sched_fifo", rt_setup.sched_fifo},
                {"priority", rt_setup.priority},
                {"memory_locked", rt_setup.memory_locked},

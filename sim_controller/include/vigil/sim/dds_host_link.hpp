@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include "vigil/core/histogram.hpp"
 #include "vigil/core/limits.hpp"
 #include "vigil/core/result.hpp"
 #include "vigil/sim/host_link.hpp"
@@ -72,6 +73,12 @@ struct DdsLinkCounters {
   wire::ImpairmentStats tx{}, rx{};
 };
 
+/// The state's way out through the writer thread (docs/link.md, "Round trip (RTT)").
+struct StateWriteTiming {
+  LatencyHistogram handoff;  ///< publish() -> the writer thread's dds_write (wake-up, tx delay)
+  LatencyHistogram write;    ///< dds_write of one state (serialise, protect, send)
+};
+
 class DdsHostLink final : public HostLink {
  public:
   /// Set-up (allocates, may fail with a message naming the cause). now_ns: link start time
@@ -87,6 +94,8 @@ class DdsHostLink final : public HostLink {
   std::uint32_t publish(std::int64_t now_ns, const firmware::StepOutput& out) noexcept override;
 
   [[nodiscard]] DdsLinkCounters counters() const noexcept;
+  /// A copy of the writer thread's timing (takes its mutex; not for the loop thread).
+  [[nodiscard]] StateWriteTiming state_write_timing() const;
   [[nodiscard]] const wire::DdsConfig& dds_config() const noexcept;
   /// DDS Security in use (role controller), or disabled with --insecure.
   [[nodiscard]] const wire::SecurityConfig& security() const noexcept;

@@ -56,6 +56,15 @@ struct WireCounters {
       bound_guid{};  ///< the bound controller's participant GUID (zero: none)
 };
 
+/// The round trip split where each process stamps it (docs/link.md, "Round trip (RTT)"). The
+/// three add up to the RTT of the same echo. Each compares the two processes' CLOCK_MONOTONIC, so
+/// the figures mean something only with both processes on one machine (the benchmark's set-up).
+struct RttHops {
+  LatencyHistogram heartbeat_in;   ///< heartbeat send -> controller listener (write, DDS, listener)
+  LatencyHistogram state_out;      ///< controller publish -> this listener (writer thread, DDS)
+  LatencyHistogram watchdog_wake;  ///< this listener -> the loop's take (guard condition, waitset)
+};
+
 class WatchdogLink {
  public:
   /// Set-up (allocates): participant, topics, readers, writers, waitset. now_ns: link start.
@@ -106,6 +115,7 @@ class WatchdogLink {
   /// Stats with the RTT percentiles filled in (cheap: the histogram is fixed size).
   [[nodiscard]] LinkStats stats(std::int64_t now_ns) const noexcept;
   [[nodiscard]] const LatencyHistogram& rtt() const noexcept { return rtt_; }
+  [[nodiscard]] const RttHops& rtt_hops() const noexcept { return rtt_hops_; }
   [[nodiscard]] WireCounters counters() const noexcept;
   [[nodiscard]] bool have_state() const noexcept { return state_seq_.have(); }
   [[nodiscard]] const wire::DdsConfig& dds_config() const noexcept { return dds_config_; }
@@ -118,6 +128,9 @@ class WatchdogLink {
   WatchdogLink() = default;
   struct Impl;
   void pump_rx(std::int64_t now_ns) noexcept;
+  /// The round trip of a state echoing one of this process's heartbeats (once per heartbeat).
+  void record_echo(const wire::RobotState& s, std::int64_t arrival_ns,
+                   std::int64_t now_ns) noexcept;
   void send_heartbeat(std::int64_t now_ns) noexcept;
   void enqueue_tx(int topic, const void* sample, std::int64_t now_ns) noexcept;
   // Acknowledgements in time (LinkStats::acks_missed, ack_miss_run; docs/watchdog.md, "Horizon").
@@ -132,6 +145,7 @@ class WatchdogLink {
   WatchdogLinkConfig cfg_;
   LinkStats stats_{};
   LatencyHistogram rtt_{};
+  RttHops rtt_hops_{};
   wire::SequenceFilter state_seq_{};
   std::int64_t next_heartbeat_ns_ = 0;
   std::int64_t last_state_delivery_ns_ = -1;
