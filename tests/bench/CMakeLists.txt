@@ -30,10 +30,12 @@ if(TARGET vigil_scale_cell AND TARGET vigil::watchdog AND TARGET vigil::firmware
                                                  ${CMAKE_CURRENT_SOURCE_DIR}/../hostlink/watchdog)
 endif()
 
-# Real-time jitter of the controller process (runs vigil-controller --duration 10).
-if(TARGET vigil-controller)
-  vigil_add_bench(NAME bench_jitter SOURCES bench_jitter.cpp LIBS nlohmann_json::nlohmann_json)
-  add_dependencies(bench_jitter vigil-controller)
+# Real-time wake-up of the controller process against the raw clock_nanosleep loop, alone and
+# with vigil-watchdog beside it (runs both executables; docs/link.md, "Benchmark").
+if(TARGET vigil-controller AND TARGET vigil-watchdog)
+  vigil_add_bench(NAME bench_jitter SOURCES bench_jitter.cpp
+    LIBS vigil::core vigil::rt nlohmann_json::nlohmann_json)
+  add_dependencies(bench_jitter vigil-controller vigil-watchdog)
 endif()
 
 # Controller core step cost (ns per cycle, p50/p99): busy AUTO straight lines and jogging.

@@ -1,49 +1,132 @@
-// Real-time jitter of vigil-controller: runs `vigil-controller --duration S --report` (the real
-// process, real 16 ms clock) and reports its wake-latency and compute percentiles as counters.
+// Real-time wake-up of vigil-controller's 16 ms loop against its floor, in one run (issue 15):
+//   raw_clock_nanosleep       the bare loop: a thread at SCHED_FIFO 80, memory locked, sleeping
+//                             to absolute 16 ms deadlines on CLOCK_MONOTONIC and doing nothing else
+//   ControllerJitter          `vigil-controller --duration S --report` alone (DDS on, no watchdog)
+//   ControllerJitterWithWatchdog  the controller with vigil-watchdog running beside it on DDS
+//                             (domain 132): heartbeats, states, the Monitor on every state
+// Counters: wake-up latency p50/p99/p99.9/max in us, overruns, cycles (vigil-bench-merge puts
+// them side by side with their ratio into bench-results.json, "controller_wake_us").
 //   env: VIGIL_JITTER_S (default 10 s; 2 s with VIGIL_BENCH_QUICK=1)
+//        VIGIL_BENCH_LONG=S  the long-run mode: the raw loop and the controller with the watchdog
+//                            for S seconds each (600: the issue's 10 minutes), the lone
+//                            controller skipped (docs/link.md, "Benchmark")
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "vigil/core/histogram.hpp"
+#include "vigil/rt/realtime.hpp"
+
 namespace {
 
-std::filesystem::path controller_path() {
+constexpr std::int64_t kPeriodNs = 16'000'000;  // the controller's default cycle
+constexpr int kLoopPriority = 80;               // vigil-controller's default --rt-priority
+constexpr int kDomain = 132;                    // docs/link.md, the domain table
+
+std::filesystem::path bin_dir() {
   char buf[4096];
   const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return "vigil-controller";
+  if (n <= 0) return ".";
   buf[n] = '\0';
-  return std::filesystem::path(buf).parent_path() / "vigil-controller";
+  return std::filesystem::path(buf).parent_path();
 }
 
-void BM_ControllerJitter(benchmark::State& state) {
+double long_run_s() {
+  const char* s = std::getenv("VIGIL_BENCH_LONG");
+  return s != nullptr ? std::atof(s) : 0.0;
+}
+
+double run_seconds() {
+  if (long_run_s() > 0) return long_run_s();
   double seconds = std::getenv("VIGIL_BENCH_QUICK") ? 2.0 : 10.0;
   if (const char* s = std::getenv("VIGIL_JITTER_S")) seconds = std::atof(s);
-  const auto report = std::filesystem::temp_directory_path() /
-                      ("vigil_jitter_" + std::to_string(::getpid()) + ".json");
-  nlohmann::json j;
-  for (auto _ : state) {
-    const std::string cmd = "'" + controller_path().string() + "' --duration " +
-                            std::to_string(seconds) + " --report '" + report.string() +
-                            "' >/dev/null 2>&1";
-    if (std::system(cmd.c_str()) != 0) {
-      state.SkipWithError("vigil-controller failed");
-      return;
+  return seconds;
+}
+
+std::filesystem::path temp_file(const char* what) {
+  return std::filesystem::temp_directory_path() /
+         ("vigil_jitter_" + std::string(what) + "_" + std::to_string(::getpid()) + ".json");
+}
+
+std::int64_t mono_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+void put_wake(benchmark::State& state, const vigil::LatencyHistogram& h) {
+  state.counters["wake_p50_us"] = static_cast<double>(h.percentile_ns(0.5)) * 1e-3;
+  state.counters["wake_p99_us"] = static_cast<double>(h.percentile_ns(0.99)) * 1e-3;
+  state.counters["wake_p999_us"] = static_cast<double>(h.percentile_ns(0.999)) * 1e-3;
+  state.counters["wake_max_us"] = static_cast<double>(h.max_ns()) * 1e-3;
+}
+
+/// The floor: what clock_nanosleep gives a SCHED_FIFO thread on this machine, with the same
+/// deadline and overrun rules as the controller's loop (sim_controller/src/loop.cpp).
+struct RawLoop {
+  vigil::LatencyHistogram wake;
+  std::uint64_t cycles = 0, overruns = 0;
+  vigil::rt::RtSetup rt;
+
+  void run(double seconds) {
+    rt = vigil::rt::setup_realtime(kLoopPriority);  // this thread only (and mlockall)
+    const std::int64_t start = mono_ns();
+    const auto end = start + static_cast<std::int64_t>(seconds * 1e9);
+    std::int64_t deadline = start + kPeriodNs;
+    while (deadline <= end) {
+      const timespec ts{static_cast<time_t>(deadline / 1'000'000'000),
+                        static_cast<long>(deadline % 1'000'000'000)};
+      while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+      }
+      const std::int64_t woke = mono_ns();
+      wake.record_ns(woke - deadline);
+      ++cycles;
+      deadline += kPeriodNs;
+      if (woke > deadline) {  // the next deadline has passed: skip ahead, as the loop does
+        ++overruns;
+        deadline += ((woke - deadline) / kPeriodNs + 1) * kPeriodNs;
+      }
     }
-    std::ifstream in(report);
-    j = nlohmann::json::parse(in, nullptr, false);
-    if (j.is_discarded()) {
-      state.SkipWithError("unreadable report");
-      return;
-    }
-    state.SetIterationTime(j["wall_s"].get<double>());
   }
-  std::filesystem::remove(report);
+};
+
+void BM_RawClockNanosleep(benchmark::State& state) {
+  const double seconds = run_seconds();
+  RawLoop loop;
+  for (auto _ : state) {
+    std::thread t([&] { loop.run(seconds); });
+    t.join();
+    state.SetIterationTime(seconds);
+  }
+  put_wake(state, loop.wake);
+  state.counters["duration_s"] = seconds;
+  state.counters["cycles"] = static_cast<double>(loop.cycles);
+  state.counters["overruns"] = static_cast<double>(loop.overruns);
+  state.counters["sched_fifo"] = loop.rt.sched_fifo ? 1 : 0;
+}
+BENCHMARK(BM_RawClockNanosleep)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+/// Reads a report; false (with the benchmark skipped) when it is missing or not JSON.
+bool read_report(benchmark::State& state, const std::filesystem::path& file, nlohmann::json& j) {
+  std::ifstream in(file);
+  j = nlohmann::json::parse(in, nullptr, false);
+  std::filesystem::remove(file);
+  if (j.is_discarded() || !j.is_object()) {
+    state.SkipWithError(("unreadable report " + file.string()).c_str());
+    return false;
+  }
+  return true;
+}
+
+void put_controller(benchmark::State& state, const nlohmann::json& j, double seconds) {
   const auto& w = j["wake_latency_us"];
   const auto& c = j["compute_us"];
   state.counters["duration_s"] = seconds;
@@ -58,7 +141,71 @@ void BM_ControllerJitter(benchmark::State& state) {
   state.counters["overruns"] = j["overruns"].get<double>();
   state.counters["sched_fifo"] = j["rt"]["sched_fifo"].get<bool>() ? 1 : 0;
 }
+
+void BM_ControllerJitter(benchmark::State& state) {
+  if (long_run_s() > 0) {
+    state.SkipWithError("skipped in the long-run mode (VIGIL_BENCH_LONG)");
+    return;
+  }
+  const double seconds = run_seconds();
+  const auto report = temp_file("controller");
+  nlohmann::json j;
+  for (auto _ : state) {
+    const std::string cmd = "'" + (bin_dir() / "vigil-controller").string() + "' --duration " +
+                            std::to_string(seconds) + " --report '" + report.string() +
+                            "' >/dev/null 2>&1";
+    if (std::system(cmd.c_str()) != 0) {
+      state.SkipWithError("vigil-controller failed");
+      return;
+    }
+    if (!read_report(state, report, j)) return;
+    state.SetIterationTime(j["wall_s"].get<double>());
+  }
+  put_controller(state, j, seconds);
+}
 BENCHMARK(BM_ControllerJitter)->Iterations(1)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+/// The watchdog starts first and ends after the controller, so that every cycle the controller
+/// measures has the link busy (discovery and the security handshake take well under a second).
+std::string pair_command(double seconds, const std::filesystem::path& c_report,
+                         const std::filesystem::path& w_report) {
+  const std::string dom = " --domain " + std::to_string(kDomain);
+  const std::string w = "'" + (bin_dir() / "vigil-watchdog").string() + "'" + dom +
+                        " --quiet --duration " + std::to_string(seconds + 2.0) + " --report '" +
+                        w_report.string() + "' >/dev/null 2>&1";
+  const std::string c = "'" + (bin_dir() / "vigil-controller").string() + "'" + dom +
+                        " --duration " + std::to_string(seconds) + " --report '" +
+                        c_report.string() + "' >/dev/null 2>&1";
+  return "env -u CYCLONEDDS_URI sh -c \"" + w + " & sleep 1; " + c +
+         "; rc=\\$?; wait; exit \\$rc\"";
+}
+
+void BM_ControllerJitterWithWatchdog(benchmark::State& state) {
+  const double seconds = run_seconds();
+  const auto c_report = temp_file("pair_controller");
+  const auto w_report = temp_file("pair_watchdog");
+  nlohmann::json c, w;
+  for (auto _ : state) {
+    if (std::system(pair_command(seconds, c_report, w_report).c_str()) != 0) {
+      state.SkipWithError("vigil-controller beside vigil-watchdog failed");
+      return;
+    }
+    if (!read_report(state, c_report, c) || !read_report(state, w_report, w)) return;
+    state.SetIterationTime(c["wall_s"].get<double>());
+  }
+  put_controller(state, c, seconds);
+  // The link was busy: heartbeats taken by the controller, states seen by the watchdog.
+  state.counters["heartbeats_received"] = c.value("heartbeats_received", 0.0);
+  state.counters["states_received"] = w.value("states_received", 0.0);
+  if (w.contains("rtt_us")) {
+    state.counters["rtt_p50_us"] = w["rtt_us"].value("p50", 0.0);
+    state.counters["rtt_p99_us"] = w["rtt_us"].value("p99", 0.0);
+  }
+}
+BENCHMARK(BM_ControllerJitterWithWatchdog)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -31,7 +31,7 @@ cp -p "$SEC/governance-encrypt.p7s" "$TMP/sec-encrypt/governance.p7s"
 run_pair() {  # MODE DOMAIN SECURITY_ARGS...
   local mode="$1" dom="$2"; shift 2
   log "vigil-controller + vigil-watchdog ($mode), ${SECS} s, domain $dom (built-in loopback config)"
-  env -u CYCLONEDDS_URI "$BUILD/bin/vigil-controller" --domain "$dom" --duration "$((SECS + 2))" --rt-priority 0 \
+  env -u CYCLONEDDS_URI "$BUILD/bin/vigil-controller" --domain "$dom" --duration "$((SECS + 2))" \
     --report "$TMP/c-$mode.json" "$@" >"$TMP/c-$mode.log" 2>&1 &
   local cpid=$!
   pids+=("$cpid")
@@ -61,12 +61,20 @@ secure_config() {  # GOVERNANCE_DIR OUT
 secure_config "$TMP/sec-encrypt" "$TMP/dds-encrypt.xml"
 secure_config "$TMP/sec-sign" "$TMP/dds-sign.xml"
 
+# ddsperf gets the scheduling our pair runs with (the shipped defaults): pong (the controller's
+# side) SCHED_FIFO 79 like the controller's DDS threads, ping (the watchdog's) SCHED_FIFO 70.
+# Where chrt is not permitted both sides run with the default scheduler (said in the JSON).
+if chrt -f 1 true 2>/dev/null; then
+  PONG_SCHED=(chrt -f 79) PING_SCHED=(chrt -f 70) DDSPERF_SCHED="SCHED_FIFO pong 79 / ping 70"
+else
+  PONG_SCHED=() PING_SCHED=() DDSPERF_SCHED="default scheduler (chrt not permitted)"
+fi
 run_ddsperf() {  # NAME DOMAIN CONFIG
-  log "ddsperf ping 31 Hz / pong ($1), ${SECS} s, domain $2, CYCLONEDDS_URI=$3"
-  CYCLONEDDS_URI="file://$3" ddsperf -i "$2" -D "$((SECS + 3))" pong >"$TMP/pong-$1.txt" 2>&1 &
+  log "ddsperf ping 31 Hz / pong ($1), ${SECS} s, domain $2, $DDSPERF_SCHED, CYCLONEDDS_URI=$3"
+  CYCLONEDDS_URI="file://$3" "${PONG_SCHED[@]}" ddsperf -i "$2" -D "$((SECS + 3))" pong >"$TMP/pong-$1.txt" 2>&1 &
   pids+=($!)
   sleep 0.5
-  CYCLONEDDS_URI="file://$3" ddsperf -i "$2" -D "$SECS" ping 31Hz >"$TMP/ping-$1.txt" 2>&1 || true
+  CYCLONEDDS_URI="file://$3" "${PING_SCHED[@]}" ddsperf -i "$2" -D "$SECS" ping 31Hz >"$TMP/ping-$1.txt" 2>&1 || true
 }
 run_ddsperf insecure 92 "$CONFIG"
 run_ddsperf encrypt 96 "$TMP/dds-encrypt.xml"
@@ -77,7 +85,7 @@ pids+=($!)
 sleep 0.5
 CYCLONEDDS_URI="file://$CONFIG" ddsperf -i 93 -D 3 ping >"$TMP/ping2.txt" 2>&1 || true
 
-python3 - "$TMP" "$OUT" "$SECS" <<'PY'
+python3 - "$TMP" "$OUT" "$SECS" "$DDSPERF_SCHED" <<'PY'
 import json, os, re, sys
 tmp = sys.argv[1]
 def load(name):
@@ -104,24 +112,41 @@ def ddsperf(path):
         if acc >= n / 2:
             p50 = r[2]
             break
-    return {"p50": p50, "p99": max(r[4] for r in rows), "max": max(r[5] for r in rows),
-            "mean": sum(r[0] * r[6] for r in rows) / n, "count": int(n),
-            "method": "ddsperf 1 s summaries: count-weighted median of medians, worst p99, max"}
+    # p99 over the whole run: at 31 Hz a second's p99 is its maximum, so the worst second's p99
+    # is the run's maximum. The k-th largest of the per-second maxima (k = 1 % of the samples,
+    # plus one) is k distinct samples, so the run's p99 is at least that: a lower bound for the
+    # peer, which can only make our ratio look worse.
+    maxima = sorted((r[5] for r in rows), reverse=True)
+    k = min(len(maxima), int(0.01 * n) + 1)
+    return {"p50": p50, "p99": maxima[k - 1], "p99_worst_second": max(r[4] for r in rows),
+            "max": maxima[0], "mean": sum(r[0] * r[6] for r in rows) / n, "count": int(n),
+            "method": "ddsperf 1 s summaries: count-weighted median of medians; p99 = a lower "
+                      "bound (the k-th largest per-second maximum, k = 1 % of the samples + 1)"}
 def mode(m):
     wm, cm = load(f"w-{m}.json"), load(f"c-{m}.json")
     return {"rtt_us": wm.get("rtt_us"), "discovery_ms": wm.get("discovery_ms"),
             "states_received": wm.get("states_received"), "states_lost": wm.get("states_lost"),
             "controller_compute_us": cm.get("compute_us"), "controller_wake_latency_us": cm.get("wake_latency_us"),
             "controller_overruns": cm.get("overruns"),
+            "rtt_hops_us": wm.get("rtt_hops_us"),
+            "controller_state_handoff_us": cm.get("link", {}).get("state_handoff_us"),
+            "controller_state_write_us": cm.get("link", {}).get("state_write_us"),
             "ddsperf_rtt_us": ddsperf(os.path.join(tmp, f"ping-{m}.txt"))}
+def versus(r):  # issue 15: p50 and p99 each within 2x of ddsperf, same run and security
+    ours, peer = r.get("rtt_us"), r.get("ddsperf_rtt_us")
+    if not ours or not peer or not peer["p50"] or not peer["p99"]:
+        return None
+    q = {k: ours[k] / peer[k] for k in ("p50", "p99")}
+    return {"p50": q["p50"], "p99": q["p99"], "target": 2.0, "met": q["p50"] <= 2 and q["p99"] <= 2}
 out = {
     "rtt_us": w.get("rtt_us"),
-    "ddsperf_rtt_us": ddsperf(os.path.join(tmp, "ping-insecure.txt")),
+    "ddsperf_rtt_us": ddsperf(os.path.join(tmp, "ping-encrypt.txt")),  # same security as rtt_us
     "ddsperf_rtt_us_saturated": ddsperf(os.path.join(tmp, "ping2.txt")),
     "security": {
         "note": "same run; encrypt = default governance (docs/security.md), sign = governance-sign.p7s, "
                 "insecure = --insecure. discovery_ms: watchdog start to its first state / first heartbeat echo",
         "encrypt": mode("encrypt"), "sign": mode("sign"), "insecure": mode("insecure"),
+        "ddsperf_scheduling": sys.argv[4],
     },
     "link_bench": {
         "seconds": float(sys.argv[3]),
@@ -132,6 +157,8 @@ out = {
         "controller_wake_latency_us": c.get("wake_latency_us"),
     },
 }
+for m in ("encrypt", "sign", "insecure"):
+    out["security"][m]["ratio_vs_ddsperf"] = versus(out["security"][m])
 json.dump(out, open(sys.argv[2], "w"), indent=2)
 for m in ("encrypt", "sign", "insecure"):
     r = out["security"][m]
@@ -144,6 +171,15 @@ for m in ("encrypt", "sign", "insecure"):
     if r["ddsperf_rtt_us"]:
         dp = r["ddsperf_rtt_us"]
         print(f"[bench/link] ddsperf ({m:8s}) rtt us: p50 {dp['p50']:.0f} p99 {dp['p99']:.0f} max {dp['max']:.0f}", file=sys.stderr)
+    if r["rtt_hops_us"]:
+        h = r["rtt_hops_us"]
+        print(f"[bench/link] hops    ({m:8s}) p50/p99 us: heartbeat in {h['heartbeat_in']['p50']:.0f}/{h['heartbeat_in']['p99']:.0f}, "
+              f"state out {h['state_out']['p50']:.0f}/{h['state_out']['p99']:.0f} (of it the writer hand-off "
+              f"{(r['controller_state_handoff_us'] or {}).get('p50', 0):.0f}/{(r['controller_state_handoff_us'] or {}).get('p99', 0):.0f}), "
+              f"watchdog wake {h['watchdog_wake']['p50']:.0f}/{h['watchdog_wake']['p99']:.0f}", file=sys.stderr)
+    if r["ratio_vs_ddsperf"]:
+        q = r["ratio_vs_ddsperf"]
+        print(f"[bench/link] ours / ddsperf ({m}): p50 {q['p50']:.1f}x p99 {q['p99']:.1f}x (target 2x: {'met' if q['met'] else 'not met'})", file=sys.stderr)
 for k in ("ddsperf_rtt_us", "ddsperf_rtt_us_saturated"):
     d = out[k]
     if d:

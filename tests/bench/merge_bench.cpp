@@ -186,6 +186,45 @@ void print_scale(const json& s) {
 
 }  // namespace
 
+// bench_jitter: the controller loop's wake-up beside the raw clock_nanosleep loop of the same run,
+// and their ratio (issue 15: p99.9 with DDS active within 2x of the raw loop, 0 overruns).
+json jitter_section(const json& benches) {
+  json out = json::object();
+  for (const auto& [key, prefix] : std::vector<std::pair<const char*, std::string>>{
+           {"raw_clock_nanosleep", "BM_RawClockNanosleep/"},
+           {"controller_alone", "BM_ControllerJitter/"},
+           {"controller_with_watchdog", "BM_ControllerJitterWithWatchdog/"}}) {
+    for (const auto& b : benches) {
+      if (b.value("name", "").rfind(prefix, 0) != 0 || b.contains("error_occurred")) continue;
+      json f;
+      for (const char* k : {"wake_p50_us", "wake_p99_us", "wake_p999_us", "wake_max_us", "overruns",
+                            "cycles", "duration_s", "sched_fifo", "rtt_p50_us", "rtt_p99_us",
+                            "heartbeats_received", "states_received"}) {
+        if (b.contains(k)) f[k] = b[k];
+      }
+      out[key] = f;
+    }
+  }
+  if (!out.contains("raw_clock_nanosleep") || !out.contains("controller_with_watchdog")) {
+    return out;
+  }
+  const json& raw = out["raw_clock_nanosleep"];
+  const json& dds = out["controller_with_watchdog"];
+  json r;
+  for (const char* k : {"wake_p50_us", "wake_p99_us", "wake_p999_us", "wake_max_us"}) {
+    r[k] = number_or_null(ratio(dds, raw, k));
+  }
+  out["ratio_with_watchdog_vs_raw"] = r;
+  const double p999 = ratio(dds, raw, "wake_p999_us");
+  const double overruns = dds.value("overruns", 0.0);
+  out["target"] = {{"p999_ratio_max", 2.0},
+                   {"p999_ratio", number_or_null(p999)},
+                   {"overruns_with_watchdog", overruns},
+                   {"duration_s", dds.value("duration_s", 0.0)},
+                   {"met", p999 > 0 && p999 <= 2.0 && overruns == 0}};
+  return out;
+}
+
 int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr, "usage: %s OUT.json BENCH_JSON...\n", argv[0]);
@@ -319,6 +358,9 @@ int main(int argc, char** argv) {
                                 {"cpu_max_us", v("cpu_max_us")},
                                 {"met", v("cpu_p99_us") < 250.0 && v("cpu_max_us") < 1000.0}};
     }
+  }
+  if (out["benchmarks"].contains("bench_jitter")) {
+    out["controller_wake_us"] = jitter_section(out["benchmarks"]["bench_jitter"]);
   }
   if (out["benchmarks"].contains("bench_scale")) {
     json sc = scale_section(out["benchmarks"]["bench_scale"]);
