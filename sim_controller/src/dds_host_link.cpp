@@ -4,6 +4,8 @@
 #include "vigil/core/fixed_fifo.hpp"
 #include "vigil/wire/writer_identity.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <semaphore.h>
 
 #include <algorithm>
@@ -136,19 +138,60 @@ struct DdsHostLink::Impl {
   std::uint64_t write_errors = 0;   ///< guarded by tx_stats_mutex
   StateWriteTiming state_timing{};  ///< guarded by tx_stats_mutex
 
+  // Pre-wake: states leave at a steady period, so the writer thread wakes on its own timer
+  // kPrewakeNs before the next one is due and spins (at most kPrewakeSpinMaxNs) until publish()
+  // has put it in the ring: the state does not wait for the thread's wake-up (docs/link.md,
+  // "Where the round trip goes"). It spins one priority below Cyclone's threads, never in their
+  // way.
+  static constexpr std::int64_t kPrewakeNs = 200'000;
+  static constexpr std::int64_t kPrewakeSpinMaxNs = 2'000'000;
+  std::atomic<std::int64_t> next_state_ns{0};  ///< publish(): when the next state is expected
+  std::int64_t last_state_nominal_ns = -1;     ///< loop thread only
+  std::uint64_t prewake_spins = 0, prewake_misses = 0;  ///< guarded by tx_stats_mutex
+
+  /// Sleeps until `until` or a post; false when the time ran out.
+  bool wait_until(std::int64_t until) {
+    const timespec ts{static_cast<time_t>(until / 1'000'000'000),
+                      static_cast<long>(until % 1'000'000'000)};
+    for (;;) {
+      if (sem_clockwait(&tx_sem, CLOCK_MONOTONIC, &ts) == 0) return true;
+      if (errno != EINTR) return false;
+    }
+  }
+  /// Spins until the ring holds something, the writer stops, or `end`.
+  void spin_for_state(std::int64_t end) {
+    while (tx_ring.size() == 0 && !tx_stop.load(std::memory_order_relaxed) && mono_ns() < end) {
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#endif
+    }
+    const std::lock_guard<std::mutex> lock(tx_stats_mutex);
+    ++prewake_spins;
+    if (tx_ring.size() == 0) ++prewake_misses;
+  }
+  /// True when the thread runs SCHED_FIFO (now one below Cyclone's threads). Without real-time
+  /// scheduling a spin would compete with the loop for the CPU: no pre-wake then.
+  static bool below_cyclone_threads() {
+    int policy = 0;
+    sched_param sp{};
+    if (pthread_getschedparam(pthread_self(), &policy, &sp) != 0 || policy != SCHED_FIFO) {
+      return false;
+    }
+    if (sp.sched_priority <= 1) return false;
+    --sp.sched_priority;
+    return pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+  }
   void writer_main() {
+    const bool prewake_enabled = below_cyclone_threads();
     TxOffer o;
     TxItem item;
     for (;;) {
-      const std::int64_t next = tx.next_release_ns();
       const std::int64_t now0 = mono_ns();
-      std::int64_t until = std::min(next, now0 + 100'000'000);
-      if (until > now0) {
-        timespec ts{static_cast<time_t>(until / 1'000'000'000),
-                    static_cast<long>(until % 1'000'000'000)};
-        while (sem_clockwait(&tx_sem, CLOCK_MONOTONIC, &ts) != 0 && errno == EINTR) {
-        }
-      }
+      std::int64_t until = std::min(tx.next_release_ns(), now0 + 100'000'000);
+      const std::int64_t prewake = next_state_ns.load(std::memory_order_relaxed) - kPrewakeNs;
+      const bool spin = prewake_enabled && prewake > now0 && prewake < until;
+      if (spin) until = prewake;
+      if (until > now0 && !wait_until(until) && spin) spin_for_state(prewake + kPrewakeSpinMaxNs);
       const bool stopping = tx_stop.load(std::memory_order_acquire);
       while (tx_ring.pop(o)) tx.offer(o.item, o.t_ns);
       const std::uint64_t errors = write_due(item);
@@ -641,8 +684,7 @@ void DdsHostLink::poll(
   }
 }
 
-std::uint32_t DdsHostLink::publish(std::int64_t /*now_ns*/,
-                                   const firmware::StepOutput& out) noexcept {
+std::uint32_t DdsHostLink::publish(std::int64_t now_ns, const firmware::StepOutput& out) noexcept {
   Impl& m = *impl_;
   const std::int64_t t = mono_ns();
   for (const fw::Ack& a : out.acks) {
@@ -683,6 +725,11 @@ std::uint32_t DdsHostLink::publish(std::int64_t /*now_ns*/,
     else
       m.tx_ring_overflow.fetch_add(1, std::memory_order_relaxed);
     published = s.seq;  // numbered even if the ring was full: an echo of it cannot come, no harm
+    // The next state is due one state period (in the loop's nominal time) after this one.
+    const std::int64_t period = m.last_state_nominal_ns >= 0 ? now_ns - m.last_state_nominal_ns : 0;
+    m.last_state_nominal_ns = now_ns;
+    m.next_state_ns.store(period > 0 && period <= 1'000'000'000 ? t + period : 0,
+                          std::memory_order_relaxed);
   }
   sem_post(&m.tx_sem);  // never blocks; wakes the writer thread
   return published;
@@ -710,7 +757,10 @@ DdsLinkCounters DdsHostLink::counters() const noexcept {
 
 StateWriteTiming DdsHostLink::state_write_timing() const {
   const std::lock_guard<std::mutex> lock(impl_->tx_stats_mutex);
-  return impl_->state_timing;
+  StateWriteTiming t = impl_->state_timing;
+  t.prewake_spins = impl_->prewake_spins;
+  t.prewake_misses = impl_->prewake_misses;
+  return t;
 }
 
 const wire::DdsConfig& DdsHostLink::dds_config() const noexcept { return impl_->dds_config; }
@@ -801,6 +851,7 @@ std::string link_report_json(const DdsHostLink& link) {
   const StateWriteTiming w = link.state_write_timing();
   j["state_handoff_us"] = percentiles_us(w.handoff);
   j["state_write_us"] = percentiles_us(w.write);
+  j["state_prewake"] = {{"spins", w.prewake_spins}, {"misses", w.prewake_misses}};
   return j.dump();
 }
 

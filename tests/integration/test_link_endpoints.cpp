@@ -2,8 +2,10 @@
 // states flow, the round trip excludes the controller's cycle wait, duplicates / reordered /
 // stale messages are dropped by sequence number, a restarted watchdog is renumbered, requests
 // are acknowledged with the PC's sequence, and poll()/publish() allocate nothing.
-// Domains 210..216, 116..117 and 128 (one per test: ctest may run them in parallel).
+// Domains 210..216, 116..117, 128 and 129 (one per test: ctest may run them in parallel).
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <atomic>
 #include <chrono>
@@ -515,4 +517,49 @@ TEST_F(LinkEndpoints, RoundTripSplitsIntoHopsThatAddUpToIt) {
   EXPECT_EQ(wt.write.count(), wt.handoff.count());
   EXPECT_LE(wt.handoff.percentile_ns(0.5), hops.state_out.max_ns())
       << "the hand-off to the writer thread is part of the state's way out";
+}
+
+TEST_F(LinkEndpoints, WriterThreadPreWakesForTheNextStateAndGivesUpWhenNoneComes) {
+  // Domain 129. States every 32 ms: the writer thread wakes on its own timer before each and
+  // waits for it in the ring. When the loop stops publishing, the spin ends at its bound. The
+  // pre-wake needs SCHED_FIFO (as vigil-controller's --rt-priority gives the link's threads):
+  // this thread gets it before the link exists, so that Cyclone's threads and the writer inherit
+  // it.
+  sched_param fifo{};
+  fifo.sched_priority = 20;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &fifo) != 0) {
+    GTEST_SKIP() << "needs SCHED_FIFO (root or CAP_SYS_NICE) for the writer thread's pre-wake";
+  }
+  struct Restore {
+    ~Restore() {
+      sched_param other{};
+      (void)pthread_setschedparam(pthread_self(), SCHED_OTHER, &other);
+    }
+  } restore;
+  auto c = make_controller(129);
+  auto w = make_watchdog(129);
+  ASSERT_TRUE(c && w);
+  ASSERT_TRUE(connect(*c, *w));
+  Run r;
+  drive(*c, w.get(), 1.0, r);
+  // Every state is written (the writer may be behind on a loaded machine: bounded wait).
+  const auto all_written = [&] {
+    for (int i = 0; i < 200; ++i) {
+      if (c->state_write_timing().handoff.count() >= c->counters().states_published) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  };
+  EXPECT_TRUE(all_written());
+  const sim::StateWriteTiming during = c->state_write_timing();
+  EXPECT_GT(during.prewake_spins, 0u) << "the writer woke ahead of the states";
+  EXPECT_GT(during.prewake_spins, during.prewake_misses) << "and found states by spinning";
+  // No publish(): the pre-wake that was armed finds nothing and gives up (bounded spin).
+  for (int i = 0; i < 200 && c->state_write_timing().prewake_misses == during.prewake_misses; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const sim::StateWriteTiming after = c->state_write_timing();
+  EXPECT_EQ(after.prewake_misses, during.prewake_misses + 1);
+  EXPECT_EQ(after.prewake_spins, during.prewake_spins + 1) << "one pre-wake per expected state";
+  drive(*c, w.get(), 0.3, r);  // publishing again: written as before
+  EXPECT_TRUE(all_written());
 }

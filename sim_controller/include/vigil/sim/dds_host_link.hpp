@@ -77,6 +77,8 @@ struct DdsLinkCounters {
 struct StateWriteTiming {
   LatencyHistogram handoff;  ///< publish() -> the writer thread's dds_write (wake-up, tx delay)
   LatencyHistogram write;    ///< dds_write of one state (serialise, protect, send)
+  std::uint64_t prewake_spins = 0;   ///< the thread woke on its timer to wait for a state
+  std::uint64_t prewake_misses = 0;  ///< ... and none came within the spin limit
 };
 
 class DdsHostLink final : public HostLink {
