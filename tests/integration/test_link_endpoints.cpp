@@ -115,6 +115,14 @@ class LinkEndpoints : public ::testing::Test {
       std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
   }
+  /// Both endpoints on `domain`, discovered each other, then driven for `seconds`.
+  static bool run_pair(std::uint32_t domain, Endpoints& e, double seconds, Run& r) {
+    e.controller = make_controller(domain);
+    e.watchdog = make_watchdog(domain);
+    if (!e.controller || !e.watchdog || !connect(*e.controller, *e.watchdog)) return false;
+    drive(*e.controller, e.watchdog.get(), seconds, r);
+    return true;
+  }
   /// Until both sides have discovered each other (bounded).
   static bool connect(sim::DdsHostLink& c, link::WatchdogLink& w) {
     for (int i = 0; i < 400; ++i) {
@@ -492,12 +500,11 @@ TEST_F(LinkEndpoints, HeartbeatsCarryTheDecisionInTheFirmwaresNumbering) {
 TEST_F(LinkEndpoints, RoundTripSplitsIntoHopsThatAddUpToIt) {
   // Domain 128. One process, one clock: heartbeat send -> controller listener, controller
   // publish -> watchdog listener, watchdog listener -> the take; per echo they sum to its RTT.
-  auto c = make_controller(128);
-  auto w = make_watchdog(128);
-  ASSERT_TRUE(c && w);
-  ASSERT_TRUE(connect(*c, *w));
+  Endpoints e;
   Run r;
-  drive(*c, w.get(), 1.6, r);
+  ASSERT_TRUE(run_pair(128, e, 1.6, r));
+  const auto& c = e.controller;
+  const auto& w = e.watchdog;
   const LatencyHistogram& rtt = w->rtt();
   const link::RttHops& hops = w->rtt_hops();
   ASSERT_GT(rtt.count(), 30u);
@@ -536,12 +543,11 @@ TEST_F(LinkEndpoints, WriterThreadPreWakesForTheNextStateAndGivesUpWhenNoneComes
       (void)pthread_setschedparam(pthread_self(), SCHED_OTHER, &other);
     }
   } restore;
-  auto c = make_controller(129);
-  auto w = make_watchdog(129);
-  ASSERT_TRUE(c && w);
-  ASSERT_TRUE(connect(*c, *w));
+  Endpoints e;
   Run r;
-  drive(*c, w.get(), 1.0, r);
+  ASSERT_TRUE(run_pair(129, e, 1.0, r));
+  const auto& c = e.controller;
+  const auto& w = e.watchdog;
   // Every state is written (the writer may be behind on a loaded machine: bounded wait).
   const auto all_written = [&] {
     for (int i = 0; i < 200; ++i) {
