@@ -2,8 +2,10 @@
 // states flow, the round trip excludes the controller's cycle wait, duplicates / reordered /
 // stale messages are dropped by sequence number, a restarted watchdog is renumbered, requests
 // are acknowledged with the PC's sequence, and poll()/publish() allocate nothing.
-// Domains 210..216 and 116..117 (one per test: ctest may run them in parallel).
+// Domains 210..216, 116..117, 128 and 129 (one per test: ctest may run them in parallel).
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <atomic>
 #include <chrono>
@@ -112,6 +114,14 @@ class LinkEndpoints : public ::testing::Test {
       }
       std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
+  }
+  /// Both endpoints on `domain`, discovered each other, then driven for `seconds`.
+  static bool run_pair(std::uint32_t domain, Endpoints& e, double seconds, Run& r) {
+    e.controller = make_controller(domain);
+    e.watchdog = make_watchdog(domain);
+    if (!e.controller || !e.watchdog || !connect(*e.controller, *e.watchdog)) return false;
+    drive(*e.controller, e.watchdog.get(), seconds, r);
+    return true;
   }
   /// Until both sides have discovered each other (bounded).
   static bool connect(sim::DdsHostLink& c, link::WatchdogLink& w) {
@@ -485,4 +495,77 @@ TEST_F(LinkEndpoints, HeartbeatsCarryTheDecisionInTheFirmwaresNumbering) {
     drive(*c, nullptr, 0.4, r);
   }
   expect_increasing(r.inbox);
+}
+
+TEST_F(LinkEndpoints, RoundTripSplitsIntoHopsThatAddUpToIt) {
+  // Domain 128. One process, one clock: heartbeat send -> controller listener, controller
+  // publish -> watchdog listener, watchdog listener -> the take; per echo they sum to its RTT.
+  Endpoints e;
+  Run r;
+  ASSERT_TRUE(run_pair(128, e, 1.6, r));
+  const auto& c = e.controller;
+  const auto& w = e.watchdog;
+  const LatencyHistogram& rtt = w->rtt();
+  const link::RttHops& hops = w->rtt_hops();
+  ASSERT_GT(rtt.count(), 30u);
+  EXPECT_EQ(hops.heartbeat_in.count(), rtt.count());
+  EXPECT_EQ(hops.state_out.count(), rtt.count());
+  EXPECT_EQ(hops.watchdog_wake.count(), rtt.count());
+  const double sum =
+      hops.heartbeat_in.mean_ns() + hops.state_out.mean_ns() + hops.watchdog_wake.mean_ns();
+  EXPECT_NEAR(sum, rtt.mean_ns(), 1.0) << "the hops of each echo add up to its round trip";
+  EXPECT_GT(hops.heartbeat_in.min_ns(), 0) << "a heartbeat needs time to reach the controller";
+  EXPECT_GT(hops.state_out.min_ns(), 0) << "a state needs time to reach the watchdog";
+  // The controller's writer thread timed every state it wrote (the last may still be queued).
+  const sim::StateWriteTiming wt = c->state_write_timing();
+  const std::uint64_t published = c->counters().states_published;
+  EXPECT_GE(wt.handoff.count() + 1, published);
+  EXPECT_LE(wt.handoff.count(), published);
+  EXPECT_EQ(wt.write.count(), wt.handoff.count());
+  EXPECT_LE(wt.handoff.percentile_ns(0.5), hops.state_out.max_ns())
+      << "the hand-off to the writer thread is part of the state's way out";
+}
+
+TEST_F(LinkEndpoints, WriterThreadPreWakesForTheNextStateAndGivesUpWhenNoneComes) {
+  // Domain 129. States every 32 ms: the writer thread wakes on its own timer before each and
+  // waits for it in the ring. When the loop stops publishing, the spin ends at its bound. The
+  // pre-wake needs SCHED_FIFO (as vigil-controller's --rt-priority gives the link's threads):
+  // this thread gets it before the link exists, so that Cyclone's threads and the writer inherit
+  // it.
+  sched_param fifo{};
+  fifo.sched_priority = 20;
+  if (pthread_setschedparam(pthread_self(), SCHED_FIFO, &fifo) != 0) {
+    GTEST_SKIP() << "needs SCHED_FIFO (root or CAP_SYS_NICE) for the writer thread's pre-wake";
+  }
+  struct Restore {
+    ~Restore() {
+      sched_param other{};
+      (void)pthread_setschedparam(pthread_self(), SCHED_OTHER, &other);
+    }
+  } restore;
+  Endpoints e;
+  Run r;
+  ASSERT_TRUE(run_pair(129, e, 1.0, r));
+  const auto& c = e.controller;
+  const auto& w = e.watchdog;
+  // Every state is written (the writer may be behind on a loaded machine: bounded wait).
+  const auto all_written = [&] {
+    for (int i = 0; i < 200; ++i) {
+      if (c->state_write_timing().handoff.count() >= c->counters().states_published) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  };
+  EXPECT_TRUE(all_written());
+  const sim::StateWriteTiming during = c->state_write_timing();
+  EXPECT_GT(during.prewake_spins, 0u) << "the writer woke ahead of the states";
+  EXPECT_GT(during.prewake_spins, during.prewake_misses) << "and found states by spinning";
+  // No publish(): the pre-wake that was armed finds nothing and gives up (bounded spin).
+  for (int i = 0; i < 200 && c->state_write_timing().prewake_misses == during.prewake_misses; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const sim::StateWriteTiming after = c->state_write_timing();
+  EXPECT_EQ(after.prewake_misses, during.prewake_misses + 1);
+  EXPECT_EQ(after.prewake_spins, during.prewake_spins + 1) << "one pre-wake per expected state";
+  drive(*c, w.get(), 0.3, r);  // publishing again: written as before
+  EXPECT_TRUE(all_written());
 }
