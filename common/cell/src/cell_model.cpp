@@ -114,19 +114,21 @@ struct UrdfLines {
   std::map<std::string, int> link, joint, mesh_by_link;
 };
 
-Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const std::string& xml) {
-  tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
-    return fail(CellError::UrdfParse, where(file, doc.ErrorLineNum()) + ": XML error: " +
-                                          std::string(doc.ErrorStr() ? doc.ErrorStr() : ""));
-  }
-  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
-  if (robot == nullptr)
-    return fail(CellError::UrdfParse, where(file, 1) + ": no <robot> root element");
-  if (robot->FirstChildElement("link") == nullptr) {
-    return fail(CellError::UrdfParse, where(file, robot->GetLineNum()) + ": <robot> has no <link>");
-  }
-  UrdfLines lines;
+// The value under a name, or 0 when absent (a line number 0 means "line unknown").
+int lookup(const std::map<std::string, int>& by_name, const std::string& name) {
+  const auto it = by_name.find(name);
+  return it == by_name.end() ? 0 : it->second;
+}
+
+// The joints of the pre-parse by child link: what the tree checks walk.
+struct JointParents {
+  std::map<std::string, std::string> parent_of;  // child link -> parent link
+  std::map<std::string, std::string> joint_of;   // child link -> joint name
+};
+
+// Records each <link>'s line and its mesh collisions' lines; names must be present and unique.
+Status<Err> collect_links(const std::filesystem::path& file, const tinyxml2::XMLElement* robot,
+                          UrdfLines& lines) {
   for (const auto* l = robot->FirstChildElement("link"); l != nullptr;
        l = l->NextSiblingElement("link")) {
     const char* name = l->Attribute("name");
@@ -147,88 +149,102 @@ Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const st
       }
     }
   }
-  // Tree structure checked here (with lines) so urdfdom's own failure paths, which leak, are
-  // never taken: unique names, known parent/child links, one parent per link, one root, no cycle.
-  std::map<std::string, std::string> parent_of;  // child link -> parent link
-  std::map<std::string, std::string> joint_of;   // child link -> joint name
-  for (const auto* j = robot->FirstChildElement("joint"); j != nullptr;
-       j = j->NextSiblingElement("joint")) {
-    const char* name = j->Attribute("name");
-    const char* type = j->Attribute("type");
-    const std::string jn = name != nullptr ? name : "";
-    const std::string at = where(file, j->GetLineNum());
-    if (jn.empty()) return fail(CellError::UrdfParse, at + ": <joint> without a name");
-    if (lines.joint.count(jn) != 0)
-      return fail(CellError::UrdfParse, at + ": duplicate joint '" + jn + "'");
-    lines.joint[jn] = j->GetLineNum();
-    const auto* pe = j->FirstChildElement("parent");
-    const auto* ce = j->FirstChildElement("child");
-    const char* pl = pe != nullptr ? pe->Attribute("link") : nullptr;
-    const char* cl = ce != nullptr ? ce->Attribute("link") : nullptr;
-    if (pl == nullptr || cl == nullptr) {
+  return {};
+}
+
+// Vigil supports fixed, revolute, continuous and prismatic joints; `at` is "file:line".
+Status<Err> check_joint_type(const std::string& at, const std::string& joint, const char* type) {
+  const std::string t = type != nullptr ? type : "";
+  if (t == "planar" || t == "floating") {
+    return fail(CellError::UrdfStructure,
+                at + ": joint '" + joint + "' has type '" + t +
+                    "': Vigil supports fixed, revolute, continuous and prismatic joints");
+  }
+  if (t != "fixed" && t != "revolute" && t != "continuous" && t != "prismatic") {
+    return fail(CellError::UrdfParse, at + ": joint '" + joint + "' has unknown type '" + t + "'");
+  }
+  return {};
+}
+
+// One <joint>: a unique name, known parent and child links, one parent per link, a known type.
+Status<Err> collect_joint(const std::filesystem::path& file, const tinyxml2::XMLElement* j,
+                          UrdfLines& lines, JointParents& tree) {
+  const char* name = j->Attribute("name");
+  const std::string jn = name != nullptr ? name : "";
+  const std::string at = where(file, j->GetLineNum());
+  if (jn.empty()) return fail(CellError::UrdfParse, at + ": <joint> without a name");
+  if (lines.joint.count(jn) != 0)
+    return fail(CellError::UrdfParse, at + ": duplicate joint '" + jn + "'");
+  lines.joint[jn] = j->GetLineNum();
+  const auto* pe = j->FirstChildElement("parent");
+  const auto* ce = j->FirstChildElement("child");
+  const char* pl = pe != nullptr ? pe->Attribute("link") : nullptr;
+  const char* cl = ce != nullptr ? ce->Attribute("link") : nullptr;
+  if (pl == nullptr || cl == nullptr) {
+    return fail(CellError::UrdfParse,
+                at + ": joint '" + jn + "' needs <parent link=...> and <child link=...>");
+  }
+  for (const char* ln : {pl, cl}) {
+    if (lines.link.count(ln) == 0) {
       return fail(CellError::UrdfParse,
-                  at + ": joint '" + jn + "' needs <parent link=...> and <child link=...>");
-    }
-    for (const char* ln : {pl, cl}) {
-      if (lines.link.count(ln) == 0) {
-        return fail(CellError::UrdfParse,
-                    at + ": joint '" + jn + "' names unknown link '" + ln + "'");
-      }
-    }
-    if (parent_of.count(cl) != 0) {
-      return fail(CellError::UrdfParse, at + ": link '" + std::string(cl) +
-                                            "' has two parent joints ('" + joint_of[cl] +
-                                            "' and '" + jn + "')");
-    }
-    parent_of[cl] = pl;
-    joint_of[cl] = jn;
-    const std::string t = type != nullptr ? type : "";
-    if (t == "planar" || t == "floating") {
-      return fail(CellError::UrdfStructure,
-                  where(file, j->GetLineNum()) + ": joint '" + jn + "' has type '" + t +
-                      "': Vigil supports fixed, revolute, continuous and prismatic joints");
-    }
-    if (t != "fixed" && t != "revolute" && t != "continuous" && t != "prismatic") {
-      return fail(CellError::UrdfParse, where(file, j->GetLineNum()) + ": joint '" + jn +
-                                            "' has unknown type '" + t + "'");
+                  at + ": joint '" + jn + "' names unknown link '" + ln + "'");
     }
   }
+  if (tree.parent_of.count(cl) != 0) {
+    return fail(CellError::UrdfParse, at + ": link '" + std::string(cl) +
+                                          "' has two parent joints ('" + tree.joint_of[cl] +
+                                          "' and '" + jn + "')");
+  }
+  tree.parent_of[cl] = pl;
+  tree.joint_of[cl] = jn;
+  return check_joint_type(at, jn, j->Attribute("type"));
+}
+
+// Every link has a parent joint: the joints form a cycle. Names the joint (and its line) that
+// closes it, walking up from the first link in document order.
+Err cycle_error(const std::filesystem::path& file, const tinyxml2::XMLElement* robot,
+                const UrdfLines& lines, const JointParents& tree) {
+  std::string at = robot->FirstChildElement("link")->Attribute("name");
+  std::set<std::string> seen;
+  while (seen.insert(at).second) at = tree.parent_of.at(at);
+  const std::string& jn = tree.joint_of.at(at);
+  return fail(CellError::UrdfParse, where(file, lookup(lines.joint, jn)) + ": joint '" + jn +
+                                        "' closes a cycle of joints through link '" + at +
+                                        "': the link tree has no root link");
+}
+
+// More than one link without a parent: points at the root that comes second in the file.
+Err roots_error(const std::filesystem::path& file, const UrdfLines& lines,
+                const std::vector<std::string>& roots) {
+  std::string list;
+  for (const auto& r : roots) list += (list.empty() ? "" : ", ") + r;
+  int first_line = lookup(lines.link, roots[0]);
+  for (const auto& r : roots) first_line = std::min(first_line, lookup(lines.link, r));
+  int stray = 0;
+  for (const auto& r : roots) {
+    const int l = lookup(lines.link, r);
+    if (l != first_line && (stray == 0 || l < stray)) stray = l;
+  }
+  return fail(CellError::UrdfParse, where(file, stray) +
+                                        ": the link tree needs exactly one root link, found " +
+                                        std::to_string(roots.size()) + ": " + list);
+}
+
+// Checked here (with lines) so urdfdom's own failure paths, which leak, are never taken: one
+// root, and every link reaches it (no cycle).
+Status<Err> check_one_root(const std::filesystem::path& file, const tinyxml2::XMLElement* robot,
+                           const UrdfLines& lines, const JointParents& tree) {
   std::vector<std::string> roots;
   for (const auto& [ln, line] : lines.link) {
-    if (parent_of.count(ln) == 0) roots.push_back(ln);
+    if (tree.parent_of.count(ln) == 0) roots.push_back(ln);
   }
-  if (roots.empty()) {
-    // Every link has a parent joint: the joints form a cycle. Name the joint (and its line)
-    // that closes it, walking up from the first link in document order.
-    const tinyxml2::XMLElement* first = robot->FirstChildElement("link");
-    std::string at = first->Attribute("name");
-    std::set<std::string> seen;
-    while (seen.insert(at).second) at = parent_of[at];
-    const std::string& jn = joint_of[at];
-    return fail(CellError::UrdfParse, where(file, lines.joint[jn]) + ": joint '" + jn +
-                                          "' closes a cycle of joints through link '" + at +
-                                          "': the link tree has no root link");
-  }
-  if (roots.size() != 1) {
-    std::string list;
-    for (const auto& r : roots) list += (list.empty() ? "" : ", ") + r;
-    // The root that comes second in the file is the stray one: point at it.
-    int first_line = lines.link[roots[0]];
-    for (const auto& r : roots) first_line = std::min(first_line, lines.link[r]);
-    int stray = 0;
-    for (const auto& r : roots) {
-      const int l = lines.link[r];
-      if (l != first_line && (stray == 0 || l < stray)) stray = l;
-    }
-    return fail(CellError::UrdfParse, where(file, stray) +
-                                          ": the link tree needs exactly one root link, found " +
-                                          std::to_string(roots.size()) + ": " + list);
-  }
-  for (const auto& [ln, line] : lines.link) {  // every link must reach the root (no cycle)
+  if (roots.empty()) return cycle_error(file, robot, lines, tree);
+  if (roots.size() != 1) return roots_error(file, lines, roots);
+  for (const auto& [ln, line] : lines.link) {
     std::string at = ln;
     std::size_t steps = 0;
-    while (parent_of.count(at) != 0 && steps <= lines.link.size()) {
-      at = parent_of[at];
+    while (tree.parent_of.count(at) != 0 && steps <= lines.link.size()) {
+      at = tree.parent_of.at(at);
       ++steps;
     }
     if (at != roots[0]) {
@@ -236,6 +252,29 @@ Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const st
                                             "' is in a cycle of joints, not below the root");
     }
   }
+  return {};
+}
+
+Result<UrdfLines, Err> preparse_urdf(const std::filesystem::path& file, const std::string& xml) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) {
+    return fail(CellError::UrdfParse, where(file, doc.ErrorLineNum()) + ": XML error: " +
+                                          std::string(doc.ErrorStr() ? doc.ErrorStr() : ""));
+  }
+  const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr)
+    return fail(CellError::UrdfParse, where(file, 1) + ": no <robot> root element");
+  if (robot->FirstChildElement("link") == nullptr) {
+    return fail(CellError::UrdfParse, where(file, robot->GetLineNum()) + ": <robot> has no <link>");
+  }
+  UrdfLines lines;
+  if (auto s = collect_links(file, robot, lines); !s) return s.error();
+  JointParents tree;
+  for (const auto* j = robot->FirstChildElement("joint"); j != nullptr;
+       j = j->NextSiblingElement("joint")) {
+    if (auto s = collect_joint(file, j, lines, tree); !s) return s.error();
+  }
+  if (auto s = check_one_root(file, robot, lines, tree); !s) return s.error();
   return lines;
 }
 
@@ -371,312 +410,366 @@ CellResult load_cell(const std::filesystem::path& dir) {
   return load_cell(urdf, std::filesystem::exists(srdf, ec) ? srdf : std::filesystem::path());
 }
 
-CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem::path& srdf_in) {
-  std::error_code ec;
-  const std::filesystem::path urdf_file = std::filesystem::absolute(urdf_in, ec);
-  const std::filesystem::path srdf_file =
-      srdf_in.empty() ? srdf_in : std::filesystem::absolute(srdf_in, ec);
-  auto text = read_text_file(urdf_file, kMaxCellFileBytes);
+namespace {
+
+// The cell's files and the pre-parse's line numbers: what the loader's steps name in errors.
+struct Source {
+  std::filesystem::path urdf_file, srdf_file;
+  UrdfLines lines;
+  [[nodiscard]] std::string at_link(const std::string& name) const {
+    return where(urdf_file, lookup(lines.link, name));
+  }
+  [[nodiscard]] std::string at_joint(const std::string& name) const {
+    return where(urdf_file, lookup(lines.joint, name));
+  }
+};
+
+// The URDF's text; the SRDF is only checked for being readable here, so a bad SRDF path fails
+// fast, whatever the URDF holds.
+Result<std::string, Err> read_urdf_text(const Source& src) {
+  auto text = read_text_file(src.urdf_file, kMaxCellFileBytes);
   if (!text) return fail(CellError::FileNotFound, "URDF " + text.error().message);
-  if (!srdf_file.empty()) {
-    // Checked before the URDF is parsed: a bad SRDF path fails fast, whatever the URDF holds.
-    auto srdf_text = read_text_file(srdf_file, kMaxCellFileBytes);
+  if (!src.srdf_file.empty()) {
+    auto srdf_text = read_text_file(src.srdf_file, kMaxCellFileBytes);
     if (!srdf_text) return fail(CellError::FileNotFound, "SRDF " + srdf_text.error().message);
   }
-  const std::string& xml = *text;
+  return std::move(text).value();
+}
 
-  auto lines_r = preparse_urdf(urdf_file, xml);
-  if (!lines_r) return lines_r.error();
-  const UrdfLines& lines = lines_r.value();
-
+// urdfdom's model, with its console messages captured into the error.
+Result<urdf::ModelInterfaceSharedPtr, Err> parse_urdfdom(const std::filesystem::path& urdf_file,
+                                                         const std::string& xml) {
   urdf::ModelInterfaceSharedPtr model;
-  {
-    CaptureOutput capture;
-    std::string thrown;
-    try {
-      model = urdf::parseURDF(xml);
-    } catch (const std::exception& e) {  // urdfdom may throw on malformed numbers
-      thrown = e.what();
-    } catch (...) {
-      thrown = "unknown exception";
-    }
-    if (!model) {
-      if (!thrown.empty()) {
-        return fail(CellError::UrdfParse,
-                    urdf_file.string() + ": urdfdom rejected the model: " + thrown +
-                        (capture.text().empty() ? "" : "; " + capture.text()));
-      }
-      return fail(CellError::UrdfParse,
-                  urdf_file.string() + ": urdfdom rejected the model: " +
-                      (capture.text().empty() ? "(no message)" : capture.text()));
-    }
-    if (capture.errors()) {
-      return fail(
-          CellError::UrdfParse,
-          urdf_file.string() + ": urdfdom dropped elements it could not parse: " + capture.text());
-    }
+  CaptureOutput capture;
+  std::string thrown;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {  // urdfdom may throw on malformed numbers
+    thrown = e.what();
+  } catch (...) {
+    thrown = "unknown exception";
   }
-
-  auto srdf_r = parse_srdf(srdf_file);
-  if (!srdf_r) return srdf_r.error();
-  const SrdfData& srdf = srdf_r.value();
-
-  CellModel cell;
-  cell.name = model->getName();
-  cell.urdf_file = urdf_file;
-  cell.srdf_file = srdf_file;
-
-  // Links in breadth-first (topological) order from the root.
-  urdf::LinkConstSharedPtr root = model->getRoot();
-  if (!root) return fail(CellError::UrdfStructure, urdf_file.string() + ": no root link");
-  std::vector<urdf::LinkConstSharedPtr> order{root};
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    for (const auto& child : order[i]->child_links) order.push_back(child);
+  if (!model) {
+    if (!thrown.empty()) {
+      return fail(CellError::UrdfParse, urdf_file.string() +
+                                            ": urdfdom rejected the model: " + thrown +
+                                            (capture.text().empty() ? "" : "; " + capture.text()));
+    }
+    return fail(CellError::UrdfParse,
+                urdf_file.string() + ": urdfdom rejected the model: " +
+                    (capture.text().empty() ? "(no message)" : capture.text()));
   }
-  if (order.size() > kMaxLinks) {
-    return fail(CellError::UrdfStructure, urdf_file.string() + ": " + std::to_string(order.size()) +
-                                              " links, Vigil supports at most " +
-                                              std::to_string(kMaxLinks));
+  if (capture.errors()) {
+    return fail(
+        CellError::UrdfParse,
+        urdf_file.string() + ": urdfdom dropped elements it could not parse: " + capture.text());
   }
+  return model;
+}
+
+// Links in breadth-first (topological) order from the root, and each link's index in it.
+struct LinkOrder {
+  std::vector<urdf::LinkConstSharedPtr> order;
   std::map<std::string, int> index;
-  for (std::size_t i = 0; i < order.size(); ++i) index[order[i]->name] = static_cast<int>(i);
-  cell.tree.link_count = order.size();
+};
 
-  auto link_line = [&](const std::string& n) {
-    auto it = lines.link.find(n);
-    return it == lines.link.end() ? 0 : it->second;
-  };
-  auto joint_line = [&](const std::string& n) {
-    auto it = lines.joint.find(n);
-    return it == lines.joint.end() ? 0 : it->second;
-  };
-
-  // Arm chain: SRDF group "arm" or, without one, base_link -> tcp.
-  const std::string chain_base = srdf.chain_base;
-  std::string chain_tip = srdf.chain_tip.empty() ? "tcp" : srdf.chain_tip;
-  const std::string chain_src = srdf.chain_tip.empty()
-                                    ? urdf_file.string() + " (default arm chain base_link -> tcp)"
-                                    : where(srdf_file, srdf.chain_line);
-  if (index.count(chain_base) == 0 || index.count(chain_tip) == 0) {
-    return fail(CellError::UrdfStructure, chain_src + ": arm chain " + chain_base + " -> " +
-                                              chain_tip + " names a link the URDF does not have");
+Result<LinkOrder, Err> link_order(const std::filesystem::path& urdf_file,
+                                  const urdf::ModelInterface& model) {
+  urdf::LinkConstSharedPtr root = model.getRoot();
+  if (!root) return fail(CellError::UrdfStructure, urdf_file.string() + ": no root link");
+  LinkOrder links;
+  links.order.push_back(root);
+  for (std::size_t i = 0; i < links.order.size(); ++i) {
+    for (const auto& child : links.order[i]->child_links) links.order.push_back(child);
   }
-  std::vector<urdf::JointConstSharedPtr> arm_joints;  // base to tip, movable only
-  {
-    std::vector<urdf::JointConstSharedPtr> up;
-    urdf::LinkConstSharedPtr l = order[static_cast<std::size_t>(index[chain_tip])];
-    while (l && l->name != chain_base) {
-      if (!l->parent_joint) {
-        return fail(CellError::UrdfStructure, chain_src + ": link '" + chain_tip +
-                                                  "' is not below '" + chain_base +
-                                                  "' in the URDF tree");
-      }
-      if (l->parent_joint->type != urdf::Joint::FIXED) up.push_back(l->parent_joint);
-      l = l->getParent();
+  if (links.order.size() > kMaxLinks) {
+    return fail(CellError::UrdfStructure,
+                urdf_file.string() + ": " + std::to_string(links.order.size()) +
+                    " links, Vigil supports at most " + std::to_string(kMaxLinks));
+  }
+  for (std::size_t i = 0; i < links.order.size(); ++i) {
+    links.index[links.order[i]->name] = static_cast<int>(i);
+  }
+  return links;
+}
+
+// The arm: its chain's end links, where the chain was named, and its movable joints base to tip.
+struct ArmChain {
+  std::string base, tip, named_at;
+  std::vector<urdf::JointConstSharedPtr> joints;
+};
+
+// The movable joints from the chain's tip up to its base, in base-to-tip order.
+Result<std::vector<urdf::JointConstSharedPtr>, Err> chain_joints(const ArmChain& chain,
+                                                                 const LinkOrder& links) {
+  std::vector<urdf::JointConstSharedPtr> up;
+  urdf::LinkConstSharedPtr l =
+      links.order[static_cast<std::size_t>(lookup(links.index, chain.tip))];
+  while (l && l->name != chain.base) {
+    if (!l->parent_joint) {
+      return fail(CellError::UrdfStructure, chain.named_at + ": link '" + chain.tip +
+                                                "' is not below '" + chain.base +
+                                                "' in the URDF tree");
     }
-    arm_joints.assign(up.rbegin(), up.rend());
+    if (l->parent_joint->type != urdf::Joint::FIXED) up.push_back(l->parent_joint);
+    l = l->getParent();
   }
-  if (arm_joints.size() != kArmJoints) {
-    return fail(CellError::UrdfStructure, "arm chain is not a Viper-class DH chain: " + chain_base +
-                                              " -> " + chain_tip + " has " +
-                                              std::to_string(arm_joints.size()) +
+  return std::vector<urdf::JointConstSharedPtr>(up.rbegin(), up.rend());
+}
+
+// Arm chain: SRDF group "arm" or, without one, base_link -> tcp; six revolute joints.
+Result<ArmChain, Err> arm_chain(const Source& src, const SrdfData& srdf, const LinkOrder& links) {
+  ArmChain chain;
+  chain.base = srdf.chain_base;
+  chain.tip = srdf.chain_tip.empty() ? "tcp" : srdf.chain_tip;
+  chain.named_at = srdf.chain_tip.empty()
+                       ? src.urdf_file.string() + " (default arm chain base_link -> tcp)"
+                       : where(src.srdf_file, srdf.chain_line);
+  if (links.index.count(chain.base) == 0 || links.index.count(chain.tip) == 0) {
+    return fail(CellError::UrdfStructure, chain.named_at + ": arm chain " + chain.base + " -> " +
+                                              chain.tip + " names a link the URDF does not have");
+  }
+  auto joints = chain_joints(chain, links);
+  if (!joints) return joints.error();
+  chain.joints = std::move(joints).value();
+  if (chain.joints.size() != kArmJoints) {
+    return fail(CellError::UrdfStructure, "arm chain is not a Viper-class DH chain: " + chain.base +
+                                              " -> " + chain.tip + " has " +
+                                              std::to_string(chain.joints.size()) +
                                               " movable joints, expected 6 revolute");
   }
-  for (const auto& j : arm_joints) {
+  for (const auto& j : chain.joints) {
     if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS) {
-      return fail(CellError::UrdfStructure,
-                  where(urdf_file, joint_line(j->name)) +
-                      ": arm chain is not a Viper-class DH chain: joint '" + j->name +
-                      "' is not revolute");
+      return fail(CellError::UrdfStructure, src.at_joint(j->name) +
+                                                ": arm chain is not a Viper-class DH chain: "
+                                                "joint '" +
+                                                j->name + "' is not revolute");
     }
   }
+  return chain;
+}
 
-  // q indices: arm J1..J6, then the other movable joints in tree order.
+// q indices: arm J1..J6, then the other movable joints in tree order.
+Result<std::map<std::string, int>, Err> joint_q_indices(const Source& src, const ArmChain& chain,
+                                                        const LinkOrder& links) {
   std::map<std::string, int> q_of;
-  for (std::size_t i = 0; i < kArmJoints; ++i) q_of[arm_joints[i]->name] = static_cast<int>(i);
+  for (std::size_t i = 0; i < kArmJoints; ++i) q_of[chain.joints[i]->name] = static_cast<int>(i);
   int next_q = static_cast<int>(kArmJoints);
-  for (std::size_t i = 1; i < order.size(); ++i) {
-    const auto& j = order[i]->parent_joint;
+  for (std::size_t i = 1; i < links.order.size(); ++i) {
+    const auto& j = links.order[i]->parent_joint;
     if (!j || j->type == urdf::Joint::FIXED || q_of.count(j->name) != 0) continue;
     if (next_q >= static_cast<int>(kMaxJoints)) {
-      return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": more than " +
+      return fail(CellError::UrdfStructure, src.at_joint(j->name) + ": more than " +
                                                 std::to_string(kMaxJoints) + " movable joints");
     }
     q_of[j->name] = next_q++;
   }
-  cell.tree.dof = static_cast<std::size_t>(next_q);
-  cell.joint_names.assign(cell.tree.dof, "");
-  for (const auto& [n, q] : q_of) cell.joint_names[static_cast<std::size_t>(q)] = n;
+  return q_of;
+}
 
-  // Tree joints and collision shapes.
-  const std::filesystem::path urdf_dir = urdf_file.parent_path();
-  cell.links.resize(order.size());
-  for (std::size_t i = 0; i < order.size(); ++i) {
-    const auto& l = order[i];
+Result<kinematics::JointType, Err> joint_type(const Source& src, const urdf::Joint& j) {
+  switch (j.type) {
+    case urdf::Joint::FIXED:
+      return kinematics::JointType::Fixed;
+    case urdf::Joint::REVOLUTE:
+    case urdf::Joint::CONTINUOUS:
+      return kinematics::JointType::Revolute;
+    case urdf::Joint::PRISMATIC:
+      return kinematics::JointType::Prismatic;
+    default:
+      return fail(CellError::UrdfStructure,
+                  src.at_joint(j.name) + ": joint '" + j.name + "' has an unsupported type");
+  }
+}
+
+// A movable joint's axis, q index, position limits (infinite when continuous) and speed limit.
+Status<Err> movable_joint(const Source& src, const urdf::Joint& j, int q_index,
+                          kinematics::TreeJoint& tj) {
+  const Vec3 axis(j.axis.x, j.axis.y, j.axis.z);
+  const std::string at = src.at_joint(j.name) + ": joint '" + j.name + "'";
+  if (!(axis.norm() > 1e-9) || !axis.allFinite())
+    return fail(CellError::UrdfStructure, at + " has a zero axis");
+  tj.axis = axis.normalized();
+  tj.q_index = static_cast<std::int16_t>(q_index);
+  if (j.type == urdf::Joint::CONTINUOUS) {
+    tj.continuous = true;
+    tj.lower = -std::numeric_limits<Scalar>::infinity();
+    tj.upper = std::numeric_limits<Scalar>::infinity();
+  } else if (j.limits) {
+    tj.lower = j.limits->lower;
+    tj.upper = j.limits->upper;
+    if (!(tj.lower <= tj.upper) || !std::isfinite(tj.lower) || !std::isfinite(tj.upper)) {
+      return fail(CellError::UrdfStructure, at + " needs finite limits with lower <= upper");
+    }
+  }
+  tj.velocity_limit = j.limits ? j.limits->velocity : 0.0;
+  if (!(tj.velocity_limit > 0.0) || !std::isfinite(tj.velocity_limit)) {
+    return fail(CellError::UrdfStructure,
+                at + " needs <limit velocity=\"...\"> above 0 (rad/s or m/s)");
+  }
+  return {};
+}
+
+// The tree joint above link `i` (not the root) of the link order.
+Result<kinematics::TreeJoint, Err> tree_joint(const Source& src, const LinkOrder& links,
+                                              std::size_t i,
+                                              const std::map<std::string, int>& q_of) {
+  const auto& l = links.order[i];
+  const urdf::Joint& j = *l->parent_joint;
+  kinematics::TreeJoint tj;
+  tj.parent_link = static_cast<std::int16_t>(lookup(links.index, l->getParent()->name));
+  tj.child_link = static_cast<std::int16_t>(i);
+  tj.T_parent_joint = to_iso(j.parent_to_joint_origin_transform);
+  auto type = joint_type(src, j);
+  if (!type) return type.error();
+  tj.type = type.value();
+  if (!tj.T_parent_joint.matrix().allFinite()) {
+    return fail(CellError::UrdfStructure,
+                src.at_joint(j.name) + ": joint '" + j.name + "' has a non-finite origin");
+  }
+  if (!(tj.T_parent_joint.translation().cwiseAbs().maxCoeff() <= kMaxCoordinateM)) {
+    return fail(CellError::UrdfStructure, src.at_joint(j.name) + ": joint '" + j.name +
+                                              "' origin is more than kMaxCoordinateM = " +
+                                              std::to_string(kMaxCoordinateM) + " m away");
+  }
+  if (tj.type != kinematics::JointType::Fixed) {
+    if (auto s = movable_joint(src, j, lookup(q_of, j.name), tj); !s) return s.error();
+  }
+  return tj;
+}
+
+// A mesh's file: relative to the URDF's folder, or file://; package:// is not resolved.
+Result<std::filesystem::path, Err> mesh_path(const Source& src, const std::string& link,
+                                             const urdf::Mesh& m) {
+  auto ml = src.lines.mesh_by_link.find(link + "|" + m.filename);
+  const std::string at =
+      ml == src.lines.mesh_by_link.end() ? src.at_link(link) : where(src.urdf_file, ml->second);
+  std::string fn = m.filename;
+  if (fn.rfind("package://", 0) == 0) {
+    return fail(CellError::MeshNotFound, at + ": mesh '" + fn + "' of link '" + link +
+                                             "': package:// paths are not resolved; use a path "
+                                             "relative to the URDF folder");
+  }
+  if (fn.rfind("file://", 0) == 0) fn = fn.substr(7);
+  std::filesystem::path p(fn);
+  if (p.is_relative()) p = src.urdf_file.parent_path() / p;
+  p = p.lexically_normal();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec)) {
+    return fail(CellError::MeshNotFound, at + ": mesh file '" + m.filename + "' of link '" + link +
+                                             "' not found (looked for " + p.string() + ")");
+  }
+  return p;
+}
+
+// The shape kind and dimensions of one collision's URDF geometry.
+Status<Err> shape_geometry(const Source& src, const std::string& link, const urdf::Geometry& g,
+                           ShapeSpec& s) {
+  switch (g.type) {
+    case urdf::Geometry::SPHERE:
+      s.kind = ShapeKind::Sphere;
+      s.radius = static_cast<const urdf::Sphere&>(g).radius;
+      return {};
+    case urdf::Geometry::BOX: {
+      s.kind = ShapeKind::Box;
+      const auto& d = static_cast<const urdf::Box&>(g).dim;
+      s.size = Vec3(d.x, d.y, d.z);
+      return {};
+    }
+    case urdf::Geometry::CYLINDER: {
+      s.kind = ShapeKind::Cylinder;
+      const auto& cy = static_cast<const urdf::Cylinder&>(g);
+      s.radius = cy.radius;
+      s.length = cy.length;
+      return {};
+    }
+    case urdf::Geometry::MESH: {
+      s.kind = ShapeKind::Mesh;
+      const auto& m = static_cast<const urdf::Mesh&>(g);
+      s.mesh_scale = Vec3(m.scale.x, m.scale.y, m.scale.z);
+      auto file = mesh_path(src, link, m);
+      if (!file) return file.error();
+      s.mesh_file = std::move(file).value();
+      return {};
+    }
+    default:
+      return fail(CellError::UrdfStructure,
+                  src.at_link(link) + ": link '" + link + "' has an unsupported geometry");
+  }
+}
+
+bool dimensions_positive(const ShapeSpec& s) {
+  switch (s.kind) {
+    case ShapeKind::Sphere:
+      return std::isfinite(s.radius) && s.radius > 0.0;
+    case ShapeKind::Box:
+      return s.size.allFinite() && s.size.minCoeff() > 0.0;
+    case ShapeKind::Cylinder:
+      return std::isfinite(s.radius) && s.radius > 0.0 && std::isfinite(s.length) && s.length > 0.0;
+    case ShapeKind::Mesh:
+      return s.mesh_scale.allFinite() && s.mesh_scale.cwiseAbs().minCoeff() > 0.0;
+    default:
+      return false;
+  }
+}
+
+// One collision element of `link`: its shape, finite and positive, within kMaxCoordinateM.
+Result<ShapeSpec, Err> collision_shape(const Source& src, const std::string& link,
+                                       const urdf::Collision& c) {
+  ShapeSpec s;
+  s.name = c.name;
+  s.T_link_shape = to_iso(c.origin);
+  if (auto g = shape_geometry(src, link, *c.geometry, s); !g) return g.error();
+  const std::string at = src.at_link(link) + ": link '" + link + "' collision '" + s.name + "'";
+  if (!dimensions_positive(s) || !s.T_link_shape.matrix().allFinite()) {
+    return fail(CellError::UrdfStructure, at + " has a non-positive or non-finite size or origin");
+  }
+  const Scalar extent = std::max(
+      {s.T_link_shape.translation().cwiseAbs().maxCoeff(), s.radius, s.length, s.size.maxCoeff()});
+  if (!(extent <= kMaxCoordinateM)) {
+    return fail(CellError::UrdfStructure, at + " size or origin above kMaxCoordinateM = " +
+                                              std::to_string(kMaxCoordinateM) + " m");
+  }
+  return s;
+}
+
+// Tree joints and collision shapes, link by link in the link order.
+Status<Err> build_links(const Source& src, const LinkOrder& links,
+                        const std::map<std::string, int>& q_of, CellModel& cell) {
+  cell.tree.link_count = links.order.size();
+  cell.links.resize(links.order.size());
+  for (std::size_t i = 0; i < links.order.size(); ++i) {
+    const auto& l = links.order[i];
     cell.links[i].name = l->name;
     if (i > 0) {
-      const auto& j = l->parent_joint;
-      kinematics::TreeJoint tj;
-      tj.parent_link = static_cast<std::int16_t>(index[l->getParent()->name]);
-      tj.child_link = static_cast<std::int16_t>(i);
-      tj.T_parent_joint = to_iso(j->parent_to_joint_origin_transform);
-      Vec3 axis(j->axis.x, j->axis.y, j->axis.z);
-      switch (j->type) {
-        case urdf::Joint::FIXED:
-          tj.type = kinematics::JointType::Fixed;
-          break;
-        case urdf::Joint::REVOLUTE:
-        case urdf::Joint::CONTINUOUS:
-          tj.type = kinematics::JointType::Revolute;
-          break;
-        case urdf::Joint::PRISMATIC:
-          tj.type = kinematics::JointType::Prismatic;
-          break;
-        default:
-          return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) +
-                                                    ": joint '" + j->name +
-                                                    "' has an unsupported type");
-      }
-      if (!tj.T_parent_joint.matrix().allFinite()) {
-        return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" +
-                                                  j->name + "' has a non-finite origin");
-      }
-      if (!(tj.T_parent_joint.translation().cwiseAbs().maxCoeff() <= kMaxCoordinateM)) {
-        return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) + ": joint '" +
-                                                  j->name +
-                                                  "' origin is more than kMaxCoordinateM = " +
-                                                  std::to_string(kMaxCoordinateM) + " m away");
-      }
-      if (tj.type != kinematics::JointType::Fixed) {
-        if (!(axis.norm() > 1e-9) || !axis.allFinite()) {
-          return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) +
-                                                    ": joint '" + j->name + "' has a zero axis");
-        }
-        tj.axis = axis.normalized();
-        tj.q_index = static_cast<std::int16_t>(q_of[j->name]);
-        if (j->type == urdf::Joint::CONTINUOUS) {
-          tj.continuous = true;
-          tj.lower = -std::numeric_limits<Scalar>::infinity();
-          tj.upper = std::numeric_limits<Scalar>::infinity();
-        } else if (j->limits) {
-          tj.lower = j->limits->lower;
-          tj.upper = j->limits->upper;
-          if (!(tj.lower <= tj.upper) || !std::isfinite(tj.lower) || !std::isfinite(tj.upper)) {
-            return fail(CellError::UrdfStructure, where(urdf_file, joint_line(j->name)) +
-                                                      ": joint '" + j->name +
-                                                      "' needs finite limits with lower <= upper");
-          }
-        }
-        tj.velocity_limit = j->limits ? j->limits->velocity : 0.0;
-        if (!(tj.velocity_limit > 0.0) || !std::isfinite(tj.velocity_limit)) {
-          return fail(CellError::UrdfStructure,
-                      where(urdf_file, joint_line(j->name)) + ": joint '" + j->name +
-                          "' needs <limit velocity=\"...\"> above 0 (rad/s or m/s)");
-        }
-      }
-      if (!cell.tree.joints.push_back(tj)) {
-        return fail(CellError::UrdfStructure, urdf_file.string() + ": too many joints");
+      auto tj = tree_joint(src, links, i, q_of);
+      if (!tj) return tj.error();
+      if (!cell.tree.joints.push_back(tj.value())) {
+        return fail(CellError::UrdfStructure, src.urdf_file.string() + ": too many joints");
       }
     }
     for (const auto& c : l->collision_array) {
       if (!c || !c->geometry) continue;
-      ShapeSpec s;
-      s.name = c->name;
-      s.T_link_shape = to_iso(c->origin);
-      switch (c->geometry->type) {
-        case urdf::Geometry::SPHERE: {
-          s.kind = ShapeKind::Sphere;
-          s.radius = std::static_pointer_cast<urdf::Sphere>(c->geometry)->radius;
-          break;
-        }
-        case urdf::Geometry::BOX: {
-          s.kind = ShapeKind::Box;
-          const auto& d = std::static_pointer_cast<urdf::Box>(c->geometry)->dim;
-          s.size = Vec3(d.x, d.y, d.z);
-          break;
-        }
-        case urdf::Geometry::CYLINDER: {
-          s.kind = ShapeKind::Cylinder;
-          const auto cy = std::static_pointer_cast<urdf::Cylinder>(c->geometry);
-          s.radius = cy->radius;
-          s.length = cy->length;
-          break;
-        }
-        case urdf::Geometry::MESH: {
-          s.kind = ShapeKind::Mesh;
-          const auto m = std::static_pointer_cast<urdf::Mesh>(c->geometry);
-          s.mesh_scale = Vec3(m->scale.x, m->scale.y, m->scale.z);
-          std::string fn = m->filename;
-          auto ml = lines.mesh_by_link.find(l->name + "|" + m->filename);
-          const int line = ml == lines.mesh_by_link.end() ? link_line(l->name) : ml->second;
-          if (fn.rfind("package://", 0) == 0) {
-            return fail(CellError::MeshNotFound,
-                        where(urdf_file, line) + ": mesh '" + fn + "' of link '" + l->name +
-                            "': package:// paths are not resolved; use a path "
-                            "relative to the URDF folder");
-          }
-          if (fn.rfind("file://", 0) == 0) fn = fn.substr(7);
-          std::filesystem::path p(fn);
-          if (p.is_relative()) p = urdf_dir / p;
-          p = p.lexically_normal();
-          if (!std::filesystem::is_regular_file(p, ec)) {
-            return fail(CellError::MeshNotFound, where(urdf_file, line) + ": mesh file '" +
-                                                     m->filename + "' of link '" + l->name +
-                                                     "' not found (looked for " + p.string() + ")");
-          }
-          s.mesh_file = p;
-          break;
-        }
-        default:
-          return fail(CellError::UrdfStructure, where(urdf_file, link_line(l->name)) + ": link '" +
-                                                    l->name + "' has an unsupported geometry");
-      }
-      const bool dims_ok = [&] {
-        switch (s.kind) {
-          case ShapeKind::Sphere:
-            return std::isfinite(s.radius) && s.radius > 0.0;
-          case ShapeKind::Box:
-            return s.size.allFinite() && s.size.minCoeff() > 0.0;
-          case ShapeKind::Cylinder:
-            return std::isfinite(s.radius) && s.radius > 0.0 && std::isfinite(s.length) &&
-                   s.length > 0.0;
-          case ShapeKind::Mesh:
-            return s.mesh_scale.allFinite() && s.mesh_scale.cwiseAbs().minCoeff() > 0.0;
-          default:
-            return false;
-        }
-      }();
-      if (!dims_ok || !s.T_link_shape.matrix().allFinite()) {
-        return fail(CellError::UrdfStructure,
-                    where(urdf_file, link_line(l->name)) + ": link '" + l->name + "' collision '" +
-                        s.name + "' has a non-positive or non-finite size or origin");
-      }
-      const Scalar extent = std::max({s.T_link_shape.translation().cwiseAbs().maxCoeff(), s.radius,
-                                      s.length, s.size.maxCoeff()});
-      if (!(extent <= kMaxCoordinateM)) {
-        return fail(CellError::UrdfStructure, where(urdf_file, link_line(l->name)) + ": link '" +
-                                                  l->name + "' collision '" + s.name +
-                                                  "' size or origin above kMaxCoordinateM = " +
-                                                  std::to_string(kMaxCoordinateM) + " m");
-      }
-      cell.links[i].collision.push_back(std::move(s));
+      auto s = collision_shape(src, l->name, *c);
+      if (!s) return s.error();
+      cell.links[i].collision.push_back(std::move(s).value());
     }
   }
+  return {};
+}
 
-  // Arm model: base = chain base link at q = 0, flange = child of J6, tool = chain tip.
+// Arm model: base = chain base link at q = 0, flange = child of J6, tool = chain tip.
+void derive_arm(const LinkOrder& links, const ArmChain& chain, CellModel& cell) {
   kinematics::LinkPoses P;
-  JointArray q0{};
-  cell.tree.forward(q0, P);
-  const int base_i = index[chain_base];
-  const int flange_i = index[arm_joints[5]->child_link_name];
-  const int tip_i = index[chain_tip];
+  cell.tree.forward(JointArray{}, P);
+  const int flange_i = lookup(links.index, chain.joints[5]->child_link_name);
   kinematics::ArmKinematics& arm = cell.arm;
-  arm.T_world_base = P[static_cast<std::size_t>(base_i)];
-  arm.T_flange_tool =
-      P[static_cast<std::size_t>(flange_i)].inverse() * P[static_cast<std::size_t>(tip_i)];
+  arm.T_world_base = P[static_cast<std::size_t>(lookup(links.index, chain.base))];
+  arm.T_flange_tool = P[static_cast<std::size_t>(flange_i)].inverse() *
+                      P[static_cast<std::size_t>(lookup(links.index, chain.tip))];
   std::array<Iso3, kArmJoints> T_base_joint;
   for (std::size_t k = 0; k < kArmJoints; ++k) {
-    const int child = index[arm_joints[k]->child_link_name];
+    const int child = lookup(links.index, chain.joints[k]->child_link_name);
     const auto& tj = cell.tree.joints[static_cast<std::size_t>(child - 1)];
     T_base_joint[k] = arm.T_world_base.inverse() * P[static_cast<std::size_t>(tj.parent_link)] *
                       tj.T_parent_joint;
@@ -686,80 +779,96 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
   }
   arm.dh =
       identify_dh(T_base_joint, arm.T_world_base.inverse() * P[static_cast<std::size_t>(flange_i)]);
+}
 
-  // The URDF chain and the DH model must agree (they are two descriptions of one arm).
-  {
-    std::uint64_t state = 0x9E3779B97F4A7C15ull;
-    auto next = [&state]() {
-      state ^= state << 13;
-      state ^= state >> 7;
-      state ^= state << 17;
-      return static_cast<Scalar>(state >> 11) / static_cast<Scalar>(1ull << 53);
-    };
-    for (int trial = 0; trial < 12; ++trial) {
-      ArmJoints q{};
-      JointArray qa{};
-      for (std::size_t k = 0; k < kArmJoints; ++k) {
-        const Scalar lo = std::isfinite(arm.q_min[k]) ? arm.q_min[k] : -kPi;
-        const Scalar hi = std::isfinite(arm.q_max[k]) ? arm.q_max[k] : kPi;
-        q[k] = trial == 0 ? 0.0 : lo + (hi - lo) * next();
-        qa[k] = q[k];
-      }
-      cell.tree.forward(qa, P);
-      const Iso3 urdf_flange = P[static_cast<std::size_t>(flange_i)];
-      const Iso3 dh_flange = arm.flange_pose(q);
-      Scalar ep = 0, er = 0;
-      kinematics::ArmKinematics::pose_error(urdf_flange, dh_flange, ep, er);
-      if (!(ep < 1e-9 && er < 1e-9)) {
-        std::string qs;
-        for (std::size_t k = 0; k < kArmJoints; ++k)
-          qs += (k ? ", " : "") + fmt("%.1f", rad2deg(q[k]));
-        return fail(CellError::UrdfStructure,
-                    where(urdf_file, joint_line(arm_joints[0]->name)) +
-                        ": arm chain is not a Viper-class DH chain: at q = (" + qs +
-                        ") deg the URDF flange '" + arm_joints[5]->child_link_name +
-                        "' differs from the DH model (" +
-                        fmt("a1 %.4f a2 %.4f a3 %.4f", arm.dh.a1, arm.dh.a2, arm.dh.a3) +
-                        fmt(" d1 %.4f d4 %.4f d6 %.4f", arm.dh.d1, arm.dh.d4, arm.dh.d6) + ") by " +
-                        fmt("%.3g m, %.3g rad", ep, er) +
-                        "; see docs/cell.md for the link frame convention");
-      }
-    }
+// The arm joints of trial `trial` of the DH check: q = 0 first, then seeded draws within the
+// limits (+-180 deg where a limit is infinite).
+ArmJoints dh_trial_joints(const kinematics::ArmKinematics& arm, int trial, std::uint64_t& state) {
+  auto next = [&state]() {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return static_cast<Scalar>(state >> 11) / static_cast<Scalar>(1ull << 53);
+  };
+  ArmJoints q{};
+  for (std::size_t k = 0; k < kArmJoints; ++k) {
+    const Scalar lo = std::isfinite(arm.q_min[k]) ? arm.q_min[k] : -kPi;
+    const Scalar hi = std::isfinite(arm.q_max[k]) ? arm.q_max[k] : kPi;
+    q[k] = trial == 0 ? 0.0 : lo + (hi - lo) * next();
   }
+  return q;
+}
 
-  // Tool link: the nearest link with collision geometry from the chain tip up to the flange.
+// The URDF chain and the DH model must agree (they are two descriptions of one arm).
+Status<Err> check_dh_agrees(const Source& src, const LinkOrder& links, const ArmChain& chain,
+                            const CellModel& cell) {
+  const kinematics::ArmKinematics& arm = cell.arm;
+  const auto flange_i =
+      static_cast<std::size_t>(lookup(links.index, chain.joints[5]->child_link_name));
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  for (int trial = 0; trial < 12; ++trial) {
+    const ArmJoints q = dh_trial_joints(arm, trial, state);
+    JointArray qa{};
+    std::copy(q.begin(), q.end(), qa.begin());
+    kinematics::LinkPoses P;
+    cell.tree.forward(qa, P);
+    Scalar ep = 0, er = 0;
+    kinematics::ArmKinematics::pose_error(P[flange_i], arm.flange_pose(q), ep, er);
+    if (ep < 1e-9 && er < 1e-9) continue;
+    std::string qs;
+    for (std::size_t k = 0; k < kArmJoints; ++k) qs += (k ? ", " : "") + fmt("%.1f", rad2deg(q[k]));
+    return fail(
+        CellError::UrdfStructure,
+        src.at_joint(chain.joints[0]->name) +
+            ": arm chain is not a Viper-class DH chain: at q = (" + qs + ") deg the URDF flange '" +
+            chain.joints[5]->child_link_name + "' differs from the DH model (" +
+            fmt("a1 %.4f a2 %.4f a3 %.4f", arm.dh.a1, arm.dh.a2, arm.dh.a3) +
+            fmt(" d1 %.4f d4 %.4f d6 %.4f", arm.dh.d1, arm.dh.d4, arm.dh.d6) + ") by " +
+            fmt("%.3g m, %.3g rad", ep, er) + "; see docs/cell.md for the link frame convention");
+  }
+  return {};
+}
+
+// Tool link: the nearest link with collision geometry from the chain tip up to the flange (the
+// flange itself when none has).
+int tool_link_of(const CellModel& cell, int tip_i, int flange_i) {
   for (int l = tip_i; l >= 0;) {
-    if (!cell.links[static_cast<std::size_t>(l)].collision.empty()) {
-      cell.tool_link = l;
-      break;
-    }
+    if (!cell.links[static_cast<std::size_t>(l)].collision.empty()) return l;
     if (l == flange_i || l == 0) break;
     l = cell.tree.joints[static_cast<std::size_t>(l - 1)].parent_link;
   }
-  if (cell.tool_link < 0) cell.tool_link = flange_i;
+  return flange_i;
+}
 
-  // Rotary table: the joint named table_joint, else the first movable joint after the arm.
-  if (q_of.count("table_joint") != 0) {
-    cell.table_q_index = q_of["table_joint"];
-  } else if (cell.tree.dof > kArmJoints) {
-    cell.table_q_index = static_cast<int>(kArmJoints);
-  }
+// Rotary table: the joint named table_joint, else the first movable joint after the arm.
+int table_q_index_of(const std::map<std::string, int>& q_of, std::size_t dof) {
+  if (q_of.count("table_joint") != 0) return q_of.at("table_joint");
+  return dof > kArmJoints ? static_cast<int>(kArmJoints) : -1;
+}
 
-  // SRDF names against the URDF.
+// SRDF disable_collisions pairs, by link index.
+Status<Err> resolve_disabled_pairs(const Source& src, const SrdfData& srdf, const LinkOrder& links,
+                                   CellModel& cell) {
   for (const auto& d : srdf.disabled) {
-    const auto a = index.find(d.a), b = index.find(d.b);
-    if (a == index.end() || b == index.end()) {
-      return fail(CellError::SrdfParse, where(srdf_file, d.line) +
+    const auto a = links.index.find(d.a), b = links.index.find(d.b);
+    if (a == links.index.end() || b == links.index.end()) {
+      return fail(CellError::SrdfParse, where(src.srdf_file, d.line) +
                                             ": disable_collisions names unknown link '" +
-                                            (a == index.end() ? d.a : d.b) + "'");
+                                            (a == links.index.end() ? d.a : d.b) + "'");
     }
     cell.disabled_pairs.emplace_back(a->second, b->second);
   }
+  return {};
+}
+
+// SRDF group_state "home": movable joints only, each value within its joint's limits.
+Status<Err> resolve_home(const Source& src, const SrdfData& srdf,
+                         const std::map<std::string, int>& q_of, CellModel& cell) {
   cell.home = JointArray{};
   for (const auto& h : srdf.home) {
     const auto it = q_of.find(h.joint);
     if (it == q_of.end()) {
-      return fail(CellError::SrdfParse, where(srdf_file, h.line) +
+      return fail(CellError::SrdfParse, where(src.srdf_file, h.line) +
                                             ": group_state 'home' names unknown or fixed joint '" +
                                             h.joint + "'");
     }
@@ -768,11 +877,62 @@ CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem
       if (j.q_index == it->second) tj = &j;
     }
     if (tj == nullptr || h.value < tj->lower || h.value > tj->upper) {
-      return fail(CellError::SrdfParse, where(srdf_file, h.line) +
+      return fail(CellError::SrdfParse, where(src.srdf_file, h.line) +
                                             ": group_state 'home' value of joint '" + h.joint +
                                             "' is outside its limits");
     }
     cell.home[static_cast<std::size_t>(it->second)] = h.value;
+  }
+  return {};
+}
+
+// The arm, tool link, table joint and SRDF names of a cell whose tree and shapes are built.
+Status<Err> complete_cell(const Source& src, const SrdfData& srdf, const LinkOrder& links,
+                          const ArmChain& chain, const std::map<std::string, int>& q_of,
+                          CellModel& cell) {
+  derive_arm(links, chain, cell);
+  if (auto s = check_dh_agrees(src, links, chain, cell); !s) return s;
+  cell.tool_link = tool_link_of(cell, lookup(links.index, chain.tip),
+                                lookup(links.index, chain.joints[5]->child_link_name));
+  cell.table_q_index = table_q_index_of(q_of, cell.tree.dof);
+  if (auto s = resolve_disabled_pairs(src, srdf, links, cell); !s) return s;
+  return resolve_home(src, srdf, q_of, cell);
+}
+
+}  // namespace
+
+CellResult load_cell(const std::filesystem::path& urdf_in, const std::filesystem::path& srdf_in) {
+  std::error_code ec;
+  Source src;
+  src.urdf_file = std::filesystem::absolute(urdf_in, ec);
+  src.srdf_file = srdf_in.empty() ? srdf_in : std::filesystem::absolute(srdf_in, ec);
+  auto xml = read_urdf_text(src);
+  if (!xml) return xml.error();
+  auto lines = preparse_urdf(src.urdf_file, xml.value());
+  if (!lines) return lines.error();
+  src.lines = std::move(lines).value();
+  auto model = parse_urdfdom(src.urdf_file, xml.value());
+  if (!model) return model.error();
+  auto srdf = parse_srdf(src.srdf_file);
+  if (!srdf) return srdf.error();
+
+  CellModel cell;
+  cell.name = model.value()->getName();
+  cell.urdf_file = src.urdf_file;
+  cell.srdf_file = src.srdf_file;
+  auto links = link_order(src.urdf_file, *model.value());
+  if (!links) return links.error();
+  auto chain = arm_chain(src, srdf.value(), links.value());
+  if (!chain) return chain.error();
+  auto q_of = joint_q_indices(src, chain.value(), links.value());
+  if (!q_of) return q_of.error();
+  cell.tree.dof = q_of.value().size();
+  cell.joint_names.assign(cell.tree.dof, "");
+  for (const auto& [n, q] : q_of.value()) cell.joint_names[static_cast<std::size_t>(q)] = n;
+  if (auto s = build_links(src, links.value(), q_of.value(), cell); !s) return s.error();
+  if (auto s = complete_cell(src, srdf.value(), links.value(), chain.value(), q_of.value(), cell);
+      !s) {
+    return s.error();
   }
   return cell;
 }

@@ -683,5 +683,165 @@ TEST(ReferenceCell, ProbeConnectorVariantDiffersOnlyInTheProbe) {
   }
 }
 
+// ---- the loader's steps, one error each: variants of good_arm.urdf/.srdf ------------------
+
+// Loads good_arm.urdf/.srdf with one text replaced in each (empty `from`: unchanged), written as
+// variant.urdf/variant.srdf in a fresh folder.
+class CellVariant : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("vigil_cell_variant_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  static std::string edited(const std::filesystem::path& file, const std::string& from,
+                            const std::string& to) {
+    std::ifstream in(file);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (from.empty()) return text;
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+    return text;
+  }
+
+  Result<CellModel, Error<CellError>> load(const std::string& urdf_from, const std::string& urdf_to,
+                                           const std::string& srdf_from = "",
+                                           const std::string& srdf_to = "") {
+    std::ofstream(dir_ / "variant.urdf") << edited(kData / "good_arm.urdf", urdf_from, urdf_to);
+    std::ofstream(dir_ / "variant.srdf") << edited(kData / "good_arm.srdf", srdf_from, srdf_to);
+    return load_cell(dir_ / "variant.urdf", dir_ / "variant.srdf");
+  }
+
+  // The load fails with `code` and a message holding `text`.
+  void expect_error(const std::string& urdf_from, const std::string& urdf_to, CellError code,
+                    const std::string& text, const std::string& srdf_from = "",
+                    const std::string& srdf_to = "") {
+    auto r = load(urdf_from, urdf_to, srdf_from, srdf_to);
+    ASSERT_FALSE(r.ok()) << urdf_to << srdf_to << " loaded";
+    EXPECT_EQ(r.error().code, code) << r.error().message;
+    EXPECT_NE(r.error().message.find(text), std::string::npos) << r.error().message;
+  }
+
+  std::filesystem::path dir_;
+};
+
+TEST_F(CellVariant, PreParseNamesLinksAndJointsWithTheirLines) {
+  expect_error("<link name=\"link3\"/>", "<link/>", CellError::UrdfParse,
+               "variant.urdf:13: <link> without a name");
+  expect_error("<link name=\"link5\"/>", "<link name=\"link3\"/>", CellError::UrdfParse,
+               "variant.urdf:19: duplicate link 'link3' (first on line 13)");
+  expect_error("<joint name=\"joint3\" type=\"revolute\">", "<joint type=\"revolute\">",
+               CellError::UrdfParse, "variant.urdf:14: <joint> without a name");
+  expect_error("<joint name=\"joint3\"", "<joint name=\"joint2\"", CellError::UrdfParse,
+               "variant.urdf:14: duplicate joint 'joint2'");
+  expect_error("<child link=\"link3\"/>", "<child/>", CellError::UrdfParse,
+               "variant.urdf:14: joint 'joint3' needs <parent link=...> and <child link=...>");
+  expect_error("<child link=\"link3\"/>", "<child link=\"nowhere\"/>", CellError::UrdfParse,
+               "variant.urdf:14: joint 'joint3' names unknown link 'nowhere'");
+  expect_error("<child link=\"link4\"/>", "<child link=\"link2\"/>", CellError::UrdfParse,
+               "variant.urdf:17: link 'link2' has two parent joints ('joint2' and 'joint4')");
+  expect_error("name=\"joint3\" type=\"revolute\"", "name=\"joint3\" type=\"hinge\"",
+               CellError::UrdfParse, "variant.urdf:14: joint 'joint3' has unknown type 'hinge'");
+  // A cycle beside a proper root: link4 -> link5 -> link4.
+  expect_error("<parent link=\"link3\"/>", "<parent link=\"link5\"/>", CellError::UrdfParse,
+               "variant.urdf:16: link 'link4' is in a cycle of joints, not below the root");
+}
+
+TEST_F(CellVariant, JointLimitsAndAxes) {
+  expect_error("<axis xyz=\"0 0 1\"/><limit lower=\"-0.5\"",
+               "<axis xyz=\"0 0 0\"/><limit lower=\"-0.5\"", CellError::UrdfStructure,
+               "variant.urdf:14: joint 'joint3' has a zero axis");
+  expect_error("lower=\"-0.5\" upper=\"4.4\"", "lower=\"4.4\" upper=\"-0.5\"",
+               CellError::UrdfStructure,
+               "variant.urdf:14: joint 'joint3' needs finite limits with lower <= upper");
+  expect_error("upper=\"4.4\" velocity=\"6\"", "upper=\"4.4\" velocity=\"0\"",
+               CellError::UrdfStructure,
+               "variant.urdf:14: joint 'joint3' needs <limit velocity=\"...\"> above 0");
+}
+
+TEST_F(CellVariant, CollisionShapeSizes) {
+  expect_error("<sphere radius=\"0.05\"/>", "<sphere radius=\"0\"/>", CellError::UrdfStructure,
+               "variant.urdf:29: link 'slider' collision '' has a non-positive or non-finite size");
+  expect_error("<box size=\"0.3 0.1 0.1\"/>", "<box size=\"300 0.1 0.1\"/>",
+               CellError::UrdfStructure,
+               "variant.urdf:10: link 'link2' collision '' size or origin above kMaxCoordinateM");
+}
+
+TEST_F(CellVariant, ArmChainFromTheSrdf) {
+  expect_error("", "", CellError::SrdfParse,
+               "variant.srdf:3: group 'arm' needs <chain base_link=\"...\" tip_link=\"...\"/>",
+               "<chain base_link=\"base_link\" tip_link=\"tcp\"/>", "");
+  expect_error("", "", CellError::UrdfStructure,
+               "variant.srdf:3: arm chain base_link -> nowhere names a link the URDF does not have",
+               "tip_link=\"tcp\"", "tip_link=\"nowhere\"");
+  expect_error("", "", CellError::UrdfStructure,
+               "variant.srdf:3: link 'tcp' is not below 'slider' in the URDF tree",
+               "base_link=\"base_link\"", "base_link=\"slider\"");
+  // Without a group "arm", the default chain base_link -> tcp is named as such.
+  expect_error("<link name=\"tcp\"/>", "<link name=\"tip\"/>", CellError::UrdfParse,
+               "variant.urdf:28: joint 'probe_tcp' names unknown link 'tcp'",
+               "<group name=\"arm\"><chain base_link=\"base_link\" tip_link=\"tcp\"/></group>", "");
+  const std::string tcp =
+      "<link name=\"tcp\"/>\n  <joint name=\"probe_tcp\" type=\"fixed\"><parent "
+      "link=\"probe\"/><child link=\"tcp\"/>";
+  const std::string tip =
+      "<link name=\"tip\"/>\n  <joint name=\"probe_tcp\" type=\"fixed\"><parent "
+      "link=\"probe\"/><child link=\"tip\"/>";
+  expect_error(tcp, tip, CellError::UrdfStructure,
+               "(default arm chain base_link -> tcp): arm chain base_link -> tcp names a link",
+               "<group name=\"arm\"><chain base_link=\"base_link\" tip_link=\"tcp\"/></group>", "");
+}
+
+TEST_F(CellVariant, SrdfEntriesNeedTheirAttributes) {
+  expect_error("", "", CellError::SrdfParse,
+               "variant.srdf:8: disable_collisions needs link1 and link2", " link2=\"link2\"", "");
+  expect_error("", "", CellError::SrdfParse,
+               "variant.srdf:5: group_state 'home' joint needs a name and a numeric value",
+               "value=\"0.1\"", "value=\"x\"");
+}
+
+TEST_F(CellVariant, ToolLinkIsTheNearestShapeAboveTheTip) {
+  auto r = load("", "");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->tool_link, r->link_index("probe"));  // tcp has no shape, probe has one
+  // Without the probe's shape the tool is the flange (link6, itself without shapes).
+  r = load(
+      "<link name=\"probe\"><collision><geometry><box size=\"0.05 0.05 0.08\"/></geometry>"
+      "</collision></link>",
+      "<link name=\"probe\"/>");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->tool_link, r->link_index("link6"));
+}
+
+TEST_F(CellVariant, MovableJointsAfterTheArmAndTheTable) {
+  // A joint named table_joint is the table even when it is not the first one after the arm.
+  const std::string extra =
+      "  <link name=\"turntable\"/>\n"
+      "  <joint name=\"table_joint\" type=\"continuous\"><parent link=\"world\"/>"
+      "<child link=\"turntable\"/><axis xyz=\"0 0 1\"/><limit velocity=\"1\" "
+      "effort=\"0\"/></joint>\n"
+      "</robot>";
+  auto r = load("</robot>", extra);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_EQ(r->tree.dof, 8u);
+  EXPECT_EQ(r->joint_names[6], "slide");
+  EXPECT_EQ(r->joint_names[7], "table_joint");
+  EXPECT_EQ(r->table_q_index, 7);
+  // One more movable joint is above kMaxJoints = 8: the error names the first one too many (q
+  // indices follow the tree order; urdfdom orders a link's children by joint name).
+  const std::string more = extra.substr(0, extra.size() - 8) +
+                           "  <link name=\"lift\"/>\n"
+                           "  <joint name=\"z_lift\" type=\"prismatic\"><parent link=\"world\"/>"
+                           "<child link=\"lift\"/><axis xyz=\"0 0 1\"/>"
+                           "<limit lower=\"0\" upper=\"1\" velocity=\"1\" effort=\"0\"/></joint>\n"
+                           "</robot>";
+  expect_error("</robot>", more, CellError::UrdfStructure,
+               "variant.urdf:35: more than 8 movable joints");
+}
+
 }  // namespace
 }  // namespace vigil::cell
