@@ -625,99 +625,109 @@ void Controller::run_jog(const PendantInput& p) noexcept {
   jog_cycle(p, same, allow);
 }
 
+Controller::JogProfile Controller::joint_jog_profile(Scalar pend, const Mat6& J) const noexcept {
+  JogProfile f;
+  const std::size_t k = jog_.axis;
+  f.v_nom = pend * cfg_.jog_joint_speed_pct_max / 100.0 * cfg_.qd_max_rad_s[k];
+  if (k < kArmJoints) {
+    const Scalar tcp_rate = J.block<3, 1>(0, static_cast<Eigen::Index>(k)).norm();  // m per rad
+    if (tcp_rate > 1e-12) f.v_cap = cfg_.jog_tool_speed_cap_m_s / tcp_rate;
+  }
+  f.accel = cfg_.jog_accel_pct / 100.0 * cfg_.qdd_max_rad_s2[k];
+  f.stop_decel = std::max(cfg_.estop_decel_pct / 100.0 * cfg_.qdd_max_rad_s2[k], f.accel);
+  // Distance from the start of this jog to the limit ahead: the profile stops exactly there.
+  f.remaining = jog_.dir > 0 ? cfg_.q_max_rad[k] - jog_.q0[k] : jog_.q0[k] - cfg_.q_min_rad[k];
+  f.remaining = std::max(f.remaining, 0.0);
+  return f;
+}
+
+Controller::JogProfile Controller::cartesian_jog_profile(Scalar pend,
+                                                         const Mat6& J) const noexcept {
+  JogProfile f;
+  Vec6 twist = Vec6::Zero();
+  if (jog_.rotation) {
+    twist.tail<3>() = jog_.e;
+    f.v_nom = pend * cfg_.jog_angular_speed_max_rad_s;
+    f.accel = cfg_.jog_accel_pct / 100.0 * cfg_.angular_accel_max_rad_s2;
+    f.stop_decel = std::max(cfg_.estop_decel_pct / 100.0 * cfg_.angular_accel_max_rad_s2, f.accel);
+  } else {
+    twist.head<3>() = jog_.e;
+    f.v_nom = pend * cfg_.jog_tool_speed_cap_m_s;
+    f.v_cap = cfg_.jog_tool_speed_cap_m_s;
+    f.accel = cfg_.jog_accel_pct / 100.0 * cfg_.linear_accel_max_m_s2;
+    f.stop_decel = std::max(cfg_.estop_decel_pct / 100.0 * cfg_.linear_accel_max_m_s2, f.accel);
+  }
+  const Eigen::PartialPivLU<Mat6> lu(J);
+  Vec6 dqdu = Vec6::Zero();
+  if (std::fabs(lu.determinant()) > 1e-12) dqdu = lu.solve(twist);
+  if (!dqdu.allFinite() || std::fabs(lu.determinant()) <= 1e-12) {
+    f.v_cap = 0.0;  // singular: no Cartesian jog from here
+    f.remaining = 0.0;
+  } else {
+    Scalar ahead = motion::kNoEnd;
+    for (std::size_t j = 0; j < kArmJoints; ++j) {
+      const Scalar r = dqdu[static_cast<Eigen::Index>(j)];
+      if (std::fabs(r) > 1e-12) {
+        f.v_cap = std::min(
+            f.v_cap, cfg_.jog_joint_speed_pct_max / 100.0 * cfg_.qd_max_rad_s[j] / std::fabs(r));
+        const Scalar room = r > 0.0 ? cfg_.q_max_rad[j] - kJogLimitMarginRad - q_cmd_[j]
+                                    : q_cmd_[j] - (cfg_.q_min_rad[j] + kJogLimitMarginRad);
+        ahead = std::min(ahead, std::max(room, 0.0) / std::fabs(r));
+      }
+    }
+    f.remaining = ahead;
+  }
+  if (std::isfinite(f.remaining)) f.remaining += jog_.u.s;  // end point in the jog coordinate
+  return f;
+}
+
+bool Controller::jog_joints(Scalar s, bool at_end, const ArmJoints& qa,
+                            JointArray& q) const noexcept {
+  if (jog_.mode == JogMode::Joint) {
+    const std::size_t k = jog_.axis;
+    q[k] = jog_.q0[k] + static_cast<Scalar>(jog_.dir) * s;
+    if (at_end) q[k] = jog_.dir > 0 ? cfg_.q_max_rad[k] : cfg_.q_min_rad[k];
+    q[k] = std::clamp(q[k], cfg_.q_min_rad[k], cfg_.q_max_rad[k]);
+    return true;
+  }
+  Iso3 T = Iso3::Identity();
+  if (jog_.rotation) {
+    T.linear() = (Quat(Eigen::AngleAxis<Scalar>(s, jog_.e)) * jog_.r0).toRotationMatrix();
+    T.translation() = jog_.p0;
+  } else {
+    T.linear() = jog_.r0.toRotationMatrix();
+    T.translation() = jog_.p0 + s * jog_.e;
+  }
+  ArmJoints sol{};
+  bool ok = cfg_.arm.solve_nearest(T, qa, sol);
+  for (std::size_t j = 0; ok && j < kArmJoints; ++j) {
+    if (std::fabs(sol[j] - qa[j]) > cfg_.ik_max_joint_step_rad) ok = false;
+  }
+  if (ok)
+    for (std::size_t j = 0; j < kArmJoints; ++j) q[j] = sol[j];
+  return ok;
+}
+
 void Controller::jog_cycle(const PendantInput& p, bool key_same, bool allow) noexcept {
   const Scalar pend = clamp01((finite(p.jog_speed_pct) ? p.jog_speed_pct : 0.0) / 100.0);
   const bool stop_hard = latched_ != StopReason::None || hb_hold_ || mode_ != Mode::Manual;
   const ArmJoints qa = motion::arm_part(q_cmd_);
   const Mat6 J = cfg_.arm.jacobian(qa);
-  Scalar v_nom = 0.0, v_cap = motion::kNoEnd, accel = 0.0, stop_decel = 0.0,
-         remaining = motion::kNoEnd;
+  const JogProfile f =
+      jog_.mode == JogMode::Joint ? joint_jog_profile(pend, J) : cartesian_jog_profile(pend, J);
 
-  if (jog_.mode == JogMode::Joint) {
-    const std::size_t k = jog_.axis;
-    v_nom = pend * cfg_.jog_joint_speed_pct_max / 100.0 * cfg_.qd_max_rad_s[k];
-    if (k < kArmJoints) {
-      const Scalar tcp_rate = J.block<3, 1>(0, static_cast<Eigen::Index>(k)).norm();  // m per rad
-      if (tcp_rate > 1e-12) v_cap = cfg_.jog_tool_speed_cap_m_s / tcp_rate;
-    }
-    accel = cfg_.jog_accel_pct / 100.0 * cfg_.qdd_max_rad_s2[k];
-    stop_decel = std::max(cfg_.estop_decel_pct / 100.0 * cfg_.qdd_max_rad_s2[k], accel);
-    // Distance from the start of this jog to the limit ahead: the profile stops exactly there.
-    remaining = jog_.dir > 0 ? cfg_.q_max_rad[k] - jog_.q0[k] : jog_.q0[k] - cfg_.q_min_rad[k];
-    remaining = std::max(remaining, 0.0);
-  } else {
-    Vec6 twist = Vec6::Zero();
-    if (jog_.rotation) {
-      twist.tail<3>() = jog_.e;
-      v_nom = pend * cfg_.jog_angular_speed_max_rad_s;
-      accel = cfg_.jog_accel_pct / 100.0 * cfg_.angular_accel_max_rad_s2;
-      stop_decel = std::max(cfg_.estop_decel_pct / 100.0 * cfg_.angular_accel_max_rad_s2, accel);
-    } else {
-      twist.head<3>() = jog_.e;
-      v_nom = pend * cfg_.jog_tool_speed_cap_m_s;
-      v_cap = cfg_.jog_tool_speed_cap_m_s;
-      accel = cfg_.jog_accel_pct / 100.0 * cfg_.linear_accel_max_m_s2;
-      stop_decel = std::max(cfg_.estop_decel_pct / 100.0 * cfg_.linear_accel_max_m_s2, accel);
-    }
-    const Eigen::PartialPivLU<Mat6> lu(J);
-    Vec6 dqdu = Vec6::Zero();
-    if (std::fabs(lu.determinant()) > 1e-12) dqdu = lu.solve(twist);
-    if (!dqdu.allFinite() || std::fabs(lu.determinant()) <= 1e-12) {
-      v_cap = 0.0;  // singular: no Cartesian jog from here
-      remaining = 0.0;
-    } else {
-      Scalar ahead = motion::kNoEnd;
-      for (std::size_t j = 0; j < kArmJoints; ++j) {
-        const Scalar r = dqdu[static_cast<Eigen::Index>(j)];
-        if (std::fabs(r) > 1e-12) {
-          v_cap = std::min(
-              v_cap, cfg_.jog_joint_speed_pct_max / 100.0 * cfg_.qd_max_rad_s[j] / std::fabs(r));
-          const Scalar room = r > 0.0 ? cfg_.q_max_rad[j] - kJogLimitMarginRad - q_cmd_[j]
-                                      : q_cmd_[j] - (cfg_.q_min_rad[j] + kJogLimitMarginRad);
-          ahead = std::min(ahead, std::max(room, 0.0) / std::fabs(r));
-        }
-      }
-      remaining = ahead;
-    }
-    if (std::isfinite(remaining)) remaining += jog_.u.s;  // end point in the jog coordinate
-  }
-
-  Scalar target = (allow && key_same) ? std::min(v_nom, v_cap) * speed_.hb_scale : 0.0;
-  const Scalar decel = stop_hard ? stop_decel : accel;
+  Scalar target = (allow && key_same) ? std::min(f.v_nom, f.v_cap) * speed_.hb_scale : 0.0;
+  const Scalar decel = stop_hard ? f.stop_decel : f.accel;
   motion::PathState u = jog_.u;
   const Scalar u_old = u.s;
-  const bool at_end = motion::profile_step(u, target, accel, decel, dt_, remaining);
-  if (!at_end && u.sd > v_cap) {  // the cap fell faster than decel: the cap wins
-    u.sd = v_cap;
-    u.s = u_old + v_cap * dt_;
+  const bool at_end = motion::profile_step(u, target, f.accel, decel, dt_, f.remaining);
+  if (!at_end && u.sd > f.v_cap) {  // the cap fell faster than decel: the cap wins
+    u.sd = f.v_cap;
+    u.s = u_old + f.v_cap * dt_;
   }
-  bool ok = true;
   JointArray q = q_cmd_;
-  if (u.s != u_old) {
-    if (jog_.mode == JogMode::Joint) {
-      const std::size_t k = jog_.axis;
-      q[k] = jog_.q0[k] + static_cast<Scalar>(jog_.dir) * u.s;
-      if (at_end) q[k] = jog_.dir > 0 ? cfg_.q_max_rad[k] : cfg_.q_min_rad[k];
-      q[k] = std::clamp(q[k], cfg_.q_min_rad[k], cfg_.q_max_rad[k]);
-    } else {
-      Iso3 T = Iso3::Identity();
-      if (jog_.rotation) {
-        T.linear() = (Quat(Eigen::AngleAxis<Scalar>(u.s, jog_.e)) * jog_.r0).toRotationMatrix();
-        T.translation() = jog_.p0;
-      } else {
-        T.linear() = jog_.r0.toRotationMatrix();
-        T.translation() = jog_.p0 + u.s * jog_.e;
-      }
-      ArmJoints sol{};
-      ok = cfg_.arm.solve_nearest(T, qa, sol);
-      for (std::size_t j = 0; ok && j < kArmJoints; ++j) {
-        if (std::fabs(sol[j] - qa[j]) > cfg_.ik_max_joint_step_rad) ok = false;
-      }
-      if (ok)
-        for (std::size_t j = 0; j < kArmJoints; ++j) q[j] = sol[j];
-    }
-  }
-  if (!ok) {  // boundary of the reachable/limited space: stop here until the key is released
+  if (u.s != u_old && !jog_joints(u.s, at_end, qa, q)) {
+    // Boundary of the reachable/limited space: stop here until the key is released.
     jog_.blocked = true;
     jog_.active = false;
     jog_.u = {};
@@ -828,49 +838,23 @@ void Controller::step(const StepInput& in, StepOutput& out) noexcept {
   fill_output(in, out);
 }
 
-void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
-  out.cycle = cycle_;
-  out.time_ns = in.time_ns;
-  out.q_cmd_rad = q_cmd_;
-  for (std::size_t j = 0; j < kMaxJoints; ++j) {
-    out.qd_cmd_rad_s[j] = j < cfg_.dof ? (q_cmd_[j] - q_cmd_prev_[j]) / dt_ : 0.0;
-  }
+// Measured joints as the plant gives them, with the configured sensor noise added.
+void Controller::fill_measured(const StepInput& in, StepOutput& out) noexcept {
   out.q_meas_rad = in.plant.q_rad;
   out.qd_meas_rad_s = in.plant.qd_rad_s;
-  if (cfg_.noise.enabled && cfg_.noise.amplitude_rad > 0.0) {
-    const Scalar t = static_cast<Scalar>(in.time_ns) * 1e-9;
-    const Scalar w = 2.0 * kPi * cfg_.noise.frequency_hz;
-    const Scalar a = cfg_.noise.amplitude_rad;
-    for (std::size_t j = 0; j < cfg_.dof; ++j) {
-      const Scalar white = (static_cast<Scalar>(next_random() >> 11) * 0x1.0p-53) * 2.0 - 1.0;
-      out.q_meas_rad[j] += a * std::sin(w * t + noise_phase_[j]) + 0.25 * a * white;
-      out.qd_meas_rad_s[j] += a * w * std::cos(w * t + noise_phase_[j]);
-    }
+  if (!cfg_.noise.enabled || !(cfg_.noise.amplitude_rad > 0.0)) return;
+  const Scalar t = static_cast<Scalar>(in.time_ns) * 1e-9;
+  const Scalar w = 2.0 * kPi * cfg_.noise.frequency_hz;
+  const Scalar a = cfg_.noise.amplitude_rad;
+  for (std::size_t j = 0; j < cfg_.dof; ++j) {
+    const Scalar white = (static_cast<Scalar>(next_random() >> 11) * 0x1.0p-53) * 2.0 - 1.0;
+    out.q_meas_rad[j] += a * std::sin(w * t + noise_phase_[j]) + 0.25 * a * white;
+    out.qd_meas_rad_s[j] += a * w * std::cos(w * t + noise_phase_[j]);
   }
-  const Iso3 T = cfg_.arm.tool_pose(motion::arm_part(out.q_meas_rad));
-  const Quat r(T.rotation());
-  out.tool_p_m = {T.translation().x(), T.translation().y(), T.translation().z()};
-  out.tool_quat_wxyz = {r.w(), r.x(), r.y(), r.z()};
-  out.mode = mode_;
-  out.estop_latched = latched_ != StopReason::None;
-  bool moving = false;
-  for (std::size_t j = 0; j < cfg_.dof; ++j)
-    moving = moving || std::fabs(out.qd_cmd_rad_s[j]) > cfg_.standstill_rad_s;
-  out.moving = moving;
-  out.monitor_speed_cmd_pct = monitor_cmd_pct_;
-  out.monitor_speed_eff_pct = speed_.monitor_pct * speed_.hb_scale;
-  out.heartbeat_scale = speed_.hb_scale;
-  out.heartbeat_age_ns = hb_age_ns_;
-  out.supervision = supervision_;
-  out.heartbeat_supervision = hb_supervision_;
-  out.echo_supervision = echo_supervision_;
-  out.echo_age_ns = echo_age_ns_;
-  out.echo_unknown = echo_unknown_;
-  out.heartbeat_estops = heartbeat_estops_;
-  out.estop_from_heartbeat = estop_from_heartbeat_;
-  out.degradations = degradations_;
+}
 
-  CurrentMotion& m = out.motion;
+// The current move (or the standing robot) and the next one the watchdog should predict.
+void Controller::fill_motion(CurrentMotion& m) const noexcept {
   m.active = move_active_;
   m.speed = speed_;
   m.queue_length = static_cast<std::uint32_t>(queue_count_);
@@ -894,7 +878,10 @@ void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
     m.state = motion::MoveState{};
   }
   publish_next_motion(m);
-  out.jog_mode = jog_.active ? jog_.mode : JogMode::None;
+}
+
+// Stop reason (a heartbeat hold counts as a stop), stop counters and the program's state.
+void Controller::fill_stop_and_program(StepOutput& out) noexcept {
   StopReason reason = latched_;
   if (reason == StopReason::None && hb_hold_) reason = StopReason::HeartbeatLost;
   if (reason != StopReason::None) last_stop_ = reason;
@@ -910,6 +897,41 @@ void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
                      program_state_ != ProgramState::Ready;
   out.program_state = program_state_;
   out.program_counter = static_cast<std::uint32_t>(pc_);
+}
+
+void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
+  out.cycle = cycle_;
+  out.time_ns = in.time_ns;
+  out.q_cmd_rad = q_cmd_;
+  for (std::size_t j = 0; j < kMaxJoints; ++j) {
+    out.qd_cmd_rad_s[j] = j < cfg_.dof ? (q_cmd_[j] - q_cmd_prev_[j]) / dt_ : 0.0;
+  }
+  fill_measured(in, out);
+  const Iso3 T = cfg_.arm.tool_pose(motion::arm_part(out.q_meas_rad));
+  const Quat r(T.rotation());
+  out.tool_p_m = {T.translation().x(), T.translation().y(), T.translation().z()};
+  out.tool_quat_wxyz = {r.w(), r.x(), r.y(), r.z()};
+  out.mode = mode_;
+  out.estop_latched = latched_ != StopReason::None;
+  bool moving = false;
+  for (std::size_t j = 0; j < cfg_.dof; ++j)
+    moving = moving || std::fabs(out.qd_cmd_rad_s[j]) > cfg_.standstill_rad_s;
+  out.moving = moving;
+  out.monitor_speed_cmd_pct = monitor_cmd_pct_;
+  out.monitor_speed_eff_pct = speed_.monitor_pct * speed_.hb_scale;
+  out.heartbeat_scale = speed_.hb_scale;
+  out.heartbeat_age_ns = hb_age_ns_;
+  out.supervision = supervision_;
+  out.heartbeat_supervision = hb_supervision_;
+  out.echo_supervision = echo_supervision_;
+  out.echo_age_ns = echo_age_ns_;
+  out.echo_unknown = echo_unknown_;
+  out.heartbeat_estops = heartbeat_estops_;
+  out.estop_from_heartbeat = estop_from_heartbeat_;
+  out.degradations = degradations_;
+  fill_motion(out.motion);
+  out.jog_mode = jog_.active ? jog_.mode : JogMode::None;
+  fill_stop_and_program(out);
   out.jog_blocked = jog_.blocked;
   out.beep_level = beep_level_;
   out.message_code = message_code_;

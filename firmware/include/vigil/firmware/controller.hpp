@@ -78,8 +78,24 @@ class Controller {
   void publish_next_motion(CurrentMotion& m) const noexcept;
   void run_jog(const PendantInput& p) noexcept;
   void jog_cycle(const PendantInput& p, bool key_same, bool allow) noexcept;
+  /// One jog cycle's profile bounds along the jog coordinate (rad or m): nominal speed, speed
+  /// cap, acceleration, hard-stop deceleration, and where the jog must end.
+  struct JogProfile {
+    Scalar v_nom = 0.0, v_cap = motion::kNoEnd, accel = 0.0, stop_decel = 0.0;
+    Scalar remaining = motion::kNoEnd;
+  };
+  [[nodiscard]] JogProfile joint_jog_profile(Scalar pend,
+                                             const Eigen::Matrix<Scalar, 6, 6>& J) const noexcept;
+  [[nodiscard]] JogProfile cartesian_jog_profile(
+      Scalar pend, const Eigen::Matrix<Scalar, 6, 6>& J) const noexcept;
+  /// The joints at jog coordinate u.s; false at the boundary of the reachable/limited space.
+  [[nodiscard]] bool jog_joints(Scalar s, bool at_end, const ArmJoints& qa,
+                                JointArray& q) const noexcept;
   void native_check() noexcept;
   void fill_output(const StepInput& in, StepOutput& out) noexcept;
+  void fill_measured(const StepInput& in, StepOutput& out) noexcept;
+  void fill_motion(CurrentMotion& m) const noexcept;
+  void fill_stop_and_program(StepOutput& out) noexcept;
   [[nodiscard]] bool queue_push(const MoveSpec& m) noexcept;
   [[nodiscard]] bool queue_pop(MoveSpec& m) noexcept;
   [[nodiscard]] std::uint64_t next_random() noexcept;
