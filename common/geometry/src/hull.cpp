@@ -35,16 +35,14 @@ struct MemStream {
   }
 };
 
-}  // namespace
-
-Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3> points,
-                                                           Scalar margin) {
+// Hull input for qhull: 4 to kMaxMeshVertices finite points within kMaxCoordinateM, as x,y,z.
+// Bounded before qhull runs: its time and memory grow with the points it is given.
+Result<std::vector<coordT>, GeometryResultError> hull_coordinates(std::span<const Vec3> points) {
   if (points.size() < 4) {
     return GeometryResultError{
         GeometryError::HullFailed,
         "convex hull needs at least 4 points, got " + std::to_string(points.size())};
   }
-  // Bounded before qhull runs: its time and memory grow with the points it is given.
   if (points.size() > kMaxMeshVertices) {
     return GeometryResultError{
         GeometryError::TooManyVertices,
@@ -67,6 +65,88 @@ Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3>
     coords.push_back(p.y());
     coords.push_back(p.z());
   }
+  return coords;
+}
+
+using Edges = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+
+// Copies qhull's vertices into `data`; returns each qhull vertex id's index there.
+std::vector<int> copy_vertices(qhT* qh, HullData& data) {
+  std::vector<int> index(static_cast<std::size_t>(qh->vertex_id) + 1, -1);
+  vertexT* vertex;
+  FORALLvertices {
+    index[vertex->id] = static_cast<int>(data.vertices.size());
+    data.vertices.emplace_back(vertex->point[0], vertex->point[1], vertex->point[2]);
+  }
+  return index;
+}
+
+// Counts qhull's facets into `data`, keeps the triangles wound along the outward normal, and
+// returns every pair of vertices that share a facet, both ways.
+Edges copy_facets(qhT* qh, const std::vector<int>& index, HullData& data) {
+  Edges edges;
+  facetT* facet;
+  FORALLfacets {
+    int ids[64];
+    int k = 0;
+    vertexT* vertex;
+    vertexT** vertexp;
+    FOREACHvertex_(facet->vertices) {
+      if (k < 64) ids[k++] = index[vertex->id];
+    }
+    ++data.face_count;
+    if (k == 3) {
+      std::array<std::uint32_t, 3> tri{static_cast<std::uint32_t>(ids[0]),
+                                       static_cast<std::uint32_t>(ids[1]),
+                                       static_cast<std::uint32_t>(ids[2])};
+      const Vec3& p0 = data.vertices[tri[0]];
+      const Vec3 n = (data.vertices[tri[1]] - p0).cross(data.vertices[tri[2]] - p0);
+      const Vec3 fn(facet->normal[0], facet->normal[1], facet->normal[2]);
+      if (n.dot(fn) < 0) std::swap(tri[1], tri[2]);
+      data.triangles.push_back(tri);
+    }
+    for (int i = 0; i < k; ++i) {
+      for (int j = i + 1; j < k; ++j) {
+        auto a = static_cast<std::uint32_t>(ids[i]);
+        auto b = static_cast<std::uint32_t>(ids[j]);
+        edges.emplace_back(a, b);
+        edges.emplace_back(b, a);
+      }
+    }
+  }
+  return edges;
+}
+
+// Vertex adjacency for hill climbing, in compressed rows: neighbours of vertex i are
+// neighbours[neighbour_offset[i] .. neighbour_offset[i + 1]).
+void build_neighbours(Edges edges, HullData& data) {
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  const std::size_t n = data.vertices.size();
+  data.neighbour_offset.assign(n + 1, 0);
+  for (const auto& e : edges) ++data.neighbour_offset[e.first + 1];
+  for (std::size_t i = 0; i < n; ++i) data.neighbour_offset[i + 1] += data.neighbour_offset[i];
+  data.neighbours.resize(edges.size());
+  for (std::size_t i = 0; i < edges.size(); ++i) data.neighbours[i] = edges[i].second;
+}
+
+// The hull of a successful qhull run: vertices, faces, interior point, volume, adjacency.
+void copy_hull(qhT* qh, HullData& data) {
+  const std::vector<int> index = copy_vertices(qh, data);
+  Edges edges = copy_facets(qh, index, data);
+  for (const Vec3& x : data.vertices) data.interior += x;
+  if (!data.vertices.empty()) data.interior /= static_cast<Scalar>(data.vertices.size());
+  qh_getarea(qh, qh->facet_list);
+  data.volume = qh->totvol;
+  build_neighbours(std::move(edges), data);
+}
+
+}  // namespace
+
+Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3> points,
+                                                           Scalar margin) {
+  auto coords = hull_coordinates(points);
+  if (!coords) return coords.error();
   MemStream err;
   qhT qh_storage;
   qhT* qh = &qh_storage;
@@ -76,60 +156,14 @@ Result<ConvexShape, GeometryResultError> ConvexShape::hull(std::span<const Vec3>
   // otherwise be hulled in full before the count check below refuses them).
   char options[64];
   std::snprintf(options, sizeof options, "qhull Qt TA%zu", kMaxHullVertices - 2);
-  const int exitcode = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False,
+  const int exitcode = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords->data(), False,
                                     options, nullptr, err.f);
   auto data = std::make_shared<HullData>();
   std::string failure;
   if (exitcode != 0) {
     failure = "qhull failed (exit " + std::to_string(exitcode) + "): " + err.text();
   } else {
-    std::vector<int> index(static_cast<std::size_t>(qh->vertex_id) + 1, -1);
-    vertexT* vertex;
-    FORALLvertices {
-      index[vertex->id] = static_cast<int>(data->vertices.size());
-      data->vertices.emplace_back(vertex->point[0], vertex->point[1], vertex->point[2]);
-    }
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
-    facetT* facet;
-    FORALLfacets {
-      int ids[64];
-      int k = 0;
-      vertexT** vertexp;
-      FOREACHvertex_(facet->vertices) {
-        if (k < 64) ids[k++] = index[vertex->id];
-      }
-      ++data->face_count;
-      if (k == 3) {
-        std::array<std::uint32_t, 3> tri{static_cast<std::uint32_t>(ids[0]),
-                                         static_cast<std::uint32_t>(ids[1]),
-                                         static_cast<std::uint32_t>(ids[2])};
-        const Vec3& p0 = data->vertices[tri[0]];
-        const Vec3 n = (data->vertices[tri[1]] - p0).cross(data->vertices[tri[2]] - p0);
-        const Vec3 fn(facet->normal[0], facet->normal[1], facet->normal[2]);
-        if (n.dot(fn) < 0) std::swap(tri[1], tri[2]);
-        data->triangles.push_back(tri);
-      }
-      for (int i = 0; i < k; ++i) {
-        for (int j = i + 1; j < k; ++j) {
-          auto a = static_cast<std::uint32_t>(ids[i]);
-          auto b = static_cast<std::uint32_t>(ids[j]);
-          edges.emplace_back(a, b);
-          edges.emplace_back(b, a);
-        }
-      }
-    }
-    for (const Vec3& x : data->vertices) data->interior += x;
-    if (!data->vertices.empty()) data->interior /= static_cast<Scalar>(data->vertices.size());
-    qh_getarea(qh, qh->facet_list);
-    data->volume = qh->totvol;
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    const std::size_t n = data->vertices.size();
-    data->neighbour_offset.assign(n + 1, 0);
-    for (const auto& e : edges) ++data->neighbour_offset[e.first + 1];
-    for (std::size_t i = 0; i < n; ++i) data->neighbour_offset[i + 1] += data->neighbour_offset[i];
-    data->neighbours.resize(edges.size());
-    for (std::size_t i = 0; i < edges.size(); ++i) data->neighbours[i] = edges[i].second;
+    copy_hull(qh, *data);
   }
   qh_freeqhull(qh, !qh_ALL);
   int curlong = 0, totlong = 0;
