@@ -157,171 +157,235 @@ int run_meshes(const Options& o) {
   return 0;
 }
 
-int run_cell(const Options& o) {
+/// What a failed step of the cell mode means for the exit code (docs/cli.md).
+enum class ClearanceError : std::uint8_t {
+  BadOption,  ///< exit 2
+  BadInput,   ///< exit 3: cell, params or mesh file
+};
+using StepError = Error<ClearanceError>;
+
+StepError bad_option(std::string msg) { return {ClearanceError::BadOption, std::move(msg)}; }
+StepError bad_input(std::string msg) { return {ClearanceError::BadInput, std::move(msg)}; }
+
+/// Prints a step's error and returns its exit code.
+int exit_with(const StepError& e) {
+  return e.code == ClearanceError::BadOption ? usage_error(e.message) : fail(e.message);
+}
+
+/// The cell mode's inputs: the cell, its folder, and the watchdog's thresholds when a params
+/// file is given (or DIR/params.yaml exists).
+struct CellSetup {
+  cell::CellModel cell;
+  std::filesystem::path dir, params;
+  std::optional<watchdog::WatchdogParams> wd;
+};
+
+Result<CellSetup, StepError> load_cell_setup(const Options& o) {
   auto cell = !o.urdf.empty()
                   ? cell::load_cell(o.urdf, o.srdf)
                   : cell::load_cell(o.cell_dir.empty() ? cell::reference_cell_dir()
                                                        : std::filesystem::path(o.cell_dir));
-  if (!cell) return fail(cell.error().message);
-  const std::filesystem::path cell_dir = !o.urdf.empty()
-                                             ? std::filesystem::path(o.urdf).parent_path()
-                                         : o.cell_dir.empty() ? cell::reference_cell_dir()
-                                                              : std::filesystem::path(o.cell_dir);
+  if (!cell) return bad_input(cell.error().message);
+  CellSetup s;
+  s.cell = std::move(cell).value();
+  s.dir = !o.urdf.empty()      ? std::filesystem::path(o.urdf).parent_path()
+          : o.cell_dir.empty() ? cell::reference_cell_dir()
+                               : std::filesystem::path(o.cell_dir);
   // The watchdog's thresholds (its watchdog: section), so that "under d_low" means what the
   // watchdog would act on. Explicit --params must exist; the default one may be absent.
-  std::filesystem::path params = o.params;
-  if (params.empty() && o.urdf.empty() && std::filesystem::exists(cell_dir / "params.yaml")) {
-    params = cell_dir / "params.yaml";
+  s.params = o.params;
+  if (s.params.empty() && o.urdf.empty() && std::filesystem::exists(s.dir / "params.yaml")) {
+    s.params = s.dir / "params.yaml";
   }
-  std::optional<watchdog::WatchdogParams> wd;
-  if (!params.empty()) {
-    auto p = watchdog::load_watchdog_params(params, *cell);
-    if (!p) return fail(p.error().message);
-    wd = std::move(p).value();
+  if (!s.params.empty()) {
+    auto p = watchdog::load_watchdog_params(s.params, s.cell);
+    if (!p) return bad_input(p.error().message);
+    s.wd = std::move(p).value();
   }
-  auto fingerprint = cell::cell_fingerprint(*cell, params);
-  if (!fingerprint) return fail(fingerprint.error().message);
+  return s;
+}
+
+/// The cell's scene with the watchdog's pair thresholds, if any.
+Result<Scene, StepError> cell_scene(const CellSetup& s, double margin_m) {
   SceneOptions so;
-  so.margin = o.margin_m;
-  auto scene = Scene::from_cell(*cell, so);
-  if (!scene) return fail(scene.error().message);
-  if (wd) {
-    scene->set_all_thresholds(wd->default_d_low_m, wd->default_d_high_m);
-    for (const auto& t : wd->pairs) {
+  so.margin = margin_m;
+  auto scene = Scene::from_cell(s.cell, so);
+  if (!scene) return bad_input(scene.error().message);
+  if (s.wd) {
+    scene->set_all_thresholds(s.wd->default_d_low_m, s.wd->default_d_high_m);
+    for (const auto& t : s.wd->pairs) {
       auto st = scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
       if (!st)
-        return fail(params.string() + ": watchdog.pairs " + t.link_a + "/" + t.link_b + ": " +
-                    st.error().message);
+        return bad_input(s.params.string() + ": watchdog.pairs " + t.link_a + "/" + t.link_b +
+                         ": " + st.error().message);
     }
   }
-  const std::string thresholds =
-      wd ? "watchdog: section of " + params.string() : "scene defaults (10/50 mm)";
-  const std::size_t dof = cell->tree.dof;
-  JointArray q = cell->home;
-  if (!o.joints.empty() && o.joints != "home") {
-    double v[kMaxJoints];
-    std::size_t n = 0;
-    if (!parse_list(o.joints, 0, v, n) || n > kMaxJoints) {
-      return usage_error("--joints '" + o.joints + "': expected " + std::to_string(dof) +
-                         " comma-separated numbers (degrees)");
-    }
-    if (n != dof) {
-      return usage_error("--joints: got " + std::to_string(n) + " values, the cell has " +
-                         std::to_string(dof) + " joints (arm J1..J6, then the table)");
-    }
-    q = JointArray{};
-    for (std::size_t i = 0; i < n; ++i) {
-      // Joints without finite limits (the continuous table) are still bounded.
-      if (std::fabs(v[i]) > kMaxAngleDeg) {
-        char buf[200];
-        std::snprintf(buf, sizeof buf,
-                      "--joints: value %zu = %g deg is beyond kMaxAngleDeg = %g deg", i + 1, v[i],
-                      kMaxAngleDeg);
-        return usage_error(buf);
-      }
-      q[i] = deg2rad(v[i]);
-    }
-    for (const auto& j : cell->tree.joints) {
-      if (j.q_index < 0 || j.type != kinematics::JointType::Revolute) continue;
-      const Scalar x = q[static_cast<std::size_t>(j.q_index)];
-      if (std::isfinite(j.lower) && std::isfinite(j.upper) &&
-          (x < j.lower - 1e-9 || x > j.upper + 1e-9)) {
-        const std::string name = static_cast<std::size_t>(j.q_index) < cell->joint_names.size()
-                                     ? cell->joint_names[static_cast<std::size_t>(j.q_index)]
-                                     : "joint " + std::to_string(j.q_index + 1);
-        char buf[200];
-        std::snprintf(buf, sizeof buf,
-                      "--joints: %s = %.3f deg is outside its limits [%.3f, %.3f] deg",
-                      name.c_str(), rad2deg(x), rad2deg(j.lower), rad2deg(j.upper));
-        return usage_error(buf);
-      }
+  return std::move(scene).value();
+}
+
+/// Revolute joints with finite limits must be within them (1e-9 rad tolerance).
+Status<StepError> check_joint_limits(const cell::CellModel& cell, const JointArray& q) {
+  for (const auto& j : cell.tree.joints) {
+    if (j.q_index < 0 || j.type != kinematics::JointType::Revolute) continue;
+    const Scalar x = q[static_cast<std::size_t>(j.q_index)];
+    if (std::isfinite(j.lower) && std::isfinite(j.upper) &&
+        (x < j.lower - 1e-9 || x > j.upper + 1e-9)) {
+      const std::string name = static_cast<std::size_t>(j.q_index) < cell.joint_names.size()
+                                   ? cell.joint_names[static_cast<std::size_t>(j.q_index)]
+                                   : "joint " + std::to_string(j.q_index + 1);
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    "--joints: %s = %.3f deg is outside its limits [%.3f, %.3f] deg", name.c_str(),
+                    rad2deg(x), rad2deg(j.lower), rad2deg(j.upper));
+      return bad_option(buf);
     }
   }
-  ClearanceRequest req;
-  req.per_pair = o.all_pairs;
-  ClearanceResult res;
-  scene->clearance(q, req, res);
-  const auto pair_json = [&](int k) {
-    const auto& p = scene->pair(k);
-    return json{{"a", scene->body(p.body_a).name},
-                {"b", scene->body(p.body_b).name},
-                {"distance_m", res.pairs[static_cast<std::size_t>(k)].distance},
-                {"exact", res.pairs[static_cast<std::size_t>(k)].exact},
-                {"status", to_string(res.pairs[static_cast<std::size_t>(k)].status)},
-                {"d_low_m", p.d_low},
-                {"d_high_m", p.d_high}};
-  };
-  std::vector<int> order(scene->pair_count());
+  return {};
+}
+
+/// --joints (degrees, one per cell joint) in radians, or the SRDF home state.
+Result<JointArray, StepError> joints_of(const Options& o, const cell::CellModel& cell) {
+  if (o.joints.empty() || o.joints == "home") return cell.home;
+  const std::size_t dof = cell.tree.dof;
+  double v[kMaxJoints];
+  std::size_t n = 0;
+  if (!parse_list(o.joints, 0, v, n) || n > kMaxJoints) {
+    return bad_option("--joints '" + o.joints + "': expected " + std::to_string(dof) +
+                      " comma-separated numbers (degrees)");
+  }
+  if (n != dof) {
+    return bad_option("--joints: got " + std::to_string(n) + " values, the cell has " +
+                      std::to_string(dof) + " joints (arm J1..J6, then the table)");
+  }
+  JointArray q{};
+  for (std::size_t i = 0; i < n; ++i) {
+    // Joints without finite limits (the continuous table) are still bounded.
+    if (std::fabs(v[i]) > kMaxAngleDeg) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "--joints: value %zu = %g deg is beyond kMaxAngleDeg = %g deg",
+                    i + 1, v[i], kMaxAngleDeg);
+      return bad_option(buf);
+    }
+    q[i] = deg2rad(v[i]);
+  }
+  if (auto s = check_joint_limits(cell, q); !s) return s.error();
+  return q;
+}
+
+/// Everything the cell mode reports, computed.
+struct CellReport {
+  const CellSetup& setup;
+  const cell::CellFingerprint& fingerprint;
+  const Scene& scene;
+  const ClearanceResult& res;
+  std::string thresholds;  ///< where d_low/d_high come from
+  std::vector<double> joints_deg;
+  std::string closest_a, closest_b;  ///< body names of the closest pair ("" when none)
+};
+
+json pair_json(const Scene& scene, const ClearanceResult& res, int k) {
+  const auto& p = scene.pair(k);
+  return json{{"a", scene.body(p.body_a).name},
+              {"b", scene.body(p.body_b).name},
+              {"distance_m", res.pairs[static_cast<std::size_t>(k)].distance},
+              {"exact", res.pairs[static_cast<std::size_t>(k)].exact},
+              {"status", to_string(res.pairs[static_cast<std::size_t>(k)].status)},
+              {"d_low_m", p.d_low},
+              {"d_high_m", p.d_high}};
+}
+
+json cell_json(const CellReport& r, bool all_pairs) {
+  const cell::CellModel& cell = r.setup.cell;
+  const ClearanceResult& res = r.res;
+  json j = {{"mode", "cell"},
+            {"cell", cell.name},
+            {"cell_dir", r.setup.dir.string()},
+            {"params_file", r.setup.params.string()},
+            {"thresholds", r.thresholds},
+            {"cell_fingerprint", r.fingerprint.hex()},
+            {"urdf", cell.urdf_file.string()},
+            {"srdf", cell.srdf_file.string()},
+            {"bodies", r.scene.body_count()},
+            {"pairs", r.scene.pair_count()},
+            {"joint_names", cell.joint_names},
+            {"joints_deg", r.joints_deg},
+            {"min_clearance_m", res.min_distance},
+            {"min_exact", res.min_exact},
+            {"closest_pair", {{"index", res.closest_pair}, {"a", r.closest_a}, {"b", r.closest_b}}},
+            {"status", to_string(res.closest_status)},
+            {"collision", res.collision},
+            {"witness_a", vec(res.point_a)},
+            {"witness_b", vec(res.point_b)}};
+  json under = json::array();
+  for (auto k : res.under_low) under.push_back(pair_json(r.scene, res, k));
+  j["under_d_low"] = under;
+  if (all_pairs) {
+    json all = json::array();
+    for (std::size_t k = 0; k < r.scene.pair_count(); ++k)
+      all.push_back(pair_json(r.scene, res, static_cast<int>(k)));
+    j["pair_distances"] = all;
+  }
+  return j;
+}
+
+void print_cell(const CellReport& r, bool all_pairs) {
+  const ClearanceResult& res = r.res;
+  const Scene& scene = r.scene;
+  std::printf("cell: %s (%s, %zu bodies, %zu pairs), fingerprint %s\n",
+              r.setup.dir.string().c_str(), r.setup.cell.name.c_str(), scene.body_count(),
+              scene.pair_count(), r.fingerprint.short_hex().c_str());
+  std::printf("thresholds: %s\n", r.thresholds.c_str());
+  std::printf("joints (deg):");
+  for (double d : r.joints_deg) std::printf(" %.3f", d);
+  std::printf("\nmin clearance: %.3f mm  %s <-> %s  (%s%s)\n", res.min_distance * 1e3,
+              r.closest_a.c_str(), r.closest_b.c_str(), to_string(res.closest_status),
+              res.min_exact ? "" : ", lower bound");
+  std::printf("witness a: %.6f %.6f %.6f m\nwitness b: %.6f %.6f %.6f m\n", res.point_a.x(),
+              res.point_a.y(), res.point_a.z(), res.point_b.x(), res.point_b.y(), res.point_b.z());
+  std::printf("collision: %s\npairs under d_low: %zu\n", res.collision ? "YES" : "no",
+              res.under_low.size());
+  for (auto k : res.under_low) {
+    std::printf("  %-44s %9.3f mm (d_low %.1f mm)\n", scene.pair_name(k).c_str(),
+                res.pairs[k].distance * 1e3, scene.pair(k).d_low * 1e3);
+  }
+  if (!all_pairs) return;
+  std::vector<int> order(scene.pair_count());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
   std::sort(order.begin(), order.end(), [&](int x, int y) {
     return res.pairs[static_cast<std::size_t>(x)].distance <
            res.pairs[static_cast<std::size_t>(y)].distance;
   });
-  std::vector<double> joints_deg;
-  for (std::size_t i = 0; i < dof; ++i) joints_deg.push_back(rad2deg(q[i]));
-  const std::string closest_a =
-      res.closest_pair >= 0 ? scene->body(scene->pair(res.closest_pair).body_a).name : "";
-  const std::string closest_b =
-      res.closest_pair >= 0 ? scene->body(scene->pair(res.closest_pair).body_b).name : "";
-  if (!o.json_file.empty()) {
-    json j = {{"mode", "cell"},
-              {"cell", cell->name},
-              {"cell_dir", cell_dir.string()},
-              {"params_file", params.string()},
-              {"thresholds", thresholds},
-              {"cell_fingerprint", fingerprint->hex()},
-              {"urdf", cell->urdf_file.string()},
-              {"srdf", cell->srdf_file.string()},
-              {"bodies", scene->body_count()},
-              {"pairs", scene->pair_count()},
-              {"joint_names", cell->joint_names},
-              {"joints_deg", joints_deg},
-              {"min_clearance_m", res.min_distance},
-              {"min_exact", res.min_exact},
-              {"closest_pair", {{"index", res.closest_pair}, {"a", closest_a}, {"b", closest_b}}},
-              {"status", to_string(res.closest_status)},
-              {"collision", res.collision},
-              {"witness_a", vec(res.point_a)},
-              {"witness_b", vec(res.point_b)}};
-    json under = json::array();
-    for (auto k : res.under_low) under.push_back(pair_json(k));
-    j["under_d_low"] = under;
-    if (o.all_pairs) {
-      json all = json::array();
-      for (std::size_t k = 0; k < scene->pair_count(); ++k)
-        all.push_back(pair_json(static_cast<int>(k)));
-      j["pair_distances"] = all;
-    }
-    if (!emit_json(o.json_file, j)) return 1;
+  std::printf("all pairs (nearest first):\n");
+  for (int k : order) {
+    std::printf("  %-44s %9.3f mm  %s\n", scene.pair_name(k).c_str(),
+                res.pairs[static_cast<std::size_t>(k)].distance * 1e3,
+                to_string(res.pairs[static_cast<std::size_t>(k)].status));
   }
-  if (!o.json) {
-    std::printf("cell: %s (%s, %zu bodies, %zu pairs), fingerprint %s\n", cell_dir.string().c_str(),
-                cell->name.c_str(), scene->body_count(), scene->pair_count(),
-                fingerprint->short_hex().c_str());
-    std::printf("thresholds: %s\n", thresholds.c_str());
-    std::printf("joints (deg):");
-    for (double d : joints_deg) std::printf(" %.3f", d);
-    std::printf("\nmin clearance: %.3f mm  %s <-> %s  (%s%s)\n", res.min_distance * 1e3,
-                closest_a.c_str(), closest_b.c_str(), to_string(res.closest_status),
-                res.min_exact ? "" : ", lower bound");
-    std::printf("witness a: %.6f %.6f %.6f m\nwitness b: %.6f %.6f %.6f m\n", res.point_a.x(),
-                res.point_a.y(), res.point_a.z(), res.point_b.x(), res.point_b.y(),
-                res.point_b.z());
-    std::printf("collision: %s\npairs under d_low: %zu\n", res.collision ? "YES" : "no",
-                res.under_low.size());
-    for (auto k : res.under_low) {
-      std::printf("  %-44s %9.3f mm (d_low %.1f mm)\n", scene->pair_name(k).c_str(),
-                  res.pairs[k].distance * 1e3, scene->pair(k).d_low * 1e3);
-    }
-    if (o.all_pairs) {
-      std::printf("all pairs (nearest first):\n");
-      for (int k : order) {
-        std::printf("  %-44s %9.3f mm  %s\n", scene->pair_name(k).c_str(),
-                    res.pairs[static_cast<std::size_t>(k)].distance * 1e3,
-                    to_string(res.pairs[static_cast<std::size_t>(k)].status));
-      }
-    }
+}
+
+int run_cell(const Options& o) {
+  auto setup = load_cell_setup(o);
+  if (!setup) return exit_with(setup.error());
+  const CellSetup& s = setup.value();
+  auto fingerprint = cell::cell_fingerprint(s.cell, s.params);
+  if (!fingerprint) return fail(fingerprint.error().message);
+  auto scene = cell_scene(s, o.margin_m);
+  if (!scene) return exit_with(scene.error());
+  auto q = joints_of(o, s.cell);
+  if (!q) return exit_with(q.error());
+  ClearanceRequest req;
+  req.per_pair = o.all_pairs;
+  ClearanceResult res;
+  scene->clearance(q.value(), req, res);
+  CellReport r{s, fingerprint.value(), scene.value(), res, {}, {}, {}, {}};
+  r.thresholds = s.wd ? "watchdog: section of " + s.params.string() : "scene defaults (10/50 mm)";
+  for (std::size_t i = 0; i < s.cell.tree.dof; ++i) r.joints_deg.push_back(rad2deg(q.value()[i]));
+  if (res.closest_pair >= 0) {
+    r.closest_a = scene->body(scene->pair(res.closest_pair).body_a).name;
+    r.closest_b = scene->body(scene->pair(res.closest_pair).body_b).name;
   }
+  if (!o.json_file.empty() && !emit_json(o.json_file, cell_json(r, o.all_pairs))) return 1;
+  if (!o.json) print_cell(r, o.all_pairs);
   if (o.fail_below && (res.collision || res.min_distance * 1e3 < o.fail_below_mm)) return 1;
   return 0;
 }

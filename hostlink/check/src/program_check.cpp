@@ -108,152 +108,240 @@ ControllerReplay replay_controller(const sim::SimParams& params,
   return r;
 }
 
-int run(int argc, char** argv) {
+/// What a failed step means for the exit code (docs/cli.md).
+enum class ProgramCheckError : std::uint8_t {
+  BadOption,  ///< exit 2
+  BadInput,   ///< exit 3: cell, params or program file
+};
+using StepError = Error<ProgramCheckError>;
+
+StepError bad_option(std::string msg) { return {ProgramCheckError::BadOption, std::move(msg)}; }
+StepError bad_input(std::string msg) { return {ProgramCheckError::BadInput, std::move(msg)}; }
+
+/// Prints a step's error and returns its exit code.
+int exit_with(const StepError& e) {
+  return e.code == ProgramCheckError::BadOption ? usage_error(e.message) : input_error(e.message);
+}
+
+struct Options {
   std::string file, cell_dir = cell::reference_cell_dir().string(), params, json_file;
   std::map<std::string, double> vars;
+  bool help = false;  ///< --help: print the usage, nothing else
+  [[nodiscard]] bool json() const { return json_file == "-"; }  ///< JSON replaces the text
+};
+
+/// --var NAME=NUMBER.
+Status<StepError> parse_var(const std::string& v, std::map<std::string, double>& vars) {
+  const auto eq = v.find('=');
+  if (eq == std::string::npos || eq == 0)
+    return bad_option("--var '" + v + "': expected NAME=NUMBER");
+  const std::string text = v.substr(eq + 1);
+  const auto num = parse_double(text);
+  if (!num) {
+    return bad_option(
+        describe_number_error("--var " + v.substr(0, eq), text, num.error(), "a number"));
+  }
+  vars[v.substr(0, eq)] = *num;
+  return {};
+}
+
+Result<Options, StepError> parse_options(int argc, char** argv) {
+  Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const bool has_value = i + 1 < argc;
     if (a == "-h" || a == "--help") {
-      std::fputs(kUsage, stdout);
-      return 0;
+      o.help = true;
+      return o;
     } else if (a == "--cell" || a == "--params" || a == "--json" || a == "--var") {
-      if (!has_value || argv[i + 1][0] == '\0') return usage_error(a + ": missing value");
+      if (!has_value || argv[i + 1][0] == '\0') return bad_option(a + ": missing value");
       const std::string v = argv[++i];
-      if (a == "--cell") cell_dir = v;
-      if (a == "--params") params = v;
-      if (a == "--json") json_file = v;
+      if (a == "--cell") o.cell_dir = v;
+      if (a == "--params") o.params = v;
+      if (a == "--json") o.json_file = v;
       if (a == "--var") {
-        const auto eq = v.find('=');
-        if (eq == std::string::npos || eq == 0)
-          return usage_error("--var '" + v + "': expected NAME=NUMBER");
-        const std::string text = v.substr(eq + 1);
-        const auto num = parse_double(text);
-        if (!num)
-          return usage_error(
-              describe_number_error("--var " + v.substr(0, eq), text, num.error(), "a number"));
-        vars[v.substr(0, eq)] = *num;
+        if (auto s = parse_var(v, o.vars); !s) return s.error();
       }
-    } else if (!a.empty() && a[0] != '-' && file.empty()) {
-      file = a;
+    } else if (!a.empty() && a[0] != '-' && o.file.empty()) {
+      o.file = a;
     } else {
-      return usage_error("unknown argument '" + a + "'");
+      return bad_option("unknown argument '" + a + "'");
     }
   }
-  const bool json = json_file == "-";  // JSON on stdout replaces the text
-  if (file.empty()) return usage_error("missing the program FILE");
-  if (params.empty()) params = (std::filesystem::path(cell_dir) / "params.yaml").string();
-  auto setup = watchdog::make_predictive(cell_dir, params);
-  if (!setup) return input_error(setup.error().message);
+  if (o.file.empty()) return bad_option("missing the program FILE");
+  if (o.params.empty()) o.params = (std::filesystem::path(o.cell_dir) / "params.yaml").string();
+  return o;
+}
+
+/// The program file's text, rendered as a scenario template when it is one or --var is given.
+Result<std::string, StepError> program_text(const Options& o) {
+  auto read = read_text_file(o.file, kMaxProgramFileBytes);
+  if (!read) return bad_input(read.error().message);
+  std::string text = std::move(read).value();
+  if (text.find("{{") != std::string::npos || !o.vars.empty()) {
+    std::map<std::string, double> vars = o.vars;
+    if (!vars.count("speed_pct")) vars["speed_pct"] = 100.0;
+    auto rendered = scenario::render_template(text, vars, o.file);
+    if (!rendered) return bad_input(rendered.error().message);
+    text = std::move(*rendered);
+  }
+  return text;
+}
+
+/// What the check runs on: the watchdog's monitor of the cell, the controller's parameters,
+/// the cell's fingerprint and the parsed program.
+struct Inputs {
+  watchdog::PredictiveSetup setup;
+  sim::SimParams sim;
+  cell::CellFingerprint fingerprint;
+  sim::Program program;
+};
+
+Result<Inputs, StepError> load_inputs(const Options& o) {
+  auto setup = watchdog::make_predictive(o.cell_dir, o.params);
+  if (!setup) return bad_input(setup.error().message);
   const cell::CellModel& c = *setup->cell;
   sim::LinkSectionHook link_hook;
   for (auto* e : sim::link_extensions()) {
     if (auto h = e->link_section_hook()) link_hook = h;
   }
-  auto sim_params = sim::load_params(params, c, link_hook);
-  if (!sim_params) return input_error("params: " + sim_params.error().message);
-  auto fingerprint = cell::cell_fingerprint(c, params);
-  if (!fingerprint) return input_error(fingerprint.error().message);
-  const firmware::ControllerConfig& cfg = sim_params->controller;
+  auto sim_params = sim::load_params(o.params, c, link_hook);
+  if (!sim_params) return bad_input("params: " + sim_params.error().message);
+  auto fingerprint = cell::cell_fingerprint(c, o.params);
+  if (!fingerprint) return bad_input(fingerprint.error().message);
   // The controller's own program context (limits and start pose from its parameters).
-  const sim::ProgramContext ctx = sim::program_context(cfg);
-  auto read = read_text_file(file, kMaxProgramFileBytes);
-  if (!read) return input_error(read.error().message);
-  std::string text = std::move(read).value();
-  if (text.find("{{") != std::string::npos || !vars.empty()) {
-    if (!vars.count("speed_pct")) vars["speed_pct"] = 100.0;
-    auto rendered = scenario::render_template(text, vars, file);
-    if (!rendered) return input_error(rendered.error().message);
-    text = std::move(*rendered);
-  }
-  auto prog = sim::parse_program_text(text, file, ctx);
-  if (!prog) return input_error(prog.error().message);
-  if (!json) {
-    std::printf("cell %s (fingerprint %s), params %s\n", cell_dir.c_str(),
-                fingerprint->short_hex().c_str(), params.c_str());
-  }
-  JointArray q = cfg.initial_q_rad;
-  std::size_t refused = 0;
+  const sim::ProgramContext ctx = sim::program_context(sim_params->controller);
+  auto text = program_text(o);
+  if (!text) return text.error();
+  auto prog = sim::parse_program_text(text.value(), o.file, ctx);
+  if (!prog) return bad_input(prog.error().message);
+  return Inputs{std::move(setup).value(), std::move(sim_params).value(),
+                std::move(fingerprint).value(), std::move(prog).value()};
+}
+
+/// Per-instruction rows of the report and the number of refused instructions.
+struct Verdicts {
   nlohmann::json rows = nlohmann::json::array();
-  for (const auto& m : prog->moves) {
+  std::size_t refused = 0;
+};
+
+/// The watchdog's pre-motion check of every move, each from where the previous allowed one
+/// ends; prints a line per move unless the JSON goes to stdout.
+Verdicts sweep_moves(const Options& o, const Inputs& in) {
+  Verdicts out;
+  JointArray q = in.sim.controller.initial_q_rad;
+  for (const auto& m : in.program.moves) {
     JointArray q_end = q;
-    const watchdog::MotionVerdict v = setup->monitor->check_move(m, q, &q_end);
+    const watchdog::MotionVerdict v = in.setup.monitor->check_move(m, q, &q_end);
     // Smallest clearance seen along this move's path (queried poses) and its pair.
-    const watchdog::SweptResult& sw = setup->monitor->last_sweep();
+    const watchdog::SweptResult& sw = in.setup.monitor->last_sweep();
     double min_mm = 1e9;
     std::string min_pair;
     for (std::size_t p = 0; p < sw.pair_count && m.type != firmware::MoveType::Delay; ++p) {
       if (sw.pairs[p].min_sample_m * 1e3 < min_mm) {
         min_mm = sw.pairs[p].min_sample_m * 1e3;
-        min_pair = setup->oracle->pair_name(p);
+        min_pair = in.setup.oracle->pair_name(p);
       }
     }
-    rows.push_back(
+    out.rows.push_back(
         {{"line", m.id},
          {"allowed", v.allowed},
          {"reason", v.reason},
          {"min_clearance_mm", min_mm < 1e9 ? nlohmann::json(min_mm) : nlohmann::json(nullptr)},
          {"pair", min_pair}});
-    if (v.allowed && !json && min_mm < 1e9)
-      std::printf("%s:%u: ok, min clearance %.1f mm (%s)\n", file.c_str(), m.id, min_mm,
+    if (v.allowed && !o.json() && min_mm < 1e9)
+      std::printf("%s:%u: ok, min clearance %.1f mm (%s)\n", o.file.c_str(), m.id, min_mm,
                   min_pair.c_str());
     if (!v.allowed) {
-      ++refused;
-      if (!json) std::printf("%s:%u: REFUSED %s\n", file.c_str(), m.id, v.reason);
+      ++out.refused;
+      if (!o.json()) std::printf("%s:%u: REFUSED %s\n", o.file.c_str(), m.id, v.reason);
       // The robot would not have moved: the next instruction starts from here.
     } else {
       q = q_end;
     }
   }
-  // The controller's own run: its native envelopes, joint limits and IK on the same program.
-  const ControllerReplay replay = replay_controller(*sim_params, prog->moves);
+  return out;
+}
+
+/// The controller's own run: its native envelopes, joint limits and IK on the same program.
+/// An abort refuses its instruction's row (and counts once); returns the run's JSON.
+nlohmann::json check_controller_run(const Options& o, const Inputs& in, Verdicts& verdicts) {
+  const ControllerReplay replay = replay_controller(in.sim, in.program.moves);
   nlohmann::json controller_json = {
       {"completed", replay.completed}, {"aborted", replay.aborted}, {"reason", replay.reason}};
   if (replay.aborted) {
     const std::uint32_t line =
-        replay.instruction < prog->moves.size() ? prog->moves[replay.instruction].id : 0;
+        replay.instruction < in.program.moves.size() ? in.program.moves[replay.instruction].id : 0;
     controller_json["line"] = line;
     controller_json["time_s"] = replay.time_s;
-    ++refused;
-    if (!json) {
+    ++verdicts.refused;
+    if (!o.json()) {
       std::printf("%s:%u: REFUSED the controller aborts the program here (%s at %.2f s)\n",
-                  file.c_str(), line, replay.reason.c_str(), replay.time_s);
+                  o.file.c_str(), line, replay.reason.c_str(), replay.time_s);
     }
-    for (auto& row : rows) {
+    for (auto& row : verdicts.rows) {
       if (row["line"] == line) {
         row["allowed"] = false;
         row["controller_abort"] = replay.reason;
       }
     }
   } else if (!replay.completed) {
-    ++refused;
-    if (!json) std::printf("%s: REFUSED %s\n", file.c_str(), replay.reason.c_str());
+    ++verdicts.refused;
+    if (!o.json()) std::printf("%s: REFUSED %s\n", o.file.c_str(), replay.reason.c_str());
   }
-  if (!json) std::printf("%s: %zu moves, %zu refused\n", file.c_str(), prog->moves.size(), refused);
-  if (!json_file.empty()) {
-    const std::string text_out = nlohmann::json({{"program", prog->name},
-                                                 {"file", file},
-                                                 {"cell_dir", cell_dir},
-                                                 {"params_file", params},
-                                                 {"cell_fingerprint", fingerprint->hex()},
-                                                 {"moves", prog->moves.size()},
-                                                 {"refused", refused},
-                                                 {"controller", controller_json},
-                                                 {"instructions", rows}})
-                                     .dump(2) +
-                                 "\n";
-    if (json_file == "-") {
-      std::fputs(text_out.c_str(), stdout);
-    } else {
-      std::ofstream out(json_file);
-      out << text_out;
-      if (!out) {
-        std::fprintf(stderr, "vigil-check program: %s: cannot write\n", json_file.c_str());
-        return 1;
-      }
-    }
+  return controller_json;
+}
+
+/// Writes the JSON report to --json ('-': stdout); false when the file cannot be written.
+bool write_report(const Options& o, const Inputs& in, const Verdicts& verdicts,
+                  const nlohmann::json& controller_json) {
+  const std::string text_out = nlohmann::json({{"program", in.program.name},
+                                               {"file", o.file},
+                                               {"cell_dir", o.cell_dir},
+                                               {"params_file", o.params},
+                                               {"cell_fingerprint", in.fingerprint.hex()},
+                                               {"moves", in.program.moves.size()},
+                                               {"refused", verdicts.refused},
+                                               {"controller", controller_json},
+                                               {"instructions", verdicts.rows}})
+                                   .dump(2) +
+                               "\n";
+  if (o.json_file == "-") {
+    std::fputs(text_out.c_str(), stdout);
+    return true;
   }
-  return refused ? 1 : 0;
+  std::ofstream out(o.json_file);
+  out << text_out;
+  if (!out) {
+    std::fprintf(stderr, "vigil-check program: %s: cannot write\n", o.json_file.c_str());
+    return false;
+  }
+  return true;
+}
+
+int run(int argc, char** argv) {
+  auto options = parse_options(argc, argv);
+  if (!options) return exit_with(options.error());
+  const Options& o = options.value();
+  if (o.help) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  }
+  auto inputs = load_inputs(o);
+  if (!inputs) return exit_with(inputs.error());
+  const Inputs& in = inputs.value();
+  if (!o.json()) {
+    std::printf("cell %s (fingerprint %s), params %s\n", o.cell_dir.c_str(),
+                in.fingerprint.short_hex().c_str(), o.params.c_str());
+  }
+  Verdicts verdicts = sweep_moves(o, in);
+  const nlohmann::json controller_json = check_controller_run(o, in, verdicts);
+  if (!o.json()) {
+    std::printf("%s: %zu moves, %zu refused\n", o.file.c_str(), in.program.moves.size(),
+                verdicts.refused);
+  }
+  if (!o.json_file.empty() && !write_report(o, in, verdicts, controller_json)) return 1;
+  return verdicts.refused ? 1 : 0;
 }
 
 }  // namespace
