@@ -301,6 +301,86 @@ RunOutcome run_without_watchdog(const Scenario& s, const RunnerOptions& o,
   return r;
 }
 
+namespace {
+
+/// What a fault of a run with the watchdog acts on: the controller, the current watchdog (a
+/// restart replaces it, keeping the old one to reap) and how to start the next one.
+struct FaultTargets {
+  const Scenario& s;
+  const RunnerOptions& o;
+  const std::filesystem::path& dir;
+  int domain;
+  double wd_duration;  ///< the first watchdog's --duration, s
+  int& wd_index;       ///< number of the current watchdog (1 = the first)
+  Process& ctl;
+  Process& wd;
+  std::vector<Process>& old_watchdogs;
+};
+
+/// Injects fault f, due at t s of the controller's run, and logs it.
+void apply_fault(const Fault& f, double t, FaultTargets& x) {
+  if (f.target == FaultTarget::Controller) {
+    x.ctl.signal(f.kind == FaultKind::Stop ? SIGSTOP : SIGCONT);  // only stop/cont (scenario.cpp)
+    log_line(x.dir / "faults.txt", format_number(t) + " " + to_string(f.kind) + " controller");
+    log_line(x.dir / "commands.txt",
+             "#   " + format_number(t) + " s: " + to_string(f.kind) + " the controller");
+    return;
+  }
+  switch (f.kind) {
+    case FaultKind::Kill:
+      x.wd.signal(SIGKILL);
+      break;
+    case FaultKind::Stop:
+      x.wd.signal(SIGSTOP);
+      break;
+    case FaultKind::Cont:
+      x.wd.signal(SIGCONT);
+      break;
+    case FaultKind::Restart: {
+      x.old_watchdogs.push_back(std::move(x.wd));
+      x.old_watchdogs.back().kill_and_reap();
+      ++x.wd_index;
+      const auto rcmd = watchdog_command(x.s, x.o, x.dir, x.domain, x.wd_duration - f.at_s,
+                                         watchdog_name(x.wd_index));
+      log_line(x.dir / "commands.txt",
+               "#   " + format_number(f.at_s) + " s: restart: " + command_line(rcmd));
+      auto nw = Process::spawn(rcmd, x.dir / "watchdog.log");
+      if (nw) x.wd = std::move(*nw);
+      break;
+    }
+  }
+  log_line(x.dir / "faults.txt", format_number(t) + " " + to_string(f.kind));
+  if (f.kind != FaultKind::Restart) {
+    log_line(x.dir / "commands.txt",
+             "#   " + format_number(t) + " s: " + to_string(f.kind) + " the watchdog");
+  }
+}
+
+/// The controller's report and the reports of watchdogs 1..wd_count; a watchdog that failed
+/// (or wrote nothing) without a fault meant to kill it is the run's failure.
+void read_run_reports(const Scenario& s, const std::filesystem::path& dir, int wd_count,
+                      RunOutcome& r) {
+  read_controller_outcome(dir, r);
+  for (int i = 1; i <= wd_count; ++i) {
+    auto w = read_watchdog_report(dir / (watchdog_name(i) + ".json"));
+    if (w)
+      merge_watchdog(r.watchdog, *w);
+    else if (r.failure.empty())
+      r.failure = w.error().message;
+  }
+  const bool killed_on_purpose = std::any_of(s.faults.begin(), s.faults.end(), [](const Fault& f) {
+    return f.target == FaultTarget::Watchdog;
+  });
+  if (r.failure.empty() && !killed_on_purpose && r.watchdog_exit != 0 &&
+      r.watchdog_exit != 128 + SIGINT)
+    r.failure = "watchdog exited with " + std::to_string(r.watchdog_exit) + " (see " +
+                (dir / "watchdog.log").string() + ")";
+  if (r.failure.empty() && !r.watchdog.present && !killed_on_purpose)
+    r.failure = "watchdog wrote no report";
+}
+
+}  // namespace
+
 RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o,
                              const std::filesystem::path& dir, int domain) {
   RunOutcome r;
@@ -313,8 +393,7 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o,
   // loss.
   const double wd_duration = s.duration_s + o.watchdog_grace_s + 2.0;
   int wd_index = 1;
-  const auto wd_name = [&] { return watchdog_name(wd_index); };
-  const auto wcmd = watchdog_command(s, o, dir, domain, wd_duration, wd_name());
+  const auto wcmd = watchdog_command(s, o, dir, domain, wd_duration, watchdog_name(wd_index));
   const auto ccmd = controller_command(s, o, dir, input, params, true, domain);
   const int load_n = std::max(s.load, o.load);
   write_commands_script(dir / "commands.txt", command_line(wcmd), command_line(ccmd), load_n);
@@ -341,50 +420,14 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o,
     r.failure = ctl.error().message;
     return r;  // wd is killed by its destructor
   }
+  FaultTargets targets{s, o, dir, domain, wd_duration, wd_index, *ctl, *wd, old_watchdogs};
   const auto c0 = Clock::now();
   std::size_t next_fault = 0;
   const double limit = s.duration_s + o.slack_s;
-  std::string events;
   while (ctl->running()) {
     const double t = seconds_since(c0);
-    while (next_fault < s.faults.size() && s.faults[next_fault].at_s <= t) {
-      const Fault& f = s.faults[next_fault++];
-      if (f.target == FaultTarget::Controller) {
-        ctl->signal(f.kind == FaultKind::Stop ? SIGSTOP
-                                              : SIGCONT);  // only stop/cont (scenario.cpp)
-        log_line(dir / "faults.txt", format_number(t) + " " + to_string(f.kind) + " controller");
-        log_line(dir / "commands.txt",
-                 "#   " + format_number(t) + " s: " + to_string(f.kind) + " the controller");
-        continue;
-      }
-      switch (f.kind) {
-        case FaultKind::Kill:
-          wd->signal(SIGKILL);
-          break;
-        case FaultKind::Stop:
-          wd->signal(SIGSTOP);
-          break;
-        case FaultKind::Cont:
-          wd->signal(SIGCONT);
-          break;
-        case FaultKind::Restart: {
-          old_watchdogs.push_back(std::move(*wd));
-          old_watchdogs.back().kill_and_reap();
-          ++wd_index;
-          const auto rcmd = watchdog_command(s, o, dir, domain, wd_duration - f.at_s, wd_name());
-          log_line(dir / "commands.txt",
-                   "#   " + format_number(f.at_s) + " s: restart: " + command_line(rcmd));
-          auto nw = Process::spawn(rcmd, dir / "watchdog.log");
-          if (nw) *wd = std::move(*nw);
-          break;
-        }
-      }
-      log_line(dir / "faults.txt", format_number(t) + " " + to_string(f.kind));
-      if (f.kind != FaultKind::Restart) {
-        log_line(dir / "commands.txt",
-                 "#   " + format_number(t) + " s: " + to_string(f.kind) + " the watchdog");
-      }
-    }
+    while (next_fault < s.faults.size() && s.faults[next_fault].at_s <= t)
+      apply_fault(s.faults[next_fault++], t, targets);
     if (cancelled(o)) {
       r.failure = "cancelled";
       break;
@@ -407,24 +450,7 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o,
   r.watchdog_exit = wd->exit_code();
   load->stop();
   r.wall_s = seconds_since(t0);
-
-  read_controller_outcome(dir, r);
-  for (int i = 1; i <= wd_index; ++i) {
-    auto w = read_watchdog_report(dir / (watchdog_name(i) + ".json"));
-    if (w)
-      merge_watchdog(r.watchdog, *w);
-    else if (r.failure.empty())
-      r.failure = w.error().message;
-  }
-  const bool killed_on_purpose = std::any_of(s.faults.begin(), s.faults.end(), [](const Fault& f) {
-    return f.target == FaultTarget::Watchdog;
-  });
-  if (r.failure.empty() && !killed_on_purpose && r.watchdog_exit != 0 &&
-      r.watchdog_exit != 128 + SIGINT)
-    r.failure = "watchdog exited with " + std::to_string(r.watchdog_exit) + " (see " +
-                (dir / "watchdog.log").string() + ")";
-  if (r.failure.empty() && !r.watchdog.present && !killed_on_purpose)
-    r.failure = "watchdog wrote no report";
+  read_run_reports(s, dir, wd_index, r);
   r.ran = r.failure.empty();
   return r;
 }

@@ -99,20 +99,63 @@ constexpr std::array<std::pair<const char*, const char*>, 5> kCauses{{
     {"frozen_controller", "frozen controller"},
 }};
 
-}  // namespace
+/// One scenario's row of the battery summary.
+json scenario_row(const ScenarioResult& r) {
+  const Scenario& s = r.scenario;
+  json row;
+  row["name"] = s.name;
+  row["base"] = s.base_name;
+  row["file"] = s.file.string();
+  row["input"] = s.input == InputKind::Pendant   ? "pendant"
+                 : s.input == InputKind::Program ? "program"
+                                                 : "default";
+  row["danger"] = s.danger;
+  row["speed"] = s.speed_label;
+  row["speed_pct"] = s.speed_pct;
+  row["link"] = s.link_label;
+  row["link_delay_ms"] = s.link.delay_ms;
+  row["link_jitter_ms"] = s.link.jitter_ms;
+  row["link_loss"] = s.link.loss;
+  row["link_burst"] = s.link.burst;
+  row["link_direction"] = to_string(s.link.direction);
+  json faults = json::array();
+  for (const auto& f : s.faults)
+    faults.push_back(
+        {{"kind", to_string(f.kind)}, {"at_s", f.at_s}, {"target", to_string(f.target)}});
+  row["faults"] = faults;
+  row["load"] = s.load;
+  row["duration_s"] = s.duration_s;
+  row["contacts_with_watchdog"] = r.has_with ? opt(r.with.controller.contacts) : json(nullptr);
+  row["contacts_without_watchdog"] =
+      r.has_without ? opt(r.without.controller.contacts) : json(nullptr);
+  row["min_true_clearance_mm_with"] =
+      r.has_with ? round1(r.with.controller.min_true_clearance_mm) : json(nullptr);
+  row["min_true_clearance_mm_without"] =
+      r.has_without ? round1(r.without.controller.min_true_clearance_mm) : json(nullptr);
+  row["estops"] = r.has_with ? opt(r.with.watchdog.estops) : json(nullptr);
+  row["speed_requests"] = r.has_with ? opt(r.with.watchdog.speed_requests) : json(nullptr);
+  row["warnings"] = r.has_with ? opt(r.with.watchdog.warnings) : json(nullptr);
+  row["false_stops"] = r.judgement.false_stops;
+  row["verdict"] = to_string(r.judgement.verdict);
+  row["reasons"] = r.judgement.reasons;
+  if (r.has_with) row["with_watchdog"] = run_json(r.with);
+  if (r.has_without) row["without_watchdog"] = run_json(r.without);
+  return row;
+}
 
-json summary_json(const std::vector<ScenarioResult>& results, double wall_s,
-                  const std::string& command) {
-  json j;
+/// The battery's totals, summed scenario by scenario.
+struct Totals {
   std::uint64_t contacts_with = 0, false_stops = 0, dangerous = 0, with_contacts_without = 0;
   std::size_t pass = 0, fail = 0, error = 0, runs_with = 0, runs_without = 0;
   std::map<std::string, std::uint64_t> stops, slowdowns, controller_stops;
   std::uint64_t frozen = 0, over_period = 0, budget_samples = 0;
-  for (const auto& [k, text] : kCauses) stops[k] = slowdowns[k] = 0;
-  json rows = json::array();
-  for (const auto& r : results) {
-    const Scenario& s = r.scenario;
-    if (s.danger) ++dangerous;
+
+  Totals() {
+    for (const auto& [k, text] : kCauses) stops[k] = slowdowns[k] = 0;
+  }
+
+  void add(const ScenarioResult& r) {
+    if (r.scenario.danger) ++dangerous;
     if (r.has_with) ++runs_with;
     if (r.has_without) ++runs_without;
     if (r.has_with) contacts_with += r.with.controller.contacts.value_or(0);
@@ -139,66 +182,40 @@ json summary_json(const std::vector<ScenarioResult>& results, double wall_s,
         ++error;
         break;
     }
-    json row;
-    row["name"] = s.name;
-    row["base"] = s.base_name;
-    row["file"] = s.file.string();
-    row["input"] = s.input == InputKind::Pendant   ? "pendant"
-                   : s.input == InputKind::Program ? "program"
-                                                   : "default";
-    row["danger"] = s.danger;
-    row["speed"] = s.speed_label;
-    row["speed_pct"] = s.speed_pct;
-    row["link"] = s.link_label;
-    row["link_delay_ms"] = s.link.delay_ms;
-    row["link_jitter_ms"] = s.link.jitter_ms;
-    row["link_loss"] = s.link.loss;
-    row["link_burst"] = s.link.burst;
-    row["link_direction"] = to_string(s.link.direction);
-    json faults = json::array();
-    for (const auto& f : s.faults)
-      faults.push_back(
-          {{"kind", to_string(f.kind)}, {"at_s", f.at_s}, {"target", to_string(f.target)}});
-    row["faults"] = faults;
-    row["load"] = s.load;
-    row["duration_s"] = s.duration_s;
-    row["contacts_with_watchdog"] = r.has_with ? opt(r.with.controller.contacts) : json(nullptr);
-    row["contacts_without_watchdog"] =
-        r.has_without ? opt(r.without.controller.contacts) : json(nullptr);
-    row["min_true_clearance_mm_with"] =
-        r.has_with ? round1(r.with.controller.min_true_clearance_mm) : json(nullptr);
-    row["min_true_clearance_mm_without"] =
-        r.has_without ? round1(r.without.controller.min_true_clearance_mm) : json(nullptr);
-    row["estops"] = r.has_with ? opt(r.with.watchdog.estops) : json(nullptr);
-    row["speed_requests"] = r.has_with ? opt(r.with.watchdog.speed_requests) : json(nullptr);
-    row["warnings"] = r.has_with ? opt(r.with.watchdog.warnings) : json(nullptr);
-    row["false_stops"] = r.judgement.false_stops;
-    row["verdict"] = to_string(r.judgement.verdict);
-    row["reasons"] = r.judgement.reasons;
-    if (r.has_with) row["with_watchdog"] = run_json(r.with);
-    if (r.has_without) row["without_watchdog"] = run_json(r.without);
-    rows.push_back(row);
+  }
+};
+
+}  // namespace
+
+json summary_json(const std::vector<ScenarioResult>& results, double wall_s,
+                  const std::string& command) {
+  json j;
+  Totals t;
+  json rows = json::array();
+  for (const auto& r : results) {
+    t.add(r);
+    rows.push_back(scenario_row(r));
   }
   j["scenarios"] = results.size();
-  j["dangerous_scenarios"] = dangerous;
+  j["dangerous_scenarios"] = t.dangerous;
   // A run kind that never happened (--no-watchdog, --no-baseline) is "not run", never 0.
-  j["runs_with_watchdog"] = runs_with;
-  j["runs_without_watchdog"] = runs_without;
-  j["contacts_with_watchdog"] = runs_with > 0 ? json(contacts_with) : json("not run");
+  j["runs_with_watchdog"] = t.runs_with;
+  j["runs_without_watchdog"] = t.runs_without;
+  j["contacts_with_watchdog"] = t.runs_with > 0 ? json(t.contacts_with) : json("not run");
   j["scenarios_with_contacts_without_watchdog"] =
-      runs_without > 0 ? json(with_contacts_without) : json("not run");
-  j["false_stops"] = false_stops;
+      t.runs_without > 0 ? json(t.with_contacts_without) : json("not run");
+  j["false_stops"] = t.false_stops;
   // With the watchdog, all runs: its e-stops and slow-downs by cause (frozen_controller counts
   // alarms), samples past the state period and samples whose budget left a segment unproven.
-  j["stops_by_cause"] = stops;
-  j["slowdowns_by_cause"] = slowdowns;
-  j["frozen_controller_alarms"] = frozen;
-  j["samples_over_period"] = over_period;
-  j["budget_exhausted_samples"] = budget_samples;
-  j["controller_stops_without_watchdog"] = controller_stops;
-  j["passed"] = pass;
-  j["failed"] = fail;
-  j["errors"] = error;
+  j["stops_by_cause"] = t.stops;
+  j["slowdowns_by_cause"] = t.slowdowns;
+  j["frozen_controller_alarms"] = t.frozen;
+  j["samples_over_period"] = t.over_period;
+  j["budget_exhausted_samples"] = t.budget_samples;
+  j["controller_stops_without_watchdog"] = t.controller_stops;
+  j["passed"] = t.pass;
+  j["failed"] = t.fail;
+  j["errors"] = t.error;
   j["wall_time_s"] = std::round(wall_s * 10.0) / 10.0;
   j["command"] = command;
   j["rows"] = rows;

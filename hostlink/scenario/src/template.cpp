@@ -328,6 +328,74 @@ struct Renderer {
     }
   }
 
+  /// A {{#for NAME in FROM..TO}} line, checked: the variable, the rounded bounds, the line of
+  /// its {{/for}} and its repetitions.
+  struct ForLoop {
+    std::string name;
+    long first = 0, last = 0;
+    std::size_t close = 0, count = 0;
+  };
+
+  /// Parses the {{#for}} on line i (trimmed text t) and bounds its work before its first pass.
+  Result<ForLoop, ScenarioErr> for_head(std::size_t i, const std::string& t,
+                                        const std::map<std::string, double>& vars) const {
+    if (t.size() < 8 || t.substr(t.size() - 2) != "}}")
+      return error(i, "expected {{#for NAME in FROM..TO}}");
+    std::istringstream head(t.substr(6, t.size() - 8));
+    ForLoop loop;
+    std::string in, range;
+    head >> loop.name >> in;
+    std::getline(head, range);
+    const std::size_t dots = range.find("..");
+    if (loop.name.empty() || in != "in" || dots == std::string::npos)
+      return error(i, "expected {{#for NAME in FROM..TO}}");
+    double from = 0.0, to = 0.0;
+    Parser pf(range.substr(0, dots), vars), pt(range.substr(dots + 2), vars);
+    if (!pf.parse(from)) return error(i, pf.error());
+    if (!pt.parse(to)) return error(i, pt.error());
+    loop.close = close_of[i];
+    if (loop.close == lines.size()) return error(i, "{{#for}} without {{/for}}");
+    // Bounds within the repetition limit before they are rounded (lround of 1e300 is
+    // undefined).
+    if (std::fabs(from) > kMaxTemplateLoopBound || std::fabs(to) > kMaxTemplateLoopBound) {
+      return error(i, "loop bounds beyond +-kMaxTemplateLoopBound = " +
+                          format_number(kMaxTemplateLoopBound));
+    }
+    // Both bounds of the loop's work before its first pass: its repetitions, and the lines
+    // its body makes the renderer process (nested loops add theirs when they start).
+    loop.first = std::lround(from);
+    loop.last = std::lround(to);
+    loop.count = loop.last > loop.first ? static_cast<std::size_t>(loop.last - loop.first) : 0;
+    if (loop.count > kMaxTemplateRepetitions - repetitions) {
+      return error(i, "{{#for}} of " + std::to_string(loop.count) + " repetitions, " +
+                          std::to_string(repetitions) +
+                          " before it: above kMaxTemplateRepetitions = " +
+                          std::to_string(kMaxTemplateRepetitions));
+    }
+    const std::size_t body = prefix[loop.close] - prefix[i + 1];
+    if (loop.count > 0 && body > (kMaxTemplateWorkBytes.bytes - work) / loop.count)
+      return work_error(i);
+    return loop;
+  }
+
+  /// The body of the loop that starts on line i, once per value; the variable keeps (or
+  /// loses) its outer value afterwards.
+  bool render_loop(const ForLoop& loop, std::size_t i, std::map<std::string, double>& vars,
+                   ScenarioErr& e) {
+    repetitions += loop.count;
+    const bool had = vars.count(loop.name) != 0;
+    const double saved = had ? vars[loop.name] : 0.0;
+    for (long k = loop.first; k < loop.last; ++k) {
+      vars[loop.name] = static_cast<double>(k);
+      if (!render(i + 1, loop.close, vars, e)) return false;
+    }
+    if (had)
+      vars[loop.name] = saved;
+    else
+      vars.erase(loop.name);
+    return true;
+  }
+
   bool render(std::size_t begin, std::size_t end, std::map<std::string, double>& vars,
               ScenarioErr& e) {
     std::string line;
@@ -343,69 +411,13 @@ struct Renderer {
         return false;
       }
       if (t.rfind("{{#for", 0) == 0) {
-        if (t.size() < 8 || t.substr(t.size() - 2) != "}}") {
-          e = error(i, "expected {{#for NAME in FROM..TO}}");
+        auto loop = for_head(i, t, vars);
+        if (!loop) {
+          e = loop.error();
           return false;
         }
-        std::istringstream head(t.substr(6, t.size() - 8));
-        std::string name, in, range;
-        head >> name >> in;
-        std::getline(head, range);
-        const std::size_t dots = range.find("..");
-        if (name.empty() || in != "in" || dots == std::string::npos) {
-          e = error(i, "expected {{#for NAME in FROM..TO}}");
-          return false;
-        }
-        double from = 0.0, to = 0.0;
-        Parser pf(range.substr(0, dots), vars), pt(range.substr(dots + 2), vars);
-        if (!pf.parse(from)) {
-          e = error(i, pf.error());
-          return false;
-        }
-        if (!pt.parse(to)) {
-          e = error(i, pt.error());
-          return false;
-        }
-        const std::size_t close = close_of[i];
-        if (close == lines.size()) {
-          e = error(i, "{{#for}} without {{/for}}");
-          return false;
-        }
-        // Bounds within the repetition limit before they are rounded (lround of 1e300 is
-        // undefined).
-        if (std::fabs(from) > kMaxTemplateLoopBound || std::fabs(to) > kMaxTemplateLoopBound) {
-          e = error(i, "loop bounds beyond +-kMaxTemplateLoopBound = " +
-                           format_number(kMaxTemplateLoopBound));
-          return false;
-        }
-        // Both bounds of the loop's work before its first pass: its repetitions, and the lines
-        // its body makes the renderer process (nested loops add theirs when they start).
-        const long first = std::lround(from), last = std::lround(to);
-        const std::size_t count = last > first ? static_cast<std::size_t>(last - first) : 0;
-        if (count > kMaxTemplateRepetitions - repetitions) {
-          e = error(i, "{{#for}} of " + std::to_string(count) + " repetitions, " +
-                           std::to_string(repetitions) +
-                           " before it: above kMaxTemplateRepetitions = " +
-                           std::to_string(kMaxTemplateRepetitions));
-          return false;
-        }
-        const std::size_t body = prefix[close] - prefix[i + 1];
-        if (count > 0 && body > (kMaxTemplateWorkBytes.bytes - work) / count) {
-          e = work_error(i);
-          return false;
-        }
-        repetitions += count;
-        const bool had = vars.count(name) != 0;
-        const double saved = had ? vars[name] : 0.0;
-        for (long k = first; k < last; ++k) {
-          vars[name] = static_cast<double>(k);
-          if (!render(i + 1, close, vars, e)) return false;
-        }
-        if (had)
-          vars[name] = saved;
-        else
-          vars.erase(name);
-        i = close;
+        if (!render_loop(loop.value(), i, vars, e)) return false;
+        i = loop->close;
         continue;
       }
       if (!substitute(i, vars, line, e)) return false;
