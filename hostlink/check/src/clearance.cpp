@@ -157,19 +157,9 @@ int run_meshes(const Options& o) {
   return 0;
 }
 
-/// What a failed step of the cell mode means for the exit code (docs/cli.md).
-enum class ClearanceError : std::uint8_t {
-  BadOption,  ///< exit 2
-  BadInput,   ///< exit 3: cell, params or mesh file
-};
-using StepError = Error<ClearanceError>;
-
-StepError bad_option(std::string msg) { return {ClearanceError::BadOption, std::move(msg)}; }
-StepError bad_input(std::string msg) { return {ClearanceError::BadInput, std::move(msg)}; }
-
 /// Prints a step's error and returns its exit code.
 int exit_with(const StepError& e) {
-  return e.code == ClearanceError::BadOption ? usage_error(e.message) : fail(e.message);
+  return e.code == check::CheckError::BadOption ? usage_error(e.message) : fail(e.message);
 }
 
 /// The cell mode's inputs: the cell, its folder, and the watchdog's thresholds when a params

@@ -7,8 +7,12 @@
 // option or value, 3 bad input file. `COMMAND --help` prints to stdout and exits 0.
 #pragma once
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
+#include <utility>
+
+#include "vigil/core/result.hpp"
 
 namespace vigil::check {
 
@@ -19,6 +23,16 @@ struct Command {
   const char* summary;
   CommandFn run;
 };
+
+/// What a failed step of a subcommand means for its exit code.
+enum class CheckError : std::uint8_t {
+  BadOption,  ///< exit 2
+  BadInput,   ///< exit 3: a cell, params, mesh or program file
+};
+using StepError = Error<CheckError>;
+
+inline StepError bad_option(std::string msg) { return {CheckError::BadOption, std::move(msg)}; }
+inline StepError bad_input(std::string msg) { return {CheckError::BadInput, std::move(msg)}; }
 
 /// Adds a subcommand; returns true (used for static registration).
 bool register_command(const Command& c);

@@ -108,19 +108,13 @@ ControllerReplay replay_controller(const sim::SimParams& params,
   return r;
 }
 
-/// What a failed step means for the exit code (docs/cli.md).
-enum class ProgramCheckError : std::uint8_t {
-  BadOption,  ///< exit 2
-  BadInput,   ///< exit 3: cell, params or program file
-};
-using StepError = Error<ProgramCheckError>;
-
-StepError bad_option(std::string msg) { return {ProgramCheckError::BadOption, std::move(msg)}; }
-StepError bad_input(std::string msg) { return {ProgramCheckError::BadInput, std::move(msg)}; }
+using check::bad_input;
+using check::bad_option;
+using check::StepError;
 
 /// Prints a step's error and returns its exit code.
 int exit_with(const StepError& e) {
-  return e.code == ProgramCheckError::BadOption ? usage_error(e.message) : input_error(e.message);
+  return e.code == check::CheckError::BadOption ? usage_error(e.message) : input_error(e.message);
 }
 
 struct Options {
