@@ -161,7 +161,8 @@ Status<GE> Scene::set_pair_thresholds(int pair, Scalar d_low, Scalar d_high) {
     return GE{GeometryError::UnknownPair, "pair index " + std::to_string(pair)};
   }
   if (!valid_thresholds(d_low, d_high)) {
-    return GE{GeometryError::InvalidShape, "pair '" + pair_name(pair) + "': need d_low <= d_high"};
+    return GE{GeometryError::BadThresholds,
+              "pair '" + pair_name(pair) + "': need finite d_low <= d_high"};
   }
   pairs_[static_cast<std::size_t>(pair)].d_low = d_low;
   pairs_[static_cast<std::size_t>(pair)].d_high = d_high;
@@ -171,8 +172,8 @@ Status<GE> Scene::set_pair_thresholds(int pair, Scalar d_low, Scalar d_high) {
 Status<GE> Scene::set_link_pair_thresholds(const std::string& link_a, const std::string& link_b,
                                            Scalar d_low, Scalar d_high) {
   if (!valid_thresholds(d_low, d_high)) {
-    return GE{GeometryError::InvalidShape,
-              "links '" + link_a + "'/'" + link_b + "': need d_low <= d_high"};
+    return GE{GeometryError::BadThresholds,
+              "links '" + link_a + "'/'" + link_b + "': need finite d_low <= d_high"};
   }
   int hits = 0;
   for (auto& p : pairs_) {

@@ -48,6 +48,8 @@ const char* to_string(GeometryError e) noexcept {
       return "BadLink";
     case GeometryError::UnknownPair:
       return "UnknownPair";
+    case GeometryError::BadThresholds:
+      return "BadThresholds";
   }
   return "unknown";
 }

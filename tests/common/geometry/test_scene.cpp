@@ -279,7 +279,13 @@ TEST(SceneThresholds, SetAndRejectBadValues) {
   ASSERT_FALSE(bad);
   EXPECT_EQ(bad.error().code, GeometryError::UnknownPair);
   EXPECT_NE(bad.error().message.find("nothing"), std::string::npos);
-  EXPECT_FALSE(scene->set_pair_thresholds(0, 0.05, 0.01));
+  auto inverted = scene->set_pair_thresholds(0, 0.05, 0.01);
+  ASSERT_FALSE(inverted);
+  EXPECT_EQ(inverted.error().code, GeometryError::BadThresholds);
+  auto nan_links = scene->set_link_pair_thresholds("tool", "obstacle", std::nan(""), 0.05);
+  ASSERT_FALSE(nan_links);
+  EXPECT_EQ(nan_links.error().code, GeometryError::BadThresholds);
+  EXPECT_NE(nan_links.error().message.find("tool"), std::string::npos);
   EXPECT_FALSE(scene->set_pair_thresholds(10000, 0.01, 0.05));
   EXPECT_TRUE(scene->set_pair_thresholds(0, 0.01, 0.05));
   EXPECT_EQ(scene->find_pair(scene->pair(0).body_b, scene->pair(0).body_a), 0);

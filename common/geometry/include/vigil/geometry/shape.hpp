@@ -35,6 +35,7 @@ enum class GeometryError : std::uint8_t {
   TooManyPairs,     ///< scene above kMaxPairs
   BadLink,          ///< link index out of range
   UnknownPair,      ///< pair not in the scene
+  BadThresholds,    ///< pair thresholds non-finite or d_low > d_high
 };
 const char* to_string(GeometryError e) noexcept;
 
