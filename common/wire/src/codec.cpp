@@ -1,432 +1,400 @@
-// C sample <-> C++ message conversions.
+// C sample <-> C++ message conversions. Each message has one field table (a `*_fields`
+// function) that names every field once with its check; Encoder runs it C++ -> IDL, Decoder runs
+// it IDL -> C++ and stops at the first failing check, in table order (docs/link.md,
+// "Validation").
 #include "vigil/wire/codec.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <initializer_list>
+#include <limits>
 
 namespace vigil::wire {
 namespace {
 
-template <std::size_t N>
-void copy_out(const std::array<Scalar, N>& a, double (&c)[N]) noexcept {
-  for (std::size_t i = 0; i < N; ++i) c[i] = a[i];
-}
 using R = RejectReason;
 constexpr Scalar kQuatComponentMax = 1.0 + 1e-3;  // unit quaternion components, with rounding
-/// Copies a finite array whose entries all lie within +-bound.
-template <std::size_t N>
-R copy_in(const double (&c)[N], std::array<Scalar, N>& a, Scalar bound) noexcept {
-  for (std::size_t i = 0; i < N; ++i) {
-    if (!std::isfinite(c[i])) return R::NonFinite;
-    if (std::fabs(c[i]) > bound) return R::OutOfRange;
-    a[i] = c[i];
+constexpr std::uint8_t kMaxBeepLevel = 10;
+
+/// Not known (or no violation ahead): NaN on the wire; infinities never leave the encoder.
+double finite_or_nan(Scalar v) noexcept { return std::isfinite(v) ? v : std::nan(""); }
+
+/// C++ -> IDL: every mapping copies; checks are the decoder's business.
+struct Encoder {
+  template <typename T, typename W>
+  void plain(const T& c, W& w) noexcept {
+    w = c;
   }
-  return R::None;
-}
-/// Finite and within [lo, hi].
-R in_range(double v, double lo, double hi) noexcept {
-  if (!std::isfinite(v)) return R::NonFinite;
-  return v >= lo && v <= hi ? R::None : R::OutOfRange;
-}
-/// A wire number that the protocol enum E's name table lists.
-template <protocol::NamedEnum E>
-bool known(std::uint8_t raw) noexcept {
-  return protocol::from_raw<E>(raw).has_value();
-}
-R time_ok(std::int64_t t_ns) noexcept { return t_ns >= 0 ? R::None : R::TimeImplausible; }
-R hold_ok(std::int64_t d_ns) noexcept {
-  return d_ns >= 0 && d_ns <= kMaxHoldNs ? R::None : R::TimeImplausible;
-}
-/// The first failing check, or None.
-R first(std::initializer_list<R> rs) noexcept {
-  for (R r : rs) {
-    if (r != R::None) return r;
+  template <typename T, typename W>
+  void at_most(const T& c, W& w, W, R = R::OutOfRange) noexcept {
+    w = c;
   }
-  return R::None;
+  void joints(const std::uint8_t& c, std::uint8_t& w) noexcept { w = c; }
+  void count(const std::uint16_t& c, std::uint16_t& w, std::uint16_t max) noexcept {
+    w = std::min(c, max);  // never more entries than the sample holds
+  }
+  template <protocol::NamedEnum E>
+  void named(const E& c, std::uint8_t& w) noexcept {
+    w = static_cast<std::uint8_t>(c);
+  }
+  template <typename E>
+  void code(const E& c, std::uint8_t& w, E) noexcept {
+    w = static_cast<std::uint8_t>(c);
+  }
+  void request_kind(const RequestKind& c, std::uint8_t& w) noexcept { named(c, w); }
+  void flag(const bool& c, bool& w) noexcept { w = c; }
+  void number(const Scalar& c, double& w, double, double) noexcept { w = c; }
+  void nan_or_within(const Scalar& c, double& w, double) noexcept { w = finite_or_nan(c); }
+  void time(const std::int64_t& c, std::int64_t& w,
+            std::int64_t = std::numeric_limits<std::int64_t>::max()) noexcept {
+    w = c;
+  }
+  template <std::size_t N>
+  void array(const std::array<Scalar, N>& c, double (&w)[N], Scalar) noexcept {
+    for (std::size_t i = 0; i < N; ++i) w[i] = c[i];
+  }
+  template <typename T, std::size_t N>
+  void text(const std::array<T, N>& c, T (&w)[N]) noexcept {
+    std::memcpy(w, c.data(), N);
+    w[N - 1] = '\0';
+  }
+  template <typename T, std::size_t N>
+  void bytes(const std::array<T, N>& c, T (&w)[N]) noexcept {
+    std::memcpy(w, c.data(), N);
+  }
+  void check(bool, R) noexcept {}
+};
+
+/// IDL -> C++: each mapping checks the wire value first; after the first failure nothing more
+/// is read or written, and `reason` says why.
+struct Decoder {
+  R reason = R::None;
+
+  [[nodiscard]] bool failed() const noexcept { return reason != R::None; }
+  void check(bool bad, R why) noexcept {
+    if (!failed() && bad) reason = why;
+  }
+  template <typename T, typename W>
+  void plain(T& c, const W& w) noexcept {
+    if (!failed()) c = w;
+  }
+  /// An unsigned number at most max (beep level: OutOfRange; a code: UnknownEnum).
+  template <typename T, typename W>
+  void at_most(T& c, const W& w, W max, R why = R::OutOfRange) noexcept {
+    check(w > max, why);
+    plain(c, w);
+  }
+  /// The valid entries of the joint arrays: 1..kMaxJoints.
+  void joints(std::uint8_t& c, const std::uint8_t& w) noexcept {
+    check(w == 0 || w > kMaxJoints, R::BadCount);
+    plain(c, w);
+  }
+  /// A count of valid entries: 0..max.
+  void count(std::uint16_t& c, const std::uint16_t& w, std::uint16_t max) noexcept {
+    check(w > max, R::BadCount);
+    plain(c, w);
+  }
+  /// A wire number that the protocol enum E's name table lists.
+  template <protocol::NamedEnum E>
+  void named(E& c, const std::uint8_t& w) noexcept {
+    check(!protocol::from_raw<E>(w).has_value(), R::UnknownEnum);
+    if (!failed()) c = static_cast<E>(w);
+  }
+  template <typename E>
+  void code(E& c, const std::uint8_t& w, E max) noexcept {
+    check(w > static_cast<std::uint8_t>(max), R::UnknownEnum);
+    if (!failed()) c = static_cast<E>(w);
+  }
+  /// The kinds a request may carry (heartbeats and motions have their own topics).
+  void request_kind(RequestKind& c, const std::uint8_t& w) noexcept {
+    check(w != static_cast<std::uint8_t>(RequestKind::MonitorSpeed) &&
+              w != static_cast<std::uint8_t>(RequestKind::EStop) &&
+              w != static_cast<std::uint8_t>(RequestKind::PendantFeedback),
+          R::UnknownEnum);
+    if (!failed()) c = static_cast<RequestKind>(w);
+  }
+  /// A boolean read as a byte: one holding another value than 0 or 1 must not be loaded.
+  void flag(bool& c, const bool& w) noexcept {
+    std::uint8_t raw = 0;
+    static_assert(sizeof w == 1);
+    std::memcpy(&raw, &w, 1);
+    check(raw > 1, R::UnknownEnum);
+    if (!failed()) c = raw == 1;
+  }
+  /// Finite and within [lo, hi].
+  void number(Scalar& c, const double& w, double lo, double hi) noexcept {
+    check(!std::isfinite(w), R::NonFinite);
+    check(!(w >= lo && w <= hi), R::OutOfRange);
+    plain(c, w);
+  }
+  /// NaN ("not known") or finite within +-bound.
+  void nan_or_within(Scalar& c, const double& w, double bound) noexcept {
+    if (!std::isnan(w)) {
+      check(!std::isfinite(w), R::NonFinite);
+      check(std::fabs(w) > bound, R::OutOfRange);
+    }
+    plain(c, w);
+  }
+  /// A time or duration: 0..max.
+  void time(std::int64_t& c, const std::int64_t& w,
+            std::int64_t max = std::numeric_limits<std::int64_t>::max()) noexcept {
+    check(w < 0 || w > max, R::TimeImplausible);
+    plain(c, w);
+  }
+  /// A finite array whose entries all lie within +-bound.
+  template <std::size_t N>
+  void array(std::array<Scalar, N>& c, const double (&w)[N], Scalar bound) noexcept {
+    for (std::size_t i = 0; i < N && !failed(); ++i) {
+      check(!std::isfinite(w[i]), R::NonFinite);
+      check(std::fabs(w[i]) > bound, R::OutOfRange);
+      plain(c[i], w[i]);
+    }
+  }
+  /// Characters, NUL-terminated: an unterminated text is cut, never read past.
+  template <typename T, std::size_t N>
+  void text(std::array<T, N>& c, const T (&w)[N]) noexcept {
+    if (failed()) return;
+    std::memcpy(c.data(), w, N);
+    c[N - 1] = '\0';
+  }
+  template <typename T, std::size_t N>
+  void bytes(std::array<T, N>& c, const T (&w)[N]) noexcept {
+    if (!failed()) std::memcpy(c.data(), w, N);
+  }
+};
+
+// The field tables. M is Encoder (C const) or Decoder (W const); the order is the order of the
+// decoder's checks.
+
+template <typename M, typename C, typename W>
+void move_fields(M& m, C& c, W& w) noexcept {
+  m.named(c.type, w.type);
+  m.plain(c.cartesian_target, w.cartesian_target);
+  m.array(c.q_target_rad, w.q_target_rad, kMaxAbsJointRad);
+  m.array(c.p_target_m, w.p_target_m, kMaxAbsPositionM);
+  m.array(c.quat_target_wxyz, w.quat_target_wxyz, kQuatComponentMax);
+  m.number(c.table_target_rad, w.table_target_rad, -kMaxAbsJointRad, kMaxAbsJointRad);
+  m.number(c.speed_pct, w.speed_pct, 0.0, 100.0);
+  m.number(c.accel_pct, w.accel_pct, 0.0, 100.0);
+  m.number(c.decel_pct, w.decel_pct, 0.0, 100.0);
+  m.number(c.delay_s, w.delay_s, 0.0, kMaxDelayS);
+  m.plain(c.id, w.id);
 }
 
-void encode_move(const Move& in, vigil_wire_Move& out) noexcept {
-  out.type = static_cast<std::uint8_t>(in.type);
-  out.cartesian_target = in.cartesian_target;
-  copy_out(in.q_target_rad, out.q_target_rad);
-  copy_out(in.p_target_m, out.p_target_m);
-  copy_out(in.quat_target_wxyz, out.quat_target_wxyz);
-  out.table_target_rad = in.table_target_rad;
-  out.speed_pct = in.speed_pct;
-  out.accel_pct = in.accel_pct;
-  out.decel_pct = in.decel_pct;
-  out.delay_s = in.delay_s;
-  out.id = in.id;
+/// The state's counts, enumerations and arrays (checked first).
+template <typename M, typename C, typename W>
+void state_shape_fields(M& m, C& c, W& w) noexcept {
+  m.joints(c.dof, w.dof);
+  m.named(c.mode, w.mode);
+  m.named(c.supervision, w.supervision);
+  m.named(c.echo_supervision, w.echo_supervision);
+  m.named(c.stop_reason, w.stop_reason);
+  m.array(c.q_cmd_rad, w.q_cmd_rad, kMaxAbsJointRad);
+  m.array(c.q_meas_rad, w.q_meas_rad, kMaxAbsJointRad);
+  m.array(c.qd_meas_rad_s, w.qd_meas_rad_s, kMaxAbsJointSpeedRadS);
+  m.array(c.tool_p_m, w.tool_p_m, kMaxAbsPositionM);
+  m.array(c.tool_quat_wxyz, w.tool_quat_wxyz, kQuatComponentMax);
+  m.array(c.motion.q_start_rad, w.motion_q_start_rad, kMaxAbsJointRad);
+  m.array(c.motion.q_dest_rad, w.motion_q_dest_rad, kMaxAbsJointRad);
 }
-R decode_move(const vigil_wire_Move& in, Move& out) noexcept {
-  if (!known<MoveType>(in.type)) return R::UnknownEnum;
-  out.type = static_cast<MoveType>(in.type);
-  out.cartesian_target = in.cartesian_target;
-  const R r = first({copy_in(in.q_target_rad, out.q_target_rad, kMaxAbsJointRad),
-                     copy_in(in.p_target_m, out.p_target_m, kMaxAbsPositionM),
-                     copy_in(in.quat_target_wxyz, out.quat_target_wxyz, kQuatComponentMax),
-                     in_range(in.table_target_rad, -kMaxAbsJointRad, kMaxAbsJointRad),
-                     in_range(in.speed_pct, 0.0, 100.0), in_range(in.accel_pct, 0.0, 100.0),
-                     in_range(in.decel_pct, 0.0, 100.0), in_range(in.delay_s, 0.0, kMaxDelayS)});
-  if (r != R::None) return r;
-  out.table_target_rad = in.table_target_rad;
-  out.speed_pct = in.speed_pct;
-  out.accel_pct = in.accel_pct;
-  out.decel_pct = in.decel_pct;
-  out.delay_s = in.delay_s;
-  out.id = in.id;
-  return R::None;
+
+/// The state's numbers, times and moves.
+template <typename M, typename C, typename W>
+void state_value_fields(M& m, C& c, W& w) noexcept {
+  m.number(c.monitor_speed_cmd_pct, w.monitor_speed_cmd_pct, 0.0, 100.0);
+  m.number(c.monitor_speed_eff_pct, w.monitor_speed_eff_pct, 0.0, 100.0);
+  m.number(c.monitor_speed_slewed_pct, w.monitor_speed_slewed_pct, 0.0, 100.0);
+  m.number(c.heartbeat_scale, w.heartbeat_scale, 0.0, 1.0);
+  m.number(c.heartbeat_target, w.heartbeat_target, 0.0, 1.0);
+  m.number(c.motion.path_s, w.motion_path_s, -1e-6, kQuatComponentMax);
+  m.number(c.motion.path_sd_per_s, w.motion_path_sd_per_s, -1e6, 1e6);
+  m.number(c.motion.next_delay_s, w.motion_next_delay_s, 0.0, kMaxDelayS * 8.0);
+  m.time(c.controller_time_ns, w.controller_time_ns);
+  m.time(c.publish_time_ns, w.publish_time_ns);
+  m.time(c.echo_heartbeat_send_time_ns, w.echo_heartbeat_send_time_ns);
+  m.time(c.echo_hold_ns, w.echo_hold_ns);
+  m.time(c.heartbeat_age_ns, w.heartbeat_age_ns);
+  m.time(c.echo_age_ns, w.echo_age_ns);
+  m.at_most(c.motion.queue_length, w.motion_queue_length,
+            static_cast<std::uint32_t>(kMotionQueueCapacity));
+  m.at_most(c.beep_level, w.beep_level, kMaxBeepLevel);
+  move_fields(m, c.motion.spec, w.motion_spec);
+  move_fields(m, c.motion.next, w.motion_next);
 }
-bool valid_kind(std::uint8_t k) noexcept { return known<RequestKind>(k); }
+
+/// The state's fields without a check of their own.
+template <typename M, typename C, typename W>
+void state_plain_fields(M& m, C& c, W& w) noexcept {
+  m.plain(c.seq, w.seq);
+  m.plain(c.cycle, w.cycle);
+  m.plain(c.estop_latched, w.estop_latched);
+  m.plain(c.moving, w.moving);
+  m.plain(c.degradations, w.degradations);
+  m.plain(c.motion.stopping, w.motion_stopping);
+  m.plain(c.fault_code, w.fault_code);
+  m.plain(c.instructions_done, w.instructions_done);
+  m.plain(c.program_idle, w.program_idle);
+  m.plain(c.message_code, w.message_code);
+  m.plain(c.echo_heartbeat_seq, w.echo_heartbeat_seq);
+  static_assert(sizeof w.cell_fingerprint == kCellFingerprintBytes &&
+                sizeof w.cell_label == kCellLabelChars);
+  m.bytes(c.cell_fingerprint, w.cell_fingerprint);
+  m.text(c.cell_label, w.cell_label);
+}
+
+template <typename M, typename C, typename W>
+void fields(M& m, C& c, W& w, const RobotState*) noexcept {
+  state_shape_fields(m, c, w);
+  state_value_fields(m, c, w);
+  state_plain_fields(m, c, w);
+}
+
+template <typename M, typename C, typename W>
+void fields(M& m, C& c, W& w, const Heartbeat*) noexcept {
+  m.time(c.send_time_ns, w.send_time_ns);
+  m.time(c.echo_state_time_ns, w.echo_state_time_ns);
+  m.time(c.pc_hold_ns, w.pc_hold_ns, kMaxHoldNs);
+  // The decision: a boolean is 0 or 1 on the wire, the target a percentage, the beep 0..10,
+  // and an e-stop wanted names the request that carried it.
+  m.flag(c.estop_wanted, w.estop_wanted);
+  m.number(c.monitor_speed_target_pct, w.monitor_speed_target_pct, 0.0, 100.0);
+  m.at_most(c.beep_level, w.beep_level, kMaxBeepLevel);
+  m.plain(c.estop_request_seq, w.estop_request_seq);
+  m.check(c.estop_wanted && c.estop_request_seq == 0, R::OutOfRange);
+  m.plain(c.seq, w.seq);
+  m.plain(c.last_state_seq, w.last_state_seq);
+  m.plain(c.monitor_speed_request_seq, w.monitor_speed_request_seq);
+  m.plain(c.message_code, w.message_code);
+  m.plain(c.feedback_request_seq, w.feedback_request_seq);
+}
+
+template <typename M, typename C, typename W>
+void fields(M& m, C& c, W& w, const Request*) noexcept {
+  m.request_kind(c.kind, w.kind);
+  m.number(c.monitor_speed_pct, w.monitor_speed_pct, 0.0, 100.0);
+  m.time(c.send_time_ns, w.send_time_ns);
+  m.at_most(c.beep_level, w.beep_level, kMaxBeepLevel);
+  m.plain(c.seq, w.seq);
+  m.plain(c.message_code, w.message_code);
+}
+
+template <typename M, typename C, typename W>
+void fields(M& m, C& c, W& w, const MotionInstruction*) noexcept {
+  m.time(c.send_time_ns, w.send_time_ns);
+  move_fields(m, c.move, w.move);
+  m.plain(c.seq, w.seq);
+}
+
+template <typename M, typename C, typename W>
+void fields(M& m, C& c, W& w, const Ack*) noexcept {
+  m.named(c.kind, w.kind);
+  m.named(c.code, w.code);
+  m.time(c.controller_time_ns, w.controller_time_ns);
+  m.plain(c.seq, w.seq);
+}
+
+template <typename M, typename C, typename W>
+void pair_fields(M& m, C& c, W& w) noexcept {
+  m.check(w.index < -1 || w.index >= static_cast<int>(kMaxPairs), R::OutOfRange);
+  m.nan_or_within(c.now_m, w.now_m, kMaxAbsPositionM);
+  m.nan_or_within(c.predicted_m, w.predicted_m, kMaxAbsPositionM);
+  m.nan_or_within(c.d_low_m, w.d_low_m, kMaxAbsPositionM);
+  m.nan_or_within(c.d_high_m, w.d_high_m, kMaxAbsPositionM);
+  m.plain(c.index, w.index);
+  static_assert(sizeof w.name == kDiagPairChars);
+  m.text(c.name, w.name);
+}
+
+/// The valid path points (w.path_count, already mapped and at most kMaxPathPoints).
+template <typename M, typename C, typename W>
+void path_fields(M& m, C& c, W& w) noexcept {
+  static_assert(sizeof w.path_tool_m / sizeof(double) == kMaxPathPoints * 3);
+  static_assert(sizeof w.path_q_rad / sizeof(double) == kMaxPathPoints * kMaxJoints);
+  const std::size_t n = std::min<std::size_t>(w.path_count, kMaxPathPoints);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      m.number(c.path_tool_m[i][k], w.path_tool_m[3 * i + k], -kMaxAbsPositionM, kMaxAbsPositionM);
+    }
+    for (std::size_t j = 0; j < kMaxJoints; ++j) {
+      m.number(c.path_q_rad[i][j], w.path_q_rad[kMaxJoints * i + j], -kMaxAbsJointRad,
+               kMaxAbsJointRad);
+    }
+  }
+}
+
+template <typename M, typename C, typename W>
+void fields(M& m, C& c, W& w, const Diagnostics*) noexcept {
+  m.joints(c.dof, w.dof);
+  m.count(c.path_count, w.path_count, static_cast<std::uint16_t>(kMaxPathPoints));
+  m.named(c.mode, w.mode);
+  m.code(c.decision, w.decision, DiagDecision::EStop);
+  m.at_most(c.cause, w.cause, kDiagCauseMax, R::UnknownEnum);
+  m.at_most(c.beep_level, w.beep_level, kMaxBeepLevel);
+  m.time(c.publish_time_ns, w.publish_time_ns);
+  m.number(c.speed_target_pct, w.speed_target_pct, 0.0, 100.0);
+  m.nan_or_within(c.horizon_s, w.horizon_s, kMaxDelayS);
+  m.nan_or_within(c.reaction_s, w.reaction_s, kMaxDelayS);
+  m.check(w.horizon_s < 0.0 || w.reaction_s < 0.0, R::OutOfRange);  // NaN compares false
+  path_fields(m, c, w);
+  pair_fields(m, c.worst, w.worst);
+  pair_fields(m, c.closest, w.closest);
+  m.plain(c.state_seq, w.state_seq);
+  m.plain(c.cycle, w.cycle);
+  m.plain(c.queries, w.queries);
+  m.plain(c.set_speed, w.set_speed);
+  m.plain(c.query_ok, w.query_ok);
+}
+
+template <typename Msg, typename Sample>
+void encode_with_table(const Msg& in, Sample& out) noexcept {
+  std::memset(&out, 0, sizeof out);
+  Encoder m;
+  fields(m, in, out, &in);
+}
+
+/// Decodes into a copy, so that `out` is untouched by a rejected sample.
+template <typename Msg, typename Sample>
+DecodeStatus decode_with_table(const Sample& in, Msg& out) noexcept {
+  Msg decoded{};
+  Decoder m;
+  fields(m, decoded, in, &decoded);
+  if (m.failed()) return {m.reason};
+  out = decoded;
+  return {};
+}
 
 }  // namespace
 
 void encode(const RobotState& in, vigil_wire_RobotState& out) noexcept {
-  std::memset(&out, 0, sizeof out);
-  out.seq = in.seq;
-  out.controller_time_ns = in.controller_time_ns;
-  out.publish_time_ns = in.publish_time_ns;
-  out.cycle = in.cycle;
-  out.dof = in.dof;
-  copy_out(in.q_cmd_rad, out.q_cmd_rad);
-  copy_out(in.q_meas_rad, out.q_meas_rad);
-  copy_out(in.qd_meas_rad_s, out.qd_meas_rad_s);
-  copy_out(in.tool_p_m, out.tool_p_m);
-  copy_out(in.tool_quat_wxyz, out.tool_quat_wxyz);
-  out.mode = static_cast<std::uint8_t>(in.mode);
-  out.estop_latched = in.estop_latched;
-  out.moving = in.moving;
-  out.monitor_speed_cmd_pct = in.monitor_speed_cmd_pct;
-  out.monitor_speed_eff_pct = in.monitor_speed_eff_pct;
-  out.heartbeat_scale = in.heartbeat_scale;
-  out.heartbeat_target = in.heartbeat_target;
-  out.monitor_speed_slewed_pct = in.monitor_speed_slewed_pct;
-  out.heartbeat_age_ns = in.heartbeat_age_ns;
-  out.supervision = static_cast<std::uint8_t>(in.supervision);
-  out.degradations = in.degradations;
-  encode_move(in.motion.spec, out.motion_spec);
-  copy_out(in.motion.q_start_rad, out.motion_q_start_rad);
-  copy_out(in.motion.q_dest_rad, out.motion_q_dest_rad);
-  out.motion_path_s = in.motion.path_s;
-  out.motion_path_sd_per_s = in.motion.path_sd_per_s;
-  out.motion_queue_length = in.motion.queue_length;
-  out.motion_stopping = in.motion.stopping;
-  encode_move(in.motion.next, out.motion_next);
-  out.motion_next_delay_s = in.motion.next_delay_s;
-  out.stop_reason = static_cast<std::uint8_t>(in.stop_reason);
-  out.fault_code = in.fault_code;
-  out.instructions_done = in.instructions_done;
-  out.program_idle = in.program_idle;
-  out.beep_level = in.beep_level;
-  out.message_code = in.message_code;
-  out.echo_heartbeat_seq = in.echo_heartbeat_seq;
-  out.echo_heartbeat_send_time_ns = in.echo_heartbeat_send_time_ns;
-  out.echo_hold_ns = in.echo_hold_ns;
-  static_assert(sizeof out.cell_fingerprint == kCellFingerprintBytes &&
-                sizeof out.cell_label == kCellLabelChars);
-  std::memcpy(out.cell_fingerprint, in.cell_fingerprint.data(), kCellFingerprintBytes);
-  std::memcpy(out.cell_label, in.cell_label.data(), kCellLabelChars);
-  out.cell_label[kCellLabelChars - 1] = '\0';
-  out.echo_age_ns = in.echo_age_ns;
-  out.echo_supervision = static_cast<std::uint8_t>(in.echo_supervision);
+  encode_with_table(in, out);
+}
+void encode(const Heartbeat& in, vigil_wire_Heartbeat& out) noexcept { encode_with_table(in, out); }
+void encode(const Request& in, vigil_wire_Request& out) noexcept { encode_with_table(in, out); }
+void encode(const MotionInstruction& in, vigil_wire_MotionInstruction& out) noexcept {
+  encode_with_table(in, out);
+}
+void encode(const Ack& in, vigil_wire_Ack& out) noexcept { encode_with_table(in, out); }
+void encode(const Diagnostics& in, vigil_wire_Diagnostics& out) noexcept {
+  encode_with_table(in, out);
 }
 
 DecodeStatus decode(const vigil_wire_RobotState& in, RobotState& out) noexcept {
-  if (in.dof == 0 || in.dof > kMaxJoints) return {R::BadCount};
-  if (!known<Mode>(in.mode) || !known<Supervision>(in.supervision) ||
-      !known<Supervision>(in.echo_supervision) || !known<StopReason>(in.stop_reason)) {
-    return {R::UnknownEnum};
-  }
-  RobotState s;
-  s.seq = in.seq;
-  s.controller_time_ns = in.controller_time_ns;
-  s.publish_time_ns = in.publish_time_ns;
-  s.cycle = in.cycle;
-  s.dof = in.dof;
-  const R arrays = first({copy_in(in.q_cmd_rad, s.q_cmd_rad, kMaxAbsJointRad),
-                          copy_in(in.q_meas_rad, s.q_meas_rad, kMaxAbsJointRad),
-                          copy_in(in.qd_meas_rad_s, s.qd_meas_rad_s, kMaxAbsJointSpeedRadS),
-                          copy_in(in.tool_p_m, s.tool_p_m, kMaxAbsPositionM),
-                          copy_in(in.tool_quat_wxyz, s.tool_quat_wxyz, kQuatComponentMax),
-                          copy_in(in.motion_q_start_rad, s.motion.q_start_rad, kMaxAbsJointRad),
-                          copy_in(in.motion_q_dest_rad, s.motion.q_dest_rad, kMaxAbsJointRad)});
-  if (arrays != R::None) return {arrays};
-  const R scalars =
-      first({in_range(in.monitor_speed_cmd_pct, 0.0, 100.0),
-             in_range(in.monitor_speed_eff_pct, 0.0, 100.0),
-             in_range(in.monitor_speed_slewed_pct, 0.0, 100.0),
-             in_range(in.heartbeat_scale, 0.0, 1.0), in_range(in.heartbeat_target, 0.0, 1.0),
-             in_range(in.motion_path_s, -1e-6, kQuatComponentMax),
-             in_range(in.motion_path_sd_per_s, -1e6, 1e6),
-             in_range(in.motion_next_delay_s, 0.0, kMaxDelayS * 8.0)});
-  if (scalars != R::None) return {scalars};
-  const R times = first({time_ok(in.controller_time_ns), time_ok(in.publish_time_ns),
-                         time_ok(in.echo_heartbeat_send_time_ns), time_ok(in.echo_hold_ns),
-                         time_ok(in.heartbeat_age_ns), time_ok(in.echo_age_ns)});
-  if (times != R::None) return {times};
-  if (in.motion_queue_length > kMotionQueueCapacity || in.beep_level > 10) return {R::OutOfRange};
-  s.mode = static_cast<Mode>(in.mode);
-  s.estop_latched = in.estop_latched;
-  s.moving = in.moving;
-  s.monitor_speed_cmd_pct = in.monitor_speed_cmd_pct;
-  s.monitor_speed_eff_pct = in.monitor_speed_eff_pct;
-  s.heartbeat_scale = in.heartbeat_scale;
-  s.heartbeat_target = in.heartbeat_target;
-  s.monitor_speed_slewed_pct = in.monitor_speed_slewed_pct;
-  s.heartbeat_age_ns = in.heartbeat_age_ns;
-  s.supervision = static_cast<Supervision>(in.supervision);
-  s.degradations = in.degradations;
-  if (const R r = decode_move(in.motion_spec, s.motion.spec); r != R::None) return {r};
-  s.motion.path_s = in.motion_path_s;
-  s.motion.path_sd_per_s = in.motion_path_sd_per_s;
-  s.motion.queue_length = in.motion_queue_length;
-  s.motion.stopping = in.motion_stopping;
-  if (const R r = decode_move(in.motion_next, s.motion.next); r != R::None) return {r};
-  s.motion.next_delay_s = in.motion_next_delay_s;
-  s.stop_reason = static_cast<StopReason>(in.stop_reason);
-  s.fault_code = in.fault_code;
-  s.instructions_done = in.instructions_done;
-  s.program_idle = in.program_idle;
-  s.beep_level = in.beep_level;
-  s.message_code = in.message_code;
-  s.echo_heartbeat_seq = in.echo_heartbeat_seq;
-  s.echo_heartbeat_send_time_ns = in.echo_heartbeat_send_time_ns;
-  s.echo_hold_ns = in.echo_hold_ns;
-  std::memcpy(s.cell_fingerprint.data(), in.cell_fingerprint, kCellFingerprintBytes);
-  std::memcpy(s.cell_label.data(), in.cell_label, kCellLabelChars);
-  s.cell_label[kCellLabelChars - 1] = '\0';  // an unterminated label is cut, never read past
-  s.echo_age_ns = in.echo_age_ns;
-  s.echo_supervision = static_cast<Supervision>(in.echo_supervision);
-  out = s;
-  return {};
-}
-
-void encode(const Heartbeat& in, vigil_wire_Heartbeat& out) noexcept {
-  out.seq = in.seq;
-  out.send_time_ns = in.send_time_ns;
-  out.last_state_seq = in.last_state_seq;
-  out.echo_state_time_ns = in.echo_state_time_ns;
-  out.pc_hold_ns = in.pc_hold_ns;
-  out.estop_wanted = in.estop_wanted;
-  out.estop_request_seq = in.estop_request_seq;
-  out.monitor_speed_target_pct = in.monitor_speed_target_pct;
-  out.monitor_speed_request_seq = in.monitor_speed_request_seq;
-  out.beep_level = in.beep_level;
-  out.message_code = in.message_code;
-  out.feedback_request_seq = in.feedback_request_seq;
+  return decode_with_table(in, out);
 }
 DecodeStatus decode(const vigil_wire_Heartbeat& in, Heartbeat& out) noexcept {
-  if (const R r =
-          first({time_ok(in.send_time_ns), time_ok(in.echo_state_time_ns), hold_ok(in.pc_hold_ns)});
-      r != R::None) {
-    return {r};
-  }
-  // The decision: a boolean is 0 or 1 on the wire, the target a percentage, the beep 0..10,
-  // and an e-stop wanted names the request that carried it.
-  std::uint8_t flag = 0;  // read as a byte: a bool holding another value must not be loaded
-  static_assert(sizeof in.estop_wanted == 1);
-  std::memcpy(&flag, &in.estop_wanted, 1);
-  if (flag > 1) return {R::UnknownEnum};
-  if (const R r = in_range(in.monitor_speed_target_pct, 0.0, 100.0); r != R::None) return {r};
-  if (in.beep_level > 10) return {R::OutOfRange};
-  if (flag == 1 && in.estop_request_seq == 0) return {R::OutOfRange};
-  out.seq = in.seq;
-  out.send_time_ns = in.send_time_ns;
-  out.last_state_seq = in.last_state_seq;
-  out.echo_state_time_ns = in.echo_state_time_ns;
-  out.pc_hold_ns = in.pc_hold_ns;
-  out.estop_wanted = flag == 1;
-  out.estop_request_seq = in.estop_request_seq;
-  out.monitor_speed_target_pct = in.monitor_speed_target_pct;
-  out.monitor_speed_request_seq = in.monitor_speed_request_seq;
-  out.beep_level = in.beep_level;
-  out.message_code = in.message_code;
-  out.feedback_request_seq = in.feedback_request_seq;
-  return {};
-}
-
-void encode(const Request& in, vigil_wire_Request& out) noexcept {
-  out.kind = static_cast<std::uint8_t>(in.kind);
-  out.seq = in.seq;
-  out.send_time_ns = in.send_time_ns;
-  out.monitor_speed_pct = in.monitor_speed_pct;
-  out.beep_level = in.beep_level;
-  out.message_code = in.message_code;
+  return decode_with_table(in, out);
 }
 DecodeStatus decode(const vigil_wire_Request& in, Request& out) noexcept {
-  if (in.kind != static_cast<std::uint8_t>(RequestKind::MonitorSpeed) &&
-      in.kind != static_cast<std::uint8_t>(RequestKind::EStop) &&
-      in.kind != static_cast<std::uint8_t>(RequestKind::PendantFeedback)) {
-    return {R::UnknownEnum};
-  }
-  if (const R r = first({in_range(in.monitor_speed_pct, 0.0, 100.0), time_ok(in.send_time_ns)});
-      r != R::None) {
-    return {r};
-  }
-  if (in.beep_level > 10) return {R::OutOfRange};
-  out.kind = static_cast<RequestKind>(in.kind);
-  out.seq = in.seq;
-  out.send_time_ns = in.send_time_ns;
-  out.monitor_speed_pct = in.monitor_speed_pct;
-  out.beep_level = in.beep_level;
-  out.message_code = in.message_code;
-  return {};
-}
-
-void encode(const MotionInstruction& in, vigil_wire_MotionInstruction& out) noexcept {
-  std::memset(&out, 0, sizeof out);
-  out.seq = in.seq;
-  out.send_time_ns = in.send_time_ns;
-  encode_move(in.move, out.move);
+  return decode_with_table(in, out);
 }
 DecodeStatus decode(const vigil_wire_MotionInstruction& in, MotionInstruction& out) noexcept {
-  MotionInstruction m;
-  m.seq = in.seq;
-  m.send_time_ns = in.send_time_ns;
-  if (const R r = time_ok(in.send_time_ns); r != R::None) return {r};
-  if (const R r = decode_move(in.move, m.move); r != R::None) return {r};
-  out = m;
-  return {};
-}
-
-void encode(const Ack& in, vigil_wire_Ack& out) noexcept {
-  out.kind = static_cast<std::uint8_t>(in.kind);
-  out.seq = in.seq;
-  out.code = static_cast<std::uint8_t>(in.code);
-  out.controller_time_ns = in.controller_time_ns;
+  return decode_with_table(in, out);
 }
 DecodeStatus decode(const vigil_wire_Ack& in, Ack& out) noexcept {
-  if (!valid_kind(in.kind) || !known<AckCode>(in.code)) return {R::UnknownEnum};
-  if (in.controller_time_ns < 0) return {R::TimeImplausible};
-  out.kind = static_cast<RequestKind>(in.kind);
-  out.seq = in.seq;
-  out.code = static_cast<AckCode>(in.code);
-  out.controller_time_ns = in.controller_time_ns;
-  return {};
+  return decode_with_table(in, out);
 }
-
-namespace {
-static_assert(sizeof(vigil_wire_Diagnostics::path_tool_m) / sizeof(double) == kMaxPathPoints * 3);
-static_assert(sizeof(vigil_wire_Diagnostics::path_q_rad) / sizeof(double) ==
-              kMaxPathPoints * kMaxJoints);
-static_assert(sizeof(vigil_wire_DiagPair::name) == kDiagPairChars);
-
-/// Not known (or no violation ahead): NaN on the wire; infinities never leave the encoder.
-double finite_or_nan(Scalar v) noexcept { return std::isfinite(v) ? v : std::nan(""); }
-/// NaN ("not known") or finite within +-bound.
-R nan_or_within(double v, double bound) noexcept {
-  if (std::isnan(v)) return R::None;
-  if (!std::isfinite(v)) return R::NonFinite;
-  return std::fabs(v) <= bound ? R::None : R::OutOfRange;
-}
-
-void encode_pair(const DiagPair& in, vigil_wire_DiagPair& out) noexcept {
-  out.index = in.index;
-  std::memcpy(out.name, in.name.data(), kDiagPairChars);
-  out.name[kDiagPairChars - 1] = '\0';
-  out.now_m = finite_or_nan(in.now_m);
-  out.predicted_m = finite_or_nan(in.predicted_m);
-  out.d_low_m = finite_or_nan(in.d_low_m);
-  out.d_high_m = finite_or_nan(in.d_high_m);
-}
-R decode_pair(const vigil_wire_DiagPair& in, DiagPair& out) noexcept {
-  if (in.index < -1 || in.index >= static_cast<int>(kMaxPairs)) return R::OutOfRange;
-  if (const R r = first({nan_or_within(in.now_m, kMaxAbsPositionM),
-                         nan_or_within(in.predicted_m, kMaxAbsPositionM),
-                         nan_or_within(in.d_low_m, kMaxAbsPositionM),
-                         nan_or_within(in.d_high_m, kMaxAbsPositionM)});
-      r != R::None) {
-    return r;
-  }
-  out.index = in.index;
-  std::memcpy(out.name.data(), in.name, kDiagPairChars);
-  out.name[kDiagPairChars - 1] = '\0';  // an unterminated name is cut, never read past
-  out.now_m = in.now_m;
-  out.predicted_m = in.predicted_m;
-  out.d_low_m = in.d_low_m;
-  out.d_high_m = in.d_high_m;
-  return R::None;
-}
-}  // namespace
-
-void encode(const Diagnostics& in, vigil_wire_Diagnostics& out) noexcept {
-  std::memset(&out, 0, sizeof out);
-  out.state_seq = in.state_seq;
-  out.cycle = in.cycle;
-  out.publish_time_ns = in.publish_time_ns;
-  out.mode = static_cast<std::uint8_t>(in.mode);
-  out.dof = in.dof;
-  out.path_count = static_cast<std::uint16_t>(std::min<std::size_t>(in.path_count, kMaxPathPoints));
-  for (std::size_t i = 0; i < out.path_count; ++i) {
-    for (std::size_t k = 0; k < 3; ++k) out.path_tool_m[3 * i + k] = in.path_tool_m[i][k];
-    for (std::size_t j = 0; j < kMaxJoints; ++j)
-      out.path_q_rad[kMaxJoints * i + j] = in.path_q_rad[i][j];
-  }
-  out.horizon_s = finite_or_nan(in.horizon_s);
-  out.reaction_s = finite_or_nan(in.reaction_s);
-  out.queries = in.queries;
-  encode_pair(in.worst, out.worst);
-  encode_pair(in.closest, out.closest);
-  out.decision = static_cast<std::uint8_t>(in.decision);
-  out.beep_level = in.beep_level;
-  out.set_speed = in.set_speed;
-  out.speed_target_pct = in.speed_target_pct;
-  out.cause = in.cause;
-  out.query_ok = in.query_ok;
-}
-
 DecodeStatus decode(const vigil_wire_Diagnostics& in, Diagnostics& out) noexcept {
-  if (in.dof == 0 || in.dof > kMaxJoints || in.path_count > kMaxPathPoints) return {R::BadCount};
-  if (!known<Mode>(in.mode) || in.decision > static_cast<std::uint8_t>(DiagDecision::EStop) ||
-      in.cause > kDiagCauseMax) {
-    return {R::UnknownEnum};
-  }
-  if (in.beep_level > 10) return {R::OutOfRange};
-  if (const R r = first({time_ok(in.publish_time_ns), in_range(in.speed_target_pct, 0.0, 100.0),
-                         nan_or_within(in.horizon_s, kMaxDelayS),
-                         nan_or_within(in.reaction_s, kMaxDelayS)});
-      r != R::None) {
-    return {r};
-  }
-  if ((!std::isnan(in.horizon_s) && in.horizon_s < 0.0) ||
-      (!std::isnan(in.reaction_s) && in.reaction_s < 0.0)) {
-    return {R::OutOfRange};
-  }
-  Diagnostics d;
-  for (std::size_t i = 0; i < in.path_count; ++i) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      const double v = in.path_tool_m[3 * i + k];
-      if (const R r = in_range(v, -kMaxAbsPositionM, kMaxAbsPositionM); r != R::None) return {r};
-      d.path_tool_m[i][k] = v;
-    }
-    for (std::size_t j = 0; j < kMaxJoints; ++j) {
-      const double v = in.path_q_rad[kMaxJoints * i + j];
-      if (const R r = in_range(v, -kMaxAbsJointRad, kMaxAbsJointRad); r != R::None) return {r};
-      d.path_q_rad[i][j] = v;
-    }
-  }
-  if (const R r = first({decode_pair(in.worst, d.worst), decode_pair(in.closest, d.closest)});
-      r != R::None)
-    return {r};
-  d.state_seq = in.state_seq;
-  d.cycle = in.cycle;
-  d.publish_time_ns = in.publish_time_ns;
-  d.mode = static_cast<Mode>(in.mode);
-  d.dof = in.dof;
-  d.path_count = in.path_count;
-  d.horizon_s = in.horizon_s;
-  d.reaction_s = in.reaction_s;
-  d.queries = in.queries;
-  d.decision = static_cast<DiagDecision>(in.decision);
-  d.beep_level = in.beep_level;
-  d.set_speed = in.set_speed;
-  d.speed_target_pct = in.speed_target_pct;
-  d.cause = in.cause;
-  d.query_ok = in.query_ok;
-  out = d;
-  return {};
+  return decode_with_table(in, out);
 }
 
 }  // namespace vigil::wire
