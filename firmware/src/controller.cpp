@@ -152,18 +152,7 @@ const char* config_error(const ControllerConfig& c) noexcept {
 }
 
 motion::MotionLimits motion_limits(const ControllerConfig& c) noexcept {
-  motion::MotionLimits l;
-  l.dof = c.dof;
-  l.table_index = c.table_q_index;
-  l.qd_max_rad_s = c.qd_max_rad_s;
-  l.qdd_max_rad_s2 = c.qdd_max_rad_s2;
-  l.linear_speed_max_m_s = c.linear_speed_max_m_s;
-  l.linear_accel_max_m_s2 = c.linear_accel_max_m_s2;
-  l.angular_speed_max_rad_s = c.angular_speed_max_rad_s;
-  l.angular_accel_max_rad_s2 = c.angular_accel_max_rad_s2;
-  l.stop_decel_pct = c.estop_decel_pct;
-  l.max_joint_step_rad = c.ik_max_joint_step_rad;
-  return l;
+  return motion::limits_of(c, c.dof, c.table_q_index);
 }
 
 motion::MoveRequest move_request(const MoveSpec& spec, const ControllerConfig& cfg) noexcept {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vigil/motion/move_planning.hpp"
 #include "vigil/params/controller_sections.hpp"
 #include "vigil/watchdog/link_health.hpp"
 
@@ -23,17 +24,9 @@ void read_controller_limits(Reader& root, const cell::CellModel& cell, Controlle
   const params::ControllerSections s = params::read_controller_sections(root, limits);
   const std::size_t dof = limits.dof;
   c.cycle_ns = s.cycle_ns;
-  motion::MotionLimits& m = c.motion;
-  m.dof = dof;
-  m.table_index = cell.table_q_index;
-  m.qd_max_rad_s = s.qd_max_rad_s;
-  m.qdd_max_rad_s2 = s.qdd_max_rad_s2;
-  m.linear_speed_max_m_s = s.linear_speed_max_m_s;
-  m.linear_accel_max_m_s2 = s.linear_accel_max_m_s2;
-  m.angular_speed_max_rad_s = s.angular_speed_max_rad_s;
-  m.angular_accel_max_rad_s2 = s.angular_accel_max_rad_s2;
-  m.max_joint_step_rad = s.ik_max_joint_step_rad;
-  m.stop_decel_pct = s.estop_decel_pct;
+  // The firmware maps its configuration with the same function (firmware::motion_limits).
+  c.motion = motion::limits_of(s, dof, cell.table_q_index);
+  const motion::MotionLimits& m = c.motion;
   c.jog.tcp_speed_m_s = s.jog_tool_speed_cap_m_s;
   c.jog.angular_speed_rad_s = s.jog_angular_speed_max_rad_s;
   const double stop_pct = std::max(s.estop_decel_pct, s.jog_accel_pct);

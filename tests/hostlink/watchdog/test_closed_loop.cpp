@@ -10,6 +10,7 @@
 
 #include "closed_loop.hpp"
 #include "test_oracles.hpp"
+#include "vigil/sim/params.hpp"
 
 namespace vigil::watchdog {
 namespace {
@@ -909,6 +910,39 @@ TEST(WatchdogParams, ErrorsNameTheKeyAndLine) {
   ASSERT_FALSE(typo.ok());
   EXPECT_NE(typo.error().message.find("t.yaml:3:3: controller.cylce_ms"), std::string::npos)
       << typo.error().message;
+}
+
+// One mapping from the controller's settings to the motion limits: the watchdog predicts with
+// the limits the firmware plans with, for the reference file and for one that changes them all.
+TEST(WatchdogParams, MotionLimitsAreTheFirmwares) {
+  const cell::CellModel& c = world().cell;
+  const std::string text =
+      "controller:\n  linear_speed_max_mm_s: 700\n  linear_accel_max_mm_s2: 3000\n"
+      "  estop_decel_pct: 80\n";
+  for (const bool reference : {true, false}) {
+    const auto file = cell::reference_cell_dir() / "params.yaml";
+    auto sim_p = reference ? sim::load_params(file, c) : sim::load_params_text(text, "t.yaml", c);
+    auto wd_p =
+        reference ? load_watchdog_params(file, c) : load_watchdog_params_text(text, "t.yaml", c);
+    ASSERT_TRUE(sim_p.ok()) << sim_p.error().message;
+    ASSERT_TRUE(wd_p.ok()) << wd_p.error().message;
+    const motion::MotionLimits fw = firmware::motion_limits(sim_p->controller);
+    const motion::MotionLimits& wd = wd_p->controller.motion;
+    EXPECT_EQ(fw.dof, wd.dof);
+    EXPECT_EQ(fw.table_index, wd.table_index);
+    EXPECT_EQ(fw.qd_max_rad_s, wd.qd_max_rad_s);
+    EXPECT_EQ(fw.qdd_max_rad_s2, wd.qdd_max_rad_s2);
+    EXPECT_EQ(fw.linear_speed_max_m_s, wd.linear_speed_max_m_s);
+    EXPECT_EQ(fw.linear_accel_max_m_s2, wd.linear_accel_max_m_s2);
+    EXPECT_EQ(fw.angular_speed_max_rad_s, wd.angular_speed_max_rad_s);
+    EXPECT_EQ(fw.angular_accel_max_rad_s2, wd.angular_accel_max_rad_s2);
+    EXPECT_EQ(fw.stop_decel_pct, wd.stop_decel_pct);
+    EXPECT_EQ(fw.max_joint_step_rad, wd.max_joint_step_rad);
+    if (!reference) {
+      EXPECT_DOUBLE_EQ(wd.linear_speed_max_m_s, 0.7);
+      EXPECT_DOUBLE_EQ(wd.stop_decel_pct, 80.0);
+    }
+  }
 }
 
 TEST(PredictiveMonitor, FailedGeometryQueryStopsTheRobot) {

@@ -3,12 +3,35 @@
 // watchdog when it predicts the move the firmware will start. Pure, noexcept, heap-free.
 #pragma once
 
+#include <cstddef>
+
 #include "vigil/core/types.hpp"
 #include "vigil/kinematics/arm.hpp"
 #include "vigil/motion/move.hpp"
 #include "vigil/protocol/move.hpp"
 
 namespace vigil::motion {
+
+/// The motion limits of the controller's configuration, the one mapping for both ends: the
+/// firmware maps its firmware::ControllerConfig, the watchdog the params file's
+/// params::ControllerSections (both name these fields alike). dof: joints including the table;
+/// table_index: the table's q index (-1: none).
+template <typename ControllerSettings>
+[[nodiscard]] MotionLimits limits_of(const ControllerSettings& c, std::size_t dof,
+                                     int table_index) noexcept {
+  MotionLimits l;
+  l.dof = dof;
+  l.table_index = table_index;
+  l.qd_max_rad_s = c.qd_max_rad_s;
+  l.qdd_max_rad_s2 = c.qdd_max_rad_s2;
+  l.linear_speed_max_m_s = c.linear_speed_max_m_s;
+  l.linear_accel_max_m_s2 = c.linear_accel_max_m_s2;
+  l.angular_speed_max_rad_s = c.angular_speed_max_rad_s;
+  l.angular_accel_max_rad_s2 = c.angular_accel_max_rad_s2;
+  l.stop_decel_pct = c.estop_decel_pct;
+  l.max_joint_step_rad = c.ik_max_joint_step_rad;
+  return l;
+}
 
 /// The world tool pose of a Cartesian target (position; quaternion w x y z, normalised).
 [[nodiscard]] Iso3 target_pose(const protocol::Move& m) noexcept;
