@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "vigil/sim/dds_state_encoding.hpp"
+#include "vigil/firmware/published_state.hpp"
 #include "vigil/wire/codec.hpp"
 #include "vigil/wire/sequence.hpp"
 #include "vigil/wire/spsc_ring.hpp"
@@ -112,6 +112,8 @@ struct DdsHostLink::Impl {
   std::atomic<std::uint64_t> unknown_writer{0};
   std::atomic<std::uint64_t> ring_overflow{0};
   std::atomic<std::uint64_t> take_errors{0};
+  /// DDS and writer-thread wake-up calls that failed at run time (both threads).
+  std::atomic<std::uint64_t> runtime_errors{0};
   std::atomic<std::uint64_t> deadline_missed{0};
   wire::ImpairmentPlan plan;
   wire::ImpairedChannel<RxItem> rx;
@@ -144,8 +146,12 @@ struct DdsHostLink::Impl {
       if (until > now0) {
         timespec ts{static_cast<time_t>(until / 1'000'000'000),
                     static_cast<long>(until % 1'000'000'000)};
-        while (sem_clockwait(&tx_sem, CLOCK_MONOTONIC, &ts) != 0 && errno == EINTR) {
+        int rc = 0;
+        while ((rc = sem_clockwait(&tx_sem, CLOCK_MONOTONIC, &ts)) != 0 && errno == EINTR) {
         }
+        // Anything but a wake-up or the timeout: counted; the thread then runs its pass now
+        // (early, never late) and waits again.
+        if (rc != 0 && errno != ETIMEDOUT) runtime_errors.fetch_add(1, std::memory_order_relaxed);
       }
       const bool stopping = tx_stop.load(std::memory_order_acquire);
       while (tx_ring.pop(o)) tx.offer(o.item, o.t_ns);
@@ -167,7 +173,8 @@ struct DdsHostLink::Impl {
   void stop_writer() noexcept {
     if (!tx_thread.joinable()) return;
     tx_stop.store(true, std::memory_order_release);
-    sem_post(&tx_sem);
+    // Not posted (counted): the writer still sees tx_stop at its next timeout (<= 100 ms).
+    if (sem_post(&tx_sem) != 0) runtime_errors.fetch_add(1, std::memory_order_relaxed);
     tx_thread.join();
   }
 
@@ -388,6 +395,195 @@ struct DdsHostLink::Impl {
     delivered_last[kind] = fw_seq;
     return true;
   }
+
+  /// The three PC readers, each with its listener (every callback's return code checked).
+  /// Empty: created; else why not.
+  std::string create_readers(const wire::TopicQos& heartbeat_qos, const wire::TopicQos& request_qos,
+                             const wire::TopicQos& motion_qos) {
+    std::array<wire::Listener, 3> listeners;
+    for (std::uint8_t t = 0; t < 3; ++t) {
+      listener_args[t].self = this;
+      listener_args[t].topic = t;
+      auto l = wire::Listener::create(&listener_args[t]);
+      if (!l) return l.error().message;
+      listeners[t] = std::move(*l);
+      if (auto st = listeners[t].on_data_available(&Impl::on_data); !st) return st.error().message;
+    }
+    if (auto st = listeners[kRxHeartbeat].on_requested_deadline_missed(&Impl::on_deadline_missed);
+        !st) {
+      return st.error().message;
+    }
+    if (auto st = listeners[kRxHeartbeat].on_subscription_matched(&Impl::on_publication_matched);
+        !st) {
+      return st.error().message;
+    }
+    auto hb = wire::Reader<vigil_wire_Heartbeat>::create(
+        participant, heartbeat_topic, heartbeat_qos, listeners[kRxHeartbeat].get());
+    if (!hb) return hb.error().message;
+    heartbeat_reader = std::move(*hb);
+    auto rq = wire::Reader<vigil_wire_Request>::create(participant, request_topic, request_qos,
+                                                       listeners[kRxRequest].get());
+    if (!rq) return rq.error().message;
+    request_reader = std::move(*rq);
+    auto mo = wire::Reader<vigil_wire_MotionInstruction>::create(
+        participant, motion_topic, motion_qos, listeners[kRxMotion].get());
+    if (!mo) return mo.error().message;
+    motion_reader = std::move(*mo);
+    return {};
+  }
+
+  // The steps of DdsHostLink::poll, in order. t: the link's real clock.
+  /// 1. Binding upkeep: the bound watchdog ended (its heartbeat writer left) or is lost.
+  void upkeep_binding(std::int64_t t) noexcept {
+    std::uint64_t gone = 0;
+    while (writers_gone.pop(gone)) {
+      (void)ended_writers.insert(gone);
+      if (bound != 0 && gone == bound_hb_writer) {
+        unbind();
+        ++c.binding_ended;
+      }
+    }
+    if (bound != 0 && t - bound_hb_arrival_ns > cfg.heartbeat_lost_ns) {
+      unbind();
+      ++c.binding_lost;
+    }
+    std::uint64_t foreign = 0;
+    for (auto& la : listener_args) {
+      while (la.foreign.pop(foreign)) notice_foreign(foreign, t);
+    }
+  }
+  /// 2. The listener rings (the bound watchdog's samples, or anyone's while none is bound) into
+  ///    the rx link. Heartbeats first, so that a watchdog binds before its requests are judged.
+  ///    Each ring holds at most kHostRxRingCapacity: the work is bounded.
+  void drain_rings(std::int64_t t) noexcept {
+    RxItem item;
+    const std::array<std::size_t, kKinds> drain_order{kHb, kEStop, kMonitor, kFeedback, kMotion};
+    for (const std::size_t k : drain_order) {
+      while (rings[k].pop(item)) {
+        if (bound == 0) {
+          if (k != kHb || is_intruder(item.participant) || ended_writers.contains(item.writer)) {
+            ++c.refused[k];
+            continue;
+          }
+          bind(item);
+        }
+        if (item.participant != bound) {  // queued before the binding changed
+          ++c.refused[k];
+          notice_foreign(item.participant, t);
+          continue;
+        }
+        if (k == kHb) bound_hb_arrival_ns = std::max(bound_hb_arrival_ns, item.arrival_ns);
+        rx.offer(item, item.arrival_ns);
+      }
+    }
+  }
+  /// 3. What the rx link releases goes to its kind's staging queue (full: dropped, counted).
+  void stage_released(std::int64_t t) noexcept {
+    Staged st;
+    while (rx.pop_due(t, st.item, &st.release_ns)) {
+      if (!staged[st.item.kind].push(st)) ++c.flood_dropped[st.item.kind];
+    }
+  }
+  /// A heartbeat, validated and admitted, as the firmware's message (and its echo noted).
+  bool take_heartbeat(const Staged& st, fw::HostMessage& hb_msg) noexcept {
+    const RxItem& it = st.item;
+    wire::Heartbeat h;
+    if (const wire::DecodeStatus d = wire::decode(it.u.heartbeat, h); !d) {
+      reject(d.reason);
+      return false;
+    }
+    std::uint32_t fw_seq = 0;
+    if (!admit(kHb, it.writer, it.participant, h.seq, fw_seq)) return false;
+    hb_msg.kind = fw::HostMessageKind::Heartbeat;
+    hb_msg.seq = fw_seq;
+    hb_msg.send_time_ns = h.send_time_ns;
+    hb_msg.last_state_seq = h.last_state_seq;
+    hb_msg.decision.estop_wanted = h.estop_wanted;
+    hb_msg.decision.estop_seq = decision_seq(kEStop, it.participant, h.estop_request_seq);
+    hb_msg.decision.monitor_speed_pct = h.monitor_speed_target_pct;
+    hb_msg.decision.monitor_speed_seq =
+        decision_seq(kMonitor, it.participant, h.monitor_speed_request_seq);
+    hb_msg.decision.beep_level = h.beep_level;
+    hb_msg.decision.message_code = h.message_code;
+    hb_msg.decision.feedback_seq = decision_seq(kFeedback, it.participant, h.feedback_request_seq);
+    echo_seq = h.seq;
+    echo_send_time_ns = h.send_time_ns;
+    echo_release_ns = st.release_ns;
+    return true;
+  }
+  /// A request, validated (a malformed one of a known kind is NACKed) and admitted.
+  bool take_request(const RxItem& it, std::int64_t t, fw::HostMessage& msg) noexcept {
+    wire::Request r;
+    if (const wire::DecodeStatus d = wire::decode(it.u.request, r); !d) {
+      reject(d.reason);
+      const std::uint8_t raw = it.u.request.kind;
+      if (raw == kMonitor || raw == kEStop || raw == kFeedback) {
+        nack(raw, it.u.request.seq, fw::AckCode::RejectedMalformed, t);
+      }
+      return false;
+    }
+    std::uint32_t fw_seq = 0;
+    if (!admit(static_cast<std::size_t>(r.kind), it.writer, it.participant, r.seq, fw_seq)) {
+      return false;
+    }
+    msg.kind = static_cast<fw::HostMessageKind>(r.kind);
+    msg.seq = fw_seq;
+    msg.send_time_ns = r.send_time_ns;
+    msg.monitor_speed_pct = r.monitor_speed_pct;
+    msg.beep_level = r.beep_level;
+    msg.message_code = r.message_code;
+    ++c.requests_taken;
+    return true;
+  }
+  /// A motion instruction, validated (a malformed one is NACKed) and admitted.
+  bool take_motion(const RxItem& it, std::int64_t t, fw::HostMessage& msg) noexcept {
+    wire::MotionInstruction mi;
+    if (const wire::DecodeStatus d = wire::decode(it.u.motion, mi); !d) {
+      reject(d.reason);
+      nack(kMotion, it.u.motion.seq, fw::AckCode::RejectedMalformed, t);
+      return false;
+    }
+    std::uint32_t fw_seq = 0;
+    if (!admit(kMotion, it.writer, it.participant, mi.seq, fw_seq)) return false;
+    msg.kind = fw::HostMessageKind::Motion;
+    msg.seq = fw_seq;
+    msg.send_time_ns = mi.send_time_ns;
+    msg.move = mi.move;
+    ++c.motions_taken;
+    return true;
+  }
+  /// 4. One kind's staged samples to the firmware, within its budget. Of the heartbeats only
+  ///    the newest of a cycle is delivered.
+  void hand_over(std::size_t k, std::int64_t t,
+                 FixedVector<fw::HostMessage, kMaxHostMessagesPerCycle>& inbox) noexcept {
+    std::size_t given = 0;
+    bool have_hb = false;
+    fw::HostMessage hb_msg;
+    Staged st;
+    while (given < kBudget[k] && staged[k].pop(st)) {
+      fw::HostMessage msg;
+      switch (st.item.topic) {
+        case kRxHeartbeat:
+          if (!take_heartbeat(st, hb_msg)) continue;
+          if (have_hb) ++c.heartbeats_superseded;
+          have_hb = true;
+          // Only the newest heartbeat of a cycle matters: keep taking them (bounded by staging).
+          if (!staged[k].empty()) continue;
+          msg = hb_msg;
+          have_hb = false;
+          ++c.heartbeats_taken;
+          break;
+        case kRxRequest:
+          if (!take_request(st.item, t, msg)) continue;
+          break;
+        default:
+          if (!take_motion(st.item, t, msg)) continue;
+          break;
+      }
+      if (inbox.push_back(msg)) ++given;
+    }
+    if (have_hb && inbox.push_back(hb_msg)) ++c.heartbeats_taken;  // followed by rejected ones
+  }
 };
 
 Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsHostLinkConfig& cfg,
@@ -443,28 +639,9 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
   VIGIL_TRY(m.ack_writer,
             wire::Writer<vigil_wire_Ack>::create(m.participant, m.ack_topic, ack_qos));
 
-  dds_listener_t* listeners[3] = {};
-  for (std::uint8_t t = 0; t < 3; ++t) {
-    m.listener_args[t].self = &m;
-    m.listener_args[t].topic = t;
-    listeners[t] = dds_create_listener(&m.listener_args[t]);
-    dds_lset_data_available(listeners[t], &Impl::on_data);
+  if (auto readers = m.create_readers(heartbeat_qos, request_qos, motion_qos); !readers.empty()) {
+    return readers;
   }
-  dds_lset_requested_deadline_missed(listeners[kRxHeartbeat], &Impl::on_deadline_missed);
-  dds_lset_subscription_matched(listeners[kRxHeartbeat], &Impl::on_publication_matched);
-  auto hb = wire::Reader<vigil_wire_Heartbeat>::create(m.participant, m.heartbeat_topic,
-                                                       heartbeat_qos, listeners[kRxHeartbeat]);
-  auto rq = wire::Reader<vigil_wire_Request>::create(m.participant, m.request_topic, request_qos,
-                                                     listeners[kRxRequest]);
-  auto mo = wire::Reader<vigil_wire_MotionInstruction>::create(m.participant, m.motion_topic,
-                                                               motion_qos, listeners[kRxMotion]);
-  for (auto* l : listeners) dds_delete_listener(l);
-  if (!hb) return hb.error().message;
-  if (!rq) return rq.error().message;
-  if (!mo) return mo.error().message;
-  m.heartbeat_reader = std::move(*hb);
-  m.request_reader = std::move(*rq);
-  m.motion_reader = std::move(*mo);
 #undef VIGIL_TRY
 
   m.plan = cfg.link.plan;
@@ -491,141 +668,12 @@ void DdsHostLink::poll(
   // Link time is the real clock (the listeners stamp arrivals with it), not the loop's nominal
   // time.
   const std::int64_t t = mono_ns();
-
-  // 1. Binding upkeep: the bound watchdog ended (its heartbeat writer left) or is lost.
-  std::uint64_t gone = 0;
-  while (m.writers_gone.pop(gone)) {
-    (void)m.ended_writers.insert(gone);
-    if (m.bound != 0 && gone == m.bound_hb_writer) {
-      m.unbind();
-      ++m.c.binding_ended;
-    }
-  }
-  if (m.bound != 0 && t - m.bound_hb_arrival_ns > m.cfg.heartbeat_lost_ns) {
-    m.unbind();
-    ++m.c.binding_lost;
-  }
-  std::uint64_t foreign = 0;
-  for (auto& la : m.listener_args) {
-    while (la.foreign.pop(foreign)) m.notice_foreign(foreign, t);
-  }
-
-  // 2. The listener rings (the bound watchdog's samples, or anyone's while none is bound) into
-  //    the rx link. Heartbeats first, so that a watchdog binds before its requests are judged.
-  //    Each ring holds at most kHostRxRingCapacity: the work is bounded.
-  RxItem item;
-  const std::array<std::size_t, kKinds> drain_order{kHb, kEStop, kMonitor, kFeedback, kMotion};
-  for (const std::size_t k : drain_order) {
-    while (m.rings[k].pop(item)) {
-      if (m.bound == 0) {
-        if (k != kHb || m.is_intruder(item.participant) || m.ended_writers.contains(item.writer)) {
-          ++m.c.refused[k];
-          continue;
-        }
-        m.bind(item);
-      }
-      if (item.participant != m.bound) {  // queued before the binding changed
-        ++m.c.refused[k];
-        m.notice_foreign(item.participant, t);
-        continue;
-      }
-      if (k == kHb) m.bound_hb_arrival_ns = std::max(m.bound_hb_arrival_ns, item.arrival_ns);
-      m.rx.offer(item, item.arrival_ns);
-    }
-  }
-
-  // 3. What the rx link releases goes to its kind's staging queue (full: dropped, counted).
-  Staged st;
-  while (m.rx.pop_due(t, st.item, &st.release_ns)) {
-    if (!m.staged[st.item.kind].push(st)) ++m.c.flood_dropped[st.item.kind];
-  }
-
-  // 4. Hand over by priority, each kind within its budget: e-stops first, then the newest
-  //    heartbeat, then the rest. Every sample is validated before use.
-  for (const std::size_t k : kPriority) {
-    std::size_t given = 0;
-    bool have_hb = false;
-    fw::HostMessage hb_msg;
-    while (given < kBudget[k] && m.staged[k].pop(st)) {
-      const RxItem& it = st.item;
-      fw::HostMessage msg;
-      std::uint32_t fw_seq = 0;
-      switch (it.topic) {
-        case kRxHeartbeat: {
-          wire::Heartbeat h;
-          if (const wire::DecodeStatus d = wire::decode(it.u.heartbeat, h); !d) {
-            m.reject(d.reason);
-            continue;
-          }
-          if (!m.admit(kHb, it.writer, it.participant, h.seq, fw_seq)) continue;
-          if (have_hb) ++m.c.heartbeats_superseded;
-          have_hb = true;
-          hb_msg.kind = fw::HostMessageKind::Heartbeat;
-          hb_msg.seq = fw_seq;
-          hb_msg.send_time_ns = h.send_time_ns;
-          hb_msg.last_state_seq = h.last_state_seq;
-          hb_msg.decision.estop_wanted = h.estop_wanted;
-          hb_msg.decision.estop_seq = m.decision_seq(kEStop, it.participant, h.estop_request_seq);
-          hb_msg.decision.monitor_speed_pct = h.monitor_speed_target_pct;
-          hb_msg.decision.monitor_speed_seq =
-              m.decision_seq(kMonitor, it.participant, h.monitor_speed_request_seq);
-          hb_msg.decision.beep_level = h.beep_level;
-          hb_msg.decision.message_code = h.message_code;
-          hb_msg.decision.feedback_seq =
-              m.decision_seq(kFeedback, it.participant, h.feedback_request_seq);
-          m.echo_seq = h.seq;
-          m.echo_send_time_ns = h.send_time_ns;
-          m.echo_release_ns = st.release_ns;
-          // Only the newest heartbeat of a cycle matters: keep taking them (bounded by staging).
-          if (!m.staged[k].empty()) continue;
-          msg = hb_msg;
-          have_hb = false;
-          ++m.c.heartbeats_taken;
-          break;
-        }
-        case kRxRequest: {
-          wire::Request r;
-          if (const wire::DecodeStatus d = wire::decode(it.u.request, r); !d) {
-            m.reject(d.reason);
-            const std::uint8_t raw = it.u.request.kind;
-            if (raw == kMonitor || raw == kEStop || raw == kFeedback) {
-              m.nack(raw, it.u.request.seq, fw::AckCode::RejectedMalformed, t);
-            }
-            continue;
-          }
-          const auto kind = static_cast<std::size_t>(r.kind);
-          if (!m.admit(kind, it.writer, it.participant, r.seq, fw_seq)) continue;
-          msg.kind = static_cast<fw::HostMessageKind>(r.kind);
-          msg.seq = fw_seq;
-          msg.send_time_ns = r.send_time_ns;
-          msg.monitor_speed_pct = r.monitor_speed_pct;
-          msg.beep_level = r.beep_level;
-          msg.message_code = r.message_code;
-          ++m.c.requests_taken;
-          break;
-        }
-        default: {
-          wire::MotionInstruction mi;
-          if (const wire::DecodeStatus d = wire::decode(it.u.motion, mi); !d) {
-            m.reject(d.reason);
-            m.nack(kMotion, it.u.motion.seq, fw::AckCode::RejectedMalformed, t);
-            continue;
-          }
-          if (!m.admit(kMotion, it.writer, it.participant, mi.seq, fw_seq)) continue;
-          msg.kind = fw::HostMessageKind::Motion;
-          msg.seq = fw_seq;
-          msg.send_time_ns = mi.send_time_ns;
-          msg.move = mi.move;
-          ++m.c.motions_taken;
-          break;
-        }
-      }
-      if (inbox.push_back(msg)) ++given;
-    }
-    if (have_hb) {  // the newest heartbeat was followed only by rejected ones
-      if (inbox.push_back(hb_msg)) ++m.c.heartbeats_taken;
-    }
-  }
+  m.upkeep_binding(t);
+  m.drain_rings(t);
+  m.stage_released(t);
+  // E-stops first, then the newest heartbeat, then the rest. Every sample is validated before
+  // use.
+  for (const std::size_t k : kPriority) m.hand_over(k, t, inbox);
 }
 
 std::uint32_t DdsHostLink::publish(std::int64_t /*now_ns*/,
@@ -653,7 +701,7 @@ std::uint32_t DdsHostLink::publish(std::int64_t /*now_ns*/,
   }
   std::uint32_t published = 0;
   if (m.publish_calls++ % m.cfg.publish_every_cycles == 0) {
-    wire::RobotState s = to_wire_state(out, m.cfg.dof);
+    wire::RobotState s = firmware::published_state(out, m.cfg.dof);
     s.seq = ++m.state_seq;
     s.publish_time_ns = t;
     s.echo_heartbeat_seq = m.echo_seq;
@@ -671,13 +719,16 @@ std::uint32_t DdsHostLink::publish(std::int64_t /*now_ns*/,
       m.tx_ring_overflow.fetch_add(1, std::memory_order_relaxed);
     published = s.seq;  // numbered even if the ring was full: an echo of it cannot come, no harm
   }
-  sem_post(&m.tx_sem);  // never blocks; wakes the writer thread
+  // Never blocks; wakes the writer thread. Not posted (counted): the writer writes at its next
+  // timeout (<= 100 ms) instead, and the watchdog's supervision sees the late states.
+  if (sem_post(&m.tx_sem) != 0) m.runtime_errors.fetch_add(1, std::memory_order_relaxed);
   return published;
 }
 
 DdsLinkCounters DdsHostLink::counters() const noexcept {
   DdsLinkCounters c = impl_->c;
   c.take_errors = impl_->take_errors.load(std::memory_order_relaxed);
+  c.dds_errors = impl_->runtime_errors.load(std::memory_order_relaxed);
   c.heartbeat_deadline_missed = impl_->deadline_missed.load(std::memory_order_relaxed);
   {
     const std::lock_guard<std::mutex> lock(impl_->tx_stats_mutex);
@@ -754,6 +805,7 @@ std::string link_report_json(const DdsHostLink& link) {
   j["malformed"] = c.malformed;
   j["write_errors"] = c.write_errors;
   j["take_errors"] = c.take_errors;
+  j["dds_errors"] = c.dds_errors;
   j["heartbeat_deadline_missed"] = c.heartbeat_deadline_missed;
   const auto per_kind = [](const std::array<std::uint64_t, kHostKinds>& a) {
     nlohmann::json o = nlohmann::json::object();

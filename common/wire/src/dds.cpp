@@ -196,6 +196,46 @@ Result<Topic, Error<DdsError>> Topic::create(const Participant& p,
   return topic;
 }
 
+Result<Listener, Error<DdsError>> Listener::create(void* arg) {
+  Listener l;
+  l.l_.reset(dds_create_listener(arg));
+  if (!l.l_) return Error<DdsError>{DdsError::OutOfResources, "creating DDS listener: no memory"};
+  l.arg_ = arg;
+  return l;
+}
+
+namespace {
+Status<Error<DdsError>> listener_set(const char* what, dds_return_t rc) {
+  if (rc < 0) return make_dds_error((std::string("setting listener callback ") + what).c_str(), rc);
+  return {};
+}
+}  // namespace
+
+Status<Error<DdsError>> Listener::on_data_available(dds_on_data_available_fn fn) {
+  return listener_set("data_available", dds_lset_data_available_arg(l_.get(), fn, arg_, true));
+}
+Status<Error<DdsError>> Listener::on_subscription_matched(dds_on_subscription_matched_fn fn) {
+  return listener_set("subscription_matched",
+                      dds_lset_subscription_matched_arg(l_.get(), fn, arg_, true));
+}
+Status<Error<DdsError>> Listener::on_requested_deadline_missed(
+    dds_on_requested_deadline_missed_fn fn) {
+  return listener_set("requested_deadline_missed",
+                      dds_lset_requested_deadline_missed_arg(l_.get(), fn, arg_, true));
+}
+
+Result<Entity, Error<DdsError>> create_waitset(const Participant& p,
+                                               std::initializer_list<dds_entity_t> conditions) {
+  const dds_entity_t ws = dds_create_waitset(p.handle());
+  if (ws < 0) return make_dds_error("creating waitset", ws);
+  Entity waitset(ws);
+  for (const dds_entity_t c : conditions) {
+    const dds_return_t rc = dds_waitset_attach(ws, c, c);
+    if (rc < 0) return make_dds_error("attaching a condition to the waitset", rc);
+  }
+  return waitset;
+}
+
 namespace {
 
 /// Owns a dds_qos_t for the duration of a create call.

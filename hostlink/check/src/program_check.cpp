@@ -22,7 +22,6 @@
 #include "vigil/core/text_file.hpp"
 #include "vigil/firmware/controller.hpp"
 #include "vigil/scenario/template.hpp"
-#include "vigil/sim/dds_state_encoding.hpp"
 #include "vigil/sim/options.hpp"
 #include "vigil/sim/params.hpp"
 #include "vigil/sim/plant.hpp"

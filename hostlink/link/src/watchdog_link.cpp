@@ -167,7 +167,9 @@ struct WatchdogLink::Impl {
         any = true;
       }
     }
-    if (any) (void)dds_set_guardcondition(m.wake.handle(), true);
+    if (any && dds_set_guardcondition(m.wake.handle(), true) < 0) {
+      ++m.binding.c.dds_errors;  // the loop still wakes at its own deadline
+    }
   }
   static void on_state_matched(dds_entity_t, const dds_subscription_matched_status_t st,
                                void* arg) {
@@ -203,7 +205,107 @@ struct WatchdogLink::Impl {
   std::array<vigil_wire_RobotState, 8> take_states{};
   std::array<vigil_wire_Ack, 8> take_acks{};
   std::array<dds_sample_info_t, 8> infos{};
+
+  // Set-up steps of create(), in order.
+  Status<Error<LinkError>> create_topics();
+  Status<Error<LinkError>> create_state_reader();
+  Status<Error<LinkError>> create_endpoints(std::int64_t heartbeat_period_ns);
+  /// Empty: the writer exists; else why the watchdog runs without diagnostics.
+  std::string create_diagnostics_writer();
 };
+
+namespace {
+// QoS per topic: docs/link.md, "Topics and QoS".
+constexpr wire::TopicQos kStateQos{false, 1, 0};
+constexpr wire::TopicQos kRequestQos{true, 16, 0};
+constexpr wire::TopicQos kMotionQos{true, 64, 0};
+constexpr wire::TopicQos kAckQos{true, 64, 0};
+constexpr wire::TopicQos kDiagnosticsQos{false, 1, 0};  // best effort: a write never blocks
+
+/// Moves a created entity into dst, or says why it could not be created.
+template <typename T, typename R>
+[[nodiscard]] bool take_into(T& dst, R&& r, Status<Error<LinkError>>& st) {
+  if (!st.ok()) return false;
+  if (!r) {
+    st = dds_fail(r.error());
+    return false;
+  }
+  dst = std::move(*r);
+  return true;
+}
+}  // namespace
+
+Status<Error<LinkError>> WatchdogLink::Impl::create_topics() {
+  Status<Error<LinkError>> st;
+  (void)take_into(state_topic,
+                  wire::Topic::create(participant, &vigil_wire_RobotState_desc, wire::kStateTopic),
+                  st);
+  (void)take_into(
+      heartbeat_topic,
+      wire::Topic::create(participant, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic), st);
+  (void)take_into(request_topic,
+                  wire::Topic::create(participant, &vigil_wire_Request_desc, wire::kRequestTopic),
+                  st);
+  (void)take_into(
+      motion_topic,
+      wire::Topic::create(participant, &vigil_wire_MotionInstruction_desc, wire::kMotionTopic), st);
+  (void)take_into(ack_topic,
+                  wire::Topic::create(participant, &vigil_wire_Ack_desc, wire::kAckTopic), st);
+  return st;
+}
+
+Status<Error<LinkError>> WatchdogLink::Impl::create_state_reader() {
+  const dds_entity_t gc = dds_create_guardcondition(participant.handle());
+  if (gc < 0) return dds_fail(wire::make_dds_error("creating guard condition", gc));
+  wake = wire::Entity(gc);
+  auto listener = wire::Listener::create(this);
+  if (!listener) return dds_fail(listener.error());
+  if (auto st = listener->on_data_available(&Impl::on_state); !st) return dds_fail(st.error());
+  if (auto st = listener->on_subscription_matched(&Impl::on_state_matched); !st) {
+    return dds_fail(st.error());
+  }
+  Status<Error<LinkError>> st;
+  (void)take_into(state_reader,
+                  wire::Reader<vigil_wire_RobotState>::create(participant, state_topic, kStateQos,
+                                                              listener->get()),
+                  st);
+  return st;
+}
+
+Status<Error<LinkError>> WatchdogLink::Impl::create_endpoints(std::int64_t heartbeat_period_ns) {
+  const wire::TopicQos heartbeat_qos{false, 1, heartbeat_period_ns};
+  Status<Error<LinkError>> st;
+  (void)take_into(ack_reader, wire::Reader<vigil_wire_Ack>::create(participant, ack_topic, kAckQos),
+                  st);
+  (void)take_into(
+      heartbeat_writer,
+      wire::Writer<vigil_wire_Heartbeat>::create(participant, heartbeat_topic, heartbeat_qos), st);
+  (void)take_into(request_writer,
+                  wire::Writer<vigil_wire_Request>::create(participant, request_topic, kRequestQos),
+                  st);
+  (void)take_into(
+      motion_writer,
+      wire::Writer<vigil_wire_MotionInstruction>::create(participant, motion_topic, kMotionQos),
+      st);
+  if (!st.ok()) return st;
+  const dds_entity_t rc = dds_create_readcondition(ack_reader.handle(), DDS_ANY_STATE);
+  if (rc < 0) return dds_fail(wire::make_dds_error("creating read condition", rc));
+  (void)take_into(waitset, wire::create_waitset(participant, {rc, wake.handle()}), st);
+  return st;
+}
+
+std::string WatchdogLink::Impl::create_diagnostics_writer() {
+  // The viewers' topic is never a reason not to guard: a permissions document made before it
+  // existed refuses the writer, and the watchdog then runs without diagnostics (said at start).
+  auto t = wire::Topic::create(participant, &vigil_wire_Diagnostics_desc, wire::kDiagnosticsTopic);
+  if (!t) return t.error().message;
+  diagnostics_topic = std::move(*t);
+  auto w =
+      wire::Writer<vigil_wire_Diagnostics>::create(participant, diagnostics_topic, kDiagnosticsQos);
+  if (!w) return w.error().message;
+  diagnostics_writer = std::move(*w);
+  return {};
+}
 
 Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(
     const WatchdogLinkConfig& cfg, std::int64_t now_ns) {
@@ -224,82 +326,12 @@ Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(
   self->impl_ = std::make_unique<Impl>();
   Impl& m = *self->impl_;
   m.participant = std::move(*pp);
-
-#define VIGIL_TRY(dst, expr)              \
-  do {                                    \
-    auto r_ = (expr);                     \
-    if (!r_) return dds_fail(r_.error()); \
-    dst = std::move(*r_);                 \
-  } while (0)
-  VIGIL_TRY(m.state_topic,
-            wire::Topic::create(m.participant, &vigil_wire_RobotState_desc, wire::kStateTopic));
-  VIGIL_TRY(m.heartbeat_topic,
-            wire::Topic::create(m.participant, &vigil_wire_Heartbeat_desc, wire::kHeartbeatTopic));
-  VIGIL_TRY(m.request_topic,
-            wire::Topic::create(m.participant, &vigil_wire_Request_desc, wire::kRequestTopic));
-  VIGIL_TRY(m.motion_topic, wire::Topic::create(m.participant, &vigil_wire_MotionInstruction_desc,
-                                                wire::kMotionTopic));
-  VIGIL_TRY(m.ack_topic, wire::Topic::create(m.participant, &vigil_wire_Ack_desc, wire::kAckTopic));
-
-  // QoS per topic: docs/link.md, "Topics and QoS".
-  const wire::TopicQos state_qos{false, 1, 0};
-  const wire::TopicQos heartbeat_qos{false, 1, cfg.heartbeat_period_ns};
-  const wire::TopicQos request_qos{true, 16, 0};
-  const wire::TopicQos motion_qos{true, 64, 0};
-  const wire::TopicQos ack_qos{true, 64, 0};
-  const wire::TopicQos diagnostics_qos{false, 1, 0};  // best effort: a write never blocks
   m.binding.live_ns = cfg.controller_live_ns;
   m.binding.lost_ns = cfg.controller_lost_ns;
-  const dds_entity_t gc = dds_create_guardcondition(m.participant.handle());
-  if (gc < 0) return dds_fail(wire::make_dds_error("creating guard condition", gc));
-  m.wake = wire::Entity(gc);
-  {
-    dds_listener_t* l = dds_create_listener(&m);
-    dds_lset_data_available(l, &Impl::on_state);
-    dds_lset_subscription_matched(l, &Impl::on_state_matched);
-    auto r =
-        wire::Reader<vigil_wire_RobotState>::create(m.participant, m.state_topic, state_qos, l);
-    dds_delete_listener(l);
-    if (!r) return dds_fail(r.error());
-    m.state_reader = std::move(*r);
-  }
-  VIGIL_TRY(m.ack_reader,
-            wire::Reader<vigil_wire_Ack>::create(m.participant, m.ack_topic, ack_qos));
-  VIGIL_TRY(m.heartbeat_writer, wire::Writer<vigil_wire_Heartbeat>::create(
-                                    m.participant, m.heartbeat_topic, heartbeat_qos));
-  VIGIL_TRY(m.request_writer,
-            wire::Writer<vigil_wire_Request>::create(m.participant, m.request_topic, request_qos));
-  VIGIL_TRY(m.motion_writer, wire::Writer<vigil_wire_MotionInstruction>::create(
-                                 m.participant, m.motion_topic, motion_qos));
-#undef VIGIL_TRY
-  // The viewers' topic is never a reason not to guard: a permissions document made before it
-  // existed refuses the writer, and the watchdog then runs without diagnostics (said at start).
-  if (auto t =
-          wire::Topic::create(m.participant, &vigil_wire_Diagnostics_desc, wire::kDiagnosticsTopic);
-      !t) {
-    self->diagnostics_error_ = t.error().message;
-  } else {
-    m.diagnostics_topic = std::move(*t);
-    auto w = wire::Writer<vigil_wire_Diagnostics>::create(m.participant, m.diagnostics_topic,
-                                                          diagnostics_qos);
-    if (w) {
-      m.diagnostics_writer = std::move(*w);
-    } else {
-      self->diagnostics_error_ = w.error().message;
-    }
-  }
-
-  const dds_entity_t ws = dds_create_waitset(m.participant.handle());
-  if (ws < 0) return dds_fail(wire::make_dds_error("creating waitset", ws));
-  m.waitset = wire::Entity(ws);
-  {
-    const dds_entity_t rc = dds_create_readcondition(m.ack_reader.handle(), DDS_ANY_STATE);
-    if (rc < 0) return dds_fail(wire::make_dds_error("creating read condition", rc));
-    const dds_return_t a = dds_waitset_attach(ws, rc, m.ack_reader.handle());
-    if (a < 0) return dds_fail(wire::make_dds_error("attaching read condition", a));
-    const dds_return_t g = dds_waitset_attach(ws, m.wake.handle(), m.wake.handle());
-    if (g < 0) return dds_fail(wire::make_dds_error("attaching guard condition", g));
-  }
+  if (auto st = m.create_topics(); !st) return st.error();
+  if (auto st = m.create_state_reader(); !st) return st.error();
+  if (auto st = m.create_endpoints(cfg.heartbeat_period_ns); !st) return st.error();
+  self->diagnostics_error_ = m.create_diagnostics_writer();
 
   m.plan = cfg.link.plan;
   m.rx.configure(m.plan, wire::Direction::Rx, now_ns);
@@ -322,105 +354,115 @@ std::int64_t WatchdogLink::next_due_ns() const noexcept {
 }
 
 void WatchdogLink::wait(std::int64_t deadline_ns) noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  const std::int64_t now = static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-  const std::int64_t rel = std::max<std::int64_t>(0, deadline_ns - now);
+  const std::int64_t rel = std::max<std::int64_t>(0, deadline_ns - mono_ns());
   dds_attach_t xs[2];
-  (void)dds_waitset_wait(impl_->waitset.handle(), xs, 2, rel);
+  // A failed wait returns at once: counted, and the loop runs its cycle early (never late).
+  if (dds_waitset_wait(impl_->waitset.handle(), xs, 2, rel) < 0) ++impl_->counters.dds_errors;
+}
+
+void WatchdogLink::take_arrivals(std::int64_t now_ns) noexcept {
+  Impl& m = *impl_;
+  bool woke = false;
+  if (dds_take_guardcondition(m.wake.handle(), &woke) < 0) ++m.counters.dds_errors;
+  // Bounded: at most the ring's capacity per pass (the listener drops beyond it, counted).
+  RxPacket sp;
+  for (std::size_t i = 0; i < kStateRxRingCapacity && m.state_ring.pop(sp); ++i) {
+    sp.offered_ns = now_ns;
+    m.rx.offer(sp, now_ns);
+  }
+  if (!m.ack_reader.drain(m.take_acks.data(), m.infos.data(), m.take_acks.size(),
+                          [&](const vigil_wire_Ack& a, const dds_sample_info_t& info) {
+                            RxPacket p;
+                            p.topic = kRxAck;
+                            p.writer = info.publication_handle;
+                            p.u.ack = a;
+                            m.rx.offer(p, now_ns);
+                          })) {
+    ++m.counters.take_errors;
+  }
+}
+
+bool WatchdogLink::decoded(const wire::DecodeStatus& d) noexcept {
+  if (d) return true;
+  ++impl_->counters.malformed;
+  ++impl_->counters.rejected[static_cast<std::size_t>(d.reason)];
+  return false;
+}
+
+void WatchdogLink::deliver_ack(const wire::Ack& a) noexcept {
+  if (a.code == wire::AckCode::Accepted)
+    ++stats_.acks_accepted;
+  else
+    ++stats_.acks_rejected;
+  settle_request(a.kind, a.seq);
+  (void)impl_->acks.push(a);
+}
+
+bool WatchdogLink::in_sequence(std::uint64_t writer, std::uint64_t epoch,
+                               std::uint32_t seq) noexcept {
+  Impl& m = *impl_;
+  if (epoch != m.epoch_seen) {  // a new binding: its sequence starts afresh
+    m.epoch_seen = epoch;
+    state_seq_.reset();
+  }
+  std::uint32_t gap = 0;
+  bool new_writer = false;
+  switch (state_seq_.check(writer, seq, gap, new_writer)) {
+    case wire::SeqVerdict::Duplicate:
+      ++stats_.states_duplicate;
+      return false;
+    case wire::SeqVerdict::Stale:
+      ++stats_.states_stale;
+      return false;
+    case wire::SeqVerdict::Jump:
+      ++m.counters.malformed;
+      ++m.counters.rejected[static_cast<std::size_t>(wire::RejectReason::SequenceJump)];
+      return false;
+    case wire::SeqVerdict::Accept:
+      break;
+  }
+  stats_.states_lost += gap;
+  return true;
+}
+
+void WatchdogLink::record_echo(const wire::RobotState& s, std::int64_t now_ns) noexcept {
+  // Round trip: only for echoes of heartbeats this process sent, once per heartbeat.
+  if (s.echo_heartbeat_seq == 0 || s.echo_heartbeat_seq == last_echo_seq_) return;
+  const auto& slot = impl_->sent[s.echo_heartbeat_seq % impl_->sent.size()];
+  if (slot.first != s.echo_heartbeat_seq || slot.second != s.echo_heartbeat_send_time_ns) {
+    ++impl_->counters.heartbeat_echo_unknown;
+    return;
+  }
+  last_echo_seq_ = s.echo_heartbeat_seq;
+  const std::int64_t rtt =
+      now_ns - s.echo_heartbeat_send_time_ns - std::max<std::int64_t>(0, s.echo_hold_ns);
+  if (rtt >= 0) {
+    rtt_.record_ns(rtt);
+    stats_.rtt_last_ns = rtt;
+  }
 }
 
 void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
   Impl& m = *impl_;
   // 1. Whatever DDS holds enters the rx impairment at its arrival (now).
-  const auto offer = [&](std::uint8_t topic, const dds_sample_info_t& info, auto fill) {
-    RxPacket p;
-    p.topic = topic;
-    p.writer = info.publication_handle;
-    fill(p);
-    m.rx.offer(p, now_ns);
-  };
-  bool woke = false;
-  (void)dds_take_guardcondition(m.wake.handle(), &woke);
-  {
-    // Bounded: at most the ring's capacity per pass (the listener drops beyond it, counted).
-    RxPacket sp;
-    for (std::size_t i = 0; i < kStateRxRingCapacity && m.state_ring.pop(sp); ++i) {
-      sp.offered_ns = now_ns;
-      m.rx.offer(sp, now_ns);
-    }
-  }
-  if (!m.ack_reader.drain(m.take_acks.data(), m.infos.data(), m.take_acks.size(),
-                          [&](const vigil_wire_Ack& a, const dds_sample_info_t& info) {
-                            offer(kRxAck, info, [&](RxPacket& p) { p.u.ack = a; });
-                          })) {
-    ++m.counters.take_errors;
-  }
+  take_arrivals(now_ns);
   // 2. What the impaired link releases by now is filtered by sequence and dispatched.
   RxPacket p;
   std::int64_t release_ns = 0;
   while (m.rx.pop_due(now_ns, p, &release_ns)) {
     if (p.topic == kRxAck) {
       wire::Ack a;
-      if (const wire::DecodeStatus d = wire::decode(p.u.ack, a); !d) {
-        ++m.counters.malformed;
-        ++m.counters.rejected[static_cast<std::size_t>(d.reason)];
-        continue;
-      }
-      if (a.code == wire::AckCode::Accepted)
-        ++stats_.acks_accepted;
-      else
-        ++stats_.acks_rejected;
-      settle_request(a.kind, a.seq);
-      (void)m.acks.push(a);
+      if (decoded(wire::decode(p.u.ack, a))) deliver_ack(a);
       continue;
     }
     wire::RobotState s;
-    if (const wire::DecodeStatus d = wire::decode(p.u.state, s); !d) {
-      ++m.counters.malformed;
-      ++m.counters.rejected[static_cast<std::size_t>(d.reason)];
-      continue;
-    }
-    if (p.epoch != m.epoch_seen) {  // a new binding: its sequence starts afresh
-      m.epoch_seen = p.epoch;
-      state_seq_.reset();
-    }
-    std::uint32_t gap = 0;
-    bool new_writer = false;
-    switch (state_seq_.check(p.writer, s.seq, gap, new_writer)) {
-      case wire::SeqVerdict::Duplicate:
-        ++stats_.states_duplicate;
-        continue;
-      case wire::SeqVerdict::Stale:
-        ++stats_.states_stale;
-        continue;
-      case wire::SeqVerdict::Jump:
-        ++m.counters.malformed;
-        ++m.counters.rejected[static_cast<std::size_t>(wire::RejectReason::SequenceJump)];
-        continue;
-      case wire::SeqVerdict::Accept:
-        break;
-    }
-    stats_.states_lost += gap;
+    if (!decoded(wire::decode(p.u.state, s))) continue;
+    if (!in_sequence(p.writer, p.epoch, s.seq)) continue;
     ++stats_.states_received;
     stats_.state_interval_ns = last_state_delivery_ns_ >= 0 ? now_ns - last_state_delivery_ns_ : 0;
     last_state_delivery_ns_ = now_ns;
     last_state_controller_time_ns_ = s.controller_time_ns;
-    // Round trip: only for echoes of heartbeats this process sent, once per heartbeat.
-    if (s.echo_heartbeat_seq != 0 && s.echo_heartbeat_seq != last_echo_seq_) {
-      const auto& slot = m.sent[s.echo_heartbeat_seq % m.sent.size()];
-      if (slot.first == s.echo_heartbeat_seq && slot.second == s.echo_heartbeat_send_time_ns) {
-        last_echo_seq_ = s.echo_heartbeat_seq;
-        const std::int64_t rtt =
-            now_ns - s.echo_heartbeat_send_time_ns - std::max<std::int64_t>(0, s.echo_hold_ns);
-        if (rtt >= 0) {
-          rtt_.record_ns(rtt);
-          stats_.rtt_last_ns = rtt;
-        }
-      } else {
-        ++m.counters.heartbeat_echo_unknown;
-      }
-    }
+    record_echo(s, now_ns);
     if (!m.states.push(s)) continue;
     // Due: when it reached this process, plus the delay the rx impairment meant to add.
     const std::int64_t arrived =
@@ -651,6 +693,7 @@ WireCounters WatchdogLink::counters() const noexcept {
     c.foreign_states = b.foreign_states;
     c.unknown_writer = b.unknown_writer;
     c.state_ring_overflow = b.state_ring_overflow;
+    c.dds_errors += b.dds_errors;
     c.bound_guid = impl_->binding.bound != 0 ? b.bound_guid : std::array<std::uint8_t, 16>{};
   }
   c.tx = impl_->tx.stats();

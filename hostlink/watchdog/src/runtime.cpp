@@ -570,6 +570,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                  {"rx", imp(wc.rx)},
                  {"write_errors", wc.write_errors},
                  {"take_errors", wc.take_errors},
+                 {"dds_errors", wc.dds_errors},
                  {"malformed", wc.malformed},
                  {"heartbeat_echo_unknown", wc.heartbeat_echo_unknown},
                  {"controller_bindings", wc.controller_bindings},

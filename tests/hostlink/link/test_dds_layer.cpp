@@ -1,5 +1,6 @@
 // The RAII layer over Cyclone: error mapping, configuration precedence, the loopback-only
-// configuration, non-blocking take, the deadline-missed counter. Domains 200..209.
+// configuration, non-blocking take, the deadline-missed counter, listener and waitset set-up.
+// Domains 184, 200..209.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -203,6 +204,40 @@ TEST_F(DdsLayer, EntityErrorsAreReturnedNotFatal) {
   dds_sample_info_t info[1];
   const DdsStatus rs = r->take(&hb, info, 1);
   EXPECT_FALSE(rs.ok());
+}
+
+namespace {
+void on_data_for_test(dds_entity_t, void*) {}
+}  // namespace
+
+// Listener and waitset set-up check every return code: a refused call is an error, not ignored.
+TEST_F(DdsLayer, ListenerAndWaitsetErrorsAreReturned) {
+  int arg = 0;
+  auto l = Listener::create(&arg);
+  ASSERT_TRUE(l.ok()) << l.error().message;
+  EXPECT_TRUE(l->on_data_available(&on_data_for_test).ok());
+  EXPECT_NE(l->get(), nullptr);
+  Listener none;  // no listener behind it: Cyclone refuses every setter
+  const auto refused = none.on_data_available(&on_data_for_test);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().code, DdsError::BadParameter);
+  EXPECT_NE(refused.error().message.find("data_available"), std::string::npos)
+      << refused.error().message;
+
+  auto p = Participant::create(184, loopback());
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  auto t = Topic::create(*p, &vigil_wire_Heartbeat_desc, kHeartbeatTopic);
+  ASSERT_TRUE(t.ok());
+  auto r = Reader<vigil_wire_Heartbeat>::create(*p, *t, TopicQos{}, l->get());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const dds_entity_t gc = dds_create_guardcondition(p->handle());
+  ASSERT_GT(gc, 0);
+  auto ws = create_waitset(*p, {gc});
+  ASSERT_TRUE(ws.ok()) << ws.error().message;
+  auto bad = create_waitset(*p, {gc, r->handle() + 12345});  // no such condition
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("attaching a condition to the waitset"), std::string::npos)
+      << bad.error().message;
 }
 
 TEST_F(DdsLayer, TakeIsNonBlockingAndDeliversTheSample) {

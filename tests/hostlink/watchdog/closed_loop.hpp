@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "vigil/firmware/controller.hpp"
-#include "vigil/sim/dds_state_encoding.hpp"
+#include "vigil/firmware/published_state.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
 #include "vigil/watchdog/scene_oracle.hpp"
 #include "vigil/wire/codec.hpp"
@@ -44,9 +44,9 @@ watchdog:
     - {a: link2, b: link4, d_low_mm: 3, d_high_mm: 10}
 )";
 
-/// wire::RobotState from a firmware output: the controller endpoint's own encoder.
+/// wire::RobotState from a firmware output: what the controller endpoint publishes.
 inline wire::RobotState to_wire(const firmware::StepOutput& out, std::uint32_t seq) {
-  wire::RobotState s = sim::to_wire_state(out, 7);
+  wire::RobotState s = firmware::published_state(out, 7);
   s.seq = seq;
   return s;
 }

@@ -52,6 +52,7 @@ struct DdsLinkCounters {
   std::uint64_t malformed = 0;
   std::uint64_t write_errors = 0;
   std::uint64_t take_errors = 0;
+  std::uint64_t dds_errors = 0;  ///< DDS and writer wake-up calls that failed at run time
   std::uint64_t heartbeat_deadline_missed = 0;  ///< DDS requested-deadline-missed, heartbeat topic
   // One watchdog at a time (docs/link.md, "One watchdog at a time").
   std::uint64_t bindings = 0;       ///< times a watchdog participant was bound

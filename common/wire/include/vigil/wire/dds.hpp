@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <memory>
 #include <string>
 #include <utility>
@@ -145,6 +146,31 @@ class Topic {
   Entity e_;
   const char* name_ = "";
 };
+
+/// A listener for creating readers (Cyclone copies it into each), deleted with this object.
+/// Every callback is set through dds_lset_*_arg, whose return code is checked.
+class Listener {
+ public:
+  /// arg: what every callback receives.
+  [[nodiscard]] static Result<Listener, Error<DdsError>> create(void* arg);
+  [[nodiscard]] Status<Error<DdsError>> on_data_available(dds_on_data_available_fn fn);
+  [[nodiscard]] Status<Error<DdsError>> on_subscription_matched(dds_on_subscription_matched_fn fn);
+  [[nodiscard]] Status<Error<DdsError>> on_requested_deadline_missed(
+      dds_on_requested_deadline_missed_fn fn);
+  [[nodiscard]] const dds_listener_t* get() const noexcept { return l_.get(); }
+
+ private:
+  struct Delete {
+    void operator()(dds_listener_t* l) const noexcept { dds_delete_listener(l); }
+  };
+  std::unique_ptr<dds_listener_t, Delete> l_;
+  void* arg_ = nullptr;
+};
+
+/// A waitset on the participant with the given conditions attached (each with itself as its
+/// attachment). Set-up only; the caller waits with dds_waitset_wait on handle().
+[[nodiscard]] Result<Entity, Error<DdsError>> create_waitset(
+    const Participant& p, std::initializer_list<dds_entity_t> conditions);
 
 /// Writer of samples of C type T.
 template <typename T>

@@ -37,6 +37,9 @@ struct WireCounters {
   wire::ImpairmentStats tx{}, rx{};
   std::uint64_t write_errors = 0;
   std::uint64_t take_errors = 0;
+  /// Other DDS calls that failed at run time (waitset wait, guard condition): counted, and the
+  /// loop goes on (a failed wait wakes it early, never late).
+  std::uint64_t dds_errors = 0;
   std::uint64_t malformed = 0;               ///< samples that failed decode()
   std::uint64_t heartbeat_echo_unknown = 0;  ///< echoes of heartbeats this process did not send
   // One controller at a time (docs/link.md, "One watchdog at a time"): counted on Cyclone's thread.
@@ -118,6 +121,13 @@ class WatchdogLink {
   WatchdogLink() = default;
   struct Impl;
   void pump_rx(std::int64_t now_ns) noexcept;
+  // Steps of pump_rx.
+  void take_arrivals(std::int64_t now_ns) noexcept;
+  [[nodiscard]] bool decoded(const wire::DecodeStatus& d) noexcept;  ///< counts a rejection
+  void deliver_ack(const wire::Ack& a) noexcept;
+  [[nodiscard]] bool in_sequence(std::uint64_t writer, std::uint64_t epoch,
+                                 std::uint32_t seq) noexcept;
+  void record_echo(const wire::RobotState& s, std::int64_t now_ns) noexcept;
   void send_heartbeat(std::int64_t now_ns) noexcept;
   void enqueue_tx(int topic, const void* sample, std::int64_t now_ns) noexcept;
   // Acknowledgements in time (LinkStats::acks_missed, ack_miss_run; docs/watchdog.md, "Horizon").
