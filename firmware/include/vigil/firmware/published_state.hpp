@@ -1,9 +1,21 @@
-// The controller's state sample from a firmware cycle (dds_state_encoding.hpp).
-#include "vigil/sim/dds_state_encoding.hpp"
+// What the firmware publishes of a cycle: its output as the protocol's state sample. One
+// conversion, used by the controller's DDS endpoint, the offline program check and the
+// watchdog's closed-loop tests, so that those test exactly what is sent.
+#pragma once
 
-namespace vigil::sim {
-wire::RobotState to_wire_state(const firmware::StepOutput& out, std::uint8_t dof) noexcept {
-  wire::RobotState s;
+#include <cstdint>
+
+#include "vigil/firmware/types.hpp"
+#include "vigil/protocol/robot_state.hpp"
+
+namespace vigil::firmware {
+
+/// The state sample of one cycle. Filled: everything the firmware knows. Left to the endpoint:
+/// seq, the heartbeat echo (echo_heartbeat_*, echo_hold_ns) and the cell identity, which belong
+/// to the link; publish_time_ns is the cycle's time until the endpoint stamps its own.
+[[nodiscard]] inline protocol::RobotState published_state(const StepOutput& out,
+                                                          std::uint8_t dof) noexcept {
+  protocol::RobotState s;
   s.controller_time_ns = out.time_ns;
   s.publish_time_ns = out.time_ns;
   s.cycle = out.cycle;
@@ -44,4 +56,4 @@ wire::RobotState to_wire_state(const firmware::StepOutput& out, std::uint8_t dof
   return s;
 }
 
-}  // namespace vigil::sim
+}  // namespace vigil::firmware
