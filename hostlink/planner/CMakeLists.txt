@@ -5,6 +5,7 @@ add_library(vigil::planner ALIAS vigil_planner)
 target_include_directories(vigil_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                          PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vigil_planner PUBLIC vigil::core vigil::kinematics vigil::cell vigil::geometry vigil::config
+                                           nlohmann_json::nlohmann_json
                                     PRIVATE vigil::params PNG::PNG)
 vigil_target_defaults(vigil_planner)
 

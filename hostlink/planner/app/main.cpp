@@ -19,6 +19,7 @@
 #include "vigil/core/parse_number.hpp"
 #include "vigil/geometry/scene.hpp"
 #include "vigil/planner/map_image.hpp"
+#include "vigil/planner/plan_run.hpp"
 #include "vigil/planner/planner_config.hpp"
 #include "vigil/planner/program_writer.hpp"
 #include "vigil/planner/scan_planner.hpp"
@@ -323,79 +324,43 @@ struct Clock {
   }
 };
 
-}  // namespace
+/// The cell, its parameter file and the planner configuration with the options applied.
+struct Inputs {
+  fs::path cell_dir;
+  cell::CellModel cell;
+  fs::path params_file;
+  PlannerConfig cfg;
+  std::string fingerprint_hex;
+};
 
-int main(int argc, char** argv) {
-  const Args args = parse_args(argc, argv);
-  const fs::path cell_dir = args.cell_dir.empty() ? cell::reference_cell_dir() : args.cell_dir;
-  auto cell = cell::load_cell(cell_dir);
+Inputs load_inputs(const Args& args) {
+  Inputs in;
+  in.cell_dir = args.cell_dir.empty() ? cell::reference_cell_dir() : args.cell_dir;
+  auto cell = cell::load_cell(in.cell_dir);
   if (!cell) fail(kExitBadInput, cell.error().message);
-
-  PlannerConfig cfg = reference_defaults();
-  const fs::path params_file = args.params ? *args.params : cell_dir / "params.yaml";
+  in.cell = std::move(cell).value();
+  in.cfg = reference_defaults();
+  in.params_file = args.params ? *args.params : in.cell_dir / "params.yaml";
   // A cell folder without params.yaml is an error here as in every executable (docs/limits.md):
   // the watchdog thresholds the plan must keep live in it.
-  bool params_used = false;
-  {
-    auto st = load_planner_config(params_file, *cell, cfg);
-    if (!st) fail(kExitBadInput, st.error().message);
-    params_used = true;
-  }
-  apply_overrides(args, cfg);
-  const auto fingerprint = cell::cell_fingerprint(*cell, params_used ? params_file : fs::path());
+  auto st = load_planner_config(in.params_file, in.cell, in.cfg);
+  if (!st) fail(kExitBadInput, st.error().message);
+  apply_overrides(args, in.cfg);
+  const auto fingerprint = cell::cell_fingerprint(in.cell, in.params_file);
   if (!fingerprint) fail(kExitBadInput, fingerprint.error().message);
+  in.fingerprint_hex = fingerprint->hex();
   if (!args.quiet) {
-    std::cerr << "vigil-plan: cell " << cell_dir.string() << " (fingerprint "
-              << fingerprint->short_hex() << "), params "
-              << (params_used ? params_file.string() : "<built-in defaults>") << "\n";
+    std::cerr << "vigil-plan: cell " << in.cell_dir.string() << " (fingerprint "
+              << fingerprint->short_hex() << "), params " << in.params_file.string() << "\n";
   }
+  return in;
+}
 
-  auto geo = CellGeometry::from_cell(*cell, cfg.part_link);
-  if (!geo) fail(kExitBadInput, geo.error().message);
-
-  auto scene = geometry::Scene::from_cell(*cell);
-  if (!scene) fail(kExitBadInput, "scene: " + scene.error().message);
-  scene->set_all_thresholds(cfg.d_low_m, cfg.d_high_m);
-  for (const PairThreshold& t : cfg.pairs) {
-    auto st = scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m);
-    if (!st) fail(kExitBadInput, "pair " + t.link_a + "/" + t.link_b + ": " + st.error().message);
-  }
-  SceneDistances distances(*scene);
-  ConstraintSet constraints =
-      make_constraints(cfg, geo->arm(), args.no_collision ? nullptr : &distances);
-
-  PlanSettings& s = cfg.settings;
-  const std::size_t ti = static_cast<std::size_t>(geo->table_q_index());
-  s.table.continuous = false;
-  s.table.theta_min_rad = geo->table_min_rad();
-  s.table.theta_max_rad = geo->table_max_rad();
-  // Table limits: the planner's own when set, else the controller's, never above the URDF's.
-  {
-    Scalar omega = cfg.table_speed_max_rad_s;
-    Scalar alpha = cfg.table_accel_max_rad_s2;
-    if (!(omega > 0.0) && cfg.controller_speed_deg_s.size() > ti) {
-      omega = deg2rad(cfg.controller_speed_deg_s[ti]);
-    }
-    if (!(alpha > 0.0) && cfg.controller_accel_deg_s2.size() > ti) {
-      alpha = deg2rad(cfg.controller_accel_deg_s2[ti]);
-    }
-    if (geo->table_speed_max_rad_s() > 0.0) {
-      omega = omega > 0.0 ? std::min(omega, geo->table_speed_max_rad_s())
-                          : geo->table_speed_max_rad_s();
-    }
-    if (!(omega > 0.0) || !(alpha > 0.0)) {
-      fail(kExitBadInput,
-           "no table speed/acceleration limit: set planner.table_speed_max_deg_s and "
-           "table_accel_max_deg_s2, or controller.joint_*_max in " +
-               params_file.string());
-    }
-    s.table.omega_max_rad_s = omega;
-    s.table.alpha_max_rad_s2 = alpha;
-  }
-
-  std::size_t last_pct = 101;
-  const Progress progress = [&](const char* stage, std::size_t done, std::size_t total) {
-    if (args.quiet || total == 0) return;
+/// Map progress every 10 %, every finished branch of the other stages; nothing when quiet.
+Progress progress_printer(bool quiet) {
+  return [quiet, last_pct = std::size_t{101}](const char* stage, std::size_t done,
+                                              std::size_t total) mutable {
+    if (quiet || total == 0) return;
     const std::size_t pct = 100 * done / total;
     if (std::string(stage) == "map") {
       if (pct / 10 != last_pct / 10 || done == total) {
@@ -406,260 +371,23 @@ int main(int argc, char** argv) {
       std::cerr << "[vigil-plan] " << stage << " branch " << done << "\n";
     }
   };
+}
 
-  if (!args.quiet) {
-    std::cerr << "[vigil-plan] cell " << cell->name << ", " << to_string(s.scan.kind) << " scan, "
-              << s.theta_rows << " theta rows, " << scene->pair_count() << " collision pairs"
-              << (params_used ? ", params " + params_file.string() : "") << "\n";
+/// No branch gave a plan: the best map is written for diagnosis, each branch's verdict
+/// printed, exit 1.
+[[noreturn]] void fail_no_plan(const ScanPlan& plan, const fs::path& out_dir) {
+  auto st = write_png(out_dir / "config_map.png", render_map(plan.maps.best, {}));
+  if (!st) fail(1, st.error().message);
+  for (const BranchPlan& b : plan.branches) {
+    std::cerr << "[vigil-plan] branch " << b.branch << " (" << branch_name(b.branch) << "): max f "
+              << plan.maps.branch[static_cast<std::size_t>(b.branch)].max_value() << ", "
+              << (b.feasible ? "feasible" : b.failure) << "\n";
   }
-  std::error_code ec;
-  fs::create_directories(args.out_dir, ec);
-  if (ec) fail(1, args.out_dir.string() + ": " + ec.message());
-  Clock total;
-  auto plan = plan_scan(*geo, s, constraints, progress);
-  if (!plan) fail(1, std::string(to_string(plan.error().code)) + ": " + plan.error().message);
-  if (plan->chosen < 0) {
-    auto st = write_png(args.out_dir / "config_map.png", render_map(plan->maps.best, {}));
-    if (!st) fail(1, st.error().message);
-    for (const BranchPlan& b : plan->branches) {
-      std::cerr << "[vigil-plan] branch " << b.branch << " (" << branch_name(b.branch)
-                << "): max f " << plan->maps.branch[static_cast<std::size_t>(b.branch)].max_value()
-                << ", " << (b.feasible ? "feasible" : b.failure) << "\n";
-    }
-    fail(1, "no plan: " + plan->failure + " (map written to " +
-                (args.out_dir / "config_map.png").string() + ")");
-  }
-  const BranchPlan& chosen = plan->branches[static_cast<std::size_t>(plan->chosen)];
+  fail(1, "no plan: " + plan.failure + " (map written to " + (out_dir / "config_map.png").string() +
+              ")");
+}
 
-  // Approach from home (table at 0): the table turns first, then the arm moves in (through a
-  // lifted via point when the direct move would pass too close); the retreat is the same
-  // planned from home at the end angle, run backwards. The table stays at its end angle.
-  const JointArray home = geo->home();
-  const Scalar transit_margin_m = 0.005;
-  const JointArray& q_first = plan->joints.q.front();
-  const JointArray& q_last = plan->joints.q.back();
-  auto approach_tr = plan_transit(*geo, distances, home, q_first,
-                                  geo->T_world_part(q_first[ti]) * plan->scan.T_part_tool.front(),
-                                  chosen.branch, transit_margin_m);
-  JointArray home_at_end = home;
-  home_at_end[ti] = q_last[ti];
-  auto retreat_tr = plan_transit(*geo, distances, home_at_end, q_last,
-                                 geo->T_world_part(q_last[ti]) * plan->scan.T_part_tool.back(),
-                                 chosen.branch, transit_margin_m);
-  std::vector<JointArray> approach;
-  std::vector<JointArray> retreat;
-  PathClearance approach_clear;
-  PathClearance retreat_clear;
-  approach_clear.min_distance_m = retreat_clear.min_distance_m = -1.0;
-  if (approach_tr) {
-    approach = approach_tr->q;  // ends at the scan's first point
-    approach_clear = approach_tr->clearance;
-  } else {
-    std::cerr << "vigil-plan: approach from home: " << approach_tr.error().message << "\n";
-  }
-  if (retreat_tr) {
-    // Reverse: q_last -> vias -> home_at_end (drop q_last itself, end at home).
-    std::vector<JointArray> fwd{home_at_end};
-    fwd.insert(fwd.end(), retreat_tr->q.begin(), retreat_tr->q.end());
-    for (std::size_t k = fwd.size() - 1; k-- > 0;) retreat.push_back(fwd[k]);
-    retreat_clear = retreat_tr->clearance;
-  } else {
-    std::cerr << "vigil-plan: retreat to home: " << retreat_tr.error().message << "\n";
-  }
-
-  // Transit moves are split into joint steps of at most 10 deg (the same joint-space line), so
-  // that a swept pre-motion check (vigil-check program, the watchdog) proves each one within
-  // its bisection budget.
-  auto subdivide = [](const JointArray& start, const std::vector<JointArray>& chain) {
-    std::vector<JointArray> out;
-    JointArray prev = start;
-    for (const JointArray& q : chain) {
-      Scalar span = 0.0;
-      for (std::size_t j = 0; j < kMaxJoints; ++j) span = std::max(span, std::abs(q[j] - prev[j]));
-      const int n = std::max(1, static_cast<int>(std::ceil(span / deg2rad(10.0))));
-      for (int k = 1; k <= n; ++k) {
-        JointArray m{};
-        for (std::size_t j = 0; j < kMaxJoints; ++j) m[j] = prev[j] + (q[j] - prev[j]) * k / n;
-        out.push_back(m);
-      }
-      prev = q;
-    }
-    return out;
-  };
-  approach = subdivide(home, approach);
-  retreat = subdivide(q_last, retreat);
-
-  // Verification: clearance along every joint-interpolated segment of the scan.
-  Clock verify_clock;
-  const PathClearance scan_clear = check_clearance(distances, plan->joints.q, 8);
-  const double verify_ms = verify_clock.ms();
-  const bool collision_free = approach_tr.ok() && retreat_tr.ok() &&
-                              scan_clear.min_distance_m > 0.0 && !scan_clear.query_failed;
-
-  // Program.
-  ProgramOptions po;
-  po.dt_s = plan->scan.dt_s;
-  po.table_index = geo->table_q_index();
-  for (std::size_t j = 0; j < kArmJoints; ++j) po.qd_max_rad_s[j] = geo->arm().qd_max[j];
-  po.qd_max_rad_s[ti] = geo->table_speed_max_rad_s();
-  // The controller's limits at 100 % (params.yaml controller:), which SPEED/ACCEL scale.
-  for (std::size_t j = 0; j < cfg.controller_speed_deg_s.size() && j < kMaxJoints; ++j) {
-    if (cfg.controller_speed_deg_s[j] > 0.0)
-      po.qd_max_rad_s[j] = deg2rad(cfg.controller_speed_deg_s[j]);
-  }
-  for (std::size_t j = 0; j < cfg.controller_accel_deg_s2.size() && j < kMaxJoints; ++j) {
-    po.qdd_max_rad_s2[j] = deg2rad(cfg.controller_accel_deg_s2[j]);
-  }
-  // ACCEL: by default the table's acceleration in the program stays within the planner's.
-  po.accel_pct = 100.0;
-  if (args.program_accel_pct) {
-    po.accel_pct = *args.program_accel_pct;
-  } else if (po.qdd_max_rad_s2[ti] > 0.0) {
-    po.accel_pct = std::clamp(100.0 * s.table.alpha_max_rad_s2 / po.qdd_max_rad_s2[ti], 1.0, 100.0);
-  }
-  {
-    std::ostringstream c;
-    c << "vigil-plan: " << to_string(s.scan.kind) << " scan of '" << cfg.part_link << "', "
-      << plan->scan.size() << " steps of " << plan->scan.dt_s << " s, IK branch " << chosen.branch
-      << " (" << branch_name(chosen.branch) << ")";
-    po.comments.push_back(c.str());
-    std::ostringstream d;
-    d << "path_min_f " << plan->joints.min_f << ", min clearance "
-      << 1000.0 * scan_clear.min_distance_m << " mm (" << scan_clear.min_pair << ")";
-    po.comments.push_back(d.str());
-  }
-  const fs::path program_file = args.program ? *args.program : args.out_dir / "plan.prg";
-  if (collision_free) {
-    std::ofstream out(program_file);
-    out << make_program(approach, plan->joints.q, retreat, po);
-    if (!out) fail(1, program_file.string() + ": cannot write");
-  }
-
-  // Pictures: best map (all branches) and the chosen branch's map, paths drawn over both.
-  std::vector<MapOverlay> overlays;
-  if (!plan->dp_theta_rad.empty())
-    overlays.push_back({plan->dp_theta_rad, {20, 90, 230}, "DP path (reference)"});
-  overlays.push_back({plan->theta_rad, {230, 30, 30}, "planned path (ray shooting)"});
-  MapImageOptions map_opts;
-  map_opts.dt_s = plan->scan.dt_s;
-  const fs::path map_png = args.out_dir / "config_map.png";
-  const fs::path branch_png = args.out_dir / "config_map_branch.png";
-  for (const auto& [file, map] :
-       {std::pair{map_png, &plan->maps.best},
-        std::pair{branch_png, &plan->maps.branch[static_cast<std::size_t>(chosen.branch)]}}) {
-    map_opts.title = file == map_png ? "configuration map f(theta, t), best of all IK branches"
-                                     : "configuration map f(theta, t), IK branch " +
-                                           std::to_string(chosen.branch) + " (" +
-                                           branch_name(chosen.branch) + ")";
-    auto st = write_png(file, render_map(*map, overlays, map_opts));
-    if (!st) fail(1, st.error().message);
-  }
-
-  // Summary.
-  const Scalar ray_cost = chosen.ray.cost;
-  const Scalar dp_cost = chosen.dp ? chosen.dp->cost : std::nan("");
-  nlohmann::json j;
-  j["cell"] = cell->name;
-  j["pattern"] = to_string(s.scan.kind);
-  j["steps"] = plan->scan.size();
-  j["dt_s"] = plan->scan.dt_s;
-  j["scan_duration_s"] = plan->scan.dt_s * static_cast<double>(plan->scan.size() - 1);
-  j["map"] = {{"rows", s.theta_rows},
-              {"cols", plan->scan.size()},
-              {"cells", s.theta_rows * plan->scan.size()},
-              {"ik_calls", plan->maps.ik_calls},
-              {"evaluations", plan->maps.evaluations},
-              {"full_evaluations", plan->maps.full_evaluations},
-              {"forbidden_fraction", plan->maps.best.forbidden_fraction()},
-              {"collision_pairs", scene->pair_count()}};
-  j["lattice"] = {{"substeps", s.substeps},
-                  {"delta_deg", rad2deg(plan->delta_rad)},
-                  {"v_max_units", plan->v_max},
-                  {"n_max_units", plan->n_max},
-                  {"table_speed_max_deg_s", rad2deg(s.table.omega_max_rad_s)},
-                  {"table_accel_max_deg_s2", rad2deg(s.table.alpha_max_rad_s2)}};
-  j["weights"] = {{"k_a", s.weights.k_a}, {"k_omega", s.weights.k_omega}, {"k_f", s.weights.k_f}};
-  j["branch"] = chosen.branch;
-  j["branch_name"] = branch_name(chosen.branch);
-  j["path_min_f"] = plan->joints.min_f;
-  j["path_min_f_step"] = plan->joints.min_f_step;
-  j["path_min_map_f"] = chosen.ray_min_map_f;
-  j["ray_cost"] = ray_cost;
-  if (chosen.dp) {
-    j["dp_cost"] = dp_cost;
-    j["cost_gap_to_optimum"] = dp_cost > 0.0 ? (ray_cost - dp_cost) / dp_cost : 0.0;
-  } else {
-    j["dp_cost"] = nullptr;
-    j["cost_gap_to_optimum"] = nullptr;
-  }
-  auto motion_stats = [&](const std::vector<int>& p) {
-    const Scalar d = plan->delta_rad;
-    const Scalar dt = plan->scan.dt_s;
-    Scalar w_max = 0.0, a_max = 0.0, a_sq = 0.0;
-    int v_prev = 0;
-    for (std::size_t t = 0; t + 1 < p.size(); ++t) {
-      const int v = p[t + 1] - p[t];
-      w_max = std::max(w_max, std::abs(v) * d / dt);
-      const Scalar a = (v - v_prev) * d / (dt * dt);
-      a_max = std::max(a_max, std::abs(a));
-      a_sq += a * a;
-      v_prev = v;
-    }
-    return nlohmann::json{
-        {"theta_start_deg", rad2deg(p.front() * d)},
-        {"theta_end_deg", rad2deg(p.back() * d)},
-        {"speed_max_deg_s", rad2deg(w_max)},
-        {"accel_max_deg_s2", rad2deg(a_max)},
-        {"accel_rms_deg_s2", rad2deg(std::sqrt(a_sq / std::max<std::size_t>(1, p.size() - 1)))}};
-  };
-  j["table_path"] = {{"ray_shooting", motion_stats(chosen.ray.p)}};
-  if (chosen.dp) j["table_path"]["dp"] = motion_stats(chosen.dp->p);
-  j["timings_ms"] = {{"map_build", plan->map_ms},
-                     {"ray_shooting", plan->ray_ms_total},
-                     {"dp", plan->dp_ms_total},
-                     {"ray_shooting_chosen_branch", chosen.ray_ms},
-                     {"dp_chosen_branch", chosen.dp_ms},
-                     {"verify", verify_ms},
-                     {"total", total.ms()}};
-  nlohmann::json branches = nlohmann::json::array();
-  for (const BranchPlan& b : plan->branches) {
-    nlohmann::json e{
-        {"branch", b.branch},
-        {"name", branch_name(b.branch)},
-        {"feasible", b.feasible},
-        {"map_max_f", plan->maps.branch[static_cast<std::size_t>(b.branch)].max_value()},
-        {"ray_ms", b.ray_ms},
-        {"dp_ms", b.dp_ms}};
-    if (b.feasible) {
-      e["ray_cost"] = b.ray.cost;
-      e["ray_starts_succeeded"] = b.ray.starts_succeeded;
-      e["ray_starts_tried"] = b.ray.starts_tried;
-    } else {
-      e["failure"] = b.failure;
-    }
-    if (b.dp) e["dp_cost"] = b.dp->cost;
-    branches.push_back(e);
-  }
-  j["branches"] = branches;
-  auto clearance_json = [](const PathClearance& c) {
-    if (c.samples == 0) return nlohmann::json(nullptr);  // not computed (the transit failed)
-    return nlohmann::json{{"min_distance_mm", 1000.0 * c.min_distance_m},
-                          {"min_pair", c.min_pair},
-                          {"min_step", c.min_step},
-                          {"samples", c.samples},
-                          {"samples_below_d_low", c.below_d_low},
-                          {"query_failed", c.query_failed}};
-  };
-  j["clearance"] = {{"scan", clearance_json(scan_clear)},
-                    {"approach", clearance_json(approach_clear)},
-                    {"retreat", clearance_json(retreat_clear)}};
-  j["cell_dir"] = cell_dir.string();
-  j["cell_fingerprint"] = fingerprint->hex();
-  j["collision_free"] = collision_free;
-  j["program_accel_pct"] = po.accel_pct;
-  j["program_moves"] = approach.size() + plan->joints.q.size() - 1 + retreat.size();
-  j["program"] = collision_free ? program_file.string() : "";
-  j["pictures"] = {map_png.string(), branch_png.string()};
+void write_json(const Args& args, const nlohmann::json& j) {
   if (args.json && *args.json == "-") {
     std::cout << j.dump(2) << "\n";
   } else if (args.json) {
@@ -667,41 +395,119 @@ int main(int argc, char** argv) {
     out << j.dump(2) << "\n";
     if (!out) fail(1, args.json->string() + ": cannot write");
   }
+}
 
+/// A transit that was not planned has no clearance to show: say so, not a placeholder number.
+std::string transit_text(bool ok, const PathClearance& c) {
+  char b[96];
+  if (!ok || c.samples == 0) return std::string("not computed");
+  std::snprintf(b, sizeof b, "%.1f mm", 1000.0 * c.min_distance_m);
+  return std::string(b);
+}
+
+/// The result lines on stdout.
+void print_result(const PlanSettings& s, const ScanPlan& plan, const PathClearance& scan_clear,
+                  const Transits& tr) {
+  const BranchPlan& chosen = plan.branches[static_cast<std::size_t>(plan.chosen)];
+  const Scalar ray_cost = chosen.ray.cost;
+  const Scalar dp_cost = chosen.dp ? chosen.dp->cost : std::nan("");
   std::printf("%s scan: %zu steps x %zu rows, branch %d (%s)\n", to_string(s.scan.kind),
-              plan->scan.size(), s.theta_rows, chosen.branch, branch_name(chosen.branch).c_str());
-  std::printf("map %.0f ms, ray shooting %.1f ms, DP %.1f ms\n", plan->map_ms, plan->ray_ms_total,
-              plan->dp_ms_total);
+              plan.scan.size(), s.theta_rows, chosen.branch, branch_name(chosen.branch).c_str());
+  std::printf("map %.0f ms, ray shooting %.1f ms, DP %.1f ms\n", plan.map_ms, plan.ray_ms_total,
+              plan.dp_ms_total);
   std::printf("cost: ray %.4f, DP %.4f, gap %.2f %%\n", ray_cost, dp_cost,
               chosen.dp ? 100.0 * (ray_cost - dp_cost) / dp_cost : std::nan(""));
-  // A transit that was not planned has no clearance to show: say so, not a placeholder number.
-  auto transit_text = [](bool ok, const PathClearance& c) {
-    char b[96];
-    if (!ok || c.samples == 0) return std::string("not computed");
-    std::snprintf(b, sizeof b, "%.1f mm", 1000.0 * c.min_distance_m);
-    return std::string(b);
-  };
   std::printf("path_min_f %.3f, min clearance %.1f mm (%s), approach %s, retreat %s\n",
-              plan->joints.min_f, 1000.0 * scan_clear.min_distance_m, scan_clear.min_pair.c_str(),
-              transit_text(approach_tr.ok(), approach_clear).c_str(),
-              transit_text(retreat_tr.ok(), retreat_clear).c_str());
-  if (!collision_free) {
-    // Name what failed: the transit from / to home, or the scan path itself.
-    std::string why;
-    if (!approach_tr.ok()) why = "no approach from home (" + approach_tr.error().message + ")";
-    if (!retreat_tr.ok())
-      why += (why.empty() ? "" : "; ") + std::string("no retreat to home (") +
-             retreat_tr.error().message + ")";
-    if (scan_clear.query_failed || !(scan_clear.min_distance_m > 0.0)) {
-      char b[200];
-      std::snprintf(b, sizeof b, "the scan path touches an obstacle (%.1f mm, %s)",
-                    1000.0 * scan_clear.min_distance_m, scan_clear.min_pair.c_str());
-      why += (why.empty() ? "" : "; ") + std::string(b);
-    }
-    std::cerr << "vigil-plan: " << why << "; no program written\n";
+              plan.joints.min_f, 1000.0 * scan_clear.min_distance_m, scan_clear.min_pair.c_str(),
+              transit_text(!tr.approach_error, tr.approach_clearance).c_str(),
+              transit_text(!tr.retreat_error, tr.retreat_clearance).c_str());
+}
+
+/// What a planned scan leads to: verified, written (program, pictures, JSON) and reported.
+struct Planned {
+  const Args* args = nullptr;
+  const Inputs* in = nullptr;
+  const CellGeometry* geo = nullptr;
+  const ScanPlan* plan = nullptr;
+  std::size_t collision_pairs = 0;
+  const Clock* total = nullptr;
+};
+
+int finish(const Planned& p, DistanceProvider& distances) {
+  const Args& args = *p.args;
+  const ScanPlan& plan = *p.plan;
+  const Transits tr = plan_transits(*p.geo, distances, plan);
+  if (tr.approach_error)
+    std::cerr << "vigil-plan: approach from home: " << *tr.approach_error << "\n";
+  if (tr.retreat_error) std::cerr << "vigil-plan: retreat to home: " << *tr.retreat_error << "\n";
+  // Verification: clearance along every joint-interpolated segment of the scan.
+  Clock verify_clock;
+  const PathClearance scan_clear = check_clearance(distances, plan.joints.q, 8);
+  const double verify_ms = verify_clock.ms();
+  const bool ok = collision_free(tr, scan_clear);
+  const ProgramOptions po =
+      plan_program_options({&p.in->cfg, p.geo, &plan, &scan_clear, args.program_accel_pct});
+  const fs::path program_file = args.program ? *args.program : args.out_dir / "plan.prg";
+  if (ok) {
+    std::ofstream out(program_file);
+    out << make_program(tr.approach, plan.joints.q, tr.retreat, po);
+    if (!out) fail(1, program_file.string() + ": cannot write");
+  }
+  const fs::path map_png = args.out_dir / "config_map.png";
+  const fs::path branch_png = args.out_dir / "config_map_branch.png";
+  auto pictures = write_plan_pictures(plan, map_png, branch_png);
+  if (!pictures) fail(1, pictures.error().message);
+  SummaryRequest sr{&p.in->cell,
+                    p.in->cell_dir.string(),
+                    p.in->fingerprint_hex,
+                    &p.in->cfg.settings,
+                    &plan,
+                    p.collision_pairs,
+                    &scan_clear,
+                    &tr,
+                    verify_ms,
+                    p.total->ms(),
+                    po.accel_pct,
+                    ok ? program_file.string() : "",
+                    {map_png.string(), branch_png.string()}};
+  write_json(args, plan_summary(sr));
+  print_result(p.in->cfg.settings, plan, scan_clear, tr);
+  if (!ok) {
+    std::cerr << "vigil-plan: " << collision_failure(tr, scan_clear) << "; no program written\n";
     return 1;  // docs/cli.md: 1 = no collision-free plan
   }
   std::printf("program %s, pictures %s %s\n", program_file.c_str(), map_png.c_str(),
               branch_png.c_str());
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse_args(argc, argv);
+  Inputs in = load_inputs(args);
+  auto geo = CellGeometry::from_cell(in.cell, in.cfg.part_link);
+  if (!geo) fail(kExitBadInput, geo.error().message);
+  auto scene = make_plan_scene(in.cell, in.cfg);
+  if (!scene) fail(kExitBadInput, scene.error().message);
+  SceneDistances distances(*scene);
+  ConstraintSet constraints =
+      make_constraints(in.cfg, geo->arm(), args.no_collision ? nullptr : &distances);
+  auto table = plan_table_limits(in.cfg, *geo, in.params_file.string());
+  if (!table) fail(kExitBadInput, table.error().message);
+  PlanSettings& s = in.cfg.settings;
+  s.table = *table;
+  if (!args.quiet) {
+    std::cerr << "[vigil-plan] cell " << in.cell.name << ", " << to_string(s.scan.kind) << " scan, "
+              << s.theta_rows << " theta rows, " << scene->pair_count()
+              << " collision pairs, params " << in.params_file.string() << "\n";
+  }
+  std::error_code ec;
+  fs::create_directories(args.out_dir, ec);
+  if (ec) fail(1, args.out_dir.string() + ": " + ec.message());
+  Clock total;
+  auto plan = plan_scan(*geo, s, constraints, progress_printer(args.quiet));
+  if (!plan) fail(1, std::string(to_string(plan.error().code)) + ": " + plan.error().message);
+  if (plan->chosen < 0) fail_no_plan(*plan, args.out_dir);
+  return finish({&args, &in, &*geo, &*plan, scene->pair_count(), &total}, distances);
 }

@@ -167,125 +167,140 @@ const char* to_string(ImageError e) noexcept {
   return "?";
 }
 
-RgbImage render_map(const ConfigMap& map, const std::vector<MapOverlay>& paths,
-                    const MapImageOptions& options) {
-  RgbImage img;
-  if (map.empty()) return img;
-  const int wf = std::max(16, options.flat_width_px);
-  const int h = std::max(32, options.height_px);
-  const int wc = std::max(16, options.cylinder_width_px);
-  const MapLayout L = map_layout(options);
-  img.width = L.width;
-  img.height = L.height;
-  img.rgb.assign(static_cast<std::size_t>(img.width) * img.height * 3, 255);
-  const auto rows = static_cast<Scalar>(map.rows());
-  const auto cols = static_cast<Scalar>(map.cols());
-  // Row r is centred on theta = r * dtheta (as in TableLattice::row_of).
-  auto row_of = [&](Scalar theta) {
-    const auto r = static_cast<std::size_t>(std::floor(wrap_2pi(theta) / (2.0 * kPi) * rows + 0.5));
-    return r % map.rows();
-  };
-  auto cell_color = [&](float f, int x, int y, Scalar shade) {
-    // Forbidden cells get a diagonal hatch so that they read as "blocked", not as a value.
-    Rgb c = map_color(f);
-    if (!(f > 0.0F) && ((x + y) % 8) < 2) c = kHatch;
-    return shaded(c, shade);
-  };
+namespace {
 
-  // Flat map: theta = 0 at the bottom row of pixels.
-  for (int y = 0; y < h; ++y) {
-    const Scalar theta = (static_cast<Scalar>(h - 1 - y) + 0.5) / h * 2.0 * kPi;
-    const std::size_t r = row_of(theta);
-    for (int x = 0; x < wf; ++x) {
-      const auto c = std::min(static_cast<std::size_t>(x * cols / wf), map.cols() - 1);
-      put(img, L.flat_x + x, L.flat_y + y, cell_color(map.at(r, c), x, y, 1.0));
+/// Where the panels of one picture lie, in pixels, and the map's extent.
+struct Panels {
+  int wf = 0, h = 0, wc = 0;  ///< flat map width, height of both, cylinder width
+  MapLayout L;
+  int x0 = 0;  ///< cylinder's left edge
+  Scalar radius = 0.0;
+  std::array<Scalar, 2> centre_y{};
+  std::array<Scalar, 2> theta_c{0.0, kPi};  ///< the cylinder views face these angles
+  Scalar rows = 0.0, cols = 0.0;
+};
+
+Panels panels(const ConfigMap& map, const MapImageOptions& options) {
+  Panels p;
+  p.wf = std::max(16, options.flat_width_px);
+  p.h = std::max(32, options.height_px);
+  p.wc = std::max(16, options.cylinder_width_px);
+  p.L = map_layout(options);
+  p.x0 = p.L.cylinder_x;
+  p.radius = 0.5 * (0.5 * p.h - 12.0);
+  p.centre_y = {p.L.cylinder_y + 0.25 * p.h, p.L.cylinder_y + 0.75 * p.h};
+  p.rows = static_cast<Scalar>(map.rows());
+  p.cols = static_cast<Scalar>(map.cols());
+  return p;
+}
+
+/// Row r is centred on theta = r * dtheta (as in TableLattice::row_of).
+std::size_t map_row(const ConfigMap& map, const Panels& p, Scalar theta) {
+  const auto r = static_cast<std::size_t>(std::floor(wrap_2pi(theta) / (2.0 * kPi) * p.rows + 0.5));
+  return r % map.rows();
+}
+
+Rgb cell_color(float f, int x, int y, Scalar shade) {
+  // Forbidden cells get a diagonal hatch so that they read as "blocked", not as a value.
+  Rgb c = map_color(f);
+  if (!(f > 0.0F) && ((x + y) % 8) < 2) c = kHatch;
+  return shaded(c, shade);
+}
+
+/// Flat map (theta = 0 at the bottom row of pixels) and the cylinder, two views: facing
+/// theta_c = 0 (upper) and theta_c = pi (lower).
+void draw_maps(RgbImage& img, const ConfigMap& map, const Panels& p) {
+  for (int y = 0; y < p.h; ++y) {
+    const Scalar theta = (static_cast<Scalar>(p.h - 1 - y) + 0.5) / p.h * 2.0 * kPi;
+    const std::size_t r = map_row(map, p, theta);
+    for (int x = 0; x < p.wf; ++x) {
+      const auto c = std::min(static_cast<std::size_t>(x * p.cols / p.wf), map.cols() - 1);
+      put(img, p.L.flat_x + x, p.L.flat_y + y, cell_color(map.at(r, c), x, y, 1.0));
     }
   }
-  // Cylinder, two views: facing theta_c = 0 (upper) and theta_c = pi (lower).
-  const int x0 = L.cylinder_x;
-  const Scalar radius = 0.5 * (0.5 * h - 12.0);
-  const std::array<Scalar, 2> centre_y{L.cylinder_y + 0.25 * h, L.cylinder_y + 0.75 * h};
-  const std::array<Scalar, 2> theta_c{0.0, kPi};
   for (int v = 0; v < 2; ++v) {
-    for (int y = L.cylinder_y; y < L.cylinder_y + h; ++y) {
+    for (int y = p.L.cylinder_y; y < p.L.cylinder_y + p.h; ++y) {
       const Scalar s =
-          (static_cast<Scalar>(y) + 0.5 - centre_y[static_cast<std::size_t>(v)]) / radius;
+          (static_cast<Scalar>(y) + 0.5 - p.centre_y[static_cast<std::size_t>(v)]) / p.radius;
       if (std::abs(s) > 1.0) continue;
       const Scalar phi = std::asin(-s);
-      const std::size_t r = row_of(theta_c[static_cast<std::size_t>(v)] + phi);
+      const std::size_t r = map_row(map, p, p.theta_c[static_cast<std::size_t>(v)] + phi);
       const Scalar shade = 0.55 + 0.45 * std::cos(phi);
-      for (int x = 0; x < wc; ++x) {
-        const auto c = std::min(static_cast<std::size_t>(x * cols / wc), map.cols() - 1);
-        put(img, x0 + x, y, cell_color(map.at(r, c), x, y, shade));
+      for (int x = 0; x < p.wc; ++x) {
+        const auto c = std::min(static_cast<std::size_t>(x * p.cols / p.wc), map.cols() - 1);
+        put(img, p.x0 + x, y, cell_color(map.at(r, c), x, y, shade));
       }
     }
   }
+}
 
-  const int flat_right = L.flat_x + wf;
-  for (const MapOverlay& path : paths) {
-    const std::size_t n = std::min(path.theta_rad.size(), map.cols());
-    for (std::size_t t = 0; t + 1 < n; ++t) {
-      const Scalar a = path.theta_rad[t];
-      const Scalar b = path.theta_rad[t + 1];
-      // Flat: split the segment where it wraps through 0 / 2 pi.
-      const Scalar xa = L.flat_x + (static_cast<Scalar>(t) + 0.5) * wf / cols;
-      const Scalar xb = L.flat_x + (static_cast<Scalar>(t) + 1.5) * wf / cols;
-      const Scalar ua = wrap_2pi(a);
-      const Scalar ub = ua + (b - a);
-      auto fy = [&](Scalar u) { return L.flat_y + h - 1 - u / (2.0 * kPi) * h; };
-      if (ub >= 0.0 && ub < 2.0 * kPi) {
-        line(img, xa, fy(ua), xb, fy(ub), path.rgb, L.flat_x, flat_right);
-      } else {
-        const Scalar edge = ub < 0.0 ? 0.0 : 2.0 * kPi;
-        const Scalar s = (edge - ua) / (ub - ua);
-        const Scalar xm = xa + s * (xb - xa);
-        line(img, xa, fy(ua), xm, fy(edge), path.rgb, L.flat_x, flat_right);
-        line(img, xm, fy(2.0 * kPi - edge), xb, fy(ub - edge + (2.0 * kPi - edge)), path.rgb,
-             L.flat_x, flat_right);
-      }
-      // Cylinder: only the half facing the viewer.
-      for (int v = 0; v < 2; ++v) {
-        const auto vi = static_cast<std::size_t>(v);
-        const Scalar pa = wrap_pi(a - theta_c[vi]);
-        const Scalar pb = pa + (b - a);
-        if (std::abs(pa) >= kPi / 2 || std::abs(pb) >= kPi / 2) continue;
-        line(img, x0 + (static_cast<Scalar>(t) + 0.5) * wc / cols,
-             centre_y[vi] - radius * std::sin(pa), x0 + (static_cast<Scalar>(t) + 1.5) * wc / cols,
-             centre_y[vi] - radius * std::sin(pb), path.rgb, x0, x0 + wc);
-      }
-    }
+/// One step of a path, t -> t+1 from angle a to b: on the flat map (split where it wraps
+/// through 0 / 2 pi) and on the cylinder's half facing the viewer.
+void draw_path_step(RgbImage& img, const Panels& p, std::size_t t, Scalar a, Scalar b,
+                    const Rgb& rgb) {
+  const MapLayout& L = p.L;
+  const int flat_right = L.flat_x + p.wf;
+  const Scalar xa = L.flat_x + (static_cast<Scalar>(t) + 0.5) * p.wf / p.cols;
+  const Scalar xb = L.flat_x + (static_cast<Scalar>(t) + 1.5) * p.wf / p.cols;
+  const Scalar ua = wrap_2pi(a);
+  const Scalar ub = ua + (b - a);
+  auto fy = [&](Scalar u) { return L.flat_y + p.h - 1 - u / (2.0 * kPi) * p.h; };
+  if (ub >= 0.0 && ub < 2.0 * kPi) {
+    line(img, xa, fy(ua), xb, fy(ub), rgb, L.flat_x, flat_right);
+  } else {
+    const Scalar edge = ub < 0.0 ? 0.0 : 2.0 * kPi;
+    const Scalar s = (edge - ua) / (ub - ua);
+    const Scalar xm = xa + s * (xb - xa);
+    line(img, xa, fy(ua), xm, fy(edge), rgb, L.flat_x, flat_right);
+    line(img, xm, fy(2.0 * kPi - edge), xb, fy(ub - edge + (2.0 * kPi - edge)), rgb, L.flat_x,
+         flat_right);
   }
+  for (int v = 0; v < 2; ++v) {
+    const auto vi = static_cast<std::size_t>(v);
+    const Scalar pa = wrap_pi(a - p.theta_c[vi]);
+    const Scalar pb = pa + (b - a);
+    if (std::abs(pa) >= kPi / 2 || std::abs(pb) >= kPi / 2) continue;
+    line(img, p.x0 + (static_cast<Scalar>(t) + 0.5) * p.wc / p.cols,
+         p.centre_y[vi] - p.radius * std::sin(pa),
+         p.x0 + (static_cast<Scalar>(t) + 1.5) * p.wc / p.cols,
+         p.centre_y[vi] - p.radius * std::sin(pb), rgb, p.x0, p.x0 + p.wc);
+  }
+}
 
-  // Axes of the flat map: theta in degrees (0 at the bottom), t in s (or steps).
-  frame(img, L.flat_x, L.flat_y, wf, h, kAxis);
-  const int bottom = L.flat_y + h;
+/// Axes of the flat map (theta in degrees, 0 at the bottom; t in s or steps), the title and
+/// the panels' labels (outside the panels: nothing drawn over the map).
+void draw_axes(RgbImage& img, const Panels& p, const MapImageOptions& options) {
+  const MapLayout& L = p.L;
+  frame(img, L.flat_x, L.flat_y, p.wf, p.h, kAxis);
+  const int bottom = L.flat_y + p.h;
   for (int deg = 0; deg <= 360; deg += 90) {
-    const int y = static_cast<int>(std::lround(bottom - 1 - deg / 360.0 * (h - 1)));
+    const int y = static_cast<int>(std::lround(bottom - 1 - deg / 360.0 * (p.h - 1)));
     rect(img, L.flat_x - 6, y, 6, 1, kAxis);
     text(img, L.flat_x - 9, y - font::kGlyphH * kScale / 2, num(deg), kInk, 1);
   }
-  text_up(img, 14, L.flat_y + h / 2, "table angle theta [deg]", kInk);
-  const Scalar t_end = options.dt_s > 0.0 ? options.dt_s * cols : cols;
-  const Scalar step = nice_step(t_end, std::max(2, wf / 110));
+  text_up(img, 14, L.flat_y + p.h / 2, "table angle theta [deg]", kInk);
+  const Scalar t_end = options.dt_s > 0.0 ? options.dt_s * p.cols : p.cols;
+  const Scalar step = nice_step(t_end, std::max(2, p.wf / 110));
   for (Scalar t = 0.0; t <= t_end + 1e-9; t += step) {
-    const int x = static_cast<int>(std::lround(L.flat_x + t / t_end * wf));
+    const int x = static_cast<int>(std::lround(L.flat_x + t / t_end * p.wf));
     rect(img, x, bottom + 1, 1, 6, kAxis);
     text(img, x, bottom + 10, num(t), kInk, 0);
   }
-  text(img, L.flat_x + wf / 2, bottom + 34, options.dt_s > 0.0 ? "scan time t [s]" : "scan step",
+  text(img, L.flat_x + p.wf / 2, bottom + 34, options.dt_s > 0.0 ? "scan time t [s]" : "scan step",
        kInk, 0);
   text(img, L.flat_x, 8, options.title.empty() ? "configuration map f(theta, t)" : options.title,
        kInk);
   text(img, L.flat_x, L.flat_y - 22, "flat map", kInk);
-  // The cylinder view's labels (outside the panel: nothing drawn over the map).
-  frame(img, x0, L.cylinder_y, wc, h, kAxis);
-  text(img, x0, L.cylinder_y - 22, "cylinder: 0 deg above, 180 deg below", kInk);
-  text(img, x0 + wc / 2, bottom + 10, "t along the axis", kInk, 0);
+  frame(img, p.x0, L.cylinder_y, p.wc, p.h, kAxis);
+  text(img, p.x0, L.cylinder_y - 22, "cylinder: 0 deg above, 180 deg below", kInk);
+  text(img, p.x0 + p.wc / 2, bottom + 10, "t along the axis", kInk, 0);
+}
 
-  // Colour bar: f from 0 (bottom) to 1 (top), and the forbidden swatch under it.
-  const int bar_h = std::max(20, h - 70), bar_w = 22;
-  const int bx = L.colorbar_x, by = L.colorbar_y + 16;
-  text(img, bx, L.colorbar_y, "f", kInk);
+/// Colour bar: f from 0 (bottom) to 1 (top), and the forbidden swatch under it.
+void draw_colorbar(RgbImage& img, const Panels& p) {
+  const int bar_h = std::max(20, p.h - 70), bar_w = 22;
+  const int bx = p.L.colorbar_x, by = p.L.colorbar_y + 16;
+  text(img, bx, p.L.colorbar_y, "f", kInk);
   for (int y = 0; y < bar_h; ++y) {
     const float f =
         std::max(1e-3F, static_cast<float>(bar_h - 1 - y) / static_cast<float>(bar_h - 1));
@@ -302,16 +317,39 @@ RgbImage render_map(const ConfigMap& map, const std::vector<MapOverlay>& paths,
     for (int x = 0; x < bar_w; ++x) put(img, bx + x, sy + y, cell_color(0.0F, x, y, 1.0));
   frame(img, bx, sy, bar_w, 14, kAxis);
   text(img, bx + bar_w + 8, sy, "0: blocked", kInk);
+}
 
-  // Legend of the paths, under the flat map's time label.
-  int lx = L.flat_x;
-  const int ly = bottom + 56;
+/// Legend of the paths, under the flat map's time label.
+void draw_legend(RgbImage& img, const Panels& p, const std::vector<MapOverlay>& paths) {
+  int lx = p.L.flat_x;
+  const int ly = p.L.flat_y + p.h + 56;
   for (const MapOverlay& path : paths) {
     if (path.label.empty()) continue;
     rect(img, lx, ly + 5, 28, 4, path.rgb);
     text(img, lx + 36, ly, path.label, kInk);
     lx += 36 + text_width(path.label) + 30;
   }
+}
+
+}  // namespace
+
+RgbImage render_map(const ConfigMap& map, const std::vector<MapOverlay>& paths,
+                    const MapImageOptions& options) {
+  RgbImage img;
+  if (map.empty()) return img;
+  const Panels p = panels(map, options);
+  img.width = p.L.width;
+  img.height = p.L.height;
+  img.rgb.assign(static_cast<std::size_t>(img.width) * img.height * 3, 255);
+  draw_maps(img, map, p);
+  for (const MapOverlay& path : paths) {
+    const std::size_t n = std::min(path.theta_rad.size(), map.cols());
+    for (std::size_t t = 0; t + 1 < n; ++t)
+      draw_path_step(img, p, t, path.theta_rad[t], path.theta_rad[t + 1], path.rgb);
+  }
+  draw_axes(img, p, options);
+  draw_colorbar(img, p);
+  draw_legend(img, p, paths);
   return img;
 }
 

@@ -272,63 +272,54 @@ Result<Transit, PlanErrorInfo> plan_transit(const CellGeometry& cell, DistancePr
   return PlanErrorInfo{PlanError::NoPath, best_why};
 }
 
-Result<ScanPlan, PlanErrorInfo> plan_scan(const CellGeometry& cell, const PlanSettings& settings,
-                                          ConstraintSet& constraints, const Progress& progress) {
-  auto scan = make_scan(settings.scan);
-  if (!scan) return PlanErrorInfo{PlanError::InvalidArgument, "scan: " + scan.error().message};
-  if (settings.theta_rows < 8 || settings.theta_rows > 7200) {
-    return PlanErrorInfo{PlanError::InvalidArgument, "theta rows must be in [8, 7200]"};
-  }
-  ScanPlan plan;
-  plan.scan = std::move(scan).value();
+namespace {
 
+/// Ray Shooting (and the DP) on branch b's map into bp; the lattice's units go into plan. An
+/// error only when the settings are unusable (bad lattice, DP too large); a branch without a
+/// path is bp.failure.
+Status<PlanErrorInfo> plan_branch(int b, const PlanSettings& settings, const Progress& progress,
+                                  ScanPlan& plan, BranchPlan& bp) {
+  bp.branch = b;
+  const ConfigMap& map = plan.maps.branch[static_cast<std::size_t>(b)];
+  if (map.max_value() <= 0.0F) {
+    bp.failure = "no reachable pose on this branch";
+    return {};
+  }
+  auto lattice =
+      TableLattice::make(map, plan.scan.dt_s, settings.substeps, settings.table, settings.weights);
+  if (!lattice) return lattice.error();
+  plan.delta_rad = lattice->delta_rad();
+  plan.v_max = lattice->v_max();
+  plan.n_max = lattice->n_max();
   auto t0 = std::chrono::steady_clock::now();
-  plan.maps = build_maps(cell, plan.scan, settings.theta_rows, constraints, progress);
-  plan.map_ms = ms_since(t0);
-
-  for (int b = 0; b < kArmBranches; ++b) {
-    if (settings.branch >= 0 && b != settings.branch) continue;
-    BranchPlan bp;
-    bp.branch = b;
-    const ConfigMap& map = plan.maps.branch[static_cast<std::size_t>(b)];
-    if (map.max_value() <= 0.0F) {
-      bp.failure = "no reachable pose on this branch";
-      plan.branches.push_back(std::move(bp));
-      continue;
-    }
-    auto lattice = TableLattice::make(map, plan.scan.dt_s, settings.substeps, settings.table,
-                                      settings.weights);
-    if (!lattice) return lattice.error();
-    plan.delta_rad = lattice->delta_rad();
-    plan.v_max = lattice->v_max();
-    plan.n_max = lattice->n_max();
-    t0 = std::chrono::steady_clock::now();
-    auto ray = ray_shoot(*lattice, settings.ray);
-    bp.ray_ms = ms_since(t0);
-    plan.ray_ms_total += bp.ray_ms;
-    if (!ray) {
-      bp.failure = ray.error().message;
-    } else {
-      bp.feasible = true;
-      bp.ray = std::move(ray).value();
-      bp.ray_min_map_f = path_min_map_f(*lattice, bp.ray.p);
-    }
-    if (settings.run_dp && bp.feasible) {
-      if (progress) progress("dp", static_cast<std::size_t>(b), kArmBranches);
-      t0 = std::chrono::steady_clock::now();
-      auto dp = optimum_dp(*lattice, settings.dp);
-      bp.dp_ms = ms_since(t0);
-      plan.dp_ms_total += bp.dp_ms;
-      if (dp) {
-        bp.dp = std::move(dp).value();
-      } else if (dp.error().code == PlanError::TooLarge) {
-        return dp.error();
-      }
-    }
-    plan.branches.push_back(std::move(bp));
+  auto ray = ray_shoot(*lattice, settings.ray);
+  bp.ray_ms = ms_since(t0);
+  plan.ray_ms_total += bp.ray_ms;
+  if (!ray) {
+    bp.failure = ray.error().message;
+  } else {
+    bp.feasible = true;
+    bp.ray = std::move(ray).value();
+    bp.ray_min_map_f = path_min_map_f(*lattice, bp.ray.p);
   }
+  if (settings.run_dp && bp.feasible) {
+    if (progress) progress("dp", static_cast<std::size_t>(b), kArmBranches);
+    t0 = std::chrono::steady_clock::now();
+    auto dp = optimum_dp(*lattice, settings.dp);
+    bp.dp_ms = ms_since(t0);
+    plan.dp_ms_total += bp.dp_ms;
+    if (dp) {
+      bp.dp = std::move(dp).value();
+    } else if (dp.error().code == PlanError::TooLarge) {
+      return dp.error();
+    }
+  }
+  return {};
+}
 
-  // Cheapest feasible branch whose joint path works out at the exact table angles.
+/// Cheapest feasible branch whose joint path works out at the exact table angles: sets
+/// plan.chosen and the paths, else plan.failure.
+void choose_branch(const CellGeometry& cell, ConstraintSet& constraints, ScanPlan& plan) {
   std::vector<std::size_t> order(plan.branches.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -357,9 +348,33 @@ Result<ScanPlan, PlanErrorInfo> plan_scan(const CellGeometry& cell, const PlanSe
         plan.dp_theta_rad[t] = bp.dp->p[t] * plan.delta_rad;
       }
     }
-    return plan;
+    return;
   }
   plan.failure = why;
+}
+
+}  // namespace
+
+Result<ScanPlan, PlanErrorInfo> plan_scan(const CellGeometry& cell, const PlanSettings& settings,
+                                          ConstraintSet& constraints, const Progress& progress) {
+  auto scan = make_scan(settings.scan);
+  if (!scan) return PlanErrorInfo{PlanError::InvalidArgument, "scan: " + scan.error().message};
+  if (settings.theta_rows < 8 || settings.theta_rows > 7200) {
+    return PlanErrorInfo{PlanError::InvalidArgument, "theta rows must be in [8, 7200]"};
+  }
+  ScanPlan plan;
+  plan.scan = std::move(scan).value();
+  const auto t0 = std::chrono::steady_clock::now();
+  plan.maps = build_maps(cell, plan.scan, settings.theta_rows, constraints, progress);
+  plan.map_ms = ms_since(t0);
+  for (int b = 0; b < kArmBranches; ++b) {
+    if (settings.branch >= 0 && b != settings.branch) continue;
+    BranchPlan bp;
+    auto st = plan_branch(b, settings, progress, plan, bp);
+    if (!st) return st.error();
+    plan.branches.push_back(std::move(bp));
+  }
+  choose_branch(cell, constraints, plan);
   return plan;
 }
 

@@ -31,6 +31,8 @@ const char* to_string(PlanError e) noexcept {
       return "TooLarge";
     case PlanError::NoPath:
       return "NoPath";
+    case PlanError::OutputFailed:
+      return "OutputFailed";
   }
   return "?";
 }
@@ -263,106 +265,150 @@ Result<TablePath, PlanErrorInfo> ray_shoot(const TableLattice& lattice,
   return best;
 }
 
+namespace {
+
+/// The DP's state space: (position index, speed) per column, `layer` states each.
+struct DpGrid {
+  const TableLattice& lattice;
+  std::size_t steps = 0;
+  int n_max = 0, v_max = 0;
+  bool periodic = true;
+  int np = 0, nv = 0;
+  std::size_t layer = 0;
+  int p_base = 0;
+
+  explicit DpGrid(const TableLattice& l)
+      : lattice(l),
+        steps(l.steps()),
+        n_max(l.n_max()),
+        v_max(l.v_max()),
+        periodic(l.periodic()),
+        np(periodic ? l.period() : l.p_max() - l.p_min() + 1),
+        nv(2 * v_max + 1),
+        layer(static_cast<std::size_t>(np) * static_cast<std::size_t>(nv)),
+        p_base(periodic ? 0 : l.p_min()) {}
+
+  [[nodiscard]] int index_of(int p) const { return periodic ? floor_mod(p, np) : p - p_base; }
+};
+
+/// Column 0: the start positions at rest, with their cell cost.
+void seed_starts(const DpGrid& g, const DpOptions& options, std::vector<Scalar>& cur,
+                 TablePath& out) {
+  const std::vector<int> starts = g.lattice.start_positions(options.start_stride, options.start_p);
+  for (const int s : starts) {
+    ++out.starts_tried;
+    if (!g.lattice.in_range(s)) continue;
+    const Scalar c = g.lattice.cell_cost(s, 0);
+    const std::size_t i = static_cast<std::size_t>(g.index_of(s)) * g.nv + g.v_max;
+    if (c < cur[i]) cur[i] = c;
+  }
+}
+
+/// Per (position, speed) of column t: the speed term plus the cell cost of the step's end, or
+/// +inf when the step is forbidden.
+void step_base_costs(const DpGrid& g, std::size_t t, std::vector<Scalar>& base) {
+  for (int pi = 0; pi < g.np; ++pi) {
+    const int p = pi + g.p_base;
+    for (int v = -g.v_max; v <= g.v_max; ++v) {
+      const int q = p + v;
+      Scalar b = kInf;
+      if (g.lattice.in_range(q) && g.lattice.passable(p, q, t)) {
+        b = g.lattice.motion_cost(v, v) + g.lattice.cell_cost(q, t + 1);
+      }
+      base[static_cast<std::size_t>(pi) * g.nv + (v + g.v_max)] = b;
+    }
+  }
+}
+
+/// One column forward: every reachable state of `cur` tries every acceleration; the cheapest
+/// arrival at each state of `next` keeps its acceleration in `bp`.
+void relax_column(const DpGrid& g, const std::vector<Scalar>& cur, const std::vector<Scalar>& base,
+                  const std::vector<Scalar>& accel_cost, std::vector<Scalar>& next,
+                  std::int8_t* bp) {
+  std::fill(next.begin(), next.end(), kInf);
+  for (int pi = 0; pi < g.np; ++pi) {
+    const std::size_t row = static_cast<std::size_t>(pi) * g.nv;
+    for (int vp = -g.v_max; vp <= g.v_max; ++vp) {
+      const Scalar c = cur[row + (vp + g.v_max)];
+      if (!(c < kInf)) continue;
+      const int n_lo = std::max(-g.n_max, -g.v_max - vp);
+      const int n_hi = std::min(g.n_max, g.v_max - vp);
+      for (int n = n_lo; n <= n_hi; ++n) {
+        const int v = vp + n;
+        const Scalar b = base[row + (v + g.v_max)];
+        if (!(b < kInf)) continue;
+        const Scalar total = c + b + accel_cost[n + g.n_max];
+        const std::size_t j =
+            static_cast<std::size_t>(g.index_of(pi + g.p_base + v)) * g.nv + (v + g.v_max);
+        if (total < next[j]) {
+          next[j] = total;
+          bp[j] = static_cast<std::int8_t>(n + g.n_max);
+        }
+      }
+    }
+  }
+}
+
+/// Walks the back-pointers from the final state best_j: speeds of each step, then the start.
+std::vector<int> trace_back(const DpGrid& g, const std::vector<std::int8_t>& back,
+                            std::size_t best_j) {
+  std::vector<int> speeds(g.steps > 0 ? g.steps - 1 : 0);
+  int pi = static_cast<int>(best_j / g.nv);
+  int v = static_cast<int>(best_j % g.nv) - g.v_max;
+  for (std::size_t t = g.steps - 1; t >= 1; --t) {
+    const int n = back[t * g.layer + static_cast<std::size_t>(pi) * g.nv + (v + g.v_max)] - g.n_max;
+    speeds[t - 1] = v;
+    pi = g.index_of(pi + g.p_base - v);
+    v -= n;
+  }
+  std::vector<int> p(g.steps);
+  p[0] = pi + g.p_base;
+  for (std::size_t t = 0; t + 1 < g.steps; ++t) p[t + 1] = p[t] + speeds[t];
+  return p;
+}
+
+}  // namespace
+
 Result<TablePath, PlanErrorInfo> optimum_dp(const TableLattice& lattice, const DpOptions& options) {
-  const std::size_t steps = lattice.steps();
-  const int n_max = lattice.n_max();
-  const int v_max = lattice.v_max();
-  const bool periodic = lattice.periodic();
-  const int np = periodic ? lattice.period() : lattice.p_max() - lattice.p_min() + 1;
-  const int nv = 2 * v_max + 1;
-  const std::size_t layer = static_cast<std::size_t>(np) * static_cast<std::size_t>(nv);
-  if (layer * steps > options.max_states) {
+  const DpGrid g(lattice);
+  if (g.layer * g.steps > options.max_states) {
     std::ostringstream os;
-    os << "DP needs " << layer * steps << " states (" << steps << " steps x " << np
-       << " positions x " << nv << " speeds), budget " << options.max_states
+    os << "DP needs " << g.layer * g.steps << " states (" << g.steps << " steps x " << g.np
+       << " positions x " << g.nv << " speeds), budget " << options.max_states
        << ": lower the resolution or substeps";
     return PlanErrorInfo{PlanError::TooLarge, os.str()};
   }
-  const int p_base = periodic ? 0 : lattice.p_min();
-  auto index_of = [&](int p) { return periodic ? floor_mod(p, np) : p - p_base; };
-
   TablePath out;
-  std::vector<Scalar> cur(layer, kInf);
-  std::vector<Scalar> next(layer, kInf);
-  std::vector<std::int8_t> back(layer * steps, -1);
-  const std::vector<int> starts = lattice.start_positions(options.start_stride, options.start_p);
-  for (const int s : starts) {
-    ++out.starts_tried;
-    if (!lattice.in_range(s)) continue;
-    const Scalar c = lattice.cell_cost(s, 0);
-    const std::size_t i = static_cast<std::size_t>(index_of(s)) * nv + v_max;
-    if (c < cur[i]) cur[i] = c;
-  }
+  std::vector<Scalar> cur(g.layer, kInf);
+  std::vector<Scalar> next(g.layer, kInf);
+  std::vector<std::int8_t> back(g.layer * g.steps, -1);
+  seed_starts(g, options, cur, out);
 
-  std::vector<Scalar> accel_cost(2 * n_max + 1);
+  std::vector<Scalar> accel_cost(2 * g.n_max + 1);
   // motion_cost(v_prev, v) = speed term(v) + acceleration term(v - v_prev); the speed term
   // goes into base, the acceleration term is motion_cost(-n, 0).
-  for (int n = -n_max; n <= n_max; ++n) accel_cost[n + n_max] = lattice.motion_cost(-n, 0);
-  std::vector<Scalar> base(layer);
-  for (std::size_t t = 0; t + 1 < steps; ++t) {
-    for (int pi = 0; pi < np; ++pi) {
-      const int p = pi + p_base;
-      for (int v = -v_max; v <= v_max; ++v) {
-        const int q = p + v;
-        Scalar b = kInf;
-        if (lattice.in_range(q) && lattice.passable(p, q, t)) {
-          b = lattice.motion_cost(v, v) + lattice.cell_cost(q, t + 1);
-        }
-        base[static_cast<std::size_t>(pi) * nv + (v + v_max)] = b;
-      }
-    }
-    std::fill(next.begin(), next.end(), kInf);
-    std::int8_t* bp = back.data() + (t + 1) * layer;
-    for (int pi = 0; pi < np; ++pi) {
-      const std::size_t row = static_cast<std::size_t>(pi) * nv;
-      for (int vp = -v_max; vp <= v_max; ++vp) {
-        const Scalar c = cur[row + (vp + v_max)];
-        if (!(c < kInf)) continue;
-        const int n_lo = std::max(-n_max, -v_max - vp);
-        const int n_hi = std::min(n_max, v_max - vp);
-        for (int n = n_lo; n <= n_hi; ++n) {
-          const int v = vp + n;
-          const Scalar b = base[row + (v + v_max)];
-          if (!(b < kInf)) continue;
-          const Scalar total = c + b + accel_cost[n + n_max];
-          const std::size_t j =
-              static_cast<std::size_t>(index_of(pi + p_base + v)) * nv + (v + v_max);
-          if (total < next[j]) {
-            next[j] = total;
-            bp[j] = static_cast<std::int8_t>(n + n_max);
-          }
-        }
-      }
-    }
+  for (int n = -g.n_max; n <= g.n_max; ++n) accel_cost[n + g.n_max] = lattice.motion_cost(-n, 0);
+  std::vector<Scalar> base(g.layer);
+  for (std::size_t t = 0; t + 1 < g.steps; ++t) {
+    step_base_costs(g, t, base);
+    relax_column(g, cur, base, accel_cost, next, back.data() + (t + 1) * g.layer);
     cur.swap(next);
-    if (options.progress) options.progress(t + 1, steps - 1);
+    if (options.progress) options.progress(t + 1, g.steps - 1);
   }
 
-  std::size_t best_j = layer;
+  std::size_t best_j = g.layer;
   Scalar best_c = kInf;
-  for (std::size_t j = 0; j < layer; ++j) {
+  for (std::size_t j = 0; j < g.layer; ++j) {
     if (cur[j] < best_c) {
       best_c = cur[j];
       best_j = j;
     }
   }
-  if (best_j == layer) {
+  if (best_j == g.layer) {
     return PlanErrorInfo{PlanError::NoPath,
                          "no path from the start column to the end column avoids f = 0"};
   }
-  // Walk the back-pointers: speeds of each step, then the start index.
-  std::vector<int> speeds(steps > 0 ? steps - 1 : 0);
-  int pi = static_cast<int>(best_j / nv);
-  int v = static_cast<int>(best_j % nv) - v_max;
-  for (std::size_t t = steps - 1; t >= 1; --t) {
-    const int n = back[t * layer + static_cast<std::size_t>(pi) * nv + (v + v_max)] - n_max;
-    speeds[t - 1] = v;
-    pi = index_of(pi + p_base - v);
-    v -= n;
-  }
-  out.p.resize(steps);
-  out.p[0] = pi + p_base;
-  for (std::size_t t = 0; t + 1 < steps; ++t) out.p[t + 1] = out.p[t] + speeds[t];
+  out.p = trace_back(g, back, best_j);
   out.starts_succeeded = 1;
   out.cost = path_cost(lattice, out.p);
   return out;

@@ -1,6 +1,6 @@
 vigil_add_test(NAME test_planner LABEL unit
   SOURCES test_table_planner.cpp test_constraints.cpp test_scan_pattern.cpp test_map_image.cpp
-          test_cell_planner.cpp
+          test_cell_planner.cpp test_plan_run.cpp
   LIBS vigil::planner)
 
 # End to end with the emulator (needs vigil-controller and its program parser).

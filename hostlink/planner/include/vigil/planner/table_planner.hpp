@@ -20,6 +20,7 @@ enum class PlanError : std::uint8_t {
   LatticeTooCoarse,  ///< the acceleration limit is below one position unit per step^2
   TooLarge,          ///< the DP state space would not fit the memory budget
   NoPath,            ///< no path from the start column to the end column avoids f = 0
+  OutputFailed,      ///< a picture or file of the plan could not be written
 };
 const char* to_string(PlanError e) noexcept;
 using PlanErrorInfo = Error<PlanError>;
