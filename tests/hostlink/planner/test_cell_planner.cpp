@@ -7,6 +7,7 @@
 #include <random>
 #include <set>
 
+#include "reference_cell.hpp"
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/planner/planner_config.hpp"
 #include "vigil/planner/program_writer.hpp"
@@ -15,17 +16,7 @@
 namespace vigil::planner {
 namespace {
 
-const cell::CellModel& reference_cell() {
-  static const cell::CellModel c = [] {
-    auto r = cell::load_cell(cell::reference_cell_dir());
-    if (!r) {
-      ADD_FAILURE() << r.error().message;
-      return cell::CellModel{};
-    }
-    return std::move(r).value();
-  }();
-  return c;
-}
+using testing::reference_cell;
 
 ArmJoints deg(std::initializer_list<double> d) {
   ArmJoints q{};

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "reference_cell.hpp"
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/planner/plan_run.hpp"
 #include "vigil/planner/planner_config.hpp"
@@ -14,17 +15,7 @@
 namespace vigil::planner {
 namespace {
 
-const cell::CellModel& cell_model() {
-  static const cell::CellModel c = [] {
-    auto r = cell::load_cell(cell::reference_cell_dir());
-    if (!r) {
-      ADD_FAILURE() << r.error().message;
-      return cell::CellModel{};
-    }
-    return std::move(r).value();
-  }();
-  return c;
-}
+const cell::CellModel& cell_model() { return testing::reference_cell(); }
 
 /// The reference cell's own parameter file (controller limits, thresholds).
 PlannerConfig reference_config() {
