@@ -4,6 +4,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,14 +51,52 @@ std::filesystem::path exe_dir() {
   return ec ? std::filesystem::path(".") : p.parent_path();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  namespace fs = std::filesystem;
-  std::vector<std::string> args(argv + 1, argv + argc);
+/// What the command line asks for.
+struct ViewOptions {
   vigil::wire::LinkOptions link;
-  vigil::viewer::ServerOptions sopt;
+  vigil::viewer::ServerOptions server;
   std::string cell_dir, replay_dir, replay_root, web_dir;
+};
+
+/// The value of one of vigil-view's own options `a`; false after the message.
+bool set_value(const std::string& a, const std::string& v, ViewOptions& o) {
+  if (a == "--port") {
+    const auto p = vigil::parse_int<std::uint16_t>(v, 0, 65535);
+    if (!p) {
+      std::fprintf(
+          stderr, "vigil-view: %s\n",
+          vigil::describe_number_error("--port", v, p.error(), "a TCP port in 0..65535").c_str());
+      return false;
+    }
+    o.server.port = *p;
+  } else if (a == "--duration") {
+    const auto d = vigil::parse_double(v, 0.0, 1e9);
+    if (!d) {
+      std::fprintf(
+          stderr, "vigil-view: %s\n",
+          vigil::describe_number_error("--duration", v, d.error(), "seconds in [0, 1e9]").c_str());
+      return false;
+    }
+    o.server.duration_s = *d;
+  } else if (v.empty()) {
+    std::fprintf(stderr, "vigil-view: %s: empty value\n", a.c_str());
+    return false;
+  } else if (a == "--bind") {
+    o.server.bind_address = v;
+  } else if (a == "--cell") {
+    o.cell_dir = v;
+  } else if (a == "--web") {
+    o.web_dir = v;
+  } else if (a == "--replay-root") {
+    o.replay_root = v;
+  } else {
+    o.replay_dir = v;
+  }
+  return true;
+}
+
+/// An exit code when main must end now (0 after --help, 2 on a bad option).
+std::optional<int> parse_options(const std::vector<std::string>& args, ViewOptions& o) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h") {
@@ -65,7 +104,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::string err;
-    const int used = vigil::wire::parse_link_option(args, i, link, err);
+    const int used = vigil::wire::parse_link_option(args, i, o.link, err);
     if (used < 0) {
       std::fprintf(stderr, "vigil-view: %s\n", err.c_str());
       return 2;
@@ -90,56 +129,33 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "vigil-view: %s: missing value\n", a.c_str());
       return 2;
     }
-    const std::string& v = args[++i];
-    if (a == "--port") {
-      const auto p = vigil::parse_int<std::uint16_t>(v, 0, 65535);
-      if (!p) {
-        std::fprintf(
-            stderr, "vigil-view: %s\n",
-            vigil::describe_number_error("--port", v, p.error(), "a TCP port in 0..65535").c_str());
-        return 2;
-      }
-      sopt.port = *p;
-    } else if (a == "--duration") {
-      const auto d = vigil::parse_double(v, 0.0, 1e9);
-      if (!d) {
-        std::fprintf(stderr, "vigil-view: %s\n",
-                     vigil::describe_number_error("--duration", v, d.error(), "seconds in [0, 1e9]")
-                         .c_str());
-        return 2;
-      }
-      sopt.duration_s = *d;
-    } else if (v.empty()) {
-      std::fprintf(stderr, "vigil-view: %s: empty value\n", a.c_str());
-      return 2;
-    } else if (a == "--bind") {
-      sopt.bind_address = v;
-    } else if (a == "--cell") {
-      cell_dir = v;
-    } else if (a == "--web") {
-      web_dir = v;
-    } else if (a == "--replay-root") {
-      replay_root = v;
-    } else {
-      replay_dir = v;
-    }
+    if (!set_value(a, args[++i], o)) return 2;
   }
-  if (!replay_dir.empty() && !replay_root.empty()) {
+  return std::nullopt;
+}
+
+/// Replay options that exclude each other or the live link's; false after the message.
+bool check_modes(const ViewOptions& o) {
+  if (!o.replay_dir.empty() && !o.replay_root.empty()) {
     std::fprintf(stderr, "vigil-view: --replay and --replay-root exclude each other\n");
-    return 2;
+    return false;
   }
-  if ((!replay_dir.empty() || !replay_root.empty()) &&
-      (link.domain_set || !link.dds_config.empty())) {
+  if ((!o.replay_dir.empty() || !o.replay_root.empty()) &&
+      (o.link.domain_set || !o.link.dds_config.empty())) {
     std::fprintf(stderr,
                  "vigil-view: %s reads run folders: --domain and --dds-config do not apply\n",
-                 replay_dir.empty() ? "--replay-root" : "--replay");
-    return 2;
+                 o.replay_dir.empty() ? "--replay-root" : "--replay");
+    return false;
   }
+  return true;
+}
 
-  // The page: built into <build>/share/vigil/web, installed into <prefix>/share/vigil/web.
+/// The page: built into <build>/share/vigil/web, installed into <prefix>/share/vigil/web.
+/// False after the message when a file is missing.
+bool find_page(const std::string& web_dir, vigil::viewer::ServedFiles& files) {
+  namespace fs = std::filesystem;
   const fs::path web =
       web_dir.empty() ? exe_dir() / ".." / "share" / "vigil" / "web" : fs::path(web_dir);
-  vigil::viewer::ServedFiles files;
   std::error_code ec;
   for (const char* f : {"index.html", "app.js"}) {
     if (!fs::is_regular_file(web / f, ec)) {
@@ -147,30 +163,73 @@ int main(int argc, char** argv) {
                    "vigil-view: the page folder %s has no %s (build it with ./vigil build, or give "
                    "--web DIR)\n",
                    web.string().c_str(), f);
-      return 3;
+      return false;
     }
     files.files[std::string("/") + f] = fs::canonical(web / f, ec);
   }
+  return true;
+}
+
+/// The feed of one run folder (replay) or of the live link; exit code 3 or 1 on failure.
+int make_feed(const ViewOptions& o, const vigil::cell::CellModel& cell,
+              const std::filesystem::path& cdir, std::unique_ptr<vigil::viewer::Feed>& feed) {
+  if (!o.replay_dir.empty()) {
+    auto f = vigil::viewer::make_replay_feed(o.replay_dir, cell);
+    if (!f) {
+      std::fprintf(stderr, "vigil-view: --replay %s: %s\n", o.replay_dir.c_str(),
+                   f.error().message.c_str());
+      return 3;
+    }
+    feed = std::move(*f);
+    std::fprintf(stderr, "[vigil-view] replay of %s, cell %s\n", o.replay_dir.c_str(),
+                 cdir.string().c_str());
+    return 0;
+  }
+  std::string banner;
+  auto f = vigil::viewer::make_live_feed(o.link, cell, banner);
+  if (!f) {
+    std::fprintf(stderr, "vigil-view: %s\n", f.error().message.c_str());
+    return 1;
+  }
+  feed = std::move(*f);
+  if (o.link.security.insecure)
+    std::fprintf(stderr, "vigil-view: %s\n", vigil::wire::insecure_warning());
+  std::fprintf(stderr, "[vigil-view] %s, cell %s\n", banner.c_str(), cdir.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  namespace fs = std::filesystem;
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  ViewOptions o;
+  if (const auto code = parse_options(args, o)) return *code;
+  if (!check_modes(o)) return 2;
+  vigil::viewer::ServedFiles files;
+  if (!find_page(o.web_dir, files)) return 3;
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::signal(SIGPIPE, SIG_IGN);
-  if (!replay_root.empty()) {
+  if (!o.replay_root.empty()) {
     // Each run's cell is loaded when a page first opens the run (its controller.json, or --cell).
-    auto catalog = vigil::viewer::make_replay_root(replay_root, cell_dir, files.files);
+    auto catalog = vigil::viewer::make_replay_root(o.replay_root, o.cell_dir, files.files);
     if (!catalog) {
-      std::fprintf(stderr, "vigil-view: --replay-root %s: %s\n", replay_root.c_str(),
+      std::fprintf(stderr, "vigil-view: --replay-root %s: %s\n", o.replay_root.c_str(),
                    catalog.error().message.c_str());
       return 3;
     }
-    std::fprintf(stderr, "[vigil-view] replay root %s\n", replay_root.c_str());
-    return vigil::viewer::serve(sopt, **catalog, g_stop);
+    std::fprintf(stderr, "[vigil-view] replay root %s\n", o.replay_root.c_str());
+    return vigil::viewer::serve(o.server, **catalog, g_stop);
   }
-  if (cell_dir.empty() && !replay_dir.empty()) {
-    const fs::path run_cell = vigil::viewer::run_cell_dir(replay_dir);
-    if (!run_cell.empty() && fs::is_directory(run_cell, ec)) cell_dir = run_cell.string();
+  std::error_code ec;
+  if (o.cell_dir.empty() && !o.replay_dir.empty()) {
+    const fs::path run_cell = vigil::viewer::run_cell_dir(o.replay_dir);
+    if (!run_cell.empty() && fs::is_directory(run_cell, ec)) o.cell_dir = run_cell.string();
   }
-  const fs::path cdir = cell_dir.empty() ? vigil::cell::reference_cell_dir() : fs::path(cell_dir);
+  const fs::path cdir =
+      o.cell_dir.empty() ? vigil::cell::reference_cell_dir() : fs::path(o.cell_dir);
   auto cell = vigil::cell::load_cell(cdir);
   if (!cell) {
     std::fprintf(stderr, "vigil-view: cell %s: %s\n", cdir.string().c_str(),
@@ -178,29 +237,7 @@ int main(int argc, char** argv) {
     return 3;
   }
   files.cell_json = vigil::viewer::cell_json(*cell, files.files).dump();
-
   std::unique_ptr<vigil::viewer::Feed> feed;
-  if (!replay_dir.empty()) {
-    auto f = vigil::viewer::make_replay_feed(replay_dir, *cell);
-    if (!f) {
-      std::fprintf(stderr, "vigil-view: --replay %s: %s\n", replay_dir.c_str(),
-                   f.error().message.c_str());
-      return 3;
-    }
-    feed = std::move(*f);
-    std::fprintf(stderr, "[vigil-view] replay of %s, cell %s\n", replay_dir.c_str(),
-                 cdir.string().c_str());
-  } else {
-    std::string banner;
-    auto f = vigil::viewer::make_live_feed(link, *cell, banner);
-    if (!f) {
-      std::fprintf(stderr, "vigil-view: %s\n", f.error().message.c_str());
-      return 1;
-    }
-    feed = std::move(*f);
-    if (link.security.insecure)
-      std::fprintf(stderr, "vigil-view: %s\n", vigil::wire::insecure_warning());
-    std::fprintf(stderr, "[vigil-view] %s, cell %s\n", banner.c_str(), cdir.string().c_str());
-  }
-  return vigil::viewer::serve(sopt, *feed, files, g_stop);
+  if (const int code = make_feed(o, *cell, cdir, feed); code != 0) return code;
+  return vigil::viewer::serve(o.server, *feed, files, g_stop);
 }

@@ -101,113 +101,144 @@ bool AutoPredictor::reconstruct_next(const wire::RobotState& st, const JointArra
   return true;
 }
 
-void AutoPredictor::predict(const motion::MoveState& move, const motion::SpeedState& speed,
-                            const JointArray& q_now, Scalar reaction_s, Scalar lookahead_s,
-                            Scalar brake_factor, Scalar slow_factor, Scalar step_s,
-                            PredictedPath& out, const NextMove* next) noexcept {
-  out.points.clear();
-  out.has_next = false;
-  out.next_sigma0 = 0.0;
-  out.next_ctx = MotionContext{};
-  const Scalar dt = this->dt();
-  const bool current =
-      move.kind == motion::MoveKind::Joint || move.kind == motion::MoveKind::Linear;
-  const Scalar s0 = current ? move.s : 0.0;
-  append_point(out, PathPoint{q_now, 0.0});
-  MotionContext& c = out.ctx;
-  c.speed = current ? move.sd : 0.0;
-  const Scalar bf = std::clamp(brake_factor, 0.05, 1.0);
-  c.estop_decel = current ? move.stop_decel * bf : 1.0;
-  c.reaction_s = reaction_s;
-  const auto cycles = [dt](Scalar t) {
-    return static_cast<std::size_t>(
-        std::clamp(std::ceil(std::max(t, 0.0) / dt), 0.0, static_cast<Scalar>(kMaxPredictCycles)));
-  };
-  // Horizon: reaction, braking from the faster of this move's speed and the next move's
-  // cruise, and the warning look-ahead.
+/// How many predicted cycles each part of a prediction covers.
+struct PredictCycles {
+  std::size_t react = 0;  ///< until an e-stop sent now takes effect
+  std::size_t total = 0;  ///< reaction, braking and the warning look-ahead
+  std::size_t cur = 0;    ///< of the current move
+  std::size_t gap = 0;    ///< standstill before the next move
+  std::size_t next = 0;   ///< of the next move
+};
+
+namespace {
+
+std::size_t cycles_for(Scalar t, Scalar dt) noexcept {
+  return static_cast<std::size_t>(
+      std::clamp(std::ceil(std::max(t, 0.0) / dt), 0.0, static_cast<Scalar>(kMaxPredictCycles)));
+}
+
+bool is_current(const motion::MoveState& move) noexcept {
+  return move.kind == motion::MoveKind::Joint || move.kind == motion::MoveKind::Linear;
+}
+
+/// Horizon: reaction, braking from the faster of this move's speed and the next move's
+/// cruise, and the warning look-ahead.
+PredictCycles horizon_cycles(const PredictRequest& r, Scalar dt, Scalar bf) noexcept {
+  const motion::MoveState& move = *r.move;
+  const bool current = is_current(move);
   const Scalar stop_time_cur =
       current && move.stop_decel > 0.0 ? move.sd / (move.stop_decel * bf) : 0.0;
   const Scalar stop_time_next =
-      next && next->move.stop_decel > 0.0
-          ? next->move.v_max * speed.scale() / (next->move.stop_decel * bf)
+      r.next && r.next->move.stop_decel > 0.0
+          ? r.next->move.v_max * r.speed->scale() / (r.next->move.stop_decel * bf)
           : 0.0;
-  const std::size_t n_react = cycles(reaction_s);
-  const std::size_t n_total = std::max<std::size_t>(
-      1, cycles(reaction_s + std::max(stop_time_cur, stop_time_next) + std::max(lookahead_s, 0.0)));
-  const std::size_t n_cur =
-      current ? motion::predict(move, speed, arm_, dt, scratch_.data(), n_total) : 0;
+  PredictCycles n;
+  n.react = cycles_for(r.reaction_s, dt);
+  n.total =
+      std::max<std::size_t>(1, cycles_for(r.reaction_s + std::max(stop_time_cur, stop_time_next) +
+                                              std::max(r.lookahead_s, 0.0),
+                                          dt));
+  return n;
+}
 
+/// A monitor-speed reduction brakes at the slower of the profile's decel and the monitor
+/// slew (times a safety factor).
+Scalar slow_decel(const motion::MoveState& m, const motion::SpeedState& sp,
+                  Scalar slow_factor) noexcept {
+  return std::clamp(slow_factor, 0.05, 1.0) *
+         std::min(m.decel, m.v_max * sp.hb_scale * sp.slew_pct_per_s / 100.0);
+}
+
+}  // namespace
+
+void AutoPredictor::step_moves(const PredictRequest& r, PredictCycles& n,
+                               motion::SpeedState& sp) noexcept {
+  const Scalar dt = this->dt();
+  const bool current = is_current(*r.move);
+  n.cur = current ? motion::predict(*r.move, *r.speed, arm_, dt, scratch_.data(), n.total) : 0;
   // Across the end of the move: standstill for the gap, then the next move from rest.
-  std::size_t n_gap = 0, n_next = 0;
-  motion::SpeedState sp = speed;
+  sp = *r.speed;
   const bool reaches_end =
-      !current || (n_cur > 0 && scratch_[n_cur - 1].status == motion::StepStatus::Done);
-  if (next && reaches_end && n_cur < n_total) {
-    for (std::size_t i = 0; i < n_cur; ++i) sp.step(dt);
+      !current || (n.cur > 0 && scratch_[n.cur - 1].status == motion::StepStatus::Done);
+  if (r.next && reaches_end && n.cur < n.total) {
+    for (std::size_t i = 0; i < n.cur; ++i) sp.step(dt);
     // The firmware ends a DELAY once s >= 1 - 1e-9 (motion::step): a gap of a whole number of
     // cycles (e.g. the rest of a running DELAY) must not round up to one cycle more.
-    n_gap = std::min(cycles(next->gap_s - 1e-9 * dt), n_total - n_cur);
-    for (std::size_t i = 0; i < n_gap; ++i) sp.step(dt);
-    if (n_cur + n_gap < n_total) {
-      n_next = motion::predict(next->move, sp, arm_, dt, scratch_.data() + n_cur,
-                               n_total - n_cur - n_gap);
+    n.gap = std::min(cycles_for(r.next->gap_s - 1e-9 * dt, dt), n.total - n.cur);
+    for (std::size_t i = 0; i < n.gap; ++i) sp.step(dt);
+    if (n.cur + n.gap < n.total) {
+      n.next = motion::predict(r.next->move, sp, arm_, dt, scratch_.data() + n.cur,
+                               n.total - n.cur - n.gap);
     }
   }
+}
 
+void AutoPredictor::current_context(const PredictRequest& r, const PredictCycles& n, Scalar bf,
+                                    MotionContext& c) const noexcept {
+  const motion::MoveState& move = *r.move;
+  const motion::SpeedState& speed = *r.speed;
+  const bool current = is_current(move);
+  const Scalar s0 = current ? move.s : 0.0;
+  c.speed = current ? move.sd : 0.0;
+  c.estop_decel = current ? move.stop_decel * bf : 1.0;
+  c.reaction_s = r.reaction_s;
   // Stop distance of the current move: nominal for the reaction, then the controlled stop.
   if (current) {
     Scalar s_react = s0, sd_react = move.sd;
-    if (n_react > 0 && n_cur > 0) {
-      const std::size_t i = std::min(n_react, n_cur) - 1;
+    if (n.react > 0 && n.cur > 0) {
+      const std::size_t i = std::min(n.react, n.cur) - 1;
       s_react = scratch_[i].s;
       sd_react = scratch_[i].sd;
     }
     motion::MoveState at_react = move;
     at_react.s = s_react;
     at_react.sd = sd_react;
-    const motion::StopEstimate stop = motion::stopping(at_react, dt);
+    const motion::StopEstimate stop = motion::stopping(at_react, dt());
     c.stop_distance = (s_react - s0) + stop.distance / bf;
-    // Speed law units: path speed per % of monitor speed; a monitor-speed reduction brakes at
-    // the slower of the profile's decel and the monitor slew (times a safety factor).
+    // Speed law units: path speed per % of monitor speed.
     c.speed_per_pct = move.v_max * speed.hb_scale / 100.0;
-    c.slow_decel = std::clamp(slow_factor, 0.05, 1.0) *
-                   std::min(move.decel, move.v_max * speed.hb_scale * speed.slew_pct_per_s / 100.0);
+    c.slow_decel = slow_decel(move, speed, r.slow_factor);
   }
   c.monitor_pct = speed.monitor_pct * speed.hb_scale;
   c.monitor_cmd_pct = speed.monitor_cmd_pct;
+}
 
-  if (n_next > 0) {
-    out.has_next = true;
-    out.next_sigma0 = current ? 1.0 - s0 : 0.0;
-    MotionContext& x = out.next_ctx;
-    const motion::MoveState& nm = next->move;
-    x.sigma_origin = out.next_sigma0;
-    x.reaction_s = reaction_s;
-    x.estop_decel = nm.stop_decel * bf;
-    // If an e-stop sent now takes effect only inside the next move, it stops there.
-    const std::size_t first_next = n_cur + n_gap;
-    if (n_react > first_next) {
-      const std::size_t i = std::min(n_react - first_next, n_next) - 1;
-      motion::MoveState at = nm;
-      at.s = scratch_[n_cur + i].s;
-      at.sd = scratch_[n_cur + i].sd;
-      x.stop_distance = at.s + motion::stopping(at, dt).distance / bf;
-      x.speed = at.sd;
-    }
-    x.speed_per_pct = nm.v_max * sp.hb_scale / 100.0;
-    x.slow_decel = std::clamp(slow_factor, 0.05, 1.0) *
-                   std::min(nm.decel, nm.v_max * sp.hb_scale * sp.slew_pct_per_s / 100.0);
-    x.monitor_pct = c.monitor_pct;
-    x.monitor_cmd_pct = c.monitor_cmd_pct;
+void AutoPredictor::next_context(const PredictRequest& r, const PredictCycles& n, Scalar bf,
+                                 const motion::SpeedState& sp, PredictedPath& out) const noexcept {
+  out.has_next = true;
+  out.next_sigma0 = is_current(*r.move) ? 1.0 - r.move->s : 0.0;
+  MotionContext& x = out.next_ctx;
+  const motion::MoveState& nm = r.next->move;
+  x.sigma_origin = out.next_sigma0;
+  x.reaction_s = r.reaction_s;
+  x.estop_decel = nm.stop_decel * bf;
+  // If an e-stop sent now takes effect only inside the next move, it stops there.
+  const std::size_t first_next = n.cur + n.gap;
+  if (n.react > first_next) {
+    const std::size_t i = std::min(n.react - first_next, n.next) - 1;
+    motion::MoveState at = nm;
+    at.s = scratch_[n.cur + i].s;
+    at.sd = scratch_[n.cur + i].sd;
+    x.stop_distance = at.s + motion::stopping(at, dt()).distance / bf;
+    x.speed = at.sd;
   }
+  x.speed_per_pct = nm.v_max * sp.hb_scale / 100.0;
+  x.slow_decel = slow_decel(nm, sp, r.slow_factor);
+  x.monitor_pct = out.ctx.monitor_pct;
+  x.monitor_cmd_pct = out.ctx.monitor_cmd_pct;
+}
 
-  // Subsample the predicted cycles: every step_s, and never more than kMaxPathPoints.
-  const std::size_t n = n_cur + n_next;
-  const auto stride_t = static_cast<std::size_t>(std::max(1.0, std::round(step_s / dt)));
-  const std::size_t stride = std::max(stride_t, (n + kMaxPathPoints - 2) / (kMaxPathPoints - 1));
-  for (std::size_t i = 0; i < n; ++i) {
-    const bool in_next = i >= n_cur;
-    const bool last = i + 1 == n || i + 1 == n_cur;  // keep each move's last point
+void AutoPredictor::subsample(const PredictRequest& r, const PredictCycles& n,
+                              PredictedPath& out) const noexcept {
+  // Every step_s, and never more than kMaxPathPoints.
+  const Scalar s0 = is_current(*r.move) ? r.move->s : 0.0;
+  const std::size_t total = n.cur + n.next;
+  const auto stride_t = static_cast<std::size_t>(std::max(1.0, std::round(r.step_s / dt())));
+  const std::size_t stride =
+      std::max(stride_t, (total + kMaxPathPoints - 2) / (kMaxPathPoints - 1));
+  for (std::size_t i = 0; i < total; ++i) {
+    const bool in_next = i >= n.cur;
+    const bool last = i + 1 == total || i + 1 == n.cur;  // keep each move's last point
     if ((i + 1) % stride != 0 && !last) continue;
     // A failing step: the controller stops there (fault), nothing follows.
     if (scratch_[i].status == motion::StepStatus::Unreachable ||
@@ -216,6 +247,21 @@ void AutoPredictor::predict(const motion::MoveState& move, const motion::SpeedSt
     const Scalar sigma = in_next ? out.next_sigma0 + scratch_[i].s : scratch_[i].s - s0;
     append_point(out, PathPoint{scratch_[i].q_rad, sigma});
   }
+}
+
+void AutoPredictor::predict(const PredictRequest& r, PredictedPath& out) noexcept {
+  out.points.clear();
+  out.has_next = false;
+  out.next_sigma0 = 0.0;
+  out.next_ctx = MotionContext{};
+  append_point(out, PathPoint{r.q_now, 0.0});
+  const Scalar bf = std::clamp(r.brake_factor, 0.05, 1.0);
+  PredictCycles n = horizon_cycles(r, dt(), bf);
+  motion::SpeedState sp;
+  step_moves(r, n, sp);
+  current_context(r, n, bf, out.ctx);
+  if (n.next > 0) next_context(r, n, bf, sp, out);
+  subsample(r, n, out);
 }
 
 motion::PlanStatus AutoPredictor::plan_path(const motion::MoveRequest& req,

@@ -235,16 +235,99 @@ JogEstimate JogIdentifier::identify(const Jacobian& J_tool) const noexcept {
   return best;
 }
 
+namespace {
+
+/// The samples of one fit, oldest first.
+using Window = std::array<const JogSample*, kMaxFitWindow>;
+
+/// Eq. 1 in the TCP metric: M = Jv'Jv + L^2 Jw'Jw (+ table, + floor), factored M = U'U.
+Eigen::LLT<MatJ> joint_metric(const JogIdentifier::Jacobian& J, const JogFitConfig& config) {
+  const Scalar L = config.rotation_length_m;
+  MatJ Mq = MatJ::Zero();
+  const Eigen::Matrix<Scalar, 3, 6> Jv = J.topRows<3>();
+  const Eigen::Matrix<Scalar, 3, 6> Jw = J.bottomRows<3>();
+  Mq.topLeftCorner<6, 6>() = Jv.transpose() * Jv + (L * L) * (Jw.transpose() * Jw);
+  Mq(6, 6) = config.table_length_m * config.table_length_m;
+  for (int j = 0; j < kJ; ++j) {
+    Mq(j, j) += config.joint_floor_m_per_rad * config.joint_floor_m_per_rad;
+    // An absent joint: pinned, never part of a direction.
+    if (static_cast<std::size_t>(j) >= config.dof) {
+      Mq.row(j).setZero();
+      Mq.col(j).setZero();
+      Mq(j, j) = 1.0;
+    }
+  }
+  if (!Mq.allFinite()) Mq = MatJ::Identity();
+  return Eigen::LLT<MatJ>(Mq);
+}
+
+/// Eq. 1: the joint displacements from the oldest sample, y = U q, on one line.
+LineFit<kJ> fit_joint_line(const Window& win, std::size_t n, const MatJ& U,
+                           const JogFitConfig& config) {
+  std::array<VecJ, kMaxFitWindow> yq;
+  for (auto& v : yq) v.setZero();
+  const JointArray& q0 = win[0]->q_rad;
+  for (std::size_t k = 0; k < n; ++k) {
+    VecJ dq = VecJ::Zero();
+    for (std::size_t j = 0; j < config.dof; ++j) dq(static_cast<int>(j)) = win[k]->q_rad[j] - q0[j];
+    yq[k] = U * dq;
+  }
+  LineFit<kJ> lj;
+  fit_line<kJ>(yq.data(), nullptr, n, config.huber_m, config.irls_iterations, lj);
+  return lj;
+}
+
+/// Eq. 2: y = [p ; L * log(R R_ref^-1)] on one line, the table held still (its spread about
+/// table_mean counts as residual).
+LineFit<6> fit_cartesian_line(const Window& win, std::size_t n, const JogSample& ref,
+                              Scalar table_mean, const JogFitConfig& config) {
+  const Scalar L = config.rotation_length_m;
+  std::array<Vec6, kMaxFitWindow> yc;
+  for (auto& v : yc) v.setZero();
+  std::array<Scalar, kMaxFitWindow> table_sq{};
+  const Quat R_ref_inv = ref.tool_R.normalized().conjugate();
+  for (std::size_t k = 0; k < n; ++k) {
+    const JogSample& s = *win[k];
+    yc[k].head<3>() = s.tool_p_m - ref.tool_p_m;
+    yc[k].tail<3>() = L * log_so3(s.tool_R * R_ref_inv);
+    const Scalar dt = config.dof > 6 ? config.table_length_m * (s.q_rad[6] - table_mean) : 0.0;
+    table_sq[k] = dt * dt;
+  }
+  LineFit<6> lc;
+  fit_line<6>(yc.data(), table_sq.data(), n, config.huber_m, config.irls_iterations, lc);
+  return lc;
+}
+
+/// The Cartesian model's pose and direction now, s_now along the fitted line.
+void place_cartesian(const LineFit<6>& lc, Scalar s_now, const JogSample& ref,
+                     const JogSample& newest, Scalar table_mean, Scalar L, JogEstimate& out) {
+  const Vec6 y_now = lc.centre + s_now * lc.dir;
+  out.p_now_m = ref.tool_p_m + y_now.head<3>();
+  out.R_now = (exp_so3(y_now.tail<3>() / L) * ref.tool_R).normalized();
+  out.dp_dsigma = lc.dir.head<3>();
+  const Vec3 wdir = lc.dir.tail<3>() / L;  // rad per m of sigma
+  const Scalar wn = wdir.norm();
+  out.dtheta_dsigma = wn;
+  out.axis = wn > 1e-9 ? Vec3(wdir / wn) : Vec3::UnitZ();
+  out.table_rad = table_mean;
+  out.q_now_rad = newest.q_rad;
+  out.q_now_rad[6] = table_mean;
+}
+
+}  // namespace
+
 void JogIdentifier::fit(std::size_t n, const Jacobian& J, JogEstimate& out) const noexcept {
   const std::size_t first = count_ - n;
   const std::size_t dof = config_.dof;
   const Scalar L = config_.rotation_length_m;
   const JogSample& newest = at(count_ - 1);
   const JogSample& ref = at(first + n / 2);  // rotation reference: window middle
+  Window win{};
+  for (std::size_t k = 0; k < n; ++k) win[k] = &at(first + k);
 
   std::array<Scalar, kMaxFitWindow> tau{};
   for (std::size_t k = 0; k < n; ++k)
-    tau[k] = static_cast<Scalar>(at(first + k).time_ns - newest.time_ns) * 1e-9;
+    tau[k] = static_cast<Scalar>(win[k]->time_ns - newest.time_ns) * 1e-9;
 
   out = JogEstimate{};
   out.samples = n;
@@ -254,52 +337,13 @@ void JogIdentifier::fit(std::size_t n, const Jacobian& J, JogEstimate& out) cons
   out.R_now = newest.tool_R;
   out.table_rad = newest.q_rad[6];
 
-  // ---- eq. 1 in the TCP metric: M = Jv'Jv + L^2 Jw'Jw (+ table, + floor); y = U q, M = U'U.
-  MatJ Mq = MatJ::Zero();
-  const Eigen::Matrix<Scalar, 3, 6> Jv = J.topRows<3>();
-  const Eigen::Matrix<Scalar, 3, 6> Jw = J.bottomRows<3>();
-  Mq.topLeftCorner<6, 6>() = Jv.transpose() * Jv + (L * L) * (Jw.transpose() * Jw);
-  Mq(6, 6) = config_.table_length_m * config_.table_length_m;
-  for (int j = 0; j < kJ; ++j) {
-    Mq(j, j) += config_.joint_floor_m_per_rad * config_.joint_floor_m_per_rad;
-    if (static_cast<std::size_t>(j) >= dof) {  // absent joint: pinned, never part of a direction
-      Mq.row(j).setZero();
-      Mq.col(j).setZero();
-      Mq(j, j) = 1.0;
-    }
-  }
-  if (!Mq.allFinite()) Mq = MatJ::Identity();
-  Eigen::LLT<MatJ> llt(Mq);
-  const MatJ U = llt.matrixU();  // Mq = U' U
-  std::array<VecJ, kMaxFitWindow> yq;
-  for (auto& v : yq) v.setZero();
-  const JointArray& q0 = at(first).q_rad;
-  for (std::size_t k = 0; k < n; ++k) {
-    VecJ dq = VecJ::Zero();
-    for (std::size_t j = 0; j < dof; ++j) dq(static_cast<int>(j)) = at(first + k).q_rad[j] - q0[j];
-    yq[k] = U * dq;
-  }
-  LineFit<kJ> lj;
-  fit_line<kJ>(yq.data(), nullptr, n, config_.huber_m, config_.irls_iterations, lj);
+  const Eigen::LLT<MatJ> llt = joint_metric(J, config_);
+  const LineFit<kJ> lj = fit_joint_line(win, n, llt.matrixU(), config_);
   out.loss_joint_m = lj.loss;
-
-  // ---- eq. 2: y = [p ; L * log(R R_ref^-1)], table must stay still.
-  std::array<Vec6, kMaxFitWindow> yc;
-  for (auto& v : yc) v.setZero();
-  std::array<Scalar, kMaxFitWindow> table_sq{};
   Scalar table_mean = 0.0;
-  for (std::size_t k = 0; k < n; ++k) table_mean += at(first + k).q_rad[6];
+  for (std::size_t k = 0; k < n; ++k) table_mean += win[k]->q_rad[6];
   table_mean /= static_cast<Scalar>(n);
-  const Quat R_ref_inv = ref.tool_R.normalized().conjugate();
-  for (std::size_t k = 0; k < n; ++k) {
-    const JogSample& s = at(first + k);
-    yc[k].head<3>() = s.tool_p_m - ref.tool_p_m;
-    yc[k].tail<3>() = L * log_so3(s.tool_R * R_ref_inv);
-    const Scalar dt = dof > 6 ? config_.table_length_m * (s.q_rad[6] - table_mean) : 0.0;
-    table_sq[k] = dt * dt;
-  }
-  LineFit<6> lc;
-  fit_line<6>(yc.data(), table_sq.data(), n, config_.huber_m, config_.irls_iterations, lc);
+  const LineFit<6> lc = fit_cartesian_line(win, n, ref, table_mean, config_);
   out.loss_cart_m = lc.loss;
 
   // Ties go to the Cartesian model: a pure tool rotation makes the joints move on a slightly
@@ -318,25 +362,15 @@ void JogIdentifier::fit(std::size_t n, const Jacobian& J, JogEstimate& out) cons
   out.travel_m = sig[n - 1] - sig[0];
 
   if (joint) {
-    const VecJ y_now = lj.centre + s_now * lj.dir;
-    const VecJ dq_now = llt.matrixU().solve(y_now);
+    const JointArray& q0 = win[0]->q_rad;
+    const VecJ dq_now = llt.matrixU().solve(lj.centre + s_now * lj.dir);
     const VecJ dq_ds = llt.matrixU().solve(lj.dir);
     for (std::size_t j = 0; j < dof; ++j) {
       out.q_now_rad[j] = q0[j] + dq_now(static_cast<int>(j));
       out.dq_dsigma[j] = dq_ds(static_cast<int>(j));
     }
   } else {
-    const Vec6 y_now = lc.centre + s_now * lc.dir;
-    out.p_now_m = ref.tool_p_m + y_now.head<3>();
-    out.R_now = (exp_so3(y_now.tail<3>() / L) * ref.tool_R).normalized();
-    out.dp_dsigma = lc.dir.head<3>();
-    const Vec3 wdir = lc.dir.tail<3>() / L;  // rad per m of sigma
-    const Scalar wn = wdir.norm();
-    out.dtheta_dsigma = wn;
-    out.axis = wn > 1e-9 ? Vec3(wdir / wn) : Vec3::UnitZ();
-    out.table_rad = table_mean;
-    out.q_now_rad = newest.q_rad;
-    out.q_now_rad[6] = table_mean;
+    place_cartesian(lc, s_now, ref, newest, table_mean, L, out);
   }
   // Standstill: judged over the whole window (a straight-line fit of sigma), where vibration
   // averages out; the newest samples alone would see its 12 Hz swing as speed.

@@ -160,17 +160,23 @@ void PredictiveMonitor::predict_auto(const wire::RobotState& st,
   const Scalar stop_s = current ? motion::stopping(move, auto_.dt()).time_s / bf : 0.0;
   const Horizon h = compute_horizon(params_.horizon, timing, stop_s);
   trace_.horizon = h;
-  auto_.predict(move, speed, st.q_cmd_rad, h.reaction_s, params_.horizon.warn_lookahead_s,
-                params_.brake_factor, params_.slow_decel_factor, params_.path_step_s, path_,
-                have_next ? &next : nullptr);
+  PredictRequest req;
+  req.move = &move;
+  req.speed = &speed;
+  req.q_now = st.q_cmd_rad;
+  req.reaction_s = h.reaction_s;
+  req.lookahead_s = params_.horizon.warn_lookahead_s;
+  req.brake_factor = params_.brake_factor;
+  req.slow_factor = params_.slow_decel_factor;
+  req.step_s = params_.path_step_s;
+  req.next = have_next ? &next : nullptr;
+  auto_.predict(req, path_);
   path_.ctx.margin = current ? margin_units(move) : 0.0;
   if (path_.has_next) path_.next_ctx.margin = margin_units(next.move);
 }
 
-Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::LinkStats& stats,
-                                    std::int64_t now_ns) noexcept {
-  const auto t0 = std::chrono::steady_clock::now();
-  ++samples_;
+LinkTiming PredictiveMonitor::observe_link(const wire::RobotState& st, const link::LinkStats& stats,
+                                           std::int64_t now_ns) noexcept {
   if (!have_mode_ || st.mode != last_mode_ || st.controller_time_ns <= last_controller_ns_)
     jog_.reset();
   have_mode_ = true;
@@ -187,18 +193,15 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
   timing.state_interval_ns = stats.state_interval_ns;
   timing.state_age_ns = stats.state_age_ns;
   timing.burst_packets = trace_.link.burst;
-  const bool manual = st.mode == wire::Mode::Manual;
-  trace_.mode = manual ? OperatingMode::Manual : OperatingMode::Auto;
-  if (manual) {
-    predict_manual(st, compute_horizon(params_.horizon, timing, 0.0));
-  } else {
-    trace_.jog_model = JogModel::Unknown;
-    predict_auto(st, timing);
-  }
-  checker_.check(std::span<const PathPoint>(path_.points.data(), path_.points.size()), swept_);
+  return timing;
+}
+
+MotionContext PredictiveMonitor::decision_context(const wire::RobotState& st, bool manual,
+                                                  std::int64_t now_ns,
+                                                  bool& in_next) const noexcept {
   // The units of the move in which the first violation lies (the next move: its own).
-  const bool in_next = !manual && path_.has_next && swept_.ok && swept_.first_violation_pair >= 0 &&
-                       swept_.first_violation_sigma >= path_.next_sigma0;
+  in_next = !manual && path_.has_next && swept_.ok && swept_.first_violation_pair >= 0 &&
+            swept_.first_violation_sigma >= path_.next_sigma0;
   MotionContext ctx = in_next ? path_.next_ctx : path_.ctx;
   ctx.mode = trace_.mode;
   ctx.now_ns = now_ns;
@@ -207,15 +210,11 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
     ctx.monitor_pct = st.monitor_speed_eff_pct;
     ctx.monitor_cmd_pct = st.monitor_speed_cmd_pct;
   }
-  const Decision d = decider_.decide(swept_, oracle_, ctx, &trace_.detail);
-  trace_.decision = d;
-  trace_.path_points = path_.points.size();
-  trace_.queries = swept_.queries;
-  trace_.stop_distance = ctx.stop_distance;
-  if (swept_.ok) {
-    for (std::size_t p = 0; p < swept_.pair_count; ++p)
-      min_predicted_m_ = std::min(min_predicted_m_, swept_.pairs[p].min_sample_m);
-  }
+  return ctx;
+}
+
+Actions PredictiveMonitor::to_actions(const wire::RobotState& st, const Decision& d,
+                                      bool manual) noexcept {
   Actions a;
   a.beep_level = d.beep_level;
   a.message_code = d.message_code;
@@ -233,6 +232,11 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
   if (trace_.horizon.retry_periods > params_.horizon.retry_periods) ++widened_samples_;
   max_retry_used_ = std::max(max_retry_used_, trace_.horizon.retry_periods);
   rtt_tail_max_ns_ = std::max(rtt_tail_max_ns_, trace_.link.rtt_tail_ns);
+  return a;
+}
+
+void PredictiveMonitor::apply_horizon_cap(const wire::RobotState& st, bool manual,
+                                          Actions& a) noexcept {
   if (trace_.horizon.capped) {
     // The link loses more in a row than the capped horizon allows for: fail safe. AUTO halts by
     // monitor speed (the program resumes once the burst has decayed below the cap); a MANUAL jog
@@ -263,6 +267,35 @@ Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::Link
       if (st.monitor_speed_cmd_pct >= a.monitor_speed_pct - 1e-6) link_halt_ = false;
     }
   }
+}
+
+Actions PredictiveMonitor::on_state(const wire::RobotState& st, const link::LinkStats& stats,
+                                    std::int64_t now_ns) noexcept {
+  const auto t0 = std::chrono::steady_clock::now();
+  ++samples_;
+  const LinkTiming timing = observe_link(st, stats, now_ns);
+  const bool manual = st.mode == wire::Mode::Manual;
+  trace_.mode = manual ? OperatingMode::Manual : OperatingMode::Auto;
+  if (manual) {
+    predict_manual(st, compute_horizon(params_.horizon, timing, 0.0));
+  } else {
+    trace_.jog_model = JogModel::Unknown;
+    predict_auto(st, timing);
+  }
+  checker_.check(std::span<const PathPoint>(path_.points.data(), path_.points.size()), swept_);
+  bool in_next = false;
+  const MotionContext ctx = decision_context(st, manual, now_ns, in_next);
+  const Decision d = decider_.decide(swept_, oracle_, ctx, &trace_.detail);
+  trace_.decision = d;
+  trace_.path_points = path_.points.size();
+  trace_.queries = swept_.queries;
+  trace_.stop_distance = ctx.stop_distance;
+  if (swept_.ok) {
+    for (std::size_t p = 0; p < swept_.pair_count; ++p)
+      min_predicted_m_ = std::min(min_predicted_m_, swept_.pairs[p].min_sample_m);
+  }
+  Actions a = to_actions(st, d, manual);
+  apply_horizon_cap(st, manual, a);
   const auto t1 = std::chrono::steady_clock::now();
   const std::int64_t query_ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count();

@@ -238,23 +238,8 @@ std::string service_status(const wire::RobotState* s, const Actions& a, bool con
   return text;
 }
 
-}  // namespace
-
-int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& stop) {
-  // Before the link exists, so that Cyclone's threads inherit it: heartbeats must leave on time
-  // even when the machine is busy. The same set-up (and line) as vigil-controller's; what was not
-  // permitted is said whatever --quiet says.
-  const rt::RtSetup rt_setup = rt::setup_realtime(opt.rt_priority);
-  const bool rt_partial = opt.rt_priority > 0 && !(rt_setup.sched_fifo && rt_setup.memory_locked);
-  if (!opt.quiet || rt_partial)
-    std::fprintf(stderr, "[vigil-watchdog] %s\n", rt_setup.note.c_str());
-  const std::int64_t t0 = mono_ns();
-  auto created = link::WatchdogLink::create(opt.link, t0);
-  if (!created) {
-    std::fprintf(stderr, "vigil-watchdog: link: %s\n", created.error().message.c_str());
-    return 1;
-  }
-  link::WatchdogLink& l = **created;
+/// What the watchdog says about its link once it is up (security, domain, impairment).
+void announce_link(const RuntimeOptions& opt, Monitor& monitor, link::WatchdogLink& l) {
   // The --insecure warning is printed on every start, --quiet or not.
   if (!l.security().enabled) std::fprintf(stderr, "vigil-watchdog: %s\n", wire::insecure_warning());
   if (!opt.quiet) {
@@ -273,20 +258,505 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                  "vigil-watchdog: warning: no diagnostics for viewers (%s); guarding as usual\n",
                  l.diagnostics_error().c_str());
   }
-  // No heartbeat before the controller has shown the same cell fingerprint: a controller on
-  // another cell (or other thresholds) never leaves standstill (docs/cell.md).
-  const GuardedCell guarded = monitor.guarded_cell();
-  const bool check_cell = !guarded.empty();
-  if (check_cell) {
-    l.hold_heartbeats(true);
-    std::fprintf(stderr, "[vigil-watchdog] cell %s (fingerprint %s), params %s\n",
-                 guarded.dir.c_str(), hex(guarded.fingerprint).substr(0, 16).c_str(),
-                 guarded.params_file.c_str());
-    if (!guarded.default_threshold_note.empty()) {
-      std::fprintf(stderr, "[vigil-watchdog] note: %s\n", guarded.default_threshold_note.c_str());
+}
+
+/// No heartbeat before the controller has shown the same cell fingerprint: a controller on
+/// another cell (or other thresholds) never leaves standstill (docs/cell.md).
+void hold_for_cell(link::WatchdogLink& l, const GuardedCell& guarded) {
+  if (guarded.empty()) return;
+  l.hold_heartbeats(true);
+  std::fprintf(stderr, "[vigil-watchdog] cell %s (fingerprint %s), params %s\n",
+               guarded.dir.c_str(), hex(guarded.fingerprint).substr(0, 16).c_str(),
+               guarded.params_file.c_str());
+  if (!guarded.default_threshold_note.empty()) {
+    std::fprintf(stderr, "[vigil-watchdog] note: %s\n", guarded.default_threshold_note.c_str());
+  }
+}
+
+/// "N (Cause n, ...)" of a count by cause, for the summary line.
+std::string by_cause(const std::array<std::uint64_t, kCauseCount>& c) {
+  std::string out;
+  std::uint64_t total = 0;
+  for (std::size_t i = 1; i < kCauseCount; ++i) {
+    total += c[i];
+    if (c[i] == 0) continue;
+    out += (out.empty() ? "" : ", ") + std::string(to_string(static_cast<Cause>(i))) + " " +
+           std::to_string(c[i]);
+  }
+  return std::to_string(total) + (out.empty() ? "" : " (" + out + ")");
+}
+
+nlohmann::json impairment_json(const wire::ImpairmentStats& x) {
+  return nlohmann::json{{"offered", x.offered},
+                        {"delivered", x.delivered},
+                        {"lost", x.lost},
+                        {"outage_dropped", x.outage_dropped},
+                        {"duplicated", x.duplicated},
+                        {"reordered", x.reordered},
+                        {"overflow", x.overflow}};
+}
+
+nlohmann::json causes_json(const std::array<std::uint64_t, kCauseCount>& c) {
+  nlohmann::json o = nlohmann::json::object();
+  for (std::size_t i = 1; i < kCauseCount; ++i) o[to_string(static_cast<Cause>(i))] = c[i];
+  return o;
+}
+
+nlohmann::json percentiles_json(const LatencyHistogram& h) {
+  return nlohmann::json{{"p50", us(h.percentile_ns(0.5))},
+                        {"p99", us(h.percentile_ns(0.99))},
+                        {"max", us(h.max_ns())},
+                        {"count", h.count()}};
+}
+
+nlohmann::json decisions_json(const EventLog& log) {
+  nlohmann::json decisions = nlohmann::json::array();
+  for (const auto& k : log.kept()) {
+    const auto n = [](double v) {
+      return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+    };
+    decisions.push_back({{"kind", k.kind},
+                         {"time_s", n(k.time_s)},
+                         {"cause", to_string(k.cause)},
+                         {"pair", k.pair},
+                         {"now_mm", n(k.now_mm)},
+                         {"predicted_mm", n(k.predicted_mm)},
+                         {"d_low_mm", n(k.d_low_mm)},
+                         {"horizon_s", n(k.horizon_s)}});
+  }
+  return decisions;
+}
+
+/// One run of the loop: the link, the monitor, and everything counted for the summary and
+/// the report.
+class Session {
+ public:
+  Session(const RuntimeOptions& opt, Monitor& monitor, link::WatchdogLink& l,
+          const GuardedCell& guarded, ServiceNotifier& service, std::FILE* events,
+          const rt::RtSetup& rt_setup, std::int64_t t0)
+      : opt_(opt),
+        monitor_(monitor),
+        l_(l),
+        guarded_(guarded),
+        check_cell_(!guarded.empty()),
+        guarded_short_(hex(guarded.fingerprint).substr(0, 16)),
+        service_(service),
+        rt_setup_(rt_setup),
+        log_(events),
+        t0_(t0),
+        period_ns_(opt.link.heartbeat_period_ns),
+        frozen_ns_(opt.frozen_after_ms > 0 ? static_cast<std::int64_t>(opt.frozen_after_ms * 1e6)
+                   : monitor.frozen_after_ns() > 0 ? monitor.frozen_after_ns()
+                                                   : 3 * period_ns_ + 50'000'000),
+        end_ns_(opt.duration_s > 0 ? t0 + static_cast<std::int64_t>(opt.duration_s * 1e9)
+                                   : INT64_MAX),
+        status_every_(static_cast<std::int64_t>(opt.status_interval_s * 1e9)),
+        next_status_(t0),
+        latest_pc_ns_(t0),
+        sender_(opt.link.heartbeat_period_ns / 2),
+        now_(t0),
+        next_service_status_(t0) {}
+
+  void loop(const std::atomic<bool>& stop);
+  /// The lines after the loop: status line end, cell mismatch, link figures, summary, timing.
+  void print_end();
+  /// The --report JSON (docs/reports/watchdog-report.md) with the link figures print_end()
+  /// took; false when it cannot be written.
+  [[nodiscard]] bool write_report();
+  [[nodiscard]] bool cell_mismatch() const noexcept { return cell_mismatch_; }
+
+ private:
+  /// False when the controller runs another cell (the loop ends).
+  bool take(const wire::RobotState& s, std::int64_t due_ns);
+  void process(const wire::RobotState& s, std::int64_t sample_start);
+  void note_late(const wire::RobotState& s, const Actions& a, std::int64_t done);
+  void check_frozen();
+  void housekeeping();
+  void print_summary();
+  void report_link(nlohmann::json& j, const link::LinkStats& st);
+  void report_counts(nlohmann::json& j);
+  [[nodiscard]] double pc_s(std::int64_t t) const { return static_cast<double>(t - t0_) / 1e9; }
+
+  const RuntimeOptions& opt_;
+  Monitor& monitor_;
+  link::WatchdogLink& l_;
+  const GuardedCell& guarded_;
+  const bool check_cell_;
+  const std::string guarded_short_;
+  ServiceNotifier& service_;
+  const rt::RtSetup& rt_setup_;
+  EventLog log_;
+  Tracker track_;
+  const std::int64_t t0_;
+  const std::int64_t period_ns_;
+  const std::int64_t frozen_ns_;
+  const std::int64_t end_ns_;
+  const std::int64_t status_every_;
+  bool cell_mismatch_ = false, cell_matched_ = false;
+  bool last_sample_late_ = false;  ///< the latest sample took longer than the state period
+  wire::RobotState mismatched_{};
+  std::int64_t next_status_;
+  wire::RobotState latest_{};
+  Actions last_actions_{};
+  bool have_latest_ = false;
+  std::int64_t latest_pc_ns_, frozen_since_ns_ = 0;
+  ActionSender sender_;
+  std::uint64_t acks_seen_ = 0, monitor_calls_ = 0, monitor_estops_ = 0;
+  // The watchdog's own timing (docs/reports/watchdog-report.md, "timing_us"): how late each state
+  // is processed after it was due, and how long its processing takes (Monitor + requests).
+  LatencyHistogram wake_late_, processing_;
+  std::uint8_t max_beep_ = 0;
+  double min_speed_target_ = 100.0;
+  // Discovery (docs/security.md): start to the first state, and to the first state that echoes
+  // one of our heartbeats (both directions matched; with DDS Security, handshake included).
+  std::int64_t first_state_ns_ = -1, first_echo_ns_ = -1;
+  std::int64_t now_;
+  std::int64_t next_service_status_;
+  wire::Diagnostics diag_{};     // reused: the diagnostics topic, written after each decision
+  link::LinkStats end_stats_{};  ///< at the end of the loop (print_end)
+  link::WireCounters end_counters_{};
+};
+
+void Session::loop(const std::atomic<bool>& stop) {
+  while (!stop.load(std::memory_order_relaxed) && now_ < end_ns_) {
+    const std::int64_t wake = std::min({l_.next_due_ns(), end_ns_, next_status_});
+    l_.wait(wake);
+    now_ = mono_ns();
+    wire::RobotState s;
+    std::int64_t due_ns = 0;
+    while (l_.next_state(now_, s, due_ns)) {
+      if (!take(s, due_ns)) break;
+    }
+    check_frozen();
+    if (cell_mismatch_) {
+      l_.hold_heartbeats(true);
+      // A controller that changed cell after heartbeats had started: stop it at once rather
+      // than wait for the heartbeat loss (best effort, the process ends next).
+      if (cell_matched_) (void)l_.send_estop(now_);
+      l_.service(now_);
+      break;
+    }
+    housekeeping();
+  }
+}
+
+bool Session::take(const wire::RobotState& s, std::int64_t due_ns) {
+  const std::int64_t sample_start = mono_ns();
+  wake_late_.record_ns(std::max<std::int64_t>(0, sample_start - due_ns));
+  if (first_state_ns_ < 0) first_state_ns_ = now_ - t0_;
+  if (first_echo_ns_ < 0 && l_.rtt().count() > 0) first_echo_ns_ = now_ - t0_;
+  if (check_cell_ && s.cell_fingerprint != guarded_.fingerprint) {
+    cell_mismatch_ = true;
+    mismatched_ = s;
+    return false;
+  }
+  if (check_cell_ && !cell_matched_) {
+    cell_matched_ = true;
+    l_.hold_heartbeats(false);
+    if (!opt_.quiet)
+      std::fprintf(stderr, "[vigil-watchdog] the controller runs the same cell: heartbeating\n");
+  }
+  if (track_.frozen) {
+    track_.frozen = false;
+    char what[96];
+    std::snprintf(what, sizeof what, "new state seq %u after %.3f s without one", s.seq,
+                  pc_s(now_) - pc_s(latest_pc_ns_));
+    log_.line(pc_s(now_), kNan, nullptr, "resumed", what);
+  }
+  process(s, sample_start);
+  return true;
+}
+
+void Session::process(const wire::RobotState& s, std::int64_t sample_start) {
+  const link::LinkStats st = l_.stats(now_);
+  const Actions a = monitor_.on_state(s, st, now_);
+  const std::int64_t done = mono_ns();
+  ++monitor_calls_;
+  note_late(s, a, done);
+  if (a.estop) ++monitor_estops_;
+  if (a.beep_level > max_beep_) max_beep_ = a.beep_level;
+  if (a.set_monitor_speed && a.monitor_speed_pct < min_speed_target_)
+    min_speed_target_ = a.monitor_speed_pct;
+  track_.on_sample(log_, s, a, pc_s(now_));
+  const Requests r = sender_.plan(s, a, now_);
+  // The wish travels in every heartbeat too (docs/link.md, "Decision in the heartbeat").
+  l_.set_estop_wanted(r.estop_wanted);
+  if (r.feedback) (void)l_.send_feedback(now_, a.beep_level, a.message_code);
+  if (r.monitor_speed) (void)l_.send_monitor_speed(now_, a.monitor_speed_pct);
+  if (r.estop) (void)l_.send_estop(now_);
+  processing_.record_ns(mono_ns() - sample_start);
+  // After the decision and its requests: viewers get what the Monitor saw (never blocks).
+  if (monitor_.diagnostics(s, a, diag_)) {
+    diag_.publish_time_ns = mono_ns();
+    l_.publish_diagnostics(diag_);
+    monitor_.on_diagnostics(diag_);  // the trace keeps what the viewer drew (replay)
+  }
+  latest_ = s;
+  last_actions_ = a;
+  have_latest_ = true;
+  latest_pc_ns_ = now_;
+}
+
+void Session::note_late(const wire::RobotState& s, const Actions& a, std::int64_t done) {
+  // A sample that takes longer than the state period delays the next one: counted, and
+  // the first few are event lines.
+  track_.sample_max_ns = std::max(track_.sample_max_ns, done - now_);
+  last_sample_late_ = done - now_ > period_ns_;
+  if (done - now_ > period_ns_) {
+    ++track_.late_samples;
+    if (track_.late_samples <= 5) {
+      char what[128];
+      std::snprintf(what, sizeof what,
+                    "sample seq %u took %.1f ms, longer than the %.0f ms state period%s", s.seq,
+                    static_cast<double>(done - now_) / 1e6, static_cast<double>(period_ns_) / 1e6,
+                    track_.late_samples == 5 ? " (further ones only counted)" : "");
+      log_.line(pc_s(now_), a.time_s, &a, "late-sample", what);
     }
   }
-  const std::string guarded_short = hex(guarded.fingerprint).substr(0, 16);
+}
+
+void Session::check_frozen() {
+  if (have_latest_ && !track_.frozen && now_ - latest_pc_ns_ > frozen_ns_) {
+    track_.frozen = true;
+    frozen_since_ns_ = latest_pc_ns_;
+    ++track_.frozen_alarms;
+    char what[160];
+    std::snprintf(what, sizeof what,
+                  "or lost controller: no new state for %.0f ms (last seq %u, %s)",
+                  static_cast<double>(now_ - latest_pc_ns_) / 1e6, latest_.seq,
+                  wire::to_string(latest_.supervision));
+    log_.line(pc_s(now_), kNan, nullptr, "frozen", what);
+  }
+}
+
+void Session::housekeeping() {
+  wire::Ack ack;
+  while (l_.next_ack(now_, ack)) ++acks_seen_;
+  l_.service(now_);
+  // Healthy: the loop runs and the latest sample was computed within the state period. A
+  // frozen controller is not the watchdog's fault (a restart would not mend it): still healthy,
+  // and the status says so.
+  service_.tick(now_, !last_sample_late_);
+  if (service_.active() && now_ >= next_service_status_) {
+    service_.status(service_status(have_latest_ ? &latest_ : nullptr, last_actions_, l_.connected(),
+                                   track_.frozen));
+    next_service_status_ = now_ + 1'000'000'000;
+  }
+  if (!opt_.quiet && now_ >= next_status_) {
+    status_line(l_.stats(now_), have_latest_ ? &latest_ : nullptr, last_actions_, pc_s(now_),
+                l_.connected(), track_.frozen ? pc_s(now_) - pc_s(frozen_since_ns_) : 0.0,
+                check_cell_ && !cell_matched_, guarded_short_);
+    next_status_ = now_ + status_every_;
+    log_.status_open = true;
+  }
+}
+
+void Session::print_end() {
+  if (!opt_.quiet && log_.status_open) std::fputc('\n', stderr);
+  if (cell_mismatch_) service_.status("CELL MISMATCH: the controller runs another cell");
+  service_.stopping();
+  if (cell_mismatch_) {
+    const bool none =
+        std::all_of(mismatched_.cell_fingerprint.begin(), mismatched_.cell_fingerprint.end(),
+                    [](std::uint8_t b) { return b == 0; });
+    const std::string theirs = cell::label_text(mismatched_.cell_label);
+    std::fprintf(stderr,
+                 "vigil-watchdog: CELL MISMATCH: the controller runs cell %s (fingerprint %s), "
+                 "this watchdog guards "
+                 "cell %s with params %s (fingerprint %s). No heartbeat sent: the controller stays "
+                 "at standstill. "
+                 "Start both processes with the same --cell and --params (docs/cell.md, \"Cell "
+                 "fingerprint\").\n",
+                 theirs.empty() ? "<not published>" : theirs.c_str(),
+                 none ? "<none published>" : hex(mismatched_.cell_fingerprint).c_str(),
+                 guarded_.dir.c_str(), guarded_.params_file.c_str(),
+                 hex(guarded_.fingerprint).c_str());
+  }
+  end_stats_ = l_.stats(now_);
+  end_counters_ = l_.counters();
+  const link::LinkStats& st = end_stats_;
+  if (!opt_.quiet) {
+    std::fprintf(
+        stderr,
+        "[vigil-watchdog] %.1f s: states %" PRIu64 " (lost %" PRIu64 ", duplicate %" PRIu64
+        ", stale %" PRIu64 "), heartbeats %" PRIu64 ", rtt p50 %.0f us p99 %.0f us max %.0f us\n",
+        pc_s(now_), st.states_received, st.states_lost, st.states_duplicate, st.states_stale,
+        st.heartbeats_sent, us(st.rtt_p50_ns), us(st.rtt_p99_ns), us(st.rtt_max_ns));
+  }
+  print_summary();
+}
+
+void Session::print_summary() {
+  // What the watchdog did, always (the runner starts it with --quiet).
+  std::string ctl;
+  for (std::size_t r = 0; r < track_.controller_stops.size(); ++r)
+    if (track_.controller_stops[r] > 0)
+      ctl += (ctl.empty() ? "" : ", ") +
+             std::string(wire::to_string(static_cast<wire::StopReason>(r))) + " " +
+             std::to_string(track_.controller_stops[r]);
+  std::fprintf(stderr,
+               "[vigil-watchdog] summary: %" PRIu64
+               " samples, e-stops %s, slow-downs %s, controller's own stops %s, "
+               "max beep %u, frozen-controller alarms %" PRIu64
+               ", samples over the %.0f ms period %" PRIu64
+               " (longest %.1f ms), speed requests %" PRIu64 ", event lines %" PRIu64 "\n",
+               monitor_calls_, by_cause(track_.stops).c_str(), by_cause(track_.slowdowns).c_str(),
+               ctl.empty() ? "none" : ctl.c_str(), max_beep_, track_.frozen_alarms,
+               static_cast<double>(period_ns_) / 1e6, track_.late_samples,
+               static_cast<double>(track_.sample_max_ns) / 1e6, sender_.speed_requests, log_.lines);
+  std::fprintf(stderr,
+               "[vigil-watchdog] timing: %s; wake-up late p50 %.0f us p99 %.0f us max %.0f us, "
+               "processing p50 %.0f "
+               "us p99 %.0f us max %.0f us (%" PRIu64 " samples)\n",
+               rt_setup_.sched_fifo ? ("SCHED_FIFO " + std::to_string(rt_setup_.priority)).c_str()
+                                    : "default scheduler",
+               us(wake_late_.percentile_ns(0.5)), us(wake_late_.percentile_ns(0.99)),
+               us(wake_late_.max_ns()), us(processing_.percentile_ns(0.5)),
+               us(processing_.percentile_ns(0.99)), us(processing_.max_ns()), processing_.count());
+}
+
+void Session::report_link(nlohmann::json& j, const link::LinkStats& st) {
+  const link::WireCounters& wc = end_counters_;
+  j["rtt_us"] = {{"p50", us(st.rtt_p50_ns)},
+                 {"p99", us(st.rtt_p99_ns)},
+                 {"max", us(st.rtt_max_ns)},
+                 {"mean", l_.rtt().mean_ns() / 1000.0},
+                 {"count", l_.rtt().count()}};
+  const wire::SecurityConfig& sec = l_.security();
+  j["link"] = {{"domain", opt_.link.link.domain_id},
+               {"dds_config", l_.dds_config().origin},
+               {"security", sec.enabled ? nlohmann::json{{"mode", "secure"},
+                                                         {"role", wire::to_string(sec.role)},
+                                                         {"dir", sec.dir},
+                                                         {"dir_origin", sec.dir_origin},
+                                                         {"governance", sec.governance},
+                                                         {"permissions", sec.permissions}}
+                                        : nlohmann::json{{"mode", "insecure"},
+                                                         {"warning", wire::insecure_warning()}}},
+               {"heartbeat_period_ms", static_cast<double>(opt_.link.heartbeat_period_ns) / 1e6},
+               {"impairment", wire::describe(opt_.link.link.plan)},
+               {"tx", impairment_json(wc.tx)},
+               {"rx", impairment_json(wc.rx)},
+               {"write_errors", wc.write_errors},
+               {"take_errors", wc.take_errors},
+               {"malformed", wc.malformed},
+               {"heartbeat_echo_unknown", wc.heartbeat_echo_unknown},
+               {"controller_bindings", wc.controller_bindings},
+               {"controller_lost", wc.controller_lost},
+               {"controller_ended", wc.controller_ended},
+               {"controller_intruders", wc.controller_intruders},
+               {"foreign_states", wc.foreign_states},
+               {"unknown_writer", wc.unknown_writer},
+               {"state_ring_overflow", wc.state_ring_overflow},
+               {"diagnostics_published", wc.diagnostics_published},
+               {"diagnostics_write_errors", wc.diagnostics_write_errors}};
+  nlohmann::json rj = nlohmann::json::object();
+  for (std::size_t r = 1; r < wire::kRejectReasons; ++r) {
+    rj[wire::to_string(static_cast<wire::RejectReason>(r))] = wc.rejected[r];
+  }
+  j["link"]["rejected"] = rj;
+}
+
+void Session::report_counts(nlohmann::json& j) {
+  j["monitor_calls"] = monitor_calls_;
+  j["feedback_requests"] = sender_.feedback_requests;
+  j["speed_requests"] = sender_.speed_requests;
+  j["estop_requests"] = sender_.estop_requests;
+  j["monitor_estop_samples"] = monitor_estops_;
+  j["max_beep_level"] = max_beep_;
+  j["min_monitor_speed_target_pct"] = min_speed_target_;
+  j["stops_by_cause"] = causes_json(track_.stops);
+  j["slowdowns_by_cause"] = causes_json(track_.slowdowns);
+  nlohmann::json ctl = nlohmann::json::object();
+  for (std::size_t r = 0; r < track_.controller_stops.size(); ++r)
+    if (track_.controller_stops[r] > 0)
+      ctl[wire::to_string(static_cast<wire::StopReason>(r))] = track_.controller_stops[r];
+  j["controller_stops"] = ctl;
+  j["frozen_controller_alarms"] = track_.frozen_alarms;
+  j["frozen_after_ms"] = static_cast<double>(frozen_ns_) / 1e6;
+  j["timing_us"] = {{"wake_late", percentiles_json(wake_late_)},
+                    {"processing", percentiles_json(processing_)}};
+  j["rt"] = {{"sched_fifo", rt_setup_.sched_fifo},
+             {"priority", rt_setup_.priority},
+             {"memory_locked", rt_setup_.memory_locked},
+             {"note", rt_setup_.note}};
+  j["samples_over_period"] = track_.late_samples;
+  j["sample_ms_max"] = static_cast<double>(track_.sample_max_ns) / 1e6;
+  j["decisions"] = decisions_json(log_);
+  j["decisions_dropped"] = log_.dropped;
+  j["event_lines"] = log_.lines;
+}
+
+bool Session::write_report() {
+  const link::LinkStats& st = end_stats_;
+  nlohmann::json j;
+  j["duration_s"] = pc_s(now_);
+  j["states_received"] = st.states_received;
+  j["states_lost"] = st.states_lost;
+  j["states_duplicate"] = st.states_duplicate;
+  j["states_stale"] = st.states_stale;
+  j["controller_restarts"] = st.controller_restarts;
+  j["heartbeats_sent"] = st.heartbeats_sent;
+  j["requests_sent"] = st.requests_sent;
+  j["acks_received"] = acks_seen_;
+  j["acks_accepted"] = st.acks_accepted;
+  j["acks_rejected"] = st.acks_rejected;
+  j["acks_missed"] = st.acks_missed;
+  const auto ms_or_null = [](std::int64_t ns) {
+    return ns < 0 ? nlohmann::json(nullptr) : nlohmann::json(static_cast<double>(ns) / 1e6);
+  };
+  j["discovery_ms"] = {{"first_state", ms_or_null(first_state_ns_)},
+                       {"first_echo", ms_or_null(first_echo_ns_)}};
+  report_link(j, st);
+  j["monitor_name"] = monitor_.name();
+  j["cell"] = check_cell_ ? nlohmann::json{{"dir", guarded_.dir},
+                                           {"params_file", guarded_.params_file},
+                                           {"fingerprint", hex(guarded_.fingerprint)}}
+                          : nlohmann::json(nullptr);
+  j["cell_mismatch"] =
+      cell_mismatch_ ? nlohmann::json{{"controller_cell", cell::label_text(mismatched_.cell_label)},
+                                      {"controller_fingerprint", hex(mismatched_.cell_fingerprint)}}
+                     : nlohmann::json(nullptr);
+  report_counts(j);
+  if (!opt_.events_file.empty()) j["events_file"] = opt_.events_file;
+  if (have_latest_) {
+    j["last_state"] = {{"seq", latest_.seq},
+                       {"mode", wire::to_string(latest_.mode)},
+                       {"supervision", wire::to_string(latest_.supervision)},
+                       {"stop_reason", wire::to_string(latest_.stop_reason)},
+                       {"monitor_speed_eff_pct", latest_.monitor_speed_eff_pct},
+                       {"instructions_done", latest_.instructions_done}};
+  }
+  monitor_.write_report(j);
+  std::ofstream out(opt_.report_file);
+  out << j.dump(2) << "\n";
+  if (!out) {
+    std::fprintf(stderr, "vigil-watchdog: %s: cannot write the report\n", opt_.report_file.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& stop) {
+  // Before the link exists, so that Cyclone's threads inherit it: heartbeats must leave on time
+  // even when the machine is busy. The same set-up (and line) as vigil-controller's; what was not
+  // permitted is said whatever --quiet says.
+  const rt::RtSetup rt_setup = rt::setup_realtime(opt.rt_priority);
+  const bool rt_partial = opt.rt_priority > 0 && !(rt_setup.sched_fifo && rt_setup.memory_locked);
+  if (!opt.quiet || rt_partial)
+    std::fprintf(stderr, "[vigil-watchdog] %s\n", rt_setup.note.c_str());
+  const std::int64_t t0 = mono_ns();
+  auto created = link::WatchdogLink::create(opt.link, t0);
+  if (!created) {
+    std::fprintf(stderr, "vigil-watchdog: link: %s\n", created.error().message.c_str());
+    return 1;
+  }
+  link::WatchdogLink& l = **created;
+  announce_link(opt, monitor, l);
+  const GuardedCell guarded = monitor.guarded_cell();
+  hold_for_cell(l, guarded);
   // Under systemd (docs/install.md): READY=1 now that the link is up, WATCHDOG=1 from this loop.
   ServiceNotifier service;
   {
@@ -295,9 +765,6 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
                   opt.link.link.domain_id);
     service.ready(text);
   }
-  bool cell_mismatch = false, cell_matched = false;
-  bool last_sample_late = false;  ///< the latest sample took longer than the state period
-  wire::RobotState mismatched{};
   std::FILE* events = nullptr;
   if (!opt.events_file.empty()) {
     events = std::fopen(opt.events_file.c_str(), "w");
@@ -307,372 +774,13 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
       return 1;
     }
   }
-  EventLog log(events);
-  Tracker track;
-  const std::int64_t period_ns = opt.link.heartbeat_period_ns;
-  const std::int64_t frozen_ns = opt.frozen_after_ms > 0
-                                     ? static_cast<std::int64_t>(opt.frozen_after_ms * 1e6)
-                                 : monitor.frozen_after_ns() > 0 ? monitor.frozen_after_ns()
-                                                                 : 3 * period_ns + 50'000'000;
-  const std::int64_t end_ns =
-      opt.duration_s > 0 ? t0 + static_cast<std::int64_t>(opt.duration_s * 1e9) : INT64_MAX;
-  const auto status_every = static_cast<std::int64_t>(opt.status_interval_s * 1e9);
-  std::int64_t next_status = t0;
-  wire::RobotState latest{};
-  Actions last_actions{};
-  bool have_latest = false;
-  std::int64_t latest_pc_ns = t0, frozen_since_ns = 0;
-  ActionSender sender(opt.link.heartbeat_period_ns / 2);
-  std::uint64_t acks_seen = 0, monitor_calls = 0, monitor_estops = 0;
-  // The watchdog's own timing (docs/reports/watchdog-report.md, "timing_us"): how late each state
-  // is processed after it was due, and how long its processing takes (Monitor + requests).
-  LatencyHistogram wake_late, processing;
-  std::uint8_t max_beep = 0;
-  double min_speed_target = 100.0;
-  const auto pc_s = [&](std::int64_t t) { return static_cast<double>(t - t0) / 1e9; };
-
-  // Discovery (docs/security.md): start to the first state, and to the first state that echoes
-  // one of our heartbeats (both directions matched; with DDS Security, handshake included).
-  std::int64_t first_state_ns = -1, first_echo_ns = -1;
-  std::int64_t now = t0;
-  std::int64_t next_service_status = t0;
-  wire::Diagnostics diag{};  // reused: the diagnostics topic, written after each decision
-  while (!stop.load(std::memory_order_relaxed) && now < end_ns) {
-    const std::int64_t wake = std::min({l.next_due_ns(), end_ns, next_status});
-    l.wait(wake);
-    now = mono_ns();
-    wire::RobotState s;
-    std::int64_t due_ns = 0;
-    while (l.next_state(now, s, due_ns)) {
-      const std::int64_t sample_start = mono_ns();
-      wake_late.record_ns(std::max<std::int64_t>(0, sample_start - due_ns));
-      if (first_state_ns < 0) first_state_ns = now - t0;
-      if (first_echo_ns < 0 && l.rtt().count() > 0) first_echo_ns = now - t0;
-      if (check_cell && s.cell_fingerprint != guarded.fingerprint) {
-        cell_mismatch = true;
-        mismatched = s;
-        break;
-      }
-      if (check_cell && !cell_matched) {
-        cell_matched = true;
-        l.hold_heartbeats(false);
-        if (!opt.quiet)
-          std::fprintf(stderr,
-                       "[vigil-watchdog] the controller runs the same cell: heartbeating\n");
-      }
-      if (track.frozen) {
-        track.frozen = false;
-        char what[96];
-        std::snprintf(what, sizeof what, "new state seq %u after %.3f s without one", s.seq,
-                      pc_s(now) - pc_s(latest_pc_ns));
-        log.line(pc_s(now), kNan, nullptr, "resumed", what);
-      }
-      const link::LinkStats st = l.stats(now);
-      const Actions a = monitor.on_state(s, st, now);
-      const std::int64_t done = mono_ns();
-      ++monitor_calls;
-      // A sample that takes longer than the state period delays the next one: counted, and
-      // the first few are event lines.
-      track.sample_max_ns = std::max(track.sample_max_ns, done - now);
-      last_sample_late = done - now > period_ns;
-      if (done - now > period_ns) {
-        ++track.late_samples;
-        if (track.late_samples <= 5) {
-          char what[128];
-          std::snprintf(what, sizeof what,
-                        "sample seq %u took %.1f ms, longer than the %.0f ms state period%s", s.seq,
-                        static_cast<double>(done - now) / 1e6, static_cast<double>(period_ns) / 1e6,
-                        track.late_samples == 5 ? " (further ones only counted)" : "");
-          log.line(pc_s(now), a.time_s, &a, "late-sample", what);
-        }
-      }
-      if (a.estop) ++monitor_estops;
-      if (a.beep_level > max_beep) max_beep = a.beep_level;
-      if (a.set_monitor_speed && a.monitor_speed_pct < min_speed_target)
-        min_speed_target = a.monitor_speed_pct;
-      track.on_sample(log, s, a, pc_s(now));
-      const Requests r = sender.plan(s, a, now);
-      // The wish travels in every heartbeat too (docs/link.md, "Decision in the heartbeat").
-      l.set_estop_wanted(r.estop_wanted);
-      if (r.feedback) (void)l.send_feedback(now, a.beep_level, a.message_code);
-      if (r.monitor_speed) (void)l.send_monitor_speed(now, a.monitor_speed_pct);
-      if (r.estop) (void)l.send_estop(now);
-      processing.record_ns(mono_ns() - sample_start);
-      // After the decision and its requests: viewers get what the Monitor saw (never blocks).
-      if (monitor.diagnostics(s, a, diag)) {
-        diag.publish_time_ns = mono_ns();
-        l.publish_diagnostics(diag);
-        monitor.on_diagnostics(diag);  // the trace keeps what the viewer drew (replay)
-      }
-      latest = s;
-      last_actions = a;
-      have_latest = true;
-      latest_pc_ns = now;
-    }
-    if (have_latest && !track.frozen && now - latest_pc_ns > frozen_ns) {
-      track.frozen = true;
-      frozen_since_ns = latest_pc_ns;
-      ++track.frozen_alarms;
-      char what[160];
-      std::snprintf(what, sizeof what,
-                    "or lost controller: no new state for %.0f ms (last seq %u, %s)",
-                    static_cast<double>(now - latest_pc_ns) / 1e6, latest.seq,
-                    wire::to_string(latest.supervision));
-      log.line(pc_s(now), kNan, nullptr, "frozen", what);
-    }
-    if (cell_mismatch) {
-      l.hold_heartbeats(true);
-      // A controller that changed cell after heartbeats had started: stop it at once rather
-      // than wait for the heartbeat loss (best effort, the process ends next).
-      if (cell_matched) (void)l.send_estop(now);
-      l.service(now);
-      break;
-    }
-    wire::Ack ack;
-    while (l.next_ack(now, ack)) ++acks_seen;
-    l.service(now);
-    // Healthy: the loop runs and the latest sample was computed within the state period. A
-    // frozen controller is not the watchdog's fault (a restart would not mend it): still healthy,
-    // and the status says so.
-    service.tick(now, !last_sample_late);
-    if (service.active() && now >= next_service_status) {
-      service.status(service_status(have_latest ? &latest : nullptr, last_actions, l.connected(),
-                                    track.frozen));
-      next_service_status = now + 1'000'000'000;
-    }
-    if (!opt.quiet && now >= next_status) {
-      status_line(l.stats(now), have_latest ? &latest : nullptr, last_actions, pc_s(now),
-                  l.connected(), track.frozen ? pc_s(now) - pc_s(frozen_since_ns) : 0.0,
-                  check_cell && !cell_matched, guarded_short);
-      next_status = now + status_every;
-      log.status_open = true;
-    }
-  }
-  if (!opt.quiet && log.status_open) std::fputc('\n', stderr);
-  if (cell_mismatch) service.status("CELL MISMATCH: the controller runs another cell");
-  service.stopping();
-  if (cell_mismatch) {
-    const bool none =
-        std::all_of(mismatched.cell_fingerprint.begin(), mismatched.cell_fingerprint.end(),
-                    [](std::uint8_t b) { return b == 0; });
-    const std::string theirs = cell::label_text(mismatched.cell_label);
-    std::fprintf(stderr,
-                 "vigil-watchdog: CELL MISMATCH: the controller runs cell %s (fingerprint %s), "
-                 "this watchdog guards "
-                 "cell %s with params %s (fingerprint %s). No heartbeat sent: the controller stays "
-                 "at standstill. "
-                 "Start both processes with the same --cell and --params (docs/cell.md, \"Cell "
-                 "fingerprint\").\n",
-                 theirs.empty() ? "<not published>" : theirs.c_str(),
-                 none ? "<none published>" : hex(mismatched.cell_fingerprint).c_str(),
-                 guarded.dir.c_str(), guarded.params_file.c_str(),
-                 hex(guarded.fingerprint).c_str());
-  }
-
-  const link::LinkStats st = l.stats(now);
-  const link::WireCounters wc = l.counters();
-  const double duration_s = static_cast<double>(now - t0) / 1e9;
-  if (!opt.quiet) {
-    std::fprintf(
-        stderr,
-        "[vigil-watchdog] %.1f s: states %" PRIu64 " (lost %" PRIu64 ", duplicate %" PRIu64
-        ", stale %" PRIu64 "), heartbeats %" PRIu64 ", rtt p50 %.0f us p99 %.0f us max %.0f us\n",
-        duration_s, st.states_received, st.states_lost, st.states_duplicate, st.states_stale,
-        st.heartbeats_sent, us(st.rtt_p50_ns), us(st.rtt_p99_ns), us(st.rtt_max_ns));
-  }
-  {
-    // What the watchdog did, always (the runner starts it with --quiet).
-    const auto by_cause = [](const std::array<std::uint64_t, kCauseCount>& c) {
-      std::string out;
-      std::uint64_t total = 0;
-      for (std::size_t i = 1; i < kCauseCount; ++i) {
-        total += c[i];
-        if (c[i] == 0) continue;
-        out += (out.empty() ? "" : ", ") + std::string(to_string(static_cast<Cause>(i))) + " " +
-               std::to_string(c[i]);
-      }
-      return std::to_string(total) + (out.empty() ? "" : " (" + out + ")");
-    };
-    std::string ctl;
-    for (std::size_t r = 0; r < track.controller_stops.size(); ++r)
-      if (track.controller_stops[r] > 0)
-        ctl += (ctl.empty() ? "" : ", ") +
-               std::string(wire::to_string(static_cast<wire::StopReason>(r))) + " " +
-               std::to_string(track.controller_stops[r]);
-    std::fprintf(stderr,
-                 "[vigil-watchdog] summary: %" PRIu64
-                 " samples, e-stops %s, slow-downs %s, controller's own stops %s, "
-                 "max beep %u, frozen-controller alarms %" PRIu64
-                 ", samples over the %.0f ms period %" PRIu64
-                 " (longest %.1f ms), speed requests %" PRIu64 ", event lines %" PRIu64 "\n",
-                 monitor_calls, by_cause(track.stops).c_str(), by_cause(track.slowdowns).c_str(),
-                 ctl.empty() ? "none" : ctl.c_str(), max_beep, track.frozen_alarms,
-                 static_cast<double>(period_ns) / 1e6, track.late_samples,
-                 static_cast<double>(track.sample_max_ns) / 1e6, sender.speed_requests, log.lines);
-    std::fprintf(stderr,
-                 "[vigil-watchdog] timing: %s; wake-up late p50 %.0f us p99 %.0f us max %.0f us, "
-                 "processing p50 %.0f "
-                 "us p99 %.0f us max %.0f us (%" PRIu64 " samples)\n",
-                 rt_setup.sched_fifo ? ("SCHED_FIFO " + std::to_string(rt_setup.priority)).c_str()
-                                     : "default scheduler",
-                 us(wake_late.percentile_ns(0.5)), us(wake_late.percentile_ns(0.99)),
-                 us(wake_late.max_ns()), us(processing.percentile_ns(0.5)),
-                 us(processing.percentile_ns(0.99)), us(processing.max_ns()), processing.count());
-  }
+  Session session(opt, monitor, l, guarded, service, events, rt_setup, t0);
+  session.loop(stop);
+  session.print_end();
   if (events != nullptr) std::fclose(events);
   monitor.at_exit();
-  if (!opt.report_file.empty()) {
-    const auto imp = [](const wire::ImpairmentStats& x) {
-      return nlohmann::json{{"offered", x.offered},
-                            {"delivered", x.delivered},
-                            {"lost", x.lost},
-                            {"outage_dropped", x.outage_dropped},
-                            {"duplicated", x.duplicated},
-                            {"reordered", x.reordered},
-                            {"overflow", x.overflow}};
-    };
-    nlohmann::json j;
-    j["duration_s"] = duration_s;
-    j["states_received"] = st.states_received;
-    j["states_lost"] = st.states_lost;
-    j["states_duplicate"] = st.states_duplicate;
-    j["states_stale"] = st.states_stale;
-    j["controller_restarts"] = st.controller_restarts;
-    j["heartbeats_sent"] = st.heartbeats_sent;
-    j["requests_sent"] = st.requests_sent;
-    j["acks_received"] = acks_seen;
-    j["acks_accepted"] = st.acks_accepted;
-    j["acks_rejected"] = st.acks_rejected;
-    const auto ms_or_null = [](std::int64_t ns) {
-      return ns < 0 ? nlohmann::json(nullptr) : nlohmann::json(static_cast<double>(ns) / 1e6);
-    };
-    j["discovery_ms"] = {{"first_state", ms_or_null(first_state_ns)},
-                         {"first_echo", ms_or_null(first_echo_ns)}};
-    j["rtt_us"] = {{"p50", us(st.rtt_p50_ns)},
-                   {"p99", us(st.rtt_p99_ns)},
-                   {"max", us(st.rtt_max_ns)},
-                   {"mean", l.rtt().mean_ns() / 1000.0},
-                   {"count", l.rtt().count()}};
-    const wire::SecurityConfig& sec = l.security();
-    j["link"] = {{"domain", opt.link.link.domain_id},
-                 {"dds_config", l.dds_config().origin},
-                 {"security", sec.enabled ? nlohmann::json{{"mode", "secure"},
-                                                           {"role", wire::to_string(sec.role)},
-                                                           {"dir", sec.dir},
-                                                           {"dir_origin", sec.dir_origin},
-                                                           {"governance", sec.governance},
-                                                           {"permissions", sec.permissions}}
-                                          : nlohmann::json{{"mode", "insecure"},
-                                                           {"warning", wire::insecure_warning()}}},
-                 {"heartbeat_period_ms", static_cast<double>(opt.link.heartbeat_period_ns) / 1e6},
-                 {"impairment", wire::describe(opt.link.link.plan)},
-                 {"tx", imp(wc.tx)},
-                 {"rx", imp(wc.rx)},
-                 {"write_errors", wc.write_errors},
-                 {"take_errors", wc.take_errors},
-                 {"malformed", wc.malformed},
-                 {"heartbeat_echo_unknown", wc.heartbeat_echo_unknown},
-                 {"controller_bindings", wc.controller_bindings},
-                 {"controller_lost", wc.controller_lost},
-                 {"controller_ended", wc.controller_ended},
-                 {"controller_intruders", wc.controller_intruders},
-                 {"foreign_states", wc.foreign_states},
-                 {"unknown_writer", wc.unknown_writer},
-                 {"state_ring_overflow", wc.state_ring_overflow},
-                 {"diagnostics_published", wc.diagnostics_published},
-                 {"diagnostics_write_errors", wc.diagnostics_write_errors}};
-    {
-      nlohmann::json rj = nlohmann::json::object();
-      for (std::size_t r = 1; r < wire::kRejectReasons; ++r) {
-        rj[wire::to_string(static_cast<wire::RejectReason>(r))] = wc.rejected[r];
-      }
-      j["link"]["rejected"] = rj;
-    }
-    j["monitor_name"] = monitor.name();
-    if (check_cell) {
-      j["cell"] = {{"dir", guarded.dir},
-                   {"params_file", guarded.params_file},
-                   {"fingerprint", hex(guarded.fingerprint)}};
-    } else {
-      j["cell"] = nullptr;
-    }
-    if (cell_mismatch) {
-      j["cell_mismatch"] = {{"controller_cell", cell::label_text(mismatched.cell_label)},
-                            {"controller_fingerprint", hex(mismatched.cell_fingerprint)}};
-    } else {
-      j["cell_mismatch"] = nullptr;
-    }
-    j["monitor_calls"] = monitor_calls;
-    j["feedback_requests"] = sender.feedback_requests;
-    j["speed_requests"] = sender.speed_requests;
-    j["estop_requests"] = sender.estop_requests;
-    j["monitor_estop_samples"] = monitor_estops;
-    j["max_beep_level"] = max_beep;
-    j["min_monitor_speed_target_pct"] = min_speed_target;
-    const auto causes = [](const std::array<std::uint64_t, kCauseCount>& c) {
-      nlohmann::json o = nlohmann::json::object();
-      for (std::size_t i = 1; i < kCauseCount; ++i) o[to_string(static_cast<Cause>(i))] = c[i];
-      return o;
-    };
-    j["stops_by_cause"] = causes(track.stops);
-    j["slowdowns_by_cause"] = causes(track.slowdowns);
-    nlohmann::json ctl = nlohmann::json::object();
-    for (std::size_t r = 0; r < track.controller_stops.size(); ++r)
-      if (track.controller_stops[r] > 0)
-        ctl[wire::to_string(static_cast<wire::StopReason>(r))] = track.controller_stops[r];
-    j["controller_stops"] = ctl;
-    j["frozen_controller_alarms"] = track.frozen_alarms;
-    j["frozen_after_ms"] = static_cast<double>(frozen_ns) / 1e6;
-    const auto pct = [](const LatencyHistogram& h) {
-      return nlohmann::json{{"p50", us(h.percentile_ns(0.5))},
-                            {"p99", us(h.percentile_ns(0.99))},
-                            {"max", us(h.max_ns())},
-                            {"count", h.count()}};
-    };
-    j["timing_us"] = {{"wake_late", pct(wake_late)}, {"processing", pct(processing)}};
-    j["rt"] = {{"sched_fifo", rt_setup.sched_fifo},
-               {"priority", rt_setup.priority},
-               {"memory_locked", rt_setup.memory_locked},
-               {"note", rt_setup.note}};
-    j["acks_missed"] = st.acks_missed;
-    j["samples_over_period"] = track.late_samples;
-    j["sample_ms_max"] = static_cast<double>(track.sample_max_ns) / 1e6;
-    nlohmann::json decisions = nlohmann::json::array();
-    for (const auto& k : log.kept()) {
-      const auto n = [](double v) {
-        return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-      };
-      decisions.push_back({{"kind", k.kind},
-                           {"time_s", n(k.time_s)},
-                           {"cause", to_string(k.cause)},
-                           {"pair", k.pair},
-                           {"now_mm", n(k.now_mm)},
-                           {"predicted_mm", n(k.predicted_mm)},
-                           {"d_low_mm", n(k.d_low_mm)},
-                           {"horizon_s", n(k.horizon_s)}});
-    }
-    j["decisions"] = decisions;
-    j["decisions_dropped"] = log.dropped;
-    j["event_lines"] = log.lines;
-    if (!opt.events_file.empty()) j["events_file"] = opt.events_file;
-    if (have_latest) {
-      j["last_state"] = {{"seq", latest.seq},
-                         {"mode", wire::to_string(latest.mode)},
-                         {"supervision", wire::to_string(latest.supervision)},
-                         {"stop_reason", wire::to_string(latest.stop_reason)},
-                         {"monitor_speed_eff_pct", latest.monitor_speed_eff_pct},
-                         {"instructions_done", latest.instructions_done}};
-    }
-    monitor.write_report(j);
-    std::ofstream out(opt.report_file);
-    out << j.dump(2) << "\n";
-    if (!out) {
-      std::fprintf(stderr, "vigil-watchdog: %s: cannot write the report\n",
-                   opt.report_file.c_str());
-      return 1;
-    }
-  }
-  return cell_mismatch ? kExitCellMismatch : 0;
+  if (!opt.report_file.empty() && !session.write_report()) return 1;
+  return session.cell_mismatch() ? kExitCellMismatch : 0;
 }
 
 }  // namespace vigil::watchdog

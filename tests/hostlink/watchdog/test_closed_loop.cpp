@@ -558,7 +558,8 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs,
     watchdog::NextMove nx;
     if (!pred.reconstruct_next(st, current ? st.motion.q_dest_rad : st.q_cmd_rad, nx)) continue;
     PredictedPath path;
-    pred.predict(ms, sp, st.q_cmd_rad, 0.2, 0.3, 1.0, 1.0, 0.016, path, &nx);
+    const PredictRequest req{&ms, &sp, st.q_cmd_rad, 0.2, 0.3, 1.0, 1.0, 0.016, &nx};
+    pred.predict(req, path);
     if (!path.has_next) continue;
     EXPECT_LT(path.points.size(), kMaxPathPoints) << "stride must be one cycle for this comparison";
     // Firmware: the cycle the current move is done, the first cycle of the next move.
@@ -657,7 +658,9 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs,
     watchdog::NextMove late = nx;
     late.gap_s += 0.016;
     PredictedPath shifted;
-    pred.predict(ms, sp, st.q_cmd_rad, 0.2, 0.3, 1.0, 1.0, 0.016, shifted, &late);
+    PredictRequest late_req = req;
+    late_req.next = &late;
+    pred.predict(late_req, shifted);
     for (std::size_t i = n_cur + 1; i < shifted.points.size(); ++i) {
       const long cycle = start + static_cast<long>(i - n_cur - 1);
       if (cycle >= n_out) break;

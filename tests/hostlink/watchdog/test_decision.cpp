@@ -60,6 +60,113 @@ TEST(Horizon, SumsLatencyPeriodCycleBrakingAndMargin) {
   EXPECT_NEAR(compute_horizon(c, l, 0.0).reaction_s, 0.050 + 0.001 + 0.064 + 0.016 + 0.02, 1e-12);
 }
 
+// assess_sweep: the first of the decision's three steps, on hand-made swept results.
+SweptResult two_pairs(Scalar now0, Scalar min0, Scalar now1, Scalar min1) {
+  SweptResult s;
+  s.pair_count = 2;
+  s.pairs[0].now_m = now0;
+  s.pairs[0].min_sample_m = min0;
+  s.pairs[1].now_m = now1;
+  s.pairs[1].min_sample_m = min1;
+  return s;
+}
+
+TEST(AssessSweep, ClosingPairsGiveTheRawBeepAwayPairsNothing) {
+  testing::WallOracle o;  // d_low 20 mm, d_high 50 mm on both pairs
+  const DecisionConfig cfg;
+  const MotionContext ctx;
+  const SweepAssessment a = assess_sweep(two_pairs(0.045, 0.030, 0.040, 0.040), o, ctx, cfg);
+  EXPECT_FALSE(a.estop);
+  EXPECT_TRUE(a.detail.heading_closer);
+  EXPECT_EQ(a.detail.raw_beep, beep_level_for(0.030, 0.020, 0.050, cfg.gamma_c));
+  EXPECT_EQ(a.detail.worst_pair, 0);
+  EXPECT_EQ(a.detail.predicted_clearance_m, 0.030);
+  EXPECT_EQ(a.detail.cause, Cause::None);
+  // Closing by less than closer_epsilon_m is noise: silent.
+  const SweepAssessment n = assess_sweep(two_pairs(0.045, 0.0445, 0.04, 0.04), o, ctx, cfg);
+  EXPECT_FALSE(n.detail.heading_closer);
+  EXPECT_EQ(n.detail.raw_beep, 0);
+  EXPECT_EQ(n.detail.worst_pair, -1);
+}
+
+TEST(AssessSweep, StopsWhenTheViolationAheadIsWithinTheStoppingDistance) {
+  testing::WallOracle o;
+  SweptResult s = two_pairs(0.04, 0.04, 0.045, 0.01);
+  s.pairs[1].sigma_violation = 0.05;
+  s.first_violation_pair = 1;
+  s.first_violation_sigma = 0.05;
+  MotionContext ctx;
+  ctx.sigma_origin = 0.01;
+  ctx.stop_distance = 0.03;
+  ctx.margin = 0.005;  // violation 40 mm ahead, 35 mm needed: no stop yet
+  SweepAssessment a = assess_sweep(s, o, ctx, DecisionConfig{});
+  EXPECT_FALSE(a.estop);
+  EXPECT_TRUE(a.detail.violation_ahead);
+  EXPECT_DOUBLE_EQ(a.detail.distance_to_violation, 0.04);
+  EXPECT_EQ(a.detail.cause, Cause::PredictedViolation);
+  EXPECT_EQ(a.detail.cause_pair, 1);
+  EXPECT_EQ(a.detail.raw_beep, 10);  // a violation counts as below d_low
+  ctx.stop_distance = 0.036;
+  EXPECT_TRUE(assess_sweep(s, o, ctx, DecisionConfig{}).estop);
+  // An earlier unproven segment is the point to stop before, under its own cause.
+  s.pairs[0].sigma_unproven = 0.03;
+  s.first_unproven_pair = 0;
+  s.first_unproven_sigma = 0.03;
+  a = assess_sweep(s, o, ctx, DecisionConfig{});
+  EXPECT_EQ(a.detail.cause, Cause::Unproven);
+  EXPECT_EQ(a.detail.cause_pair, 0);
+  EXPECT_DOUBLE_EQ(a.detail.distance_to_violation, 0.02);
+}
+
+TEST(AssessSweep, AClosingPairInsideDLowStopsAndIsTheCause) {
+  testing::WallOracle o;
+  SweptResult s = two_pairs(0.015, 0.012, 0.045, 0.03);
+  s.pairs[0].sigma_violation = 0.9;  // far ahead: the distance would not stop
+  s.first_violation_pair = 0;
+  s.first_violation_sigma = 0.9;
+  s.pairs[1].sigma_unproven = 0.5;  // earlier, on the other pair
+  s.first_unproven_pair = 1;
+  s.first_unproven_sigma = 0.5;
+  const SweepAssessment a = assess_sweep(s, o, MotionContext{}, DecisionConfig{});
+  EXPECT_TRUE(a.estop);
+  EXPECT_EQ(a.detail.cause, Cause::PredictedViolation);
+  EXPECT_EQ(a.detail.cause_pair, 0);
+}
+
+TEST(AssessSweep, AFailedQueryIsAStopAtLevelTen) {
+  testing::WallOracle o;
+  SweptResult s = two_pairs(0.045, 0.030, 0.04, 0.04);
+  s.ok = false;
+  const SweepAssessment a = assess_sweep(s, o, MotionContext{}, DecisionConfig{});
+  EXPECT_TRUE(a.estop);
+  EXPECT_EQ(a.detail.raw_beep, 10);
+  EXPECT_EQ(a.detail.cause, Cause::QueryFailed);
+  EXPECT_EQ(a.detail.cause_pair, -1);
+  EXPECT_FALSE(a.detail.heading_closer);  // no pair is looked at
+}
+
+// The beep step: the level rises at once, is held beep_hold_ns, then falls only as far as the
+// clearance clears the leave band.
+TEST(Decider, BeepLevelFallsOnlyAfterTheHoldTimeAndByTheLeaveBand) {
+  testing::WallOracle o;
+  Decider dec;
+  const DecisionConfig& cfg = dec.config();
+  MotionContext ctx;
+  ctx.now_ns = 1'000'000'000;
+  const std::uint8_t high = beep_level_for(0.025, 0.02, 0.05, cfg.gamma_c);
+  EXPECT_EQ(dec.decide(two_pairs(0.04, 0.025, 0.04, 0.04), o, ctx).beep_level, high);
+  // Farther, but within the hold time: held.
+  ctx.now_ns += cfg.beep_hold_ns - 1;
+  EXPECT_EQ(dec.decide(two_pairs(0.045, 0.035, 0.04, 0.04), o, ctx).beep_level, high);
+  // After the hold time: the level of the clearance less the leave band.
+  ctx.now_ns += 1;
+  const std::uint8_t low = dec.decide(two_pairs(0.045, 0.035, 0.04, 0.04), o, ctx).beep_level;
+  EXPECT_EQ(low, std::max(beep_level_for(0.035, 0.02, 0.05, cfg.gamma_c),
+                          beep_level_for(0.035 - cfg.beep_leave_band_m, 0.02, 0.05, cfg.gamma_c)));
+  EXPECT_LT(low, high);
+  EXPECT_EQ(dec.warnings(), 1u);
+}
+
 std::vector<PathPoint> line_x(Scalar xa, Scalar xb, int n) {
   std::vector<PathPoint> p(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {

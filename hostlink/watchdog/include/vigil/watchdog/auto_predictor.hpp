@@ -40,6 +40,21 @@ struct NextMove {
 /// Appends `p` to the path, keeping at most kMaxPathPoints (later points replace the last).
 void append_point(PredictedPath& path, const PathPoint& p) noexcept;
 
+/// What one AUTO prediction starts from and how far it looks (AutoPredictor::predict).
+struct PredictRequest {
+  const motion::MoveState* move = nullptr;    ///< the current move (kind None: none runs)
+  const motion::SpeedState* speed = nullptr;  ///< monitor speed and heartbeat scale now
+  JointArray q_now{};                         ///< command joints now, rad
+  Scalar reaction_s = 0.0;                    ///< until an e-stop sent now takes effect
+  Scalar lookahead_s = 0.0;                   ///< warning look-ahead beyond the stop
+  Scalar brake_factor = 1.0;                  ///< share of the nominal braking relied on
+  Scalar slow_factor = 1.0;                   ///< share of the slow-down decel relied on
+  Scalar step_s = 0.016;                      ///< time between path points
+  const NextMove* next = nullptr;             ///< the published next move, if any
+};
+
+struct PredictCycles;  // auto_predictor.cpp
+
 class AutoPredictor {
  public:
   AutoPredictor(const kinematics::ArmKinematics& arm, const ControllerLimits& limits) noexcept
@@ -71,10 +86,7 @@ class AutoPredictor {
   /// controlled stop (motion::stopping), divided by brake_factor. With `next`, the prediction
   /// continues into the next move when the current one ends within the horizon (`move` may
   /// then be a finished/empty move: kind None means "standing, next move ahead").
-  void predict(const motion::MoveState& move, const motion::SpeedState& speed,
-               const JointArray& q_now, Scalar reaction_s, Scalar lookahead_s, Scalar brake_factor,
-               Scalar slow_factor, Scalar step_s, PredictedPath& out,
-               const NextMove* next = nullptr) noexcept;
+  void predict(const PredictRequest& request, PredictedPath& out) noexcept;
 
   /// Whole path of a move from q_start (pre-motion check): poses at n+1 evenly spaced s.
   [[nodiscard]] motion::PlanStatus plan_path(const motion::MoveRequest& req,
@@ -90,6 +102,16 @@ class AutoPredictor {
   ControllerLimits limits_;
   [[nodiscard]] motion::PlanStatus plan_current(const wire::RobotState& st,
                                                 motion::MoveState& move) const noexcept;
+  // The steps of predict(): the moves stepped into scratch_ (cycles in n, the speed state at
+  // the next move's start in sp), the stopping figures of the current and the next move, the
+  // path points.
+  void step_moves(const PredictRequest& r, PredictCycles& n, motion::SpeedState& sp) noexcept;
+  void current_context(const PredictRequest& r, const PredictCycles& n, Scalar bf,
+                       MotionContext& c) const noexcept;
+  void next_context(const PredictRequest& r, const PredictCycles& n, Scalar bf,
+                    const motion::SpeedState& sp, PredictedPath& out) const noexcept;
+  void subsample(const PredictRequest& r, const PredictCycles& n,
+                 PredictedPath& out) const noexcept;
   std::array<motion::PredictedSample, kMaxPredictCycles> scratch_{};
   // motion::plan is a pure function of the move, its start and the (fixed) arm and limits:
   // successive samples of one move replan the same inputs, so the last plan is kept. The key

@@ -87,6 +87,23 @@ struct Decision {
   bool slowing = false;  ///< a monitor-speed reduction of ours is in force
 };
 
+/// What one swept result says before any hysteresis: the raw beep level, the cause and the
+/// point ahead (in `detail`), and whether to stop now.
+struct SweepAssessment {
+  bool estop = false;  ///< a failed query, a closing pair inside d_low, or d_low within reach
+  DecisionDetail detail;
+  int inside_pair = -1;  ///< a pair already inside d_low and still closing
+  Cause inside_cause = Cause::None;
+};
+
+/// First step of a decision, pure: which pairs head closer (eq. 5 on their predicted
+/// clearance gives the raw beep), the earliest violation or unproven segment ahead, and the
+/// e-stop when d_low is reached within ctx.stop_distance + ctx.margin or a closing pair is
+/// already inside it. A failed query (swept.ok false) is an e-stop at level 10.
+[[nodiscard]] SweepAssessment assess_sweep(const SweptResult& swept, const ClearanceOracle& oracle,
+                                           const MotionContext& ctx,
+                                           const DecisionConfig& config) noexcept;
+
 /// Stateful decider (hysteresis). noexcept, no heap. While the state shows the e-stop latched
 /// it requests no monitor speed (its slow-down state is kept for after the release).
 class Decider {
@@ -94,7 +111,8 @@ class Decider {
   explicit Decider(const DecisionConfig& config = {}) noexcept : config_(config) {}
   void reset() noexcept;
 
-  /// Actions for one sample. `swept` must come from the same path as `ctx`.
+  /// Actions for one sample. `swept` must come from the same path as `ctx`. Three steps:
+  /// assess_sweep, the beep level's hysteresis, and in AUTO the speed law.
   [[nodiscard]] Decision decide(const SweptResult& swept, const ClearanceOracle& oracle,
                                 const MotionContext& ctx,
                                 DecisionDetail* detail = nullptr) noexcept;
@@ -107,6 +125,14 @@ class Decider {
   [[nodiscard]] std::uint64_t query_failures() const noexcept { return query_failures_; }
 
  private:
+  /// Beep level: rises at once, falls only after beep_hold_ns and by beep_leave_band_m; 10
+  /// on an e-stop. Sets out.beep_level and the warning message.
+  void step_beep(const SweepAssessment& a, bool swept_ok, const ClearanceOracle& oracle,
+                 std::int64_t now, Decision& out) noexcept;
+  /// AUTO speed law: the stoppable speed before the violation ahead, held, then released at
+  /// speed_release_pct_per_s; requests only changes of speed_min_step_pct or more.
+  void step_speed(const MotionContext& ctx, Scalar dt_s, DecisionDetail& d, Decision& out) noexcept;
+
   DecisionConfig config_;
   std::uint8_t beep_ = 0;
   std::int64_t beep_since_ns_ = 0;

@@ -118,6 +118,15 @@ class PredictiveMonitor final : public Monitor {
                                          JointArray* q_end = nullptr) noexcept;
 
  private:
+  // The steps of on_state(): the link figures the horizon widens with (resets the jog model
+  // on a mode change or a controller restart), the decision's context in the units of the
+  // move where the first violation lies, the Actions, and the capped-horizon fail safe.
+  LinkTiming observe_link(const wire::RobotState& st, const link::LinkStats& stats,
+                          std::int64_t now_ns) noexcept;
+  MotionContext decision_context(const wire::RobotState& st, bool manual, std::int64_t now_ns,
+                                 bool& in_next) const noexcept;
+  Actions to_actions(const wire::RobotState& st, const Decision& d, bool manual) noexcept;
+  void apply_horizon_cap(const wire::RobotState& st, bool manual, Actions& a) noexcept;
   void describe(Actions& a) const noexcept;
   void predict_manual(const wire::RobotState& st, const Horizon& h) noexcept;
   [[nodiscard]] Scalar margin_units(const motion::MoveState& move) const noexcept;
