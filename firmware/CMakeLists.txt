@@ -1,5 +1,8 @@
 # Controller core: deterministic step(), fixed memory (docs/firmware.md).
-add_library(vigil_firmware STATIC src/controller.cpp src/to_string.cpp)
+add_library(vigil_firmware STATIC
+  src/controller.cpp
+  src/to_string.cpp
+)
 add_library(vigil::firmware ALIAS vigil_firmware)
 target_include_directories(vigil_firmware PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(vigil_firmware PUBLIC vigil::core vigil::protocol vigil::kinematics vigil::motion)

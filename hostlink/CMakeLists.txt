@@ -1,2 +1,8 @@
-# PC side: DDS link with impairment, watchdog, offline checks, planner.
-vigil_add_subdirectories(link watchdog planner check scenario viewer)
+# PC side: DDS link with impairment, watchdog, offline checks, planner, viewer; the scenario
+# runner (harness).
+add_subdirectory(link)
+add_subdirectory(watchdog)
+add_subdirectory(planner)
+add_subdirectory(scenario)
+add_subdirectory(check)
+add_subdirectory(viewer)

@@ -4,12 +4,10 @@
 #   P/share/doc/vigil          docs/ and the README
 #   P/lib/systemd/system       vigil-watchdog.service, vigil-controller.service
 
-# Product executables (tools of the test suite, the benchmarks and vigil-cellgen stay out).
-foreach(exe vigil-controller vigil-watchdog vigil-check vigil-scenario vigil-plan vigil-view)
-  if(TARGET ${exe})
-    install(TARGETS ${exe} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  endif()
-endforeach()
+# The executables of the package: the product's, and the emulator and the scenario runner for
+# test benches (tools of the test suite, the benchmarks and vigil-cellgen stay out).
+install(TARGETS vigil-check vigil-controller vigil-plan vigil-scenario vigil-view vigil-watchdog
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The viewer's page, when built (bundled into build/share/vigil/web).
 install(DIRECTORY ${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/vigil/web/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/vigil/web OPTIONAL)

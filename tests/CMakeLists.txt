@@ -1,5 +1,15 @@
-# Tests mirror the source folders; benchmarks live in tests/bench (built, not run by ctest).
-vigil_add_subdirectories(common firmware sim_controller hostlink scenario integration install fuzz)
+# Tests mirror the source folders; benchmarks live in tests/bench (built, not run by ctest);
+# tests/harness holds what the tests share (allocation hook, scale cells, source folder).
+add_subdirectory(harness)
+add_subdirectory(common)
+add_subdirectory(firmware)
+add_subdirectory(sim_controller)
+add_subdirectory(hostlink)
+add_subdirectory(scenario)
+add_subdirectory(integration)
+add_subdirectory(install)
+add_subdirectory(fuzz)
+add_subdirectory(tree)
 if(VIGIL_BUILD_BENCH)
-  vigil_add_subdirectories(bench)
+  add_subdirectory(bench)
 endif()

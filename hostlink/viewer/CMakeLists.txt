@@ -3,15 +3,26 @@
 # (npm, pinned by web/package-lock.json) into ${CMAKE_BINARY_DIR}/share/vigil/web.
 find_package(Boost 1.74 REQUIRED)
 find_package(PNG REQUIRED)
-add_library(vigil_viewer STATIC src/feed.cpp src/json.cpp src/replay.cpp src/replay_root.cpp src/server.cpp)
+add_library(vigil_viewer STATIC
+  src/feed.cpp
+  src/json.cpp
+  src/replay.cpp
+  src/replay_root.cpp
+  src/server.cpp
+)
 add_library(vigil::viewer ALIAS vigil_viewer)
 target_include_directories(vigil_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vigil_viewer PUBLIC vigil::wire vigil::protocol vigil::cell vigil::geometry vigil::core Boost::boost
-                                          nlohmann_json::nlohmann_json Threads::Threads
+# vigil::scenario (harness: the run's CSV reader and HTML helpers for --replay) is a known
+# exception of tests/tree/known_harness_links.txt.
+target_link_libraries(vigil_viewer PUBLIC vigil::wire vigil::protocol vigil::cell vigil::geometry vigil::core
+                                          vigil::link_options Boost::boost nlohmann_json::nlohmann_json
+                                          Threads::Threads
                                    PRIVATE vigil::scenario)
 vigil_target_defaults(vigil_viewer)
 
-add_executable(vigil-view app/main.cpp)
+add_executable(vigil-view
+  app/main.cpp
+)
 target_link_libraries(vigil-view PRIVATE vigil::viewer)
 vigil_target_defaults(vigil-view)
 
@@ -23,7 +34,9 @@ endif()
 set(VIGIL_WEB_SRC ${CMAKE_CURRENT_SOURCE_DIR}/web)
 set(VIGIL_WEB_NPM ${CMAKE_BINARY_DIR}/viewer-npm)
 set(VIGIL_WEB_OUT ${CMAKE_BINARY_DIR}/share/vigil/web)
-file(GLOB VIGIL_WEB_JS CONFIGURE_DEPENDS ${VIGIL_WEB_SRC}/src/*.js)
+set(VIGIL_WEB_JS
+  ${VIGIL_WEB_SRC}/src/main.js
+)
 add_custom_command(
   OUTPUT ${VIGIL_WEB_NPM}/node_modules/.package-lock.json
   COMMAND ${CMAKE_COMMAND} -E make_directory ${VIGIL_WEB_NPM}

@@ -1,23 +1,31 @@
 # The watchdog: library (prediction, decision, link glue) and the vigil-watchdog executable.
-file(GLOB VIGIL_WATCHDOG_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-if(NOT VIGIL_WATCHDOG_SOURCES)
-  return()
-endif()
-add_library(vigil_watchdog STATIC ${VIGIL_WATCHDOG_SOURCES})
+add_library(vigil_watchdog STATIC
+  src/action_sender.cpp
+  src/auto_predictor.cpp
+  src/cause.cpp
+  src/decision.cpp
+  src/horizon.cpp
+  src/jog_identifier.cpp
+  src/link_health.cpp
+  src/monitor_factory.cpp
+  src/predictive_monitor.cpp
+  src/runtime.cpp
+  src/scene_oracle.cpp
+  src/service_notify.cpp
+  src/swept_check.cpp
+  src/watchdog_params.cpp
+)
 add_library(vigil::watchdog ALIAS vigil_watchdog)
 target_include_directories(vigil_watchdog PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-foreach(dep vigil::core vigil::kinematics vigil::cell vigil::motion vigil::geometry vigil::config vigil::params vigil::link vigil::wire vigil::rt)
-  if(TARGET ${dep})
-    target_link_libraries(vigil_watchdog PUBLIC ${dep})
-  endif()
-endforeach()
-target_link_libraries(vigil_watchdog PRIVATE nlohmann_json::nlohmann_json Threads::Threads PkgConfig::SYSTEMD)
+target_link_libraries(vigil_watchdog
+  PUBLIC vigil::cell vigil::config vigil::core vigil::geometry vigil::kinematics vigil::link
+         vigil::link_options vigil::motion vigil::params vigil::rt vigil::wire
+  PRIVATE nlohmann_json::nlohmann_json Threads::Threads PkgConfig::SYSTEMD)
 vigil_target_defaults(vigil_watchdog)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/main.cpp)
-  file(GLOB VIGIL_WATCHDOG_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
-  add_executable(vigil-watchdog ${VIGIL_WATCHDOG_APP_SOURCES})
-  target_link_libraries(vigil-watchdog PRIVATE vigil::watchdog nlohmann_json::nlohmann_json)
-  vigil_target_defaults(vigil-watchdog)
-endif()
+add_executable(vigil-watchdog
+  app/main.cpp
+)
+target_link_libraries(vigil-watchdog PRIVATE vigil::watchdog nlohmann_json::nlohmann_json)
+vigil_target_defaults(vigil-watchdog)

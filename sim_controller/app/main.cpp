@@ -15,7 +15,8 @@
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/cell/fingerprint.hpp"
 #include "vigil/firmware/controller.hpp"
-#include "vigil/sim/alloc_counter.hpp"
+#include "vigil/harness/alloc_counter.hpp"
+#include "vigil/program/program.hpp"
 #include "vigil/sim/dds_host_link.hpp"
 #include "vigil/sim/firmware_core.hpp"
 #include "vigil/sim/ground_truth.hpp"
@@ -25,7 +26,6 @@
 #include "vigil/sim/params.hpp"
 #include "vigil/sim/pendant.hpp"
 #include "vigil/sim/plant.hpp"
-#include "vigil/sim/program.hpp"
 #include "vigil/sim/report.hpp"
 #include "vigil/sim/trace.hpp"
 
@@ -57,6 +57,7 @@ void install_signal_handlers() {
 int main(int argc, char** argv) {
   using namespace vigil;
   using namespace vigil::sim;
+  using namespace vigil::program;
   const auto wall_start = std::chrono::steady_clock::now();
   // First: a SIGTERM during start-up must still end in a clean shutdown (and a report).
   install_signal_handlers();

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <ctime>
 
+#include "vigil/link_options/link_options.hpp"
 #include "vigil/sim/dds_host_link.hpp"
-#include "vigil/wire/link_options.hpp"
 
 namespace vigil::sim {
 namespace {

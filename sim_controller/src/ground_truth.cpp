@@ -1,5 +1,6 @@
 // Ground-truth clearance of the emulated robot (docs/scenarios.md, "ground truth").
 #include "vigil/sim/ground_truth.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 
 #include <time.h>
 
@@ -30,7 +31,7 @@ GroundTruth::~GroundTruth() = default;
 
 Result<std::unique_ptr<GroundTruth>, Error<GroundTruthError>> GroundTruth::create(
     const cell::CellModel& cell, const GroundTruthOptions& options) {
-  auto scene = geometry::Scene::from_cell(cell);
+  auto scene = cell::scene_from_cell(cell);
   if (!scene)
     return Error<GroundTruthError>{GroundTruthError::Scene,
                                    "ground truth: " + scene.error().message};

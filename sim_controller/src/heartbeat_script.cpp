@@ -4,9 +4,10 @@
 #include <cmath>
 #include <sstream>
 
-#include "text_util.hpp"
+#include "vigil/program/line_text.hpp"
 
 namespace vigil::sim {
+namespace text = program::text;
 
 const char* to_string(HeartbeatScriptError e) noexcept {
   switch (e) {

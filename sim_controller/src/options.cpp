@@ -1,24 +1,15 @@
 // Command-line parsing for vigil-controller, with link extensions (DDS) in one place.
 #include "vigil/sim/options.hpp"
 
-#if defined(VIGIL_SIM_HAVE_DDS)
-#include "vigil/sim/dds_extension.hpp"
-#endif
-
 #include "vigil/core/parse_number.hpp"
+#include "vigil/sim/dds_extension.hpp"
 
 namespace vigil::sim {
 
 // ---------------------------------------------------------------------------------------
-// Link extensions: every OptionExtension is registered here (and nowhere else). The DDS link
-// (src/dds_extension.cpp) is built when common/wire exists (VIGIL_SIM_HAVE_DDS, CMakeLists).
-std::vector<OptionExtension*> link_extensions() {
-#if defined(VIGIL_SIM_HAVE_DDS)
-  return {&dds_extension()};
-#else
-  return {};
-#endif
-}
+// Link extensions: every OptionExtension is registered here (and nowhere else): the DDS link
+// (src/dds_extension.cpp).
+std::vector<OptionExtension*> link_extensions() { return {&dds_extension()}; }
 // ---------------------------------------------------------------------------------------
 
 std::string usage(std::span<OptionExtension* const> extensions) {

@@ -15,36 +15,27 @@ vigil_target_defaults(vigil-bench-merge)
 target_link_libraries(vigil-bench-merge PRIVATE nlohmann_json::nlohmann_json)
 set_target_properties(vigil-bench-merge PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
-if(TARGET vigil::geometry AND TARGET vigil::cell AND TARGET vigil_scale_cell)
-  vigil_add_bench(NAME bench_geometry SOURCES bench_geometry.cpp
-    LIBS vigil_scale_cell vigil::geometry vigil::cell fcl ccd)
-  target_include_directories(bench_geometry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/geometry)
-endif()
+vigil_add_bench(NAME bench_geometry SOURCES bench_geometry.cpp
+  LIBS vigil::scale_cell vigil::geometry vigil::cell fcl ccd)
+target_include_directories(bench_geometry PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/geometry)
 
-# Cost against cell size: generated cells (vigil_scale_cell), FCL beside, the watchdog's
+# Cost against cell size: generated cells (vigil::scale_cell), FCL beside, the watchdog's
 # per-sample work in virtual time (docs/geometry.md, "Scale").
-if(TARGET vigil_scale_cell AND TARGET vigil::watchdog AND TARGET vigil::firmware AND TARGET vigil::sim)
-  vigil_add_bench(NAME bench_scale SOURCES bench_scale.cpp
-    LIBS vigil_scale_cell vigil::watchdog vigil::firmware vigil::sim vigil::geometry vigil::cell fcl ccd)
-  target_include_directories(bench_scale PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/geometry
-                                                 ${CMAKE_CURRENT_SOURCE_DIR}/../hostlink/watchdog)
-endif()
+vigil_add_bench(NAME bench_scale SOURCES bench_scale.cpp
+  LIBS vigil::scale_cell vigil::watchdog vigil::firmware vigil::sim vigil::geometry vigil::cell fcl ccd)
+target_include_directories(bench_scale PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/geometry
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/../hostlink/watchdog)
 
 # Real-time jitter of the controller process (runs vigil-controller --duration 10).
-if(TARGET vigil-controller)
-  vigil_add_bench(NAME bench_jitter SOURCES bench_jitter.cpp LIBS nlohmann_json::nlohmann_json)
-  add_dependencies(bench_jitter vigil-controller)
-endif()
+vigil_add_bench(NAME bench_jitter SOURCES bench_jitter.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(bench_jitter vigil-controller)
 
 # Controller core step cost (ns per cycle, p50/p99): busy AUTO straight lines and jogging.
-if(TARGET vigil::firmware)
-  vigil_add_bench(NAME bench_firmware SOURCES bench_firmware.cpp LIBS vigil::firmware)
-endif()
+vigil_add_bench(NAME bench_firmware SOURCES bench_firmware.cpp LIBS vigil::firmware)
 
 # The watchdog's per-sample work over the battery's scenarios, recorded in the in-process closed
 # loop (virtual time, no DDS) and replayed (docs/watchdog.md, "Costs").
-if(TARGET vigil::watchdog AND TARGET vigil::scenario AND TARGET vigil::sim)
-  vigil_add_bench(NAME bench_watchdog SOURCES bench_watchdog.cpp
-    LIBS vigil::watchdog vigil::scenario vigil::sim vigil::firmware vigil::geometry vigil::cell vigil::wire)
-  target_include_directories(bench_watchdog PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hostlink/watchdog)
-endif()
+vigil_add_bench(NAME bench_watchdog SOURCES bench_watchdog.cpp
+  LIBS vigil::watchdog vigil::scenario vigil::sim vigil::program vigil::firmware vigil::geometry
+       vigil::cell vigil::wire)
+target_include_directories(bench_watchdog PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hostlink/watchdog)

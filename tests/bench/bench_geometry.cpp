@@ -23,6 +23,7 @@
 #include "bench_support.hpp"
 #include "fcl_oracle.hpp"
 #include "vigil/cell/cell_model.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 #include "vigil/geometry/distance.hpp"
 #include "vigil/geometry/scene.hpp"
 
@@ -216,7 +217,7 @@ SceneFixture& scene_fixture() {
   auto c = cell::load_cell(cell::reference_cell_dir());
   if (!c) return f;
   f.cell = std::move(*c);
-  auto s = Scene::from_cell(f.cell);
+  auto s = cell::scene_from_cell(f.cell);
   if (!s) return f;
   f.scene = std::move(*s);
   f.random_q =

@@ -28,11 +28,12 @@
 
 #include "bench_clock.hpp"
 #include "closed_loop.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
+#include "vigil/program/program.hpp"
 #include "vigil/scenario/runner.hpp"
 #include "vigil/scenario/scenario.hpp"
 #include "vigil/sim/params.hpp"
 #include "vigil/sim/pendant.hpp"
-#include "vigil/sim/program.hpp"
 
 namespace {
 
@@ -93,7 +94,7 @@ Workload record(const scenario::Scenario& s, const std::filesystem::path& dir) {
   w.setup = std::move(*setup);
   auto wp = watchdog::load_watchdog_params(pf, *w.setup.cell);
   auto sp = sim::load_params(pf, *w.setup.cell);
-  auto truth = geometry::Scene::from_cell(*w.setup.cell);
+  auto truth = cell::scene_from_cell(*w.setup.cell);
   if (!wp || !sp || !truth) {
     std::fprintf(stderr, "bench_watchdog: %s: params or scene did not load\n", s.name.c_str());
     return w;
@@ -105,7 +106,7 @@ Workload record(const scenario::Scenario& s, const std::filesystem::path& dir) {
   watchdog::testing::ClosedLoop loop(*w.setup.cell, *truth, w.setup.monitor.get(), cfg, delay_ns);
   sim::PendantScript script;
   if (s.input == scenario::InputKind::Program) {
-    auto prog = sim::parse_program(*input, sim::program_context(cfg));
+    auto prog = program::parse_program(*input, program::program_context(cfg));
     if (!prog || !loop.controller().load_program(prog->moves.data(), prog->moves.size())) {
       std::fprintf(stderr, "bench_watchdog: %s: program did not load\n", s.name.c_str());
       return w;

@@ -1,89 +1,23 @@
-// Zero heap allocations after init: global operator new / malloc hooks count every
-// allocation while 10,000 cycles of a busy program and of a jog sequence run.
-// Replacement allocation functions pair malloc with free on purpose.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+// Zero heap allocations after init: the allocation hook (common/harness/alloc: every operator
+// new form, and malloc & co.) counts while 10,000 cycles of a busy program and of a jog
+// sequence run.
 
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdlib>
-#include <new>
 
 #include "rig.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-void note() {
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-}  // namespace
-
-void* operator new(std::size_t n) {
-  note();
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return ::operator new(n); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
-  note();
-  return std::malloc(n ? n : 1);
-}
-void* operator new[](std::size_t n, const std::nothrow_t& t) noexcept {
-  return ::operator new(n, t);
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  note();
-  void* p = nullptr;
-  if (posix_memalign(&p, static_cast<std::size_t>(a), n ? n : 1) != 0) throw std::bad_alloc();
-  return p;
-}
-void* operator new[](std::size_t n, std::align_val_t a) { return ::operator new(n, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-
-#if !defined(VIGIL_SANITIZE) && defined(__GLIBC__)
-// malloc family too (glibc exports the __libc_ entry points); not under the sanitizers,
-// which own malloc themselves.
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t n) {
-  note();
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) {
-  note();
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) {
-  note();
-  return __libc_realloc(p, n);
-}
-}
-#endif
+#include "vigil/harness/alloc_counter.hpp"
 
 namespace vigil::firmware::test {
 namespace {
 
-struct Counting {
-  Counting() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~Counting() { g_counting = false; }
-  long count() const { return g_allocations.load(); }
+struct Counting : alloc::ThreadAllocations {
+  long count() const { return static_cast<long>(ThreadAllocations::count()); }
 };
 
 TEST(Alloc, HookCountsAllocations) {  // the hook itself works (so zero below means zero)
+  ASSERT_TRUE(alloc::hook_installed());
   Counting c;
   void* p = ::operator new(24);  // a direct call: new-expressions may be elided
   const long n = c.count();

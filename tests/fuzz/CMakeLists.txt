@@ -15,7 +15,7 @@ set(_libs_mesh_stl vigil::geometry)
 set(_seeds_mesh_stl ${_ref}/meshes/link4.stl)
 set(_libs_mesh_obj vigil::geometry)
 set(_seeds_mesh_obj)
-set(_libs_program vigil::sim)
+set(_libs_program vigil::program)
 set(_seeds_program ${_ref}/programs/*.prg ${_data}/programs/*.prg)
 set(_libs_template vigil::scenario)
 set(_seeds_template ${_ref}/scenarios/programs/*.prg ${_ref}/scenarios/pendant/*.pendant)
@@ -23,7 +23,7 @@ set(_libs_pendant vigil::sim)
 set(_seeds_pendant ${_ref}/pendant/*.pnd ${_data}/pendant/*.pnd)
 set(_libs_heartbeat vigil::sim)
 set(_seeds_heartbeat ${_ref}/pendant/*.hb)
-set(_libs_timeline vigil::wire)
+set(_libs_timeline vigil::impairment)
 set(_seeds_timeline)
 set(_libs_scenario vigil::scenario)
 set(_seeds_scenario ${_ref}/scenarios/*.yaml)
@@ -78,9 +78,8 @@ file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/targets.txt "${_targets}\n")
 
 # The hostile inputs of issue 12 against the executables (docs/fuzzing.md, "Hostile inputs").
 # Every case exits before any DDS traffic; the few that could reach a link use domain 183.
-if(NOT VIGIL_FUZZ AND TARGET vigil-controller AND TARGET vigil-watchdog AND TARGET vigil-check
-   AND TARGET vigil-scenario AND TARGET vigil-plan)
+if(NOT VIGIL_FUZZ)
   vigil_add_test(NAME test_hostile_inputs LABEL integration TIMEOUT 300 SOURCES test_hostile_inputs.cpp
     LIBS vigil::wire nlohmann_json::nlohmann_json)  # for tests/integration/process.hpp
-  add_dependencies(test_hostile_inputs vigil-controller vigil-watchdog vigil-check vigil-scenario vigil-plan)
+  add_dependencies(test_hostile_inputs vigil-check vigil-controller vigil-plan vigil-scenario vigil-watchdog)
 endif()

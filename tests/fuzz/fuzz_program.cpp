@@ -3,13 +3,13 @@
 
 #include "fuzz_support.hpp"
 #include "vigil/core/limits.hpp"
-#include "vigil/sim/program.hpp"
+#include "vigil/program/program.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace vigil;
-  static const sim::ProgramContext ctx = [] {
+  static const program::ProgramContext ctx = [] {
     const cell::CellModel& c = fuzz::reference_cell();
-    sim::ProgramContext x;
+    program::ProgramContext x;
     x.arm = &c.arm;
     x.dof = c.tree.dof;
     x.table_q_index = c.table_q_index;
@@ -28,7 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     x.max_instructions = kMaxProgramLength;
     return x;
   }();
-  auto p = sim::parse_program_text(fuzz::text(data, size), "fuzz.prg", ctx);
+  auto p = program::parse_program_text(fuzz::text(data, size), "fuzz.prg", ctx);
   if (p && p->moves.size() > kMaxProgramLength)
     fuzz::property_failed("program within kMaxProgramLength");
   return 0;

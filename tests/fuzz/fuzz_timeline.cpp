@@ -3,7 +3,7 @@
 
 #include "fuzz_support.hpp"
 #include "vigil/core/limits.hpp"
-#include "vigil/wire/impairment.hpp"
+#include "vigil/impairment/impairment.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   vigil::wire::ImpairmentPlan plan;

@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 using vigil::test::env_or;
 
 const std::string kBin = env_or("VIGIL_BIN_DIR", "build/bin");
-const fs::path kSrc = env_or("VIGIL_SOURCE_DIR", VIGIL_SOURCE_DIR);
+const fs::path kSrc = vigil::test::source_dir();
 // A hang detector, not a speed assertion: every case fails in well under a second alone.
 const std::string kTimeoutS = env_or("VIGIL_HOSTILE_TIMEOUT_S", "5");
 

@@ -1,1 +1,5 @@
-vigil_add_subdirectories(link watchdog planner check scenario)
+add_subdirectory(link)
+add_subdirectory(watchdog)
+add_subdirectory(planner)
+add_subdirectory(check)
+add_subdirectory(scenario)

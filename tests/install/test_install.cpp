@@ -16,13 +16,14 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include "vigil/test/source_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 const fs::path kBuild = VIGIL_BUILD_DIR;
-const fs::path kSource = VIGIL_SOURCE_DIR;
+const fs::path kSource = vigil::test::source_dir();
 
 struct Ran {
   int rc = -1;

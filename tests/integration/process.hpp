@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vigil/test/source_dir.hpp"
 #include "vigil/wire/codec.hpp"
 #include "vigil/wire/dds.hpp"
 
@@ -34,7 +35,6 @@ inline std::string env_or(const char* name, const std::string& fallback) {
 inline std::string bin(const std::string& name) {
   return env_or("VIGIL_BIN_DIR", "build/bin") + "/" + name;
 }
-inline fs::path source_dir() { return env_or("VIGIL_SOURCE_DIR", "."); }
 
 /// A scratch directory per test process.
 inline fs::path scratch(const std::string& name) {

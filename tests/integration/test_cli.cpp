@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include "vigil/test/source_dir.hpp"
 
 namespace {
 
@@ -22,7 +23,7 @@ std::string env_or(const char* name, const std::string& fallback) {
   return v && *v ? v : fallback;
 }
 const std::string kBin = env_or("VIGIL_BIN_DIR", "build/bin");
-const fs::path kSrc = env_or("VIGIL_SOURCE_DIR", VIGIL_SOURCE_DIR);
+const fs::path kSrc = vigil::test::source_dir();
 
 fs::path scratch() {
   const fs::path d = fs::temp_directory_path() / ("vigil_cli_" + std::to_string(::getpid()));

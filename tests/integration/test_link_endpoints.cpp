@@ -12,8 +12,8 @@
 #include <thread>
 #include <vector>
 
+#include "vigil/harness/alloc_counter.hpp"
 #include "vigil/link/watchdog_link.hpp"
-#include "vigil/sim/alloc_counter.hpp"
 #include "vigil/sim/dds_host_link.hpp"
 #include "vigil/wire/codec.hpp"
 
@@ -295,7 +295,7 @@ TEST_F(LinkEndpoints, RequestsAndMotionsAreAcknowledgedWithThePcSequence) {
 }
 
 TEST_F(LinkEndpoints, PollAndPublishAllocateNothingAfterInit) {
-  ASSERT_TRUE(sim::alloc::hook_installed());
+  ASSERT_TRUE(alloc::hook_installed());
   auto c = make_controller(
       216, {"--link-delay-ms", "20", "--link-jitter-ms", "5", "--link-duplicate", "0.1"});
   auto w = make_watchdog(216);
@@ -324,8 +324,8 @@ TEST_F(LinkEndpoints, PollAndPublishAllocateNothingAfterInit) {
     std::this_thread::sleep_until(
         std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
   }
-  const std::uint64_t before = sim::alloc::counted();
-  sim::alloc::begin_counting_this_thread();
+  const std::uint64_t before = alloc::counted();
+  alloc::begin_counting_this_thread();
   std::uint64_t heartbeats = 0;
   for (int i = 0; i < 120; ++i) {
     in.clear();
@@ -337,8 +337,8 @@ TEST_F(LinkEndpoints, PollAndPublishAllocateNothingAfterInit) {
     std::this_thread::sleep_until(
         std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next)));
   }
-  sim::alloc::end_counting_this_thread();
-  const std::uint64_t allocs = sim::alloc::counted() - before;
+  alloc::end_counting_this_thread();
+  const std::uint64_t allocs = alloc::counted() - before;
   stop = true;
   pc.join();
   EXPECT_GT(heartbeats, 30u);

@@ -11,8 +11,8 @@
 #include <cstdio>
 
 #include "process.hpp"
+#include "vigil/link_options/link_options.hpp"
 #include "vigil/scenario/runner.hpp"
-#include "vigil/wire/link_options.hpp"
 #include "vigil/wire/security.hpp"
 
 using namespace vigil::test;
@@ -26,8 +26,8 @@ constexpr std::chrono::seconds kExitTimeout{30};
 fs::path make_pki(const std::string& name) {
   const fs::path dir = scratch(name);
   fs::remove_all(dir);
-  const std::string cmd =
-      std::string(VIGIL_DEV_PKI_SCRIPT) + " --force '" + dir.string() + "' 2>/dev/null";
+  const std::string cmd = (source_dir() / "common/wire/security/make_dev_pki.sh").string() +
+                          " --force '" + dir.string() + "' 2>/dev/null";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return dir;
 }

@@ -6,8 +6,9 @@
 #include <random>
 
 #include "vigil/cell/cell_model.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 #include "vigil/geometry/scene.hpp"
-#include "vigil/sim/alloc_counter.hpp"
+#include "vigil/harness/alloc_counter.hpp"
 #include "vigil/sim/ground_truth.hpp"
 
 namespace {
@@ -85,7 +86,7 @@ TEST(GroundTruth, BoundedQueryAgreesWithExhaustiveQuery) {
   opt.exact_within_m = 0.10;
   auto gt = vigil::sim::GroundTruth::create(cell(), opt);
   ASSERT_TRUE(gt.ok()) << gt.error().message;
-  auto oracle = vigil::geometry::Scene::from_cell(cell());
+  auto oracle = vigil::cell::scene_from_cell(cell());
   ASSERT_TRUE(oracle.ok());
   vigil::geometry::ClearanceRequest req;
   req.per_pair = true;
@@ -122,19 +123,19 @@ TEST(GroundTruth, UpdateDoesNotAllocate) {
   auto gt = vigil::sim::GroundTruth::create(cell());
   ASSERT_TRUE(gt.ok());
   auto& g = **gt;
-  ASSERT_TRUE(vigil::sim::alloc::hook_installed());
+  ASSERT_TRUE(vigil::alloc::hook_installed());
   JointArray q = cell().home;
   g.update(q);  // warm-up
-  vigil::sim::alloc::begin_counting_this_thread();
-  const std::uint64_t before = vigil::sim::alloc::counted();
+  vigil::alloc::begin_counting_this_thread();
+  const std::uint64_t before = vigil::alloc::counted();
   for (int k = 0; k < 2000; ++k) {
     q[0] = 0.8 * std::sin(k * 0.01);
     q[1] = cell().home[1] + 0.6 * std::sin(k * 0.013);
     q[6] = k * 0.002;
     g.update(q);
   }
-  const std::uint64_t after = vigil::sim::alloc::counted();
-  vigil::sim::alloc::end_counting_this_thread();
+  const std::uint64_t after = vigil::alloc::counted();
+  vigil::alloc::end_counting_this_thread();
   EXPECT_EQ(after - before, 0u);
   EXPECT_EQ(g.cycles(), 2001u);
   EXPECT_GT(g.query_cost().count(), 0u);

@@ -1,8 +1,5 @@
-if(NOT TARGET vigil::sim)
-  return()
-endif()
 vigil_add_test(NAME test_sim_parsers LABEL unit
-  SOURCES test_program.cpp test_pendant.cpp test_heartbeat_script.cpp test_params.cpp
+  SOURCES test_pendant.cpp test_heartbeat_script.cpp test_params.cpp
   LIBS vigil::sim)
 vigil_add_test(NAME test_sim_loop LABEL unit
   SOURCES test_plant.cpp test_loop.cpp

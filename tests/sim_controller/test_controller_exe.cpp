@@ -14,6 +14,7 @@
 #include <thread>
 
 #include <nlohmann/json.hpp>
+#include "vigil/test/source_dir.hpp"
 
 namespace {
 
@@ -24,7 +25,7 @@ std::string env_or(const char* name, const std::string& fallback) {
   return v && *v ? v : fallback;
 }
 const std::string kBin = env_or("VIGIL_BIN_DIR", "build/bin") + "/vigil-controller";
-const fs::path kSrc = env_or("VIGIL_SOURCE_DIR", VIGIL_SOURCE_DIR);  // compile-time fallback
+const fs::path kSrc = vigil::test::source_dir();
 const fs::path kCell = kSrc / "common/cell/reference";
 const fs::path kData = kSrc / "tests/data";
 

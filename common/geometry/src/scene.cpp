@@ -1,4 +1,4 @@
-// Scene construction from a cell and the clearance query (sphere, box, exact).
+// Scene construction and the clearance query (sphere, box, exact).
 #include "vigil/geometry/scene.hpp"
 
 #include <algorithm>
@@ -10,100 +10,11 @@ namespace {
 
 using GE = GeometryResultError;
 
-Result<ConvexShape, GE> make_shape(const cell::ShapeSpec& s, Scalar margin) {
-  switch (s.kind) {
-    case cell::ShapeKind::Sphere:
-      return ConvexShape::sphere(s.radius, margin);
-    case cell::ShapeKind::Box:
-      return ConvexShape::box(s.size, margin);
-    case cell::ShapeKind::Cylinder:
-      return ConvexShape::cylinder(s.radius, s.length, margin);
-    case cell::ShapeKind::Capsule:
-      return ConvexShape::capsule(s.radius, s.length, margin);
-    case cell::ShapeKind::Cone:
-      return ConvexShape::cone(s.radius, s.radius_top, s.length, margin);
-    case cell::ShapeKind::Mesh:
-      return ConvexShape::from_mesh_file(s.mesh_file, s.mesh_scale, margin);
-  }
-  return GE{GeometryError::InvalidShape, "unknown shape kind"};
-}
-
 bool valid_thresholds(Scalar lo, Scalar hi) {
   return std::isfinite(lo) && std::isfinite(hi) && lo <= hi;
 }
 
 }  // namespace
-
-Result<Scene, GE> Scene::from_cell(const cell::CellModel& cell, const SceneOptions& options) {
-  Scene scene;
-  scene.options_ = options;
-  scene.tree_ = cell.tree;
-  const std::size_t links = std::max(cell.links.size(), cell.tree.link_count);
-  if (links > kMaxLinks) {
-    return GE{GeometryError::BadLink,
-              "cell has " + std::to_string(links) + " links, limit " + std::to_string(kMaxLinks)};
-  }
-  scene.link_names_.resize(links);
-  for (std::size_t i = 0; i < cell.links.size(); ++i) scene.link_names_[i] = cell.links[i].name;
-
-  // Rigid groups: follow fixed joints towards the root. Bodies of one group never move
-  // relative to each other; group 0 is the world.
-  std::vector<int> parent(links, -1);
-  std::vector<bool> fixed_joint(links, true);
-  for (const auto& j : cell.tree.joints) {
-    if (j.child_link < 0 || static_cast<std::size_t>(j.child_link) >= links) continue;
-    parent[static_cast<std::size_t>(j.child_link)] = j.parent_link;
-    fixed_joint[static_cast<std::size_t>(j.child_link)] = j.type == kinematics::JointType::Fixed;
-  }
-  std::vector<int> root(links, 0);
-  for (std::size_t i = 0; i < links; ++i) {
-    int l = static_cast<int>(i);
-    for (std::size_t guard = 0; guard <= links && l > 0; ++guard) {
-      if (!fixed_joint[static_cast<std::size_t>(l)] || parent[static_cast<std::size_t>(l)] < 0)
-        break;
-      l = parent[static_cast<std::size_t>(l)];
-    }
-    root[i] = std::max(l, 0);
-  }
-
-  for (std::size_t li = 0; li < cell.links.size(); ++li) {
-    const auto& link = cell.links[li];
-    for (std::size_t k = 0; k < link.collision.size(); ++k) {
-      const auto& spec = link.collision[k];
-      const std::string name =
-          link.name + "/" + (spec.name.empty() ? std::to_string(k) : spec.name);
-      auto shape = make_shape(spec, options.margin);
-      if (!shape) return GE{shape.error().code, "link '" + name + "': " + shape.error().message};
-      if (!shape->valid()) {
-        return GE{GeometryError::InvalidShape, "link '" + name + "': invalid " +
-                                                   std::string(to_string(shape->kind())) +
-                                                   " dimensions"};
-      }
-      auto b = scene.add_body(name, static_cast<int>(li), std::move(*shape), spec.T_link_shape,
-                              root[li] != 0);
-      if (!b) return b.error();
-    }
-  }
-  for (std::size_t i = 0; i < scene.bodies_.size(); ++i) {
-    for (std::size_t j = i + 1; j < scene.bodies_.size(); ++j) {
-      const int la = scene.bodies_[i].link, lb = scene.bodies_[j].link;
-      const int ra = root[static_cast<std::size_t>(la)], rb = root[static_cast<std::size_t>(lb)];
-      if (ra == rb) continue;
-      // Parent/child links (MoveIt's "Adjacent") and the SRDF list, from the model's data.
-      const bool adjacent =
-          parent[static_cast<std::size_t>(la)] == lb || parent[static_cast<std::size_t>(lb)] == la;
-      if (adjacent) continue;
-      const bool disabled =
-          std::any_of(cell.disabled_pairs.begin(), cell.disabled_pairs.end(), [&](const auto& d) {
-            return (d.first == la && d.second == lb) || (d.first == lb && d.second == la);
-          });
-      if (disabled) continue;
-      auto p = scene.add_pair(static_cast<int>(i), static_cast<int>(j));
-      if (!p) return p.error();
-    }
-  }
-  return scene;
-}
 
 Result<int, GE> Scene::add_body(std::string name, int link, ConvexShape shape,
                                 const Iso3& T_link_body, bool moving) {

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 #include "vigil/core/limits.hpp"
 #include "vigil/core/parse_number.hpp"
 #include "vigil/geometry/distance.hpp"
@@ -183,7 +184,7 @@ int run_cell(const Options& o) {
   if (!fingerprint) return fail(fingerprint.error().message);
   SceneOptions so;
   so.margin = o.margin_m;
-  auto scene = Scene::from_cell(*cell, so);
+  auto scene = cell::scene_from_cell(*cell, so);
   if (!scene) return fail(scene.error().message);
   if (wd) {
     scene->set_all_thresholds(wd->default_d_low_m, wd->default_d_high_m);

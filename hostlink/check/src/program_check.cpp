@@ -21,12 +21,12 @@
 #include "vigil/core/parse_number.hpp"
 #include "vigil/core/text_file.hpp"
 #include "vigil/firmware/controller.hpp"
+#include "vigil/program/program.hpp"
 #include "vigil/scenario/template.hpp"
 #include "vigil/sim/dds_state_encoding.hpp"
 #include "vigil/sim/options.hpp"
 #include "vigil/sim/params.hpp"
 #include "vigil/sim/plant.hpp"
-#include "vigil/sim/program.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
 
 namespace {
@@ -156,7 +156,7 @@ int run(int argc, char** argv) {
   if (!fingerprint) return input_error(fingerprint.error().message);
   const firmware::ControllerConfig& cfg = sim_params->controller;
   // The controller's own program context (limits and start pose from its parameters).
-  const sim::ProgramContext ctx = sim::program_context(cfg);
+  const program::ProgramContext ctx = program::program_context(cfg);
   auto read = read_text_file(file, kMaxProgramFileBytes);
   if (!read) return input_error(read.error().message);
   std::string text = std::move(read).value();
@@ -166,7 +166,7 @@ int run(int argc, char** argv) {
     if (!rendered) return input_error(rendered.error().message);
     text = std::move(*rendered);
   }
-  auto prog = sim::parse_program_text(text, file, ctx);
+  auto prog = program::parse_program_text(text, file, ctx);
   if (!prog) return input_error(prog.error().message);
   if (!json) {
     std::printf("cell %s (fingerprint %s), params %s\n", cell_dir.c_str(),

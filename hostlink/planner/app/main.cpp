@@ -16,6 +16,7 @@
 
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 #include "vigil/core/parse_number.hpp"
 #include "vigil/geometry/scene.hpp"
 #include "vigil/planner/map_image.hpp"
@@ -353,7 +354,7 @@ int main(int argc, char** argv) {
   auto geo = CellGeometry::from_cell(*cell, cfg.part_link);
   if (!geo) fail(kExitBadInput, geo.error().message);
 
-  auto scene = geometry::Scene::from_cell(*cell);
+  auto scene = cell::scene_from_cell(*cell);
   if (!scene) fail(kExitBadInput, "scene: " + scene.error().message);
   scene->set_all_thresholds(cfg.d_low_m, cfg.d_high_m);
   for (const PairThreshold& t : cfg.pairs) {

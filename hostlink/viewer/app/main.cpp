@@ -9,9 +9,9 @@
 
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/core/parse_number.hpp"
+#include "vigil/link_options/link_options.hpp"
 #include "vigil/viewer/feed.hpp"
 #include "vigil/viewer/server.hpp"
-#include "vigil/wire/link_options.hpp"
 
 namespace {
 

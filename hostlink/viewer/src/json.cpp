@@ -1,5 +1,6 @@
 // JSON for the page: state, diagnostics, cell, witness points.
 #include "vigil/viewer/json.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -169,7 +170,7 @@ nlohmann::json cell_json(const cell::CellModel& cell,
 }
 
 Witness::Witness(const cell::CellModel& cell) {
-  auto scene = geometry::Scene::from_cell(cell);
+  auto scene = cell::scene_from_cell(cell);
   if (!scene) {
     error_ = scene.error().message;
     return;

@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "vigil/core/parse_number.hpp"
+#include "vigil/link_options/link_options.hpp"
 #include "vigil/watchdog/monitor.hpp"
 #include "vigil/watchdog/runtime.hpp"
-#include "vigil/wire/link_options.hpp"
 
 namespace {
 

@@ -1,5 +1,6 @@
 // PredictiveMonitor: prediction -> swept check -> decision, per state sample.
 #include "vigil/watchdog/predictive_monitor.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -631,7 +632,7 @@ Result<PredictiveSetup, Error<MonitorError>> make_predictive(
   s.cell = std::make_unique<cell::CellModel>(std::move(cell.value()));
   auto params = load_watchdog_params(params_file, *s.cell);
   if (!params) return Error<MonitorError>{MonitorError::LoadFailed, params.error().message};
-  auto scene = geometry::Scene::from_cell(*s.cell);
+  auto scene = cell::scene_from_cell(*s.cell);
   if (!scene) return Error<MonitorError>{MonitorError::LoadFailed, scene.error().message};
   s.scene = std::make_unique<geometry::Scene>(std::move(scene.value()));
   s.scene->set_all_thresholds(params->default_d_low_m, params->default_d_high_m);

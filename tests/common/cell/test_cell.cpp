@@ -17,13 +17,13 @@
 
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/core/data_dir.hpp"
+#include "vigil/test/source_dir.hpp"
 
 namespace vigil::cell {
 namespace {
 
-const std::filesystem::path kData = std::filesystem::path(VIGIL_SOURCE_DIR) / "tests/data/cell";
-const std::filesystem::path kReference =
-    std::filesystem::path(VIGIL_SOURCE_DIR) / "common/cell/reference";
+const std::filesystem::path kData = vigil::test::source_dir() / "tests/data/cell";
+const std::filesystem::path kReference = vigil::test::source_dir() / "common/cell/reference";
 
 const CellModel& reference() {
   static const CellModel cell = [] {

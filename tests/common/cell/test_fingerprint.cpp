@@ -11,12 +11,13 @@
 #include <gtest/gtest.h>
 
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/test/source_dir.hpp"
 
 namespace vigil::cell {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kReference = fs::path(VIGIL_SOURCE_DIR) / "common/cell/reference";
+const fs::path kReference = vigil::test::source_dir() / "common/cell/reference";
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -2,31 +2,17 @@
 // reference cell against FCL.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 #include <random>
 #include <set>
 
 #include "fcl_oracle.hpp"
 #include "test_support.hpp"
 #include "vigil/cell/cell_model.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 #include "vigil/geometry/scene.hpp"
-
-// Allocation counter for the whole binary (the query path must not allocate). GCC cannot see
-// that the replaced new and delete pair up through malloc/free.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "vigil/harness/alloc_counter.hpp"
 
 namespace vigil::geometry {
 namespace {
@@ -107,7 +93,7 @@ std::vector<DistanceResult> brute_force(const Scene& s, const kinematics::LinkPo
 }
 
 TEST(SceneBuild, PairListSkipsSameLinkAdjacentDisabledAndRigid) {
-  auto scene = Scene::from_cell(toy_cell());
+  auto scene = cell::scene_from_cell(toy_cell());
   ASSERT_TRUE(scene) << scene.error().message;
   EXPECT_EQ(scene->body_count(), 6u);
   std::set<std::pair<int, int>> links;
@@ -136,7 +122,7 @@ TEST(SceneBuild, PairListSkipsSameLinkAdjacentDisabledAndRigid) {
 }
 
 TEST(SceneQuery, MatchesBruteForceAndKeepsItsPromises) {
-  auto scene = Scene::from_cell(toy_cell());
+  auto scene = cell::scene_from_cell(toy_cell());
   ASSERT_TRUE(scene);
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<Scalar> u(-kPi, kPi);
@@ -191,7 +177,7 @@ TEST(SceneQuery, MatchesBruteForceAndKeepsItsPromises) {
 }
 
 TEST(SceneQuery, PerPairSkipBeyondAndStopBelow) {
-  auto scene = Scene::from_cell(toy_cell());
+  auto scene = cell::scene_from_cell(toy_cell());
   ASSERT_TRUE(scene);
   JointArray q{};
   q[0] = 0.0;
@@ -222,7 +208,7 @@ TEST(SceneQuery, PerPairSkipBeyondAndStopBelow) {
 }
 
 TEST(SceneQuery, FailedQueryCountsAsCollision) {
-  auto scene = Scene::from_cell(toy_cell());
+  auto scene = cell::scene_from_cell(toy_cell());
   ASSERT_TRUE(scene);
   ClearanceRequest req;
   req.distance.max_iterations = 1;
@@ -239,14 +225,15 @@ TEST(SceneQuery, FailedQueryCountsAsCollision) {
 }
 
 TEST(SceneQuery, LinkPosesAndJointValuesAgreeAndNoHeap) {
-  auto scene = Scene::from_cell(toy_cell());
+  auto scene = cell::scene_from_cell(toy_cell());
   ASSERT_TRUE(scene);
   ClearanceRequest req;
   ClearanceResult a, b;
   std::mt19937_64 rng(22);
   std::uniform_real_distribution<Scalar> u(-kPi, kPi);
   kinematics::LinkPoses P;
-  const long before = g_allocations.load();
+  ASSERT_TRUE(alloc::hook_installed());
+  alloc::ThreadAllocations allocations;
   for (int i = 0; i < 500; ++i) {
     JointArray q{};
     q[0] = u(rng);
@@ -259,11 +246,11 @@ TEST(SceneQuery, LinkPosesAndJointValuesAgreeAndNoHeap) {
       break;
     }
   }
-  EXPECT_EQ(g_allocations.load() - before, 0) << "the query path allocated";
+  EXPECT_EQ(allocations.count(), 0u) << "the query path allocated";
 }
 
 TEST(SceneThresholds, SetAndRejectBadValues) {
-  auto scene = Scene::from_cell(toy_cell());
+  auto scene = cell::scene_from_cell(toy_cell());
   ASSERT_TRUE(scene);
   EXPECT_TRUE(scene->set_link_pair_thresholds("tool", "obstacle", 0.02, 0.05));
   bool seen = false;
@@ -293,14 +280,14 @@ TEST(SceneBuild, ErrorsNameTheLink) {
   m.mesh_file = "/nonexistent/arm.stl";
   m.name = "arm_mesh";
   c.links[2].collision.push_back(m);
-  auto s = Scene::from_cell(c);
+  auto s = cell::scene_from_cell(c);
   ASSERT_FALSE(s);
   EXPECT_EQ(s.error().code, GeometryError::FileNotFound);
   EXPECT_NE(s.error().message.find("l2/arm_mesh"), std::string::npos) << s.error().message;
   EXPECT_NE(s.error().message.find("/nonexistent/arm.stl"), std::string::npos);
   auto c2 = toy_cell();
   c2.links[1].collision[0].radius = -1.0;
-  auto s2 = Scene::from_cell(c2);
+  auto s2 = cell::scene_from_cell(c2);
   ASSERT_FALSE(s2);
   EXPECT_EQ(s2.error().code, GeometryError::InvalidShape);
   Scene manual;
@@ -344,7 +331,7 @@ class ReferenceCell : public ::testing::Test {
 cell::CellModel* ReferenceCell::cell_ = nullptr;
 
 TEST_F(ReferenceCell, MeshesBecomeHullsAndPairsFollowTheSrdf) {
-  auto scene = Scene::from_cell(*cell_);
+  auto scene = cell::scene_from_cell(*cell_);
   ASSERT_TRUE(scene) << scene.error().message;
   int hulls = 0;
   for (const auto& b : scene->bodies()) {
@@ -363,7 +350,7 @@ TEST_F(ReferenceCell, MeshesBecomeHullsAndPairsFollowTheSrdf) {
 }
 
 TEST_F(ReferenceCell, ClearanceAgreesWithBruteForceAndFcl) {
-  auto scene = Scene::from_cell(*cell_);
+  auto scene = cell::scene_from_cell(*cell_);
   ASSERT_TRUE(scene);
   std::vector<std::shared_ptr<fcl::CollisionGeometryd>> geoms;
   for (const auto& b : scene->bodies()) geoms.push_back(oracle::to_fcl(b.shape));
@@ -416,7 +403,7 @@ TEST_F(ReferenceCell, ClearanceAgreesWithBruteForceAndFcl) {
 
 TEST_F(ReferenceCell, RandomMeshBodiesPairwiseAgainstFcl) {
   // Every hull body of the cell against every other, random relative poses.
-  auto scene = Scene::from_cell(*cell_);
+  auto scene = cell::scene_from_cell(*cell_);
   ASSERT_TRUE(scene);
   std::vector<int> hulls;
   for (std::size_t i = 0; i < scene->body_count(); ++i) {

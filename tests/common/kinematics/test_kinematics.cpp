@@ -1,27 +1,14 @@
 // Forward kinematics against hand-computed DH poses, IK round trips, singular and unreachable
 // poses, Jacobian against finite differences, Tree FK against the DH chain.
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "vigil/harness/alloc_counter.hpp"
 #include "vigil/kinematics/arm.hpp"
 #include "vigil/kinematics/tree.hpp"
-
-// Counts heap allocations (the real-time calls must make none). GCC 12 flags the malloc/free
-// pair of a replaced global operator new/delete as mismatched once inlined: a false positive.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace vigil::kinematics {
 namespace {
@@ -447,8 +434,9 @@ TEST(ArmKinematics, NoHeapAllocationInRealTimeCalls) {
   for (int i = 0; i < 200; ++i) qs.push_back(random_q(rng, k));
   Tree t = dh_tree(k);
   LinkPoses poses;
-  const long before = g_allocations.load();
+  ASSERT_TRUE(alloc::hook_installed());
   Scalar sink = 0;
+  alloc::ThreadAllocations allocations;
   for (const ArmJoints& q : qs) {
     const Iso3 T = k.tool_pose(q);
     const IkSolutions s = k.solve(T);
@@ -460,13 +448,13 @@ TEST(ArmKinematics, NoHeapAllocationInRealTimeCalls) {
     t.forward(qa, poses);
     sink += poses[8](0, 3);
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(allocations.count(), 0u);
   EXPECT_TRUE(std::isfinite(sink));
-  // The hook does count (so the zero above means something).
-  const long probe_before = g_allocations.load();
+  // The hook does count (so the zero above means something; every form: test_alloc_hook).
+  const std::uint64_t probe_before = allocations.count();
   void* raw = ::operator new(sizeof(ArmJoints));  // a direct call is never elided
   ::operator delete(raw);
-  EXPECT_EQ(g_allocations.load() - probe_before, 1);
+  EXPECT_EQ(allocations.count() - probe_before, 1u);
 }
 
 TEST(IkStatusNames, AllNamed) {

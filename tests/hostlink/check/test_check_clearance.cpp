@@ -8,6 +8,7 @@
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include "vigil/test/source_dir.hpp"
 
 namespace {
 
@@ -169,7 +170,7 @@ TEST(CheckClearance, ErrorsAreClearAndNonZero) {
 
 namespace {
 
-const fs::path kCellDir = fs::path(VIGIL_SOURCE_DIR) / "common/cell/reference";
+const fs::path kCellDir = vigil::test::source_dir() / "common/cell/reference";
 
 TEST(CheckClearance, UsesTheWatchdogThresholdsOfTheParamsFile) {
   // Reference params: probe/table_top d_low 20 mm (watchdog: section), not the scene's 10 mm.

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <thread>
 
+#include "vigil/test/source_dir.hpp"
 #include "vigil/wire/codec.hpp"
 #include "vigil/wire/dds.hpp"
 
@@ -117,7 +118,8 @@ TEST_F(DdsLayer, ConfigPrecedenceFileThenEnvironmentThenLoopback) {
   ASSERT_TRUE(env.ok());
   EXPECT_EQ(env->source, DdsConfigSource::Environment);
   EXPECT_EQ(env->xml, "file:///somewhere/cyclone.xml");
-  auto file = resolve_config(VIGIL_LOOPBACK_CONFIG_FILE);
+  auto file =
+      resolve_config((vigil::test::source_dir() / "common/wire/cyclonedds-loopback.xml").string());
   ASSERT_TRUE(file.ok());
   EXPECT_EQ(file->source, DdsConfigSource::File) << "--dds-config wins over CYCLONEDDS_URI";
   unsetenv("CYCLONEDDS_URI");
@@ -130,7 +132,7 @@ TEST_F(DdsLayer, ShippedConfigIsLoopbackOnlyWithoutMulticast) {
   EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\""), std::string::npos);
   EXPECT_NE(xml.find("<ParticipantIndex>auto</ParticipantIndex>"), std::string::npos);
   // The compiled-in copy is the file in the tree.
-  std::ifstream in(VIGIL_LOOPBACK_CONFIG_FILE);
+  std::ifstream in(vigil::test::source_dir() / "common/wire/cyclonedds-loopback.xml");
   std::stringstream ss;
   ss << in.rdbuf();
   EXPECT_EQ(ss.str(), xml);

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <vector>
 
-#include "vigil/wire/impairment.hpp"
-#include "vigil/wire/link_options.hpp"
+#include "vigil/impairment/impairment.hpp"
+#include "vigil/link_options/link_options.hpp"
 
 using namespace vigil;
 using namespace vigil::wire;

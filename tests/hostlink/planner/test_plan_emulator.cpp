@@ -14,8 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "vigil/cell/cell_model.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 #include "vigil/geometry/scene.hpp"
-#include "vigil/sim/program.hpp"
+#include "vigil/program/program.hpp"
 
 namespace fs = std::filesystem;
 
@@ -60,7 +61,7 @@ TEST(PlanEmulator, DefaultScanRunsWithZeroContacts) {
   // 2. The emulator's parser reads it, move for move.
   auto cell = cell::load_cell(cell::reference_cell_dir());
   ASSERT_TRUE(cell.ok()) << cell.error().message;
-  sim::ProgramContext ctx;
+  program::ProgramContext ctx;
   ctx.arm = &cell->arm;
   ctx.dof = 7;
   ctx.table_q_index = cell->table_q_index;
@@ -72,16 +73,14 @@ TEST(PlanEmulator, DefaultScanRunsWithZeroContacts) {
   }
   ctx.initial_q_rad = cell->home;
   ctx.max_instructions = kMaxProgramLength;
-  auto program = sim::parse_program(prg, ctx);
+  auto program = program::parse_program(prg, ctx);
   ASSERT_TRUE(program.ok()) << program.error().message;
   EXPECT_EQ(program->moves.size(), s["program_moves"].get<std::size_t>());
 
-#ifdef VIGIL_HAVE_CHECK
   // 2b. The watchdog's pre-motion check (swept, its own thresholds) accepts every move.
   const std::string check_cmd = bin("vigil-check").string() + " program " + prg.string() + " > " +
                                 (dir / "check.log").string() + " 2>&1";
   EXPECT_EQ(run(check_cmd), 0) << check_cmd << " (see " << (dir / "check.log") << ")";
-#endif
 
   // 3. Run in virtual time with the ground-truth contact counter.
   const std::string run_cmd = bin("vigil-controller").string() + " --virtual-time --program " +
@@ -96,7 +95,7 @@ TEST(PlanEmulator, DefaultScanRunsWithZeroContacts) {
   EXPECT_GT(r["min_true_clearance_mm"].get<double>(), 0.0);
 
   // 4. Our own check of the executed trace: every cycle's joints, Scene clearance > 0.
-  auto scene = geometry::Scene::from_cell(*cell);
+  auto scene = cell::scene_from_cell(*cell);
   ASSERT_TRUE(scene.ok()) << scene.error().message;
   std::ifstream trace(dir / "trace.csv");
   std::string line;

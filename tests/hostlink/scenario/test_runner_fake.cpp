@@ -1,4 +1,4 @@
-// The runner's orchestration, against stand-in executables (fixtures/fake-bin): command
+// The runner's orchestration, against stand-in executables (tests/harness/fake-bin): command
 // lines, watchdog shutdown, faults, timeouts and shared baselines. No DDS involved.
 #include <gtest/gtest.h>
 
@@ -8,6 +8,7 @@
 
 #include "test_util.hpp"
 #include "vigil/scenario/runner.hpp"
+#include "vigil/test/source_dir.hpp"
 
 namespace vs = vigil::scenario;
 using vs::testing::slurp;
@@ -15,7 +16,7 @@ using vs::testing::TempDir;
 
 namespace {
 
-const std::filesystem::path kFakeBin = std::filesystem::path(VIGIL_SCENARIO_FIXTURES) / "fake-bin";
+const std::filesystem::path kFakeBin = vigil::test::source_dir() / "tests/harness/fake-bin";
 
 vs::RunnerOptions options(const TempDir& d) {
   vs::RunnerOptions o;

@@ -1,7 +1,7 @@
-// The battery page (summary_html) from a real battery of stand-in executables (fixtures/fake-bin):
-// one row per scenario, every link resolves to a file that exists (the page written in another
-// folder than the runs), the sort and filter script and the replay commands are there, no
-// resource is fetched from outside the page.
+// The battery page (summary_html) from a real battery of stand-in executables
+// (tests/harness/fake-bin): one row per scenario, every link resolves to a file that exists (the
+// page written in another folder than the runs), the sort and filter script and the replay commands
+// are there, no resource is fetched from outside the page.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -11,6 +11,7 @@
 
 #include "test_util.hpp"
 #include "vigil/scenario/runner.hpp"
+#include "vigil/test/source_dir.hpp"
 
 namespace vs = vigil::scenario;
 using vs::testing::slurp;
@@ -18,7 +19,7 @@ using vs::testing::TempDir;
 
 namespace {
 
-const std::filesystem::path kFakeBin = std::filesystem::path(VIGIL_SCENARIO_FIXTURES) / "fake-bin";
+const std::filesystem::path kFakeBin = vigil::test::source_dir() / "tests/harness/fake-bin";
 
 /// Percent-decoding of an href path (the page encodes spaces and the like).
 std::string url_decode(const std::string& s) {

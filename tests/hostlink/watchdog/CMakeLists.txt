@@ -1,22 +1,14 @@
 # Watchdog prediction and decision: fast unit tests (virtual time, in-process firmware).
-if(NOT TARGET vigil::watchdog OR NOT TARGET vigil::kinematics)
-  return()
-endif()
 vigil_add_test(NAME test_watchdog_prediction LABEL unit
   SOURCES test_jog_identifier.cpp test_swept_check.cpp test_decision.cpp test_action_sender.cpp test_link_health.cpp
   LIBS vigil::watchdog vigil::kinematics)
-if(TARGET vigil::firmware AND TARGET vigil::geometry AND TARGET vigil::sim)
-  get_target_property(_wd_fw_type vigil_firmware TYPE)
-  if(NOT _wd_fw_type STREQUAL "INTERFACE_LIBRARY")
-    vigil_add_test(NAME test_watchdog_loop LABEL unit
-      SOURCES test_closed_loop.cpp test_motion_bound.cpp
-      LIBS vigil::watchdog vigil::firmware vigil::sim vigil::geometry vigil::cell)
-    # jog_eval: prints the identification tables of docs/reports/jog-identification.md.
-    add_executable(jog_eval jog_eval.cpp)
-    target_link_libraries(jog_eval PRIVATE vigil::watchdog vigil::firmware vigil::sim vigil::geometry vigil::cell)
-    vigil_target_defaults(jog_eval)
-    set_target_properties(jog_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-  endif()
-endif()
+vigil_add_test(NAME test_watchdog_loop LABEL unit
+  SOURCES test_closed_loop.cpp test_motion_bound.cpp
+  LIBS vigil::watchdog vigil::firmware vigil::sim vigil::geometry vigil::cell)
+# jog_eval: prints the identification tables of docs/reports/jog-identification.md.
+add_executable(jog_eval jog_eval.cpp)
+target_link_libraries(jog_eval PRIVATE vigil::watchdog vigil::firmware vigil::sim vigil::geometry vigil::cell)
+vigil_target_defaults(jog_eval)
+set_target_properties(jog_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 # sd_notify of the systemd service against a test NOTIFY_SOCKET (docs/install.md).
 vigil_add_test(NAME test_service_notify LABEL unit SOURCES test_service_notify.cpp LIBS vigil::watchdog)

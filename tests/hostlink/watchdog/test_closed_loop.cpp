@@ -10,6 +10,7 @@
 
 #include "closed_loop.hpp"
 #include "test_oracles.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 
 namespace vigil::watchdog {
 namespace {
@@ -30,8 +31,8 @@ struct World {
     auto p = load_watchdog_params_text(testing::kLoopParams, "<loop params>", cell);
     if (!p) ADD_FAILURE() << p.error().message;
     params = p.value();
-    scene = std::make_unique<geometry::Scene>(std::move(geometry::Scene::from_cell(cell).value()));
-    truth = std::make_unique<geometry::Scene>(std::move(geometry::Scene::from_cell(cell).value()));
+    scene = std::make_unique<geometry::Scene>(std::move(cell::scene_from_cell(cell).value()));
+    truth = std::make_unique<geometry::Scene>(std::move(cell::scene_from_cell(cell).value()));
     scene->set_all_thresholds(params.default_d_low_m, params.default_d_high_m);
     for (const auto& t : params.pairs)
       EXPECT_TRUE(scene->set_link_pair_thresholds(t.link_a, t.link_b, t.d_low_m, t.d_high_m).ok());

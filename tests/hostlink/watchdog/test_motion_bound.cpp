@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "vigil/cell/cell_model.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 #include "vigil/geometry/scene.hpp"
 #include "vigil/watchdog/scene_oracle.hpp"
 #include "vigil/watchdog/swept_check.hpp"
@@ -25,7 +26,7 @@ struct Cell {
     auto c = cell::load_cell(cell::reference_cell_dir());
     if (!c) ADD_FAILURE() << c.error().message;
     model = std::move(c.value());
-    scene = std::make_unique<geometry::Scene>(std::move(geometry::Scene::from_cell(model).value()));
+    scene = std::make_unique<geometry::Scene>(std::move(cell::scene_from_cell(model).value()));
   }
 };
 

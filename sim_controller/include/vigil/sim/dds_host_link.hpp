@@ -12,10 +12,10 @@
 
 #include "vigil/core/limits.hpp"
 #include "vigil/core/result.hpp"
+#include "vigil/impairment/impairment.hpp"
+#include "vigil/link_options/link_options.hpp"
 #include "vigil/sim/host_link.hpp"
 #include "vigil/wire/dds.hpp"
-#include "vigil/wire/impairment.hpp"
-#include "vigil/wire/link_options.hpp"
 #include "vigil/wire/messages.hpp"
 
 namespace vigil::sim {

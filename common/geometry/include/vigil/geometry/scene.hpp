@@ -3,7 +3,7 @@
 // Usage (the watchdog, the planner and the emulator's ground truth do this):
 //
 //   auto cell = vigil::cell::load_cell(vigil::cell::reference_cell_dir());
-//   auto scene = vigil::geometry::Scene::from_cell(*cell);        // once, at init (heap here)
+//   auto scene = vigil::cell::scene_from_cell(*cell);             // once, at init (heap here)
 //   if (!scene) { /* scene.error().message names the link / mesh */ }
 //   scene->set_link_pair_thresholds("probe", "table_top", 0.020, 0.050);  // d_low, d_high, m
 //   vigil::geometry::ClearanceRequest req;                         // defaults: min + d_low pairs
@@ -22,7 +22,6 @@
 #include <string>
 #include <vector>
 
-#include "vigil/cell/cell_model.hpp"
 #include "vigil/core/fixed_vector.hpp"
 #include "vigil/core/limits.hpp"
 #include "vigil/core/result.hpp"
@@ -96,14 +95,14 @@ struct SceneOptions {
 class Scene {
  public:
   Scene() = default;
+  /// New pairs take their thresholds from the options (a cell's scene: cell::scene_from_cell).
+  explicit Scene(const SceneOptions& options) : options_(options) {}
 
-  /// All collision elements of the cell (meshes become hulls), pairs without same-link,
-  /// adjacent-link, SRDF-disabled and rigidly-connected pairs.
-  static Result<Scene, GeometryResultError> from_cell(const cell::CellModel& cell,
-                                                      const SceneOptions& options = {});
-
-  // Manual construction (tests, tools). add_pair after all bodies.
+  // Construction (cell::scene_from_cell, tests, tools). add_pair after all bodies.
   void set_tree(const kinematics::Tree& tree) { tree_ = tree; }
+  /// Link names by link index (pair names and set_link_pair_thresholds use them).
+  void set_link_names(std::vector<std::string> names) { link_names_ = std::move(names); }
+  [[nodiscard]] const SceneOptions& options() const noexcept { return options_; }
   Result<int, GeometryResultError> add_body(std::string name, int link, ConvexShape shape,
                                             const Iso3& T_link_body = Iso3::Identity(),
                                             bool moving = true);

@@ -10,10 +10,10 @@
 
 #include "vigil/core/histogram.hpp"
 #include "vigil/core/result.hpp"
+#include "vigil/impairment/impairment.hpp"
 #include "vigil/link/link_stats.hpp"
+#include "vigil/link_options/link_options.hpp"
 #include "vigil/wire/dds.hpp"
-#include "vigil/wire/impairment.hpp"
-#include "vigil/wire/link_options.hpp"
 #include "vigil/wire/messages.hpp"
 #include "vigil/wire/sequence.hpp"
 

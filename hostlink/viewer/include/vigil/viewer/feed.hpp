@@ -12,8 +12,8 @@
 
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/core/result.hpp"
+#include "vigil/link_options/link_options.hpp"
 #include "vigil/viewer/json.hpp"
-#include "vigil/wire/link_options.hpp"
 
 namespace vigil::viewer {
 

@@ -1,12 +1,12 @@
 // V+-like program parser: SPEED, ACCEL, MOVE/MOVES to #PPOINT/TRANS targets, DELAY.
-#include "vigil/sim/program.hpp"
+#include "vigil/program/program.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "text_util.hpp"
+#include "vigil/program/line_text.hpp"
 
-namespace vigil::sim {
+namespace vigil::program {
 
 const char* to_string(ProgramError e) noexcept {
   switch (e) {
@@ -319,4 +319,4 @@ Result<Program, Error<ProgramError>> parse_program(const std::filesystem::path& 
   return r;
 }
 
-}  // namespace vigil::sim
+}  // namespace vigil::program

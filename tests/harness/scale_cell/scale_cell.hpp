@@ -29,7 +29,7 @@ inline constexpr int kMaxScaleRobots = 4;
 
 struct ScaleCell {
   cell::CellModel cell;  ///< the reference cell plus the arm copies (links "r<k>_<name>")
-  Scene scene;           ///< every pair (Scene::from_cell rules), generated bodies on the world
+  Scene scene;  ///< every pair (cell::scene_from_cell rules), generated bodies on the world
   /// Per body: the robot whose MOVING part it is (1..robots; the rotary table counts for robot
   /// 1, whose cell it is), 0 for bodies fixed to the world (robot pedestals included).
   std::vector<int> robot_of_body;
@@ -38,7 +38,7 @@ struct ScaleCell {
 
 /// Builds the cell: deterministic for a spec. The static bodies keep out of every arm's reach
 /// (the first kMaxScaleRobots bases, whatever `robots` is), so each spec has the same obstacles.
-/// robot = 0: every pair (Scene::from_cell rules). robot = k (1..robots): only the pairs one
+/// robot = 0: every pair (cell::scene_from_cell rules). robot = k (1..robots): only the pairs one
 /// watchdog of robot k guards, those with a moving body of robot k (robot-robot pairs are then
 /// in both robots' scenes); several of these in one process are one watchdog per robot.
 /// Error text when the spec is out of range or the capacities (kMaxLinks, kMaxBodies,

@@ -7,7 +7,7 @@
 #include <span>
 #include <string>
 
-#include "vigil/wire/impairment.hpp"
+#include "vigil/impairment/impairment.hpp"
 #include "vigil/wire/security.hpp"
 
 namespace vigil::wire {

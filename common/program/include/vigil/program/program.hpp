@@ -13,7 +13,7 @@
 #include "vigil/firmware/types.hpp"
 #include "vigil/kinematics/arm.hpp"
 
-namespace vigil::sim {
+namespace vigil::program {
 
 enum class ProgramError : std::uint8_t {
   FileNotFound,
@@ -65,4 +65,4 @@ Result<Program, Error<ProgramError>> parse_program_text(const std::string& text,
 Iso3 trans_to_pose(Scalar x_mm, Scalar y_mm, Scalar z_mm, Scalar yaw_deg, Scalar pitch_deg,
                    Scalar roll_deg) noexcept;
 
-}  // namespace vigil::sim
+}  // namespace vigil::program

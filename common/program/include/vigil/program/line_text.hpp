@@ -1,4 +1,5 @@
-// Small helpers shared by the line-oriented parsers (program, pendant, heartbeat script).
+// Small helpers shared by the line-oriented parsers (program; the emulator's pendant and
+// heartbeat scripts).
 #pragma once
 
 #include <cctype>
@@ -11,7 +12,7 @@
 #include "vigil/core/parse_number.hpp"
 #include "vigil/core/text_file.hpp"
 
-namespace vigil::sim::text {
+namespace vigil::program::text {
 
 inline std::string_view trim(std::string_view s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
@@ -78,4 +79,4 @@ inline std::string_view strip_comment(std::string_view l, char c) {
   return p == std::string_view::npos ? l : l.substr(0, p);
 }
 
-}  // namespace vigil::sim::text
+}  // namespace vigil::program::text

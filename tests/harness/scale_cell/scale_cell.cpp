@@ -8,6 +8,8 @@
 #include <random>
 #include <set>
 
+#include "vigil/cell/scene_from_cell.hpp"
+
 namespace vigil::geometry::scale {
 namespace {
 
@@ -172,7 +174,7 @@ Result<ScaleCell, std::string> make_scale_cell(const cell::CellModel& reference,
   }
   if (robot > 0) {
     // Another robot's watchdog guards the pairs without this robot's moving links: disabled
-    // here the way an SRDF disables them, so that from_cell's rules decide the rest.
+    // here the way an SRDF disables them, so that scene_from_cell's rules decide the rest.
     const std::size_t nl = out.cell.links.size();
     const auto mine = [&](std::size_t l) { return robot_of_link(out.cell.links[l].name) == robot; };
     for (std::size_t a = 0; a < nl; ++a)
@@ -180,7 +182,7 @@ Result<ScaleCell, std::string> make_scale_cell(const cell::CellModel& reference,
         if (!mine(a) && !mine(b))
           out.cell.disabled_pairs.emplace_back(static_cast<int>(a), static_cast<int>(b));
   }
-  auto scene = Scene::from_cell(out.cell);
+  auto scene = cell::scene_from_cell(out.cell);
   if (!scene) return "scale cell: " + scene.error().message;
   out.scene = std::move(*scene);
   for (const auto& b : out.scene.bodies()) {

@@ -1,5 +1,5 @@
 // --domain, --dds-config, --security, --insecure and --link-* parsing.
-#include "vigil/wire/link_options.hpp"
+#include "vigil/link_options/link_options.hpp"
 
 #include "vigil/core/parse_number.hpp"
 

@@ -1,5 +1,5 @@
 // Link impairment: the per-packet model, flag parsing and the timeline file.
-#include "vigil/wire/impairment.hpp"
+#include "vigil/impairment/impairment.hpp"
 
 #include "vigil/core/parse_number.hpp"
 #include "vigil/core/text_file.hpp"

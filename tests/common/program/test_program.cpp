@@ -1,9 +1,9 @@
 // V+-like program parser: every instruction and every error names file:line.
 #include <gtest/gtest.h>
 
-#include "vigil/sim/program.hpp"
+#include "vigil/program/program.hpp"
 
-namespace vigil::sim {
+namespace vigil::program {
 namespace {
 
 kinematics::ArmKinematics make_arm() {
@@ -202,4 +202,4 @@ TEST(ProgramErrors, HaveNames) {
 }
 
 }  // namespace
-}  // namespace vigil::sim
+}  // namespace vigil::program

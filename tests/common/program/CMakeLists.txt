@@ -1,0 +1,2 @@
+# The program language: every instruction and every error names file:line.
+vigil_add_test(NAME test_program LABEL unit SOURCES test_program.cpp LIBS vigil::program)
