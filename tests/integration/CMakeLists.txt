@@ -22,7 +22,7 @@ add_dependencies(test_cell_fingerprint vigil-controller vigil-watchdog)
 # DDS Security (docs/security.md): domains 100..109.
 vigil_add_test(NAME test_security LABEL integration TIMEOUT 240
   SOURCES test_security.cpp
-  LIBS vigil::wire vigil::scenario nlohmann_json::nlohmann_json OpenSSL::Crypto)
+  LIBS vigil::link_options vigil::wire vigil::scenario nlohmann_json::nlohmann_json OpenSSL::Crypto)
 add_dependencies(test_security vigil-controller vigil-watchdog)
 # The attacker participant (docs/link.md, "Attacks the tests make") and the tests that use it.
 add_executable(vigil-attacker attacker.cpp)
