@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 #include "vigil/core/limits.hpp"
 #include "vigil/core/parse_number.hpp"
 #include "vigil/geometry/distance.hpp"
@@ -199,7 +200,7 @@ Result<CellSetup, StepError> load_cell_setup(const Options& o) {
 Result<Scene, StepError> cell_scene(const CellSetup& s, double margin_m) {
   SceneOptions so;
   so.margin = margin_m;
-  auto scene = Scene::from_cell(s.cell, so);
+  auto scene = cell::scene_from_cell(s.cell, so);
   if (!scene) return bad_input(scene.error().message);
   if (s.wd) {
     scene->set_all_thresholds(s.wd->default_d_low_m, s.wd->default_d_high_m);

@@ -21,11 +21,11 @@
 #include "vigil/core/parse_number.hpp"
 #include "vigil/core/text_file.hpp"
 #include "vigil/firmware/controller.hpp"
+#include "vigil/program/program.hpp"
 #include "vigil/scenario/template.hpp"
 #include "vigil/sim/options.hpp"
 #include "vigil/sim/params.hpp"
 #include "vigil/sim/plant.hpp"
-#include "vigil/sim/program.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
 
 namespace {
@@ -187,7 +187,7 @@ struct Inputs {
   watchdog::PredictiveSetup setup;
   sim::SimParams sim;
   cell::CellFingerprint fingerprint;
-  sim::Program program;
+  program::Program program;
 };
 
 Result<Inputs, StepError> load_inputs(const Options& o) {
@@ -203,10 +203,10 @@ Result<Inputs, StepError> load_inputs(const Options& o) {
   auto fingerprint = cell::cell_fingerprint(c, o.params);
   if (!fingerprint) return bad_input(fingerprint.error().message);
   // The controller's own program context (limits and start pose from its parameters).
-  const sim::ProgramContext ctx = sim::program_context(sim_params->controller);
+  const program::ProgramContext ctx = program::program_context(sim_params->controller);
   auto text = program_text(o);
   if (!text) return text.error();
-  auto prog = sim::parse_program_text(text.value(), o.file, ctx);
+  auto prog = program::parse_program_text(text.value(), o.file, ctx);
   if (!prog) return bad_input(prog.error().message);
   return Inputs{std::move(setup).value(), std::move(sim_params).value(),
                 std::move(fingerprint).value(), std::move(prog).value()};

@@ -16,6 +16,7 @@
 
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/cell/scene_from_cell.hpp"
 #include "vigil/core/parse_number.hpp"
 #include "vigil/geometry/scene.hpp"
 #include "vigil/planner/map_image.hpp"

@@ -6,13 +6,14 @@
 #include <cstdio>
 #include <sstream>
 
+#include "vigil/cell/scene_from_cell.hpp"
 #include "vigil/planner/map_image.hpp"
 
 namespace vigil::planner {
 
 Result<geometry::Scene, PlanErrorInfo> make_plan_scene(const cell::CellModel& cell,
                                                        const PlannerConfig& cfg) {
-  auto scene = geometry::Scene::from_cell(cell);
+  auto scene = cell::scene_from_cell(cell);
   if (!scene) return PlanErrorInfo{PlanError::InvalidArgument, "scene: " + scene.error().message};
   scene->set_all_thresholds(cfg.d_low_m, cfg.d_high_m);
   for (const PairThreshold& t : cfg.pairs) {
