@@ -703,6 +703,20 @@ void distance(const ConvexShape& A, const Iso3& T_world_a, const ConvexShape& B,
   finish(e.pa + A.inflation() * n, e.pb - B.inflation() * n, n);
 }
 
+Scalar depth_upper_bound(const ConvexShape& a, const Iso3& T_world_a, const ConvexShape& b,
+                         const Iso3& T_world_b, const Vec3& n_world) noexcept {
+  // Support of A along n and of B against n, both inflated: their gap along n is how far B
+  // must move along n until a separating plane normal to n exists.
+  int ha = 0, hb = 0;
+  const Scalar reach_a =
+      n_world.dot(T_world_a * a.support(T_world_a.linear().transpose() * n_world, ha));
+  const Scalar back_b =
+      n_world.dot(T_world_b * b.support(-(T_world_b.linear().transpose() * n_world), hb));
+  const Scalar bound = reach_a - back_b;
+  return std::isfinite(bound) ? std::max(bound, Scalar(0))
+                              : std::numeric_limits<Scalar>::infinity();
+}
+
 bool closer_than(const ConvexShape& a, const Iso3& T_world_a, const ConvexShape& b,
                  const Iso3& T_world_b, Scalar threshold, GjkCache* cache) noexcept {
   DistanceRequest req;

@@ -238,10 +238,10 @@ void Scene::pair_distance(int pair, const kinematics::LinkPoses& T_world_link,
            &caches_[static_cast<std::size_t>(pair)]);
 }
 
-void Scene::clearance_at(const kinematics::LinkPoses& T_world_link, const ClearanceRequest& request,
-                         ClearanceResult& result) noexcept {
-  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
-  result.min_distance = kInf;
+namespace {
+
+void reset_result(ClearanceResult& result) noexcept {
+  result.min_distance = std::numeric_limits<Scalar>::infinity();
   result.min_exact = false;
   result.closest_pair = -1;
   result.closest_status = DistanceStatus::NotRun;
@@ -250,16 +250,34 @@ void Scene::clearance_at(const kinematics::LinkPoses& T_world_link, const Cleara
   result.early_exit = false;
   result.under_low.clear();
   result.exact_queries = result.sphere_culled = result.box_culled = 0;
-  const std::size_t nb = bodies_.size();
-  const std::size_t np = pairs_.size();
-  if (np == 0) return;
+}
 
+}  // namespace
+
+void Scene::clearance_at(const kinematics::LinkPoses& T_world_link, const ClearanceRequest& request,
+                         ClearanceResult& result) noexcept {
+  reset_result(result);
+  if (pairs_.empty()) return;
+  place_bodies(T_world_link);
+  const std::size_t first = sphere_bounds(result);
+  overlaps_.clear();
+  exact_pass(request, first, result);
+  deepest_overlaps(request, result);
+  if (result.closest_pair < 0) {
+    // Everything culled: the smallest bound stands for the minimum.
+    result.closest_pair = static_cast<int>(first);
+    result.min_distance = result.pairs[first].distance;
+    result.min_exact = false;
+  }
+}
+
+void Scene::place_bodies(const kinematics::LinkPoses& T_world_link) noexcept {
   const auto place = [&](std::size_t i) {
     const SceneBody& b = bodies_[i];
     T_world_body_[i] = T_world_link[static_cast<std::size_t>(b.link)] * b.T_link_body;
     sphere_world_[i] = T_world_body_[i] * b.bounds.sphere.centre;
   };
-  for (std::size_t i = 0; i < nb; ++i) {
+  for (std::size_t i = 0; i < bodies_.size(); ++i) {
     if (bodies_[i].moving) place(i);
     obb_ready_[i] = false;
   }
@@ -277,13 +295,17 @@ void Scene::clearance_at(const kinematics::LinkPoses& T_world_link, const Cleara
     }
     if (moved[l] > 0) place(i);
   }
+}
+
+std::size_t Scene::sphere_bounds(ClearanceResult& result) noexcept {
   // Sphere pretest for every pair. The pair with the smallest bound goes first, so the running
   // minimum culls the others from the start; the rest follow in list order (a sort costs more
   // than it saves: pairs below d_high are computed whatever the order). The smallest bound is
   // kept in a register and the radii come packed: this loop is what grows with the pairs.
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
   std::size_t first = 0;
   Scalar first_lower = kInf;
-  for (std::size_t k = 0; k < np; ++k) {
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const ScenePair& p = pairs_[k];
     const Scalar lower = (sphere_world_[p.body_a] - sphere_world_[p.body_b]).norm() -
                          sphere_radius_[p.body_a] - sphere_radius_[p.body_b];
@@ -295,14 +317,24 @@ void Scene::clearance_at(const kinematics::LinkPoses& T_world_link, const Cleara
       first = k;
     }
   }
+  return first;
+}
 
-  Scalar best = kInf;
+void Scene::exact_pass(const ClearanceRequest& request, std::size_t first,
+                       ClearanceResult& result) noexcept {
+  constexpr Scalar kInf = std::numeric_limits<Scalar>::infinity();
+  // Overlapping pairs first get GJK only; deepest_overlaps computes the depths that matter.
+  const bool defer = request.distance.penetration && !request.all_depths && !request.per_pair;
   DistanceRequest dreq = request.distance;
   DistanceResult r;
-  for (std::size_t step = 0; step < np; ++step) {
+  // An achieved distance or an overlap's (upper bound of) distance: no pair whose bound is above
+  // it can be the closest.
+  Scalar cull = kInf;
+  const std::size_t np = pairs_.size();
+  for (std::size_t step = 0; step < np && !result.early_exit; ++step) {
     const std::size_t pi = step == 0 ? first : (step <= first ? step - 1 : step);
     const ScenePair& p = pairs_[pi];
-    Scalar need = request.per_pair ? kInf : std::max(best, p.d_high);
+    Scalar need = request.per_pair ? kInf : std::max(cull, p.d_high);
     need = std::min(need, request.skip_beyond);
     Scalar lower = lower_[pi];
     if (lower >= need) {
@@ -323,36 +355,120 @@ void Scene::clearance_at(const kinematics::LinkPoses& T_world_link, const Cleara
       continue;
     }
     dreq.threshold = need;
+    dreq.penetration = !defer;
     distance(bodies_[a].shape, T_world_body_[a], bodies_[b].shape, T_world_body_[b], dreq, r,
              &caches_[pi]);
     ++result.exact_queries;
-    const bool failed = counts_as_collision(r.status);
-    const Scalar d = failed ? std::min(r.distance, Scalar(0)) : r.distance;
-    result.pairs[pi] = PairDistance{d, r.status, r.status != DistanceStatus::BeyondThreshold};
-    if (failed) result.collision = true;
-    if (failed || d < p.d_low) (void)result.under_low.push_back(static_cast<std::uint16_t>(pi));
-    if (d < best || (failed && result.closest_pair >= 0 &&
-                     !counts_as_collision(result.closest_status) && d <= best)) {
-      best = d;
-      result.min_distance = d;
-      result.min_exact = r.status != DistanceStatus::BeyondThreshold;
-      result.closest_pair = static_cast<int>(pi);
-      result.closest_status = r.status;
-      result.point_a = r.point_a;
-      result.point_b = r.point_b;
+    if (defer && r.status == DistanceStatus::Touching) {
+      // Touching cores may still hide a depth only EPA finds: ask again with it.
+      dreq.penetration = true;
+      distance(bodies_[a].shape, T_world_body_[a], bodies_[b].shape, T_world_body_[b], dreq, r,
+               &caches_[pi]);
+      ++result.exact_queries;
     }
-    if (d < request.stop_below || (failed && std::isfinite(request.stop_below))) {
-      result.early_exit = true;
+    if (defer && r.status == DistanceStatus::Overlap) {
+      // Collision proven; minus an upper bound of the depth stands until EPA is needed.
+      result.collision = true;
+      (void)result.under_low.push_back(static_cast<std::uint16_t>(pi));
+      (void)overlaps_.push_back(static_cast<std::uint16_t>(pi));
+      result.pairs[pi] =
+          PairDistance{std::min(-depth_bound(pi), r.distance), DistanceStatus::Overlap, false};
+      cull = std::min(cull, r.distance);
+      if (std::isfinite(request.stop_below)) result.early_exit = true;
+      continue;
+    }
+    take(pi, r, false, request, result);
+    cull = std::min(cull, result.min_distance);
+  }
+}
+
+void Scene::deepest_overlaps(const ClearanceRequest& request, ClearanceResult& result) noexcept {
+  DistanceRequest dreq = request.distance;
+  dreq.threshold = std::numeric_limits<Scalar>::infinity();
+  DistanceResult r;
+  bool cleared = false;  // an overlap of GJK that EPA found only touching
+  while (!overlaps_.empty()) {
+    // The pair with the largest depth bound next (the most negative distance bound).
+    std::size_t at = 0;
+    for (std::size_t k = 1; k < overlaps_.size(); ++k) {
+      if (result.pairs[overlaps_[k]].distance < result.pairs[overlaps_[at]].distance) at = k;
+    }
+    const std::size_t pi = overlaps_[at];
+    const Scalar lower = result.pairs[pi].distance;
+    // Stop once no bound left can beat the minimum (a tie replaces a closest that is no collision).
+    if (result.closest_pair >= 0 &&
+        (lower > result.min_distance ||
+         (lower == result.min_distance && counts_as_collision(result.closest_status)))) {
       break;
     }
+    overlaps_.erase(at);
+    const SceneBody& a = bodies_[pairs_[pi].body_a];
+    const SceneBody& b = bodies_[pairs_[pi].body_b];
+    distance(a.shape, T_world_body_[pairs_[pi].body_a], b.shape, T_world_body_[pairs_[pi].body_b],
+             dreq, r, &caches_[pi]);
+    ++result.exact_queries;
+    take(pi, r, true, request, result);
+    cleared = cleared || !counts_as_collision(r.status);
   }
-  if (result.closest_pair < 0) {
-    // Everything culled: the smallest bound stands for the minimum.
-    const std::size_t pi = first;
+  overlaps_.clear();
+  if (cleared) {
+    result.collision = false;
+    for (std::size_t k = 0; k < pairs_.size(); ++k) {
+      result.collision = result.collision || counts_as_collision(result.pairs[k].status);
+    }
+  }
+}
+
+void Scene::take(std::size_t pi, const DistanceResult& r, bool listed,
+                 const ClearanceRequest& request, ClearanceResult& result) const noexcept {
+  // One exact pair result into the scene's: per pair, under d_low, the closest, early exit.
+  const ScenePair& p = pairs_[pi];
+  const bool failed = counts_as_collision(r.status);
+  const Scalar d = failed ? std::min(r.distance, Scalar(0)) : r.distance;
+  result.pairs[pi] = PairDistance{d, r.status, r.status != DistanceStatus::BeyondThreshold};
+  if (failed) result.collision = true;
+  const bool under = failed || d < p.d_low;
+  if (under && !listed) (void)result.under_low.push_back(static_cast<std::uint16_t>(pi));
+  if (!under && listed) {
+    for (std::size_t k = 0; k < result.under_low.size(); ++k) {
+      if (result.under_low[k] == pi) {
+        result.under_low.erase(k);
+        break;
+      }
+    }
+  }
+  const Scalar best = result.min_distance;
+  if (d < best || (failed && result.closest_pair >= 0 &&
+                   !counts_as_collision(result.closest_status) && d <= best)) {
+    result.min_distance = d;
+    result.min_exact = r.status != DistanceStatus::BeyondThreshold;
     result.closest_pair = static_cast<int>(pi);
-    result.min_distance = result.pairs[pi].distance;
-    result.min_exact = false;
+    result.closest_status = r.status;
+    result.point_a = r.point_a;
+    result.point_b = r.point_b;
   }
+  if (d < request.stop_below || (failed && std::isfinite(request.stop_below))) {
+    result.early_exit = true;
+  }
+}
+
+Scalar Scene::depth_bound(std::size_t pi) const noexcept {
+  // Two directions: between the bounding spheres' centres, and the pair's last separating
+  // direction (from its GJK cache; the robot moves little between queries).
+  const std::size_t a = pairs_[pi].body_a, b = pairs_[pi].body_b;
+  const auto along = [&](const Vec3& n) {
+    return depth_upper_bound(bodies_[a].shape, T_world_body_[a], bodies_[b].shape, T_world_body_[b],
+                             n);
+  };
+  Scalar bound = std::numeric_limits<Scalar>::infinity();
+  const Vec3 centres = sphere_world_[b] - sphere_world_[a];
+  if (centres.squaredNorm() > 0.0) bound = along(centres.normalized());
+  const GjkCache& c = caches_[pi];
+  if (c.valid && c.v.squaredNorm() > 0.0) {
+    const Vec3 n = -(T_world_body_[a].linear() * c.v).normalized();
+    if (n.allFinite()) bound = std::min(bound, along(n));
+  }
+  return bound;
 }
 
 }  // namespace vigil::geometry

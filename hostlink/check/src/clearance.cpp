@@ -239,6 +239,7 @@ int run_cell(const Options& o) {
   }
   ClearanceRequest req;
   req.per_pair = o.all_pairs;
+  req.all_depths = true;  // the report lists every pair under d_low with its depth
   ClearanceResult res;
   scene->clearance(q, req, res);
   const auto pair_json = [&](int k) {

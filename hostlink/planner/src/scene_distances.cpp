@@ -5,6 +5,7 @@
 namespace vigil::planner {
 
 SceneDistances::SceneDistances(geometry::Scene& scene) : scene_(scene) {
+  request_.all_depths = true;  // eq. 5 of every overlapping pair from its true depth
   pairs_.reserve(scene.pair_count());
   for (std::size_t i = 0; i < scene.pair_count(); ++i) {
     const geometry::ScenePair& p = scene.pair(static_cast<int>(i));

@@ -91,6 +91,9 @@ JointArray pair_motion_coefficients(const geometry::Scene& scene, std::size_t bo
 }
 
 SceneOracle::SceneOracle(geometry::Scene& scene) : scene_(scene) {
+  // Every overlapping pair with its exact depth: a pair already inside d_low violates when it
+  // gets deeper than now (the sweep's level is its distance now), so a bound will not do.
+  request_.all_depths = true;
   const std::size_t n = scene_.pair_count();
   names_.resize(n);
   coef_.resize(n);

@@ -234,6 +234,37 @@ TEST(PenetrationMeshes, AssimpTestModels) {
   mesh_battery(files, "assimp test models", 4000, 0.2);
 }
 
+// depth_upper_bound along any direction: at least EPA's depth, and moving B by it (+ a hair)
+// along that direction separates the pair; along EPA's own normal it is the depth.
+TEST(PenetrationBound, SupportOverlapBoundsTheDepthAlongAnyDirection) {
+  std::mt19937_64 rng(77);
+  std::vector<ConvexShape> hulls;
+  for (int i = 0; i < 8; ++i) hulls.push_back(testing::random_hull(rng, 8 + 24 * i, 0.3));
+  const ShapeKind kinds[] = {ShapeKind::Sphere, ShapeKind::Box, ShapeKind::Capsule,
+                             ShapeKind::Cylinder, ShapeKind::Hull};
+  std::normal_distribution<Scalar> g(0.0, 1.0);
+  int overlaps = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const auto a = random_shape(rng, kinds[i % 5], hulls);
+    const auto b = random_shape(rng, kinds[(i / 5) % 5], hulls);
+    const Iso3 Ta = random_pose(rng, 0.25), Tb = random_pose(rng, 0.25);
+    const auto r = query(a, Ta, b, Tb);
+    if (r.status != DistanceStatus::Overlap) continue;
+    ++overlaps;
+    const Scalar depth = -r.distance;
+    const Scalar at_normal = depth_upper_bound(a, Ta, b, Tb, r.normal);
+    ASSERT_NEAR(at_normal, depth, 1e-7 + 1e-5 * depth) << i;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 u = Vec3(g(rng), g(rng), g(rng)).normalized();
+      const Scalar bound = depth_upper_bound(a, Ta, b, Tb, u);
+      ASSERT_GE(bound, depth - r.depth_gap - 1e-9) << i;
+      const auto out = query(a, Ta, b, shifted(Tb, (bound * (1 + 1e-6) + 1e-7) * u));
+      ASSERT_EQ(out.status, DistanceStatus::Separated) << i << " bound " << bound;
+    }
+  }
+  EXPECT_GT(overlaps, 500);
+}
+
 TEST(PenetrationPinned, CoincidentAndFlatCores) {
   // Identical spheres (point cores coincide), crossing capsules (flat core difference),
   // coincident boxes: exact depths, unit normals, certified.

@@ -160,7 +160,9 @@ TEST(ScaleCell, ClearanceMatchesEveryPairComputedExactly) {
       best = std::min(best, truth[p]);
       const Scalar tol = 1e-9 + 2e-6 * std::abs(truth[p]);
       const PairDistance& pd = res->pairs[p];
-      if (truth[p] < sp.d_high) {
+      // Exact below d_high, but for overlapping pairs that cannot be the deepest: those keep
+      // status Overlap and a lower bound (the default request computes no depth for them).
+      if (truth[p] < sp.d_high && !(pd.status == DistanceStatus::Overlap && truth[p] < 0.0)) {
         ASSERT_TRUE(pd.exact) << s.pair_name(static_cast<int>(p));
       }
       if (pd.exact) {

@@ -141,6 +141,7 @@ TEST(SceneQuery, MatchesBruteForceAndKeepsItsPromises) {
   std::mt19937_64 rng(21);
   std::uniform_real_distribution<Scalar> u(-kPi, kPi);
   ClearanceRequest req;
+  req.all_depths = true;  // every pair below d_high exact, overlapping ones too
   ClearanceResult res;
   int culled = 0;
   for (int i = 0; i < 3000; ++i) {
@@ -412,6 +413,56 @@ TEST_F(ReferenceCell, ClearanceAgreesWithBruteForceAndFcl) {
     }
   }
   EXPECT_GT(fcl_checked, 50);
+}
+
+// The default request computes EPA depths only for the overlapping pairs that can be the
+// deepest: the same minimum, closest pair, collision flag and under-d_low set as with every depth
+// computed, and for the other overlapping pairs a lower bound of their (negative) distance.
+TEST_F(ReferenceCell, OnlyTheDeepestOverlapNeedsItsDepth) {
+  auto deepest = Scene::from_cell(*cell_);
+  auto every = Scene::from_cell(*cell_);
+  ASSERT_TRUE(deepest && every);
+  std::mt19937_64 rng(29);
+  ClearanceRequest all_req;
+  all_req.all_depths = true;
+  ClearanceResult res, all;
+  int bounded = 0, overlapping = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const JointArray q = random_q(rng);
+    deepest->clearance(q, {}, res);
+    every->clearance(q, all_req, all);
+    const Scalar tol = 1e-9 + 2e-6 * (std::abs(all.min_distance) + 0.2);
+    ASSERT_NEAR(res.min_distance, all.min_distance, tol) << i;
+    ASSERT_EQ(res.min_exact, all.min_exact) << i;
+    ASSERT_EQ(res.collision, all.collision) << i;
+    ASSERT_EQ(std::set<int>(res.under_low.begin(), res.under_low.end()),
+              std::set<int>(all.under_low.begin(), all.under_low.end()))
+        << i;
+    if (res.closest_pair != all.closest_pair) {
+      // Two pairs equally deep: either is the closest.
+      ASSERT_NEAR(all.pairs[static_cast<std::size_t>(res.closest_pair)].distance, all.min_distance,
+                  tol)
+          << i;
+    }
+    for (std::size_t k = 0; k < deepest->pair_count(); ++k) {
+      const PairDistance& d = res.pairs[k];
+      const PairDistance& e = all.pairs[k];
+      if (d.exact) {
+        ASSERT_NEAR(d.distance, e.distance, tol) << i << " " << deepest->pair_name(int(k));
+        continue;
+      }
+      ASSERT_LE(d.distance, e.distance + tol) << i << " " << deepest->pair_name(int(k));
+      if (e.status == DistanceStatus::Overlap) {
+        ASSERT_EQ(d.status, DistanceStatus::Overlap) << i;
+        ++bounded;
+      }
+    }
+    overlapping += all.collision ? 1 : 0;
+  }
+  std::printf("%d configurations in collision, %d overlapping pairs left with a bound\n",
+              overlapping, bounded);
+  EXPECT_GT(overlapping, 100);
+  EXPECT_GT(bounded, 100) << "the default request should skip most non-deepest depths";
 }
 
 TEST_F(ReferenceCell, RandomMeshBodiesPairwiseAgainstFcl) {

@@ -73,6 +73,13 @@ void distance(const ConvexShape& a, const Iso3& T_world_a, const ConvexShape& b,
               const Iso3& T_world_b, const DistanceRequest& request, DistanceResult& result,
               GjkCache* cache = nullptr) noexcept;
 
+/// Upper bound of the penetration depth of A and B (m), from their support functions along
+/// one direction: moving B by it along `n_world` (unit, world, from A towards B) separates them,
+/// so minus the bound is a lower bound of the signed distance (>= 0; two support calls).
+[[nodiscard]] Scalar depth_upper_bound(const ConvexShape& a, const Iso3& T_world_a,
+                                       const ConvexShape& b, const Iso3& T_world_b,
+                                       const Vec3& n_world) noexcept;
+
 /// Boolean query: true when closer than `threshold` (m) or when the query fails (fail safe).
 [[nodiscard]] bool closer_than(const ConvexShape& a, const Iso3& T_world_a, const ConvexShape& b,
                                const Iso3& T_world_b, Scalar threshold,

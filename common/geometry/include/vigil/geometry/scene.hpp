@@ -68,6 +68,10 @@ struct ClearanceRequest {
   Scalar skip_beyond = std::numeric_limits<Scalar>::infinity();
   /// Threshold query: stop as soon as a pair is closer than this (m); -inf disables.
   Scalar stop_below = -std::numeric_limits<Scalar>::infinity();
+  /// Compute the EPA depth of every overlapping pair. By default only the pairs that can be the
+  /// deepest get one (the minimum stays exact); the other overlapping pairs keep status Overlap,
+  /// exact = false and minus an upper bound of their depth (a lower bound of the distance).
+  bool all_depths = false;
   DistanceRequest distance;  ///< GJK/MPR settings (threshold is set per pair by the scene)
 };
 
@@ -168,7 +172,18 @@ class Scene {
   std::array<bool, kMaxLinks> static_link_placed_{};      ///< ... valid (false: place again)
   std::array<Obb, kMaxBodies> obb_world_{};
   std::array<bool, kMaxBodies> obb_ready_{};
-  std::array<Scalar, kMaxPairs> lower_{};  ///< sphere bound per pair
+  std::array<Scalar, kMaxPairs> lower_{};           ///< sphere bound per pair
+  FixedVector<std::uint16_t, kMaxPairs> overlaps_;  ///< overlapping pairs, depth not yet computed
+
+  // The steps of clearance_at (scene.cpp).
+  void place_bodies(const kinematics::LinkPoses& T_world_link) noexcept;
+  std::size_t sphere_bounds(ClearanceResult& result) noexcept;
+  void exact_pass(const ClearanceRequest& request, std::size_t first,
+                  ClearanceResult& result) noexcept;
+  void deepest_overlaps(const ClearanceRequest& request, ClearanceResult& result) noexcept;
+  void take(std::size_t pi, const DistanceResult& r, bool listed, const ClearanceRequest& request,
+            ClearanceResult& result) const noexcept;
+  [[nodiscard]] Scalar depth_bound(std::size_t pi) const noexcept;
 };
 
 template <typename Keep>

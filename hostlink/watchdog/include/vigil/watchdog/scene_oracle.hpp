@@ -48,7 +48,7 @@ class SceneOracle final : public ClearanceOracle {
 
  private:
   geometry::Scene& scene_;
-  geometry::ClearanceRequest request_{};
+  geometry::ClearanceRequest request_{};  ///< all_depths (set by the constructor)
   geometry::ClearanceResult result_{};
   kinematics::LinkPoses poses_{};
   std::vector<std::string> names_;
