@@ -135,7 +135,7 @@ void AutoPredictor::predict(const motion::MoveState& move, const motion::SpeedSt
   const std::size_t n_total = std::max<std::size_t>(
       1, cycles(reaction_s + std::max(stop_time_cur, stop_time_next) + std::max(lookahead_s, 0.0)));
   const std::size_t n_cur =
-      current ? motion::predict(move, speed, arm_, dt, scratch_.data(), n_total) : 0;
+      current ? current_memo_.predict(move, speed, arm_, dt, scratch_.data(), n_total) : 0;
 
   // Across the end of the move: standstill for the gap, then the next move from rest.
   std::size_t n_gap = 0, n_next = 0;
@@ -149,8 +149,8 @@ void AutoPredictor::predict(const motion::MoveState& move, const motion::SpeedSt
     n_gap = std::min(cycles(next->gap_s - 1e-9 * dt), n_total - n_cur);
     for (std::size_t i = 0; i < n_gap; ++i) sp.step(dt);
     if (n_cur + n_gap < n_total) {
-      n_next = motion::predict(next->move, sp, arm_, dt, scratch_.data() + n_cur,
-                               n_total - n_cur - n_gap);
+      n_next = next_memo_.predict(next->move, sp, arm_, dt, scratch_.data() + n_cur,
+                                  n_total - n_cur - n_gap);
     }
   }
 

@@ -7,6 +7,7 @@
 
 #include "vigil/motion/move.hpp"
 #include "vigil/motion/move_planning.hpp"
+#include "vigil/motion/prediction_memo.hpp"
 #include "vigil/motion/profile.hpp"
 
 namespace vigil::motion {
@@ -230,6 +231,53 @@ TEST(Move, LineOutOfReachIsRefusedByPlanAndStoppedByStep) {
   EXPECT_EQ(st.q_rad, last);
   EXPECT_GT(st.s, 0.0);
   EXPECT_LT(st.s, 1.0);
+}
+
+// PredictionMemo returns exactly what predict() returns, for the watchdog's pattern (each call
+// from the state two cycles after the last call's start) and for states it has not seen (a
+// speed change, a stop, a jump, another move), with horizons longer than its capacity too.
+TEST(Move, PredictionMemoEqualsPredict) {
+  std::mt19937_64 rng(91);
+  std::uniform_real_distribution<Scalar> U(-1.0, 1.0);
+  ArmJoints a{};
+  for (std::size_t j = 0; j < 6; ++j) a[j] = kQ0[j];
+  const Iso3 T0 = arm().tool_pose(a);
+  const kinematics::ArmKinematics k = arm();
+  PredictionMemo<40> memo;
+  std::vector<PredictedSample> want(64), got(64);
+  for (int c = 0; c < 12; ++c) {
+    MoveRequest r;
+    r.kind = c % 3 == 0 ? MoveKind::Joint : MoveKind::Linear;
+    r.q_dest_rad = kQ0;
+    for (std::size_t j = 0; j < 7; ++j) r.q_dest_rad[j] += c % 3 == 0 ? U(rng) : 0.0;
+    r.T_world_tool_dest = T0;
+    r.T_world_tool_dest.translation() += 0.12 * Vec3(U(rng), U(rng), U(rng));
+    MoveState st;
+    ASSERT_EQ(plan(r, kQ0, k, limits(), st), PlanStatus::Ok) << c;
+    SpeedState sp;
+    for (int sample = 0; sample < 60 && !st.done; ++sample) {
+      if (sample == 20) sp.monitor_cmd_pct = 50.0;  // a speed request
+      if (sample == 35) st.stopping = true;         // a controlled stop
+      // Mostly one horizon; now and then another (longer than the memo: 40 cycles).
+      const std::size_t n =
+          sample % 7 == 3 ? 1 + static_cast<std::size_t>(std::fabs(U(rng)) * 63) : 30;
+      const std::size_t nw = predict(st, sp, k, 0.016, want.data(), n);
+      const std::size_t ng = memo.predict(st, sp, k, 0.016, got.data(), n);
+      ASSERT_EQ(nw, ng) << c << " " << sample;
+      for (std::size_t i = 0; i < nw; ++i) {
+        ASSERT_EQ(want[i].q_rad, got[i].q_rad) << c << " " << sample << " " << i;
+        ASSERT_EQ(want[i].s, got[i].s);
+        ASSERT_EQ(want[i].sd, got[i].sd);
+        ASSERT_EQ(want[i].status, got[i].status);
+      }
+      for (int i = 0; i < 2; ++i) {  // the firmware's two cycles until the next sample
+        sp.step(0.016);
+        (void)step(st, k, sp.scale(), 0.016);
+      }
+      st.cycles = 0;  // the watchdog's reconstructed state does not carry the counter
+    }
+  }
+  EXPECT_GT(memo.reused(), 5 * memo.stepped()) << "consecutive predictions should overlap";
 }
 
 TEST(Speed, MonitorSlewAndHeartbeatRamp) {

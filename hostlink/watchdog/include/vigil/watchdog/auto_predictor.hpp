@@ -7,6 +7,7 @@
 #include "vigil/core/fixed_vector.hpp"
 #include "vigil/kinematics/arm.hpp"
 #include "vigil/motion/move.hpp"
+#include "vigil/motion/prediction_memo.hpp"
 #include "vigil/watchdog/decision.hpp"
 #include "vigil/watchdog/swept_check.hpp"
 #include "vigil/watchdog/watchdog_params.hpp"
@@ -91,6 +92,9 @@ class AutoPredictor {
   [[nodiscard]] motion::PlanStatus plan_current(const wire::RobotState& st,
                                                 motion::MoveState& move) const noexcept;
   std::array<motion::PredictedSample, kMaxPredictCycles> scratch_{};
+  // The last prediction of the current and of the next move: the next sample (two cycles
+  // later) starts from a state they passed through, so only the new cycles are stepped.
+  motion::PredictionMemo<kMaxPredictCycles> current_memo_, next_memo_;
   // motion::plan is a pure function of the move, its start and the (fixed) arm and limits:
   // successive samples of one move replan the same inputs, so the last plan is kept. The key
   // is compared bytewise (equal bytes, equal inputs; a mismatch only replans).
