@@ -109,6 +109,12 @@ MotionLimits limits() {
 
 const JointArray kQ0{0.2, -1.2, 3.1, 0.3, 0.9, 0.1, 0.0, 0.0};
 
+Iso3 tool_pose_at_q0() {
+  ArmJoints a{};
+  for (std::size_t j = 0; j < 6; ++j) a[j] = kQ0[j];
+  return arm().tool_pose(a);
+}
+
 TEST(Move, JointMoveFollowsEquationOneAndEndsExactly) {
   MoveRequest r;
   r.kind = MoveKind::Joint;
@@ -145,9 +151,7 @@ TEST(Move, ZeroLengthMoveIsDoneAtOnce) {
   MoveRequest r;
   r.kind = MoveKind::Linear;
   r.q_dest_rad = kQ0;
-  ArmJoints a{};
-  for (std::size_t j = 0; j < 6; ++j) a[j] = kQ0[j];
-  r.T_world_tool_dest = arm().tool_pose(a);
+  r.T_world_tool_dest = tool_pose_at_q0();
   MoveState st;
   ASSERT_EQ(plan(r, kQ0, arm(), limits(), st), PlanStatus::Ok);
   EXPECT_TRUE(st.done);
@@ -157,9 +161,7 @@ TEST(Move, ZeroLengthMoveIsDoneAtOnce) {
 TEST(Move, PredictEqualsSteppingAndPredictStopStops) {
   std::mt19937_64 rng(77);
   std::uniform_real_distribution<Scalar> U(-1.0, 1.0);
-  ArmJoints a{};
-  for (std::size_t j = 0; j < 6; ++j) a[j] = kQ0[j];
-  const Iso3 T0 = arm().tool_pose(a);
+  const Iso3 T0 = tool_pose_at_q0();
   for (int c = 0; c < 20; ++c) {
     MoveRequest r;
     r.kind = MoveKind::Linear;
@@ -202,9 +204,7 @@ TEST(Move, PredictEqualsSteppingAndPredictStopStops) {
 }
 
 TEST(Move, LineOutOfReachIsRefusedByPlanAndStoppedByStep) {
-  ArmJoints a{};
-  for (std::size_t j = 0; j < 6; ++j) a[j] = kQ0[j];
-  const Iso3 T0 = arm().tool_pose(a);
+  const Iso3 T0 = tool_pose_at_q0();
   MoveRequest r;
   r.kind = MoveKind::Linear;
   r.q_dest_rad = kQ0;
@@ -239,9 +239,7 @@ TEST(Move, LineOutOfReachIsRefusedByPlanAndStoppedByStep) {
 TEST(Move, PredictionMemoEqualsPredict) {
   std::mt19937_64 rng(91);
   std::uniform_real_distribution<Scalar> U(-1.0, 1.0);
-  ArmJoints a{};
-  for (std::size_t j = 0; j < 6; ++j) a[j] = kQ0[j];
-  const Iso3 T0 = arm().tool_pose(a);
+  const Iso3 T0 = tool_pose_at_q0();
   const kinematics::ArmKinematics k = arm();
   PredictionMemo<40> memo;
   std::vector<PredictedSample> want(64), got(64);
