@@ -4,6 +4,7 @@
 add_library(vigil_motion STATIC
   src/move.cpp
   src/move_planning.cpp
+  src/prediction_memo.cpp
   src/profile.cpp
 )
 add_library(vigil::motion ALIAS vigil_motion)

@@ -366,6 +366,7 @@ int run_cell(const Options& o) {
   if (!q) return exit_with(q.error());
   ClearanceRequest req;
   req.per_pair = o.all_pairs;
+  req.all_depths = true;  // the report lists every pair under d_low with its depth
   ClearanceResult res;
   scene->clearance(q.value(), req, res);
   CellReport r{s, fingerprint.value(), scene.value(), res, {}, {}, {}, {}};

@@ -155,7 +155,8 @@ void AutoPredictor::step_moves(const PredictRequest& r, PredictCycles& n,
                                motion::SpeedState& sp) noexcept {
   const Scalar dt = this->dt();
   const bool current = is_current(*r.move);
-  n.cur = current ? motion::predict(*r.move, *r.speed, arm_, dt, scratch_.data(), n.total) : 0;
+  n.cur =
+      current ? current_memo_.predict(*r.move, *r.speed, arm_, dt, scratch_.data(), n.total) : 0;
   // Across the end of the move: standstill for the gap, then the next move from rest.
   sp = *r.speed;
   const bool reaches_end =
@@ -167,8 +168,8 @@ void AutoPredictor::step_moves(const PredictRequest& r, PredictCycles& n,
     n.gap = std::min(cycles_for(r.next->gap_s - 1e-9 * dt, dt), n.total - n.cur);
     for (std::size_t i = 0; i < n.gap; ++i) sp.step(dt);
     if (n.cur + n.gap < n.total) {
-      n.next = motion::predict(r.next->move, sp, arm_, dt, scratch_.data() + n.cur,
-                               n.total - n.cur - n.gap);
+      n.next = next_memo_.predict(r.next->move, sp, arm_, dt, scratch_.data() + n.cur,
+                                  n.total - n.cur - n.gap);
     }
   }
 }
