@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
+#include <iterator>
 
 #include <Eigen/LU>
 
@@ -86,69 +88,138 @@ AckCode host_motion_check(const MoveSpec& m, const ControllerConfig& c) noexcept
 
 Scalar clamp01(Scalar v) noexcept { return std::isfinite(v) ? std::clamp(v, 0.0, 1.0) : 0.0; }
 
-}  // namespace
+/// The first bad field of a config (what == nullptr: none), with no heap, for the constructor.
+struct ConfigProblem {
+  ConfigError code;
+  const char* what;
+};
 
-const char* config_error(const ControllerConfig& c) noexcept {
-  if (c.dof < kArmJoints || c.dof > kMaxJoints) return "dof: must be in [6, kMaxJoints]";
-  if (c.cycle_ns <= 0 || c.cycle_ns > 1'000'000'000) return "cycle_ns: must be in (0, 1 s]";
+constexpr ConfigProblem kConfigOk{ConfigError::Dof, nullptr};
+
+bool positive(Scalar v) noexcept { return std::isfinite(v) && v > 0.0; }
+
+/// dof, cycle, table index and every joint's limits and start.
+ConfigProblem joint_problem(const ControllerConfig& c) noexcept {
+  if (c.dof < kArmJoints || c.dof > kMaxJoints)
+    return {ConfigError::Dof, "dof: must be in [6, kMaxJoints]"};
+  if (c.cycle_ns <= 0 || c.cycle_ns > 1'000'000'000)
+    return {ConfigError::CycleNs, "cycle_ns: must be in (0, 1 s]"};
   if (c.table_q_index != -1 && (c.table_q_index < static_cast<int>(kArmJoints) ||
                                 c.table_q_index >= static_cast<int>(c.dof))) {
-    return "table_q_index: must be -1 or an index in [6, dof)";
+    return {ConfigError::TableQIndex, "table_q_index: must be -1 or an index in [6, dof)"};
   }
   for (std::size_t j = 0; j < c.dof; ++j) {
     if (!finite(c.q_min_rad[j]) || !finite(c.q_max_rad[j]) || !(c.q_min_rad[j] < c.q_max_rad[j])) {
-      return "q_min_rad/q_max_rad: need finite q_min < q_max for every joint";
+      return {ConfigError::JointLimits,
+              "q_min_rad/q_max_rad: need finite q_min < q_max for every joint"};
     }
     if (!(c.qd_max_rad_s[j] > 0.0) || !finite(c.qd_max_rad_s[j]))
-      return "qd_max_rad_s: must be > 0";
+      return {ConfigError::JointLimits, "qd_max_rad_s: must be > 0"};
     if (!(c.qdd_max_rad_s2[j] > 0.0) || !finite(c.qdd_max_rad_s2[j]))
-      return "qdd_max_rad_s2: must be > 0";
+      return {ConfigError::JointLimits, "qdd_max_rad_s2: must be > 0"};
     if (!finite(c.initial_q_rad[j]) || c.initial_q_rad[j] < c.q_min_rad[j] ||
         c.initial_q_rad[j] > c.q_max_rad[j]) {
-      return "initial_q_rad: outside the joint limits";
+      return {ConfigError::JointLimits, "initial_q_rad: outside the joint limits"};
     }
   }
-  auto pos = [](Scalar v) { return std::isfinite(v) && v > 0.0; };
-  if (!pos(c.linear_speed_max_m_s)) return "linear_speed_max_m_s: must be > 0";
-  if (!pos(c.linear_accel_max_m_s2)) return "linear_accel_max_m_s2: must be > 0";
-  if (!pos(c.angular_speed_max_rad_s)) return "angular_speed_max_rad_s: must be > 0";
-  if (!pos(c.angular_accel_max_rad_s2)) return "angular_accel_max_rad_s2: must be > 0";
-  if (!pos(c.ik_max_joint_step_rad)) return "ik_max_joint_step_rad: must be > 0";
-  if (!pos(c.jog_tool_speed_cap_m_s)) return "jog_tool_speed_cap_m_s: must be > 0";
-  if (!pos(c.jog_angular_speed_max_rad_s)) return "jog_angular_speed_max_rad_s: must be > 0";
-  if (!pct_ok(c.jog_joint_speed_pct_max)) return "jog_joint_speed_pct_max: must be in (0, 100]";
-  if (!pct_ok(c.jog_accel_pct)) return "jog_accel_pct: must be in (0, 100]";
-  if (!pct_ok(c.estop_decel_pct)) return "estop_decel_pct: must be in (0, 100]";
-  if (!pos(c.monitor_speed_slew_pct_per_s)) return "monitor_speed_slew_pct_per_s: must be > 0";
-  if (!(c.standstill_rad_s >= 0.0) || !finite(c.standstill_rad_s))
-    return "standstill_rad_s: must be >= 0";
+  return kConfigOk;
+}
+
+/// Cartesian and jog limits, stopping: each rule holds or names its field.
+ConfigProblem motion_problem(const ControllerConfig& c) noexcept {
+  const auto pos = positive;
+  struct Rule {
+    bool broken;
+    ConfigError code;
+    const char* what;
+  };
+  const Rule rules[] = {
+      {!pos(c.linear_speed_max_m_s), ConfigError::CartesianLimits,
+       "linear_speed_max_m_s: must be > 0"},
+      {!pos(c.linear_accel_max_m_s2), ConfigError::CartesianLimits,
+       "linear_accel_max_m_s2: must be > 0"},
+      {!pos(c.angular_speed_max_rad_s), ConfigError::CartesianLimits,
+       "angular_speed_max_rad_s: must be > 0"},
+      {!pos(c.angular_accel_max_rad_s2), ConfigError::CartesianLimits,
+       "angular_accel_max_rad_s2: must be > 0"},
+      {!pos(c.ik_max_joint_step_rad), ConfigError::CartesianLimits,
+       "ik_max_joint_step_rad: must be > 0"},
+      {!pos(c.jog_tool_speed_cap_m_s), ConfigError::Jog, "jog_tool_speed_cap_m_s: must be > 0"},
+      {!pos(c.jog_angular_speed_max_rad_s), ConfigError::Jog,
+       "jog_angular_speed_max_rad_s: must be > 0"},
+      {!pct_ok(c.jog_joint_speed_pct_max), ConfigError::Jog,
+       "jog_joint_speed_pct_max: must be in (0, 100]"},
+      {!pct_ok(c.jog_accel_pct), ConfigError::Jog, "jog_accel_pct: must be in (0, 100]"},
+      {!pct_ok(c.estop_decel_pct), ConfigError::Stopping, "estop_decel_pct: must be in (0, 100]"},
+      {!pos(c.monitor_speed_slew_pct_per_s), ConfigError::Stopping,
+       "monitor_speed_slew_pct_per_s: must be > 0"},
+      {!(c.standstill_rad_s >= 0.0) || !finite(c.standstill_rad_s), ConfigError::Stopping,
+       "standstill_rad_s: must be >= 0"},
+  };
+  for (const Rule& r : rules) {
+    if (r.broken) return {r.code, r.what};
+  }
+  return kConfigOk;
+}
+
+/// Heartbeat supervision, vibration noise and native obstacles.
+ConfigProblem supervision_problem(const ControllerConfig& c) noexcept {
+  const auto pos = positive;
   const HeartbeatConfig& h = c.heartbeat;
-  if (h.late_ns <= 0 || h.lost_ns <= h.late_ns) return "heartbeat: need 0 < late_ns < lost_ns";
+  if (h.late_ns <= 0 || h.lost_ns <= h.late_ns)
+    return {ConfigError::Heartbeat, "heartbeat: need 0 < late_ns < lost_ns"};
   if (h.echo_late_ns <= 0 || h.echo_lost_ns <= h.echo_late_ns)
-    return "heartbeat: need 0 < echo_late_ns < echo_lost_ns";
-  if (h.nominal_period_ns <= 0) return "heartbeat.nominal_period_ns: must be > 0";
+    return {ConfigError::Heartbeat, "heartbeat: need 0 < echo_late_ns < echo_lost_ns"};
+  if (h.nominal_period_ns <= 0)
+    return {ConfigError::Heartbeat, "heartbeat.nominal_period_ns: must be > 0"};
   if (!pos(h.ramp_down_per_s) || !pos(h.ramp_up_per_s))
-    return "heartbeat.ramp_*_per_s: must be > 0";
+    return {ConfigError::Heartbeat, "heartbeat.ramp_*_per_s: must be > 0"};
   if (!pos(h.curve_exponent) || h.curve_exponent > 10.0)
-    return "heartbeat.curve_exponent: must be in (0, 10]";
+    return {ConfigError::Heartbeat, "heartbeat.curve_exponent: must be in (0, 10]"};
   const NoiseConfig& n = c.noise;
   if (!(n.amplitude_rad >= 0.0) || !finite(n.amplitude_rad))
-    return "noise.amplitude_rad: must be >= 0";
+    return {ConfigError::Noise, "noise.amplitude_rad: must be >= 0"};
   if (!(n.frequency_hz >= 0.0) || !finite(n.frequency_hz))
-    return "noise.frequency_hz: must be >= 0";
+    return {ConfigError::Noise, "noise.frequency_hz: must be >= 0"};
   for (const NativeObstacle& o : c.native_obstacles) {
     for (Scalar v : o.center_m)
-      if (!finite(v)) return "native_obstacles: non-finite centre";
+      if (!finite(v)) return {ConfigError::NativeObstacles, "native_obstacles: non-finite centre"};
     for (Scalar v : o.half_extents_m)
-      if (!(v >= 0.0) || !finite(v)) return "native_obstacles: bad half_extents";
+      if (!(v >= 0.0) || !finite(v))
+        return {ConfigError::NativeObstacles, "native_obstacles: bad half_extents"};
     if (!(o.radius_m >= 0.0) || !(o.radius_top_m >= 0.0) || !(o.height_m >= 0.0) ||
         !finite(o.radius_m) || !finite(o.radius_top_m) || !finite(o.height_m)) {
-      return "native_obstacles: radius/height must be finite and >= 0";
+      return {ConfigError::NativeObstacles,
+              "native_obstacles: radius/height must be finite and >= 0"};
     }
     if (static_cast<int>(o.kind) > static_cast<int>(NativeObstacleKind::Frustum))
-      return "native_obstacles: bad kind";
+      return {ConfigError::NativeObstacles, "native_obstacles: bad kind"};
   }
-  return nullptr;
+  return kConfigOk;
+}
+
+ConfigProblem first_config_problem(const ControllerConfig& c) noexcept {
+  for (auto check : {joint_problem, motion_problem, supervision_problem}) {
+    if (const ConfigProblem p = check(c); p.what != nullptr) return p;
+  }
+  return kConfigOk;
+}
+
+}  // namespace
+
+const char* to_string(ConfigError e) noexcept {
+  static constexpr const char* kNames[] = {
+      "Dof", "CycleNs",  "TableQIndex", "JointLimits", "CartesianLimits",
+      "Jog", "Stopping", "Heartbeat",   "Noise",       "NativeObstacles"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(ConfigError::NativeObstacles) + 1);
+  const auto i = static_cast<std::size_t>(e);
+  return i < std::size(kNames) ? kNames[i] : "Unknown";
+}
+
+Status<Error<ConfigError>> check_config(const ControllerConfig& cfg) {
+  const ConfigProblem p = first_config_problem(cfg);
+  if (p.what == nullptr) return {};
+  return Error<ConfigError>{p.code, p.what};
 }
 
 motion::MotionLimits motion_limits(const ControllerConfig& c) noexcept {
@@ -187,7 +258,7 @@ bool rebuild_move_state(const ControllerConfig& cfg, const MoveSpec& resolved,
 }
 
 Controller::Controller(const ControllerConfig& cfg) noexcept : cfg_(cfg) {
-  if (const char* e = config_error(cfg)) {
+  if (const char* e = first_config_problem(cfg).what) {
     std::fprintf(stderr, "vigil::firmware::Controller: invalid config: %s\n", e);
     std::abort();
   }
@@ -203,7 +274,7 @@ Controller::Controller(const ControllerConfig& cfg) noexcept : cfg_(cfg) {
   speed_.hb_scale = cfg_.heartbeat.enabled ? 0.0 : 1.0;
   speed_.hb_target = speed_.hb_scale;
   supervision_ = cfg_.heartbeat.enabled ? Supervision::Waiting : Supervision::Off;
-  rng_ = cfg_.noise.seed ^ 0x9E3779B97F4A7C15ULL;
+  rng_ = SplitMix64(cfg_.noise.seed ^ 0x9E3779B97F4A7C15ULL);
   for (std::size_t j = 0; j < kMaxJoints; ++j) {
     noise_phase_[j] = 2.0 * kPi * static_cast<Scalar>(next_random() >> 11) * 0x1.0p-53;
   }
@@ -218,12 +289,7 @@ bool Controller::load_program(const MoveSpec* moves, std::size_t n) noexcept {
   return true;
 }
 
-std::uint64_t Controller::next_random() noexcept {  // splitmix64
-  std::uint64_t z = (rng_ += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
+std::uint64_t Controller::next_random() noexcept { return rng_.next(); }
 
 bool Controller::queue_push(const MoveSpec& m) noexcept {
   if (queue_count_ >= kMotionQueueCapacity) return false;
@@ -880,7 +946,6 @@ void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
     m.q_dest_rad = move_.q_dest_rad;
     m.path_s = move_.s;
     m.path_sd = move_.sd;
-    m.progress = move_.s;
     m.held = move_.stopping && move_.sd == 0.0;
     m.state = move_;
   } else {
@@ -889,7 +954,6 @@ void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
     m.q_dest_rad = q_cmd_;
     m.path_s = 0.0;
     m.path_sd = 0.0;
-    m.progress = 0.0;
     m.held = false;
     m.state = motion::MoveState{};
   }

@@ -6,8 +6,8 @@
 #include <sched.h>
 
 #include <cstdio>
-#include <ctime>
 
+#include "vigil/core/clock.hpp"
 #include "vigil/sim/dds_host_link.hpp"
 #include "vigil/wire/link_options.hpp"
 
@@ -22,31 +22,34 @@ class DdsExtension final : public OptionExtension {
            "off)\n"
            "In real time the DDS link is on unless --no-dds or --heartbeat-script is given.\n";
   }
-  int parse(std::span<const std::string> args, std::size_t i, std::string& error) override {
+  Result<std::size_t, Error<OptionError>> parse(std::span<const std::string> args,
+                                                std::size_t i) override {
     if (args[i] == "--no-dds") {
       no_dds_ = true;
-      return 1;
+      return std::size_t{1};
     }
+    std::string error;
     const int n = wire::parse_link_option(args, i, options_, error);
+    if (n < 0) return Error<OptionError>{OptionError::BadValue, std::move(error)};
     if (n > 0) link_flags_ = true;
-    return n;
+    return static_cast<std::size_t>(n);
   }
-  bool validate(const Options& o, std::string& error) const override {
+  [[nodiscard]] Status<Error<OptionError>> validate(const Options& o) const override {
     if (o.virtual_time && link_flags_) {
-      error =
+      return Error<OptionError>{
+          OptionError::Conflict,
           "--domain, --dds-config, --security, --insecure and --link-* need real time: "
-          "--virtual-time runs without any network";
-      return false;
+          "--virtual-time runs without any network"};
     }
     if (no_dds_ && link_flags_) {
-      error =
+      return Error<OptionError>{
+          OptionError::Conflict,
           "--no-dds cannot be combined with --domain, --dds-config, --security, --insecure or "
-          "--link-*";
-      return false;
+          "--link-*"};
     }
-    return true;
+    return {};
   }
-  Result<std::unique_ptr<HostLink>, std::string> make_link(const LinkContext& ctx) override {
+  Result<std::unique_ptr<HostLink>, Error<LinkError>> make_link(const LinkContext& ctx) override {
     active_ = false;
     if (ctx.options.virtual_time || no_dds_ || !ctx.options.heartbeat_script.empty()) {
       return std::unique_ptr<HostLink>{};
@@ -69,11 +72,8 @@ class DdsExtension final : public OptionExtension {
       sp.sched_priority = ctx.options.rt_priority > 1 ? ctx.options.rt_priority - 1 : 1;
       (void)pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
     }
-    timespec ts{};
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    auto link =
-        DdsHostLink::create(cfg, static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec);
-    if (!link.ok()) return link.error();
+    auto link = DdsHostLink::create(cfg, monotonic_ns());
+    if (!link.ok()) return Error<LinkError>{LinkError::CreateFailed, link.error()};
     std::fprintf(stderr, "vigil-controller: DDS domain %u, config: %s, state every %u cycle(s)\n",
                  cfg.link.domain_id, (*link)->dds_config().origin.c_str(),
                  cfg.publish_every_cycles);

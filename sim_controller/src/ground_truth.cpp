@@ -1,22 +1,12 @@
 // Ground-truth clearance of the emulated robot (docs/scenarios.md, "ground truth").
 #include "vigil/sim/ground_truth.hpp"
 
-#include <time.h>
-
 #include <cmath>
 
+#include "vigil/core/clock.hpp"
 #include "vigil/geometry/scene.hpp"
 
 namespace vigil::sim {
-namespace {
-
-std::int64_t mono_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);  // vDSO: no system call
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
-}
-
-}  // namespace
 
 const char* to_string(GroundTruthError e) noexcept {
   switch (e) {
@@ -45,9 +35,9 @@ Result<std::unique_ptr<GroundTruth>, Error<GroundTruthError>> GroundTruth::creat
 }
 
 const GroundTruthSample& GroundTruth::update(const JointArray& q_true_rad) noexcept {
-  const std::int64_t t0 = mono_ns();
+  const std::int64_t t0 = monotonic_ns();
   scene_->clearance(q_true_rad, *request_, *result_);
-  cost_.record_ns(mono_ns() - t0);
+  cost_.record_ns(monotonic_ns() - t0);
   const geometry::ClearanceResult& r = *result_;
   GroundTruthSample s;
   s.clearance_m =

@@ -5,6 +5,8 @@
 #include "vigil/sim/dds_extension.hpp"
 #endif
 
+#include <iterator>
+
 #include "vigil/core/parse_number.hpp"
 
 namespace vigil::sim {
@@ -53,64 +55,121 @@ std::string usage(std::span<OptionExtension* const> extensions) {
   return u;
 }
 
-Result<Options, std::string> parse_options(std::span<const std::string> args,
-                                           std::span<OptionExtension* const> extensions) {
+const char* to_string(OptionError e) noexcept {
+  static constexpr const char* kNames[] = {"MissingValue", "BadValue", "UnknownOption", "Conflict"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(OptionError::Conflict) + 1);
+  const auto i = static_cast<std::size_t>(e);
+  return i < std::size(kNames) ? kNames[i] : "Unknown";
+}
+
+const char* to_string(LinkError e) noexcept {
+  switch (e) {
+    case LinkError::CreateFailed:
+      return "CreateFailed";
+  }
+  return "Unknown";
+}
+
+namespace {
+
+using OptionFailure = Error<OptionError>;
+
+OptionFailure missing(std::string message) {
+  return {OptionError::MissingValue, std::move(message)};
+}
+
+OptionFailure bad_number(const std::string& option, const std::string& text, ParseNumberError e,
+                         std::string_view expected) {
+  return {OptionError::BadValue, describe_number_error(option, text, e, expected)};
+}
+
+/// The value of a numeric option (args[i] is the option, args[i + 1] its value).
+Status<OptionFailure> parse_number_option(std::span<const std::string> args, std::size_t& i,
+                                          Options& o) {
+  const std::string& a = args[i];
+  if (i + 1 >= args.size()) {
+    if (a == "--duration") return missing("--duration: missing value (seconds)");
+    return missing(a + ": missing value");
+  }
+  const std::string& v = args[++i];
+  if (a == "--duration") {
+    const auto d = parse_double(v, 0.0, 1e7);
+    if (!d || *d <= 0.0) {
+      return bad_number(a, v, d ? ParseNumberError::OutOfRange : d.error(), "seconds in (0, 1e7]");
+    }
+    o.duration_s = *d;
+  } else if (a == "--cycles") {
+    const auto n = parse_int<std::uint64_t>(v, 1, 1'000'000'000'000ULL);
+    if (!n) return bad_number(a, v, n.error(), "an integer in [1, 1e12]");
+    o.cycles = *n;
+  } else {
+    const auto n = parse_int<int>(v, 0, 99);
+    if (!n) return bad_number(a, v, n.error(), "an integer in [0, 99]");
+    o.rt_priority = *n;
+  }
+  return {};
+}
+
+/// The path of a file option (args[i] is the option, args[i + 1] its path).
+Status<OptionFailure> parse_path_option(std::span<const std::string> args, std::size_t& i,
+                                        Options& o) {
+  const std::string& a = args[i];
+  if (i + 1 >= args.size() || args[i + 1].empty() || args[i + 1].rfind("--", 0) == 0) {
+    return missing(a + ": missing path");
+  }
+  const std::string& v = args[++i];
+  if (a == "--cell") o.cell_dir = v;
+  if (a == "--params") o.params_file = v;
+  if (a == "--program") o.program_file = v;
+  if (a == "--pendant") o.pendant_file = v;
+  if (a == "--heartbeat-script") o.heartbeat_script = v;
+  if (a == "--report") o.report_file = v;
+  if (a == "--trace") o.trace_file = v;
+  return {};
+}
+
+bool is_path_option(const std::string& a) {
+  return a == "--cell" || a == "--params" || a == "--program" || a == "--pendant" ||
+         a == "--heartbeat-script" || a == "--report" || a == "--trace";
+}
+
+/// args[i] offered to the extensions; i moves past what one of them consumed.
+Status<OptionFailure> parse_extension_option(std::span<const std::string> args, std::size_t& i,
+                                             std::span<OptionExtension* const> extensions) {
+  for (auto* e : extensions) {
+    auto used = e->parse(args, i);
+    if (!used.ok()) return used.error();
+    if (*used > 0) {
+      i += *used - 1;
+      return {};
+    }
+  }
+  return OptionFailure{OptionError::UnknownOption, "unknown option '" + args[i] + "'"};
+}
+
+}  // namespace
+
+Result<Options, Error<OptionError>> parse_options(std::span<const std::string> args,
+                                                  std::span<OptionExtension* const> extensions) {
   Options o;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    auto value = [&](std::string& out) -> bool {
-      if (i + 1 >= args.size()) return false;
-      out = args[++i];
-      return true;
-    };
-    std::string v;
+    Status<OptionFailure> st;
     if (a == "--help" || a == "-h") {
       o.help = true;
     } else if (a == "--virtual-time") {
       o.virtual_time = true;
-    } else if (a == "--duration") {
-      if (!value(v)) return std::string("--duration: missing value (seconds)");
-      const auto d = parse_double(v, 0.0, 1e7);
-      if (!d || *d <= 0.0) {
-        return describe_number_error(a, v, d ? ParseNumberError::OutOfRange : d.error(),
-                                     "seconds in (0, 1e7]");
-      }
-      o.duration_s = *d;
-    } else if (a == "--cycles") {
-      if (!value(v)) return std::string("--cycles: missing value");
-      const auto n = parse_int<std::uint64_t>(v, 1, 1'000'000'000'000ULL);
-      if (!n) return describe_number_error(a, v, n.error(), "an integer in [1, 1e12]");
-      o.cycles = *n;
-    } else if (a == "--rt-priority") {
-      if (!value(v)) return std::string("--rt-priority: missing value");
-      const auto n = parse_int<int>(v, 0, 99);
-      if (!n) return describe_number_error(a, v, n.error(), "an integer in [0, 99]");
-      o.rt_priority = *n;
-    } else if (a == "--cell" || a == "--params" || a == "--program" || a == "--pendant" ||
-               a == "--heartbeat-script" || a == "--report" || a == "--trace") {
-      if (!value(v) || v.empty() || v.rfind("--", 0) == 0) return a + ": missing path";
-      if (a == "--cell") o.cell_dir = v;
-      if (a == "--params") o.params_file = v;
-      if (a == "--program") o.program_file = v;
-      if (a == "--pendant") o.pendant_file = v;
-      if (a == "--heartbeat-script") o.heartbeat_script = v;
-      if (a == "--report") o.report_file = v;
-      if (a == "--trace") o.trace_file = v;
+    } else if (a == "--duration" || a == "--cycles" || a == "--rt-priority") {
+      st = parse_number_option(args, i, o);
+    } else if (is_path_option(a)) {
+      st = parse_path_option(args, i, o);
     } else {
-      int used = 0;
-      for (auto* e : extensions) {
-        std::string err;
-        used = e->parse(args, i, err);
-        if (used < 0) return err;
-        if (used > 0) break;
-      }
-      if (used == 0) return "unknown option '" + a + "'";
-      i += static_cast<std::size_t>(used) - 1;
+      st = parse_extension_option(args, i, extensions);
     }
+    if (!st.ok()) return st.error();
   }
   for (auto* e : extensions) {
-    std::string err;
-    if (!e->validate(o, err)) return err;
+    if (auto st = e->validate(o); !st.ok()) return st.error();
   }
   return o;
 }

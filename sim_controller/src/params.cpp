@@ -83,10 +83,10 @@ config::ConfigResult<SimParams> load_params_from(Reader root, const cell::CellMo
     p.obstacle_names.push_back(o.name);
   }
   p.link.publish_every_cycles = s.publish_every_cycles;
-  if (const char* why = firmware::config_error(p.controller)) {
+  if (auto why = firmware::check_config(p.controller); !why.ok()) {
     return config::ConfigErrorInfo{
         ConfigError::InvalidValue,
-        root.origin() + ": parameters rejected by the controller: " + why};
+        root.origin() + ": parameters rejected by the controller: " + why.error().message};
   }
   return p;
 }

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include <cmath>
+#include <iterator>
 
 #include <nlohmann/json.hpp>
 
@@ -31,11 +32,8 @@ nlohmann::json percentiles_ms(const LatencyHistogram& h) {
           {"max", ms(h.max_ns())}};
 }
 
-}  // namespace
-
-std::string report_json(const RunStats& st, const RunInfo& info) {
-  const auto& o = st.last;
-  nlohmann::json j;
+/// Cycles, timing, real-time set-up and allocations.
+void add_timing(nlohmann::json& j, const RunStats& st, const RunInfo& info) {
   j["cycles"] = st.cycles;
   j["period_ms"] = info.period_ms;
   j["cell_dir"] = info.cell_dir;
@@ -56,6 +54,11 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   } else {
     j["heap_allocations_after_init"] = nullptr;  // hook not linked: unknown, not zero
   }
+}
+
+/// How the run ended: mode, stop, program, inputs, native obstacles in force.
+void add_outcome(nlohmann::json& j, const RunStats& st, const RunInfo& info) {
+  const auto& o = st.last;
   j["final_mode"] = o.mode == firmware::Mode::Manual ? "MANUAL" : "AUTO";
   // The active reason at exit, else the most recent stop of the run (a heartbeat loss that
   // recovered still names itself); stop_active says which.
@@ -78,6 +81,11 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   j["program_completed"] = st.program_completed;
   j["monitor_speed_min"] = st.monitor_speed_min_pct;
   j["monitor_speed_final"] = o.monitor_speed_eff_pct;
+}
+
+/// Heartbeat and echo supervision: ages, degradations, losses to standstill.
+void add_supervision(nlohmann::json& j, const RunStats& st, const RunInfo& info) {
+  const auto& o = st.last;
   j["heartbeat_supervision"] = info.heartbeat_supervision;
   j["heartbeat_source"] = info.heartbeat_source;
   j["supervision_final"] = to_string(o.supervision);
@@ -101,6 +109,11 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
   } else {
     j["echo_loss_to_standstill_ms"] = nullptr;
   }
+}
+
+/// Final pose, link section, trace counts and the ground truth of the run.
+void add_final_state(nlohmann::json& j, const RunStats& st, const RunInfo& info) {
+  const auto& o = st.last;
   std::vector<double> q;
   for (std::size_t i = 0; i < 7 && i < o.q_meas_rad.size(); ++i)
     q.push_back(rad2deg(o.q_meas_rad[i]));
@@ -124,23 +137,37 @@ std::string report_json(const RunStats& st, const RunInfo& info) {
     j["ground_truth_pairs"] = g.pair_count();
     j["ground_truth_query_us"] = percentiles_us(g.query_cost());
   }
+}
+
+}  // namespace
+
+std::string report_json(const RunStats& st, const RunInfo& info) {
+  nlohmann::json j;
+  add_timing(j, st, info);
+  add_outcome(j, st, info);
+  add_supervision(j, st, info);
+  add_final_state(j, st, info);
   return j.dump(2) + "\n";
 }
 
-bool write_report(const std::filesystem::path& file, const RunStats& stats, const RunInfo& info,
-                  std::string& error) {
+const char* to_string(ReportError e) noexcept {
+  static constexpr const char* kNames[] = {"CannotOpen", "WriteFailed"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(ReportError::WriteFailed) + 1);
+  const auto i = static_cast<std::size_t>(e);
+  return i < std::size(kNames) ? kNames[i] : "Unknown";
+}
+
+Status<Error<ReportError>> write_report(const std::filesystem::path& file, const RunStats& stats,
+                                        const RunInfo& info) {
   std::ofstream f(file);
   if (!f) {
-    error = file.string() + ": cannot open report file for writing";
-    return false;
+    return Error<ReportError>{ReportError::CannotOpen,
+                              file.string() + ": cannot open report file for writing"};
   }
   f << report_json(stats, info);
   f.close();
-  if (!f) {
-    error = file.string() + ": write failed";
-    return false;
-  }
-  return true;
+  if (!f) return Error<ReportError>{ReportError::WriteFailed, file.string() + ": write failed"};
+  return {};
 }
 
 }  // namespace vigil::sim

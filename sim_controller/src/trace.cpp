@@ -29,7 +29,7 @@ TraceRecord make_trace_record(const firmware::StepOutput& o, std::size_t dof) no
   r.supervision = o.supervision;
   r.motion_type = o.motion.spec.type;
   r.motion_id = o.motion.spec.id;
-  r.progress = o.motion.progress;
+  r.progress = o.motion.path_s;
   r.jog_mode = o.jog_mode;
   r.stop_reason = o.stop_reason;
   r.fault_code = o.fault_code;

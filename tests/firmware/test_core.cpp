@@ -52,7 +52,6 @@ bool outputs_bit_identical(const StepOutput& a, const StepOutput& b) {
   SAME(motion.q_dest_rad);
   SAME(motion.path_s);
   SAME(motion.path_sd);
-  SAME(motion.progress);
   SAME(motion.queue_length);
   SAME(motion.active);
   SAME(motion.held);
@@ -200,16 +199,30 @@ TEST(Core, ToolPoseIsForwardKinematicsOfTheMeasuredJoints) {
 
 TEST(Core, ConfigErrorsNameTheField) {
   ControllerConfig c = reference_config();
-  EXPECT_EQ(config_error(c), nullptr);
+  EXPECT_TRUE(check_config(c).ok());
   c.dof = kMaxJoints + 1;
-  ASSERT_NE(config_error(c), nullptr);
-  EXPECT_NE(std::string(config_error(c)).find("dof"), std::string::npos);
+  auto e = check_config(c);
+  ASSERT_FALSE(e.ok());
+  EXPECT_EQ(e.error().code, ConfigError::Dof);
+  EXPECT_NE(e.error().message.find("dof"), std::string::npos);
   c = reference_config();
   c.heartbeat.lost_ns = c.heartbeat.late_ns;
-  EXPECT_NE(std::string(config_error(c)).find("late_ns"), std::string::npos);
+  e = check_config(c);
+  ASSERT_FALSE(e.ok());
+  EXPECT_EQ(e.error().code, ConfigError::Heartbeat);
+  EXPECT_NE(e.error().message.find("late_ns"), std::string::npos);
   c = reference_config();
   c.initial_q_rad[4] = 3.0;
-  EXPECT_NE(std::string(config_error(c)).find("initial_q_rad"), std::string::npos);
+  e = check_config(c);
+  ASSERT_FALSE(e.ok());
+  EXPECT_EQ(e.error().code, ConfigError::JointLimits);
+  EXPECT_NE(e.error().message.find("initial_q_rad"), std::string::npos);
+  c = reference_config();
+  c.noise.amplitude_rad = -1.0;
+  e = check_config(c);
+  ASSERT_FALSE(e.ok());
+  EXPECT_EQ(e.error().code, ConfigError::Noise);
+  EXPECT_STREQ(to_string(e.error().code), "Noise");
 }
 
 TEST(CoreDeathTest, BrokenPreconditionAborts) {

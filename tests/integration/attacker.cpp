@@ -29,6 +29,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vigil/core/clock.hpp"
 #include "vigil/core/parse_number.hpp"
 #include "vigil/wire/codec.hpp"
 #include "vigil/wire/dds.hpp"
@@ -37,12 +38,6 @@
 namespace {
 
 using namespace vigil;
-
-std::int64_t mono_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 struct Options {
   std::string mode;
@@ -259,7 +254,7 @@ int main(int argc, char** argv) {
   }
   Sender s(e);
   std::map<std::string, std::uint64_t> acks;  // "kind:code" -> count
-  const std::int64_t start = mono_ns();
+  const std::int64_t start = monotonic_ns();
   const std::int64_t end = start + static_cast<std::int64_t>(o.duration_s * 1e9);
   const std::int64_t period = o.rate_hz > 0.0 ? static_cast<std::int64_t>(1e9 / o.rate_hz) : 0;
   std::int64_t next = start;
@@ -267,7 +262,7 @@ int main(int argc, char** argv) {
   bool motion_sent = false;
   vigil_wire_Ack ack_samples[16];
   dds_sample_info_t ack_infos[16];
-  for (std::int64_t t = mono_ns(); t < end; t = mono_ns()) {
+  for (std::int64_t t = monotonic_ns(); t < end; t = monotonic_ns()) {
     const bool tick = period == 0 || t >= next;
     if (tick) {
       ++n;
@@ -307,7 +302,7 @@ int main(int argc, char** argv) {
       }
     }
     if (period > 0) {
-      const std::int64_t wait = std::min<std::int64_t>(next - mono_ns(), 2'000'000);
+      const std::int64_t wait = std::min<std::int64_t>(next - monotonic_ns(), 2'000'000);
       if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
     }
   }

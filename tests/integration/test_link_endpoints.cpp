@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "vigil/core/clock.hpp"
 #include "vigil/link/watchdog_link.hpp"
 #include "vigil/sim/alloc_counter.hpp"
 #include "vigil/sim/dds_host_link.hpp"
@@ -20,12 +21,6 @@
 using namespace vigil;
 
 namespace {
-
-std::int64_t mono_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 struct Endpoints {
   std::unique_ptr<sim::DdsHostLink> controller;
@@ -46,7 +41,7 @@ class LinkEndpoints : public ::testing::Test {
     // tests/integration/test_security.cpp covers with two processes.
     cfg.link.security.insecure = true;
     parse(flags, cfg.link);
-    auto c = sim::DdsHostLink::create(cfg, mono_ns());
+    auto c = sim::DdsHostLink::create(cfg, monotonic_ns());
     EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error());
     return c.ok() ? std::move(c).value() : nullptr;
   }
@@ -56,7 +51,7 @@ class LinkEndpoints : public ::testing::Test {
     cfg.link.domain_id = domain;
     cfg.link.security.insecure = true;  // as make_controller says
     parse(flags, cfg.link);
-    auto w = link::WatchdogLink::create(cfg, mono_ns());
+    auto w = link::WatchdogLink::create(cfg, monotonic_ns());
     EXPECT_TRUE(w.ok()) << (w.ok() ? "" : w.error().message);
     return w.ok() ? std::move(w).value() : nullptr;
   }
@@ -79,12 +74,12 @@ class LinkEndpoints : public ::testing::Test {
   };
   static void drive(sim::DdsHostLink& c, link::WatchdogLink* w, double seconds, Run& r,
                     const std::vector<firmware::Ack>* acks_to_send = nullptr) {
-    const std::int64_t t0 = mono_ns();
+    const std::int64_t t0 = monotonic_ns();
     std::int64_t next_cycle = t0;
     const auto end = t0 + static_cast<std::int64_t>(seconds * 1e9);
     firmware::StepOutput out;
-    while (mono_ns() < end) {
-      const std::int64_t now = mono_ns();
+    while (monotonic_ns() < end) {
+      const std::int64_t now = monotonic_ns();
       if (now >= next_cycle) {
         FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle> in;
         c.poll(now, in);
@@ -146,7 +141,7 @@ TEST_F(LinkEndpoints, HeartbeatsAndStatesFlowBothWaysWithRoundTrip) {
   ASSERT_TRUE(connect(*c, *w));
   Run r;
   drive(*c, w.get(), 1.6, r);
-  const auto st = w->stats(mono_ns());
+  const auto st = w->stats(monotonic_ns());
   const auto cc = c->counters();
   // 1.6 s at 32 ms: about 50 each way; the link is lossless on loopback.
   EXPECT_GE(st.heartbeats_sent, 45u);
@@ -172,7 +167,7 @@ TEST_F(LinkEndpoints, PublishEveryCycleWhenConfigured) {
   cfg.link.domain_id = 211;
   cfg.link.security.insecure = true;  // as make_controller says
   cfg.publish_every_cycles = 1;
-  auto c = sim::DdsHostLink::create(cfg, mono_ns());
+  auto c = sim::DdsHostLink::create(cfg, monotonic_ns());
   ASSERT_TRUE(c.ok()) << c.error();
   auto w = make_watchdog(211);
   ASSERT_TRUE(connect(**c, *w));
@@ -181,7 +176,7 @@ TEST_F(LinkEndpoints, PublishEveryCycleWhenConfigured) {
   EXPECT_EQ((*c)->counters().states_published, r.cycles);
   cfg.publish_every_cycles = 0;
   cfg.link.domain_id = 212;
-  auto bad = sim::DdsHostLink::create(cfg, mono_ns());
+  auto bad = sim::DdsHostLink::create(cfg, monotonic_ns());
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().find("publish_every_cycles"), std::string::npos);
 }
@@ -197,7 +192,7 @@ TEST_F(LinkEndpoints, DuplicatedReorderedAndStaleMessagesAreIgnoredBySequence) {
   Run r;
   drive(*c, w.get(), 2.0, r);
   const auto cc = c->counters();
-  const auto st = w->stats(mono_ns());
+  const auto st = w->stats(monotonic_ns());
   EXPECT_GT(cc.tx.duplicated, 5u);
   EXPECT_GT(cc.rx.offered, 0u);
   EXPECT_GT(cc.duplicates_dropped, 5u) << "duplicated heartbeats reached the filter";
@@ -243,12 +238,12 @@ TEST_F(LinkEndpoints, AHeartbeatQueuedByAWatchdogThatLeftNeverBindsIt) {
     ASSERT_TRUE(connect(*c, *w1));
     drive(*c, w1.get(), 0.3, r);
     // One more heartbeat, delivered to the controller's listener but not yet polled.
-    const auto sent = w1->stats(mono_ns()).heartbeats_sent;
-    for (int i = 0; i < 200 && w1->stats(mono_ns()).heartbeats_sent == sent; ++i) {
-      w1->service(mono_ns());
+    const auto sent = w1->stats(monotonic_ns()).heartbeats_sent;
+    for (int i = 0; i < 200 && w1->stats(monotonic_ns()).heartbeats_sent == sent; ++i) {
+      w1->service(monotonic_ns());
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    ASSERT_GT(w1->stats(mono_ns()).heartbeats_sent, sent);
+    ASSERT_GT(w1->stats(monotonic_ns()).heartbeats_sent, sent);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   auto w2 = make_watchdog(217);
@@ -265,7 +260,7 @@ TEST_F(LinkEndpoints, RequestsAndMotionsAreAcknowledgedWithThePcSequence) {
   auto c = make_controller(215);
   auto w = make_watchdog(215);
   ASSERT_TRUE(connect(*c, *w));
-  const auto now = mono_ns();
+  const auto now = monotonic_ns();
   const std::uint32_t s1 = w->send_monitor_speed(now, 40.0);
   const std::uint32_t s2 = w->send_feedback(now, 5, 77);
   wire::Move mv;
@@ -304,7 +299,7 @@ TEST_F(LinkEndpoints, PollAndPublishAllocateNothingAfterInit) {
   // The watchdog runs on its own thread, as in its own process.
   std::thread pc([&] {
     while (!stop.load()) {
-      const auto now = mono_ns();
+      const auto now = monotonic_ns();
       wire::RobotState s;
       while (w->next_state(now, s)) {
       }
@@ -315,7 +310,7 @@ TEST_F(LinkEndpoints, PollAndPublishAllocateNothingAfterInit) {
   firmware::StepOutput out;
   FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle> in;
   // Warm-up: the first samples through a writer may allocate inside Cyclone.
-  std::int64_t next = mono_ns();
+  std::int64_t next = monotonic_ns();
   for (int i = 0; i < 20; ++i) {
     in.clear();
     c->poll(next, in);
@@ -355,13 +350,13 @@ TEST_F(LinkEndpoints, EStopBehindARequestFloodIsHandedOverFirstInTheNextPoll) {
   Run r;
   drive(*c, w.get(), 0.4, r);  // binds the watchdog
   ASSERT_GT(count(r.inbox, firmware::HostMessageKind::Heartbeat), 5u);
-  std::int64_t now = mono_ns();
+  std::int64_t now = monotonic_ns();
   for (int i = 0; i < 120; ++i) (void)w->send_feedback(now, 2, 7);
   (void)w->send_estop(now);
   w->service(now + 40'000'000);                                 // one more heartbeat behind them
   std::this_thread::sleep_for(std::chrono::milliseconds(150));  // all arrived, none polled
   FixedVector<firmware::HostMessage, kMaxHostMessagesPerCycle> in;
-  c->poll(mono_ns(), in);
+  c->poll(monotonic_ns(), in);
   ASSERT_FALSE(in.empty());
   EXPECT_EQ(in[0].kind, firmware::HostMessageKind::EStop) << "the e-stop comes first";
   EXPECT_EQ(count(std::vector<firmware::HostMessage>(in.begin(), in.end()),
@@ -396,7 +391,7 @@ TEST_F(LinkEndpoints, ForeignHeartbeatFloodNeitherStarvesHeartbeatsNorDelaysTheE
     while (!stop.load()) {
       for (int i = 0; i < 50; ++i) {
         ++h.seq;
-        h.send_time_ns = mono_ns();
+        h.send_time_ns = monotonic_ns();
         if (aw->write(h).ok()) flooded.fetch_add(1);
       }
       std::this_thread::sleep_for(std::chrono::microseconds(200));
@@ -404,11 +399,11 @@ TEST_F(LinkEndpoints, ForeignHeartbeatFloodNeitherStarvesHeartbeatsNorDelaysTheE
   });
   Run f;
   drive(*c, w.get(), 0.6, f);
-  const std::int64_t sent = mono_ns();
+  const std::int64_t sent = monotonic_ns();
   (void)w->send_estop(sent);
   int polls = 0;
   bool seen = false;
-  std::int64_t next = mono_ns();
+  std::int64_t next = monotonic_ns();
   firmware::StepOutput out;
   while (!seen && polls < 20) {
     next += 16'000'000;
@@ -418,7 +413,7 @@ TEST_F(LinkEndpoints, ForeignHeartbeatFloodNeitherStarvesHeartbeatsNorDelaysTheE
     c->poll(next, in);
     ++polls;
     for (const auto& m : in) seen = seen || m.kind == firmware::HostMessageKind::EStop;
-    w->service(mono_ns());
+    w->service(monotonic_ns());
     c->publish(next, out);
   }
   stop = true;
@@ -458,9 +453,9 @@ TEST_F(LinkEndpoints, HeartbeatsCarryTheDecisionInTheFirmwaresNumbering) {
     auto w = make_watchdog(124);
     ASSERT_TRUE(connect(*c, *w));
     drive(*c, w.get(), 0.5, r);
-    (void)w->send_monitor_speed(mono_ns(), 40.0 + round);
-    (void)w->send_feedback(mono_ns(), 4, 17);
-    (void)w->send_estop(mono_ns());
+    (void)w->send_monitor_speed(monotonic_ns(), 40.0 + round);
+    (void)w->send_feedback(monotonic_ns(), 4, 17);
+    (void)w->send_estop(monotonic_ns());
     w->set_estop_wanted(true);
     drive(*c, w.get(), 0.5, r);
     const firmware::HostMessage hb = last_heartbeat();

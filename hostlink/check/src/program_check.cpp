@@ -23,7 +23,6 @@
 #include "vigil/firmware/controller.hpp"
 #include "vigil/scenario/template.hpp"
 #include "vigil/sim/dds_state_encoding.hpp"
-#include "vigil/sim/options.hpp"
 #include "vigil/sim/params.hpp"
 #include "vigil/sim/plant.hpp"
 #include "vigil/sim/program.hpp"
@@ -146,11 +145,7 @@ int run(int argc, char** argv) {
   auto setup = watchdog::make_predictive(cell_dir, params);
   if (!setup) return input_error(setup.error().message);
   const cell::CellModel& c = *setup->cell;
-  sim::LinkSectionHook link_hook;
-  for (auto* e : sim::link_extensions()) {
-    if (auto h = e->link_section_hook()) link_hook = h;
-  }
-  auto sim_params = sim::load_params(params, c, link_hook);
+  auto sim_params = sim::load_params(params, c);
   if (!sim_params) return input_error("params: " + sim_params.error().message);
   auto fingerprint = cell::cell_fingerprint(c, params);
   if (!fingerprint) return input_error(fingerprint.error().message);

@@ -6,14 +6,32 @@
 #include <cstdint>
 
 #include "vigil/core/limits.hpp"
+#include "vigil/core/random.hpp"
+#include "vigil/core/result.hpp"
 #include "vigil/firmware/config.hpp"
 #include "vigil/firmware/types.hpp"
 #include "vigil/motion/move.hpp"
 
 namespace vigil::firmware {
 
-/// nullptr when cfg is usable, else a static message naming the first bad field.
-[[nodiscard]] const char* config_error(const ControllerConfig& cfg) noexcept;
+/// What is wrong with a ControllerConfig, by group of fields.
+enum class ConfigError : std::uint8_t {
+  Dof,
+  CycleNs,
+  TableQIndex,
+  JointLimits,      ///< q_min/q_max, qd/qdd limits, initial_q_rad
+  CartesianLimits,  ///< linear/angular speed and acceleration, IK step
+  Jog,
+  Stopping,  ///< estop deceleration, monitor speed slew, standstill threshold
+  Heartbeat,
+  Noise,
+  NativeObstacles,
+};
+[[nodiscard]] const char* to_string(ConfigError e) noexcept;
+
+/// Ok when cfg is usable, else the first bad field's group and a message naming the field.
+/// Called at init only (the message is a std::string).
+[[nodiscard]] Status<Error<ConfigError>> check_config(const ControllerConfig& cfg);
 
 /// The motion limits the controller derives from its config (what the watchdog must use with
 /// motion::plan; motion::step itself only needs the published MoveState and the arm).
@@ -38,7 +56,7 @@ namespace vigil::firmware {
 /// global state after construction; the same input sequence gives bit-identical outputs.
 class Controller {
  public:
-  /// Broken precondition (config_error(cfg) != nullptr) aborts with a message.
+  /// Broken precondition (!check_config(cfg).ok()) aborts with a message.
   explicit Controller(const ControllerConfig& cfg) noexcept;
 
   /// Loads the AUTO program (copied). Call at init; false (and nothing loaded) when
@@ -154,7 +172,7 @@ class Controller {
   JointArray q_cmd_prev_{};
   std::array<bool, kMaxNativeObstacles> inside_{};
 
-  std::uint64_t rng_ = 0;
+  SplitMix64 rng_{0};
   JointArray noise_phase_{};
 
   std::uint8_t beep_level_ = 0;

@@ -100,7 +100,6 @@ struct CurrentMotion {
   JointArray q_dest_rad{};         ///< resolved joint destination
   Scalar path_s = 0.0;             ///< path parameter 0..1
   Scalar path_sd = 0.0;            ///< d s / d t, 1/s
-  Scalar progress = 0.0;           ///< = path_s, kept for readers
   std::uint32_t queue_length = 0;  ///< instructions waiting behind this one
   /// The next motion after this one: the first joint or straight-line move waiting in the
   /// queue or, once the queue is empty, in the running (or ready) program, looking at most

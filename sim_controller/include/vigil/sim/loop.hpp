@@ -88,6 +88,13 @@ class Loop {
 
  private:
   bool finished_work(const firmware::StepOutput& out) const noexcept;
+  /// True (with `end`) when a bound ends the run before the cycle at `nominal`.
+  bool bound_reached(std::int64_t nominal, const RunStats& st, LoopEnd& end) const noexcept;
+  /// One cycle at `nominal`: link, pendant and plant in; step; plant, truth, trace, link out.
+  void cycle(std::int64_t nominal, firmware::StepInput& in, RunStats& st) noexcept;
+  /// stop_when_done: true once the work has stayed done for settle_ns (done_since: -1 = not).
+  bool settled(std::int64_t nominal, const firmware::StepOutput& out,
+               std::int64_t& done_since) const noexcept;
   LoopConfig cfg_;
   CycleCore* core_;
   HostLink* link_;

@@ -17,6 +17,19 @@
 
 namespace vigil::sim {
 
+/// What is wrong with a command line (exit status 2, docs/cli.md).
+enum class OptionError : std::uint8_t {
+  MissingValue,   ///< an option without its value or path
+  BadValue,       ///< a value that is not a number or out of range
+  UnknownOption,  ///< an argument no parser knows
+  Conflict,       ///< options that cannot be combined
+};
+[[nodiscard]] const char* to_string(OptionError e) noexcept;
+
+/// What is wrong when building the host link (exit status 1).
+enum class LinkError : std::uint8_t { CreateFailed };
+[[nodiscard]] const char* to_string(LinkError e) noexcept;
+
 struct Options {
   bool help = false;
   bool virtual_time = false;
@@ -48,16 +61,14 @@ class OptionExtension {
   virtual ~OptionExtension() = default;
   /// Lines appended to --help.
   [[nodiscard]] virtual std::string help() const = 0;
-  /// Tries args[i]; returns how many arguments it consumed (0: not this extension's), or -1
-  /// with `error` set.
-  virtual int parse(std::span<const std::string> args, std::size_t i, std::string& error) = 0;
+  /// Tries args[i]; how many arguments it consumed (0: not this extension's).
+  virtual Result<std::size_t, Error<OptionError>> parse(std::span<const std::string> args,
+                                                        std::size_t i) = 0;
   /// Checks the combination once all options are parsed (e.g. no DDS in virtual time).
-  virtual bool validate(const Options& options, std::string& error) const = 0;
-  /// Link `load_params` should pass the `link:` section to (may be empty).
-  [[nodiscard]] virtual LinkSectionHook link_section_hook() { return {}; }
+  [[nodiscard]] virtual Status<Error<OptionError>> validate(const Options& options) const = 0;
   /// The HostLink, or nullptr when this extension is not active for this run. Called once
   /// at init (may allocate); the returned link must follow HostLink's rules.
-  virtual Result<std::unique_ptr<HostLink>, std::string> make_link(const LinkContext& ctx) = 0;
+  virtual Result<std::unique_ptr<HostLink>, Error<LinkError>> make_link(const LinkContext& ctx) = 0;
   /// True when the link delivers heartbeats (turns heartbeat supervision on).
   [[nodiscard]] virtual bool provides_heartbeats() const = 0;
 };
@@ -65,9 +76,9 @@ class OptionExtension {
 /// The extensions compiled into vigil-controller (src/options.cpp, one place).
 std::vector<OptionExtension*> link_extensions();
 
-/// Parses argv[1..]; error text names the option.
-Result<Options, std::string> parse_options(std::span<const std::string> args,
-                                           std::span<OptionExtension* const> extensions);
+/// Parses argv[1..]; the error message names the option.
+Result<Options, Error<OptionError>> parse_options(std::span<const std::string> args,
+                                                  std::span<OptionExtension* const> extensions);
 std::string usage(std::span<OptionExtension* const> extensions);
 
 }  // namespace vigil::sim

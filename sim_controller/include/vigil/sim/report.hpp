@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "vigil/core/result.hpp"
 #include "vigil/sim/loop.hpp"
 
 namespace vigil::sim {
@@ -38,8 +39,14 @@ struct RunInfo {
 
 /// Builds the report as JSON text (pretty-printed).
 std::string report_json(const RunStats& stats, const RunInfo& info);
-/// Writes it; false with `error` when the file cannot be written.
-bool write_report(const std::filesystem::path& file, const RunStats& stats, const RunInfo& info,
-                  std::string& error);
+enum class ReportError : std::uint8_t {
+  CannotOpen,   ///< the report file cannot be created
+  WriteFailed,  ///< writing or closing it failed (disk full, ...)
+};
+[[nodiscard]] const char* to_string(ReportError e) noexcept;
+
+/// Writes it; the error names the file.
+[[nodiscard]] Status<Error<ReportError>> write_report(const std::filesystem::path& file,
+                                                      const RunStats& stats, const RunInfo& info);
 
 }  // namespace vigil::sim

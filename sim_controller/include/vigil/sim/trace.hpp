@@ -37,7 +37,7 @@ struct TraceRecord {
   firmware::Supervision supervision = firmware::Supervision::Off;
   firmware::MoveType motion_type = firmware::MoveType::None;
   std::uint32_t motion_id = 0;
-  Scalar progress = 0.0;
+  Scalar progress = 0.0;  ///< the move's path parameter 0..1 (CurrentMotion::path_s)
   firmware::JogMode jog_mode = firmware::JogMode::None;
   firmware::StopReason stop_reason = firmware::StopReason::None;
   std::uint16_t fault_code = 0;

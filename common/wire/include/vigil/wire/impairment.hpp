@@ -10,6 +10,7 @@
 
 #include "vigil/core/fixed_vector.hpp"
 #include "vigil/core/limits.hpp"
+#include "vigil/core/random.hpp"
 #include "vigil/core/result.hpp"
 
 namespace vigil::wire {
@@ -93,24 +94,8 @@ struct ImpairmentStats {
   std::uint64_t overflow = 0;  ///< queue full: dropped
 };
 
-/// Small, fast, seedable generator (splitmix64): same seed, same impairment.
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed = 1) noexcept : s_(seed) {}
-  std::uint64_t next() noexcept {
-    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, 1).
-  double uniform() noexcept {
-    return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0);
-  }
-
- private:
-  std::uint64_t s_;
-};
+/// The seedable generator of common/core: same seed, same impairment.
+using vigil::SplitMix64;
 
 /// Decides the fate of each packet of one direction; the caller owns the queue.
 class ImpairmentModel {
