@@ -51,10 +51,6 @@ const char* kind_name(ShapeKind k) {
       return "box";
     case ShapeKind::Cylinder:
       return "cylinder";
-    case ShapeKind::Capsule:
-      return "capsule";
-    case ShapeKind::Cone:
-      return "cone";
     case ShapeKind::Mesh:
       return "mesh";
   }
@@ -194,8 +190,8 @@ Result<std::string, FingerprintError> fingerprint_text(const CellModel& cell,
     for (const ShapeSpec& s : l.collision) {
       o << "  " << kind_name(s.kind);
       put_iso(o, s.T_link_shape);
-      o << " r " << num(s.radius) << " rt " << num(s.radius_top) << " len " << num(s.length)
-        << " size " << num(s.size.x()) << ' ' << num(s.size.y()) << ' ' << num(s.size.z());
+      o << " r " << num(s.radius) << " len " << num(s.length) << " size " << num(s.size.x()) << ' '
+        << num(s.size.y()) << ' ' << num(s.size.z());
       if (s.kind == ShapeKind::Mesh) {
         auto h = file_sha256_hex(s.mesh_file);
         if (!h) return h.error();

@@ -18,10 +18,6 @@ Result<ConvexShape, GE> make_shape(const cell::ShapeSpec& s, Scalar margin) {
       return ConvexShape::box(s.size, margin);
     case cell::ShapeKind::Cylinder:
       return ConvexShape::cylinder(s.radius, s.length, margin);
-    case cell::ShapeKind::Capsule:
-      return ConvexShape::capsule(s.radius, s.length, margin);
-    case cell::ShapeKind::Cone:
-      return ConvexShape::cone(s.radius, s.radius_top, s.length, margin);
     case cell::ShapeKind::Mesh:
       return ConvexShape::from_mesh_file(s.mesh_file, s.mesh_scale, margin);
   }

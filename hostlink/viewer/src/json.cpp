@@ -30,10 +30,6 @@ const char* kind_name(cell::ShapeKind k) {
       return "box";
     case cell::ShapeKind::Cylinder:
       return "cylinder";
-    case cell::ShapeKind::Capsule:
-      return "capsule";
-    case cell::ShapeKind::Cone:
-      return "cone";
     case cell::ShapeKind::Mesh:
       return "mesh";
   }
@@ -123,13 +119,7 @@ nlohmann::json cell_json(const cell::CellModel& cell,
           j["size"] = vec(s.size);
           break;
         case cell::ShapeKind::Cylinder:
-        case cell::ShapeKind::Capsule:
           j["radius"] = s.radius;
-          j["length"] = s.length;
-          break;
-        case cell::ShapeKind::Cone:
-          j["radius"] = s.radius;
-          j["radius_top"] = s.radius_top;
           j["length"] = s.length;
           break;
         case cell::ShapeKind::Mesh: {

@@ -83,11 +83,11 @@ cell::CellModel toy_cell() {
   c.links[2].collision.push_back(
       shape(cell::ShapeKind::Sphere, at(Vec3(0.6, 0, 0)), 0.06, 0, Vec3::Zero()));
   c.links[3].collision.push_back(
-      shape(cell::ShapeKind::Capsule, at(Vec3(0.05, 0, 0)), 0.03, 0.1, Vec3::Zero()));
+      shape(cell::ShapeKind::Cylinder, at(Vec3(0.05, 0, 0)), 0.03, 0.1, Vec3::Zero()));
   c.links[4].collision.push_back(
       shape(cell::ShapeKind::Box, Iso3::Identity(), 0, 0, Vec3(0.2, 0.2, 0.6)));
   c.links[5].collision.push_back(
-      shape(cell::ShapeKind::Cone, Iso3::Identity(), 0.1, 0.4, Vec3::Zero()));
+      shape(cell::ShapeKind::Cylinder, Iso3::Identity(), 0.1, 0.4, Vec3::Zero()));
   c.disabled_pairs.emplace_back(3, 1);  // tool vs l1, as an SRDF would
   return c;
 }

@@ -128,8 +128,6 @@ function shapeMesh(s, material) {
     case 'box': g = new THREE.BoxGeometry(s.size[0], s.size[1], s.size[2]); break;
     case 'sphere': g = new THREE.SphereGeometry(s.radius, 24, 16); break;
     case 'cylinder': g = new THREE.CylinderGeometry(s.radius, s.radius, s.length, 32).rotateX(Math.PI / 2); break;
-    case 'cone': g = new THREE.CylinderGeometry(s.radius_top, s.radius, s.length, 32).rotateX(Math.PI / 2); break;
-    case 'capsule': g = new THREE.CapsuleGeometry(s.radius, s.length, 6, 16).rotateX(Math.PI / 2); break;
     default: return null;
   }
   const m = new THREE.Mesh(g, material);

@@ -13,16 +13,16 @@
 
 namespace vigil::cell {
 
-enum class ShapeKind : std::uint8_t { Sphere, Box, Cylinder, Capsule, Cone, Mesh };
+/// The URDF geometry elements the loader reads (<sphere>, <box>, <cylinder>, <mesh>).
+enum class ShapeKind : std::uint8_t { Sphere, Box, Cylinder, Mesh };
 
-/// One collision element of a link, in the link frame. Cylinders, capsules and cones
-/// are along their local z axis and centred at the origin (URDF convention).
+/// One collision element of a link, in the link frame. Cylinders are along their local z axis
+/// and centred at the origin (URDF convention).
 struct ShapeSpec {
   ShapeKind kind = ShapeKind::Sphere;
   Iso3 T_link_shape = Iso3::Identity();
-  Scalar radius = 0.0;       ///< sphere, cylinder, capsule, cone bottom radius; m
-  Scalar radius_top = 0.0;   ///< cone/frustum top radius (0 for a cone); m
-  Scalar length = 0.0;       ///< cylinder, capsule (segment), cone height; m
+  Scalar radius = 0.0;       ///< sphere, cylinder radius; m
+  Scalar length = 0.0;       ///< cylinder height; m
   Vec3 size = Vec3::Zero();  ///< box full extents; m
   Vec3 mesh_scale = Vec3::Ones();
   std::filesystem::path mesh_file;  ///< absolute path for meshes
