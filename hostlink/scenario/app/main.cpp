@@ -115,7 +115,7 @@ bool parse(int argc, char** argv, Args& a, std::string& err) {
       a.domain = *d;
     } else if (s == "--load") {
       if (!value(v)) return false;
-      const auto n = vigil::parse_int<int>(v, 0, kMaxLoadProcesses);
+      const auto n = vigil::parse_int<int>(v, 0, vigil::kMaxLoadProcesses);
       if (!n) {
         err = vigil::describe_number_error("--load", v, n.error(),
                                            "a number of busy processes in 0..16");

@@ -44,7 +44,6 @@ double mm(Scalar m) { return std::isfinite(m) ? 1e3 * m : std::nan(""); }
 /// file. Also keeps the stops and slow-downs for the report (reserved once, bounded).
 class EventLog {
  public:
-  static constexpr std::size_t kMaxKept = 512;
   struct Kept {
     const char* kind = "";
     Cause cause = Cause::None;
@@ -52,7 +51,7 @@ class EventLog {
     double time_s = 0.0, now_mm = 0.0, predicted_mm = 0.0, d_low_mm = 0.0, horizon_s = 0.0;
   };
 
-  explicit EventLog(std::FILE* file) : file_(file) { kept_.reserve(kMaxKept); }
+  explicit EventLog(std::FILE* file) : file_(file) { kept_.reserve(kMaxKeptEvents); }
   /// `what` describes the event; the pair fields are appended when `a` names a pair; `t_s` is the
   /// sample's controller time (NaN: none, e.g. the frozen alarm).
   void line(double pc_s, double t_s, const Actions* a, const char* kind, const char* what) {
@@ -83,7 +82,7 @@ class EventLog {
     ++lines;
   }
   void keep(const char* kind, const Actions& a) noexcept {
-    if (kept_.size() >= kMaxKept) {
+    if (kept_.size() >= kMaxKeptEvents) {
       ++dropped;
       return;
     }

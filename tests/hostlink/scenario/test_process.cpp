@@ -112,7 +112,7 @@ TEST(BusyLoad, DestructorReapsAndZeroStartsNothing) {
   auto none = vs::BusyLoad::start(0);
   ASSERT_TRUE(none.ok());
   EXPECT_EQ(none->size(), 0u);
-  EXPECT_FALSE(vs::BusyLoad::start(vs::kMaxLoadProcesses + 1).ok());
+  EXPECT_FALSE(vs::BusyLoad::start(vigil::kMaxLoadProcesses + 1).ok());
   EXPECT_FALSE(vs::BusyLoad::start(-1).ok());
 }
 

@@ -37,6 +37,23 @@ inline constexpr std::size_t kMaxProgramLength = 1024;
 /// Instructions the controller looks ahead (queue, then program) for the next motion it
 /// publishes (DELAYs in between are summed; firmware::CurrentMotion::next).
 inline constexpr std::size_t kNextMotionLookahead = 8;
+/// Watchdog link-health estimator: 1 s buckets of loss bursts kept (window + decay,
+/// docs/watchdog.md).
+inline constexpr std::size_t kLinkHealthBuckets = 64;
+/// Watchdog link-health estimator: newest round trips the windowed RTT tail (p99) is taken over.
+inline constexpr std::size_t kRttTailSamples = 256;
+/// Watchdog horizon: most extra state periods for lost packets (horizon.max_retry_periods <=
+/// this).
+inline constexpr int kMaxRetryPeriods = 16;
+/// Requests the PC side keeps awaiting their acknowledgement (older ones count as missed).
+inline constexpr std::size_t kMaxPendingRequests = 32;
+/// Cycles one watchdog prediction may step (horizon / cycle), before subsampling to
+/// kMaxPathPoints.
+inline constexpr std::size_t kMaxPredictCycles = 512;
+/// Stops and slow-downs the watchdog keeps for its report (later ones are counted, not kept).
+inline constexpr std::size_t kMaxKeptEvents = 512;
+/// Most busy processes a scenario or --load may ask for.
+inline constexpr int kMaxLoadProcesses = 16;
 /// Messages from the PC that one controller cycle accepts; the rest wait.
 inline constexpr std::size_t kMaxHostMessagesPerCycle = 16;
 /// Per-cycle budget per PC message kind, in firmware::HostMessageKind order (heartbeat,

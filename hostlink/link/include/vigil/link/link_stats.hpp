@@ -4,10 +4,9 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace vigil::link {
+#include "vigil/core/limits.hpp"
 
-/// Requests the PC side keeps awaiting their acknowledgement (older ones count as missed).
-inline constexpr std::size_t kMaxPendingRequests = 32;
+namespace vigil::link {
 
 /// Snapshot handed to the watchdog's Monitor with every state sample (plain values).
 struct LinkStats {

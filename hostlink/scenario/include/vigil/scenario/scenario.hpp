@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vigil/core/limits.hpp"
 #include "vigil/core/result.hpp"
 
 namespace vigil::scenario {
@@ -92,9 +93,6 @@ struct Scenario {
   /// matter when no watchdog runs).
   [[nodiscard]] std::string baseline_key() const;
 };
-
-/// Most busy processes a scenario or --load may ask for.
-inline constexpr int kMaxLoadProcesses = 16;
 
 /// Named link profiles: clean, delay50, delay100, jitter_loss, blind, bursty, bursty_heavy
 /// (docs/formats/scenario.md).

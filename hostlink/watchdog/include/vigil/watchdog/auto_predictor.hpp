@@ -5,6 +5,7 @@
 #include <array>
 
 #include "vigil/core/fixed_vector.hpp"
+#include "vigil/core/limits.hpp"
 #include "vigil/kinematics/arm.hpp"
 #include "vigil/motion/move.hpp"
 #include "vigil/watchdog/decision.hpp"
@@ -13,9 +14,6 @@
 #include "vigil/wire/messages.hpp"
 
 namespace vigil::watchdog {
-
-/// Cycles one prediction may step (horizon / cycle), before subsampling to kMaxPathPoints.
-inline constexpr std::size_t kMaxPredictCycles = 512;
 
 /// A predicted path with the stopping figures in its own path units.
 ///

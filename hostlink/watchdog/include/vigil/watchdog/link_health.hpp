@@ -7,18 +7,6 @@
 
 #include "vigil/core/limits.hpp"
 
-namespace vigil {
-// Capacities of the adaptive horizon. Beside their only users rather than in core/limits.hpp:
-// that header is included by every target, and these concern the watchdog alone.
-/// Link-health estimator: 1 s buckets of loss bursts kept (window + decay, docs/watchdog.md).
-inline constexpr std::size_t kLinkHealthBuckets = 64;
-/// Link-health estimator: newest round trips the windowed RTT tail (p99) is taken over.
-inline constexpr std::size_t kRttTailSamples = 256;
-/// Horizon: largest number of extra state periods for lost packets (horizon.max_retry_periods <=
-/// this).
-inline constexpr int kMaxRetryPeriods = 16;
-}  // namespace vigil
-
 namespace vigil::watchdog {
 
 struct LinkHealthConfig {
