@@ -22,10 +22,6 @@ Result<ConvexShape, GE> make_shape(const ShapeSpec& s, Scalar margin) {
       return ConvexShape::box(s.size, margin);
     case ShapeKind::Cylinder:
       return ConvexShape::cylinder(s.radius, s.length, margin);
-    case ShapeKind::Capsule:
-      return ConvexShape::capsule(s.radius, s.length, margin);
-    case ShapeKind::Cone:
-      return ConvexShape::cone(s.radius, s.radius_top, s.length, margin);
     case ShapeKind::Mesh:
       return ConvexShape::from_mesh_file(s.mesh_file, s.mesh_scale, margin);
   }

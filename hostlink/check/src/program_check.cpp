@@ -194,11 +194,7 @@ Result<Inputs, StepError> load_inputs(const Options& o) {
   auto setup = watchdog::make_predictive(o.cell_dir, o.params);
   if (!setup) return bad_input(setup.error().message);
   const cell::CellModel& c = *setup->cell;
-  sim::LinkSectionHook link_hook;
-  for (auto* e : sim::link_extensions()) {
-    if (auto h = e->link_section_hook()) link_hook = h;
-  }
-  auto sim_params = sim::load_params(o.params, c, link_hook);
+  auto sim_params = sim::load_params(o.params, c);
   if (!sim_params) return bad_input("params: " + sim_params.error().message);
   auto fingerprint = cell::cell_fingerprint(c, o.params);
   if (!fingerprint) return bad_input(fingerprint.error().message);
