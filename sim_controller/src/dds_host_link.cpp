@@ -670,7 +670,7 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
   do {                                               \
     auto r_ = (expr);                                \
     if (!r_) return std::string(r_.error().message); \
-    dst = std::move(*r_);                            \
+    (dst) = std::move(*r_);                          \
   } while (0)
   VIGIL_TRY(m.state_topic,
             wire::Topic::create(m.participant, &vigil_wire_RobotState_desc, wire::kStateTopic));

@@ -100,7 +100,7 @@ R read_binary_stl(const std::string& f, std::string_view bytes, const Vec3& scal
     const char* rec = bytes.data() + 84 + static_cast<std::size_t>(t) * 50;
     for (int k = 0; k < 3; ++k) {
       float xyz[3];
-      std::memcpy(xyz, rec + 12 + 12 * k, 12);
+      std::memcpy(xyz, rec + 12 + static_cast<std::ptrdiff_t>(12 * k), 12);
       Vec3 p;
       if (!checked_vertex(f,
                           "triangle " + std::to_string(t + 1) + " vertex " + std::to_string(k + 1),

@@ -195,13 +195,14 @@ void Scene::place_bodies(const kinematics::LinkPoses& T_world_link) noexcept {
   }
   // World-fixed bodies: placed again only where their link's pose differs (exactly) from the
   // one they were placed at, so the result is the same as placing them every query.
-  std::array<std::int8_t, kMaxLinks> moved;  // per link: -1 not compared yet, 0 same, 1 moved
+  std::array<std::int8_t, kMaxLinks> moved{};  // per link: -1 not compared yet, 0 same, 1 moved
   moved.fill(-1);
   for (const std::uint16_t i : static_bodies_) {
     const auto l = static_cast<std::size_t>(bodies_[i].link);
     if (moved[l] < 0) {
-      moved[l] =
+      const bool changed =
           !static_link_placed_[l] || !(static_link_pose_[l].matrix() == T_world_link[l].matrix());
+      moved[l] = changed ? 1 : 0;
       static_link_pose_[l] = T_world_link[l];
       static_link_placed_[l] = true;
     }

@@ -133,7 +133,7 @@ bool joints_at(const MoveState& st, const kinematics::ArmKinematics& arm, Scalar
   if (!arm.solve_nearest(line_pose(st, s), arm_part(seed), qa)) return false;
   for (std::size_t j = 0; j < kArmJoints; ++j) q_out[j] = qa[j];
   if (st.table_index >= 0) {
-    const auto t = static_cast<std::size_t>(st.table_index);
+    const auto t = static_cast<std::size_t>(static_cast<unsigned char>(st.table_index));
     q_out[t] = s >= 1.0 ? st.q_dest_rad[t]
                         : st.q_start_rad[t] + s * (st.q_dest_rad[t] - st.q_start_rad[t]);
   }
@@ -215,7 +215,7 @@ PlanStatus plan(const MoveRequest& req, const JointArray& q_now,
     add(dp.norm(), lim.linear_speed_max_m_s, lim.linear_accel_max_m_s2);
     add(angle, lim.angular_speed_max_rad_s, lim.angular_accel_max_rad_s2);
     if (st.table_index >= 0) {
-      const auto t = static_cast<std::size_t>(st.table_index);
+      const auto t = static_cast<std::size_t>(static_cast<unsigned char>(st.table_index));
       st.q_dest_rad[t] = req.q_dest_rad[t];
       add(std::fabs(req.q_dest_rad[t] - q_now[t]), lim.qd_max_rad_s[t], lim.qdd_max_rad_s2[t]);
     }
@@ -346,7 +346,7 @@ StepStatus step(MoveState& st, const kinematics::ArmKinematics& arm, Scalar spee
   st.sd = ps.sd;
   for (std::size_t j = 0; j < kArmJoints; ++j) st.q_rad[j] = qa[j];
   if (st.table_index >= 0) {
-    const auto t = static_cast<std::size_t>(st.table_index);
+    const auto t = static_cast<std::size_t>(static_cast<unsigned char>(st.table_index));
     st.q_rad[t] =
         end ? st.q_dest_rad[t] : st.q_start_rad[t] + st.s * (st.q_dest_rad[t] - st.q_start_rad[t]);
   }

@@ -43,6 +43,7 @@ Result<Process, ScenarioErr> Process::spawn(const std::vector<std::string>& argv
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) return ScenarioErr{ScenarioError::Io, log.string() + ": " + std::strerror(errno)};
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   const pid_t parent = ::getpid();

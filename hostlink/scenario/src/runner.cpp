@@ -141,7 +141,7 @@ Result<std::filesystem::path, ScenarioErr> instantiate_input(const Scenario& s,
   if (!rendered) return rendered.error();
   std::string ext = s.input_template.extension().string();
   if (ext == ".tmpl" || ext == ".in") ext = s.input_template.stem().extension().string();
-  const auto out = dir / ((s.input == InputKind::Program ? "program" : "pendant") + ext);
+  auto out = dir / ((s.input == InputKind::Program ? "program" : "pendant") + ext);
   auto w = write_text_file(out, *rendered);
   if (!w) return w.error();
   return out;
@@ -514,7 +514,7 @@ std::filesystem::path write_plot(const Scenario& s, RunOutcome& run, const std::
   if (run.with_watchdog)
     for (const auto& f : s.faults)
       data->events.emplace_back(f.at_s, std::string(to_string(f.target)) + " " + to_string(f.kind));
-  const auto out = run.dir / "plot.svg";
+  auto out = run.dir / "plot.svg";
   if (!write_text_file(out, render_svg(*data))) return {};
   run.plot = out;
   return out;

@@ -16,7 +16,7 @@ nlohmann::json joints(const JointArray& q, std::size_t dof) {
 /// Column-major 4x4 (three.js Matrix4.fromArray).
 nlohmann::json matrix(const Iso3& T) {
   nlohmann::json a = nlohmann::json::array();
-  const Eigen::Matrix4d m = T.matrix();
+  const Eigen::Matrix4d& m = T.matrix();
   for (int c = 0; c < 4; ++c)
     for (int r = 0; r < 4; ++r) a.push_back(m(r, c));
   return a;

@@ -95,7 +95,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
   }
   [[nodiscard]] const Feed& feed() const noexcept { return feed_; }
 
-  void start(http::request<http::empty_body> req) {
+  void start(const http::request<http::empty_body>& req) {
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.read_message_max(kViewerMaxWsMessageBytes);
     ws_.async_accept(req, [self = shared_from_this()](beast::error_code ec) {
@@ -227,7 +227,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       Feed* f = named_feed();
       if (f == nullptr) return;
       stream_.expires_never();
-      std::make_shared<WsSession>(stream_.release_socket(), hub_, *f)->start(std::move(req));
+      std::make_shared<WsSession>(stream_.release_socket(), hub_, *f)->start(req);
       return;
     }
     if (req.method() != http::verb::get && req.method() != http::verb::head) {

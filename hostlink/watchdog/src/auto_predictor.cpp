@@ -18,9 +18,7 @@ namespace {
 bool same_key(const wire::Move& spec, const JointArray& q_a, const JointArray& q_b,
               const wire::Move& key_spec, const JointArray& key_a,
               const JointArray& key_b) noexcept {
-  return std::memcmp(&spec, &key_spec, sizeof spec) == 0 &&
-         std::memcmp(q_a.data(), key_a.data(), sizeof q_a) == 0 &&
-         std::memcmp(q_b.data(), key_b.data(), sizeof q_b) == 0;
+  return spec == key_spec && q_a == key_a && q_b == key_b;
 }
 
 }  // namespace

@@ -412,8 +412,8 @@ TEST_F(ReferenceCell, ClearanceAgreesWithBruteForceAndFcl) {
 // deepest: the same minimum, closest pair, collision flag and under-d_low set as with every depth
 // computed, and for the other overlapping pairs a lower bound of their (negative) distance.
 TEST_F(ReferenceCell, OnlyTheDeepestOverlapNeedsItsDepth) {
-  auto deepest = Scene::from_cell(*cell_);
-  auto every = Scene::from_cell(*cell_);
+  auto deepest = cell::scene_from_cell(*cell_);
+  auto every = cell::scene_from_cell(*cell_);
   ASSERT_TRUE(deepest && every);
   std::mt19937_64 rng(29);
   ClearanceRequest all_req;

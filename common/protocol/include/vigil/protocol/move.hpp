@@ -25,6 +25,8 @@ struct Move {
   Scalar decel_pct = 100.0;                            ///< program DECEL, 0..100 %
   Scalar delay_s = 0.0;                                ///< for MoveType::Delay
   std::uint32_t id = 0;  ///< instruction id (program line or PC sequence)
+
+  friend bool operator==(const Move&, const Move&) = default;
 };
 static_assert(std::is_trivially_copyable_v<Move>);
 
