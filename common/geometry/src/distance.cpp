@@ -222,6 +222,10 @@ class Epa {
   bool add_face(std::uint16_t i, std::uint16_t j, std::uint16_t k) noexcept;
   void witness(const EpaFace& f, EpaResult& out) const noexcept;
   void toggle_edge(std::uint16_t x, std::uint16_t y) noexcept;
+  bool tetrahedron(const Simplex& s) noexcept;
+  std::size_t closest_face() const noexcept;
+  bool grow(std::size_t closest, const SV& w) noexcept;
+  void expand(int max_iterations, EpaResult& out) noexcept;
 
   const ConvexShape& a_;
   const ConvexShape& b_;
@@ -391,51 +395,77 @@ bool Epa::blow_up(Simplex& s, EpaResult& out) noexcept {
   return true;
 }
 
-void Epa::run(const Simplex& gjk, int max_iterations, EpaResult& out) noexcept {
-  out = EpaResult{};
-  Simplex s = gjk;
-  if (s.n < 4 && !blow_up(s, out)) return;
+// The simplex `s` (a tetrahedron) without its vertex farthest from the origin: the face that
+// keeps the origin.
+Simplex drop_farthest(const Simplex& s) noexcept {
+  int drop = 0;
+  for (int q = 1; q < 4; ++q) {
+    if (s.v[static_cast<std::size_t>(q)].w.squaredNorm() >
+        s.v[static_cast<std::size_t>(drop)].w.squaredNorm()) {
+      drop = q;
+    }
+  }
+  Simplex t3;
+  for (int q = 0, m = 0; q < 4; ++q) {
+    if (q != drop) t3.v[static_cast<std::size_t>(m++)] = s.v[static_cast<std::size_t>(q)];
+  }
+  t3.n = 3;
+  return t3;
+}
+
+bool Epa::tetrahedron(const Simplex& s) noexcept {
   nv_ = 4;
   for (std::size_t i = 0; i < 4; ++i) vert_[i] = s.v[i];
-  // Tetrahedron, faces wound outwards (the opposite vertex behind each face).
+  // Faces wound outwards (the opposite vertex behind each face).
   static constexpr std::uint16_t kTet[4][4] = {
       {0, 1, 2, 3}, {0, 3, 1, 2}, {0, 2, 3, 1}, {1, 3, 2, 0}};
   for (const auto& f : kTet) {
     std::uint16_t i = f[0], j = f[1], k = f[2];
     const Vec3 n = (vert_[j].w - vert_[i].w).cross(vert_[k].w - vert_[i].w);
     if (n.dot(vert_[f[3]].w - vert_[i].w) > 0.0) std::swap(j, k);
-    if (!add_face(i, j, k)) {
-      // Flat tetrahedron: expand from its face nearest the origin instead.
-      nf_ = nfree_ = 0;
-      if (s.n == 4 && gjk.n == 4) {
-        // Drop the vertex farthest from the origin, keeping the origin's face.
-        int drop = 0;
-        for (int q = 1; q < 4; ++q) {
-          if (s.v[static_cast<std::size_t>(q)].w.squaredNorm() >
-              s.v[static_cast<std::size_t>(drop)].w.squaredNorm()) {
-            drop = q;
-          }
-        }
-        Simplex t3;
-        for (int q = 0, m = 0; q < 4; ++q) {
-          if (q != drop) t3.v[static_cast<std::size_t>(m++)] = s.v[static_cast<std::size_t>(q)];
-        }
-        t3.n = 3;
-        run(t3, max_iterations, out);
-        return;
-      }
-      out.status = EpaStatus::Degenerate;
-      return;
-    }
+    if (!add_face(i, j, k)) return false;
   }
+  return true;
+}
+
+std::size_t Epa::closest_face() const noexcept {
+  std::size_t closest = kEpaFaces;
+  for (std::size_t f = 0; f < nf_; ++f) {
+    if (face_[f].alive && (closest == kEpaFaces || face_[f].d < face_[closest].d)) closest = f;
+  }
+  return closest;
+}
+
+bool Epa::grow(std::size_t closest, const SV& w) noexcept {
+  const auto wi = static_cast<std::uint16_t>(nv_);
+  vert_[nv_++] = w;
+  ne_ = 0;
+  edges_overflow_ = false;
+  for (std::size_t f = 0; f < nf_; ++f) {
+    EpaFace& g = face_[f];
+    if (!g.alive) continue;
+    // Faces whose plane holds w count as visible: curved cores (cone generators, cylinder
+    // walls) give support points collinear with a horizon edge, a sliver face otherwise.
+    if (f != closest && g.n.dot(w.w - vert_[g.v[0]].w) <= -1e-10 * scale_) continue;
+    g.alive = false;
+    free_[nfree_++] = static_cast<std::uint16_t>(f);
+    toggle_edge(g.v[0], g.v[1]);
+    toggle_edge(g.v[1], g.v[2]);
+    toggle_edge(g.v[2], g.v[0]);
+  }
+  if (edges_overflow_ || ne_ < 3) return false;
+  for (std::size_t e = 0; e < ne_; ++e) {
+    if (!add_face(edge_[e][0], edge_[e][1], wi)) return false;
+  }
+  return true;
+}
+
+void Epa::expand(int max_iterations, EpaResult& out) noexcept {
   const int iterations = std::min(max_iterations, static_cast<int>(kMaxEpaVertices) - 4);
   Scalar best_upper = std::numeric_limits<Scalar>::infinity();
   for (int it = 0;; ++it) {
     out.iterations = it;
-    std::size_t closest = kEpaFaces;
-    for (std::size_t f = 0; f < nf_; ++f) {
-      if (face_[f].alive && (closest == kEpaFaces || face_[f].d < face_[closest].d)) closest = f;
-    }
+    const std::size_t closest = closest_face();
     if (closest == kEpaFaces) {
       out.status = EpaStatus::Degenerate;
       return;
@@ -463,36 +493,269 @@ void Epa::run(const Simplex& gjk, int max_iterations, EpaResult& out) noexcept {
       out.status = EpaStatus::Capacity;
       return;
     }
-    const auto wi = static_cast<std::uint16_t>(nv_);
-    vert_[nv_++] = w;
-    ne_ = 0;
-    edges_overflow_ = false;
-    for (std::size_t f = 0; f < nf_; ++f) {
-      EpaFace& g = face_[f];
-      if (!g.alive) continue;
-      // Faces whose plane holds w count as visible: curved cores (cone generators, cylinder
-      // walls) give support points collinear with a horizon edge, a sliver face otherwise.
-      if (f != closest && g.n.dot(w.w - vert_[g.v[0]].w) <= -1e-10 * scale_) continue;
-      g.alive = false;
-      free_[nfree_++] = static_cast<std::uint16_t>(f);
-      toggle_edge(g.v[0], g.v[1]);
-      toggle_edge(g.v[1], g.v[2]);
-      toggle_edge(g.v[2], g.v[0]);
-    }
-    if (edges_overflow_ || ne_ < 3) {
+    if (!grow(closest, w)) {
       out.status = EpaStatus::Degenerate;
       return;
-    }
-    for (std::size_t e = 0; e < ne_; ++e) {
-      if (!add_face(edge_[e][0], edge_[e][1], wi)) {
-        out.status = EpaStatus::Degenerate;
-        return;
-      }
     }
   }
 }
 
+void Epa::run(const Simplex& gjk, int max_iterations, EpaResult& out) noexcept {
+  out = EpaResult{};
+  Simplex s = gjk;
+  if (s.n < 4 && !blow_up(s, out)) return;
+  if (!tetrahedron(s)) {
+    // Flat tetrahedron: expand from its face nearest the origin instead.
+    nf_ = nfree_ = 0;
+    if (s.n == 4 && gjk.n == 4) {
+      run(drop_farthest(s), max_iterations, out);
+      return;
+    }
+    out.status = EpaStatus::Degenerate;
+    return;
+  }
+  expand(max_iterations, out);
+}
+
 bool finite_pose(const Iso3& T) { return T.matrix().allFinite(); }
+
+// One query's setting: B's pose in A's frame and the tolerances.
+struct Frame {
+  Mat3 Ra, R, Rt;
+  Vec3 t;
+  Scalar inflation = 0.0, scale = 0.0, abs_tol = 0.0, touch_tol = 0.0;
+  bool use_threshold = false;  // early exit on the core distance lower bound
+  Scalar thr2 = 0.0;
+};
+
+Frame make_frame(const ConvexShape& A, const Iso3& T_world_a, const ConvexShape& B,
+                 const Iso3& T_world_b, const DistanceRequest& req) noexcept {
+  Frame f;
+  // B in A's frame.
+  f.Ra = T_world_a.linear();
+  f.R = f.Ra.transpose() * T_world_b.linear();
+  f.t = f.Ra.transpose() * (T_world_b.translation() - T_world_a.translation());
+  f.Rt = f.R.transpose();
+  f.inflation = A.inflation() + B.inflation();
+  f.scale = std::max({A.size_scale(), B.size_scale(), Scalar(1e-3)});
+  f.abs_tol = std::max(req.abs_tolerance, Scalar(1e-15) * (f.scale + f.t.norm()));
+  f.touch_tol = 10.0 * f.abs_tol;
+  const Scalar core_threshold = req.threshold + f.inflation;
+  f.use_threshold = std::isfinite(core_threshold);
+  f.thr2 = f.use_threshold ? core_threshold * core_threshold : 0.0;
+  return f;
+}
+
+// GJK's state: the simplex, its point v closest to the origin, the support hints.
+struct Gjk {
+  Simplex s;
+  Vec3 v;
+  int ha = 0, hb = 0;
+  Scalar lower = 0.0;  // best core distance lower bound
+  bool overlap = false, converged = false, beyond = false;
+  int it = 0;
+};
+
+void gjk_start(const ConvexShape& A, const ConvexShape& B, const Frame& f, const GjkCache* cache,
+               Gjk& g) noexcept {
+  if (cache != nullptr && cache->valid && cache->v.allFinite() && cache->v.squaredNorm() > 0.0) {
+    g.v = cache->v;
+    g.ha = cache->hint_a;
+    g.hb = cache->hint_b;
+  } else {
+    g.v = A.interior_point() - (f.R * B.interior_point() + f.t);
+    if (!(g.v.squaredNorm() > 0.0)) g.v = Vec3::UnitX();
+  }
+}
+
+// The checks before the support point w joins the simplex: true when GJK stops there.
+bool gjk_done(const Frame& f, const DistanceRequest& req, const Vec3& w, Scalar vv,
+              Gjk& g) noexcept {
+  const Scalar vw = g.v.dot(w);
+  if (vw > 0.0) g.lower = std::max(g.lower, vw / std::sqrt(vv));
+  if (f.use_threshold && vw > 0.0 && vw * vw > f.thr2 * vv) {
+    // Separating plane proves distance > threshold.
+    g.beyond = true;
+    return true;
+  }
+  if (g.s.n == 0) return false;
+  const Scalar gap = vv - vw;  // |v| * (upper - lower)
+  if (gap <= std::max(req.rel_tolerance * vv, f.abs_tol * std::sqrt(vv))) {
+    g.converged = true;
+    return true;
+  }
+  bool duplicate = false;
+  for (int i = 0; i < g.s.n; ++i) {
+    if ((g.s.v[static_cast<std::size_t>(i)].w - w).squaredNorm() <= f.abs_tol * f.abs_tol) {
+      duplicate = true;
+    }
+  }
+  if (duplicate) g.converged = true;
+  return duplicate;
+}
+
+// Adds the support point to the simplex and moves v to the simplex's point closest to the
+// origin: true when GJK stops there.
+bool gjk_advance(const Frame& f, const SV& w, Scalar vv, Gjk& g) noexcept {
+  const Simplex prev = g.s;
+  g.s.v[static_cast<std::size_t>(g.s.n)] = w;
+  ++g.s.n;
+  Vec3 nv;
+  bool inside = false;
+  switch (g.s.n) {
+    case 1:
+      nv = w.w;
+      g.s.l[0] = 1.0;
+      break;
+    case 2:
+      nv = project_segment(g.s);
+      break;
+    case 3:
+      nv = project_triangle(g.s);
+      break;
+    default:
+      nv = project_tetra(g.s, inside);
+      break;
+  }
+  if (inside) {
+    g.overlap = true;
+    g.v = Vec3::Zero();
+    return true;
+  }
+  const Scalar nvv = nv.squaredNorm();
+  if (prev.n > 0 && nvv >= vv) {
+    // No progress (rounding): the previous simplex is the answer.
+    g.s = prev;
+    g.converged = true;
+    return true;
+  }
+  g.v = nv;
+  if (nvv <= f.touch_tol * f.touch_tol) {
+    g.overlap = true;  // cores touch or overlap
+    return true;
+  }
+  return false;
+}
+
+void gjk_run(const ConvexShape& A, const ConvexShape& B, const Frame& f, const DistanceRequest& req,
+             Gjk& g) noexcept {
+  for (; g.it < req.max_iterations; ++g.it) {
+    const Vec3 sa = A.support_core(-g.v, g.ha);
+    const Vec3 sb = f.R * B.support_core(f.Rt * g.v, g.hb) + f.t;
+    const SV w{sa - sb, sa, sb};
+    const Scalar vv = g.v.squaredNorm();
+    if (gjk_done(f, req, w.w, vv, g) || gjk_advance(f, w, vv, g)) break;
+  }
+}
+
+// Witness points of GJK's simplex (A frame).
+void gjk_witnesses(const ConvexShape& A, const ConvexShape& B, const Frame& f, Gjk& g, Vec3& pa,
+                   Vec3& pb) noexcept {
+  pa = Vec3::Zero();
+  pb = Vec3::Zero();
+  if (g.s.n == 0) {
+    pa = A.support_core(-g.v, g.ha);
+    pb = f.R * B.support_core(f.Rt * g.v, g.hb) + f.t;
+  }
+  for (int i = 0; i < g.s.n; ++i) {
+    pa += g.s.l[static_cast<std::size_t>(i)] * g.s.v[static_cast<std::size_t>(i)].a;
+    pb += g.s.l[static_cast<std::size_t>(i)] * g.s.v[static_cast<std::size_t>(i)].b;
+  }
+}
+
+void keep_cache(const Gjk& g, GjkCache* cache) noexcept {
+  if (cache == nullptr) return;
+  cache->hint_a = g.ha;
+  cache->hint_b = g.hb;
+  if (!g.overlap && g.v.allFinite() && g.v.squaredNorm() > 0.0) {
+    cache->v = g.v;
+    cache->valid = true;
+  }
+}
+
+// The answer of one query: the shapes, their frame and GJK's end, witnesses in A's frame.
+struct Outcome {
+  const ConvexShape& A;
+  const Iso3& T_world_a;
+  const ConvexShape& B;
+  const Frame& f;
+  Gjk& g;
+  Vec3 pa, pb;
+
+  void finish(const Vec3& a_local, const Vec3& b_local, const Vec3& n_local,
+              DistanceResult& res) const noexcept {
+    res.point_a = T_world_a * a_local;
+    res.point_b = T_world_a * b_local;
+    res.normal = f.Ra * n_local;
+  }
+  // Witnesses along GJK's last direction, of the inflated shapes.
+  void finish_along_v(DistanceResult& res) const noexcept {
+    const Scalar vn = g.v.norm();
+    const Vec3 n = vn > 0.0 ? Vec3(-g.v / vn) : Vec3::UnitX();
+    finish(pa + A.inflation() * n, pb - B.inflation() * n, n, res);
+  }
+  void separated(DistanceResult& res) const noexcept;
+  void overlap(const DistanceRequest& req, DistanceResult& res) const noexcept;
+};
+
+void Outcome::separated(DistanceResult& res) const noexcept {
+  const Scalar core = std::sqrt(g.v.squaredNorm());
+  const Vec3 n = -g.v / core;  // from A towards B
+  res.distance = core - f.inflation;
+  finish(pa + A.inflation() * n, pb - B.inflation() * n, n, res);
+  if (res.distance > f.touch_tol) {
+    res.status = DistanceStatus::Separated;
+  } else if (res.distance >= -f.touch_tol) {
+    res.status = DistanceStatus::Touching;
+    res.distance = 0.0;
+  } else {
+    // Round cores closer than their inflation: depth = inflation - core distance. Report it
+    // from the core distance's LOWER bound along the final normal (the separating plane of
+    // one more support call), so moving B by the depth along normal always separates.
+    res.status = DistanceStatus::Overlap;
+    int ha2 = g.ha, hb2 = g.hb;
+    const Vec3 w = A.support_core(-g.v, ha2) - (f.R * B.support_core(f.Rt * g.v, hb2) + f.t);
+    const Scalar lower_core = std::clamp(g.v.dot(w) / core, Scalar(0), core);
+    res.distance = lower_core - f.inflation;
+    res.depth_gap = core - lower_core;
+  }
+}
+
+void Outcome::overlap(const DistanceRequest& req, DistanceResult& res) const noexcept {
+  if (!req.penetration) {
+    res.status = f.inflation > 0.0 ? DistanceStatus::Overlap : DistanceStatus::Touching;
+    res.distance = f.inflation > 0.0 ? -f.inflation : 0.0;
+    if (f.inflation == 0.0 && g.s.n == 4) {
+      res.status = DistanceStatus::Overlap;
+    }
+    finish(pa, pb, Vec3::UnitX(), res);
+    return;
+  }
+  const Scalar pen_tol = std::max(req.penetration_tolerance, f.touch_tol);
+  Epa epa(A, B, f.R, f.t, g.ha, g.hb, pen_tol, req.rel_tolerance, f.scale);
+  EpaResult e;
+  epa.run(g.s, req.max_penetration_iterations, e);
+  res.iterations += e.iterations;
+  const Vec3 n = e.normal;
+  const Scalar depth = e.upper + f.inflation;
+  res.depth_gap = std::max(Scalar(0), e.upper - e.lower);
+  if (e.status == EpaStatus::Converged || e.status == EpaStatus::Flat) {
+    finish(e.pa + A.inflation() * n, e.pb - B.inflation() * n, n, res);
+    if (depth <= f.touch_tol && f.inflation <= f.touch_tol) {
+      res.status = DistanceStatus::Touching;
+      res.distance = 0.0;
+      return;
+    }
+    res.status = DistanceStatus::Overlap;
+    res.distance = -depth;
+    return;
+  }
+  // No certified depth. The best normal's support value is still an upper bound of the depth
+  // (moving B by it separates), so the distance stays conservative; the scene fails safe.
+  res.status = DistanceStatus::PenetrationFailed;
+  res.distance = -std::max(depth, f.inflation);
+  finish(e.pa + A.inflation() * n, e.pb - B.inflation() * n, n, res);
+}
 
 }  // namespace
 
@@ -505,202 +768,28 @@ void distance(const ConvexShape& A, const Iso3& T_world_a, const ConvexShape& B,
     res.distance = 0.0;
     return;
   }
-  // B in A's frame.
-  const Mat3 Ra = T_world_a.linear();
-  const Mat3 R = Ra.transpose() * T_world_b.linear();
-  const Vec3 t = Ra.transpose() * (T_world_b.translation() - T_world_a.translation());
-  const Mat3 Rt = R.transpose();
-  const Scalar inflation = A.inflation() + B.inflation();
-  const Scalar scale = std::max({A.size_scale(), B.size_scale(), Scalar(1e-3)});
-  const Scalar abs_tol = std::max(req.abs_tolerance, Scalar(1e-15) * (scale + t.norm()));
-  const Scalar touch_tol = 10.0 * abs_tol;
-  // Early exit on the core distance lower bound.
-  const Scalar core_threshold = req.threshold + inflation;
-  const bool use_threshold = std::isfinite(core_threshold);
-  const Scalar thr2 = use_threshold ? core_threshold * core_threshold : 0.0;
-
-  int ha = 0, hb = 0;
-  Vec3 v;
-  if (cache != nullptr && cache->valid && cache->v.allFinite() && cache->v.squaredNorm() > 0.0) {
-    v = cache->v;
-    ha = cache->hint_a;
-    hb = cache->hint_b;
-  } else {
-    v = A.interior_point() - (R * B.interior_point() + t);
-    if (!(v.squaredNorm() > 0.0)) v = Vec3::UnitX();
-  }
-
-  Simplex s;
-  Scalar lower = 0.0;  // best core distance lower bound
-  bool overlap = false, converged = false;
-  int it = 0;
-  for (; it < req.max_iterations; ++it) {
-    const Vec3 sa = A.support_core(-v, ha);
-    const Vec3 sb = R * B.support_core(Rt * v, hb) + t;
-    const Vec3 w = sa - sb;
-    const Scalar vv = v.squaredNorm();
-    const Scalar vw = v.dot(w);
-    if (vw > 0.0) lower = std::max(lower, vw / std::sqrt(vv));
-    if (use_threshold && vw > 0.0 && vw * vw > thr2 * vv) {
-      // Separating plane proves distance > threshold.
-      res.status = DistanceStatus::BeyondThreshold;
-      break;
-    }
-    if (s.n > 0) {
-      const Scalar gap = vv - vw;  // |v| * (upper - lower)
-      if (gap <= std::max(req.rel_tolerance * vv, abs_tol * std::sqrt(vv))) {
-        converged = true;
-        break;
-      }
-      bool duplicate = false;
-      for (int i = 0; i < s.n; ++i) {
-        if ((s.v[static_cast<std::size_t>(i)].w - w).squaredNorm() <= abs_tol * abs_tol) {
-          duplicate = true;
-        }
-      }
-      if (duplicate) {
-        converged = true;
-        break;
-      }
-    }
-    const Simplex prev = s;
-    s.v[static_cast<std::size_t>(s.n)] = SV{w, sa, sb};
-    ++s.n;
-    Vec3 nv;
-    bool inside = false;
-    switch (s.n) {
-      case 1:
-        nv = w;
-        s.l[0] = 1.0;
-        break;
-      case 2:
-        nv = project_segment(s);
-        break;
-      case 3:
-        nv = project_triangle(s);
-        break;
-      default:
-        nv = project_tetra(s, inside);
-        break;
-    }
-    if (inside) {
-      overlap = true;
-      v = Vec3::Zero();
-      break;
-    }
-    const Scalar nvv = nv.squaredNorm();
-    if (prev.n > 0 && nvv >= vv) {
-      // No progress (rounding): the previous simplex is the answer.
-      s = prev;
-      converged = true;
-      break;
-    }
-    v = nv;
-    if (nvv <= touch_tol * touch_tol) {
-      overlap = true;  // cores touch or overlap
-      break;
-    }
-  }
-
-  res.iterations = it + 1;
-  // Witness points of the current simplex (A frame).
-  Vec3 pa = Vec3::Zero(), pb = Vec3::Zero();
-  if (s.n == 0) {
-    pa = A.support_core(-v, ha);
-    pb = R * B.support_core(Rt * v, hb) + t;
-  }
-  for (int i = 0; i < s.n; ++i) {
-    pa += s.l[static_cast<std::size_t>(i)] * s.v[static_cast<std::size_t>(i)].a;
-    pb += s.l[static_cast<std::size_t>(i)] * s.v[static_cast<std::size_t>(i)].b;
-  }
-  if (cache != nullptr) {
-    cache->hint_a = ha;
-    cache->hint_b = hb;
-    if (!overlap && v.allFinite() && v.squaredNorm() > 0.0) {
-      cache->v = v;
-      cache->valid = true;
-    }
-  }
-
-  const auto finish = [&](const Vec3& a_local, const Vec3& b_local, const Vec3& n_local) {
-    res.point_a = T_world_a * a_local;
-    res.point_b = T_world_a * b_local;
-    res.normal = Ra * n_local;
-  };
-
-  if (res.status == DistanceStatus::BeyondThreshold) {
-    res.distance = std::max(lower - inflation, req.threshold);
-    const Scalar vn = v.norm();
-    const Vec3 n = vn > 0.0 ? Vec3(-v / vn) : Vec3::UnitX();
-    finish(pa + A.inflation() * n, pb - B.inflation() * n, n);
-    return;
-  }
-  if (!overlap && !converged) {
+  const Frame f = make_frame(A, T_world_a, B, T_world_b, req);
+  Gjk g;
+  gjk_start(A, B, f, cache, g);
+  gjk_run(A, B, f, req, g);
+  res.iterations = g.it + 1;
+  Outcome out{A, T_world_a, B, f, g, Vec3::Zero(), Vec3::Zero()};
+  gjk_witnesses(A, B, f, g, out.pa, out.pb);
+  keep_cache(g, cache);
+  if (g.beyond) {
+    res.status = DistanceStatus::BeyondThreshold;
+    res.distance = std::max(g.lower - f.inflation, req.threshold);
+    out.finish_along_v(res);
+  } else if (!g.overlap && !g.converged) {
     // Iteration limit: report the lower bound; the scene counts it as a collision.
     res.status = DistanceStatus::IterationLimit;
-    res.distance = lower - inflation;
-    const Scalar vn = v.norm();
-    const Vec3 n = vn > 0.0 ? Vec3(-v / vn) : Vec3::UnitX();
-    finish(pa + A.inflation() * n, pb - B.inflation() * n, n);
-    return;
+    res.distance = g.lower - f.inflation;
+    out.finish_along_v(res);
+  } else if (!g.overlap) {
+    out.separated(res);
+  } else {
+    out.overlap(req, res);  // cores touch or overlap
   }
-  if (!overlap) {
-    const Scalar core = std::sqrt(v.squaredNorm());
-    const Vec3 n = -v / core;  // from A towards B
-    res.distance = core - inflation;
-    finish(pa + A.inflation() * n, pb - B.inflation() * n, n);
-    if (res.distance > touch_tol) {
-      res.status = DistanceStatus::Separated;
-    } else if (res.distance >= -touch_tol) {
-      res.status = DistanceStatus::Touching;
-      res.distance = 0.0;
-    } else {
-      // Round cores closer than their inflation: depth = inflation - core distance. Report it
-      // from the core distance's LOWER bound along the final normal (the separating plane of
-      // one more support call), so moving B by the depth along normal always separates.
-      res.status = DistanceStatus::Overlap;
-      int ha2 = ha, hb2 = hb;
-      const Vec3 w = A.support_core(-v, ha2) - (R * B.support_core(Rt * v, hb2) + t);
-      const Scalar lower_core = std::clamp(v.dot(w) / core, Scalar(0), core);
-      res.distance = lower_core - inflation;
-      res.depth_gap = core - lower_core;
-    }
-    return;
-  }
-  // Cores touch or overlap.
-  if (!req.penetration) {
-    res.status = inflation > 0.0 ? DistanceStatus::Overlap : DistanceStatus::Touching;
-    res.distance = inflation > 0.0 ? -inflation : 0.0;
-    if (inflation == 0.0 && s.n == 4) {
-      res.status = DistanceStatus::Overlap;
-    }
-    finish(pa, pb, Vec3::UnitX());
-    return;
-  }
-  const Scalar pen_tol = std::max(req.penetration_tolerance, touch_tol);
-  Epa epa(A, B, R, t, ha, hb, pen_tol, req.rel_tolerance, scale);
-  EpaResult e;
-  epa.run(s, req.max_penetration_iterations, e);
-  res.iterations += e.iterations;
-  const Vec3 n = e.normal;
-  const Scalar depth = e.upper + inflation;
-  res.depth_gap = std::max(Scalar(0), e.upper - e.lower);
-  if (e.status == EpaStatus::Converged || e.status == EpaStatus::Flat) {
-    finish(e.pa + A.inflation() * n, e.pb - B.inflation() * n, n);
-    if (depth <= touch_tol && inflation <= touch_tol) {
-      res.status = DistanceStatus::Touching;
-      res.distance = 0.0;
-      return;
-    }
-    res.status = DistanceStatus::Overlap;
-    res.distance = -depth;
-    return;
-  }
-  // No certified depth. The best normal's support value is still an upper bound of the depth
-  // (moving B by it separates), so the distance stays conservative; the scene fails safe.
-  res.status = DistanceStatus::PenetrationFailed;
-  res.distance = -std::max(depth, inflation);
-  finish(e.pa + A.inflation() * n, e.pb - B.inflation() * n, n);
 }
 
 Scalar depth_upper_bound(const ConvexShape& a, const Iso3& T_world_a, const ConvexShape& b,
