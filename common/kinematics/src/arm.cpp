@@ -143,6 +143,101 @@ struct Candidate {
   bool exact = false;  ///< closed form reproduces the pose to rounding: no refinement needed
 };
 
+// Singular (status) within the documented thresholds; the free angle is taken from the seed
+// only where the closed form is numerically degenerate (below kDegenerate): in between, atan2
+// is still exact for the pose (the pose barely depends on the ill-conditioned angle).
+constexpr Scalar kDegenerate = 1e-12;
+
+// Joint 1 of a branch and the wrist centre in the plane of links 2 and 3 (frame-1 coordinates).
+struct Shoulder {
+  Scalar th1, c1, s1;
+  Scalar X, Y;
+};
+
+// Joints 1..3 of a branch, what is left for the wrist and how well the branch meets the pose.
+struct Branch {
+  Scalar th1, th2, th3;
+  Mat3 M;         ///< R36 target
+  Scalar s5;      ///< |sin th5| of that target
+  Scalar wc_err;  ///< wrist centre of the branch against the pose's
+  bool singular;
+};
+
+// One wrist solution: joints 4 and 5 with their cosines and sines.
+struct Wrist {
+  Scalar th4, th5, c4, s4, c5, s5;
+};
+
+// Joint 2 for the elbow angle th3, the wrist target R36 and the branch's wrist centre error.
+Branch arm_branch(const DhParams& p, const Mat3& R, const Vec3& pw, const Shoulder& sh,
+                  Scalar th3) noexcept {
+  const Scalar c1 = sh.c1, s1 = sh.s1;
+  const Scalar c3 = std::cos(th3), s3 = std::sin(th3);
+  const Scalar A = p.a2 + p.a3 * c3 - p.d4 * s3;
+  const Scalar B = p.a3 * s3 + p.d4 * c3;
+  const Scalar th2 = std::atan2(sh.Y, sh.X) - std::atan2(B, A);
+  // R03 = Rz(th1) Rx(-90) Rz(th2 + th3) Rx(-90) (alpha2 = 0).
+  const Scalar c23 = std::cos(th2 + th3), s23 = std::sin(th2 + th3);
+  Mat3 R01, R13;
+  R01 << c1, 0.0, -s1, s1, 0.0, c1, 0.0, -1.0, 0.0;
+  R13 << c23, 0.0, -s23, s23, 0.0, c23, 0.0, -1.0, 0.0;
+  const Mat3 M = (R01 * R13).transpose() * R;  // R36 target
+  const Scalar s5 = std::sqrt(M(0, 2) * M(0, 2) + M(1, 2) * M(1, 2));
+  // Wrist centre of this arm branch (frame-1 plane coordinates back to the base frame).
+  const Scalar c2 = std::cos(th2), s2 = std::sin(th2);
+  const Scalar Xw = p.a1 + p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
+  const Scalar Yw = p.a2 * s2 + p.a3 * s23 + p.d4 * c23;
+  const Scalar wc_err = (Vec3(c1 * Xw, s1 * Xw, p.d1 - Yw) - pw).norm();
+  return Branch{sh.th1, th2, th3, M, s5, wc_err, false};
+}
+
+// Wrist: R36 = Rz(th4) Ry(th5) Rz(th6) (the twists -90/+90 of links 4 and 5 make J5 a y
+// rotation). Sines and cosines come straight from M where possible (no trig); at the wrist
+// singularity th4 is the free angle. Returns the number of solutions.
+int wrist_solutions(const Branch& b, const ArmJoints* seed,
+                    const std::array<Scalar, kArmJoints>& off,
+                    std::array<Wrist, 2>& wrist) noexcept {
+  const Mat3& M = b.M;
+  const Scalar s5 = b.s5;
+  if (s5 > kDegenerate) {
+    const Scalar r5 = std::sqrt(s5 * s5 + M(2, 2) * M(2, 2));
+    const Scalar c4 = M(0, 2) / s5, s4 = M(1, 2) / s5;
+    const Scalar th4 = std::atan2(M(1, 2), M(0, 2)), th5 = std::atan2(s5, M(2, 2));
+    wrist[0] = {th4, th5, c4, s4, M(2, 2) / r5, s5 / r5};
+    wrist[1] = {th4 + kPi, -th5, -c4, -s4, M(2, 2) / r5, -s5 / r5};
+    return 2;
+  }
+  const Scalar th4 = (seed != nullptr ? (*seed)[3] : 0.0) + off[3];
+  const Scalar c5 = M(2, 2) > 0.0 ? 1.0 : -1.0;
+  wrist[0] = {th4, c5 > 0.0 ? 0.0 : kPi, std::cos(th4), std::sin(th4), c5, 0.0};
+  return 1;
+}
+
+// The candidate of a branch and one of its wrist solutions, appended to out[n] if finite.
+void add_candidate(const Branch& b, const Wrist& wv, const std::array<Scalar, kArmJoints>& off,
+                   std::array<Candidate, kMaxIkSolutions>& out, std::size_t& n) noexcept {
+  // th6 from the rotation left after th4, th5: the roll is exact even where th4 is
+  // ill-conditioned; what remains of N beyond Rz(th6) is the closed form's residual.
+  Mat3 A;
+  A << wv.c4 * wv.c5, -wv.s4, wv.c4 * wv.s5,  //
+      wv.s4 * wv.c5, wv.c4, wv.s4 * wv.s5,    //
+      -wv.s5, 0.0, wv.c5;
+  const Mat3 N = A.transpose() * b.M;
+  const Scalar th6 = std::atan2(N(1, 0), N(0, 0));
+  const Scalar r6 = std::sqrt(N(0, 0) * N(0, 0) + N(1, 0) * N(1, 0));
+  Mat3 Rz6 = Mat3::Identity();
+  if (r6 > 0.0)
+    Rz6 << N(0, 0) / r6, -N(1, 0) / r6, 0.0, N(1, 0) / r6, N(0, 0) / r6, 0.0, 0.0, 0.0, 1.0;
+  const Scalar rot_err = (Rz6 - N).norm();
+  const std::array<Scalar, kArmJoints> th{b.th1, b.th2, b.th3, wv.th4, wv.th5, th6};
+  Candidate cand;
+  cand.singular = b.singular;
+  for (std::size_t i = 0; i < kArmJoints; ++i) cand.q[i] = wrap_pi(th[i] - off[i]);
+  if (!finite(cand.q)) return;
+  cand.exact = b.wc_err < 1e-12 && rot_err < 1e-12;
+  if (n < out.size()) out[n++] = cand;
+}
+
 // Closed-form branches (before limits and before refinement). The free angle at a singularity
 // comes from the seed (or 0). Returns the number of candidates.
 std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* seed,
@@ -154,10 +249,6 @@ std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* see
   if (!pw.allFinite() || !R.allFinite()) return 0;
 
   const Scalar rho = std::sqrt(pw.x() * pw.x() + pw.y() * pw.y());
-  // Singular (status) within the documented thresholds; the free angle is taken from the seed
-  // only where the closed form is numerically degenerate (below kDegenerate): in between, atan2
-  // is still exact for the pose (the pose barely depends on the ill-conditioned angle).
-  constexpr Scalar kDegenerate = 1e-12;
   const bool shoulder_singular = rho < kIkShoulderSingularM;
   const Scalar th1_base = rho < kDegenerate ? (seed != nullptr ? (*seed)[0] : 0.0) + off[0]
                                             : std::atan2(pw.y(), pw.x());
@@ -176,69 +267,15 @@ std::size_t closed_form(const DhParams& p, const Iso3& T06, const ArmJoints* see
     if (!(c <= 1.0 + 1e-9 && c >= -1.0 - 1e-9)) continue;  // also rejects NaN
     c = std::clamp(c, -1.0, 1.0);
     const Scalar ac = std::acos(c);
+    const Shoulder sh{th1, c1, s1, X, Y};
     for (int e = 0; e < 2; ++e) {
       if (e == 1 && ac == 0.0) break;  // elbow stretched or folded: one solution
-      const Scalar th3 = -phi + (e == 0 ? ac : -ac);
-      const Scalar c3 = std::cos(th3), s3 = std::sin(th3);
-      const Scalar A = p.a2 + p.a3 * c3 - p.d4 * s3;
-      const Scalar B = p.a3 * s3 + p.d4 * c3;
-      const Scalar th2 = std::atan2(Y, X) - std::atan2(B, A);
-      // R03 = Rz(th1) Rx(-90) Rz(th2 + th3) Rx(-90) (alpha2 = 0).
-      const Scalar c23 = std::cos(th2 + th3), s23 = std::sin(th2 + th3);
-      Mat3 R01, R13;
-      R01 << c1, 0.0, -s1, s1, 0.0, c1, 0.0, -1.0, 0.0;
-      R13 << c23, 0.0, -s23, s23, 0.0, c23, 0.0, -1.0, 0.0;
-      const Mat3 M = (R01 * R13).transpose() * R;  // R36 target
-      const Scalar s5 = std::sqrt(M(0, 2) * M(0, 2) + M(1, 2) * M(1, 2));
-      // Wrist centre of this arm branch (frame-1 plane coordinates back to the base frame).
-      const Scalar c2 = std::cos(th2), s2 = std::sin(th2);
-      const Scalar Xw = p.a1 + p.a2 * c2 + p.a3 * c23 - p.d4 * s23;
-      const Scalar Yw = p.a2 * s2 + p.a3 * s23 + p.d4 * c23;
-      const Scalar wc_err = (Vec3(c1 * Xw, s1 * Xw, p.d1 - Yw) - pw).norm();
-      // Wrist: R36 = Rz(th4) Ry(th5) Rz(th6) (the twists -90/+90 of links 4 and 5 make J5 a
-      // y rotation). Sines and cosines come straight from M where possible (no trig).
-      struct Wrist {
-        Scalar th4, th5, c4, s4, c5, s5;
-      };
+      Branch b = arm_branch(p, R, pw, sh, -phi + (e == 0 ? ac : -ac));
+      b.singular = shoulder_singular || b.s5 <= kIkWristSingularSin;
       std::array<Wrist, 2> wrist{};
-      int wrist_count = 0;
-      const bool singular = shoulder_singular || s5 <= kIkWristSingularSin;
-      if (s5 > kDegenerate) {
-        const Scalar r5 = std::sqrt(s5 * s5 + M(2, 2) * M(2, 2));
-        const Scalar c4 = M(0, 2) / s5, s4 = M(1, 2) / s5;
-        const Scalar th4 = std::atan2(M(1, 2), M(0, 2)), th5 = std::atan2(s5, M(2, 2));
-        wrist[0] = {th4, th5, c4, s4, M(2, 2) / r5, s5 / r5};
-        wrist[1] = {th4 + kPi, -th5, -c4, -s4, M(2, 2) / r5, -s5 / r5};
-        wrist_count = 2;
-      } else {
-        const Scalar th4 = (seed != nullptr ? (*seed)[3] : 0.0) + off[3];
-        const Scalar c5 = M(2, 2) > 0.0 ? 1.0 : -1.0;
-        wrist[0] = {th4, c5 > 0.0 ? 0.0 : kPi, std::cos(th4), std::sin(th4), c5, 0.0};
-        wrist_count = 1;
-      }
-      for (int w = 0; w < wrist_count; ++w) {
-        const Wrist& wv = wrist[static_cast<std::size_t>(w)];
-        // th6 from the rotation left after th4, th5: the roll is exact even where th4 is
-        // ill-conditioned; what remains of N beyond Rz(th6) is the closed form's residual.
-        Mat3 A;
-        A << wv.c4 * wv.c5, -wv.s4, wv.c4 * wv.s5,  //
-            wv.s4 * wv.c5, wv.c4, wv.s4 * wv.s5,    //
-            -wv.s5, 0.0, wv.c5;
-        const Mat3 N = A.transpose() * M;
-        const Scalar th6 = std::atan2(N(1, 0), N(0, 0));
-        const Scalar r6 = std::sqrt(N(0, 0) * N(0, 0) + N(1, 0) * N(1, 0));
-        Mat3 Rz6 = Mat3::Identity();
-        if (r6 > 0.0)
-          Rz6 << N(0, 0) / r6, -N(1, 0) / r6, 0.0, N(1, 0) / r6, N(0, 0) / r6, 0.0, 0.0, 0.0, 1.0;
-        const Scalar rot_err = (Rz6 - N).norm();
-        const std::array<Scalar, kArmJoints> th{th1, th2, th3, wv.th4, wv.th5, th6};
-        Candidate cand;
-        cand.singular = singular;
-        for (std::size_t i = 0; i < kArmJoints; ++i) cand.q[i] = wrap_pi(th[i] - off[i]);
-        if (!finite(cand.q)) continue;
-        cand.exact = wc_err < 1e-12 && rot_err < 1e-12;
-        if (n < out.size()) out[n++] = cand;
-      }
+      const int wrist_count = wrist_solutions(b, seed, off, wrist);
+      for (int w = 0; w < wrist_count; ++w)
+        add_candidate(b, wrist[static_cast<std::size_t>(w)], off, out, n);
     }
   }
   return n;
