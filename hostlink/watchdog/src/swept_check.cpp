@@ -7,6 +7,42 @@
 
 namespace vigil::watchdog {
 
+namespace {
+
+/// A result with no query, no pair swept and no violation yet.
+void reset(SweptResult& out, std::size_t pairs) noexcept {
+  out.ok = true;
+  out.budget_exhausted = false;
+  out.queries = 0;
+  out.pair_count = pairs;
+  out.first_violation_pair = -1;
+  out.first_violation_sigma = kNoViolation;
+  out.first_unproven_pair = -1;
+  out.first_unproven_sigma = kNoViolation;
+  for (std::size_t p = 0; p < pairs; ++p) out.pairs[p] = PairSweep{};
+}
+
+/// The level tau of each pair from its clearance at the first path point, and whether that
+/// point is inside d_low; true when any pair is.
+bool set_levels(const std::array<Scalar, kMaxPairs>& now,
+                const std::array<Scalar, kMaxPairs>& d_low, Scalar closer_epsilon_m,
+                std::size_t pairs, SweptResult& out, std::array<Scalar, kMaxPairs>& tau,
+                std::array<bool, kMaxPairs>& inside) noexcept {
+  for (std::size_t p = 0; p < pairs; ++p) {
+    out.pairs[p].now_m = now[p];
+    out.pairs[p].min_bound_m = now[p];
+    // Outside d_low, entering it is the violation. Already inside (a start pose, a stop that
+    // ended there), only getting closer by more than the noise is; min(d_low, now - eps) would
+    // trail a slow approach by eps every sample and let it creep through d_low.
+    tau[p] = now[p] >= d_low[p] ? d_low[p] : now[p] - closer_epsilon_m;
+    inside[p] = now[p] < d_low[p];
+  }
+  return std::any_of(inside.begin(), inside.begin() + static_cast<std::ptrdiff_t>(pairs),
+                     [](bool i) { return i; });
+}
+
+}  // namespace
+
 SweptChecker::SweptChecker(ClearanceOracle& oracle, const SweptConfig& config) noexcept
     : oracle_(oracle), config_(config) {
   config_.max_depth = std::min(config_.max_depth, kMaxSweepDepth);
@@ -148,31 +184,13 @@ void SweptChecker::segment(const PathPoint& a, const Distances& da, const PathPo
 }
 
 void SweptChecker::check(std::span<const PathPoint> path, SweptResult& out) noexcept {
-  out.ok = true;
-  out.budget_exhausted = false;
-  out.queries = 0;
-  out.pair_count = pairs_;
-  out.first_violation_pair = -1;
-  out.first_violation_sigma = kNoViolation;
-  out.first_unproven_pair = -1;
-  out.first_unproven_sigma = kNoViolation;
-  for (std::size_t p = 0; p < pairs_; ++p) out.pairs[p] = PairSweep{};
+  reset(out, pairs_);
   const std::size_t n = std::min(path.size(), kMaxPathPoints);
   if (n == 0) return;
   for (std::size_t p = 0; p < pairs_; ++p) all_[p] = true;
   if (!query(path[0].q_rad, all_, anchor_, out, path[0].sigma)) return;
-  for (std::size_t p = 0; p < pairs_; ++p) {
-    out.pairs[p].now_m = anchor_[p];
-    out.pairs[p].min_bound_m = anchor_[p];
-    // Outside d_low, entering it is the violation. Already inside (a start pose, a stop that
-    // ended there), only getting closer by more than the noise is; min(d_low, now - eps) would
-    // trail a slow approach by eps every sample and let it creep through d_low.
-    tau_[p] = anchor_[p] >= d_low_[p] ? d_low_[p] : anchor_[p] - config_.closer_epsilon_m;
-    inside_[p] = anchor_[p] < d_low_[p];
-  }
   const bool any_inside =
-      std::any_of(inside_.begin(), inside_.begin() + static_cast<std::ptrdiff_t>(pairs_),
-                  [](bool i) { return i; });
+      set_levels(anchor_, d_low_, config_.closer_epsilon_m, pairs_, out, tau_, inside_);
   // Only the first pairs_ entries are used: filling the whole capacity (kMaxPairs) per sample
   // and per re-anchor would cost more than the scene's queries in a small cell.
   Distances cum;  // bound accumulated from the anchor along the polyline
