@@ -302,8 +302,10 @@ void print_summary(const Options& opt, const CellInputs& in, const Scripts& scri
   if (!opt.virtual_time && stats.wake_latency.count() > 0) {
     std::printf(
         "vigil-controller: wake latency us p50 %.1f p99 %.1f p999 %.1f max %.1f; overruns %llu\n",
-        stats.wake_latency.percentile_ns(0.5) * 1e-3, stats.wake_latency.percentile_ns(0.99) * 1e-3,
-        stats.wake_latency.percentile_ns(0.999) * 1e-3, stats.wake_latency.max_ns() * 1e-3,
+        static_cast<double>(stats.wake_latency.percentile_ns(0.5)) * 1e-3,
+        static_cast<double>(stats.wake_latency.percentile_ns(0.99)) * 1e-3,
+        static_cast<double>(stats.wake_latency.percentile_ns(0.999)) * 1e-3,
+        static_cast<double>(stats.wake_latency.max_ns()) * 1e-3,
         static_cast<unsigned long long>(stats.overruns));
   }
 }

@@ -247,7 +247,8 @@ void Scene::exact_pass(const ClearanceRequest& request, std::size_t first,
   for (std::size_t step = 0; step < np && !result.early_exit; ++step) {
     const std::size_t pi = step == 0 ? first : (step <= first ? step - 1 : step);
     const ScenePair& p = pairs_[pi];
-    Scalar need = request.per_pair ? kInf : std::max(cull, p.d_high);
+    Scalar need = kInf;
+    if (!request.per_pair) need = std::max(cull, p.d_high);
     need = std::min(need, request.skip_beyond);
     Scalar lower = lower_[pi];
     if (lower >= need) {

@@ -10,6 +10,9 @@ namespace {
 template <typename T>
 bool bits(const T& a, const T& b) noexcept {
   static_assert(std::is_trivially_copyable_v<T>);
+  // The memo's contract is bit equality (step() is pure: the same bits in give the same bits
+  // out); padding or -0.0 vs 0.0 can only make a match fail, and a miss recomputes.
+  // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
   return std::memcmp(&a, &b, sizeof(T)) == 0;
 }
 

@@ -197,6 +197,7 @@ Args parse_args(int argc, char** argv) {
       }
     } else if (const int n = arity(opt); n >= 0) {
       std::vector<std::string> vals;
+      vals.reserve(static_cast<std::size_t>(n));
       for (int k = 0; k < n; ++k) vals.push_back(value());
       a.overrides.emplace_back(opt, vals);
     } else {
@@ -207,11 +208,15 @@ Args parse_args(int argc, char** argv) {
 }
 
 /// Options override planner: keys, within the same ranges (planner::ranges).
+// NOLINTNEXTLINE(readability-function-size): one branch an option, not yet split (issue 13).
 void apply_overrides(const Args& a, PlannerConfig& cfg) {
   namespace rg = vigil::planner::ranges;
   PlanSettings& s = cfg.settings;
   ScanParams& p = s.scan;
-  for (const auto& [opt, v] : a.overrides) {
+  for (const auto& ov : a.overrides) {
+    // Named references, not a structured binding: clang 14 (clang-tidy) cannot capture one.
+    const auto& opt = ov.first;
+    const auto& v = ov.second;
     auto num = [&](const config::Range& r, std::size_t k = 0) { return number(opt, v[k], r); };
     auto positive = [&](const config::Range& r, std::size_t k = 0) {
       const double d = num(r, k);

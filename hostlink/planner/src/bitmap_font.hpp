@@ -10,6 +10,7 @@ namespace vigil::planner::font {
 inline constexpr int kGlyphW = 5, kGlyphH = 7;
 
 /// Row bits of a glyph (bit 4 = leftmost column); a blank for characters it does not have.
+// NOLINTNEXTLINE(readability-function-size): a table, one case a glyph.
 inline std::array<std::uint8_t, kGlyphH> glyph(char c) noexcept {
   if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
   switch (c) {

@@ -198,7 +198,8 @@ TableMotion table_motion(const std::vector<int>& p, Scalar delta_rad, Scalar dt_
   m.theta_end_deg = rad2deg(p.back() * d);
   m.speed_max_deg_s = rad2deg(w_max);
   m.accel_max_deg_s2 = rad2deg(a_max);
-  m.accel_rms_deg_s2 = rad2deg(std::sqrt(a_sq / std::max<std::size_t>(1, p.size() - 1)));
+  m.accel_rms_deg_s2 =
+      rad2deg(std::sqrt(a_sq / static_cast<double>(std::max<std::size_t>(1, p.size() - 1))));
   return m;
 }
 

@@ -16,6 +16,7 @@ Scalar deg(config::Reader& r, std::string_view key, Scalar fallback_rad, const R
 
 }  // namespace
 
+// NOLINTNEXTLINE(readability-function-size): one line a key, not yet split (issue 13).
 void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
   PlanSettings& s = cfg.settings;
   ScanParams& scan = s.scan;

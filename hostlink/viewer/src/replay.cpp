@@ -202,6 +202,7 @@ class ReplayFeed final : public Feed {
   }
 
  private:
+  // NOLINTNEXTLINE(readability-function-size): 84 lines, not yet split (issue 13).
   Status<Error<ViewerError>> load_watchdog(const std::filesystem::path& file) {
     if (!std::filesystem::exists(file)) return {};  // a run without the predictive watchdog
     const std::string f = file.string();
