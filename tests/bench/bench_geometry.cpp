@@ -206,6 +206,7 @@ struct SceneFixture {
   cell::CellModel cell;
   Scene scene;
   std::vector<JointArray> random_q, smooth_q;
+  std::vector<char> random_in_collision;  ///< per random_q: our default request finds a collision
   bool ok = false;
 };
 
@@ -235,6 +236,7 @@ SceneFixture& scene_fixture() {
       f.smooth_q.push_back(q);
     }
   }
+  f.random_in_collision = bench::collision_classes(f.scene, f.random_q);
   f.ok = true;
   return f;
 }
@@ -252,7 +254,8 @@ void scene_ours(benchmark::State& state, bool smooth, bool first_contact = false
     req.stop_below = 0.0;
     req.distance.penetration = false;
   }
-  bench::bench_scene_ours(state, f.scene, smooth ? f.smooth_q : f.random_q, req);
+  bench::bench_scene_ours(state, f.scene, smooth ? f.smooth_q : f.random_q, req,
+                          smooth ? nullptr : &f.random_in_collision);
 }
 void scene_clearance_ours(benchmark::State& s) { scene_ours(s, false); }
 void scene_clearance_ours_smooth(benchmark::State& s) { scene_ours(s, true); }
@@ -265,7 +268,8 @@ void scene_fcl(benchmark::State& state, fcl::GJKSolverType solver, bool smooth) 
     state.SkipWithError("reference cell did not load");
     return;
   }
-  bench::bench_scene_fcl(state, f.scene, smooth ? f.smooth_q : f.random_q, solver);
+  bench::bench_scene_fcl(state, f.scene, smooth ? f.smooth_q : f.random_q, solver,
+                         smooth ? nullptr : &f.random_in_collision);
 }
 void scene_clearance_fcl(benchmark::State& s) { scene_fcl(s, fcl::GST_LIBCCD, false); }
 void scene_clearance_fcl_indep(benchmark::State& s) { scene_fcl(s, fcl::GST_INDEP, false); }

@@ -96,20 +96,65 @@ inline double fcl_scene_clearance(FclScene& fs, const geometry::Scene& scene, co
   return fs.min_distance;
 }
 
+/// Wall-clock p99 per class of configuration (in collision or clear, by our default request),
+/// so a tail can be told apart: colliding configurations are where the default request computes
+/// depths and FCL's callback stops at the first contact (counters clear_p99_us, collision_p99_us,
+/// collision_fraction). classes: one flag per configuration of qs, or null (no split).
+class ClassTimings {
+ public:
+  explicit ClassTimings(const std::vector<char>* classes) : classes_(classes) {}
+  void add(std::size_t config, Clock::duration d) {
+    if (classes_ == nullptr || classes_->empty()) return;
+    const double us = std::chrono::duration<double, std::micro>(d).count();
+    ((*classes_)[config % classes_->size()] != 0 ? hit_ : clear_).push_back(us);
+  }
+  void report(benchmark::State& state) {
+    if (classes_ == nullptr || classes_->empty()) return;
+    const auto n = static_cast<double>(hit_.size() + clear_.size());
+    state.counters["collision_fraction"] = n > 0 ? static_cast<double>(hit_.size()) / n : 0.0;
+    state.counters["clear_median_us"] = quantile(clear_, 0.5);
+    state.counters["clear_p99_us"] = quantile(clear_, 0.99);
+    state.counters["collision_median_us"] = quantile(hit_, 0.5);
+    state.counters["collision_p99_us"] = quantile(hit_, 0.99);
+  }
+
+ private:
+  const std::vector<char>* classes_;
+  std::vector<double> clear_, hit_;
+};
+
+/// Whether our default request finds each configuration of qs in collision (for ClassTimings).
+inline std::vector<char> collision_classes(geometry::Scene& scene,
+                                           const std::vector<JointArray>& qs) {
+  auto res = std::make_unique<geometry::ClearanceResult>();
+  std::vector<char> c;
+  c.reserve(qs.size());
+  for (const auto& q : qs) {
+    scene.clearance(q, geometry::ClearanceRequest{}, *res);
+    c.push_back(res->collision ? 1 : 0);
+  }
+  scene.reset_warm_starts();
+  return c;
+}
+
 /// Whole-scene clearance, ours (the default request unless given), timed per query over qs in turn.
 inline void bench_scene_ours(benchmark::State& state, geometry::Scene& scene,
                              const std::vector<JointArray>& qs,
-                             const geometry::ClearanceRequest& req = {}) {
+                             const geometry::ClearanceRequest& req = {},
+                             const std::vector<char>* classes = nullptr) {
   auto res = std::make_unique<geometry::ClearanceResult>();
   scene.reset_warm_starts();
   Timings t(1 << 20);
+  ClassTimings ct(classes);
   std::size_t i = 0;
   double exact = 0, after_sphere = 0;
   for (auto _ : state) {
     const double c0 = thread_cpu_us();
     const auto t0 = Clock::now();
-    scene.clearance(qs[i++ % qs.size()], req, *res);
-    t.add(Clock::now() - t0);
+    scene.clearance(qs[i % qs.size()], req, *res);
+    const auto dt = Clock::now() - t0;
+    t.add(dt);
+    ct.add(i++, dt);
     t.add_cpu(thread_cpu_us() - c0);
     exact += res->exact_queries;
     after_sphere += static_cast<double>(scene.pair_count()) - res->sphere_culled;
@@ -122,22 +167,27 @@ inline void bench_scene_ours(benchmark::State& state, geometry::Scene& scene,
   state.counters["pairs_after_sphere"] = after_sphere / n;
   state.counters["exact_pairs_per_query"] = exact / n;
   t.report(state);
+  ct.report(state);
 }
 
 /// The same in FCL (make_fcl_scene, fcl_scene_clearance); exact_pairs_per_query counts its
 /// fcl::distance calls.
 inline void bench_scene_fcl(benchmark::State& state, const geometry::Scene& scene,
-                            const std::vector<JointArray>& qs, fcl::GJKSolverType solver) {
+                            const std::vector<JointArray>& qs, fcl::GJKSolverType solver,
+                            const std::vector<char>* classes = nullptr) {
   auto fs = make_fcl_scene(scene, qs.front(), solver);
   kinematics::LinkPoses P;
   Timings t(1 << 20);
+  ClassTimings ct(classes);
   std::size_t i = 0;
   double calls = 0;
   for (auto _ : state) {
     const double c0 = thread_cpu_us();
     const auto t0 = Clock::now();
-    benchmark::DoNotOptimize(fcl_scene_clearance(*fs, scene, qs[i++ % qs.size()], P));
-    t.add(Clock::now() - t0);
+    benchmark::DoNotOptimize(fcl_scene_clearance(*fs, scene, qs[i % qs.size()], P));
+    const auto dt = Clock::now() - t0;
+    t.add(dt);
+    ct.add(i++, dt);
     t.add_cpu(thread_cpu_us() - c0);
     calls += fs->distance_calls;
   }
@@ -145,6 +195,7 @@ inline void bench_scene_fcl(benchmark::State& state, const geometry::Scene& scen
   state.counters["pairs"] = static_cast<double>(scene.pair_count());
   state.counters["exact_pairs_per_query"] = calls / static_cast<double>(state.iterations());
   t.report(state);
+  ct.report(state);
 }
 
 }  // namespace vigil::bench

@@ -14,12 +14,16 @@
 // builds' files diff to the decisions that changed), VIGIL_BENCH_WATCHDOG_TRACES=DIR (the
 // recording's watchdog trace per scenario, DIR/<scenario>.csv, docs/reports/watchdog-trace.md),
 // VIGIL_BENCH_WATCHDOG_TOP=N (prints the N costliest samples of the last pass: where to profile).
+// Besides the raw distribution, cpu_least_p99_us / cpu_least_max_us: per sample the least thread
+// CPU over the passes (the same work each pass), then its p99 and max: the cost of the work
+// itself, without what the machine added to one pass.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -199,8 +203,16 @@ void watchdog_sample(benchmark::State& state) {
   };
   std::vector<Costly> costly;
   std::size_t mismatches = 0, contacts = 0, estop_samples = 0;
+  // Per sample, the least thread CPU over the passes. The replay is deterministic, so every pass
+  // does the same work per sample; what one pass adds on top (a page fault, a cache or TLB
+  // flush, time the hypervisor took from this vCPU that the guest still counts as ours) is not
+  // the watchdog's. Reported beside the raw figures, never instead of them (docs/geometry.md).
+  std::size_t total = 0;
+  for (const auto& w : all) total += w.samples.size();
+  std::vector<double> least_cpu(total, std::numeric_limits<double>::infinity());
   for (auto _ : state) {
     costly.clear();
+    std::size_t at = 0;
     for (auto& w : all) {
       w.setup.scene->reset_warm_starts();
       watchdog::PredictiveMonitor monitor(*w.setup.cell, w.params, *w.setup.oracle);
@@ -212,6 +224,8 @@ void watchdog_sample(benchmark::State& state) {
         timings.add(Clock::now() - t0);
         const double cpu_us = thread_cpu_us() - c0;
         timings.add_cpu(cpu_us);
+        least_cpu[at] = std::min(least_cpu[at], cpu_us);
+        ++at;
         costly.push_back(Costly{cpu_us, a.queries, &w, i});
         queries.push_back(static_cast<double>(a.queries));
         if (a.estop != s.estop || a.beep_level != s.beep) ++mismatches;
@@ -235,6 +249,9 @@ void watchdog_sample(benchmark::State& state) {
   state.counters["contacts_with"] = static_cast<double>(contacts);
   state.counters["estop_samples"] = static_cast<double>(estop_samples);
   state.counters["replay_mismatches"] = static_cast<double>(mismatches);
+  state.counters["passes"] = static_cast<double>(state.iterations());
+  state.counters["cpu_least_p99_us"] = bench::quantile(least_cpu, 0.99);
+  state.counters["cpu_least_max_us"] = bench::quantile(least_cpu, 1.0);
   state.counters["queries_p50"] = bench::quantile(queries, 0.5);
   state.counters["queries_p99"] = bench::quantile(queries, 0.99);
   state.counters["queries_max"] = bench::quantile(queries, 1.0);

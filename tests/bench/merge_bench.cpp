@@ -281,6 +281,20 @@ int main(int argc, char** argv) {
                                      {"mean", ratio(*fcl, *ours, "mean_us")},
                                      {"cpu_median", ratio(*fcl, *ours, "cpu_median_us")},
                                      {"cpu_p99", ratio(*fcl, *ours, "cpu_p99_us")}};
+      // The tail told apart: configurations in collision (the default request computes the
+      // depths, FCL's callback stops at the first contact) and clear ones (the same question).
+      if (ours->contains("clear_p99_us") && fcl->contains("clear_p99_us")) {
+        const auto cls = [&](const char* k) {
+          return json{{"ours", ours->value(k, 0.0)},
+                      {"fcl", fcl->value(k, 0.0)},
+                      {"speedup", ratio(*fcl, *ours, k)}};
+        };
+        out["scene_by_class"] = {{"collision_fraction", ours->value("collision_fraction", 0.0)},
+                                 {"clear_median_us", cls("clear_median_us")},
+                                 {"clear_p99_us", cls("clear_p99_us")},
+                                 {"collision_median_us", cls("collision_median_us")},
+                                 {"collision_p99_us", cls("collision_p99_us")}};
+      }
       out["scene"] = {{"bodies", ours->value("bodies", 0.0)},
                       {"pairs", ours->value("pairs", 0.0)},
                       {"configs", ours->value("configs", 0.0)},
@@ -342,7 +356,12 @@ int main(int argc, char** argv) {
           {"p99", v("p99_us")},
           {"max", v("max_us")},
           {"cpu",
-           {{"median", v("cpu_median_us")}, {"p99", v("cpu_p99_us")}, {"max", v("cpu_max_us")}}}};
+           {{"median", v("cpu_median_us")}, {"p99", v("cpu_p99_us")}, {"max", v("cpu_max_us")}}},
+          // Per sample the least CPU over the passes (identical work each pass), then p99/max.
+          {"cpu_least_of_passes",
+           {{"passes", v("passes")},
+            {"p99", v("cpu_least_p99_us")},
+            {"max", v("cpu_least_max_us")}}}};
       out["watchdog_workload"] = {{"scenarios", v("scenarios")},
                                   {"samples", v("samples")},
                                   {"queries_p50", v("queries_p50")},
@@ -356,7 +375,11 @@ int main(int argc, char** argv) {
                                 {"max_us_max", 1000.0},
                                 {"cpu_p99_us", v("cpu_p99_us")},
                                 {"cpu_max_us", v("cpu_max_us")},
-                                {"met", v("cpu_p99_us") < 250.0 && v("cpu_max_us") < 1000.0}};
+                                {"met", v("cpu_p99_us") < 250.0 && v("cpu_max_us") < 1000.0},
+                                {"cpu_least_p99_us", v("cpu_least_p99_us")},
+                                {"cpu_least_max_us", v("cpu_least_max_us")},
+                                {"met_by_least_of_passes",
+                                 v("cpu_least_p99_us") < 250.0 && v("cpu_least_max_us") < 1000.0}};
     }
   }
   if (out["benchmarks"].contains("bench_jitter")) {
@@ -383,10 +406,25 @@ int main(int argc, char** argv) {
   show("scene clearance, FCL (indep)", "fcl_indep_scene_clearance_us");
   show("scene clearance, first contact", "scene_clearance_first_contact_us");
   show("watchdog per state sample", "watchdog_sample_us");
+  if (out.contains("watchdog_sample_us")) {
+    const auto& w = out["watchdog_sample_us"];
+    const json least = w.value("cpu_least_of_passes", json::object());
+    std::printf("%-34s max %9.2f us (thread CPU %.2f); least of %.0f passes: p99 %.2f, max %.2f\n",
+                "watchdog per state sample", w.value("max", 0.0),
+                w.value("cpu", json::object()).value("max", 0.0), least.value("passes", 0.0),
+                least.value("p99", 0.0), least.value("max", 0.0));
+  }
   if (out.contains("scene_speedup_vs_fcl")) {
     std::printf("%-34s median %9.2fx   p99 %9.2fx\n", "speed-up vs FCL",
                 out["scene_speedup_vs_fcl"].value("median", 0.0),
                 out["scene_speedup_vs_fcl"].value("p99", 0.0));
+  }
+  if (out.contains("scene_by_class")) {
+    const auto& c = out["scene_by_class"];
+    std::printf("%-34s clear p99 %.2fx, in collision p99 %.2fx (%.1f %% of configurations)\n",
+                "speed-up vs FCL by class", c["clear_p99_us"].value("speedup", 0.0),
+                c["collision_p99_us"].value("speedup", 0.0),
+                100.0 * c.value("collision_fraction", 0.0));
   }
   if (out.contains("scene_first_contact_speedup_vs_fcl")) {
     std::printf("%-34s median %9.2fx   p99 %9.2fx\n", "first-contact speed-up vs FCL",
