@@ -189,20 +189,18 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
       << slurp(dir / "viewer.log");
   EXPECT_EQ(b.eval("window.vigil.source"), "replay");
 
-  // Pause, then the drawn state is a row of trace.csv, joints exactly as recorded.
-  // The pause reaches the server over the WebSocket and states already sent still arrive; on a
-  // loaded machine that can take longer than a fixed wait. Paused: the drawn seq stops changing
-  // (within 10 s) and then stays put for a whole second.
+  // Pause, then the drawn state is a row of trace.csv, joints exactly as recorded. The server
+  // answers a command by sending the shown state again with its new playing flag, and the
+  // WebSocket keeps order: once the page has a message saying paused, every state sent before
+  // the pause has arrived, and once the page has drawn that newest state, nothing moves. No fixed
+  // wait, so a loaded machine (animation frames held back for seconds) cannot fool it.
+  ASSERT_TRUE(b.wait_for("window.vigil.seq >= 1", 60)) << slurp(dir / "viewer.log");
   b.eval("window.vigil.command({cmd: 'pause'})");
-  std::uint32_t seq = b.eval("window.vigil.seq").get<std::uint32_t>();
-  bool settled = false;
-  for (int i = 0; i < 20 && !settled; ++i) {
-    sleep_s(0.5);
-    const auto now = b.eval("window.vigil.seq").get<std::uint32_t>();
-    settled = now == seq;
-    seq = now;
-  }
-  ASSERT_TRUE(settled) << "paused, yet the page kept moving for 10 s (seq " << seq << ")";
+  ASSERT_TRUE(b.wait_for("window.vigil.playing === false", 30))
+      << "the pause was never acknowledged: " << b.eval("window.vigil.playing");
+  ASSERT_TRUE(b.wait_for("window.vigil.seq === window.vigil.lastSeq", 30))
+      << "drawn " << b.eval("window.vigil.seq") << ", received " << b.eval("window.vigil.lastSeq");
+  const std::uint32_t seq = b.eval("window.vigil.seq").get<std::uint32_t>();
   sleep_s(1.0);
   EXPECT_EQ(b.eval("window.vigil.seq").get<std::uint32_t>(), seq)
       << "paused, yet the page kept moving";

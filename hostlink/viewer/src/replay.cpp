@@ -179,7 +179,6 @@ class ReplayFeed final : public Feed {
         return "seek: t_s (a number of seconds) is missing";
       }
       t_ = std::clamp(cmd["t_s"].get<double>(), times_.front(), times_.back());
-      shown_ = SIZE_MAX;
     } else if (c == "speed") {
       if (!cmd.contains("x") || !cmd["x"].is_number() ||
           !(cmd["x"].get<double>() >= 0.05 && cmd["x"].get<double>() <= 20.0)) {
@@ -189,6 +188,9 @@ class ReplayFeed final : public Feed {
     } else {
       return "unknown command '" + c + "' (play, pause, seek, speed)";
     }
+    // The next poll sends the shown state again, with the new position, playing flag and speed,
+    // even where the shown row is unchanged (a pause): the page learns at once that it took.
+    shown_ = SIZE_MAX;
     force_ = true;
     return "";
   }

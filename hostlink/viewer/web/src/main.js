@@ -31,7 +31,7 @@ const fmt = (v, d = 1) => (v === null || v === undefined || !Number.isFinite(v) 
 
 // What tests (and curious users) can read: window.vigil.
 const vigil = {
-  ready: false, error: null, messages: 0, frames: 0, seq: 0, joints: [], closestText: '', bandsText: '', pathPoints: 0, path: [],
+  ready: false, error: null, messages: 0, frames: 0, seq: 0, lastSeq: 0, playing: null, joints: [], closestText: '', bandsText: '', pathPoints: 0, path: [],
   run: run || '', softwareRenderer: '',
   drawn: [], received: [], rate: { messages_per_s: 0, frames_per_s: 0 }, source: '', time_s: 0, lastError: '',
   sceneJoints: () => sceneJoints(),
@@ -350,6 +350,10 @@ function connect() {
     vigil.messages++;
     msgTimes.push(performance.now());
     vigil.source = m.source;
+    // The newest message's replay flag and seq (messages arrive in order: once playing is false
+    // after a pause, nothing sent before the pause is still to come).
+    vigil.playing = m.replay ? m.replay.playing : null;
+    vigil.lastSeq = m.state.seq;
     vigil.received.push({ seq: m.state.seq, q: m.state.q_rad });
     if (vigil.received.length > 400) vigil.received.shift();
     latest = m;
