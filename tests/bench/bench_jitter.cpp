@@ -185,8 +185,16 @@ void BM_ControllerJitterWithWatchdog(benchmark::State& state) {
   const auto c_report = temp_file("pair_controller");
   const auto w_report = temp_file("pair_watchdog");
   nlohmann::json c, w;
+  // The witness: the raw loop again, in this process, all through the pair's run (its own
+  // SCHED_FIFO thread at the controller's priority and period). It is the floor with DDS active
+  // on the same machine at the same moments: a stall both see is the machine's (a vCPU the
+  // hypervisor held, a kernel stall), one only the controller sees is the controller's.
+  RawLoop witness;
   for (auto _ : state) {
-    if (std::system(pair_command(seconds, c_report, w_report).c_str()) != 0) {
+    std::thread wt([&] { witness.run(seconds + 1.5); });
+    const int rc = std::system(pair_command(seconds, c_report, w_report).c_str());
+    wt.join();
+    if (rc != 0) {
       state.SkipWithError("vigil-controller beside vigil-watchdog failed");
       return;
     }
@@ -197,6 +205,13 @@ void BM_ControllerJitterWithWatchdog(benchmark::State& state) {
   // The link was busy: heartbeats taken by the controller, states seen by the watchdog.
   state.counters["heartbeats_received"] = c.value("heartbeats_received", 0.0);
   state.counters["states_received"] = w.value("states_received", 0.0);
+  state.counters["witness_wake_p99_us"] =
+      static_cast<double>(witness.wake.percentile_ns(0.99)) * 1e-3;
+  state.counters["witness_wake_p999_us"] =
+      static_cast<double>(witness.wake.percentile_ns(0.999)) * 1e-3;
+  state.counters["witness_wake_max_us"] = static_cast<double>(witness.wake.max_ns()) * 1e-3;
+  state.counters["witness_overruns"] = static_cast<double>(witness.overruns);
+  state.counters["witness_sched_fifo"] = witness.rt.sched_fifo ? 1 : 0;
   if (w.contains("rtt_us")) {
     state.counters["rtt_p50_us"] = w["rtt_us"].value("p50", 0.0);
     state.counters["rtt_p99_us"] = w["rtt_us"].value("p99", 0.0);

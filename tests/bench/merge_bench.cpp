@@ -199,7 +199,8 @@ json jitter_section(const json& benches) {
       json f;
       for (const char* k : {"wake_p50_us", "wake_p99_us", "wake_p999_us", "wake_max_us", "overruns",
                             "cycles", "duration_s", "sched_fifo", "rtt_p50_us", "rtt_p99_us",
-                            "heartbeats_received", "states_received"}) {
+                            "heartbeats_received", "states_received", "witness_wake_p99_us",
+                            "witness_wake_p999_us", "witness_wake_max_us", "witness_overruns"}) {
         if (b.contains(k)) f[k] = b[k];
       }
       out[key] = f;
@@ -215,6 +216,16 @@ json jitter_section(const json& benches) {
     r[k] = number_or_null(ratio(dds, raw, k));
   }
   out["ratio_with_watchdog_vs_raw"] = r;
+  // Against the witness: the raw loop that ran beside the pair, the same moments, DDS active.
+  if (dds.contains("witness_wake_p999_us")) {
+    json wr;
+    for (const char* k : {"wake_p99_us", "wake_p999_us", "wake_max_us"}) {
+      const std::string wk = std::string("witness_") + k;
+      const double base = dds.value(wk, 0.0);
+      wr[k] = number_or_null(base > 0 ? dds.value(k, 0.0) / base : 0.0);
+    }
+    out["ratio_with_watchdog_vs_witness"] = wr;
+  }
   const double p999 = ratio(dds, raw, "wake_p999_us");
   const double overruns = dds.value("overruns", 0.0);
   out["target"] = {{"p999_ratio_max", 2.0},
@@ -418,6 +429,14 @@ int main(int argc, char** argv) {
     std::printf("%-34s median %9.2fx   p99 %9.2fx\n", "speed-up vs FCL",
                 out["scene_speedup_vs_fcl"].value("median", 0.0),
                 out["scene_speedup_vs_fcl"].value("p99", 0.0));
+  }
+  if (out.contains("controller_wake_us") &&
+      out["controller_wake_us"].contains("controller_with_watchdog")) {
+    const auto& cw = out["controller_wake_us"]["controller_with_watchdog"];
+    std::printf("%-34s p99.9 %.0f us, max %.0f us, %.0f overruns; witness p99.9 %.0f, max %.0f\n",
+                "controller wake-up with watchdog", cw.value("wake_p999_us", 0.0),
+                cw.value("wake_max_us", 0.0), cw.value("overruns", 0.0),
+                cw.value("witness_wake_p999_us", 0.0), cw.value("witness_wake_max_us", 0.0));
   }
   if (out.contains("scene_by_class")) {
     const auto& c = out["scene_by_class"];
