@@ -103,10 +103,13 @@ inline double fcl_scene_clearance(FclScene& fs, const geometry::Scene& scene, co
 class ClassTimings {
  public:
   explicit ClassTimings(const std::vector<char>* classes) : classes_(classes) {}
-  void add(std::size_t config, Clock::duration d) {
+  /// One query's time and its exact pair queries (ours) or fcl::distance calls (FCL).
+  void add(std::size_t config, Clock::duration d, double exact) {
     if (classes_ == nullptr || classes_->empty()) return;
     const double us = std::chrono::duration<double, std::micro>(d).count();
-    ((*classes_)[config % classes_->size()] != 0 ? hit_ : clear_).push_back(us);
+    const bool hit = (*classes_)[config % classes_->size()] != 0;
+    (hit ? hit_ : clear_).push_back(us);
+    (hit ? hit_exact_ : clear_exact_) += exact;
   }
   void report(benchmark::State& state) {
     if (classes_ == nullptr || classes_->empty()) return;
@@ -116,11 +119,17 @@ class ClassTimings {
     state.counters["clear_p99_us"] = quantile(clear_, 0.99);
     state.counters["collision_median_us"] = quantile(hit_, 0.5);
     state.counters["collision_p99_us"] = quantile(hit_, 0.99);
+    const auto per = [](double sum, const std::vector<double>& v) {
+      return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+    };
+    state.counters["clear_exact_per_query"] = per(clear_exact_, clear_);
+    state.counters["collision_exact_per_query"] = per(hit_exact_, hit_);
   }
 
  private:
   const std::vector<char>* classes_;
   std::vector<double> clear_, hit_;
+  double clear_exact_ = 0, hit_exact_ = 0;
 };
 
 /// Whether our default request finds each configuration of qs in collision (for ClassTimings).
@@ -154,7 +163,7 @@ inline void bench_scene_ours(benchmark::State& state, geometry::Scene& scene,
     scene.clearance(qs[i % qs.size()], req, *res);
     const auto dt = Clock::now() - t0;
     t.add(dt);
-    ct.add(i++, dt);
+    ct.add(i++, dt, res->exact_queries);
     t.add_cpu(thread_cpu_us() - c0);
     exact += res->exact_queries;
     after_sphere += static_cast<double>(scene.pair_count()) - res->sphere_culled;
@@ -187,7 +196,7 @@ inline void bench_scene_fcl(benchmark::State& state, const geometry::Scene& scen
     benchmark::DoNotOptimize(fcl_scene_clearance(*fs, scene, qs[i % qs.size()], P));
     const auto dt = Clock::now() - t0;
     t.add(dt);
-    ct.add(i++, dt);
+    ct.add(i++, dt, fs->distance_calls);
     t.add_cpu(thread_cpu_us() - c0);
     calls += fs->distance_calls;
   }

@@ -304,7 +304,9 @@ int main(int argc, char** argv) {
                                  {"clear_median_us", cls("clear_median_us")},
                                  {"clear_p99_us", cls("clear_p99_us")},
                                  {"collision_median_us", cls("collision_median_us")},
-                                 {"collision_p99_us", cls("collision_p99_us")}};
+                                 {"collision_p99_us", cls("collision_p99_us")},
+                                 {"clear_exact_per_query", cls("clear_exact_per_query")},
+                                 {"collision_exact_per_query", cls("collision_exact_per_query")}};
       }
       out["scene"] = {{"bodies", ours->value("bodies", 0.0)},
                       {"pairs", ours->value("pairs", 0.0)},
