@@ -19,8 +19,8 @@ add_library(vigil::sim ALIAS vigil_harness_sim)
 target_include_directories(vigil_harness_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vigil_harness_sim
-  PUBLIC vigil::cell vigil::config vigil::firmware vigil::geometry vigil::kinematics
-         vigil::link_options vigil::params vigil::program vigil::rt vigil::wire
+  PUBLIC vigil::cell vigil::config vigil::firmware vigil::geometry vigil::impairment
+         vigil::kinematics vigil::link_options vigil::params vigil::program vigil::rt vigil::wire
   PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 vigil_target_defaults(vigil_harness_sim)
 vigil_harness(vigil_harness_sim)

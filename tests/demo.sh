@@ -31,7 +31,8 @@ print(f"   tool z range {min(float(x['tool_z_mm']) for x in rows):.0f}..{top:.0f
 PY
 
 # ---- Two processes over DDS (docs/link.md): controller + watchdog, a short injected outage ----
-WD="$BUILD/bin/vigil-watchdog"
+# The injected outage needs the harness build of the watchdog (link impairment, docs/link.md).
+WD="$BUILD/bin/vigil-watchdog-impaired"
 [[ -x "$WD" ]] || { echo "demo: $WD not built (./vigil build)" >&2; exit 1; }
 DOMAIN="${VIGIL_DEMO_DOMAIN:-90}"
 echo

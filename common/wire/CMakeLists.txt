@@ -1,5 +1,6 @@
 # Wire: IDL topics (idlc), decoded C++ messages, RAII over the Cyclone C API, the loopback
-# configuration and DDS Security. Used by both processes (link impairment: common/harness, the
+# configuration, DDS Security and the link's fault seam (link_faults.hpp: the release-at-due-time
+# channel; the fault models are harness, common/harness/impairment). Used by both processes (the
 # link's command line: common/link_options).
 idlc_generate(TARGET vigil_wire_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/vigil.idl
               DEFAULT_EXTENSIBILITY final)
@@ -17,6 +18,7 @@ get_target_property(VIGIL_WIRE_IDL_SOURCES vigil_wire_idl INTERFACE_SOURCES)
 add_library(vigil_wire STATIC
   src/codec.cpp
   src/dds.cpp
+  src/link_faults.cpp
   src/messages.cpp
   src/security.cpp
   ${VIGIL_WIRE_IDL_SOURCES}

@@ -1,8 +1,10 @@
-# The watchdog: library (prediction, decision, link glue) and the vigil-watchdog executable.
+# The watchdog: library (prediction, decision, link glue, command line) and the vigil-watchdog
+# executable (the product: no link impairment; the harness build is in impaired/).
 add_library(vigil_watchdog STATIC
   src/action_sender.cpp
   src/auto_predictor.cpp
   src/cause.cpp
+  src/command_line.cpp
   src/decision.cpp
   src/horizon.cpp
   src/jog_identifier.cpp
@@ -29,3 +31,5 @@ add_executable(vigil-watchdog
 )
 target_link_libraries(vigil-watchdog PRIVATE vigil::watchdog nlohmann_json::nlohmann_json)
 vigil_target_defaults(vigil-watchdog)
+
+add_subdirectory(impaired)

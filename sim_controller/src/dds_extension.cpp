@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "vigil/core/clock.hpp"
+#include "vigil/impairment/impairment.hpp"
 #include "vigil/link_options/link_options.hpp"
 #include "vigil/sim/dds_host_link.hpp"
 
@@ -17,7 +18,7 @@ namespace {
 class DdsExtension final : public OptionExtension {
  public:
   [[nodiscard]] std::string help() const override {
-    return wire::link_options_help() +
+    return wire::link_options_help() + wire::impairment_options_help() +
            "  --no-dds                   no DDS link (real time without a watchdog; supervision "
            "off)\n"
            "In real time the DDS link is on unless --no-dds or --heartbeat-script is given.\n";
@@ -31,8 +32,14 @@ class DdsExtension final : public OptionExtension {
     std::string error;
     const int n = wire::parse_link_option(args, i, options_, error);
     if (n < 0) return Error<OptionError>{OptionError::BadValue, std::move(error)};
-    if (n > 0) link_flags_ = true;
-    return static_cast<std::size_t>(n);
+    if (n > 0) {
+      link_flags_ = true;
+      return static_cast<std::size_t>(n);
+    }
+    auto impaired = wire::parse_impairment_option(args, i, plan_);
+    if (!impaired) return Error<OptionError>{OptionError::BadValue, impaired.error().message};
+    if (*impaired > 0) link_flags_ = true;
+    return *impaired;
   }
   [[nodiscard]] Status<Error<OptionError>> validate(const Options& o) const override {
     if (o.virtual_time && link_flags_) {
@@ -56,6 +63,7 @@ class DdsExtension final : public OptionExtension {
     }
     DdsHostLinkConfig cfg;
     cfg.link = options_;
+    cfg.plan = plan_;
     cfg.publish_every_cycles = ctx.params.link.publish_every_cycles;
     cfg.heartbeat_period_ns = ctx.params.controller.heartbeat.nominal_period_ns;
     cfg.heartbeat_late_ns = ctx.params.controller.heartbeat.late_ns;
@@ -79,9 +87,9 @@ class DdsExtension final : public OptionExtension {
                  cfg.publish_every_cycles);
     std::fprintf(stderr, "vigil-controller: %s\n",
                  wire::security_summary((*link)->security()).c_str());
-    if (cfg.link.plan.active(wire::Direction::Tx) || cfg.link.plan.active(wire::Direction::Rx)) {
+    if (cfg.plan.active(wire::Direction::Tx) || cfg.plan.active(wire::Direction::Rx)) {
       std::fprintf(stderr, "vigil-controller: link impairment: %s\n",
-                   wire::describe(cfg.link.plan).c_str());
+                   wire::describe(cfg.plan).c_str());
     }
     active_ = true;
     return std::unique_ptr<HostLink>(std::move(link).value());
@@ -90,6 +98,7 @@ class DdsExtension final : public OptionExtension {
 
  private:
   wire::LinkOptions options_{};
+  wire::ImpairmentPlan plan_{};
   bool link_flags_ = false;
   bool no_dds_ = false;
   bool active_ = false;

@@ -136,7 +136,7 @@ struct DdsHostLink::Impl {
   std::atomic<bool> tx_stop{false};
   std::thread tx_thread;
   mutable std::mutex tx_stats_mutex;  ///< never taken by the loop thread
-  wire::ImpairmentStats tx_stats_snapshot{};
+  wire::FaultStats tx_stats_snapshot{};
   std::uint64_t write_errors = 0;   ///< guarded by tx_stats_mutex
   StateWriteTiming state_timing{};  ///< guarded by tx_stats_mutex
 
@@ -699,7 +699,7 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
   }
 #undef VIGIL_TRY
 
-  m.plan = cfg.link.plan;
+  m.plan = cfg.plan;
   m.rx.configure(m.plan, wire::Direction::Rx, now_ns);
   m.tx.configure(m.plan, wire::Direction::Tx, now_ns);
   if (sem_init(&m.tx_sem, 0, 0) != 0)
@@ -834,7 +834,7 @@ std::string guid_text(const std::array<std::uint8_t, 16>& g) {
 
 std::string link_report_json(const DdsHostLink& link) {
   const DdsLinkCounters c = link.counters();
-  const auto imp = [](const wire::ImpairmentStats& x) {
+  const auto imp = [](const wire::FaultStats& x) {
     return nlohmann::json{{"offered", x.offered},
                           {"delivered", x.delivered},
                           {"lost", x.lost},
@@ -858,7 +858,7 @@ std::string link_report_json(const DdsHostLink& link) {
                                        {"permissions", sec.permissions}}
                       : nlohmann::json{{"mode", "insecure"}, {"warning", wire::insecure_warning()}};
   j["publish_every_cycles"] = cfg.publish_every_cycles;
-  j["impairment"] = wire::describe(cfg.link.plan);
+  j["impairment"] = wire::describe(cfg.plan);
   j["states_published"] = c.states_published;
   j["acks_published"] = c.acks_published;
   j["heartbeats_taken"] = c.heartbeats_taken;

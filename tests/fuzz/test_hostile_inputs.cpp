@@ -319,8 +319,8 @@ TEST(HostileInputs, NumbersAndUrdfStructure) {
   expect_refused("controller --link-seed -5",
                  exe("vigil-controller") + " --virtual-time --no-dds --link-seed -5",
                  "--link-seed");
-  expect_refused("watchdog --link-seed -5", exe("vigil-watchdog") + " --domain 183 --link-seed -5",
-                 "--link-seed");
+  expect_refused("watchdog-impaired --link-seed -5",
+                 exe("vigil-watchdog-impaired") + " --domain 183 --link-seed -5", "--link-seed");
   for (const char* urdf : {"cycle.urdf", "no_links.urdf"}) {
     const fs::path f = kSrc / "tests/data/cell" / urdf;
     expect_refused(std::string("check --urdf ") + urdf,

@@ -150,6 +150,7 @@ TEST(InstallTree, LayoutOfThePrefix) {
     EXPECT_NE(n, "vigil-attacker");
     EXPECT_NE(n, "vigil-cellgen");
     EXPECT_NE(n, "vigil-bench-merge");
+    EXPECT_NE(n, "vigil-watchdog-impaired") << "the watchdog's harness build is never shipped";
   }
 }
 
@@ -301,6 +302,7 @@ TEST(DebianPackage, ContentsAndMaintainerScripts) {
     ASSERT_NE(at, std::string::npos) << line;
     const std::string path = line.substr(at + 1);
     EXPECT_TRUE(path == "./" || path.rfind("./usr/", 0) == 0 || path == "./usr/") << path;
+    EXPECT_EQ(path.find("vigil-watchdog-impaired"), std::string::npos) << "harness build: " << path;
   }
 
   const fs::path ctrl = t.path() / "control";

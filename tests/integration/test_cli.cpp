@@ -85,8 +85,9 @@ void expect_bad_option(const std::string& command, const std::string& names) {
 }
 
 TEST(Cli, HelpGoesToStdoutAndExitsZeroEverywhere) {
-  for (const char* name : {"vigil-controller", "vigil-watchdog", "vigil-check", "vigil-plan",
-                           "vigil-scenario", "vigil-cellgen", "vigil-view"}) {
+  for (const char* name :
+       {"vigil-controller", "vigil-watchdog", "vigil-watchdog-impaired", "vigil-check",
+        "vigil-plan", "vigil-scenario", "vigil-cellgen", "vigil-view"}) {
     expect_help(exe(name) + " --help");
     expect_help(exe(name) + " -h");
   }
@@ -115,8 +116,8 @@ TEST(Cli, HelpHasNoSideEffect) {
 }
 
 TEST(Cli, ABadOptionExitsTwoWithOneLineNamingIt) {
-  for (const char* name :
-       {"vigil-controller", "vigil-watchdog", "vigil-plan", "vigil-scenario", "vigil-view"}) {
+  for (const char* name : {"vigil-controller", "vigil-watchdog", "vigil-watchdog-impaired",
+                           "vigil-plan", "vigil-scenario", "vigil-view"}) {
     expect_bad_option(exe(name) + " --no-such-option", "--no-such-option");
   }
   expect_bad_option(exe("vigil-view") + " --port 65536", "--port");
@@ -139,10 +140,10 @@ TEST(Cli, NumbersAreParsedStrictlyAndTheOptionIsNamed) {
   expect_bad_option(exe("vigil-controller") + " --rt-priority 0x10", "--rt-priority");
   expect_bad_option(exe("vigil-controller") + " --link-seed -5", "--link-seed");
   expect_bad_option(exe("vigil-controller") + " --domain 231", "--domain");
-  expect_bad_option(exe("vigil-watchdog") + " --link-seed -5", "--link-seed");
+  expect_bad_option(exe("vigil-watchdog-impaired") + " --link-seed -5", "--link-seed");
   expect_bad_option(exe("vigil-watchdog") + " --duration 5s", "--duration");
   expect_bad_option(exe("vigil-watchdog") + " --rt-priority 1.5", "--rt-priority");
-  expect_bad_option(exe("vigil-watchdog") + " --link-loss 2", "--link-loss");
+  expect_bad_option(exe("vigil-watchdog-impaired") + " --link-loss 2", "--link-loss");
   expect_bad_option(exe("vigil-plan") + " --quiet --passes 3x", "--passes");
   expect_bad_option(exe("vigil-plan") + " --quiet --rows 99999999999999999999", "--rows");
   // Options keep the planner: key's range (a map of a million rows used to be built).
@@ -272,6 +273,41 @@ TEST(Cli, JsonTakesAFileOrDashForStdout) {
   EXPECT_EQ(dash.out.rfind("{", 0), 0U) << dash.out;
   EXPECT_NE(dash.out.find("\"cell_fingerprint\""), std::string::npos);
   expect_bad_option(exe("vigil-check") + " clearance --json", "--json");
+}
+
+// Link impairment is the harness's (docs/link.md, "Link impairment"): the product watchdog
+// refuses the --link-* flags with one line naming the harness build, which takes them. Both run
+// briefly alone on DDS domain 186 and report the same link fields ("impairment" "none" and zero
+// fault counters without faults).
+TEST(Cli, TheProductWatchdogRefusesTheLinkFlagsAndTheHarnessBuildTakesThem) {
+  expect_bad_option(exe("vigil-watchdog") + " --link-loss 0.5", "--link-loss");
+  const auto refused = run(exe("vigil-watchdog") + " --link-loss 0.5");
+  EXPECT_NE(refused.err.find("vigil-watchdog-impaired"), std::string::npos) << refused.err;
+  expect_bad_option(exe("vigil-watchdog") + " --link-seed=3", "--link-seed");
+  EXPECT_EQ(run(exe("vigil-watchdog") + " --help").out.find("--link-"), std::string::npos);
+  const auto help = run(exe("vigil-watchdog-impaired") + " --help");
+  EXPECT_NE(help.out.find("usage: vigil-watchdog-impaired"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("--link-loss P"), std::string::npos) << help.out;
+
+  const fs::path d = scratch();
+  const std::string common = " --domain 186 --duration 0.5 --quiet --rt-priority 0 --report ";
+  const auto product = run(exe("vigil-watchdog") + common + "'" + (d / "p.json").string() + "'");
+  ASSERT_EQ(product.code, 0) << product.err;
+  const std::string pj = slurp(d / "p.json");
+  EXPECT_NE(pj.find("\"impairment\": \"none\""), std::string::npos) << pj;
+  EXPECT_NE(pj.find("\"outage_dropped\": 0"), std::string::npos) << pj;
+  const auto harness = run(exe("vigil-watchdog-impaired") + common + "'" + (d / "h.json").string() +
+                           "' --link-loss 0.5 --link-seed 3");
+  ASSERT_EQ(harness.code, 0) << harness.err;
+  const std::string hj = slurp(d / "h.json");
+  EXPECT_NE(hj.find("loss 0.5 (burst 1)"), std::string::npos) << hj;
+  EXPECT_NE(hj.find("seed 3"), std::string::npos) << hj;
+  EXPECT_NE(hj.find("\"outage_dropped\": 0"), std::string::npos) << hj;
+  // Without flags the harness build is the product's link: no model, "none".
+  const auto clean =
+      run(exe("vigil-watchdog-impaired") + common + "'" + (d / "c.json").string() + "'");
+  ASSERT_EQ(clean.code, 0) << clean.err;
+  EXPECT_NE(slurp(d / "c.json").find("\"impairment\": \"none\""), std::string::npos);
 }
 
 }  // namespace

@@ -30,7 +30,8 @@ std::filesystem::path bin_dir() {
 
 bool have_binaries() {
   return std::filesystem::exists(bin_dir() / "vigil-controller") &&
-         std::filesystem::exists(bin_dir() / "vigil-watchdog");
+         std::filesystem::exists(bin_dir() / "vigil-watchdog") &&
+         std::filesystem::exists(bin_dir() / "vigil-watchdog-impaired");
 }
 
 vs::Scenario one(const std::string& name) {

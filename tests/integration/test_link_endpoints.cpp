@@ -11,11 +11,13 @@
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
+#include <list>
 #include <thread>
 #include <vector>
 
 #include "vigil/core/clock.hpp"
 #include "vigil/harness/alloc_counter.hpp"
+#include "vigil/impairment/impairment.hpp"
 #include "vigil/link/watchdog_link.hpp"
 #include "vigil/sim/dds_host_link.hpp"
 #include "vigil/wire/codec.hpp"
@@ -42,7 +44,7 @@ class LinkEndpoints : public ::testing::Test {
     // share a process (docs/security.md). These tests are about the link, not security, which
     // tests/integration/test_security.cpp covers with two processes.
     cfg.link.security.insecure = true;
-    parse(flags, cfg.link);
+    parse(flags, cfg.link, cfg.plan);
     auto c = sim::DdsHostLink::create(cfg, monotonic_ns());
     EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error());
     return c.ok() ? std::move(c).value() : nullptr;
@@ -52,16 +54,32 @@ class LinkEndpoints : public ::testing::Test {
     link::WatchdogLinkConfig cfg;
     cfg.link.domain_id = domain;
     cfg.link.security.insecure = true;  // as make_controller says
-    parse(flags, cfg.link);
+    // The impairment as vigil-watchdog-impaired installs it: models that outlive the link.
+    static std::list<WatchdogFaults> kept;
+    WatchdogFaults& f = kept.emplace_back();
+    parse(flags, cfg.link, f.plan);
+    cfg.faults = wire::link_faults(f.plan, f.models);
     auto w = link::WatchdogLink::create(cfg, monotonic_ns());
     EXPECT_TRUE(w.ok()) << (w.ok() ? "" : w.error().message);
     return w.ok() ? std::move(w).value() : nullptr;
   }
-  static void parse(const std::vector<std::string>& flags, wire::LinkOptions& o) {
+  /// A watchdog endpoint's impairment (plan and models: they must outlive its link).
+  struct WatchdogFaults {
+    wire::ImpairmentPlan plan{};
+    std::array<wire::ImpairmentModel, 2> models{};
+  };
+  /// The link's options and the --link-* impairment, as the executables parse them.
+  static void parse(const std::vector<std::string>& flags, wire::LinkOptions& o,
+                    wire::ImpairmentPlan& plan) {
     for (std::size_t i = 0; i < flags.size();) {
       std::string err;
-      const int n = wire::parse_link_option(flags, i, o, err);
-      ASSERT_GT(n, 0) << err;
+      int n = wire::parse_link_option(flags, i, o, err);
+      if (n == 0) {
+        auto imp = wire::parse_impairment_option(flags, i, plan);
+        ASSERT_TRUE(imp.ok()) << imp.error().message;
+        n = static_cast<int>(*imp);
+      }
+      ASSERT_GT(n, 0) << err << " " << flags[i];
       i += static_cast<std::size_t>(n);
     }
   }

@@ -1,6 +1,7 @@
 // vigil-controller and vigil-watchdog as real processes over real DDS on loopback: counts,
 // injected delay below and above "late" (the documented curve, docs/firmware.md), an outage,
-// SIGKILL and restart, SIGSTOP/SIGCONT, duplicated / reordered / stale messages.
+// SIGKILL and restart, SIGSTOP/SIGCONT, duplicated / reordered / stale messages. A watchdog
+// whose link is impaired (--link-*) is the harness build, vigil-watchdog-impaired.
 // Each test: its own DDS domain (220..229), bounded durations, children always killed.
 #include <gtest/gtest.h>
 
@@ -146,7 +147,7 @@ TEST(TwoProcesses, InjectedDelayBelowLateGivesNoSlowDown) {
          "1.5 delay_ms=30 dir=tx\n";
   Process c(bin("vigil-controller"), controller_args(221, 4.0, f), f.clog);
   ASSERT_TRUE(wait_for_state(221)) << slurp(f.clog);
-  Process w(bin("vigil-watchdog"),
+  Process w(bin("vigil-watchdog-impaired"),
             watchdog_args(221, 5.0, f.wreport, {"--link-timeline", tl.string()}), f.wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   w.kill_now();
@@ -174,7 +175,7 @@ TEST(TwoProcesses, InjectedDelayAboveLateSlowsDownAlongTheDocumentedCurve) {
          "2.0 delay_ms=200 dir=tx\n";
   Process c(bin("vigil-controller"), controller_args(222, 4.5, f), f.clog);
   ASSERT_TRUE(wait_for_state(222)) << slurp(f.clog);
-  Process w(bin("vigil-watchdog"),
+  Process w(bin("vigil-watchdog-impaired"),
             watchdog_args(222, 6.0, f.wreport, {"--link-timeline", tl.string()}), f.wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   w.kill_now();
@@ -210,8 +211,8 @@ TEST(TwoProcesses, OutageStopsWithinTheDocumentedTimeThenRampsBackUp) {
   Files f("outage");
   Process c(bin("vigil-controller"), controller_args(223, 6.0, f), f.clog);
   ASSERT_TRUE(wait_for_state(223)) << slurp(f.clog);
-  Process w(bin("vigil-watchdog"), watchdog_args(223, 7.0, f.wreport, {"--link-outage", "2.5:1.0"}),
-            f.wlog);
+  Process w(bin("vigil-watchdog-impaired"),
+            watchdog_args(223, 7.0, f.wreport, {"--link-outage", "2.5:1.0"}), f.wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(12)), 0) << slurp(f.clog);
   w.kill_now();
   const auto cr = read_json(f.creport);
@@ -309,7 +310,7 @@ TEST(TwoProcesses, DuplicatedReorderedAndStaleMessagesAreIgnored) {
   ASSERT_TRUE(wait_for_state(226)) << slurp(f.clog);
   auto wargs = imp;
   wargs.insert(wargs.end(), {"--link-seed", "12"});
-  Process w(bin("vigil-watchdog"), watchdog_args(226, 5.0, f.wreport, wargs), f.wlog);
+  Process w(bin("vigil-watchdog-impaired"), watchdog_args(226, 5.0, f.wreport, wargs), f.wlog);
   ASSERT_EQ(c.wait(std::chrono::seconds(10)), 0) << slurp(f.clog);
   w.signal(SIGTERM);
   ASSERT_EQ(w.wait(std::chrono::seconds(5)), 0) << slurp(f.wlog);

@@ -45,7 +45,8 @@ vs::ScenarioResult run(const vs::Scenario& s, int domain) {
 
 bool have_binaries() {
   return std::filesystem::exists(bin_dir() / "vigil-controller") &&
-         std::filesystem::exists(bin_dir() / "vigil-watchdog");
+         std::filesystem::exists(bin_dir() / "vigil-watchdog") &&
+         std::filesystem::exists(bin_dir() / "vigil-watchdog-impaired");
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// --domain, --dds-config, --security, --insecure and --link-* parsing.
+// --domain, --dds-config, --security and --insecure parsing.
 #include "vigil/link_options/link_options.hpp"
 
 #include "vigil/core/parse_number.hpp"
@@ -25,8 +25,7 @@ int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOpti
     o.security.insecure = true;
     return 1;
   }
-  const bool is_link = name.rfind("link-", 0) == 0;
-  if (name != "domain" && name != "dds-config" && name != "security" && !is_link) return 0;
+  if (name != "domain" && name != "dds-config" && name != "security") return 0;
   if (!inline_value) {
     if (i + 1 >= args.size()) {
       error = "--" + name + ": missing value";
@@ -53,19 +52,11 @@ int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOpti
     o.dds_config = value;
     return used;
   }
-  if (name == "security") {
-    if (value.empty()) {
-      error = "--security: empty folder name";
-      return -1;
-    }
-    o.security.dir = value;
-    return used;
-  }
-  auto st = apply_link_flag(o.plan, name.substr(5), value);
-  if (!st.ok()) {
-    error = st.error().message;
+  if (value.empty()) {
+    error = "--security: empty folder name";
     return -1;
   }
+  o.security.dir = value;
   return used;
 }
 
@@ -78,17 +69,6 @@ std::string link_options_help() {
                              permissions (default: $VIGIL_SECURITY_DIR if set, else the build's
                              development PKI, docs/security.md)
   --insecure                 no DDS Security (experiments only: warns on every start)
-Link impairment, per process (VALUE may start with tx: or rx: for one direction only):
-  --link-delay-ms MS         fixed one-way delay
-  --link-jitter-ms MS        plus a seeded uniform delay in [0, MS] (order kept)
-  --link-loss P              fraction of packets lost, 0..1
-  --link-burst N             mean loss-burst length in packets (Gilbert model; 1 = independent)
-  --link-outage START_S:DURATION_S   nothing crosses the link in that window (repeatable)
-  --link-duplicate P         probability that a packet is delivered twice
-  --link-reorder P           probability that a packet is held back and overtaken
-  --link-reorder-extra-ms MS how long a reordered packet is held back (default 40)
-  --link-seed N              seed of the impairment's random numbers (default 1)
-  --link-timeline FILE       settings that change over time ("TIME_S key=value ...")
 )";
 }
 

@@ -41,7 +41,7 @@ struct RxPacket {
       0;  ///< state: the binding it arrived under (a new binding restarts the sequence)
   std::int64_t arrival_ns =
       0;  ///< state: taken from DDS (listener, PC CLOCK_MONOTONIC); 0: unknown
-  std::int64_t offered_ns = 0;  ///< handed to the rx impairment (its delay counts from here)
+  std::int64_t offered_ns = 0;  ///< handed to the rx channel (a fault delay counts from here)
   union {
     vigil_wire_RobotState state;
     vigil_wire_Ack ack;
@@ -182,11 +182,10 @@ struct WatchdogLink::Impl {
       ++m.binding.c.controller_ended;
     }
   }
-  wire::ImpairedChannel<RxPacket> rx;
-  wire::ImpairedChannel<TxPacket> tx;
-  wire::ImpairmentPlan plan;
+  wire::FaultChannel<RxPacket> rx;
+  wire::FaultChannel<TxPacket> tx;
   FixedFifo<wire::RobotState, 64> states;
-  /// Per queued state: when it was due for processing (arrival + the impairment's own delay).
+  /// Per queued state: when it was due for processing (arrival + the rx fault delay).
   FixedFifo<std::int64_t, 64> state_due_ns;
   /// Requests awaiting their acknowledgement (kind, seq, send time); the oldest is dropped when
   /// full.
@@ -333,9 +332,8 @@ Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(
   if (auto st = m.create_endpoints(cfg.heartbeat_period_ns); !st) return st.error();
   self->diagnostics_error_ = m.create_diagnostics_writer();
 
-  m.plan = cfg.link.plan;
-  m.rx.configure(m.plan, wire::Direction::Rx, now_ns);
-  m.tx.configure(m.plan, wire::Direction::Tx, now_ns);
+  m.rx.install(cfg.faults[wire::Direction::Rx], now_ns);
+  m.tx.install(cfg.faults[wire::Direction::Tx], now_ns);
   self->next_heartbeat_ns_ = now_ns;
   return self;
 }
@@ -427,9 +425,9 @@ bool WatchdogLink::in_sequence(std::uint64_t writer, std::uint64_t epoch,
 
 void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
   Impl& m = *impl_;
-  // 1. Whatever DDS holds enters the rx impairment at its arrival (now).
+  // 1. Whatever DDS holds enters the rx channel at its arrival (now).
   take_arrivals(now_ns);
-  // 2. What the impaired link releases by now is filtered by sequence and dispatched.
+  // 2. What the rx channel releases by now is filtered by sequence and dispatched.
   RxPacket p;
   std::int64_t release_ns = 0;
   while (m.rx.pop_due(now_ns, p, &release_ns)) {
@@ -447,7 +445,7 @@ void WatchdogLink::pump_rx(std::int64_t now_ns) noexcept {
     last_state_controller_time_ns_ = s.controller_time_ns;
     record_echo(s, p.arrival_ns, now_ns);
     if (!m.states.push(s)) continue;
-    // Due: when it reached this process, plus the delay the rx impairment meant to add.
+    // Due: when it reached this process, plus the delay an rx fault model meant to add.
     const std::int64_t arrived =
         p.arrival_ns > 0 ? std::min(p.arrival_ns, p.offered_ns) : p.offered_ns;
     (void)m.state_due_ns.push(arrived + std::max<std::int64_t>(0, release_ns - p.offered_ns));
@@ -681,7 +679,7 @@ LinkStats WatchdogLink::stats(std::int64_t now_ns) const noexcept {
 }
 
 void WatchdogLink::publish_diagnostics(const wire::Diagnostics& d) noexcept {
-  // Straight to DDS, past the impairment queues: the viewers' topic is not the control link.
+  // Straight to DDS, past the fault channels: the viewers' topic is not the control link.
   if (impl_->diagnostics_writer.handle() <= 0) return;  // no writer (diagnostics_error())
   wire::encode(d, impl_->diagnostics_sample);
   if (impl_->diagnostics_writer.write(impl_->diagnostics_sample).ok()) {

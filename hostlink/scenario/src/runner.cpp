@@ -212,10 +212,18 @@ std::vector<std::string> controller_command(const Scenario& s, const RunnerOptio
   return a;
 }
 
+const char* watchdog_executable(const Scenario& s) noexcept {
+  const bool link_flags =
+      std::any_of(s.watchdog_args.begin(), s.watchdog_args.end(),
+                  [](const std::string& a) { return a.rfind("--link-", 0) == 0; });
+  const bool impaired = (s.link.side != LinkSide::Controller && s.link.impaired()) || link_flags;
+  return impaired ? "vigil-watchdog-impaired" : "vigil-watchdog";
+}
+
 std::vector<std::string> watchdog_command(const Scenario& s, const RunnerOptions& o,
                                           const std::filesystem::path& dir, int domain,
                                           double duration_s, const std::string& report_name) {
-  std::vector<std::string> a{(o.bin_dir / "vigil-watchdog").string()};
+  std::vector<std::string> a{(o.bin_dir / watchdog_executable(s)).string()};
   if (!s.cell_dir.empty()) a.insert(a.end(), {"--cell", s.cell_dir.string()});
   if (!s.params_file.empty()) a.insert(a.end(), {"--params", s.params_file.string()});
   a.insert(a.end(), {"--domain", std::to_string(domain), "--duration", format_number(duration_s),
@@ -226,6 +234,20 @@ std::vector<std::string> watchdog_command(const Scenario& s, const RunnerOptions
   if (s.link.side != LinkSide::Controller) append_link_args(a, s.link);
   a.insert(a.end(), s.watchdog_args.begin(), s.watchdog_args.end());
   return a;
+}
+
+/// Empty when `exe` exists, else why the run cannot start (the harness watchdog is built, never
+/// installed: a package's vigil-scenario runs only scenarios that leave the watchdog's link alone).
+std::string missing_executable(const std::string& exe) {
+  std::error_code ec;
+  if (std::filesystem::exists(exe, ec)) return {};
+  std::string why = exe + ": not found";
+  if (exe.ends_with("vigil-watchdog-impaired")) {
+    why +=
+        " (the run impairs the watchdog's link: vigil-watchdog-impaired is a harness "
+        "executable of the build tree, not installed; docs/link.md)";
+  }
+  return why;
 }
 
 /// Report/trace file stem of the index-th watchdog of a run (a restart fault starts a second).
@@ -394,6 +416,7 @@ RunOutcome run_with_watchdog(const Scenario& s, const RunnerOptions& o,
   const double wd_duration = s.duration_s + o.watchdog_grace_s + 2.0;
   int wd_index = 1;
   const auto wcmd = watchdog_command(s, o, dir, domain, wd_duration, watchdog_name(wd_index));
+  if (r.failure = missing_executable(wcmd.front()); !r.failure.empty()) return r;
   const auto ccmd = controller_command(s, o, dir, input, params, true, domain);
   const int load_n = std::max(s.load, o.load);
   write_commands_script(dir / "commands.txt", command_line(wcmd), command_line(ccmd), load_n);

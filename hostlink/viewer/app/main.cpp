@@ -103,6 +103,13 @@ std::optional<int> parse_options(const std::vector<std::string>& args, ViewOptio
       usage();
       return 0;
     }
+    if (a.rfind("--link-", 0) == 0) {
+      std::fprintf(stderr,
+                   "vigil-view: %s: link impairment is for the controller and the watchdog, not "
+                   "the viewer\n",
+                   a.c_str());
+      return 2;
+    }
     std::string err;
     const int used = vigil::wire::parse_link_option(args, i, o.link, err);
     if (used < 0) {
@@ -110,13 +117,6 @@ std::optional<int> parse_options(const std::vector<std::string>& args, ViewOptio
       return 2;
     }
     if (used > 0) {
-      if (args[i].rfind("--link-", 0) == 0) {
-        std::fprintf(stderr,
-                     "vigil-view: %s: link impairment is for the controller and the watchdog, not "
-                     "the viewer\n",
-                     args[i].c_str());
-        return 2;
-      }
       i += static_cast<std::size_t>(used) - 1;
       continue;
     }

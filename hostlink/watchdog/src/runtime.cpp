@@ -246,10 +246,9 @@ void announce_link(const RuntimeOptions& opt, Monitor& monitor, link::WatchdogLi
       std::fprintf(stderr, "[vigil-watchdog] %s\n", wire::security_summary(l.security()).c_str());
     std::fprintf(stderr, "[vigil-watchdog] domain %u, DDS config: %s, monitor: %s\n",
                  opt.link.link.domain_id, l.dds_config().origin.c_str(), monitor.name());
-    if (opt.link.link.plan.active(wire::Direction::Tx) ||
-        opt.link.link.plan.active(wire::Direction::Rx)) {
+    if (opt.link.faults.any()) {
       std::fprintf(stderr, "[vigil-watchdog] link impairment: %s\n",
-                   wire::describe(opt.link.link.plan).c_str());
+                   opt.link.faults.description.c_str());
     }
   }
   if (!l.diagnostics_error().empty()) {
@@ -285,7 +284,7 @@ std::string by_cause(const std::array<std::uint64_t, kCauseCount>& c) {
   return std::to_string(total) + (out.empty() ? "" : " (" + out + ")");
 }
 
-nlohmann::json impairment_json(const wire::ImpairmentStats& x) {
+nlohmann::json impairment_json(const wire::FaultStats& x) {
   return nlohmann::json{{"offered", x.offered},
                         {"delivered", x.delivered},
                         {"lost", x.lost},
@@ -642,7 +641,7 @@ void Session::report_link(nlohmann::json& j, const link::LinkStats& st) {
                                         : nlohmann::json{{"mode", "insecure"},
                                                          {"warning", wire::insecure_warning()}}},
                {"heartbeat_period_ms", static_cast<double>(opt_.link.heartbeat_period_ns) / 1e6},
-               {"impairment", wire::describe(opt_.link.link.plan)},
+               {"impairment", opt_.link.faults.description},
                {"tx", impairment_json(wc.tx)},
                {"rx", impairment_json(wc.rx)},
                {"write_errors", wc.write_errors},

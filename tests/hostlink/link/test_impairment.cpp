@@ -1,7 +1,9 @@
-// Link impairment: delay queue order, seeded jitter, loss and bursts, outages, duplication,
-// reordering, the timeline, and flag/timeline parsing errors.
+// Link impairment (harness): seeded jitter, loss and bursts, outages, duplication, reordering,
+// the timeline, the --link-* options and their errors, and the models installed in the product's
+// fault channel (the channel itself: test_link_faults.cpp).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <vector>
@@ -23,7 +25,7 @@ struct Delivered {
 
 /// Offers `n` packets every period through a channel and collects what comes out.
 std::vector<Delivered> run(const ImpairmentPlan& plan, Direction dir, int n,
-                           ImpairmentStats* stats = nullptr) {
+                           FaultStats* stats = nullptr) {
   ImpairedChannel<int, 4096> ch;
   ch.configure(plan, dir, 0);
   std::vector<Delivered> out;
@@ -47,25 +49,7 @@ ImpairmentPlan with(const std::string& flag, const std::string& value) {
 }
 }  // namespace
 
-TEST(DelayQueue, ReleasesByTimeThenInsertionOrder) {
-  DelayQueue<int, 8> q;
-  ASSERT_TRUE(q.push(1, 50));
-  ASSERT_TRUE(q.push(2, 10));
-  ASSERT_TRUE(q.push(3, 50));
-  ASSERT_TRUE(q.push(4, 10));
-  int v = 0;
-  EXPECT_FALSE(q.pop_due(9, v));
-  std::vector<int> got;
-  while (q.pop_due(100, v)) got.push_back(v);
-  EXPECT_EQ(got, (std::vector<int>{2, 4, 1, 3}));
-}
-
-TEST(DelayQueue, FullQueueRefusesAndChannelCountsOverflow) {
-  DelayQueue<int, 4> q;
-  for (int i = 0; i < 4; ++i) ASSERT_TRUE(q.push(i, i));
-  EXPECT_FALSE(q.push(9, 0));
-  EXPECT_EQ(q.size(), 4u);
-
+TEST(Impairment, FullQueueCountsOverflow) {
   ImpairmentPlan p = with("delay-ms", "1000");
   ImpairedChannel<int, 4> ch;
   ch.configure(p, Direction::Tx, 0);
@@ -161,7 +145,7 @@ TEST(Impairment, BurstLossHasTheMeanBurstLengthAndTheRate) {
 
 TEST(Impairment, OutageDropsEverythingInTheWindowOnly) {
   ImpairmentPlan p = with("outage", "1:0.5");
-  ImpairmentStats st;
+  FaultStats st;
   const auto out = run(p, Direction::Tx, 60, &st);
   for (const auto& d : out) {
     const bool inside = d.release_ns >= 1000 * kMs && d.release_ns < 1500 * kMs;
@@ -194,7 +178,7 @@ TEST(Impairment, PacketsInFlightWhenAnOutageStartsAreDropped) {
 
 TEST(Impairment, DuplicationDeliversTwiceAtTheSameTime) {
   ImpairmentPlan p = with("duplicate", "0.3");
-  ImpairmentStats st;
+  FaultStats st;
   const auto out = run(p, Direction::Tx, 2000, &st);
   EXPECT_NEAR(static_cast<double>(st.duplicated) / 2000.0, 0.3, 0.04);
   EXPECT_EQ(out.size(), 2000u + st.duplicated);
@@ -208,7 +192,7 @@ TEST(Impairment, DuplicationDeliversTwiceAtTheSameTime) {
 TEST(Impairment, ReorderedPacketsAreOvertaken) {
   ImpairmentPlan p = with("reorder", "0.2");
   ASSERT_TRUE(apply_link_flag(p, "reorder-extra-ms", "50").ok());
-  ImpairmentStats st;
+  FaultStats st;
   const auto out = run(p, Direction::Rx, 1000, &st);
   ASSERT_EQ(out.size(), 1000u);
   EXPECT_NEAR(static_cast<double>(st.reordered) / 1000.0, 0.2, 0.04);
@@ -317,7 +301,7 @@ TEST(LinkFlags, TooManyOutagesIsAnError) {
   EXPECT_EQ(st.error().code, ImpairmentError::TooMany);
 }
 
-TEST(LinkOptions, ParsesDomainConfigAndLinkFlagsInBothForms) {
+TEST(LinkOptions, ParsesDomainAndConfigAndLeavesTheLinkFlagsToTheHarness) {
   const std::vector<std::string> args = {"--domain",        "17",    "--dds-config=x.xml",
                                          "--link-delay-ms", "rx:30", "--link-outage=2:0.5",
                                          "--other"};
@@ -325,19 +309,68 @@ TEST(LinkOptions, ParsesDomainConfigAndLinkFlagsInBothForms) {
   std::string err;
   EXPECT_EQ(parse_link_option(args, 0, o, err), 2);
   EXPECT_EQ(parse_link_option(args, 2, o, err), 1);
-  EXPECT_EQ(parse_link_option(args, 3, o, err), 2);
-  EXPECT_EQ(parse_link_option(args, 5, o, err), 1);
+  EXPECT_EQ(parse_link_option(args, 3, o, err), 0) << "--link-* is not the product's";
+  EXPECT_EQ(parse_link_option(args, 5, o, err), 0);
   EXPECT_EQ(parse_link_option(args, 6, o, err), 0);
   EXPECT_EQ(o.domain_id, 17u);
   EXPECT_EQ(o.dds_config, "x.xml");
-  EXPECT_EQ(o.plan.base[1].delay_ms, 30.0);
-  EXPECT_EQ(o.plan.base[0].delay_ms, 0.0);
-  EXPECT_EQ(o.plan.outages[0].size(), 1u);
 
   const std::vector<std::string> bad = {"--domain", "231"};
   EXPECT_EQ(parse_link_option(bad, 0, o, err), -1);
   EXPECT_NE(err.find("0..230"), std::string::npos);
+  EXPECT_EQ(link_options_help().find("--link-"), std::string::npos);
+}
+
+TEST(LinkFlags, ParseInBothFormsAndOnlyTheirOwn) {
+  const std::vector<std::string> args = {"--domain",        "17",    "--dds-config=x.xml",
+                                         "--link-delay-ms", "rx:30", "--link-outage=2:0.5",
+                                         "--other"};
+  ImpairmentPlan p;
+  const auto used = [&](std::size_t i) {
+    auto n = parse_impairment_option(args, i, p);
+    EXPECT_TRUE(n.ok()) << n.error().message;
+    return n.ok() ? *n : 99;
+  };
+  EXPECT_EQ(used(0), 0u);
+  EXPECT_EQ(used(2), 0u);
+  EXPECT_EQ(used(3), 2u);
+  EXPECT_EQ(used(5), 1u);
+  EXPECT_EQ(used(6), 0u);
+  EXPECT_EQ(p.base[1].delay_ms, 30.0);
+  EXPECT_EQ(p.base[0].delay_ms, 0.0);
+  EXPECT_EQ(p.outages[0].size(), 1u);
+
   const std::vector<std::string> missing = {"--link-loss"};
-  EXPECT_EQ(parse_link_option(missing, 0, o, err), -1);
-  EXPECT_NE(err.find("missing value"), std::string::npos);
+  auto m = parse_impairment_option(missing, 0, p);
+  ASSERT_FALSE(m.ok());
+  EXPECT_EQ(m.error().message, "--link-loss: missing value");
+  const std::vector<std::string> bad = {"--link-loss=2"};
+  auto b = parse_impairment_option(bad, 0, p);
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(b.error().message.find("--link-loss 2: expected [tx:|rx:]a number in [0, 1]"),
+            std::string::npos)
+      << b.error().message;
+  EXPECT_NE(impairment_options_help().find("--link-timeline FILE"), std::string::npos);
+}
+
+TEST(LinkFaultsOfAPlan, ModelsOnlyForTheImpairedDirections) {
+  std::array<ImpairmentModel, 2> models{};
+  const ImpairmentPlan clean;
+  const LinkFaults none = link_faults(clean, models);
+  EXPECT_FALSE(none.any());
+  EXPECT_EQ(none.description, "none");
+
+  const ImpairmentPlan p = with("delay-ms", "tx:40");
+  const LinkFaults f = link_faults(p, models);
+  ASSERT_NE(f[Direction::Tx], nullptr);
+  EXPECT_EQ(f[Direction::Rx], nullptr);
+  EXPECT_EQ(f.description, describe(p));
+  // Installed in the product's channel, the model delays what it sends.
+  FaultChannel<int, 8> ch;
+  ch.install(f[Direction::Tx], 1000);
+  ch.offer(7, 1000);
+  int v = 0;
+  EXPECT_FALSE(ch.pop_due(1000 + 39 * kMs, v));
+  ASSERT_TRUE(ch.pop_due(1000 + 40 * kMs, v));
+  EXPECT_EQ(v, 7);
 }

@@ -80,6 +80,8 @@ TEST(RunnerFake, WithWatchdogPassesDomainAndLinkAndStopsTheWatchdog) {
   EXPECT_EQ(cargs.find("--link-delay-ms"), std::string::npos) << cargs;  // watchdog side by default
   EXPECT_NE(wargs.find("--domain 9"), std::string::npos) << wargs;
   EXPECT_NE(wargs.find("--link-delay-ms 50"), std::string::npos) << wargs;
+  // The watchdog's link is impaired: the harness build runs, not the product.
+  EXPECT_EQ(slurp(d.path() / "with/watchdog-exe.txt"), "vigil-watchdog-impaired\n");
   EXPECT_NE(slurp(d.path() / "with/watchdog-events.txt").find("sigint"), std::string::npos);
   const std::string faults = slurp(d.path() / "with/faults.txt");
   EXPECT_NE(faults.find("stop"), std::string::npos);
@@ -105,6 +107,43 @@ TEST(RunnerFake, RestartFaultStartsASecondWatchdog) {
   EXPECT_FALSE(std::filesystem::exists(d.path() / "with/watchdog.json"));
   EXPECT_EQ(r.watchdog.warnings, 1u);
   EXPECT_NE(slurp(d.path() / "with/watchdog-args.txt").find("watchdog-2.json"), std::string::npos);
+  // A clean link: both watchdogs are the product build.
+  EXPECT_EQ(slurp(d.path() / "with/watchdog-exe.txt"), "vigil-watchdog\nvigil-watchdog\n");
+}
+
+TEST(RunnerFake, TheHarnessWatchdogRunsOnlyWhenItsLinkIsImpaired) {
+  vs::Scenario s;
+  EXPECT_STREQ(vs::watchdog_executable(s), "vigil-watchdog");
+  s.link.loss = 0.2;
+  EXPECT_STREQ(vs::watchdog_executable(s), "vigil-watchdog-impaired");  // watchdog side
+  s.link.side = vs::LinkSide::Both;
+  EXPECT_STREQ(vs::watchdog_executable(s), "vigil-watchdog-impaired");
+  s.link.side = vs::LinkSide::Controller;
+  EXPECT_STREQ(vs::watchdog_executable(s), "vigil-watchdog");
+  s.watchdog_args = {"--quiet", "--link-seed", "3"};
+  EXPECT_STREQ(vs::watchdog_executable(s), "vigil-watchdog-impaired");
+  s.link = {};
+  s.watchdog_args = {"--quiet"};
+  EXPECT_STREQ(vs::watchdog_executable(s), "vigil-watchdog");
+}
+
+TEST(RunnerFake, AMissingHarnessWatchdogIsAClearFailure) {
+  TempDir d;
+  auto s =
+      load(d, "program: p.prog\nduration_s: 0.5\nlink: blind\nexpect: {danger: false}\n", "x\n");
+  ASSERT_EQ(s.size(), 1u);
+  auto o = options(d);
+  // A bin folder with the product executables only, as a package installs them.
+  const auto bin = d.path() / "bin";
+  std::filesystem::create_directories(bin);
+  for (const char* exe : {"vigil-controller", "vigil-watchdog"})
+    std::filesystem::create_symlink(kFakeBin / exe, bin / exe);
+  o.bin_dir = bin;
+  auto r = vs::run_with_watchdog(s[0], o, d.path() / "with", 9);
+  EXPECT_FALSE(r.ran);
+  EXPECT_NE(r.failure.find("vigil-watchdog-impaired: not found"), std::string::npos) << r.failure;
+  EXPECT_NE(r.failure.find("harness"), std::string::npos) << r.failure;
+  EXPECT_FALSE(std::filesystem::exists(d.path() / "with/controller-args.txt"));
 }
 
 TEST(RunnerFake, HangingControllerIsKilledAfterTheDeadline) {

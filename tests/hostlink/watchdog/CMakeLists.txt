@@ -12,3 +12,6 @@ vigil_target_defaults(jog_eval)
 set_target_properties(jog_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 # sd_notify of the systemd service against a test NOTIFY_SOCKET (docs/install.md).
 vigil_add_test(NAME test_service_notify LABEL unit SOURCES test_service_notify.cpp LIBS vigil::watchdog)
+# The command line and its extension hook, with the harness's impairment extension.
+vigil_add_test(NAME test_watchdog_command_line LABEL unit SOURCES test_command_line.cpp
+  LIBS vigil::watchdog vigil::watchdog_impairment)

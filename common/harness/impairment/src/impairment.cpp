@@ -12,8 +12,6 @@
 
 namespace vigil::wire {
 
-const char* to_string(Direction d) noexcept { return d == Direction::Tx ? "tx" : "rx"; }
-
 const char* to_string(ImpairmentError e) noexcept {
   switch (e) {
     case ImpairmentError::BadValue:
@@ -39,13 +37,21 @@ bool ImpairmentPlan::active(Direction d) const noexcept {
 
 ImpairmentModel::ImpairmentModel(const ImpairmentPlan& plan, Direction dir,
                                  std::int64_t start_ns) noexcept
-    : plan_(&plan),
-      dir_(dir),
-      start_ns_(start_ns),
-      current_(plan.base[static_cast<std::size_t>(dir)]),
-      rng_(plan.seed * 0x9E3779B97F4A7C15ULL +
-           (dir == Direction::Tx ? 0x1234567ULL : 0x7654321ULL)),
-      active_(plan.active(dir)) {}
+    : plan_(&plan), dir_(dir) {
+  ImpairmentModel::start(start_ns);
+}
+
+void ImpairmentModel::start(std::int64_t start_ns) noexcept {
+  start_ns_ = start_ns;
+  next_entry_ = 0;
+  bad_state_ = false;
+  last_fifo_release_ns_ = 0;
+  if (plan_ == nullptr) return;
+  current_ = plan_->base[static_cast<std::size_t>(dir_)];
+  rng_ = SplitMix64(plan_->seed * 0x9E3779B97F4A7C15ULL +
+                    (dir_ == Direction::Tx ? 0x1234567ULL : 0x7654321ULL));
+  active_ = plan_->active(dir_);
+}
 
 const ImpairmentSettings& ImpairmentModel::settings_at(std::int64_t now_ns) noexcept {
   if (plan_ == nullptr) return current_;
@@ -95,8 +101,7 @@ bool ImpairmentModel::lose() noexcept {
   return bad_state_;
 }
 
-ImpairmentModel::Fate ImpairmentModel::offer(std::int64_t now_ns) noexcept {
-  ++stats.offered;
+Fate ImpairmentModel::offer(std::int64_t now_ns) noexcept {
   Fate f;
   if (!active_) {
     f.copies = 1;
@@ -105,7 +110,7 @@ ImpairmentModel::Fate ImpairmentModel::offer(std::int64_t now_ns) noexcept {
   }
   const ImpairmentSettings& s = settings_at(now_ns);
   if (in_outage(now_ns)) {
-    ++stats.outage_dropped;
+    f.drop = Fate::Drop::Outage;
     return f;
   }
   // Always draw the same number of random numbers per packet, so one setting does not shift
@@ -115,14 +120,14 @@ ImpairmentModel::Fate ImpairmentModel::offer(std::int64_t now_ns) noexcept {
   const double u_dup = rng_.uniform();
   const double u_reorder = rng_.uniform();
   if (lost) {
-    ++stats.lost;
+    f.drop = Fate::Drop::Lost;
     return f;
   }
   const auto ms = [](double v) { return static_cast<std::int64_t>(std::llround(v * 1e6)); };
   std::int64_t release = now_ns + ms(s.delay_ms) + ms(s.jitter_ms * u_jitter);
   if (u_reorder < s.reorder) {
     // Held back past the FIFO: the next packets overtake it.
-    ++stats.reordered;
+    f.reordered = true;
     release += ms(s.reorder_extra_ms);
   } else {
     // A link keeps order: jitter never reorders on its own.
@@ -132,7 +137,6 @@ ImpairmentModel::Fate ImpairmentModel::offer(std::int64_t now_ns) noexcept {
   f.copies = 1;
   f.release_ns[0] = release;
   if (u_dup < s.duplicate) {
-    ++stats.duplicated;
     f.copies = 2;
     f.release_ns[1] = release;
   }
@@ -343,6 +347,53 @@ Status<Err> load_timeline(ImpairmentPlan& plan, const std::string& file) {
   auto text = read_text_file(file, kMaxScenarioFileBytes);
   if (!text) return Err{ImpairmentError::TimelineFile, "link timeline " + text.error().message};
   return parse_timeline(plan, *text, file);
+}
+
+Result<std::size_t, Err> parse_impairment_option(std::span<const std::string> args, std::size_t i,
+                                                 ImpairmentPlan& plan) {
+  const std::string& a = args[i];
+  if (a.rfind("--link-", 0) != 0) return std::size_t{0};
+  std::string name = a.substr(7);
+  std::string value;
+  std::size_t used = 2;
+  if (const auto eq = name.find('='); eq != std::string::npos) {
+    value = name.substr(eq + 1);
+    name.resize(eq);
+    used = 1;
+  } else if (i + 1 >= args.size()) {
+    return Err{ImpairmentError::BadValue, "--link-" + name + ": missing value"};
+  } else {
+    value = args[i + 1];
+  }
+  if (auto st = apply_link_flag(plan, name, value); !st.ok()) return st.error();
+  return used;
+}
+
+std::string impairment_options_help() {
+  return R"(Link impairment, per process (VALUE may start with tx: or rx: for one direction only):
+  --link-delay-ms MS         fixed one-way delay
+  --link-jitter-ms MS        plus a seeded uniform delay in [0, MS] (order kept)
+  --link-loss P              fraction of packets lost, 0..1
+  --link-burst N             mean loss-burst length in packets (Gilbert model; 1 = independent)
+  --link-outage START_S:DURATION_S   nothing crosses the link in that window (repeatable)
+  --link-duplicate P         probability that a packet is delivered twice
+  --link-reorder P           probability that a packet is held back and overtaken
+  --link-reorder-extra-ms MS how long a reordered packet is held back (default 40)
+  --link-seed N              seed of the impairment's random numbers (default 1)
+  --link-timeline FILE       settings that change over time ("TIME_S key=value ...")
+)";
+}
+
+LinkFaults link_faults(const ImpairmentPlan& plan, std::array<ImpairmentModel, 2>& models) {
+  LinkFaults f;
+  for (const Direction d : {Direction::Tx, Direction::Rx}) {
+    const auto i = static_cast<std::size_t>(d);
+    if (!plan.active(d)) continue;
+    models[i] = ImpairmentModel(plan, d, 0);
+    f.model[i] = &models[i];
+  }
+  if (f.any()) f.description = describe(plan);
+  return f;
 }
 
 std::string describe(const ImpairmentPlan& plan) {

@@ -23,6 +23,7 @@ namespace vigil::sim {
 
 struct DdsHostLinkConfig {
   wire::LinkOptions link{};
+  wire::ImpairmentPlan plan{};  ///< the --link-* impairment (docs/link.md, "Link impairment")
   std::uint32_t publish_every_cycles = 2;         ///< RobotState every N cycles (1..100)
   std::int64_t heartbeat_period_ns = 32'000'000;  ///< requested deadline on the heartbeat topic
   std::uint8_t dof = 7;
@@ -71,7 +72,7 @@ struct DdsLinkCounters {
   std::uint64_t nacks = 0;  ///< requests/motions NACKed by the link (validation)
   std::uint64_t bound_participant = 0;  ///< Cyclone instance handle of the bound watchdog (0: none)
   std::array<std::uint8_t, 16> bound_guid{};  ///< its participant GUID
-  wire::ImpairmentStats tx{}, rx{};
+  wire::FaultStats tx{}, rx{};
 };
 
 /// The state's way out through the writer thread (docs/link.md, "Round trip (RTT)").

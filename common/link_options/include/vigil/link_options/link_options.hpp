@@ -1,5 +1,6 @@
-// Command-line options shared by vigil-controller and vigil-watchdog: --domain, --dds-config,
-// --security, --insecure and the --link-* impairment flags (docs/link.md, docs/security.md).
+// Command-line options shared by vigil-controller, vigil-watchdog and vigil-view: --domain,
+// --dds-config, --security, --insecure (docs/link.md, docs/security.md). The --link-* impairment
+// flags are the harness's (common/harness/impairment).
 #pragma once
 
 #include <cstddef>
@@ -7,7 +8,6 @@
 #include <span>
 #include <string>
 
-#include "vigil/impairment/impairment.hpp"
 #include "vigil/wire/security.hpp"
 
 namespace vigil::wire {
@@ -15,8 +15,7 @@ namespace vigil::wire {
 struct LinkOptions {
   std::uint32_t domain_id = 0;
   bool domain_set = false;
-  std::string dds_config;  ///< empty: CYCLONEDDS_URI if set, else the shipped loopback config
-  ImpairmentPlan plan{};
+  std::string dds_config;      ///< empty: CYCLONEDDS_URI if set, else the shipped loopback config
   SecurityOptions security{};  ///< --security DIR, --insecure (docs/security.md)
 };
 

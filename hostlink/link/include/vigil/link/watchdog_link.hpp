@@ -1,6 +1,7 @@
 // The PC side of the link: takes the controller's state, sends heartbeats at the state rate,
 // requests and motion instructions, measures the round trip, drops duplicate, stale and
-// reordered states by sequence number. Impairment applies to both directions (docs/link.md).
+// reordered states by sequence number. Both directions pass through the link's fault channels:
+// pass-throughs unless a harness build installs fault models (docs/link.md, "Link impairment").
 #pragma once
 
 #include <array>
@@ -10,10 +11,10 @@
 
 #include "vigil/core/histogram.hpp"
 #include "vigil/core/result.hpp"
-#include "vigil/impairment/impairment.hpp"
 #include "vigil/link/link_stats.hpp"
 #include "vigil/link_options/link_options.hpp"
 #include "vigil/wire/dds.hpp"
+#include "vigil/wire/link_faults.hpp"
 #include "vigil/wire/messages.hpp"
 #include "vigil/wire/sequence.hpp"
 
@@ -21,6 +22,9 @@ namespace vigil::link {
 
 struct WatchdogLinkConfig {
   wire::LinkOptions link{};
+  /// Faults injected into this link (a harness build's; none in the product). The models must
+  /// outlive the link.
+  wire::LinkFaults faults{};
   std::int64_t heartbeat_period_ns = 32'000'000;  ///< the controller's nominal period
   /// The bound controller is live while its last state is younger than this (another
   /// participant heard then is an intruder, never bound) and lost (another may bind) past
@@ -34,7 +38,7 @@ const char* to_string(LinkError e) noexcept;
 
 /// Counters of the wire itself (for reports).
 struct WireCounters {
-  wire::ImpairmentStats tx{}, rx{};
+  wire::FaultStats tx{}, rx{};
   std::uint64_t write_errors = 0;
   std::uint64_t take_errors = 0;
   /// Other DDS calls that failed at run time (waitset wait, guard condition): counted, and the
@@ -85,7 +89,7 @@ class WatchdogLink {
   /// accepted state due by now_ns. Call until it returns false.
   [[nodiscard]] bool next_state(std::int64_t now_ns, wire::RobotState& out) noexcept;
   /// The same, with the PC time the state was due for processing: its arrival in this process
-  /// plus the rx impairment's intended delay (processing start - due = the loop's lateness).
+  /// plus the rx fault model's intended delay (processing start - due = the loop's lateness).
   [[nodiscard]] bool next_state(std::int64_t now_ns, wire::RobotState& out,
                                 std::int64_t& due_ns) noexcept;
   /// Next acknowledgement due by now_ns.

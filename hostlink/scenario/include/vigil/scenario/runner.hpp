@@ -15,7 +15,7 @@
 namespace vigil::scenario {
 
 struct RunnerOptions {
-  std::filesystem::path bin_dir;      ///< holds vigil-controller and vigil-watchdog
+  std::filesystem::path bin_dir;      ///< holds vigil-controller, vigil-watchdog(-impaired)
   std::filesystem::path out_dir;      ///< one sub-folder per scenario
   int domain_base = 0;                ///< DDS domain of the first run; later runs count up
   int domain_count = 40;              ///< domains cycle through [base, base + count)
@@ -44,6 +44,11 @@ Result<std::filesystem::path, ScenarioErr> instantiate_input(const Scenario& s,
 /// Returns the file to pass with --params (empty: none needed).
 Result<std::filesystem::path, ScenarioErr> instantiate_params(const Scenario& s,
                                                               const std::filesystem::path& dir);
+
+/// The watchdog executable a run needs: the harness build vigil-watchdog-impaired when the run
+/// impairs the watchdog's link (the scenario's link on the watchdog's side, or --link-* among
+/// its watchdog_args), else the product vigil-watchdog (docs/link.md, "Link impairment").
+const char* watchdog_executable(const Scenario& s) noexcept;
 
 /// Command lines (exposed for tests and for the run's command.txt).
 std::vector<std::string> controller_command(const Scenario& s, const RunnerOptions& o,

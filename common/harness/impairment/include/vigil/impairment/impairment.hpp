@@ -1,23 +1,22 @@
-// Link impairment (netem in the link layer): fixed delay, seeded jitter, loss with bursts,
-// outage windows, duplication and reordering, through a fixed-memory delay queue per direction.
+// Link impairment (netem in the link layer, harness): fixed delay, seeded jitter, loss with
+// bursts, outage windows, duplication and reordering, as a FaultModel per direction behind the
+// product's fault seam (vigil/wire/link_faults.hpp), and the --link-* options that configure it.
 // Semantics in docs/link.md ("Link impairment"). noexcept and heap-free after construction.
 #pragma once
 
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "vigil/core/fixed_vector.hpp"
 #include "vigil/core/limits.hpp"
 #include "vigil/core/random.hpp"
 #include "vigil/core/result.hpp"
+#include "vigil/wire/link_faults.hpp"
 
 namespace vigil::wire {
-
-/// tx: what this process sends; rx: what it receives.
-enum class Direction : std::uint8_t { Tx = 0, Rx = 1 };
-const char* to_string(Direction d) noexcept;
 
 /// Settings of one direction at one moment.
 struct ImpairmentSettings {
@@ -80,41 +79,37 @@ const char* to_string(ImpairmentError e) noexcept;
 [[nodiscard]] Status<Error<ImpairmentError>> parse_timeline(ImpairmentPlan& plan,
                                                             const std::string& text,
                                                             const std::string& origin);
+/// Tries args[i] as a --link-* option ("--link-NAME VALUE" or "--link-NAME=VALUE") into plan.
+/// How many arguments it consumed (0: not a --link-* option); the error names the option.
+[[nodiscard]] Result<std::size_t, Error<ImpairmentError>> parse_impairment_option(
+    std::span<const std::string> args, std::size_t i, ImpairmentPlan& plan);
+/// Help lines for the --link-* options.
+std::string impairment_options_help();
 /// One line describing the plan, for logs.
 std::string describe(const ImpairmentPlan& plan);
-
-/// Counters of one direction.
-struct ImpairmentStats {
-  std::uint64_t offered = 0;
-  std::uint64_t delivered = 0;
-  std::uint64_t lost = 0;  ///< random loss (including bursts)
-  std::uint64_t outage_dropped = 0;
-  std::uint64_t duplicated = 0;
-  std::uint64_t reordered = 0;
-  std::uint64_t overflow = 0;  ///< queue full: dropped
-};
 
 /// The seedable generator of common/core: same seed, same impairment.
 using vigil::SplitMix64;
 
-/// Decides the fate of each packet of one direction; the caller owns the queue.
-class ImpairmentModel {
+/// The FaultModel of one direction (vigil/wire/link_faults.hpp): decides the fate of each packet
+/// from the plan; the product's FaultChannel owns the queue and the counters.
+class ImpairmentModel final : public FaultModel {
  public:
   ImpairmentModel() = default;
   ImpairmentModel(const ImpairmentPlan& plan, Direction dir, std::int64_t start_ns) noexcept;
 
+  /// Restarts the model (timeline, random numbers, loss state) with the link starting at start_ns.
+  void start(std::int64_t start_ns) noexcept override;
   /// What happens to a packet offered at now_ns: how many copies and their release times.
-  struct Fate {
-    int copies = 0;  ///< 0 (lost), 1 or 2 (duplicated)
-    std::int64_t release_ns[2]{};
-  };
-  [[nodiscard]] Fate offer(std::int64_t now_ns) noexcept;
+  [[nodiscard]] Fate offer(std::int64_t now_ns) noexcept override;
   /// True when a packet released at t would cross the link during an outage (it is dropped).
   [[nodiscard]] bool in_outage(std::int64_t t_ns) const noexcept;
+  [[nodiscard]] bool drops_at_release(std::int64_t t_ns) const noexcept override {
+    return in_outage(t_ns);
+  }
   /// Settings in force at now_ns (the timeline applied).
   [[nodiscard]] const ImpairmentSettings& settings_at(std::int64_t now_ns) noexcept;
   [[nodiscard]] bool active() const noexcept { return active_; }
-  ImpairmentStats stats{};
 
  private:
   bool lose() noexcept;
@@ -129,100 +124,38 @@ class ImpairmentModel {
   bool active_ = false;
 };
 
-/// Fixed-capacity min-queue by release time (ties keep insertion order).
-template <typename T, std::size_t Capacity = kLinkQueueCapacity>
-class DelayQueue {
- public:
-  [[nodiscard]] bool push(const T& v, std::int64_t release_ns) noexcept {
-    if (size_ >= Capacity) return false;
-    std::size_t i = size_++;
-    heap_[i] = Slot{release_ns, order_++, v};
-    while (i > 0) {
-      const std::size_t p = (i - 1) / 2;
-      if (!less(heap_[i], heap_[p])) break;
-      std::swap(heap_[i], heap_[p]);
-      i = p;
-    }
-    return true;
-  }
-  /// Earliest release time, or INT64_MAX when empty.
-  [[nodiscard]] std::int64_t next_release_ns() const noexcept {
-    return size_ ? heap_[0].release_ns : INT64_MAX;
-  }
-  /// Pops the earliest element if it is due at now_ns.
-  [[nodiscard]] bool pop_due(std::int64_t now_ns, T& out,
-                             std::int64_t* release_ns = nullptr) noexcept {
-    if (size_ == 0 || heap_[0].release_ns > now_ns) return false;
-    out = heap_[0].value;
-    if (release_ns) *release_ns = heap_[0].release_ns;
-    heap_[0] = heap_[--size_];
-    std::size_t i = 0;
-    for (;;) {
-      const std::size_t l = 2 * i + 1, r = l + 1;
-      std::size_t m = i;
-      if (l < size_ && less(heap_[l], heap_[m])) m = l;
-      if (r < size_ && less(heap_[r], heap_[m])) m = r;
-      if (m == i) break;
-      std::swap(heap_[i], heap_[m]);
-      i = m;
-    }
-    return true;
-  }
-  [[nodiscard]] std::size_t size() const noexcept { return size_; }
-  [[nodiscard]] static constexpr std::size_t capacity() noexcept { return Capacity; }
-
- private:
-  struct Slot {
-    std::int64_t release_ns = 0;
-    std::uint64_t order = 0;
-    T value{};
-  };
-  static bool less(const Slot& a, const Slot& b) noexcept {
-    return a.release_ns < b.release_ns || (a.release_ns == b.release_ns && a.order < b.order);
-  }
-  std::array<Slot, Capacity> heap_{};
-  std::size_t size_ = 0;
-  std::uint64_t order_ = 0;
-};
-
-/// One direction: the model plus its queue. offer() then pop_due() in the same call for a
-/// pass-through when nothing is configured (release = now).
+/// One direction with its own model: the product's FaultChannel with an ImpairmentModel
+/// installed (the emulator's link and the tests use it; the watchdog installs models through
+/// LinkFaults). Not copyable: the channel points at the model.
 template <typename T, std::size_t Capacity = kLinkQueueCapacity>
 class ImpairedChannel {
  public:
   ImpairedChannel() = default;
+  ImpairedChannel(const ImpairedChannel&) = delete;
+  ImpairedChannel& operator=(const ImpairedChannel&) = delete;
   void configure(const ImpairmentPlan& plan, Direction dir, std::int64_t start_ns) noexcept {
     model_ = ImpairmentModel(plan, dir, start_ns);
+    channel_.install(&model_, start_ns);
   }
   /// Offers a packet at now_ns (send time for tx, arrival time for rx).
-  void offer(const T& v, std::int64_t now_ns) noexcept {
-    const auto fate = model_.offer(now_ns);
-    for (int c = 0; c < fate.copies; ++c) {
-      if (!queue_.push(v, fate.release_ns[c])) ++model_.stats.overflow;
-    }
-  }
+  void offer(const T& v, std::int64_t now_ns) noexcept { channel_.offer(v, now_ns); }
   /// Next packet due at now_ns; packets whose release falls in an outage are dropped here.
   [[nodiscard]] bool pop_due(std::int64_t now_ns, T& out,
                              std::int64_t* release_ns = nullptr) noexcept {
-    std::int64_t r = 0;
-    while (queue_.pop_due(now_ns, out, &r)) {
-      if (model_.in_outage(r)) {
-        ++model_.stats.outage_dropped;
-        continue;
-      }
-      ++model_.stats.delivered;
-      if (release_ns) *release_ns = r;
-      return true;
-    }
-    return false;
+    return channel_.pop_due(now_ns, out, release_ns);
   }
-  [[nodiscard]] std::int64_t next_release_ns() const noexcept { return queue_.next_release_ns(); }
-  [[nodiscard]] const ImpairmentStats& stats() const noexcept { return model_.stats; }
-  [[nodiscard]] std::size_t queued() const noexcept { return queue_.size(); }
+  [[nodiscard]] std::int64_t next_release_ns() const noexcept { return channel_.next_release_ns(); }
+  [[nodiscard]] const FaultStats& stats() const noexcept { return channel_.stats(); }
+  [[nodiscard]] std::size_t queued() const noexcept { return channel_.queued(); }
 
  private:
   ImpairmentModel model_{};
-  DelayQueue<T, Capacity> queue_{};
+  FaultChannel<T, Capacity> channel_{};
 };
+
+/// A model per direction the plan impairs, as the LinkFaults a link installs (description:
+/// describe(plan)); a direction the plan leaves alone gets none (a pass-through). `models` holds
+/// them: it and `plan` must outlive the link.
+LinkFaults link_faults(const ImpairmentPlan& plan, std::array<ImpairmentModel, 2>& models);
 
 }  // namespace vigil::wire
