@@ -6,18 +6,15 @@ add_executable(vigil-check
   src/program_check.cpp
 )
 target_include_directories(vigil-check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# vigil::sim (the emulator's plant and params reader, for the program replay) and
-# vigil::scenario (program templates) are harness: the two known exceptions of
-# tests/tree/known_harness_links.txt.
 target_link_libraries(vigil-check PRIVATE
   vigil::cell
   vigil::config
+  vigil::controller_params
   vigil::firmware
   vigil::geometry
   vigil::motion
   vigil::program
-  vigil::scenario
-  vigil::sim
+  vigil::servo
   vigil::watchdog
   nlohmann_json::nlohmann_json
 )

@@ -2,7 +2,6 @@
 # summary (markdown + JSON) and per-run SVG plots. Library + the vigil-scenario executable.
 # Harness: it exists to test the product (docs/architecture.md, "Product and harness").
 add_library(vigil_harness_scenario STATIC
-  src/csv.cpp
   src/pair_series.cpp
   src/plot.cpp
   src/process.cpp
@@ -11,13 +10,12 @@ add_library(vigil_harness_scenario STATIC
   src/scenario.cpp
   src/summary.cpp
   src/summary_html.cpp
-  src/template.cpp
   src/verdict.cpp
 )
 add_library(vigil::scenario ALIAS vigil_harness_scenario)
 target_include_directories(vigil_harness_scenario PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(vigil_harness_scenario PUBLIC vigil::core nlohmann_json::nlohmann_json
+target_link_libraries(vigil_harness_scenario PUBLIC vigil::core vigil::program vigil::text nlohmann_json::nlohmann_json
                                      PRIVATE vigil::config yaml-cpp Threads::Threads vigil::watchdog vigil::geometry vigil::cell)
 vigil_target_defaults(vigil_harness_scenario)
 vigil_harness(vigil_harness_scenario)

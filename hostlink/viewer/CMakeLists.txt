@@ -12,12 +12,11 @@ add_library(vigil_viewer STATIC
 )
 add_library(vigil::viewer ALIAS vigil_viewer)
 target_include_directories(vigil_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# vigil::scenario (harness: the run's CSV reader and HTML helpers for --replay) is a known
-# exception of tests/tree/known_harness_links.txt.
+# vigil::text: the run's CSV traces and the run list's HTML escaping (--replay).
 target_link_libraries(vigil_viewer PUBLIC vigil::wire vigil::protocol vigil::cell vigil::geometry vigil::core
                                           vigil::link_options Boost::boost nlohmann_json::nlohmann_json
                                           Threads::Threads
-                                   PRIVATE vigil::scenario)
+                                   PRIVATE vigil::text)
 vigil_target_defaults(vigil_viewer)
 
 add_executable(vigil-view

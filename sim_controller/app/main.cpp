@@ -17,16 +17,16 @@
 #include "vigil/cell/fingerprint.hpp"
 #include "vigil/firmware/controller.hpp"
 #include "vigil/harness/alloc_counter.hpp"
+#include "vigil/params/controller_params.hpp"
 #include "vigil/program/program.hpp"
+#include "vigil/servo/servo_model.hpp"
 #include "vigil/sim/dds_host_link.hpp"
 #include "vigil/sim/firmware_core.hpp"
 #include "vigil/sim/ground_truth.hpp"
 #include "vigil/sim/heartbeat_script.hpp"
 #include "vigil/sim/loop.hpp"
 #include "vigil/sim/options.hpp"
-#include "vigil/sim/params.hpp"
 #include "vigil/sim/pendant.hpp"
-#include "vigil/sim/plant.hpp"
 #include "vigil/sim/report.hpp"
 #include "vigil/sim/trace.hpp"
 
@@ -76,7 +76,7 @@ struct CellInputs {
   std::filesystem::path params_file;
   cell::CellModel cell;
   cell::CellFingerprint fingerprint;
-  SimParams params;
+  vigil::params::ControllerParams params;
 };
 
 /// What the run follows: program, pendant script, heartbeat script.
@@ -99,10 +99,11 @@ Result<CellInputs, Failure> load_cell_inputs(const Options& opt) {
   auto cell_r = cell::load_cell(in.cell_dir);
   if (!cell_r.ok()) return bad_input("cell: " + cell_r.error().message);
   in.cell = std::move(cell_r).value();
-  in.params_file = opt.params_file.empty() ? default_params_file(in.cell_dir) : opt.params_file;
+  in.params_file =
+      opt.params_file.empty() ? vigil::params::default_params_file(in.cell_dir) : opt.params_file;
   // A cell folder without params.yaml is an error, as in vigil-watchdog and vigil-check:
   // built-in defaults would run without the cell's native obstacles (docs/params.md).
-  auto params_r = load_params(in.params_file, in.cell);
+  auto params_r = vigil::params::load_controller_params(in.params_file, in.cell);
   if (!params_r.ok()) return bad_input("params: " + params_r.error().message);
   // What the watchdog checks before it heartbeats (docs/cell.md, "Cell fingerprint").
   auto fingerprint = cell::cell_fingerprint(in.cell, in.params_file);
@@ -184,7 +185,7 @@ void settle_heartbeat_supervision(const Options& opt, bool link_heartbeats,
 }
 
 /// The native obstacles in force, as read, as JSON: a report shows that none vanished.
-std::string native_obstacles_json(const SimParams& params) {
+std::string native_obstacles_json(const vigil::params::ControllerParams& params) {
   nlohmann::json obs = nlohmann::json::array();
   static constexpr const char* kKind[] = {"box", "cylinder", "sphere", "frustum"};
   const auto& list = params.controller.native_obstacles;
@@ -330,8 +331,8 @@ int run_controller(const Options& opt, std::span<OptionExtension* const> extensi
 
   auto core = make_core(cfg, scripts);
   if (!core.ok()) return fail(core.error());
-  Plant plant(cfg.dof, static_cast<double>(cfg.cycle_ns) * 1e-9, in.params.servo_bandwidth_hz,
-              cfg.initial_q_rad);
+  servo::ServoModel plant(cfg.dof, static_cast<double>(cfg.cycle_ns) * 1e-9,
+                          in.params.servo_bandwidth_hz, cfg.initial_q_rad);
   PendantSampler pendant(scripts.pendant);
   std::unique_ptr<TraceWriter> trace;
   if (!opt.trace_file.empty()) {

@@ -72,7 +72,7 @@ void record_output(const firmware::StepOutput& out, bool count_program, RunStats
 
 }  // namespace
 
-Loop::Loop(const LoopConfig& cfg, CycleCore& core, HostLink& link, Plant& plant,
+Loop::Loop(const LoopConfig& cfg, CycleCore& core, HostLink& link, servo::ServoModel& plant,
            PendantSampler* pendant, TraceWriter* trace) noexcept
     : cfg_(cfg), core_(&core), link_(&link), plant_(&plant), pendant_(pendant), trace_(trace) {}
 

@@ -38,6 +38,6 @@ vigil_add_bench(NAME bench_firmware SOURCES bench_firmware.cpp LIBS vigil::firmw
 # The watchdog's per-sample work over the battery's scenarios, recorded in the in-process closed
 # loop (virtual time, no DDS) and replayed (docs/watchdog.md, "Costs").
 vigil_add_bench(NAME bench_watchdog SOURCES bench_watchdog.cpp
-  LIBS vigil::watchdog vigil::scenario vigil::sim vigil::program vigil::firmware vigil::geometry
+  LIBS vigil::watchdog vigil::scenario vigil::sim vigil::controller_params vigil::program vigil::firmware vigil::geometry
        vigil::cell vigil::wire)
 target_include_directories(bench_watchdog PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../hostlink/watchdog)

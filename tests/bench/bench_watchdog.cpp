@@ -29,10 +29,10 @@
 #include "bench_clock.hpp"
 #include "closed_loop.hpp"
 #include "vigil/cell/scene_from_cell.hpp"
+#include "vigil/params/controller_params.hpp"
 #include "vigil/program/program.hpp"
 #include "vigil/scenario/runner.hpp"
 #include "vigil/scenario/scenario.hpp"
-#include "vigil/sim/params.hpp"
 #include "vigil/sim/pendant.hpp"
 
 namespace {
@@ -93,7 +93,7 @@ Workload record(const scenario::Scenario& s, const std::filesystem::path& dir) {
   }
   w.setup = std::move(*setup);
   auto wp = watchdog::load_watchdog_params(pf, *w.setup.cell);
-  auto sp = sim::load_params(pf, *w.setup.cell);
+  auto sp = params::load_controller_params(pf, *w.setup.cell);
   auto truth = cell::scene_from_cell(*w.setup.cell);
   if (!wp || !sp || !truth) {
     std::fprintf(stderr, "bench_watchdog: %s: params or scene did not load\n", s.name.c_str());

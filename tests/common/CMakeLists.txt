@@ -1,6 +1,8 @@
 add_subdirectory(core)
 add_subdirectory(protocol)
 add_subdirectory(program)
+add_subdirectory(text)
+add_subdirectory(servo)
 add_subdirectory(harness)
 add_subdirectory(kinematics)
 add_subdirectory(cell)

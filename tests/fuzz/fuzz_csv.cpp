@@ -2,10 +2,10 @@
 #include <cstdint>
 
 #include "fuzz_support.hpp"
-#include "vigil/scenario/csv.hpp"
+#include "vigil/text/csv.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  auto r = vigil::scenario::parse_csv(vigil::fuzz::text(data, size), "fuzz.csv");
+  auto r = vigil::text::parse_csv(vigil::fuzz::text(data, size), "fuzz.csv");
   if (r) {
     for (const auto& row : r->rows) {
       if (row.size() != r->columns.size())

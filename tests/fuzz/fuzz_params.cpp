@@ -3,17 +3,17 @@
 #include <cstdint>
 
 #include "fuzz_support.hpp"
+#include "vigil/params/controller_params.hpp"
 #include "vigil/planner/planner_config.hpp"
-#include "vigil/sim/params.hpp"
 #include "vigil/watchdog/watchdog_params.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace vigil;
   const std::string yaml = fuzz::text(data, size);
   const cell::CellModel& cell = fuzz::reference_cell();
-  auto sim = sim::load_params_text(yaml, "fuzz.yaml", cell);
+  auto ctl = params::load_controller_params_text(yaml, "fuzz.yaml", cell);
   auto wd = watchdog::load_watchdog_params_text(yaml, "fuzz.yaml", cell);
-  if (sim && sim->controller.native_obstacles.size() != sim->obstacle_names.size()) {
+  if (ctl && ctl->controller.native_obstacles.size() != ctl->obstacle_names.size()) {
     fuzz::property_failed("every native obstacle read has its name");
   }
   // vigil-plan: planner: and the controller's sections through the shared reader.

@@ -50,7 +50,7 @@ class MockCore final : public CycleCore {
 struct LoopTest : ::testing::Test {
   MockCore core;
   NullHostLink link;
-  Plant plant{7, 0.016, 0.0, JointArray{}};
+  servo::ServoModel plant{7, 0.016, 0.0, JointArray{}};
   std::atomic<bool> stop{false};
   std::unique_ptr<RunStats> st = std::make_unique<RunStats>();
   void SetUp() override { core.times.reserve(100000); }

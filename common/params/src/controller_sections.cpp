@@ -183,12 +183,11 @@ void read_obstacles(Reader& root, ControllerSections& p) {
   }
 }
 
-void read_link(Reader& root, ControllerSections& p, const LinkSectionHook& hook) {
+void read_link(Reader& root, ControllerSections& p) {
   Reader s = root.section("link");
   // 1..100: the range the DDS link accepts (sim_controller/src/dds_host_link.cpp).
   p.publish_every_cycles =
       static_cast<std::uint32_t>(s.integer("publish_every_cycles", 2, {1, 100, "cycles"}));
-  if (hook) hook(s);
 }
 
 }  // namespace
@@ -213,14 +212,13 @@ CellLimits cell_limits(const cell::CellModel& cell) {
   return l;
 }
 
-ControllerSections read_controller_sections(Reader& root, const CellLimits& cell,
-                                            const LinkSectionHook& link_hook) {
+ControllerSections read_controller_sections(Reader& root, const CellLimits& cell) {
   ControllerSections s;
   read_controller(root, cell, s);
   read_heartbeat(root, s);
   read_noise(root, s);
   read_obstacles(root, s);
-  read_link(root, s, link_hook);
+  read_link(root, s);
   return s;
 }
 

@@ -18,14 +18,14 @@
 
 #include "commands.hpp"
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/core/limits.hpp"
 #include "vigil/core/parse_number.hpp"
 #include "vigil/core/text_file.hpp"
 #include "vigil/firmware/controller.hpp"
+#include "vigil/params/controller_params.hpp"
 #include "vigil/program/program.hpp"
-#include "vigil/scenario/template.hpp"
-#include "vigil/sim/options.hpp"
-#include "vigil/sim/params.hpp"
-#include "vigil/sim/plant.hpp"
+#include "vigil/program/template.hpp"
+#include "vigil/servo/servo_model.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
 
 namespace {
@@ -63,7 +63,7 @@ struct ControllerReplay {
   double time_s = 0.0;          ///< controller time of the abort
 };
 
-ControllerReplay replay_controller(const sim::SimParams& params,
+ControllerReplay replay_controller(const params::ControllerParams& params,
                                    const std::vector<firmware::MoveSpec>& moves) {
   ControllerReplay r;
   firmware::ControllerConfig cfg = params.controller;
@@ -76,7 +76,7 @@ ControllerReplay replay_controller(const sim::SimParams& params,
     return r;
   }
   const double dt = static_cast<double>(cfg.cycle_ns) * 1e-9;
-  sim::Plant plant(cfg.dof, dt, params.servo_bandwidth_hz, cfg.initial_q_rad);
+  servo::ServoModel plant(cfg.dof, dt, params.servo_bandwidth_hz, cfg.initial_q_rad);
   auto out = std::make_unique<firmware::StepOutput>();
   firmware::StepInput in;
   in.pendant.mode_switch = firmware::Mode::Auto;
@@ -174,7 +174,7 @@ Result<std::string, StepError> program_text(const Options& o) {
   if (text.find("{{") != std::string::npos || !o.vars.empty()) {
     std::map<std::string, double> vars = o.vars;
     if (!vars.count("speed_pct")) vars["speed_pct"] = 100.0;
-    auto rendered = scenario::render_template(text, vars, o.file);
+    auto rendered = program::render_template(text, vars, o.file);
     if (!rendered) return bad_input(rendered.error().message);
     text = std::move(*rendered);
   }
@@ -185,7 +185,7 @@ Result<std::string, StepError> program_text(const Options& o) {
 /// the cell's fingerprint and the parsed program.
 struct Inputs {
   watchdog::PredictiveSetup setup;
-  sim::SimParams sim;
+  params::ControllerParams controller_params;
   cell::CellFingerprint fingerprint;
   program::Program program;
 };
@@ -194,17 +194,17 @@ Result<Inputs, StepError> load_inputs(const Options& o) {
   auto setup = watchdog::make_predictive(o.cell_dir, o.params);
   if (!setup) return bad_input(setup.error().message);
   const cell::CellModel& c = *setup->cell;
-  auto sim_params = sim::load_params(o.params, c);
-  if (!sim_params) return bad_input("params: " + sim_params.error().message);
+  auto controller_params = params::load_controller_params(o.params, c);
+  if (!controller_params) return bad_input("params: " + controller_params.error().message);
   auto fingerprint = cell::cell_fingerprint(c, o.params);
   if (!fingerprint) return bad_input(fingerprint.error().message);
   // The controller's own program context (limits and start pose from its parameters).
-  const program::ProgramContext ctx = program::program_context(sim_params->controller);
+  const program::ProgramContext ctx = program::program_context(controller_params->controller);
   auto text = program_text(o);
   if (!text) return text.error();
   auto prog = program::parse_program_text(text.value(), o.file, ctx);
   if (!prog) return bad_input(prog.error().message);
-  return Inputs{std::move(setup).value(), std::move(sim_params).value(),
+  return Inputs{std::move(setup).value(), std::move(controller_params).value(),
                 std::move(fingerprint).value(), std::move(prog).value()};
 }
 
@@ -218,7 +218,7 @@ struct Verdicts {
 /// ends; prints a line per move unless the JSON goes to stdout.
 Verdicts sweep_moves(const Options& o, const Inputs& in) {
   Verdicts out;
-  JointArray q = in.sim.controller.initial_q_rad;
+  JointArray q = in.controller_params.controller.initial_q_rad;
   for (const auto& m : in.program.moves) {
     JointArray q_end = q;
     const watchdog::MotionVerdict v = in.setup.monitor->check_move(m, q, &q_end);
@@ -255,7 +255,7 @@ Verdicts sweep_moves(const Options& o, const Inputs& in) {
 /// The controller's own run: its native envelopes, joint limits and IK on the same program.
 /// An abort refuses its instruction's row (and counts once); returns the run's JSON.
 nlohmann::json check_controller_run(const Options& o, const Inputs& in, Verdicts& verdicts) {
-  const ControllerReplay replay = replay_controller(in.sim, in.program.moves);
+  const ControllerReplay replay = replay_controller(in.controller_params, in.program.moves);
   nlohmann::json controller_json = {
       {"completed", replay.completed}, {"aborted", replay.aborted}, {"reason", replay.reason}};
   if (replay.aborted) {

@@ -11,6 +11,8 @@
 
 namespace vigil::scenario {
 
+using text::CsvTable;
+
 Status<ScenarioErr> add_pair_series(const CsvTable& controller,
                                     const std::filesystem::path& cell_dir,
                                     const std::filesystem::path& params_file, std::size_t top,

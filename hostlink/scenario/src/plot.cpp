@@ -9,9 +9,13 @@
 #include <limits>
 #include <sstream>
 
-#include "vigil/scenario/template.hpp"
+#include "vigil/program/template.hpp"
 
 namespace vigil::scenario {
+
+using program::format_number;
+using text::CsvTable;
+
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();

@@ -18,12 +18,17 @@
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/config/yaml_limits.hpp"
 #include "vigil/core/text_file.hpp"
-#include "vigil/scenario/csv.hpp"
+#include "vigil/program/template.hpp"
 #include "vigil/scenario/plot.hpp"
 #include "vigil/scenario/process.hpp"
-#include "vigil/scenario/template.hpp"
+#include "vigil/text/csv.hpp"
 
 namespace vigil::scenario {
+
+using program::format_number;
+using text::CsvTable;
+using text::read_csv;
+
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -137,8 +142,8 @@ Result<std::filesystem::path, ScenarioErr> instantiate_input(const Scenario& s,
   if (s.input == InputKind::Default) return std::filesystem::path{};
   const auto text = read_template(s.input_template);
   if (!text) return ScenarioErr{ScenarioError::FileNotFound, text.error().message};
-  auto rendered = render_template(*text, s.vars, s.input_template.string());
-  if (!rendered) return rendered.error();
+  auto rendered = program::render_template(*text, s.vars, s.input_template.string());
+  if (!rendered) return ScenarioErr{ScenarioError::Template, rendered.error().message};
   std::string ext = s.input_template.extension().string();
   if (ext == ".tmpl" || ext == ".in") ext = s.input_template.stem().extension().string();
   auto out = dir / ((s.input == InputKind::Program ? "program" : "pendant") + ext);
@@ -486,7 +491,7 @@ std::filesystem::path write_plot(const Scenario& s, RunOutcome& run, const std::
     log_line(run.dir / "plot-error.txt", ct.error().message);
     return {};
   }
-  Result<CsvTable, ScenarioErr> wt = ScenarioErr{ScenarioError::FileNotFound, ""};
+  Result<CsvTable, text::CsvErr> wt = text::CsvErr{text::CsvError::FileNotFound, ""};
   if (run.with_watchdog && std::filesystem::is_regular_file(run.dir / "watchdog-trace.csv", ec))
     wt = read_csv(run.dir / "watchdog-trace.csv");
   auto data = plot_data_from_traces(*ct, wt ? &*wt : nullptr);

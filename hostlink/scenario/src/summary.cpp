@@ -4,10 +4,13 @@
 #include <cstdio>
 #include <sstream>
 
+#include "vigil/program/template.hpp"
 #include "vigil/scenario/runner.hpp"
-#include "vigil/scenario/template.hpp"
 
 namespace vigil::scenario {
+
+using program::format_number;
+
 namespace {
 
 using json = nlohmann::json;

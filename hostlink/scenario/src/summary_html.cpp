@@ -2,15 +2,18 @@
 // the totals, and the scenario table, sortable by any column and filterable by text and verdict,
 // each row linking to its plots and run folders and showing its replay command
 // (docs/reports/scenario-summary.md, "The page").
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "vigil/scenario/html.hpp"
 #include "vigil/scenario/runner.hpp"
+#include "vigil/text/html.hpp"
 
 namespace vigil::scenario {
+
+using vigil::text::html_escape;
+using vigil::text::url_path_escape;
+
 namespace {
 
 using json = nlohmann::json;
@@ -148,47 +151,6 @@ constexpr const char* kScript = R"(
 )";
 
 }  // namespace
-
-std::string html_escape(const std::string& s) {
-  std::string o;
-  o.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        o += "&amp;";
-        break;
-      case '<':
-        o += "&lt;";
-        break;
-      case '>':
-        o += "&gt;";
-        break;
-      case '"':
-        o += "&quot;";
-        break;
-      case '\'':
-        o += "&#39;";
-        break;
-      default:
-        o += c;
-    }
-  }
-  return o;
-}
-
-std::string url_path_escape(const std::string& path) {
-  std::string out;
-  for (const unsigned char c : path) {
-    if (std::isalnum(c) || c == '/' || c == '.' || c == '-' || c == '_' || c == '~') {
-      out += static_cast<char>(c);
-    } else {
-      char b[4];
-      std::snprintf(b, sizeof b, "%%%02X", c);
-      out += b;
-    }
-  }
-  return out;
-}
 
 std::string summary_html(const json& j, const fs::path& page_file) {
   std::error_code ec;

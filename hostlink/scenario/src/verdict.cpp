@@ -3,10 +3,13 @@
 #include <cctype>
 #include <cstdio>
 
+#include "vigil/program/template.hpp"
 #include "vigil/scenario/reports.hpp"
-#include "vigil/scenario/template.hpp"
 
 namespace vigil::scenario {
+
+using program::format_number;
+
 namespace {
 
 bool stopped(const std::string& stop_reason) {

@@ -7,7 +7,7 @@
 
 #include "vigil/core/parse_number.hpp"
 #include "vigil/protocol/parse_enum.hpp"
-#include "vigil/scenario/csv.hpp"
+#include "vigil/text/csv.hpp"
 #include "vigil/viewer/feed.hpp"
 
 namespace vigil::viewer {
@@ -20,7 +20,7 @@ constexpr std::int64_t kPushEveryNs = 32'000'000;
 Error<ViewerError> bad(const std::string& what) { return {ViewerError::BadInput, what}; }
 
 /// Column `name` as numbers; every cell must be a number (empty allowed when `optional_cells`).
-Result<std::vector<double>, Error<ViewerError>> numbers(const scenario::CsvTable& t,
+Result<std::vector<double>, Error<ViewerError>> numbers(const text::CsvTable& t,
                                                         const std::string& file, const char* name,
                                                         bool optional_cells = false) {
   const int c = t.column({name});
@@ -56,9 +56,9 @@ class ReplayFeed final : public Feed {
       return bad(dir.string() +
                  ": not a run folder (no trace.csv; docs/scenarios.md lists a run folder's files)");
     }
-    auto ct = scenario::read_csv(cfile);
+    auto ct = text::read_csv(cfile);
     if (!ct) return bad(ct.error().message);
-    const scenario::CsvTable& c = *ct;
+    const text::CsvTable& c = *ct;
     if (c.rows.empty()) return bad(cfile + ": no data rows");
     if (c.rows.size() > kViewerMaxReplayRows) {
       return bad(cfile + ": " + std::to_string(c.rows.size()) +
@@ -206,9 +206,9 @@ class ReplayFeed final : public Feed {
   Status<Error<ViewerError>> load_watchdog(const std::filesystem::path& file) {
     if (!std::filesystem::exists(file)) return {};  // a run without the predictive watchdog
     const std::string f = file.string();
-    auto wt = scenario::read_csv(file);
+    auto wt = text::read_csv(file);
     if (!wt) return bad(wt.error().message);
-    const scenario::CsvTable& w = *wt;
+    const text::CsvTable& w = *wt;
     if (w.rows.size() > kViewerMaxReplayRows)
       return bad(f + ": more than kViewerMaxReplayRows rows");
     auto t = numbers(w, f, "time_s");

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <list>
 
-#include "vigil/scenario/html.hpp"
+#include "vigil/text/html.hpp"
 #include "vigil/viewer/feed.hpp"
 #include "vigil/viewer/server.hpp"
 
@@ -13,7 +13,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using scenario::html_escape;
+using text::html_escape;
 
 /// A cell loaded for drawing, shared by the runs that use it.
 struct LoadedCell {
@@ -128,8 +128,8 @@ class ReplayRoot final : public Catalog {
         html_escape(root_.string()) + "</h1>\n<p>" + std::to_string(runs_.size()) +
         " runs; each opens in the viewer.</p>\n<ul id=\"runs\">\n";
     for (const std::string& r : runs_) {
-      o += "<li><a href=\"/?run=" + html_escape(scenario::url_path_escape(r)) + "\">" +
-           html_escape(r) + "</a></li>\n";
+      o += "<li><a href=\"/?run=" + html_escape(text::url_path_escape(r)) + "\">" + html_escape(r) +
+           "</a></li>\n";
     }
     return o + "</ul>\n</body>\n</html>\n";
   }

@@ -1,15 +1,16 @@
-// One reader of the controller's sections: vigil-controller (sim::load_params),
-// vigil-watchdog / vigil-check (watchdog::load_watchdog_params) and vigil-plan
-// (planner::load_planner_config) accept and refuse the same files with the same message.
+// One reader of the controller's sections: vigil-controller and vigil-check program
+// (params::load_controller_params), vigil-watchdog / vigil-check
+// (watchdog::load_watchdog_params) and vigil-plan (planner::load_planner_config) accept and refuse
+// the same files with the same message.
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
 #include "vigil/cell/cell_model.hpp"
+#include "vigil/params/controller_params.hpp"
 #include "vigil/params/controller_sections.hpp"
 #include "vigil/planner/planner_config.hpp"
-#include "vigil/sim/params.hpp"
 #include "vigil/watchdog/watchdog_params.hpp"
 
 namespace vigil {
@@ -26,7 +27,7 @@ struct Outcome {
 };
 
 Outcome controller(const std::string& yaml) {
-  auto r = sim::load_params_text(yaml, "p.yaml", ref());
+  auto r = params::load_controller_params_text(yaml, "p.yaml", ref());
   return {r.ok(), r.ok() ? "" : r.error().message};
 }
 Outcome watchdog_side(const std::string& yaml) {
@@ -81,7 +82,7 @@ TEST(ControllerSections, RangesAgreeWithTheConsumers) {
 
 TEST(ControllerSections, ReferenceFileReadsTheSameLimits) {
   const auto file = cell::reference_cell_dir() / "params.yaml";
-  auto s = sim::load_params(file, ref());
+  auto s = params::load_controller_params(file, ref());
   auto w = watchdog::load_watchdog_params(file, ref());
   ASSERT_TRUE(s.ok()) << s.error().message;
   ASSERT_TRUE(w.ok()) << w.error().message;

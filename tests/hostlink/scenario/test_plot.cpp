@@ -37,23 +37,8 @@ std::size_t count(const std::string& hay, const std::string& needle) {
 
 }  // namespace
 
-TEST(Csv, ParsesAndRejectsRaggedRows) {
-  auto t = vs::parse_csv("a,b\n1,2\n3,x\n", "t.csv");
-  ASSERT_TRUE(t.ok());
-  EXPECT_EQ(t->column({"z", "b"}), 1);
-  EXPECT_EQ(t->column({"z"}), -1);
-  const auto b = t->numbers(1);
-  ASSERT_EQ(b.size(), 2u);
-  EXPECT_DOUBLE_EQ(b[0], 2.0);
-  EXPECT_TRUE(std::isnan(b[1]));
-  auto bad = vs::parse_csv("a,b\n1,2\n3\n", "t.csv");
-  ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().message.find("t.csv:3"), std::string::npos);
-  EXPECT_FALSE(vs::parse_csv("", "e.csv").ok());
-}
-
 TEST(Plot, ExtractsSeriesFromTheControllerTrace) {
-  auto t = vs::parse_csv(trace(), "trace.csv");
+  auto t = vigil::text::parse_csv(trace(), "trace.csv");
   ASSERT_TRUE(t.ok()) << t.error().message;
   auto d = vs::plot_data_from_traces(*t, nullptr);
   ASSERT_TRUE(d.ok()) << d.error().message;
@@ -68,7 +53,7 @@ TEST(Plot, ExtractsSeriesFromTheControllerTrace) {
 }
 
 TEST(Plot, TraceWithoutTimeIsAnError) {
-  auto t = vs::parse_csv("a,b\n1,2\n", "x.csv");
+  auto t = vigil::text::parse_csv("a,b\n1,2\n", "x.csv");
   ASSERT_TRUE(t.ok());
   auto d = vs::plot_data_from_traces(*t, nullptr);
   ASSERT_FALSE(d.ok());
@@ -76,8 +61,8 @@ TEST(Plot, TraceWithoutTimeIsAnError) {
 }
 
 TEST(Plot, SvgHasLabelledPanelsLegendAndStopShadingByReason) {
-  auto t = vs::parse_csv(trace(), "trace.csv");
-  auto w = vs::parse_csv("t_s,predicted_clearance_mm\n0,150\n1,60\n1.5,5\n", "wd.csv");
+  auto t = vigil::text::parse_csv(trace(), "trace.csv");
+  auto w = vigil::text::parse_csv("t_s,predicted_clearance_mm\n0,150\n1,60\n1.5,5\n", "wd.csv");
   ASSERT_TRUE(t.ok() && w.ok());
   auto d = vs::plot_data_from_traces(*t, &*w);
   ASSERT_TRUE(d.ok());
@@ -100,7 +85,7 @@ TEST(Plot, SvgHasLabelledPanelsLegendAndStopShadingByReason) {
 }
 
 TEST(Plot, TheControllersOwnStopIsNotTheWatchdogsEstop) {
-  auto t = vs::parse_csv(trace("native_obstacle"), "trace.csv");
+  auto t = vigil::text::parse_csv(trace("native_obstacle"), "trace.csv");
   ASSERT_TRUE(t.ok());
   auto d = vs::plot_data_from_traces(*t, nullptr);
   ASSERT_TRUE(d.ok());
@@ -141,7 +126,7 @@ TEST(Plot, PairSeriesFromTheReferenceCellPickTheClosestRelativeToThresholds) {
     std::snprintf(row, sizeof row, "%d,%.3f,0,-30,%.1f,0,60,0,0\n", i, i * 0.016, 90.0 + 2.0 * i);
     csv += row;
   }
-  auto t = vs::parse_csv(csv, "trace.csv");
+  auto t = vigil::text::parse_csv(csv, "trace.csv");
   ASSERT_TRUE(t.ok()) << t.error().message;
   vs::PlotData d;
   d.t_s = std::vector<double>(20, 0.0);
@@ -155,7 +140,7 @@ TEST(Plot, PairSeriesFromTheReferenceCellPickTheClosestRelativeToThresholds) {
     EXPECT_NE(p.name.find("<->"), std::string::npos);
   }
   // A trace without the joint columns cannot give pairs: an error naming the column.
-  auto bad = vs::parse_csv("cycle,time_s\n0,0\n", "trace.csv");
+  auto bad = vigil::text::parse_csv("cycle,time_s\n0,0\n", "trace.csv");
   ASSERT_TRUE(bad.ok());
   auto e = vs::add_pair_series(*bad, {}, {}, 2, d);
   ASSERT_FALSE(e.ok());

@@ -4,10 +4,10 @@ vigil_add_test(NAME test_watchdog_prediction LABEL unit
   LIBS vigil::watchdog vigil::kinematics)
 vigil_add_test(NAME test_watchdog_loop LABEL unit
   SOURCES test_closed_loop.cpp test_motion_bound.cpp
-  LIBS vigil::watchdog vigil::firmware vigil::sim vigil::geometry vigil::cell)
+  LIBS vigil::watchdog vigil::firmware vigil::controller_params vigil::geometry vigil::cell)
 # jog_eval: prints the identification tables of docs/reports/jog-identification.md.
 add_executable(jog_eval jog_eval.cpp)
-target_link_libraries(jog_eval PRIVATE vigil::watchdog vigil::firmware vigil::sim vigil::geometry vigil::cell)
+target_link_libraries(jog_eval PRIVATE vigil::watchdog vigil::firmware vigil::geometry vigil::cell)
 vigil_target_defaults(jog_eval)
 set_target_properties(jog_eval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 # sd_notify of the systemd service against a test NOTIFY_SOCKET (docs/install.md).

@@ -11,7 +11,7 @@
 #include "closed_loop.hpp"
 #include "test_oracles.hpp"
 #include "vigil/cell/scene_from_cell.hpp"
-#include "vigil/sim/params.hpp"
+#include "vigil/params/controller_params.hpp"
 
 namespace vigil::watchdog {
 namespace {
@@ -925,7 +925,8 @@ TEST(WatchdogParams, MotionLimitsAreTheFirmwares) {
       "  estop_decel_pct: 80\n";
   for (const bool reference : {true, false}) {
     const auto file = cell::reference_cell_dir() / "params.yaml";
-    auto sim_p = reference ? sim::load_params(file, c) : sim::load_params_text(text, "t.yaml", c);
+    auto sim_p = reference ? params::load_controller_params(file, c)
+                           : params::load_controller_params_text(text, "t.yaml", c);
     auto wd_p =
         reference ? load_watchdog_params(file, c) : load_watchdog_params_text(text, "t.yaml", c);
     ASSERT_TRUE(sim_p.ok()) << sim_p.error().message;

@@ -9,9 +9,9 @@
 #include "vigil/core/histogram.hpp"
 #include "vigil/firmware/types.hpp"
 #include "vigil/rt/realtime.hpp"
+#include "vigil/servo/servo_model.hpp"
 #include "vigil/sim/host_link.hpp"
 #include "vigil/sim/pendant.hpp"
-#include "vigil/sim/plant.hpp"
 #include "vigil/sim/trace.hpp"
 
 namespace vigil::sim {
@@ -77,7 +77,7 @@ const char* to_string(LoopEnd e) noexcept;
 class Loop {
  public:
   /// pendant and trace may be null. Everything is referenced, not owned.
-  Loop(const LoopConfig& cfg, CycleCore& core, HostLink& link, Plant& plant,
+  Loop(const LoopConfig& cfg, CycleCore& core, HostLink& link, servo::ServoModel& plant,
        PendantSampler* pendant, TraceWriter* trace) noexcept;
   /// Runs until a bound, `done` or `stop` (set by a signal handler). Fills `stats`.
   /// After the first cycle's set-up nothing here allocates.
@@ -98,7 +98,7 @@ class Loop {
   LoopConfig cfg_;
   CycleCore* core_;
   HostLink* link_;
-  Plant* plant_;
+  servo::ServoModel* plant_;
   PendantSampler* pendant_;
   TraceWriter* trace_;
   GroundTruth* truth_ = nullptr;

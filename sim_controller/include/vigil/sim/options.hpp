@@ -12,8 +12,8 @@
 
 #include "vigil/core/limits.hpp"
 #include "vigil/core/result.hpp"
+#include "vigil/params/controller_params.hpp"
 #include "vigil/sim/host_link.hpp"
-#include "vigil/sim/params.hpp"
 
 namespace vigil::sim {
 
@@ -48,7 +48,7 @@ struct Options {
 /// What a link extension gets to build its HostLink.
 struct LinkContext {
   const Options& options;
-  const SimParams& params;
+  const vigil::params::ControllerParams& params;
   /// Published in every state so the watchdog can check it guards the same cell (docs/cell.md).
   std::array<std::uint8_t, kCellFingerprintBytes> cell_fingerprint{};
   std::array<char, kCellLabelChars> cell_label{};

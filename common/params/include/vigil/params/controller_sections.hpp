@@ -3,7 +3,6 @@
 
 #include <array>
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -68,14 +67,10 @@ struct ControllerSections {
   std::uint32_t publish_every_cycles = 2;
 };
 
-/// Extra keys of `link:` (e.g. a link extension's); keys it does not consume stay errors.
-using LinkSectionHook = std::function<void(config::Reader& link)>;
-
 /// Reads the five sections of `root` strictly: every key typed and ranged as documented in
 /// docs/params.md, the ranges those of the consumers (the firmware, the DDS link). Errors stay
 /// in the reader (file:line:column and key path); the caller ends with root.finish().
 [[nodiscard]] ControllerSections read_controller_sections(config::Reader& root,
-                                                          const CellLimits& cell,
-                                                          const LinkSectionHook& link_hook = {});
+                                                          const CellLimits& cell);
 
 }  // namespace vigil::params

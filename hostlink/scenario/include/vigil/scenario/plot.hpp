@@ -7,8 +7,8 @@
 #include <utility>
 #include <vector>
 
-#include "vigil/scenario/csv.hpp"
 #include "vigil/scenario/reports.hpp"
+#include "vigil/text/csv.hpp"
 
 namespace vigil::scenario {
 
@@ -42,14 +42,14 @@ struct PlotData {
 /// Extracts the series from the controller's --trace CSV (and, if given, the watchdog's).
 /// Column names are matched by the candidates listed in docs/scenarios.md; a trace without
 /// a time column is an error.
-Result<PlotData, ScenarioErr> plot_data_from_traces(const CsvTable& controller,
-                                                    const CsvTable* watchdog);
+Result<PlotData, ScenarioErr> plot_data_from_traces(const text::CsvTable& controller,
+                                                    const text::CsvTable* watchdog);
 
 /// Per-pair ground truth for the plot: recomputes every pair's clearance from the controller
 /// trace's joint columns (q1_deg..) with the cell's geometry and the watchdog's thresholds
 /// (params `watchdog:`), and keeps the `top` pairs that come closest relative to their
 /// thresholds. Errors name the file.
-Status<ScenarioErr> add_pair_series(const CsvTable& controller,
+Status<ScenarioErr> add_pair_series(const text::CsvTable& controller,
                                     const std::filesystem::path& cell_dir,
                                     const std::filesystem::path& params_file, std::size_t top,
                                     PlotData& data);

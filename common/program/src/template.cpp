@@ -1,5 +1,5 @@
-// Template rendering and the small expression language of scenario parameters.
-#include "vigil/scenario/template.hpp"
+// Template rendering and the small expression language of program and pendant templates.
+#include "vigil/program/template.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -11,7 +11,7 @@
 #include "vigil/core/limits.hpp"
 #include "vigil/core/parse_number.hpp"
 
-namespace vigil::scenario {
+namespace vigil::program {
 namespace {
 
 /// Recursive descent over + - * / %, unary signs, () and calls: linear in the text, one
@@ -255,17 +255,17 @@ struct Renderer {
   std::vector<std::size_t> close_of;  ///< for each {{#for}} line, its {{/for}}; else lines.size()
   std::vector<std::size_t> prefix;    ///< prefix[i]: bytes (with newlines) of lines [0, i)
 
-  ScenarioErr error(std::size_t line, const std::string& why) const {
-    return {ScenarioError::Template, origin + ":" + std::to_string(line + 1) + ": " + why};
+  TemplateErr error(std::size_t line, const std::string& why) const {
+    return {TemplateError::Invalid, origin + ":" + std::to_string(line + 1) + ": " + why};
   }
-  ScenarioErr work_error(std::size_t line) const {
+  TemplateErr work_error(std::size_t line) const {
     return error(line, "template expands past " + std::string(kMaxTemplateWorkBytes.name) + " = " +
                            std::to_string(kMaxTemplateWorkBytes.bytes) +
                            " bytes of lines processed (loops too large)");
   }
 
   /// Matches every {{#for}} with its {{/for}} in one pass; bounds the nesting.
-  bool match_blocks(ScenarioErr& e) {
+  bool match_blocks(TemplateErr& e) {
     close_of.assign(lines.size(), lines.size());
     prefix.assign(lines.size() + 1, 0);
     for (std::size_t i = 0; i < lines.size(); ++i) prefix[i + 1] = prefix[i] + lines[i].size() + 1;
@@ -296,7 +296,7 @@ struct Renderer {
   }
 
   bool substitute(std::size_t li, const std::map<std::string, double>& vars, std::string& result,
-                  ScenarioErr& e) const {
+                  TemplateErr& e) const {
     const std::string& s = lines[li];
     std::size_t pos = 0;
     result.clear();
@@ -337,7 +337,7 @@ struct Renderer {
   };
 
   /// Parses the {{#for}} on line i (trimmed text t) and bounds its work before its first pass.
-  Result<ForLoop, ScenarioErr> for_head(std::size_t i, const std::string& t,
+  Result<ForLoop, TemplateErr> for_head(std::size_t i, const std::string& t,
                                         const std::map<std::string, double>& vars) const {
     if (t.size() < 8 || t.substr(t.size() - 2) != "}}")
       return error(i, "expected {{#for NAME in FROM..TO}}");
@@ -381,7 +381,7 @@ struct Renderer {
   /// The body of the loop that starts on line i, once per value; the variable keeps (or
   /// loses) its outer value afterwards.
   bool render_loop(const ForLoop& loop, std::size_t i, std::map<std::string, double>& vars,
-                   ScenarioErr& e) {
+                   TemplateErr& e) {
     repetitions += loop.count;
     const bool had = vars.count(loop.name) != 0;
     const double saved = had ? vars[loop.name] : 0.0;
@@ -397,7 +397,7 @@ struct Renderer {
   }
 
   bool render(std::size_t begin, std::size_t end, std::map<std::string, double>& vars,
-              ScenarioErr& e) {
+              TemplateErr& e) {
     std::string line;
     for (std::size_t i = begin; i < end; ++i) {
       work += lines[i].size() + 1;
@@ -436,17 +436,24 @@ struct Renderer {
 
 }  // namespace
 
-Result<double, ScenarioErr> evaluate(const std::string& expr,
+const char* to_string(TemplateError e) noexcept {
+  switch (e) {
+    case TemplateError::Invalid:
+      return "invalid template";
+  }
+  return "unknown template error";
+}
+
+Result<double, TemplateErr> evaluate(const std::string& expr,
                                      const std::map<std::string, double>& vars) {
   Parser p(expr, vars);
   double v = 0.0;
-  if (!p.parse(v)) return ScenarioErr{ScenarioError::Template, p.error()};
-  if (!std::isfinite(v))
-    return ScenarioErr{ScenarioError::Template, "'" + expr + "' is not finite"};
+  if (!p.parse(v)) return TemplateErr{TemplateError::Invalid, p.error()};
+  if (!std::isfinite(v)) return TemplateErr{TemplateError::Invalid, "'" + expr + "' is not finite"};
   return v;
 }
 
-Result<std::string, ScenarioErr> render_template(const std::string& text,
+Result<std::string, TemplateErr> render_template(const std::string& text,
                                                  const std::map<std::string, double>& vars,
                                                  const std::string& origin) {
   std::vector<std::string> lines;
@@ -454,7 +461,7 @@ Result<std::string, ScenarioErr> render_template(const std::string& text,
   for (std::string l; std::getline(in, l);) lines.push_back(l);
   Renderer r{lines, origin, {}, {}, 0, 0, {}, {}};
   std::map<std::string, double> scope = vars;
-  ScenarioErr e;
+  TemplateErr e;
   if (!r.match_blocks(e)) return e;
   if (!r.render(0, lines.size(), scope, e)) return e;
   return std::move(r.out);
@@ -470,4 +477,4 @@ std::string format_number(double v) {
   return s;
 }
 
-}  // namespace vigil::scenario
+}  // namespace vigil::program

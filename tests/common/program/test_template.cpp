@@ -2,9 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "vigil/core/limits.hpp"
-#include "vigil/scenario/template.hpp"
+#include "vigil/program/template.hpp"
 
-namespace vs = vigil::scenario;
+namespace vs = vigil::program;
 
 TEST(Template, ArithmeticPrecedenceAndFunctions) {
   const std::map<std::string, double> v{{"r", 100.0}, {"n", 3.0}};
@@ -61,7 +61,7 @@ TEST(Template, NestedLoopsAndScopes) {
 TEST(Template, ErrorsNameTheLine) {
   auto r = vs::render_template("A\nB {{ x + 1 }}\n", {}, "prog.tmpl");
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().code, vs::ScenarioError::Template);
+  EXPECT_EQ(r.error().code, vs::TemplateError::Invalid);
   EXPECT_NE(r.error().message.find("prog.tmpl:2:"), std::string::npos) << r.error().message;
   EXPECT_NE(vs::render_template("{{#for k in 0..3}}\nx\n", {}, "f")
                 .error()

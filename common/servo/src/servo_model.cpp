@@ -1,11 +1,12 @@
-// Emulated servo (one-cycle lag or exact critically damped second order).
-#include "vigil/sim/plant.hpp"
+// The robot's servo (one-cycle lag or exact critically damped second order).
+#include "vigil/servo/servo_model.hpp"
 
 #include <cmath>
 
-namespace vigil::sim {
+namespace vigil::servo {
 
-Plant::Plant(std::size_t dof, double cycle_s, double bandwidth_hz, const JointArray& q0) noexcept
+ServoModel::ServoModel(std::size_t dof, double cycle_s, double bandwidth_hz,
+                       const JointArray& q0) noexcept
     : dof_(dof > kMaxJoints ? kMaxJoints : dof), dt_(cycle_s), w_(2.0 * kPi * bandwidth_hz) {
   fb_.q_rad = q0;
   if (w_ > 0.0) {
@@ -17,7 +18,7 @@ Plant::Plant(std::size_t dof, double cycle_s, double bandwidth_hz, const JointAr
   }
 }
 
-void Plant::advance(const JointArray& q_cmd) noexcept {
+void ServoModel::advance(const JointArray& q_cmd) noexcept {
   for (std::size_t j = 0; j < dof_; ++j) {
     if (w_ <= 0.0) {
       fb_.qd_rad_s[j] = (q_cmd[j] - fb_.q_rad[j]) / dt_;
@@ -31,4 +32,4 @@ void Plant::advance(const JointArray& q_cmd) noexcept {
   }
 }
 
-}  // namespace vigil::sim
+}  // namespace vigil::servo

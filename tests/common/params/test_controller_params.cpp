@@ -3,9 +3,9 @@
 
 #include <filesystem>
 
-#include "vigil/sim/params.hpp"
+#include "vigil/params/controller_params.hpp"
 
-namespace vigil::sim {
+namespace vigil::params {
 namespace {
 
 /// A cell without files: the Viper limits plus a table joint.
@@ -37,14 +37,14 @@ cell::CellModel synthetic_cell() {
 struct Params : ::testing::Test {
   cell::CellModel cell = synthetic_cell();
   config::ConfigErrorInfo error_of(const std::string& yaml) {
-    auto r = load_params_text(yaml, "p.yaml", cell);
+    auto r = load_controller_params_text(yaml, "p.yaml", cell);
     EXPECT_FALSE(r.ok()) << "accepted:\n" << yaml;
     return r.ok() ? config::ConfigErrorInfo{} : r.error();
   }
 };
 
 TEST_F(Params, EmptyFileGivesDefaultsAndHome) {
-  auto r = load_params_text("", "p.yaml", cell);
+  auto r = load_controller_params_text("", "p.yaml", cell);
   ASSERT_TRUE(r.ok()) << r.error().message;
   const auto& c = r->controller;
   EXPECT_EQ(c.cycle_ns, 16'000'000);
@@ -82,7 +82,7 @@ TEST_F(Params, ReadsEverySection) {
       "link:\n  publish_every_cycles: 1\n"
       "watchdog:\n  anything: goes\n"
       "planner: {}\n";
-  auto r = load_params_text(y, "p.yaml", cell);
+  auto r = load_controller_params_text(y, "p.yaml", cell);
   ASSERT_TRUE(r.ok()) << r.error().message;
   const auto& c = r->controller;
   EXPECT_NEAR(c.qd_max_rad_s[6], deg2rad(60), 1e-12);
@@ -177,26 +177,25 @@ TEST_F(Params, SyntaxErrorAndMissingFile) {
   auto e = error_of("controller:\n  cycle_ms: [16\n");
   EXPECT_EQ(e.code, config::ConfigError::Syntax);
   EXPECT_NE(e.message.find("p.yaml:"), std::string::npos);
-  auto f = load_params("/nonexistent/params.yaml", cell);
+  auto f = load_controller_params("/nonexistent/params.yaml", cell);
   ASSERT_FALSE(f.ok());
   EXPECT_EQ(f.error().code, config::ConfigError::FileNotFound);
 }
 
-TEST_F(Params, LinkHookSeesTheLinkSection) {
-  int seen = -1;
-  auto r = load_params_text("link:\n  publish_every_cycles: 2\n  domain: 7\n", "p.yaml", cell,
-                            [&](config::Reader& link) {
-                              seen = static_cast<int>(link.integer("domain", 0, {0, 232}));
-                            });
+TEST_F(Params, LinkSectionHoldsOnlyThePublishRate) {
+  auto r = load_controller_params_text("link:\n  publish_every_cycles: 3\n", "p.yaml", cell);
   ASSERT_TRUE(r.ok()) << r.error().message;
-  EXPECT_EQ(seen, 7);
+  EXPECT_EQ(r->link.publish_every_cycles, 3u);
+  const auto e = error_of("link:\n  publish_every_cycles: 2\n  domain: 7\n");
+  EXPECT_EQ(e.code, config::ConfigError::UnknownKey) << e.message;
+  EXPECT_NE(e.message.find("domain"), std::string::npos) << e.message;
 }
 
 TEST(ReferenceParams, ParseAgainstTheReferenceCell) {
   const auto dir = cell::reference_cell_dir();
   auto c = cell::load_cell(dir);
   ASSERT_TRUE(c.ok()) << c.error().message;
-  auto r = load_params(default_params_file(dir), c.value());
+  auto r = load_controller_params(default_params_file(dir), c.value());
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r->controller.cycle_ns, 16'000'000);
   EXPECT_EQ(r->controller.heartbeat.nominal_period_ns, 32'000'000);
@@ -206,4 +205,4 @@ TEST(ReferenceParams, ParseAgainstTheReferenceCell) {
 }
 
 }  // namespace
-}  // namespace vigil::sim
+}  // namespace vigil::params

@@ -1,15 +1,25 @@
-// A small CSV table (header + rows) for the controller's and watchdog's traces.
+// A small CSV table (header + rows) for the controller's and watchdog's traces (read by
+// vigil-view --replay and the scenario runner).
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "vigil/scenario/scenario.hpp"
+#include "vigil/core/result.hpp"
 
-namespace vigil::scenario {
+namespace vigil::text {
+
+/// What is wrong with a CSV file.
+enum class CsvError : std::uint8_t {
+  FileNotFound,  ///< missing, unreadable or above kMaxCsvFileBytes
+  Parse,         ///< no header, or a row with a different number of cells (origin:line)
+};
+[[nodiscard]] const char* to_string(CsvError e) noexcept;
+using CsvErr = Error<CsvError>;
 
 struct CsvTable {
   std::vector<std::string> columns;
@@ -25,7 +35,7 @@ struct CsvTable {
 
 /// Parses CSV text: the first non-comment line ('#' comments skipped) is the header;
 /// a row with a different number of cells is an error naming origin:line.
-Result<CsvTable, ScenarioErr> parse_csv(const std::string& text, const std::string& origin);
-Result<CsvTable, ScenarioErr> read_csv(const std::filesystem::path& file);
+Result<CsvTable, CsvErr> parse_csv(const std::string& text, const std::string& origin);
+Result<CsvTable, CsvErr> read_csv(const std::filesystem::path& file);
 
-}  // namespace vigil::scenario
+}  // namespace vigil::text

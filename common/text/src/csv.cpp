@@ -1,5 +1,5 @@
 // CSV reading for traces.
-#include "vigil/scenario/csv.hpp"
+#include "vigil/text/csv.hpp"
 
 #include "vigil/core/parse_number.hpp"
 #include "vigil/core/text_file.hpp"
@@ -10,7 +10,7 @@
 #include <limits>
 #include <sstream>
 
-namespace vigil::scenario {
+namespace vigil::text {
 namespace {
 
 std::vector<std::string> split(const std::string& line) {
@@ -39,6 +39,16 @@ std::vector<std::string> split(const std::string& line) {
 
 }  // namespace
 
+const char* to_string(CsvError e) noexcept {
+  switch (e) {
+    case CsvError::FileNotFound:
+      return "file not found";
+    case CsvError::Parse:
+      return "CSV syntax";
+  }
+  return "unknown CSV error";
+}
+
 int CsvTable::column(std::initializer_list<const char*> candidates) const {
   for (const char* c : candidates)
     for (std::size_t i = 0; i < columns.size(); ++i)
@@ -65,7 +75,7 @@ std::vector<std::string> CsvTable::texts(int col) const {
   return v;
 }
 
-Result<CsvTable, ScenarioErr> parse_csv(const std::string& text, const std::string& origin) {
+Result<CsvTable, CsvErr> parse_csv(const std::string& text, const std::string& origin) {
   CsvTable t;
   std::istringstream in(text);
   std::size_t line_no = 0;
@@ -78,21 +88,19 @@ Result<CsvTable, ScenarioErr> parse_csv(const std::string& text, const std::stri
       continue;
     }
     if (cells.size() != t.columns.size())
-      return ScenarioErr{ScenarioError::Parse, origin + ":" + std::to_string(line_no) + ": " +
-                                                   std::to_string(cells.size()) +
-                                                   " cells, the header has " +
-                                                   std::to_string(t.columns.size())};
+      return CsvErr{CsvError::Parse, origin + ":" + std::to_string(line_no) + ": " +
+                                         std::to_string(cells.size()) + " cells, the header has " +
+                                         std::to_string(t.columns.size())};
     t.rows.push_back(std::move(cells));
   }
-  if (t.columns.empty())
-    return ScenarioErr{ScenarioError::Parse, origin + ": empty CSV (no header)"};
+  if (t.columns.empty()) return CsvErr{CsvError::Parse, origin + ": empty CSV (no header)"};
   return t;
 }
 
-Result<CsvTable, ScenarioErr> read_csv(const std::filesystem::path& file) {
+Result<CsvTable, CsvErr> read_csv(const std::filesystem::path& file) {
   auto text = read_text_file(file, kMaxCsvFileBytes);
-  if (!text) return ScenarioErr{ScenarioError::FileNotFound, text.error().message};
+  if (!text) return CsvErr{CsvError::FileNotFound, text.error().message};
   return parse_csv(*text, file.string());
 }
 
-}  // namespace vigil::scenario
+}  // namespace vigil::text

@@ -1,14 +1,10 @@
 // params.yaml -> firmware::ControllerConfig (+ link and servo settings). docs/params.md.
-#include "vigil/sim/params.hpp"
+#include "vigil/params/controller_params.hpp"
 
 #include "vigil/firmware/controller.hpp"
-
-#include <array>
-#include <cmath>
-
 #include "vigil/params/controller_sections.hpp"
 
-namespace vigil::sim {
+namespace vigil::params {
 
 using config::ConfigError;
 using config::Reader;
@@ -19,21 +15,8 @@ std::filesystem::path default_params_file(const std::filesystem::path& cell_dir)
 
 namespace {
 
-config::ConfigResult<SimParams> load_params_from(Reader root, const cell::CellModel& cell,
-                                                 const LinkSectionHook& link_hook) {
-  SimParams p;
-  auto& c = p.controller;
-  // Kinematics and limits from the cell; the sections through the reader every executable
-  // shares (common/params), so a file the controller refuses, the watchdog refuses too.
-  const params::CellLimits limits = params::cell_limits(cell);
-  c.arm = cell.arm;
-  c.dof = limits.dof;
-  c.table_q_index = cell.table_q_index;
-  c.q_min_rad = limits.q_min_rad;
-  c.q_max_rad = limits.q_max_rad;
-  const params::ControllerSections s = params::read_controller_sections(root, limits, link_hook);
-  root.skip_known_sections();
-  if (auto st = root.finish(); !st.ok()) return st.error();
+/// The motion limits of `controller:` into the firmware's configuration.
+void set_motion(const ControllerSections& s, firmware::ControllerConfig& c) {
   c.cycle_ns = s.cycle_ns;
   c.qd_max_rad_s = s.qd_max_rad_s;
   c.qdd_max_rad_s2 = s.qdd_max_rad_s2;
@@ -50,7 +33,10 @@ config::ConfigResult<SimParams> load_params_from(Reader root, const cell::CellMo
   c.estop_decel_pct = s.estop_decel_pct;
   c.standstill_rad_s = s.standstill_rad_s;
   c.initial_q_rad = s.initial_q_rad;
-  p.servo_bandwidth_hz = s.servo_bandwidth_hz;
+}
+
+/// `heartbeat:` and `noise:` into the firmware's configuration.
+void set_heartbeat_and_noise(const ControllerSections& s, firmware::ControllerConfig& c) {
   auto& h = c.heartbeat;
   h.enabled = s.heartbeat_enabled;
   h.nominal_period_ns = s.heartbeat_period_ns;
@@ -67,6 +53,11 @@ config::ConfigResult<SimParams> load_params_from(Reader root, const cell::CellMo
   n.seed = s.noise_seed;
   n.amplitude_rad = s.noise_amplitude_rad;
   n.frequency_hz = s.noise_frequency_hz;
+}
+
+/// `native_obstacles:` into the firmware's envelopes, their names beside them.
+Status<config::ConfigErrorInfo> set_obstacles(const ControllerSections& s,
+                                              const std::string& origin, ControllerParams& p) {
   for (const auto& o : s.native_obstacles) {
     firmware::NativeObstacle ob;
     ob.kind = static_cast<firmware::NativeObstacleKind>(o.kind);
@@ -75,13 +66,33 @@ config::ConfigResult<SimParams> load_params_from(Reader root, const cell::CellMo
     ob.radius_m = o.radius_m;
     ob.radius_top_m = o.radius_top_m;
     ob.height_m = o.height_m;
-    if (!c.native_obstacles.push_back(ob)) {  // list() bounds the count; never silently drop one
-      return config::ConfigErrorInfo{
-          ConfigError::OutOfRange,
-          root.origin() + ": more than kMaxNativeObstacles native obstacles"};
+    if (!p.controller.native_obstacles.push_back(ob)) {  // list() bounds the count; never drop one
+      return config::ConfigErrorInfo{ConfigError::OutOfRange,
+                                     origin + ": more than kMaxNativeObstacles native obstacles"};
     }
     p.obstacle_names.push_back(o.name);
   }
+  return {};
+}
+
+config::ConfigResult<ControllerParams> load_from(Reader root, const cell::CellModel& cell) {
+  ControllerParams p;
+  auto& c = p.controller;
+  // Kinematics and limits from the cell; the sections through the reader every executable
+  // shares (read_controller_sections), so a file the controller refuses, the watchdog refuses.
+  const CellLimits limits = cell_limits(cell);
+  c.arm = cell.arm;
+  c.dof = limits.dof;
+  c.table_q_index = cell.table_q_index;
+  c.q_min_rad = limits.q_min_rad;
+  c.q_max_rad = limits.q_max_rad;
+  const ControllerSections s = read_controller_sections(root, limits);
+  root.skip_known_sections();
+  if (auto st = root.finish(); !st.ok()) return st.error();
+  set_motion(s, c);
+  set_heartbeat_and_noise(s, c);
+  p.servo_bandwidth_hz = s.servo_bandwidth_hz;
+  if (auto st = set_obstacles(s, root.origin(), p); !st.ok()) return st.error();
   p.link.publish_every_cycles = s.publish_every_cycles;
   if (auto why = firmware::check_config(p.controller); !why.ok()) {
     return config::ConfigErrorInfo{
@@ -93,20 +104,19 @@ config::ConfigResult<SimParams> load_params_from(Reader root, const cell::CellMo
 
 }  // namespace
 
-config::ConfigResult<SimParams> load_params(const std::filesystem::path& file,
-                                            const cell::CellModel& cell,
-                                            const LinkSectionHook& link_hook) {
+config::ConfigResult<ControllerParams> load_controller_params(const std::filesystem::path& file,
+                                                              const cell::CellModel& cell) {
   auto r = Reader::from_file(file);
   if (!r.ok()) return r.error();
-  return load_params_from(std::move(r).value(), cell, link_hook);
+  return load_from(std::move(r).value(), cell);
 }
 
-config::ConfigResult<SimParams> load_params_text(const std::string& text, const std::string& origin,
-                                                 const cell::CellModel& cell,
-                                                 const LinkSectionHook& link_hook) {
+config::ConfigResult<ControllerParams> load_controller_params_text(const std::string& text,
+                                                                   const std::string& origin,
+                                                                   const cell::CellModel& cell) {
   auto r = Reader::from_string(text, origin);
   if (!r.ok()) return r.error();
-  return load_params_from(std::move(r).value(), cell, link_hook);
+  return load_from(std::move(r).value(), cell);
 }
 
-}  // namespace vigil::sim
+}  // namespace vigil::params
