@@ -158,6 +158,23 @@ TEST(Cli, NumbersAreParsedStrictlyAndTheOptionIsNamed) {
   expect_bad_option(exe("vigil-check") + " program x.prg --var speed_pct=1e999", "--var");
 }
 
+// vigil-plan's planner options, one of each group (scan, map and planner, constraints): each
+// reaches its check; an option that went unchecked would start a plan instead of exiting 2.
+TEST(Cli, PlannerOptionsAreCheckedInEachGroup) {
+  const std::string plan = exe("vigil-plan") + " --quiet";
+  expect_bad_option(plan + " --pattern spiral", "--pattern: 'spiral' is not grid");
+  expect_bad_option(plan + " --grid-size 0 0.1", "--grid-size must be > 0");
+  expect_bad_option(plan + " --elevation 40 10", "--elevation: min above max");
+  expect_bad_option(plan + " --roll 1e9", "--roll");
+  expect_bad_option(plan + " --table-speed 0", "--table-speed must be > 0");
+  expect_bad_option(plan + " --branch 8", "--branch");
+  expect_bad_option(plan + " --start-stride 0", "--start-stride");
+  expect_bad_option(plan + " --k-f -1", "--k-f");
+  expect_bad_option(plan + " --gamma-joint 101", "--gamma-joint");
+  expect_bad_option(plan + " --gamma-collision x", "--gamma-collision");
+  expect_bad_option(plan + " --combine max", "--combine: 'max' is not product or min");
+}
+
 TEST(Cli, PoseAndJointMagnitudesAreBounded) {
   // Checked before any mesh is read: the mesh files need not exist.
   const std::string meshes = " --mesh-a a.stl --mesh-b b.stl";

@@ -207,89 +207,120 @@ Args parse_args(int argc, char** argv) {
   return a;
 }
 
-/// Options override planner: keys, within the same ranges (planner::ranges).
-// NOLINTNEXTLINE(readability-function-size): one branch an option, not yet split (issue 13).
-void apply_overrides(const Args& a, PlannerConfig& cfg) {
-  namespace rg = vigil::planner::ranges;
+/// One option that sets a planner value, with its values; a bad value ends vigil-plan (exit 2).
+struct Override {
+  const std::string& opt;
+  const std::vector<std::string>& v;
+  [[nodiscard]] double num(const config::Range& r, std::size_t k = 0) const {
+    return number(opt, v[k], r);
+  }
+  [[nodiscard]] double positive(const config::Range& r, std::size_t k = 0) const {
+    const double d = num(r, k);
+    if (!(d > 0.0)) fail(kExitUsage, opt + " must be > 0");
+    return d;
+  }
+  [[nodiscard]] int whole(const config::Range& r) const { return integer(opt, v[0], r); }
+};
+
+namespace rg = vigil::planner::ranges;
+
+/// The scan's options (--pattern .. --dt); false when o is not one of them.
+bool apply_scan_option(const Override& o, ScanParams& p) {
+  const std::string& opt = o.opt;
+  if (opt == "--pattern") {
+    if (!parse_pattern(o.v[0], p.kind))
+      fail(kExitUsage, "--pattern: '" + o.v[0] + "' is not grid, cylindrical or spherical");
+  } else if (opt == "--part-radius") {
+    p.part_radius_m = o.num(rg::kPartSizeM);
+  } else if (opt == "--part-height") {
+    p.part_height_m = o.num(rg::kPartSizeM);
+  } else if (opt == "--grid-size") {
+    p.grid_size_x_m = o.positive(rg::kGridSizeM, 0);
+    p.grid_size_y_m = o.num(rg::kGridSizeM, 1);
+  } else if (opt == "--passes") {
+    p.passes = o.whole(rg::kPasses);
+  } else if (opt == "--standoff") {
+    p.standoff_m = o.num(rg::kStandoffM);
+  } else if (opt == "--ring-z") {
+    p.ring_z_low_m = o.num(rg::kRingZM, 0);
+    p.ring_z_high_m = o.num(rg::kRingZM, 1);
+  } else if (opt == "--elevation") {
+    p.elevation_min_rad = deg2rad(o.num(rg::kElevationDeg, 0));
+    p.elevation_max_rad = deg2rad(o.num(rg::kElevationDeg, 1));
+    if (p.elevation_min_rad > p.elevation_max_rad) fail(kExitUsage, "--elevation: min above max");
+  } else if (opt == "--roll") {
+    p.tool_roll_rad = deg2rad(o.num(rg::kToolRollDeg));
+  } else if (opt == "--speed") {
+    p.speed_m_s = o.num(rg::kSpeedMS);
+  } else if (opt == "--dt") {
+    p.dt_s = o.num(rg::kDtS);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+/// The map's and the planner's options (--rows .. --branch, --no-dp); false when o is not one.
+bool apply_map_option(const Override& o, PlannerConfig& cfg) {
+  const std::string& opt = o.opt;
   PlanSettings& s = cfg.settings;
-  ScanParams& p = s.scan;
+  if (opt == "--rows") {
+    s.theta_rows = static_cast<std::size_t>(o.whole(rg::kThetaRows));
+  } else if (opt == "--substeps") {
+    s.substeps = o.whole(rg::kSubsteps);
+  } else if (opt == "--table-speed") {
+    cfg.table_speed_max_rad_s = deg2rad(o.positive(rg::kTableSpeedDegS));
+  } else if (opt == "--table-accel") {
+    cfg.table_accel_max_rad_s2 = deg2rad(o.positive(rg::kTableAccelDegS2));
+  } else if (opt == "--k-a") {
+    s.weights.k_a = o.num(rg::kWeight);
+  } else if (opt == "--k-omega") {
+    s.weights.k_omega = o.num(rg::kWeight);
+  } else if (opt == "--k-f") {
+    s.weights.k_f = o.num(rg::kWeight);
+  } else if (opt == "--horizon") {
+    s.ray.horizon = static_cast<std::size_t>(o.whole(rg::kHorizonSteps));
+  } else if (opt == "--start-stride") {
+    s.ray.start_stride = static_cast<std::size_t>(o.whole(rg::kStartStride));
+    s.dp.start_stride = s.ray.start_stride;
+  } else if (opt == "--branch") {
+    s.branch = o.v[0] == "auto" ? -1 : integer(opt, o.v[0], {0, kArmBranches - 1});
+  } else if (opt == "--no-dp") {
+    s.run_dp = false;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+/// The constraints' options (--gamma-joint, --gamma-collision, --combine); false when o is not
+/// one of them.
+bool apply_constraint_option(const Override& o, PlannerConfig& cfg) {
+  const std::string& opt = o.opt;
+  if (opt == "--gamma-joint") {
+    cfg.joint_gamma.fill(o.num(rg::kGamma));
+  } else if (opt == "--gamma-collision") {
+    cfg.collision_gamma = o.num(rg::kGamma);
+  } else if (opt == "--combine") {
+    if (o.v[0] == "product")
+      cfg.pair_combine = PairCombine::Product;
+    else if (o.v[0] == "min")
+      cfg.pair_combine = PairCombine::Min;
+    else
+      fail(kExitUsage, "--combine: '" + o.v[0] + "' is not product or min");
+  } else {
+    return false;
+  }
+  return true;
+}
+
+/// Options override planner: keys, within the same ranges (planner::ranges), in their order.
+void apply_overrides(const Args& a, PlannerConfig& cfg) {
   for (const auto& ov : a.overrides) {
-    // Named references, not a structured binding: clang 14 (clang-tidy) cannot capture one.
-    const auto& opt = ov.first;
-    const auto& v = ov.second;
-    auto num = [&](const config::Range& r, std::size_t k = 0) { return number(opt, v[k], r); };
-    auto positive = [&](const config::Range& r, std::size_t k = 0) {
-      const double d = num(r, k);
-      if (!(d > 0.0)) fail(kExitUsage, opt + " must be > 0");
-      return d;
-    };
-    auto whole = [&](const config::Range& r) { return integer(opt, v[0], r); };
-    if (opt == "--pattern") {
-      if (!parse_pattern(v[0], p.kind))
-        fail(kExitUsage, "--pattern: '" + v[0] + "' is not grid, cylindrical or spherical");
-    } else if (opt == "--part-radius") {
-      p.part_radius_m = num(rg::kPartSizeM);
-    } else if (opt == "--part-height") {
-      p.part_height_m = num(rg::kPartSizeM);
-    } else if (opt == "--grid-size") {
-      p.grid_size_x_m = positive(rg::kGridSizeM, 0);
-      p.grid_size_y_m = num(rg::kGridSizeM, 1);
-    } else if (opt == "--passes") {
-      p.passes = whole(rg::kPasses);
-    } else if (opt == "--standoff") {
-      p.standoff_m = num(rg::kStandoffM);
-    } else if (opt == "--ring-z") {
-      p.ring_z_low_m = num(rg::kRingZM, 0);
-      p.ring_z_high_m = num(rg::kRingZM, 1);
-    } else if (opt == "--elevation") {
-      p.elevation_min_rad = deg2rad(num(rg::kElevationDeg, 0));
-      p.elevation_max_rad = deg2rad(num(rg::kElevationDeg, 1));
-      if (p.elevation_min_rad > p.elevation_max_rad) fail(kExitUsage, "--elevation: min above max");
-    } else if (opt == "--roll") {
-      p.tool_roll_rad = deg2rad(num(rg::kToolRollDeg));
-    } else if (opt == "--speed") {
-      p.speed_m_s = num(rg::kSpeedMS);
-    } else if (opt == "--dt") {
-      p.dt_s = num(rg::kDtS);
-    } else if (opt == "--rows") {
-      s.theta_rows = static_cast<std::size_t>(whole(rg::kThetaRows));
-    } else if (opt == "--substeps") {
-      s.substeps = whole(rg::kSubsteps);
-    } else if (opt == "--table-speed") {
-      cfg.table_speed_max_rad_s = deg2rad(positive(rg::kTableSpeedDegS));
-    } else if (opt == "--table-accel") {
-      cfg.table_accel_max_rad_s2 = deg2rad(positive(rg::kTableAccelDegS2));
-    } else if (opt == "--k-a") {
-      s.weights.k_a = num(rg::kWeight);
-    } else if (opt == "--k-omega") {
-      s.weights.k_omega = num(rg::kWeight);
-    } else if (opt == "--k-f") {
-      s.weights.k_f = num(rg::kWeight);
-    } else if (opt == "--horizon") {
-      s.ray.horizon = static_cast<std::size_t>(whole(rg::kHorizonSteps));
-    } else if (opt == "--start-stride") {
-      s.ray.start_stride = static_cast<std::size_t>(whole(rg::kStartStride));
-      s.dp.start_stride = s.ray.start_stride;
-    } else if (opt == "--branch") {
-      if (v[0] == "auto") {
-        s.branch = -1;
-      } else {
-        s.branch = integer(opt, v[0], {0, kArmBranches - 1});
-      }
-    } else if (opt == "--gamma-joint") {
-      cfg.joint_gamma.fill(num(rg::kGamma));
-    } else if (opt == "--gamma-collision") {
-      cfg.collision_gamma = num(rg::kGamma);
-    } else if (opt == "--combine") {
-      if (v[0] == "product")
-        cfg.pair_combine = PairCombine::Product;
-      else if (v[0] == "min")
-        cfg.pair_combine = PairCombine::Min;
-      else
-        fail(kExitUsage, "--combine: '" + v[0] + "' is not product or min");
-    } else if (opt == "--no-dp") {
-      s.run_dp = false;
-    }
+    const Override o{ov.first, ov.second};
+    if (apply_scan_option(o, cfg.settings.scan)) continue;
+    if (apply_map_option(o, cfg)) continue;
+    (void)apply_constraint_option(o, cfg);  // arity() admits no other option
   }
 }
 

@@ -14,12 +14,9 @@ Scalar deg(config::Reader& r, std::string_view key, Scalar fallback_rad, const R
   return deg2rad(r.number(key, rad2deg(fallback_rad), range));
 }
 
-}  // namespace
-
-// NOLINTNEXTLINE(readability-function-size): one line a key, not yet split (issue 13).
-void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
-  PlanSettings& s = cfg.settings;
-  ScanParams& scan = s.scan;
+/// The scan: pattern, part, raster or rings, standoff, roll, speed and time step.
+void read_scan(config::Reader& r, PlannerConfig& cfg) {
+  ScanParams& scan = cfg.settings.scan;
   static constexpr std::array<std::string_view, 3> kPatterns{"grid", "cylindrical", "spherical"};
   scan.kind =
       static_cast<PatternKind>(r.choice("pattern", kPatterns, static_cast<std::size_t>(scan.kind)));
@@ -50,7 +47,11 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
   scan.tool_roll_rad = deg(r, "tool_roll_deg", scan.tool_roll_rad, ranges::kToolRollDeg);
   scan.speed_m_s = r.number("speed_m_s", scan.speed_m_s, ranges::kSpeedMS);
   scan.dt_s = r.number("dt_s", scan.dt_s, ranges::kDtS);
+}
 
+/// The map (rows, sub-steps, the table's limits) and the planner (weights, ray, DP).
+void read_map_and_planner(config::Reader& r, PlannerConfig& cfg) {
+  PlanSettings& s = cfg.settings;
   s.theta_rows = static_cast<std::size_t>(
       r.integer("theta_rows", static_cast<std::int64_t>(s.theta_rows), ranges::kThetaRows));
   s.substeps = static_cast<int>(r.integer("substeps", s.substeps, ranges::kSubsteps));
@@ -67,7 +68,10 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
       "start_stride", static_cast<std::int64_t>(s.ray.start_stride), ranges::kStartStride));
   s.dp.start_stride = s.ray.start_stride;
   s.run_dp = r.boolean("run_dp", s.run_dp);
+}
 
+/// The constraints' gammas, how pair factors combine, and the default clearance band.
+void read_constraints(config::Reader& r, PlannerConfig& cfg) {
   const auto jg = r.numbers("joint_gamma", 6, 6, ranges::kGamma,
                             {cfg.joint_gamma.begin(), cfg.joint_gamma.end()});
   if (jg.size() == 6) std::copy(jg.begin(), jg.end(), cfg.joint_gamma.begin());
@@ -79,9 +83,11 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
   cfg.d_high_m = 1e-3 * r.number("d_high_mm", 1e3 * cfg.d_high_m, {-1000.0, 1000.0, "mm"});
   if (cfg.d_high_m < cfg.d_low_m)
     r.fail("d_high_mm", config::ConfigError::InvalidValue, "d_high_mm is below d_low_mm");
+}
 
+/// `singularity:`: the three low/high ramps and gamma.
+void read_singularity(config::Reader& r, SingularityParams& sp) {
   config::Reader sing = r.section("singularity");
-  SingularityParams& sp = cfg.singularity;
   auto ramp = [&](std::string_view key, Scalar& lo, Scalar& hi, Scalar max) {
     const auto v = sing.numbers(key, 2, 2, {0.0, max}, {lo, hi});
     if (v.size() != 2) return;
@@ -93,7 +99,10 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
   ramp("elbow_sin", sp.elbow_low_sin, sp.elbow_high_sin, 1.0);
   ramp("wrist_sin", sp.wrist_low_sin, sp.wrist_high_sin, 1.0);
   sp.gamma = sing.number("gamma", sp.gamma, {0.0, 100.0});
+}
 
+/// `pairs:`: per-pair clearance bands.
+void read_pairs(config::Reader& r, std::vector<PairThreshold>& pairs) {
   for (config::Reader& p : r.list("pairs", 0, 256)) {
     PairThreshold t;
     t.link_a = p.text("a", "", true);
@@ -102,8 +111,18 @@ void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
     t.d_high_m = 1e-3 * p.number("d_high_mm", 0.0, {-1000.0, 1000.0, "mm"}, true);
     if (t.d_high_m < t.d_low_m)
       p.fail("d_high_mm", config::ConfigError::InvalidValue, "d_high_mm is below d_low_mm");
-    cfg.pairs.push_back(t);
+    pairs.push_back(t);
   }
+}
+
+}  // namespace
+
+void read_planner_section(config::Reader& r, PlannerConfig& cfg) {
+  read_scan(r, cfg);
+  read_map_and_planner(r, cfg);
+  read_constraints(r, cfg);
+  read_singularity(r, cfg.singularity);
+  read_pairs(r, cfg.pairs);
 }
 
 namespace {

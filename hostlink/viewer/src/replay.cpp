@@ -202,7 +202,98 @@ class ReplayFeed final : public Feed {
   }
 
  private:
-  // NOLINTNEXTLINE(readability-function-size): 84 lines, not yet split (issue 13).
+  /// The watchdog trace's columns: numbers (checked), and the indices of the text columns.
+  struct WatchdogColumns {
+    std::vector<double> time_s;
+    /// now, closing, predicted clearance, stop horizon, beep, estop, speed request, speed, seq.
+    std::vector<std::vector<double>> n;
+    int pair_c = -1, cause_c = -1, cpair_c = -1, mode_c = -1;
+    /// Newer traces: what the viewer drew live (the pairs with their bands, and the path).
+    bool drawn = false;
+    /// pair now, predicted, d_low, d_high; closest now, predicted, d_low, d_high (drawn only).
+    std::vector<std::vector<double>> v;
+    int closest_c = -1, path_c = -1;
+  };
+
+  static Result<WatchdogColumns, Error<ViewerError>> watchdog_columns(const text::CsvTable& w,
+                                                                      const std::string& f) {
+    WatchdogColumns c;
+    auto t = numbers(w, f, "time_s");
+    if (!t) return t.error();
+    c.time_s = std::move(*t);
+    for (const char* name :
+         {"now_clearance_mm", "closing_clearance_mm", "predicted_clearance_mm", "stop_horizon_s",
+          "beep_level", "estop", "speed_request", "speed_pct", "seq"}) {
+      auto a = numbers(w, f, name, true);
+      if (!a) return a.error();
+      c.n.push_back(std::move(*a));
+    }
+    c.pair_c = w.column({"worst_pair"});
+    c.cause_c = w.column({"cause"});
+    c.cpair_c = w.column({"cause_pair"});
+    c.mode_c = w.column({"mode"});
+    if (c.pair_c < 0 || c.cause_c < 0 || c.cpair_c < 0 || c.mode_c < 0) {
+      return bad(f + ": no column 'worst_pair', 'cause', 'cause_pair' or 'mode'");
+    }
+    c.drawn = w.column({"path_tool_mm"}) >= 0;
+    if (!c.drawn) return c;
+    for (const char* name :
+         {"pair_now_mm", "pair_predicted_mm", "pair_d_low_mm", "pair_d_high_mm", "closest_now_mm",
+          "closest_predicted_mm", "closest_d_low_mm", "closest_d_high_mm"}) {
+      auto a = numbers(w, f, name, true);
+      if (!a) return a.error();
+      c.v.push_back(std::move(*a));
+    }
+    c.closest_c = w.column({"closest_pair"});
+    c.path_c = w.column({"path_tool_mm"});
+    if (c.closest_c < 0) return bad(f + ": no column 'closest_pair'");
+    return c;
+  }
+
+  /// Data row r of the watchdog trace as the diagnostics the live viewer would have received.
+  static Result<wire::Diagnostics, Error<ViewerError>> watchdog_row(const text::CsvTable& w,
+                                                                    const WatchdogColumns& c,
+                                                                    const std::string& f,
+                                                                    std::size_t r) {
+    const auto& n = c.n;
+    const auto& row = w.rows[r];
+    wire::Diagnostics d;
+    d.state_seq = static_cast<std::uint32_t>(std::max(0.0, std::isfinite(n[8][r]) ? n[8][r] : 0.0));
+    d.mode =
+        row[static_cast<std::size_t>(c.mode_c)] == "MANUAL" ? wire::Mode::Manual : wire::Mode::Auto;
+    const std::string& cp = row[static_cast<std::size_t>(c.cpair_c)];
+    const std::string& wp = row[static_cast<std::size_t>(c.pair_c)];
+    const std::string& pair = cp.empty() ? wp : cp;
+    if (c.drawn) {
+      const auto& v = c.v;
+      // The trace names pairs, not their index: 0 marks "present".
+      if (!pair.empty() && std::isfinite(v[0][r]))
+        set_pair(d.worst, pair, v[0][r], v[1][r], v[2][r], v[3][r]);
+      const std::string& closest = row[static_cast<std::size_t>(c.closest_c)];
+      if (!closest.empty()) set_pair(d.closest, closest, v[4][r], v[5][r], v[6][r], v[7][r]);
+      auto path = path_points(row[static_cast<std::size_t>(c.path_c)], d);
+      if (!path.empty())
+        return bad(f + ": data row " + std::to_string(r + 1) + ", column 'path_tool_mm': " + path);
+    } else if (!pair.empty() || std::isfinite(n[0][r])) {
+      // Older traces name the pair only while one approaches; their clearances are of all pairs,
+      // and they have neither the path nor the bands.
+      set_pair(d.worst, pair.empty() ? "all pairs (none approaching)" : pair, n[0][r],
+               std::isfinite(n[1][r]) ? n[1][r] : n[2][r], std::nan(""), std::nan(""));
+    }
+    d.horizon_s = n[3][r];
+    d.beep_level =
+        static_cast<std::uint8_t>(std::clamp(std::isfinite(n[4][r]) ? n[4][r] : 0.0, 0.0, 10.0));
+    const bool estop = n[5][r] == 1.0, speed = n[6][r] == 1.0;
+    d.set_speed = speed;
+    d.speed_target_pct = std::isfinite(n[7][r]) ? n[7][r] : 100.0;
+    d.decision = estop                                 ? wire::DiagDecision::EStop
+                 : speed && d.speed_target_pct < 100.0 ? wire::DiagDecision::Slow
+                 : d.beep_level > 0                    ? wire::DiagDecision::Beep
+                                                       : wire::DiagDecision::None;
+    d.cause = cause_code(row[static_cast<std::size_t>(c.cause_c)]);
+    return d;
+  }
+
   Status<Error<ViewerError>> load_watchdog(const std::filesystem::path& file) {
     if (!std::filesystem::exists(file)) return {};  // a run without the predictive watchdog
     const std::string f = file.string();
@@ -211,85 +302,15 @@ class ReplayFeed final : public Feed {
     const text::CsvTable& w = *wt;
     if (w.rows.size() > kViewerMaxReplayRows)
       return bad(f + ": more than kViewerMaxReplayRows rows");
-    auto t = numbers(w, f, "time_s");
-    if (!t) return t.error();
-    const char* opt_cols[] = {"now_clearance_mm",
-                              "closing_clearance_mm",
-                              "predicted_clearance_mm",
-                              "stop_horizon_s",
-                              "beep_level",
-                              "estop",
-                              "speed_request",
-                              "speed_pct",
-                              "seq"};
-    std::vector<std::vector<double>> n;
-    for (const char* name : opt_cols) {
-      auto a = numbers(w, f, name, true);
-      if (!a) return a.error();
-      n.push_back(std::move(*a));
-    }
-    const int pair_c = w.column({"worst_pair"}), cause_c = w.column({"cause"}),
-              cpair_c = w.column({"cause_pair"});
-    const int mode_c = w.column({"mode"});
-    if (pair_c < 0 || cause_c < 0 || cpair_c < 0 || mode_c < 0) {
-      return bad(f + ": no column 'worst_pair', 'cause', 'cause_pair' or 'mode'");
-    }
-    // What the viewer drew live (newer traces): the pairs with their bands and the path.
-    const bool drawn = w.column({"path_tool_mm"}) >= 0;
-    std::vector<std::vector<double>> v;
-    int closest_c = -1, path_c = -1;
-    if (drawn) {
-      for (const char* name :
-           {"pair_now_mm", "pair_predicted_mm", "pair_d_low_mm", "pair_d_high_mm", "closest_now_mm",
-            "closest_predicted_mm", "closest_d_low_mm", "closest_d_high_mm"}) {
-        auto a = numbers(w, f, name, true);
-        if (!a) return a.error();
-        v.push_back(std::move(*a));
-      }
-      closest_c = w.column({"closest_pair"});
-      path_c = w.column({"path_tool_mm"});
-      if (closest_c < 0) return bad(f + ": no column 'closest_pair'");
-    }
-    wd_times_ = *t;
+    auto cols = watchdog_columns(w, f);
+    if (!cols) return cols.error();
+    wd_times_ = cols->time_s;
     for (std::size_t r = 0; r < w.rows.size(); ++r) {
       if (r > 0 && wd_times_[r] < wd_times_[r - 1])
         return bad(f + ": data row " + std::to_string(r + 1) + ": time_s goes back");
-      wire::Diagnostics d;
-      d.state_seq =
-          static_cast<std::uint32_t>(std::max(0.0, std::isfinite(n[8][r]) ? n[8][r] : 0.0));
-      d.mode = w.rows[r][static_cast<std::size_t>(mode_c)] == "MANUAL" ? wire::Mode::Manual
-                                                                       : wire::Mode::Auto;
-      const std::string& cp = w.rows[r][static_cast<std::size_t>(cpair_c)];
-      const std::string& wp = w.rows[r][static_cast<std::size_t>(pair_c)];
-      const std::string& pair = cp.empty() ? wp : cp;
-      if (drawn) {
-        // The trace names pairs, not their index: 0 marks "present".
-        if (!pair.empty() && std::isfinite(v[0][r]))
-          set_pair(d.worst, pair, v[0][r], v[1][r], v[2][r], v[3][r]);
-        const std::string& closest = w.rows[r][static_cast<std::size_t>(closest_c)];
-        if (!closest.empty()) set_pair(d.closest, closest, v[4][r], v[5][r], v[6][r], v[7][r]);
-        auto path = path_points(w.rows[r][static_cast<std::size_t>(path_c)], d);
-        if (!path.empty())
-          return bad(f + ": data row " + std::to_string(r + 1) +
-                     ", column 'path_tool_mm': " + path);
-      } else if (!pair.empty() || std::isfinite(n[0][r])) {
-        // Older traces name the pair only while one approaches; their clearances are of all pairs,
-        // and they have neither the path nor the bands.
-        set_pair(d.worst, pair.empty() ? "all pairs (none approaching)" : pair, n[0][r],
-                 std::isfinite(n[1][r]) ? n[1][r] : n[2][r], std::nan(""), std::nan(""));
-      }
-      d.horizon_s = n[3][r];
-      d.beep_level =
-          static_cast<std::uint8_t>(std::clamp(std::isfinite(n[4][r]) ? n[4][r] : 0.0, 0.0, 10.0));
-      const bool estop = n[5][r] == 1.0, speed = n[6][r] == 1.0;
-      d.set_speed = speed;
-      d.speed_target_pct = std::isfinite(n[7][r]) ? n[7][r] : 100.0;
-      d.decision = estop                                 ? wire::DiagDecision::EStop
-                   : speed && d.speed_target_pct < 100.0 ? wire::DiagDecision::Slow
-                   : d.beep_level > 0                    ? wire::DiagDecision::Beep
-                                                         : wire::DiagDecision::None;
-      d.cause = cause_code(w.rows[r][static_cast<std::size_t>(cause_c)]);
-      diags_.push_back(d);
+      auto d = watchdog_row(w, *cols, f, r);
+      if (!d) return d.error();
+      diags_.push_back(*d);
     }
     return {};
   }
