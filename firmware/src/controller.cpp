@@ -280,21 +280,6 @@ bool Controller::load_program(const MoveSpec* moves, std::size_t n) noexcept {
 
 std::uint64_t Controller::next_random() noexcept { return rng_.next(); }
 
-bool Controller::queue_push(const MoveSpec& m) noexcept {
-  if (queue_count_ >= kMotionQueueCapacity) return false;
-  queue_[(queue_head_ + queue_count_) % kMotionQueueCapacity] = m;
-  ++queue_count_;
-  return true;
-}
-
-bool Controller::queue_pop(MoveSpec& m) noexcept {
-  if (queue_count_ == 0) return false;
-  m = queue_[queue_head_];
-  queue_head_ = (queue_head_ + 1) % kMotionQueueCapacity;
-  --queue_count_;
-  return true;
-}
-
 void Controller::latch(StopReason r, std::uint16_t code) noexcept {
   if (latched_ != StopReason::None) return;  // the first cause is kept
   latched_ = r;
@@ -337,7 +322,7 @@ AckCode Controller::apply_request(const HostMessage& m) noexcept {
       if (mode_ != Mode::Auto) return AckCode::RejectedManualMode;
       if (latched_ != StopReason::None) return AckCode::RejectedEStopLatched;
       if (const AckCode why = host_motion_check(m.move, cfg_); why != AckCode::Accepted) return why;
-      if (!queue_push(m.move)) return AckCode::RejectedQueueFull;
+      if (!queue_.push(m.move)) return AckCode::RejectedQueueFull;
       break;
   }
   return AckCode::Accepted;
@@ -498,7 +483,7 @@ void Controller::update_supervision(std::int64_t now_ns) noexcept {
   }
 }
 
-void Controller::publish_next_motion(CurrentMotion& m) const noexcept {
+void Controller::publish_next_motion(protocol::MotionState& m) const noexcept {
   m.next = MoveSpec{};
   m.next_delay_s = 0.0;
   Scalar delay = 0.0;
@@ -515,8 +500,8 @@ void Controller::publish_next_motion(CurrentMotion& m) const noexcept {
     m.next_delay_s = delay;
     return true;
   };
-  for (std::size_t i = 0; i < queue_count_ && looked < kNextMotionLookahead; ++i) {
-    if (consider(queue_[(queue_head_ + i) % kMotionQueueCapacity])) return;
+  for (std::size_t i = 0; i < queue_.size() && looked < kNextMotionLookahead; ++i) {
+    if (consider(queue_[i])) return;
   }
   const bool program_feeds =
       program_state_ == ProgramState::Running || program_state_ == ProgramState::Ready;
@@ -529,20 +514,19 @@ void Controller::publish_next_motion(CurrentMotion& m) const noexcept {
 void Controller::abort_program() noexcept {
   move_active_ = false;
   move_ = motion::MoveState{};
-  queue_head_ = 0;
-  queue_count_ = 0;
+  queue_.clear();
   if (program_state_ == ProgramState::Running) program_state_ = ProgramState::Aborted;
 }
 
 void Controller::start_next_move() noexcept {
-  if (queue_count_ == 0 && program_state_ == ProgramState::Running) {
+  if (queue_.empty() && program_state_ == ProgramState::Running) {
     if (pc_ < program_len_) {
-      (void)queue_push(program_[pc_]);
+      (void)queue_.push(program_[pc_]);
       ++pc_;
     }
   }
   MoveSpec spec;
-  if (!queue_pop(spec)) {
+  if (!queue_.pop(spec)) {
     if (program_state_ == ProgramState::Running && pc_ >= program_len_)
       program_state_ = ProgramState::Completed;
     return;
@@ -635,7 +619,7 @@ void Controller::run_auto() noexcept {
       q_cmd_ = move_.q_rad;
       move_active_ = false;
       ++instructions_done_;
-      if (program_state_ == ProgramState::Running && pc_ >= program_len_ && queue_count_ == 0) {
+      if (program_state_ == ProgramState::Running && pc_ >= program_len_ && queue_.empty()) {
         program_state_ = ProgramState::Completed;
       }
       break;
@@ -872,7 +856,7 @@ void Controller::step(const StepInput& in, StepOutput& out) noexcept {
 
   // A fault stop flushes the queue once the robot stands (the program is aborted).
   if (latched_ != StopReason::None && (!move_active_ || move_.sd == 0.0) &&
-      (move_active_ || queue_count_ > 0 || program_state_ == ProgramState::Running)) {
+      (move_active_ || !queue_.empty() || program_state_ == ProgramState::Running)) {
     abort_program();
   }
   if (start_edge && mode_ == Mode::Auto && latched_ == StopReason::None && program_len_ > 0 &&
@@ -908,27 +892,30 @@ void Controller::fill_measured(const StepInput& in, StepOutput& out) noexcept {
   }
 }
 
-// The current move (or the standing robot) and the next one the watchdog should predict.
-void Controller::fill_motion(CurrentMotion& m) const noexcept {
-  m.active = move_active_;
-  m.speed = speed_;
-  m.queue_length = static_cast<std::uint32_t>(queue_count_);
+// The current move (or the standing robot), its executor and the next one the watchdog should
+// predict.
+void Controller::fill_motion(protocol::MotionState& m, CurrentMotion& x) const noexcept {
+  x.active = move_active_;
+  x.speed = speed_;
+  m.queue_length = static_cast<std::uint32_t>(queue_.size());
   if (move_active_) {
     m.spec = move_spec_;
     m.q_start_rad = move_.q_start_rad;
     m.q_dest_rad = move_.q_dest_rad;
     m.path_s = move_.s;
-    m.path_sd = move_.sd;
-    m.held = move_.stopping && move_.sd == 0.0;
-    m.state = move_;
+    m.path_sd_per_s = move_.sd;
+    m.stopping = move_.stopping;
+    x.held = move_.stopping && move_.sd == 0.0;
+    x.state = move_;
   } else {
     m.spec = MoveSpec{};
     m.q_start_rad = q_cmd_;
     m.q_dest_rad = q_cmd_;
     m.path_s = 0.0;
-    m.path_sd = 0.0;
-    m.held = false;
-    m.state = motion::MoveState{};
+    m.path_sd_per_s = 0.0;
+    m.stopping = false;
+    x.held = false;
+    x.state = motion::MoveState{};
   }
   publish_next_motion(m);
 }
@@ -945,8 +932,7 @@ void Controller::fill_stop_and_program(StepOutput& out) noexcept {
   out.last_stop_reason = last_stop_;
   out.stops = stops_;
   out.instructions_done = instructions_done_;
-  out.program_idle = !move_active_ && queue_count_ == 0 &&
-                     program_state_ != ProgramState::Running &&
+  out.program_idle = !move_active_ && queue_.empty() && program_state_ != ProgramState::Running &&
                      program_state_ != ProgramState::Ready;
   out.program_state = program_state_;
   out.program_counter = static_cast<std::uint32_t>(pc_);
@@ -954,7 +940,9 @@ void Controller::fill_stop_and_program(StepOutput& out) noexcept {
 
 void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
   out.cycle = cycle_;
-  out.time_ns = in.time_ns;
+  out.controller_time_ns = in.time_ns;
+  out.publish_time_ns = in.time_ns;  // the link stamps its own
+  out.dof = static_cast<std::uint8_t>(cfg_.dof);
   out.q_cmd_rad = q_cmd_;
   for (std::size_t j = 0; j < kMaxJoints; ++j) {
     out.qd_cmd_rad_s[j] = j < cfg_.dof ? (q_cmd_[j] - q_cmd_prev_[j]) / dt_ : 0.0;
@@ -973,6 +961,8 @@ void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
   out.monitor_speed_cmd_pct = monitor_cmd_pct_;
   out.monitor_speed_eff_pct = speed_.monitor_pct * speed_.hb_scale;
   out.heartbeat_scale = speed_.hb_scale;
+  out.heartbeat_target = speed_.hb_target;
+  out.monitor_speed_slewed_pct = speed_.monitor_pct;
   out.heartbeat_age_ns = hb_age_ns_;
   out.supervision = supervision_;
   out.heartbeat_supervision = hb_supervision_;
@@ -982,7 +972,7 @@ void Controller::fill_output(const StepInput& in, StepOutput& out) noexcept {
   out.heartbeat_estops = heartbeat_estops_;
   out.estop_from_heartbeat = estop_from_heartbeat_;
   out.degradations = degradations_;
-  fill_motion(out.motion);
+  fill_motion(out.motion, out.current);
   out.jog_mode = jog_.active ? jog_.mode : JogMode::None;
   fill_stop_and_program(out);
   out.jog_blocked = jog_.blocked;

@@ -60,7 +60,6 @@ class DdsExtension final : public OptionExtension {
     cfg.heartbeat_period_ns = ctx.params.controller.heartbeat.nominal_period_ns;
     cfg.heartbeat_late_ns = ctx.params.controller.heartbeat.late_ns;
     cfg.heartbeat_lost_ns = ctx.params.controller.heartbeat.lost_ns;
-    cfg.dof = static_cast<std::uint8_t>(ctx.params.controller.dof);
     cfg.cell_fingerprint = ctx.cell_fingerprint;
     cfg.cell_label = ctx.cell_label;
     // Cyclone's receive threads (our listeners run on them) and the writer thread inherit the
@@ -73,7 +72,7 @@ class DdsExtension final : public OptionExtension {
       (void)pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
     }
     auto link = DdsHostLink::create(cfg, monotonic_ns());
-    if (!link.ok()) return Error<LinkError>{LinkError::CreateFailed, link.error()};
+    if (!link.ok()) return Error<LinkError>{LinkError::CreateFailed, link.error().message};
     std::fprintf(stderr, "vigil-controller: DDS domain %u, config: %s, state every %u cycle(s)\n",
                  cfg.link.domain_id, (*link)->dds_config().origin.c_str(),
                  cfg.publish_every_cycles);

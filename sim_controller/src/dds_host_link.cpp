@@ -1,6 +1,7 @@
 // The controller's DDS endpoint (dds_host_link.hpp).
 #include "vigil/sim/dds_host_link.hpp"
 
+#include "vigil/core/clock.hpp"
 #include "vigil/core/fixed_fifo.hpp"
 #include "vigil/wire/writer_identity.hpp"
 
@@ -19,7 +20,6 @@
 #include <nlohmann/json.hpp>
 
 #include "percentiles_json.hpp"
-#include "vigil/firmware/published_state.hpp"
 #include "vigil/wire/codec.hpp"
 #include "vigil/wire/sequence.hpp"
 #include "vigil/wire/spsc_ring.hpp"
@@ -77,13 +77,25 @@ struct TxOffer {
   std::int64_t t_ns = 0;
 };
 
-std::int64_t mono_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+Error<DdsHostLinkError> dds_fail(const Error<wire::DdsError>& e) {
+  return {DdsHostLinkError::Dds, e.message};
 }
 
 }  // namespace
+
+const char* to_string(DdsHostLinkError e) noexcept {
+  switch (e) {
+    case DdsHostLinkError::BadConfig:
+      return "bad_config";
+    case DdsHostLinkError::Security:
+      return "security";
+    case DdsHostLinkError::Dds:
+      return "dds";
+    case DdsHostLinkError::System:
+      return "system";
+  }
+  return "invalid";
+}
 
 struct DdsHostLink::Impl {
   /// Per listener (Cyclone calls one reader's listener from one thread at a time).
@@ -165,7 +177,8 @@ struct DdsHostLink::Impl {
   }
   /// Spins until the ring holds something, the writer stops, or `end`.
   void spin_for_state(std::int64_t end) {
-    while (tx_ring.size() == 0 && !tx_stop.load(std::memory_order_relaxed) && mono_ns() < end) {
+    while (tx_ring.size() == 0 && !tx_stop.load(std::memory_order_relaxed) &&
+           monotonic_ns() < end) {
 #if defined(__x86_64__) || defined(__i386__)
       __builtin_ia32_pause();
 #endif
@@ -191,7 +204,7 @@ struct DdsHostLink::Impl {
     TxOffer o;
     TxItem item;
     for (;;) {
-      const std::int64_t now0 = mono_ns();
+      const std::int64_t now0 = monotonic_ns();
       std::int64_t until = std::min(tx.next_release_ns(), now0 + 100'000'000);
       const std::int64_t prewake = next_state_ns.load(std::memory_order_relaxed) - kPrewakeNs;
       const bool spin = prewake_enabled && prewake > now0 && prewake < until;
@@ -211,14 +224,14 @@ struct DdsHostLink::Impl {
   /// Writes what the tx link releases by now; returns the number of refused writes.
   std::uint64_t write_due(TxItem& item) {
     std::uint64_t errors = 0;
-    while (tx.pop_due(mono_ns(), item)) {
+    while (tx.pop_due(monotonic_ns(), item)) {
       if (item.topic != kTxState) {
         if (!ack_writer.write(item.u.ack).ok()) ++errors;
         continue;
       }
-      const std::int64_t w0 = mono_ns();
+      const std::int64_t w0 = monotonic_ns();
       if (!state_writer.write(item.u.state).ok()) ++errors;
-      const std::int64_t w1 = mono_ns();
+      const std::int64_t w1 = monotonic_ns();
       const std::lock_guard<std::mutex> lock(tx_stats_mutex);
       state_timing.handoff.record_ns(w0 - item.u.state.publish_time_ns);
       state_timing.write.record_ns(w1 - w0);
@@ -343,7 +356,7 @@ struct DdsHostLink::Impl {
         return;
       }
       if (n == 0) return;
-      const std::int64_t t = mono_ns();
+      const std::int64_t t = monotonic_ns();
       const std::uint64_t bound = m.bound_atomic.load(std::memory_order_acquire);
       for (dds_return_t i = 0; i < n; ++i) {
         if (!infos[i].valid_data) continue;
@@ -452,37 +465,38 @@ struct DdsHostLink::Impl {
   }
 
   /// The three PC readers, each with its listener (every callback's return code checked).
-  /// Empty: created; else why not.
-  std::string create_readers(const wire::TopicQos& heartbeat_qos, const wire::TopicQos& request_qos,
-                             const wire::TopicQos& motion_qos) {
+  Status<Error<DdsHostLinkError>> create_readers(const wire::TopicQos& heartbeat_qos,
+                                                 const wire::TopicQos& request_qos,
+                                                 const wire::TopicQos& motion_qos) {
     std::array<wire::Listener, 3> listeners;
     for (std::uint8_t t = 0; t < 3; ++t) {
       listener_args[t].self = this;
       listener_args[t].topic = t;
       auto l = wire::Listener::create(&listener_args[t]);
-      if (!l) return l.error().message;
+      if (!l) return dds_fail(l.error());
       listeners[t] = std::move(*l);
-      if (auto st = listeners[t].on_data_available(&Impl::on_data); !st) return st.error().message;
+      if (auto st = listeners[t].on_data_available(&Impl::on_data); !st)
+        return dds_fail(st.error());
     }
     if (auto st = listeners[kRxHeartbeat].on_requested_deadline_missed(&Impl::on_deadline_missed);
         !st) {
-      return st.error().message;
+      return dds_fail(st.error());
     }
     if (auto st = listeners[kRxHeartbeat].on_subscription_matched(&Impl::on_publication_matched);
         !st) {
-      return st.error().message;
+      return dds_fail(st.error());
     }
     auto hb = wire::Reader<vigil_wire_Heartbeat>::create(
         participant, heartbeat_topic, heartbeat_qos, listeners[kRxHeartbeat].get());
-    if (!hb) return hb.error().message;
+    if (!hb) return dds_fail(hb.error());
     heartbeat_reader = std::move(*hb);
     auto rq = wire::Reader<vigil_wire_Request>::create(participant, request_topic, request_qos,
                                                        listeners[kRxRequest].get());
-    if (!rq) return rq.error().message;
+    if (!rq) return dds_fail(rq.error());
     request_reader = std::move(*rq);
     auto mo = wire::Reader<vigil_wire_MotionInstruction>::create(
         participant, motion_topic, motion_qos, listeners[kRxMotion].get());
-    if (!mo) return mo.error().message;
+    if (!mo) return dds_fail(mo.error());
     motion_reader = std::move(*mo);
     return {};
   }
@@ -641,20 +655,24 @@ struct DdsHostLink::Impl {
   }
 };
 
-Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsHostLinkConfig& cfg,
-                                                                      std::int64_t now_ns) {
+Result<std::unique_ptr<DdsHostLink>, Error<DdsHostLinkError>> DdsHostLink::create(
+    const DdsHostLinkConfig& cfg, std::int64_t now_ns) {
   if (cfg.publish_every_cycles < 1 || cfg.publish_every_cycles > 100) {
-    return std::string("link.publish_every_cycles must be within 1..100");
+    return Error<DdsHostLinkError>{DdsHostLinkError::BadConfig,
+                                   "link.publish_every_cycles must be within 1..100"};
   }
-  if (cfg.dof == 0 || cfg.dof > kMaxJoints) return std::string("dof out of range");
   if (cfg.heartbeat_late_ns <= 0 || cfg.heartbeat_lost_ns <= cfg.heartbeat_late_ns) {
-    return std::string("heartbeat thresholds: need 0 < late < lost");
+    return Error<DdsHostLinkError>{DdsHostLinkError::BadConfig,
+                                   "heartbeat thresholds: need 0 < late < lost"};
   }
   auto conf = wire::resolve_config(cfg.link.dds_config);
-  if (!conf) return conf.error().message;
+  if (!conf) return Error<DdsHostLinkError>{DdsHostLinkError::BadConfig, conf.error().message};
   // Checked before anything else exists: bad credentials stop the controller before its loop.
   auto sec = wire::resolve_security(cfg.link.security, wire::SecurityRole::Controller);
-  if (!sec) return "DDS Security: " + sec.error().message;
+  if (!sec) {
+    return Error<DdsHostLinkError>{DdsHostLinkError::Security,
+                                   "DDS Security: " + sec.error().message};
+  }
 
   std::unique_ptr<DdsHostLink> self(new DdsHostLink());
   self->impl_ = std::make_unique<Impl>();
@@ -663,14 +681,14 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
   m.dds_config = *conf;
   m.security = *sec;
   auto pp = wire::Participant::create(cfg.link.domain_id, m.dds_config, m.security);
-  if (!pp) return pp.error().message;
+  if (!pp) return dds_fail(pp.error());
   m.participant = std::move(*pp);
 
-#define VIGIL_TRY(dst, expr)                         \
-  do {                                               \
-    auto r_ = (expr);                                \
-    if (!r_) return std::string(r_.error().message); \
-    (dst) = std::move(*r_);                          \
+#define VIGIL_TRY(dst, expr)              \
+  do {                                    \
+    auto r_ = (expr);                     \
+    if (!r_) return dds_fail(r_.error()); \
+    (dst) = std::move(*r_);               \
   } while (0)
   VIGIL_TRY(m.state_topic,
             wire::Topic::create(m.participant, &vigil_wire_RobotState_desc, wire::kStateTopic));
@@ -694,8 +712,8 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
   VIGIL_TRY(m.ack_writer,
             wire::Writer<vigil_wire_Ack>::create(m.participant, m.ack_topic, ack_qos));
 
-  if (auto readers = m.create_readers(heartbeat_qos, request_qos, motion_qos); !readers.empty()) {
-    return readers;
+  if (auto readers = m.create_readers(heartbeat_qos, request_qos, motion_qos); !readers) {
+    return readers.error();
   }
 #undef VIGIL_TRY
 
@@ -703,7 +721,8 @@ Result<std::unique_ptr<DdsHostLink>, std::string> DdsHostLink::create(const DdsH
   m.rx.configure(m.plan, wire::Direction::Rx, now_ns);
   m.tx.configure(m.plan, wire::Direction::Tx, now_ns);
   if (sem_init(&m.tx_sem, 0, 0) != 0)
-    return std::string("sem_init failed for the DDS writer thread");
+    return Error<DdsHostLinkError>{DdsHostLinkError::System,
+                                   "sem_init failed for the DDS writer thread"};
   m.tx_sem_ok = true;
   m.tx_thread = std::thread([&m] { m.writer_main(); });
   return self;
@@ -722,7 +741,7 @@ void DdsHostLink::poll(
   Impl& m = *impl_;
   // Link time is the real clock (the listeners stamp arrivals with it), not the loop's nominal
   // time.
-  const std::int64_t t = mono_ns();
+  const std::int64_t t = monotonic_ns();
   m.upkeep_binding(t);
   m.drain_rings(t);
   m.stage_released(t);
@@ -733,7 +752,7 @@ void DdsHostLink::poll(
 
 std::uint32_t DdsHostLink::publish(std::int64_t now_ns, const firmware::StepOutput& out) noexcept {
   Impl& m = *impl_;
-  const std::int64_t t = mono_ns();
+  const std::int64_t t = monotonic_ns();
   for (const fw::Ack& a : out.acks) {
     if (a.kind == fw::HostMessageKind::Heartbeat)
       continue;  // heartbeats are acknowledged by the state echo
@@ -743,7 +762,7 @@ std::uint32_t DdsHostLink::publish(std::int64_t now_ns, const firmware::StepOutp
     w.kind = static_cast<wire::RequestKind>(a.kind);
     w.seq = a.seq - m.offset[kind];
     w.code = static_cast<wire::AckCode>(a.code);
-    w.controller_time_ns = out.time_ns;
+    w.controller_time_ns = out.controller_time_ns;
     TxOffer o;
     o.item.topic = kTxAck;
     o.t_ns = t;
@@ -755,7 +774,7 @@ std::uint32_t DdsHostLink::publish(std::int64_t now_ns, const firmware::StepOutp
   }
   std::uint32_t published = 0;
   if (m.publish_calls++ % m.cfg.publish_every_cycles == 0) {
-    wire::RobotState s = firmware::published_state(out, m.cfg.dof);
+    wire::RobotState s = out.published();  // then the link's own fields
     s.seq = ++m.state_seq;
     s.publish_time_ns = t;
     s.echo_heartbeat_seq = m.echo_seq;

@@ -10,32 +10,9 @@ namespace vigil::sim {
 
 TraceRecord make_trace_record(const firmware::StepOutput& o, std::size_t dof) noexcept {
   TraceRecord r;
-  r.cycle = o.cycle;
-  r.time_ns = o.time_ns;
+  r.state = o.published();
   r.dof = static_cast<std::uint8_t>(dof > kMaxJoints ? kMaxJoints : dof);
-  r.q_meas_rad = o.q_meas_rad;
-  r.q_cmd_rad = o.q_cmd_rad;
-  r.tool_p_m = o.tool_p_m;
-  r.tool_quat_wxyz = o.tool_quat_wxyz;
-  r.mode = o.mode;
-  r.estop_latched = o.estop_latched;
-  r.moving = o.moving;
-  r.monitor_speed_cmd_pct = o.monitor_speed_cmd_pct;
-  r.monitor_speed_eff_pct = o.monitor_speed_eff_pct;
-  r.heartbeat_scale = o.heartbeat_scale;
-  r.heartbeat_age_ns = o.heartbeat_age_ns;
-  r.echo_age_ns = o.echo_age_ns;
-  r.echo_supervision = o.echo_supervision;
-  r.supervision = o.supervision;
-  r.motion_type = o.motion.spec.type;
-  r.motion_id = o.motion.spec.id;
-  r.progress = o.motion.path_s;
   r.jog_mode = o.jog_mode;
-  r.stop_reason = o.stop_reason;
-  r.fault_code = o.fault_code;
-  r.beep_level = o.beep_level;
-  r.message_code = o.message_code;
-  r.instructions_done = o.instructions_done;
   return r;
 }
 
@@ -68,34 +45,36 @@ const char* jog_name(firmware::JogMode j) {
 }  // namespace
 
 int format_trace_line(const TraceRecord& r, char* buf, std::size_t size) noexcept {
+  const protocol::RobotState& s = r.state;
   std::size_t n = 0;
   auto put = [&](int w) {
     if (w > 0) n += static_cast<std::size_t>(w);
     if (n > size) n = size;
   };
-  put(std::snprintf(buf, size, "%" PRIu64 ",%.3f", r.cycle, static_cast<double>(r.time_ns) * 1e-9));
+  put(std::snprintf(buf, size, "%" PRIu64 ",%.3f", s.cycle,
+                    static_cast<double>(s.controller_time_ns) * 1e-9));
   for (std::size_t j = 0; j < r.dof; ++j)
-    put(std::snprintf(buf + n, size - n, ",%.6f", rad2deg(r.q_meas_rad[j])));
+    put(std::snprintf(buf + n, size - n, ",%.6f", rad2deg(s.q_meas_rad[j])));
   for (std::size_t j = 0; j < r.dof; ++j)
-    put(std::snprintf(buf + n, size - n, ",%.6f", rad2deg(r.q_cmd_rad[j])));
-  put(std::snprintf(buf + n, size - n, ",%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f", r.tool_p_m[0] * 1e3,
-                    r.tool_p_m[1] * 1e3, r.tool_p_m[2] * 1e3, r.tool_quat_wxyz[0],
-                    r.tool_quat_wxyz[1], r.tool_quat_wxyz[2], r.tool_quat_wxyz[3]));
+    put(std::snprintf(buf + n, size - n, ",%.6f", rad2deg(s.q_cmd_rad[j])));
+  put(std::snprintf(buf + n, size - n, ",%.4f,%.4f,%.4f,%.6f,%.6f,%.6f,%.6f", s.tool_p_m[0] * 1e3,
+                    s.tool_p_m[1] * 1e3, s.tool_p_m[2] * 1e3, s.tool_quat_wxyz[0],
+                    s.tool_quat_wxyz[1], s.tool_quat_wxyz[2], s.tool_quat_wxyz[3]));
   put(std::snprintf(
       buf + n, size - n, ",%s,%d,%d,%.3f,%.3f,%.4f,%.3f,%s,%s,%u,%.5f,%s,%s,%u,%u,%u,%u",
-      mode_name(r.mode), r.estop_latched ? 1 : 0, r.moving ? 1 : 0, r.monitor_speed_cmd_pct,
-      r.monitor_speed_eff_pct, r.heartbeat_scale, static_cast<double>(r.heartbeat_age_ns) * 1e-6,
-      to_string(r.supervision), to_string(r.motion_type), r.motion_id, r.progress,
-      jog_name(r.jog_mode), to_string(r.stop_reason), static_cast<unsigned>(r.fault_code),
-      static_cast<unsigned>(r.beep_level), static_cast<unsigned>(r.message_code),
-      r.instructions_done));
+      mode_name(s.mode), s.estop_latched ? 1 : 0, s.moving ? 1 : 0, s.monitor_speed_cmd_pct,
+      s.monitor_speed_eff_pct, s.heartbeat_scale, static_cast<double>(s.heartbeat_age_ns) * 1e-6,
+      to_string(s.supervision), to_string(s.motion.spec.type), s.motion.spec.id, s.motion.path_s,
+      jog_name(r.jog_mode), to_string(s.stop_reason), static_cast<unsigned>(s.fault_code),
+      static_cast<unsigned>(s.beep_level), static_cast<unsigned>(s.message_code),
+      s.instructions_done));
   // Ground truth: empty cell when the emulator runs without it.
   if (std::isfinite(r.true_clearance_mm))
     put(std::snprintf(buf + n, size - n, ",%.3f", r.true_clearance_mm));
   else
     put(std::snprintf(buf + n, size - n, ","));
-  put(std::snprintf(buf + n, size - n, ",%.3f,%s\n", static_cast<double>(r.echo_age_ns) * 1e-6,
-                    to_string(r.echo_supervision)));
+  put(std::snprintf(buf + n, size - n, ",%.3f,%s\n", static_cast<double>(s.echo_age_ns) * 1e-6,
+                    to_string(s.echo_supervision)));
   return static_cast<int>(n);
 }
 

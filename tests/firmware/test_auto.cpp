@@ -24,7 +24,7 @@ TEST(Auto, JointMoveAllJointsStartAndEndTogetherWithConstantWeights) {
   Scalar accel = 0.0;
   for (; cycles < 2000; ++cycles) {
     const StepOutput& o = rig.step();
-    if (o.motion.active) accel = o.motion.state.accel;
+    if (o.current.active) accel = o.current.state.accel;
     // eq. 1: (q_j - q0_j) / (q1_j - q0_j) equal for all joints (= s).
     const Scalar s = (o.q_cmd_rad[0] - q0[0]) / (q1[0] - q0[0]);
     for (std::size_t j = 0; j < 7; ++j) {
@@ -33,10 +33,10 @@ TEST(Auto, JointMoveAllJointsStartAndEndTogetherWithConstantWeights) {
       EXPECT_LE(qd, cfg.qd_max_rad_s[j] * 0.6 * (1 + 1e-9));
     }
     // Path speed changes bounded by accel / decel.
-    if (o.motion.active) {
-      EXPECT_LE(std::fabs(o.motion.path_sd - prev_v), accel * kDt * (1 + 1e-9) + 1e-12);
+    if (o.current.active) {
+      EXPECT_LE(std::fabs(o.motion.path_sd_per_s - prev_v), accel * kDt * (1 + 1e-9) + 1e-12);
     }
-    prev_v = o.motion.path_sd;
+    prev_v = o.motion.path_sd_per_s;
     prev = o.q_cmd_rad;
     if (o.program_state == ProgramState::Completed) break;
   }
@@ -84,7 +84,7 @@ TEST(Auto, StraightLineKeepsTheToolOnTheLineAndRotatesAboutAConstantAxis) {
     const Vec3 p = T.translation() - T0.translation();
     const Scalar s = p.dot(d) / d.squaredNorm();
     EXPECT_LT((p - s * d).norm(), 1e-7) << "off the line at cycle " << n;
-    const Scalar s_pub = o.motion.active ? o.motion.path_s : 1.0;  // done: no current move
+    const Scalar s_pub = o.current.active ? o.motion.path_s : 1.0;  // done: no current move
     EXPECT_NEAR(s, s_pub, 1e-7);
     const Eigen::AngleAxis<Scalar> rel(T.rotation() * T0.rotation().transpose());
     if (rel.angle() > 1e-4) {
@@ -188,7 +188,7 @@ TEST(Auto, ProgramRunsInOrderThenCompletes) {
   std::vector<std::uint32_t> ids;
   for (int i = 0; i < 5000 && rig.out->program_state != ProgramState::Completed; ++i) {
     const StepOutput& o = rig.step();
-    if (o.motion.active && (ids.empty() || ids.back() != o.motion.spec.id))
+    if (o.current.active && (ids.empty() || ids.back() != o.motion.spec.id))
       ids.push_back(o.motion.spec.id);
   }
   EXPECT_EQ(ids, (std::vector<std::uint32_t>{1, 2, 3}));
@@ -203,12 +203,12 @@ TEST(Auto, MonitorSpeedAppliedNextCycleSlewedAndNeverBeyondDecel) {
   const MoveSpec m = joint_move(q);
   ASSERT_TRUE(rig.ctl->load_program(&m, 1));
   rig.run(60);  // cruising
-  const Scalar decel = rig.out->motion.state.decel;
+  const Scalar decel = rig.out->current.state.decel;
   rig.send(speed_msg(10.0, 1));
   rig.step();
   EXPECT_EQ(rig.out->monitor_speed_cmd_pct, 100.0);  // not yet: applied in the next cycle
   EXPECT_TRUE(rig.out->acks.empty());
-  Scalar prev_v = rig.out->motion.path_sd;
+  Scalar prev_v = rig.out->motion.path_sd_per_s;
   Scalar prev_m = rig.out->monitor_speed_eff_pct;
   rig.step();
   ASSERT_EQ(rig.out->acks.size(), 1u);
@@ -216,17 +216,17 @@ TEST(Auto, MonitorSpeedAppliedNextCycleSlewedAndNeverBeyondDecel) {
   EXPECT_EQ(rig.out->monitor_speed_cmd_pct, 10.0);
   const Scalar slew = reference_config().monitor_speed_slew_pct_per_s * kDt;
   EXPECT_NEAR(prev_m - rig.out->monitor_speed_eff_pct, slew, 1e-9);
-  prev_v = rig.out->motion.path_sd;
+  prev_v = rig.out->motion.path_sd_per_s;
   prev_m = rig.out->monitor_speed_eff_pct;
   for (int i = 0; i < 150; ++i) {
     const StepOutput& o = rig.step();
-    EXPECT_LE(prev_v - o.motion.path_sd, decel * kDt * (1 + 1e-9));
+    EXPECT_LE(prev_v - o.motion.path_sd_per_s, decel * kDt * (1 + 1e-9));
     EXPECT_LE(prev_m - o.monitor_speed_eff_pct, slew + 1e-9);
-    prev_v = o.motion.path_sd;
+    prev_v = o.motion.path_sd_per_s;
     prev_m = o.monitor_speed_eff_pct;
   }
   EXPECT_NEAR(rig.out->monitor_speed_eff_pct, 10.0, 1e-9);
-  EXPECT_NEAR(rig.out->motion.path_sd, 0.1 * rig.out->motion.state.v_max, 1e-9);
+  EXPECT_NEAR(rig.out->motion.path_sd_per_s, 0.1 * rig.out->current.state.v_max, 1e-9);
   rig.send(speed_msg(100.0, 2));
   const int n = rig.run_until(
       [](const StepOutput& o) { return o.program_state == ProgramState::Completed; }, 3000);
@@ -353,23 +353,23 @@ TEST(Auto, PcMotionRunsWithoutAProgram) {
 /// The watchdog's use: copy the published state, run motion::predict, compare with the firmware.
 void expect_prediction_matches(Rig& rig, int horizon, bool stop_now) {
   const StepOutput snap = *rig.out;
-  ASSERT_TRUE(snap.motion.active);
+  ASSERT_TRUE(snap.current.active);
   std::vector<motion::PredictedSample> pred(static_cast<std::size_t>(horizon));
   const auto& arm = rig.ctl->config().arm;
-  const std::size_t n = stop_now ? motion::predict_stop(snap.motion.state, snap.motion.speed, arm,
+  const std::size_t n = stop_now ? motion::predict_stop(snap.current.state, snap.current.speed, arm,
                                                         kDt, pred.data(), pred.size())
-                                 : motion::predict(snap.motion.state, snap.motion.speed, arm, kDt,
+                                 : motion::predict(snap.current.state, snap.current.speed, arm, kDt,
                                                    pred.data(), pred.size());
   ASSERT_GT(n, 10u);
   {
     // The same from the fields a state message carries (spec, q_start, s, sd, q_cmd).
     motion::MoveState rebuilt;
     ASSERT_TRUE(rebuild_move_state(rig.ctl->config(), snap.motion.spec, snap.motion.q_start_rad,
-                                   snap.motion.path_s, snap.motion.path_sd, snap.q_cmd_rad,
-                                   snap.motion.state.stopping, rebuilt));
+                                   snap.motion.path_s, snap.motion.path_sd_per_s, snap.q_cmd_rad,
+                                   snap.current.state.stopping, rebuilt));
     std::vector<motion::PredictedSample> pred2(pred.size());
     const std::size_t n2 =
-        motion::predict(rebuilt, snap.motion.speed, arm, kDt, pred2.data(), pred2.size());
+        motion::predict(rebuilt, snap.current.speed, arm, kDt, pred2.data(), pred2.size());
     if (!stop_now) {
       ASSERT_EQ(n2, n);
       for (std::size_t i = 0; i < n; ++i)
@@ -384,14 +384,14 @@ void expect_prediction_matches(Rig& rig, int horizon, bool stop_now) {
     rig.step();  // the request is applied in the next cycle: the stop starts there
     // Re-take the snapshot from this cycle (the one in which the firmware still moved normally).
     const StepOutput snap2 = *rig.out;
-    const std::size_t n2 = motion::predict_stop(snap2.motion.state, snap2.motion.speed, arm, kDt,
+    const std::size_t n2 = motion::predict_stop(snap2.current.state, snap2.current.speed, arm, kDt,
                                                 pred.data(), pred.size());
     ASSERT_GT(n2, 1u);
     for (std::size_t i = 0; i < n2; ++i) {
       const StepOutput& o = rig.step();
       for (std::size_t j = 0; j < 7; ++j)
         ASSERT_EQ(o.q_cmd_rad[j], pred[i].q_rad[j]) << "cycle " << i << " joint " << j;
-      ASSERT_EQ(o.motion.active ? o.motion.path_s : pred[i].s, pred[i].s);
+      ASSERT_EQ(o.current.active ? o.motion.path_s : pred[i].s, pred[i].s);
     }
     EXPECT_EQ(pred[n2 - 1].sd, 0.0);
     return;

@@ -20,7 +20,9 @@ bool outputs_bit_identical(const StepOutput& a, const StepOutput& b) {
 #define SAME(f) \
   if (!bits_equal(a.f, b.f)) return false
   SAME(cycle);
-  SAME(time_ns);
+  SAME(controller_time_ns);
+  SAME(publish_time_ns);
+  SAME(dof);
   SAME(q_cmd_rad);
   SAME(q_meas_rad);
   SAME(qd_meas_rad_s);
@@ -33,8 +35,16 @@ bool outputs_bit_identical(const StepOutput& a, const StepOutput& b) {
   SAME(monitor_speed_cmd_pct);
   SAME(monitor_speed_eff_pct);
   SAME(heartbeat_scale);
+  SAME(heartbeat_target);
+  SAME(monitor_speed_slewed_pct);
   SAME(heartbeat_age_ns);
   SAME(supervision);
+  SAME(heartbeat_supervision);
+  SAME(echo_age_ns);
+  SAME(echo_supervision);
+  SAME(echo_unknown);
+  SAME(heartbeat_estops);
+  SAME(estop_from_heartbeat);
   SAME(degradations);
   SAME(jog_mode);
   SAME(stop_reason);
@@ -51,35 +61,40 @@ bool outputs_bit_identical(const StepOutput& a, const StepOutput& b) {
   SAME(motion.q_start_rad);
   SAME(motion.q_dest_rad);
   SAME(motion.path_s);
-  SAME(motion.path_sd);
+  SAME(motion.path_sd_per_s);
   SAME(motion.queue_length);
-  SAME(motion.active);
-  SAME(motion.held);
+  SAME(motion.stopping);
+  SAME(motion.next.type);
+  SAME(motion.next.q_target_rad);
+  SAME(motion.next.id);
+  SAME(motion.next_delay_s);
+  SAME(current.active);
+  SAME(current.held);
   SAME(motion.spec.type);
   SAME(motion.spec.q_target_rad);
   SAME(motion.spec.id);
-  SAME(motion.state.kind);
-  SAME(motion.state.stopping);
-  SAME(motion.state.done);
-  SAME(motion.state.q_rad);
-  SAME(motion.state.q_start_rad);
-  SAME(motion.state.q_dest_rad);
-  SAME(motion.state.p_start_m);
-  SAME(motion.state.p_delta_m);
-  SAME(motion.state.quat_start_wxyz);
-  SAME(motion.state.axis);
-  SAME(motion.state.angle_rad);
-  SAME(motion.state.v_max);
-  SAME(motion.state.accel);
-  SAME(motion.state.decel);
-  SAME(motion.state.stop_decel);
-  SAME(motion.state.s);
-  SAME(motion.state.sd);
-  SAME(motion.state.cycles);
-  SAME(motion.speed.monitor_cmd_pct);
-  SAME(motion.speed.monitor_pct);
-  SAME(motion.speed.hb_scale);
-  SAME(motion.speed.hb_target);
+  SAME(current.state.kind);
+  SAME(current.state.stopping);
+  SAME(current.state.done);
+  SAME(current.state.q_rad);
+  SAME(current.state.q_start_rad);
+  SAME(current.state.q_dest_rad);
+  SAME(current.state.p_start_m);
+  SAME(current.state.p_delta_m);
+  SAME(current.state.quat_start_wxyz);
+  SAME(current.state.axis);
+  SAME(current.state.angle_rad);
+  SAME(current.state.v_max);
+  SAME(current.state.accel);
+  SAME(current.state.decel);
+  SAME(current.state.stop_decel);
+  SAME(current.state.s);
+  SAME(current.state.sd);
+  SAME(current.state.cycles);
+  SAME(current.speed.monitor_cmd_pct);
+  SAME(current.speed.monitor_pct);
+  SAME(current.speed.hb_scale);
+  SAME(current.speed.hb_target);
   if (a.acks.size() != b.acks.size()) return false;
   for (std::size_t i = 0; i < a.acks.size(); ++i) {
     SAME(acks[i].kind);
@@ -164,6 +179,31 @@ TEST(Core, TwoRunsAreBitIdentical) {
   EXPECT_TRUE(moved && estop && late && jogged);
 }
 
+// The output's base is the state sample the link publishes: the core fills every field it
+// knows (the ones published_state used to derive from the executor included) and leaves the
+// link's own (seq, heartbeat echo, cell identity) untouched.
+TEST(Core, OutputHoldsThePublishedSample) {
+  const auto outs = scripted_run(1200);
+  bool stopping_seen = false;
+  for (std::size_t i = 0; i < outs.size(); ++i) {
+    const StepOutput& o = outs[i];
+    const protocol::RobotState& s = o.published();
+    ASSERT_EQ(static_cast<const void*>(&s), static_cast<const void*>(&o));
+    EXPECT_EQ(s.cycle, i + 1);
+    EXPECT_EQ(s.controller_time_ns, static_cast<std::int64_t>(i) * kCycleNs);
+    EXPECT_EQ(s.publish_time_ns, s.controller_time_ns);
+    EXPECT_EQ(s.dof, 7);
+    EXPECT_EQ(s.heartbeat_target, o.current.speed.hb_target);
+    EXPECT_EQ(s.monitor_speed_slewed_pct, o.current.speed.monitor_pct);
+    EXPECT_EQ(s.motion.stopping, o.current.active && o.current.state.stopping);
+    EXPECT_EQ(s.motion.path_sd_per_s, o.current.active ? o.current.state.sd : 0.0);
+    stopping_seen = stopping_seen || s.motion.stopping;
+    EXPECT_EQ(s.seq, 0u);
+    EXPECT_EQ(s.echo_heartbeat_seq, 0u);
+    EXPECT_EQ(s.echo_hold_ns, 0);
+  }
+  EXPECT_TRUE(stopping_seen);  // the e-stop stopped a move: the flag was exercised
+}
 TEST(Core, VibrationNoiseIsSeededAndBounded) {
   ControllerConfig cfg = reference_config();
   cfg.noise.enabled = true;

@@ -109,7 +109,7 @@ TEST(Echo, BlindButHeartbeatingFollowsTheEchoCurveAndStops) {
   EXPECT_TRUE(saw_late);
   EXPECT_EQ(rig.out->degradations, deg0 + 2);
   EXPECT_FALSE(rig.out->moving);
-  EXPECT_TRUE(rig.out->motion.held);
+  EXPECT_TRUE(rig.out->current.held);
   EXPECT_FALSE(rig.out->estop_latched);
   // The documented bound: echo_late + 1/ramp_down + 100 ms (docs/firmware.md).
   ASSERT_GT(standstill_age, 0);
@@ -120,7 +120,7 @@ TEST(Echo, BlindButHeartbeatingFollowsTheEchoCurveAndStops) {
 TEST(Echo, FreshEchoesAgainRecoverAndTheMoveFinishes) {
   Rig rig = moving_rig(hb_config(), 10.0);
   run_seeing(rig, 100);
-  const Scalar v_cruise = rig.out->motion.path_sd;
+  const Scalar v_cruise = rig.out->motion.path_sd_per_s;
   run_blind(rig, 60, rig.state_seq);
   ASSERT_EQ(rig.out->stop_reason, StopReason::HeartbeatLost);
   ASSERT_FALSE(rig.out->moving);
@@ -130,7 +130,7 @@ TEST(Echo, FreshEchoesAgainRecoverAndTheMoveFinishes) {
   EXPECT_EQ(rig.out->stop_reason, StopReason::None);
   EXPECT_EQ(rig.out->supervision, Supervision::Ok);
   EXPECT_NEAR(rig.out->heartbeat_scale, 1.0, 1e-12);
-  EXPECT_NEAR(rig.out->motion.path_sd, v_cruise, 1e-9);
+  EXPECT_NEAR(rig.out->motion.path_sd_per_s, v_cruise, 1e-9);
   for (int i = 0; i < 3000 && rig.out->program_state != ProgramState::Completed; ++i)
     run_seeing(rig, 1);
   EXPECT_EQ(rig.out->program_state, ProgramState::Completed);

@@ -90,18 +90,18 @@ TEST(Heartbeat, LateSlowsLostStopsAndOnTimeRampsBackUp) {
     rig.step();
   }
   ASSERT_TRUE(rig.out->moving);
-  const Scalar decel = rig.out->motion.state.stop_decel;
-  const Scalar v_cruise = rig.out->motion.path_sd;
+  const Scalar decel = rig.out->current.state.stop_decel;
+  const Scalar v_cruise = rig.out->motion.path_sd_per_s;
   // Heartbeats stop: slow-down along the curve, then a controlled stop.
-  Scalar prev = rig.out->motion.path_sd;
+  Scalar prev = rig.out->motion.path_sd_per_s;
   for (int i = 0; i < 60; ++i) {
     rig.step();
-    EXPECT_LE(prev - rig.out->motion.path_sd, decel * kDt * (1 + 1e-9));
-    prev = rig.out->motion.path_sd;
+    EXPECT_LE(prev - rig.out->motion.path_sd_per_s, decel * kDt * (1 + 1e-9));
+    prev = rig.out->motion.path_sd_per_s;
   }
   EXPECT_FALSE(rig.out->moving);
   EXPECT_EQ(rig.out->stop_reason, StopReason::HeartbeatLost);
-  EXPECT_TRUE(rig.out->motion.held);
+  EXPECT_TRUE(rig.out->current.held);
   EXPECT_FALSE(rig.out->estop_latched);  // not a latch
   // Back on time: after recover_ok_cycles Ok cycles the move ramps back up and finishes.
   for (int i = 0; i < 200; ++i) {
@@ -114,7 +114,7 @@ TEST(Heartbeat, LateSlowsLostStopsAndOnTimeRampsBackUp) {
   EXPECT_EQ(rig.out->stop_reason, StopReason::None);
   EXPECT_EQ(rig.out->last_stop_reason, StopReason::HeartbeatLost);
   EXPECT_NEAR(rig.out->heartbeat_scale, 1.0, 1e-12);
-  EXPECT_NEAR(rig.out->motion.path_sd, v_cruise, 1e-9);
+  EXPECT_NEAR(rig.out->motion.path_sd_per_s, v_cruise, 1e-9);
   for (int i = 0; i < 2000 && rig.out->program_state != ProgramState::Completed; ++i) {
     if (i % 2 == 0) rig.heartbeat();
     rig.step();

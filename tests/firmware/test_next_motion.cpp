@@ -1,4 +1,4 @@
-// The next-move look-ahead the controller publishes (CurrentMotion::next / next_delay_s): the
+// The next-move look-ahead the controller publishes (RobotState::motion.next / next_delay_s): the
 // following joint/linear instruction of the host queue, then of the program, with the DELAYs
 // in between summed, at most kNextMotionLookahead instructions ahead, nothing once the program
 // has completed or was aborted.
@@ -65,9 +65,9 @@ TEST(NextMotion, FollowingProgramMoveWithTheDelaysBetweenSummed) {
   int idle_between = 0;
   for (int k = 0; k < 3000 && rig.out->program_state != ProgramState::Completed; ++k) {
     const StepOutput& o = rig.step();
-    const CurrentMotion& m = o.motion;
+    const protocol::MotionState& m = o.motion;
     std::uint32_t id = 0;
-    if (m.active) {
+    if (o.current.active) {
       id = m.spec.id;
     } else {
       // Between two moves (the cycle a move is done): the next is what follows the done one.
@@ -121,7 +121,7 @@ TEST(NextMotion, ReadyProgramPublishesItsFirstMoveWhileHeld) {
   ASSERT_TRUE(rig.ctl->load_program(prog.data(), prog.size()));
   rig.run(3);
   ASSERT_EQ(rig.out->program_state, ProgramState::Ready);
-  ASSERT_FALSE(rig.out->motion.active);
+  ASSERT_FALSE(rig.out->current.active);
   expect_same_spec(rig.out->motion.next, prog[1], "ready");
   EXPECT_DOUBLE_EQ(rig.out->motion.next_delay_s, 0.25);
 }
@@ -132,7 +132,7 @@ TEST(NextMotion, HostQueuedMotionComesBeforeTheProgram) {
                                       with_id(joint_move(pose_b()), 2)};
   ASSERT_TRUE(rig.ctl->load_program(prog.data(), prog.size()));
   rig.run(3);
-  ASSERT_TRUE(rig.out->motion.active);
+  ASSERT_TRUE(rig.out->current.active);
   ASSERT_EQ(rig.out->motion.spec.id, 1u);
   expect_same_spec(rig.out->motion.next, prog[1], "program only");
 
@@ -153,7 +153,7 @@ TEST(NextMotion, HostQueuedMotionComesBeforeTheProgram) {
   bool saw_delay = false, saw_host_move = false;
   for (int k = 0; k < 3000 && rig.out->program_state != ProgramState::Completed; ++k) {
     const StepOutput& o = rig.step();
-    if (!o.motion.active) continue;
+    if (!o.current.active) continue;
     if (o.motion.spec.id == 100) {
       saw_delay = true;
       expect_same_spec(o.motion.next, host_move, "during the host delay");
@@ -196,7 +196,7 @@ TEST(NextMotion, HostMotionWithoutAProgram) {
   bool saw_a = false, saw_b = false;
   for (int k = 0; k < 3000; ++k) {
     const StepOutput& o = rig.step();
-    if (!o.motion.active) {
+    if (!o.current.active) {
       if (saw_b) break;
       continue;
     }
@@ -246,7 +246,7 @@ TEST(NextMotion, LooksAtMostTheLookaheadInstructionsAhead) {
     EXPECT_EQ(rig.out->motion.next_delay_s, 0.0);
     // Once the first DELAY runs the move is within reach again, with the remaining DELAYs.
     const int n = rig.run_until(
-        [](const StepOutput& o) { return o.motion.active && o.motion.spec.id == 2; }, 3000);
+        [](const StepOutput& o) { return o.current.active && o.motion.spec.id == 2; }, 3000);
     ASSERT_GT(n, 0);
     expect_same_spec(rig.out->motion.next, prog.back(), "after the first delay started");
     EXPECT_NEAR(rig.out->motion.next_delay_s, 0.05 * static_cast<Scalar>(kNextMotionLookahead - 1),
@@ -274,7 +274,7 @@ TEST(NextMotion, NoneOnceTheProgramIsAborted) {
                                         with_id(joint_move(pose_b()), 3)};
     ASSERT_TRUE(rig.ctl->load_program(prog.data(), prog.size()));
     rig.run(15);
-    ASSERT_TRUE(rig.out->motion.active);
+    ASSERT_TRUE(rig.out->current.active);
     ASSERT_TRUE(rig.out->moving);
     expect_same_spec(rig.out->motion.next, prog[2], "before the stop");
     if (host) {

@@ -36,7 +36,7 @@ TEST(Stops, PendantEstopLatchesStopsWithBoundedDecelAndFlushes) {
   const MoveSpec prog[2] = {joint_move(far_q(), 30.0), joint_move(home_q())};
   ASSERT_TRUE(rig.ctl->load_program(prog, 2));
   rig.run(40);
-  ASSERT_GT(rig.out->motion.path_sd, 0.0);
+  ASSERT_GT(rig.out->motion.path_sd_per_s, 0.0);
   const JointArray q_before = rig.out->q_cmd_rad;
   rig.in.pendant.estop_pressed = true;
   rig.step();
@@ -48,7 +48,7 @@ TEST(Stops, PendantEstopLatchesStopsWithBoundedDecelAndFlushes) {
   EXPECT_GT(worst, 0.5);
   EXPECT_FALSE(rig.out->moving);
   EXPECT_EQ(rig.out->program_state, ProgramState::Aborted);
-  EXPECT_FALSE(rig.out->motion.active);
+  EXPECT_FALSE(rig.out->current.active);
   EXPECT_EQ(rig.out->motion.queue_length, 0u);
   // Reset while the button is still pressed: no effect.
   rig.in.pendant.reset_pressed = true;
@@ -120,7 +120,7 @@ TEST(Stops, ModeSwitchHoldsTheMoveAndAutoResumesIt) {
   const Scalar worst = run_and_max_decel(rig, 150);
   EXPECT_LE(worst, reference_config().estop_decel_pct / 100.0 * (1 + 1e-9));
   EXPECT_FALSE(rig.out->moving);
-  EXPECT_TRUE(rig.out->motion.held);
+  EXPECT_TRUE(rig.out->current.held);
   EXPECT_EQ(rig.out->stop_reason, StopReason::None);
   EXPECT_EQ(rig.out->program_state, ProgramState::Running);
   rig.in.pendant.mode_switch = Mode::Auto;

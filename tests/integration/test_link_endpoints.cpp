@@ -44,7 +44,7 @@ class LinkEndpoints : public ::testing::Test {
     cfg.link.security.insecure = true;
     parse(flags, cfg.link);
     auto c = sim::DdsHostLink::create(cfg, monotonic_ns());
-    EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error());
+    EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error().message);
     return c.ok() ? std::move(c).value() : nullptr;
   }
   static std::unique_ptr<link::WatchdogLink> make_watchdog(
@@ -96,7 +96,7 @@ class LinkEndpoints : public ::testing::Test {
           for (const auto& a : *acks_to_send) (void)out.acks.push_back(a);
         }
         out.cycle = r.cycles++;
-        out.time_ns = now;
+        out.controller_time_ns = now;
         c.publish(now, out);
         next_cycle += 16'000'000;
       }
@@ -178,7 +178,7 @@ TEST_F(LinkEndpoints, PublishEveryCycleWhenConfigured) {
   cfg.link.security.insecure = true;  // as make_controller says
   cfg.publish_every_cycles = 1;
   auto c = sim::DdsHostLink::create(cfg, monotonic_ns());
-  ASSERT_TRUE(c.ok()) << c.error();
+  ASSERT_TRUE(c.ok()) << c.error().message;
   auto w = make_watchdog(211);
   ASSERT_TRUE(connect(**c, *w));
   Run r;
@@ -188,7 +188,14 @@ TEST_F(LinkEndpoints, PublishEveryCycleWhenConfigured) {
   cfg.link.domain_id = 212;
   auto bad = sim::DdsHostLink::create(cfg, monotonic_ns());
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.error().find("publish_every_cycles"), std::string::npos);
+  EXPECT_EQ(bad.error().code, sim::DdsHostLinkError::BadConfig);
+  EXPECT_NE(bad.error().message.find("publish_every_cycles"), std::string::npos);
+  cfg.publish_every_cycles = 2;
+  cfg.heartbeat_lost_ns = cfg.heartbeat_late_ns;
+  auto bad_thresholds = sim::DdsHostLink::create(cfg, monotonic_ns());
+  ASSERT_FALSE(bad_thresholds.ok());
+  EXPECT_EQ(bad_thresholds.error().code, sim::DdsHostLinkError::BadConfig);
+  EXPECT_STREQ(sim::to_string(bad_thresholds.error().code), "bad_config");
 }
 
 TEST_F(LinkEndpoints, DuplicatedReorderedAndStaleMessagesAreIgnoredBySequence) {

@@ -30,7 +30,7 @@ class MockCore final : public CycleCore {
     for (const auto& m : in.host) heartbeats += m.kind == firmware::HostMessageKind::Heartbeat;
     if (sleep_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(sleep_ms));
     out.cycle = cycle_++;
-    out.time_ns = in.time_ns;
+    out.controller_time_ns = in.time_ns;
     out.q_cmd_rad = in.plant.q_rad;
     const bool moving = static_cast<int>(cycle_) <= busy;
     if (moving) out.q_cmd_rad[0] += 0.01;
@@ -177,7 +177,7 @@ TEST(Trace, WritesHeaderAndOneLinePerRecord) {
   firmware::StepOutput o;
   for (int k = 0; k < 100; ++k) {
     o.cycle = static_cast<std::uint64_t>(k);
-    o.time_ns = k * 16 * kMs;
+    o.controller_time_ns = k * 16 * kMs;
     o.q_meas_rad[0] = 0.001 * k;
     w.value()->push(make_trace_record(o, 7));
   }

@@ -50,6 +50,8 @@ const char* to_string(GeometryError e) noexcept {
       return "UnknownPair";
     case GeometryError::BadThresholds:
       return "BadThresholds";
+    case GeometryError::StartPoseInCollision:
+      return "StartPoseInCollision";
   }
   return "unknown";
 }

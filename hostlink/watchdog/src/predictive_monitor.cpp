@@ -410,8 +410,9 @@ void PredictiveMonitor::on_diagnostics(const wire::Diagnostics& d) noexcept {
 
 void PredictiveMonitor::at_exit() {
   if (trace_file_.empty()) return;
-  trace_error_.clear();
-  trace_written_ = write_trace(trace_error_);
+  const Status<Error<TraceError>> st = write_trace();
+  trace_written_ = st.ok();
+  trace_error_ = st.ok() ? std::string() : st.error().message;
   if (!trace_written_) std::fprintf(stderr, "vigil-watchdog: %s\n", trace_error_.c_str());
 }
 
@@ -461,11 +462,21 @@ void PredictiveMonitor::record_trace(const wire::RobotState& st, const MotionCon
   trace_rows_.push_back(r);
 }
 
-bool PredictiveMonitor::write_trace(std::string& error) const {
+const char* to_string(TraceError e) noexcept {
+  switch (e) {
+    case TraceError::CannotOpen:
+      return "cannot_open";
+    case TraceError::WriteFailed:
+      return "write_failed";
+  }
+  return "invalid";
+}
+
+Status<Error<TraceError>> PredictiveMonitor::write_trace() const {
   std::FILE* f = std::fopen(trace_file_.c_str(), "w");
   if (f == nullptr) {
-    error = trace_file_.string() + ": cannot write the trace";
-    return false;
+    return Error<TraceError>{TraceError::CannotOpen,
+                             trace_file_.string() + ": cannot write the trace"};
   }
   auto mm = [](Scalar m) { return std::isfinite(m) && m < kNoViolation ? 1e3 * m : std::nan(""); };
   auto num = [](Scalar v) { return std::isfinite(v) && v < kNoViolation ? v : std::nan(""); };
@@ -529,9 +540,9 @@ bool PredictiveMonitor::write_trace(std::string& error) const {
         band(r.closest_pair, false), band(r.closest_pair, true));
     std::fputc('\n', f);
   }
-  const bool ok = std::fclose(f) == 0;
-  if (!ok) error = trace_file_.string() + ": write failed";
-  return ok;
+  if (std::fclose(f) != 0)
+    return Error<TraceError>{TraceError::WriteFailed, trace_file_.string() + ": write failed"};
+  return {};
 }
 
 MotionVerdict PredictiveMonitor::check_move(const wire::Move& move, const JointArray& q_start,
@@ -678,11 +689,10 @@ Result<PredictiveSetup, Error<MonitorError>> make_predictive(
     }
   }
   // A home pose in collision is an error at load (docs/cell.md, "Bring your own cell").
-  if (const std::string why = geometry::start_pose_collision(*s.scene, s.cell->home);
-      !why.empty()) {
+  if (auto home = geometry::check_start_pose(*s.scene, s.cell->home); !home) {
     return Error<MonitorError>{
         MonitorError::LoadFailed,
-        s.cell->srdf_file.string() + ": the home pose is in collision: " + why};
+        s.cell->srdf_file.string() + ": the home pose is in collision: " + home.error().message};
   }
   s.oracle = std::make_unique<SceneOracle>(*s.scene);
   s.monitor = std::make_unique<PredictiveMonitor>(*s.cell, *params, *s.oracle);

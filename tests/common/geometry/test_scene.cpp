@@ -12,6 +12,7 @@
 #include "vigil/cell/cell_model.hpp"
 #include "vigil/cell/scene_from_cell.hpp"
 #include "vigil/geometry/scene.hpp"
+#include "vigil/geometry/start_pose.hpp"
 #include "vigil/harness/alloc_counter.hpp"
 
 namespace vigil::geometry {
@@ -223,6 +224,39 @@ TEST(SceneQuery, FailedQueryCountsAsCollision) {
   EXPECT_LE(res.min_distance, 0.0);
   EXPECT_FALSE(res.under_low.empty());
   EXPECT_TRUE(counts_as_collision(res.closest_status));
+}
+
+TEST(SceneQuery, StartPoseInCollisionNamesThePair) {
+  cell::CellModel c = toy_cell();
+  c.tree.joints[3].T_parent_joint = at(Vec3(0.5, 0.0, 0.6));  // the obstacle into l2's way
+  auto scene = cell::scene_from_cell(c);
+  ASSERT_TRUE(scene);
+  ClearanceRequest req;
+  ClearanceResult res;
+  // A free pose and an overlapping one, found with the query the check runs.
+  JointArray free_q{}, hit_q{};
+  bool have_free = false, have_hit = false;
+  for (int i = -30; i <= 30 && !(have_free && have_hit); ++i) {
+    JointArray q{};
+    q[1] = 0.05 * i;
+    scene->clearance(q, req, res);
+    const bool hit = res.collision || res.min_distance < 0.0;
+    if (hit && !have_hit) {
+      hit_q = q;
+      have_hit = true;
+    }
+    if (!hit && !have_free) {
+      free_q = q;
+      have_free = true;
+    }
+  }
+  ASSERT_TRUE(have_free && have_hit);
+  EXPECT_TRUE(check_start_pose(*scene, free_q).ok());
+  const auto st = check_start_pose(*scene, hit_q);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().code, GeometryError::StartPoseInCollision);
+  EXPECT_NE(st.error().message.find("<->"), std::string::npos) << st.error().message;
+  EXPECT_STREQ(to_string(st.error().code), "StartPoseInCollision");
 }
 
 TEST(SceneQuery, LinkPosesAndJointValuesAgreeAndNoHeap) {

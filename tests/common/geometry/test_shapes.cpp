@@ -212,7 +212,7 @@ TEST(MeshIo, ErrorsNameFileAndLine) {
   ASSERT_FALSE(h);
   EXPECT_EQ(h.error().code, GeometryError::HullFailed);
   EXPECT_FALSE(ConvexShape::hull(std::vector<Vec3>{{0, 0, 0}}));
-  for (int e = 0; e <= static_cast<int>(GeometryError::UnknownPair); ++e) {
+  for (int e = 0; e <= static_cast<int>(GeometryError::StartPoseInCollision); ++e) {
     EXPECT_STRNE(to_string(static_cast<GeometryError>(e)), "unknown");
   }
 }

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "vigil/firmware/controller.hpp"
-#include "vigil/firmware/published_state.hpp"
 #include "vigil/watchdog/predictive_monitor.hpp"
 #include "vigil/watchdog/scene_oracle.hpp"
 #include "vigil/wire/codec.hpp"
@@ -46,7 +45,7 @@ watchdog:
 
 /// wire::RobotState from a firmware output: what the controller endpoint publishes.
 inline wire::RobotState to_wire(const firmware::StepOutput& out, std::uint32_t seq) {
-  wire::RobotState s = firmware::published_state(out, 7);
+  wire::RobotState s = out.published();
   s.seq = seq;
   return s;
 }
@@ -233,7 +232,7 @@ class ClosedLoop {
       r.instructions_done = out.instructions_done;
       r.stop_reason = out.stop_reason;
       r.program_idle = out.program_idle;
-      r.move_id.push_back(out.motion.active ? out.motion.spec.id : 0u);
+      r.move_id.push_back(out.current.active ? out.motion.spec.id : 0u);
       if (out.estop_latched && r.estop_latched_cycle < 0)
         r.estop_latched_cycle = static_cast<long>(k);
       if (k % 2 == 0) {
@@ -257,7 +256,7 @@ class ClosedLoop {
             r.first_speed_cycle < 0) {
           r.first_action_state_spec_id = st.motion.spec.id;
           r.first_action_state_done = st.instructions_done;
-          r.first_action_ctl_spec_id = out.motion.active ? out.motion.spec.id : 0u;
+          r.first_action_ctl_spec_id = out.current.active ? out.motion.spec.id : 0u;
         }
         if (a.set_monitor_speed && r.first_speed_cycle < 0)
           r.first_speed_cycle = static_cast<long>(k);

@@ -39,7 +39,7 @@ inline Trace make_fw_trace(const firmware::ControllerConfig& cfg_in, const Joint
     ctl.step(in, out);
     if (k % 2 == 0 && k >= 2) {
       JogSample s;
-      s.time_ns = out.time_ns;
+      s.time_ns = out.controller_time_ns;
       s.q_rad = out.q_meas_rad;
       s.tool_p_m = Vec3(out.tool_p_m[0], out.tool_p_m[1], out.tool_p_m[2]);
       s.tool_R = Quat(out.tool_quat_wxyz[0], out.tool_quat_wxyz[1], out.tool_quat_wxyz[2],

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <nlohmann/json.hpp>
+
 #include "closed_loop.hpp"
 #include "test_oracles.hpp"
 #include "vigil/cell/scene_from_cell.hpp"
@@ -210,8 +212,8 @@ void check_trace(PredictiveMonitor& mon, const LoopResult& r, const std::filesys
                  const char* what, std::size_t min_with_path) {
   EXPECT_GT(r.trace_rows_checked, 40u) << what;
   EXPECT_EQ(r.trace_rows_wrong, 0u) << what;
-  std::string error;
-  ASSERT_TRUE(mon.write_trace(error)) << error;
+  const auto written = mon.write_trace();
+  ASSERT_TRUE(written.ok()) << written.error().message;
   std::ifstream in(file);
   std::string header, line;
   ASSERT_TRUE(std::getline(in, header));
@@ -567,14 +569,14 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs,
     // Firmware: the cycle the current move is done, the first cycle of the next move.
     long done = k;
     if (current) {
-      while (done < n_out && outs[static_cast<std::size_t>(done)].motion.active &&
+      while (done < n_out && outs[static_cast<std::size_t>(done)].current.active &&
              outs[static_cast<std::size_t>(done)].motion.spec.id == st.motion.spec.id) {
         ++done;
       }
     }
     long start = k + 1;
     while (start < n_out &&
-           !(outs[static_cast<std::size_t>(start)].motion.active &&
+           !(outs[static_cast<std::size_t>(start)].current.active &&
              outs[static_cast<std::size_t>(start)].motion.spec.id == st.motion.next.id)) {
       ++start;
     }
@@ -591,7 +593,7 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs,
     if (c_react < n_out) {
       const firmware::StepOutput& o = outs[static_cast<std::size_t>(c_react)];
       const Scalar want =
-          o.motion.active && o.motion.spec.id == st.motion.next.id ? o.motion.path_sd : 0.0;
+          o.current.active && o.motion.spec.id == st.motion.next.id ? o.motion.path_sd_per_s : 0.0;
       if (std::fabs(path.next_ctx.speed - want) > 1e-9) {
         // By how many cycles is the predicted next move early (+) or late (-)? The predicted
         // state at the reaction end is the firmware's that many cycles later.
@@ -601,8 +603,9 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs,
             const long c = c_react + shift;
             if (c < 0 || c >= n_out) continue;
             const firmware::StepOutput& f = outs[static_cast<std::size_t>(c)];
-            const Scalar v =
-                f.motion.active && f.motion.spec.id == st.motion.next.id ? f.motion.path_sd : 0.0;
+            const Scalar v = f.current.active && f.motion.spec.id == st.motion.next.id
+                                 ? f.motion.path_sd_per_s
+                                 : 0.0;
             if (v > 0.0 && std::fabs(path.next_ctx.speed - v) <= 1e-9) {
               (shift > 0 ? r.react_early : r.react_late) += 1;
               found = true;
@@ -649,7 +652,7 @@ AcrossStats compare_across(const std::vector<firmware::StepOutput>& outs,
       if (i > n_cur) {
         ++r.next_points;
         const firmware::StepOutput& o = outs[static_cast<std::size_t>(cycle)];
-        if (o.motion.active) {
+        if (o.current.active) {
           EXPECT_NEAR(path.points[i].sigma - path.next_sigma0, o.motion.path_s, 1e-9)
               << k << " point " << i;
         }
@@ -964,6 +967,24 @@ TEST(PredictiveMonitor, FailedGeometryQueryStopsTheRobot) {
   const Actions a = mon.on_state(testing::to_wire(out, 1), stats, 0);
   EXPECT_TRUE(a.estop);
   EXPECT_EQ(mon.decider().query_failures(), 1u);
+}
+
+TEST(PredictiveMonitor, TraceThatCannotBeWrittenNamesTheFile) {
+  World& w = world();
+  auto mon = w.monitor();
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "vigil-no-such-dir" / "sub" / "trace.csv";
+  mon->enable_trace(file);
+  const auto st = mon->write_trace();
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().code, TraceError::CannotOpen);
+  EXPECT_NE(st.error().message.find(file.string()), std::string::npos);
+  EXPECT_STREQ(to_string(st.error().code), "cannot_open");
+  mon->at_exit();  // the report then says why
+  nlohmann::json j;
+  mon->write_report(j);
+  EXPECT_EQ(j["trace"]["written"], false);
+  EXPECT_EQ(j["trace"]["error"], st.error().message);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "vigil/core/fixed_fifo.hpp"
 #include "vigil/core/limits.hpp"
 #include "vigil/core/random.hpp"
 #include "vigil/core/result.hpp"
@@ -38,7 +39,7 @@ enum class ConfigError : std::uint8_t {
 [[nodiscard]] motion::MotionLimits motion_limits(const ControllerConfig& cfg) noexcept;
 
 /// The motion::MoveRequest the controller plans for a move whose targets are resolved (as
-/// published in CurrentMotion::spec: joint targets filled in for Cartesian targets).
+/// published in RobotState::motion.spec: joint targets filled in for Cartesian targets).
 [[nodiscard]] motion::MoveRequest move_request(const MoveSpec& resolved,
                                                const ControllerConfig& cfg) noexcept;
 
@@ -93,7 +94,7 @@ class Controller {
   void run_auto() noexcept;
   void start_next_move() noexcept;
   void abort_program() noexcept;
-  void publish_next_motion(CurrentMotion& m) const noexcept;
+  void publish_next_motion(protocol::MotionState& m) const noexcept;
   void run_jog(const PendantInput& p) noexcept;
   void jog_cycle(const PendantInput& p, bool key_same, bool allow) noexcept;
   /// One jog cycle's profile bounds along the jog coordinate (rad or m): nominal speed, speed
@@ -112,10 +113,8 @@ class Controller {
   void native_check() noexcept;
   void fill_output(const StepInput& in, StepOutput& out) noexcept;
   void fill_measured(const StepInput& in, StepOutput& out) noexcept;
-  void fill_motion(CurrentMotion& m) const noexcept;
+  void fill_motion(protocol::MotionState& m, CurrentMotion& x) const noexcept;
   void fill_stop_and_program(StepOutput& out) noexcept;
-  [[nodiscard]] bool queue_push(const MoveSpec& m) noexcept;
-  [[nodiscard]] bool queue_pop(MoveSpec& m) noexcept;
   [[nodiscard]] std::uint64_t next_random() noexcept;
 
   ControllerConfig cfg_;
@@ -127,9 +126,7 @@ class Controller {
   std::size_t pc_ = 0;
   ProgramState program_state_ = ProgramState::None;
 
-  std::array<MoveSpec, kMotionQueueCapacity> queue_{};
-  std::size_t queue_head_ = 0;
-  std::size_t queue_count_ = 0;
+  FixedFifo<MoveSpec, kMotionQueueCapacity> queue_{};  ///< motion instructions waiting
 
   bool move_active_ = false;
   MoveSpec move_spec_{};

@@ -11,6 +11,7 @@
 #include "vigil/core/types.hpp"
 #include "vigil/motion/move.hpp"
 #include "vigil/protocol/move.hpp"
+#include "vigil/protocol/robot_state.hpp"
 #include "vigil/protocol/vocabulary.hpp"
 
 namespace vigil::firmware {
@@ -93,23 +94,12 @@ struct Ack {
   AckCode code = AckCode::Accepted;
 };
 
-/// The current AUTO motion, as the watchdog reads it to predict the path.
+/// The executor behind the published motion (RobotState::motion: spec, start and destination,
+/// path parameter and speed, queue length, the next motion): what the in-process watchdog
+/// copies to predict the path bit-identically (docs/firmware.md, "What the watchdog copies").
 struct CurrentMotion {
-  MoveSpec spec{};                 ///< as queued (joint targets resolved for Cartesian moves)
-  JointArray q_start_rad{};        ///< joints when the move started
-  JointArray q_dest_rad{};         ///< resolved joint destination
-  Scalar path_s = 0.0;             ///< path parameter 0..1
-  Scalar path_sd = 0.0;            ///< d s / d t, 1/s
-  std::uint32_t queue_length = 0;  ///< instructions waiting behind this one
-  /// The next motion after this one: the first joint or straight-line move waiting in the
-  /// queue or, once the queue is empty, in the running (or ready) program, looking at most
-  /// kNextMotionLookahead instructions ahead. Cartesian targets are not resolved yet (the
-  /// firmware resolves them when the move starts, nearest to the joints it then has).
-  /// type None: nothing known ahead. The watchdog predicts across the end of the current move.
-  MoveSpec next{};
-  Scalar next_delay_s = 0.0;  ///< DELAYs queued between the current move and `next`
-  bool active = false;        ///< a move is in progress (possibly held)
-  bool held = false;          ///< stopped on its path (mode switch, heartbeat, fault)
+  bool active = false;  ///< a move is in progress (possibly held)
+  bool held = false;    ///< stopped on its path (mode switch, heartbeat, fault)
   /// Exact executor state: copy it and run motion::predict() to get the future path.
   motion::MoveState state{};
   /// Monitor speed slew + heartbeat scale, stepped before the move each cycle.
@@ -126,47 +116,27 @@ enum class ProgramState : std::uint8_t {
 };
 const char* to_string(ProgramState s) noexcept;
 
-struct StepOutput {
-  std::uint64_t cycle = 0;
-  std::int64_t time_ns = 0;
-  JointArray q_cmd_rad{};   ///< position command to the servo (plant)
-  JointArray q_meas_rad{};  ///< measured joints (with optional vibration noise)
-  JointArray qd_meas_rad_s{};
-  JointArray qd_cmd_rad_s{};         ///< (q_cmd - previous q_cmd) / cycle
-  std::array<Scalar, 3> tool_p_m{};  ///< tool centre point, world
-  std::array<Scalar, 4> tool_quat_wxyz{1, 0, 0, 0};
-  Mode mode = Mode::Auto;
-  bool estop_latched = false;
-  bool moving = false;                   ///< any joint speed above the standstill threshold
-  Scalar monitor_speed_cmd_pct = 100.0;  ///< last accepted PC/operator request
-  Scalar monitor_speed_eff_pct = 100.0;  ///< after heartbeat degradation and ramp
-  Scalar heartbeat_scale = 1.0;          ///< 0..1 factor from the heartbeat curve
-  std::int64_t heartbeat_age_ns = 0;
-  Supervision supervision = Supervision::Off;  ///< the worse of the heartbeat and the echo state
-  std::uint32_t degradations = 0;              ///< times supervision entered Late or Lost
-  /// Controller time since the cycle of the newest state the PC has echoed (from the start
-  /// while none has been echoed); echo_supervision is its state on the echo thresholds.
-  std::int64_t echo_age_ns = 0;
-  Supervision echo_supervision = Supervision::Off;
+/// One cycle's output: the state sample the PC sees (the protocol::RobotState base, filled by
+/// the core but for what the link stamps: seq, publish_time_ns, the heartbeat echo and the cell
+/// identity) and, beside it, what stays in the controller, its tests and the trace.
+struct StepOutput : protocol::RobotState {
+  JointArray qd_cmd_rad_s{};                             ///< (q_cmd - previous q_cmd) / cycle
   Supervision heartbeat_supervision = Supervision::Off;  ///< the heartbeat age alone
   std::uint32_t echo_unknown = 0;      ///< heartbeats echoing a state seq not in the ring (no echo)
   std::uint32_t heartbeat_estops = 0;  ///< accepted heartbeats whose decision wanted the e-stop
   bool estop_from_heartbeat =
-      false;  ///< the EStopHost latch was first set by a heartbeat's decision
-  CurrentMotion motion{};
+      false;                ///< the EStopHost latch was first set by a heartbeat's decision
+  CurrentMotion current{};  ///< the executor behind RobotState::motion
   JogMode jog_mode = JogMode::None;  ///< for the trace only: the watchdog does not read it
-  StopReason stop_reason = StopReason::None;
-  std::uint16_t fault_code = 0;  ///< detail: native obstacle index, joint index, ...
   StopReason last_stop_reason = StopReason::None;  ///< most recent non-None stop_reason (kept)
   std::uint32_t stops = 0;  ///< times stop_reason changed from None to a reason
   ProgramState program_state = ProgramState::None;
   std::uint32_t program_counter = 0;  ///< next program instruction to queue
   bool jog_blocked = false;           ///< jog stopped at a joint limit / IK boundary until release
-  std::uint32_t instructions_done = 0;
-  bool program_idle = true;     ///< queue empty and no move in progress
-  std::uint8_t beep_level = 0;  ///< pendant feedback being shown
-  std::uint16_t message_code = 0;
   FixedVector<Ack, kMaxAcksPerCycle> acks{};
+
+  /// The sample to publish (the link then stamps its own fields).
+  [[nodiscard]] const protocol::RobotState& published() const noexcept { return *this; }
 };
 
 static_assert(std::is_trivially_copyable_v<StepInput>);

@@ -25,7 +25,6 @@ struct DdsHostLinkConfig {
   wire::LinkOptions link{};
   std::uint32_t publish_every_cycles = 2;         ///< RobotState every N cycles (1..100)
   std::int64_t heartbeat_period_ns = 32'000'000;  ///< requested deadline on the heartbeat topic
-  std::uint8_t dof = 7;
   std::array<std::uint8_t, kCellFingerprintBytes> cell_fingerprint{};  ///< copied into every state
   std::array<char, kCellLabelChars> cell_label{};                      ///< copied into every state
   /// The firmware's heartbeat thresholds: the bound watchdog counts as live while its last
@@ -34,6 +33,15 @@ struct DdsHostLinkConfig {
   std::int64_t heartbeat_late_ns = 100'000'000;
   std::int64_t heartbeat_lost_ns = 300'000'000;
 };
+
+/// Why DdsHostLink::create failed (the message names the detail).
+enum class DdsHostLinkError : std::uint8_t {
+  BadConfig = 0,  ///< a field of DdsHostLinkConfig, or the DDS configuration it names
+  Security = 1,   ///< DDS Security could not be set up
+  Dds = 2,        ///< a DDS entity could not be created
+  System = 3,     ///< the writer thread's semaphore could not be made
+};
+[[nodiscard]] const char* to_string(DdsHostLinkError e) noexcept;
 
 /// PC message kinds as the link counts them (firmware::HostMessageKind numbering).
 inline constexpr std::size_t kHostKinds = 5;
@@ -86,7 +94,7 @@ class DdsHostLink final : public HostLink {
  public:
   /// Set-up (allocates, may fail with a message naming the cause). now_ns: link start time
   /// (CLOCK_MONOTONIC), the origin of --link-outage and timeline times.
-  [[nodiscard]] static Result<std::unique_ptr<DdsHostLink>, std::string> create(
+  [[nodiscard]] static Result<std::unique_ptr<DdsHostLink>, Error<DdsHostLinkError>> create(
       const DdsHostLinkConfig& cfg, std::int64_t now_ns);
   ~DdsHostLink() override;
   DdsHostLink(const DdsHostLink&) = delete;

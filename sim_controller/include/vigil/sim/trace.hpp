@@ -13,37 +13,16 @@
 
 #include "vigil/core/result.hpp"
 #include "vigil/firmware/types.hpp"
+#include "vigil/protocol/robot_state.hpp"
 
 namespace vigil::sim {
 
-/// What one trace line holds (a copy of the interesting parts of StepOutput).
+/// What one trace line holds: the cycle's state sample as the firmware publishes it, and the
+/// trace's own columns beside it.
 struct TraceRecord {
-  std::uint64_t cycle = 0;
-  std::int64_t time_ns = 0;
-  std::uint8_t dof = 7;
-  JointArray q_meas_rad{};
-  JointArray q_cmd_rad{};
-  std::array<Scalar, 3> tool_p_m{};
-  std::array<Scalar, 4> tool_quat_wxyz{};
-  firmware::Mode mode = firmware::Mode::Auto;
-  bool estop_latched = false;
-  bool moving = false;
-  Scalar monitor_speed_cmd_pct = 0.0;
-  Scalar monitor_speed_eff_pct = 0.0;
-  Scalar heartbeat_scale = 1.0;
-  std::int64_t heartbeat_age_ns = 0;
-  std::int64_t echo_age_ns = 0;
-  firmware::Supervision echo_supervision = firmware::Supervision::Off;
-  firmware::Supervision supervision = firmware::Supervision::Off;
-  firmware::MoveType motion_type = firmware::MoveType::None;
-  std::uint32_t motion_id = 0;
-  Scalar progress = 0.0;  ///< the move's path parameter 0..1 (CurrentMotion::path_s)
+  protocol::RobotState state{};
+  std::uint8_t dof = 7;  ///< joint columns (the loop's dof, at most kMaxJoints)
   firmware::JogMode jog_mode = firmware::JogMode::None;
-  firmware::StopReason stop_reason = firmware::StopReason::None;
-  std::uint16_t fault_code = 0;
-  std::uint8_t beep_level = 0;
-  std::uint16_t message_code = 0;
-  std::uint32_t instructions_done = 0;
   /// Ground truth (sim::GroundTruth), mm; NaN when the emulator runs without it.
   double true_clearance_mm = std::numeric_limits<double>::quiet_NaN();
 };

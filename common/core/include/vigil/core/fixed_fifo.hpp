@@ -24,6 +24,10 @@ class FixedFifo {
     --n_;
     return true;
   }
+  /// The i-th oldest element (0: the one pop() returns next); precondition i < size().
+  [[nodiscard]] const T& operator[](std::size_t i) const noexcept { return a_[(h_ + i) % N]; }
+  /// Drops every element.
+  void clear() noexcept { h_ = n_ = 0; }
   [[nodiscard]] bool empty() const noexcept { return n_ == 0; }
   [[nodiscard]] std::size_t size() const noexcept { return n_; }
   static constexpr std::size_t capacity() noexcept { return N; }

@@ -24,18 +24,19 @@ const char* to_string(ShapeKind k) noexcept;
 enum class CoreKind : std::uint8_t { Point, Segment, Box, Cylinder, Frustum, Hull };
 
 enum class GeometryError : std::uint8_t {
-  FileNotFound,     ///< mesh file missing or unreadable
-  MeshParse,        ///< malformed STL/OBJ (message names file and line or triangle)
-  MeshEmpty,        ///< no vertices
-  UnknownFormat,    ///< not .stl / .obj
-  HullFailed,       ///< qhull failed (flat or degenerate point set)
-  TooManyVertices,  ///< hull above kMaxHullVertices
-  InvalidShape,     ///< negative or non-finite dimension
-  TooManyBodies,    ///< scene above kMaxBodies
-  TooManyPairs,     ///< scene above kMaxPairs
-  BadLink,          ///< link index out of range
-  UnknownPair,      ///< pair not in the scene
-  BadThresholds,    ///< pair thresholds non-finite or d_low > d_high
+  FileNotFound,          ///< mesh file missing or unreadable
+  MeshParse,             ///< malformed STL/OBJ (message names file and line or triangle)
+  MeshEmpty,             ///< no vertices
+  UnknownFormat,         ///< not .stl / .obj
+  HullFailed,            ///< qhull failed (flat or degenerate point set)
+  TooManyVertices,       ///< hull above kMaxHullVertices
+  InvalidShape,          ///< negative or non-finite dimension
+  TooManyBodies,         ///< scene above kMaxBodies
+  TooManyPairs,          ///< scene above kMaxPairs
+  BadLink,               ///< link index out of range
+  UnknownPair,           ///< pair not in the scene
+  BadThresholds,         ///< pair thresholds non-finite or d_low > d_high
+  StartPoseInCollision,  ///< a pair overlaps at the start pose (check_start_pose)
 };
 const char* to_string(GeometryError e) noexcept;
 

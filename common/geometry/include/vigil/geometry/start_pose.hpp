@@ -10,9 +10,11 @@
 
 namespace vigil::geometry {
 
-/// Empty when no pair of the scene overlaps at q; else why: "probe/tip <-> part/cube overlap
-/// by 3.2 mm" (a failed query counts as an overlap: fail safe). Not real-time (allocates).
-[[nodiscard]] inline std::string start_pose_collision(Scene& scene, const JointArray& q) {
+/// Fine when no pair of the scene overlaps at q; else StartPoseInCollision, the message naming
+/// the pair: "probe/tip <-> part/cube overlap by 3.2 mm" (a failed query counts as an overlap:
+/// fail safe). Not real-time (allocates).
+[[nodiscard]] inline Status<GeometryResultError> check_start_pose(Scene& scene,
+                                                                  const JointArray& q) {
   ClearanceRequest request;
   auto result = std::make_unique<ClearanceResult>();
   scene.clearance(q, request, *result);
@@ -21,8 +23,10 @@ namespace vigil::geometry {
       result->closest_pair >= 0 ? scene.pair_name(result->closest_pair) : "a pair";
   char depth[64];
   std::snprintf(depth, sizeof depth, "%.1f mm", -result->min_distance * 1000.0);
-  return pair + (result->min_distance < 0.0 ? " overlap by " + std::string(depth)
-                                            : " collide (query failed)");
+  return GeometryResultError{
+      GeometryError::StartPoseInCollision,
+      pair + (result->min_distance < 0.0 ? " overlap by " + std::string(depth)
+                                         : " collide (query failed)")};
 }
 
 }  // namespace vigil::geometry

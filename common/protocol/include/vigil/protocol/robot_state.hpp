@@ -1,5 +1,5 @@
-// The controller's state sample: the one definition the firmware publishes
-// (firmware::published_state), the wire carries (topic "vigil_state", common/wire/idl/vigil.idl)
+// The controller's state sample: the one definition the firmware publishes (the base of
+// firmware::StepOutput), the wire carries (topic "vigil_state", common/wire/idl/vigil.idl)
 // and the watchdog reads. Trivially copyable, fixed size: no sample allocates.
 #pragma once
 
@@ -14,17 +14,19 @@
 
 namespace vigil::protocol {
 
-/// The current AUTO motion (from firmware::CurrentMotion).
+/// The current AUTO motion (the executor behind it: firmware::CurrentMotion).
 struct MotionState {
-  Move spec{};
-  JointArray q_start_rad{};
-  JointArray q_dest_rad{};
-  Scalar path_s = 0.0;         ///< path parameter 0..1
-  Scalar path_sd_per_s = 0.0;  ///< d s / d t
-  std::uint32_t queue_length = 0;
-  bool stopping = false;  ///< the current move is in a controlled stop (held)
-  /// The next joint/linear move after the current one (type None: none known); Cartesian
-  /// targets unresolved (the controller resolves them when the move starts).
+  Move spec{};                     ///< as queued (joint targets resolved for Cartesian moves)
+  JointArray q_start_rad{};        ///< joints when the move started
+  JointArray q_dest_rad{};         ///< resolved joint destination
+  Scalar path_s = 0.0;             ///< path parameter 0..1
+  Scalar path_sd_per_s = 0.0;      ///< d s / d t
+  std::uint32_t queue_length = 0;  ///< instructions waiting behind this one
+  bool stopping = false;           ///< the current move is in a controlled stop (held)
+  /// The next joint/linear move after the current one: from the queue or, once it is empty,
+  /// the running (or ready) program, at most kNextMotionLookahead instructions ahead (type
+  /// None: none known). Cartesian targets unresolved (the controller resolves them when the
+  /// move starts, nearest to the joints it then has).
   Move next{};
   Scalar next_delay_s = 0.0;  ///< DELAYs between the current move and `next`
 };
@@ -36,29 +38,29 @@ struct RobotState {
   std::int64_t publish_time_ns = 0;     ///< controller CLOCK_MONOTONIC when written
   std::uint64_t cycle = 0;
   std::uint8_t dof = 7;
-  JointArray q_cmd_rad{};
-  JointArray q_meas_rad{};
+  JointArray q_cmd_rad{};   ///< position command to the servo (plant)
+  JointArray q_meas_rad{};  ///< measured joints (with optional vibration noise)
   JointArray qd_meas_rad_s{};
-  std::array<Scalar, 3> tool_p_m{};
+  std::array<Scalar, 3> tool_p_m{};  ///< tool centre point, world (FK of the measured joints)
   std::array<Scalar, 4> tool_quat_wxyz{1, 0, 0, 0};
   Mode mode = Mode::Auto;
   bool estop_latched = false;
-  bool moving = false;
-  Scalar monitor_speed_cmd_pct = 100.0;
-  Scalar monitor_speed_eff_pct = 100.0;
-  Scalar heartbeat_scale = 1.0;
-  Scalar heartbeat_target = 1.0;  ///< curve value the scale ramps towards
+  bool moving = false;                   ///< a commanded joint speed above the standstill threshold
+  Scalar monitor_speed_cmd_pct = 100.0;  ///< last accepted PC/operator request
+  Scalar monitor_speed_eff_pct = 100.0;  ///< after heartbeat degradation and ramp
+  Scalar heartbeat_scale = 1.0;          ///< 0..1 factor from the heartbeat curve
+  Scalar heartbeat_target = 1.0;         ///< curve value the scale ramps towards
   Scalar monitor_speed_slewed_pct =
       100.0;  ///< slewed monitor speed; eff = slewed * heartbeat_scale
   std::int64_t heartbeat_age_ns = 0;
-  Supervision supervision = Supervision::Off;
-  std::uint32_t degradations = 0;
+  Supervision supervision = Supervision::Off;  ///< the worse of the heartbeat and the echo state
+  std::uint32_t degradations = 0;              ///< times supervision entered Late or Lost
   MotionState motion{};
   StopReason stop_reason = StopReason::None;
-  std::uint16_t fault_code = 0;
+  std::uint16_t fault_code = 0;  ///< detail: native obstacle index, joint index, ...
   std::uint32_t instructions_done = 0;
-  bool program_idle = true;
-  std::uint8_t beep_level = 0;
+  bool program_idle = true;     ///< queue empty and no move in progress
+  std::uint8_t beep_level = 0;  ///< pendant feedback being shown
   std::uint16_t message_code = 0;
   /// Echo of the newest heartbeat the controller has taken (0 = none yet), for the PC's RTT.
   std::uint32_t echo_heartbeat_seq = 0;

@@ -76,6 +76,10 @@ struct TraceRow {
   std::array<std::array<float, 3>, kWatchdogTracePathPoints> path_tool_m{};  ///< world, m
 };
 
+/// Why the watchdog trace (enable_trace) was not written.
+enum class TraceError : std::uint8_t { CannotOpen = 0, WriteFailed = 1 };
+[[nodiscard]] const char* to_string(TraceError e) noexcept;
+
 class PredictiveMonitor final : public Monitor {
  public:
   /// The monitor queries `oracle` (normally a SceneOracle over the cell's Scene, with the
@@ -106,8 +110,8 @@ class PredictiveMonitor final : public Monitor {
   /// them as CSV to `file` at exit (at_exit()). Not real-time (allocates once).
   void enable_trace(const std::filesystem::path& file);
   [[nodiscard]] std::span<const TraceRow> trace_rows() const noexcept { return trace_rows_; }
-  /// Writes the trace CSV; false (and `error`) when the file cannot be written.
-  [[nodiscard]] bool write_trace(std::string& error) const;
+  /// Writes the trace CSV; the error names the file.
+  [[nodiscard]] Status<Error<TraceError>> write_trace() const;
   [[nodiscard]] const Decider& decider() const noexcept { return decider_; }
   [[nodiscard]] const LatencyHistogram& query_time() const noexcept { return query_ns_; }
   [[nodiscard]] const LinkHealth& link_health() const noexcept { return link_health_; }
