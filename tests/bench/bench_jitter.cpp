@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vigil/core/clock.hpp"
 #include "vigil/core/histogram.hpp"
 #include "vigil/rt/realtime.hpp"
 
@@ -56,12 +57,6 @@ std::filesystem::path temp_file(const char* what) {
          ("vigil_jitter_" + std::string(what) + "_" + std::to_string(::getpid()) + ".json");
 }
 
-std::int64_t mono_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
 void put_wake(benchmark::State& state, const vigil::LatencyHistogram& h) {
   state.counters["wake_p50_us"] = static_cast<double>(h.percentile_ns(0.5)) * 1e-3;
   state.counters["wake_p99_us"] = static_cast<double>(h.percentile_ns(0.99)) * 1e-3;
@@ -78,7 +73,7 @@ struct RawLoop {
 
   void run(double seconds) {
     rt = vigil::rt::setup_realtime(kLoopPriority);  // this thread only (and mlockall)
-    const std::int64_t start = mono_ns();
+    const std::int64_t start = vigil::monotonic_ns();
     const auto end = start + static_cast<std::int64_t>(seconds * 1e9);
     std::int64_t deadline = start + kPeriodNs;
     while (deadline <= end) {
@@ -86,7 +81,7 @@ struct RawLoop {
                         static_cast<long>(deadline % 1'000'000'000)};
       while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
       }
-      const std::int64_t woke = mono_ns();
+      const std::int64_t woke = vigil::monotonic_ns();
       wake.record_ns(woke - deadline);
       ++cycles;
       deadline += kPeriodNs;

@@ -4,6 +4,7 @@
 #include "vigil/cell/cell_model.hpp"
 
 #include "vigil/core/data_dir.hpp"
+#include "vigil/core/random.hpp"
 #include "vigil/core/text_file.hpp"
 
 #include <algorithm>
@@ -781,20 +782,18 @@ void derive_arm(const LinkOrder& links, const ArmChain& chain, CellModel& cell) 
       identify_dh(T_base_joint, arm.T_world_base.inverse() * P[static_cast<std::size_t>(flange_i)]);
 }
 
+// Seed of the DH check's draws: fixed, so a cell loads (or fails, naming the same joints) alike
+// every time.
+constexpr std::uint64_t kDhTrialSeed = 1;
+
 // The arm joints of trial `trial` of the DH check: q = 0 first, then seeded draws within the
-// limits (+-180 deg where a limit is infinite).
-ArmJoints dh_trial_joints(const kinematics::ArmKinematics& arm, int trial, std::uint64_t& state) {
-  auto next = [&state]() {
-    state ^= state << 13;
-    state ^= state >> 7;
-    state ^= state << 17;
-    return static_cast<Scalar>(state >> 11) / static_cast<Scalar>(1ull << 53);
-  };
+// limits (+-180 deg where a limit is infinite), from Vigil's one generator.
+ArmJoints dh_trial_joints(const kinematics::ArmKinematics& arm, int trial, SplitMix64& rng) {
   ArmJoints q{};
   for (std::size_t k = 0; k < kArmJoints; ++k) {
     const Scalar lo = std::isfinite(arm.q_min[k]) ? arm.q_min[k] : -kPi;
     const Scalar hi = std::isfinite(arm.q_max[k]) ? arm.q_max[k] : kPi;
-    q[k] = trial == 0 ? 0.0 : lo + (hi - lo) * next();
+    q[k] = trial == 0 ? 0.0 : lo + (hi - lo) * rng.uniform();
   }
   return q;
 }
@@ -805,9 +804,9 @@ Status<Err> check_dh_agrees(const Source& src, const LinkOrder& links, const Arm
   const kinematics::ArmKinematics& arm = cell.arm;
   const auto flange_i =
       static_cast<std::size_t>(lookup(links.index, chain.joints[5]->child_link_name));
-  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  SplitMix64 rng(kDhTrialSeed);
   for (int trial = 0; trial < 12; ++trial) {
-    const ArmJoints q = dh_trial_joints(arm, trial, state);
+    const ArmJoints q = dh_trial_joints(arm, trial, rng);
     JointArray qa{};
     std::copy(q.begin(), q.end(), qa.begin());
     kinematics::LinkPoses P;

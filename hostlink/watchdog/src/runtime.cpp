@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "vigil/cell/fingerprint.hpp"
+#include "vigil/core/clock.hpp"
 #include "vigil/core/histogram.hpp"
 #include "vigil/rt/realtime.hpp"
 #include "vigil/watchdog/action_sender.hpp"
@@ -23,12 +24,6 @@
 
 namespace vigil::watchdog {
 namespace {
-
-std::int64_t mono_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 double us(std::int64_t ns) { return static_cast<double>(ns) / 1000.0; }
 
@@ -428,7 +423,7 @@ void Session::loop(const std::atomic<bool>& stop) {
   while (!stop.load(std::memory_order_relaxed) && now_ < end_ns_) {
     const std::int64_t wake = std::min({l_.next_due_ns(), end_ns_, next_status_});
     l_.wait(wake);
-    now_ = mono_ns();
+    now_ = monotonic_ns();
     wire::RobotState s;
     std::int64_t due_ns = 0;
     while (l_.next_state(now_, s, due_ns)) {
@@ -448,7 +443,7 @@ void Session::loop(const std::atomic<bool>& stop) {
 }
 
 bool Session::take(const wire::RobotState& s, std::int64_t due_ns) {
-  const std::int64_t sample_start = mono_ns();
+  const std::int64_t sample_start = monotonic_ns();
   wake_late_.record_ns(std::max<std::int64_t>(0, sample_start - due_ns));
   if (first_state_ns_ < 0) first_state_ns_ = now_ - t0_;
   if (first_echo_ns_ < 0 && l_.rtt().count() > 0) first_echo_ns_ = now_ - t0_;
@@ -477,7 +472,7 @@ bool Session::take(const wire::RobotState& s, std::int64_t due_ns) {
 void Session::process(const wire::RobotState& s, std::int64_t sample_start) {
   const link::LinkStats st = l_.stats(now_);
   const Actions a = monitor_.on_state(s, st, now_);
-  const std::int64_t done = mono_ns();
+  const std::int64_t done = monotonic_ns();
   ++monitor_calls_;
   note_late(s, a, done);
   if (a.estop) ++monitor_estops_;
@@ -491,10 +486,10 @@ void Session::process(const wire::RobotState& s, std::int64_t sample_start) {
   if (r.feedback) (void)l_.send_feedback(now_, a.beep_level, a.message_code);
   if (r.monitor_speed) (void)l_.send_monitor_speed(now_, a.monitor_speed_pct);
   if (r.estop) (void)l_.send_estop(now_);
-  processing_.record_ns(mono_ns() - sample_start);
+  processing_.record_ns(monotonic_ns() - sample_start);
   // After the decision and its requests: viewers get what the Monitor saw (never blocks).
   if (monitor_.diagnostics(s, a, diag_)) {
-    diag_.publish_time_ns = mono_ns();
+    diag_.publish_time_ns = monotonic_ns();
     l_.publish_diagnostics(diag_);
     monitor_.on_diagnostics(diag_);  // the trace keeps what the viewer drew (replay)
   }
@@ -756,7 +751,7 @@ int run(const RuntimeOptions& opt, Monitor& monitor, const std::atomic<bool>& st
   const bool rt_partial = opt.rt_priority > 0 && !(rt_setup.sched_fifo && rt_setup.memory_locked);
   if (!opt.quiet || rt_partial)
     std::fprintf(stderr, "[vigil-watchdog] %s\n", rt_setup.note.c_str());
-  const std::int64_t t0 = mono_ns();
+  const std::int64_t t0 = monotonic_ns();
   auto created = link::WatchdogLink::create(opt.link, t0);
   if (!created) {
     std::fprintf(stderr, "vigil-watchdog: link: %s\n", created.error().message.c_str());
