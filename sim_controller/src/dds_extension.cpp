@@ -29,12 +29,11 @@ class DdsExtension final : public OptionExtension {
       no_dds_ = true;
       return std::size_t{1};
     }
-    std::string error;
-    const int n = wire::parse_link_option(args, i, options_, error);
-    if (n < 0) return Error<OptionError>{OptionError::BadValue, std::move(error)};
-    if (n > 0) {
+    auto n = wire::parse_link_option(args, i, options_);
+    if (!n) return Error<OptionError>{OptionError::BadValue, n.error().message};
+    if (*n > 0) {
       link_flags_ = true;
-      return static_cast<std::size_t>(n);
+      return *n;
     }
     auto impaired = wire::parse_impairment_option(args, i, plan_);
     if (!impaired) return Error<OptionError>{OptionError::BadValue, impaired.error().message};

@@ -72,15 +72,16 @@ class LinkEndpoints : public ::testing::Test {
   static void parse(const std::vector<std::string>& flags, wire::LinkOptions& o,
                     wire::ImpairmentPlan& plan) {
     for (std::size_t i = 0; i < flags.size();) {
-      std::string err;
-      int n = wire::parse_link_option(flags, i, o, err);
+      auto link = wire::parse_link_option(flags, i, o);
+      ASSERT_TRUE(link.ok()) << link.error().message;
+      std::size_t n = *link;
       if (n == 0) {
         auto imp = wire::parse_impairment_option(flags, i, plan);
         ASSERT_TRUE(imp.ok()) << imp.error().message;
-        n = static_cast<int>(*imp);
+        n = *imp;
       }
-      ASSERT_GT(n, 0) << err << " " << flags[i];
-      i += static_cast<std::size_t>(n);
+      ASSERT_GT(n, 0u) << flags[i];
+      i += n;
     }
   }
 

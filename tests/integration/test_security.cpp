@@ -122,16 +122,26 @@ TEST(SecurityConfig, OptionsParseSecurityAndInsecure) {
   const std::vector<std::string> args = {"--security",  "/etc/vigil",   "--insecure",
                                          "--security=", "--insecure=1", "--security"};
   wire::LinkOptions o;
-  std::string err;
-  EXPECT_EQ(wire::parse_link_option(args, 0, o, err), 2);
+  auto dir = wire::parse_link_option(args, 0, o);
+  ASSERT_TRUE(dir.ok());
+  EXPECT_EQ(*dir, 2u);
   EXPECT_EQ(o.security.dir, "/etc/vigil");
-  EXPECT_EQ(wire::parse_link_option(args, 2, o, err), 1);
+  auto insecure = wire::parse_link_option(args, 2, o);
+  ASSERT_TRUE(insecure.ok());
+  EXPECT_EQ(*insecure, 1u);
   EXPECT_TRUE(o.security.insecure);
-  EXPECT_EQ(wire::parse_link_option(args, 3, o, err), -1);
-  EXPECT_NE(err.find("--security"), std::string::npos);
-  EXPECT_EQ(wire::parse_link_option(args, 4, o, err), -1);
-  EXPECT_NE(err.find("--insecure"), std::string::npos);
-  EXPECT_EQ(wire::parse_link_option(args, 5, o, err), -1) << "missing value";
+  auto empty = wire::parse_link_option(args, 3, o);
+  ASSERT_FALSE(empty.ok());
+  EXPECT_EQ(empty.error().code, wire::LinkOptionError::BadValue);
+  EXPECT_EQ(empty.error().message, "--security: empty folder name");
+  auto valued = wire::parse_link_option(args, 4, o);
+  ASSERT_FALSE(valued.ok());
+  EXPECT_EQ(valued.error().code, wire::LinkOptionError::UnexpectedValue);
+  EXPECT_EQ(valued.error().message, "--insecure takes no value");
+  auto missing = wire::parse_link_option(args, 5, o);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().code, wire::LinkOptionError::MissingValue);
+  EXPECT_EQ(missing.error().message, "--security: missing value");
 }
 
 TEST(SecurityConfig, ScenarioRunnerPassesSecurityToBothProcesses) {

@@ -5,10 +5,14 @@
 
 namespace vigil::wire {
 
-int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOptions& o,
-                      std::string& error) {
+namespace {
+using Err = Error<LinkOptionError>;
+}  // namespace
+
+Result<std::size_t, Err> parse_link_option(std::span<const std::string> args, std::size_t i,
+                                           LinkOptions& o) {
   const std::string& a = args[i];
-  if (a.rfind("--", 0) != 0) return 0;
+  if (a.rfind("--", 0) != 0) return std::size_t{0};
   std::string name = a.substr(2);
   std::string value;
   bool inline_value = false;
@@ -19,26 +23,24 @@ int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOpti
   }
   if (name == "insecure") {
     if (inline_value) {
-      error = "--insecure takes no value";
-      return -1;
+      return Err{LinkOptionError::UnexpectedValue, "--insecure takes no value"};
     }
     o.security.insecure = true;
-    return 1;
+    return std::size_t{1};
   }
-  if (name != "domain" && name != "dds-config" && name != "security") return 0;
+  if (name != "domain" && name != "dds-config" && name != "security") return std::size_t{0};
   if (!inline_value) {
     if (i + 1 >= args.size()) {
-      error = "--" + name + ": missing value";
-      return -1;
+      return Err{LinkOptionError::MissingValue, "--" + name + ": missing value"};
     }
     value = args[i + 1];
   }
-  const int used = inline_value ? 1 : 2;
+  const std::size_t used = inline_value ? 1 : 2;
   if (name == "domain") {
     const auto d = parse_int<std::uint32_t>(value, 0, 230);
     if (!d) {
-      error = describe_number_error("--domain", value, d.error(), "a DDS domain id in 0..230");
-      return -1;
+      return Err{LinkOptionError::BadValue,
+                 describe_number_error("--domain", value, d.error(), "a DDS domain id in 0..230")};
     }
     o.domain_id = *d;
     o.domain_set = true;
@@ -46,15 +48,13 @@ int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOpti
   }
   if (name == "dds-config") {
     if (value.empty()) {
-      error = "--dds-config: empty file name";
-      return -1;
+      return Err{LinkOptionError::BadValue, "--dds-config: empty file name"};
     }
     o.dds_config = value;
     return used;
   }
   if (value.empty()) {
-    error = "--security: empty folder name";
-    return -1;
+    return Err{LinkOptionError::BadValue, "--security: empty folder name"};
   }
   o.security.dir = value;
   return used;

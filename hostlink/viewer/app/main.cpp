@@ -110,14 +110,13 @@ std::optional<int> parse_options(const std::vector<std::string>& args, ViewOptio
                    a.c_str());
       return 2;
     }
-    std::string err;
-    const int used = vigil::wire::parse_link_option(args, i, o.link, err);
-    if (used < 0) {
-      std::fprintf(stderr, "vigil-view: %s\n", err.c_str());
+    auto used = vigil::wire::parse_link_option(args, i, o.link);
+    if (!used) {
+      std::fprintf(stderr, "vigil-view: %s\n", used.error().message.c_str());
       return 2;
     }
-    if (used > 0) {
-      i += static_cast<std::size_t>(used) - 1;
+    if (*used > 0) {
+      i += *used - 1;
       continue;
     }
     if (a != "--port" && a != "--bind" && a != "--cell" && a != "--web" && a != "--replay" &&

@@ -107,12 +107,12 @@ bool file_value(std::span<const std::string> args, std::size_t& i, bool allow_em
 /// link impairment is the harness build's (docs/link.md, "Link impairment").
 int link_or_extension_option(std::span<const std::string> args, std::size_t i, RuntimeOptions& opt,
                              std::span<RuntimeExtension* const> extensions) {
-  std::string err;
-  const int used = wire::parse_link_option(args, i, opt.link.link, err);
-  if (used != 0) {
-    if (used < 0) std::fprintf(stderr, "vigil-watchdog: %s\n", err.c_str());
-    return used;
+  auto used = wire::parse_link_option(args, i, opt.link.link);
+  if (!used) {
+    std::fprintf(stderr, "vigil-watchdog: %s\n", used.error().message.c_str());
+    return -1;
   }
+  if (*used > 0) return static_cast<int>(*used);
   for (RuntimeExtension* e : extensions) {
     auto n = e->parse(args, i);
     if (!n) {

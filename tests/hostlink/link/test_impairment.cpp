@@ -306,18 +306,23 @@ TEST(LinkOptions, ParsesDomainAndConfigAndLeavesTheLinkFlagsToTheHarness) {
                                          "--link-delay-ms", "rx:30", "--link-outage=2:0.5",
                                          "--other"};
   LinkOptions o;
-  std::string err;
-  EXPECT_EQ(parse_link_option(args, 0, o, err), 2);
-  EXPECT_EQ(parse_link_option(args, 2, o, err), 1);
-  EXPECT_EQ(parse_link_option(args, 3, o, err), 0) << "--link-* is not the product's";
-  EXPECT_EQ(parse_link_option(args, 5, o, err), 0);
-  EXPECT_EQ(parse_link_option(args, 6, o, err), 0);
+  const auto used = [&](std::size_t i) {
+    auto n = parse_link_option(args, i, o);
+    return n.ok() ? static_cast<int>(*n) : -1;
+  };
+  EXPECT_EQ(used(0), 2);
+  EXPECT_EQ(used(2), 1);
+  EXPECT_EQ(used(3), 0) << "--link-* is not the product's";
+  EXPECT_EQ(used(5), 0);
+  EXPECT_EQ(used(6), 0);
   EXPECT_EQ(o.domain_id, 17u);
   EXPECT_EQ(o.dds_config, "x.xml");
 
   const std::vector<std::string> bad = {"--domain", "231"};
-  EXPECT_EQ(parse_link_option(bad, 0, o, err), -1);
-  EXPECT_NE(err.find("0..230"), std::string::npos);
+  auto out_of_range = parse_link_option(bad, 0, o);
+  ASSERT_FALSE(out_of_range.ok());
+  EXPECT_EQ(out_of_range.error().code, LinkOptionError::BadValue);
+  EXPECT_NE(out_of_range.error().message.find("0..230"), std::string::npos);
   EXPECT_EQ(link_options_help().find("--link-"), std::string::npos);
 }
 

@@ -8,6 +8,7 @@
 #include <span>
 #include <string>
 
+#include "vigil/core/result.hpp"
 #include "vigil/wire/security.hpp"
 
 namespace vigil::wire {
@@ -19,10 +20,17 @@ struct LinkOptions {
   SecurityOptions security{};  ///< --security DIR, --insecure (docs/security.md)
 };
 
-/// Tries args[i] ("--flag VALUE" or "--flag=VALUE"). Returns how many arguments it consumed
-/// (0: not a link option), or -1 with `error` naming the option.
-int parse_link_option(std::span<const std::string> args, std::size_t i, LinkOptions& options,
-                      std::string& error);
+/// Why a link option was refused.
+enum class LinkOptionError {
+  MissingValue,     ///< "--flag" last, without its value
+  UnexpectedValue,  ///< "--insecure=..."
+  BadValue,         ///< a domain id out of 0..230, an empty file or folder name
+};
+
+/// Tries args[i] ("--flag VALUE" or "--flag=VALUE"). How many arguments it consumed (0: not a
+/// link option); the error names the option.
+[[nodiscard]] Result<std::size_t, Error<LinkOptionError>> parse_link_option(
+    std::span<const std::string> args, std::size_t i, LinkOptions& options);
 /// Help lines for these options.
 std::string link_options_help();
 
