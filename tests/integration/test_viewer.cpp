@@ -303,9 +303,12 @@ TEST(Viewer, ReplayRootListsAndPlaysEveryRun) {
   EXPECT_NE(list.find("<a href=\"/?run=scan.full/with\">scan.full/with</a>"), std::string::npos)
       << list;
   EXPECT_EQ(list.find("plots"), std::string::npos) << list;
-  EXPECT_EQ(http_get(port, "/api/state?run=nope/with").substr(0, 4), "404\n");
+  const std::string unknown = http_get(port, "/api/state?run=nope/with");
+  EXPECT_EQ(unknown.substr(0, 4), "404\n");
+  EXPECT_NE(unknown.find("no run 'nope/with' in "), std::string::npos) << unknown;
   EXPECT_EQ(http_get(port, "/api/state?run=../../etc").substr(0, 4), "404\n");
-  EXPECT_EQ(http_get(port, "/api/state").substr(0, 4), "404\n") << "a run must be named";
+  const std::string unnamed = http_get(port, "/api/state");
+  EXPECT_EQ(unnamed, "404\nname a run: /?run=NAME (GET / lists them)\n") << "a run must be named";
   const std::string cell = http_get(port, "/api/cell?run=jog%20probe/with");
   ASSERT_EQ(cell.substr(0, 4), "200\n");
   const auto cell_json = nlohmann::json::parse(cell.substr(4));

@@ -18,6 +18,10 @@ const char* to_string(ViewerError e) noexcept {
       return "security";
     case ViewerError::Io:
       return "io";
+    case ViewerError::NotFound:
+      return "not_found";
+    case ViewerError::Busy:
+      return "busy";
   }
   return "invalid";
 }

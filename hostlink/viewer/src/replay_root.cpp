@@ -63,37 +63,34 @@ class ReplayRoot final : public Catalog {
     return {};
   }
 
-  Feed* feed(const std::string& run, std::string& error) override {
+  Result<Feed*, Error<ViewerError>> feed(const std::string& run) override {
     if (run.empty()) {
-      error = "name a run: /?run=NAME (GET / lists them)";
-      return nullptr;
+      return Error<ViewerError>{ViewerError::BadInput, "name a run: /?run=NAME (GET / lists them)"};
     }
     for (LoadedRun& r : loaded_) {
       if (r.name == run) return r.feed.get();
     }
     if (!std::binary_search(runs_.begin(), runs_.end(), run)) {
-      error = "no run '" + run.substr(0, 200) + "' in " + root_.string() + " (GET / lists them)";
-      return nullptr;
+      return Error<ViewerError>{ViewerError::NotFound, "no run '" + run.substr(0, 200) + "' in " +
+                                                           root_.string() + " (GET / lists them)"};
     }
     if (loaded_.size() >= kViewerMaxOpenRuns) {
       // Unload the oldest run nobody watches.
       const auto idle = std::find_if(loaded_.begin(), loaded_.end(),
                                      [](const LoadedRun& r) { return r.clients == 0; });
       if (idle == loaded_.end()) {
-        error = "already " + std::to_string(kViewerMaxOpenRuns) +
-                " runs watched at once (kViewerMaxOpenRuns)";
-        return nullptr;
+        return Error<ViewerError>{ViewerError::Busy,
+                                  "already " + std::to_string(kViewerMaxOpenRuns) +
+                                      " runs watched at once (kViewerMaxOpenRuns)"};
       }
       loaded_.erase(idle);
     }
     const fs::path dir = root_ / run;
-    LoadedCell* cell = cell_for(dir, error);
-    if (cell == nullptr) return nullptr;
+    auto found = cell_for(dir);
+    if (!found) return found.error();
+    LoadedCell* cell = *found;
     auto f = make_replay_feed(dir, cell->model);
-    if (!f) {
-      error = run + ": " + f.error().message;
-      return nullptr;
-    }
+    if (!f) return Error<ViewerError>{f.error().code, run + ": " + f.error().message};
     std::fprintf(stderr, "[vigil-view] replay of %s, cell %s\n", dir.string().c_str(),
                  cell->dir.string().c_str());
     loaded_.push_back(LoadedRun{run, cell, std::move(*f), 0});
@@ -142,7 +139,7 @@ class ReplayRoot final : public Catalog {
 
   /// The run's cell (--cell, else controller.json's cell_dir, else the reference cell), loaded
   /// once.
-  LoadedCell* cell_for(const fs::path& run_dir, std::string& error) {
+  Result<LoadedCell*, Error<ViewerError>> cell_for(const fs::path& run_dir) {
     fs::path dir = cell_dir_;
     std::error_code ec;
     if (dir.empty()) {
@@ -169,8 +166,8 @@ class ReplayRoot final : public Catalog {
     }
     auto model = cell::load_cell(key);
     if (!model) {
-      error = "cell " + key.string() + ": " + model.error().message;
-      return nullptr;
+      return Error<ViewerError>{ViewerError::BadInput,
+                                "cell " + key.string() + ": " + model.error().message};
     }
     cells_.push_back(LoadedCell{key, std::move(*model), "",
                                 "/cell/" + std::to_string(cells_made_++) + "/mesh/"});

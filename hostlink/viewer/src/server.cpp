@@ -210,10 +210,12 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     const std::string run = query_value(query, "run");
     // The feed a request names: ?run=NAME in a replay root, the only one otherwise.
     const auto named_feed = [&]() -> Feed* {
-      std::string why;
-      Feed* f = hub_.catalog.feed(run, why);
-      if (f == nullptr) reply_error(http::status::not_found, why, req.version(), req.keep_alive());
-      return f;
+      auto f = hub_.catalog.feed(run);
+      if (!f) {
+        reply_error(http::status::not_found, f.error().message, req.version(), req.keep_alive());
+        return nullptr;
+      }
+      return *f;
     };
     if (path == "/ws") {
       if (!websocket::is_upgrade(req))
@@ -315,10 +317,11 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
 }  // namespace
 
-Feed* SingleCatalog::feed(const std::string& run, std::string& error) {
+Result<Feed*, Error<ViewerError>> SingleCatalog::feed(const std::string& run) {
   if (run.empty()) return &feed_;
-  error = "?run=: this viewer plays one source (run folders are named in --replay-root mode)";
-  return nullptr;
+  return Error<ViewerError>{
+      ViewerError::NotFound,
+      "?run=: this viewer plays one source (run folders are named in --replay-root mode)"};
 }
 
 const std::filesystem::path* SingleCatalog::file(const std::string& url) const {

@@ -17,7 +17,15 @@
 
 namespace vigil::viewer {
 
-enum class ViewerError : std::uint8_t { BadInput = 0, Dds = 1, Security = 2, Io = 3 };
+/// NotFound: a run the catalog does not hold; Busy: every open run is watched.
+enum class ViewerError : std::uint8_t {
+  BadInput = 0,
+  Dds = 1,
+  Security = 2,
+  Io = 3,
+  NotFound = 4,
+  Busy = 5
+};
 const char* to_string(ViewerError e) noexcept;
 
 class Feed {

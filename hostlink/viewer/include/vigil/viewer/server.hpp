@@ -36,8 +36,8 @@ struct ServedFiles {
 class Catalog {
  public:
   virtual ~Catalog() = default;
-  /// The feed of `run` ("": the default one); nullptr and `error` when there is none.
-  [[nodiscard]] virtual Feed* feed(const std::string& run, std::string& error) = 0;
+  /// The feed of `run` ("": the default one), never nullptr; the error says why there is none.
+  [[nodiscard]] virtual Result<Feed*, Error<ViewerError>> feed(const std::string& run) = 0;
   /// The cell JSON (/api/cell) of a feed this catalog returned.
   [[nodiscard]] virtual const std::string& cell_json(const Feed& feed) const = 0;
   /// The file a URL path names (the page's files, the cells' meshes), nullptr when none.
@@ -56,7 +56,7 @@ class Catalog {
 class SingleCatalog final : public Catalog {
  public:
   SingleCatalog(Feed& feed, const ServedFiles& files) : feed_(feed), files_(files) {}
-  [[nodiscard]] Feed* feed(const std::string& run, std::string& error) override;
+  [[nodiscard]] Result<Feed*, Error<ViewerError>> feed(const std::string& run) override;
   [[nodiscard]] const std::string& cell_json(const Feed&) const override {
     return files_.cell_json;
   }
