@@ -84,13 +84,13 @@ struct Options {
        fail_below = false;  ///< json: JSON on stdout instead of text
 };
 
-/// x,y,z (m) and roll,pitch,yaw (deg) of --pose-a/--pose-b; an empty string when it is
-/// valid, else the reason, naming the option and the limit.
-std::string parse_pose(const std::string& option, const std::string& text, Iso3& T) {
+/// x,y,z (m) and roll,pitch,yaw (deg) of --pose-a/--pose-b; the BadOption error names the option
+/// and the limit.
+Result<Iso3, StepError> parse_pose(const std::string& option, const std::string& text) {
   double v[6];
   std::size_t n = 0;
   if (!parse_list(text, 6, v, n))
-    return option + " '" + text + "': expected 6 numbers x,y,z,roll,pitch,yaw";
+    return bad_option(option + " '" + text + "': expected 6 numbers x,y,z,roll,pitch,yaw");
   static constexpr const char* kNames[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
   for (std::size_t i = 0; i < 6; ++i) {
     const bool angle = i >= 3;
@@ -100,28 +100,30 @@ std::string parse_pose(const std::string& option, const std::string& text, Iso3&
       std::snprintf(buf, sizeof buf, "%s: %s = %g %s is beyond %s = %g %s", option.c_str(),
                     kNames[i], v[i], angle ? "deg" : "m",
                     angle ? "kMaxAngleDeg" : "kMaxCoordinateM", limit, angle ? "deg" : "m");
-      return buf;
+      return bad_option(buf);
     }
   }
-  T = Iso3::Identity();
+  Iso3 T = Iso3::Identity();
   T.translation() = Vec3(v[0], v[1], v[2]);
   T.linear() = (Eigen::AngleAxisd(deg2rad(v[5]), Vec3::UnitZ()) *
                 Eigen::AngleAxisd(deg2rad(v[4]), Vec3::UnitY()) *
                 Eigen::AngleAxisd(deg2rad(v[3]), Vec3::UnitX()))
                    .toRotationMatrix();
-  return "";
+  return T;
 }
 
 int run_meshes(const Options& o) {
   if (o.mesh_a.empty() || o.mesh_b.empty()) return usage_error("--mesh-a and --mesh-b go together");
   Iso3 Ta = Iso3::Identity(), Tb = Iso3::Identity();
   if (!o.pose_a.empty()) {
-    if (const std::string why = parse_pose("--pose-a", o.pose_a, Ta); !why.empty())
-      return usage_error(why);
+    auto pose = parse_pose("--pose-a", o.pose_a);
+    if (!pose) return usage_error(pose.error().message);
+    Ta = *pose;
   }
   if (!o.pose_b.empty()) {
-    if (const std::string why = parse_pose("--pose-b", o.pose_b, Tb); !why.empty())
-      return usage_error(why);
+    auto pose = parse_pose("--pose-b", o.pose_b);
+    if (!pose) return usage_error(pose.error().message);
+    Tb = *pose;
   }
   auto a = ConvexShape::from_mesh_file(o.mesh_a, Vec3::Constant(o.scale_a), o.margin_m);
   if (!a) return fail(a.error().message);
