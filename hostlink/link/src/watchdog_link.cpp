@@ -209,8 +209,8 @@ struct WatchdogLink::Impl {
   Status<Error<LinkError>> create_topics();
   Status<Error<LinkError>> create_state_reader();
   Status<Error<LinkError>> create_endpoints(std::int64_t heartbeat_period_ns);
-  /// Empty: the writer exists; else why the watchdog runs without diagnostics.
-  std::string create_diagnostics_writer();
+  /// The viewers' writer; the error says why the watchdog runs without diagnostics.
+  Status<Error<LinkError>> create_diagnostics_writer();
 };
 
 namespace {
@@ -293,15 +293,15 @@ Status<Error<LinkError>> WatchdogLink::Impl::create_endpoints(std::int64_t heart
   return st;
 }
 
-std::string WatchdogLink::Impl::create_diagnostics_writer() {
+Status<Error<LinkError>> WatchdogLink::Impl::create_diagnostics_writer() {
   // The viewers' topic is never a reason not to guard: a permissions document made before it
   // existed refuses the writer, and the watchdog then runs without diagnostics (said at start).
   auto t = wire::Topic::create(participant, &vigil_wire_Diagnostics_desc, wire::kDiagnosticsTopic);
-  if (!t) return t.error().message;
+  if (!t) return dds_fail(t.error());
   diagnostics_topic = std::move(*t);
   auto w =
       wire::Writer<vigil_wire_Diagnostics>::create(participant, diagnostics_topic, kDiagnosticsQos);
-  if (!w) return w.error().message;
+  if (!w) return dds_fail(w.error());
   diagnostics_writer = std::move(*w);
   return {};
 }
@@ -330,7 +330,7 @@ Result<std::unique_ptr<WatchdogLink>, Error<LinkError>> WatchdogLink::create(
   if (auto st = m.create_topics(); !st) return st.error();
   if (auto st = m.create_state_reader(); !st) return st.error();
   if (auto st = m.create_endpoints(cfg.heartbeat_period_ns); !st) return st.error();
-  self->diagnostics_error_ = m.create_diagnostics_writer();
+  if (auto st = m.create_diagnostics_writer(); !st) self->diagnostics_error_ = st.error().message;
 
   m.rx.install(cfg.faults[wire::Direction::Rx], now_ns);
   m.tx.install(cfg.faults[wire::Direction::Tx], now_ns);
