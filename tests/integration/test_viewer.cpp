@@ -268,6 +268,10 @@ TEST(Viewer, ReplayPlaysPausesAndSeeks) {
   // A bad command is answered, never crashes the server.
   b.eval("window.vigil.command({cmd: 'warp'})");
   ASSERT_TRUE(b.wait_for("window.vigil.lastError.includes('unknown command')", 5));
+  b.eval("window.vigil.command({cmd: 'seek'})");
+  ASSERT_TRUE(
+      b.wait_for("window.vigil.lastError === 'seek: t_s (a number of seconds) is missing'", 5))
+      << b.eval("window.vigil.lastError");
   b.eval("window.vigil.command({cmd: 'play'})");
   ASSERT_TRUE(b.wait_for("window.vigil.time_s > 2.3", 20));
   expect_not_blank(b, dir / "replay.png");

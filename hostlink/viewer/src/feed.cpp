@@ -105,8 +105,8 @@ class LiveFeed final : public Feed {
   }
 
   [[nodiscard]] std::string latest() const override { return latest_; }
-  std::string command(const nlohmann::json&, std::int64_t) override {
-    return "the live view takes no commands";
+  Status<Error<ViewerError>> command(const nlohmann::json&, std::int64_t) override {
+    return Error<ViewerError>{ViewerError::BadInput, "the live view takes no commands"};
   }
   [[nodiscard]] nlohmann::json status() const override {
     return {{"source", "live"},

@@ -161,9 +161,9 @@ class ReplayFeed final : public Feed {
 
   [[nodiscard]] std::string latest() const override { return latest_; }
 
-  std::string command(const nlohmann::json& cmd, std::int64_t) override {
+  Status<Error<ViewerError>> command(const nlohmann::json& cmd, std::int64_t) override {
     if (!cmd.is_object() || !cmd.contains("cmd") || !cmd["cmd"].is_string()) {
-      return "a command is {\"cmd\": \"play\" | \"pause\" | \"seek\" | \"speed\", ...}";
+      return bad("a command is {\"cmd\": \"play\" | \"pause\" | \"seek\" | \"speed\", ...}");
     }
     const std::string c = cmd["cmd"].get<std::string>();
     if (c == "play") {
@@ -176,23 +176,23 @@ class ReplayFeed final : public Feed {
     } else if (c == "seek") {
       if (!cmd.contains("t_s") || !cmd["t_s"].is_number() ||
           !std::isfinite(cmd["t_s"].get<double>())) {
-        return "seek: t_s (a number of seconds) is missing";
+        return bad("seek: t_s (a number of seconds) is missing");
       }
       t_ = std::clamp(cmd["t_s"].get<double>(), times_.front(), times_.back());
     } else if (c == "speed") {
       if (!cmd.contains("x") || !cmd["x"].is_number() ||
           !(cmd["x"].get<double>() >= 0.05 && cmd["x"].get<double>() <= 20.0)) {
-        return "speed: x must be a number in [0.05, 20]";
+        return bad("speed: x must be a number in [0.05, 20]");
       }
       speed_ = cmd["x"].get<double>();
     } else {
-      return "unknown command '" + c + "' (play, pause, seek, speed)";
+      return bad("unknown command '" + c + "' (play, pause, seek, speed)");
     }
     // The next poll sends the shown state again, with the new position, playing flag and speed,
     // even where the shown row is unchanged (a pause): the page learns at once that it took.
     shown_ = SIZE_MAX;
     force_ = true;
-    return "";
+    return {};
   }
 
   [[nodiscard]] nlohmann::json status() const override {

@@ -147,7 +147,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       const std::string text = beast::buffers_to_string(self->in_.data());
       self->in_.consume(self->in_.size());
       const nlohmann::json cmd = nlohmann::json::parse(text, nullptr, false);
-      std::string err = cmd.is_discarded() ? "not JSON" : self->feed_.command(cmd, mono_ns());
+      std::string err = "not JSON";
+      if (!cmd.is_discarded()) {
+        const auto st = self->feed_.command(cmd, mono_ns());
+        err = st ? "" : st.error().message;
+      }
       if (!err.empty()) {
         self->send(std::make_shared<const std::string>(
             nlohmann::json{{"type", "error"}, {"error", err}}.dump()));

@@ -35,8 +35,8 @@ class Feed {
   virtual void poll(std::int64_t now_ns, std::vector<std::string>& out) = 0;
   /// The latest sample as /api/state returns it (`{"have_state": false}` before the first).
   [[nodiscard]] virtual std::string latest() const = 0;
-  /// A control message from a page; returns "" when done, else why not (sent back to the page).
-  virtual std::string command(const nlohmann::json& cmd, std::int64_t now_ns) = 0;
+  /// A control message from a page; the BadInput error says why not (sent back to the page).
+  virtual Status<Error<ViewerError>> command(const nlohmann::json& cmd, std::int64_t now_ns) = 0;
   /// A WebSocket client has connected (replay: the first one starts the clock).
   virtual void on_client() {}
   /// /api/status: source, counters, replay position.
