@@ -18,6 +18,10 @@ const char* to_string(ViewerError e) noexcept {
       return "security";
     case ViewerError::Io:
       return "io";
+    case ViewerError::NotFound:
+      return "not_found";
+    case ViewerError::Busy:
+      return "busy";
   }
   return "invalid";
 }
@@ -101,8 +105,8 @@ class LiveFeed final : public Feed {
   }
 
   [[nodiscard]] std::string latest() const override { return latest_; }
-  std::string command(const nlohmann::json&, std::int64_t) override {
-    return "the live view takes no commands";
+  Status<Error<ViewerError>> command(const nlohmann::json&, std::int64_t) override {
+    return Error<ViewerError>{ViewerError::BadInput, "the live view takes no commands"};
   }
   [[nodiscard]] nlohmann::json status() const override {
     return {{"source", "live"},

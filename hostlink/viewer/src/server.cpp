@@ -147,7 +147,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       const std::string text = beast::buffers_to_string(self->in_.data());
       self->in_.consume(self->in_.size());
       const nlohmann::json cmd = nlohmann::json::parse(text, nullptr, false);
-      std::string err = cmd.is_discarded() ? "not JSON" : self->feed_.command(cmd, mono_ns());
+      std::string err = "not JSON";
+      if (!cmd.is_discarded()) {
+        const auto st = self->feed_.command(cmd, mono_ns());
+        err = st ? "" : st.error().message;
+      }
       if (!err.empty()) {
         self->send(std::make_shared<const std::string>(
             nlohmann::json{{"type", "error"}, {"error", err}}.dump()));
@@ -210,10 +214,12 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     const std::string run = query_value(query, "run");
     // The feed a request names: ?run=NAME in a replay root, the only one otherwise.
     const auto named_feed = [&]() -> Feed* {
-      std::string why;
-      Feed* f = hub_.catalog.feed(run, why);
-      if (f == nullptr) reply_error(http::status::not_found, why, req.version(), req.keep_alive());
-      return f;
+      auto f = hub_.catalog.feed(run);
+      if (!f) {
+        reply_error(http::status::not_found, f.error().message, req.version(), req.keep_alive());
+        return nullptr;
+      }
+      return *f;
     };
     if (path == "/ws") {
       if (!websocket::is_upgrade(req))
@@ -315,10 +321,11 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
 }  // namespace
 
-Feed* SingleCatalog::feed(const std::string& run, std::string& error) {
+Result<Feed*, Error<ViewerError>> SingleCatalog::feed(const std::string& run) {
   if (run.empty()) return &feed_;
-  error = "?run=: this viewer plays one source (run folders are named in --replay-root mode)";
-  return nullptr;
+  return Error<ViewerError>{
+      ViewerError::NotFound,
+      "?run=: this viewer plays one source (run folders are named in --replay-root mode)"};
 }
 
 const std::filesystem::path* SingleCatalog::file(const std::string& url) const {
