@@ -854,13 +854,9 @@ std::string guid_text(const std::array<std::uint8_t, 16>& g) {
 std::string link_report_json(const DdsHostLink& link) {
   const DdsLinkCounters c = link.counters();
   const auto imp = [](const wire::FaultStats& x) {
-    return nlohmann::json{{"offered", x.offered},
-                          {"delivered", x.delivered},
-                          {"lost", x.lost},
-                          {"outage_dropped", x.outage_dropped},
-                          {"duplicated", x.duplicated},
-                          {"reordered", x.reordered},
-                          {"overflow", x.overflow}};
+    nlohmann::json j = nlohmann::json::object();
+    wire::for_each_counter(x, [&](const char* name, std::uint64_t v) { j[name] = v; });
+    return j;
   };
   const DdsHostLinkConfig& cfg = link.config();
   nlohmann::json j;

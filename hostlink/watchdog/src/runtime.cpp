@@ -280,13 +280,9 @@ std::string by_cause(const std::array<std::uint64_t, kCauseCount>& c) {
 }
 
 nlohmann::json impairment_json(const wire::FaultStats& x) {
-  return nlohmann::json{{"offered", x.offered},
-                        {"delivered", x.delivered},
-                        {"lost", x.lost},
-                        {"outage_dropped", x.outage_dropped},
-                        {"duplicated", x.duplicated},
-                        {"reordered", x.reordered},
-                        {"overflow", x.overflow}};
+  nlohmann::json j = nlohmann::json::object();
+  wire::for_each_counter(x, [&](const char* name, std::uint64_t v) { j[name] = v; });
+  return j;
 }
 
 nlohmann::json causes_json(const std::array<std::uint64_t, kCauseCount>& c) {

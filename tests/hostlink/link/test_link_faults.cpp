@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "vigil/harness/alloc_counter.hpp"
@@ -207,4 +209,23 @@ TEST(LinkFaults, EmptyIsTheProductsNone) {
   EXPECT_EQ(rx_only[Direction::Rx], &m);
   EXPECT_STREQ(to_string(Direction::Tx), "tx");
   EXPECT_STREQ(to_string(Direction::Rx), "rx");
+}
+
+TEST(LinkFaults, EveryCounterHasOneReportName) {
+  wire::FaultStats s;
+  s.offered = 1;
+  s.delivered = 2;
+  s.lost = 3;
+  s.outage_dropped = 4;
+  s.duplicated = 5;
+  s.reordered = 6;
+  s.overflow = 7;
+  std::vector<std::pair<std::string, std::uint64_t>> seen;
+  wire::for_each_counter(s, [&](const char* name, std::uint64_t v) { seen.emplace_back(name, v); });
+  const std::vector<std::pair<std::string, std::uint64_t>> want = {
+      {"offered", 1},    {"delivered", 2}, {"lost", 3},    {"outage_dropped", 4},
+      {"duplicated", 5}, {"reordered", 6}, {"overflow", 7}};
+  EXPECT_EQ(seen, want);
+  // Every field of the struct is named (a new counter must be added to the list).
+  static_assert(sizeof(wire::FaultStats) == 7 * sizeof(std::uint64_t));
 }

@@ -30,6 +30,19 @@ struct FaultStats {
   std::uint64_t overflow = 0;  ///< queue full: dropped
 };
 
+/// Calls f(name, value) for each counter of s, in report order: the one list of the counters'
+/// names in the watchdog's and the controller's reports (docs/reports/).
+template <typename F>
+void for_each_counter(const FaultStats& s, F&& f) {
+  f("offered", s.offered);
+  f("delivered", s.delivered);
+  f("lost", s.lost);
+  f("outage_dropped", s.outage_dropped);
+  f("duplicated", s.duplicated);
+  f("reordered", s.reordered);
+  f("overflow", s.overflow);
+}
+
 /// What happens to one packet offered to a channel: how many copies cross, and when.
 struct Fate {
   enum class Drop : std::uint8_t { None = 0, Lost = 1, Outage = 2 };
