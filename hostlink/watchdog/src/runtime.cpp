@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cerrno>
 #include <cinttypes>
 #include <cmath>
@@ -11,7 +12,10 @@
 #include <ctime>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <semaphore.h>
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +25,7 @@
 #include "vigil/rt/realtime.hpp"
 #include "vigil/watchdog/action_sender.hpp"
 #include "vigil/watchdog/service_notify.hpp"
+#include "vigil/wire/spsc_ring.hpp"
 
 namespace vigil::watchdog {
 namespace {
@@ -37,6 +42,12 @@ double mm(Scalar m) { return std::isfinite(m) ? 1e3 * m : std::nan(""); }
 
 /// Event lines (one per decision change), to stderr whatever --quiet says, and to the events
 /// file. Also keeps the stops and slow-downs for the report (reserved once, bounded).
+///
+/// The loop never writes them itself: a line goes into a fixed ring and a writer thread (default
+/// scheduler) puts it on stderr and in the file. A write can block for tens of milliseconds (a
+/// busy disk, a full pipe), and on the loop thread that would hold the next heartbeat back: the
+/// controller would see a late heartbeat and slow down for nothing. A line that finds the ring
+/// full is counted (lines_dropped), never waited for.
 class EventLog {
  public:
   struct Kept {
@@ -46,7 +57,15 @@ class EventLog {
     double time_s = 0.0, now_mm = 0.0, predicted_mm = 0.0, d_low_mm = 0.0, horizon_s = 0.0;
   };
 
-  explicit EventLog(std::FILE* file) : file_(file) { kept_.reserve(kMaxKeptEvents); }
+  explicit EventLog(std::FILE* file) : file_(file) {
+    kept_.reserve(kMaxKeptEvents);
+    sem_ok_ = sem_init(&sem_, 0, 0) == 0;
+    if (sem_ok_) writer_ = std::thread([this] { write_lines(); });
+  }
+  ~EventLog() { finish(); }
+  EventLog(const EventLog&) = delete;
+  EventLog& operator=(const EventLog&) = delete;
+
   /// `what` describes the event; the pair fields are appended when `a` names a pair; `t_s` is the
   /// sample's controller time (NaN: none, e.g. the frozen alarm).
   void line(double pc_s, double t_s, const Actions* a, const char* kind, const char* what) {
@@ -64,17 +83,31 @@ class EventLog {
     } else {
       std::snprintf(t, sizeof t, "pc %.3fs", pc_s);
     }
-    char buf[640];
-    std::snprintf(buf, sizeof buf, "[vigil-watchdog] event %s %s%s%s%s\n", t, kind,
-                  what[0] ? " " : "", what, pair);
-    if (status_open) std::fputc('\n', stderr);  // end the live status line first
+    Line l;
+    // The live status line is on stderr without its newline: the event line ends it first.
+    l.end_status = status_open;
     status_open = false;
-    std::fputs(buf, stderr);
-    if (file_ != nullptr) {
-      std::fputs(buf + std::strlen("[vigil-watchdog] event "), file_);
-      std::fflush(file_);
-    }
+    std::snprintf(l.text, sizeof l.text, "[vigil-watchdog] event %s %s%s%s%s\n", t, kind,
+                  what[0] ? " " : "", what, pair);
     ++lines;
+    if (!sem_ok_) {  // no writer thread: write here rather than lose the line
+      write(l);
+      return;
+    }
+    if (!ring_.push(l)) {
+      ++lines_dropped;
+      return;
+    }
+    (void)sem_post(&sem_);
+  }
+  /// Writes every line still queued and ends the writer (before the summary, at exit).
+  void finish() {
+    if (!writer_.joinable()) return;
+    stop_.store(true, std::memory_order_release);
+    (void)sem_post(&sem_);
+    writer_.join();
+    sem_destroy(&sem_);
+    sem_ok_ = false;
   }
   void keep(const char* kind, const Actions& a) noexcept {
     if (kept_.size() >= kMaxKeptEvents) {
@@ -94,11 +127,42 @@ class EventLog {
   }
   [[nodiscard]] const std::vector<Kept>& kept() const noexcept { return kept_; }
   std::uint64_t lines = 0, dropped = 0;
-  bool status_open = false;  ///< the live status line is on stderr without its newline
+  std::uint64_t lines_dropped = 0;  ///< event lines that found the writer's ring full
+  bool status_open = false;         ///< the live status line is on stderr without its newline
 
  private:
+  struct Line {
+    bool end_status = false;
+    char text[640] = {};
+  };
+  void write(const Line& l) {
+    if (l.end_status) std::fputc('\n', stderr);
+    std::fputs(l.text, stderr);
+    if (file_ != nullptr) {
+      std::fputs(l.text + std::strlen("[vigil-watchdog] event "), file_);
+      std::fflush(file_);
+    }
+  }
+  void write_lines() {
+    Line l;
+    for (;;) {
+      while (sem_wait(&sem_) != 0 && errno == EINTR) {
+      }
+      while (ring_.pop(l)) write(l);
+      if (stop_.load(std::memory_order_acquire)) {
+        while (ring_.pop(l)) write(l);
+        return;
+      }
+    }
+  }
+
   std::FILE* file_;
   std::vector<Kept> kept_;
+  wire::SpscRing<Line, 64> ring_;
+  sem_t sem_{};
+  bool sem_ok_ = false;
+  std::atomic<bool> stop_{false};
+  std::thread writer_;
 };
 
 /// Counts by cause and the decision changes, from the Monitor's Actions and the states.
@@ -584,6 +648,7 @@ void Session::print_end() {
 }
 
 void Session::print_summary() {
+  log_.finish();  // every event line out before the summary
   // What the watchdog did, always (the runner starts it with --quiet).
   std::string ctl;
   for (std::size_t r = 0; r < track_.controller_stops.size(); ++r)
@@ -684,6 +749,7 @@ void Session::report_counts(nlohmann::json& j) {
   j["decisions"] = decisions_json(log_);
   j["decisions_dropped"] = log_.dropped;
   j["event_lines"] = log_.lines;
+  j["event_lines_dropped"] = log_.lines_dropped;
 }
 
 bool Session::write_report() {
