@@ -15,6 +15,8 @@
 #include <thread>
 #include <vector>
 
+#include <pthread.h>
+#include <sched.h>
 #include <semaphore.h>
 
 #include <nlohmann/json.hpp>
@@ -144,6 +146,10 @@ class EventLog {
     }
   }
   void write_lines() {
+    // Created by the loop thread after its real-time set-up, this thread inherited SCHED_FIFO:
+    // a writer waiting on a disk or a pipe has no business at the loop's priority.
+    sched_param sp{};
+    (void)pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
     Line l;
     for (;;) {
       while (sem_wait(&sem_) != 0 && errno == EINTR) {
